@@ -13,7 +13,7 @@ use std::fmt;
 pub const IDX_FRAC: u32 = 4;
 /// Angles are carried in degrees with this many fraction bits (filter, PWM).
 pub const DEG_FRAC: u32 = 8;
-/// Extra angle rows the extraction scans past index K-1 (rows 0.. again, with
+/// Extra angle rows the extraction scans before index 0 (rows K-4..K-1 with
 /// rho negated) so that a blunt tip straddling 0°/180° is averaged as one.
 pub const WRAP_ROWS: usize = 4;
 

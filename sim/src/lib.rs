@@ -1,1 +1,10 @@
-pub fn _x(){}
+//! perch's golden software model, scene synthesis, and the harnesses that
+//! check the hardware against the model.
+
+pub mod accuracy;
+pub mod frame;
+pub mod model;
+pub mod overlay;
+pub mod scene;
+
+pub use frame::{Frame, FrameError};

@@ -1,0 +1,280 @@
+//! Nearest bar-like object extraction (Algorithm 1).
+//!
+//! Input: the combined Hough space and the Hough threshold. A cell is set when
+//! its combined vote is at least the threshold. For each angle row n the scan
+//! runs along ρ from the highest bin down: tip matching (see `tip_template`)
+//! until a tip is found, then tail searching until the first blank cell (or
+//! the end of the row); length = tip − tail + 1. A run qualifies when its
+//! length is within the bar diameter range and its centre (tip + tail)/2 is
+//! within R_v. The local (per-row) winner is the longest run, ties going to the
+//! run nearer the centre.
+//!
+//! Across rows (the global rules): a row whose local tip equals the global tip,
+//! whose index follows the previous averaged row, and whose length is at least
+//! P × the global length continues a blunt tip: its index and centre join the
+//! average. (The paper prints "local length < P·global length", which makes
+//! its own inner "if local length > global length" unreachable for P < 1; the
+//! "at least" reading is the one that averages a blunt tip.) Otherwise a row
+//! that is longer than the global (or as long and nearer the centre) starts a
+//! new global object.
+//!
+//! The angle axis wraps: row −1 is row K−1 with ρ negated. Templates at rows 0
+//! and K−1 see across the wrap, and the scan starts `WRAP_ROWS` rows early
+//! (rows K−WRAP_ROWS..K−1, mirrored) so a blunt tip straddling 0°/180° is
+//! averaged as one object; when those rows come round again unmirrored they
+//! tie with themselves and change nothing.
+
+use super::add_suppress::Combined;
+use super::tip_template::is_tip;
+use perch_hdl::{Params, IDX_FRAC, WRAP_ROWS};
+
+/// The extraction result, in the fixed point the hardware produces.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Extraction {
+    pub found: bool,
+    /// Averaged angle index, IDX_FRAC fraction bits, in 0..K·2^IDX_FRAC.
+    pub index_q: u32,
+    /// Averaged centre distance in ρ bins, IDX_FRAC fraction bits.
+    pub rho_q: i32,
+    /// The global length (apparent diameter) in bins.
+    pub length: u32,
+    /// How many rows were averaged.
+    pub rows: u32,
+}
+
+/// A qualifying run of one row.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Run {
+    pub tip: i32,
+    pub tail: i32,
+    /// tip + tail − 2·rho_max: twice the centre distance in bins.
+    pub centre2: i32,
+}
+
+impl Run {
+    pub fn length(&self) -> u32 {
+        (self.tip - self.tail + 1) as u32
+    }
+}
+
+/// The thresholded space seen through the wrap: row n of any integer index.
+struct Rows<'a> {
+    set: &'a [bool],
+    angles: i64,
+    bins: i64,
+}
+
+impl Rows<'_> {
+    fn cell(&self, n: i64, b: i64) -> bool {
+        if b < 0 || b >= self.bins {
+            return false;
+        }
+        let m = n.rem_euclid(self.angles);
+        let mirrored = n.div_euclid(self.angles) % 2 != 0;
+        let b = if mirrored { self.bins - 1 - b } else { b };
+        self.set[(m * self.bins + b) as usize]
+    }
+
+    /// The 3x3 window around (n, b): rows n−1, n, n+1; columns b+1, b, b−1.
+    fn window(&self, n: i64, b: i64) -> [[bool; 3]; 3] {
+        std::array::from_fn(|r| std::array::from_fn(|c| self.cell(n - 1 + r as i64, b + 1 - c as i64)))
+    }
+}
+
+/// Round-half-up division, as the hardware divider does it.
+pub fn div_round(num: i64, den: i64) -> i64 {
+    (2 * num + den).div_euclid(2 * den)
+}
+
+/// The local winner of row n (tip matching, tail search, range checks).
+fn local_run(params: &Params, rows: &Rows, n: i64) -> Option<Run> {
+    let rho_max = params.rho_max();
+    let (d_min, d_max) = (params.region.bar_diameter_min, params.region.bar_diameter_max);
+    let r_v2 = 2 * params.region.valid_radius as i32;
+    let mut best: Option<Run> = None;
+    let mut consider = |tip: i32, tail: i32| {
+        let run = Run { tip, tail, centre2: tip + tail - 2 * rho_max };
+        let len = run.length();
+        if len < d_min || len > d_max || run.centre2.abs() > r_v2 {
+            return;
+        }
+        let better = match best {
+            None => true,
+            Some(b) => len > b.length() || (len == b.length() && run.centre2.abs() < b.centre2.abs()),
+        };
+        if better {
+            best = Some(run);
+        }
+    };
+    let mut tip: Option<i64> = None;
+    for b in (0..rows.bins).rev() {
+        match tip {
+            Some(t) if !rows.cell(n, b) => {
+                consider(t as i32, b as i32 + 1);
+                tip = None;
+            }
+            Some(_) => {}
+            None if is_tip(&rows.window(n, b)) => tip = Some(b),
+            None => {}
+        }
+    }
+    if let Some(t) = tip {
+        consider(t as i32, 0);
+    }
+    best
+}
+
+/// Algorithm 1 on the combined space with the given Hough threshold.
+pub fn extract(params: &Params, combined: &Combined, threshold: u32) -> Extraction {
+    let set: Vec<bool> = combined.space.cells.iter().map(|&v| v >= threshold).collect();
+    let k = params.angles() as i64;
+    let rows = Rows { set: &set, angles: k, bins: params.rho_bins() as i64 };
+    let p_q8 = params.blunt_gain_q8();
+
+    let mut g_len = 0u32;
+    let mut g_tip = 0i32;
+    let mut g_centre2 = 0i32;
+    let (mut sum_n, mut sum_c2, mut count) = (0i64, 0i64, 0u32);
+    let mut prev = -2i64;
+    for n in -(WRAP_ROWS as i64)..k {
+        let Some(local) = local_run(params, &rows, n) else { continue };
+        let len = local.length();
+        let blunt = count > 0 && local.tip == g_tip && prev == n - 1 && len * 256 >= p_q8 * g_len;
+        if blunt {
+            g_len = g_len.max(len);
+            sum_n += n;
+            sum_c2 += local.centre2 as i64;
+            count += 1;
+            prev = n;
+        } else if len > g_len || (len == g_len && local.centre2.abs() < g_centre2.abs()) {
+            g_len = len;
+            g_tip = local.tip;
+            g_centre2 = local.centre2;
+            sum_n = n;
+            sum_c2 = local.centre2 as i64;
+            count = 1;
+            prev = n;
+        }
+    }
+    if count == 0 {
+        return Extraction::default();
+    }
+    let one = 1i64 << IDX_FRAC;
+    let mut index_q = div_round(sum_n * one, count as i64);
+    // centre = centre2 / 2, so centre·2^IDX_FRAC = centre2·2^(IDX_FRAC−1).
+    let mut rho_q = div_round(sum_c2 * (one / 2), count as i64);
+    if index_q < 0 {
+        index_q += k * one;
+        rho_q = -rho_q;
+    }
+    Extraction { found: true, index_q: index_q as u32, rho_q: rho_q as i32, length: g_len, rows: count }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::hough::HoughSpace;
+
+    fn small() -> Params {
+        let mut p = Params::default();
+        p.frame.width = 160;
+        p.frame.height = 120;
+        p.region.valid_radius = 24;
+        p.region.bar_diameter_min = 3;
+        p.region.bar_diameter_max = 16;
+        p.hough.shift = 5;
+        p.validate().unwrap();
+        p
+    }
+
+    /// A combined space with the given (row, first bin, last bin) runs set to 100.
+    fn space(p: &Params, runs: &[(usize, usize, usize)]) -> Combined {
+        let mut s = HoughSpace::<u32>::zeros(p);
+        for &(n, lo, hi) in runs {
+            for b in lo..=hi {
+                s.cells[n * s.bins + b] = 100;
+            }
+        }
+        Combined { space: s, max_vote: 100 }
+    }
+
+    #[test]
+    fn empty_space_finds_nothing() {
+        let p = small();
+        assert!(!extract(&p, &space(&p, &[]), 50).found);
+    }
+
+    #[test]
+    fn diamond_gives_its_widest_row() {
+        let p = small();
+        let c = p.rho_max() as usize; // bin of rho 0
+        let s = space(&p, &[(9, c - 1, c + 1), (10, c - 3, c + 3), (11, c - 2, c + 2)]);
+        let e = extract(&p, &s, 50);
+        assert!(e.found);
+        assert_eq!((e.index_q, e.rho_q, e.length, e.rows), (10 << IDX_FRAC, 0, 7, 1));
+    }
+
+    #[test]
+    fn a_one_angle_blob_is_an_object() {
+        // A long thin bar can threshold to a single angle row.
+        let p = small();
+        let c = p.rho_max() as usize;
+        let e = extract(&p, &space(&p, &[(10, c - 3, c + 3)]), 50);
+        assert_eq!((e.found, e.index_q, e.length), (true, 10 << IDX_FRAC, 7));
+    }
+
+    #[test]
+    fn flank_rows_are_not_measured() {
+        // Row 11 is longer than row 10 but its leading edge is inside row 10's:
+        // the vertex (tip) is row 10, so row 10's length is the object's.
+        let p = small();
+        let c = p.rho_max() as usize;
+        let e = extract(&p, &space(&p, &[(10, c - 2, c + 6), (11, c - 8, c + 5)]), 50);
+        assert_eq!((e.index_q, e.length), (10 << IDX_FRAC, 9));
+    }
+
+    #[test]
+    fn blunt_tip_is_averaged() {
+        let p = small();
+        let c = p.rho_max() as usize;
+        // Rows 10 and 11 have the same tip and length: average index 10.5, centre +1.
+        let s = space(&p, &[(9, c, c + 2), (10, c - 2, c + 4), (11, c - 2, c + 4), (12, c, c + 2)]);
+        let e = extract(&p, &s, 50);
+        assert_eq!((e.index_q, e.rho_q, e.length, e.rows), (21 << (IDX_FRAC - 1), 1 << IDX_FRAC, 7, 2));
+    }
+
+    #[test]
+    fn equal_lengths_go_to_the_one_nearer_the_centre() {
+        let p = small();
+        let c = p.rho_max() as usize;
+        let s = space(&p, &[(4, c + 8, c + 12), (5, c + 6, c + 14), (20, c - 7, c + 1), (21, c - 5, c - 1)]);
+        let e = extract(&p, &s, 50);
+        assert_eq!(e.index_q, 20 << IDX_FRAC);
+        assert_eq!(e.rho_q, -3 << IDX_FRAC);
+    }
+
+    #[test]
+    fn too_thin_too_thick_and_off_centre_runs_are_rejected() {
+        let p = small();
+        let c = p.rho_max() as usize;
+        for (lo, hi) in [(c, c + 1), (c - 9, c + 9), (c + 22, c + 28)] {
+            let s = space(&p, &[(9, lo, hi), (10, lo, hi)]);
+            assert!(!extract(&p, &s, 50).found, "{lo}..{hi}");
+        }
+    }
+
+    #[test]
+    fn a_blob_across_the_angle_wrap_is_one_object() {
+        let p = small();
+        let k = p.angles();
+        let c = p.rho_max() as usize;
+        // Row K−1 at ρ ∈ [2, 8] and row 0 at ρ ∈ [−8, −2]: the same bar at 180°.
+        let s = space(&p, &[(k - 1, c + 2, c + 8), (0, c - 8, c - 2)]);
+        let e = extract(&p, &s, 50);
+        assert!(e.found);
+        // Averaged at index K−0.5 (179.x°) with centre +5, not two half-objects.
+        assert_eq!(e.rows, 2);
+        assert_eq!(e.index_q as i64, (2 * k as i64 - 1) << (IDX_FRAC - 1));
+        assert_eq!(e.rho_q, 5 << IDX_FRAC);
+    }
+}

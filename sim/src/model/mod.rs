@@ -1,0 +1,108 @@
+//! The golden model: the bar detector of the paper, frame at a time, in the
+//! integer arithmetic the FPGA computes. Every stage's result is returned so
+//! tests can compare the hardware with any of them.
+
+pub mod add_suppress;
+pub mod binarize;
+pub mod extract;
+pub mod fiht2;
+pub mod filter;
+pub mod hough;
+pub mod hough_threshold;
+pub mod pwm;
+pub mod reference;
+pub mod tip_template;
+
+use crate::frame::Frame;
+use add_suppress::Combined;
+use binarize::PixelClass;
+use extract::Extraction;
+use filter::{FilterOutcome, LowPass};
+use hough::HoughSpaces;
+use perch_hdl::{Params, DEG_FRAC, IDX_FRAC};
+
+/// With the paper's inner/outer split, or the whole-image comparison (Fig. 9/10).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    Split,
+    Whole,
+}
+
+/// Everything the model computes for one frame, stage by stage.
+#[derive(Debug, Clone)]
+pub struct FrameResult {
+    pub classes: Vec<PixelClass>,
+    pub spaces: HoughSpaces,
+    pub combined: Combined,
+    pub threshold: u32,
+    pub extraction: Extraction,
+    /// The extracted angle in Q8 degrees, when found.
+    pub theta_q: Option<i32>,
+}
+
+/// Binarize, vote, add and suppress (or not), threshold and extract.
+pub fn process_frame(params: &Params, frame: &Frame, mode: Mode) -> FrameResult {
+    let classes = binarize::classify(params, frame);
+    let spaces = hough::vote(params, &classes);
+    let combined = match mode {
+        Mode::Split => add_suppress::add_suppress(params, &spaces),
+        Mode::Whole => add_suppress::whole_image(params, &spaces),
+    };
+    let threshold = hough_threshold::hough_threshold(params, combined.max_vote);
+    let extraction = extract::extract(params, &combined, threshold);
+    let theta_q = extraction.found.then(|| pwm::index_to_theta_q(params, extraction.index_q));
+    FrameResult { classes, spaces, combined, threshold, extraction, theta_q }
+}
+
+/// One frame's outcome including the filter and the yaw pulse.
+#[derive(Debug, Clone)]
+pub struct Step {
+    pub frame: FrameResult,
+    pub filter: FilterOutcome,
+    pub pulse_us: u32,
+}
+
+/// The model across frames: the low-pass filter carries state from one to the next.
+#[derive(Debug, Clone)]
+pub struct Detector {
+    pub params: Params,
+    pub mode: Mode,
+    pub filter: LowPass,
+}
+
+impl Detector {
+    pub fn new(params: &Params, mode: Mode) -> Detector {
+        Detector { params: params.clone(), mode, filter: LowPass::new(params) }
+    }
+
+    pub fn step(&mut self, frame: &Frame) -> Step {
+        let result = process_frame(&self.params, frame, self.mode);
+        let filter = self.filter.step(&self.params, result.theta_q);
+        let pulse_us = pwm::pulse_us(&self.params, filter);
+        Step { frame: result, filter, pulse_us }
+    }
+}
+
+/// The extraction in physical units, for people: θ (the normal of the bar's
+/// centre line, [0°, 180°)), signed distance and apparent diameter in pixels.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Geometry {
+    pub theta_deg: f64,
+    pub rho_px: f64,
+    pub diameter_px: f64,
+}
+
+/// θ is the hardware's Q8 angle; ρ and the diameter divide FIHT2's gain out.
+pub fn geometry(params: &Params, e: &Extraction) -> Option<Geometry> {
+    if !e.found {
+        return None;
+    }
+    let theta_q = pwm::index_to_theta_q(params, e.index_q);
+    let n = ((e.index_q + (1 << (IDX_FRAC - 1))) >> IDX_FRAC) as usize % params.angles();
+    let g = params.fiht2_gain(n);
+    Some(Geometry {
+        theta_deg: theta_q as f64 / (1 << DEG_FRAC) as f64,
+        rho_px: e.rho_q as f64 / (1 << IDX_FRAC) as f64 / g,
+        diameter_px: e.length as f64 / g,
+    })
+}

@@ -1,0 +1,424 @@
+//! Seeded synthetic camera scenes with ground truth: an upward camera sees a
+//! bright sky and, perhaps, a dark bar crossing the frame.
+//!
+//! Geometry is the model's: x = col + 0.5 − W/2, y = row + 0.5 − H/2 (y down),
+//! a bar's centre line is x cos θ + y sin θ = ρ with θ in [0°, 180°).
+//! Sizes scale with the configuration (valid radius, diameter range, frame),
+//! so reduced configurations get proportionate scenes.
+
+use crate::frame::Frame;
+use perch_hdl::Params;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum SceneKind {
+    /// One bar, low noise.
+    Clean,
+    /// One bar, strong noise and an illumination gradient.
+    Noisy,
+    /// One bar and dark clutter in the outer area.
+    Clutter,
+    /// Two bars through the valid region: the thicker one is the answer.
+    TwoBars,
+    /// A bar with a bright specular stripe along part of its length.
+    Specular,
+    /// A washed-out bar, and dark blocks lined up along another line through
+    /// the valid region but outside the inner circle (the Fig. 10 trap).
+    WashedOutTrap,
+    /// A bar within 3° of vertical in the image (θ near 0°/180°).
+    NearVertical,
+    /// Negative: a bar broken across the whole inner circle.
+    BrokenInner,
+    /// Negative: a bar entirely outside the inner circle.
+    Outside,
+    /// Negative: clutter alone (outer blobs, specks inside).
+    ClutterOnly,
+    /// Negative: a pair of thin parallel cables.
+    Cables,
+}
+
+impl SceneKind {
+    pub const ALL: [SceneKind; 11] = [
+        SceneKind::Clean,
+        SceneKind::Noisy,
+        SceneKind::Clutter,
+        SceneKind::TwoBars,
+        SceneKind::Specular,
+        SceneKind::WashedOutTrap,
+        SceneKind::NearVertical,
+        SceneKind::BrokenInner,
+        SceneKind::Outside,
+        SceneKind::ClutterOnly,
+        SceneKind::Cables,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            SceneKind::Clean => "clean",
+            SceneKind::Noisy => "noise+gradient",
+            SceneKind::Clutter => "outer clutter",
+            SceneKind::TwoBars => "two bars",
+            SceneKind::Specular => "specular highlight",
+            SceneKind::WashedOutTrap => "washed-out + blocks (Fig. 10)",
+            SceneKind::NearVertical => "within 3° of vertical",
+            SceneKind::BrokenInner => "neg: broken across inner",
+            SceneKind::Outside => "neg: outside inner circle",
+            SceneKind::ClutterOnly => "neg: clutter alone",
+            SceneKind::Cables => "neg: two thin cables",
+        }
+    }
+
+    pub fn is_negative(self) -> bool {
+        matches!(self, SceneKind::BrokenInner | SceneKind::Outside | SceneKind::ClutterOnly | SceneKind::Cables)
+    }
+}
+
+/// The bar a correct detector reports.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bar {
+    pub theta_deg: f64,
+    pub rho_px: f64,
+    pub diameter_px: f64,
+}
+
+impl Bar {
+    /// Does a detection (θ, ρ) match this bar within the tolerances? Handles the
+    /// 0°/180° wrap, where (θ, ρ) and (θ ± 180°, −ρ) are the same line.
+    pub fn matches(&self, theta_deg: f64, rho_px: f64, theta_tol: f64, rho_tol: f64) -> bool {
+        let mut d = theta_deg - self.theta_deg;
+        let mut rho = rho_px;
+        if d > 90.0 {
+            d -= 180.0;
+            rho = -rho;
+        } else if d < -90.0 {
+            d += 180.0;
+            rho = -rho;
+        }
+        d.abs() <= theta_tol && (rho - self.rho_px).abs() <= rho_tol
+    }
+}
+
+#[derive(Debug, Clone)]
+pub struct Scene {
+    pub kind: SceneKind,
+    pub seed: u64,
+    pub frame: Frame,
+    /// `None` for negatives: a correct detector reports `found: false`.
+    pub truth: Option<Bar>,
+}
+
+/// A luminance canvas in Y10 units before noise and quantization.
+struct Canvas {
+    w: usize,
+    h: usize,
+    lum: Vec<f32>,
+}
+
+impl Canvas {
+    fn xy(&self, i: usize) -> (f64, f64) {
+        let (col, row) = (i % self.w, i / self.w);
+        (col as f64 + 0.5 - self.w as f64 / 2.0, row as f64 + 0.5 - self.h as f64 / 2.0)
+    }
+
+    /// Paint every pixel whose centre satisfies `inside` with `value(i)`.
+    fn paint(&mut self, inside: impl Fn(f64, f64) -> bool, mut value: impl FnMut(usize) -> Option<f32>) {
+        for i in 0..self.lum.len() {
+            let (x, y) = self.xy(i);
+            if inside(x, y) {
+                if let Some(v) = value(i) {
+                    self.lum[i] = v;
+                }
+            }
+        }
+    }
+}
+
+/// Signed distance of (x, y) from the line (θ, ρ), and position along it.
+fn line_coords(theta_deg: f64, rho: f64, x: f64, y: f64) -> (f64, f64) {
+    let t = theta_deg.to_radians();
+    (x * t.cos() + y * t.sin() - rho, -x * t.sin() + y * t.cos())
+}
+
+/// Length of the line's chord through the frame (sampled).
+fn chord_in_frame(w: f64, h: f64, theta_deg: f64, rho: f64) -> f64 {
+    let t = theta_deg.to_radians();
+    let (fx, fy) = (rho * t.cos(), rho * t.sin());
+    let (dx, dy) = (-t.sin(), t.cos());
+    let mut len = 0.0;
+    let mut s = -1000.0;
+    while s < 1000.0 {
+        let (x, y) = (fx + s * dx, fy + s * dy);
+        if x.abs() < w / 2.0 && y.abs() < h / 2.0 {
+            len += 0.5;
+        }
+        s += 0.5;
+    }
+    len
+}
+
+/// Approximately normal noise (sum of four uniforms), standard deviation `sigma`.
+fn noise(rng: &mut ChaCha8Rng, sigma: f64) -> f64 {
+    let s: f64 = (0..4).map(|_| rng.gen::<f64>() - 0.5).sum();
+    s * sigma * 3f64.sqrt()
+}
+
+struct Ranges {
+    r_v: f64,
+    r_i: f64,
+    d_min: f64,
+    d_max: f64,
+    w: f64,
+    h: f64,
+}
+
+impl Ranges {
+    fn new(p: &Params) -> Ranges {
+        Ranges {
+            r_v: p.region.valid_radius as f64,
+            r_i: p.inner_radius() as f64,
+            d_min: p.region.bar_diameter_min as f64,
+            d_max: p.region.bar_diameter_max as f64,
+            w: p.frame.width as f64,
+            h: p.frame.height as f64,
+        }
+    }
+    /// Diameters a detector must accept: clear of both ends of the range
+    /// (a bar between two sampled angles shows a few bins narrower).
+    fn diameter(&self, rng: &mut ChaCha8Rng) -> f64 {
+        let lo = (self.d_min + 4.0).min(self.d_max);
+        let hi = (self.d_max * 0.7).max(lo);
+        rng.gen_range(lo..=hi)
+    }
+    fn rho(&self, rng: &mut ChaCha8Rng, frac: f64) -> f64 {
+        rng.gen_range(-frac * self.r_v..=frac * self.r_v)
+    }
+}
+
+/// Synthesize one scene. The same (params, kind, seed) always gives the same scene.
+pub fn synthesize(params: &Params, kind: SceneKind, seed: u64) -> Scene {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ (kind as u64) << 56);
+    let r = Ranges::new(params);
+    let (w, h) = (params.frame.width as usize, params.frame.height as usize);
+
+    let noisy = kind == SceneKind::Noisy;
+    let sky = rng.gen_range(560.0..900.0);
+    let amp = if noisy { rng.gen_range(80.0..150.0) } else { rng.gen_range(0.0..40.0) };
+    let dir = rng.gen_range(0.0..std::f64::consts::TAU);
+    let sigma = if noisy { rng.gen_range(20.0..35.0) } else { rng.gen_range(3.0..10.0) };
+    let dark = if noisy { rng.gen_range(60.0..140.0) } else { rng.gen_range(80.0..220.0) };
+    let mut c = Canvas { w, h, lum: vec![sky as f32; w * h] };
+    // Illumination gradient across the frame: full strength on the sky.
+    let half_diag = (r.w * r.w + r.h * r.h).sqrt() / 2.0;
+    let grad = |x: f64, y: f64| amp * (x * dir.cos() + y * dir.sin()) / half_diag;
+    for i in 0..c.lum.len() {
+        let (x, y) = c.xy(i);
+        c.lum[i] += grad(x, y) as f32;
+    }
+
+    let bar = |c: &mut Canvas, theta: f64, rho: f64, d: f64, lum: f64| {
+        c.paint(|x, y| line_coords(theta, rho, x, y).0.abs() <= d / 2.0, |_| Some(lum as f32));
+    };
+    let blobs_outside = |c: &mut Canvas, rng: &mut ChaCha8Rng, count: usize| {
+        for _ in 0..count {
+            let rad = rng.gen_range(0.04..0.12) * r.h;
+            let (bx, by) = loop {
+                let bx = rng.gen_range(-r.w / 2.0..r.w / 2.0);
+                let by = rng.gen_range(-r.h / 2.0..r.h / 2.0);
+                if (bx * bx + by * by).sqrt() > r.r_i + rad + 4.0 {
+                    break (bx, by);
+                }
+            };
+            let (ax, ay) = (rad * rng.gen_range(0.5..1.0), rad * rng.gen_range(0.5..1.0));
+            let lum = rng.gen_range(60.0..250.0) as f32;
+            let square = rng.gen_bool(0.5);
+            c.paint(
+                |x, y| {
+                    let (u, v) = ((x - bx) / ax, (y - by) / ay);
+                    if square {
+                        u.abs() <= 1.0 && v.abs() <= 1.0
+                    } else {
+                        u * u + v * v <= 1.0
+                    }
+                },
+                |_| Some(lum),
+            );
+        }
+    };
+
+    let truth = match kind {
+        SceneKind::Clean | SceneKind::Noisy | SceneKind::Clutter | SceneKind::NearVertical => {
+            let theta = if kind == SceneKind::NearVertical {
+                rng.gen_range(-3.0..3.0f64).rem_euclid(180.0)
+            } else {
+                rng.gen_range(0.0..180.0)
+            };
+            let (rho, d) = (r.rho(&mut rng, 0.8), r.diameter(&mut rng));
+            // The bar is partly shadowed: a fraction of the gradient reaches it.
+            c.paint(
+                |x, y| line_coords(theta, rho, x, y).0.abs() <= d / 2.0,
+                |i| {
+                    let (x, y) = (((i % w) as f64) - r.w / 2.0, ((i / w) as f64) - r.h / 2.0);
+                    Some((dark + 0.3 * grad(x, y)) as f32)
+                },
+            );
+            if kind == SceneKind::Clutter {
+                let n = rng.gen_range(4..=10);
+                blobs_outside(&mut c, &mut rng, n);
+            }
+            Some(Bar { theta_deg: theta, rho_px: rho, diameter_px: d })
+        }
+        SceneKind::TwoBars => {
+            // Comparable chords: the Hough threshold is relative to the strongest vote.
+            let (a, b) = loop {
+                let t1: f64 = rng.gen_range(0.0..180.0);
+                let t2 = (t1 + rng.gen_range(20.0..160.0)).rem_euclid(180.0);
+                let (r1, r2) = (r.rho(&mut rng, 0.8), r.rho(&mut rng, 0.8));
+                let d1 = rng.gen_range((r.d_min + 12.0).min(r.d_max * 0.7)..=r.d_max * 0.7);
+                let d2 = rng.gen_range((r.d_min + 4.0).min(d1 - 8.0)..=d1 - 8.0);
+                let (c1, c2) = (chord_in_frame(r.w, r.h, t1, r1), chord_in_frame(r.w, r.h, t2, r2));
+                if c1.min(c2) >= 0.85 * c1.max(c2) {
+                    break ((t1, r1, d1), (t2, r2, d2));
+                }
+            };
+            bar(&mut c, b.0, b.1, b.2, dark);
+            bar(&mut c, a.0, a.1, a.2, dark);
+            Some(Bar { theta_deg: a.0, rho_px: a.1, diameter_px: a.2 })
+        }
+        SceneKind::Specular => {
+            let theta = rng.gen_range(0.0..180.0);
+            let rho = r.rho(&mut rng, 0.8);
+            let d = rng.gen_range((r.d_min + 10.0).min(r.d_max * 0.7)..=r.d_max * 0.7);
+            bar(&mut c, theta, rho, d, dark);
+            let off = rng.gen_range(-d / 4.0..=d / 4.0);
+            let stripe = rng.gen_range(2.0..3.0);
+            let len = rng.gen_range(0.15..0.25) * r.w;
+            let at = rng.gen_range(-r.w / 4.0..r.w / 4.0);
+            let bright = rng.gen_range(850.0..1000.0) as f32;
+            c.paint(
+                |x, y| {
+                    let (dist, along) = line_coords(theta, rho, x, y);
+                    (dist - off).abs() <= stripe / 2.0 && (along - at).abs() <= len / 2.0
+                },
+                |_| Some(bright),
+            );
+            Some(Bar { theta_deg: theta, rho_px: rho, diameter_px: d })
+        }
+        SceneKind::WashedOutTrap => {
+            let theta: f64 = rng.gen_range(0.0..180.0);
+            let rho = r.rho(&mut rng, 0.6);
+            let d = rng.gen_range((r.d_min + 8.0).min(r.d_max * 0.45)..=r.d_max * 0.45);
+            let coverage = rng.gen_range(0.45..0.55);
+            let faint = rng.gen_range(450.0..600.0) as f32;
+            let mut speckle = ChaCha8Rng::seed_from_u64(seed.wrapping_mul(31) + 7);
+            c.paint(
+                |x, y| line_coords(theta, rho, x, y).0.abs() <= d / 2.0,
+                |_| Some(if speckle.gen_bool(coverage) { dark as f32 } else { faint }),
+            );
+            // Blocks along a second line, outside the inner circle, nearly touching.
+            let t2 = (theta + rng.gen_range(30.0..150.0)).rem_euclid(180.0);
+            let r2 = r.rho(&mut rng, 0.7);
+            let side = rng.gen_range(0.55..0.75) * r.d_max;
+            let gap = 0.1 * side;
+            let start = (r.r_i * r.r_i - r2 * r2).max(0.0).sqrt() + side * 0.75;
+            let block_lum = rng.gen_range(60.0..200.0) as f32;
+            for sign in [-1.0, 1.0] {
+                let mut at = start + side / 2.0;
+                while at < half_diag {
+                    let centre = sign * at;
+                    c.paint(
+                        |x, y| {
+                            let (dist, along) = line_coords(t2, r2, x, y);
+                            dist.abs() <= side / 2.0 && (along - centre).abs() <= side / 2.0
+                        },
+                        |_| Some(block_lum),
+                    );
+                    at += side + gap;
+                }
+            }
+            Some(Bar { theta_deg: theta, rho_px: rho, diameter_px: d })
+        }
+        SceneKind::BrokenInner => {
+            let (theta, rho, d) = (rng.gen_range(0.0..180.0), r.rho(&mut rng, 0.8), r.diameter(&mut rng));
+            let gap = r.r_i + 6.0;
+            c.paint(
+                |x, y| line_coords(theta, rho, x, y).0.abs() <= d / 2.0 && x * x + y * y > gap * gap,
+                |_| Some(dark as f32),
+            );
+            None
+        }
+        SceneKind::Outside => {
+            let theta: f64 = rng.gen_range(0.0..180.0);
+            let d = r.diameter(&mut rng);
+            let near = r.r_i + d / 2.0 + 8.0;
+            let dist = rng.gen_range(near..near + 0.25 * r.h);
+            let rho = if rng.gen_bool(0.5) { dist } else { -dist };
+            bar(&mut c, theta, rho, d, dark);
+            None
+        }
+        SceneKind::ClutterOnly => {
+            let n = rng.gen_range(5..=12);
+            blobs_outside(&mut c, &mut rng, n);
+            for _ in 0..rng.gen_range(2..=6) {
+                let (sx, sy) = (rng.gen_range(-r.r_i..r.r_i) * 0.7, rng.gen_range(-r.r_i..r.r_i) * 0.7);
+                let rad = rng.gen_range(1.0..3.0);
+                c.paint(|x, y| (x - sx).powi(2) + (y - sy).powi(2) <= rad * rad, |_| Some(dark as f32));
+            }
+            None
+        }
+        SceneKind::Cables => {
+            let theta: f64 = rng.gen_range(0.0..180.0);
+            let rho = r.rho(&mut rng, 0.6);
+            let width = rng.gen_range(1.0..2.5f64).min(r.d_min * 0.4).max(1.0);
+            let sep = rng.gen_range(1.5..4.0) * r.d_min + width;
+            bar(&mut c, theta, rho - sep / 2.0, width, dark);
+            bar(&mut c, theta, rho + sep / 2.0, width, dark);
+            None
+        }
+    };
+
+    let y = c.lum.iter().map(|&v| (v as f64 + noise(&mut rng, sigma)).round().clamp(0.0, 1023.0) as u16).collect();
+    Scene { kind, seed, frame: Frame::new(w, h, y), truth }
+}
+
+/// `per_kind` scenes of every kind, seeds 0.., in a fixed order.
+pub fn suite(params: &Params, per_kind: usize) -> Vec<Scene> {
+    SceneKind::ALL
+        .iter()
+        .flat_map(|&k| (0..per_kind as u64).map(move |s| (k, s)))
+        .map(|(k, s)| synthesize(params, k, s))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scenes_are_reproducible_and_differ_by_seed() {
+        let p = Params::default();
+        let a = synthesize(&p, SceneKind::Clean, 3);
+        let b = synthesize(&p, SceneKind::Clean, 3);
+        let c = synthesize(&p, SceneKind::Clean, 4);
+        assert_eq!(a.frame, b.frame);
+        assert_ne!(a.frame, c.frame);
+        assert_eq!(a.truth, b.truth);
+    }
+
+    #[test]
+    fn truth_matching_handles_the_wrap() {
+        let bar = Bar { theta_deg: 179.0, rho_px: 10.0, diameter_px: 20.0 };
+        assert!(bar.matches(0.5, -10.0, 2.0, 4.0));
+        assert!(!bar.matches(0.5, 10.0, 2.0, 4.0));
+        assert!(bar.matches(178.0, 12.0, 2.0, 4.0));
+        assert!(!bar.matches(175.0, 10.0, 2.0, 4.0));
+    }
+
+    #[test]
+    fn negatives_have_no_truth_and_positives_have_one() {
+        let p = Params::default();
+        for k in SceneKind::ALL {
+            assert_eq!(synthesize(&p, k, 1).truth.is_none(), k.is_negative(), "{k:?}");
+        }
+    }
+}
