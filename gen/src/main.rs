@@ -1,1 +1,238 @@
-fn main(){}
+//! `perch`: the command-line tool.
+
+use anyhow::{Context, Result};
+use clap::{Parser, Subcommand};
+use perch_hdl::Params;
+use perch_sim::model::filter::FilterOutcome;
+use perch_sim::model::{geometry, Detector, Mode, Step};
+use perch_sim::scene::{synthesize, SceneKind};
+use perch_sim::{accuracy, overlay, Frame};
+use serde_json::json;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "perch", version, about = "FPGA bar detector for aerial perching: golden model, Verilog generator, simulations")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Print the configuration as TOML (the defaults, or FILE after validation).
+    Config {
+        /// Configuration file (TOML); missing keys take the defaults.
+        #[arg(long)]
+        config: Option<PathBuf>,
+    },
+    /// Run the golden model on camera images (PNG, PGM, BMP, JPEG).
+    Detect {
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// Whole-image Hough transform, without the inner/outer split (Fig. 9/10).
+        #[arg(long)]
+        no_split: bool,
+        /// Write the Fig. 3B output image and the Hough-space panel per image here.
+        #[arg(long, value_name = "DIR")]
+        overlay: Option<PathBuf>,
+        /// One JSON object per image on stdout, in input order.
+        #[arg(long)]
+        json: bool,
+        /// Treat the images as consecutive frames (the low-pass filter carries
+        /// over); by default every image is a first frame.
+        #[arg(long)]
+        sequence: bool,
+        #[arg(required = true, value_name = "IMAGE")]
+        images: Vec<PathBuf>,
+    },
+    /// Accuracy on synthesized scenes with ground truth, per scene kind.
+    Accuracy {
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// Scenes of each kind (seeds 0..N).
+        #[arg(long, default_value_t = 20)]
+        per_kind: usize,
+    },
+    /// Write a synthesized scene as an 8-bit PNG (and print its ground truth).
+    Scene {
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// Scene kind: clean, noisy, clutter, two-bars, specular, trap,
+        /// near-vertical, broken-inner, outside, clutter-only, cables.
+        #[arg(long, default_value = "clean")]
+        kind: String,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        #[arg(long)]
+        out: PathBuf,
+    },
+}
+
+/// Load and validate the configuration, or the defaults.
+fn load_params(path: Option<&Path>) -> Result<Params> {
+    let Some(path) = path else { return Ok(Params::default()) };
+    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read config {}", path.display()))?;
+    Params::from_toml(&text).with_context(|| format!("invalid config {}", path.display()))
+}
+
+fn kind_by_name(name: &str) -> Option<SceneKind> {
+    Some(match name {
+        "clean" => SceneKind::Clean,
+        "noisy" => SceneKind::Noisy,
+        "clutter" => SceneKind::Clutter,
+        "two-bars" => SceneKind::TwoBars,
+        "specular" => SceneKind::Specular,
+        "trap" => SceneKind::WashedOutTrap,
+        "near-vertical" => SceneKind::NearVertical,
+        "broken-inner" => SceneKind::BrokenInner,
+        "outside" => SceneKind::Outside,
+        "clutter-only" => SceneKind::ClutterOnly,
+        "cables" => SceneKind::Cables,
+        _ => return None,
+    })
+}
+
+fn round2(v: f64) -> f64 {
+    (v * 100.0).round() / 100.0
+}
+
+fn detection_json(params: &Params, file: &str, step: &Step) -> serde_json::Value {
+    let r = &step.frame;
+    let g = geometry(params, &r.extraction);
+    let filter = match step.filter {
+        FilterOutcome::NoBar => "no_bar",
+        FilterOutcome::Jump => "jump",
+        FilterOutcome::Command(_) => "command",
+    };
+    json!({
+        "file": file,
+        "found": r.extraction.found,
+        "theta_deg": g.map(|g| round2(g.theta_deg)),
+        "rho_px": g.map(|g| round2(g.rho_px)),
+        "diameter_px": g.map(|g| round2(g.diameter_px)),
+        "pwm_us": step.pulse_us,
+        "filter": filter,
+        "angle_index_q4": r.extraction.found.then_some(r.extraction.index_q),
+        "rho_bins_q4": r.extraction.found.then_some(r.extraction.rho_q),
+        "length_bins": r.extraction.found.then_some(r.extraction.length),
+        "rows_averaged": r.extraction.rows,
+        "max_vote": r.combined.max_vote,
+        "hough_threshold": r.threshold,
+    })
+}
+
+fn detection_line(params: &Params, file: &str, step: &Step) -> String {
+    match geometry(params, &step.frame.extraction) {
+        Some(g) => format!(
+            "{file}: bar at theta {:.2} deg, rho {:.2} px, diameter {:.1} px; yaw pulse {} us",
+            g.theta_deg, g.rho_px, g.diameter_px, step.pulse_us
+        ),
+        None => format!("{file}: no bar; yaw pulse {} us (no rotation)", step.pulse_us),
+    }
+}
+
+fn write_overlays(params: &Params, dir: &Path, image: &Path, frame: &Frame, step: &Step) -> Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let stem = image.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "image".into());
+    let out = dir.join(format!("{stem}.overlay.png"));
+    overlay::output_image(params, frame, &step.frame).save(&out).with_context(|| format!("cannot write {}", out.display()))?;
+    let out = dir.join(format!("{stem}.hough.png"));
+    overlay::hough_panel(params, &step.frame).save(&out).with_context(|| format!("cannot write {}", out.display()))?;
+    Ok(())
+}
+
+/// Returns whether every image was processed.
+fn detect(
+    params: &Params,
+    mode: Mode,
+    overlay_dir: Option<&Path>,
+    json_out: bool,
+    sequence: bool,
+    images: &[PathBuf],
+) -> Result<bool> {
+    let mut detector = Detector::new(params, mode);
+    let mut all_ok = true;
+    for image in images {
+        let file = image.display().to_string();
+        let frame = match Frame::load(image, params) {
+            Ok(f) => f,
+            Err(e) => {
+                eprintln!("perch: error: {e}");
+                all_ok = false;
+                continue;
+            }
+        };
+        if !sequence {
+            detector = Detector::new(params, mode);
+        }
+        let step = detector.step(&frame);
+        if json_out {
+            println!("{}", detection_json(params, &file, &step));
+        } else {
+            println!("{}", detection_line(params, &file, &step));
+        }
+        if let Some(dir) = overlay_dir {
+            if let Err(e) = write_overlays(params, dir, image, &frame, &step) {
+                eprintln!("perch: error: {file}: {e:#}");
+                all_ok = false;
+            }
+        }
+    }
+    Ok(all_ok)
+}
+
+fn run(cli: Cli) -> Result<bool> {
+    match cli.command {
+        Command::Config { config } => {
+            print!("{}", load_params(config.as_deref())?.to_toml());
+            Ok(true)
+        }
+        Command::Detect { config, no_split, overlay, json, sequence, images } => {
+            let params = load_params(config.as_deref())?;
+            let mode = if no_split { Mode::Whole } else { Mode::Split };
+            detect(&params, mode, overlay.as_deref(), json, sequence, &images)
+        }
+        Command::Accuracy { config, per_kind } => {
+            let params = load_params(config.as_deref())?;
+            let split = accuracy::score(&params, per_kind, Mode::Split, &SceneKind::ALL);
+            let whole = accuracy::score(&params, per_kind, Mode::Whole, &SceneKind::ALL);
+            print!("{}", accuracy::table(&split, &whole));
+            Ok(true)
+        }
+        Command::Scene { config, kind, seed, out } => {
+            let params = load_params(config.as_deref())?;
+            let kind = kind_by_name(&kind).with_context(|| format!("unknown scene kind `{kind}`"))?;
+            let scene = synthesize(&params, kind, seed);
+            let f = &scene.frame;
+            let bytes: Vec<u8> = f.y.iter().map(|&v| (v >> 2) as u8).collect();
+            image::GrayImage::from_raw(f.width as u32, f.height as u32, bytes)
+                .expect("frame size")
+                .save(&out)
+                .with_context(|| format!("cannot write {}", out.display()))?;
+            match scene.truth {
+                Some(b) => println!(
+                    "{}: {} seed {seed}: bar theta {:.2} deg, rho {:.2} px, diameter {:.1} px",
+                    out.display(),
+                    kind.name(),
+                    b.theta_deg,
+                    b.rho_px,
+                    b.diameter_px
+                ),
+                None => println!("{}: {} seed {seed}: no bar to find", out.display(), kind.name()),
+            }
+            Ok(true)
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    match run(Cli::parse()) {
+        Ok(true) => ExitCode::SUCCESS,
+        Ok(false) => ExitCode::from(1),
+        Err(e) => {
+            eprintln!("perch: error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}

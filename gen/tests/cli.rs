@@ -1,0 +1,116 @@
+//! The `perch` command line: detect, config, errors.
+
+use serde_json::Value;
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn perch(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_perch")).args(args).output().expect("run perch")
+}
+
+fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+fn scene(dir: &Path, kind: &str, seed: u64) -> String {
+    let path = dir.join(format!("{kind}-{seed}.png")).display().to_string();
+    let out = perch(&["scene", "--kind", kind, "--seed", &seed.to_string(), "--out", &path]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    path
+}
+
+#[test]
+fn detect_json_reports_bars_in_input_order_and_writes_overlays() {
+    let dir = tempfile::tempdir().unwrap();
+    let clean = scene(dir.path(), "clean", 7);
+    let neg = scene(dir.path(), "cables", 2);
+    let ov = dir.path().join("ov");
+    let out = perch(&["detect", "--json", "--overlay", ov.to_str().unwrap(), &clean, &neg]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let lines: Vec<Value> = text(&out.stdout).lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(lines.len(), 2);
+    assert_eq!(lines[0]["file"], clean.as_str());
+    assert_eq!(lines[0]["found"], true);
+    let theta = lines[0]["theta_deg"].as_f64().unwrap();
+    assert!((0.0..180.0).contains(&theta));
+    assert!(lines[0]["pwm_us"].as_u64().unwrap() >= 1275);
+    assert_eq!(lines[1]["file"], neg.as_str());
+    assert_eq!(lines[1]["found"], false);
+    assert_eq!(lines[1]["pwm_us"], 1500);
+    for f in ["clean-7.overlay.png", "clean-7.hough.png", "cables-2.overlay.png"] {
+        assert!(ov.join(f).exists(), "{f}");
+    }
+}
+
+#[test]
+fn a_horizontal_bar_gives_theta_90_and_the_neutral_pulse() {
+    // A dark horizontal band through the centre: its normal is vertical.
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("h.pgm");
+    let img = image::GrayImage::from_fn(640, 480, |_, row| image::Luma([if (230..250).contains(&row) { 30 } else { 200 }]));
+    img.save(&path).unwrap();
+    let out = perch(&["detect", "--json", path.to_str().unwrap()]);
+    let v: Value = serde_json::from_str(text(&out.stdout).trim()).unwrap();
+    assert_eq!(v["found"], true, "{v}");
+    assert!((v["theta_deg"].as_f64().unwrap() - 90.0).abs() < 0.5, "{v}");
+    assert!(v["rho_px"].as_f64().unwrap().abs() < 1.0, "{v}");
+    assert!((v["diameter_px"].as_f64().unwrap() - 20.0).abs() <= 1.5, "{v}");
+    assert_eq!(v["pwm_us"], 1500);
+}
+
+#[test]
+fn wrong_size_and_corrupt_images_are_named_and_the_rest_still_processed() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = scene(dir.path(), "clean", 1);
+    let small = dir.path().join("small.png");
+    image::GrayImage::new(320, 240).save(&small).unwrap();
+    let corrupt = dir.path().join("corrupt.jpg");
+    std::fs::write(&corrupt, b"\xff\xd8\xff\xe0 not really a jpeg").unwrap();
+    let missing = dir.path().join("missing.png");
+    let out = perch(&["detect", "--json", small.to_str().unwrap(), corrupt.to_str().unwrap(), &good, missing.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = text(&out.stderr);
+    assert!(
+        err.contains(&format!("{}: image is 320x240, the configured frame is 640x480", small.display())),
+        "{err}"
+    );
+    assert!(err.contains(&format!("{}: cannot decode image", corrupt.display())), "{err}");
+    assert!(err.contains(&format!("{}: cannot decode image", missing.display())), "{err}");
+    let stdout = text(&out.stdout);
+    assert_eq!(stdout.lines().count(), 1, "{stdout}");
+    assert!(stdout.contains(&good));
+}
+
+#[test]
+fn bad_config_key_and_value_are_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let img = scene(dir.path(), "clean", 1);
+    let cfg = dir.path().join("bad.toml");
+    std::fs::write(&cfg, "[binarize]\ny_treshold = 300\n").unwrap();
+    let out = perch(&["detect", "--config", cfg.to_str().unwrap(), &img]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("unknown field `y_treshold`"), "{}", text(&out.stderr));
+
+    std::fs::write(&cfg, "[binarize]\ny_threshold = 2000\n").unwrap();
+    let out = perch(&["config", "--config", cfg.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out.stderr).contains("config key `binarize.y_threshold`: must be in 1..=1023, got 2000"),
+        "{}",
+        text(&out.stderr)
+    );
+}
+
+#[test]
+fn config_prints_defaults_that_load_back() {
+    let out = perch(&["config"]);
+    assert!(out.status.success());
+    let toml_text = text(&out.stdout);
+    assert!(toml_text.contains("y_threshold = 320"));
+    assert!(toml_text.contains("angles K = 202"));
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = dir.path().join("defaults.toml");
+    std::fs::write(&cfg, &toml_text).unwrap();
+    let again = perch(&["config", "--config", cfg.to_str().unwrap()]);
+    assert_eq!(text(&again.stdout), toml_text);
+}
