@@ -57,28 +57,23 @@ impl Run {
     }
 }
 
-/// The thresholded space seen through the wrap: row n of any integer index.
-struct Rows<'a> {
-    set: &'a [bool],
-    angles: i64,
-    bins: i64,
+/// The thresholded space seen through the wrap: row n of any integer index
+/// (row n + K is row n with ρ negated, i.e. the bins reversed).
+fn virtual_row(set: &[bool], angles: i64, bins: usize, n: i64) -> Vec<bool> {
+    let m = n.rem_euclid(angles) as usize;
+    let row = &set[m * bins..(m + 1) * bins];
+    if n.div_euclid(angles) % 2 != 0 {
+        row.iter().rev().copied().collect()
+    } else {
+        row.to_vec()
+    }
 }
 
-impl Rows<'_> {
-    fn cell(&self, n: i64, b: i64) -> bool {
-        if b < 0 || b >= self.bins {
-            return false;
-        }
-        let m = n.rem_euclid(self.angles);
-        let mirrored = n.div_euclid(self.angles) % 2 != 0;
-        let b = if mirrored { self.bins - 1 - b } else { b };
-        self.set[(m * self.bins + b) as usize]
-    }
-
-    /// The 3x3 window around (n, b): rows n−1, n, n+1; columns b+1, b, b−1.
-    fn window(&self, n: i64, b: i64) -> [[bool; 3]; 3] {
-        std::array::from_fn(|r| std::array::from_fn(|c| self.cell(n - 1 + r as i64, b + 1 - c as i64)))
-    }
+/// Every 3x3 window (bit 3·row + column) that the tip templates accept.
+fn tip_table() -> Vec<bool> {
+    (0u32..512)
+        .map(|bits| is_tip(&std::array::from_fn(|r| std::array::from_fn(|c| bits >> (3 * r + c) & 1 == 1))))
+        .collect()
 }
 
 /// Round-half-up division, as the hardware divider does it.
@@ -87,7 +82,8 @@ pub fn div_round(num: i64, den: i64) -> i64 {
 }
 
 /// The local winner of row n (tip matching, tail search, range checks).
-fn local_run(params: &Params, rows: &Rows, n: i64) -> Option<Run> {
+/// `rows` are the virtual rows n−1, n, n+1.
+fn local_run(params: &Params, tips: &[bool], rows: [&[bool]; 3]) -> Option<Run> {
     let rho_max = params.rho_max();
     let (d_min, d_max) = (params.region.bar_diameter_min, params.region.bar_diameter_max);
     let r_v2 = 2 * params.region.valid_radius as i32;
@@ -106,15 +102,26 @@ fn local_run(params: &Params, rows: &Rows, n: i64) -> Option<Run> {
             best = Some(run);
         }
     };
-    let mut tip: Option<i64> = None;
-    for b in (0..rows.bins).rev() {
+    let bins = rows[1].len();
+    // Cell (r, b) of the window, blank outside the row.
+    let cell = |r: usize, b: usize| rows[r].get(b).copied().unwrap_or(false);
+    // Columns before (b+1), at (b) and after (b−1) the candidate.
+    let window = |b: usize| {
+        (0..9).fold(0usize, |w, i| {
+            let (r, c) = (i / 3, i % 3);
+            let set = (b + 1).checked_sub(c).is_some_and(|bb| cell(r, bb));
+            w | (set as usize) << i
+        })
+    };
+    let mut tip: Option<usize> = None;
+    for b in (0..bins).rev() {
         match tip {
-            Some(t) if !rows.cell(n, b) => {
+            Some(t) if !rows[1][b] => {
                 consider(t as i32, b as i32 + 1);
                 tip = None;
             }
             Some(_) => {}
-            None if is_tip(&rows.window(n, b)) => tip = Some(b),
+            None if tips[window(b)] => tip = Some(b),
             None => {}
         }
     }
@@ -128,16 +135,23 @@ fn local_run(params: &Params, rows: &Rows, n: i64) -> Option<Run> {
 pub fn extract(params: &Params, combined: &Combined, threshold: u32) -> Extraction {
     let set: Vec<bool> = combined.space.cells.iter().map(|&v| v >= threshold).collect();
     let k = params.angles() as i64;
-    let rows = Rows { set: &set, angles: k, bins: params.rho_bins() as i64 };
+    let bins = params.rho_bins();
+    let row = |n: i64| virtual_row(&set, k, bins, n);
+    let tips = tip_table();
     let p_q8 = params.blunt_gain_q8();
+    let first = -(WRAP_ROWS as i64);
+    let (mut above, mut here) = (row(first - 1), row(first));
 
     let mut g_len = 0u32;
     let mut g_tip = 0i32;
     let mut g_centre2 = 0i32;
     let (mut sum_n, mut sum_c2, mut count) = (0i64, 0i64, 0u32);
     let mut prev = -2i64;
-    for n in -(WRAP_ROWS as i64)..k {
-        let Some(local) = local_run(params, &rows, n) else { continue };
+    for n in first..k {
+        let below = row(n + 1);
+        let local = local_run(params, &tips, [&above, &here, &below]);
+        (above, here) = (here, below);
+        let Some(local) = local else { continue };
         let len = local.length();
         let blunt = count > 0 && local.tip == g_tip && prev == n - 1 && len * 256 >= p_q8 * g_len;
         if blunt {

@@ -10,31 +10,51 @@
 
 use perch_hdl::Params;
 
-/// The K fixed-point values p_0..p_{K-1} of the pixel at doubled coordinates (x2, y2).
-pub fn fiht2(params: &Params, x2: i32, y2: i32, out: &mut [i32]) {
-    let half = params.half_angles();
-    debug_assert_eq!(out.len(), 2 * half);
-    let s = params.hough.shift;
-    let mut p = x2 << params.hough.frac_bits;
-    let mut q = y2 << params.hough.frac_bits;
-    let (lo, hi) = out.split_at_mut(half);
-    for n in 0..half {
-        lo[n] = p;
-        hi[n] = q;
-        let next_p = p + (q >> s);
-        let next_q = q - (p >> s);
-        p = next_p;
-        q = next_q;
+/// The FIHT2 constants of a configuration, looked up once.
+#[derive(Debug, Clone, Copy)]
+pub struct Fiht2 {
+    /// K/2: the number of pipeline units.
+    pub half: usize,
+    pub shift: u32,
+    pub frac: u32,
+}
+
+impl Fiht2 {
+    pub fn new(params: &Params) -> Fiht2 {
+        Fiht2 { half: params.half_angles(), shift: params.hough.shift, frac: params.hough.frac_bits }
     }
-}
 
-/// ρ bin (whole pixels, rounded half up) of a fixed-point FIHT2 value.
-pub fn rho_bin(params: &Params, p: i32) -> i32 {
-    let f = params.hough.frac_bits;
-    (p + (1 << f)) >> (f + 1)
-}
+    /// The values entering unit 0 for the pixel at doubled coordinates (x2, y2).
+    #[inline]
+    pub fn start(&self, x2: i32, y2: i32) -> (i32, i32) {
+        (x2 << self.frac, y2 << self.frac)
+    }
 
-/// The fixed-point value as pixels (for error measurements).
-pub fn to_px(params: &Params, p: i32) -> f64 {
-    p as f64 / (1u64 << (params.hough.frac_bits + 1)) as f64
+    /// One pipeline unit: two shifters, an adder and a subtractor.
+    #[inline]
+    pub fn step(&self, p: i32, q: i32) -> (i32, i32) {
+        (p + (q >> self.shift), q - (p >> self.shift))
+    }
+
+    /// ρ bin (whole pixels, rounded half up) of a fixed-point value.
+    #[inline]
+    pub fn rho_bin(&self, p: i32) -> i32 {
+        (p + (1 << self.frac)) >> (self.frac + 1)
+    }
+
+    /// The fixed-point value as pixels (for error measurements).
+    pub fn to_px(&self, p: i32) -> f64 {
+        p as f64 / (1u64 << (self.frac + 1)) as f64
+    }
+
+    /// The K values p_0..p_{K-1} of one pixel.
+    pub fn values(&self, x2: i32, y2: i32, out: &mut [i32]) {
+        let (lo, hi) = out.split_at_mut(self.half);
+        let (mut p, mut q) = self.start(x2, y2);
+        for n in 0..self.half {
+            lo[n] = p;
+            hi[n] = q;
+            (p, q) = self.step(p, q);
+        }
+    }
 }

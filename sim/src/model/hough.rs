@@ -2,7 +2,7 @@
 //! Hough space per angle, counters of `vote_bits` that saturate (never wrap).
 
 use super::binarize::{doubled_xy, PixelClass};
-use super::fiht2::{fiht2, rho_bin};
+use super::fiht2::Fiht2;
 use perch_hdl::Params;
 
 /// K rows (angles) of `bins` cells (ρ = −rho_max..=rho_max), `cells[n * bins + b]`.
@@ -37,28 +37,33 @@ pub struct HoughSpaces {
 pub fn vote(params: &Params, classes: &[PixelClass]) -> HoughSpaces {
     let mut inner = HoughSpace::<u16>::zeros(params);
     let mut outer = HoughSpace::<u16>::zeros(params);
-    let k = params.angles();
+    let f = Fiht2::new(params);
     let bins = inner.bins;
     let rho_max = params.rho_max();
     let sat = params.vote_max() as u16;
     let width = params.frame.width as usize;
-    let mut p = vec![0i32; k];
+    let bump = |row: &mut [u16], p: i32| {
+        // A bin outside −rho_max..=rho_max has no cell (negative wraps high).
+        if let Some(cell) = row.get_mut((f.rho_bin(p) + rho_max) as usize) {
+            if *cell < sat {
+                *cell += 1;
+            }
+        }
+    };
     for (i, class) in classes.iter().enumerate() {
-        let space = match class {
+        let cells = match class {
             PixelClass::Background => continue,
-            PixelClass::Inner => &mut inner,
-            PixelClass::Outer => &mut outer,
+            PixelClass::Inner => &mut inner.cells,
+            PixelClass::Outer => &mut outer.cells,
         };
         let (x2, y2) = doubled_xy(params, i % width, i / width);
-        fiht2(params, x2, y2, &mut p);
-        for (n, row) in space.cells.chunks_exact_mut(bins).enumerate() {
-            let b = rho_bin(params, p[n]) + rho_max;
-            if let Some(cell) = row.get_mut(b as usize) {
-                // b < 0 wraps to a huge usize and is skipped by get_mut.
-                if *cell < sat {
-                    *cell += 1;
-                }
-            }
+        let (mut p, mut q) = f.start(x2, y2);
+        // Unit n votes p into row n and q into row K/2 + n.
+        let (rows_p, rows_q) = cells.split_at_mut(f.half * bins);
+        for (row_p, row_q) in rows_p.chunks_exact_mut(bins).zip(rows_q.chunks_exact_mut(bins)) {
+            bump(row_p, p);
+            bump(row_q, q);
+            (p, q) = f.step(p, q);
         }
     }
     HoughSpaces { inner, outer }

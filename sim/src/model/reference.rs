@@ -2,7 +2,7 @@
 //! only to measure how far FIHT2's integer ρ strays from the exact one.
 
 use super::binarize::{doubled_xy, PixelClass};
-use super::fiht2::{fiht2, to_px};
+use super::fiht2::Fiht2;
 use super::hough::{HoughSpace, HoughSpaces};
 use perch_hdl::Params;
 
@@ -60,13 +60,14 @@ pub fn rho_error(params: &Params) -> RhoError {
     let gains: Vec<f64> = (0..k).map(|n| params.fiht2_gain(n)).collect();
     let r_i = params.inner_radius() as f64;
     let mut err = RhoError { max_raw: 0.0, max_raw_stored: 0.0, max_after_gain: 0.0 };
+    let f = Fiht2::new(params);
     let mut p = vec![0i32; k];
     for row in 0..params.frame.height as usize {
         for col in 0..params.frame.width as usize {
             let (x2, y2) = doubled_xy(params, col, row);
-            fiht2(params, x2, y2, &mut p);
+            f.values(x2, y2, &mut p);
             for (n, exact) in exact_rhos(params, col, row).into_iter().enumerate() {
-                let px = to_px(params, p[n]);
+                let px = f.to_px(p[n]);
                 let raw = (px - exact).abs();
                 err.max_raw = err.max_raw.max(raw);
                 if exact.abs() <= r_i {
