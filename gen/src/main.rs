@@ -12,7 +12,11 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "perch", version, about = "FPGA bar detector for aerial perching: golden model, Verilog generator, simulations")]
+#[command(
+    name = "perch",
+    version,
+    about = "FPGA bar detector for aerial perching: golden model, Verilog generator, simulations"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -71,8 +75,11 @@ enum Command {
 
 /// Load and validate the configuration, or the defaults.
 fn load_params(path: Option<&Path>) -> Result<Params> {
-    let Some(path) = path else { return Ok(Params::default()) };
-    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read config {}", path.display()))?;
+    let Some(path) = path else {
+        return Ok(Params::default());
+    };
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("cannot read config {}", path.display()))?;
     Params::from_toml(&text).with_context(|| format!("invalid config {}", path.display()))
 }
 
@@ -128,17 +135,33 @@ fn detection_line(params: &Params, file: &str, step: &Step) -> String {
             "{file}: bar at theta {:.2} deg, rho {:.2} px, diameter {:.1} px; yaw pulse {} us",
             g.theta_deg, g.rho_px, g.diameter_px, step.pulse_us
         ),
-        None => format!("{file}: no bar; yaw pulse {} us (no rotation)", step.pulse_us),
+        None => format!(
+            "{file}: no bar; yaw pulse {} us (no rotation)",
+            step.pulse_us
+        ),
     }
 }
 
-fn write_overlays(params: &Params, dir: &Path, image: &Path, frame: &Frame, step: &Step) -> Result<()> {
+fn write_overlays(
+    params: &Params,
+    dir: &Path,
+    image: &Path,
+    frame: &Frame,
+    step: &Step,
+) -> Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let stem = image.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "image".into());
+    let stem = image
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "image".into());
     let out = dir.join(format!("{stem}.overlay.png"));
-    overlay::output_image(params, frame, &step.frame).save(&out).with_context(|| format!("cannot write {}", out.display()))?;
+    overlay::output_image(params, frame, &step.frame)
+        .save(&out)
+        .with_context(|| format!("cannot write {}", out.display()))?;
     let out = dir.join(format!("{stem}.hough.png"));
-    overlay::hough_panel(params, &step.frame).save(&out).with_context(|| format!("cannot write {}", out.display()))?;
+    overlay::hough_panel(params, &step.frame)
+        .save(&out)
+        .with_context(|| format!("cannot write {}", out.display()))?;
     Ok(())
 }
 
@@ -188,7 +211,14 @@ fn run(cli: Cli) -> Result<bool> {
             print!("{}", load_params(config.as_deref())?.to_toml());
             Ok(true)
         }
-        Command::Detect { config, no_split, overlay, json, sequence, images } => {
+        Command::Detect {
+            config,
+            no_split,
+            overlay,
+            json,
+            sequence,
+            images,
+        } => {
             let params = load_params(config.as_deref())?;
             let mode = if no_split { Mode::Whole } else { Mode::Split };
             detect(&params, mode, overlay.as_deref(), json, sequence, &images)
@@ -200,9 +230,15 @@ fn run(cli: Cli) -> Result<bool> {
             print!("{}", accuracy::table(&split, &whole));
             Ok(true)
         }
-        Command::Scene { config, kind, seed, out } => {
+        Command::Scene {
+            config,
+            kind,
+            seed,
+            out,
+        } => {
             let params = load_params(config.as_deref())?;
-            let kind = kind_by_name(&kind).with_context(|| format!("unknown scene kind `{kind}`"))?;
+            let kind =
+                kind_by_name(&kind).with_context(|| format!("unknown scene kind `{kind}`"))?;
             let scene = synthesize(&params, kind, seed);
             let f = &scene.frame;
             let bytes: Vec<u8> = f.y.iter().map(|&v| (v >> 2) as u8).collect();
@@ -219,7 +255,11 @@ fn run(cli: Cli) -> Result<bool> {
                     b.rho_px,
                     b.diameter_px
                 ),
-                None => println!("{}: {} seed {seed}: no bar to find", out.display(), kind.name()),
+                None => println!(
+                    "{}: {} seed {seed}: no bar to find",
+                    out.display(),
+                    kind.name()
+                ),
             }
             Ok(true)
         }

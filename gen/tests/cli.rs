@@ -5,7 +5,10 @@ use std::path::Path;
 use std::process::{Command, Output};
 
 fn perch(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_perch")).args(args).output().expect("run perch")
+    Command::new(env!("CARGO_BIN_EXE_perch"))
+        .args(args)
+        .output()
+        .expect("run perch")
 }
 
 fn text(b: &[u8]) -> String {
@@ -14,7 +17,15 @@ fn text(b: &[u8]) -> String {
 
 fn scene(dir: &Path, kind: &str, seed: u64) -> String {
     let path = dir.join(format!("{kind}-{seed}.png")).display().to_string();
-    let out = perch(&["scene", "--kind", kind, "--seed", &seed.to_string(), "--out", &path]);
+    let out = perch(&[
+        "scene",
+        "--kind",
+        kind,
+        "--seed",
+        &seed.to_string(),
+        "--out",
+        &path,
+    ]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     path
 }
@@ -25,9 +36,19 @@ fn detect_json_reports_bars_in_input_order_and_writes_overlays() {
     let clean = scene(dir.path(), "clean", 7);
     let neg = scene(dir.path(), "cables", 2);
     let ov = dir.path().join("ov");
-    let out = perch(&["detect", "--json", "--overlay", ov.to_str().unwrap(), &clean, &neg]);
+    let out = perch(&[
+        "detect",
+        "--json",
+        "--overlay",
+        ov.to_str().unwrap(),
+        &clean,
+        &neg,
+    ]);
     assert!(out.status.success(), "{}", text(&out.stderr));
-    let lines: Vec<Value> = text(&out.stdout).lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    let lines: Vec<Value> = text(&out.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
     assert_eq!(lines.len(), 2);
     assert_eq!(lines[0]["file"], clean.as_str());
     assert_eq!(lines[0]["found"], true);
@@ -37,7 +58,11 @@ fn detect_json_reports_bars_in_input_order_and_writes_overlays() {
     assert_eq!(lines[1]["file"], neg.as_str());
     assert_eq!(lines[1]["found"], false);
     assert_eq!(lines[1]["pwm_us"], 1500);
-    for f in ["clean-7.overlay.png", "clean-7.hough.png", "cables-2.overlay.png"] {
+    for f in [
+        "clean-7.overlay.png",
+        "clean-7.hough.png",
+        "cables-2.overlay.png",
+    ] {
         assert!(ov.join(f).exists(), "{f}");
     }
 }
@@ -45,17 +70,37 @@ fn detect_json_reports_bars_in_input_order_and_writes_overlays() {
 #[test]
 fn a_horizontal_bar_gives_theta_90_and_the_neutral_pulse() {
     // A dark horizontal band through the centre: its normal is vertical.
+    // Written as PGM, colour BMP and JPEG: every format decodes to the same answer.
     let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("h.pgm");
-    let img = image::GrayImage::from_fn(640, 480, |_, row| image::Luma([if (230..250).contains(&row) { 30 } else { 200 }]));
-    img.save(&path).unwrap();
-    let out = perch(&["detect", "--json", path.to_str().unwrap()]);
-    let v: Value = serde_json::from_str(text(&out.stdout).trim()).unwrap();
-    assert_eq!(v["found"], true, "{v}");
-    assert!((v["theta_deg"].as_f64().unwrap() - 90.0).abs() < 0.5, "{v}");
-    assert!(v["rho_px"].as_f64().unwrap().abs() < 1.0, "{v}");
-    assert!((v["diameter_px"].as_f64().unwrap() - 20.0).abs() <= 1.5, "{v}");
-    assert_eq!(v["pwm_us"], 1500);
+    let grey = image::GrayImage::from_fn(640, 480, |_, row| {
+        image::Luma([if (230..250).contains(&row) { 30 } else { 200 }])
+    });
+    let colour = image::DynamicImage::ImageLuma8(grey.clone()).to_rgb8();
+    let paths = [
+        dir.path().join("h.pgm"),
+        dir.path().join("h.bmp"),
+        dir.path().join("h.jpg"),
+    ];
+    grey.save(&paths[0]).unwrap();
+    colour.save(&paths[1]).unwrap();
+    grey.save(&paths[2]).unwrap();
+    let args: Vec<&str> = ["detect", "--json"]
+        .into_iter()
+        .chain(paths.iter().map(|p| p.to_str().unwrap()))
+        .collect();
+    let out = perch(&args);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    for line in text(&out.stdout).lines() {
+        let v: Value = serde_json::from_str(line).unwrap();
+        assert_eq!(v["found"], true, "{v}");
+        assert!((v["theta_deg"].as_f64().unwrap() - 90.0).abs() < 0.5, "{v}");
+        assert!(v["rho_px"].as_f64().unwrap().abs() < 1.0, "{v}");
+        assert!(
+            (v["diameter_px"].as_f64().unwrap() - 20.0).abs() <= 1.5,
+            "{v}"
+        );
+        assert_eq!(v["pwm_us"], 1500);
+    }
 }
 
 #[test]
@@ -67,15 +112,31 @@ fn wrong_size_and_corrupt_images_are_named_and_the_rest_still_processed() {
     let corrupt = dir.path().join("corrupt.jpg");
     std::fs::write(&corrupt, b"\xff\xd8\xff\xe0 not really a jpeg").unwrap();
     let missing = dir.path().join("missing.png");
-    let out = perch(&["detect", "--json", small.to_str().unwrap(), corrupt.to_str().unwrap(), &good, missing.to_str().unwrap()]);
+    let out = perch(&[
+        "detect",
+        "--json",
+        small.to_str().unwrap(),
+        corrupt.to_str().unwrap(),
+        &good,
+        missing.to_str().unwrap(),
+    ]);
     assert_eq!(out.status.code(), Some(1));
     let err = text(&out.stderr);
     assert!(
-        err.contains(&format!("{}: image is 320x240, the configured frame is 640x480", small.display())),
+        err.contains(&format!(
+            "{}: image is 320x240, the configured frame is 640x480",
+            small.display()
+        )),
         "{err}"
     );
-    assert!(err.contains(&format!("{}: cannot decode image", corrupt.display())), "{err}");
-    assert!(err.contains(&format!("{}: cannot decode image", missing.display())), "{err}");
+    assert!(
+        err.contains(&format!("{}: cannot decode image", corrupt.display())),
+        "{err}"
+    );
+    assert!(
+        err.contains(&format!("{}: cannot decode image", missing.display())),
+        "{err}"
+    );
     let stdout = text(&out.stdout);
     assert_eq!(stdout.lines().count(), 1, "{stdout}");
     assert!(stdout.contains(&good));
@@ -89,13 +150,18 @@ fn bad_config_key_and_value_are_named() {
     std::fs::write(&cfg, "[binarize]\ny_treshold = 300\n").unwrap();
     let out = perch(&["detect", "--config", cfg.to_str().unwrap(), &img]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(text(&out.stderr).contains("unknown field `y_treshold`"), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stderr).contains("unknown field `y_treshold`"),
+        "{}",
+        text(&out.stderr)
+    );
 
     std::fs::write(&cfg, "[binarize]\ny_threshold = 2000\n").unwrap();
     let out = perch(&["config", "--config", cfg.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
     assert!(
-        text(&out.stderr).contains("config key `binarize.y_threshold`: must be in 1..=1023, got 2000"),
+        text(&out.stderr)
+            .contains("config key `binarize.y_threshold`: must be in 1..=1023, got 2000"),
         "{}",
         text(&out.stderr)
     );

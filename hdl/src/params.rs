@@ -131,7 +131,11 @@ pub struct Params {
 
 impl Default for FrameParams {
     fn default() -> Self {
-        FrameParams { width: 640, height: 480, yuv_order: YuvOrder::Yuyv }
+        FrameParams {
+            width: 640,
+            height: 480,
+            yuv_order: YuvOrder::Yuyv,
+        }
     }
 }
 impl Default for BinarizeParams {
@@ -141,22 +145,38 @@ impl Default for BinarizeParams {
 }
 impl Default for RegionParams {
     fn default() -> Self {
-        RegionParams { valid_radius: 96, bar_diameter_min: 6, bar_diameter_max: 64 }
+        RegionParams {
+            valid_radius: 96,
+            bar_diameter_min: 6,
+            bar_diameter_max: 64,
+        }
     }
 }
 impl Default for HoughParams {
     fn default() -> Self {
-        HoughParams { shift: 6, frac_bits: 8, vote_bits: 10, inner_vote_ratio: 0.25 }
+        HoughParams {
+            shift: 6,
+            frac_bits: 8,
+            vote_bits: 10,
+            inner_vote_ratio: 0.25,
+        }
     }
 }
 impl Default for ExtractParams {
     fn default() -> Self {
-        ExtractParams { hough_ratio: 0.7, hough_floor: 160, blunt_gain: 0.9 }
+        ExtractParams {
+            hough_ratio: 0.7,
+            hough_floor: 160,
+            blunt_gain: 0.9,
+        }
     }
 }
 impl Default for FilterParams {
     fn default() -> Self {
-        FilterParams { window: 4, max_jump_deg: 15.0 }
+        FilterParams {
+            window: 4,
+            max_jump_deg: 15.0,
+        }
     }
 }
 impl Default for PwmParams {
@@ -173,7 +193,9 @@ impl Default for PwmParams {
 }
 impl Default for ClockParams {
     fn default() -> Self {
-        ClockParams { system_hz: 100_000_000 }
+        ClockParams {
+            system_hz: 100_000_000,
+        }
     }
 }
 
@@ -223,7 +245,8 @@ fn q8(ratio: f64) -> u32 {
 impl Params {
     /// Parse and validate a TOML configuration. Missing keys take their defaults.
     pub fn from_toml(text: &str) -> Result<Params, ConfigError> {
-        let p: Params = toml::from_str(text).map_err(|e| ConfigError::Parse(e.message().to_string()))?;
+        let p: Params =
+            toml::from_str(text).map_err(|e| ConfigError::Parse(e.message().to_string()))?;
         p.validate()?;
         Ok(p)
     }
@@ -253,23 +276,31 @@ impl Params {
         check_range("frame.width", f.width, 16, 4096)?;
         check_range("frame.height", f.height, 16, 4096)?;
         if f.width % 2 != 0 {
-            return Err(invalid("frame.width", format!("must be even (4:2:2 pixel pairs), got {}", f.width)));
+            return Err(invalid(
+                "frame.width",
+                format!("must be even (4:2:2 pixel pairs), got {}", f.width),
+            ));
         }
         check_range("binarize.y_threshold", self.binarize.y_threshold, 1, 1023)?;
 
         let r = &self.region;
         check_range("region.valid_radius", r.valid_radius, 1, 2048)?;
         check_range("region.bar_diameter_min", r.bar_diameter_min, 1, 1024)?;
-        check_range("region.bar_diameter_max", r.bar_diameter_max, r.bar_diameter_min, 1024)
-            .map_err(|_| {
-                invalid(
-                    "region.bar_diameter_max",
-                    format!(
-                        "must be in region.bar_diameter_min ({})..=1024, got {}",
-                        r.bar_diameter_min, r.bar_diameter_max
-                    ),
-                )
-            })?;
+        check_range(
+            "region.bar_diameter_max",
+            r.bar_diameter_max,
+            r.bar_diameter_min,
+            1024,
+        )
+        .map_err(|_| {
+            invalid(
+                "region.bar_diameter_max",
+                format!(
+                    "must be in region.bar_diameter_min ({})..=1024, got {}",
+                    r.bar_diameter_min, r.bar_diameter_max
+                ),
+            )
+        })?;
         let ri = self.inner_radius();
         if 2 * ri > f.width.min(f.height) {
             return Err(invalid(
@@ -288,7 +319,12 @@ impl Params {
         check_range("hough.shift", h.shift, 3, 8)?;
         check_range("hough.frac_bits", h.frac_bits, 0, 12)?;
         check_range("hough.vote_bits", h.vote_bits, 4, 16)?;
-        check_range("hough.inner_vote_ratio", h.inner_vote_ratio, 1.0 / 256.0, 1.0)?;
+        check_range(
+            "hough.inner_vote_ratio",
+            h.inner_vote_ratio,
+            1.0 / 256.0,
+            1.0,
+        )?;
         if self.fiht2_width() > 31 {
             return Err(invalid(
                 "hough.frac_bits",
@@ -309,25 +345,40 @@ impl Params {
         let fl = &self.filter;
         check_range("filter.window", fl.window, 1, 16)?;
         if !fl.window.is_power_of_two() {
-            return Err(invalid("filter.window", format!("must be a power of two (1, 2, 4, 8, 16), got {}", fl.window)));
+            return Err(invalid(
+                "filter.window",
+                format!("must be a power of two (1, 2, 4, 8, 16), got {}", fl.window),
+            ));
         }
         check_range("filter.max_jump_deg", fl.max_jump_deg, 0.5, 90.0)?;
 
         let p = &self.pwm;
         check_range("pwm.period_us", p.period_us, 2500, 100_000)?;
         check_range("pwm.min_us", p.min_us, 1, p.period_us - 1).map_err(|_| {
-            invalid("pwm.min_us", format!("must be in 1..pwm.period_us ({}), got {}", p.period_us, p.min_us))
+            invalid(
+                "pwm.min_us",
+                format!(
+                    "must be in 1..pwm.period_us ({}), got {}",
+                    p.period_us, p.min_us
+                ),
+            )
         })?;
         if p.max_us <= p.min_us || p.max_us >= p.period_us {
             return Err(invalid(
                 "pwm.max_us",
-                format!("must be above pwm.min_us ({}) and below pwm.period_us ({}), got {}", p.min_us, p.period_us, p.max_us),
+                format!(
+                    "must be above pwm.min_us ({}) and below pwm.period_us ({}), got {}",
+                    p.min_us, p.period_us, p.max_us
+                ),
             ));
         }
         if p.stable_us <= p.min_us || p.stable_us >= p.max_us {
             return Err(invalid(
                 "pwm.stable_us",
-                format!("must lie strictly between pwm.min_us ({}) and pwm.max_us ({}), got {}", p.min_us, p.max_us, p.stable_us),
+                format!(
+                    "must lie strictly between pwm.min_us ({}) and pwm.max_us ({}), got {}",
+                    p.min_us, p.max_us, p.stable_us
+                ),
             ));
         }
         check_range("pwm.max_speed_gain", p.max_speed_gain, 0.0, 1.0)?;
@@ -345,11 +396,19 @@ impl Params {
             ));
         }
 
-        check_range("clock.system_hz", self.clock.system_hz, 1_000_000, 400_000_000)?;
+        check_range(
+            "clock.system_hz",
+            self.clock.system_hz,
+            1_000_000,
+            400_000_000,
+        )?;
         if self.clock.system_hz % 1_000_000 != 0 {
             return Err(invalid(
                 "clock.system_hz",
-                format!("must be a whole number of MHz (pulse widths are counted in µs), got {}", self.clock.system_hz),
+                format!(
+                    "must be a whole number of MHz (pulse widths are counted in µs), got {}",
+                    self.clock.system_hz
+                ),
             ));
         }
         Ok(())
@@ -519,15 +578,25 @@ mod tests {
     #[test]
     fn out_of_range_value_names_key_and_range() {
         let e = Params::from_toml("[hough]\nshift = 12\n").unwrap_err();
-        assert_eq!(e.to_string(), "config key `hough.shift`: must be in 3..=8, got 12");
+        assert_eq!(
+            e.to_string(),
+            "config key `hough.shift`: must be in 3..=8, got 12"
+        );
     }
 
     #[test]
     fn inconsistent_values_are_named() {
         let e = Params::from_toml("[pwm]\nstable_us = 2100\n").unwrap_err();
-        assert!(e.to_string().starts_with("config key `pwm.stable_us`"), "{e}");
+        assert!(
+            e.to_string().starts_with("config key `pwm.stable_us`"),
+            "{e}"
+        );
         let e = Params::from_toml("[region]\nbar_diameter_min = 70\n").unwrap_err();
-        assert!(e.to_string().starts_with("config key `region.bar_diameter_max`"), "{e}");
+        assert!(
+            e.to_string()
+                .starts_with("config key `region.bar_diameter_max`"),
+            "{e}"
+        );
         let e = Params::from_toml("[region]\nvalid_radius = 300\n").unwrap_err();
         assert!(e.to_string().contains("inner circle"), "{e}");
         let e = Params::from_toml("[filter]\nwindow = 3\n").unwrap_err();

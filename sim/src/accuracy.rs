@@ -33,7 +33,12 @@ pub fn score(params: &Params, per_kind: usize, mode: Mode, kinds: &[SceneKind]) 
     kinds
         .iter()
         .map(|&kind| {
-            let mut s = KindScore { kind, scenes: per_kind, correct: 0, wrong_seeds: vec![] };
+            let mut s = KindScore {
+                kind,
+                scenes: per_kind,
+                correct: 0,
+                wrong_seeds: vec![],
+            };
             for seed in 0..per_kind as u64 {
                 if judge(params, &synthesize(params, kind, seed), mode) {
                     s.correct += 1;
@@ -48,7 +53,9 @@ pub fn score(params: &Params, per_kind: usize, mode: Mode, kinds: &[SceneKind]) 
 
 /// A Markdown table of split-mode and whole-image scores side by side.
 pub fn table(split: &[KindScore], whole: &[KindScore]) -> String {
-    let mut out = String::from("| scene kind | scenes | split (perch) | whole image |\n|---|---:|---:|---:|\n");
+    let mut out = String::from(
+        "| scene kind | scenes | split (perch) | whole image |\n|---|---:|---:|---:|\n",
+    );
     let pct = |c: usize, n: usize| 100.0 * c as f64 / n.max(1) as f64;
     for (s, w) in split.iter().zip(whole) {
         out += &format!(
@@ -61,7 +68,12 @@ pub fn table(split: &[KindScore], whole: &[KindScore]) -> String {
             pct(w.correct, w.scenes)
         );
     }
-    let total = |v: &[KindScore]| (v.iter().map(|s| s.correct).sum::<usize>(), v.iter().map(|s| s.scenes).sum::<usize>());
+    let total = |v: &[KindScore]| {
+        (
+            v.iter().map(|s| s.correct).sum::<usize>(),
+            v.iter().map(|s| s.scenes).sum::<usize>(),
+        )
+    };
     let (sc, sn) = total(split);
     let (wc, wn) = total(whole);
     out += &format!(

@@ -18,7 +18,11 @@ pub enum FrameError {
     /// The file could not be read or decoded.
     Decode { file: String, message: String },
     /// The image decoded but is not the configured frame size.
-    WrongSize { file: String, got: (u32, u32), want: (u32, u32) },
+    WrongSize {
+        file: String,
+        got: (u32, u32),
+        want: (u32, u32),
+    },
     /// A raw 4:2:2 stream of the wrong length.
     StreamLength { got: usize, want: usize },
 }
@@ -58,16 +62,29 @@ impl Frame {
     }
 
     /// Extract Y from the camera's 10-bit 4:2:2 word stream (two words a pixel).
-    pub fn from_yuv422(width: usize, height: usize, words: &[u16], order: YuvOrder) -> Result<Frame, FrameError> {
+    pub fn from_yuv422(
+        width: usize,
+        height: usize,
+        words: &[u16],
+        order: YuvOrder,
+    ) -> Result<Frame, FrameError> {
         let want = 2 * width * height;
         if words.len() != want {
-            return Err(FrameError::StreamLength { got: words.len(), want });
+            return Err(FrameError::StreamLength {
+                got: words.len(),
+                want,
+            });
         }
         let first_y = match order {
             YuvOrder::Yuyv => 0,
             YuvOrder::Uyvy => 1,
         };
-        let y = words.iter().skip(first_y).step_by(2).map(|w| w & 0x3ff).collect();
+        let y = words
+            .iter()
+            .skip(first_y)
+            .step_by(2)
+            .map(|w| w & 0x3ff)
+            .collect();
         Ok(Frame::new(width, height, y))
     }
 
@@ -88,11 +105,20 @@ impl Frame {
     pub fn load(path: &Path, params: &Params) -> Result<Frame, FrameError> {
         let file = path.display().to_string();
         let img = image::ImageReader::open(path)
-            .map_err(|e| FrameError::Decode { file: file.clone(), message: e.to_string() })?
+            .map_err(|e| FrameError::Decode {
+                file: file.clone(),
+                message: e.to_string(),
+            })?
             .with_guessed_format()
-            .map_err(|e| FrameError::Decode { file: file.clone(), message: e.to_string() })?
+            .map_err(|e| FrameError::Decode {
+                file: file.clone(),
+                message: e.to_string(),
+            })?
             .decode()
-            .map_err(|e| FrameError::Decode { file: file.clone(), message: e.to_string() })?;
+            .map_err(|e| FrameError::Decode {
+                file: file.clone(),
+                message: e.to_string(),
+            })?;
         let want = (params.frame.width, params.frame.height);
         let got = (img.width(), img.height());
         if got != want {
@@ -101,12 +127,23 @@ impl Frame {
         let (w, h) = (got.0 as usize, got.1 as usize);
         let sixteen = matches!(
             img.color(),
-            image::ColorType::L16 | image::ColorType::La16 | image::ColorType::Rgb16 | image::ColorType::Rgba16
+            image::ColorType::L16
+                | image::ColorType::La16
+                | image::ColorType::Rgb16
+                | image::ColorType::Rgba16
         );
         let y = if sixteen {
-            img.to_luma16().into_raw().into_iter().map(|v| v >> 6).collect()
+            img.to_luma16()
+                .into_raw()
+                .into_iter()
+                .map(|v| v >> 6)
+                .collect()
         } else {
-            img.to_luma8().into_raw().into_iter().map(|v| (v as u16) << 2).collect()
+            img.to_luma8()
+                .into_raw()
+                .into_iter()
+                .map(|v| (v as u16) << 2)
+                .collect()
         };
         Ok(Frame::new(w, h, y))
     }

@@ -22,7 +22,10 @@ pub fn output_image(params: &Params, frame: &Frame, result: &FrameResult) -> Rgb
         let t = g.theta_deg.to_radians();
         (t.cos(), t.sin(), g.rho_px)
     });
-    let (r_v, r_i) = (params.region.valid_radius as f64, params.inner_radius() as f64);
+    let (r_v, r_i) = (
+        params.region.valid_radius as f64,
+        params.inner_radius() as f64,
+    );
     RgbImage::from_fn(w, h, |col, row| {
         let i = (row * w + col) as usize;
         let (x2, y2) = doubled_xy(params, col as usize, row as usize);
@@ -47,8 +50,19 @@ pub fn output_image(params: &Params, frame: &Frame, result: &FrameResult) -> Rgb
     })
 }
 
-fn panel<T: Copy + Default + Into<u32>>(img: &mut RgbImage, x0: u32, space: &HoughSpace<T>, mark: Option<u32>) {
-    let max = space.cells.iter().map(|&v| v.into()).max().unwrap_or(0).max(1);
+fn panel<T: Copy + Default + Into<u32>>(
+    img: &mut RgbImage,
+    x0: u32,
+    space: &HoughSpace<T>,
+    mark: Option<u32>,
+) {
+    let max = space
+        .cells
+        .iter()
+        .map(|&v| v.into())
+        .max()
+        .unwrap_or(0)
+        .max(1);
     for n in 0..space.angles {
         for b in 0..space.bins {
             let v: u32 = space.get(n, b).into();
@@ -100,7 +114,10 @@ pub fn hough_panel(params: &Params, result: &FrameResult) -> RgbImage {
     }
     let e = &result.extraction;
     if e.found {
-        let (cn, cb) = (e.index_q as f64 / 16.0, e.rho_q as f64 / 16.0 + rho_max as f64);
+        let (cn, cb) = (
+            e.index_q as f64 / 16.0,
+            e.rho_q as f64 / 16.0 + rho_max as f64,
+        );
         for a in 0..64 {
             let t = a as f64 / 64.0 * std::f64::consts::TAU;
             let (n, b) = (cn + 5.0 * t.sin(), cb + 5.0 * t.cos());

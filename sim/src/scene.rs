@@ -70,7 +70,13 @@ impl SceneKind {
     }
 
     pub fn is_negative(self) -> bool {
-        matches!(self, SceneKind::BrokenInner | SceneKind::Outside | SceneKind::ClutterOnly | SceneKind::Cables)
+        matches!(
+            self,
+            SceneKind::BrokenInner
+                | SceneKind::Outside
+                | SceneKind::ClutterOnly
+                | SceneKind::Cables
+        )
     }
 }
 
@@ -118,11 +124,18 @@ struct Canvas {
 impl Canvas {
     fn xy(&self, i: usize) -> (f64, f64) {
         let (col, row) = (i % self.w, i / self.w);
-        (col as f64 + 0.5 - self.w as f64 / 2.0, row as f64 + 0.5 - self.h as f64 / 2.0)
+        (
+            col as f64 + 0.5 - self.w as f64 / 2.0,
+            row as f64 + 0.5 - self.h as f64 / 2.0,
+        )
     }
 
     /// Paint every pixel whose centre satisfies `inside` with `value(i)`.
-    fn paint(&mut self, inside: impl Fn(f64, f64) -> bool, mut value: impl FnMut(usize) -> Option<f32>) {
+    fn paint(
+        &mut self,
+        inside: impl Fn(f64, f64) -> bool,
+        mut value: impl FnMut(usize) -> Option<f32>,
+    ) {
         for i in 0..self.lum.len() {
             let (x, y) = self.xy(i);
             if inside(x, y) {
@@ -203,11 +216,27 @@ pub fn synthesize(params: &Params, kind: SceneKind, seed: u64) -> Scene {
 
     let noisy = kind == SceneKind::Noisy;
     let sky = rng.gen_range(560.0..900.0);
-    let amp = if noisy { rng.gen_range(80.0..150.0) } else { rng.gen_range(0.0..40.0) };
+    let amp = if noisy {
+        rng.gen_range(80.0..150.0)
+    } else {
+        rng.gen_range(0.0..40.0)
+    };
     let dir = rng.gen_range(0.0..std::f64::consts::TAU);
-    let sigma = if noisy { rng.gen_range(20.0..35.0) } else { rng.gen_range(3.0..10.0) };
-    let dark = if noisy { rng.gen_range(60.0..140.0) } else { rng.gen_range(80.0..220.0) };
-    let mut c = Canvas { w, h, lum: vec![sky as f32; w * h] };
+    let sigma = if noisy {
+        rng.gen_range(20.0..35.0)
+    } else {
+        rng.gen_range(3.0..10.0)
+    };
+    let dark = if noisy {
+        rng.gen_range(60.0..140.0)
+    } else {
+        rng.gen_range(80.0..220.0)
+    };
+    let mut c = Canvas {
+        w,
+        h,
+        lum: vec![sky as f32; w * h],
+    };
     // Illumination gradient across the frame: full strength on the sky.
     let half_diag = (r.w * r.w + r.h * r.h).sqrt() / 2.0;
     let grad = |x: f64, y: f64| amp * (x * dir.cos() + y * dir.sin()) / half_diag;
@@ -217,7 +246,10 @@ pub fn synthesize(params: &Params, kind: SceneKind, seed: u64) -> Scene {
     }
 
     let bar = |c: &mut Canvas, theta: f64, rho: f64, d: f64, lum: f64| {
-        c.paint(|x, y| line_coords(theta, rho, x, y).0.abs() <= d / 2.0, |_| Some(lum as f32));
+        c.paint(
+            |x, y| line_coords(theta, rho, x, y).0.abs() <= d / 2.0,
+            |_| Some(lum as f32),
+        );
     };
     let blobs_outside = |c: &mut Canvas, rng: &mut ChaCha8Rng, count: usize| {
         for _ in 0..count {
@@ -266,7 +298,11 @@ pub fn synthesize(params: &Params, kind: SceneKind, seed: u64) -> Scene {
                 let n = rng.gen_range(4..=10);
                 blobs_outside(&mut c, &mut rng, n);
             }
-            Some(Bar { theta_deg: theta, rho_px: rho, diameter_px: d })
+            Some(Bar {
+                theta_deg: theta,
+                rho_px: rho,
+                diameter_px: d,
+            })
         }
         SceneKind::TwoBars => {
             // Comparable chords: the Hough threshold is relative to the strongest vote.
@@ -276,14 +312,21 @@ pub fn synthesize(params: &Params, kind: SceneKind, seed: u64) -> Scene {
                 let (r1, r2) = (r.rho(&mut rng, 0.8), r.rho(&mut rng, 0.8));
                 let d1 = rng.gen_range((r.d_min + 12.0).min(r.d_max * 0.7)..=r.d_max * 0.7);
                 let d2 = rng.gen_range((r.d_min + 4.0).min(d1 - 8.0)..=d1 - 8.0);
-                let (c1, c2) = (chord_in_frame(r.w, r.h, t1, r1), chord_in_frame(r.w, r.h, t2, r2));
+                let (c1, c2) = (
+                    chord_in_frame(r.w, r.h, t1, r1),
+                    chord_in_frame(r.w, r.h, t2, r2),
+                );
                 if c1.min(c2) >= 0.85 * c1.max(c2) {
                     break ((t1, r1, d1), (t2, r2, d2));
                 }
             };
             bar(&mut c, b.0, b.1, b.2, dark);
             bar(&mut c, a.0, a.1, a.2, dark);
-            Some(Bar { theta_deg: a.0, rho_px: a.1, diameter_px: a.2 })
+            Some(Bar {
+                theta_deg: a.0,
+                rho_px: a.1,
+                diameter_px: a.2,
+            })
         }
         SceneKind::Specular => {
             let theta = rng.gen_range(0.0..180.0);
@@ -302,7 +345,11 @@ pub fn synthesize(params: &Params, kind: SceneKind, seed: u64) -> Scene {
                 },
                 |_| Some(bright),
             );
-            Some(Bar { theta_deg: theta, rho_px: rho, diameter_px: d })
+            Some(Bar {
+                theta_deg: theta,
+                rho_px: rho,
+                diameter_px: d,
+            })
         }
         SceneKind::WashedOutTrap => {
             let theta: f64 = rng.gen_range(0.0..180.0);
@@ -313,7 +360,13 @@ pub fn synthesize(params: &Params, kind: SceneKind, seed: u64) -> Scene {
             let mut speckle = ChaCha8Rng::seed_from_u64(seed.wrapping_mul(31) + 7);
             c.paint(
                 |x, y| line_coords(theta, rho, x, y).0.abs() <= d / 2.0,
-                |_| Some(if speckle.gen_bool(coverage) { dark as f32 } else { faint }),
+                |_| {
+                    Some(if speckle.gen_bool(coverage) {
+                        dark as f32
+                    } else {
+                        faint
+                    })
+                },
             );
             // Blocks along a second line, outside the inner circle, nearly touching.
             let t2 = (theta + rng.gen_range(30.0..150.0)).rem_euclid(180.0);
@@ -336,13 +389,23 @@ pub fn synthesize(params: &Params, kind: SceneKind, seed: u64) -> Scene {
                     at += side + gap;
                 }
             }
-            Some(Bar { theta_deg: theta, rho_px: rho, diameter_px: d })
+            Some(Bar {
+                theta_deg: theta,
+                rho_px: rho,
+                diameter_px: d,
+            })
         }
         SceneKind::BrokenInner => {
-            let (theta, rho, d) = (rng.gen_range(0.0..180.0), r.rho(&mut rng, 0.8), r.diameter(&mut rng));
+            let (theta, rho, d) = (
+                rng.gen_range(0.0..180.0),
+                r.rho(&mut rng, 0.8),
+                r.diameter(&mut rng),
+            );
             let gap = r.r_i + 6.0;
             c.paint(
-                |x, y| line_coords(theta, rho, x, y).0.abs() <= d / 2.0 && x * x + y * y > gap * gap,
+                |x, y| {
+                    line_coords(theta, rho, x, y).0.abs() <= d / 2.0 && x * x + y * y > gap * gap
+                },
                 |_| Some(dark as f32),
             );
             None
@@ -360,9 +423,15 @@ pub fn synthesize(params: &Params, kind: SceneKind, seed: u64) -> Scene {
             let n = rng.gen_range(5..=12);
             blobs_outside(&mut c, &mut rng, n);
             for _ in 0..rng.gen_range(2..=6) {
-                let (sx, sy) = (rng.gen_range(-r.r_i..r.r_i) * 0.7, rng.gen_range(-r.r_i..r.r_i) * 0.7);
+                let (sx, sy) = (
+                    rng.gen_range(-r.r_i..r.r_i) * 0.7,
+                    rng.gen_range(-r.r_i..r.r_i) * 0.7,
+                );
                 let rad = rng.gen_range(1.0..3.0);
-                c.paint(|x, y| (x - sx).powi(2) + (y - sy).powi(2) <= rad * rad, |_| Some(dark as f32));
+                c.paint(
+                    |x, y| (x - sx).powi(2) + (y - sy).powi(2) <= rad * rad,
+                    |_| Some(dark as f32),
+                );
             }
             None
         }
@@ -377,8 +446,21 @@ pub fn synthesize(params: &Params, kind: SceneKind, seed: u64) -> Scene {
         }
     };
 
-    let y = c.lum.iter().map(|&v| (v as f64 + noise(&mut rng, sigma)).round().clamp(0.0, 1023.0) as u16).collect();
-    Scene { kind, seed, frame: Frame::new(w, h, y), truth }
+    let y = c
+        .lum
+        .iter()
+        .map(|&v| {
+            (v as f64 + noise(&mut rng, sigma))
+                .round()
+                .clamp(0.0, 1023.0) as u16
+        })
+        .collect();
+    Scene {
+        kind,
+        seed,
+        frame: Frame::new(w, h, y),
+        truth,
+    }
 }
 
 /// `per_kind` scenes of every kind, seeds 0.., in a fixed order.
@@ -407,7 +489,11 @@ mod tests {
 
     #[test]
     fn truth_matching_handles_the_wrap() {
-        let bar = Bar { theta_deg: 179.0, rho_px: 10.0, diameter_px: 20.0 };
+        let bar = Bar {
+            theta_deg: 179.0,
+            rho_px: 10.0,
+            diameter_px: 20.0,
+        };
         assert!(bar.matches(0.5, -10.0, 2.0, 4.0));
         assert!(!bar.matches(0.5, 10.0, 2.0, 4.0));
         assert!(bar.matches(178.0, 12.0, 2.0, 4.0));
@@ -418,7 +504,11 @@ mod tests {
     fn negatives_have_no_truth_and_positives_have_one() {
         let p = Params::default();
         for k in SceneKind::ALL {
-            assert_eq!(synthesize(&p, k, 1).truth.is_none(), k.is_negative(), "{k:?}");
+            assert_eq!(
+                synthesize(&p, k, 1).truth.is_none(),
+                k.is_negative(),
+                "{k:?}"
+            );
         }
     }
 }

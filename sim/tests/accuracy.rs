@@ -16,9 +16,14 @@ fn split_detector_is_correct_on_at_least_97_percent_and_beats_whole_image_on_tra
     let scenes: usize = split.iter().map(|s| s.scenes).sum();
     let correct: usize = split.iter().map(|s| s.correct).sum();
     assert!(scenes >= 200);
-    assert!(correct * 100 >= 97 * scenes, "split mode: {correct}/{scenes}\n{split:?}");
+    assert!(
+        correct * 100 >= 97 * scenes,
+        "split mode: {correct}/{scenes}\n{split:?}"
+    );
 
-    let on = |v: &[perch_sim::accuracy::KindScore], k: SceneKind| v.iter().find(|s| s.kind == k).unwrap().correct;
+    let on = |v: &[perch_sim::accuracy::KindScore], k: SceneKind| {
+        v.iter().find(|s| s.kind == k).unwrap().correct
+    };
     for trap in [SceneKind::WashedOutTrap, SceneKind::BrokenInner] {
         assert!(
             on(&whole, trap) + PER_KIND / 4 <= on(&split, trap),

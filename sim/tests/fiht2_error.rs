@@ -32,7 +32,13 @@ fn fiht2_hough_spaces_agree_with_the_gain_scaled_exact_transform() {
     let fiht2 = vote(&p, &classes);
     let exact = reference_spaces(&p, &classes, true);
     // Votes land in the same bin except where rounding tips a value the other way.
-    let total: u64 = exact.inner.cells.iter().chain(&exact.outer.cells).map(|&v| v as u64).sum();
+    let total: u64 = exact
+        .inner
+        .cells
+        .iter()
+        .chain(&exact.outer.cells)
+        .map(|&v| v as u64)
+        .sum();
     let moved: u64 = fiht2
         .inner
         .cells
@@ -41,7 +47,10 @@ fn fiht2_hough_spaces_agree_with_the_gain_scaled_exact_transform() {
         .zip(exact.inner.cells.iter().chain(&exact.outer.cells))
         .map(|(&a, &b)| (a as i64 - b as i64).unsigned_abs())
         .sum();
-    println!("{total} votes, {moved} cell-count differences ({:.2} %)", 100.0 * moved as f64 / total as f64);
+    println!(
+        "{total} votes, {moved} cell-count differences ({:.2} %)",
+        100.0 * moved as f64 / total as f64
+    );
     assert!(total > 100_000);
     assert!(moved * 100 < total * 5, "{moved} of {total}");
 }

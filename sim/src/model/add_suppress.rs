@@ -15,7 +15,11 @@ pub struct Combined {
 /// combined = inner + outer where inner > T_in, else 0.
 pub fn add_suppress(params: &Params, spaces: &HoughSpaces) -> Combined {
     let t_in = params.t_in();
-    combine(params, spaces, |inner, outer| if inner > t_in { inner + outer } else { 0 })
+    combine(
+        params,
+        spaces,
+        |inner, outer| if inner > t_in { inner + outer } else { 0 },
+    )
 }
 
 /// The paper's comparison without the split: every cell is inner + outer.

@@ -67,7 +67,10 @@ mod tests {
             }
         }
         let area = std::f64::consts::PI * 128.0 * 128.0;
-        assert!((count as f64 - area).abs() < 2.0 * std::f64::consts::PI * 128.0, "{count} vs {area}");
+        assert!(
+            (count as f64 - area).abs() < 2.0 * std::f64::consts::PI * 128.0,
+            "{count} vs {area}"
+        );
         // The four pixels around the centre are inner; the frame corners are not.
         assert!(is_inner(&p, w / 2, h / 2) && is_inner(&p, w / 2 - 1, h / 2 - 1));
         assert!(!is_inner(&p, 0, 0));

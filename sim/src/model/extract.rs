@@ -72,7 +72,11 @@ fn virtual_row(set: &[bool], angles: i64, bins: usize, n: i64) -> Vec<bool> {
 /// Every 3x3 window (bit 3·row + column) that the tip templates accept.
 fn tip_table() -> Vec<bool> {
     (0u32..512)
-        .map(|bits| is_tip(&std::array::from_fn(|r| std::array::from_fn(|c| bits >> (3 * r + c) & 1 == 1))))
+        .map(|bits| {
+            is_tip(&std::array::from_fn(|r| {
+                std::array::from_fn(|c| bits >> (3 * r + c) & 1 == 1)
+            }))
+        })
         .collect()
 }
 
@@ -85,18 +89,27 @@ pub fn div_round(num: i64, den: i64) -> i64 {
 /// `rows` are the virtual rows n−1, n, n+1.
 fn local_run(params: &Params, tips: &[bool], rows: [&[bool]; 3]) -> Option<Run> {
     let rho_max = params.rho_max();
-    let (d_min, d_max) = (params.region.bar_diameter_min, params.region.bar_diameter_max);
+    let (d_min, d_max) = (
+        params.region.bar_diameter_min,
+        params.region.bar_diameter_max,
+    );
     let r_v2 = 2 * params.region.valid_radius as i32;
     let mut best: Option<Run> = None;
     let mut consider = |tip: i32, tail: i32| {
-        let run = Run { tip, tail, centre2: tip + tail - 2 * rho_max };
+        let run = Run {
+            tip,
+            tail,
+            centre2: tip + tail - 2 * rho_max,
+        };
         let len = run.length();
         if len < d_min || len > d_max || run.centre2.abs() > r_v2 {
             return;
         }
         let better = match best {
             None => true,
-            Some(b) => len > b.length() || (len == b.length() && run.centre2.abs() < b.centre2.abs()),
+            Some(b) => {
+                len > b.length() || (len == b.length() && run.centre2.abs() < b.centre2.abs())
+            }
         };
         if better {
             best = Some(run);
@@ -133,7 +146,12 @@ fn local_run(params: &Params, tips: &[bool], rows: [&[bool]; 3]) -> Option<Run> 
 
 /// Algorithm 1 on the combined space with the given Hough threshold.
 pub fn extract(params: &Params, combined: &Combined, threshold: u32) -> Extraction {
-    let set: Vec<bool> = combined.space.cells.iter().map(|&v| v >= threshold).collect();
+    let set: Vec<bool> = combined
+        .space
+        .cells
+        .iter()
+        .map(|&v| v >= threshold)
+        .collect();
     let k = params.angles() as i64;
     let bins = params.rho_bins();
     let row = |n: i64| virtual_row(&set, k, bins, n);
@@ -181,7 +199,13 @@ pub fn extract(params: &Params, combined: &Combined, threshold: u32) -> Extracti
         index_q += k * one;
         rho_q = -rho_q;
     }
-    Extraction { found: true, index_q: index_q as u32, rho_q: rho_q as i32, length: g_len, rows: count }
+    Extraction {
+        found: true,
+        index_q: index_q as u32,
+        rho_q: rho_q as i32,
+        length: g_len,
+        rows: count,
+    }
 }
 
 #[cfg(test)]
@@ -209,7 +233,10 @@ mod tests {
                 s.cells[n * s.bins + b] = 100;
             }
         }
-        Combined { space: s, max_vote: 100 }
+        Combined {
+            space: s,
+            max_vote: 100,
+        }
     }
 
     #[test]
@@ -222,10 +249,16 @@ mod tests {
     fn diamond_gives_its_widest_row() {
         let p = small();
         let c = p.rho_max() as usize; // bin of rho 0
-        let s = space(&p, &[(9, c - 1, c + 1), (10, c - 3, c + 3), (11, c - 2, c + 2)]);
+        let s = space(
+            &p,
+            &[(9, c - 1, c + 1), (10, c - 3, c + 3), (11, c - 2, c + 2)],
+        );
         let e = extract(&p, &s, 50);
         assert!(e.found);
-        assert_eq!((e.index_q, e.rho_q, e.length, e.rows), (10 << IDX_FRAC, 0, 7, 1));
+        assert_eq!(
+            (e.index_q, e.rho_q, e.length, e.rows),
+            (10 << IDX_FRAC, 0, 7, 1)
+        );
     }
 
     #[test]
@@ -243,7 +276,11 @@ mod tests {
         // the vertex (tip) is row 10, so row 10's length is the object's.
         let p = small();
         let c = p.rho_max() as usize;
-        let e = extract(&p, &space(&p, &[(10, c - 2, c + 6), (11, c - 8, c + 5)]), 50);
+        let e = extract(
+            &p,
+            &space(&p, &[(10, c - 2, c + 6), (11, c - 8, c + 5)]),
+            50,
+        );
         assert_eq!((e.index_q, e.length), (10 << IDX_FRAC, 9));
     }
 
@@ -252,16 +289,35 @@ mod tests {
         let p = small();
         let c = p.rho_max() as usize;
         // Rows 10 and 11 have the same tip and length: average index 10.5, centre +1.
-        let s = space(&p, &[(9, c, c + 2), (10, c - 2, c + 4), (11, c - 2, c + 4), (12, c, c + 2)]);
+        let s = space(
+            &p,
+            &[
+                (9, c, c + 2),
+                (10, c - 2, c + 4),
+                (11, c - 2, c + 4),
+                (12, c, c + 2),
+            ],
+        );
         let e = extract(&p, &s, 50);
-        assert_eq!((e.index_q, e.rho_q, e.length, e.rows), (21 << (IDX_FRAC - 1), 1 << IDX_FRAC, 7, 2));
+        assert_eq!(
+            (e.index_q, e.rho_q, e.length, e.rows),
+            (21 << (IDX_FRAC - 1), 1 << IDX_FRAC, 7, 2)
+        );
     }
 
     #[test]
     fn equal_lengths_go_to_the_one_nearer_the_centre() {
         let p = small();
         let c = p.rho_max() as usize;
-        let s = space(&p, &[(4, c + 8, c + 12), (5, c + 6, c + 14), (20, c - 7, c + 1), (21, c - 5, c - 1)]);
+        let s = space(
+            &p,
+            &[
+                (4, c + 8, c + 12),
+                (5, c + 6, c + 14),
+                (20, c - 7, c + 1),
+                (21, c - 5, c - 1),
+            ],
+        );
         let e = extract(&p, &s, 50);
         assert_eq!(e.index_q, 20 << IDX_FRAC);
         assert_eq!(e.rho_q, -3 << IDX_FRAC);

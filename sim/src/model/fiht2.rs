@@ -21,7 +21,11 @@ pub struct Fiht2 {
 
 impl Fiht2 {
     pub fn new(params: &Params) -> Fiht2 {
-        Fiht2 { half: params.half_angles(), shift: params.hough.shift, frac: params.hough.frac_bits }
+        Fiht2 {
+            half: params.half_angles(),
+            shift: params.hough.shift,
+            frac: params.hough.frac_bits,
+        }
     }
 
     /// The values entering unit 0 for the pixel at doubled coordinates (x2, y2).

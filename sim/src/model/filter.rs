@@ -39,7 +39,11 @@ pub fn wrap_diff(a: i32, b: i32) -> i32 {
 
 impl LowPass {
     pub fn new(params: &Params) -> LowPass {
-        LowPass { window: vec![0; params.filter.window as usize], next: 0, filled: false }
+        LowPass {
+            window: vec![0; params.filter.window as usize],
+            next: 0,
+            filled: false,
+        }
     }
 
     /// Mean of the window relative to `a` (floor division by the power-of-two window).
@@ -49,7 +53,9 @@ impl LowPass {
     }
 
     pub fn step(&mut self, params: &Params, theta_q: Option<i32>) -> FilterOutcome {
-        let Some(a) = theta_q else { return FilterOutcome::NoBar };
+        let Some(a) = theta_q else {
+            return FilterOutcome::NoBar;
+        };
         if !self.filled {
             self.window.fill(a);
             self.filled = true;

@@ -16,7 +16,11 @@ pub struct HoughSpace<T> {
 impl<T: Copy + Default> HoughSpace<T> {
     pub fn zeros(params: &Params) -> Self {
         let (angles, bins) = (params.angles(), params.rho_bins());
-        HoughSpace { angles, bins, cells: vec![T::default(); angles * bins] }
+        HoughSpace {
+            angles,
+            bins,
+            cells: vec![T::default(); angles * bins],
+        }
     }
     pub fn get(&self, n: usize, b: usize) -> T {
         self.cells[n * self.bins + b]
@@ -60,11 +64,48 @@ pub fn vote(params: &Params, classes: &[PixelClass]) -> HoughSpaces {
         let (mut p, mut q) = f.start(x2, y2);
         // Unit n votes p into row n and q into row K/2 + n.
         let (rows_p, rows_q) = cells.split_at_mut(f.half * bins);
-        for (row_p, row_q) in rows_p.chunks_exact_mut(bins).zip(rows_q.chunks_exact_mut(bins)) {
+        for (row_p, row_q) in rows_p
+            .chunks_exact_mut(bins)
+            .zip(rows_q.chunks_exact_mut(bins))
+        {
             bump(row_p, p);
             bump(row_q, q);
             (p, q) = f.step(p, q);
         }
     }
     HoughSpaces { inner, outer }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::binarize::classify;
+    use crate::scene::{synthesize, SceneKind};
+
+    #[test]
+    fn counters_saturate_at_their_width_and_never_wrap() {
+        let mut narrow = Params::default();
+        narrow.hough.vote_bits = 4;
+        narrow.extract.hough_floor = 16;
+        narrow.validate().unwrap();
+        let wide = Params::default();
+        let scene = synthesize(&wide, SceneKind::Clean, 2);
+        let classes = classify(&wide, &scene.frame);
+        let (a, b) = (vote(&narrow, &classes), vote(&wide, &classes));
+        let mut clipped = 0;
+        for (x, y) in a
+            .inner
+            .cells
+            .iter()
+            .chain(&a.outer.cells)
+            .zip(b.inner.cells.iter().chain(&b.outer.cells))
+        {
+            assert_eq!(*x, (*y).min(15));
+            clipped += (*y > 15) as usize;
+        }
+        assert!(
+            clipped > 1000,
+            "the scene must overflow 4-bit counters: {clipped}"
+        );
+    }
 }

@@ -50,8 +50,17 @@ pub fn process_frame(params: &Params, frame: &Frame, mode: Mode) -> FrameResult 
     };
     let threshold = hough_threshold::hough_threshold(params, combined.max_vote);
     let extraction = extract::extract(params, &combined, threshold);
-    let theta_q = extraction.found.then(|| pwm::index_to_theta_q(params, extraction.index_q));
-    FrameResult { classes, spaces, combined, threshold, extraction, theta_q }
+    let theta_q = extraction
+        .found
+        .then(|| pwm::index_to_theta_q(params, extraction.index_q));
+    FrameResult {
+        classes,
+        spaces,
+        combined,
+        threshold,
+        extraction,
+        theta_q,
+    }
 }
 
 /// One frame's outcome including the filter and the yaw pulse.
@@ -72,14 +81,22 @@ pub struct Detector {
 
 impl Detector {
     pub fn new(params: &Params, mode: Mode) -> Detector {
-        Detector { params: params.clone(), mode, filter: LowPass::new(params) }
+        Detector {
+            params: params.clone(),
+            mode,
+            filter: LowPass::new(params),
+        }
     }
 
     pub fn step(&mut self, frame: &Frame) -> Step {
         let result = process_frame(&self.params, frame, self.mode);
         let filter = self.filter.step(&self.params, result.theta_q);
         let pulse_us = pwm::pulse_us(&self.params, filter);
-        Step { frame: result, filter, pulse_us }
+        Step {
+            frame: result,
+            filter,
+            pulse_us,
+        }
     }
 }
 

@@ -27,7 +27,9 @@ pub fn index_to_theta_q(params: &Params, index_q: u32) -> i32 {
 /// Pulse width in µs for the filter's outcome.
 pub fn pulse_us(params: &Params, outcome: FilterOutcome) -> u32 {
     let stable = params.pwm.stable_us as i64;
-    let FilterOutcome::Command(theta) = outcome else { return stable as u32 };
+    let FilterOutcome::Command(theta) = outcome else {
+        return stable as u32;
+    };
     let off = (((90i64 << DEG_FRAC) - theta as i64) * params.pwm_gain_q() + (1 << 15)) >> 16;
     let off = if params.pwm.reverse { -off } else { off };
     (stable + off).clamp(params.c_minus_us() as i64, params.c_plus_us() as i64) as u32
@@ -63,7 +65,11 @@ mod tests {
         let p = Params::default();
         for n in 0..p.angles() {
             let q = index_to_theta_q(&p, (n as u32) << IDX_FRAC) as f64 / 256.0;
-            assert!((q - p.angle_deg(n)).abs() < 0.01, "index {n}: {q} vs {}", p.angle_deg(n));
+            assert!(
+                (q - p.angle_deg(n)).abs() < 0.01,
+                "index {n}: {q} vs {}",
+                p.angle_deg(n)
+            );
         }
     }
 }

@@ -26,14 +26,19 @@ pub fn reference_spaces(params: &Params, classes: &[PixelClass], scaled: bool) -
     let width = params.frame.width as usize;
     let rho_max = params.rho_max() as f64;
     let sat = params.vote_max() as u16;
-    let gains: Vec<f64> = (0..params.angles()).map(|n| if scaled { params.fiht2_gain(n) } else { 1.0 }).collect();
+    let gains: Vec<f64> = (0..params.angles())
+        .map(|n| if scaled { params.fiht2_gain(n) } else { 1.0 })
+        .collect();
     for (i, class) in classes.iter().enumerate() {
         let space = match class {
             PixelClass::Background => continue,
             PixelClass::Inner => &mut inner,
             PixelClass::Outer => &mut outer,
         };
-        for (n, rho) in exact_rhos(params, i % width, i / width).into_iter().enumerate() {
+        for (n, rho) in exact_rhos(params, i % width, i / width)
+            .into_iter()
+            .enumerate()
+        {
             let b = (rho * gains[n] + 0.5).floor() + rho_max;
             if b >= 0.0 && b < space.bins as f64 {
                 let cell = &mut space.cells[n * space.bins + b as usize];
@@ -59,7 +64,11 @@ pub fn rho_error(params: &Params) -> RhoError {
     let k = params.angles();
     let gains: Vec<f64> = (0..k).map(|n| params.fiht2_gain(n)).collect();
     let r_i = params.inner_radius() as f64;
-    let mut err = RhoError { max_raw: 0.0, max_raw_stored: 0.0, max_after_gain: 0.0 };
+    let mut err = RhoError {
+        max_raw: 0.0,
+        max_raw_stored: 0.0,
+        max_after_gain: 0.0,
+    };
     let f = Fiht2::new(params);
     let mut p = vec![0i32; k];
     for row in 0..params.frame.height as usize {

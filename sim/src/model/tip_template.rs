@@ -46,11 +46,15 @@ pub const TIP_TEMPLATES: [[[T; 3]; 3]; 4] = [
 ];
 
 fn matches(template: &[[T; 3]; 3], window: &[[bool; 3]; 3]) -> bool {
-    template.iter().flatten().zip(window.iter().flatten()).all(|(t, &cell)| match t {
-        T::One => cell,
-        T::Zero => !cell,
-        T::X => true,
-    })
+    template
+        .iter()
+        .flatten()
+        .zip(window.iter().flatten())
+        .all(|(t, &cell)| match t {
+            T::One => cell,
+            T::Zero => !cell,
+            T::X => true,
+        })
 }
 
 /// Is the centre of this window (rows n−1, n, n+1; columns before, at, after) a tip?
@@ -78,7 +82,10 @@ mod tests {
 
     #[test]
     fn a_flank_or_a_run_interior_is_not() {
-        assert!(!is_tip(&w(["100", "011", "000"])), "neighbour reaches further");
+        assert!(
+            !is_tip(&w(["100", "011", "000"])),
+            "neighbour reaches further"
+        );
         assert!(!is_tip(&w(["111", "111", "111"])), "inside a run");
         assert!(!is_tip(&w(["011", "001", "011"])), "blank centre");
     }
@@ -86,7 +93,8 @@ mod tests {
     #[test]
     fn the_templates_are_exactly_centre_set_and_nothing_before() {
         for bits in 0u32..512 {
-            let win: [[bool; 3]; 3] = std::array::from_fn(|r| std::array::from_fn(|c| bits >> (3 * r + c) & 1 == 1));
+            let win: [[bool; 3]; 3] =
+                std::array::from_fn(|r| std::array::from_fn(|c| bits >> (3 * r + c) & 1 == 1));
             let expect = win[1][1] && !win[0][0] && !win[1][0] && !win[2][0];
             assert_eq!(is_tip(&win), expect, "{win:?}");
         }
