@@ -1,5 +1,14 @@
 //! perch hardware, described in rust-hdl, and the parameters it is built from.
 
+pub mod add_suppress;
+pub mod binarize;
+pub mod fiht2_unit;
+pub mod front_half;
+pub mod hough_bank;
 pub mod params;
+pub mod pipeline_slice;
 
-pub use params::{ConfigError, Params, YuvOrder, DEG_FRAC, IDX_FRAC, WRAP_ROWS};
+pub use params::{
+    ConfigError, Params, YuvOrder, BANK_ADDR_BITS, COORD_BITS, COUNT_BITS, DEG_FRAC, FIHT2_BITS,
+    IDX_FRAC, MAX_INNER_RADIUS, WRAP_ROWS,
+};

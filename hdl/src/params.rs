@@ -17,6 +17,19 @@ pub const DEG_FRAC: u32 = 8;
 /// rho negated) so that a blunt tip straddling 0°/180° is averaged as one.
 pub const WRAP_ROWS: usize = 4;
 
+// Fixed widths of the hardware (rust-hdl widths are compile-time constants);
+// `validate` refuses configurations that do not fit them.
+/// Width of a FIHT2 register (two's complement).
+pub const FIHT2_BITS: usize = 24;
+/// Width of a Hough RAM word: a vote counter, or inner + outer after suppression.
+pub const COUNT_BITS: usize = 16;
+/// Address bits of one Hough bank: the area bit (outer = 1) above 8 ρ-bin bits.
+pub const BANK_ADDR_BITS: usize = 9;
+/// The largest inner radius whose 2 x (2 R_i − 1) cells fit one bank.
+pub const MAX_INNER_RADIUS: u32 = 1 << (BANK_ADDR_BITS - 2);
+/// Width of the pixel coordinate and square registers of the binarizer.
+pub const COORD_BITS: usize = 26;
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum YuvOrder {
@@ -315,21 +328,33 @@ impl Params {
             ));
         }
 
+        if ri > MAX_INNER_RADIUS {
+            return Err(invalid(
+                "region.valid_radius",
+                format!(
+                    "the inner radius valid_radius + ceil(bar_diameter_max/2) = {ri} exceeds {MAX_INNER_RADIUS}: \
+                     the inner and outer Hough space of one angle (2 x (2 R_i - 1) cells) must fit one \
+                     {}-cell bank",
+                    1 << BANK_ADDR_BITS
+                ),
+            ));
+        }
+
         let h = &self.hough;
         check_range("hough.shift", h.shift, 3, 8)?;
         check_range("hough.frac_bits", h.frac_bits, 0, 12)?;
-        check_range("hough.vote_bits", h.vote_bits, 4, 16)?;
+        check_range("hough.vote_bits", h.vote_bits, 4, COUNT_BITS as u32 - 1)?;
         check_range(
             "hough.inner_vote_ratio",
             h.inner_vote_ratio,
             1.0 / 256.0,
             1.0,
         )?;
-        if self.fiht2_width() > 31 {
+        if self.fiht2_width() > FIHT2_BITS as u32 {
             return Err(invalid(
                 "hough.frac_bits",
                 format!(
-                    "FIHT2 registers would need {} bits for a {}x{} frame; at most 31 (lower frac_bits)",
+                    "FIHT2 registers would need {} bits for a {}x{} frame; the hardware has {FIHT2_BITS} (lower frac_bits)",
                     self.fiht2_width(),
                     f.width,
                     f.height

@@ -3,6 +3,7 @@
 
 pub mod accuracy;
 pub mod frame;
+pub mod harness;
 pub mod model;
 pub mod overlay;
 pub mod scene;

@@ -1,0 +1,284 @@
+//! The front half of the chip: pixels in, K Hough banks voted at one pixel per
+//! clock, then, between frames, addition and suppression with the maximum
+//! search, and the clearing of the banks for the next frame.
+//!
+//! Phases after the frame's last pixel (cycles at the default configuration):
+//!   drain    K/2 + 4       the last pixel's votes leave the pipeline   (105)
+//!   scan     2·bins + 2    inner then outer cell of every bin, all banks (512)
+//!   reduce   K             the lanes' maxima shift to the head        (202)
+//!   clear    bins          the combined cells are zeroed              (255)
+//! A pixel arriving outside the vote phase is not counted and sets `overrun`.
+
+use crate::binarize::Binarizer;
+use crate::params::{Params, BANK_ADDR_BITS, COUNT_BITS};
+use crate::pipeline_slice::PipelineSlice;
+use rust_hdl::prelude::*;
+
+#[derive(Copy, Clone, Debug, PartialEq, LogicState)]
+pub enum Phase {
+    Vote,
+    Drain,
+    Scan,
+    Reduce,
+    Clear,
+}
+
+/// Post-frame cycle counts of one configuration.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PhaseLengths {
+    pub drain: u64,
+    pub scan: u64,
+    pub reduce: u64,
+    pub clear: u64,
+}
+
+impl PhaseLengths {
+    pub fn new(p: &Params) -> PhaseLengths {
+        let bins = p.rho_bins() as u64;
+        PhaseLengths {
+            drain: p.half_angles() as u64 + 4,
+            scan: 2 * bins + 2,
+            reduce: p.angles() as u64,
+            clear: bins,
+        }
+    }
+    pub fn total(&self) -> u64 {
+        self.drain + self.scan + self.reduce + self.clear
+    }
+}
+
+#[derive(LogicBlock)]
+pub struct FrontHalf {
+    pub clock: Signal<In, Clock>,
+    /// Synchronous reset: back to the vote phase.
+    pub reset: Signal<In, Bit>,
+    pub pix_valid: Signal<In, Bit>,
+    pub pix_sof: Signal<In, Bit>,
+    pub pix_sol: Signal<In, Bit>,
+    /// The pixel is the last of its frame.
+    pub pix_eof: Signal<In, Bit>,
+    pub pix_y: Signal<In, Bits<10>>,
+
+    /// Not in the vote phase.
+    pub busy: Signal<Out, Bit>,
+    /// One clock when the post-frame work is done; `max_vote` is then valid.
+    pub frame_done: Signal<Out, Bit>,
+    pub max_vote: Signal<Out, Bits<COUNT_BITS>>,
+    pub overrun: Signal<Out, Bit>,
+    /// The scan's data this clock is the outer cell of bin `scan_bin` (observation).
+    pub scan_outer_now: Signal<Out, Bit>,
+    pub scan_bin: Signal<Out, Bits<BANK_ADDR_BITS>>,
+
+    pub binarizer: Binarizer,
+    pub slices: Vec<PipelineSlice>,
+
+    phase: DFF<Phase>,
+    counter: DFF<Bits<16>>,
+    data_valid: DFF<Bit>,
+    data_outer: DFF<Bit>,
+    data_bin: DFF<Bits<BANK_ADDR_BITS>>,
+    global_max: DFF<Bits<COUNT_BITS>>,
+    held_max: DFF<Bits<COUNT_BITS>>,
+    done: DFF<Bit>,
+    overrun_flag: DFF<Bit>,
+    head: Signal<Local, Bits<COUNT_BITS>>,
+    half_counter: Signal<Local, Bits<16>>,
+
+    drain_last: Constant<Bits<16>>,
+    scan_reads: Constant<Bits<16>>,
+    scan_last: Constant<Bits<16>>,
+    reduce_last: Constant<Bits<16>>,
+    clear_last: Constant<Bits<16>>,
+    valid_lo: Constant<Bits<BANK_ADDR_BITS>>,
+    valid_hi: Constant<Bits<BANK_ADDR_BITS>>,
+    outer_base: Constant<Bits<BANK_ADDR_BITS>>,
+}
+
+impl FrontHalf {
+    pub fn new(p: &Params) -> FrontHalf {
+        let len = PhaseLengths::new(p);
+        let c16 = |v: u64| Constant::new(v.to_bits::<16>());
+        let rho_max = p.rho_max() as u64;
+        let r_v = p.region.valid_radius as u64;
+        FrontHalf {
+            clock: Default::default(),
+            reset: Default::default(),
+            pix_valid: Default::default(),
+            pix_sof: Default::default(),
+            pix_sol: Default::default(),
+            pix_eof: Default::default(),
+            pix_y: Default::default(),
+            busy: Default::default(),
+            frame_done: Default::default(),
+            max_vote: Default::default(),
+            overrun: Default::default(),
+            scan_outer_now: Default::default(),
+            scan_bin: Default::default(),
+            binarizer: Binarizer::new(p),
+            slices: (0..p.half_angles())
+                .map(|_| PipelineSlice::new(p))
+                .collect(),
+            phase: Default::default(),
+            counter: Default::default(),
+            data_valid: Default::default(),
+            data_outer: Default::default(),
+            data_bin: Default::default(),
+            global_max: Default::default(),
+            held_max: Default::default(),
+            done: Default::default(),
+            overrun_flag: Default::default(),
+            head: Default::default(),
+            half_counter: Default::default(),
+            drain_last: c16(len.drain - 1),
+            scan_reads: c16(2 * p.rho_bins() as u64),
+            scan_last: c16(len.scan - 1),
+            reduce_last: c16(len.reduce - 1),
+            clear_last: c16(len.clear - 1),
+            valid_lo: Constant::new((rho_max.saturating_sub(r_v)).to_bits()),
+            valid_hi: Constant::new((rho_max + r_v).min(2 * rho_max).to_bits()),
+            outer_base: Constant::new(crate::hough_bank::OUTER_BASE.to_bits()),
+        }
+    }
+}
+
+impl FrontHalf {
+    /// Links of the maximum chain between neighbouring slices.
+    fn chain_links(&self) -> usize {
+        self.slices.len() - 1
+    }
+}
+
+impl Logic for FrontHalf {
+    #[hdl_gen]
+    fn update(&mut self) {
+        dff_setup!(
+            self,
+            clock,
+            phase,
+            counter,
+            data_valid,
+            data_outer,
+            data_bin,
+            global_max,
+            held_max,
+            done,
+            overrun_flag
+        );
+        self.binarizer.clock.next = self.clock.val();
+        self.binarizer.valid.next = self.pix_valid.val() & (self.phase.q.val() == Phase::Vote);
+        self.binarizer.sof.next = self.pix_sof.val();
+        self.binarizer.sol.next = self.pix_sol.val();
+        self.binarizer.y10.next = self.pix_y.val();
+
+        // Sequencer outputs, overridden per phase below.
+        self.half_counter.next = self.counter.q.val() >> 1;
+        self.done.d.next = false;
+        self.data_valid.d.next = false;
+        self.data_outer.d.next = self.counter.q.val().get_bit(0);
+        self.data_bin.d.next = bit_cast::<BANK_ADDR_BITS, 16>(self.half_counter.val());
+        self.head.next = self.slices[0].chain_out.val();
+        for i in 0..self.slices.len() {
+            self.slices[i].clock.next = self.clock.val();
+            self.slices[i].scan.next = false;
+            self.slices[i].scan_addr.next = bit_cast::<BANK_ADDR_BITS, 16>(self.half_counter.val());
+            if self.counter.q.val().get_bit(0) {
+                self.slices[i].scan_addr.next =
+                    bit_cast::<BANK_ADDR_BITS, 16>(self.half_counter.val()) | self.outer_base.val();
+            }
+            self.slices[i].inner_now.next = self.data_valid.q.val() & !self.data_outer.q.val();
+            self.slices[i].outer_now.next = self.data_valid.q.val() & self.data_outer.q.val();
+            self.slices[i].bin.next = self.data_bin.q.val();
+            self.slices[i].in_valid_range.next = (self.data_bin.q.val() >= self.valid_lo.val())
+                & (self.data_bin.q.val() <= self.valid_hi.val());
+            self.slices[i].clear.next = false;
+            self.slices[i].clear_addr.next = bit_cast::<BANK_ADDR_BITS, 16>(self.counter.q.val());
+            self.slices[i].shift_en.next = false;
+            // The last slice's chain_in stays 0: zeros shift in behind the maxima.
+            self.slices[i].chain_in.next = 0.into();
+        }
+        for i in 0..self.chain_links() {
+            self.slices[i].chain_in.next = self.slices[i + 1].chain_out.val();
+        }
+        // The FIHT2 chain: the binarizer feeds unit 0, unit n feeds unit n+1.
+        self.slices[0].p_in.next = self.binarizer.p0.val();
+        self.slices[0].q_in.next = self.binarizer.q0.val();
+        self.slices[0].valid_in.next = self.binarizer.object.val();
+        self.slices[0].inner_in.next = self.binarizer.inner.val();
+        for i in 1..self.slices.len() {
+            self.slices[i].p_in.next = self.slices[i - 1].p_next.val();
+            self.slices[i].q_in.next = self.slices[i - 1].q_next.val();
+            self.slices[i].valid_in.next = self.slices[i - 1].valid_out.val();
+            self.slices[i].inner_in.next = self.slices[i - 1].inner_out.val();
+        }
+
+        match self.phase.q.val() {
+            Phase::Vote => {
+                if self.pix_valid.val() & self.pix_eof.val() {
+                    self.phase.d.next = Phase::Drain;
+                    self.counter.d.next = 0.into();
+                }
+            }
+            Phase::Drain => {
+                self.counter.d.next = self.counter.q.val() + 1;
+                if self.counter.q.val() == self.drain_last.val() {
+                    self.phase.d.next = Phase::Scan;
+                    self.counter.d.next = 0.into();
+                    self.global_max.d.next = 0.into();
+                }
+            }
+            Phase::Scan => {
+                for i in 0..self.slices.len() {
+                    self.slices[i].scan.next = true;
+                }
+                self.data_valid.d.next = self.counter.q.val() < self.scan_reads.val();
+                self.counter.d.next = self.counter.q.val() + 1;
+                if self.counter.q.val() == self.scan_last.val() {
+                    self.phase.d.next = Phase::Reduce;
+                    self.counter.d.next = 0.into();
+                }
+            }
+            Phase::Reduce => {
+                for i in 0..self.slices.len() {
+                    self.slices[i].shift_en.next = true;
+                }
+                if self.head.val() > self.global_max.q.val() {
+                    self.global_max.d.next = self.head.val();
+                }
+                self.counter.d.next = self.counter.q.val() + 1;
+                if self.counter.q.val() == self.reduce_last.val() {
+                    self.phase.d.next = Phase::Clear;
+                    self.counter.d.next = 0.into();
+                }
+            }
+            Phase::Clear => {
+                for i in 0..self.slices.len() {
+                    self.slices[i].clear.next = true;
+                }
+                self.counter.d.next = self.counter.q.val() + 1;
+                if self.counter.q.val() == self.clear_last.val() {
+                    self.phase.d.next = Phase::Vote;
+                    self.counter.d.next = 0.into();
+                    self.held_max.d.next = self.global_max.q.val();
+                    self.done.d.next = true;
+                }
+            }
+            _ => {
+                self.phase.d.next = Phase::Vote;
+            }
+        }
+        if self.pix_valid.val() & (self.phase.q.val() != Phase::Vote) {
+            self.overrun_flag.d.next = true;
+        }
+        if self.reset.val() {
+            self.phase.d.next = Phase::Vote;
+            self.counter.d.next = 0.into();
+            self.overrun_flag.d.next = false;
+        }
+        self.busy.next = self.phase.q.val() != Phase::Vote;
+        self.frame_done.next = self.done.q.val();
+        self.max_vote.next = self.held_max.q.val();
+        self.overrun.next = self.overrun_flag.q.val();
+        self.scan_outer_now.next = self.data_valid.q.val() & self.data_outer.q.val();
+        self.scan_bin.next = self.data_bin.q.val();
+    }
+}

@@ -1,0 +1,16 @@
+//! Harnesses that drive the rust-hdl hardware cycle by cycle and collect what
+//! it computed in the model's data structures, so tests can compare the two.
+//! They never call the model: the comparison is the test's business.
+
+pub mod front_half;
+
+use rust_hdl::prelude::*;
+
+/// One clock: rising edge, settle, falling edge, settle. Inputs set before the
+/// call are sampled at the rising edge; signals read after it show the new cycle.
+pub fn tick<B: Block>(uut: &mut B, clock: impl Fn(&mut B) -> &mut Signal<In, Clock>) {
+    clock(uut).next = Clock::from(true);
+    assert!(simulate(uut, 1000), "logic did not settle");
+    clock(uut).next = Clock::from(false);
+    assert!(simulate(uut, 1000), "logic did not settle");
+}
