@@ -8,6 +8,8 @@
 //!   reduce   K             the lanes' maxima shift to the head        (202)
 //!   clear    bins          the combined cells are zeroed              (255)
 //! A pixel arriving outside the vote phase is not counted and sets `overrun`.
+//! `abort` ends a broken frame early: the same phases run (so the banks are
+//! clean for the next frame) and `frame_error` marks the result void.
 
 use crate::binarize::Binarizer;
 use crate::params::{Params, BANK_ADDR_BITS, COUNT_BITS};
@@ -58,12 +60,17 @@ pub struct FrontHalf {
     /// The pixel is the last of its frame.
     pub pix_eof: Signal<In, Bit>,
     pub pix_y: Signal<In, Bits<10>>,
+    /// The frame in progress is broken (capture saw a bad line): end it now,
+    /// clear the banks, and report `frame_error` with `frame_done`.
+    pub abort: Signal<In, Bit>,
 
     /// Not in the vote phase.
     pub busy: Signal<Out, Bit>,
     /// One clock when the post-frame work is done; `max_vote` is then valid.
     pub frame_done: Signal<Out, Bit>,
     pub max_vote: Signal<Out, Bits<COUNT_BITS>>,
+    /// With `frame_done`: the frame was aborted, its Hough result is void.
+    pub frame_error: Signal<Out, Bit>,
     pub overrun: Signal<Out, Bit>,
     /// The scan's data this clock is the outer cell of bin `scan_bin` (observation).
     pub scan_outer_now: Signal<Out, Bit>,
@@ -81,6 +88,8 @@ pub struct FrontHalf {
     held_max: DFF<Bits<COUNT_BITS>>,
     done: DFF<Bit>,
     overrun_flag: DFF<Bit>,
+    frame_open: DFF<Bit>,
+    aborted: DFF<Bit>,
     head: Signal<Local, Bits<COUNT_BITS>>,
     half_counter: Signal<Local, Bits<16>>,
 
@@ -108,9 +117,11 @@ impl FrontHalf {
             pix_sol: Default::default(),
             pix_eof: Default::default(),
             pix_y: Default::default(),
+            abort: Default::default(),
             busy: Default::default(),
             frame_done: Default::default(),
             max_vote: Default::default(),
+            frame_error: Default::default(),
             overrun: Default::default(),
             scan_outer_now: Default::default(),
             scan_bin: Default::default(),
@@ -127,6 +138,8 @@ impl FrontHalf {
             held_max: Default::default(),
             done: Default::default(),
             overrun_flag: Default::default(),
+            frame_open: Default::default(),
+            aborted: Default::default(),
             head: Default::default(),
             half_counter: Default::default(),
             drain_last: c16(len.drain - 1),
@@ -162,7 +175,9 @@ impl Logic for FrontHalf {
             global_max,
             held_max,
             done,
-            overrun_flag
+            overrun_flag,
+            frame_open,
+            aborted
         );
         self.binarizer.clock.next = self.clock.val();
         self.binarizer.valid.next = self.pix_valid.val() & (self.phase.q.val() == Phase::Vote);
@@ -213,9 +228,19 @@ impl Logic for FrontHalf {
 
         match self.phase.q.val() {
             Phase::Vote => {
+                if self.pix_valid.val() & self.pix_sof.val() {
+                    self.frame_open.d.next = true;
+                    self.aborted.d.next = false;
+                }
                 if self.pix_valid.val() & self.pix_eof.val() {
                     self.phase.d.next = Phase::Drain;
                     self.counter.d.next = 0.into();
+                    self.frame_open.d.next = false;
+                } else if self.abort.val() & self.frame_open.q.val() {
+                    self.phase.d.next = Phase::Drain;
+                    self.counter.d.next = 0.into();
+                    self.frame_open.d.next = false;
+                    self.aborted.d.next = true;
                 }
             }
             Phase::Drain => {
@@ -273,7 +298,9 @@ impl Logic for FrontHalf {
             self.phase.d.next = Phase::Vote;
             self.counter.d.next = 0.into();
             self.overrun_flag.d.next = false;
+            self.frame_open.d.next = false;
         }
+        self.frame_error.next = self.aborted.q.val();
         self.busy.next = self.phase.q.val() != Phase::Vote;
         self.frame_done.next = self.done.q.val();
         self.max_vote.next = self.held_max.q.val();

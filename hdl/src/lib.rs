@@ -2,6 +2,7 @@
 
 pub mod add_suppress;
 pub mod binarize;
+pub mod camera_capture;
 pub mod fiht2_unit;
 pub mod front_half;
 pub mod hough_bank;

@@ -36,10 +36,22 @@ fn front_half_equals_the_model_on_scenes_frame_after_frame() {
             got.combined, combined,
             "{kind:?}: after addition and suppression"
         );
+        assert!(!got.frame_error);
         assert_eq!(got.pixel_cycles, 160 * 120);
         assert_eq!(got.post_frame_cycles, PhaseLengths::new(&p).total());
     }
     println!("{} cycles in {:?}", hw.cycles, t.elapsed());
+
+    // A frame cut short by the capture is void, and leaves the banks clean:
+    // the next frame still equals the model.
+    let broken = synthesize(&p, SceneKind::Clean, 4);
+    assert!(hw.run_aborted(&broken.frame, 50).frame_error);
+    let scene = synthesize(&p, SceneKind::Specular, 5);
+    let got = hw.run_frame(&scene.frame);
+    let spaces = hough::vote(&p, &binarize::classify(&p, &scene.frame));
+    assert!(!got.frame_error);
+    assert_eq!(got.spaces, spaces);
+    assert_eq!(got.combined, add_suppress::add_suppress(&p, &spaces));
 }
 
 #[test]

@@ -20,6 +20,8 @@ pub struct FrontHalfFrame {
     pub pixel_cycles: u64,
     /// Clocks from the last pixel to `frame_done`.
     pub post_frame_cycles: u64,
+    /// The hardware marked the frame void (aborted).
+    pub frame_error: bool,
 }
 
 pub struct FrontHalfSim {
@@ -46,9 +48,25 @@ impl FrontHalfSim {
 
     /// Stream one frame at one pixel per clock, then run the post-frame work.
     pub fn run_frame(&mut self, frame: &Frame) -> FrontHalfFrame {
-        let (w, h) = (frame.width, frame.height);
         let start = self.cycles;
-        for row in 0..h {
+        self.stream_rows(frame, frame.height);
+        self.finish(start)
+    }
+
+    /// Stream the first `rows` lines of a frame, then abort it (as the camera
+    /// capture does on a bad line).
+    pub fn run_aborted(&mut self, frame: &Frame, rows: usize) -> FrontHalfFrame {
+        let start = self.cycles;
+        self.stream_rows(frame, rows);
+        self.uut.abort.next = true;
+        self.tick();
+        self.uut.abort.next = false;
+        self.finish(start)
+    }
+
+    fn stream_rows(&mut self, frame: &Frame, rows: usize) {
+        let (w, h) = (frame.width, frame.height);
+        for row in 0..rows {
             for col in 0..w {
                 let u = &mut self.uut;
                 u.pix_valid.next = true;
@@ -59,10 +77,13 @@ impl FrontHalfSim {
                 self.tick();
             }
         }
-        let last_pixel = self.cycles;
         self.uut.pix_valid.next = false;
         self.uut.pix_eof.next = false;
+    }
 
+    /// Run the post-frame work to `frame_done`, collecting what the scan reads and writes.
+    fn finish(&mut self, start: u64) -> FrontHalfFrame {
+        let last_pixel = self.cycles;
         let mut spaces = HoughSpaces {
             inner: HoughSpace::zeros(&self.params),
             outer: HoughSpace::zeros(&self.params),
@@ -95,6 +116,7 @@ impl FrontHalfSim {
             },
             pixel_cycles: last_pixel - start,
             post_frame_cycles: self.cycles - last_pixel,
+            frame_error: self.uut.frame_error.val(),
         }
     }
 }

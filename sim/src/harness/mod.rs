@@ -2,6 +2,7 @@
 //! it computed in the model's data structures, so tests can compare the two.
 //! They never call the model: the comparison is the test's business.
 
+pub mod camera;
 pub mod front_half;
 
 use rust_hdl::prelude::*;
