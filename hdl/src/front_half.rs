@@ -6,6 +6,8 @@
 //!   drain    K/2 + 4       the last pixel's votes leave the pipeline   (105)
 //!   scan     2·bins + 2    inner then outer cell of every bin, all banks (512)
 //!   reduce   K             the lanes' maxima shift to the head        (202)
+//!   hold     —             `frame_done`; the extraction reads the combined
+//!                          space through the `ext_*` port until `release`
 //!   clear    bins          the combined cells are zeroed              (255)
 //! A pixel arriving outside the vote phase is not counted and sets `overrun`.
 //! `abort` ends a broken frame early: the same phases run (so the banks are
@@ -22,6 +24,7 @@ pub enum Phase {
     Drain,
     Scan,
     Reduce,
+    Hold,
     Clear,
 }
 
@@ -44,8 +47,9 @@ impl PhaseLengths {
             clear: bins,
         }
     }
-    pub fn total(&self) -> u64 {
-        self.drain + self.scan + self.reduce + self.clear
+    /// From the last pixel to `frame_done` (the Hough result ready).
+    pub fn to_result(&self) -> u64 {
+        self.drain + self.scan + self.reduce
     }
 }
 
@@ -63,11 +67,20 @@ pub struct FrontHalf {
     /// The frame in progress is broken (capture saw a bad line): end it now,
     /// clear the banks, and report `frame_error` with `frame_done`.
     pub abort: Signal<In, Bit>,
+    /// Hold phase: read the combined cell `ext_addr` of bank (`ext_slice`,
+    /// `ext_upper`: angle ext_slice + K/2·ext_upper); `ext_data` shows it from the next clock.
+    pub ext_addr: Signal<In, Bits<BANK_ADDR_BITS>>,
+    pub ext_slice: Signal<In, Bits<10>>,
+    pub ext_upper: Signal<In, Bit>,
+    pub ext_data: Signal<Out, Bits<COUNT_BITS>>,
+    /// Hold phase: the extraction is done; clear the banks and take the next frame.
+    pub release: Signal<In, Bit>,
 
     /// Not in the vote phase.
     pub busy: Signal<Out, Bit>,
-    /// One clock when the post-frame work is done; `max_vote` is then valid.
+    /// One clock when the Hough result is ready (hold phase begins); `max_vote` is then valid.
     pub frame_done: Signal<Out, Bit>,
+    /// The maximum combined vote within |ρ| ≤ R_v (valid from `frame_done` to the next scan).
     pub max_vote: Signal<Out, Bits<COUNT_BITS>>,
     /// With `frame_done`: the frame was aborted, its Hough result is void.
     pub frame_error: Signal<Out, Bit>,
@@ -85,7 +98,6 @@ pub struct FrontHalf {
     data_outer: DFF<Bit>,
     data_bin: DFF<Bits<BANK_ADDR_BITS>>,
     global_max: DFF<Bits<COUNT_BITS>>,
-    held_max: DFF<Bits<COUNT_BITS>>,
     done: DFF<Bit>,
     overrun_flag: DFF<Bit>,
     frame_open: DFF<Bit>,
@@ -118,6 +130,11 @@ impl FrontHalf {
             pix_eof: Default::default(),
             pix_y: Default::default(),
             abort: Default::default(),
+            ext_addr: Default::default(),
+            ext_slice: Default::default(),
+            ext_upper: Default::default(),
+            ext_data: Default::default(),
+            release: Default::default(),
             busy: Default::default(),
             frame_done: Default::default(),
             max_vote: Default::default(),
@@ -135,7 +152,6 @@ impl FrontHalf {
             data_outer: Default::default(),
             data_bin: Default::default(),
             global_max: Default::default(),
-            held_max: Default::default(),
             done: Default::default(),
             overrun_flag: Default::default(),
             frame_open: Default::default(),
@@ -173,7 +189,6 @@ impl Logic for FrontHalf {
             data_outer,
             data_bin,
             global_max,
-            held_max,
             done,
             overrun_flag,
             frame_open,
@@ -271,6 +286,17 @@ impl Logic for FrontHalf {
                 }
                 self.counter.d.next = self.counter.q.val() + 1;
                 if self.counter.q.val() == self.reduce_last.val() {
+                    self.phase.d.next = Phase::Hold;
+                    self.counter.d.next = 0.into();
+                    self.done.d.next = true;
+                }
+            }
+            Phase::Hold => {
+                for i in 0..self.slices.len() {
+                    self.slices[i].scan.next = true;
+                    self.slices[i].scan_addr.next = self.ext_addr.val();
+                }
+                if self.release.val() {
                     self.phase.d.next = Phase::Clear;
                     self.counter.d.next = 0.into();
                 }
@@ -283,8 +309,6 @@ impl Logic for FrontHalf {
                 if self.counter.q.val() == self.clear_last.val() {
                     self.phase.d.next = Phase::Vote;
                     self.counter.d.next = 0.into();
-                    self.held_max.d.next = self.global_max.q.val();
-                    self.done.d.next = true;
                 }
             }
             _ => {
@@ -301,9 +325,18 @@ impl Logic for FrontHalf {
             self.frame_open.d.next = false;
         }
         self.frame_error.next = self.aborted.q.val();
+        self.ext_data.next = 0.into();
+        for i in 0..self.slices.len() {
+            if self.ext_slice.val().index() == i {
+                self.ext_data.next = self.slices[i].bank_p.read_data.val();
+                if self.ext_upper.val() {
+                    self.ext_data.next = self.slices[i].bank_q.read_data.val();
+                }
+            }
+        }
         self.busy.next = self.phase.q.val() != Phase::Vote;
         self.frame_done.next = self.done.q.val();
-        self.max_vote.next = self.held_max.q.val();
+        self.max_vote.next = self.global_max.q.val();
         self.overrun.next = self.overrun_flag.q.val();
         self.scan_outer_now.next = self.data_valid.q.val() & self.data_outer.q.val();
         self.scan_bin.next = self.data_bin.q.val();

@@ -38,7 +38,8 @@ fn front_half_equals_the_model_on_scenes_frame_after_frame() {
         );
         assert!(!got.frame_error);
         assert_eq!(got.pixel_cycles, 160 * 120);
-        assert_eq!(got.post_frame_cycles, PhaseLengths::new(&p).total());
+        assert_eq!(got.post_frame_cycles, PhaseLengths::new(&p).to_result());
+        assert_eq!(got.clear_cycles, PhaseLengths::new(&p).clear);
     }
     println!("{} cycles in {:?}", hw.cycles, t.elapsed());
 
@@ -47,11 +48,14 @@ fn front_half_equals_the_model_on_scenes_frame_after_frame() {
     let broken = synthesize(&p, SceneKind::Clean, 4);
     assert!(hw.run_aborted(&broken.frame, 50).frame_error);
     let scene = synthesize(&p, SceneKind::Specular, 5);
-    let got = hw.run_frame(&scene.frame);
+    let got = hw.run_frame_read_back(&scene.frame);
     let spaces = hough::vote(&p, &binarize::classify(&p, &scene.frame));
+    let combined = add_suppress::add_suppress(&p, &spaces);
     assert!(!got.frame_error);
     assert_eq!(got.spaces, spaces);
-    assert_eq!(got.combined, add_suppress::add_suppress(&p, &spaces));
+    assert_eq!(got.combined, combined);
+    // What the extraction will read: the combined space, written back by the scan.
+    assert_eq!(got.read_back.as_ref(), Some(&combined.space));
 }
 
 #[test]

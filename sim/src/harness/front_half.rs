@@ -20,8 +20,13 @@ pub struct FrontHalfFrame {
     pub pixel_cycles: u64,
     /// Clocks from the last pixel to `frame_done`.
     pub post_frame_cycles: u64,
+    /// Clocks from `release` until the front half takes pixels again.
+    pub clear_cycles: u64,
     /// The hardware marked the frame void (aborted).
     pub frame_error: bool,
+    /// The combined space read back through the extraction port in the hold
+    /// phase (when asked for).
+    pub read_back: Option<HoughSpace<u32>>,
 }
 
 pub struct FrontHalfSim {
@@ -50,7 +55,15 @@ impl FrontHalfSim {
     pub fn run_frame(&mut self, frame: &Frame) -> FrontHalfFrame {
         let start = self.cycles;
         self.stream_rows(frame, frame.height);
-        self.finish(start)
+        self.finish(start, false)
+    }
+
+    /// As `run_frame`, and read every combined cell back through the
+    /// extraction port before releasing the banks.
+    pub fn run_frame_read_back(&mut self, frame: &Frame) -> FrontHalfFrame {
+        let start = self.cycles;
+        self.stream_rows(frame, frame.height);
+        self.finish(start, true)
     }
 
     /// Stream the first `rows` lines of a frame, then abort it (as the camera
@@ -61,7 +74,7 @@ impl FrontHalfSim {
         self.uut.abort.next = true;
         self.tick();
         self.uut.abort.next = false;
-        self.finish(start)
+        self.finish(start, false)
     }
 
     fn stream_rows(&mut self, frame: &Frame, rows: usize) {
@@ -82,7 +95,7 @@ impl FrontHalfSim {
     }
 
     /// Run the post-frame work to `frame_done`, collecting what the scan reads and writes.
-    fn finish(&mut self, start: u64) -> FrontHalfFrame {
+    fn finish(&mut self, start: u64, read_back: bool) -> FrontHalfFrame {
         let last_pixel = self.cycles;
         let mut spaces = HoughSpaces {
             inner: HoughSpace::zeros(&self.params),
@@ -108,15 +121,45 @@ impl FrontHalfSim {
                 }
             }
         }
+        let post_frame_cycles = self.cycles - last_pixel;
+        let read_back = read_back.then(|| self.read_combined());
+        // No extraction here: release the banks at once and let them clear.
+        self.uut.release.next = true;
+        self.tick();
+        self.uut.release.next = false;
+        let released = self.cycles;
+        while self.uut.busy.val() {
+            assert!(self.cycles < limit, "front half never cleared");
+            self.tick();
+        }
         FrontHalfFrame {
+            clear_cycles: self.cycles - released,
             spaces,
             combined: Combined {
                 space: combined,
                 max_vote: self.uut.max_vote.val().index() as u32,
             },
             pixel_cycles: last_pixel - start,
-            post_frame_cycles: self.cycles - last_pixel,
+            post_frame_cycles,
             frame_error: self.uut.frame_error.val(),
+            read_back,
         }
+    }
+
+    /// Every bank's combined cells through the `ext_*` port (hold phase).
+    fn read_combined(&mut self) -> HoughSpace<u32> {
+        let mut space = HoughSpace::<u32>::zeros(&self.params);
+        let (half, bins) = (self.params.half_angles(), space.bins);
+        for n in 0..space.angles {
+            self.uut.ext_slice.next = ((n % half) as u64).to_bits();
+            self.uut.ext_upper.next = n >= half;
+            for b in 0..bins {
+                // The address is sampled at the edge; the data is there right after it.
+                self.uut.ext_addr.next = (b as u64).to_bits();
+                self.tick();
+                space.cells[n * bins + b] = self.uut.ext_data.val().index() as u32;
+            }
+        }
+        space
     }
 }
