@@ -1,8 +1,10 @@
 //! perch hardware, described in rust-hdl, and the parameters it is built from.
 
 pub mod add_suppress;
+pub mod arith;
 pub mod binarize;
 pub mod camera_capture;
+pub mod extract;
 pub mod fiht2_unit;
 pub mod front_half;
 pub mod hough_bank;

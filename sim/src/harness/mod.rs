@@ -3,6 +3,7 @@
 //! They never call the model: the comparison is the test's business.
 
 pub mod camera;
+pub mod extract;
 pub mod front_half;
 
 use rust_hdl::prelude::*;

@@ -1,0 +1,88 @@
+//! Small sequential arithmetic for the once-a-frame work: a shift-and-add
+//! multiplier and a restoring divider, a bit per clock. Between frames there
+//! are thousands of idle clocks, so the chip needs no DSP and no wide
+//! combinational multiplier for them.
+
+use rust_hdl::prelude::*;
+
+/// Unsigned a × b; `start` loads the operands, `busy` is high until `product` is valid.
+#[derive(LogicBlock, Default)]
+pub struct SeqMultiplier {
+    pub clock: Signal<In, Clock>,
+    pub start: Signal<In, Bit>,
+    pub a: Signal<In, Bits<32>>,
+    pub b: Signal<In, Bits<32>>,
+    pub busy: Signal<Out, Bit>,
+    pub product: Signal<Out, Bits<64>>,
+    acc: DFF<Bits<64>>,
+    shifted: DFF<Bits<64>>,
+    rest: DFF<Bits<32>>,
+}
+
+impl Logic for SeqMultiplier {
+    #[hdl_gen]
+    fn update(&mut self) {
+        dff_setup!(self, clock, acc, shifted, rest);
+        if self.start.val() {
+            self.acc.d.next = 0.into();
+            self.shifted.d.next = bit_cast::<64, 32>(self.a.val());
+            self.rest.d.next = self.b.val();
+        } else if self.rest.q.val().any() {
+            if self.rest.q.val().get_bit(0) {
+                self.acc.d.next = self.acc.q.val() + self.shifted.q.val();
+            }
+            self.shifted.d.next = self.shifted.q.val() << 1;
+            self.rest.d.next = self.rest.q.val() >> 1;
+        }
+        self.busy.next = self.rest.q.val().any();
+        self.product.next = self.acc.q.val();
+    }
+}
+
+/// Unsigned floor(num / den), den > 0; `start` loads, `busy` until `quotient` is valid.
+#[derive(LogicBlock, Default)]
+pub struct SeqDivider {
+    pub clock: Signal<In, Clock>,
+    pub start: Signal<In, Bit>,
+    pub num: Signal<In, Bits<32>>,
+    pub den: Signal<In, Bits<32>>,
+    pub busy: Signal<Out, Bit>,
+    pub quotient: Signal<Out, Bits<32>>,
+    rem: DFF<Bits<33>>,
+    rest: DFF<Bits<32>>,
+    q: DFF<Bits<32>>,
+    divisor: DFF<Bits<33>>,
+    steps: DFF<Bits<6>>,
+    trial: Signal<Local, Bits<33>>,
+}
+
+impl Logic for SeqDivider {
+    #[hdl_gen]
+    fn update(&mut self) {
+        dff_setup!(self, clock, rem, rest, q, divisor, steps);
+        // One restoring step: bring down the next numerator bit, subtract if it fits.
+        self.trial.next = self.rem.q.val() << 1;
+        if self.rest.q.val().get_bit(31) {
+            self.trial.next = (self.rem.q.val() << 1) | 1;
+        }
+        if self.start.val() {
+            self.rem.d.next = 0.into();
+            self.rest.d.next = self.num.val();
+            self.q.d.next = 0.into();
+            self.divisor.d.next = bit_cast::<33, 32>(self.den.val());
+            self.steps.d.next = 32.into();
+        } else if self.steps.q.val().any() {
+            self.rest.d.next = self.rest.q.val() << 1;
+            self.steps.d.next = self.steps.q.val() - 1;
+            if self.trial.val() >= self.divisor.q.val() {
+                self.rem.d.next = self.trial.val() - self.divisor.q.val();
+                self.q.d.next = (self.q.q.val() << 1) | 1;
+            } else {
+                self.rem.d.next = self.trial.val();
+                self.q.d.next = self.q.q.val() << 1;
+            }
+        }
+        self.busy.next = self.steps.q.val().any();
+        self.quotient.next = self.q.q.val();
+    }
+}

@@ -1,0 +1,558 @@
+//! The Hough threshold (§3.4) and the nearest bar-like object extraction
+//! (Algorithm 1), on the combined space the front half holds after addition
+//! and suppression.
+//!
+//! The extractor reads one angle row per pass through the front half's
+//! extraction port (one bank, every ρ bin from the highest down). Two earlier
+//! rows sit in a line buffer (a 256x2 RAM: bit 0 the previous row, bit 1 the
+//! one before), so each cell is seen with its neighbours at angles n−1 and
+//! n+1 while row n is scanned one pass late. Passes run over the virtual rows
+//! −5..=K: rows below 0 and row K are banks K−5..K−1 and bank 0 read with ρ
+//! mirrored (address bins−1−b), so the angle axis wraps as in the model and
+//! rows −4..K−1 are measured.
+//!
+//! Per cell: tip = here ∧ no cell before it (b+1) in rows n−1, n, n+1 (the
+//! four tip templates); a run then lasts to the first blank cell (or the row
+//! end) and is a candidate when its length and centre are in range. Per row
+//! the longest candidate wins (ties to the centre); at the row end the global
+//! rules of Algorithm 1 apply (blunt-tip continuation or a new object). The
+//! averaged angle index and distance are divided out at the end.
+
+use crate::arith::{SeqDivider, SeqMultiplier};
+use crate::binarize::twos;
+use crate::params::{Params, BANK_ADDR_BITS, COUNT_BITS, IDX_FRAC, WRAP_ROWS};
+use rust_hdl::prelude::*;
+
+#[derive(Copy, Clone, Debug, PartialEq, LogicState)]
+pub enum ExtractState {
+    Idle,
+    Threshold,
+    Pass,
+    CloseRun,
+    RowEnd,
+    DivIndex,
+    DivRho,
+    Finish,
+}
+
+#[derive(LogicBlock)]
+pub struct Extractor {
+    pub clock: Signal<In, Clock>,
+    /// The front half's `frame_done`: the combined space and `max_vote` are ready.
+    pub start: Signal<In, Bit>,
+    pub max_vote: Signal<In, Bits<COUNT_BITS>>,
+    // The front half's extraction port.
+    pub ext_addr: Signal<Out, Bits<BANK_ADDR_BITS>>,
+    pub ext_slice: Signal<Out, Bits<10>>,
+    pub ext_upper: Signal<Out, Bit>,
+    pub ext_data: Signal<In, Bits<COUNT_BITS>>,
+    /// One clock when the result is ready; the front half may clear its banks.
+    pub done: Signal<Out, Bit>,
+    pub busy: Signal<Out, Bit>,
+    pub threshold: Signal<Out, Bits<COUNT_BITS>>,
+    pub found: Signal<Out, Bit>,
+    /// Averaged angle index, IDX_FRAC fraction bits.
+    pub index_q: Signal<Out, Bits<16>>,
+    /// Averaged centre distance in bins, IDX_FRAC fraction bits, two's complement.
+    pub rho_q: Signal<Out, Bits<16>>,
+    pub length: Signal<Out, Bits<BANK_ADDR_BITS>>,
+    pub rows: Signal<Out, Bits<BANK_ADDR_BITS>>,
+
+    mul: SeqMultiplier,
+    div: SeqDivider,
+    line_buffer: RAM<Bits<2>, 8>,
+    state: DFF<ExtractState>,
+    thr: DFF<Bits<COUNT_BITS>>,
+    // Pass position: virtual row v (two's complement), its bank, the cell.
+    v: DFF<Bits<16>>,
+    slice: DFF<Bits<10>>,
+    upper: DFF<Bit>,
+    cell: DFF<Bits<BANK_ADDR_BITS>>,
+    issuing: DFF<Bit>,
+    d_valid: DFF<Bit>,
+    d_cell: DFF<Bits<BANK_ADDR_BITS>>,
+    above_before: DFF<Bit>,
+    here_before: DFF<Bit>,
+    below_before: DFF<Bit>,
+    in_run: DFF<Bit>,
+    run_tip: DFF<Bits<BANK_ADDR_BITS>>,
+    // The local (row) winner.
+    loc_len: DFF<Bits<BANK_ADDR_BITS>>,
+    loc_tip: DFF<Bits<BANK_ADDR_BITS>>,
+    loc_c2: DFF<Bits<16>>,
+    loc_abs: DFF<Bits<16>>,
+    // The global object and its running averages.
+    g_len: DFF<Bits<BANK_ADDR_BITS>>,
+    g_tip: DFF<Bits<BANK_ADDR_BITS>>,
+    g_abs: DFF<Bits<16>>,
+    sum_n: DFF<Bits<32>>,
+    sum_c2: DFF<Bits<32>>,
+    count: DFF<Bits<BANK_ADDR_BITS>>,
+    prev: DFF<Bits<16>>,
+    div_negative: DFF<Bit>,
+    div_started: DFF<Bit>,
+    r_found: DFF<Bit>,
+    r_index: DFF<Bits<32>>,
+    r_rho: DFF<Bits<32>>,
+    r_done: DFF<Bit>,
+
+    // Combinational helpers.
+    here: Signal<Local, Bit>,
+    above: Signal<Local, Bit>,
+    below: Signal<Local, Bit>,
+    cand: Signal<Local, Bit>,
+    cand_tip: Signal<Local, Bits<BANK_ADDR_BITS>>,
+    cand_tail: Signal<Local, Bits<BANK_ADDR_BITS>>,
+    cand_len: Signal<Local, Bits<BANK_ADDR_BITS>>,
+    cand_c2: Signal<Local, Bits<16>>,
+    cand_abs: Signal<Local, Bits<16>>,
+    row_n: Signal<Local, Bits<16>>,
+    row_before: Signal<Local, Bits<16>>,
+    mirrored: Signal<Local, Bit>,
+    measuring: Signal<Local, Bit>,
+    div_num: Signal<Local, Bits<32>>,
+    div_den: Signal<Local, Bits<32>>,
+    signed_q: Signal<Local, Bits<32>>,
+
+    k_angles: Constant<Bits<16>>,
+    last_slice: Constant<Bits<10>>,
+    first_slice: Constant<Bits<10>>,
+    first_v: Constant<Bits<16>>,
+    first_measured_v: Constant<Bits<16>>,
+    last_cell: Constant<Bits<BANK_ADDR_BITS>>,
+    two_rho_max: Constant<Bits<16>>,
+    d_min: Constant<Bits<BANK_ADDR_BITS>>,
+    d_max: Constant<Bits<BANK_ADDR_BITS>>,
+    two_r_v: Constant<Bits<16>>,
+    ratio_q8: Constant<Bits<32>>,
+    blunt_q8: Constant<Bits<32>>,
+    floor: Constant<Bits<COUNT_BITS>>,
+    sign16: Constant<Bits<16>>,
+    sign32: Constant<Bits<32>>,
+    wrap_q: Constant<Bits<32>>,
+    /// Sign extension of a negative 16-bit value to 32 bits.
+    sext16: Constant<Bits<32>>,
+    zero16: Constant<Bits<16>>,
+    zero32: Constant<Bits<32>>,
+    frac_shift: Constant<Bits<6>>,
+    frac_shift_plus1: Constant<Bits<6>>,
+}
+
+impl Extractor {
+    pub fn new(p: &Params) -> Extractor {
+        let k = p.angles() as i64;
+        let half = p.half_angles() as u64;
+        let first = k - WRAP_ROWS as i64 - 1; // bank of virtual row −5
+        Extractor {
+            clock: Default::default(),
+            start: Default::default(),
+            max_vote: Default::default(),
+            ext_addr: Default::default(),
+            ext_slice: Default::default(),
+            ext_upper: Default::default(),
+            ext_data: Default::default(),
+            done: Default::default(),
+            busy: Default::default(),
+            threshold: Default::default(),
+            found: Default::default(),
+            index_q: Default::default(),
+            rho_q: Default::default(),
+            length: Default::default(),
+            rows: Default::default(),
+            mul: Default::default(),
+            div: Default::default(),
+            line_buffer: RAM::from((0..256).map(|_| Bits::<2>::from(0u64))),
+            state: Default::default(),
+            thr: Default::default(),
+            v: Default::default(),
+            slice: Default::default(),
+            upper: Default::default(),
+            cell: Default::default(),
+            issuing: Default::default(),
+            d_valid: Default::default(),
+            d_cell: Default::default(),
+            above_before: Default::default(),
+            here_before: Default::default(),
+            below_before: Default::default(),
+            in_run: Default::default(),
+            run_tip: Default::default(),
+            loc_len: Default::default(),
+            loc_tip: Default::default(),
+            loc_c2: Default::default(),
+            loc_abs: Default::default(),
+            g_len: Default::default(),
+            g_tip: Default::default(),
+            g_abs: Default::default(),
+            sum_n: Default::default(),
+            sum_c2: Default::default(),
+            count: Default::default(),
+            prev: Default::default(),
+            div_negative: Default::default(),
+            div_started: Default::default(),
+            r_found: Default::default(),
+            r_index: Default::default(),
+            r_rho: Default::default(),
+            r_done: Default::default(),
+            here: Default::default(),
+            above: Default::default(),
+            below: Default::default(),
+            cand: Default::default(),
+            cand_tip: Default::default(),
+            cand_tail: Default::default(),
+            cand_len: Default::default(),
+            cand_c2: Default::default(),
+            cand_abs: Default::default(),
+            row_n: Default::default(),
+            row_before: Default::default(),
+            mirrored: Default::default(),
+            measuring: Default::default(),
+            div_num: Default::default(),
+            div_den: Default::default(),
+            signed_q: Default::default(),
+            k_angles: Constant::new((k as u64).to_bits()),
+            last_slice: Constant::new((half - 1).to_bits()),
+            first_slice: Constant::new(((first as u64) % half).to_bits()),
+            first_v: Constant::new(twos(-(WRAP_ROWS as i64) - 1)),
+            first_measured_v: Constant::new(twos(-(WRAP_ROWS as i64) + 1)),
+            last_cell: Constant::new((p.rho_bins() as u64 - 1).to_bits()),
+            two_rho_max: Constant::new((2 * p.rho_max() as u64).to_bits()),
+            d_min: Constant::new((p.region.bar_diameter_min as u64).to_bits()),
+            d_max: Constant::new((p.region.bar_diameter_max as u64).to_bits()),
+            two_r_v: Constant::new((2 * p.region.valid_radius as u64).to_bits()),
+            ratio_q8: Constant::new((p.hough_ratio_q8() as u64).to_bits()),
+            blunt_q8: Constant::new((p.blunt_gain_q8() as u64).to_bits()),
+            floor: Constant::new((p.extract.hough_floor as u64).to_bits()),
+            sign16: Constant::new((1u64 << 15).to_bits()),
+            sign32: Constant::new((1u64 << 31).to_bits()),
+            wrap_q: Constant::new(((k as u64) << IDX_FRAC).to_bits()),
+            sext16: Constant::new(0xFFFF_0000u64.to_bits()),
+            zero16: Constant::new(0u64.to_bits()),
+            zero32: Constant::new(0u64.to_bits()),
+            frac_shift: Constant::new((IDX_FRAC as u64).to_bits()),
+            frac_shift_plus1: Constant::new((IDX_FRAC as u64 + 1).to_bits()),
+        }
+    }
+}
+
+impl Logic for Extractor {
+    #[hdl_gen]
+    fn update(&mut self) {
+        dff_setup!(
+            self,
+            clock,
+            state,
+            thr,
+            v,
+            slice,
+            upper,
+            cell,
+            issuing,
+            d_valid,
+            d_cell,
+            above_before,
+            here_before,
+            below_before,
+            in_run,
+            run_tip,
+            loc_len,
+            loc_tip,
+            loc_c2,
+            loc_abs,
+            g_len,
+            g_tip,
+            g_abs,
+            sum_n,
+            sum_c2,
+            count,
+            prev,
+            div_negative,
+            div_started,
+            r_found,
+            r_index,
+            r_rho,
+            r_done
+        );
+        self.mul.clock.next = self.clock.val();
+        self.div.clock.next = self.clock.val();
+        self.line_buffer.read_clock.next = self.clock.val();
+        self.line_buffer.write_clock.next = self.clock.val();
+        self.mul.start.next = false;
+        self.mul.a.next = bit_cast::<32, COUNT_BITS>(self.max_vote.val());
+        self.mul.b.next = self.ratio_q8.val();
+        self.div.start.next = false;
+        self.r_done.d.next = false;
+
+        // Virtual row v: mirrored below 0 and at K; row n = v − 1 is measured from v = −3.
+        self.mirrored.next =
+            (self.v.q.val() & self.sign16.val()).any() | (self.v.q.val() == self.k_angles.val());
+        self.measuring.next =
+            !((self.v.q.val() - self.first_measured_v.val()) & self.sign16.val()).any();
+        self.row_n.next = self.v.q.val() - 1;
+        self.row_before.next = self.v.q.val() - 2;
+
+        // Issue stage: the bank cell and the line-buffer cell of `cell`.
+        self.ext_slice.next = self.slice.q.val();
+        self.ext_upper.next = self.upper.q.val();
+        self.ext_addr.next = self.cell.q.val();
+        if self.mirrored.val() {
+            self.ext_addr.next = self.last_cell.val() - self.cell.q.val();
+        }
+        self.line_buffer.read_address.next = bit_cast::<8, BANK_ADDR_BITS>(self.cell.q.val());
+        self.d_valid.d.next = self.issuing.q.val();
+        self.d_cell.d.next = self.cell.q.val();
+
+        // Data stage: rows n+1 (bank, thresholded), n and n−1 (line buffer).
+        self.below.next = self.ext_data.val() >= self.thr.q.val();
+        self.here.next = self.line_buffer.read_data.val().get_bit(0);
+        self.above.next = self.line_buffer.read_data.val().get_bit(1);
+        self.line_buffer.write_enable.next = self.d_valid.q.val();
+        self.line_buffer.write_address.next = bit_cast::<8, BANK_ADDR_BITS>(self.d_cell.q.val());
+        // Bit 0: this row (n+1), bit 1: row n, for the next two passes.
+        self.line_buffer.write_data.next = 0.into();
+        if self.below.val() & self.here.val() {
+            self.line_buffer.write_data.next = 3.into();
+        } else if self.here.val() {
+            self.line_buffer.write_data.next = 2.into();
+        } else if self.below.val() {
+            self.line_buffer.write_data.next = 1.into();
+        }
+
+        // A candidate run: closed at a blank cell, or at the row end (CloseRun).
+        self.cand.next = false;
+        self.cand_tip.next = self.run_tip.q.val();
+        self.cand_tail.next = self.d_cell.q.val() + 1;
+        if self.state.q.val() == ExtractState::CloseRun {
+            self.cand.next = self.in_run.q.val();
+            self.cand_tail.next = 0.into();
+        }
+        if (self.state.q.val() == ExtractState::Pass) & self.d_valid.q.val() & self.measuring.val()
+        {
+            if self.in_run.q.val() {
+                if !self.here.val() {
+                    self.cand.next = true;
+                    self.in_run.d.next = false;
+                }
+            } else if self.here.val()
+                & !self.here_before.q.val()
+                & !self.above_before.q.val()
+                & !self.below_before.q.val()
+            {
+                self.in_run.d.next = true;
+                self.run_tip.d.next = self.d_cell.q.val();
+            }
+        }
+        if self.d_valid.q.val() {
+            self.above_before.d.next = self.above.val();
+            self.here_before.d.next = self.here.val();
+            self.below_before.d.next = self.below.val();
+        }
+        self.cand_len.next = self.cand_tip.val() - self.cand_tail.val() + 1;
+        self.cand_c2.next = bit_cast::<16, BANK_ADDR_BITS>(self.cand_tip.val())
+            + bit_cast::<16, BANK_ADDR_BITS>(self.cand_tail.val())
+            - self.two_rho_max.val();
+        self.cand_abs.next = self.cand_c2.val();
+        if (self.cand_c2.val() & self.sign16.val()).any() {
+            self.cand_abs.next = self.zero16.val() - self.cand_c2.val();
+        }
+        if self.cand.val()
+            & (self.cand_len.val() >= self.d_min.val())
+            & (self.cand_len.val() <= self.d_max.val())
+            & (self.cand_abs.val() <= self.two_r_v.val())
+            & ((self.loc_len.q.val() == 0)
+                | (self.cand_len.val() > self.loc_len.q.val())
+                | ((self.cand_len.val() == self.loc_len.q.val())
+                    & (self.cand_abs.val() < self.loc_abs.q.val())))
+        {
+            self.loc_len.d.next = self.cand_len.val();
+            self.loc_tip.d.next = self.cand_tip.val();
+            self.loc_c2.d.next = self.cand_c2.val();
+            self.loc_abs.d.next = self.cand_abs.val();
+        }
+
+        // Rounded signed division for the averages: floor((2·num + den) / (2·den)).
+        self.div.den.next = bit_cast::<32, BANK_ADDR_BITS>(self.count.q.val()) << 1;
+        self.div_num.next = (self.sum_n.q.val() << self.frac_shift_plus1.val())
+            + bit_cast::<32, BANK_ADDR_BITS>(self.count.q.val());
+        if self.state.q.val() == ExtractState::DivRho {
+            self.div_num.next = (self.sum_c2.q.val() << self.frac_shift.val())
+                + bit_cast::<32, BANK_ADDR_BITS>(self.count.q.val());
+        }
+        self.div_den.next = bit_cast::<32, BANK_ADDR_BITS>(self.count.q.val()) << 1;
+        self.div.num.next = self.div_num.val();
+        if (self.div_num.val() & self.sign32.val()).any() {
+            // floor(−a / d) = −ceil(a / d) = −floor((a + d − 1) / d)
+            self.div.num.next = self.div_den.val() - self.div_num.val() - 1;
+        }
+        self.signed_q.next = self.div.quotient.val();
+        if self.div_negative.q.val() {
+            self.signed_q.next = self.zero32.val() - self.div.quotient.val();
+        }
+
+        match self.state.q.val() {
+            ExtractState::Idle => {
+                if self.start.val() {
+                    self.mul.start.next = true;
+                    self.state.d.next = ExtractState::Threshold;
+                }
+            }
+            ExtractState::Threshold => {
+                if !self.mul.busy.val() {
+                    self.thr.d.next = bit_cast::<COUNT_BITS, 64>(self.mul.product.val() >> 8);
+                    if bit_cast::<COUNT_BITS, 64>(self.mul.product.val() >> 8) < self.floor.val() {
+                        self.thr.d.next = self.floor.val();
+                    }
+                    self.v.d.next = self.first_v.val();
+                    self.slice.d.next = self.first_slice.val();
+                    self.upper.d.next = true;
+                    self.cell.d.next = self.last_cell.val();
+                    self.issuing.d.next = true;
+                    self.above_before.d.next = false;
+                    self.here_before.d.next = false;
+                    self.below_before.d.next = false;
+                    self.in_run.d.next = false;
+                    self.loc_len.d.next = 0.into();
+                    self.g_len.d.next = 0.into();
+                    self.count.d.next = 0.into();
+                    self.sum_n.d.next = 0.into();
+                    self.sum_c2.d.next = 0.into();
+                    self.state.d.next = ExtractState::Pass;
+                }
+            }
+            ExtractState::Pass => {
+                if self.issuing.q.val() {
+                    self.cell.d.next = self.cell.q.val() - 1;
+                    if self.cell.q.val() == 0 {
+                        self.issuing.d.next = false;
+                    }
+                }
+                if self.d_valid.q.val() & (self.d_cell.q.val() == 0) {
+                    self.state.d.next = ExtractState::CloseRun;
+                }
+            }
+            ExtractState::CloseRun => {
+                self.in_run.d.next = false;
+                self.state.d.next = ExtractState::RowEnd;
+            }
+            ExtractState::RowEnd => {
+                if !self.mul.busy.val() {
+                    self.mul.a.next = bit_cast::<32, BANK_ADDR_BITS>(self.loc_len.q.val());
+                    self.mul.b.next = self.blunt_q8.val();
+                    if self.measuring.val() & self.loc_len.q.val().any() {
+                        if self.count.q.val().any()
+                            & (self.loc_tip.q.val() == self.g_tip.q.val())
+                            & (self.prev.q.val() == self.row_before.val())
+                            & ((bit_cast::<64, BANK_ADDR_BITS>(self.loc_len.q.val()) << 8)
+                                >= self.mul.product.val())
+                        {
+                            // Blunt tip: this row joins the average.
+                            if self.loc_len.q.val() > self.g_len.q.val() {
+                                self.g_len.d.next = self.loc_len.q.val();
+                                self.mul.start.next = true;
+                            }
+                            self.sum_n.d.next =
+                                self.sum_n.q.val() + bit_cast::<32, 16>(self.row_n.val());
+                            if (self.row_n.val() & self.sign16.val()).any() {
+                                self.sum_n.d.next = self.sum_n.q.val()
+                                    + (bit_cast::<32, 16>(self.row_n.val()) | self.sext16.val());
+                            }
+                            self.sum_c2.d.next =
+                                self.sum_c2.q.val() + bit_cast::<32, 16>(self.loc_c2.q.val());
+                            if (self.loc_c2.q.val() & self.sign16.val()).any() {
+                                self.sum_c2.d.next = self.sum_c2.q.val()
+                                    + (bit_cast::<32, 16>(self.loc_c2.q.val()) | self.sext16.val());
+                            }
+                            self.count.d.next = self.count.q.val() + 1;
+                            self.prev.d.next = self.row_n.val();
+                        } else if (self.loc_len.q.val() > self.g_len.q.val())
+                            | ((self.loc_len.q.val() == self.g_len.q.val())
+                                & (self.loc_abs.q.val() < self.g_abs.q.val()))
+                        {
+                            // A new global object.
+                            self.g_len.d.next = self.loc_len.q.val();
+                            self.g_tip.d.next = self.loc_tip.q.val();
+                            self.g_abs.d.next = self.loc_abs.q.val();
+                            self.mul.start.next = true;
+                            self.sum_n.d.next = bit_cast::<32, 16>(self.row_n.val());
+                            if (self.row_n.val() & self.sign16.val()).any() {
+                                self.sum_n.d.next =
+                                    bit_cast::<32, 16>(self.row_n.val()) | self.sext16.val();
+                            }
+                            self.sum_c2.d.next = bit_cast::<32, 16>(self.loc_c2.q.val());
+                            if (self.loc_c2.q.val() & self.sign16.val()).any() {
+                                self.sum_c2.d.next =
+                                    bit_cast::<32, 16>(self.loc_c2.q.val()) | self.sext16.val();
+                            }
+                            self.count.d.next = 1.into();
+                            self.prev.d.next = self.row_n.val();
+                        }
+                    }
+                    self.loc_len.d.next = 0.into();
+                    // The next pass.
+                    self.above_before.d.next = false;
+                    self.here_before.d.next = false;
+                    self.below_before.d.next = false;
+                    self.v.d.next = self.v.q.val() + 1;
+                    self.slice.d.next = self.slice.q.val() + 1;
+                    if self.slice.q.val() == self.last_slice.val() {
+                        self.slice.d.next = 0.into();
+                        self.upper.d.next = !self.upper.q.val();
+                    }
+                    self.cell.d.next = self.last_cell.val();
+                    self.issuing.d.next = true;
+                    self.state.d.next = ExtractState::Pass;
+                    if self.v.q.val() == self.k_angles.val() {
+                        self.issuing.d.next = false;
+                        self.state.d.next = ExtractState::DivIndex;
+                        self.div_started.d.next = false;
+                    }
+                }
+            }
+            ExtractState::DivIndex => {
+                if !self.count.q.val().any() {
+                    self.r_found.d.next = false;
+                    self.state.d.next = ExtractState::Finish;
+                } else if !self.div_started.q.val() {
+                    self.div.start.next = true;
+                    self.div_started.d.next = true;
+                    self.div_negative.d.next = (self.div_num.val() & self.sign32.val()).any();
+                } else if !self.div.busy.val() {
+                    self.r_index.d.next = self.signed_q.val();
+                    self.div_started.d.next = false;
+                    self.state.d.next = ExtractState::DivRho;
+                }
+            }
+            ExtractState::DivRho => {
+                if !self.div_started.q.val() {
+                    self.div.start.next = true;
+                    self.div_started.d.next = true;
+                    self.div_negative.d.next = (self.div_num.val() & self.sign32.val()).any();
+                } else if !self.div.busy.val() {
+                    self.r_rho.d.next = self.signed_q.val();
+                    self.r_found.d.next = true;
+                    if (self.r_index.q.val() & self.sign32.val()).any() {
+                        // Index below 0: the same line at index + K with ρ negated.
+                        self.r_index.d.next = self.r_index.q.val() + self.wrap_q.val();
+                        self.r_rho.d.next = self.zero32.val() - self.signed_q.val();
+                    }
+                    self.state.d.next = ExtractState::Finish;
+                }
+            }
+            ExtractState::Finish => {
+                self.r_done.d.next = true;
+                self.state.d.next = ExtractState::Idle;
+            }
+            _ => {
+                self.state.d.next = ExtractState::Idle;
+            }
+        }
+
+        self.done.next = self.r_done.q.val();
+        self.busy.next = self.state.q.val() != ExtractState::Idle;
+        self.threshold.next = self.thr.q.val();
+        self.found.next = self.r_found.q.val();
+        self.index_q.next = bit_cast::<16, 32>(self.r_index.q.val());
+        self.rho_q.next = bit_cast::<16, 32>(self.r_rho.q.val());
+        self.length.next = self.g_len.q.val();
+        self.rows.next = self.count.q.val();
+    }
+}

@@ -1,0 +1,63 @@
+//! The extraction FSM in rust-hdl simulation, fed from a combined Hough space
+//! the way the front half's extraction port serves it (one clock of read latency).
+
+use super::tick;
+use crate::model::extract::Extraction;
+use crate::model::hough::HoughSpace;
+use perch_hdl::extract::Extractor;
+use perch_hdl::Params;
+use rust_hdl::prelude::*;
+
+/// What the hardware extracted, and how long it took.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct HwExtraction {
+    pub extraction: Extraction,
+    pub threshold: u32,
+    pub cycles: u64,
+}
+
+/// Signed value of a 16-bit two's complement output.
+fn signed16(v: u64) -> i32 {
+    (v as u16) as i16 as i32
+}
+
+pub fn run_extractor(params: &Params, combined: &HoughSpace<u32>, max_vote: u32) -> HwExtraction {
+    let mut uut = Extractor::new(params);
+    uut.connect_all();
+    let half = params.half_angles();
+    uut.max_vote.next = (max_vote as u64).to_bits();
+    uut.start.next = true;
+    tick(&mut uut, |u| &mut u.clock);
+    uut.start.next = false;
+    let mut cycles = 1;
+    while !uut.done.val() {
+        assert!(cycles < 10_000_000, "extraction never finished");
+        let bank = uut.ext_slice.val().index() + if uut.ext_upper.val() { half } else { 0 };
+        let addr = uut.ext_addr.val().index();
+        tick(&mut uut, |u| &mut u.clock);
+        cycles += 1;
+        let value = if bank < combined.angles && addr < combined.bins {
+            combined.get(bank, addr)
+        } else {
+            0
+        };
+        uut.ext_data.next = (value as u64).to_bits();
+        assert!(simulate(&mut uut, 1000), "logic did not settle");
+    }
+    let extraction = if uut.found.val() {
+        Extraction {
+            found: true,
+            index_q: uut.index_q.val().index() as u32,
+            rho_q: signed16(uut.rho_q.val().index() as u64),
+            length: uut.length.val().index() as u32,
+            rows: uut.rows.val().index() as u32,
+        }
+    } else {
+        Extraction::default()
+    };
+    HwExtraction {
+        extraction,
+        threshold: uut.threshold.val().index() as u32,
+        cycles,
+    }
+}

@@ -1,0 +1,111 @@
+//! The extraction FSM against the model's Algorithm 1, on model-made spaces.
+
+use perch_hdl::Params;
+use perch_sim::harness::extract::run_extractor;
+use perch_sim::model::add_suppress::{add_suppress, Combined};
+use perch_sim::model::binarize::classify;
+use perch_sim::model::extract::extract;
+use perch_sim::model::hough::{vote, HoughSpace};
+use perch_sim::model::hough_threshold::hough_threshold;
+use perch_sim::scene::{synthesize, SceneKind};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn small() -> Params {
+    let mut p = Params::default();
+    p.frame.width = 160;
+    p.frame.height = 120;
+    p.region.valid_radius = 24;
+    p.region.bar_diameter_min = 3;
+    p.region.bar_diameter_max = 16;
+    p.hough.shift = 5;
+    p.validate().unwrap();
+    p
+}
+
+fn check(p: &Params, combined: &Combined, what: &str) {
+    let thr = hough_threshold(p, combined.max_vote);
+    let want = extract(p, combined, thr);
+    let got = run_extractor(p, &combined.space, combined.max_vote);
+    assert_eq!(got.threshold, thr, "{what}: threshold");
+    assert_eq!(got.extraction, want, "{what}");
+}
+
+#[test]
+fn extraction_equals_the_model_on_scene_spaces() {
+    let p = small();
+    for kind in [
+        SceneKind::Clean,
+        SceneKind::TwoBars,
+        SceneKind::NearVertical,
+        SceneKind::Cables,
+        SceneKind::Specular,
+    ] {
+        for seed in 0..3 {
+            let scene = synthesize(&p, kind, seed);
+            let combined = add_suppress(&p, &vote(&p, &classify(&p, &scene.frame)));
+            check(&p, &combined, &format!("{kind:?} seed {seed}"));
+        }
+    }
+}
+
+#[test]
+fn extraction_equals_the_model_on_random_blobs_and_edge_cases() {
+    let p = small();
+    let (k, bins) = (p.angles(), p.rho_bins());
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let mut cases: Vec<(String, HoughSpace<u32>)> = vec![("empty".into(), HoughSpace::zeros(&p))];
+    // Random diamond/hexagon blobs, some across the angle wrap, some blunt.
+    for case in 0..40 {
+        let mut s = HoughSpace::<u32>::zeros(&p);
+        for _ in 0..rng.gen_range(1..4) {
+            let (n0, b0) = (rng.gen_range(0..k) as i64, rng.gen_range(0..bins) as i64);
+            let (half_h, half_w, flat): (i64, i64, i64) = (
+                rng.gen_range(0..4),
+                rng.gen_range(1..10),
+                rng.gen_range(0..3),
+            );
+            let vote = rng.gen_range(150..400);
+            for dn in -half_h - flat..=half_h + flat {
+                let w = half_w - (dn.abs() - flat).max(0) * 2;
+                for db in -w..=w {
+                    let (n, b) = (n0 + dn, b0 + db);
+                    // Wrap the angle axis: row n + K is row n with ρ mirrored.
+                    let (n, b) = if n < 0 {
+                        (n + k as i64, bins as i64 - 1 - b)
+                    } else if n >= k as i64 {
+                        (n - k as i64, bins as i64 - 1 - b)
+                    } else {
+                        (n, b)
+                    };
+                    if (0..bins as i64).contains(&b) {
+                        s.cells[n as usize * bins + b as usize] = vote + rng.gen_range(0..20);
+                    }
+                }
+            }
+        }
+        cases.push((format!("random {case}"), s));
+    }
+    // Two equal objects: the one nearer the centre wins.
+    let mut s = HoughSpace::<u32>::zeros(&p);
+    let c = p.rho_max() as usize;
+    for (n, lo, hi) in [(10, c + 9, c + 17), (40, c - 6, c + 2)] {
+        for b in lo..=hi {
+            s.cells[n * bins + b] = 300;
+        }
+    }
+    cases.push(("two equal".into(), s));
+    for (what, space) in cases {
+        let max_vote = space
+            .cells
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| {
+                ((i % bins) as i32 - p.rho_max()).abs() <= p.region.valid_radius as i32
+            })
+            .map(|(_, &v)| v)
+            .max()
+            .unwrap_or(0);
+        check(&p, &Combined { space, max_vote }, &what);
+    }
+}
