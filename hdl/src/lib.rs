@@ -10,6 +10,7 @@ pub mod front_half;
 pub mod hough_bank;
 pub mod params;
 pub mod pipeline_slice;
+pub mod yaw_control;
 
 pub use params::{
     ConfigError, Params, YuvOrder, BANK_ADDR_BITS, COORD_BITS, COUNT_BITS, DEG_FRAC, FIHT2_BITS,

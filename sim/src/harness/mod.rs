@@ -5,6 +5,7 @@
 pub mod camera;
 pub mod extract;
 pub mod front_half;
+pub mod yaw;
 
 use rust_hdl::prelude::*;
 
