@@ -10,6 +10,7 @@ pub mod front_half;
 pub mod hough_bank;
 pub mod params;
 pub mod pipeline_slice;
+pub mod rc_pwm;
 pub mod yaw_control;
 
 pub use params::{

@@ -124,6 +124,18 @@ pub struct PwmParams {
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
+pub struct RcParams {
+    /// A receiver pulse is well formed when its width is within these bounds (µs).
+    pub valid_min_us: u32,
+    pub valid_max_us: u32,
+    /// With no well-formed pulse for this long a channel is lost (ms).
+    pub timeout_ms: u32,
+    /// Automatic yaw while the trigger channel's pulse is at least this wide (µs).
+    pub trigger_on_us: u32,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct ClockParams {
     /// System clock of the pipeline, Hz (a whole number of MHz).
     pub system_hz: u32,
@@ -139,6 +151,7 @@ pub struct Params {
     pub extract: ExtractParams,
     pub filter: FilterParams,
     pub pwm: PwmParams,
+    pub rc: RcParams,
     pub clock: ClockParams,
 }
 
@@ -201,6 +214,16 @@ impl Default for PwmParams {
             stable_us: 1500,
             max_speed_gain: 0.45,
             reverse: false,
+        }
+    }
+}
+impl Default for RcParams {
+    fn default() -> Self {
+        RcParams {
+            valid_min_us: 800,
+            valid_max_us: 2200,
+            timeout_ms: 60,
+            trigger_on_us: 1500,
         }
     }
 }

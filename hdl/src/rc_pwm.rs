@@ -1,0 +1,219 @@
+//! The flight-controller side: the yaw PWM output, the radio receiver's
+//! manual-yaw and trigger inputs, and the choice between them.
+//!
+//! - `MicroTick`: one clock in every `system_hz / 1 MHz`, so pulse widths are
+//!   counted in whole µs.
+//! - `PwmOut`: a `period_us` frame; the width is latched at the frame start so
+//!   a change mid-pulse never makes a runt pulse.
+//! - `PulseCapture`: the receiver pin through a two-flop synchronizer (a single
+//!   asynchronous bit), its high time in µs. A pulse within
+//!   `valid_min_us..=valid_max_us` refreshes the channel; a malformed pulse
+//!   makes it invalid at once; no good pulse for `timeout_ms` makes it invalid.
+//! - `YawSelect`: automatic yaw while the trigger is valid and at least
+//!   `trigger_on_us`; else the manual width passes through; with no valid
+//!   manual signal, T_stable (no rotation).
+
+use crate::params::Params;
+use rust_hdl::prelude::*;
+
+#[derive(LogicBlock)]
+pub struct MicroTick {
+    pub clock: Signal<In, Clock>,
+    pub tick: Signal<Out, Bit>,
+    count: DFF<Bits<10>>,
+    last: Constant<Bits<10>>,
+}
+
+impl MicroTick {
+    pub fn new(p: &Params) -> MicroTick {
+        let per_us = (p.clock.system_hz / 1_000_000) as u64;
+        MicroTick {
+            clock: Default::default(),
+            tick: Default::default(),
+            count: Default::default(),
+            last: Constant::new((per_us - 1).to_bits()),
+        }
+    }
+}
+
+impl Logic for MicroTick {
+    #[hdl_gen]
+    fn update(&mut self) {
+        dff_setup!(self, clock, count);
+        self.tick.next = self.count.q.val() == self.last.val();
+        self.count.d.next = self.count.q.val() + 1;
+        if self.count.q.val() == self.last.val() {
+            self.count.d.next = 0.into();
+        }
+    }
+}
+
+#[derive(LogicBlock)]
+pub struct PwmOut {
+    pub clock: Signal<In, Clock>,
+    pub us_tick: Signal<In, Bit>,
+    pub width_us: Signal<In, Bits<16>>,
+    pub pwm: Signal<Out, Bit>,
+    /// One clock at the start of each PWM frame.
+    pub frame_start: Signal<Out, Bit>,
+    us: DFF<Bits<17>>,
+    latched: DFF<Bits<17>>,
+    last: Constant<Bits<17>>,
+}
+
+impl PwmOut {
+    pub fn new(p: &Params) -> PwmOut {
+        PwmOut {
+            clock: Default::default(),
+            us_tick: Default::default(),
+            width_us: Default::default(),
+            pwm: Default::default(),
+            frame_start: Default::default(),
+            us: Default::default(),
+            latched: Default::default(),
+            last: Constant::new(((p.pwm.period_us - 1) as u64).to_bits()),
+        }
+    }
+}
+
+impl Logic for PwmOut {
+    #[hdl_gen]
+    fn update(&mut self) {
+        dff_setup!(self, clock, us, latched);
+        self.frame_start.next = false;
+        if self.us_tick.val() {
+            self.us.d.next = self.us.q.val() + 1;
+            if self.us.q.val() == self.last.val() {
+                self.us.d.next = 0.into();
+                self.latched.d.next = bit_cast::<17, 16>(self.width_us.val());
+                self.frame_start.next = true;
+            }
+        }
+        self.pwm.next = self.us.q.val() < self.latched.q.val();
+    }
+}
+
+#[derive(LogicBlock)]
+pub struct PulseCapture {
+    pub clock: Signal<In, Clock>,
+    pub us_tick: Signal<In, Bit>,
+    /// The receiver pin (asynchronous).
+    pub pin: Signal<In, Bit>,
+    pub width_us: Signal<Out, Bits<16>>,
+    pub valid: Signal<Out, Bit>,
+    sync1: DFF<Bit>,
+    sync2: DFF<Bit>,
+    level: DFF<Bit>,
+    high_us: DFF<Bits<16>>,
+    age_us: DFF<Bits<24>>,
+    width: DFF<Bits<16>>,
+    good: DFF<Bit>,
+    min_us: Constant<Bits<16>>,
+    max_us: Constant<Bits<16>>,
+    timeout_us: Constant<Bits<24>>,
+    saturate: Constant<Bits<16>>,
+}
+
+impl PulseCapture {
+    pub fn new(p: &Params) -> PulseCapture {
+        PulseCapture {
+            clock: Default::default(),
+            us_tick: Default::default(),
+            pin: Default::default(),
+            width_us: Default::default(),
+            valid: Default::default(),
+            sync1: Default::default(),
+            sync2: Default::default(),
+            level: Default::default(),
+            high_us: Default::default(),
+            age_us: Default::default(),
+            width: Default::default(),
+            good: Default::default(),
+            min_us: Constant::new((p.rc.valid_min_us as u64).to_bits()),
+            max_us: Constant::new((p.rc.valid_max_us as u64).to_bits()),
+            timeout_us: Constant::new(((p.rc.timeout_ms * 1000) as u64).to_bits()),
+            saturate: Constant::new(0xFFFFu64.to_bits()),
+        }
+    }
+}
+
+impl Logic for PulseCapture {
+    #[hdl_gen]
+    fn update(&mut self) {
+        dff_setup!(self, clock, sync1, sync2, level, high_us, age_us, width, good);
+        self.sync1.d.next = self.pin.val();
+        self.sync2.d.next = self.sync1.q.val();
+        self.level.d.next = self.sync2.q.val();
+        if self.us_tick.val() {
+            if self.sync2.q.val() & (self.high_us.q.val() != self.saturate.val()) {
+                self.high_us.d.next = self.high_us.q.val() + 1;
+            }
+            if self.age_us.q.val() < self.timeout_us.val() {
+                self.age_us.d.next = self.age_us.q.val() + 1;
+            } else {
+                self.good.d.next = false;
+            }
+        }
+        if self.sync2.q.val() & !self.level.q.val() {
+            // Rising edge: start counting.
+            self.high_us.d.next = 0.into();
+        }
+        if !self.sync2.q.val() & self.level.q.val() {
+            // Falling edge: judge the pulse.
+            if (self.high_us.q.val() >= self.min_us.val())
+                & (self.high_us.q.val() <= self.max_us.val())
+            {
+                self.width.d.next = self.high_us.q.val();
+                self.good.d.next = true;
+                self.age_us.d.next = 0.into();
+            } else {
+                self.good.d.next = false;
+            }
+        }
+        self.width_us.next = self.width.q.val();
+        self.valid.next = self.good.q.val();
+    }
+}
+
+#[derive(LogicBlock)]
+pub struct YawSelect {
+    pub auto_width: Signal<In, Bits<16>>,
+    pub manual_width: Signal<In, Bits<16>>,
+    pub manual_valid: Signal<In, Bit>,
+    pub trigger_width: Signal<In, Bits<16>>,
+    pub trigger_valid: Signal<In, Bit>,
+    pub width_us: Signal<Out, Bits<16>>,
+    pub auto_mode: Signal<Out, Bit>,
+    stable: Constant<Bits<16>>,
+    trigger_on: Constant<Bits<16>>,
+}
+
+impl YawSelect {
+    pub fn new(p: &Params) -> YawSelect {
+        YawSelect {
+            auto_width: Default::default(),
+            manual_width: Default::default(),
+            manual_valid: Default::default(),
+            trigger_width: Default::default(),
+            trigger_valid: Default::default(),
+            width_us: Default::default(),
+            auto_mode: Default::default(),
+            stable: Constant::new((p.pwm.stable_us as u64).to_bits()),
+            trigger_on: Constant::new((p.rc.trigger_on_us as u64).to_bits()),
+        }
+    }
+}
+
+impl Logic for YawSelect {
+    #[hdl_gen]
+    fn update(&mut self) {
+        self.auto_mode.next =
+            self.trigger_valid.val() & (self.trigger_width.val() >= self.trigger_on.val());
+        self.width_us.next = self.stable.val();
+        if self.auto_mode.val() {
+            self.width_us.next = self.auto_width.val();
+        } else if self.manual_valid.val() {
+            self.width_us.next = self.manual_width.val();
+        }
+    }
+}
