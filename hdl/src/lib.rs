@@ -11,6 +11,7 @@ pub mod hough_bank;
 pub mod params;
 pub mod pipeline_slice;
 pub mod rc_pwm;
+pub mod top;
 pub mod yaw_control;
 
 pub use params::{

@@ -19,16 +19,19 @@ fn small() -> Params {
     p.region.bar_diameter_min = 3;
     p.region.bar_diameter_max = 16;
     p.hough.shift = 5;
+    p.extract.hough_floor = 40; // scaled to the 160x120 frame
     p.validate().unwrap();
     p
 }
 
-fn check(p: &Params, combined: &Combined, what: &str) {
+/// Returns whether an object was found (so tests can show they cover both).
+fn check(p: &Params, combined: &Combined, what: &str) -> bool {
     let thr = hough_threshold(p, combined.max_vote);
     let want = extract(p, combined, thr);
     let got = run_extractor(p, &combined.space, combined.max_vote);
     assert_eq!(got.threshold, thr, "{what}: threshold");
     assert_eq!(got.extraction, want, "{what}");
+    want.found
 }
 
 #[test]
@@ -54,6 +57,7 @@ fn extraction_equals_the_model_on_random_blobs_and_edge_cases() {
     let p = small();
     let (k, bins) = (p.angles(), p.rho_bins());
     let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let mut found = 0;
     let mut cases: Vec<(String, HoughSpace<u32>)> = vec![("empty".into(), HoughSpace::zeros(&p))];
     // Random diamond/hexagon blobs, some across the angle wrap, some blunt.
     for case in 0..40 {
@@ -106,6 +110,7 @@ fn extraction_equals_the_model_on_random_blobs_and_edge_cases() {
             .map(|(_, &v)| v)
             .max()
             .unwrap_or(0);
-        check(&p, &Combined { space, max_vote }, &what);
+        found += check(&p, &Combined { space, max_vote }, &what) as usize;
     }
+    assert!(found >= 20, "only {found} random cases had an object");
 }

@@ -3,6 +3,7 @@
 //! They never call the model: the comparison is the test's business.
 
 pub mod camera;
+pub mod chip;
 pub mod extract;
 pub mod front_half;
 pub mod yaw;

@@ -1,0 +1,171 @@
+//! `perch_top`: the whole chip.
+//!
+//! camera (PCLK domain) → capture → async FIFO → front half (system clock) →
+//! extraction → yaw control → yaw select (with the receiver's manual yaw and
+//! trigger) → PWM to the flight controller; status on LEDs.
+//!
+//! Frame handling: tokens are taken from the capture FIFO only while the front
+//! half is in its vote phase. A capture `END_BAD` (bad line, wrong line count,
+//! lost token) aborts the frame in progress: the front half clears its banks,
+//! the extraction is skipped and the yaw command is left as it was; the error
+//! LED lights until a frame ends well (`END_OK`). A frame found to have extra
+//! lines only after its last pixel has already been processed: its result
+//! stands, and the LED reports it.
+
+use crate::camera_capture::{CameraCapture, KIND_END_BAD, KIND_END_OK, KIND_PIXEL};
+use crate::extract::Extractor;
+use crate::front_half::FrontHalf;
+use crate::params::Params;
+use crate::rc_pwm::{MicroTick, PulseCapture, PwmOut, YawSelect};
+use crate::yaw_control::YawControl;
+use rust_hdl::prelude::*;
+
+#[derive(LogicBlock)]
+pub struct PerchTop {
+    /// The board's system clock.
+    pub clock: Signal<In, Clock>,
+    /// Reset button, active low, asynchronous; synchronized inside.
+    pub reset_n: Signal<In, Bit>,
+    pub cam_pclk: Signal<In, Clock>,
+    pub cam_href: Signal<In, Bit>,
+    pub cam_vsync: Signal<In, Bit>,
+    pub cam_data: Signal<In, Bits<10>>,
+    pub rc_yaw: Signal<In, Bit>,
+    pub rc_trigger: Signal<In, Bit>,
+    pub pwm_yaw: Signal<Out, Bit>,
+    pub led_auto: Signal<Out, Bit>,
+    pub led_found: Signal<Out, Bit>,
+    pub led_error: Signal<Out, Bit>,
+
+    pub capture: CameraCapture,
+    pub front: FrontHalf,
+    pub extractor: Extractor,
+    pub yaw: YawControl,
+    pub us_tick: MicroTick,
+    pub pwm: PwmOut,
+    pub rc_manual: PulseCapture,
+    pub rc_trig: PulseCapture,
+    pub select: YawSelect,
+
+    reset_sync1: DFF<Bit>,
+    reset_sync2: DFF<Bit>,
+    found_led: DFF<Bit>,
+    error_led: DFF<Bit>,
+    take: Signal<Local, Bit>,
+    kind_pixel: Constant<Bits<2>>,
+    kind_end_bad: Constant<Bits<2>>,
+    kind_end_ok: Constant<Bits<2>>,
+}
+
+impl PerchTop {
+    pub fn new(p: &Params) -> PerchTop {
+        PerchTop {
+            clock: Default::default(),
+            reset_n: Default::default(),
+            cam_pclk: Default::default(),
+            cam_href: Default::default(),
+            cam_vsync: Default::default(),
+            cam_data: Default::default(),
+            rc_yaw: Default::default(),
+            rc_trigger: Default::default(),
+            pwm_yaw: Default::default(),
+            led_auto: Default::default(),
+            led_found: Default::default(),
+            led_error: Default::default(),
+            capture: CameraCapture::new(p),
+            front: FrontHalf::new(p),
+            extractor: Extractor::new(p),
+            yaw: YawControl::new(p),
+            us_tick: MicroTick::new(p),
+            pwm: PwmOut::new(p),
+            rc_manual: PulseCapture::new(p),
+            rc_trig: PulseCapture::new(p),
+            select: YawSelect::new(p),
+            reset_sync1: Default::default(),
+            reset_sync2: Default::default(),
+            found_led: Default::default(),
+            error_led: Default::default(),
+            take: Default::default(),
+            kind_pixel: Constant::new(KIND_PIXEL.to_bits()),
+            kind_end_bad: Constant::new(KIND_END_BAD.to_bits()),
+            kind_end_ok: Constant::new(KIND_END_OK.to_bits()),
+        }
+    }
+}
+
+impl Logic for PerchTop {
+    #[hdl_gen]
+    fn update(&mut self) {
+        dff_setup!(self, clock, reset_sync1, reset_sync2, found_led, error_led);
+        // Reset synchronizer: the button through two flops into the system clock domain.
+        self.reset_sync1.d.next = !self.reset_n.val();
+        self.reset_sync2.d.next = self.reset_sync1.q.val();
+
+        self.capture.pclk.next = self.cam_pclk.val();
+        self.capture.href.next = self.cam_href.val();
+        self.capture.vsync.next = self.cam_vsync.val();
+        self.capture.data.next = self.cam_data.val();
+        self.capture.clock.next = self.clock.val();
+
+        // Tokens into the front half while it votes.
+        self.take.next = self.capture.valid.val() & !self.front.busy.val();
+        self.capture.take.next = self.take.val();
+        self.front.clock.next = self.clock.val();
+        self.front.reset.next = self.reset_sync2.q.val();
+        self.front.pix_valid.next =
+            self.take.val() & (self.capture.kind.val() == self.kind_pixel.val());
+        self.front.pix_sof.next = self.capture.sof.val();
+        self.front.pix_sol.next = self.capture.sol.val();
+        self.front.pix_eof.next = self.capture.eof.val();
+        self.front.pix_y.next = self.capture.y.val();
+        self.front.abort.next =
+            self.take.val() & (self.capture.kind.val() == self.kind_end_bad.val());
+        if self.take.val() & (self.capture.kind.val() == self.kind_end_bad.val()) {
+            self.error_led.d.next = true;
+        }
+        if self.take.val() & (self.capture.kind.val() == self.kind_end_ok.val()) {
+            self.error_led.d.next = false;
+        }
+
+        // Extraction in the hold phase; an aborted frame is released unread.
+        self.extractor.clock.next = self.clock.val();
+        self.extractor.start.next = self.front.frame_done.val() & !self.front.frame_error.val();
+        self.extractor.max_vote.next = self.front.max_vote.val();
+        self.extractor.ext_data.next = self.front.ext_data.val();
+        self.front.ext_addr.next = self.extractor.ext_addr.val();
+        self.front.ext_slice.next = self.extractor.ext_slice.val();
+        self.front.ext_upper.next = self.extractor.ext_upper.val();
+        self.front.release.next = self.extractor.done.val()
+            | (self.front.frame_done.val() & self.front.frame_error.val());
+
+        self.yaw.clock.next = self.clock.val();
+        self.yaw.update.next = self.extractor.done.val();
+        self.yaw.found.next = self.extractor.found.val();
+        self.yaw.index_q.next = self.extractor.index_q.val();
+        if self.extractor.done.val() {
+            self.found_led.d.next = self.extractor.found.val();
+        }
+
+        // The receiver and the flight controller.
+        self.us_tick.clock.next = self.clock.val();
+        self.rc_manual.clock.next = self.clock.val();
+        self.rc_manual.us_tick.next = self.us_tick.tick.val();
+        self.rc_manual.pin.next = self.rc_yaw.val();
+        self.rc_trig.clock.next = self.clock.val();
+        self.rc_trig.us_tick.next = self.us_tick.tick.val();
+        self.rc_trig.pin.next = self.rc_trigger.val();
+        self.select.auto_width.next = self.yaw.pulse_us.val();
+        self.select.manual_width.next = self.rc_manual.width_us.val();
+        self.select.manual_valid.next = self.rc_manual.valid.val();
+        self.select.trigger_width.next = self.rc_trig.width_us.val();
+        self.select.trigger_valid.next = self.rc_trig.valid.val();
+        self.pwm.clock.next = self.clock.val();
+        self.pwm.us_tick.next = self.us_tick.tick.val();
+        self.pwm.width_us.next = self.select.width_us.val();
+
+        self.pwm_yaw.next = self.pwm.pwm.val();
+        self.led_auto.next = self.select.auto_mode.val();
+        self.led_found.next = self.found_led.q.val();
+        self.led_error.next = self.error_led.q.val();
+    }
+}

@@ -1,0 +1,128 @@
+//! The whole chip (`PerchTop`) in rust-hdl simulation: a camera on PCLK, the
+//! system clock, receiver pulses on the RC pins, the PWM pin measured.
+
+use super::camera::{dvp_stream, DvpCycle, DvpTiming};
+use crate::frame::Frame;
+use crate::model::extract::Extraction;
+use perch_hdl::top::PerchTop;
+use perch_hdl::Params;
+use rust_hdl::prelude::*;
+
+/// What happened on the chip, in order.
+#[derive(Debug, Clone, Default)]
+pub struct ChipRun {
+    /// Every extraction result, with the system-clock cycle it was done.
+    pub extractions: Vec<(u64, Extraction)>,
+    /// Every yaw-control update: (cycle, commanded pulse width µs).
+    pub yaw_updates: Vec<(u64, u32)>,
+    /// Every PWM pulse on the output pin: (cycle of its rising edge, width µs).
+    pub pwm_pulses: Vec<(u64, u32)>,
+    pub cycles: u64,
+}
+
+/// Receiver pulses: `width_us` high every `period_us` (0 = no signal).
+#[derive(Debug, Clone, Copy)]
+pub struct RcPulses {
+    pub width_us: u32,
+    pub period_us: u32,
+}
+
+pub struct ChipStimulus {
+    pub pclk_ns: u64,
+    pub timing: DvpTiming,
+    pub trigger: RcPulses,
+    pub manual: RcPulses,
+    /// Run on this long after the last camera cycle (µs).
+    pub tail_us: u64,
+}
+
+fn signed16(v: u64) -> i32 {
+    (v as u16) as i16 as i32
+}
+
+/// Drive the chip with `frames` (as YUYV 4:2:2 lines) and record its outputs.
+pub fn run_chip(params: &Params, frames: &[Frame], stim: &ChipStimulus) -> ChipRun {
+    let order = params.frame.yuv_order;
+    let lines: Vec<Vec<Vec<u16>>> = frames
+        .iter()
+        .map(|f| {
+            let words = f.to_yuv422(order);
+            words.chunks(2 * f.width).map(|l| l.to_vec()).collect()
+        })
+        .collect();
+    let stream: Vec<DvpCycle> = dvp_stream(&lines, &stim.timing);
+
+    let mut uut = PerchTop::new(params);
+    uut.connect_all();
+    let sys_ns = 1_000_000_000 / params.clock.system_hz as u64;
+    let per_us = params.clock.system_hz as u64 / 1_000_000;
+    let mut run = ChipRun::default();
+    let (mut t_pclk, mut t_sys) = (0u64, 0u64);
+    let (mut pclk, mut sys) = (false, false);
+    let mut next = 0usize;
+    let end_ns = stream.len() as u64 * stim.pclk_ns + stim.tail_us * 1000;
+    let (mut cycle, mut pwm_high, mut pwm_start) = (0u64, 0u64, None::<u64>);
+    uut.reset_n.next = true;
+    // High for width_us, starting 100 µs into every period.
+    let rc_level = |p: RcPulses, t_ns: u64| {
+        let phase = (t_ns / 1000) % p.period_us.max(1) as u64;
+        p.period_us > 0 && phase >= 100 && phase - 100 < p.width_us as u64
+    };
+    while t_pclk.min(t_sys) < end_ns {
+        let mut rose = false;
+        if t_pclk <= t_sys {
+            pclk = !pclk;
+            if !pclk {
+                let c = stream.get(next).copied().unwrap_or_default();
+                next += 1;
+                uut.cam_vsync.next = c.vsync;
+                uut.cam_href.next = c.href;
+                uut.cam_data.next = (c.data as u64).to_bits();
+            }
+            uut.cam_pclk.next = Clock::from(pclk);
+            t_pclk += stim.pclk_ns / 2;
+        } else {
+            sys = !sys;
+            rose = sys;
+            if !sys {
+                uut.rc_trigger.next = rc_level(stim.trigger, t_sys);
+                uut.rc_yaw.next = rc_level(stim.manual, t_sys);
+            }
+            uut.clock.next = Clock::from(sys);
+            t_sys += sys_ns / 2;
+        }
+        assert!(simulate(&mut uut, 2000), "logic did not settle");
+        // Observe right after each system rising edge.
+        if rose {
+            cycle += 1;
+            if uut.extractor.done.val() {
+                let e = &uut.extractor;
+                let x = if e.found.val() {
+                    Extraction {
+                        found: true,
+                        index_q: e.index_q.val().index() as u32,
+                        rho_q: signed16(e.rho_q.val().index() as u64),
+                        length: e.length.val().index() as u32,
+                        rows: e.rows.val().index() as u32,
+                    }
+                } else {
+                    Extraction::default()
+                };
+                run.extractions.push((cycle, x));
+            }
+            if uut.yaw.done.val() {
+                run.yaw_updates
+                    .push((cycle, uut.yaw.pulse_us.val().index() as u32));
+            }
+            if uut.pwm_yaw.val() {
+                pwm_start.get_or_insert(cycle);
+                pwm_high += 1;
+            } else if let Some(start) = pwm_start.take() {
+                run.pwm_pulses.push((start, (pwm_high / per_us) as u32));
+                pwm_high = 0;
+            }
+        }
+    }
+    run.cycles = cycle;
+    run
+}

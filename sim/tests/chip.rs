@@ -1,0 +1,96 @@
+//! The whole chip in rust-hdl simulation against the golden model, frame
+//! after frame: extraction results, and PWM pulse widths measured on the pin.
+
+use perch_hdl::Params;
+use perch_sim::harness::camera::DvpTiming;
+use perch_sim::harness::chip::{run_chip, ChipStimulus, RcPulses};
+use perch_sim::model::{Detector, Mode};
+use perch_sim::scene::{synthesize, SceneKind};
+
+/// 64x48, K = 52, a 2 MHz system clock and a 2.5 ms PWM frame keep the run short;
+/// the Hough floor scaled to the frame (a 64-pixel chord cannot reach 160 votes).
+fn small() -> Params {
+    let mut p = Params::default();
+    p.frame.width = 64;
+    p.frame.height = 48;
+    p.region.valid_radius = 10;
+    p.region.bar_diameter_min = 3;
+    p.region.bar_diameter_max = 16;
+    p.hough.shift = 4;
+    p.extract.hough_floor = 16;
+    p.clock.system_hz = 2_000_000;
+    p.pwm.period_us = 2500;
+    p.validate().unwrap();
+    p
+}
+
+#[test]
+fn chip_pwm_follows_the_model_frame_after_frame_in_auto_mode() {
+    let p = small();
+    let frames: Vec<_> = [
+        (SceneKind::Clean, 1),
+        (SceneKind::Clean, 2),
+        (SceneKind::Cables, 3),
+        (SceneKind::NearVertical, 1),
+    ]
+    .iter()
+    .map(|&(k, s)| synthesize(&p, k, s).frame)
+    .collect();
+    // The blanking must cover the post-frame work (about 4,500 clocks here).
+    let timing = DvpTiming {
+        vsync_cycles: 20,
+        back_porch_cycles: 40,
+        h_blank_cycles: 10,
+        v_blank_cycles: 6000,
+    };
+    let stim = ChipStimulus {
+        pclk_ns: 600,
+        timing,
+        trigger: RcPulses {
+            width_us: 1900,
+            period_us: 5000,
+        },
+        manual: RcPulses {
+            width_us: 1300,
+            period_us: 5000,
+        },
+        tail_us: 6000,
+    };
+    let t = std::time::Instant::now();
+    let run = run_chip(&p, &frames, &stim);
+    println!("{} cycles in {:?}", run.cycles, t.elapsed());
+
+    let mut model = Detector::new(&p, Mode::Split);
+    let steps: Vec<_> = frames.iter().map(|f| model.step(f)).collect();
+    assert_eq!(
+        run.extractions.len(),
+        frames.len(),
+        "one extraction per frame"
+    );
+    assert_eq!(run.yaw_updates.len(), frames.len());
+    for (i, step) in steps.iter().enumerate() {
+        assert_eq!(
+            run.extractions[i].1, step.frame.extraction,
+            "frame {i}: extraction"
+        );
+        assert_eq!(
+            run.yaw_updates[i].1, step.pulse_us,
+            "frame {i}: commanded pulse"
+        );
+        // The first pulse starting after the update carries the new width.
+        let updated = run.yaw_updates[i].0;
+        let pulse = run
+            .pwm_pulses
+            .iter()
+            .find(|(start, _)| *start > updated)
+            .expect("a pulse after the update");
+        assert_eq!(
+            pulse.1, step.pulse_us,
+            "frame {i}: pulse measured on the pin"
+        );
+    }
+    assert!(
+        steps.iter().any(|s| s.frame.extraction.found)
+            && steps.iter().any(|s| !s.frame.extraction.found)
+    );
+}
