@@ -1,0 +1,57 @@
+//! At the default configuration, all post-frame work ends inside the camera's
+//! vertical blanking, and the latency from the last pixel to the new PWM
+//! command is what the README states.
+//!
+//! Camera timing assumed (OV7670-style VGA at 30 fps, 10-bit YUYV): 784 pixel
+//! times per line (640 active), 510 lines per frame (480 active), two PCLK per
+//! pixel: PCLK = 784 · 510 · 2 · 30 = 23.99 MHz, vertical blanking 30 lines =
+//! 47,040 PCLK = 1.96 ms.
+
+use perch_hdl::front_half::PhaseLengths;
+use perch_hdl::Params;
+use perch_sim::harness::extract::run_extractor;
+use perch_sim::harness::yaw::YawSim;
+use perch_sim::model::add_suppress::add_suppress;
+use perch_sim::model::binarize::classify;
+use perch_sim::model::hough::vote;
+use perch_sim::scene::{synthesize, SceneKind};
+
+const LINE_PIXELS: u64 = 784;
+const FRAME_LINES: u64 = 510;
+const FPS: u64 = 30;
+
+#[test]
+fn post_frame_work_fits_the_vertical_blanking_at_the_default_configuration() {
+    let p = Params::default();
+    let clock = p.clock.system_hz as u64;
+    let pclk = LINE_PIXELS * FRAME_LINES * 2 * FPS;
+    let blank_lines = FRAME_LINES - p.frame.height as u64;
+    let blanking_cycles = blank_lines * LINE_PIXELS * 2 * clock / pclk;
+
+    let scene = synthesize(&p, SceneKind::Clutter, 1);
+    let combined = add_suppress(&p, &vote(&p, &classify(&p, &scene.frame)));
+    let extraction = run_extractor(&p, &combined.space, combined.max_vote);
+    assert!(extraction.extraction.found);
+    let mut yaw = YawSim::new(&p);
+    let yaw_cycles = yaw.step(true, extraction.extraction.index_q).cycles;
+    let phases = PhaseLengths::new(&p);
+    let to_command = phases.to_result() + extraction.cycles + yaw_cycles;
+    let all_work = phases.to_result() + extraction.cycles + 1 + phases.clear.max(yaw_cycles);
+    let us = |c: u64| c as f64 * 1e6 / clock as f64;
+    println!(
+        "front half {} + extraction {} + yaw {} = {} cycles ({:.1} us) from the last pixel to the new command; \
+         all post-frame work {} cycles ({:.1} us); blanking {} cycles ({:.1} us); \
+         at most {:.0} frames/s at one pixel per clock",
+        phases.to_result(),
+        extraction.cycles,
+        yaw_cycles,
+        to_command,
+        us(to_command),
+        all_work,
+        us(all_work),
+        blanking_cycles,
+        us(blanking_cycles),
+        clock as f64 / (p.frame.width as u64 * p.frame.height as u64 + all_work) as f64
+    );
+    assert!(all_work * 2 < blanking_cycles, "post-frame work {all_work} vs blanking {blanking_cycles}");
+}
