@@ -8,6 +8,7 @@ pub mod extract;
 pub mod fiht2_unit;
 pub mod front_half;
 pub mod hough_bank;
+pub mod overlay;
 pub mod params;
 pub mod pipeline_slice;
 pub mod rc_pwm;
@@ -16,5 +17,5 @@ pub mod yaw_control;
 
 pub use params::{
     ConfigError, Params, YuvOrder, BANK_ADDR_BITS, COORD_BITS, COUNT_BITS, DEG_FRAC, FIHT2_BITS,
-    IDX_FRAC, MAX_INNER_RADIUS, WRAP_ROWS,
+    IDX_FRAC, LINE_FRAC, LINE_HALF_WIDTH, MAX_INNER_RADIUS, WRAP_ROWS,
 };

@@ -17,6 +17,11 @@ pub const DEG_FRAC: u32 = 8;
 /// rho negated) so that a blunt tip straddling 0°/180° is averaged as one.
 pub const WRAP_ROWS: usize = 4;
 
+/// Fraction bits of the overlay's line coefficients.
+pub const LINE_FRAC: u32 = 12;
+/// Half the overlay line's width: 0.75 px in doubled coordinates at 2^LINE_FRAC.
+pub const LINE_HALF_WIDTH: i64 = 3 << (LINE_FRAC - 1);
+
 // Fixed widths of the hardware (rust-hdl widths are compile-time constants);
 // `validate` refuses configurations that do not fit them.
 /// Width of a FIHT2 register (two's complement).
@@ -136,6 +141,13 @@ pub struct RcParams {
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
+pub struct VideoParams {
+    /// Bits per colour channel of the overlay output (a board may wire fewer pins).
+    pub color_bits: u32,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct ClockParams {
     /// System clock of the pipeline, Hz (a whole number of MHz).
     pub system_hz: u32,
@@ -152,6 +164,7 @@ pub struct Params {
     pub filter: FilterParams,
     pub pwm: PwmParams,
     pub rc: RcParams,
+    pub video: VideoParams,
     pub clock: ClockParams,
 }
 
@@ -225,6 +238,11 @@ impl Default for RcParams {
             timeout_ms: 60,
             trigger_on_us: 1500,
         }
+    }
+}
+impl Default for VideoParams {
+    fn default() -> Self {
+        VideoParams { color_bits: 8 }
     }
 }
 impl Default for ClockParams {
@@ -570,6 +588,20 @@ impl Params {
     pub fn pwm_gain_q(&self) -> i64 {
         let us_per_deg = 2.0 * self.pwm_swing_us() as f64 / 90.0;
         (us_per_deg * 2f64.powi((16 - DEG_FRAC) as i32)).round() as i64
+    }
+
+    /// The overlay's line through the detected cell of angle n, in doubled
+    /// pixel coordinates and 2^LINE_FRAC fixed point: a pixel is on the line when
+    /// |x2·C + y2·S − ρ_q·2^(LINE_FRAC + 1 − IDX_FRAC)| < LINE_HALF_WIDTH, with
+    /// (C, S) = round(g_n (cos θ_n, sin θ_n) · 2^LINE_FRAC) (FIHT2's own scale,
+    /// so ρ_q needs no conversion) and E = (1 − W)·C + (1 − H)·S, the value at
+    /// the frame's first pixel.
+    pub fn overlay_line(&self, n: usize) -> (i64, i64, i64) {
+        let t = self.angle_deg(n).to_radians();
+        let g = self.fiht2_gain(n) * (1u64 << LINE_FRAC) as f64;
+        let (c, s) = ((g * t.cos()).round() as i64, (g * t.sin()).round() as i64);
+        let (w, h) = (self.frame.width as i64, self.frame.height as i64);
+        (c, s, (1 - w) * c + (1 - h) * s)
     }
 
     /// Short stable hash of the parameters (stamped into generated files).

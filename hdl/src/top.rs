@@ -2,7 +2,8 @@
 //!
 //! camera (PCLK domain) → capture → async FIFO → front half (system clock) →
 //! extraction → yaw control → yaw select (with the receiver's manual yaw and
-//! trigger) → PWM to the flight controller; status on LEDs.
+//! trigger) → PWM to the flight controller; status on LEDs; the video
+//! overlay on the camera's clock draws each frame with the latest detection.
 //!
 //! Frame handling: tokens are taken from the capture FIFO only while the front
 //! half is in its vote phase. A capture `END_BAD` (bad line, wrong line count,
@@ -15,6 +16,7 @@
 use crate::camera_capture::{CameraCapture, KIND_END_BAD, KIND_END_OK, KIND_PIXEL};
 use crate::extract::Extractor;
 use crate::front_half::FrontHalf;
+use crate::overlay::VideoOverlay;
 use crate::params::Params;
 use crate::rc_pwm::{MicroTick, PulseCapture, PwmOut, YawSelect};
 use crate::yaw_control::YawControl;
@@ -36,6 +38,13 @@ pub struct PerchTop {
     pub led_auto: Signal<Out, Bit>,
     pub led_found: Signal<Out, Bit>,
     pub led_error: Signal<Out, Bit>,
+    /// The Fig. 3B video, on the camera's clock: `video.color_bits` per channel
+    /// at the top of each byte.
+    pub vid_r: Signal<Out, Bits<8>>,
+    pub vid_g: Signal<Out, Bits<8>>,
+    pub vid_b: Signal<Out, Bits<8>>,
+    pub vid_href: Signal<Out, Bit>,
+    pub vid_vsync: Signal<Out, Bit>,
 
     pub capture: CameraCapture,
     pub front: FrontHalf,
@@ -46,6 +55,9 @@ pub struct PerchTop {
     pub rc_manual: PulseCapture,
     pub rc_trig: PulseCapture,
     pub select: YawSelect,
+    pub overlay: VideoOverlay,
+    /// The detection {found, index_q, rho_q} into the camera clock domain.
+    pub to_video: VectorSynchronizer<Bits<33>>,
 
     reset_sync1: DFF<Bit>,
     reset_sync2: DFF<Bit>,
@@ -55,6 +67,8 @@ pub struct PerchTop {
     kind_pixel: Constant<Bits<2>>,
     kind_end_bad: Constant<Bits<2>>,
     kind_end_ok: Constant<Bits<2>>,
+    found_bit: Constant<Bits<33>>,
+    packed: Signal<Local, Bits<33>>,
 }
 
 impl PerchTop {
@@ -72,6 +86,11 @@ impl PerchTop {
             led_auto: Default::default(),
             led_found: Default::default(),
             led_error: Default::default(),
+            vid_r: Default::default(),
+            vid_g: Default::default(),
+            vid_b: Default::default(),
+            vid_href: Default::default(),
+            vid_vsync: Default::default(),
             capture: CameraCapture::new(p),
             front: FrontHalf::new(p),
             extractor: Extractor::new(p),
@@ -81,6 +100,8 @@ impl PerchTop {
             rc_manual: PulseCapture::new(p),
             rc_trig: PulseCapture::new(p),
             select: YawSelect::new(p),
+            overlay: VideoOverlay::new(p),
+            to_video: Default::default(),
             reset_sync1: Default::default(),
             reset_sync2: Default::default(),
             found_led: Default::default(),
@@ -89,6 +110,8 @@ impl PerchTop {
             kind_pixel: Constant::new(KIND_PIXEL.to_bits()),
             kind_end_bad: Constant::new(KIND_END_BAD.to_bits()),
             kind_end_ok: Constant::new(KIND_END_OK.to_bits()),
+            found_bit: Constant::new((1u64 << 32).to_bits()),
+            packed: Default::default(),
         }
     }
 }
@@ -162,6 +185,31 @@ impl Logic for PerchTop {
         self.pwm.clock.next = self.clock.val();
         self.pwm.us_tick.next = self.us_tick.tick.val();
         self.pwm.width_us.next = self.select.width_us.val();
+
+        // The video overlay draws the latest detection, handed over once a frame.
+        self.packed.next = (bit_cast::<33, 16>(self.extractor.index_q.val()) << 16)
+            | bit_cast::<33, 16>(self.extractor.rho_q.val());
+        if self.extractor.found.val() {
+            self.packed.next = (bit_cast::<33, 16>(self.extractor.index_q.val()) << 16)
+                | bit_cast::<33, 16>(self.extractor.rho_q.val())
+                | self.found_bit.val();
+        }
+        self.to_video.clock_in.next = self.clock.val();
+        self.to_video.clock_out.next = self.cam_pclk.val();
+        self.to_video.sig_in.next = self.packed.val();
+        self.to_video.send.next = self.extractor.done.val() & !self.to_video.busy.val();
+        self.overlay.pclk.next = self.cam_pclk.val();
+        self.overlay.href.next = self.cam_href.val();
+        self.overlay.vsync.next = self.cam_vsync.val();
+        self.overlay.data.next = self.cam_data.val();
+        self.overlay.found.next = self.to_video.sig_out.val().get_bit(32);
+        self.overlay.index_q.next = bit_cast::<16, 33>(self.to_video.sig_out.val() >> 16);
+        self.overlay.rho_q.next = bit_cast::<16, 33>(self.to_video.sig_out.val());
+        self.vid_r.next = self.overlay.red.val();
+        self.vid_g.next = self.overlay.green.val();
+        self.vid_b.next = self.overlay.blue.val();
+        self.vid_href.next = self.overlay.vid_href.val();
+        self.vid_vsync.next = self.overlay.vid_vsync.val();
 
         self.pwm_yaw.next = self.pwm.pwm.val();
         self.led_auto.next = self.select.auto_mode.val();

@@ -2,51 +2,77 @@
 //! Hough spaces. (The hardware draws the same overlay on its video output.)
 
 use crate::frame::Frame;
-use crate::model::binarize::{doubled_xy, PixelClass};
+use crate::model::binarize::{doubled_xy, is_object};
+use crate::model::extract::Extraction;
 use crate::model::hough::HoughSpace;
-use crate::model::{geometry, FrameResult};
+use crate::model::FrameResult;
 use image::{Rgb, RgbImage};
-use perch_hdl::Params;
+use perch_hdl::{Params, IDX_FRAC, LINE_FRAC, LINE_HALF_WIDTH};
 
-const RED: Rgb<u8> = Rgb([255, 0, 0]);
 const GREEN: Rgb<u8> = Rgb([0, 255, 0]);
 const BLACK: Rgb<u8> = Rgb([0, 0, 0]);
-const YELLOW: Rgb<u8> = Rgb([255, 255, 0]);
 const WHITE: Rgb<u8> = Rgb([255, 255, 255]);
 
-/// Grey image, object pixels red, the detected line green, the valid circle
-/// black and the inner circle yellow (Fig. 3B).
-pub fn output_image(params: &Params, frame: &Frame, result: &FrameResult) -> RgbImage {
-    let (w, h) = (frame.width as u32, frame.height as u32);
-    let line = geometry(params, &result.extraction).map(|g| {
-        let t = g.theta_deg.to_radians();
-        (t.cos(), t.sin(), g.rho_px)
-    });
-    let (r_v, r_i) = (
-        params.region.valid_radius as f64,
-        params.inner_radius() as f64,
+/// The overlay pixels exactly as the hardware's video output draws them
+/// (`color_bits` per channel, placed at the top of 8 bits): grey image,
+/// object pixels red, the detected line green, the valid circle black, the
+/// inner circle yellow, in that order of priority (Fig. 3B).
+///
+/// Rings are (2R − 1)² ≤ (2x)² + (2y)² ≤ (2R + 1)²; the line is
+/// |x2·C + y2·S − ρ_q·2^(LINE_FRAC+1−IDX_FRAC)| < LINE_HALF_WIDTH at the rounded
+/// angle index (`Params::overlay_line`; index K is index 0 with ρ negated).
+pub fn video_pixels(params: &Params, frame: &Frame, detection: &Extraction) -> Vec<[u8; 3]> {
+    let bits = params.video.color_bits;
+    let full = (((1u32 << bits) - 1) << (8 - bits)) as u8;
+    let ring = |r: u32| {
+        let d = 2 * r as i64;
+        ((d - 1) * (d - 1), (d + 1) * (d + 1))
+    };
+    let (valid, inner) = (
+        ring(params.region.valid_radius),
+        ring(params.inner_radius()),
     );
-    RgbImage::from_fn(w, h, |col, row| {
-        let i = (row * w + col) as usize;
-        let (x2, y2) = doubled_xy(params, col as usize, row as usize);
-        let (x, y) = (x2 as f64 / 2.0, y2 as f64 / 2.0);
-        let r = (x * x + y * y).sqrt();
-        if let Some((c, s, rho)) = line {
-            if (x * c + y * s - rho).abs() < 0.75 {
-                return GREEN;
-            }
+    let line = detection.found.then(|| {
+        let mut n = ((detection.index_q + (1 << (IDX_FRAC - 1))) >> IDX_FRAC) as usize;
+        let mut rho = detection.rho_q as i64;
+        if n == params.angles() {
+            n = 0;
+            rho = -rho;
         }
-        if (r - r_v).abs() < 0.75 {
-            return BLACK;
+        let (c, s, _) = params.overlay_line(n);
+        (c, s, rho << (LINE_FRAC + 1 - IDX_FRAC))
+    });
+    let mut out = Vec::with_capacity(frame.y.len());
+    for row in 0..frame.height {
+        for col in 0..frame.width {
+            let (x2, y2) = doubled_xy(params, col, row);
+            let (x2, y2) = (x2 as i64, y2 as i64);
+            let r2 = x2 * x2 + y2 * y2;
+            let y10 = frame.at(col, row);
+            let on_line =
+                line.is_some_and(|(c, s, rho)| (x2 * c + y2 * s - rho).abs() < LINE_HALF_WIDTH);
+            out.push(if on_line {
+                [0, full, 0]
+            } else if (valid.0..=valid.1).contains(&r2) {
+                [0, 0, 0]
+            } else if (inner.0..=inner.1).contains(&r2) {
+                [full, full, 0]
+            } else if is_object(params, y10) {
+                [full, 0, 0]
+            } else {
+                let g = (((y10 >> (10 - bits)) as u32) << (8 - bits)) as u8;
+                [g, g, g]
+            });
         }
-        if (r - r_i).abs() < 0.75 {
-            return YELLOW;
-        }
-        if result.classes[i] != PixelClass::Background {
-            return RED;
-        }
-        let g = (frame.y[i] >> 2) as u8;
-        Rgb([g, g, g])
+    }
+    out
+}
+
+/// The Fig. 3B picture of a frame: the hardware's video output, as a PNG.
+pub fn output_image(params: &Params, frame: &Frame, result: &FrameResult) -> RgbImage {
+    let pixels = video_pixels(params, frame, &result.extraction);
+    RgbImage::from_fn(frame.width as u32, frame.height as u32, |col, row| {
+        Rgb(pixels[row as usize * frame.width + col as usize])
     })
 }
 

@@ -4,7 +4,9 @@
 use perch_hdl::Params;
 use perch_sim::harness::camera::DvpTiming;
 use perch_sim::harness::chip::{run_chip, ChipStimulus, RcPulses};
+use perch_sim::model::extract::Extraction;
 use perch_sim::model::{Detector, Mode};
+use perch_sim::overlay::video_pixels;
 use perch_sim::scene::{synthesize, SceneKind};
 
 /// 64x48, K = 52, a 2 MHz system clock and a 2.5 ms PWM frame keep the run short;

@@ -17,6 +17,8 @@ pub struct ChipRun {
     pub yaw_updates: Vec<(u64, u32)>,
     /// Every PWM pulse on the output pin: (cycle of its rising edge, width µs).
     pub pwm_pulses: Vec<(u64, u32)>,
+    /// The video output, one list of RGB pixels per frame (split at its VSYNC).
+    pub video: Vec<Vec<[u8; 3]>>,
     pub cycles: u64,
 }
 
@@ -68,10 +70,13 @@ pub fn run_chip(params: &Params, frames: &[Frame], stim: &ChipStimulus) -> ChipR
         let phase = (t_ns / 1000) % p.period_us.max(1) as u64;
         p.period_us > 0 && phase >= 100 && phase - 100 < p.width_us as u64
     };
+    let (mut vid_phase, mut vid_vsync) = (0usize, false);
     while t_pclk.min(t_sys) < end_ns {
         let mut rose = false;
+        let mut pclk_rose = false;
         if t_pclk <= t_sys {
             pclk = !pclk;
+            pclk_rose = pclk;
             if !pclk {
                 let c = stream.get(next).copied().unwrap_or_default();
                 next += 1;
@@ -92,6 +97,26 @@ pub fn run_chip(params: &Params, frames: &[Frame], stim: &ChipStimulus) -> ChipR
             t_sys += sys_ns / 2;
         }
         assert!(simulate(&mut uut, 2000), "logic did not settle");
+        if pclk_rose {
+            // The video: a frame starts at VSYNC; a pixel lasts two PCLK.
+            if uut.vid_vsync.val() && !vid_vsync {
+                run.video.push(vec![]);
+            }
+            vid_vsync = uut.vid_vsync.val();
+            if uut.vid_href.val() {
+                if vid_phase % 2 == 0 {
+                    if let Some(frame) = run.video.last_mut() {
+                        frame.push(
+                            [uut.vid_r.val(), uut.vid_g.val(), uut.vid_b.val()]
+                                .map(|v| v.index() as u8),
+                        );
+                    }
+                }
+                vid_phase += 1;
+            } else {
+                vid_phase = 0;
+            }
+        }
         // Observe right after each system rising edge.
         if rose {
             cycle += 1;

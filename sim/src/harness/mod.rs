@@ -6,6 +6,7 @@ pub mod camera;
 pub mod chip;
 pub mod extract;
 pub mod front_half;
+pub mod video;
 pub mod yaw;
 
 use rust_hdl::prelude::*;
