@@ -156,3 +156,48 @@ fn yaw_select_is_auto_only_on_a_valid_high_trigger_and_stable_without_signal() {
         assert_eq!(s.auto_mode.val(), auto);
     }
 }
+
+#[test]
+fn pwm_on_the_pin_follows_eq2_for_angles_across_0_to_180_and_for_no_bar() {
+    use perch_hdl::IDX_FRAC;
+    use perch_sim::harness::yaw::YawSim;
+    use perch_sim::model::filter::FilterOutcome;
+    use perch_sim::model::pwm::{index_to_theta_q, pulse_us};
+    let p = params();
+    let per_us = 2;
+    let k = p.angles() as u32;
+    let mut checked = vec![];
+    for n in (0..k).step_by(9).chain([k - 1]) {
+        let index_q = n << IDX_FRAC;
+        // A fresh filter: the first angle is the command.
+        let width = YawSim::new(&p).step(true, index_q).pulse_us;
+        let want = pulse_us(&p, FilterOutcome::Command(index_to_theta_q(&p, index_q)));
+        assert_eq!(width, want, "index {n}");
+        checked.push(width);
+    }
+    let no_bar = YawSim::new(&p).step(false, 0).pulse_us;
+    assert_eq!(no_bar, p.pwm.stable_us);
+    checked.push(no_bar);
+    // Each width on the pin, measured over one PWM frame after it is latched.
+    let mut r = rig(&p);
+    for &w in &checked {
+        r.width.next = (w as u64).to_bits();
+        let (mut high, mut was_high, mut seen) = (0u32, false, vec![]);
+        for _ in 0..3 * p.pwm.period_us * per_us {
+            tick(&mut r, |r| &mut r.clock);
+            let now = r.pwm.pwm.val();
+            if now {
+                high += 1;
+            } else if was_high {
+                seen.push(high / per_us);
+                high = 0;
+            }
+            was_high = now;
+        }
+        assert_eq!(seen.last(), Some(&w), "pulses seen {seen:?}");
+    }
+    assert!(checked.contains(&p.c_plus_us()) && checked.contains(&p.c_minus_us()));
+    assert!(checked
+        .iter()
+        .any(|&w| w > p.c_minus_us() && w < p.c_plus_us() && w != p.pwm.stable_us));
+}
