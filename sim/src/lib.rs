@@ -2,6 +2,7 @@
 //! check the hardware against the model.
 
 pub mod accuracy;
+pub mod configs;
 pub mod frame;
 pub mod harness;
 pub mod model;

@@ -2,6 +2,7 @@
 //! after frame: extraction results, and PWM pulse widths measured on the pin.
 
 use perch_hdl::Params;
+use perch_sim::configs::reduced;
 use perch_sim::harness::camera::DvpTiming;
 use perch_sim::harness::chip::{run_chip, ChipStimulus, RcPulses};
 use perch_sim::model::extract::Extraction;
@@ -12,13 +13,7 @@ use perch_sim::scene::{synthesize, SceneKind};
 /// 64x48, K = 52, a 2 MHz system clock and a 2.5 ms PWM frame keep the run short;
 /// the Hough floor scaled to the frame (a 64-pixel chord cannot reach 160 votes).
 fn small() -> Params {
-    let mut p = Params::default();
-    p.frame.width = 64;
-    p.frame.height = 48;
-    p.region.valid_radius = 10;
-    p.region.bar_diameter_min = 3;
-    p.region.bar_diameter_max = 16;
-    p.hough.shift = 4;
+    let mut p = reduced(64, 48, 10, 4);
     p.extract.hough_floor = 16;
     p.clock.system_hz = 2_000_000;
     p.pwm.period_us = 2500;
@@ -95,4 +90,32 @@ fn chip_pwm_follows_the_model_frame_after_frame_in_auto_mode() {
         steps.iter().any(|s| s.frame.extraction.found)
             && steps.iter().any(|s| !s.frame.extraction.found)
     );
+
+    // The video: each frame drawn with the detection of the frame before it
+    // (handed to the camera clock in the blanking, taken at VSYNC).
+    assert!(
+        run.video.len() >= frames.len(),
+        "{} video frames",
+        run.video.len()
+    );
+    for (i, frame) in frames.iter().enumerate() {
+        let drawn = if i == 0 {
+            Extraction::default()
+        } else {
+            steps[i - 1].frame.extraction
+        };
+        let want = video_pixels(&p, frame, &drawn);
+        assert_eq!(
+            run.video[i].len(),
+            want.len(),
+            "video frame {i}: pixel count"
+        );
+        let bad = (0..want.len())
+            .filter(|&j| run.video[i][j] != want[j])
+            .count();
+        assert_eq!(
+            bad, 0,
+            "video frame {i}: {bad} pixels differ from the model's picture"
+        );
+    }
 }

@@ -11,18 +11,7 @@ use perch_sim::scene::{synthesize, SceneKind};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-fn small() -> Params {
-    let mut p = Params::default();
-    p.frame.width = 160;
-    p.frame.height = 120;
-    p.region.valid_radius = 24;
-    p.region.bar_diameter_min = 3;
-    p.region.bar_diameter_max = 16;
-    p.hough.shift = 5;
-    p.extract.hough_floor = 40; // scaled to the 160x120 frame
-    p.validate().unwrap();
-    p
-}
+use perch_sim::configs::small_160x120 as small;
 
 /// Returns whether an object was found (so tests can show they cover both).
 fn check(p: &Params, combined: &Combined, what: &str) -> bool {

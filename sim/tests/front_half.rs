@@ -1,27 +1,14 @@
 //! The front-half hardware against the golden model, cell for cell.
 
 use perch_hdl::front_half::PhaseLengths;
-use perch_hdl::Params;
+use perch_sim::configs::{reduced, small_160x120};
 use perch_sim::harness::front_half::FrontHalfSim;
 use perch_sim::model::{add_suppress, binarize, hough};
 use perch_sim::scene::{synthesize, SceneKind};
 
-/// 160x120 with proportionate regions and ε = 2^-5 (K = 102).
-fn small() -> Params {
-    let mut p = Params::default();
-    p.frame.width = 160;
-    p.frame.height = 120;
-    p.region.valid_radius = 24;
-    p.region.bar_diameter_min = 3;
-    p.region.bar_diameter_max = 16;
-    p.hough.shift = 5;
-    p.validate().unwrap();
-    p
-}
-
 #[test]
 fn front_half_equals_the_model_on_scenes_frame_after_frame() {
-    let p = small();
+    let p = small_160x120();
     let mut hw = FrontHalfSim::new(&p);
     let t = std::time::Instant::now();
     for (kind, seed) in [(SceneKind::Clutter, 1), (SceneKind::TwoBars, 2)] {
@@ -63,12 +50,7 @@ fn front_half_at_the_default_angle_count_saturating_on_an_all_dark_frame() {
     // K = 202 (ε = 2^-6) on an 80x60 frame; 4-bit counters so they saturate.
     // The all-dark frame votes every pixel: frame corners, |ρ| up to rho_max,
     // the same cell on consecutive clocks everywhere.
-    let mut p = Params::default();
-    p.frame.width = 80;
-    p.frame.height = 60;
-    p.region.valid_radius = 12;
-    p.region.bar_diameter_min = 3;
-    p.region.bar_diameter_max = 16;
+    let mut p = reduced(80, 60, 12, 6);
     p.hough.vote_bits = 4;
     p.extract.hough_floor = 16;
     p.validate().unwrap();

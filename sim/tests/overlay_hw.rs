@@ -1,6 +1,7 @@
 //! The video overlay hardware against the model's picture, pixel for pixel.
 
 use perch_hdl::{Params, YuvOrder, IDX_FRAC};
+use perch_sim::configs::reduced;
 use perch_sim::harness::video::run_overlay;
 use perch_sim::model::extract::Extraction;
 use perch_sim::model::{process_frame, Mode};
@@ -8,14 +9,8 @@ use perch_sim::overlay::video_pixels;
 use perch_sim::scene::{synthesize, SceneKind};
 
 fn small(bits: u32, order: YuvOrder) -> Params {
-    let mut p = Params::default();
-    p.frame.width = 96;
-    p.frame.height = 72;
+    let mut p = reduced(96, 72, 16, 5);
     p.frame.yuv_order = order;
-    p.region.valid_radius = 16;
-    p.region.bar_diameter_min = 3;
-    p.region.bar_diameter_max = 16;
-    p.hough.shift = 5;
     p.extract.hough_floor = 24;
     p.video.color_bits = bits;
     p.validate().unwrap();

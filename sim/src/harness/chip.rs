@@ -2,6 +2,7 @@
 //! system clock, receiver pulses on the RC pins, the PWM pin measured.
 
 use super::camera::{dvp_stream, DvpCycle, DvpTiming};
+use super::extract::read_extraction;
 use crate::frame::Frame;
 use crate::model::extract::Extraction;
 use perch_hdl::top::PerchTop;
@@ -36,10 +37,6 @@ pub struct ChipStimulus {
     pub manual: RcPulses,
     /// Run on this long after the last camera cycle (µs).
     pub tail_us: u64,
-}
-
-fn signed16(v: u64) -> i32 {
-    (v as u16) as i16 as i32
 }
 
 /// Drive the chip with `frames` (as YUYV 4:2:2 lines) and record its outputs.
@@ -121,19 +118,8 @@ pub fn run_chip(params: &Params, frames: &[Frame], stim: &ChipStimulus) -> ChipR
         if rose {
             cycle += 1;
             if uut.extractor.done.val() {
-                let e = &uut.extractor;
-                let x = if e.found.val() {
-                    Extraction {
-                        found: true,
-                        index_q: e.index_q.val().index() as u32,
-                        rho_q: signed16(e.rho_q.val().index() as u64),
-                        length: e.length.val().index() as u32,
-                        rows: e.rows.val().index() as u32,
-                    }
-                } else {
-                    Extraction::default()
-                };
-                run.extractions.push((cycle, x));
+                run.extractions
+                    .push((cycle, read_extraction(&uut.extractor)));
             }
             if uut.yaw.done.val() {
                 run.yaw_updates

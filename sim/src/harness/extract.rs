@@ -21,6 +21,20 @@ fn signed16(v: u64) -> i32 {
     (v as u16) as i16 as i32
 }
 
+/// The extractor's result outputs as the model's `Extraction`.
+pub fn read_extraction(uut: &Extractor) -> Extraction {
+    if !uut.found.val() {
+        return Extraction::default();
+    }
+    Extraction {
+        found: true,
+        index_q: uut.index_q.val().index() as u32,
+        rho_q: signed16(uut.rho_q.val().index() as u64),
+        length: uut.length.val().index() as u32,
+        rows: uut.rows.val().index() as u32,
+    }
+}
+
 pub fn run_extractor(params: &Params, combined: &HoughSpace<u32>, max_vote: u32) -> HwExtraction {
     let mut uut = Extractor::new(params);
     uut.connect_all();
@@ -44,19 +58,8 @@ pub fn run_extractor(params: &Params, combined: &HoughSpace<u32>, max_vote: u32)
         uut.ext_data.next = (value as u64).to_bits();
         assert!(simulate(&mut uut, 1000), "logic did not settle");
     }
-    let extraction = if uut.found.val() {
-        Extraction {
-            found: true,
-            index_q: uut.index_q.val().index() as u32,
-            rho_q: signed16(uut.rho_q.val().index() as u64),
-            length: uut.length.val().index() as u32,
-            rows: uut.rows.val().index() as u32,
-        }
-    } else {
-        Extraction::default()
-    };
     HwExtraction {
-        extraction,
+        extraction: read_extraction(&uut),
         threshold: uut.threshold.val().index() as u32,
         cycles,
     }

@@ -214,15 +214,7 @@ mod tests {
     use crate::model::hough::HoughSpace;
 
     fn small() -> Params {
-        let mut p = Params::default();
-        p.frame.width = 160;
-        p.frame.height = 120;
-        p.region.valid_radius = 24;
-        p.region.bar_diameter_min = 3;
-        p.region.bar_diameter_max = 16;
-        p.hough.shift = 5;
-        p.validate().unwrap();
-        p
+        crate::configs::reduced(160, 120, 24, 5)
     }
 
     /// A combined space with the given (row, first bin, last bin) runs set to 100.

@@ -1,0 +1,25 @@
+//! Reduced configurations for tests and experiments: the default parameters
+//! scaled down so that rust-hdl simulations of whole frames stay short.
+
+use perch_hdl::Params;
+
+/// A frame of `width` x `height` with proportionate regions, FIHT2 shift
+/// `shift` (K = 2·⌈90°/atan 2^-shift⌉) and bar diameters 3..16.
+pub fn reduced(width: u32, height: u32, valid_radius: u32, shift: u32) -> Params {
+    let mut p = Params::default();
+    p.frame.width = width;
+    p.frame.height = height;
+    p.region.valid_radius = valid_radius;
+    p.region.bar_diameter_min = 3;
+    p.region.bar_diameter_max = 16;
+    p.hough.shift = shift;
+    p.validate().expect("reduced configuration");
+    p
+}
+
+/// 160x120, R_v = 24, K = 102, the Hough floor scaled to the frame.
+pub fn small_160x120() -> Params {
+    let mut p = reduced(160, 120, 24, 5);
+    p.extract.hough_floor = 40;
+    p
+}
