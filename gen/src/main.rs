@@ -1,5 +1,9 @@
 //! `perch`: the command-line tool.
 
+mod board;
+mod ise;
+mod verilog;
+
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 use perch_hdl::Params;
@@ -24,6 +28,16 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Write the chip's Verilog, the board's UCF and the ISE build files.
+    Gen {
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// Board definition in constraints/ (NAME.toml).
+        #[arg(long, default_value = "atlys")]
+        board: String,
+        #[arg(long, default_value = "verilog-out")]
+        out: PathBuf,
+    },
     /// Print the configuration as TOML (the defaults, or FILE after validation).
     Config {
         /// Configuration file (TOML); missing keys take the defaults.
@@ -205,8 +219,52 @@ fn detect(
     Ok(all_ok)
 }
 
+/// `perch gen`: validate the board, then write every file.
+fn gen(params: &Params, board_name: &str, out: &Path) -> Result<()> {
+    let (board, facts) = board::load_board(board_name)?;
+    let errors = board::validate(params, &board, &facts);
+    if !errors.is_empty() {
+        anyhow::bail!(
+            "board `{board_name}` does not fit perch_top:\n  {}",
+            errors.join("\n  ")
+        );
+    }
+    if board.family != "spartan6" {
+        anyhow::bail!(
+            "board `{board_name}` is {}: only the ISE flow for Spartan-6 exists so far",
+            board.family
+        );
+    }
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    let files = [
+        ("perch_top.v", verilog::emit(params)),
+        ("perch_top.ucf", board::ucf(params, &board)),
+        ("perch_top.prj", ise::prj()),
+        ("perch_top.xst", ise::xst(&board)),
+        ("build_ise.sh", ise::build_script(&board)),
+        ("perch_top.tcl", ise::xtclsh_script(&board)),
+    ];
+    for (name, text) in files {
+        let path = out.join(name);
+        std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
+        eprintln!("perch gen: wrote {}", path.display());
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        let script = out.join("build_ise.sh");
+        std::fs::set_permissions(&script, std::fs::Permissions::from_mode(0o755))?;
+    }
+    Ok(())
+}
+
 fn run(cli: Cli) -> Result<bool> {
     match cli.command {
+        Command::Gen { config, board, out } => {
+            let params = load_params(config.as_deref())?;
+            gen(&params, &board, &out)?;
+            Ok(true)
+        }
         Command::Config { config } => {
             print!("{}", load_params(config.as_deref())?.to_toml());
             Ok(true)

@@ -67,7 +67,7 @@ pub struct Extractor {
     v: DFF<Bits<16>>,
     slice: DFF<Bits<10>>,
     upper: DFF<Bit>,
-    cell: DFF<Bits<BANK_ADDR_BITS>>,
+    bin_at: DFF<Bits<BANK_ADDR_BITS>>,
     issuing: DFF<Bit>,
     d_valid: DFF<Bit>,
     d_cell: DFF<Bits<BANK_ADDR_BITS>>,
@@ -167,7 +167,7 @@ impl Extractor {
             v: Default::default(),
             slice: Default::default(),
             upper: Default::default(),
-            cell: Default::default(),
+            bin_at: Default::default(),
             issuing: Default::default(),
             d_valid: Default::default(),
             d_cell: Default::default(),
@@ -245,7 +245,7 @@ impl Logic for Extractor {
             v,
             slice,
             upper,
-            cell,
+            bin_at,
             issuing,
             d_valid,
             d_cell,
@@ -293,13 +293,13 @@ impl Logic for Extractor {
         // Issue stage: the bank cell and the line-buffer cell of `cell`.
         self.ext_slice.next = self.slice.q.val();
         self.ext_upper.next = self.upper.q.val();
-        self.ext_addr.next = self.cell.q.val();
+        self.ext_addr.next = self.bin_at.q.val();
         if self.mirrored.val() {
-            self.ext_addr.next = self.last_cell.val() - self.cell.q.val();
+            self.ext_addr.next = self.last_cell.val() - self.bin_at.q.val();
         }
-        self.line_buffer.read_address.next = bit_cast::<8, BANK_ADDR_BITS>(self.cell.q.val());
+        self.line_buffer.read_address.next = bit_cast::<8, BANK_ADDR_BITS>(self.bin_at.q.val());
         self.d_valid.d.next = self.issuing.q.val();
-        self.d_cell.d.next = self.cell.q.val();
+        self.d_cell.d.next = self.bin_at.q.val();
 
         // Data stage: rows n+1 (bank, thresholded), n and n−1 (line buffer).
         self.below.next = self.ext_data.val() >= self.thr.q.val();
@@ -404,7 +404,7 @@ impl Logic for Extractor {
                     self.v.d.next = self.first_v.val();
                     self.slice.d.next = self.first_slice.val();
                     self.upper.d.next = true;
-                    self.cell.d.next = self.last_cell.val();
+                    self.bin_at.d.next = self.last_cell.val();
                     self.issuing.d.next = true;
                     self.above_before.d.next = false;
                     self.here_before.d.next = false;
@@ -420,8 +420,8 @@ impl Logic for Extractor {
             }
             ExtractState::Pass => {
                 if self.issuing.q.val() {
-                    self.cell.d.next = self.cell.q.val() - 1;
-                    if self.cell.q.val() == 0 {
+                    self.bin_at.d.next = self.bin_at.q.val() - 1;
+                    if self.bin_at.q.val() == 0 {
                         self.issuing.d.next = false;
                     }
                 }
@@ -497,7 +497,7 @@ impl Logic for Extractor {
                         self.slice.d.next = 0.into();
                         self.upper.d.next = !self.upper.q.val();
                     }
-                    self.cell.d.next = self.last_cell.val();
+                    self.bin_at.d.next = self.last_cell.val();
                     self.issuing.d.next = true;
                     self.state.d.next = ExtractState::Pass;
                     if self.v.q.val() == self.k_angles.val() {

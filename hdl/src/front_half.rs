@@ -7,7 +7,7 @@
 //!   scan     2·bins + 2    inner then outer cell of every bin, all banks (512)
 //!   reduce   K             the lanes' maxima shift to the head        (202)
 //!   hold     —             `frame_done`; the extraction reads the combined
-//!                          space through the `ext_*` port until `release`
+//!                          space through the `ext_*` port until `release_banks`
 //!   clear    bins          the combined cells are zeroed              (255)
 //! A pixel arriving outside the vote phase is not counted and sets `overrun`.
 //! `abort` ends a broken frame early: the same phases run (so the banks are
@@ -74,7 +74,7 @@ pub struct FrontHalf {
     pub ext_upper: Signal<In, Bit>,
     pub ext_data: Signal<Out, Bits<COUNT_BITS>>,
     /// Hold phase: the extraction is done; clear the banks and take the next frame.
-    pub release: Signal<In, Bit>,
+    pub release_banks: Signal<In, Bit>,
 
     /// Not in the vote phase.
     pub busy: Signal<Out, Bit>,
@@ -134,7 +134,7 @@ impl FrontHalf {
             ext_slice: Default::default(),
             ext_upper: Default::default(),
             ext_data: Default::default(),
-            release: Default::default(),
+            release_banks: Default::default(),
             busy: Default::default(),
             frame_done: Default::default(),
             max_vote: Default::default(),
@@ -296,7 +296,7 @@ impl Logic for FrontHalf {
                     self.slices[i].scan.next = true;
                     self.slices[i].scan_addr.next = self.ext_addr.val();
                 }
-                if self.release.val() {
+                if self.release_banks.val() {
                     self.phase.d.next = Phase::Clear;
                     self.counter.d.next = 0.into();
                 }
@@ -328,9 +328,9 @@ impl Logic for FrontHalf {
         self.ext_data.next = 0.into();
         for i in 0..self.slices.len() {
             if self.ext_slice.val().index() == i {
-                self.ext_data.next = self.slices[i].bank_p.read_data.val();
+                self.ext_data.next = self.slices[i].read_data_p.val();
                 if self.ext_upper.val() {
-                    self.ext_data.next = self.slices[i].bank_q.read_data.val();
+                    self.ext_data.next = self.slices[i].read_data_q.val();
                 }
             }
         }

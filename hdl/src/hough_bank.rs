@@ -42,7 +42,7 @@ pub struct HoughBank {
     ram: RAM<Bits<COUNT_BITS>, BANK_ADDR_BITS>,
     rounded: Signal<Local, Bits<FIHT2_BITS>>,
     bin: Signal<Local, Bits<FIHT2_BITS>>,
-    cell: Signal<Local, Bits<FIHT2_BITS>>,
+    cell_index: Signal<Local, Bits<FIHT2_BITS>>,
     base: Signal<Local, Bits<COUNT_BITS>>,
     bumped: Signal<Local, Bits<COUNT_BITS>>,
     a_valid: DFF<Bit>,
@@ -58,7 +58,7 @@ pub struct HoughBank {
     sign: Constant<Bits<FIHT2_BITS>>,
     fill: Constant<Bits<FIHT2_BITS>>,
     rho_max: Constant<Bits<FIHT2_BITS>>,
-    bins: Constant<Bits<FIHT2_BITS>>,
+    bin_count: Constant<Bits<FIHT2_BITS>>,
     outer_base: Constant<Bits<BANK_ADDR_BITS>>,
     saturate: Constant<Bits<COUNT_BITS>>,
 }
@@ -81,7 +81,7 @@ impl HoughBank {
             ram: RAM::from((0..1u32 << BANK_ADDR_BITS).map(|_| Bits::<COUNT_BITS>::from(0u64))),
             rounded: Default::default(),
             bin: Default::default(),
-            cell: Default::default(),
+            cell_index: Default::default(),
             base: Default::default(),
             bumped: Default::default(),
             a_valid: Default::default(),
@@ -96,7 +96,7 @@ impl HoughBank {
             sign: Constant::new(sign.to_bits()),
             fill: Constant::new(fill.to_bits()),
             rho_max: Constant::new(twos(p.rho_max() as i64)),
-            bins: Constant::new((p.rho_bins() as u64).to_bits()),
+            bin_count: Constant::new((p.rho_bins() as u64).to_bits()),
             outer_base: Constant::new(OUTER_BASE.to_bits()),
             saturate: Constant::new((p.vote_max() as u64).to_bits()),
         }
@@ -116,12 +116,13 @@ impl Logic for HoughBank {
         if (self.rounded.val() & self.sign.val()).any() {
             self.bin.next = (self.rounded.val() >> self.bin_shift.val()) | self.fill.val();
         }
-        self.cell.next = self.bin.val() + self.rho_max.val();
-        self.a_valid.d.next = self.vote_valid.val() & (self.cell.val() < self.bins.val());
-        self.a_addr.d.next = bit_cast::<BANK_ADDR_BITS, FIHT2_BITS>(self.cell.val());
+        self.cell_index.next = self.bin.val() + self.rho_max.val();
+        self.a_valid.d.next =
+            self.vote_valid.val() & (self.cell_index.val() < self.bin_count.val());
+        self.a_addr.d.next = bit_cast::<BANK_ADDR_BITS, FIHT2_BITS>(self.cell_index.val());
         if !self.vote_inner.val() {
-            self.a_addr.d.next =
-                bit_cast::<BANK_ADDR_BITS, FIHT2_BITS>(self.cell.val()) | self.outer_base.val();
+            self.a_addr.d.next = bit_cast::<BANK_ADDR_BITS, FIHT2_BITS>(self.cell_index.val())
+                | self.outer_base.val();
         }
         self.ram.read_address.next = self.a_addr.q.val();
         if self.scan.val() {

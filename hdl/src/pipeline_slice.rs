@@ -33,6 +33,9 @@ pub struct PipelineSlice {
     /// The maximum chain: this slice passes `chain_in` on and shows its head.
     pub chain_in: Signal<In, Bits<COUNT_BITS>>,
     pub chain_out: Signal<Out, Bits<COUNT_BITS>>,
+    /// The two banks' read data (the extraction port reads them through these).
+    pub read_data_p: Signal<Out, Bits<COUNT_BITS>>,
+    pub read_data_q: Signal<Out, Bits<COUNT_BITS>>,
 
     pub unit: Fiht2Unit,
     /// Bank and lane of angle n (fed by p) and of angle K/2 + n (fed by q).
@@ -65,6 +68,8 @@ impl PipelineSlice {
             shift_en: Default::default(),
             chain_in: Default::default(),
             chain_out: Default::default(),
+            read_data_p: Default::default(),
+            read_data_q: Default::default(),
             unit: Fiht2Unit::new(p),
             bank_p: HoughBank::new(p),
             bank_q: HoughBank::new(p),
@@ -130,5 +135,7 @@ impl Logic for PipelineSlice {
         self.lane_q.shift_in.next = self.chain_in.val();
 
         self.chain_out.next = self.lane_p.max_vote.val();
+        self.read_data_p.next = self.bank_p.read_data.val();
+        self.read_data_q.next = self.bank_q.read_data.val();
     }
 }

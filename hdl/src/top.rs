@@ -68,7 +68,7 @@ pub struct PerchTop {
     kind_end_bad: Constant<Bits<2>>,
     kind_end_ok: Constant<Bits<2>>,
     found_bit: Constant<Bits<33>>,
-    packed: Signal<Local, Bits<33>>,
+    detection_word: Signal<Local, Bits<33>>,
 }
 
 impl PerchTop {
@@ -111,7 +111,7 @@ impl PerchTop {
             kind_end_bad: Constant::new(KIND_END_BAD.to_bits()),
             kind_end_ok: Constant::new(KIND_END_OK.to_bits()),
             found_bit: Constant::new((1u64 << 32).to_bits()),
-            packed: Default::default(),
+            detection_word: Default::default(),
         }
     }
 }
@@ -158,7 +158,7 @@ impl Logic for PerchTop {
         self.front.ext_addr.next = self.extractor.ext_addr.val();
         self.front.ext_slice.next = self.extractor.ext_slice.val();
         self.front.ext_upper.next = self.extractor.ext_upper.val();
-        self.front.release.next = self.extractor.done.val()
+        self.front.release_banks.next = self.extractor.done.val()
             | (self.front.frame_done.val() & self.front.frame_error.val());
 
         self.yaw.clock.next = self.clock.val();
@@ -187,16 +187,16 @@ impl Logic for PerchTop {
         self.pwm.width_us.next = self.select.width_us.val();
 
         // The video overlay draws the latest detection, handed over once a frame.
-        self.packed.next = (bit_cast::<33, 16>(self.extractor.index_q.val()) << 16)
+        self.detection_word.next = (bit_cast::<33, 16>(self.extractor.index_q.val()) << 16)
             | bit_cast::<33, 16>(self.extractor.rho_q.val());
         if self.extractor.found.val() {
-            self.packed.next = (bit_cast::<33, 16>(self.extractor.index_q.val()) << 16)
+            self.detection_word.next = (bit_cast::<33, 16>(self.extractor.index_q.val()) << 16)
                 | bit_cast::<33, 16>(self.extractor.rho_q.val())
                 | self.found_bit.val();
         }
         self.to_video.clock_in.next = self.clock.val();
         self.to_video.clock_out.next = self.cam_pclk.val();
-        self.to_video.sig_in.next = self.packed.val();
+        self.to_video.sig_in.next = self.detection_word.val();
         self.to_video.send.next = self.extractor.done.val() & !self.to_video.busy.val();
         self.overlay.pclk.next = self.cam_pclk.val();
         self.overlay.href.next = self.cam_href.val();

@@ -20,7 +20,7 @@ pub struct FrontHalfFrame {
     pub pixel_cycles: u64,
     /// Clocks from the last pixel to `frame_done`.
     pub post_frame_cycles: u64,
-    /// Clocks from `release` until the front half takes pixels again.
+    /// Clocks from `release_banks` until the front half takes pixels again.
     pub clear_cycles: u64,
     /// The hardware marked the frame void (aborted).
     pub frame_error: bool,
@@ -123,10 +123,10 @@ impl FrontHalfSim {
         }
         let post_frame_cycles = self.cycles - last_pixel;
         let read_back = read_back.then(|| self.read_combined());
-        // No extraction here: release the banks at once and let them clear.
-        self.uut.release.next = true;
+        // No extraction here: release_banks the banks at once and let them clear.
+        self.uut.release_banks.next = true;
         self.tick();
-        self.uut.release.next = false;
+        self.uut.release_banks.next = false;
         let released = self.cycles;
         while self.uut.busy.val() {
             assert!(self.cycles < limit, "front half never cleared");

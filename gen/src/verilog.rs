@@ -1,0 +1,216 @@
+//! The chip's Verilog: rust-hdl's netlist of `PerchTop`, with identical
+//! modules merged, readable module names, and a `perch_top` wrapper whose
+//! ports are the board's (video channels `video.color_bits` wide).
+
+use perch_hdl::top::PerchTop;
+use perch_hdl::Params;
+use rust_hdl::prelude::*;
+use std::collections::{BTreeMap, HashMap, HashSet};
+
+/// One `module ... endmodule` block of the netlist.
+struct Module {
+    name: String,
+    text: String,
+}
+
+fn split_modules(netlist: &str) -> Vec<Module> {
+    let mut out = vec![];
+    let mut current: Option<Module> = None;
+    for line in netlist.lines() {
+        if let Some(rest) = line.strip_prefix("module ") {
+            let name = rest.split('(').next().unwrap_or(rest).trim().to_string();
+            current = Some(Module {
+                name,
+                text: String::new(),
+            });
+        }
+        if let Some(m) = current.as_mut() {
+            // rust-hdl writes `endmodule // name`; the name would keep twins apart.
+            let line = if line.trim_start().starts_with("endmodule") {
+                "endmodule"
+            } else {
+                line.trim_end()
+            };
+            m.text.push_str(line);
+            m.text.push('\n');
+            if line.trim_start().starts_with("endmodule") {
+                out.push(current.take().unwrap());
+            }
+        }
+    }
+    out
+}
+
+/// The module type of an instantiation line (`    type inst(`), if it is one.
+fn instance_type(line: &str) -> Option<&str> {
+    let t = line.trim_start();
+    let mut parts = t.split(' ');
+    let ty = parts.next()?;
+    let inst = parts.next()?;
+    (parts.next().is_none() && inst.ends_with('(') && ty.contains('$')).then_some(ty)
+}
+
+/// Merge modules whose bodies are identical, bottom-up, until none are.
+fn merge_identical(mut modules: Vec<Module>) -> Vec<Module> {
+    loop {
+        let mut first_with_body: HashMap<String, String> = HashMap::new();
+        let mut rename: HashMap<String, String> = HashMap::new();
+        for m in &modules {
+            let body = m.text.replacen(&m.name, "@", 1);
+            match first_with_body.get(&body) {
+                Some(canonical) => {
+                    rename.insert(m.name.clone(), canonical.clone());
+                }
+                None => {
+                    first_with_body.insert(body, m.name.clone());
+                }
+            }
+        }
+        if rename.is_empty() {
+            return modules;
+        }
+        modules.retain(|m| !rename.contains_key(&m.name));
+        for m in &mut modules {
+            m.text = m
+                .text
+                .lines()
+                .map(|line| {
+                    match instance_type(line).and_then(|ty| rename.get(ty).map(|to| (ty, to))) {
+                        Some((ty, to)) => line.replacen(ty, to, 1),
+                        None => line.to_string(),
+                    }
+                })
+                .collect::<Vec<_>>()
+                .join("\n")
+                + "\n";
+        }
+    }
+}
+
+/// `top$slices$0$bank_p` → `perch_bank_p` (numbered when two differ).
+fn readable_names(modules: &mut [Module]) {
+    let mut taken: HashSet<String> = HashSet::new();
+    let mut rename: BTreeMap<String, String> = BTreeMap::new();
+    for m in modules.iter() {
+        let base = if m.name == "top" {
+            "perch_core".to_string()
+        } else if m
+            .text
+            .starts_with(&format!("module {}(d,q,clock);", m.name))
+        {
+            // rust-hdl's DFF, one module per width
+            "perch_dff".to_string()
+        } else {
+            let last = m
+                .name
+                .split('$')
+                .rev()
+                .find(|c| !c.chars().all(|ch| ch.is_ascii_digit()))
+                .unwrap_or("m");
+            format!("perch_{last}")
+        };
+        let mut name = base.clone();
+        let mut n = 2;
+        while taken.contains(&name) {
+            name = format!("{base}_{n}");
+            n += 1;
+        }
+        taken.insert(name.clone());
+        rename.insert(m.name.clone(), name);
+    }
+    for m in modules.iter_mut() {
+        m.text = m
+            .text
+            .lines()
+            .map(|line| {
+                if line.starts_with("module ") {
+                    return line.replacen(&m.name, &rename[&m.name], 1);
+                }
+                match instance_type(line).and_then(|ty| rename.get(ty).map(|to| (ty, to))) {
+                    Some((ty, to)) => line.replacen(ty, to, 1),
+                    None => line.to_string(),
+                }
+            })
+            .collect::<Vec<_>>()
+            .join("\n")
+            + "\n";
+        m.name = rename[&m.name].clone();
+    }
+}
+
+/// The top-level ports of `perch_top`: (name, direction, width).
+pub fn ports(params: &Params) -> Vec<(&'static str, &'static str, usize)> {
+    let c = params.video.color_bits as usize;
+    vec![
+        ("clk", "input", 1),
+        ("reset_n", "input", 1),
+        ("cam_pclk", "input", 1),
+        ("cam_href", "input", 1),
+        ("cam_vsync", "input", 1),
+        ("cam_data", "input", 10),
+        ("rc_yaw", "input", 1),
+        ("rc_trigger", "input", 1),
+        ("pwm_yaw", "output", 1),
+        ("led_auto", "output", 1),
+        ("led_found", "output", 1),
+        ("led_error", "output", 1),
+        ("vid_r", "output", c),
+        ("vid_g", "output", c),
+        ("vid_b", "output", c),
+        ("vid_href", "output", 1),
+        ("vid_vsync", "output", 1),
+    ]
+}
+
+fn wrapper(params: &Params) -> String {
+    let c = params.video.color_bits as usize;
+    let decl = |(name, dir, w): (&str, &str, usize)| {
+        if w == 1 {
+            format!("    {dir} wire {name}")
+        } else {
+            format!("    {dir} wire [{}:0] {name}", w - 1)
+        }
+    };
+    let list: Vec<String> = ports(params).into_iter().map(decl).collect();
+    format!(
+        "// The board-level top: the core with the video channels cut to video.color_bits.\n\
+         module perch_top(\n{}\n);\n\
+         \x20   wire [7:0] r8, g8, b8;\n\
+         \x20   assign vid_r = r8[7:{lo}];\n\
+         \x20   assign vid_g = g8[7:{lo}];\n\
+         \x20   assign vid_b = b8[7:{lo}];\n\
+         \x20   perch_core core(\n\
+         \x20       .clock(clk), .reset_n(reset_n),\n\
+         \x20       .cam_pclk(cam_pclk), .cam_href(cam_href), .cam_vsync(cam_vsync), .cam_data(cam_data),\n\
+         \x20       .rc_yaw(rc_yaw), .rc_trigger(rc_trigger), .pwm_yaw(pwm_yaw),\n\
+         \x20       .led_auto(led_auto), .led_found(led_found), .led_error(led_error),\n\
+         \x20       .vid_r(r8), .vid_g(g8), .vid_b(b8), .vid_href(vid_href), .vid_vsync(vid_vsync)\n\
+         \x20   );\n\
+         endmodule\n",
+        list.join(",\n"),
+        lo = 8 - c
+    )
+}
+
+/// The whole design as one Verilog-2001 file, deterministic for the same parameters.
+pub fn emit(params: &Params) -> String {
+    let mut uut = PerchTop::new(params);
+    uut.connect_all();
+    let netlist = generate_verilog(&uut);
+    let mut modules = merge_identical(split_modules(&netlist));
+    readable_names(&mut modules);
+    let mut out = format!(
+        "// perch {} — generated by `perch gen`; do not edit.\n\
+         // Parameters hash {} (perch config prints them).\n\
+         // {} modules after merging identical ones.\n\n",
+        env!("CARGO_PKG_VERSION"),
+        params.hash_hex(),
+        modules.len() + 1
+    );
+    out.push_str(&wrapper(params));
+    for m in &modules {
+        out.push('\n');
+        out.push_str(&m.text);
+    }
+    out
+}
