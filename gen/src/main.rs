@@ -2,6 +2,7 @@
 
 mod board;
 mod ise;
+mod report;
 mod verilog;
 
 use anyhow::{Context, Result};
@@ -37,6 +38,12 @@ enum Command {
         board: String,
         #[arg(long, default_value = "verilog-out")]
         out: PathBuf,
+    },
+    /// Synthesize the emitted Verilog with yosys (synth_xilinx -family xc6s) and
+    /// print the resources against the XC6SLX45.
+    Report {
+        #[arg(long)]
+        config: Option<PathBuf>,
     },
     /// Print the configuration as TOML (the defaults, or FILE after validation).
     Config {
@@ -264,6 +271,24 @@ fn run(cli: Cli) -> Result<bool> {
             let params = load_params(config.as_deref())?;
             gen(&params, &board, &out)?;
             Ok(true)
+        }
+        Command::Report { config } => {
+            let params = load_params(config.as_deref())?;
+            let dir = tempfile::tempdir()?;
+            let file = dir.path().join("perch_top.v");
+            std::fs::write(&file, verilog::emit(&params))?;
+            let (res, _) = report::synthesize(&file)?;
+            print!("{}", report::table(&res, &report::XC6SLX45));
+            let problems = res.fit_problems(&report::XC6SLX45);
+            if problems.is_empty() {
+                println!("fits the XC6SLX45 with at least 20 % of LUTs and flip-flops free");
+            } else {
+                println!(
+                    "does NOT fit the XC6SLX45 with the required margins:\n  {}",
+                    problems.join("\n  ")
+                );
+            }
+            Ok(problems.is_empty())
         }
         Command::Config { config } => {
             print!("{}", load_params(config.as_deref())?.to_toml());

@@ -25,9 +25,9 @@ pub const LINE_HALF_WIDTH: i64 = 3 << (LINE_FRAC - 1);
 // Fixed widths of the hardware (rust-hdl widths are compile-time constants);
 // `validate` refuses configurations that do not fit them.
 /// Width of a FIHT2 register (two's complement).
-pub const FIHT2_BITS: usize = 24;
+pub const FIHT2_BITS: usize = 20;
 /// Width of a Hough RAM word: a vote counter, or inner + outer after suppression.
-pub const COUNT_BITS: usize = 16;
+pub const COUNT_BITS: usize = 12;
 /// Address bits of one Hough bank: the area bit (outer = 1) above 8 ρ-bin bits.
 pub const BANK_ADDR_BITS: usize = 9;
 /// The largest inner radius whose 2 x (2 R_i − 1) cells fit one bank.

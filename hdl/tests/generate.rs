@@ -14,7 +14,11 @@ fn default_front_half_generates_verilog_with_one_ram_per_angle() {
     uut.connect_all();
     let v = generate_verilog(&uut);
     assert!(v.contains("module top("));
-    assert_eq!(v.matches("reg[15:0] mem[511:0];").count(), p.angles());
+    assert_eq!(
+        v.matches(&format!("reg[{}:0] mem[511:0];", perch_hdl::COUNT_BITS - 1))
+            .count(),
+        p.angles()
+    );
     // One module per FIHT2 slice (rust-hdl names every instance's module).
     let slices = v
         .lines()
