@@ -95,6 +95,7 @@ module perch_core(clock,reset_n,cam_pclk,cam_href,cam_vsync,cam_data,rc_yaw,rc_t
     wire  front$overrun;
     wire  front$scan_outer_now;
     wire  [8:0] front$scan_bin;
+    wire  [9:0] front$scan_slice;
     reg  extractor$clock;
     reg  extractor$start;
     reg  [11:0] extractor$max_vote;
@@ -213,7 +214,8 @@ module perch_core(clock,reset_n,cam_pclk,cam_href,cam_vsync,cam_data,rc_yaw,rc_t
         .frame_error(front$frame_error),
         .overrun(front$overrun),
         .scan_outer_now(front$scan_outer_now),
-        .scan_bin(front$scan_bin)
+        .scan_bin(front$scan_bin),
+        .scan_slice(front$scan_slice)
     );
     perch_extractor extractor(
         .clock(extractor$clock),
@@ -2690,7 +2692,7 @@ module perch_dff_15(d,q,clock);
 
 endmodule
 
-module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext_addr,ext_slice,ext_upper,ext_data,release_banks,busy,frame_done,max_vote,frame_error,overrun,scan_outer_now,scan_bin);
+module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext_addr,ext_slice,ext_upper,ext_data,release_banks,busy,frame_done,max_vote,frame_error,overrun,scan_outer_now,scan_bin,scan_slice);
 
     // Module arguments
     input wire  clock;
@@ -2713,12 +2715,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     output reg  overrun;
     output reg  scan_outer_now;
     output reg  [8:0] scan_bin;
+    output reg  [9:0] scan_slice;
 
     // Constant declarations
     localparam  drain_last = 16'h68;
     localparam  scan_reads = 16'h1fe;
     localparam  scan_last = 16'h1ff;
-    localparam  reduce_last = 16'hc9;
+    localparam  last_slice = 10'b1100100;
     localparam  clear_last = 16'hfe;
     localparam  valid_lo = 9'b11111;
     localparam  valid_hi = 9'b11011111;
@@ -2754,15 +2757,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$0$inner_out;
     reg  slices$0$scan;
     reg  [8:0] slices$0$scan_addr;
-    reg  slices$0$inner_now;
-    reg  slices$0$outer_now;
-    reg  [8:0] slices$0$bin;
-    reg  slices$0$in_valid_range;
+    reg  slices$0$selected;
+    reg  slices$0$lane_write;
+    reg  [8:0] slices$0$lane_addr;
+    reg  [11:0] slices$0$lane_data_p;
+    reg  [11:0] slices$0$lane_data_q;
     reg  slices$0$clear;
     reg  [8:0] slices$0$clear_addr;
-    reg  slices$0$shift_en;
-    reg  [11:0] slices$0$chain_in;
-    wire  [11:0] slices$0$chain_out;
     wire  [11:0] slices$0$read_data_p;
     wire  [11:0] slices$0$read_data_q;
     reg  slices$1$clock;
@@ -2776,15 +2777,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$1$inner_out;
     reg  slices$1$scan;
     reg  [8:0] slices$1$scan_addr;
-    reg  slices$1$inner_now;
-    reg  slices$1$outer_now;
-    reg  [8:0] slices$1$bin;
-    reg  slices$1$in_valid_range;
+    reg  slices$1$selected;
+    reg  slices$1$lane_write;
+    reg  [8:0] slices$1$lane_addr;
+    reg  [11:0] slices$1$lane_data_p;
+    reg  [11:0] slices$1$lane_data_q;
     reg  slices$1$clear;
     reg  [8:0] slices$1$clear_addr;
-    reg  slices$1$shift_en;
-    reg  [11:0] slices$1$chain_in;
-    wire  [11:0] slices$1$chain_out;
     wire  [11:0] slices$1$read_data_p;
     wire  [11:0] slices$1$read_data_q;
     reg  slices$2$clock;
@@ -2798,15 +2797,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$2$inner_out;
     reg  slices$2$scan;
     reg  [8:0] slices$2$scan_addr;
-    reg  slices$2$inner_now;
-    reg  slices$2$outer_now;
-    reg  [8:0] slices$2$bin;
-    reg  slices$2$in_valid_range;
+    reg  slices$2$selected;
+    reg  slices$2$lane_write;
+    reg  [8:0] slices$2$lane_addr;
+    reg  [11:0] slices$2$lane_data_p;
+    reg  [11:0] slices$2$lane_data_q;
     reg  slices$2$clear;
     reg  [8:0] slices$2$clear_addr;
-    reg  slices$2$shift_en;
-    reg  [11:0] slices$2$chain_in;
-    wire  [11:0] slices$2$chain_out;
     wire  [11:0] slices$2$read_data_p;
     wire  [11:0] slices$2$read_data_q;
     reg  slices$3$clock;
@@ -2820,15 +2817,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$3$inner_out;
     reg  slices$3$scan;
     reg  [8:0] slices$3$scan_addr;
-    reg  slices$3$inner_now;
-    reg  slices$3$outer_now;
-    reg  [8:0] slices$3$bin;
-    reg  slices$3$in_valid_range;
+    reg  slices$3$selected;
+    reg  slices$3$lane_write;
+    reg  [8:0] slices$3$lane_addr;
+    reg  [11:0] slices$3$lane_data_p;
+    reg  [11:0] slices$3$lane_data_q;
     reg  slices$3$clear;
     reg  [8:0] slices$3$clear_addr;
-    reg  slices$3$shift_en;
-    reg  [11:0] slices$3$chain_in;
-    wire  [11:0] slices$3$chain_out;
     wire  [11:0] slices$3$read_data_p;
     wire  [11:0] slices$3$read_data_q;
     reg  slices$4$clock;
@@ -2842,15 +2837,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$4$inner_out;
     reg  slices$4$scan;
     reg  [8:0] slices$4$scan_addr;
-    reg  slices$4$inner_now;
-    reg  slices$4$outer_now;
-    reg  [8:0] slices$4$bin;
-    reg  slices$4$in_valid_range;
+    reg  slices$4$selected;
+    reg  slices$4$lane_write;
+    reg  [8:0] slices$4$lane_addr;
+    reg  [11:0] slices$4$lane_data_p;
+    reg  [11:0] slices$4$lane_data_q;
     reg  slices$4$clear;
     reg  [8:0] slices$4$clear_addr;
-    reg  slices$4$shift_en;
-    reg  [11:0] slices$4$chain_in;
-    wire  [11:0] slices$4$chain_out;
     wire  [11:0] slices$4$read_data_p;
     wire  [11:0] slices$4$read_data_q;
     reg  slices$5$clock;
@@ -2864,15 +2857,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$5$inner_out;
     reg  slices$5$scan;
     reg  [8:0] slices$5$scan_addr;
-    reg  slices$5$inner_now;
-    reg  slices$5$outer_now;
-    reg  [8:0] slices$5$bin;
-    reg  slices$5$in_valid_range;
+    reg  slices$5$selected;
+    reg  slices$5$lane_write;
+    reg  [8:0] slices$5$lane_addr;
+    reg  [11:0] slices$5$lane_data_p;
+    reg  [11:0] slices$5$lane_data_q;
     reg  slices$5$clear;
     reg  [8:0] slices$5$clear_addr;
-    reg  slices$5$shift_en;
-    reg  [11:0] slices$5$chain_in;
-    wire  [11:0] slices$5$chain_out;
     wire  [11:0] slices$5$read_data_p;
     wire  [11:0] slices$5$read_data_q;
     reg  slices$6$clock;
@@ -2886,15 +2877,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$6$inner_out;
     reg  slices$6$scan;
     reg  [8:0] slices$6$scan_addr;
-    reg  slices$6$inner_now;
-    reg  slices$6$outer_now;
-    reg  [8:0] slices$6$bin;
-    reg  slices$6$in_valid_range;
+    reg  slices$6$selected;
+    reg  slices$6$lane_write;
+    reg  [8:0] slices$6$lane_addr;
+    reg  [11:0] slices$6$lane_data_p;
+    reg  [11:0] slices$6$lane_data_q;
     reg  slices$6$clear;
     reg  [8:0] slices$6$clear_addr;
-    reg  slices$6$shift_en;
-    reg  [11:0] slices$6$chain_in;
-    wire  [11:0] slices$6$chain_out;
     wire  [11:0] slices$6$read_data_p;
     wire  [11:0] slices$6$read_data_q;
     reg  slices$7$clock;
@@ -2908,15 +2897,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$7$inner_out;
     reg  slices$7$scan;
     reg  [8:0] slices$7$scan_addr;
-    reg  slices$7$inner_now;
-    reg  slices$7$outer_now;
-    reg  [8:0] slices$7$bin;
-    reg  slices$7$in_valid_range;
+    reg  slices$7$selected;
+    reg  slices$7$lane_write;
+    reg  [8:0] slices$7$lane_addr;
+    reg  [11:0] slices$7$lane_data_p;
+    reg  [11:0] slices$7$lane_data_q;
     reg  slices$7$clear;
     reg  [8:0] slices$7$clear_addr;
-    reg  slices$7$shift_en;
-    reg  [11:0] slices$7$chain_in;
-    wire  [11:0] slices$7$chain_out;
     wire  [11:0] slices$7$read_data_p;
     wire  [11:0] slices$7$read_data_q;
     reg  slices$8$clock;
@@ -2930,15 +2917,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$8$inner_out;
     reg  slices$8$scan;
     reg  [8:0] slices$8$scan_addr;
-    reg  slices$8$inner_now;
-    reg  slices$8$outer_now;
-    reg  [8:0] slices$8$bin;
-    reg  slices$8$in_valid_range;
+    reg  slices$8$selected;
+    reg  slices$8$lane_write;
+    reg  [8:0] slices$8$lane_addr;
+    reg  [11:0] slices$8$lane_data_p;
+    reg  [11:0] slices$8$lane_data_q;
     reg  slices$8$clear;
     reg  [8:0] slices$8$clear_addr;
-    reg  slices$8$shift_en;
-    reg  [11:0] slices$8$chain_in;
-    wire  [11:0] slices$8$chain_out;
     wire  [11:0] slices$8$read_data_p;
     wire  [11:0] slices$8$read_data_q;
     reg  slices$9$clock;
@@ -2952,15 +2937,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$9$inner_out;
     reg  slices$9$scan;
     reg  [8:0] slices$9$scan_addr;
-    reg  slices$9$inner_now;
-    reg  slices$9$outer_now;
-    reg  [8:0] slices$9$bin;
-    reg  slices$9$in_valid_range;
+    reg  slices$9$selected;
+    reg  slices$9$lane_write;
+    reg  [8:0] slices$9$lane_addr;
+    reg  [11:0] slices$9$lane_data_p;
+    reg  [11:0] slices$9$lane_data_q;
     reg  slices$9$clear;
     reg  [8:0] slices$9$clear_addr;
-    reg  slices$9$shift_en;
-    reg  [11:0] slices$9$chain_in;
-    wire  [11:0] slices$9$chain_out;
     wire  [11:0] slices$9$read_data_p;
     wire  [11:0] slices$9$read_data_q;
     reg  slices$10$clock;
@@ -2974,15 +2957,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$10$inner_out;
     reg  slices$10$scan;
     reg  [8:0] slices$10$scan_addr;
-    reg  slices$10$inner_now;
-    reg  slices$10$outer_now;
-    reg  [8:0] slices$10$bin;
-    reg  slices$10$in_valid_range;
+    reg  slices$10$selected;
+    reg  slices$10$lane_write;
+    reg  [8:0] slices$10$lane_addr;
+    reg  [11:0] slices$10$lane_data_p;
+    reg  [11:0] slices$10$lane_data_q;
     reg  slices$10$clear;
     reg  [8:0] slices$10$clear_addr;
-    reg  slices$10$shift_en;
-    reg  [11:0] slices$10$chain_in;
-    wire  [11:0] slices$10$chain_out;
     wire  [11:0] slices$10$read_data_p;
     wire  [11:0] slices$10$read_data_q;
     reg  slices$11$clock;
@@ -2996,15 +2977,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$11$inner_out;
     reg  slices$11$scan;
     reg  [8:0] slices$11$scan_addr;
-    reg  slices$11$inner_now;
-    reg  slices$11$outer_now;
-    reg  [8:0] slices$11$bin;
-    reg  slices$11$in_valid_range;
+    reg  slices$11$selected;
+    reg  slices$11$lane_write;
+    reg  [8:0] slices$11$lane_addr;
+    reg  [11:0] slices$11$lane_data_p;
+    reg  [11:0] slices$11$lane_data_q;
     reg  slices$11$clear;
     reg  [8:0] slices$11$clear_addr;
-    reg  slices$11$shift_en;
-    reg  [11:0] slices$11$chain_in;
-    wire  [11:0] slices$11$chain_out;
     wire  [11:0] slices$11$read_data_p;
     wire  [11:0] slices$11$read_data_q;
     reg  slices$12$clock;
@@ -3018,15 +2997,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$12$inner_out;
     reg  slices$12$scan;
     reg  [8:0] slices$12$scan_addr;
-    reg  slices$12$inner_now;
-    reg  slices$12$outer_now;
-    reg  [8:0] slices$12$bin;
-    reg  slices$12$in_valid_range;
+    reg  slices$12$selected;
+    reg  slices$12$lane_write;
+    reg  [8:0] slices$12$lane_addr;
+    reg  [11:0] slices$12$lane_data_p;
+    reg  [11:0] slices$12$lane_data_q;
     reg  slices$12$clear;
     reg  [8:0] slices$12$clear_addr;
-    reg  slices$12$shift_en;
-    reg  [11:0] slices$12$chain_in;
-    wire  [11:0] slices$12$chain_out;
     wire  [11:0] slices$12$read_data_p;
     wire  [11:0] slices$12$read_data_q;
     reg  slices$13$clock;
@@ -3040,15 +3017,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$13$inner_out;
     reg  slices$13$scan;
     reg  [8:0] slices$13$scan_addr;
-    reg  slices$13$inner_now;
-    reg  slices$13$outer_now;
-    reg  [8:0] slices$13$bin;
-    reg  slices$13$in_valid_range;
+    reg  slices$13$selected;
+    reg  slices$13$lane_write;
+    reg  [8:0] slices$13$lane_addr;
+    reg  [11:0] slices$13$lane_data_p;
+    reg  [11:0] slices$13$lane_data_q;
     reg  slices$13$clear;
     reg  [8:0] slices$13$clear_addr;
-    reg  slices$13$shift_en;
-    reg  [11:0] slices$13$chain_in;
-    wire  [11:0] slices$13$chain_out;
     wire  [11:0] slices$13$read_data_p;
     wire  [11:0] slices$13$read_data_q;
     reg  slices$14$clock;
@@ -3062,15 +3037,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$14$inner_out;
     reg  slices$14$scan;
     reg  [8:0] slices$14$scan_addr;
-    reg  slices$14$inner_now;
-    reg  slices$14$outer_now;
-    reg  [8:0] slices$14$bin;
-    reg  slices$14$in_valid_range;
+    reg  slices$14$selected;
+    reg  slices$14$lane_write;
+    reg  [8:0] slices$14$lane_addr;
+    reg  [11:0] slices$14$lane_data_p;
+    reg  [11:0] slices$14$lane_data_q;
     reg  slices$14$clear;
     reg  [8:0] slices$14$clear_addr;
-    reg  slices$14$shift_en;
-    reg  [11:0] slices$14$chain_in;
-    wire  [11:0] slices$14$chain_out;
     wire  [11:0] slices$14$read_data_p;
     wire  [11:0] slices$14$read_data_q;
     reg  slices$15$clock;
@@ -3084,15 +3057,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$15$inner_out;
     reg  slices$15$scan;
     reg  [8:0] slices$15$scan_addr;
-    reg  slices$15$inner_now;
-    reg  slices$15$outer_now;
-    reg  [8:0] slices$15$bin;
-    reg  slices$15$in_valid_range;
+    reg  slices$15$selected;
+    reg  slices$15$lane_write;
+    reg  [8:0] slices$15$lane_addr;
+    reg  [11:0] slices$15$lane_data_p;
+    reg  [11:0] slices$15$lane_data_q;
     reg  slices$15$clear;
     reg  [8:0] slices$15$clear_addr;
-    reg  slices$15$shift_en;
-    reg  [11:0] slices$15$chain_in;
-    wire  [11:0] slices$15$chain_out;
     wire  [11:0] slices$15$read_data_p;
     wire  [11:0] slices$15$read_data_q;
     reg  slices$16$clock;
@@ -3106,15 +3077,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$16$inner_out;
     reg  slices$16$scan;
     reg  [8:0] slices$16$scan_addr;
-    reg  slices$16$inner_now;
-    reg  slices$16$outer_now;
-    reg  [8:0] slices$16$bin;
-    reg  slices$16$in_valid_range;
+    reg  slices$16$selected;
+    reg  slices$16$lane_write;
+    reg  [8:0] slices$16$lane_addr;
+    reg  [11:0] slices$16$lane_data_p;
+    reg  [11:0] slices$16$lane_data_q;
     reg  slices$16$clear;
     reg  [8:0] slices$16$clear_addr;
-    reg  slices$16$shift_en;
-    reg  [11:0] slices$16$chain_in;
-    wire  [11:0] slices$16$chain_out;
     wire  [11:0] slices$16$read_data_p;
     wire  [11:0] slices$16$read_data_q;
     reg  slices$17$clock;
@@ -3128,15 +3097,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$17$inner_out;
     reg  slices$17$scan;
     reg  [8:0] slices$17$scan_addr;
-    reg  slices$17$inner_now;
-    reg  slices$17$outer_now;
-    reg  [8:0] slices$17$bin;
-    reg  slices$17$in_valid_range;
+    reg  slices$17$selected;
+    reg  slices$17$lane_write;
+    reg  [8:0] slices$17$lane_addr;
+    reg  [11:0] slices$17$lane_data_p;
+    reg  [11:0] slices$17$lane_data_q;
     reg  slices$17$clear;
     reg  [8:0] slices$17$clear_addr;
-    reg  slices$17$shift_en;
-    reg  [11:0] slices$17$chain_in;
-    wire  [11:0] slices$17$chain_out;
     wire  [11:0] slices$17$read_data_p;
     wire  [11:0] slices$17$read_data_q;
     reg  slices$18$clock;
@@ -3150,15 +3117,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$18$inner_out;
     reg  slices$18$scan;
     reg  [8:0] slices$18$scan_addr;
-    reg  slices$18$inner_now;
-    reg  slices$18$outer_now;
-    reg  [8:0] slices$18$bin;
-    reg  slices$18$in_valid_range;
+    reg  slices$18$selected;
+    reg  slices$18$lane_write;
+    reg  [8:0] slices$18$lane_addr;
+    reg  [11:0] slices$18$lane_data_p;
+    reg  [11:0] slices$18$lane_data_q;
     reg  slices$18$clear;
     reg  [8:0] slices$18$clear_addr;
-    reg  slices$18$shift_en;
-    reg  [11:0] slices$18$chain_in;
-    wire  [11:0] slices$18$chain_out;
     wire  [11:0] slices$18$read_data_p;
     wire  [11:0] slices$18$read_data_q;
     reg  slices$19$clock;
@@ -3172,15 +3137,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$19$inner_out;
     reg  slices$19$scan;
     reg  [8:0] slices$19$scan_addr;
-    reg  slices$19$inner_now;
-    reg  slices$19$outer_now;
-    reg  [8:0] slices$19$bin;
-    reg  slices$19$in_valid_range;
+    reg  slices$19$selected;
+    reg  slices$19$lane_write;
+    reg  [8:0] slices$19$lane_addr;
+    reg  [11:0] slices$19$lane_data_p;
+    reg  [11:0] slices$19$lane_data_q;
     reg  slices$19$clear;
     reg  [8:0] slices$19$clear_addr;
-    reg  slices$19$shift_en;
-    reg  [11:0] slices$19$chain_in;
-    wire  [11:0] slices$19$chain_out;
     wire  [11:0] slices$19$read_data_p;
     wire  [11:0] slices$19$read_data_q;
     reg  slices$20$clock;
@@ -3194,15 +3157,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$20$inner_out;
     reg  slices$20$scan;
     reg  [8:0] slices$20$scan_addr;
-    reg  slices$20$inner_now;
-    reg  slices$20$outer_now;
-    reg  [8:0] slices$20$bin;
-    reg  slices$20$in_valid_range;
+    reg  slices$20$selected;
+    reg  slices$20$lane_write;
+    reg  [8:0] slices$20$lane_addr;
+    reg  [11:0] slices$20$lane_data_p;
+    reg  [11:0] slices$20$lane_data_q;
     reg  slices$20$clear;
     reg  [8:0] slices$20$clear_addr;
-    reg  slices$20$shift_en;
-    reg  [11:0] slices$20$chain_in;
-    wire  [11:0] slices$20$chain_out;
     wire  [11:0] slices$20$read_data_p;
     wire  [11:0] slices$20$read_data_q;
     reg  slices$21$clock;
@@ -3216,15 +3177,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$21$inner_out;
     reg  slices$21$scan;
     reg  [8:0] slices$21$scan_addr;
-    reg  slices$21$inner_now;
-    reg  slices$21$outer_now;
-    reg  [8:0] slices$21$bin;
-    reg  slices$21$in_valid_range;
+    reg  slices$21$selected;
+    reg  slices$21$lane_write;
+    reg  [8:0] slices$21$lane_addr;
+    reg  [11:0] slices$21$lane_data_p;
+    reg  [11:0] slices$21$lane_data_q;
     reg  slices$21$clear;
     reg  [8:0] slices$21$clear_addr;
-    reg  slices$21$shift_en;
-    reg  [11:0] slices$21$chain_in;
-    wire  [11:0] slices$21$chain_out;
     wire  [11:0] slices$21$read_data_p;
     wire  [11:0] slices$21$read_data_q;
     reg  slices$22$clock;
@@ -3238,15 +3197,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$22$inner_out;
     reg  slices$22$scan;
     reg  [8:0] slices$22$scan_addr;
-    reg  slices$22$inner_now;
-    reg  slices$22$outer_now;
-    reg  [8:0] slices$22$bin;
-    reg  slices$22$in_valid_range;
+    reg  slices$22$selected;
+    reg  slices$22$lane_write;
+    reg  [8:0] slices$22$lane_addr;
+    reg  [11:0] slices$22$lane_data_p;
+    reg  [11:0] slices$22$lane_data_q;
     reg  slices$22$clear;
     reg  [8:0] slices$22$clear_addr;
-    reg  slices$22$shift_en;
-    reg  [11:0] slices$22$chain_in;
-    wire  [11:0] slices$22$chain_out;
     wire  [11:0] slices$22$read_data_p;
     wire  [11:0] slices$22$read_data_q;
     reg  slices$23$clock;
@@ -3260,15 +3217,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$23$inner_out;
     reg  slices$23$scan;
     reg  [8:0] slices$23$scan_addr;
-    reg  slices$23$inner_now;
-    reg  slices$23$outer_now;
-    reg  [8:0] slices$23$bin;
-    reg  slices$23$in_valid_range;
+    reg  slices$23$selected;
+    reg  slices$23$lane_write;
+    reg  [8:0] slices$23$lane_addr;
+    reg  [11:0] slices$23$lane_data_p;
+    reg  [11:0] slices$23$lane_data_q;
     reg  slices$23$clear;
     reg  [8:0] slices$23$clear_addr;
-    reg  slices$23$shift_en;
-    reg  [11:0] slices$23$chain_in;
-    wire  [11:0] slices$23$chain_out;
     wire  [11:0] slices$23$read_data_p;
     wire  [11:0] slices$23$read_data_q;
     reg  slices$24$clock;
@@ -3282,15 +3237,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$24$inner_out;
     reg  slices$24$scan;
     reg  [8:0] slices$24$scan_addr;
-    reg  slices$24$inner_now;
-    reg  slices$24$outer_now;
-    reg  [8:0] slices$24$bin;
-    reg  slices$24$in_valid_range;
+    reg  slices$24$selected;
+    reg  slices$24$lane_write;
+    reg  [8:0] slices$24$lane_addr;
+    reg  [11:0] slices$24$lane_data_p;
+    reg  [11:0] slices$24$lane_data_q;
     reg  slices$24$clear;
     reg  [8:0] slices$24$clear_addr;
-    reg  slices$24$shift_en;
-    reg  [11:0] slices$24$chain_in;
-    wire  [11:0] slices$24$chain_out;
     wire  [11:0] slices$24$read_data_p;
     wire  [11:0] slices$24$read_data_q;
     reg  slices$25$clock;
@@ -3304,15 +3257,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$25$inner_out;
     reg  slices$25$scan;
     reg  [8:0] slices$25$scan_addr;
-    reg  slices$25$inner_now;
-    reg  slices$25$outer_now;
-    reg  [8:0] slices$25$bin;
-    reg  slices$25$in_valid_range;
+    reg  slices$25$selected;
+    reg  slices$25$lane_write;
+    reg  [8:0] slices$25$lane_addr;
+    reg  [11:0] slices$25$lane_data_p;
+    reg  [11:0] slices$25$lane_data_q;
     reg  slices$25$clear;
     reg  [8:0] slices$25$clear_addr;
-    reg  slices$25$shift_en;
-    reg  [11:0] slices$25$chain_in;
-    wire  [11:0] slices$25$chain_out;
     wire  [11:0] slices$25$read_data_p;
     wire  [11:0] slices$25$read_data_q;
     reg  slices$26$clock;
@@ -3326,15 +3277,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$26$inner_out;
     reg  slices$26$scan;
     reg  [8:0] slices$26$scan_addr;
-    reg  slices$26$inner_now;
-    reg  slices$26$outer_now;
-    reg  [8:0] slices$26$bin;
-    reg  slices$26$in_valid_range;
+    reg  slices$26$selected;
+    reg  slices$26$lane_write;
+    reg  [8:0] slices$26$lane_addr;
+    reg  [11:0] slices$26$lane_data_p;
+    reg  [11:0] slices$26$lane_data_q;
     reg  slices$26$clear;
     reg  [8:0] slices$26$clear_addr;
-    reg  slices$26$shift_en;
-    reg  [11:0] slices$26$chain_in;
-    wire  [11:0] slices$26$chain_out;
     wire  [11:0] slices$26$read_data_p;
     wire  [11:0] slices$26$read_data_q;
     reg  slices$27$clock;
@@ -3348,15 +3297,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$27$inner_out;
     reg  slices$27$scan;
     reg  [8:0] slices$27$scan_addr;
-    reg  slices$27$inner_now;
-    reg  slices$27$outer_now;
-    reg  [8:0] slices$27$bin;
-    reg  slices$27$in_valid_range;
+    reg  slices$27$selected;
+    reg  slices$27$lane_write;
+    reg  [8:0] slices$27$lane_addr;
+    reg  [11:0] slices$27$lane_data_p;
+    reg  [11:0] slices$27$lane_data_q;
     reg  slices$27$clear;
     reg  [8:0] slices$27$clear_addr;
-    reg  slices$27$shift_en;
-    reg  [11:0] slices$27$chain_in;
-    wire  [11:0] slices$27$chain_out;
     wire  [11:0] slices$27$read_data_p;
     wire  [11:0] slices$27$read_data_q;
     reg  slices$28$clock;
@@ -3370,15 +3317,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$28$inner_out;
     reg  slices$28$scan;
     reg  [8:0] slices$28$scan_addr;
-    reg  slices$28$inner_now;
-    reg  slices$28$outer_now;
-    reg  [8:0] slices$28$bin;
-    reg  slices$28$in_valid_range;
+    reg  slices$28$selected;
+    reg  slices$28$lane_write;
+    reg  [8:0] slices$28$lane_addr;
+    reg  [11:0] slices$28$lane_data_p;
+    reg  [11:0] slices$28$lane_data_q;
     reg  slices$28$clear;
     reg  [8:0] slices$28$clear_addr;
-    reg  slices$28$shift_en;
-    reg  [11:0] slices$28$chain_in;
-    wire  [11:0] slices$28$chain_out;
     wire  [11:0] slices$28$read_data_p;
     wire  [11:0] slices$28$read_data_q;
     reg  slices$29$clock;
@@ -3392,15 +3337,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$29$inner_out;
     reg  slices$29$scan;
     reg  [8:0] slices$29$scan_addr;
-    reg  slices$29$inner_now;
-    reg  slices$29$outer_now;
-    reg  [8:0] slices$29$bin;
-    reg  slices$29$in_valid_range;
+    reg  slices$29$selected;
+    reg  slices$29$lane_write;
+    reg  [8:0] slices$29$lane_addr;
+    reg  [11:0] slices$29$lane_data_p;
+    reg  [11:0] slices$29$lane_data_q;
     reg  slices$29$clear;
     reg  [8:0] slices$29$clear_addr;
-    reg  slices$29$shift_en;
-    reg  [11:0] slices$29$chain_in;
-    wire  [11:0] slices$29$chain_out;
     wire  [11:0] slices$29$read_data_p;
     wire  [11:0] slices$29$read_data_q;
     reg  slices$30$clock;
@@ -3414,15 +3357,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$30$inner_out;
     reg  slices$30$scan;
     reg  [8:0] slices$30$scan_addr;
-    reg  slices$30$inner_now;
-    reg  slices$30$outer_now;
-    reg  [8:0] slices$30$bin;
-    reg  slices$30$in_valid_range;
+    reg  slices$30$selected;
+    reg  slices$30$lane_write;
+    reg  [8:0] slices$30$lane_addr;
+    reg  [11:0] slices$30$lane_data_p;
+    reg  [11:0] slices$30$lane_data_q;
     reg  slices$30$clear;
     reg  [8:0] slices$30$clear_addr;
-    reg  slices$30$shift_en;
-    reg  [11:0] slices$30$chain_in;
-    wire  [11:0] slices$30$chain_out;
     wire  [11:0] slices$30$read_data_p;
     wire  [11:0] slices$30$read_data_q;
     reg  slices$31$clock;
@@ -3436,15 +3377,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$31$inner_out;
     reg  slices$31$scan;
     reg  [8:0] slices$31$scan_addr;
-    reg  slices$31$inner_now;
-    reg  slices$31$outer_now;
-    reg  [8:0] slices$31$bin;
-    reg  slices$31$in_valid_range;
+    reg  slices$31$selected;
+    reg  slices$31$lane_write;
+    reg  [8:0] slices$31$lane_addr;
+    reg  [11:0] slices$31$lane_data_p;
+    reg  [11:0] slices$31$lane_data_q;
     reg  slices$31$clear;
     reg  [8:0] slices$31$clear_addr;
-    reg  slices$31$shift_en;
-    reg  [11:0] slices$31$chain_in;
-    wire  [11:0] slices$31$chain_out;
     wire  [11:0] slices$31$read_data_p;
     wire  [11:0] slices$31$read_data_q;
     reg  slices$32$clock;
@@ -3458,15 +3397,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$32$inner_out;
     reg  slices$32$scan;
     reg  [8:0] slices$32$scan_addr;
-    reg  slices$32$inner_now;
-    reg  slices$32$outer_now;
-    reg  [8:0] slices$32$bin;
-    reg  slices$32$in_valid_range;
+    reg  slices$32$selected;
+    reg  slices$32$lane_write;
+    reg  [8:0] slices$32$lane_addr;
+    reg  [11:0] slices$32$lane_data_p;
+    reg  [11:0] slices$32$lane_data_q;
     reg  slices$32$clear;
     reg  [8:0] slices$32$clear_addr;
-    reg  slices$32$shift_en;
-    reg  [11:0] slices$32$chain_in;
-    wire  [11:0] slices$32$chain_out;
     wire  [11:0] slices$32$read_data_p;
     wire  [11:0] slices$32$read_data_q;
     reg  slices$33$clock;
@@ -3480,15 +3417,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$33$inner_out;
     reg  slices$33$scan;
     reg  [8:0] slices$33$scan_addr;
-    reg  slices$33$inner_now;
-    reg  slices$33$outer_now;
-    reg  [8:0] slices$33$bin;
-    reg  slices$33$in_valid_range;
+    reg  slices$33$selected;
+    reg  slices$33$lane_write;
+    reg  [8:0] slices$33$lane_addr;
+    reg  [11:0] slices$33$lane_data_p;
+    reg  [11:0] slices$33$lane_data_q;
     reg  slices$33$clear;
     reg  [8:0] slices$33$clear_addr;
-    reg  slices$33$shift_en;
-    reg  [11:0] slices$33$chain_in;
-    wire  [11:0] slices$33$chain_out;
     wire  [11:0] slices$33$read_data_p;
     wire  [11:0] slices$33$read_data_q;
     reg  slices$34$clock;
@@ -3502,15 +3437,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$34$inner_out;
     reg  slices$34$scan;
     reg  [8:0] slices$34$scan_addr;
-    reg  slices$34$inner_now;
-    reg  slices$34$outer_now;
-    reg  [8:0] slices$34$bin;
-    reg  slices$34$in_valid_range;
+    reg  slices$34$selected;
+    reg  slices$34$lane_write;
+    reg  [8:0] slices$34$lane_addr;
+    reg  [11:0] slices$34$lane_data_p;
+    reg  [11:0] slices$34$lane_data_q;
     reg  slices$34$clear;
     reg  [8:0] slices$34$clear_addr;
-    reg  slices$34$shift_en;
-    reg  [11:0] slices$34$chain_in;
-    wire  [11:0] slices$34$chain_out;
     wire  [11:0] slices$34$read_data_p;
     wire  [11:0] slices$34$read_data_q;
     reg  slices$35$clock;
@@ -3524,15 +3457,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$35$inner_out;
     reg  slices$35$scan;
     reg  [8:0] slices$35$scan_addr;
-    reg  slices$35$inner_now;
-    reg  slices$35$outer_now;
-    reg  [8:0] slices$35$bin;
-    reg  slices$35$in_valid_range;
+    reg  slices$35$selected;
+    reg  slices$35$lane_write;
+    reg  [8:0] slices$35$lane_addr;
+    reg  [11:0] slices$35$lane_data_p;
+    reg  [11:0] slices$35$lane_data_q;
     reg  slices$35$clear;
     reg  [8:0] slices$35$clear_addr;
-    reg  slices$35$shift_en;
-    reg  [11:0] slices$35$chain_in;
-    wire  [11:0] slices$35$chain_out;
     wire  [11:0] slices$35$read_data_p;
     wire  [11:0] slices$35$read_data_q;
     reg  slices$36$clock;
@@ -3546,15 +3477,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$36$inner_out;
     reg  slices$36$scan;
     reg  [8:0] slices$36$scan_addr;
-    reg  slices$36$inner_now;
-    reg  slices$36$outer_now;
-    reg  [8:0] slices$36$bin;
-    reg  slices$36$in_valid_range;
+    reg  slices$36$selected;
+    reg  slices$36$lane_write;
+    reg  [8:0] slices$36$lane_addr;
+    reg  [11:0] slices$36$lane_data_p;
+    reg  [11:0] slices$36$lane_data_q;
     reg  slices$36$clear;
     reg  [8:0] slices$36$clear_addr;
-    reg  slices$36$shift_en;
-    reg  [11:0] slices$36$chain_in;
-    wire  [11:0] slices$36$chain_out;
     wire  [11:0] slices$36$read_data_p;
     wire  [11:0] slices$36$read_data_q;
     reg  slices$37$clock;
@@ -3568,15 +3497,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$37$inner_out;
     reg  slices$37$scan;
     reg  [8:0] slices$37$scan_addr;
-    reg  slices$37$inner_now;
-    reg  slices$37$outer_now;
-    reg  [8:0] slices$37$bin;
-    reg  slices$37$in_valid_range;
+    reg  slices$37$selected;
+    reg  slices$37$lane_write;
+    reg  [8:0] slices$37$lane_addr;
+    reg  [11:0] slices$37$lane_data_p;
+    reg  [11:0] slices$37$lane_data_q;
     reg  slices$37$clear;
     reg  [8:0] slices$37$clear_addr;
-    reg  slices$37$shift_en;
-    reg  [11:0] slices$37$chain_in;
-    wire  [11:0] slices$37$chain_out;
     wire  [11:0] slices$37$read_data_p;
     wire  [11:0] slices$37$read_data_q;
     reg  slices$38$clock;
@@ -3590,15 +3517,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$38$inner_out;
     reg  slices$38$scan;
     reg  [8:0] slices$38$scan_addr;
-    reg  slices$38$inner_now;
-    reg  slices$38$outer_now;
-    reg  [8:0] slices$38$bin;
-    reg  slices$38$in_valid_range;
+    reg  slices$38$selected;
+    reg  slices$38$lane_write;
+    reg  [8:0] slices$38$lane_addr;
+    reg  [11:0] slices$38$lane_data_p;
+    reg  [11:0] slices$38$lane_data_q;
     reg  slices$38$clear;
     reg  [8:0] slices$38$clear_addr;
-    reg  slices$38$shift_en;
-    reg  [11:0] slices$38$chain_in;
-    wire  [11:0] slices$38$chain_out;
     wire  [11:0] slices$38$read_data_p;
     wire  [11:0] slices$38$read_data_q;
     reg  slices$39$clock;
@@ -3612,15 +3537,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$39$inner_out;
     reg  slices$39$scan;
     reg  [8:0] slices$39$scan_addr;
-    reg  slices$39$inner_now;
-    reg  slices$39$outer_now;
-    reg  [8:0] slices$39$bin;
-    reg  slices$39$in_valid_range;
+    reg  slices$39$selected;
+    reg  slices$39$lane_write;
+    reg  [8:0] slices$39$lane_addr;
+    reg  [11:0] slices$39$lane_data_p;
+    reg  [11:0] slices$39$lane_data_q;
     reg  slices$39$clear;
     reg  [8:0] slices$39$clear_addr;
-    reg  slices$39$shift_en;
-    reg  [11:0] slices$39$chain_in;
-    wire  [11:0] slices$39$chain_out;
     wire  [11:0] slices$39$read_data_p;
     wire  [11:0] slices$39$read_data_q;
     reg  slices$40$clock;
@@ -3634,15 +3557,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$40$inner_out;
     reg  slices$40$scan;
     reg  [8:0] slices$40$scan_addr;
-    reg  slices$40$inner_now;
-    reg  slices$40$outer_now;
-    reg  [8:0] slices$40$bin;
-    reg  slices$40$in_valid_range;
+    reg  slices$40$selected;
+    reg  slices$40$lane_write;
+    reg  [8:0] slices$40$lane_addr;
+    reg  [11:0] slices$40$lane_data_p;
+    reg  [11:0] slices$40$lane_data_q;
     reg  slices$40$clear;
     reg  [8:0] slices$40$clear_addr;
-    reg  slices$40$shift_en;
-    reg  [11:0] slices$40$chain_in;
-    wire  [11:0] slices$40$chain_out;
     wire  [11:0] slices$40$read_data_p;
     wire  [11:0] slices$40$read_data_q;
     reg  slices$41$clock;
@@ -3656,15 +3577,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$41$inner_out;
     reg  slices$41$scan;
     reg  [8:0] slices$41$scan_addr;
-    reg  slices$41$inner_now;
-    reg  slices$41$outer_now;
-    reg  [8:0] slices$41$bin;
-    reg  slices$41$in_valid_range;
+    reg  slices$41$selected;
+    reg  slices$41$lane_write;
+    reg  [8:0] slices$41$lane_addr;
+    reg  [11:0] slices$41$lane_data_p;
+    reg  [11:0] slices$41$lane_data_q;
     reg  slices$41$clear;
     reg  [8:0] slices$41$clear_addr;
-    reg  slices$41$shift_en;
-    reg  [11:0] slices$41$chain_in;
-    wire  [11:0] slices$41$chain_out;
     wire  [11:0] slices$41$read_data_p;
     wire  [11:0] slices$41$read_data_q;
     reg  slices$42$clock;
@@ -3678,15 +3597,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$42$inner_out;
     reg  slices$42$scan;
     reg  [8:0] slices$42$scan_addr;
-    reg  slices$42$inner_now;
-    reg  slices$42$outer_now;
-    reg  [8:0] slices$42$bin;
-    reg  slices$42$in_valid_range;
+    reg  slices$42$selected;
+    reg  slices$42$lane_write;
+    reg  [8:0] slices$42$lane_addr;
+    reg  [11:0] slices$42$lane_data_p;
+    reg  [11:0] slices$42$lane_data_q;
     reg  slices$42$clear;
     reg  [8:0] slices$42$clear_addr;
-    reg  slices$42$shift_en;
-    reg  [11:0] slices$42$chain_in;
-    wire  [11:0] slices$42$chain_out;
     wire  [11:0] slices$42$read_data_p;
     wire  [11:0] slices$42$read_data_q;
     reg  slices$43$clock;
@@ -3700,15 +3617,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$43$inner_out;
     reg  slices$43$scan;
     reg  [8:0] slices$43$scan_addr;
-    reg  slices$43$inner_now;
-    reg  slices$43$outer_now;
-    reg  [8:0] slices$43$bin;
-    reg  slices$43$in_valid_range;
+    reg  slices$43$selected;
+    reg  slices$43$lane_write;
+    reg  [8:0] slices$43$lane_addr;
+    reg  [11:0] slices$43$lane_data_p;
+    reg  [11:0] slices$43$lane_data_q;
     reg  slices$43$clear;
     reg  [8:0] slices$43$clear_addr;
-    reg  slices$43$shift_en;
-    reg  [11:0] slices$43$chain_in;
-    wire  [11:0] slices$43$chain_out;
     wire  [11:0] slices$43$read_data_p;
     wire  [11:0] slices$43$read_data_q;
     reg  slices$44$clock;
@@ -3722,15 +3637,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$44$inner_out;
     reg  slices$44$scan;
     reg  [8:0] slices$44$scan_addr;
-    reg  slices$44$inner_now;
-    reg  slices$44$outer_now;
-    reg  [8:0] slices$44$bin;
-    reg  slices$44$in_valid_range;
+    reg  slices$44$selected;
+    reg  slices$44$lane_write;
+    reg  [8:0] slices$44$lane_addr;
+    reg  [11:0] slices$44$lane_data_p;
+    reg  [11:0] slices$44$lane_data_q;
     reg  slices$44$clear;
     reg  [8:0] slices$44$clear_addr;
-    reg  slices$44$shift_en;
-    reg  [11:0] slices$44$chain_in;
-    wire  [11:0] slices$44$chain_out;
     wire  [11:0] slices$44$read_data_p;
     wire  [11:0] slices$44$read_data_q;
     reg  slices$45$clock;
@@ -3744,15 +3657,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$45$inner_out;
     reg  slices$45$scan;
     reg  [8:0] slices$45$scan_addr;
-    reg  slices$45$inner_now;
-    reg  slices$45$outer_now;
-    reg  [8:0] slices$45$bin;
-    reg  slices$45$in_valid_range;
+    reg  slices$45$selected;
+    reg  slices$45$lane_write;
+    reg  [8:0] slices$45$lane_addr;
+    reg  [11:0] slices$45$lane_data_p;
+    reg  [11:0] slices$45$lane_data_q;
     reg  slices$45$clear;
     reg  [8:0] slices$45$clear_addr;
-    reg  slices$45$shift_en;
-    reg  [11:0] slices$45$chain_in;
-    wire  [11:0] slices$45$chain_out;
     wire  [11:0] slices$45$read_data_p;
     wire  [11:0] slices$45$read_data_q;
     reg  slices$46$clock;
@@ -3766,15 +3677,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$46$inner_out;
     reg  slices$46$scan;
     reg  [8:0] slices$46$scan_addr;
-    reg  slices$46$inner_now;
-    reg  slices$46$outer_now;
-    reg  [8:0] slices$46$bin;
-    reg  slices$46$in_valid_range;
+    reg  slices$46$selected;
+    reg  slices$46$lane_write;
+    reg  [8:0] slices$46$lane_addr;
+    reg  [11:0] slices$46$lane_data_p;
+    reg  [11:0] slices$46$lane_data_q;
     reg  slices$46$clear;
     reg  [8:0] slices$46$clear_addr;
-    reg  slices$46$shift_en;
-    reg  [11:0] slices$46$chain_in;
-    wire  [11:0] slices$46$chain_out;
     wire  [11:0] slices$46$read_data_p;
     wire  [11:0] slices$46$read_data_q;
     reg  slices$47$clock;
@@ -3788,15 +3697,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$47$inner_out;
     reg  slices$47$scan;
     reg  [8:0] slices$47$scan_addr;
-    reg  slices$47$inner_now;
-    reg  slices$47$outer_now;
-    reg  [8:0] slices$47$bin;
-    reg  slices$47$in_valid_range;
+    reg  slices$47$selected;
+    reg  slices$47$lane_write;
+    reg  [8:0] slices$47$lane_addr;
+    reg  [11:0] slices$47$lane_data_p;
+    reg  [11:0] slices$47$lane_data_q;
     reg  slices$47$clear;
     reg  [8:0] slices$47$clear_addr;
-    reg  slices$47$shift_en;
-    reg  [11:0] slices$47$chain_in;
-    wire  [11:0] slices$47$chain_out;
     wire  [11:0] slices$47$read_data_p;
     wire  [11:0] slices$47$read_data_q;
     reg  slices$48$clock;
@@ -3810,15 +3717,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$48$inner_out;
     reg  slices$48$scan;
     reg  [8:0] slices$48$scan_addr;
-    reg  slices$48$inner_now;
-    reg  slices$48$outer_now;
-    reg  [8:0] slices$48$bin;
-    reg  slices$48$in_valid_range;
+    reg  slices$48$selected;
+    reg  slices$48$lane_write;
+    reg  [8:0] slices$48$lane_addr;
+    reg  [11:0] slices$48$lane_data_p;
+    reg  [11:0] slices$48$lane_data_q;
     reg  slices$48$clear;
     reg  [8:0] slices$48$clear_addr;
-    reg  slices$48$shift_en;
-    reg  [11:0] slices$48$chain_in;
-    wire  [11:0] slices$48$chain_out;
     wire  [11:0] slices$48$read_data_p;
     wire  [11:0] slices$48$read_data_q;
     reg  slices$49$clock;
@@ -3832,15 +3737,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$49$inner_out;
     reg  slices$49$scan;
     reg  [8:0] slices$49$scan_addr;
-    reg  slices$49$inner_now;
-    reg  slices$49$outer_now;
-    reg  [8:0] slices$49$bin;
-    reg  slices$49$in_valid_range;
+    reg  slices$49$selected;
+    reg  slices$49$lane_write;
+    reg  [8:0] slices$49$lane_addr;
+    reg  [11:0] slices$49$lane_data_p;
+    reg  [11:0] slices$49$lane_data_q;
     reg  slices$49$clear;
     reg  [8:0] slices$49$clear_addr;
-    reg  slices$49$shift_en;
-    reg  [11:0] slices$49$chain_in;
-    wire  [11:0] slices$49$chain_out;
     wire  [11:0] slices$49$read_data_p;
     wire  [11:0] slices$49$read_data_q;
     reg  slices$50$clock;
@@ -3854,15 +3757,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$50$inner_out;
     reg  slices$50$scan;
     reg  [8:0] slices$50$scan_addr;
-    reg  slices$50$inner_now;
-    reg  slices$50$outer_now;
-    reg  [8:0] slices$50$bin;
-    reg  slices$50$in_valid_range;
+    reg  slices$50$selected;
+    reg  slices$50$lane_write;
+    reg  [8:0] slices$50$lane_addr;
+    reg  [11:0] slices$50$lane_data_p;
+    reg  [11:0] slices$50$lane_data_q;
     reg  slices$50$clear;
     reg  [8:0] slices$50$clear_addr;
-    reg  slices$50$shift_en;
-    reg  [11:0] slices$50$chain_in;
-    wire  [11:0] slices$50$chain_out;
     wire  [11:0] slices$50$read_data_p;
     wire  [11:0] slices$50$read_data_q;
     reg  slices$51$clock;
@@ -3876,15 +3777,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$51$inner_out;
     reg  slices$51$scan;
     reg  [8:0] slices$51$scan_addr;
-    reg  slices$51$inner_now;
-    reg  slices$51$outer_now;
-    reg  [8:0] slices$51$bin;
-    reg  slices$51$in_valid_range;
+    reg  slices$51$selected;
+    reg  slices$51$lane_write;
+    reg  [8:0] slices$51$lane_addr;
+    reg  [11:0] slices$51$lane_data_p;
+    reg  [11:0] slices$51$lane_data_q;
     reg  slices$51$clear;
     reg  [8:0] slices$51$clear_addr;
-    reg  slices$51$shift_en;
-    reg  [11:0] slices$51$chain_in;
-    wire  [11:0] slices$51$chain_out;
     wire  [11:0] slices$51$read_data_p;
     wire  [11:0] slices$51$read_data_q;
     reg  slices$52$clock;
@@ -3898,15 +3797,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$52$inner_out;
     reg  slices$52$scan;
     reg  [8:0] slices$52$scan_addr;
-    reg  slices$52$inner_now;
-    reg  slices$52$outer_now;
-    reg  [8:0] slices$52$bin;
-    reg  slices$52$in_valid_range;
+    reg  slices$52$selected;
+    reg  slices$52$lane_write;
+    reg  [8:0] slices$52$lane_addr;
+    reg  [11:0] slices$52$lane_data_p;
+    reg  [11:0] slices$52$lane_data_q;
     reg  slices$52$clear;
     reg  [8:0] slices$52$clear_addr;
-    reg  slices$52$shift_en;
-    reg  [11:0] slices$52$chain_in;
-    wire  [11:0] slices$52$chain_out;
     wire  [11:0] slices$52$read_data_p;
     wire  [11:0] slices$52$read_data_q;
     reg  slices$53$clock;
@@ -3920,15 +3817,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$53$inner_out;
     reg  slices$53$scan;
     reg  [8:0] slices$53$scan_addr;
-    reg  slices$53$inner_now;
-    reg  slices$53$outer_now;
-    reg  [8:0] slices$53$bin;
-    reg  slices$53$in_valid_range;
+    reg  slices$53$selected;
+    reg  slices$53$lane_write;
+    reg  [8:0] slices$53$lane_addr;
+    reg  [11:0] slices$53$lane_data_p;
+    reg  [11:0] slices$53$lane_data_q;
     reg  slices$53$clear;
     reg  [8:0] slices$53$clear_addr;
-    reg  slices$53$shift_en;
-    reg  [11:0] slices$53$chain_in;
-    wire  [11:0] slices$53$chain_out;
     wire  [11:0] slices$53$read_data_p;
     wire  [11:0] slices$53$read_data_q;
     reg  slices$54$clock;
@@ -3942,15 +3837,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$54$inner_out;
     reg  slices$54$scan;
     reg  [8:0] slices$54$scan_addr;
-    reg  slices$54$inner_now;
-    reg  slices$54$outer_now;
-    reg  [8:0] slices$54$bin;
-    reg  slices$54$in_valid_range;
+    reg  slices$54$selected;
+    reg  slices$54$lane_write;
+    reg  [8:0] slices$54$lane_addr;
+    reg  [11:0] slices$54$lane_data_p;
+    reg  [11:0] slices$54$lane_data_q;
     reg  slices$54$clear;
     reg  [8:0] slices$54$clear_addr;
-    reg  slices$54$shift_en;
-    reg  [11:0] slices$54$chain_in;
-    wire  [11:0] slices$54$chain_out;
     wire  [11:0] slices$54$read_data_p;
     wire  [11:0] slices$54$read_data_q;
     reg  slices$55$clock;
@@ -3964,15 +3857,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$55$inner_out;
     reg  slices$55$scan;
     reg  [8:0] slices$55$scan_addr;
-    reg  slices$55$inner_now;
-    reg  slices$55$outer_now;
-    reg  [8:0] slices$55$bin;
-    reg  slices$55$in_valid_range;
+    reg  slices$55$selected;
+    reg  slices$55$lane_write;
+    reg  [8:0] slices$55$lane_addr;
+    reg  [11:0] slices$55$lane_data_p;
+    reg  [11:0] slices$55$lane_data_q;
     reg  slices$55$clear;
     reg  [8:0] slices$55$clear_addr;
-    reg  slices$55$shift_en;
-    reg  [11:0] slices$55$chain_in;
-    wire  [11:0] slices$55$chain_out;
     wire  [11:0] slices$55$read_data_p;
     wire  [11:0] slices$55$read_data_q;
     reg  slices$56$clock;
@@ -3986,15 +3877,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$56$inner_out;
     reg  slices$56$scan;
     reg  [8:0] slices$56$scan_addr;
-    reg  slices$56$inner_now;
-    reg  slices$56$outer_now;
-    reg  [8:0] slices$56$bin;
-    reg  slices$56$in_valid_range;
+    reg  slices$56$selected;
+    reg  slices$56$lane_write;
+    reg  [8:0] slices$56$lane_addr;
+    reg  [11:0] slices$56$lane_data_p;
+    reg  [11:0] slices$56$lane_data_q;
     reg  slices$56$clear;
     reg  [8:0] slices$56$clear_addr;
-    reg  slices$56$shift_en;
-    reg  [11:0] slices$56$chain_in;
-    wire  [11:0] slices$56$chain_out;
     wire  [11:0] slices$56$read_data_p;
     wire  [11:0] slices$56$read_data_q;
     reg  slices$57$clock;
@@ -4008,15 +3897,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$57$inner_out;
     reg  slices$57$scan;
     reg  [8:0] slices$57$scan_addr;
-    reg  slices$57$inner_now;
-    reg  slices$57$outer_now;
-    reg  [8:0] slices$57$bin;
-    reg  slices$57$in_valid_range;
+    reg  slices$57$selected;
+    reg  slices$57$lane_write;
+    reg  [8:0] slices$57$lane_addr;
+    reg  [11:0] slices$57$lane_data_p;
+    reg  [11:0] slices$57$lane_data_q;
     reg  slices$57$clear;
     reg  [8:0] slices$57$clear_addr;
-    reg  slices$57$shift_en;
-    reg  [11:0] slices$57$chain_in;
-    wire  [11:0] slices$57$chain_out;
     wire  [11:0] slices$57$read_data_p;
     wire  [11:0] slices$57$read_data_q;
     reg  slices$58$clock;
@@ -4030,15 +3917,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$58$inner_out;
     reg  slices$58$scan;
     reg  [8:0] slices$58$scan_addr;
-    reg  slices$58$inner_now;
-    reg  slices$58$outer_now;
-    reg  [8:0] slices$58$bin;
-    reg  slices$58$in_valid_range;
+    reg  slices$58$selected;
+    reg  slices$58$lane_write;
+    reg  [8:0] slices$58$lane_addr;
+    reg  [11:0] slices$58$lane_data_p;
+    reg  [11:0] slices$58$lane_data_q;
     reg  slices$58$clear;
     reg  [8:0] slices$58$clear_addr;
-    reg  slices$58$shift_en;
-    reg  [11:0] slices$58$chain_in;
-    wire  [11:0] slices$58$chain_out;
     wire  [11:0] slices$58$read_data_p;
     wire  [11:0] slices$58$read_data_q;
     reg  slices$59$clock;
@@ -4052,15 +3937,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$59$inner_out;
     reg  slices$59$scan;
     reg  [8:0] slices$59$scan_addr;
-    reg  slices$59$inner_now;
-    reg  slices$59$outer_now;
-    reg  [8:0] slices$59$bin;
-    reg  slices$59$in_valid_range;
+    reg  slices$59$selected;
+    reg  slices$59$lane_write;
+    reg  [8:0] slices$59$lane_addr;
+    reg  [11:0] slices$59$lane_data_p;
+    reg  [11:0] slices$59$lane_data_q;
     reg  slices$59$clear;
     reg  [8:0] slices$59$clear_addr;
-    reg  slices$59$shift_en;
-    reg  [11:0] slices$59$chain_in;
-    wire  [11:0] slices$59$chain_out;
     wire  [11:0] slices$59$read_data_p;
     wire  [11:0] slices$59$read_data_q;
     reg  slices$60$clock;
@@ -4074,15 +3957,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$60$inner_out;
     reg  slices$60$scan;
     reg  [8:0] slices$60$scan_addr;
-    reg  slices$60$inner_now;
-    reg  slices$60$outer_now;
-    reg  [8:0] slices$60$bin;
-    reg  slices$60$in_valid_range;
+    reg  slices$60$selected;
+    reg  slices$60$lane_write;
+    reg  [8:0] slices$60$lane_addr;
+    reg  [11:0] slices$60$lane_data_p;
+    reg  [11:0] slices$60$lane_data_q;
     reg  slices$60$clear;
     reg  [8:0] slices$60$clear_addr;
-    reg  slices$60$shift_en;
-    reg  [11:0] slices$60$chain_in;
-    wire  [11:0] slices$60$chain_out;
     wire  [11:0] slices$60$read_data_p;
     wire  [11:0] slices$60$read_data_q;
     reg  slices$61$clock;
@@ -4096,15 +3977,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$61$inner_out;
     reg  slices$61$scan;
     reg  [8:0] slices$61$scan_addr;
-    reg  slices$61$inner_now;
-    reg  slices$61$outer_now;
-    reg  [8:0] slices$61$bin;
-    reg  slices$61$in_valid_range;
+    reg  slices$61$selected;
+    reg  slices$61$lane_write;
+    reg  [8:0] slices$61$lane_addr;
+    reg  [11:0] slices$61$lane_data_p;
+    reg  [11:0] slices$61$lane_data_q;
     reg  slices$61$clear;
     reg  [8:0] slices$61$clear_addr;
-    reg  slices$61$shift_en;
-    reg  [11:0] slices$61$chain_in;
-    wire  [11:0] slices$61$chain_out;
     wire  [11:0] slices$61$read_data_p;
     wire  [11:0] slices$61$read_data_q;
     reg  slices$62$clock;
@@ -4118,15 +3997,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$62$inner_out;
     reg  slices$62$scan;
     reg  [8:0] slices$62$scan_addr;
-    reg  slices$62$inner_now;
-    reg  slices$62$outer_now;
-    reg  [8:0] slices$62$bin;
-    reg  slices$62$in_valid_range;
+    reg  slices$62$selected;
+    reg  slices$62$lane_write;
+    reg  [8:0] slices$62$lane_addr;
+    reg  [11:0] slices$62$lane_data_p;
+    reg  [11:0] slices$62$lane_data_q;
     reg  slices$62$clear;
     reg  [8:0] slices$62$clear_addr;
-    reg  slices$62$shift_en;
-    reg  [11:0] slices$62$chain_in;
-    wire  [11:0] slices$62$chain_out;
     wire  [11:0] slices$62$read_data_p;
     wire  [11:0] slices$62$read_data_q;
     reg  slices$63$clock;
@@ -4140,15 +4017,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$63$inner_out;
     reg  slices$63$scan;
     reg  [8:0] slices$63$scan_addr;
-    reg  slices$63$inner_now;
-    reg  slices$63$outer_now;
-    reg  [8:0] slices$63$bin;
-    reg  slices$63$in_valid_range;
+    reg  slices$63$selected;
+    reg  slices$63$lane_write;
+    reg  [8:0] slices$63$lane_addr;
+    reg  [11:0] slices$63$lane_data_p;
+    reg  [11:0] slices$63$lane_data_q;
     reg  slices$63$clear;
     reg  [8:0] slices$63$clear_addr;
-    reg  slices$63$shift_en;
-    reg  [11:0] slices$63$chain_in;
-    wire  [11:0] slices$63$chain_out;
     wire  [11:0] slices$63$read_data_p;
     wire  [11:0] slices$63$read_data_q;
     reg  slices$64$clock;
@@ -4162,15 +4037,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$64$inner_out;
     reg  slices$64$scan;
     reg  [8:0] slices$64$scan_addr;
-    reg  slices$64$inner_now;
-    reg  slices$64$outer_now;
-    reg  [8:0] slices$64$bin;
-    reg  slices$64$in_valid_range;
+    reg  slices$64$selected;
+    reg  slices$64$lane_write;
+    reg  [8:0] slices$64$lane_addr;
+    reg  [11:0] slices$64$lane_data_p;
+    reg  [11:0] slices$64$lane_data_q;
     reg  slices$64$clear;
     reg  [8:0] slices$64$clear_addr;
-    reg  slices$64$shift_en;
-    reg  [11:0] slices$64$chain_in;
-    wire  [11:0] slices$64$chain_out;
     wire  [11:0] slices$64$read_data_p;
     wire  [11:0] slices$64$read_data_q;
     reg  slices$65$clock;
@@ -4184,15 +4057,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$65$inner_out;
     reg  slices$65$scan;
     reg  [8:0] slices$65$scan_addr;
-    reg  slices$65$inner_now;
-    reg  slices$65$outer_now;
-    reg  [8:0] slices$65$bin;
-    reg  slices$65$in_valid_range;
+    reg  slices$65$selected;
+    reg  slices$65$lane_write;
+    reg  [8:0] slices$65$lane_addr;
+    reg  [11:0] slices$65$lane_data_p;
+    reg  [11:0] slices$65$lane_data_q;
     reg  slices$65$clear;
     reg  [8:0] slices$65$clear_addr;
-    reg  slices$65$shift_en;
-    reg  [11:0] slices$65$chain_in;
-    wire  [11:0] slices$65$chain_out;
     wire  [11:0] slices$65$read_data_p;
     wire  [11:0] slices$65$read_data_q;
     reg  slices$66$clock;
@@ -4206,15 +4077,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$66$inner_out;
     reg  slices$66$scan;
     reg  [8:0] slices$66$scan_addr;
-    reg  slices$66$inner_now;
-    reg  slices$66$outer_now;
-    reg  [8:0] slices$66$bin;
-    reg  slices$66$in_valid_range;
+    reg  slices$66$selected;
+    reg  slices$66$lane_write;
+    reg  [8:0] slices$66$lane_addr;
+    reg  [11:0] slices$66$lane_data_p;
+    reg  [11:0] slices$66$lane_data_q;
     reg  slices$66$clear;
     reg  [8:0] slices$66$clear_addr;
-    reg  slices$66$shift_en;
-    reg  [11:0] slices$66$chain_in;
-    wire  [11:0] slices$66$chain_out;
     wire  [11:0] slices$66$read_data_p;
     wire  [11:0] slices$66$read_data_q;
     reg  slices$67$clock;
@@ -4228,15 +4097,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$67$inner_out;
     reg  slices$67$scan;
     reg  [8:0] slices$67$scan_addr;
-    reg  slices$67$inner_now;
-    reg  slices$67$outer_now;
-    reg  [8:0] slices$67$bin;
-    reg  slices$67$in_valid_range;
+    reg  slices$67$selected;
+    reg  slices$67$lane_write;
+    reg  [8:0] slices$67$lane_addr;
+    reg  [11:0] slices$67$lane_data_p;
+    reg  [11:0] slices$67$lane_data_q;
     reg  slices$67$clear;
     reg  [8:0] slices$67$clear_addr;
-    reg  slices$67$shift_en;
-    reg  [11:0] slices$67$chain_in;
-    wire  [11:0] slices$67$chain_out;
     wire  [11:0] slices$67$read_data_p;
     wire  [11:0] slices$67$read_data_q;
     reg  slices$68$clock;
@@ -4250,15 +4117,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$68$inner_out;
     reg  slices$68$scan;
     reg  [8:0] slices$68$scan_addr;
-    reg  slices$68$inner_now;
-    reg  slices$68$outer_now;
-    reg  [8:0] slices$68$bin;
-    reg  slices$68$in_valid_range;
+    reg  slices$68$selected;
+    reg  slices$68$lane_write;
+    reg  [8:0] slices$68$lane_addr;
+    reg  [11:0] slices$68$lane_data_p;
+    reg  [11:0] slices$68$lane_data_q;
     reg  slices$68$clear;
     reg  [8:0] slices$68$clear_addr;
-    reg  slices$68$shift_en;
-    reg  [11:0] slices$68$chain_in;
-    wire  [11:0] slices$68$chain_out;
     wire  [11:0] slices$68$read_data_p;
     wire  [11:0] slices$68$read_data_q;
     reg  slices$69$clock;
@@ -4272,15 +4137,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$69$inner_out;
     reg  slices$69$scan;
     reg  [8:0] slices$69$scan_addr;
-    reg  slices$69$inner_now;
-    reg  slices$69$outer_now;
-    reg  [8:0] slices$69$bin;
-    reg  slices$69$in_valid_range;
+    reg  slices$69$selected;
+    reg  slices$69$lane_write;
+    reg  [8:0] slices$69$lane_addr;
+    reg  [11:0] slices$69$lane_data_p;
+    reg  [11:0] slices$69$lane_data_q;
     reg  slices$69$clear;
     reg  [8:0] slices$69$clear_addr;
-    reg  slices$69$shift_en;
-    reg  [11:0] slices$69$chain_in;
-    wire  [11:0] slices$69$chain_out;
     wire  [11:0] slices$69$read_data_p;
     wire  [11:0] slices$69$read_data_q;
     reg  slices$70$clock;
@@ -4294,15 +4157,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$70$inner_out;
     reg  slices$70$scan;
     reg  [8:0] slices$70$scan_addr;
-    reg  slices$70$inner_now;
-    reg  slices$70$outer_now;
-    reg  [8:0] slices$70$bin;
-    reg  slices$70$in_valid_range;
+    reg  slices$70$selected;
+    reg  slices$70$lane_write;
+    reg  [8:0] slices$70$lane_addr;
+    reg  [11:0] slices$70$lane_data_p;
+    reg  [11:0] slices$70$lane_data_q;
     reg  slices$70$clear;
     reg  [8:0] slices$70$clear_addr;
-    reg  slices$70$shift_en;
-    reg  [11:0] slices$70$chain_in;
-    wire  [11:0] slices$70$chain_out;
     wire  [11:0] slices$70$read_data_p;
     wire  [11:0] slices$70$read_data_q;
     reg  slices$71$clock;
@@ -4316,15 +4177,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$71$inner_out;
     reg  slices$71$scan;
     reg  [8:0] slices$71$scan_addr;
-    reg  slices$71$inner_now;
-    reg  slices$71$outer_now;
-    reg  [8:0] slices$71$bin;
-    reg  slices$71$in_valid_range;
+    reg  slices$71$selected;
+    reg  slices$71$lane_write;
+    reg  [8:0] slices$71$lane_addr;
+    reg  [11:0] slices$71$lane_data_p;
+    reg  [11:0] slices$71$lane_data_q;
     reg  slices$71$clear;
     reg  [8:0] slices$71$clear_addr;
-    reg  slices$71$shift_en;
-    reg  [11:0] slices$71$chain_in;
-    wire  [11:0] slices$71$chain_out;
     wire  [11:0] slices$71$read_data_p;
     wire  [11:0] slices$71$read_data_q;
     reg  slices$72$clock;
@@ -4338,15 +4197,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$72$inner_out;
     reg  slices$72$scan;
     reg  [8:0] slices$72$scan_addr;
-    reg  slices$72$inner_now;
-    reg  slices$72$outer_now;
-    reg  [8:0] slices$72$bin;
-    reg  slices$72$in_valid_range;
+    reg  slices$72$selected;
+    reg  slices$72$lane_write;
+    reg  [8:0] slices$72$lane_addr;
+    reg  [11:0] slices$72$lane_data_p;
+    reg  [11:0] slices$72$lane_data_q;
     reg  slices$72$clear;
     reg  [8:0] slices$72$clear_addr;
-    reg  slices$72$shift_en;
-    reg  [11:0] slices$72$chain_in;
-    wire  [11:0] slices$72$chain_out;
     wire  [11:0] slices$72$read_data_p;
     wire  [11:0] slices$72$read_data_q;
     reg  slices$73$clock;
@@ -4360,15 +4217,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$73$inner_out;
     reg  slices$73$scan;
     reg  [8:0] slices$73$scan_addr;
-    reg  slices$73$inner_now;
-    reg  slices$73$outer_now;
-    reg  [8:0] slices$73$bin;
-    reg  slices$73$in_valid_range;
+    reg  slices$73$selected;
+    reg  slices$73$lane_write;
+    reg  [8:0] slices$73$lane_addr;
+    reg  [11:0] slices$73$lane_data_p;
+    reg  [11:0] slices$73$lane_data_q;
     reg  slices$73$clear;
     reg  [8:0] slices$73$clear_addr;
-    reg  slices$73$shift_en;
-    reg  [11:0] slices$73$chain_in;
-    wire  [11:0] slices$73$chain_out;
     wire  [11:0] slices$73$read_data_p;
     wire  [11:0] slices$73$read_data_q;
     reg  slices$74$clock;
@@ -4382,15 +4237,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$74$inner_out;
     reg  slices$74$scan;
     reg  [8:0] slices$74$scan_addr;
-    reg  slices$74$inner_now;
-    reg  slices$74$outer_now;
-    reg  [8:0] slices$74$bin;
-    reg  slices$74$in_valid_range;
+    reg  slices$74$selected;
+    reg  slices$74$lane_write;
+    reg  [8:0] slices$74$lane_addr;
+    reg  [11:0] slices$74$lane_data_p;
+    reg  [11:0] slices$74$lane_data_q;
     reg  slices$74$clear;
     reg  [8:0] slices$74$clear_addr;
-    reg  slices$74$shift_en;
-    reg  [11:0] slices$74$chain_in;
-    wire  [11:0] slices$74$chain_out;
     wire  [11:0] slices$74$read_data_p;
     wire  [11:0] slices$74$read_data_q;
     reg  slices$75$clock;
@@ -4404,15 +4257,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$75$inner_out;
     reg  slices$75$scan;
     reg  [8:0] slices$75$scan_addr;
-    reg  slices$75$inner_now;
-    reg  slices$75$outer_now;
-    reg  [8:0] slices$75$bin;
-    reg  slices$75$in_valid_range;
+    reg  slices$75$selected;
+    reg  slices$75$lane_write;
+    reg  [8:0] slices$75$lane_addr;
+    reg  [11:0] slices$75$lane_data_p;
+    reg  [11:0] slices$75$lane_data_q;
     reg  slices$75$clear;
     reg  [8:0] slices$75$clear_addr;
-    reg  slices$75$shift_en;
-    reg  [11:0] slices$75$chain_in;
-    wire  [11:0] slices$75$chain_out;
     wire  [11:0] slices$75$read_data_p;
     wire  [11:0] slices$75$read_data_q;
     reg  slices$76$clock;
@@ -4426,15 +4277,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$76$inner_out;
     reg  slices$76$scan;
     reg  [8:0] slices$76$scan_addr;
-    reg  slices$76$inner_now;
-    reg  slices$76$outer_now;
-    reg  [8:0] slices$76$bin;
-    reg  slices$76$in_valid_range;
+    reg  slices$76$selected;
+    reg  slices$76$lane_write;
+    reg  [8:0] slices$76$lane_addr;
+    reg  [11:0] slices$76$lane_data_p;
+    reg  [11:0] slices$76$lane_data_q;
     reg  slices$76$clear;
     reg  [8:0] slices$76$clear_addr;
-    reg  slices$76$shift_en;
-    reg  [11:0] slices$76$chain_in;
-    wire  [11:0] slices$76$chain_out;
     wire  [11:0] slices$76$read_data_p;
     wire  [11:0] slices$76$read_data_q;
     reg  slices$77$clock;
@@ -4448,15 +4297,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$77$inner_out;
     reg  slices$77$scan;
     reg  [8:0] slices$77$scan_addr;
-    reg  slices$77$inner_now;
-    reg  slices$77$outer_now;
-    reg  [8:0] slices$77$bin;
-    reg  slices$77$in_valid_range;
+    reg  slices$77$selected;
+    reg  slices$77$lane_write;
+    reg  [8:0] slices$77$lane_addr;
+    reg  [11:0] slices$77$lane_data_p;
+    reg  [11:0] slices$77$lane_data_q;
     reg  slices$77$clear;
     reg  [8:0] slices$77$clear_addr;
-    reg  slices$77$shift_en;
-    reg  [11:0] slices$77$chain_in;
-    wire  [11:0] slices$77$chain_out;
     wire  [11:0] slices$77$read_data_p;
     wire  [11:0] slices$77$read_data_q;
     reg  slices$78$clock;
@@ -4470,15 +4317,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$78$inner_out;
     reg  slices$78$scan;
     reg  [8:0] slices$78$scan_addr;
-    reg  slices$78$inner_now;
-    reg  slices$78$outer_now;
-    reg  [8:0] slices$78$bin;
-    reg  slices$78$in_valid_range;
+    reg  slices$78$selected;
+    reg  slices$78$lane_write;
+    reg  [8:0] slices$78$lane_addr;
+    reg  [11:0] slices$78$lane_data_p;
+    reg  [11:0] slices$78$lane_data_q;
     reg  slices$78$clear;
     reg  [8:0] slices$78$clear_addr;
-    reg  slices$78$shift_en;
-    reg  [11:0] slices$78$chain_in;
-    wire  [11:0] slices$78$chain_out;
     wire  [11:0] slices$78$read_data_p;
     wire  [11:0] slices$78$read_data_q;
     reg  slices$79$clock;
@@ -4492,15 +4337,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$79$inner_out;
     reg  slices$79$scan;
     reg  [8:0] slices$79$scan_addr;
-    reg  slices$79$inner_now;
-    reg  slices$79$outer_now;
-    reg  [8:0] slices$79$bin;
-    reg  slices$79$in_valid_range;
+    reg  slices$79$selected;
+    reg  slices$79$lane_write;
+    reg  [8:0] slices$79$lane_addr;
+    reg  [11:0] slices$79$lane_data_p;
+    reg  [11:0] slices$79$lane_data_q;
     reg  slices$79$clear;
     reg  [8:0] slices$79$clear_addr;
-    reg  slices$79$shift_en;
-    reg  [11:0] slices$79$chain_in;
-    wire  [11:0] slices$79$chain_out;
     wire  [11:0] slices$79$read_data_p;
     wire  [11:0] slices$79$read_data_q;
     reg  slices$80$clock;
@@ -4514,15 +4357,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$80$inner_out;
     reg  slices$80$scan;
     reg  [8:0] slices$80$scan_addr;
-    reg  slices$80$inner_now;
-    reg  slices$80$outer_now;
-    reg  [8:0] slices$80$bin;
-    reg  slices$80$in_valid_range;
+    reg  slices$80$selected;
+    reg  slices$80$lane_write;
+    reg  [8:0] slices$80$lane_addr;
+    reg  [11:0] slices$80$lane_data_p;
+    reg  [11:0] slices$80$lane_data_q;
     reg  slices$80$clear;
     reg  [8:0] slices$80$clear_addr;
-    reg  slices$80$shift_en;
-    reg  [11:0] slices$80$chain_in;
-    wire  [11:0] slices$80$chain_out;
     wire  [11:0] slices$80$read_data_p;
     wire  [11:0] slices$80$read_data_q;
     reg  slices$81$clock;
@@ -4536,15 +4377,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$81$inner_out;
     reg  slices$81$scan;
     reg  [8:0] slices$81$scan_addr;
-    reg  slices$81$inner_now;
-    reg  slices$81$outer_now;
-    reg  [8:0] slices$81$bin;
-    reg  slices$81$in_valid_range;
+    reg  slices$81$selected;
+    reg  slices$81$lane_write;
+    reg  [8:0] slices$81$lane_addr;
+    reg  [11:0] slices$81$lane_data_p;
+    reg  [11:0] slices$81$lane_data_q;
     reg  slices$81$clear;
     reg  [8:0] slices$81$clear_addr;
-    reg  slices$81$shift_en;
-    reg  [11:0] slices$81$chain_in;
-    wire  [11:0] slices$81$chain_out;
     wire  [11:0] slices$81$read_data_p;
     wire  [11:0] slices$81$read_data_q;
     reg  slices$82$clock;
@@ -4558,15 +4397,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$82$inner_out;
     reg  slices$82$scan;
     reg  [8:0] slices$82$scan_addr;
-    reg  slices$82$inner_now;
-    reg  slices$82$outer_now;
-    reg  [8:0] slices$82$bin;
-    reg  slices$82$in_valid_range;
+    reg  slices$82$selected;
+    reg  slices$82$lane_write;
+    reg  [8:0] slices$82$lane_addr;
+    reg  [11:0] slices$82$lane_data_p;
+    reg  [11:0] slices$82$lane_data_q;
     reg  slices$82$clear;
     reg  [8:0] slices$82$clear_addr;
-    reg  slices$82$shift_en;
-    reg  [11:0] slices$82$chain_in;
-    wire  [11:0] slices$82$chain_out;
     wire  [11:0] slices$82$read_data_p;
     wire  [11:0] slices$82$read_data_q;
     reg  slices$83$clock;
@@ -4580,15 +4417,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$83$inner_out;
     reg  slices$83$scan;
     reg  [8:0] slices$83$scan_addr;
-    reg  slices$83$inner_now;
-    reg  slices$83$outer_now;
-    reg  [8:0] slices$83$bin;
-    reg  slices$83$in_valid_range;
+    reg  slices$83$selected;
+    reg  slices$83$lane_write;
+    reg  [8:0] slices$83$lane_addr;
+    reg  [11:0] slices$83$lane_data_p;
+    reg  [11:0] slices$83$lane_data_q;
     reg  slices$83$clear;
     reg  [8:0] slices$83$clear_addr;
-    reg  slices$83$shift_en;
-    reg  [11:0] slices$83$chain_in;
-    wire  [11:0] slices$83$chain_out;
     wire  [11:0] slices$83$read_data_p;
     wire  [11:0] slices$83$read_data_q;
     reg  slices$84$clock;
@@ -4602,15 +4437,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$84$inner_out;
     reg  slices$84$scan;
     reg  [8:0] slices$84$scan_addr;
-    reg  slices$84$inner_now;
-    reg  slices$84$outer_now;
-    reg  [8:0] slices$84$bin;
-    reg  slices$84$in_valid_range;
+    reg  slices$84$selected;
+    reg  slices$84$lane_write;
+    reg  [8:0] slices$84$lane_addr;
+    reg  [11:0] slices$84$lane_data_p;
+    reg  [11:0] slices$84$lane_data_q;
     reg  slices$84$clear;
     reg  [8:0] slices$84$clear_addr;
-    reg  slices$84$shift_en;
-    reg  [11:0] slices$84$chain_in;
-    wire  [11:0] slices$84$chain_out;
     wire  [11:0] slices$84$read_data_p;
     wire  [11:0] slices$84$read_data_q;
     reg  slices$85$clock;
@@ -4624,15 +4457,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$85$inner_out;
     reg  slices$85$scan;
     reg  [8:0] slices$85$scan_addr;
-    reg  slices$85$inner_now;
-    reg  slices$85$outer_now;
-    reg  [8:0] slices$85$bin;
-    reg  slices$85$in_valid_range;
+    reg  slices$85$selected;
+    reg  slices$85$lane_write;
+    reg  [8:0] slices$85$lane_addr;
+    reg  [11:0] slices$85$lane_data_p;
+    reg  [11:0] slices$85$lane_data_q;
     reg  slices$85$clear;
     reg  [8:0] slices$85$clear_addr;
-    reg  slices$85$shift_en;
-    reg  [11:0] slices$85$chain_in;
-    wire  [11:0] slices$85$chain_out;
     wire  [11:0] slices$85$read_data_p;
     wire  [11:0] slices$85$read_data_q;
     reg  slices$86$clock;
@@ -4646,15 +4477,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$86$inner_out;
     reg  slices$86$scan;
     reg  [8:0] slices$86$scan_addr;
-    reg  slices$86$inner_now;
-    reg  slices$86$outer_now;
-    reg  [8:0] slices$86$bin;
-    reg  slices$86$in_valid_range;
+    reg  slices$86$selected;
+    reg  slices$86$lane_write;
+    reg  [8:0] slices$86$lane_addr;
+    reg  [11:0] slices$86$lane_data_p;
+    reg  [11:0] slices$86$lane_data_q;
     reg  slices$86$clear;
     reg  [8:0] slices$86$clear_addr;
-    reg  slices$86$shift_en;
-    reg  [11:0] slices$86$chain_in;
-    wire  [11:0] slices$86$chain_out;
     wire  [11:0] slices$86$read_data_p;
     wire  [11:0] slices$86$read_data_q;
     reg  slices$87$clock;
@@ -4668,15 +4497,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$87$inner_out;
     reg  slices$87$scan;
     reg  [8:0] slices$87$scan_addr;
-    reg  slices$87$inner_now;
-    reg  slices$87$outer_now;
-    reg  [8:0] slices$87$bin;
-    reg  slices$87$in_valid_range;
+    reg  slices$87$selected;
+    reg  slices$87$lane_write;
+    reg  [8:0] slices$87$lane_addr;
+    reg  [11:0] slices$87$lane_data_p;
+    reg  [11:0] slices$87$lane_data_q;
     reg  slices$87$clear;
     reg  [8:0] slices$87$clear_addr;
-    reg  slices$87$shift_en;
-    reg  [11:0] slices$87$chain_in;
-    wire  [11:0] slices$87$chain_out;
     wire  [11:0] slices$87$read_data_p;
     wire  [11:0] slices$87$read_data_q;
     reg  slices$88$clock;
@@ -4690,15 +4517,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$88$inner_out;
     reg  slices$88$scan;
     reg  [8:0] slices$88$scan_addr;
-    reg  slices$88$inner_now;
-    reg  slices$88$outer_now;
-    reg  [8:0] slices$88$bin;
-    reg  slices$88$in_valid_range;
+    reg  slices$88$selected;
+    reg  slices$88$lane_write;
+    reg  [8:0] slices$88$lane_addr;
+    reg  [11:0] slices$88$lane_data_p;
+    reg  [11:0] slices$88$lane_data_q;
     reg  slices$88$clear;
     reg  [8:0] slices$88$clear_addr;
-    reg  slices$88$shift_en;
-    reg  [11:0] slices$88$chain_in;
-    wire  [11:0] slices$88$chain_out;
     wire  [11:0] slices$88$read_data_p;
     wire  [11:0] slices$88$read_data_q;
     reg  slices$89$clock;
@@ -4712,15 +4537,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$89$inner_out;
     reg  slices$89$scan;
     reg  [8:0] slices$89$scan_addr;
-    reg  slices$89$inner_now;
-    reg  slices$89$outer_now;
-    reg  [8:0] slices$89$bin;
-    reg  slices$89$in_valid_range;
+    reg  slices$89$selected;
+    reg  slices$89$lane_write;
+    reg  [8:0] slices$89$lane_addr;
+    reg  [11:0] slices$89$lane_data_p;
+    reg  [11:0] slices$89$lane_data_q;
     reg  slices$89$clear;
     reg  [8:0] slices$89$clear_addr;
-    reg  slices$89$shift_en;
-    reg  [11:0] slices$89$chain_in;
-    wire  [11:0] slices$89$chain_out;
     wire  [11:0] slices$89$read_data_p;
     wire  [11:0] slices$89$read_data_q;
     reg  slices$90$clock;
@@ -4734,15 +4557,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$90$inner_out;
     reg  slices$90$scan;
     reg  [8:0] slices$90$scan_addr;
-    reg  slices$90$inner_now;
-    reg  slices$90$outer_now;
-    reg  [8:0] slices$90$bin;
-    reg  slices$90$in_valid_range;
+    reg  slices$90$selected;
+    reg  slices$90$lane_write;
+    reg  [8:0] slices$90$lane_addr;
+    reg  [11:0] slices$90$lane_data_p;
+    reg  [11:0] slices$90$lane_data_q;
     reg  slices$90$clear;
     reg  [8:0] slices$90$clear_addr;
-    reg  slices$90$shift_en;
-    reg  [11:0] slices$90$chain_in;
-    wire  [11:0] slices$90$chain_out;
     wire  [11:0] slices$90$read_data_p;
     wire  [11:0] slices$90$read_data_q;
     reg  slices$91$clock;
@@ -4756,15 +4577,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$91$inner_out;
     reg  slices$91$scan;
     reg  [8:0] slices$91$scan_addr;
-    reg  slices$91$inner_now;
-    reg  slices$91$outer_now;
-    reg  [8:0] slices$91$bin;
-    reg  slices$91$in_valid_range;
+    reg  slices$91$selected;
+    reg  slices$91$lane_write;
+    reg  [8:0] slices$91$lane_addr;
+    reg  [11:0] slices$91$lane_data_p;
+    reg  [11:0] slices$91$lane_data_q;
     reg  slices$91$clear;
     reg  [8:0] slices$91$clear_addr;
-    reg  slices$91$shift_en;
-    reg  [11:0] slices$91$chain_in;
-    wire  [11:0] slices$91$chain_out;
     wire  [11:0] slices$91$read_data_p;
     wire  [11:0] slices$91$read_data_q;
     reg  slices$92$clock;
@@ -4778,15 +4597,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$92$inner_out;
     reg  slices$92$scan;
     reg  [8:0] slices$92$scan_addr;
-    reg  slices$92$inner_now;
-    reg  slices$92$outer_now;
-    reg  [8:0] slices$92$bin;
-    reg  slices$92$in_valid_range;
+    reg  slices$92$selected;
+    reg  slices$92$lane_write;
+    reg  [8:0] slices$92$lane_addr;
+    reg  [11:0] slices$92$lane_data_p;
+    reg  [11:0] slices$92$lane_data_q;
     reg  slices$92$clear;
     reg  [8:0] slices$92$clear_addr;
-    reg  slices$92$shift_en;
-    reg  [11:0] slices$92$chain_in;
-    wire  [11:0] slices$92$chain_out;
     wire  [11:0] slices$92$read_data_p;
     wire  [11:0] slices$92$read_data_q;
     reg  slices$93$clock;
@@ -4800,15 +4617,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$93$inner_out;
     reg  slices$93$scan;
     reg  [8:0] slices$93$scan_addr;
-    reg  slices$93$inner_now;
-    reg  slices$93$outer_now;
-    reg  [8:0] slices$93$bin;
-    reg  slices$93$in_valid_range;
+    reg  slices$93$selected;
+    reg  slices$93$lane_write;
+    reg  [8:0] slices$93$lane_addr;
+    reg  [11:0] slices$93$lane_data_p;
+    reg  [11:0] slices$93$lane_data_q;
     reg  slices$93$clear;
     reg  [8:0] slices$93$clear_addr;
-    reg  slices$93$shift_en;
-    reg  [11:0] slices$93$chain_in;
-    wire  [11:0] slices$93$chain_out;
     wire  [11:0] slices$93$read_data_p;
     wire  [11:0] slices$93$read_data_q;
     reg  slices$94$clock;
@@ -4822,15 +4637,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$94$inner_out;
     reg  slices$94$scan;
     reg  [8:0] slices$94$scan_addr;
-    reg  slices$94$inner_now;
-    reg  slices$94$outer_now;
-    reg  [8:0] slices$94$bin;
-    reg  slices$94$in_valid_range;
+    reg  slices$94$selected;
+    reg  slices$94$lane_write;
+    reg  [8:0] slices$94$lane_addr;
+    reg  [11:0] slices$94$lane_data_p;
+    reg  [11:0] slices$94$lane_data_q;
     reg  slices$94$clear;
     reg  [8:0] slices$94$clear_addr;
-    reg  slices$94$shift_en;
-    reg  [11:0] slices$94$chain_in;
-    wire  [11:0] slices$94$chain_out;
     wire  [11:0] slices$94$read_data_p;
     wire  [11:0] slices$94$read_data_q;
     reg  slices$95$clock;
@@ -4844,15 +4657,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$95$inner_out;
     reg  slices$95$scan;
     reg  [8:0] slices$95$scan_addr;
-    reg  slices$95$inner_now;
-    reg  slices$95$outer_now;
-    reg  [8:0] slices$95$bin;
-    reg  slices$95$in_valid_range;
+    reg  slices$95$selected;
+    reg  slices$95$lane_write;
+    reg  [8:0] slices$95$lane_addr;
+    reg  [11:0] slices$95$lane_data_p;
+    reg  [11:0] slices$95$lane_data_q;
     reg  slices$95$clear;
     reg  [8:0] slices$95$clear_addr;
-    reg  slices$95$shift_en;
-    reg  [11:0] slices$95$chain_in;
-    wire  [11:0] slices$95$chain_out;
     wire  [11:0] slices$95$read_data_p;
     wire  [11:0] slices$95$read_data_q;
     reg  slices$96$clock;
@@ -4866,15 +4677,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$96$inner_out;
     reg  slices$96$scan;
     reg  [8:0] slices$96$scan_addr;
-    reg  slices$96$inner_now;
-    reg  slices$96$outer_now;
-    reg  [8:0] slices$96$bin;
-    reg  slices$96$in_valid_range;
+    reg  slices$96$selected;
+    reg  slices$96$lane_write;
+    reg  [8:0] slices$96$lane_addr;
+    reg  [11:0] slices$96$lane_data_p;
+    reg  [11:0] slices$96$lane_data_q;
     reg  slices$96$clear;
     reg  [8:0] slices$96$clear_addr;
-    reg  slices$96$shift_en;
-    reg  [11:0] slices$96$chain_in;
-    wire  [11:0] slices$96$chain_out;
     wire  [11:0] slices$96$read_data_p;
     wire  [11:0] slices$96$read_data_q;
     reg  slices$97$clock;
@@ -4888,15 +4697,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$97$inner_out;
     reg  slices$97$scan;
     reg  [8:0] slices$97$scan_addr;
-    reg  slices$97$inner_now;
-    reg  slices$97$outer_now;
-    reg  [8:0] slices$97$bin;
-    reg  slices$97$in_valid_range;
+    reg  slices$97$selected;
+    reg  slices$97$lane_write;
+    reg  [8:0] slices$97$lane_addr;
+    reg  [11:0] slices$97$lane_data_p;
+    reg  [11:0] slices$97$lane_data_q;
     reg  slices$97$clear;
     reg  [8:0] slices$97$clear_addr;
-    reg  slices$97$shift_en;
-    reg  [11:0] slices$97$chain_in;
-    wire  [11:0] slices$97$chain_out;
     wire  [11:0] slices$97$read_data_p;
     wire  [11:0] slices$97$read_data_q;
     reg  slices$98$clock;
@@ -4910,15 +4717,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$98$inner_out;
     reg  slices$98$scan;
     reg  [8:0] slices$98$scan_addr;
-    reg  slices$98$inner_now;
-    reg  slices$98$outer_now;
-    reg  [8:0] slices$98$bin;
-    reg  slices$98$in_valid_range;
+    reg  slices$98$selected;
+    reg  slices$98$lane_write;
+    reg  [8:0] slices$98$lane_addr;
+    reg  [11:0] slices$98$lane_data_p;
+    reg  [11:0] slices$98$lane_data_q;
     reg  slices$98$clear;
     reg  [8:0] slices$98$clear_addr;
-    reg  slices$98$shift_en;
-    reg  [11:0] slices$98$chain_in;
-    wire  [11:0] slices$98$chain_out;
     wire  [11:0] slices$98$read_data_p;
     wire  [11:0] slices$98$read_data_q;
     reg  slices$99$clock;
@@ -4932,15 +4737,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$99$inner_out;
     reg  slices$99$scan;
     reg  [8:0] slices$99$scan_addr;
-    reg  slices$99$inner_now;
-    reg  slices$99$outer_now;
-    reg  [8:0] slices$99$bin;
-    reg  slices$99$in_valid_range;
+    reg  slices$99$selected;
+    reg  slices$99$lane_write;
+    reg  [8:0] slices$99$lane_addr;
+    reg  [11:0] slices$99$lane_data_p;
+    reg  [11:0] slices$99$lane_data_q;
     reg  slices$99$clear;
     reg  [8:0] slices$99$clear_addr;
-    reg  slices$99$shift_en;
-    reg  [11:0] slices$99$chain_in;
-    wire  [11:0] slices$99$chain_out;
     wire  [11:0] slices$99$read_data_p;
     wire  [11:0] slices$99$read_data_q;
     reg  slices$100$clock;
@@ -4954,23 +4757,56 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$100$inner_out;
     reg  slices$100$scan;
     reg  [8:0] slices$100$scan_addr;
-    reg  slices$100$inner_now;
-    reg  slices$100$outer_now;
-    reg  [8:0] slices$100$bin;
-    reg  slices$100$in_valid_range;
+    reg  slices$100$selected;
+    reg  slices$100$lane_write;
+    reg  [8:0] slices$100$lane_addr;
+    reg  [11:0] slices$100$lane_data_p;
+    reg  [11:0] slices$100$lane_data_q;
     reg  slices$100$clear;
     reg  [8:0] slices$100$clear_addr;
-    reg  slices$100$shift_en;
-    reg  [11:0] slices$100$chain_in;
-    wire  [11:0] slices$100$chain_out;
     wire  [11:0] slices$100$read_data_p;
     wire  [11:0] slices$100$read_data_q;
+    reg  lane_p$clock;
+    reg  lane_p$inner_now;
+    reg  lane_p$outer_now;
+    reg  [8:0] lane_p$bin;
+    reg  lane_p$in_valid_range;
+    reg  [11:0] lane_p$read_data;
+    reg  lane_p$clear;
+    reg  [8:0] lane_p$clear_addr;
+    reg  lane_p$shift_en;
+    reg  [11:0] lane_p$shift_in;
+    wire  lane_p$write_en;
+    wire  [8:0] lane_p$write_addr;
+    wire  [11:0] lane_p$write_data;
+    wire  [11:0] lane_p$max_vote;
+    wire  [11:0] lane_p$inner_vote;
+    wire  [11:0] lane_p$combined;
+    reg  lane_q$clock;
+    reg  lane_q$inner_now;
+    reg  lane_q$outer_now;
+    reg  [8:0] lane_q$bin;
+    reg  lane_q$in_valid_range;
+    reg  [11:0] lane_q$read_data;
+    reg  lane_q$clear;
+    reg  [8:0] lane_q$clear_addr;
+    reg  lane_q$shift_en;
+    reg  [11:0] lane_q$shift_in;
+    wire  lane_q$write_en;
+    wire  [8:0] lane_q$write_addr;
+    wire  [11:0] lane_q$write_data;
+    wire  [11:0] lane_q$max_vote;
+    wire  [11:0] lane_q$inner_vote;
+    wire  [11:0] lane_q$combined;
     reg  [2:0] phase$d;
     wire  [2:0] phase$q;
     reg  phase$clock;
     reg  [15:0] counter$d;
     wire  [15:0] counter$q;
     reg  counter$clock;
+    reg  [9:0] slice$d;
+    wire  [9:0] slice$q;
+    reg  slice$clock;
     reg  data_valid$d;
     wire  data_valid$q;
     reg  data_valid$clock;
@@ -4997,7 +4833,7 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     reg  aborted$clock;
 
     // Local signals
-    reg  [11:0] head;
+    reg  [9:0] mux_slice;
     reg  [15:0] half_counter;
 
     // Sub module instances
@@ -5025,15 +4861,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$0$inner_out),
         .scan(slices$0$scan),
         .scan_addr(slices$0$scan_addr),
-        .inner_now(slices$0$inner_now),
-        .outer_now(slices$0$outer_now),
-        .bin(slices$0$bin),
-        .in_valid_range(slices$0$in_valid_range),
+        .selected(slices$0$selected),
+        .lane_write(slices$0$lane_write),
+        .lane_addr(slices$0$lane_addr),
+        .lane_data_p(slices$0$lane_data_p),
+        .lane_data_q(slices$0$lane_data_q),
         .clear(slices$0$clear),
         .clear_addr(slices$0$clear_addr),
-        .shift_en(slices$0$shift_en),
-        .chain_in(slices$0$chain_in),
-        .chain_out(slices$0$chain_out),
         .read_data_p(slices$0$read_data_p),
         .read_data_q(slices$0$read_data_q)
     );
@@ -5049,15 +4883,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$1$inner_out),
         .scan(slices$1$scan),
         .scan_addr(slices$1$scan_addr),
-        .inner_now(slices$1$inner_now),
-        .outer_now(slices$1$outer_now),
-        .bin(slices$1$bin),
-        .in_valid_range(slices$1$in_valid_range),
+        .selected(slices$1$selected),
+        .lane_write(slices$1$lane_write),
+        .lane_addr(slices$1$lane_addr),
+        .lane_data_p(slices$1$lane_data_p),
+        .lane_data_q(slices$1$lane_data_q),
         .clear(slices$1$clear),
         .clear_addr(slices$1$clear_addr),
-        .shift_en(slices$1$shift_en),
-        .chain_in(slices$1$chain_in),
-        .chain_out(slices$1$chain_out),
         .read_data_p(slices$1$read_data_p),
         .read_data_q(slices$1$read_data_q)
     );
@@ -5073,15 +4905,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$2$inner_out),
         .scan(slices$2$scan),
         .scan_addr(slices$2$scan_addr),
-        .inner_now(slices$2$inner_now),
-        .outer_now(slices$2$outer_now),
-        .bin(slices$2$bin),
-        .in_valid_range(slices$2$in_valid_range),
+        .selected(slices$2$selected),
+        .lane_write(slices$2$lane_write),
+        .lane_addr(slices$2$lane_addr),
+        .lane_data_p(slices$2$lane_data_p),
+        .lane_data_q(slices$2$lane_data_q),
         .clear(slices$2$clear),
         .clear_addr(slices$2$clear_addr),
-        .shift_en(slices$2$shift_en),
-        .chain_in(slices$2$chain_in),
-        .chain_out(slices$2$chain_out),
         .read_data_p(slices$2$read_data_p),
         .read_data_q(slices$2$read_data_q)
     );
@@ -5097,15 +4927,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$3$inner_out),
         .scan(slices$3$scan),
         .scan_addr(slices$3$scan_addr),
-        .inner_now(slices$3$inner_now),
-        .outer_now(slices$3$outer_now),
-        .bin(slices$3$bin),
-        .in_valid_range(slices$3$in_valid_range),
+        .selected(slices$3$selected),
+        .lane_write(slices$3$lane_write),
+        .lane_addr(slices$3$lane_addr),
+        .lane_data_p(slices$3$lane_data_p),
+        .lane_data_q(slices$3$lane_data_q),
         .clear(slices$3$clear),
         .clear_addr(slices$3$clear_addr),
-        .shift_en(slices$3$shift_en),
-        .chain_in(slices$3$chain_in),
-        .chain_out(slices$3$chain_out),
         .read_data_p(slices$3$read_data_p),
         .read_data_q(slices$3$read_data_q)
     );
@@ -5121,15 +4949,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$4$inner_out),
         .scan(slices$4$scan),
         .scan_addr(slices$4$scan_addr),
-        .inner_now(slices$4$inner_now),
-        .outer_now(slices$4$outer_now),
-        .bin(slices$4$bin),
-        .in_valid_range(slices$4$in_valid_range),
+        .selected(slices$4$selected),
+        .lane_write(slices$4$lane_write),
+        .lane_addr(slices$4$lane_addr),
+        .lane_data_p(slices$4$lane_data_p),
+        .lane_data_q(slices$4$lane_data_q),
         .clear(slices$4$clear),
         .clear_addr(slices$4$clear_addr),
-        .shift_en(slices$4$shift_en),
-        .chain_in(slices$4$chain_in),
-        .chain_out(slices$4$chain_out),
         .read_data_p(slices$4$read_data_p),
         .read_data_q(slices$4$read_data_q)
     );
@@ -5145,15 +4971,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$5$inner_out),
         .scan(slices$5$scan),
         .scan_addr(slices$5$scan_addr),
-        .inner_now(slices$5$inner_now),
-        .outer_now(slices$5$outer_now),
-        .bin(slices$5$bin),
-        .in_valid_range(slices$5$in_valid_range),
+        .selected(slices$5$selected),
+        .lane_write(slices$5$lane_write),
+        .lane_addr(slices$5$lane_addr),
+        .lane_data_p(slices$5$lane_data_p),
+        .lane_data_q(slices$5$lane_data_q),
         .clear(slices$5$clear),
         .clear_addr(slices$5$clear_addr),
-        .shift_en(slices$5$shift_en),
-        .chain_in(slices$5$chain_in),
-        .chain_out(slices$5$chain_out),
         .read_data_p(slices$5$read_data_p),
         .read_data_q(slices$5$read_data_q)
     );
@@ -5169,15 +4993,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$6$inner_out),
         .scan(slices$6$scan),
         .scan_addr(slices$6$scan_addr),
-        .inner_now(slices$6$inner_now),
-        .outer_now(slices$6$outer_now),
-        .bin(slices$6$bin),
-        .in_valid_range(slices$6$in_valid_range),
+        .selected(slices$6$selected),
+        .lane_write(slices$6$lane_write),
+        .lane_addr(slices$6$lane_addr),
+        .lane_data_p(slices$6$lane_data_p),
+        .lane_data_q(slices$6$lane_data_q),
         .clear(slices$6$clear),
         .clear_addr(slices$6$clear_addr),
-        .shift_en(slices$6$shift_en),
-        .chain_in(slices$6$chain_in),
-        .chain_out(slices$6$chain_out),
         .read_data_p(slices$6$read_data_p),
         .read_data_q(slices$6$read_data_q)
     );
@@ -5193,15 +5015,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$7$inner_out),
         .scan(slices$7$scan),
         .scan_addr(slices$7$scan_addr),
-        .inner_now(slices$7$inner_now),
-        .outer_now(slices$7$outer_now),
-        .bin(slices$7$bin),
-        .in_valid_range(slices$7$in_valid_range),
+        .selected(slices$7$selected),
+        .lane_write(slices$7$lane_write),
+        .lane_addr(slices$7$lane_addr),
+        .lane_data_p(slices$7$lane_data_p),
+        .lane_data_q(slices$7$lane_data_q),
         .clear(slices$7$clear),
         .clear_addr(slices$7$clear_addr),
-        .shift_en(slices$7$shift_en),
-        .chain_in(slices$7$chain_in),
-        .chain_out(slices$7$chain_out),
         .read_data_p(slices$7$read_data_p),
         .read_data_q(slices$7$read_data_q)
     );
@@ -5217,15 +5037,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$8$inner_out),
         .scan(slices$8$scan),
         .scan_addr(slices$8$scan_addr),
-        .inner_now(slices$8$inner_now),
-        .outer_now(slices$8$outer_now),
-        .bin(slices$8$bin),
-        .in_valid_range(slices$8$in_valid_range),
+        .selected(slices$8$selected),
+        .lane_write(slices$8$lane_write),
+        .lane_addr(slices$8$lane_addr),
+        .lane_data_p(slices$8$lane_data_p),
+        .lane_data_q(slices$8$lane_data_q),
         .clear(slices$8$clear),
         .clear_addr(slices$8$clear_addr),
-        .shift_en(slices$8$shift_en),
-        .chain_in(slices$8$chain_in),
-        .chain_out(slices$8$chain_out),
         .read_data_p(slices$8$read_data_p),
         .read_data_q(slices$8$read_data_q)
     );
@@ -5241,15 +5059,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$9$inner_out),
         .scan(slices$9$scan),
         .scan_addr(slices$9$scan_addr),
-        .inner_now(slices$9$inner_now),
-        .outer_now(slices$9$outer_now),
-        .bin(slices$9$bin),
-        .in_valid_range(slices$9$in_valid_range),
+        .selected(slices$9$selected),
+        .lane_write(slices$9$lane_write),
+        .lane_addr(slices$9$lane_addr),
+        .lane_data_p(slices$9$lane_data_p),
+        .lane_data_q(slices$9$lane_data_q),
         .clear(slices$9$clear),
         .clear_addr(slices$9$clear_addr),
-        .shift_en(slices$9$shift_en),
-        .chain_in(slices$9$chain_in),
-        .chain_out(slices$9$chain_out),
         .read_data_p(slices$9$read_data_p),
         .read_data_q(slices$9$read_data_q)
     );
@@ -5265,15 +5081,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$10$inner_out),
         .scan(slices$10$scan),
         .scan_addr(slices$10$scan_addr),
-        .inner_now(slices$10$inner_now),
-        .outer_now(slices$10$outer_now),
-        .bin(slices$10$bin),
-        .in_valid_range(slices$10$in_valid_range),
+        .selected(slices$10$selected),
+        .lane_write(slices$10$lane_write),
+        .lane_addr(slices$10$lane_addr),
+        .lane_data_p(slices$10$lane_data_p),
+        .lane_data_q(slices$10$lane_data_q),
         .clear(slices$10$clear),
         .clear_addr(slices$10$clear_addr),
-        .shift_en(slices$10$shift_en),
-        .chain_in(slices$10$chain_in),
-        .chain_out(slices$10$chain_out),
         .read_data_p(slices$10$read_data_p),
         .read_data_q(slices$10$read_data_q)
     );
@@ -5289,15 +5103,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$11$inner_out),
         .scan(slices$11$scan),
         .scan_addr(slices$11$scan_addr),
-        .inner_now(slices$11$inner_now),
-        .outer_now(slices$11$outer_now),
-        .bin(slices$11$bin),
-        .in_valid_range(slices$11$in_valid_range),
+        .selected(slices$11$selected),
+        .lane_write(slices$11$lane_write),
+        .lane_addr(slices$11$lane_addr),
+        .lane_data_p(slices$11$lane_data_p),
+        .lane_data_q(slices$11$lane_data_q),
         .clear(slices$11$clear),
         .clear_addr(slices$11$clear_addr),
-        .shift_en(slices$11$shift_en),
-        .chain_in(slices$11$chain_in),
-        .chain_out(slices$11$chain_out),
         .read_data_p(slices$11$read_data_p),
         .read_data_q(slices$11$read_data_q)
     );
@@ -5313,15 +5125,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$12$inner_out),
         .scan(slices$12$scan),
         .scan_addr(slices$12$scan_addr),
-        .inner_now(slices$12$inner_now),
-        .outer_now(slices$12$outer_now),
-        .bin(slices$12$bin),
-        .in_valid_range(slices$12$in_valid_range),
+        .selected(slices$12$selected),
+        .lane_write(slices$12$lane_write),
+        .lane_addr(slices$12$lane_addr),
+        .lane_data_p(slices$12$lane_data_p),
+        .lane_data_q(slices$12$lane_data_q),
         .clear(slices$12$clear),
         .clear_addr(slices$12$clear_addr),
-        .shift_en(slices$12$shift_en),
-        .chain_in(slices$12$chain_in),
-        .chain_out(slices$12$chain_out),
         .read_data_p(slices$12$read_data_p),
         .read_data_q(slices$12$read_data_q)
     );
@@ -5337,15 +5147,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$13$inner_out),
         .scan(slices$13$scan),
         .scan_addr(slices$13$scan_addr),
-        .inner_now(slices$13$inner_now),
-        .outer_now(slices$13$outer_now),
-        .bin(slices$13$bin),
-        .in_valid_range(slices$13$in_valid_range),
+        .selected(slices$13$selected),
+        .lane_write(slices$13$lane_write),
+        .lane_addr(slices$13$lane_addr),
+        .lane_data_p(slices$13$lane_data_p),
+        .lane_data_q(slices$13$lane_data_q),
         .clear(slices$13$clear),
         .clear_addr(slices$13$clear_addr),
-        .shift_en(slices$13$shift_en),
-        .chain_in(slices$13$chain_in),
-        .chain_out(slices$13$chain_out),
         .read_data_p(slices$13$read_data_p),
         .read_data_q(slices$13$read_data_q)
     );
@@ -5361,15 +5169,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$14$inner_out),
         .scan(slices$14$scan),
         .scan_addr(slices$14$scan_addr),
-        .inner_now(slices$14$inner_now),
-        .outer_now(slices$14$outer_now),
-        .bin(slices$14$bin),
-        .in_valid_range(slices$14$in_valid_range),
+        .selected(slices$14$selected),
+        .lane_write(slices$14$lane_write),
+        .lane_addr(slices$14$lane_addr),
+        .lane_data_p(slices$14$lane_data_p),
+        .lane_data_q(slices$14$lane_data_q),
         .clear(slices$14$clear),
         .clear_addr(slices$14$clear_addr),
-        .shift_en(slices$14$shift_en),
-        .chain_in(slices$14$chain_in),
-        .chain_out(slices$14$chain_out),
         .read_data_p(slices$14$read_data_p),
         .read_data_q(slices$14$read_data_q)
     );
@@ -5385,15 +5191,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$15$inner_out),
         .scan(slices$15$scan),
         .scan_addr(slices$15$scan_addr),
-        .inner_now(slices$15$inner_now),
-        .outer_now(slices$15$outer_now),
-        .bin(slices$15$bin),
-        .in_valid_range(slices$15$in_valid_range),
+        .selected(slices$15$selected),
+        .lane_write(slices$15$lane_write),
+        .lane_addr(slices$15$lane_addr),
+        .lane_data_p(slices$15$lane_data_p),
+        .lane_data_q(slices$15$lane_data_q),
         .clear(slices$15$clear),
         .clear_addr(slices$15$clear_addr),
-        .shift_en(slices$15$shift_en),
-        .chain_in(slices$15$chain_in),
-        .chain_out(slices$15$chain_out),
         .read_data_p(slices$15$read_data_p),
         .read_data_q(slices$15$read_data_q)
     );
@@ -5409,15 +5213,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$16$inner_out),
         .scan(slices$16$scan),
         .scan_addr(slices$16$scan_addr),
-        .inner_now(slices$16$inner_now),
-        .outer_now(slices$16$outer_now),
-        .bin(slices$16$bin),
-        .in_valid_range(slices$16$in_valid_range),
+        .selected(slices$16$selected),
+        .lane_write(slices$16$lane_write),
+        .lane_addr(slices$16$lane_addr),
+        .lane_data_p(slices$16$lane_data_p),
+        .lane_data_q(slices$16$lane_data_q),
         .clear(slices$16$clear),
         .clear_addr(slices$16$clear_addr),
-        .shift_en(slices$16$shift_en),
-        .chain_in(slices$16$chain_in),
-        .chain_out(slices$16$chain_out),
         .read_data_p(slices$16$read_data_p),
         .read_data_q(slices$16$read_data_q)
     );
@@ -5433,15 +5235,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$17$inner_out),
         .scan(slices$17$scan),
         .scan_addr(slices$17$scan_addr),
-        .inner_now(slices$17$inner_now),
-        .outer_now(slices$17$outer_now),
-        .bin(slices$17$bin),
-        .in_valid_range(slices$17$in_valid_range),
+        .selected(slices$17$selected),
+        .lane_write(slices$17$lane_write),
+        .lane_addr(slices$17$lane_addr),
+        .lane_data_p(slices$17$lane_data_p),
+        .lane_data_q(slices$17$lane_data_q),
         .clear(slices$17$clear),
         .clear_addr(slices$17$clear_addr),
-        .shift_en(slices$17$shift_en),
-        .chain_in(slices$17$chain_in),
-        .chain_out(slices$17$chain_out),
         .read_data_p(slices$17$read_data_p),
         .read_data_q(slices$17$read_data_q)
     );
@@ -5457,15 +5257,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$18$inner_out),
         .scan(slices$18$scan),
         .scan_addr(slices$18$scan_addr),
-        .inner_now(slices$18$inner_now),
-        .outer_now(slices$18$outer_now),
-        .bin(slices$18$bin),
-        .in_valid_range(slices$18$in_valid_range),
+        .selected(slices$18$selected),
+        .lane_write(slices$18$lane_write),
+        .lane_addr(slices$18$lane_addr),
+        .lane_data_p(slices$18$lane_data_p),
+        .lane_data_q(slices$18$lane_data_q),
         .clear(slices$18$clear),
         .clear_addr(slices$18$clear_addr),
-        .shift_en(slices$18$shift_en),
-        .chain_in(slices$18$chain_in),
-        .chain_out(slices$18$chain_out),
         .read_data_p(slices$18$read_data_p),
         .read_data_q(slices$18$read_data_q)
     );
@@ -5481,15 +5279,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$19$inner_out),
         .scan(slices$19$scan),
         .scan_addr(slices$19$scan_addr),
-        .inner_now(slices$19$inner_now),
-        .outer_now(slices$19$outer_now),
-        .bin(slices$19$bin),
-        .in_valid_range(slices$19$in_valid_range),
+        .selected(slices$19$selected),
+        .lane_write(slices$19$lane_write),
+        .lane_addr(slices$19$lane_addr),
+        .lane_data_p(slices$19$lane_data_p),
+        .lane_data_q(slices$19$lane_data_q),
         .clear(slices$19$clear),
         .clear_addr(slices$19$clear_addr),
-        .shift_en(slices$19$shift_en),
-        .chain_in(slices$19$chain_in),
-        .chain_out(slices$19$chain_out),
         .read_data_p(slices$19$read_data_p),
         .read_data_q(slices$19$read_data_q)
     );
@@ -5505,15 +5301,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$20$inner_out),
         .scan(slices$20$scan),
         .scan_addr(slices$20$scan_addr),
-        .inner_now(slices$20$inner_now),
-        .outer_now(slices$20$outer_now),
-        .bin(slices$20$bin),
-        .in_valid_range(slices$20$in_valid_range),
+        .selected(slices$20$selected),
+        .lane_write(slices$20$lane_write),
+        .lane_addr(slices$20$lane_addr),
+        .lane_data_p(slices$20$lane_data_p),
+        .lane_data_q(slices$20$lane_data_q),
         .clear(slices$20$clear),
         .clear_addr(slices$20$clear_addr),
-        .shift_en(slices$20$shift_en),
-        .chain_in(slices$20$chain_in),
-        .chain_out(slices$20$chain_out),
         .read_data_p(slices$20$read_data_p),
         .read_data_q(slices$20$read_data_q)
     );
@@ -5529,15 +5323,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$21$inner_out),
         .scan(slices$21$scan),
         .scan_addr(slices$21$scan_addr),
-        .inner_now(slices$21$inner_now),
-        .outer_now(slices$21$outer_now),
-        .bin(slices$21$bin),
-        .in_valid_range(slices$21$in_valid_range),
+        .selected(slices$21$selected),
+        .lane_write(slices$21$lane_write),
+        .lane_addr(slices$21$lane_addr),
+        .lane_data_p(slices$21$lane_data_p),
+        .lane_data_q(slices$21$lane_data_q),
         .clear(slices$21$clear),
         .clear_addr(slices$21$clear_addr),
-        .shift_en(slices$21$shift_en),
-        .chain_in(slices$21$chain_in),
-        .chain_out(slices$21$chain_out),
         .read_data_p(slices$21$read_data_p),
         .read_data_q(slices$21$read_data_q)
     );
@@ -5553,15 +5345,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$22$inner_out),
         .scan(slices$22$scan),
         .scan_addr(slices$22$scan_addr),
-        .inner_now(slices$22$inner_now),
-        .outer_now(slices$22$outer_now),
-        .bin(slices$22$bin),
-        .in_valid_range(slices$22$in_valid_range),
+        .selected(slices$22$selected),
+        .lane_write(slices$22$lane_write),
+        .lane_addr(slices$22$lane_addr),
+        .lane_data_p(slices$22$lane_data_p),
+        .lane_data_q(slices$22$lane_data_q),
         .clear(slices$22$clear),
         .clear_addr(slices$22$clear_addr),
-        .shift_en(slices$22$shift_en),
-        .chain_in(slices$22$chain_in),
-        .chain_out(slices$22$chain_out),
         .read_data_p(slices$22$read_data_p),
         .read_data_q(slices$22$read_data_q)
     );
@@ -5577,15 +5367,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$23$inner_out),
         .scan(slices$23$scan),
         .scan_addr(slices$23$scan_addr),
-        .inner_now(slices$23$inner_now),
-        .outer_now(slices$23$outer_now),
-        .bin(slices$23$bin),
-        .in_valid_range(slices$23$in_valid_range),
+        .selected(slices$23$selected),
+        .lane_write(slices$23$lane_write),
+        .lane_addr(slices$23$lane_addr),
+        .lane_data_p(slices$23$lane_data_p),
+        .lane_data_q(slices$23$lane_data_q),
         .clear(slices$23$clear),
         .clear_addr(slices$23$clear_addr),
-        .shift_en(slices$23$shift_en),
-        .chain_in(slices$23$chain_in),
-        .chain_out(slices$23$chain_out),
         .read_data_p(slices$23$read_data_p),
         .read_data_q(slices$23$read_data_q)
     );
@@ -5601,15 +5389,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$24$inner_out),
         .scan(slices$24$scan),
         .scan_addr(slices$24$scan_addr),
-        .inner_now(slices$24$inner_now),
-        .outer_now(slices$24$outer_now),
-        .bin(slices$24$bin),
-        .in_valid_range(slices$24$in_valid_range),
+        .selected(slices$24$selected),
+        .lane_write(slices$24$lane_write),
+        .lane_addr(slices$24$lane_addr),
+        .lane_data_p(slices$24$lane_data_p),
+        .lane_data_q(slices$24$lane_data_q),
         .clear(slices$24$clear),
         .clear_addr(slices$24$clear_addr),
-        .shift_en(slices$24$shift_en),
-        .chain_in(slices$24$chain_in),
-        .chain_out(slices$24$chain_out),
         .read_data_p(slices$24$read_data_p),
         .read_data_q(slices$24$read_data_q)
     );
@@ -5625,15 +5411,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$25$inner_out),
         .scan(slices$25$scan),
         .scan_addr(slices$25$scan_addr),
-        .inner_now(slices$25$inner_now),
-        .outer_now(slices$25$outer_now),
-        .bin(slices$25$bin),
-        .in_valid_range(slices$25$in_valid_range),
+        .selected(slices$25$selected),
+        .lane_write(slices$25$lane_write),
+        .lane_addr(slices$25$lane_addr),
+        .lane_data_p(slices$25$lane_data_p),
+        .lane_data_q(slices$25$lane_data_q),
         .clear(slices$25$clear),
         .clear_addr(slices$25$clear_addr),
-        .shift_en(slices$25$shift_en),
-        .chain_in(slices$25$chain_in),
-        .chain_out(slices$25$chain_out),
         .read_data_p(slices$25$read_data_p),
         .read_data_q(slices$25$read_data_q)
     );
@@ -5649,15 +5433,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$26$inner_out),
         .scan(slices$26$scan),
         .scan_addr(slices$26$scan_addr),
-        .inner_now(slices$26$inner_now),
-        .outer_now(slices$26$outer_now),
-        .bin(slices$26$bin),
-        .in_valid_range(slices$26$in_valid_range),
+        .selected(slices$26$selected),
+        .lane_write(slices$26$lane_write),
+        .lane_addr(slices$26$lane_addr),
+        .lane_data_p(slices$26$lane_data_p),
+        .lane_data_q(slices$26$lane_data_q),
         .clear(slices$26$clear),
         .clear_addr(slices$26$clear_addr),
-        .shift_en(slices$26$shift_en),
-        .chain_in(slices$26$chain_in),
-        .chain_out(slices$26$chain_out),
         .read_data_p(slices$26$read_data_p),
         .read_data_q(slices$26$read_data_q)
     );
@@ -5673,15 +5455,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$27$inner_out),
         .scan(slices$27$scan),
         .scan_addr(slices$27$scan_addr),
-        .inner_now(slices$27$inner_now),
-        .outer_now(slices$27$outer_now),
-        .bin(slices$27$bin),
-        .in_valid_range(slices$27$in_valid_range),
+        .selected(slices$27$selected),
+        .lane_write(slices$27$lane_write),
+        .lane_addr(slices$27$lane_addr),
+        .lane_data_p(slices$27$lane_data_p),
+        .lane_data_q(slices$27$lane_data_q),
         .clear(slices$27$clear),
         .clear_addr(slices$27$clear_addr),
-        .shift_en(slices$27$shift_en),
-        .chain_in(slices$27$chain_in),
-        .chain_out(slices$27$chain_out),
         .read_data_p(slices$27$read_data_p),
         .read_data_q(slices$27$read_data_q)
     );
@@ -5697,15 +5477,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$28$inner_out),
         .scan(slices$28$scan),
         .scan_addr(slices$28$scan_addr),
-        .inner_now(slices$28$inner_now),
-        .outer_now(slices$28$outer_now),
-        .bin(slices$28$bin),
-        .in_valid_range(slices$28$in_valid_range),
+        .selected(slices$28$selected),
+        .lane_write(slices$28$lane_write),
+        .lane_addr(slices$28$lane_addr),
+        .lane_data_p(slices$28$lane_data_p),
+        .lane_data_q(slices$28$lane_data_q),
         .clear(slices$28$clear),
         .clear_addr(slices$28$clear_addr),
-        .shift_en(slices$28$shift_en),
-        .chain_in(slices$28$chain_in),
-        .chain_out(slices$28$chain_out),
         .read_data_p(slices$28$read_data_p),
         .read_data_q(slices$28$read_data_q)
     );
@@ -5721,15 +5499,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$29$inner_out),
         .scan(slices$29$scan),
         .scan_addr(slices$29$scan_addr),
-        .inner_now(slices$29$inner_now),
-        .outer_now(slices$29$outer_now),
-        .bin(slices$29$bin),
-        .in_valid_range(slices$29$in_valid_range),
+        .selected(slices$29$selected),
+        .lane_write(slices$29$lane_write),
+        .lane_addr(slices$29$lane_addr),
+        .lane_data_p(slices$29$lane_data_p),
+        .lane_data_q(slices$29$lane_data_q),
         .clear(slices$29$clear),
         .clear_addr(slices$29$clear_addr),
-        .shift_en(slices$29$shift_en),
-        .chain_in(slices$29$chain_in),
-        .chain_out(slices$29$chain_out),
         .read_data_p(slices$29$read_data_p),
         .read_data_q(slices$29$read_data_q)
     );
@@ -5745,15 +5521,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$30$inner_out),
         .scan(slices$30$scan),
         .scan_addr(slices$30$scan_addr),
-        .inner_now(slices$30$inner_now),
-        .outer_now(slices$30$outer_now),
-        .bin(slices$30$bin),
-        .in_valid_range(slices$30$in_valid_range),
+        .selected(slices$30$selected),
+        .lane_write(slices$30$lane_write),
+        .lane_addr(slices$30$lane_addr),
+        .lane_data_p(slices$30$lane_data_p),
+        .lane_data_q(slices$30$lane_data_q),
         .clear(slices$30$clear),
         .clear_addr(slices$30$clear_addr),
-        .shift_en(slices$30$shift_en),
-        .chain_in(slices$30$chain_in),
-        .chain_out(slices$30$chain_out),
         .read_data_p(slices$30$read_data_p),
         .read_data_q(slices$30$read_data_q)
     );
@@ -5769,15 +5543,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$31$inner_out),
         .scan(slices$31$scan),
         .scan_addr(slices$31$scan_addr),
-        .inner_now(slices$31$inner_now),
-        .outer_now(slices$31$outer_now),
-        .bin(slices$31$bin),
-        .in_valid_range(slices$31$in_valid_range),
+        .selected(slices$31$selected),
+        .lane_write(slices$31$lane_write),
+        .lane_addr(slices$31$lane_addr),
+        .lane_data_p(slices$31$lane_data_p),
+        .lane_data_q(slices$31$lane_data_q),
         .clear(slices$31$clear),
         .clear_addr(slices$31$clear_addr),
-        .shift_en(slices$31$shift_en),
-        .chain_in(slices$31$chain_in),
-        .chain_out(slices$31$chain_out),
         .read_data_p(slices$31$read_data_p),
         .read_data_q(slices$31$read_data_q)
     );
@@ -5793,15 +5565,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$32$inner_out),
         .scan(slices$32$scan),
         .scan_addr(slices$32$scan_addr),
-        .inner_now(slices$32$inner_now),
-        .outer_now(slices$32$outer_now),
-        .bin(slices$32$bin),
-        .in_valid_range(slices$32$in_valid_range),
+        .selected(slices$32$selected),
+        .lane_write(slices$32$lane_write),
+        .lane_addr(slices$32$lane_addr),
+        .lane_data_p(slices$32$lane_data_p),
+        .lane_data_q(slices$32$lane_data_q),
         .clear(slices$32$clear),
         .clear_addr(slices$32$clear_addr),
-        .shift_en(slices$32$shift_en),
-        .chain_in(slices$32$chain_in),
-        .chain_out(slices$32$chain_out),
         .read_data_p(slices$32$read_data_p),
         .read_data_q(slices$32$read_data_q)
     );
@@ -5817,15 +5587,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$33$inner_out),
         .scan(slices$33$scan),
         .scan_addr(slices$33$scan_addr),
-        .inner_now(slices$33$inner_now),
-        .outer_now(slices$33$outer_now),
-        .bin(slices$33$bin),
-        .in_valid_range(slices$33$in_valid_range),
+        .selected(slices$33$selected),
+        .lane_write(slices$33$lane_write),
+        .lane_addr(slices$33$lane_addr),
+        .lane_data_p(slices$33$lane_data_p),
+        .lane_data_q(slices$33$lane_data_q),
         .clear(slices$33$clear),
         .clear_addr(slices$33$clear_addr),
-        .shift_en(slices$33$shift_en),
-        .chain_in(slices$33$chain_in),
-        .chain_out(slices$33$chain_out),
         .read_data_p(slices$33$read_data_p),
         .read_data_q(slices$33$read_data_q)
     );
@@ -5841,15 +5609,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$34$inner_out),
         .scan(slices$34$scan),
         .scan_addr(slices$34$scan_addr),
-        .inner_now(slices$34$inner_now),
-        .outer_now(slices$34$outer_now),
-        .bin(slices$34$bin),
-        .in_valid_range(slices$34$in_valid_range),
+        .selected(slices$34$selected),
+        .lane_write(slices$34$lane_write),
+        .lane_addr(slices$34$lane_addr),
+        .lane_data_p(slices$34$lane_data_p),
+        .lane_data_q(slices$34$lane_data_q),
         .clear(slices$34$clear),
         .clear_addr(slices$34$clear_addr),
-        .shift_en(slices$34$shift_en),
-        .chain_in(slices$34$chain_in),
-        .chain_out(slices$34$chain_out),
         .read_data_p(slices$34$read_data_p),
         .read_data_q(slices$34$read_data_q)
     );
@@ -5865,15 +5631,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$35$inner_out),
         .scan(slices$35$scan),
         .scan_addr(slices$35$scan_addr),
-        .inner_now(slices$35$inner_now),
-        .outer_now(slices$35$outer_now),
-        .bin(slices$35$bin),
-        .in_valid_range(slices$35$in_valid_range),
+        .selected(slices$35$selected),
+        .lane_write(slices$35$lane_write),
+        .lane_addr(slices$35$lane_addr),
+        .lane_data_p(slices$35$lane_data_p),
+        .lane_data_q(slices$35$lane_data_q),
         .clear(slices$35$clear),
         .clear_addr(slices$35$clear_addr),
-        .shift_en(slices$35$shift_en),
-        .chain_in(slices$35$chain_in),
-        .chain_out(slices$35$chain_out),
         .read_data_p(slices$35$read_data_p),
         .read_data_q(slices$35$read_data_q)
     );
@@ -5889,15 +5653,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$36$inner_out),
         .scan(slices$36$scan),
         .scan_addr(slices$36$scan_addr),
-        .inner_now(slices$36$inner_now),
-        .outer_now(slices$36$outer_now),
-        .bin(slices$36$bin),
-        .in_valid_range(slices$36$in_valid_range),
+        .selected(slices$36$selected),
+        .lane_write(slices$36$lane_write),
+        .lane_addr(slices$36$lane_addr),
+        .lane_data_p(slices$36$lane_data_p),
+        .lane_data_q(slices$36$lane_data_q),
         .clear(slices$36$clear),
         .clear_addr(slices$36$clear_addr),
-        .shift_en(slices$36$shift_en),
-        .chain_in(slices$36$chain_in),
-        .chain_out(slices$36$chain_out),
         .read_data_p(slices$36$read_data_p),
         .read_data_q(slices$36$read_data_q)
     );
@@ -5913,15 +5675,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$37$inner_out),
         .scan(slices$37$scan),
         .scan_addr(slices$37$scan_addr),
-        .inner_now(slices$37$inner_now),
-        .outer_now(slices$37$outer_now),
-        .bin(slices$37$bin),
-        .in_valid_range(slices$37$in_valid_range),
+        .selected(slices$37$selected),
+        .lane_write(slices$37$lane_write),
+        .lane_addr(slices$37$lane_addr),
+        .lane_data_p(slices$37$lane_data_p),
+        .lane_data_q(slices$37$lane_data_q),
         .clear(slices$37$clear),
         .clear_addr(slices$37$clear_addr),
-        .shift_en(slices$37$shift_en),
-        .chain_in(slices$37$chain_in),
-        .chain_out(slices$37$chain_out),
         .read_data_p(slices$37$read_data_p),
         .read_data_q(slices$37$read_data_q)
     );
@@ -5937,15 +5697,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$38$inner_out),
         .scan(slices$38$scan),
         .scan_addr(slices$38$scan_addr),
-        .inner_now(slices$38$inner_now),
-        .outer_now(slices$38$outer_now),
-        .bin(slices$38$bin),
-        .in_valid_range(slices$38$in_valid_range),
+        .selected(slices$38$selected),
+        .lane_write(slices$38$lane_write),
+        .lane_addr(slices$38$lane_addr),
+        .lane_data_p(slices$38$lane_data_p),
+        .lane_data_q(slices$38$lane_data_q),
         .clear(slices$38$clear),
         .clear_addr(slices$38$clear_addr),
-        .shift_en(slices$38$shift_en),
-        .chain_in(slices$38$chain_in),
-        .chain_out(slices$38$chain_out),
         .read_data_p(slices$38$read_data_p),
         .read_data_q(slices$38$read_data_q)
     );
@@ -5961,15 +5719,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$39$inner_out),
         .scan(slices$39$scan),
         .scan_addr(slices$39$scan_addr),
-        .inner_now(slices$39$inner_now),
-        .outer_now(slices$39$outer_now),
-        .bin(slices$39$bin),
-        .in_valid_range(slices$39$in_valid_range),
+        .selected(slices$39$selected),
+        .lane_write(slices$39$lane_write),
+        .lane_addr(slices$39$lane_addr),
+        .lane_data_p(slices$39$lane_data_p),
+        .lane_data_q(slices$39$lane_data_q),
         .clear(slices$39$clear),
         .clear_addr(slices$39$clear_addr),
-        .shift_en(slices$39$shift_en),
-        .chain_in(slices$39$chain_in),
-        .chain_out(slices$39$chain_out),
         .read_data_p(slices$39$read_data_p),
         .read_data_q(slices$39$read_data_q)
     );
@@ -5985,15 +5741,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$40$inner_out),
         .scan(slices$40$scan),
         .scan_addr(slices$40$scan_addr),
-        .inner_now(slices$40$inner_now),
-        .outer_now(slices$40$outer_now),
-        .bin(slices$40$bin),
-        .in_valid_range(slices$40$in_valid_range),
+        .selected(slices$40$selected),
+        .lane_write(slices$40$lane_write),
+        .lane_addr(slices$40$lane_addr),
+        .lane_data_p(slices$40$lane_data_p),
+        .lane_data_q(slices$40$lane_data_q),
         .clear(slices$40$clear),
         .clear_addr(slices$40$clear_addr),
-        .shift_en(slices$40$shift_en),
-        .chain_in(slices$40$chain_in),
-        .chain_out(slices$40$chain_out),
         .read_data_p(slices$40$read_data_p),
         .read_data_q(slices$40$read_data_q)
     );
@@ -6009,15 +5763,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$41$inner_out),
         .scan(slices$41$scan),
         .scan_addr(slices$41$scan_addr),
-        .inner_now(slices$41$inner_now),
-        .outer_now(slices$41$outer_now),
-        .bin(slices$41$bin),
-        .in_valid_range(slices$41$in_valid_range),
+        .selected(slices$41$selected),
+        .lane_write(slices$41$lane_write),
+        .lane_addr(slices$41$lane_addr),
+        .lane_data_p(slices$41$lane_data_p),
+        .lane_data_q(slices$41$lane_data_q),
         .clear(slices$41$clear),
         .clear_addr(slices$41$clear_addr),
-        .shift_en(slices$41$shift_en),
-        .chain_in(slices$41$chain_in),
-        .chain_out(slices$41$chain_out),
         .read_data_p(slices$41$read_data_p),
         .read_data_q(slices$41$read_data_q)
     );
@@ -6033,15 +5785,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$42$inner_out),
         .scan(slices$42$scan),
         .scan_addr(slices$42$scan_addr),
-        .inner_now(slices$42$inner_now),
-        .outer_now(slices$42$outer_now),
-        .bin(slices$42$bin),
-        .in_valid_range(slices$42$in_valid_range),
+        .selected(slices$42$selected),
+        .lane_write(slices$42$lane_write),
+        .lane_addr(slices$42$lane_addr),
+        .lane_data_p(slices$42$lane_data_p),
+        .lane_data_q(slices$42$lane_data_q),
         .clear(slices$42$clear),
         .clear_addr(slices$42$clear_addr),
-        .shift_en(slices$42$shift_en),
-        .chain_in(slices$42$chain_in),
-        .chain_out(slices$42$chain_out),
         .read_data_p(slices$42$read_data_p),
         .read_data_q(slices$42$read_data_q)
     );
@@ -6057,15 +5807,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$43$inner_out),
         .scan(slices$43$scan),
         .scan_addr(slices$43$scan_addr),
-        .inner_now(slices$43$inner_now),
-        .outer_now(slices$43$outer_now),
-        .bin(slices$43$bin),
-        .in_valid_range(slices$43$in_valid_range),
+        .selected(slices$43$selected),
+        .lane_write(slices$43$lane_write),
+        .lane_addr(slices$43$lane_addr),
+        .lane_data_p(slices$43$lane_data_p),
+        .lane_data_q(slices$43$lane_data_q),
         .clear(slices$43$clear),
         .clear_addr(slices$43$clear_addr),
-        .shift_en(slices$43$shift_en),
-        .chain_in(slices$43$chain_in),
-        .chain_out(slices$43$chain_out),
         .read_data_p(slices$43$read_data_p),
         .read_data_q(slices$43$read_data_q)
     );
@@ -6081,15 +5829,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$44$inner_out),
         .scan(slices$44$scan),
         .scan_addr(slices$44$scan_addr),
-        .inner_now(slices$44$inner_now),
-        .outer_now(slices$44$outer_now),
-        .bin(slices$44$bin),
-        .in_valid_range(slices$44$in_valid_range),
+        .selected(slices$44$selected),
+        .lane_write(slices$44$lane_write),
+        .lane_addr(slices$44$lane_addr),
+        .lane_data_p(slices$44$lane_data_p),
+        .lane_data_q(slices$44$lane_data_q),
         .clear(slices$44$clear),
         .clear_addr(slices$44$clear_addr),
-        .shift_en(slices$44$shift_en),
-        .chain_in(slices$44$chain_in),
-        .chain_out(slices$44$chain_out),
         .read_data_p(slices$44$read_data_p),
         .read_data_q(slices$44$read_data_q)
     );
@@ -6105,15 +5851,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$45$inner_out),
         .scan(slices$45$scan),
         .scan_addr(slices$45$scan_addr),
-        .inner_now(slices$45$inner_now),
-        .outer_now(slices$45$outer_now),
-        .bin(slices$45$bin),
-        .in_valid_range(slices$45$in_valid_range),
+        .selected(slices$45$selected),
+        .lane_write(slices$45$lane_write),
+        .lane_addr(slices$45$lane_addr),
+        .lane_data_p(slices$45$lane_data_p),
+        .lane_data_q(slices$45$lane_data_q),
         .clear(slices$45$clear),
         .clear_addr(slices$45$clear_addr),
-        .shift_en(slices$45$shift_en),
-        .chain_in(slices$45$chain_in),
-        .chain_out(slices$45$chain_out),
         .read_data_p(slices$45$read_data_p),
         .read_data_q(slices$45$read_data_q)
     );
@@ -6129,15 +5873,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$46$inner_out),
         .scan(slices$46$scan),
         .scan_addr(slices$46$scan_addr),
-        .inner_now(slices$46$inner_now),
-        .outer_now(slices$46$outer_now),
-        .bin(slices$46$bin),
-        .in_valid_range(slices$46$in_valid_range),
+        .selected(slices$46$selected),
+        .lane_write(slices$46$lane_write),
+        .lane_addr(slices$46$lane_addr),
+        .lane_data_p(slices$46$lane_data_p),
+        .lane_data_q(slices$46$lane_data_q),
         .clear(slices$46$clear),
         .clear_addr(slices$46$clear_addr),
-        .shift_en(slices$46$shift_en),
-        .chain_in(slices$46$chain_in),
-        .chain_out(slices$46$chain_out),
         .read_data_p(slices$46$read_data_p),
         .read_data_q(slices$46$read_data_q)
     );
@@ -6153,15 +5895,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$47$inner_out),
         .scan(slices$47$scan),
         .scan_addr(slices$47$scan_addr),
-        .inner_now(slices$47$inner_now),
-        .outer_now(slices$47$outer_now),
-        .bin(slices$47$bin),
-        .in_valid_range(slices$47$in_valid_range),
+        .selected(slices$47$selected),
+        .lane_write(slices$47$lane_write),
+        .lane_addr(slices$47$lane_addr),
+        .lane_data_p(slices$47$lane_data_p),
+        .lane_data_q(slices$47$lane_data_q),
         .clear(slices$47$clear),
         .clear_addr(slices$47$clear_addr),
-        .shift_en(slices$47$shift_en),
-        .chain_in(slices$47$chain_in),
-        .chain_out(slices$47$chain_out),
         .read_data_p(slices$47$read_data_p),
         .read_data_q(slices$47$read_data_q)
     );
@@ -6177,15 +5917,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$48$inner_out),
         .scan(slices$48$scan),
         .scan_addr(slices$48$scan_addr),
-        .inner_now(slices$48$inner_now),
-        .outer_now(slices$48$outer_now),
-        .bin(slices$48$bin),
-        .in_valid_range(slices$48$in_valid_range),
+        .selected(slices$48$selected),
+        .lane_write(slices$48$lane_write),
+        .lane_addr(slices$48$lane_addr),
+        .lane_data_p(slices$48$lane_data_p),
+        .lane_data_q(slices$48$lane_data_q),
         .clear(slices$48$clear),
         .clear_addr(slices$48$clear_addr),
-        .shift_en(slices$48$shift_en),
-        .chain_in(slices$48$chain_in),
-        .chain_out(slices$48$chain_out),
         .read_data_p(slices$48$read_data_p),
         .read_data_q(slices$48$read_data_q)
     );
@@ -6201,15 +5939,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$49$inner_out),
         .scan(slices$49$scan),
         .scan_addr(slices$49$scan_addr),
-        .inner_now(slices$49$inner_now),
-        .outer_now(slices$49$outer_now),
-        .bin(slices$49$bin),
-        .in_valid_range(slices$49$in_valid_range),
+        .selected(slices$49$selected),
+        .lane_write(slices$49$lane_write),
+        .lane_addr(slices$49$lane_addr),
+        .lane_data_p(slices$49$lane_data_p),
+        .lane_data_q(slices$49$lane_data_q),
         .clear(slices$49$clear),
         .clear_addr(slices$49$clear_addr),
-        .shift_en(slices$49$shift_en),
-        .chain_in(slices$49$chain_in),
-        .chain_out(slices$49$chain_out),
         .read_data_p(slices$49$read_data_p),
         .read_data_q(slices$49$read_data_q)
     );
@@ -6225,15 +5961,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$50$inner_out),
         .scan(slices$50$scan),
         .scan_addr(slices$50$scan_addr),
-        .inner_now(slices$50$inner_now),
-        .outer_now(slices$50$outer_now),
-        .bin(slices$50$bin),
-        .in_valid_range(slices$50$in_valid_range),
+        .selected(slices$50$selected),
+        .lane_write(slices$50$lane_write),
+        .lane_addr(slices$50$lane_addr),
+        .lane_data_p(slices$50$lane_data_p),
+        .lane_data_q(slices$50$lane_data_q),
         .clear(slices$50$clear),
         .clear_addr(slices$50$clear_addr),
-        .shift_en(slices$50$shift_en),
-        .chain_in(slices$50$chain_in),
-        .chain_out(slices$50$chain_out),
         .read_data_p(slices$50$read_data_p),
         .read_data_q(slices$50$read_data_q)
     );
@@ -6249,15 +5983,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$51$inner_out),
         .scan(slices$51$scan),
         .scan_addr(slices$51$scan_addr),
-        .inner_now(slices$51$inner_now),
-        .outer_now(slices$51$outer_now),
-        .bin(slices$51$bin),
-        .in_valid_range(slices$51$in_valid_range),
+        .selected(slices$51$selected),
+        .lane_write(slices$51$lane_write),
+        .lane_addr(slices$51$lane_addr),
+        .lane_data_p(slices$51$lane_data_p),
+        .lane_data_q(slices$51$lane_data_q),
         .clear(slices$51$clear),
         .clear_addr(slices$51$clear_addr),
-        .shift_en(slices$51$shift_en),
-        .chain_in(slices$51$chain_in),
-        .chain_out(slices$51$chain_out),
         .read_data_p(slices$51$read_data_p),
         .read_data_q(slices$51$read_data_q)
     );
@@ -6273,15 +6005,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$52$inner_out),
         .scan(slices$52$scan),
         .scan_addr(slices$52$scan_addr),
-        .inner_now(slices$52$inner_now),
-        .outer_now(slices$52$outer_now),
-        .bin(slices$52$bin),
-        .in_valid_range(slices$52$in_valid_range),
+        .selected(slices$52$selected),
+        .lane_write(slices$52$lane_write),
+        .lane_addr(slices$52$lane_addr),
+        .lane_data_p(slices$52$lane_data_p),
+        .lane_data_q(slices$52$lane_data_q),
         .clear(slices$52$clear),
         .clear_addr(slices$52$clear_addr),
-        .shift_en(slices$52$shift_en),
-        .chain_in(slices$52$chain_in),
-        .chain_out(slices$52$chain_out),
         .read_data_p(slices$52$read_data_p),
         .read_data_q(slices$52$read_data_q)
     );
@@ -6297,15 +6027,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$53$inner_out),
         .scan(slices$53$scan),
         .scan_addr(slices$53$scan_addr),
-        .inner_now(slices$53$inner_now),
-        .outer_now(slices$53$outer_now),
-        .bin(slices$53$bin),
-        .in_valid_range(slices$53$in_valid_range),
+        .selected(slices$53$selected),
+        .lane_write(slices$53$lane_write),
+        .lane_addr(slices$53$lane_addr),
+        .lane_data_p(slices$53$lane_data_p),
+        .lane_data_q(slices$53$lane_data_q),
         .clear(slices$53$clear),
         .clear_addr(slices$53$clear_addr),
-        .shift_en(slices$53$shift_en),
-        .chain_in(slices$53$chain_in),
-        .chain_out(slices$53$chain_out),
         .read_data_p(slices$53$read_data_p),
         .read_data_q(slices$53$read_data_q)
     );
@@ -6321,15 +6049,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$54$inner_out),
         .scan(slices$54$scan),
         .scan_addr(slices$54$scan_addr),
-        .inner_now(slices$54$inner_now),
-        .outer_now(slices$54$outer_now),
-        .bin(slices$54$bin),
-        .in_valid_range(slices$54$in_valid_range),
+        .selected(slices$54$selected),
+        .lane_write(slices$54$lane_write),
+        .lane_addr(slices$54$lane_addr),
+        .lane_data_p(slices$54$lane_data_p),
+        .lane_data_q(slices$54$lane_data_q),
         .clear(slices$54$clear),
         .clear_addr(slices$54$clear_addr),
-        .shift_en(slices$54$shift_en),
-        .chain_in(slices$54$chain_in),
-        .chain_out(slices$54$chain_out),
         .read_data_p(slices$54$read_data_p),
         .read_data_q(slices$54$read_data_q)
     );
@@ -6345,15 +6071,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$55$inner_out),
         .scan(slices$55$scan),
         .scan_addr(slices$55$scan_addr),
-        .inner_now(slices$55$inner_now),
-        .outer_now(slices$55$outer_now),
-        .bin(slices$55$bin),
-        .in_valid_range(slices$55$in_valid_range),
+        .selected(slices$55$selected),
+        .lane_write(slices$55$lane_write),
+        .lane_addr(slices$55$lane_addr),
+        .lane_data_p(slices$55$lane_data_p),
+        .lane_data_q(slices$55$lane_data_q),
         .clear(slices$55$clear),
         .clear_addr(slices$55$clear_addr),
-        .shift_en(slices$55$shift_en),
-        .chain_in(slices$55$chain_in),
-        .chain_out(slices$55$chain_out),
         .read_data_p(slices$55$read_data_p),
         .read_data_q(slices$55$read_data_q)
     );
@@ -6369,15 +6093,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$56$inner_out),
         .scan(slices$56$scan),
         .scan_addr(slices$56$scan_addr),
-        .inner_now(slices$56$inner_now),
-        .outer_now(slices$56$outer_now),
-        .bin(slices$56$bin),
-        .in_valid_range(slices$56$in_valid_range),
+        .selected(slices$56$selected),
+        .lane_write(slices$56$lane_write),
+        .lane_addr(slices$56$lane_addr),
+        .lane_data_p(slices$56$lane_data_p),
+        .lane_data_q(slices$56$lane_data_q),
         .clear(slices$56$clear),
         .clear_addr(slices$56$clear_addr),
-        .shift_en(slices$56$shift_en),
-        .chain_in(slices$56$chain_in),
-        .chain_out(slices$56$chain_out),
         .read_data_p(slices$56$read_data_p),
         .read_data_q(slices$56$read_data_q)
     );
@@ -6393,15 +6115,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$57$inner_out),
         .scan(slices$57$scan),
         .scan_addr(slices$57$scan_addr),
-        .inner_now(slices$57$inner_now),
-        .outer_now(slices$57$outer_now),
-        .bin(slices$57$bin),
-        .in_valid_range(slices$57$in_valid_range),
+        .selected(slices$57$selected),
+        .lane_write(slices$57$lane_write),
+        .lane_addr(slices$57$lane_addr),
+        .lane_data_p(slices$57$lane_data_p),
+        .lane_data_q(slices$57$lane_data_q),
         .clear(slices$57$clear),
         .clear_addr(slices$57$clear_addr),
-        .shift_en(slices$57$shift_en),
-        .chain_in(slices$57$chain_in),
-        .chain_out(slices$57$chain_out),
         .read_data_p(slices$57$read_data_p),
         .read_data_q(slices$57$read_data_q)
     );
@@ -6417,15 +6137,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$58$inner_out),
         .scan(slices$58$scan),
         .scan_addr(slices$58$scan_addr),
-        .inner_now(slices$58$inner_now),
-        .outer_now(slices$58$outer_now),
-        .bin(slices$58$bin),
-        .in_valid_range(slices$58$in_valid_range),
+        .selected(slices$58$selected),
+        .lane_write(slices$58$lane_write),
+        .lane_addr(slices$58$lane_addr),
+        .lane_data_p(slices$58$lane_data_p),
+        .lane_data_q(slices$58$lane_data_q),
         .clear(slices$58$clear),
         .clear_addr(slices$58$clear_addr),
-        .shift_en(slices$58$shift_en),
-        .chain_in(slices$58$chain_in),
-        .chain_out(slices$58$chain_out),
         .read_data_p(slices$58$read_data_p),
         .read_data_q(slices$58$read_data_q)
     );
@@ -6441,15 +6159,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$59$inner_out),
         .scan(slices$59$scan),
         .scan_addr(slices$59$scan_addr),
-        .inner_now(slices$59$inner_now),
-        .outer_now(slices$59$outer_now),
-        .bin(slices$59$bin),
-        .in_valid_range(slices$59$in_valid_range),
+        .selected(slices$59$selected),
+        .lane_write(slices$59$lane_write),
+        .lane_addr(slices$59$lane_addr),
+        .lane_data_p(slices$59$lane_data_p),
+        .lane_data_q(slices$59$lane_data_q),
         .clear(slices$59$clear),
         .clear_addr(slices$59$clear_addr),
-        .shift_en(slices$59$shift_en),
-        .chain_in(slices$59$chain_in),
-        .chain_out(slices$59$chain_out),
         .read_data_p(slices$59$read_data_p),
         .read_data_q(slices$59$read_data_q)
     );
@@ -6465,15 +6181,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$60$inner_out),
         .scan(slices$60$scan),
         .scan_addr(slices$60$scan_addr),
-        .inner_now(slices$60$inner_now),
-        .outer_now(slices$60$outer_now),
-        .bin(slices$60$bin),
-        .in_valid_range(slices$60$in_valid_range),
+        .selected(slices$60$selected),
+        .lane_write(slices$60$lane_write),
+        .lane_addr(slices$60$lane_addr),
+        .lane_data_p(slices$60$lane_data_p),
+        .lane_data_q(slices$60$lane_data_q),
         .clear(slices$60$clear),
         .clear_addr(slices$60$clear_addr),
-        .shift_en(slices$60$shift_en),
-        .chain_in(slices$60$chain_in),
-        .chain_out(slices$60$chain_out),
         .read_data_p(slices$60$read_data_p),
         .read_data_q(slices$60$read_data_q)
     );
@@ -6489,15 +6203,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$61$inner_out),
         .scan(slices$61$scan),
         .scan_addr(slices$61$scan_addr),
-        .inner_now(slices$61$inner_now),
-        .outer_now(slices$61$outer_now),
-        .bin(slices$61$bin),
-        .in_valid_range(slices$61$in_valid_range),
+        .selected(slices$61$selected),
+        .lane_write(slices$61$lane_write),
+        .lane_addr(slices$61$lane_addr),
+        .lane_data_p(slices$61$lane_data_p),
+        .lane_data_q(slices$61$lane_data_q),
         .clear(slices$61$clear),
         .clear_addr(slices$61$clear_addr),
-        .shift_en(slices$61$shift_en),
-        .chain_in(slices$61$chain_in),
-        .chain_out(slices$61$chain_out),
         .read_data_p(slices$61$read_data_p),
         .read_data_q(slices$61$read_data_q)
     );
@@ -6513,15 +6225,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$62$inner_out),
         .scan(slices$62$scan),
         .scan_addr(slices$62$scan_addr),
-        .inner_now(slices$62$inner_now),
-        .outer_now(slices$62$outer_now),
-        .bin(slices$62$bin),
-        .in_valid_range(slices$62$in_valid_range),
+        .selected(slices$62$selected),
+        .lane_write(slices$62$lane_write),
+        .lane_addr(slices$62$lane_addr),
+        .lane_data_p(slices$62$lane_data_p),
+        .lane_data_q(slices$62$lane_data_q),
         .clear(slices$62$clear),
         .clear_addr(slices$62$clear_addr),
-        .shift_en(slices$62$shift_en),
-        .chain_in(slices$62$chain_in),
-        .chain_out(slices$62$chain_out),
         .read_data_p(slices$62$read_data_p),
         .read_data_q(slices$62$read_data_q)
     );
@@ -6537,15 +6247,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$63$inner_out),
         .scan(slices$63$scan),
         .scan_addr(slices$63$scan_addr),
-        .inner_now(slices$63$inner_now),
-        .outer_now(slices$63$outer_now),
-        .bin(slices$63$bin),
-        .in_valid_range(slices$63$in_valid_range),
+        .selected(slices$63$selected),
+        .lane_write(slices$63$lane_write),
+        .lane_addr(slices$63$lane_addr),
+        .lane_data_p(slices$63$lane_data_p),
+        .lane_data_q(slices$63$lane_data_q),
         .clear(slices$63$clear),
         .clear_addr(slices$63$clear_addr),
-        .shift_en(slices$63$shift_en),
-        .chain_in(slices$63$chain_in),
-        .chain_out(slices$63$chain_out),
         .read_data_p(slices$63$read_data_p),
         .read_data_q(slices$63$read_data_q)
     );
@@ -6561,15 +6269,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$64$inner_out),
         .scan(slices$64$scan),
         .scan_addr(slices$64$scan_addr),
-        .inner_now(slices$64$inner_now),
-        .outer_now(slices$64$outer_now),
-        .bin(slices$64$bin),
-        .in_valid_range(slices$64$in_valid_range),
+        .selected(slices$64$selected),
+        .lane_write(slices$64$lane_write),
+        .lane_addr(slices$64$lane_addr),
+        .lane_data_p(slices$64$lane_data_p),
+        .lane_data_q(slices$64$lane_data_q),
         .clear(slices$64$clear),
         .clear_addr(slices$64$clear_addr),
-        .shift_en(slices$64$shift_en),
-        .chain_in(slices$64$chain_in),
-        .chain_out(slices$64$chain_out),
         .read_data_p(slices$64$read_data_p),
         .read_data_q(slices$64$read_data_q)
     );
@@ -6585,15 +6291,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$65$inner_out),
         .scan(slices$65$scan),
         .scan_addr(slices$65$scan_addr),
-        .inner_now(slices$65$inner_now),
-        .outer_now(slices$65$outer_now),
-        .bin(slices$65$bin),
-        .in_valid_range(slices$65$in_valid_range),
+        .selected(slices$65$selected),
+        .lane_write(slices$65$lane_write),
+        .lane_addr(slices$65$lane_addr),
+        .lane_data_p(slices$65$lane_data_p),
+        .lane_data_q(slices$65$lane_data_q),
         .clear(slices$65$clear),
         .clear_addr(slices$65$clear_addr),
-        .shift_en(slices$65$shift_en),
-        .chain_in(slices$65$chain_in),
-        .chain_out(slices$65$chain_out),
         .read_data_p(slices$65$read_data_p),
         .read_data_q(slices$65$read_data_q)
     );
@@ -6609,15 +6313,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$66$inner_out),
         .scan(slices$66$scan),
         .scan_addr(slices$66$scan_addr),
-        .inner_now(slices$66$inner_now),
-        .outer_now(slices$66$outer_now),
-        .bin(slices$66$bin),
-        .in_valid_range(slices$66$in_valid_range),
+        .selected(slices$66$selected),
+        .lane_write(slices$66$lane_write),
+        .lane_addr(slices$66$lane_addr),
+        .lane_data_p(slices$66$lane_data_p),
+        .lane_data_q(slices$66$lane_data_q),
         .clear(slices$66$clear),
         .clear_addr(slices$66$clear_addr),
-        .shift_en(slices$66$shift_en),
-        .chain_in(slices$66$chain_in),
-        .chain_out(slices$66$chain_out),
         .read_data_p(slices$66$read_data_p),
         .read_data_q(slices$66$read_data_q)
     );
@@ -6633,15 +6335,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$67$inner_out),
         .scan(slices$67$scan),
         .scan_addr(slices$67$scan_addr),
-        .inner_now(slices$67$inner_now),
-        .outer_now(slices$67$outer_now),
-        .bin(slices$67$bin),
-        .in_valid_range(slices$67$in_valid_range),
+        .selected(slices$67$selected),
+        .lane_write(slices$67$lane_write),
+        .lane_addr(slices$67$lane_addr),
+        .lane_data_p(slices$67$lane_data_p),
+        .lane_data_q(slices$67$lane_data_q),
         .clear(slices$67$clear),
         .clear_addr(slices$67$clear_addr),
-        .shift_en(slices$67$shift_en),
-        .chain_in(slices$67$chain_in),
-        .chain_out(slices$67$chain_out),
         .read_data_p(slices$67$read_data_p),
         .read_data_q(slices$67$read_data_q)
     );
@@ -6657,15 +6357,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$68$inner_out),
         .scan(slices$68$scan),
         .scan_addr(slices$68$scan_addr),
-        .inner_now(slices$68$inner_now),
-        .outer_now(slices$68$outer_now),
-        .bin(slices$68$bin),
-        .in_valid_range(slices$68$in_valid_range),
+        .selected(slices$68$selected),
+        .lane_write(slices$68$lane_write),
+        .lane_addr(slices$68$lane_addr),
+        .lane_data_p(slices$68$lane_data_p),
+        .lane_data_q(slices$68$lane_data_q),
         .clear(slices$68$clear),
         .clear_addr(slices$68$clear_addr),
-        .shift_en(slices$68$shift_en),
-        .chain_in(slices$68$chain_in),
-        .chain_out(slices$68$chain_out),
         .read_data_p(slices$68$read_data_p),
         .read_data_q(slices$68$read_data_q)
     );
@@ -6681,15 +6379,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$69$inner_out),
         .scan(slices$69$scan),
         .scan_addr(slices$69$scan_addr),
-        .inner_now(slices$69$inner_now),
-        .outer_now(slices$69$outer_now),
-        .bin(slices$69$bin),
-        .in_valid_range(slices$69$in_valid_range),
+        .selected(slices$69$selected),
+        .lane_write(slices$69$lane_write),
+        .lane_addr(slices$69$lane_addr),
+        .lane_data_p(slices$69$lane_data_p),
+        .lane_data_q(slices$69$lane_data_q),
         .clear(slices$69$clear),
         .clear_addr(slices$69$clear_addr),
-        .shift_en(slices$69$shift_en),
-        .chain_in(slices$69$chain_in),
-        .chain_out(slices$69$chain_out),
         .read_data_p(slices$69$read_data_p),
         .read_data_q(slices$69$read_data_q)
     );
@@ -6705,15 +6401,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$70$inner_out),
         .scan(slices$70$scan),
         .scan_addr(slices$70$scan_addr),
-        .inner_now(slices$70$inner_now),
-        .outer_now(slices$70$outer_now),
-        .bin(slices$70$bin),
-        .in_valid_range(slices$70$in_valid_range),
+        .selected(slices$70$selected),
+        .lane_write(slices$70$lane_write),
+        .lane_addr(slices$70$lane_addr),
+        .lane_data_p(slices$70$lane_data_p),
+        .lane_data_q(slices$70$lane_data_q),
         .clear(slices$70$clear),
         .clear_addr(slices$70$clear_addr),
-        .shift_en(slices$70$shift_en),
-        .chain_in(slices$70$chain_in),
-        .chain_out(slices$70$chain_out),
         .read_data_p(slices$70$read_data_p),
         .read_data_q(slices$70$read_data_q)
     );
@@ -6729,15 +6423,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$71$inner_out),
         .scan(slices$71$scan),
         .scan_addr(slices$71$scan_addr),
-        .inner_now(slices$71$inner_now),
-        .outer_now(slices$71$outer_now),
-        .bin(slices$71$bin),
-        .in_valid_range(slices$71$in_valid_range),
+        .selected(slices$71$selected),
+        .lane_write(slices$71$lane_write),
+        .lane_addr(slices$71$lane_addr),
+        .lane_data_p(slices$71$lane_data_p),
+        .lane_data_q(slices$71$lane_data_q),
         .clear(slices$71$clear),
         .clear_addr(slices$71$clear_addr),
-        .shift_en(slices$71$shift_en),
-        .chain_in(slices$71$chain_in),
-        .chain_out(slices$71$chain_out),
         .read_data_p(slices$71$read_data_p),
         .read_data_q(slices$71$read_data_q)
     );
@@ -6753,15 +6445,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$72$inner_out),
         .scan(slices$72$scan),
         .scan_addr(slices$72$scan_addr),
-        .inner_now(slices$72$inner_now),
-        .outer_now(slices$72$outer_now),
-        .bin(slices$72$bin),
-        .in_valid_range(slices$72$in_valid_range),
+        .selected(slices$72$selected),
+        .lane_write(slices$72$lane_write),
+        .lane_addr(slices$72$lane_addr),
+        .lane_data_p(slices$72$lane_data_p),
+        .lane_data_q(slices$72$lane_data_q),
         .clear(slices$72$clear),
         .clear_addr(slices$72$clear_addr),
-        .shift_en(slices$72$shift_en),
-        .chain_in(slices$72$chain_in),
-        .chain_out(slices$72$chain_out),
         .read_data_p(slices$72$read_data_p),
         .read_data_q(slices$72$read_data_q)
     );
@@ -6777,15 +6467,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$73$inner_out),
         .scan(slices$73$scan),
         .scan_addr(slices$73$scan_addr),
-        .inner_now(slices$73$inner_now),
-        .outer_now(slices$73$outer_now),
-        .bin(slices$73$bin),
-        .in_valid_range(slices$73$in_valid_range),
+        .selected(slices$73$selected),
+        .lane_write(slices$73$lane_write),
+        .lane_addr(slices$73$lane_addr),
+        .lane_data_p(slices$73$lane_data_p),
+        .lane_data_q(slices$73$lane_data_q),
         .clear(slices$73$clear),
         .clear_addr(slices$73$clear_addr),
-        .shift_en(slices$73$shift_en),
-        .chain_in(slices$73$chain_in),
-        .chain_out(slices$73$chain_out),
         .read_data_p(slices$73$read_data_p),
         .read_data_q(slices$73$read_data_q)
     );
@@ -6801,15 +6489,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$74$inner_out),
         .scan(slices$74$scan),
         .scan_addr(slices$74$scan_addr),
-        .inner_now(slices$74$inner_now),
-        .outer_now(slices$74$outer_now),
-        .bin(slices$74$bin),
-        .in_valid_range(slices$74$in_valid_range),
+        .selected(slices$74$selected),
+        .lane_write(slices$74$lane_write),
+        .lane_addr(slices$74$lane_addr),
+        .lane_data_p(slices$74$lane_data_p),
+        .lane_data_q(slices$74$lane_data_q),
         .clear(slices$74$clear),
         .clear_addr(slices$74$clear_addr),
-        .shift_en(slices$74$shift_en),
-        .chain_in(slices$74$chain_in),
-        .chain_out(slices$74$chain_out),
         .read_data_p(slices$74$read_data_p),
         .read_data_q(slices$74$read_data_q)
     );
@@ -6825,15 +6511,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$75$inner_out),
         .scan(slices$75$scan),
         .scan_addr(slices$75$scan_addr),
-        .inner_now(slices$75$inner_now),
-        .outer_now(slices$75$outer_now),
-        .bin(slices$75$bin),
-        .in_valid_range(slices$75$in_valid_range),
+        .selected(slices$75$selected),
+        .lane_write(slices$75$lane_write),
+        .lane_addr(slices$75$lane_addr),
+        .lane_data_p(slices$75$lane_data_p),
+        .lane_data_q(slices$75$lane_data_q),
         .clear(slices$75$clear),
         .clear_addr(slices$75$clear_addr),
-        .shift_en(slices$75$shift_en),
-        .chain_in(slices$75$chain_in),
-        .chain_out(slices$75$chain_out),
         .read_data_p(slices$75$read_data_p),
         .read_data_q(slices$75$read_data_q)
     );
@@ -6849,15 +6533,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$76$inner_out),
         .scan(slices$76$scan),
         .scan_addr(slices$76$scan_addr),
-        .inner_now(slices$76$inner_now),
-        .outer_now(slices$76$outer_now),
-        .bin(slices$76$bin),
-        .in_valid_range(slices$76$in_valid_range),
+        .selected(slices$76$selected),
+        .lane_write(slices$76$lane_write),
+        .lane_addr(slices$76$lane_addr),
+        .lane_data_p(slices$76$lane_data_p),
+        .lane_data_q(slices$76$lane_data_q),
         .clear(slices$76$clear),
         .clear_addr(slices$76$clear_addr),
-        .shift_en(slices$76$shift_en),
-        .chain_in(slices$76$chain_in),
-        .chain_out(slices$76$chain_out),
         .read_data_p(slices$76$read_data_p),
         .read_data_q(slices$76$read_data_q)
     );
@@ -6873,15 +6555,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$77$inner_out),
         .scan(slices$77$scan),
         .scan_addr(slices$77$scan_addr),
-        .inner_now(slices$77$inner_now),
-        .outer_now(slices$77$outer_now),
-        .bin(slices$77$bin),
-        .in_valid_range(slices$77$in_valid_range),
+        .selected(slices$77$selected),
+        .lane_write(slices$77$lane_write),
+        .lane_addr(slices$77$lane_addr),
+        .lane_data_p(slices$77$lane_data_p),
+        .lane_data_q(slices$77$lane_data_q),
         .clear(slices$77$clear),
         .clear_addr(slices$77$clear_addr),
-        .shift_en(slices$77$shift_en),
-        .chain_in(slices$77$chain_in),
-        .chain_out(slices$77$chain_out),
         .read_data_p(slices$77$read_data_p),
         .read_data_q(slices$77$read_data_q)
     );
@@ -6897,15 +6577,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$78$inner_out),
         .scan(slices$78$scan),
         .scan_addr(slices$78$scan_addr),
-        .inner_now(slices$78$inner_now),
-        .outer_now(slices$78$outer_now),
-        .bin(slices$78$bin),
-        .in_valid_range(slices$78$in_valid_range),
+        .selected(slices$78$selected),
+        .lane_write(slices$78$lane_write),
+        .lane_addr(slices$78$lane_addr),
+        .lane_data_p(slices$78$lane_data_p),
+        .lane_data_q(slices$78$lane_data_q),
         .clear(slices$78$clear),
         .clear_addr(slices$78$clear_addr),
-        .shift_en(slices$78$shift_en),
-        .chain_in(slices$78$chain_in),
-        .chain_out(slices$78$chain_out),
         .read_data_p(slices$78$read_data_p),
         .read_data_q(slices$78$read_data_q)
     );
@@ -6921,15 +6599,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$79$inner_out),
         .scan(slices$79$scan),
         .scan_addr(slices$79$scan_addr),
-        .inner_now(slices$79$inner_now),
-        .outer_now(slices$79$outer_now),
-        .bin(slices$79$bin),
-        .in_valid_range(slices$79$in_valid_range),
+        .selected(slices$79$selected),
+        .lane_write(slices$79$lane_write),
+        .lane_addr(slices$79$lane_addr),
+        .lane_data_p(slices$79$lane_data_p),
+        .lane_data_q(slices$79$lane_data_q),
         .clear(slices$79$clear),
         .clear_addr(slices$79$clear_addr),
-        .shift_en(slices$79$shift_en),
-        .chain_in(slices$79$chain_in),
-        .chain_out(slices$79$chain_out),
         .read_data_p(slices$79$read_data_p),
         .read_data_q(slices$79$read_data_q)
     );
@@ -6945,15 +6621,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$80$inner_out),
         .scan(slices$80$scan),
         .scan_addr(slices$80$scan_addr),
-        .inner_now(slices$80$inner_now),
-        .outer_now(slices$80$outer_now),
-        .bin(slices$80$bin),
-        .in_valid_range(slices$80$in_valid_range),
+        .selected(slices$80$selected),
+        .lane_write(slices$80$lane_write),
+        .lane_addr(slices$80$lane_addr),
+        .lane_data_p(slices$80$lane_data_p),
+        .lane_data_q(slices$80$lane_data_q),
         .clear(slices$80$clear),
         .clear_addr(slices$80$clear_addr),
-        .shift_en(slices$80$shift_en),
-        .chain_in(slices$80$chain_in),
-        .chain_out(slices$80$chain_out),
         .read_data_p(slices$80$read_data_p),
         .read_data_q(slices$80$read_data_q)
     );
@@ -6969,15 +6643,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$81$inner_out),
         .scan(slices$81$scan),
         .scan_addr(slices$81$scan_addr),
-        .inner_now(slices$81$inner_now),
-        .outer_now(slices$81$outer_now),
-        .bin(slices$81$bin),
-        .in_valid_range(slices$81$in_valid_range),
+        .selected(slices$81$selected),
+        .lane_write(slices$81$lane_write),
+        .lane_addr(slices$81$lane_addr),
+        .lane_data_p(slices$81$lane_data_p),
+        .lane_data_q(slices$81$lane_data_q),
         .clear(slices$81$clear),
         .clear_addr(slices$81$clear_addr),
-        .shift_en(slices$81$shift_en),
-        .chain_in(slices$81$chain_in),
-        .chain_out(slices$81$chain_out),
         .read_data_p(slices$81$read_data_p),
         .read_data_q(slices$81$read_data_q)
     );
@@ -6993,15 +6665,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$82$inner_out),
         .scan(slices$82$scan),
         .scan_addr(slices$82$scan_addr),
-        .inner_now(slices$82$inner_now),
-        .outer_now(slices$82$outer_now),
-        .bin(slices$82$bin),
-        .in_valid_range(slices$82$in_valid_range),
+        .selected(slices$82$selected),
+        .lane_write(slices$82$lane_write),
+        .lane_addr(slices$82$lane_addr),
+        .lane_data_p(slices$82$lane_data_p),
+        .lane_data_q(slices$82$lane_data_q),
         .clear(slices$82$clear),
         .clear_addr(slices$82$clear_addr),
-        .shift_en(slices$82$shift_en),
-        .chain_in(slices$82$chain_in),
-        .chain_out(slices$82$chain_out),
         .read_data_p(slices$82$read_data_p),
         .read_data_q(slices$82$read_data_q)
     );
@@ -7017,15 +6687,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$83$inner_out),
         .scan(slices$83$scan),
         .scan_addr(slices$83$scan_addr),
-        .inner_now(slices$83$inner_now),
-        .outer_now(slices$83$outer_now),
-        .bin(slices$83$bin),
-        .in_valid_range(slices$83$in_valid_range),
+        .selected(slices$83$selected),
+        .lane_write(slices$83$lane_write),
+        .lane_addr(slices$83$lane_addr),
+        .lane_data_p(slices$83$lane_data_p),
+        .lane_data_q(slices$83$lane_data_q),
         .clear(slices$83$clear),
         .clear_addr(slices$83$clear_addr),
-        .shift_en(slices$83$shift_en),
-        .chain_in(slices$83$chain_in),
-        .chain_out(slices$83$chain_out),
         .read_data_p(slices$83$read_data_p),
         .read_data_q(slices$83$read_data_q)
     );
@@ -7041,15 +6709,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$84$inner_out),
         .scan(slices$84$scan),
         .scan_addr(slices$84$scan_addr),
-        .inner_now(slices$84$inner_now),
-        .outer_now(slices$84$outer_now),
-        .bin(slices$84$bin),
-        .in_valid_range(slices$84$in_valid_range),
+        .selected(slices$84$selected),
+        .lane_write(slices$84$lane_write),
+        .lane_addr(slices$84$lane_addr),
+        .lane_data_p(slices$84$lane_data_p),
+        .lane_data_q(slices$84$lane_data_q),
         .clear(slices$84$clear),
         .clear_addr(slices$84$clear_addr),
-        .shift_en(slices$84$shift_en),
-        .chain_in(slices$84$chain_in),
-        .chain_out(slices$84$chain_out),
         .read_data_p(slices$84$read_data_p),
         .read_data_q(slices$84$read_data_q)
     );
@@ -7065,15 +6731,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$85$inner_out),
         .scan(slices$85$scan),
         .scan_addr(slices$85$scan_addr),
-        .inner_now(slices$85$inner_now),
-        .outer_now(slices$85$outer_now),
-        .bin(slices$85$bin),
-        .in_valid_range(slices$85$in_valid_range),
+        .selected(slices$85$selected),
+        .lane_write(slices$85$lane_write),
+        .lane_addr(slices$85$lane_addr),
+        .lane_data_p(slices$85$lane_data_p),
+        .lane_data_q(slices$85$lane_data_q),
         .clear(slices$85$clear),
         .clear_addr(slices$85$clear_addr),
-        .shift_en(slices$85$shift_en),
-        .chain_in(slices$85$chain_in),
-        .chain_out(slices$85$chain_out),
         .read_data_p(slices$85$read_data_p),
         .read_data_q(slices$85$read_data_q)
     );
@@ -7089,15 +6753,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$86$inner_out),
         .scan(slices$86$scan),
         .scan_addr(slices$86$scan_addr),
-        .inner_now(slices$86$inner_now),
-        .outer_now(slices$86$outer_now),
-        .bin(slices$86$bin),
-        .in_valid_range(slices$86$in_valid_range),
+        .selected(slices$86$selected),
+        .lane_write(slices$86$lane_write),
+        .lane_addr(slices$86$lane_addr),
+        .lane_data_p(slices$86$lane_data_p),
+        .lane_data_q(slices$86$lane_data_q),
         .clear(slices$86$clear),
         .clear_addr(slices$86$clear_addr),
-        .shift_en(slices$86$shift_en),
-        .chain_in(slices$86$chain_in),
-        .chain_out(slices$86$chain_out),
         .read_data_p(slices$86$read_data_p),
         .read_data_q(slices$86$read_data_q)
     );
@@ -7113,15 +6775,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$87$inner_out),
         .scan(slices$87$scan),
         .scan_addr(slices$87$scan_addr),
-        .inner_now(slices$87$inner_now),
-        .outer_now(slices$87$outer_now),
-        .bin(slices$87$bin),
-        .in_valid_range(slices$87$in_valid_range),
+        .selected(slices$87$selected),
+        .lane_write(slices$87$lane_write),
+        .lane_addr(slices$87$lane_addr),
+        .lane_data_p(slices$87$lane_data_p),
+        .lane_data_q(slices$87$lane_data_q),
         .clear(slices$87$clear),
         .clear_addr(slices$87$clear_addr),
-        .shift_en(slices$87$shift_en),
-        .chain_in(slices$87$chain_in),
-        .chain_out(slices$87$chain_out),
         .read_data_p(slices$87$read_data_p),
         .read_data_q(slices$87$read_data_q)
     );
@@ -7137,15 +6797,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$88$inner_out),
         .scan(slices$88$scan),
         .scan_addr(slices$88$scan_addr),
-        .inner_now(slices$88$inner_now),
-        .outer_now(slices$88$outer_now),
-        .bin(slices$88$bin),
-        .in_valid_range(slices$88$in_valid_range),
+        .selected(slices$88$selected),
+        .lane_write(slices$88$lane_write),
+        .lane_addr(slices$88$lane_addr),
+        .lane_data_p(slices$88$lane_data_p),
+        .lane_data_q(slices$88$lane_data_q),
         .clear(slices$88$clear),
         .clear_addr(slices$88$clear_addr),
-        .shift_en(slices$88$shift_en),
-        .chain_in(slices$88$chain_in),
-        .chain_out(slices$88$chain_out),
         .read_data_p(slices$88$read_data_p),
         .read_data_q(slices$88$read_data_q)
     );
@@ -7161,15 +6819,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$89$inner_out),
         .scan(slices$89$scan),
         .scan_addr(slices$89$scan_addr),
-        .inner_now(slices$89$inner_now),
-        .outer_now(slices$89$outer_now),
-        .bin(slices$89$bin),
-        .in_valid_range(slices$89$in_valid_range),
+        .selected(slices$89$selected),
+        .lane_write(slices$89$lane_write),
+        .lane_addr(slices$89$lane_addr),
+        .lane_data_p(slices$89$lane_data_p),
+        .lane_data_q(slices$89$lane_data_q),
         .clear(slices$89$clear),
         .clear_addr(slices$89$clear_addr),
-        .shift_en(slices$89$shift_en),
-        .chain_in(slices$89$chain_in),
-        .chain_out(slices$89$chain_out),
         .read_data_p(slices$89$read_data_p),
         .read_data_q(slices$89$read_data_q)
     );
@@ -7185,15 +6841,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$90$inner_out),
         .scan(slices$90$scan),
         .scan_addr(slices$90$scan_addr),
-        .inner_now(slices$90$inner_now),
-        .outer_now(slices$90$outer_now),
-        .bin(slices$90$bin),
-        .in_valid_range(slices$90$in_valid_range),
+        .selected(slices$90$selected),
+        .lane_write(slices$90$lane_write),
+        .lane_addr(slices$90$lane_addr),
+        .lane_data_p(slices$90$lane_data_p),
+        .lane_data_q(slices$90$lane_data_q),
         .clear(slices$90$clear),
         .clear_addr(slices$90$clear_addr),
-        .shift_en(slices$90$shift_en),
-        .chain_in(slices$90$chain_in),
-        .chain_out(slices$90$chain_out),
         .read_data_p(slices$90$read_data_p),
         .read_data_q(slices$90$read_data_q)
     );
@@ -7209,15 +6863,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$91$inner_out),
         .scan(slices$91$scan),
         .scan_addr(slices$91$scan_addr),
-        .inner_now(slices$91$inner_now),
-        .outer_now(slices$91$outer_now),
-        .bin(slices$91$bin),
-        .in_valid_range(slices$91$in_valid_range),
+        .selected(slices$91$selected),
+        .lane_write(slices$91$lane_write),
+        .lane_addr(slices$91$lane_addr),
+        .lane_data_p(slices$91$lane_data_p),
+        .lane_data_q(slices$91$lane_data_q),
         .clear(slices$91$clear),
         .clear_addr(slices$91$clear_addr),
-        .shift_en(slices$91$shift_en),
-        .chain_in(slices$91$chain_in),
-        .chain_out(slices$91$chain_out),
         .read_data_p(slices$91$read_data_p),
         .read_data_q(slices$91$read_data_q)
     );
@@ -7233,15 +6885,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$92$inner_out),
         .scan(slices$92$scan),
         .scan_addr(slices$92$scan_addr),
-        .inner_now(slices$92$inner_now),
-        .outer_now(slices$92$outer_now),
-        .bin(slices$92$bin),
-        .in_valid_range(slices$92$in_valid_range),
+        .selected(slices$92$selected),
+        .lane_write(slices$92$lane_write),
+        .lane_addr(slices$92$lane_addr),
+        .lane_data_p(slices$92$lane_data_p),
+        .lane_data_q(slices$92$lane_data_q),
         .clear(slices$92$clear),
         .clear_addr(slices$92$clear_addr),
-        .shift_en(slices$92$shift_en),
-        .chain_in(slices$92$chain_in),
-        .chain_out(slices$92$chain_out),
         .read_data_p(slices$92$read_data_p),
         .read_data_q(slices$92$read_data_q)
     );
@@ -7257,15 +6907,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$93$inner_out),
         .scan(slices$93$scan),
         .scan_addr(slices$93$scan_addr),
-        .inner_now(slices$93$inner_now),
-        .outer_now(slices$93$outer_now),
-        .bin(slices$93$bin),
-        .in_valid_range(slices$93$in_valid_range),
+        .selected(slices$93$selected),
+        .lane_write(slices$93$lane_write),
+        .lane_addr(slices$93$lane_addr),
+        .lane_data_p(slices$93$lane_data_p),
+        .lane_data_q(slices$93$lane_data_q),
         .clear(slices$93$clear),
         .clear_addr(slices$93$clear_addr),
-        .shift_en(slices$93$shift_en),
-        .chain_in(slices$93$chain_in),
-        .chain_out(slices$93$chain_out),
         .read_data_p(slices$93$read_data_p),
         .read_data_q(slices$93$read_data_q)
     );
@@ -7281,15 +6929,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$94$inner_out),
         .scan(slices$94$scan),
         .scan_addr(slices$94$scan_addr),
-        .inner_now(slices$94$inner_now),
-        .outer_now(slices$94$outer_now),
-        .bin(slices$94$bin),
-        .in_valid_range(slices$94$in_valid_range),
+        .selected(slices$94$selected),
+        .lane_write(slices$94$lane_write),
+        .lane_addr(slices$94$lane_addr),
+        .lane_data_p(slices$94$lane_data_p),
+        .lane_data_q(slices$94$lane_data_q),
         .clear(slices$94$clear),
         .clear_addr(slices$94$clear_addr),
-        .shift_en(slices$94$shift_en),
-        .chain_in(slices$94$chain_in),
-        .chain_out(slices$94$chain_out),
         .read_data_p(slices$94$read_data_p),
         .read_data_q(slices$94$read_data_q)
     );
@@ -7305,15 +6951,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$95$inner_out),
         .scan(slices$95$scan),
         .scan_addr(slices$95$scan_addr),
-        .inner_now(slices$95$inner_now),
-        .outer_now(slices$95$outer_now),
-        .bin(slices$95$bin),
-        .in_valid_range(slices$95$in_valid_range),
+        .selected(slices$95$selected),
+        .lane_write(slices$95$lane_write),
+        .lane_addr(slices$95$lane_addr),
+        .lane_data_p(slices$95$lane_data_p),
+        .lane_data_q(slices$95$lane_data_q),
         .clear(slices$95$clear),
         .clear_addr(slices$95$clear_addr),
-        .shift_en(slices$95$shift_en),
-        .chain_in(slices$95$chain_in),
-        .chain_out(slices$95$chain_out),
         .read_data_p(slices$95$read_data_p),
         .read_data_q(slices$95$read_data_q)
     );
@@ -7329,15 +6973,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$96$inner_out),
         .scan(slices$96$scan),
         .scan_addr(slices$96$scan_addr),
-        .inner_now(slices$96$inner_now),
-        .outer_now(slices$96$outer_now),
-        .bin(slices$96$bin),
-        .in_valid_range(slices$96$in_valid_range),
+        .selected(slices$96$selected),
+        .lane_write(slices$96$lane_write),
+        .lane_addr(slices$96$lane_addr),
+        .lane_data_p(slices$96$lane_data_p),
+        .lane_data_q(slices$96$lane_data_q),
         .clear(slices$96$clear),
         .clear_addr(slices$96$clear_addr),
-        .shift_en(slices$96$shift_en),
-        .chain_in(slices$96$chain_in),
-        .chain_out(slices$96$chain_out),
         .read_data_p(slices$96$read_data_p),
         .read_data_q(slices$96$read_data_q)
     );
@@ -7353,15 +6995,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$97$inner_out),
         .scan(slices$97$scan),
         .scan_addr(slices$97$scan_addr),
-        .inner_now(slices$97$inner_now),
-        .outer_now(slices$97$outer_now),
-        .bin(slices$97$bin),
-        .in_valid_range(slices$97$in_valid_range),
+        .selected(slices$97$selected),
+        .lane_write(slices$97$lane_write),
+        .lane_addr(slices$97$lane_addr),
+        .lane_data_p(slices$97$lane_data_p),
+        .lane_data_q(slices$97$lane_data_q),
         .clear(slices$97$clear),
         .clear_addr(slices$97$clear_addr),
-        .shift_en(slices$97$shift_en),
-        .chain_in(slices$97$chain_in),
-        .chain_out(slices$97$chain_out),
         .read_data_p(slices$97$read_data_p),
         .read_data_q(slices$97$read_data_q)
     );
@@ -7377,15 +7017,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$98$inner_out),
         .scan(slices$98$scan),
         .scan_addr(slices$98$scan_addr),
-        .inner_now(slices$98$inner_now),
-        .outer_now(slices$98$outer_now),
-        .bin(slices$98$bin),
-        .in_valid_range(slices$98$in_valid_range),
+        .selected(slices$98$selected),
+        .lane_write(slices$98$lane_write),
+        .lane_addr(slices$98$lane_addr),
+        .lane_data_p(slices$98$lane_data_p),
+        .lane_data_q(slices$98$lane_data_q),
         .clear(slices$98$clear),
         .clear_addr(slices$98$clear_addr),
-        .shift_en(slices$98$shift_en),
-        .chain_in(slices$98$chain_in),
-        .chain_out(slices$98$chain_out),
         .read_data_p(slices$98$read_data_p),
         .read_data_q(slices$98$read_data_q)
     );
@@ -7401,15 +7039,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$99$inner_out),
         .scan(slices$99$scan),
         .scan_addr(slices$99$scan_addr),
-        .inner_now(slices$99$inner_now),
-        .outer_now(slices$99$outer_now),
-        .bin(slices$99$bin),
-        .in_valid_range(slices$99$in_valid_range),
+        .selected(slices$99$selected),
+        .lane_write(slices$99$lane_write),
+        .lane_addr(slices$99$lane_addr),
+        .lane_data_p(slices$99$lane_data_p),
+        .lane_data_q(slices$99$lane_data_q),
         .clear(slices$99$clear),
         .clear_addr(slices$99$clear_addr),
-        .shift_en(slices$99$shift_en),
-        .chain_in(slices$99$chain_in),
-        .chain_out(slices$99$chain_out),
         .read_data_p(slices$99$read_data_p),
         .read_data_q(slices$99$read_data_q)
     );
@@ -7425,17 +7061,51 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .inner_out(slices$100$inner_out),
         .scan(slices$100$scan),
         .scan_addr(slices$100$scan_addr),
-        .inner_now(slices$100$inner_now),
-        .outer_now(slices$100$outer_now),
-        .bin(slices$100$bin),
-        .in_valid_range(slices$100$in_valid_range),
+        .selected(slices$100$selected),
+        .lane_write(slices$100$lane_write),
+        .lane_addr(slices$100$lane_addr),
+        .lane_data_p(slices$100$lane_data_p),
+        .lane_data_q(slices$100$lane_data_q),
         .clear(slices$100$clear),
         .clear_addr(slices$100$clear_addr),
-        .shift_en(slices$100$shift_en),
-        .chain_in(slices$100$chain_in),
-        .chain_out(slices$100$chain_out),
         .read_data_p(slices$100$read_data_p),
         .read_data_q(slices$100$read_data_q)
+    );
+    perch_lane_p lane_p(
+        .clock(lane_p$clock),
+        .inner_now(lane_p$inner_now),
+        .outer_now(lane_p$outer_now),
+        .bin(lane_p$bin),
+        .in_valid_range(lane_p$in_valid_range),
+        .read_data(lane_p$read_data),
+        .clear(lane_p$clear),
+        .clear_addr(lane_p$clear_addr),
+        .shift_en(lane_p$shift_en),
+        .shift_in(lane_p$shift_in),
+        .write_en(lane_p$write_en),
+        .write_addr(lane_p$write_addr),
+        .write_data(lane_p$write_data),
+        .max_vote(lane_p$max_vote),
+        .inner_vote(lane_p$inner_vote),
+        .combined(lane_p$combined)
+    );
+    perch_lane_p lane_q(
+        .clock(lane_q$clock),
+        .inner_now(lane_q$inner_now),
+        .outer_now(lane_q$outer_now),
+        .bin(lane_q$bin),
+        .in_valid_range(lane_q$in_valid_range),
+        .read_data(lane_q$read_data),
+        .clear(lane_q$clear),
+        .clear_addr(lane_q$clear_addr),
+        .shift_en(lane_q$shift_en),
+        .shift_in(lane_q$shift_in),
+        .write_en(lane_q$write_en),
+        .write_addr(lane_q$write_addr),
+        .write_data(lane_q$write_data),
+        .max_vote(lane_q$max_vote),
+        .inner_vote(lane_q$inner_vote),
+        .combined(lane_q$combined)
     );
     perch_dff_17 phase(
         .d(phase$d),
@@ -7446,6 +7116,11 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .d(counter$d),
         .q(counter$q),
         .clock(counter$clock)
+    );
+    perch_dff_13 slice(
+        .d(slice$d),
+        .q(slice$q),
+        .clock(slice$clock)
     );
     perch_dff data_valid(
         .d(data_valid$d),
@@ -7492,6 +7167,7 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     always @(*) begin
         phase$clock = clock;
         counter$clock = clock;
+        slice$clock = clock;
         data_valid$clock = clock;
         data_outer$clock = clock;
         data_bin$clock = clock;
@@ -7502,6 +7178,7 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         aborted$clock = clock;
         phase$d = phase$q;
         counter$d = counter$q;
+        slice$d = slice$q;
         data_valid$d = data_valid$q;
         data_outer$d = data_outer$q;
         data_bin$d = data_bin$q;
@@ -7520,1521 +7197,1319 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         data_valid$d = 1'b0;
         data_outer$d = counter$q[32'h0];
         data_bin$d = ((half_counter) & 9'h1ff);
-        head = slices$0$chain_out;
         slices$0$clock = clock;
         slices$0$scan = 1'b0;
         slices$0$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$0$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$0$inner_now = data_valid$q & ~data_outer$q;
-        slices$0$outer_now = data_valid$q & data_outer$q;
-        slices$0$bin = data_bin$q;
-        slices$0$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$0$selected = slice$q == 0;
+        slices$0$lane_write = lane_p$write_en;
+        slices$0$lane_addr = lane_p$write_addr;
+        slices$0$lane_data_p = lane_p$write_data;
+        slices$0$lane_data_q = lane_q$write_data;
         slices$0$clear = 1'b0;
         slices$0$clear_addr = ((counter$q) & 9'h1ff);
-        slices$0$shift_en = 1'b0;
-        slices$0$chain_in = 32'h0;
         slices$1$clock = clock;
         slices$1$scan = 1'b0;
         slices$1$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$1$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$1$inner_now = data_valid$q & ~data_outer$q;
-        slices$1$outer_now = data_valid$q & data_outer$q;
-        slices$1$bin = data_bin$q;
-        slices$1$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$1$selected = slice$q == 1;
+        slices$1$lane_write = lane_p$write_en;
+        slices$1$lane_addr = lane_p$write_addr;
+        slices$1$lane_data_p = lane_p$write_data;
+        slices$1$lane_data_q = lane_q$write_data;
         slices$1$clear = 1'b0;
         slices$1$clear_addr = ((counter$q) & 9'h1ff);
-        slices$1$shift_en = 1'b0;
-        slices$1$chain_in = 32'h0;
         slices$2$clock = clock;
         slices$2$scan = 1'b0;
         slices$2$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$2$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$2$inner_now = data_valid$q & ~data_outer$q;
-        slices$2$outer_now = data_valid$q & data_outer$q;
-        slices$2$bin = data_bin$q;
-        slices$2$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$2$selected = slice$q == 2;
+        slices$2$lane_write = lane_p$write_en;
+        slices$2$lane_addr = lane_p$write_addr;
+        slices$2$lane_data_p = lane_p$write_data;
+        slices$2$lane_data_q = lane_q$write_data;
         slices$2$clear = 1'b0;
         slices$2$clear_addr = ((counter$q) & 9'h1ff);
-        slices$2$shift_en = 1'b0;
-        slices$2$chain_in = 32'h0;
         slices$3$clock = clock;
         slices$3$scan = 1'b0;
         slices$3$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$3$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$3$inner_now = data_valid$q & ~data_outer$q;
-        slices$3$outer_now = data_valid$q & data_outer$q;
-        slices$3$bin = data_bin$q;
-        slices$3$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$3$selected = slice$q == 3;
+        slices$3$lane_write = lane_p$write_en;
+        slices$3$lane_addr = lane_p$write_addr;
+        slices$3$lane_data_p = lane_p$write_data;
+        slices$3$lane_data_q = lane_q$write_data;
         slices$3$clear = 1'b0;
         slices$3$clear_addr = ((counter$q) & 9'h1ff);
-        slices$3$shift_en = 1'b0;
-        slices$3$chain_in = 32'h0;
         slices$4$clock = clock;
         slices$4$scan = 1'b0;
         slices$4$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$4$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$4$inner_now = data_valid$q & ~data_outer$q;
-        slices$4$outer_now = data_valid$q & data_outer$q;
-        slices$4$bin = data_bin$q;
-        slices$4$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$4$selected = slice$q == 4;
+        slices$4$lane_write = lane_p$write_en;
+        slices$4$lane_addr = lane_p$write_addr;
+        slices$4$lane_data_p = lane_p$write_data;
+        slices$4$lane_data_q = lane_q$write_data;
         slices$4$clear = 1'b0;
         slices$4$clear_addr = ((counter$q) & 9'h1ff);
-        slices$4$shift_en = 1'b0;
-        slices$4$chain_in = 32'h0;
         slices$5$clock = clock;
         slices$5$scan = 1'b0;
         slices$5$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$5$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$5$inner_now = data_valid$q & ~data_outer$q;
-        slices$5$outer_now = data_valid$q & data_outer$q;
-        slices$5$bin = data_bin$q;
-        slices$5$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$5$selected = slice$q == 5;
+        slices$5$lane_write = lane_p$write_en;
+        slices$5$lane_addr = lane_p$write_addr;
+        slices$5$lane_data_p = lane_p$write_data;
+        slices$5$lane_data_q = lane_q$write_data;
         slices$5$clear = 1'b0;
         slices$5$clear_addr = ((counter$q) & 9'h1ff);
-        slices$5$shift_en = 1'b0;
-        slices$5$chain_in = 32'h0;
         slices$6$clock = clock;
         slices$6$scan = 1'b0;
         slices$6$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$6$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$6$inner_now = data_valid$q & ~data_outer$q;
-        slices$6$outer_now = data_valid$q & data_outer$q;
-        slices$6$bin = data_bin$q;
-        slices$6$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$6$selected = slice$q == 6;
+        slices$6$lane_write = lane_p$write_en;
+        slices$6$lane_addr = lane_p$write_addr;
+        slices$6$lane_data_p = lane_p$write_data;
+        slices$6$lane_data_q = lane_q$write_data;
         slices$6$clear = 1'b0;
         slices$6$clear_addr = ((counter$q) & 9'h1ff);
-        slices$6$shift_en = 1'b0;
-        slices$6$chain_in = 32'h0;
         slices$7$clock = clock;
         slices$7$scan = 1'b0;
         slices$7$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$7$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$7$inner_now = data_valid$q & ~data_outer$q;
-        slices$7$outer_now = data_valid$q & data_outer$q;
-        slices$7$bin = data_bin$q;
-        slices$7$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$7$selected = slice$q == 7;
+        slices$7$lane_write = lane_p$write_en;
+        slices$7$lane_addr = lane_p$write_addr;
+        slices$7$lane_data_p = lane_p$write_data;
+        slices$7$lane_data_q = lane_q$write_data;
         slices$7$clear = 1'b0;
         slices$7$clear_addr = ((counter$q) & 9'h1ff);
-        slices$7$shift_en = 1'b0;
-        slices$7$chain_in = 32'h0;
         slices$8$clock = clock;
         slices$8$scan = 1'b0;
         slices$8$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$8$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$8$inner_now = data_valid$q & ~data_outer$q;
-        slices$8$outer_now = data_valid$q & data_outer$q;
-        slices$8$bin = data_bin$q;
-        slices$8$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$8$selected = slice$q == 8;
+        slices$8$lane_write = lane_p$write_en;
+        slices$8$lane_addr = lane_p$write_addr;
+        slices$8$lane_data_p = lane_p$write_data;
+        slices$8$lane_data_q = lane_q$write_data;
         slices$8$clear = 1'b0;
         slices$8$clear_addr = ((counter$q) & 9'h1ff);
-        slices$8$shift_en = 1'b0;
-        slices$8$chain_in = 32'h0;
         slices$9$clock = clock;
         slices$9$scan = 1'b0;
         slices$9$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$9$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$9$inner_now = data_valid$q & ~data_outer$q;
-        slices$9$outer_now = data_valid$q & data_outer$q;
-        slices$9$bin = data_bin$q;
-        slices$9$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$9$selected = slice$q == 9;
+        slices$9$lane_write = lane_p$write_en;
+        slices$9$lane_addr = lane_p$write_addr;
+        slices$9$lane_data_p = lane_p$write_data;
+        slices$9$lane_data_q = lane_q$write_data;
         slices$9$clear = 1'b0;
         slices$9$clear_addr = ((counter$q) & 9'h1ff);
-        slices$9$shift_en = 1'b0;
-        slices$9$chain_in = 32'h0;
         slices$10$clock = clock;
         slices$10$scan = 1'b0;
         slices$10$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$10$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$10$inner_now = data_valid$q & ~data_outer$q;
-        slices$10$outer_now = data_valid$q & data_outer$q;
-        slices$10$bin = data_bin$q;
-        slices$10$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$10$selected = slice$q == 10;
+        slices$10$lane_write = lane_p$write_en;
+        slices$10$lane_addr = lane_p$write_addr;
+        slices$10$lane_data_p = lane_p$write_data;
+        slices$10$lane_data_q = lane_q$write_data;
         slices$10$clear = 1'b0;
         slices$10$clear_addr = ((counter$q) & 9'h1ff);
-        slices$10$shift_en = 1'b0;
-        slices$10$chain_in = 32'h0;
         slices$11$clock = clock;
         slices$11$scan = 1'b0;
         slices$11$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$11$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$11$inner_now = data_valid$q & ~data_outer$q;
-        slices$11$outer_now = data_valid$q & data_outer$q;
-        slices$11$bin = data_bin$q;
-        slices$11$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$11$selected = slice$q == 11;
+        slices$11$lane_write = lane_p$write_en;
+        slices$11$lane_addr = lane_p$write_addr;
+        slices$11$lane_data_p = lane_p$write_data;
+        slices$11$lane_data_q = lane_q$write_data;
         slices$11$clear = 1'b0;
         slices$11$clear_addr = ((counter$q) & 9'h1ff);
-        slices$11$shift_en = 1'b0;
-        slices$11$chain_in = 32'h0;
         slices$12$clock = clock;
         slices$12$scan = 1'b0;
         slices$12$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$12$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$12$inner_now = data_valid$q & ~data_outer$q;
-        slices$12$outer_now = data_valid$q & data_outer$q;
-        slices$12$bin = data_bin$q;
-        slices$12$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$12$selected = slice$q == 12;
+        slices$12$lane_write = lane_p$write_en;
+        slices$12$lane_addr = lane_p$write_addr;
+        slices$12$lane_data_p = lane_p$write_data;
+        slices$12$lane_data_q = lane_q$write_data;
         slices$12$clear = 1'b0;
         slices$12$clear_addr = ((counter$q) & 9'h1ff);
-        slices$12$shift_en = 1'b0;
-        slices$12$chain_in = 32'h0;
         slices$13$clock = clock;
         slices$13$scan = 1'b0;
         slices$13$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$13$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$13$inner_now = data_valid$q & ~data_outer$q;
-        slices$13$outer_now = data_valid$q & data_outer$q;
-        slices$13$bin = data_bin$q;
-        slices$13$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$13$selected = slice$q == 13;
+        slices$13$lane_write = lane_p$write_en;
+        slices$13$lane_addr = lane_p$write_addr;
+        slices$13$lane_data_p = lane_p$write_data;
+        slices$13$lane_data_q = lane_q$write_data;
         slices$13$clear = 1'b0;
         slices$13$clear_addr = ((counter$q) & 9'h1ff);
-        slices$13$shift_en = 1'b0;
-        slices$13$chain_in = 32'h0;
         slices$14$clock = clock;
         slices$14$scan = 1'b0;
         slices$14$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$14$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$14$inner_now = data_valid$q & ~data_outer$q;
-        slices$14$outer_now = data_valid$q & data_outer$q;
-        slices$14$bin = data_bin$q;
-        slices$14$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$14$selected = slice$q == 14;
+        slices$14$lane_write = lane_p$write_en;
+        slices$14$lane_addr = lane_p$write_addr;
+        slices$14$lane_data_p = lane_p$write_data;
+        slices$14$lane_data_q = lane_q$write_data;
         slices$14$clear = 1'b0;
         slices$14$clear_addr = ((counter$q) & 9'h1ff);
-        slices$14$shift_en = 1'b0;
-        slices$14$chain_in = 32'h0;
         slices$15$clock = clock;
         slices$15$scan = 1'b0;
         slices$15$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$15$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$15$inner_now = data_valid$q & ~data_outer$q;
-        slices$15$outer_now = data_valid$q & data_outer$q;
-        slices$15$bin = data_bin$q;
-        slices$15$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$15$selected = slice$q == 15;
+        slices$15$lane_write = lane_p$write_en;
+        slices$15$lane_addr = lane_p$write_addr;
+        slices$15$lane_data_p = lane_p$write_data;
+        slices$15$lane_data_q = lane_q$write_data;
         slices$15$clear = 1'b0;
         slices$15$clear_addr = ((counter$q) & 9'h1ff);
-        slices$15$shift_en = 1'b0;
-        slices$15$chain_in = 32'h0;
         slices$16$clock = clock;
         slices$16$scan = 1'b0;
         slices$16$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$16$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$16$inner_now = data_valid$q & ~data_outer$q;
-        slices$16$outer_now = data_valid$q & data_outer$q;
-        slices$16$bin = data_bin$q;
-        slices$16$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$16$selected = slice$q == 16;
+        slices$16$lane_write = lane_p$write_en;
+        slices$16$lane_addr = lane_p$write_addr;
+        slices$16$lane_data_p = lane_p$write_data;
+        slices$16$lane_data_q = lane_q$write_data;
         slices$16$clear = 1'b0;
         slices$16$clear_addr = ((counter$q) & 9'h1ff);
-        slices$16$shift_en = 1'b0;
-        slices$16$chain_in = 32'h0;
         slices$17$clock = clock;
         slices$17$scan = 1'b0;
         slices$17$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$17$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$17$inner_now = data_valid$q & ~data_outer$q;
-        slices$17$outer_now = data_valid$q & data_outer$q;
-        slices$17$bin = data_bin$q;
-        slices$17$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$17$selected = slice$q == 17;
+        slices$17$lane_write = lane_p$write_en;
+        slices$17$lane_addr = lane_p$write_addr;
+        slices$17$lane_data_p = lane_p$write_data;
+        slices$17$lane_data_q = lane_q$write_data;
         slices$17$clear = 1'b0;
         slices$17$clear_addr = ((counter$q) & 9'h1ff);
-        slices$17$shift_en = 1'b0;
-        slices$17$chain_in = 32'h0;
         slices$18$clock = clock;
         slices$18$scan = 1'b0;
         slices$18$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$18$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$18$inner_now = data_valid$q & ~data_outer$q;
-        slices$18$outer_now = data_valid$q & data_outer$q;
-        slices$18$bin = data_bin$q;
-        slices$18$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$18$selected = slice$q == 18;
+        slices$18$lane_write = lane_p$write_en;
+        slices$18$lane_addr = lane_p$write_addr;
+        slices$18$lane_data_p = lane_p$write_data;
+        slices$18$lane_data_q = lane_q$write_data;
         slices$18$clear = 1'b0;
         slices$18$clear_addr = ((counter$q) & 9'h1ff);
-        slices$18$shift_en = 1'b0;
-        slices$18$chain_in = 32'h0;
         slices$19$clock = clock;
         slices$19$scan = 1'b0;
         slices$19$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$19$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$19$inner_now = data_valid$q & ~data_outer$q;
-        slices$19$outer_now = data_valid$q & data_outer$q;
-        slices$19$bin = data_bin$q;
-        slices$19$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$19$selected = slice$q == 19;
+        slices$19$lane_write = lane_p$write_en;
+        slices$19$lane_addr = lane_p$write_addr;
+        slices$19$lane_data_p = lane_p$write_data;
+        slices$19$lane_data_q = lane_q$write_data;
         slices$19$clear = 1'b0;
         slices$19$clear_addr = ((counter$q) & 9'h1ff);
-        slices$19$shift_en = 1'b0;
-        slices$19$chain_in = 32'h0;
         slices$20$clock = clock;
         slices$20$scan = 1'b0;
         slices$20$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$20$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$20$inner_now = data_valid$q & ~data_outer$q;
-        slices$20$outer_now = data_valid$q & data_outer$q;
-        slices$20$bin = data_bin$q;
-        slices$20$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$20$selected = slice$q == 20;
+        slices$20$lane_write = lane_p$write_en;
+        slices$20$lane_addr = lane_p$write_addr;
+        slices$20$lane_data_p = lane_p$write_data;
+        slices$20$lane_data_q = lane_q$write_data;
         slices$20$clear = 1'b0;
         slices$20$clear_addr = ((counter$q) & 9'h1ff);
-        slices$20$shift_en = 1'b0;
-        slices$20$chain_in = 32'h0;
         slices$21$clock = clock;
         slices$21$scan = 1'b0;
         slices$21$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$21$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$21$inner_now = data_valid$q & ~data_outer$q;
-        slices$21$outer_now = data_valid$q & data_outer$q;
-        slices$21$bin = data_bin$q;
-        slices$21$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$21$selected = slice$q == 21;
+        slices$21$lane_write = lane_p$write_en;
+        slices$21$lane_addr = lane_p$write_addr;
+        slices$21$lane_data_p = lane_p$write_data;
+        slices$21$lane_data_q = lane_q$write_data;
         slices$21$clear = 1'b0;
         slices$21$clear_addr = ((counter$q) & 9'h1ff);
-        slices$21$shift_en = 1'b0;
-        slices$21$chain_in = 32'h0;
         slices$22$clock = clock;
         slices$22$scan = 1'b0;
         slices$22$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$22$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$22$inner_now = data_valid$q & ~data_outer$q;
-        slices$22$outer_now = data_valid$q & data_outer$q;
-        slices$22$bin = data_bin$q;
-        slices$22$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$22$selected = slice$q == 22;
+        slices$22$lane_write = lane_p$write_en;
+        slices$22$lane_addr = lane_p$write_addr;
+        slices$22$lane_data_p = lane_p$write_data;
+        slices$22$lane_data_q = lane_q$write_data;
         slices$22$clear = 1'b0;
         slices$22$clear_addr = ((counter$q) & 9'h1ff);
-        slices$22$shift_en = 1'b0;
-        slices$22$chain_in = 32'h0;
         slices$23$clock = clock;
         slices$23$scan = 1'b0;
         slices$23$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$23$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$23$inner_now = data_valid$q & ~data_outer$q;
-        slices$23$outer_now = data_valid$q & data_outer$q;
-        slices$23$bin = data_bin$q;
-        slices$23$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$23$selected = slice$q == 23;
+        slices$23$lane_write = lane_p$write_en;
+        slices$23$lane_addr = lane_p$write_addr;
+        slices$23$lane_data_p = lane_p$write_data;
+        slices$23$lane_data_q = lane_q$write_data;
         slices$23$clear = 1'b0;
         slices$23$clear_addr = ((counter$q) & 9'h1ff);
-        slices$23$shift_en = 1'b0;
-        slices$23$chain_in = 32'h0;
         slices$24$clock = clock;
         slices$24$scan = 1'b0;
         slices$24$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$24$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$24$inner_now = data_valid$q & ~data_outer$q;
-        slices$24$outer_now = data_valid$q & data_outer$q;
-        slices$24$bin = data_bin$q;
-        slices$24$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$24$selected = slice$q == 24;
+        slices$24$lane_write = lane_p$write_en;
+        slices$24$lane_addr = lane_p$write_addr;
+        slices$24$lane_data_p = lane_p$write_data;
+        slices$24$lane_data_q = lane_q$write_data;
         slices$24$clear = 1'b0;
         slices$24$clear_addr = ((counter$q) & 9'h1ff);
-        slices$24$shift_en = 1'b0;
-        slices$24$chain_in = 32'h0;
         slices$25$clock = clock;
         slices$25$scan = 1'b0;
         slices$25$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$25$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$25$inner_now = data_valid$q & ~data_outer$q;
-        slices$25$outer_now = data_valid$q & data_outer$q;
-        slices$25$bin = data_bin$q;
-        slices$25$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$25$selected = slice$q == 25;
+        slices$25$lane_write = lane_p$write_en;
+        slices$25$lane_addr = lane_p$write_addr;
+        slices$25$lane_data_p = lane_p$write_data;
+        slices$25$lane_data_q = lane_q$write_data;
         slices$25$clear = 1'b0;
         slices$25$clear_addr = ((counter$q) & 9'h1ff);
-        slices$25$shift_en = 1'b0;
-        slices$25$chain_in = 32'h0;
         slices$26$clock = clock;
         slices$26$scan = 1'b0;
         slices$26$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$26$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$26$inner_now = data_valid$q & ~data_outer$q;
-        slices$26$outer_now = data_valid$q & data_outer$q;
-        slices$26$bin = data_bin$q;
-        slices$26$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$26$selected = slice$q == 26;
+        slices$26$lane_write = lane_p$write_en;
+        slices$26$lane_addr = lane_p$write_addr;
+        slices$26$lane_data_p = lane_p$write_data;
+        slices$26$lane_data_q = lane_q$write_data;
         slices$26$clear = 1'b0;
         slices$26$clear_addr = ((counter$q) & 9'h1ff);
-        slices$26$shift_en = 1'b0;
-        slices$26$chain_in = 32'h0;
         slices$27$clock = clock;
         slices$27$scan = 1'b0;
         slices$27$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$27$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$27$inner_now = data_valid$q & ~data_outer$q;
-        slices$27$outer_now = data_valid$q & data_outer$q;
-        slices$27$bin = data_bin$q;
-        slices$27$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$27$selected = slice$q == 27;
+        slices$27$lane_write = lane_p$write_en;
+        slices$27$lane_addr = lane_p$write_addr;
+        slices$27$lane_data_p = lane_p$write_data;
+        slices$27$lane_data_q = lane_q$write_data;
         slices$27$clear = 1'b0;
         slices$27$clear_addr = ((counter$q) & 9'h1ff);
-        slices$27$shift_en = 1'b0;
-        slices$27$chain_in = 32'h0;
         slices$28$clock = clock;
         slices$28$scan = 1'b0;
         slices$28$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$28$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$28$inner_now = data_valid$q & ~data_outer$q;
-        slices$28$outer_now = data_valid$q & data_outer$q;
-        slices$28$bin = data_bin$q;
-        slices$28$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$28$selected = slice$q == 28;
+        slices$28$lane_write = lane_p$write_en;
+        slices$28$lane_addr = lane_p$write_addr;
+        slices$28$lane_data_p = lane_p$write_data;
+        slices$28$lane_data_q = lane_q$write_data;
         slices$28$clear = 1'b0;
         slices$28$clear_addr = ((counter$q) & 9'h1ff);
-        slices$28$shift_en = 1'b0;
-        slices$28$chain_in = 32'h0;
         slices$29$clock = clock;
         slices$29$scan = 1'b0;
         slices$29$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$29$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$29$inner_now = data_valid$q & ~data_outer$q;
-        slices$29$outer_now = data_valid$q & data_outer$q;
-        slices$29$bin = data_bin$q;
-        slices$29$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$29$selected = slice$q == 29;
+        slices$29$lane_write = lane_p$write_en;
+        slices$29$lane_addr = lane_p$write_addr;
+        slices$29$lane_data_p = lane_p$write_data;
+        slices$29$lane_data_q = lane_q$write_data;
         slices$29$clear = 1'b0;
         slices$29$clear_addr = ((counter$q) & 9'h1ff);
-        slices$29$shift_en = 1'b0;
-        slices$29$chain_in = 32'h0;
         slices$30$clock = clock;
         slices$30$scan = 1'b0;
         slices$30$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$30$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$30$inner_now = data_valid$q & ~data_outer$q;
-        slices$30$outer_now = data_valid$q & data_outer$q;
-        slices$30$bin = data_bin$q;
-        slices$30$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$30$selected = slice$q == 30;
+        slices$30$lane_write = lane_p$write_en;
+        slices$30$lane_addr = lane_p$write_addr;
+        slices$30$lane_data_p = lane_p$write_data;
+        slices$30$lane_data_q = lane_q$write_data;
         slices$30$clear = 1'b0;
         slices$30$clear_addr = ((counter$q) & 9'h1ff);
-        slices$30$shift_en = 1'b0;
-        slices$30$chain_in = 32'h0;
         slices$31$clock = clock;
         slices$31$scan = 1'b0;
         slices$31$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$31$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$31$inner_now = data_valid$q & ~data_outer$q;
-        slices$31$outer_now = data_valid$q & data_outer$q;
-        slices$31$bin = data_bin$q;
-        slices$31$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$31$selected = slice$q == 31;
+        slices$31$lane_write = lane_p$write_en;
+        slices$31$lane_addr = lane_p$write_addr;
+        slices$31$lane_data_p = lane_p$write_data;
+        slices$31$lane_data_q = lane_q$write_data;
         slices$31$clear = 1'b0;
         slices$31$clear_addr = ((counter$q) & 9'h1ff);
-        slices$31$shift_en = 1'b0;
-        slices$31$chain_in = 32'h0;
         slices$32$clock = clock;
         slices$32$scan = 1'b0;
         slices$32$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$32$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$32$inner_now = data_valid$q & ~data_outer$q;
-        slices$32$outer_now = data_valid$q & data_outer$q;
-        slices$32$bin = data_bin$q;
-        slices$32$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$32$selected = slice$q == 32;
+        slices$32$lane_write = lane_p$write_en;
+        slices$32$lane_addr = lane_p$write_addr;
+        slices$32$lane_data_p = lane_p$write_data;
+        slices$32$lane_data_q = lane_q$write_data;
         slices$32$clear = 1'b0;
         slices$32$clear_addr = ((counter$q) & 9'h1ff);
-        slices$32$shift_en = 1'b0;
-        slices$32$chain_in = 32'h0;
         slices$33$clock = clock;
         slices$33$scan = 1'b0;
         slices$33$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$33$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$33$inner_now = data_valid$q & ~data_outer$q;
-        slices$33$outer_now = data_valid$q & data_outer$q;
-        slices$33$bin = data_bin$q;
-        slices$33$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$33$selected = slice$q == 33;
+        slices$33$lane_write = lane_p$write_en;
+        slices$33$lane_addr = lane_p$write_addr;
+        slices$33$lane_data_p = lane_p$write_data;
+        slices$33$lane_data_q = lane_q$write_data;
         slices$33$clear = 1'b0;
         slices$33$clear_addr = ((counter$q) & 9'h1ff);
-        slices$33$shift_en = 1'b0;
-        slices$33$chain_in = 32'h0;
         slices$34$clock = clock;
         slices$34$scan = 1'b0;
         slices$34$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$34$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$34$inner_now = data_valid$q & ~data_outer$q;
-        slices$34$outer_now = data_valid$q & data_outer$q;
-        slices$34$bin = data_bin$q;
-        slices$34$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$34$selected = slice$q == 34;
+        slices$34$lane_write = lane_p$write_en;
+        slices$34$lane_addr = lane_p$write_addr;
+        slices$34$lane_data_p = lane_p$write_data;
+        slices$34$lane_data_q = lane_q$write_data;
         slices$34$clear = 1'b0;
         slices$34$clear_addr = ((counter$q) & 9'h1ff);
-        slices$34$shift_en = 1'b0;
-        slices$34$chain_in = 32'h0;
         slices$35$clock = clock;
         slices$35$scan = 1'b0;
         slices$35$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$35$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$35$inner_now = data_valid$q & ~data_outer$q;
-        slices$35$outer_now = data_valid$q & data_outer$q;
-        slices$35$bin = data_bin$q;
-        slices$35$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$35$selected = slice$q == 35;
+        slices$35$lane_write = lane_p$write_en;
+        slices$35$lane_addr = lane_p$write_addr;
+        slices$35$lane_data_p = lane_p$write_data;
+        slices$35$lane_data_q = lane_q$write_data;
         slices$35$clear = 1'b0;
         slices$35$clear_addr = ((counter$q) & 9'h1ff);
-        slices$35$shift_en = 1'b0;
-        slices$35$chain_in = 32'h0;
         slices$36$clock = clock;
         slices$36$scan = 1'b0;
         slices$36$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$36$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$36$inner_now = data_valid$q & ~data_outer$q;
-        slices$36$outer_now = data_valid$q & data_outer$q;
-        slices$36$bin = data_bin$q;
-        slices$36$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$36$selected = slice$q == 36;
+        slices$36$lane_write = lane_p$write_en;
+        slices$36$lane_addr = lane_p$write_addr;
+        slices$36$lane_data_p = lane_p$write_data;
+        slices$36$lane_data_q = lane_q$write_data;
         slices$36$clear = 1'b0;
         slices$36$clear_addr = ((counter$q) & 9'h1ff);
-        slices$36$shift_en = 1'b0;
-        slices$36$chain_in = 32'h0;
         slices$37$clock = clock;
         slices$37$scan = 1'b0;
         slices$37$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$37$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$37$inner_now = data_valid$q & ~data_outer$q;
-        slices$37$outer_now = data_valid$q & data_outer$q;
-        slices$37$bin = data_bin$q;
-        slices$37$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$37$selected = slice$q == 37;
+        slices$37$lane_write = lane_p$write_en;
+        slices$37$lane_addr = lane_p$write_addr;
+        slices$37$lane_data_p = lane_p$write_data;
+        slices$37$lane_data_q = lane_q$write_data;
         slices$37$clear = 1'b0;
         slices$37$clear_addr = ((counter$q) & 9'h1ff);
-        slices$37$shift_en = 1'b0;
-        slices$37$chain_in = 32'h0;
         slices$38$clock = clock;
         slices$38$scan = 1'b0;
         slices$38$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$38$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$38$inner_now = data_valid$q & ~data_outer$q;
-        slices$38$outer_now = data_valid$q & data_outer$q;
-        slices$38$bin = data_bin$q;
-        slices$38$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$38$selected = slice$q == 38;
+        slices$38$lane_write = lane_p$write_en;
+        slices$38$lane_addr = lane_p$write_addr;
+        slices$38$lane_data_p = lane_p$write_data;
+        slices$38$lane_data_q = lane_q$write_data;
         slices$38$clear = 1'b0;
         slices$38$clear_addr = ((counter$q) & 9'h1ff);
-        slices$38$shift_en = 1'b0;
-        slices$38$chain_in = 32'h0;
         slices$39$clock = clock;
         slices$39$scan = 1'b0;
         slices$39$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$39$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$39$inner_now = data_valid$q & ~data_outer$q;
-        slices$39$outer_now = data_valid$q & data_outer$q;
-        slices$39$bin = data_bin$q;
-        slices$39$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$39$selected = slice$q == 39;
+        slices$39$lane_write = lane_p$write_en;
+        slices$39$lane_addr = lane_p$write_addr;
+        slices$39$lane_data_p = lane_p$write_data;
+        slices$39$lane_data_q = lane_q$write_data;
         slices$39$clear = 1'b0;
         slices$39$clear_addr = ((counter$q) & 9'h1ff);
-        slices$39$shift_en = 1'b0;
-        slices$39$chain_in = 32'h0;
         slices$40$clock = clock;
         slices$40$scan = 1'b0;
         slices$40$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$40$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$40$inner_now = data_valid$q & ~data_outer$q;
-        slices$40$outer_now = data_valid$q & data_outer$q;
-        slices$40$bin = data_bin$q;
-        slices$40$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$40$selected = slice$q == 40;
+        slices$40$lane_write = lane_p$write_en;
+        slices$40$lane_addr = lane_p$write_addr;
+        slices$40$lane_data_p = lane_p$write_data;
+        slices$40$lane_data_q = lane_q$write_data;
         slices$40$clear = 1'b0;
         slices$40$clear_addr = ((counter$q) & 9'h1ff);
-        slices$40$shift_en = 1'b0;
-        slices$40$chain_in = 32'h0;
         slices$41$clock = clock;
         slices$41$scan = 1'b0;
         slices$41$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$41$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$41$inner_now = data_valid$q & ~data_outer$q;
-        slices$41$outer_now = data_valid$q & data_outer$q;
-        slices$41$bin = data_bin$q;
-        slices$41$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$41$selected = slice$q == 41;
+        slices$41$lane_write = lane_p$write_en;
+        slices$41$lane_addr = lane_p$write_addr;
+        slices$41$lane_data_p = lane_p$write_data;
+        slices$41$lane_data_q = lane_q$write_data;
         slices$41$clear = 1'b0;
         slices$41$clear_addr = ((counter$q) & 9'h1ff);
-        slices$41$shift_en = 1'b0;
-        slices$41$chain_in = 32'h0;
         slices$42$clock = clock;
         slices$42$scan = 1'b0;
         slices$42$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$42$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$42$inner_now = data_valid$q & ~data_outer$q;
-        slices$42$outer_now = data_valid$q & data_outer$q;
-        slices$42$bin = data_bin$q;
-        slices$42$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$42$selected = slice$q == 42;
+        slices$42$lane_write = lane_p$write_en;
+        slices$42$lane_addr = lane_p$write_addr;
+        slices$42$lane_data_p = lane_p$write_data;
+        slices$42$lane_data_q = lane_q$write_data;
         slices$42$clear = 1'b0;
         slices$42$clear_addr = ((counter$q) & 9'h1ff);
-        slices$42$shift_en = 1'b0;
-        slices$42$chain_in = 32'h0;
         slices$43$clock = clock;
         slices$43$scan = 1'b0;
         slices$43$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$43$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$43$inner_now = data_valid$q & ~data_outer$q;
-        slices$43$outer_now = data_valid$q & data_outer$q;
-        slices$43$bin = data_bin$q;
-        slices$43$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$43$selected = slice$q == 43;
+        slices$43$lane_write = lane_p$write_en;
+        slices$43$lane_addr = lane_p$write_addr;
+        slices$43$lane_data_p = lane_p$write_data;
+        slices$43$lane_data_q = lane_q$write_data;
         slices$43$clear = 1'b0;
         slices$43$clear_addr = ((counter$q) & 9'h1ff);
-        slices$43$shift_en = 1'b0;
-        slices$43$chain_in = 32'h0;
         slices$44$clock = clock;
         slices$44$scan = 1'b0;
         slices$44$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$44$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$44$inner_now = data_valid$q & ~data_outer$q;
-        slices$44$outer_now = data_valid$q & data_outer$q;
-        slices$44$bin = data_bin$q;
-        slices$44$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$44$selected = slice$q == 44;
+        slices$44$lane_write = lane_p$write_en;
+        slices$44$lane_addr = lane_p$write_addr;
+        slices$44$lane_data_p = lane_p$write_data;
+        slices$44$lane_data_q = lane_q$write_data;
         slices$44$clear = 1'b0;
         slices$44$clear_addr = ((counter$q) & 9'h1ff);
-        slices$44$shift_en = 1'b0;
-        slices$44$chain_in = 32'h0;
         slices$45$clock = clock;
         slices$45$scan = 1'b0;
         slices$45$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$45$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$45$inner_now = data_valid$q & ~data_outer$q;
-        slices$45$outer_now = data_valid$q & data_outer$q;
-        slices$45$bin = data_bin$q;
-        slices$45$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$45$selected = slice$q == 45;
+        slices$45$lane_write = lane_p$write_en;
+        slices$45$lane_addr = lane_p$write_addr;
+        slices$45$lane_data_p = lane_p$write_data;
+        slices$45$lane_data_q = lane_q$write_data;
         slices$45$clear = 1'b0;
         slices$45$clear_addr = ((counter$q) & 9'h1ff);
-        slices$45$shift_en = 1'b0;
-        slices$45$chain_in = 32'h0;
         slices$46$clock = clock;
         slices$46$scan = 1'b0;
         slices$46$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$46$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$46$inner_now = data_valid$q & ~data_outer$q;
-        slices$46$outer_now = data_valid$q & data_outer$q;
-        slices$46$bin = data_bin$q;
-        slices$46$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$46$selected = slice$q == 46;
+        slices$46$lane_write = lane_p$write_en;
+        slices$46$lane_addr = lane_p$write_addr;
+        slices$46$lane_data_p = lane_p$write_data;
+        slices$46$lane_data_q = lane_q$write_data;
         slices$46$clear = 1'b0;
         slices$46$clear_addr = ((counter$q) & 9'h1ff);
-        slices$46$shift_en = 1'b0;
-        slices$46$chain_in = 32'h0;
         slices$47$clock = clock;
         slices$47$scan = 1'b0;
         slices$47$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$47$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$47$inner_now = data_valid$q & ~data_outer$q;
-        slices$47$outer_now = data_valid$q & data_outer$q;
-        slices$47$bin = data_bin$q;
-        slices$47$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$47$selected = slice$q == 47;
+        slices$47$lane_write = lane_p$write_en;
+        slices$47$lane_addr = lane_p$write_addr;
+        slices$47$lane_data_p = lane_p$write_data;
+        slices$47$lane_data_q = lane_q$write_data;
         slices$47$clear = 1'b0;
         slices$47$clear_addr = ((counter$q) & 9'h1ff);
-        slices$47$shift_en = 1'b0;
-        slices$47$chain_in = 32'h0;
         slices$48$clock = clock;
         slices$48$scan = 1'b0;
         slices$48$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$48$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$48$inner_now = data_valid$q & ~data_outer$q;
-        slices$48$outer_now = data_valid$q & data_outer$q;
-        slices$48$bin = data_bin$q;
-        slices$48$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$48$selected = slice$q == 48;
+        slices$48$lane_write = lane_p$write_en;
+        slices$48$lane_addr = lane_p$write_addr;
+        slices$48$lane_data_p = lane_p$write_data;
+        slices$48$lane_data_q = lane_q$write_data;
         slices$48$clear = 1'b0;
         slices$48$clear_addr = ((counter$q) & 9'h1ff);
-        slices$48$shift_en = 1'b0;
-        slices$48$chain_in = 32'h0;
         slices$49$clock = clock;
         slices$49$scan = 1'b0;
         slices$49$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$49$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$49$inner_now = data_valid$q & ~data_outer$q;
-        slices$49$outer_now = data_valid$q & data_outer$q;
-        slices$49$bin = data_bin$q;
-        slices$49$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$49$selected = slice$q == 49;
+        slices$49$lane_write = lane_p$write_en;
+        slices$49$lane_addr = lane_p$write_addr;
+        slices$49$lane_data_p = lane_p$write_data;
+        slices$49$lane_data_q = lane_q$write_data;
         slices$49$clear = 1'b0;
         slices$49$clear_addr = ((counter$q) & 9'h1ff);
-        slices$49$shift_en = 1'b0;
-        slices$49$chain_in = 32'h0;
         slices$50$clock = clock;
         slices$50$scan = 1'b0;
         slices$50$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$50$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$50$inner_now = data_valid$q & ~data_outer$q;
-        slices$50$outer_now = data_valid$q & data_outer$q;
-        slices$50$bin = data_bin$q;
-        slices$50$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$50$selected = slice$q == 50;
+        slices$50$lane_write = lane_p$write_en;
+        slices$50$lane_addr = lane_p$write_addr;
+        slices$50$lane_data_p = lane_p$write_data;
+        slices$50$lane_data_q = lane_q$write_data;
         slices$50$clear = 1'b0;
         slices$50$clear_addr = ((counter$q) & 9'h1ff);
-        slices$50$shift_en = 1'b0;
-        slices$50$chain_in = 32'h0;
         slices$51$clock = clock;
         slices$51$scan = 1'b0;
         slices$51$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$51$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$51$inner_now = data_valid$q & ~data_outer$q;
-        slices$51$outer_now = data_valid$q & data_outer$q;
-        slices$51$bin = data_bin$q;
-        slices$51$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$51$selected = slice$q == 51;
+        slices$51$lane_write = lane_p$write_en;
+        slices$51$lane_addr = lane_p$write_addr;
+        slices$51$lane_data_p = lane_p$write_data;
+        slices$51$lane_data_q = lane_q$write_data;
         slices$51$clear = 1'b0;
         slices$51$clear_addr = ((counter$q) & 9'h1ff);
-        slices$51$shift_en = 1'b0;
-        slices$51$chain_in = 32'h0;
         slices$52$clock = clock;
         slices$52$scan = 1'b0;
         slices$52$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$52$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$52$inner_now = data_valid$q & ~data_outer$q;
-        slices$52$outer_now = data_valid$q & data_outer$q;
-        slices$52$bin = data_bin$q;
-        slices$52$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$52$selected = slice$q == 52;
+        slices$52$lane_write = lane_p$write_en;
+        slices$52$lane_addr = lane_p$write_addr;
+        slices$52$lane_data_p = lane_p$write_data;
+        slices$52$lane_data_q = lane_q$write_data;
         slices$52$clear = 1'b0;
         slices$52$clear_addr = ((counter$q) & 9'h1ff);
-        slices$52$shift_en = 1'b0;
-        slices$52$chain_in = 32'h0;
         slices$53$clock = clock;
         slices$53$scan = 1'b0;
         slices$53$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$53$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$53$inner_now = data_valid$q & ~data_outer$q;
-        slices$53$outer_now = data_valid$q & data_outer$q;
-        slices$53$bin = data_bin$q;
-        slices$53$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$53$selected = slice$q == 53;
+        slices$53$lane_write = lane_p$write_en;
+        slices$53$lane_addr = lane_p$write_addr;
+        slices$53$lane_data_p = lane_p$write_data;
+        slices$53$lane_data_q = lane_q$write_data;
         slices$53$clear = 1'b0;
         slices$53$clear_addr = ((counter$q) & 9'h1ff);
-        slices$53$shift_en = 1'b0;
-        slices$53$chain_in = 32'h0;
         slices$54$clock = clock;
         slices$54$scan = 1'b0;
         slices$54$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$54$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$54$inner_now = data_valid$q & ~data_outer$q;
-        slices$54$outer_now = data_valid$q & data_outer$q;
-        slices$54$bin = data_bin$q;
-        slices$54$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$54$selected = slice$q == 54;
+        slices$54$lane_write = lane_p$write_en;
+        slices$54$lane_addr = lane_p$write_addr;
+        slices$54$lane_data_p = lane_p$write_data;
+        slices$54$lane_data_q = lane_q$write_data;
         slices$54$clear = 1'b0;
         slices$54$clear_addr = ((counter$q) & 9'h1ff);
-        slices$54$shift_en = 1'b0;
-        slices$54$chain_in = 32'h0;
         slices$55$clock = clock;
         slices$55$scan = 1'b0;
         slices$55$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$55$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$55$inner_now = data_valid$q & ~data_outer$q;
-        slices$55$outer_now = data_valid$q & data_outer$q;
-        slices$55$bin = data_bin$q;
-        slices$55$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$55$selected = slice$q == 55;
+        slices$55$lane_write = lane_p$write_en;
+        slices$55$lane_addr = lane_p$write_addr;
+        slices$55$lane_data_p = lane_p$write_data;
+        slices$55$lane_data_q = lane_q$write_data;
         slices$55$clear = 1'b0;
         slices$55$clear_addr = ((counter$q) & 9'h1ff);
-        slices$55$shift_en = 1'b0;
-        slices$55$chain_in = 32'h0;
         slices$56$clock = clock;
         slices$56$scan = 1'b0;
         slices$56$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$56$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$56$inner_now = data_valid$q & ~data_outer$q;
-        slices$56$outer_now = data_valid$q & data_outer$q;
-        slices$56$bin = data_bin$q;
-        slices$56$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$56$selected = slice$q == 56;
+        slices$56$lane_write = lane_p$write_en;
+        slices$56$lane_addr = lane_p$write_addr;
+        slices$56$lane_data_p = lane_p$write_data;
+        slices$56$lane_data_q = lane_q$write_data;
         slices$56$clear = 1'b0;
         slices$56$clear_addr = ((counter$q) & 9'h1ff);
-        slices$56$shift_en = 1'b0;
-        slices$56$chain_in = 32'h0;
         slices$57$clock = clock;
         slices$57$scan = 1'b0;
         slices$57$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$57$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$57$inner_now = data_valid$q & ~data_outer$q;
-        slices$57$outer_now = data_valid$q & data_outer$q;
-        slices$57$bin = data_bin$q;
-        slices$57$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$57$selected = slice$q == 57;
+        slices$57$lane_write = lane_p$write_en;
+        slices$57$lane_addr = lane_p$write_addr;
+        slices$57$lane_data_p = lane_p$write_data;
+        slices$57$lane_data_q = lane_q$write_data;
         slices$57$clear = 1'b0;
         slices$57$clear_addr = ((counter$q) & 9'h1ff);
-        slices$57$shift_en = 1'b0;
-        slices$57$chain_in = 32'h0;
         slices$58$clock = clock;
         slices$58$scan = 1'b0;
         slices$58$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$58$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$58$inner_now = data_valid$q & ~data_outer$q;
-        slices$58$outer_now = data_valid$q & data_outer$q;
-        slices$58$bin = data_bin$q;
-        slices$58$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$58$selected = slice$q == 58;
+        slices$58$lane_write = lane_p$write_en;
+        slices$58$lane_addr = lane_p$write_addr;
+        slices$58$lane_data_p = lane_p$write_data;
+        slices$58$lane_data_q = lane_q$write_data;
         slices$58$clear = 1'b0;
         slices$58$clear_addr = ((counter$q) & 9'h1ff);
-        slices$58$shift_en = 1'b0;
-        slices$58$chain_in = 32'h0;
         slices$59$clock = clock;
         slices$59$scan = 1'b0;
         slices$59$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$59$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$59$inner_now = data_valid$q & ~data_outer$q;
-        slices$59$outer_now = data_valid$q & data_outer$q;
-        slices$59$bin = data_bin$q;
-        slices$59$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$59$selected = slice$q == 59;
+        slices$59$lane_write = lane_p$write_en;
+        slices$59$lane_addr = lane_p$write_addr;
+        slices$59$lane_data_p = lane_p$write_data;
+        slices$59$lane_data_q = lane_q$write_data;
         slices$59$clear = 1'b0;
         slices$59$clear_addr = ((counter$q) & 9'h1ff);
-        slices$59$shift_en = 1'b0;
-        slices$59$chain_in = 32'h0;
         slices$60$clock = clock;
         slices$60$scan = 1'b0;
         slices$60$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$60$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$60$inner_now = data_valid$q & ~data_outer$q;
-        slices$60$outer_now = data_valid$q & data_outer$q;
-        slices$60$bin = data_bin$q;
-        slices$60$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$60$selected = slice$q == 60;
+        slices$60$lane_write = lane_p$write_en;
+        slices$60$lane_addr = lane_p$write_addr;
+        slices$60$lane_data_p = lane_p$write_data;
+        slices$60$lane_data_q = lane_q$write_data;
         slices$60$clear = 1'b0;
         slices$60$clear_addr = ((counter$q) & 9'h1ff);
-        slices$60$shift_en = 1'b0;
-        slices$60$chain_in = 32'h0;
         slices$61$clock = clock;
         slices$61$scan = 1'b0;
         slices$61$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$61$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$61$inner_now = data_valid$q & ~data_outer$q;
-        slices$61$outer_now = data_valid$q & data_outer$q;
-        slices$61$bin = data_bin$q;
-        slices$61$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$61$selected = slice$q == 61;
+        slices$61$lane_write = lane_p$write_en;
+        slices$61$lane_addr = lane_p$write_addr;
+        slices$61$lane_data_p = lane_p$write_data;
+        slices$61$lane_data_q = lane_q$write_data;
         slices$61$clear = 1'b0;
         slices$61$clear_addr = ((counter$q) & 9'h1ff);
-        slices$61$shift_en = 1'b0;
-        slices$61$chain_in = 32'h0;
         slices$62$clock = clock;
         slices$62$scan = 1'b0;
         slices$62$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$62$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$62$inner_now = data_valid$q & ~data_outer$q;
-        slices$62$outer_now = data_valid$q & data_outer$q;
-        slices$62$bin = data_bin$q;
-        slices$62$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$62$selected = slice$q == 62;
+        slices$62$lane_write = lane_p$write_en;
+        slices$62$lane_addr = lane_p$write_addr;
+        slices$62$lane_data_p = lane_p$write_data;
+        slices$62$lane_data_q = lane_q$write_data;
         slices$62$clear = 1'b0;
         slices$62$clear_addr = ((counter$q) & 9'h1ff);
-        slices$62$shift_en = 1'b0;
-        slices$62$chain_in = 32'h0;
         slices$63$clock = clock;
         slices$63$scan = 1'b0;
         slices$63$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$63$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$63$inner_now = data_valid$q & ~data_outer$q;
-        slices$63$outer_now = data_valid$q & data_outer$q;
-        slices$63$bin = data_bin$q;
-        slices$63$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$63$selected = slice$q == 63;
+        slices$63$lane_write = lane_p$write_en;
+        slices$63$lane_addr = lane_p$write_addr;
+        slices$63$lane_data_p = lane_p$write_data;
+        slices$63$lane_data_q = lane_q$write_data;
         slices$63$clear = 1'b0;
         slices$63$clear_addr = ((counter$q) & 9'h1ff);
-        slices$63$shift_en = 1'b0;
-        slices$63$chain_in = 32'h0;
         slices$64$clock = clock;
         slices$64$scan = 1'b0;
         slices$64$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$64$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$64$inner_now = data_valid$q & ~data_outer$q;
-        slices$64$outer_now = data_valid$q & data_outer$q;
-        slices$64$bin = data_bin$q;
-        slices$64$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$64$selected = slice$q == 64;
+        slices$64$lane_write = lane_p$write_en;
+        slices$64$lane_addr = lane_p$write_addr;
+        slices$64$lane_data_p = lane_p$write_data;
+        slices$64$lane_data_q = lane_q$write_data;
         slices$64$clear = 1'b0;
         slices$64$clear_addr = ((counter$q) & 9'h1ff);
-        slices$64$shift_en = 1'b0;
-        slices$64$chain_in = 32'h0;
         slices$65$clock = clock;
         slices$65$scan = 1'b0;
         slices$65$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$65$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$65$inner_now = data_valid$q & ~data_outer$q;
-        slices$65$outer_now = data_valid$q & data_outer$q;
-        slices$65$bin = data_bin$q;
-        slices$65$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$65$selected = slice$q == 65;
+        slices$65$lane_write = lane_p$write_en;
+        slices$65$lane_addr = lane_p$write_addr;
+        slices$65$lane_data_p = lane_p$write_data;
+        slices$65$lane_data_q = lane_q$write_data;
         slices$65$clear = 1'b0;
         slices$65$clear_addr = ((counter$q) & 9'h1ff);
-        slices$65$shift_en = 1'b0;
-        slices$65$chain_in = 32'h0;
         slices$66$clock = clock;
         slices$66$scan = 1'b0;
         slices$66$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$66$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$66$inner_now = data_valid$q & ~data_outer$q;
-        slices$66$outer_now = data_valid$q & data_outer$q;
-        slices$66$bin = data_bin$q;
-        slices$66$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$66$selected = slice$q == 66;
+        slices$66$lane_write = lane_p$write_en;
+        slices$66$lane_addr = lane_p$write_addr;
+        slices$66$lane_data_p = lane_p$write_data;
+        slices$66$lane_data_q = lane_q$write_data;
         slices$66$clear = 1'b0;
         slices$66$clear_addr = ((counter$q) & 9'h1ff);
-        slices$66$shift_en = 1'b0;
-        slices$66$chain_in = 32'h0;
         slices$67$clock = clock;
         slices$67$scan = 1'b0;
         slices$67$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$67$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$67$inner_now = data_valid$q & ~data_outer$q;
-        slices$67$outer_now = data_valid$q & data_outer$q;
-        slices$67$bin = data_bin$q;
-        slices$67$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$67$selected = slice$q == 67;
+        slices$67$lane_write = lane_p$write_en;
+        slices$67$lane_addr = lane_p$write_addr;
+        slices$67$lane_data_p = lane_p$write_data;
+        slices$67$lane_data_q = lane_q$write_data;
         slices$67$clear = 1'b0;
         slices$67$clear_addr = ((counter$q) & 9'h1ff);
-        slices$67$shift_en = 1'b0;
-        slices$67$chain_in = 32'h0;
         slices$68$clock = clock;
         slices$68$scan = 1'b0;
         slices$68$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$68$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$68$inner_now = data_valid$q & ~data_outer$q;
-        slices$68$outer_now = data_valid$q & data_outer$q;
-        slices$68$bin = data_bin$q;
-        slices$68$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$68$selected = slice$q == 68;
+        slices$68$lane_write = lane_p$write_en;
+        slices$68$lane_addr = lane_p$write_addr;
+        slices$68$lane_data_p = lane_p$write_data;
+        slices$68$lane_data_q = lane_q$write_data;
         slices$68$clear = 1'b0;
         slices$68$clear_addr = ((counter$q) & 9'h1ff);
-        slices$68$shift_en = 1'b0;
-        slices$68$chain_in = 32'h0;
         slices$69$clock = clock;
         slices$69$scan = 1'b0;
         slices$69$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$69$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$69$inner_now = data_valid$q & ~data_outer$q;
-        slices$69$outer_now = data_valid$q & data_outer$q;
-        slices$69$bin = data_bin$q;
-        slices$69$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$69$selected = slice$q == 69;
+        slices$69$lane_write = lane_p$write_en;
+        slices$69$lane_addr = lane_p$write_addr;
+        slices$69$lane_data_p = lane_p$write_data;
+        slices$69$lane_data_q = lane_q$write_data;
         slices$69$clear = 1'b0;
         slices$69$clear_addr = ((counter$q) & 9'h1ff);
-        slices$69$shift_en = 1'b0;
-        slices$69$chain_in = 32'h0;
         slices$70$clock = clock;
         slices$70$scan = 1'b0;
         slices$70$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$70$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$70$inner_now = data_valid$q & ~data_outer$q;
-        slices$70$outer_now = data_valid$q & data_outer$q;
-        slices$70$bin = data_bin$q;
-        slices$70$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$70$selected = slice$q == 70;
+        slices$70$lane_write = lane_p$write_en;
+        slices$70$lane_addr = lane_p$write_addr;
+        slices$70$lane_data_p = lane_p$write_data;
+        slices$70$lane_data_q = lane_q$write_data;
         slices$70$clear = 1'b0;
         slices$70$clear_addr = ((counter$q) & 9'h1ff);
-        slices$70$shift_en = 1'b0;
-        slices$70$chain_in = 32'h0;
         slices$71$clock = clock;
         slices$71$scan = 1'b0;
         slices$71$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$71$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$71$inner_now = data_valid$q & ~data_outer$q;
-        slices$71$outer_now = data_valid$q & data_outer$q;
-        slices$71$bin = data_bin$q;
-        slices$71$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$71$selected = slice$q == 71;
+        slices$71$lane_write = lane_p$write_en;
+        slices$71$lane_addr = lane_p$write_addr;
+        slices$71$lane_data_p = lane_p$write_data;
+        slices$71$lane_data_q = lane_q$write_data;
         slices$71$clear = 1'b0;
         slices$71$clear_addr = ((counter$q) & 9'h1ff);
-        slices$71$shift_en = 1'b0;
-        slices$71$chain_in = 32'h0;
         slices$72$clock = clock;
         slices$72$scan = 1'b0;
         slices$72$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$72$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$72$inner_now = data_valid$q & ~data_outer$q;
-        slices$72$outer_now = data_valid$q & data_outer$q;
-        slices$72$bin = data_bin$q;
-        slices$72$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$72$selected = slice$q == 72;
+        slices$72$lane_write = lane_p$write_en;
+        slices$72$lane_addr = lane_p$write_addr;
+        slices$72$lane_data_p = lane_p$write_data;
+        slices$72$lane_data_q = lane_q$write_data;
         slices$72$clear = 1'b0;
         slices$72$clear_addr = ((counter$q) & 9'h1ff);
-        slices$72$shift_en = 1'b0;
-        slices$72$chain_in = 32'h0;
         slices$73$clock = clock;
         slices$73$scan = 1'b0;
         slices$73$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$73$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$73$inner_now = data_valid$q & ~data_outer$q;
-        slices$73$outer_now = data_valid$q & data_outer$q;
-        slices$73$bin = data_bin$q;
-        slices$73$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$73$selected = slice$q == 73;
+        slices$73$lane_write = lane_p$write_en;
+        slices$73$lane_addr = lane_p$write_addr;
+        slices$73$lane_data_p = lane_p$write_data;
+        slices$73$lane_data_q = lane_q$write_data;
         slices$73$clear = 1'b0;
         slices$73$clear_addr = ((counter$q) & 9'h1ff);
-        slices$73$shift_en = 1'b0;
-        slices$73$chain_in = 32'h0;
         slices$74$clock = clock;
         slices$74$scan = 1'b0;
         slices$74$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$74$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$74$inner_now = data_valid$q & ~data_outer$q;
-        slices$74$outer_now = data_valid$q & data_outer$q;
-        slices$74$bin = data_bin$q;
-        slices$74$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$74$selected = slice$q == 74;
+        slices$74$lane_write = lane_p$write_en;
+        slices$74$lane_addr = lane_p$write_addr;
+        slices$74$lane_data_p = lane_p$write_data;
+        slices$74$lane_data_q = lane_q$write_data;
         slices$74$clear = 1'b0;
         slices$74$clear_addr = ((counter$q) & 9'h1ff);
-        slices$74$shift_en = 1'b0;
-        slices$74$chain_in = 32'h0;
         slices$75$clock = clock;
         slices$75$scan = 1'b0;
         slices$75$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$75$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$75$inner_now = data_valid$q & ~data_outer$q;
-        slices$75$outer_now = data_valid$q & data_outer$q;
-        slices$75$bin = data_bin$q;
-        slices$75$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$75$selected = slice$q == 75;
+        slices$75$lane_write = lane_p$write_en;
+        slices$75$lane_addr = lane_p$write_addr;
+        slices$75$lane_data_p = lane_p$write_data;
+        slices$75$lane_data_q = lane_q$write_data;
         slices$75$clear = 1'b0;
         slices$75$clear_addr = ((counter$q) & 9'h1ff);
-        slices$75$shift_en = 1'b0;
-        slices$75$chain_in = 32'h0;
         slices$76$clock = clock;
         slices$76$scan = 1'b0;
         slices$76$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$76$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$76$inner_now = data_valid$q & ~data_outer$q;
-        slices$76$outer_now = data_valid$q & data_outer$q;
-        slices$76$bin = data_bin$q;
-        slices$76$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$76$selected = slice$q == 76;
+        slices$76$lane_write = lane_p$write_en;
+        slices$76$lane_addr = lane_p$write_addr;
+        slices$76$lane_data_p = lane_p$write_data;
+        slices$76$lane_data_q = lane_q$write_data;
         slices$76$clear = 1'b0;
         slices$76$clear_addr = ((counter$q) & 9'h1ff);
-        slices$76$shift_en = 1'b0;
-        slices$76$chain_in = 32'h0;
         slices$77$clock = clock;
         slices$77$scan = 1'b0;
         slices$77$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$77$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$77$inner_now = data_valid$q & ~data_outer$q;
-        slices$77$outer_now = data_valid$q & data_outer$q;
-        slices$77$bin = data_bin$q;
-        slices$77$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$77$selected = slice$q == 77;
+        slices$77$lane_write = lane_p$write_en;
+        slices$77$lane_addr = lane_p$write_addr;
+        slices$77$lane_data_p = lane_p$write_data;
+        slices$77$lane_data_q = lane_q$write_data;
         slices$77$clear = 1'b0;
         slices$77$clear_addr = ((counter$q) & 9'h1ff);
-        slices$77$shift_en = 1'b0;
-        slices$77$chain_in = 32'h0;
         slices$78$clock = clock;
         slices$78$scan = 1'b0;
         slices$78$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$78$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$78$inner_now = data_valid$q & ~data_outer$q;
-        slices$78$outer_now = data_valid$q & data_outer$q;
-        slices$78$bin = data_bin$q;
-        slices$78$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$78$selected = slice$q == 78;
+        slices$78$lane_write = lane_p$write_en;
+        slices$78$lane_addr = lane_p$write_addr;
+        slices$78$lane_data_p = lane_p$write_data;
+        slices$78$lane_data_q = lane_q$write_data;
         slices$78$clear = 1'b0;
         slices$78$clear_addr = ((counter$q) & 9'h1ff);
-        slices$78$shift_en = 1'b0;
-        slices$78$chain_in = 32'h0;
         slices$79$clock = clock;
         slices$79$scan = 1'b0;
         slices$79$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$79$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$79$inner_now = data_valid$q & ~data_outer$q;
-        slices$79$outer_now = data_valid$q & data_outer$q;
-        slices$79$bin = data_bin$q;
-        slices$79$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$79$selected = slice$q == 79;
+        slices$79$lane_write = lane_p$write_en;
+        slices$79$lane_addr = lane_p$write_addr;
+        slices$79$lane_data_p = lane_p$write_data;
+        slices$79$lane_data_q = lane_q$write_data;
         slices$79$clear = 1'b0;
         slices$79$clear_addr = ((counter$q) & 9'h1ff);
-        slices$79$shift_en = 1'b0;
-        slices$79$chain_in = 32'h0;
         slices$80$clock = clock;
         slices$80$scan = 1'b0;
         slices$80$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$80$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$80$inner_now = data_valid$q & ~data_outer$q;
-        slices$80$outer_now = data_valid$q & data_outer$q;
-        slices$80$bin = data_bin$q;
-        slices$80$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$80$selected = slice$q == 80;
+        slices$80$lane_write = lane_p$write_en;
+        slices$80$lane_addr = lane_p$write_addr;
+        slices$80$lane_data_p = lane_p$write_data;
+        slices$80$lane_data_q = lane_q$write_data;
         slices$80$clear = 1'b0;
         slices$80$clear_addr = ((counter$q) & 9'h1ff);
-        slices$80$shift_en = 1'b0;
-        slices$80$chain_in = 32'h0;
         slices$81$clock = clock;
         slices$81$scan = 1'b0;
         slices$81$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$81$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$81$inner_now = data_valid$q & ~data_outer$q;
-        slices$81$outer_now = data_valid$q & data_outer$q;
-        slices$81$bin = data_bin$q;
-        slices$81$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$81$selected = slice$q == 81;
+        slices$81$lane_write = lane_p$write_en;
+        slices$81$lane_addr = lane_p$write_addr;
+        slices$81$lane_data_p = lane_p$write_data;
+        slices$81$lane_data_q = lane_q$write_data;
         slices$81$clear = 1'b0;
         slices$81$clear_addr = ((counter$q) & 9'h1ff);
-        slices$81$shift_en = 1'b0;
-        slices$81$chain_in = 32'h0;
         slices$82$clock = clock;
         slices$82$scan = 1'b0;
         slices$82$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$82$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$82$inner_now = data_valid$q & ~data_outer$q;
-        slices$82$outer_now = data_valid$q & data_outer$q;
-        slices$82$bin = data_bin$q;
-        slices$82$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$82$selected = slice$q == 82;
+        slices$82$lane_write = lane_p$write_en;
+        slices$82$lane_addr = lane_p$write_addr;
+        slices$82$lane_data_p = lane_p$write_data;
+        slices$82$lane_data_q = lane_q$write_data;
         slices$82$clear = 1'b0;
         slices$82$clear_addr = ((counter$q) & 9'h1ff);
-        slices$82$shift_en = 1'b0;
-        slices$82$chain_in = 32'h0;
         slices$83$clock = clock;
         slices$83$scan = 1'b0;
         slices$83$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$83$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$83$inner_now = data_valid$q & ~data_outer$q;
-        slices$83$outer_now = data_valid$q & data_outer$q;
-        slices$83$bin = data_bin$q;
-        slices$83$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$83$selected = slice$q == 83;
+        slices$83$lane_write = lane_p$write_en;
+        slices$83$lane_addr = lane_p$write_addr;
+        slices$83$lane_data_p = lane_p$write_data;
+        slices$83$lane_data_q = lane_q$write_data;
         slices$83$clear = 1'b0;
         slices$83$clear_addr = ((counter$q) & 9'h1ff);
-        slices$83$shift_en = 1'b0;
-        slices$83$chain_in = 32'h0;
         slices$84$clock = clock;
         slices$84$scan = 1'b0;
         slices$84$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$84$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$84$inner_now = data_valid$q & ~data_outer$q;
-        slices$84$outer_now = data_valid$q & data_outer$q;
-        slices$84$bin = data_bin$q;
-        slices$84$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$84$selected = slice$q == 84;
+        slices$84$lane_write = lane_p$write_en;
+        slices$84$lane_addr = lane_p$write_addr;
+        slices$84$lane_data_p = lane_p$write_data;
+        slices$84$lane_data_q = lane_q$write_data;
         slices$84$clear = 1'b0;
         slices$84$clear_addr = ((counter$q) & 9'h1ff);
-        slices$84$shift_en = 1'b0;
-        slices$84$chain_in = 32'h0;
         slices$85$clock = clock;
         slices$85$scan = 1'b0;
         slices$85$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$85$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$85$inner_now = data_valid$q & ~data_outer$q;
-        slices$85$outer_now = data_valid$q & data_outer$q;
-        slices$85$bin = data_bin$q;
-        slices$85$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$85$selected = slice$q == 85;
+        slices$85$lane_write = lane_p$write_en;
+        slices$85$lane_addr = lane_p$write_addr;
+        slices$85$lane_data_p = lane_p$write_data;
+        slices$85$lane_data_q = lane_q$write_data;
         slices$85$clear = 1'b0;
         slices$85$clear_addr = ((counter$q) & 9'h1ff);
-        slices$85$shift_en = 1'b0;
-        slices$85$chain_in = 32'h0;
         slices$86$clock = clock;
         slices$86$scan = 1'b0;
         slices$86$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$86$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$86$inner_now = data_valid$q & ~data_outer$q;
-        slices$86$outer_now = data_valid$q & data_outer$q;
-        slices$86$bin = data_bin$q;
-        slices$86$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$86$selected = slice$q == 86;
+        slices$86$lane_write = lane_p$write_en;
+        slices$86$lane_addr = lane_p$write_addr;
+        slices$86$lane_data_p = lane_p$write_data;
+        slices$86$lane_data_q = lane_q$write_data;
         slices$86$clear = 1'b0;
         slices$86$clear_addr = ((counter$q) & 9'h1ff);
-        slices$86$shift_en = 1'b0;
-        slices$86$chain_in = 32'h0;
         slices$87$clock = clock;
         slices$87$scan = 1'b0;
         slices$87$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$87$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$87$inner_now = data_valid$q & ~data_outer$q;
-        slices$87$outer_now = data_valid$q & data_outer$q;
-        slices$87$bin = data_bin$q;
-        slices$87$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$87$selected = slice$q == 87;
+        slices$87$lane_write = lane_p$write_en;
+        slices$87$lane_addr = lane_p$write_addr;
+        slices$87$lane_data_p = lane_p$write_data;
+        slices$87$lane_data_q = lane_q$write_data;
         slices$87$clear = 1'b0;
         slices$87$clear_addr = ((counter$q) & 9'h1ff);
-        slices$87$shift_en = 1'b0;
-        slices$87$chain_in = 32'h0;
         slices$88$clock = clock;
         slices$88$scan = 1'b0;
         slices$88$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$88$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$88$inner_now = data_valid$q & ~data_outer$q;
-        slices$88$outer_now = data_valid$q & data_outer$q;
-        slices$88$bin = data_bin$q;
-        slices$88$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$88$selected = slice$q == 88;
+        slices$88$lane_write = lane_p$write_en;
+        slices$88$lane_addr = lane_p$write_addr;
+        slices$88$lane_data_p = lane_p$write_data;
+        slices$88$lane_data_q = lane_q$write_data;
         slices$88$clear = 1'b0;
         slices$88$clear_addr = ((counter$q) & 9'h1ff);
-        slices$88$shift_en = 1'b0;
-        slices$88$chain_in = 32'h0;
         slices$89$clock = clock;
         slices$89$scan = 1'b0;
         slices$89$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$89$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$89$inner_now = data_valid$q & ~data_outer$q;
-        slices$89$outer_now = data_valid$q & data_outer$q;
-        slices$89$bin = data_bin$q;
-        slices$89$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$89$selected = slice$q == 89;
+        slices$89$lane_write = lane_p$write_en;
+        slices$89$lane_addr = lane_p$write_addr;
+        slices$89$lane_data_p = lane_p$write_data;
+        slices$89$lane_data_q = lane_q$write_data;
         slices$89$clear = 1'b0;
         slices$89$clear_addr = ((counter$q) & 9'h1ff);
-        slices$89$shift_en = 1'b0;
-        slices$89$chain_in = 32'h0;
         slices$90$clock = clock;
         slices$90$scan = 1'b0;
         slices$90$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$90$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$90$inner_now = data_valid$q & ~data_outer$q;
-        slices$90$outer_now = data_valid$q & data_outer$q;
-        slices$90$bin = data_bin$q;
-        slices$90$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$90$selected = slice$q == 90;
+        slices$90$lane_write = lane_p$write_en;
+        slices$90$lane_addr = lane_p$write_addr;
+        slices$90$lane_data_p = lane_p$write_data;
+        slices$90$lane_data_q = lane_q$write_data;
         slices$90$clear = 1'b0;
         slices$90$clear_addr = ((counter$q) & 9'h1ff);
-        slices$90$shift_en = 1'b0;
-        slices$90$chain_in = 32'h0;
         slices$91$clock = clock;
         slices$91$scan = 1'b0;
         slices$91$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$91$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$91$inner_now = data_valid$q & ~data_outer$q;
-        slices$91$outer_now = data_valid$q & data_outer$q;
-        slices$91$bin = data_bin$q;
-        slices$91$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$91$selected = slice$q == 91;
+        slices$91$lane_write = lane_p$write_en;
+        slices$91$lane_addr = lane_p$write_addr;
+        slices$91$lane_data_p = lane_p$write_data;
+        slices$91$lane_data_q = lane_q$write_data;
         slices$91$clear = 1'b0;
         slices$91$clear_addr = ((counter$q) & 9'h1ff);
-        slices$91$shift_en = 1'b0;
-        slices$91$chain_in = 32'h0;
         slices$92$clock = clock;
         slices$92$scan = 1'b0;
         slices$92$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$92$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$92$inner_now = data_valid$q & ~data_outer$q;
-        slices$92$outer_now = data_valid$q & data_outer$q;
-        slices$92$bin = data_bin$q;
-        slices$92$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$92$selected = slice$q == 92;
+        slices$92$lane_write = lane_p$write_en;
+        slices$92$lane_addr = lane_p$write_addr;
+        slices$92$lane_data_p = lane_p$write_data;
+        slices$92$lane_data_q = lane_q$write_data;
         slices$92$clear = 1'b0;
         slices$92$clear_addr = ((counter$q) & 9'h1ff);
-        slices$92$shift_en = 1'b0;
-        slices$92$chain_in = 32'h0;
         slices$93$clock = clock;
         slices$93$scan = 1'b0;
         slices$93$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$93$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$93$inner_now = data_valid$q & ~data_outer$q;
-        slices$93$outer_now = data_valid$q & data_outer$q;
-        slices$93$bin = data_bin$q;
-        slices$93$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$93$selected = slice$q == 93;
+        slices$93$lane_write = lane_p$write_en;
+        slices$93$lane_addr = lane_p$write_addr;
+        slices$93$lane_data_p = lane_p$write_data;
+        slices$93$lane_data_q = lane_q$write_data;
         slices$93$clear = 1'b0;
         slices$93$clear_addr = ((counter$q) & 9'h1ff);
-        slices$93$shift_en = 1'b0;
-        slices$93$chain_in = 32'h0;
         slices$94$clock = clock;
         slices$94$scan = 1'b0;
         slices$94$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$94$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$94$inner_now = data_valid$q & ~data_outer$q;
-        slices$94$outer_now = data_valid$q & data_outer$q;
-        slices$94$bin = data_bin$q;
-        slices$94$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$94$selected = slice$q == 94;
+        slices$94$lane_write = lane_p$write_en;
+        slices$94$lane_addr = lane_p$write_addr;
+        slices$94$lane_data_p = lane_p$write_data;
+        slices$94$lane_data_q = lane_q$write_data;
         slices$94$clear = 1'b0;
         slices$94$clear_addr = ((counter$q) & 9'h1ff);
-        slices$94$shift_en = 1'b0;
-        slices$94$chain_in = 32'h0;
         slices$95$clock = clock;
         slices$95$scan = 1'b0;
         slices$95$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$95$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$95$inner_now = data_valid$q & ~data_outer$q;
-        slices$95$outer_now = data_valid$q & data_outer$q;
-        slices$95$bin = data_bin$q;
-        slices$95$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$95$selected = slice$q == 95;
+        slices$95$lane_write = lane_p$write_en;
+        slices$95$lane_addr = lane_p$write_addr;
+        slices$95$lane_data_p = lane_p$write_data;
+        slices$95$lane_data_q = lane_q$write_data;
         slices$95$clear = 1'b0;
         slices$95$clear_addr = ((counter$q) & 9'h1ff);
-        slices$95$shift_en = 1'b0;
-        slices$95$chain_in = 32'h0;
         slices$96$clock = clock;
         slices$96$scan = 1'b0;
         slices$96$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$96$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$96$inner_now = data_valid$q & ~data_outer$q;
-        slices$96$outer_now = data_valid$q & data_outer$q;
-        slices$96$bin = data_bin$q;
-        slices$96$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$96$selected = slice$q == 96;
+        slices$96$lane_write = lane_p$write_en;
+        slices$96$lane_addr = lane_p$write_addr;
+        slices$96$lane_data_p = lane_p$write_data;
+        slices$96$lane_data_q = lane_q$write_data;
         slices$96$clear = 1'b0;
         slices$96$clear_addr = ((counter$q) & 9'h1ff);
-        slices$96$shift_en = 1'b0;
-        slices$96$chain_in = 32'h0;
         slices$97$clock = clock;
         slices$97$scan = 1'b0;
         slices$97$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$97$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$97$inner_now = data_valid$q & ~data_outer$q;
-        slices$97$outer_now = data_valid$q & data_outer$q;
-        slices$97$bin = data_bin$q;
-        slices$97$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$97$selected = slice$q == 97;
+        slices$97$lane_write = lane_p$write_en;
+        slices$97$lane_addr = lane_p$write_addr;
+        slices$97$lane_data_p = lane_p$write_data;
+        slices$97$lane_data_q = lane_q$write_data;
         slices$97$clear = 1'b0;
         slices$97$clear_addr = ((counter$q) & 9'h1ff);
-        slices$97$shift_en = 1'b0;
-        slices$97$chain_in = 32'h0;
         slices$98$clock = clock;
         slices$98$scan = 1'b0;
         slices$98$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$98$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$98$inner_now = data_valid$q & ~data_outer$q;
-        slices$98$outer_now = data_valid$q & data_outer$q;
-        slices$98$bin = data_bin$q;
-        slices$98$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$98$selected = slice$q == 98;
+        slices$98$lane_write = lane_p$write_en;
+        slices$98$lane_addr = lane_p$write_addr;
+        slices$98$lane_data_p = lane_p$write_data;
+        slices$98$lane_data_q = lane_q$write_data;
         slices$98$clear = 1'b0;
         slices$98$clear_addr = ((counter$q) & 9'h1ff);
-        slices$98$shift_en = 1'b0;
-        slices$98$chain_in = 32'h0;
         slices$99$clock = clock;
         slices$99$scan = 1'b0;
         slices$99$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$99$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$99$inner_now = data_valid$q & ~data_outer$q;
-        slices$99$outer_now = data_valid$q & data_outer$q;
-        slices$99$bin = data_bin$q;
-        slices$99$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$99$selected = slice$q == 99;
+        slices$99$lane_write = lane_p$write_en;
+        slices$99$lane_addr = lane_p$write_addr;
+        slices$99$lane_data_p = lane_p$write_data;
+        slices$99$lane_data_q = lane_q$write_data;
         slices$99$clear = 1'b0;
         slices$99$clear_addr = ((counter$q) & 9'h1ff);
-        slices$99$shift_en = 1'b0;
-        slices$99$chain_in = 32'h0;
         slices$100$clock = clock;
         slices$100$scan = 1'b0;
         slices$100$scan_addr = ((half_counter) & 9'h1ff);
         if (counter$q[32'h0]) begin
             slices$100$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
         end
-        slices$100$inner_now = data_valid$q & ~data_outer$q;
-        slices$100$outer_now = data_valid$q & data_outer$q;
-        slices$100$bin = data_bin$q;
-        slices$100$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        slices$100$selected = slice$q == 100;
+        slices$100$lane_write = lane_p$write_en;
+        slices$100$lane_addr = lane_p$write_addr;
+        slices$100$lane_data_p = lane_p$write_data;
+        slices$100$lane_data_q = lane_q$write_data;
         slices$100$clear = 1'b0;
         slices$100$clear_addr = ((counter$q) & 9'h1ff);
-        slices$100$shift_en = 1'b0;
-        slices$100$chain_in = 32'h0;
-        slices$0$chain_in = slices$1$chain_out;
-        slices$1$chain_in = slices$2$chain_out;
-        slices$2$chain_in = slices$3$chain_out;
-        slices$3$chain_in = slices$4$chain_out;
-        slices$4$chain_in = slices$5$chain_out;
-        slices$5$chain_in = slices$6$chain_out;
-        slices$6$chain_in = slices$7$chain_out;
-        slices$7$chain_in = slices$8$chain_out;
-        slices$8$chain_in = slices$9$chain_out;
-        slices$9$chain_in = slices$10$chain_out;
-        slices$10$chain_in = slices$11$chain_out;
-        slices$11$chain_in = slices$12$chain_out;
-        slices$12$chain_in = slices$13$chain_out;
-        slices$13$chain_in = slices$14$chain_out;
-        slices$14$chain_in = slices$15$chain_out;
-        slices$15$chain_in = slices$16$chain_out;
-        slices$16$chain_in = slices$17$chain_out;
-        slices$17$chain_in = slices$18$chain_out;
-        slices$18$chain_in = slices$19$chain_out;
-        slices$19$chain_in = slices$20$chain_out;
-        slices$20$chain_in = slices$21$chain_out;
-        slices$21$chain_in = slices$22$chain_out;
-        slices$22$chain_in = slices$23$chain_out;
-        slices$23$chain_in = slices$24$chain_out;
-        slices$24$chain_in = slices$25$chain_out;
-        slices$25$chain_in = slices$26$chain_out;
-        slices$26$chain_in = slices$27$chain_out;
-        slices$27$chain_in = slices$28$chain_out;
-        slices$28$chain_in = slices$29$chain_out;
-        slices$29$chain_in = slices$30$chain_out;
-        slices$30$chain_in = slices$31$chain_out;
-        slices$31$chain_in = slices$32$chain_out;
-        slices$32$chain_in = slices$33$chain_out;
-        slices$33$chain_in = slices$34$chain_out;
-        slices$34$chain_in = slices$35$chain_out;
-        slices$35$chain_in = slices$36$chain_out;
-        slices$36$chain_in = slices$37$chain_out;
-        slices$37$chain_in = slices$38$chain_out;
-        slices$38$chain_in = slices$39$chain_out;
-        slices$39$chain_in = slices$40$chain_out;
-        slices$40$chain_in = slices$41$chain_out;
-        slices$41$chain_in = slices$42$chain_out;
-        slices$42$chain_in = slices$43$chain_out;
-        slices$43$chain_in = slices$44$chain_out;
-        slices$44$chain_in = slices$45$chain_out;
-        slices$45$chain_in = slices$46$chain_out;
-        slices$46$chain_in = slices$47$chain_out;
-        slices$47$chain_in = slices$48$chain_out;
-        slices$48$chain_in = slices$49$chain_out;
-        slices$49$chain_in = slices$50$chain_out;
-        slices$50$chain_in = slices$51$chain_out;
-        slices$51$chain_in = slices$52$chain_out;
-        slices$52$chain_in = slices$53$chain_out;
-        slices$53$chain_in = slices$54$chain_out;
-        slices$54$chain_in = slices$55$chain_out;
-        slices$55$chain_in = slices$56$chain_out;
-        slices$56$chain_in = slices$57$chain_out;
-        slices$57$chain_in = slices$58$chain_out;
-        slices$58$chain_in = slices$59$chain_out;
-        slices$59$chain_in = slices$60$chain_out;
-        slices$60$chain_in = slices$61$chain_out;
-        slices$61$chain_in = slices$62$chain_out;
-        slices$62$chain_in = slices$63$chain_out;
-        slices$63$chain_in = slices$64$chain_out;
-        slices$64$chain_in = slices$65$chain_out;
-        slices$65$chain_in = slices$66$chain_out;
-        slices$66$chain_in = slices$67$chain_out;
-        slices$67$chain_in = slices$68$chain_out;
-        slices$68$chain_in = slices$69$chain_out;
-        slices$69$chain_in = slices$70$chain_out;
-        slices$70$chain_in = slices$71$chain_out;
-        slices$71$chain_in = slices$72$chain_out;
-        slices$72$chain_in = slices$73$chain_out;
-        slices$73$chain_in = slices$74$chain_out;
-        slices$74$chain_in = slices$75$chain_out;
-        slices$75$chain_in = slices$76$chain_out;
-        slices$76$chain_in = slices$77$chain_out;
-        slices$77$chain_in = slices$78$chain_out;
-        slices$78$chain_in = slices$79$chain_out;
-        slices$79$chain_in = slices$80$chain_out;
-        slices$80$chain_in = slices$81$chain_out;
-        slices$81$chain_in = slices$82$chain_out;
-        slices$82$chain_in = slices$83$chain_out;
-        slices$83$chain_in = slices$84$chain_out;
-        slices$84$chain_in = slices$85$chain_out;
-        slices$85$chain_in = slices$86$chain_out;
-        slices$86$chain_in = slices$87$chain_out;
-        slices$87$chain_in = slices$88$chain_out;
-        slices$88$chain_in = slices$89$chain_out;
-        slices$89$chain_in = slices$90$chain_out;
-        slices$90$chain_in = slices$91$chain_out;
-        slices$91$chain_in = slices$92$chain_out;
-        slices$92$chain_in = slices$93$chain_out;
-        slices$93$chain_in = slices$94$chain_out;
-        slices$94$chain_in = slices$95$chain_out;
-        slices$95$chain_in = slices$96$chain_out;
-        slices$96$chain_in = slices$97$chain_out;
-        slices$97$chain_in = slices$98$chain_out;
-        slices$98$chain_in = slices$99$chain_out;
-        slices$99$chain_in = slices$100$chain_out;
         slices$0$p_in = binarizer$p0;
         slices$0$q_in = binarizer$q0;
         slices$0$valid_in = binarizer$object;
@@ -9439,6 +8914,438 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         slices$100$q_in = slices$99$q_next;
         slices$100$valid_in = slices$99$valid_out;
         slices$100$inner_in = slices$99$inner_out;
+        mux_slice = ext_slice;
+        if (phase$q == Phase$Scan) begin
+            mux_slice = slice$q;
+        end
+        lane_p$read_data = 32'h0;
+        lane_q$read_data = 32'h0;
+        if (mux_slice == 0) begin
+            lane_p$read_data = slices$0$read_data_p;
+            lane_q$read_data = slices$0$read_data_q;
+        end
+        if (mux_slice == 1) begin
+            lane_p$read_data = slices$1$read_data_p;
+            lane_q$read_data = slices$1$read_data_q;
+        end
+        if (mux_slice == 2) begin
+            lane_p$read_data = slices$2$read_data_p;
+            lane_q$read_data = slices$2$read_data_q;
+        end
+        if (mux_slice == 3) begin
+            lane_p$read_data = slices$3$read_data_p;
+            lane_q$read_data = slices$3$read_data_q;
+        end
+        if (mux_slice == 4) begin
+            lane_p$read_data = slices$4$read_data_p;
+            lane_q$read_data = slices$4$read_data_q;
+        end
+        if (mux_slice == 5) begin
+            lane_p$read_data = slices$5$read_data_p;
+            lane_q$read_data = slices$5$read_data_q;
+        end
+        if (mux_slice == 6) begin
+            lane_p$read_data = slices$6$read_data_p;
+            lane_q$read_data = slices$6$read_data_q;
+        end
+        if (mux_slice == 7) begin
+            lane_p$read_data = slices$7$read_data_p;
+            lane_q$read_data = slices$7$read_data_q;
+        end
+        if (mux_slice == 8) begin
+            lane_p$read_data = slices$8$read_data_p;
+            lane_q$read_data = slices$8$read_data_q;
+        end
+        if (mux_slice == 9) begin
+            lane_p$read_data = slices$9$read_data_p;
+            lane_q$read_data = slices$9$read_data_q;
+        end
+        if (mux_slice == 10) begin
+            lane_p$read_data = slices$10$read_data_p;
+            lane_q$read_data = slices$10$read_data_q;
+        end
+        if (mux_slice == 11) begin
+            lane_p$read_data = slices$11$read_data_p;
+            lane_q$read_data = slices$11$read_data_q;
+        end
+        if (mux_slice == 12) begin
+            lane_p$read_data = slices$12$read_data_p;
+            lane_q$read_data = slices$12$read_data_q;
+        end
+        if (mux_slice == 13) begin
+            lane_p$read_data = slices$13$read_data_p;
+            lane_q$read_data = slices$13$read_data_q;
+        end
+        if (mux_slice == 14) begin
+            lane_p$read_data = slices$14$read_data_p;
+            lane_q$read_data = slices$14$read_data_q;
+        end
+        if (mux_slice == 15) begin
+            lane_p$read_data = slices$15$read_data_p;
+            lane_q$read_data = slices$15$read_data_q;
+        end
+        if (mux_slice == 16) begin
+            lane_p$read_data = slices$16$read_data_p;
+            lane_q$read_data = slices$16$read_data_q;
+        end
+        if (mux_slice == 17) begin
+            lane_p$read_data = slices$17$read_data_p;
+            lane_q$read_data = slices$17$read_data_q;
+        end
+        if (mux_slice == 18) begin
+            lane_p$read_data = slices$18$read_data_p;
+            lane_q$read_data = slices$18$read_data_q;
+        end
+        if (mux_slice == 19) begin
+            lane_p$read_data = slices$19$read_data_p;
+            lane_q$read_data = slices$19$read_data_q;
+        end
+        if (mux_slice == 20) begin
+            lane_p$read_data = slices$20$read_data_p;
+            lane_q$read_data = slices$20$read_data_q;
+        end
+        if (mux_slice == 21) begin
+            lane_p$read_data = slices$21$read_data_p;
+            lane_q$read_data = slices$21$read_data_q;
+        end
+        if (mux_slice == 22) begin
+            lane_p$read_data = slices$22$read_data_p;
+            lane_q$read_data = slices$22$read_data_q;
+        end
+        if (mux_slice == 23) begin
+            lane_p$read_data = slices$23$read_data_p;
+            lane_q$read_data = slices$23$read_data_q;
+        end
+        if (mux_slice == 24) begin
+            lane_p$read_data = slices$24$read_data_p;
+            lane_q$read_data = slices$24$read_data_q;
+        end
+        if (mux_slice == 25) begin
+            lane_p$read_data = slices$25$read_data_p;
+            lane_q$read_data = slices$25$read_data_q;
+        end
+        if (mux_slice == 26) begin
+            lane_p$read_data = slices$26$read_data_p;
+            lane_q$read_data = slices$26$read_data_q;
+        end
+        if (mux_slice == 27) begin
+            lane_p$read_data = slices$27$read_data_p;
+            lane_q$read_data = slices$27$read_data_q;
+        end
+        if (mux_slice == 28) begin
+            lane_p$read_data = slices$28$read_data_p;
+            lane_q$read_data = slices$28$read_data_q;
+        end
+        if (mux_slice == 29) begin
+            lane_p$read_data = slices$29$read_data_p;
+            lane_q$read_data = slices$29$read_data_q;
+        end
+        if (mux_slice == 30) begin
+            lane_p$read_data = slices$30$read_data_p;
+            lane_q$read_data = slices$30$read_data_q;
+        end
+        if (mux_slice == 31) begin
+            lane_p$read_data = slices$31$read_data_p;
+            lane_q$read_data = slices$31$read_data_q;
+        end
+        if (mux_slice == 32) begin
+            lane_p$read_data = slices$32$read_data_p;
+            lane_q$read_data = slices$32$read_data_q;
+        end
+        if (mux_slice == 33) begin
+            lane_p$read_data = slices$33$read_data_p;
+            lane_q$read_data = slices$33$read_data_q;
+        end
+        if (mux_slice == 34) begin
+            lane_p$read_data = slices$34$read_data_p;
+            lane_q$read_data = slices$34$read_data_q;
+        end
+        if (mux_slice == 35) begin
+            lane_p$read_data = slices$35$read_data_p;
+            lane_q$read_data = slices$35$read_data_q;
+        end
+        if (mux_slice == 36) begin
+            lane_p$read_data = slices$36$read_data_p;
+            lane_q$read_data = slices$36$read_data_q;
+        end
+        if (mux_slice == 37) begin
+            lane_p$read_data = slices$37$read_data_p;
+            lane_q$read_data = slices$37$read_data_q;
+        end
+        if (mux_slice == 38) begin
+            lane_p$read_data = slices$38$read_data_p;
+            lane_q$read_data = slices$38$read_data_q;
+        end
+        if (mux_slice == 39) begin
+            lane_p$read_data = slices$39$read_data_p;
+            lane_q$read_data = slices$39$read_data_q;
+        end
+        if (mux_slice == 40) begin
+            lane_p$read_data = slices$40$read_data_p;
+            lane_q$read_data = slices$40$read_data_q;
+        end
+        if (mux_slice == 41) begin
+            lane_p$read_data = slices$41$read_data_p;
+            lane_q$read_data = slices$41$read_data_q;
+        end
+        if (mux_slice == 42) begin
+            lane_p$read_data = slices$42$read_data_p;
+            lane_q$read_data = slices$42$read_data_q;
+        end
+        if (mux_slice == 43) begin
+            lane_p$read_data = slices$43$read_data_p;
+            lane_q$read_data = slices$43$read_data_q;
+        end
+        if (mux_slice == 44) begin
+            lane_p$read_data = slices$44$read_data_p;
+            lane_q$read_data = slices$44$read_data_q;
+        end
+        if (mux_slice == 45) begin
+            lane_p$read_data = slices$45$read_data_p;
+            lane_q$read_data = slices$45$read_data_q;
+        end
+        if (mux_slice == 46) begin
+            lane_p$read_data = slices$46$read_data_p;
+            lane_q$read_data = slices$46$read_data_q;
+        end
+        if (mux_slice == 47) begin
+            lane_p$read_data = slices$47$read_data_p;
+            lane_q$read_data = slices$47$read_data_q;
+        end
+        if (mux_slice == 48) begin
+            lane_p$read_data = slices$48$read_data_p;
+            lane_q$read_data = slices$48$read_data_q;
+        end
+        if (mux_slice == 49) begin
+            lane_p$read_data = slices$49$read_data_p;
+            lane_q$read_data = slices$49$read_data_q;
+        end
+        if (mux_slice == 50) begin
+            lane_p$read_data = slices$50$read_data_p;
+            lane_q$read_data = slices$50$read_data_q;
+        end
+        if (mux_slice == 51) begin
+            lane_p$read_data = slices$51$read_data_p;
+            lane_q$read_data = slices$51$read_data_q;
+        end
+        if (mux_slice == 52) begin
+            lane_p$read_data = slices$52$read_data_p;
+            lane_q$read_data = slices$52$read_data_q;
+        end
+        if (mux_slice == 53) begin
+            lane_p$read_data = slices$53$read_data_p;
+            lane_q$read_data = slices$53$read_data_q;
+        end
+        if (mux_slice == 54) begin
+            lane_p$read_data = slices$54$read_data_p;
+            lane_q$read_data = slices$54$read_data_q;
+        end
+        if (mux_slice == 55) begin
+            lane_p$read_data = slices$55$read_data_p;
+            lane_q$read_data = slices$55$read_data_q;
+        end
+        if (mux_slice == 56) begin
+            lane_p$read_data = slices$56$read_data_p;
+            lane_q$read_data = slices$56$read_data_q;
+        end
+        if (mux_slice == 57) begin
+            lane_p$read_data = slices$57$read_data_p;
+            lane_q$read_data = slices$57$read_data_q;
+        end
+        if (mux_slice == 58) begin
+            lane_p$read_data = slices$58$read_data_p;
+            lane_q$read_data = slices$58$read_data_q;
+        end
+        if (mux_slice == 59) begin
+            lane_p$read_data = slices$59$read_data_p;
+            lane_q$read_data = slices$59$read_data_q;
+        end
+        if (mux_slice == 60) begin
+            lane_p$read_data = slices$60$read_data_p;
+            lane_q$read_data = slices$60$read_data_q;
+        end
+        if (mux_slice == 61) begin
+            lane_p$read_data = slices$61$read_data_p;
+            lane_q$read_data = slices$61$read_data_q;
+        end
+        if (mux_slice == 62) begin
+            lane_p$read_data = slices$62$read_data_p;
+            lane_q$read_data = slices$62$read_data_q;
+        end
+        if (mux_slice == 63) begin
+            lane_p$read_data = slices$63$read_data_p;
+            lane_q$read_data = slices$63$read_data_q;
+        end
+        if (mux_slice == 64) begin
+            lane_p$read_data = slices$64$read_data_p;
+            lane_q$read_data = slices$64$read_data_q;
+        end
+        if (mux_slice == 65) begin
+            lane_p$read_data = slices$65$read_data_p;
+            lane_q$read_data = slices$65$read_data_q;
+        end
+        if (mux_slice == 66) begin
+            lane_p$read_data = slices$66$read_data_p;
+            lane_q$read_data = slices$66$read_data_q;
+        end
+        if (mux_slice == 67) begin
+            lane_p$read_data = slices$67$read_data_p;
+            lane_q$read_data = slices$67$read_data_q;
+        end
+        if (mux_slice == 68) begin
+            lane_p$read_data = slices$68$read_data_p;
+            lane_q$read_data = slices$68$read_data_q;
+        end
+        if (mux_slice == 69) begin
+            lane_p$read_data = slices$69$read_data_p;
+            lane_q$read_data = slices$69$read_data_q;
+        end
+        if (mux_slice == 70) begin
+            lane_p$read_data = slices$70$read_data_p;
+            lane_q$read_data = slices$70$read_data_q;
+        end
+        if (mux_slice == 71) begin
+            lane_p$read_data = slices$71$read_data_p;
+            lane_q$read_data = slices$71$read_data_q;
+        end
+        if (mux_slice == 72) begin
+            lane_p$read_data = slices$72$read_data_p;
+            lane_q$read_data = slices$72$read_data_q;
+        end
+        if (mux_slice == 73) begin
+            lane_p$read_data = slices$73$read_data_p;
+            lane_q$read_data = slices$73$read_data_q;
+        end
+        if (mux_slice == 74) begin
+            lane_p$read_data = slices$74$read_data_p;
+            lane_q$read_data = slices$74$read_data_q;
+        end
+        if (mux_slice == 75) begin
+            lane_p$read_data = slices$75$read_data_p;
+            lane_q$read_data = slices$75$read_data_q;
+        end
+        if (mux_slice == 76) begin
+            lane_p$read_data = slices$76$read_data_p;
+            lane_q$read_data = slices$76$read_data_q;
+        end
+        if (mux_slice == 77) begin
+            lane_p$read_data = slices$77$read_data_p;
+            lane_q$read_data = slices$77$read_data_q;
+        end
+        if (mux_slice == 78) begin
+            lane_p$read_data = slices$78$read_data_p;
+            lane_q$read_data = slices$78$read_data_q;
+        end
+        if (mux_slice == 79) begin
+            lane_p$read_data = slices$79$read_data_p;
+            lane_q$read_data = slices$79$read_data_q;
+        end
+        if (mux_slice == 80) begin
+            lane_p$read_data = slices$80$read_data_p;
+            lane_q$read_data = slices$80$read_data_q;
+        end
+        if (mux_slice == 81) begin
+            lane_p$read_data = slices$81$read_data_p;
+            lane_q$read_data = slices$81$read_data_q;
+        end
+        if (mux_slice == 82) begin
+            lane_p$read_data = slices$82$read_data_p;
+            lane_q$read_data = slices$82$read_data_q;
+        end
+        if (mux_slice == 83) begin
+            lane_p$read_data = slices$83$read_data_p;
+            lane_q$read_data = slices$83$read_data_q;
+        end
+        if (mux_slice == 84) begin
+            lane_p$read_data = slices$84$read_data_p;
+            lane_q$read_data = slices$84$read_data_q;
+        end
+        if (mux_slice == 85) begin
+            lane_p$read_data = slices$85$read_data_p;
+            lane_q$read_data = slices$85$read_data_q;
+        end
+        if (mux_slice == 86) begin
+            lane_p$read_data = slices$86$read_data_p;
+            lane_q$read_data = slices$86$read_data_q;
+        end
+        if (mux_slice == 87) begin
+            lane_p$read_data = slices$87$read_data_p;
+            lane_q$read_data = slices$87$read_data_q;
+        end
+        if (mux_slice == 88) begin
+            lane_p$read_data = slices$88$read_data_p;
+            lane_q$read_data = slices$88$read_data_q;
+        end
+        if (mux_slice == 89) begin
+            lane_p$read_data = slices$89$read_data_p;
+            lane_q$read_data = slices$89$read_data_q;
+        end
+        if (mux_slice == 90) begin
+            lane_p$read_data = slices$90$read_data_p;
+            lane_q$read_data = slices$90$read_data_q;
+        end
+        if (mux_slice == 91) begin
+            lane_p$read_data = slices$91$read_data_p;
+            lane_q$read_data = slices$91$read_data_q;
+        end
+        if (mux_slice == 92) begin
+            lane_p$read_data = slices$92$read_data_p;
+            lane_q$read_data = slices$92$read_data_q;
+        end
+        if (mux_slice == 93) begin
+            lane_p$read_data = slices$93$read_data_p;
+            lane_q$read_data = slices$93$read_data_q;
+        end
+        if (mux_slice == 94) begin
+            lane_p$read_data = slices$94$read_data_p;
+            lane_q$read_data = slices$94$read_data_q;
+        end
+        if (mux_slice == 95) begin
+            lane_p$read_data = slices$95$read_data_p;
+            lane_q$read_data = slices$95$read_data_q;
+        end
+        if (mux_slice == 96) begin
+            lane_p$read_data = slices$96$read_data_p;
+            lane_q$read_data = slices$96$read_data_q;
+        end
+        if (mux_slice == 97) begin
+            lane_p$read_data = slices$97$read_data_p;
+            lane_q$read_data = slices$97$read_data_q;
+        end
+        if (mux_slice == 98) begin
+            lane_p$read_data = slices$98$read_data_p;
+            lane_q$read_data = slices$98$read_data_q;
+        end
+        if (mux_slice == 99) begin
+            lane_p$read_data = slices$99$read_data_p;
+            lane_q$read_data = slices$99$read_data_q;
+        end
+        if (mux_slice == 100) begin
+            lane_p$read_data = slices$100$read_data_p;
+            lane_q$read_data = slices$100$read_data_q;
+        end
+        ext_data = lane_p$read_data;
+        if (ext_upper) begin
+            ext_data = lane_q$read_data;
+        end
+        lane_p$clock = clock;
+        lane_q$clock = clock;
+        lane_p$inner_now = data_valid$q & ~data_outer$q;
+        lane_q$inner_now = data_valid$q & ~data_outer$q;
+        lane_p$outer_now = data_valid$q & data_outer$q;
+        lane_q$outer_now = data_valid$q & data_outer$q;
+        lane_p$bin = data_bin$q;
+        lane_q$bin = data_bin$q;
+        lane_p$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        lane_q$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        lane_p$clear = 1'b0;
+        lane_q$clear = 1'b0;
+        lane_p$clear_addr = 32'h0;
+        lane_q$clear_addr = 32'h0;
+        lane_p$shift_in = 32'h0;
+        lane_q$shift_in = 32'h0;
+        lane_p$shift_en = 1'b0;
+        lane_q$shift_en = 1'b0;
         case (phase$q)
             Phase$Vote:
                 begin
@@ -9464,7 +9371,9 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
                     if (counter$q == drain_last) begin
                         phase$d = Phase$Scan;
                         counter$d = 32'h0;
-                        global_max$d = 32'h0;
+                        slice$d = 32'h0;
+                        lane_p$shift_en = 1'b1;
+                        lane_q$shift_en = 1'b1;
                     end
                 end
             Phase$Scan:
@@ -9573,122 +9482,21 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
                     data_valid$d = counter$q < scan_reads;
                     counter$d = counter$q + 32'h1;
                     if (counter$q == scan_last) begin
-                        phase$d = Phase$Reduce;
                         counter$d = 32'h0;
+                        slice$d = slice$q + 32'h1;
+                        if (slice$q == last_slice) begin
+                            phase$d = Phase$Reduce;
+                        end
                     end
                 end
             Phase$Reduce:
                 begin
-                    slices$0$shift_en = 1'b1;
-                    slices$1$shift_en = 1'b1;
-                    slices$2$shift_en = 1'b1;
-                    slices$3$shift_en = 1'b1;
-                    slices$4$shift_en = 1'b1;
-                    slices$5$shift_en = 1'b1;
-                    slices$6$shift_en = 1'b1;
-                    slices$7$shift_en = 1'b1;
-                    slices$8$shift_en = 1'b1;
-                    slices$9$shift_en = 1'b1;
-                    slices$10$shift_en = 1'b1;
-                    slices$11$shift_en = 1'b1;
-                    slices$12$shift_en = 1'b1;
-                    slices$13$shift_en = 1'b1;
-                    slices$14$shift_en = 1'b1;
-                    slices$15$shift_en = 1'b1;
-                    slices$16$shift_en = 1'b1;
-                    slices$17$shift_en = 1'b1;
-                    slices$18$shift_en = 1'b1;
-                    slices$19$shift_en = 1'b1;
-                    slices$20$shift_en = 1'b1;
-                    slices$21$shift_en = 1'b1;
-                    slices$22$shift_en = 1'b1;
-                    slices$23$shift_en = 1'b1;
-                    slices$24$shift_en = 1'b1;
-                    slices$25$shift_en = 1'b1;
-                    slices$26$shift_en = 1'b1;
-                    slices$27$shift_en = 1'b1;
-                    slices$28$shift_en = 1'b1;
-                    slices$29$shift_en = 1'b1;
-                    slices$30$shift_en = 1'b1;
-                    slices$31$shift_en = 1'b1;
-                    slices$32$shift_en = 1'b1;
-                    slices$33$shift_en = 1'b1;
-                    slices$34$shift_en = 1'b1;
-                    slices$35$shift_en = 1'b1;
-                    slices$36$shift_en = 1'b1;
-                    slices$37$shift_en = 1'b1;
-                    slices$38$shift_en = 1'b1;
-                    slices$39$shift_en = 1'b1;
-                    slices$40$shift_en = 1'b1;
-                    slices$41$shift_en = 1'b1;
-                    slices$42$shift_en = 1'b1;
-                    slices$43$shift_en = 1'b1;
-                    slices$44$shift_en = 1'b1;
-                    slices$45$shift_en = 1'b1;
-                    slices$46$shift_en = 1'b1;
-                    slices$47$shift_en = 1'b1;
-                    slices$48$shift_en = 1'b1;
-                    slices$49$shift_en = 1'b1;
-                    slices$50$shift_en = 1'b1;
-                    slices$51$shift_en = 1'b1;
-                    slices$52$shift_en = 1'b1;
-                    slices$53$shift_en = 1'b1;
-                    slices$54$shift_en = 1'b1;
-                    slices$55$shift_en = 1'b1;
-                    slices$56$shift_en = 1'b1;
-                    slices$57$shift_en = 1'b1;
-                    slices$58$shift_en = 1'b1;
-                    slices$59$shift_en = 1'b1;
-                    slices$60$shift_en = 1'b1;
-                    slices$61$shift_en = 1'b1;
-                    slices$62$shift_en = 1'b1;
-                    slices$63$shift_en = 1'b1;
-                    slices$64$shift_en = 1'b1;
-                    slices$65$shift_en = 1'b1;
-                    slices$66$shift_en = 1'b1;
-                    slices$67$shift_en = 1'b1;
-                    slices$68$shift_en = 1'b1;
-                    slices$69$shift_en = 1'b1;
-                    slices$70$shift_en = 1'b1;
-                    slices$71$shift_en = 1'b1;
-                    slices$72$shift_en = 1'b1;
-                    slices$73$shift_en = 1'b1;
-                    slices$74$shift_en = 1'b1;
-                    slices$75$shift_en = 1'b1;
-                    slices$76$shift_en = 1'b1;
-                    slices$77$shift_en = 1'b1;
-                    slices$78$shift_en = 1'b1;
-                    slices$79$shift_en = 1'b1;
-                    slices$80$shift_en = 1'b1;
-                    slices$81$shift_en = 1'b1;
-                    slices$82$shift_en = 1'b1;
-                    slices$83$shift_en = 1'b1;
-                    slices$84$shift_en = 1'b1;
-                    slices$85$shift_en = 1'b1;
-                    slices$86$shift_en = 1'b1;
-                    slices$87$shift_en = 1'b1;
-                    slices$88$shift_en = 1'b1;
-                    slices$89$shift_en = 1'b1;
-                    slices$90$shift_en = 1'b1;
-                    slices$91$shift_en = 1'b1;
-                    slices$92$shift_en = 1'b1;
-                    slices$93$shift_en = 1'b1;
-                    slices$94$shift_en = 1'b1;
-                    slices$95$shift_en = 1'b1;
-                    slices$96$shift_en = 1'b1;
-                    slices$97$shift_en = 1'b1;
-                    slices$98$shift_en = 1'b1;
-                    slices$99$shift_en = 1'b1;
-                    slices$100$shift_en = 1'b1;
-                    if (head > global_max$q) begin
-                        global_max$d = head;
+                    global_max$d = lane_p$max_vote;
+                    if (lane_q$max_vote > lane_p$max_vote) begin
+                        global_max$d = lane_q$max_vote;
                     end
-                    counter$d = counter$q + 32'h1;
-                    if (counter$q == reduce_last) begin
-                        phase$d = Phase$Hold;
-                        counter$d = 32'h0;
-                        done$d = 1'b1;
-                    end
+                    phase$d = Phase$Hold;
+                    done$d = 1'b1;
                 end
             Phase$Hold:
                 begin
@@ -10023,619 +9831,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
             frame_open$d = 1'b0;
         end
         frame_error = aborted$q;
-        ext_data = 32'h0;
-        if (ext_slice == 0) begin
-            ext_data = slices$0$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$0$read_data_q;
-            end
-        end
-        if (ext_slice == 1) begin
-            ext_data = slices$1$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$1$read_data_q;
-            end
-        end
-        if (ext_slice == 2) begin
-            ext_data = slices$2$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$2$read_data_q;
-            end
-        end
-        if (ext_slice == 3) begin
-            ext_data = slices$3$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$3$read_data_q;
-            end
-        end
-        if (ext_slice == 4) begin
-            ext_data = slices$4$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$4$read_data_q;
-            end
-        end
-        if (ext_slice == 5) begin
-            ext_data = slices$5$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$5$read_data_q;
-            end
-        end
-        if (ext_slice == 6) begin
-            ext_data = slices$6$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$6$read_data_q;
-            end
-        end
-        if (ext_slice == 7) begin
-            ext_data = slices$7$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$7$read_data_q;
-            end
-        end
-        if (ext_slice == 8) begin
-            ext_data = slices$8$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$8$read_data_q;
-            end
-        end
-        if (ext_slice == 9) begin
-            ext_data = slices$9$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$9$read_data_q;
-            end
-        end
-        if (ext_slice == 10) begin
-            ext_data = slices$10$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$10$read_data_q;
-            end
-        end
-        if (ext_slice == 11) begin
-            ext_data = slices$11$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$11$read_data_q;
-            end
-        end
-        if (ext_slice == 12) begin
-            ext_data = slices$12$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$12$read_data_q;
-            end
-        end
-        if (ext_slice == 13) begin
-            ext_data = slices$13$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$13$read_data_q;
-            end
-        end
-        if (ext_slice == 14) begin
-            ext_data = slices$14$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$14$read_data_q;
-            end
-        end
-        if (ext_slice == 15) begin
-            ext_data = slices$15$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$15$read_data_q;
-            end
-        end
-        if (ext_slice == 16) begin
-            ext_data = slices$16$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$16$read_data_q;
-            end
-        end
-        if (ext_slice == 17) begin
-            ext_data = slices$17$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$17$read_data_q;
-            end
-        end
-        if (ext_slice == 18) begin
-            ext_data = slices$18$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$18$read_data_q;
-            end
-        end
-        if (ext_slice == 19) begin
-            ext_data = slices$19$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$19$read_data_q;
-            end
-        end
-        if (ext_slice == 20) begin
-            ext_data = slices$20$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$20$read_data_q;
-            end
-        end
-        if (ext_slice == 21) begin
-            ext_data = slices$21$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$21$read_data_q;
-            end
-        end
-        if (ext_slice == 22) begin
-            ext_data = slices$22$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$22$read_data_q;
-            end
-        end
-        if (ext_slice == 23) begin
-            ext_data = slices$23$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$23$read_data_q;
-            end
-        end
-        if (ext_slice == 24) begin
-            ext_data = slices$24$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$24$read_data_q;
-            end
-        end
-        if (ext_slice == 25) begin
-            ext_data = slices$25$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$25$read_data_q;
-            end
-        end
-        if (ext_slice == 26) begin
-            ext_data = slices$26$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$26$read_data_q;
-            end
-        end
-        if (ext_slice == 27) begin
-            ext_data = slices$27$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$27$read_data_q;
-            end
-        end
-        if (ext_slice == 28) begin
-            ext_data = slices$28$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$28$read_data_q;
-            end
-        end
-        if (ext_slice == 29) begin
-            ext_data = slices$29$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$29$read_data_q;
-            end
-        end
-        if (ext_slice == 30) begin
-            ext_data = slices$30$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$30$read_data_q;
-            end
-        end
-        if (ext_slice == 31) begin
-            ext_data = slices$31$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$31$read_data_q;
-            end
-        end
-        if (ext_slice == 32) begin
-            ext_data = slices$32$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$32$read_data_q;
-            end
-        end
-        if (ext_slice == 33) begin
-            ext_data = slices$33$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$33$read_data_q;
-            end
-        end
-        if (ext_slice == 34) begin
-            ext_data = slices$34$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$34$read_data_q;
-            end
-        end
-        if (ext_slice == 35) begin
-            ext_data = slices$35$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$35$read_data_q;
-            end
-        end
-        if (ext_slice == 36) begin
-            ext_data = slices$36$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$36$read_data_q;
-            end
-        end
-        if (ext_slice == 37) begin
-            ext_data = slices$37$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$37$read_data_q;
-            end
-        end
-        if (ext_slice == 38) begin
-            ext_data = slices$38$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$38$read_data_q;
-            end
-        end
-        if (ext_slice == 39) begin
-            ext_data = slices$39$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$39$read_data_q;
-            end
-        end
-        if (ext_slice == 40) begin
-            ext_data = slices$40$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$40$read_data_q;
-            end
-        end
-        if (ext_slice == 41) begin
-            ext_data = slices$41$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$41$read_data_q;
-            end
-        end
-        if (ext_slice == 42) begin
-            ext_data = slices$42$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$42$read_data_q;
-            end
-        end
-        if (ext_slice == 43) begin
-            ext_data = slices$43$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$43$read_data_q;
-            end
-        end
-        if (ext_slice == 44) begin
-            ext_data = slices$44$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$44$read_data_q;
-            end
-        end
-        if (ext_slice == 45) begin
-            ext_data = slices$45$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$45$read_data_q;
-            end
-        end
-        if (ext_slice == 46) begin
-            ext_data = slices$46$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$46$read_data_q;
-            end
-        end
-        if (ext_slice == 47) begin
-            ext_data = slices$47$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$47$read_data_q;
-            end
-        end
-        if (ext_slice == 48) begin
-            ext_data = slices$48$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$48$read_data_q;
-            end
-        end
-        if (ext_slice == 49) begin
-            ext_data = slices$49$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$49$read_data_q;
-            end
-        end
-        if (ext_slice == 50) begin
-            ext_data = slices$50$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$50$read_data_q;
-            end
-        end
-        if (ext_slice == 51) begin
-            ext_data = slices$51$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$51$read_data_q;
-            end
-        end
-        if (ext_slice == 52) begin
-            ext_data = slices$52$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$52$read_data_q;
-            end
-        end
-        if (ext_slice == 53) begin
-            ext_data = slices$53$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$53$read_data_q;
-            end
-        end
-        if (ext_slice == 54) begin
-            ext_data = slices$54$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$54$read_data_q;
-            end
-        end
-        if (ext_slice == 55) begin
-            ext_data = slices$55$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$55$read_data_q;
-            end
-        end
-        if (ext_slice == 56) begin
-            ext_data = slices$56$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$56$read_data_q;
-            end
-        end
-        if (ext_slice == 57) begin
-            ext_data = slices$57$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$57$read_data_q;
-            end
-        end
-        if (ext_slice == 58) begin
-            ext_data = slices$58$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$58$read_data_q;
-            end
-        end
-        if (ext_slice == 59) begin
-            ext_data = slices$59$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$59$read_data_q;
-            end
-        end
-        if (ext_slice == 60) begin
-            ext_data = slices$60$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$60$read_data_q;
-            end
-        end
-        if (ext_slice == 61) begin
-            ext_data = slices$61$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$61$read_data_q;
-            end
-        end
-        if (ext_slice == 62) begin
-            ext_data = slices$62$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$62$read_data_q;
-            end
-        end
-        if (ext_slice == 63) begin
-            ext_data = slices$63$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$63$read_data_q;
-            end
-        end
-        if (ext_slice == 64) begin
-            ext_data = slices$64$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$64$read_data_q;
-            end
-        end
-        if (ext_slice == 65) begin
-            ext_data = slices$65$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$65$read_data_q;
-            end
-        end
-        if (ext_slice == 66) begin
-            ext_data = slices$66$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$66$read_data_q;
-            end
-        end
-        if (ext_slice == 67) begin
-            ext_data = slices$67$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$67$read_data_q;
-            end
-        end
-        if (ext_slice == 68) begin
-            ext_data = slices$68$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$68$read_data_q;
-            end
-        end
-        if (ext_slice == 69) begin
-            ext_data = slices$69$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$69$read_data_q;
-            end
-        end
-        if (ext_slice == 70) begin
-            ext_data = slices$70$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$70$read_data_q;
-            end
-        end
-        if (ext_slice == 71) begin
-            ext_data = slices$71$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$71$read_data_q;
-            end
-        end
-        if (ext_slice == 72) begin
-            ext_data = slices$72$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$72$read_data_q;
-            end
-        end
-        if (ext_slice == 73) begin
-            ext_data = slices$73$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$73$read_data_q;
-            end
-        end
-        if (ext_slice == 74) begin
-            ext_data = slices$74$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$74$read_data_q;
-            end
-        end
-        if (ext_slice == 75) begin
-            ext_data = slices$75$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$75$read_data_q;
-            end
-        end
-        if (ext_slice == 76) begin
-            ext_data = slices$76$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$76$read_data_q;
-            end
-        end
-        if (ext_slice == 77) begin
-            ext_data = slices$77$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$77$read_data_q;
-            end
-        end
-        if (ext_slice == 78) begin
-            ext_data = slices$78$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$78$read_data_q;
-            end
-        end
-        if (ext_slice == 79) begin
-            ext_data = slices$79$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$79$read_data_q;
-            end
-        end
-        if (ext_slice == 80) begin
-            ext_data = slices$80$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$80$read_data_q;
-            end
-        end
-        if (ext_slice == 81) begin
-            ext_data = slices$81$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$81$read_data_q;
-            end
-        end
-        if (ext_slice == 82) begin
-            ext_data = slices$82$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$82$read_data_q;
-            end
-        end
-        if (ext_slice == 83) begin
-            ext_data = slices$83$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$83$read_data_q;
-            end
-        end
-        if (ext_slice == 84) begin
-            ext_data = slices$84$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$84$read_data_q;
-            end
-        end
-        if (ext_slice == 85) begin
-            ext_data = slices$85$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$85$read_data_q;
-            end
-        end
-        if (ext_slice == 86) begin
-            ext_data = slices$86$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$86$read_data_q;
-            end
-        end
-        if (ext_slice == 87) begin
-            ext_data = slices$87$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$87$read_data_q;
-            end
-        end
-        if (ext_slice == 88) begin
-            ext_data = slices$88$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$88$read_data_q;
-            end
-        end
-        if (ext_slice == 89) begin
-            ext_data = slices$89$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$89$read_data_q;
-            end
-        end
-        if (ext_slice == 90) begin
-            ext_data = slices$90$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$90$read_data_q;
-            end
-        end
-        if (ext_slice == 91) begin
-            ext_data = slices$91$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$91$read_data_q;
-            end
-        end
-        if (ext_slice == 92) begin
-            ext_data = slices$92$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$92$read_data_q;
-            end
-        end
-        if (ext_slice == 93) begin
-            ext_data = slices$93$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$93$read_data_q;
-            end
-        end
-        if (ext_slice == 94) begin
-            ext_data = slices$94$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$94$read_data_q;
-            end
-        end
-        if (ext_slice == 95) begin
-            ext_data = slices$95$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$95$read_data_q;
-            end
-        end
-        if (ext_slice == 96) begin
-            ext_data = slices$96$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$96$read_data_q;
-            end
-        end
-        if (ext_slice == 97) begin
-            ext_data = slices$97$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$97$read_data_q;
-            end
-        end
-        if (ext_slice == 98) begin
-            ext_data = slices$98$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$98$read_data_q;
-            end
-        end
-        if (ext_slice == 99) begin
-            ext_data = slices$99$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$99$read_data_q;
-            end
-        end
-        if (ext_slice == 100) begin
-            ext_data = slices$100$read_data_p;
-            if (ext_upper) begin
-                ext_data = slices$100$read_data_q;
-            end
-        end
         busy = phase$q != Phase$Vote;
         frame_done = done$q;
         max_vote = global_max$q;
         overrun = overrun_flag$q;
         scan_outer_now = data_valid$q & data_outer$q;
         scan_bin = data_bin$q;
+        scan_slice = slice$q;
     end
 
 endmodule
@@ -10784,6 +9986,113 @@ module perch_dff_16(d,q,clock);
 
 endmodule
 
+module perch_lane_p(clock,inner_now,outer_now,bin,in_valid_range,read_data,clear,clear_addr,shift_en,shift_in,write_en,write_addr,write_data,max_vote,inner_vote,combined);
+
+    // Module arguments
+    input wire  clock;
+    input wire  inner_now;
+    input wire  outer_now;
+    input wire  [8:0] bin;
+    input wire  in_valid_range;
+    input wire  [11:0] read_data;
+    input wire  clear;
+    input wire  [8:0] clear_addr;
+    input wire  shift_en;
+    input wire  [11:0] shift_in;
+    output reg  write_en;
+    output reg  [8:0] write_addr;
+    output reg  [11:0] write_data;
+    output reg  [11:0] max_vote;
+    output reg  [11:0] inner_vote;
+    output reg  [11:0] combined;
+
+    // Constant declarations
+    localparam  t_in = 12'h40;
+    localparam  outer_base = 9'b100000000;
+
+    // Stub signals
+    reg  [11:0] inner_latch$d;
+    wire  [11:0] inner_latch$q;
+    reg  inner_latch$clock;
+    reg  [11:0] lane_max$d;
+    wire  [11:0] lane_max$q;
+    reg  lane_max$clock;
+    reg  zero_pending$d;
+    wire  zero_pending$q;
+    reg  zero_pending$clock;
+    reg  [8:0] zero_bin$d;
+    wire  [8:0] zero_bin$q;
+    reg  zero_bin$clock;
+
+    // Sub module instances
+    perch_dff_15 inner_latch(
+        .d(inner_latch$d),
+        .q(inner_latch$q),
+        .clock(inner_latch$clock)
+    );
+    perch_dff_15 lane_max(
+        .d(lane_max$d),
+        .q(lane_max$q),
+        .clock(lane_max$clock)
+    );
+    perch_dff zero_pending(
+        .d(zero_pending$d),
+        .q(zero_pending$q),
+        .clock(zero_pending$clock)
+    );
+    perch_dff_7 zero_bin(
+        .d(zero_bin$d),
+        .q(zero_bin$q),
+        .clock(zero_bin$clock)
+    );
+
+    // Update code
+    always @(*) begin
+        inner_latch$clock = clock;
+        lane_max$clock = clock;
+        zero_pending$clock = clock;
+        zero_bin$clock = clock;
+        inner_latch$d = inner_latch$q;
+        lane_max$d = lane_max$q;
+        zero_pending$d = zero_pending$q;
+        zero_bin$d = zero_bin$q;
+        if (inner_now) begin
+            inner_latch$d = read_data;
+        end
+        combined = 32'h0;
+        if (inner_latch$q > t_in) begin
+            combined = inner_latch$q + read_data;
+        end
+        inner_vote = inner_latch$q;
+        write_en = 1'b0;
+        write_addr = bin;
+        write_data = 32'h0;
+        zero_pending$d = 1'b0;
+        if (outer_now) begin
+            write_en = 1'b1;
+            write_data = combined;
+            zero_pending$d = 1'b1;
+            zero_bin$d = bin;
+        end
+        else if (zero_pending$q) begin
+            write_en = 1'b1;
+            write_addr = zero_bin$q | outer_base;
+        end
+        else if (clear) begin
+            write_en = 1'b1;
+            write_addr = clear_addr;
+        end
+        if (shift_en) begin
+            lane_max$d = shift_in;
+        end
+        else if (outer_now & in_valid_range & (combined > lane_max$q)) begin
+            lane_max$d = combined;
+        end
+        max_vote = lane_max$q;
+    end
+
+endmodule
+
 module perch_dff_17(d,q,clock);
 
     // Module arguments
@@ -10810,7 +10119,7 @@ module perch_dff_17(d,q,clock);
 
 endmodule
 
-module perch_slices(clock,p_in,q_in,valid_in,inner_in,p_next,q_next,valid_out,inner_out,scan,scan_addr,inner_now,outer_now,bin,in_valid_range,clear,clear_addr,shift_en,chain_in,chain_out,read_data_p,read_data_q);
+module perch_slices(clock,p_in,q_in,valid_in,inner_in,p_next,q_next,valid_out,inner_out,scan,scan_addr,selected,lane_write,lane_addr,lane_data_p,lane_data_q,clear,clear_addr,read_data_p,read_data_q);
 
     // Module arguments
     input wire  clock;
@@ -10824,15 +10133,13 @@ module perch_slices(clock,p_in,q_in,valid_in,inner_in,p_next,q_next,valid_out,in
     output reg  inner_out;
     input wire  scan;
     input wire  [8:0] scan_addr;
-    input wire  inner_now;
-    input wire  outer_now;
-    input wire  [8:0] bin;
-    input wire  in_valid_range;
+    input wire  selected;
+    input wire  lane_write;
+    input wire  [8:0] lane_addr;
+    input wire  [11:0] lane_data_p;
+    input wire  [11:0] lane_data_q;
     input wire  clear;
     input wire  [8:0] clear_addr;
-    input wire  shift_en;
-    input wire  [11:0] chain_in;
-    output reg  [11:0] chain_out;
     output reg  [11:0] read_data_p;
     output reg  [11:0] read_data_q;
 
@@ -10868,38 +10175,6 @@ module perch_slices(clock,p_in,q_in,valid_in,inner_in,p_next,q_next,valid_out,in
     reg  [8:0] bank_q$write_addr;
     reg  [11:0] bank_q$write_data;
     wire  [11:0] bank_q$read_data;
-    reg  lane_p$clock;
-    reg  lane_p$inner_now;
-    reg  lane_p$outer_now;
-    reg  [8:0] lane_p$bin;
-    reg  lane_p$in_valid_range;
-    reg  [11:0] lane_p$read_data;
-    reg  lane_p$clear;
-    reg  [8:0] lane_p$clear_addr;
-    reg  lane_p$shift_en;
-    reg  [11:0] lane_p$shift_in;
-    wire  lane_p$write_en;
-    wire  [8:0] lane_p$write_addr;
-    wire  [11:0] lane_p$write_data;
-    wire  [11:0] lane_p$max_vote;
-    wire  [11:0] lane_p$inner_vote;
-    wire  [11:0] lane_p$combined;
-    reg  lane_q$clock;
-    reg  lane_q$inner_now;
-    reg  lane_q$outer_now;
-    reg  [8:0] lane_q$bin;
-    reg  lane_q$in_valid_range;
-    reg  [11:0] lane_q$read_data;
-    reg  lane_q$clear;
-    reg  [8:0] lane_q$clear_addr;
-    reg  lane_q$shift_en;
-    reg  [11:0] lane_q$shift_in;
-    wire  lane_q$write_en;
-    wire  [8:0] lane_q$write_addr;
-    wire  [11:0] lane_q$write_data;
-    wire  [11:0] lane_q$max_vote;
-    wire  [11:0] lane_q$inner_vote;
-    wire  [11:0] lane_q$combined;
 
     // Sub module instances
     perch_unit unit(
@@ -10939,42 +10214,6 @@ module perch_slices(clock,p_in,q_in,valid_in,inner_in,p_next,q_next,valid_out,in
         .write_data(bank_q$write_data),
         .read_data(bank_q$read_data)
     );
-    perch_lane_p lane_p(
-        .clock(lane_p$clock),
-        .inner_now(lane_p$inner_now),
-        .outer_now(lane_p$outer_now),
-        .bin(lane_p$bin),
-        .in_valid_range(lane_p$in_valid_range),
-        .read_data(lane_p$read_data),
-        .clear(lane_p$clear),
-        .clear_addr(lane_p$clear_addr),
-        .shift_en(lane_p$shift_en),
-        .shift_in(lane_p$shift_in),
-        .write_en(lane_p$write_en),
-        .write_addr(lane_p$write_addr),
-        .write_data(lane_p$write_data),
-        .max_vote(lane_p$max_vote),
-        .inner_vote(lane_p$inner_vote),
-        .combined(lane_p$combined)
-    );
-    perch_lane_p lane_q(
-        .clock(lane_q$clock),
-        .inner_now(lane_q$inner_now),
-        .outer_now(lane_q$outer_now),
-        .bin(lane_q$bin),
-        .in_valid_range(lane_q$in_valid_range),
-        .read_data(lane_q$read_data),
-        .clear(lane_q$clear),
-        .clear_addr(lane_q$clear_addr),
-        .shift_en(lane_q$shift_en),
-        .shift_in(lane_q$shift_in),
-        .write_en(lane_q$write_en),
-        .write_addr(lane_q$write_addr),
-        .write_data(lane_q$write_data),
-        .max_vote(lane_q$max_vote),
-        .inner_vote(lane_q$inner_vote),
-        .combined(lane_q$combined)
-    );
 
     // Update code
     always @(*) begin
@@ -10993,39 +10232,26 @@ module perch_slices(clock,p_in,q_in,valid_in,inner_in,p_next,q_next,valid_out,in
         bank_p$vote_rho = unit$p;
         bank_p$scan = scan;
         bank_p$scan_addr = scan_addr;
-        bank_p$write_en = lane_p$write_en;
-        bank_p$write_addr = lane_p$write_addr;
-        bank_p$write_data = lane_p$write_data;
+        bank_p$write_en = clear | (selected & lane_write);
+        bank_p$write_addr = lane_addr;
+        bank_p$write_data = lane_data_p;
+        if (clear) begin
+            bank_p$write_addr = clear_addr;
+            bank_p$write_data = 32'h0;
+        end
         bank_q$clock = clock;
         bank_q$vote_valid = unit$valid;
         bank_q$vote_inner = unit$inner;
         bank_q$vote_rho = unit$q;
         bank_q$scan = scan;
         bank_q$scan_addr = scan_addr;
-        bank_q$write_en = lane_q$write_en;
-        bank_q$write_addr = lane_q$write_addr;
-        bank_q$write_data = lane_q$write_data;
-        lane_p$clock = clock;
-        lane_p$inner_now = inner_now;
-        lane_p$outer_now = outer_now;
-        lane_p$bin = bin;
-        lane_p$in_valid_range = in_valid_range;
-        lane_p$read_data = bank_p$read_data;
-        lane_p$clear = clear;
-        lane_p$clear_addr = clear_addr;
-        lane_p$shift_en = shift_en;
-        lane_p$shift_in = lane_q$max_vote;
-        lane_q$clock = clock;
-        lane_q$inner_now = inner_now;
-        lane_q$outer_now = outer_now;
-        lane_q$bin = bin;
-        lane_q$in_valid_range = in_valid_range;
-        lane_q$read_data = bank_q$read_data;
-        lane_q$clear = clear;
-        lane_q$clear_addr = clear_addr;
-        lane_q$shift_en = shift_en;
-        lane_q$shift_in = chain_in;
-        chain_out = lane_p$max_vote;
+        bank_q$write_en = clear | (selected & lane_write);
+        bank_q$write_addr = lane_addr;
+        bank_q$write_data = lane_data_q;
+        if (clear) begin
+            bank_q$write_addr = clear_addr;
+            bank_q$write_data = 32'h0;
+        end
         read_data_p = bank_p$read_data;
         read_data_q = bank_q$read_data;
     end
@@ -11736,113 +10962,6 @@ module perch_ram_2(read_address,read_clock,read_data,write_address,write_clock,w
        if (write_enable) begin
           mem[write_address] <= write_data;
        end
-    end
-
-endmodule
-
-module perch_lane_p(clock,inner_now,outer_now,bin,in_valid_range,read_data,clear,clear_addr,shift_en,shift_in,write_en,write_addr,write_data,max_vote,inner_vote,combined);
-
-    // Module arguments
-    input wire  clock;
-    input wire  inner_now;
-    input wire  outer_now;
-    input wire  [8:0] bin;
-    input wire  in_valid_range;
-    input wire  [11:0] read_data;
-    input wire  clear;
-    input wire  [8:0] clear_addr;
-    input wire  shift_en;
-    input wire  [11:0] shift_in;
-    output reg  write_en;
-    output reg  [8:0] write_addr;
-    output reg  [11:0] write_data;
-    output reg  [11:0] max_vote;
-    output reg  [11:0] inner_vote;
-    output reg  [11:0] combined;
-
-    // Constant declarations
-    localparam  t_in = 12'h40;
-    localparam  outer_base = 9'b100000000;
-
-    // Stub signals
-    reg  [11:0] inner_latch$d;
-    wire  [11:0] inner_latch$q;
-    reg  inner_latch$clock;
-    reg  [11:0] lane_max$d;
-    wire  [11:0] lane_max$q;
-    reg  lane_max$clock;
-    reg  zero_pending$d;
-    wire  zero_pending$q;
-    reg  zero_pending$clock;
-    reg  [8:0] zero_bin$d;
-    wire  [8:0] zero_bin$q;
-    reg  zero_bin$clock;
-
-    // Sub module instances
-    perch_dff_15 inner_latch(
-        .d(inner_latch$d),
-        .q(inner_latch$q),
-        .clock(inner_latch$clock)
-    );
-    perch_dff_15 lane_max(
-        .d(lane_max$d),
-        .q(lane_max$q),
-        .clock(lane_max$clock)
-    );
-    perch_dff zero_pending(
-        .d(zero_pending$d),
-        .q(zero_pending$q),
-        .clock(zero_pending$clock)
-    );
-    perch_dff_7 zero_bin(
-        .d(zero_bin$d),
-        .q(zero_bin$q),
-        .clock(zero_bin$clock)
-    );
-
-    // Update code
-    always @(*) begin
-        inner_latch$clock = clock;
-        lane_max$clock = clock;
-        zero_pending$clock = clock;
-        zero_bin$clock = clock;
-        inner_latch$d = inner_latch$q;
-        lane_max$d = lane_max$q;
-        zero_pending$d = zero_pending$q;
-        zero_bin$d = zero_bin$q;
-        if (inner_now) begin
-            inner_latch$d = read_data;
-        end
-        combined = 32'h0;
-        if (inner_latch$q > t_in) begin
-            combined = inner_latch$q + read_data;
-        end
-        inner_vote = inner_latch$q;
-        write_en = 1'b0;
-        write_addr = bin;
-        write_data = 32'h0;
-        zero_pending$d = 1'b0;
-        if (outer_now) begin
-            write_en = 1'b1;
-            write_data = combined;
-            zero_pending$d = 1'b1;
-            zero_bin$d = bin;
-        end
-        else if (zero_pending$q) begin
-            write_en = 1'b1;
-            write_addr = zero_bin$q | outer_base;
-        end
-        else if (clear) begin
-            write_en = 1'b1;
-            write_addr = clear_addr;
-        end
-        if (shift_en) begin
-            lane_max$d = shift_in;
-        end
-        else if (outer_now & in_valid_range & (combined > lane_max$q)) begin
-            lane_max$d = combined;
-        end
-        max_vote = lane_max$q;
     end
 
 endmodule

@@ -1,14 +1,14 @@
-//! Addition and suppression (§3.3), one lane per Hough bank, all lanes in
-//! step. The scan sequencer reads, for each ρ bin, the inner cell and then the
-//! outer cell; the lane keeps the inner vote, and when the outer vote arrives
-//! writes combined = inner + outer (inner > T_in) or 0 into the inner cell,
-//! then zeroes the outer cell on the next clock. It keeps the maximum combined
-//! vote of the bins inside |ρ| ≤ R_v.
+//! Addition and suppression (§3.3). The front half has two lanes and scans
+//! one slice at a time: lane p takes the slice's bank of angle n, lane q its
+//! bank of angle K/2 + n. For each ρ bin the sequencer reads the inner cell and
+//! then the outer cell; the lane keeps the inner vote, and when the outer vote
+//! arrives writes combined = inner + outer (inner > T_in) or 0 into the inner
+//! cell, then zeroes the outer cell on the next clock. It keeps the maximum
+//! combined vote of the bins inside |ρ| ≤ R_v over all the slices it scans.
 //!
-//! After the scan the lanes' maxima form a shift chain (lane i takes lane
-//! i+1's) so the sequencer reads the global maximum at the head in K clocks;
-//! zeros shift in, leaving every lane at 0 for the next frame.
-//! The clear pass zeroes the inner cells (the combined space) for the next frame.
+//! `shift_en` loads `shift_in` into the maximum (the front half loads 0 at the
+//! start of a scan). The clear inputs are unused by the front half, which
+//! clears every bank at once.
 
 use crate::hough_bank::OUTER_BASE;
 use crate::params::{Params, BANK_ADDR_BITS, COUNT_BITS};

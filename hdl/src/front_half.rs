@@ -3,9 +3,10 @@
 //! search, and the clearing of the banks for the next frame.
 //!
 //! Phases after the frame's last pixel (cycles at the default configuration):
-//!   drain    K/2 + 4       the last pixel's votes leave the pipeline   (105)
-//!   scan     2·bins + 2    inner then outer cell of every bin, all banks (512)
-//!   reduce   K             the lanes' maxima shift to the head        (202)
+//!   drain    K/2 + 4          the last pixel's votes leave the pipeline   (105)
+//!   scan     K/2·(2·bins + 2) addition and suppression, one slice (its two
+//!                             banks) at a time through two shared lanes (51,712)
+//!   reduce   1                the larger of the two lanes' maxima
 //!   hold     —             `frame_done`; the extraction reads the combined
 //!                          space through the `ext_*` port until `release_banks`
 //!   clear    bins          the combined cells are zeroed              (255)
@@ -13,6 +14,7 @@
 //! `abort` ends a broken frame early: the same phases run (so the banks are
 //! clean for the next frame) and `frame_error` marks the result void.
 
+use crate::add_suppress::AddSuppressLane;
 use crate::binarize::Binarizer;
 use crate::params::{Params, BANK_ADDR_BITS, COUNT_BITS};
 use crate::pipeline_slice::PipelineSlice;
@@ -42,8 +44,8 @@ impl PhaseLengths {
         let bins = p.rho_bins() as u64;
         PhaseLengths {
             drain: p.half_angles() as u64 + 4,
-            scan: 2 * bins + 2,
-            reduce: p.angles() as u64,
+            scan: p.half_angles() as u64 * (2 * bins + 2),
+            reduce: 1,
             clear: bins,
         }
     }
@@ -88,12 +90,18 @@ pub struct FrontHalf {
     /// The scan's data this clock is the outer cell of bin `scan_bin` (observation).
     pub scan_outer_now: Signal<Out, Bit>,
     pub scan_bin: Signal<Out, Bits<BANK_ADDR_BITS>>,
+    /// The slice being scanned (observation).
+    pub scan_slice: Signal<Out, Bits<10>>,
 
     pub binarizer: Binarizer,
     pub slices: Vec<PipelineSlice>,
+    /// Addition and suppression of the scanned slice's two banks.
+    pub lane_p: AddSuppressLane,
+    pub lane_q: AddSuppressLane,
 
     phase: DFF<Phase>,
     counter: DFF<Bits<16>>,
+    slice: DFF<Bits<10>>,
     data_valid: DFF<Bit>,
     data_outer: DFF<Bit>,
     data_bin: DFF<Bits<BANK_ADDR_BITS>>,
@@ -102,13 +110,13 @@ pub struct FrontHalf {
     overrun_flag: DFF<Bit>,
     frame_open: DFF<Bit>,
     aborted: DFF<Bit>,
-    head: Signal<Local, Bits<COUNT_BITS>>,
+    mux_slice: Signal<Local, Bits<10>>,
     half_counter: Signal<Local, Bits<16>>,
 
     drain_last: Constant<Bits<16>>,
     scan_reads: Constant<Bits<16>>,
     scan_last: Constant<Bits<16>>,
-    reduce_last: Constant<Bits<16>>,
+    last_slice: Constant<Bits<10>>,
     clear_last: Constant<Bits<16>>,
     valid_lo: Constant<Bits<BANK_ADDR_BITS>>,
     valid_hi: Constant<Bits<BANK_ADDR_BITS>>,
@@ -142,12 +150,16 @@ impl FrontHalf {
             overrun: Default::default(),
             scan_outer_now: Default::default(),
             scan_bin: Default::default(),
+            scan_slice: Default::default(),
             binarizer: Binarizer::new(p),
             slices: (0..p.half_angles())
                 .map(|_| PipelineSlice::new(p))
                 .collect(),
+            lane_p: AddSuppressLane::new(p),
+            lane_q: AddSuppressLane::new(p),
             phase: Default::default(),
             counter: Default::default(),
+            slice: Default::default(),
             data_valid: Default::default(),
             data_outer: Default::default(),
             data_bin: Default::default(),
@@ -156,24 +168,17 @@ impl FrontHalf {
             overrun_flag: Default::default(),
             frame_open: Default::default(),
             aborted: Default::default(),
-            head: Default::default(),
+            mux_slice: Default::default(),
             half_counter: Default::default(),
             drain_last: c16(len.drain - 1),
             scan_reads: c16(2 * p.rho_bins() as u64),
-            scan_last: c16(len.scan - 1),
-            reduce_last: c16(len.reduce - 1),
+            scan_last: c16(2 * p.rho_bins() as u64 + 1),
+            last_slice: Constant::new((p.half_angles() as u64 - 1).to_bits()),
             clear_last: c16(len.clear - 1),
             valid_lo: Constant::new((rho_max.saturating_sub(r_v)).to_bits()),
             valid_hi: Constant::new((rho_max + r_v).min(2 * rho_max).to_bits()),
             outer_base: Constant::new(crate::hough_bank::OUTER_BASE.to_bits()),
         }
-    }
-}
-
-impl FrontHalf {
-    /// Links of the maximum chain between neighbouring slices.
-    fn chain_links(&self) -> usize {
-        self.slices.len() - 1
     }
 }
 
@@ -185,6 +190,7 @@ impl Logic for FrontHalf {
             clock,
             phase,
             counter,
+            slice,
             data_valid,
             data_outer,
             data_bin,
@@ -206,7 +212,6 @@ impl Logic for FrontHalf {
         self.data_valid.d.next = false;
         self.data_outer.d.next = self.counter.q.val().get_bit(0);
         self.data_bin.d.next = bit_cast::<BANK_ADDR_BITS, 16>(self.half_counter.val());
-        self.head.next = self.slices[0].chain_out.val();
         for i in 0..self.slices.len() {
             self.slices[i].clock.next = self.clock.val();
             self.slices[i].scan.next = false;
@@ -215,19 +220,13 @@ impl Logic for FrontHalf {
                 self.slices[i].scan_addr.next =
                     bit_cast::<BANK_ADDR_BITS, 16>(self.half_counter.val()) | self.outer_base.val();
             }
-            self.slices[i].inner_now.next = self.data_valid.q.val() & !self.data_outer.q.val();
-            self.slices[i].outer_now.next = self.data_valid.q.val() & self.data_outer.q.val();
-            self.slices[i].bin.next = self.data_bin.q.val();
-            self.slices[i].in_valid_range.next = (self.data_bin.q.val() >= self.valid_lo.val())
-                & (self.data_bin.q.val() <= self.valid_hi.val());
+            self.slices[i].selected.next = self.slice.q.val().index() == i;
+            self.slices[i].lane_write.next = self.lane_p.write_en.val();
+            self.slices[i].lane_addr.next = self.lane_p.write_addr.val();
+            self.slices[i].lane_data_p.next = self.lane_p.write_data.val();
+            self.slices[i].lane_data_q.next = self.lane_q.write_data.val();
             self.slices[i].clear.next = false;
             self.slices[i].clear_addr.next = bit_cast::<BANK_ADDR_BITS, 16>(self.counter.q.val());
-            self.slices[i].shift_en.next = false;
-            // The last slice's chain_in stays 0: zeros shift in behind the maxima.
-            self.slices[i].chain_in.next = 0.into();
-        }
-        for i in 0..self.chain_links() {
-            self.slices[i].chain_in.next = self.slices[i + 1].chain_out.val();
         }
         // The FIHT2 chain: the binarizer feeds unit 0, unit n feeds unit n+1.
         self.slices[0].p_in.next = self.binarizer.p0.val();
@@ -240,6 +239,46 @@ impl Logic for FrontHalf {
             self.slices[i].valid_in.next = self.slices[i - 1].valid_out.val();
             self.slices[i].inner_in.next = self.slices[i - 1].inner_out.val();
         }
+
+        // One read port out of the banks: the scanned slice's, or the extraction's.
+        self.mux_slice.next = self.ext_slice.val();
+        if self.phase.q.val() == Phase::Scan {
+            self.mux_slice.next = self.slice.q.val();
+        }
+        self.lane_p.read_data.next = 0.into();
+        self.lane_q.read_data.next = 0.into();
+        for i in 0..self.slices.len() {
+            if self.mux_slice.val().index() == i {
+                self.lane_p.read_data.next = self.slices[i].read_data_p.val();
+                self.lane_q.read_data.next = self.slices[i].read_data_q.val();
+            }
+        }
+        self.ext_data.next = self.lane_p.read_data.val();
+        if self.ext_upper.val() {
+            self.ext_data.next = self.lane_q.read_data.val();
+        }
+
+        // The two lanes, in step.
+        self.lane_p.clock.next = self.clock.val();
+        self.lane_q.clock.next = self.clock.val();
+        self.lane_p.inner_now.next = self.data_valid.q.val() & !self.data_outer.q.val();
+        self.lane_q.inner_now.next = self.data_valid.q.val() & !self.data_outer.q.val();
+        self.lane_p.outer_now.next = self.data_valid.q.val() & self.data_outer.q.val();
+        self.lane_q.outer_now.next = self.data_valid.q.val() & self.data_outer.q.val();
+        self.lane_p.bin.next = self.data_bin.q.val();
+        self.lane_q.bin.next = self.data_bin.q.val();
+        self.lane_p.in_valid_range.next = (self.data_bin.q.val() >= self.valid_lo.val())
+            & (self.data_bin.q.val() <= self.valid_hi.val());
+        self.lane_q.in_valid_range.next = (self.data_bin.q.val() >= self.valid_lo.val())
+            & (self.data_bin.q.val() <= self.valid_hi.val());
+        self.lane_p.clear.next = false;
+        self.lane_q.clear.next = false;
+        self.lane_p.clear_addr.next = 0.into();
+        self.lane_q.clear_addr.next = 0.into();
+        self.lane_p.shift_in.next = 0.into();
+        self.lane_q.shift_in.next = 0.into();
+        self.lane_p.shift_en.next = false;
+        self.lane_q.shift_en.next = false;
 
         match self.phase.q.val() {
             Phase::Vote => {
@@ -263,7 +302,10 @@ impl Logic for FrontHalf {
                 if self.counter.q.val() == self.drain_last.val() {
                     self.phase.d.next = Phase::Scan;
                     self.counter.d.next = 0.into();
-                    self.global_max.d.next = 0.into();
+                    self.slice.d.next = 0.into();
+                    // Start both lanes' maxima from zero.
+                    self.lane_p.shift_en.next = true;
+                    self.lane_q.shift_en.next = true;
                 }
             }
             Phase::Scan => {
@@ -273,23 +315,20 @@ impl Logic for FrontHalf {
                 self.data_valid.d.next = self.counter.q.val() < self.scan_reads.val();
                 self.counter.d.next = self.counter.q.val() + 1;
                 if self.counter.q.val() == self.scan_last.val() {
-                    self.phase.d.next = Phase::Reduce;
                     self.counter.d.next = 0.into();
+                    self.slice.d.next = self.slice.q.val() + 1;
+                    if self.slice.q.val() == self.last_slice.val() {
+                        self.phase.d.next = Phase::Reduce;
+                    }
                 }
             }
             Phase::Reduce => {
-                for i in 0..self.slices.len() {
-                    self.slices[i].shift_en.next = true;
+                self.global_max.d.next = self.lane_p.max_vote.val();
+                if self.lane_q.max_vote.val() > self.lane_p.max_vote.val() {
+                    self.global_max.d.next = self.lane_q.max_vote.val();
                 }
-                if self.head.val() > self.global_max.q.val() {
-                    self.global_max.d.next = self.head.val();
-                }
-                self.counter.d.next = self.counter.q.val() + 1;
-                if self.counter.q.val() == self.reduce_last.val() {
-                    self.phase.d.next = Phase::Hold;
-                    self.counter.d.next = 0.into();
-                    self.done.d.next = true;
-                }
+                self.phase.d.next = Phase::Hold;
+                self.done.d.next = true;
             }
             Phase::Hold => {
                 for i in 0..self.slices.len() {
@@ -325,20 +364,12 @@ impl Logic for FrontHalf {
             self.frame_open.d.next = false;
         }
         self.frame_error.next = self.aborted.q.val();
-        self.ext_data.next = 0.into();
-        for i in 0..self.slices.len() {
-            if self.ext_slice.val().index() == i {
-                self.ext_data.next = self.slices[i].read_data_p.val();
-                if self.ext_upper.val() {
-                    self.ext_data.next = self.slices[i].read_data_q.val();
-                }
-            }
-        }
         self.busy.next = self.phase.q.val() != Phase::Vote;
         self.frame_done.next = self.done.q.val();
         self.max_vote.next = self.global_max.q.val();
         self.overrun.next = self.overrun_flag.q.val();
         self.scan_outer_now.next = self.data_valid.q.val() & self.data_outer.q.val();
         self.scan_bin.next = self.data_bin.q.val();
+        self.scan_slice.next = self.slice.q.val();
     }
 }

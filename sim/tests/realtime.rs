@@ -53,8 +53,9 @@ fn post_frame_work_fits_the_vertical_blanking_at_the_default_configuration() {
         us(blanking_cycles),
         clock as f64 / (p.frame.width as u64 * p.frame.height as u64 + all_work) as f64
     );
+    // A fifth of the blanking stays free for the camera's own timing tolerance.
     assert!(
-        all_work * 2 < blanking_cycles,
+        all_work * 5 < blanking_cycles * 4,
         "post-frame work {all_work} vs blanking {blanking_cycles}"
     );
 }

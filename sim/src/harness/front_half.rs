@@ -109,15 +109,15 @@ impl FrontHalfSim {
             assert!(self.cycles < limit, "front half never finished the frame");
             self.tick();
             if self.uut.scan_outer_now.val() {
-                let b = self.uut.scan_bin.val().index();
-                for (i, s) in self.uut.slices.iter().enumerate() {
-                    for (n, bank, lane) in
-                        [(i, &s.bank_p, &s.lane_p), (half + i, &s.bank_q, &s.lane_q)]
-                    {
-                        spaces.inner.cells[n * bins + b] = lane.inner_vote.val().index() as u16;
-                        spaces.outer.cells[n * bins + b] = bank.read_data.val().index() as u16;
-                        combined.cells[n * bins + b] = lane.combined.val().index() as u32;
-                    }
+                // The two lanes show the scanned slice's banks: angles i and K/2 + i.
+                let (b, i) = (
+                    self.uut.scan_bin.val().index(),
+                    self.uut.scan_slice.val().index(),
+                );
+                for (n, lane) in [(i, &self.uut.lane_p), (half + i, &self.uut.lane_q)] {
+                    spaces.inner.cells[n * bins + b] = lane.inner_vote.val().index() as u16;
+                    spaces.outer.cells[n * bins + b] = lane.read_data.val().index() as u16;
+                    combined.cells[n * bins + b] = lane.combined.val().index() as u32;
                 }
             }
         }
