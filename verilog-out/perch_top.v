@@ -10273,11 +10273,9 @@ module perch_bank_p(clock,vote_valid,vote_inner,vote_rho,scan,scan_addr,write_en
     output reg  [11:0] read_data;
 
     // Constant declarations
-    localparam  round = 20'h100;
+    localparam  bias = 20'hff00;
     localparam  bin_shift = 5'b1001;
     localparam  sign = 20'h80000;
-    localparam  fill = 20'hff800;
-    localparam  rho_max = 20'h7f;
     localparam  bin_count = 20'hff;
     localparam  outer_base = 9'b100000000;
     localparam  saturate = 12'h3ff;
@@ -10313,8 +10311,7 @@ module perch_bank_p(clock,vote_valid,vote_inner,vote_rho,scan,scan_addr,write_en
     reg  fwd_data$clock;
 
     // Local signals
-    reg  [19:0] rounded;
-    reg  [19:0] bin;
+    reg  [19:0] biased;
     reg  [19:0] cell_index;
     reg  [11:0] base;
     reg  [11:0] bumped;
@@ -10383,13 +10380,9 @@ module perch_bank_p(clock,vote_valid,vote_inner,vote_rho,scan,scan_addr,write_en
         fwd_data$d = fwd_data$q;
         ram$read_clock = clock;
         ram$write_clock = clock;
-        rounded = vote_rho + round;
-        bin = rounded >> bin_shift;
-        if (|(rounded & sign)) begin
-            bin = (rounded >> bin_shift) | fill;
-        end
-        cell_index = bin + rho_max;
-        a_valid$d = vote_valid & (cell_index < bin_count);
+        biased = vote_rho + bias;
+        cell_index = biased >> bin_shift;
+        a_valid$d = vote_valid & ~|(biased & sign) & (cell_index < bin_count);
         a_addr$d = ((cell_index) & 9'h1ff);
         if (~vote_inner) begin
             a_addr$d = ((cell_index) & 9'h1ff) | outer_base;

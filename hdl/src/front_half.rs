@@ -7,9 +7,9 @@
 //!   scan     K/2·(2·bins + 2) addition and suppression, one slice (its two
 //!                             banks) at a time through two shared lanes (51,712)
 //!   reduce   1                the larger of the two lanes' maxima
-//!   hold     —             `frame_done`; the extraction reads the combined
-//!                          space through the `ext_*` port until `release_banks`
-//!   clear    bins          the combined cells are zeroed              (255)
+//!   hold     —                `frame_done`; the extraction reads the combined
+//!                             space through the `ext_*` port until `release_banks`
+//!   clear    bins             the combined cells are zeroed, every bank at once (255)
 //! A pixel arriving outside the vote phase is not counted and sets `overrun`.
 //! `abort` ends a broken frame early: the same phases run (so the banks are
 //! clean for the next frame) and `frame_error` marks the result void.

@@ -2,9 +2,10 @@
 //! block RAM (address = area bit, outer = 1, above the ρ bin), as in Fig. 5.
 //!
 //! Voting is a read-modify-write pipeline, one vote per clock:
-//!   stage A: ρ bin = round(p / 2^(F+1)), cell = bin + rho_max, dropped when
-//!            outside 0..bins (a negative bin wraps to a huge unsigned value);
-//!            the RAM read is issued.
+//!   stage A: cell = round(p / 2^(F+1)) + rho_max, computed with one adder as
+//!            (p + 2^F + rho_max·2^(F+1)) >> (F+1) (exact: rho_max·2^(F+1) is a
+//!            whole number of bins); dropped when the sum is negative or the
+//!            cell is not below `bins`; the RAM read is issued.
 //!   stage B: the read data arrives; +1 unless saturated; written back.
 //! A vote in stage B reads the RAM at the same clock edge that writes the
 //! previous vote, so it would see the old value when both hit one cell: the
@@ -13,8 +14,6 @@
 //! Outside voting the bank's read port and write port serve the post-frame
 //! scan (addition and suppression, clearing), driven from outside.
 
-use crate::binarize::twos;
-use crate::fiht2_unit::sign_and_fill;
 use crate::params::{Params, BANK_ADDR_BITS, COUNT_BITS, FIHT2_BITS};
 use rust_hdl::prelude::*;
 
@@ -40,8 +39,7 @@ pub struct HoughBank {
     pub read_data: Signal<Out, Bits<COUNT_BITS>>,
 
     ram: RAM<Bits<COUNT_BITS>, BANK_ADDR_BITS>,
-    rounded: Signal<Local, Bits<FIHT2_BITS>>,
-    bin: Signal<Local, Bits<FIHT2_BITS>>,
+    biased: Signal<Local, Bits<FIHT2_BITS>>,
     cell_index: Signal<Local, Bits<FIHT2_BITS>>,
     base: Signal<Local, Bits<COUNT_BITS>>,
     bumped: Signal<Local, Bits<COUNT_BITS>>,
@@ -53,11 +51,9 @@ pub struct HoughBank {
     fwd_addr: DFF<Bits<BANK_ADDR_BITS>>,
     fwd_data: DFF<Bits<COUNT_BITS>>,
 
-    round: Constant<Bits<FIHT2_BITS>>,
+    bias: Constant<Bits<FIHT2_BITS>>,
     bin_shift: Constant<Bits<5>>,
     sign: Constant<Bits<FIHT2_BITS>>,
-    fill: Constant<Bits<FIHT2_BITS>>,
-    rho_max: Constant<Bits<FIHT2_BITS>>,
     bin_count: Constant<Bits<FIHT2_BITS>>,
     outer_base: Constant<Bits<BANK_ADDR_BITS>>,
     saturate: Constant<Bits<COUNT_BITS>>,
@@ -66,7 +62,6 @@ pub struct HoughBank {
 impl HoughBank {
     pub fn new(p: &Params) -> HoughBank {
         let f = p.hough.frac_bits;
-        let (sign, fill) = sign_and_fill(f + 1);
         HoughBank {
             clock: Default::default(),
             vote_valid: Default::default(),
@@ -79,8 +74,7 @@ impl HoughBank {
             write_data: Default::default(),
             read_data: Default::default(),
             ram: RAM::from((0..1u32 << BANK_ADDR_BITS).map(|_| Bits::<COUNT_BITS>::from(0u64))),
-            rounded: Default::default(),
-            bin: Default::default(),
+            biased: Default::default(),
             cell_index: Default::default(),
             base: Default::default(),
             bumped: Default::default(),
@@ -91,11 +85,9 @@ impl HoughBank {
             fwd_valid: Default::default(),
             fwd_addr: Default::default(),
             fwd_data: Default::default(),
-            round: Constant::new((1u64 << f).to_bits()),
+            bias: Constant::new(((1u64 << f) + ((p.rho_max() as u64) << (f + 1))).to_bits()),
             bin_shift: Constant::new(((f + 1) as u64).to_bits()),
-            sign: Constant::new(sign.to_bits()),
-            fill: Constant::new(fill.to_bits()),
-            rho_max: Constant::new(twos(p.rho_max() as i64)),
+            sign: Constant::new((1u64 << (FIHT2_BITS - 1)).to_bits()),
             bin_count: Constant::new((p.rho_bins() as u64).to_bits()),
             outer_base: Constant::new(OUTER_BASE.to_bits()),
             saturate: Constant::new((p.vote_max() as u64).to_bits()),
@@ -110,15 +102,12 @@ impl Logic for HoughBank {
         self.ram.read_clock.next = self.clock.val();
         self.ram.write_clock.next = self.clock.val();
 
-        // Stage A: ρ bin (rounded half up, arithmetic shift) and cell address.
-        self.rounded.next = self.vote_rho.val() + self.round.val();
-        self.bin.next = self.rounded.val() >> self.bin_shift.val();
-        if (self.rounded.val() & self.sign.val()).any() {
-            self.bin.next = (self.rounded.val() >> self.bin_shift.val()) | self.fill.val();
-        }
-        self.cell_index.next = self.bin.val() + self.rho_max.val();
-        self.a_valid.d.next =
-            self.vote_valid.val() & (self.cell_index.val() < self.bin_count.val());
+        // Stage A: the cell (ρ bin rounded half up, offset by rho_max), one adder.
+        self.biased.next = self.vote_rho.val() + self.bias.val();
+        self.cell_index.next = self.biased.val() >> self.bin_shift.val();
+        self.a_valid.d.next = self.vote_valid.val()
+            & !(self.biased.val() & self.sign.val()).any()
+            & (self.cell_index.val() < self.bin_count.val());
         self.a_addr.d.next = bit_cast::<BANK_ADDR_BITS, FIHT2_BITS>(self.cell_index.val());
         if !self.vote_inner.val() {
             self.a_addr.d.next = bit_cast::<BANK_ADDR_BITS, FIHT2_BITS>(self.cell_index.val())
