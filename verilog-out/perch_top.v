@@ -4772,8 +4772,6 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     reg  [8:0] lane_p$bin;
     reg  lane_p$in_valid_range;
     reg  [11:0] lane_p$read_data;
-    reg  lane_p$clear;
-    reg  [8:0] lane_p$clear_addr;
     reg  lane_p$shift_en;
     reg  [11:0] lane_p$shift_in;
     wire  lane_p$write_en;
@@ -4788,8 +4786,6 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     reg  [8:0] lane_q$bin;
     reg  lane_q$in_valid_range;
     reg  [11:0] lane_q$read_data;
-    reg  lane_q$clear;
-    reg  [8:0] lane_q$clear_addr;
     reg  lane_q$shift_en;
     reg  [11:0] lane_q$shift_in;
     wire  lane_q$write_en;
@@ -7078,8 +7074,6 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .bin(lane_p$bin),
         .in_valid_range(lane_p$in_valid_range),
         .read_data(lane_p$read_data),
-        .clear(lane_p$clear),
-        .clear_addr(lane_p$clear_addr),
         .shift_en(lane_p$shift_en),
         .shift_in(lane_p$shift_in),
         .write_en(lane_p$write_en),
@@ -7096,8 +7090,6 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .bin(lane_q$bin),
         .in_valid_range(lane_q$in_valid_range),
         .read_data(lane_q$read_data),
-        .clear(lane_q$clear),
-        .clear_addr(lane_q$clear_addr),
         .shift_en(lane_q$shift_en),
         .shift_in(lane_q$shift_in),
         .write_en(lane_q$write_en),
@@ -9338,10 +9330,6 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         lane_q$bin = data_bin$q;
         lane_p$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
         lane_q$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
-        lane_p$clear = 1'b0;
-        lane_q$clear = 1'b0;
-        lane_p$clear_addr = 32'h0;
-        lane_q$clear_addr = 32'h0;
         lane_p$shift_in = 32'h0;
         lane_q$shift_in = 32'h0;
         lane_p$shift_en = 1'b0;
@@ -9986,7 +9974,7 @@ module perch_dff_16(d,q,clock);
 
 endmodule
 
-module perch_lane_p(clock,inner_now,outer_now,bin,in_valid_range,read_data,clear,clear_addr,shift_en,shift_in,write_en,write_addr,write_data,max_vote,inner_vote,combined);
+module perch_lane_p(clock,inner_now,outer_now,bin,in_valid_range,read_data,shift_en,shift_in,write_en,write_addr,write_data,max_vote,inner_vote,combined);
 
     // Module arguments
     input wire  clock;
@@ -9995,8 +9983,6 @@ module perch_lane_p(clock,inner_now,outer_now,bin,in_valid_range,read_data,clear
     input wire  [8:0] bin;
     input wire  in_valid_range;
     input wire  [11:0] read_data;
-    input wire  clear;
-    input wire  [8:0] clear_addr;
     input wire  shift_en;
     input wire  [11:0] shift_in;
     output reg  write_en;
@@ -10077,10 +10063,6 @@ module perch_lane_p(clock,inner_now,outer_now,bin,in_valid_range,read_data,clear
         else if (zero_pending$q) begin
             write_en = 1'b1;
             write_addr = zero_bin$q | outer_base;
-        end
-        else if (clear) begin
-            write_en = 1'b1;
-            write_addr = clear_addr;
         end
         if (shift_en) begin
             lane_max$d = shift_in;

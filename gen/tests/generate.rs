@@ -97,3 +97,77 @@ fn unknown_board_and_bad_config_are_refused() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("`vid_r<7>`, which is not a port bit"));
 }
+
+/// A first run of the emitted Verilog (not only rust-hdl's simulation of the
+/// description): with no receiver signal the PWM pin idles at T_stable.
+#[test]
+fn icarus_runs_the_emitted_chip_and_the_pwm_idles_at_t_stable() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = dir.path().join("small.toml");
+    std::fs::write(
+        &cfg,
+        "[frame]\nwidth = 64\nheight = 48\n[region]\nvalid_radius = 10\nbar_diameter_min = 3\nbar_diameter_max = 16\n\
+         [hough]\nshift = 4\n[extract]\nhough_floor = 16\n[pwm]\nperiod_us = 2500\n[clock]\nsystem_hz = 1000000\n[video]\ncolor_bits = 8\n",
+    )
+    .unwrap();
+    let out = perch(&[
+        "gen",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--out",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let tb = dir.path().join("tb.v");
+    std::fs::write(
+        &tb,
+        r#"`timescale 1ns/1ps
+module tb;
+  reg clk = 0, reset_n = 0, pclk = 0, href = 0, vsync = 0, rc_yaw = 0, rc_trigger = 0;
+  reg [9:0] d = 0;
+  wire pwm, la, lf, le, vh, vv;
+  wire [7:0] r, g, b;
+  perch_top dut(.clk(clk), .reset_n(reset_n), .cam_pclk(pclk), .cam_href(href), .cam_vsync(vsync),
+    .cam_data(d), .rc_yaw(rc_yaw), .rc_trigger(rc_trigger), .pwm_yaw(pwm), .led_auto(la),
+    .led_found(lf), .led_error(le), .vid_r(r), .vid_g(g), .vid_b(b), .vid_href(vh), .vid_vsync(vv));
+  always #500 clk = ~clk;
+  always #700 pclk = ~pclk;
+  integer rise = -1, pulses = 0;
+  always @(posedge pwm) rise = $time;
+  // A pulse is a rising edge followed by a falling one (not x -> 0 at start-up).
+  always @(negedge pwm) if (rise >= 0) begin
+    $display("PULSE %0d", ($time - rise) / 1000);
+    pulses = pulses + 1;
+    if (pulses == 3) $finish;
+  end
+  initial begin
+    #5000 reset_n = 1;
+    #20000000 $display("TIMEOUT");
+    $finish;
+  end
+endmodule
+"#,
+    )
+    .unwrap();
+    let sim = dir.path().join("sim.out");
+    let build = Command::new("iverilog")
+        .args(["-g2001", "-o"])
+        .arg(&sim)
+        .arg(&tb)
+        .arg(dir.path().join("perch_top.v"))
+        .output()
+        .expect("iverilog not found: ./scripts/test-all.sh installs it");
+    assert!(
+        build.status.success(),
+        "{}",
+        String::from_utf8_lossy(&build.stderr)
+    );
+    let run = Command::new("vvp").arg(&sim).output().expect("vvp");
+    let text = String::from_utf8_lossy(&run.stdout);
+    let pulses: Vec<&str> = text.lines().filter(|l| l.starts_with("PULSE")).collect();
+    assert_eq!(pulses, ["PULSE 1500"; 3], "{text}");
+}

@@ -7,8 +7,8 @@
 //! combined vote of the bins inside |ρ| ≤ R_v over all the slices it scans.
 //!
 //! `shift_en` loads `shift_in` into the maximum (the front half loads 0 at the
-//! start of a scan). The clear inputs are unused by the front half, which
-//! clears every bank at once.
+//! start of a scan). Clearing is not the lanes' job: the front half clears
+//! every bank at once.
 
 use crate::hough_bank::OUTER_BASE;
 use crate::params::{Params, BANK_ADDR_BITS, COUNT_BITS};
@@ -24,9 +24,6 @@ pub struct AddSuppressLane {
     /// `bin` lies within |ρ| ≤ R_v.
     pub in_valid_range: Signal<In, Bit>,
     pub read_data: Signal<In, Bits<COUNT_BITS>>,
-    /// Clear pass: zero inner cell `clear_addr`.
-    pub clear: Signal<In, Bit>,
-    pub clear_addr: Signal<In, Bits<BANK_ADDR_BITS>>,
     pub shift_en: Signal<In, Bit>,
     pub shift_in: Signal<In, Bits<COUNT_BITS>>,
 
@@ -55,8 +52,6 @@ impl AddSuppressLane {
             bin: Default::default(),
             in_valid_range: Default::default(),
             read_data: Default::default(),
-            clear: Default::default(),
-            clear_addr: Default::default(),
             shift_en: Default::default(),
             shift_in: Default::default(),
             write_en: Default::default(),
@@ -100,9 +95,6 @@ impl Logic for AddSuppressLane {
         } else if self.zero_pending.q.val() {
             self.write_en.next = true;
             self.write_addr.next = self.zero_bin.q.val() | self.outer_base.val();
-        } else if self.clear.val() {
-            self.write_en.next = true;
-            self.write_addr.next = self.clear_addr.val();
         }
 
         if self.shift_en.val() {

@@ -271,10 +271,6 @@ impl Logic for FrontHalf {
             & (self.data_bin.q.val() <= self.valid_hi.val());
         self.lane_q.in_valid_range.next = (self.data_bin.q.val() >= self.valid_lo.val())
             & (self.data_bin.q.val() <= self.valid_hi.val());
-        self.lane_p.clear.next = false;
-        self.lane_q.clear.next = false;
-        self.lane_p.clear_addr.next = 0.into();
-        self.lane_q.clear_addr.next = 0.into();
         self.lane_p.shift_in.next = 0.into();
         self.lane_q.shift_in.next = 0.into();
         self.lane_p.shift_en.next = false;
