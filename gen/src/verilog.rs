@@ -50,6 +50,14 @@ fn instance_type(line: &str) -> Option<&str> {
     (parts.next().is_none() && inst.ends_with('(') && ty.contains('$')).then_some(ty)
 }
 
+/// The line with its instance's module type renamed, when `rename` knows it.
+fn rename_instance<'a>(line: &str, rename: impl Fn(&str) -> Option<&'a String>) -> String {
+    match instance_type(line).and_then(|ty| rename(ty).map(|to| (ty, to))) {
+        Some((ty, to)) => line.replacen(ty, to, 1),
+        None => line.to_string(),
+    }
+}
+
 /// Merge modules whose bodies are identical, bottom-up, until none are.
 fn merge_identical(mut modules: Vec<Module>) -> Vec<Module> {
     loop {
@@ -74,12 +82,7 @@ fn merge_identical(mut modules: Vec<Module>) -> Vec<Module> {
             m.text = m
                 .text
                 .lines()
-                .map(|line| {
-                    match instance_type(line).and_then(|ty| rename.get(ty).map(|to| (ty, to))) {
-                        Some((ty, to)) => line.replacen(ty, to, 1),
-                        None => line.to_string(),
-                    }
-                })
+                .map(|line| rename_instance(line, |ty| rename.get(ty)))
                 .collect::<Vec<_>>()
                 .join("\n")
                 + "\n";
@@ -126,10 +129,7 @@ fn readable_names(modules: &mut [Module]) {
                 if line.starts_with("module ") {
                     return line.replacen(&m.name, &rename[&m.name], 1);
                 }
-                match instance_type(line).and_then(|ty| rename.get(ty).map(|to| (ty, to))) {
-                    Some((ty, to)) => line.replacen(ty, to, 1),
-                    None => line.to_string(),
-                }
+                rename_instance(line, |ty| rename.get(ty))
             })
             .collect::<Vec<_>>()
             .join("\n")
