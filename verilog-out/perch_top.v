@@ -4830,6 +4830,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
 
     // Local signals
     reg  [9:0] mux_slice;
+    reg  [11:0] mux_data_p;
+    reg  [11:0] mux_data_q;
     reg  [15:0] half_counter;
 
     // Sub module instances
@@ -8910,415 +8912,417 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         if (phase$q == Phase$Scan) begin
             mux_slice = slice$q;
         end
-        lane_p$read_data = 32'h0;
-        lane_q$read_data = 32'h0;
+        mux_data_p = 32'h0;
+        mux_data_q = 32'h0;
         if (mux_slice == 0) begin
-            lane_p$read_data = slices$0$read_data_p;
-            lane_q$read_data = slices$0$read_data_q;
+            mux_data_p = slices$0$read_data_p;
+            mux_data_q = slices$0$read_data_q;
         end
         if (mux_slice == 1) begin
-            lane_p$read_data = slices$1$read_data_p;
-            lane_q$read_data = slices$1$read_data_q;
+            mux_data_p = slices$1$read_data_p;
+            mux_data_q = slices$1$read_data_q;
         end
         if (mux_slice == 2) begin
-            lane_p$read_data = slices$2$read_data_p;
-            lane_q$read_data = slices$2$read_data_q;
+            mux_data_p = slices$2$read_data_p;
+            mux_data_q = slices$2$read_data_q;
         end
         if (mux_slice == 3) begin
-            lane_p$read_data = slices$3$read_data_p;
-            lane_q$read_data = slices$3$read_data_q;
+            mux_data_p = slices$3$read_data_p;
+            mux_data_q = slices$3$read_data_q;
         end
         if (mux_slice == 4) begin
-            lane_p$read_data = slices$4$read_data_p;
-            lane_q$read_data = slices$4$read_data_q;
+            mux_data_p = slices$4$read_data_p;
+            mux_data_q = slices$4$read_data_q;
         end
         if (mux_slice == 5) begin
-            lane_p$read_data = slices$5$read_data_p;
-            lane_q$read_data = slices$5$read_data_q;
+            mux_data_p = slices$5$read_data_p;
+            mux_data_q = slices$5$read_data_q;
         end
         if (mux_slice == 6) begin
-            lane_p$read_data = slices$6$read_data_p;
-            lane_q$read_data = slices$6$read_data_q;
+            mux_data_p = slices$6$read_data_p;
+            mux_data_q = slices$6$read_data_q;
         end
         if (mux_slice == 7) begin
-            lane_p$read_data = slices$7$read_data_p;
-            lane_q$read_data = slices$7$read_data_q;
+            mux_data_p = slices$7$read_data_p;
+            mux_data_q = slices$7$read_data_q;
         end
         if (mux_slice == 8) begin
-            lane_p$read_data = slices$8$read_data_p;
-            lane_q$read_data = slices$8$read_data_q;
+            mux_data_p = slices$8$read_data_p;
+            mux_data_q = slices$8$read_data_q;
         end
         if (mux_slice == 9) begin
-            lane_p$read_data = slices$9$read_data_p;
-            lane_q$read_data = slices$9$read_data_q;
+            mux_data_p = slices$9$read_data_p;
+            mux_data_q = slices$9$read_data_q;
         end
         if (mux_slice == 10) begin
-            lane_p$read_data = slices$10$read_data_p;
-            lane_q$read_data = slices$10$read_data_q;
+            mux_data_p = slices$10$read_data_p;
+            mux_data_q = slices$10$read_data_q;
         end
         if (mux_slice == 11) begin
-            lane_p$read_data = slices$11$read_data_p;
-            lane_q$read_data = slices$11$read_data_q;
+            mux_data_p = slices$11$read_data_p;
+            mux_data_q = slices$11$read_data_q;
         end
         if (mux_slice == 12) begin
-            lane_p$read_data = slices$12$read_data_p;
-            lane_q$read_data = slices$12$read_data_q;
+            mux_data_p = slices$12$read_data_p;
+            mux_data_q = slices$12$read_data_q;
         end
         if (mux_slice == 13) begin
-            lane_p$read_data = slices$13$read_data_p;
-            lane_q$read_data = slices$13$read_data_q;
+            mux_data_p = slices$13$read_data_p;
+            mux_data_q = slices$13$read_data_q;
         end
         if (mux_slice == 14) begin
-            lane_p$read_data = slices$14$read_data_p;
-            lane_q$read_data = slices$14$read_data_q;
+            mux_data_p = slices$14$read_data_p;
+            mux_data_q = slices$14$read_data_q;
         end
         if (mux_slice == 15) begin
-            lane_p$read_data = slices$15$read_data_p;
-            lane_q$read_data = slices$15$read_data_q;
+            mux_data_p = slices$15$read_data_p;
+            mux_data_q = slices$15$read_data_q;
         end
         if (mux_slice == 16) begin
-            lane_p$read_data = slices$16$read_data_p;
-            lane_q$read_data = slices$16$read_data_q;
+            mux_data_p = slices$16$read_data_p;
+            mux_data_q = slices$16$read_data_q;
         end
         if (mux_slice == 17) begin
-            lane_p$read_data = slices$17$read_data_p;
-            lane_q$read_data = slices$17$read_data_q;
+            mux_data_p = slices$17$read_data_p;
+            mux_data_q = slices$17$read_data_q;
         end
         if (mux_slice == 18) begin
-            lane_p$read_data = slices$18$read_data_p;
-            lane_q$read_data = slices$18$read_data_q;
+            mux_data_p = slices$18$read_data_p;
+            mux_data_q = slices$18$read_data_q;
         end
         if (mux_slice == 19) begin
-            lane_p$read_data = slices$19$read_data_p;
-            lane_q$read_data = slices$19$read_data_q;
+            mux_data_p = slices$19$read_data_p;
+            mux_data_q = slices$19$read_data_q;
         end
         if (mux_slice == 20) begin
-            lane_p$read_data = slices$20$read_data_p;
-            lane_q$read_data = slices$20$read_data_q;
+            mux_data_p = slices$20$read_data_p;
+            mux_data_q = slices$20$read_data_q;
         end
         if (mux_slice == 21) begin
-            lane_p$read_data = slices$21$read_data_p;
-            lane_q$read_data = slices$21$read_data_q;
+            mux_data_p = slices$21$read_data_p;
+            mux_data_q = slices$21$read_data_q;
         end
         if (mux_slice == 22) begin
-            lane_p$read_data = slices$22$read_data_p;
-            lane_q$read_data = slices$22$read_data_q;
+            mux_data_p = slices$22$read_data_p;
+            mux_data_q = slices$22$read_data_q;
         end
         if (mux_slice == 23) begin
-            lane_p$read_data = slices$23$read_data_p;
-            lane_q$read_data = slices$23$read_data_q;
+            mux_data_p = slices$23$read_data_p;
+            mux_data_q = slices$23$read_data_q;
         end
         if (mux_slice == 24) begin
-            lane_p$read_data = slices$24$read_data_p;
-            lane_q$read_data = slices$24$read_data_q;
+            mux_data_p = slices$24$read_data_p;
+            mux_data_q = slices$24$read_data_q;
         end
         if (mux_slice == 25) begin
-            lane_p$read_data = slices$25$read_data_p;
-            lane_q$read_data = slices$25$read_data_q;
+            mux_data_p = slices$25$read_data_p;
+            mux_data_q = slices$25$read_data_q;
         end
         if (mux_slice == 26) begin
-            lane_p$read_data = slices$26$read_data_p;
-            lane_q$read_data = slices$26$read_data_q;
+            mux_data_p = slices$26$read_data_p;
+            mux_data_q = slices$26$read_data_q;
         end
         if (mux_slice == 27) begin
-            lane_p$read_data = slices$27$read_data_p;
-            lane_q$read_data = slices$27$read_data_q;
+            mux_data_p = slices$27$read_data_p;
+            mux_data_q = slices$27$read_data_q;
         end
         if (mux_slice == 28) begin
-            lane_p$read_data = slices$28$read_data_p;
-            lane_q$read_data = slices$28$read_data_q;
+            mux_data_p = slices$28$read_data_p;
+            mux_data_q = slices$28$read_data_q;
         end
         if (mux_slice == 29) begin
-            lane_p$read_data = slices$29$read_data_p;
-            lane_q$read_data = slices$29$read_data_q;
+            mux_data_p = slices$29$read_data_p;
+            mux_data_q = slices$29$read_data_q;
         end
         if (mux_slice == 30) begin
-            lane_p$read_data = slices$30$read_data_p;
-            lane_q$read_data = slices$30$read_data_q;
+            mux_data_p = slices$30$read_data_p;
+            mux_data_q = slices$30$read_data_q;
         end
         if (mux_slice == 31) begin
-            lane_p$read_data = slices$31$read_data_p;
-            lane_q$read_data = slices$31$read_data_q;
+            mux_data_p = slices$31$read_data_p;
+            mux_data_q = slices$31$read_data_q;
         end
         if (mux_slice == 32) begin
-            lane_p$read_data = slices$32$read_data_p;
-            lane_q$read_data = slices$32$read_data_q;
+            mux_data_p = slices$32$read_data_p;
+            mux_data_q = slices$32$read_data_q;
         end
         if (mux_slice == 33) begin
-            lane_p$read_data = slices$33$read_data_p;
-            lane_q$read_data = slices$33$read_data_q;
+            mux_data_p = slices$33$read_data_p;
+            mux_data_q = slices$33$read_data_q;
         end
         if (mux_slice == 34) begin
-            lane_p$read_data = slices$34$read_data_p;
-            lane_q$read_data = slices$34$read_data_q;
+            mux_data_p = slices$34$read_data_p;
+            mux_data_q = slices$34$read_data_q;
         end
         if (mux_slice == 35) begin
-            lane_p$read_data = slices$35$read_data_p;
-            lane_q$read_data = slices$35$read_data_q;
+            mux_data_p = slices$35$read_data_p;
+            mux_data_q = slices$35$read_data_q;
         end
         if (mux_slice == 36) begin
-            lane_p$read_data = slices$36$read_data_p;
-            lane_q$read_data = slices$36$read_data_q;
+            mux_data_p = slices$36$read_data_p;
+            mux_data_q = slices$36$read_data_q;
         end
         if (mux_slice == 37) begin
-            lane_p$read_data = slices$37$read_data_p;
-            lane_q$read_data = slices$37$read_data_q;
+            mux_data_p = slices$37$read_data_p;
+            mux_data_q = slices$37$read_data_q;
         end
         if (mux_slice == 38) begin
-            lane_p$read_data = slices$38$read_data_p;
-            lane_q$read_data = slices$38$read_data_q;
+            mux_data_p = slices$38$read_data_p;
+            mux_data_q = slices$38$read_data_q;
         end
         if (mux_slice == 39) begin
-            lane_p$read_data = slices$39$read_data_p;
-            lane_q$read_data = slices$39$read_data_q;
+            mux_data_p = slices$39$read_data_p;
+            mux_data_q = slices$39$read_data_q;
         end
         if (mux_slice == 40) begin
-            lane_p$read_data = slices$40$read_data_p;
-            lane_q$read_data = slices$40$read_data_q;
+            mux_data_p = slices$40$read_data_p;
+            mux_data_q = slices$40$read_data_q;
         end
         if (mux_slice == 41) begin
-            lane_p$read_data = slices$41$read_data_p;
-            lane_q$read_data = slices$41$read_data_q;
+            mux_data_p = slices$41$read_data_p;
+            mux_data_q = slices$41$read_data_q;
         end
         if (mux_slice == 42) begin
-            lane_p$read_data = slices$42$read_data_p;
-            lane_q$read_data = slices$42$read_data_q;
+            mux_data_p = slices$42$read_data_p;
+            mux_data_q = slices$42$read_data_q;
         end
         if (mux_slice == 43) begin
-            lane_p$read_data = slices$43$read_data_p;
-            lane_q$read_data = slices$43$read_data_q;
+            mux_data_p = slices$43$read_data_p;
+            mux_data_q = slices$43$read_data_q;
         end
         if (mux_slice == 44) begin
-            lane_p$read_data = slices$44$read_data_p;
-            lane_q$read_data = slices$44$read_data_q;
+            mux_data_p = slices$44$read_data_p;
+            mux_data_q = slices$44$read_data_q;
         end
         if (mux_slice == 45) begin
-            lane_p$read_data = slices$45$read_data_p;
-            lane_q$read_data = slices$45$read_data_q;
+            mux_data_p = slices$45$read_data_p;
+            mux_data_q = slices$45$read_data_q;
         end
         if (mux_slice == 46) begin
-            lane_p$read_data = slices$46$read_data_p;
-            lane_q$read_data = slices$46$read_data_q;
+            mux_data_p = slices$46$read_data_p;
+            mux_data_q = slices$46$read_data_q;
         end
         if (mux_slice == 47) begin
-            lane_p$read_data = slices$47$read_data_p;
-            lane_q$read_data = slices$47$read_data_q;
+            mux_data_p = slices$47$read_data_p;
+            mux_data_q = slices$47$read_data_q;
         end
         if (mux_slice == 48) begin
-            lane_p$read_data = slices$48$read_data_p;
-            lane_q$read_data = slices$48$read_data_q;
+            mux_data_p = slices$48$read_data_p;
+            mux_data_q = slices$48$read_data_q;
         end
         if (mux_slice == 49) begin
-            lane_p$read_data = slices$49$read_data_p;
-            lane_q$read_data = slices$49$read_data_q;
+            mux_data_p = slices$49$read_data_p;
+            mux_data_q = slices$49$read_data_q;
         end
         if (mux_slice == 50) begin
-            lane_p$read_data = slices$50$read_data_p;
-            lane_q$read_data = slices$50$read_data_q;
+            mux_data_p = slices$50$read_data_p;
+            mux_data_q = slices$50$read_data_q;
         end
         if (mux_slice == 51) begin
-            lane_p$read_data = slices$51$read_data_p;
-            lane_q$read_data = slices$51$read_data_q;
+            mux_data_p = slices$51$read_data_p;
+            mux_data_q = slices$51$read_data_q;
         end
         if (mux_slice == 52) begin
-            lane_p$read_data = slices$52$read_data_p;
-            lane_q$read_data = slices$52$read_data_q;
+            mux_data_p = slices$52$read_data_p;
+            mux_data_q = slices$52$read_data_q;
         end
         if (mux_slice == 53) begin
-            lane_p$read_data = slices$53$read_data_p;
-            lane_q$read_data = slices$53$read_data_q;
+            mux_data_p = slices$53$read_data_p;
+            mux_data_q = slices$53$read_data_q;
         end
         if (mux_slice == 54) begin
-            lane_p$read_data = slices$54$read_data_p;
-            lane_q$read_data = slices$54$read_data_q;
+            mux_data_p = slices$54$read_data_p;
+            mux_data_q = slices$54$read_data_q;
         end
         if (mux_slice == 55) begin
-            lane_p$read_data = slices$55$read_data_p;
-            lane_q$read_data = slices$55$read_data_q;
+            mux_data_p = slices$55$read_data_p;
+            mux_data_q = slices$55$read_data_q;
         end
         if (mux_slice == 56) begin
-            lane_p$read_data = slices$56$read_data_p;
-            lane_q$read_data = slices$56$read_data_q;
+            mux_data_p = slices$56$read_data_p;
+            mux_data_q = slices$56$read_data_q;
         end
         if (mux_slice == 57) begin
-            lane_p$read_data = slices$57$read_data_p;
-            lane_q$read_data = slices$57$read_data_q;
+            mux_data_p = slices$57$read_data_p;
+            mux_data_q = slices$57$read_data_q;
         end
         if (mux_slice == 58) begin
-            lane_p$read_data = slices$58$read_data_p;
-            lane_q$read_data = slices$58$read_data_q;
+            mux_data_p = slices$58$read_data_p;
+            mux_data_q = slices$58$read_data_q;
         end
         if (mux_slice == 59) begin
-            lane_p$read_data = slices$59$read_data_p;
-            lane_q$read_data = slices$59$read_data_q;
+            mux_data_p = slices$59$read_data_p;
+            mux_data_q = slices$59$read_data_q;
         end
         if (mux_slice == 60) begin
-            lane_p$read_data = slices$60$read_data_p;
-            lane_q$read_data = slices$60$read_data_q;
+            mux_data_p = slices$60$read_data_p;
+            mux_data_q = slices$60$read_data_q;
         end
         if (mux_slice == 61) begin
-            lane_p$read_data = slices$61$read_data_p;
-            lane_q$read_data = slices$61$read_data_q;
+            mux_data_p = slices$61$read_data_p;
+            mux_data_q = slices$61$read_data_q;
         end
         if (mux_slice == 62) begin
-            lane_p$read_data = slices$62$read_data_p;
-            lane_q$read_data = slices$62$read_data_q;
+            mux_data_p = slices$62$read_data_p;
+            mux_data_q = slices$62$read_data_q;
         end
         if (mux_slice == 63) begin
-            lane_p$read_data = slices$63$read_data_p;
-            lane_q$read_data = slices$63$read_data_q;
+            mux_data_p = slices$63$read_data_p;
+            mux_data_q = slices$63$read_data_q;
         end
         if (mux_slice == 64) begin
-            lane_p$read_data = slices$64$read_data_p;
-            lane_q$read_data = slices$64$read_data_q;
+            mux_data_p = slices$64$read_data_p;
+            mux_data_q = slices$64$read_data_q;
         end
         if (mux_slice == 65) begin
-            lane_p$read_data = slices$65$read_data_p;
-            lane_q$read_data = slices$65$read_data_q;
+            mux_data_p = slices$65$read_data_p;
+            mux_data_q = slices$65$read_data_q;
         end
         if (mux_slice == 66) begin
-            lane_p$read_data = slices$66$read_data_p;
-            lane_q$read_data = slices$66$read_data_q;
+            mux_data_p = slices$66$read_data_p;
+            mux_data_q = slices$66$read_data_q;
         end
         if (mux_slice == 67) begin
-            lane_p$read_data = slices$67$read_data_p;
-            lane_q$read_data = slices$67$read_data_q;
+            mux_data_p = slices$67$read_data_p;
+            mux_data_q = slices$67$read_data_q;
         end
         if (mux_slice == 68) begin
-            lane_p$read_data = slices$68$read_data_p;
-            lane_q$read_data = slices$68$read_data_q;
+            mux_data_p = slices$68$read_data_p;
+            mux_data_q = slices$68$read_data_q;
         end
         if (mux_slice == 69) begin
-            lane_p$read_data = slices$69$read_data_p;
-            lane_q$read_data = slices$69$read_data_q;
+            mux_data_p = slices$69$read_data_p;
+            mux_data_q = slices$69$read_data_q;
         end
         if (mux_slice == 70) begin
-            lane_p$read_data = slices$70$read_data_p;
-            lane_q$read_data = slices$70$read_data_q;
+            mux_data_p = slices$70$read_data_p;
+            mux_data_q = slices$70$read_data_q;
         end
         if (mux_slice == 71) begin
-            lane_p$read_data = slices$71$read_data_p;
-            lane_q$read_data = slices$71$read_data_q;
+            mux_data_p = slices$71$read_data_p;
+            mux_data_q = slices$71$read_data_q;
         end
         if (mux_slice == 72) begin
-            lane_p$read_data = slices$72$read_data_p;
-            lane_q$read_data = slices$72$read_data_q;
+            mux_data_p = slices$72$read_data_p;
+            mux_data_q = slices$72$read_data_q;
         end
         if (mux_slice == 73) begin
-            lane_p$read_data = slices$73$read_data_p;
-            lane_q$read_data = slices$73$read_data_q;
+            mux_data_p = slices$73$read_data_p;
+            mux_data_q = slices$73$read_data_q;
         end
         if (mux_slice == 74) begin
-            lane_p$read_data = slices$74$read_data_p;
-            lane_q$read_data = slices$74$read_data_q;
+            mux_data_p = slices$74$read_data_p;
+            mux_data_q = slices$74$read_data_q;
         end
         if (mux_slice == 75) begin
-            lane_p$read_data = slices$75$read_data_p;
-            lane_q$read_data = slices$75$read_data_q;
+            mux_data_p = slices$75$read_data_p;
+            mux_data_q = slices$75$read_data_q;
         end
         if (mux_slice == 76) begin
-            lane_p$read_data = slices$76$read_data_p;
-            lane_q$read_data = slices$76$read_data_q;
+            mux_data_p = slices$76$read_data_p;
+            mux_data_q = slices$76$read_data_q;
         end
         if (mux_slice == 77) begin
-            lane_p$read_data = slices$77$read_data_p;
-            lane_q$read_data = slices$77$read_data_q;
+            mux_data_p = slices$77$read_data_p;
+            mux_data_q = slices$77$read_data_q;
         end
         if (mux_slice == 78) begin
-            lane_p$read_data = slices$78$read_data_p;
-            lane_q$read_data = slices$78$read_data_q;
+            mux_data_p = slices$78$read_data_p;
+            mux_data_q = slices$78$read_data_q;
         end
         if (mux_slice == 79) begin
-            lane_p$read_data = slices$79$read_data_p;
-            lane_q$read_data = slices$79$read_data_q;
+            mux_data_p = slices$79$read_data_p;
+            mux_data_q = slices$79$read_data_q;
         end
         if (mux_slice == 80) begin
-            lane_p$read_data = slices$80$read_data_p;
-            lane_q$read_data = slices$80$read_data_q;
+            mux_data_p = slices$80$read_data_p;
+            mux_data_q = slices$80$read_data_q;
         end
         if (mux_slice == 81) begin
-            lane_p$read_data = slices$81$read_data_p;
-            lane_q$read_data = slices$81$read_data_q;
+            mux_data_p = slices$81$read_data_p;
+            mux_data_q = slices$81$read_data_q;
         end
         if (mux_slice == 82) begin
-            lane_p$read_data = slices$82$read_data_p;
-            lane_q$read_data = slices$82$read_data_q;
+            mux_data_p = slices$82$read_data_p;
+            mux_data_q = slices$82$read_data_q;
         end
         if (mux_slice == 83) begin
-            lane_p$read_data = slices$83$read_data_p;
-            lane_q$read_data = slices$83$read_data_q;
+            mux_data_p = slices$83$read_data_p;
+            mux_data_q = slices$83$read_data_q;
         end
         if (mux_slice == 84) begin
-            lane_p$read_data = slices$84$read_data_p;
-            lane_q$read_data = slices$84$read_data_q;
+            mux_data_p = slices$84$read_data_p;
+            mux_data_q = slices$84$read_data_q;
         end
         if (mux_slice == 85) begin
-            lane_p$read_data = slices$85$read_data_p;
-            lane_q$read_data = slices$85$read_data_q;
+            mux_data_p = slices$85$read_data_p;
+            mux_data_q = slices$85$read_data_q;
         end
         if (mux_slice == 86) begin
-            lane_p$read_data = slices$86$read_data_p;
-            lane_q$read_data = slices$86$read_data_q;
+            mux_data_p = slices$86$read_data_p;
+            mux_data_q = slices$86$read_data_q;
         end
         if (mux_slice == 87) begin
-            lane_p$read_data = slices$87$read_data_p;
-            lane_q$read_data = slices$87$read_data_q;
+            mux_data_p = slices$87$read_data_p;
+            mux_data_q = slices$87$read_data_q;
         end
         if (mux_slice == 88) begin
-            lane_p$read_data = slices$88$read_data_p;
-            lane_q$read_data = slices$88$read_data_q;
+            mux_data_p = slices$88$read_data_p;
+            mux_data_q = slices$88$read_data_q;
         end
         if (mux_slice == 89) begin
-            lane_p$read_data = slices$89$read_data_p;
-            lane_q$read_data = slices$89$read_data_q;
+            mux_data_p = slices$89$read_data_p;
+            mux_data_q = slices$89$read_data_q;
         end
         if (mux_slice == 90) begin
-            lane_p$read_data = slices$90$read_data_p;
-            lane_q$read_data = slices$90$read_data_q;
+            mux_data_p = slices$90$read_data_p;
+            mux_data_q = slices$90$read_data_q;
         end
         if (mux_slice == 91) begin
-            lane_p$read_data = slices$91$read_data_p;
-            lane_q$read_data = slices$91$read_data_q;
+            mux_data_p = slices$91$read_data_p;
+            mux_data_q = slices$91$read_data_q;
         end
         if (mux_slice == 92) begin
-            lane_p$read_data = slices$92$read_data_p;
-            lane_q$read_data = slices$92$read_data_q;
+            mux_data_p = slices$92$read_data_p;
+            mux_data_q = slices$92$read_data_q;
         end
         if (mux_slice == 93) begin
-            lane_p$read_data = slices$93$read_data_p;
-            lane_q$read_data = slices$93$read_data_q;
+            mux_data_p = slices$93$read_data_p;
+            mux_data_q = slices$93$read_data_q;
         end
         if (mux_slice == 94) begin
-            lane_p$read_data = slices$94$read_data_p;
-            lane_q$read_data = slices$94$read_data_q;
+            mux_data_p = slices$94$read_data_p;
+            mux_data_q = slices$94$read_data_q;
         end
         if (mux_slice == 95) begin
-            lane_p$read_data = slices$95$read_data_p;
-            lane_q$read_data = slices$95$read_data_q;
+            mux_data_p = slices$95$read_data_p;
+            mux_data_q = slices$95$read_data_q;
         end
         if (mux_slice == 96) begin
-            lane_p$read_data = slices$96$read_data_p;
-            lane_q$read_data = slices$96$read_data_q;
+            mux_data_p = slices$96$read_data_p;
+            mux_data_q = slices$96$read_data_q;
         end
         if (mux_slice == 97) begin
-            lane_p$read_data = slices$97$read_data_p;
-            lane_q$read_data = slices$97$read_data_q;
+            mux_data_p = slices$97$read_data_p;
+            mux_data_q = slices$97$read_data_q;
         end
         if (mux_slice == 98) begin
-            lane_p$read_data = slices$98$read_data_p;
-            lane_q$read_data = slices$98$read_data_q;
+            mux_data_p = slices$98$read_data_p;
+            mux_data_q = slices$98$read_data_q;
         end
         if (mux_slice == 99) begin
-            lane_p$read_data = slices$99$read_data_p;
-            lane_q$read_data = slices$99$read_data_q;
+            mux_data_p = slices$99$read_data_p;
+            mux_data_q = slices$99$read_data_q;
         end
         if (mux_slice == 100) begin
-            lane_p$read_data = slices$100$read_data_p;
-            lane_q$read_data = slices$100$read_data_q;
+            mux_data_p = slices$100$read_data_p;
+            mux_data_q = slices$100$read_data_q;
         end
-        ext_data = lane_p$read_data;
+        lane_p$read_data = mux_data_p;
+        lane_q$read_data = mux_data_q;
+        ext_data = mux_data_p;
         if (ext_upper) begin
-            ext_data = lane_q$read_data;
+            ext_data = mux_data_q;
         end
         lane_p$clock = clock;
         lane_q$clock = clock;

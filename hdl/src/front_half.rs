@@ -111,6 +111,8 @@ pub struct FrontHalf {
     frame_open: DFF<Bit>,
     aborted: DFF<Bit>,
     mux_slice: Signal<Local, Bits<10>>,
+    mux_data_p: Signal<Local, Bits<COUNT_BITS>>,
+    mux_data_q: Signal<Local, Bits<COUNT_BITS>>,
     half_counter: Signal<Local, Bits<16>>,
 
     drain_last: Constant<Bits<16>>,
@@ -169,6 +171,8 @@ impl FrontHalf {
             frame_open: Default::default(),
             aborted: Default::default(),
             mux_slice: Default::default(),
+            mux_data_p: Default::default(),
+            mux_data_q: Default::default(),
             half_counter: Default::default(),
             drain_last: c16(len.drain - 1),
             scan_reads: c16(2 * p.rho_bins() as u64),
@@ -245,17 +249,22 @@ impl Logic for FrontHalf {
         if self.phase.q.val() == Phase::Scan {
             self.mux_slice.next = self.slice.q.val();
         }
-        self.lane_p.read_data.next = 0.into();
-        self.lane_q.read_data.next = 0.into();
+        // Selected into locals first: a lane input set to 0 and then to the
+        // bank's data in one pass would glitch, and the lane's outputs feed
+        // back into this block, which an event simulator runs forever.
+        self.mux_data_p.next = 0.into();
+        self.mux_data_q.next = 0.into();
         for i in 0..self.slices.len() {
             if self.mux_slice.val().index() == i {
-                self.lane_p.read_data.next = self.slices[i].read_data_p.val();
-                self.lane_q.read_data.next = self.slices[i].read_data_q.val();
+                self.mux_data_p.next = self.slices[i].read_data_p.val();
+                self.mux_data_q.next = self.slices[i].read_data_q.val();
             }
         }
-        self.ext_data.next = self.lane_p.read_data.val();
+        self.lane_p.read_data.next = self.mux_data_p.val();
+        self.lane_q.read_data.next = self.mux_data_q.val();
+        self.ext_data.next = self.mux_data_p.val();
         if self.ext_upper.val() {
-            self.ext_data.next = self.lane_q.read_data.val();
+            self.ext_data.next = self.mux_data_q.val();
         }
 
         // The two lanes, in step.
