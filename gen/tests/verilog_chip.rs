@@ -1,0 +1,156 @@
+//! The emitted Verilog of a reduced configuration, run in Icarus on
+//! synthesized frames through the camera pins in automatic mode: the PWM
+//! pulse widths measured on the pin follow the golden model frame by frame.
+//! (rust-hdl's own simulation of the same chip is `sim/tests/chip.rs`.)
+
+use perch_sim::configs::reduced;
+use perch_sim::harness::camera::{dvp_stream, DvpTiming};
+use perch_sim::model::{Detector, Mode};
+use perch_sim::scene::{synthesize, SceneKind};
+use std::fmt::Write as _;
+use std::process::Command;
+
+#[test]
+fn icarus_chip_pwm_follows_the_model() {
+    let mut p = reduced(64, 48, 10, 4);
+    p.extract.hough_floor = 16;
+    p.clock.system_hz = 2_000_000;
+    p.pwm.period_us = 2500;
+    p.validate().unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = dir.path().join("small.toml");
+    std::fs::write(&cfg, p.to_toml()).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_perch"))
+        .args([
+            "gen",
+            "--config",
+            cfg.to_str().unwrap(),
+            "--out",
+            dir.path().to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+
+    let scenes = [
+        (SceneKind::Clean, 1),
+        (SceneKind::Cables, 3),
+        (SceneKind::Clean, 2),
+        (SceneKind::NearVertical, 1),
+    ];
+    let frames: Vec<_> = scenes
+        .iter()
+        .map(|&(k, s)| synthesize(&p, k, s).frame)
+        .collect();
+    let lines: Vec<Vec<Vec<u16>>> = frames
+        .iter()
+        .map(|f| {
+            f.to_yuv422(p.frame.yuv_order)
+                .chunks(2 * f.width)
+                .map(|l| l.to_vec())
+                .collect()
+        })
+        .collect();
+    let timing = DvpTiming {
+        vsync_cycles: 20,
+        back_porch_cycles: 40,
+        h_blank_cycles: 10,
+        v_blank_cycles: 6000,
+    };
+    let stream = dvp_stream(&lines, &timing);
+    let mut hex = String::new();
+    for c in &stream {
+        writeln!(
+            hex,
+            "{:03x}",
+            (c.vsync as u16) << 11 | (c.href as u16) << 10 | c.data
+        )
+        .unwrap();
+    }
+    std::fs::write(dir.path().join("dvp.hex"), hex).unwrap();
+    let n = stream.len();
+    let tb = format!(
+        r#"`timescale 1ns/1ps
+module tb;
+  reg clk = 0, reset_n = 0, pclk = 0, rc_yaw = 0, rc_trigger = 0;
+  reg href = 0, vsync = 0;
+  reg [9:0] d = 0;
+  reg [11:0] dvp [0:{last}];
+  wire pwm, la, lf, le, vh, vv;
+  wire [7:0] r, g, b;
+  perch_top dut(.clk(clk), .reset_n(reset_n), .cam_pclk(pclk), .cam_href(href), .cam_vsync(vsync),
+    .cam_data(d), .rc_yaw(rc_yaw), .rc_trigger(rc_trigger), .pwm_yaw(pwm), .led_auto(la),
+    .led_found(lf), .led_error(le), .vid_r(r), .vid_g(g), .vid_b(b), .vid_href(vh), .vid_vsync(vv));
+  always #250 clk = ~clk;
+  always #300 pclk = ~pclk;
+  integer i = 0;
+  always @(negedge pclk) begin
+    if (i <= {last}) begin {{vsync, href, d}} = dvp[i]; end else begin vsync = 0; href = 0; end
+    i = i + 1;
+  end
+  // Receiver: trigger 1900 us and manual 1300 us, every 5 ms, from 100 us on.
+  always begin #100000 rc_trigger = 1; rc_yaw = 1; #1300000 rc_yaw = 0; #600000 rc_trigger = 0; #3000000; end
+  integer rise = -1;
+  always @(posedge pwm) rise = $time;
+  always @(negedge pwm) if (rise >= 0) $display("PULSE %0d", ($time - rise) / 1000);
+  initial begin
+    $readmemh("{hex}", dvp);
+    #2000 reset_n = 1;
+    #{end_ns} $finish;
+  end
+endmodule
+"#,
+        last = n - 1,
+        hex = dir.path().join("dvp.hex").display(),
+        end_ns = n as u64 * 600 + 8_000_000
+    );
+    std::fs::write(dir.path().join("tb.v"), tb).unwrap();
+    let sim = dir.path().join("sim.out");
+    let build = Command::new("iverilog")
+        .args(["-g2001", "-o"])
+        .arg(&sim)
+        .arg(dir.path().join("tb.v"))
+        .arg(dir.path().join("perch_top.v"))
+        .output()
+        .expect("iverilog not found: ./scripts/test-all.sh installs it");
+    assert!(
+        build.status.success(),
+        "{}",
+        String::from_utf8_lossy(&build.stderr)
+    );
+    let t = std::time::Instant::now();
+    let run = Command::new("vvp").arg(&sim).output().expect("vvp");
+    let text = String::from_utf8_lossy(&run.stdout);
+    println!("Icarus: {:?} for {} camera cycles", t.elapsed(), n);
+    let measured: Vec<u32> = text
+        .lines()
+        .filter_map(|l| l.strip_prefix("PULSE "))
+        .map(|v| v.trim().parse().unwrap())
+        .collect();
+
+    // The model's pulse after each frame, after the neutral pulses before the first result.
+    let mut model = Detector::new(&p, Mode::Split);
+    let mut want = vec![p.pwm.stable_us];
+    for f in &frames {
+        want.push(model.step(f).pulse_us);
+    }
+    let dedup = |v: &[u32]| {
+        let mut out: Vec<u32> = v.to_vec();
+        out.dedup();
+        out
+    };
+    println!("measured {measured:?}\nmodel {want:?}");
+    assert_eq!(
+        dedup(&measured),
+        dedup(&want),
+        "pulses on the pin vs the model's commands"
+    );
+    assert!(
+        dedup(&want).len() >= 4,
+        "the frames must change the command: {want:?}"
+    );
+}
