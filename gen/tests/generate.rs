@@ -4,6 +4,8 @@
 use std::path::Path;
 use std::process::Command;
 
+mod common;
+
 fn perch(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_perch"))
         .args(args)
@@ -122,19 +124,12 @@ fn icarus_runs_the_emitted_chip_and_the_pwm_idles_at_t_stable() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let tb = dir.path().join("tb.v");
-    std::fs::write(
-        &tb,
+    let tb = format!(
         r#"`timescale 1ns/1ps
 module tb;
   reg clk = 0, reset_n = 0, pclk = 0, href = 0, vsync = 0, rc_yaw = 0, rc_trigger = 0;
   reg [9:0] d = 0;
-  wire pwm, la, lf, le, vh, vv;
-  wire [7:0] r, g, b;
-  perch_top dut(.clk(clk), .reset_n(reset_n), .cam_pclk(pclk), .cam_href(href), .cam_vsync(vsync),
-    .cam_data(d), .rc_yaw(rc_yaw), .rc_trigger(rc_trigger), .pwm_yaw(pwm), .led_auto(la),
-    .led_found(lf), .led_error(le), .vid_r(r), .vid_g(g), .vid_b(b), .vid_href(vh), .vid_vsync(vv));
-  always #500 clk = ~clk;
+{dut}  always #500 clk = ~clk;
   always #700 pclk = ~pclk;
   integer rise = -1, pulses = 0;
   always @(posedge pwm) rise = $time;
@@ -151,23 +146,9 @@ module tb;
   end
 endmodule
 "#,
-    )
-    .unwrap();
-    let sim = dir.path().join("sim.out");
-    let build = Command::new("iverilog")
-        .args(["-g2001", "-o"])
-        .arg(&sim)
-        .arg(&tb)
-        .arg(dir.path().join("perch_top.v"))
-        .output()
-        .expect("iverilog not found: ./scripts/test-all.sh installs it");
-    assert!(
-        build.status.success(),
-        "{}",
-        String::from_utf8_lossy(&build.stderr)
+        dut = common::DUT
     );
-    let run = Command::new("vvp").arg(&sim).output().expect("vvp");
-    let text = String::from_utf8_lossy(&run.stdout);
+    let text = common::icarus_run(dir.path(), &tb);
     let pulses: Vec<&str> = text.lines().filter(|l| l.starts_with("PULSE")).collect();
     assert_eq!(pulses, ["PULSE 1500"; 3], "{text}");
 }

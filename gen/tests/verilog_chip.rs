@@ -10,6 +10,8 @@ use perch_sim::scene::{synthesize, SceneKind};
 use std::fmt::Write as _;
 use std::process::Command;
 
+mod common;
+
 #[test]
 fn icarus_chip_pwm_follows_the_model() {
     let mut p = reduced(64, 48, 10, 4);
@@ -80,12 +82,7 @@ module tb;
   reg href = 0, vsync = 0;
   reg [9:0] d = 0;
   reg [11:0] dvp [0:{last}];
-  wire pwm, la, lf, le, vh, vv;
-  wire [7:0] r, g, b;
-  perch_top dut(.clk(clk), .reset_n(reset_n), .cam_pclk(pclk), .cam_href(href), .cam_vsync(vsync),
-    .cam_data(d), .rc_yaw(rc_yaw), .rc_trigger(rc_trigger), .pwm_yaw(pwm), .led_auto(la),
-    .led_found(lf), .led_error(le), .vid_r(r), .vid_g(g), .vid_b(b), .vid_href(vh), .vid_vsync(vv));
-  always #250 clk = ~clk;
+{dut}  always #250 clk = ~clk;
   always #300 pclk = ~pclk;
   integer i = 0;
   always @(negedge pclk) begin
@@ -106,25 +103,11 @@ endmodule
 "#,
         last = n - 1,
         hex = dir.path().join("dvp.hex").display(),
-        end_ns = n as u64 * 600 + 8_000_000
-    );
-    std::fs::write(dir.path().join("tb.v"), tb).unwrap();
-    let sim = dir.path().join("sim.out");
-    let build = Command::new("iverilog")
-        .args(["-g2001", "-o"])
-        .arg(&sim)
-        .arg(dir.path().join("tb.v"))
-        .arg(dir.path().join("perch_top.v"))
-        .output()
-        .expect("iverilog not found: ./scripts/test-all.sh installs it");
-    assert!(
-        build.status.success(),
-        "{}",
-        String::from_utf8_lossy(&build.stderr)
+        end_ns = n as u64 * 600 + 8_000_000,
+        dut = common::DUT
     );
     let t = std::time::Instant::now();
-    let run = Command::new("vvp").arg(&sim).output().expect("vvp");
-    let text = String::from_utf8_lossy(&run.stdout);
+    let text = common::icarus_run(dir.path(), &tb);
     println!("Icarus: {:?} for {} camera cycles", t.elapsed(), n);
     let measured: Vec<u32> = text
         .lines()
