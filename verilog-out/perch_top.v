@@ -88,6 +88,7 @@ module perch_core(clock,reset_n,cam_pclk,cam_href,cam_vsync,cam_data,rc_yaw,rc_t
     reg  front$ext_upper;
     wire  [11:0] front$ext_data;
     reg  front$release_banks;
+    wire  front$ready;
     wire  front$busy;
     wire  front$frame_done;
     wire  [11:0] front$max_vote;
@@ -95,7 +96,8 @@ module perch_core(clock,reset_n,cam_pclk,cam_href,cam_vsync,cam_data,rc_yaw,rc_t
     wire  front$overrun;
     wire  front$scan_outer_now;
     wire  [8:0] front$scan_bin;
-    wire  [9:0] front$scan_slice;
+    wire  front$scan_upper;
+    wire  [9:0] front$scan_slot;
     reg  extractor$clock;
     reg  extractor$start;
     reg  [11:0] extractor$max_vote;
@@ -208,6 +210,7 @@ module perch_core(clock,reset_n,cam_pclk,cam_href,cam_vsync,cam_data,rc_yaw,rc_t
         .ext_upper(front$ext_upper),
         .ext_data(front$ext_data),
         .release_banks(front$release_banks),
+        .ready(front$ready),
         .busy(front$busy),
         .frame_done(front$frame_done),
         .max_vote(front$max_vote),
@@ -215,7 +218,8 @@ module perch_core(clock,reset_n,cam_pclk,cam_href,cam_vsync,cam_data,rc_yaw,rc_t
         .overrun(front$overrun),
         .scan_outer_now(front$scan_outer_now),
         .scan_bin(front$scan_bin),
-        .scan_slice(front$scan_slice)
+        .scan_upper(front$scan_upper),
+        .scan_slot(front$scan_slot)
     );
     perch_extractor extractor(
         .clock(extractor$clock),
@@ -339,7 +343,7 @@ module perch_core(clock,reset_n,cam_pclk,cam_href,cam_vsync,cam_data,rc_yaw,rc_t
         capture$vsync = cam_vsync;
         capture$data = cam_data;
         capture$clock = clock;
-        take = capture$valid & ~front$busy;
+        take = capture$valid & front$ready;
         capture$take = take;
         front$clock = clock;
         front$reset = reset_sync2$q;
@@ -2692,7 +2696,7 @@ module perch_dff_15(d,q,clock);
 
 endmodule
 
-module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext_addr,ext_slice,ext_upper,ext_data,release_banks,busy,frame_done,max_vote,frame_error,overrun,scan_outer_now,scan_bin,scan_slice);
+module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext_addr,ext_slice,ext_upper,ext_data,release_banks,ready,busy,frame_done,max_vote,frame_error,overrun,scan_outer_now,scan_bin,scan_upper,scan_slot);
 
     // Module arguments
     input wire  clock;
@@ -2708,6 +2712,7 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     input wire  ext_upper;
     output reg  [11:0] ext_data;
     input wire  release_banks;
+    output reg  ready;
     output reg  busy;
     output reg  frame_done;
     output reg  [11:0] max_vote;
@@ -2715,17 +2720,20 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     output reg  overrun;
     output reg  scan_outer_now;
     output reg  [8:0] scan_bin;
-    output reg  [9:0] scan_slice;
+    output reg  scan_upper;
+    output reg  [9:0] scan_slot;
 
     // Constant declarations
-    localparam  drain_last = 16'h68;
+    localparam  drain_last = 16'h6a;
     localparam  scan_reads = 16'h1fe;
     localparam  scan_last = 16'h1ff;
-    localparam  last_slice = 10'b1100100;
-    localparam  clear_last = 16'hfe;
+    localparam  last_slot = 10'b110010;
+    localparam  lower_count = 10'b110011;
+    localparam  clear_last = 16'h1fd;
     localparam  valid_lo = 9'b11111;
     localparam  valid_hi = 9'b11011111;
-    localparam  outer_base = 9'b100000000;
+    localparam  outer_base = 10'b100000000;
+    localparam  upper_base = 10'b1000000000;
 
     // Enums
     localparam Phase$Vote = 0;
@@ -2756,16 +2764,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$0$valid_out;
     wire  slices$0$inner_out;
     reg  slices$0$scan;
-    reg  [8:0] slices$0$scan_addr;
+    reg  [9:0] slices$0$scan_addr;
     reg  slices$0$selected;
     reg  slices$0$lane_write;
-    reg  [8:0] slices$0$lane_addr;
-    reg  [11:0] slices$0$lane_data_p;
-    reg  [11:0] slices$0$lane_data_q;
-    reg  slices$0$clear;
-    reg  [8:0] slices$0$clear_addr;
-    wire  [11:0] slices$0$read_data_p;
-    wire  [11:0] slices$0$read_data_q;
+    reg  [9:0] slices$0$lane_addr;
+    reg  [11:0] slices$0$lane_data;
+    wire  [11:0] slices$0$read_data;
     reg  slices$1$clock;
     reg  [19:0] slices$1$p_in;
     reg  [19:0] slices$1$q_in;
@@ -2776,16 +2780,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$1$valid_out;
     wire  slices$1$inner_out;
     reg  slices$1$scan;
-    reg  [8:0] slices$1$scan_addr;
+    reg  [9:0] slices$1$scan_addr;
     reg  slices$1$selected;
     reg  slices$1$lane_write;
-    reg  [8:0] slices$1$lane_addr;
-    reg  [11:0] slices$1$lane_data_p;
-    reg  [11:0] slices$1$lane_data_q;
-    reg  slices$1$clear;
-    reg  [8:0] slices$1$clear_addr;
-    wire  [11:0] slices$1$read_data_p;
-    wire  [11:0] slices$1$read_data_q;
+    reg  [9:0] slices$1$lane_addr;
+    reg  [11:0] slices$1$lane_data;
+    wire  [11:0] slices$1$read_data;
     reg  slices$2$clock;
     reg  [19:0] slices$2$p_in;
     reg  [19:0] slices$2$q_in;
@@ -2796,16 +2796,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$2$valid_out;
     wire  slices$2$inner_out;
     reg  slices$2$scan;
-    reg  [8:0] slices$2$scan_addr;
+    reg  [9:0] slices$2$scan_addr;
     reg  slices$2$selected;
     reg  slices$2$lane_write;
-    reg  [8:0] slices$2$lane_addr;
-    reg  [11:0] slices$2$lane_data_p;
-    reg  [11:0] slices$2$lane_data_q;
-    reg  slices$2$clear;
-    reg  [8:0] slices$2$clear_addr;
-    wire  [11:0] slices$2$read_data_p;
-    wire  [11:0] slices$2$read_data_q;
+    reg  [9:0] slices$2$lane_addr;
+    reg  [11:0] slices$2$lane_data;
+    wire  [11:0] slices$2$read_data;
     reg  slices$3$clock;
     reg  [19:0] slices$3$p_in;
     reg  [19:0] slices$3$q_in;
@@ -2816,16 +2812,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$3$valid_out;
     wire  slices$3$inner_out;
     reg  slices$3$scan;
-    reg  [8:0] slices$3$scan_addr;
+    reg  [9:0] slices$3$scan_addr;
     reg  slices$3$selected;
     reg  slices$3$lane_write;
-    reg  [8:0] slices$3$lane_addr;
-    reg  [11:0] slices$3$lane_data_p;
-    reg  [11:0] slices$3$lane_data_q;
-    reg  slices$3$clear;
-    reg  [8:0] slices$3$clear_addr;
-    wire  [11:0] slices$3$read_data_p;
-    wire  [11:0] slices$3$read_data_q;
+    reg  [9:0] slices$3$lane_addr;
+    reg  [11:0] slices$3$lane_data;
+    wire  [11:0] slices$3$read_data;
     reg  slices$4$clock;
     reg  [19:0] slices$4$p_in;
     reg  [19:0] slices$4$q_in;
@@ -2836,16 +2828,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$4$valid_out;
     wire  slices$4$inner_out;
     reg  slices$4$scan;
-    reg  [8:0] slices$4$scan_addr;
+    reg  [9:0] slices$4$scan_addr;
     reg  slices$4$selected;
     reg  slices$4$lane_write;
-    reg  [8:0] slices$4$lane_addr;
-    reg  [11:0] slices$4$lane_data_p;
-    reg  [11:0] slices$4$lane_data_q;
-    reg  slices$4$clear;
-    reg  [8:0] slices$4$clear_addr;
-    wire  [11:0] slices$4$read_data_p;
-    wire  [11:0] slices$4$read_data_q;
+    reg  [9:0] slices$4$lane_addr;
+    reg  [11:0] slices$4$lane_data;
+    wire  [11:0] slices$4$read_data;
     reg  slices$5$clock;
     reg  [19:0] slices$5$p_in;
     reg  [19:0] slices$5$q_in;
@@ -2856,16 +2844,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$5$valid_out;
     wire  slices$5$inner_out;
     reg  slices$5$scan;
-    reg  [8:0] slices$5$scan_addr;
+    reg  [9:0] slices$5$scan_addr;
     reg  slices$5$selected;
     reg  slices$5$lane_write;
-    reg  [8:0] slices$5$lane_addr;
-    reg  [11:0] slices$5$lane_data_p;
-    reg  [11:0] slices$5$lane_data_q;
-    reg  slices$5$clear;
-    reg  [8:0] slices$5$clear_addr;
-    wire  [11:0] slices$5$read_data_p;
-    wire  [11:0] slices$5$read_data_q;
+    reg  [9:0] slices$5$lane_addr;
+    reg  [11:0] slices$5$lane_data;
+    wire  [11:0] slices$5$read_data;
     reg  slices$6$clock;
     reg  [19:0] slices$6$p_in;
     reg  [19:0] slices$6$q_in;
@@ -2876,16 +2860,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$6$valid_out;
     wire  slices$6$inner_out;
     reg  slices$6$scan;
-    reg  [8:0] slices$6$scan_addr;
+    reg  [9:0] slices$6$scan_addr;
     reg  slices$6$selected;
     reg  slices$6$lane_write;
-    reg  [8:0] slices$6$lane_addr;
-    reg  [11:0] slices$6$lane_data_p;
-    reg  [11:0] slices$6$lane_data_q;
-    reg  slices$6$clear;
-    reg  [8:0] slices$6$clear_addr;
-    wire  [11:0] slices$6$read_data_p;
-    wire  [11:0] slices$6$read_data_q;
+    reg  [9:0] slices$6$lane_addr;
+    reg  [11:0] slices$6$lane_data;
+    wire  [11:0] slices$6$read_data;
     reg  slices$7$clock;
     reg  [19:0] slices$7$p_in;
     reg  [19:0] slices$7$q_in;
@@ -2896,16 +2876,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$7$valid_out;
     wire  slices$7$inner_out;
     reg  slices$7$scan;
-    reg  [8:0] slices$7$scan_addr;
+    reg  [9:0] slices$7$scan_addr;
     reg  slices$7$selected;
     reg  slices$7$lane_write;
-    reg  [8:0] slices$7$lane_addr;
-    reg  [11:0] slices$7$lane_data_p;
-    reg  [11:0] slices$7$lane_data_q;
-    reg  slices$7$clear;
-    reg  [8:0] slices$7$clear_addr;
-    wire  [11:0] slices$7$read_data_p;
-    wire  [11:0] slices$7$read_data_q;
+    reg  [9:0] slices$7$lane_addr;
+    reg  [11:0] slices$7$lane_data;
+    wire  [11:0] slices$7$read_data;
     reg  slices$8$clock;
     reg  [19:0] slices$8$p_in;
     reg  [19:0] slices$8$q_in;
@@ -2916,16 +2892,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$8$valid_out;
     wire  slices$8$inner_out;
     reg  slices$8$scan;
-    reg  [8:0] slices$8$scan_addr;
+    reg  [9:0] slices$8$scan_addr;
     reg  slices$8$selected;
     reg  slices$8$lane_write;
-    reg  [8:0] slices$8$lane_addr;
-    reg  [11:0] slices$8$lane_data_p;
-    reg  [11:0] slices$8$lane_data_q;
-    reg  slices$8$clear;
-    reg  [8:0] slices$8$clear_addr;
-    wire  [11:0] slices$8$read_data_p;
-    wire  [11:0] slices$8$read_data_q;
+    reg  [9:0] slices$8$lane_addr;
+    reg  [11:0] slices$8$lane_data;
+    wire  [11:0] slices$8$read_data;
     reg  slices$9$clock;
     reg  [19:0] slices$9$p_in;
     reg  [19:0] slices$9$q_in;
@@ -2936,16 +2908,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$9$valid_out;
     wire  slices$9$inner_out;
     reg  slices$9$scan;
-    reg  [8:0] slices$9$scan_addr;
+    reg  [9:0] slices$9$scan_addr;
     reg  slices$9$selected;
     reg  slices$9$lane_write;
-    reg  [8:0] slices$9$lane_addr;
-    reg  [11:0] slices$9$lane_data_p;
-    reg  [11:0] slices$9$lane_data_q;
-    reg  slices$9$clear;
-    reg  [8:0] slices$9$clear_addr;
-    wire  [11:0] slices$9$read_data_p;
-    wire  [11:0] slices$9$read_data_q;
+    reg  [9:0] slices$9$lane_addr;
+    reg  [11:0] slices$9$lane_data;
+    wire  [11:0] slices$9$read_data;
     reg  slices$10$clock;
     reg  [19:0] slices$10$p_in;
     reg  [19:0] slices$10$q_in;
@@ -2956,16 +2924,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$10$valid_out;
     wire  slices$10$inner_out;
     reg  slices$10$scan;
-    reg  [8:0] slices$10$scan_addr;
+    reg  [9:0] slices$10$scan_addr;
     reg  slices$10$selected;
     reg  slices$10$lane_write;
-    reg  [8:0] slices$10$lane_addr;
-    reg  [11:0] slices$10$lane_data_p;
-    reg  [11:0] slices$10$lane_data_q;
-    reg  slices$10$clear;
-    reg  [8:0] slices$10$clear_addr;
-    wire  [11:0] slices$10$read_data_p;
-    wire  [11:0] slices$10$read_data_q;
+    reg  [9:0] slices$10$lane_addr;
+    reg  [11:0] slices$10$lane_data;
+    wire  [11:0] slices$10$read_data;
     reg  slices$11$clock;
     reg  [19:0] slices$11$p_in;
     reg  [19:0] slices$11$q_in;
@@ -2976,16 +2940,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$11$valid_out;
     wire  slices$11$inner_out;
     reg  slices$11$scan;
-    reg  [8:0] slices$11$scan_addr;
+    reg  [9:0] slices$11$scan_addr;
     reg  slices$11$selected;
     reg  slices$11$lane_write;
-    reg  [8:0] slices$11$lane_addr;
-    reg  [11:0] slices$11$lane_data_p;
-    reg  [11:0] slices$11$lane_data_q;
-    reg  slices$11$clear;
-    reg  [8:0] slices$11$clear_addr;
-    wire  [11:0] slices$11$read_data_p;
-    wire  [11:0] slices$11$read_data_q;
+    reg  [9:0] slices$11$lane_addr;
+    reg  [11:0] slices$11$lane_data;
+    wire  [11:0] slices$11$read_data;
     reg  slices$12$clock;
     reg  [19:0] slices$12$p_in;
     reg  [19:0] slices$12$q_in;
@@ -2996,16 +2956,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$12$valid_out;
     wire  slices$12$inner_out;
     reg  slices$12$scan;
-    reg  [8:0] slices$12$scan_addr;
+    reg  [9:0] slices$12$scan_addr;
     reg  slices$12$selected;
     reg  slices$12$lane_write;
-    reg  [8:0] slices$12$lane_addr;
-    reg  [11:0] slices$12$lane_data_p;
-    reg  [11:0] slices$12$lane_data_q;
-    reg  slices$12$clear;
-    reg  [8:0] slices$12$clear_addr;
-    wire  [11:0] slices$12$read_data_p;
-    wire  [11:0] slices$12$read_data_q;
+    reg  [9:0] slices$12$lane_addr;
+    reg  [11:0] slices$12$lane_data;
+    wire  [11:0] slices$12$read_data;
     reg  slices$13$clock;
     reg  [19:0] slices$13$p_in;
     reg  [19:0] slices$13$q_in;
@@ -3016,16 +2972,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$13$valid_out;
     wire  slices$13$inner_out;
     reg  slices$13$scan;
-    reg  [8:0] slices$13$scan_addr;
+    reg  [9:0] slices$13$scan_addr;
     reg  slices$13$selected;
     reg  slices$13$lane_write;
-    reg  [8:0] slices$13$lane_addr;
-    reg  [11:0] slices$13$lane_data_p;
-    reg  [11:0] slices$13$lane_data_q;
-    reg  slices$13$clear;
-    reg  [8:0] slices$13$clear_addr;
-    wire  [11:0] slices$13$read_data_p;
-    wire  [11:0] slices$13$read_data_q;
+    reg  [9:0] slices$13$lane_addr;
+    reg  [11:0] slices$13$lane_data;
+    wire  [11:0] slices$13$read_data;
     reg  slices$14$clock;
     reg  [19:0] slices$14$p_in;
     reg  [19:0] slices$14$q_in;
@@ -3036,16 +2988,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$14$valid_out;
     wire  slices$14$inner_out;
     reg  slices$14$scan;
-    reg  [8:0] slices$14$scan_addr;
+    reg  [9:0] slices$14$scan_addr;
     reg  slices$14$selected;
     reg  slices$14$lane_write;
-    reg  [8:0] slices$14$lane_addr;
-    reg  [11:0] slices$14$lane_data_p;
-    reg  [11:0] slices$14$lane_data_q;
-    reg  slices$14$clear;
-    reg  [8:0] slices$14$clear_addr;
-    wire  [11:0] slices$14$read_data_p;
-    wire  [11:0] slices$14$read_data_q;
+    reg  [9:0] slices$14$lane_addr;
+    reg  [11:0] slices$14$lane_data;
+    wire  [11:0] slices$14$read_data;
     reg  slices$15$clock;
     reg  [19:0] slices$15$p_in;
     reg  [19:0] slices$15$q_in;
@@ -3056,16 +3004,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$15$valid_out;
     wire  slices$15$inner_out;
     reg  slices$15$scan;
-    reg  [8:0] slices$15$scan_addr;
+    reg  [9:0] slices$15$scan_addr;
     reg  slices$15$selected;
     reg  slices$15$lane_write;
-    reg  [8:0] slices$15$lane_addr;
-    reg  [11:0] slices$15$lane_data_p;
-    reg  [11:0] slices$15$lane_data_q;
-    reg  slices$15$clear;
-    reg  [8:0] slices$15$clear_addr;
-    wire  [11:0] slices$15$read_data_p;
-    wire  [11:0] slices$15$read_data_q;
+    reg  [9:0] slices$15$lane_addr;
+    reg  [11:0] slices$15$lane_data;
+    wire  [11:0] slices$15$read_data;
     reg  slices$16$clock;
     reg  [19:0] slices$16$p_in;
     reg  [19:0] slices$16$q_in;
@@ -3076,16 +3020,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$16$valid_out;
     wire  slices$16$inner_out;
     reg  slices$16$scan;
-    reg  [8:0] slices$16$scan_addr;
+    reg  [9:0] slices$16$scan_addr;
     reg  slices$16$selected;
     reg  slices$16$lane_write;
-    reg  [8:0] slices$16$lane_addr;
-    reg  [11:0] slices$16$lane_data_p;
-    reg  [11:0] slices$16$lane_data_q;
-    reg  slices$16$clear;
-    reg  [8:0] slices$16$clear_addr;
-    wire  [11:0] slices$16$read_data_p;
-    wire  [11:0] slices$16$read_data_q;
+    reg  [9:0] slices$16$lane_addr;
+    reg  [11:0] slices$16$lane_data;
+    wire  [11:0] slices$16$read_data;
     reg  slices$17$clock;
     reg  [19:0] slices$17$p_in;
     reg  [19:0] slices$17$q_in;
@@ -3096,16 +3036,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$17$valid_out;
     wire  slices$17$inner_out;
     reg  slices$17$scan;
-    reg  [8:0] slices$17$scan_addr;
+    reg  [9:0] slices$17$scan_addr;
     reg  slices$17$selected;
     reg  slices$17$lane_write;
-    reg  [8:0] slices$17$lane_addr;
-    reg  [11:0] slices$17$lane_data_p;
-    reg  [11:0] slices$17$lane_data_q;
-    reg  slices$17$clear;
-    reg  [8:0] slices$17$clear_addr;
-    wire  [11:0] slices$17$read_data_p;
-    wire  [11:0] slices$17$read_data_q;
+    reg  [9:0] slices$17$lane_addr;
+    reg  [11:0] slices$17$lane_data;
+    wire  [11:0] slices$17$read_data;
     reg  slices$18$clock;
     reg  [19:0] slices$18$p_in;
     reg  [19:0] slices$18$q_in;
@@ -3116,16 +3052,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$18$valid_out;
     wire  slices$18$inner_out;
     reg  slices$18$scan;
-    reg  [8:0] slices$18$scan_addr;
+    reg  [9:0] slices$18$scan_addr;
     reg  slices$18$selected;
     reg  slices$18$lane_write;
-    reg  [8:0] slices$18$lane_addr;
-    reg  [11:0] slices$18$lane_data_p;
-    reg  [11:0] slices$18$lane_data_q;
-    reg  slices$18$clear;
-    reg  [8:0] slices$18$clear_addr;
-    wire  [11:0] slices$18$read_data_p;
-    wire  [11:0] slices$18$read_data_q;
+    reg  [9:0] slices$18$lane_addr;
+    reg  [11:0] slices$18$lane_data;
+    wire  [11:0] slices$18$read_data;
     reg  slices$19$clock;
     reg  [19:0] slices$19$p_in;
     reg  [19:0] slices$19$q_in;
@@ -3136,16 +3068,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$19$valid_out;
     wire  slices$19$inner_out;
     reg  slices$19$scan;
-    reg  [8:0] slices$19$scan_addr;
+    reg  [9:0] slices$19$scan_addr;
     reg  slices$19$selected;
     reg  slices$19$lane_write;
-    reg  [8:0] slices$19$lane_addr;
-    reg  [11:0] slices$19$lane_data_p;
-    reg  [11:0] slices$19$lane_data_q;
-    reg  slices$19$clear;
-    reg  [8:0] slices$19$clear_addr;
-    wire  [11:0] slices$19$read_data_p;
-    wire  [11:0] slices$19$read_data_q;
+    reg  [9:0] slices$19$lane_addr;
+    reg  [11:0] slices$19$lane_data;
+    wire  [11:0] slices$19$read_data;
     reg  slices$20$clock;
     reg  [19:0] slices$20$p_in;
     reg  [19:0] slices$20$q_in;
@@ -3156,16 +3084,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$20$valid_out;
     wire  slices$20$inner_out;
     reg  slices$20$scan;
-    reg  [8:0] slices$20$scan_addr;
+    reg  [9:0] slices$20$scan_addr;
     reg  slices$20$selected;
     reg  slices$20$lane_write;
-    reg  [8:0] slices$20$lane_addr;
-    reg  [11:0] slices$20$lane_data_p;
-    reg  [11:0] slices$20$lane_data_q;
-    reg  slices$20$clear;
-    reg  [8:0] slices$20$clear_addr;
-    wire  [11:0] slices$20$read_data_p;
-    wire  [11:0] slices$20$read_data_q;
+    reg  [9:0] slices$20$lane_addr;
+    reg  [11:0] slices$20$lane_data;
+    wire  [11:0] slices$20$read_data;
     reg  slices$21$clock;
     reg  [19:0] slices$21$p_in;
     reg  [19:0] slices$21$q_in;
@@ -3176,16 +3100,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$21$valid_out;
     wire  slices$21$inner_out;
     reg  slices$21$scan;
-    reg  [8:0] slices$21$scan_addr;
+    reg  [9:0] slices$21$scan_addr;
     reg  slices$21$selected;
     reg  slices$21$lane_write;
-    reg  [8:0] slices$21$lane_addr;
-    reg  [11:0] slices$21$lane_data_p;
-    reg  [11:0] slices$21$lane_data_q;
-    reg  slices$21$clear;
-    reg  [8:0] slices$21$clear_addr;
-    wire  [11:0] slices$21$read_data_p;
-    wire  [11:0] slices$21$read_data_q;
+    reg  [9:0] slices$21$lane_addr;
+    reg  [11:0] slices$21$lane_data;
+    wire  [11:0] slices$21$read_data;
     reg  slices$22$clock;
     reg  [19:0] slices$22$p_in;
     reg  [19:0] slices$22$q_in;
@@ -3196,16 +3116,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$22$valid_out;
     wire  slices$22$inner_out;
     reg  slices$22$scan;
-    reg  [8:0] slices$22$scan_addr;
+    reg  [9:0] slices$22$scan_addr;
     reg  slices$22$selected;
     reg  slices$22$lane_write;
-    reg  [8:0] slices$22$lane_addr;
-    reg  [11:0] slices$22$lane_data_p;
-    reg  [11:0] slices$22$lane_data_q;
-    reg  slices$22$clear;
-    reg  [8:0] slices$22$clear_addr;
-    wire  [11:0] slices$22$read_data_p;
-    wire  [11:0] slices$22$read_data_q;
+    reg  [9:0] slices$22$lane_addr;
+    reg  [11:0] slices$22$lane_data;
+    wire  [11:0] slices$22$read_data;
     reg  slices$23$clock;
     reg  [19:0] slices$23$p_in;
     reg  [19:0] slices$23$q_in;
@@ -3216,16 +3132,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$23$valid_out;
     wire  slices$23$inner_out;
     reg  slices$23$scan;
-    reg  [8:0] slices$23$scan_addr;
+    reg  [9:0] slices$23$scan_addr;
     reg  slices$23$selected;
     reg  slices$23$lane_write;
-    reg  [8:0] slices$23$lane_addr;
-    reg  [11:0] slices$23$lane_data_p;
-    reg  [11:0] slices$23$lane_data_q;
-    reg  slices$23$clear;
-    reg  [8:0] slices$23$clear_addr;
-    wire  [11:0] slices$23$read_data_p;
-    wire  [11:0] slices$23$read_data_q;
+    reg  [9:0] slices$23$lane_addr;
+    reg  [11:0] slices$23$lane_data;
+    wire  [11:0] slices$23$read_data;
     reg  slices$24$clock;
     reg  [19:0] slices$24$p_in;
     reg  [19:0] slices$24$q_in;
@@ -3236,16 +3148,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$24$valid_out;
     wire  slices$24$inner_out;
     reg  slices$24$scan;
-    reg  [8:0] slices$24$scan_addr;
+    reg  [9:0] slices$24$scan_addr;
     reg  slices$24$selected;
     reg  slices$24$lane_write;
-    reg  [8:0] slices$24$lane_addr;
-    reg  [11:0] slices$24$lane_data_p;
-    reg  [11:0] slices$24$lane_data_q;
-    reg  slices$24$clear;
-    reg  [8:0] slices$24$clear_addr;
-    wire  [11:0] slices$24$read_data_p;
-    wire  [11:0] slices$24$read_data_q;
+    reg  [9:0] slices$24$lane_addr;
+    reg  [11:0] slices$24$lane_data;
+    wire  [11:0] slices$24$read_data;
     reg  slices$25$clock;
     reg  [19:0] slices$25$p_in;
     reg  [19:0] slices$25$q_in;
@@ -3256,16 +3164,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$25$valid_out;
     wire  slices$25$inner_out;
     reg  slices$25$scan;
-    reg  [8:0] slices$25$scan_addr;
+    reg  [9:0] slices$25$scan_addr;
     reg  slices$25$selected;
     reg  slices$25$lane_write;
-    reg  [8:0] slices$25$lane_addr;
-    reg  [11:0] slices$25$lane_data_p;
-    reg  [11:0] slices$25$lane_data_q;
-    reg  slices$25$clear;
-    reg  [8:0] slices$25$clear_addr;
-    wire  [11:0] slices$25$read_data_p;
-    wire  [11:0] slices$25$read_data_q;
+    reg  [9:0] slices$25$lane_addr;
+    reg  [11:0] slices$25$lane_data;
+    wire  [11:0] slices$25$read_data;
     reg  slices$26$clock;
     reg  [19:0] slices$26$p_in;
     reg  [19:0] slices$26$q_in;
@@ -3276,16 +3180,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$26$valid_out;
     wire  slices$26$inner_out;
     reg  slices$26$scan;
-    reg  [8:0] slices$26$scan_addr;
+    reg  [9:0] slices$26$scan_addr;
     reg  slices$26$selected;
     reg  slices$26$lane_write;
-    reg  [8:0] slices$26$lane_addr;
-    reg  [11:0] slices$26$lane_data_p;
-    reg  [11:0] slices$26$lane_data_q;
-    reg  slices$26$clear;
-    reg  [8:0] slices$26$clear_addr;
-    wire  [11:0] slices$26$read_data_p;
-    wire  [11:0] slices$26$read_data_q;
+    reg  [9:0] slices$26$lane_addr;
+    reg  [11:0] slices$26$lane_data;
+    wire  [11:0] slices$26$read_data;
     reg  slices$27$clock;
     reg  [19:0] slices$27$p_in;
     reg  [19:0] slices$27$q_in;
@@ -3296,16 +3196,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$27$valid_out;
     wire  slices$27$inner_out;
     reg  slices$27$scan;
-    reg  [8:0] slices$27$scan_addr;
+    reg  [9:0] slices$27$scan_addr;
     reg  slices$27$selected;
     reg  slices$27$lane_write;
-    reg  [8:0] slices$27$lane_addr;
-    reg  [11:0] slices$27$lane_data_p;
-    reg  [11:0] slices$27$lane_data_q;
-    reg  slices$27$clear;
-    reg  [8:0] slices$27$clear_addr;
-    wire  [11:0] slices$27$read_data_p;
-    wire  [11:0] slices$27$read_data_q;
+    reg  [9:0] slices$27$lane_addr;
+    reg  [11:0] slices$27$lane_data;
+    wire  [11:0] slices$27$read_data;
     reg  slices$28$clock;
     reg  [19:0] slices$28$p_in;
     reg  [19:0] slices$28$q_in;
@@ -3316,16 +3212,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$28$valid_out;
     wire  slices$28$inner_out;
     reg  slices$28$scan;
-    reg  [8:0] slices$28$scan_addr;
+    reg  [9:0] slices$28$scan_addr;
     reg  slices$28$selected;
     reg  slices$28$lane_write;
-    reg  [8:0] slices$28$lane_addr;
-    reg  [11:0] slices$28$lane_data_p;
-    reg  [11:0] slices$28$lane_data_q;
-    reg  slices$28$clear;
-    reg  [8:0] slices$28$clear_addr;
-    wire  [11:0] slices$28$read_data_p;
-    wire  [11:0] slices$28$read_data_q;
+    reg  [9:0] slices$28$lane_addr;
+    reg  [11:0] slices$28$lane_data;
+    wire  [11:0] slices$28$read_data;
     reg  slices$29$clock;
     reg  [19:0] slices$29$p_in;
     reg  [19:0] slices$29$q_in;
@@ -3336,16 +3228,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$29$valid_out;
     wire  slices$29$inner_out;
     reg  slices$29$scan;
-    reg  [8:0] slices$29$scan_addr;
+    reg  [9:0] slices$29$scan_addr;
     reg  slices$29$selected;
     reg  slices$29$lane_write;
-    reg  [8:0] slices$29$lane_addr;
-    reg  [11:0] slices$29$lane_data_p;
-    reg  [11:0] slices$29$lane_data_q;
-    reg  slices$29$clear;
-    reg  [8:0] slices$29$clear_addr;
-    wire  [11:0] slices$29$read_data_p;
-    wire  [11:0] slices$29$read_data_q;
+    reg  [9:0] slices$29$lane_addr;
+    reg  [11:0] slices$29$lane_data;
+    wire  [11:0] slices$29$read_data;
     reg  slices$30$clock;
     reg  [19:0] slices$30$p_in;
     reg  [19:0] slices$30$q_in;
@@ -3356,16 +3244,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$30$valid_out;
     wire  slices$30$inner_out;
     reg  slices$30$scan;
-    reg  [8:0] slices$30$scan_addr;
+    reg  [9:0] slices$30$scan_addr;
     reg  slices$30$selected;
     reg  slices$30$lane_write;
-    reg  [8:0] slices$30$lane_addr;
-    reg  [11:0] slices$30$lane_data_p;
-    reg  [11:0] slices$30$lane_data_q;
-    reg  slices$30$clear;
-    reg  [8:0] slices$30$clear_addr;
-    wire  [11:0] slices$30$read_data_p;
-    wire  [11:0] slices$30$read_data_q;
+    reg  [9:0] slices$30$lane_addr;
+    reg  [11:0] slices$30$lane_data;
+    wire  [11:0] slices$30$read_data;
     reg  slices$31$clock;
     reg  [19:0] slices$31$p_in;
     reg  [19:0] slices$31$q_in;
@@ -3376,16 +3260,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$31$valid_out;
     wire  slices$31$inner_out;
     reg  slices$31$scan;
-    reg  [8:0] slices$31$scan_addr;
+    reg  [9:0] slices$31$scan_addr;
     reg  slices$31$selected;
     reg  slices$31$lane_write;
-    reg  [8:0] slices$31$lane_addr;
-    reg  [11:0] slices$31$lane_data_p;
-    reg  [11:0] slices$31$lane_data_q;
-    reg  slices$31$clear;
-    reg  [8:0] slices$31$clear_addr;
-    wire  [11:0] slices$31$read_data_p;
-    wire  [11:0] slices$31$read_data_q;
+    reg  [9:0] slices$31$lane_addr;
+    reg  [11:0] slices$31$lane_data;
+    wire  [11:0] slices$31$read_data;
     reg  slices$32$clock;
     reg  [19:0] slices$32$p_in;
     reg  [19:0] slices$32$q_in;
@@ -3396,16 +3276,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$32$valid_out;
     wire  slices$32$inner_out;
     reg  slices$32$scan;
-    reg  [8:0] slices$32$scan_addr;
+    reg  [9:0] slices$32$scan_addr;
     reg  slices$32$selected;
     reg  slices$32$lane_write;
-    reg  [8:0] slices$32$lane_addr;
-    reg  [11:0] slices$32$lane_data_p;
-    reg  [11:0] slices$32$lane_data_q;
-    reg  slices$32$clear;
-    reg  [8:0] slices$32$clear_addr;
-    wire  [11:0] slices$32$read_data_p;
-    wire  [11:0] slices$32$read_data_q;
+    reg  [9:0] slices$32$lane_addr;
+    reg  [11:0] slices$32$lane_data;
+    wire  [11:0] slices$32$read_data;
     reg  slices$33$clock;
     reg  [19:0] slices$33$p_in;
     reg  [19:0] slices$33$q_in;
@@ -3416,16 +3292,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$33$valid_out;
     wire  slices$33$inner_out;
     reg  slices$33$scan;
-    reg  [8:0] slices$33$scan_addr;
+    reg  [9:0] slices$33$scan_addr;
     reg  slices$33$selected;
     reg  slices$33$lane_write;
-    reg  [8:0] slices$33$lane_addr;
-    reg  [11:0] slices$33$lane_data_p;
-    reg  [11:0] slices$33$lane_data_q;
-    reg  slices$33$clear;
-    reg  [8:0] slices$33$clear_addr;
-    wire  [11:0] slices$33$read_data_p;
-    wire  [11:0] slices$33$read_data_q;
+    reg  [9:0] slices$33$lane_addr;
+    reg  [11:0] slices$33$lane_data;
+    wire  [11:0] slices$33$read_data;
     reg  slices$34$clock;
     reg  [19:0] slices$34$p_in;
     reg  [19:0] slices$34$q_in;
@@ -3436,16 +3308,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$34$valid_out;
     wire  slices$34$inner_out;
     reg  slices$34$scan;
-    reg  [8:0] slices$34$scan_addr;
+    reg  [9:0] slices$34$scan_addr;
     reg  slices$34$selected;
     reg  slices$34$lane_write;
-    reg  [8:0] slices$34$lane_addr;
-    reg  [11:0] slices$34$lane_data_p;
-    reg  [11:0] slices$34$lane_data_q;
-    reg  slices$34$clear;
-    reg  [8:0] slices$34$clear_addr;
-    wire  [11:0] slices$34$read_data_p;
-    wire  [11:0] slices$34$read_data_q;
+    reg  [9:0] slices$34$lane_addr;
+    reg  [11:0] slices$34$lane_data;
+    wire  [11:0] slices$34$read_data;
     reg  slices$35$clock;
     reg  [19:0] slices$35$p_in;
     reg  [19:0] slices$35$q_in;
@@ -3456,16 +3324,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$35$valid_out;
     wire  slices$35$inner_out;
     reg  slices$35$scan;
-    reg  [8:0] slices$35$scan_addr;
+    reg  [9:0] slices$35$scan_addr;
     reg  slices$35$selected;
     reg  slices$35$lane_write;
-    reg  [8:0] slices$35$lane_addr;
-    reg  [11:0] slices$35$lane_data_p;
-    reg  [11:0] slices$35$lane_data_q;
-    reg  slices$35$clear;
-    reg  [8:0] slices$35$clear_addr;
-    wire  [11:0] slices$35$read_data_p;
-    wire  [11:0] slices$35$read_data_q;
+    reg  [9:0] slices$35$lane_addr;
+    reg  [11:0] slices$35$lane_data;
+    wire  [11:0] slices$35$read_data;
     reg  slices$36$clock;
     reg  [19:0] slices$36$p_in;
     reg  [19:0] slices$36$q_in;
@@ -3476,16 +3340,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$36$valid_out;
     wire  slices$36$inner_out;
     reg  slices$36$scan;
-    reg  [8:0] slices$36$scan_addr;
+    reg  [9:0] slices$36$scan_addr;
     reg  slices$36$selected;
     reg  slices$36$lane_write;
-    reg  [8:0] slices$36$lane_addr;
-    reg  [11:0] slices$36$lane_data_p;
-    reg  [11:0] slices$36$lane_data_q;
-    reg  slices$36$clear;
-    reg  [8:0] slices$36$clear_addr;
-    wire  [11:0] slices$36$read_data_p;
-    wire  [11:0] slices$36$read_data_q;
+    reg  [9:0] slices$36$lane_addr;
+    reg  [11:0] slices$36$lane_data;
+    wire  [11:0] slices$36$read_data;
     reg  slices$37$clock;
     reg  [19:0] slices$37$p_in;
     reg  [19:0] slices$37$q_in;
@@ -3496,16 +3356,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$37$valid_out;
     wire  slices$37$inner_out;
     reg  slices$37$scan;
-    reg  [8:0] slices$37$scan_addr;
+    reg  [9:0] slices$37$scan_addr;
     reg  slices$37$selected;
     reg  slices$37$lane_write;
-    reg  [8:0] slices$37$lane_addr;
-    reg  [11:0] slices$37$lane_data_p;
-    reg  [11:0] slices$37$lane_data_q;
-    reg  slices$37$clear;
-    reg  [8:0] slices$37$clear_addr;
-    wire  [11:0] slices$37$read_data_p;
-    wire  [11:0] slices$37$read_data_q;
+    reg  [9:0] slices$37$lane_addr;
+    reg  [11:0] slices$37$lane_data;
+    wire  [11:0] slices$37$read_data;
     reg  slices$38$clock;
     reg  [19:0] slices$38$p_in;
     reg  [19:0] slices$38$q_in;
@@ -3516,16 +3372,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$38$valid_out;
     wire  slices$38$inner_out;
     reg  slices$38$scan;
-    reg  [8:0] slices$38$scan_addr;
+    reg  [9:0] slices$38$scan_addr;
     reg  slices$38$selected;
     reg  slices$38$lane_write;
-    reg  [8:0] slices$38$lane_addr;
-    reg  [11:0] slices$38$lane_data_p;
-    reg  [11:0] slices$38$lane_data_q;
-    reg  slices$38$clear;
-    reg  [8:0] slices$38$clear_addr;
-    wire  [11:0] slices$38$read_data_p;
-    wire  [11:0] slices$38$read_data_q;
+    reg  [9:0] slices$38$lane_addr;
+    reg  [11:0] slices$38$lane_data;
+    wire  [11:0] slices$38$read_data;
     reg  slices$39$clock;
     reg  [19:0] slices$39$p_in;
     reg  [19:0] slices$39$q_in;
@@ -3536,16 +3388,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$39$valid_out;
     wire  slices$39$inner_out;
     reg  slices$39$scan;
-    reg  [8:0] slices$39$scan_addr;
+    reg  [9:0] slices$39$scan_addr;
     reg  slices$39$selected;
     reg  slices$39$lane_write;
-    reg  [8:0] slices$39$lane_addr;
-    reg  [11:0] slices$39$lane_data_p;
-    reg  [11:0] slices$39$lane_data_q;
-    reg  slices$39$clear;
-    reg  [8:0] slices$39$clear_addr;
-    wire  [11:0] slices$39$read_data_p;
-    wire  [11:0] slices$39$read_data_q;
+    reg  [9:0] slices$39$lane_addr;
+    reg  [11:0] slices$39$lane_data;
+    wire  [11:0] slices$39$read_data;
     reg  slices$40$clock;
     reg  [19:0] slices$40$p_in;
     reg  [19:0] slices$40$q_in;
@@ -3556,16 +3404,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$40$valid_out;
     wire  slices$40$inner_out;
     reg  slices$40$scan;
-    reg  [8:0] slices$40$scan_addr;
+    reg  [9:0] slices$40$scan_addr;
     reg  slices$40$selected;
     reg  slices$40$lane_write;
-    reg  [8:0] slices$40$lane_addr;
-    reg  [11:0] slices$40$lane_data_p;
-    reg  [11:0] slices$40$lane_data_q;
-    reg  slices$40$clear;
-    reg  [8:0] slices$40$clear_addr;
-    wire  [11:0] slices$40$read_data_p;
-    wire  [11:0] slices$40$read_data_q;
+    reg  [9:0] slices$40$lane_addr;
+    reg  [11:0] slices$40$lane_data;
+    wire  [11:0] slices$40$read_data;
     reg  slices$41$clock;
     reg  [19:0] slices$41$p_in;
     reg  [19:0] slices$41$q_in;
@@ -3576,16 +3420,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$41$valid_out;
     wire  slices$41$inner_out;
     reg  slices$41$scan;
-    reg  [8:0] slices$41$scan_addr;
+    reg  [9:0] slices$41$scan_addr;
     reg  slices$41$selected;
     reg  slices$41$lane_write;
-    reg  [8:0] slices$41$lane_addr;
-    reg  [11:0] slices$41$lane_data_p;
-    reg  [11:0] slices$41$lane_data_q;
-    reg  slices$41$clear;
-    reg  [8:0] slices$41$clear_addr;
-    wire  [11:0] slices$41$read_data_p;
-    wire  [11:0] slices$41$read_data_q;
+    reg  [9:0] slices$41$lane_addr;
+    reg  [11:0] slices$41$lane_data;
+    wire  [11:0] slices$41$read_data;
     reg  slices$42$clock;
     reg  [19:0] slices$42$p_in;
     reg  [19:0] slices$42$q_in;
@@ -3596,16 +3436,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$42$valid_out;
     wire  slices$42$inner_out;
     reg  slices$42$scan;
-    reg  [8:0] slices$42$scan_addr;
+    reg  [9:0] slices$42$scan_addr;
     reg  slices$42$selected;
     reg  slices$42$lane_write;
-    reg  [8:0] slices$42$lane_addr;
-    reg  [11:0] slices$42$lane_data_p;
-    reg  [11:0] slices$42$lane_data_q;
-    reg  slices$42$clear;
-    reg  [8:0] slices$42$clear_addr;
-    wire  [11:0] slices$42$read_data_p;
-    wire  [11:0] slices$42$read_data_q;
+    reg  [9:0] slices$42$lane_addr;
+    reg  [11:0] slices$42$lane_data;
+    wire  [11:0] slices$42$read_data;
     reg  slices$43$clock;
     reg  [19:0] slices$43$p_in;
     reg  [19:0] slices$43$q_in;
@@ -3616,16 +3452,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$43$valid_out;
     wire  slices$43$inner_out;
     reg  slices$43$scan;
-    reg  [8:0] slices$43$scan_addr;
+    reg  [9:0] slices$43$scan_addr;
     reg  slices$43$selected;
     reg  slices$43$lane_write;
-    reg  [8:0] slices$43$lane_addr;
-    reg  [11:0] slices$43$lane_data_p;
-    reg  [11:0] slices$43$lane_data_q;
-    reg  slices$43$clear;
-    reg  [8:0] slices$43$clear_addr;
-    wire  [11:0] slices$43$read_data_p;
-    wire  [11:0] slices$43$read_data_q;
+    reg  [9:0] slices$43$lane_addr;
+    reg  [11:0] slices$43$lane_data;
+    wire  [11:0] slices$43$read_data;
     reg  slices$44$clock;
     reg  [19:0] slices$44$p_in;
     reg  [19:0] slices$44$q_in;
@@ -3636,16 +3468,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$44$valid_out;
     wire  slices$44$inner_out;
     reg  slices$44$scan;
-    reg  [8:0] slices$44$scan_addr;
+    reg  [9:0] slices$44$scan_addr;
     reg  slices$44$selected;
     reg  slices$44$lane_write;
-    reg  [8:0] slices$44$lane_addr;
-    reg  [11:0] slices$44$lane_data_p;
-    reg  [11:0] slices$44$lane_data_q;
-    reg  slices$44$clear;
-    reg  [8:0] slices$44$clear_addr;
-    wire  [11:0] slices$44$read_data_p;
-    wire  [11:0] slices$44$read_data_q;
+    reg  [9:0] slices$44$lane_addr;
+    reg  [11:0] slices$44$lane_data;
+    wire  [11:0] slices$44$read_data;
     reg  slices$45$clock;
     reg  [19:0] slices$45$p_in;
     reg  [19:0] slices$45$q_in;
@@ -3656,16 +3484,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$45$valid_out;
     wire  slices$45$inner_out;
     reg  slices$45$scan;
-    reg  [8:0] slices$45$scan_addr;
+    reg  [9:0] slices$45$scan_addr;
     reg  slices$45$selected;
     reg  slices$45$lane_write;
-    reg  [8:0] slices$45$lane_addr;
-    reg  [11:0] slices$45$lane_data_p;
-    reg  [11:0] slices$45$lane_data_q;
-    reg  slices$45$clear;
-    reg  [8:0] slices$45$clear_addr;
-    wire  [11:0] slices$45$read_data_p;
-    wire  [11:0] slices$45$read_data_q;
+    reg  [9:0] slices$45$lane_addr;
+    reg  [11:0] slices$45$lane_data;
+    wire  [11:0] slices$45$read_data;
     reg  slices$46$clock;
     reg  [19:0] slices$46$p_in;
     reg  [19:0] slices$46$q_in;
@@ -3676,16 +3500,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$46$valid_out;
     wire  slices$46$inner_out;
     reg  slices$46$scan;
-    reg  [8:0] slices$46$scan_addr;
+    reg  [9:0] slices$46$scan_addr;
     reg  slices$46$selected;
     reg  slices$46$lane_write;
-    reg  [8:0] slices$46$lane_addr;
-    reg  [11:0] slices$46$lane_data_p;
-    reg  [11:0] slices$46$lane_data_q;
-    reg  slices$46$clear;
-    reg  [8:0] slices$46$clear_addr;
-    wire  [11:0] slices$46$read_data_p;
-    wire  [11:0] slices$46$read_data_q;
+    reg  [9:0] slices$46$lane_addr;
+    reg  [11:0] slices$46$lane_data;
+    wire  [11:0] slices$46$read_data;
     reg  slices$47$clock;
     reg  [19:0] slices$47$p_in;
     reg  [19:0] slices$47$q_in;
@@ -3696,16 +3516,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$47$valid_out;
     wire  slices$47$inner_out;
     reg  slices$47$scan;
-    reg  [8:0] slices$47$scan_addr;
+    reg  [9:0] slices$47$scan_addr;
     reg  slices$47$selected;
     reg  slices$47$lane_write;
-    reg  [8:0] slices$47$lane_addr;
-    reg  [11:0] slices$47$lane_data_p;
-    reg  [11:0] slices$47$lane_data_q;
-    reg  slices$47$clear;
-    reg  [8:0] slices$47$clear_addr;
-    wire  [11:0] slices$47$read_data_p;
-    wire  [11:0] slices$47$read_data_q;
+    reg  [9:0] slices$47$lane_addr;
+    reg  [11:0] slices$47$lane_data;
+    wire  [11:0] slices$47$read_data;
     reg  slices$48$clock;
     reg  [19:0] slices$48$p_in;
     reg  [19:0] slices$48$q_in;
@@ -3716,16 +3532,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$48$valid_out;
     wire  slices$48$inner_out;
     reg  slices$48$scan;
-    reg  [8:0] slices$48$scan_addr;
+    reg  [9:0] slices$48$scan_addr;
     reg  slices$48$selected;
     reg  slices$48$lane_write;
-    reg  [8:0] slices$48$lane_addr;
-    reg  [11:0] slices$48$lane_data_p;
-    reg  [11:0] slices$48$lane_data_q;
-    reg  slices$48$clear;
-    reg  [8:0] slices$48$clear_addr;
-    wire  [11:0] slices$48$read_data_p;
-    wire  [11:0] slices$48$read_data_q;
+    reg  [9:0] slices$48$lane_addr;
+    reg  [11:0] slices$48$lane_data;
+    wire  [11:0] slices$48$read_data;
     reg  slices$49$clock;
     reg  [19:0] slices$49$p_in;
     reg  [19:0] slices$49$q_in;
@@ -3736,16 +3548,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$49$valid_out;
     wire  slices$49$inner_out;
     reg  slices$49$scan;
-    reg  [8:0] slices$49$scan_addr;
+    reg  [9:0] slices$49$scan_addr;
     reg  slices$49$selected;
     reg  slices$49$lane_write;
-    reg  [8:0] slices$49$lane_addr;
-    reg  [11:0] slices$49$lane_data_p;
-    reg  [11:0] slices$49$lane_data_q;
-    reg  slices$49$clear;
-    reg  [8:0] slices$49$clear_addr;
-    wire  [11:0] slices$49$read_data_p;
-    wire  [11:0] slices$49$read_data_q;
+    reg  [9:0] slices$49$lane_addr;
+    reg  [11:0] slices$49$lane_data;
+    wire  [11:0] slices$49$read_data;
     reg  slices$50$clock;
     reg  [19:0] slices$50$p_in;
     reg  [19:0] slices$50$q_in;
@@ -3756,16 +3564,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$50$valid_out;
     wire  slices$50$inner_out;
     reg  slices$50$scan;
-    reg  [8:0] slices$50$scan_addr;
+    reg  [9:0] slices$50$scan_addr;
     reg  slices$50$selected;
     reg  slices$50$lane_write;
-    reg  [8:0] slices$50$lane_addr;
-    reg  [11:0] slices$50$lane_data_p;
-    reg  [11:0] slices$50$lane_data_q;
-    reg  slices$50$clear;
-    reg  [8:0] slices$50$clear_addr;
-    wire  [11:0] slices$50$read_data_p;
-    wire  [11:0] slices$50$read_data_q;
+    reg  [9:0] slices$50$lane_addr;
+    reg  [11:0] slices$50$lane_data;
+    wire  [11:0] slices$50$read_data;
     reg  slices$51$clock;
     reg  [19:0] slices$51$p_in;
     reg  [19:0] slices$51$q_in;
@@ -3776,16 +3580,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$51$valid_out;
     wire  slices$51$inner_out;
     reg  slices$51$scan;
-    reg  [8:0] slices$51$scan_addr;
+    reg  [9:0] slices$51$scan_addr;
     reg  slices$51$selected;
     reg  slices$51$lane_write;
-    reg  [8:0] slices$51$lane_addr;
-    reg  [11:0] slices$51$lane_data_p;
-    reg  [11:0] slices$51$lane_data_q;
-    reg  slices$51$clear;
-    reg  [8:0] slices$51$clear_addr;
-    wire  [11:0] slices$51$read_data_p;
-    wire  [11:0] slices$51$read_data_q;
+    reg  [9:0] slices$51$lane_addr;
+    reg  [11:0] slices$51$lane_data;
+    wire  [11:0] slices$51$read_data;
     reg  slices$52$clock;
     reg  [19:0] slices$52$p_in;
     reg  [19:0] slices$52$q_in;
@@ -3796,16 +3596,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$52$valid_out;
     wire  slices$52$inner_out;
     reg  slices$52$scan;
-    reg  [8:0] slices$52$scan_addr;
+    reg  [9:0] slices$52$scan_addr;
     reg  slices$52$selected;
     reg  slices$52$lane_write;
-    reg  [8:0] slices$52$lane_addr;
-    reg  [11:0] slices$52$lane_data_p;
-    reg  [11:0] slices$52$lane_data_q;
-    reg  slices$52$clear;
-    reg  [8:0] slices$52$clear_addr;
-    wire  [11:0] slices$52$read_data_p;
-    wire  [11:0] slices$52$read_data_q;
+    reg  [9:0] slices$52$lane_addr;
+    reg  [11:0] slices$52$lane_data;
+    wire  [11:0] slices$52$read_data;
     reg  slices$53$clock;
     reg  [19:0] slices$53$p_in;
     reg  [19:0] slices$53$q_in;
@@ -3816,16 +3612,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$53$valid_out;
     wire  slices$53$inner_out;
     reg  slices$53$scan;
-    reg  [8:0] slices$53$scan_addr;
+    reg  [9:0] slices$53$scan_addr;
     reg  slices$53$selected;
     reg  slices$53$lane_write;
-    reg  [8:0] slices$53$lane_addr;
-    reg  [11:0] slices$53$lane_data_p;
-    reg  [11:0] slices$53$lane_data_q;
-    reg  slices$53$clear;
-    reg  [8:0] slices$53$clear_addr;
-    wire  [11:0] slices$53$read_data_p;
-    wire  [11:0] slices$53$read_data_q;
+    reg  [9:0] slices$53$lane_addr;
+    reg  [11:0] slices$53$lane_data;
+    wire  [11:0] slices$53$read_data;
     reg  slices$54$clock;
     reg  [19:0] slices$54$p_in;
     reg  [19:0] slices$54$q_in;
@@ -3836,16 +3628,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$54$valid_out;
     wire  slices$54$inner_out;
     reg  slices$54$scan;
-    reg  [8:0] slices$54$scan_addr;
+    reg  [9:0] slices$54$scan_addr;
     reg  slices$54$selected;
     reg  slices$54$lane_write;
-    reg  [8:0] slices$54$lane_addr;
-    reg  [11:0] slices$54$lane_data_p;
-    reg  [11:0] slices$54$lane_data_q;
-    reg  slices$54$clear;
-    reg  [8:0] slices$54$clear_addr;
-    wire  [11:0] slices$54$read_data_p;
-    wire  [11:0] slices$54$read_data_q;
+    reg  [9:0] slices$54$lane_addr;
+    reg  [11:0] slices$54$lane_data;
+    wire  [11:0] slices$54$read_data;
     reg  slices$55$clock;
     reg  [19:0] slices$55$p_in;
     reg  [19:0] slices$55$q_in;
@@ -3856,16 +3644,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$55$valid_out;
     wire  slices$55$inner_out;
     reg  slices$55$scan;
-    reg  [8:0] slices$55$scan_addr;
+    reg  [9:0] slices$55$scan_addr;
     reg  slices$55$selected;
     reg  slices$55$lane_write;
-    reg  [8:0] slices$55$lane_addr;
-    reg  [11:0] slices$55$lane_data_p;
-    reg  [11:0] slices$55$lane_data_q;
-    reg  slices$55$clear;
-    reg  [8:0] slices$55$clear_addr;
-    wire  [11:0] slices$55$read_data_p;
-    wire  [11:0] slices$55$read_data_q;
+    reg  [9:0] slices$55$lane_addr;
+    reg  [11:0] slices$55$lane_data;
+    wire  [11:0] slices$55$read_data;
     reg  slices$56$clock;
     reg  [19:0] slices$56$p_in;
     reg  [19:0] slices$56$q_in;
@@ -3876,16 +3660,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$56$valid_out;
     wire  slices$56$inner_out;
     reg  slices$56$scan;
-    reg  [8:0] slices$56$scan_addr;
+    reg  [9:0] slices$56$scan_addr;
     reg  slices$56$selected;
     reg  slices$56$lane_write;
-    reg  [8:0] slices$56$lane_addr;
-    reg  [11:0] slices$56$lane_data_p;
-    reg  [11:0] slices$56$lane_data_q;
-    reg  slices$56$clear;
-    reg  [8:0] slices$56$clear_addr;
-    wire  [11:0] slices$56$read_data_p;
-    wire  [11:0] slices$56$read_data_q;
+    reg  [9:0] slices$56$lane_addr;
+    reg  [11:0] slices$56$lane_data;
+    wire  [11:0] slices$56$read_data;
     reg  slices$57$clock;
     reg  [19:0] slices$57$p_in;
     reg  [19:0] slices$57$q_in;
@@ -3896,16 +3676,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$57$valid_out;
     wire  slices$57$inner_out;
     reg  slices$57$scan;
-    reg  [8:0] slices$57$scan_addr;
+    reg  [9:0] slices$57$scan_addr;
     reg  slices$57$selected;
     reg  slices$57$lane_write;
-    reg  [8:0] slices$57$lane_addr;
-    reg  [11:0] slices$57$lane_data_p;
-    reg  [11:0] slices$57$lane_data_q;
-    reg  slices$57$clear;
-    reg  [8:0] slices$57$clear_addr;
-    wire  [11:0] slices$57$read_data_p;
-    wire  [11:0] slices$57$read_data_q;
+    reg  [9:0] slices$57$lane_addr;
+    reg  [11:0] slices$57$lane_data;
+    wire  [11:0] slices$57$read_data;
     reg  slices$58$clock;
     reg  [19:0] slices$58$p_in;
     reg  [19:0] slices$58$q_in;
@@ -3916,16 +3692,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$58$valid_out;
     wire  slices$58$inner_out;
     reg  slices$58$scan;
-    reg  [8:0] slices$58$scan_addr;
+    reg  [9:0] slices$58$scan_addr;
     reg  slices$58$selected;
     reg  slices$58$lane_write;
-    reg  [8:0] slices$58$lane_addr;
-    reg  [11:0] slices$58$lane_data_p;
-    reg  [11:0] slices$58$lane_data_q;
-    reg  slices$58$clear;
-    reg  [8:0] slices$58$clear_addr;
-    wire  [11:0] slices$58$read_data_p;
-    wire  [11:0] slices$58$read_data_q;
+    reg  [9:0] slices$58$lane_addr;
+    reg  [11:0] slices$58$lane_data;
+    wire  [11:0] slices$58$read_data;
     reg  slices$59$clock;
     reg  [19:0] slices$59$p_in;
     reg  [19:0] slices$59$q_in;
@@ -3936,16 +3708,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$59$valid_out;
     wire  slices$59$inner_out;
     reg  slices$59$scan;
-    reg  [8:0] slices$59$scan_addr;
+    reg  [9:0] slices$59$scan_addr;
     reg  slices$59$selected;
     reg  slices$59$lane_write;
-    reg  [8:0] slices$59$lane_addr;
-    reg  [11:0] slices$59$lane_data_p;
-    reg  [11:0] slices$59$lane_data_q;
-    reg  slices$59$clear;
-    reg  [8:0] slices$59$clear_addr;
-    wire  [11:0] slices$59$read_data_p;
-    wire  [11:0] slices$59$read_data_q;
+    reg  [9:0] slices$59$lane_addr;
+    reg  [11:0] slices$59$lane_data;
+    wire  [11:0] slices$59$read_data;
     reg  slices$60$clock;
     reg  [19:0] slices$60$p_in;
     reg  [19:0] slices$60$q_in;
@@ -3956,16 +3724,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$60$valid_out;
     wire  slices$60$inner_out;
     reg  slices$60$scan;
-    reg  [8:0] slices$60$scan_addr;
+    reg  [9:0] slices$60$scan_addr;
     reg  slices$60$selected;
     reg  slices$60$lane_write;
-    reg  [8:0] slices$60$lane_addr;
-    reg  [11:0] slices$60$lane_data_p;
-    reg  [11:0] slices$60$lane_data_q;
-    reg  slices$60$clear;
-    reg  [8:0] slices$60$clear_addr;
-    wire  [11:0] slices$60$read_data_p;
-    wire  [11:0] slices$60$read_data_q;
+    reg  [9:0] slices$60$lane_addr;
+    reg  [11:0] slices$60$lane_data;
+    wire  [11:0] slices$60$read_data;
     reg  slices$61$clock;
     reg  [19:0] slices$61$p_in;
     reg  [19:0] slices$61$q_in;
@@ -3976,16 +3740,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$61$valid_out;
     wire  slices$61$inner_out;
     reg  slices$61$scan;
-    reg  [8:0] slices$61$scan_addr;
+    reg  [9:0] slices$61$scan_addr;
     reg  slices$61$selected;
     reg  slices$61$lane_write;
-    reg  [8:0] slices$61$lane_addr;
-    reg  [11:0] slices$61$lane_data_p;
-    reg  [11:0] slices$61$lane_data_q;
-    reg  slices$61$clear;
-    reg  [8:0] slices$61$clear_addr;
-    wire  [11:0] slices$61$read_data_p;
-    wire  [11:0] slices$61$read_data_q;
+    reg  [9:0] slices$61$lane_addr;
+    reg  [11:0] slices$61$lane_data;
+    wire  [11:0] slices$61$read_data;
     reg  slices$62$clock;
     reg  [19:0] slices$62$p_in;
     reg  [19:0] slices$62$q_in;
@@ -3996,16 +3756,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$62$valid_out;
     wire  slices$62$inner_out;
     reg  slices$62$scan;
-    reg  [8:0] slices$62$scan_addr;
+    reg  [9:0] slices$62$scan_addr;
     reg  slices$62$selected;
     reg  slices$62$lane_write;
-    reg  [8:0] slices$62$lane_addr;
-    reg  [11:0] slices$62$lane_data_p;
-    reg  [11:0] slices$62$lane_data_q;
-    reg  slices$62$clear;
-    reg  [8:0] slices$62$clear_addr;
-    wire  [11:0] slices$62$read_data_p;
-    wire  [11:0] slices$62$read_data_q;
+    reg  [9:0] slices$62$lane_addr;
+    reg  [11:0] slices$62$lane_data;
+    wire  [11:0] slices$62$read_data;
     reg  slices$63$clock;
     reg  [19:0] slices$63$p_in;
     reg  [19:0] slices$63$q_in;
@@ -4016,16 +3772,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$63$valid_out;
     wire  slices$63$inner_out;
     reg  slices$63$scan;
-    reg  [8:0] slices$63$scan_addr;
+    reg  [9:0] slices$63$scan_addr;
     reg  slices$63$selected;
     reg  slices$63$lane_write;
-    reg  [8:0] slices$63$lane_addr;
-    reg  [11:0] slices$63$lane_data_p;
-    reg  [11:0] slices$63$lane_data_q;
-    reg  slices$63$clear;
-    reg  [8:0] slices$63$clear_addr;
-    wire  [11:0] slices$63$read_data_p;
-    wire  [11:0] slices$63$read_data_q;
+    reg  [9:0] slices$63$lane_addr;
+    reg  [11:0] slices$63$lane_data;
+    wire  [11:0] slices$63$read_data;
     reg  slices$64$clock;
     reg  [19:0] slices$64$p_in;
     reg  [19:0] slices$64$q_in;
@@ -4036,16 +3788,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$64$valid_out;
     wire  slices$64$inner_out;
     reg  slices$64$scan;
-    reg  [8:0] slices$64$scan_addr;
+    reg  [9:0] slices$64$scan_addr;
     reg  slices$64$selected;
     reg  slices$64$lane_write;
-    reg  [8:0] slices$64$lane_addr;
-    reg  [11:0] slices$64$lane_data_p;
-    reg  [11:0] slices$64$lane_data_q;
-    reg  slices$64$clear;
-    reg  [8:0] slices$64$clear_addr;
-    wire  [11:0] slices$64$read_data_p;
-    wire  [11:0] slices$64$read_data_q;
+    reg  [9:0] slices$64$lane_addr;
+    reg  [11:0] slices$64$lane_data;
+    wire  [11:0] slices$64$read_data;
     reg  slices$65$clock;
     reg  [19:0] slices$65$p_in;
     reg  [19:0] slices$65$q_in;
@@ -4056,16 +3804,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$65$valid_out;
     wire  slices$65$inner_out;
     reg  slices$65$scan;
-    reg  [8:0] slices$65$scan_addr;
+    reg  [9:0] slices$65$scan_addr;
     reg  slices$65$selected;
     reg  slices$65$lane_write;
-    reg  [8:0] slices$65$lane_addr;
-    reg  [11:0] slices$65$lane_data_p;
-    reg  [11:0] slices$65$lane_data_q;
-    reg  slices$65$clear;
-    reg  [8:0] slices$65$clear_addr;
-    wire  [11:0] slices$65$read_data_p;
-    wire  [11:0] slices$65$read_data_q;
+    reg  [9:0] slices$65$lane_addr;
+    reg  [11:0] slices$65$lane_data;
+    wire  [11:0] slices$65$read_data;
     reg  slices$66$clock;
     reg  [19:0] slices$66$p_in;
     reg  [19:0] slices$66$q_in;
@@ -4076,16 +3820,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$66$valid_out;
     wire  slices$66$inner_out;
     reg  slices$66$scan;
-    reg  [8:0] slices$66$scan_addr;
+    reg  [9:0] slices$66$scan_addr;
     reg  slices$66$selected;
     reg  slices$66$lane_write;
-    reg  [8:0] slices$66$lane_addr;
-    reg  [11:0] slices$66$lane_data_p;
-    reg  [11:0] slices$66$lane_data_q;
-    reg  slices$66$clear;
-    reg  [8:0] slices$66$clear_addr;
-    wire  [11:0] slices$66$read_data_p;
-    wire  [11:0] slices$66$read_data_q;
+    reg  [9:0] slices$66$lane_addr;
+    reg  [11:0] slices$66$lane_data;
+    wire  [11:0] slices$66$read_data;
     reg  slices$67$clock;
     reg  [19:0] slices$67$p_in;
     reg  [19:0] slices$67$q_in;
@@ -4096,16 +3836,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$67$valid_out;
     wire  slices$67$inner_out;
     reg  slices$67$scan;
-    reg  [8:0] slices$67$scan_addr;
+    reg  [9:0] slices$67$scan_addr;
     reg  slices$67$selected;
     reg  slices$67$lane_write;
-    reg  [8:0] slices$67$lane_addr;
-    reg  [11:0] slices$67$lane_data_p;
-    reg  [11:0] slices$67$lane_data_q;
-    reg  slices$67$clear;
-    reg  [8:0] slices$67$clear_addr;
-    wire  [11:0] slices$67$read_data_p;
-    wire  [11:0] slices$67$read_data_q;
+    reg  [9:0] slices$67$lane_addr;
+    reg  [11:0] slices$67$lane_data;
+    wire  [11:0] slices$67$read_data;
     reg  slices$68$clock;
     reg  [19:0] slices$68$p_in;
     reg  [19:0] slices$68$q_in;
@@ -4116,16 +3852,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$68$valid_out;
     wire  slices$68$inner_out;
     reg  slices$68$scan;
-    reg  [8:0] slices$68$scan_addr;
+    reg  [9:0] slices$68$scan_addr;
     reg  slices$68$selected;
     reg  slices$68$lane_write;
-    reg  [8:0] slices$68$lane_addr;
-    reg  [11:0] slices$68$lane_data_p;
-    reg  [11:0] slices$68$lane_data_q;
-    reg  slices$68$clear;
-    reg  [8:0] slices$68$clear_addr;
-    wire  [11:0] slices$68$read_data_p;
-    wire  [11:0] slices$68$read_data_q;
+    reg  [9:0] slices$68$lane_addr;
+    reg  [11:0] slices$68$lane_data;
+    wire  [11:0] slices$68$read_data;
     reg  slices$69$clock;
     reg  [19:0] slices$69$p_in;
     reg  [19:0] slices$69$q_in;
@@ -4136,16 +3868,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$69$valid_out;
     wire  slices$69$inner_out;
     reg  slices$69$scan;
-    reg  [8:0] slices$69$scan_addr;
+    reg  [9:0] slices$69$scan_addr;
     reg  slices$69$selected;
     reg  slices$69$lane_write;
-    reg  [8:0] slices$69$lane_addr;
-    reg  [11:0] slices$69$lane_data_p;
-    reg  [11:0] slices$69$lane_data_q;
-    reg  slices$69$clear;
-    reg  [8:0] slices$69$clear_addr;
-    wire  [11:0] slices$69$read_data_p;
-    wire  [11:0] slices$69$read_data_q;
+    reg  [9:0] slices$69$lane_addr;
+    reg  [11:0] slices$69$lane_data;
+    wire  [11:0] slices$69$read_data;
     reg  slices$70$clock;
     reg  [19:0] slices$70$p_in;
     reg  [19:0] slices$70$q_in;
@@ -4156,16 +3884,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$70$valid_out;
     wire  slices$70$inner_out;
     reg  slices$70$scan;
-    reg  [8:0] slices$70$scan_addr;
+    reg  [9:0] slices$70$scan_addr;
     reg  slices$70$selected;
     reg  slices$70$lane_write;
-    reg  [8:0] slices$70$lane_addr;
-    reg  [11:0] slices$70$lane_data_p;
-    reg  [11:0] slices$70$lane_data_q;
-    reg  slices$70$clear;
-    reg  [8:0] slices$70$clear_addr;
-    wire  [11:0] slices$70$read_data_p;
-    wire  [11:0] slices$70$read_data_q;
+    reg  [9:0] slices$70$lane_addr;
+    reg  [11:0] slices$70$lane_data;
+    wire  [11:0] slices$70$read_data;
     reg  slices$71$clock;
     reg  [19:0] slices$71$p_in;
     reg  [19:0] slices$71$q_in;
@@ -4176,16 +3900,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$71$valid_out;
     wire  slices$71$inner_out;
     reg  slices$71$scan;
-    reg  [8:0] slices$71$scan_addr;
+    reg  [9:0] slices$71$scan_addr;
     reg  slices$71$selected;
     reg  slices$71$lane_write;
-    reg  [8:0] slices$71$lane_addr;
-    reg  [11:0] slices$71$lane_data_p;
-    reg  [11:0] slices$71$lane_data_q;
-    reg  slices$71$clear;
-    reg  [8:0] slices$71$clear_addr;
-    wire  [11:0] slices$71$read_data_p;
-    wire  [11:0] slices$71$read_data_q;
+    reg  [9:0] slices$71$lane_addr;
+    reg  [11:0] slices$71$lane_data;
+    wire  [11:0] slices$71$read_data;
     reg  slices$72$clock;
     reg  [19:0] slices$72$p_in;
     reg  [19:0] slices$72$q_in;
@@ -4196,16 +3916,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$72$valid_out;
     wire  slices$72$inner_out;
     reg  slices$72$scan;
-    reg  [8:0] slices$72$scan_addr;
+    reg  [9:0] slices$72$scan_addr;
     reg  slices$72$selected;
     reg  slices$72$lane_write;
-    reg  [8:0] slices$72$lane_addr;
-    reg  [11:0] slices$72$lane_data_p;
-    reg  [11:0] slices$72$lane_data_q;
-    reg  slices$72$clear;
-    reg  [8:0] slices$72$clear_addr;
-    wire  [11:0] slices$72$read_data_p;
-    wire  [11:0] slices$72$read_data_q;
+    reg  [9:0] slices$72$lane_addr;
+    reg  [11:0] slices$72$lane_data;
+    wire  [11:0] slices$72$read_data;
     reg  slices$73$clock;
     reg  [19:0] slices$73$p_in;
     reg  [19:0] slices$73$q_in;
@@ -4216,16 +3932,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$73$valid_out;
     wire  slices$73$inner_out;
     reg  slices$73$scan;
-    reg  [8:0] slices$73$scan_addr;
+    reg  [9:0] slices$73$scan_addr;
     reg  slices$73$selected;
     reg  slices$73$lane_write;
-    reg  [8:0] slices$73$lane_addr;
-    reg  [11:0] slices$73$lane_data_p;
-    reg  [11:0] slices$73$lane_data_q;
-    reg  slices$73$clear;
-    reg  [8:0] slices$73$clear_addr;
-    wire  [11:0] slices$73$read_data_p;
-    wire  [11:0] slices$73$read_data_q;
+    reg  [9:0] slices$73$lane_addr;
+    reg  [11:0] slices$73$lane_data;
+    wire  [11:0] slices$73$read_data;
     reg  slices$74$clock;
     reg  [19:0] slices$74$p_in;
     reg  [19:0] slices$74$q_in;
@@ -4236,16 +3948,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$74$valid_out;
     wire  slices$74$inner_out;
     reg  slices$74$scan;
-    reg  [8:0] slices$74$scan_addr;
+    reg  [9:0] slices$74$scan_addr;
     reg  slices$74$selected;
     reg  slices$74$lane_write;
-    reg  [8:0] slices$74$lane_addr;
-    reg  [11:0] slices$74$lane_data_p;
-    reg  [11:0] slices$74$lane_data_q;
-    reg  slices$74$clear;
-    reg  [8:0] slices$74$clear_addr;
-    wire  [11:0] slices$74$read_data_p;
-    wire  [11:0] slices$74$read_data_q;
+    reg  [9:0] slices$74$lane_addr;
+    reg  [11:0] slices$74$lane_data;
+    wire  [11:0] slices$74$read_data;
     reg  slices$75$clock;
     reg  [19:0] slices$75$p_in;
     reg  [19:0] slices$75$q_in;
@@ -4256,16 +3964,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$75$valid_out;
     wire  slices$75$inner_out;
     reg  slices$75$scan;
-    reg  [8:0] slices$75$scan_addr;
+    reg  [9:0] slices$75$scan_addr;
     reg  slices$75$selected;
     reg  slices$75$lane_write;
-    reg  [8:0] slices$75$lane_addr;
-    reg  [11:0] slices$75$lane_data_p;
-    reg  [11:0] slices$75$lane_data_q;
-    reg  slices$75$clear;
-    reg  [8:0] slices$75$clear_addr;
-    wire  [11:0] slices$75$read_data_p;
-    wire  [11:0] slices$75$read_data_q;
+    reg  [9:0] slices$75$lane_addr;
+    reg  [11:0] slices$75$lane_data;
+    wire  [11:0] slices$75$read_data;
     reg  slices$76$clock;
     reg  [19:0] slices$76$p_in;
     reg  [19:0] slices$76$q_in;
@@ -4276,16 +3980,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$76$valid_out;
     wire  slices$76$inner_out;
     reg  slices$76$scan;
-    reg  [8:0] slices$76$scan_addr;
+    reg  [9:0] slices$76$scan_addr;
     reg  slices$76$selected;
     reg  slices$76$lane_write;
-    reg  [8:0] slices$76$lane_addr;
-    reg  [11:0] slices$76$lane_data_p;
-    reg  [11:0] slices$76$lane_data_q;
-    reg  slices$76$clear;
-    reg  [8:0] slices$76$clear_addr;
-    wire  [11:0] slices$76$read_data_p;
-    wire  [11:0] slices$76$read_data_q;
+    reg  [9:0] slices$76$lane_addr;
+    reg  [11:0] slices$76$lane_data;
+    wire  [11:0] slices$76$read_data;
     reg  slices$77$clock;
     reg  [19:0] slices$77$p_in;
     reg  [19:0] slices$77$q_in;
@@ -4296,16 +3996,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$77$valid_out;
     wire  slices$77$inner_out;
     reg  slices$77$scan;
-    reg  [8:0] slices$77$scan_addr;
+    reg  [9:0] slices$77$scan_addr;
     reg  slices$77$selected;
     reg  slices$77$lane_write;
-    reg  [8:0] slices$77$lane_addr;
-    reg  [11:0] slices$77$lane_data_p;
-    reg  [11:0] slices$77$lane_data_q;
-    reg  slices$77$clear;
-    reg  [8:0] slices$77$clear_addr;
-    wire  [11:0] slices$77$read_data_p;
-    wire  [11:0] slices$77$read_data_q;
+    reg  [9:0] slices$77$lane_addr;
+    reg  [11:0] slices$77$lane_data;
+    wire  [11:0] slices$77$read_data;
     reg  slices$78$clock;
     reg  [19:0] slices$78$p_in;
     reg  [19:0] slices$78$q_in;
@@ -4316,16 +4012,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$78$valid_out;
     wire  slices$78$inner_out;
     reg  slices$78$scan;
-    reg  [8:0] slices$78$scan_addr;
+    reg  [9:0] slices$78$scan_addr;
     reg  slices$78$selected;
     reg  slices$78$lane_write;
-    reg  [8:0] slices$78$lane_addr;
-    reg  [11:0] slices$78$lane_data_p;
-    reg  [11:0] slices$78$lane_data_q;
-    reg  slices$78$clear;
-    reg  [8:0] slices$78$clear_addr;
-    wire  [11:0] slices$78$read_data_p;
-    wire  [11:0] slices$78$read_data_q;
+    reg  [9:0] slices$78$lane_addr;
+    reg  [11:0] slices$78$lane_data;
+    wire  [11:0] slices$78$read_data;
     reg  slices$79$clock;
     reg  [19:0] slices$79$p_in;
     reg  [19:0] slices$79$q_in;
@@ -4336,16 +4028,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$79$valid_out;
     wire  slices$79$inner_out;
     reg  slices$79$scan;
-    reg  [8:0] slices$79$scan_addr;
+    reg  [9:0] slices$79$scan_addr;
     reg  slices$79$selected;
     reg  slices$79$lane_write;
-    reg  [8:0] slices$79$lane_addr;
-    reg  [11:0] slices$79$lane_data_p;
-    reg  [11:0] slices$79$lane_data_q;
-    reg  slices$79$clear;
-    reg  [8:0] slices$79$clear_addr;
-    wire  [11:0] slices$79$read_data_p;
-    wire  [11:0] slices$79$read_data_q;
+    reg  [9:0] slices$79$lane_addr;
+    reg  [11:0] slices$79$lane_data;
+    wire  [11:0] slices$79$read_data;
     reg  slices$80$clock;
     reg  [19:0] slices$80$p_in;
     reg  [19:0] slices$80$q_in;
@@ -4356,16 +4044,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$80$valid_out;
     wire  slices$80$inner_out;
     reg  slices$80$scan;
-    reg  [8:0] slices$80$scan_addr;
+    reg  [9:0] slices$80$scan_addr;
     reg  slices$80$selected;
     reg  slices$80$lane_write;
-    reg  [8:0] slices$80$lane_addr;
-    reg  [11:0] slices$80$lane_data_p;
-    reg  [11:0] slices$80$lane_data_q;
-    reg  slices$80$clear;
-    reg  [8:0] slices$80$clear_addr;
-    wire  [11:0] slices$80$read_data_p;
-    wire  [11:0] slices$80$read_data_q;
+    reg  [9:0] slices$80$lane_addr;
+    reg  [11:0] slices$80$lane_data;
+    wire  [11:0] slices$80$read_data;
     reg  slices$81$clock;
     reg  [19:0] slices$81$p_in;
     reg  [19:0] slices$81$q_in;
@@ -4376,16 +4060,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$81$valid_out;
     wire  slices$81$inner_out;
     reg  slices$81$scan;
-    reg  [8:0] slices$81$scan_addr;
+    reg  [9:0] slices$81$scan_addr;
     reg  slices$81$selected;
     reg  slices$81$lane_write;
-    reg  [8:0] slices$81$lane_addr;
-    reg  [11:0] slices$81$lane_data_p;
-    reg  [11:0] slices$81$lane_data_q;
-    reg  slices$81$clear;
-    reg  [8:0] slices$81$clear_addr;
-    wire  [11:0] slices$81$read_data_p;
-    wire  [11:0] slices$81$read_data_q;
+    reg  [9:0] slices$81$lane_addr;
+    reg  [11:0] slices$81$lane_data;
+    wire  [11:0] slices$81$read_data;
     reg  slices$82$clock;
     reg  [19:0] slices$82$p_in;
     reg  [19:0] slices$82$q_in;
@@ -4396,16 +4076,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$82$valid_out;
     wire  slices$82$inner_out;
     reg  slices$82$scan;
-    reg  [8:0] slices$82$scan_addr;
+    reg  [9:0] slices$82$scan_addr;
     reg  slices$82$selected;
     reg  slices$82$lane_write;
-    reg  [8:0] slices$82$lane_addr;
-    reg  [11:0] slices$82$lane_data_p;
-    reg  [11:0] slices$82$lane_data_q;
-    reg  slices$82$clear;
-    reg  [8:0] slices$82$clear_addr;
-    wire  [11:0] slices$82$read_data_p;
-    wire  [11:0] slices$82$read_data_q;
+    reg  [9:0] slices$82$lane_addr;
+    reg  [11:0] slices$82$lane_data;
+    wire  [11:0] slices$82$read_data;
     reg  slices$83$clock;
     reg  [19:0] slices$83$p_in;
     reg  [19:0] slices$83$q_in;
@@ -4416,16 +4092,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$83$valid_out;
     wire  slices$83$inner_out;
     reg  slices$83$scan;
-    reg  [8:0] slices$83$scan_addr;
+    reg  [9:0] slices$83$scan_addr;
     reg  slices$83$selected;
     reg  slices$83$lane_write;
-    reg  [8:0] slices$83$lane_addr;
-    reg  [11:0] slices$83$lane_data_p;
-    reg  [11:0] slices$83$lane_data_q;
-    reg  slices$83$clear;
-    reg  [8:0] slices$83$clear_addr;
-    wire  [11:0] slices$83$read_data_p;
-    wire  [11:0] slices$83$read_data_q;
+    reg  [9:0] slices$83$lane_addr;
+    reg  [11:0] slices$83$lane_data;
+    wire  [11:0] slices$83$read_data;
     reg  slices$84$clock;
     reg  [19:0] slices$84$p_in;
     reg  [19:0] slices$84$q_in;
@@ -4436,16 +4108,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$84$valid_out;
     wire  slices$84$inner_out;
     reg  slices$84$scan;
-    reg  [8:0] slices$84$scan_addr;
+    reg  [9:0] slices$84$scan_addr;
     reg  slices$84$selected;
     reg  slices$84$lane_write;
-    reg  [8:0] slices$84$lane_addr;
-    reg  [11:0] slices$84$lane_data_p;
-    reg  [11:0] slices$84$lane_data_q;
-    reg  slices$84$clear;
-    reg  [8:0] slices$84$clear_addr;
-    wire  [11:0] slices$84$read_data_p;
-    wire  [11:0] slices$84$read_data_q;
+    reg  [9:0] slices$84$lane_addr;
+    reg  [11:0] slices$84$lane_data;
+    wire  [11:0] slices$84$read_data;
     reg  slices$85$clock;
     reg  [19:0] slices$85$p_in;
     reg  [19:0] slices$85$q_in;
@@ -4456,16 +4124,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$85$valid_out;
     wire  slices$85$inner_out;
     reg  slices$85$scan;
-    reg  [8:0] slices$85$scan_addr;
+    reg  [9:0] slices$85$scan_addr;
     reg  slices$85$selected;
     reg  slices$85$lane_write;
-    reg  [8:0] slices$85$lane_addr;
-    reg  [11:0] slices$85$lane_data_p;
-    reg  [11:0] slices$85$lane_data_q;
-    reg  slices$85$clear;
-    reg  [8:0] slices$85$clear_addr;
-    wire  [11:0] slices$85$read_data_p;
-    wire  [11:0] slices$85$read_data_q;
+    reg  [9:0] slices$85$lane_addr;
+    reg  [11:0] slices$85$lane_data;
+    wire  [11:0] slices$85$read_data;
     reg  slices$86$clock;
     reg  [19:0] slices$86$p_in;
     reg  [19:0] slices$86$q_in;
@@ -4476,16 +4140,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$86$valid_out;
     wire  slices$86$inner_out;
     reg  slices$86$scan;
-    reg  [8:0] slices$86$scan_addr;
+    reg  [9:0] slices$86$scan_addr;
     reg  slices$86$selected;
     reg  slices$86$lane_write;
-    reg  [8:0] slices$86$lane_addr;
-    reg  [11:0] slices$86$lane_data_p;
-    reg  [11:0] slices$86$lane_data_q;
-    reg  slices$86$clear;
-    reg  [8:0] slices$86$clear_addr;
-    wire  [11:0] slices$86$read_data_p;
-    wire  [11:0] slices$86$read_data_q;
+    reg  [9:0] slices$86$lane_addr;
+    reg  [11:0] slices$86$lane_data;
+    wire  [11:0] slices$86$read_data;
     reg  slices$87$clock;
     reg  [19:0] slices$87$p_in;
     reg  [19:0] slices$87$q_in;
@@ -4496,16 +4156,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$87$valid_out;
     wire  slices$87$inner_out;
     reg  slices$87$scan;
-    reg  [8:0] slices$87$scan_addr;
+    reg  [9:0] slices$87$scan_addr;
     reg  slices$87$selected;
     reg  slices$87$lane_write;
-    reg  [8:0] slices$87$lane_addr;
-    reg  [11:0] slices$87$lane_data_p;
-    reg  [11:0] slices$87$lane_data_q;
-    reg  slices$87$clear;
-    reg  [8:0] slices$87$clear_addr;
-    wire  [11:0] slices$87$read_data_p;
-    wire  [11:0] slices$87$read_data_q;
+    reg  [9:0] slices$87$lane_addr;
+    reg  [11:0] slices$87$lane_data;
+    wire  [11:0] slices$87$read_data;
     reg  slices$88$clock;
     reg  [19:0] slices$88$p_in;
     reg  [19:0] slices$88$q_in;
@@ -4516,16 +4172,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$88$valid_out;
     wire  slices$88$inner_out;
     reg  slices$88$scan;
-    reg  [8:0] slices$88$scan_addr;
+    reg  [9:0] slices$88$scan_addr;
     reg  slices$88$selected;
     reg  slices$88$lane_write;
-    reg  [8:0] slices$88$lane_addr;
-    reg  [11:0] slices$88$lane_data_p;
-    reg  [11:0] slices$88$lane_data_q;
-    reg  slices$88$clear;
-    reg  [8:0] slices$88$clear_addr;
-    wire  [11:0] slices$88$read_data_p;
-    wire  [11:0] slices$88$read_data_q;
+    reg  [9:0] slices$88$lane_addr;
+    reg  [11:0] slices$88$lane_data;
+    wire  [11:0] slices$88$read_data;
     reg  slices$89$clock;
     reg  [19:0] slices$89$p_in;
     reg  [19:0] slices$89$q_in;
@@ -4536,16 +4188,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$89$valid_out;
     wire  slices$89$inner_out;
     reg  slices$89$scan;
-    reg  [8:0] slices$89$scan_addr;
+    reg  [9:0] slices$89$scan_addr;
     reg  slices$89$selected;
     reg  slices$89$lane_write;
-    reg  [8:0] slices$89$lane_addr;
-    reg  [11:0] slices$89$lane_data_p;
-    reg  [11:0] slices$89$lane_data_q;
-    reg  slices$89$clear;
-    reg  [8:0] slices$89$clear_addr;
-    wire  [11:0] slices$89$read_data_p;
-    wire  [11:0] slices$89$read_data_q;
+    reg  [9:0] slices$89$lane_addr;
+    reg  [11:0] slices$89$lane_data;
+    wire  [11:0] slices$89$read_data;
     reg  slices$90$clock;
     reg  [19:0] slices$90$p_in;
     reg  [19:0] slices$90$q_in;
@@ -4556,16 +4204,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$90$valid_out;
     wire  slices$90$inner_out;
     reg  slices$90$scan;
-    reg  [8:0] slices$90$scan_addr;
+    reg  [9:0] slices$90$scan_addr;
     reg  slices$90$selected;
     reg  slices$90$lane_write;
-    reg  [8:0] slices$90$lane_addr;
-    reg  [11:0] slices$90$lane_data_p;
-    reg  [11:0] slices$90$lane_data_q;
-    reg  slices$90$clear;
-    reg  [8:0] slices$90$clear_addr;
-    wire  [11:0] slices$90$read_data_p;
-    wire  [11:0] slices$90$read_data_q;
+    reg  [9:0] slices$90$lane_addr;
+    reg  [11:0] slices$90$lane_data;
+    wire  [11:0] slices$90$read_data;
     reg  slices$91$clock;
     reg  [19:0] slices$91$p_in;
     reg  [19:0] slices$91$q_in;
@@ -4576,16 +4220,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$91$valid_out;
     wire  slices$91$inner_out;
     reg  slices$91$scan;
-    reg  [8:0] slices$91$scan_addr;
+    reg  [9:0] slices$91$scan_addr;
     reg  slices$91$selected;
     reg  slices$91$lane_write;
-    reg  [8:0] slices$91$lane_addr;
-    reg  [11:0] slices$91$lane_data_p;
-    reg  [11:0] slices$91$lane_data_q;
-    reg  slices$91$clear;
-    reg  [8:0] slices$91$clear_addr;
-    wire  [11:0] slices$91$read_data_p;
-    wire  [11:0] slices$91$read_data_q;
+    reg  [9:0] slices$91$lane_addr;
+    reg  [11:0] slices$91$lane_data;
+    wire  [11:0] slices$91$read_data;
     reg  slices$92$clock;
     reg  [19:0] slices$92$p_in;
     reg  [19:0] slices$92$q_in;
@@ -4596,16 +4236,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$92$valid_out;
     wire  slices$92$inner_out;
     reg  slices$92$scan;
-    reg  [8:0] slices$92$scan_addr;
+    reg  [9:0] slices$92$scan_addr;
     reg  slices$92$selected;
     reg  slices$92$lane_write;
-    reg  [8:0] slices$92$lane_addr;
-    reg  [11:0] slices$92$lane_data_p;
-    reg  [11:0] slices$92$lane_data_q;
-    reg  slices$92$clear;
-    reg  [8:0] slices$92$clear_addr;
-    wire  [11:0] slices$92$read_data_p;
-    wire  [11:0] slices$92$read_data_q;
+    reg  [9:0] slices$92$lane_addr;
+    reg  [11:0] slices$92$lane_data;
+    wire  [11:0] slices$92$read_data;
     reg  slices$93$clock;
     reg  [19:0] slices$93$p_in;
     reg  [19:0] slices$93$q_in;
@@ -4616,16 +4252,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$93$valid_out;
     wire  slices$93$inner_out;
     reg  slices$93$scan;
-    reg  [8:0] slices$93$scan_addr;
+    reg  [9:0] slices$93$scan_addr;
     reg  slices$93$selected;
     reg  slices$93$lane_write;
-    reg  [8:0] slices$93$lane_addr;
-    reg  [11:0] slices$93$lane_data_p;
-    reg  [11:0] slices$93$lane_data_q;
-    reg  slices$93$clear;
-    reg  [8:0] slices$93$clear_addr;
-    wire  [11:0] slices$93$read_data_p;
-    wire  [11:0] slices$93$read_data_q;
+    reg  [9:0] slices$93$lane_addr;
+    reg  [11:0] slices$93$lane_data;
+    wire  [11:0] slices$93$read_data;
     reg  slices$94$clock;
     reg  [19:0] slices$94$p_in;
     reg  [19:0] slices$94$q_in;
@@ -4636,16 +4268,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$94$valid_out;
     wire  slices$94$inner_out;
     reg  slices$94$scan;
-    reg  [8:0] slices$94$scan_addr;
+    reg  [9:0] slices$94$scan_addr;
     reg  slices$94$selected;
     reg  slices$94$lane_write;
-    reg  [8:0] slices$94$lane_addr;
-    reg  [11:0] slices$94$lane_data_p;
-    reg  [11:0] slices$94$lane_data_q;
-    reg  slices$94$clear;
-    reg  [8:0] slices$94$clear_addr;
-    wire  [11:0] slices$94$read_data_p;
-    wire  [11:0] slices$94$read_data_q;
+    reg  [9:0] slices$94$lane_addr;
+    reg  [11:0] slices$94$lane_data;
+    wire  [11:0] slices$94$read_data;
     reg  slices$95$clock;
     reg  [19:0] slices$95$p_in;
     reg  [19:0] slices$95$q_in;
@@ -4656,16 +4284,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$95$valid_out;
     wire  slices$95$inner_out;
     reg  slices$95$scan;
-    reg  [8:0] slices$95$scan_addr;
+    reg  [9:0] slices$95$scan_addr;
     reg  slices$95$selected;
     reg  slices$95$lane_write;
-    reg  [8:0] slices$95$lane_addr;
-    reg  [11:0] slices$95$lane_data_p;
-    reg  [11:0] slices$95$lane_data_q;
-    reg  slices$95$clear;
-    reg  [8:0] slices$95$clear_addr;
-    wire  [11:0] slices$95$read_data_p;
-    wire  [11:0] slices$95$read_data_q;
+    reg  [9:0] slices$95$lane_addr;
+    reg  [11:0] slices$95$lane_data;
+    wire  [11:0] slices$95$read_data;
     reg  slices$96$clock;
     reg  [19:0] slices$96$p_in;
     reg  [19:0] slices$96$q_in;
@@ -4676,16 +4300,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$96$valid_out;
     wire  slices$96$inner_out;
     reg  slices$96$scan;
-    reg  [8:0] slices$96$scan_addr;
+    reg  [9:0] slices$96$scan_addr;
     reg  slices$96$selected;
     reg  slices$96$lane_write;
-    reg  [8:0] slices$96$lane_addr;
-    reg  [11:0] slices$96$lane_data_p;
-    reg  [11:0] slices$96$lane_data_q;
-    reg  slices$96$clear;
-    reg  [8:0] slices$96$clear_addr;
-    wire  [11:0] slices$96$read_data_p;
-    wire  [11:0] slices$96$read_data_q;
+    reg  [9:0] slices$96$lane_addr;
+    reg  [11:0] slices$96$lane_data;
+    wire  [11:0] slices$96$read_data;
     reg  slices$97$clock;
     reg  [19:0] slices$97$p_in;
     reg  [19:0] slices$97$q_in;
@@ -4696,16 +4316,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$97$valid_out;
     wire  slices$97$inner_out;
     reg  slices$97$scan;
-    reg  [8:0] slices$97$scan_addr;
+    reg  [9:0] slices$97$scan_addr;
     reg  slices$97$selected;
     reg  slices$97$lane_write;
-    reg  [8:0] slices$97$lane_addr;
-    reg  [11:0] slices$97$lane_data_p;
-    reg  [11:0] slices$97$lane_data_q;
-    reg  slices$97$clear;
-    reg  [8:0] slices$97$clear_addr;
-    wire  [11:0] slices$97$read_data_p;
-    wire  [11:0] slices$97$read_data_q;
+    reg  [9:0] slices$97$lane_addr;
+    reg  [11:0] slices$97$lane_data;
+    wire  [11:0] slices$97$read_data;
     reg  slices$98$clock;
     reg  [19:0] slices$98$p_in;
     reg  [19:0] slices$98$q_in;
@@ -4716,16 +4332,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$98$valid_out;
     wire  slices$98$inner_out;
     reg  slices$98$scan;
-    reg  [8:0] slices$98$scan_addr;
+    reg  [9:0] slices$98$scan_addr;
     reg  slices$98$selected;
     reg  slices$98$lane_write;
-    reg  [8:0] slices$98$lane_addr;
-    reg  [11:0] slices$98$lane_data_p;
-    reg  [11:0] slices$98$lane_data_q;
-    reg  slices$98$clear;
-    reg  [8:0] slices$98$clear_addr;
-    wire  [11:0] slices$98$read_data_p;
-    wire  [11:0] slices$98$read_data_q;
+    reg  [9:0] slices$98$lane_addr;
+    reg  [11:0] slices$98$lane_data;
+    wire  [11:0] slices$98$read_data;
     reg  slices$99$clock;
     reg  [19:0] slices$99$p_in;
     reg  [19:0] slices$99$q_in;
@@ -4736,16 +4348,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$99$valid_out;
     wire  slices$99$inner_out;
     reg  slices$99$scan;
-    reg  [8:0] slices$99$scan_addr;
+    reg  [9:0] slices$99$scan_addr;
     reg  slices$99$selected;
     reg  slices$99$lane_write;
-    reg  [8:0] slices$99$lane_addr;
-    reg  [11:0] slices$99$lane_data_p;
-    reg  [11:0] slices$99$lane_data_q;
-    reg  slices$99$clear;
-    reg  [8:0] slices$99$clear_addr;
-    wire  [11:0] slices$99$read_data_p;
-    wire  [11:0] slices$99$read_data_q;
+    reg  [9:0] slices$99$lane_addr;
+    reg  [11:0] slices$99$lane_data;
+    wire  [11:0] slices$99$read_data;
     reg  slices$100$clock;
     reg  [19:0] slices$100$p_in;
     reg  [19:0] slices$100$q_in;
@@ -4756,59 +4364,67 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  slices$100$valid_out;
     wire  slices$100$inner_out;
     reg  slices$100$scan;
-    reg  [8:0] slices$100$scan_addr;
+    reg  [9:0] slices$100$scan_addr;
     reg  slices$100$selected;
     reg  slices$100$lane_write;
-    reg  [8:0] slices$100$lane_addr;
-    reg  [11:0] slices$100$lane_data_p;
-    reg  [11:0] slices$100$lane_data_q;
-    reg  slices$100$clear;
-    reg  [8:0] slices$100$clear_addr;
-    wire  [11:0] slices$100$read_data_p;
-    wire  [11:0] slices$100$read_data_q;
-    reg  lane_p$clock;
-    reg  lane_p$inner_now;
-    reg  lane_p$outer_now;
-    reg  [8:0] lane_p$bin;
-    reg  lane_p$in_valid_range;
-    reg  [11:0] lane_p$read_data;
-    reg  lane_p$shift_en;
-    reg  [11:0] lane_p$shift_in;
-    wire  lane_p$write_en;
-    wire  [8:0] lane_p$write_addr;
-    wire  [11:0] lane_p$write_data;
-    wire  [11:0] lane_p$max_vote;
-    wire  [11:0] lane_p$inner_vote;
-    wire  [11:0] lane_p$combined;
-    reg  lane_q$clock;
-    reg  lane_q$inner_now;
-    reg  lane_q$outer_now;
-    reg  [8:0] lane_q$bin;
-    reg  lane_q$in_valid_range;
-    reg  [11:0] lane_q$read_data;
-    reg  lane_q$shift_en;
-    reg  [11:0] lane_q$shift_in;
-    wire  lane_q$write_en;
-    wire  [8:0] lane_q$write_addr;
-    wire  [11:0] lane_q$write_data;
-    wire  [11:0] lane_q$max_vote;
-    wire  [11:0] lane_q$inner_vote;
-    wire  [11:0] lane_q$combined;
+    reg  [9:0] slices$100$lane_addr;
+    reg  [11:0] slices$100$lane_data;
+    wire  [11:0] slices$100$read_data;
+    reg  lane_lo$clock;
+    reg  lane_lo$inner_now;
+    reg  lane_lo$outer_now;
+    reg  [9:0] lane_lo$bin;
+    reg  lane_lo$in_valid_range;
+    reg  [11:0] lane_lo$read_data;
+    reg  lane_lo$shift_en;
+    reg  [11:0] lane_lo$shift_in;
+    wire  lane_lo$write_en;
+    wire  [9:0] lane_lo$write_addr;
+    wire  [11:0] lane_lo$write_data;
+    wire  [11:0] lane_lo$max_vote;
+    wire  [11:0] lane_lo$inner_vote;
+    wire  [11:0] lane_lo$combined;
+    reg  lane_hi$clock;
+    reg  lane_hi$inner_now;
+    reg  lane_hi$outer_now;
+    reg  [9:0] lane_hi$bin;
+    reg  lane_hi$in_valid_range;
+    reg  [11:0] lane_hi$read_data;
+    reg  lane_hi$shift_en;
+    reg  [11:0] lane_hi$shift_in;
+    wire  lane_hi$write_en;
+    wire  [9:0] lane_hi$write_addr;
+    wire  [11:0] lane_hi$write_data;
+    wire  [11:0] lane_hi$max_vote;
+    wire  [11:0] lane_hi$inner_vote;
+    wire  [11:0] lane_hi$combined;
     reg  [2:0] phase$d;
     wire  [2:0] phase$q;
     reg  phase$clock;
     reg  [15:0] counter$d;
     wire  [15:0] counter$q;
     reg  counter$clock;
-    reg  [9:0] slice$d;
-    wire  [9:0] slice$q;
-    reg  slice$clock;
+    reg  [9:0] slot$d;
+    wire  [9:0] slot$q;
+    reg  slot$clock;
+    reg  [9:0] slot_hi$d;
+    wire  [9:0] slot_hi$q;
+    reg  slot_hi$clock;
+    reg  upper$d;
+    wire  upper$q;
+    reg  upper$clock;
+    reg  took$d;
+    wire  took$q;
+    reg  took$clock;
     reg  data_valid$d;
     wire  data_valid$q;
     reg  data_valid$clock;
     reg  data_outer$d;
     wire  data_outer$q;
     reg  data_outer$clock;
+    reg  data_upper$d;
+    wire  data_upper$q;
+    reg  data_upper$clock;
     reg  [8:0] data_bin$d;
     wire  [8:0] data_bin$q;
     reg  data_bin$clock;
@@ -4829,10 +4445,27 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     reg  aborted$clock;
 
     // Local signals
-    reg  [9:0] mux_slice;
-    reg  [11:0] mux_data_p;
-    reg  [11:0] mux_data_q;
+    reg  can_take;
+    reg  accept;
+    reg  clearing;
+    reg  [9:0] mux_lo;
+    reg  [9:0] mux_hi;
+    reg  [11:0] mux_data_lo;
+    reg  [11:0] mux_data_hi;
     reg  [15:0] half_counter;
+    reg  [9:0] scan_address;
+    reg  [9:0] scan_area;
+    reg  [9:0] scan_angle;
+    reg  [9:0] clear_angle;
+    reg  [9:0] ext_address;
+    reg  [9:0] clear_address;
+    reg  [9:0] lane_cell;
+    reg  w_lo_en;
+    reg  [9:0] w_lo_addr;
+    reg  [11:0] w_lo_data;
+    reg  w_hi_en;
+    reg  [9:0] w_hi_addr;
+    reg  [11:0] w_hi_data;
 
     // Sub module instances
     perch_binarizer binarizer(
@@ -4862,12 +4495,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$0$selected),
         .lane_write(slices$0$lane_write),
         .lane_addr(slices$0$lane_addr),
-        .lane_data_p(slices$0$lane_data_p),
-        .lane_data_q(slices$0$lane_data_q),
-        .clear(slices$0$clear),
-        .clear_addr(slices$0$clear_addr),
-        .read_data_p(slices$0$read_data_p),
-        .read_data_q(slices$0$read_data_q)
+        .lane_data(slices$0$lane_data),
+        .read_data(slices$0$read_data)
     );
     perch_slices slices$1(
         .clock(slices$1$clock),
@@ -4884,12 +4513,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$1$selected),
         .lane_write(slices$1$lane_write),
         .lane_addr(slices$1$lane_addr),
-        .lane_data_p(slices$1$lane_data_p),
-        .lane_data_q(slices$1$lane_data_q),
-        .clear(slices$1$clear),
-        .clear_addr(slices$1$clear_addr),
-        .read_data_p(slices$1$read_data_p),
-        .read_data_q(slices$1$read_data_q)
+        .lane_data(slices$1$lane_data),
+        .read_data(slices$1$read_data)
     );
     perch_slices slices$2(
         .clock(slices$2$clock),
@@ -4906,12 +4531,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$2$selected),
         .lane_write(slices$2$lane_write),
         .lane_addr(slices$2$lane_addr),
-        .lane_data_p(slices$2$lane_data_p),
-        .lane_data_q(slices$2$lane_data_q),
-        .clear(slices$2$clear),
-        .clear_addr(slices$2$clear_addr),
-        .read_data_p(slices$2$read_data_p),
-        .read_data_q(slices$2$read_data_q)
+        .lane_data(slices$2$lane_data),
+        .read_data(slices$2$read_data)
     );
     perch_slices slices$3(
         .clock(slices$3$clock),
@@ -4928,12 +4549,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$3$selected),
         .lane_write(slices$3$lane_write),
         .lane_addr(slices$3$lane_addr),
-        .lane_data_p(slices$3$lane_data_p),
-        .lane_data_q(slices$3$lane_data_q),
-        .clear(slices$3$clear),
-        .clear_addr(slices$3$clear_addr),
-        .read_data_p(slices$3$read_data_p),
-        .read_data_q(slices$3$read_data_q)
+        .lane_data(slices$3$lane_data),
+        .read_data(slices$3$read_data)
     );
     perch_slices slices$4(
         .clock(slices$4$clock),
@@ -4950,12 +4567,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$4$selected),
         .lane_write(slices$4$lane_write),
         .lane_addr(slices$4$lane_addr),
-        .lane_data_p(slices$4$lane_data_p),
-        .lane_data_q(slices$4$lane_data_q),
-        .clear(slices$4$clear),
-        .clear_addr(slices$4$clear_addr),
-        .read_data_p(slices$4$read_data_p),
-        .read_data_q(slices$4$read_data_q)
+        .lane_data(slices$4$lane_data),
+        .read_data(slices$4$read_data)
     );
     perch_slices slices$5(
         .clock(slices$5$clock),
@@ -4972,12 +4585,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$5$selected),
         .lane_write(slices$5$lane_write),
         .lane_addr(slices$5$lane_addr),
-        .lane_data_p(slices$5$lane_data_p),
-        .lane_data_q(slices$5$lane_data_q),
-        .clear(slices$5$clear),
-        .clear_addr(slices$5$clear_addr),
-        .read_data_p(slices$5$read_data_p),
-        .read_data_q(slices$5$read_data_q)
+        .lane_data(slices$5$lane_data),
+        .read_data(slices$5$read_data)
     );
     perch_slices slices$6(
         .clock(slices$6$clock),
@@ -4994,12 +4603,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$6$selected),
         .lane_write(slices$6$lane_write),
         .lane_addr(slices$6$lane_addr),
-        .lane_data_p(slices$6$lane_data_p),
-        .lane_data_q(slices$6$lane_data_q),
-        .clear(slices$6$clear),
-        .clear_addr(slices$6$clear_addr),
-        .read_data_p(slices$6$read_data_p),
-        .read_data_q(slices$6$read_data_q)
+        .lane_data(slices$6$lane_data),
+        .read_data(slices$6$read_data)
     );
     perch_slices slices$7(
         .clock(slices$7$clock),
@@ -5016,12 +4621,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$7$selected),
         .lane_write(slices$7$lane_write),
         .lane_addr(slices$7$lane_addr),
-        .lane_data_p(slices$7$lane_data_p),
-        .lane_data_q(slices$7$lane_data_q),
-        .clear(slices$7$clear),
-        .clear_addr(slices$7$clear_addr),
-        .read_data_p(slices$7$read_data_p),
-        .read_data_q(slices$7$read_data_q)
+        .lane_data(slices$7$lane_data),
+        .read_data(slices$7$read_data)
     );
     perch_slices slices$8(
         .clock(slices$8$clock),
@@ -5038,12 +4639,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$8$selected),
         .lane_write(slices$8$lane_write),
         .lane_addr(slices$8$lane_addr),
-        .lane_data_p(slices$8$lane_data_p),
-        .lane_data_q(slices$8$lane_data_q),
-        .clear(slices$8$clear),
-        .clear_addr(slices$8$clear_addr),
-        .read_data_p(slices$8$read_data_p),
-        .read_data_q(slices$8$read_data_q)
+        .lane_data(slices$8$lane_data),
+        .read_data(slices$8$read_data)
     );
     perch_slices slices$9(
         .clock(slices$9$clock),
@@ -5060,12 +4657,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$9$selected),
         .lane_write(slices$9$lane_write),
         .lane_addr(slices$9$lane_addr),
-        .lane_data_p(slices$9$lane_data_p),
-        .lane_data_q(slices$9$lane_data_q),
-        .clear(slices$9$clear),
-        .clear_addr(slices$9$clear_addr),
-        .read_data_p(slices$9$read_data_p),
-        .read_data_q(slices$9$read_data_q)
+        .lane_data(slices$9$lane_data),
+        .read_data(slices$9$read_data)
     );
     perch_slices slices$10(
         .clock(slices$10$clock),
@@ -5082,12 +4675,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$10$selected),
         .lane_write(slices$10$lane_write),
         .lane_addr(slices$10$lane_addr),
-        .lane_data_p(slices$10$lane_data_p),
-        .lane_data_q(slices$10$lane_data_q),
-        .clear(slices$10$clear),
-        .clear_addr(slices$10$clear_addr),
-        .read_data_p(slices$10$read_data_p),
-        .read_data_q(slices$10$read_data_q)
+        .lane_data(slices$10$lane_data),
+        .read_data(slices$10$read_data)
     );
     perch_slices slices$11(
         .clock(slices$11$clock),
@@ -5104,12 +4693,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$11$selected),
         .lane_write(slices$11$lane_write),
         .lane_addr(slices$11$lane_addr),
-        .lane_data_p(slices$11$lane_data_p),
-        .lane_data_q(slices$11$lane_data_q),
-        .clear(slices$11$clear),
-        .clear_addr(slices$11$clear_addr),
-        .read_data_p(slices$11$read_data_p),
-        .read_data_q(slices$11$read_data_q)
+        .lane_data(slices$11$lane_data),
+        .read_data(slices$11$read_data)
     );
     perch_slices slices$12(
         .clock(slices$12$clock),
@@ -5126,12 +4711,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$12$selected),
         .lane_write(slices$12$lane_write),
         .lane_addr(slices$12$lane_addr),
-        .lane_data_p(slices$12$lane_data_p),
-        .lane_data_q(slices$12$lane_data_q),
-        .clear(slices$12$clear),
-        .clear_addr(slices$12$clear_addr),
-        .read_data_p(slices$12$read_data_p),
-        .read_data_q(slices$12$read_data_q)
+        .lane_data(slices$12$lane_data),
+        .read_data(slices$12$read_data)
     );
     perch_slices slices$13(
         .clock(slices$13$clock),
@@ -5148,12 +4729,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$13$selected),
         .lane_write(slices$13$lane_write),
         .lane_addr(slices$13$lane_addr),
-        .lane_data_p(slices$13$lane_data_p),
-        .lane_data_q(slices$13$lane_data_q),
-        .clear(slices$13$clear),
-        .clear_addr(slices$13$clear_addr),
-        .read_data_p(slices$13$read_data_p),
-        .read_data_q(slices$13$read_data_q)
+        .lane_data(slices$13$lane_data),
+        .read_data(slices$13$read_data)
     );
     perch_slices slices$14(
         .clock(slices$14$clock),
@@ -5170,12 +4747,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$14$selected),
         .lane_write(slices$14$lane_write),
         .lane_addr(slices$14$lane_addr),
-        .lane_data_p(slices$14$lane_data_p),
-        .lane_data_q(slices$14$lane_data_q),
-        .clear(slices$14$clear),
-        .clear_addr(slices$14$clear_addr),
-        .read_data_p(slices$14$read_data_p),
-        .read_data_q(slices$14$read_data_q)
+        .lane_data(slices$14$lane_data),
+        .read_data(slices$14$read_data)
     );
     perch_slices slices$15(
         .clock(slices$15$clock),
@@ -5192,12 +4765,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$15$selected),
         .lane_write(slices$15$lane_write),
         .lane_addr(slices$15$lane_addr),
-        .lane_data_p(slices$15$lane_data_p),
-        .lane_data_q(slices$15$lane_data_q),
-        .clear(slices$15$clear),
-        .clear_addr(slices$15$clear_addr),
-        .read_data_p(slices$15$read_data_p),
-        .read_data_q(slices$15$read_data_q)
+        .lane_data(slices$15$lane_data),
+        .read_data(slices$15$read_data)
     );
     perch_slices slices$16(
         .clock(slices$16$clock),
@@ -5214,12 +4783,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$16$selected),
         .lane_write(slices$16$lane_write),
         .lane_addr(slices$16$lane_addr),
-        .lane_data_p(slices$16$lane_data_p),
-        .lane_data_q(slices$16$lane_data_q),
-        .clear(slices$16$clear),
-        .clear_addr(slices$16$clear_addr),
-        .read_data_p(slices$16$read_data_p),
-        .read_data_q(slices$16$read_data_q)
+        .lane_data(slices$16$lane_data),
+        .read_data(slices$16$read_data)
     );
     perch_slices slices$17(
         .clock(slices$17$clock),
@@ -5236,12 +4801,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$17$selected),
         .lane_write(slices$17$lane_write),
         .lane_addr(slices$17$lane_addr),
-        .lane_data_p(slices$17$lane_data_p),
-        .lane_data_q(slices$17$lane_data_q),
-        .clear(slices$17$clear),
-        .clear_addr(slices$17$clear_addr),
-        .read_data_p(slices$17$read_data_p),
-        .read_data_q(slices$17$read_data_q)
+        .lane_data(slices$17$lane_data),
+        .read_data(slices$17$read_data)
     );
     perch_slices slices$18(
         .clock(slices$18$clock),
@@ -5258,12 +4819,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$18$selected),
         .lane_write(slices$18$lane_write),
         .lane_addr(slices$18$lane_addr),
-        .lane_data_p(slices$18$lane_data_p),
-        .lane_data_q(slices$18$lane_data_q),
-        .clear(slices$18$clear),
-        .clear_addr(slices$18$clear_addr),
-        .read_data_p(slices$18$read_data_p),
-        .read_data_q(slices$18$read_data_q)
+        .lane_data(slices$18$lane_data),
+        .read_data(slices$18$read_data)
     );
     perch_slices slices$19(
         .clock(slices$19$clock),
@@ -5280,12 +4837,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$19$selected),
         .lane_write(slices$19$lane_write),
         .lane_addr(slices$19$lane_addr),
-        .lane_data_p(slices$19$lane_data_p),
-        .lane_data_q(slices$19$lane_data_q),
-        .clear(slices$19$clear),
-        .clear_addr(slices$19$clear_addr),
-        .read_data_p(slices$19$read_data_p),
-        .read_data_q(slices$19$read_data_q)
+        .lane_data(slices$19$lane_data),
+        .read_data(slices$19$read_data)
     );
     perch_slices slices$20(
         .clock(slices$20$clock),
@@ -5302,12 +4855,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$20$selected),
         .lane_write(slices$20$lane_write),
         .lane_addr(slices$20$lane_addr),
-        .lane_data_p(slices$20$lane_data_p),
-        .lane_data_q(slices$20$lane_data_q),
-        .clear(slices$20$clear),
-        .clear_addr(slices$20$clear_addr),
-        .read_data_p(slices$20$read_data_p),
-        .read_data_q(slices$20$read_data_q)
+        .lane_data(slices$20$lane_data),
+        .read_data(slices$20$read_data)
     );
     perch_slices slices$21(
         .clock(slices$21$clock),
@@ -5324,12 +4873,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$21$selected),
         .lane_write(slices$21$lane_write),
         .lane_addr(slices$21$lane_addr),
-        .lane_data_p(slices$21$lane_data_p),
-        .lane_data_q(slices$21$lane_data_q),
-        .clear(slices$21$clear),
-        .clear_addr(slices$21$clear_addr),
-        .read_data_p(slices$21$read_data_p),
-        .read_data_q(slices$21$read_data_q)
+        .lane_data(slices$21$lane_data),
+        .read_data(slices$21$read_data)
     );
     perch_slices slices$22(
         .clock(slices$22$clock),
@@ -5346,12 +4891,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$22$selected),
         .lane_write(slices$22$lane_write),
         .lane_addr(slices$22$lane_addr),
-        .lane_data_p(slices$22$lane_data_p),
-        .lane_data_q(slices$22$lane_data_q),
-        .clear(slices$22$clear),
-        .clear_addr(slices$22$clear_addr),
-        .read_data_p(slices$22$read_data_p),
-        .read_data_q(slices$22$read_data_q)
+        .lane_data(slices$22$lane_data),
+        .read_data(slices$22$read_data)
     );
     perch_slices slices$23(
         .clock(slices$23$clock),
@@ -5368,12 +4909,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$23$selected),
         .lane_write(slices$23$lane_write),
         .lane_addr(slices$23$lane_addr),
-        .lane_data_p(slices$23$lane_data_p),
-        .lane_data_q(slices$23$lane_data_q),
-        .clear(slices$23$clear),
-        .clear_addr(slices$23$clear_addr),
-        .read_data_p(slices$23$read_data_p),
-        .read_data_q(slices$23$read_data_q)
+        .lane_data(slices$23$lane_data),
+        .read_data(slices$23$read_data)
     );
     perch_slices slices$24(
         .clock(slices$24$clock),
@@ -5390,12 +4927,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$24$selected),
         .lane_write(slices$24$lane_write),
         .lane_addr(slices$24$lane_addr),
-        .lane_data_p(slices$24$lane_data_p),
-        .lane_data_q(slices$24$lane_data_q),
-        .clear(slices$24$clear),
-        .clear_addr(slices$24$clear_addr),
-        .read_data_p(slices$24$read_data_p),
-        .read_data_q(slices$24$read_data_q)
+        .lane_data(slices$24$lane_data),
+        .read_data(slices$24$read_data)
     );
     perch_slices slices$25(
         .clock(slices$25$clock),
@@ -5412,12 +4945,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$25$selected),
         .lane_write(slices$25$lane_write),
         .lane_addr(slices$25$lane_addr),
-        .lane_data_p(slices$25$lane_data_p),
-        .lane_data_q(slices$25$lane_data_q),
-        .clear(slices$25$clear),
-        .clear_addr(slices$25$clear_addr),
-        .read_data_p(slices$25$read_data_p),
-        .read_data_q(slices$25$read_data_q)
+        .lane_data(slices$25$lane_data),
+        .read_data(slices$25$read_data)
     );
     perch_slices slices$26(
         .clock(slices$26$clock),
@@ -5434,12 +4963,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$26$selected),
         .lane_write(slices$26$lane_write),
         .lane_addr(slices$26$lane_addr),
-        .lane_data_p(slices$26$lane_data_p),
-        .lane_data_q(slices$26$lane_data_q),
-        .clear(slices$26$clear),
-        .clear_addr(slices$26$clear_addr),
-        .read_data_p(slices$26$read_data_p),
-        .read_data_q(slices$26$read_data_q)
+        .lane_data(slices$26$lane_data),
+        .read_data(slices$26$read_data)
     );
     perch_slices slices$27(
         .clock(slices$27$clock),
@@ -5456,12 +4981,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$27$selected),
         .lane_write(slices$27$lane_write),
         .lane_addr(slices$27$lane_addr),
-        .lane_data_p(slices$27$lane_data_p),
-        .lane_data_q(slices$27$lane_data_q),
-        .clear(slices$27$clear),
-        .clear_addr(slices$27$clear_addr),
-        .read_data_p(slices$27$read_data_p),
-        .read_data_q(slices$27$read_data_q)
+        .lane_data(slices$27$lane_data),
+        .read_data(slices$27$read_data)
     );
     perch_slices slices$28(
         .clock(slices$28$clock),
@@ -5478,12 +4999,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$28$selected),
         .lane_write(slices$28$lane_write),
         .lane_addr(slices$28$lane_addr),
-        .lane_data_p(slices$28$lane_data_p),
-        .lane_data_q(slices$28$lane_data_q),
-        .clear(slices$28$clear),
-        .clear_addr(slices$28$clear_addr),
-        .read_data_p(slices$28$read_data_p),
-        .read_data_q(slices$28$read_data_q)
+        .lane_data(slices$28$lane_data),
+        .read_data(slices$28$read_data)
     );
     perch_slices slices$29(
         .clock(slices$29$clock),
@@ -5500,12 +5017,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$29$selected),
         .lane_write(slices$29$lane_write),
         .lane_addr(slices$29$lane_addr),
-        .lane_data_p(slices$29$lane_data_p),
-        .lane_data_q(slices$29$lane_data_q),
-        .clear(slices$29$clear),
-        .clear_addr(slices$29$clear_addr),
-        .read_data_p(slices$29$read_data_p),
-        .read_data_q(slices$29$read_data_q)
+        .lane_data(slices$29$lane_data),
+        .read_data(slices$29$read_data)
     );
     perch_slices slices$30(
         .clock(slices$30$clock),
@@ -5522,12 +5035,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$30$selected),
         .lane_write(slices$30$lane_write),
         .lane_addr(slices$30$lane_addr),
-        .lane_data_p(slices$30$lane_data_p),
-        .lane_data_q(slices$30$lane_data_q),
-        .clear(slices$30$clear),
-        .clear_addr(slices$30$clear_addr),
-        .read_data_p(slices$30$read_data_p),
-        .read_data_q(slices$30$read_data_q)
+        .lane_data(slices$30$lane_data),
+        .read_data(slices$30$read_data)
     );
     perch_slices slices$31(
         .clock(slices$31$clock),
@@ -5544,12 +5053,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$31$selected),
         .lane_write(slices$31$lane_write),
         .lane_addr(slices$31$lane_addr),
-        .lane_data_p(slices$31$lane_data_p),
-        .lane_data_q(slices$31$lane_data_q),
-        .clear(slices$31$clear),
-        .clear_addr(slices$31$clear_addr),
-        .read_data_p(slices$31$read_data_p),
-        .read_data_q(slices$31$read_data_q)
+        .lane_data(slices$31$lane_data),
+        .read_data(slices$31$read_data)
     );
     perch_slices slices$32(
         .clock(slices$32$clock),
@@ -5566,12 +5071,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$32$selected),
         .lane_write(slices$32$lane_write),
         .lane_addr(slices$32$lane_addr),
-        .lane_data_p(slices$32$lane_data_p),
-        .lane_data_q(slices$32$lane_data_q),
-        .clear(slices$32$clear),
-        .clear_addr(slices$32$clear_addr),
-        .read_data_p(slices$32$read_data_p),
-        .read_data_q(slices$32$read_data_q)
+        .lane_data(slices$32$lane_data),
+        .read_data(slices$32$read_data)
     );
     perch_slices slices$33(
         .clock(slices$33$clock),
@@ -5588,12 +5089,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$33$selected),
         .lane_write(slices$33$lane_write),
         .lane_addr(slices$33$lane_addr),
-        .lane_data_p(slices$33$lane_data_p),
-        .lane_data_q(slices$33$lane_data_q),
-        .clear(slices$33$clear),
-        .clear_addr(slices$33$clear_addr),
-        .read_data_p(slices$33$read_data_p),
-        .read_data_q(slices$33$read_data_q)
+        .lane_data(slices$33$lane_data),
+        .read_data(slices$33$read_data)
     );
     perch_slices slices$34(
         .clock(slices$34$clock),
@@ -5610,12 +5107,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$34$selected),
         .lane_write(slices$34$lane_write),
         .lane_addr(slices$34$lane_addr),
-        .lane_data_p(slices$34$lane_data_p),
-        .lane_data_q(slices$34$lane_data_q),
-        .clear(slices$34$clear),
-        .clear_addr(slices$34$clear_addr),
-        .read_data_p(slices$34$read_data_p),
-        .read_data_q(slices$34$read_data_q)
+        .lane_data(slices$34$lane_data),
+        .read_data(slices$34$read_data)
     );
     perch_slices slices$35(
         .clock(slices$35$clock),
@@ -5632,12 +5125,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$35$selected),
         .lane_write(slices$35$lane_write),
         .lane_addr(slices$35$lane_addr),
-        .lane_data_p(slices$35$lane_data_p),
-        .lane_data_q(slices$35$lane_data_q),
-        .clear(slices$35$clear),
-        .clear_addr(slices$35$clear_addr),
-        .read_data_p(slices$35$read_data_p),
-        .read_data_q(slices$35$read_data_q)
+        .lane_data(slices$35$lane_data),
+        .read_data(slices$35$read_data)
     );
     perch_slices slices$36(
         .clock(slices$36$clock),
@@ -5654,12 +5143,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$36$selected),
         .lane_write(slices$36$lane_write),
         .lane_addr(slices$36$lane_addr),
-        .lane_data_p(slices$36$lane_data_p),
-        .lane_data_q(slices$36$lane_data_q),
-        .clear(slices$36$clear),
-        .clear_addr(slices$36$clear_addr),
-        .read_data_p(slices$36$read_data_p),
-        .read_data_q(slices$36$read_data_q)
+        .lane_data(slices$36$lane_data),
+        .read_data(slices$36$read_data)
     );
     perch_slices slices$37(
         .clock(slices$37$clock),
@@ -5676,12 +5161,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$37$selected),
         .lane_write(slices$37$lane_write),
         .lane_addr(slices$37$lane_addr),
-        .lane_data_p(slices$37$lane_data_p),
-        .lane_data_q(slices$37$lane_data_q),
-        .clear(slices$37$clear),
-        .clear_addr(slices$37$clear_addr),
-        .read_data_p(slices$37$read_data_p),
-        .read_data_q(slices$37$read_data_q)
+        .lane_data(slices$37$lane_data),
+        .read_data(slices$37$read_data)
     );
     perch_slices slices$38(
         .clock(slices$38$clock),
@@ -5698,12 +5179,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$38$selected),
         .lane_write(slices$38$lane_write),
         .lane_addr(slices$38$lane_addr),
-        .lane_data_p(slices$38$lane_data_p),
-        .lane_data_q(slices$38$lane_data_q),
-        .clear(slices$38$clear),
-        .clear_addr(slices$38$clear_addr),
-        .read_data_p(slices$38$read_data_p),
-        .read_data_q(slices$38$read_data_q)
+        .lane_data(slices$38$lane_data),
+        .read_data(slices$38$read_data)
     );
     perch_slices slices$39(
         .clock(slices$39$clock),
@@ -5720,12 +5197,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$39$selected),
         .lane_write(slices$39$lane_write),
         .lane_addr(slices$39$lane_addr),
-        .lane_data_p(slices$39$lane_data_p),
-        .lane_data_q(slices$39$lane_data_q),
-        .clear(slices$39$clear),
-        .clear_addr(slices$39$clear_addr),
-        .read_data_p(slices$39$read_data_p),
-        .read_data_q(slices$39$read_data_q)
+        .lane_data(slices$39$lane_data),
+        .read_data(slices$39$read_data)
     );
     perch_slices slices$40(
         .clock(slices$40$clock),
@@ -5742,12 +5215,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$40$selected),
         .lane_write(slices$40$lane_write),
         .lane_addr(slices$40$lane_addr),
-        .lane_data_p(slices$40$lane_data_p),
-        .lane_data_q(slices$40$lane_data_q),
-        .clear(slices$40$clear),
-        .clear_addr(slices$40$clear_addr),
-        .read_data_p(slices$40$read_data_p),
-        .read_data_q(slices$40$read_data_q)
+        .lane_data(slices$40$lane_data),
+        .read_data(slices$40$read_data)
     );
     perch_slices slices$41(
         .clock(slices$41$clock),
@@ -5764,12 +5233,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$41$selected),
         .lane_write(slices$41$lane_write),
         .lane_addr(slices$41$lane_addr),
-        .lane_data_p(slices$41$lane_data_p),
-        .lane_data_q(slices$41$lane_data_q),
-        .clear(slices$41$clear),
-        .clear_addr(slices$41$clear_addr),
-        .read_data_p(slices$41$read_data_p),
-        .read_data_q(slices$41$read_data_q)
+        .lane_data(slices$41$lane_data),
+        .read_data(slices$41$read_data)
     );
     perch_slices slices$42(
         .clock(slices$42$clock),
@@ -5786,12 +5251,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$42$selected),
         .lane_write(slices$42$lane_write),
         .lane_addr(slices$42$lane_addr),
-        .lane_data_p(slices$42$lane_data_p),
-        .lane_data_q(slices$42$lane_data_q),
-        .clear(slices$42$clear),
-        .clear_addr(slices$42$clear_addr),
-        .read_data_p(slices$42$read_data_p),
-        .read_data_q(slices$42$read_data_q)
+        .lane_data(slices$42$lane_data),
+        .read_data(slices$42$read_data)
     );
     perch_slices slices$43(
         .clock(slices$43$clock),
@@ -5808,12 +5269,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$43$selected),
         .lane_write(slices$43$lane_write),
         .lane_addr(slices$43$lane_addr),
-        .lane_data_p(slices$43$lane_data_p),
-        .lane_data_q(slices$43$lane_data_q),
-        .clear(slices$43$clear),
-        .clear_addr(slices$43$clear_addr),
-        .read_data_p(slices$43$read_data_p),
-        .read_data_q(slices$43$read_data_q)
+        .lane_data(slices$43$lane_data),
+        .read_data(slices$43$read_data)
     );
     perch_slices slices$44(
         .clock(slices$44$clock),
@@ -5830,12 +5287,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$44$selected),
         .lane_write(slices$44$lane_write),
         .lane_addr(slices$44$lane_addr),
-        .lane_data_p(slices$44$lane_data_p),
-        .lane_data_q(slices$44$lane_data_q),
-        .clear(slices$44$clear),
-        .clear_addr(slices$44$clear_addr),
-        .read_data_p(slices$44$read_data_p),
-        .read_data_q(slices$44$read_data_q)
+        .lane_data(slices$44$lane_data),
+        .read_data(slices$44$read_data)
     );
     perch_slices slices$45(
         .clock(slices$45$clock),
@@ -5852,12 +5305,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$45$selected),
         .lane_write(slices$45$lane_write),
         .lane_addr(slices$45$lane_addr),
-        .lane_data_p(slices$45$lane_data_p),
-        .lane_data_q(slices$45$lane_data_q),
-        .clear(slices$45$clear),
-        .clear_addr(slices$45$clear_addr),
-        .read_data_p(slices$45$read_data_p),
-        .read_data_q(slices$45$read_data_q)
+        .lane_data(slices$45$lane_data),
+        .read_data(slices$45$read_data)
     );
     perch_slices slices$46(
         .clock(slices$46$clock),
@@ -5874,12 +5323,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$46$selected),
         .lane_write(slices$46$lane_write),
         .lane_addr(slices$46$lane_addr),
-        .lane_data_p(slices$46$lane_data_p),
-        .lane_data_q(slices$46$lane_data_q),
-        .clear(slices$46$clear),
-        .clear_addr(slices$46$clear_addr),
-        .read_data_p(slices$46$read_data_p),
-        .read_data_q(slices$46$read_data_q)
+        .lane_data(slices$46$lane_data),
+        .read_data(slices$46$read_data)
     );
     perch_slices slices$47(
         .clock(slices$47$clock),
@@ -5896,12 +5341,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$47$selected),
         .lane_write(slices$47$lane_write),
         .lane_addr(slices$47$lane_addr),
-        .lane_data_p(slices$47$lane_data_p),
-        .lane_data_q(slices$47$lane_data_q),
-        .clear(slices$47$clear),
-        .clear_addr(slices$47$clear_addr),
-        .read_data_p(slices$47$read_data_p),
-        .read_data_q(slices$47$read_data_q)
+        .lane_data(slices$47$lane_data),
+        .read_data(slices$47$read_data)
     );
     perch_slices slices$48(
         .clock(slices$48$clock),
@@ -5918,12 +5359,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$48$selected),
         .lane_write(slices$48$lane_write),
         .lane_addr(slices$48$lane_addr),
-        .lane_data_p(slices$48$lane_data_p),
-        .lane_data_q(slices$48$lane_data_q),
-        .clear(slices$48$clear),
-        .clear_addr(slices$48$clear_addr),
-        .read_data_p(slices$48$read_data_p),
-        .read_data_q(slices$48$read_data_q)
+        .lane_data(slices$48$lane_data),
+        .read_data(slices$48$read_data)
     );
     perch_slices slices$49(
         .clock(slices$49$clock),
@@ -5940,12 +5377,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$49$selected),
         .lane_write(slices$49$lane_write),
         .lane_addr(slices$49$lane_addr),
-        .lane_data_p(slices$49$lane_data_p),
-        .lane_data_q(slices$49$lane_data_q),
-        .clear(slices$49$clear),
-        .clear_addr(slices$49$clear_addr),
-        .read_data_p(slices$49$read_data_p),
-        .read_data_q(slices$49$read_data_q)
+        .lane_data(slices$49$lane_data),
+        .read_data(slices$49$read_data)
     );
     perch_slices slices$50(
         .clock(slices$50$clock),
@@ -5962,12 +5395,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$50$selected),
         .lane_write(slices$50$lane_write),
         .lane_addr(slices$50$lane_addr),
-        .lane_data_p(slices$50$lane_data_p),
-        .lane_data_q(slices$50$lane_data_q),
-        .clear(slices$50$clear),
-        .clear_addr(slices$50$clear_addr),
-        .read_data_p(slices$50$read_data_p),
-        .read_data_q(slices$50$read_data_q)
+        .lane_data(slices$50$lane_data),
+        .read_data(slices$50$read_data)
     );
     perch_slices slices$51(
         .clock(slices$51$clock),
@@ -5984,12 +5413,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$51$selected),
         .lane_write(slices$51$lane_write),
         .lane_addr(slices$51$lane_addr),
-        .lane_data_p(slices$51$lane_data_p),
-        .lane_data_q(slices$51$lane_data_q),
-        .clear(slices$51$clear),
-        .clear_addr(slices$51$clear_addr),
-        .read_data_p(slices$51$read_data_p),
-        .read_data_q(slices$51$read_data_q)
+        .lane_data(slices$51$lane_data),
+        .read_data(slices$51$read_data)
     );
     perch_slices slices$52(
         .clock(slices$52$clock),
@@ -6006,12 +5431,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$52$selected),
         .lane_write(slices$52$lane_write),
         .lane_addr(slices$52$lane_addr),
-        .lane_data_p(slices$52$lane_data_p),
-        .lane_data_q(slices$52$lane_data_q),
-        .clear(slices$52$clear),
-        .clear_addr(slices$52$clear_addr),
-        .read_data_p(slices$52$read_data_p),
-        .read_data_q(slices$52$read_data_q)
+        .lane_data(slices$52$lane_data),
+        .read_data(slices$52$read_data)
     );
     perch_slices slices$53(
         .clock(slices$53$clock),
@@ -6028,12 +5449,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$53$selected),
         .lane_write(slices$53$lane_write),
         .lane_addr(slices$53$lane_addr),
-        .lane_data_p(slices$53$lane_data_p),
-        .lane_data_q(slices$53$lane_data_q),
-        .clear(slices$53$clear),
-        .clear_addr(slices$53$clear_addr),
-        .read_data_p(slices$53$read_data_p),
-        .read_data_q(slices$53$read_data_q)
+        .lane_data(slices$53$lane_data),
+        .read_data(slices$53$read_data)
     );
     perch_slices slices$54(
         .clock(slices$54$clock),
@@ -6050,12 +5467,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$54$selected),
         .lane_write(slices$54$lane_write),
         .lane_addr(slices$54$lane_addr),
-        .lane_data_p(slices$54$lane_data_p),
-        .lane_data_q(slices$54$lane_data_q),
-        .clear(slices$54$clear),
-        .clear_addr(slices$54$clear_addr),
-        .read_data_p(slices$54$read_data_p),
-        .read_data_q(slices$54$read_data_q)
+        .lane_data(slices$54$lane_data),
+        .read_data(slices$54$read_data)
     );
     perch_slices slices$55(
         .clock(slices$55$clock),
@@ -6072,12 +5485,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$55$selected),
         .lane_write(slices$55$lane_write),
         .lane_addr(slices$55$lane_addr),
-        .lane_data_p(slices$55$lane_data_p),
-        .lane_data_q(slices$55$lane_data_q),
-        .clear(slices$55$clear),
-        .clear_addr(slices$55$clear_addr),
-        .read_data_p(slices$55$read_data_p),
-        .read_data_q(slices$55$read_data_q)
+        .lane_data(slices$55$lane_data),
+        .read_data(slices$55$read_data)
     );
     perch_slices slices$56(
         .clock(slices$56$clock),
@@ -6094,12 +5503,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$56$selected),
         .lane_write(slices$56$lane_write),
         .lane_addr(slices$56$lane_addr),
-        .lane_data_p(slices$56$lane_data_p),
-        .lane_data_q(slices$56$lane_data_q),
-        .clear(slices$56$clear),
-        .clear_addr(slices$56$clear_addr),
-        .read_data_p(slices$56$read_data_p),
-        .read_data_q(slices$56$read_data_q)
+        .lane_data(slices$56$lane_data),
+        .read_data(slices$56$read_data)
     );
     perch_slices slices$57(
         .clock(slices$57$clock),
@@ -6116,12 +5521,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$57$selected),
         .lane_write(slices$57$lane_write),
         .lane_addr(slices$57$lane_addr),
-        .lane_data_p(slices$57$lane_data_p),
-        .lane_data_q(slices$57$lane_data_q),
-        .clear(slices$57$clear),
-        .clear_addr(slices$57$clear_addr),
-        .read_data_p(slices$57$read_data_p),
-        .read_data_q(slices$57$read_data_q)
+        .lane_data(slices$57$lane_data),
+        .read_data(slices$57$read_data)
     );
     perch_slices slices$58(
         .clock(slices$58$clock),
@@ -6138,12 +5539,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$58$selected),
         .lane_write(slices$58$lane_write),
         .lane_addr(slices$58$lane_addr),
-        .lane_data_p(slices$58$lane_data_p),
-        .lane_data_q(slices$58$lane_data_q),
-        .clear(slices$58$clear),
-        .clear_addr(slices$58$clear_addr),
-        .read_data_p(slices$58$read_data_p),
-        .read_data_q(slices$58$read_data_q)
+        .lane_data(slices$58$lane_data),
+        .read_data(slices$58$read_data)
     );
     perch_slices slices$59(
         .clock(slices$59$clock),
@@ -6160,12 +5557,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$59$selected),
         .lane_write(slices$59$lane_write),
         .lane_addr(slices$59$lane_addr),
-        .lane_data_p(slices$59$lane_data_p),
-        .lane_data_q(slices$59$lane_data_q),
-        .clear(slices$59$clear),
-        .clear_addr(slices$59$clear_addr),
-        .read_data_p(slices$59$read_data_p),
-        .read_data_q(slices$59$read_data_q)
+        .lane_data(slices$59$lane_data),
+        .read_data(slices$59$read_data)
     );
     perch_slices slices$60(
         .clock(slices$60$clock),
@@ -6182,12 +5575,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$60$selected),
         .lane_write(slices$60$lane_write),
         .lane_addr(slices$60$lane_addr),
-        .lane_data_p(slices$60$lane_data_p),
-        .lane_data_q(slices$60$lane_data_q),
-        .clear(slices$60$clear),
-        .clear_addr(slices$60$clear_addr),
-        .read_data_p(slices$60$read_data_p),
-        .read_data_q(slices$60$read_data_q)
+        .lane_data(slices$60$lane_data),
+        .read_data(slices$60$read_data)
     );
     perch_slices slices$61(
         .clock(slices$61$clock),
@@ -6204,12 +5593,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$61$selected),
         .lane_write(slices$61$lane_write),
         .lane_addr(slices$61$lane_addr),
-        .lane_data_p(slices$61$lane_data_p),
-        .lane_data_q(slices$61$lane_data_q),
-        .clear(slices$61$clear),
-        .clear_addr(slices$61$clear_addr),
-        .read_data_p(slices$61$read_data_p),
-        .read_data_q(slices$61$read_data_q)
+        .lane_data(slices$61$lane_data),
+        .read_data(slices$61$read_data)
     );
     perch_slices slices$62(
         .clock(slices$62$clock),
@@ -6226,12 +5611,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$62$selected),
         .lane_write(slices$62$lane_write),
         .lane_addr(slices$62$lane_addr),
-        .lane_data_p(slices$62$lane_data_p),
-        .lane_data_q(slices$62$lane_data_q),
-        .clear(slices$62$clear),
-        .clear_addr(slices$62$clear_addr),
-        .read_data_p(slices$62$read_data_p),
-        .read_data_q(slices$62$read_data_q)
+        .lane_data(slices$62$lane_data),
+        .read_data(slices$62$read_data)
     );
     perch_slices slices$63(
         .clock(slices$63$clock),
@@ -6248,12 +5629,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$63$selected),
         .lane_write(slices$63$lane_write),
         .lane_addr(slices$63$lane_addr),
-        .lane_data_p(slices$63$lane_data_p),
-        .lane_data_q(slices$63$lane_data_q),
-        .clear(slices$63$clear),
-        .clear_addr(slices$63$clear_addr),
-        .read_data_p(slices$63$read_data_p),
-        .read_data_q(slices$63$read_data_q)
+        .lane_data(slices$63$lane_data),
+        .read_data(slices$63$read_data)
     );
     perch_slices slices$64(
         .clock(slices$64$clock),
@@ -6270,12 +5647,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$64$selected),
         .lane_write(slices$64$lane_write),
         .lane_addr(slices$64$lane_addr),
-        .lane_data_p(slices$64$lane_data_p),
-        .lane_data_q(slices$64$lane_data_q),
-        .clear(slices$64$clear),
-        .clear_addr(slices$64$clear_addr),
-        .read_data_p(slices$64$read_data_p),
-        .read_data_q(slices$64$read_data_q)
+        .lane_data(slices$64$lane_data),
+        .read_data(slices$64$read_data)
     );
     perch_slices slices$65(
         .clock(slices$65$clock),
@@ -6292,12 +5665,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$65$selected),
         .lane_write(slices$65$lane_write),
         .lane_addr(slices$65$lane_addr),
-        .lane_data_p(slices$65$lane_data_p),
-        .lane_data_q(slices$65$lane_data_q),
-        .clear(slices$65$clear),
-        .clear_addr(slices$65$clear_addr),
-        .read_data_p(slices$65$read_data_p),
-        .read_data_q(slices$65$read_data_q)
+        .lane_data(slices$65$lane_data),
+        .read_data(slices$65$read_data)
     );
     perch_slices slices$66(
         .clock(slices$66$clock),
@@ -6314,12 +5683,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$66$selected),
         .lane_write(slices$66$lane_write),
         .lane_addr(slices$66$lane_addr),
-        .lane_data_p(slices$66$lane_data_p),
-        .lane_data_q(slices$66$lane_data_q),
-        .clear(slices$66$clear),
-        .clear_addr(slices$66$clear_addr),
-        .read_data_p(slices$66$read_data_p),
-        .read_data_q(slices$66$read_data_q)
+        .lane_data(slices$66$lane_data),
+        .read_data(slices$66$read_data)
     );
     perch_slices slices$67(
         .clock(slices$67$clock),
@@ -6336,12 +5701,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$67$selected),
         .lane_write(slices$67$lane_write),
         .lane_addr(slices$67$lane_addr),
-        .lane_data_p(slices$67$lane_data_p),
-        .lane_data_q(slices$67$lane_data_q),
-        .clear(slices$67$clear),
-        .clear_addr(slices$67$clear_addr),
-        .read_data_p(slices$67$read_data_p),
-        .read_data_q(slices$67$read_data_q)
+        .lane_data(slices$67$lane_data),
+        .read_data(slices$67$read_data)
     );
     perch_slices slices$68(
         .clock(slices$68$clock),
@@ -6358,12 +5719,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$68$selected),
         .lane_write(slices$68$lane_write),
         .lane_addr(slices$68$lane_addr),
-        .lane_data_p(slices$68$lane_data_p),
-        .lane_data_q(slices$68$lane_data_q),
-        .clear(slices$68$clear),
-        .clear_addr(slices$68$clear_addr),
-        .read_data_p(slices$68$read_data_p),
-        .read_data_q(slices$68$read_data_q)
+        .lane_data(slices$68$lane_data),
+        .read_data(slices$68$read_data)
     );
     perch_slices slices$69(
         .clock(slices$69$clock),
@@ -6380,12 +5737,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$69$selected),
         .lane_write(slices$69$lane_write),
         .lane_addr(slices$69$lane_addr),
-        .lane_data_p(slices$69$lane_data_p),
-        .lane_data_q(slices$69$lane_data_q),
-        .clear(slices$69$clear),
-        .clear_addr(slices$69$clear_addr),
-        .read_data_p(slices$69$read_data_p),
-        .read_data_q(slices$69$read_data_q)
+        .lane_data(slices$69$lane_data),
+        .read_data(slices$69$read_data)
     );
     perch_slices slices$70(
         .clock(slices$70$clock),
@@ -6402,12 +5755,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$70$selected),
         .lane_write(slices$70$lane_write),
         .lane_addr(slices$70$lane_addr),
-        .lane_data_p(slices$70$lane_data_p),
-        .lane_data_q(slices$70$lane_data_q),
-        .clear(slices$70$clear),
-        .clear_addr(slices$70$clear_addr),
-        .read_data_p(slices$70$read_data_p),
-        .read_data_q(slices$70$read_data_q)
+        .lane_data(slices$70$lane_data),
+        .read_data(slices$70$read_data)
     );
     perch_slices slices$71(
         .clock(slices$71$clock),
@@ -6424,12 +5773,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$71$selected),
         .lane_write(slices$71$lane_write),
         .lane_addr(slices$71$lane_addr),
-        .lane_data_p(slices$71$lane_data_p),
-        .lane_data_q(slices$71$lane_data_q),
-        .clear(slices$71$clear),
-        .clear_addr(slices$71$clear_addr),
-        .read_data_p(slices$71$read_data_p),
-        .read_data_q(slices$71$read_data_q)
+        .lane_data(slices$71$lane_data),
+        .read_data(slices$71$read_data)
     );
     perch_slices slices$72(
         .clock(slices$72$clock),
@@ -6446,12 +5791,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$72$selected),
         .lane_write(slices$72$lane_write),
         .lane_addr(slices$72$lane_addr),
-        .lane_data_p(slices$72$lane_data_p),
-        .lane_data_q(slices$72$lane_data_q),
-        .clear(slices$72$clear),
-        .clear_addr(slices$72$clear_addr),
-        .read_data_p(slices$72$read_data_p),
-        .read_data_q(slices$72$read_data_q)
+        .lane_data(slices$72$lane_data),
+        .read_data(slices$72$read_data)
     );
     perch_slices slices$73(
         .clock(slices$73$clock),
@@ -6468,12 +5809,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$73$selected),
         .lane_write(slices$73$lane_write),
         .lane_addr(slices$73$lane_addr),
-        .lane_data_p(slices$73$lane_data_p),
-        .lane_data_q(slices$73$lane_data_q),
-        .clear(slices$73$clear),
-        .clear_addr(slices$73$clear_addr),
-        .read_data_p(slices$73$read_data_p),
-        .read_data_q(slices$73$read_data_q)
+        .lane_data(slices$73$lane_data),
+        .read_data(slices$73$read_data)
     );
     perch_slices slices$74(
         .clock(slices$74$clock),
@@ -6490,12 +5827,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$74$selected),
         .lane_write(slices$74$lane_write),
         .lane_addr(slices$74$lane_addr),
-        .lane_data_p(slices$74$lane_data_p),
-        .lane_data_q(slices$74$lane_data_q),
-        .clear(slices$74$clear),
-        .clear_addr(slices$74$clear_addr),
-        .read_data_p(slices$74$read_data_p),
-        .read_data_q(slices$74$read_data_q)
+        .lane_data(slices$74$lane_data),
+        .read_data(slices$74$read_data)
     );
     perch_slices slices$75(
         .clock(slices$75$clock),
@@ -6512,12 +5845,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$75$selected),
         .lane_write(slices$75$lane_write),
         .lane_addr(slices$75$lane_addr),
-        .lane_data_p(slices$75$lane_data_p),
-        .lane_data_q(slices$75$lane_data_q),
-        .clear(slices$75$clear),
-        .clear_addr(slices$75$clear_addr),
-        .read_data_p(slices$75$read_data_p),
-        .read_data_q(slices$75$read_data_q)
+        .lane_data(slices$75$lane_data),
+        .read_data(slices$75$read_data)
     );
     perch_slices slices$76(
         .clock(slices$76$clock),
@@ -6534,12 +5863,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$76$selected),
         .lane_write(slices$76$lane_write),
         .lane_addr(slices$76$lane_addr),
-        .lane_data_p(slices$76$lane_data_p),
-        .lane_data_q(slices$76$lane_data_q),
-        .clear(slices$76$clear),
-        .clear_addr(slices$76$clear_addr),
-        .read_data_p(slices$76$read_data_p),
-        .read_data_q(slices$76$read_data_q)
+        .lane_data(slices$76$lane_data),
+        .read_data(slices$76$read_data)
     );
     perch_slices slices$77(
         .clock(slices$77$clock),
@@ -6556,12 +5881,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$77$selected),
         .lane_write(slices$77$lane_write),
         .lane_addr(slices$77$lane_addr),
-        .lane_data_p(slices$77$lane_data_p),
-        .lane_data_q(slices$77$lane_data_q),
-        .clear(slices$77$clear),
-        .clear_addr(slices$77$clear_addr),
-        .read_data_p(slices$77$read_data_p),
-        .read_data_q(slices$77$read_data_q)
+        .lane_data(slices$77$lane_data),
+        .read_data(slices$77$read_data)
     );
     perch_slices slices$78(
         .clock(slices$78$clock),
@@ -6578,12 +5899,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$78$selected),
         .lane_write(slices$78$lane_write),
         .lane_addr(slices$78$lane_addr),
-        .lane_data_p(slices$78$lane_data_p),
-        .lane_data_q(slices$78$lane_data_q),
-        .clear(slices$78$clear),
-        .clear_addr(slices$78$clear_addr),
-        .read_data_p(slices$78$read_data_p),
-        .read_data_q(slices$78$read_data_q)
+        .lane_data(slices$78$lane_data),
+        .read_data(slices$78$read_data)
     );
     perch_slices slices$79(
         .clock(slices$79$clock),
@@ -6600,12 +5917,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$79$selected),
         .lane_write(slices$79$lane_write),
         .lane_addr(slices$79$lane_addr),
-        .lane_data_p(slices$79$lane_data_p),
-        .lane_data_q(slices$79$lane_data_q),
-        .clear(slices$79$clear),
-        .clear_addr(slices$79$clear_addr),
-        .read_data_p(slices$79$read_data_p),
-        .read_data_q(slices$79$read_data_q)
+        .lane_data(slices$79$lane_data),
+        .read_data(slices$79$read_data)
     );
     perch_slices slices$80(
         .clock(slices$80$clock),
@@ -6622,12 +5935,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$80$selected),
         .lane_write(slices$80$lane_write),
         .lane_addr(slices$80$lane_addr),
-        .lane_data_p(slices$80$lane_data_p),
-        .lane_data_q(slices$80$lane_data_q),
-        .clear(slices$80$clear),
-        .clear_addr(slices$80$clear_addr),
-        .read_data_p(slices$80$read_data_p),
-        .read_data_q(slices$80$read_data_q)
+        .lane_data(slices$80$lane_data),
+        .read_data(slices$80$read_data)
     );
     perch_slices slices$81(
         .clock(slices$81$clock),
@@ -6644,12 +5953,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$81$selected),
         .lane_write(slices$81$lane_write),
         .lane_addr(slices$81$lane_addr),
-        .lane_data_p(slices$81$lane_data_p),
-        .lane_data_q(slices$81$lane_data_q),
-        .clear(slices$81$clear),
-        .clear_addr(slices$81$clear_addr),
-        .read_data_p(slices$81$read_data_p),
-        .read_data_q(slices$81$read_data_q)
+        .lane_data(slices$81$lane_data),
+        .read_data(slices$81$read_data)
     );
     perch_slices slices$82(
         .clock(slices$82$clock),
@@ -6666,12 +5971,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$82$selected),
         .lane_write(slices$82$lane_write),
         .lane_addr(slices$82$lane_addr),
-        .lane_data_p(slices$82$lane_data_p),
-        .lane_data_q(slices$82$lane_data_q),
-        .clear(slices$82$clear),
-        .clear_addr(slices$82$clear_addr),
-        .read_data_p(slices$82$read_data_p),
-        .read_data_q(slices$82$read_data_q)
+        .lane_data(slices$82$lane_data),
+        .read_data(slices$82$read_data)
     );
     perch_slices slices$83(
         .clock(slices$83$clock),
@@ -6688,12 +5989,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$83$selected),
         .lane_write(slices$83$lane_write),
         .lane_addr(slices$83$lane_addr),
-        .lane_data_p(slices$83$lane_data_p),
-        .lane_data_q(slices$83$lane_data_q),
-        .clear(slices$83$clear),
-        .clear_addr(slices$83$clear_addr),
-        .read_data_p(slices$83$read_data_p),
-        .read_data_q(slices$83$read_data_q)
+        .lane_data(slices$83$lane_data),
+        .read_data(slices$83$read_data)
     );
     perch_slices slices$84(
         .clock(slices$84$clock),
@@ -6710,12 +6007,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$84$selected),
         .lane_write(slices$84$lane_write),
         .lane_addr(slices$84$lane_addr),
-        .lane_data_p(slices$84$lane_data_p),
-        .lane_data_q(slices$84$lane_data_q),
-        .clear(slices$84$clear),
-        .clear_addr(slices$84$clear_addr),
-        .read_data_p(slices$84$read_data_p),
-        .read_data_q(slices$84$read_data_q)
+        .lane_data(slices$84$lane_data),
+        .read_data(slices$84$read_data)
     );
     perch_slices slices$85(
         .clock(slices$85$clock),
@@ -6732,12 +6025,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$85$selected),
         .lane_write(slices$85$lane_write),
         .lane_addr(slices$85$lane_addr),
-        .lane_data_p(slices$85$lane_data_p),
-        .lane_data_q(slices$85$lane_data_q),
-        .clear(slices$85$clear),
-        .clear_addr(slices$85$clear_addr),
-        .read_data_p(slices$85$read_data_p),
-        .read_data_q(slices$85$read_data_q)
+        .lane_data(slices$85$lane_data),
+        .read_data(slices$85$read_data)
     );
     perch_slices slices$86(
         .clock(slices$86$clock),
@@ -6754,12 +6043,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$86$selected),
         .lane_write(slices$86$lane_write),
         .lane_addr(slices$86$lane_addr),
-        .lane_data_p(slices$86$lane_data_p),
-        .lane_data_q(slices$86$lane_data_q),
-        .clear(slices$86$clear),
-        .clear_addr(slices$86$clear_addr),
-        .read_data_p(slices$86$read_data_p),
-        .read_data_q(slices$86$read_data_q)
+        .lane_data(slices$86$lane_data),
+        .read_data(slices$86$read_data)
     );
     perch_slices slices$87(
         .clock(slices$87$clock),
@@ -6776,12 +6061,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$87$selected),
         .lane_write(slices$87$lane_write),
         .lane_addr(slices$87$lane_addr),
-        .lane_data_p(slices$87$lane_data_p),
-        .lane_data_q(slices$87$lane_data_q),
-        .clear(slices$87$clear),
-        .clear_addr(slices$87$clear_addr),
-        .read_data_p(slices$87$read_data_p),
-        .read_data_q(slices$87$read_data_q)
+        .lane_data(slices$87$lane_data),
+        .read_data(slices$87$read_data)
     );
     perch_slices slices$88(
         .clock(slices$88$clock),
@@ -6798,12 +6079,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$88$selected),
         .lane_write(slices$88$lane_write),
         .lane_addr(slices$88$lane_addr),
-        .lane_data_p(slices$88$lane_data_p),
-        .lane_data_q(slices$88$lane_data_q),
-        .clear(slices$88$clear),
-        .clear_addr(slices$88$clear_addr),
-        .read_data_p(slices$88$read_data_p),
-        .read_data_q(slices$88$read_data_q)
+        .lane_data(slices$88$lane_data),
+        .read_data(slices$88$read_data)
     );
     perch_slices slices$89(
         .clock(slices$89$clock),
@@ -6820,12 +6097,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$89$selected),
         .lane_write(slices$89$lane_write),
         .lane_addr(slices$89$lane_addr),
-        .lane_data_p(slices$89$lane_data_p),
-        .lane_data_q(slices$89$lane_data_q),
-        .clear(slices$89$clear),
-        .clear_addr(slices$89$clear_addr),
-        .read_data_p(slices$89$read_data_p),
-        .read_data_q(slices$89$read_data_q)
+        .lane_data(slices$89$lane_data),
+        .read_data(slices$89$read_data)
     );
     perch_slices slices$90(
         .clock(slices$90$clock),
@@ -6842,12 +6115,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$90$selected),
         .lane_write(slices$90$lane_write),
         .lane_addr(slices$90$lane_addr),
-        .lane_data_p(slices$90$lane_data_p),
-        .lane_data_q(slices$90$lane_data_q),
-        .clear(slices$90$clear),
-        .clear_addr(slices$90$clear_addr),
-        .read_data_p(slices$90$read_data_p),
-        .read_data_q(slices$90$read_data_q)
+        .lane_data(slices$90$lane_data),
+        .read_data(slices$90$read_data)
     );
     perch_slices slices$91(
         .clock(slices$91$clock),
@@ -6864,12 +6133,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$91$selected),
         .lane_write(slices$91$lane_write),
         .lane_addr(slices$91$lane_addr),
-        .lane_data_p(slices$91$lane_data_p),
-        .lane_data_q(slices$91$lane_data_q),
-        .clear(slices$91$clear),
-        .clear_addr(slices$91$clear_addr),
-        .read_data_p(slices$91$read_data_p),
-        .read_data_q(slices$91$read_data_q)
+        .lane_data(slices$91$lane_data),
+        .read_data(slices$91$read_data)
     );
     perch_slices slices$92(
         .clock(slices$92$clock),
@@ -6886,12 +6151,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$92$selected),
         .lane_write(slices$92$lane_write),
         .lane_addr(slices$92$lane_addr),
-        .lane_data_p(slices$92$lane_data_p),
-        .lane_data_q(slices$92$lane_data_q),
-        .clear(slices$92$clear),
-        .clear_addr(slices$92$clear_addr),
-        .read_data_p(slices$92$read_data_p),
-        .read_data_q(slices$92$read_data_q)
+        .lane_data(slices$92$lane_data),
+        .read_data(slices$92$read_data)
     );
     perch_slices slices$93(
         .clock(slices$93$clock),
@@ -6908,12 +6169,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$93$selected),
         .lane_write(slices$93$lane_write),
         .lane_addr(slices$93$lane_addr),
-        .lane_data_p(slices$93$lane_data_p),
-        .lane_data_q(slices$93$lane_data_q),
-        .clear(slices$93$clear),
-        .clear_addr(slices$93$clear_addr),
-        .read_data_p(slices$93$read_data_p),
-        .read_data_q(slices$93$read_data_q)
+        .lane_data(slices$93$lane_data),
+        .read_data(slices$93$read_data)
     );
     perch_slices slices$94(
         .clock(slices$94$clock),
@@ -6930,12 +6187,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$94$selected),
         .lane_write(slices$94$lane_write),
         .lane_addr(slices$94$lane_addr),
-        .lane_data_p(slices$94$lane_data_p),
-        .lane_data_q(slices$94$lane_data_q),
-        .clear(slices$94$clear),
-        .clear_addr(slices$94$clear_addr),
-        .read_data_p(slices$94$read_data_p),
-        .read_data_q(slices$94$read_data_q)
+        .lane_data(slices$94$lane_data),
+        .read_data(slices$94$read_data)
     );
     perch_slices slices$95(
         .clock(slices$95$clock),
@@ -6952,12 +6205,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$95$selected),
         .lane_write(slices$95$lane_write),
         .lane_addr(slices$95$lane_addr),
-        .lane_data_p(slices$95$lane_data_p),
-        .lane_data_q(slices$95$lane_data_q),
-        .clear(slices$95$clear),
-        .clear_addr(slices$95$clear_addr),
-        .read_data_p(slices$95$read_data_p),
-        .read_data_q(slices$95$read_data_q)
+        .lane_data(slices$95$lane_data),
+        .read_data(slices$95$read_data)
     );
     perch_slices slices$96(
         .clock(slices$96$clock),
@@ -6974,12 +6223,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$96$selected),
         .lane_write(slices$96$lane_write),
         .lane_addr(slices$96$lane_addr),
-        .lane_data_p(slices$96$lane_data_p),
-        .lane_data_q(slices$96$lane_data_q),
-        .clear(slices$96$clear),
-        .clear_addr(slices$96$clear_addr),
-        .read_data_p(slices$96$read_data_p),
-        .read_data_q(slices$96$read_data_q)
+        .lane_data(slices$96$lane_data),
+        .read_data(slices$96$read_data)
     );
     perch_slices slices$97(
         .clock(slices$97$clock),
@@ -6996,12 +6241,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$97$selected),
         .lane_write(slices$97$lane_write),
         .lane_addr(slices$97$lane_addr),
-        .lane_data_p(slices$97$lane_data_p),
-        .lane_data_q(slices$97$lane_data_q),
-        .clear(slices$97$clear),
-        .clear_addr(slices$97$clear_addr),
-        .read_data_p(slices$97$read_data_p),
-        .read_data_q(slices$97$read_data_q)
+        .lane_data(slices$97$lane_data),
+        .read_data(slices$97$read_data)
     );
     perch_slices slices$98(
         .clock(slices$98$clock),
@@ -7018,12 +6259,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$98$selected),
         .lane_write(slices$98$lane_write),
         .lane_addr(slices$98$lane_addr),
-        .lane_data_p(slices$98$lane_data_p),
-        .lane_data_q(slices$98$lane_data_q),
-        .clear(slices$98$clear),
-        .clear_addr(slices$98$clear_addr),
-        .read_data_p(slices$98$read_data_p),
-        .read_data_q(slices$98$read_data_q)
+        .lane_data(slices$98$lane_data),
+        .read_data(slices$98$read_data)
     );
     perch_slices slices$99(
         .clock(slices$99$clock),
@@ -7040,12 +6277,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$99$selected),
         .lane_write(slices$99$lane_write),
         .lane_addr(slices$99$lane_addr),
-        .lane_data_p(slices$99$lane_data_p),
-        .lane_data_q(slices$99$lane_data_q),
-        .clear(slices$99$clear),
-        .clear_addr(slices$99$clear_addr),
-        .read_data_p(slices$99$read_data_p),
-        .read_data_q(slices$99$read_data_q)
+        .lane_data(slices$99$lane_data),
+        .read_data(slices$99$read_data)
     );
     perch_slices slices$100(
         .clock(slices$100$clock),
@@ -7062,44 +6295,40 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .selected(slices$100$selected),
         .lane_write(slices$100$lane_write),
         .lane_addr(slices$100$lane_addr),
-        .lane_data_p(slices$100$lane_data_p),
-        .lane_data_q(slices$100$lane_data_q),
-        .clear(slices$100$clear),
-        .clear_addr(slices$100$clear_addr),
-        .read_data_p(slices$100$read_data_p),
-        .read_data_q(slices$100$read_data_q)
+        .lane_data(slices$100$lane_data),
+        .read_data(slices$100$read_data)
     );
-    perch_lane_p lane_p(
-        .clock(lane_p$clock),
-        .inner_now(lane_p$inner_now),
-        .outer_now(lane_p$outer_now),
-        .bin(lane_p$bin),
-        .in_valid_range(lane_p$in_valid_range),
-        .read_data(lane_p$read_data),
-        .shift_en(lane_p$shift_en),
-        .shift_in(lane_p$shift_in),
-        .write_en(lane_p$write_en),
-        .write_addr(lane_p$write_addr),
-        .write_data(lane_p$write_data),
-        .max_vote(lane_p$max_vote),
-        .inner_vote(lane_p$inner_vote),
-        .combined(lane_p$combined)
+    perch_lane_hi lane_lo(
+        .clock(lane_lo$clock),
+        .inner_now(lane_lo$inner_now),
+        .outer_now(lane_lo$outer_now),
+        .bin(lane_lo$bin),
+        .in_valid_range(lane_lo$in_valid_range),
+        .read_data(lane_lo$read_data),
+        .shift_en(lane_lo$shift_en),
+        .shift_in(lane_lo$shift_in),
+        .write_en(lane_lo$write_en),
+        .write_addr(lane_lo$write_addr),
+        .write_data(lane_lo$write_data),
+        .max_vote(lane_lo$max_vote),
+        .inner_vote(lane_lo$inner_vote),
+        .combined(lane_lo$combined)
     );
-    perch_lane_p lane_q(
-        .clock(lane_q$clock),
-        .inner_now(lane_q$inner_now),
-        .outer_now(lane_q$outer_now),
-        .bin(lane_q$bin),
-        .in_valid_range(lane_q$in_valid_range),
-        .read_data(lane_q$read_data),
-        .shift_en(lane_q$shift_en),
-        .shift_in(lane_q$shift_in),
-        .write_en(lane_q$write_en),
-        .write_addr(lane_q$write_addr),
-        .write_data(lane_q$write_data),
-        .max_vote(lane_q$max_vote),
-        .inner_vote(lane_q$inner_vote),
-        .combined(lane_q$combined)
+    perch_lane_hi lane_hi(
+        .clock(lane_hi$clock),
+        .inner_now(lane_hi$inner_now),
+        .outer_now(lane_hi$outer_now),
+        .bin(lane_hi$bin),
+        .in_valid_range(lane_hi$in_valid_range),
+        .read_data(lane_hi$read_data),
+        .shift_en(lane_hi$shift_en),
+        .shift_in(lane_hi$shift_in),
+        .write_en(lane_hi$write_en),
+        .write_addr(lane_hi$write_addr),
+        .write_data(lane_hi$write_data),
+        .max_vote(lane_hi$max_vote),
+        .inner_vote(lane_hi$inner_vote),
+        .combined(lane_hi$combined)
     );
     perch_dff_17 phase(
         .d(phase$d),
@@ -7111,10 +6340,25 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .q(counter$q),
         .clock(counter$clock)
     );
-    perch_dff_13 slice(
-        .d(slice$d),
-        .q(slice$q),
-        .clock(slice$clock)
+    perch_dff_13 slot(
+        .d(slot$d),
+        .q(slot$q),
+        .clock(slot$clock)
+    );
+    perch_dff_13 slot_hi(
+        .d(slot_hi$d),
+        .q(slot_hi$q),
+        .clock(slot_hi$clock)
+    );
+    perch_dff upper(
+        .d(upper$d),
+        .q(upper$q),
+        .clock(upper$clock)
+    );
+    perch_dff took(
+        .d(took$d),
+        .q(took$q),
+        .clock(took$clock)
     );
     perch_dff data_valid(
         .d(data_valid$d),
@@ -7125,6 +6369,11 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .d(data_outer$d),
         .q(data_outer$q),
         .clock(data_outer$clock)
+    );
+    perch_dff data_upper(
+        .d(data_upper$d),
+        .q(data_upper$q),
+        .clock(data_upper$clock)
     );
     perch_dff_7 data_bin(
         .d(data_bin$d),
@@ -7161,9 +6410,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     always @(*) begin
         phase$clock = clock;
         counter$clock = clock;
-        slice$clock = clock;
+        slot$clock = clock;
+        slot_hi$clock = clock;
+        upper$clock = clock;
+        took$clock = clock;
         data_valid$clock = clock;
         data_outer$clock = clock;
+        data_upper$clock = clock;
         data_bin$clock = clock;
         global_max$clock = clock;
         done$clock = clock;
@@ -7172,1338 +6425,773 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         aborted$clock = clock;
         phase$d = phase$q;
         counter$d = counter$q;
-        slice$d = slice$q;
+        slot$d = slot$q;
+        slot_hi$d = slot_hi$q;
+        upper$d = upper$q;
+        took$d = took$q;
         data_valid$d = data_valid$q;
         data_outer$d = data_outer$q;
+        data_upper$d = data_upper$q;
         data_bin$d = data_bin$q;
         global_max$d = global_max$q;
         done$d = done$q;
         overrun_flag$d = overrun_flag$q;
         frame_open$d = frame_open$q;
         aborted$d = aborted$q;
+        can_take = (phase$q == Phase$Vote) & ~took$q;
+        accept = pix_valid & can_take;
+        took$d = accept;
         binarizer$clock = clock;
-        binarizer$valid = pix_valid & (phase$q == Phase$Vote);
+        binarizer$valid = accept;
         binarizer$sof = pix_sof;
         binarizer$sol = pix_sol;
         binarizer$y10 = pix_y;
         half_counter = counter$q >> 32'h1;
+        scan_area = 32'h0;
+        if (counter$q[32'h0]) begin
+            scan_area = outer_base;
+        end
+        scan_angle = 32'h0;
+        if (upper$q) begin
+            scan_angle = upper_base;
+        end
+        scan_address = ((half_counter) & 10'h3ff) | scan_area | scan_angle;
+        ext_address = ((ext_addr) & 10'h3ff);
+        if (ext_upper) begin
+            ext_address = ((ext_addr) & 10'h3ff) | upper_base;
+        end
+        clear_angle = 32'h0;
+        if (counter$q[32'h0]) begin
+            clear_angle = upper_base;
+        end
+        clear_address = ((half_counter) & 10'h3ff) | clear_angle;
+        clearing = phase$q == Phase$Clear;
         done$d = 1'b0;
         data_valid$d = 1'b0;
         data_outer$d = counter$q[32'h0];
+        data_upper$d = upper$q;
         data_bin$d = ((half_counter) & 9'h1ff);
+        w_lo_en = lane_lo$write_en;
+        w_lo_addr = lane_lo$write_addr;
+        w_lo_data = lane_lo$write_data;
+        w_hi_en = lane_hi$write_en;
+        w_hi_addr = lane_hi$write_addr;
+        w_hi_data = lane_hi$write_data;
+        if (clearing) begin
+            w_lo_en = 1'b1;
+            w_lo_addr = clear_address;
+            w_lo_data = 32'h0;
+            w_hi_en = 1'b1;
+            w_hi_addr = clear_address;
+            w_hi_data = 32'h0;
+        end
         slices$0$clock = clock;
         slices$0$scan = 1'b0;
-        slices$0$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$0$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$0$selected = slice$q == 0;
-        slices$0$lane_write = lane_p$write_en;
-        slices$0$lane_addr = lane_p$write_addr;
-        slices$0$lane_data_p = lane_p$write_data;
-        slices$0$lane_data_q = lane_q$write_data;
-        slices$0$clear = 1'b0;
-        slices$0$clear_addr = ((counter$q) & 9'h1ff);
+        slices$0$scan_addr = scan_address;
         slices$1$clock = clock;
         slices$1$scan = 1'b0;
-        slices$1$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$1$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$1$selected = slice$q == 1;
-        slices$1$lane_write = lane_p$write_en;
-        slices$1$lane_addr = lane_p$write_addr;
-        slices$1$lane_data_p = lane_p$write_data;
-        slices$1$lane_data_q = lane_q$write_data;
-        slices$1$clear = 1'b0;
-        slices$1$clear_addr = ((counter$q) & 9'h1ff);
+        slices$1$scan_addr = scan_address;
         slices$2$clock = clock;
         slices$2$scan = 1'b0;
-        slices$2$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$2$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$2$selected = slice$q == 2;
-        slices$2$lane_write = lane_p$write_en;
-        slices$2$lane_addr = lane_p$write_addr;
-        slices$2$lane_data_p = lane_p$write_data;
-        slices$2$lane_data_q = lane_q$write_data;
-        slices$2$clear = 1'b0;
-        slices$2$clear_addr = ((counter$q) & 9'h1ff);
+        slices$2$scan_addr = scan_address;
         slices$3$clock = clock;
         slices$3$scan = 1'b0;
-        slices$3$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$3$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$3$selected = slice$q == 3;
-        slices$3$lane_write = lane_p$write_en;
-        slices$3$lane_addr = lane_p$write_addr;
-        slices$3$lane_data_p = lane_p$write_data;
-        slices$3$lane_data_q = lane_q$write_data;
-        slices$3$clear = 1'b0;
-        slices$3$clear_addr = ((counter$q) & 9'h1ff);
+        slices$3$scan_addr = scan_address;
         slices$4$clock = clock;
         slices$4$scan = 1'b0;
-        slices$4$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$4$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$4$selected = slice$q == 4;
-        slices$4$lane_write = lane_p$write_en;
-        slices$4$lane_addr = lane_p$write_addr;
-        slices$4$lane_data_p = lane_p$write_data;
-        slices$4$lane_data_q = lane_q$write_data;
-        slices$4$clear = 1'b0;
-        slices$4$clear_addr = ((counter$q) & 9'h1ff);
+        slices$4$scan_addr = scan_address;
         slices$5$clock = clock;
         slices$5$scan = 1'b0;
-        slices$5$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$5$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$5$selected = slice$q == 5;
-        slices$5$lane_write = lane_p$write_en;
-        slices$5$lane_addr = lane_p$write_addr;
-        slices$5$lane_data_p = lane_p$write_data;
-        slices$5$lane_data_q = lane_q$write_data;
-        slices$5$clear = 1'b0;
-        slices$5$clear_addr = ((counter$q) & 9'h1ff);
+        slices$5$scan_addr = scan_address;
         slices$6$clock = clock;
         slices$6$scan = 1'b0;
-        slices$6$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$6$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$6$selected = slice$q == 6;
-        slices$6$lane_write = lane_p$write_en;
-        slices$6$lane_addr = lane_p$write_addr;
-        slices$6$lane_data_p = lane_p$write_data;
-        slices$6$lane_data_q = lane_q$write_data;
-        slices$6$clear = 1'b0;
-        slices$6$clear_addr = ((counter$q) & 9'h1ff);
+        slices$6$scan_addr = scan_address;
         slices$7$clock = clock;
         slices$7$scan = 1'b0;
-        slices$7$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$7$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$7$selected = slice$q == 7;
-        slices$7$lane_write = lane_p$write_en;
-        slices$7$lane_addr = lane_p$write_addr;
-        slices$7$lane_data_p = lane_p$write_data;
-        slices$7$lane_data_q = lane_q$write_data;
-        slices$7$clear = 1'b0;
-        slices$7$clear_addr = ((counter$q) & 9'h1ff);
+        slices$7$scan_addr = scan_address;
         slices$8$clock = clock;
         slices$8$scan = 1'b0;
-        slices$8$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$8$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$8$selected = slice$q == 8;
-        slices$8$lane_write = lane_p$write_en;
-        slices$8$lane_addr = lane_p$write_addr;
-        slices$8$lane_data_p = lane_p$write_data;
-        slices$8$lane_data_q = lane_q$write_data;
-        slices$8$clear = 1'b0;
-        slices$8$clear_addr = ((counter$q) & 9'h1ff);
+        slices$8$scan_addr = scan_address;
         slices$9$clock = clock;
         slices$9$scan = 1'b0;
-        slices$9$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$9$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$9$selected = slice$q == 9;
-        slices$9$lane_write = lane_p$write_en;
-        slices$9$lane_addr = lane_p$write_addr;
-        slices$9$lane_data_p = lane_p$write_data;
-        slices$9$lane_data_q = lane_q$write_data;
-        slices$9$clear = 1'b0;
-        slices$9$clear_addr = ((counter$q) & 9'h1ff);
+        slices$9$scan_addr = scan_address;
         slices$10$clock = clock;
         slices$10$scan = 1'b0;
-        slices$10$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$10$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$10$selected = slice$q == 10;
-        slices$10$lane_write = lane_p$write_en;
-        slices$10$lane_addr = lane_p$write_addr;
-        slices$10$lane_data_p = lane_p$write_data;
-        slices$10$lane_data_q = lane_q$write_data;
-        slices$10$clear = 1'b0;
-        slices$10$clear_addr = ((counter$q) & 9'h1ff);
+        slices$10$scan_addr = scan_address;
         slices$11$clock = clock;
         slices$11$scan = 1'b0;
-        slices$11$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$11$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$11$selected = slice$q == 11;
-        slices$11$lane_write = lane_p$write_en;
-        slices$11$lane_addr = lane_p$write_addr;
-        slices$11$lane_data_p = lane_p$write_data;
-        slices$11$lane_data_q = lane_q$write_data;
-        slices$11$clear = 1'b0;
-        slices$11$clear_addr = ((counter$q) & 9'h1ff);
+        slices$11$scan_addr = scan_address;
         slices$12$clock = clock;
         slices$12$scan = 1'b0;
-        slices$12$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$12$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$12$selected = slice$q == 12;
-        slices$12$lane_write = lane_p$write_en;
-        slices$12$lane_addr = lane_p$write_addr;
-        slices$12$lane_data_p = lane_p$write_data;
-        slices$12$lane_data_q = lane_q$write_data;
-        slices$12$clear = 1'b0;
-        slices$12$clear_addr = ((counter$q) & 9'h1ff);
+        slices$12$scan_addr = scan_address;
         slices$13$clock = clock;
         slices$13$scan = 1'b0;
-        slices$13$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$13$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$13$selected = slice$q == 13;
-        slices$13$lane_write = lane_p$write_en;
-        slices$13$lane_addr = lane_p$write_addr;
-        slices$13$lane_data_p = lane_p$write_data;
-        slices$13$lane_data_q = lane_q$write_data;
-        slices$13$clear = 1'b0;
-        slices$13$clear_addr = ((counter$q) & 9'h1ff);
+        slices$13$scan_addr = scan_address;
         slices$14$clock = clock;
         slices$14$scan = 1'b0;
-        slices$14$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$14$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$14$selected = slice$q == 14;
-        slices$14$lane_write = lane_p$write_en;
-        slices$14$lane_addr = lane_p$write_addr;
-        slices$14$lane_data_p = lane_p$write_data;
-        slices$14$lane_data_q = lane_q$write_data;
-        slices$14$clear = 1'b0;
-        slices$14$clear_addr = ((counter$q) & 9'h1ff);
+        slices$14$scan_addr = scan_address;
         slices$15$clock = clock;
         slices$15$scan = 1'b0;
-        slices$15$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$15$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$15$selected = slice$q == 15;
-        slices$15$lane_write = lane_p$write_en;
-        slices$15$lane_addr = lane_p$write_addr;
-        slices$15$lane_data_p = lane_p$write_data;
-        slices$15$lane_data_q = lane_q$write_data;
-        slices$15$clear = 1'b0;
-        slices$15$clear_addr = ((counter$q) & 9'h1ff);
+        slices$15$scan_addr = scan_address;
         slices$16$clock = clock;
         slices$16$scan = 1'b0;
-        slices$16$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$16$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$16$selected = slice$q == 16;
-        slices$16$lane_write = lane_p$write_en;
-        slices$16$lane_addr = lane_p$write_addr;
-        slices$16$lane_data_p = lane_p$write_data;
-        slices$16$lane_data_q = lane_q$write_data;
-        slices$16$clear = 1'b0;
-        slices$16$clear_addr = ((counter$q) & 9'h1ff);
+        slices$16$scan_addr = scan_address;
         slices$17$clock = clock;
         slices$17$scan = 1'b0;
-        slices$17$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$17$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$17$selected = slice$q == 17;
-        slices$17$lane_write = lane_p$write_en;
-        slices$17$lane_addr = lane_p$write_addr;
-        slices$17$lane_data_p = lane_p$write_data;
-        slices$17$lane_data_q = lane_q$write_data;
-        slices$17$clear = 1'b0;
-        slices$17$clear_addr = ((counter$q) & 9'h1ff);
+        slices$17$scan_addr = scan_address;
         slices$18$clock = clock;
         slices$18$scan = 1'b0;
-        slices$18$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$18$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$18$selected = slice$q == 18;
-        slices$18$lane_write = lane_p$write_en;
-        slices$18$lane_addr = lane_p$write_addr;
-        slices$18$lane_data_p = lane_p$write_data;
-        slices$18$lane_data_q = lane_q$write_data;
-        slices$18$clear = 1'b0;
-        slices$18$clear_addr = ((counter$q) & 9'h1ff);
+        slices$18$scan_addr = scan_address;
         slices$19$clock = clock;
         slices$19$scan = 1'b0;
-        slices$19$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$19$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$19$selected = slice$q == 19;
-        slices$19$lane_write = lane_p$write_en;
-        slices$19$lane_addr = lane_p$write_addr;
-        slices$19$lane_data_p = lane_p$write_data;
-        slices$19$lane_data_q = lane_q$write_data;
-        slices$19$clear = 1'b0;
-        slices$19$clear_addr = ((counter$q) & 9'h1ff);
+        slices$19$scan_addr = scan_address;
         slices$20$clock = clock;
         slices$20$scan = 1'b0;
-        slices$20$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$20$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$20$selected = slice$q == 20;
-        slices$20$lane_write = lane_p$write_en;
-        slices$20$lane_addr = lane_p$write_addr;
-        slices$20$lane_data_p = lane_p$write_data;
-        slices$20$lane_data_q = lane_q$write_data;
-        slices$20$clear = 1'b0;
-        slices$20$clear_addr = ((counter$q) & 9'h1ff);
+        slices$20$scan_addr = scan_address;
         slices$21$clock = clock;
         slices$21$scan = 1'b0;
-        slices$21$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$21$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$21$selected = slice$q == 21;
-        slices$21$lane_write = lane_p$write_en;
-        slices$21$lane_addr = lane_p$write_addr;
-        slices$21$lane_data_p = lane_p$write_data;
-        slices$21$lane_data_q = lane_q$write_data;
-        slices$21$clear = 1'b0;
-        slices$21$clear_addr = ((counter$q) & 9'h1ff);
+        slices$21$scan_addr = scan_address;
         slices$22$clock = clock;
         slices$22$scan = 1'b0;
-        slices$22$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$22$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$22$selected = slice$q == 22;
-        slices$22$lane_write = lane_p$write_en;
-        slices$22$lane_addr = lane_p$write_addr;
-        slices$22$lane_data_p = lane_p$write_data;
-        slices$22$lane_data_q = lane_q$write_data;
-        slices$22$clear = 1'b0;
-        slices$22$clear_addr = ((counter$q) & 9'h1ff);
+        slices$22$scan_addr = scan_address;
         slices$23$clock = clock;
         slices$23$scan = 1'b0;
-        slices$23$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$23$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$23$selected = slice$q == 23;
-        slices$23$lane_write = lane_p$write_en;
-        slices$23$lane_addr = lane_p$write_addr;
-        slices$23$lane_data_p = lane_p$write_data;
-        slices$23$lane_data_q = lane_q$write_data;
-        slices$23$clear = 1'b0;
-        slices$23$clear_addr = ((counter$q) & 9'h1ff);
+        slices$23$scan_addr = scan_address;
         slices$24$clock = clock;
         slices$24$scan = 1'b0;
-        slices$24$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$24$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$24$selected = slice$q == 24;
-        slices$24$lane_write = lane_p$write_en;
-        slices$24$lane_addr = lane_p$write_addr;
-        slices$24$lane_data_p = lane_p$write_data;
-        slices$24$lane_data_q = lane_q$write_data;
-        slices$24$clear = 1'b0;
-        slices$24$clear_addr = ((counter$q) & 9'h1ff);
+        slices$24$scan_addr = scan_address;
         slices$25$clock = clock;
         slices$25$scan = 1'b0;
-        slices$25$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$25$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$25$selected = slice$q == 25;
-        slices$25$lane_write = lane_p$write_en;
-        slices$25$lane_addr = lane_p$write_addr;
-        slices$25$lane_data_p = lane_p$write_data;
-        slices$25$lane_data_q = lane_q$write_data;
-        slices$25$clear = 1'b0;
-        slices$25$clear_addr = ((counter$q) & 9'h1ff);
+        slices$25$scan_addr = scan_address;
         slices$26$clock = clock;
         slices$26$scan = 1'b0;
-        slices$26$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$26$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$26$selected = slice$q == 26;
-        slices$26$lane_write = lane_p$write_en;
-        slices$26$lane_addr = lane_p$write_addr;
-        slices$26$lane_data_p = lane_p$write_data;
-        slices$26$lane_data_q = lane_q$write_data;
-        slices$26$clear = 1'b0;
-        slices$26$clear_addr = ((counter$q) & 9'h1ff);
+        slices$26$scan_addr = scan_address;
         slices$27$clock = clock;
         slices$27$scan = 1'b0;
-        slices$27$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$27$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$27$selected = slice$q == 27;
-        slices$27$lane_write = lane_p$write_en;
-        slices$27$lane_addr = lane_p$write_addr;
-        slices$27$lane_data_p = lane_p$write_data;
-        slices$27$lane_data_q = lane_q$write_data;
-        slices$27$clear = 1'b0;
-        slices$27$clear_addr = ((counter$q) & 9'h1ff);
+        slices$27$scan_addr = scan_address;
         slices$28$clock = clock;
         slices$28$scan = 1'b0;
-        slices$28$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$28$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$28$selected = slice$q == 28;
-        slices$28$lane_write = lane_p$write_en;
-        slices$28$lane_addr = lane_p$write_addr;
-        slices$28$lane_data_p = lane_p$write_data;
-        slices$28$lane_data_q = lane_q$write_data;
-        slices$28$clear = 1'b0;
-        slices$28$clear_addr = ((counter$q) & 9'h1ff);
+        slices$28$scan_addr = scan_address;
         slices$29$clock = clock;
         slices$29$scan = 1'b0;
-        slices$29$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$29$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$29$selected = slice$q == 29;
-        slices$29$lane_write = lane_p$write_en;
-        slices$29$lane_addr = lane_p$write_addr;
-        slices$29$lane_data_p = lane_p$write_data;
-        slices$29$lane_data_q = lane_q$write_data;
-        slices$29$clear = 1'b0;
-        slices$29$clear_addr = ((counter$q) & 9'h1ff);
+        slices$29$scan_addr = scan_address;
         slices$30$clock = clock;
         slices$30$scan = 1'b0;
-        slices$30$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$30$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$30$selected = slice$q == 30;
-        slices$30$lane_write = lane_p$write_en;
-        slices$30$lane_addr = lane_p$write_addr;
-        slices$30$lane_data_p = lane_p$write_data;
-        slices$30$lane_data_q = lane_q$write_data;
-        slices$30$clear = 1'b0;
-        slices$30$clear_addr = ((counter$q) & 9'h1ff);
+        slices$30$scan_addr = scan_address;
         slices$31$clock = clock;
         slices$31$scan = 1'b0;
-        slices$31$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$31$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$31$selected = slice$q == 31;
-        slices$31$lane_write = lane_p$write_en;
-        slices$31$lane_addr = lane_p$write_addr;
-        slices$31$lane_data_p = lane_p$write_data;
-        slices$31$lane_data_q = lane_q$write_data;
-        slices$31$clear = 1'b0;
-        slices$31$clear_addr = ((counter$q) & 9'h1ff);
+        slices$31$scan_addr = scan_address;
         slices$32$clock = clock;
         slices$32$scan = 1'b0;
-        slices$32$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$32$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$32$selected = slice$q == 32;
-        slices$32$lane_write = lane_p$write_en;
-        slices$32$lane_addr = lane_p$write_addr;
-        slices$32$lane_data_p = lane_p$write_data;
-        slices$32$lane_data_q = lane_q$write_data;
-        slices$32$clear = 1'b0;
-        slices$32$clear_addr = ((counter$q) & 9'h1ff);
+        slices$32$scan_addr = scan_address;
         slices$33$clock = clock;
         slices$33$scan = 1'b0;
-        slices$33$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$33$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$33$selected = slice$q == 33;
-        slices$33$lane_write = lane_p$write_en;
-        slices$33$lane_addr = lane_p$write_addr;
-        slices$33$lane_data_p = lane_p$write_data;
-        slices$33$lane_data_q = lane_q$write_data;
-        slices$33$clear = 1'b0;
-        slices$33$clear_addr = ((counter$q) & 9'h1ff);
+        slices$33$scan_addr = scan_address;
         slices$34$clock = clock;
         slices$34$scan = 1'b0;
-        slices$34$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$34$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$34$selected = slice$q == 34;
-        slices$34$lane_write = lane_p$write_en;
-        slices$34$lane_addr = lane_p$write_addr;
-        slices$34$lane_data_p = lane_p$write_data;
-        slices$34$lane_data_q = lane_q$write_data;
-        slices$34$clear = 1'b0;
-        slices$34$clear_addr = ((counter$q) & 9'h1ff);
+        slices$34$scan_addr = scan_address;
         slices$35$clock = clock;
         slices$35$scan = 1'b0;
-        slices$35$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$35$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$35$selected = slice$q == 35;
-        slices$35$lane_write = lane_p$write_en;
-        slices$35$lane_addr = lane_p$write_addr;
-        slices$35$lane_data_p = lane_p$write_data;
-        slices$35$lane_data_q = lane_q$write_data;
-        slices$35$clear = 1'b0;
-        slices$35$clear_addr = ((counter$q) & 9'h1ff);
+        slices$35$scan_addr = scan_address;
         slices$36$clock = clock;
         slices$36$scan = 1'b0;
-        slices$36$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$36$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$36$selected = slice$q == 36;
-        slices$36$lane_write = lane_p$write_en;
-        slices$36$lane_addr = lane_p$write_addr;
-        slices$36$lane_data_p = lane_p$write_data;
-        slices$36$lane_data_q = lane_q$write_data;
-        slices$36$clear = 1'b0;
-        slices$36$clear_addr = ((counter$q) & 9'h1ff);
+        slices$36$scan_addr = scan_address;
         slices$37$clock = clock;
         slices$37$scan = 1'b0;
-        slices$37$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$37$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$37$selected = slice$q == 37;
-        slices$37$lane_write = lane_p$write_en;
-        slices$37$lane_addr = lane_p$write_addr;
-        slices$37$lane_data_p = lane_p$write_data;
-        slices$37$lane_data_q = lane_q$write_data;
-        slices$37$clear = 1'b0;
-        slices$37$clear_addr = ((counter$q) & 9'h1ff);
+        slices$37$scan_addr = scan_address;
         slices$38$clock = clock;
         slices$38$scan = 1'b0;
-        slices$38$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$38$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$38$selected = slice$q == 38;
-        slices$38$lane_write = lane_p$write_en;
-        slices$38$lane_addr = lane_p$write_addr;
-        slices$38$lane_data_p = lane_p$write_data;
-        slices$38$lane_data_q = lane_q$write_data;
-        slices$38$clear = 1'b0;
-        slices$38$clear_addr = ((counter$q) & 9'h1ff);
+        slices$38$scan_addr = scan_address;
         slices$39$clock = clock;
         slices$39$scan = 1'b0;
-        slices$39$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$39$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$39$selected = slice$q == 39;
-        slices$39$lane_write = lane_p$write_en;
-        slices$39$lane_addr = lane_p$write_addr;
-        slices$39$lane_data_p = lane_p$write_data;
-        slices$39$lane_data_q = lane_q$write_data;
-        slices$39$clear = 1'b0;
-        slices$39$clear_addr = ((counter$q) & 9'h1ff);
+        slices$39$scan_addr = scan_address;
         slices$40$clock = clock;
         slices$40$scan = 1'b0;
-        slices$40$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$40$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$40$selected = slice$q == 40;
-        slices$40$lane_write = lane_p$write_en;
-        slices$40$lane_addr = lane_p$write_addr;
-        slices$40$lane_data_p = lane_p$write_data;
-        slices$40$lane_data_q = lane_q$write_data;
-        slices$40$clear = 1'b0;
-        slices$40$clear_addr = ((counter$q) & 9'h1ff);
+        slices$40$scan_addr = scan_address;
         slices$41$clock = clock;
         slices$41$scan = 1'b0;
-        slices$41$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$41$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$41$selected = slice$q == 41;
-        slices$41$lane_write = lane_p$write_en;
-        slices$41$lane_addr = lane_p$write_addr;
-        slices$41$lane_data_p = lane_p$write_data;
-        slices$41$lane_data_q = lane_q$write_data;
-        slices$41$clear = 1'b0;
-        slices$41$clear_addr = ((counter$q) & 9'h1ff);
+        slices$41$scan_addr = scan_address;
         slices$42$clock = clock;
         slices$42$scan = 1'b0;
-        slices$42$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$42$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$42$selected = slice$q == 42;
-        slices$42$lane_write = lane_p$write_en;
-        slices$42$lane_addr = lane_p$write_addr;
-        slices$42$lane_data_p = lane_p$write_data;
-        slices$42$lane_data_q = lane_q$write_data;
-        slices$42$clear = 1'b0;
-        slices$42$clear_addr = ((counter$q) & 9'h1ff);
+        slices$42$scan_addr = scan_address;
         slices$43$clock = clock;
         slices$43$scan = 1'b0;
-        slices$43$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$43$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$43$selected = slice$q == 43;
-        slices$43$lane_write = lane_p$write_en;
-        slices$43$lane_addr = lane_p$write_addr;
-        slices$43$lane_data_p = lane_p$write_data;
-        slices$43$lane_data_q = lane_q$write_data;
-        slices$43$clear = 1'b0;
-        slices$43$clear_addr = ((counter$q) & 9'h1ff);
+        slices$43$scan_addr = scan_address;
         slices$44$clock = clock;
         slices$44$scan = 1'b0;
-        slices$44$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$44$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$44$selected = slice$q == 44;
-        slices$44$lane_write = lane_p$write_en;
-        slices$44$lane_addr = lane_p$write_addr;
-        slices$44$lane_data_p = lane_p$write_data;
-        slices$44$lane_data_q = lane_q$write_data;
-        slices$44$clear = 1'b0;
-        slices$44$clear_addr = ((counter$q) & 9'h1ff);
+        slices$44$scan_addr = scan_address;
         slices$45$clock = clock;
         slices$45$scan = 1'b0;
-        slices$45$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$45$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$45$selected = slice$q == 45;
-        slices$45$lane_write = lane_p$write_en;
-        slices$45$lane_addr = lane_p$write_addr;
-        slices$45$lane_data_p = lane_p$write_data;
-        slices$45$lane_data_q = lane_q$write_data;
-        slices$45$clear = 1'b0;
-        slices$45$clear_addr = ((counter$q) & 9'h1ff);
+        slices$45$scan_addr = scan_address;
         slices$46$clock = clock;
         slices$46$scan = 1'b0;
-        slices$46$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$46$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$46$selected = slice$q == 46;
-        slices$46$lane_write = lane_p$write_en;
-        slices$46$lane_addr = lane_p$write_addr;
-        slices$46$lane_data_p = lane_p$write_data;
-        slices$46$lane_data_q = lane_q$write_data;
-        slices$46$clear = 1'b0;
-        slices$46$clear_addr = ((counter$q) & 9'h1ff);
+        slices$46$scan_addr = scan_address;
         slices$47$clock = clock;
         slices$47$scan = 1'b0;
-        slices$47$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$47$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$47$selected = slice$q == 47;
-        slices$47$lane_write = lane_p$write_en;
-        slices$47$lane_addr = lane_p$write_addr;
-        slices$47$lane_data_p = lane_p$write_data;
-        slices$47$lane_data_q = lane_q$write_data;
-        slices$47$clear = 1'b0;
-        slices$47$clear_addr = ((counter$q) & 9'h1ff);
+        slices$47$scan_addr = scan_address;
         slices$48$clock = clock;
         slices$48$scan = 1'b0;
-        slices$48$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$48$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$48$selected = slice$q == 48;
-        slices$48$lane_write = lane_p$write_en;
-        slices$48$lane_addr = lane_p$write_addr;
-        slices$48$lane_data_p = lane_p$write_data;
-        slices$48$lane_data_q = lane_q$write_data;
-        slices$48$clear = 1'b0;
-        slices$48$clear_addr = ((counter$q) & 9'h1ff);
+        slices$48$scan_addr = scan_address;
         slices$49$clock = clock;
         slices$49$scan = 1'b0;
-        slices$49$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$49$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$49$selected = slice$q == 49;
-        slices$49$lane_write = lane_p$write_en;
-        slices$49$lane_addr = lane_p$write_addr;
-        slices$49$lane_data_p = lane_p$write_data;
-        slices$49$lane_data_q = lane_q$write_data;
-        slices$49$clear = 1'b0;
-        slices$49$clear_addr = ((counter$q) & 9'h1ff);
+        slices$49$scan_addr = scan_address;
         slices$50$clock = clock;
         slices$50$scan = 1'b0;
-        slices$50$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$50$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$50$selected = slice$q == 50;
-        slices$50$lane_write = lane_p$write_en;
-        slices$50$lane_addr = lane_p$write_addr;
-        slices$50$lane_data_p = lane_p$write_data;
-        slices$50$lane_data_q = lane_q$write_data;
-        slices$50$clear = 1'b0;
-        slices$50$clear_addr = ((counter$q) & 9'h1ff);
+        slices$50$scan_addr = scan_address;
         slices$51$clock = clock;
         slices$51$scan = 1'b0;
-        slices$51$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$51$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$51$selected = slice$q == 51;
-        slices$51$lane_write = lane_p$write_en;
-        slices$51$lane_addr = lane_p$write_addr;
-        slices$51$lane_data_p = lane_p$write_data;
-        slices$51$lane_data_q = lane_q$write_data;
-        slices$51$clear = 1'b0;
-        slices$51$clear_addr = ((counter$q) & 9'h1ff);
+        slices$51$scan_addr = scan_address;
         slices$52$clock = clock;
         slices$52$scan = 1'b0;
-        slices$52$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$52$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$52$selected = slice$q == 52;
-        slices$52$lane_write = lane_p$write_en;
-        slices$52$lane_addr = lane_p$write_addr;
-        slices$52$lane_data_p = lane_p$write_data;
-        slices$52$lane_data_q = lane_q$write_data;
-        slices$52$clear = 1'b0;
-        slices$52$clear_addr = ((counter$q) & 9'h1ff);
+        slices$52$scan_addr = scan_address;
         slices$53$clock = clock;
         slices$53$scan = 1'b0;
-        slices$53$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$53$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$53$selected = slice$q == 53;
-        slices$53$lane_write = lane_p$write_en;
-        slices$53$lane_addr = lane_p$write_addr;
-        slices$53$lane_data_p = lane_p$write_data;
-        slices$53$lane_data_q = lane_q$write_data;
-        slices$53$clear = 1'b0;
-        slices$53$clear_addr = ((counter$q) & 9'h1ff);
+        slices$53$scan_addr = scan_address;
         slices$54$clock = clock;
         slices$54$scan = 1'b0;
-        slices$54$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$54$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$54$selected = slice$q == 54;
-        slices$54$lane_write = lane_p$write_en;
-        slices$54$lane_addr = lane_p$write_addr;
-        slices$54$lane_data_p = lane_p$write_data;
-        slices$54$lane_data_q = lane_q$write_data;
-        slices$54$clear = 1'b0;
-        slices$54$clear_addr = ((counter$q) & 9'h1ff);
+        slices$54$scan_addr = scan_address;
         slices$55$clock = clock;
         slices$55$scan = 1'b0;
-        slices$55$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$55$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$55$selected = slice$q == 55;
-        slices$55$lane_write = lane_p$write_en;
-        slices$55$lane_addr = lane_p$write_addr;
-        slices$55$lane_data_p = lane_p$write_data;
-        slices$55$lane_data_q = lane_q$write_data;
-        slices$55$clear = 1'b0;
-        slices$55$clear_addr = ((counter$q) & 9'h1ff);
+        slices$55$scan_addr = scan_address;
         slices$56$clock = clock;
         slices$56$scan = 1'b0;
-        slices$56$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$56$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$56$selected = slice$q == 56;
-        slices$56$lane_write = lane_p$write_en;
-        slices$56$lane_addr = lane_p$write_addr;
-        slices$56$lane_data_p = lane_p$write_data;
-        slices$56$lane_data_q = lane_q$write_data;
-        slices$56$clear = 1'b0;
-        slices$56$clear_addr = ((counter$q) & 9'h1ff);
+        slices$56$scan_addr = scan_address;
         slices$57$clock = clock;
         slices$57$scan = 1'b0;
-        slices$57$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$57$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$57$selected = slice$q == 57;
-        slices$57$lane_write = lane_p$write_en;
-        slices$57$lane_addr = lane_p$write_addr;
-        slices$57$lane_data_p = lane_p$write_data;
-        slices$57$lane_data_q = lane_q$write_data;
-        slices$57$clear = 1'b0;
-        slices$57$clear_addr = ((counter$q) & 9'h1ff);
+        slices$57$scan_addr = scan_address;
         slices$58$clock = clock;
         slices$58$scan = 1'b0;
-        slices$58$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$58$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$58$selected = slice$q == 58;
-        slices$58$lane_write = lane_p$write_en;
-        slices$58$lane_addr = lane_p$write_addr;
-        slices$58$lane_data_p = lane_p$write_data;
-        slices$58$lane_data_q = lane_q$write_data;
-        slices$58$clear = 1'b0;
-        slices$58$clear_addr = ((counter$q) & 9'h1ff);
+        slices$58$scan_addr = scan_address;
         slices$59$clock = clock;
         slices$59$scan = 1'b0;
-        slices$59$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$59$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$59$selected = slice$q == 59;
-        slices$59$lane_write = lane_p$write_en;
-        slices$59$lane_addr = lane_p$write_addr;
-        slices$59$lane_data_p = lane_p$write_data;
-        slices$59$lane_data_q = lane_q$write_data;
-        slices$59$clear = 1'b0;
-        slices$59$clear_addr = ((counter$q) & 9'h1ff);
+        slices$59$scan_addr = scan_address;
         slices$60$clock = clock;
         slices$60$scan = 1'b0;
-        slices$60$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$60$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$60$selected = slice$q == 60;
-        slices$60$lane_write = lane_p$write_en;
-        slices$60$lane_addr = lane_p$write_addr;
-        slices$60$lane_data_p = lane_p$write_data;
-        slices$60$lane_data_q = lane_q$write_data;
-        slices$60$clear = 1'b0;
-        slices$60$clear_addr = ((counter$q) & 9'h1ff);
+        slices$60$scan_addr = scan_address;
         slices$61$clock = clock;
         slices$61$scan = 1'b0;
-        slices$61$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$61$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$61$selected = slice$q == 61;
-        slices$61$lane_write = lane_p$write_en;
-        slices$61$lane_addr = lane_p$write_addr;
-        slices$61$lane_data_p = lane_p$write_data;
-        slices$61$lane_data_q = lane_q$write_data;
-        slices$61$clear = 1'b0;
-        slices$61$clear_addr = ((counter$q) & 9'h1ff);
+        slices$61$scan_addr = scan_address;
         slices$62$clock = clock;
         slices$62$scan = 1'b0;
-        slices$62$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$62$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$62$selected = slice$q == 62;
-        slices$62$lane_write = lane_p$write_en;
-        slices$62$lane_addr = lane_p$write_addr;
-        slices$62$lane_data_p = lane_p$write_data;
-        slices$62$lane_data_q = lane_q$write_data;
-        slices$62$clear = 1'b0;
-        slices$62$clear_addr = ((counter$q) & 9'h1ff);
+        slices$62$scan_addr = scan_address;
         slices$63$clock = clock;
         slices$63$scan = 1'b0;
-        slices$63$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$63$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$63$selected = slice$q == 63;
-        slices$63$lane_write = lane_p$write_en;
-        slices$63$lane_addr = lane_p$write_addr;
-        slices$63$lane_data_p = lane_p$write_data;
-        slices$63$lane_data_q = lane_q$write_data;
-        slices$63$clear = 1'b0;
-        slices$63$clear_addr = ((counter$q) & 9'h1ff);
+        slices$63$scan_addr = scan_address;
         slices$64$clock = clock;
         slices$64$scan = 1'b0;
-        slices$64$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$64$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$64$selected = slice$q == 64;
-        slices$64$lane_write = lane_p$write_en;
-        slices$64$lane_addr = lane_p$write_addr;
-        slices$64$lane_data_p = lane_p$write_data;
-        slices$64$lane_data_q = lane_q$write_data;
-        slices$64$clear = 1'b0;
-        slices$64$clear_addr = ((counter$q) & 9'h1ff);
+        slices$64$scan_addr = scan_address;
         slices$65$clock = clock;
         slices$65$scan = 1'b0;
-        slices$65$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$65$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$65$selected = slice$q == 65;
-        slices$65$lane_write = lane_p$write_en;
-        slices$65$lane_addr = lane_p$write_addr;
-        slices$65$lane_data_p = lane_p$write_data;
-        slices$65$lane_data_q = lane_q$write_data;
-        slices$65$clear = 1'b0;
-        slices$65$clear_addr = ((counter$q) & 9'h1ff);
+        slices$65$scan_addr = scan_address;
         slices$66$clock = clock;
         slices$66$scan = 1'b0;
-        slices$66$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$66$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$66$selected = slice$q == 66;
-        slices$66$lane_write = lane_p$write_en;
-        slices$66$lane_addr = lane_p$write_addr;
-        slices$66$lane_data_p = lane_p$write_data;
-        slices$66$lane_data_q = lane_q$write_data;
-        slices$66$clear = 1'b0;
-        slices$66$clear_addr = ((counter$q) & 9'h1ff);
+        slices$66$scan_addr = scan_address;
         slices$67$clock = clock;
         slices$67$scan = 1'b0;
-        slices$67$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$67$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$67$selected = slice$q == 67;
-        slices$67$lane_write = lane_p$write_en;
-        slices$67$lane_addr = lane_p$write_addr;
-        slices$67$lane_data_p = lane_p$write_data;
-        slices$67$lane_data_q = lane_q$write_data;
-        slices$67$clear = 1'b0;
-        slices$67$clear_addr = ((counter$q) & 9'h1ff);
+        slices$67$scan_addr = scan_address;
         slices$68$clock = clock;
         slices$68$scan = 1'b0;
-        slices$68$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$68$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$68$selected = slice$q == 68;
-        slices$68$lane_write = lane_p$write_en;
-        slices$68$lane_addr = lane_p$write_addr;
-        slices$68$lane_data_p = lane_p$write_data;
-        slices$68$lane_data_q = lane_q$write_data;
-        slices$68$clear = 1'b0;
-        slices$68$clear_addr = ((counter$q) & 9'h1ff);
+        slices$68$scan_addr = scan_address;
         slices$69$clock = clock;
         slices$69$scan = 1'b0;
-        slices$69$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$69$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$69$selected = slice$q == 69;
-        slices$69$lane_write = lane_p$write_en;
-        slices$69$lane_addr = lane_p$write_addr;
-        slices$69$lane_data_p = lane_p$write_data;
-        slices$69$lane_data_q = lane_q$write_data;
-        slices$69$clear = 1'b0;
-        slices$69$clear_addr = ((counter$q) & 9'h1ff);
+        slices$69$scan_addr = scan_address;
         slices$70$clock = clock;
         slices$70$scan = 1'b0;
-        slices$70$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$70$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$70$selected = slice$q == 70;
-        slices$70$lane_write = lane_p$write_en;
-        slices$70$lane_addr = lane_p$write_addr;
-        slices$70$lane_data_p = lane_p$write_data;
-        slices$70$lane_data_q = lane_q$write_data;
-        slices$70$clear = 1'b0;
-        slices$70$clear_addr = ((counter$q) & 9'h1ff);
+        slices$70$scan_addr = scan_address;
         slices$71$clock = clock;
         slices$71$scan = 1'b0;
-        slices$71$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$71$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$71$selected = slice$q == 71;
-        slices$71$lane_write = lane_p$write_en;
-        slices$71$lane_addr = lane_p$write_addr;
-        slices$71$lane_data_p = lane_p$write_data;
-        slices$71$lane_data_q = lane_q$write_data;
-        slices$71$clear = 1'b0;
-        slices$71$clear_addr = ((counter$q) & 9'h1ff);
+        slices$71$scan_addr = scan_address;
         slices$72$clock = clock;
         slices$72$scan = 1'b0;
-        slices$72$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$72$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$72$selected = slice$q == 72;
-        slices$72$lane_write = lane_p$write_en;
-        slices$72$lane_addr = lane_p$write_addr;
-        slices$72$lane_data_p = lane_p$write_data;
-        slices$72$lane_data_q = lane_q$write_data;
-        slices$72$clear = 1'b0;
-        slices$72$clear_addr = ((counter$q) & 9'h1ff);
+        slices$72$scan_addr = scan_address;
         slices$73$clock = clock;
         slices$73$scan = 1'b0;
-        slices$73$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$73$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$73$selected = slice$q == 73;
-        slices$73$lane_write = lane_p$write_en;
-        slices$73$lane_addr = lane_p$write_addr;
-        slices$73$lane_data_p = lane_p$write_data;
-        slices$73$lane_data_q = lane_q$write_data;
-        slices$73$clear = 1'b0;
-        slices$73$clear_addr = ((counter$q) & 9'h1ff);
+        slices$73$scan_addr = scan_address;
         slices$74$clock = clock;
         slices$74$scan = 1'b0;
-        slices$74$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$74$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$74$selected = slice$q == 74;
-        slices$74$lane_write = lane_p$write_en;
-        slices$74$lane_addr = lane_p$write_addr;
-        slices$74$lane_data_p = lane_p$write_data;
-        slices$74$lane_data_q = lane_q$write_data;
-        slices$74$clear = 1'b0;
-        slices$74$clear_addr = ((counter$q) & 9'h1ff);
+        slices$74$scan_addr = scan_address;
         slices$75$clock = clock;
         slices$75$scan = 1'b0;
-        slices$75$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$75$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$75$selected = slice$q == 75;
-        slices$75$lane_write = lane_p$write_en;
-        slices$75$lane_addr = lane_p$write_addr;
-        slices$75$lane_data_p = lane_p$write_data;
-        slices$75$lane_data_q = lane_q$write_data;
-        slices$75$clear = 1'b0;
-        slices$75$clear_addr = ((counter$q) & 9'h1ff);
+        slices$75$scan_addr = scan_address;
         slices$76$clock = clock;
         slices$76$scan = 1'b0;
-        slices$76$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$76$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$76$selected = slice$q == 76;
-        slices$76$lane_write = lane_p$write_en;
-        slices$76$lane_addr = lane_p$write_addr;
-        slices$76$lane_data_p = lane_p$write_data;
-        slices$76$lane_data_q = lane_q$write_data;
-        slices$76$clear = 1'b0;
-        slices$76$clear_addr = ((counter$q) & 9'h1ff);
+        slices$76$scan_addr = scan_address;
         slices$77$clock = clock;
         slices$77$scan = 1'b0;
-        slices$77$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$77$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$77$selected = slice$q == 77;
-        slices$77$lane_write = lane_p$write_en;
-        slices$77$lane_addr = lane_p$write_addr;
-        slices$77$lane_data_p = lane_p$write_data;
-        slices$77$lane_data_q = lane_q$write_data;
-        slices$77$clear = 1'b0;
-        slices$77$clear_addr = ((counter$q) & 9'h1ff);
+        slices$77$scan_addr = scan_address;
         slices$78$clock = clock;
         slices$78$scan = 1'b0;
-        slices$78$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$78$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$78$selected = slice$q == 78;
-        slices$78$lane_write = lane_p$write_en;
-        slices$78$lane_addr = lane_p$write_addr;
-        slices$78$lane_data_p = lane_p$write_data;
-        slices$78$lane_data_q = lane_q$write_data;
-        slices$78$clear = 1'b0;
-        slices$78$clear_addr = ((counter$q) & 9'h1ff);
+        slices$78$scan_addr = scan_address;
         slices$79$clock = clock;
         slices$79$scan = 1'b0;
-        slices$79$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$79$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$79$selected = slice$q == 79;
-        slices$79$lane_write = lane_p$write_en;
-        slices$79$lane_addr = lane_p$write_addr;
-        slices$79$lane_data_p = lane_p$write_data;
-        slices$79$lane_data_q = lane_q$write_data;
-        slices$79$clear = 1'b0;
-        slices$79$clear_addr = ((counter$q) & 9'h1ff);
+        slices$79$scan_addr = scan_address;
         slices$80$clock = clock;
         slices$80$scan = 1'b0;
-        slices$80$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$80$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$80$selected = slice$q == 80;
-        slices$80$lane_write = lane_p$write_en;
-        slices$80$lane_addr = lane_p$write_addr;
-        slices$80$lane_data_p = lane_p$write_data;
-        slices$80$lane_data_q = lane_q$write_data;
-        slices$80$clear = 1'b0;
-        slices$80$clear_addr = ((counter$q) & 9'h1ff);
+        slices$80$scan_addr = scan_address;
         slices$81$clock = clock;
         slices$81$scan = 1'b0;
-        slices$81$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$81$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$81$selected = slice$q == 81;
-        slices$81$lane_write = lane_p$write_en;
-        slices$81$lane_addr = lane_p$write_addr;
-        slices$81$lane_data_p = lane_p$write_data;
-        slices$81$lane_data_q = lane_q$write_data;
-        slices$81$clear = 1'b0;
-        slices$81$clear_addr = ((counter$q) & 9'h1ff);
+        slices$81$scan_addr = scan_address;
         slices$82$clock = clock;
         slices$82$scan = 1'b0;
-        slices$82$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$82$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$82$selected = slice$q == 82;
-        slices$82$lane_write = lane_p$write_en;
-        slices$82$lane_addr = lane_p$write_addr;
-        slices$82$lane_data_p = lane_p$write_data;
-        slices$82$lane_data_q = lane_q$write_data;
-        slices$82$clear = 1'b0;
-        slices$82$clear_addr = ((counter$q) & 9'h1ff);
+        slices$82$scan_addr = scan_address;
         slices$83$clock = clock;
         slices$83$scan = 1'b0;
-        slices$83$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$83$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$83$selected = slice$q == 83;
-        slices$83$lane_write = lane_p$write_en;
-        slices$83$lane_addr = lane_p$write_addr;
-        slices$83$lane_data_p = lane_p$write_data;
-        slices$83$lane_data_q = lane_q$write_data;
-        slices$83$clear = 1'b0;
-        slices$83$clear_addr = ((counter$q) & 9'h1ff);
+        slices$83$scan_addr = scan_address;
         slices$84$clock = clock;
         slices$84$scan = 1'b0;
-        slices$84$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$84$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$84$selected = slice$q == 84;
-        slices$84$lane_write = lane_p$write_en;
-        slices$84$lane_addr = lane_p$write_addr;
-        slices$84$lane_data_p = lane_p$write_data;
-        slices$84$lane_data_q = lane_q$write_data;
-        slices$84$clear = 1'b0;
-        slices$84$clear_addr = ((counter$q) & 9'h1ff);
+        slices$84$scan_addr = scan_address;
         slices$85$clock = clock;
         slices$85$scan = 1'b0;
-        slices$85$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$85$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$85$selected = slice$q == 85;
-        slices$85$lane_write = lane_p$write_en;
-        slices$85$lane_addr = lane_p$write_addr;
-        slices$85$lane_data_p = lane_p$write_data;
-        slices$85$lane_data_q = lane_q$write_data;
-        slices$85$clear = 1'b0;
-        slices$85$clear_addr = ((counter$q) & 9'h1ff);
+        slices$85$scan_addr = scan_address;
         slices$86$clock = clock;
         slices$86$scan = 1'b0;
-        slices$86$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$86$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$86$selected = slice$q == 86;
-        slices$86$lane_write = lane_p$write_en;
-        slices$86$lane_addr = lane_p$write_addr;
-        slices$86$lane_data_p = lane_p$write_data;
-        slices$86$lane_data_q = lane_q$write_data;
-        slices$86$clear = 1'b0;
-        slices$86$clear_addr = ((counter$q) & 9'h1ff);
+        slices$86$scan_addr = scan_address;
         slices$87$clock = clock;
         slices$87$scan = 1'b0;
-        slices$87$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$87$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$87$selected = slice$q == 87;
-        slices$87$lane_write = lane_p$write_en;
-        slices$87$lane_addr = lane_p$write_addr;
-        slices$87$lane_data_p = lane_p$write_data;
-        slices$87$lane_data_q = lane_q$write_data;
-        slices$87$clear = 1'b0;
-        slices$87$clear_addr = ((counter$q) & 9'h1ff);
+        slices$87$scan_addr = scan_address;
         slices$88$clock = clock;
         slices$88$scan = 1'b0;
-        slices$88$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$88$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$88$selected = slice$q == 88;
-        slices$88$lane_write = lane_p$write_en;
-        slices$88$lane_addr = lane_p$write_addr;
-        slices$88$lane_data_p = lane_p$write_data;
-        slices$88$lane_data_q = lane_q$write_data;
-        slices$88$clear = 1'b0;
-        slices$88$clear_addr = ((counter$q) & 9'h1ff);
+        slices$88$scan_addr = scan_address;
         slices$89$clock = clock;
         slices$89$scan = 1'b0;
-        slices$89$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$89$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$89$selected = slice$q == 89;
-        slices$89$lane_write = lane_p$write_en;
-        slices$89$lane_addr = lane_p$write_addr;
-        slices$89$lane_data_p = lane_p$write_data;
-        slices$89$lane_data_q = lane_q$write_data;
-        slices$89$clear = 1'b0;
-        slices$89$clear_addr = ((counter$q) & 9'h1ff);
+        slices$89$scan_addr = scan_address;
         slices$90$clock = clock;
         slices$90$scan = 1'b0;
-        slices$90$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$90$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$90$selected = slice$q == 90;
-        slices$90$lane_write = lane_p$write_en;
-        slices$90$lane_addr = lane_p$write_addr;
-        slices$90$lane_data_p = lane_p$write_data;
-        slices$90$lane_data_q = lane_q$write_data;
-        slices$90$clear = 1'b0;
-        slices$90$clear_addr = ((counter$q) & 9'h1ff);
+        slices$90$scan_addr = scan_address;
         slices$91$clock = clock;
         slices$91$scan = 1'b0;
-        slices$91$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$91$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$91$selected = slice$q == 91;
-        slices$91$lane_write = lane_p$write_en;
-        slices$91$lane_addr = lane_p$write_addr;
-        slices$91$lane_data_p = lane_p$write_data;
-        slices$91$lane_data_q = lane_q$write_data;
-        slices$91$clear = 1'b0;
-        slices$91$clear_addr = ((counter$q) & 9'h1ff);
+        slices$91$scan_addr = scan_address;
         slices$92$clock = clock;
         slices$92$scan = 1'b0;
-        slices$92$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$92$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$92$selected = slice$q == 92;
-        slices$92$lane_write = lane_p$write_en;
-        slices$92$lane_addr = lane_p$write_addr;
-        slices$92$lane_data_p = lane_p$write_data;
-        slices$92$lane_data_q = lane_q$write_data;
-        slices$92$clear = 1'b0;
-        slices$92$clear_addr = ((counter$q) & 9'h1ff);
+        slices$92$scan_addr = scan_address;
         slices$93$clock = clock;
         slices$93$scan = 1'b0;
-        slices$93$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$93$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$93$selected = slice$q == 93;
-        slices$93$lane_write = lane_p$write_en;
-        slices$93$lane_addr = lane_p$write_addr;
-        slices$93$lane_data_p = lane_p$write_data;
-        slices$93$lane_data_q = lane_q$write_data;
-        slices$93$clear = 1'b0;
-        slices$93$clear_addr = ((counter$q) & 9'h1ff);
+        slices$93$scan_addr = scan_address;
         slices$94$clock = clock;
         slices$94$scan = 1'b0;
-        slices$94$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$94$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$94$selected = slice$q == 94;
-        slices$94$lane_write = lane_p$write_en;
-        slices$94$lane_addr = lane_p$write_addr;
-        slices$94$lane_data_p = lane_p$write_data;
-        slices$94$lane_data_q = lane_q$write_data;
-        slices$94$clear = 1'b0;
-        slices$94$clear_addr = ((counter$q) & 9'h1ff);
+        slices$94$scan_addr = scan_address;
         slices$95$clock = clock;
         slices$95$scan = 1'b0;
-        slices$95$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$95$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$95$selected = slice$q == 95;
-        slices$95$lane_write = lane_p$write_en;
-        slices$95$lane_addr = lane_p$write_addr;
-        slices$95$lane_data_p = lane_p$write_data;
-        slices$95$lane_data_q = lane_q$write_data;
-        slices$95$clear = 1'b0;
-        slices$95$clear_addr = ((counter$q) & 9'h1ff);
+        slices$95$scan_addr = scan_address;
         slices$96$clock = clock;
         slices$96$scan = 1'b0;
-        slices$96$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$96$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$96$selected = slice$q == 96;
-        slices$96$lane_write = lane_p$write_en;
-        slices$96$lane_addr = lane_p$write_addr;
-        slices$96$lane_data_p = lane_p$write_data;
-        slices$96$lane_data_q = lane_q$write_data;
-        slices$96$clear = 1'b0;
-        slices$96$clear_addr = ((counter$q) & 9'h1ff);
+        slices$96$scan_addr = scan_address;
         slices$97$clock = clock;
         slices$97$scan = 1'b0;
-        slices$97$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$97$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$97$selected = slice$q == 97;
-        slices$97$lane_write = lane_p$write_en;
-        slices$97$lane_addr = lane_p$write_addr;
-        slices$97$lane_data_p = lane_p$write_data;
-        slices$97$lane_data_q = lane_q$write_data;
-        slices$97$clear = 1'b0;
-        slices$97$clear_addr = ((counter$q) & 9'h1ff);
+        slices$97$scan_addr = scan_address;
         slices$98$clock = clock;
         slices$98$scan = 1'b0;
-        slices$98$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$98$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$98$selected = slice$q == 98;
-        slices$98$lane_write = lane_p$write_en;
-        slices$98$lane_addr = lane_p$write_addr;
-        slices$98$lane_data_p = lane_p$write_data;
-        slices$98$lane_data_q = lane_q$write_data;
-        slices$98$clear = 1'b0;
-        slices$98$clear_addr = ((counter$q) & 9'h1ff);
+        slices$98$scan_addr = scan_address;
         slices$99$clock = clock;
         slices$99$scan = 1'b0;
-        slices$99$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$99$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$99$selected = slice$q == 99;
-        slices$99$lane_write = lane_p$write_en;
-        slices$99$lane_addr = lane_p$write_addr;
-        slices$99$lane_data_p = lane_p$write_data;
-        slices$99$lane_data_q = lane_q$write_data;
-        slices$99$clear = 1'b0;
-        slices$99$clear_addr = ((counter$q) & 9'h1ff);
+        slices$99$scan_addr = scan_address;
         slices$100$clock = clock;
         slices$100$scan = 1'b0;
-        slices$100$scan_addr = ((half_counter) & 9'h1ff);
-        if (counter$q[32'h0]) begin
-            slices$100$scan_addr = ((half_counter) & 9'h1ff) | outer_base;
-        end
-        slices$100$selected = slice$q == 100;
-        slices$100$lane_write = lane_p$write_en;
-        slices$100$lane_addr = lane_p$write_addr;
-        slices$100$lane_data_p = lane_p$write_data;
-        slices$100$lane_data_q = lane_q$write_data;
-        slices$100$clear = 1'b0;
-        slices$100$clear_addr = ((counter$q) & 9'h1ff);
+        slices$100$scan_addr = scan_address;
+        slices$0$selected = (slot$q == 0) | clearing;
+        slices$0$lane_write = w_lo_en;
+        slices$0$lane_addr = w_lo_addr;
+        slices$0$lane_data = w_lo_data;
+        slices$1$selected = (slot$q == 1) | clearing;
+        slices$1$lane_write = w_lo_en;
+        slices$1$lane_addr = w_lo_addr;
+        slices$1$lane_data = w_lo_data;
+        slices$2$selected = (slot$q == 2) | clearing;
+        slices$2$lane_write = w_lo_en;
+        slices$2$lane_addr = w_lo_addr;
+        slices$2$lane_data = w_lo_data;
+        slices$3$selected = (slot$q == 3) | clearing;
+        slices$3$lane_write = w_lo_en;
+        slices$3$lane_addr = w_lo_addr;
+        slices$3$lane_data = w_lo_data;
+        slices$4$selected = (slot$q == 4) | clearing;
+        slices$4$lane_write = w_lo_en;
+        slices$4$lane_addr = w_lo_addr;
+        slices$4$lane_data = w_lo_data;
+        slices$5$selected = (slot$q == 5) | clearing;
+        slices$5$lane_write = w_lo_en;
+        slices$5$lane_addr = w_lo_addr;
+        slices$5$lane_data = w_lo_data;
+        slices$6$selected = (slot$q == 6) | clearing;
+        slices$6$lane_write = w_lo_en;
+        slices$6$lane_addr = w_lo_addr;
+        slices$6$lane_data = w_lo_data;
+        slices$7$selected = (slot$q == 7) | clearing;
+        slices$7$lane_write = w_lo_en;
+        slices$7$lane_addr = w_lo_addr;
+        slices$7$lane_data = w_lo_data;
+        slices$8$selected = (slot$q == 8) | clearing;
+        slices$8$lane_write = w_lo_en;
+        slices$8$lane_addr = w_lo_addr;
+        slices$8$lane_data = w_lo_data;
+        slices$9$selected = (slot$q == 9) | clearing;
+        slices$9$lane_write = w_lo_en;
+        slices$9$lane_addr = w_lo_addr;
+        slices$9$lane_data = w_lo_data;
+        slices$10$selected = (slot$q == 10) | clearing;
+        slices$10$lane_write = w_lo_en;
+        slices$10$lane_addr = w_lo_addr;
+        slices$10$lane_data = w_lo_data;
+        slices$11$selected = (slot$q == 11) | clearing;
+        slices$11$lane_write = w_lo_en;
+        slices$11$lane_addr = w_lo_addr;
+        slices$11$lane_data = w_lo_data;
+        slices$12$selected = (slot$q == 12) | clearing;
+        slices$12$lane_write = w_lo_en;
+        slices$12$lane_addr = w_lo_addr;
+        slices$12$lane_data = w_lo_data;
+        slices$13$selected = (slot$q == 13) | clearing;
+        slices$13$lane_write = w_lo_en;
+        slices$13$lane_addr = w_lo_addr;
+        slices$13$lane_data = w_lo_data;
+        slices$14$selected = (slot$q == 14) | clearing;
+        slices$14$lane_write = w_lo_en;
+        slices$14$lane_addr = w_lo_addr;
+        slices$14$lane_data = w_lo_data;
+        slices$15$selected = (slot$q == 15) | clearing;
+        slices$15$lane_write = w_lo_en;
+        slices$15$lane_addr = w_lo_addr;
+        slices$15$lane_data = w_lo_data;
+        slices$16$selected = (slot$q == 16) | clearing;
+        slices$16$lane_write = w_lo_en;
+        slices$16$lane_addr = w_lo_addr;
+        slices$16$lane_data = w_lo_data;
+        slices$17$selected = (slot$q == 17) | clearing;
+        slices$17$lane_write = w_lo_en;
+        slices$17$lane_addr = w_lo_addr;
+        slices$17$lane_data = w_lo_data;
+        slices$18$selected = (slot$q == 18) | clearing;
+        slices$18$lane_write = w_lo_en;
+        slices$18$lane_addr = w_lo_addr;
+        slices$18$lane_data = w_lo_data;
+        slices$19$selected = (slot$q == 19) | clearing;
+        slices$19$lane_write = w_lo_en;
+        slices$19$lane_addr = w_lo_addr;
+        slices$19$lane_data = w_lo_data;
+        slices$20$selected = (slot$q == 20) | clearing;
+        slices$20$lane_write = w_lo_en;
+        slices$20$lane_addr = w_lo_addr;
+        slices$20$lane_data = w_lo_data;
+        slices$21$selected = (slot$q == 21) | clearing;
+        slices$21$lane_write = w_lo_en;
+        slices$21$lane_addr = w_lo_addr;
+        slices$21$lane_data = w_lo_data;
+        slices$22$selected = (slot$q == 22) | clearing;
+        slices$22$lane_write = w_lo_en;
+        slices$22$lane_addr = w_lo_addr;
+        slices$22$lane_data = w_lo_data;
+        slices$23$selected = (slot$q == 23) | clearing;
+        slices$23$lane_write = w_lo_en;
+        slices$23$lane_addr = w_lo_addr;
+        slices$23$lane_data = w_lo_data;
+        slices$24$selected = (slot$q == 24) | clearing;
+        slices$24$lane_write = w_lo_en;
+        slices$24$lane_addr = w_lo_addr;
+        slices$24$lane_data = w_lo_data;
+        slices$25$selected = (slot$q == 25) | clearing;
+        slices$25$lane_write = w_lo_en;
+        slices$25$lane_addr = w_lo_addr;
+        slices$25$lane_data = w_lo_data;
+        slices$26$selected = (slot$q == 26) | clearing;
+        slices$26$lane_write = w_lo_en;
+        slices$26$lane_addr = w_lo_addr;
+        slices$26$lane_data = w_lo_data;
+        slices$27$selected = (slot$q == 27) | clearing;
+        slices$27$lane_write = w_lo_en;
+        slices$27$lane_addr = w_lo_addr;
+        slices$27$lane_data = w_lo_data;
+        slices$28$selected = (slot$q == 28) | clearing;
+        slices$28$lane_write = w_lo_en;
+        slices$28$lane_addr = w_lo_addr;
+        slices$28$lane_data = w_lo_data;
+        slices$29$selected = (slot$q == 29) | clearing;
+        slices$29$lane_write = w_lo_en;
+        slices$29$lane_addr = w_lo_addr;
+        slices$29$lane_data = w_lo_data;
+        slices$30$selected = (slot$q == 30) | clearing;
+        slices$30$lane_write = w_lo_en;
+        slices$30$lane_addr = w_lo_addr;
+        slices$30$lane_data = w_lo_data;
+        slices$31$selected = (slot$q == 31) | clearing;
+        slices$31$lane_write = w_lo_en;
+        slices$31$lane_addr = w_lo_addr;
+        slices$31$lane_data = w_lo_data;
+        slices$32$selected = (slot$q == 32) | clearing;
+        slices$32$lane_write = w_lo_en;
+        slices$32$lane_addr = w_lo_addr;
+        slices$32$lane_data = w_lo_data;
+        slices$33$selected = (slot$q == 33) | clearing;
+        slices$33$lane_write = w_lo_en;
+        slices$33$lane_addr = w_lo_addr;
+        slices$33$lane_data = w_lo_data;
+        slices$34$selected = (slot$q == 34) | clearing;
+        slices$34$lane_write = w_lo_en;
+        slices$34$lane_addr = w_lo_addr;
+        slices$34$lane_data = w_lo_data;
+        slices$35$selected = (slot$q == 35) | clearing;
+        slices$35$lane_write = w_lo_en;
+        slices$35$lane_addr = w_lo_addr;
+        slices$35$lane_data = w_lo_data;
+        slices$36$selected = (slot$q == 36) | clearing;
+        slices$36$lane_write = w_lo_en;
+        slices$36$lane_addr = w_lo_addr;
+        slices$36$lane_data = w_lo_data;
+        slices$37$selected = (slot$q == 37) | clearing;
+        slices$37$lane_write = w_lo_en;
+        slices$37$lane_addr = w_lo_addr;
+        slices$37$lane_data = w_lo_data;
+        slices$38$selected = (slot$q == 38) | clearing;
+        slices$38$lane_write = w_lo_en;
+        slices$38$lane_addr = w_lo_addr;
+        slices$38$lane_data = w_lo_data;
+        slices$39$selected = (slot$q == 39) | clearing;
+        slices$39$lane_write = w_lo_en;
+        slices$39$lane_addr = w_lo_addr;
+        slices$39$lane_data = w_lo_data;
+        slices$40$selected = (slot$q == 40) | clearing;
+        slices$40$lane_write = w_lo_en;
+        slices$40$lane_addr = w_lo_addr;
+        slices$40$lane_data = w_lo_data;
+        slices$41$selected = (slot$q == 41) | clearing;
+        slices$41$lane_write = w_lo_en;
+        slices$41$lane_addr = w_lo_addr;
+        slices$41$lane_data = w_lo_data;
+        slices$42$selected = (slot$q == 42) | clearing;
+        slices$42$lane_write = w_lo_en;
+        slices$42$lane_addr = w_lo_addr;
+        slices$42$lane_data = w_lo_data;
+        slices$43$selected = (slot$q == 43) | clearing;
+        slices$43$lane_write = w_lo_en;
+        slices$43$lane_addr = w_lo_addr;
+        slices$43$lane_data = w_lo_data;
+        slices$44$selected = (slot$q == 44) | clearing;
+        slices$44$lane_write = w_lo_en;
+        slices$44$lane_addr = w_lo_addr;
+        slices$44$lane_data = w_lo_data;
+        slices$45$selected = (slot$q == 45) | clearing;
+        slices$45$lane_write = w_lo_en;
+        slices$45$lane_addr = w_lo_addr;
+        slices$45$lane_data = w_lo_data;
+        slices$46$selected = (slot$q == 46) | clearing;
+        slices$46$lane_write = w_lo_en;
+        slices$46$lane_addr = w_lo_addr;
+        slices$46$lane_data = w_lo_data;
+        slices$47$selected = (slot$q == 47) | clearing;
+        slices$47$lane_write = w_lo_en;
+        slices$47$lane_addr = w_lo_addr;
+        slices$47$lane_data = w_lo_data;
+        slices$48$selected = (slot$q == 48) | clearing;
+        slices$48$lane_write = w_lo_en;
+        slices$48$lane_addr = w_lo_addr;
+        slices$48$lane_data = w_lo_data;
+        slices$49$selected = (slot$q == 49) | clearing;
+        slices$49$lane_write = w_lo_en;
+        slices$49$lane_addr = w_lo_addr;
+        slices$49$lane_data = w_lo_data;
+        slices$50$selected = (slot$q == 50) | clearing;
+        slices$50$lane_write = w_lo_en;
+        slices$50$lane_addr = w_lo_addr;
+        slices$50$lane_data = w_lo_data;
+        slices$51$selected = (slot_hi$q == 51) | clearing;
+        slices$51$lane_write = w_hi_en;
+        slices$51$lane_addr = w_hi_addr;
+        slices$51$lane_data = w_hi_data;
+        slices$52$selected = (slot_hi$q == 52) | clearing;
+        slices$52$lane_write = w_hi_en;
+        slices$52$lane_addr = w_hi_addr;
+        slices$52$lane_data = w_hi_data;
+        slices$53$selected = (slot_hi$q == 53) | clearing;
+        slices$53$lane_write = w_hi_en;
+        slices$53$lane_addr = w_hi_addr;
+        slices$53$lane_data = w_hi_data;
+        slices$54$selected = (slot_hi$q == 54) | clearing;
+        slices$54$lane_write = w_hi_en;
+        slices$54$lane_addr = w_hi_addr;
+        slices$54$lane_data = w_hi_data;
+        slices$55$selected = (slot_hi$q == 55) | clearing;
+        slices$55$lane_write = w_hi_en;
+        slices$55$lane_addr = w_hi_addr;
+        slices$55$lane_data = w_hi_data;
+        slices$56$selected = (slot_hi$q == 56) | clearing;
+        slices$56$lane_write = w_hi_en;
+        slices$56$lane_addr = w_hi_addr;
+        slices$56$lane_data = w_hi_data;
+        slices$57$selected = (slot_hi$q == 57) | clearing;
+        slices$57$lane_write = w_hi_en;
+        slices$57$lane_addr = w_hi_addr;
+        slices$57$lane_data = w_hi_data;
+        slices$58$selected = (slot_hi$q == 58) | clearing;
+        slices$58$lane_write = w_hi_en;
+        slices$58$lane_addr = w_hi_addr;
+        slices$58$lane_data = w_hi_data;
+        slices$59$selected = (slot_hi$q == 59) | clearing;
+        slices$59$lane_write = w_hi_en;
+        slices$59$lane_addr = w_hi_addr;
+        slices$59$lane_data = w_hi_data;
+        slices$60$selected = (slot_hi$q == 60) | clearing;
+        slices$60$lane_write = w_hi_en;
+        slices$60$lane_addr = w_hi_addr;
+        slices$60$lane_data = w_hi_data;
+        slices$61$selected = (slot_hi$q == 61) | clearing;
+        slices$61$lane_write = w_hi_en;
+        slices$61$lane_addr = w_hi_addr;
+        slices$61$lane_data = w_hi_data;
+        slices$62$selected = (slot_hi$q == 62) | clearing;
+        slices$62$lane_write = w_hi_en;
+        slices$62$lane_addr = w_hi_addr;
+        slices$62$lane_data = w_hi_data;
+        slices$63$selected = (slot_hi$q == 63) | clearing;
+        slices$63$lane_write = w_hi_en;
+        slices$63$lane_addr = w_hi_addr;
+        slices$63$lane_data = w_hi_data;
+        slices$64$selected = (slot_hi$q == 64) | clearing;
+        slices$64$lane_write = w_hi_en;
+        slices$64$lane_addr = w_hi_addr;
+        slices$64$lane_data = w_hi_data;
+        slices$65$selected = (slot_hi$q == 65) | clearing;
+        slices$65$lane_write = w_hi_en;
+        slices$65$lane_addr = w_hi_addr;
+        slices$65$lane_data = w_hi_data;
+        slices$66$selected = (slot_hi$q == 66) | clearing;
+        slices$66$lane_write = w_hi_en;
+        slices$66$lane_addr = w_hi_addr;
+        slices$66$lane_data = w_hi_data;
+        slices$67$selected = (slot_hi$q == 67) | clearing;
+        slices$67$lane_write = w_hi_en;
+        slices$67$lane_addr = w_hi_addr;
+        slices$67$lane_data = w_hi_data;
+        slices$68$selected = (slot_hi$q == 68) | clearing;
+        slices$68$lane_write = w_hi_en;
+        slices$68$lane_addr = w_hi_addr;
+        slices$68$lane_data = w_hi_data;
+        slices$69$selected = (slot_hi$q == 69) | clearing;
+        slices$69$lane_write = w_hi_en;
+        slices$69$lane_addr = w_hi_addr;
+        slices$69$lane_data = w_hi_data;
+        slices$70$selected = (slot_hi$q == 70) | clearing;
+        slices$70$lane_write = w_hi_en;
+        slices$70$lane_addr = w_hi_addr;
+        slices$70$lane_data = w_hi_data;
+        slices$71$selected = (slot_hi$q == 71) | clearing;
+        slices$71$lane_write = w_hi_en;
+        slices$71$lane_addr = w_hi_addr;
+        slices$71$lane_data = w_hi_data;
+        slices$72$selected = (slot_hi$q == 72) | clearing;
+        slices$72$lane_write = w_hi_en;
+        slices$72$lane_addr = w_hi_addr;
+        slices$72$lane_data = w_hi_data;
+        slices$73$selected = (slot_hi$q == 73) | clearing;
+        slices$73$lane_write = w_hi_en;
+        slices$73$lane_addr = w_hi_addr;
+        slices$73$lane_data = w_hi_data;
+        slices$74$selected = (slot_hi$q == 74) | clearing;
+        slices$74$lane_write = w_hi_en;
+        slices$74$lane_addr = w_hi_addr;
+        slices$74$lane_data = w_hi_data;
+        slices$75$selected = (slot_hi$q == 75) | clearing;
+        slices$75$lane_write = w_hi_en;
+        slices$75$lane_addr = w_hi_addr;
+        slices$75$lane_data = w_hi_data;
+        slices$76$selected = (slot_hi$q == 76) | clearing;
+        slices$76$lane_write = w_hi_en;
+        slices$76$lane_addr = w_hi_addr;
+        slices$76$lane_data = w_hi_data;
+        slices$77$selected = (slot_hi$q == 77) | clearing;
+        slices$77$lane_write = w_hi_en;
+        slices$77$lane_addr = w_hi_addr;
+        slices$77$lane_data = w_hi_data;
+        slices$78$selected = (slot_hi$q == 78) | clearing;
+        slices$78$lane_write = w_hi_en;
+        slices$78$lane_addr = w_hi_addr;
+        slices$78$lane_data = w_hi_data;
+        slices$79$selected = (slot_hi$q == 79) | clearing;
+        slices$79$lane_write = w_hi_en;
+        slices$79$lane_addr = w_hi_addr;
+        slices$79$lane_data = w_hi_data;
+        slices$80$selected = (slot_hi$q == 80) | clearing;
+        slices$80$lane_write = w_hi_en;
+        slices$80$lane_addr = w_hi_addr;
+        slices$80$lane_data = w_hi_data;
+        slices$81$selected = (slot_hi$q == 81) | clearing;
+        slices$81$lane_write = w_hi_en;
+        slices$81$lane_addr = w_hi_addr;
+        slices$81$lane_data = w_hi_data;
+        slices$82$selected = (slot_hi$q == 82) | clearing;
+        slices$82$lane_write = w_hi_en;
+        slices$82$lane_addr = w_hi_addr;
+        slices$82$lane_data = w_hi_data;
+        slices$83$selected = (slot_hi$q == 83) | clearing;
+        slices$83$lane_write = w_hi_en;
+        slices$83$lane_addr = w_hi_addr;
+        slices$83$lane_data = w_hi_data;
+        slices$84$selected = (slot_hi$q == 84) | clearing;
+        slices$84$lane_write = w_hi_en;
+        slices$84$lane_addr = w_hi_addr;
+        slices$84$lane_data = w_hi_data;
+        slices$85$selected = (slot_hi$q == 85) | clearing;
+        slices$85$lane_write = w_hi_en;
+        slices$85$lane_addr = w_hi_addr;
+        slices$85$lane_data = w_hi_data;
+        slices$86$selected = (slot_hi$q == 86) | clearing;
+        slices$86$lane_write = w_hi_en;
+        slices$86$lane_addr = w_hi_addr;
+        slices$86$lane_data = w_hi_data;
+        slices$87$selected = (slot_hi$q == 87) | clearing;
+        slices$87$lane_write = w_hi_en;
+        slices$87$lane_addr = w_hi_addr;
+        slices$87$lane_data = w_hi_data;
+        slices$88$selected = (slot_hi$q == 88) | clearing;
+        slices$88$lane_write = w_hi_en;
+        slices$88$lane_addr = w_hi_addr;
+        slices$88$lane_data = w_hi_data;
+        slices$89$selected = (slot_hi$q == 89) | clearing;
+        slices$89$lane_write = w_hi_en;
+        slices$89$lane_addr = w_hi_addr;
+        slices$89$lane_data = w_hi_data;
+        slices$90$selected = (slot_hi$q == 90) | clearing;
+        slices$90$lane_write = w_hi_en;
+        slices$90$lane_addr = w_hi_addr;
+        slices$90$lane_data = w_hi_data;
+        slices$91$selected = (slot_hi$q == 91) | clearing;
+        slices$91$lane_write = w_hi_en;
+        slices$91$lane_addr = w_hi_addr;
+        slices$91$lane_data = w_hi_data;
+        slices$92$selected = (slot_hi$q == 92) | clearing;
+        slices$92$lane_write = w_hi_en;
+        slices$92$lane_addr = w_hi_addr;
+        slices$92$lane_data = w_hi_data;
+        slices$93$selected = (slot_hi$q == 93) | clearing;
+        slices$93$lane_write = w_hi_en;
+        slices$93$lane_addr = w_hi_addr;
+        slices$93$lane_data = w_hi_data;
+        slices$94$selected = (slot_hi$q == 94) | clearing;
+        slices$94$lane_write = w_hi_en;
+        slices$94$lane_addr = w_hi_addr;
+        slices$94$lane_data = w_hi_data;
+        slices$95$selected = (slot_hi$q == 95) | clearing;
+        slices$95$lane_write = w_hi_en;
+        slices$95$lane_addr = w_hi_addr;
+        slices$95$lane_data = w_hi_data;
+        slices$96$selected = (slot_hi$q == 96) | clearing;
+        slices$96$lane_write = w_hi_en;
+        slices$96$lane_addr = w_hi_addr;
+        slices$96$lane_data = w_hi_data;
+        slices$97$selected = (slot_hi$q == 97) | clearing;
+        slices$97$lane_write = w_hi_en;
+        slices$97$lane_addr = w_hi_addr;
+        slices$97$lane_data = w_hi_data;
+        slices$98$selected = (slot_hi$q == 98) | clearing;
+        slices$98$lane_write = w_hi_en;
+        slices$98$lane_addr = w_hi_addr;
+        slices$98$lane_data = w_hi_data;
+        slices$99$selected = (slot_hi$q == 99) | clearing;
+        slices$99$lane_write = w_hi_en;
+        slices$99$lane_addr = w_hi_addr;
+        slices$99$lane_data = w_hi_data;
+        slices$100$selected = (slot_hi$q == 100) | clearing;
+        slices$100$lane_write = w_hi_en;
+        slices$100$lane_addr = w_hi_addr;
+        slices$100$lane_data = w_hi_data;
         slices$0$p_in = binarizer$p0;
         slices$0$q_in = binarizer$q0;
         slices$0$valid_in = binarizer$object;
@@ -8908,444 +7596,349 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         slices$100$q_in = slices$99$q_next;
         slices$100$valid_in = slices$99$valid_out;
         slices$100$inner_in = slices$99$inner_out;
-        mux_slice = ext_slice;
+        mux_lo = ext_slice;
+        mux_hi = ext_slice;
         if (phase$q == Phase$Scan) begin
-            mux_slice = slice$q;
-        end
-        mux_data_p = 32'h0;
-        mux_data_q = 32'h0;
-        if (mux_slice == 0) begin
-            mux_data_p = slices$0$read_data_p;
-            mux_data_q = slices$0$read_data_q;
-        end
-        if (mux_slice == 1) begin
-            mux_data_p = slices$1$read_data_p;
-            mux_data_q = slices$1$read_data_q;
-        end
-        if (mux_slice == 2) begin
-            mux_data_p = slices$2$read_data_p;
-            mux_data_q = slices$2$read_data_q;
-        end
-        if (mux_slice == 3) begin
-            mux_data_p = slices$3$read_data_p;
-            mux_data_q = slices$3$read_data_q;
-        end
-        if (mux_slice == 4) begin
-            mux_data_p = slices$4$read_data_p;
-            mux_data_q = slices$4$read_data_q;
-        end
-        if (mux_slice == 5) begin
-            mux_data_p = slices$5$read_data_p;
-            mux_data_q = slices$5$read_data_q;
-        end
-        if (mux_slice == 6) begin
-            mux_data_p = slices$6$read_data_p;
-            mux_data_q = slices$6$read_data_q;
-        end
-        if (mux_slice == 7) begin
-            mux_data_p = slices$7$read_data_p;
-            mux_data_q = slices$7$read_data_q;
-        end
-        if (mux_slice == 8) begin
-            mux_data_p = slices$8$read_data_p;
-            mux_data_q = slices$8$read_data_q;
-        end
-        if (mux_slice == 9) begin
-            mux_data_p = slices$9$read_data_p;
-            mux_data_q = slices$9$read_data_q;
-        end
-        if (mux_slice == 10) begin
-            mux_data_p = slices$10$read_data_p;
-            mux_data_q = slices$10$read_data_q;
-        end
-        if (mux_slice == 11) begin
-            mux_data_p = slices$11$read_data_p;
-            mux_data_q = slices$11$read_data_q;
-        end
-        if (mux_slice == 12) begin
-            mux_data_p = slices$12$read_data_p;
-            mux_data_q = slices$12$read_data_q;
-        end
-        if (mux_slice == 13) begin
-            mux_data_p = slices$13$read_data_p;
-            mux_data_q = slices$13$read_data_q;
-        end
-        if (mux_slice == 14) begin
-            mux_data_p = slices$14$read_data_p;
-            mux_data_q = slices$14$read_data_q;
-        end
-        if (mux_slice == 15) begin
-            mux_data_p = slices$15$read_data_p;
-            mux_data_q = slices$15$read_data_q;
-        end
-        if (mux_slice == 16) begin
-            mux_data_p = slices$16$read_data_p;
-            mux_data_q = slices$16$read_data_q;
-        end
-        if (mux_slice == 17) begin
-            mux_data_p = slices$17$read_data_p;
-            mux_data_q = slices$17$read_data_q;
-        end
-        if (mux_slice == 18) begin
-            mux_data_p = slices$18$read_data_p;
-            mux_data_q = slices$18$read_data_q;
-        end
-        if (mux_slice == 19) begin
-            mux_data_p = slices$19$read_data_p;
-            mux_data_q = slices$19$read_data_q;
-        end
-        if (mux_slice == 20) begin
-            mux_data_p = slices$20$read_data_p;
-            mux_data_q = slices$20$read_data_q;
-        end
-        if (mux_slice == 21) begin
-            mux_data_p = slices$21$read_data_p;
-            mux_data_q = slices$21$read_data_q;
-        end
-        if (mux_slice == 22) begin
-            mux_data_p = slices$22$read_data_p;
-            mux_data_q = slices$22$read_data_q;
-        end
-        if (mux_slice == 23) begin
-            mux_data_p = slices$23$read_data_p;
-            mux_data_q = slices$23$read_data_q;
-        end
-        if (mux_slice == 24) begin
-            mux_data_p = slices$24$read_data_p;
-            mux_data_q = slices$24$read_data_q;
-        end
-        if (mux_slice == 25) begin
-            mux_data_p = slices$25$read_data_p;
-            mux_data_q = slices$25$read_data_q;
-        end
-        if (mux_slice == 26) begin
-            mux_data_p = slices$26$read_data_p;
-            mux_data_q = slices$26$read_data_q;
-        end
-        if (mux_slice == 27) begin
-            mux_data_p = slices$27$read_data_p;
-            mux_data_q = slices$27$read_data_q;
-        end
-        if (mux_slice == 28) begin
-            mux_data_p = slices$28$read_data_p;
-            mux_data_q = slices$28$read_data_q;
-        end
-        if (mux_slice == 29) begin
-            mux_data_p = slices$29$read_data_p;
-            mux_data_q = slices$29$read_data_q;
-        end
-        if (mux_slice == 30) begin
-            mux_data_p = slices$30$read_data_p;
-            mux_data_q = slices$30$read_data_q;
-        end
-        if (mux_slice == 31) begin
-            mux_data_p = slices$31$read_data_p;
-            mux_data_q = slices$31$read_data_q;
-        end
-        if (mux_slice == 32) begin
-            mux_data_p = slices$32$read_data_p;
-            mux_data_q = slices$32$read_data_q;
-        end
-        if (mux_slice == 33) begin
-            mux_data_p = slices$33$read_data_p;
-            mux_data_q = slices$33$read_data_q;
-        end
-        if (mux_slice == 34) begin
-            mux_data_p = slices$34$read_data_p;
-            mux_data_q = slices$34$read_data_q;
-        end
-        if (mux_slice == 35) begin
-            mux_data_p = slices$35$read_data_p;
-            mux_data_q = slices$35$read_data_q;
-        end
-        if (mux_slice == 36) begin
-            mux_data_p = slices$36$read_data_p;
-            mux_data_q = slices$36$read_data_q;
-        end
-        if (mux_slice == 37) begin
-            mux_data_p = slices$37$read_data_p;
-            mux_data_q = slices$37$read_data_q;
-        end
-        if (mux_slice == 38) begin
-            mux_data_p = slices$38$read_data_p;
-            mux_data_q = slices$38$read_data_q;
-        end
-        if (mux_slice == 39) begin
-            mux_data_p = slices$39$read_data_p;
-            mux_data_q = slices$39$read_data_q;
-        end
-        if (mux_slice == 40) begin
-            mux_data_p = slices$40$read_data_p;
-            mux_data_q = slices$40$read_data_q;
-        end
-        if (mux_slice == 41) begin
-            mux_data_p = slices$41$read_data_p;
-            mux_data_q = slices$41$read_data_q;
-        end
-        if (mux_slice == 42) begin
-            mux_data_p = slices$42$read_data_p;
-            mux_data_q = slices$42$read_data_q;
-        end
-        if (mux_slice == 43) begin
-            mux_data_p = slices$43$read_data_p;
-            mux_data_q = slices$43$read_data_q;
-        end
-        if (mux_slice == 44) begin
-            mux_data_p = slices$44$read_data_p;
-            mux_data_q = slices$44$read_data_q;
-        end
-        if (mux_slice == 45) begin
-            mux_data_p = slices$45$read_data_p;
-            mux_data_q = slices$45$read_data_q;
-        end
-        if (mux_slice == 46) begin
-            mux_data_p = slices$46$read_data_p;
-            mux_data_q = slices$46$read_data_q;
-        end
-        if (mux_slice == 47) begin
-            mux_data_p = slices$47$read_data_p;
-            mux_data_q = slices$47$read_data_q;
-        end
-        if (mux_slice == 48) begin
-            mux_data_p = slices$48$read_data_p;
-            mux_data_q = slices$48$read_data_q;
-        end
-        if (mux_slice == 49) begin
-            mux_data_p = slices$49$read_data_p;
-            mux_data_q = slices$49$read_data_q;
-        end
-        if (mux_slice == 50) begin
-            mux_data_p = slices$50$read_data_p;
-            mux_data_q = slices$50$read_data_q;
-        end
-        if (mux_slice == 51) begin
-            mux_data_p = slices$51$read_data_p;
-            mux_data_q = slices$51$read_data_q;
-        end
-        if (mux_slice == 52) begin
-            mux_data_p = slices$52$read_data_p;
-            mux_data_q = slices$52$read_data_q;
-        end
-        if (mux_slice == 53) begin
-            mux_data_p = slices$53$read_data_p;
-            mux_data_q = slices$53$read_data_q;
-        end
-        if (mux_slice == 54) begin
-            mux_data_p = slices$54$read_data_p;
-            mux_data_q = slices$54$read_data_q;
-        end
-        if (mux_slice == 55) begin
-            mux_data_p = slices$55$read_data_p;
-            mux_data_q = slices$55$read_data_q;
-        end
-        if (mux_slice == 56) begin
-            mux_data_p = slices$56$read_data_p;
-            mux_data_q = slices$56$read_data_q;
-        end
-        if (mux_slice == 57) begin
-            mux_data_p = slices$57$read_data_p;
-            mux_data_q = slices$57$read_data_q;
-        end
-        if (mux_slice == 58) begin
-            mux_data_p = slices$58$read_data_p;
-            mux_data_q = slices$58$read_data_q;
-        end
-        if (mux_slice == 59) begin
-            mux_data_p = slices$59$read_data_p;
-            mux_data_q = slices$59$read_data_q;
-        end
-        if (mux_slice == 60) begin
-            mux_data_p = slices$60$read_data_p;
-            mux_data_q = slices$60$read_data_q;
-        end
-        if (mux_slice == 61) begin
-            mux_data_p = slices$61$read_data_p;
-            mux_data_q = slices$61$read_data_q;
-        end
-        if (mux_slice == 62) begin
-            mux_data_p = slices$62$read_data_p;
-            mux_data_q = slices$62$read_data_q;
-        end
-        if (mux_slice == 63) begin
-            mux_data_p = slices$63$read_data_p;
-            mux_data_q = slices$63$read_data_q;
-        end
-        if (mux_slice == 64) begin
-            mux_data_p = slices$64$read_data_p;
-            mux_data_q = slices$64$read_data_q;
-        end
-        if (mux_slice == 65) begin
-            mux_data_p = slices$65$read_data_p;
-            mux_data_q = slices$65$read_data_q;
-        end
-        if (mux_slice == 66) begin
-            mux_data_p = slices$66$read_data_p;
-            mux_data_q = slices$66$read_data_q;
-        end
-        if (mux_slice == 67) begin
-            mux_data_p = slices$67$read_data_p;
-            mux_data_q = slices$67$read_data_q;
-        end
-        if (mux_slice == 68) begin
-            mux_data_p = slices$68$read_data_p;
-            mux_data_q = slices$68$read_data_q;
-        end
-        if (mux_slice == 69) begin
-            mux_data_p = slices$69$read_data_p;
-            mux_data_q = slices$69$read_data_q;
-        end
-        if (mux_slice == 70) begin
-            mux_data_p = slices$70$read_data_p;
-            mux_data_q = slices$70$read_data_q;
-        end
-        if (mux_slice == 71) begin
-            mux_data_p = slices$71$read_data_p;
-            mux_data_q = slices$71$read_data_q;
-        end
-        if (mux_slice == 72) begin
-            mux_data_p = slices$72$read_data_p;
-            mux_data_q = slices$72$read_data_q;
-        end
-        if (mux_slice == 73) begin
-            mux_data_p = slices$73$read_data_p;
-            mux_data_q = slices$73$read_data_q;
-        end
-        if (mux_slice == 74) begin
-            mux_data_p = slices$74$read_data_p;
-            mux_data_q = slices$74$read_data_q;
-        end
-        if (mux_slice == 75) begin
-            mux_data_p = slices$75$read_data_p;
-            mux_data_q = slices$75$read_data_q;
-        end
-        if (mux_slice == 76) begin
-            mux_data_p = slices$76$read_data_p;
-            mux_data_q = slices$76$read_data_q;
-        end
-        if (mux_slice == 77) begin
-            mux_data_p = slices$77$read_data_p;
-            mux_data_q = slices$77$read_data_q;
-        end
-        if (mux_slice == 78) begin
-            mux_data_p = slices$78$read_data_p;
-            mux_data_q = slices$78$read_data_q;
-        end
-        if (mux_slice == 79) begin
-            mux_data_p = slices$79$read_data_p;
-            mux_data_q = slices$79$read_data_q;
-        end
-        if (mux_slice == 80) begin
-            mux_data_p = slices$80$read_data_p;
-            mux_data_q = slices$80$read_data_q;
-        end
-        if (mux_slice == 81) begin
-            mux_data_p = slices$81$read_data_p;
-            mux_data_q = slices$81$read_data_q;
-        end
-        if (mux_slice == 82) begin
-            mux_data_p = slices$82$read_data_p;
-            mux_data_q = slices$82$read_data_q;
-        end
-        if (mux_slice == 83) begin
-            mux_data_p = slices$83$read_data_p;
-            mux_data_q = slices$83$read_data_q;
-        end
-        if (mux_slice == 84) begin
-            mux_data_p = slices$84$read_data_p;
-            mux_data_q = slices$84$read_data_q;
-        end
-        if (mux_slice == 85) begin
-            mux_data_p = slices$85$read_data_p;
-            mux_data_q = slices$85$read_data_q;
-        end
-        if (mux_slice == 86) begin
-            mux_data_p = slices$86$read_data_p;
-            mux_data_q = slices$86$read_data_q;
-        end
-        if (mux_slice == 87) begin
-            mux_data_p = slices$87$read_data_p;
-            mux_data_q = slices$87$read_data_q;
-        end
-        if (mux_slice == 88) begin
-            mux_data_p = slices$88$read_data_p;
-            mux_data_q = slices$88$read_data_q;
-        end
-        if (mux_slice == 89) begin
-            mux_data_p = slices$89$read_data_p;
-            mux_data_q = slices$89$read_data_q;
-        end
-        if (mux_slice == 90) begin
-            mux_data_p = slices$90$read_data_p;
-            mux_data_q = slices$90$read_data_q;
-        end
-        if (mux_slice == 91) begin
-            mux_data_p = slices$91$read_data_p;
-            mux_data_q = slices$91$read_data_q;
-        end
-        if (mux_slice == 92) begin
-            mux_data_p = slices$92$read_data_p;
-            mux_data_q = slices$92$read_data_q;
-        end
-        if (mux_slice == 93) begin
-            mux_data_p = slices$93$read_data_p;
-            mux_data_q = slices$93$read_data_q;
-        end
-        if (mux_slice == 94) begin
-            mux_data_p = slices$94$read_data_p;
-            mux_data_q = slices$94$read_data_q;
-        end
-        if (mux_slice == 95) begin
-            mux_data_p = slices$95$read_data_p;
-            mux_data_q = slices$95$read_data_q;
-        end
-        if (mux_slice == 96) begin
-            mux_data_p = slices$96$read_data_p;
-            mux_data_q = slices$96$read_data_q;
-        end
-        if (mux_slice == 97) begin
-            mux_data_p = slices$97$read_data_p;
-            mux_data_q = slices$97$read_data_q;
-        end
-        if (mux_slice == 98) begin
-            mux_data_p = slices$98$read_data_p;
-            mux_data_q = slices$98$read_data_q;
-        end
-        if (mux_slice == 99) begin
-            mux_data_p = slices$99$read_data_p;
-            mux_data_q = slices$99$read_data_q;
-        end
-        if (mux_slice == 100) begin
-            mux_data_p = slices$100$read_data_p;
-            mux_data_q = slices$100$read_data_q;
-        end
-        lane_p$read_data = mux_data_p;
-        lane_q$read_data = mux_data_q;
-        ext_data = mux_data_p;
-        if (ext_upper) begin
-            ext_data = mux_data_q;
-        end
-        lane_p$clock = clock;
-        lane_q$clock = clock;
-        lane_p$inner_now = data_valid$q & ~data_outer$q;
-        lane_q$inner_now = data_valid$q & ~data_outer$q;
-        lane_p$outer_now = data_valid$q & data_outer$q;
-        lane_q$outer_now = data_valid$q & data_outer$q;
-        lane_p$bin = data_bin$q;
-        lane_q$bin = data_bin$q;
-        lane_p$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
-        lane_q$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
-        lane_p$shift_in = 32'h0;
-        lane_q$shift_in = 32'h0;
-        lane_p$shift_en = 1'b0;
-        lane_q$shift_en = 1'b0;
+            mux_lo = slot$q;
+            mux_hi = slot_hi$q;
+        end
+        mux_data_lo = 32'h0;
+        mux_data_hi = 32'h0;
+        if (mux_lo == 0) begin
+            mux_data_lo = slices$0$read_data;
+        end
+        if (mux_lo == 1) begin
+            mux_data_lo = slices$1$read_data;
+        end
+        if (mux_lo == 2) begin
+            mux_data_lo = slices$2$read_data;
+        end
+        if (mux_lo == 3) begin
+            mux_data_lo = slices$3$read_data;
+        end
+        if (mux_lo == 4) begin
+            mux_data_lo = slices$4$read_data;
+        end
+        if (mux_lo == 5) begin
+            mux_data_lo = slices$5$read_data;
+        end
+        if (mux_lo == 6) begin
+            mux_data_lo = slices$6$read_data;
+        end
+        if (mux_lo == 7) begin
+            mux_data_lo = slices$7$read_data;
+        end
+        if (mux_lo == 8) begin
+            mux_data_lo = slices$8$read_data;
+        end
+        if (mux_lo == 9) begin
+            mux_data_lo = slices$9$read_data;
+        end
+        if (mux_lo == 10) begin
+            mux_data_lo = slices$10$read_data;
+        end
+        if (mux_lo == 11) begin
+            mux_data_lo = slices$11$read_data;
+        end
+        if (mux_lo == 12) begin
+            mux_data_lo = slices$12$read_data;
+        end
+        if (mux_lo == 13) begin
+            mux_data_lo = slices$13$read_data;
+        end
+        if (mux_lo == 14) begin
+            mux_data_lo = slices$14$read_data;
+        end
+        if (mux_lo == 15) begin
+            mux_data_lo = slices$15$read_data;
+        end
+        if (mux_lo == 16) begin
+            mux_data_lo = slices$16$read_data;
+        end
+        if (mux_lo == 17) begin
+            mux_data_lo = slices$17$read_data;
+        end
+        if (mux_lo == 18) begin
+            mux_data_lo = slices$18$read_data;
+        end
+        if (mux_lo == 19) begin
+            mux_data_lo = slices$19$read_data;
+        end
+        if (mux_lo == 20) begin
+            mux_data_lo = slices$20$read_data;
+        end
+        if (mux_lo == 21) begin
+            mux_data_lo = slices$21$read_data;
+        end
+        if (mux_lo == 22) begin
+            mux_data_lo = slices$22$read_data;
+        end
+        if (mux_lo == 23) begin
+            mux_data_lo = slices$23$read_data;
+        end
+        if (mux_lo == 24) begin
+            mux_data_lo = slices$24$read_data;
+        end
+        if (mux_lo == 25) begin
+            mux_data_lo = slices$25$read_data;
+        end
+        if (mux_lo == 26) begin
+            mux_data_lo = slices$26$read_data;
+        end
+        if (mux_lo == 27) begin
+            mux_data_lo = slices$27$read_data;
+        end
+        if (mux_lo == 28) begin
+            mux_data_lo = slices$28$read_data;
+        end
+        if (mux_lo == 29) begin
+            mux_data_lo = slices$29$read_data;
+        end
+        if (mux_lo == 30) begin
+            mux_data_lo = slices$30$read_data;
+        end
+        if (mux_lo == 31) begin
+            mux_data_lo = slices$31$read_data;
+        end
+        if (mux_lo == 32) begin
+            mux_data_lo = slices$32$read_data;
+        end
+        if (mux_lo == 33) begin
+            mux_data_lo = slices$33$read_data;
+        end
+        if (mux_lo == 34) begin
+            mux_data_lo = slices$34$read_data;
+        end
+        if (mux_lo == 35) begin
+            mux_data_lo = slices$35$read_data;
+        end
+        if (mux_lo == 36) begin
+            mux_data_lo = slices$36$read_data;
+        end
+        if (mux_lo == 37) begin
+            mux_data_lo = slices$37$read_data;
+        end
+        if (mux_lo == 38) begin
+            mux_data_lo = slices$38$read_data;
+        end
+        if (mux_lo == 39) begin
+            mux_data_lo = slices$39$read_data;
+        end
+        if (mux_lo == 40) begin
+            mux_data_lo = slices$40$read_data;
+        end
+        if (mux_lo == 41) begin
+            mux_data_lo = slices$41$read_data;
+        end
+        if (mux_lo == 42) begin
+            mux_data_lo = slices$42$read_data;
+        end
+        if (mux_lo == 43) begin
+            mux_data_lo = slices$43$read_data;
+        end
+        if (mux_lo == 44) begin
+            mux_data_lo = slices$44$read_data;
+        end
+        if (mux_lo == 45) begin
+            mux_data_lo = slices$45$read_data;
+        end
+        if (mux_lo == 46) begin
+            mux_data_lo = slices$46$read_data;
+        end
+        if (mux_lo == 47) begin
+            mux_data_lo = slices$47$read_data;
+        end
+        if (mux_lo == 48) begin
+            mux_data_lo = slices$48$read_data;
+        end
+        if (mux_lo == 49) begin
+            mux_data_lo = slices$49$read_data;
+        end
+        if (mux_lo == 50) begin
+            mux_data_lo = slices$50$read_data;
+        end
+        if (mux_hi == 51) begin
+            mux_data_hi = slices$51$read_data;
+        end
+        if (mux_hi == 52) begin
+            mux_data_hi = slices$52$read_data;
+        end
+        if (mux_hi == 53) begin
+            mux_data_hi = slices$53$read_data;
+        end
+        if (mux_hi == 54) begin
+            mux_data_hi = slices$54$read_data;
+        end
+        if (mux_hi == 55) begin
+            mux_data_hi = slices$55$read_data;
+        end
+        if (mux_hi == 56) begin
+            mux_data_hi = slices$56$read_data;
+        end
+        if (mux_hi == 57) begin
+            mux_data_hi = slices$57$read_data;
+        end
+        if (mux_hi == 58) begin
+            mux_data_hi = slices$58$read_data;
+        end
+        if (mux_hi == 59) begin
+            mux_data_hi = slices$59$read_data;
+        end
+        if (mux_hi == 60) begin
+            mux_data_hi = slices$60$read_data;
+        end
+        if (mux_hi == 61) begin
+            mux_data_hi = slices$61$read_data;
+        end
+        if (mux_hi == 62) begin
+            mux_data_hi = slices$62$read_data;
+        end
+        if (mux_hi == 63) begin
+            mux_data_hi = slices$63$read_data;
+        end
+        if (mux_hi == 64) begin
+            mux_data_hi = slices$64$read_data;
+        end
+        if (mux_hi == 65) begin
+            mux_data_hi = slices$65$read_data;
+        end
+        if (mux_hi == 66) begin
+            mux_data_hi = slices$66$read_data;
+        end
+        if (mux_hi == 67) begin
+            mux_data_hi = slices$67$read_data;
+        end
+        if (mux_hi == 68) begin
+            mux_data_hi = slices$68$read_data;
+        end
+        if (mux_hi == 69) begin
+            mux_data_hi = slices$69$read_data;
+        end
+        if (mux_hi == 70) begin
+            mux_data_hi = slices$70$read_data;
+        end
+        if (mux_hi == 71) begin
+            mux_data_hi = slices$71$read_data;
+        end
+        if (mux_hi == 72) begin
+            mux_data_hi = slices$72$read_data;
+        end
+        if (mux_hi == 73) begin
+            mux_data_hi = slices$73$read_data;
+        end
+        if (mux_hi == 74) begin
+            mux_data_hi = slices$74$read_data;
+        end
+        if (mux_hi == 75) begin
+            mux_data_hi = slices$75$read_data;
+        end
+        if (mux_hi == 76) begin
+            mux_data_hi = slices$76$read_data;
+        end
+        if (mux_hi == 77) begin
+            mux_data_hi = slices$77$read_data;
+        end
+        if (mux_hi == 78) begin
+            mux_data_hi = slices$78$read_data;
+        end
+        if (mux_hi == 79) begin
+            mux_data_hi = slices$79$read_data;
+        end
+        if (mux_hi == 80) begin
+            mux_data_hi = slices$80$read_data;
+        end
+        if (mux_hi == 81) begin
+            mux_data_hi = slices$81$read_data;
+        end
+        if (mux_hi == 82) begin
+            mux_data_hi = slices$82$read_data;
+        end
+        if (mux_hi == 83) begin
+            mux_data_hi = slices$83$read_data;
+        end
+        if (mux_hi == 84) begin
+            mux_data_hi = slices$84$read_data;
+        end
+        if (mux_hi == 85) begin
+            mux_data_hi = slices$85$read_data;
+        end
+        if (mux_hi == 86) begin
+            mux_data_hi = slices$86$read_data;
+        end
+        if (mux_hi == 87) begin
+            mux_data_hi = slices$87$read_data;
+        end
+        if (mux_hi == 88) begin
+            mux_data_hi = slices$88$read_data;
+        end
+        if (mux_hi == 89) begin
+            mux_data_hi = slices$89$read_data;
+        end
+        if (mux_hi == 90) begin
+            mux_data_hi = slices$90$read_data;
+        end
+        if (mux_hi == 91) begin
+            mux_data_hi = slices$91$read_data;
+        end
+        if (mux_hi == 92) begin
+            mux_data_hi = slices$92$read_data;
+        end
+        if (mux_hi == 93) begin
+            mux_data_hi = slices$93$read_data;
+        end
+        if (mux_hi == 94) begin
+            mux_data_hi = slices$94$read_data;
+        end
+        if (mux_hi == 95) begin
+            mux_data_hi = slices$95$read_data;
+        end
+        if (mux_hi == 96) begin
+            mux_data_hi = slices$96$read_data;
+        end
+        if (mux_hi == 97) begin
+            mux_data_hi = slices$97$read_data;
+        end
+        if (mux_hi == 98) begin
+            mux_data_hi = slices$98$read_data;
+        end
+        if (mux_hi == 99) begin
+            mux_data_hi = slices$99$read_data;
+        end
+        if (mux_hi == 100) begin
+            mux_data_hi = slices$100$read_data;
+        end
+        lane_lo$read_data = mux_data_lo;
+        lane_hi$read_data = mux_data_hi;
+        ext_data = mux_data_lo;
+        if (ext_slice >= lower_count) begin
+            ext_data = mux_data_hi;
+        end
+        lane_cell = ((data_bin$q) & 10'h3ff);
+        if (data_upper$q) begin
+            lane_cell = ((data_bin$q) & 10'h3ff) | upper_base;
+        end
+        lane_lo$clock = clock;
+        lane_hi$clock = clock;
+        lane_lo$inner_now = data_valid$q & ~data_outer$q;
+        lane_hi$inner_now = data_valid$q & ~data_outer$q;
+        lane_lo$outer_now = data_valid$q & data_outer$q;
+        lane_hi$outer_now = data_valid$q & data_outer$q;
+        lane_lo$bin = lane_cell;
+        lane_hi$bin = lane_cell;
+        lane_lo$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        lane_hi$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        lane_lo$shift_in = 32'h0;
+        lane_hi$shift_in = 32'h0;
+        lane_lo$shift_en = 1'b0;
+        lane_hi$shift_en = 1'b0;
         case (phase$q)
             Phase$Vote:
                 begin
-                    if (pix_valid & pix_sof) begin
+                    if (accept & pix_sof) begin
                         frame_open$d = 1'b1;
                         aborted$d = 1'b0;
                     end
-                    if (pix_valid & pix_eof) begin
+                    if (accept & pix_eof) begin
                         phase$d = Phase$Drain;
                         counter$d = 32'h0;
                         frame_open$d = 1'b0;
@@ -9363,9 +7956,11 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
                     if (counter$q == drain_last) begin
                         phase$d = Phase$Scan;
                         counter$d = 32'h0;
-                        slice$d = 32'h0;
-                        lane_p$shift_en = 1'b1;
-                        lane_q$shift_en = 1'b1;
+                        slot$d = 32'h0;
+                        slot_hi$d = lower_count;
+                        upper$d = 1'b0;
+                        lane_lo$shift_en = 1'b1;
+                        lane_hi$shift_en = 1'b1;
                     end
                 end
             Phase$Scan:
@@ -9475,17 +8070,21 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
                     counter$d = counter$q + 32'h1;
                     if (counter$q == scan_last) begin
                         counter$d = 32'h0;
-                        slice$d = slice$q + 32'h1;
-                        if (slice$q == last_slice) begin
-                            phase$d = Phase$Reduce;
+                        upper$d = ~upper$q;
+                        if (upper$q) begin
+                            slot$d = slot$q + 32'h1;
+                            slot_hi$d = slot_hi$q + 32'h1;
+                            if (slot$q == last_slot) begin
+                                phase$d = Phase$Reduce;
+                            end
                         end
                     end
                 end
             Phase$Reduce:
                 begin
-                    global_max$d = lane_p$max_vote;
-                    if (lane_q$max_vote > lane_p$max_vote) begin
-                        global_max$d = lane_q$max_vote;
+                    global_max$d = lane_lo$max_vote;
+                    if (lane_hi$max_vote > lane_lo$max_vote) begin
+                        global_max$d = lane_hi$max_vote;
                     end
                     phase$d = Phase$Hold;
                     done$d = 1'b1;
@@ -9493,207 +8092,207 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
             Phase$Hold:
                 begin
                     slices$0$scan = 1'b1;
-                    slices$0$scan_addr = ext_addr;
+                    slices$0$scan_addr = ext_address;
                     slices$1$scan = 1'b1;
-                    slices$1$scan_addr = ext_addr;
+                    slices$1$scan_addr = ext_address;
                     slices$2$scan = 1'b1;
-                    slices$2$scan_addr = ext_addr;
+                    slices$2$scan_addr = ext_address;
                     slices$3$scan = 1'b1;
-                    slices$3$scan_addr = ext_addr;
+                    slices$3$scan_addr = ext_address;
                     slices$4$scan = 1'b1;
-                    slices$4$scan_addr = ext_addr;
+                    slices$4$scan_addr = ext_address;
                     slices$5$scan = 1'b1;
-                    slices$5$scan_addr = ext_addr;
+                    slices$5$scan_addr = ext_address;
                     slices$6$scan = 1'b1;
-                    slices$6$scan_addr = ext_addr;
+                    slices$6$scan_addr = ext_address;
                     slices$7$scan = 1'b1;
-                    slices$7$scan_addr = ext_addr;
+                    slices$7$scan_addr = ext_address;
                     slices$8$scan = 1'b1;
-                    slices$8$scan_addr = ext_addr;
+                    slices$8$scan_addr = ext_address;
                     slices$9$scan = 1'b1;
-                    slices$9$scan_addr = ext_addr;
+                    slices$9$scan_addr = ext_address;
                     slices$10$scan = 1'b1;
-                    slices$10$scan_addr = ext_addr;
+                    slices$10$scan_addr = ext_address;
                     slices$11$scan = 1'b1;
-                    slices$11$scan_addr = ext_addr;
+                    slices$11$scan_addr = ext_address;
                     slices$12$scan = 1'b1;
-                    slices$12$scan_addr = ext_addr;
+                    slices$12$scan_addr = ext_address;
                     slices$13$scan = 1'b1;
-                    slices$13$scan_addr = ext_addr;
+                    slices$13$scan_addr = ext_address;
                     slices$14$scan = 1'b1;
-                    slices$14$scan_addr = ext_addr;
+                    slices$14$scan_addr = ext_address;
                     slices$15$scan = 1'b1;
-                    slices$15$scan_addr = ext_addr;
+                    slices$15$scan_addr = ext_address;
                     slices$16$scan = 1'b1;
-                    slices$16$scan_addr = ext_addr;
+                    slices$16$scan_addr = ext_address;
                     slices$17$scan = 1'b1;
-                    slices$17$scan_addr = ext_addr;
+                    slices$17$scan_addr = ext_address;
                     slices$18$scan = 1'b1;
-                    slices$18$scan_addr = ext_addr;
+                    slices$18$scan_addr = ext_address;
                     slices$19$scan = 1'b1;
-                    slices$19$scan_addr = ext_addr;
+                    slices$19$scan_addr = ext_address;
                     slices$20$scan = 1'b1;
-                    slices$20$scan_addr = ext_addr;
+                    slices$20$scan_addr = ext_address;
                     slices$21$scan = 1'b1;
-                    slices$21$scan_addr = ext_addr;
+                    slices$21$scan_addr = ext_address;
                     slices$22$scan = 1'b1;
-                    slices$22$scan_addr = ext_addr;
+                    slices$22$scan_addr = ext_address;
                     slices$23$scan = 1'b1;
-                    slices$23$scan_addr = ext_addr;
+                    slices$23$scan_addr = ext_address;
                     slices$24$scan = 1'b1;
-                    slices$24$scan_addr = ext_addr;
+                    slices$24$scan_addr = ext_address;
                     slices$25$scan = 1'b1;
-                    slices$25$scan_addr = ext_addr;
+                    slices$25$scan_addr = ext_address;
                     slices$26$scan = 1'b1;
-                    slices$26$scan_addr = ext_addr;
+                    slices$26$scan_addr = ext_address;
                     slices$27$scan = 1'b1;
-                    slices$27$scan_addr = ext_addr;
+                    slices$27$scan_addr = ext_address;
                     slices$28$scan = 1'b1;
-                    slices$28$scan_addr = ext_addr;
+                    slices$28$scan_addr = ext_address;
                     slices$29$scan = 1'b1;
-                    slices$29$scan_addr = ext_addr;
+                    slices$29$scan_addr = ext_address;
                     slices$30$scan = 1'b1;
-                    slices$30$scan_addr = ext_addr;
+                    slices$30$scan_addr = ext_address;
                     slices$31$scan = 1'b1;
-                    slices$31$scan_addr = ext_addr;
+                    slices$31$scan_addr = ext_address;
                     slices$32$scan = 1'b1;
-                    slices$32$scan_addr = ext_addr;
+                    slices$32$scan_addr = ext_address;
                     slices$33$scan = 1'b1;
-                    slices$33$scan_addr = ext_addr;
+                    slices$33$scan_addr = ext_address;
                     slices$34$scan = 1'b1;
-                    slices$34$scan_addr = ext_addr;
+                    slices$34$scan_addr = ext_address;
                     slices$35$scan = 1'b1;
-                    slices$35$scan_addr = ext_addr;
+                    slices$35$scan_addr = ext_address;
                     slices$36$scan = 1'b1;
-                    slices$36$scan_addr = ext_addr;
+                    slices$36$scan_addr = ext_address;
                     slices$37$scan = 1'b1;
-                    slices$37$scan_addr = ext_addr;
+                    slices$37$scan_addr = ext_address;
                     slices$38$scan = 1'b1;
-                    slices$38$scan_addr = ext_addr;
+                    slices$38$scan_addr = ext_address;
                     slices$39$scan = 1'b1;
-                    slices$39$scan_addr = ext_addr;
+                    slices$39$scan_addr = ext_address;
                     slices$40$scan = 1'b1;
-                    slices$40$scan_addr = ext_addr;
+                    slices$40$scan_addr = ext_address;
                     slices$41$scan = 1'b1;
-                    slices$41$scan_addr = ext_addr;
+                    slices$41$scan_addr = ext_address;
                     slices$42$scan = 1'b1;
-                    slices$42$scan_addr = ext_addr;
+                    slices$42$scan_addr = ext_address;
                     slices$43$scan = 1'b1;
-                    slices$43$scan_addr = ext_addr;
+                    slices$43$scan_addr = ext_address;
                     slices$44$scan = 1'b1;
-                    slices$44$scan_addr = ext_addr;
+                    slices$44$scan_addr = ext_address;
                     slices$45$scan = 1'b1;
-                    slices$45$scan_addr = ext_addr;
+                    slices$45$scan_addr = ext_address;
                     slices$46$scan = 1'b1;
-                    slices$46$scan_addr = ext_addr;
+                    slices$46$scan_addr = ext_address;
                     slices$47$scan = 1'b1;
-                    slices$47$scan_addr = ext_addr;
+                    slices$47$scan_addr = ext_address;
                     slices$48$scan = 1'b1;
-                    slices$48$scan_addr = ext_addr;
+                    slices$48$scan_addr = ext_address;
                     slices$49$scan = 1'b1;
-                    slices$49$scan_addr = ext_addr;
+                    slices$49$scan_addr = ext_address;
                     slices$50$scan = 1'b1;
-                    slices$50$scan_addr = ext_addr;
+                    slices$50$scan_addr = ext_address;
                     slices$51$scan = 1'b1;
-                    slices$51$scan_addr = ext_addr;
+                    slices$51$scan_addr = ext_address;
                     slices$52$scan = 1'b1;
-                    slices$52$scan_addr = ext_addr;
+                    slices$52$scan_addr = ext_address;
                     slices$53$scan = 1'b1;
-                    slices$53$scan_addr = ext_addr;
+                    slices$53$scan_addr = ext_address;
                     slices$54$scan = 1'b1;
-                    slices$54$scan_addr = ext_addr;
+                    slices$54$scan_addr = ext_address;
                     slices$55$scan = 1'b1;
-                    slices$55$scan_addr = ext_addr;
+                    slices$55$scan_addr = ext_address;
                     slices$56$scan = 1'b1;
-                    slices$56$scan_addr = ext_addr;
+                    slices$56$scan_addr = ext_address;
                     slices$57$scan = 1'b1;
-                    slices$57$scan_addr = ext_addr;
+                    slices$57$scan_addr = ext_address;
                     slices$58$scan = 1'b1;
-                    slices$58$scan_addr = ext_addr;
+                    slices$58$scan_addr = ext_address;
                     slices$59$scan = 1'b1;
-                    slices$59$scan_addr = ext_addr;
+                    slices$59$scan_addr = ext_address;
                     slices$60$scan = 1'b1;
-                    slices$60$scan_addr = ext_addr;
+                    slices$60$scan_addr = ext_address;
                     slices$61$scan = 1'b1;
-                    slices$61$scan_addr = ext_addr;
+                    slices$61$scan_addr = ext_address;
                     slices$62$scan = 1'b1;
-                    slices$62$scan_addr = ext_addr;
+                    slices$62$scan_addr = ext_address;
                     slices$63$scan = 1'b1;
-                    slices$63$scan_addr = ext_addr;
+                    slices$63$scan_addr = ext_address;
                     slices$64$scan = 1'b1;
-                    slices$64$scan_addr = ext_addr;
+                    slices$64$scan_addr = ext_address;
                     slices$65$scan = 1'b1;
-                    slices$65$scan_addr = ext_addr;
+                    slices$65$scan_addr = ext_address;
                     slices$66$scan = 1'b1;
-                    slices$66$scan_addr = ext_addr;
+                    slices$66$scan_addr = ext_address;
                     slices$67$scan = 1'b1;
-                    slices$67$scan_addr = ext_addr;
+                    slices$67$scan_addr = ext_address;
                     slices$68$scan = 1'b1;
-                    slices$68$scan_addr = ext_addr;
+                    slices$68$scan_addr = ext_address;
                     slices$69$scan = 1'b1;
-                    slices$69$scan_addr = ext_addr;
+                    slices$69$scan_addr = ext_address;
                     slices$70$scan = 1'b1;
-                    slices$70$scan_addr = ext_addr;
+                    slices$70$scan_addr = ext_address;
                     slices$71$scan = 1'b1;
-                    slices$71$scan_addr = ext_addr;
+                    slices$71$scan_addr = ext_address;
                     slices$72$scan = 1'b1;
-                    slices$72$scan_addr = ext_addr;
+                    slices$72$scan_addr = ext_address;
                     slices$73$scan = 1'b1;
-                    slices$73$scan_addr = ext_addr;
+                    slices$73$scan_addr = ext_address;
                     slices$74$scan = 1'b1;
-                    slices$74$scan_addr = ext_addr;
+                    slices$74$scan_addr = ext_address;
                     slices$75$scan = 1'b1;
-                    slices$75$scan_addr = ext_addr;
+                    slices$75$scan_addr = ext_address;
                     slices$76$scan = 1'b1;
-                    slices$76$scan_addr = ext_addr;
+                    slices$76$scan_addr = ext_address;
                     slices$77$scan = 1'b1;
-                    slices$77$scan_addr = ext_addr;
+                    slices$77$scan_addr = ext_address;
                     slices$78$scan = 1'b1;
-                    slices$78$scan_addr = ext_addr;
+                    slices$78$scan_addr = ext_address;
                     slices$79$scan = 1'b1;
-                    slices$79$scan_addr = ext_addr;
+                    slices$79$scan_addr = ext_address;
                     slices$80$scan = 1'b1;
-                    slices$80$scan_addr = ext_addr;
+                    slices$80$scan_addr = ext_address;
                     slices$81$scan = 1'b1;
-                    slices$81$scan_addr = ext_addr;
+                    slices$81$scan_addr = ext_address;
                     slices$82$scan = 1'b1;
-                    slices$82$scan_addr = ext_addr;
+                    slices$82$scan_addr = ext_address;
                     slices$83$scan = 1'b1;
-                    slices$83$scan_addr = ext_addr;
+                    slices$83$scan_addr = ext_address;
                     slices$84$scan = 1'b1;
-                    slices$84$scan_addr = ext_addr;
+                    slices$84$scan_addr = ext_address;
                     slices$85$scan = 1'b1;
-                    slices$85$scan_addr = ext_addr;
+                    slices$85$scan_addr = ext_address;
                     slices$86$scan = 1'b1;
-                    slices$86$scan_addr = ext_addr;
+                    slices$86$scan_addr = ext_address;
                     slices$87$scan = 1'b1;
-                    slices$87$scan_addr = ext_addr;
+                    slices$87$scan_addr = ext_address;
                     slices$88$scan = 1'b1;
-                    slices$88$scan_addr = ext_addr;
+                    slices$88$scan_addr = ext_address;
                     slices$89$scan = 1'b1;
-                    slices$89$scan_addr = ext_addr;
+                    slices$89$scan_addr = ext_address;
                     slices$90$scan = 1'b1;
-                    slices$90$scan_addr = ext_addr;
+                    slices$90$scan_addr = ext_address;
                     slices$91$scan = 1'b1;
-                    slices$91$scan_addr = ext_addr;
+                    slices$91$scan_addr = ext_address;
                     slices$92$scan = 1'b1;
-                    slices$92$scan_addr = ext_addr;
+                    slices$92$scan_addr = ext_address;
                     slices$93$scan = 1'b1;
-                    slices$93$scan_addr = ext_addr;
+                    slices$93$scan_addr = ext_address;
                     slices$94$scan = 1'b1;
-                    slices$94$scan_addr = ext_addr;
+                    slices$94$scan_addr = ext_address;
                     slices$95$scan = 1'b1;
-                    slices$95$scan_addr = ext_addr;
+                    slices$95$scan_addr = ext_address;
                     slices$96$scan = 1'b1;
-                    slices$96$scan_addr = ext_addr;
+                    slices$96$scan_addr = ext_address;
                     slices$97$scan = 1'b1;
-                    slices$97$scan_addr = ext_addr;
+                    slices$97$scan_addr = ext_address;
                     slices$98$scan = 1'b1;
-                    slices$98$scan_addr = ext_addr;
+                    slices$98$scan_addr = ext_address;
                     slices$99$scan = 1'b1;
-                    slices$99$scan_addr = ext_addr;
+                    slices$99$scan_addr = ext_address;
                     slices$100$scan = 1'b1;
-                    slices$100$scan_addr = ext_addr;
+                    slices$100$scan_addr = ext_address;
                     if (release_banks) begin
                         phase$d = Phase$Clear;
                         counter$d = 32'h0;
@@ -9701,107 +8300,6 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
                 end
             Phase$Clear:
                 begin
-                    slices$0$clear = 1'b1;
-                    slices$1$clear = 1'b1;
-                    slices$2$clear = 1'b1;
-                    slices$3$clear = 1'b1;
-                    slices$4$clear = 1'b1;
-                    slices$5$clear = 1'b1;
-                    slices$6$clear = 1'b1;
-                    slices$7$clear = 1'b1;
-                    slices$8$clear = 1'b1;
-                    slices$9$clear = 1'b1;
-                    slices$10$clear = 1'b1;
-                    slices$11$clear = 1'b1;
-                    slices$12$clear = 1'b1;
-                    slices$13$clear = 1'b1;
-                    slices$14$clear = 1'b1;
-                    slices$15$clear = 1'b1;
-                    slices$16$clear = 1'b1;
-                    slices$17$clear = 1'b1;
-                    slices$18$clear = 1'b1;
-                    slices$19$clear = 1'b1;
-                    slices$20$clear = 1'b1;
-                    slices$21$clear = 1'b1;
-                    slices$22$clear = 1'b1;
-                    slices$23$clear = 1'b1;
-                    slices$24$clear = 1'b1;
-                    slices$25$clear = 1'b1;
-                    slices$26$clear = 1'b1;
-                    slices$27$clear = 1'b1;
-                    slices$28$clear = 1'b1;
-                    slices$29$clear = 1'b1;
-                    slices$30$clear = 1'b1;
-                    slices$31$clear = 1'b1;
-                    slices$32$clear = 1'b1;
-                    slices$33$clear = 1'b1;
-                    slices$34$clear = 1'b1;
-                    slices$35$clear = 1'b1;
-                    slices$36$clear = 1'b1;
-                    slices$37$clear = 1'b1;
-                    slices$38$clear = 1'b1;
-                    slices$39$clear = 1'b1;
-                    slices$40$clear = 1'b1;
-                    slices$41$clear = 1'b1;
-                    slices$42$clear = 1'b1;
-                    slices$43$clear = 1'b1;
-                    slices$44$clear = 1'b1;
-                    slices$45$clear = 1'b1;
-                    slices$46$clear = 1'b1;
-                    slices$47$clear = 1'b1;
-                    slices$48$clear = 1'b1;
-                    slices$49$clear = 1'b1;
-                    slices$50$clear = 1'b1;
-                    slices$51$clear = 1'b1;
-                    slices$52$clear = 1'b1;
-                    slices$53$clear = 1'b1;
-                    slices$54$clear = 1'b1;
-                    slices$55$clear = 1'b1;
-                    slices$56$clear = 1'b1;
-                    slices$57$clear = 1'b1;
-                    slices$58$clear = 1'b1;
-                    slices$59$clear = 1'b1;
-                    slices$60$clear = 1'b1;
-                    slices$61$clear = 1'b1;
-                    slices$62$clear = 1'b1;
-                    slices$63$clear = 1'b1;
-                    slices$64$clear = 1'b1;
-                    slices$65$clear = 1'b1;
-                    slices$66$clear = 1'b1;
-                    slices$67$clear = 1'b1;
-                    slices$68$clear = 1'b1;
-                    slices$69$clear = 1'b1;
-                    slices$70$clear = 1'b1;
-                    slices$71$clear = 1'b1;
-                    slices$72$clear = 1'b1;
-                    slices$73$clear = 1'b1;
-                    slices$74$clear = 1'b1;
-                    slices$75$clear = 1'b1;
-                    slices$76$clear = 1'b1;
-                    slices$77$clear = 1'b1;
-                    slices$78$clear = 1'b1;
-                    slices$79$clear = 1'b1;
-                    slices$80$clear = 1'b1;
-                    slices$81$clear = 1'b1;
-                    slices$82$clear = 1'b1;
-                    slices$83$clear = 1'b1;
-                    slices$84$clear = 1'b1;
-                    slices$85$clear = 1'b1;
-                    slices$86$clear = 1'b1;
-                    slices$87$clear = 1'b1;
-                    slices$88$clear = 1'b1;
-                    slices$89$clear = 1'b1;
-                    slices$90$clear = 1'b1;
-                    slices$91$clear = 1'b1;
-                    slices$92$clear = 1'b1;
-                    slices$93$clear = 1'b1;
-                    slices$94$clear = 1'b1;
-                    slices$95$clear = 1'b1;
-                    slices$96$clear = 1'b1;
-                    slices$97$clear = 1'b1;
-                    slices$98$clear = 1'b1;
-                    slices$99$clear = 1'b1;
-                    slices$100$clear = 1'b1;
                     counter$d = counter$q + 32'h1;
                     if (counter$q == clear_last) begin
                         phase$d = Phase$Vote;
@@ -9813,7 +8311,7 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
                     phase$d = Phase$Vote;
                 end
         endcase
-        if (pix_valid & (phase$q != Phase$Vote)) begin
+        if (pix_valid & ~can_take) begin
             overrun_flag$d = 1'b1;
         end
         if (reset) begin
@@ -9823,13 +8321,15 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
             frame_open$d = 1'b0;
         end
         frame_error = aborted$q;
+        ready = can_take;
         busy = phase$q != Phase$Vote;
         frame_done = done$q;
         max_vote = global_max$q;
         overrun = overrun_flag$q;
         scan_outer_now = data_valid$q & data_outer$q;
         scan_bin = data_bin$q;
-        scan_slice = slice$q;
+        scan_upper = data_upper$q;
+        scan_slot = slot$q;
     end
 
 endmodule
@@ -9978,19 +8478,19 @@ module perch_dff_16(d,q,clock);
 
 endmodule
 
-module perch_lane_p(clock,inner_now,outer_now,bin,in_valid_range,read_data,shift_en,shift_in,write_en,write_addr,write_data,max_vote,inner_vote,combined);
+module perch_lane_hi(clock,inner_now,outer_now,bin,in_valid_range,read_data,shift_en,shift_in,write_en,write_addr,write_data,max_vote,inner_vote,combined);
 
     // Module arguments
     input wire  clock;
     input wire  inner_now;
     input wire  outer_now;
-    input wire  [8:0] bin;
+    input wire  [9:0] bin;
     input wire  in_valid_range;
     input wire  [11:0] read_data;
     input wire  shift_en;
     input wire  [11:0] shift_in;
     output reg  write_en;
-    output reg  [8:0] write_addr;
+    output reg  [9:0] write_addr;
     output reg  [11:0] write_data;
     output reg  [11:0] max_vote;
     output reg  [11:0] inner_vote;
@@ -9998,7 +8498,7 @@ module perch_lane_p(clock,inner_now,outer_now,bin,in_valid_range,read_data,shift
 
     // Constant declarations
     localparam  t_in = 12'h40;
-    localparam  outer_base = 9'b100000000;
+    localparam  outer_base = 10'b100000000;
 
     // Stub signals
     reg  [11:0] inner_latch$d;
@@ -10010,8 +8510,8 @@ module perch_lane_p(clock,inner_now,outer_now,bin,in_valid_range,read_data,shift
     reg  zero_pending$d;
     wire  zero_pending$q;
     reg  zero_pending$clock;
-    reg  [8:0] zero_bin$d;
-    wire  [8:0] zero_bin$q;
+    reg  [9:0] zero_bin$d;
+    wire  [9:0] zero_bin$q;
     reg  zero_bin$clock;
 
     // Sub module instances
@@ -10030,7 +8530,7 @@ module perch_lane_p(clock,inner_now,outer_now,bin,in_valid_range,read_data,shift
         .q(zero_pending$q),
         .clock(zero_pending$clock)
     );
-    perch_dff_7 zero_bin(
+    perch_dff_13 zero_bin(
         .d(zero_bin$d),
         .q(zero_bin$q),
         .clock(zero_bin$clock)
@@ -10105,7 +8605,7 @@ module perch_dff_17(d,q,clock);
 
 endmodule
 
-module perch_slices(clock,p_in,q_in,valid_in,inner_in,p_next,q_next,valid_out,inner_out,scan,scan_addr,selected,lane_write,lane_addr,lane_data_p,lane_data_q,clear,clear_addr,read_data_p,read_data_q);
+module perch_slices(clock,p_in,q_in,valid_in,inner_in,p_next,q_next,valid_out,inner_out,scan,scan_addr,selected,lane_write,lane_addr,lane_data,read_data);
 
     // Module arguments
     input wire  clock;
@@ -10118,16 +8618,12 @@ module perch_slices(clock,p_in,q_in,valid_in,inner_in,p_next,q_next,valid_out,in
     output reg  valid_out;
     output reg  inner_out;
     input wire  scan;
-    input wire  [8:0] scan_addr;
+    input wire  [9:0] scan_addr;
     input wire  selected;
     input wire  lane_write;
-    input wire  [8:0] lane_addr;
-    input wire  [11:0] lane_data_p;
-    input wire  [11:0] lane_data_q;
-    input wire  clear;
-    input wire  [8:0] clear_addr;
-    output reg  [11:0] read_data_p;
-    output reg  [11:0] read_data_q;
+    input wire  [9:0] lane_addr;
+    input wire  [11:0] lane_data;
+    output reg  [11:0] read_data;
 
     // Stub signals
     reg  unit$clock;
@@ -10141,26 +8637,17 @@ module perch_slices(clock,p_in,q_in,valid_in,inner_in,p_next,q_next,valid_out,in
     wire  unit$inner;
     wire  [19:0] unit$p_next;
     wire  [19:0] unit$q_next;
-    reg  bank_p$clock;
-    reg  bank_p$vote_valid;
-    reg  bank_p$vote_inner;
-    reg  [19:0] bank_p$vote_rho;
-    reg  bank_p$scan;
-    reg  [8:0] bank_p$scan_addr;
-    reg  bank_p$write_en;
-    reg  [8:0] bank_p$write_addr;
-    reg  [11:0] bank_p$write_data;
-    wire  [11:0] bank_p$read_data;
-    reg  bank_q$clock;
-    reg  bank_q$vote_valid;
-    reg  bank_q$vote_inner;
-    reg  [19:0] bank_q$vote_rho;
-    reg  bank_q$scan;
-    reg  [8:0] bank_q$scan_addr;
-    reg  bank_q$write_en;
-    reg  [8:0] bank_q$write_addr;
-    reg  [11:0] bank_q$write_data;
-    wire  [11:0] bank_q$read_data;
+    reg  bank$clock;
+    reg  bank$vote_valid;
+    reg  bank$vote_inner;
+    reg  [19:0] bank$vote_p;
+    reg  [19:0] bank$vote_q;
+    reg  bank$scan;
+    reg  [9:0] bank$scan_addr;
+    reg  bank$write_en;
+    reg  [9:0] bank$write_addr;
+    reg  [11:0] bank$write_data;
+    wire  [11:0] bank$read_data;
 
     // Sub module instances
     perch_unit unit(
@@ -10176,29 +8663,18 @@ module perch_slices(clock,p_in,q_in,valid_in,inner_in,p_next,q_next,valid_out,in
         .p_next(unit$p_next),
         .q_next(unit$q_next)
     );
-    perch_bank_p bank_p(
-        .clock(bank_p$clock),
-        .vote_valid(bank_p$vote_valid),
-        .vote_inner(bank_p$vote_inner),
-        .vote_rho(bank_p$vote_rho),
-        .scan(bank_p$scan),
-        .scan_addr(bank_p$scan_addr),
-        .write_en(bank_p$write_en),
-        .write_addr(bank_p$write_addr),
-        .write_data(bank_p$write_data),
-        .read_data(bank_p$read_data)
-    );
-    perch_bank_p bank_q(
-        .clock(bank_q$clock),
-        .vote_valid(bank_q$vote_valid),
-        .vote_inner(bank_q$vote_inner),
-        .vote_rho(bank_q$vote_rho),
-        .scan(bank_q$scan),
-        .scan_addr(bank_q$scan_addr),
-        .write_en(bank_q$write_en),
-        .write_addr(bank_q$write_addr),
-        .write_data(bank_q$write_data),
-        .read_data(bank_q$read_data)
+    perch_bank bank(
+        .clock(bank$clock),
+        .vote_valid(bank$vote_valid),
+        .vote_inner(bank$vote_inner),
+        .vote_p(bank$vote_p),
+        .vote_q(bank$vote_q),
+        .scan(bank$scan),
+        .scan_addr(bank$scan_addr),
+        .write_en(bank$write_en),
+        .write_addr(bank$write_addr),
+        .write_data(bank$write_data),
+        .read_data(bank$read_data)
     );
 
     // Update code
@@ -10212,49 +8688,33 @@ module perch_slices(clock,p_in,q_in,valid_in,inner_in,p_next,q_next,valid_out,in
         q_next = unit$q_next;
         valid_out = unit$valid;
         inner_out = unit$inner;
-        bank_p$clock = clock;
-        bank_p$vote_valid = unit$valid;
-        bank_p$vote_inner = unit$inner;
-        bank_p$vote_rho = unit$p;
-        bank_p$scan = scan;
-        bank_p$scan_addr = scan_addr;
-        bank_p$write_en = clear | (selected & lane_write);
-        bank_p$write_addr = lane_addr;
-        bank_p$write_data = lane_data_p;
-        if (clear) begin
-            bank_p$write_addr = clear_addr;
-            bank_p$write_data = 32'h0;
-        end
-        bank_q$clock = clock;
-        bank_q$vote_valid = unit$valid;
-        bank_q$vote_inner = unit$inner;
-        bank_q$vote_rho = unit$q;
-        bank_q$scan = scan;
-        bank_q$scan_addr = scan_addr;
-        bank_q$write_en = clear | (selected & lane_write);
-        bank_q$write_addr = lane_addr;
-        bank_q$write_data = lane_data_q;
-        if (clear) begin
-            bank_q$write_addr = clear_addr;
-            bank_q$write_data = 32'h0;
-        end
-        read_data_p = bank_p$read_data;
-        read_data_q = bank_q$read_data;
+        bank$clock = clock;
+        bank$vote_valid = unit$valid;
+        bank$vote_inner = unit$inner;
+        bank$vote_p = unit$p;
+        bank$vote_q = unit$q;
+        bank$scan = scan;
+        bank$scan_addr = scan_addr;
+        bank$write_en = selected & lane_write;
+        bank$write_addr = lane_addr;
+        bank$write_data = lane_data;
+        read_data = bank$read_data;
     end
 
 endmodule
 
-module perch_bank_p(clock,vote_valid,vote_inner,vote_rho,scan,scan_addr,write_en,write_addr,write_data,read_data);
+module perch_bank(clock,vote_valid,vote_inner,vote_p,vote_q,scan,scan_addr,write_en,write_addr,write_data,read_data);
 
     // Module arguments
     input wire  clock;
     input wire  vote_valid;
     input wire  vote_inner;
-    input wire  [19:0] vote_rho;
+    input wire  [19:0] vote_p;
+    input wire  [19:0] vote_q;
     input wire  scan;
-    input wire  [8:0] scan_addr;
+    input wire  [9:0] scan_addr;
     input wire  write_en;
-    input wire  [8:0] write_addr;
+    input wire  [9:0] write_addr;
     input wire  [11:0] write_data;
     output reg  [11:0] read_data;
 
@@ -10263,43 +8723,40 @@ module perch_bank_p(clock,vote_valid,vote_inner,vote_rho,scan,scan_addr,write_en
     localparam  bin_shift = 5'b1001;
     localparam  sign = 20'h80000;
     localparam  bin_count = 20'hff;
-    localparam  outer_base = 9'b100000000;
+    localparam  outer_base = 10'b100000000;
+    localparam  upper_base = 10'b1000000000;
     localparam  saturate = 12'h3ff;
 
     // Stub signals
-    reg  [8:0] ram$read_address;
+    reg  [9:0] ram$read_address;
     reg  ram$read_clock;
     wire  [11:0] ram$read_data;
-    reg  [8:0] ram$write_address;
+    reg  [9:0] ram$write_address;
     reg  ram$write_clock;
     reg  [11:0] ram$write_data;
     reg  ram$write_enable;
+    reg  second$d;
+    wire  second$q;
+    reg  second$clock;
     reg  a_valid$d;
     wire  a_valid$q;
     reg  a_valid$clock;
-    reg  [8:0] a_addr$d;
-    wire  [8:0] a_addr$q;
+    reg  [9:0] a_addr$d;
+    wire  [9:0] a_addr$q;
     reg  a_addr$clock;
     reg  b_valid$d;
     wire  b_valid$q;
     reg  b_valid$clock;
-    reg  [8:0] b_addr$d;
-    wire  [8:0] b_addr$q;
+    reg  [9:0] b_addr$d;
+    wire  [9:0] b_addr$q;
     reg  b_addr$clock;
-    reg  fwd_valid$d;
-    wire  fwd_valid$q;
-    reg  fwd_valid$clock;
-    reg  [8:0] fwd_addr$d;
-    wire  [8:0] fwd_addr$q;
-    reg  fwd_addr$clock;
-    reg  [11:0] fwd_data$d;
-    wire  [11:0] fwd_data$q;
-    reg  fwd_data$clock;
 
     // Local signals
+    reg  [19:0] rho;
     reg  [19:0] biased;
     reg  [19:0] cell_index;
-    reg  [11:0] base;
+    reg  [9:0] area;
+    reg  [9:0] angle;
     reg  [11:0] bumped;
 
     // Sub module instances
@@ -10312,12 +8769,17 @@ module perch_bank_p(clock,vote_valid,vote_inner,vote_rho,scan,scan_addr,write_en
         .write_data(ram$write_data),
         .write_enable(ram$write_enable)
     );
+    perch_dff second(
+        .d(second$d),
+        .q(second$q),
+        .clock(second$clock)
+    );
     perch_dff a_valid(
         .d(a_valid$d),
         .q(a_valid$q),
         .clock(a_valid$clock)
     );
-    perch_dff_7 a_addr(
+    perch_dff_13 a_addr(
         .d(a_addr$d),
         .q(a_addr$q),
         .clock(a_addr$clock)
@@ -10327,69 +8789,51 @@ module perch_bank_p(clock,vote_valid,vote_inner,vote_rho,scan,scan_addr,write_en
         .q(b_valid$q),
         .clock(b_valid$clock)
     );
-    perch_dff_7 b_addr(
+    perch_dff_13 b_addr(
         .d(b_addr$d),
         .q(b_addr$q),
         .clock(b_addr$clock)
     );
-    perch_dff fwd_valid(
-        .d(fwd_valid$d),
-        .q(fwd_valid$q),
-        .clock(fwd_valid$clock)
-    );
-    perch_dff_7 fwd_addr(
-        .d(fwd_addr$d),
-        .q(fwd_addr$q),
-        .clock(fwd_addr$clock)
-    );
-    perch_dff_15 fwd_data(
-        .d(fwd_data$d),
-        .q(fwd_data$q),
-        .clock(fwd_data$clock)
-    );
 
     // Update code
     always @(*) begin
+        second$clock = clock;
         a_valid$clock = clock;
         a_addr$clock = clock;
         b_valid$clock = clock;
         b_addr$clock = clock;
-        fwd_valid$clock = clock;
-        fwd_addr$clock = clock;
-        fwd_data$clock = clock;
+        second$d = second$q;
         a_valid$d = a_valid$q;
         a_addr$d = a_addr$q;
         b_valid$d = b_valid$q;
         b_addr$d = b_addr$q;
-        fwd_valid$d = fwd_valid$q;
-        fwd_addr$d = fwd_addr$q;
-        fwd_data$d = fwd_data$q;
         ram$read_clock = clock;
         ram$write_clock = clock;
-        biased = vote_rho + bias;
-        cell_index = biased >> bin_shift;
-        a_valid$d = vote_valid & ~|(biased & sign) & (cell_index < bin_count);
-        a_addr$d = ((cell_index) & 9'h1ff);
-        if (~vote_inner) begin
-            a_addr$d = ((cell_index) & 9'h1ff) | outer_base;
+        second$d = vote_valid;
+        rho = vote_p;
+        angle = 32'h0;
+        if (second$q) begin
+            rho = vote_q;
+            angle = upper_base;
         end
+        area = 32'h0;
+        if (~vote_inner) begin
+            area = outer_base;
+        end
+        biased = rho + bias;
+        cell_index = biased >> bin_shift;
+        a_valid$d = (vote_valid | second$q) & ~|(biased & sign) & (cell_index < bin_count);
+        a_addr$d = ((cell_index) & 10'h3ff) | area | angle;
         ram$read_address = a_addr$q;
         if (scan) begin
             ram$read_address = scan_addr;
         end
         b_valid$d = a_valid$q;
         b_addr$d = a_addr$q;
-        base = ram$read_data;
-        if (fwd_valid$q & (fwd_addr$q == b_addr$q)) begin
-            base = fwd_data$q;
+        bumped = ram$read_data;
+        if (ram$read_data < saturate) begin
+            bumped = ram$read_data + 32'h1;
         end
-        bumped = base;
-        if (base < saturate) begin
-            bumped = base + 32'h1;
-        end
-        fwd_valid$d = b_valid$q;
-        fwd_addr$d = b_addr$q;
-        fwd_data$d = bumped;
         ram$write_enable = write_en;
         ram$write_address = write_addr;
         ram$write_data = write_data;
@@ -10406,530 +8850,1042 @@ endmodule
 module perch_ram_2(read_address,read_clock,read_data,write_address,write_clock,write_data,write_enable);
 
     // Module arguments
-    input wire  [8:0] read_address;
+    input wire  [9:0] read_address;
     input wire  read_clock;
     output reg  [11:0] read_data;
-    input wire  [8:0] write_address;
+    input wire  [9:0] write_address;
     input wire  write_clock;
     input wire  [11:0] write_data;
     input wire  write_enable;
 
     // Update code (custom)
-    reg[11:0] mem[511:0];
+    reg[11:0] mem[1023:0];
 
     initial begin
-    mem[9'b0] = 12'h0;
-    mem[9'b1] = 12'h0;
-    mem[9'b10] = 12'h0;
-    mem[9'b11] = 12'h0;
-    mem[9'b100] = 12'h0;
-    mem[9'b101] = 12'h0;
-    mem[9'b110] = 12'h0;
-    mem[9'b111] = 12'h0;
-    mem[9'b1000] = 12'h0;
-    mem[9'b1001] = 12'h0;
-    mem[9'b1010] = 12'h0;
-    mem[9'b1011] = 12'h0;
-    mem[9'b1100] = 12'h0;
-    mem[9'b1101] = 12'h0;
-    mem[9'b1110] = 12'h0;
-    mem[9'b1111] = 12'h0;
-    mem[9'b10000] = 12'h0;
-    mem[9'b10001] = 12'h0;
-    mem[9'b10010] = 12'h0;
-    mem[9'b10011] = 12'h0;
-    mem[9'b10100] = 12'h0;
-    mem[9'b10101] = 12'h0;
-    mem[9'b10110] = 12'h0;
-    mem[9'b10111] = 12'h0;
-    mem[9'b11000] = 12'h0;
-    mem[9'b11001] = 12'h0;
-    mem[9'b11010] = 12'h0;
-    mem[9'b11011] = 12'h0;
-    mem[9'b11100] = 12'h0;
-    mem[9'b11101] = 12'h0;
-    mem[9'b11110] = 12'h0;
-    mem[9'b11111] = 12'h0;
-    mem[9'b100000] = 12'h0;
-    mem[9'b100001] = 12'h0;
-    mem[9'b100010] = 12'h0;
-    mem[9'b100011] = 12'h0;
-    mem[9'b100100] = 12'h0;
-    mem[9'b100101] = 12'h0;
-    mem[9'b100110] = 12'h0;
-    mem[9'b100111] = 12'h0;
-    mem[9'b101000] = 12'h0;
-    mem[9'b101001] = 12'h0;
-    mem[9'b101010] = 12'h0;
-    mem[9'b101011] = 12'h0;
-    mem[9'b101100] = 12'h0;
-    mem[9'b101101] = 12'h0;
-    mem[9'b101110] = 12'h0;
-    mem[9'b101111] = 12'h0;
-    mem[9'b110000] = 12'h0;
-    mem[9'b110001] = 12'h0;
-    mem[9'b110010] = 12'h0;
-    mem[9'b110011] = 12'h0;
-    mem[9'b110100] = 12'h0;
-    mem[9'b110101] = 12'h0;
-    mem[9'b110110] = 12'h0;
-    mem[9'b110111] = 12'h0;
-    mem[9'b111000] = 12'h0;
-    mem[9'b111001] = 12'h0;
-    mem[9'b111010] = 12'h0;
-    mem[9'b111011] = 12'h0;
-    mem[9'b111100] = 12'h0;
-    mem[9'b111101] = 12'h0;
-    mem[9'b111110] = 12'h0;
-    mem[9'b111111] = 12'h0;
-    mem[9'b1000000] = 12'h0;
-    mem[9'b1000001] = 12'h0;
-    mem[9'b1000010] = 12'h0;
-    mem[9'b1000011] = 12'h0;
-    mem[9'b1000100] = 12'h0;
-    mem[9'b1000101] = 12'h0;
-    mem[9'b1000110] = 12'h0;
-    mem[9'b1000111] = 12'h0;
-    mem[9'b1001000] = 12'h0;
-    mem[9'b1001001] = 12'h0;
-    mem[9'b1001010] = 12'h0;
-    mem[9'b1001011] = 12'h0;
-    mem[9'b1001100] = 12'h0;
-    mem[9'b1001101] = 12'h0;
-    mem[9'b1001110] = 12'h0;
-    mem[9'b1001111] = 12'h0;
-    mem[9'b1010000] = 12'h0;
-    mem[9'b1010001] = 12'h0;
-    mem[9'b1010010] = 12'h0;
-    mem[9'b1010011] = 12'h0;
-    mem[9'b1010100] = 12'h0;
-    mem[9'b1010101] = 12'h0;
-    mem[9'b1010110] = 12'h0;
-    mem[9'b1010111] = 12'h0;
-    mem[9'b1011000] = 12'h0;
-    mem[9'b1011001] = 12'h0;
-    mem[9'b1011010] = 12'h0;
-    mem[9'b1011011] = 12'h0;
-    mem[9'b1011100] = 12'h0;
-    mem[9'b1011101] = 12'h0;
-    mem[9'b1011110] = 12'h0;
-    mem[9'b1011111] = 12'h0;
-    mem[9'b1100000] = 12'h0;
-    mem[9'b1100001] = 12'h0;
-    mem[9'b1100010] = 12'h0;
-    mem[9'b1100011] = 12'h0;
-    mem[9'b1100100] = 12'h0;
-    mem[9'b1100101] = 12'h0;
-    mem[9'b1100110] = 12'h0;
-    mem[9'b1100111] = 12'h0;
-    mem[9'b1101000] = 12'h0;
-    mem[9'b1101001] = 12'h0;
-    mem[9'b1101010] = 12'h0;
-    mem[9'b1101011] = 12'h0;
-    mem[9'b1101100] = 12'h0;
-    mem[9'b1101101] = 12'h0;
-    mem[9'b1101110] = 12'h0;
-    mem[9'b1101111] = 12'h0;
-    mem[9'b1110000] = 12'h0;
-    mem[9'b1110001] = 12'h0;
-    mem[9'b1110010] = 12'h0;
-    mem[9'b1110011] = 12'h0;
-    mem[9'b1110100] = 12'h0;
-    mem[9'b1110101] = 12'h0;
-    mem[9'b1110110] = 12'h0;
-    mem[9'b1110111] = 12'h0;
-    mem[9'b1111000] = 12'h0;
-    mem[9'b1111001] = 12'h0;
-    mem[9'b1111010] = 12'h0;
-    mem[9'b1111011] = 12'h0;
-    mem[9'b1111100] = 12'h0;
-    mem[9'b1111101] = 12'h0;
-    mem[9'b1111110] = 12'h0;
-    mem[9'b1111111] = 12'h0;
-    mem[9'b10000000] = 12'h0;
-    mem[9'b10000001] = 12'h0;
-    mem[9'b10000010] = 12'h0;
-    mem[9'b10000011] = 12'h0;
-    mem[9'b10000100] = 12'h0;
-    mem[9'b10000101] = 12'h0;
-    mem[9'b10000110] = 12'h0;
-    mem[9'b10000111] = 12'h0;
-    mem[9'b10001000] = 12'h0;
-    mem[9'b10001001] = 12'h0;
-    mem[9'b10001010] = 12'h0;
-    mem[9'b10001011] = 12'h0;
-    mem[9'b10001100] = 12'h0;
-    mem[9'b10001101] = 12'h0;
-    mem[9'b10001110] = 12'h0;
-    mem[9'b10001111] = 12'h0;
-    mem[9'b10010000] = 12'h0;
-    mem[9'b10010001] = 12'h0;
-    mem[9'b10010010] = 12'h0;
-    mem[9'b10010011] = 12'h0;
-    mem[9'b10010100] = 12'h0;
-    mem[9'b10010101] = 12'h0;
-    mem[9'b10010110] = 12'h0;
-    mem[9'b10010111] = 12'h0;
-    mem[9'b10011000] = 12'h0;
-    mem[9'b10011001] = 12'h0;
-    mem[9'b10011010] = 12'h0;
-    mem[9'b10011011] = 12'h0;
-    mem[9'b10011100] = 12'h0;
-    mem[9'b10011101] = 12'h0;
-    mem[9'b10011110] = 12'h0;
-    mem[9'b10011111] = 12'h0;
-    mem[9'b10100000] = 12'h0;
-    mem[9'b10100001] = 12'h0;
-    mem[9'b10100010] = 12'h0;
-    mem[9'b10100011] = 12'h0;
-    mem[9'b10100100] = 12'h0;
-    mem[9'b10100101] = 12'h0;
-    mem[9'b10100110] = 12'h0;
-    mem[9'b10100111] = 12'h0;
-    mem[9'b10101000] = 12'h0;
-    mem[9'b10101001] = 12'h0;
-    mem[9'b10101010] = 12'h0;
-    mem[9'b10101011] = 12'h0;
-    mem[9'b10101100] = 12'h0;
-    mem[9'b10101101] = 12'h0;
-    mem[9'b10101110] = 12'h0;
-    mem[9'b10101111] = 12'h0;
-    mem[9'b10110000] = 12'h0;
-    mem[9'b10110001] = 12'h0;
-    mem[9'b10110010] = 12'h0;
-    mem[9'b10110011] = 12'h0;
-    mem[9'b10110100] = 12'h0;
-    mem[9'b10110101] = 12'h0;
-    mem[9'b10110110] = 12'h0;
-    mem[9'b10110111] = 12'h0;
-    mem[9'b10111000] = 12'h0;
-    mem[9'b10111001] = 12'h0;
-    mem[9'b10111010] = 12'h0;
-    mem[9'b10111011] = 12'h0;
-    mem[9'b10111100] = 12'h0;
-    mem[9'b10111101] = 12'h0;
-    mem[9'b10111110] = 12'h0;
-    mem[9'b10111111] = 12'h0;
-    mem[9'b11000000] = 12'h0;
-    mem[9'b11000001] = 12'h0;
-    mem[9'b11000010] = 12'h0;
-    mem[9'b11000011] = 12'h0;
-    mem[9'b11000100] = 12'h0;
-    mem[9'b11000101] = 12'h0;
-    mem[9'b11000110] = 12'h0;
-    mem[9'b11000111] = 12'h0;
-    mem[9'b11001000] = 12'h0;
-    mem[9'b11001001] = 12'h0;
-    mem[9'b11001010] = 12'h0;
-    mem[9'b11001011] = 12'h0;
-    mem[9'b11001100] = 12'h0;
-    mem[9'b11001101] = 12'h0;
-    mem[9'b11001110] = 12'h0;
-    mem[9'b11001111] = 12'h0;
-    mem[9'b11010000] = 12'h0;
-    mem[9'b11010001] = 12'h0;
-    mem[9'b11010010] = 12'h0;
-    mem[9'b11010011] = 12'h0;
-    mem[9'b11010100] = 12'h0;
-    mem[9'b11010101] = 12'h0;
-    mem[9'b11010110] = 12'h0;
-    mem[9'b11010111] = 12'h0;
-    mem[9'b11011000] = 12'h0;
-    mem[9'b11011001] = 12'h0;
-    mem[9'b11011010] = 12'h0;
-    mem[9'b11011011] = 12'h0;
-    mem[9'b11011100] = 12'h0;
-    mem[9'b11011101] = 12'h0;
-    mem[9'b11011110] = 12'h0;
-    mem[9'b11011111] = 12'h0;
-    mem[9'b11100000] = 12'h0;
-    mem[9'b11100001] = 12'h0;
-    mem[9'b11100010] = 12'h0;
-    mem[9'b11100011] = 12'h0;
-    mem[9'b11100100] = 12'h0;
-    mem[9'b11100101] = 12'h0;
-    mem[9'b11100110] = 12'h0;
-    mem[9'b11100111] = 12'h0;
-    mem[9'b11101000] = 12'h0;
-    mem[9'b11101001] = 12'h0;
-    mem[9'b11101010] = 12'h0;
-    mem[9'b11101011] = 12'h0;
-    mem[9'b11101100] = 12'h0;
-    mem[9'b11101101] = 12'h0;
-    mem[9'b11101110] = 12'h0;
-    mem[9'b11101111] = 12'h0;
-    mem[9'b11110000] = 12'h0;
-    mem[9'b11110001] = 12'h0;
-    mem[9'b11110010] = 12'h0;
-    mem[9'b11110011] = 12'h0;
-    mem[9'b11110100] = 12'h0;
-    mem[9'b11110101] = 12'h0;
-    mem[9'b11110110] = 12'h0;
-    mem[9'b11110111] = 12'h0;
-    mem[9'b11111000] = 12'h0;
-    mem[9'b11111001] = 12'h0;
-    mem[9'b11111010] = 12'h0;
-    mem[9'b11111011] = 12'h0;
-    mem[9'b11111100] = 12'h0;
-    mem[9'b11111101] = 12'h0;
-    mem[9'b11111110] = 12'h0;
-    mem[9'b11111111] = 12'h0;
-    mem[9'b100000000] = 12'h0;
-    mem[9'b100000001] = 12'h0;
-    mem[9'b100000010] = 12'h0;
-    mem[9'b100000011] = 12'h0;
-    mem[9'b100000100] = 12'h0;
-    mem[9'b100000101] = 12'h0;
-    mem[9'b100000110] = 12'h0;
-    mem[9'b100000111] = 12'h0;
-    mem[9'b100001000] = 12'h0;
-    mem[9'b100001001] = 12'h0;
-    mem[9'b100001010] = 12'h0;
-    mem[9'b100001011] = 12'h0;
-    mem[9'b100001100] = 12'h0;
-    mem[9'b100001101] = 12'h0;
-    mem[9'b100001110] = 12'h0;
-    mem[9'b100001111] = 12'h0;
-    mem[9'b100010000] = 12'h0;
-    mem[9'b100010001] = 12'h0;
-    mem[9'b100010010] = 12'h0;
-    mem[9'b100010011] = 12'h0;
-    mem[9'b100010100] = 12'h0;
-    mem[9'b100010101] = 12'h0;
-    mem[9'b100010110] = 12'h0;
-    mem[9'b100010111] = 12'h0;
-    mem[9'b100011000] = 12'h0;
-    mem[9'b100011001] = 12'h0;
-    mem[9'b100011010] = 12'h0;
-    mem[9'b100011011] = 12'h0;
-    mem[9'b100011100] = 12'h0;
-    mem[9'b100011101] = 12'h0;
-    mem[9'b100011110] = 12'h0;
-    mem[9'b100011111] = 12'h0;
-    mem[9'b100100000] = 12'h0;
-    mem[9'b100100001] = 12'h0;
-    mem[9'b100100010] = 12'h0;
-    mem[9'b100100011] = 12'h0;
-    mem[9'b100100100] = 12'h0;
-    mem[9'b100100101] = 12'h0;
-    mem[9'b100100110] = 12'h0;
-    mem[9'b100100111] = 12'h0;
-    mem[9'b100101000] = 12'h0;
-    mem[9'b100101001] = 12'h0;
-    mem[9'b100101010] = 12'h0;
-    mem[9'b100101011] = 12'h0;
-    mem[9'b100101100] = 12'h0;
-    mem[9'b100101101] = 12'h0;
-    mem[9'b100101110] = 12'h0;
-    mem[9'b100101111] = 12'h0;
-    mem[9'b100110000] = 12'h0;
-    mem[9'b100110001] = 12'h0;
-    mem[9'b100110010] = 12'h0;
-    mem[9'b100110011] = 12'h0;
-    mem[9'b100110100] = 12'h0;
-    mem[9'b100110101] = 12'h0;
-    mem[9'b100110110] = 12'h0;
-    mem[9'b100110111] = 12'h0;
-    mem[9'b100111000] = 12'h0;
-    mem[9'b100111001] = 12'h0;
-    mem[9'b100111010] = 12'h0;
-    mem[9'b100111011] = 12'h0;
-    mem[9'b100111100] = 12'h0;
-    mem[9'b100111101] = 12'h0;
-    mem[9'b100111110] = 12'h0;
-    mem[9'b100111111] = 12'h0;
-    mem[9'b101000000] = 12'h0;
-    mem[9'b101000001] = 12'h0;
-    mem[9'b101000010] = 12'h0;
-    mem[9'b101000011] = 12'h0;
-    mem[9'b101000100] = 12'h0;
-    mem[9'b101000101] = 12'h0;
-    mem[9'b101000110] = 12'h0;
-    mem[9'b101000111] = 12'h0;
-    mem[9'b101001000] = 12'h0;
-    mem[9'b101001001] = 12'h0;
-    mem[9'b101001010] = 12'h0;
-    mem[9'b101001011] = 12'h0;
-    mem[9'b101001100] = 12'h0;
-    mem[9'b101001101] = 12'h0;
-    mem[9'b101001110] = 12'h0;
-    mem[9'b101001111] = 12'h0;
-    mem[9'b101010000] = 12'h0;
-    mem[9'b101010001] = 12'h0;
-    mem[9'b101010010] = 12'h0;
-    mem[9'b101010011] = 12'h0;
-    mem[9'b101010100] = 12'h0;
-    mem[9'b101010101] = 12'h0;
-    mem[9'b101010110] = 12'h0;
-    mem[9'b101010111] = 12'h0;
-    mem[9'b101011000] = 12'h0;
-    mem[9'b101011001] = 12'h0;
-    mem[9'b101011010] = 12'h0;
-    mem[9'b101011011] = 12'h0;
-    mem[9'b101011100] = 12'h0;
-    mem[9'b101011101] = 12'h0;
-    mem[9'b101011110] = 12'h0;
-    mem[9'b101011111] = 12'h0;
-    mem[9'b101100000] = 12'h0;
-    mem[9'b101100001] = 12'h0;
-    mem[9'b101100010] = 12'h0;
-    mem[9'b101100011] = 12'h0;
-    mem[9'b101100100] = 12'h0;
-    mem[9'b101100101] = 12'h0;
-    mem[9'b101100110] = 12'h0;
-    mem[9'b101100111] = 12'h0;
-    mem[9'b101101000] = 12'h0;
-    mem[9'b101101001] = 12'h0;
-    mem[9'b101101010] = 12'h0;
-    mem[9'b101101011] = 12'h0;
-    mem[9'b101101100] = 12'h0;
-    mem[9'b101101101] = 12'h0;
-    mem[9'b101101110] = 12'h0;
-    mem[9'b101101111] = 12'h0;
-    mem[9'b101110000] = 12'h0;
-    mem[9'b101110001] = 12'h0;
-    mem[9'b101110010] = 12'h0;
-    mem[9'b101110011] = 12'h0;
-    mem[9'b101110100] = 12'h0;
-    mem[9'b101110101] = 12'h0;
-    mem[9'b101110110] = 12'h0;
-    mem[9'b101110111] = 12'h0;
-    mem[9'b101111000] = 12'h0;
-    mem[9'b101111001] = 12'h0;
-    mem[9'b101111010] = 12'h0;
-    mem[9'b101111011] = 12'h0;
-    mem[9'b101111100] = 12'h0;
-    mem[9'b101111101] = 12'h0;
-    mem[9'b101111110] = 12'h0;
-    mem[9'b101111111] = 12'h0;
-    mem[9'b110000000] = 12'h0;
-    mem[9'b110000001] = 12'h0;
-    mem[9'b110000010] = 12'h0;
-    mem[9'b110000011] = 12'h0;
-    mem[9'b110000100] = 12'h0;
-    mem[9'b110000101] = 12'h0;
-    mem[9'b110000110] = 12'h0;
-    mem[9'b110000111] = 12'h0;
-    mem[9'b110001000] = 12'h0;
-    mem[9'b110001001] = 12'h0;
-    mem[9'b110001010] = 12'h0;
-    mem[9'b110001011] = 12'h0;
-    mem[9'b110001100] = 12'h0;
-    mem[9'b110001101] = 12'h0;
-    mem[9'b110001110] = 12'h0;
-    mem[9'b110001111] = 12'h0;
-    mem[9'b110010000] = 12'h0;
-    mem[9'b110010001] = 12'h0;
-    mem[9'b110010010] = 12'h0;
-    mem[9'b110010011] = 12'h0;
-    mem[9'b110010100] = 12'h0;
-    mem[9'b110010101] = 12'h0;
-    mem[9'b110010110] = 12'h0;
-    mem[9'b110010111] = 12'h0;
-    mem[9'b110011000] = 12'h0;
-    mem[9'b110011001] = 12'h0;
-    mem[9'b110011010] = 12'h0;
-    mem[9'b110011011] = 12'h0;
-    mem[9'b110011100] = 12'h0;
-    mem[9'b110011101] = 12'h0;
-    mem[9'b110011110] = 12'h0;
-    mem[9'b110011111] = 12'h0;
-    mem[9'b110100000] = 12'h0;
-    mem[9'b110100001] = 12'h0;
-    mem[9'b110100010] = 12'h0;
-    mem[9'b110100011] = 12'h0;
-    mem[9'b110100100] = 12'h0;
-    mem[9'b110100101] = 12'h0;
-    mem[9'b110100110] = 12'h0;
-    mem[9'b110100111] = 12'h0;
-    mem[9'b110101000] = 12'h0;
-    mem[9'b110101001] = 12'h0;
-    mem[9'b110101010] = 12'h0;
-    mem[9'b110101011] = 12'h0;
-    mem[9'b110101100] = 12'h0;
-    mem[9'b110101101] = 12'h0;
-    mem[9'b110101110] = 12'h0;
-    mem[9'b110101111] = 12'h0;
-    mem[9'b110110000] = 12'h0;
-    mem[9'b110110001] = 12'h0;
-    mem[9'b110110010] = 12'h0;
-    mem[9'b110110011] = 12'h0;
-    mem[9'b110110100] = 12'h0;
-    mem[9'b110110101] = 12'h0;
-    mem[9'b110110110] = 12'h0;
-    mem[9'b110110111] = 12'h0;
-    mem[9'b110111000] = 12'h0;
-    mem[9'b110111001] = 12'h0;
-    mem[9'b110111010] = 12'h0;
-    mem[9'b110111011] = 12'h0;
-    mem[9'b110111100] = 12'h0;
-    mem[9'b110111101] = 12'h0;
-    mem[9'b110111110] = 12'h0;
-    mem[9'b110111111] = 12'h0;
-    mem[9'b111000000] = 12'h0;
-    mem[9'b111000001] = 12'h0;
-    mem[9'b111000010] = 12'h0;
-    mem[9'b111000011] = 12'h0;
-    mem[9'b111000100] = 12'h0;
-    mem[9'b111000101] = 12'h0;
-    mem[9'b111000110] = 12'h0;
-    mem[9'b111000111] = 12'h0;
-    mem[9'b111001000] = 12'h0;
-    mem[9'b111001001] = 12'h0;
-    mem[9'b111001010] = 12'h0;
-    mem[9'b111001011] = 12'h0;
-    mem[9'b111001100] = 12'h0;
-    mem[9'b111001101] = 12'h0;
-    mem[9'b111001110] = 12'h0;
-    mem[9'b111001111] = 12'h0;
-    mem[9'b111010000] = 12'h0;
-    mem[9'b111010001] = 12'h0;
-    mem[9'b111010010] = 12'h0;
-    mem[9'b111010011] = 12'h0;
-    mem[9'b111010100] = 12'h0;
-    mem[9'b111010101] = 12'h0;
-    mem[9'b111010110] = 12'h0;
-    mem[9'b111010111] = 12'h0;
-    mem[9'b111011000] = 12'h0;
-    mem[9'b111011001] = 12'h0;
-    mem[9'b111011010] = 12'h0;
-    mem[9'b111011011] = 12'h0;
-    mem[9'b111011100] = 12'h0;
-    mem[9'b111011101] = 12'h0;
-    mem[9'b111011110] = 12'h0;
-    mem[9'b111011111] = 12'h0;
-    mem[9'b111100000] = 12'h0;
-    mem[9'b111100001] = 12'h0;
-    mem[9'b111100010] = 12'h0;
-    mem[9'b111100011] = 12'h0;
-    mem[9'b111100100] = 12'h0;
-    mem[9'b111100101] = 12'h0;
-    mem[9'b111100110] = 12'h0;
-    mem[9'b111100111] = 12'h0;
-    mem[9'b111101000] = 12'h0;
-    mem[9'b111101001] = 12'h0;
-    mem[9'b111101010] = 12'h0;
-    mem[9'b111101011] = 12'h0;
-    mem[9'b111101100] = 12'h0;
-    mem[9'b111101101] = 12'h0;
-    mem[9'b111101110] = 12'h0;
-    mem[9'b111101111] = 12'h0;
-    mem[9'b111110000] = 12'h0;
-    mem[9'b111110001] = 12'h0;
-    mem[9'b111110010] = 12'h0;
-    mem[9'b111110011] = 12'h0;
-    mem[9'b111110100] = 12'h0;
-    mem[9'b111110101] = 12'h0;
-    mem[9'b111110110] = 12'h0;
-    mem[9'b111110111] = 12'h0;
-    mem[9'b111111000] = 12'h0;
-    mem[9'b111111001] = 12'h0;
-    mem[9'b111111010] = 12'h0;
-    mem[9'b111111011] = 12'h0;
-    mem[9'b111111100] = 12'h0;
-    mem[9'b111111101] = 12'h0;
-    mem[9'b111111110] = 12'h0;
-    mem[9'b111111111] = 12'h0;
+    mem[10'b0] = 12'h0;
+    mem[10'b1] = 12'h0;
+    mem[10'b10] = 12'h0;
+    mem[10'b11] = 12'h0;
+    mem[10'b100] = 12'h0;
+    mem[10'b101] = 12'h0;
+    mem[10'b110] = 12'h0;
+    mem[10'b111] = 12'h0;
+    mem[10'b1000] = 12'h0;
+    mem[10'b1001] = 12'h0;
+    mem[10'b1010] = 12'h0;
+    mem[10'b1011] = 12'h0;
+    mem[10'b1100] = 12'h0;
+    mem[10'b1101] = 12'h0;
+    mem[10'b1110] = 12'h0;
+    mem[10'b1111] = 12'h0;
+    mem[10'b10000] = 12'h0;
+    mem[10'b10001] = 12'h0;
+    mem[10'b10010] = 12'h0;
+    mem[10'b10011] = 12'h0;
+    mem[10'b10100] = 12'h0;
+    mem[10'b10101] = 12'h0;
+    mem[10'b10110] = 12'h0;
+    mem[10'b10111] = 12'h0;
+    mem[10'b11000] = 12'h0;
+    mem[10'b11001] = 12'h0;
+    mem[10'b11010] = 12'h0;
+    mem[10'b11011] = 12'h0;
+    mem[10'b11100] = 12'h0;
+    mem[10'b11101] = 12'h0;
+    mem[10'b11110] = 12'h0;
+    mem[10'b11111] = 12'h0;
+    mem[10'b100000] = 12'h0;
+    mem[10'b100001] = 12'h0;
+    mem[10'b100010] = 12'h0;
+    mem[10'b100011] = 12'h0;
+    mem[10'b100100] = 12'h0;
+    mem[10'b100101] = 12'h0;
+    mem[10'b100110] = 12'h0;
+    mem[10'b100111] = 12'h0;
+    mem[10'b101000] = 12'h0;
+    mem[10'b101001] = 12'h0;
+    mem[10'b101010] = 12'h0;
+    mem[10'b101011] = 12'h0;
+    mem[10'b101100] = 12'h0;
+    mem[10'b101101] = 12'h0;
+    mem[10'b101110] = 12'h0;
+    mem[10'b101111] = 12'h0;
+    mem[10'b110000] = 12'h0;
+    mem[10'b110001] = 12'h0;
+    mem[10'b110010] = 12'h0;
+    mem[10'b110011] = 12'h0;
+    mem[10'b110100] = 12'h0;
+    mem[10'b110101] = 12'h0;
+    mem[10'b110110] = 12'h0;
+    mem[10'b110111] = 12'h0;
+    mem[10'b111000] = 12'h0;
+    mem[10'b111001] = 12'h0;
+    mem[10'b111010] = 12'h0;
+    mem[10'b111011] = 12'h0;
+    mem[10'b111100] = 12'h0;
+    mem[10'b111101] = 12'h0;
+    mem[10'b111110] = 12'h0;
+    mem[10'b111111] = 12'h0;
+    mem[10'b1000000] = 12'h0;
+    mem[10'b1000001] = 12'h0;
+    mem[10'b1000010] = 12'h0;
+    mem[10'b1000011] = 12'h0;
+    mem[10'b1000100] = 12'h0;
+    mem[10'b1000101] = 12'h0;
+    mem[10'b1000110] = 12'h0;
+    mem[10'b1000111] = 12'h0;
+    mem[10'b1001000] = 12'h0;
+    mem[10'b1001001] = 12'h0;
+    mem[10'b1001010] = 12'h0;
+    mem[10'b1001011] = 12'h0;
+    mem[10'b1001100] = 12'h0;
+    mem[10'b1001101] = 12'h0;
+    mem[10'b1001110] = 12'h0;
+    mem[10'b1001111] = 12'h0;
+    mem[10'b1010000] = 12'h0;
+    mem[10'b1010001] = 12'h0;
+    mem[10'b1010010] = 12'h0;
+    mem[10'b1010011] = 12'h0;
+    mem[10'b1010100] = 12'h0;
+    mem[10'b1010101] = 12'h0;
+    mem[10'b1010110] = 12'h0;
+    mem[10'b1010111] = 12'h0;
+    mem[10'b1011000] = 12'h0;
+    mem[10'b1011001] = 12'h0;
+    mem[10'b1011010] = 12'h0;
+    mem[10'b1011011] = 12'h0;
+    mem[10'b1011100] = 12'h0;
+    mem[10'b1011101] = 12'h0;
+    mem[10'b1011110] = 12'h0;
+    mem[10'b1011111] = 12'h0;
+    mem[10'b1100000] = 12'h0;
+    mem[10'b1100001] = 12'h0;
+    mem[10'b1100010] = 12'h0;
+    mem[10'b1100011] = 12'h0;
+    mem[10'b1100100] = 12'h0;
+    mem[10'b1100101] = 12'h0;
+    mem[10'b1100110] = 12'h0;
+    mem[10'b1100111] = 12'h0;
+    mem[10'b1101000] = 12'h0;
+    mem[10'b1101001] = 12'h0;
+    mem[10'b1101010] = 12'h0;
+    mem[10'b1101011] = 12'h0;
+    mem[10'b1101100] = 12'h0;
+    mem[10'b1101101] = 12'h0;
+    mem[10'b1101110] = 12'h0;
+    mem[10'b1101111] = 12'h0;
+    mem[10'b1110000] = 12'h0;
+    mem[10'b1110001] = 12'h0;
+    mem[10'b1110010] = 12'h0;
+    mem[10'b1110011] = 12'h0;
+    mem[10'b1110100] = 12'h0;
+    mem[10'b1110101] = 12'h0;
+    mem[10'b1110110] = 12'h0;
+    mem[10'b1110111] = 12'h0;
+    mem[10'b1111000] = 12'h0;
+    mem[10'b1111001] = 12'h0;
+    mem[10'b1111010] = 12'h0;
+    mem[10'b1111011] = 12'h0;
+    mem[10'b1111100] = 12'h0;
+    mem[10'b1111101] = 12'h0;
+    mem[10'b1111110] = 12'h0;
+    mem[10'b1111111] = 12'h0;
+    mem[10'b10000000] = 12'h0;
+    mem[10'b10000001] = 12'h0;
+    mem[10'b10000010] = 12'h0;
+    mem[10'b10000011] = 12'h0;
+    mem[10'b10000100] = 12'h0;
+    mem[10'b10000101] = 12'h0;
+    mem[10'b10000110] = 12'h0;
+    mem[10'b10000111] = 12'h0;
+    mem[10'b10001000] = 12'h0;
+    mem[10'b10001001] = 12'h0;
+    mem[10'b10001010] = 12'h0;
+    mem[10'b10001011] = 12'h0;
+    mem[10'b10001100] = 12'h0;
+    mem[10'b10001101] = 12'h0;
+    mem[10'b10001110] = 12'h0;
+    mem[10'b10001111] = 12'h0;
+    mem[10'b10010000] = 12'h0;
+    mem[10'b10010001] = 12'h0;
+    mem[10'b10010010] = 12'h0;
+    mem[10'b10010011] = 12'h0;
+    mem[10'b10010100] = 12'h0;
+    mem[10'b10010101] = 12'h0;
+    mem[10'b10010110] = 12'h0;
+    mem[10'b10010111] = 12'h0;
+    mem[10'b10011000] = 12'h0;
+    mem[10'b10011001] = 12'h0;
+    mem[10'b10011010] = 12'h0;
+    mem[10'b10011011] = 12'h0;
+    mem[10'b10011100] = 12'h0;
+    mem[10'b10011101] = 12'h0;
+    mem[10'b10011110] = 12'h0;
+    mem[10'b10011111] = 12'h0;
+    mem[10'b10100000] = 12'h0;
+    mem[10'b10100001] = 12'h0;
+    mem[10'b10100010] = 12'h0;
+    mem[10'b10100011] = 12'h0;
+    mem[10'b10100100] = 12'h0;
+    mem[10'b10100101] = 12'h0;
+    mem[10'b10100110] = 12'h0;
+    mem[10'b10100111] = 12'h0;
+    mem[10'b10101000] = 12'h0;
+    mem[10'b10101001] = 12'h0;
+    mem[10'b10101010] = 12'h0;
+    mem[10'b10101011] = 12'h0;
+    mem[10'b10101100] = 12'h0;
+    mem[10'b10101101] = 12'h0;
+    mem[10'b10101110] = 12'h0;
+    mem[10'b10101111] = 12'h0;
+    mem[10'b10110000] = 12'h0;
+    mem[10'b10110001] = 12'h0;
+    mem[10'b10110010] = 12'h0;
+    mem[10'b10110011] = 12'h0;
+    mem[10'b10110100] = 12'h0;
+    mem[10'b10110101] = 12'h0;
+    mem[10'b10110110] = 12'h0;
+    mem[10'b10110111] = 12'h0;
+    mem[10'b10111000] = 12'h0;
+    mem[10'b10111001] = 12'h0;
+    mem[10'b10111010] = 12'h0;
+    mem[10'b10111011] = 12'h0;
+    mem[10'b10111100] = 12'h0;
+    mem[10'b10111101] = 12'h0;
+    mem[10'b10111110] = 12'h0;
+    mem[10'b10111111] = 12'h0;
+    mem[10'b11000000] = 12'h0;
+    mem[10'b11000001] = 12'h0;
+    mem[10'b11000010] = 12'h0;
+    mem[10'b11000011] = 12'h0;
+    mem[10'b11000100] = 12'h0;
+    mem[10'b11000101] = 12'h0;
+    mem[10'b11000110] = 12'h0;
+    mem[10'b11000111] = 12'h0;
+    mem[10'b11001000] = 12'h0;
+    mem[10'b11001001] = 12'h0;
+    mem[10'b11001010] = 12'h0;
+    mem[10'b11001011] = 12'h0;
+    mem[10'b11001100] = 12'h0;
+    mem[10'b11001101] = 12'h0;
+    mem[10'b11001110] = 12'h0;
+    mem[10'b11001111] = 12'h0;
+    mem[10'b11010000] = 12'h0;
+    mem[10'b11010001] = 12'h0;
+    mem[10'b11010010] = 12'h0;
+    mem[10'b11010011] = 12'h0;
+    mem[10'b11010100] = 12'h0;
+    mem[10'b11010101] = 12'h0;
+    mem[10'b11010110] = 12'h0;
+    mem[10'b11010111] = 12'h0;
+    mem[10'b11011000] = 12'h0;
+    mem[10'b11011001] = 12'h0;
+    mem[10'b11011010] = 12'h0;
+    mem[10'b11011011] = 12'h0;
+    mem[10'b11011100] = 12'h0;
+    mem[10'b11011101] = 12'h0;
+    mem[10'b11011110] = 12'h0;
+    mem[10'b11011111] = 12'h0;
+    mem[10'b11100000] = 12'h0;
+    mem[10'b11100001] = 12'h0;
+    mem[10'b11100010] = 12'h0;
+    mem[10'b11100011] = 12'h0;
+    mem[10'b11100100] = 12'h0;
+    mem[10'b11100101] = 12'h0;
+    mem[10'b11100110] = 12'h0;
+    mem[10'b11100111] = 12'h0;
+    mem[10'b11101000] = 12'h0;
+    mem[10'b11101001] = 12'h0;
+    mem[10'b11101010] = 12'h0;
+    mem[10'b11101011] = 12'h0;
+    mem[10'b11101100] = 12'h0;
+    mem[10'b11101101] = 12'h0;
+    mem[10'b11101110] = 12'h0;
+    mem[10'b11101111] = 12'h0;
+    mem[10'b11110000] = 12'h0;
+    mem[10'b11110001] = 12'h0;
+    mem[10'b11110010] = 12'h0;
+    mem[10'b11110011] = 12'h0;
+    mem[10'b11110100] = 12'h0;
+    mem[10'b11110101] = 12'h0;
+    mem[10'b11110110] = 12'h0;
+    mem[10'b11110111] = 12'h0;
+    mem[10'b11111000] = 12'h0;
+    mem[10'b11111001] = 12'h0;
+    mem[10'b11111010] = 12'h0;
+    mem[10'b11111011] = 12'h0;
+    mem[10'b11111100] = 12'h0;
+    mem[10'b11111101] = 12'h0;
+    mem[10'b11111110] = 12'h0;
+    mem[10'b11111111] = 12'h0;
+    mem[10'b100000000] = 12'h0;
+    mem[10'b100000001] = 12'h0;
+    mem[10'b100000010] = 12'h0;
+    mem[10'b100000011] = 12'h0;
+    mem[10'b100000100] = 12'h0;
+    mem[10'b100000101] = 12'h0;
+    mem[10'b100000110] = 12'h0;
+    mem[10'b100000111] = 12'h0;
+    mem[10'b100001000] = 12'h0;
+    mem[10'b100001001] = 12'h0;
+    mem[10'b100001010] = 12'h0;
+    mem[10'b100001011] = 12'h0;
+    mem[10'b100001100] = 12'h0;
+    mem[10'b100001101] = 12'h0;
+    mem[10'b100001110] = 12'h0;
+    mem[10'b100001111] = 12'h0;
+    mem[10'b100010000] = 12'h0;
+    mem[10'b100010001] = 12'h0;
+    mem[10'b100010010] = 12'h0;
+    mem[10'b100010011] = 12'h0;
+    mem[10'b100010100] = 12'h0;
+    mem[10'b100010101] = 12'h0;
+    mem[10'b100010110] = 12'h0;
+    mem[10'b100010111] = 12'h0;
+    mem[10'b100011000] = 12'h0;
+    mem[10'b100011001] = 12'h0;
+    mem[10'b100011010] = 12'h0;
+    mem[10'b100011011] = 12'h0;
+    mem[10'b100011100] = 12'h0;
+    mem[10'b100011101] = 12'h0;
+    mem[10'b100011110] = 12'h0;
+    mem[10'b100011111] = 12'h0;
+    mem[10'b100100000] = 12'h0;
+    mem[10'b100100001] = 12'h0;
+    mem[10'b100100010] = 12'h0;
+    mem[10'b100100011] = 12'h0;
+    mem[10'b100100100] = 12'h0;
+    mem[10'b100100101] = 12'h0;
+    mem[10'b100100110] = 12'h0;
+    mem[10'b100100111] = 12'h0;
+    mem[10'b100101000] = 12'h0;
+    mem[10'b100101001] = 12'h0;
+    mem[10'b100101010] = 12'h0;
+    mem[10'b100101011] = 12'h0;
+    mem[10'b100101100] = 12'h0;
+    mem[10'b100101101] = 12'h0;
+    mem[10'b100101110] = 12'h0;
+    mem[10'b100101111] = 12'h0;
+    mem[10'b100110000] = 12'h0;
+    mem[10'b100110001] = 12'h0;
+    mem[10'b100110010] = 12'h0;
+    mem[10'b100110011] = 12'h0;
+    mem[10'b100110100] = 12'h0;
+    mem[10'b100110101] = 12'h0;
+    mem[10'b100110110] = 12'h0;
+    mem[10'b100110111] = 12'h0;
+    mem[10'b100111000] = 12'h0;
+    mem[10'b100111001] = 12'h0;
+    mem[10'b100111010] = 12'h0;
+    mem[10'b100111011] = 12'h0;
+    mem[10'b100111100] = 12'h0;
+    mem[10'b100111101] = 12'h0;
+    mem[10'b100111110] = 12'h0;
+    mem[10'b100111111] = 12'h0;
+    mem[10'b101000000] = 12'h0;
+    mem[10'b101000001] = 12'h0;
+    mem[10'b101000010] = 12'h0;
+    mem[10'b101000011] = 12'h0;
+    mem[10'b101000100] = 12'h0;
+    mem[10'b101000101] = 12'h0;
+    mem[10'b101000110] = 12'h0;
+    mem[10'b101000111] = 12'h0;
+    mem[10'b101001000] = 12'h0;
+    mem[10'b101001001] = 12'h0;
+    mem[10'b101001010] = 12'h0;
+    mem[10'b101001011] = 12'h0;
+    mem[10'b101001100] = 12'h0;
+    mem[10'b101001101] = 12'h0;
+    mem[10'b101001110] = 12'h0;
+    mem[10'b101001111] = 12'h0;
+    mem[10'b101010000] = 12'h0;
+    mem[10'b101010001] = 12'h0;
+    mem[10'b101010010] = 12'h0;
+    mem[10'b101010011] = 12'h0;
+    mem[10'b101010100] = 12'h0;
+    mem[10'b101010101] = 12'h0;
+    mem[10'b101010110] = 12'h0;
+    mem[10'b101010111] = 12'h0;
+    mem[10'b101011000] = 12'h0;
+    mem[10'b101011001] = 12'h0;
+    mem[10'b101011010] = 12'h0;
+    mem[10'b101011011] = 12'h0;
+    mem[10'b101011100] = 12'h0;
+    mem[10'b101011101] = 12'h0;
+    mem[10'b101011110] = 12'h0;
+    mem[10'b101011111] = 12'h0;
+    mem[10'b101100000] = 12'h0;
+    mem[10'b101100001] = 12'h0;
+    mem[10'b101100010] = 12'h0;
+    mem[10'b101100011] = 12'h0;
+    mem[10'b101100100] = 12'h0;
+    mem[10'b101100101] = 12'h0;
+    mem[10'b101100110] = 12'h0;
+    mem[10'b101100111] = 12'h0;
+    mem[10'b101101000] = 12'h0;
+    mem[10'b101101001] = 12'h0;
+    mem[10'b101101010] = 12'h0;
+    mem[10'b101101011] = 12'h0;
+    mem[10'b101101100] = 12'h0;
+    mem[10'b101101101] = 12'h0;
+    mem[10'b101101110] = 12'h0;
+    mem[10'b101101111] = 12'h0;
+    mem[10'b101110000] = 12'h0;
+    mem[10'b101110001] = 12'h0;
+    mem[10'b101110010] = 12'h0;
+    mem[10'b101110011] = 12'h0;
+    mem[10'b101110100] = 12'h0;
+    mem[10'b101110101] = 12'h0;
+    mem[10'b101110110] = 12'h0;
+    mem[10'b101110111] = 12'h0;
+    mem[10'b101111000] = 12'h0;
+    mem[10'b101111001] = 12'h0;
+    mem[10'b101111010] = 12'h0;
+    mem[10'b101111011] = 12'h0;
+    mem[10'b101111100] = 12'h0;
+    mem[10'b101111101] = 12'h0;
+    mem[10'b101111110] = 12'h0;
+    mem[10'b101111111] = 12'h0;
+    mem[10'b110000000] = 12'h0;
+    mem[10'b110000001] = 12'h0;
+    mem[10'b110000010] = 12'h0;
+    mem[10'b110000011] = 12'h0;
+    mem[10'b110000100] = 12'h0;
+    mem[10'b110000101] = 12'h0;
+    mem[10'b110000110] = 12'h0;
+    mem[10'b110000111] = 12'h0;
+    mem[10'b110001000] = 12'h0;
+    mem[10'b110001001] = 12'h0;
+    mem[10'b110001010] = 12'h0;
+    mem[10'b110001011] = 12'h0;
+    mem[10'b110001100] = 12'h0;
+    mem[10'b110001101] = 12'h0;
+    mem[10'b110001110] = 12'h0;
+    mem[10'b110001111] = 12'h0;
+    mem[10'b110010000] = 12'h0;
+    mem[10'b110010001] = 12'h0;
+    mem[10'b110010010] = 12'h0;
+    mem[10'b110010011] = 12'h0;
+    mem[10'b110010100] = 12'h0;
+    mem[10'b110010101] = 12'h0;
+    mem[10'b110010110] = 12'h0;
+    mem[10'b110010111] = 12'h0;
+    mem[10'b110011000] = 12'h0;
+    mem[10'b110011001] = 12'h0;
+    mem[10'b110011010] = 12'h0;
+    mem[10'b110011011] = 12'h0;
+    mem[10'b110011100] = 12'h0;
+    mem[10'b110011101] = 12'h0;
+    mem[10'b110011110] = 12'h0;
+    mem[10'b110011111] = 12'h0;
+    mem[10'b110100000] = 12'h0;
+    mem[10'b110100001] = 12'h0;
+    mem[10'b110100010] = 12'h0;
+    mem[10'b110100011] = 12'h0;
+    mem[10'b110100100] = 12'h0;
+    mem[10'b110100101] = 12'h0;
+    mem[10'b110100110] = 12'h0;
+    mem[10'b110100111] = 12'h0;
+    mem[10'b110101000] = 12'h0;
+    mem[10'b110101001] = 12'h0;
+    mem[10'b110101010] = 12'h0;
+    mem[10'b110101011] = 12'h0;
+    mem[10'b110101100] = 12'h0;
+    mem[10'b110101101] = 12'h0;
+    mem[10'b110101110] = 12'h0;
+    mem[10'b110101111] = 12'h0;
+    mem[10'b110110000] = 12'h0;
+    mem[10'b110110001] = 12'h0;
+    mem[10'b110110010] = 12'h0;
+    mem[10'b110110011] = 12'h0;
+    mem[10'b110110100] = 12'h0;
+    mem[10'b110110101] = 12'h0;
+    mem[10'b110110110] = 12'h0;
+    mem[10'b110110111] = 12'h0;
+    mem[10'b110111000] = 12'h0;
+    mem[10'b110111001] = 12'h0;
+    mem[10'b110111010] = 12'h0;
+    mem[10'b110111011] = 12'h0;
+    mem[10'b110111100] = 12'h0;
+    mem[10'b110111101] = 12'h0;
+    mem[10'b110111110] = 12'h0;
+    mem[10'b110111111] = 12'h0;
+    mem[10'b111000000] = 12'h0;
+    mem[10'b111000001] = 12'h0;
+    mem[10'b111000010] = 12'h0;
+    mem[10'b111000011] = 12'h0;
+    mem[10'b111000100] = 12'h0;
+    mem[10'b111000101] = 12'h0;
+    mem[10'b111000110] = 12'h0;
+    mem[10'b111000111] = 12'h0;
+    mem[10'b111001000] = 12'h0;
+    mem[10'b111001001] = 12'h0;
+    mem[10'b111001010] = 12'h0;
+    mem[10'b111001011] = 12'h0;
+    mem[10'b111001100] = 12'h0;
+    mem[10'b111001101] = 12'h0;
+    mem[10'b111001110] = 12'h0;
+    mem[10'b111001111] = 12'h0;
+    mem[10'b111010000] = 12'h0;
+    mem[10'b111010001] = 12'h0;
+    mem[10'b111010010] = 12'h0;
+    mem[10'b111010011] = 12'h0;
+    mem[10'b111010100] = 12'h0;
+    mem[10'b111010101] = 12'h0;
+    mem[10'b111010110] = 12'h0;
+    mem[10'b111010111] = 12'h0;
+    mem[10'b111011000] = 12'h0;
+    mem[10'b111011001] = 12'h0;
+    mem[10'b111011010] = 12'h0;
+    mem[10'b111011011] = 12'h0;
+    mem[10'b111011100] = 12'h0;
+    mem[10'b111011101] = 12'h0;
+    mem[10'b111011110] = 12'h0;
+    mem[10'b111011111] = 12'h0;
+    mem[10'b111100000] = 12'h0;
+    mem[10'b111100001] = 12'h0;
+    mem[10'b111100010] = 12'h0;
+    mem[10'b111100011] = 12'h0;
+    mem[10'b111100100] = 12'h0;
+    mem[10'b111100101] = 12'h0;
+    mem[10'b111100110] = 12'h0;
+    mem[10'b111100111] = 12'h0;
+    mem[10'b111101000] = 12'h0;
+    mem[10'b111101001] = 12'h0;
+    mem[10'b111101010] = 12'h0;
+    mem[10'b111101011] = 12'h0;
+    mem[10'b111101100] = 12'h0;
+    mem[10'b111101101] = 12'h0;
+    mem[10'b111101110] = 12'h0;
+    mem[10'b111101111] = 12'h0;
+    mem[10'b111110000] = 12'h0;
+    mem[10'b111110001] = 12'h0;
+    mem[10'b111110010] = 12'h0;
+    mem[10'b111110011] = 12'h0;
+    mem[10'b111110100] = 12'h0;
+    mem[10'b111110101] = 12'h0;
+    mem[10'b111110110] = 12'h0;
+    mem[10'b111110111] = 12'h0;
+    mem[10'b111111000] = 12'h0;
+    mem[10'b111111001] = 12'h0;
+    mem[10'b111111010] = 12'h0;
+    mem[10'b111111011] = 12'h0;
+    mem[10'b111111100] = 12'h0;
+    mem[10'b111111101] = 12'h0;
+    mem[10'b111111110] = 12'h0;
+    mem[10'b111111111] = 12'h0;
+    mem[10'b1000000000] = 12'h0;
+    mem[10'b1000000001] = 12'h0;
+    mem[10'b1000000010] = 12'h0;
+    mem[10'b1000000011] = 12'h0;
+    mem[10'b1000000100] = 12'h0;
+    mem[10'b1000000101] = 12'h0;
+    mem[10'b1000000110] = 12'h0;
+    mem[10'b1000000111] = 12'h0;
+    mem[10'b1000001000] = 12'h0;
+    mem[10'b1000001001] = 12'h0;
+    mem[10'b1000001010] = 12'h0;
+    mem[10'b1000001011] = 12'h0;
+    mem[10'b1000001100] = 12'h0;
+    mem[10'b1000001101] = 12'h0;
+    mem[10'b1000001110] = 12'h0;
+    mem[10'b1000001111] = 12'h0;
+    mem[10'b1000010000] = 12'h0;
+    mem[10'b1000010001] = 12'h0;
+    mem[10'b1000010010] = 12'h0;
+    mem[10'b1000010011] = 12'h0;
+    mem[10'b1000010100] = 12'h0;
+    mem[10'b1000010101] = 12'h0;
+    mem[10'b1000010110] = 12'h0;
+    mem[10'b1000010111] = 12'h0;
+    mem[10'b1000011000] = 12'h0;
+    mem[10'b1000011001] = 12'h0;
+    mem[10'b1000011010] = 12'h0;
+    mem[10'b1000011011] = 12'h0;
+    mem[10'b1000011100] = 12'h0;
+    mem[10'b1000011101] = 12'h0;
+    mem[10'b1000011110] = 12'h0;
+    mem[10'b1000011111] = 12'h0;
+    mem[10'b1000100000] = 12'h0;
+    mem[10'b1000100001] = 12'h0;
+    mem[10'b1000100010] = 12'h0;
+    mem[10'b1000100011] = 12'h0;
+    mem[10'b1000100100] = 12'h0;
+    mem[10'b1000100101] = 12'h0;
+    mem[10'b1000100110] = 12'h0;
+    mem[10'b1000100111] = 12'h0;
+    mem[10'b1000101000] = 12'h0;
+    mem[10'b1000101001] = 12'h0;
+    mem[10'b1000101010] = 12'h0;
+    mem[10'b1000101011] = 12'h0;
+    mem[10'b1000101100] = 12'h0;
+    mem[10'b1000101101] = 12'h0;
+    mem[10'b1000101110] = 12'h0;
+    mem[10'b1000101111] = 12'h0;
+    mem[10'b1000110000] = 12'h0;
+    mem[10'b1000110001] = 12'h0;
+    mem[10'b1000110010] = 12'h0;
+    mem[10'b1000110011] = 12'h0;
+    mem[10'b1000110100] = 12'h0;
+    mem[10'b1000110101] = 12'h0;
+    mem[10'b1000110110] = 12'h0;
+    mem[10'b1000110111] = 12'h0;
+    mem[10'b1000111000] = 12'h0;
+    mem[10'b1000111001] = 12'h0;
+    mem[10'b1000111010] = 12'h0;
+    mem[10'b1000111011] = 12'h0;
+    mem[10'b1000111100] = 12'h0;
+    mem[10'b1000111101] = 12'h0;
+    mem[10'b1000111110] = 12'h0;
+    mem[10'b1000111111] = 12'h0;
+    mem[10'b1001000000] = 12'h0;
+    mem[10'b1001000001] = 12'h0;
+    mem[10'b1001000010] = 12'h0;
+    mem[10'b1001000011] = 12'h0;
+    mem[10'b1001000100] = 12'h0;
+    mem[10'b1001000101] = 12'h0;
+    mem[10'b1001000110] = 12'h0;
+    mem[10'b1001000111] = 12'h0;
+    mem[10'b1001001000] = 12'h0;
+    mem[10'b1001001001] = 12'h0;
+    mem[10'b1001001010] = 12'h0;
+    mem[10'b1001001011] = 12'h0;
+    mem[10'b1001001100] = 12'h0;
+    mem[10'b1001001101] = 12'h0;
+    mem[10'b1001001110] = 12'h0;
+    mem[10'b1001001111] = 12'h0;
+    mem[10'b1001010000] = 12'h0;
+    mem[10'b1001010001] = 12'h0;
+    mem[10'b1001010010] = 12'h0;
+    mem[10'b1001010011] = 12'h0;
+    mem[10'b1001010100] = 12'h0;
+    mem[10'b1001010101] = 12'h0;
+    mem[10'b1001010110] = 12'h0;
+    mem[10'b1001010111] = 12'h0;
+    mem[10'b1001011000] = 12'h0;
+    mem[10'b1001011001] = 12'h0;
+    mem[10'b1001011010] = 12'h0;
+    mem[10'b1001011011] = 12'h0;
+    mem[10'b1001011100] = 12'h0;
+    mem[10'b1001011101] = 12'h0;
+    mem[10'b1001011110] = 12'h0;
+    mem[10'b1001011111] = 12'h0;
+    mem[10'b1001100000] = 12'h0;
+    mem[10'b1001100001] = 12'h0;
+    mem[10'b1001100010] = 12'h0;
+    mem[10'b1001100011] = 12'h0;
+    mem[10'b1001100100] = 12'h0;
+    mem[10'b1001100101] = 12'h0;
+    mem[10'b1001100110] = 12'h0;
+    mem[10'b1001100111] = 12'h0;
+    mem[10'b1001101000] = 12'h0;
+    mem[10'b1001101001] = 12'h0;
+    mem[10'b1001101010] = 12'h0;
+    mem[10'b1001101011] = 12'h0;
+    mem[10'b1001101100] = 12'h0;
+    mem[10'b1001101101] = 12'h0;
+    mem[10'b1001101110] = 12'h0;
+    mem[10'b1001101111] = 12'h0;
+    mem[10'b1001110000] = 12'h0;
+    mem[10'b1001110001] = 12'h0;
+    mem[10'b1001110010] = 12'h0;
+    mem[10'b1001110011] = 12'h0;
+    mem[10'b1001110100] = 12'h0;
+    mem[10'b1001110101] = 12'h0;
+    mem[10'b1001110110] = 12'h0;
+    mem[10'b1001110111] = 12'h0;
+    mem[10'b1001111000] = 12'h0;
+    mem[10'b1001111001] = 12'h0;
+    mem[10'b1001111010] = 12'h0;
+    mem[10'b1001111011] = 12'h0;
+    mem[10'b1001111100] = 12'h0;
+    mem[10'b1001111101] = 12'h0;
+    mem[10'b1001111110] = 12'h0;
+    mem[10'b1001111111] = 12'h0;
+    mem[10'b1010000000] = 12'h0;
+    mem[10'b1010000001] = 12'h0;
+    mem[10'b1010000010] = 12'h0;
+    mem[10'b1010000011] = 12'h0;
+    mem[10'b1010000100] = 12'h0;
+    mem[10'b1010000101] = 12'h0;
+    mem[10'b1010000110] = 12'h0;
+    mem[10'b1010000111] = 12'h0;
+    mem[10'b1010001000] = 12'h0;
+    mem[10'b1010001001] = 12'h0;
+    mem[10'b1010001010] = 12'h0;
+    mem[10'b1010001011] = 12'h0;
+    mem[10'b1010001100] = 12'h0;
+    mem[10'b1010001101] = 12'h0;
+    mem[10'b1010001110] = 12'h0;
+    mem[10'b1010001111] = 12'h0;
+    mem[10'b1010010000] = 12'h0;
+    mem[10'b1010010001] = 12'h0;
+    mem[10'b1010010010] = 12'h0;
+    mem[10'b1010010011] = 12'h0;
+    mem[10'b1010010100] = 12'h0;
+    mem[10'b1010010101] = 12'h0;
+    mem[10'b1010010110] = 12'h0;
+    mem[10'b1010010111] = 12'h0;
+    mem[10'b1010011000] = 12'h0;
+    mem[10'b1010011001] = 12'h0;
+    mem[10'b1010011010] = 12'h0;
+    mem[10'b1010011011] = 12'h0;
+    mem[10'b1010011100] = 12'h0;
+    mem[10'b1010011101] = 12'h0;
+    mem[10'b1010011110] = 12'h0;
+    mem[10'b1010011111] = 12'h0;
+    mem[10'b1010100000] = 12'h0;
+    mem[10'b1010100001] = 12'h0;
+    mem[10'b1010100010] = 12'h0;
+    mem[10'b1010100011] = 12'h0;
+    mem[10'b1010100100] = 12'h0;
+    mem[10'b1010100101] = 12'h0;
+    mem[10'b1010100110] = 12'h0;
+    mem[10'b1010100111] = 12'h0;
+    mem[10'b1010101000] = 12'h0;
+    mem[10'b1010101001] = 12'h0;
+    mem[10'b1010101010] = 12'h0;
+    mem[10'b1010101011] = 12'h0;
+    mem[10'b1010101100] = 12'h0;
+    mem[10'b1010101101] = 12'h0;
+    mem[10'b1010101110] = 12'h0;
+    mem[10'b1010101111] = 12'h0;
+    mem[10'b1010110000] = 12'h0;
+    mem[10'b1010110001] = 12'h0;
+    mem[10'b1010110010] = 12'h0;
+    mem[10'b1010110011] = 12'h0;
+    mem[10'b1010110100] = 12'h0;
+    mem[10'b1010110101] = 12'h0;
+    mem[10'b1010110110] = 12'h0;
+    mem[10'b1010110111] = 12'h0;
+    mem[10'b1010111000] = 12'h0;
+    mem[10'b1010111001] = 12'h0;
+    mem[10'b1010111010] = 12'h0;
+    mem[10'b1010111011] = 12'h0;
+    mem[10'b1010111100] = 12'h0;
+    mem[10'b1010111101] = 12'h0;
+    mem[10'b1010111110] = 12'h0;
+    mem[10'b1010111111] = 12'h0;
+    mem[10'b1011000000] = 12'h0;
+    mem[10'b1011000001] = 12'h0;
+    mem[10'b1011000010] = 12'h0;
+    mem[10'b1011000011] = 12'h0;
+    mem[10'b1011000100] = 12'h0;
+    mem[10'b1011000101] = 12'h0;
+    mem[10'b1011000110] = 12'h0;
+    mem[10'b1011000111] = 12'h0;
+    mem[10'b1011001000] = 12'h0;
+    mem[10'b1011001001] = 12'h0;
+    mem[10'b1011001010] = 12'h0;
+    mem[10'b1011001011] = 12'h0;
+    mem[10'b1011001100] = 12'h0;
+    mem[10'b1011001101] = 12'h0;
+    mem[10'b1011001110] = 12'h0;
+    mem[10'b1011001111] = 12'h0;
+    mem[10'b1011010000] = 12'h0;
+    mem[10'b1011010001] = 12'h0;
+    mem[10'b1011010010] = 12'h0;
+    mem[10'b1011010011] = 12'h0;
+    mem[10'b1011010100] = 12'h0;
+    mem[10'b1011010101] = 12'h0;
+    mem[10'b1011010110] = 12'h0;
+    mem[10'b1011010111] = 12'h0;
+    mem[10'b1011011000] = 12'h0;
+    mem[10'b1011011001] = 12'h0;
+    mem[10'b1011011010] = 12'h0;
+    mem[10'b1011011011] = 12'h0;
+    mem[10'b1011011100] = 12'h0;
+    mem[10'b1011011101] = 12'h0;
+    mem[10'b1011011110] = 12'h0;
+    mem[10'b1011011111] = 12'h0;
+    mem[10'b1011100000] = 12'h0;
+    mem[10'b1011100001] = 12'h0;
+    mem[10'b1011100010] = 12'h0;
+    mem[10'b1011100011] = 12'h0;
+    mem[10'b1011100100] = 12'h0;
+    mem[10'b1011100101] = 12'h0;
+    mem[10'b1011100110] = 12'h0;
+    mem[10'b1011100111] = 12'h0;
+    mem[10'b1011101000] = 12'h0;
+    mem[10'b1011101001] = 12'h0;
+    mem[10'b1011101010] = 12'h0;
+    mem[10'b1011101011] = 12'h0;
+    mem[10'b1011101100] = 12'h0;
+    mem[10'b1011101101] = 12'h0;
+    mem[10'b1011101110] = 12'h0;
+    mem[10'b1011101111] = 12'h0;
+    mem[10'b1011110000] = 12'h0;
+    mem[10'b1011110001] = 12'h0;
+    mem[10'b1011110010] = 12'h0;
+    mem[10'b1011110011] = 12'h0;
+    mem[10'b1011110100] = 12'h0;
+    mem[10'b1011110101] = 12'h0;
+    mem[10'b1011110110] = 12'h0;
+    mem[10'b1011110111] = 12'h0;
+    mem[10'b1011111000] = 12'h0;
+    mem[10'b1011111001] = 12'h0;
+    mem[10'b1011111010] = 12'h0;
+    mem[10'b1011111011] = 12'h0;
+    mem[10'b1011111100] = 12'h0;
+    mem[10'b1011111101] = 12'h0;
+    mem[10'b1011111110] = 12'h0;
+    mem[10'b1011111111] = 12'h0;
+    mem[10'b1100000000] = 12'h0;
+    mem[10'b1100000001] = 12'h0;
+    mem[10'b1100000010] = 12'h0;
+    mem[10'b1100000011] = 12'h0;
+    mem[10'b1100000100] = 12'h0;
+    mem[10'b1100000101] = 12'h0;
+    mem[10'b1100000110] = 12'h0;
+    mem[10'b1100000111] = 12'h0;
+    mem[10'b1100001000] = 12'h0;
+    mem[10'b1100001001] = 12'h0;
+    mem[10'b1100001010] = 12'h0;
+    mem[10'b1100001011] = 12'h0;
+    mem[10'b1100001100] = 12'h0;
+    mem[10'b1100001101] = 12'h0;
+    mem[10'b1100001110] = 12'h0;
+    mem[10'b1100001111] = 12'h0;
+    mem[10'b1100010000] = 12'h0;
+    mem[10'b1100010001] = 12'h0;
+    mem[10'b1100010010] = 12'h0;
+    mem[10'b1100010011] = 12'h0;
+    mem[10'b1100010100] = 12'h0;
+    mem[10'b1100010101] = 12'h0;
+    mem[10'b1100010110] = 12'h0;
+    mem[10'b1100010111] = 12'h0;
+    mem[10'b1100011000] = 12'h0;
+    mem[10'b1100011001] = 12'h0;
+    mem[10'b1100011010] = 12'h0;
+    mem[10'b1100011011] = 12'h0;
+    mem[10'b1100011100] = 12'h0;
+    mem[10'b1100011101] = 12'h0;
+    mem[10'b1100011110] = 12'h0;
+    mem[10'b1100011111] = 12'h0;
+    mem[10'b1100100000] = 12'h0;
+    mem[10'b1100100001] = 12'h0;
+    mem[10'b1100100010] = 12'h0;
+    mem[10'b1100100011] = 12'h0;
+    mem[10'b1100100100] = 12'h0;
+    mem[10'b1100100101] = 12'h0;
+    mem[10'b1100100110] = 12'h0;
+    mem[10'b1100100111] = 12'h0;
+    mem[10'b1100101000] = 12'h0;
+    mem[10'b1100101001] = 12'h0;
+    mem[10'b1100101010] = 12'h0;
+    mem[10'b1100101011] = 12'h0;
+    mem[10'b1100101100] = 12'h0;
+    mem[10'b1100101101] = 12'h0;
+    mem[10'b1100101110] = 12'h0;
+    mem[10'b1100101111] = 12'h0;
+    mem[10'b1100110000] = 12'h0;
+    mem[10'b1100110001] = 12'h0;
+    mem[10'b1100110010] = 12'h0;
+    mem[10'b1100110011] = 12'h0;
+    mem[10'b1100110100] = 12'h0;
+    mem[10'b1100110101] = 12'h0;
+    mem[10'b1100110110] = 12'h0;
+    mem[10'b1100110111] = 12'h0;
+    mem[10'b1100111000] = 12'h0;
+    mem[10'b1100111001] = 12'h0;
+    mem[10'b1100111010] = 12'h0;
+    mem[10'b1100111011] = 12'h0;
+    mem[10'b1100111100] = 12'h0;
+    mem[10'b1100111101] = 12'h0;
+    mem[10'b1100111110] = 12'h0;
+    mem[10'b1100111111] = 12'h0;
+    mem[10'b1101000000] = 12'h0;
+    mem[10'b1101000001] = 12'h0;
+    mem[10'b1101000010] = 12'h0;
+    mem[10'b1101000011] = 12'h0;
+    mem[10'b1101000100] = 12'h0;
+    mem[10'b1101000101] = 12'h0;
+    mem[10'b1101000110] = 12'h0;
+    mem[10'b1101000111] = 12'h0;
+    mem[10'b1101001000] = 12'h0;
+    mem[10'b1101001001] = 12'h0;
+    mem[10'b1101001010] = 12'h0;
+    mem[10'b1101001011] = 12'h0;
+    mem[10'b1101001100] = 12'h0;
+    mem[10'b1101001101] = 12'h0;
+    mem[10'b1101001110] = 12'h0;
+    mem[10'b1101001111] = 12'h0;
+    mem[10'b1101010000] = 12'h0;
+    mem[10'b1101010001] = 12'h0;
+    mem[10'b1101010010] = 12'h0;
+    mem[10'b1101010011] = 12'h0;
+    mem[10'b1101010100] = 12'h0;
+    mem[10'b1101010101] = 12'h0;
+    mem[10'b1101010110] = 12'h0;
+    mem[10'b1101010111] = 12'h0;
+    mem[10'b1101011000] = 12'h0;
+    mem[10'b1101011001] = 12'h0;
+    mem[10'b1101011010] = 12'h0;
+    mem[10'b1101011011] = 12'h0;
+    mem[10'b1101011100] = 12'h0;
+    mem[10'b1101011101] = 12'h0;
+    mem[10'b1101011110] = 12'h0;
+    mem[10'b1101011111] = 12'h0;
+    mem[10'b1101100000] = 12'h0;
+    mem[10'b1101100001] = 12'h0;
+    mem[10'b1101100010] = 12'h0;
+    mem[10'b1101100011] = 12'h0;
+    mem[10'b1101100100] = 12'h0;
+    mem[10'b1101100101] = 12'h0;
+    mem[10'b1101100110] = 12'h0;
+    mem[10'b1101100111] = 12'h0;
+    mem[10'b1101101000] = 12'h0;
+    mem[10'b1101101001] = 12'h0;
+    mem[10'b1101101010] = 12'h0;
+    mem[10'b1101101011] = 12'h0;
+    mem[10'b1101101100] = 12'h0;
+    mem[10'b1101101101] = 12'h0;
+    mem[10'b1101101110] = 12'h0;
+    mem[10'b1101101111] = 12'h0;
+    mem[10'b1101110000] = 12'h0;
+    mem[10'b1101110001] = 12'h0;
+    mem[10'b1101110010] = 12'h0;
+    mem[10'b1101110011] = 12'h0;
+    mem[10'b1101110100] = 12'h0;
+    mem[10'b1101110101] = 12'h0;
+    mem[10'b1101110110] = 12'h0;
+    mem[10'b1101110111] = 12'h0;
+    mem[10'b1101111000] = 12'h0;
+    mem[10'b1101111001] = 12'h0;
+    mem[10'b1101111010] = 12'h0;
+    mem[10'b1101111011] = 12'h0;
+    mem[10'b1101111100] = 12'h0;
+    mem[10'b1101111101] = 12'h0;
+    mem[10'b1101111110] = 12'h0;
+    mem[10'b1101111111] = 12'h0;
+    mem[10'b1110000000] = 12'h0;
+    mem[10'b1110000001] = 12'h0;
+    mem[10'b1110000010] = 12'h0;
+    mem[10'b1110000011] = 12'h0;
+    mem[10'b1110000100] = 12'h0;
+    mem[10'b1110000101] = 12'h0;
+    mem[10'b1110000110] = 12'h0;
+    mem[10'b1110000111] = 12'h0;
+    mem[10'b1110001000] = 12'h0;
+    mem[10'b1110001001] = 12'h0;
+    mem[10'b1110001010] = 12'h0;
+    mem[10'b1110001011] = 12'h0;
+    mem[10'b1110001100] = 12'h0;
+    mem[10'b1110001101] = 12'h0;
+    mem[10'b1110001110] = 12'h0;
+    mem[10'b1110001111] = 12'h0;
+    mem[10'b1110010000] = 12'h0;
+    mem[10'b1110010001] = 12'h0;
+    mem[10'b1110010010] = 12'h0;
+    mem[10'b1110010011] = 12'h0;
+    mem[10'b1110010100] = 12'h0;
+    mem[10'b1110010101] = 12'h0;
+    mem[10'b1110010110] = 12'h0;
+    mem[10'b1110010111] = 12'h0;
+    mem[10'b1110011000] = 12'h0;
+    mem[10'b1110011001] = 12'h0;
+    mem[10'b1110011010] = 12'h0;
+    mem[10'b1110011011] = 12'h0;
+    mem[10'b1110011100] = 12'h0;
+    mem[10'b1110011101] = 12'h0;
+    mem[10'b1110011110] = 12'h0;
+    mem[10'b1110011111] = 12'h0;
+    mem[10'b1110100000] = 12'h0;
+    mem[10'b1110100001] = 12'h0;
+    mem[10'b1110100010] = 12'h0;
+    mem[10'b1110100011] = 12'h0;
+    mem[10'b1110100100] = 12'h0;
+    mem[10'b1110100101] = 12'h0;
+    mem[10'b1110100110] = 12'h0;
+    mem[10'b1110100111] = 12'h0;
+    mem[10'b1110101000] = 12'h0;
+    mem[10'b1110101001] = 12'h0;
+    mem[10'b1110101010] = 12'h0;
+    mem[10'b1110101011] = 12'h0;
+    mem[10'b1110101100] = 12'h0;
+    mem[10'b1110101101] = 12'h0;
+    mem[10'b1110101110] = 12'h0;
+    mem[10'b1110101111] = 12'h0;
+    mem[10'b1110110000] = 12'h0;
+    mem[10'b1110110001] = 12'h0;
+    mem[10'b1110110010] = 12'h0;
+    mem[10'b1110110011] = 12'h0;
+    mem[10'b1110110100] = 12'h0;
+    mem[10'b1110110101] = 12'h0;
+    mem[10'b1110110110] = 12'h0;
+    mem[10'b1110110111] = 12'h0;
+    mem[10'b1110111000] = 12'h0;
+    mem[10'b1110111001] = 12'h0;
+    mem[10'b1110111010] = 12'h0;
+    mem[10'b1110111011] = 12'h0;
+    mem[10'b1110111100] = 12'h0;
+    mem[10'b1110111101] = 12'h0;
+    mem[10'b1110111110] = 12'h0;
+    mem[10'b1110111111] = 12'h0;
+    mem[10'b1111000000] = 12'h0;
+    mem[10'b1111000001] = 12'h0;
+    mem[10'b1111000010] = 12'h0;
+    mem[10'b1111000011] = 12'h0;
+    mem[10'b1111000100] = 12'h0;
+    mem[10'b1111000101] = 12'h0;
+    mem[10'b1111000110] = 12'h0;
+    mem[10'b1111000111] = 12'h0;
+    mem[10'b1111001000] = 12'h0;
+    mem[10'b1111001001] = 12'h0;
+    mem[10'b1111001010] = 12'h0;
+    mem[10'b1111001011] = 12'h0;
+    mem[10'b1111001100] = 12'h0;
+    mem[10'b1111001101] = 12'h0;
+    mem[10'b1111001110] = 12'h0;
+    mem[10'b1111001111] = 12'h0;
+    mem[10'b1111010000] = 12'h0;
+    mem[10'b1111010001] = 12'h0;
+    mem[10'b1111010010] = 12'h0;
+    mem[10'b1111010011] = 12'h0;
+    mem[10'b1111010100] = 12'h0;
+    mem[10'b1111010101] = 12'h0;
+    mem[10'b1111010110] = 12'h0;
+    mem[10'b1111010111] = 12'h0;
+    mem[10'b1111011000] = 12'h0;
+    mem[10'b1111011001] = 12'h0;
+    mem[10'b1111011010] = 12'h0;
+    mem[10'b1111011011] = 12'h0;
+    mem[10'b1111011100] = 12'h0;
+    mem[10'b1111011101] = 12'h0;
+    mem[10'b1111011110] = 12'h0;
+    mem[10'b1111011111] = 12'h0;
+    mem[10'b1111100000] = 12'h0;
+    mem[10'b1111100001] = 12'h0;
+    mem[10'b1111100010] = 12'h0;
+    mem[10'b1111100011] = 12'h0;
+    mem[10'b1111100100] = 12'h0;
+    mem[10'b1111100101] = 12'h0;
+    mem[10'b1111100110] = 12'h0;
+    mem[10'b1111100111] = 12'h0;
+    mem[10'b1111101000] = 12'h0;
+    mem[10'b1111101001] = 12'h0;
+    mem[10'b1111101010] = 12'h0;
+    mem[10'b1111101011] = 12'h0;
+    mem[10'b1111101100] = 12'h0;
+    mem[10'b1111101101] = 12'h0;
+    mem[10'b1111101110] = 12'h0;
+    mem[10'b1111101111] = 12'h0;
+    mem[10'b1111110000] = 12'h0;
+    mem[10'b1111110001] = 12'h0;
+    mem[10'b1111110010] = 12'h0;
+    mem[10'b1111110011] = 12'h0;
+    mem[10'b1111110100] = 12'h0;
+    mem[10'b1111110101] = 12'h0;
+    mem[10'b1111110110] = 12'h0;
+    mem[10'b1111110111] = 12'h0;
+    mem[10'b1111111000] = 12'h0;
+    mem[10'b1111111001] = 12'h0;
+    mem[10'b1111111010] = 12'h0;
+    mem[10'b1111111011] = 12'h0;
+    mem[10'b1111111100] = 12'h0;
+    mem[10'b1111111101] = 12'h0;
+    mem[10'b1111111110] = 12'h0;
+    mem[10'b1111111111] = 12'h0;
     end
 
 
@@ -11015,10 +9971,12 @@ module perch_unit(clock,p_in,q_in,valid_in,inner_in,p,q,valid,inner,p_next,q_nex
         q_reg$d = q_reg$q;
         valid_reg$d = valid_reg$q;
         inner_reg$d = inner_reg$q;
-        p_reg$d = p_in;
-        q_reg$d = q_in;
+        if (valid_in) begin
+            p_reg$d = p_in;
+            q_reg$d = q_in;
+            inner_reg$d = inner_in;
+        end
         valid_reg$d = valid_in;
-        inner_reg$d = inner_in;
         p_shifted = p_reg$q >> shift;
         if (|(p_reg$q & sign)) begin
             p_shifted = (p_reg$q >> shift) | fill;

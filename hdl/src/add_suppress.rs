@@ -1,6 +1,6 @@
-//! Addition and suppression (§3.3). The front half has two lanes and scans
-//! one slice at a time: lane p takes the slice's bank of angle n, lane q its
-//! bank of angle K/2 + n. For each ρ bin the sequencer reads the inner cell and
+//! Addition and suppression (§3.3). The front half has two lanes, each serving
+//! half of the slices and scanning one of them at a time, angle n and then
+//! angle K/2 + n. For each ρ bin the sequencer reads the inner cell and
 //! then the outer cell; the lane keeps the inner vote, and when the outer vote
 //! arrives writes combined = inner + outer (inner > T_in) or 0 into the inner
 //! cell, then zeroes the outer cell on the next clock. It keeps the maximum
@@ -10,8 +10,8 @@
 //! start of a scan). Clearing is not the lanes' job: the front half clears
 //! every bank at once.
 
-use crate::hough_bank::OUTER_BASE;
-use crate::params::{Params, BANK_ADDR_BITS, COUNT_BITS};
+use crate::hough_bank::{OUTER_BASE, SLICE_ADDR_BITS};
+use crate::params::{Params, COUNT_BITS};
 use rust_hdl::prelude::*;
 
 #[derive(LogicBlock)]
@@ -20,7 +20,8 @@ pub struct AddSuppressLane {
     /// The bank's read data is the inner (resp. outer) vote of bin `bin`.
     pub inner_now: Signal<In, Bit>,
     pub outer_now: Signal<In, Bit>,
-    pub bin: Signal<In, Bits<BANK_ADDR_BITS>>,
+    /// The inner cell's bank address (angle bit and ρ bin).
+    pub bin: Signal<In, Bits<SLICE_ADDR_BITS>>,
     /// `bin` lies within |ρ| ≤ R_v.
     pub in_valid_range: Signal<In, Bit>,
     pub read_data: Signal<In, Bits<COUNT_BITS>>,
@@ -28,7 +29,7 @@ pub struct AddSuppressLane {
     pub shift_in: Signal<In, Bits<COUNT_BITS>>,
 
     pub write_en: Signal<Out, Bit>,
-    pub write_addr: Signal<Out, Bits<BANK_ADDR_BITS>>,
+    pub write_addr: Signal<Out, Bits<SLICE_ADDR_BITS>>,
     pub write_data: Signal<Out, Bits<COUNT_BITS>>,
     pub max_vote: Signal<Out, Bits<COUNT_BITS>>,
     /// Observation: the inner vote, and the combined value (valid with `outer_now`).
@@ -38,9 +39,9 @@ pub struct AddSuppressLane {
     inner_latch: DFF<Bits<COUNT_BITS>>,
     lane_max: DFF<Bits<COUNT_BITS>>,
     zero_pending: DFF<Bit>,
-    zero_bin: DFF<Bits<BANK_ADDR_BITS>>,
+    zero_bin: DFF<Bits<SLICE_ADDR_BITS>>,
     t_in: Constant<Bits<COUNT_BITS>>,
-    outer_base: Constant<Bits<BANK_ADDR_BITS>>,
+    outer_base: Constant<Bits<SLICE_ADDR_BITS>>,
 }
 
 impl AddSuppressLane {

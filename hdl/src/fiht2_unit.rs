@@ -2,7 +2,8 @@
 //! adder and one subtractor. Unit n holds p_n and p_{K/2+n} of the pixel that
 //! entered n clocks ago and hands the next unit
 //!   p_{n+1} = p_n + (p_{K/2+n} >>> shift),  p_{K/2+n+1} = p_{K/2+n} − (p_n >>> shift).
-//! The one-bit valid and inner flags travel with the pixel.
+//! The one-bit valid and inner flags travel with the pixel; the registers load
+//! only with a pixel (`valid_in`) and hold it until the next.
 //!
 //! rust-hdl has no arithmetic right shift: `>>>` is a logical shift with the
 //! top `shift` bits filled with the sign (`fill`).
@@ -77,10 +78,14 @@ impl Logic for Fiht2Unit {
     #[hdl_gen]
     fn update(&mut self) {
         dff_setup!(self, clock, p_reg, q_reg, valid_reg, inner_reg);
-        self.p_reg.d.next = self.p_in.val();
-        self.q_reg.d.next = self.q_in.val();
+        // A pixel is held until the next one: the bank reads p, then q, from
+        // these registers on two clocks in a row.
+        if self.valid_in.val() {
+            self.p_reg.d.next = self.p_in.val();
+            self.q_reg.d.next = self.q_in.val();
+            self.inner_reg.d.next = self.inner_in.val();
+        }
         self.valid_reg.d.next = self.valid_in.val();
-        self.inner_reg.d.next = self.inner_in.val();
         // The two shift blocks (arithmetic: sign-filled).
         self.p_shifted.next = self.p_reg.q.val() >> self.shift.val();
         if (self.p_reg.q.val() & self.sign.val()).any() {

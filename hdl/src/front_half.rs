@@ -1,21 +1,25 @@
-//! The front half of the chip: pixels in, K Hough banks voted at one pixel per
-//! clock, then, between frames, addition and suppression with the maximum
-//! search, and the clearing of the banks for the next frame.
+//! The front half of the chip: pixels in (at most one every other clock), K
+//! Hough angles voted in K/2 banks, then, between frames, addition and
+//! suppression with the maximum search, and the clearing of the banks for the
+//! next frame.
 //!
 //! Phases after the frame's last pixel (cycles at the default configuration):
-//!   drain    K/2 + 4          the last pixel's votes leave the pipeline   (105)
-//!   scan     K/2·(2·bins + 2) addition and suppression, one slice (its two
-//!                             banks) at a time through two shared lanes (51,712)
-//!   reduce   1                the larger of the two lanes' maxima
-//!   hold     —                `frame_done`; the extraction reads the combined
-//!                             space through the `ext_*` port until `release_banks`
-//!   clear    bins             the combined cells are zeroed, every bank at once (255)
-//! A pixel arriving outside the vote phase is not counted and sets `overrun`.
+//!   drain    K/2 + 6                the last pixel's votes leave the pipeline (107)
+//!   scan     ceil(K/4)·2·(2·bins+2) addition and suppression: two lanes, each
+//!                                   serving half of the slices, one slice at a
+//!                                   time, angle n then K/2 + n (52,224)
+//!   reduce   1                      the larger of the two lanes' maxima
+//!   hold     —                      `frame_done`; the extraction reads the combined
+//!                                   space through the `ext_*` port until `release_banks`
+//!   clear    2·bins                 the combined cells are zeroed, every bank at once (510)
+//! `ready` says a pixel may come this clock (vote phase, none the clock
+//! before); a pixel at any other time is not counted and sets `overrun`.
 //! `abort` ends a broken frame early: the same phases run (so the banks are
 //! clean for the next frame) and `frame_error` marks the result void.
 
 use crate::add_suppress::AddSuppressLane;
 use crate::binarize::Binarizer;
+use crate::hough_bank::{SLICE_ADDR_BITS, UPPER_BASE};
 use crate::params::{Params, BANK_ADDR_BITS, COUNT_BITS};
 use crate::pipeline_slice::PipelineSlice;
 use rust_hdl::prelude::*;
@@ -43,16 +47,24 @@ impl PhaseLengths {
     pub fn new(p: &Params) -> PhaseLengths {
         let bins = p.rho_bins() as u64;
         PhaseLengths {
-            drain: p.half_angles() as u64 + 4,
-            scan: p.half_angles() as u64 * (2 * bins + 2),
+            drain: p.half_angles() as u64 + 6,
+            scan: lower_slices(p) as u64 * 2 * (2 * bins + 2),
             reduce: 1,
-            clear: bins,
+            clear: 2 * bins,
         }
     }
     /// From the last pixel to `frame_done` (the Hough result ready).
     pub fn to_result(&self) -> u64 {
         self.drain + self.scan + self.reduce
     }
+}
+
+/// Clocks per pixel the front half needs: a bank votes its two angles on two clocks.
+pub const CLOCKS_PER_PIXEL: u64 = 2;
+
+/// The slices the lower lane serves (0 .. this); the upper lane serves the rest.
+pub fn lower_slices(p: &Params) -> usize {
+    p.half_angles().div_ceil(2)
 }
 
 #[derive(LogicBlock)]
@@ -69,8 +81,8 @@ pub struct FrontHalf {
     /// The frame in progress is broken (capture saw a bad line): end it now,
     /// clear the banks, and report `frame_error` with `frame_done`.
     pub abort: Signal<In, Bit>,
-    /// Hold phase: read the combined cell `ext_addr` of bank (`ext_slice`,
-    /// `ext_upper`: angle ext_slice + K/2·ext_upper); `ext_data` shows it from the next clock.
+    /// Hold phase: read the combined cell `ext_addr` of angle ext_slice +
+    /// K/2·ext_upper; `ext_data` shows it from the next clock.
     pub ext_addr: Signal<In, Bits<BANK_ADDR_BITS>>,
     pub ext_slice: Signal<In, Bits<10>>,
     pub ext_upper: Signal<In, Bit>,
@@ -78,6 +90,8 @@ pub struct FrontHalf {
     /// Hold phase: the extraction is done; clear the banks and take the next frame.
     pub release_banks: Signal<In, Bit>,
 
+    /// A pixel may come this clock.
+    pub ready: Signal<Out, Bit>,
     /// Not in the vote phase.
     pub busy: Signal<Out, Bit>,
     /// One clock when the Hough result is ready (hold phase begins); `max_vote` is then valid.
@@ -87,42 +101,69 @@ pub struct FrontHalf {
     /// With `frame_done`: the frame was aborted, its Hough result is void.
     pub frame_error: Signal<Out, Bit>,
     pub overrun: Signal<Out, Bit>,
-    /// The scan's data this clock is the outer cell of bin `scan_bin` (observation).
+    /// The lanes' data this clock is the outer cell of bin `scan_bin` of angle
+    /// slot + K/2·scan_upper (lower lane) and slot + lower_slices + K/2·scan_upper
+    /// (upper lane) (observation).
     pub scan_outer_now: Signal<Out, Bit>,
     pub scan_bin: Signal<Out, Bits<BANK_ADDR_BITS>>,
-    /// The slice being scanned (observation).
-    pub scan_slice: Signal<Out, Bits<10>>,
+    pub scan_upper: Signal<Out, Bit>,
+    pub scan_slot: Signal<Out, Bits<10>>,
 
     pub binarizer: Binarizer,
     pub slices: Vec<PipelineSlice>,
-    /// Addition and suppression of the scanned slice's two banks.
-    pub lane_p: AddSuppressLane,
-    pub lane_q: AddSuppressLane,
+    /// Addition and suppression of the lower and the upper half of the slices.
+    pub lane_lo: AddSuppressLane,
+    pub lane_hi: AddSuppressLane,
 
     phase: DFF<Phase>,
     counter: DFF<Bits<16>>,
-    slice: DFF<Bits<10>>,
+    /// The slices being scanned: `slot` by the lower lane, `slot_hi` = slot +
+    /// lower_slices by the upper lane; `upper`: their angle K/2 + n.
+    slot: DFF<Bits<10>>,
+    slot_hi: DFF<Bits<10>>,
+    upper: DFF<Bit>,
+    took: DFF<Bit>,
     data_valid: DFF<Bit>,
     data_outer: DFF<Bit>,
+    data_upper: DFF<Bit>,
     data_bin: DFF<Bits<BANK_ADDR_BITS>>,
     global_max: DFF<Bits<COUNT_BITS>>,
     done: DFF<Bit>,
     overrun_flag: DFF<Bit>,
     frame_open: DFF<Bit>,
     aborted: DFF<Bit>,
-    mux_slice: Signal<Local, Bits<10>>,
-    mux_data_p: Signal<Local, Bits<COUNT_BITS>>,
-    mux_data_q: Signal<Local, Bits<COUNT_BITS>>,
+    can_take: Signal<Local, Bit>,
+    accept: Signal<Local, Bit>,
+    clearing: Signal<Local, Bit>,
+    mux_lo: Signal<Local, Bits<10>>,
+    mux_hi: Signal<Local, Bits<10>>,
+    mux_data_lo: Signal<Local, Bits<COUNT_BITS>>,
+    mux_data_hi: Signal<Local, Bits<COUNT_BITS>>,
     half_counter: Signal<Local, Bits<16>>,
+    scan_address: Signal<Local, Bits<SLICE_ADDR_BITS>>,
+    scan_area: Signal<Local, Bits<SLICE_ADDR_BITS>>,
+    scan_angle: Signal<Local, Bits<SLICE_ADDR_BITS>>,
+    clear_angle: Signal<Local, Bits<SLICE_ADDR_BITS>>,
+    ext_address: Signal<Local, Bits<SLICE_ADDR_BITS>>,
+    clear_address: Signal<Local, Bits<SLICE_ADDR_BITS>>,
+    lane_cell: Signal<Local, Bits<SLICE_ADDR_BITS>>,
+    w_lo_en: Signal<Local, Bit>,
+    w_lo_addr: Signal<Local, Bits<SLICE_ADDR_BITS>>,
+    w_lo_data: Signal<Local, Bits<COUNT_BITS>>,
+    w_hi_en: Signal<Local, Bit>,
+    w_hi_addr: Signal<Local, Bits<SLICE_ADDR_BITS>>,
+    w_hi_data: Signal<Local, Bits<COUNT_BITS>>,
 
     drain_last: Constant<Bits<16>>,
     scan_reads: Constant<Bits<16>>,
     scan_last: Constant<Bits<16>>,
-    last_slice: Constant<Bits<10>>,
+    last_slot: Constant<Bits<10>>,
+    lower_count: Constant<Bits<10>>,
     clear_last: Constant<Bits<16>>,
     valid_lo: Constant<Bits<BANK_ADDR_BITS>>,
     valid_hi: Constant<Bits<BANK_ADDR_BITS>>,
-    outer_base: Constant<Bits<BANK_ADDR_BITS>>,
+    outer_base: Constant<Bits<SLICE_ADDR_BITS>>,
+    upper_base: Constant<Bits<SLICE_ADDR_BITS>>,
 }
 
 impl FrontHalf {
@@ -131,6 +172,7 @@ impl FrontHalf {
         let c16 = |v: u64| Constant::new(v.to_bits::<16>());
         let rho_max = p.rho_max() as u64;
         let r_v = p.region.valid_radius as u64;
+        let lower = lower_slices(p) as u64;
         FrontHalf {
             clock: Default::default(),
             reset: Default::default(),
@@ -145,6 +187,7 @@ impl FrontHalf {
             ext_upper: Default::default(),
             ext_data: Default::default(),
             release_banks: Default::default(),
+            ready: Default::default(),
             busy: Default::default(),
             frame_done: Default::default(),
             max_vote: Default::default(),
@@ -152,37 +195,66 @@ impl FrontHalf {
             overrun: Default::default(),
             scan_outer_now: Default::default(),
             scan_bin: Default::default(),
-            scan_slice: Default::default(),
+            scan_upper: Default::default(),
+            scan_slot: Default::default(),
             binarizer: Binarizer::new(p),
             slices: (0..p.half_angles())
                 .map(|_| PipelineSlice::new(p))
                 .collect(),
-            lane_p: AddSuppressLane::new(p),
-            lane_q: AddSuppressLane::new(p),
+            lane_lo: AddSuppressLane::new(p),
+            lane_hi: AddSuppressLane::new(p),
             phase: Default::default(),
             counter: Default::default(),
-            slice: Default::default(),
+            slot: Default::default(),
+            slot_hi: Default::default(),
+            upper: Default::default(),
+            took: Default::default(),
             data_valid: Default::default(),
             data_outer: Default::default(),
+            data_upper: Default::default(),
             data_bin: Default::default(),
             global_max: Default::default(),
             done: Default::default(),
             overrun_flag: Default::default(),
             frame_open: Default::default(),
             aborted: Default::default(),
-            mux_slice: Default::default(),
-            mux_data_p: Default::default(),
-            mux_data_q: Default::default(),
+            can_take: Default::default(),
+            accept: Default::default(),
+            clearing: Default::default(),
+            mux_lo: Default::default(),
+            mux_hi: Default::default(),
+            mux_data_lo: Default::default(),
+            mux_data_hi: Default::default(),
             half_counter: Default::default(),
+            scan_address: Default::default(),
+            scan_area: Default::default(),
+            scan_angle: Default::default(),
+            clear_angle: Default::default(),
+            ext_address: Default::default(),
+            clear_address: Default::default(),
+            lane_cell: Default::default(),
+            w_lo_en: Default::default(),
+            w_lo_addr: Default::default(),
+            w_lo_data: Default::default(),
+            w_hi_en: Default::default(),
+            w_hi_addr: Default::default(),
+            w_hi_data: Default::default(),
             drain_last: c16(len.drain - 1),
             scan_reads: c16(2 * p.rho_bins() as u64),
             scan_last: c16(2 * p.rho_bins() as u64 + 1),
-            last_slice: Constant::new((p.half_angles() as u64 - 1).to_bits()),
+            last_slot: Constant::new((lower - 1).to_bits()),
+            lower_count: Constant::new(lower.to_bits()),
             clear_last: c16(len.clear - 1),
             valid_lo: Constant::new((rho_max.saturating_sub(r_v)).to_bits()),
             valid_hi: Constant::new((rho_max + r_v).min(2 * rho_max).to_bits()),
             outer_base: Constant::new(crate::hough_bank::OUTER_BASE.to_bits()),
+            upper_base: Constant::new(UPPER_BASE.to_bits()),
         }
+    }
+
+    /// The slices the lower lane serves (0 .. this).
+    pub fn lower_slices(&self) -> usize {
+        self.slices.len().div_ceil(2)
     }
 }
 
@@ -194,9 +266,13 @@ impl Logic for FrontHalf {
             clock,
             phase,
             counter,
-            slice,
+            slot,
+            slot_hi,
+            upper,
+            took,
             data_valid,
             data_outer,
+            data_upper,
             data_bin,
             global_max,
             done,
@@ -204,33 +280,82 @@ impl Logic for FrontHalf {
             frame_open,
             aborted
         );
+        // Pixels: at most one every other clock, only while voting.
+        self.can_take.next = (self.phase.q.val() == Phase::Vote) & !self.took.q.val();
+        self.accept.next = self.pix_valid.val() & self.can_take.val();
+        self.took.d.next = self.accept.val();
         self.binarizer.clock.next = self.clock.val();
-        self.binarizer.valid.next = self.pix_valid.val() & (self.phase.q.val() == Phase::Vote);
+        self.binarizer.valid.next = self.accept.val();
         self.binarizer.sof.next = self.pix_sof.val();
         self.binarizer.sol.next = self.pix_sol.val();
         self.binarizer.y10.next = self.pix_y.val();
 
-        // Sequencer outputs, overridden per phase below.
+        // Bank addresses of the scan, the extraction port and the clear pass.
         self.half_counter.next = self.counter.q.val() >> 1;
+        self.scan_area.next = 0.into();
+        if self.counter.q.val().get_bit(0) {
+            self.scan_area.next = self.outer_base.val();
+        }
+        self.scan_angle.next = 0.into();
+        if self.upper.q.val() {
+            self.scan_angle.next = self.upper_base.val();
+        }
+        self.scan_address.next = bit_cast::<SLICE_ADDR_BITS, 16>(self.half_counter.val())
+            | self.scan_area.val()
+            | self.scan_angle.val();
+        self.ext_address.next = bit_cast::<SLICE_ADDR_BITS, BANK_ADDR_BITS>(self.ext_addr.val());
+        if self.ext_upper.val() {
+            self.ext_address.next = bit_cast::<SLICE_ADDR_BITS, BANK_ADDR_BITS>(self.ext_addr.val())
+                | self.upper_base.val();
+        }
+        // Clear: counter 2b + u zeroes the inner cell of bin b, angle u.
+        self.clear_angle.next = 0.into();
+        if self.counter.q.val().get_bit(0) {
+            self.clear_angle.next = self.upper_base.val();
+        }
+        self.clear_address.next =
+            bit_cast::<SLICE_ADDR_BITS, 16>(self.half_counter.val()) | self.clear_angle.val();
+        self.clearing.next = self.phase.q.val() == Phase::Clear;
+
+        // Sequencer outputs, overridden per phase below.
         self.done.d.next = false;
         self.data_valid.d.next = false;
         self.data_outer.d.next = self.counter.q.val().get_bit(0);
+        self.data_upper.d.next = self.upper.q.val();
         self.data_bin.d.next = bit_cast::<BANK_ADDR_BITS, 16>(self.half_counter.val());
+
+        // The lanes' writes, or the clear pass's zeros.
+        self.w_lo_en.next = self.lane_lo.write_en.val();
+        self.w_lo_addr.next = self.lane_lo.write_addr.val();
+        self.w_lo_data.next = self.lane_lo.write_data.val();
+        self.w_hi_en.next = self.lane_hi.write_en.val();
+        self.w_hi_addr.next = self.lane_hi.write_addr.val();
+        self.w_hi_data.next = self.lane_hi.write_data.val();
+        if self.clearing.val() {
+            self.w_lo_en.next = true;
+            self.w_lo_addr.next = self.clear_address.val();
+            self.w_lo_data.next = 0.into();
+            self.w_hi_en.next = true;
+            self.w_hi_addr.next = self.clear_address.val();
+            self.w_hi_data.next = 0.into();
+        }
         for i in 0..self.slices.len() {
             self.slices[i].clock.next = self.clock.val();
             self.slices[i].scan.next = false;
-            self.slices[i].scan_addr.next = bit_cast::<BANK_ADDR_BITS, 16>(self.half_counter.val());
-            if self.counter.q.val().get_bit(0) {
-                self.slices[i].scan_addr.next =
-                    bit_cast::<BANK_ADDR_BITS, 16>(self.half_counter.val()) | self.outer_base.val();
-            }
-            self.slices[i].selected.next = self.slice.q.val().index() == i;
-            self.slices[i].lane_write.next = self.lane_p.write_en.val();
-            self.slices[i].lane_addr.next = self.lane_p.write_addr.val();
-            self.slices[i].lane_data_p.next = self.lane_p.write_data.val();
-            self.slices[i].lane_data_q.next = self.lane_q.write_data.val();
-            self.slices[i].clear.next = false;
-            self.slices[i].clear_addr.next = bit_cast::<BANK_ADDR_BITS, 16>(self.counter.q.val());
+            self.slices[i].scan_addr.next = self.scan_address.val();
+        }
+        for i in 0..self.lower_slices() {
+            self.slices[i].selected.next = (self.slot.q.val().index() == i) | self.clearing.val();
+            self.slices[i].lane_write.next = self.w_lo_en.val();
+            self.slices[i].lane_addr.next = self.w_lo_addr.val();
+            self.slices[i].lane_data.next = self.w_lo_data.val();
+        }
+        for i in self.lower_slices()..self.slices.len() {
+            self.slices[i].selected.next =
+                (self.slot_hi.q.val().index() == i) | self.clearing.val();
+            self.slices[i].lane_write.next = self.w_hi_en.val();
+            self.slices[i].lane_addr.next = self.w_hi_addr.val();
+            self.slices[i].lane_data.next = self.w_hi_data.val();
         }
         // The FIHT2 chain: the binarizer feeds unit 0, unit n feeds unit n+1.
         self.slices[0].p_in.next = self.binarizer.p0.val();
@@ -244,54 +369,65 @@ impl Logic for FrontHalf {
             self.slices[i].inner_in.next = self.slices[i - 1].inner_out.val();
         }
 
-        // One read port out of the banks: the scanned slice's, or the extraction's.
-        self.mux_slice.next = self.ext_slice.val();
+        // One read port per lane out of its banks: the scanned slice's, or the extraction's.
+        self.mux_lo.next = self.ext_slice.val();
+        self.mux_hi.next = self.ext_slice.val();
         if self.phase.q.val() == Phase::Scan {
-            self.mux_slice.next = self.slice.q.val();
+            self.mux_lo.next = self.slot.q.val();
+            self.mux_hi.next = self.slot_hi.q.val();
         }
         // Selected into locals first: a lane input set to 0 and then to the
         // bank's data in one pass would glitch, and the lane's outputs feed
         // back into this block, which an event simulator runs forever.
-        self.mux_data_p.next = 0.into();
-        self.mux_data_q.next = 0.into();
-        for i in 0..self.slices.len() {
-            if self.mux_slice.val().index() == i {
-                self.mux_data_p.next = self.slices[i].read_data_p.val();
-                self.mux_data_q.next = self.slices[i].read_data_q.val();
+        self.mux_data_lo.next = 0.into();
+        self.mux_data_hi.next = 0.into();
+        for i in 0..self.lower_slices() {
+            if self.mux_lo.val().index() == i {
+                self.mux_data_lo.next = self.slices[i].read_data.val();
             }
         }
-        self.lane_p.read_data.next = self.mux_data_p.val();
-        self.lane_q.read_data.next = self.mux_data_q.val();
-        self.ext_data.next = self.mux_data_p.val();
-        if self.ext_upper.val() {
-            self.ext_data.next = self.mux_data_q.val();
+        for i in self.lower_slices()..self.slices.len() {
+            if self.mux_hi.val().index() == i {
+                self.mux_data_hi.next = self.slices[i].read_data.val();
+            }
+        }
+        self.lane_lo.read_data.next = self.mux_data_lo.val();
+        self.lane_hi.read_data.next = self.mux_data_hi.val();
+        self.ext_data.next = self.mux_data_lo.val();
+        if self.ext_slice.val() >= self.lower_count.val() {
+            self.ext_data.next = self.mux_data_hi.val();
         }
 
         // The two lanes, in step.
-        self.lane_p.clock.next = self.clock.val();
-        self.lane_q.clock.next = self.clock.val();
-        self.lane_p.inner_now.next = self.data_valid.q.val() & !self.data_outer.q.val();
-        self.lane_q.inner_now.next = self.data_valid.q.val() & !self.data_outer.q.val();
-        self.lane_p.outer_now.next = self.data_valid.q.val() & self.data_outer.q.val();
-        self.lane_q.outer_now.next = self.data_valid.q.val() & self.data_outer.q.val();
-        self.lane_p.bin.next = self.data_bin.q.val();
-        self.lane_q.bin.next = self.data_bin.q.val();
-        self.lane_p.in_valid_range.next = (self.data_bin.q.val() >= self.valid_lo.val())
+        self.lane_cell.next = bit_cast::<SLICE_ADDR_BITS, BANK_ADDR_BITS>(self.data_bin.q.val());
+        if self.data_upper.q.val() {
+            self.lane_cell.next = bit_cast::<SLICE_ADDR_BITS, BANK_ADDR_BITS>(self.data_bin.q.val())
+                | self.upper_base.val();
+        }
+        self.lane_lo.clock.next = self.clock.val();
+        self.lane_hi.clock.next = self.clock.val();
+        self.lane_lo.inner_now.next = self.data_valid.q.val() & !self.data_outer.q.val();
+        self.lane_hi.inner_now.next = self.data_valid.q.val() & !self.data_outer.q.val();
+        self.lane_lo.outer_now.next = self.data_valid.q.val() & self.data_outer.q.val();
+        self.lane_hi.outer_now.next = self.data_valid.q.val() & self.data_outer.q.val();
+        self.lane_lo.bin.next = self.lane_cell.val();
+        self.lane_hi.bin.next = self.lane_cell.val();
+        self.lane_lo.in_valid_range.next = (self.data_bin.q.val() >= self.valid_lo.val())
             & (self.data_bin.q.val() <= self.valid_hi.val());
-        self.lane_q.in_valid_range.next = (self.data_bin.q.val() >= self.valid_lo.val())
+        self.lane_hi.in_valid_range.next = (self.data_bin.q.val() >= self.valid_lo.val())
             & (self.data_bin.q.val() <= self.valid_hi.val());
-        self.lane_p.shift_in.next = 0.into();
-        self.lane_q.shift_in.next = 0.into();
-        self.lane_p.shift_en.next = false;
-        self.lane_q.shift_en.next = false;
+        self.lane_lo.shift_in.next = 0.into();
+        self.lane_hi.shift_in.next = 0.into();
+        self.lane_lo.shift_en.next = false;
+        self.lane_hi.shift_en.next = false;
 
         match self.phase.q.val() {
             Phase::Vote => {
-                if self.pix_valid.val() & self.pix_sof.val() {
+                if self.accept.val() & self.pix_sof.val() {
                     self.frame_open.d.next = true;
                     self.aborted.d.next = false;
                 }
-                if self.pix_valid.val() & self.pix_eof.val() {
+                if self.accept.val() & self.pix_eof.val() {
                     self.phase.d.next = Phase::Drain;
                     self.counter.d.next = 0.into();
                     self.frame_open.d.next = false;
@@ -307,10 +443,12 @@ impl Logic for FrontHalf {
                 if self.counter.q.val() == self.drain_last.val() {
                     self.phase.d.next = Phase::Scan;
                     self.counter.d.next = 0.into();
-                    self.slice.d.next = 0.into();
+                    self.slot.d.next = 0.into();
+                    self.slot_hi.d.next = self.lower_count.val();
+                    self.upper.d.next = false;
                     // Start both lanes' maxima from zero.
-                    self.lane_p.shift_en.next = true;
-                    self.lane_q.shift_en.next = true;
+                    self.lane_lo.shift_en.next = true;
+                    self.lane_hi.shift_en.next = true;
                 }
             }
             Phase::Scan => {
@@ -321,16 +459,20 @@ impl Logic for FrontHalf {
                 self.counter.d.next = self.counter.q.val() + 1;
                 if self.counter.q.val() == self.scan_last.val() {
                     self.counter.d.next = 0.into();
-                    self.slice.d.next = self.slice.q.val() + 1;
-                    if self.slice.q.val() == self.last_slice.val() {
-                        self.phase.d.next = Phase::Reduce;
+                    self.upper.d.next = !self.upper.q.val();
+                    if self.upper.q.val() {
+                        self.slot.d.next = self.slot.q.val() + 1;
+                        self.slot_hi.d.next = self.slot_hi.q.val() + 1;
+                        if self.slot.q.val() == self.last_slot.val() {
+                            self.phase.d.next = Phase::Reduce;
+                        }
                     }
                 }
             }
             Phase::Reduce => {
-                self.global_max.d.next = self.lane_p.max_vote.val();
-                if self.lane_q.max_vote.val() > self.lane_p.max_vote.val() {
-                    self.global_max.d.next = self.lane_q.max_vote.val();
+                self.global_max.d.next = self.lane_lo.max_vote.val();
+                if self.lane_hi.max_vote.val() > self.lane_lo.max_vote.val() {
+                    self.global_max.d.next = self.lane_hi.max_vote.val();
                 }
                 self.phase.d.next = Phase::Hold;
                 self.done.d.next = true;
@@ -338,7 +480,7 @@ impl Logic for FrontHalf {
             Phase::Hold => {
                 for i in 0..self.slices.len() {
                     self.slices[i].scan.next = true;
-                    self.slices[i].scan_addr.next = self.ext_addr.val();
+                    self.slices[i].scan_addr.next = self.ext_address.val();
                 }
                 if self.release_banks.val() {
                     self.phase.d.next = Phase::Clear;
@@ -346,9 +488,6 @@ impl Logic for FrontHalf {
                 }
             }
             Phase::Clear => {
-                for i in 0..self.slices.len() {
-                    self.slices[i].clear.next = true;
-                }
                 self.counter.d.next = self.counter.q.val() + 1;
                 if self.counter.q.val() == self.clear_last.val() {
                     self.phase.d.next = Phase::Vote;
@@ -359,7 +498,7 @@ impl Logic for FrontHalf {
                 self.phase.d.next = Phase::Vote;
             }
         }
-        if self.pix_valid.val() & (self.phase.q.val() != Phase::Vote) {
+        if self.pix_valid.val() & !self.can_take.val() {
             self.overrun_flag.d.next = true;
         }
         if self.reset.val() {
@@ -369,12 +508,14 @@ impl Logic for FrontHalf {
             self.frame_open.d.next = false;
         }
         self.frame_error.next = self.aborted.q.val();
+        self.ready.next = self.can_take.val();
         self.busy.next = self.phase.q.val() != Phase::Vote;
         self.frame_done.next = self.done.q.val();
         self.max_vote.next = self.global_max.q.val();
         self.overrun.next = self.overrun_flag.q.val();
         self.scan_outer_now.next = self.data_valid.q.val() & self.data_outer.q.val();
         self.scan_bin.next = self.data_bin.q.val();
-        self.scan_slice.next = self.slice.q.val();
+        self.scan_upper.next = self.data_upper.q.val();
+        self.scan_slot.next = self.slot.q.val();
     }
 }

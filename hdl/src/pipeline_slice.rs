@@ -1,11 +1,11 @@
 //! One slice of the parallel Hough transform (Fig. 5): a FIHT2 unit with the
-//! two Hough RAM banks it feeds (angles n and K/2 + n). Between frames the
-//! front half's addition-and-suppression lanes write the slice it selects,
-//! and the clear pass zeroes every slice at once.
+//! Hough RAM bank it feeds (angles n and K/2 + n). Between frames the front
+//! half's addition-and-suppression lane writes the slice when it is selected;
+//! in the clear pass every slice is selected at once.
 
 use crate::fiht2_unit::Fiht2Unit;
-use crate::hough_bank::HoughBank;
-use crate::params::{Params, BANK_ADDR_BITS, COUNT_BITS, FIHT2_BITS};
+use crate::hough_bank::{HoughBank, SLICE_ADDR_BITS};
+use crate::params::{Params, COUNT_BITS, FIHT2_BITS};
 use rust_hdl::prelude::*;
 
 #[derive(LogicBlock)]
@@ -22,24 +22,17 @@ pub struct PipelineSlice {
 
     // The post-frame sequencer's signals.
     pub scan: Signal<In, Bit>,
-    pub scan_addr: Signal<In, Bits<BANK_ADDR_BITS>>,
-    /// This slice is the one being scanned: the lanes' writes are for it.
+    pub scan_addr: Signal<In, Bits<SLICE_ADDR_BITS>>,
+    /// The lane's write is for this slice.
     pub selected: Signal<In, Bit>,
     pub lane_write: Signal<In, Bit>,
-    pub lane_addr: Signal<In, Bits<BANK_ADDR_BITS>>,
-    pub lane_data_p: Signal<In, Bits<COUNT_BITS>>,
-    pub lane_data_q: Signal<In, Bits<COUNT_BITS>>,
-    /// Clear pass: zero cell `clear_addr` of both banks (every slice at once).
-    pub clear: Signal<In, Bit>,
-    pub clear_addr: Signal<In, Bits<BANK_ADDR_BITS>>,
-    /// The two banks' read data.
-    pub read_data_p: Signal<Out, Bits<COUNT_BITS>>,
-    pub read_data_q: Signal<Out, Bits<COUNT_BITS>>,
+    pub lane_addr: Signal<In, Bits<SLICE_ADDR_BITS>>,
+    pub lane_data: Signal<In, Bits<COUNT_BITS>>,
+    /// The bank's read data.
+    pub read_data: Signal<Out, Bits<COUNT_BITS>>,
 
     pub unit: Fiht2Unit,
-    /// The banks of angle n (fed by p) and of angle K/2 + n (fed by q).
-    pub bank_p: HoughBank,
-    pub bank_q: HoughBank,
+    pub bank: HoughBank,
 }
 
 impl PipelineSlice {
@@ -59,15 +52,10 @@ impl PipelineSlice {
             selected: Default::default(),
             lane_write: Default::default(),
             lane_addr: Default::default(),
-            lane_data_p: Default::default(),
-            lane_data_q: Default::default(),
-            clear: Default::default(),
-            clear_addr: Default::default(),
-            read_data_p: Default::default(),
-            read_data_q: Default::default(),
+            lane_data: Default::default(),
+            read_data: Default::default(),
             unit: Fiht2Unit::new(p),
-            bank_p: HoughBank::new(p),
-            bank_q: HoughBank::new(p),
+            bank: HoughBank::new(p),
         }
     }
 }
@@ -85,37 +73,16 @@ impl Logic for PipelineSlice {
         self.valid_out.next = self.unit.valid.val();
         self.inner_out.next = self.unit.inner.val();
 
-        self.bank_p.clock.next = self.clock.val();
-        self.bank_p.vote_valid.next = self.unit.valid.val();
-        self.bank_p.vote_inner.next = self.unit.inner.val();
-        self.bank_p.vote_rho.next = self.unit.p.val();
-        self.bank_p.scan.next = self.scan.val();
-        self.bank_p.scan_addr.next = self.scan_addr.val();
-        self.bank_p.write_en.next =
-            self.clear.val() | (self.selected.val() & self.lane_write.val());
-        self.bank_p.write_addr.next = self.lane_addr.val();
-        self.bank_p.write_data.next = self.lane_data_p.val();
-        if self.clear.val() {
-            self.bank_p.write_addr.next = self.clear_addr.val();
-            self.bank_p.write_data.next = 0.into();
-        }
-
-        self.bank_q.clock.next = self.clock.val();
-        self.bank_q.vote_valid.next = self.unit.valid.val();
-        self.bank_q.vote_inner.next = self.unit.inner.val();
-        self.bank_q.vote_rho.next = self.unit.q.val();
-        self.bank_q.scan.next = self.scan.val();
-        self.bank_q.scan_addr.next = self.scan_addr.val();
-        self.bank_q.write_en.next =
-            self.clear.val() | (self.selected.val() & self.lane_write.val());
-        self.bank_q.write_addr.next = self.lane_addr.val();
-        self.bank_q.write_data.next = self.lane_data_q.val();
-        if self.clear.val() {
-            self.bank_q.write_addr.next = self.clear_addr.val();
-            self.bank_q.write_data.next = 0.into();
-        }
-
-        self.read_data_p.next = self.bank_p.read_data.val();
-        self.read_data_q.next = self.bank_q.read_data.val();
+        self.bank.clock.next = self.clock.val();
+        self.bank.vote_valid.next = self.unit.valid.val();
+        self.bank.vote_inner.next = self.unit.inner.val();
+        self.bank.vote_p.next = self.unit.p.val();
+        self.bank.vote_q.next = self.unit.q.val();
+        self.bank.scan.next = self.scan.val();
+        self.bank.scan_addr.next = self.scan_addr.val();
+        self.bank.write_en.next = self.selected.val() & self.lane_write.val();
+        self.bank.write_addr.next = self.lane_addr.val();
+        self.bank.write_data.next = self.lane_data.val();
+        self.read_data.next = self.bank.read_data.val();
     }
 }

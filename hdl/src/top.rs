@@ -130,8 +130,8 @@ impl Logic for PerchTop {
         self.capture.data.next = self.cam_data.val();
         self.capture.clock.next = self.clock.val();
 
-        // Tokens into the front half while it votes.
-        self.take.next = self.capture.valid.val() & !self.front.busy.val();
+        // Tokens into the front half while it votes, at most one every other clock.
+        self.take.next = self.capture.valid.val() & self.front.ready.val();
         self.capture.take.next = self.take.val();
         self.front.clock.next = self.clock.val();
         self.front.reset.next = self.reset_sync2.q.val();

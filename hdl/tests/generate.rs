@@ -35,7 +35,7 @@ fn default_front_half_generates_verilog_with_one_ram_per_angle() {
 }
 
 #[test]
-fn one_hough_bank_is_one_ramb8_on_spartan6() {
+fn one_hough_bank_is_one_ramb16_on_spartan6() {
     let p = Params::default();
     let mut bank = HoughBank::new(&p);
     bank.connect_all();
@@ -63,7 +63,7 @@ fn one_hough_bank_is_one_ramb8_on_spartan6() {
             })
             .sum::<u32>()
     };
-    assert_eq!(count("RAMB8BWER"), 1, "{total}");
-    assert_eq!(count("RAMB16BWER"), 0, "{total}");
+    assert_eq!(count("RAMB8BWER"), 0, "{total}");
+    assert_eq!(count("RAMB16BWER"), 1, "{total}");
     assert_eq!(count("DSP48A1"), 0, "{total}");
 }

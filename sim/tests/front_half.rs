@@ -24,7 +24,7 @@ fn front_half_equals_the_model_on_scenes_frame_after_frame() {
             "{kind:?}: after addition and suppression"
         );
         assert!(!got.frame_error);
-        assert_eq!(got.pixel_cycles, 160 * 120);
+        assert_eq!(got.pixel_cycles, 2 * 160 * 120);
         assert_eq!(got.post_frame_cycles, PhaseLengths::new(&p).to_result());
         assert_eq!(got.clear_cycles, PhaseLengths::new(&p).clear);
     }

@@ -7,7 +7,7 @@
 //! pixel: PCLK = 784 · 510 · 2 · 30 = 23.99 MHz, vertical blanking 30 lines =
 //! 47,040 PCLK = 1.96 ms.
 
-use perch_hdl::front_half::PhaseLengths;
+use perch_hdl::front_half::{PhaseLengths, CLOCKS_PER_PIXEL};
 use perch_hdl::Params;
 use perch_sim::harness::extract::run_extractor;
 use perch_sim::harness::yaw::YawSim;
@@ -41,7 +41,7 @@ fn post_frame_work_fits_the_vertical_blanking_at_the_default_configuration() {
     println!(
         "front half {} + extraction {} + yaw {} = {} cycles ({:.1} us) from the last pixel to the new command; \
          all post-frame work {} cycles ({:.1} us); blanking {} cycles ({:.1} us); \
-         at most {:.0} frames/s at one pixel per clock",
+         at most {:.0} frames/s at one pixel every {} clocks",
         phases.to_result(),
         extraction.cycles,
         yaw_cycles,
@@ -51,7 +51,16 @@ fn post_frame_work_fits_the_vertical_blanking_at_the_default_configuration() {
         us(all_work),
         blanking_cycles,
         us(blanking_cycles),
-        clock as f64 / (p.frame.width as u64 * p.frame.height as u64 + all_work) as f64
+        clock as f64
+            / (CLOCKS_PER_PIXEL * p.frame.width as u64 * p.frame.height as u64 + all_work) as f64,
+        CLOCKS_PER_PIXEL
+    );
+    // The camera's pixels (one per two PCLK) arrive slower than the front half takes them.
+    assert!(
+        pclk / 2 * CLOCKS_PER_PIXEL * 5 < clock * 4,
+        "camera pixel rate {} /s vs {} /s the front half takes",
+        pclk / 2,
+        clock / CLOCKS_PER_PIXEL
     );
     // A fifth of the blanking stays free for the camera's own timing tolerance.
     assert!(

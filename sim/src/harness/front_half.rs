@@ -51,7 +51,7 @@ impl FrontHalfSim {
         self.cycles += 1;
     }
 
-    /// Stream one frame at one pixel per clock, then run the post-frame work.
+    /// Stream one frame at one pixel every other clock, then run the post-frame work.
     pub fn run_frame(&mut self, frame: &Frame) -> FrontHalfFrame {
         let start = self.cycles;
         self.stream_rows(frame, frame.height);
@@ -81,6 +81,11 @@ impl FrontHalfSim {
         let (w, h) = (frame.width, frame.height);
         for row in 0..rows {
             for col in 0..w {
+                // One clock without a pixel before each: the front half takes
+                // at most one every other clock.
+                self.uut.pix_valid.next = false;
+                self.tick();
+                assert!(self.uut.ready.val(), "front half not ready for a pixel");
                 let u = &mut self.uut;
                 u.pix_valid.next = true;
                 u.pix_sof.next = row == 0 && col == 0;
@@ -109,12 +114,16 @@ impl FrontHalfSim {
             assert!(self.cycles < limit, "front half never finished the frame");
             self.tick();
             if self.uut.scan_outer_now.val() {
-                // The two lanes show the scanned slice's banks: angles i and K/2 + i.
-                let (b, i) = (
-                    self.uut.scan_bin.val().index(),
-                    self.uut.scan_slice.val().index(),
-                );
-                for (n, lane) in [(i, &self.uut.lane_p), (half + i, &self.uut.lane_q)] {
+                // The lanes show one angle of their scanned slices each.
+                let b = self.uut.scan_bin.val().index();
+                let slot = self.uut.scan_slot.val().index();
+                let upper = if self.uut.scan_upper.val() { half } else { 0 };
+                let lanes = [
+                    (slot, &self.uut.lane_lo),
+                    (slot + self.uut.lower_slices(), &self.uut.lane_hi),
+                ];
+                for (slice, lane) in lanes.into_iter().filter(|(s, _)| *s < half) {
+                    let n = slice + upper;
                     spaces.inner.cells[n * bins + b] = lane.inner_vote.val().index() as u16;
                     spaces.outer.cells[n * bins + b] = lane.read_data.val().index() as u16;
                     combined.cells[n * bins + b] = lane.combined.val().index() as u32;
