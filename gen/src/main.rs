@@ -2,11 +2,13 @@
 
 mod board;
 mod ise;
+mod lut_levels;
 mod report;
 mod verilog;
+mod vivado;
 
 use anyhow::{Context, Result};
-use clap::{Parser, Subcommand};
+use clap::{Parser, Subcommand, ValueEnum};
 use perch_hdl::Params;
 use perch_sim::model::filter::FilterOutcome;
 use perch_sim::model::{geometry, Detector, Mode, Step};
@@ -27,6 +29,15 @@ struct Cli {
     command: Command,
 }
 
+/// The vendor flow `perch gen` writes files for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum Flow {
+    /// Xilinx ISE 14.7: UCF, XST script, build_ise.sh, xtclsh project script (Spartan-6).
+    Ise,
+    /// Vivado: XDC, build_vivado.tcl, build_vivado.sh (7-series).
+    Vivado,
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Write the chip's Verilog, the board's UCF and the ISE build files.
@@ -38,12 +49,18 @@ enum Command {
         board: String,
         #[arg(long, default_value = "verilog-out")]
         out: PathBuf,
+        /// Vendor flow: `ise` (Spartan-6) or `vivado` (7-series); default: the board's.
+        #[arg(long, value_enum)]
+        flow: Option<Flow>,
     },
     /// Synthesize the emitted Verilog with yosys (synth_xilinx -family xc6s) and
     /// print the resources against the XC6SLX45.
     Report {
         #[arg(long)]
         config: Option<PathBuf>,
+        /// Board definition in constraints/ (its part sets the family and capacity).
+        #[arg(long, default_value = "atlys")]
+        board: String,
     },
     /// Print the configuration as TOML (the defaults, or FILE after validation).
     Config {
@@ -226,9 +243,11 @@ fn detect(
     Ok(all_ok)
 }
 
-/// `perch gen`: validate the board, then write every file.
-fn gen(params: &Params, board_name: &str, out: &Path) -> Result<()> {
+/// `perch gen`: validate the board and the fit, then write every file.
+/// `Ok(false)`: the design would not fit the part (nothing written).
+fn gen(params: &Params, board_name: &str, out: &Path, flow: Option<Flow>) -> Result<bool> {
     let (board, facts) = board::load_board(board_name)?;
+    let params = &board::adapt_params(params, &board)?;
     let errors = board::validate(params, &board, &facts);
     if !errors.is_empty() {
         anyhow::bail!(
@@ -236,22 +255,57 @@ fn gen(params: &Params, board_name: &str, out: &Path) -> Result<()> {
             errors.join("\n  ")
         );
     }
-    if board.family != "spartan6" {
-        anyhow::bail!(
-            "board `{board_name}` is {}: only the ISE flow for Spartan-6 exists so far",
-            board.family
+    let flow = flow.unwrap_or(if board.family == "spartan6" {
+        Flow::Ise
+    } else {
+        Flow::Vivado
+    });
+    match (flow, board.family.as_str()) {
+        (Flow::Vivado, "spartan6") => anyhow::bail!(
+            "board `{board_name}` has a Spartan-6 ({}), which Vivado does not support: use --flow ise",
+            board.part
+        ),
+        (Flow::Ise, "artix7") => anyhow::bail!(
+            "board `{board_name}` has a 7-series part ({}): perch writes Vivado files for it, use --flow vivado",
+            board.part
+        ),
+        _ => {}
+    }
+    let cap = report::capacity_of(&board.part).with_context(|| {
+        format!(
+            "board `{board_name}`: no capacity known for part {} (perch knows xc6slx45, xc7a100t)",
+            board.part
+        )
+    })?;
+    let estimate = report::estimate(params);
+    let problems = estimate.fit_problems(&cap);
+    if !problems.is_empty() {
+        eprintln!(
+            "perch gen: the design would not fit the {} (estimate; `perch report` synthesizes):\n  {}\n\
+             nothing written. Fewer Hough angles fit: raise hough.shift (K = {} now).",
+            cap.device,
+            problems.join("\n  "),
+            params.angles()
         );
+        return Ok(false);
     }
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
-    let files = [
-        ("perch_top.v", verilog::emit(params)),
-        ("perch_top.ucf", board::ucf(params, &board)),
-        ("perch_top.prj", ise::prj()),
-        ("perch_top.xst", ise::xst(&board)),
-        ("build_ise.sh", ise::build_script(&board)),
-        ("perch_top.tcl", ise::xtclsh_script(&board)),
-    ];
-    for (name, text) in files {
+    let mut files = vec![("perch_top.v", verilog::emit(params))];
+    match flow {
+        Flow::Ise => files.extend([
+            ("perch_top.ucf", board::ucf(params, &board)),
+            ("perch_top.prj", ise::prj()),
+            ("perch_top.xst", ise::xst(&board)),
+            ("build_ise.sh", ise::build_script(&board)),
+            ("perch_top.tcl", ise::xtclsh_script(&board)),
+        ]),
+        Flow::Vivado => files.extend([
+            ("perch_top.xdc", board::xdc(params, &board)),
+            ("build_vivado.tcl", vivado::tcl(&board)),
+            ("build_vivado.sh", vivado::build_script()),
+        ]),
+    }
+    for (name, text) in &files {
         let path = out.join(name);
         std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
         eprintln!("perch gen: wrote {}", path.display());
@@ -259,32 +313,50 @@ fn gen(params: &Params, board_name: &str, out: &Path) -> Result<()> {
     #[cfg(unix)]
     {
         use std::os::unix::fs::PermissionsExt;
-        let script = out.join("build_ise.sh");
-        std::fs::set_permissions(&script, std::fs::Permissions::from_mode(0o755))?;
+        for (name, _) in files.iter().filter(|(n, _)| n.ends_with(".sh")) {
+            let script = out.join(name);
+            std::fs::set_permissions(&script, std::fs::Permissions::from_mode(0o755))?;
+        }
     }
-    Ok(())
+    Ok(true)
 }
 
 fn run(cli: Cli) -> Result<bool> {
     match cli.command {
-        Command::Gen { config, board, out } => {
+        Command::Gen {
+            config,
+            board,
+            out,
+            flow,
+        } => {
             let params = load_params(config.as_deref())?;
-            gen(&params, &board, &out)?;
-            Ok(true)
+            gen(&params, &board, &out, flow)
         }
-        Command::Report { config } => {
-            let params = load_params(config.as_deref())?;
+        Command::Report { config, board } => {
+            let (board, _) = board::load_board(&board)?;
+            let params = board::adapt_params(&load_params(config.as_deref())?, &board)?;
+            let cap = report::capacity_of(&board.part)
+                .with_context(|| format!("no capacity known for part {}", board.part))?;
             let dir = tempfile::tempdir()?;
             let file = dir.path().join("perch_top.v");
             std::fs::write(&file, verilog::emit(&params))?;
-            let (res, _) = report::synthesize(&file)?;
-            print!("{}", report::table(&res, &report::XC6SLX45));
-            let problems = res.fit_problems(&report::XC6SLX45);
+            let (res, _) = report::synthesize(&file, &cap)?;
+            print!("{}", report::table(&res, &cap));
+            let est = report::estimate(&params);
+            println!(
+                "The estimate `perch gen` checks: {} LUTs, {} flip-flops, {} 18 Kb RAMs.",
+                est.luts, est.ffs, est.ramb16
+            );
+            let problems = res.fit_problems(&cap);
             if problems.is_empty() {
-                println!("fits the XC6SLX45 with at least 20 % of LUTs and flip-flops free");
+                println!(
+                    "fits the {} with at least 20 % of LUTs and flip-flops free",
+                    cap.device
+                );
             } else {
                 println!(
-                    "does NOT fit the XC6SLX45 with the required margins:\n  {}",
+                    "does NOT fit the {} with the required margins:\n  {}",
+                    cap.device,
                     problems.join("\n  ")
                 );
             }

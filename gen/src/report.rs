@@ -1,9 +1,10 @@
-//! `perch report`: yosys `synth_xilinx -family xc6s` on the emitted Verilog,
-//! resources against the XC6SLX45's capacity, and the longest register-to-
-//! register path in LUT levels (yosys has no Spartan-6 timing model, so this
-//! is a speed proxy, not a timing analysis).
+//! `perch report`: yosys `synth_xilinx` on the emitted Verilog, resources
+//! against the part's capacity (yosys has no Spartan-6 timing model, so no
+//! timing analysis here), and `estimate`, the synthesis-free estimate `perch
+//! gen` checks before writing anything.
 
 use anyhow::{bail, Context, Result};
+use perch_hdl::Params;
 use std::collections::BTreeMap;
 use std::path::Path;
 use std::process::Command;
@@ -11,18 +12,68 @@ use std::process::Command;
 /// XC6SLX45 capacity (DS160): LUT6, flip-flops, 18 Kb block RAMs (each
 /// splits into two 9 Kb RAMB8BWER), DSP48A1 slices.
 pub const XC6SLX45: Capacity = Capacity {
+    device: "XC6SLX45",
+    yosys_family: "xc6s",
+    bram18_cell: "RAMB16BWER",
+    dsp_cell: "DSP48A1",
     luts: 27_288,
     ffs: 54_576,
     ramb16: 116,
     dsp: 58,
 };
 
+/// XC7A100T capacity (DS180): LUT6, flip-flops, 135 RAMB36E1 = 270 RAMB18E1, DSP48E1.
+pub const XC7A100T: Capacity = Capacity {
+    device: "XC7A100T",
+    yosys_family: "xc7",
+    bram18_cell: "RAMB18E1",
+    dsp_cell: "DSP48E1",
+    luts: 63_400,
+    ffs: 126_800,
+    ramb16: 270,
+    dsp: 240,
+};
+
+/// The capacity of a board's part (`xc6slx45`, `xc7a100t`).
+pub fn capacity_of(part: &str) -> Option<Capacity> {
+    match part.to_ascii_lowercase().as_str() {
+        "xc6slx45" => Some(XC6SLX45),
+        "xc7a100t" => Some(XC7A100T),
+        _ => None,
+    }
+}
+
 #[derive(Debug, Clone, Copy)]
 pub struct Capacity {
+    pub device: &'static str,
+    /// `synth_xilinx -family` for the part.
+    pub yosys_family: &'static str,
+    /// The 18 Kb block RAM and the DSP cell of the family.
+    pub bram18_cell: &'static str,
+    pub dsp_cell: &'static str,
     pub luts: u64,
     pub ffs: u64,
+    /// 18 Kb block RAMs.
     pub ramb16: u64,
     pub dsp: u64,
+}
+
+/// The resources of a configuration without synthesis: straight lines in
+/// K/2 (the number of pipeline slices, one 18 Kb RAM each) fitted by least
+/// squares to `perch report` (yosys synth_xilinx -family xc6s) at ε = 2^-4,
+/// 2^-5, 2^-6 (K/2 = 26, 51, 101): 6,245 / 9,450 / 15,352 LUTs and 3,706 /
+/// 5,331 / 8,581 flip-flops, which the lines meet within 1.2 %. The other
+/// parameters change only a few register widths. On 7-series parts the same
+/// numbers stand in (LUT6 fabric too). `gen/tests/report.rs` holds the
+/// estimate to within 5 % of yosys at the default configuration.
+pub fn estimate(p: &Params) -> Resources {
+    let h = p.half_angles() as u64;
+    Resources {
+        luts: 3_176 + 121 * h,
+        ffs: 2_016 + 65 * h,
+        ramb16: h,
+        ..Default::default()
+    }
 }
 
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -34,6 +85,10 @@ pub struct Resources {
     pub dsp: u64,
     /// Longest path between registers, in LUT levels (None when not measured).
     pub lut_levels: Option<u64>,
+    /// The LUTs of that path, first to last (yosys's flattened cell names).
+    pub lut_path: Vec<String>,
+    /// The deepest path ending in each block, deepest first.
+    pub block_levels: Vec<(String, u64)>,
     pub cells: BTreeMap<String, u64>,
 }
 
@@ -49,27 +104,31 @@ impl Resources {
         let mut out = vec![];
         if self.luts * 5 > cap.luts * 4 {
             out.push(format!(
-                "{} LUTs exceed 80 % of the {} available",
-                self.luts, cap.luts
+                "{} LUTs exceed 80 % ({}) of the {} available",
+                self.luts,
+                cap.luts * 4 / 5,
+                cap.luts
             ));
         }
         if self.ffs * 5 > cap.ffs * 4 {
             out.push(format!(
-                "{} flip-flops exceed 80 % of the {} available",
-                self.ffs, cap.ffs
+                "{} flip-flops exceed 80 % ({}) of the {} available",
+                self.ffs,
+                cap.ffs * 4 / 5,
+                cap.ffs
             ));
         }
         if self.ramb16_equivalents() > cap.ramb16 as f64 {
             out.push(format!(
-                "{} RAMB16 equivalents exceed the {} available",
+                "{} 18 Kb block RAMs exceed the {} available",
                 self.ramb16_equivalents(),
                 cap.ramb16
             ));
         }
         if self.dsp > cap.dsp {
             out.push(format!(
-                "{} DSP48A1 exceed the {} available",
-                self.dsp, cap.dsp
+                "{} {} exceed the {} available",
+                self.dsp, cap.dsp_cell, cap.dsp
             ));
         }
         out
@@ -102,31 +161,41 @@ pub fn parse_stat(log: &str) -> Resources {
     Resources {
         luts: sum(&|k| k.starts_with("LUT")),
         ffs: sum(&|k| k.starts_with("FD")),
-        ramb16: sum(&|k| k == "RAMB16BWER"),
+        ramb16: sum(&|k| k == "RAMB16BWER" || k == "RAMB18E1") + 2 * sum(&|k| k == "RAMB36E1"),
         ramb8: sum(&|k| k == "RAMB8BWER"),
         dsp: sum(&|k| k.starts_with("DSP48")),
         lut_levels: None,
+        lut_path: vec![],
+        block_levels: vec![],
         cells,
     }
 }
 
-/// Run yosys on `verilog` (top `perch_top`).
-pub fn synthesize(verilog: &Path) -> Result<(Resources, String)> {
+/// Run yosys on `verilog` (top `perch_top`) for `cap`'s family: resources,
+/// the longest register-to-register path in LUT levels, and the log.
+pub fn synthesize(verilog: &Path, cap: &Capacity) -> Result<(Resources, String)> {
+    let log_path = verilog.with_extension("yosys.log");
+    let json_path = verilog.with_extension("json");
+    // `flatten` after mapping (cheap, unlike flattening before synthesis) so
+    // that paths can be followed across module boundaries.
     let script = format!(
-        "read_verilog {}; synth_xilinx -family xc6s -top perch_top; stat -top perch_top; check -assert",
-        verilog.display()
+        "read_verilog {}; synth_xilinx -family {} -top perch_top; stat -top perch_top; \
+         check -assert; flatten; write_json {}",
+        verilog.display(),
+        cap.yosys_family,
+        json_path.display()
     );
     let out = Command::new("yosys")
         .arg("-q")
         .arg("-p")
         .arg(&script)
         .arg("-l")
-        .arg(verilog.with_extension("yosys.log"))
+        .arg(&log_path)
         .output()
         .context(
             "cannot run yosys: install it (apt-get install -y yosys; ./scripts/test-all.sh does)",
         )?;
-    let log = std::fs::read_to_string(verilog.with_extension("yosys.log")).unwrap_or_default();
+    let log = std::fs::read_to_string(&log_path).unwrap_or_default();
     if !out.status.success() {
         bail!(
             "yosys failed:\n{}{}",
@@ -135,17 +204,24 @@ pub fn synthesize(verilog: &Path) -> Result<(Resources, String)> {
         );
     }
     if log.contains("Latch inferred") || log.contains("$dlatch") {
-        bail!(
-            "yosys inferred a latch: see {}",
-            verilog.with_extension("yosys.log").display()
-        );
+        bail!("yosys inferred a latch: see {}", log_path.display());
     }
-    Ok((parse_stat(&log), log))
+    let mut res = parse_stat(&log);
+    let json = std::fs::read_to_string(&json_path)
+        .with_context(|| format!("cannot read {}", json_path.display()))?;
+    let (levels, path) = crate::lut_levels::longest_path_cells(&json, "perch_top")?;
+    res.lut_levels = Some(levels);
+    res.lut_path = path;
+    res.block_levels = crate::lut_levels::deepest_per_block(&json, "perch_top")?;
+    Ok((res, log))
 }
 
 pub fn table(r: &Resources, cap: &Capacity) -> String {
     let pct = |used: f64, have: u64| 100.0 * used / have as f64;
-    let mut out = String::from("| resource | used | XC6SLX45 | % |\n|---|---:|---:|---:|\n");
+    let mut out = format!(
+        "| resource | used | {} | % |\n|---|---:|---:|---:|\n",
+        cap.device
+    );
     out += &format!(
         "| LUTs (LUT1..LUT6) | {} | {} | {:.1} |\n",
         r.luts,
@@ -158,20 +234,43 @@ pub fn table(r: &Resources, cap: &Capacity) -> String {
         cap.ffs,
         pct(r.ffs as f64, cap.ffs)
     );
-    out += &format!("| RAMB16BWER | {} | {} | |\n", r.ramb16, cap.ramb16);
-    out += &format!("| RAMB8BWER | {} | {} | |\n", r.ramb8, 2 * cap.ramb16);
     out += &format!(
-        "| block RAM (RAMB16 equivalents) | {} | {} | {:.1} |\n",
+        "| {} | {} | {} | |\n",
+        cap.bram18_cell, r.ramb16, cap.ramb16
+    );
+    if cap.yosys_family == "xc6s" {
+        out += &format!("| RAMB8BWER | {} | {} | |\n", r.ramb8, 2 * cap.ramb16);
+    }
+    out += &format!(
+        "| block RAM (18 Kb equivalents) | {} | {} | {:.1} |\n",
         r.ramb16_equivalents(),
         cap.ramb16,
         pct(r.ramb16_equivalents(), cap.ramb16)
     );
     out += &format!(
-        "| DSP48A1 | {} | {} | {:.1} |\n",
+        "| {} | {} | {} | {:.1} |\n",
+        cap.dsp_cell,
         r.dsp,
         cap.dsp,
         pct(r.dsp as f64, cap.dsp)
     );
+    if let Some(levels) = r.lut_levels {
+        out += &format!(
+            "\nLongest register-to-register path: {levels} LUT levels (a speed proxy: \
+             yosys has no {} timing model; the vendor's timing report decides).\n",
+            cap.device
+        );
+        if let (Some(first), Some(last)) = (r.lut_path.first(), r.lut_path.last()) {
+            out += &format!(
+                "It runs from block {} to block {}. Deepest path into each block:\n",
+                crate::lut_levels::block_of(first),
+                crate::lut_levels::block_of(last)
+            );
+            for (block, levels) in r.block_levels.iter().take(8) {
+                out += &format!("  {levels:>3}  {block}\n");
+            }
+        }
+    }
     out
 }
 
@@ -189,6 +288,9 @@ mod tests {
         );
         assert_eq!(r.ramb16_equivalents(), 103.0);
         assert!(r.fit_problems(&XC6SLX45).is_empty());
+        // The estimate meets the synthesized default within 1 %: see gen/tests/report.rs.
+        let e = estimate(&Params::default());
+        assert_eq!((e.ramb16, e.dsp), (101, 0));
         let big = Resources {
             luts: 25_000,
             ramb8: 240,
@@ -196,7 +298,8 @@ mod tests {
         };
         let problems = big.fit_problems(&XC6SLX45).join("\n");
         assert!(
-            problems.contains("LUTs exceed 80 %") && problems.contains("RAMB16 equivalents exceed"),
+            problems.contains("25000 LUTs exceed 80 % (21830) of the 27288 available")
+                && problems.contains("122 18 Kb block RAMs exceed the 116 available"),
             "{problems}"
         );
     }

@@ -100,6 +100,93 @@ fn unknown_board_and_bad_config_are_refused() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("`vid_r<7>`, which is not a port bit"));
 }
 
+#[test]
+fn a_design_that_would_not_fit_is_refused_and_nothing_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = dir.path().join("c.toml");
+    std::fs::write(&cfg, "[hough]\nshift = 7\n").unwrap(); // K = 404: twice the default
+    let out_dir = dir.path().join("out");
+    let out = perch(&[
+        "gen",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("would not fit the XC6SLX45")
+            && err.contains("LUTs exceed 80 %")
+            && err.contains("18 Kb block RAMs exceed the 116 available")
+            && err.contains("raise hough.shift"),
+        "{err}"
+    );
+    assert!(
+        !out_dir.exists(),
+        "files were written for a design that does not fit"
+    );
+    // The larger Artix-7 takes it.
+    let out = perch(&[
+        "gen",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--board",
+        "nexys-a7",
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn vivado_flow_for_the_artix7_board_and_refused_for_spartan6() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path().to_str().unwrap();
+    let out = perch(&["gen", "--board", "atlys", "--flow", "vivado", "--out", d]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("Vivado does not support") && err.contains("--flow ise"),
+        "{err}"
+    );
+    let out = perch(&["gen", "--board", "nexys-a7", "--flow", "ise", "--out", d]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("use --flow vivado"));
+    assert!(std::fs::read_dir(dir.path()).unwrap().next().is_none());
+
+    let out = perch(&["gen", "--board", "nexys-a7", "--out", d]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let read = |f: &str| std::fs::read_to_string(dir.path().join(f)).unwrap();
+    let tcl = read("build_vivado.tcl");
+    for step in [
+        "read_verilog perch_top.v",
+        "read_xdc perch_top.xdc",
+        "synth_design -top perch_top -part xc7a100tcsg324-1",
+        "opt_design",
+        "place_design",
+        "route_design",
+        "report_utilization",
+        "report_timing_summary",
+        "write_bitstream",
+    ] {
+        assert!(tcl.contains(step), "build_vivado.tcl lacks `{step}`");
+    }
+    assert!(read("build_vivado.sh").contains("vivado -mode batch"));
+    // The board's 4-bit VGA sets the colour depth of the top-level ports.
+    assert!(read("perch_top.v").contains("output wire [3:0] vid_r"));
+    assert!(read("perch_top.xdc").contains("[get_ports { vid_b[3] }]"));
+    assert!(!dir.path().join("perch_top.ucf").exists());
+}
+
 /// A first run of the emitted Verilog (not only rust-hdl's simulation of the
 /// description): with no receiver signal the PWM pin idles at T_stable.
 #[test]

@@ -1,6 +1,7 @@
 //! yosys synthesizes the emitted Verilog for Spartan-6 with no latch and no
-//! combinational loop (`check -assert`), one RAMB8 per angle and no DSP.
-//! (LUT fit is not asserted: the default design does not fit yet; README.)
+//! combinational loop (`check -assert`), one RAMB16 per pipeline slice (two
+//! angles), no DSP, and the default design fits the XC6SLX45 with a fifth of
+//! its LUTs and flip-flops free.
 
 use std::process::Command;
 
@@ -12,10 +13,7 @@ fn yosys_synthesizes_the_chip_for_xc6s() {
         .expect("run perch");
     let text = String::from_utf8_lossy(&out.stdout);
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        matches!(out.status.code(), Some(0) | Some(1)),
-        "perch report failed: {err}"
-    );
+    assert!(out.status.success(), "perch report failed: {err}");
     let row = |name: &str| -> u64 {
         let line = text
             .lines()
@@ -23,9 +21,29 @@ fn yosys_synthesizes_the_chip_for_xc6s() {
             .unwrap_or_else(|| panic!("no {name} row:\n{text}"));
         line.split('|').nth(2).unwrap().trim().parse().unwrap()
     };
-    assert_eq!(row("RAMB8BWER"), 202, "{text}");
-    assert_eq!(row("RAMB16BWER"), 0, "{text}");
+    assert_eq!(row("RAMB16BWER"), 101, "{text}");
+    assert_eq!(row("RAMB8BWER"), 0, "{text}");
     assert_eq!(row("DSP48A1"), 0, "{text}");
     assert!(row("flip-flops") * 5 < 54_576 * 4, "{text}");
+    assert!(row("LUTs (LUT1..LUT6)") * 5 < 27_288 * 4, "{text}");
+    // The estimate `perch gen` checks is within 5 % of the synthesized count.
+    let est = text
+        .lines()
+        .find_map(|l| l.strip_prefix("The estimate `perch gen` checks: "))
+        .unwrap_or_else(|| panic!("no estimate line:\n{text}"));
+    let est_luts: u64 = est.split(' ').next().unwrap().parse().unwrap();
+    let luts = row("LUTs (LUT1..LUT6)");
+    assert!(
+        est_luts.abs_diff(luts) * 20 <= luts,
+        "estimate {est_luts} vs {luts} LUTs"
+    );
+    // The speed proxy is measured (a path exists and runs through LUTs).
+    let levels: u64 = text
+        .lines()
+        .find_map(|l| l.strip_prefix("Longest register-to-register path: "))
+        .and_then(|l| l.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no LUT-level line:\n{text}"));
+    assert!((2..40).contains(&levels), "{levels} LUT levels");
     println!("{text}");
 }

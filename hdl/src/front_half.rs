@@ -305,8 +305,9 @@ impl Logic for FrontHalf {
             | self.scan_angle.val();
         self.ext_address.next = bit_cast::<SLICE_ADDR_BITS, BANK_ADDR_BITS>(self.ext_addr.val());
         if self.ext_upper.val() {
-            self.ext_address.next = bit_cast::<SLICE_ADDR_BITS, BANK_ADDR_BITS>(self.ext_addr.val())
-                | self.upper_base.val();
+            self.ext_address.next =
+                bit_cast::<SLICE_ADDR_BITS, BANK_ADDR_BITS>(self.ext_addr.val())
+                    | self.upper_base.val();
         }
         // Clear: counter 2b + u zeroes the inner cell of bin b, angle u.
         self.clear_angle.next = 0.into();
@@ -401,8 +402,9 @@ impl Logic for FrontHalf {
         // The two lanes, in step.
         self.lane_cell.next = bit_cast::<SLICE_ADDR_BITS, BANK_ADDR_BITS>(self.data_bin.q.val());
         if self.data_upper.q.val() {
-            self.lane_cell.next = bit_cast::<SLICE_ADDR_BITS, BANK_ADDR_BITS>(self.data_bin.q.val())
-                | self.upper_base.val();
+            self.lane_cell.next =
+                bit_cast::<SLICE_ADDR_BITS, BANK_ADDR_BITS>(self.data_bin.q.val())
+                    | self.upper_base.val();
         }
         self.lane_lo.clock.next = self.clock.val();
         self.lane_hi.clock.next = self.clock.val();
