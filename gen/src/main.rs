@@ -6,6 +6,7 @@ mod lut_levels;
 mod report;
 mod verilog;
 mod vivado;
+mod widths;
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};

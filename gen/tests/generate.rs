@@ -100,6 +100,41 @@ fn unknown_board_and_bad_config_are_refused() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("`vid_r<7>`, which is not a port bit"));
 }
 
+/// Verilator's full lint on the emitted Verilog: not one warning. The only
+/// waivers are the two the file states in its header (README, "Lint") and
+/// the generator's marks on block outputs the parent never reads.
+#[test]
+fn verilator_lint_wall_is_silent_on_the_emitted_verilog() {
+    let dir = tempfile::tempdir().unwrap();
+    let nexys = dir.path().join("nexys");
+    let out = perch(&[
+        "gen",
+        "--board",
+        "nexys-a7",
+        "--out",
+        nexys.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for file in [committed().join("perch_top.v"), nexys.join("perch_top.v")] {
+        let out = Command::new("verilator")
+            .args(["--lint-only", "-Wall", "--top-module", "perch_top"])
+            .arg(&file)
+            .output()
+            .expect("verilator not found: ./scripts/test-all.sh installs it");
+        let text = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            out.status.success() && !text.contains("%Warning") && !text.contains("%Error"),
+            "{}:\n{}",
+            file.display(),
+            text.lines().take(40).collect::<Vec<_>>().join("\n")
+        );
+    }
+}
+
 #[test]
 fn a_design_that_would_not_fit_is_refused_and_nothing_written() {
     let dir = tempfile::tempdir().unwrap();

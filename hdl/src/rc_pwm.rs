@@ -53,7 +53,7 @@ pub struct PwmOut {
     pub clock: Signal<In, Clock>,
     pub us_tick: Signal<In, Bit>,
     pub width_us: Signal<In, Bits<16>>,
-    pub pwm: Signal<Out, Bit>,
+    pub pin: Signal<Out, Bit>,
     /// One clock at the start of each PWM frame.
     pub frame_start: Signal<Out, Bit>,
     us: DFF<Bits<17>>,
@@ -67,7 +67,7 @@ impl PwmOut {
             clock: Default::default(),
             us_tick: Default::default(),
             width_us: Default::default(),
-            pwm: Default::default(),
+            pin: Default::default(),
             frame_start: Default::default(),
             us: Default::default(),
             latched: Default::default(),
@@ -89,7 +89,7 @@ impl Logic for PwmOut {
                 self.frame_start.next = true;
             }
         }
-        self.pwm.next = self.us.q.val() < self.latched.q.val();
+        self.pin.next = self.us.q.val() < self.latched.q.val();
     }
 }
 

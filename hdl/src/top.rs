@@ -211,7 +211,7 @@ impl Logic for PerchTop {
         self.vid_href.next = self.overlay.vid_href.val();
         self.vid_vsync.next = self.overlay.vid_vsync.val();
 
-        self.pwm_yaw.next = self.pwm.pwm.val();
+        self.pwm_yaw.next = self.pwm.pin.val();
         self.led_auto.next = self.select.auto_mode.val();
         self.led_found.next = self.found_led.q.val();
         self.led_error.next = self.error_led.q.val();

@@ -82,7 +82,6 @@ pub struct YawControl {
     quarter_turn: Constant<Bits<32>>,
     half_turn16: Constant<Bits<16>>,
     round16: Constant<Bits<64>>,
-    window_len: Constant<Bits<5>>,
     window_last: Constant<Bits<5>>,
     window_shift: Constant<Bits<5>>,
     mean_fill: Constant<Bits<32>>,
@@ -154,7 +153,6 @@ impl YawControl {
             quarter_turn: Constant::new((half_turn / 2).to_bits()),
             half_turn16: Constant::new(half_turn.to_bits()),
             round16: Constant::new((1u64 << 15).to_bits()),
-            window_len: Constant::new(w.to_bits()),
             window_last: Constant::new((w - 1).to_bits()),
             window_shift: Constant::new(shift.to_bits()),
             mean_fill: Constant::new(

@@ -1,5 +1,5 @@
 //! The front half at the default configuration generates Verilog, and one
-//! Hough bank maps to one RAMB8BWER.
+//! Hough bank (two angles) maps to one RAMB16BWER.
 
 use perch_hdl::front_half::FrontHalf;
 use perch_hdl::hough_bank::HoughBank;
@@ -8,16 +8,19 @@ use rust_hdl::prelude::*;
 use std::process::Command;
 
 #[test]
-fn default_front_half_generates_verilog_with_one_ram_per_angle() {
+fn default_front_half_generates_verilog_with_one_ram_per_angle_pair() {
     let p = Params::default();
     let mut uut = FrontHalf::new(&p);
     uut.connect_all();
     let v = generate_verilog(&uut);
     assert!(v.contains("module top("));
     assert_eq!(
-        v.matches(&format!("reg[{}:0] mem[511:0];", perch_hdl::COUNT_BITS - 1))
-            .count(),
-        p.angles()
+        v.matches(&format!(
+            "reg[{}:0] mem[1023:0];",
+            perch_hdl::COUNT_BITS - 1
+        ))
+        .count(),
+        p.angles() / 2
     );
     // One module per FIHT2 slice (rust-hdl names every instance's module).
     let slices = v

@@ -66,7 +66,7 @@ fn pwm_pulses_have_the_commanded_width_and_change_only_between_frames() {
         // Change the command mid-frame: it must not cut the pulse in flight.
         for _ in 0..2 * p.pwm.period_us * per_us {
             tick(&mut r, |r| &mut r.clock);
-            let now = r.pwm.pwm.val();
+            let now = r.pwm.pin.val();
             if now {
                 high += 1;
             } else if was_high {
@@ -185,7 +185,7 @@ fn pwm_on_the_pin_follows_eq2_for_angles_across_0_to_180_and_for_no_bar() {
         let (mut high, mut was_high, mut seen) = (0u32, false, vec![]);
         for _ in 0..3 * p.pwm.period_us * per_us {
             tick(&mut r, |r| &mut r.clock);
-            let now = r.pwm.pwm.val();
+            let now = r.pwm.pin.val();
             if now {
                 high += 1;
             } else if was_high {

@@ -1,0 +1,620 @@
+//! Operand widths in rust-hdl's Verilog made explicit, so that Verilator's
+//! `-Wall` finds nothing to say and every operation is evaluated at the width
+//! rust-hdl's own simulation uses.
+//!
+//! rust-hdl writes integer literals 32 bits wide (`x + 32'h1`) and
+//! `bit_cast::<N, M>` as a mask (`((x) & N'hff..)`). Verilog then widens the
+//! surrounding operations to the widest operand, which rust-hdl's typed
+//! `Bits<N>` arithmetic never does: a `bit_cast` of a 16-bit difference to 32
+//! bits zero-extends the 16-bit result in rust-hdl, but sign-extends it (a
+//! 32-bit subtraction) in Verilog. The rewrite, per statement:
+//!   * a literal beside an operand of width W becomes W bits wide (when its
+//!     value fits), as does a literal assigned to a W-bit target;
+//!   * `(e) & N'h<N ones>` (a cast) becomes `e` when e is N bits, `{K'h0, e}`
+//!     when it is narrower (e evaluated at its own width), and `e[N-1:0]` or a
+//!     truncating function when it is wider.
+//! A statement the parser does not understand is left as it is.
+
+use std::collections::{BTreeSet, HashMap};
+
+#[derive(Debug, Clone, PartialEq)]
+enum Expr {
+    Id(String),
+    /// A literal: width (None: unsized), value, and its text.
+    Lit(Option<u32>, u128, String),
+    Index(Box<Expr>, Box<Expr>),
+    Unary(String, Box<Expr>),
+    Binary(String, Box<Expr>, Box<Expr>),
+    Ternary(Box<Expr>, Box<Expr>, Box<Expr>),
+    Paren(Box<Expr>),
+    Concat(Vec<Expr>),
+}
+
+fn tokenize(s: &str) -> Option<Vec<String>> {
+    let c: Vec<char> = s.chars().collect();
+    let mut out = vec![];
+    let mut i = 0;
+    while i < c.len() {
+        let ch = c[i];
+        if ch.is_whitespace() {
+            i += 1;
+        } else if ch.is_ascii_alphabetic() || ch == '_' {
+            let st = i;
+            while i < c.len() && (c[i].is_ascii_alphanumeric() || c[i] == '_' || c[i] == '$') {
+                i += 1;
+            }
+            out.push(c[st..i].iter().collect());
+        } else if ch.is_ascii_digit() {
+            let st = i;
+            while i < c.len() && c[i].is_ascii_digit() {
+                i += 1;
+            }
+            if i < c.len() && c[i] == '\'' {
+                i += 1;
+                if i >= c.len() || !matches!(c[i], 'b' | 'h' | 'd') {
+                    return None;
+                }
+                i += 1;
+                while i < c.len() && (c[i].is_ascii_hexdigit() || c[i] == '_') {
+                    i += 1;
+                }
+            }
+            out.push(c[st..i].iter().collect());
+        } else {
+            let three: String = c[i..(i + 3).min(c.len())].iter().collect();
+            let two: String = c[i..(i + 2).min(c.len())].iter().collect();
+            if three == ">>>" || three == "<<<" {
+                out.push(three);
+                i += 3;
+            } else if ["<<", ">>", "<=", ">=", "==", "!=", "&&", "||"].contains(&two.as_str()) {
+                out.push(two);
+                i += 2;
+            } else if "+-*&|^~!<>()[]{}?:,".contains(ch) {
+                out.push(ch.to_string());
+                i += 1;
+            } else {
+                return None;
+            }
+        }
+    }
+    Some(out)
+}
+
+fn parse_literal(t: &str) -> Option<Expr> {
+    if let Some((w, rest)) = t.split_once('\'') {
+        let width: u32 = w.parse().ok()?;
+        let (base, digits) = rest.split_at(1);
+        let digits = digits.replace('_', "");
+        let radix = match base {
+            "b" => 2,
+            "h" => 16,
+            _ => 10,
+        };
+        let value = u128::from_str_radix(&digits, radix).ok()?;
+        Some(Expr::Lit(Some(width), value, t.to_string()))
+    } else {
+        let value: u128 = t.parse().ok()?;
+        Some(Expr::Lit(None, value, t.to_string()))
+    }
+}
+
+struct Parser {
+    toks: Vec<String>,
+    pos: usize,
+}
+
+/// Binary operators by binding strength (weakest first).
+const LEVELS: &[&[&str]] = &[
+    &["||"],
+    &["&&"],
+    &["|"],
+    &["^"],
+    &["&"],
+    &["==", "!="],
+    &["<", "<=", ">", ">="],
+    &["<<", ">>", ">>>", "<<<"],
+    &["+", "-"],
+    &["*"],
+];
+
+impl Parser {
+    fn peek(&self) -> Option<&str> {
+        self.toks.get(self.pos).map(String::as_str)
+    }
+    fn eat(&mut self, t: &str) -> bool {
+        if self.peek() == Some(t) {
+            self.pos += 1;
+            true
+        } else {
+            false
+        }
+    }
+    fn expr(&mut self) -> Option<Expr> {
+        let cond = self.binary(0)?;
+        if self.eat("?") {
+            let a = self.expr()?;
+            if !self.eat(":") {
+                return None;
+            }
+            let b = self.expr()?;
+            return Some(Expr::Ternary(Box::new(cond), Box::new(a), Box::new(b)));
+        }
+        Some(cond)
+    }
+    fn binary(&mut self, level: usize) -> Option<Expr> {
+        if level == LEVELS.len() {
+            return self.unary();
+        }
+        let mut lhs = self.binary(level + 1)?;
+        while let Some(op) = self
+            .peek()
+            .filter(|t| LEVELS[level].contains(t))
+            .map(str::to_string)
+        {
+            self.pos += 1;
+            let rhs = self.binary(level + 1)?;
+            lhs = Expr::Binary(op, Box::new(lhs), Box::new(rhs));
+        }
+        Some(lhs)
+    }
+    fn unary(&mut self) -> Option<Expr> {
+        for op in ["~", "!", "&", "|", "^", "-"] {
+            if self.eat(op) {
+                return Some(Expr::Unary(op.to_string(), Box::new(self.unary()?)));
+            }
+        }
+        self.postfix()
+    }
+    fn postfix(&mut self) -> Option<Expr> {
+        let mut e = self.primary()?;
+        while self.eat("[") {
+            let i = self.expr()?;
+            if !self.eat("]") {
+                return None;
+            }
+            e = Expr::Index(Box::new(e), Box::new(i));
+        }
+        Some(e)
+    }
+    fn primary(&mut self) -> Option<Expr> {
+        let t = self.peek()?.to_string();
+        self.pos += 1;
+        if t == "(" {
+            let e = self.expr()?;
+            return self.eat(")").then(|| Expr::Paren(Box::new(e)));
+        }
+        if t == "{" {
+            let mut parts = vec![self.expr()?];
+            while self.eat(",") {
+                parts.push(self.expr()?);
+            }
+            return self.eat("}").then_some(Expr::Concat(parts));
+        }
+        if t.starts_with(|c: char| c.is_ascii_digit()) {
+            return parse_literal(&t);
+        }
+        if t.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_') {
+            return Some(Expr::Id(t));
+        }
+        None
+    }
+}
+
+fn parse(s: &str) -> Option<Expr> {
+    let mut p = Parser {
+        toks: tokenize(s)?,
+        pos: 0,
+    };
+    let e = p.expr()?;
+    (p.pos == p.toks.len()).then_some(e)
+}
+
+fn print(e: &Expr) -> String {
+    match e {
+        Expr::Id(n) => n.clone(),
+        Expr::Lit(_, _, t) => t.clone(),
+        Expr::Index(a, i) => format!("{}[{}]", print(a), print(i)),
+        Expr::Unary(op, a) => format!("{op}{}", print(a)),
+        Expr::Binary(op, a, b) => format!("{} {op} {}", print(a), print(b)),
+        Expr::Ternary(c, a, b) => format!("{} ? {} : {}", print(c), print(a), print(b)),
+        Expr::Paren(a) => format!("({})", print(a)),
+        Expr::Concat(v) => format!("{{{}}}", v.iter().map(print).collect::<Vec<_>>().join(", ")),
+    }
+}
+
+fn lit(width: u32, value: u128) -> Expr {
+    Expr::Lit(Some(width), value, format!("{width}'h{value:x}"))
+}
+
+/// Declared widths of one module: signals, memories (element width), localparams.
+struct Scope {
+    widths: HashMap<String, u32>,
+    /// Truncating functions the rewrite needs: (from width, to width).
+    truncations: BTreeSet<(u32, u32)>,
+}
+
+impl Scope {
+    /// The self-determined width of `e` (None: unknown, or an unsized literal).
+    fn width(&self, e: &Expr) -> Option<u32> {
+        match e {
+            Expr::Id(n) => self.widths.get(n).copied(),
+            Expr::Lit(w, _, _) => *w,
+            Expr::Index(a, _) => match &**a {
+                Expr::Id(n) if n == "mem" || n.ends_with("$mem") => self.widths.get(n).copied(),
+                _ => Some(1),
+            },
+            Expr::Unary(op, a) => match op.as_str() {
+                "~" | "-" => self.width(a),
+                _ => Some(1),
+            },
+            Expr::Binary(op, a, b) => match op.as_str() {
+                "+" | "-" | "*" | "&" | "|" | "^" => Some(self.width(a)?.max(self.width(b)?)),
+                "<<" | ">>" | ">>>" | "<<<" => self.width(a),
+                _ => Some(1),
+            },
+            Expr::Ternary(_, a, b) => Some(self.width(a)?.max(self.width(b)?)),
+            Expr::Paren(a) => self.width(a),
+            Expr::Concat(v) => v.iter().map(|x| self.width(x)).sum(),
+        }
+    }
+
+    /// `e` rewritten; `want`: the width its context gives it, if known.
+    fn fix(&mut self, e: Expr, want: Option<u32>) -> Expr {
+        match e {
+            Expr::Lit(w, v, t) => match want {
+                Some(n) if Some(n) != w && (n >= 128 || v < 1u128 << n) => lit(n, v),
+                _ => Expr::Lit(w, v, t),
+            },
+            Expr::Binary(op, a, b) if op == "&" && is_cast_mask(&b) => {
+                let Expr::Lit(Some(n), _, _) = *b else {
+                    unreachable!()
+                };
+                let inner = self.fix(strip_paren(*a), None);
+                self.cast(inner, n)
+            }
+            Expr::Binary(op, a, b) => {
+                let (a, b) = (*a, *b);
+                match op.as_str() {
+                    "<<" | ">>" | ">>>" | "<<<" => {
+                        let a = self.fix(a, want);
+                        let b = self.fix(b, None);
+                        Expr::Binary(op, Box::new(a), Box::new(b))
+                    }
+                    "&&" | "||" => {
+                        let (a, b) = (self.fix(a, None), self.fix(b, None));
+                        Expr::Binary(op, Box::new(a), Box::new(b))
+                    }
+                    _ => {
+                        // Both sides at the width of the sized one (or the context's).
+                        let arith = matches!(op.as_str(), "+" | "-" | "*" | "&" | "|" | "^");
+                        let (wa, wb) = (self.sized(&a), self.sized(&b));
+                        let w = match (wa, wb) {
+                            (Some(x), Some(y)) => Some(x.max(y)),
+                            (Some(x), None) | (None, Some(x)) => Some(x),
+                            (None, None) => None,
+                        };
+                        let w = if arith { want.or(w) } else { w };
+                        let (a, b) = (self.fix(a, w), self.fix(b, w));
+                        Expr::Binary(op, Box::new(a), Box::new(b))
+                    }
+                }
+            }
+            Expr::Unary(op, a) => {
+                let w = if op == "~" || op == "-" { want } else { None };
+                Expr::Unary(op, Box::new(self.fix(*a, w)))
+            }
+            Expr::Ternary(c, a, b) => {
+                let c = self.fix(*c, None);
+                let (a, b) = (self.fix(*a, want), self.fix(*b, want));
+                Expr::Ternary(Box::new(c), Box::new(a), Box::new(b))
+            }
+            Expr::Paren(a) => match self.fix(*a, want) {
+                inner @ (Expr::Id(_)
+                | Expr::Lit(..)
+                | Expr::Concat(_)
+                | Expr::Index(..)
+                | Expr::Paren(_)) => inner,
+                inner => Expr::Paren(Box::new(inner)),
+            },
+            Expr::Index(a, i) => Expr::Index(a, Box::new(self.fix(*i, None))),
+            other => other,
+        }
+    }
+
+    /// The width of `e` from its signals alone (literals adapt to them);
+    /// None when only literals decide it, or a width is unknown.
+    fn sized(&self, e: &Expr) -> Option<u32> {
+        let max = |a: Option<u32>, b: Option<u32>| match (a, b) {
+            (Some(x), Some(y)) => Some(x.max(y)),
+            (x, None) | (None, x) => x,
+        };
+        match e {
+            Expr::Lit(..) => None,
+            Expr::Binary(op, a, b) if matches!(op.as_str(), "+" | "-" | "*" | "&" | "|" | "^") => {
+                max(self.sized(a), self.sized(b))
+            }
+            Expr::Binary(op, a, _) if matches!(op.as_str(), "<<" | ">>" | ">>>" | "<<<") => {
+                self.sized(a)
+            }
+            Expr::Ternary(_, a, b) => max(self.sized(a), self.sized(b)),
+            Expr::Paren(a) => self.sized(a),
+            Expr::Unary(op, a) if op == "~" || op == "-" => self.sized(a),
+            _ => self.width(e),
+        }
+    }
+
+    /// `e` as an n-bit value, evaluated at its own width (rust-hdl's bit_cast).
+    fn cast(&mut self, e: Expr, n: u32) -> Expr {
+        let Some(w) = self.width(&e) else {
+            // Unknown width: keep the mask.
+            return Expr::Paren(Box::new(Expr::Binary(
+                "&".into(),
+                Box::new(Expr::Paren(Box::new(e))),
+                Box::new(lit(
+                    n,
+                    if n >= 128 {
+                        u128::MAX
+                    } else {
+                        (1u128 << n) - 1
+                    },
+                )),
+            )));
+        };
+        if w == n {
+            return paren_if_needed(e);
+        }
+        if w < n {
+            return Expr::Concat(vec![lit(n - w, 0), e]);
+        }
+        self.truncations.insert((w, n));
+        Expr::Id(format!("perch_trunc_{w}_{n}({})", print(&e)))
+    }
+}
+
+fn strip_paren(e: Expr) -> Expr {
+    match e {
+        Expr::Paren(a) => strip_paren(*a),
+        other => other,
+    }
+}
+
+fn paren_if_needed(e: Expr) -> Expr {
+    match e {
+        Expr::Binary(..) | Expr::Ternary(..) | Expr::Unary(..) => Expr::Paren(Box::new(e)),
+        other => other,
+    }
+}
+
+/// `N'h<N ones>`: rust-hdl's bit_cast mask.
+fn is_cast_mask(e: &Expr) -> bool {
+    matches!(e, Expr::Lit(Some(n), v, _) if *n > 0 && *n <= 128
+        && (*n == 128 && *v == u128::MAX || *n < 128 && *v == (1u128 << n) - 1))
+}
+
+/// A declaration line's name and width: `    output reg  [14:0] data_out;`,
+/// `    reg[14:0] mem[63:0];`, `    localparam  sign = 20'h80000;`.
+fn declaration(line: &str) -> Option<(String, u32)> {
+    let t = line.trim();
+    if let Some(rest) = t.strip_prefix("localparam") {
+        let (name, value) = rest.split_once('=')?;
+        let value = value.trim().trim_end_matches(';');
+        let w = value.split_once('\'')?.0.parse().ok()?;
+        return Some((name.trim().to_string(), w));
+    }
+    let rest = ["input wire", "output reg", "output wire", "reg", "wire"]
+        .iter()
+        .find_map(|k| t.strip_prefix(k).filter(|r| r.starts_with([' ', '['])))?;
+    let rest = rest.trim().trim_end_matches(';');
+    let (w, name) = if let Some(r) = rest.strip_prefix('[') {
+        let (range, name) = r.split_once(']')?;
+        let (hi, lo) = range.split_once(':')?;
+        (
+            hi.trim().parse::<u32>().ok()? - lo.trim().parse::<u32>().ok()? + 1,
+            name.trim(),
+        )
+    } else {
+        (1, rest)
+    };
+    // A memory: `mem[63:0]` → element width.
+    let name = name.split('[').next()?.trim();
+    (!name.is_empty() && !name.contains(' ') && !name.contains(',')).then(|| (name.to_string(), w))
+}
+
+/// One statement line rewritten, or None to keep it.
+fn rewrite_line(scope: &mut Scope, line: &str) -> Option<String> {
+    let indent = &line[..line.len() - line.trim_start().len()];
+    let t = line.trim();
+    // `if (e) begin`, `end else if (e) begin`
+    for head in ["if (", "end else if (", "else if ("] {
+        if let Some(rest) = t.strip_prefix(head) {
+            let cond = rest.strip_suffix(") begin")?;
+            let e = parse(cond)?;
+            let e = scope.fix(e, None);
+            return Some(format!("{indent}{head}{}) begin", print(&e)));
+        }
+    }
+    // `[initial ]lhs = e;`, `lhs <= e;`, `label: lhs = e;`
+    let body = t.strip_suffix(';')?;
+    let (prefix, body) = match body.split_once(": ") {
+        Some((label, rest)) if !label.contains('=') => (format!("{label}: "), rest),
+        _ => (String::new(), body),
+    };
+    let (prefix, body) = match body.strip_prefix("initial ") {
+        Some(rest) => (format!("{prefix}initial "), rest),
+        None => (prefix, body),
+    };
+    let (lhs, op, rhs) = if let Some((l, r)) = body.split_once(" <= ") {
+        (l, "<=", r)
+    } else {
+        let (l, r) = body.split_once(" = ")?;
+        (l, "=", r)
+    };
+    let target = parse(lhs)?;
+    let want = scope.width(&target);
+    let e = scope.fix(parse(rhs)?, want);
+    Some(format!(
+        "{indent}{prefix}{} {op} {};",
+        print(&target),
+        print(&e)
+    ))
+}
+
+/// Outputs of a child block the module never reads (observation ports for
+/// the simulations, FIFO status flags, the last FIHT2 unit's hand-over):
+/// their declarations are marked for Verilator's UNUSEDSIGNAL check. A wire
+/// named only in its declaration and in one port connection is such an output.
+pub fn mark_unread_outputs(text: &str) -> String {
+    let is_ident = |c: char| c.is_ascii_alphanumeric() || c == '_' || c == '$';
+    let count = |name: &str| {
+        text.match_indices(name)
+            .filter(|(i, _)| {
+                let before = text[..*i].chars().next_back();
+                let after = text[i + name.len()..].chars().next();
+                !before.is_some_and(is_ident) && !after.is_some_and(is_ident)
+            })
+            .count()
+    };
+    let mut out = vec![];
+    for line in text.lines() {
+        let unread = line.trim().starts_with("wire ")
+            && declaration(line).is_some_and(|(name, _)| {
+                name.contains('$') && count(&name) == 2 && text.contains(&format!("({name})"))
+            });
+        if unread {
+            out.push("    // verilator lint_off UNUSEDSIGNAL".to_string());
+            out.push(line.to_string());
+            out.push("    // verilator lint_on UNUSEDSIGNAL".to_string());
+        } else {
+            out.push(line.to_string());
+        }
+    }
+    out.join("\n") + "\n"
+}
+
+/// The module without the `localparam`s it never uses (rust-hdl declares
+/// every value of an enum).
+pub fn drop_unused_localparams(text: &str) -> String {
+    let is_ident = |c: char| c.is_ascii_alphanumeric() || c == '_' || c == '$';
+    let uses = |name: &str| {
+        text.match_indices(name)
+            .filter(|(i, _)| {
+                let before = text[..*i].chars().next_back();
+                let after = text[i + name.len()..].chars().next();
+                !before.is_some_and(is_ident) && !after.is_some_and(is_ident)
+            })
+            .count()
+    };
+    text.lines()
+        .filter(|line| {
+            let t = line.trim();
+            match t.strip_prefix("localparam").and_then(|r| r.split_once('=')) {
+                Some((name, _)) => uses(name.trim()) > 1,
+                None => true,
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+        + "\n"
+}
+
+/// One module's text with explicit widths (see the module comment).
+pub fn normalize_module(text: &str) -> String {
+    let mut scope = Scope {
+        widths: HashMap::new(),
+        truncations: BTreeSet::new(),
+    };
+    for line in text.lines() {
+        if let Some((name, w)) = declaration(line) {
+            scope.widths.insert(name, w);
+        }
+    }
+    let mut out: Vec<String> = vec![];
+    let mut in_statements = false;
+    for line in text.lines() {
+        let t = line.trim();
+        if t.starts_with("always") || t.starts_with("initial") {
+            in_statements = true;
+        }
+        let fixed = if in_statements && !t.starts_with("//") && declaration(line).is_none() {
+            rewrite_line(&mut scope, line)
+        } else {
+            None
+        };
+        out.push(fixed.unwrap_or_else(|| line.to_string()));
+    }
+    if !scope.truncations.is_empty() {
+        // Verilog-2001 cannot slice an expression: a function takes it at its own width.
+        let funcs: Vec<String> = scope
+            .truncations
+            .iter()
+            .map(|(w, n)| {
+                format!(
+                    "    // The low {n} of {w} bits (rust-hdl's bit_cast to a narrower width).\n    function [{}:0] perch_trunc_{w}_{n};\n        // verilator lint_off UNUSEDSIGNAL\n        input [{}:0] v;\n        // verilator lint_on UNUSEDSIGNAL\n        perch_trunc_{w}_{n} = v[{}:0];\n    endfunction\n",
+                    n - 1,
+                    w - 1,
+                    n - 1
+                )
+            })
+            .collect();
+        if let Some(at) = out.iter().position(|l| l.trim() == "// Update code") {
+            out.insert(at, funcs.join(""));
+        } else if let Some(at) = out.iter().position(|l| l.trim() == "endmodule") {
+            out.insert(at, funcs.join(""));
+        }
+    }
+    out.join("\n") + "\n"
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn module(body: &str) -> String {
+        format!(
+            "module m(a);\n    input wire  [15:0] a;\n    reg  [15:0] b;\n    reg  [31:0] c;\n    reg  [4:0] n$q;\n    reg  [4:0] n$d;\n    reg  f;\n    localparam  ninety = 16'h5a;\n\n    // Update code\n    always @(*) begin\n{body}\n    end\n\nendmodule\n"
+        )
+    }
+
+    #[test]
+    fn literals_take_the_width_of_their_operand_or_target() {
+        let m = normalize_module(&module(
+            "        n$d = n$q + 32'h1;\n        n$d = 32'h0;\n        if ((n$q == 32'h0) & f) begin\n        end",
+        ));
+        assert!(m.contains("        n$d = n$q + 5'h1;"), "{m}");
+        assert!(m.contains("        n$d = 5'h0;"), "{m}");
+        assert!(m.contains("        if ((n$q == 5'h0) & f) begin"), "{m}");
+    }
+
+    #[test]
+    fn casts_become_extension_identity_or_truncation() {
+        let m = normalize_module(&module(
+            "        c = ((ninety - b) & 32'hffffffff);\n        b = ((c) & 16'hffff);\n        b = ((a) & 16'hffff);\n        b = ((c >> 32'h8) & 16'hffff);",
+        ));
+        // Zero-extended at its own width: a 16-bit difference, as rust-hdl computes it.
+        assert!(m.contains("        c = {16'h0, ninety - b};"), "{m}");
+        assert!(m.contains("        b = perch_trunc_32_16(c);"), "{m}");
+        assert!(m.contains("        b = a;"), "{m}");
+        assert!(
+            m.contains("        b = perch_trunc_32_16(c >> 6'h8);")
+                || m.contains("        b = perch_trunc_32_16(c >> 32'h8);"),
+            "{m}"
+        );
+        assert!(m.contains("function [15:0] perch_trunc_32_16;"), "{m}");
+    }
+
+    #[test]
+    fn unused_localparams_go() {
+        let src = "module m(a);\n    localparam S$Idle = 0;\n    localparam S$Busy = 1;\n    localparam  k = 4'h3;\n    always @(*) x = S$Busy + k;\nendmodule\n";
+        let out = drop_unused_localparams(src);
+        assert!(
+            !out.contains("S$Idle") && out.contains("S$Busy = 1") && out.contains("k = 4'h3"),
+            "{out}"
+        );
+    }
+
+    #[test]
+    fn lines_it_cannot_parse_are_kept() {
+        let src = module("        case (n$q)\n        endcase");
+        assert_eq!(normalize_module(&src), src);
+    }
+}
