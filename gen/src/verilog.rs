@@ -259,7 +259,7 @@ fn wrapper(params: &Params) -> String {
     format!(
         "// The board-level top: the core with the video channels cut to video.color_bits.\n\
          module perch_top(\n{}\n);\n\
-         \x20   wire [7:0] r8, g8, b8;\n\
+         {decl_rgb}\
          \x20   assign vid_r = r8[7:{lo}];\n\
          \x20   assign vid_g = g8[7:{lo}];\n\
          \x20   assign vid_b = b8[7:{lo}];\n\
@@ -272,7 +272,13 @@ fn wrapper(params: &Params) -> String {
          \x20   );\n\
          endmodule\n",
         list.join(",\n"),
-        lo = 8 - c
+        lo = 8 - c,
+        decl_rgb = if c < 8 {
+            // The board wires the top bits only.
+            "    // verilator lint_off UNUSEDSIGNAL\n    wire [7:0] r8, g8, b8;\n    // verilator lint_on UNUSEDSIGNAL\n"
+        } else {
+            "    wire [7:0] r8, g8, b8;\n"
+        }
     )
 }
 
