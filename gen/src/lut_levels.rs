@@ -52,6 +52,7 @@ fn is_address_port(port: &str) -> bool {
 }
 
 /// The longest register-to-register path of module `top`, in LUT levels.
+#[cfg(test)]
 pub fn longest_path(json: &str, top: &str) -> Result<u64> {
     Ok(longest_path_cells(json, top)?.0)
 }

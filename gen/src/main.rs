@@ -1,6 +1,8 @@
 //! `perch`: the command-line tool.
 
 mod board;
+mod cosim;
+mod cosim_rust_hdl;
 mod ise;
 mod lut_levels;
 mod report;
@@ -28,6 +30,18 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+}
+
+/// The simulator `perch sim` runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum SimulatorArg {
+    /// The emitted Verilog in Verilator (default).
+    Verilator,
+    /// The emitted Verilog in Icarus Verilog (slow: reduced configurations).
+    Icarus,
+    /// The Rust description in rust-hdl's own simulator, for comparison.
+    #[value(name = "rust-hdl")]
+    RustHdl,
 }
 
 /// The vendor flow `perch gen` writes files for.
@@ -62,6 +76,31 @@ enum Command {
         /// Board definition in constraints/ (its part sets the family and capacity).
         #[arg(long, default_value = "atlys")]
         board: String,
+    },
+    /// Co-simulate the emitted Verilog on camera images against the golden
+    /// model, stage by stage (exit 1 on any mismatch).
+    Sim {
+        #[arg(long)]
+        config: Option<PathBuf>,
+        #[arg(long, value_enum, default_value = "verilator")]
+        simulator: SimulatorArg,
+        /// Write a waveform (VCD) of the whole run here (large: about a
+        /// gigabyte per full-size frame).
+        #[arg(long, value_name = "FILE")]
+        vcd: Option<PathBuf>,
+        /// The frames, in order (the low-pass filter carries over).
+        #[arg(required = true, value_name = "IMAGE")]
+        images: Vec<PathBuf>,
+    },
+    /// Write a self-checking Verilog-2001 testbench for perch_top.v, with the
+    /// images and the model's results as $readmemh files.
+    Testbench {
+        #[arg(long)]
+        config: Option<PathBuf>,
+        #[arg(long = "image", required = true, value_name = "FILE")]
+        images: Vec<PathBuf>,
+        #[arg(long)]
+        out: PathBuf,
     },
     /// Print the configuration as TOML (the defaults, or FILE after validation).
     Config {
@@ -244,6 +283,15 @@ fn detect(
     Ok(all_ok)
 }
 
+/// Every image as a frame of the configuration's size; the first that is
+/// not (unreadable, corrupt, the wrong size) is a bad-input error.
+fn load_frames(params: &Params, images: &[PathBuf]) -> Result<Vec<Frame>> {
+    images
+        .iter()
+        .map(|i| Frame::load(i, params).map_err(|e| anyhow::anyhow!("{e}")))
+        .collect()
+}
+
 /// `perch gen`: validate the board and the fit, then write every file.
 /// `Ok(false)`: the design would not fit the part (nothing written).
 fn gen(params: &Params, board_name: &str, out: &Path, flow: Option<Flow>) -> Result<bool> {
@@ -362,6 +410,26 @@ fn run(cli: Cli) -> Result<bool> {
                 );
             }
             Ok(problems.is_empty())
+        }
+        Command::Sim {
+            config,
+            simulator,
+            vcd,
+            images,
+        } => {
+            let params = load_params(config.as_deref())?;
+            let frames = load_frames(&params, &images)?;
+            cosim::sim(&params, &images, &frames, simulator, vcd.as_deref())
+        }
+        Command::Testbench {
+            config,
+            images,
+            out,
+        } => {
+            let params = load_params(config.as_deref())?;
+            let frames = load_frames(&params, &images)?;
+            cosim::write_testbench(&params, &frames, &out)?;
+            Ok(true)
         }
         Command::Config { config } => {
             print!("{}", load_params(config.as_deref())?.to_toml());

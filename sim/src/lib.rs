@@ -3,6 +3,7 @@
 
 pub mod accuracy;
 pub mod configs;
+pub mod cosim;
 pub mod frame;
 pub mod harness;
 pub mod model;
