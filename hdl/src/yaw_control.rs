@@ -40,10 +40,11 @@ pub struct YawControl {
     pub done: Signal<Out, Bit>,
 
     mul: SeqMultiplier,
-    window: Vec<DFF<Bits<16>>>,
+    /// The low-pass filter's registers (public for the simulations to compare).
+    pub window: Vec<DFF<Bits<16>>>,
     state: DFF<YawState>,
-    filled: DFF<Bit>,
-    next_slot: DFF<Bits<5>>,
+    pub filled: DFF<Bit>,
+    pub next_slot: DFF<Bits<5>>,
     step: DFF<Bits<5>>,
     started: DFF<Bit>,
     theta: DFF<Bits<16>>,

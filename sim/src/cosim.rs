@@ -160,7 +160,7 @@ pub struct Testbench {
     /// (file name, contents), `perch_tb.v` first.
     pub files: Vec<(String, String)>,
     pub frames: usize,
-    /// System clock cycles the testbench runs.
+    /// System clock cycles the testbench runs at most.
     pub cycles: u64,
 }
 
@@ -496,11 +496,30 @@ module perch_tb;
           bad[pulse_frame] = 1;
         end
       end
+      // Done once the last frame's command has been measured on the pin.
+      if (pulse_frame == FRAMES - 1) finish_run;
     end
   end
 
+  // Or when the time is up (a frame that never completes).
   initial begin
     repeat ({end_ms}) #1000000;
+    finish_run;
+  end
+
+  reg finished = 1'b0;
+  task finish_run;
+    begin
+      if (!finished) begin
+        finished = 1'b1;
+        summary;
+        $finish;
+      end
+    end
+  endtask
+
+  task summary;
+    begin
     if (frame_yaw < FRAMES) begin
       mismatches = mismatches + 1;
       $display("INCOMPLETE %0d of %0d frames reached the yaw control (Hough result for %0d, extraction for %0d)",
@@ -514,8 +533,8 @@ module perch_tb;
     $display("PULSES %0d", pulses);
     if (mismatches == 0) $display("PASS");
     else $display("FAIL %0d mismatches", mismatches);
-    $finish;
-  end
+    end
+  endtask
 endmodule
 "#,
         hash = p.hash_hex(),

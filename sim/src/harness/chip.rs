@@ -4,7 +4,9 @@
 use super::camera::{dvp_stream, DvpCycle, DvpTiming};
 use super::extract::read_extraction;
 use crate::frame::Frame;
+use crate::model::add_suppress::Combined;
 use crate::model::extract::Extraction;
+use crate::model::hough::{HoughSpace, HoughSpaces};
 use perch_hdl::top::PerchTop;
 use perch_hdl::Params;
 use rust_hdl::prelude::*;
@@ -18,6 +20,13 @@ pub struct ChipRun {
     pub yaw_updates: Vec<(u64, u32)>,
     /// Every PWM pulse on the output pin: (cycle of its rising edge, width µs).
     pub pwm_pulses: Vec<(u64, u32)>,
+    /// Per frame, the spaces the scan read and the combined space it wrote
+    /// (collected when `ChipStimulus::observe_spaces`).
+    pub spaces: Vec<(HoughSpaces, Combined)>,
+    /// Per yaw update, the low-pass filter's registers: (filled, next slot, window).
+    pub filter: Vec<(bool, u32, Vec<u32>)>,
+    /// Per yaw update, (outcome, command).
+    pub yaw_outcomes: Vec<(u32, u32)>,
     /// The video output, one list of RGB pixels per frame (split at its VSYNC).
     pub video: Vec<Vec<[u8; 3]>>,
     pub cycles: u64,
@@ -37,6 +46,11 @@ pub struct ChipStimulus {
     pub manual: RcPulses,
     /// Run on this long after the last camera cycle (µs).
     pub tail_us: u64,
+    /// Collect the Hough spaces from the scan (slower).
+    pub observe_spaces: bool,
+    /// Stop once `frames` yaw updates have happened and a PWM pulse begun
+    /// after the last one has ended (instead of running the whole tail).
+    pub stop_after: Option<usize>,
 }
 
 /// Drive the chip with `frames` (as YUYV 4:2:2 lines) and record its outputs.
@@ -68,6 +82,22 @@ pub fn run_chip(params: &Params, frames: &[Frame], stim: &ChipStimulus) -> ChipR
         p.period_us > 0 && phase >= 100 && phase - 100 < p.width_us as u64
     };
     let (mut vid_phase, mut vid_vsync) = (0usize, false);
+    let half = params.half_angles();
+    let lower = uut.front.lower_slices();
+    let new_spaces = || {
+        (
+            HoughSpaces {
+                inner: HoughSpace::zeros(params),
+                outer: HoughSpace::zeros(params),
+            },
+            Combined {
+                space: HoughSpace::zeros(params),
+                max_vote: 0,
+            },
+        )
+    };
+    let mut scanning = new_spaces();
+    let window = params.filter.window as usize;
     while t_pclk.min(t_sys) < end_ns {
         let mut rose = false;
         let mut pclk_rose = false;
@@ -124,6 +154,41 @@ pub fn run_chip(params: &Params, frames: &[Frame], stim: &ChipStimulus) -> ChipR
             if uut.yaw.done.val() {
                 run.yaw_updates
                     .push((cycle, uut.yaw.pulse_us.val().index() as u32));
+                let y = &uut.yaw;
+                run.filter.push((
+                    y.filled.q.val(),
+                    y.next_slot.q.val().index() as u32,
+                    y.window[..window]
+                        .iter()
+                        .map(|r| r.q.val().index() as u32)
+                        .collect(),
+                ));
+                run.yaw_outcomes.push((
+                    y.outcome.val().index() as u32,
+                    y.command.val().index() as u32,
+                ));
+            }
+            if stim.observe_spaces {
+                let f = &uut.front;
+                if f.scan_outer_now.val() {
+                    let b = f.scan_bin.val().index();
+                    let slot = f.scan_slot.val().index();
+                    let upper = if f.scan_upper.val() { half } else { 0 };
+                    let bins = scanning.0.inner.bins;
+                    for (slice, lane) in [(slot, &f.lane_lo), (slot + lower, &f.lane_hi)] {
+                        if slice < half {
+                            let at = (slice + upper) * bins + b;
+                            scanning.0.inner.cells[at] = lane.inner_vote.val().index() as u16;
+                            scanning.0.outer.cells[at] = lane.read_data.val().index() as u16;
+                            scanning.1.space.cells[at] = lane.combined.val().index() as u32;
+                        }
+                    }
+                }
+                if f.frame_done.val() {
+                    let mut done = std::mem::replace(&mut scanning, new_spaces());
+                    done.1.max_vote = f.max_vote.val().index() as u32;
+                    run.spaces.push(done);
+                }
             }
             if uut.pwm_yaw.val() {
                 pwm_start.get_or_insert(cycle);
@@ -131,6 +196,11 @@ pub fn run_chip(params: &Params, frames: &[Frame], stim: &ChipStimulus) -> ChipR
             } else if let Some(start) = pwm_start.take() {
                 run.pwm_pulses.push((start, (pwm_high / per_us) as u32));
                 pwm_high = 0;
+                if let (Some(n), Some(&(last, _))) = (stim.stop_after, run.yaw_updates.last()) {
+                    if run.yaw_updates.len() >= n && start > last {
+                        break;
+                    }
+                }
             }
         }
     }
