@@ -17,11 +17,14 @@ pub fn sim(
     frames: &[Frame],
     simulator: SimulatorArg,
     vcd: Option<&Path>,
+    limit_ms: Option<u64>,
 ) -> Result<bool> {
     let sim = match simulator {
         SimulatorArg::Verilator => Simulator::Verilator,
         SimulatorArg::Icarus => Simulator::Icarus,
-        SimulatorArg::RustHdl => return crate::cosim_rust_hdl::sim(params, images, frames),
+        SimulatorArg::RustHdl => {
+            return crate::cosim_rust_hdl::sim(params, images, frames, limit_ms)
+        }
     };
     let verilog = verilog::emit(params);
     let expect = cosim::expectations(params, frames);
@@ -35,6 +38,7 @@ pub fn sim(
         &expect,
         &timing,
         vcd_name.as_deref(),
+        limit_ms,
     )
     .map_err(|e| anyhow::anyhow!(e))?;
     let dir = tempfile::tempdir()?;
@@ -103,7 +107,7 @@ pub fn write_testbench(params: &Params, frames: &[Frame], out: &Path) -> Result<
     let verilog = verilog::emit(params);
     let expect = cosim::expectations(params, frames);
     let timing = CameraTiming::for_params(params);
-    let tb = cosim::testbench(params, &verilog, frames, &expect, &timing, None)
+    let tb = cosim::testbench(params, &verilog, frames, &expect, &timing, None, None)
         .map_err(|e| anyhow::anyhow!(e))?;
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let mut files = vec![("perch_top.v".to_string(), verilog)];

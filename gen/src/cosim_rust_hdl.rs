@@ -14,7 +14,12 @@ use perch_sim::harness::chip::{run_chip, ChipRun, ChipStimulus, RcPulses};
 use perch_sim::Frame;
 use std::path::PathBuf;
 
-pub fn sim(params: &Params, images: &[PathBuf], frames: &[Frame]) -> Result<bool> {
+pub fn sim(
+    params: &Params,
+    images: &[PathBuf],
+    frames: &[Frame],
+    limit_ms: Option<u64>,
+) -> Result<bool> {
     let expect = expectations(params, frames);
     let t = CameraTiming::for_params(params);
     let rc_period_us = 20_000u32.min((4 * params.pwm.period_us).max(5_000));
@@ -37,6 +42,7 @@ pub fn sim(params: &Params, images: &[PathBuf], frames: &[Frame]) -> Result<bool
         tail_us: 2 * params.pwm.period_us as u64 + 4_000,
         observe_spaces: true,
         stop_after: Some(frames.len()),
+        max_ns: limit_ms.map(|ms| ms * 1_000_000),
     };
     eprintln!("perch sim: rust-hdl's simulator (slow: about a minute per full-size frame)...");
     let start = std::time::Instant::now();

@@ -88,6 +88,10 @@ enum Command {
         /// gigabyte per full-size frame).
         #[arg(long, value_name = "FILE")]
         vcd: Option<PathBuf>,
+        /// Stop after this many milliseconds of simulated time (to measure a
+        /// slow simulator's speed; frames not reached are reported missing).
+        #[arg(long, value_name = "MS")]
+        stop_after_ms: Option<u64>,
         /// The frames, in order (the low-pass filter carries over).
         #[arg(required = true, value_name = "IMAGE")]
         images: Vec<PathBuf>,
@@ -415,11 +419,19 @@ fn run(cli: Cli) -> Result<bool> {
             config,
             simulator,
             vcd,
+            stop_after_ms,
             images,
         } => {
             let params = load_params(config.as_deref())?;
             let frames = load_frames(&params, &images)?;
-            cosim::sim(&params, &images, &frames, simulator, vcd.as_deref())
+            cosim::sim(
+                &params,
+                &images,
+                &frames,
+                simulator,
+                vcd.as_deref(),
+                stop_after_ms,
+            )
         }
         Command::Testbench {
             config,

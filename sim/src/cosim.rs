@@ -191,6 +191,7 @@ pub fn testbench(
     expect: &[FrameExpect],
     timing: &CameraTiming,
     vcd: Option<&str>,
+    limit_ms: Option<u64>,
 ) -> Result<Testbench, String> {
     if frames.is_empty() || frames.len() != expect.len() {
         return Err("a testbench needs at least one frame and one expectation per frame".into());
@@ -215,7 +216,10 @@ pub fn testbench(
     // Until the last frame's result is on the pin: two PWM frames after the camera.
     let tail_ps = 2 * p.pwm.period_us as u64 * 1_000_000 + 4_000_000_000;
     let reset_ps = 20 * sys_ps;
-    let end_ps = reset_ps + (n as u64 + 1) * frame_ps + tail_ps;
+    let mut end_ps = reset_ps + (n as u64 + 1) * frame_ps + tail_ps;
+    if let Some(ms) = limit_ms {
+        end_ps = end_ps.min(ms * 1_000_000_000);
+    }
     let rc_period_us = 20_000u64.min((4 * p.pwm.period_us as u64).max(5_000));
     let c = p.video.color_bits;
 

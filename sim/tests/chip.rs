@@ -54,6 +54,7 @@ fn chip_pwm_follows_the_model_frame_after_frame_in_auto_mode() {
         tail_us: 6000,
         observe_spaces: false,
         stop_after: None,
+        max_ns: None,
     };
     let t = std::time::Instant::now();
     let run = run_chip(&p, &frames, &stim);

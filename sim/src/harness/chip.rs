@@ -48,6 +48,8 @@ pub struct ChipStimulus {
     pub tail_us: u64,
     /// Collect the Hough spaces from the scan (slower).
     pub observe_spaces: bool,
+    /// Stop after this much simulated time (ns), whatever happened.
+    pub max_ns: Option<u64>,
     /// Stop once `frames` yaw updates have happened and a PWM pulse begun
     /// after the last one has ended (instead of running the whole tail).
     pub stop_after: Option<usize>,
@@ -73,7 +75,8 @@ pub fn run_chip(params: &Params, frames: &[Frame], stim: &ChipStimulus) -> ChipR
     let (mut t_pclk, mut t_sys) = (0u64, 0u64);
     let (mut pclk, mut sys) = (false, false);
     let mut next = 0usize;
-    let end_ns = stream.len() as u64 * stim.pclk_ns + stim.tail_us * 1000;
+    let end_ns = (stream.len() as u64 * stim.pclk_ns + stim.tail_us * 1000)
+        .min(stim.max_ns.unwrap_or(u64::MAX));
     let (mut cycle, mut pwm_high, mut pwm_start) = (0u64, 0u64, None::<u64>);
     uut.reset_n.next = true;
     // High for width_us, starting 100 µs into every period.
