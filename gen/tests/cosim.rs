@@ -1,0 +1,218 @@
+//! Co-simulation of the emitted Verilog against the golden model (`perch sim`,
+//! `perch testbench`): full-size frames in Verilator, the exported testbench
+//! in Icarus, and a corrupted expectation the checker must catch.
+
+use perch_hdl::Params;
+use perch_sim::configs::reduced;
+use perch_sim::scene::{synthesize, SceneKind};
+use perch_sim::Frame;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn perch(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_perch"))
+        .args(args)
+        .output()
+        .expect("run perch")
+}
+
+/// The frame as a 16-bit PNG (Y10 << 6, which `Frame::load` reads back exactly).
+fn save(frame: &Frame, path: &Path) {
+    let px: Vec<u16> = frame.y.iter().map(|&v| v << 6).collect();
+    image::ImageBuffer::<image::Luma<u16>, Vec<u16>>::from_raw(
+        frame.width as u32,
+        frame.height as u32,
+        px,
+    )
+    .unwrap()
+    .save(path)
+    .unwrap();
+}
+
+fn scenes(p: &Params, dir: &Path, list: &[(SceneKind, u64)]) -> Vec<PathBuf> {
+    list.iter()
+        .enumerate()
+        .map(|(i, &(kind, seed))| {
+            let path = dir.join(format!("{i:02}-{kind:?}.png"));
+            save(&synthesize(p, kind, seed).frame, &path);
+            path
+        })
+        .collect()
+}
+
+fn text(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned() + &String::from_utf8_lossy(&o.stderr)
+}
+
+/// 64x48, K = 32, a 2 MHz system clock and a 2.5 ms PWM frame: short runs.
+fn small(dir: &Path) -> (Params, PathBuf) {
+    let mut p = reduced(64, 48, 10, 4);
+    p.extract.hough_floor = 16;
+    p.clock.system_hz = 2_000_000;
+    p.pwm.period_us = 2500;
+    p.validate().unwrap();
+    let cfg = dir.join("small.toml");
+    std::fs::write(&cfg, p.to_toml()).unwrap();
+    (p, cfg)
+}
+
+#[test]
+fn ten_full_size_frames_in_verilator_equal_the_model_at_every_stage() {
+    let p = Params::default();
+    let dir = tempfile::tempdir().unwrap();
+    let images = scenes(
+        &p,
+        dir.path(),
+        &[
+            (SceneKind::Clean, 1),
+            (SceneKind::Clutter, 2),
+            (SceneKind::TwoBars, 3),
+            (SceneKind::NearVertical, 4),
+            (SceneKind::Noisy, 5),
+            (SceneKind::ClutterOnly, 6),
+            (SceneKind::Specular, 7),
+            (SceneKind::WashedOutTrap, 8),
+            (SceneKind::Cables, 9),
+            (SceneKind::Clean, 10),
+        ],
+    );
+    let mut args = vec!["sim"];
+    args.extend(images.iter().map(|i| i.to_str().unwrap()));
+    let t = std::time::Instant::now();
+    let out = perch(&args);
+    let all = text(&out);
+    println!("{all}\n({:?})", t.elapsed());
+    assert!(out.status.success(), "{all}");
+    let matches = all.lines().filter(|l| l.ends_with(": match")).count();
+    assert_eq!(matches, 10, "{all}");
+    assert!(all.contains("verilator: 10 of 10 frames match"), "{all}");
+}
+
+#[test]
+fn the_exported_testbench_passes_in_icarus_and_a_corrupted_expectation_is_caught() {
+    let dir = tempfile::tempdir().unwrap();
+    let (p, cfg) = small(dir.path());
+    let images = scenes(
+        &p,
+        dir.path(),
+        &[(SceneKind::Clean, 1), (SceneKind::Cables, 3)],
+    );
+    let tb = dir.path().join("tb");
+    let out = perch(&[
+        "testbench",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--image",
+        images[0].to_str().unwrap(),
+        "--image",
+        images[1].to_str().unwrap(),
+        "--out",
+        tb.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", text(&out));
+    for f in [
+        "perch_top.v",
+        "perch_tb.v",
+        "pixels.hex",
+        "exp_raw.hex",
+        "exp_comb.hex",
+        "exp_rec.hex",
+    ] {
+        assert!(tb.join(f).exists(), "{f} not written");
+    }
+
+    // As a user would run it in Icarus: it finishes by itself and says PASS.
+    let run_icarus = |dir: &Path| -> String {
+        let build = Command::new("iverilog")
+            .args(["-g2001", "-o", "tb.vvp", "perch_tb.v", "perch_top.v"])
+            .current_dir(dir)
+            .output()
+            .expect("iverilog not found: ./scripts/test-all.sh installs it");
+        assert!(build.status.success(), "{}", text(&build));
+        let run = Command::new("vvp")
+            .args(["-n", "tb.vvp"])
+            .current_dir(dir)
+            .output()
+            .unwrap();
+        String::from_utf8_lossy(&run.stdout).into_owned()
+    };
+    let t = std::time::Instant::now();
+    let printed = run_icarus(&tb);
+    println!("{printed}({:?} in Icarus)", t.elapsed());
+    assert!(
+        printed.contains("FRAME 0 MATCH") && printed.contains("FRAME 1 MATCH"),
+        "{printed}"
+    );
+    assert!(printed.lines().any(|l| l == "PASS"), "{printed}");
+
+    // One expected word of frame 1's Hough space off by one: the checker must
+    // name that frame, the stage and the cell; frame 0 still matches.
+    let hex = tb.join("exp_raw.hex");
+    let mut words: Vec<String> = std::fs::read_to_string(&hex)
+        .unwrap()
+        .lines()
+        .map(str::to_string)
+        .collect();
+    let per_frame = words.len() / 2;
+    let at = (per_frame..2 * per_frame)
+        .find(|&i| words[i] != "000")
+        .expect("frame 1 votes somewhere");
+    let v = u32::from_str_radix(&words[at], 16).unwrap();
+    words[at] = format!("{:03x}", v + 1);
+    std::fs::write(&hex, words.join("\n") + "\n").unwrap();
+    let printed = run_icarus(&tb);
+    println!("{printed}");
+    let half = p.half_angles();
+    let (slice, addr) = ((at - per_frame) / 1024, (at - per_frame) % 1024);
+    let angle = slice + half * (addr >> 9);
+    let area = if addr & 256 != 0 { "outer" } else { "inner" };
+    let want = format!(
+        "FRAME 1 MISMATCH Hough space angle {angle} {area} bin {}: hardware {v}, model {}",
+        addr & 255,
+        v + 1
+    );
+    assert!(printed.contains(&want), "expected `{want}` in:\n{printed}");
+    assert!(printed.contains("FRAME 0 MATCH"), "{printed}");
+    assert!(printed.lines().any(|l| l.starts_with("FAIL")), "{printed}");
+}
+
+#[test]
+fn perch_sim_runs_each_simulator_and_refuses_bad_images() {
+    let dir = tempfile::tempdir().unwrap();
+    let (p, cfg) = small(dir.path());
+    let images = scenes(
+        &p,
+        dir.path(),
+        &[(SceneKind::Clean, 2), (SceneKind::NearVertical, 1)],
+    );
+    let cfg_s = cfg.to_str().unwrap();
+    for sim in ["verilator", "rust-hdl"] {
+        let mut args = vec!["sim", "--config", cfg_s, "--simulator", sim];
+        args.extend(images.iter().map(|i| i.to_str().unwrap()));
+        let out = perch(&args);
+        let all = text(&out);
+        assert!(out.status.success(), "{sim}: {all}");
+        assert!(
+            all.contains(&format!("{sim}: 2 of 2 frames match")),
+            "{sim}: {all}"
+        );
+    }
+    // A full-size image with the small configuration, and a file that is no image.
+    let big = dir.path().join("big.png");
+    save(
+        &synthesize(&Params::default(), SceneKind::Clean, 1).frame,
+        &big,
+    );
+    let out = perch(&["sim", "--config", cfg_s, big.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
+    assert!(
+        text(&out).contains("640x480") && text(&out).contains("64x48"),
+        "{}",
+        text(&out)
+    );
+    let junk = dir.path().join("junk.png");
+    std::fs::write(&junk, b"not a png").unwrap();
+    let out = perch(&["sim", "--config", cfg_s, junk.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
+    assert!(text(&out).contains("junk.png"), "{}", text(&out));
+}
