@@ -1,19 +1,20 @@
 #!/usr/bin/env bash
 # The whole perch test suite, on a fresh machine with only the Rust toolchain:
-# installs Icarus Verilog, Verilator and yosys from Debian, then runs every
-# test in release mode (the simulation-heavy tests need optimized code).
+# installs Icarus Verilog, Verilator and yosys from Debian (with the C++
+# compiler and make that Verilator builds with), then runs every test in
+# release mode (the simulation-heavy tests need optimized code).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 need=()
-for tool in iverilog verilator yosys; do
+for tool in iverilog verilator yosys g++ make; do
   command -v "$tool" >/dev/null 2>&1 || need+=("$tool")
 done
 if [ ${#need[@]} -gt 0 ]; then
   sudo=""
   [ "$(id -u)" -eq 0 ] || sudo="sudo"
   $sudo apt-get update
-  $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y iverilog verilator yosys
+  $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y iverilog verilator yosys g++ make
 fi
 
 cargo test --release --workspace

@@ -23,7 +23,12 @@ pub fn sim(
         SimulatorArg::Verilator => Simulator::Verilator,
         SimulatorArg::Icarus => Simulator::Icarus,
         SimulatorArg::RustHdl => {
-            return crate::cosim_rust_hdl::sim(params, images, frames, limit_ms)
+            if vcd.is_some() {
+                bail!(
+                    "--vcd needs --simulator verilator or icarus (rust-hdl's own VCD is not wired)"
+                );
+            }
+            return crate::cosim_rust_hdl::sim(params, images, frames, limit_ms);
         }
     };
     let verilog = verilog::emit(params);
