@@ -13477,9 +13477,10 @@ module perch_yaw(clock,update,found,index_q,pulse_us,outcome,command,done);
     localparam YawState$Idle = 0;
     localparam YawState$Angle = 1;
     localparam YawState$Filter = 2;
-    localparam YawState$Mean = 3;
-    localparam YawState$Pulse = 4;
-    localparam YawState$Clamp = 5;
+    localparam YawState$Replace = 3;
+    localparam YawState$Mean = 4;
+    localparam YawState$Pulse = 5;
+    localparam YawState$Clamp = 6;
 
     // Stub signals
     reg  mul$clock;
@@ -13557,6 +13558,9 @@ module perch_yaw(clock,update,found,index_q,pulse_us,outcome,command,done);
     reg  [31:0] sum$d;
     reg  [31:0] sum$q;
     reg  sum$clock;
+    reg  [31:0] replaced_rel$d;
+    reg  [31:0] replaced_rel$q;
+    reg  replaced_rel$clock;
     reg  jump$d;
     reg  jump$q;
     reg  jump$clock;
@@ -13651,6 +13655,8 @@ module perch_yaw(clock,update,found,index_q,pulse_us,outcome,command,done);
     always @(posedge theta$clock) theta$q <= theta$d;
     initial sum$q = 32'h0;
     always @(posedge sum$clock) sum$q <= sum$d;
+    initial replaced_rel$q = 32'h0;
+    always @(posedge replaced_rel$clock) replaced_rel$q <= replaced_rel$d;
     initial jump$q = 1'h0;
     always @(posedge jump$clock) jump$q <= jump$d;
     initial cmd$q = 16'h0;
@@ -13698,6 +13704,7 @@ module perch_yaw(clock,update,found,index_q,pulse_us,outcome,command,done);
         started$clock = clock;
         theta$clock = clock;
         sum$clock = clock;
+        replaced_rel$clock = clock;
         jump$clock = clock;
         cmd$clock = clock;
         negative$clock = clock;
@@ -13711,6 +13718,7 @@ module perch_yaw(clock,update,found,index_q,pulse_us,outcome,command,done);
         started$d = started$q;
         theta$d = theta$q;
         sum$d = sum$q;
+        replaced_rel$d = replaced_rel$q;
         jump$d = jump$q;
         cmd$d = cmd$q;
         negative$d = negative$q;
@@ -13768,97 +13776,97 @@ module perch_yaw(clock,update,found,index_q,pulse_us,outcome,command,done);
         if ((state$q == YawState$Filter) & (step$q == 5'h0)) begin
             slot_value = window$0$q;
         end
-        if ((state$q == YawState$Mean) & (next_slot$q == 5'h0)) begin
+        if ((state$q == YawState$Replace) & (next_slot$q == 5'h0)) begin
             slot_value = window$0$q;
         end
         if ((state$q == YawState$Filter) & (step$q == 5'h1)) begin
             slot_value = window$1$q;
         end
-        if ((state$q == YawState$Mean) & (next_slot$q == 5'h1)) begin
+        if ((state$q == YawState$Replace) & (next_slot$q == 5'h1)) begin
             slot_value = window$1$q;
         end
         if ((state$q == YawState$Filter) & (step$q == 5'h2)) begin
             slot_value = window$2$q;
         end
-        if ((state$q == YawState$Mean) & (next_slot$q == 5'h2)) begin
+        if ((state$q == YawState$Replace) & (next_slot$q == 5'h2)) begin
             slot_value = window$2$q;
         end
         if ((state$q == YawState$Filter) & (step$q == 5'h3)) begin
             slot_value = window$3$q;
         end
-        if ((state$q == YawState$Mean) & (next_slot$q == 5'h3)) begin
+        if ((state$q == YawState$Replace) & (next_slot$q == 5'h3)) begin
             slot_value = window$3$q;
         end
         if ((state$q == YawState$Filter) & (step$q == 5'h4)) begin
             slot_value = window$4$q;
         end
-        if ((state$q == YawState$Mean) & (next_slot$q == 5'h4)) begin
+        if ((state$q == YawState$Replace) & (next_slot$q == 5'h4)) begin
             slot_value = window$4$q;
         end
         if ((state$q == YawState$Filter) & (step$q == 5'h5)) begin
             slot_value = window$5$q;
         end
-        if ((state$q == YawState$Mean) & (next_slot$q == 5'h5)) begin
+        if ((state$q == YawState$Replace) & (next_slot$q == 5'h5)) begin
             slot_value = window$5$q;
         end
         if ((state$q == YawState$Filter) & (step$q == 5'h6)) begin
             slot_value = window$6$q;
         end
-        if ((state$q == YawState$Mean) & (next_slot$q == 5'h6)) begin
+        if ((state$q == YawState$Replace) & (next_slot$q == 5'h6)) begin
             slot_value = window$6$q;
         end
         if ((state$q == YawState$Filter) & (step$q == 5'h7)) begin
             slot_value = window$7$q;
         end
-        if ((state$q == YawState$Mean) & (next_slot$q == 5'h7)) begin
+        if ((state$q == YawState$Replace) & (next_slot$q == 5'h7)) begin
             slot_value = window$7$q;
         end
         if ((state$q == YawState$Filter) & (step$q == 5'h8)) begin
             slot_value = window$8$q;
         end
-        if ((state$q == YawState$Mean) & (next_slot$q == 5'h8)) begin
+        if ((state$q == YawState$Replace) & (next_slot$q == 5'h8)) begin
             slot_value = window$8$q;
         end
         if ((state$q == YawState$Filter) & (step$q == 5'h9)) begin
             slot_value = window$9$q;
         end
-        if ((state$q == YawState$Mean) & (next_slot$q == 5'h9)) begin
+        if ((state$q == YawState$Replace) & (next_slot$q == 5'h9)) begin
             slot_value = window$9$q;
         end
         if ((state$q == YawState$Filter) & (step$q == 5'ha)) begin
             slot_value = window$10$q;
         end
-        if ((state$q == YawState$Mean) & (next_slot$q == 5'ha)) begin
+        if ((state$q == YawState$Replace) & (next_slot$q == 5'ha)) begin
             slot_value = window$10$q;
         end
         if ((state$q == YawState$Filter) & (step$q == 5'hb)) begin
             slot_value = window$11$q;
         end
-        if ((state$q == YawState$Mean) & (next_slot$q == 5'hb)) begin
+        if ((state$q == YawState$Replace) & (next_slot$q == 5'hb)) begin
             slot_value = window$11$q;
         end
         if ((state$q == YawState$Filter) & (step$q == 5'hc)) begin
             slot_value = window$12$q;
         end
-        if ((state$q == YawState$Mean) & (next_slot$q == 5'hc)) begin
+        if ((state$q == YawState$Replace) & (next_slot$q == 5'hc)) begin
             slot_value = window$12$q;
         end
         if ((state$q == YawState$Filter) & (step$q == 5'hd)) begin
             slot_value = window$13$q;
         end
-        if ((state$q == YawState$Mean) & (next_slot$q == 5'hd)) begin
+        if ((state$q == YawState$Replace) & (next_slot$q == 5'hd)) begin
             slot_value = window$13$q;
         end
         if ((state$q == YawState$Filter) & (step$q == 5'he)) begin
             slot_value = window$14$q;
         end
-        if ((state$q == YawState$Mean) & (next_slot$q == 5'he)) begin
+        if ((state$q == YawState$Replace) & (next_slot$q == 5'he)) begin
             slot_value = window$14$q;
         end
         if ((state$q == YawState$Filter) & (step$q == 5'hf)) begin
             slot_value = window$15$q;
         end
-        if ((state$q == YawState$Mean) & (next_slot$q == 5'hf)) begin
+        if ((state$q == YawState$Replace) & (next_slot$q == 5'hf)) begin
             slot_value = window$15$q;
         end
         diff = {16'h0, slot_value} - {16'h0, theta$q} + quarter_turn;
@@ -13878,7 +13886,7 @@ module perch_yaw(clock,update,found,index_q,pulse_us,outcome,command,done);
         if (|(mean & sign32)) begin
             mean_abs = zero32 - mean;
         end
-        cmd_sum = sum$q - rel;
+        cmd_sum = sum$q - replaced_rel$q;
         new_mean = cmd_sum >> window_shift;
         if (|(cmd_sum & sign32)) begin
             new_mean = (cmd_sum >> window_shift) | mean_fill;
@@ -13946,8 +13954,13 @@ module perch_yaw(clock,update,found,index_q,pulse_us,outcome,command,done);
                     sum$d = sum$q + rel;
                     step$d = step$q + 5'h1;
                     if (step$q == window_last) begin
-                        state$d = YawState$Mean;
+                        state$d = YawState$Replace;
                     end
+                end
+            YawState$Replace:
+                begin
+                    replaced_rel$d = rel;
+                    state$d = YawState$Mean;
                 end
             YawState$Mean:
                 begin

@@ -19,6 +19,9 @@ pub enum YawState {
     Idle,
     Angle,
     Filter,
+    /// The relative angle of the slot θ replaces, registered (it ends a long
+    /// path that would otherwise run on into the new mean).
+    Replace,
     Mean,
     Pulse,
     Clamp,
@@ -49,6 +52,7 @@ pub struct YawControl {
     started: DFF<Bit>,
     theta: DFF<Bits<16>>,
     sum: DFF<Bits<32>>,
+    replaced_rel: DFF<Bits<32>>,
     jump: DFF<Bit>,
     cmd: DFF<Bits<16>>,
     negative: DFF<Bit>,
@@ -123,6 +127,7 @@ impl YawControl {
             started: Default::default(),
             theta: Default::default(),
             sum: Default::default(),
+            replaced_rel: Default::default(),
             jump: Default::default(),
             cmd: Default::default(),
             negative: Default::default(),
@@ -184,8 +189,22 @@ impl Logic for YawControl {
     #[hdl_gen]
     fn update(&mut self) {
         dff_setup!(
-            self, clock, state, filled, next_slot, step, started, theta, sum, jump, cmd, negative,
-            r_pulse, r_outcome, r_done
+            self,
+            clock,
+            state,
+            filled,
+            next_slot,
+            step,
+            started,
+            theta,
+            sum,
+            replaced_rel,
+            jump,
+            cmd,
+            negative,
+            r_pulse,
+            r_outcome,
+            r_done
         );
         for i in 0..self.window.len() {
             self.window[i].clock.next = self.clock.val();
@@ -215,7 +234,7 @@ impl Logic for YawControl {
             if (self.state.q.val() == YawState::Filter) & (self.step.q.val().index() == i) {
                 self.slot_value.next = self.window[i].q.val();
             }
-            if (self.state.q.val() == YawState::Mean) & (self.next_slot.q.val().index() == i) {
+            if (self.state.q.val() == YawState::Replace) & (self.next_slot.q.val().index() == i) {
                 self.slot_value.next = self.window[i].q.val();
             }
         }
@@ -239,7 +258,7 @@ impl Logic for YawControl {
         if (self.mean.val() & self.sign32.val()).any() {
             self.mean_abs.next = self.zero32.val() - self.mean.val();
         }
-        self.cmd_sum.next = self.sum.q.val() - self.rel.val();
+        self.cmd_sum.next = self.sum.q.val() - self.replaced_rel.q.val();
         self.new_mean.next = self.cmd_sum.val() >> self.window_shift.val();
         if (self.cmd_sum.val() & self.sign32.val()).any() {
             self.new_mean.next =
@@ -307,8 +326,12 @@ impl Logic for YawControl {
                 self.sum.d.next = self.sum.q.val() + self.rel.val();
                 self.step.d.next = self.step.q.val() + 1;
                 if self.step.q.val() == self.window_last.val() {
-                    self.state.d.next = YawState::Mean;
+                    self.state.d.next = YawState::Replace;
                 }
+            }
+            YawState::Replace => {
+                self.replaced_rel.d.next = self.rel.val();
+                self.state.d.next = YawState::Mean;
             }
             YawState::Mean => {
                 self.jump.d.next = self.mean_abs.val() > self.max_jump.val();
