@@ -459,21 +459,24 @@ fn rewrite_line(scope: &mut Scope, line: &str) -> Option<String> {
     ))
 }
 
+/// How often `name` occurs in `text` as a whole identifier.
+fn uses(text: &str, name: &str) -> usize {
+    let is_ident = |c: char| c.is_ascii_alphanumeric() || c == '_' || c == '$';
+    text.match_indices(name)
+        .filter(|(i, _)| {
+            let before = text[..*i].chars().next_back();
+            let after = text[i + name.len()..].chars().next();
+            !before.is_some_and(is_ident) && !after.is_some_and(is_ident)
+        })
+        .count()
+}
+
 /// Outputs of a child block the module never reads (observation ports for
 /// the simulations, FIFO status flags, the last FIHT2 unit's hand-over):
 /// their declarations are marked for Verilator's UNUSEDSIGNAL check. A wire
 /// named only in its declaration and in one port connection is such an output.
 pub fn mark_unread_outputs(text: &str) -> String {
-    let is_ident = |c: char| c.is_ascii_alphanumeric() || c == '_' || c == '$';
-    let count = |name: &str| {
-        text.match_indices(name)
-            .filter(|(i, _)| {
-                let before = text[..*i].chars().next_back();
-                let after = text[i + name.len()..].chars().next();
-                !before.is_some_and(is_ident) && !after.is_some_and(is_ident)
-            })
-            .count()
-    };
+    let count = |name: &str| uses(text, name);
     let mut out = vec![];
     for line in text.lines() {
         let unread = line.trim().starts_with("wire ")
@@ -494,16 +497,7 @@ pub fn mark_unread_outputs(text: &str) -> String {
 /// The module without the `localparam`s it never uses (rust-hdl declares
 /// every value of an enum).
 pub fn drop_unused_localparams(text: &str) -> String {
-    let is_ident = |c: char| c.is_ascii_alphanumeric() || c == '_' || c == '$';
-    let uses = |name: &str| {
-        text.match_indices(name)
-            .filter(|(i, _)| {
-                let before = text[..*i].chars().next_back();
-                let after = text[i + name.len()..].chars().next();
-                !before.is_some_and(is_ident) && !after.is_some_and(is_ident)
-            })
-            .count()
-    };
+    let uses = |name: &str| uses(text, name);
     text.lines()
         .filter(|line| {
             let t = line.trim();
