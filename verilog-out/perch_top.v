@@ -2360,7 +2360,7 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     // Constant declarations
     localparam  drain_last = 16'h6a;
     localparam  scan_reads = 16'h1fe;
-    localparam  scan_last = 16'h1ff;
+    localparam  scan_last = 16'h200;
     localparam  last_slot = 10'b110010;
     localparam  lower_count = 10'b110011;
     localparam  clear_last = 16'h1fd;
@@ -4080,6 +4080,24 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     reg  [8:0] data_bin$d;
     reg  [8:0] data_bin$q;
     reg  data_bin$clock;
+    reg  lane_in_valid$d;
+    reg  lane_in_valid$q;
+    reg  lane_in_valid$clock;
+    reg  lane_in_outer$d;
+    reg  lane_in_outer$q;
+    reg  lane_in_outer$clock;
+    reg  lane_in_upper$d;
+    reg  lane_in_upper$q;
+    reg  lane_in_upper$clock;
+    reg  [8:0] lane_in_bin$d;
+    reg  [8:0] lane_in_bin$q;
+    reg  lane_in_bin$clock;
+    reg  [11:0] lane_in_lo$d;
+    reg  [11:0] lane_in_lo$q;
+    reg  lane_in_lo$clock;
+    reg  [11:0] lane_in_hi$d;
+    reg  [11:0] lane_in_hi$q;
+    reg  lane_in_hi$clock;
     reg  [11:0] global_max$d;
     reg  [11:0] global_max$q;
     reg  global_max$clock;
@@ -6002,6 +6020,18 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     always @(posedge data_upper$clock) data_upper$q <= data_upper$d;
     initial data_bin$q = 9'h0;
     always @(posedge data_bin$clock) data_bin$q <= data_bin$d;
+    initial lane_in_valid$q = 1'h0;
+    always @(posedge lane_in_valid$clock) lane_in_valid$q <= lane_in_valid$d;
+    initial lane_in_outer$q = 1'h0;
+    always @(posedge lane_in_outer$clock) lane_in_outer$q <= lane_in_outer$d;
+    initial lane_in_upper$q = 1'h0;
+    always @(posedge lane_in_upper$clock) lane_in_upper$q <= lane_in_upper$d;
+    initial lane_in_bin$q = 9'h0;
+    always @(posedge lane_in_bin$clock) lane_in_bin$q <= lane_in_bin$d;
+    initial lane_in_lo$q = 12'h0;
+    always @(posedge lane_in_lo$clock) lane_in_lo$q <= lane_in_lo$d;
+    initial lane_in_hi$q = 12'h0;
+    always @(posedge lane_in_hi$clock) lane_in_hi$q <= lane_in_hi$d;
     initial global_max$q = 12'h0;
     always @(posedge global_max$clock) global_max$q <= global_max$d;
     initial done$q = 1'h0;
@@ -6040,6 +6070,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         data_outer$clock = clock;
         data_upper$clock = clock;
         data_bin$clock = clock;
+        lane_in_valid$clock = clock;
+        lane_in_outer$clock = clock;
+        lane_in_upper$clock = clock;
+        lane_in_bin$clock = clock;
+        lane_in_lo$clock = clock;
+        lane_in_hi$clock = clock;
         global_max$clock = clock;
         done$clock = clock;
         overrun_flag$clock = clock;
@@ -6055,6 +6091,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         data_outer$d = data_outer$q;
         data_upper$d = data_upper$q;
         data_bin$d = data_bin$q;
+        lane_in_valid$d = lane_in_valid$q;
+        lane_in_outer$d = lane_in_outer$q;
+        lane_in_upper$d = lane_in_upper$q;
+        lane_in_bin$d = lane_in_bin$q;
+        lane_in_lo$d = lane_in_lo$q;
+        lane_in_hi$d = lane_in_hi$q;
         global_max$d = global_max$q;
         done$d = done$q;
         overrun_flag$d = overrun_flag$q;
@@ -7529,26 +7571,32 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         if (mux_hi == 10'h64) begin
             mux_data_hi = slices$100$read_data;
         end
-        lane_lo$read_data = mux_data_lo;
-        lane_hi$read_data = mux_data_hi;
+        lane_in_lo$d = mux_data_lo;
+        lane_in_hi$d = mux_data_hi;
+        lane_in_valid$d = data_valid$q;
+        lane_in_outer$d = data_outer$q;
+        lane_in_upper$d = data_upper$q;
+        lane_in_bin$d = data_bin$q;
+        lane_lo$read_data = lane_in_lo$q;
+        lane_hi$read_data = lane_in_hi$q;
         ext_data = mux_data_lo;
         if (ext_slice >= lower_count) begin
             ext_data = mux_data_hi;
         end
-        lane_cell = {1'h0, data_bin$q};
-        if (data_upper$q) begin
-            lane_cell = {1'h0, data_bin$q} | upper_base;
+        lane_cell = {1'h0, lane_in_bin$q};
+        if (lane_in_upper$q) begin
+            lane_cell = {1'h0, lane_in_bin$q} | upper_base;
         end
         lane_lo$clock = clock;
         lane_hi$clock = clock;
-        lane_lo$inner_now = data_valid$q & ~data_outer$q;
-        lane_hi$inner_now = data_valid$q & ~data_outer$q;
-        lane_lo$outer_now = data_valid$q & data_outer$q;
-        lane_hi$outer_now = data_valid$q & data_outer$q;
+        lane_lo$inner_now = lane_in_valid$q & ~lane_in_outer$q;
+        lane_hi$inner_now = lane_in_valid$q & ~lane_in_outer$q;
+        lane_lo$outer_now = lane_in_valid$q & lane_in_outer$q;
+        lane_hi$outer_now = lane_in_valid$q & lane_in_outer$q;
         lane_lo$bin = lane_cell;
         lane_hi$bin = lane_cell;
-        lane_lo$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
-        lane_hi$in_valid_range = (data_bin$q >= valid_lo) & (data_bin$q <= valid_hi);
+        lane_lo$in_valid_range = (lane_in_bin$q >= valid_lo) & (lane_in_bin$q <= valid_hi);
+        lane_hi$in_valid_range = (lane_in_bin$q >= valid_lo) & (lane_in_bin$q <= valid_hi);
         lane_lo$shift_in = 12'h0;
         lane_hi$shift_in = 12'h0;
         lane_lo$shift_en = 1'b0;
@@ -7948,9 +7996,9 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         frame_done = done$q;
         max_vote = global_max$q;
         overrun = overrun_flag$q;
-        scan_outer_now = data_valid$q & data_outer$q;
-        scan_bin = data_bin$q;
-        scan_upper = data_upper$q;
+        scan_outer_now = lane_in_valid$q & lane_in_outer$q;
+        scan_bin = lane_in_bin$q;
+        scan_upper = lane_in_upper$q;
         scan_slot = slot$q;
     end
 

@@ -5,9 +5,9 @@
 //!
 //! Phases after the frame's last pixel (cycles at the default configuration):
 //!   drain    K/2 + 6                the last pixel's votes leave the pipeline (107)
-//!   scan     ceil(K/4)·2·(2·bins+2) addition and suppression: two lanes, each
+//!   scan     ceil(K/4)·2·(2·bins+3) addition and suppression: two lanes, each
 //!                                   serving half of the slices, one slice at a
-//!                                   time, angle n then K/2 + n (52,224)
+//!                                   time, angle n then K/2 + n (52,326)
 //!   reduce   1                      the larger of the two lanes' maxima
 //!   hold     —                      `frame_done`; the extraction reads the combined
 //!                                   space through the `ext_*` port until `release_banks`
@@ -48,7 +48,7 @@ impl PhaseLengths {
         let bins = p.rho_bins() as u64;
         PhaseLengths {
             drain: p.half_angles() as u64 + 6,
-            scan: lower_slices(p) as u64 * 2 * (2 * bins + 2),
+            scan: lower_slices(p) as u64 * 2 * (2 * bins + 3),
             reduce: 1,
             clear: 2 * bins,
         }
@@ -127,6 +127,15 @@ pub struct FrontHalf {
     data_outer: DFF<Bit>,
     data_upper: DFF<Bit>,
     data_bin: DFF<Bits<BANK_ADDR_BITS>>,
+    /// The same a clock later, with the banks' data registered after the read
+    /// multiplexer: what the lanes work on (a pipeline stage between the
+    /// block RAMs' outputs and the lanes' write-back).
+    lane_in_valid: DFF<Bit>,
+    lane_in_outer: DFF<Bit>,
+    lane_in_upper: DFF<Bit>,
+    lane_in_bin: DFF<Bits<BANK_ADDR_BITS>>,
+    lane_in_lo: DFF<Bits<COUNT_BITS>>,
+    lane_in_hi: DFF<Bits<COUNT_BITS>>,
     global_max: DFF<Bits<COUNT_BITS>>,
     done: DFF<Bit>,
     overrun_flag: DFF<Bit>,
@@ -213,6 +222,12 @@ impl FrontHalf {
             data_outer: Default::default(),
             data_upper: Default::default(),
             data_bin: Default::default(),
+            lane_in_valid: Default::default(),
+            lane_in_outer: Default::default(),
+            lane_in_upper: Default::default(),
+            lane_in_bin: Default::default(),
+            lane_in_lo: Default::default(),
+            lane_in_hi: Default::default(),
             global_max: Default::default(),
             done: Default::default(),
             overrun_flag: Default::default(),
@@ -241,7 +256,7 @@ impl FrontHalf {
             w_hi_data: Default::default(),
             drain_last: c16(len.drain - 1),
             scan_reads: c16(2 * p.rho_bins() as u64),
-            scan_last: c16(2 * p.rho_bins() as u64 + 1),
+            scan_last: c16(2 * p.rho_bins() as u64 + 2),
             last_slot: Constant::new((lower - 1).to_bits()),
             lower_count: Constant::new(lower.to_bits()),
             clear_last: c16(len.clear - 1),
@@ -274,6 +289,12 @@ impl Logic for FrontHalf {
             data_outer,
             data_upper,
             data_bin,
+            lane_in_valid,
+            lane_in_outer,
+            lane_in_upper,
+            lane_in_bin,
+            lane_in_lo,
+            lane_in_hi,
             global_max,
             done,
             overrun_flag,
@@ -392,32 +413,38 @@ impl Logic for FrontHalf {
                 self.mux_data_hi.next = self.slices[i].read_data.val();
             }
         }
-        self.lane_lo.read_data.next = self.mux_data_lo.val();
-        self.lane_hi.read_data.next = self.mux_data_hi.val();
+        self.lane_in_lo.d.next = self.mux_data_lo.val();
+        self.lane_in_hi.d.next = self.mux_data_hi.val();
+        self.lane_in_valid.d.next = self.data_valid.q.val();
+        self.lane_in_outer.d.next = self.data_outer.q.val();
+        self.lane_in_upper.d.next = self.data_upper.q.val();
+        self.lane_in_bin.d.next = self.data_bin.q.val();
+        self.lane_lo.read_data.next = self.lane_in_lo.q.val();
+        self.lane_hi.read_data.next = self.lane_in_hi.q.val();
         self.ext_data.next = self.mux_data_lo.val();
         if self.ext_slice.val() >= self.lower_count.val() {
             self.ext_data.next = self.mux_data_hi.val();
         }
 
         // The two lanes, in step.
-        self.lane_cell.next = bit_cast::<SLICE_ADDR_BITS, BANK_ADDR_BITS>(self.data_bin.q.val());
-        if self.data_upper.q.val() {
+        self.lane_cell.next = bit_cast::<SLICE_ADDR_BITS, BANK_ADDR_BITS>(self.lane_in_bin.q.val());
+        if self.lane_in_upper.q.val() {
             self.lane_cell.next =
-                bit_cast::<SLICE_ADDR_BITS, BANK_ADDR_BITS>(self.data_bin.q.val())
+                bit_cast::<SLICE_ADDR_BITS, BANK_ADDR_BITS>(self.lane_in_bin.q.val())
                     | self.upper_base.val();
         }
         self.lane_lo.clock.next = self.clock.val();
         self.lane_hi.clock.next = self.clock.val();
-        self.lane_lo.inner_now.next = self.data_valid.q.val() & !self.data_outer.q.val();
-        self.lane_hi.inner_now.next = self.data_valid.q.val() & !self.data_outer.q.val();
-        self.lane_lo.outer_now.next = self.data_valid.q.val() & self.data_outer.q.val();
-        self.lane_hi.outer_now.next = self.data_valid.q.val() & self.data_outer.q.val();
+        self.lane_lo.inner_now.next = self.lane_in_valid.q.val() & !self.lane_in_outer.q.val();
+        self.lane_hi.inner_now.next = self.lane_in_valid.q.val() & !self.lane_in_outer.q.val();
+        self.lane_lo.outer_now.next = self.lane_in_valid.q.val() & self.lane_in_outer.q.val();
+        self.lane_hi.outer_now.next = self.lane_in_valid.q.val() & self.lane_in_outer.q.val();
         self.lane_lo.bin.next = self.lane_cell.val();
         self.lane_hi.bin.next = self.lane_cell.val();
-        self.lane_lo.in_valid_range.next = (self.data_bin.q.val() >= self.valid_lo.val())
-            & (self.data_bin.q.val() <= self.valid_hi.val());
-        self.lane_hi.in_valid_range.next = (self.data_bin.q.val() >= self.valid_lo.val())
-            & (self.data_bin.q.val() <= self.valid_hi.val());
+        self.lane_lo.in_valid_range.next = (self.lane_in_bin.q.val() >= self.valid_lo.val())
+            & (self.lane_in_bin.q.val() <= self.valid_hi.val());
+        self.lane_hi.in_valid_range.next = (self.lane_in_bin.q.val() >= self.valid_lo.val())
+            & (self.lane_in_bin.q.val() <= self.valid_hi.val());
         self.lane_lo.shift_in.next = 0.into();
         self.lane_hi.shift_in.next = 0.into();
         self.lane_lo.shift_en.next = false;
@@ -515,9 +542,9 @@ impl Logic for FrontHalf {
         self.frame_done.next = self.done.q.val();
         self.max_vote.next = self.global_max.q.val();
         self.overrun.next = self.overrun_flag.q.val();
-        self.scan_outer_now.next = self.data_valid.q.val() & self.data_outer.q.val();
-        self.scan_bin.next = self.data_bin.q.val();
-        self.scan_upper.next = self.data_upper.q.val();
+        self.scan_outer_now.next = self.lane_in_valid.q.val() & self.lane_in_outer.q.val();
+        self.scan_bin.next = self.lane_in_bin.q.val();
+        self.scan_upper.next = self.lane_in_upper.q.val();
         self.scan_slot.next = self.slot.q.val();
     }
 }
