@@ -145,34 +145,48 @@ fn the_exported_testbench_passes_in_icarus_and_a_corrupted_expectation_is_caught
     );
     assert!(printed.lines().any(|l| l == "PASS"), "{printed}");
 
-    // One expected word of frame 1's Hough space off by one: the checker must
-    // name that frame, the stage and the cell; frame 0 still matches.
-    let hex = tb.join("exp_raw.hex");
-    let mut words: Vec<String> = std::fs::read_to_string(&hex)
-        .unwrap()
-        .lines()
-        .map(str::to_string)
-        .collect();
-    let per_frame = words.len() / 2;
-    let at = (per_frame..2 * per_frame)
-        .find(|&i| words[i] != "000")
-        .expect("frame 1 votes somewhere");
-    let v = u32::from_str_radix(&words[at], 16).unwrap();
-    words[at] = format!("{:03x}", v + 1);
-    std::fs::write(&hex, words.join("\n") + "\n").unwrap();
+    // One expected word off by one in frame 1's Hough space and one in frame
+    // 0's combined space: the checker must name each frame, stage and cell.
+    let corrupt = |file: &str, frame: usize| -> (String, u32) {
+        let hex = tb.join(file);
+        let mut words: Vec<String> = std::fs::read_to_string(&hex)
+            .unwrap()
+            .lines()
+            .map(str::to_string)
+            .collect();
+        let per_frame = words.len() / 2;
+        let at = (frame * per_frame..(frame + 1) * per_frame)
+            .find(|&i| words[i] != "000")
+            .expect("the frame votes somewhere");
+        let v = u32::from_str_radix(&words[at], 16).unwrap();
+        words[at] = format!("{:03x}", v + 1);
+        std::fs::write(&hex, words.join("\n") + "\n").unwrap();
+        let half = p.half_angles();
+        let (slice, addr) = (
+            (at - frame * per_frame) / 1024,
+            (at - frame * per_frame) % 1024,
+        );
+        let angle = slice + half * (addr >> 9);
+        let area = if addr & 256 != 0 { "outer" } else { "inner" };
+        (format!("angle {angle} {area} bin {}", addr & 255), v)
+    };
+    let (raw_cell, raw_v) = corrupt("exp_raw.hex", 1);
+    let (comb_cell, comb_v) = corrupt("exp_comb.hex", 0);
     let printed = run_icarus(&tb);
     println!("{printed}");
-    let half = p.half_angles();
-    let (slice, addr) = ((at - per_frame) / 1024, (at - per_frame) % 1024);
-    let angle = slice + half * (addr >> 9);
-    let area = if addr & 256 != 0 { "outer" } else { "inner" };
-    let want = format!(
-        "FRAME 1 MISMATCH Hough space angle {angle} {area} bin {}: hardware {v}, model {}",
-        addr & 255,
-        v + 1
-    );
-    assert!(printed.contains(&want), "expected `{want}` in:\n{printed}");
-    assert!(printed.contains("FRAME 0 MATCH"), "{printed}");
+    for want in [
+        format!(
+            "FRAME 1 MISMATCH Hough space {raw_cell}: hardware {raw_v}, model {}",
+            raw_v + 1
+        ),
+        format!(
+            "FRAME 0 MISMATCH combined space {comb_cell}: hardware {comb_v}, model {}",
+            comb_v + 1
+        ),
+    ] {
+        assert!(printed.contains(&want), "expected `{want}` in:\n{printed}");
+    }
+    assert!(!printed.lines().any(|l| l.ends_with(" MATCH")), "{printed}");
     assert!(printed.lines().any(|l| l.starts_with("FAIL")), "{printed}");
 }
 

@@ -471,7 +471,10 @@ module perch_tb;
         field(fr, "yaw pulse us", 0, dut.core.yaw$pulse_us, exp_rec[fr*REC + 8]);
         field(fr, "filter filled", 0, dut.core.yaw.filled$q, exp_rec[fr*REC + 9]);
         field(fr, "filter next slot", 0, dut.core.yaw.next_slot$q, exp_rec[fr*REC + 10]);
-{window_checks}        want_pulse = exp_rec[fr*REC + 8];
+{window_checks}        // Every stage of this frame must have been compared.
+        if (frame_scan <= fr || frame_hold <= fr || frame_ext <= fr)
+          field(fr, "stages compared", 0, 0, 3);
+        want_pulse = exp_rec[fr*REC + 8];
         want_frame = fr;
         if (bad[fr] == 0) $display("FRAME %0d MATCH", fr);
       end
@@ -524,10 +527,10 @@ module perch_tb;
 
   task summary;
     begin
-    if (frame_yaw < FRAMES) begin
+    if (frame_yaw < FRAMES || frame_scan < FRAMES || frame_hold < FRAMES || frame_ext < FRAMES) begin
       mismatches = mismatches + 1;
-      $display("INCOMPLETE %0d of %0d frames reached the yaw control (Hough result for %0d, extraction for %0d)",
-        frame_yaw, FRAMES, frame_hold, frame_ext);
+      $display("INCOMPLETE of %0d frames: scan began for %0d, Hough result for %0d, extraction for %0d, yaw control for %0d",
+        FRAMES, frame_scan, frame_hold, frame_ext, frame_yaw);
     end
     if (pulses == 0) begin
       mismatches = mismatches + 1;
