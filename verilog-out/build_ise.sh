@@ -5,8 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")"
 
 if ! command -v xst >/dev/null 2>&1; then
-  for settings in "${XILINX_SETTINGS:-}" "${XILINX:-/nonexistent}/../settings64.sh" \
-                  /opt/Xilinx/14.7/ISE_DS/settings64.sh /opt/Xilinx/ISE/14.7/ISE_DS/settings64.sh; do
+  for settings in "${XILINX_SETTINGS:-}" "${XILINX:-/nonexistent}/../settings64.sh" "/opt/Xilinx/14.7/ISE_DS/settings64.sh" "/opt/Xilinx/ISE/14.7/ISE_DS/settings64.sh"; do
     if [ -n "$settings" ] && [ -f "$settings" ]; then
       # shellcheck disable=SC1090
       source "$settings" >/dev/null

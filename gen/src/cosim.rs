@@ -54,16 +54,16 @@ pub fn sim(
     );
     bar.set_message(format!("building with {}", name(sim)));
     bar.enable_steady_tick(std::time::Duration::from_millis(200));
-    let mut started = false;
+    // Progress: the frames the testbench has given a verdict.
+    let mut judged = std::collections::BTreeSet::new();
     let outcome = cosim::run_testbench(&tb, &verilog, sim, dir.path(), vcd.is_some(), |line| {
-        if !started {
-            started = true;
-        }
         bar.set_message("simulating");
-        if line.starts_with("FRAME ") && (line.ends_with(" MATCH") || line.contains(" MISMATCH ")) {
-            if line.ends_with(" MATCH") || !line.contains("pwm") {
-                bar.inc(1);
-            }
+        if let Some(frame) = line
+            .strip_prefix("FRAME ")
+            .and_then(|r| r.split(' ').next())
+        {
+            judged.insert(frame.to_string());
+            bar.set_position(judged.len() as u64);
         }
     })
     .map_err(|e| anyhow::anyhow!(e))?;
@@ -121,9 +121,6 @@ pub fn write_testbench(params: &Params, frames: &[Frame], out: &Path) -> Result<
         let path = out.join(name);
         std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
         eprintln!("perch testbench: wrote {}", path.display());
-    }
-    if tb.cycles == 0 {
-        bail!("empty testbench");
     }
     eprintln!(
         "run it: cd {} && iverilog -g2001 -o tb.vvp perch_tb.v perch_top.v && vvp -n tb.vvp\n\

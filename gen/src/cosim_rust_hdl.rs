@@ -8,7 +8,10 @@
 use anyhow::Result;
 use perch_hdl::hough_bank::cell_address;
 use perch_hdl::Params;
-use perch_sim::cosim::{expectations, CameraTiming, FrameExpect, BANK_WORDS};
+use perch_sim::cosim::{
+    expectations, rc_period_us, tail_us, CameraTiming, FrameExpect, BANK_WORDS, MANUAL_US,
+    TRIGGER_US,
+};
 use perch_sim::harness::camera::DvpTiming;
 use perch_sim::harness::chip::{run_chip, ChipRun, ChipStimulus, RcPulses};
 use perch_sim::Frame;
@@ -22,7 +25,6 @@ pub fn sim(
 ) -> Result<bool> {
     let expect = expectations(params, frames);
     let t = CameraTiming::for_params(params);
-    let rc_period_us = 20_000u32.min((4 * params.pwm.period_us).max(5_000));
     let stim = ChipStimulus {
         pclk_ns: (t.pclk_ps / 1000).max(2) & !1,
         timing: DvpTiming {
@@ -32,14 +34,14 @@ pub fn sim(
             v_blank_cycles: t.v_blank_cycles as usize,
         },
         trigger: RcPulses {
-            width_us: 1900,
-            period_us: rc_period_us,
+            width_us: TRIGGER_US,
+            period_us: rc_period_us(params),
         },
         manual: RcPulses {
-            width_us: 1300,
-            period_us: rc_period_us,
+            width_us: MANUAL_US,
+            period_us: rc_period_us(params),
         },
-        tail_us: 2 * params.pwm.period_us as u64 + 4_000,
+        tail_us: tail_us(params),
         observe_spaces: true,
         stop_after: Some(frames.len()),
         max_ns: limit_ms.map(|ms| ms * 1_000_000),

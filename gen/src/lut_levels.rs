@@ -51,12 +51,6 @@ fn is_address_port(port: &str) -> bool {
     port.starts_with('A') || port.starts_with("DPRA")
 }
 
-/// The longest register-to-register path of module `top`, in LUT levels.
-#[cfg(test)]
-pub fn longest_path(json: &str, top: &str) -> Result<u64> {
-    Ok(longest_path_cells(json, top)?.0)
-}
-
 /// The block a flattened cell belongs to: `$flatten\\core.\\yaw.$abc$1..` → `core.yaw`.
 pub fn block_of(cell: &str) -> String {
     let name = cell.trim_start_matches("$flatten");
@@ -73,24 +67,19 @@ pub fn block_of(cell: &str) -> String {
         .join(".")
 }
 
-/// As `longest_path`, with the path's LUT cells from its start to its end,
-/// and the deepest path ending in each block.
-pub fn longest_path_cells(json: &str, top: &str) -> Result<(u64, Vec<String>)> {
-    let (levels, path, _) = paths(json, top)?;
-    Ok((levels, path))
+/// The paths of one design.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Paths {
+    /// The longest register-to-register path, in LUT levels.
+    pub levels: u64,
+    /// Its LUTs, first to last (yosys's flattened cell names).
+    pub cells: Vec<String>,
+    /// The deepest path ending in each block, deepest first.
+    pub per_block: Vec<(String, u64)>,
 }
 
-/// The deepest path ending in each block (deepest first).
-pub fn deepest_per_block(json: &str, top: &str) -> Result<Vec<(String, u64)>> {
-    let (_, _, blocks) = paths(json, top)?;
-    let mut v: Vec<(String, u64)> = blocks.into_iter().collect();
-    v.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
-    Ok(v)
-}
-
-type Paths = (u64, Vec<String>, HashMap<String, u64>);
-
-fn paths(json: &str, top: &str) -> Result<Paths> {
+/// The register-to-register paths of module `top` in yosys's JSON.
+pub fn paths(json: &str, top: &str) -> Result<Paths> {
     let doc: Value = serde_json::from_str(json).context("yosys JSON")?;
     let module = doc
         .get("modules")
@@ -227,7 +216,13 @@ fn paths(json: &str, top: &str) -> Result<Paths> {
             .max_by_key(|&d| depth[d]);
     }
     path.reverse();
-    Ok((deepest, path, blocks))
+    let mut per_block: Vec<(String, u64)> = blocks.into_iter().collect();
+    per_block.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
+    Ok(Paths {
+        levels: deepest,
+        cells: path,
+        per_block,
+    })
 }
 
 #[cfg(test)]
@@ -248,9 +243,9 @@ mod tests {
             "b":{"type":"LUT1","port_directions":{"I0":"input","O":"output"},"connections":{"I0":[6],"O":[7]}},
             "d":{"type":"LUT1","port_directions":{"I0":"input","O":"output"},"connections":{"I0":[7],"O":[9]}}
           }}}}"#;
-        assert_eq!(longest_path(json, "t").unwrap(), 3);
+        assert_eq!(paths(json, "t").unwrap().levels, 3);
         let two = json.replace(r#""O":[9]"#, r#""O":[13]"#);
-        assert_eq!(longest_path(&two, "t").unwrap(), 2);
+        assert_eq!(paths(&two, "t").unwrap().levels, 2);
     }
 
     #[test]
@@ -275,6 +270,6 @@ mod tests {
             "a":{"type":"LUT1","port_directions":{"I0":"input","O":"output"},"connections":{"I0":[3],"O":[2]}},
             "b":{"type":"LUT1","port_directions":{"I0":"input","O":"output"},"connections":{"I0":[2],"O":[3]}}
           }}}}"#;
-        assert!(longest_path(json, "t").is_err());
+        assert!(paths(json, "t").is_err());
     }
 }

@@ -61,16 +61,16 @@ pub struct Capacity {
 /// The resources of a configuration without synthesis: straight lines in
 /// K/2 (the number of pipeline slices, one 18 Kb RAM each) fitted by least
 /// squares to `perch report` (yosys synth_xilinx -family xc6s) at ε = 2^-4,
-/// 2^-5, 2^-6 (K/2 = 26, 51, 101): 6,245 / 9,450 / 15,352 LUTs and 3,706 /
-/// 5,331 / 8,581 flip-flops, which the lines meet within 1.2 %. The other
+/// 2^-5, 2^-6 (K/2 = 26, 51, 101): 6,291 / 9,261 / 15,274 LUTs and 3,769 /
+/// 5,394 / 8,644 flip-flops, which the lines meet within 0.3 %. The other
 /// parameters change only a few register widths. On 7-series parts the same
 /// numbers stand in (LUT6 fabric too). `gen/tests/report.rs` holds the
 /// estimate to within 5 % of yosys at the default configuration.
 pub fn estimate(p: &Params) -> Resources {
     let h = p.half_angles() as u64;
     Resources {
-        luts: 3_176 + 121 * h,
-        ffs: 2_016 + 65 * h,
+        luts: 3_165 + 120 * h,
+        ffs: 2_079 + 65 * h,
         ramb16: h,
         ..Default::default()
     }
@@ -209,10 +209,10 @@ pub fn synthesize(verilog: &Path, cap: &Capacity) -> Result<(Resources, String)>
     let mut res = parse_stat(&log);
     let json = std::fs::read_to_string(&json_path)
         .with_context(|| format!("cannot read {}", json_path.display()))?;
-    let (levels, path) = crate::lut_levels::longest_path_cells(&json, "perch_top")?;
-    res.lut_levels = Some(levels);
-    res.lut_path = path;
-    res.block_levels = crate::lut_levels::deepest_per_block(&json, "perch_top")?;
+    let paths = crate::lut_levels::paths(&json, "perch_top")?;
+    res.lut_levels = Some(paths.levels);
+    res.lut_path = paths.cells;
+    res.block_levels = paths.per_block;
     Ok((res, log))
 }
 

@@ -3,7 +3,7 @@
 //! in Icarus, and a corrupted expectation the checker must catch.
 
 use perch_hdl::Params;
-use perch_sim::configs::reduced;
+use perch_sim::configs::chip_64x48;
 use perch_sim::scene::{synthesize, SceneKind};
 use perch_sim::Frame;
 use std::path::{Path, PathBuf};
@@ -44,13 +44,9 @@ fn text(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned() + &String::from_utf8_lossy(&o.stderr)
 }
 
-/// 64x48, K = 32, a 2 MHz system clock and a 2.5 ms PWM frame: short runs.
+/// The small chip configuration, written where `perch` can read it.
 fn small(dir: &Path) -> (Params, PathBuf) {
-    let mut p = reduced(64, 48, 10, 4);
-    p.extract.hough_floor = 16;
-    p.clock.system_hz = 2_000_000;
-    p.pwm.period_us = 2500;
-    p.validate().unwrap();
+    let p = chip_64x48();
     let cfg = dir.join("small.toml");
     std::fs::write(&cfg, p.to_toml()).unwrap();
     (p, cfg)

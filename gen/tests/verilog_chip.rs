@@ -3,7 +3,7 @@
 //! pulse widths measured on the pin follow the golden model frame by frame.
 //! (rust-hdl's own simulation of the same chip is `sim/tests/chip.rs`.)
 
-use perch_sim::configs::reduced;
+use perch_sim::configs::chip_64x48;
 use perch_sim::harness::camera::{dvp_stream, DvpTiming};
 use perch_sim::model::{Detector, Mode};
 use perch_sim::scene::{synthesize, SceneKind};
@@ -14,11 +14,7 @@ mod common;
 
 #[test]
 fn icarus_chip_pwm_follows_the_model() {
-    let mut p = reduced(64, 48, 10, 4);
-    p.extract.hough_floor = 16;
-    p.clock.system_hz = 2_000_000;
-    p.pwm.period_us = 2500;
-    p.validate().unwrap();
+    let p = chip_64x48();
     let dir = tempfile::tempdir().unwrap();
     let cfg = dir.path().join("small.toml");
     std::fs::write(&cfg, p.to_toml()).unwrap();

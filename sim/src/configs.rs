@@ -17,6 +17,18 @@ pub fn reduced(width: u32, height: u32, valid_radius: u32, shift: u32) -> Params
     p
 }
 
+/// The whole chip, small enough for event simulators: 64x48, K = 32, a
+/// 2 MHz system clock and a 2.5 ms PWM frame, the Hough floor scaled to the
+/// frame (a 64-pixel chord cannot reach 160 votes).
+pub fn chip_64x48() -> Params {
+    let mut p = reduced(64, 48, 10, 4);
+    p.extract.hough_floor = 16;
+    p.clock.system_hz = 2_000_000;
+    p.pwm.period_us = 2500;
+    p.validate().expect("chip_64x48");
+    p
+}
+
 /// 160x120, R_v = 24, K = 102, the Hough floor scaled to the frame.
 pub fn small_160x120() -> Params {
     let mut p = reduced(160, 120, 24, 5);

@@ -92,6 +92,23 @@ impl CameraTiming {
     }
 }
 
+/// The receiver the runs drive: the trigger channel high (automatic yaw) and
+/// the manual yaw channel, each pulse starting 100 µs into its period.
+pub const TRIGGER_US: u32 = 1900;
+pub const MANUAL_US: u32 = 1300;
+
+/// The receiver's pulse period: 50 Hz, or faster with a short PWM frame
+/// (reduced configurations), so that automatic mode is on early.
+pub fn rc_period_us(p: &Params) -> u32 {
+    20_000u32.min((4 * p.pwm.period_us).max(5_000))
+}
+
+/// How long a run may go on after the camera's last frame: two PWM frames
+/// (the last command reaches the pin) and 4 ms for the post-frame work.
+pub fn tail_us(p: &Params) -> u64 {
+    2 * p.pwm.period_us as u64 + 4_000
+}
+
 /// What the model says about one frame, as the testbench compares it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FrameExpect {
@@ -214,13 +231,12 @@ pub fn testbench(
     let sys_ps = 1_000_000_000_000 / p.clock.system_hz as u64;
     let frame_ps = timing.frame_cycles(p) * timing.pclk_ps;
     // Until the last frame's result is on the pin: two PWM frames after the camera.
-    let tail_ps = 2 * p.pwm.period_us as u64 * 1_000_000 + 4_000_000_000;
+    let tail_ps = tail_us(p) * 1_000_000;
     let reset_ps = 20 * sys_ps;
     let mut end_ps = reset_ps + (n as u64 + 1) * frame_ps + tail_ps;
     if let Some(ms) = limit_ms {
         end_ps = end_ps.min(ms * 1_000_000_000);
     }
-    let rc_period_us = 20_000u64.min((4 * p.pwm.period_us as u64).max(5_000));
     let c = p.video.color_bits;
 
     let pixels = hex_lines(frames.iter().flat_map(|f| f.y.iter().map(|&v| v as u64)), 3);
@@ -282,7 +298,6 @@ pub fn testbench(
         ),
         None => String::new(),
     };
-    let pix_in_frame = w * h;
     let yuyv = matches!(p.frame.yuv_order, perch_hdl::YuvOrder::Yuyv) as u32;
 
     let tb = format!(
@@ -365,11 +380,11 @@ module perch_tb;
     camera_done = 1'b1;
   end
 
-  // The receiver: the trigger channel high (automatic yaw), manual yaw 1300 us.
+  // The receiver: the trigger channel high (automatic yaw), manual yaw {manual} us.
   always begin
     #100000 rc_trigger = 1'b1; rc_yaw = 1'b1;
-    #1300000 rc_yaw = 1'b0;
-    #600000 rc_trigger = 1'b0;
+    #{manual_ns} rc_yaw = 1'b0;
+    #{trigger_rest_ns} rc_trigger = 1'b0;
     #{rc_rest};
   end
 
@@ -472,8 +487,13 @@ module perch_tb;
         field(fr, "filter filled", 0, dut.core.yaw.filled$q, exp_rec[fr*REC + 9]);
         field(fr, "filter next slot", 0, dut.core.yaw.next_slot$q, exp_rec[fr*REC + 10]);
 {window_checks}        // Every stage of this frame must have been compared.
-        if (frame_scan <= fr || frame_hold <= fr || frame_ext <= fr)
-          field(fr, "stages compared", 0, 0, 3);
+        if (frame_scan <= fr || frame_hold <= fr || frame_ext <= fr) begin
+          mismatches = mismatches + 1;
+          if (bad[fr] == 0)
+            $display("FRAME %0d MISMATCH a stage went uncompared (scan %0d, Hough result %0d, extraction %0d frames so far)",
+              fr, frame_scan, frame_hold, frame_ext);
+          bad[fr] = 1;
+        end
         want_pulse = exp_rec[fr*REC + 8];
         want_frame = fr;
         if (bad[fr] == 0) $display("FRAME %0d MATCH", fr);
@@ -554,11 +574,13 @@ endmodule
         sys_half = ps_to_ns(sys_ps / 2),
         pclk_half = ps_to_ns(timing.pclk_ps / 2),
         reset_ns = ps_to_ns(reset_ps),
-        rc_rest = (rc_period_us - 2_000) * 1000,
+        manual = MANUAL_US,
+        manual_ns = MANUAL_US as u64 * 1000,
+        trigger_rest_ns = (TRIGGER_US - MANUAL_US) as u64 * 1000,
+        rc_rest = (rc_period_us(p) - 100 - TRIGGER_US) as u64 * 1000,
         end_ms = end_ps.div_ceil(1_000_000_000),
         stable = p.pwm.stable_us,
     );
-    let _ = pix_in_frame;
     let cycles = end_ps / sys_ps;
     Ok(Testbench {
         files: vec![
@@ -644,23 +666,6 @@ pub fn parse_output(text: &str, frames: usize) -> TbReport {
         cycles,
         pulses,
         pass: pass && all,
-    }
-}
-
-impl Testbench {
-    /// Change one expected word of frame `frame`'s raw Hough space (for
-    /// showing the checker catches a difference).
-    pub fn corrupt_raw(&mut self, frame: usize, half: usize, slice: usize, addr: usize) {
-        let idx = (frame * half + slice) * BANK_WORDS + addr;
-        let file = self
-            .files
-            .iter_mut()
-            .find(|(n, _)| n == "exp_raw.hex")
-            .expect("exp_raw.hex");
-        let mut lines: Vec<String> = file.1.lines().map(str::to_string).collect();
-        let v = u64::from_str_radix(&lines[idx], 16).unwrap_or(0);
-        lines[idx] = format!("{:03x}", (v + 1) & ((1 << COUNT_BITS) - 1));
-        file.1 = lines.join("\n") + "\n";
     }
 }
 

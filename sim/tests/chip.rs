@@ -1,8 +1,7 @@
 //! The whole chip in rust-hdl simulation against the golden model, frame
 //! after frame: extraction results, and PWM pulse widths measured on the pin.
 
-use perch_hdl::Params;
-use perch_sim::configs::reduced;
+use perch_sim::configs::chip_64x48;
 use perch_sim::harness::camera::DvpTiming;
 use perch_sim::harness::chip::{run_chip, ChipStimulus, RcPulses};
 use perch_sim::model::extract::Extraction;
@@ -10,20 +9,9 @@ use perch_sim::model::{Detector, Mode};
 use perch_sim::overlay::video_pixels;
 use perch_sim::scene::{synthesize, SceneKind};
 
-/// 64x48, K = 52, a 2 MHz system clock and a 2.5 ms PWM frame keep the run short;
-/// the Hough floor scaled to the frame (a 64-pixel chord cannot reach 160 votes).
-fn small() -> Params {
-    let mut p = reduced(64, 48, 10, 4);
-    p.extract.hough_floor = 16;
-    p.clock.system_hz = 2_000_000;
-    p.pwm.period_us = 2500;
-    p.validate().unwrap();
-    p
-}
-
 #[test]
 fn chip_pwm_follows_the_model_frame_after_frame_in_auto_mode() {
-    let p = small();
+    let p = chip_64x48();
     let frames: Vec<_> = [
         (SceneKind::Clean, 1),
         (SceneKind::Clean, 2),

@@ -3,6 +3,7 @@
 
 use super::camera::{dvp_stream, DvpCycle, DvpTiming};
 use super::extract::read_extraction;
+use super::front_half::record_scan;
 use crate::frame::Frame;
 use crate::model::add_suppress::Combined;
 use crate::model::extract::Extraction;
@@ -85,8 +86,6 @@ pub fn run_chip(params: &Params, frames: &[Frame], stim: &ChipStimulus) -> ChipR
         p.period_us > 0 && phase >= 100 && phase - 100 < p.width_us as u64
     };
     let (mut vid_phase, mut vid_vsync) = (0usize, false);
-    let half = params.half_angles();
-    let lower = uut.front.lower_slices();
     let new_spaces = || {
         (
             HoughSpaces {
@@ -173,20 +172,7 @@ pub fn run_chip(params: &Params, frames: &[Frame], stim: &ChipStimulus) -> ChipR
             }
             if stim.observe_spaces {
                 let f = &uut.front;
-                if f.scan_outer_now.val() {
-                    let b = f.scan_bin.val().index();
-                    let slot = f.scan_slot.val().index();
-                    let upper = if f.scan_upper.val() { half } else { 0 };
-                    let bins = scanning.0.inner.bins;
-                    for (slice, lane) in [(slot, &f.lane_lo), (slot + lower, &f.lane_hi)] {
-                        if slice < half {
-                            let at = (slice + upper) * bins + b;
-                            scanning.0.inner.cells[at] = lane.inner_vote.val().index() as u16;
-                            scanning.0.outer.cells[at] = lane.read_data.val().index() as u16;
-                            scanning.1.space.cells[at] = lane.combined.val().index() as u32;
-                        }
-                    }
-                }
+                record_scan(f, &mut scanning.0, &mut scanning.1.space);
                 if f.frame_done.val() {
                     let mut done = std::mem::replace(&mut scanning, new_spaces());
                     done.1.max_vote = f.max_vote.val().index() as u32;

@@ -29,6 +29,29 @@ pub struct FrontHalfFrame {
     pub read_back: Option<HoughSpace<u32>>,
 }
 
+/// When the scan shows a bin's outer cell this clock, copy what the two lanes
+/// hold (inner vote, outer vote, combined value, one angle each) into the
+/// model-shaped spaces.
+pub fn record_scan(uut: &FrontHalf, spaces: &mut HoughSpaces, combined: &mut HoughSpace<u32>) {
+    if !uut.scan_outer_now.val() {
+        return;
+    }
+    let (half, bins) = (uut.slices.len(), spaces.inner.bins);
+    let b = uut.scan_bin.val().index();
+    let slot = uut.scan_slot.val().index();
+    let upper = if uut.scan_upper.val() { half } else { 0 };
+    let lanes = [
+        (slot, &uut.lane_lo),
+        (slot + uut.lower_slices(), &uut.lane_hi),
+    ];
+    for (slice, lane) in lanes.into_iter().filter(|(s, _)| *s < half) {
+        let at = (slice + upper) * bins + b;
+        spaces.inner.cells[at] = lane.inner_vote.val().index() as u16;
+        spaces.outer.cells[at] = lane.read_data.val().index() as u16;
+        combined.cells[at] = lane.combined.val().index() as u32;
+    }
+}
+
 pub struct FrontHalfSim {
     pub uut: FrontHalf,
     params: Params,
@@ -107,28 +130,11 @@ impl FrontHalfSim {
             outer: HoughSpace::zeros(&self.params),
         };
         let mut combined = HoughSpace::<u32>::zeros(&self.params);
-        let half = self.params.half_angles();
-        let bins = spaces.inner.bins;
         let limit = last_pixel + 100_000;
         while !self.uut.frame_done.val() {
             assert!(self.cycles < limit, "front half never finished the frame");
             self.tick();
-            if self.uut.scan_outer_now.val() {
-                // The lanes show one angle of their scanned slices each.
-                let b = self.uut.scan_bin.val().index();
-                let slot = self.uut.scan_slot.val().index();
-                let upper = if self.uut.scan_upper.val() { half } else { 0 };
-                let lanes = [
-                    (slot, &self.uut.lane_lo),
-                    (slot + self.uut.lower_slices(), &self.uut.lane_hi),
-                ];
-                for (slice, lane) in lanes.into_iter().filter(|(s, _)| *s < half) {
-                    let n = slice + upper;
-                    spaces.inner.cells[n * bins + b] = lane.inner_vote.val().index() as u16;
-                    spaces.outer.cells[n * bins + b] = lane.read_data.val().index() as u16;
-                    combined.cells[n * bins + b] = lane.combined.val().index() as u32;
-                }
-            }
+            record_scan(&self.uut, &mut spaces, &mut combined);
         }
         let post_frame_cycles = self.cycles - last_pixel;
         let read_back = read_back.then(|| self.read_combined());
