@@ -6,14 +6,14 @@
 //! after each frame.
 
 use anyhow::Result;
-use perch_hdl::hough_bank::cell_address;
+use perch_hdl::layout::cell_address;
 use perch_hdl::Params;
 use perch_sim::cosim::{
     expectations, rc_period_us, tail_us, CameraTiming, FrameExpect, BANK_WORDS, MANUAL_US,
     TRIGGER_US,
 };
-use perch_sim::harness::camera::DvpTiming;
-use perch_sim::harness::chip::{run_chip, ChipRun, ChipStimulus, RcPulses};
+use perch_sim::harness::camera_capture::DvpTiming;
+use perch_sim::harness::top::{run_chip, ChipRun, ChipStimulus, RcPulses};
 use perch_sim::Frame;
 use std::path::PathBuf;
 

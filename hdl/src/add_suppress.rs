@@ -10,8 +10,9 @@
 //! start of a scan). Clearing is not the lanes' job: the front half clears
 //! every bank at once.
 
-use crate::hough_bank::{OUTER_BASE, SLICE_ADDR_BITS};
-use crate::params::{Params, COUNT_BITS};
+use crate::layout::COUNT_BITS;
+use crate::layout::{OUTER_BASE, SLICE_ADDR_BITS};
+use crate::params::Params;
 use rust_hdl::prelude::*;
 
 #[derive(LogicBlock)]

@@ -6,7 +6,8 @@
 //! Latency one clock: the registers hold the current pixel; the outputs (object,
 //! inner, FIHT2 start values x2 << F and y2 << F) are combinational from them.
 
-use crate::params::{Params, COORD_BITS, FIHT2_BITS};
+use crate::layout::{COORD_BITS, FIHT2_BITS};
+use crate::params::Params;
 use rust_hdl::prelude::*;
 
 /// Two's complement of a small signed value in N bits.

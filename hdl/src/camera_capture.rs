@@ -18,7 +18,8 @@
 //!
 //! System side: `valid` shows a token, `take` pops it (first-word fall-through).
 
-use crate::params::{Params, YuvOrder};
+use crate::params::Params;
+use crate::params::YuvOrder;
 use rust_hdl::prelude::*;
 
 /// Token word: y[9:0], sof (bit 10), sol (11), eof (12), kind[14:13].

@@ -20,7 +20,8 @@
 
 use crate::arith::{SeqDivider, SeqMultiplier};
 use crate::binarize::twos;
-use crate::params::{Params, BANK_ADDR_BITS, COUNT_BITS, IDX_FRAC, WRAP_ROWS};
+use crate::layout::{BANK_ADDR_BITS, COUNT_BITS, IDX_FRAC, WRAP_ROWS};
+use crate::params::Params;
 use rust_hdl::prelude::*;
 
 #[derive(Copy, Clone, Debug, PartialEq, LogicState)]

@@ -19,8 +19,9 @@
 
 use crate::add_suppress::AddSuppressLane;
 use crate::binarize::Binarizer;
-use crate::hough_bank::{SLICE_ADDR_BITS, UPPER_BASE};
-use crate::params::{Params, BANK_ADDR_BITS, COUNT_BITS};
+use crate::layout::{BANK_ADDR_BITS, COUNT_BITS};
+use crate::layout::{SLICE_ADDR_BITS, UPPER_BASE};
+use crate::params::Params;
 use crate::pipeline_slice::PipelineSlice;
 use rust_hdl::prelude::*;
 
@@ -262,7 +263,7 @@ impl FrontHalf {
             clear_last: c16(len.clear - 1),
             valid_lo: Constant::new((rho_max.saturating_sub(r_v)).to_bits()),
             valid_hi: Constant::new((rho_max + r_v).min(2 * rho_max).to_bits()),
-            outer_base: Constant::new(crate::hough_bank::OUTER_BASE.to_bits()),
+            outer_base: Constant::new(crate::layout::OUTER_BASE.to_bits()),
             upper_base: Constant::new(UPPER_BASE.to_bits()),
         }
     }

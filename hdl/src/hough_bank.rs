@@ -17,20 +17,9 @@
 //! Outside voting the read port and the write port serve the post-frame scan
 //! (addition and suppression, the extraction's reads, clearing), driven from outside.
 
-use crate::params::{Params, BANK_ADDR_BITS, COUNT_BITS, FIHT2_BITS};
+use crate::layout::{COUNT_BITS, FIHT2_BITS, OUTER_BASE, SLICE_ADDR_BITS, UPPER_BASE};
+use crate::params::Params;
 use rust_hdl::prelude::*;
-
-/// Address bits of one bank: the angle bit above an angle's area and bin bits.
-pub const SLICE_ADDR_BITS: usize = BANK_ADDR_BITS + 1;
-/// Address of the outer area's cell 0 (within an angle).
-pub const OUTER_BASE: u64 = 1 << (BANK_ADDR_BITS - 1);
-/// Address of angle K/2 + n's cell 0.
-pub const UPPER_BASE: u64 = 1 << BANK_ADDR_BITS;
-
-/// The bank address of a cell: angle `upper` (K/2 + n), area, ρ bin (offset by rho_max).
-pub fn cell_address(upper: bool, outer: bool, bin: usize) -> usize {
-    bin + if outer { OUTER_BASE as usize } else { 0 } + if upper { UPPER_BASE as usize } else { 0 }
-}
 
 #[derive(LogicBlock)]
 pub struct HoughBank {

@@ -5,9 +5,10 @@ pub mod arith;
 pub mod binarize;
 pub mod camera_capture;
 pub mod extract;
-pub mod fiht2_unit;
+pub mod fiht2;
 pub mod front_half;
 pub mod hough_bank;
+pub mod layout;
 pub mod overlay;
 pub mod params;
 pub mod pipeline_slice;
@@ -15,7 +16,5 @@ pub mod rc_pwm;
 pub mod top;
 pub mod yaw_control;
 
-pub use params::{
-    ConfigError, Params, YuvOrder, BANK_ADDR_BITS, COORD_BITS, COUNT_BITS, DEG_FRAC, FIHT2_BITS,
-    IDX_FRAC, LINE_FRAC, LINE_HALF_WIDTH, MAX_INNER_RADIUS, WRAP_ROWS,
-};
+pub use layout::*;
+pub use params::{ConfigError, Params, YuvOrder};

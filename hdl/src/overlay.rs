@@ -13,7 +13,8 @@
 //! at each VSYNC, so a frame is drawn with one result throughout.
 
 use crate::binarize::twos;
-use crate::params::{Params, YuvOrder, COORD_BITS, IDX_FRAC, LINE_FRAC, LINE_HALF_WIDTH};
+use crate::layout::{COORD_BITS, IDX_FRAC, LINE_FRAC, LINE_HALF_WIDTH};
+use crate::params::{Params, YuvOrder};
 use rust_hdl::prelude::*;
 
 /// Address bits of the line-coefficient ROMs (K ≤ 1024).

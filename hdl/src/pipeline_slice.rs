@@ -3,9 +3,11 @@
 //! half's addition-and-suppression lane writes the slice when it is selected;
 //! in the clear pass every slice is selected at once.
 
-use crate::fiht2_unit::Fiht2Unit;
-use crate::hough_bank::{HoughBank, SLICE_ADDR_BITS};
-use crate::params::{Params, COUNT_BITS, FIHT2_BITS};
+use crate::fiht2::Fiht2Unit;
+use crate::hough_bank::HoughBank;
+use crate::layout::SLICE_ADDR_BITS;
+use crate::layout::{COUNT_BITS, FIHT2_BITS};
+use crate::params::Params;
 use rust_hdl::prelude::*;
 
 #[derive(LogicBlock)]

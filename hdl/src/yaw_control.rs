@@ -8,7 +8,8 @@
 //!   D      = T_stable ± ((90° − θ)·G + 2^15) >> 16, clamped to C−..C+
 
 use crate::arith::SeqMultiplier;
-use crate::params::{Params, DEG_FRAC, IDX_FRAC};
+use crate::layout::{DEG_FRAC, IDX_FRAC};
+use crate::params::Params;
 use rust_hdl::prelude::*;
 
 /// Largest filter window (a power of two up to 16, validated in `Params`).

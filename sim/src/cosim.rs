@@ -24,7 +24,7 @@ use crate::frame::Frame;
 use crate::model::extract::Extraction;
 use crate::model::filter::FilterOutcome;
 use crate::model::{Detector, Mode};
-use perch_hdl::hough_bank::{cell_address, SLICE_ADDR_BITS};
+use perch_hdl::layout::{cell_address, SLICE_ADDR_BITS};
 use perch_hdl::{Params, COUNT_BITS};
 use std::fmt::Write as _;
 

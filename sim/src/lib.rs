@@ -7,7 +7,6 @@ pub mod cosim;
 pub mod frame;
 pub mod harness;
 pub mod model;
-pub mod overlay;
 pub mod scene;
 
 pub use frame::{Frame, FrameError};

@@ -2,7 +2,7 @@
 //! across the PCLK → system clock crossing.
 
 use perch_hdl::{Params, YuvOrder};
-use perch_sim::harness::camera::{capture, dvp_stream, DvpTiming, Token};
+use perch_sim::harness::camera_capture::{capture, dvp_stream, DvpTiming, Token};
 
 const W: usize = 32;
 const H: usize = 24;

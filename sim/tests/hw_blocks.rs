@@ -1,8 +1,9 @@
 //! The front-half blocks one at a time against the model, on random and edge inputs.
 
 use perch_hdl::binarize::Binarizer;
-use perch_hdl::fiht2_unit::Fiht2Unit;
-use perch_hdl::hough_bank::{cell_address, HoughBank, SLICE_ADDR_BITS};
+use perch_hdl::fiht2::Fiht2Unit;
+use perch_hdl::hough_bank::HoughBank;
+use perch_hdl::layout::{cell_address, SLICE_ADDR_BITS};
 use perch_hdl::{Params, FIHT2_BITS};
 use perch_sim::harness::tick;
 use perch_sim::model::binarize::{classify, doubled_xy, PixelClass};

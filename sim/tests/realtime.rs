@@ -10,7 +10,7 @@
 use perch_hdl::front_half::{PhaseLengths, CLOCKS_PER_PIXEL};
 use perch_hdl::Params;
 use perch_sim::harness::extract::run_extractor;
-use perch_sim::harness::yaw::YawSim;
+use perch_sim::harness::yaw_control::YawSim;
 use perch_sim::model::add_suppress::add_suppress;
 use perch_sim::model::binarize::classify;
 use perch_sim::model::hough::vote;

@@ -2,12 +2,12 @@
 //! it computed in the model's data structures, so tests can compare the two.
 //! They never call the model: the comparison is the test's business.
 
-pub mod camera;
-pub mod chip;
+pub mod camera_capture;
 pub mod extract;
 pub mod front_half;
-pub mod video;
-pub mod yaw;
+pub mod overlay;
+pub mod top;
+pub mod yaw_control;
 
 use rust_hdl::prelude::*;
 

@@ -9,6 +9,7 @@ pub mod fiht2;
 pub mod filter;
 pub mod hough;
 pub mod hough_threshold;
+pub mod overlay;
 pub mod pwm;
 pub mod reference;
 pub mod tip_template;

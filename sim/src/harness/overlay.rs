@@ -1,6 +1,6 @@
 //! The video overlay in rust-hdl simulation on the camera clock.
 
-use super::camera::{dvp_stream, DvpTiming};
+use super::camera_capture::{dvp_stream, DvpTiming};
 use super::tick;
 use crate::frame::Frame;
 use crate::model::extract::Extraction;

@@ -160,7 +160,7 @@ fn yaw_select_is_auto_only_on_a_valid_high_trigger_and_stable_without_signal() {
 #[test]
 fn pwm_on_the_pin_follows_eq2_for_angles_across_0_to_180_and_for_no_bar() {
     use perch_hdl::IDX_FRAC;
-    use perch_sim::harness::yaw::YawSim;
+    use perch_sim::harness::yaw_control::YawSim;
     use perch_sim::model::filter::FilterOutcome;
     use perch_sim::model::pwm::{index_to_theta_q, pulse_us};
     let p = params();

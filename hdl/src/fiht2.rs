@@ -8,7 +8,8 @@
 //! rust-hdl has no arithmetic right shift: `>>>` is a logical shift with the
 //! top `shift` bits filled with the sign (`fill`).
 
-use crate::params::{Params, FIHT2_BITS};
+use crate::layout::FIHT2_BITS;
+use crate::params::Params;
 use rust_hdl::prelude::*;
 
 #[derive(LogicBlock)]

@@ -2,11 +2,11 @@
 //! after frame: extraction results, and PWM pulse widths measured on the pin.
 
 use perch_sim::configs::chip_64x48;
-use perch_sim::harness::camera::DvpTiming;
-use perch_sim::harness::chip::{run_chip, ChipStimulus, RcPulses};
+use perch_sim::harness::camera_capture::DvpTiming;
+use perch_sim::harness::top::{run_chip, ChipStimulus, RcPulses};
 use perch_sim::model::extract::Extraction;
+use perch_sim::model::overlay::video_pixels;
 use perch_sim::model::{Detector, Mode};
-use perch_sim::overlay::video_pixels;
 use perch_sim::scene::{synthesize, SceneKind};
 
 #[test]

@@ -4,7 +4,7 @@
 //! (rust-hdl's own simulation of the same chip is `sim/tests/chip.rs`.)
 
 use perch_sim::configs::chip_64x48;
-use perch_sim::harness::camera::{dvp_stream, DvpTiming};
+use perch_sim::harness::camera_capture::{dvp_stream, DvpTiming};
 use perch_sim::model::{Detector, Mode};
 use perch_sim::scene::{synthesize, SceneKind};
 use std::fmt::Write as _;

@@ -1,7 +1,7 @@
 //! Yaw control hardware against the model's filter and eq. (2).
 
 use perch_hdl::{Params, IDX_FRAC};
-use perch_sim::harness::yaw::YawSim;
+use perch_sim::harness::yaw_control::YawSim;
 use perch_sim::model::filter::{FilterOutcome, LowPass};
 use perch_sim::model::pwm::{index_to_theta_q, pulse_us};
 use rand::{Rng, SeedableRng};

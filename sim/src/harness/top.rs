@@ -1,7 +1,7 @@
 //! The whole chip (`PerchTop`) in rust-hdl simulation: a camera on PCLK, the
 //! system clock, receiver pulses on the RC pins, the PWM pin measured.
 
-use super::camera::{dvp_stream, DvpCycle, DvpTiming};
+use super::camera_capture::{dvp_stream, DvpCycle, DvpTiming};
 use super::extract::read_extraction;
 use super::front_half::record_scan;
 use crate::frame::Frame;

@@ -2,10 +2,10 @@
 
 use perch_hdl::{Params, YuvOrder, IDX_FRAC};
 use perch_sim::configs::reduced;
-use perch_sim::harness::video::run_overlay;
+use perch_sim::harness::overlay::run_overlay;
 use perch_sim::model::extract::Extraction;
+use perch_sim::model::overlay::video_pixels;
 use perch_sim::model::{process_frame, Mode};
-use perch_sim::overlay::video_pixels;
 use perch_sim::scene::{synthesize, SceneKind};
 
 fn small(bits: u32, order: YuvOrder) -> Params {

@@ -1,0 +1,48 @@
+//! The hardware's fixed widths and the Hough bank's addressing: compile-time
+//! constants (rust-hdl widths are types), shared by the hardware, the model,
+//! the harnesses and the generator. `Params::validate` refuses configurations
+//! that do not fit them.
+
+/// Fraction bits of the averaged angle index and distance (blunt-tip averaging).
+pub const IDX_FRAC: u32 = 4;
+/// Angles are carried in degrees with this many fraction bits (filter, PWM).
+pub const DEG_FRAC: u32 = 8;
+/// Extra angle rows the extraction scans before index 0 (rows K-4..K-1 with
+/// rho negated) so that a blunt tip straddling 0°/180° is averaged as one.
+pub const WRAP_ROWS: usize = 4;
+
+/// Fraction bits of the overlay's line coefficients.
+pub const LINE_FRAC: u32 = 12;
+/// Half the overlay line's width: 0.75 px in doubled coordinates at 2^LINE_FRAC.
+pub const LINE_HALF_WIDTH: i64 = 3 << (LINE_FRAC - 1);
+
+// Fixed widths of the hardware (rust-hdl widths are compile-time constants);
+// `validate` refuses configurations that do not fit them.
+/// Width of a FIHT2 register (two's complement).
+pub const FIHT2_BITS: usize = 20;
+/// Width of a Hough RAM word: a vote counter, or inner + outer after suppression.
+pub const COUNT_BITS: usize = 12;
+/// Address bits of one Hough bank: the area bit (outer = 1) above 8 ρ-bin bits.
+pub const BANK_ADDR_BITS: usize = 9;
+/// The largest inner radius whose 2 x (2 R_i − 1) cells fit one bank.
+pub const MAX_INNER_RADIUS: u32 = 1 << (BANK_ADDR_BITS - 2);
+/// Width of the pixel coordinate and square registers of the binarizer.
+pub const COORD_BITS: usize = 26;
+
+/// Address bits of one bank: the angle bit above an angle's area and bin bits.
+pub const SLICE_ADDR_BITS: usize = BANK_ADDR_BITS + 1;
+/// Address of the outer area's cell 0 (within an angle).
+pub const OUTER_BASE: u64 = 1 << (BANK_ADDR_BITS - 1);
+/// Address of angle K/2 + n's cell 0.
+pub const UPPER_BASE: u64 = 1 << BANK_ADDR_BITS;
+/// The address bit that selects angle K/2 + n (`addr[9]`).
+pub const UPPER_BIT: usize = SLICE_ADDR_BITS - 1;
+/// The address bit that selects the outer area (`addr[8]`).
+pub const OUTER_BIT: usize = BANK_ADDR_BITS - 1;
+/// Bits of the ρ bin, the low end of a bank address (`addr[7:0]`).
+pub const BIN_BITS: usize = BANK_ADDR_BITS - 1;
+
+/// The bank address of a cell: angle `upper` (K/2 + n), area, ρ bin (offset by rho_max).
+pub fn cell_address(upper: bool, outer: bool, bin: usize) -> usize {
+    bin + if outer { OUTER_BASE as usize } else { 0 } + if upper { UPPER_BASE as usize } else { 0 }
+}

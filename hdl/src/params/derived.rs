@@ -1,0 +1,146 @@
+//! Values derived from the parameter set: the model and the hardware both
+//! compute with these.
+
+use super::Params;
+use crate::layout::*;
+
+/// A ratio as Q8 fixed point, `round(ratio * 256)`.
+fn q8(ratio: f64) -> u32 {
+    (ratio * 256.0).round() as u32
+}
+
+impl Params {
+    /// R_i: radius of the inner circle (yellow in Fig. 3B).
+    pub fn inner_radius(&self) -> u32 {
+        self.region.valid_radius + self.region.bar_diameter_max.div_ceil(2)
+    }
+
+    /// The FIHT2 rotation per unit, δ = atan(2^-shift), in degrees.
+    pub fn delta_deg(&self) -> f64 {
+        (2f64.powi(-(self.hough.shift as i32))).atan().to_degrees()
+    }
+
+    /// K/2: the number of FIHT2 units, the fewest whose angles n·δ cover 0..90°
+    /// with no gap wider than δ.
+    pub fn half_angles(&self) -> usize {
+        (90.0 / self.delta_deg()).ceil() as usize
+    }
+
+    /// K: the number of angles over [0°, 180°).
+    pub fn angles(&self) -> usize {
+        2 * self.half_angles()
+    }
+
+    /// The angle of index n: n·δ for n < K/2, 90° + (n − K/2)·δ above.
+    pub fn angle_deg(&self, n: usize) -> f64 {
+        let h = self.half_angles();
+        if n < h {
+            n as f64 * self.delta_deg()
+        } else {
+            90.0 + (n - h) as f64 * self.delta_deg()
+        }
+    }
+
+    /// The FIHT2 magnitude gain of angle n: each step multiplies by sqrt(1 + ε²).
+    pub fn fiht2_gain(&self, n: usize) -> f64 {
+        let m = (n % self.half_angles()) as f64;
+        let e2 = 2f64.powi(-2 * self.hough.shift as i32);
+        (1.0 + e2).powf(m / 2.0)
+    }
+
+    /// Largest |ρ| bin stored: R_i − 1 (a line at |ρ| ≥ R_i has no inner chord).
+    pub fn rho_max(&self) -> i32 {
+        self.inner_radius() as i32 - 1
+    }
+
+    /// ρ bins per angle and area: −rho_max..=rho_max.
+    pub fn rho_bins(&self) -> usize {
+        2 * self.rho_max() as usize + 1
+    }
+
+    /// Saturation value of a vote counter.
+    pub fn vote_max(&self) -> u32 {
+        (1u32 << self.hough.vote_bits) - 1
+    }
+
+    /// T_in: the inner vote a cell must exceed to survive suppression.
+    pub fn t_in(&self) -> u32 {
+        (2 * self.inner_radius() * q8(self.hough.inner_vote_ratio)) >> 8
+    }
+
+    pub fn inner_vote_ratio_q8(&self) -> u32 {
+        q8(self.hough.inner_vote_ratio)
+    }
+    pub fn hough_ratio_q8(&self) -> u32 {
+        q8(self.extract.hough_ratio)
+    }
+    pub fn blunt_gain_q8(&self) -> u32 {
+        q8(self.extract.blunt_gain)
+    }
+
+    /// Bits of a signed FIHT2 register: the frame's half-diagonal in half-pixel
+    /// units, grown by the FIHT2 gain, plus the fraction bits and a sign.
+    pub fn fiht2_width(&self) -> u32 {
+        let w = self.frame.width as f64;
+        let h = self.frame.height as f64;
+        let max_half_px = (w * w + h * h).sqrt() * 1.05; // gain < 1.02 for shift >= 3 at K/2 steps
+        let int_bits = (max_half_px.log2().floor() as u32) + 1;
+        int_bits + self.hough.frac_bits + 1
+    }
+
+    /// The maximum jump of the low-pass filter in Q8 degrees.
+    pub fn max_jump_q8(&self) -> i32 {
+        (self.filter.max_jump_deg * (1 << DEG_FRAC) as f64).round() as i32
+    }
+
+    /// Half the PWM span the gain allows: C± = T_stable ± this.
+    pub fn pwm_swing_us(&self) -> u32 {
+        let p = &self.pwm;
+        (p.max_speed_gain * (p.max_us - p.min_us) as f64 / 2.0).round() as u32
+    }
+    pub fn c_plus_us(&self) -> u32 {
+        self.pwm.stable_us + self.pwm_swing_us()
+    }
+    pub fn c_minus_us(&self) -> u32 {
+        self.pwm.stable_us.saturating_sub(self.pwm_swing_us())
+    }
+
+    /// Index-to-degree factor: θ_q8 = (u · DQ + 2^15) >> 16 for a Q4 index u
+    /// inside one half, i.e. DQ = round(δ · 2^(DEG_FRAC + 16 − IDX_FRAC)).
+    pub fn deg_per_index_q(&self) -> i64 {
+        (self.delta_deg() * 2f64.powi((DEG_FRAC + 16 - IDX_FRAC) as i32)).round() as i64
+    }
+
+    /// PWM gain: D − T_stable = ((90° − θ)_q8 · GQ + 2^15) >> 16, where
+    /// GQ = round(2·swing/90 µs per degree · 2^(16 − DEG_FRAC)).
+    pub fn pwm_gain_q(&self) -> i64 {
+        let us_per_deg = 2.0 * self.pwm_swing_us() as f64 / 90.0;
+        (us_per_deg * 2f64.powi((16 - DEG_FRAC) as i32)).round() as i64
+    }
+
+    /// The overlay's line through the detected cell of angle n, in doubled
+    /// pixel coordinates and 2^LINE_FRAC fixed point: a pixel is on the line when
+    /// |x2·C + y2·S − ρ_q·2^(LINE_FRAC + 1 − IDX_FRAC)| < LINE_HALF_WIDTH, with
+    /// (C, S) = round(g_n (cos θ_n, sin θ_n) · 2^LINE_FRAC) (FIHT2's own scale,
+    /// so ρ_q needs no conversion) and E = (1 − W)·C + (1 − H)·S, the value at
+    /// the frame's first pixel.
+    pub fn overlay_line(&self, n: usize) -> (i64, i64, i64) {
+        let t = self.angle_deg(n).to_radians();
+        let g = self.fiht2_gain(n) * (1u64 << LINE_FRAC) as f64;
+        let (c, s) = ((g * t.cos()).round() as i64, (g * t.sin()).round() as i64);
+        let (w, h) = (self.frame.width as i64, self.frame.height as i64);
+        (c, s, (1 - w) * c + (1 - h) * s)
+    }
+
+    /// Short stable hash of the parameters (stamped into generated files).
+    pub fn hash_hex(&self) -> String {
+        // FNV-1a over the canonical TOML: stable across runs and platforms.
+        let text = toml::to_string(self).expect("Params always serializes");
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        for b in text.bytes() {
+            h ^= b as u64;
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+        format!("{h:016x}")
+    }
+}

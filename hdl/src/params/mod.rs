@@ -1,0 +1,338 @@
+//! The one parameter set of perch: the hardware is generated from it and the
+//! golden model computes with it. Loaded from TOML (unknown keys rejected),
+//! every value range-checked and cross-checked before use.
+//!
+//! Ratios are written as decimals in TOML for people, but both the model and
+//! the hardware use them as Q8 fixed point (`round(ratio * 256)`); the `*_q8`
+//! methods are the values that are actually computed with.
+//!
+//! `mod.rs`: the schema and its defaults, TOML in and out; `validate.rs`: the
+//! range and cross checks; `derived.rs`: the values computed from the set.
+//! The fixed hardware widths are in `crate::layout`.
+
+mod derived;
+mod validate;
+
+pub use validate::ConfigError;
+
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum YuvOrder {
+    /// Y0 U Y1 V
+    Yuyv,
+    /// U Y0 V Y1
+    Uyvy,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FrameParams {
+    /// Pixels per line.
+    pub width: u32,
+    /// Lines per frame.
+    pub height: u32,
+    /// Order of the 10-bit words of the camera's 4:2:2 stream.
+    pub yuv_order: YuvOrder,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct BinarizeParams {
+    /// A pixel is object (darker than the sky) when Y10 < this value.
+    pub y_threshold: u32,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RegionParams {
+    /// R_v: a bar's centre line must pass within this many pixels of the image centre.
+    pub valid_radius: u32,
+    /// Smallest accepted apparent bar diameter, pixels.
+    pub bar_diameter_min: u32,
+    /// Largest accepted apparent bar diameter, pixels. The inner circle radius
+    /// is derived: R_i = R_v + ceil(bar_diameter_max / 2).
+    pub bar_diameter_max: u32,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct HoughParams {
+    /// FIHT2 step ε = 2^-shift. The number of angles follows from it:
+    /// K/2 = ceil(90° / atan(ε)).
+    pub shift: u32,
+    /// Fraction bits of the FIHT2 fixed point (below half-pixel units).
+    pub frac_bits: u32,
+    /// Width of each Hough vote counter; counters saturate at 2^bits - 1.
+    pub vote_bits: u32,
+    /// T_in = round(ratio * 256) * (2 R_i) / 256: a cell survives addition and
+    /// suppression only when its inner vote is above T_in.
+    pub inner_vote_ratio: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ExtractParams {
+    /// Hough threshold = ratio * maximum combined vote inside the valid region ...
+    pub hough_ratio: f64,
+    /// ... or this floor, whichever is larger (a small maximum means no bar).
+    pub hough_floor: u32,
+    /// P of Algorithm 1: a row continues a blunt tip when its length is at
+    /// least P times the global length.
+    pub blunt_gain: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FilterParams {
+    /// Number of recent results averaged (a power of two).
+    pub window: u32,
+    /// A result further than this from the window's mean commands no rotation.
+    pub max_jump_deg: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PwmParams {
+    /// PWM frame (20000 µs = 50 Hz).
+    pub period_us: u32,
+    /// Shortest pulse the flight controller accepts.
+    pub min_us: u32,
+    /// Longest pulse the flight controller accepts.
+    pub max_us: u32,
+    /// T_stable: the pulse that commands no rotation.
+    pub stable_us: u32,
+    /// C+ = T_stable + gain * (max - min) / 2, C- = T_stable - the same.
+    pub max_speed_gain: f64,
+    /// Swap the rotation direction (camera mounted the other way round).
+    pub reverse: bool,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RcParams {
+    /// A receiver pulse is well formed when its width is within these bounds (µs).
+    pub valid_min_us: u32,
+    pub valid_max_us: u32,
+    /// With no well-formed pulse for this long a channel is lost (ms).
+    pub timeout_ms: u32,
+    /// Automatic yaw while the trigger channel's pulse is at least this wide (µs).
+    pub trigger_on_us: u32,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct VideoParams {
+    /// Bits per colour channel of the overlay output (a board may wire fewer pins).
+    pub color_bits: u32,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ClockParams {
+    /// System clock of the pipeline, Hz (a whole number of MHz).
+    pub system_hz: u32,
+}
+
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Params {
+    pub frame: FrameParams,
+    pub binarize: BinarizeParams,
+    pub region: RegionParams,
+    pub hough: HoughParams,
+    pub extract: ExtractParams,
+    pub filter: FilterParams,
+    pub pwm: PwmParams,
+    pub rc: RcParams,
+    pub video: VideoParams,
+    pub clock: ClockParams,
+}
+
+impl Default for FrameParams {
+    fn default() -> Self {
+        FrameParams {
+            width: 640,
+            height: 480,
+            yuv_order: YuvOrder::Yuyv,
+        }
+    }
+}
+impl Default for BinarizeParams {
+    fn default() -> Self {
+        BinarizeParams { y_threshold: 320 }
+    }
+}
+impl Default for RegionParams {
+    fn default() -> Self {
+        RegionParams {
+            valid_radius: 96,
+            bar_diameter_min: 6,
+            bar_diameter_max: 64,
+        }
+    }
+}
+impl Default for HoughParams {
+    fn default() -> Self {
+        HoughParams {
+            shift: 6,
+            frac_bits: 8,
+            vote_bits: 10,
+            inner_vote_ratio: 0.25,
+        }
+    }
+}
+impl Default for ExtractParams {
+    fn default() -> Self {
+        ExtractParams {
+            hough_ratio: 0.7,
+            hough_floor: 160,
+            blunt_gain: 0.9,
+        }
+    }
+}
+impl Default for FilterParams {
+    fn default() -> Self {
+        FilterParams {
+            window: 4,
+            max_jump_deg: 15.0,
+        }
+    }
+}
+impl Default for PwmParams {
+    fn default() -> Self {
+        PwmParams {
+            period_us: 20000,
+            min_us: 1000,
+            max_us: 2000,
+            stable_us: 1500,
+            max_speed_gain: 0.45,
+            reverse: false,
+        }
+    }
+}
+impl Default for RcParams {
+    fn default() -> Self {
+        RcParams {
+            valid_min_us: 800,
+            valid_max_us: 2200,
+            timeout_ms: 60,
+            trigger_on_us: 1500,
+        }
+    }
+}
+impl Default for VideoParams {
+    fn default() -> Self {
+        VideoParams { color_bits: 8 }
+    }
+}
+impl Default for ClockParams {
+    fn default() -> Self {
+        ClockParams {
+            system_hz: 100_000_000,
+        }
+    }
+}
+
+impl Params {
+    /// Parse and validate a TOML configuration. Missing keys take their defaults.
+    pub fn from_toml(text: &str) -> Result<Params, ConfigError> {
+        let p: Params =
+            toml::from_str(text).map_err(|e| ConfigError::Parse(e.message().to_string()))?;
+        p.validate()?;
+        Ok(p)
+    }
+
+    /// The defaults as TOML, with the derived values as comments.
+    pub fn to_toml(&self) -> String {
+        let body = toml::to_string(self).expect("Params always serializes");
+        format!(
+            "# perch configuration (every key optional; missing keys take these defaults)\n\
+             # derived: inner_radius = {}, angles K = {} (K/2 = {} FIHT2 units), rho bins = {} \
+             (|rho| <= {}), T_in = {}, C+ = {} us, C- = {} us\n\n{}",
+            self.inner_radius(),
+            self.angles(),
+            self.half_angles(),
+            self.rho_bins(),
+            self.rho_max(),
+            self.t_in(),
+            self.c_plus_us(),
+            self.c_minus_us(),
+            body
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid_and_derive_the_paper_values() {
+        let p = Params::default();
+        p.validate().unwrap();
+        assert_eq!(p.inner_radius(), 128);
+        assert_eq!(p.half_angles(), 101);
+        assert_eq!(p.angles(), 202);
+        assert_eq!(p.rho_bins(), 255);
+        assert_eq!(p.c_plus_us(), 1725);
+        assert_eq!(p.c_minus_us(), 1275);
+        assert_eq!(p.t_in(), 64);
+        // Every gap between neighbouring angles is under 1°.
+        let k = p.angles();
+        for n in 0..k {
+            let next = if n + 1 < k { p.angle_deg(n + 1) } else { 180.0 };
+            let gap = next - p.angle_deg(n);
+            assert!(gap > 0.0 && gap < 1.0, "gap after {n}: {gap}");
+        }
+    }
+
+    #[test]
+    fn defaults_round_trip_through_toml() {
+        let p = Params::default();
+        let back = Params::from_toml(&p.to_toml()).unwrap();
+        assert_eq!(p, back);
+    }
+
+    #[test]
+    fn unknown_key_is_named() {
+        let e = Params::from_toml("[hough]\nshfit = 6\n").unwrap_err();
+        let m = e.to_string();
+        assert!(m.contains("unknown field `shfit`"), "{m}");
+    }
+
+    #[test]
+    fn out_of_range_value_names_key_and_range() {
+        let e = Params::from_toml("[hough]\nshift = 12\n").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "config key `hough.shift`: must be in 3..=8, got 12"
+        );
+    }
+
+    #[test]
+    fn inconsistent_values_are_named() {
+        let e = Params::from_toml("[pwm]\nstable_us = 2100\n").unwrap_err();
+        assert!(
+            e.to_string().starts_with("config key `pwm.stable_us`"),
+            "{e}"
+        );
+        let e = Params::from_toml("[region]\nbar_diameter_min = 70\n").unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("config key `region.bar_diameter_max`"),
+            "{e}"
+        );
+        let e = Params::from_toml("[region]\nvalid_radius = 300\n").unwrap_err();
+        assert!(e.to_string().contains("inner circle"), "{e}");
+        let e = Params::from_toml("[filter]\nwindow = 3\n").unwrap_err();
+        assert!(e.to_string().contains("power of two"), "{e}");
+    }
+
+    #[test]
+    fn wrong_type_is_a_parse_error() {
+        let e = Params::from_toml("[frame]\nwidth = \"wide\"\n").unwrap_err();
+        assert!(matches!(e, ConfigError::Parse(_)), "{e:?}");
+    }
+}

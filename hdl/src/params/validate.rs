@@ -1,0 +1,202 @@
+//! Every range and cross check of the parameter set, each error naming its key.
+
+use super::Params;
+use crate::layout::*;
+use std::fmt;
+
+/// A configuration problem, naming the key.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum ConfigError {
+    /// The TOML text itself is malformed, or has an unknown key or wrong type.
+    Parse(String),
+    /// A value is out of range or inconsistent with another.
+    Invalid { key: &'static str, message: String },
+}
+
+impl fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ConfigError::Parse(m) => write!(f, "config: {m}"),
+            ConfigError::Invalid { key, message } => write!(f, "config key `{key}`: {message}"),
+        }
+    }
+}
+
+impl std::error::Error for ConfigError {}
+
+fn check_range<T: PartialOrd + fmt::Display + Copy>(
+    key: &'static str,
+    v: T,
+    lo: T,
+    hi: T,
+) -> Result<(), ConfigError> {
+    if v < lo || v > hi || v.partial_cmp(&v).is_none() {
+        return Err(ConfigError::Invalid {
+            key,
+            message: format!("must be in {lo}..={hi}, got {v}"),
+        });
+    }
+    Ok(())
+}
+
+fn invalid(key: &'static str, message: String) -> ConfigError {
+    ConfigError::Invalid { key, message }
+}
+
+impl Params {
+    /// Every range and cross check; the first violation is returned.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let f = &self.frame;
+        check_range("frame.width", f.width, 16, 4096)?;
+        check_range("frame.height", f.height, 16, 4096)?;
+        if f.width % 2 != 0 {
+            return Err(invalid(
+                "frame.width",
+                format!("must be even (4:2:2 pixel pairs), got {}", f.width),
+            ));
+        }
+        check_range("binarize.y_threshold", self.binarize.y_threshold, 1, 1023)?;
+
+        let r = &self.region;
+        check_range("region.valid_radius", r.valid_radius, 1, 2048)?;
+        check_range("region.bar_diameter_min", r.bar_diameter_min, 1, 1024)?;
+        check_range(
+            "region.bar_diameter_max",
+            r.bar_diameter_max,
+            r.bar_diameter_min,
+            1024,
+        )
+        .map_err(|_| {
+            invalid(
+                "region.bar_diameter_max",
+                format!(
+                    "must be in region.bar_diameter_min ({})..=1024, got {}",
+                    r.bar_diameter_min, r.bar_diameter_max
+                ),
+            )
+        })?;
+        let ri = self.inner_radius();
+        if 2 * ri > f.width.min(f.height) {
+            return Err(invalid(
+                "region.valid_radius",
+                format!(
+                    "the inner circle (radius valid_radius + bar_diameter_max/2 = {ri}) must fit in the \
+                     {}x{} frame: need valid_radius + ceil(bar_diameter_max/2) <= {}",
+                    f.width,
+                    f.height,
+                    f.width.min(f.height) / 2
+                ),
+            ));
+        }
+
+        if ri > MAX_INNER_RADIUS {
+            return Err(invalid(
+                "region.valid_radius",
+                format!(
+                    "the inner radius valid_radius + ceil(bar_diameter_max/2) = {ri} exceeds {MAX_INNER_RADIUS}: \
+                     the inner and outer Hough space of one angle (2 x (2 R_i - 1) cells) must fit one \
+                     {}-cell bank",
+                    1 << BANK_ADDR_BITS
+                ),
+            ));
+        }
+
+        let h = &self.hough;
+        check_range("hough.shift", h.shift, 3, 8)?;
+        check_range("hough.frac_bits", h.frac_bits, 0, 12)?;
+        check_range("hough.vote_bits", h.vote_bits, 4, COUNT_BITS as u32 - 1)?;
+        check_range(
+            "hough.inner_vote_ratio",
+            h.inner_vote_ratio,
+            1.0 / 256.0,
+            1.0,
+        )?;
+        if self.fiht2_width() > FIHT2_BITS as u32 {
+            return Err(invalid(
+                "hough.frac_bits",
+                format!(
+                    "FIHT2 registers would need {} bits for a {}x{} frame; the hardware has {FIHT2_BITS} (lower frac_bits)",
+                    self.fiht2_width(),
+                    f.width,
+                    f.height
+                ),
+            ));
+        }
+
+        let e = &self.extract;
+        check_range("extract.hough_ratio", e.hough_ratio, 1.0 / 256.0, 1.0)?;
+        check_range("extract.hough_floor", e.hough_floor, 1, 2 * self.vote_max())?;
+        check_range("extract.blunt_gain", e.blunt_gain, 0.0, 1.0)?;
+
+        let fl = &self.filter;
+        check_range("filter.window", fl.window, 1, 16)?;
+        if !fl.window.is_power_of_two() {
+            return Err(invalid(
+                "filter.window",
+                format!("must be a power of two (1, 2, 4, 8, 16), got {}", fl.window),
+            ));
+        }
+        check_range("filter.max_jump_deg", fl.max_jump_deg, 0.5, 90.0)?;
+
+        let p = &self.pwm;
+        check_range("pwm.period_us", p.period_us, 2500, 100_000)?;
+        check_range("pwm.min_us", p.min_us, 1, p.period_us - 1).map_err(|_| {
+            invalid(
+                "pwm.min_us",
+                format!(
+                    "must be in 1..pwm.period_us ({}), got {}",
+                    p.period_us, p.min_us
+                ),
+            )
+        })?;
+        if p.max_us <= p.min_us || p.max_us >= p.period_us {
+            return Err(invalid(
+                "pwm.max_us",
+                format!(
+                    "must be above pwm.min_us ({}) and below pwm.period_us ({}), got {}",
+                    p.min_us, p.period_us, p.max_us
+                ),
+            ));
+        }
+        if p.stable_us <= p.min_us || p.stable_us >= p.max_us {
+            return Err(invalid(
+                "pwm.stable_us",
+                format!(
+                    "must lie strictly between pwm.min_us ({}) and pwm.max_us ({}), got {}",
+                    p.min_us, p.max_us, p.stable_us
+                ),
+            ));
+        }
+        check_range("pwm.max_speed_gain", p.max_speed_gain, 0.0, 1.0)?;
+        if self.c_plus_us() > p.max_us || self.c_minus_us() < p.min_us {
+            return Err(invalid(
+                "pwm.max_speed_gain",
+                format!(
+                    "C+ = {} us and C- = {} us must stay within pwm.min_us..=pwm.max_us ({}..={}); \
+                     lower the gain or centre stable_us",
+                    self.c_plus_us(),
+                    self.c_minus_us(),
+                    p.min_us,
+                    p.max_us
+                ),
+            ));
+        }
+
+        check_range(
+            "clock.system_hz",
+            self.clock.system_hz,
+            1_000_000,
+            400_000_000,
+        )?;
+        if self.clock.system_hz % 1_000_000 != 0 {
+            return Err(invalid(
+                "clock.system_hz",
+                format!(
+                    "must be a whole number of MHz (pulse widths are counted in µs), got {}",
+                    self.clock.system_hz
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
