@@ -30,16 +30,12 @@ module perch_top(
     output wire vid_href,
     output wire vid_vsync
 );
-    wire [7:0] r8, g8, b8;
-    assign vid_r = r8[7:0];
-    assign vid_g = g8[7:0];
-    assign vid_b = b8[7:0];
     perch_core core(
         .clock(clk), .reset_n(reset_n),
         .cam_pclk(cam_pclk), .cam_href(cam_href), .cam_vsync(cam_vsync), .cam_data(cam_data),
         .rc_yaw(rc_yaw), .rc_trigger(rc_trigger), .pwm_yaw(pwm_yaw),
         .led_auto(led_auto), .led_found(led_found), .led_error(led_error),
-        .vid_r(r8), .vid_g(g8), .vid_b(b8), .vid_href(vid_href), .vid_vsync(vid_vsync)
+        .vid_r(vid_r), .vid_g(vid_g), .vid_b(vid_b), .vid_href(vid_href), .vid_vsync(vid_vsync)
     );
 endmodule
 

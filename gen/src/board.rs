@@ -1,12 +1,68 @@
-//! Board definitions (`constraints/NAME.toml` and its pin table), validated
-//! against the design's ports before anything is written, and the UCF.
+//! Board definitions (a TOML file and its pin table, as data) and their
+//! validation against the design's ports before anything is written.
+//!
+//! The boards in `constraints/` are compiled into the binary, so an installed
+//! `perch` needs no source tree. A folder of the user's own boards
+//! (`--boards DIR`, files `NAME.toml` and their pin tables) is searched first.
 
-use crate::verilog::ports;
+use crate::ports::{clock_port, port_bits, ports, ClockKind};
 use anyhow::{bail, Context, Result};
 use perch_hdl::Params;
 use serde::Deserialize;
 use std::collections::{BTreeMap, BTreeSet};
-use std::path::{Path, PathBuf};
+use std::path::Path;
+
+/// The boards that ship with perch: (file name, contents).
+const BUILTIN: &[(&str, &str)] = &[
+    ("atlys.toml", include_str!("../../constraints/atlys.toml")),
+    (
+        "atlys-pins.csv",
+        include_str!("../../constraints/atlys-pins.csv"),
+    ),
+    (
+        "nexys-a7.toml",
+        include_str!("../../constraints/nexys-a7.toml"),
+    ),
+    (
+        "nexys-a7-pins.csv",
+        include_str!("../../constraints/nexys-a7-pins.csv"),
+    ),
+];
+
+/// The FPGA families perch writes files for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Family {
+    /// Spartan-6: ISE.
+    Spartan6,
+    /// 7-series (Artix-7): Vivado.
+    Artix7,
+}
+
+impl Family {
+    /// Whether a pin of this function can drive a global clock buffer:
+    /// Spartan-6 `GCLK` pins; on 7-series the P side of a clock-capable pair
+    /// (`IO_L13P_T2_MRCC_15`).
+    pub fn clock_capable(self, function: &str) -> bool {
+        match self {
+            Family::Spartan6 => function.contains("GCLK"),
+            Family::Artix7 => {
+                let p_side = function.strip_prefix("IO_L").is_some_and(|rest| {
+                    rest.trim_start_matches(|c: char| c.is_ascii_digit())
+                        .starts_with('P')
+                });
+                p_side && (function.contains("MRCC") || function.contains("SRCC"))
+            }
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Family::Spartan6 => "Spartan-6",
+            Family::Artix7 => "7-series",
+        }
+    }
+}
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -19,7 +75,7 @@ pub struct Clock {
 #[serde(deny_unknown_fields)]
 pub struct Board {
     pub name: String,
-    pub family: String,
+    pub family: Family,
     pub part: String,
     pub package: String,
     pub speed: String,
@@ -40,6 +96,37 @@ pub struct Board {
     /// Per-port-bit I/O standard where it differs from `iostandard`.
     #[serde(default)]
     pub iostandards: BTreeMap<String, String>,
+    /// The pin table's rows, by package pin (read from `pin_table`).
+    #[serde(skip)]
+    pub facts: BTreeMap<String, PinFact>,
+}
+
+impl Board {
+    /// The I/O standard of a port bit.
+    pub fn iostandard_of(&self, bit: &str) -> &str {
+        self.iostandards.get(bit).unwrap_or(&self.iostandard)
+    }
+
+    /// Every port bit with its package pin and I/O standard, in port order
+    /// (the board has been validated: every bit is placed).
+    pub fn placements(&self, params: &Params) -> Vec<(String, &str, &str)> {
+        port_bits(params)
+            .into_iter()
+            .map(|bit| {
+                let pin = self.pins.get(&bit).map_or("", String::as_str);
+                let std = self.iostandard_of(&bit);
+                (bit, pin, std)
+            })
+            .collect()
+    }
+
+    /// The clock period the board gives a port, if any.
+    pub fn period_ns(&self, port: &str) -> Option<f64> {
+        self.clocks
+            .iter()
+            .find(|c| c.port == port)
+            .map(|c| c.period_ns)
+    }
 }
 
 /// One row of a board's pin table.
@@ -49,94 +136,96 @@ pub struct PinFact {
     pub function: String,
 }
 
-/// Where board files live: `constraints/` next to the workspace.
-pub fn constraints_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("..")
-        .join("constraints")
+/// Where boards are looked up: the user's folder (if any), then the built-in ones.
+#[derive(Debug, Clone, Default)]
+pub struct BoardSource<'a> {
+    pub user_dir: Option<&'a Path>,
 }
 
-pub fn load_board(name: &str) -> Result<(Board, BTreeMap<String, PinFact>)> {
-    let dir = constraints_dir();
-    let path = dir.join(format!("{name}.toml"));
-    let text = std::fs::read_to_string(&path).with_context(|| {
-        let known: Vec<String> = std::fs::read_dir(&dir)
-            .map(|d| {
-                d.filter_map(|e| e.ok())
-                    .filter_map(|e| {
-                        e.file_name()
-                            .to_str()?
-                            .strip_suffix(".toml")
-                            .map(str::to_string)
-                    })
-                    .collect()
-            })
-            .unwrap_or_default();
-        format!(
-            "unknown board `{name}` (no {}); boards: {}",
-            path.display(),
-            known.join(", ")
-        )
-    })?;
-    let board: Board =
-        toml::from_str(&text).with_context(|| format!("board file {}", path.display()))?;
-    let table_path = dir.join(&board.pin_table);
-    let table = std::fs::read_to_string(&table_path).with_context(|| {
-        format!(
-            "board {name}: cannot read pin table {}",
-            table_path.display()
-        )
-    })?;
-    let mut facts = BTreeMap::new();
-    for line in table
-        .lines()
-        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
-    {
-        let cols: Vec<&str> = line.split(',').collect();
-        if cols.len() < 4 {
-            bail!("board {name}: malformed pin table line `{line}`");
+impl BoardSource<'_> {
+    /// A board file's text: from the user's folder when it has it, else built in.
+    fn file(&self, name: &str) -> Result<Option<(String, String)>> {
+        if let Some(dir) = self.user_dir {
+            let path = dir.join(name);
+            if path.exists() {
+                let text = std::fs::read_to_string(&path)
+                    .with_context(|| format!("cannot read {}", path.display()))?;
+                return Ok(Some((text, path.display().to_string())));
+            }
         }
-        facts.insert(
-            cols[1].to_string(),
-            PinFact {
-                bank: cols[2].to_string(),
-                function: cols[3].to_string(),
-            },
-        );
+        Ok(BUILTIN
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(n, t)| (t.to_string(), format!("{n} (built in)"))))
     }
-    Ok((board, facts))
-}
 
-/// Every bit of every top-level port, as UCF names them (`name`, `name<3>`).
-pub fn port_bits(params: &Params) -> Vec<String> {
-    ports(params)
-        .into_iter()
-        .flat_map(|(name, _, w)| {
-            (0..w).map(move |i| {
-                if w == 1 {
-                    name.to_string()
-                } else {
-                    format!("{name}<{i}>")
+    /// Every board name this source knows, sorted.
+    pub fn known(&self) -> Result<Vec<String>> {
+        let mut names: BTreeSet<String> = BUILTIN
+            .iter()
+            .filter_map(|(n, _)| n.strip_suffix(".toml").map(str::to_string))
+            .collect();
+        if let Some(dir) = self.user_dir {
+            let entries = std::fs::read_dir(dir)
+                .with_context(|| format!("cannot read the boards folder {}", dir.display()))?;
+            for e in entries.filter_map(|e| e.ok()) {
+                if let Some(n) = e.file_name().to_str().and_then(|n| n.strip_suffix(".toml")) {
+                    names.insert(n.to_string());
                 }
-            })
-        })
-        .collect()
+            }
+        }
+        Ok(names.into_iter().collect())
+    }
+
+    /// The board and its pin table.
+    pub fn load(&self, name: &str) -> Result<Board> {
+        let Some((text, origin)) = self.file(&format!("{name}.toml"))? else {
+            bail!(
+                "unknown board `{name}`; the boards perch knows: {}{}",
+                self.known()?.join(", "),
+                if self.user_dir.is_none() {
+                    " (--boards DIR adds a folder of your own)"
+                } else {
+                    ""
+                }
+            );
+        };
+        let mut board: Board =
+            toml::from_str(&text).with_context(|| format!("board file {origin}"))?;
+        let Some((table, table_origin)) = self.file(&board.pin_table)? else {
+            bail!(
+                "board `{name}`: its pin table `{}` is neither in the boards folder nor built in",
+                board.pin_table
+            );
+        };
+        for line in table
+            .lines()
+            .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+        {
+            let cols: Vec<&str> = line.split(',').collect();
+            if cols.len() < 4 {
+                bail!("board `{name}`: malformed line in {table_origin}: `{line}`");
+            }
+            board.facts.insert(
+                cols[1].to_string(),
+                PinFact {
+                    bank: cols[2].to_string(),
+                    function: cols[3].to_string(),
+                },
+            );
+        }
+        Ok(board)
+    }
 }
 
 /// All violations of the board against the design, each naming the port or pin.
-pub fn validate(params: &Params, board: &Board, facts: &BTreeMap<String, PinFact>) -> Vec<String> {
+pub fn validate(params: &Params, board: &Board) -> Vec<String> {
     let mut errors = vec![];
-    if board.family != "spartan6" && board.family != "artix7" {
-        errors.push(format!(
-            "family `{}`: perch knows spartan6 and artix7",
-            board.family
-        ));
-    }
-    match board.family.as_str() {
-        "spartan6" if board.vccaux.is_none() => {
+    match board.family {
+        Family::Spartan6 if board.vccaux.is_none() => {
             errors.push("a spartan6 board needs `vccaux` (the UCF's CONFIG VCCAUX)".into())
         }
-        "artix7" if board.config_voltage.is_none() => {
+        Family::Artix7 if board.config_voltage.is_none() => {
             errors.push("an artix7 board needs `config_voltage` (the XDC's CONFIG_VOLTAGE)".into())
         }
         _ => {}
@@ -160,26 +249,36 @@ pub fn validate(params: &Params, board: &Board, facts: &BTreeMap<String, PinFact
         if let Some(other) = used.insert(pin.as_str(), bit.as_str()) {
             errors.push(format!("pin {pin} is used twice: `{other}` and `{bit}`"));
         }
-        if !facts.contains_key(pin) {
+        if !board.facts.contains_key(pin) {
             errors.push(format!(
                 "`{bit}`: pin {pin} is not in the board's pin table ({})",
                 board.pin_table
             ));
         }
     }
+    let clock_ports: BTreeSet<&str> = ports(params)
+        .iter()
+        .filter(|p| p.clock.is_some())
+        .map(|p| p.name)
+        .collect();
     for clock in &board.clocks {
-        match board.pins.get(&clock.port) {
-            None => errors.push(format!("clock `{}` is not placed", clock.port)),
-            Some(pin) => {
-                if facts
-                    .get(pin)
-                    .is_some_and(|f| !clock_capable(&board.family, &f.function))
-                {
-                    errors.push(format!(
-                        "clock `{}` is on pin {pin}, which is not clock capable",
-                        clock.port
-                    ));
-                }
+        if !clock_ports.contains(clock.port.as_str()) {
+            errors.push(format!(
+                "clock `{}` is not a clock port of perch_top (those are: {})",
+                clock.port,
+                clock_ports.iter().copied().collect::<Vec<_>>().join(", ")
+            ));
+        }
+        if let Some(pin) = board.pins.get(&clock.port) {
+            if board
+                .facts
+                .get(pin)
+                .is_some_and(|f| !board.family.clock_capable(&f.function))
+            {
+                errors.push(format!(
+                    "clock `{}` is on pin {pin}, which is not clock capable",
+                    clock.port
+                ));
             }
         }
         if !(clock.period_ns > 0.0) {
@@ -189,14 +288,20 @@ pub fn validate(params: &Params, board: &Board, facts: &BTreeMap<String, PinFact
             ));
         }
     }
+    for port in &clock_ports {
+        if board.period_ns(port).is_none() {
+            errors.push(format!(
+                "clock port `{port}` has no [[clocks]] entry (its period constrains the timing)"
+            ));
+        }
+    }
     let mut per_bank: BTreeMap<&str, BTreeMap<&str, &str>> = BTreeMap::new();
     for (bit, pin) in &board.pins {
-        if let Some(f) = facts.get(pin) {
-            let std = board.iostandards.get(bit).unwrap_or(&board.iostandard);
+        if let Some(f) = board.facts.get(pin) {
             per_bank
                 .entry(f.bank.as_str())
                 .or_default()
-                .insert(std.as_str(), bit.as_str());
+                .insert(board.iostandard_of(bit), bit.as_str());
         }
     }
     for (bank, stds) in per_bank {
@@ -211,26 +316,15 @@ pub fn validate(params: &Params, board: &Board, facts: &BTreeMap<String, PinFact
     errors
 }
 
-/// A pin function that can drive a global clock buffer: Spartan-6 `GCLK`
-/// pins; on 7-series the P side of a clock-capable pair (`IO_L13P_T2_MRCC_15`).
-fn clock_capable(family: &str, function: &str) -> bool {
-    if family == "artix7" {
-        let p_side = function
-            .strip_prefix("IO_L")
-            .map(|rest| {
-                rest.trim_start_matches(|c: char| c.is_ascii_digit())
-                    .starts_with('P')
-            })
-            .unwrap_or(false);
-        p_side && (function.contains("MRCC") || function.contains("SRCC"))
-    } else {
-        function.contains("GCLK")
-    }
+/// The system clock a board's period gives, in Hz.
+fn hz_of(period_ns: f64) -> u32 {
+    (1e9 / period_ns).round() as u32
 }
 
-/// The board's parameters: `video.color_bits` set to what the board wires,
-/// with a note when that changes the configuration.
-pub fn adapt_params(params: &Params, board: &Board) -> Result<Params> {
+/// The parameters for `board`: `video.color_bits` set to what the board
+/// wires, and `clock.system_hz` from the board's system clock unless the
+/// configuration sets it (`system_hz_set`), in which case the two must agree.
+pub fn adapt_params(params: &Params, board: &Board, system_hz_set: bool) -> Result<Params> {
     let mut p = params.clone();
     if let Some(bits) = board.video_color_bits {
         if p.video.color_bits != bits {
@@ -239,118 +333,46 @@ pub fn adapt_params(params: &Params, board: &Board) -> Result<Params> {
                 board.name
             );
             p.video.color_bits = bits;
-            p.validate()
-                .map_err(|e| anyhow::anyhow!("board `{}`: {e}", board.name))?;
         }
     }
+    let clk = clock_port(&p, ClockKind::System).name;
+    if let Some(period) = board.period_ns(clk).filter(|t| *t > 0.0) {
+        let board_hz = hz_of(period);
+        if system_hz_set && p.clock.system_hz != board_hz {
+            bail!(
+                "the configuration's clock.system_hz = {} disagrees with board `{}`, whose `{clk}` \
+                 has period_ns = {period} ({board_hz} Hz): set one to match the other, or drop \
+                 clock.system_hz to take the board's",
+                p.clock.system_hz,
+                board.name
+            );
+        }
+        p.clock.system_hz = board_hz;
+    }
+    p.validate()
+        .map_err(|e| anyhow::anyhow!("board `{}`: {e}", board.name))?;
     Ok(p)
-}
-
-/// A port bit as XDC names it: `name<3>` → `name[3]`.
-fn xdc_name(bit: &str) -> String {
-    bit.replace('<', "[").replace('>', "]")
-}
-
-/// The XDC for Vivado: pins and standards, configuration voltage, clock
-/// periods, the two clocks asynchronous.
-pub fn xdc(params: &Params, board: &Board) -> String {
-    let voltage = board.config_voltage.as_deref().unwrap_or("3.3");
-    let mut out = format!(
-        "# perch_top.xdc for the {} board ({}{}{}) — generated by `perch gen`; do not edit.\n\
-         # Parameters hash {}.\n\n\
-         set_property CFGBVS VCCO [current_design]\n\
-         set_property CONFIG_VOLTAGE {voltage} [current_design]\n\n",
-        board.name,
-        board.part,
-        board.package,
-        board.speed,
-        params.hash_hex(),
-    );
-    for bit in port_bits(params) {
-        let std = board.iostandards.get(&bit).unwrap_or(&board.iostandard);
-        out += &format!(
-            "set_property -dict {{ PACKAGE_PIN {} IOSTANDARD {std} }} [get_ports {{ {} }}]\n",
-            board.pins[&bit],
-            xdc_name(&bit)
-        );
-    }
-    out += "\n";
-    for c in &board.clocks {
-        out += &format!(
-            "create_clock -name {p} -period {:.3} [get_ports {{ {p} }}]\n",
-            c.period_ns,
-            p = c.port
-        );
-    }
-    if board.clocks.len() == 2 {
-        out += &format!(
-            "# Only the capture FIFO and the handshake synchronizers cross between the clocks.\n\
-             set_clock_groups -asynchronous -group [get_clocks {}] -group [get_clocks {}]\n",
-            board.clocks[0].port, board.clocks[1].port
-        );
-    }
-    out
-}
-
-/// The UCF for ISE: pins and standards, clock periods, VCCAUX.
-pub fn ucf(params: &Params, board: &Board) -> String {
-    let mut out = format!(
-        "# perch_top.ucf for the {} board ({}-{}{}) — generated by `perch gen`; do not edit.\n\
-         # Parameters hash {}.\n\n\
-         CONFIG VCCAUX = \"{}\";\n\n",
-        board.name,
-        board.part,
-        board.package,
-        board.speed,
-        params.hash_hex(),
-        board.vccaux.as_deref().unwrap_or("3.3")
-    );
-    for bit in port_bits(params) {
-        let std = board.iostandards.get(&bit).unwrap_or(&board.iostandard);
-        out += &format!(
-            "NET \"{bit}\" LOC = \"{}\" | IOSTANDARD = {std};\n",
-            board.pins[&bit]
-        );
-    }
-    out += "\n";
-    for c in &board.clocks {
-        out += &format!(
-            "NET \"{p}\" TNM_NET = \"{p}\";\nTIMESPEC \"TS_{p}\" = PERIOD \"{p}\" {} ns HIGH 50%;\n",
-            c.period_ns,
-            p = c.port
-        );
-    }
-    if board.clocks.len() == 2 {
-        let (a, b) = (&board.clocks[0].port, &board.clocks[1].port);
-        out += &format!(
-            "# The clocks are asynchronous: only the capture FIFO and the handshake synchronizers cross.\n\
-             TIMESPEC \"TS_{a}_{b}\" = FROM \"{a}\" TO \"{b}\" TIG;\n\
-             TIMESPEC \"TS_{b}_{a}\" = FROM \"{b}\" TO \"{a}\" TIG;\n"
-        );
-    }
-    out
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    fn atlys() -> (Board, BTreeMap<String, PinFact>) {
-        load_board("atlys").unwrap()
+    fn load(name: &str) -> Board {
+        BoardSource::default().load(name).unwrap()
     }
 
     #[test]
     fn the_default_board_fits_the_default_design() {
-        let (board, facts) = atlys();
         assert_eq!(
-            validate(&Params::default(), &board, &facts),
+            validate(&Params::default(), &load("atlys")),
             Vec::<String>::new()
         );
     }
 
     #[test]
     fn every_violation_is_reported_by_name() {
-        let (mut board, facts) = atlys();
+        let mut board = load("atlys");
         board.pins.remove("vid_g<3>");
         board.pins.insert("led_found".into(), "U18".into()); // led_auto's pin
         board.pins.insert("rc_yaw".into(), "Z99".into());
@@ -359,25 +381,37 @@ mod tests {
         board
             .iostandards
             .insert("led_error".into(), "LVCMOS25".into());
-        let errors = validate(&Params::default(), &board, &facts).join("\n");
+        board.clocks.retain(|c| c.port != "cam_pclk");
+        board.clocks.push(Clock {
+            port: "rc_yaw".into(),
+            period_ns: 1.0,
+        });
+        let errors = validate(&Params::default(), &board).join("\n");
         for want in [
             "port bit `vid_g<3>` has no pin",
             "pin U18 is used twice",
             "`rc_yaw`: pin Z99 is not in the board's pin table",
-            "clock `cam_pclk` is on pin U16, which is not clock capable",
             "pin map names `spare`, which is not a port bit of perch_top",
             "bank 1 mixes I/O standards",
+            "clock `rc_yaw` is not a clock port of perch_top",
+            "clock port `cam_pclk` has no [[clocks]] entry",
         ] {
             assert!(errors.contains(want), "missing `{want}` in:\n{errors}");
         }
+        let mut board = load("atlys");
+        board.pins.insert("cam_pclk".into(), "U16".into());
+        let errors = validate(&Params::default(), &board).join("\n");
+        assert!(
+            errors.contains("clock `cam_pclk` is on pin U16, which is not clock capable"),
+            "{errors}"
+        );
     }
 
     #[test]
     fn fewer_colour_bits_need_fewer_pins() {
-        let (board, facts) = atlys();
         let mut p = Params::default();
         p.video.color_bits = 4;
-        let errors = validate(&p, &board, &facts);
+        let errors = validate(&p, &load("atlys"));
         assert!(
             errors
                 .iter()
@@ -388,12 +422,12 @@ mod tests {
 
     #[test]
     fn the_artix7_board_fits_the_design_at_its_colour_depth() {
-        let (board, facts) = load_board("nexys-a7").unwrap();
-        let p = adapt_params(&Params::default(), &board).unwrap();
+        let board = load("nexys-a7");
+        let p = adapt_params(&Params::default(), &board, false).unwrap();
         assert_eq!(p.video.color_bits, 4);
-        assert_eq!(validate(&p, &board, &facts), Vec::<String>::new());
+        assert_eq!(validate(&p, &board), Vec::<String>::new());
         // At 8 bits per colour the missing VGA bits are named.
-        let errors = validate(&Params::default(), &board, &facts).join("\n");
+        let errors = validate(&Params::default(), &board).join("\n");
         assert!(
             errors.contains("port bit `vid_r<7>` has no pin"),
             "{errors}"
@@ -402,15 +436,16 @@ mod tests {
 
     #[test]
     fn on_7_series_only_the_p_side_of_a_clock_capable_pair_takes_a_clock() {
-        assert!(clock_capable("artix7", "IO_L13P_T2_MRCC_15"));
-        assert!(clock_capable("artix7", "IO_L12P_T1_MRCC_35"));
-        assert!(!clock_capable("artix7", "IO_L13N_T2_MRCC_15"));
-        assert!(!clock_capable("artix7", "IO_L1P_T0_AD0P_15"));
-        assert!(!clock_capable("artix7", "IO"));
-        let (mut board, facts) = load_board("nexys-a7").unwrap();
-        let p = adapt_params(&Params::default(), &board).unwrap();
+        let a7 = Family::Artix7;
+        assert!(a7.clock_capable("IO_L13P_T2_MRCC_15"));
+        assert!(a7.clock_capable("IO_L12P_T1_MRCC_35"));
+        assert!(!a7.clock_capable("IO_L13N_T2_MRCC_15"));
+        assert!(!a7.clock_capable("IO_L1P_T0_AD0P_15"));
+        assert!(!a7.clock_capable("IO"));
+        let mut board = load("nexys-a7");
+        let p = adapt_params(&Params::default(), &board, false).unwrap();
         board.pins.insert("cam_pclk".into(), "G16".into()); // MRCC, N side (and cam_data<0>'s)
-        let errors = validate(&p, &board, &facts).join("\n");
+        let errors = validate(&p, &board).join("\n");
         assert!(
             errors.contains("clock `cam_pclk` is on pin G16, which is not clock capable"),
             "{errors}"
@@ -418,36 +453,48 @@ mod tests {
     }
 
     #[test]
-    fn xdc_places_every_bit_with_bus_brackets_and_both_clocks() {
-        let (board, _) = load_board("nexys-a7").unwrap();
-        let p = adapt_params(&Params::default(), &board).unwrap();
-        let x = xdc(&p, &board);
-        for bit in port_bits(&p) {
-            assert!(
-                x.contains(&format!("[get_ports {{ {} }}]", xdc_name(&bit))),
-                "{bit}"
-            );
-        }
-        assert!(x.contains("set_property -dict { PACKAGE_PIN D17 IOSTANDARD LVCMOS33 } [get_ports { cam_data[9] }]"));
-        assert!(x.contains("create_clock -name clk -period 10.000 [get_ports { clk }]"));
-        assert!(x.contains("create_clock -name cam_pclk -period 40.000 [get_ports { cam_pclk }]"));
-        assert!(x.contains(
-            "set_clock_groups -asynchronous -group [get_clocks clk] -group [get_clocks cam_pclk]"
-        ));
-        assert!(x.contains("set_property CONFIG_VOLTAGE 3.3 [current_design]"));
+    fn the_system_clock_comes_from_the_board_and_a_disagreement_names_both() {
+        let mut board = load("atlys");
+        board.clocks[0].period_ns = 20.0; // a 50 MHz oscillator
+        let mut p = Params::default();
+        assert_eq!(
+            adapt_params(&p, &board, false).unwrap().clock.system_hz,
+            50_000_000
+        );
+        p.clock.system_hz = 100_000_000;
+        let err = adapt_params(&p, &board, true).unwrap_err().to_string();
+        assert!(
+            err.contains("clock.system_hz = 100000000")
+                && err.contains("period_ns = 20 (50000000 Hz)"),
+            "{err}"
+        );
+        p.clock.system_hz = 50_000_000;
+        assert!(adapt_params(&p, &board, true).is_ok());
     }
 
     #[test]
-    fn ucf_places_every_bit_and_constrains_both_clocks() {
-        let (board, _) = atlys();
-        let p = Params::default();
-        let u = ucf(&p, &board);
-        for bit in port_bits(&p) {
-            assert!(u.contains(&format!("NET \"{bit}\" LOC = ")), "{bit}");
-        }
-        assert!(u.contains("NET \"cam_data<9>\" LOC = \"V12\" | IOSTANDARD = LVCMOS33;"));
-        assert!(u.contains("TIMESPEC \"TS_clk\" = PERIOD \"clk\" 10 ns HIGH 50%;"));
-        assert!(u.contains("TIMESPEC \"TS_cam_pclk\" = PERIOD \"cam_pclk\" 40 ns HIGH 50%;"));
-        assert!(u.contains("CONFIG VCCAUX = \"3.3\";"));
+    fn a_users_board_folder_is_searched_first_and_unknown_names_list_the_boards() {
+        let dir = tempfile::tempdir().unwrap();
+        let text = BUILTIN[0]
+            .1
+            .replace("name = \"atlys\"", "name = \"my-atlys\"");
+        std::fs::write(dir.path().join("my-atlys.toml"), text).unwrap();
+        let src = BoardSource {
+            user_dir: Some(dir.path()),
+        };
+        // Its pin table is the built-in one (the folder has none).
+        let b = src.load("my-atlys").unwrap();
+        assert_eq!(b.name, "my-atlys");
+        assert!(validate(&Params::default(), &b).is_empty());
+        let err = src.load("zedboard").unwrap_err().to_string();
+        assert!(
+            err.contains("unknown board `zedboard`") && err.contains("atlys, my-atlys, nexys-a7"),
+            "{err}"
+        );
+        let err = BoardSource::default()
+            .load("zedboard")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("--boards DIR"), "{err}");
     }
 }

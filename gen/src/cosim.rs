@@ -1,74 +1,196 @@
-//! `perch sim` and `perch testbench`: the emitted Verilog against the golden
-//! model (the testbench and the runners are `perch_sim::cosim`).
+//! `perch sim` and `perch testbench`: the chip against the golden model,
+//! frame by frame. The emitted Verilog runs the self-checking testbench in
+//! Verilator or Icarus; the Rust description runs in rust-hdl's simulator
+//! with the same stimulus and is judged by the same comparator
+//! (`perch_sim::expect`).
 
+use crate::testbench::{self, parse_output, Testbench, Verdict};
+use crate::tools::{self, Finished, Tool};
 use crate::verilog;
-use crate::SimulatorArg;
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use perch_hdl::Params;
-use perch_sim::cosim::{self, CameraTiming, Simulator, Verdict};
+use perch_sim::expect::{expectations, first_difference, pulse_differences};
+use perch_sim::harness::top::{run_chip, ChipStimulus};
+use perch_sim::stimulus::{tail_us, CameraTiming, Receiver};
 use perch_sim::Frame;
 use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+/// The simulator `perch sim` runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Simulator {
+    /// The emitted Verilog in Verilator (default).
+    Verilator,
+    /// The emitted Verilog in Icarus Verilog (slow: reduced configurations).
+    Icarus,
+    /// The Rust description in rust-hdl's own simulator, for comparison.
+    #[value(name = "rust-hdl")]
+    RustHdl,
+}
+
+impl Simulator {
+    pub fn name(self) -> &'static str {
+        match self {
+            Simulator::Verilator => "verilator",
+            Simulator::Icarus => "icarus",
+            Simulator::RustHdl => "rust-hdl",
+        }
+    }
+}
+
+/// How long building a testbench may take (Verilator compiles C++).
+const BUILD_LIMIT: Duration = Duration::from_secs(1200);
+
+/// Build `sources` (in `dir`, top module `top`) with a Verilog simulator and
+/// run the result there for at most `limit`; `on_line` sees each printed line.
+pub fn build_and_run(
+    sim: Simulator,
+    dir: &Path,
+    top: &str,
+    sources: &[&str],
+    trace: bool,
+    limit: Duration,
+    on_line: impl FnMut(&str),
+) -> Result<(Finished, Duration)> {
+    let (tool, mut args, mut runner, run_name): (Tool, Vec<&str>, std::process::Command, String) =
+        match sim {
+            Simulator::Verilator => (
+                Tool::Verilator,
+                vec![
+                    "--binary",
+                    "-j",
+                    "0",
+                    "-Wno-fatal",
+                    "-Wno-lint",
+                    "-Wno-style",
+                    "--timescale",
+                    "1ns/1ps",
+                    "--top-module",
+                    top,
+                    "--Mdir",
+                    "obj_dir",
+                    "-o",
+                    "sim_main",
+                ],
+                std::process::Command::new(dir.join("obj_dir").join("sim_main")),
+                "the Verilator simulation".into(),
+            ),
+            Simulator::Icarus => {
+                let mut vvp = Tool::Vvp.command();
+                vvp.args(["-n", "sim.vvp"]);
+                (
+                    Tool::Iverilog,
+                    vec!["-g2001", "-s", top, "-o", "sim.vvp"],
+                    vvp,
+                    "the Icarus simulation (vvp)".into(),
+                )
+            }
+            Simulator::RustHdl => bail!("rust-hdl runs the Rust description, not Verilog"),
+        };
+    if trace && sim == Simulator::Verilator {
+        args.push("--trace");
+    }
+    args.extend_from_slice(sources);
+    let build = tools::run(tool, &args, dir, BUILD_LIMIT)?;
+    if !build.success() {
+        let err = build.text();
+        let tail: Vec<&str> = err
+            .lines()
+            .filter(|l| l.contains("rror"))
+            .take(20)
+            .collect();
+        bail!(
+            "{} could not build the testbench:\n{}",
+            tool.program(),
+            tail.join("\n")
+        );
+    }
+    let built = build.elapsed;
+    let run = tools::run_streaming(runner.current_dir(dir), &run_name, None, limit, on_line)?;
+    Ok((run, built))
+}
+
+/// Wall time a run may take: generous for the simulator's speed (Icarus about
+/// 1,000 cycles/s on the full chip, Verilator about 500,000).
+fn run_limit(sim: Simulator, cycles: u64) -> Duration {
+    let per_s = match sim {
+        Simulator::Icarus => 200,
+        _ => 50_000,
+    };
+    Duration::from_secs(120 + cycles / per_s)
+}
+
+/// The testbench for `frames` with the model's expectations.
+pub fn make_testbench(
+    params: &Params,
+    verilog: &str,
+    frames: &[Frame],
+    vcd: Option<&str>,
+    limit_ms: Option<u64>,
+) -> Result<Testbench> {
+    let expect = expectations(params, frames);
+    let timing = CameraTiming::for_params(params);
+    testbench::testbench(params, verilog, frames, &expect, &timing, vcd, limit_ms)
+        .map_err(|e| anyhow::anyhow!(e))
+}
 
 /// Run the frames; print one line per frame and a summary. `Ok(false)` on a mismatch.
 pub fn sim(
     params: &Params,
     images: &[PathBuf],
     frames: &[Frame],
-    simulator: SimulatorArg,
+    simulator: Simulator,
     vcd: Option<&Path>,
     limit_ms: Option<u64>,
 ) -> Result<bool> {
-    let sim = match simulator {
-        SimulatorArg::Verilator => Simulator::Verilator,
-        SimulatorArg::Icarus => Simulator::Icarus,
-        SimulatorArg::RustHdl => {
-            if vcd.is_some() {
-                bail!(
-                    "--vcd needs --simulator verilator or icarus (rust-hdl's own VCD is not wired)"
-                );
-            }
-            return crate::cosim_rust_hdl::sim(params, images, frames, limit_ms);
+    if simulator == Simulator::RustHdl {
+        if vcd.is_some() {
+            bail!("--vcd needs --simulator verilator or icarus (rust-hdl's own VCD is not wired)");
         }
-    };
+        return sim_rust_hdl(params, images, frames, limit_ms);
+    }
     let verilog = verilog::emit(params);
-    let expect = cosim::expectations(params, frames);
-    let timing = CameraTiming::for_params(params);
     let vcd_abs = vcd.map(|v| std::path::absolute(v).unwrap_or_else(|_| v.to_path_buf()));
     let vcd_name = vcd_abs.as_ref().map(|v| v.display().to_string());
-    let tb = cosim::testbench(
-        params,
-        &verilog,
-        frames,
-        &expect,
-        &timing,
-        vcd_name.as_deref(),
-        limit_ms,
-    )
-    .map_err(|e| anyhow::anyhow!(e))?;
+    let tb = make_testbench(params, &verilog, frames, vcd_name.as_deref(), limit_ms)?;
     let dir = tempfile::tempdir()?;
+    std::fs::write(dir.path().join("perch_top.v"), &verilog)?;
+    for (name, text) in &tb.files {
+        std::fs::write(dir.path().join(name), text)?;
+    }
     let bar = ProgressBar::new(frames.len() as u64);
     bar.set_style(
         ProgressStyle::with_template("{spinner} {msg} [{bar:30}] {pos}/{len} frames, {elapsed}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    bar.set_message(format!("building with {}", name(sim)));
-    bar.enable_steady_tick(std::time::Duration::from_millis(200));
+    bar.set_message(format!("building with {}", simulator.name()));
+    bar.enable_steady_tick(Duration::from_millis(200));
     // Progress: the frames the testbench has given a verdict.
     let mut judged = std::collections::BTreeSet::new();
-    let outcome = cosim::run_testbench(&tb, &verilog, sim, dir.path(), vcd.is_some(), |line| {
-        bar.set_message("simulating");
-        if let Some(frame) = line
-            .strip_prefix("FRAME ")
-            .and_then(|r| r.split(' ').next())
-        {
-            judged.insert(frame.to_string());
-            bar.set_position(judged.len() as u64);
-        }
-    })
-    .map_err(|e| anyhow::anyhow!(e))?;
+    let (run, build) = build_and_run(
+        simulator,
+        dir.path(),
+        "perch_tb",
+        &["perch_tb.v", "perch_top.v"],
+        vcd.is_some(),
+        run_limit(simulator, tb.cycles),
+        |line| {
+            bar.set_message("simulating");
+            if let Some(frame) = line
+                .strip_prefix("FRAME ")
+                .and_then(|r| r.split(' ').next())
+            {
+                judged.insert(frame.to_string());
+                bar.set_position(judged.len() as u64);
+            }
+        },
+    )?;
     bar.finish_and_clear();
-    let report = &outcome.report;
+    if !run.success() && !run.stdout.contains("CYCLES") {
+        bail!("the simulation stopped ({}):\n{}", run.status, run.text());
+    }
+    let report = parse_output(&run.stdout, tb.frames);
     for (i, v) in report.frames.iter().enumerate() {
         let file = images[i].display();
         match v {
@@ -82,17 +204,17 @@ pub fn sim(
     for line in &report.other {
         println!("{line}");
     }
-    let secs = outcome.run.as_secs_f64();
+    let secs = run.elapsed.as_secs_f64();
     println!(
         "{}: {} of {} frames match; {} PWM pulses compared; {} simulated cycles in {:.1} s ({:.0} cycles/s), build {:.1} s",
-        name(sim),
+        simulator.name(),
         report.frames.iter().filter(|v| **v == Verdict::Match).count(),
         frames.len(),
         report.pulses,
         report.cycles,
         secs,
         report.cycles as f64 / secs.max(1e-9),
-        outcome.build.as_secs_f64()
+        build.as_secs_f64()
     );
     if let Some(v) = vcd {
         println!("waveform: {}", v.display());
@@ -100,28 +222,74 @@ pub fn sim(
     Ok(report.pass)
 }
 
-fn name(sim: Simulator) -> &'static str {
-    match sim {
-        Simulator::Verilator => "verilator",
-        Simulator::Icarus => "icarus",
+/// `perch sim --simulator rust-hdl`: the Rust description through the same
+/// pins with the same stimulus, judged by the same comparator.
+fn sim_rust_hdl(
+    params: &Params,
+    images: &[PathBuf],
+    frames: &[Frame],
+    limit_ms: Option<u64>,
+) -> Result<bool> {
+    let expect = expectations(params, frames);
+    let stim = ChipStimulus {
+        timing: CameraTiming::for_params(params),
+        receiver: Receiver::automatic(params),
+        tail_us: tail_us(params),
+        observe_spaces: true,
+        stop_after: Some(frames.len()),
+        max_ns: limit_ms.map(|ms| ms * 1_000_000),
+    };
+    eprintln!("perch sim: rust-hdl's simulator (slow: about a minute per full-size frame)...");
+    let start = std::time::Instant::now();
+    let run = run_chip(params, frames, &stim);
+    let secs = start.elapsed().as_secs_f64();
+    let pulses = pulse_differences(params, &expect, &run.updates, &run.pulses);
+    let mut matched = 0;
+    for (i, want) in expect.iter().enumerate() {
+        let file = images[i].display();
+        let verdict = match run.records.get(i) {
+            None => Some("never reached the yaw control".to_string()),
+            Some(got) => first_difference(params, want, got).or_else(|| {
+                pulses
+                    .iter()
+                    .find(|(f, _)| *f == Some(i))
+                    .map(|(_, d)| d.clone())
+            }),
+        };
+        match verdict {
+            None => {
+                matched += 1;
+                println!("frame {i} ({file}): match");
+            }
+            Some(d) => println!("frame {i} ({file}): MISMATCH {d}"),
+        }
     }
+    let before_first: Vec<&String> = pulses
+        .iter()
+        .filter(|(f, _)| f.is_none())
+        .map(|(_, d)| d)
+        .collect();
+    for d in &before_first {
+        println!("PWM MISMATCH before the first frame: {d}");
+    }
+    let compared = run.pulses.iter().filter(|q| q.auto).count();
+    println!(
+        "rust-hdl: {matched} of {} frames match; {compared} PWM pulses compared; {} simulated cycles in {secs:.1} s ({:.0} cycles/s)",
+        frames.len(),
+        run.cycles,
+        run.cycles as f64 / secs.max(1e-9)
+    );
+    Ok(matched == frames.len() && before_first.is_empty() && compared > 0)
 }
 
 /// `perch testbench`: perch_top.v, perch_tb.v and the $readmemh files in `out`.
 pub fn write_testbench(params: &Params, frames: &[Frame], out: &Path) -> Result<()> {
     let verilog = verilog::emit(params);
-    let expect = cosim::expectations(params, frames);
-    let timing = CameraTiming::for_params(params);
-    let tb = cosim::testbench(params, &verilog, frames, &expect, &timing, None, None)
-        .map_err(|e| anyhow::anyhow!(e))?;
-    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    let tb = make_testbench(params, &verilog, frames, None, None)?;
     let mut files = vec![("perch_top.v".to_string(), verilog)];
     files.extend(tb.files.iter().cloned());
-    for (name, text) in &files {
-        let path = out.join(name);
-        std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
-        eprintln!("perch testbench: wrote {}", path.display());
-    }
+    crate::generate::write_files(out, &files, "perch testbench")
+        .with_context(|| format!("writing the testbench to {}", out.display()))?;
     eprintln!(
         "run it: cd {} && iverilog -g2001 -o tb.vvp perch_tb.v perch_top.v && vvp -n tb.vvp\n\
          \x20  or: verilator --binary --timescale 1ns/1ps -Wno-fatal -Wno-lint -Wno-style --top-module perch_tb perch_tb.v perch_top.v && obj_dir/Vperch_tb\n\

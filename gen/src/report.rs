@@ -3,11 +3,15 @@
 //! timing analysis here), and `estimate`, the synthesis-free estimate `perch
 //! gen` checks before writing anything.
 
+use crate::tools::{self, Tool};
 use anyhow::{bail, Context, Result};
 use perch_hdl::Params;
 use std::collections::BTreeMap;
 use std::path::Path;
-use std::process::Command;
+use std::time::Duration;
+
+/// How long yosys may take on the whole chip (about 40 s at the default).
+const YOSYS_LIMIT: Duration = Duration::from_secs(900);
 
 /// XC6SLX45 capacity (DS160): LUT6, flip-flops, 18 Kb block RAMs (each
 /// splits into two 9 Kb RAMB8BWER), DSP48A1 slices.
@@ -171,6 +175,23 @@ pub fn parse_stat(log: &str) -> Resources {
     }
 }
 
+/// The cells yosys maps one module to (`verilog`'s module `top`) for a
+/// family (`xc6s`, `xc7`), from its `stat`.
+pub fn synthesize_block(verilog: &str, top: &str, yosys_family: &str) -> Result<Resources> {
+    let dir = tempfile::tempdir()?;
+    let file = dir.path().join("block.v");
+    std::fs::write(&file, verilog)?;
+    let script = format!(
+        "read_verilog {}; synth_xilinx -family {yosys_family} -top {top}; stat",
+        file.display()
+    );
+    let out = tools::run(Tool::Yosys, &["-p", &script], dir.path(), YOSYS_LIMIT)?;
+    if !out.success() {
+        bail!("yosys failed:\n{}", out.text());
+    }
+    Ok(parse_stat(&out.stdout))
+}
+
 /// Run yosys on `verilog` (top `perch_top`) for `cap`'s family: resources,
 /// the longest register-to-register path in LUT levels, and the log.
 pub fn synthesize(verilog: &Path, cap: &Capacity) -> Result<(Resources, String)> {
@@ -185,21 +206,17 @@ pub fn synthesize(verilog: &Path, cap: &Capacity) -> Result<(Resources, String)>
         cap.yosys_family,
         json_path.display()
     );
-    let out = Command::new("yosys")
-        .arg("-q")
-        .arg("-p")
-        .arg(&script)
-        .arg("-l")
-        .arg(&log_path)
-        .output()
-        .context(
-            "cannot run yosys: install it (apt-get install -y yosys; ./scripts/test-all.sh does)",
-        )?;
+    let out = tools::run(
+        Tool::Yosys,
+        &["-q", "-p", &script, "-l", &log_path.display().to_string()],
+        Path::new("."),
+        YOSYS_LIMIT,
+    )?;
     let log = std::fs::read_to_string(&log_path).unwrap_or_default();
-    if !out.status.success() {
+    if !out.success() {
         bail!(
             "yosys failed:\n{}{}",
-            String::from_utf8_lossy(&out.stderr),
+            out.stderr,
             log.lines().rev().take(20).collect::<Vec<_>>().join("\n")
         );
     }
@@ -272,6 +289,43 @@ pub fn table(r: &Resources, cap: &Capacity) -> String {
         }
     }
     out
+}
+
+/// `perch report`: synthesize the board's design and print the table;
+/// `Ok(false)` when it does not fit with the margins.
+pub fn report(
+    config: &crate::config::Config,
+    boards: &crate::board::BoardSource,
+    board_name: &str,
+) -> Result<bool> {
+    let board = boards.load(board_name)?;
+    let params = crate::board::adapt_params(&config.params, &board, config.sets_system_hz)?;
+    let cap = capacity_of(&board.part)
+        .with_context(|| format!("no capacity known for part {}", board.part))?;
+    let dir = tempfile::tempdir()?;
+    let file = dir.path().join("perch_top.v");
+    std::fs::write(&file, crate::verilog::emit(&params))?;
+    let (res, _) = synthesize(&file, &cap)?;
+    print!("{}", table(&res, &cap));
+    let est = estimate(&params);
+    println!(
+        "The estimate `perch gen` checks: {} LUTs, {} flip-flops, {} 18 Kb RAMs.",
+        est.luts, est.ffs, est.ramb16
+    );
+    let problems = res.fit_problems(&cap);
+    if problems.is_empty() {
+        println!(
+            "fits the {} with at least 20 % of LUTs and flip-flops free",
+            cap.device
+        );
+    } else {
+        println!(
+            "does NOT fit the {} with the required margins:\n  {}",
+            cap.device,
+            problems.join("\n  ")
+        );
+    }
+    Ok(problems.is_empty())
 }
 
 #[cfg(test)]

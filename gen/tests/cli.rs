@@ -1,15 +1,9 @@
 //! The `perch` command line: detect, config, errors.
 
+mod common;
+use common::perch;
 use serde_json::Value;
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn perch(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_perch"))
-        .args(args)
-        .output()
-        .expect("run perch")
-}
 
 fn text(b: &[u8]) -> String {
     String::from_utf8_lossy(b).into_owned()

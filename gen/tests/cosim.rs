@@ -2,55 +2,13 @@
 //! `perch testbench`): full-size frames in Verilator, the exported testbench
 //! in Icarus, and a corrupted expectation the checker must catch.
 
+mod common;
+use common::{perch, save, scenes, small, text};
+use perch::cosim::{build_and_run, Simulator};
 use perch_hdl::Params;
-use perch_sim::configs::chip_64x48;
 use perch_sim::scene::{synthesize, SceneKind};
-use perch_sim::Frame;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn perch(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_perch"))
-        .args(args)
-        .output()
-        .expect("run perch")
-}
-
-/// The frame as a 16-bit PNG (Y10 << 6, which `Frame::load` reads back exactly).
-fn save(frame: &Frame, path: &Path) {
-    let px: Vec<u16> = frame.y.iter().map(|&v| v << 6).collect();
-    image::ImageBuffer::<image::Luma<u16>, Vec<u16>>::from_raw(
-        frame.width as u32,
-        frame.height as u32,
-        px,
-    )
-    .unwrap()
-    .save(path)
-    .unwrap();
-}
-
-fn scenes(p: &Params, dir: &Path, list: &[(SceneKind, u64)]) -> Vec<PathBuf> {
-    list.iter()
-        .enumerate()
-        .map(|(i, &(kind, seed))| {
-            let path = dir.join(format!("{i:02}-{kind:?}.png"));
-            save(&synthesize(p, kind, seed).frame, &path);
-            path
-        })
-        .collect()
-}
-
-fn text(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned() + &String::from_utf8_lossy(&o.stderr)
-}
-
-/// The small chip configuration, written where `perch` can read it.
-fn small(dir: &Path) -> (Params, PathBuf) {
-    let p = chip_64x48();
-    let cfg = dir.join("small.toml");
-    std::fs::write(&cfg, p.to_toml()).unwrap();
-    (p, cfg)
-}
+use std::path::Path;
+use std::time::Duration;
 
 #[test]
 fn ten_full_size_frames_in_verilator_equal_the_model_at_every_stage() {
@@ -100,7 +58,6 @@ fn the_exported_testbench_passes_in_icarus_and_a_corrupted_expectation_is_caught
         cfg.to_str().unwrap(),
         "--image",
         images[0].to_str().unwrap(),
-        "--image",
         images[1].to_str().unwrap(),
         "--out",
         tb.to_str().unwrap(),
@@ -119,18 +76,17 @@ fn the_exported_testbench_passes_in_icarus_and_a_corrupted_expectation_is_caught
 
     // As a user would run it in Icarus: it finishes by itself and says PASS.
     let run_icarus = |dir: &Path| -> String {
-        let build = Command::new("iverilog")
-            .args(["-g2001", "-o", "tb.vvp", "perch_tb.v", "perch_top.v"])
-            .current_dir(dir)
-            .output()
-            .expect("iverilog not found: ./scripts/test-all.sh installs it");
-        assert!(build.status.success(), "{}", text(&build));
-        let run = Command::new("vvp")
-            .args(["-n", "tb.vvp"])
-            .current_dir(dir)
-            .output()
-            .unwrap();
-        String::from_utf8_lossy(&run.stdout).into_owned()
+        let (run, _) = build_and_run(
+            Simulator::Icarus,
+            dir,
+            "perch_tb",
+            &["perch_tb.v", "perch_top.v"],
+            false,
+            Duration::from_secs(600),
+            |_| {},
+        )
+        .unwrap();
+        run.stdout
     };
     let t = std::time::Instant::now();
     let printed = run_icarus(&tb);

@@ -1,17 +1,12 @@
 //! `perch gen`: the committed verilog-out/ is what the generator writes now,
 //! and real tools accept it.
 
-use std::path::Path;
-use std::process::Command;
-
 mod common;
-
-fn perch(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_perch"))
-        .args(args)
-        .output()
-        .expect("run perch")
-}
+use common::perch;
+use perch::cosim::{build_and_run, Simulator};
+use perch::tools::{self, Tool};
+use std::path::Path;
+use std::time::Duration;
 
 fn committed() -> std::path::PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../verilog-out")
@@ -57,18 +52,15 @@ fn verilog_out_is_what_perch_gen_writes_now() {
 #[test]
 fn icarus_compiles_the_emitted_verilog() {
     let dir = tempfile::tempdir().unwrap();
-    let out = Command::new("iverilog")
-        .args(["-g2001", "-o"])
-        .arg(dir.path().join("a.out"))
-        .arg(committed().join("perch_top.v"))
-        .output()
-        .expect("iverilog not found: ./scripts/test-all.sh installs it");
-    assert!(
-        out.status.success(),
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let file = committed().join("perch_top.v");
+    let out = tools::run(
+        Tool::Iverilog,
+        &["-g2001", "-o", "a.out", file.to_str().unwrap()],
+        dir.path(),
+        Duration::from_secs(300),
+    )
+    .unwrap();
+    assert!(out.success(), "{}", out.text());
 }
 
 #[test]
@@ -98,6 +90,22 @@ fn unknown_board_and_bad_config_are_refused() {
     ]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("`vid_r<7>`, which is not a port bit"));
+    // A system clock the board's oscillator does not give.
+    std::fs::write(&cfg, "[clock]\nsystem_hz = 50000000\n").unwrap();
+    let out = perch(&[
+        "gen",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--out",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("clock.system_hz = 50000000 disagrees with board `atlys`")
+            && err.contains("(100000000 Hz)"),
+        "{err}"
+    );
 }
 
 /// Verilator's full lint on the emitted Verilog: not one warning. The only
@@ -120,12 +128,20 @@ fn verilator_lint_wall_is_silent_on_the_emitted_verilog() {
         String::from_utf8_lossy(&out.stderr)
     );
     for file in [committed().join("perch_top.v"), nexys.join("perch_top.v")] {
-        let out = Command::new("verilator")
-            .args(["--lint-only", "-Wall", "--top-module", "perch_top"])
-            .arg(&file)
-            .output()
-            .expect("verilator not found: ./scripts/test-all.sh installs it");
-        let text = String::from_utf8_lossy(&out.stderr);
+        let out = tools::run(
+            Tool::Verilator,
+            &[
+                "--lint-only",
+                "-Wall",
+                "--top-module",
+                "perch_top",
+                file.to_str().unwrap(),
+            ],
+            dir.path(),
+            Duration::from_secs(300),
+        )
+        .unwrap();
+        let text = out.stderr;
         assert!(
             out.status.success() && !text.contains("%Warning") && !text.contains("%Error"),
             "{}:\n{}",
@@ -227,36 +243,22 @@ fn vivado_flow_for_the_artix7_board_and_refused_for_spartan6() {
 #[test]
 fn icarus_runs_the_emitted_chip_and_the_pwm_idles_at_t_stable() {
     let dir = tempfile::tempdir().unwrap();
-    let cfg = dir.path().join("small.toml");
-    std::fs::write(
-        &cfg,
+    // A 1 MHz system clock keeps Icarus quick (no board: the Verilog alone).
+    let p = perch_hdl::Params::from_toml(
         "[frame]\nwidth = 64\nheight = 48\n[region]\nvalid_radius = 10\nbar_diameter_min = 3\nbar_diameter_max = 16\n\
-         [hough]\nshift = 4\n[extract]\nhough_floor = 16\n[pwm]\nperiod_us = 2500\n[clock]\nsystem_hz = 1000000\n[video]\ncolor_bits = 8\n",
+         [hough]\nshift = 4\n[extract]\nhough_floor = 16\n[pwm]\nperiod_us = 2500\n[clock]\nsystem_hz = 1000000\n",
     )
     .unwrap();
-    let out = perch(&[
-        "gen",
-        "--config",
-        cfg.to_str().unwrap(),
-        "--out",
-        dir.path().to_str().unwrap(),
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    std::fs::write(dir.path().join("perch_top.v"), perch::verilog::emit(&p)).unwrap();
     let tb = format!(
         r#"`timescale 1ns/1ps
 module tb;
-  reg clk = 0, reset_n = 0, pclk = 0, href = 0, vsync = 0, rc_yaw = 0, rc_trigger = 0;
-  reg [9:0] d = 0;
 {dut}  always #500 clk = ~clk;
-  always #700 pclk = ~pclk;
+  always #700 cam_pclk = ~cam_pclk;
   integer rise = -1, pulses = 0;
-  always @(posedge pwm) rise = $time;
+  always @(posedge pwm_yaw) rise = $time;
   // A pulse is a rising edge followed by a falling one (not x -> 0 at start-up).
-  always @(negedge pwm) if (rise >= 0) begin
+  always @(negedge pwm_yaw) if (rise >= 0) begin
     $display("PULSE %0d", ($time - rise) / 1000);
     pulses = pulses + 1;
     if (pulses == 3) $finish;
@@ -268,9 +270,93 @@ module tb;
   end
 endmodule
 "#,
-        dut = common::DUT
+        dut = perch::ports::testbench_dut(&p)
     );
-    let text = common::icarus_run(dir.path(), &tb);
-    let pulses: Vec<&str> = text.lines().filter(|l| l.starts_with("PULSE")).collect();
-    assert_eq!(pulses, ["PULSE 1500"; 3], "{text}");
+    std::fs::write(dir.path().join("tb.v"), tb).unwrap();
+    let (run, _) = build_and_run(
+        Simulator::Icarus,
+        dir.path(),
+        "tb",
+        &["tb.v", "perch_top.v"],
+        false,
+        Duration::from_secs(300),
+        |_| {},
+    )
+    .unwrap();
+    let pulses: Vec<&str> = run
+        .stdout
+        .lines()
+        .filter(|l| l.starts_with("PULSE"))
+        .collect();
+    assert_eq!(pulses, ["PULSE 1500"; 3], "{}", run.text());
+}
+
+/// One Hough bank (two angles) maps to one 18 Kb block RAM on Spartan-6.
+#[test]
+fn one_hough_bank_is_one_ramb16_on_spartan6() {
+    use rust_hdl::prelude::*;
+    let mut bank = perch_hdl::hough_bank::HoughBank::new(&perch_hdl::Params::default());
+    bank.connect_all();
+    let r = perch::report::synthesize_block(&generate_verilog(&bank), "top", "xc6s").unwrap();
+    let count = |cell: &str| r.cells.get(cell).copied().unwrap_or(0);
+    assert_eq!(count("RAMB8BWER"), 0, "{:?}", r.cells);
+    assert_eq!(count("RAMB16BWER"), 1, "{:?}", r.cells);
+    assert_eq!(count("DSP48A1"), 0, "{:?}", r.cells);
+}
+
+/// Every statement of the emitted Verilog went through the width rewriter
+/// (`gen/src/verilog/widths.rs`): none is left with rust-hdl's 32-bit literals
+/// and mask casts, at the default, the small chip and the Nexys A7 depth.
+#[test]
+fn the_width_rewriter_leaves_no_statement_unrewritten() {
+    let mut four_bit = perch_hdl::Params::default();
+    four_bit.video.color_bits = 4;
+    for p in [
+        perch_hdl::Params::default(),
+        perch_sim::configs::chip_64x48(),
+        four_bit,
+    ] {
+        let e = perch::verilog::emit_checked(&p);
+        assert_eq!(e.unrewritten, Vec::<String>::new());
+    }
+}
+
+/// An installed `perch` (the binary copied out of the build, run elsewhere)
+/// generates both boards: the board files are inside it.
+#[test]
+fn a_copied_binary_generates_both_boards_without_the_source_tree() {
+    let dir = tempfile::tempdir().unwrap();
+    let bin = dir.path().join("perch");
+    std::fs::copy(env!("CARGO_BIN_EXE_perch"), &bin).unwrap();
+    let work = dir.path().join("work");
+    std::fs::create_dir(&work).unwrap();
+    for (board, file) in [("atlys", "perch_top.ucf"), ("nexys-a7", "perch_top.xdc")] {
+        let out = std::process::Command::new(&bin)
+            .args(["gen", "--board", board, "--out", board])
+            .current_dir(&work)
+            .env_clear()
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{board}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(work.join(board).join(file).exists(), "{board}: no {file}");
+    }
+    assert_eq!(
+        std::fs::read(work.join("atlys/perch_top.v")).unwrap(),
+        std::fs::read(committed().join("perch_top.v")).unwrap()
+    );
+    let out = std::process::Command::new(&bin)
+        .args(["gen", "--board", "zedboard"])
+        .current_dir(&work)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        err.contains("the boards perch knows: atlys, nexys-a7"),
+        "{err}"
+    );
 }

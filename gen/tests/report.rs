@@ -3,14 +3,12 @@
 //! angles), no DSP, and the default design fits the XC6SLX45 with a fifth of
 //! its LUTs and flip-flops free.
 
-use std::process::Command;
+mod common;
+use common::perch;
 
 #[test]
 fn yosys_synthesizes_the_chip_for_xc6s() {
-    let out = Command::new(env!("CARGO_BIN_EXE_perch"))
-        .arg("report")
-        .output()
-        .expect("run perch");
+    let out = perch(&["report"]);
     let text = String::from_utf8_lossy(&out.stdout);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "perch report failed: {err}");

@@ -1,11 +1,10 @@
-//! The front half at the default configuration generates Verilog, and one
-//! Hough bank (two angles) maps to one RAMB16BWER.
+//! The front half at the default configuration generates Verilog with one
+//! Hough RAM per angle pair (yosys maps one bank to one RAMB16BWER:
+//! `gen/tests/generate.rs`).
 
 use perch_hdl::front_half::FrontHalf;
-use perch_hdl::hough_bank::HoughBank;
 use perch_hdl::Params;
 use rust_hdl::prelude::*;
-use std::process::Command;
 
 #[test]
 fn default_front_half_generates_verilog_with_one_ram_per_angle_pair() {
@@ -35,38 +34,4 @@ fn default_front_half_generates_verilog_with_one_ram_per_angle_pair() {
         })
         .count();
     assert_eq!(slices, p.half_angles());
-}
-
-#[test]
-fn one_hough_bank_is_one_ramb16_on_spartan6() {
-    let p = Params::default();
-    let mut bank = HoughBank::new(&p);
-    bank.connect_all();
-    let dir = tempfile::tempdir().unwrap();
-    let file = dir.path().join("bank.v");
-    std::fs::write(&file, generate_verilog(&bank)).unwrap();
-    let out = Command::new("yosys")
-        .arg("-p")
-        .arg(format!(
-            "read_verilog {}; synth_xilinx -family xc6s -top top; stat",
-            file.display()
-        ))
-        .output()
-        .expect("yosys not found: ./scripts/test-all.sh installs it");
-    let log = String::from_utf8_lossy(&out.stdout);
-    assert!(out.status.success(), "{log}");
-    let total = log.rsplit("=== design hierarchy ===").next().unwrap();
-    let count = |cell: &str| {
-        total
-            .lines()
-            .filter_map(|l| {
-                l.trim()
-                    .strip_prefix(cell)
-                    .map(|n| n.trim().parse::<u32>().unwrap_or(0))
-            })
-            .sum::<u32>()
-    };
-    assert_eq!(count("RAMB8BWER"), 0, "{total}");
-    assert_eq!(count("RAMB16BWER"), 1, "{total}");
-    assert_eq!(count("DSP48A1"), 0, "{total}");
 }

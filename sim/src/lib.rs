@@ -3,10 +3,11 @@
 
 pub mod accuracy;
 pub mod configs;
-pub mod cosim;
+pub mod expect;
 pub mod frame;
 pub mod harness;
 pub mod model;
 pub mod scene;
+pub mod stimulus;
 
 pub use frame::{Frame, FrameError};

@@ -53,6 +53,29 @@ impl SceneKind {
         SceneKind::Cables,
     ];
 
+    /// The name on the command line (`perch scene --kind`).
+    pub fn cli_name(self) -> &'static str {
+        match self {
+            SceneKind::Clean => "clean",
+            SceneKind::Noisy => "noisy",
+            SceneKind::Clutter => "clutter",
+            SceneKind::TwoBars => "two-bars",
+            SceneKind::Specular => "specular",
+            SceneKind::WashedOutTrap => "trap",
+            SceneKind::NearVertical => "near-vertical",
+            SceneKind::BrokenInner => "broken-inner",
+            SceneKind::Outside => "outside",
+            SceneKind::ClutterOnly => "clutter-only",
+            SceneKind::Cables => "cables",
+        }
+    }
+
+    /// The kind a command-line name stands for.
+    pub fn from_cli_name(name: &str) -> Option<SceneKind> {
+        SceneKind::ALL.into_iter().find(|k| k.cli_name() == name)
+    }
+
+    /// The name in tables.
     pub fn name(self) -> &'static str {
         match self {
             SceneKind::Clean => "clean",

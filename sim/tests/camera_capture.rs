@@ -2,7 +2,8 @@
 //! across the PCLK → system clock crossing.
 
 use perch_hdl::{Params, YuvOrder};
-use perch_sim::harness::camera_capture::{capture, dvp_stream, DvpTiming, Token};
+use perch_sim::harness::camera_capture::{capture, Token};
+use perch_sim::stimulus::{dvp_stream, CameraTiming};
 
 const W: usize = 32;
 const H: usize = 24;
@@ -60,16 +61,16 @@ fn good_frames_give_every_y_with_flags_and_an_ok_verdict_in_both_orders_and_cloc
         let p = params(order);
         let stream = dvp_stream(
             &[lines(0, order, H), lines(1, order, H)],
-            &DvpTiming::default(),
+            &CameraTiming::short(42_000),
         );
         // Camera slower than the system (24 MHz vs 100 MHz), and a ratio near 1.
-        for (pclk_ns, sys_ns) in [(42, 10), (12, 10)] {
+        for (pclk_ns, sys_ns) in [(42u64, 10u64), (12, 10)] {
             let mut want = pixels(0, order, H);
             want.push(Token::EndOk);
             want.extend(pixels(1, order, H));
             want.push(Token::EndOk);
             assert_eq!(
-                capture(&p, &stream, pclk_ns, sys_ns),
+                capture(&p, &stream, pclk_ns * 1000, sys_ns * 1000),
                 want,
                 "{order:?} {pclk_ns}/{sys_ns} ns"
             );
@@ -97,7 +98,7 @@ fn bad_lines_and_frames_are_flagged_dropped_and_capture_resynchronizes() {
             missing_lines,
             good.clone(),
         ],
-        &DvpTiming::default(),
+        &CameraTiming::short(42_000),
     );
     let mut want = vec![];
     // Short line 5: its pixels pass, the line end finds the count wrong.
@@ -116,5 +117,5 @@ fn bad_lines_and_frames_are_flagged_dropped_and_capture_resynchronizes() {
     want.push(Token::EndBad);
     want.extend(pixels(9, order, H));
     want.push(Token::EndOk);
-    assert_eq!(capture(&p, &stream, 42, 10), want);
+    assert_eq!(capture(&p, &stream, 42_000, 10_000), want);
 }

@@ -1,33 +1,61 @@
-//! Running the emitted Verilog in Icarus, shared by the tests that do.
+//! What the `perch` tests share: running the binary, scenes as image files,
+//! the small chip configuration as a file.
+#![allow(dead_code)] // each test file uses its part
 
-use std::path::Path;
-use std::process::Command;
+use perch_hdl::Params;
+use perch_sim::configs::chip_64x48;
+use perch_sim::scene::{synthesize, SceneKind};
+use perch_sim::Frame;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
 
-/// Testbench lines declaring the top-level signals and instantiating `perch_top` as `dut`.
-pub const DUT: &str = "  wire pwm, la, lf, le, vh, vv;
-  wire [7:0] r, g, b;
-  perch_top dut(.clk(clk), .reset_n(reset_n), .cam_pclk(pclk), .cam_href(href), .cam_vsync(vsync),
-    .cam_data(d), .rc_yaw(rc_yaw), .rc_trigger(rc_trigger), .pwm_yaw(pwm), .led_auto(la),
-    .led_found(lf), .led_error(le), .vid_r(r), .vid_g(g), .vid_b(b), .vid_href(vh), .vid_vsync(vv));
-";
-
-/// Compile `tb` with `dir/perch_top.v` and run it; returns what it printed.
-pub fn icarus_run(dir: &Path, tb: &str) -> String {
-    let tb_path = dir.join("tb.v");
-    std::fs::write(&tb_path, tb).unwrap();
-    let sim = dir.join("sim.out");
-    let build = Command::new("iverilog")
-        .args(["-g2001", "-o"])
-        .arg(&sim)
-        .arg(&tb_path)
-        .arg(dir.join("perch_top.v"))
+/// Run the `perch` binary.
+pub fn perch(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_perch"))
+        .args(args)
         .output()
-        .expect("iverilog not found: ./scripts/test-all.sh installs it");
-    assert!(
-        build.status.success(),
-        "{}",
-        String::from_utf8_lossy(&build.stderr)
-    );
-    let run = Command::new("vvp").arg(&sim).output().expect("vvp");
-    String::from_utf8_lossy(&run.stdout).into_owned()
+        .expect("run perch")
+}
+
+/// Standard output and error of a run.
+pub fn text(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned() + &String::from_utf8_lossy(&o.stderr)
+}
+
+/// The frame as a 16-bit PNG (Y10 << 6, which `Frame::load` reads back exactly).
+pub fn save(frame: &Frame, path: &Path) {
+    let px: Vec<u16> = frame.y.iter().map(|&v| v << 6).collect();
+    image::ImageBuffer::<image::Luma<u16>, Vec<u16>>::from_raw(
+        frame.width as u32,
+        frame.height as u32,
+        px,
+    )
+    .unwrap()
+    .save(path)
+    .unwrap();
+}
+
+/// Synthesized scenes saved in `dir`, in order.
+pub fn scenes(p: &Params, dir: &Path, list: &[(SceneKind, u64)]) -> Vec<PathBuf> {
+    list.iter()
+        .enumerate()
+        .map(|(i, &(kind, seed))| {
+            let path = dir.join(format!("{i:02}-{kind:?}.png"));
+            save(&synthesize(p, kind, seed).frame, &path);
+            path
+        })
+        .collect()
+}
+
+/// The small chip configuration, written where `perch` can read it.
+pub fn small(dir: &Path) -> (Params, PathBuf) {
+    let p = chip_64x48();
+    let cfg = dir.join("small.toml");
+    std::fs::write(&cfg, p.to_toml()).unwrap();
+    (p, cfg)
+}
+
+/// Paths as arguments.
+pub fn args(paths: &[PathBuf]) -> Vec<&str> {
+    paths.iter().map(|p| p.to_str().unwrap()).collect()
 }

@@ -1,9 +1,9 @@
 //! The video overlay in rust-hdl simulation on the camera clock.
 
-use super::camera_capture::{dvp_stream, DvpTiming};
 use super::tick;
 use crate::frame::Frame;
 use crate::model::extract::Extraction;
+use crate::stimulus::{camera_lines, dvp_stream, CameraTiming};
 use perch_hdl::overlay::VideoOverlay;
 use perch_hdl::Params;
 use rust_hdl::prelude::*;
@@ -13,20 +13,16 @@ use rust_hdl::prelude::*;
 pub fn run_overlay(params: &Params, frames: &[(Frame, Extraction)]) -> Vec<Vec<[u8; 3]>> {
     let mut uut = VideoOverlay::new(params);
     uut.connect_all();
-    let timing = DvpTiming::default();
+    // Only the PCLK edges matter here (the overlay runs on PCLK alone).
+    let timing = CameraTiming::short(0);
     let mut out = vec![];
     for (frame, detection) in frames {
         uut.found.next = detection.found;
         uut.index_q.next = (detection.index_q as u64).to_bits();
         uut.rho_q.next = ((detection.rho_q as i64 as u64) & 0xFFFF).to_bits();
-        let lines: Vec<Vec<u16>> = frame
-            .to_yuv422(params.frame.yuv_order)
-            .chunks(2 * frame.width)
-            .map(|l| l.to_vec())
-            .collect();
         let mut pixels = vec![];
         let mut phase = 0usize;
-        for c in dvp_stream(&[lines], &timing) {
+        for c in dvp_stream(&camera_lines(params, std::slice::from_ref(frame)), &timing) {
             uut.vsync.next = c.vsync;
             uut.href.next = c.href;
             uut.data.next = (c.data as u64).to_bits();

@@ -1,13 +1,16 @@
-//! The whole chip (`PerchTop`) in rust-hdl simulation: a camera on PCLK, the
-//! system clock, receiver pulses on the RC pins, the PWM pin measured.
+//! The whole chip (`PerchTop`) in rust-hdl simulation: the camera on PCLK,
+//! the system clock, the receiver on the RC pins, the PWM pin measured, and
+//! per frame the record the co-simulations compare (`crate::expect`).
 
-use super::camera_capture::{dvp_stream, DvpCycle, DvpTiming};
 use super::extract::read_extraction;
 use super::front_half::record_scan;
+use crate::expect::{FrameRecord, Pulse};
 use crate::frame::Frame;
 use crate::model::add_suppress::Combined;
-use crate::model::extract::Extraction;
 use crate::model::hough::{HoughSpace, HoughSpaces};
+use crate::stimulus::{
+    camera_lines, dvp_stream, system_clock_ps, CameraTiming, DvpPlayer, Receiver, Toggle, TwoClocks,
+};
 use perch_hdl::top::PerchTop;
 use perch_hdl::Params;
 use rust_hdl::prelude::*;
@@ -15,76 +18,45 @@ use rust_hdl::prelude::*;
 /// What happened on the chip, in order.
 #[derive(Debug, Clone, Default)]
 pub struct ChipRun {
-    /// Every extraction result, with the system-clock cycle it was done.
-    pub extractions: Vec<(u64, Extraction)>,
-    /// Every yaw-control update: (cycle, commanded pulse width µs).
-    pub yaw_updates: Vec<(u64, u32)>,
-    /// Every PWM pulse on the output pin: (cycle of its rising edge, width µs).
-    pub pwm_pulses: Vec<(u64, u32)>,
-    /// Per frame, the spaces the scan read and the combined space it wrote
-    /// (collected when `ChipStimulus::observe_spaces`).
-    pub spaces: Vec<(HoughSpaces, Combined)>,
-    /// Per yaw update, the low-pass filter's registers: (filled, next slot, window).
-    pub filter: Vec<(bool, u32, Vec<u32>)>,
-    /// Per yaw update, (outcome, command).
-    pub yaw_outcomes: Vec<(u32, u32)>,
+    /// One record per frame the yaw control finished (with the spaces when
+    /// `ChipStimulus::observe_spaces`).
+    pub records: Vec<FrameRecord>,
+    /// The system-clock cycle each record's yaw control finished.
+    pub updates: Vec<u64>,
+    /// Every pulse on the PWM pin.
+    pub pulses: Vec<Pulse>,
     /// The video output, one list of RGB pixels per frame (split at its VSYNC).
     pub video: Vec<Vec<[u8; 3]>>,
     pub cycles: u64,
 }
 
-/// Receiver pulses: `width_us` high every `period_us` (0 = no signal).
-#[derive(Debug, Clone, Copy)]
-pub struct RcPulses {
-    pub width_us: u32,
-    pub period_us: u32,
-}
-
 pub struct ChipStimulus {
-    pub pclk_ns: u64,
-    pub timing: DvpTiming,
-    pub trigger: RcPulses,
-    pub manual: RcPulses,
+    pub timing: CameraTiming,
+    pub receiver: Receiver,
     /// Run on this long after the last camera cycle (µs).
     pub tail_us: u64,
     /// Collect the Hough spaces from the scan (slower).
     pub observe_spaces: bool,
     /// Stop after this much simulated time (ns), whatever happened.
     pub max_ns: Option<u64>,
-    /// Stop once `frames` yaw updates have happened and a PWM pulse begun
-    /// after the last one has ended (instead of running the whole tail).
+    /// Stop once this many frames are done and a PWM pulse begun after the
+    /// last one has ended (instead of running the whole tail).
     pub stop_after: Option<usize>,
 }
 
-/// Drive the chip with `frames` (as YUYV 4:2:2 lines) and record its outputs.
+/// Drive the chip with `frames` and record what it did.
 pub fn run_chip(params: &Params, frames: &[Frame], stim: &ChipStimulus) -> ChipRun {
-    let order = params.frame.yuv_order;
-    let lines: Vec<Vec<Vec<u16>>> = frames
-        .iter()
-        .map(|f| {
-            let words = f.to_yuv422(order);
-            words.chunks(2 * f.width).map(|l| l.to_vec()).collect()
-        })
-        .collect();
-    let stream: Vec<DvpCycle> = dvp_stream(&lines, &stim.timing);
-
+    let stream = dvp_stream(&camera_lines(params, frames), &stim.timing);
     let mut uut = PerchTop::new(params);
     uut.connect_all();
-    let sys_ns = 1_000_000_000 / params.clock.system_hz as u64;
     let per_us = params.clock.system_hz as u64 / 1_000_000;
     let mut run = ChipRun::default();
-    let (mut t_pclk, mut t_sys) = (0u64, 0u64);
-    let (mut pclk, mut sys) = (false, false);
-    let mut next = 0usize;
-    let end_ns = (stream.len() as u64 * stim.pclk_ns + stim.tail_us * 1000)
-        .min(stim.max_ns.unwrap_or(u64::MAX));
-    let (mut cycle, mut pwm_high, mut pwm_start) = (0u64, 0u64, None::<u64>);
+    let mut clocks = TwoClocks::new(stim.timing.pclk_ps, system_clock_ps(params), 0);
+    let mut camera = DvpPlayer::new(&stream);
+    let end_ps = (stream.len() as u64 * stim.timing.pclk_ps + stim.tail_us * 1_000_000)
+        .min(stim.max_ns.map_or(u64::MAX, |ns| ns * 1000));
+    let (mut cycle, mut pwm_high, mut pwm_start) = (0u64, 0u64, None::<(u64, bool)>);
     uut.reset_n.next = true;
-    // High for width_us, starting 100 µs into every period.
-    let rc_level = |p: RcPulses, t_ns: u64| {
-        let phase = (t_ns / 1000) % p.period_us.max(1) as u64;
-        p.period_us > 0 && phase >= 100 && phase - 100 < p.width_us as u64
-    };
     let (mut vid_phase, mut vid_vsync) = (0usize, false);
     let new_spaces = || {
         (
@@ -99,34 +71,33 @@ pub fn run_chip(params: &Params, frames: &[Frame], stim: &ChipStimulus) -> ChipR
         )
     };
     let mut scanning = new_spaces();
+    let mut frame_spaces: Vec<(HoughSpaces, Combined)> = vec![];
+    let (mut extractions, mut max_votes) = (vec![], vec![]);
     let window = params.filter.window as usize;
-    while t_pclk.min(t_sys) < end_ns {
-        let mut rose = false;
-        let mut pclk_rose = false;
-        if t_pclk <= t_sys {
-            pclk = !pclk;
-            pclk_rose = pclk;
-            if !pclk {
-                let c = stream.get(next).copied().unwrap_or_default();
-                next += 1;
-                uut.cam_vsync.next = c.vsync;
-                uut.cam_href.next = c.href;
-                uut.cam_data.next = (c.data as u64).to_bits();
+    while clocks.now_ps() < end_ps {
+        let t_ps = clocks.now_ps();
+        let toggle = clocks.next();
+        match toggle {
+            Toggle::Pclk(level) => {
+                if !level {
+                    // Falling edge: the camera presents the next cycle's signals.
+                    let c = camera.next_cycle();
+                    uut.cam_vsync.next = c.vsync;
+                    uut.cam_href.next = c.href;
+                    uut.cam_data.next = (c.data as u64).to_bits();
+                }
+                uut.cam_pclk.next = Clock::from(level);
             }
-            uut.cam_pclk.next = Clock::from(pclk);
-            t_pclk += stim.pclk_ns / 2;
-        } else {
-            sys = !sys;
-            rose = sys;
-            if !sys {
-                uut.rc_trigger.next = rc_level(stim.trigger, t_sys);
-                uut.rc_yaw.next = rc_level(stim.manual, t_sys);
+            Toggle::System(level) => {
+                if !level {
+                    uut.rc_trigger.next = stim.receiver.trigger.level(t_ps);
+                    uut.rc_yaw.next = stim.receiver.manual.level(t_ps);
+                }
+                uut.clock.next = Clock::from(level);
             }
-            uut.clock.next = Clock::from(sys);
-            t_sys += sys_ns / 2;
         }
         assert!(simulate(&mut uut, 2000), "logic did not settle");
-        if pclk_rose {
+        if toggle == Toggle::Pclk(true) {
             // The video: a frame starts at VSYNC; a pixel lasts two PCLK.
             if uut.vid_vsync.val() && !vid_vsync {
                 run.video.push(vec![]);
@@ -146,49 +117,61 @@ pub fn run_chip(params: &Params, frames: &[Frame], stim: &ChipStimulus) -> ChipR
                 vid_phase = 0;
             }
         }
+        if toggle != Toggle::System(true) {
+            continue;
+        }
         // Observe right after each system rising edge.
-        if rose {
-            cycle += 1;
-            if uut.extractor.done.val() {
-                run.extractions
-                    .push((cycle, read_extraction(&uut.extractor)));
-            }
-            if uut.yaw.done.val() {
-                run.yaw_updates
-                    .push((cycle, uut.yaw.pulse_us.val().index() as u32));
-                let y = &uut.yaw;
-                run.filter.push((
-                    y.filled.q.val(),
-                    y.next_slot.q.val().index() as u32,
-                    y.window[..window]
-                        .iter()
-                        .map(|r| r.q.val().index() as u32)
-                        .collect(),
-                ));
-                run.yaw_outcomes.push((
-                    y.outcome.val().index() as u32,
-                    y.command.val().index() as u32,
-                ));
-            }
+        cycle += 1;
+        let f = &uut.front;
+        if stim.observe_spaces {
+            record_scan(f, &mut scanning.0, &mut scanning.1.space);
+        }
+        if f.frame_done.val() {
+            let max_vote = f.max_vote.val().index() as u32;
+            max_votes.push(max_vote);
             if stim.observe_spaces {
-                let f = &uut.front;
-                record_scan(f, &mut scanning.0, &mut scanning.1.space);
-                if f.frame_done.val() {
-                    let mut done = std::mem::replace(&mut scanning, new_spaces());
-                    done.1.max_vote = f.max_vote.val().index() as u32;
-                    run.spaces.push(done);
-                }
+                let mut done = std::mem::replace(&mut scanning, new_spaces());
+                done.1.max_vote = max_vote;
+                frame_spaces.push(done);
             }
-            if uut.pwm_yaw.val() {
-                pwm_start.get_or_insert(cycle);
-                pwm_high += 1;
-            } else if let Some(start) = pwm_start.take() {
-                run.pwm_pulses.push((start, (pwm_high / per_us) as u32));
-                pwm_high = 0;
-                if let (Some(n), Some(&(last, _))) = (stim.stop_after, run.yaw_updates.last()) {
-                    if run.yaw_updates.len() >= n && start > last {
-                        break;
-                    }
+        }
+        if uut.extractor.done.val() {
+            extractions.push(read_extraction(&uut.extractor));
+        }
+        if uut.yaw.done.val() {
+            let y = &uut.yaw;
+            let i = run.records.len();
+            let extraction = extractions.get(i).copied().unwrap_or_default();
+            let max_vote = max_votes.get(i).copied().unwrap_or_default();
+            run.records.push(FrameRecord {
+                spaces: frame_spaces.get(i).cloned(),
+                max_vote,
+                extraction,
+                outcome: y.outcome.val().index() as u32,
+                command: y.command.val().index() as u32,
+                pulse_us: y.pulse_us.val().index() as u32,
+                filled: y.filled.q.val(),
+                next_slot: y.next_slot.q.val().index() as u32,
+                window: y.window[..window]
+                    .iter()
+                    .map(|r| r.q.val().index() as u32)
+                    .collect(),
+            });
+            run.updates.push(cycle);
+        }
+        if uut.pwm_yaw.val() {
+            pwm_start.get_or_insert((cycle, uut.led_auto.val()));
+            pwm_high += 1;
+        } else if let Some((start, auto)) = pwm_start.take() {
+            run.pulses.push(Pulse {
+                start,
+                width_us: (pwm_high / per_us) as u32,
+                auto,
+            });
+            pwm_high = 0;
+            if let (Some(n), Some(&last)) = (stim.stop_after, run.updates.last()) {
+                if run.updates.len() >= n && start > last {
+                    break;
                 }
             }
         }

@@ -2,6 +2,10 @@
 //! modules merged, readable module names, and a `perch_top` wrapper whose
 //! ports are the board's (video channels `video.color_bits` wide).
 
+pub mod paths;
+pub mod widths;
+mod wrapper;
+
 use perch_hdl::top::PerchTop;
 use perch_hdl::Params;
 use rust_hdl::prelude::*;
@@ -41,13 +45,21 @@ fn split_modules(netlist: &str) -> Vec<Module> {
     out
 }
 
-/// The module type of an instantiation line (`    type inst(`), if it is one.
-fn instance_type(line: &str) -> Option<&str> {
+/// The module type and instance name of an instantiation line (`    type inst(`).
+pub(crate) fn instance(line: &str) -> Option<(&str, &str)> {
     let t = line.trim_start();
     let mut parts = t.split(' ');
     let ty = parts.next()?;
     let inst = parts.next()?;
-    (parts.next().is_none() && inst.ends_with('(') && ty.contains('$')).then_some(ty)
+    let named = ty.contains('$') || ty.starts_with("perch_");
+    (parts.next().is_none() && inst.ends_with('(') && named).then(|| (ty, &inst[..inst.len() - 1]))
+}
+
+/// The module type of an instantiation line of rust-hdl's netlist.
+fn instance_type(line: &str) -> Option<&str> {
+    instance(line)
+        .map(|(ty, _)| ty)
+        .filter(|ty| ty.contains('$'))
 }
 
 /// The line with its instance's module type renamed, when `rename` knows it.
@@ -222,76 +234,30 @@ fn readable_names(modules: &mut [Module]) {
     }
 }
 
-/// The top-level ports of `perch_top`: (name, direction, width).
-pub fn ports(params: &Params) -> Vec<(&'static str, &'static str, usize)> {
-    let c = params.video.color_bits as usize;
-    vec![
-        ("clk", "input", 1),
-        ("reset_n", "input", 1),
-        ("cam_pclk", "input", 1),
-        ("cam_href", "input", 1),
-        ("cam_vsync", "input", 1),
-        ("cam_data", "input", 10),
-        ("rc_yaw", "input", 1),
-        ("rc_trigger", "input", 1),
-        ("pwm_yaw", "output", 1),
-        ("led_auto", "output", 1),
-        ("led_found", "output", 1),
-        ("led_error", "output", 1),
-        ("vid_r", "output", c),
-        ("vid_g", "output", c),
-        ("vid_b", "output", c),
-        ("vid_href", "output", 1),
-        ("vid_vsync", "output", 1),
-    ]
-}
-
-fn wrapper(params: &Params) -> String {
-    let c = params.video.color_bits as usize;
-    let decl = |(name, dir, w): (&str, &str, usize)| {
-        if w == 1 {
-            format!("    {dir} wire {name}")
-        } else {
-            format!("    {dir} wire [{}:0] {name}", w - 1)
-        }
-    };
-    let list: Vec<String> = ports(params).into_iter().map(decl).collect();
-    format!(
-        "// The board-level top: the core with the video channels cut to video.color_bits.\n\
-         module perch_top(\n{}\n);\n\
-         {decl_rgb}\
-         \x20   assign vid_r = r8[7:{lo}];\n\
-         \x20   assign vid_g = g8[7:{lo}];\n\
-         \x20   assign vid_b = b8[7:{lo}];\n\
-         \x20   perch_core core(\n\
-         \x20       .clock(clk), .reset_n(reset_n),\n\
-         \x20       .cam_pclk(cam_pclk), .cam_href(cam_href), .cam_vsync(cam_vsync), .cam_data(cam_data),\n\
-         \x20       .rc_yaw(rc_yaw), .rc_trigger(rc_trigger), .pwm_yaw(pwm_yaw),\n\
-         \x20       .led_auto(led_auto), .led_found(led_found), .led_error(led_error),\n\
-         \x20       .vid_r(r8), .vid_g(g8), .vid_b(b8), .vid_href(vid_href), .vid_vsync(vid_vsync)\n\
-         \x20   );\n\
-         endmodule\n",
-        list.join(",\n"),
-        lo = 8 - c,
-        decl_rgb = if c < 8 {
-            // The board wires the top bits only.
-            "    // verilator lint_off UNUSEDSIGNAL\n    wire [7:0] r8, g8, b8;\n    // verilator lint_on UNUSEDSIGNAL\n"
-        } else {
-            "    wire [7:0] r8, g8, b8;\n"
-        }
-    )
+/// The emitted design and what the width rewriter could not rewrite.
+pub struct Emitted {
+    pub text: String,
+    /// Statements left as rust-hdl wrote them (`module: statement`); zero
+    /// for every configuration the suite generates.
+    pub unrewritten: Vec<String>,
 }
 
 /// The whole design as one Verilog-2001 file, deterministic for the same parameters.
 pub fn emit(params: &Params) -> String {
+    emit_checked(params).text
+}
+
+/// `emit`, with the statements the width rewriter left as they were.
+pub fn emit_checked(params: &Params) -> Emitted {
     let mut uut = PerchTop::new(params);
     uut.connect_all();
     let netlist = generate_verilog(&uut);
     let mut modules = inline_dffs(split_modules(&netlist));
+    let mut unrewritten = vec![];
     for m in modules.iter_mut() {
-        m.text = crate::widths::mark_unread_outputs(&crate::widths::normalize_module(
-            &crate::widths::drop_unused_localparams(&m.text),
-        ));
+        let (text, left) = widths::normalize_module(&widths::drop_unused_localparams(&m.text));
+        unrewritten.extend(left.into_iter().map(|l| format!("{}: {l}", m.name)));
+        m.text = widths::mark_unread_outputs(&text);
     }
     let mut modules = merge_identical(modules);
     readable_names(&mut modules);
@@ -311,10 +277,13 @@ pub fn emit(params: &Params) -> String {
         params.hash_hex(),
         modules.len() + 1
     );
-    out.push_str(&wrapper(params));
+    out.push_str(&wrapper::wrapper(params));
     for m in &modules {
         out.push('\n');
         out.push_str(&m.text);
     }
-    out
+    Emitted {
+        text: out,
+        unrewritten,
+    }
 }

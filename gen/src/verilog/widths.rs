@@ -13,7 +13,11 @@
 //!   * `(e) & N'h<N ones>` (a cast) becomes `e` when e is N bits, `{K'h0, e}`
 //!     when it is narrower (e evaluated at its own width), and `e[N-1:0]` or a
 //!     truncating function when it is wider.
-//! A statement the parser does not understand is left as it is.
+//! A statement the parser does not understand is left as it is and counted:
+//! `emit` reports the count and the suite requires zero
+//! (`gen/tests/generate.rs`), so a construct the rewriter does not know
+//! cannot slip through unnoticed. Structural lines (`begin`, `end`,
+//! `case (x)`, case labels, `always @(...)`) have no operands to rewrite.
 
 use std::collections::{BTreeSet, HashMap};
 
@@ -443,11 +447,14 @@ fn rewrite_line(scope: &mut Scope, line: &str) -> Option<String> {
         Some(rest) => (format!("{prefix}initial "), rest),
         None => (prefix, body),
     };
-    let (lhs, op, rhs) = if let Some((l, r)) = body.split_once(" <= ") {
-        (l, "<=", r)
-    } else {
-        let (l, r) = body.split_once(" = ")?;
-        (l, "=", r)
+    // The first of ` = ` and ` <= ` assigns; a later ` <= ` is a comparison.
+    let blocking = body.find(" = ");
+    let nonblocking = body.find(" <= ");
+    let (lhs, op, rhs) = match (blocking, nonblocking) {
+        (Some(b), Some(n)) if b < n => (&body[..b], "=", &body[b + 3..]),
+        (_, Some(n)) => (&body[..n], "<=", &body[n + 4..]),
+        (Some(b), None) => (&body[..b], "=", &body[b + 3..]),
+        (None, None) => return None,
     };
     let target = parse(lhs)?;
     let want = scope.width(&target);
@@ -511,8 +518,43 @@ pub fn drop_unused_localparams(text: &str) -> String {
         + "\n"
 }
 
-/// One module's text with explicit widths (see the module comment).
-pub fn normalize_module(text: &str) -> String {
+/// A line of an always or initial block with no operation to rewrite: block
+/// structure, case selectors and labels (a case compares unsigned values
+/// zero-extended, as rust-hdl does), event controls, comments.
+fn structural(t: &str) -> bool {
+    const WORDS: [&str; 8] = [
+        "",
+        "begin",
+        "end",
+        "else begin",
+        "end else begin",
+        "endcase",
+        "endmodule",
+        "endfunction",
+    ];
+    WORDS.contains(&t)
+        || t.starts_with("//")
+        || t.starts_with("always @(")
+        || t == "always @*"
+        || t == ");"
+        || (t.starts_with('.') && t.trim_end_matches(',').ends_with(')'))
+        || super::instance(t).is_some()
+        || t.strip_suffix(':').is_some_and(|label| {
+            !label.is_empty()
+                && label
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '$' || c == '\'')
+        })
+        || t == "initial begin"
+        || (t.starts_with("case (") && t.ends_with(')'))
+        || (t.ends_with(": begin") && !t.contains('='))
+        || t.starts_with("function ")
+        || t.starts_with("input ")
+}
+
+/// One module's text with explicit widths (see the module comment), and the
+/// statements the rewriter had to leave as they were.
+pub fn normalize_module(text: &str) -> (String, Vec<String>) {
     let mut scope = Scope {
         widths: HashMap::new(),
         truncations: BTreeSet::new(),
@@ -523,17 +565,22 @@ pub fn normalize_module(text: &str) -> String {
         }
     }
     let mut out: Vec<String> = vec![];
+    let mut left: Vec<String> = vec![];
     let mut in_statements = false;
     for line in text.lines() {
         let t = line.trim();
         if t.starts_with("always") || t.starts_with("initial") {
             in_statements = true;
         }
-        let fixed = if in_statements && !t.starts_with("//") && declaration(line).is_none() {
+        let statement = in_statements && !t.starts_with("//") && declaration(line).is_none();
+        let fixed = if statement {
             rewrite_line(&mut scope, line)
         } else {
             None
         };
+        if statement && fixed.is_none() && !structural(t) {
+            left.push(t.to_string());
+        }
         out.push(fixed.unwrap_or_else(|| line.to_string()));
     }
     if !scope.truncations.is_empty() {
@@ -556,7 +603,7 @@ pub fn normalize_module(text: &str) -> String {
             out.insert(at, funcs.join(""));
         }
     }
-    out.join("\n") + "\n"
+    (out.join("\n") + "\n", left)
 }
 
 #[cfg(test)]
@@ -571,7 +618,7 @@ mod tests {
 
     #[test]
     fn literals_take_the_width_of_their_operand_or_target() {
-        let m = normalize_module(&module(
+        let (m, _) = normalize_module(&module(
             "        n$d = n$q + 32'h1;\n        n$d = 32'h0;\n        if ((n$q == 32'h0) & f) begin\n        end",
         ));
         assert!(m.contains("        n$d = n$q + 5'h1;"), "{m}");
@@ -581,7 +628,7 @@ mod tests {
 
     #[test]
     fn casts_become_extension_identity_or_truncation() {
-        let m = normalize_module(&module(
+        let (m, _) = normalize_module(&module(
             "        c = ((ninety - b) & 32'hffffffff);\n        b = ((c) & 16'hffff);\n        b = ((a) & 16'hffff);\n        b = ((c >> 32'h8) & 16'hffff);",
         ));
         // Zero-extended at its own width: a 16-bit difference, as rust-hdl computes it.
@@ -607,8 +654,12 @@ mod tests {
     }
 
     #[test]
-    fn lines_it_cannot_parse_are_kept() {
-        let src = module("        case (n$q)\n        endcase");
-        assert_eq!(normalize_module(&src), src);
+    fn structure_is_kept_and_a_statement_it_cannot_parse_is_counted() {
+        let src = module("        case (n$q)\n        5'h1: begin\n        end\n        endcase");
+        assert_eq!(normalize_module(&src), (src.clone(), vec![]));
+        let src = module("        n$d = n$q @ 5'h1;\n        $display(\"x\");");
+        let (out, left) = normalize_module(&src);
+        assert_eq!(out, src);
+        assert_eq!(left, ["n$d = n$q @ 5'h1;", "$display(\"x\");"]);
     }
 }

@@ -1,0 +1,154 @@
+//! The commands that run the golden model: `perch detect` (camera images),
+//! `perch accuracy` (synthesized scenes with ground truth), `perch scene`.
+
+use anyhow::{Context, Result};
+use perch_hdl::Params;
+use perch_sim::model::filter::FilterOutcome;
+use perch_sim::model::overlay;
+use perch_sim::model::{geometry, Detector, Mode, Step};
+use perch_sim::scene::{synthesize, SceneKind};
+use perch_sim::{accuracy, Frame};
+use serde_json::json;
+use std::path::{Path, PathBuf};
+
+fn round2(v: f64) -> f64 {
+    (v * 100.0).round() / 100.0
+}
+
+fn detection_json(params: &Params, file: &str, step: &Step) -> serde_json::Value {
+    let r = &step.frame;
+    let g = geometry(params, &r.extraction);
+    let filter = match step.filter {
+        FilterOutcome::NoBar => "no_bar",
+        FilterOutcome::Jump => "jump",
+        FilterOutcome::Command(_) => "command",
+    };
+    json!({
+        "file": file,
+        "found": r.extraction.found,
+        "theta_deg": g.map(|g| round2(g.theta_deg)),
+        "rho_px": g.map(|g| round2(g.rho_px)),
+        "diameter_px": g.map(|g| round2(g.diameter_px)),
+        "pwm_us": step.pulse_us,
+        "filter": filter,
+        "angle_index_q4": r.extraction.found.then_some(r.extraction.index_q),
+        "rho_bins_q4": r.extraction.found.then_some(r.extraction.rho_q),
+        "length_bins": r.extraction.found.then_some(r.extraction.length),
+        "rows_averaged": r.extraction.rows,
+        "max_vote": r.combined.max_vote,
+        "hough_threshold": r.threshold,
+    })
+}
+
+fn detection_line(params: &Params, file: &str, step: &Step) -> String {
+    match geometry(params, &step.frame.extraction) {
+        Some(g) => format!(
+            "{file}: bar at theta {:.2} deg, rho {:.2} px, diameter {:.1} px; yaw pulse {} us",
+            g.theta_deg, g.rho_px, g.diameter_px, step.pulse_us
+        ),
+        None => format!(
+            "{file}: no bar; yaw pulse {} us (no rotation)",
+            step.pulse_us
+        ),
+    }
+}
+
+fn write_overlays(
+    params: &Params,
+    dir: &Path,
+    image: &Path,
+    frame: &Frame,
+    step: &Step,
+) -> Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let stem = image
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "image".into());
+    let out = dir.join(format!("{stem}.overlay.png"));
+    overlay::output_image(params, frame, &step.frame)
+        .save(&out)
+        .with_context(|| format!("cannot write {}", out.display()))?;
+    let out = dir.join(format!("{stem}.hough.png"));
+    overlay::hough_panel(params, &step.frame)
+        .save(&out)
+        .with_context(|| format!("cannot write {}", out.display()))?;
+    Ok(())
+}
+
+/// Returns whether every image was processed.
+pub fn detect(
+    params: &Params,
+    mode: Mode,
+    overlay_dir: Option<&Path>,
+    json_out: bool,
+    sequence: bool,
+    images: &[PathBuf],
+) -> Result<bool> {
+    let mut detector = Detector::new(params, mode);
+    let mut all_ok = true;
+    for image in images {
+        let file = image.display().to_string();
+        let frame = match Frame::load(image, params) {
+            Ok(f) => f,
+            Err(e) => {
+                eprintln!("perch: error: {e}");
+                all_ok = false;
+                continue;
+            }
+        };
+        if !sequence {
+            detector = Detector::new(params, mode);
+        }
+        let step = detector.step(&frame);
+        if json_out {
+            println!("{}", detection_json(params, &file, &step));
+        } else {
+            println!("{}", detection_line(params, &file, &step));
+        }
+        if let Some(dir) = overlay_dir {
+            if let Err(e) = write_overlays(params, dir, image, &frame, &step) {
+                eprintln!("perch: error: {file}: {e:#}");
+                all_ok = false;
+            }
+        }
+    }
+    Ok(all_ok)
+}
+
+/// `perch accuracy`: the table for split and whole-image detection.
+pub fn accuracy_table(params: &Params, per_kind: usize) -> String {
+    let split = accuracy::score(params, per_kind, Mode::Split, &SceneKind::ALL);
+    let whole = accuracy::score(params, per_kind, Mode::Whole, &SceneKind::ALL);
+    accuracy::table(&split, &whole)
+}
+
+/// `perch scene`: one synthesized scene as an 8-bit PNG; prints its ground truth.
+pub fn scene(params: &Params, kind: &str, seed: u64, out: &Path) -> Result<()> {
+    let names: Vec<&str> = SceneKind::ALL.iter().map(|k| k.cli_name()).collect();
+    let kind = SceneKind::from_cli_name(kind)
+        .with_context(|| format!("unknown scene kind `{kind}` (kinds: {})", names.join(", ")))?;
+    let scene = synthesize(params, kind, seed);
+    let f = &scene.frame;
+    let bytes: Vec<u8> = f.y.iter().map(|&v| (v >> 2) as u8).collect();
+    image::GrayImage::from_raw(f.width as u32, f.height as u32, bytes)
+        .context("a scene has the configuration's size")?
+        .save(out)
+        .with_context(|| format!("cannot write {}", out.display()))?;
+    match scene.truth {
+        Some(b) => println!(
+            "{}: {} seed {seed}: bar theta {:.2} deg, rho {:.2} px, diameter {:.1} px",
+            out.display(),
+            kind.name(),
+            b.theta_deg,
+            b.rho_px,
+            b.diameter_px
+        ),
+        None => println!(
+            "{}: {} seed {seed}: no bar to find",
+            out.display(),
+            kind.name()
+        ),
+    }
+    Ok(())
+}

@@ -1,0 +1,550 @@
+//! The self-checking Verilog-2001 testbench (`perch_tb.v`) with the frames
+//! and the model's records as `$readmemh` files: `perch testbench` writes it,
+//! `perch sim` runs it in Verilator or Icarus.
+//!
+//! It drives `perch_top`'s pins with the stimulus of `perch_sim::stimulus`
+//! (the camera's timing, the receiver's pulses) and compares, frame by frame,
+//! what `perch_sim::expect` declares: every word of every Hough bank when the
+//! scan begins (the voted inner and outer spaces) and when the Hough result
+//! is ready (the combined space), then each field of the record table at its
+//! stage, and every PWM pulse measured on the pin in automatic mode. It
+//! prints `FRAME f MATCH` or `FRAME f MISMATCH ...` (the first difference),
+//! then `CYCLES n`, `PULSES n` and `PASS` or `FAIL`. The expectations come
+//! from the model; the testbench only compares.
+
+use crate::ports::testbench_dut;
+use crate::verilog::paths::{self, HierPath, Netlist};
+use perch_hdl::front_half::Phase;
+use perch_hdl::layout::{BIN_BITS, OUTER_BIT, UPPER_BIT};
+use perch_hdl::{Params, COUNT_BITS};
+use perch_sim::expect::{
+    record_fields, Field, FrameRecord, Stage, When, BANK_WORDS, OUTCOME_COMMAND,
+};
+use perch_sim::stimulus::{
+    system_clock_ps, tail_us, CameraTiming, RcPulses, Receiver, LEAD_CYCLES, RC_OFFSET_US,
+};
+use perch_sim::Frame;
+use std::fmt::Write as _;
+
+/// A testbench: `perch_tb.v` and its `$readmemh` files.
+#[derive(Debug, Clone)]
+pub struct Testbench {
+    /// (file name, contents), `perch_tb.v` first.
+    pub files: Vec<(String, String)>,
+    pub frames: usize,
+    /// System clock cycles the testbench runs at most.
+    pub cycles: u64,
+}
+
+/// Where the hardware holds a record field.
+fn field_path(f: Field) -> HierPath {
+    match f {
+        Field::MaxVote => paths::front_max_vote(),
+        Field::Found => paths::extractor("found"),
+        Field::IndexQ => paths::extractor("index_q"),
+        Field::RhoQ => paths::extractor("rho_q"),
+        Field::Length => paths::extractor("length"),
+        Field::Rows => paths::extractor("rows"),
+        Field::Outcome => paths::yaw("outcome"),
+        Field::Command => paths::yaw("command"),
+        Field::PulseUs => paths::yaw("pulse_us"),
+        Field::Filled => paths::yaw_register("filled"),
+        Field::NextSlot => paths::yaw_register("next_slot"),
+        Field::Window(i) => paths::filter_window(i),
+    }
+}
+
+fn hex_lines<I: IntoIterator<Item = u64>>(values: I, digits: usize) -> String {
+    let mut s = String::new();
+    for v in values {
+        let _ = writeln!(s, "{v:0digits$x}");
+    }
+    s
+}
+
+/// A delay in ns with the picoseconds kept (`timescale 1ns/1ps`).
+fn ps_to_ns(ps: u64) -> String {
+    if ps % 1000 == 0 {
+        format!("{}", ps / 1000)
+    } else {
+        format!("{}.{:03}", ps / 1000, ps % 1000)
+    }
+}
+
+/// One receiver channel as a Verilog process.
+fn rc_process(net: &str, c: &RcPulses) -> String {
+    if c.period_us == 0 {
+        return format!("  // {net}: no signal\n");
+    }
+    let us = |v: u32| v as u64 * 1000;
+    format!(
+        "  always begin\n    #{} {net} = 1'b1;\n    #{} {net} = 1'b0;\n    #{};\n  end\n",
+        us(RC_OFFSET_US),
+        us(c.width_us),
+        us(c.period_us - RC_OFFSET_US - c.width_us)
+    )
+}
+
+/// The checks of one stage: each field of the record table, under its condition.
+fn stage_checks(p: &Params, stage: Stage, fr: &str) -> String {
+    let fields = record_fields(p);
+    let mut out = String::new();
+    for (i, f) in fields
+        .iter()
+        .enumerate()
+        .filter(|(_, f)| f.stage() == stage)
+    {
+        let check = format!(
+            "field({fr}, \"{}\", {}, {}, exp_rec[{fr}*REC + {i}]);",
+            f.name(),
+            f.index(),
+            field_path(*f).verilog()
+        );
+        let line = match f.when() {
+            When::Always => check,
+            When::Found => format!("if ({}) {check}", field_path(Field::Found).verilog()),
+            When::Command => format!(
+                "if ({} == {OUTCOME_COMMAND}) {check}",
+                field_path(Field::Outcome).verilog()
+            ),
+        };
+        let _ = writeln!(out, "        {line}");
+    }
+    out
+}
+
+/// The testbench for `frames` through the emitted `verilog` (read to check
+/// that every name the testbench reads is there), with the model's records.
+pub fn testbench(
+    p: &Params,
+    verilog: &str,
+    frames: &[Frame],
+    expect: &[FrameRecord],
+    timing: &CameraTiming,
+    vcd: Option<&str>,
+    limit_ms: Option<u64>,
+) -> Result<Testbench, String> {
+    if frames.is_empty() || frames.len() != expect.len() {
+        return Err("a testbench needs at least one frame and one expectation per frame".into());
+    }
+    let (w, h) = (p.frame.width as usize, p.frame.height as usize);
+    for (i, f) in frames.iter().enumerate() {
+        if (f.width, f.height) != (w, h) {
+            return Err(format!(
+                "frame {i} is {}x{}, the configuration {w}x{h}",
+                f.width, f.height
+            ));
+        }
+    }
+    let half = p.half_angles();
+    let fields = record_fields(p);
+    let rec = fields.len();
+    let mut read = vec![
+        paths::front_phase(),
+        paths::extractor("done"),
+        paths::yaw("done"),
+    ];
+    read.extend((0..half).map(paths::bank_memory));
+    read.extend(fields.iter().map(|f| field_path(*f)));
+    Netlist::read(verilog).check(&read)?;
+
+    let n = frames.len();
+    let sys_ps = system_clock_ps(p);
+    let frame_ps = timing.frame_cycles(p) * timing.pclk_ps;
+    // Until the last frame's result is on the pin: two PWM frames after the camera.
+    let tail_ps = tail_us(p) * 1_000_000;
+    let reset_ps = 20 * sys_ps;
+    let mut end_ps = reset_ps + (n as u64 + 1) * frame_ps + tail_ps;
+    if let Some(ms) = limit_ms {
+        end_ps = end_ps.min(ms * 1_000_000_000);
+    }
+
+    let pixels = hex_lines(frames.iter().flat_map(|f| f.y.iter().map(|&v| v as u64)), 3);
+    let words: Vec<(Vec<u16>, Vec<u16>)> = expect
+        .iter()
+        .map(|e| {
+            e.bank_words(p)
+                .ok_or("an expectation without its Hough spaces".to_string())
+        })
+        .collect::<Result<_, _>>()?;
+    let raw = hex_lines(
+        words.iter().flat_map(|(r, _)| r.iter().map(|&v| v as u64)),
+        3,
+    );
+    let comb = hex_lines(
+        words.iter().flat_map(|(_, c)| c.iter().map(|&v| v as u64)),
+        3,
+    );
+    let recs = hex_lines(
+        expect
+            .iter()
+            .flat_map(|e| fields.iter().map(move |&f| e.get(f))),
+        8,
+    );
+
+    let mut bank_checks = String::new();
+    for s in 0..half {
+        let _ = write!(
+            bank_checks,
+            "      for (a = 0; a < {BANK_WORDS}; a = a + 1) begin\n\
+             \x20       got = {mem}[a];\n\
+             \x20       want = combined ? exp_comb[(fr*HALF + {s})*{BANK_WORDS} + a] : exp_raw[(fr*HALF + {s})*{BANK_WORDS} + a];\n\
+             \x20       if (got !== want) bank_mismatch(fr, combined, {s}, a, got, want);\n\
+             \x20     end\n",
+            mem = paths::bank_memory(s).verilog()
+        );
+    }
+    let vcd_lines = match vcd {
+        Some(file) => format!(
+            "  initial begin\n    $dumpfile(\"{file}\");\n    $dumpvars(0, perch_tb);\n  end\n"
+        ),
+        None => String::new(),
+    };
+    let yuyv = matches!(p.frame.yuv_order, perch_hdl::YuvOrder::Yuyv) as u32;
+    let receiver = Receiver::automatic(p);
+    let phase = paths::front_phase().verilog();
+    let ext_done = paths::extractor("done").verilog();
+    let yaw_done = paths::yaw("done").verilog();
+
+    let tb = format!(
+        r#"`timescale 1ns/1ps
+// perch self-checking testbench, generated by `perch testbench`; do not edit.
+// {n} frame(s) of {w}x{h} through perch_top's pins; the expected values are the
+// golden model's. Verilog-2001: runs in Icarus, Verilator (--timing), ISim, XSim.
+// Prints one line per frame (MATCH, or the first MISMATCH), then PASS or FAIL.
+// Parameters hash {hash}.
+module perch_tb;
+  localparam FRAMES = {n};
+  localparam W = {w};
+  localparam H = {h};
+  localparam HALF = {half};
+  localparam REC = {rec};
+  localparam PHASE_SCAN = {scan};
+  localparam PHASE_HOLD = {hold};
+  localparam YUYV = {yuyv};
+  localparam VSYNC_CYCLES = {vsync};
+  localparam BACK_PORCH = {back};
+  localparam H_BLANK = {hblank};
+  localparam V_BLANK = {vblank};
+
+{dut}
+  reg [9:0] pixels [0:FRAMES*W*H-1];
+  reg [{cb1}:0] exp_raw [0:FRAMES*HALF*{BANK_WORDS}-1];
+  reg [{cb1}:0] exp_comb [0:FRAMES*HALF*{BANK_WORDS}-1];
+  reg [31:0] exp_rec [0:FRAMES*REC-1];
+  initial begin
+    $readmemh("pixels.hex", pixels);
+    $readmemh("exp_raw.hex", exp_raw);
+    $readmemh("exp_comb.hex", exp_comb);
+    $readmemh("exp_rec.hex", exp_rec);
+  end
+{vcd_lines}
+  // Clocks: the system clock and the camera's PCLK, unrelated.
+  always #{sys_half} clk = ~clk;
+  always #{pclk_half} cam_pclk = ~cam_pclk;
+  integer cycles = 0;
+  always @(posedge clk) cycles = cycles + 1;
+
+  // The camera: VSYNC, back porch, lines (Y and chroma per pixel), front porch.
+  integer f, row, col;
+  reg camera_done = 1'b0;
+  initial begin
+    #{reset_ns} reset_n = 1'b1;
+    repeat ({lead}) @(negedge cam_pclk);
+    for (f = 0; f < FRAMES; f = f + 1) begin
+      cam_vsync = 1'b1;
+      repeat (VSYNC_CYCLES) @(negedge cam_pclk);
+      cam_vsync = 1'b0;
+      repeat (BACK_PORCH) @(negedge cam_pclk);
+      for (row = 0; row < H; row = row + 1) begin
+        for (col = 0; col < W; col = col + 1) begin
+          cam_href = 1'b1;
+          cam_data = YUYV ? pixels[(f*H + row)*W + col] : 10'd512;
+          @(negedge cam_pclk);
+          cam_data = YUYV ? 10'd512 : pixels[(f*H + row)*W + col];
+          @(negedge cam_pclk);
+        end
+        cam_href = 1'b0;
+        cam_data = 10'h0;
+        repeat (H_BLANK) @(negedge cam_pclk);
+      end
+      repeat (V_BLANK) @(negedge cam_pclk);
+    end
+    cam_vsync = 1'b1;
+    repeat (VSYNC_CYCLES) @(negedge cam_pclk);
+    cam_vsync = 1'b0;
+    camera_done = 1'b1;
+  end
+
+  // The receiver: the trigger channel high (automatic yaw), manual yaw off centre.
+{rc_trigger}{rc_yaw}
+  // The checker.
+  reg [31:0] want_pulse = {stable};
+  integer want_frame = -1;
+  reg [31:0] pulse_want;
+  integer pulse_frame;
+  reg pulse_auto = 1'b0;
+  integer pulses = 0;
+  time rise_ns = 0;
+  integer width_us;
+  integer mismatches = 0;
+  integer bad [0:FRAMES-1];
+  integer i;
+  initial for (i = 0; i < FRAMES; i = i + 1) bad[i] = 0;
+
+  task bank_mismatch;
+    input integer fr;
+    input combined;
+    input integer slice;
+    input integer addr;
+    input integer got;
+    input integer want;
+    begin
+      mismatches = mismatches + 1;
+      if (bad[fr] == 0) begin
+        bad[fr] = 1;
+        $display("FRAME %0d MISMATCH %0s angle %0d %0s bin %0d: hardware %0d, model %0d",
+          fr, combined ? "combined space" : "Hough space", slice + HALF*addr[{upper_bit}],
+          addr[{outer_bit}] ? "outer" : "inner", addr[{bin_hi}:0], got, want);
+      end
+    end
+  endtask
+
+  task field;
+    input integer fr;
+    input [8*24-1:0] what;
+    input integer index;
+    input [31:0] got;
+    input [31:0] want;
+    begin
+      if (got !== want) begin
+        mismatches = mismatches + 1;
+        if (bad[fr] == 0) begin
+          bad[fr] = 1;
+          $display("FRAME %0d MISMATCH %0s %0d: hardware %0d, model %0d", fr, what, index, got, want);
+        end
+      end
+    end
+  endtask
+
+  // Every word of every bank against the model.
+  task check_banks;
+    input integer fr;
+    input combined;
+    integer a;
+    reg [31:0] got, want;
+    begin
+{bank_checks}    end
+  endtask
+
+  integer frame_scan = 0, frame_hold = 0, frame_ext = 0, frame_yaw = 0;
+  reg [2:0] last_phase = 3'd0;
+  always @(negedge clk) begin
+    if ({phase} == PHASE_SCAN && last_phase != PHASE_SCAN) begin
+      if (frame_scan < FRAMES) check_banks(frame_scan, 1'b0);
+      frame_scan = frame_scan + 1;
+    end
+    if ({phase} == PHASE_HOLD && last_phase != PHASE_HOLD) begin
+      if (frame_hold < FRAMES) begin : hough_result
+        integer fr;
+        fr = frame_hold;
+        check_banks(fr, 1'b1);
+{hough_checks}      end
+      frame_hold = frame_hold + 1;
+    end
+    last_phase = {phase};
+    if ({ext_done}) begin
+      if (frame_ext < FRAMES) begin : ext
+        integer fr;
+        fr = frame_ext;
+{ext_checks}      end
+      frame_ext = frame_ext + 1;
+    end
+    if ({yaw_done}) begin
+      if (frame_yaw < FRAMES) begin : yaw
+        integer fr;
+        fr = frame_yaw;
+{yaw_checks}        // Every stage of this frame must have been compared.
+        if (frame_scan <= fr || frame_hold <= fr || frame_ext <= fr) begin
+          mismatches = mismatches + 1;
+          if (bad[fr] == 0)
+            $display("FRAME %0d MISMATCH a stage went uncompared (scan %0d, Hough result %0d, extraction %0d frames so far)",
+              fr, frame_scan, frame_hold, frame_ext);
+          bad[fr] = 1;
+        end
+        want_pulse = exp_rec[fr*REC + {pulse_at}];
+        want_frame = fr;
+        if (bad[fr] == 0) $display("FRAME %0d MATCH", fr);
+      end
+      frame_yaw = frame_yaw + 1;
+    end
+  end
+
+  // PWM pulses on the pin, in automatic mode: the width in force when the
+  // pulse began (T_stable before the first frame's command).
+  always @(posedge pwm_yaw) begin
+    rise_ns = $time;
+    pulse_want = want_pulse;
+    pulse_frame = want_frame;
+    pulse_auto = led_auto;
+  end
+  always @(negedge pwm_yaw) begin
+    if (pulse_auto) begin
+      width_us = ($time - rise_ns + 500) / 1000;
+      pulses = pulses + 1;
+      if (width_us != pulse_want) begin
+        mismatches = mismatches + 1;
+        if (pulse_frame < 0)
+          $display("PWM MISMATCH before the first frame: pulse at %0t is %0d us, model %0d us", rise_ns, width_us, pulse_want);
+        else begin
+          $display("FRAME %0d MISMATCH pwm pulse at %0d ns: hardware %0d us, model %0d us", pulse_frame, rise_ns, width_us, pulse_want);
+          bad[pulse_frame] = 1;
+        end
+      end
+      // Done once the last frame's command has been measured on the pin.
+      if (pulse_frame == FRAMES - 1) finish_run;
+    end
+  end
+
+  // Or when the time is up (a frame that never completes).
+  initial begin
+    repeat ({end_ms}) #1000000;
+    finish_run;
+  end
+
+  reg finished = 1'b0;
+  task finish_run;
+    begin
+      if (!finished) begin
+        finished = 1'b1;
+        summary;
+        $finish;
+      end
+    end
+  endtask
+
+  task summary;
+    begin
+    if (frame_yaw < FRAMES || frame_scan < FRAMES || frame_hold < FRAMES || frame_ext < FRAMES) begin
+      mismatches = mismatches + 1;
+      $display("INCOMPLETE of %0d frames: scan began for %0d, Hough result for %0d, extraction for %0d, yaw control for %0d",
+        FRAMES, frame_scan, frame_hold, frame_ext, frame_yaw);
+    end
+    if (pulses == 0) begin
+      mismatches = mismatches + 1;
+      $display("NO PWM pulse measured in automatic mode");
+    end
+    $display("CYCLES %0d", cycles);
+    $display("PULSES %0d", pulses);
+    if (mismatches == 0) $display("PASS");
+    else $display("FAIL %0d mismatches", mismatches);
+    end
+  endtask
+endmodule
+"#,
+        hash = p.hash_hex(),
+        scan = Phase::Scan as u64,
+        hold = Phase::Hold as u64,
+        vsync = timing.vsync_cycles,
+        back = timing.back_porch_cycles,
+        hblank = timing.h_blank_cycles,
+        vblank = timing.v_blank_cycles,
+        dut = testbench_dut(p),
+        cb1 = COUNT_BITS - 1,
+        sys_half = ps_to_ns(sys_ps / 2),
+        pclk_half = ps_to_ns(timing.pclk_ps / 2),
+        reset_ns = ps_to_ns(reset_ps),
+        lead = LEAD_CYCLES,
+        rc_trigger = rc_process("rc_trigger", &receiver.trigger),
+        rc_yaw = rc_process("rc_yaw", &receiver.manual),
+        stable = p.pwm.stable_us,
+        upper_bit = UPPER_BIT,
+        outer_bit = OUTER_BIT,
+        bin_hi = BIN_BITS - 1,
+        hough_checks = stage_checks(p, Stage::HoughResult, "fr"),
+        ext_checks = stage_checks(p, Stage::Extraction, "fr"),
+        yaw_checks = stage_checks(p, Stage::YawControl, "fr"),
+        pulse_at = fields
+            .iter()
+            .position(|f| *f == Field::PulseUs)
+            .expect("the record has the pulse width"),
+        end_ms = end_ps.div_ceil(1_000_000_000),
+    );
+    let cycles = end_ps / sys_ps;
+    Ok(Testbench {
+        files: vec![
+            ("perch_tb.v".into(), tb),
+            ("pixels.hex".into(), pixels),
+            ("exp_raw.hex".into(), raw),
+            ("exp_comb.hex".into(), comb),
+            ("exp_rec.hex".into(), recs),
+        ],
+        frames: n,
+        cycles,
+    })
+}
+
+/// One frame's verdict, read from the testbench's output.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Verdict {
+    Match,
+    /// The first difference the testbench reported for the frame.
+    Mismatch(String),
+    /// The frame never reached the yaw control.
+    Missing,
+}
+
+/// What a testbench run said.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct TbReport {
+    pub frames: Vec<Verdict>,
+    /// Lines about the run as a whole (PWM before the first frame, incomplete run).
+    pub other: Vec<String>,
+    pub cycles: u64,
+    pub pulses: u64,
+    pub pass: bool,
+}
+
+/// Read the testbench's printout (`frames`: how many it was given).
+pub fn parse_output(text: &str, frames: usize) -> TbReport {
+    let mut verdicts = vec![Verdict::Missing; frames];
+    let mut other = vec![];
+    let (mut cycles, mut pulses, mut pass) = (0, 0, false);
+    for line in text.lines().map(str::trim) {
+        if let Some(rest) = line.strip_prefix("FRAME ") {
+            let (num, what) = rest.split_once(' ').unwrap_or((rest, ""));
+            let Ok(i) = num.parse::<usize>() else {
+                continue;
+            };
+            if i >= frames {
+                continue;
+            }
+            if let Some(m) = what.strip_prefix("MISMATCH ") {
+                if !matches!(verdicts[i], Verdict::Mismatch(_)) {
+                    verdicts[i] = Verdict::Mismatch(m.to_string());
+                }
+            } else if what == "MATCH" && verdicts[i] == Verdict::Missing {
+                verdicts[i] = Verdict::Match;
+            }
+        } else if let Some(v) = line.strip_prefix("CYCLES ") {
+            cycles = v.trim().parse().unwrap_or(0);
+        } else if let Some(v) = line.strip_prefix("PULSES ") {
+            pulses = v.trim().parse().unwrap_or(0);
+        } else if line == "PASS" {
+            pass = true;
+        } else if line.starts_with("PWM ")
+            || line.starts_with("INCOMPLETE")
+            || line.starts_with("NO PWM")
+        {
+            other.push(line.to_string());
+        }
+    }
+    let all = verdicts.iter().all(|v| *v == Verdict::Match);
+    TbReport {
+        frames: verdicts,
+        other,
+        cycles,
+        pulses,
+        pass: pass && all,
+    }
+}

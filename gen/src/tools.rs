@@ -1,0 +1,292 @@
+//! Every external program perch runs, found and run in one place: yosys,
+//! Verilator, Icarus Verilog (`iverilog`, `vvp`) and the programs they build.
+//! Each run has a wall-clock limit: a simulation stuck in a zero-delay loop,
+//! or a tool that hangs, is killed and reported by name instead of hanging the
+//! caller. The vendor tools (ISE, Vivado) run only on the user's machine, from
+//! the generated build scripts; the shell lines that find them are here too.
+
+use std::io::{BufRead, BufReader, Read};
+use std::path::Path;
+use std::process::{Command, ExitStatus, Stdio};
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+
+/// The open-source tools perch runs itself.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Tool {
+    Yosys,
+    Verilator,
+    Iverilog,
+    Vvp,
+}
+
+impl Tool {
+    pub fn program(self) -> &'static str {
+        match self {
+            Tool::Yosys => "yosys",
+            Tool::Verilator => "verilator",
+            Tool::Iverilog => "iverilog",
+            Tool::Vvp => "vvp",
+        }
+    }
+
+    /// The Debian package that provides it.
+    fn package(self) -> &'static str {
+        match self {
+            Tool::Yosys => "yosys",
+            Tool::Verilator => "verilator",
+            Tool::Iverilog | Tool::Vvp => "iverilog",
+        }
+    }
+
+    pub fn command(self) -> Command {
+        Command::new(self.program())
+    }
+}
+
+/// A finished run: exit status and everything it printed.
+#[derive(Debug, Clone)]
+pub struct Finished {
+    pub status: ExitStatus,
+    pub stdout: String,
+    pub stderr: String,
+    pub elapsed: Duration,
+}
+
+impl Finished {
+    pub fn success(&self) -> bool {
+        self.status.success()
+    }
+
+    /// Standard output and error, for a message.
+    pub fn text(&self) -> String {
+        format!("{}{}", self.stdout, self.stderr)
+    }
+}
+
+/// Why a run did not finish.
+#[derive(Debug)]
+pub enum RunError {
+    /// The program is not installed (or cannot be started).
+    Missing {
+        what: String,
+        error: std::io::Error,
+        hint: String,
+    },
+    /// It ran longer than its limit and was killed; what it printed so far.
+    TimedOut {
+        what: String,
+        limit: Duration,
+        stdout: String,
+    },
+}
+
+impl std::fmt::Display for RunError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RunError::Missing { what, error, hint } => {
+                write!(f, "cannot run {what} ({error}){hint}")
+            }
+            RunError::TimedOut {
+                what,
+                limit,
+                stdout,
+            } => {
+                let tail: Vec<&str> = stdout.lines().rev().take(10).collect();
+                let tail: Vec<&str> = tail.into_iter().rev().collect();
+                write!(
+                    f,
+                    "{what} did not finish within {} s and was stopped (a hang, or a simulation \
+                     stuck in a loop); its last lines:\n{}",
+                    limit.as_secs(),
+                    tail.join("\n")
+                )
+            }
+        }
+    }
+}
+
+impl std::error::Error for RunError {}
+
+/// Run `cmd` (named `what` in messages; `tool` when it is one of ours, for the
+/// install hint) for at most `limit`; `on_line` sees each line of its standard
+/// output as it comes.
+pub fn run_streaming(
+    cmd: &mut Command,
+    what: &str,
+    tool: Option<Tool>,
+    limit: Duration,
+    mut on_line: impl FnMut(&str),
+) -> Result<Finished, RunError> {
+    let start = Instant::now();
+    let mut child = cmd
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .map_err(|error| RunError::Missing {
+            what: what.to_string(),
+            error,
+            hint: tool
+                .map(|t| {
+                    format!(
+                        ": install it (apt-get install -y {}; ./scripts/test-all.sh does)",
+                        t.package()
+                    )
+                })
+                .unwrap_or_default(),
+        })?;
+    // Readers on their own threads, so a full pipe never blocks the child.
+    let (tx, rx) = mpsc::channel::<String>();
+    let stdout = child.stdout.take().expect("piped stdout");
+    let out_thread = std::thread::spawn(move || {
+        for line in BufReader::new(stdout).lines().map_while(Result::ok) {
+            if tx.send(line).is_err() {
+                break;
+            }
+        }
+    });
+    let mut stderr = child.stderr.take().expect("piped stderr");
+    let err_thread = std::thread::spawn(move || {
+        let mut s = String::new();
+        let _ = stderr.read_to_string(&mut s);
+        s
+    });
+    let mut out = String::new();
+    let status = loop {
+        while let Ok(line) = rx.try_recv() {
+            on_line(&line);
+            out.push_str(&line);
+            out.push('\n');
+        }
+        if let Ok(Some(status)) = child.try_wait() {
+            break status;
+        }
+        if start.elapsed() > limit {
+            let _ = child.kill();
+            let _ = child.wait();
+            return Err(RunError::TimedOut {
+                what: what.to_string(),
+                limit,
+                stdout: out,
+            });
+        }
+        match rx.recv_timeout(Duration::from_millis(20)) {
+            Ok(line) => {
+                on_line(&line);
+                out.push_str(&line);
+                out.push('\n');
+            }
+            Err(_) => {}
+        }
+    };
+    let _ = out_thread.join();
+    while let Ok(line) = rx.try_recv() {
+        on_line(&line);
+        out.push_str(&line);
+        out.push('\n');
+    }
+    let stderr = err_thread.join().unwrap_or_default();
+    Ok(Finished {
+        status,
+        stdout: out,
+        stderr,
+        elapsed: start.elapsed(),
+    })
+}
+
+/// Run one of our tools with `args` in `dir` for at most `limit`.
+pub fn run(tool: Tool, args: &[&str], dir: &Path, limit: Duration) -> Result<Finished, RunError> {
+    run_streaming(
+        tool.command().args(args).current_dir(dir),
+        tool.program(),
+        Some(tool),
+        limit,
+        |_| {},
+    )
+}
+
+/// Shell lines for a generated build script that put a vendor `tool` on
+/// PATH: if it is not there already, source the first vendor settings file
+/// that exists; if it is still missing, print `not_found` and exit 2.
+pub fn vendor_tool_lookup(tool: &str, settings: &[&str], not_found: &[&str]) -> String {
+    let candidates: Vec<String> = settings.iter().map(|s| format!("\"{s}\"")).collect();
+    let messages: String = not_found
+        .iter()
+        .map(|m| format!("  echo \"{m}\" >&2\n"))
+        .collect();
+    format!(
+        "if ! command -v {tool} >/dev/null 2>&1; then\n\
+         \x20 for settings in {}; do\n\
+         \x20   if [ -n \"$settings\" ] && [ -f \"$settings\" ]; then\n\
+         \x20     # shellcheck disable=SC1090\n\
+         \x20     source \"$settings\" >/dev/null\n\
+         \x20     break\n\
+         \x20   fi\n\
+         \x20 done\n\
+         fi\n\
+         if ! command -v {tool} >/dev/null 2>&1; then\n\
+         {messages}\
+         \x20 exit 2\n\
+         fi\n",
+        candidates.join(" ")
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_hanging_program_is_stopped_at_its_limit_and_named() {
+        let t = Instant::now();
+        let err = run_streaming(
+            Command::new("sh").args(["-c", "echo started; sleep 30"]),
+            "a test simulation",
+            None,
+            Duration::from_millis(500),
+            |_| {},
+        )
+        .unwrap_err();
+        assert!(t.elapsed() < Duration::from_secs(10));
+        let msg = err.to_string();
+        assert!(
+            msg.contains("a test simulation did not finish within 0 s") && msg.contains("started"),
+            "{msg}"
+        );
+    }
+
+    #[test]
+    fn a_missing_tool_is_named_with_its_package() {
+        let err = run_streaming(
+            &mut Command::new("perch-no-such-program"),
+            "verilator",
+            Some(Tool::Verilator),
+            Duration::from_secs(5),
+            |_| {},
+        )
+        .unwrap_err();
+        let msg = err.to_string();
+        assert!(
+            msg.starts_with("cannot run verilator") && msg.contains("apt-get install -y verilator"),
+            "{msg}"
+        );
+    }
+
+    #[test]
+    fn output_is_streamed_line_by_line_and_kept() {
+        let mut seen = vec![];
+        let done = run_streaming(
+            Command::new("sh").args(["-c", "echo a; echo b; echo e >&2; exit 3"]),
+            "sh",
+            None,
+            Duration::from_secs(10),
+            |l| seen.push(l.to_string()),
+        )
+        .unwrap();
+        assert_eq!(seen, ["a", "b"]);
+        assert_eq!(done.stdout, "a\nb\n");
+        assert_eq!(done.stderr, "e\n");
+        assert_eq!(done.status.code(), Some(3));
+    }
+}

@@ -1,0 +1,185 @@
+//! The hierarchical names a testbench reads inside `perch_top`, made in one
+//! place from the instance and signal names rust-hdl gives the blocks (the
+//! field names of `perch_hdl`'s structs) and checked against the emitted
+//! text, so a renamed field fails at generation, not in a simulator.
+//!
+//! rust-hdl's naming: a child's output as its parent sees it is
+//! `child$signal`; a register (a `DFF` written inline by `perch gen`) is
+//! `name$q`; an element of an array of blocks is `name$i`.
+
+use super::wrapper::CORE_INSTANCE;
+use std::collections::HashMap;
+
+/// The testbench's instance of `perch_top`.
+pub const DUT: &str = "dut";
+
+/// A name inside the design: instances from the core down, then a net.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct HierPath {
+    pub instances: Vec<String>,
+    pub net: String,
+}
+
+impl HierPath {
+    fn new(instances: &[&str], net: String) -> HierPath {
+        HierPath {
+            instances: instances.iter().map(|s| s.to_string()).collect(),
+            net,
+        }
+    }
+
+    /// As Verilog writes it from the testbench: `dut.core.front.phase$q`.
+    pub fn verilog(&self) -> String {
+        let mut parts = vec![DUT.to_string(), CORE_INSTANCE.to_string()];
+        parts.extend(self.instances.iter().cloned());
+        parts.push(self.net.clone());
+        parts.join(".")
+    }
+}
+
+/// The front half's sequencer phase register.
+pub fn front_phase() -> HierPath {
+    HierPath::new(&["front"], "phase$q".into())
+}
+
+/// The largest combined vote of the frame (addition and suppression).
+pub fn front_max_vote() -> HierPath {
+    HierPath::new(&["front"], "global_max$q".into())
+}
+
+/// The memory of slice `slice`'s Hough bank (both angles, both areas).
+pub fn bank_memory(slice: usize) -> HierPath {
+    HierPath::new(
+        &["front", &format!("slices${slice}"), "bank", "ram"],
+        "mem".into(),
+    )
+}
+
+/// An output of the extractor (`done`, `found`, `index_q`, ...), in the core.
+pub fn extractor(signal: &str) -> HierPath {
+    HierPath::new(&[], format!("extractor${signal}"))
+}
+
+/// An output of the yaw control (`done`, `outcome`, `command`, `pulse_us`), in the core.
+pub fn yaw(signal: &str) -> HierPath {
+    HierPath::new(&[], format!("yaw${signal}"))
+}
+
+/// A register of the yaw control's low-pass filter (`filled`, `next_slot`).
+pub fn yaw_register(name: &str) -> HierPath {
+    HierPath::new(&["yaw"], format!("{name}$q"))
+}
+
+/// Slot `i` of the low-pass filter's window.
+pub fn filter_window(i: usize) -> HierPath {
+    HierPath::new(&["yaw"], format!("window${i}$q"))
+}
+
+/// What the emitted text declares: per module, its instances (name → module)
+/// and its nets.
+pub struct Netlist {
+    modules: HashMap<String, (HashMap<String, String>, Vec<String>)>,
+}
+
+impl Netlist {
+    pub fn read(verilog: &str) -> Netlist {
+        let mut modules = HashMap::new();
+        let mut current: Option<(String, HashMap<String, String>, Vec<String>)> = None;
+        for line in verilog.lines() {
+            if let Some(rest) = line.strip_prefix("module ") {
+                let name = rest.split('(').next().unwrap_or(rest).trim().to_string();
+                current = Some((name, HashMap::new(), vec![]));
+                continue;
+            }
+            let Some((_, instances, nets)) = current.as_mut() else {
+                continue;
+            };
+            let t = line.trim();
+            if t.starts_with("endmodule") {
+                let (name, i, n) = current.take().expect("in a module");
+                modules.insert(name, (i, n));
+            } else if let Some((ty, inst)) = super::instance(line) {
+                instances.insert(inst.to_string(), ty.to_string());
+            } else if let Some(name) = declared_net(t) {
+                nets.push(name);
+            }
+        }
+        Netlist { modules }
+    }
+
+    /// Whether `path` names a net of the design below `perch_top`.
+    pub fn resolves(&self, path: &HierPath) -> bool {
+        let mut module = "perch_top".to_string();
+        for inst in std::iter::once(CORE_INSTANCE).chain(path.instances.iter().map(String::as_str))
+        {
+            match self.modules.get(&module).and_then(|(i, _)| i.get(inst)) {
+                Some(ty) => module = ty.clone(),
+                None => return false,
+            }
+        }
+        self.modules
+            .get(&module)
+            .is_some_and(|(_, nets)| nets.iter().any(|n| *n == path.net))
+    }
+
+    /// An error naming every path that does not resolve.
+    pub fn check(&self, paths: &[HierPath]) -> Result<(), String> {
+        let missing: Vec<String> = paths
+            .iter()
+            .filter(|p| !self.resolves(p))
+            .map(HierPath::verilog)
+            .collect();
+        if missing.is_empty() {
+            Ok(())
+        } else {
+            Err(format!(
+                "the emitted Verilog has no {}: the testbench's paths and the design disagree",
+                missing.join(", ")
+            ))
+        }
+    }
+}
+
+/// The net a declaration line declares (`reg [3:0] x$q;`, `reg[11:0] mem[1023:0];`).
+fn declared_net(t: &str) -> Option<String> {
+    let rest = ["input wire", "output reg", "output wire", "reg", "wire"]
+        .iter()
+        .find_map(|k| t.strip_prefix(k).filter(|r| r.starts_with([' ', '['])))?;
+    let rest = rest.trim().trim_end_matches(';');
+    let rest = match rest.strip_prefix('[') {
+        Some(r) => r.split_once(']')?.1,
+        None => rest,
+    };
+    let name = rest.trim().split('[').next()?.trim();
+    (!name.is_empty() && !name.contains([' ', ',', '='])).then(|| name.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use perch_hdl::front_half::Phase;
+    use perch_hdl::Params;
+
+    #[test]
+    fn every_path_the_testbench_reads_is_in_the_emitted_verilog() {
+        let mut p = Params::default();
+        p.hough.shift = 4;
+        let v = crate::verilog::emit(&p);
+        let net = Netlist::read(&v);
+        let mut all = vec![front_phase(), front_max_vote(), bank_memory(0)];
+        all.extend(["done", "found", "index_q", "rho_q", "length", "rows"].map(extractor));
+        all.extend(["done", "outcome", "command", "pulse_us"].map(yaw));
+        all.extend(["filled", "next_slot"].map(yaw_register));
+        all.push(filter_window(p.filter.window as usize - 1));
+        net.check(&all).unwrap();
+        assert!(!net.resolves(&bank_memory(p.half_angles())));
+        assert!(!net.resolves(&yaw_register("no_such_register")));
+        // The sequencer's phase numbers are the enum's order.
+        for (name, value) in [("Scan", Phase::Scan as u64), ("Hold", Phase::Hold as u64)] {
+            assert!(
+                v.contains(&format!("localparam Phase${name} = {value};")),
+                "Phase${name}"
+            );
+        }
+    }
+}

@@ -1,0 +1,319 @@
+//! What a frame produced, stage by stage, as the co-simulations compare it:
+//! the model's expectations and what a hardware run observed have the same
+//! shape (`FrameRecord`), and one comparator (`first_difference`,
+//! `pulse_differences`) judges them. The fields and their conditions are a
+//! table (`record_fields`) that the Verilog testbench's checks are generated
+//! from too, so both simulators compare the same things the same way.
+
+use crate::frame::Frame;
+use crate::model::add_suppress::Combined;
+use crate::model::extract::Extraction;
+use crate::model::filter::FilterOutcome;
+use crate::model::hough::HoughSpaces;
+use crate::model::{Detector, Mode};
+use perch_hdl::layout::{cell_address, SLICE_ADDR_BITS};
+use perch_hdl::Params;
+
+/// Words of one Hough bank (both angles, both areas).
+pub const BANK_WORDS: usize = 1 << SLICE_ADDR_BITS;
+
+/// The yaw control's outcome as the hardware encodes it.
+pub const OUTCOME_NO_BAR: u32 = 0;
+pub const OUTCOME_JUMP: u32 = 1;
+pub const OUTCOME_COMMAND: u32 = 2;
+
+/// One frame, stage by stage.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrameRecord {
+    /// The inner and outer spaces the frame voted (when the scan began) and
+    /// the combined space addition and suppression wrote back, with its
+    /// maximum; `None` when a run did not observe them.
+    pub spaces: Option<(HoughSpaces, Combined)>,
+    pub max_vote: u32,
+    pub extraction: Extraction,
+    /// `OUTCOME_*`.
+    pub outcome: u32,
+    /// The filtered angle command (meaningful when the outcome is a command).
+    pub command: u32,
+    pub pulse_us: u32,
+    /// The low-pass filter after the frame.
+    pub filled: bool,
+    pub next_slot: u32,
+    pub window: Vec<u32>,
+}
+
+/// The model's records for `frames` in order (the filter carries over).
+pub fn expectations(p: &Params, frames: &[Frame]) -> Vec<FrameRecord> {
+    let mut detector = Detector::new(p, Mode::Split);
+    frames
+        .iter()
+        .map(|frame| {
+            let step = detector.step(frame);
+            let r = step.frame;
+            let (outcome, command) = match step.filter {
+                FilterOutcome::NoBar => (OUTCOME_NO_BAR, 0),
+                FilterOutcome::Jump => (OUTCOME_JUMP, 0),
+                FilterOutcome::Command(a) => (OUTCOME_COMMAND, a as u32),
+            };
+            let lp = &detector.filter;
+            FrameRecord {
+                max_vote: r.combined.max_vote,
+                spaces: Some((r.spaces, r.combined)),
+                extraction: r.extraction,
+                outcome,
+                command,
+                pulse_us: step.pulse_us,
+                filled: lp.filled,
+                next_slot: lp.next as u32,
+                window: lp.window.iter().map(|&v| v as u32).collect(),
+            }
+        })
+        .collect()
+}
+
+/// The stage of the chip a field is compared at.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stage {
+    /// The combined space and its maximum are ready.
+    HoughResult,
+    /// The extractor is done.
+    Extraction,
+    /// The yaw control is done.
+    YawControl,
+}
+
+/// When a field means something (judged on the observed record).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum When {
+    Always,
+    /// The extraction found a bar.
+    Found,
+    /// The yaw control's outcome is a command.
+    Command,
+}
+
+/// A compared value of a frame's record.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Field {
+    MaxVote,
+    Found,
+    IndexQ,
+    RhoQ,
+    Length,
+    Rows,
+    Outcome,
+    Command,
+    PulseUs,
+    Filled,
+    NextSlot,
+    Window(usize),
+}
+
+impl Field {
+    pub fn name(self) -> &'static str {
+        match self {
+            Field::MaxVote => "maximum vote",
+            Field::Found => "extraction found",
+            Field::IndexQ => "extraction index_q",
+            Field::RhoQ => "extraction rho_q",
+            Field::Length => "extraction length",
+            Field::Rows => "extraction rows",
+            Field::Outcome => "filter outcome",
+            Field::Command => "filter command",
+            Field::PulseUs => "yaw pulse us",
+            Field::Filled => "filter filled",
+            Field::NextSlot => "filter next slot",
+            Field::Window(_) => "filter window",
+        }
+    }
+
+    /// The slot for a window field, else 0 (for messages).
+    pub fn index(self) -> usize {
+        match self {
+            Field::Window(i) => i,
+            _ => 0,
+        }
+    }
+
+    pub fn stage(self) -> Stage {
+        match self {
+            Field::MaxVote => Stage::HoughResult,
+            Field::Found | Field::IndexQ | Field::RhoQ | Field::Length | Field::Rows => {
+                Stage::Extraction
+            }
+            _ => Stage::YawControl,
+        }
+    }
+
+    pub fn when(self) -> When {
+        match self {
+            Field::IndexQ | Field::RhoQ | Field::Length | Field::Rows => When::Found,
+            Field::Command => When::Command,
+            _ => When::Always,
+        }
+    }
+}
+
+/// Every compared field, in the order of a record (the testbench's record file).
+pub fn record_fields(p: &Params) -> Vec<Field> {
+    let mut f = vec![
+        Field::MaxVote,
+        Field::Found,
+        Field::IndexQ,
+        Field::RhoQ,
+        Field::Length,
+        Field::Rows,
+        Field::Outcome,
+        Field::Command,
+        Field::PulseUs,
+        Field::Filled,
+        Field::NextSlot,
+    ];
+    f.extend((0..p.filter.window as usize).map(Field::Window));
+    f
+}
+
+impl FrameRecord {
+    /// A field's value as the hardware's register holds it (ρ as 16-bit
+    /// two's complement).
+    pub fn get(&self, f: Field) -> u64 {
+        let x = &self.extraction;
+        match f {
+            Field::MaxVote => self.max_vote as u64,
+            Field::Found => x.found as u64,
+            Field::IndexQ => x.index_q as u64,
+            Field::RhoQ => (x.rho_q as u16) as u64,
+            Field::Length => x.length as u64,
+            Field::Rows => x.rows as u64,
+            Field::Outcome => self.outcome as u64,
+            Field::Command => self.command as u64,
+            Field::PulseUs => self.pulse_us as u64,
+            Field::Filled => self.filled as u64,
+            Field::NextSlot => self.next_slot as u64,
+            Field::Window(i) => self.window.get(i).copied().unwrap_or(0) as u64,
+        }
+    }
+
+    fn applies(&self, when: When) -> bool {
+        match when {
+            When::Always => true,
+            When::Found => self.extraction.found,
+            When::Command => self.outcome == OUTCOME_COMMAND,
+        }
+    }
+
+    /// The record's spaces as the Hough banks hold them: slice-major, each
+    /// bank in `cell_address` order; (voted inner and outer, combined).
+    pub fn bank_words(&self, p: &Params) -> Option<(Vec<u16>, Vec<u16>)> {
+        let (spaces, combined) = self.spaces.as_ref()?;
+        let (half, bins) = (p.half_angles(), p.rho_bins());
+        let mut raw = vec![0u16; half * BANK_WORDS];
+        let mut comb = vec![0u16; half * BANK_WORDS];
+        for n in 0..p.angles() {
+            let (slice, upper) = (n % half, n >= half);
+            for b in 0..bins {
+                let at = |outer| slice * BANK_WORDS + cell_address(upper, outer, b);
+                raw[at(false)] = spaces.inner.cells[n * bins + b];
+                raw[at(true)] = spaces.outer.cells[n * bins + b];
+                comb[at(false)] = combined.space.cells[n * bins + b] as u16;
+            }
+        }
+        Some((raw, comb))
+    }
+}
+
+/// The first stage where a run's record `got` differs from the model's
+/// `want`: the Hough spaces cell by cell (when the run observed them), then
+/// the fields in record order.
+pub fn first_difference(p: &Params, want: &FrameRecord, got: &FrameRecord) -> Option<String> {
+    if let (Some((ws, wc)), Some((gs, gc))) = (&want.spaces, &got.spaces) {
+        let bins = p.rho_bins();
+        for n in 0..p.angles() {
+            for b in 0..bins {
+                let cell = n * bins + b;
+                for (what, area, g, w) in [
+                    (
+                        "Hough space",
+                        "inner",
+                        gs.inner.cells[cell] as u32,
+                        ws.inner.cells[cell] as u32,
+                    ),
+                    (
+                        "Hough space",
+                        "outer",
+                        gs.outer.cells[cell] as u32,
+                        ws.outer.cells[cell] as u32,
+                    ),
+                    (
+                        "combined space",
+                        "inner",
+                        gc.space.cells[cell],
+                        wc.space.cells[cell],
+                    ),
+                ] {
+                    if g != w {
+                        return Some(format!(
+                            "{what} angle {n} {area} bin {b}: hardware {g}, model {w}"
+                        ));
+                    }
+                }
+            }
+        }
+    }
+    record_fields(p)
+        .into_iter()
+        .filter(|f| got.applies(f.when()))
+        .find(|&f| got.get(f) != want.get(f))
+        .map(|f| {
+            format!(
+                "{} {}: hardware {}, model {}",
+                f.name(),
+                f.index(),
+                got.get(f),
+                want.get(f)
+            )
+        })
+}
+
+/// A pulse measured on the PWM pin.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Pulse {
+    /// System clock cycle of its rising edge.
+    pub start: u64,
+    pub width_us: u32,
+    /// The chip was in automatic mode when it began.
+    pub auto: bool,
+}
+
+/// Every pulse in automatic mode carries the command in force when it began:
+/// `pwm.stable_us` before the first frame's update (`updates[i]`: the cycle
+/// frame i's yaw control finished), then each frame's pulse width. Returns
+/// (frame in force, or None before the first; the difference) per bad pulse.
+pub fn pulse_differences(
+    p: &Params,
+    want: &[FrameRecord],
+    updates: &[u64],
+    pulses: &[Pulse],
+) -> Vec<(Option<usize>, String)> {
+    let mut out = vec![];
+    for pulse in pulses.iter().filter(|q| q.auto) {
+        let frame = updates.iter().rposition(|&u| u < pulse.start);
+        let expected = match frame {
+            None => p.pwm.stable_us,
+            Some(i) => match want.get(i) {
+                Some(r) => r.pulse_us,
+                None => continue,
+            },
+        };
+        if pulse.width_us != expected {
+            out.push((
+                frame,
+                format!(
+                    "pwm pulse at cycle {}: hardware {} us, model {expected} us",
+                    pulse.start, pulse.width_us
+                ),
+            ));
+        }
+    }
+    out
+}

@@ -1,0 +1,313 @@
+//! What drives the chip's pins in every simulation, declared once: the
+//! camera's timing and its DVP stream, the receiver's pulses, the two
+//! unrelated clocks, and how long a run goes on after the last frame. The
+//! rust-hdl harnesses, the Verilog testbench (`perch testbench`) and the
+//! tests all take their stimulus from here.
+
+use crate::frame::Frame;
+use perch_hdl::front_half::PhaseLengths;
+use perch_hdl::Params;
+
+/// Camera timing on the pins: the PCLK period and the blanking around the
+/// active video, in PCLK cycles (a pixel is two PCLK: Y and chroma).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct CameraTiming {
+    pub pclk_ps: u64,
+    pub vsync_cycles: u64,
+    pub back_porch_cycles: u64,
+    pub h_blank_cycles: u64,
+    pub v_blank_cycles: u64,
+}
+
+impl CameraTiming {
+    /// OV7670-style timing for the configuration: at 640x480, 784 pixel
+    /// times per line and 510 lines (30 fps at a 24 MHz PCLK); smaller frames
+    /// keep the proportions, with the vertical blanking stretched to cover
+    /// the post-frame work with room to spare. PCLK is 24 MHz, or less when
+    /// the system clock is slow: the front half takes a pixel every other
+    /// system clock, and a pixel is two PCLK.
+    pub fn for_params(p: &Params) -> CameraTiming {
+        let sys_hz = p.clock.system_hz as u64;
+        let pclk_hz = 24_000_000u64.min(sys_hz * 4 / 5);
+        let pclk_ps = 1_000_000_000_000 / pclk_hz;
+        let w = p.frame.width as u64;
+        let line_px = (w * 784).div_ceil(640).max(w + 16);
+        let line_cycles = 2 * line_px;
+        // Post-frame work, generously bounded: front half, extraction
+        // (K + 6 passes of bins + 10 clocks), clear, yaw, in system clocks.
+        let bins = p.rho_bins() as u64;
+        let k = p.angles() as u64;
+        let lengths = PhaseLengths::new(p);
+        let work = lengths.to_result() + (k + 6) * (bins + 10) + lengths.clear + 200;
+        let work_pclk = (work * 3 / 2) * pclk_hz / sys_hz + 1;
+        let blank_lines = (30 * p.frame.height as u64)
+            .div_ceil(480)
+            .max(work_pclk.div_ceil(line_cycles))
+            .max(3);
+        let h_blank = line_cycles - 2 * w;
+        // Blanking: VSYNC 3 lines (or 1/10), back porch, front porch (after the last line).
+        let vsync_lines = (blank_lines / 10).max(1);
+        let back_lines = (blank_lines * 17 / 30).max(1);
+        let front_lines = blank_lines - vsync_lines - back_lines;
+        CameraTiming {
+            pclk_ps,
+            vsync_cycles: vsync_lines * line_cycles,
+            back_porch_cycles: back_lines * line_cycles - h_blank,
+            h_blank_cycles: h_blank,
+            v_blank_cycles: front_lines * line_cycles,
+        }
+    }
+
+    /// Short blanking for block tests that do no post-frame work.
+    pub fn short(pclk_ps: u64) -> CameraTiming {
+        CameraTiming {
+            pclk_ps,
+            vsync_cycles: 12,
+            back_porch_cycles: 20,
+            h_blank_cycles: 16,
+            v_blank_cycles: 40,
+        }
+    }
+
+    /// PCLK cycles per frame, blanking included.
+    pub fn frame_cycles(&self, p: &Params) -> u64 {
+        let w = p.frame.width as u64;
+        self.vsync_cycles
+            + self.back_porch_cycles
+            + p.frame.height as u64 * (2 * w + self.h_blank_cycles)
+            + self.v_blank_cycles
+    }
+}
+
+/// One PCLK cycle of the camera's output.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct DvpCycle {
+    pub vsync: bool,
+    pub href: bool,
+    pub data: u16,
+}
+
+/// Idle PCLK cycles before the first VSYNC and after the last.
+pub const LEAD_CYCLES: usize = 4;
+pub const TRAIL_CYCLES: usize = 8;
+
+/// The DVP cycles of frames given as lines of 10-bit words (a well-formed
+/// line has 2·W words), each frame opened by a VSYNC pulse; a final VSYNC
+/// closes the last frame.
+pub fn dvp_stream(frames: &[Vec<Vec<u16>>], t: &CameraTiming) -> Vec<DvpCycle> {
+    let idle = DvpCycle::default();
+    let vsync = DvpCycle {
+        vsync: true,
+        ..idle
+    };
+    let n = |c: u64| c as usize;
+    let mut out = vec![idle; LEAD_CYCLES];
+    for lines in frames {
+        out.extend(std::iter::repeat(vsync).take(n(t.vsync_cycles)));
+        out.extend(std::iter::repeat(idle).take(n(t.back_porch_cycles)));
+        for line in lines {
+            out.extend(line.iter().map(|&data| DvpCycle {
+                href: true,
+                data,
+                vsync: false,
+            }));
+            out.extend(std::iter::repeat(idle).take(n(t.h_blank_cycles)));
+        }
+        out.extend(std::iter::repeat(idle).take(n(t.v_blank_cycles)));
+    }
+    out.extend(std::iter::repeat(vsync).take(n(t.vsync_cycles)));
+    out.extend(std::iter::repeat(idle).take(TRAIL_CYCLES));
+    out
+}
+
+/// Plays a DVP stream: each PCLK falling edge, the camera presents the next
+/// cycle's signals (idle once the stream is over).
+#[derive(Debug, Clone)]
+pub struct DvpPlayer<'a> {
+    stream: &'a [DvpCycle],
+    next: usize,
+}
+
+impl<'a> DvpPlayer<'a> {
+    pub fn new(stream: &'a [DvpCycle]) -> DvpPlayer<'a> {
+        DvpPlayer { stream, next: 0 }
+    }
+
+    /// The signals for the next PCLK cycle.
+    pub fn next_cycle(&mut self) -> DvpCycle {
+        let c = self.stream.get(self.next).copied().unwrap_or_default();
+        self.next += 1;
+        c
+    }
+}
+
+/// Frames as the camera's 4:2:2 lines, in the configured order.
+pub fn camera_lines(p: &Params, frames: &[Frame]) -> Vec<Vec<Vec<u16>>> {
+    frames
+        .iter()
+        .map(|f| {
+            f.to_yuv422(p.frame.yuv_order)
+                .chunks(2 * f.width)
+                .map(|l| l.to_vec())
+                .collect()
+        })
+        .collect()
+}
+
+/// Where a receiver pulse starts within its period.
+pub const RC_OFFSET_US: u32 = 100;
+
+/// One receiver channel: high for `width_us`, `RC_OFFSET_US` into every
+/// `period_us` (0: no signal).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RcPulses {
+    pub width_us: u32,
+    pub period_us: u32,
+}
+
+impl RcPulses {
+    /// The channel's level at `t_ps`.
+    pub fn level(&self, t_ps: u64) -> bool {
+        let phase = (t_ps / 1_000_000) % self.period_us.max(1) as u64;
+        self.period_us > 0
+            && phase >= RC_OFFSET_US as u64
+            && phase - (RC_OFFSET_US as u64) < self.width_us as u64
+    }
+}
+
+/// The receiver's two channels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Receiver {
+    pub trigger: RcPulses,
+    pub manual: RcPulses,
+}
+
+/// The trigger channel's pulse that selects automatic yaw, and the manual
+/// yaw channel's pulse, in the automatic-mode runs.
+pub const TRIGGER_AUTO_US: u32 = 1900;
+pub const MANUAL_US: u32 = 1300;
+
+impl Receiver {
+    /// Automatic yaw throughout: the trigger high, the manual stick off
+    /// centre (so a pass-through would show). The period is 50 Hz, or faster
+    /// with a short PWM frame (reduced configurations), so that automatic
+    /// mode is on early.
+    pub fn automatic(p: &Params) -> Receiver {
+        let period_us = 20_000u32.min((4 * p.pwm.period_us).max(5_000));
+        Receiver {
+            trigger: RcPulses {
+                width_us: TRIGGER_AUTO_US,
+                period_us,
+            },
+            manual: RcPulses {
+                width_us: MANUAL_US,
+                period_us,
+            },
+        }
+    }
+}
+
+/// How long a run may go on after the camera's last frame: two PWM frames
+/// (the last command reaches the pin) and 4 ms for the post-frame work.
+pub fn tail_us(p: &Params) -> u64 {
+    2 * p.pwm.period_us as u64 + 4_000
+}
+
+/// The system clock's period in ps.
+pub fn system_clock_ps(p: &Params) -> u64 {
+    1_000_000_000_000 / p.clock.system_hz as u64
+}
+
+/// Which clock toggled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Toggle {
+    /// The camera's PCLK, now at this level.
+    Pclk(bool),
+    /// The system clock, now at this level.
+    System(bool),
+}
+
+/// Two free-running, unrelated clocks, both starting low: each call to
+/// `next` toggles the one whose edge comes first (PCLK on a tie).
+#[derive(Debug, Clone)]
+pub struct TwoClocks {
+    half_pclk_ps: u64,
+    half_sys_ps: u64,
+    t_pclk: u64,
+    t_sys: u64,
+    pclk: bool,
+    sys: bool,
+}
+
+impl TwoClocks {
+    /// `sys_delay_ps`: when the system clock's first edge comes.
+    pub fn new(pclk_ps: u64, sys_ps: u64, sys_delay_ps: u64) -> TwoClocks {
+        TwoClocks {
+            half_pclk_ps: (pclk_ps / 2).max(1),
+            half_sys_ps: (sys_ps / 2).max(1),
+            t_pclk: 0,
+            t_sys: sys_delay_ps,
+            pclk: false,
+            sys: false,
+        }
+    }
+
+    /// The time of the edge `next` will make.
+    pub fn now_ps(&self) -> u64 {
+        self.t_pclk.min(self.t_sys)
+    }
+
+    pub fn next(&mut self) -> Toggle {
+        if self.t_pclk <= self.t_sys {
+            self.pclk = !self.pclk;
+            self.t_pclk += self.half_pclk_ps;
+            Toggle::Pclk(self.pclk)
+        } else {
+            self.sys = !self.sys;
+            self.t_sys += self.half_sys_ps;
+            Toggle::System(self.sys)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_default_camera_is_vga_at_30_fps() {
+        let p = Params::default();
+        let t = CameraTiming::for_params(&p);
+        let frame_s = t.frame_cycles(&p) as f64 * t.pclk_ps as f64 * 1e-12;
+        assert!((frame_s - 1.0 / 30.0).abs() < 0.001, "{frame_s}");
+        assert_eq!(2 * 640 + t.h_blank_cycles, 2 * 784);
+    }
+
+    #[test]
+    fn receiver_pulses_start_100_us_into_the_period() {
+        let r = Receiver::automatic(&Params::default());
+        let us = |t: u64| t * 1_000_000;
+        assert!(!r.trigger.level(us(99)));
+        assert!(r.trigger.level(us(100)) && r.trigger.level(us(1999)));
+        assert!(!r.trigger.level(us(2000)));
+        assert!(r.manual.level(us(20_100 + 1299)) && !r.manual.level(us(20_100 + 1300)));
+    }
+
+    #[test]
+    fn two_clocks_interleave_by_time() {
+        let mut c = TwoClocks::new(4, 10, 1);
+        let seq: Vec<Toggle> = (0..6).map(|_| c.next()).collect();
+        use Toggle::*;
+        assert_eq!(
+            seq,
+            [
+                Pclk(true),
+                System(true),
+                Pclk(false),
+                Pclk(true),
+                Pclk(false),
+                System(false)
+            ]
+        );
+    }
+}
