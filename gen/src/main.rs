@@ -23,18 +23,33 @@ struct Cli {
     command: Command,
 }
 
+/// Which board, and where to look for it.
+#[derive(clap::Args)]
+struct BoardArgs {
+    /// The board: a built-in one (atlys, nexys-a7) or NAME.toml in --boards.
+    #[arg(long, default_value = "atlys")]
+    board: String,
+    /// A folder of your own board definitions, searched first.
+    #[arg(long, value_name = "DIR")]
+    boards: Option<PathBuf>,
+}
+
+impl BoardArgs {
+    fn source(&self) -> BoardSource<'_> {
+        BoardSource {
+            user_dir: self.boards.as_deref(),
+        }
+    }
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Write the chip's Verilog, the board's constraints and the vendor build files.
     Gen {
         #[arg(long)]
         config: Option<PathBuf>,
-        /// The board: a built-in one (atlys, nexys-a7) or NAME.toml in --boards.
-        #[arg(long, default_value = "atlys")]
-        board: String,
-        /// A folder of your own board definitions, searched first.
-        #[arg(long, value_name = "DIR")]
-        boards: Option<PathBuf>,
+        #[command(flatten)]
+        board: BoardArgs,
         #[arg(long, default_value = "verilog-out")]
         out: PathBuf,
         /// Vendor flow: `ise` (Spartan-6) or `vivado` (7-series); default: the board's.
@@ -46,12 +61,8 @@ enum Command {
     Report {
         #[arg(long)]
         config: Option<PathBuf>,
-        /// The board (its part sets the family and capacity).
-        #[arg(long, default_value = "atlys")]
-        board: String,
-        /// A folder of your own board definitions, searched first.
-        #[arg(long, value_name = "DIR")]
-        boards: Option<PathBuf>,
+        #[command(flatten)]
+        board: BoardArgs,
     },
     /// Co-simulate the emitted Verilog on camera images against the golden
     /// model, stage by stage (exit 1 on any mismatch).
@@ -147,31 +158,20 @@ fn run(cli: Cli) -> Result<bool> {
         Command::Gen {
             config,
             board,
-            boards,
             out,
             flow,
-        } => {
-            let source = BoardSource {
-                user_dir: boards.as_deref(),
-            };
-            generate::gen(
-                &config::load(config.as_deref())?,
-                &source,
-                &board,
-                &out,
-                flow,
-            )
-        }
-        Command::Report {
-            config,
-            board,
-            boards,
-        } => {
-            let source = BoardSource {
-                user_dir: boards.as_deref(),
-            };
-            report::report(&config::load(config.as_deref())?, &source, &board)
-        }
+        } => generate::gen(
+            &config::load(config.as_deref())?,
+            &board.source(),
+            &board.board,
+            &out,
+            flow,
+        ),
+        Command::Report { config, board } => report::report(
+            &config::load(config.as_deref())?,
+            &board.source(),
+            &board.board,
+        ),
         Command::Sim {
             config,
             simulator,

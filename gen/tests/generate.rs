@@ -80,25 +80,21 @@ fn unknown_board_and_bad_config_are_refused() {
         "{err}"
     );
     let cfg = dir.path().join("c.toml");
-    std::fs::write(&cfg, "[video]\ncolor_bits = 4\n").unwrap();
-    let out = perch(&[
-        "gen",
-        "--config",
-        cfg.to_str().unwrap(),
-        "--out",
-        dir.path().to_str().unwrap(),
-    ]);
+    let gen_with = |config: &str| {
+        std::fs::write(&cfg, config).unwrap();
+        perch(&[
+            "gen",
+            "--config",
+            cfg.to_str().unwrap(),
+            "--out",
+            dir.path().to_str().unwrap(),
+        ])
+    };
+    let out = gen_with("[video]\ncolor_bits = 4\n");
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("`vid_r<7>`, which is not a port bit"));
     // A system clock the board's oscillator does not give.
-    std::fs::write(&cfg, "[clock]\nsystem_hz = 50000000\n").unwrap();
-    let out = perch(&[
-        "gen",
-        "--config",
-        cfg.to_str().unwrap(),
-        "--out",
-        dir.path().to_str().unwrap(),
-    ]);
+    let out = gen_with("[clock]\nsystem_hz = 50000000\n");
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
