@@ -9,6 +9,7 @@ pub mod overlay;
 pub mod top;
 pub mod yaw_control;
 
+use perch_hdl::FIHT2_BITS;
 use rust_hdl::prelude::*;
 
 /// One clock: rising edge, settle, falling edge, settle. Inputs set before the
@@ -18,4 +19,19 @@ pub fn tick<B: Block>(uut: &mut B, clock: impl Fn(&mut B) -> &mut Signal<In, Clo
     assert!(simulate(uut, 1000), "logic did not settle");
     clock(uut).next = Clock::from(false);
     assert!(simulate(uut, 1000), "logic did not settle");
+}
+
+/// A FIHT2 register value as the hardware's two's complement bits.
+pub fn fiht2_bits(v: i32) -> Bits<FIHT2_BITS> {
+    ((v as i64 as u64) & ((1 << FIHT2_BITS) - 1)).to_bits()
+}
+
+/// A FIHT2 register's bits as a signed value.
+pub fn fiht2_value(b: Bits<FIHT2_BITS>) -> i32 {
+    let v = b.index() as i64;
+    (if v >= 1 << (FIHT2_BITS - 1) {
+        v - (1 << FIHT2_BITS)
+    } else {
+        v
+    }) as i32
 }
