@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Time OpenCV's standard Hough transform on the same synthesized frames the
-model's benchmark uses (for the README's comparison; not part of the test suite).
+model's benchmark uses (for the comparison in docs/figures.md; not part of the test suite).
 
     pip install opencv-python-headless
     cargo build --release -p perch

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Simulation speed of the whole chip in Verilator, Icarus and rust-hdl's
-# simulator, on the same frames (the figures in the README, "Co-simulation").
+# simulator, on the same frames (the figures in docs/figures.md, "Co-simulation speed").
 #   1. a reduced configuration (64x48, K = 32, 2 MHz clock), three frames, every simulator;
 #   2. the default configuration (640x480), one full frame in Verilator, and the
 #      first millisecond of it in Icarus and rust-hdl (a full frame takes hours there).

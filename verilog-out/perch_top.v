@@ -2,7 +2,7 @@
 // Parameters hash 0cdee462ed03555c (perch config prints them).
 // 35 modules after merging identical ones.
 //
-// Lint waivers for -Wall (README, "Lint"): the design is one file by
+// Lint waivers for -Wall (docs/design.md, "Lint"): the design is one file by
 // design (DECLFILENAME); rust-hdl writes each block's logic as one
 // always @(*) process, so a signal through a child and back looks
 // circular to Verilator's scheduler, a performance note only (UNOPTFLAT;

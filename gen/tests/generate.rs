@@ -105,7 +105,7 @@ fn unknown_board_and_bad_config_are_refused() {
 }
 
 /// Verilator's full lint on the emitted Verilog: not one warning. The only
-/// waivers are the two the file states in its header (README, "Lint") and
+/// waivers are the two the file states in its header (docs/design.md, "Lint") and
 /// the generator's marks on block outputs the parent never reads.
 #[test]
 fn verilator_lint_wall_is_silent_on_the_emitted_verilog() {

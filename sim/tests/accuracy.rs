@@ -1,4 +1,4 @@
-//! The detector on synthesized scenes with ground truth (the README's table).
+//! The detector on synthesized scenes with ground truth (the table in docs/figures.md).
 
 use perch_hdl::Params;
 use perch_sim::accuracy::{score, table};

@@ -1,6 +1,6 @@
 //! At the default configuration, all post-frame work ends inside the camera's
 //! vertical blanking, and the latency from the last pixel to the new PWM
-//! command is what the README states.
+//! command is what docs/figures.md states.
 //!
 //! Camera timing assumed (OV7670-style VGA at 30 fps, 10-bit YUYV): 784 pixel
 //! times per line (640 active), 510 lines per frame (480 active), two PCLK per

@@ -266,7 +266,7 @@ pub fn emit_checked(params: &Params) -> Emitted {
          // Parameters hash {} (perch config prints them).\n\
          // {} modules after merging identical ones.\n\
          //\n\
-         // Lint waivers for -Wall (README, \"Lint\"): the design is one file by\n\
+         // Lint waivers for -Wall (docs/design.md, \"Lint\"): the design is one file by\n\
          // design (DECLFILENAME); rust-hdl writes each block's logic as one\n\
          // always @(*) process, so a signal through a child and back looks\n\
          // circular to Verilator's scheduler, a performance note only (UNOPTFLAT;\n\
