@@ -5,11 +5,13 @@ use anyhow::{Context, Result};
 use perch_hdl::Params;
 use perch_sim::model::filter::FilterOutcome;
 use perch_sim::model::overlay;
-use perch_sim::model::{geometry, Detector, Mode, Step};
+use perch_sim::model::{geometry, process_frame, Detector, FrameResult, Mode, Step};
 use perch_sim::scene::{synthesize, SceneKind};
 use perch_sim::{accuracy, Frame};
 use serde_json::json;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
 
 fn round2(v: f64) -> f64 {
     (v * 100.0).round() / 100.0
@@ -76,6 +78,46 @@ fn write_overlays(
     Ok(())
 }
 
+/// One image read and processed (on a worker thread): the frame and its
+/// result, or the message naming the problem.
+type Processed = Result<(Frame, FrameResult), String>;
+
+/// `process` on every image, on all cores, in input order. Images are taken
+/// in batches so that memory stays bounded for long sequences.
+fn process_all(
+    images: &[PathBuf],
+    threads: usize,
+    process: impl Fn(&Path) -> Processed + Sync,
+    mut consume: impl FnMut(usize, Processed) -> Result<()>,
+) -> Result<()> {
+    let batch = 4 * threads;
+    for (b, chunk) in images.chunks(batch).enumerate() {
+        let next = AtomicUsize::new(0);
+        let slots: Vec<Mutex<Option<Processed>>> = chunk.iter().map(|_| Mutex::new(None)).collect();
+        std::thread::scope(|s| {
+            for _ in 0..threads.min(chunk.len()) {
+                s.spawn(|| loop {
+                    let i = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(image) = chunk.get(i) else { break };
+                    let done = process(image);
+                    *slots[i].lock().expect("no worker panics holding it") = Some(done);
+                });
+            }
+        });
+        for (i, slot) in slots.into_iter().enumerate() {
+            let done = slot
+                .into_inner()
+                .expect("no worker panicked")
+                .expect("every image processed");
+            consume(b * batch + i, done)?;
+        }
+    }
+    Ok(())
+}
+
+/// `perch detect`: every image through the model, frames processed on all
+/// cores, results printed in input order. With `sequence` the low-pass
+/// filter takes the frames in order; otherwise each is a first frame.
 /// Returns whether every image was processed.
 pub fn detect(
     params: &Params,
@@ -85,22 +127,29 @@ pub fn detect(
     sequence: bool,
     images: &[PathBuf],
 ) -> Result<bool> {
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let mut detector = Detector::new(params, mode);
     let mut all_ok = true;
-    for image in images {
+    let process = |image: &Path| -> Processed {
+        let frame = Frame::load(image, params).map_err(|e| e.to_string())?;
+        let result = process_frame(params, &frame, mode);
+        Ok((frame, result))
+    };
+    process_all(images, threads, process, |i, done| {
+        let image = &images[i];
         let file = image.display().to_string();
-        let frame = match Frame::load(image, params) {
-            Ok(f) => f,
+        let (frame, result) = match done {
+            Ok(d) => d,
             Err(e) => {
                 eprintln!("perch: error: {e}");
                 all_ok = false;
-                continue;
+                return Ok(());
             }
         };
         if !sequence {
             detector = Detector::new(params, mode);
         }
-        let step = detector.step(&frame);
+        let step = detector.finish(result);
         if json_out {
             println!("{}", detection_json(params, &file, &step));
         } else {
@@ -112,7 +161,8 @@ pub fn detect(
                 all_ok = false;
             }
         }
-    }
+        Ok(())
+    })?;
     Ok(all_ok)
 }
 

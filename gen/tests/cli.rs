@@ -174,3 +174,66 @@ fn config_prints_defaults_that_load_back() {
     let again = perch(&["config", "--config", cfg.to_str().unwrap()]);
     assert_eq!(text(&again.stdout), toml_text);
 }
+
+/// Frames are processed on all cores, yet the lines come in input order and
+/// `--sequence` runs the low-pass filter over them in order: the same pulses
+/// as the model taking the frames one by one. Twelve frames span more than
+/// one batch of work on a 2-core machine; a bad file in the middle is named
+/// and the rest still processed.
+#[test]
+fn detect_on_all_cores_keeps_input_order_and_the_filter_sequence() {
+    use perch_sim::model::{Detector, Mode};
+    use perch_sim::scene::{synthesize, SceneKind};
+    let dir = tempfile::tempdir().unwrap();
+    let p = perch_hdl::Params::default();
+    let mut paths = vec![];
+    let mut model = Detector::new(&p, Mode::Split);
+    let mut want = vec![];
+    for i in 0..12u64 {
+        // Mostly the same bar with small changes, so the filter has a history.
+        let kind = if i % 5 == 4 {
+            SceneKind::Cables
+        } else {
+            SceneKind::Clean
+        };
+        let frame = synthesize(&p, kind, i / 3).frame;
+        let path = dir.path().join(format!("{i:02}.png"));
+        common::save(&frame, &path);
+        want.push(model.step(&frame).pulse_us);
+        paths.push(path.display().to_string());
+        if i == 6 {
+            let junk = dir.path().join("junk.png");
+            std::fs::write(&junk, b"not a png").unwrap();
+            paths.push(junk.display().to_string());
+        }
+    }
+    let mut args = vec!["detect", "--json", "--sequence"];
+    args.extend(paths.iter().map(String::as_str));
+    let out = perch(&args);
+    assert_eq!(out.status.code(), Some(1), "the junk file is an error");
+    assert!(
+        text(&out.stderr).contains("junk.png"),
+        "{}",
+        text(&out.stderr)
+    );
+    let lines: Vec<Value> = text(&out.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    let files: Vec<&str> = lines.iter().map(|l| l["file"].as_str().unwrap()).collect();
+    let expected: Vec<&str> = paths
+        .iter()
+        .map(String::as_str)
+        .filter(|f| !f.ends_with("junk.png"))
+        .collect();
+    assert_eq!(files, expected);
+    let pulses: Vec<u32> = lines
+        .iter()
+        .map(|l| l["pwm_us"].as_u64().unwrap() as u32)
+        .collect();
+    assert_eq!(pulses, want);
+    assert!(
+        lines.iter().any(|l| l["filter"] == "command"),
+        "the sequence must reach a filtered command"
+    );
+}

@@ -91,6 +91,12 @@ impl Detector {
 
     pub fn step(&mut self, frame: &Frame) -> Step {
         let result = process_frame(&self.params, frame, self.mode);
+        self.finish(result)
+    }
+
+    /// The filter and the yaw pulse for a frame `process_frame` has done
+    /// (frames can be processed on other threads; the filter takes them in order).
+    pub fn finish(&mut self, result: FrameResult) -> Step {
         let filter = self.filter.step(&self.params, result.theta_q);
         let pulse_us = pwm::pulse_us(&self.params, filter);
         Step {
