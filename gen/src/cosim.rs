@@ -12,7 +12,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use perch_hdl::Params;
 use perch_sim::expect::{expectations, first_difference, pulse_differences};
 use perch_sim::harness::top::{run_chip, ChipStimulus};
-use perch_sim::stimulus::{tail_us, CameraTiming, Receiver};
+use perch_sim::stimulus::{tail_us, Camera, Receiver};
 use perch_sim::Frame;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -121,18 +121,55 @@ fn run_limit(sim: Simulator, cycles: u64) -> Duration {
     Duration::from_secs(120 + cycles / per_s)
 }
 
+/// The camera timing `perch sim` and `perch testbench` drive.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum CameraArg {
+    /// The configuration's camera (VGA at 30 fps at 640x480).
+    Vga30,
+    /// Pixels as fast as the chip takes them, blanking cut to the post-frame work.
+    Fast,
+}
+
+impl CameraArg {
+    pub fn camera(self) -> Camera {
+        match self {
+            CameraArg::Vga30 => Camera::Vga30,
+            CameraArg::Fast => Camera::Fast,
+        }
+    }
+}
+
 /// The testbench for `frames` with the model's expectations.
 pub fn make_testbench(
     params: &Params,
     verilog: &str,
     frames: &[Frame],
+    camera: Camera,
     vcd: Option<&str>,
     limit_ms: Option<u64>,
 ) -> Result<Testbench> {
     let expect = expectations(params, frames);
-    let timing = CameraTiming::for_params(params);
+    let timing = camera.timing(params);
     testbench::testbench(params, verilog, frames, &expect, &timing, vcd, limit_ms)
         .map_err(|e| anyhow::anyhow!(e))
+}
+
+/// How `perch sim` runs.
+#[derive(Clone, Debug, clap::Args)]
+pub struct SimOptions {
+    #[arg(long, value_enum, default_value = "verilator")]
+    pub simulator: Simulator,
+    /// The camera's timing on the pins.
+    #[arg(long, value_enum, default_value = "vga30")]
+    pub camera: CameraArg,
+    /// Write a waveform (VCD) of the whole run here (large: about a
+    /// gigabyte per full-size frame).
+    #[arg(long, value_name = "FILE")]
+    pub vcd: Option<PathBuf>,
+    /// Stop after this many milliseconds of simulated time (to measure a
+    /// slow simulator's speed; frames not reached are reported missing).
+    #[arg(long, value_name = "MS")]
+    pub stop_after_ms: Option<u64>,
 }
 
 /// Run the frames; print one line per frame and a summary. `Ok(false)` on a mismatch.
@@ -140,20 +177,24 @@ pub fn sim(
     params: &Params,
     images: &[PathBuf],
     frames: &[Frame],
-    simulator: Simulator,
-    vcd: Option<&Path>,
-    limit_ms: Option<u64>,
+    options: &SimOptions,
 ) -> Result<bool> {
+    let (simulator, camera) = (options.simulator, options.camera.camera());
+    let (vcd, limit_ms) = (options.vcd.as_deref(), options.stop_after_ms);
     if simulator == Simulator::RustHdl {
-        if vcd.is_some() {
-            bail!("--vcd needs --simulator verilator or icarus (rust-hdl's own VCD is not wired)");
-        }
-        return sim_rust_hdl(params, images, frames, limit_ms);
+        return sim_rust_hdl(params, images, frames, camera, vcd, limit_ms);
     }
     let verilog = verilog::emit(params);
     let vcd_abs = vcd.map(|v| std::path::absolute(v).unwrap_or_else(|_| v.to_path_buf()));
     let vcd_name = vcd_abs.as_ref().map(|v| v.display().to_string());
-    let tb = make_testbench(params, &verilog, frames, vcd_name.as_deref(), limit_ms)?;
+    let tb = make_testbench(
+        params,
+        &verilog,
+        frames,
+        camera,
+        vcd_name.as_deref(),
+        limit_ms,
+    )?;
     let dir = tempfile::tempdir()?;
     std::fs::write(dir.path().join("perch_top.v"), &verilog)?;
     for (name, text) in &tb.files {
@@ -228,20 +269,23 @@ fn sim_rust_hdl(
     params: &Params,
     images: &[PathBuf],
     frames: &[Frame],
+    camera: Camera,
+    vcd: Option<&Path>,
     limit_ms: Option<u64>,
 ) -> Result<bool> {
     let expect = expectations(params, frames);
     let stim = ChipStimulus {
-        timing: CameraTiming::for_params(params),
+        timing: camera.timing(params),
         receiver: Receiver::automatic(params),
         tail_us: tail_us(params),
         observe_spaces: true,
         stop_after: Some(frames.len()),
         max_ns: limit_ms.map(|ms| ms * 1_000_000),
+        vcd: vcd.map(Path::to_path_buf),
     };
     eprintln!("perch sim: rust-hdl's simulator (slow: about a minute per full-size frame)...");
     let start = std::time::Instant::now();
-    let run = run_chip(params, frames, &stim);
+    let run = run_chip(params, frames, &stim).context("writing the waveform")?;
     let secs = start.elapsed().as_secs_f64();
     let pulses = pulse_differences(params, &expect, &run.updates, &run.pulses);
     let mut matched = 0;
@@ -279,13 +323,21 @@ fn sim_rust_hdl(
         run.cycles,
         run.cycles as f64 / secs.max(1e-9)
     );
+    if let Some(v) = vcd {
+        println!("waveform: {}", v.display());
+    }
     Ok(matched == frames.len() && before_first.is_empty() && compared > 0)
 }
 
 /// `perch testbench`: perch_top.v, perch_tb.v and the $readmemh files in `out`.
-pub fn write_testbench(params: &Params, frames: &[Frame], out: &Path) -> Result<()> {
+pub fn write_testbench(
+    params: &Params,
+    frames: &[Frame],
+    camera: Camera,
+    out: &Path,
+) -> Result<()> {
     let verilog = verilog::emit(params);
-    let tb = make_testbench(params, &verilog, frames, None, None)?;
+    let tb = make_testbench(params, &verilog, frames, camera, None, None)?;
     let mut files = vec![("perch_top.v".to_string(), verilog)];
     files.extend(tb.files.iter().cloned());
     crate::generate::write_files(out, &files, "perch testbench")

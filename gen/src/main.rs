@@ -4,7 +4,7 @@ use anyhow::Result;
 use clap::{Parser, Subcommand};
 use perch::board::BoardSource;
 use perch::config::{self, load_params};
-use perch::cosim::{self, Simulator};
+use perch::cosim::{self, CameraArg, SimOptions};
 use perch::flows::Flow;
 use perch::{generate, golden, report};
 use perch_sim::model::Mode;
@@ -69,16 +69,8 @@ enum Command {
     Sim {
         #[arg(long)]
         config: Option<PathBuf>,
-        #[arg(long, value_enum, default_value = "verilator")]
-        simulator: Simulator,
-        /// Write a waveform (VCD) of the whole run here (large: about a
-        /// gigabyte per full-size frame).
-        #[arg(long, value_name = "FILE")]
-        vcd: Option<PathBuf>,
-        /// Stop after this many milliseconds of simulated time (to measure a
-        /// slow simulator's speed; frames not reached are reported missing).
-        #[arg(long, value_name = "MS")]
-        stop_after_ms: Option<u64>,
+        #[command(flatten)]
+        options: SimOptions,
         /// The frames, in order (the low-pass filter carries over).
         #[arg(required = true, value_name = "IMAGE")]
         images: Vec<PathBuf>,
@@ -91,6 +83,9 @@ enum Command {
         /// The frames, in order (`--image a.png b.png`, or the flag repeated).
         #[arg(long = "image", required = true, num_args = 1.., value_name = "FILE")]
         images: Vec<PathBuf>,
+        /// The camera's timing on the pins.
+        #[arg(long, value_enum, default_value = "vga30")]
+        camera: CameraArg,
         #[arg(long)]
         out: PathBuf,
     },
@@ -174,30 +169,22 @@ fn run(cli: Cli) -> Result<bool> {
         ),
         Command::Sim {
             config,
-            simulator,
-            vcd,
-            stop_after_ms,
+            options,
             images,
         } => {
             let params = load_params(config.as_deref())?;
             let frames = load_frames(&params, &images)?;
-            cosim::sim(
-                &params,
-                &images,
-                &frames,
-                simulator,
-                vcd.as_deref(),
-                stop_after_ms,
-            )
+            cosim::sim(&params, &images, &frames, &options)
         }
         Command::Testbench {
             config,
             images,
+            camera,
             out,
         } => {
             let params = load_params(config.as_deref())?;
             let frames = load_frames(&params, &images)?;
-            cosim::write_testbench(&params, &frames, &out)?;
+            cosim::write_testbench(&params, &frames, camera.camera(), &out)?;
             Ok(true)
         }
         Command::Config { config } => {

@@ -42,6 +42,30 @@ fn ten_full_size_frames_in_verilator_equal_the_model_at_every_stage() {
     assert!(all.contains("verilator: 10 of 10 frames match"), "{all}");
 }
 
+/// The fast camera at full size: pixels as fast as the chip takes them, the
+/// blanking cut to the post-frame work, bit-exact with the model.
+#[test]
+fn full_size_frames_from_the_fast_camera_equal_the_model_in_verilator() {
+    let p = Params::default();
+    let dir = tempfile::tempdir().unwrap();
+    let images = scenes(
+        &p,
+        dir.path(),
+        &[
+            (SceneKind::Clutter, 11),
+            (SceneKind::Cables, 12),
+            (SceneKind::Clean, 13),
+        ],
+    );
+    let mut args = vec!["sim", "--camera", "fast"];
+    args.extend(images.iter().map(|i| i.to_str().unwrap()));
+    let out = perch(&args);
+    let all = text(&out);
+    println!("{all}");
+    assert!(out.status.success(), "{all}");
+    assert!(all.contains("verilator: 3 of 3 frames match"), "{all}");
+}
+
 #[test]
 fn the_exported_testbench_passes_in_icarus_and_a_corrupted_expectation_is_caught() {
     let dir = tempfile::tempdir().unwrap();
@@ -152,17 +176,54 @@ fn perch_sim_runs_each_simulator_and_refuses_bad_images() {
         &[(SceneKind::Clean, 2), (SceneKind::NearVertical, 1)],
     );
     let cfg_s = cfg.to_str().unwrap();
+    // Both simulators in both camera timings, judged the same way.
     for sim in ["verilator", "rust-hdl"] {
-        let mut args = vec!["sim", "--config", cfg_s, "--simulator", sim];
-        args.extend(images.iter().map(|i| i.to_str().unwrap()));
-        let out = perch(&args);
-        let all = text(&out);
-        assert!(out.status.success(), "{sim}: {all}");
-        assert!(
-            all.contains(&format!("{sim}: 2 of 2 frames match")),
-            "{sim}: {all}"
-        );
+        for camera in ["vga30", "fast"] {
+            let mut args = vec![
+                "sim",
+                "--config",
+                cfg_s,
+                "--simulator",
+                sim,
+                "--camera",
+                camera,
+            ];
+            args.extend(images.iter().map(|i| i.to_str().unwrap()));
+            let out = perch(&args);
+            let all = text(&out);
+            assert!(out.status.success(), "{sim} {camera}: {all}");
+            assert!(
+                all.contains(&format!("{sim}: 2 of 2 frames match")),
+                "{sim} {camera}: {all}"
+            );
+        }
     }
+    // rust-hdl's waveform: a VCD of the chip's signals from the first millisecond.
+    let vcd = dir.path().join("chip.vcd");
+    let out = perch(&[
+        "sim",
+        "--config",
+        cfg_s,
+        "--simulator",
+        "rust-hdl",
+        "--vcd",
+        vcd.to_str().unwrap(),
+        "--stop-after-ms",
+        "1",
+        images[0].to_str().unwrap(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "a frame not reached: {}",
+        text(&out)
+    );
+    let waves = std::fs::read_to_string(&vcd).unwrap();
+    assert!(
+        waves.contains("$timescale") && waves.contains("pwm_yaw") && waves.contains("#999"),
+        "{}",
+        &waves[..waves.len().min(2000)]
+    );
     // A full-size image with the small configuration, and a file that is no image.
     let big = dir.path().join("big.png");
     save(

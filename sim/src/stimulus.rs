@@ -29,20 +29,12 @@ impl CameraTiming {
     pub fn for_params(p: &Params) -> CameraTiming {
         let sys_hz = p.clock.system_hz as u64;
         let pclk_hz = 24_000_000u64.min(sys_hz * 4 / 5);
-        let pclk_ps = 1_000_000_000_000 / pclk_hz;
         let w = p.frame.width as u64;
         let line_px = (w * 784).div_ceil(640).max(w + 16);
         let line_cycles = 2 * line_px;
-        // Post-frame work, generously bounded: front half, extraction
-        // (K + 6 passes of bins + 10 clocks), clear, yaw, in system clocks.
-        let bins = p.rho_bins() as u64;
-        let k = p.angles() as u64;
-        let lengths = PhaseLengths::new(p);
-        let work = lengths.to_result() + (k + 6) * (bins + 10) + lengths.clear + 200;
-        let work_pclk = (work * 3 / 2) * pclk_hz / sys_hz + 1;
         let blank_lines = (30 * p.frame.height as u64)
             .div_ceil(480)
-            .max(work_pclk.div_ceil(line_cycles))
+            .max(post_frame_pclk(p, pclk_hz).div_ceil(line_cycles))
             .max(3);
         let h_blank = line_cycles - 2 * w;
         // Blanking: VSYNC 3 lines (or 1/10), back porch, front porch (after the last line).
@@ -50,11 +42,28 @@ impl CameraTiming {
         let back_lines = (blank_lines * 17 / 30).max(1);
         let front_lines = blank_lines - vsync_lines - back_lines;
         CameraTiming {
-            pclk_ps,
+            pclk_ps: 1_000_000_000_000 / pclk_hz,
             vsync_cycles: vsync_lines * line_cycles,
             back_porch_cycles: back_lines * line_cycles - h_blank,
             h_blank_cycles: h_blank,
             v_blank_cycles: front_lines * line_cycles,
+        }
+    }
+
+    /// A camera as fast as the chip takes it: PCLK at 4/5 of the system
+    /// clock (a pixel every 2.5 system clocks, where the front half takes one
+    /// every 2), 16 pixel times of line blanking, one line each of VSYNC and
+    /// back porch, and a front porch just covering the post-frame work.
+    pub fn fast(p: &Params) -> CameraTiming {
+        let pclk_hz = p.clock.system_hz as u64 * 4 / 5;
+        let h_blank = 32;
+        let line_cycles = 2 * p.frame.width as u64 + h_blank;
+        CameraTiming {
+            pclk_ps: 1_000_000_000_000 / pclk_hz,
+            vsync_cycles: line_cycles,
+            back_porch_cycles: line_cycles,
+            h_blank_cycles: h_blank,
+            v_blank_cycles: post_frame_pclk(p, pclk_hz),
         }
     }
 
@@ -76,6 +85,35 @@ impl CameraTiming {
             + self.back_porch_cycles
             + p.frame.height as u64 * (2 * w + self.h_blank_cycles)
             + self.v_blank_cycles
+    }
+}
+
+/// PCLK cycles that cover the post-frame work with half again to spare:
+/// the front half's drain, scan and clear, the extraction (K + 6 passes of
+/// the bins and 10 clocks each) and the yaw control, in system clocks.
+fn post_frame_pclk(p: &Params, pclk_hz: u64) -> u64 {
+    let bins = p.rho_bins() as u64;
+    let k = p.angles() as u64;
+    let lengths = PhaseLengths::new(p);
+    let work = lengths.to_result() + (k + 6) * (bins + 10) + lengths.clear + 200;
+    (work * 3 / 2) * pclk_hz / p.clock.system_hz as u64 + 1
+}
+
+/// The camera timings a co-simulation can run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Camera {
+    /// The configuration's camera: VGA at 30 fps at the default size.
+    Vga30,
+    /// As fast as the chip takes pixels (`CameraTiming::fast`).
+    Fast,
+}
+
+impl Camera {
+    pub fn timing(self, p: &Params) -> CameraTiming {
+        match self {
+            Camera::Vga30 => CameraTiming::for_params(p),
+            Camera::Fast => CameraTiming::fast(p),
+        }
     }
 }
 
@@ -281,6 +319,24 @@ mod tests {
         let frame_s = t.frame_cycles(&p) as f64 * t.pclk_ps as f64 * 1e-12;
         assert!((frame_s - 1.0 / 30.0).abs() < 0.001, "{frame_s}");
         assert_eq!(2 * 640 + t.h_blank_cycles, 2 * 784);
+    }
+
+    #[test]
+    fn the_fast_camera_keeps_under_the_front_halfs_pixel_rate() {
+        let p = Params::default();
+        let fast = CameraTiming::fast(&p);
+        let sys_ps = system_clock_ps(&p);
+        // A pixel is two PCLK; the front half takes one every two system clocks.
+        let pixel_ps = 2 * fast.pclk_ps;
+        assert!(pixel_ps * 4 >= 2 * sys_ps * 5, "{pixel_ps} ps per pixel");
+        let vga = CameraTiming::for_params(&p);
+        let (f, v) = (
+            fast.frame_cycles(&p) * fast.pclk_ps,
+            vga.frame_cycles(&p) * vga.pclk_ps,
+        );
+        assert!(f * 3 < v, "fast {f} ps, vga {v} ps per frame");
+        // The blanking still covers the post-frame work.
+        assert!(fast.v_blank_cycles >= post_frame_pclk(&p, 80_000_000) - 1);
     }
 
     #[test]

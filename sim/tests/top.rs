@@ -37,9 +37,10 @@ fn chip_follows_the_model_frame_after_frame_in_auto_mode() {
         observe_spaces: false,
         stop_after: None,
         max_ns: None,
+        vcd: None,
     };
     let t = std::time::Instant::now();
-    let run = run_chip(&p, &frames, &stim);
+    let run = run_chip(&p, &frames, &stim).unwrap();
     println!("{} cycles in {:?}", run.cycles, t.elapsed());
 
     let want = expectations(&p, &frames);

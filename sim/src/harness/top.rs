@@ -42,10 +42,17 @@ pub struct ChipStimulus {
     /// Stop once this many frames are done and a PWM pulse begun after the
     /// last one has ended (instead of running the whole tail).
     pub stop_after: Option<usize>,
+    /// Write rust-hdl's waveform of every signal here (large: every signal
+    /// of the chip at every clock edge).
+    pub vcd: Option<std::path::PathBuf>,
 }
 
 /// Drive the chip with `frames` and record what it did.
-pub fn run_chip(params: &Params, frames: &[Frame], stim: &ChipStimulus) -> ChipRun {
+pub fn run_chip(
+    params: &Params,
+    frames: &[Frame],
+    stim: &ChipStimulus,
+) -> std::io::Result<ChipRun> {
     let stream = dvp_stream(&camera_lines(params, frames), &stim.timing);
     let mut uut = PerchTop::new(params);
     uut.connect_all();
@@ -57,6 +64,13 @@ pub fn run_chip(params: &Params, frames: &[Frame], stim: &ChipStimulus) -> ChipR
         .min(stim.max_ns.map_or(u64::MAX, |ns| ns * 1000));
     let (mut cycle, mut pwm_high, mut pwm_start) = (0u64, 0u64, None::<(u64, bool)>);
     uut.reset_n.next = true;
+    let mut waves = match &stim.vcd {
+        Some(path) => {
+            let file = std::io::BufWriter::new(std::fs::File::create(path)?);
+            Some(write_vcd_header(file, &uut))
+        }
+        None => None,
+    };
     let (mut vid_phase, mut vid_vsync) = (0usize, false);
     let new_spaces = || {
         (
@@ -97,6 +111,10 @@ pub fn run_chip(params: &Params, frames: &[Frame], stim: &ChipStimulus) -> ChipR
             }
         }
         assert!(simulate(&mut uut, 2000), "logic did not settle");
+        if let Some(mut w) = waves.take() {
+            w.timestamp(t_ps)?;
+            waves = Some(write_vcd_change(w, &uut));
+        }
         if toggle == Toggle::Pclk(true) {
             // The video: a frame starts at VSYNC; a pixel lasts two PCLK.
             if uut.vid_vsync.val() && !vid_vsync {
@@ -177,5 +195,5 @@ pub fn run_chip(params: &Params, frames: &[Frame], stim: &ChipStimulus) -> ChipR
         }
     }
     run.cycles = cycle;
-    run
+    Ok(run)
 }
