@@ -142,10 +142,11 @@ impl Netlist {
 
 /// The net a declaration line declares (`reg [3:0] x$q;`, `reg[11:0] mem[1023:0];`).
 fn declared_net(t: &str) -> Option<String> {
+    let t = t.split("/*").next().unwrap_or(t).trim_end();
     let rest = ["input wire", "output reg", "output wire", "reg", "wire"]
         .iter()
         .find_map(|k| t.strip_prefix(k).filter(|r| r.starts_with([' ', '['])))?;
-    let rest = rest.trim().trim_end_matches(';');
+    let rest = rest.trim().trim_end_matches(';').trim_end();
     let rest = match rest.strip_prefix('[') {
         Some(r) => r.split_once(']')?.1,
         None => rest,

@@ -590,7 +590,7 @@ pub fn normalize_module(text: &str) -> (String, Vec<String>) {
             .iter()
             .map(|(w, n)| {
                 format!(
-                    "    // The low {n} of {w} bits (rust-hdl's bit_cast to a narrower width).\n    function [{}:0] perch_trunc_{w}_{n};\n        // verilator lint_off UNUSEDSIGNAL\n        input [{}:0] v;\n        // verilator lint_on UNUSEDSIGNAL\n        perch_trunc_{w}_{n} = v[{}:0];\n    endfunction\n",
+                    "    // The low {n} of {w} bits (rust-hdl's bit_cast to a narrower width).\n    // Inlined into the block's one process, its result variable looks like a\n    // loop to Verilator (UNOPTFLAT; there is none in the logic: yosys\n    // check -assert).\n    // verilator lint_off UNOPTFLAT\n    function [{}:0] perch_trunc_{w}_{n};\n        // verilator lint_off UNUSEDSIGNAL\n        input [{}:0] v;\n        // verilator lint_on UNUSEDSIGNAL\n        perch_trunc_{w}_{n} = v[{}:0];\n    endfunction\n    // verilator lint_on UNOPTFLAT\n",
                     n - 1,
                     w - 1,
                     n - 1
