@@ -1,5 +1,6 @@
 //! The commands that run the golden model: `perch detect` (camera images),
-//! `perch accuracy` (synthesized scenes with ground truth), `perch scene`.
+//! `perch accuracy` (synthesized scenes with ground truth), `perch scene`,
+//! `perch fly` (the closed loop).
 
 use anyhow::{Context, Result};
 use perch_hdl::Params;
@@ -199,6 +200,62 @@ pub fn scene(params: &Params, kind: &str, seed: u64, out: &Path) -> Result<()> {
             out.display(),
             kind.name()
         ),
+    }
+    Ok(())
+}
+
+/// What `perch fly` runs.
+#[derive(Clone, Debug, clap::Args)]
+pub struct FlyOptions {
+    /// align, gain-sweep, wind, swinging-bar or lost-bar.
+    #[arg(long, default_value = "align")]
+    pub scenario: String,
+    #[arg(long, default_value_t = 8.0)]
+    pub seconds: f64,
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// One row per camera frame: t_s,error_deg,found,detected_deg,pulse_us,mode,yaw_rate_dps,gain.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+}
+
+/// `perch fly`: the closed loop with the golden model as the chip; one
+/// summary line per gain, the CSV to `--csv` when given.
+pub fn fly(params: &Params, options: &FlyOptions) -> Result<()> {
+    let (scenario, seconds, seed) = (options.scenario.as_str(), options.seconds, options.seed);
+    let csv = options.csv.as_deref();
+    use perch_sim::fly::{self, Plant, Scenario};
+    let names: Vec<&str> = Scenario::ALL.iter().map(|s| s.name()).collect();
+    let scenario = Scenario::from_name(scenario).with_context(|| {
+        format!(
+            "unknown scenario `{scenario}` (scenarios: {})",
+            names.join(", ")
+        )
+    })?;
+    if !(seconds > 1.0 && seconds <= 600.0) {
+        anyhow::bail!(
+            "--seconds must be more than 1 (the trigger is at 1 s) and at most 600, got {seconds}"
+        );
+    }
+    let rows = fly::fly(params, &Plant::default(), scenario, seconds, seed);
+    if let Some(path) = csv {
+        std::fs::write(path, fly::csv(&rows))
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        eprintln!("perch fly: wrote {}", path.display());
+    }
+    for s in fly::summarize(&rows) {
+        println!(
+            "{} gain {:.2}: {}, overshoot {:.2} deg, final error {:.2} deg, RMS error {:.2} deg (from 2 s after the trigger)",
+            scenario.name(),
+            s.gain,
+            match s.settle_s {
+                Some(t) => format!("within 2 deg {t:.2} s after the trigger"),
+                None => "never within 2 deg to the end".into(),
+            },
+            s.overshoot_deg,
+            s.final_error_deg,
+            s.rms_deg
+        );
     }
     Ok(())
 }

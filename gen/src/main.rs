@@ -123,6 +123,14 @@ enum Command {
         #[arg(long, default_value_t = 20)]
         per_kind: usize,
     },
+    /// The closed loop: a simulated drone's yaw with the golden model as the
+    /// chip (scenarios: align, gain-sweep, wind, swinging-bar, lost-bar).
+    Fly {
+        #[arg(long)]
+        config: Option<PathBuf>,
+        #[command(flatten)]
+        options: golden::FlyOptions,
+    },
     /// Write a synthesized scene as an 8-bit PNG (and print its ground truth).
     Scene {
         #[arg(long)]
@@ -206,6 +214,10 @@ fn run(cli: Cli) -> Result<bool> {
         Command::Accuracy { config, per_kind } => {
             let params = load_params(config.as_deref())?;
             print!("{}", golden::accuracy_table(&params, per_kind));
+            Ok(true)
+        }
+        Command::Fly { config, options } => {
+            golden::fly(&load_params(config.as_deref())?, &options)?;
             Ok(true)
         }
         Command::Scene {

@@ -237,3 +237,52 @@ fn detect_on_all_cores_keeps_input_order_and_the_filter_sequence() {
         "the sequence must reach a filtered command"
     );
 }
+
+/// `perch fly`: every scenario runs and summarizes each gain it flies; the
+/// CSV has a row per camera frame; bad arguments are named.
+#[test]
+fn fly_runs_every_scenario_and_names_bad_arguments() {
+    let dir = tempfile::tempdir().unwrap();
+    for (scenario, gains) in [
+        ("align", 1),
+        ("gain-sweep", 7),
+        ("wind", 1),
+        ("swinging-bar", 1),
+        ("lost-bar", 1),
+    ] {
+        let csv = dir.path().join(format!("{scenario}.csv"));
+        let out = perch(&[
+            "fly",
+            "--scenario",
+            scenario,
+            "--seconds",
+            "1.5",
+            "--csv",
+            csv.to_str().unwrap(),
+        ]);
+        assert!(out.status.success(), "{scenario}: {}", text(&out.stderr));
+        let summary = text(&out.stdout);
+        assert_eq!(
+            summary
+                .lines()
+                .filter(|l| l.starts_with(&format!("{scenario} gain ")))
+                .count(),
+            gains,
+            "{summary}"
+        );
+        let rows = std::fs::read_to_string(&csv).unwrap();
+        let mut lines = rows.lines();
+        assert_eq!(
+            lines.next(),
+            Some("t_s,error_deg,found,detected_deg,pulse_us,mode,yaw_rate_dps,gain")
+        );
+        // 1.5 s at 30 fps, per gain.
+        assert_eq!(lines.count(), 45 * gains, "{scenario}");
+    }
+    let out = perch(&["fly", "--scenario", "loop-the-loop"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("unknown scenario `loop-the-loop`"));
+    let out = perch(&["fly", "--seconds", "0.5"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("--seconds must be more than 1"));
+}

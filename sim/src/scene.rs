@@ -146,11 +146,7 @@ struct Canvas {
 
 impl Canvas {
     fn xy(&self, i: usize) -> (f64, f64) {
-        let (col, row) = (i % self.w, i / self.w);
-        (
-            col as f64 + 0.5 - self.w as f64 / 2.0,
-            row as f64 + 0.5 - self.h as f64 / 2.0,
-        )
+        c_xy(self.w, self.h, i)
     }
 
     /// Paint every pixel whose centre satisfies `inside` with `value(i)`.
@@ -484,6 +480,59 @@ pub fn synthesize(params: &Params, kind: SceneKind, seed: u64) -> Scene {
         frame: Frame::new(w, h, y),
         truth,
     }
+}
+
+/// A clean scene with the given bar (θ, ρ, diameter in pixels; `None`: no
+/// bar in view): the sky, an illumination gradient and sensor noise drawn
+/// from `seed` as for `SceneKind::Clean`. The closed-loop simulation renders
+/// its camera frames with this.
+pub fn render_bar(params: &Params, bar: Option<Bar>, seed: u64) -> Frame {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let r = Ranges::new(params);
+    let (w, h) = (params.frame.width as usize, params.frame.height as usize);
+    let sky = rng.gen_range(560.0..900.0);
+    let amp = rng.gen_range(0.0..40.0);
+    let dir = rng.gen_range(0.0..std::f64::consts::TAU);
+    let sigma = rng.gen_range(3.0..10.0);
+    let dark = rng.gen_range(80.0..220.0);
+    let half_diag = (r.w * r.w + r.h * r.h).sqrt() / 2.0;
+    let grad = |x: f64, y: f64| amp * (x * dir.cos() + y * dir.sin()) / half_diag;
+    let mut c = Canvas {
+        w,
+        h,
+        lum: vec![sky as f32; w * h],
+    };
+    for i in 0..c.lum.len() {
+        let (x, y) = c.xy(i);
+        c.lum[i] += grad(x, y) as f32;
+    }
+    if let Some(b) = bar {
+        c.paint(
+            |x, y| line_coords(b.theta_deg, b.rho_px, x, y).0.abs() <= b.diameter_px / 2.0,
+            |i| {
+                let (x, y) = c_xy(w, h, i);
+                Some((dark + 0.3 * grad(x, y)) as f32)
+            },
+        );
+    }
+    let y = c
+        .lum
+        .iter()
+        .map(|&v| {
+            (v as f64 + noise(&mut rng, sigma))
+                .round()
+                .clamp(0.0, 1023.0) as u16
+        })
+        .collect();
+    Frame::new(w, h, y)
+}
+
+/// The centre of pixel `i` of a `w` x `h` frame, from the frame's centre.
+fn c_xy(w: usize, h: usize, i: usize) -> (f64, f64) {
+    (
+        (i % w) as f64 + 0.5 - w as f64 / 2.0,
+        (i / w) as f64 + 0.5 - h as f64 / 2.0,
+    )
 }
 
 /// `per_kind` scenes of every kind, seeds 0.., in a fixed order.

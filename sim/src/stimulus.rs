@@ -88,15 +88,19 @@ impl CameraTiming {
     }
 }
 
-/// PCLK cycles that cover the post-frame work with half again to spare:
-/// the front half's drain, scan and clear, the extraction (K + 6 passes of
-/// the bins and 10 clocks each) and the yaw control, in system clocks.
-fn post_frame_pclk(p: &Params, pclk_hz: u64) -> u64 {
+/// System clocks of the post-frame work, generously bounded: the front
+/// half's drain, scan and clear, the extraction (K + 6 passes of the bins
+/// and 10 clocks each) and the yaw control.
+pub fn post_frame_clocks(p: &Params) -> u64 {
     let bins = p.rho_bins() as u64;
     let k = p.angles() as u64;
     let lengths = PhaseLengths::new(p);
-    let work = lengths.to_result() + (k + 6) * (bins + 10) + lengths.clear + 200;
-    (work * 3 / 2) * pclk_hz / p.clock.system_hz as u64 + 1
+    lengths.to_result() + (k + 6) * (bins + 10) + lengths.clear + 200
+}
+
+/// PCLK cycles that cover the post-frame work with half again to spare.
+fn post_frame_pclk(p: &Params, pclk_hz: u64) -> u64 {
+    (post_frame_clocks(p) * 3 / 2) * pclk_hz / p.clock.system_hz as u64 + 1
 }
 
 /// The camera timings a co-simulation can run.
