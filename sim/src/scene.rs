@@ -149,6 +149,14 @@ impl Canvas {
         c_xy(self.w, self.h, i)
     }
 
+    /// Y10 with sensor noise of standard deviation `sigma`.
+    fn quantize(&self, rng: &mut ChaCha8Rng, sigma: f64) -> Vec<u16> {
+        self.lum
+            .iter()
+            .map(|&v| (v as f64 + noise(rng, sigma)).round().clamp(0.0, 1023.0) as u16)
+            .collect()
+    }
+
     /// Paint every pixel whose centre satisfies `inside` with `value(i)`.
     fn paint(
         &mut self,
@@ -465,15 +473,7 @@ pub fn synthesize(params: &Params, kind: SceneKind, seed: u64) -> Scene {
         }
     };
 
-    let y = c
-        .lum
-        .iter()
-        .map(|&v| {
-            (v as f64 + noise(&mut rng, sigma))
-                .round()
-                .clamp(0.0, 1023.0) as u16
-        })
-        .collect();
+    let y = c.quantize(&mut rng, sigma);
     Scene {
         kind,
         seed,
@@ -515,15 +515,7 @@ pub fn render_bar(params: &Params, bar: Option<Bar>, seed: u64) -> Frame {
             },
         );
     }
-    let y = c
-        .lum
-        .iter()
-        .map(|&v| {
-            (v as f64 + noise(&mut rng, sigma))
-                .round()
-                .clamp(0.0, 1023.0) as u16
-        })
-        .collect();
+    let y = c.quantize(&mut rng, sigma);
     Frame::new(w, h, y)
 }
 
