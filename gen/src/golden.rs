@@ -217,6 +217,9 @@ pub struct FlyOptions {
     /// One row per camera frame: t_s,error_deg,found,detected_deg,pulse_us,mode,yaw_rate_dps,gain.
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
+    /// The error against time as a PNG (one line per gain, the manual span shaded).
+    #[arg(long, value_name = "FILE.png")]
+    pub plot: Option<PathBuf>,
 }
 
 /// `perch fly`: the closed loop with the golden model as the chip; one
@@ -241,6 +244,11 @@ pub fn fly(params: &Params, options: &FlyOptions) -> Result<()> {
     if let Some(path) = csv {
         std::fs::write(path, fly::csv(&rows))
             .with_context(|| format!("cannot write {}", path.display()))?;
+        eprintln!("perch fly: wrote {}", path.display());
+    }
+    if let Some(path) = &options.plot {
+        let title = format!("perch fly: {} (seed {seed})", scenario.name());
+        crate::plot::error_plot(&rows, &title, path)?;
         eprintln!("perch fly: wrote {}", path.display());
     }
     for s in fly::summarize(&rows) {

@@ -13,6 +13,7 @@ pub mod flows;
 pub mod generate;
 pub mod golden;
 pub mod lut_levels;
+pub mod plot;
 pub mod ports;
 pub mod report;
 pub mod testbench;

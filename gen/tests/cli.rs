@@ -279,6 +279,21 @@ fn fly_runs_every_scenario_and_names_bad_arguments() {
         // 1.5 s at 30 fps, per gain.
         assert_eq!(lines.count(), 45 * gains, "{scenario}");
     }
+    // The plot: the error line drawn over the white background and the
+    // grey manual span.
+    let png = dir.path().join("align.png");
+    let out = perch(&["fly", "--seconds", "3", "--plot", png.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let img = image::open(&png).unwrap().to_rgb8();
+    assert_eq!(img.dimensions(), (1000, 600));
+    let coloured = img
+        .pixels()
+        .filter(|p| {
+            let [r, g, b] = p.0;
+            r.max(g).max(b) - r.min(g).min(b) > 60
+        })
+        .count();
+    assert!(coloured > 500, "{coloured} coloured pixels");
     let out = perch(&["fly", "--scenario", "loop-the-loop"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(text(&out.stderr).contains("unknown scenario `loop-the-loop`"));
