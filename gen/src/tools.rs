@@ -153,14 +153,19 @@ pub fn run_streaming(
         s
     });
     let mut out = String::new();
+    let mut keep = |out: &mut String, line: String| {
+        on_line(&line);
+        out.push_str(&line);
+        out.push('\n');
+    };
     let status = loop {
-        while let Ok(line) = rx.try_recv() {
-            on_line(&line);
-            out.push_str(&line);
-            out.push('\n');
-        }
-        if let Ok(Some(status)) = child.try_wait() {
-            break status;
+        match rx.recv_timeout(Duration::from_millis(20)) {
+            Ok(line) => keep(&mut out, line),
+            Err(_) => {
+                if let Ok(Some(status)) = child.try_wait() {
+                    break status;
+                }
+            }
         }
         if start.elapsed() > limit {
             let _ = child.kill();
@@ -171,20 +176,10 @@ pub fn run_streaming(
                 stdout: out,
             });
         }
-        match rx.recv_timeout(Duration::from_millis(20)) {
-            Ok(line) => {
-                on_line(&line);
-                out.push_str(&line);
-                out.push('\n');
-            }
-            Err(_) => {}
-        }
     };
     let _ = out_thread.join();
     while let Ok(line) = rx.try_recv() {
-        on_line(&line);
-        out.push_str(&line);
-        out.push('\n');
+        keep(&mut out, line);
     }
     let stderr = err_thread.join().unwrap_or_default();
     Ok(Finished {

@@ -10,7 +10,7 @@
 //! T_stable commands a positive yaw rate, which turns the bar's image angle
 //! up: with eq. (2), θ < 90° gives D > T_stable, so θ rises towards 90°.
 
-use crate::model::{geometry, process_frame, Detector, Mode};
+use crate::model::{geometry, Detector, Mode};
 use crate::scene::{render_bar, Bar};
 use crate::stimulus::post_frame_clocks;
 use perch_hdl::Params;
@@ -33,7 +33,8 @@ pub struct Plant {
     /// The bar's diameter and its height above the camera, m (§4.3: 3 cm, 1.6 m).
     pub bar_diameter_m: f64,
     pub bar_height_m: f64,
-    /// The hover position's offset across the bar, m, and its jitter per frame (σ).
+    /// The hover position's offset across the bar, m, and its jitter per
+    /// frame (uniform within ± this).
     pub offset_m: f64,
     pub jitter_m: f64,
     /// Integration step, s (1 kHz).
@@ -146,8 +147,8 @@ impl World {
         }
     }
 
-    /// The disturbance's yaw rate at `t`, °/s.
-    fn disturbance_dps(&self, _t: f64) -> f64 {
+    /// The disturbance's yaw rate (a constant side wind), °/s.
+    fn disturbance_dps(&self) -> f64 {
         match self.scenario {
             Scenario::Wind => 3.0,
             _ => 0.0,
@@ -241,8 +242,7 @@ fn fly_one(p: &Params, plant: &Plant, scenario: Scenario, seconds: f64, seed: u6
                 rho_px: offset * px_per_m,
                 diameter_px: plant.bar_diameter_m * px_per_m,
             };
-            let frame = render_bar(p, Some(bar), rng.gen());
-            let step = detector.finish(process_frame(p, &frame, Mode::Split));
+            let step = detector.step(&render_bar(p, bar, rng.gen()));
             // The result reaches the PWM unit after the frame and its post-frame work.
             pending.push_back((t + frame_s + latency_s, step.pulse_us));
             rows.push(Row {
@@ -259,7 +259,7 @@ fn fly_one(p: &Params, plant: &Plant, scenario: Scenario, seconds: f64, seed: u6
         }
         let cmd = plant.commanded_rate(p, latched);
         rate_dps += (cmd - rate_dps) * plant.dt_s / plant.lag_s;
-        yaw_deg += (rate_dps + world.disturbance_dps(t)) * plant.dt_s;
+        yaw_deg += (rate_dps + world.disturbance_dps()) * plant.dt_s;
     }
     rows
 }

@@ -482,11 +482,10 @@ pub fn synthesize(params: &Params, kind: SceneKind, seed: u64) -> Scene {
     }
 }
 
-/// A clean scene with the given bar (θ, ρ, diameter in pixels; `None`: no
-/// bar in view): the sky, an illumination gradient and sensor noise drawn
+/// A clean scene with the given bar (θ, ρ, diameter in pixels): the sky, an illumination gradient and sensor noise drawn
 /// from `seed` as for `SceneKind::Clean`. The closed-loop simulation renders
 /// its camera frames with this.
-pub fn render_bar(params: &Params, bar: Option<Bar>, seed: u64) -> Frame {
+pub fn render_bar(params: &Params, b: Bar, seed: u64) -> Frame {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let r = Ranges::new(params);
     let (w, h) = (params.frame.width as usize, params.frame.height as usize);
@@ -506,15 +505,13 @@ pub fn render_bar(params: &Params, bar: Option<Bar>, seed: u64) -> Frame {
         let (x, y) = c.xy(i);
         c.lum[i] += grad(x, y) as f32;
     }
-    if let Some(b) = bar {
-        c.paint(
-            |x, y| line_coords(b.theta_deg, b.rho_px, x, y).0.abs() <= b.diameter_px / 2.0,
-            |i| {
-                let (x, y) = c_xy(w, h, i);
-                Some((dark + 0.3 * grad(x, y)) as f32)
-            },
-        );
-    }
+    c.paint(
+        |x, y| line_coords(b.theta_deg, b.rho_px, x, y).0.abs() <= b.diameter_px / 2.0,
+        |i| {
+            let (x, y) = c_xy(w, h, i);
+            Some((dark + 0.3 * grad(x, y)) as f32)
+        },
+    );
     let y = c.quantize(&mut rng, sigma);
     Frame::new(w, h, y)
 }

@@ -339,6 +339,9 @@ mod tests {
             vga.frame_cycles(&p) * vga.pclk_ps,
         );
         assert!(f * 3 < v, "fast {f} ps, vga {v} ps per frame");
+        // About 0.95 M system cycles per 640x480 frame (the README's figure).
+        let sys_cycles = f / sys_ps;
+        assert!((900_000..1_000_000).contains(&sys_cycles), "{sys_cycles}");
         // The blanking still covers the post-frame work.
         assert!(fast.v_blank_cycles >= post_frame_pclk(&p, 80_000_000) - 1);
     }
