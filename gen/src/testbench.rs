@@ -51,6 +51,9 @@ fn field_path(f: Field) -> HierPath {
         Field::Filled => paths::yaw_register("filled"),
         Field::NextSlot => paths::yaw_register("next_slot"),
         Field::Window(i) => paths::filter_window(i),
+        Field::PrevError => paths::yaw_register("prev_error"),
+        Field::PrevValid => paths::yaw_register("prev_valid"),
+        Field::Integral => paths::yaw_register("integral"),
     }
 }
 

@@ -243,3 +243,55 @@ fn perch_sim_runs_each_simulator_and_refuses_bad_images() {
     assert_eq!(out.status.code(), Some(2), "{}", text(&out));
     assert!(text(&out).contains("junk.png"), "{}", text(&out));
 }
+
+/// PID at chip level (its D and P terms are PD's; PD alone is compared at
+/// block level, sim/tests/yaw_control.rs): a bar turning a few degrees a
+/// frame, through the emitted Verilog in Verilator, every register of the
+/// controller compared each frame.
+#[test]
+fn pid_control_equals_the_model_at_chip_level() {
+    use perch_hdl::Controller;
+    use perch_sim::expect::expectations;
+    use perch_sim::scene::{render_bar, Bar};
+    let dir = tempfile::tempdir().unwrap();
+    let (mut p, _) = small(dir.path());
+    p.yaw.controller = Controller::Pid;
+    p.yaw.integral_frames = 2.0;
+    p.yaw.integral_limit_deg = 6.0;
+    p.validate().unwrap();
+    let cfg = dir.path().join("pid.toml");
+    std::fs::write(&cfg, p.to_toml()).unwrap();
+    let frames: Vec<_> = (0..6)
+        .map(|i| {
+            let bar = Bar {
+                theta_deg: 60.0 + 4.0 * i as f64,
+                rho_px: 2.0,
+                diameter_px: 6.0,
+            };
+            render_bar(&p, bar, i)
+        })
+        .collect();
+    // The terms are exercised: the error changes frame to frame, Σe is non-zero.
+    let want = expectations(&p, &frames);
+    let changes = want
+        .windows(2)
+        .filter(|w| w[0].prev_valid && w[1].prev_valid && w[0].prev_error != w[1].prev_error)
+        .count();
+    assert!(changes >= 3, "{want:?}");
+    assert!(want.iter().any(|r| r.integral != 0), "{want:?}");
+    let paths: Vec<_> = frames
+        .iter()
+        .enumerate()
+        .map(|(i, f)| {
+            let path = dir.path().join(format!("pid-{i}.png"));
+            save(f, &path);
+            path
+        })
+        .collect();
+    let mut args = vec!["sim", "--config", cfg.to_str().unwrap()];
+    args.extend(paths.iter().map(|p| p.to_str().unwrap()));
+    let out = perch(&args);
+    let all = text(&out);
+    assert!(out.status.success(), "{all}");
+    assert!(all.contains("verilator: 6 of 6 frames match"), "{all}");
+}

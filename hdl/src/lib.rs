@@ -17,4 +17,4 @@ pub mod top;
 pub mod yaw_control;
 
 pub use layout::*;
-pub use params::{ConfigError, Params, YuvOrder};
+pub use params::{ConfigError, Controller, Params, YuvOrder};

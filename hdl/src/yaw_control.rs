@@ -5,11 +5,13 @@
 //! Once per frame, sequentially:
 //!   θ      = n·δ or 90° + (n − K/2)·δ from the Q4 index (one multiply)
 //!   filter = window of the last W angles; a jump beyond max_jump → no rotation
-//!   D      = T_stable ± ((90° − θ)·G + 2^15) >> 16, clamped to C−..C+
+//!   D      = T_stable ± (sum + 2^15) >> 16, clamped to C−..C+, where the
+//!            Q16 sum is e·G (eq. 2), + Δe·GD (PD, PID), + Σe·GI >> 8 (PID):
+//!            one multiply per term, each an unsigned magnitude and a sign
 
 use crate::arith::SeqMultiplier;
 use crate::layout::{DEG_FRAC, IDX_FRAC};
-use crate::params::Params;
+use crate::params::{Controller, Params};
 use rust_hdl::prelude::*;
 
 /// Largest filter window (a power of two up to 16, validated in `Params`).
@@ -25,6 +27,8 @@ pub enum YawState {
     Replace,
     Mean,
     Pulse,
+    /// One multiply per controller term, summed into `acc`.
+    Terms,
     Clamp,
 }
 
@@ -56,7 +60,17 @@ pub struct YawControl {
     replaced_rel: DFF<Bits<32>>,
     jump: DFF<Bit>,
     cmd: DFF<Bits<16>>,
+    /// The controller's registers: e of the last commanding frame (two's
+    /// complement Q8), whether there is one, and Σe (public for the simulations).
+    pub prev_error: DFF<Bits<32>>,
+    pub prev_valid: DFF<Bit>,
+    pub integral: DFF<Bits<32>>,
+    error: DFF<Bits<32>>,
+    delta: DFF<Bits<32>>,
+    /// The term being multiplied (0 P, 1 D, 2 I), its sign, the running sum.
+    term: DFF<Bits<2>>,
     negative: DFF<Bit>,
+    acc: DFF<Bits<64>>,
     /// Starts at T_stable: no rotation before the first frame.
     r_pulse: DFFWithInit<Bits<16>>,
     r_outcome: DFF<Bits<2>>,
@@ -77,7 +91,14 @@ pub struct YawControl {
     cmd_raw: Signal<Local, Bits<32>>,
     cmd_wrapped: Signal<Local, Bits<32>>,
     clamped: Signal<Local, Bits<32>>,
-    signed_product: Signal<Local, Bits<64>>,
+    error_now: Signal<Local, Bits<32>>,
+    delta_raw: Signal<Local, Bits<32>>,
+    delta_wrapped: Signal<Local, Bits<32>>,
+    integral_sum: Signal<Local, Bits<32>>,
+    integral_next: Signal<Local, Bits<32>>,
+    magnitude: Signal<Local, Bits<64>>,
+    signed_term: Signal<Local, Bits<64>>,
+    acc_next: Signal<Local, Bits<64>>,
     shifted: Signal<Local, Bits<64>>,
     pulse: Signal<Local, Bits<32>>,
 
@@ -93,6 +114,13 @@ pub struct YawControl {
     mean_fill: Constant<Bits<32>>,
     max_jump: Constant<Bits<32>>,
     gain: Constant<Bits<32>>,
+    d_gain: Constant<Bits<32>>,
+    i_gain: Constant<Bits<32>>,
+    has_d: Constant<Bit>,
+    has_i: Constant<Bit>,
+    i_limit: Constant<Bits<32>>,
+    i_round: Constant<Bits<64>>,
+    i_shift: Constant<Bits<6>>,
     stable: Constant<Bits<32>>,
     c_plus: Constant<Bits<32>>,
     c_minus: Constant<Bits<32>>,
@@ -131,7 +159,14 @@ impl YawControl {
             replaced_rel: Default::default(),
             jump: Default::default(),
             cmd: Default::default(),
+            prev_error: Default::default(),
+            prev_valid: Default::default(),
+            integral: Default::default(),
+            error: Default::default(),
+            delta: Default::default(),
+            term: Default::default(),
             negative: Default::default(),
+            acc: Default::default(),
             r_pulse: DFFWithInit::new((p.pwm.stable_us as u64).to_bits()),
             r_outcome: Default::default(),
             r_done: Default::default(),
@@ -150,7 +185,14 @@ impl YawControl {
             cmd_raw: Default::default(),
             cmd_wrapped: Default::default(),
             clamped: Default::default(),
-            signed_product: Default::default(),
+            error_now: Default::default(),
+            delta_raw: Default::default(),
+            delta_wrapped: Default::default(),
+            integral_sum: Default::default(),
+            integral_next: Default::default(),
+            magnitude: Default::default(),
+            signed_term: Default::default(),
+            acc_next: Default::default(),
             shifted: Default::default(),
             pulse: Default::default(),
             half_q: Constant::new(((p.half_angles() as u64) << IDX_FRAC).to_bits()),
@@ -172,6 +214,13 @@ impl YawControl {
             ),
             max_jump: Constant::new((p.max_jump_q8() as u64).to_bits()),
             gain: Constant::new((p.pwm_gain_q() as u64).to_bits()),
+            d_gain: Constant::new((p.yaw_d_gain_q() as u64).to_bits()),
+            i_gain: Constant::new((p.yaw_i_gain_q() as u64).to_bits()),
+            has_d: Constant::new(p.yaw.controller != Controller::P),
+            has_i: Constant::new(p.yaw.controller == Controller::Pid),
+            i_limit: Constant::new((p.yaw_integral_limit_q() as u64).to_bits()),
+            i_round: Constant::new((1u64 << (Params::YAW_I_EXTRA_FRAC - 1)).to_bits()),
+            i_shift: Constant::new((Params::YAW_I_EXTRA_FRAC as u64).to_bits()),
             stable: Constant::new((p.pwm.stable_us as u64).to_bits()),
             c_plus: Constant::new((p.c_plus_us() as u64).to_bits()),
             c_minus: Constant::new((p.c_minus_us() as u64).to_bits()),
@@ -202,7 +251,14 @@ impl Logic for YawControl {
             replaced_rel,
             jump,
             cmd,
+            prev_error,
+            prev_valid,
+            integral,
+            error,
+            delta,
+            term,
             negative,
+            acc,
             r_pulse,
             r_outcome,
             r_done
@@ -273,15 +329,46 @@ impl Logic for YawControl {
             self.cmd_wrapped.next = self.cmd_raw.val() - self.half_turn.val();
         }
 
-        // The pulse: T_stable ± ((90° − θ)·G + 2^15) >> 16 (arithmetic), clamped.
-        self.signed_product.next = self.mul.product.val();
-        if self.negative.q.val() {
-            self.signed_product.next = self.zero64.val() - self.mul.product.val();
+        // The controller's operands: e = 90° − command, Δe on the 180° circle
+        // (0 without a previous error), Σe + e clamped to ±limit.
+        self.error_now.next =
+            bit_cast::<32, 16>(self.ninety.val()) - bit_cast::<32, 16>(self.cmd.q.val());
+        self.delta_raw.next =
+            self.error_now.val() - self.prev_error.q.val() + self.quarter_turn.val();
+        self.delta_wrapped.next = self.delta_raw.val();
+        if (self.delta_raw.val() & self.sign32.val()).any() {
+            self.delta_wrapped.next = self.delta_raw.val() + self.half_turn.val();
+        } else if self.delta_raw.val() >= self.half_turn.val() {
+            self.delta_wrapped.next = self.delta_raw.val() - self.half_turn.val();
         }
-        self.shifted.next = (self.signed_product.val() + self.round16.val()) >> self.sixteen.val();
-        if ((self.signed_product.val() + self.round16.val()) & self.sign64.val()).any() {
-            self.shifted.next = ((self.signed_product.val() + self.round16.val())
-                >> self.sixteen.val())
+        self.integral_sum.next = self.integral.q.val() + self.error_now.val();
+        self.integral_next.next = self.integral_sum.val();
+        if (self.integral_sum.val() & self.sign32.val()).any() {
+            if (self.zero32.val() - self.integral_sum.val()) > self.i_limit.val() {
+                self.integral_next.next = self.zero32.val() - self.i_limit.val();
+            }
+        } else if self.integral_sum.val() > self.i_limit.val() {
+            self.integral_next.next = self.i_limit.val();
+        }
+
+        // A finished term into the sum: its magnitude (the I term rounded and
+        // shifted by its extra fraction bits), with its sign.
+        self.magnitude.next = self.mul.product.val();
+        if self.term.q.val() == 2 {
+            self.magnitude.next =
+                (self.mul.product.val() + self.i_round.val()) >> self.i_shift.val();
+        }
+        self.signed_term.next = self.magnitude.val();
+        if self.negative.q.val() {
+            self.signed_term.next = self.zero64.val() - self.magnitude.val();
+        }
+        self.acc_next.next = self.acc.q.val() + self.signed_term.val();
+
+        // The pulse: T_stable ± (sum + 2^15) >> 16 (arithmetic), clamped. The
+        // validated ranges keep |sum >> 16| far below 2^31.
+        self.shifted.next = (self.acc.q.val() + self.round16.val()) >> self.sixteen.val();
+        if ((self.acc.q.val() + self.round16.val()) & self.sign64.val()).any() {
+            self.shifted.next = ((self.acc.q.val() + self.round16.val()) >> self.sixteen.val())
                 | self.fill16_64.val();
         }
         self.pulse.next = self.stable.val() + bit_cast::<32, 64>(self.shifted.val());
@@ -305,6 +392,9 @@ impl Logic for YawControl {
                         self.r_outcome.d.next = 0.into();
                         self.r_pulse.d.next = bit_cast::<16, 32>(self.stable.val());
                         self.r_done.d.next = true;
+                        self.prev_valid.d.next = false;
+                        self.prev_error.d.next = 0.into();
+                        self.integral.d.next = 0.into();
                     }
                 }
             }
@@ -362,27 +452,67 @@ impl Logic for YawControl {
                     self.r_outcome.d.next = 1.into();
                     self.r_pulse.d.next = bit_cast::<16, 32>(self.stable.val());
                     self.r_done.d.next = true;
+                    self.prev_valid.d.next = false;
+                    self.prev_error.d.next = 0.into();
+                    self.integral.d.next = 0.into();
                     self.state.d.next = YawState::Idle;
                 } else if !self.started.q.val() {
-                    // 90° − θ, as a magnitude and a sign, into the multiplier.
+                    // The P term first: |e| and its sign into the multiplier.
                     self.started.d.next = true;
-                    self.negative.d.next = self.cmd.q.val() > self.ninety.val();
-                    self.mul.a.next = bit_cast::<32, 16>(self.ninety.val() - self.cmd.q.val());
-                    if self.cmd.q.val() > self.ninety.val() {
-                        self.mul.a.next = bit_cast::<32, 16>(self.cmd.q.val() - self.ninety.val());
+                    self.error.d.next = self.error_now.val();
+                    self.delta.d.next = 0.into();
+                    if self.prev_valid.q.val() {
+                        self.delta.d.next = self.delta_wrapped.val() - self.quarter_turn.val();
+                    }
+                    if self.has_i.val() {
+                        self.integral.d.next = self.integral_next.val();
+                    }
+                    self.acc.d.next = 0.into();
+                    self.term.d.next = 0.into();
+                    self.negative.d.next = (self.error_now.val() & self.sign32.val()).any();
+                    self.mul.a.next = self.error_now.val();
+                    if (self.error_now.val() & self.sign32.val()).any() {
+                        self.mul.a.next = self.zero32.val() - self.error_now.val();
                     }
                     self.mul.b.next = self.gain.val();
                     self.mul.start.next = true;
+                    self.state.d.next = YawState::Terms;
+                }
+            }
+            YawState::Terms => {
+                if !self.mul.busy.val() {
+                    self.acc.d.next = self.acc_next.val();
                     self.state.d.next = YawState::Clamp;
+                    if (self.term.q.val() == 0) & self.has_d.val() {
+                        self.term.d.next = 1.into();
+                        self.negative.d.next = (self.delta.q.val() & self.sign32.val()).any();
+                        self.mul.a.next = self.delta.q.val();
+                        if (self.delta.q.val() & self.sign32.val()).any() {
+                            self.mul.a.next = self.zero32.val() - self.delta.q.val();
+                        }
+                        self.mul.b.next = self.d_gain.val();
+                        self.mul.start.next = true;
+                        self.state.d.next = YawState::Terms;
+                    } else if (self.term.q.val() != 2) & self.has_i.val() {
+                        self.term.d.next = 2.into();
+                        self.negative.d.next = (self.integral.q.val() & self.sign32.val()).any();
+                        self.mul.a.next = self.integral.q.val();
+                        if (self.integral.q.val() & self.sign32.val()).any() {
+                            self.mul.a.next = self.zero32.val() - self.integral.q.val();
+                        }
+                        self.mul.b.next = self.i_gain.val();
+                        self.mul.start.next = true;
+                        self.state.d.next = YawState::Terms;
+                    }
                 }
             }
             YawState::Clamp => {
-                if !self.mul.busy.val() {
-                    self.r_outcome.d.next = 2.into();
-                    self.r_pulse.d.next = bit_cast::<16, 32>(self.clamped.val());
-                    self.r_done.d.next = true;
-                    self.state.d.next = YawState::Idle;
-                }
+                self.r_outcome.d.next = 2.into();
+                self.r_pulse.d.next = bit_cast::<16, 32>(self.clamped.val());
+                self.r_done.d.next = true;
+                self.prev_error.d.next = self.error.q.val();
+                self.prev_valid.d.next = true;
+                self.state.d.next = YawState::Idle;
             }
             _ => {
                 self.state.d.next = YawState::Idle;

@@ -40,6 +40,11 @@ pub struct FrameRecord {
     pub filled: bool,
     pub next_slot: u32,
     pub window: Vec<u32>,
+    /// The yaw controller after the frame: the last error (two's complement,
+    /// 0 when there is none), whether there is one, and Σe (two's complement).
+    pub prev_error: u32,
+    pub prev_valid: bool,
+    pub integral: u32,
 }
 
 /// The model's records for `frames` in order (the filter carries over).
@@ -56,6 +61,7 @@ pub fn expectations(p: &Params, frames: &[Frame]) -> Vec<FrameRecord> {
                 FilterOutcome::Command(a) => (OUTCOME_COMMAND, a as u32),
             };
             let lp = &detector.filter;
+            let law = &detector.law;
             FrameRecord {
                 max_vote: r.combined.max_vote,
                 spaces: Some((r.spaces, r.combined)),
@@ -66,6 +72,9 @@ pub fn expectations(p: &Params, frames: &[Frame]) -> Vec<FrameRecord> {
                 filled: lp.filled,
                 next_slot: lp.next as u32,
                 window: lp.window.iter().map(|&v| v as u32).collect(),
+                prev_error: law.prev_error.unwrap_or(0) as u32,
+                prev_valid: law.prev_error.is_some(),
+                integral: law.integral as u32,
             }
         })
         .collect()
@@ -107,6 +116,9 @@ pub enum Field {
     Filled,
     NextSlot,
     Window(usize),
+    PrevError,
+    PrevValid,
+    Integral,
 }
 
 impl Field {
@@ -124,6 +136,9 @@ impl Field {
             Field::Filled => "filter filled",
             Field::NextSlot => "filter next slot",
             Field::Window(_) => "filter window",
+            Field::PrevError => "yaw last error",
+            Field::PrevValid => "yaw last error valid",
+            Field::Integral => "yaw integral",
         }
     }
 
@@ -170,6 +185,7 @@ pub fn record_fields(p: &Params) -> Vec<Field> {
         Field::NextSlot,
     ];
     f.extend((0..p.filter.window as usize).map(Field::Window));
+    f.extend([Field::PrevError, Field::PrevValid, Field::Integral]);
     f
 }
 
@@ -191,6 +207,9 @@ impl FrameRecord {
             Field::Filled => self.filled as u64,
             Field::NextSlot => self.next_slot as u64,
             Field::Window(i) => self.window.get(i).copied().unwrap_or(0) as u64,
+            Field::PrevError => self.prev_error as u64,
+            Field::PrevValid => self.prev_valid as u64,
+            Field::Integral => self.integral as u64,
         }
     }
 

@@ -162,7 +162,7 @@ fn pwm_on_the_pin_follows_eq2_for_angles_across_0_to_180_and_for_no_bar() {
     use perch_hdl::IDX_FRAC;
     use perch_sim::harness::yaw_control::YawSim;
     use perch_sim::model::filter::FilterOutcome;
-    use perch_sim::model::pwm::{index_to_theta_q, pulse_us};
+    use perch_sim::model::pwm::{index_to_theta_q, YawLaw};
     let p = params();
     let per_us = 2;
     let k = p.angles() as u32;
@@ -171,7 +171,8 @@ fn pwm_on_the_pin_follows_eq2_for_angles_across_0_to_180_and_for_no_bar() {
         let index_q = n << IDX_FRAC;
         // A fresh filter: the first angle is the command.
         let width = YawSim::new(&p).step(true, index_q).pulse_us;
-        let want = pulse_us(&p, FilterOutcome::Command(index_to_theta_q(&p, index_q)));
+        let want =
+            YawLaw::default().step(&p, FilterOutcome::Command(index_to_theta_q(&p, index_q)));
         assert_eq!(width, want, "index {n}");
         checked.push(width);
     }

@@ -170,7 +170,16 @@ mod tests {
         let mut all = vec![front_phase(), front_max_vote(), bank_memory(0)];
         all.extend(["done", "found", "index_q", "rho_q", "length", "rows"].map(extractor));
         all.extend(["done", "outcome", "command", "pulse_us"].map(yaw));
-        all.extend(["filled", "next_slot"].map(yaw_register));
+        all.extend(
+            [
+                "filled",
+                "next_slot",
+                "prev_error",
+                "prev_valid",
+                "integral",
+            ]
+            .map(yaw_register),
+        );
         all.push(filter_window(p.filter.window as usize - 1));
         net.check(&all).unwrap();
         assert!(!net.resolves(&bank_memory(p.half_angles())));

@@ -1,7 +1,7 @@
 //! Values derived from the parameter set: the model and the hardware both
 //! compute with these.
 
-use super::Params;
+use super::{Controller, Params};
 use crate::layout::*;
 
 /// A ratio as Q8 fixed point, `round(ratio * 256)`.
@@ -116,6 +116,38 @@ impl Params {
     pub fn pwm_gain_q(&self) -> i64 {
         let us_per_deg = 2.0 * self.pwm_swing_us() as f64 / 90.0;
         (us_per_deg * 2f64.powi((16 - DEG_FRAC) as i32)).round() as i64
+    }
+
+    /// The yaw controller's derivative gain, in `pwm_gain_q`'s units: the D
+    /// term adds Δe_q8 · GD to the Q16 sum (0 with the P controller).
+    pub fn yaw_d_gain_q(&self) -> i64 {
+        match self.yaw.controller {
+            Controller::P => 0,
+            _ => (self.pwm_gain_q() as f64 * self.yaw.derivative_frames).round() as i64,
+        }
+    }
+
+    /// Fraction bits the integral gain has beyond `pwm_gain_q`'s (T_i of
+    /// hundreds of frames would leave too few bits otherwise).
+    pub const YAW_I_EXTRA_FRAC: u32 = 8;
+
+    /// The integral gain: the I term adds (|Σe_q8| · GI + 2^7) >> 8, with the
+    /// sign of Σe, to the Q16 sum (0 unless the controller is PID).
+    pub fn yaw_i_gain_q(&self) -> i64 {
+        let us_per_deg = 2.0 * self.pwm_swing_us() as f64 / 90.0;
+        match self.yaw.controller {
+            Controller::Pid => (us_per_deg
+                * 2f64.powi((16 - DEG_FRAC + Self::YAW_I_EXTRA_FRAC) as i32)
+                / self.yaw.integral_frames)
+                .round() as i64,
+            _ => 0,
+        }
+    }
+
+    /// The bound of Σe (Q8 degree-frames): |Σe / T_i| ≤ the integral limit.
+    pub fn yaw_integral_limit_q(&self) -> i64 {
+        (self.yaw.integral_limit_deg * (1 << DEG_FRAC) as f64 * self.yaw.integral_frames).round()
+            as i64
     }
 
     /// The overlay's line through the detected cell of angle n, in doubled

@@ -109,6 +109,37 @@ pub struct PwmParams {
     pub reverse: bool,
 }
 
+/// The yaw control law after the low-pass filter.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Controller {
+    /// Eq. (2): the pulse is proportional to the error (the paper's controller).
+    P,
+    /// Eq. (2) plus a derivative term on the error's change per frame.
+    Pd,
+    /// PD plus an integral term, with anti-windup.
+    Pid,
+}
+
+/// The yaw controller. The error is e = 90° − the filtered angle; the terms
+/// are in units of eq. (2)'s proportional gain, so `pwm.max_speed_gain`
+/// scales all three:
+///   D = T_stable + G·(e + T_d·Δe + Σe / T_i), clamped to C−..C+,
+/// with Δe the change of e since the previous frame and Σe the sum of e over
+/// frames, clamped so that |Σe / T_i| ≤ `integral_limit_deg`. A frame that
+/// commands no rotation (no bar, a jump) clears Δe's history and Σe.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct YawParams {
+    pub controller: Controller,
+    /// T_d in frames (with `pd` and `pid`).
+    pub derivative_frames: f64,
+    /// T_i in frames (with `pid`).
+    pub integral_frames: f64,
+    /// The integral term never commands more than eq. (2) does at this error.
+    pub integral_limit_deg: f64,
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RcParams {
@@ -145,6 +176,7 @@ pub struct Params {
     pub extract: ExtractParams,
     pub filter: FilterParams,
     pub pwm: PwmParams,
+    pub yaw: YawParams,
     pub rc: RcParams,
     pub video: VideoParams,
     pub clock: ClockParams,
@@ -209,6 +241,16 @@ impl Default for PwmParams {
             stable_us: 1500,
             max_speed_gain: 0.45,
             reverse: false,
+        }
+    }
+}
+impl Default for YawParams {
+    fn default() -> Self {
+        YawParams {
+            controller: Controller::P,
+            derivative_frames: 3.0,
+            integral_frames: 30.0,
+            integral_limit_deg: 10.0,
         }
     }
 }

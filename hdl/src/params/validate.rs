@@ -182,6 +182,11 @@ impl Params {
             ));
         }
 
+        let y = &self.yaw;
+        check_range("yaw.derivative_frames", y.derivative_frames, 0.0, 30.0)?;
+        check_range("yaw.integral_frames", y.integral_frames, 1.0, 3000.0)?;
+        check_range("yaw.integral_limit_deg", y.integral_limit_deg, 0.0, 90.0)?;
+
         check_range(
             "clock.system_hz",
             self.clock.system_hz,

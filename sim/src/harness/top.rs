@@ -174,6 +174,9 @@ pub fn run_chip(
                     .iter()
                     .map(|r| r.q.val().index() as u32)
                     .collect(),
+                prev_error: y.prev_error.q.val().index() as u32,
+                prev_valid: y.prev_valid.q.val(),
+                integral: y.integral.q.val().index() as u32,
             });
             run.updates.push(cycle);
         }

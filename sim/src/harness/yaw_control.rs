@@ -13,6 +13,10 @@ pub struct YawStep {
     /// The filtered angle (Q8 degrees), meaningful with a command.
     pub command: u32,
     pub pulse_us: u32,
+    /// The controller's registers after the frame (two's complement).
+    pub prev_error: u32,
+    pub prev_valid: bool,
+    pub integral: u32,
     pub cycles: u64,
 }
 
@@ -49,6 +53,9 @@ impl YawSim {
             outcome: self.uut.outcome.val().index() as u8,
             command: self.uut.command.val().index() as u32,
             pulse_us: self.pulse_us(),
+            prev_error: self.uut.prev_error.q.val().index() as u32,
+            prev_valid: self.uut.prev_valid.q.val(),
+            integral: self.uut.integral.q.val().index() as u32,
             cycles,
         }
     }

@@ -21,6 +21,7 @@ use extract::Extraction;
 use filter::{FilterOutcome, LowPass};
 use hough::HoughSpaces;
 use perch_hdl::{Params, DEG_FRAC, IDX_FRAC};
+use pwm::YawLaw;
 
 /// With the paper's inner/outer split, or the whole-image comparison (Fig. 9/10).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -72,12 +73,14 @@ pub struct Step {
     pub pulse_us: u32,
 }
 
-/// The model across frames: the low-pass filter carries state from one to the next.
+/// The model across frames: the low-pass filter and the yaw controller carry
+/// state from one to the next.
 #[derive(Debug, Clone)]
 pub struct Detector {
     pub params: Params,
     pub mode: Mode,
     pub filter: LowPass,
+    pub law: YawLaw,
 }
 
 impl Detector {
@@ -86,6 +89,7 @@ impl Detector {
             params: params.clone(),
             mode,
             filter: LowPass::new(params),
+            law: YawLaw::default(),
         }
     }
 
@@ -98,7 +102,7 @@ impl Detector {
     /// (frames can be processed on other threads; the filter takes them in order).
     pub fn finish(&mut self, result: FrameResult) -> Step {
         let filter = self.filter.step(&self.params, result.theta_q);
-        let pulse_us = pwm::pulse_us(&self.params, filter);
+        let pulse_us = self.law.step(&self.params, filter);
         Step {
             frame: result,
             filter,

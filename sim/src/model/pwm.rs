@@ -7,8 +7,8 @@
 //! (a horizontal bar, already perpendicular). `reverse` mirrors it about
 //! T_stable for a camera mounted the other way round.
 
-use super::filter::FilterOutcome;
-use perch_hdl::{Params, DEG_FRAC, IDX_FRAC};
+use super::filter::{wrap_diff, FilterOutcome};
+use perch_hdl::{Controller, Params, DEG_FRAC, IDX_FRAC};
 
 /// Angle of a Q4 angle index in Q8 degrees, [0°, 180°), as the hardware maps it:
 /// piecewise linear, n·δ below K/2 and 90° + (n − K/2)·δ above.
@@ -24,15 +24,47 @@ pub fn index_to_theta_q(params: &Params, index_q: u32) -> i32 {
     (theta % (180i64 << DEG_FRAC)) as i32
 }
 
-/// Pulse width in µs for the filter's outcome.
-pub fn pulse_us(params: &Params, outcome: FilterOutcome) -> u32 {
-    let stable = params.pwm.stable_us as i64;
-    let FilterOutcome::Command(theta) = outcome else {
-        return stable as u32;
-    };
-    let off = (((90i64 << DEG_FRAC) - theta as i64) * params.pwm_gain_q() + (1 << 15)) >> 16;
-    let off = if params.pwm.reverse { -off } else { off };
-    (stable + off).clamp(params.c_minus_us() as i64, params.c_plus_us() as i64) as u32
+/// The controller's memory between frames (the hardware holds the same registers).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct YawLaw {
+    /// e of the last frame that commanded a rotation, if the last frame did.
+    pub prev_error: Option<i32>,
+    /// Σe, Q8 degree-frames (PID only; else 0).
+    pub integral: i64,
+}
+
+/// sign(x)·((|x|·g + round) >> shift): a term of the sum, rounded half away from zero.
+fn term(x: i64, g: i64, shift: u32) -> i64 {
+    let round = if shift == 0 { 0 } else { 1i64 << (shift - 1) };
+    x.signum() * ((x.abs() * g + round) >> shift)
+}
+
+impl YawLaw {
+    /// The pulse width in µs for the filter's outcome of a frame.
+    pub fn step(&mut self, params: &Params, outcome: FilterOutcome) -> u32 {
+        let stable = params.pwm.stable_us as i64;
+        let FilterOutcome::Command(theta) = outcome else {
+            *self = YawLaw::default();
+            return stable as u32;
+        };
+        let e = (90i32 << DEG_FRAC) - theta;
+        let de = self.prev_error.map_or(0, |prev| wrap_diff(e, prev)) as i64;
+        if params.yaw.controller == Controller::Pid {
+            let limit = params.yaw_integral_limit_q();
+            self.integral = (self.integral + e as i64).clamp(-limit, limit);
+        }
+        self.prev_error = Some(e);
+        let sum = e as i64 * params.pwm_gain_q()
+            + term(de, params.yaw_d_gain_q(), 0)
+            + term(
+                self.integral,
+                params.yaw_i_gain_q(),
+                Params::YAW_I_EXTRA_FRAC,
+            );
+        let off = (sum + (1 << 15)) >> 16;
+        let off = if params.pwm.reverse { -off } else { off };
+        (stable + off).clamp(params.c_minus_us() as i64, params.c_plus_us() as i64) as u32
+    }
 }
 
 #[cfg(test)]
@@ -41,6 +73,10 @@ mod tests {
 
     fn at(p: &Params, deg: i32) -> u32 {
         pulse_us(p, FilterOutcome::Command(deg << DEG_FRAC))
+    }
+
+    fn pulse_us(p: &Params, outcome: FilterOutcome) -> u32 {
+        YawLaw::default().step(p, outcome)
     }
 
     #[test]
@@ -58,6 +94,38 @@ mod tests {
         let mut r = p.clone();
         r.pwm.reverse = true;
         assert_eq!(at(&r, 80), 1450);
+    }
+
+    #[test]
+    fn pd_adds_the_change_and_pid_the_sum_with_its_limit() {
+        let d = |deg: i32| FilterOutcome::Command(deg << DEG_FRAC);
+        let mut p = Params::default();
+        p.yaw.controller = Controller::Pd;
+        p.yaw.derivative_frames = 2.0;
+        // G = 5 us per degree at the default gain 0.45.
+        let mut law = YawLaw::default();
+        assert_eq!(law.step(&p, d(80)), 1550); // no history: P only
+        assert_eq!(law.step(&p, d(84)), 1530 - 2 * 20); // e 6°, Δe −4°
+        assert_eq!(law.step(&p, FilterOutcome::NoBar), 1500);
+        assert_eq!(law, YawLaw::default());
+        assert_eq!(law.step(&p, d(84)), 1530); // history cleared
+        p.yaw.controller = Controller::Pid;
+        p.yaw.integral_frames = 4.0;
+        p.yaw.integral_limit_deg = 5.0;
+        let mut law = YawLaw::default();
+        // Σe 10°: I = 10/4 = 2.5° → 12.5 us.
+        assert_eq!(law.step(&p, d(80)), 1550 + 13);
+        // Σe 20° clamped to 5° · 4 = 20°: I = 25 us; Δe 0.
+        assert_eq!(law.step(&p, d(80)), 1550 + 25);
+        assert_eq!(law.step(&p, d(80)), 1550 + 25);
+        assert_eq!(law.integral, 20 << DEG_FRAC);
+        // Δe wraps on the 180° circle: 179° after 1° is a 2° change, not 178°.
+        let mut law = YawLaw::default();
+        p.yaw.controller = Controller::Pd;
+        law.step(&p, d(1));
+        assert_eq!(law.prev_error, Some(89 << DEG_FRAC));
+        law.step(&p, d(179));
+        assert_eq!(law.prev_error, Some(-89 << DEG_FRAC));
     }
 
     #[test]
