@@ -53,6 +53,20 @@ pub fn build_and_run(
     limit: Duration,
     on_line: impl FnMut(&str),
 ) -> Result<(Finished, Duration)> {
+    let (mut runner, run_name, built) = build(sim, dir, top, sources, trace)?;
+    let run = tools::run_streaming(runner.current_dir(dir), &run_name, None, limit, on_line)?;
+    Ok((run, built))
+}
+
+/// Build `sources` with a Verilog simulator: the command that runs the
+/// result (in `dir`), its name for messages, and the build's time.
+pub fn build(
+    sim: Simulator,
+    dir: &Path,
+    top: &str,
+    sources: &[&str],
+    trace: bool,
+) -> Result<(std::process::Command, String, Duration)> {
     let (tool, mut args, mut runner, run_name): (Tool, Vec<&str>, std::process::Command, String) =
         match sim {
             Simulator::Verilator => (
@@ -106,14 +120,13 @@ pub fn build_and_run(
             tail.join("\n")
         );
     }
-    let built = build.elapsed;
-    let run = tools::run_streaming(runner.current_dir(dir), &run_name, None, limit, on_line)?;
-    Ok((run, built))
+    runner.current_dir(dir);
+    Ok((runner, run_name, build.elapsed))
 }
 
 /// Wall time a run may take: generous for the simulator's speed (Icarus about
 /// 1,000 cycles/s on the full chip, Verilator about 500,000).
-fn run_limit(sim: Simulator, cycles: u64) -> Duration {
+pub fn run_limit(sim: Simulator, cycles: u64) -> Duration {
     let per_s = match sim {
         Simulator::Icarus => 200,
         _ => 50_000,

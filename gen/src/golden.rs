@@ -3,6 +3,7 @@
 //! `perch fly` (the closed loop).
 
 use anyhow::{Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
 use perch_hdl::Params;
 use perch_sim::model::filter::FilterOutcome;
 use perch_sim::model::overlay;
@@ -210,10 +211,20 @@ pub struct FlyOptions {
     /// align, gain-sweep, wind, swinging-bar or lost-bar.
     #[arg(long, default_value = "align")]
     pub scenario: String,
+    /// The chip in the loop: the golden model, or the emitted Verilog in Verilator.
+    #[arg(long, value_enum, default_value = "model")]
+    pub chip: ChipArg,
     #[arg(long, default_value_t = 8.0)]
     pub seconds: f64,
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// The plant (airframe, flight controller, camera lens, bar) as TOML;
+    /// every key optional, the defaults in the README.
+    #[arg(long, value_name = "FILE")]
+    pub plant: Option<PathBuf>,
+    /// The operator releases the trigger (back to manual yaw) at this time, s.
+    #[arg(long, value_name = "S")]
+    pub release_at: Option<f64>,
     /// One row per camera frame: t_s,error_deg,found,detected_deg,pulse_us,mode,yaw_rate_dps,gain.
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
@@ -222,16 +233,21 @@ pub struct FlyOptions {
     pub plot: Option<PathBuf>,
 }
 
-/// `perch fly`: the closed loop with the golden model as the chip; one
-/// summary line per gain, the CSV to `--csv` when given.
-pub fn fly(params: &Params, options: &FlyOptions) -> Result<()> {
-    let (scenario, seconds, seed) = (options.scenario.as_str(), options.seconds, options.seed);
-    let csv = options.csv.as_deref();
-    use perch_sim::fly::{self, Plant, Scenario};
+/// The chip `perch fly` flies with.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum ChipArg {
+    Model,
+    Verilator,
+}
+
+/// The flight the options describe, checked.
+pub fn flight(options: &FlyOptions) -> Result<perch_sim::fly::Flight> {
+    use perch_sim::fly::{Flight, Scenario};
+    let (name, seconds) = (options.scenario.as_str(), options.seconds);
     let names: Vec<&str> = Scenario::ALL.iter().map(|s| s.name()).collect();
-    let scenario = Scenario::from_name(scenario).with_context(|| {
+    let scenario = Scenario::from_name(name).with_context(|| {
         format!(
-            "unknown scenario `{scenario}` (scenarios: {})",
+            "unknown scenario `{name}` (scenarios: {})",
             names.join(", ")
         )
     })?;
@@ -240,21 +256,73 @@ pub fn fly(params: &Params, options: &FlyOptions) -> Result<()> {
             "--seconds must be more than 1 (the trigger is at 1 s) and at most 600, got {seconds}"
         );
     }
-    let rows = fly::fly(params, &Plant::default(), scenario, seconds, seed);
-    if let Some(path) = csv {
+    if let Some(r) = options.release_at {
+        if !(r > 1.0 && r < seconds) {
+            anyhow::bail!(
+                "--release-at must be after the trigger (1 s) and before the end ({seconds} s), got {r}"
+            );
+        }
+    }
+    Ok(Flight::new(
+        scenario,
+        seconds,
+        options.seed,
+        options.release_at,
+    ))
+}
+
+/// `perch fly`: the closed loop; one summary line per gain, the CSV to
+/// `--csv` and the plot to `--plot` when given.
+pub fn fly(params: &Params, options: &FlyOptions) -> Result<()> {
+    use perch_sim::fly::{self, FlyTiming, ModelChip, Plant};
+    let flight = flight(options)?;
+    let plant = match &options.plant {
+        None => Plant::default(),
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("cannot read {}", path.display()))?;
+            Plant::from_toml(&text).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?
+        }
+    };
+    let mut rows = vec![];
+    for p in fly::flight_params(params, flight.scenario) {
+        let timing = FlyTiming::new(&p, flight.seconds).map_err(|e| anyhow::anyhow!(e))?;
+        let bar = ProgressBar::new(timing.frames_in(flight.seconds) as u64);
+        bar.set_style(
+            ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} frames, {elapsed}")
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        bar.set_message(format!("gain {:.2}", p.pwm.max_speed_gain));
+        let mut progress = |k: usize, _: usize| bar.set_position(k as u64);
+        let run = match options.chip {
+            ChipArg::Model => {
+                let mut chip = ModelChip::new(&p, &timing, flight.schedule);
+                fly::fly_with(&p, &plant, &flight, &timing, &mut chip, &mut progress)
+            }
+            ChipArg::Verilator => {
+                bar.set_message(format!("gain {:.2}: building", p.pwm.max_speed_gain));
+                let mut chip = crate::fly_chip::VerilatorChip::start(&p, &timing, &flight)?;
+                bar.set_message(format!("gain {:.2}: verilator", p.pwm.max_speed_gain));
+                fly::fly_with(&p, &plant, &flight, &timing, &mut chip, &mut progress)
+            }
+        };
+        bar.finish_and_clear();
+        rows.extend(run.map_err(|e| anyhow::anyhow!("perch fly: {e}"))?);
+    }
+    if let Some(path) = &options.csv {
         std::fs::write(path, fly::csv(&rows))
             .with_context(|| format!("cannot write {}", path.display()))?;
         eprintln!("perch fly: wrote {}", path.display());
     }
+    let name = flight.scenario.name();
     if let Some(path) = &options.plot {
-        let title = format!("perch fly: {} (seed {seed})", scenario.name());
+        let title = format!("perch fly: {name} (seed {})", flight.seed);
         crate::plot::error_plot(&rows, &title, path)?;
         eprintln!("perch fly: wrote {}", path.display());
     }
     for s in fly::summarize(&rows) {
         println!(
-            "{} gain {:.2}: {}, overshoot {:.2} deg, final error {:.2} deg, RMS error {:.2} deg (from 2 s after the trigger)",
-            scenario.name(),
+            "{name} gain {:.2}: {}, overshoot {:.2} deg, final error {:.2} deg, RMS error {:.2} deg (from 2 s after the trigger)",
             s.gain,
             match s.settle_s {
                 Some(t) => format!("within 2 deg {t:.2} s after the trigger"),

@@ -10,6 +10,7 @@ pub mod board;
 pub mod config;
 pub mod cosim;
 pub mod flows;
+pub mod fly_chip;
 pub mod generate;
 pub mod golden;
 pub mod lut_levels;

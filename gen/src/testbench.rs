@@ -21,7 +21,7 @@ use perch_sim::expect::{
     record_fields, Field, FrameRecord, Stage, When, BANK_WORDS, OUTCOME_COMMAND,
 };
 use perch_sim::stimulus::{
-    system_clock_ps, tail_us, CameraTiming, RcPulses, Receiver, LEAD_CYCLES, RC_OFFSET_US,
+    reset_ps, system_clock_ps, tail_us, CameraTiming, RcPulses, Receiver, LEAD_CYCLES, RC_OFFSET_US,
 };
 use perch_sim::Frame;
 use std::fmt::Write as _;
@@ -66,7 +66,7 @@ fn hex_lines<I: IntoIterator<Item = u64>>(values: I, digits: usize) -> String {
 }
 
 /// A delay in ns with the picoseconds kept (`timescale 1ns/1ps`).
-fn ps_to_ns(ps: u64) -> String {
+pub(crate) fn ps_to_ns(ps: u64) -> String {
     if ps % 1000 == 0 {
         format!("{}", ps / 1000)
     } else {
@@ -74,8 +74,65 @@ fn ps_to_ns(ps: u64) -> String {
     }
 }
 
+/// One camera frame on the pins (inside a loop over `f`, with the localparams
+/// of `camera_localparams`): VSYNC, back porch, `before_lines` (statements),
+/// the lines (Y and chroma per pixel, Y from `pixel`, an expression of `f`,
+/// `row`, `col`), front porch.
+pub(crate) fn camera_frame(pixel: &str, before_lines: &str) -> String {
+    format!(
+        "      cam_vsync = 1'b1;
+      repeat (VSYNC_CYCLES) @(negedge cam_pclk);
+      cam_vsync = 1'b0;
+      repeat (BACK_PORCH) @(negedge cam_pclk);
+{before_lines}      for (row = 0; row < H; row = row + 1) begin
+        for (col = 0; col < W; col = col + 1) begin
+          cam_href = 1'b1;
+          cam_data = YUYV ? {pixel} : 10'd512;
+          @(negedge cam_pclk);
+          cam_data = YUYV ? 10'd512 : {pixel};
+          @(negedge cam_pclk);
+        end
+        cam_href = 1'b0;
+        cam_data = 10'h0;
+        repeat (H_BLANK) @(negedge cam_pclk);
+      end
+      repeat (V_BLANK) @(negedge cam_pclk);
+"
+    )
+}
+
+/// The localparams `camera_frame` uses.
+pub(crate) fn camera_localparams(p: &Params, timing: &CameraTiming) -> String {
+    format!(
+        "  localparam W = {};
+  localparam H = {};
+  localparam YUYV = {};
+  localparam VSYNC_CYCLES = {};
+  localparam BACK_PORCH = {};
+  localparam H_BLANK = {};
+  localparam V_BLANK = {};
+",
+        p.frame.width,
+        p.frame.height,
+        matches!(p.frame.yuv_order, perch_hdl::YuvOrder::Yuyv) as u32,
+        timing.vsync_cycles,
+        timing.back_porch_cycles,
+        timing.h_blank_cycles,
+        timing.v_blank_cycles
+    )
+}
+
+/// The two clocks, unrelated: the system clock and the camera's PCLK.
+pub(crate) fn clocks(p: &Params, timing: &CameraTiming) -> String {
+    format!(
+        "  always #{} clk = ~clk;\n  always #{} cam_pclk = ~cam_pclk;\n",
+        ps_to_ns(system_clock_ps(p) / 2),
+        ps_to_ns(timing.pclk_ps / 2)
+    )
+}
+
 /// One receiver channel as a Verilog process.
-fn rc_process(net: &str, c: &RcPulses) -> String {
+pub(crate) fn rc_process(net: &str, c: &RcPulses) -> String {
     if c.period_us == 0 {
         return format!("  // {net}: no signal\n");
     }
@@ -156,7 +213,7 @@ pub fn testbench(
     let frame_ps = timing.frame_cycles(p) * timing.pclk_ps;
     // Until the last frame's result is on the pin: two PWM frames after the camera.
     let tail_ps = tail_us(p) * 1_000_000;
-    let reset_ps = 20 * sys_ps;
+    let reset_ps = reset_ps(p);
     let mut end_ps = reset_ps + (n as u64 + 1) * frame_ps + tail_ps;
     if let Some(ms) = limit_ms {
         end_ps = end_ps.min(ms * 1_000_000_000);
@@ -203,7 +260,6 @@ pub fn testbench(
         ),
         None => String::new(),
     };
-    let yuyv = matches!(p.frame.yuv_order, perch_hdl::YuvOrder::Yuyv) as u32;
     let receiver = Receiver::automatic(p);
     let phase = paths::front_phase().verilog();
     let ext_done = paths::extractor("done").verilog();
@@ -218,18 +274,11 @@ pub fn testbench(
 // Parameters hash {hash}.
 module perch_tb;
   localparam FRAMES = {n};
-  localparam W = {w};
-  localparam H = {h};
   localparam HALF = {half};
   localparam REC = {rec};
   localparam PHASE_SCAN = {scan};
   localparam PHASE_HOLD = {hold};
-  localparam YUYV = {yuyv};
-  localparam VSYNC_CYCLES = {vsync};
-  localparam BACK_PORCH = {back};
-  localparam H_BLANK = {hblank};
-  localparam V_BLANK = {vblank};
-
+{camera_params}
 {dut}
   reg [9:0] pixels [0:FRAMES*W*H-1];
   reg [{cb1}:0] exp_raw [0:FRAMES*HALF*{BANK_WORDS}-1];
@@ -243,9 +292,7 @@ module perch_tb;
   end
 {vcd_lines}
   // Clocks: the system clock and the camera's PCLK, unrelated.
-  always #{sys_half} clk = ~clk;
-  always #{pclk_half} cam_pclk = ~cam_pclk;
-  integer cycles = 0;
+{clocks}  integer cycles = 0;
   always @(posedge clk) cycles = cycles + 1;
 
   // The camera: VSYNC, back porch, lines (Y and chroma per pixel), front porch.
@@ -255,24 +302,7 @@ module perch_tb;
     #{reset_ns} reset_n = 1'b1;
     repeat ({lead}) @(negedge cam_pclk);
     for (f = 0; f < FRAMES; f = f + 1) begin
-      cam_vsync = 1'b1;
-      repeat (VSYNC_CYCLES) @(negedge cam_pclk);
-      cam_vsync = 1'b0;
-      repeat (BACK_PORCH) @(negedge cam_pclk);
-      for (row = 0; row < H; row = row + 1) begin
-        for (col = 0; col < W; col = col + 1) begin
-          cam_href = 1'b1;
-          cam_data = YUYV ? pixels[(f*H + row)*W + col] : 10'd512;
-          @(negedge cam_pclk);
-          cam_data = YUYV ? 10'd512 : pixels[(f*H + row)*W + col];
-          @(negedge cam_pclk);
-        end
-        cam_href = 1'b0;
-        cam_data = 10'h0;
-        repeat (H_BLANK) @(negedge cam_pclk);
-      end
-      repeat (V_BLANK) @(negedge cam_pclk);
-    end
+{camera_frame}    end
     cam_vsync = 1'b1;
     repeat (VSYNC_CYCLES) @(negedge cam_pclk);
     cam_vsync = 1'b0;
@@ -448,14 +478,11 @@ endmodule
         hash = p.hash_hex(),
         scan = Phase::Scan as u64,
         hold = Phase::Hold as u64,
-        vsync = timing.vsync_cycles,
-        back = timing.back_porch_cycles,
-        hblank = timing.h_blank_cycles,
-        vblank = timing.v_blank_cycles,
+        camera_params = camera_localparams(p, timing),
+        camera_frame = camera_frame("pixels[(f*H + row)*W + col]", ""),
+        clocks = clocks(p, timing),
         dut = testbench_dut(p),
         cb1 = COUNT_BITS - 1,
-        sys_half = ps_to_ns(sys_ps / 2),
-        pclk_half = ps_to_ns(timing.pclk_ps / 2),
         reset_ns = ps_to_ns(reset_ps),
         lead = LEAD_CYCLES,
         rc_trigger = rc_process("rc_trigger", &receiver.trigger),

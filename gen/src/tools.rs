@@ -285,3 +285,108 @@ mod tests {
         assert_eq!(done.status.code(), Some(3));
     }
 }
+
+/// A program talked to line by line (the closed loop's simulation): its
+/// standard output read on a thread, its standard input written, the whole
+/// conversation under a wall-clock limit. Dropped, it is killed.
+pub struct Interactive {
+    child: std::process::Child,
+    stdin: Option<std::process::ChildStdin>,
+    lines: mpsc::Receiver<String>,
+    stderr: Option<std::thread::JoinHandle<String>>,
+    what: String,
+    start: Instant,
+    limit: Duration,
+}
+
+impl Interactive {
+    pub fn spawn(cmd: &mut Command, what: &str, limit: Duration) -> anyhow::Result<Interactive> {
+        let mut child = cmd
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .map_err(|e| anyhow::anyhow!("cannot start {what}: {e}"))?;
+        let (tx, lines) = mpsc::channel::<String>();
+        let stdout = child.stdout.take().expect("piped stdout");
+        std::thread::spawn(move || {
+            for line in BufReader::new(stdout).lines().map_while(Result::ok) {
+                if tx.send(line).is_err() {
+                    break;
+                }
+            }
+        });
+        let mut err = child.stderr.take().expect("piped stderr");
+        let stderr = std::thread::spawn(move || {
+            let mut s = String::new();
+            let _ = err.read_to_string(&mut s);
+            s
+        });
+        Ok(Interactive {
+            stdin: child.stdin.take(),
+            child,
+            lines,
+            stderr: Some(stderr),
+            what: what.to_string(),
+            start: Instant::now(),
+            limit,
+        })
+    }
+
+    /// The next line it prints; `None` once it has ended.
+    pub fn line(&mut self) -> anyhow::Result<Option<String>> {
+        loop {
+            let left = self.limit.saturating_sub(self.start.elapsed());
+            if left.is_zero() {
+                let _ = self.child.kill();
+                anyhow::bail!(
+                    "{} did not finish within {} s (killed)",
+                    self.what,
+                    self.limit.as_secs()
+                );
+            }
+            match self
+                .lines
+                .recv_timeout(left.min(Duration::from_millis(200)))
+            {
+                Ok(line) => return Ok(Some(line)),
+                Err(mpsc::RecvTimeoutError::Disconnected) => return Ok(None),
+                Err(mpsc::RecvTimeoutError::Timeout) => {}
+            }
+        }
+    }
+
+    pub fn write(&mut self, bytes: &[u8]) -> anyhow::Result<()> {
+        use std::io::Write;
+        let what = &self.what;
+        let stdin = self
+            .stdin
+            .as_mut()
+            .ok_or_else(|| anyhow::anyhow!("{what}: its input is closed"))?;
+        stdin
+            .write_all(bytes)
+            .and_then(|_| stdin.flush())
+            .map_err(|e| anyhow::anyhow!("{what} stopped reading its input: {e}"))
+    }
+
+    /// Wait for it to end; its exit status and what it wrote to stderr.
+    pub fn finish(mut self) -> anyhow::Result<(std::process::ExitStatus, String)> {
+        self.stdin = None;
+        let status = self.child.wait()?;
+        let err = self
+            .stderr
+            .take()
+            .and_then(|h| h.join().ok())
+            .unwrap_or_default();
+        Ok((status, err))
+    }
+}
+
+impl Drop for Interactive {
+    fn drop(&mut self) {
+        if let Ok(None) = self.child.try_wait() {
+            let _ = self.child.kill();
+            let _ = self.child.wait();
+        }
+    }
+}

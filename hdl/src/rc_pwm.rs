@@ -155,8 +155,12 @@ impl Logic for PulseCapture {
             }
         }
         if self.sync2.q.val() & !self.level.q.val() {
-            // Rising edge: start counting.
+            // Rising edge: start counting, this clock's tick included (a
+            // pulse of a whole number of µs then measures exactly that).
             self.high_us.d.next = 0.into();
+            if self.us_tick.val() {
+                self.high_us.d.next = 1.into();
+            }
         }
         if !self.sync2.q.val() & self.level.q.val() {
             // Falling edge: judge the pulse.

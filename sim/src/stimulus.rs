@@ -249,10 +249,57 @@ impl Receiver {
     }
 }
 
+/// The trigger channel's pulse in manual mode (the switch off).
+pub const TRIGGER_OFF_US: u32 = 1100;
+
+/// The receiver of a closed-loop flight: the trigger switch off, on from
+/// `auto_from_s` (automatic yaw), off again from `auto_until_s` if given;
+/// the manual yaw stick at neutral (T_stable) throughout. Both channels at
+/// 50 Hz, each pulse `RC_OFFSET_US` into its period; a pulse's width is the
+/// switch's position when it begins.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TriggerSchedule {
+    pub auto_from_s: f64,
+    pub auto_until_s: Option<f64>,
+}
+
+impl TriggerSchedule {
+    pub const PERIOD_US: u32 = 20_000;
+
+    /// The trigger pulse that begins at `start_ps`.
+    pub fn width_at(&self, start_ps: u64) -> u32 {
+        self.spans_ps()
+            .iter()
+            .rev()
+            .find(|&&(from, _)| from <= start_ps)
+            .map_or(TRIGGER_OFF_US, |&(_, w)| w)
+    }
+
+    /// Start time (ps) of the trigger pulse in receiver period `n`.
+    pub fn pulse_start_ps(n: u64) -> u64 {
+        (n * Self::PERIOD_US as u64 + RC_OFFSET_US as u64) * 1_000_000
+    }
+
+    /// The switch's changes as (from ps, pulse width) spans, for a Verilog process.
+    pub fn spans_ps(&self) -> Vec<(u64, u32)> {
+        let ps = |s: f64| (s * 1e12).round() as u64;
+        let mut spans = vec![(0, TRIGGER_OFF_US), (ps(self.auto_from_s), TRIGGER_AUTO_US)];
+        if let Some(u) = self.auto_until_s {
+            spans.push((ps(u), TRIGGER_OFF_US));
+        }
+        spans
+    }
+}
+
 /// How long a run may go on after the camera's last frame: two PWM frames
 /// (the last command reaches the pin) and 4 ms for the post-frame work.
 pub fn tail_us(p: &Params) -> u64 {
     2 * p.pwm.period_us as u64 + 4_000
+}
+
+/// How long the testbenches hold the chip in reset: 20 system clocks.
+pub fn reset_ps(p: &Params) -> u64 {
+    20 * system_clock_ps(p)
 }
 
 /// The system clock's period in ps.

@@ -2,13 +2,18 @@
 //! alignment at the default configuration, and the bar lost mid-flight.
 
 use perch_hdl::Params;
-use perch_sim::fly::{fly, summarize, Plant, Scenario};
+use perch_sim::fly::{fly, summarize, Flight, Plant, Scenario};
 
 #[test]
 fn align_at_gain_045_settles_within_2_degrees_in_3_s_without_overshoot() {
     let p = Params::default();
     assert_eq!(p.pwm.max_speed_gain, 0.45);
-    let rows = fly(&p, &Plant::default(), Scenario::Align, 6.0, 1);
+    let rows = fly(
+        &p,
+        &Plant::default(),
+        &Flight::new(Scenario::Align, 6.0, 1, None),
+    )
+    .unwrap();
     // No automatic rotation before the trigger.
     for r in rows.iter().filter(|r| !r.auto) {
         assert_eq!(r.pulse_us, p.pwm.stable_us, "{r:?}");
@@ -29,7 +34,12 @@ fn align_at_gain_045_settles_within_2_degrees_in_3_s_without_overshoot() {
 #[test]
 fn a_lost_bar_holds_t_stable_and_the_loop_recovers() {
     let p = Params::default();
-    let rows = fly(&p, &Plant::default(), Scenario::LostBar, 7.0, 2);
+    let rows = fly(
+        &p,
+        &Plant::default(),
+        &Flight::new(Scenario::LostBar, 7.0, 2, None),
+    )
+    .unwrap();
     let lost: Vec<usize> = (0..rows.len()).filter(|&i| !rows[i].found).collect();
     assert!(
         lost.len() >= 30,
@@ -50,8 +60,67 @@ fn a_lost_bar_holds_t_stable_and_the_loop_recovers() {
 #[test]
 fn the_same_seed_gives_the_same_run() {
     let p = perch_sim::configs::small_160x120();
-    let a = perch_sim::fly::csv(&fly(&p, &Plant::default(), Scenario::SwingingBar, 1.5, 7));
-    let b = perch_sim::fly::csv(&fly(&p, &Plant::default(), Scenario::SwingingBar, 1.5, 7));
+    let flight = Flight::new(Scenario::SwingingBar, 1.5, 7, None);
+    let a = perch_sim::fly::csv(&fly(&p, &Plant::default(), &flight).unwrap());
+    let b = perch_sim::fly::csv(&fly(&p, &Plant::default(), &flight).unwrap());
     assert_eq!(a, b);
     assert!(a.starts_with("t_s,error_deg,found,detected_deg,pulse_us,mode,yaw_rate_dps"));
+}
+
+fn with_controller(controller: perch_hdl::Controller) -> Params {
+    let mut p = Params::default();
+    p.yaw.controller = controller;
+    p.validate().unwrap();
+    p
+}
+
+#[test]
+fn in_the_wind_pid_holds_within_1_degree_where_p_does_not() {
+    use perch_hdl::Controller;
+    let flight = Flight::new(Scenario::Wind, 10.0, 1, None);
+    let p_only = &summarize(&fly(&Params::default(), &Plant::default(), &flight).unwrap())[0];
+    let pid = &summarize(
+        &fly(
+            &with_controller(Controller::Pid),
+            &Plant::default(),
+            &flight,
+        )
+        .unwrap(),
+    )[0];
+    println!("P {p_only:?}\nPID {pid:?}");
+    assert!(p_only.final_error_deg.abs() > 2.0, "P: {p_only:?}");
+    assert!(pid.final_error_deg.abs() <= 1.0, "PID: {pid:?}");
+}
+
+#[test]
+fn under_a_swinging_bar_pd_follows_closer_than_p() {
+    use perch_hdl::Controller;
+    let flight = Flight::new(Scenario::SwingingBar, 10.0, 1, None);
+    let p_only = &summarize(&fly(&Params::default(), &Plant::default(), &flight).unwrap())[0];
+    let pd =
+        &summarize(&fly(&with_controller(Controller::Pd), &Plant::default(), &flight).unwrap())[0];
+    println!("P {p_only:?}\nPD {pd:?}");
+    assert!(pd.rms_deg < p_only.rms_deg - 0.5, "P {p_only:?}, PD {pd:?}");
+}
+
+#[test]
+fn releasing_the_trigger_returns_to_manual_neutral() {
+    let p = Params::default();
+    let rows = fly(
+        &p,
+        &Plant::default(),
+        &Flight::new(Scenario::Align, 4.0, 3, Some(2.5)),
+    )
+    .unwrap();
+    assert!(rows.iter().any(|r| r.auto && r.pulse_us != p.pwm.stable_us));
+    // The release reaches the pin within a receiver period and a PWM frame.
+    for r in rows.iter().filter(|r| r.t_s > 2.5 + 0.045) {
+        assert!(!r.auto && r.pulse_us == p.pwm.stable_us, "{r:?}");
+    }
+    for r in rows
+        .iter()
+        .filter(|r| r.t_s < 1.0 || (1.045..2.5).contains(&r.t_s))
+    {
+        assert_eq!(r.auto, r.t_s > 1.0, "{r:?}");
+    }
 }

@@ -123,10 +123,8 @@ fn receiver_capture_handles_jitter_bad_widths_and_lost_signal() {
         match want {
             Some(w) => {
                 assert!(valid, "step {i}: channel should be valid");
-                assert!(
-                    width.abs_diff(w) <= 1,
-                    "step {i}: {width} us for a {w} us pulse"
-                );
+                // A whole number of µs measures exactly, at any phase against the tick.
+                assert_eq!(width, w, "step {i}: {width} us for a {w} us pulse");
             }
             None => assert!(!valid, "step {i}: channel should be invalid"),
         }

@@ -250,7 +250,7 @@ impl Default for YawParams {
             controller: Controller::P,
             derivative_frames: 3.0,
             integral_frames: 30.0,
-            integral_limit_deg: 10.0,
+            integral_limit_deg: 5.0,
         }
     }
 }

@@ -1,0 +1,146 @@
+//! `perch fly` through the command line: the emitted Verilog in the loop
+//! flies exactly as the golden model does, every scenario runs, bad options
+//! are named.
+
+mod common;
+use common::{perch, small, text};
+use perch_hdl::Params;
+use std::path::Path;
+
+/// The small chip with the 50 Hz PWM frame (the loop's timing needs the
+/// post-frame work within a sixth of the PWM frame), and a plant with the bar
+/// near enough to be a few pixels wide in a 64x48 image.
+fn small_flight(dir: &Path) -> (Params, String, String) {
+    let (mut p, _) = small(dir);
+    p.pwm.period_us = 20_000;
+    p.validate().unwrap();
+    let cfg = dir.join("fly.toml");
+    std::fs::write(&cfg, p.to_toml()).unwrap();
+    let plant = dir.join("plant.toml");
+    std::fs::write(
+        &plant,
+        "bar_height_m = 0.4\noffset_m = 0.01\njitter_m = 0.002\n",
+    )
+    .unwrap();
+    let s = |q: &Path| q.to_str().unwrap().to_string();
+    (p, s(&cfg), s(&plant))
+}
+
+#[test]
+fn verilator_in_the_loop_flies_exactly_as_the_model() {
+    let dir = tempfile::tempdir().unwrap();
+    let (p, cfg, plant) = small_flight(dir.path());
+    let csv = |chip: &str| {
+        let file = dir.path().join(format!("{chip}.csv"));
+        let out = perch(&[
+            "fly",
+            "--config",
+            &cfg,
+            "--plant",
+            &plant,
+            "--chip",
+            chip,
+            "--seconds",
+            "2",
+            "--csv",
+            file.to_str().unwrap(),
+        ]);
+        assert!(out.status.success(), "{chip}: {}", text(&out));
+        std::fs::read_to_string(file).unwrap()
+    };
+    let model = csv("model");
+    let verilator = csv("verilator");
+    assert_eq!(model, verilator);
+    // Not a trivial flight: the trigger switches to automatic and the pulses vary.
+    let rows: Vec<Vec<&str>> = model
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), 60, "2 s at 30 fps");
+    let auto: Vec<&Vec<&str>> = rows.iter().filter(|r| r[5] == "auto").collect();
+    let widths: std::collections::BTreeSet<&str> = auto.iter().map(|r| r[4]).collect();
+    assert!(auto.len() >= 25 && widths.len() >= 10, "{model}");
+    assert!(rows
+        .iter()
+        .filter(|r| r[5] == "manual")
+        .all(|r| r[4] == p.pwm.stable_us.to_string()));
+}
+
+#[test]
+fn every_scenario_flies_and_bad_options_are_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let (_, cfg, plant) = small_flight(dir.path());
+    for (scenario, lines) in [
+        ("align", 1),
+        ("gain-sweep", 7),
+        ("wind", 1),
+        ("swinging-bar", 1),
+        ("lost-bar", 1),
+    ] {
+        let out = perch(&[
+            "fly",
+            "--config",
+            &cfg,
+            "--plant",
+            &plant,
+            "--scenario",
+            scenario,
+            "--seconds",
+            "1.5",
+            "--release-at",
+            "1.2",
+        ]);
+        let all = text(&out);
+        assert!(out.status.success(), "{scenario}: {all}");
+        let summaries = all
+            .lines()
+            .filter(|l| l.starts_with(&format!("{scenario} gain")))
+            .count();
+        assert_eq!(summaries, lines, "{scenario}: {all}");
+    }
+    let plot = dir.path().join("sweep.png");
+    let out = perch(&[
+        "fly",
+        "--config",
+        &cfg,
+        "--plant",
+        &plant,
+        "--scenario",
+        "gain-sweep",
+        "--seconds",
+        "1.5",
+        "--plot",
+        plot.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", text(&out));
+    assert!(image::open(&plot).is_ok());
+    let bad_plant = dir.path().join("bad.toml");
+    std::fs::write(&bad_plant, "lag_s = 0\n").unwrap();
+    for (args, named) in [
+        (vec!["--scenario", "hover"], "unknown scenario `hover`"),
+        (vec!["--release-at", "0.5"], "--release-at"),
+        (vec!["--seconds", "0.5"], "--seconds"),
+        (
+            vec!["--plant", bad_plant.to_str().unwrap()],
+            "plant key `lag_s`",
+        ),
+    ] {
+        let mut all_args = vec!["fly", "--config", &cfg];
+        all_args.extend(args);
+        let out = perch(&all_args);
+        assert_eq!(out.status.code(), Some(2), "{all_args:?}: {}", text(&out));
+        assert!(text(&out).contains(named), "{all_args:?}: {}", text(&out));
+    }
+    // A configuration whose post-frame work is too long for the loop's timing.
+    let (_, small_cfg) = small(dir.path());
+    let out = perch(&[
+        "fly",
+        "--config",
+        small_cfg.to_str().unwrap(),
+        "--seconds",
+        "1.5",
+    ]);
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
+    assert!(text(&out).contains("post-frame work"), "{}", text(&out));
+}
