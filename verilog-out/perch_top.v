@@ -13746,6 +13746,11 @@ module perch_yaw(clock,update,found,index_q,pulse_us,outcome,command,done);
     reg  [31:0] delta_wrapped /*verilator isolate_assignments*/;
     reg  [31:0] integral_sum /*verilator isolate_assignments*/;
     reg  [31:0] integral_next /*verilator isolate_assignments*/;
+    reg  [1:0] next_term /*verilator isolate_assignments*/;
+    reg  more_terms /*verilator isolate_assignments*/;
+    reg  [31:0] operand /*verilator isolate_assignments*/;
+    reg  [31:0] operand_abs /*verilator isolate_assignments*/;
+    reg  [31:0] term_gain /*verilator isolate_assignments*/;
     reg  [63:0] magnitude /*verilator isolate_assignments*/;
     reg  [63:0] signed_term /*verilator isolate_assignments*/;
     reg  [63:0] acc_next /*verilator isolate_assignments*/;
@@ -14113,6 +14118,30 @@ module perch_yaw(clock,update,found,index_q,pulse_us,outcome,command,done);
         else if (integral_sum > i_limit) begin
             integral_next = i_limit;
         end
+        next_term = 2'h2;
+        more_terms = (term$q != 2'h2) & has_i;
+        if (state$q == YawState$Pulse) begin
+            next_term = 2'h0;
+            more_terms = 1'b1;
+        end
+        else if ((term$q == 2'h0) & has_d) begin
+            next_term = 2'h1;
+            more_terms = 1'b1;
+        end
+        operand = integral$q;
+        term_gain = i_gain;
+        if (next_term == 2'h0) begin
+            operand = error_now;
+            term_gain = gain;
+        end
+        else if (next_term == 2'h1) begin
+            operand = delta$q;
+            term_gain = d_gain;
+        end
+        operand_abs = operand;
+        if (|(operand & sign32)) begin
+            operand_abs = zero32 - operand;
+        end
         magnitude = mul$product;
         if (term$q == 2'h2) begin
             magnitude = (mul$product + i_round) >> i_shift;
@@ -14286,13 +14315,10 @@ module perch_yaw(clock,update,found,index_q,pulse_us,outcome,command,done);
                             integral$d = integral_next;
                         end
                         acc$d = 64'h0;
-                        term$d = 2'h0;
-                        negative$d = |(error_now & sign32);
-                        mul$a = error_now;
-                        if (|(error_now & sign32)) begin
-                            mul$a = zero32 - error_now;
-                        end
-                        mul$b = gain;
+                        term$d = next_term;
+                        negative$d = |(operand & sign32);
+                        mul$a = operand_abs;
+                        mul$b = term_gain;
                         mul$start = 1'b1;
                         state$d = YawState$Terms;
                     end
@@ -14302,25 +14328,11 @@ module perch_yaw(clock,update,found,index_q,pulse_us,outcome,command,done);
                     if (~mul$busy) begin
                         acc$d = acc_next;
                         state$d = YawState$Clamp;
-                        if ((term$q == 2'h0) & has_d) begin
-                            term$d = 2'h1;
-                            negative$d = |(delta$q & sign32);
-                            mul$a = delta$q;
-                            if (|(delta$q & sign32)) begin
-                                mul$a = zero32 - delta$q;
-                            end
-                            mul$b = d_gain;
-                            mul$start = 1'b1;
-                            state$d = YawState$Terms;
-                        end
-                        else if ((term$q != 2'h2) & has_i) begin
-                            term$d = 2'h2;
-                            negative$d = |(integral$q & sign32);
-                            mul$a = integral$q;
-                            if (|(integral$q & sign32)) begin
-                                mul$a = zero32 - integral$q;
-                            end
-                            mul$b = i_gain;
+                        if (more_terms) begin
+                            term$d = next_term;
+                            negative$d = |(operand & sign32);
+                            mul$a = operand_abs;
+                            mul$b = term_gain;
                             mul$start = 1'b1;
                             state$d = YawState$Terms;
                         end

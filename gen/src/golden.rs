@@ -322,7 +322,7 @@ pub fn fly(params: &Params, options: &FlyOptions) -> Result<()> {
     }
     for s in fly::summarize(&rows) {
         println!(
-            "{name} gain {:.2}: {}, overshoot {:.2} deg, final error {:.2} deg, RMS error {:.2} deg (from 2 s after the trigger)",
+            "{name} gain {:.2}: {}, overshoot {:.2} deg, final error {:.2} deg, RMS error {} (from 2 s after the trigger)",
             s.gain,
             match s.settle_s {
                 Some(t) => format!("within 2 deg {t:.2} s after the trigger"),
@@ -331,6 +331,7 @@ pub fn fly(params: &Params, options: &FlyOptions) -> Result<()> {
             s.overshoot_deg,
             s.final_error_deg,
             s.rms_deg
+                .map_or("n/a".into(), |r| format!("{r:.2} deg"))
         );
     }
     Ok(())

@@ -136,22 +136,7 @@ pub fn run_streaming(
                 })
                 .unwrap_or_default(),
         })?;
-    // Readers on their own threads, so a full pipe never blocks the child.
-    let (tx, rx) = mpsc::channel::<String>();
-    let stdout = child.stdout.take().expect("piped stdout");
-    let out_thread = std::thread::spawn(move || {
-        for line in BufReader::new(stdout).lines().map_while(Result::ok) {
-            if tx.send(line).is_err() {
-                break;
-            }
-        }
-    });
-    let mut stderr = child.stderr.take().expect("piped stderr");
-    let err_thread = std::thread::spawn(move || {
-        let mut s = String::new();
-        let _ = stderr.read_to_string(&mut s);
-        s
-    });
+    let (rx, out_thread, err_thread) = read_output(&mut child);
     let mut out = String::new();
     let mut keep = |out: &mut String, line: String| {
         on_line(&line);
@@ -188,6 +173,34 @@ pub fn run_streaming(
         stderr,
         elapsed: start.elapsed(),
     })
+}
+
+/// Readers of a child's piped stdout (line by line, into the channel) and
+/// stderr (whole), on their own threads so a full pipe never blocks it.
+#[allow(clippy::type_complexity)]
+fn read_output(
+    child: &mut std::process::Child,
+) -> (
+    mpsc::Receiver<String>,
+    std::thread::JoinHandle<()>,
+    std::thread::JoinHandle<String>,
+) {
+    let (tx, rx) = mpsc::channel::<String>();
+    let stdout = child.stdout.take().expect("piped stdout");
+    let out_thread = std::thread::spawn(move || {
+        for line in BufReader::new(stdout).lines().map_while(Result::ok) {
+            if tx.send(line).is_err() {
+                break;
+            }
+        }
+    });
+    let mut stderr = child.stderr.take().expect("piped stderr");
+    let err_thread = std::thread::spawn(move || {
+        let mut s = String::new();
+        let _ = stderr.read_to_string(&mut s);
+        s
+    });
+    (rx, out_thread, err_thread)
 }
 
 /// Run one of our tools with `args` in `dir` for at most `limit`.
@@ -307,21 +320,7 @@ impl Interactive {
             .stderr(Stdio::piped())
             .spawn()
             .map_err(|e| anyhow::anyhow!("cannot start {what}: {e}"))?;
-        let (tx, lines) = mpsc::channel::<String>();
-        let stdout = child.stdout.take().expect("piped stdout");
-        std::thread::spawn(move || {
-            for line in BufReader::new(stdout).lines().map_while(Result::ok) {
-                if tx.send(line).is_err() {
-                    break;
-                }
-            }
-        });
-        let mut err = child.stderr.take().expect("piped stderr");
-        let stderr = std::thread::spawn(move || {
-            let mut s = String::new();
-            let _ = err.read_to_string(&mut s);
-            s
-        });
+        let (lines, _, stderr) = read_output(&mut child);
         Ok(Interactive {
             stdin: child.stdin.take(),
             child,

@@ -1,24 +1,45 @@
 //! yosys synthesizes the emitted Verilog for Spartan-6 with no latch and no
 //! combinational loop (`check -assert`), one RAMB16 per pipeline slice (two
 //! angles), no DSP, and the default design fits the XC6SLX45 with a fifth of
-//! its LUTs and flip-flops free.
+//! its LUTs and flip-flops free; so does the design with PID yaw control.
 
 mod common;
 use common::perch;
 
-#[test]
-fn yosys_synthesizes_the_chip_for_xc6s() {
-    let out = perch(&["report"]);
-    let text = String::from_utf8_lossy(&out.stdout);
+/// `perch report` with `args`: its printout and a reader of its table's rows.
+fn report(args: &[&str]) -> (String, impl Fn(&str) -> u64) {
+    let mut all = vec!["report"];
+    all.extend_from_slice(args);
+    let out = perch(&all);
+    let text = String::from_utf8_lossy(&out.stdout).to_string();
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "perch report failed: {err}");
-    let row = |name: &str| -> u64 {
-        let line = text
+    let table = text.clone();
+    let row = move |name: &str| -> u64 {
+        let line = table
             .lines()
             .find(|l| l.starts_with(&format!("| {name} |")))
-            .unwrap_or_else(|| panic!("no {name} row:\n{text}"));
+            .unwrap_or_else(|| panic!("no {name} row:\n{table}"));
         line.split('|').nth(2).unwrap().trim().parse().unwrap()
     };
+    (text, row)
+}
+
+#[test]
+fn the_pid_controller_fits_too() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = dir.path().join("pid.toml");
+    std::fs::write(&cfg, "[yaw]\ncontroller = \"pid\"\n").unwrap();
+    let (text, row) = report(&["--config", cfg.to_str().unwrap()]);
+    assert_eq!(row("DSP48A1"), 0, "{text}");
+    assert!(row("flip-flops") * 5 < 54_576 * 4, "{text}");
+    assert!(row("LUTs (LUT1..LUT6)") * 5 < 27_288 * 4, "{text}");
+    println!("{text}");
+}
+
+#[test]
+fn yosys_synthesizes_the_chip_for_xc6s() {
+    let (text, row) = report(&[]);
     assert_eq!(row("RAMB16BWER"), 101, "{text}");
     assert_eq!(row("RAMB8BWER"), 0, "{text}");
     assert_eq!(row("DSP48A1"), 0, "{text}");

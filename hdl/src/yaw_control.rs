@@ -96,6 +96,11 @@ pub struct YawControl {
     delta_wrapped: Signal<Local, Bits<32>>,
     integral_sum: Signal<Local, Bits<32>>,
     integral_next: Signal<Local, Bits<32>>,
+    next_term: Signal<Local, Bits<2>>,
+    more_terms: Signal<Local, Bit>,
+    operand: Signal<Local, Bits<32>>,
+    operand_abs: Signal<Local, Bits<32>>,
+    term_gain: Signal<Local, Bits<32>>,
     magnitude: Signal<Local, Bits<64>>,
     signed_term: Signal<Local, Bits<64>>,
     acc_next: Signal<Local, Bits<64>>,
@@ -190,6 +195,11 @@ impl YawControl {
             delta_wrapped: Default::default(),
             integral_sum: Default::default(),
             integral_next: Default::default(),
+            next_term: Default::default(),
+            more_terms: Default::default(),
+            operand: Default::default(),
+            operand_abs: Default::default(),
+            term_gain: Default::default(),
             magnitude: Default::default(),
             signed_term: Default::default(),
             acc_next: Default::default(),
@@ -351,6 +361,31 @@ impl Logic for YawControl {
             self.integral_next.next = self.i_limit.val();
         }
 
+        // The next term: P when the pulse begins, then D (PD, PID), then I
+        // (PID); its operand (e, Δe or Σe) as magnitude and sign, its gain.
+        self.next_term.next = 2.into();
+        self.more_terms.next = (self.term.q.val() != 2) & self.has_i.val();
+        if self.state.q.val() == YawState::Pulse {
+            self.next_term.next = 0.into();
+            self.more_terms.next = true;
+        } else if (self.term.q.val() == 0) & self.has_d.val() {
+            self.next_term.next = 1.into();
+            self.more_terms.next = true;
+        }
+        self.operand.next = self.integral.q.val();
+        self.term_gain.next = self.i_gain.val();
+        if self.next_term.val() == 0 {
+            self.operand.next = self.error_now.val();
+            self.term_gain.next = self.gain.val();
+        } else if self.next_term.val() == 1 {
+            self.operand.next = self.delta.q.val();
+            self.term_gain.next = self.d_gain.val();
+        }
+        self.operand_abs.next = self.operand.val();
+        if (self.operand.val() & self.sign32.val()).any() {
+            self.operand_abs.next = self.zero32.val() - self.operand.val();
+        }
+
         // A finished term into the sum: its magnitude (the I term rounded and
         // shifted by its extra fraction bits), with its sign.
         self.magnitude.next = self.mul.product.val();
@@ -457,7 +492,7 @@ impl Logic for YawControl {
                     self.integral.d.next = 0.into();
                     self.state.d.next = YawState::Idle;
                 } else if !self.started.q.val() {
-                    // The P term first: |e| and its sign into the multiplier.
+                    // The P term first (`next_term` is 0 in this state).
                     self.started.d.next = true;
                     self.error.d.next = self.error_now.val();
                     self.delta.d.next = 0.into();
@@ -468,13 +503,10 @@ impl Logic for YawControl {
                         self.integral.d.next = self.integral_next.val();
                     }
                     self.acc.d.next = 0.into();
-                    self.term.d.next = 0.into();
-                    self.negative.d.next = (self.error_now.val() & self.sign32.val()).any();
-                    self.mul.a.next = self.error_now.val();
-                    if (self.error_now.val() & self.sign32.val()).any() {
-                        self.mul.a.next = self.zero32.val() - self.error_now.val();
-                    }
-                    self.mul.b.next = self.gain.val();
+                    self.term.d.next = self.next_term.val();
+                    self.negative.d.next = (self.operand.val() & self.sign32.val()).any();
+                    self.mul.a.next = self.operand_abs.val();
+                    self.mul.b.next = self.term_gain.val();
                     self.mul.start.next = true;
                     self.state.d.next = YawState::Terms;
                 }
@@ -483,24 +515,11 @@ impl Logic for YawControl {
                 if !self.mul.busy.val() {
                     self.acc.d.next = self.acc_next.val();
                     self.state.d.next = YawState::Clamp;
-                    if (self.term.q.val() == 0) & self.has_d.val() {
-                        self.term.d.next = 1.into();
-                        self.negative.d.next = (self.delta.q.val() & self.sign32.val()).any();
-                        self.mul.a.next = self.delta.q.val();
-                        if (self.delta.q.val() & self.sign32.val()).any() {
-                            self.mul.a.next = self.zero32.val() - self.delta.q.val();
-                        }
-                        self.mul.b.next = self.d_gain.val();
-                        self.mul.start.next = true;
-                        self.state.d.next = YawState::Terms;
-                    } else if (self.term.q.val() != 2) & self.has_i.val() {
-                        self.term.d.next = 2.into();
-                        self.negative.d.next = (self.integral.q.val() & self.sign32.val()).any();
-                        self.mul.a.next = self.integral.q.val();
-                        if (self.integral.q.val() & self.sign32.val()).any() {
-                            self.mul.a.next = self.zero32.val() - self.integral.q.val();
-                        }
-                        self.mul.b.next = self.i_gain.val();
+                    if self.more_terms.val() {
+                        self.term.d.next = self.next_term.val();
+                        self.negative.d.next = (self.operand.val() & self.sign32.val()).any();
+                        self.mul.a.next = self.operand_abs.val();
+                        self.mul.b.next = self.term_gain.val();
                         self.mul.start.next = true;
                         self.state.d.next = YawState::Terms;
                     }

@@ -658,8 +658,8 @@ pub struct Summary {
     pub overshoot_deg: f64,
     /// Mean error over the last second, degrees.
     pub final_error_deg: f64,
-    /// RMS error from 2 s after the trigger, degrees.
-    pub rms_deg: f64,
+    /// RMS error from 2 s after the trigger, degrees (None: the run ends before).
+    pub rms_deg: Option<f64>,
 }
 
 pub fn summarize(rows: &[Row]) -> Vec<Summary> {
@@ -693,8 +693,8 @@ pub fn summarize(rows: &[Row]) -> Vec<Summary> {
                 .filter(|r| r.t_s >= trigger + 2.0)
                 .map(|r| r.error_deg)
                 .collect();
-            let rms_deg =
-                (steady.iter().map(|e| e * e).sum::<f64>() / steady.len().max(1) as f64).sqrt();
+            let rms_deg = (!steady.is_empty())
+                .then(|| (steady.iter().map(|e| e * e).sum::<f64>() / steady.len() as f64).sqrt());
             Summary {
                 gain,
                 settle_s,

@@ -100,7 +100,8 @@ fn under_a_swinging_bar_pd_follows_closer_than_p() {
     let pd =
         &summarize(&fly(&with_controller(Controller::Pd), &Plant::default(), &flight).unwrap())[0];
     println!("P {p_only:?}\nPD {pd:?}");
-    assert!(pd.rms_deg < p_only.rms_deg - 0.5, "P {p_only:?}, PD {pd:?}");
+    let rms = |s: &perch_sim::fly::Summary| s.rms_deg.expect("10 s is long enough");
+    assert!(rms(pd) < rms(p_only) - 0.5, "P {p_only:?}, PD {pd:?}");
 }
 
 #[test]
