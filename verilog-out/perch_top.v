@@ -9718,9 +9718,6 @@ module perch_overlay(pclk,href,vsync,data,found,index_q,rho_q,red,green,blue,vid
     reg  [31:0] s2$d /*verilator isolate_assignments*/;
     reg  [31:0] s2$q;
     reg  s2$clock /*verilator isolate_assignments*/;
-    reg  [31:0] d_first$d /*verilator isolate_assignments*/;
-    reg  [31:0] d_first$q;
-    reg  d_first$clock /*verilator isolate_assignments*/;
     reg  [9:0] luma$d /*verilator isolate_assignments*/;
     reg  [9:0] luma$q;
     reg  luma$clock /*verilator isolate_assignments*/;
@@ -9753,6 +9750,7 @@ module perch_overlay(pclk,href,vsync,data,found,index_q,rho_q,red,green,blue,vid
     reg  b_out$clock /*verilator isolate_assignments*/;
 
     // Local signals
+    reg  [31:0] d_first /*verilator isolate_assignments*/;
     reg  y_word /*verilator isolate_assignments*/;
     reg  [15:0] angle_raw /*verilator isolate_assignments*/;
     reg  [15:0] angle /*verilator isolate_assignments*/;
@@ -9799,8 +9797,6 @@ module perch_overlay(pclk,href,vsync,data,found,index_q,rho_q,red,green,blue,vid
     always @(posedge c2$clock) c2$q <= c2$d;
     initial s2$q = 32'h0;
     always @(posedge s2$clock) s2$q <= s2$d;
-    initial d_first$q = 32'h0;
-    always @(posedge d_first$clock) d_first$q <= d_first$d;
     initial luma$q = 10'h0;
     always @(posedge luma$clock) luma$q <= luma$d;
     initial x2$q = 26'h0;
@@ -9861,7 +9857,6 @@ module perch_overlay(pclk,href,vsync,data,found,index_q,rho_q,red,green,blue,vid
         line_on$clock = pclk;
         c2$clock = pclk;
         s2$clock = pclk;
-        d_first$clock = pclk;
         luma$clock = pclk;
         x2$clock = pclk;
         y2$clock = pclk;
@@ -9884,7 +9879,6 @@ module perch_overlay(pclk,href,vsync,data,found,index_q,rho_q,red,green,blue,vid
         line_on$d = line_on$q;
         c2$d = c2$q;
         s2$d = s2$q;
-        d_first$d = d_first$q;
         luma$d = luma$q;
         x2$d = x2$q;
         y2$d = y2$q;
@@ -9916,11 +9910,8 @@ module perch_overlay(pclk,href,vsync,data,found,index_q,rho_q,red,green,blue,vid
         rom_c$address = perch_trunc_16_10(angle);
         rom_s$address = perch_trunc_16_10(angle);
         rom_e$address = perch_trunc_16_10(angle);
+        d_first = rom_e$data - rho_line;
         if (vsync & ~vsync_d$q) begin
-            line_on$d = found;
-            c2$d = rom_c$data;
-            s2$d = rom_s$data;
-            d_first$d = rom_e$data - rho_line;
             first_line$d = 1'b1;
         end
         y_word = href & (words$q[32'h0] == y_phase);
@@ -9937,10 +9928,13 @@ module perch_overlay(pclk,href,vsync,data,found,index_q,rho_q,red,green,blue,vid
                 sq_x$d = sq_x_first;
                 if (first_line$q) begin
                     first_line$d = 1'b0;
+                    line_on$d = found;
+                    c2$d = rom_c$data;
+                    s2$d = rom_s$data;
                     y2$d = y2_first;
                     sq_y$d = sq_y_first;
-                    d_line$d = d_first$q;
-                    d$d = d_first$q;
+                    d_line$d = d_first;
+                    d$d = d_first;
                 end
                 else begin
                     y2$d = y2$q + 26'h2;

@@ -10,7 +10,9 @@ use crate::verilog;
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use perch_hdl::Params;
-use perch_sim::expect::{expectations, first_difference, pulse_differences};
+use perch_sim::expect::{
+    expectations, first_difference, pulse_differences, video_difference, video_expectations,
+};
 use perch_sim::harness::top::{run_chip, ChipStimulus};
 use perch_sim::stimulus::{tail_us, Camera, Receiver};
 use perch_sim::Frame;
@@ -301,17 +303,23 @@ fn sim_rust_hdl(
     let run = run_chip(params, frames, &stim).context("writing the waveform")?;
     let secs = start.elapsed().as_secs_f64();
     let pulses = pulse_differences(params, &expect, &run.updates, &run.pulses);
+    let video = video_expectations(params, frames, &expect);
     let mut matched = 0;
     for (i, want) in expect.iter().enumerate() {
         let file = images[i].display();
         let verdict = match run.records.get(i) {
             None => Some("never reached the yaw control".to_string()),
-            Some(got) => first_difference(params, want, got).or_else(|| {
-                pulses
-                    .iter()
-                    .find(|(f, _)| *f == Some(i))
-                    .map(|(_, d)| d.clone())
-            }),
+            Some(got) => first_difference(params, want, got)
+                .or_else(|| {
+                    pulses
+                        .iter()
+                        .find(|(f, _)| *f == Some(i))
+                        .map(|(_, d)| d.clone())
+                })
+                .or_else(|| match run.video.get(i) {
+                    None => Some("no video output".into()),
+                    Some(v) => video_difference(params, &video[i], v),
+                }),
         };
         match verdict {
             None => {

@@ -7,7 +7,8 @@
 //! what `perch_sim::expect` declares: every word of every Hough bank when the
 //! scan begins (the voted inner and outer spaces) and when the Hough result
 //! is ready (the combined space), then each field of the record table at its
-//! stage, and every PWM pulse measured on the pin in automatic mode. It
+//! stage, every pixel of the video output, and every PWM pulse measured on
+//! the pin in automatic mode. It
 //! prints `FRAME f MATCH` or `FRAME f MISMATCH ...` (the first difference),
 //! then `CYCLES n`, `PULSES n` and `PASS` or `FAIL`. The expectations come
 //! from the model; the testbench only compares.
@@ -18,7 +19,7 @@ use perch_hdl::front_half::Phase;
 use perch_hdl::layout::{BIN_BITS, OUTER_BIT, UPPER_BIT};
 use perch_hdl::{Params, COUNT_BITS};
 use perch_sim::expect::{
-    record_fields, Field, FrameRecord, Stage, When, BANK_WORDS, OUTCOME_COMMAND,
+    record_fields, video_expectations, Field, FrameRecord, Stage, When, BANK_WORDS, OUTCOME_COMMAND,
 };
 use perch_sim::stimulus::{
     reset_ps, system_clock_ps, tail_us, CameraTiming, RcPulses, Receiver, LEAD_CYCLES, RC_OFFSET_US,
@@ -54,6 +55,8 @@ fn field_path(f: Field) -> HierPath {
         Field::PrevError => paths::yaw_register("prev_error"),
         Field::PrevValid => paths::yaw_register("prev_valid"),
         Field::Integral => paths::yaw_register("integral"),
+        Field::LedFound => paths::core_output("led_found"),
+        Field::LedError => paths::core_output("led_error"),
     }
 }
 
@@ -242,6 +245,16 @@ pub fn testbench(
         8,
     );
 
+    let bits = p.video.color_bits as usize;
+    let video = video_expectations(p, frames, expect);
+    let video_hex = hex_lines(
+        video
+            .iter()
+            .flatten()
+            .map(|&[r, g, b]| ((r as u64) << (2 * bits)) | ((g as u64) << bits) | b as u64),
+        (3 * bits).div_ceil(4),
+    );
+
     let mut bank_checks = String::new();
     for s in 0..half {
         let _ = write!(
@@ -284,7 +297,9 @@ module perch_tb;
   reg [{cb1}:0] exp_raw [0:FRAMES*HALF*{BANK_WORDS}-1];
   reg [{cb1}:0] exp_comb [0:FRAMES*HALF*{BANK_WORDS}-1];
   reg [31:0] exp_rec [0:FRAMES*REC-1];
+  reg [{vb1}:0] exp_video [0:FRAMES*W*H-1];
   initial begin
+    $readmemh("exp_video.hex", exp_video);
     $readmemh("pixels.hex", pixels);
     $readmemh("exp_raw.hex", exp_raw);
     $readmemh("exp_comb.hex", exp_comb);
@@ -324,6 +339,41 @@ module perch_tb;
   integer bad [0:FRAMES-1];
   integer i;
   initial for (i = 0; i < FRAMES; i = i + 1) bad[i] = 0;
+
+  // The video output: every pixel of each frame against the model's overlay
+  // (sampled between PCLK rising edges, a pixel every two PCLK while HREF is
+  // high; a frame begins at VSYNC).
+  integer vframe = -1, vpixel = 0, vphase = 0;
+  integer vcount [0:FRAMES-1];
+  integer vi;
+  initial for (vi = 0; vi < FRAMES; vi = vi + 1) vcount[vi] = 0;
+  reg last_vid_vsync = 1'b0;
+  reg [{vb1}:0] vgot;
+  always @(negedge cam_pclk) begin
+    if (vid_vsync && !last_vid_vsync) begin
+      vframe = vframe + 1;
+      vpixel = 0;
+    end
+    last_vid_vsync = vid_vsync;
+    if (vid_href) begin
+      if (vphase % 2 == 0 && vframe >= 0 && vframe < FRAMES) begin
+        vgot = {{vid_r, vid_g, vid_b}};
+        if (vpixel < W*H && vgot !== exp_video[vframe*W*H + vpixel]) begin
+          mismatches = mismatches + 1;
+          if (bad[vframe] == 0) begin
+            bad[vframe] = 1;
+            $display("FRAME %0d MISMATCH video pixel (%0d, %0d): hardware %h, model %h",
+              vframe, vpixel % W, vpixel / W, vgot, exp_video[vframe*W*H + vpixel]);
+          end
+        end
+        vpixel = vpixel + 1;
+        vcount[vframe] = vpixel;
+      end
+      vphase = vphase + 1;
+    end else
+      vphase = 0;
+  end
+
 
   task bank_mismatch;
     input integer fr;
@@ -397,7 +447,13 @@ module perch_tb;
       if (frame_yaw < FRAMES) begin : yaw
         integer fr;
         fr = frame_yaw;
-{yaw_checks}        // Every stage of this frame must have been compared.
+{yaw_checks}        if (vcount[fr] != W*H) begin
+          mismatches = mismatches + 1;
+          if (bad[fr] == 0)
+            $display("FRAME %0d MISMATCH video: hardware %0d pixels, model %0d", fr, vcount[fr], W*H);
+          bad[fr] = 1;
+        end
+        // Every stage of this frame must have been compared.
         if (frame_scan <= fr || frame_hold <= fr || frame_ext <= fr) begin
           mismatches = mismatches + 1;
           if (bad[fr] == 0)
@@ -499,6 +555,7 @@ endmodule
             .position(|f| *f == Field::PulseUs)
             .expect("the record has the pulse width"),
         end_ms = end_ps.div_ceil(1_000_000_000),
+        vb1 = 3 * bits - 1,
     );
     let cycles = end_ps / sys_ps;
     Ok(Testbench {
@@ -508,6 +565,7 @@ endmodule
             ("exp_raw.hex".into(), raw),
             ("exp_comb.hex".into(), comb),
             ("exp_rec.hex".into(), recs),
+            ("exp_video.hex".into(), video_hex),
         ],
         frames: n,
         cycles,

@@ -94,6 +94,7 @@ fn the_exported_testbench_passes_in_icarus_and_a_corrupted_expectation_is_caught
         "exp_raw.hex",
         "exp_comb.hex",
         "exp_rec.hex",
+        "exp_video.hex",
     ] {
         assert!(tb.join(f).exists(), "{f} not written");
     }
@@ -146,6 +147,11 @@ fn the_exported_testbench_passes_in_icarus_and_a_corrupted_expectation_is_caught
         let area = if addr & 256 != 0 { "outer" } else { "inner" };
         (format!("angle {angle} {area} bin {}", addr & 255), v)
     };
+    let clean = dir.path().join("clean");
+    std::fs::create_dir(&clean).unwrap();
+    for f in ["exp_raw.hex", "exp_comb.hex"] {
+        std::fs::copy(tb.join(f), clean.join(f)).unwrap();
+    }
     let (raw_cell, raw_v) = corrupt("exp_raw.hex", 1);
     let (comb_cell, comb_v) = corrupt("exp_comb.hex", 0);
     let printed = run_icarus(&tb);
@@ -164,6 +170,30 @@ fn the_exported_testbench_passes_in_icarus_and_a_corrupted_expectation_is_caught
     }
     assert!(!printed.lines().any(|l| l.ends_with(" MATCH")), "{printed}");
     assert!(printed.lines().any(|l| l.starts_with("FAIL")), "{printed}");
+
+    // The spaces restored, one pixel of frame 1's video changed: named with
+    // its position and both values, frame 0 still matching.
+    for f in ["exp_raw.hex", "exp_comb.hex"] {
+        std::fs::copy(clean.join(f), tb.join(f)).unwrap();
+    }
+    let hex = tb.join("exp_video.hex");
+    let mut words: Vec<String> = std::fs::read_to_string(&hex)
+        .unwrap()
+        .lines()
+        .map(str::to_string)
+        .collect();
+    let w = p.frame.width as usize;
+    let at = words.len() / 2 + 5 * w + 7;
+    let was = words[at].clone();
+    words[at] = if was == "ffffff" { "000000".into() } else { "ffffff".into() };
+    std::fs::write(&hex, words.join("\n") + "\n").unwrap();
+    let printed = run_icarus(&tb);
+    let want = format!(
+        "FRAME 1 MISMATCH video pixel (7, 5): hardware {was}, model {}",
+        words[at]
+    );
+    assert!(printed.contains(&want), "expected `{want}` in:\n{printed}");
+    assert!(printed.contains("FRAME 0 MATCH"), "{printed}");
 }
 
 #[test]

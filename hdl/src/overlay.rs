@@ -10,7 +10,8 @@
 //! +2C per pixel, +2S per line, E − ρ at the frame's first pixel, C, S, E from
 //! a ROM by angle; no multiplier, no divider. The detection result (from the
 //! system clock domain, through a handshake synchronizer in the top) is taken
-//! at each VSYNC, so a frame is drawn with one result throughout.
+//! at each frame's first pixel, so a frame is drawn with one result
+//! throughout: the one the chip finished in the vertical blanking before.
 
 use crate::binarize::twos;
 use crate::layout::{COORD_BITS, IDX_FRAC, LINE_FRAC, LINE_HALF_WIDTH};
@@ -52,8 +53,9 @@ pub struct VideoOverlay {
     line_on: DFF<Bit>,
     c2: DFF<Bits<32>>,
     s2: DFF<Bits<32>>,
-    d_first: DFF<Bits<32>>,
     luma: DFF<Bits<10>>,
+    /// E − ρ for the latest detection: D at the frame's first pixel.
+    d_first: Signal<Local, Bits<32>>,
     x2: DFF<Bits<COORD_BITS>>,
     y2: DFF<Bits<COORD_BITS>>,
     sq_x: DFF<Bits<COORD_BITS>>,
@@ -194,8 +196,7 @@ impl Logic for VideoOverlay {
     fn update(&mut self) {
         dff_setup!(
             self, pclk, vsync_d, href_d1, href_d2, vsync_d1, vsync_d2, href_d3, vsync_d3, words,
-            first_line, line_on, c2, s2, d_first, luma, x2, y2, sq_x, sq_y, d, d_line, r_out,
-            g_out, b_out
+            first_line, line_on, c2, s2, luma, x2, y2, sq_x, sq_y, d, d_line, r_out, g_out, b_out
         );
         self.vsync_d.d.next = self.vsync.val();
         self.href_d1.d.next = self.href.val();
@@ -223,13 +224,10 @@ impl Logic for VideoOverlay {
         self.rom_c.address.next = bit_cast::<10, 16>(self.angle.val());
         self.rom_s.address.next = bit_cast::<10, 16>(self.angle.val());
         self.rom_e.address.next = bit_cast::<10, 16>(self.angle.val());
+        self.d_first.next = self.rom_e.data.val() - self.rho_line.val();
 
         if self.vsync.val() & !self.vsync_d.q.val() {
-            // A new frame: take the latest detection.
-            self.line_on.d.next = self.found.val();
-            self.c2.d.next = self.rom_c.data.val();
-            self.s2.d.next = self.rom_s.data.val();
-            self.d_first.d.next = self.rom_e.data.val() - self.rho_line.val();
+            // A new frame: the latest detection is taken at its first pixel.
             self.first_line.d.next = true;
         }
 
@@ -247,11 +245,17 @@ impl Logic for VideoOverlay {
                 self.x2.d.next = self.x2_first.val();
                 self.sq_x.d.next = self.sq_x_first.val();
                 if self.first_line.q.val() {
+                    // The frame's first pixel: take the latest detection
+                    // (after the whole vertical blanking, which the
+                    // post-frame work fits in).
                     self.first_line.d.next = false;
+                    self.line_on.d.next = self.found.val();
+                    self.c2.d.next = self.rom_c.data.val();
+                    self.s2.d.next = self.rom_s.data.val();
                     self.y2.d.next = self.y2_first.val();
                     self.sq_y.d.next = self.sq_y_first.val();
-                    self.d_line.d.next = self.d_first.q.val();
-                    self.d.d.next = self.d_first.q.val();
+                    self.d_line.d.next = self.d_first.val();
+                    self.d.d.next = self.d_first.val();
                 } else {
                     self.y2.d.next = self.y2.q.val() + 2;
                     self.sq_y.d.next = self.sq_y.q.val() + (self.y2.q.val() << 2) + 4;

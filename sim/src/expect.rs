@@ -10,6 +10,7 @@ use crate::model::add_suppress::Combined;
 use crate::model::extract::Extraction;
 use crate::model::filter::FilterOutcome;
 use crate::model::hough::HoughSpaces;
+use crate::model::overlay::video_pixels;
 use crate::model::{Detector, Mode};
 use perch_hdl::layout::{cell_address, SLICE_ADDR_BITS};
 use perch_hdl::Params;
@@ -45,6 +46,9 @@ pub struct FrameRecord {
     pub prev_error: u32,
     pub prev_valid: bool,
     pub integral: u32,
+    /// The LEDs after the frame: a bar found, a camera fault.
+    pub led_found: bool,
+    pub led_error: bool,
 }
 
 /// The model's records for `frames` in order (the filter carries over).
@@ -75,9 +79,54 @@ pub fn expectations(p: &Params, frames: &[Frame]) -> Vec<FrameRecord> {
                 prev_error: law.prev_error.unwrap_or(0) as u32,
                 prev_valid: law.prev_error.is_some(),
                 integral: law.integral as u32,
+                led_found: r.extraction.found,
+                // Every frame here is well formed.
+                led_error: false,
             }
         })
         .collect()
+}
+
+/// Every pixel of the video output per frame, RGB at the pins' width
+/// (`video.color_bits`): frame i drawn with the detection of frame i − 1
+/// (handed to the camera clock in the blanking, taken at VSYNC), none on
+/// the first.
+pub fn video_expectations(
+    p: &Params,
+    frames: &[Frame],
+    records: &[FrameRecord],
+) -> Vec<Vec<[u8; 3]>> {
+    let shift = 8 - p.video.color_bits;
+    frames
+        .iter()
+        .enumerate()
+        .map(|(i, frame)| {
+            let drawn = match i {
+                0 => Extraction::default(),
+                _ => records[i - 1].extraction,
+            };
+            video_pixels(p, frame, &drawn)
+                .into_iter()
+                .map(|px| px.map(|c| c >> shift))
+                .collect()
+        })
+        .collect()
+}
+
+/// The first difference between a frame's video output and the model's.
+pub fn video_difference(p: &Params, want: &[[u8; 3]], got: &[[u8; 3]]) -> Option<String> {
+    if let Some(i) = (0..want.len().min(got.len())).find(|&i| want[i] != got[i]) {
+        let w = p.frame.width as usize;
+        return Some(format!(
+            "video pixel ({}, {}): hardware {:?}, model {:?}",
+            i % w,
+            i / w,
+            got[i],
+            want[i]
+        ));
+    }
+    (want.len() != got.len())
+        .then(|| format!("video: hardware {} pixels, model {}", got.len(), want.len()))
 }
 
 /// The stage of the chip a field is compared at.
@@ -119,6 +168,8 @@ pub enum Field {
     PrevError,
     PrevValid,
     Integral,
+    LedFound,
+    LedError,
 }
 
 impl Field {
@@ -139,6 +190,8 @@ impl Field {
             Field::PrevError => "yaw last error",
             Field::PrevValid => "yaw last error valid",
             Field::Integral => "yaw integral",
+            Field::LedFound => "led found",
+            Field::LedError => "led error",
         }
     }
 
@@ -185,7 +238,13 @@ pub fn record_fields(p: &Params) -> Vec<Field> {
         Field::NextSlot,
     ];
     f.extend((0..p.filter.window as usize).map(Field::Window));
-    f.extend([Field::PrevError, Field::PrevValid, Field::Integral]);
+    f.extend([
+        Field::PrevError,
+        Field::PrevValid,
+        Field::Integral,
+        Field::LedFound,
+        Field::LedError,
+    ]);
     f
 }
 
@@ -210,6 +269,8 @@ impl FrameRecord {
             Field::PrevError => self.prev_error as u64,
             Field::PrevValid => self.prev_valid as u64,
             Field::Integral => self.integral as u64,
+            Field::LedFound => self.led_found as u64,
+            Field::LedError => self.led_error as u64,
         }
     }
 

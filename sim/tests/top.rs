@@ -2,10 +2,10 @@
 //! after frame: extraction results, and PWM pulse widths measured on the pin.
 
 use perch_sim::configs::chip_64x48;
-use perch_sim::expect::{expectations, first_difference, pulse_differences};
+use perch_sim::expect::{
+    expectations, first_difference, pulse_differences, video_difference, video_expectations,
+};
 use perch_sim::harness::top::{run_chip, ChipStimulus};
-use perch_sim::model::extract::Extraction;
-use perch_sim::model::overlay::video_pixels;
 use perch_sim::scene::{synthesize, SceneKind};
 use perch_sim::stimulus::{CameraTiming, Receiver};
 
@@ -56,33 +56,18 @@ fn chip_follows_the_model_frame_after_frame_in_auto_mode() {
         "pulses on the pin against the command in force"
     );
     assert!(want.iter().any(|r| r.extraction.found) && want.iter().any(|r| !r.extraction.found));
-    let steps = &want;
-
-    // The video: each frame drawn with the detection of the frame before it
-    // (handed to the camera clock in the blanking, taken at VSYNC).
+    // The video: every pixel of every frame against the model's picture.
+    let video = video_expectations(&p, &frames, &want);
     assert!(
         run.video.len() >= frames.len(),
         "{} video frames",
         run.video.len()
     );
-    for (i, frame) in frames.iter().enumerate() {
-        let drawn = if i == 0 {
-            Extraction::default()
-        } else {
-            steps[i - 1].extraction
-        };
-        let want = video_pixels(&p, frame, &drawn);
+    for (i, want) in video.iter().enumerate() {
         assert_eq!(
-            run.video[i].len(),
-            want.len(),
-            "video frame {i}: pixel count"
-        );
-        let bad = (0..want.len())
-            .filter(|&j| run.video[i][j] != want[j])
-            .count();
-        assert_eq!(
-            bad, 0,
-            "video frame {i}: {bad} pixels differ from the model's picture"
+            video_difference(&p, want, &run.video[i]),
+            None,
+            "video frame {i}"
         );
     }
 }

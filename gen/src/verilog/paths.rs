@@ -55,6 +55,11 @@ pub fn bank_memory(slice: usize) -> HierPath {
     )
 }
 
+/// An output of the core (`led_found`, ...).
+pub fn core_output(name: &str) -> HierPath {
+    HierPath::new(&[], name.to_string())
+}
+
 /// An output of the extractor (`done`, `found`, `index_q`, ...), in the core.
 pub fn extractor(signal: &str) -> HierPath {
     HierPath::new(&[], format!("extractor${signal}"))

@@ -25,7 +25,8 @@ pub struct ChipRun {
     pub updates: Vec<u64>,
     /// Every pulse on the PWM pin.
     pub pulses: Vec<Pulse>,
-    /// The video output, one list of RGB pixels per frame (split at its VSYNC).
+    /// The video output, one list of RGB pixels per frame (split at its
+    /// VSYNC), at the pins' width (`video.color_bits`).
     pub video: Vec<Vec<[u8; 3]>>,
     pub cycles: u64,
 }
@@ -126,7 +127,7 @@ pub fn run_chip(
                     if let Some(frame) = run.video.last_mut() {
                         frame.push(
                             [uut.vid_r.val(), uut.vid_g.val(), uut.vid_b.val()]
-                                .map(|v| v.index() as u8),
+                                .map(|v| (v.index() >> (8 - params.video.color_bits)) as u8),
                         );
                     }
                 }
@@ -177,6 +178,8 @@ pub fn run_chip(
                 prev_error: y.prev_error.q.val().index() as u32,
                 prev_valid: y.prev_valid.q.val(),
                 integral: y.integral.q.val().index() as u32,
+                led_found: uut.led_found.val(),
+                led_error: uut.led_error.val(),
             });
             run.updates.push(cycle);
         }
