@@ -11,10 +11,11 @@ use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use perch_hdl::Params;
 use perch_sim::expect::{
-    expectations, first_difference, pulse_differences, video_difference, video_expectations,
+    expectations, first_difference, pulse_differences, pwm_frames, video_difference,
+    video_expectations,
 };
 use perch_sim::harness::top::{run_chip, ChipStimulus};
-use perch_sim::stimulus::{tail_us, Camera, Receiver};
+use perch_sim::stimulus::{run_end_ps, tail_us, Camera, CameraTiming, RcScenario, Receiver};
 use perch_sim::Frame;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -160,13 +161,46 @@ pub fn make_testbench(
     verilog: &str,
     frames: &[Frame],
     camera: Camera,
+    rc: RcScenario,
     vcd: Option<&str>,
     limit_ms: Option<u64>,
 ) -> Result<Testbench> {
     let expect = expectations(params, frames);
     let timing = camera.timing(params);
-    testbench::testbench(params, verilog, frames, &expect, &timing, vcd, limit_ms)
-        .map_err(|e| anyhow::anyhow!(e))
+    let receiver = run_receiver(params, &timing, frames.len(), rc);
+    testbench::testbench(
+        params, verilog, frames, &expect, &timing, &receiver, vcd, limit_ms,
+    )
+    .map_err(|e| anyhow::anyhow!(e))
+}
+
+/// The receiver of a run of `frames` frames (the same seed every time).
+fn run_receiver(p: &Params, timing: &CameraTiming, frames: usize, rc: RcScenario) -> Receiver {
+    Receiver::scenario(p, rc, timing, run_end_ps(p, timing, frames), 1)
+}
+
+/// What the operator does with the receiver in `perch sim`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum RcArg {
+    /// The trigger on throughout (automatic yaw).
+    Auto,
+    /// The trigger off; the manual stick moving, jittered: it must pass through.
+    Manual,
+    /// The trigger switched off mid PWM frame and on during the post-frame work.
+    Switching,
+    /// Silent past the timeout, then malformed pulses, then good again.
+    Lost,
+}
+
+impl RcArg {
+    pub fn scenario(self) -> RcScenario {
+        match self {
+            RcArg::Auto => RcScenario::Auto,
+            RcArg::Manual => RcScenario::Manual,
+            RcArg::Switching => RcScenario::Switching,
+            RcArg::Lost => RcScenario::Lost,
+        }
+    }
 }
 
 /// How `perch sim` runs.
@@ -177,6 +211,9 @@ pub struct SimOptions {
     /// The camera's timing on the pins.
     #[arg(long, value_enum, default_value = "vga30")]
     pub camera: CameraArg,
+    /// What the operator does with the receiver; every PWM pulse is compared.
+    #[arg(long, value_enum, default_value = "auto")]
+    pub rc: RcArg,
     /// Write a waveform (VCD) of the whole run here (large: about a
     /// gigabyte per full-size frame).
     #[arg(long, value_name = "FILE")]
@@ -197,7 +234,15 @@ pub fn sim(
     let (simulator, camera) = (options.simulator, options.camera.camera());
     let (vcd, limit_ms) = (options.vcd.as_deref(), options.stop_after_ms);
     if simulator == Simulator::RustHdl {
-        return sim_rust_hdl(params, images, frames, camera, vcd, limit_ms);
+        return sim_rust_hdl(
+            params,
+            images,
+            frames,
+            camera,
+            options.rc.scenario(),
+            vcd,
+            limit_ms,
+        );
     }
     let verilog = verilog::emit(params);
     let vcd_abs = vcd.map(|v| std::path::absolute(v).unwrap_or_else(|_| v.to_path_buf()));
@@ -207,6 +252,7 @@ pub fn sim(
         &verilog,
         frames,
         camera,
+        options.rc.scenario(),
         vcd_name.as_deref(),
         limit_ms,
     )?;
@@ -285,16 +331,23 @@ fn sim_rust_hdl(
     images: &[PathBuf],
     frames: &[Frame],
     camera: Camera,
+    rc: RcScenario,
     vcd: Option<&Path>,
     limit_ms: Option<u64>,
 ) -> Result<bool> {
     let expect = expectations(params, frames);
+    let timing = camera.timing(params);
+    let receiver = run_receiver(params, &timing, frames.len(), rc);
+    // On until the receiver's last pulse has passed through a PWM frame.
+    let pwm_us = params.pwm.period_us as u64;
+    let rc_tail_us = (receiver.end_ps() / 1_000_000 + 2 * pwm_us)
+        .saturating_sub(run_end_ps(params, &timing, frames.len()) / 1_000_000);
     let stim = ChipStimulus {
-        timing: camera.timing(params),
-        receiver: Receiver::automatic(params),
-        tail_us: tail_us(params),
+        timing,
+        receiver: receiver.clone(),
+        tail_us: tail_us(params) + rc_tail_us,
         observe_spaces: true,
-        stop_after: Some(frames.len()),
+        stop_after: (rc == RcScenario::Auto).then_some(frames.len()),
         max_ns: limit_ms.map(|ms| ms * 1_000_000),
         vcd: vcd.map(Path::to_path_buf),
     };
@@ -302,7 +355,8 @@ fn sim_rust_hdl(
     let start = std::time::Instant::now();
     let run = run_chip(params, frames, &stim).context("writing the waveform")?;
     let secs = start.elapsed().as_secs_f64();
-    let pulses = pulse_differences(params, &expect, &run.updates, &run.pulses);
+    let pwm = pwm_frames(params, &receiver, 0, run.pulses.len());
+    let pulses = pulse_differences(params, &expect, &run.updates, &run.pulses, &pwm);
     let video = video_expectations(params, frames, &expect);
     let mut matched = 0;
     for (i, want) in expect.iter().enumerate() {
@@ -337,7 +391,7 @@ fn sim_rust_hdl(
     for d in &before_first {
         println!("PWM MISMATCH before the first frame: {d}");
     }
-    let compared = run.pulses.iter().filter(|q| q.auto).count();
+    let compared = run.pulses.len();
     println!(
         "rust-hdl: {matched} of {} frames match; {compared} PWM pulses compared; {} simulated cycles in {secs:.1} s ({:.0} cycles/s)",
         frames.len(),
@@ -355,10 +409,11 @@ pub fn write_testbench(
     params: &Params,
     frames: &[Frame],
     camera: Camera,
+    rc: RcScenario,
     out: &Path,
 ) -> Result<()> {
     let verilog = verilog::emit(params);
-    let tb = make_testbench(params, &verilog, frames, camera, None, None)?;
+    let tb = make_testbench(params, &verilog, frames, camera, rc, None, None)?;
     let mut files = vec![("perch_top.v".to_string(), verilog)];
     files.extend(tb.files.iter().cloned());
     crate::generate::write_files(out, &files, "perch testbench")

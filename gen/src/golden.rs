@@ -296,7 +296,7 @@ pub fn fly(params: &Params, options: &FlyOptions) -> Result<()> {
         let mut progress = |k: usize, _: usize| bar.set_position(k as u64);
         let run = match options.chip {
             ChipArg::Model => {
-                let mut chip = ModelChip::new(&p, &timing, flight.schedule);
+                let mut chip = ModelChip::new(&p, &timing, flight.schedule, flight.seconds);
                 fly::fly_with(&p, &plant, &flight, &timing, &mut chip, &mut progress)
             }
             ChipArg::Verilator => {

@@ -86,6 +86,9 @@ enum Command {
         /// The camera's timing on the pins.
         #[arg(long, value_enum, default_value = "vga30")]
         camera: CameraArg,
+        /// What the operator does with the receiver.
+        #[arg(long, value_enum, default_value = "auto")]
+        rc: cosim::RcArg,
         #[arg(long)]
         out: PathBuf,
     },
@@ -188,11 +191,12 @@ fn run(cli: Cli) -> Result<bool> {
             config,
             images,
             camera,
+            rc,
             out,
         } => {
             let params = load_params(config.as_deref())?;
             let frames = load_frames(&params, &images)?;
-            cosim::write_testbench(&params, &frames, camera.camera(), &out)?;
+            cosim::write_testbench(&params, &frames, camera.camera(), rc.scenario(), &out)?;
             Ok(true)
         }
         Command::Config { config } => {

@@ -8,7 +8,8 @@
 //! scan begins (the voted inner and outer spaces) and when the Hough result
 //! is ready (the combined space), then each field of the record table at its
 //! stage, every pixel of the video output, and every PWM pulse measured on
-//! the pin in automatic mode. It
+//! the pin (one per PWM frame; its mode as the model of the receiver says,
+//! its width the command in force or the manual stick's). It
 //! prints `FRAME f MATCH` or `FRAME f MISMATCH ...` (the first difference),
 //! then `CYCLES n`, `PULSES n` and `PASS` or `FAIL`. The expectations come
 //! from the model; the testbench only compares.
@@ -19,10 +20,12 @@ use perch_hdl::front_half::Phase;
 use perch_hdl::layout::{BIN_BITS, OUTER_BIT, UPPER_BIT};
 use perch_hdl::{Params, COUNT_BITS};
 use perch_sim::expect::{
-    record_fields, video_expectations, Field, FrameRecord, Stage, When, BANK_WORDS, OUTCOME_COMMAND,
+    pwm_frames, record_fields, video_expectations, Field, FrameRecord, Stage, When, BANK_WORDS,
+    OUTCOME_COMMAND,
 };
 use perch_sim::stimulus::{
-    reset_ps, system_clock_ps, tail_us, CameraTiming, RcPulses, Receiver, LEAD_CYCLES, RC_OFFSET_US,
+    reset_ps, run_end_ps, system_clock_ps, CameraTiming, RcPulses, RcTrain, Receiver, LEAD_CYCLES,
+    RC_OFFSET_US,
 };
 use perch_sim::Frame;
 use std::fmt::Write as _;
@@ -134,17 +137,43 @@ pub(crate) fn clocks(p: &Params, timing: &CameraTiming) -> String {
     )
 }
 
+/// A wait of `ps` as statements: whole milliseconds in a loop, then the
+/// rest (Verilator keeps a delay in 32 bits of its 1 ps precision, so a
+/// literal above 4.29 ms wraps).
+pub(crate) fn wait(ps: u64) -> String {
+    let ms = ps / 1_000_000_000;
+    let rest = ps % 1_000_000_000;
+    let mut out = String::new();
+    if ms > 0 {
+        out += &format!("repeat ({ms}) #1000000; ");
+    }
+    out + &format!("#{};", ps_to_ns(rest))
+}
+
+/// One receiver channel's pulses as a Verilog process.
+fn rc_train_process(net: &str, train: &RcTrain) -> String {
+    let mut out = String::from("  initial begin\n");
+    let mut now = 0u64;
+    for &(start, w) in &train.0 {
+        let end = start + w as u64 * 1_000_000;
+        let _ = writeln!(out, "    {} {net} = 1'b1;", wait(start - now));
+        let _ = writeln!(out, "    {} {net} = 1'b0;", wait(end - start));
+        now = end;
+    }
+    out + "  end\n"
+}
+
 /// One receiver channel as a Verilog process.
 pub(crate) fn rc_process(net: &str, c: &RcPulses) -> String {
     if c.period_us == 0 {
         return format!("  // {net}: no signal\n");
     }
-    let us = |v: u32| v as u64 * 1000;
+    let us = |v: u32| v as u64 * 1_000_000;
     format!(
-        "  always begin\n    #{} {net} = 1'b1;\n    #{} {net} = 1'b0;\n    #{};\n  end\n",
-        us(RC_OFFSET_US),
-        us(c.width_us),
-        us(c.period_us - RC_OFFSET_US - c.width_us)
+        "  always begin\n    {} {net} = 1'b1;\n    {} {net} = 1'b0;\n    {}\n  end\n",
+        wait(us(RC_OFFSET_US)),
+        wait(us(c.width_us)),
+        wait(us(c.period_us - RC_OFFSET_US - c.width_us))
     )
 }
 
@@ -184,6 +213,7 @@ pub fn testbench(
     frames: &[Frame],
     expect: &[FrameRecord],
     timing: &CameraTiming,
+    receiver: &Receiver,
     vcd: Option<&str>,
     limit_ms: Option<u64>,
 ) -> Result<Testbench, String> {
@@ -213,14 +243,21 @@ pub fn testbench(
 
     let n = frames.len();
     let sys_ps = system_clock_ps(p);
-    let frame_ps = timing.frame_cycles(p) * timing.pclk_ps;
-    // Until the last frame's result is on the pin: two PWM frames after the camera.
-    let tail_ps = tail_us(p) * 1_000_000;
     let reset_ps = reset_ps(p);
-    let mut end_ps = reset_ps + (n as u64 + 1) * frame_ps + tail_ps;
+    // Until the last frame's result is on the pin, and the receiver's last
+    // pulse has passed through a PWM frame.
+    let pwm_ps = p.pwm.period_us as u64 * 1_000_000;
+    let rc_end_ps = receiver.end_ps() + pwm_ps;
+    let mut end_ps = run_end_ps(p, timing, n).max(rc_end_ps + 2 * pwm_ps);
     if let Some(ms) = limit_ms {
         end_ps = end_ps.min(ms * 1_000_000_000);
     }
+    let pwm = pwm_frames(p, receiver, reset_ps, (end_ps / pwm_ps) as usize + 1);
+    let pwm_hex = hex_lines(
+        pwm.iter()
+            .map(|f| ((f.auto as u64) << 16) | f.manual_us as u64),
+        5,
+    );
 
     let pixels = hex_lines(frames.iter().flat_map(|f| f.y.iter().map(|&v| v as u64)), 3);
     let words: Vec<(Vec<u16>, Vec<u16>)> = expect
@@ -273,7 +310,6 @@ pub fn testbench(
         ),
         None => String::new(),
     };
-    let receiver = Receiver::automatic(p);
     let phase = paths::front_phase().verilog();
     let ext_done = paths::extractor("done").verilog();
     let yaw_done = paths::yaw("done").verilog();
@@ -289,6 +325,7 @@ module perch_tb;
   localparam FRAMES = {n};
   localparam HALF = {half};
   localparam REC = {rec};
+  localparam PWM_FRAMES = {pwm_frames};
   localparam PHASE_SCAN = {scan};
   localparam PHASE_HOLD = {hold};
 {camera_params}
@@ -325,6 +362,7 @@ module perch_tb;
   end
 
   // The receiver: the trigger channel high (automatic yaw), manual yaw off centre.
+  // The receiver: the scenario's pulses on each channel.
 {rc_trigger}{rc_yaw}
   // The checker.
   reg [31:0] want_pulse = {stable};
@@ -469,30 +507,51 @@ module perch_tb;
     end
   end
 
-  // PWM pulses on the pin, in automatic mode: the width in force when the
-  // pulse began (T_stable before the first frame's command).
+  // Every PWM pulse on the pin, one per PWM frame: its mode as the model
+  // of the receiver says (exp_pwm), its width the command in force when it
+  // began in automatic mode (T_stable before the first frame's command),
+  // the manual width in manual mode.
+  reg [16:0] exp_pwm [0:PWM_FRAMES-1];
+  initial $readmemh("exp_pwm.hex", exp_pwm);
+  time last_rise_ns = 0;
+  reg exp_auto;
+  integer exp_width;
   always @(posedge pwm_yaw) begin
+    last_rise_ns = rise_ns;
     rise_ns = $time;
     pulse_want = want_pulse;
     pulse_frame = want_frame;
     pulse_auto = led_auto;
   end
-  always @(negedge pwm_yaw) begin
-    if (pulse_auto) begin
-      width_us = ($time - rise_ns + 500) / 1000;
-      pulses = pulses + 1;
-      if (width_us != pulse_want) begin
-        mismatches = mismatches + 1;
-        if (pulse_frame < 0)
-          $display("PWM MISMATCH before the first frame: pulse at %0t is %0d us, model %0d us", rise_ns, width_us, pulse_want);
-        else begin
-          $display("FRAME %0d MISMATCH pwm pulse at %0d ns: hardware %0d us, model %0d us", pulse_frame, rise_ns, width_us, pulse_want);
-          bad[pulse_frame] = 1;
-        end
+  task pwm_mismatch;
+    input [8*40-1:0] what;
+    input integer got;
+    input integer want;
+    begin
+      mismatches = mismatches + 1;
+      if (pulse_frame < 0)
+        $display("PWM MISMATCH before the first frame: pulse %0d at %0d ns: %0s: hardware %0d, model %0d", pulses, rise_ns, what, got, want);
+      else begin
+        $display("FRAME %0d MISMATCH pwm pulse %0d at %0d ns: %0s: hardware %0d, model %0d", pulse_frame, pulses, rise_ns, what, got, want);
+        bad[pulse_frame] = 1;
       end
-      // Done once the last frame's command has been measured on the pin.
-      if (pulse_frame == FRAMES - 1) finish_run;
     end
+  endtask
+  always @(negedge pwm_yaw) begin
+    width_us = ($time - rise_ns + 500) / 1000;
+    if (pulses < PWM_FRAMES) begin
+      exp_auto = exp_pwm[pulses][16];
+      exp_width = exp_auto ? pulse_want : exp_pwm[pulses][15:0];
+      if (pulses > 0 && rise_ns - last_rise_ns != {pwm_ns})
+        pwm_mismatch("ns since the pulse before", rise_ns - last_rise_ns, {pwm_ns});
+      else if (pulse_auto != exp_auto)
+        pwm_mismatch("automatic mode", pulse_auto, exp_auto);
+      else if (width_us != exp_width)
+        pwm_mismatch("us", width_us, exp_width);
+    end
+    pulses = pulses + 1;
+    // Done once the last frame's command and the receiver's last pulse are through.
+    if (pulse_frame == FRAMES - 1 && $time >= {rc_end_ns}) finish_run;
   end
 
   // Or when the time is up (a frame that never completes).
@@ -521,7 +580,7 @@ module perch_tb;
     end
     if (pulses == 0) begin
       mismatches = mismatches + 1;
-      $display("NO PWM pulse measured in automatic mode");
+      $display("NO PWM pulse measured");
     end
     $display("CYCLES %0d", cycles);
     $display("PULSES %0d", pulses);
@@ -541,8 +600,11 @@ endmodule
         cb1 = COUNT_BITS - 1,
         reset_ns = ps_to_ns(reset_ps),
         lead = LEAD_CYCLES,
-        rc_trigger = rc_process("rc_trigger", &receiver.trigger),
-        rc_yaw = rc_process("rc_yaw", &receiver.manual),
+        rc_trigger = rc_train_process("rc_trigger", &receiver.trigger),
+        rc_yaw = rc_train_process("rc_yaw", &receiver.manual),
+        pwm_ns = p.pwm.period_us as u64 * 1000,
+        pwm_frames = pwm.len(),
+        rc_end_ns = rc_end_ps / 1000,
         stable = p.pwm.stable_us,
         upper_bit = UPPER_BIT,
         outer_bit = OUTER_BIT,
@@ -566,6 +628,7 @@ endmodule
             ("exp_comb.hex".into(), comb),
             ("exp_rec.hex".into(), recs),
             ("exp_video.hex".into(), video_hex),
+            ("exp_pwm.hex".into(), pwm_hex),
         ],
         frames: n,
         cycles,

@@ -185,7 +185,11 @@ fn the_exported_testbench_passes_in_icarus_and_a_corrupted_expectation_is_caught
     let w = p.frame.width as usize;
     let at = words.len() / 2 + 5 * w + 7;
     let was = words[at].clone();
-    words[at] = if was == "ffffff" { "000000".into() } else { "ffffff".into() };
+    words[at] = if was == "ffffff" {
+        "000000".into()
+    } else {
+        "ffffff".into()
+    };
     std::fs::write(&hex, words.join("\n") + "\n").unwrap();
     let printed = run_icarus(&tb);
     let want = format!(
@@ -324,4 +328,35 @@ fn pid_control_equals_the_model_at_chip_level() {
     let all = text(&out);
     assert!(out.status.success(), "{all}");
     assert!(all.contains("verilator: 6 of 6 frames match"), "{all}");
+}
+
+/// The receiver scenarios through the emitted Verilog: the operator's
+/// manual stick passing through, the trigger switched at awkward moments,
+/// the receiver lost and malformed; every PWM pulse on the pin compared
+/// (mode and width, one per PWM frame).
+#[test]
+fn receiver_scenarios_through_the_emitted_verilog_equal_the_model() {
+    let dir = tempfile::tempdir().unwrap();
+    let (_, cfg) = small(dir.path());
+    let images = scenes(
+        &small(dir.path()).0,
+        dir.path(),
+        &[
+            (SceneKind::Clean, 1),
+            (SceneKind::Clean, 2),
+            (SceneKind::Cables, 3),
+            (SceneKind::Clean, 4),
+        ],
+    );
+    for rc in ["manual", "switching", "lost"] {
+        let mut args = vec!["sim", "--config", cfg.to_str().unwrap(), "--rc", rc];
+        args.extend(images.iter().map(|i| i.to_str().unwrap()));
+        let out = perch(&args);
+        let all = text(&out);
+        assert!(out.status.success(), "{rc}: {all}");
+        assert!(
+            all.contains("verilator: 4 of 4 frames match"),
+            "{rc}: {all}"
+        );
+    }
 }

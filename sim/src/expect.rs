@@ -12,6 +12,7 @@ use crate::model::filter::FilterOutcome;
 use crate::model::hough::HoughSpaces;
 use crate::model::overlay::video_pixels;
 use crate::model::{Detector, Mode};
+use crate::stimulus::{RcTrain, Receiver};
 use perch_hdl::layout::{cell_address, SLICE_ADDR_BITS};
 use perch_hdl::Params;
 
@@ -365,33 +366,102 @@ pub struct Pulse {
     pub auto: bool,
 }
 
-/// Every pulse in automatic mode carries the command in force when it began:
-/// `pwm.stable_us` before the first frame's update (`updates[i]`: the cycle
-/// frame i's yaw control finished), then each frame's pulse width. Returns
-/// (frame in force, or None before the first; the difference) per bad pulse.
+/// A receiver channel as the chip's capture holds it at `t_ps`: the width of
+/// the last pulse that ended, when that pulse was well formed and ended at
+/// most `rc.timeout_ms` ago; else nothing (lost, malformed, never seen).
+pub fn captured(p: &Params, train: &RcTrain, t_ps: u64) -> Option<u32> {
+    let us = 1_000_000u64;
+    let ended = train
+        .0
+        .iter()
+        .rev()
+        .map(|&(start, w)| (start + w as u64 * us, w))
+        .find(|&(end, _)| end < t_ps)?;
+    let (end, w) = ended;
+    let good = (p.rc.valid_min_us..=p.rc.valid_max_us).contains(&w);
+    (good && t_ps - end <= p.rc.timeout_ms as u64 * 1000 * us).then_some(w)
+}
+
+/// What the chip's PWM unit chooses for one PWM frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PwmFrame {
+    /// Automatic yaw (the trigger valid and at least `rc.trigger_on_us`).
+    pub auto: bool,
+    /// The width in manual mode: the manual channel's, or T_stable without one.
+    pub manual_us: u32,
+}
+
+/// PWM frame j begins at `origin_ps` + (j + 1)·`pwm.period_us` (the unit
+/// counts from reset); the receiver's state then decides each one.
+pub fn pwm_frames(p: &Params, receiver: &Receiver, origin_ps: u64, count: usize) -> Vec<PwmFrame> {
+    (0..count as u64)
+        .map(|j| {
+            let t = origin_ps + (j + 1) * p.pwm.period_us as u64 * 1_000_000;
+            PwmFrame {
+                auto: captured(p, &receiver.trigger, t).is_some_and(|w| w >= p.rc.trigger_on_us),
+                manual_us: captured(p, &receiver.manual, t).unwrap_or(p.pwm.stable_us),
+            }
+        })
+        .collect()
+}
+
+/// Every pulse on the pin, in order, one per PWM frame (`frames[j]` for the
+/// j-th pulse, a PWM frame apart): its mode as `frames` says, and its width
+/// the command in force when it began in automatic mode (`pwm.stable_us`
+/// before the first frame's update, `updates[i]`: the cycle frame i's yaw
+/// control finished), the manual width in manual mode. Returns (frame in
+/// force, or None before the first; the difference) per bad pulse.
 pub fn pulse_differences(
     p: &Params,
     want: &[FrameRecord],
     updates: &[u64],
     pulses: &[Pulse],
+    frames: &[PwmFrame],
 ) -> Vec<(Option<usize>, String)> {
     let mut out = vec![];
-    for pulse in pulses.iter().filter(|q| q.auto) {
+    let period = p.pwm.period_us as u64 * (p.clock.system_hz as u64 / 1_000_000);
+    for (j, pulse) in pulses.iter().enumerate() {
         let frame = updates.iter().rposition(|&u| u < pulse.start);
-        let expected = match frame {
-            None => p.pwm.stable_us,
-            Some(i) => match want.get(i) {
-                Some(r) => r.pulse_us,
-                None => continue,
-            },
-        };
-        if pulse.width_us != expected {
+        let mut bad = |what: String| {
             out.push((
                 frame,
-                format!(
-                    "pwm pulse at cycle {}: hardware {} us, model {expected} us",
-                    pulse.start, pulse.width_us
-                ),
+                format!("pwm pulse {j} at cycle {}: {what}", pulse.start),
+            ))
+        };
+        if j > 0 && pulse.start - pulses[j - 1].start != period {
+            bad(format!(
+                "began {} cycles after the one before, not one PWM frame ({period})",
+                pulse.start - pulses[j - 1].start
+            ));
+            continue;
+        }
+        let Some(f) = frames.get(j) else {
+            continue;
+        };
+        if pulse.auto != f.auto {
+            let mode = |a: bool| if a { "automatic" } else { "manual" };
+            bad(format!(
+                "hardware {}, model {}",
+                mode(pulse.auto),
+                mode(f.auto)
+            ));
+            continue;
+        }
+        let expected = if f.auto {
+            match frame {
+                None => p.pwm.stable_us,
+                Some(i) => match want.get(i) {
+                    Some(r) => r.pulse_us,
+                    None => continue,
+                },
+            }
+        } else {
+            f.manual_us
+        };
+        if pulse.width_us != expected {
+            bad(format!(
+                "hardware {} us, model {expected} us",
+                pulse.width_us
             ));
         }
     }

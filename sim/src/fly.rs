@@ -20,11 +20,13 @@
 //! T_stable commands a positive yaw rate, which turns the bar's image angle
 //! up: with eq. (2), θ < 90° gives D > T_stable, so θ rises towards 90°.
 
+use crate::expect::captured;
 use crate::frame::Frame;
 use crate::model::{geometry, Detector, Mode};
 use crate::scene::{render_bar, Bar};
 use crate::stimulus::{
-    post_frame_clocks, reset_ps, system_clock_ps, CameraTiming, TriggerSchedule, LEAD_CYCLES,
+    post_frame_clocks, reset_ps, system_clock_ps, CameraTiming, RcTrain, TriggerSchedule,
+    LEAD_CYCLES,
 };
 use perch_hdl::Params;
 use rand::{Rng, SeedableRng};
@@ -250,10 +252,8 @@ impl FlyTiming {
         let cycles = ((thirds * pwm_ps) as f64 / 3.0 / pclk as f64).round() as u64;
         camera.v_blank_cycles += cycles.max(natural) - natural;
         let frame_ps = camera.frame_cycles(p) * pclk;
-        let line = 2 * p.frame.width as u64 + camera.h_blank_cycles;
         let request_ps = (camera.vsync_cycles + camera.back_porch_cycles) * pclk;
-        let last_pixel_ps =
-            request_ps + (p.frame.height as u64 * line - camera.h_blank_cycles) * pclk;
+        let last_pixel_ps = camera.last_pixel_cycles(p) * pclk;
         let work_ps = post_frame_clocks(p) * system_clock_ps(p);
         // The results fall on one phase of the PWM frame, or on three a third
         // apart; centre the post-frame work between them and the frame starts.
@@ -338,14 +338,15 @@ pub trait LoopChip {
 }
 
 /// The golden model as the chip: the detector for the results, and the PWM
-/// unit's choice per PWM frame (automatic while the trigger pulse last
-/// measured is valid and at least `rc.trigger_on_us`; then the last result
+/// unit's choice per PWM frame (automatic while the trigger as captured,
+/// `expect::captured`, is at least `rc.trigger_on_us`; then the last result
 /// that arrived before the frame began, T_stable before the first; else the
 /// neutral manual stick, T_stable).
 pub struct ModelChip {
     params: Params,
     timing: FlyTiming,
-    schedule: TriggerSchedule,
+    /// The trigger channel over the flight.
+    trigger: RcTrain,
     detector: Detector,
     /// (when the PWM unit has it, its pulse) per frame so far.
     results: Vec<(u64, u32)>,
@@ -354,11 +355,17 @@ pub struct ModelChip {
 }
 
 impl ModelChip {
-    pub fn new(p: &Params, timing: &FlyTiming, schedule: TriggerSchedule) -> ModelChip {
+    /// The chip for a flight of `seconds` with the trigger as `schedule` says.
+    pub fn new(
+        p: &Params,
+        timing: &FlyTiming,
+        schedule: TriggerSchedule,
+        seconds: f64,
+    ) -> ModelChip {
         ModelChip {
             params: p.clone(),
             timing: timing.clone(),
-            schedule,
+            trigger: schedule.train((seconds * 1e12) as u64 + 2 * timing.frame_ps),
             detector: Detector::new(p, Mode::Split),
             results: vec![],
             next_pulse: 0,
@@ -366,31 +373,13 @@ impl ModelChip {
         }
     }
 
-    /// Automatic mode at `t_ps`: the trigger pulse that last ended is valid,
-    /// recent and at least `rc.trigger_on_us`.
-    fn auto_at(&self, t_ps: u64) -> bool {
-        let rc = &self.params.rc;
-        let period = TriggerSchedule::PERIOD_US as u64 * 1_000_000;
-        (0..=t_ps / period)
-            .rev()
-            .map(|n| {
-                let start = TriggerSchedule::pulse_start_ps(n);
-                let w = self.schedule.width_at(start);
-                (start + w as u64 * 1_000_000, w)
-            })
-            .find(|&(end, _)| end < t_ps)
-            .is_some_and(|(end, w)| {
-                (rc.valid_min_us..=rc.valid_max_us).contains(&w)
-                    && t_ps - end <= rc.timeout_ms as u64 * 1_000_000_000
-                    && w >= rc.trigger_on_us
-            })
-    }
-
     /// PWM frame `j`'s pulse: its width and mode.
     fn pulse(&self, j: u64) -> (u32, bool) {
         let rise = self.timing.pwm_rise_ps(j);
         let stable = self.params.pwm.stable_us;
-        if !self.auto_at(rise) {
+        let auto = captured(&self.params, &self.trigger, rise)
+            .is_some_and(|w| w >= self.params.rc.trigger_on_us);
+        if !auto {
             return (stable, false);
         }
         let width = self
@@ -613,7 +602,7 @@ pub fn fly(p: &Params, plant: &Plant, flight: &Flight) -> Result<Vec<Row>, Strin
     let mut rows = vec![];
     for p in flight_params(p, flight.scenario) {
         let timing = FlyTiming::new(&p, flight.seconds)?;
-        let mut chip = ModelChip::new(&p, &timing, flight.schedule);
+        let mut chip = ModelChip::new(&p, &timing, flight.schedule, flight.seconds);
         rows.extend(fly_with(
             &p,
             plant,

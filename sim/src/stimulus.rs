@@ -78,6 +78,13 @@ impl CameraTiming {
         }
     }
 
+    /// PCLK cycles from a frame's VSYNC to its last pixel.
+    pub fn last_pixel_cycles(&self, p: &Params) -> u64 {
+        let line = 2 * p.frame.width as u64 + self.h_blank_cycles;
+        self.vsync_cycles + self.back_porch_cycles + p.frame.height as u64 * line
+            - self.h_blank_cycles
+    }
+
     /// PCLK cycles per frame, blanking included.
     pub fn frame_cycles(&self, p: &Params) -> u64 {
         let w = p.frame.width as u64;
@@ -217,11 +224,48 @@ impl RcPulses {
     }
 }
 
-/// The receiver's two channels.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// One receiver channel as its pulses: (start ps, width µs), in time order,
+/// not overlapping.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct RcTrain(pub Vec<(u64, u32)>);
+
+impl RcTrain {
+    /// `c` repeated until `end_ps`.
+    pub fn periodic(c: &RcPulses, end_ps: u64) -> RcTrain {
+        let period = c.period_us as u64 * 1_000_000;
+        if period == 0 {
+            return RcTrain::default();
+        }
+        let offset = RC_OFFSET_US as u64 * 1_000_000;
+        RcTrain(
+            (0..)
+                .map(|n| n * period + offset)
+                .take_while(|&t| t < end_ps)
+                .map(|t| (t, c.width_us))
+                .collect(),
+        )
+    }
+
+    /// The channel's level at `t_ps`.
+    pub fn level(&self, t_ps: u64) -> bool {
+        let i = self.0.partition_point(|&(start, _)| start <= t_ps);
+        i > 0 && {
+            let (start, w) = self.0[i - 1];
+            t_ps < start + w as u64 * 1_000_000
+        }
+    }
+
+    /// When its last pulse ends.
+    pub fn end_ps(&self) -> u64 {
+        self.0.last().map_or(0, |&(s, w)| s + w as u64 * 1_000_000)
+    }
+}
+
+/// The receiver's two channels over a run.
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Receiver {
-    pub trigger: RcPulses,
-    pub manual: RcPulses,
+    pub trigger: RcTrain,
+    pub manual: RcTrain,
 }
 
 /// The trigger channel's pulse that selects automatic yaw, and the manual
@@ -229,23 +273,171 @@ pub struct Receiver {
 pub const TRIGGER_AUTO_US: u32 = 1900;
 pub const MANUAL_US: u32 = 1300;
 
+/// The receiver's period: 50 Hz, or faster with a short PWM frame (reduced
+/// configurations), so that automatic mode is on early.
+pub fn rc_period_us(p: &Params) -> u32 {
+    20_000u32.min((4 * p.pwm.period_us).max(5_000))
+}
+
+/// What the operator does with the receiver during a co-simulation (`perch sim --rc`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RcScenario {
+    /// The trigger on (1900 µs) throughout, the manual stick off centre (1300 µs).
+    Auto,
+    /// The trigger off (1100 µs); the manual stick moving, its pulses
+    /// jittered in width and phase: they must appear on the PWM pin.
+    Manual,
+    /// The manual stick moving; the trigger on, switched off with a pulse
+    /// ending in the middle of a PWM frame, and on again with one ending
+    /// during a frame's post-frame work.
+    Switching,
+    /// Automatic, then the receiver silent for longer than `rc.timeout_ms`,
+    /// then malformed pulses (too short, too long), then automatic again.
+    Lost,
+}
+
 impl Receiver {
-    /// Automatic yaw throughout: the trigger high, the manual stick off
-    /// centre (so a pass-through would show). The period is 50 Hz, or faster
-    /// with a short PWM frame (reduced configurations), so that automatic
-    /// mode is on early.
-    pub fn automatic(p: &Params) -> Receiver {
-        let period_us = 20_000u32.min((4 * p.pwm.period_us).max(5_000));
+    /// `RcScenario::Auto` until `end_ps`.
+    pub fn automatic(p: &Params, end_ps: u64) -> Receiver {
+        let period_us = rc_period_us(p);
+        let channel = |width_us| {
+            RcTrain::periodic(
+                &RcPulses {
+                    width_us,
+                    period_us,
+                },
+                end_ps,
+            )
+        };
         Receiver {
-            trigger: RcPulses {
-                width_us: TRIGGER_AUTO_US,
-                period_us,
-            },
-            manual: RcPulses {
-                width_us: MANUAL_US,
-                period_us,
-            },
+            trigger: channel(TRIGGER_AUTO_US),
+            manual: channel(MANUAL_US),
         }
+    }
+
+    /// The scenario over frames `frames` of `timing` (a run of `end_ps`); a
+    /// scenario may need longer (`Receiver::end_ps`).
+    pub fn scenario(
+        p: &Params,
+        scenario: RcScenario,
+        timing: &CameraTiming,
+        end_ps: u64,
+        seed: u64,
+    ) -> Receiver {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let period_us = rc_period_us(p);
+        let us = 1_000_000u64;
+        let period = period_us as u64 * us;
+        let auto = Receiver::automatic(p, end_ps);
+        // The moving stick: a slow sine with jitter in width and in phase.
+        let mut stick = |end: u64| {
+            let (lo, hi) = (p.rc.valid_min_us + 50, p.rc.valid_max_us - 50);
+            let mut pulses = vec![];
+            for n in 0u64.. {
+                let t = n * period + (RC_OFFSET_US as u64 + rng.gen_range(0..200)) * us;
+                if t >= end {
+                    break;
+                }
+                let w = p.pwm.stable_us as f64 + 300.0 * (0.7 * n as f64).sin();
+                let w = (w.round() as i64 + rng.gen_range(-15..=15)) as u32;
+                pulses.push((t, w.clamp(lo, hi)));
+            }
+            RcTrain(pulses)
+        };
+        match scenario {
+            RcScenario::Auto => auto,
+            RcScenario::Manual => Receiver {
+                trigger: RcTrain::periodic(
+                    &RcPulses {
+                        width_us: TRIGGER_OFF_US,
+                        period_us,
+                    },
+                    end_ps,
+                ),
+                manual: stick(end_ps),
+            },
+            RcScenario::Switching => {
+                // Off with the pulse that ends mid PWM frame near a quarter
+                // of the run; on again with the one ending a third into the
+                // post-frame work of the frame nearest to 60 % of it.
+                let pwm = p.pwm.period_us as u64 * us;
+                let off_end = (end_ps / 4 / pwm) * pwm + pwm / 2;
+                let frame_ps = timing.frame_cycles(p) * timing.pclk_ps;
+                let k = (end_ps * 6 / 10) / frame_ps.max(1);
+                let work = post_frame_clocks(p) * system_clock_ps(p);
+                let on_end =
+                    (LEAD_CYCLES as u64 + k * timing.frame_cycles(p) + timing.last_pixel_cycles(p))
+                        * timing.pclk_ps
+                        + work / 3;
+                let mut pulses: Vec<(u64, u32)> = vec![];
+                for &(start, _) in &auto.trigger.0 {
+                    let (w_off, w_on) = (TRIGGER_OFF_US as u64 * us, TRIGGER_AUTO_US as u64 * us);
+                    let pulse = if start + period > off_end && start <= off_end - w_off {
+                        (off_end - w_off, TRIGGER_OFF_US)
+                    } else if start + period > on_end && start <= on_end.saturating_sub(w_on) {
+                        (on_end - w_on, TRIGGER_AUTO_US)
+                    } else if start > off_end && start < on_end {
+                        (start, TRIGGER_OFF_US)
+                    } else {
+                        (start, TRIGGER_AUTO_US)
+                    };
+                    // A moved pulse may leave no room for the next: drop that one.
+                    let clear = pulses
+                        .last()
+                        .is_none_or(|&(s, w)| s + w as u64 * us + 100 * us < pulse.0);
+                    if clear {
+                        pulses.push(pulse);
+                    }
+                }
+                Receiver {
+                    trigger: RcTrain(pulses),
+                    manual: stick(end_ps),
+                }
+            }
+            RcScenario::Lost => {
+                // Silent from a fifth of the run for the timeout and two
+                // periods more, then three periods of malformed pulses, then
+                // three good periods (the run goes on for them if need be).
+                let from = (end_ps / 5 / period) * period;
+                let silent_to = from + (p.rc.timeout_ms as u64 * 1000 + 2 * period_us as u64) * us;
+                let bad_to = silent_to + 3 * period;
+                let end = end_ps.max(bad_to + 3 * period);
+                let bad = [p.rc.valid_min_us / 2, p.rc.valid_max_us + 300];
+                let channel = |good: u32| {
+                    RcTrain(
+                        RcTrain::periodic(
+                            &RcPulses {
+                                width_us: good,
+                                period_us,
+                            },
+                            end,
+                        )
+                        .0
+                        .into_iter()
+                        .enumerate()
+                        .filter(|&(_, (t, _))| !(from..silent_to).contains(&t))
+                        .map(|(n, (t, w))| {
+                            if (silent_to..bad_to).contains(&t) {
+                                (t, bad[n % 2])
+                            } else {
+                                (t, w)
+                            }
+                        })
+                        .collect(),
+                    )
+                };
+                Receiver {
+                    trigger: channel(TRIGGER_AUTO_US),
+                    manual: channel(MANUAL_US),
+                }
+            }
+        }
+    }
+
+    /// When its last pulse ends.
+    pub fn end_ps(&self) -> u64 {
+        self.trigger.end_ps().max(self.manual.end_ps())
     }
 }
 
@@ -280,6 +472,21 @@ impl TriggerSchedule {
         (n * Self::PERIOD_US as u64 + RC_OFFSET_US as u64) * 1_000_000
     }
 
+    /// The trigger channel's pulses until `end_ps`.
+    pub fn train(&self, end_ps: u64) -> RcTrain {
+        let mut t = RcTrain::periodic(
+            &RcPulses {
+                width_us: TRIGGER_OFF_US,
+                period_us: Self::PERIOD_US,
+            },
+            end_ps,
+        );
+        for pulse in &mut t.0 {
+            pulse.1 = self.width_at(pulse.0);
+        }
+        t
+    }
+
     /// The switch's changes as (from ps, pulse width) spans, for a Verilog process.
     pub fn spans_ps(&self) -> Vec<(u64, u32)> {
         let ps = |s: f64| (s * 1e12).round() as u64;
@@ -295,6 +502,14 @@ impl TriggerSchedule {
 /// (the last command reaches the pin) and 4 ms for the post-frame work.
 pub fn tail_us(p: &Params) -> u64 {
     2 * p.pwm.period_us as u64 + 4_000
+}
+
+/// When a co-simulation of `frames` frames ends: reset, the frames, one
+/// frame more, and the tail.
+pub fn run_end_ps(p: &Params, timing: &CameraTiming, frames: usize) -> u64 {
+    reset_ps(p)
+        + (frames as u64 + 1) * timing.frame_cycles(p) * timing.pclk_ps
+        + tail_us(p) * 1_000_000
 }
 
 /// How long the testbenches hold the chip in reset: 20 system clocks.
@@ -395,7 +610,7 @@ mod tests {
 
     #[test]
     fn receiver_pulses_start_100_us_into_the_period() {
-        let r = Receiver::automatic(&Params::default());
+        let r = Receiver::automatic(&Params::default(), 1_000_000_000_000);
         let us = |t: u64| t * 1_000_000;
         assert!(!r.trigger.level(us(99)));
         assert!(r.trigger.level(us(100)) && r.trigger.level(us(1999)));

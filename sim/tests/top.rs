@@ -3,7 +3,8 @@
 
 use perch_sim::configs::chip_64x48;
 use perch_sim::expect::{
-    expectations, first_difference, pulse_differences, video_difference, video_expectations,
+    expectations, first_difference, pulse_differences, pwm_frames, video_difference,
+    video_expectations,
 };
 use perch_sim::harness::top::{run_chip, ChipStimulus};
 use perch_sim::scene::{synthesize, SceneKind};
@@ -30,7 +31,7 @@ fn chip_follows_the_model_frame_after_frame_in_auto_mode() {
             h_blank_cycles: 10,
             v_blank_cycles: 6000,
         },
-        receiver: Receiver::automatic(&p),
+        receiver: Receiver::automatic(&p, 1_000_000_000_000),
         tail_us: 6000,
         // The spaces are compared by `perch sim --simulator rust-hdl`
         // (gen/tests/cosim.rs); here the records after them, and the video.
@@ -50,8 +51,9 @@ fn chip_follows_the_model_frame_after_frame_in_auto_mode() {
     }
     let auto = run.pulses.iter().filter(|q| q.auto).count();
     assert!(auto >= 2 * frames.len(), "{auto} pulses in automatic mode");
+    let pwm = pwm_frames(&p, &stim.receiver, 0, run.pulses.len());
     assert_eq!(
-        pulse_differences(&p, &want, &run.updates, &run.pulses),
+        pulse_differences(&p, &want, &run.updates, &run.pulses, &pwm),
         vec![],
         "pulses on the pin against the command in force"
     );
