@@ -516,12 +516,18 @@ module perch_tb;
   time last_rise_ns = 0;
   reg exp_auto;
   integer exp_width;
+  // (Only 0 → 1 → 0: a four-state simulator's edges from x at power-up are
+  // not pulses.)
+  reg rose = 1'b0;
   always @(posedge pwm_yaw) begin
-    last_rise_ns = rise_ns;
-    rise_ns = $time;
-    pulse_want = want_pulse;
-    pulse_frame = want_frame;
-    pulse_auto = led_auto;
+    if (pwm_yaw === 1'b1) begin
+      rose = 1'b1;
+      last_rise_ns = rise_ns;
+      rise_ns = $time;
+      pulse_want = want_pulse;
+      pulse_frame = want_frame;
+      pulse_auto = led_auto;
+    end
   end
   task pwm_mismatch;
     input [8*40-1:0] what;
@@ -537,7 +543,8 @@ module perch_tb;
       end
     end
   endtask
-  always @(negedge pwm_yaw) begin
+  always @(negedge pwm_yaw) if (rose && pwm_yaw === 1'b0) begin
+    rose = 1'b0;
     width_us = ($time - rise_ns + 500) / 1000;
     if (pulses < PWM_FRAMES) begin
       exp_auto = exp_pwm[pulses][16];
