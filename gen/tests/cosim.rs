@@ -337,9 +337,9 @@ fn pid_control_equals_the_model_at_chip_level() {
 #[test]
 fn receiver_scenarios_through_the_emitted_verilog_equal_the_model() {
     let dir = tempfile::tempdir().unwrap();
-    let (_, cfg) = small(dir.path());
+    let (p, cfg) = small(dir.path());
     let images = scenes(
-        &small(dir.path()).0,
+        &p,
         dir.path(),
         &[
             (SceneKind::Clean, 1),

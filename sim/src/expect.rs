@@ -371,13 +371,12 @@ pub struct Pulse {
 /// most `rc.timeout_ms` ago; else nothing (lost, malformed, never seen).
 pub fn captured(p: &Params, train: &RcTrain, t_ps: u64) -> Option<u32> {
     let us = 1_000_000u64;
+    // The pulses are in order and do not overlap, so their ends are sorted.
     let ended = train
         .0
-        .iter()
-        .rev()
-        .map(|&(start, w)| (start + w as u64 * us, w))
-        .find(|&(end, _)| end < t_ps)?;
-    let (end, w) = ended;
+        .partition_point(|&(start, w)| start + w as u64 * us < t_ps);
+    let (start, w) = *train.0.get(ended.checked_sub(1)?)?;
+    let end = start + w as u64 * us;
     let good = (p.rc.valid_min_us..=p.rc.valid_max_us).contains(&w);
     (good && t_ps - end <= p.rc.timeout_ms as u64 * 1000 * us).then_some(w)
 }
