@@ -11,9 +11,10 @@ use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use perch_hdl::Params;
 use perch_sim::expect::{
-    expectations, first_difference, pulse_differences, pwm_frames, video_difference,
-    video_expectations,
+    expectations, fault_expectations, first_difference, pulse_differences, pwm_frames,
+    video_difference, video_expectations,
 };
+use perch_sim::faults::{self, stream_end_ps, Effect, Fault};
 use perch_sim::harness::top::{run_chip, ChipStimulus};
 use perch_sim::stimulus::{run_end_ps, tail_us, Camera, CameraTiming, RcScenario, Receiver};
 use perch_sim::Frame;
@@ -155,28 +156,36 @@ impl CameraArg {
     }
 }
 
-/// The testbench for `frames` with the model's expectations.
+/// The testbench for a stream of `frames` with `plan`'s faults and the
+/// model's expectations.
+#[allow(clippy::too_many_arguments)]
 pub fn make_testbench(
     params: &Params,
     verilog: &str,
     frames: &[Frame],
     camera: Camera,
     rc: RcScenario,
+    plan: &[Option<Fault>],
     vcd: Option<&str>,
     limit_ms: Option<u64>,
 ) -> Result<Testbench> {
-    let expect = expectations(params, frames);
+    let expect = fault_expectations(params, frames, plan);
     let timing = camera.timing(params);
-    let receiver = run_receiver(params, &timing, frames.len(), rc);
+    let receiver = run_receiver(params, &timing, plan, rc);
     testbench::testbench(
-        params, verilog, frames, &expect, &timing, &receiver, vcd, limit_ms,
+        params, verilog, frames, plan, &expect, &timing, &receiver, vcd, limit_ms,
     )
     .map_err(|e| anyhow::anyhow!(e))
 }
 
-/// The receiver of a run of `frames` frames (the same seed every time).
-fn run_receiver(p: &Params, timing: &CameraTiming, frames: usize, rc: RcScenario) -> Receiver {
-    Receiver::scenario(p, rc, timing, run_end_ps(p, timing, frames), 1)
+/// The receiver of a run of the stream `plan` describes (the same seed every time).
+fn run_receiver(
+    p: &Params,
+    timing: &CameraTiming,
+    plan: &[Option<Fault>],
+    rc: RcScenario,
+) -> Receiver {
+    Receiver::scenario(p, rc, timing, stream_end_ps(p, timing, plan), 1)
 }
 
 /// What the operator does with the receiver in `perch sim`.
@@ -203,17 +212,45 @@ impl RcArg {
     }
 }
 
-/// How `perch sim` runs.
+/// The stream `perch sim` and `perch testbench` drive: the camera, the
+/// receiver, the faults.
 #[derive(Clone, Debug, clap::Args)]
-pub struct SimOptions {
-    #[arg(long, value_enum, default_value = "verilator")]
-    pub simulator: Simulator,
+pub struct StreamArgs {
     /// The camera's timing on the pins.
     #[arg(long, value_enum, default_value = "vga30")]
     pub camera: CameraArg,
     /// What the operator does with the receiver; every PWM pulse is compared.
     #[arg(long, value_enum, default_value = "auto")]
     pub rc: RcArg,
+    /// Inject N camera faults into randomly chosen frames (never the first
+    /// or the last, never two in a row: at least 2N + 1 images).
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub faults: usize,
+    /// The seed that chooses the faults' frames, kinds and places.
+    #[arg(long, value_name = "S", default_value_t = 1)]
+    pub seed: u64,
+}
+
+impl StreamArgs {
+    /// The faults for `frames` frames.
+    pub fn plan(&self, p: &Params, frames: usize) -> Result<Vec<Option<Fault>>> {
+        if self.faults > 0 && self.camera == CameraArg::Fast {
+            bail!(
+                "--faults needs --camera vga30: the fast camera's blanking has no room for a late-detected fault's aborted pass"
+            );
+        }
+        faults::plan(p, frames, self.faults, self.seed)
+            .map_err(|e| anyhow::anyhow!("--faults: {e}"))
+    }
+}
+
+/// How `perch sim` runs.
+#[derive(Clone, Debug, clap::Args)]
+pub struct SimOptions {
+    #[arg(long, value_enum, default_value = "verilator")]
+    pub simulator: Simulator,
+    #[command(flatten)]
+    pub stream: StreamArgs,
     /// Write a waveform (VCD) of the whole run here (large: about a
     /// gigabyte per full-size frame).
     #[arg(long, value_name = "FILE")]
@@ -231,15 +268,20 @@ pub fn sim(
     frames: &[Frame],
     options: &SimOptions,
 ) -> Result<bool> {
-    let (simulator, camera) = (options.simulator, options.camera.camera());
+    let (simulator, stream) = (options.simulator, &options.stream);
+    let camera = stream.camera.camera();
     let (vcd, limit_ms) = (options.vcd.as_deref(), options.stop_after_ms);
+    let plan = stream.plan(params, frames.len())?;
     if simulator == Simulator::RustHdl {
+        if stream.faults > 0 {
+            bail!("--faults runs in the Verilog testbench: --simulator verilator or icarus");
+        }
         return sim_rust_hdl(
             params,
             images,
             frames,
             camera,
-            options.rc.scenario(),
+            stream.rc.scenario(),
             vcd,
             limit_ms,
         );
@@ -252,7 +294,8 @@ pub fn sim(
         &verilog,
         frames,
         camera,
-        options.rc.scenario(),
+        stream.rc.scenario(),
+        &plan,
         vcd_name.as_deref(),
         limit_ms,
     )?;
@@ -293,14 +336,26 @@ pub fn sim(
         bail!("the simulation stopped ({}):\n{}", run.status, run.text());
     }
     let report = parse_output(&run.stdout, tb.frames);
+    let mut handled = 0;
     for (i, v) in report.frames.iter().enumerate() {
         let file = images[i].display();
-        match v {
-            Verdict::Match => println!("frame {i} ({file}): match"),
-            Verdict::Mismatch(m) => println!("frame {i} ({file}): MISMATCH {m}"),
-            Verdict::Missing => {
-                println!("frame {i} ({file}): MISSING (never reached the yaw control)")
+        let Some(fault) = plan[i] else {
+            match v {
+                Verdict::Match => println!("frame {i} ({file}): match"),
+                Verdict::Mismatch(m) => println!("frame {i} ({file}): MISMATCH {m}"),
+                Verdict::Missing => {
+                    println!("frame {i} ({file}): MISSING (never reached the yaw control)")
+                }
             }
+            continue;
+        };
+        let what = format!("fault {} ({})", fault.kind.name(), fault.describe());
+        match fault_verdict(params, &fault, v, report.frames.get(i + 1)) {
+            Ok(how) => {
+                handled += 1;
+                println!("frame {i} ({file}): {what}: handled ({how})");
+            }
+            Err(why) => println!("frame {i} ({file}): {what}: NOT HANDLED: {why}"),
         }
     }
     for line in &report.other {
@@ -308,10 +363,19 @@ pub fn sim(
     }
     let secs = run.elapsed.as_secs_f64();
     println!(
-        "{}: {} of {} frames match; {} PWM pulses compared; {} simulated cycles in {:.1} s ({:.0} cycles/s), build {:.1} s",
+        "{}: {} of {} frames match{}; {} PWM pulses compared; {} simulated cycles in {:.1} s ({:.0} cycles/s), build {:.1} s",
         simulator.name(),
-        report.frames.iter().filter(|v| **v == Verdict::Match).count(),
-        frames.len(),
+        report
+            .frames
+            .iter()
+            .zip(&plan)
+            .filter(|(v, f)| f.is_none() && **v == Verdict::Match)
+            .count(),
+        plan.iter().filter(|f| f.is_none()).count(),
+        match stream.faults {
+            0 => String::new(),
+            n => format!(", {handled} of {n} faults handled"),
+        },
         report.pulses,
         report.cycles,
         secs,
@@ -322,6 +386,35 @@ pub fn sim(
         println!("waveform: {}", v.display());
     }
     Ok(report.pass)
+}
+
+/// A faulty frame's verdict from its own and the next frame's: handled
+/// when the frame did what the model says of its fault (no result, or the
+/// result standing; the abort; the LEDs and the PWM) and the next frame,
+/// good, matched bit for bit. `Ok`: how it was handled.
+fn fault_verdict(
+    p: &Params,
+    fault: &Fault,
+    own: &Verdict,
+    next: Option<&Verdict>,
+) -> Result<&'static str, String> {
+    match own {
+        Verdict::Mismatch(m) => return Err(m.clone()),
+        Verdict::Missing => return Err("no verdict (the run ended first)".into()),
+        Verdict::Match => {}
+    }
+    match next {
+        Some(Verdict::Match) => {}
+        Some(Verdict::Mismatch(m)) => return Err(format!("the next frame: {m}")),
+        _ => return Err("the next frame has no verdict".into()),
+    }
+    Ok(match fault.effect(p) {
+        Effect::Aborted => "frame aborted, banks cleared, yaw command kept, error LED on",
+        Effect::Late => "seen only after the last pixel: the frame's result stands, error LED on",
+        Effect::Swallowed => "merged into the frame before and dropped, error LED on",
+        Effect::Intact => "nothing lost: the frame matches",
+        Effect::Reset => "frame aborted, the chip back to its power-up state",
+    })
 }
 
 /// `perch sim --simulator rust-hdl`: the Rust description through the same
@@ -337,7 +430,7 @@ fn sim_rust_hdl(
 ) -> Result<bool> {
     let expect = expectations(params, frames);
     let timing = camera.timing(params);
-    let receiver = run_receiver(params, &timing, frames.len(), rc);
+    let receiver = run_receiver(params, &timing, &vec![None; frames.len()], rc);
     // On until the receiver's last pulse has passed through a PWM frame.
     let pwm_us = params.pwm.period_us as u64;
     let rc_tail_us = (receiver.end_ps() / 1_000_000 + 2 * pwm_us)
@@ -408,12 +501,21 @@ fn sim_rust_hdl(
 pub fn write_testbench(
     params: &Params,
     frames: &[Frame],
-    camera: Camera,
-    rc: RcScenario,
+    stream: &StreamArgs,
     out: &Path,
 ) -> Result<()> {
+    let plan = stream.plan(params, frames.len())?;
     let verilog = verilog::emit(params);
-    let tb = make_testbench(params, &verilog, frames, camera, rc, None, None)?;
+    let tb = make_testbench(
+        params,
+        &verilog,
+        frames,
+        stream.camera.camera(),
+        stream.rc.scenario(),
+        &plan,
+        None,
+        None,
+    )?;
     let mut files = vec![("perch_top.v".to_string(), verilog)];
     files.extend(tb.files.iter().cloned());
     crate::generate::write_files(out, &files, "perch testbench")

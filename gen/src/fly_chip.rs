@@ -133,7 +133,7 @@ endmodule
         clocks = clocks(p, &timing.camera),
         reset_ns = ps_to_ns(timing.reset_ps),
         camera_frame = camera_frame(
-            "pixels[row*W + col]",
+            "pixels[prow*W + pcol]",
             "      $display(\"FRAME %0d\", f);\n      $fflush;\n      for (i = 0; i < W*H; i = i + 1) got = $fscanf(fd_in, \"%h\", pixels[i]);\n"
         ),
         rc_yaw = rc_process("rc_yaw", &manual),

@@ -4,7 +4,7 @@ use anyhow::Result;
 use clap::{Parser, Subcommand};
 use perch::board::BoardSource;
 use perch::config::{self, load_params};
-use perch::cosim::{self, CameraArg, SimOptions};
+use perch::cosim::{self, SimOptions};
 use perch::flows::Flow;
 use perch::{generate, golden, report};
 use perch_sim::model::Mode;
@@ -83,12 +83,8 @@ enum Command {
         /// The frames, in order (`--image a.png b.png`, or the flag repeated).
         #[arg(long = "image", required = true, num_args = 1.., value_name = "FILE")]
         images: Vec<PathBuf>,
-        /// The camera's timing on the pins.
-        #[arg(long, value_enum, default_value = "vga30")]
-        camera: CameraArg,
-        /// What the operator does with the receiver.
-        #[arg(long, value_enum, default_value = "auto")]
-        rc: cosim::RcArg,
+        #[command(flatten)]
+        stream: cosim::StreamArgs,
         #[arg(long)]
         out: PathBuf,
     },
@@ -190,13 +186,12 @@ fn run(cli: Cli) -> Result<bool> {
         Command::Testbench {
             config,
             images,
-            camera,
-            rc,
+            stream,
             out,
         } => {
             let params = load_params(config.as_deref())?;
             let frames = load_frames(&params, &images)?;
-            cosim::write_testbench(&params, &frames, camera.camera(), rc.scenario(), &out)?;
+            cosim::write_testbench(&params, &frames, &stream, &out)?;
             Ok(true)
         }
         Command::Config { config } => {

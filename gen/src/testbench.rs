@@ -20,12 +20,12 @@ use perch_hdl::front_half::Phase;
 use perch_hdl::layout::{BIN_BITS, OUTER_BIT, UPPER_BIT};
 use perch_hdl::{Params, COUNT_BITS};
 use perch_sim::expect::{
-    pwm_frames, record_fields, video_expectations, Field, FrameRecord, Stage, When, BANK_WORDS,
+    pwm_frames, record_fields, FaultExpectations, Field, FrameRecord, Stage, When, BANK_WORDS,
     OUTCOME_COMMAND,
 };
+use perch_sim::faults::{stream_end_ps, Fault, FaultKind};
 use perch_sim::stimulus::{
-    reset_ps, run_end_ps, system_clock_ps, CameraTiming, RcPulses, RcTrain, Receiver, LEAD_CYCLES,
-    RC_OFFSET_US,
+    reset_ps, system_clock_ps, CameraTiming, RcPulses, RcTrain, Receiver, LEAD_CYCLES, RC_OFFSET_US,
 };
 use perch_sim::Frame;
 use std::fmt::Write as _;
@@ -80,35 +80,65 @@ pub(crate) fn ps_to_ns(ps: u64) -> String {
     }
 }
 
-/// One camera frame on the pins (inside a loop over `f`, with the localparams
-/// of `camera_localparams`): VSYNC, back porch, `before_lines` (statements),
-/// the lines (Y and chroma per pixel, Y from `pixel`, an expression of `f`,
-/// `row`, `col`), front porch.
+/// One camera frame on the pins (inside a loop over `f`, with the
+/// declarations of `camera_localparams`): VSYNC, back porch, `before_lines`
+/// (statements), the lines (Y and chroma per pixel, Y from `pixel`, an
+/// expression of `f`, `prow`, `pcol`), front porch. The frame's fault, if
+/// any, is in `fk`, `frow`, `fcol`, `famt` (`perch_sim::faults`: kind, row,
+/// column, amount; `fk` = 0 for none): it shapes the lines here, stops PCLK
+/// or asks the reset process for a pulse. `open_slot` follows the frame
+/// whose first pixel went out last.
 pub(crate) fn camera_frame(pixel: &str, before_lines: &str) -> String {
     format!(
-        "      cam_vsync = 1'b1;
+        "      first_px = 1'b1;
+      if (fk != F_MISSING_VSYNC) cam_vsync = 1'b1;
       repeat (VSYNC_CYCLES) @(negedge cam_pclk);
       cam_vsync = 1'b0;
       repeat (BACK_PORCH) @(negedge cam_pclk);
-{before_lines}      for (row = 0; row < H; row = row + 1) begin
-        for (col = 0; col < W; col = col + 1) begin
-          cam_href = 1'b1;
-          cam_data = YUYV ? {pixel} : 10'd512;
-          @(negedge cam_pclk);
-          cam_data = YUYV ? 10'd512 : {pixel};
-          @(negedge cam_pclk);
+{before_lines}      for (row = 0; row < H + (fk == F_EXTRA_LINES ? famt : 0); row = row + 1) begin
+        if (fk != F_MISSING_LINES || row < frow || row >= frow + famt) begin
+          line_px = W + (fk == F_LONG_LINE && row == frow ? famt : 0)
+            - (fk == F_SHORT_LINE && row == frow ? famt : 0);
+          for (col = 0; col < line_px; col = col + 1) begin
+            if (row == frow && col == fcol && fk == F_PCLK_STOP) begin
+              pclk_run = 1'b0;
+              repeat (famt) #1000;
+              pclk_run = 1'b1;
+            end
+            if (row == frow && col == fcol && fk == F_RESET_PULSE) reset_req = 1'b1;
+            prow = row % H;
+            pcol = col % W;
+            cam_href = !(fk == F_HREF_GLITCH && row == frow && col >= fcol && col < fcol + famt);
+            if (cam_href && first_px) begin
+              open_slot = f;
+              first_px = 1'b0;
+            end
+            cam_data = YUYV ? {pixel} : 10'd512;
+            @(negedge cam_pclk);
+            cam_data = YUYV ? 10'd512 : {pixel};
+            @(negedge cam_pclk);
+          end
+          cam_href = 1'b0;
+          cam_data = 10'h0;
+          repeat (H_BLANK) @(negedge cam_pclk);
         end
-        cam_href = 1'b0;
-        cam_data = 10'h0;
-        repeat (H_BLANK) @(negedge cam_pclk);
       end
       repeat (V_BLANK) @(negedge cam_pclk);
 "
     )
 }
 
-/// The localparams `camera_frame` uses.
+/// The localparams and variables `camera_frame` uses.
 pub(crate) fn camera_localparams(p: &Params, timing: &CameraTiming) -> String {
+    let mut kinds = String::new();
+    for k in FaultKind::ALL {
+        let _ = writeln!(
+            kinds,
+            "  localparam F_{} = {};",
+            k.name().to_uppercase().replace('-', "_"),
+            k.code()
+        );
+    }
     format!(
         "  localparam W = {};
   localparam H = {};
@@ -117,6 +147,11 @@ pub(crate) fn camera_localparams(p: &Params, timing: &CameraTiming) -> String {
   localparam BACK_PORCH = {};
   localparam H_BLANK = {};
   localparam V_BLANK = {};
+{kinds}  integer fk = 0, frow = 0, fcol = 0, famt = 0, line_px, prow, pcol;
+  // The frame whose first pixel was sent last: what the chip works on.
+  integer open_slot = -1;
+  reg first_px = 1'b0;
+  reg reset_req = 1'b0;
 ",
         p.frame.width,
         p.frame.height,
@@ -128,10 +163,22 @@ pub(crate) fn camera_localparams(p: &Params, timing: &CameraTiming) -> String {
     )
 }
 
-/// The two clocks, unrelated: the system clock and the camera's PCLK.
+/// The two clocks, unrelated: the system clock and the camera's PCLK (which
+/// a fault may stop: `pclk_run`); and the reset button, pressed for `famt`
+/// µs when a frame's fault asks (`reset_req`).
 pub(crate) fn clocks(p: &Params, timing: &CameraTiming) -> String {
     format!(
-        "  always #{} clk = ~clk;\n  always #{} cam_pclk = ~cam_pclk;\n",
+        "  reg pclk_run = 1'b1;
+  always #{} clk = ~clk;
+  always #{} if (pclk_run) cam_pclk = ~cam_pclk;
+  always begin
+    wait (reset_req);
+    reset_req = 1'b0;
+    reset_n = 1'b0;
+    repeat (famt) #1000;
+    reset_n = 1'b1;
+  end
+",
         ps_to_ns(system_clock_ps(p) / 2),
         ps_to_ns(timing.pclk_ps / 2)
     )
@@ -205,20 +252,29 @@ fn stage_checks(p: &Params, stage: Stage, fr: &str) -> String {
     out
 }
 
-/// The testbench for `frames` through the emitted `verilog` (read to check
-/// that every name the testbench reads is there), with the model's records.
+/// The testbench for a stream of `frames` through the emitted `verilog`
+/// (read to check that every name the testbench reads is there), with
+/// `plan`'s faults (one entry per frame) and the model's expectations of
+/// that stream (`perch_sim::expect::fault_expectations`).
+#[allow(clippy::too_many_arguments)]
 pub fn testbench(
     p: &Params,
     verilog: &str,
     frames: &[Frame],
-    expect: &[FrameRecord],
+    plan: &[Option<Fault>],
+    expect: &FaultExpectations,
     timing: &CameraTiming,
     receiver: &Receiver,
     vcd: Option<&str>,
     limit_ms: Option<u64>,
 ) -> Result<Testbench, String> {
-    if frames.is_empty() || frames.len() != expect.len() {
-        return Err("a testbench needs at least one frame and one expectation per frame".into());
+    if frames.is_empty() || frames.len() != plan.len() || expect.video.len() != frames.len() {
+        return Err(
+            "a testbench needs at least one frame, and a plan and an expectation per frame".into(),
+        );
+    }
+    if expect.results.is_empty() {
+        return Err("a testbench needs at least one frame with a result".into());
     }
     let (w, h) = (p.frame.width as usize, p.frame.height as usize);
     for (i, f) in frames.iter().enumerate() {
@@ -232,23 +288,28 @@ pub fn testbench(
     let half = p.half_angles();
     let fields = record_fields(p);
     let rec = fields.len();
+    let aborted = paths::front_register("aborted");
+    let reset = paths::core_register("reset_sync2");
     let mut read = vec![
         paths::front_phase(),
         paths::extractor("done"),
         paths::yaw("done"),
+        aborted.clone(),
+        reset.clone(),
     ];
     read.extend((0..half).map(paths::bank_memory));
     read.extend(fields.iter().map(|f| field_path(*f)));
     Netlist::read(verilog).check(&read)?;
 
-    let n = frames.len();
+    let slots = frames.len();
+    let n = expect.results.len();
     let sys_ps = system_clock_ps(p);
     let reset_ps = reset_ps(p);
     // Until the last frame's result is on the pin, and the receiver's last
     // pulse has passed through a PWM frame.
     let pwm_ps = p.pwm.period_us as u64 * 1_000_000;
     let rc_end_ps = receiver.end_ps() + pwm_ps;
-    let mut end_ps = run_end_ps(p, timing, n).max(rc_end_ps + 2 * pwm_ps);
+    let mut end_ps = stream_end_ps(p, timing, plan).max(rc_end_ps + 2 * pwm_ps);
     if let Some(ms) = limit_ms {
         end_ps = end_ps.min(ms * 1_000_000_000);
     }
@@ -260,7 +321,8 @@ pub fn testbench(
     );
 
     let pixels = hex_lines(frames.iter().flat_map(|f| f.y.iter().map(|&v| v as u64)), 3);
-    let words: Vec<(Vec<u16>, Vec<u16>)> = expect
+    let records: Vec<&FrameRecord> = expect.results.iter().map(|(_, r)| r).collect();
+    let words: Vec<(Vec<u16>, Vec<u16>)> = records
         .iter()
         .map(|e| {
             e.bank_words(p)
@@ -276,18 +338,33 @@ pub fn testbench(
         3,
     );
     let recs = hex_lines(
-        expect
+        records
             .iter()
             .flat_map(|e| fields.iter().map(move |&f| e.get(f))),
         8,
     );
+    let result_slots = hex_lines(expect.results.iter().map(|(s, _)| *s as u64), 4);
+    // Per frame of the stream: video compared [49], a result expected [48], the fault [47:0].
+    let has_result: Vec<bool> = (0..slots)
+        .map(|s| expect.results.iter().any(|(r, _)| *r == s))
+        .collect();
+    let slot_words = hex_lines(
+        (0..slots).map(|s| {
+            ((expect.video[s].is_some() as u64) << 49)
+                | ((has_result[s] as u64) << 48)
+                | plan[s].map_or(0, |f| f.word())
+        }),
+        13,
+    );
+    let aborts = hex_lines(expect.aborts.iter().map(|&s| s as u64).chain([0]), 4);
 
     let bits = p.video.color_bits as usize;
-    let video = video_expectations(p, frames, expect);
+    let blank = vec![[0u8; 3]; w * h];
     let video_hex = hex_lines(
-        video
+        expect
+            .video
             .iter()
-            .flatten()
+            .flat_map(|v| v.as_ref().unwrap_or(&blank))
             .map(|&[r, g, b]| ((r as u64) << (2 * bits)) | ((g as u64) << bits) | b as u64),
         (3 * bits).div_ceil(4),
     );
@@ -317,12 +394,15 @@ pub fn testbench(
     let tb = format!(
         r#"`timescale 1ns/1ps
 // perch self-checking testbench, generated by `perch testbench`; do not edit.
-// {n} frame(s) of {w}x{h} through perch_top's pins; the expected values are the
-// golden model's. Verilog-2001: runs in Icarus, Verilator (--timing), ISim, XSim.
-// Prints one line per frame (MATCH, or the first MISMATCH), then PASS or FAIL.
+// {slots} frame(s) of {w}x{h} through perch_top's pins ({faults} with a camera
+// fault); the expected values are the golden model's. Verilog-2001: runs in
+// Icarus, Verilator (--timing), ISim, XSim. Prints one line per frame (MATCH,
+// or the first MISMATCH), then PASS or FAIL.
 // Parameters hash {hash}.
 module perch_tb;
+  localparam SLOTS = {slots};
   localparam FRAMES = {n};
+  localparam ABORTS = {n_aborts};
   localparam HALF = {half};
   localparam REC = {rec};
   localparam PWM_FRAMES = {pwm_frames};
@@ -330,14 +410,22 @@ module perch_tb;
   localparam PHASE_HOLD = {hold};
 {camera_params}
 {dut}
-  reg [9:0] pixels [0:FRAMES*W*H-1];
+  // The stream's frames (SLOTS); the frames with a result (FRAMES) and
+  // their place in the stream; the frames aborted, in order.
+  reg [9:0] pixels [0:SLOTS*W*H-1];
+  reg [49:0] slot_tab [0:SLOTS-1];
+  reg [15:0] exp_slot [0:FRAMES-1];
+  reg [15:0] exp_abort [0:ABORTS];
   reg [{cb1}:0] exp_raw [0:FRAMES*HALF*{BANK_WORDS}-1];
   reg [{cb1}:0] exp_comb [0:FRAMES*HALF*{BANK_WORDS}-1];
   reg [31:0] exp_rec [0:FRAMES*REC-1];
-  reg [{vb1}:0] exp_video [0:FRAMES*W*H-1];
+  reg [{vb1}:0] exp_video [0:SLOTS*W*H-1];
   initial begin
     $readmemh("exp_video.hex", exp_video);
     $readmemh("pixels.hex", pixels);
+    $readmemh("slots.hex", slot_tab);
+    $readmemh("exp_slot.hex", exp_slot);
+    $readmemh("exp_abort.hex", exp_abort);
     $readmemh("exp_raw.hex", exp_raw);
     $readmemh("exp_comb.hex", exp_comb);
     $readmemh("exp_rec.hex", exp_rec);
@@ -347,71 +435,84 @@ module perch_tb;
 {clocks}  integer cycles = 0;
   always @(posedge clk) cycles = cycles + 1;
 
-  // The camera: VSYNC, back porch, lines (Y and chroma per pixel), front porch.
+  // The camera: VSYNC, back porch, lines (Y and chroma per pixel), front
+  // porch; each frame shaped by its fault, if any.
   integer f, row, col;
+  integer cam_slot = -1;
   reg camera_done = 1'b0;
   initial begin
     #{reset_ns} reset_n = 1'b1;
     repeat ({lead}) @(negedge cam_pclk);
-    for (f = 0; f < FRAMES; f = f + 1) begin
+    for (f = 0; f < SLOTS; f = f + 1) begin
+      cam_slot = f;
+      fk = slot_tab[f][47:44];
+      frow = slot_tab[f][43:32];
+      fcol = slot_tab[f][31:20];
+      famt = slot_tab[f][19:0];
 {camera_frame}    end
+    fk = 0;
     cam_vsync = 1'b1;
     repeat (VSYNC_CYCLES) @(negedge cam_pclk);
     cam_vsync = 1'b0;
     camera_done = 1'b1;
   end
 
-  // The receiver: the trigger channel high (automatic yaw), manual yaw off centre.
   // The receiver: the scenario's pulses on each channel.
 {rc_trigger}{rc_yaw}
-  // The checker.
+  // The checker. A mismatch is charged to a frame of the stream.
   reg [31:0] want_pulse = {stable};
-  integer want_frame = -1;
+  integer want_frame = -1, want_slot = -1;
   reg [31:0] pulse_want;
-  integer pulse_frame;
+  integer pulse_frame, pulse_slot;
   reg pulse_auto = 1'b0;
   integer pulses = 0;
   time rise_ns = 0;
   integer width_us;
   integer mismatches = 0;
-  integer bad [0:FRAMES-1];
+  integer bad [0:SLOTS-1];
   integer i;
-  initial for (i = 0; i < FRAMES; i = i + 1) bad[i] = 0;
+  initial for (i = 0; i < SLOTS; i = i + 1) bad[i] = 0;
+  task slot_mismatch;
+    input integer s;
+    begin
+      mismatches = mismatches + 1;
+      if (s >= 0 && s < SLOTS) bad[s] = 1;
+    end
+  endtask
 
   // The video output: every pixel of each frame against the model's overlay
   // (sampled between PCLK rising edges, a pixel every two PCLK while HREF is
-  // high; a frame begins at VSYNC).
-  integer vframe = -1, vpixel = 0, vphase = 0;
-  integer vcount [0:FRAMES-1];
+  // high; a frame begins at VSYNC), where the frame's video is compared.
+  integer vslot = -1, vpixel = 0, vphase = 0;
+  integer vcount [0:SLOTS-1];
   integer vi;
-  initial for (vi = 0; vi < FRAMES; vi = vi + 1) vcount[vi] = 0;
+  initial for (vi = 0; vi < SLOTS; vi = vi + 1) vcount[vi] = 0;
   reg last_vid_vsync = 1'b0;
   reg [{vb1}:0] vgot;
   always @(negedge cam_pclk) begin
     if (vid_vsync && !last_vid_vsync) begin
-      vframe = vframe + 1;
+      vslot = cam_slot;
       vpixel = 0;
     end
     last_vid_vsync = vid_vsync;
     if (vid_href) begin
-      if (vphase % 2 == 0 && vframe >= 0 && vframe < FRAMES) begin
-        vgot = {{vid_r, vid_g, vid_b}};
-        if (vpixel < W*H && vgot !== exp_video[vframe*W*H + vpixel]) begin
-          mismatches = mismatches + 1;
-          if (bad[vframe] == 0) begin
-            bad[vframe] = 1;
-            $display("FRAME %0d MISMATCH video pixel (%0d, %0d): hardware %h, model %h",
-              vframe, vpixel % W, vpixel / W, vgot, exp_video[vframe*W*H + vpixel]);
+      if (vphase % 2 == 0 && vslot >= 0 && vslot < SLOTS && vpixel < W*H) begin
+        if (slot_tab[vslot][49]) begin
+          vgot = {{vid_r, vid_g, vid_b}};
+          if (vgot !== exp_video[vslot*W*H + vpixel]) begin
+            if (bad[vslot] == 0)
+              $display("FRAME %0d MISMATCH video pixel (%0d, %0d): hardware %h, model %h",
+                vslot, vpixel % W, vpixel / W, vgot, exp_video[vslot*W*H + vpixel]);
+            slot_mismatch(vslot);
           end
         end
         vpixel = vpixel + 1;
-        vcount[vframe] = vpixel;
+        vcount[vslot] = vpixel;
       end
       vphase = vphase + 1;
     end else
       vphase = 0;
   end
-
 
   task bank_mismatch;
     input integer fr;
@@ -421,13 +522,11 @@ module perch_tb;
     input integer got;
     input integer want;
     begin
-      mismatches = mismatches + 1;
-      if (bad[fr] == 0) begin
-        bad[fr] = 1;
+      if (bad[exp_slot[fr]] == 0)
         $display("FRAME %0d MISMATCH %0s angle %0d %0s bin %0d: hardware %0d, model %0d",
-          fr, combined ? "combined space" : "Hough space", slice + HALF*addr[{upper_bit}],
+          exp_slot[fr], combined ? "combined space" : "Hough space", slice + HALF*addr[{upper_bit}],
           addr[{outer_bit}] ? "outer" : "inner", addr[{bin_hi}:0], got, want);
-      end
+      slot_mismatch(exp_slot[fr]);
     end
   endtask
 
@@ -439,11 +538,9 @@ module perch_tb;
     input [31:0] want;
     begin
       if (got !== want) begin
-        mismatches = mismatches + 1;
-        if (bad[fr] == 0) begin
-          bad[fr] = 1;
-          $display("FRAME %0d MISMATCH %0s %0d: hardware %0d, model %0d", fr, what, index, got, want);
-        end
+        if (bad[exp_slot[fr]] == 0)
+          $display("FRAME %0d MISMATCH %0s %0d: hardware %0d, model %0d", exp_slot[fr], what, index, got, want);
+        slot_mismatch(exp_slot[fr]);
       end
     end
   endtask
@@ -458,14 +555,39 @@ module perch_tb;
 {bank_checks}    end
   endtask
 
-  integer frame_scan = 0, frame_hold = 0, frame_ext = 0, frame_yaw = 0;
+  // A frame's stages: the scan and the Hough result of each pass that is
+  // not aborted, the extraction, the yaw control. An abort and a result
+  // are of the frame the chip has open (`open_slot`), which must be the
+  // model's next abort or result.
+  integer frame_scan = 0, frame_hold = 0, frame_ext = 0, frame_yaw = 0, aborts = 0;
   reg [2:0] last_phase = 3'd0;
+  reg last_aborted = 1'b0;
   always @(negedge clk) begin
-    if ({phase} == PHASE_SCAN && last_phase != PHASE_SCAN) begin
+    if ({aborted} && !last_aborted) begin
+      // The abort is of the frame the chip has open: the model's next
+      // abort, or a frame the model keeps.
+      while (aborts < ABORTS && exp_abort[aborts] < open_slot) begin
+        $display("FRAME %0d MISMATCH never aborted", exp_abort[aborts]);
+        slot_mismatch(exp_abort[aborts]);
+        aborts = aborts + 1;
+      end
+      if (aborts < ABORTS && exp_abort[aborts] == open_slot)
+        aborts = aborts + 1;
+      else begin
+        $display("FRAME %0d MISMATCH aborted where the model keeps it", open_slot);
+        slot_mismatch(open_slot);
+      end
+    end
+    last_aborted = {aborted};
+    if ({reset}) begin
+      want_pulse = {stable};
+      want_slot = cam_slot;
+    end
+    if ({phase} == PHASE_SCAN && last_phase != PHASE_SCAN && !{aborted}) begin
       if (frame_scan < FRAMES) check_banks(frame_scan, 1'b0);
       frame_scan = frame_scan + 1;
     end
-    if ({phase} == PHASE_HOLD && last_phase != PHASE_HOLD) begin
+    if ({phase} == PHASE_HOLD && last_phase != PHASE_HOLD && !{aborted}) begin
       if (frame_hold < FRAMES) begin : hough_result
         integer fr;
         fr = frame_hold;
@@ -482,26 +604,27 @@ module perch_tb;
       frame_ext = frame_ext + 1;
     end
     if ({yaw_done}) begin
-      if (frame_yaw < FRAMES) begin : yaw
+      if (frame_yaw >= FRAMES) begin
+        $display("FRAME %0d MISMATCH a result where the model has none", open_slot);
+        slot_mismatch(open_slot);
+      end else begin : yaw
         integer fr;
         fr = frame_yaw;
-{yaw_checks}        if (vcount[fr] != W*H) begin
-          mismatches = mismatches + 1;
-          if (bad[fr] == 0)
-            $display("FRAME %0d MISMATCH video: hardware %0d pixels, model %0d", fr, vcount[fr], W*H);
-          bad[fr] = 1;
+        if (open_slot != exp_slot[fr]) begin
+          $display("FRAME %0d MISMATCH a result where the model has none (the model's next is frame %0d's)", open_slot, exp_slot[fr]);
+          slot_mismatch(open_slot);
         end
-        // Every stage of this frame must have been compared.
+{yaw_checks}        // Every stage of this frame must have been compared.
         if (frame_scan <= fr || frame_hold <= fr || frame_ext <= fr) begin
-          mismatches = mismatches + 1;
-          if (bad[fr] == 0)
+          if (bad[exp_slot[fr]] == 0)
             $display("FRAME %0d MISMATCH a stage went uncompared (scan %0d, Hough result %0d, extraction %0d frames so far)",
-              fr, frame_scan, frame_hold, frame_ext);
-          bad[fr] = 1;
+              exp_slot[fr], frame_scan, frame_hold, frame_ext);
+          slot_mismatch(exp_slot[fr]);
         end
         want_pulse = exp_rec[fr*REC + {pulse_at}];
         want_frame = fr;
-        if (bad[fr] == 0) $display("FRAME %0d MATCH", fr);
+        want_slot = exp_slot[fr];
+        if (bad[exp_slot[fr]] == 0) $display("FRAME %0d MATCH", exp_slot[fr]);
       end
       frame_yaw = frame_yaw + 1;
     end
@@ -509,8 +632,8 @@ module perch_tb;
 
   // Every PWM pulse on the pin, one per PWM frame: its mode as the model
   // of the receiver says (exp_pwm), its width the command in force when it
-  // began in automatic mode (T_stable before the first frame's command),
-  // the manual width in manual mode.
+  // began in automatic mode (T_stable before the first frame's command and
+  // after a reset), the manual width in manual mode.
   reg [16:0] exp_pwm [0:PWM_FRAMES-1];
   initial $readmemh("exp_pwm.hex", exp_pwm);
   time last_rise_ns = 0;
@@ -526,6 +649,7 @@ module perch_tb;
       rise_ns = $time;
       pulse_want = want_pulse;
       pulse_frame = want_frame;
+      pulse_slot = want_slot;
       pulse_auto = led_auto;
     end
   end
@@ -534,12 +658,12 @@ module perch_tb;
     input integer got;
     input integer want;
     begin
-      mismatches = mismatches + 1;
-      if (pulse_frame < 0)
+      if (pulse_slot < 0) begin
+        mismatches = mismatches + 1;
         $display("PWM MISMATCH before the first frame: pulse %0d at %0d ns: %0s: hardware %0d, model %0d", pulses, rise_ns, what, got, want);
-      else begin
-        $display("FRAME %0d MISMATCH pwm pulse %0d at %0d ns: %0s: hardware %0d, model %0d", pulse_frame, pulses, rise_ns, what, got, want);
-        bad[pulse_frame] = 1;
+      end else begin
+        $display("FRAME %0d MISMATCH pwm pulse %0d at %0d ns: %0s: hardware %0d, model %0d", pulse_slot, pulses, rise_ns, what, got, want);
+        slot_mismatch(pulse_slot);
       end
     end
   endtask
@@ -579,12 +703,28 @@ module perch_tb;
   endtask
 
   task summary;
+    integer s;
     begin
     if (frame_yaw < FRAMES || frame_scan < FRAMES || frame_hold < FRAMES || frame_ext < FRAMES) begin
       mismatches = mismatches + 1;
-      $display("INCOMPLETE of %0d frames: scan began for %0d, Hough result for %0d, extraction for %0d, yaw control for %0d",
+      $display("INCOMPLETE of %0d frames with a result: scan began for %0d, Hough result for %0d, extraction for %0d, yaw control for %0d",
         FRAMES, frame_scan, frame_hold, frame_ext, frame_yaw);
     end
+    for (s = aborts; s < ABORTS; s = s + 1) begin
+      $display("FRAME %0d MISMATCH never aborted", exp_abort[s]);
+      slot_mismatch(exp_abort[s]);
+    end
+    for (s = 0; s < SLOTS; s = s + 1) begin
+      if (slot_tab[s][49] && vcount[s] != W*H) begin
+        if (bad[s] == 0)
+          $display("FRAME %0d MISMATCH video: hardware %0d pixels, model %0d", s, vcount[s], W*H);
+        slot_mismatch(s);
+      end
+    end
+    // The frames with a result said MATCH when it came; those without (a
+    // fault the model drops, handled as it says) now.
+    for (s = 0; s < SLOTS; s = s + 1)
+      if (!slot_tab[s][48] && bad[s] == 0) $display("FRAME %0d MATCH", s);
     if (pulses == 0) begin
       mismatches = mismatches + 1;
       $display("NO PWM pulse measured");
@@ -598,10 +738,12 @@ module perch_tb;
 endmodule
 "#,
         hash = p.hash_hex(),
+        faults = plan.iter().flatten().count(),
+        n_aborts = expect.aborts.len(),
         scan = Phase::Scan as u64,
         hold = Phase::Hold as u64,
         camera_params = camera_localparams(p, timing),
-        camera_frame = camera_frame("pixels[(f*H + row)*W + col]", ""),
+        camera_frame = camera_frame("pixels[(f*H + prow)*W + pcol]", ""),
         clocks = clocks(p, timing),
         dut = testbench_dut(p),
         cb1 = COUNT_BITS - 1,
@@ -625,19 +767,24 @@ endmodule
             .expect("the record has the pulse width"),
         end_ms = end_ps.div_ceil(1_000_000_000),
         vb1 = 3 * bits - 1,
+        aborted = aborted.verilog(),
+        reset = reset.verilog(),
     );
     let cycles = end_ps / sys_ps;
     Ok(Testbench {
         files: vec![
             ("perch_tb.v".into(), tb),
             ("pixels.hex".into(), pixels),
+            ("slots.hex".into(), slot_words),
+            ("exp_slot.hex".into(), result_slots),
+            ("exp_abort.hex".into(), aborts),
             ("exp_raw.hex".into(), raw),
             ("exp_comb.hex".into(), comb),
             ("exp_rec.hex".into(), recs),
             ("exp_video.hex".into(), video_hex),
             ("exp_pwm.hex".into(), pwm_hex),
         ],
-        frames: n,
+        frames: slots,
         cycles,
     })
 }

@@ -39,6 +39,8 @@ pub enum ExtractState {
 #[derive(LogicBlock)]
 pub struct Extractor {
     pub clock: Signal<In, Clock>,
+    /// Synchronous reset: abandon a pass (back to idle, no `done`).
+    pub reset: Signal<In, Bit>,
     /// The front half's `frame_done`: the combined space and `max_vote` are ready.
     pub start: Signal<In, Bit>,
     pub max_vote: Signal<In, Bits<COUNT_BITS>>,
@@ -146,6 +148,7 @@ impl Extractor {
         let first = k - WRAP_ROWS as i64 - 1; // bank of virtual row −5
         Extractor {
             clock: Default::default(),
+            reset: Default::default(),
             start: Default::default(),
             max_vote: Default::default(),
             ext_addr: Default::default(),
@@ -545,6 +548,10 @@ impl Logic for Extractor {
             _ => {
                 self.state.d.next = ExtractState::Idle;
             }
+        }
+        if self.reset.val() {
+            self.state.d.next = ExtractState::Idle;
+            self.r_done.d.next = false;
         }
 
         self.done.next = self.r_done.q.val();

@@ -71,7 +71,8 @@ pub fn lower_slices(p: &Params) -> usize {
 #[derive(LogicBlock)]
 pub struct FrontHalf {
     pub clock: Signal<In, Clock>,
-    /// Synchronous reset: back to the vote phase.
+    /// Synchronous reset: a frame in progress or the post-frame work is
+    /// aborted (drained and cleared); then the vote phase.
     pub reset: Signal<In, Bit>,
     pub pix_valid: Signal<In, Bit>,
     pub pix_sof: Signal<In, Bit>,
@@ -531,11 +532,17 @@ impl Logic for FrontHalf {
         if self.pix_valid.val() & !self.can_take.val() {
             self.overrun_flag.d.next = true;
         }
+        // Reset: work in progress (a frame open, or the post-frame phases)
+        // becomes an aborted pass, which drains the pipeline and clears the
+        // banks; an idle front half stays idle.
         if self.reset.val() {
-            self.phase.d.next = Phase::Vote;
-            self.counter.d.next = 0.into();
             self.overrun_flag.d.next = false;
             self.frame_open.d.next = false;
+            if (self.phase.q.val() != Phase::Vote) | self.frame_open.q.val() {
+                self.phase.d.next = Phase::Drain;
+                self.counter.d.next = 0.into();
+                self.aborted.d.next = true;
+            }
         }
         self.frame_error.next = self.aborted.q.val();
         self.ready.next = self.can_take.val();

@@ -12,6 +12,13 @@
 //! LED lights until a frame ends well (`END_OK`). A frame found to have extra
 //! lines only after its last pixel has already been processed: its result
 //! stands, and the LED reports it.
+//!
+//! Reset (`reset_n`, synchronized) returns the system-clock side to its
+//! power-up state: work in progress is aborted (banks cleared), the filter
+//! and the controller emptied, the command back to T_stable, the LEDs off;
+//! the rest of the interrupted frame is dropped and processing starts with
+//! the next frame. The PWM keeps its period and the receiver capture runs
+//! on (no pulse is cut short); the video keeps the last detection drawn.
 
 use crate::camera_capture::{CameraCapture, KIND_END_BAD, KIND_END_OK, KIND_PIXEL};
 use crate::extract::Extractor;
@@ -63,7 +70,11 @@ pub struct PerchTop {
     reset_sync2: DFF<Bit>,
     found_led: DFF<Bit>,
     error_led: DFF<Bit>,
+    /// After a reset: the rest of the interrupted frame is taken from the
+    /// capture FIFO and dropped, up to the next frame's first pixel.
+    pub discarding: DFF<Bit>,
     take: Signal<Local, Bit>,
+    drop_token: Signal<Local, Bit>,
     kind_pixel: Constant<Bits<2>>,
     kind_end_bad: Constant<Bits<2>>,
     kind_end_ok: Constant<Bits<2>>,
@@ -106,6 +117,8 @@ impl PerchTop {
             reset_sync2: Default::default(),
             found_led: Default::default(),
             error_led: Default::default(),
+            discarding: Default::default(),
+            drop_token: Default::default(),
             take: Default::default(),
             kind_pixel: Constant::new(KIND_PIXEL.to_bits()),
             kind_end_bad: Constant::new(KIND_END_BAD.to_bits()),
@@ -119,7 +132,15 @@ impl PerchTop {
 impl Logic for PerchTop {
     #[hdl_gen]
     fn update(&mut self) {
-        dff_setup!(self, clock, reset_sync1, reset_sync2, found_led, error_led);
+        dff_setup!(
+            self,
+            clock,
+            reset_sync1,
+            reset_sync2,
+            found_led,
+            error_led,
+            discarding
+        );
         // Reset synchronizer: the button through two flops into the system clock domain.
         self.reset_sync1.d.next = !self.reset_n.val();
         self.reset_sync2.d.next = self.reset_sync1.q.val();
@@ -130,28 +151,47 @@ impl Logic for PerchTop {
         self.capture.data.next = self.cam_data.val();
         self.capture.clock.next = self.clock.val();
 
-        // Tokens into the front half while it votes, at most one every other clock.
-        self.take.next = self.capture.valid.val() & self.front.ready.val();
+        // Tokens into the front half while it votes, at most one every other
+        // clock; after a reset, tokens up to the next frame's first pixel
+        // are dropped (during the reset too, so the FIFO never overflows).
+        self.drop_token.next = (self.discarding.q.val() | self.reset_sync2.q.val())
+            & !((self.capture.kind.val() == self.kind_pixel.val()) & self.capture.sof.val());
+        self.take.next =
+            self.capture.valid.val() & (self.front.ready.val() | self.drop_token.val());
         self.capture.take.next = self.take.val();
+        if self.reset_sync2.q.val() {
+            self.discarding.d.next = true;
+        } else if self.capture.valid.val() & !self.drop_token.val() {
+            self.discarding.d.next = false;
+        }
         self.front.clock.next = self.clock.val();
         self.front.reset.next = self.reset_sync2.q.val();
-        self.front.pix_valid.next =
-            self.take.val() & (self.capture.kind.val() == self.kind_pixel.val());
+        self.front.pix_valid.next = self.take.val()
+            & !self.drop_token.val()
+            & (self.capture.kind.val() == self.kind_pixel.val());
         self.front.pix_sof.next = self.capture.sof.val();
         self.front.pix_sol.next = self.capture.sol.val();
         self.front.pix_eof.next = self.capture.eof.val();
         self.front.pix_y.next = self.capture.y.val();
-        self.front.abort.next =
-            self.take.val() & (self.capture.kind.val() == self.kind_end_bad.val());
-        if self.take.val() & (self.capture.kind.val() == self.kind_end_bad.val()) {
+        self.front.abort.next = self.take.val()
+            & !self.drop_token.val()
+            & (self.capture.kind.val() == self.kind_end_bad.val());
+        if self.take.val()
+            & !self.drop_token.val()
+            & (self.capture.kind.val() == self.kind_end_bad.val())
+        {
             self.error_led.d.next = true;
         }
-        if self.take.val() & (self.capture.kind.val() == self.kind_end_ok.val()) {
+        if self.take.val()
+            & !self.drop_token.val()
+            & (self.capture.kind.val() == self.kind_end_ok.val())
+        {
             self.error_led.d.next = false;
         }
 
         // Extraction in the hold phase; an aborted frame is released unread.
         self.extractor.clock.next = self.clock.val();
+        self.extractor.reset.next = self.reset_sync2.q.val();
         self.extractor.start.next = self.front.frame_done.val() & !self.front.frame_error.val();
         self.extractor.max_vote.next = self.front.max_vote.val();
         self.extractor.ext_data.next = self.front.ext_data.val();
@@ -162,11 +202,16 @@ impl Logic for PerchTop {
             | (self.front.frame_done.val() & self.front.frame_error.val());
 
         self.yaw.clock.next = self.clock.val();
+        self.yaw.reset.next = self.reset_sync2.q.val();
         self.yaw.update.next = self.extractor.done.val();
         self.yaw.found.next = self.extractor.found.val();
         self.yaw.index_q.next = self.extractor.index_q.val();
         if self.extractor.done.val() {
             self.found_led.d.next = self.extractor.found.val();
+        }
+        if self.reset_sync2.q.val() {
+            self.found_led.d.next = false;
+            self.error_led.d.next = false;
         }
 
         // The receiver and the flight controller.

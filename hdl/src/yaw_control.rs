@@ -35,6 +35,9 @@ pub enum YawState {
 #[derive(LogicBlock)]
 pub struct YawControl {
     pub clock: Signal<In, Clock>,
+    /// Synchronous reset: the power-up state (filter empty, no controller
+    /// history, the pulse T_stable).
+    pub reset: Signal<In, Bit>,
     /// One clock with a new extraction result.
     pub update: Signal<In, Bit>,
     pub found: Signal<In, Bit>,
@@ -145,6 +148,7 @@ impl YawControl {
         let half_turn = 180u64 << DEG_FRAC;
         YawControl {
             clock: Default::default(),
+            reset: Default::default(),
             update: Default::default(),
             found: Default::default(),
             index_q: Default::default(),
@@ -536,6 +540,21 @@ impl Logic for YawControl {
             _ => {
                 self.state.d.next = YawState::Idle;
             }
+        }
+        if self.reset.val() {
+            self.state.d.next = YawState::Idle;
+            self.filled.d.next = false;
+            self.next_slot.d.next = 0.into();
+            for i in 0..self.window.len() {
+                self.window[i].d.next = 0.into();
+            }
+            self.cmd.d.next = 0.into();
+            self.prev_error.d.next = 0.into();
+            self.prev_valid.d.next = false;
+            self.integral.d.next = 0.into();
+            self.r_pulse.d.next = bit_cast::<16, 32>(self.stable.val());
+            self.r_outcome.d.next = 0.into();
+            self.r_done.d.next = false;
         }
         self.pulse_us.next = self.r_pulse.q.val();
         self.outcome.next = self.r_outcome.q.val();

@@ -5,6 +5,7 @@
 //! table (`record_fields`) that the Verilog testbench's checks are generated
 //! from too, so both simulators compare the same things the same way.
 
+use crate::faults::{Effect, Fault};
 use crate::frame::Frame;
 use crate::model::add_suppress::Combined;
 use crate::model::extract::Extraction;
@@ -57,47 +58,109 @@ pub fn expectations(p: &Params, frames: &[Frame]) -> Vec<FrameRecord> {
     let mut detector = Detector::new(p, Mode::Split);
     frames
         .iter()
-        .map(|frame| {
-            let step = detector.step(frame);
-            let r = step.frame;
-            let (outcome, command) = match step.filter {
-                FilterOutcome::NoBar => (OUTCOME_NO_BAR, 0),
-                FilterOutcome::Jump => (OUTCOME_JUMP, 0),
-                FilterOutcome::Command(a) => (OUTCOME_COMMAND, a as u32),
-            };
-            let lp = &detector.filter;
-            let law = &detector.law;
-            FrameRecord {
-                max_vote: r.combined.max_vote,
-                spaces: Some((r.spaces, r.combined)),
-                extraction: r.extraction,
-                outcome,
-                command,
-                pulse_us: step.pulse_us,
-                filled: lp.filled,
-                next_slot: lp.next as u32,
-                window: lp.window.iter().map(|&v| v as u32).collect(),
-                prev_error: law.prev_error.unwrap_or(0) as u32,
-                prev_valid: law.prev_error.is_some(),
-                integral: law.integral as u32,
-                led_found: r.extraction.found,
-                // Every frame here is well formed.
-                led_error: false,
-            }
-        })
+        .map(|frame| record(&mut detector, frame, false))
+        .collect()
+}
+
+/// The record of one frame through `detector` (`led_error`: the error LED
+/// after it, which only the stream's faults light).
+fn record(detector: &mut Detector, frame: &Frame, led_error: bool) -> FrameRecord {
+    let step = detector.step(frame);
+    let r = step.frame;
+    let (outcome, command) = match step.filter {
+        FilterOutcome::NoBar => (OUTCOME_NO_BAR, 0),
+        FilterOutcome::Jump => (OUTCOME_JUMP, 0),
+        FilterOutcome::Command(a) => (OUTCOME_COMMAND, a as u32),
+    };
+    let lp = &detector.filter;
+    let law = &detector.law;
+    FrameRecord {
+        max_vote: r.combined.max_vote,
+        spaces: Some((r.spaces, r.combined)),
+        extraction: r.extraction,
+        outcome,
+        command,
+        pulse_us: step.pulse_us,
+        filled: lp.filled,
+        next_slot: lp.next as u32,
+        window: lp.window.iter().map(|&v| v as u32).collect(),
+        prev_error: law.prev_error.unwrap_or(0) as u32,
+        prev_valid: law.prev_error.is_some(),
+        integral: law.integral as u32,
+        led_found: r.extraction.found,
+        led_error,
+    }
+}
+
+/// What the chip must do with a stream of frames with faults in it.
+#[derive(Debug, Clone)]
+pub struct FaultExpectations {
+    /// The frames that yield a result: their index in the stream and the
+    /// model's record.
+    pub results: Vec<(usize, FrameRecord)>,
+    /// The frames the front half aborts, in order.
+    pub aborts: Vec<usize>,
+    /// Per frame of the stream: its video output, where it is compared.
+    pub video: Vec<Option<Vec<[u8; 3]>>>,
+}
+
+/// The model through a stream of `frames` with `plan`'s faults (one entry
+/// per frame, as `faults::plan` makes): a faulty frame yields a result only
+/// when its effect says so; a reset starts the model afresh; the error LED
+/// after a frame is on when the frame before it was faulty in a way that
+/// lights it. The video of frame i is drawn with the last result before it.
+pub fn fault_expectations(
+    p: &Params,
+    frames: &[Frame],
+    plan: &[Option<Fault>],
+) -> FaultExpectations {
+    let mut detector = Detector::new(p, Mode::Split);
+    let mut out = FaultExpectations {
+        results: vec![],
+        aborts: vec![],
+        video: vec![],
+    };
+    let mut drawn = Extraction::default();
+    let mut error_before = false;
+    for (i, frame) in frames.iter().enumerate() {
+        let effect = plan.get(i).copied().flatten().map(|f| f.effect(p));
+        let video_on = effect.is_none_or(|e| e.video_intact());
+        out.video
+            .push(video_on.then(|| overlay_pixels(p, frame, &drawn)));
+        if effect.is_none_or(|e| e.has_result()) {
+            let r = record(&mut detector, frame, error_before);
+            drawn = r.extraction;
+            out.results.push((i, r));
+        }
+        if effect.is_some_and(|e| e.aborts()) {
+            out.aborts.push(i);
+        }
+        if effect == Some(Effect::Reset) {
+            detector = Detector::new(p, Mode::Split);
+        }
+        error_before = effect.is_some_and(|e| e.lights_error());
+    }
+    out
+}
+
+/// A frame's video output at the pins' width, drawn with `drawn`.
+fn overlay_pixels(p: &Params, frame: &Frame, drawn: &Extraction) -> Vec<[u8; 3]> {
+    let shift = 8 - p.video.color_bits;
+    video_pixels(p, frame, drawn)
+        .into_iter()
+        .map(|px| px.map(|c| c >> shift))
         .collect()
 }
 
 /// Every pixel of the video output per frame, RGB at the pins' width
 /// (`video.color_bits`): frame i drawn with the detection of frame i − 1
-/// (handed to the camera clock in the blanking, taken at VSYNC), none on
-/// the first.
+/// (handed to the camera clock in the blanking, taken at the frame's first
+/// pixel), none on the first.
 pub fn video_expectations(
     p: &Params,
     frames: &[Frame],
     records: &[FrameRecord],
 ) -> Vec<Vec<[u8; 3]>> {
-    let shift = 8 - p.video.color_bits;
     frames
         .iter()
         .enumerate()
@@ -106,10 +169,7 @@ pub fn video_expectations(
                 0 => Extraction::default(),
                 _ => records[i - 1].extraction,
             };
-            video_pixels(p, frame, &drawn)
-                .into_iter()
-                .map(|px| px.map(|c| c >> shift))
-                .collect()
+            overlay_pixels(p, frame, &drawn)
         })
         .collect()
 }

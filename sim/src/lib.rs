@@ -4,6 +4,7 @@
 pub mod accuracy;
 pub mod configs;
 pub mod expect;
+pub mod faults;
 pub mod fly;
 pub mod frame;
 pub mod harness;

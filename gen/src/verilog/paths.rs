@@ -42,6 +42,16 @@ pub fn front_phase() -> HierPath {
     HierPath::new(&["front"], "phase$q".into())
 }
 
+/// A register of the front half (`aborted`: the pass under way is void).
+pub fn front_register(name: &str) -> HierPath {
+    HierPath::new(&["front"], format!("{name}$q"))
+}
+
+/// A register of the core itself (`reset_sync2`: the synchronized reset).
+pub fn core_register(name: &str) -> HierPath {
+    HierPath::new(&[], format!("{name}$q"))
+}
+
 /// The largest combined vote of the frame (addition and suppression).
 pub fn front_max_vote() -> HierPath {
     HierPath::new(&["front"], "global_max$q".into())
