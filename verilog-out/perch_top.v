@@ -114,6 +114,7 @@ module perch_core(clock,reset_n,cam_pclk,cam_href,cam_vsync,cam_data,rc_yaw,rc_t
     wire  [9:0] front$scan_slot;
     // verilator lint_on UNUSEDSIGNAL
     reg  extractor$clock /*verilator isolate_assignments*/;
+    reg  extractor$reset /*verilator isolate_assignments*/;
     reg  extractor$start /*verilator isolate_assignments*/;
     reg  [11:0] extractor$max_vote /*verilator isolate_assignments*/;
     wire  [8:0] extractor$ext_addr;
@@ -137,6 +138,7 @@ module perch_core(clock,reset_n,cam_pclk,cam_href,cam_vsync,cam_data,rc_yaw,rc_t
     wire  [8:0] extractor$rows;
     // verilator lint_on UNUSEDSIGNAL
     reg  yaw$clock /*verilator isolate_assignments*/;
+    reg  yaw$reset /*verilator isolate_assignments*/;
     reg  yaw$update /*verilator isolate_assignments*/;
     reg  yaw$found /*verilator isolate_assignments*/;
     reg  [15:0] yaw$index_q /*verilator isolate_assignments*/;
@@ -209,9 +211,13 @@ module perch_core(clock,reset_n,cam_pclk,cam_href,cam_vsync,cam_data,rc_yaw,rc_t
     reg  error_led$d /*verilator isolate_assignments*/;
     reg  error_led$q;
     reg  error_led$clock /*verilator isolate_assignments*/;
+    reg  discarding$d /*verilator isolate_assignments*/;
+    reg  discarding$q;
+    reg  discarding$clock /*verilator isolate_assignments*/;
 
     // Local signals
     reg  take /*verilator isolate_assignments*/;
+    reg  drop_token /*verilator isolate_assignments*/;
     reg  [32:0] detection_word /*verilator isolate_assignments*/;
 
     // Sub module instances
@@ -256,6 +262,7 @@ module perch_core(clock,reset_n,cam_pclk,cam_href,cam_vsync,cam_data,rc_yaw,rc_t
     );
     perch_extractor extractor(
         .clock(extractor$clock),
+        .reset(extractor$reset),
         .start(extractor$start),
         .max_vote(extractor$max_vote),
         .ext_addr(extractor$ext_addr),
@@ -273,6 +280,7 @@ module perch_core(clock,reset_n,cam_pclk,cam_href,cam_vsync,cam_data,rc_yaw,rc_t
     );
     perch_yaw yaw(
         .clock(yaw$clock),
+        .reset(yaw$reset),
         .update(yaw$update),
         .found(yaw$found),
         .index_q(yaw$index_q),
@@ -346,6 +354,8 @@ module perch_core(clock,reset_n,cam_pclk,cam_href,cam_vsync,cam_data,rc_yaw,rc_t
     always @(posedge found_led$clock) found_led$q <= found_led$d;
     initial error_led$q = 1'h0;
     always @(posedge error_led$clock) error_led$q <= error_led$d;
+    initial discarding$q = 1'h0;
+    always @(posedge discarding$clock) discarding$q <= discarding$d;
 
     // The low 16 of 33 bits (rust-hdl's bit_cast to a narrower width).
     // Inlined into the block's one process, its result variable looks like a
@@ -366,10 +376,12 @@ module perch_core(clock,reset_n,cam_pclk,cam_href,cam_vsync,cam_data,rc_yaw,rc_t
         reset_sync2$clock = clock;
         found_led$clock = clock;
         error_led$clock = clock;
+        discarding$clock = clock;
         reset_sync1$d = reset_sync1$q;
         reset_sync2$d = reset_sync2$q;
         found_led$d = found_led$q;
         error_led$d = error_led$q;
+        discarding$d = discarding$q;
         reset_sync1$d = ~reset_n;
         reset_sync2$d = reset_sync1$q;
         capture$pclk = cam_pclk;
@@ -377,23 +389,31 @@ module perch_core(clock,reset_n,cam_pclk,cam_href,cam_vsync,cam_data,rc_yaw,rc_t
         capture$vsync = cam_vsync;
         capture$data = cam_data;
         capture$clock = clock;
-        take = capture$valid & front$ready;
+        drop_token = (discarding$q | reset_sync2$q) & ~((capture$kind == kind_pixel) & capture$sof);
+        take = capture$valid & (front$ready | drop_token);
         capture$take = take;
+        if (reset_sync2$q) begin
+            discarding$d = 1'b1;
+        end
+        else if (capture$valid & ~drop_token) begin
+            discarding$d = 1'b0;
+        end
         front$clock = clock;
         front$reset = reset_sync2$q;
-        front$pix_valid = take & (capture$kind == kind_pixel);
+        front$pix_valid = take & ~drop_token & (capture$kind == kind_pixel);
         front$pix_sof = capture$sof;
         front$pix_sol = capture$sol;
         front$pix_eof = capture$eof;
         front$pix_y = capture$y;
-        front$abort = take & (capture$kind == kind_end_bad);
-        if (take & (capture$kind == kind_end_bad)) begin
+        front$abort = take & ~drop_token & (capture$kind == kind_end_bad);
+        if (take & ~drop_token & (capture$kind == kind_end_bad)) begin
             error_led$d = 1'b1;
         end
-        if (take & (capture$kind == kind_end_ok)) begin
+        if (take & ~drop_token & (capture$kind == kind_end_ok)) begin
             error_led$d = 1'b0;
         end
         extractor$clock = clock;
+        extractor$reset = reset_sync2$q;
         extractor$start = front$frame_done & ~front$frame_error;
         extractor$max_vote = front$max_vote;
         extractor$ext_data = front$ext_data;
@@ -402,11 +422,16 @@ module perch_core(clock,reset_n,cam_pclk,cam_href,cam_vsync,cam_data,rc_yaw,rc_t
         front$ext_upper = extractor$ext_upper;
         front$release_banks = extractor$done | (front$frame_done & front$frame_error);
         yaw$clock = clock;
+        yaw$reset = reset_sync2$q;
         yaw$update = extractor$done;
         yaw$found = extractor$found;
         yaw$index_q = extractor$index_q;
         if (extractor$done) begin
             found_led$d = extractor$found;
+        end
+        if (reset_sync2$q) begin
+            found_led$d = 1'b0;
+            error_led$d = 1'b0;
         end
         us_tick$clock = clock;
         rc_manual$clock = clock;
@@ -1316,10 +1341,11 @@ module perch_write_logic(write,data_in,full,almost_full,overflow,clock,ram_write
 
 endmodule
 
-module perch_extractor(clock,start,max_vote,ext_addr,ext_slice,ext_upper,ext_data,done,busy,threshold,found,index_q,rho_q,length,rows);
+module perch_extractor(clock,reset,start,max_vote,ext_addr,ext_slice,ext_upper,ext_data,done,busy,threshold,found,index_q,rho_q,length,rows);
 
     // Module arguments
     input wire  clock;
+    input wire  reset;
     input wire  start;
     input wire  [11:0] max_vote;
     output reg  [8:0] ext_addr /*verilator isolate_assignments*/;
@@ -1929,6 +1955,10 @@ module perch_extractor(clock,start,max_vote,ext_addr,ext_slice,ext_upper,ext_dat
                     state$d = ExtractState$Idle;
                 end
         endcase
+        if (reset) begin
+            state$d = ExtractState$Idle;
+            r_done$d = 1'b0;
+        end
         done = r_done$q;
         busy = state$q != ExtractState$Idle;
         threshold = thr$q;
@@ -8030,10 +8060,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
             overrun_flag$d = 1'b1;
         end
         if (reset) begin
-            phase$d = Phase$Vote;
-            counter$d = 16'h0;
             overrun_flag$d = 1'b0;
             frame_open$d = 1'b0;
+            if ((phase$q != Phase$Vote) | frame_open$q) begin
+                phase$d = Phase$Drain;
+                counter$d = 16'h0;
+                aborted$d = 1'b1;
+            end
         end
         frame_error = aborted$q;
         ready = can_take;
@@ -13547,10 +13580,11 @@ module perch_us_tick(clock,tick);
 
 endmodule
 
-module perch_yaw(clock,update,found,index_q,pulse_us,outcome,command,done);
+module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done);
 
     // Module arguments
     input wire  clock;
+    input wire  reset;
     input wire  update;
     input wire  found;
     input wire  [15:0] index_q;
@@ -14346,6 +14380,34 @@ module perch_yaw(clock,update,found,index_q,pulse_us,outcome,command,done);
                     state$d = YawState$Idle;
                 end
         endcase
+        if (reset) begin
+            state$d = YawState$Idle;
+            filled$d = 1'b0;
+            next_slot$d = 5'h0;
+            window$0$d = 16'h0;
+            window$1$d = 16'h0;
+            window$2$d = 16'h0;
+            window$3$d = 16'h0;
+            window$4$d = 16'h0;
+            window$5$d = 16'h0;
+            window$6$d = 16'h0;
+            window$7$d = 16'h0;
+            window$8$d = 16'h0;
+            window$9$d = 16'h0;
+            window$10$d = 16'h0;
+            window$11$d = 16'h0;
+            window$12$d = 16'h0;
+            window$13$d = 16'h0;
+            window$14$d = 16'h0;
+            window$15$d = 16'h0;
+            cmd$d = 16'h0;
+            prev_error$d = 32'h0;
+            prev_valid$d = 1'b0;
+            integral$d = 32'h0;
+            r_pulse$d = perch_trunc_32_16(stable);
+            r_outcome$d = 2'h0;
+            r_done$d = 1'b0;
+        end
         pulse_us = r_pulse$q;
         outcome = r_outcome$q;
         command = cmd$q;

@@ -1,13 +1,12 @@
 //! Co-simulation of the emitted Verilog against the golden model (`perch sim`,
 //! `perch testbench`): full-size frames in Verilator, the exported testbench
-//! in Icarus, and a corrupted expectation the checker must catch.
+//! in Icarus, and corrupted expectations the checker must catch (in Verilator).
 
 mod common;
 use common::{perch, save, scenes, small, text};
-use perch::cosim::{build_and_run, Simulator};
+use perch::cosim::{build, build_and_run, Simulator};
 use perch_hdl::Params;
 use perch_sim::scene::{synthesize, SceneKind};
-use std::path::Path;
 use std::time::Duration;
 
 #[test]
@@ -100,27 +99,36 @@ fn the_exported_testbench_passes_in_icarus_and_a_corrupted_expectation_is_caught
     }
 
     // As a user would run it in Icarus: it finishes by itself and says PASS.
-    let run_icarus = |dir: &Path| -> String {
-        let (run, _) = build_and_run(
-            Simulator::Icarus,
-            dir,
-            "perch_tb",
-            &["perch_tb.v", "perch_top.v"],
-            false,
-            Duration::from_secs(600),
-            |_| {},
-        )
-        .unwrap();
-        run.stdout
-    };
     let t = std::time::Instant::now();
-    let printed = run_icarus(&tb);
+    let (run, _) = build_and_run(
+        Simulator::Icarus,
+        &tb,
+        "perch_tb",
+        &["perch_tb.v", "perch_top.v"],
+        false,
+        Duration::from_secs(600),
+        |_| {},
+    )
+    .unwrap();
+    let printed = run.stdout;
     println!("{printed}({:?} in Icarus)", t.elapsed());
     assert!(
         printed.contains("FRAME 0 MATCH") && printed.contains("FRAME 1 MATCH"),
         "{printed}"
     );
     assert!(printed.lines().any(|l| l == "PASS"), "{printed}");
+
+    // The corrupted expectations in Verilator (the same testbench, built
+    // once; it reads the expectations when it starts).
+    let (mut sim, _, _) = build(
+        Simulator::Verilator,
+        &tb,
+        "perch_tb",
+        &["perch_tb.v", "perch_top.v"],
+        false,
+    )
+    .unwrap();
+    let mut run_again = || String::from_utf8_lossy(&sim.output().unwrap().stdout).into_owned();
 
     // One expected word off by one in frame 1's Hough space and one in frame
     // 0's combined space: the checker must name each frame, stage and cell.
@@ -154,7 +162,7 @@ fn the_exported_testbench_passes_in_icarus_and_a_corrupted_expectation_is_caught
     }
     let (raw_cell, raw_v) = corrupt("exp_raw.hex", 1);
     let (comb_cell, comb_v) = corrupt("exp_comb.hex", 0);
-    let printed = run_icarus(&tb);
+    let printed = run_again();
     println!("{printed}");
     for want in [
         format!(
@@ -191,7 +199,7 @@ fn the_exported_testbench_passes_in_icarus_and_a_corrupted_expectation_is_caught
         "ffffff".into()
     };
     std::fs::write(&hex, words.join("\n") + "\n").unwrap();
-    let printed = run_icarus(&tb);
+    let printed = run_again();
     let want = format!(
         "FRAME 1 MISMATCH video pixel (7, 5): hardware {was}, model {}",
         words[at]
