@@ -13776,6 +13776,7 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
     reg  [31:0] integral_next /*verilator isolate_assignments*/;
     reg  [1:0] next_term /*verilator isolate_assignments*/;
     reg  more_terms /*verilator isolate_assignments*/;
+    reg  start_term /*verilator isolate_assignments*/;
     reg  [31:0] operand /*verilator isolate_assignments*/;
     reg  [31:0] operand_abs /*verilator isolate_assignments*/;
     reg  [31:0] term_gain /*verilator isolate_assignments*/;
@@ -13987,6 +13988,7 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
         window$15$d = window$15$q;
         mul$clock = clock;
         mul$start = 1'b0;
+        start_term = 1'b0;
         r_done$d = 1'b0;
         upper_half = index_q >= half_q;
         u_rel = index_q;
@@ -14343,11 +14345,7 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
                             integral$d = integral_next;
                         end
                         acc$d = 64'h0;
-                        term$d = next_term;
-                        negative$d = |(operand & sign32);
-                        mul$a = operand_abs;
-                        mul$b = term_gain;
-                        mul$start = 1'b1;
+                        start_term = 1'b1;
                         state$d = YawState$Terms;
                     end
                 end
@@ -14357,11 +14355,7 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
                         acc$d = acc_next;
                         state$d = YawState$Clamp;
                         if (more_terms) begin
-                            term$d = next_term;
-                            negative$d = |(operand & sign32);
-                            mul$a = operand_abs;
-                            mul$b = term_gain;
-                            mul$start = 1'b1;
+                            start_term = 1'b1;
                             state$d = YawState$Terms;
                         end
                     end
@@ -14380,6 +14374,13 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
                     state$d = YawState$Idle;
                 end
         endcase
+        if (start_term) begin
+            term$d = next_term;
+            negative$d = |(operand & sign32);
+            mul$a = operand_abs;
+            mul$b = term_gain;
+            mul$start = 1'b1;
+        end
         if (reset) begin
             state$d = YawState$Idle;
             filled$d = 1'b0;

@@ -25,7 +25,7 @@ use perch_sim::expect::{
 };
 use perch_sim::faults::{stream_end_ps, Fault, FaultKind};
 use perch_sim::stimulus::{
-    reset_ps, system_clock_ps, CameraTiming, RcPulses, RcTrain, Receiver, LEAD_CYCLES, RC_OFFSET_US,
+    reset_ps, system_clock_ps, CameraTiming, RcTrain, Receiver, LEAD_CYCLES,
 };
 use perch_sim::Frame;
 use std::fmt::Write as _;
@@ -198,7 +198,7 @@ pub(crate) fn wait(ps: u64) -> String {
 }
 
 /// One receiver channel's pulses as a Verilog process.
-fn rc_train_process(net: &str, train: &RcTrain) -> String {
+pub(crate) fn rc_train_process(net: &str, train: &RcTrain) -> String {
     let mut out = String::from("  initial begin\n");
     let mut now = 0u64;
     for &(start, w) in &train.0 {
@@ -208,20 +208,6 @@ fn rc_train_process(net: &str, train: &RcTrain) -> String {
         now = end;
     }
     out + "  end\n"
-}
-
-/// One receiver channel as a Verilog process.
-pub(crate) fn rc_process(net: &str, c: &RcPulses) -> String {
-    if c.period_us == 0 {
-        return format!("  // {net}: no signal\n");
-    }
-    let us = |v: u32| v as u64 * 1_000_000;
-    format!(
-        "  always begin\n    {} {net} = 1'b1;\n    {} {net} = 1'b0;\n    {}\n  end\n",
-        wait(us(RC_OFFSET_US)),
-        wait(us(c.width_us)),
-        wait(us(c.period_us - RC_OFFSET_US - c.width_us))
-    )
 }
 
 /// The checks of one stage: each field of the record table, under its condition.

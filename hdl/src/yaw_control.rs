@@ -101,6 +101,8 @@ pub struct YawControl {
     integral_next: Signal<Local, Bits<32>>,
     next_term: Signal<Local, Bits<2>>,
     more_terms: Signal<Local, Bit>,
+    /// Start the multiplier on the next term this clock.
+    start_term: Signal<Local, Bit>,
     operand: Signal<Local, Bits<32>>,
     operand_abs: Signal<Local, Bits<32>>,
     term_gain: Signal<Local, Bits<32>>,
@@ -201,6 +203,7 @@ impl YawControl {
             integral_next: Default::default(),
             next_term: Default::default(),
             more_terms: Default::default(),
+            start_term: Default::default(),
             operand: Default::default(),
             operand_abs: Default::default(),
             term_gain: Default::default(),
@@ -283,6 +286,7 @@ impl Logic for YawControl {
         }
         self.mul.clock.next = self.clock.val();
         self.mul.start.next = false;
+        self.start_term.next = false;
         self.r_done.d.next = false;
 
         // The angle: which half of the index range, and the index within it.
@@ -507,11 +511,7 @@ impl Logic for YawControl {
                         self.integral.d.next = self.integral_next.val();
                     }
                     self.acc.d.next = 0.into();
-                    self.term.d.next = self.next_term.val();
-                    self.negative.d.next = (self.operand.val() & self.sign32.val()).any();
-                    self.mul.a.next = self.operand_abs.val();
-                    self.mul.b.next = self.term_gain.val();
-                    self.mul.start.next = true;
+                    self.start_term.next = true;
                     self.state.d.next = YawState::Terms;
                 }
             }
@@ -520,11 +520,7 @@ impl Logic for YawControl {
                     self.acc.d.next = self.acc_next.val();
                     self.state.d.next = YawState::Clamp;
                     if self.more_terms.val() {
-                        self.term.d.next = self.next_term.val();
-                        self.negative.d.next = (self.operand.val() & self.sign32.val()).any();
-                        self.mul.a.next = self.operand_abs.val();
-                        self.mul.b.next = self.term_gain.val();
-                        self.mul.start.next = true;
+                        self.start_term.next = true;
                         self.state.d.next = YawState::Terms;
                     }
                 }
@@ -540,6 +536,14 @@ impl Logic for YawControl {
             _ => {
                 self.state.d.next = YawState::Idle;
             }
+        }
+        // One pass of the multiplier for the next term: |operand| · gain.
+        if self.start_term.val() {
+            self.term.d.next = self.next_term.val();
+            self.negative.d.next = (self.operand.val() & self.sign32.val()).any();
+            self.mul.a.next = self.operand_abs.val();
+            self.mul.b.next = self.term_gain.val();
+            self.mul.start.next = true;
         }
         if self.reset.val() {
             self.state.d.next = YawState::Idle;

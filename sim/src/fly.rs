@@ -318,12 +318,9 @@ pub enum PinEvent {
     /// A PWM pulse ended (the next PWM frame's, in order) and whether the
     /// chip was in automatic mode when it began.
     Pulse { width_us: u32, auto: bool },
-    /// The next frame's result: the extraction and the commanded pulse.
-    Result {
-        found: bool,
-        index_q: u32,
-        pulse_us: u32,
-    },
+    /// The next frame's result: the extraction's verdict and angle (the
+    /// commanded pulse shows on the pin).
+    Result { found: bool, index_q: u32 },
 }
 
 /// A chip in the loop.
@@ -415,7 +412,6 @@ impl LoopChip for ModelChip {
         self.pending.push(PinEvent::Result {
             found: x.found,
             index_q: x.index_q,
-            pulse_us: step.pulse_us,
         });
         Ok(())
     }

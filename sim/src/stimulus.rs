@@ -487,8 +487,8 @@ impl TriggerSchedule {
         t
     }
 
-    /// The switch's changes as (from ps, pulse width) spans, for a Verilog process.
-    pub fn spans_ps(&self) -> Vec<(u64, u32)> {
+    /// The switch's changes as (from ps, pulse width) spans.
+    fn spans_ps(&self) -> Vec<(u64, u32)> {
         let ps = |s: f64| (s * 1e12).round() as u64;
         let mut spans = vec![(0, TRIGGER_OFF_US), (ps(self.auto_from_s), TRIGGER_AUTO_US)];
         if let Some(u) = self.auto_until_s {
