@@ -201,44 +201,50 @@ fn pwm_on_the_pin_follows_eq2_for_angles_across_0_to_180_and_for_no_bar() {
         .any(|&w| w > p.c_minus_us() && w < p.c_plus_us() && w != p.pwm.stable_us));
 }
 
-/// The receiver scenarios exercise what they claim (judged by the model of
-/// the chip's receiver that the co-simulations compare the pins against),
-/// and the pulse judge catches a wrong mode, a wrong width and a missing pulse.
+/// The receiver scenarios exercise what they claim over four frames, on the
+/// small chip and at the default configuration (judged by the model of the
+/// chip's receiver that the co-simulations compare the pins against), and
+/// the pulse judge catches a wrong mode, a wrong width and a missing pulse.
 #[test]
 fn receiver_scenarios_do_what_they_say_and_the_judge_catches_bad_pulses() {
-    use perch_sim::expect::{pulse_differences, pwm_frames, Pulse};
+    use perch_sim::expect::{pulse_differences, pwm_frames, Pulse, PwmFrame};
     use perch_sim::stimulus::{run_end_ps, CameraTiming, RcScenario, Receiver};
-    let p = perch_sim::configs::chip_64x48();
-    let timing = CameraTiming::for_params(&p);
-    let end = run_end_ps(&p, &timing, 4);
-    let frames_of = |rc| {
-        let r = Receiver::scenario(&p, rc, &timing, end, 1);
-        let n = (r.end_ps().max(end) / (p.pwm.period_us as u64 * 1_000_000)) as usize;
-        pwm_frames(&p, &r, 0, n)
+    let scenarios = |p: &Params| -> [Vec<PwmFrame>; 3] {
+        let timing = CameraTiming::for_params(p);
+        let end = run_end_ps(p, &timing, 4);
+        let frames_of = |rc| {
+            let r = Receiver::scenario(p, rc, &timing, end, 1);
+            let n = (r.end_ps().max(end) / (p.pwm.period_us as u64 * 1_000_000)) as usize;
+            pwm_frames(p, &r, 0, n)
+        };
+        let [manual, switching, lost] =
+            [RcScenario::Manual, RcScenario::Switching, RcScenario::Lost].map(frames_of);
+        let widths: std::collections::BTreeSet<u32> = manual.iter().map(|f| f.manual_us).collect();
+        assert!(
+            manual.iter().all(|f| !f.auto) && widths.len() >= 5,
+            "{manual:?}"
+        );
+        let changes = switching
+            .windows(2)
+            .filter(|w| w[0].auto != w[1].auto)
+            .count();
+        assert!(changes >= 2, "{switching:?}");
+        // Automatic, then (after the timeout) manual with no manual signal:
+        // T_stable; then automatic again.
+        let safe = lost
+            .iter()
+            .position(|f| !f.auto)
+            .expect("the timeout is reached");
+        assert_eq!(lost[safe].manual_us, p.pwm.stable_us);
+        assert!(
+            lost[..safe].iter().all(|f| f.auto) && lost.last().unwrap().auto,
+            "{lost:?}"
+        );
+        [manual, switching, lost]
     };
-    let manual = frames_of(RcScenario::Manual);
-    let widths: std::collections::BTreeSet<u32> = manual.iter().map(|f| f.manual_us).collect();
-    assert!(
-        manual.iter().all(|f| !f.auto) && widths.len() >= 5,
-        "{manual:?}"
-    );
-    let switching = frames_of(RcScenario::Switching);
-    let changes = switching
-        .windows(2)
-        .filter(|w| w[0].auto != w[1].auto)
-        .count();
-    assert!(changes >= 2, "{switching:?}");
-    let lost = frames_of(RcScenario::Lost);
-    // Automatic, then (after the timeout) manual with no manual signal: T_stable; then automatic again.
-    let safe = lost
-        .iter()
-        .position(|f| !f.auto)
-        .expect("the timeout is reached");
-    assert_eq!(lost[safe].manual_us, p.pwm.stable_us);
-    assert!(
-        lost[..safe].iter().all(|f| f.auto) && lost.last().unwrap().auto,
-        "{lost:?}"
-    );
+    scenarios(&Params::default());
+    let p = perch_sim::configs::chip_64x48();
+    let [manual, _, _] = scenarios(&p);
 
     // The judge: pulses as the model says are fine; a wrong mode, a wrong
     // width and a missing pulse are each reported.
