@@ -106,6 +106,28 @@ fn wrong_size_and_corrupt_images_are_named_and_the_rest_still_processed() {
     let corrupt = dir.path().join("corrupt.jpg");
     std::fs::write(&corrupt, b"\xff\xd8\xff\xe0 not really a jpeg").unwrap();
     let missing = dir.path().join("missing.png");
+    // A PNG whose header claims 200000 x 200000 pixels (160 GB as RGBA16):
+    // refused from the header, before anything is allocated.
+    let huge = dir.path().join("huge.png");
+    let mut ihdr = b"IHDR".to_vec();
+    ihdr.extend(200_000u32.to_be_bytes());
+    ihdr.extend(200_000u32.to_be_bytes());
+    ihdr.extend([16, 6, 0, 0, 0]);
+    let mut png = b"\x89PNG\r\n\x1a\n".to_vec();
+    png.extend(13u32.to_be_bytes());
+    png.extend(&ihdr);
+    png.extend(crc32(&ihdr).to_be_bytes());
+    for chunk in [&b"IDAT"[..], b"IEND"] {
+        png.extend(0u32.to_be_bytes());
+        png.extend(chunk);
+        png.extend(crc32(chunk).to_be_bytes());
+    }
+    std::fs::write(&huge, &png).unwrap();
+    // The good file cut in half.
+    let truncated = dir.path().join("truncated.png");
+    let bytes = std::fs::read(&good).unwrap();
+    std::fs::write(&truncated, &bytes[..bytes.len() / 2]).unwrap();
+    let t = std::time::Instant::now();
     let out = perch(&[
         "detect",
         "--json",
@@ -113,7 +135,10 @@ fn wrong_size_and_corrupt_images_are_named_and_the_rest_still_processed() {
         corrupt.to_str().unwrap(),
         &good,
         missing.to_str().unwrap(),
+        huge.to_str().unwrap(),
+        truncated.to_str().unwrap(),
     ]);
+    println!("{:?}", t.elapsed());
     assert_eq!(out.status.code(), Some(1));
     let err = text(&out.stderr);
     assert!(
@@ -131,9 +156,36 @@ fn wrong_size_and_corrupt_images_are_named_and_the_rest_still_processed() {
         err.contains(&format!("{}: cannot decode image", missing.display())),
         "{err}"
     );
+    assert!(
+        err.contains(&format!(
+            "{}: image is 200000x200000, the configured frame is 640x480",
+            huge.display()
+        )),
+        "{err}"
+    );
+    assert!(
+        err.contains(&format!("{}: cannot decode image", truncated.display())),
+        "{err}"
+    );
     let stdout = text(&out.stdout);
     assert_eq!(stdout.lines().count(), 1, "{stdout}");
     assert!(stdout.contains(&good));
+}
+
+/// CRC-32 (IEEE) of a PNG chunk's type and data.
+fn crc32(bytes: &[u8]) -> u32 {
+    let mut c = !0u32;
+    for &b in bytes {
+        c ^= b as u32;
+        for _ in 0..8 {
+            c = if c & 1 != 0 {
+                0xEDB8_8320 ^ (c >> 1)
+            } else {
+                c >> 1
+            };
+        }
+    }
+    !c
 }
 
 #[test]

@@ -18,6 +18,7 @@
 //!
 //! System side: `valid` shows a token, `take` pops it (first-word fall-through).
 
+use crate::layout::LINE_COUNT_BITS;
 use crate::params::Params;
 use crate::params::YuvOrder;
 use rust_hdl::prelude::*;
@@ -63,18 +64,18 @@ pub struct CameraCapture {
     state: DFF<CaptureState>,
     vsync_d: DFF<Bit>,
     href_d: DFF<Bit>,
-    words: DFF<Bits<13>>,
-    lines: DFF<Bits<13>>,
+    words: DFF<Bits<LINE_COUNT_BITS>>,
+    lines: DFF<Bits<LINE_COUNT_BITS>>,
     eof_sent: DFF<Bit>,
     lost: DFF<Bit>,
-    col: Signal<Local, Bits<13>>,
+    col: Signal<Local, Bits<LINE_COUNT_BITS>>,
     token: Signal<Local, Bits<TOKEN_BITS>>,
     head: Signal<Local, Bits<TOKEN_BITS>>,
 
-    words_per_line: Constant<Bits<13>>,
-    lines_per_frame: Constant<Bits<13>>,
-    last_col: Constant<Bits<13>>,
-    last_line: Constant<Bits<13>>,
+    words_per_line: Constant<Bits<LINE_COUNT_BITS>>,
+    lines_per_frame: Constant<Bits<LINE_COUNT_BITS>>,
+    last_col: Constant<Bits<LINE_COUNT_BITS>>,
+    last_line: Constant<Bits<LINE_COUNT_BITS>>,
     y_phase: Constant<Bit>,
     bit_sof: Constant<Bits<TOKEN_BITS>>,
     bit_sol: Constant<Bits<TOKEN_BITS>>,
@@ -86,7 +87,7 @@ pub struct CameraCapture {
 impl CameraCapture {
     pub fn new(p: &Params) -> CameraCapture {
         let (w, h) = (p.frame.width as u64, p.frame.height as u64);
-        let c13 = |v: u64| Constant::new(v.to_bits::<13>());
+        let c13 = |v: u64| Constant::new(v.to_bits::<LINE_COUNT_BITS>());
         let tok = |v: u64| Constant::new(v.to_bits::<TOKEN_BITS>());
         CameraCapture {
             pclk: Default::default(),

@@ -28,6 +28,17 @@ pub const BANK_ADDR_BITS: usize = 9;
 pub const MAX_INNER_RADIUS: u32 = 1 << (BANK_ADDR_BITS - 2);
 /// Width of the pixel coordinate and square registers of the binarizer.
 pub const COORD_BITS: usize = 26;
+/// Width of a pulse width in µs (the PWM command, a receiver pulse, which
+/// saturates at the top value).
+pub const PULSE_BITS: usize = 16;
+/// Width of the PWM unit's µs counter within a PWM frame.
+pub const PWM_COUNT_BITS: usize = 17;
+/// Width of a receiver channel's µs counter since its last good pulse.
+pub const RC_AGE_BITS: usize = 24;
+/// Width of the camera capture's word and line counters.
+pub const LINE_COUNT_BITS: usize = 13;
+/// Width of the system clocks per µs counter.
+pub const TICK_BITS: usize = 10;
 
 /// Address bits of one bank: the angle bit above an angle's area and bin bits.
 pub const SLICE_ADDR_BITS: usize = BANK_ADDR_BITS + 1;

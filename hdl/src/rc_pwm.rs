@@ -13,6 +13,7 @@
 //!   `trigger_on_us`; else the manual width passes through; with no valid
 //!   manual signal, T_stable (no rotation).
 
+use crate::layout::{PULSE_BITS, PWM_COUNT_BITS, RC_AGE_BITS, TICK_BITS};
 use crate::params::Params;
 use rust_hdl::prelude::*;
 
@@ -20,8 +21,8 @@ use rust_hdl::prelude::*;
 pub struct MicroTick {
     pub clock: Signal<In, Clock>,
     pub tick: Signal<Out, Bit>,
-    count: DFF<Bits<10>>,
-    last: Constant<Bits<10>>,
+    count: DFF<Bits<TICK_BITS>>,
+    last: Constant<Bits<TICK_BITS>>,
 }
 
 impl MicroTick {
@@ -52,13 +53,13 @@ impl Logic for MicroTick {
 pub struct PwmOut {
     pub clock: Signal<In, Clock>,
     pub us_tick: Signal<In, Bit>,
-    pub width_us: Signal<In, Bits<16>>,
+    pub width_us: Signal<In, Bits<PULSE_BITS>>,
     pub pin: Signal<Out, Bit>,
     /// One clock at the start of each PWM frame.
     pub frame_start: Signal<Out, Bit>,
-    us: DFF<Bits<17>>,
-    latched: DFF<Bits<17>>,
-    last: Constant<Bits<17>>,
+    us: DFF<Bits<PWM_COUNT_BITS>>,
+    latched: DFF<Bits<PWM_COUNT_BITS>>,
+    last: Constant<Bits<PWM_COUNT_BITS>>,
 }
 
 impl PwmOut {
@@ -85,7 +86,7 @@ impl Logic for PwmOut {
             self.us.d.next = self.us.q.val() + 1;
             if self.us.q.val() == self.last.val() {
                 self.us.d.next = 0.into();
-                self.latched.d.next = bit_cast::<17, 16>(self.width_us.val());
+                self.latched.d.next = bit_cast::<PWM_COUNT_BITS, PULSE_BITS>(self.width_us.val());
                 self.frame_start.next = true;
             }
         }
@@ -99,19 +100,19 @@ pub struct PulseCapture {
     pub us_tick: Signal<In, Bit>,
     /// The receiver pin (asynchronous).
     pub pin: Signal<In, Bit>,
-    pub width_us: Signal<Out, Bits<16>>,
+    pub width_us: Signal<Out, Bits<PULSE_BITS>>,
     pub valid: Signal<Out, Bit>,
     sync1: DFF<Bit>,
     sync2: DFF<Bit>,
     level: DFF<Bit>,
-    high_us: DFF<Bits<16>>,
-    age_us: DFF<Bits<24>>,
-    width: DFF<Bits<16>>,
+    high_us: DFF<Bits<PULSE_BITS>>,
+    age_us: DFF<Bits<RC_AGE_BITS>>,
+    width: DFF<Bits<PULSE_BITS>>,
     good: DFF<Bit>,
-    min_us: Constant<Bits<16>>,
-    max_us: Constant<Bits<16>>,
-    timeout_us: Constant<Bits<24>>,
-    saturate: Constant<Bits<16>>,
+    min_us: Constant<Bits<PULSE_BITS>>,
+    max_us: Constant<Bits<PULSE_BITS>>,
+    timeout_us: Constant<Bits<RC_AGE_BITS>>,
+    saturate: Constant<Bits<PULSE_BITS>>,
 }
 
 impl PulseCapture {
@@ -181,15 +182,15 @@ impl Logic for PulseCapture {
 
 #[derive(LogicBlock)]
 pub struct YawSelect {
-    pub auto_width: Signal<In, Bits<16>>,
-    pub manual_width: Signal<In, Bits<16>>,
+    pub auto_width: Signal<In, Bits<PULSE_BITS>>,
+    pub manual_width: Signal<In, Bits<PULSE_BITS>>,
     pub manual_valid: Signal<In, Bit>,
-    pub trigger_width: Signal<In, Bits<16>>,
+    pub trigger_width: Signal<In, Bits<PULSE_BITS>>,
     pub trigger_valid: Signal<In, Bit>,
-    pub width_us: Signal<Out, Bits<16>>,
+    pub width_us: Signal<Out, Bits<PULSE_BITS>>,
     pub auto_mode: Signal<Out, Bit>,
-    stable: Constant<Bits<16>>,
-    trigger_on: Constant<Bits<16>>,
+    stable: Constant<Bits<PULSE_BITS>>,
+    trigger_on: Constant<Bits<PULSE_BITS>>,
 }
 
 impl YawSelect {

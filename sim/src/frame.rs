@@ -101,25 +101,35 @@ impl Frame {
     }
 
     /// Decode an image file (PNG, PGM/PPM, BMP, JPEG). Colour becomes luma;
-    /// 8-bit luma enters as Y10 = Y8 << 2, 16-bit as Y16 >> 6.
+    /// 8-bit luma enters as Y10 = Y8 << 2, 16-bit as Y16 >> 6. The size is
+    /// read from the header and checked before anything is decoded (a header
+    /// claiming a huge image allocates nothing), and the decoder may not
+    /// allocate more than a frame of the configured size needs.
     pub fn load(path: &Path, params: &Params) -> Result<Frame, FrameError> {
         let file = path.display().to_string();
-        let img = image::ImageReader::open(path)
-            .map_err(|e| FrameError::Decode {
-                file: file.clone(),
-                message: e.to_string(),
-            })?
-            .with_guessed_format()
-            .map_err(|e| FrameError::Decode {
-                file: file.clone(),
-                message: e.to_string(),
-            })?
-            .decode()
-            .map_err(|e| FrameError::Decode {
-                file: file.clone(),
-                message: e.to_string(),
-            })?;
+        let decode = |e: &dyn fmt::Display| FrameError::Decode {
+            file: file.clone(),
+            message: e.to_string(),
+        };
+        let reader = || -> Result<_, FrameError> {
+            image::ImageReader::open(path)
+                .map_err(|e| decode(&e))?
+                .with_guessed_format()
+                .map_err(|e| decode(&e))
+        };
         let want = (params.frame.width, params.frame.height);
+        let got = reader()?.into_dimensions().map_err(|e| decode(&e))?;
+        if got != want {
+            return Err(FrameError::WrongSize { file, got, want });
+        }
+        let mut limits = image::Limits::default();
+        limits.max_image_width = Some(want.0);
+        limits.max_image_height = Some(want.1);
+        // RGBA at 16 bits per channel, twice over for the conversion.
+        limits.max_alloc = Some(16 * want.0 as u64 * want.1 as u64 + (1 << 20));
+        let mut r = reader()?;
+        r.limits(limits);
+        let img = r.decode().map_err(|e| decode(&e))?;
         let got = (img.width(), img.height());
         if got != want {
             return Err(FrameError::WrongSize { file, got, want });

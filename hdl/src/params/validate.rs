@@ -2,6 +2,9 @@
 
 use super::Params;
 use crate::layout::*;
+
+// The PWM unit counts a whole PWM frame (at most 100 ms) in µs.
+const _: () = assert!(100_000 < 1u32 << PWM_COUNT_BITS);
 use std::fmt;
 
 /// A configuration problem, naming the key.
@@ -47,7 +50,9 @@ impl Params {
     /// Every range and cross check; the first violation is returned.
     pub fn validate(&self) -> Result<(), ConfigError> {
         let f = &self.frame;
-        check_range("frame.width", f.width, 16, 4096)?;
+        // The capture counts a line's 2·W words in LINE_COUNT_BITS bits.
+        let max_width = ((1u32 << LINE_COUNT_BITS) - 1) / 2 & !1;
+        check_range("frame.width", f.width, 16, max_width)?;
         check_range("frame.height", f.height, 16, 4096)?;
         if f.width % 2 != 0 {
             return Err(invalid(
@@ -167,6 +172,17 @@ impl Params {
                 ),
             ));
         }
+        // Pulse widths are PULSE_BITS wide in the hardware.
+        let widest = (1u32 << PULSE_BITS) - 1;
+        if p.max_us > widest {
+            return Err(invalid(
+                "pwm.max_us",
+                format!(
+                    "must be at most {widest} (the hardware's {PULSE_BITS}-bit pulse width), got {}",
+                    p.max_us
+                ),
+            ));
+        }
         check_range("pwm.max_speed_gain", p.max_speed_gain, 0.0, 1.0)?;
         if self.c_plus_us() > p.max_us || self.c_minus_us() < p.min_us {
             return Err(invalid(
@@ -181,6 +197,43 @@ impl Params {
                 ),
             ));
         }
+
+        let rc = &self.rc;
+        // A receiver pulse is counted in PULSE_BITS bits; the top value means
+        // "too long", so a valid pulse is one less at most. A manual pulse
+        // goes out on the PWM pin, so it must fit a PWM frame.
+        let rc_top = widest - 1;
+        check_range("rc.valid_min_us", rc.valid_min_us, 1, rc_top)?;
+        let max_hi = rc_top.min(p.period_us - 1);
+        if rc.valid_max_us < rc.valid_min_us || rc.valid_max_us > max_hi {
+            return Err(invalid(
+                "rc.valid_max_us",
+                format!(
+                    "must be in rc.valid_min_us ({})..={max_hi} (below pwm.period_us, {}, and the                      hardware's {PULSE_BITS}-bit pulse count), got {}",
+                    rc.valid_min_us, p.period_us, rc.valid_max_us
+                ),
+            ));
+        }
+        if rc.trigger_on_us < rc.valid_min_us || rc.trigger_on_us > rc.valid_max_us {
+            return Err(invalid(
+                "rc.trigger_on_us",
+                format!(
+                    "must be a valid pulse width, rc.valid_min_us..=rc.valid_max_us ({}..={}), got {}",
+                    rc.valid_min_us, rc.valid_max_us, rc.trigger_on_us
+                ),
+            ));
+        }
+        let timeout_hi = ((1u64 << RC_AGE_BITS) - 1) / 1000;
+        check_range("rc.timeout_ms", rc.timeout_ms as u64, 1, timeout_hi).map_err(|_| {
+            invalid(
+                "rc.timeout_ms",
+                format!(
+                    "must be in 1..={timeout_hi} (the hardware counts it in µs in {RC_AGE_BITS} bits), got {}",
+                    rc.timeout_ms
+                ),
+            )
+        })?;
+        check_range("video.color_bits", self.video.color_bits, 1, 8)?;
 
         let y = &self.yaw;
         check_range("yaw.derivative_frames", y.derivative_frames, 0.0, 30.0)?;
