@@ -16,6 +16,7 @@ pub mod golden;
 pub mod lut_levels;
 pub mod plot;
 pub mod ports;
+pub mod prove;
 pub mod report;
 pub mod testbench;
 pub mod tools;

@@ -64,6 +64,14 @@ enum Command {
         #[command(flatten)]
         board: BoardArgs,
     },
+    /// Prove safety properties of the emitted Verilog with yosys (PWM width
+    /// and period, saturating Hough counters, the command only on a result).
+    Prove {
+        #[arg(long)]
+        config: Option<PathBuf>,
+        #[command(flatten)]
+        args: perch::prove::ProveArgs,
+    },
     /// Co-simulate the emitted Verilog on camera images against the golden
     /// model, stage by stage (exit 1 on any mismatch).
     Sim {
@@ -174,6 +182,9 @@ fn run(cli: Cli) -> Result<bool> {
             &board.source(),
             &board.board,
         ),
+        Command::Prove { config, args } => {
+            perch::prove::run(&load_params(config.as_deref())?, &args)
+        }
         Command::Sim {
             config,
             options,

@@ -1,0 +1,472 @@
+//! `perch prove`: safety properties of the emitted Verilog, proved by
+//! yosys's SAT-based temporal induction (`sat -tempinduct`), unbounded.
+//!
+//! Each property is a formal wrapper (Verilog with `assert`) around a module
+//! of the emitted text. The blocks upstream of what the property is about
+//! are cut (`cutpoint`): their outputs become free at every clock, so a
+//! proof holds for any frame result the extractor could ever hand over, any
+//! receiver pulses and any reset, not just for simulated ones. The registers
+//! the argument needs are made visible with `expose` (the design is not
+//! changed), and the wrapper states the helper invariants that make the
+//! property inductive next to the property itself.
+//!
+//! Verdicts: `PROVED` when the induction closes (the base case from the
+//! power-up state and the step, at some depth up to `--depth`); `FAILED`
+//! with a trace either reachable from power-up (a real counterexample) or,
+//! when the step still fails at the depth limit, a counterexample to
+//! induction (not necessarily reachable).
+
+use crate::ports::{ports, Dir};
+use crate::tools::{self, Tool};
+use anyhow::{bail, Context, Result};
+use perch_hdl::layout::{COUNT_BITS, PULSE_BITS, PWM_COUNT_BITS, SLICE_ADDR_BITS, TICK_BITS};
+use perch_hdl::yaw_control::YawState;
+use perch_hdl::Params;
+use rust_hdl::prelude::Synth;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+/// How long one property's proof may take.
+const PROOF_LIMIT: Duration = Duration::from_secs(900);
+
+/// The module a property's wrapper instantiates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Top {
+    /// The chip's core (`perch_core`), every port free.
+    Core,
+    /// One Hough bank (`perch_bank`), every port free.
+    Bank,
+}
+
+impl Top {
+    fn module(self) -> &'static str {
+        match self {
+            Top::Core => "perch_core",
+            Top::Bank => "perch_bank",
+        }
+    }
+}
+
+/// The core's blocks upstream of the yaw control, the PWM and the receiver:
+/// cut, so that their outputs are arbitrary.
+const CORE_CUT: [&str; 5] = ["capture", "front", "extractor", "overlay", "to_video"];
+
+/// A property: its name, what it claims, the wrapper's observers and
+/// assertions over the module's ports and the exposed nets.
+#[derive(Debug, Clone)]
+pub struct Property {
+    pub name: &'static str,
+    pub claim: String,
+    top: Top,
+    cut: Vec<&'static str>,
+    /// (net inside the flattened module, width, the wrapper's name for it).
+    exposed: Vec<(String, usize, &'static str)>,
+    /// Observers (`always @(posedge clock)`) and assertions (`always @(*)`).
+    body: String,
+}
+
+/// `block.net` as yosys names a net of a flattened instance.
+fn net(block: &str, name: &str) -> String {
+    format!("{block}.{name}")
+}
+
+/// The properties for `p`.
+pub fn properties(p: &Params) -> Vec<Property> {
+    let (c_minus, c_plus, stable) = (p.c_minus_us(), p.c_plus_us(), p.pwm.stable_us);
+    let (rc_min, rc_max) = (p.rc.valid_min_us, p.rc.valid_max_us);
+    let last_us = p.pwm.period_us - 1;
+    let last_tick = p.clock.system_hz / 1_000_000 - 1;
+    let vote_max = p.vote_max();
+    let state_bits = <YawState as Synth>::BITS;
+    let core_cut = CORE_CUT.to_vec();
+    vec![
+        Property {
+            name: "pwm-width",
+            claim: format!(
+                "every PWM pulse begun in automatic mode is high {c_minus}..={c_plus} us (C- to C+); \
+                 every other pulse is T_stable ({stable} us) or a receiver width ({rc_min}..={rc_max} us)"
+            ),
+            top: Top::Core,
+            cut: core_cut.clone(),
+            exposed: vec![
+                (net("yaw", "pulse_us"), PULSE_BITS, "pulse"),
+                (net("rc_manual", "width_us"), PULSE_BITS, "man_width"),
+                (net("rc_manual", "valid"), 1, "man_valid"),
+                (net("pwm", "us$q"), PWM_COUNT_BITS, "us"),
+                (net("pwm", "latched$q"), PWM_COUNT_BITS, "latched"),
+                (net("pwm", "frame_start"), 1, "frame_start"),
+                (net("us_tick", "tick"), 1, "tick"),
+            ],
+            body: format!(
+                "  // Observer: the mode of the PWM frame under way (as it began) and
+  // the pin's high microseconds in it so far.
+  reg started = 1'b0, frame_auto = 1'b0;
+  reg [{w}:0] high = 0;
+  wire [{w}:0] high_now = high + (tick && pwm_yaw);
+  always @(posedge clock) begin
+    if (frame_start) begin
+      started <= 1'b1;
+      frame_auto <= led_auto;
+      high <= 0;
+    end else if (tick && pwm_yaw)
+      high <= high + 1;
+  end
+  always @(*) begin
+    // The property, at the end of every PWM frame.
+    if (frame_start && started) begin
+      if (frame_auto) assert(high_now >= {c_minus} && high_now <= {c_plus});
+      else assert(high_now == {stable} || (high_now >= {rc_min} && high_now <= {rc_max}));
+    end
+    // Helpers: the command and the receiver's width in range, the pin
+    // high while the frame's counter is below the latched width.
+    assert(pulse >= {c_minus} && pulse <= {c_plus});
+    assert(!man_valid || (man_width >= {rc_min} && man_width <= {rc_max}));
+    assert(us <= {last_us});
+    if (started) begin
+      assert(high == (us < latched ? us : latched));
+      if (frame_auto) assert(latched >= {c_minus} && latched <= {c_plus});
+      else assert(latched == {stable} || (latched >= {rc_min} && latched <= {rc_max}));
+    end
+  end
+",
+                w = PWM_COUNT_BITS - 1
+            ),
+        },
+        Property {
+            name: "pwm-period",
+            claim: format!(
+                "a microsecond is {} clocks and a PWM frame {} microseconds, exactly",
+                last_tick + 1,
+                last_us + 1
+            ),
+            top: Top::Core,
+            cut: core_cut.clone(),
+            exposed: vec![
+                (net("pwm", "us$q"), PWM_COUNT_BITS, "us"),
+                (net("pwm", "frame_start"), 1, "frame_start"),
+                (net("us_tick", "tick"), 1, "tick"),
+                (net("us_tick", "count$q"), TICK_BITS, "count"),
+            ],
+            body: format!(
+                "  // Observer: clocks since the last microsecond tick, ticks since the
+  // last PWM frame start.
+  reg ticked = 1'b0, started = 1'b0;
+  reg [{tw}:0] clocks = 0;
+  reg [{pw}:0] ticks = 0;
+  always @(posedge clock) begin
+    if (tick) begin
+      ticked <= 1'b1;
+      clocks <= 0;
+    end else
+      clocks <= clocks + 1;
+    if (frame_start) begin
+      started <= 1'b1;
+      ticks <= 0;
+    end else if (tick)
+      ticks <= ticks + 1;
+  end
+  always @(*) begin
+    // The property.
+    if (tick && ticked) assert(clocks == {last_tick});
+    if (frame_start && started) assert(ticks == {last_us});
+    assert(!frame_start || tick);
+    // Helpers: the observers follow the chip's counters.
+    assert(count <= {last_tick} && us <= {last_us});
+    if (ticked) assert(clocks == count);
+    if (started) assert(ticks == us);
+  end
+",
+                tw = TICK_BITS - 1,
+                pw = PWM_COUNT_BITS - 1
+            ),
+        },
+        Property {
+            name: "hough-saturates",
+            claim: format!(
+                "a vote writes back to the cell it read that cell's value plus one, saturating at \
+                 {vote_max}: no Hough counter wraps (any RAM contents)"
+            ),
+            top: Top::Bank,
+            cut: vec!["ram"],
+            exposed: vec![
+                ("ram$read_data".into(), COUNT_BITS, "rdata"),
+                ("ram$write_data".into(), COUNT_BITS, "wdata"),
+                ("ram$write_enable".into(), 1, "we"),
+                ("ram$write_address".into(), SLICE_ADDR_BITS, "waddr"),
+                ("ram$read_address".into(), SLICE_ADDR_BITS, "raddr"),
+                ("b_valid$q".into(), 1, "b_valid"),
+            ],
+            body: format!(
+                "  // Observer: the address read a clock before, and whether the scan
+  // (not the votes) drove the read port then.
+  reg [{aw}:0] last_raddr = 0;
+  reg last_scan = 1'b1;
+  always @(posedge clock) begin
+    last_raddr <= raddr;
+    last_scan <= scan;
+  end
+  always @(*) begin
+    if (b_valid) begin
+      assert(we);
+      if (!last_scan) assert(waddr == last_raddr);
+      assert(wdata >= rdata);
+      assert(wdata == (rdata < {vote_max} ? rdata + 1 : rdata));
+    end
+  end
+",
+                aw = SLICE_ADDR_BITS - 1
+            ),
+        },
+        Property {
+            name: "command-on-result",
+            claim: "the yaw command changes only when the yaw control answers a frame result \
+                    (the extractor's done), or after a reset"
+                .into(),
+            top: Top::Core,
+            cut: core_cut,
+            exposed: vec![
+                (net("yaw", "pulse_us"), PULSE_BITS, "pulse"),
+                (net("yaw", "done"), 1, "done"),
+                (net("yaw", "update"), 1, "update"),
+                (net("yaw", "reset"), 1, "reset"),
+                (net("yaw", "state$q"), state_bits, "state"),
+            ],
+            body: format!(
+                "  // Observer: the command a clock ago, reset a clock ago, and whether
+  // a frame result has come since the yaw control's last answer.
+  reg [{w}:0] last_pulse = 0;
+  reg was_reset = 1'b0, pending = 1'b0, past = 1'b0;
+  always @(posedge clock) begin
+    last_pulse <= pulse;
+    was_reset <= reset;
+    past <= 1'b1;
+    if (reset) pending <= 1'b0;
+    else if (update) pending <= 1'b1;
+    else if (done) pending <= 1'b0;
+  end
+  always @(*) begin
+    // The property.
+    if (past && pulse != last_pulse) assert(done || was_reset);
+    if (done) assert(pending);
+    // Helpers: busy means a result is pending.
+    if (state != 0) assert(pending);
+  end
+",
+                w = PULSE_BITS - 1
+            ),
+        },
+    ]
+}
+
+/// The ports of `top` as the wrapper declares and connects them.
+fn top_ports(p: &Params, top: Top) -> Vec<(Dir, usize, String)> {
+    match top {
+        Top::Core => ports(p)
+            .into_iter()
+            .map(|q| (q.dir, q.core_width, q.core.to_string()))
+            .collect(),
+        Top::Bank => {
+            use perch_hdl::layout::FIHT2_BITS;
+            let i = |w, n: &str| (Dir::Input, w, n.to_string());
+            vec![
+                i(1, "clock"),
+                i(1, "vote_valid"),
+                i(1, "vote_inner"),
+                i(FIHT2_BITS, "vote_p"),
+                i(FIHT2_BITS, "vote_q"),
+                i(1, "scan"),
+                i(SLICE_ADDR_BITS, "scan_addr"),
+                i(1, "write_en"),
+                i(SLICE_ADDR_BITS, "write_addr"),
+                i(COUNT_BITS, "write_data"),
+                (Dir::Output, COUNT_BITS, "read_data".into()),
+            ]
+        }
+    }
+}
+
+fn range(w: usize) -> String {
+    if w == 1 {
+        String::new()
+    } else {
+        format!("[{}:0] ", w - 1)
+    }
+}
+
+/// The formal wrapper of `prop`.
+fn wrapper(p: &Params, prop: &Property) -> String {
+    let ports = top_ports(p, prop.top);
+    let inputs: Vec<String> = ports
+        .iter()
+        .filter(|(d, _, _)| *d == Dir::Input)
+        .map(|(_, w, n)| format!("input wire {}{n}", range(*w)))
+        .collect();
+    let mut out = format!(
+        "// perch prove: {}, generated; do not edit.\nmodule perch_props({});\n",
+        prop.name,
+        inputs.join(", ")
+    );
+    for (d, w, n) in &ports {
+        if *d == Dir::Output {
+            let _ = writeln!(out, "  wire {}{n};", range(*w));
+        }
+    }
+    for (_, w, local) in &prop.exposed {
+        let _ = writeln!(out, "  wire {}{local};", range(*w));
+    }
+    let mut conns: Vec<String> = ports.iter().map(|(_, _, n)| format!(".{n}({n})")).collect();
+    conns.extend(
+        prop.exposed
+            .iter()
+            .map(|(name, _, local)| format!(".\\{name} ({local})")),
+    );
+    let _ = writeln!(out, "  {} dut({});", prop.top.module(), conns.join(", "));
+    out + &prop.body + "endmodule\n"
+}
+
+/// The yosys script that proves `prop` (design in `design.v`, wrapper in `props.v`).
+fn script(prop: &Property, depth: usize, vcd: &str) -> String {
+    let m = prop.top.module();
+    let cut: Vec<String> = prop.cut.iter().map(|c| format!("{m}/{c}")).collect();
+    let exposed: Vec<String> = prop
+        .exposed
+        .iter()
+        .map(|(name, _, _)| format!("{m}/w:{name}"))
+        .collect();
+    format!(
+        "read_verilog design.v\nhierarchy -top {m}\ncutpoint {}\nproc\nflatten\nexpose {}\n\
+         read_verilog -formal props.v\nhierarchy -top perch_props\nproc\nflatten\nopt -fast\n\
+         sat -tempinduct -prove-asserts -set-init-zero -maxsteps {depth} -dump_vcd {vcd}\n",
+        cut.join(" "),
+        exposed.join(" ")
+    )
+}
+
+/// A proof's verdict.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Outcome {
+    /// The induction closed at this depth.
+    Proved { depth: usize },
+    /// A trace from power-up that violates the property, this many clocks long.
+    Reachable { depth: usize, vcd: PathBuf },
+    /// The induction step still fails at the depth limit.
+    NotInductive { depth: usize, vcd: PathBuf },
+}
+
+/// Read yosys's log of one proof.
+fn outcome(log: &str, depth: usize, vcd: PathBuf) -> Result<Outcome> {
+    let mut at = 0;
+    for line in log.lines() {
+        if let Some(rest) = line.strip_prefix("** Trying induction with length ") {
+            at = rest.trim_end_matches(" **").trim().parse().unwrap_or(at);
+        }
+        if line.contains("Induction step proven: SUCCESS!") {
+            return Ok(Outcome::Proved { depth: at });
+        }
+        if line.contains("model found for base case: FAIL!") {
+            return Ok(Outcome::Reachable { depth: at, vcd });
+        }
+        if line.contains("Reached maximum number of time steps") {
+            return Ok(Outcome::NotInductive { depth, vcd });
+        }
+    }
+    bail!(
+        "yosys gave no verdict:\n{}",
+        log.lines()
+            .filter(|l| l.contains("ERROR") || l.contains("rror:"))
+            .collect::<Vec<_>>()
+            .join("\n")
+    )
+}
+
+/// Prove every property of `p` on `verilog` (the emitted text, or a variant
+/// of it), up to induction depth `depth`; counterexamples go into `out`.
+pub fn prove(
+    p: &Params,
+    verilog: &str,
+    depth: usize,
+    out: &Path,
+) -> Result<Vec<(Property, Outcome)>> {
+    let mut results = vec![];
+    for prop in properties(p) {
+        let dir = tempfile::tempdir()?;
+        std::fs::write(dir.path().join("design.v"), verilog)?;
+        std::fs::write(dir.path().join("props.v"), wrapper(p, &prop))?;
+        let vcd = format!("{}.vcd", prop.name);
+        let run = tools::run(
+            Tool::Yosys,
+            &["-p", &script(&prop, depth, &vcd)],
+            dir.path(),
+            PROOF_LIMIT,
+        )?;
+        let log = run.text();
+        if !run.success() {
+            bail!("yosys failed on {}:\n{}", prop.name, log);
+        }
+        let kept = out.join(&vcd);
+        let verdict = outcome(&log, depth, kept.clone())?;
+        if !matches!(verdict, Outcome::Proved { .. }) {
+            std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+            std::fs::copy(dir.path().join(&vcd), &kept)
+                .with_context(|| format!("keeping the counterexample as {}", kept.display()))?;
+        }
+        results.push((prop, verdict));
+    }
+    Ok(results)
+}
+
+/// `perch prove`'s options.
+#[derive(Clone, Debug, clap::Args)]
+pub struct ProveArgs {
+    /// The deepest induction tried (clocks).
+    #[arg(long, default_value_t = 6)]
+    pub depth: usize,
+    /// Where counterexample traces (VCD) are written.
+    #[arg(long, default_value = "perch-prove")]
+    pub out: PathBuf,
+}
+
+/// Prove the emitted Verilog's properties; print a verdict per property.
+/// `Ok(false)` when one is not proved.
+pub fn run(p: &Params, args: &ProveArgs) -> Result<bool> {
+    if args.depth == 0 {
+        bail!("--depth must be at least 1");
+    }
+    let verilog = crate::verilog::emit(p);
+    let results = prove(p, &verilog, args.depth, &args.out)?;
+    Ok(report(&results))
+}
+
+/// Print the verdicts; true when all are proved.
+pub fn report(results: &[(Property, Outcome)]) -> bool {
+    let mut all = true;
+    for (prop, o) in results {
+        match o {
+            Outcome::Proved { depth } => println!(
+                "PROVED {}: {} (unbounded: induction closes at depth {depth})",
+                prop.name, prop.claim
+            ),
+            Outcome::Reachable { depth, vcd } => {
+                all = false;
+                println!(
+                    "FAILED {}: {}: violated {depth} clocks after power-up (counterexample: {})",
+                    prop.name,
+                    prop.claim,
+                    vcd.display()
+                );
+            }
+            Outcome::NotInductive { depth, vcd } => {
+                all = false;
+                println!(
+                    "FAILED {}: {}: not proved, the induction step still fails at depth {depth} \
+                     (counterexample to induction, not necessarily reachable: {})",
+                    prop.name,
+                    prop.claim,
+                    vcd.display()
+                );
+            }
+        }
+    }
+    all
+}
