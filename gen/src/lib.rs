@@ -14,6 +14,7 @@ pub mod fly_chip;
 pub mod generate;
 pub mod golden;
 pub mod lut_levels;
+pub mod netlist;
 pub mod plot;
 pub mod ports;
 pub mod prove;

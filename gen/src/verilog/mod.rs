@@ -3,6 +3,7 @@
 //! ports are the board's (video channels `video.color_bits` wide).
 
 pub mod paths;
+pub mod ramb16bwer;
 pub mod widths;
 mod wrapper;
 

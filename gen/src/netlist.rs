@@ -1,0 +1,55 @@
+//! The gate-level netlist: yosys's `synth_xilinx -family xc6s` of the
+//! emitted Verilog, written back as Verilog of Xilinx primitives, and what
+//! a simulator needs besides to run it (yosys's `cells_sim.v` for the LUTs,
+//! carry chains and flip-flops; perch's RAMB16BWER model).
+
+use crate::tools::{self, Tool};
+use anyhow::{bail, Context, Result};
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+/// How long synthesis may take (the full chip takes minutes).
+const SYNTH_LIMIT: Duration = Duration::from_secs(3600);
+
+/// The netlist of `verilog`'s module `top` (the hierarchy kept, so that the
+/// blocks' names survive), as Verilog.
+pub fn synthesize(verilog: &str, top: &str) -> Result<String> {
+    let dir = tempfile::tempdir()?;
+    std::fs::write(dir.path().join("rtl.v"), verilog)?;
+    let script = format!(
+        "read_verilog rtl.v; synth_xilinx -family xc6s -top {top}; write_verilog -noattr netlist.v"
+    );
+    let run = tools::run(Tool::Yosys, &["-q", "-p", &script], dir.path(), SYNTH_LIMIT)?;
+    if !run.success() {
+        bail!("yosys could not synthesize {top}:\n{}", run.text());
+    }
+    std::fs::read_to_string(dir.path().join("netlist.v")).context("reading yosys's netlist")
+}
+
+/// yosys's simulation models of the Xilinx primitives (`cells_sim.v`).
+pub fn cells_sim() -> Result<PathBuf> {
+    let share = std::process::Command::new("yosys-config")
+        .arg("--datdir")
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|o| PathBuf::from(String::from_utf8_lossy(&o.stdout).trim()));
+    let candidates = share
+        .into_iter()
+        .chain(["/usr/share/yosys", "/usr/local/share/yosys"].map(PathBuf::from));
+    for dir in candidates {
+        let f = dir.join("xilinx").join("cells_sim.v");
+        if f.exists() {
+            return Ok(f);
+        }
+    }
+    bail!("yosys's xilinx/cells_sim.v not found (looked under yosys-config --datdir, /usr/share/yosys, /usr/local/share/yosys)")
+}
+
+/// Write the primitives' models next to a netlist in `dir`: `cells_sim.v`
+/// (copied) and `ramb16bwer.v`; the file names to compile.
+pub fn write_models(dir: &Path) -> Result<Vec<String>> {
+    std::fs::copy(cells_sim()?, dir.join("cells_sim.v")).context("copying cells_sim.v")?;
+    std::fs::write(dir.join("ramb16bwer.v"), crate::verilog::ramb16bwer::model())?;
+    Ok(vec!["cells_sim.v".into(), "ramb16bwer.v".into()])
+}
