@@ -13158,19 +13158,26 @@ module perch_pwm(clock,us_tick,width_us,pin,frame_start);
     reg  [16:0] latched$d /*verilator isolate_assignments*/;
     reg  [16:0] latched$q;
     reg  latched$clock /*verilator isolate_assignments*/;
+    reg  high$d /*verilator isolate_assignments*/;
+    reg  high$q;
+    reg  high$clock /*verilator isolate_assignments*/;
 
     // Sub module instances
     initial us$q = 17'h0;
     always @(posedge us$clock) us$q <= us$d;
     initial latched$q = 17'h0;
     always @(posedge latched$clock) latched$q <= latched$d;
+    initial high$q = 1'h0;
+    always @(posedge high$clock) high$q <= high$d;
 
     // Update code
     always @(*) begin
         us$clock = clock;
         latched$clock = clock;
+        high$clock = clock;
         us$d = us$q;
         latched$d = latched$q;
+        high$d = high$q;
         frame_start = 1'b0;
         if (us_tick) begin
             us$d = us$q + 17'h1;
@@ -13180,7 +13187,8 @@ module perch_pwm(clock,us_tick,width_us,pin,frame_start);
                 frame_start = 1'b1;
             end
         end
-        pin = us$q < latched$q;
+        high$d = us$q < latched$q;
+        pin = high$q;
     end
 
 endmodule

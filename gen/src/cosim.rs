@@ -161,7 +161,7 @@ impl CameraArg {
 #[allow(clippy::too_many_arguments)]
 pub fn make_testbench(
     params: &Params,
-    verilog: &str,
+    design: testbench::Design,
     frames: &[Frame],
     camera: Camera,
     rc: RcScenario,
@@ -173,7 +173,7 @@ pub fn make_testbench(
     let timing = camera.timing(params);
     let receiver = run_receiver(params, &timing, plan, rc);
     testbench::testbench(
-        params, verilog, frames, plan, &expect, &timing, &receiver, vcd, limit_ms,
+        params, design, frames, plan, &expect, &timing, &receiver, vcd, limit_ms,
     )
     .map_err(|e| anyhow::anyhow!(e))
 }
@@ -259,6 +259,11 @@ pub struct SimOptions {
     /// slow simulator's speed; frames not reached are reported missing).
     #[arg(long, value_name = "MS")]
     pub stop_after_ms: Option<u64>,
+    /// Simulate yosys's gate-level netlist (synth_xilinx -family xc6s,
+    /// Xilinx primitives) instead of the RTL: the same stimulus and checks,
+    /// but for the Hough RAM words and registers synthesis renamed.
+    #[arg(long)]
+    pub netlist: bool,
 }
 
 /// Run the frames; print one line per frame and a summary. `Ok(false)` on a mismatch.
@@ -273,6 +278,9 @@ pub fn sim(
     let (vcd, limit_ms) = (options.vcd.as_deref(), options.stop_after_ms);
     let plan = stream.plan(params, frames.len())?;
     if simulator == Simulator::RustHdl {
+        if options.netlist {
+            bail!("--netlist runs in a Verilog simulator: --simulator verilator or icarus");
+        }
         if stream.faults > 0 {
             bail!("--faults runs in the Verilog testbench: --simulator verilator or icarus");
         }
@@ -286,12 +294,25 @@ pub fn sim(
             limit_ms,
         );
     }
-    let verilog = verilog::emit(params);
+    let mut verilog = verilog::emit(params);
+    let dir = tempfile::tempdir()?;
+    let mut sources = vec!["perch_tb.v".to_string(), "perch_top.v".to_string()];
+    if options.netlist {
+        eprintln!("perch sim: synthesizing the netlist with yosys (synth_xilinx -family xc6s)...");
+        let t = std::time::Instant::now();
+        verilog = crate::netlist::synthesize(&verilog, "perch_top")?;
+        eprintln!("perch sim: netlist in {:.0} s", t.elapsed().as_secs_f64());
+        sources.extend(crate::netlist::write_models(dir.path())?);
+    }
+    let design = match options.netlist {
+        true => testbench::Design::Netlist(&verilog),
+        false => testbench::Design::Rtl(&verilog),
+    };
     let vcd_abs = vcd.map(|v| std::path::absolute(v).unwrap_or_else(|_| v.to_path_buf()));
     let vcd_name = vcd_abs.as_ref().map(|v| v.display().to_string());
     let tb = make_testbench(
         params,
-        &verilog,
+        design,
         frames,
         camera,
         stream.rc.scenario(),
@@ -299,7 +320,12 @@ pub fn sim(
         vcd_name.as_deref(),
         limit_ms,
     )?;
-    let dir = tempfile::tempdir()?;
+    if !tb.uncompared.is_empty() {
+        eprintln!(
+            "perch sim: not in the netlist by name, so not compared: {}",
+            tb.uncompared.join(", ")
+        );
+    }
     std::fs::write(dir.path().join("perch_top.v"), &verilog)?;
     for (name, text) in &tb.files {
         std::fs::write(dir.path().join(name), text)?;
@@ -317,9 +343,9 @@ pub fn sim(
         simulator,
         dir.path(),
         "perch_tb",
-        &["perch_tb.v", "perch_top.v"],
+        &sources.iter().map(String::as_str).collect::<Vec<_>>(),
         vcd.is_some(),
-        run_limit(simulator, tb.cycles),
+        run_limit(simulator, tb.cycles * if options.netlist { 20 } else { 1 }),
         |line| {
             bar.set_message("simulating");
             if let Some(frame) = line
@@ -508,7 +534,7 @@ pub fn write_testbench(
     let verilog = verilog::emit(params);
     let tb = make_testbench(
         params,
-        &verilog,
+        testbench::Design::Rtl(&verilog),
         frames,
         stream.camera.camera(),
         stream.rc.scenario(),

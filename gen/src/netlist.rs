@@ -50,6 +50,9 @@ pub fn cells_sim() -> Result<PathBuf> {
 /// (copied) and `ramb16bwer.v`; the file names to compile.
 pub fn write_models(dir: &Path) -> Result<Vec<String>> {
     std::fs::copy(cells_sim()?, dir.join("cells_sim.v")).context("copying cells_sim.v")?;
-    std::fs::write(dir.join("ramb16bwer.v"), crate::verilog::ramb16bwer::model())?;
+    std::fs::write(
+        dir.join("ramb16bwer.v"),
+        crate::verilog::ramb16bwer::model(),
+    )?;
     Ok(vec!["cells_sim.v".into(), "ramb16bwer.v".into()])
 }

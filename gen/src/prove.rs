@@ -96,23 +96,29 @@ pub fn properties(p: &Params) -> Vec<Property> {
                 (net("pwm", "us$q"), PWM_COUNT_BITS, "us"),
                 (net("pwm", "latched$q"), PWM_COUNT_BITS, "latched"),
                 (net("pwm", "frame_start"), 1, "frame_start"),
+                (net("pwm", "high$d"), 1, "pin_next"),
                 (net("us_tick", "tick"), 1, "tick"),
             ],
             body: format!(
                 "  // Observer: the mode of the PWM frame under way (as it began) and
-  // the pin's high microseconds in it so far.
-  reg started = 1'b0, frame_auto = 1'b0;
+  // the microseconds in it so far for which the pin's register is set
+  // (the pin follows it a clock later: asserted below).
+  reg started = 1'b0, frame_auto = 1'b0, past = 1'b0, last_next = 1'b0;
   reg [{w}:0] high = 0;
-  wire [{w}:0] high_now = high + (tick && pwm_yaw);
+  wire [{w}:0] high_now = high + (tick && pin_next);
   always @(posedge clock) begin
+    past <= 1'b1;
+    last_next <= pin_next;
     if (frame_start) begin
       started <= 1'b1;
       frame_auto <= led_auto;
       high <= 0;
-    end else if (tick && pwm_yaw)
+    end else if (tick && pin_next)
       high <= high + 1;
   end
   always @(*) begin
+    // The pin is its register: a clock late, never a glitch.
+    if (past) assert(pwm_yaw == last_next);
     // The property, at the end of every PWM frame.
     if (frame_start && started) begin
       if (frame_auto) assert(high_now >= {c_minus} && high_now <= {c_plus});

@@ -38,6 +38,9 @@ pub struct Testbench {
     pub frames: usize,
     /// System clock cycles the testbench runs at most.
     pub cycles: u64,
+    /// Record fields not compared (a netlist's registers that synthesis
+    /// removed or renamed).
+    pub uncompared: Vec<String>,
 }
 
 /// Where the hardware holds a record field.
@@ -210,14 +213,14 @@ pub(crate) fn rc_train_process(net: &str, train: &RcTrain) -> String {
     out + "  end\n"
 }
 
-/// The checks of one stage: each field of the record table, under its condition.
-fn stage_checks(p: &Params, stage: Stage, fr: &str) -> String {
-    let fields = record_fields(p);
+/// The checks of one stage: each field of the record table (`fields`) that
+/// is `compared`, under its condition.
+fn stage_checks(fields: &[Field], compared: &[Field], stage: Stage, fr: &str) -> String {
     let mut out = String::new();
     for (i, f) in fields
         .iter()
         .enumerate()
-        .filter(|(_, f)| f.stage() == stage)
+        .filter(|(_, f)| f.stage() == stage && compared.contains(f))
     {
         let check = format!(
             "field({fr}, \"{}\", {}, {}, exp_rec[{fr}*REC + {i}]);",
@@ -238,14 +241,33 @@ fn stage_checks(p: &Params, stage: Stage, fr: &str) -> String {
     out
 }
 
-/// The testbench for a stream of `frames` through the emitted `verilog`
-/// (read to check that every name the testbench reads is there), with
-/// `plan`'s faults (one entry per frame) and the model's expectations of
-/// that stream (`perch_sim::expect::fault_expectations`).
+/// What the testbench drives: the emitted RTL, or yosys's gate-level
+/// netlist of it (no memories to read word by word, and only the registers
+/// synthesis kept by name).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Design<'a> {
+    Rtl(&'a str),
+    Netlist(&'a str),
+}
+
+impl Design<'_> {
+    fn text(&self) -> &str {
+        match self {
+            Design::Rtl(t) | Design::Netlist(t) => t,
+        }
+    }
+}
+
+/// The testbench for a stream of `frames` through `design` (read to check
+/// that every name the testbench reads is there), with `plan`'s faults (one
+/// entry per frame) and the model's expectations of that stream
+/// (`perch_sim::expect::fault_expectations`). For a netlist, the record
+/// fields whose registers synthesis removed or renamed are not compared
+/// (`Testbench::uncompared` names them), nor the Hough RAM words.
 #[allow(clippy::too_many_arguments)]
 pub fn testbench(
     p: &Params,
-    verilog: &str,
+    design: Design,
     frames: &[Frame],
     plan: &[Option<Fault>],
     expect: &FaultExpectations,
@@ -276,6 +298,8 @@ pub fn testbench(
     let rec = fields.len();
     let aborted = paths::front_register("aborted");
     let reset = paths::core_register("reset_sync2");
+    let netlist = Netlist::read(design.text());
+    let gate_level = matches!(design, Design::Netlist(_));
     let mut read = vec![
         paths::front_phase(),
         paths::extractor("done"),
@@ -283,9 +307,21 @@ pub fn testbench(
         aborted.clone(),
         reset.clone(),
     ];
-    read.extend((0..half).map(paths::bank_memory));
-    read.extend(fields.iter().map(|f| field_path(*f)));
-    Netlist::read(verilog).check(&read)?;
+    if !gate_level {
+        read.extend((0..half).map(paths::bank_memory));
+        read.extend(fields.iter().map(|f| field_path(*f)));
+    }
+    netlist.check(&read)?;
+    // A field is compared where its register and its condition's are there.
+    let condition = |f: Field| match f.when() {
+        When::Always => None,
+        When::Found => Some(Field::Found),
+        When::Command => Some(Field::Outcome),
+    };
+    let (compared, uncompared): (Vec<Field>, Vec<Field>) = fields.iter().partition(|f| {
+        netlist.resolves(&field_path(**f))
+            && condition(**f).is_none_or(|c| netlist.resolves(&field_path(c)))
+    });
 
     let slots = frames.len();
     let n = expect.results.len();
@@ -356,7 +392,7 @@ pub fn testbench(
     );
 
     let mut bank_checks = String::new();
-    for s in 0..half {
+    for s in (0..half).filter(|_| !gate_level) {
         let _ = write!(
             bank_checks,
             "      for (a = 0; a < {BANK_WORDS}; a = a + 1) begin\n\
@@ -625,11 +661,14 @@ module perch_tb;
   time last_rise_ns = 0;
   reg exp_auto;
   integer exp_width;
-  // (Only 0 → 1 → 0: a four-state simulator's edges from x at power-up are
-  // not pulses.)
+  // The pin as the system clock samples it (a gate-level netlist's pin,
+  // a LUT output, may glitch within a time step); only 0 → 1 → 0: a
+  // four-state simulator's edges from x at power-up are not pulses.
+  reg pwm_s = 1'b0;
+  always @(negedge clk) pwm_s <= pwm_yaw;
   reg rose = 1'b0;
-  always @(posedge pwm_yaw) begin
-    if (pwm_yaw === 1'b1) begin
+  always @(posedge pwm_s) begin
+    if (pwm_s === 1'b1) begin
       rose = 1'b1;
       last_rise_ns = rise_ns;
       rise_ns = $time;
@@ -653,7 +692,7 @@ module perch_tb;
       end
     end
   endtask
-  always @(negedge pwm_yaw) if (rose && pwm_yaw === 1'b0) begin
+  always @(negedge pwm_s) if (rose && pwm_s === 1'b0) begin
     rose = 1'b0;
     width_us = ($time - rise_ns + 500) / 1000;
     if (pulses < PWM_FRAMES) begin
@@ -744,9 +783,9 @@ endmodule
         upper_bit = UPPER_BIT,
         outer_bit = OUTER_BIT,
         bin_hi = BIN_BITS - 1,
-        hough_checks = stage_checks(p, Stage::HoughResult, "fr"),
-        ext_checks = stage_checks(p, Stage::Extraction, "fr"),
-        yaw_checks = stage_checks(p, Stage::YawControl, "fr"),
+        hough_checks = stage_checks(&fields, &compared, Stage::HoughResult, "fr"),
+        ext_checks = stage_checks(&fields, &compared, Stage::Extraction, "fr"),
+        yaw_checks = stage_checks(&fields, &compared, Stage::YawControl, "fr"),
         pulse_at = fields
             .iter()
             .position(|f| *f == Field::PulseUs)
@@ -772,6 +811,10 @@ endmodule
         ],
         frames: slots,
         cycles,
+        uncompared: uncompared
+            .iter()
+            .map(|f| format!("{} {}", f.name(), f.index()))
+            .collect(),
     })
 }
 

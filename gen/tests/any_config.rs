@@ -39,7 +39,7 @@ fn builds_or_names_the_key(p: &Params) -> Result<(), String> {
     let v = verilog::emit(p);
     if let Err(e) = make_testbench(
         p,
-        &v,
+        perch::testbench::Design::Rtl(&v),
         &[frame],
         Camera::Vga30,
         RcScenario::Auto,

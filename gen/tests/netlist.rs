@@ -14,7 +14,10 @@ use std::time::Duration;
 fn the_ramb16bwer_model_equals_the_rtl_memory() {
     let rtl = perch::verilog::emit(&perch_sim::configs::chip_64x48());
     let gl = synthesize(&rtl, "perch_ram_2").unwrap();
-    assert!(gl.contains("RAMB16BWER"), "not mapped to a block RAM:\n{gl}");
+    assert!(
+        gl.contains("RAMB16BWER"),
+        "not mapped to a block RAM:\n{gl}"
+    );
     let gl = gl.replace("module perch_ram_2(", "module perch_ram_2_gl(");
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("rtl.v"), &rtl).unwrap();
@@ -71,5 +74,39 @@ endmodule
     )
     .unwrap();
     println!("{}", run.text());
-    assert!(run.stdout.contains("READS 19999 MISMATCHES 0"), "{}", run.text());
+    assert!(
+        run.stdout.contains("READS 19999 MISMATCHES 0"),
+        "{}",
+        run.text()
+    );
+}
+
+/// The synthesized chip (yosys `synth_xilinx -family xc6s`: LUTs, carry
+/// chains, flip-flops, RAMB16BWER) through its pins in Verilator on two
+/// frames of the small chip: every record field synthesis kept by name,
+/// every video pixel, the LEDs and every PWM pulse equal the model.
+#[test]
+fn the_netlist_of_the_small_chip_equals_the_model() {
+    use common::{perch, scenes, small, text};
+    use perch_sim::scene::SceneKind;
+    let dir = tempfile::tempdir().unwrap();
+    let (p, cfg) = small(dir.path());
+    let images = scenes(
+        &p,
+        dir.path(),
+        &[(SceneKind::Clean, 1), (SceneKind::Cables, 3)],
+    );
+    let mut args = vec!["sim", "--netlist", "--config", cfg.to_str().unwrap()];
+    args.extend(images.iter().map(|i| i.to_str().unwrap()));
+    let out = perch(&args);
+    let all = text(&out);
+    println!("{all}");
+    assert!(out.status.success(), "{all}");
+    assert!(all.contains("verilator: 2 of 2 frames match"), "{all}");
+    // What synthesis removed is named, and it is little.
+    let skipped = all
+        .lines()
+        .find_map(|l| l.strip_prefix("perch sim: not in the netlist by name, so not compared: "))
+        .map_or(0, |l| l.split(", ").count());
+    assert!(skipped <= 4, "{all}");
 }

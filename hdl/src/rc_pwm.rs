@@ -54,11 +54,15 @@ pub struct PwmOut {
     pub clock: Signal<In, Clock>,
     pub us_tick: Signal<In, Bit>,
     pub width_us: Signal<In, Bits<PULSE_BITS>>,
+    /// Registered, so that the comparator's settling never reaches the
+    /// flight controller as a glitch (a pulse is a clock late, its width and
+    /// period unchanged).
     pub pin: Signal<Out, Bit>,
     /// One clock at the start of each PWM frame.
     pub frame_start: Signal<Out, Bit>,
     us: DFF<Bits<PWM_COUNT_BITS>>,
     latched: DFF<Bits<PWM_COUNT_BITS>>,
+    high: DFF<Bit>,
     last: Constant<Bits<PWM_COUNT_BITS>>,
 }
 
@@ -72,6 +76,7 @@ impl PwmOut {
             frame_start: Default::default(),
             us: Default::default(),
             latched: Default::default(),
+            high: Default::default(),
             last: Constant::new(((p.pwm.period_us - 1) as u64).to_bits()),
         }
     }
@@ -80,7 +85,7 @@ impl PwmOut {
 impl Logic for PwmOut {
     #[hdl_gen]
     fn update(&mut self) {
-        dff_setup!(self, clock, us, latched);
+        dff_setup!(self, clock, us, latched, high);
         self.frame_start.next = false;
         if self.us_tick.val() {
             self.us.d.next = self.us.q.val() + 1;
@@ -90,7 +95,8 @@ impl Logic for PwmOut {
                 self.frame_start.next = true;
             }
         }
-        self.pin.next = self.us.q.val() < self.latched.q.val();
+        self.high.d.next = self.us.q.val() < self.latched.q.val();
+        self.pin.next = self.high.q.val();
     }
 }
 

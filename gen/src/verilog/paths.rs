@@ -100,7 +100,8 @@ impl Netlist {
     pub fn read(verilog: &str) -> Netlist {
         let mut modules = HashMap::new();
         let mut current: Option<(String, HashMap<String, String>, Vec<String>)> = None;
-        for line in verilog.lines() {
+        for raw in verilog.lines() {
+            let line = &normalize(raw);
             if let Some(rest) = line.strip_prefix("module ") {
                 let name = rest.split('(').next().unwrap_or(rest).trim().to_string();
                 current = Some((name, HashMap::new(), vec![]));
@@ -155,12 +156,34 @@ impl Netlist {
     }
 }
 
+/// A line of yosys's netlist in rust-hdl's spelling: escaped identifiers
+/// (`\\phase$q `) unescaped, `name (` as `name(`.
+fn normalize(line: &str) -> String {
+    let mut out = line.replace('\\', "");
+    while out.contains(" (") && !out.trim_start().starts_with('.') {
+        let before = out.clone();
+        out = out.replace(" (", "(");
+        if out == before {
+            break;
+        }
+    }
+    out
+}
+
 /// The net a declaration line declares (`reg [3:0] x$q;`, `reg[11:0] mem[1023:0];`).
 fn declared_net(t: &str) -> Option<String> {
     let t = t.split("/*").next().unwrap_or(t).trim_end();
-    let rest = ["input wire", "output reg", "output wire", "reg", "wire"]
-        .iter()
-        .find_map(|k| t.strip_prefix(k).filter(|r| r.starts_with([' ', '['])))?;
+    let rest = [
+        "input wire",
+        "output reg",
+        "output wire",
+        "input",
+        "output",
+        "reg",
+        "wire",
+    ]
+    .iter()
+    .find_map(|k| t.strip_prefix(k).filter(|r| r.starts_with([' ', '['])))?;
     let rest = rest.trim().trim_end_matches(';').trim_end();
     let rest = match rest.strip_prefix('[') {
         Some(r) => r.split_once(']')?.1,
