@@ -3,8 +3,8 @@
 //! in Icarus, and corrupted expectations the checker must catch (in Verilator).
 
 mod common;
-use common::{perch, save, scenes, small, text};
-use perch::cosim::{build, build_and_run, Simulator};
+use common::{perch, rerun_in_verilator, save, scenes, small, text};
+use perch::cosim::{build_and_run, Simulator};
 use perch_hdl::Params;
 use perch_sim::scene::{synthesize, SceneKind};
 use std::time::Duration;
@@ -120,15 +120,7 @@ fn the_exported_testbench_passes_in_icarus_and_a_corrupted_expectation_is_caught
 
     // The corrupted expectations in Verilator (the same testbench, built
     // once; it reads the expectations when it starts).
-    let (mut sim, _, _) = build(
-        Simulator::Verilator,
-        &tb,
-        "perch_tb",
-        &["perch_tb.v", "perch_top.v"],
-        false,
-    )
-    .unwrap();
-    let mut run_again = || String::from_utf8_lossy(&sim.output().unwrap().stdout).into_owned();
+    let mut run_again = rerun_in_verilator(&tb);
 
     // One expected word off by one in frame 1's Hough space and one in frame
     // 0's combined space: the checker must name each frame, stage and cell.

@@ -4,8 +4,7 @@
 //! (`perch_sim::faults`) and every good frame must match the model.
 
 mod common;
-use common::{perch, scenes, small, text};
-use perch::cosim::{build, Simulator};
+use common::{perch, rerun_in_verilator, scenes, small, text};
 use perch_hdl::Params;
 use perch_sim::faults::{plan, Effect, FaultKind};
 use perch_sim::scene::SceneKind;
@@ -154,15 +153,7 @@ fn the_fault_checks_catch_a_chip_that_ignores_a_fault() {
     args.extend(images.iter().map(|i| i.to_str().unwrap()));
     let out = perch(&args);
     assert!(out.status.success(), "{}", text(&out));
-    let (mut run, _, _) = build(
-        Simulator::Verilator,
-        &tb,
-        "perch_tb",
-        &["perch_tb.v", "perch_top.v"],
-        false,
-    )
-    .unwrap();
-    let mut go = || String::from_utf8_lossy(&run.output().unwrap().stdout).into_owned();
+    let mut go = rerun_in_verilator(&tb);
     let printed = go();
     assert!(printed.lines().any(|l| l == "PASS"), "{printed}");
 

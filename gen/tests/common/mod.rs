@@ -59,3 +59,18 @@ pub fn small(dir: &Path) -> (Params, PathBuf) {
 pub fn args(paths: &[PathBuf]) -> Vec<&str> {
     paths.iter().map(|p| p.to_str().unwrap()).collect()
 }
+
+/// The exported testbench in `dir` built once in Verilator; each call runs
+/// it again (it reads its `$readmemh` files when it starts, so edited
+/// expectations take effect) and returns what it printed.
+pub fn rerun_in_verilator(dir: &Path) -> impl FnMut() -> String {
+    let (mut sim, _, _) = perch::cosim::build(
+        perch::cosim::Simulator::Verilator,
+        dir,
+        "perch_tb",
+        &["perch_tb.v", "perch_top.v"],
+        false,
+    )
+    .expect("build the testbench in Verilator");
+    move || String::from_utf8_lossy(&sim.output().expect("run the testbench").stdout).into_owned()
+}
