@@ -218,6 +218,8 @@ module perch_core(clock,reset_n,cam_pclk,cam_href,cam_vsync,cam_data,rc_yaw,rc_t
     // Local signals
     reg  take /*verilator isolate_assignments*/;
     reg  drop_token /*verilator isolate_assignments*/;
+    reg  kept /*verilator isolate_assignments*/;
+    reg  bad_frame /*verilator isolate_assignments*/;
     reg  [32:0] detection_word /*verilator isolate_assignments*/;
 
     // Sub module instances
@@ -400,16 +402,18 @@ module perch_core(clock,reset_n,cam_pclk,cam_href,cam_vsync,cam_data,rc_yaw,rc_t
         end
         front$clock = clock;
         front$reset = reset_sync2$q;
-        front$pix_valid = take & ~drop_token & (capture$kind == kind_pixel);
+        kept = take & ~drop_token;
+        bad_frame = kept & (capture$kind == kind_end_bad);
+        front$pix_valid = kept & (capture$kind == kind_pixel);
         front$pix_sof = capture$sof;
         front$pix_sol = capture$sol;
         front$pix_eof = capture$eof;
         front$pix_y = capture$y;
-        front$abort = take & ~drop_token & (capture$kind == kind_end_bad);
-        if (take & ~drop_token & (capture$kind == kind_end_bad)) begin
+        front$abort = bad_frame;
+        if (bad_frame) begin
             error_led$d = 1'b1;
         end
-        if (take & ~drop_token & (capture$kind == kind_end_ok)) begin
+        if (kept & (capture$kind == kind_end_ok)) begin
             error_led$d = 1'b0;
         end
         extractor$clock = clock;

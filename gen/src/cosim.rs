@@ -138,6 +138,12 @@ pub fn run_limit(sim: Simulator, cycles: u64) -> Duration {
     Duration::from_secs(120 + cycles / per_s)
 }
 
+/// The same for a gate-level netlist, about 100 times slower than the RTL
+/// (measured 1,000-6,500 cycles/s in Verilator): a fifth of the RTL's margin.
+fn netlist_run_limit(sim: Simulator, cycles: u64) -> Duration {
+    run_limit(sim, cycles * 20)
+}
+
 /// The camera timing `perch sim` and `perch testbench` drive.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum CameraArg {
@@ -345,7 +351,10 @@ pub fn sim(
         "perch_tb",
         &sources.iter().map(String::as_str).collect::<Vec<_>>(),
         vcd.is_some(),
-        run_limit(simulator, tb.cycles * if options.netlist { 20 } else { 1 }),
+        match options.netlist {
+            true => netlist_run_limit(simulator, tb.cycles),
+            false => run_limit(simulator, tb.cycles),
+        },
         |line| {
             bar.set_message("simulating");
             if let Some(frame) = line

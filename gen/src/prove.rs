@@ -16,7 +16,7 @@
 //! when the step still fails at the depth limit, a counterexample to
 //! induction (not necessarily reachable).
 
-use crate::ports::{ports, Dir};
+use crate::ports::Dir;
 use crate::tools::{self, Tool};
 use anyhow::{bail, Context, Result};
 use perch_hdl::layout::{COUNT_BITS, PULSE_BITS, PWM_COUNT_BITS, SLICE_ADDR_BITS, TICK_BITS};
@@ -30,12 +30,12 @@ use std::time::Duration;
 /// How long one property's proof may take.
 const PROOF_LIMIT: Duration = Duration::from_secs(900);
 
-/// The module a property's wrapper instantiates.
+/// The module a property's wrapper instantiates, every port free.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Top {
-    /// The chip's core (`perch_core`), every port free.
+    /// The chip's core (`perch_core`).
     Core,
-    /// One Hough bank (`perch_bank`), every port free.
+    /// One Hough bank (`perch_bank`).
     Bank,
 }
 
@@ -265,31 +265,46 @@ pub fn properties(p: &Params) -> Vec<Property> {
     ]
 }
 
-/// The ports of `top` as the wrapper declares and connects them.
-fn top_ports(p: &Params, top: Top) -> Vec<(Dir, usize, String)> {
-    match top {
-        Top::Core => ports(p)
-            .into_iter()
-            .map(|q| (q.dir, q.core_width, q.core.to_string()))
-            .collect(),
-        Top::Bank => {
-            use perch_hdl::layout::FIHT2_BITS;
-            let i = |w, n: &str| (Dir::Input, w, n.to_string());
-            vec![
-                i(1, "clock"),
-                i(1, "vote_valid"),
-                i(1, "vote_inner"),
-                i(FIHT2_BITS, "vote_p"),
-                i(FIHT2_BITS, "vote_q"),
-                i(1, "scan"),
-                i(SLICE_ADDR_BITS, "scan_addr"),
-                i(1, "write_en"),
-                i(SLICE_ADDR_BITS, "write_addr"),
-                i(COUNT_BITS, "write_data"),
-                (Dir::Output, COUNT_BITS, "read_data".into()),
-            ]
-        }
+/// The ports of `module` as the emitted text declares them (rust-hdl's
+/// `input wire  [9:0] name;` lines), for the wrapper to declare and connect.
+fn module_ports(verilog: &str, module: &str) -> Result<Vec<(Dir, usize, String)>> {
+    let head = format!("module {module}(");
+    let body = verilog
+        .split_once(&head)
+        .map(|(_, rest)| rest.split("endmodule").next().unwrap_or(rest))
+        .with_context(|| format!("the Verilog has no module {module}"))?;
+    let mut out = vec![];
+    for line in body.lines().map(str::trim) {
+        let (dir, rest) = if let Some(r) = line.strip_prefix("input wire") {
+            (Dir::Input, r)
+        } else if let Some(r) = line
+            .strip_prefix("output reg")
+            .or_else(|| line.strip_prefix("output wire"))
+        {
+            (Dir::Output, r)
+        } else {
+            continue;
+        };
+        let rest = rest
+            .split("/*")
+            .next()
+            .unwrap_or(rest)
+            .trim()
+            .trim_end_matches(';');
+        let (width, name) = match rest.strip_prefix('[') {
+            Some(r) => {
+                let (range, name) = r.split_once(']').context("a port range")?;
+                let hi: usize = range.split(':').next().unwrap_or("").trim().parse()?;
+                (hi + 1, name)
+            }
+            None => (1, rest),
+        };
+        out.push((dir, width, name.trim().to_string()));
     }
+    if out.is_empty() {
+        bail!("module {module} declares no ports");
+    }
+    Ok(out)
 }
 
 fn range(w: usize) -> String {
@@ -301,8 +316,7 @@ fn range(w: usize) -> String {
 }
 
 /// The formal wrapper of `prop`.
-fn wrapper(p: &Params, prop: &Property) -> String {
-    let ports = top_ports(p, prop.top);
+fn wrapper(ports: &[(Dir, usize, String)], prop: &Property) -> String {
     let inputs: Vec<String> = ports
         .iter()
         .filter(|(d, _, _)| *d == Dir::Input)
@@ -313,7 +327,7 @@ fn wrapper(p: &Params, prop: &Property) -> String {
         prop.name,
         inputs.join(", ")
     );
-    for (d, w, n) in &ports {
+    for (d, w, n) in ports {
         if *d == Dir::Output {
             let _ = writeln!(out, "  wire {}{n};", range(*w));
         }
@@ -398,7 +412,8 @@ pub fn prove(
     for prop in properties(p) {
         let dir = tempfile::tempdir()?;
         std::fs::write(dir.path().join("design.v"), verilog)?;
-        std::fs::write(dir.path().join("props.v"), wrapper(p, &prop))?;
+        let ports = module_ports(verilog, prop.top.module())?;
+        std::fs::write(dir.path().join("props.v"), wrapper(&ports, &prop))?;
         let vcd = format!("{}.vcd", prop.name);
         let run = tools::run(
             Tool::Yosys,

@@ -75,6 +75,8 @@ pub struct PerchTop {
     pub discarding: DFF<Bit>,
     take: Signal<Local, Bit>,
     drop_token: Signal<Local, Bit>,
+    kept: Signal<Local, Bit>,
+    bad_frame: Signal<Local, Bit>,
     kind_pixel: Constant<Bits<2>>,
     kind_end_bad: Constant<Bits<2>>,
     kind_end_ok: Constant<Bits<2>>,
@@ -119,6 +121,8 @@ impl PerchTop {
             error_led: Default::default(),
             discarding: Default::default(),
             drop_token: Default::default(),
+            kept: Default::default(),
+            bad_frame: Default::default(),
             take: Default::default(),
             kind_pixel: Constant::new(KIND_PIXEL.to_bits()),
             kind_end_bad: Constant::new(KIND_END_BAD.to_bits()),
@@ -166,26 +170,21 @@ impl Logic for PerchTop {
         }
         self.front.clock.next = self.clock.val();
         self.front.reset.next = self.reset_sync2.q.val();
-        self.front.pix_valid.next = self.take.val()
-            & !self.drop_token.val()
-            & (self.capture.kind.val() == self.kind_pixel.val());
+        // A token taken and not dropped, and the capture's verdict in it.
+        self.kept.next = self.take.val() & !self.drop_token.val();
+        self.bad_frame.next =
+            self.kept.val() & (self.capture.kind.val() == self.kind_end_bad.val());
+        self.front.pix_valid.next =
+            self.kept.val() & (self.capture.kind.val() == self.kind_pixel.val());
         self.front.pix_sof.next = self.capture.sof.val();
         self.front.pix_sol.next = self.capture.sol.val();
         self.front.pix_eof.next = self.capture.eof.val();
         self.front.pix_y.next = self.capture.y.val();
-        self.front.abort.next = self.take.val()
-            & !self.drop_token.val()
-            & (self.capture.kind.val() == self.kind_end_bad.val());
-        if self.take.val()
-            & !self.drop_token.val()
-            & (self.capture.kind.val() == self.kind_end_bad.val())
-        {
+        self.front.abort.next = self.bad_frame.val();
+        if self.bad_frame.val() {
             self.error_led.d.next = true;
         }
-        if self.take.val()
-            & !self.drop_token.val()
-            & (self.capture.kind.val() == self.kind_end_ok.val())
-        {
+        if self.kept.val() & (self.capture.kind.val() == self.kind_end_ok.val()) {
             self.error_led.d.next = false;
         }
 

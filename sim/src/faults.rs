@@ -214,7 +214,8 @@ pub fn plan(
     if p.frame.height < 3 {
         return Err("fault injection needs frames of at least 3 lines".into());
     }
-    // Fault slots are 1 + 2i + (a gap share): choose which odd positions.
+    // Each fault takes its frame and the good one after it; the frames to
+    // spare become gaps before random faults (and after the last).
     let need = 2 * faults + 1;
     if frames < need {
         return Err(format!(
@@ -222,7 +223,6 @@ pub fn plan(
         ));
     }
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    // Spread the spare frames as gaps after random faults.
     let mut gaps = vec![0usize; faults + 1];
     for _ in 0..frames - need {
         let i = rng.gen_range(0..gaps.len());
