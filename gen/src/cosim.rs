@@ -16,7 +16,9 @@ use perch_sim::expect::{
 };
 use perch_sim::faults::{self, stream_end_ps, Effect, Fault};
 use perch_sim::harness::top::{run_chip, ChipStimulus};
-use perch_sim::stimulus::{run_end_ps, tail_us, Camera, CameraTiming, RcScenario, Receiver};
+use perch_sim::stimulus::{
+    delivered, run_end_ps, tail_us, Camera, CameraTiming, RcScenario, Receiver,
+};
 use perch_sim::Frame;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -42,6 +44,9 @@ impl Simulator {
         }
     }
 }
+
+/// The simulation models of the Xilinx clock primitives, next to perch_top.v.
+pub const MODELS_FILE: &str = "perch_models.v";
 
 /// How long building a testbench may take (Verilator compiles C++).
 const BUILD_LIMIT: Duration = Duration::from_secs(1200);
@@ -110,6 +115,13 @@ pub fn build(
         args.push("--trace");
     }
     args.extend_from_slice(sources);
+    // perch_top's clock primitives need their simulation models (yosys's
+    // cells_sim.v, with a netlist, has its own BUFG).
+    if sources.contains(&"perch_top.v") {
+        let with_bufg = !sources.contains(&"cells_sim.v");
+        std::fs::write(dir.join(MODELS_FILE), crate::verilog::xclk::models(with_bufg))?;
+        args.push(MODELS_FILE);
+    }
     let build = tools::run(tool, &args, dir, BUILD_LIMIT)?;
     if !build.success() {
         let err = build.text();
@@ -175,11 +187,22 @@ pub fn make_testbench(
     vcd: Option<&str>,
     limit_ms: Option<u64>,
 ) -> Result<Testbench> {
-    let expect = fault_expectations(params, frames, plan);
+    // What the chip sees through the camera's data pins.
+    let frames: Vec<Frame> = frames.iter().map(|f| delivered(params, f)).collect();
+    let expect = fault_expectations(params, &frames, plan);
     let timing = camera.timing(params);
     let receiver = run_receiver(params, &timing, plan, rc);
     testbench::testbench(
-        params, design, frames, plan, &expect, &timing, &receiver, vcd, limit_ms,
+        params,
+        design,
+        &frames,
+        plan,
+        &expect,
+        &timing,
+        &receiver,
+        rc.telemetry_mode(),
+        vcd,
+        limit_ms,
     )
     .map_err(|e| anyhow::anyhow!(e))
 }
@@ -463,6 +486,7 @@ fn sim_rust_hdl(
     vcd: Option<&Path>,
     limit_ms: Option<u64>,
 ) -> Result<bool> {
+    let frames: &[Frame] = &frames.iter().map(|f| delivered(params, f)).collect::<Vec<_>>();
     let expect = expectations(params, frames);
     let timing = camera.timing(params);
     let receiver = run_receiver(params, &timing, &vec![None; frames.len()], rc);
@@ -551,13 +575,16 @@ pub fn write_testbench(
         None,
         None,
     )?;
-    let mut files = vec![("perch_top.v".to_string(), verilog)];
+    let mut files = vec![
+        ("perch_top.v".to_string(), verilog),
+        (MODELS_FILE.to_string(), verilog::xclk::models(true)),
+    ];
     files.extend(tb.files.iter().cloned());
     crate::generate::write_files(out, &files, "perch testbench")
         .with_context(|| format!("writing the testbench to {}", out.display()))?;
     eprintln!(
-        "run it: cd {} && iverilog -g2001 -o tb.vvp perch_tb.v perch_top.v && vvp -n tb.vvp\n\
-         \x20  or: verilator --binary --timescale 1ns/1ps -Wno-fatal -Wno-lint -Wno-style --top-module perch_tb perch_tb.v perch_top.v && obj_dir/Vperch_tb\n\
+        "run it: cd {} && iverilog -g2001 -o tb.vvp perch_tb.v perch_top.v {MODELS_FILE} && vvp -n tb.vvp\n\
+         \x20  or: verilator --binary --timescale 1ns/1ps -Wno-fatal -Wno-lint -Wno-style --top-module perch_tb perch_tb.v perch_top.v {MODELS_FILE} && obj_dir/Vperch_tb\n\
          ({} system clock cycles; it prints PASS or the first mismatch per frame)",
         out.display(),
         tb.cycles

@@ -7,6 +7,7 @@
 //! the stimulus and the expectations, plain Rust.
 
 pub mod board;
+pub mod bringup_tb;
 pub mod config;
 pub mod cosim;
 pub mod flows;

@@ -36,7 +36,20 @@ pub enum Group {
     Camera,
     FlightLink,
     Status,
+    Telemetry,
     Video,
+}
+
+/// Where a port's signal comes from in the wrapper.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Source {
+    /// The core's port of the same width (or cut: `core_width`).
+    Core,
+    /// Open drain: the core says "pull low" on `core`; the pin is 0 or Z
+    /// and needs a pull-up (the UCF/XDC ask for the FPGA's).
+    OpenDrain,
+    /// The camera clock made by `perch_xclk` (the family's clock primitive).
+    Xclk,
 }
 
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -51,6 +64,7 @@ pub struct Port {
     pub core_width: usize,
     pub clock: Option<ClockKind>,
     pub group: Group,
+    pub source: Source,
 }
 
 impl Port {
@@ -76,7 +90,7 @@ impl Port {
 }
 
 /// The ports of `perch_top` for these parameters (video channels are
-/// `video.color_bits` wide).
+/// `video.color_bits` wide, the camera data `frame.data_bits`).
 pub fn ports(params: &Params) -> Vec<Port> {
     let c = params.video.color_bits as usize;
     let port = |name, core, dir, width, group| Port {
@@ -87,6 +101,11 @@ pub fn ports(params: &Params) -> Vec<Port> {
         core_width: width,
         clock: None,
         group,
+        source: Source::Core,
+    };
+    let open_drain = |name, core| Port {
+        source: Source::OpenDrain,
+        ..port(name, core, Dir::Output, 1, Group::Camera)
     };
     let clock = |name, core, kind, group| Port {
         clock: Some(kind),
@@ -103,17 +122,36 @@ pub fn ports(params: &Params) -> Vec<Port> {
         clock("cam_pclk", "cam_pclk", ClockKind::Camera, Group::Camera),
         port("cam_href", "cam_href", Input, 1, Group::Camera),
         port("cam_vsync", "cam_vsync", Input, 1, Group::Camera),
-        port("cam_data", "cam_data", Input, 10, Group::Camera),
+        Port {
+            core_width: 10,
+            ..port(
+                "cam_data",
+                "cam_data",
+                Input,
+                params.frame.data_bits as usize,
+                Group::Camera,
+            )
+        },
+        Port {
+            source: Source::Xclk,
+            ..port("cam_xclk", "", Output, 1, Group::Camera)
+        },
+        port("cam_reset_n", "cam_reset_n", Output, 1, Group::Camera),
+        port("cam_pwdn", "cam_pwdn", Output, 1, Group::Camera),
+        open_drain("cam_sioc", "cam_sioc_low"),
+        open_drain("cam_siod", "cam_siod_low"),
         port("rc_yaw", "rc_yaw", Input, 1, Group::FlightLink),
         port("rc_trigger", "rc_trigger", Input, 1, Group::FlightLink),
         port("pwm_yaw", "pwm_yaw", Output, 1, Group::FlightLink),
         port("led_auto", "led_auto", Output, 1, Group::Status),
         port("led_found", "led_found", Output, 1, Group::Status),
         port("led_error", "led_error", Output, 1, Group::Status),
+        port("uart_tx", "uart_tx", Output, 1, Group::Telemetry),
         video("vid_r"),
         video("vid_g"),
         video("vid_b"),
-        port("vid_href", "vid_href", Output, 1, Group::Video),
+        port("vid_de", "vid_de", Output, 1, Group::Video),
+        port("vid_hsync", "vid_hsync", Output, 1, Group::Video),
         port("vid_vsync", "vid_vsync", Output, 1, Group::Video),
     ]
 }
@@ -139,6 +177,10 @@ pub fn testbench_dut(params: &Params) -> String {
     for p in &ports {
         match p.dir {
             Dir::Input => out += &format!("  reg {}{} = {}'h0;\n", p.range(), p.name, p.width),
+            // An open-drain pin has its pull-up on the board.
+            Dir::Output if p.source == Source::OpenDrain => {
+                out += &format!("  tri1 {}{};\n", p.range(), p.name)
+            }
             Dir::Output => out += &format!("  wire {}{};\n", p.range(), p.name),
         }
     }
@@ -162,7 +204,9 @@ mod tests {
         assert!(bits.contains(&"cam_data<9>".to_string()));
         assert!(bits.contains(&"vid_r<3>".to_string()));
         assert!(!bits.contains(&"vid_r<4>".to_string()));
-        assert_eq!(bits.iter().filter(|b| b.starts_with("vid_")).count(), 14);
+        assert_eq!(bits.iter().filter(|b| b.starts_with("vid_")).count(), 15);
+        p.frame.data_bits = 8;
+        assert!(!port_bits(&p).contains(&"cam_data<8>".to_string()));
         assert_eq!(clock_port(&p, ClockKind::System).name, "clk");
         assert_eq!(clock_port(&p, ClockKind::Camera).name, "cam_pclk");
     }

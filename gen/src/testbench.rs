@@ -24,9 +24,7 @@ use perch_sim::expect::{
     OUTCOME_COMMAND,
 };
 use perch_sim::faults::{stream_end_ps, Fault, FaultKind};
-use perch_sim::stimulus::{
-    reset_ps, system_clock_ps, CameraTiming, RcTrain, Receiver, LEAD_CYCLES,
-};
+use perch_sim::stimulus::{reset_ps, system_clock_ps, CameraTiming, RcTrain, Receiver};
 use perch_sim::Frame;
 use std::fmt::Write as _;
 
@@ -116,13 +114,13 @@ pub(crate) fn camera_frame(pixel: &str, before_lines: &str) -> String {
               open_slot = f;
               first_px = 1'b0;
             end
-            cam_data = YUYV ? {pixel} : 10'd512;
+            cam_data = YUYV ? ({pixel} >> DROP) : CHROMA;
             @(negedge cam_pclk);
-            cam_data = YUYV ? 10'd512 : {pixel};
+            cam_data = YUYV ? CHROMA : ({pixel} >> DROP);
             @(negedge cam_pclk);
           end
           cam_href = 1'b0;
-          cam_data = 10'h0;
+          cam_data = 0;
           repeat (H_BLANK) @(negedge cam_pclk);
         end
       end
@@ -146,6 +144,9 @@ pub(crate) fn camera_localparams(p: &Params, timing: &CameraTiming) -> String {
         "  localparam W = {};
   localparam H = {};
   localparam YUYV = {};
+  // An 8-bit camera sends the top 8 bits of each 10-bit word.
+  localparam DROP = {};
+  localparam CHROMA = 512 >> DROP;
   localparam VSYNC_CYCLES = {};
   localparam BACK_PORCH = {};
   localparam H_BLANK = {};
@@ -159,6 +160,7 @@ pub(crate) fn camera_localparams(p: &Params, timing: &CameraTiming) -> String {
         p.frame.width,
         p.frame.height,
         matches!(p.frame.yuv_order, perch_hdl::YuvOrder::Yuyv) as u32,
+        10 - p.frame.data_bits,
         timing.vsync_cycles,
         timing.back_porch_cycles,
         timing.h_blank_cycles,
@@ -273,6 +275,7 @@ pub fn testbench(
     expect: &FaultExpectations,
     timing: &CameraTiming,
     receiver: &Receiver,
+    auto_mode: Option<bool>,
     vcd: Option<&str>,
     limit_ms: Option<u64>,
 ) -> Result<Testbench, String> {
@@ -343,6 +346,7 @@ pub fn testbench(
     );
 
     let pixels = hex_lines(frames.iter().flat_map(|f| f.y.iter().map(|&v| v as u64)), 3);
+    let uart = perch_sim::telemetry::expected_bytes(p, plan, expect, auto_mode);
     let records: Vec<&FrameRecord> = expect.results.iter().map(|(_, r)| r).collect();
     let words: Vec<(Vec<u16>, Vec<u16>)> = records
         .iter()
@@ -511,13 +515,14 @@ module perch_tb;
   initial for (vi = 0; vi < SLOTS; vi = vi + 1) vcount[vi] = 0;
   reg last_vid_vsync = 1'b0;
   reg [{vb1}:0] vgot;
+  wire vsync_on = vid_vsync ^ {v_low};
   always @(negedge cam_pclk) begin
-    if (vid_vsync && !last_vid_vsync) begin
+    if (vsync_on && !last_vid_vsync) begin
       vslot = cam_slot;
       vpixel = 0;
     end
-    last_vid_vsync = vid_vsync;
-    if (vid_href) begin
+    last_vid_vsync = vsync_on;
+    if (vid_de) begin
       if (vphase % 2 == 0 && vslot >= 0 && vslot < SLOTS && vpixel < W*H) begin
         if (slot_tab[vslot][49]) begin
           vgot = {{vid_r, vid_g, vid_b}};
@@ -536,6 +541,7 @@ module perch_tb;
       vphase = 0;
   end
 
+{bringup}
   task bank_mismatch;
     input integer fr;
     input combined;
@@ -707,7 +713,7 @@ module perch_tb;
     end
     pulses = pulses + 1;
     // Done once the last frame's command and the receiver's last pulse are through.
-    if (pulse_frame == FRAMES - 1 && $time >= {rc_end_ns}) finish_run;
+    if (pulse_frame == FRAMES - 1 && $time >= {rc_end_ns} && {bringup_done}) finish_run;
   end
 
   // Or when the time is up (a frame that never completes).
@@ -754,6 +760,7 @@ module perch_tb;
       mismatches = mismatches + 1;
       $display("NO PWM pulse measured");
     end
+{bringup_summary}
     $display("CYCLES %0d", cycles);
     $display("PULSES %0d", pulses);
     if (mismatches == 0) $display("PASS");
@@ -773,7 +780,11 @@ endmodule
         dut = testbench_dut(p),
         cb1 = COUNT_BITS - 1,
         reset_ns = ps_to_ns(reset_ps),
-        lead = LEAD_CYCLES,
+        lead = timing.lead_cycles,
+        v_low = p.video.vsync_active_low as u8,
+        bringup = crate::bringup_tb::processes(p, timing, uart.len()),
+        bringup_done = crate::bringup_tb::done_condition(),
+        bringup_summary = crate::bringup_tb::summary(),
         rc_trigger = rc_train_process("rc_trigger", &receiver.trigger),
         rc_yaw = rc_train_process("rc_yaw", &receiver.manual),
         pwm_ns = p.pwm.period_us as u64 * 1000,
@@ -808,6 +819,8 @@ endmodule
             ("exp_rec.hex".into(), recs),
             ("exp_video.hex".into(), video_hex),
             ("exp_pwm.hex".into(), pwm_hex),
+            ("exp_sccb.hex".into(), crate::bringup_tb::sccb_table(p)),
+            ("exp_uart.hex".into(), crate::bringup_tb::uart_table(&uart)),
         ],
         frames: slots,
         cycles,
@@ -866,9 +879,9 @@ pub fn parse_output(text: &str, frames: usize) -> TbReport {
             pulses = v.trim().parse().unwrap_or(0);
         } else if line == "PASS" {
             pass = true;
-        } else if line.starts_with("PWM ")
-            || line.starts_with("INCOMPLETE")
-            || line.starts_with("NO PWM")
+        } else if ["PWM ", "INCOMPLETE", "NO PWM", "SCCB ", "XCLK ", "UART ", "HSYNC "]
+            .iter()
+            .any(|p| line.starts_with(p))
         {
             other.push(line.to_string());
         }

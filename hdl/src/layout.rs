@@ -39,6 +39,15 @@ pub const RC_AGE_BITS: usize = 24;
 pub const LINE_COUNT_BITS: usize = 13;
 /// Width of the system clocks per µs counter.
 pub const TICK_BITS: usize = 10;
+/// Address bits of the camera's SCCB register-table ROM.
+pub const SETUP_ROM_BITS: usize = 8;
+/// Width of the camera setup's wait counter, in µs (reset, boot).
+pub const SETUP_US_BITS: usize = 21;
+/// The longest reset or boot wait of the camera setup, µs.
+pub const SETUP_MAX_US: u32 = 1_000_000;
+const _: () = assert!((SETUP_MAX_US as u64) < 1 << SETUP_US_BITS);
+/// The telemetry UART's bit time may be this far off the configured rate.
+pub const UART_MAX_BAUD_ERROR: f64 = 0.025;
 
 /// Address bits of one bank: the angle bit above an angle's area and bin bits.
 pub const SLICE_ADDR_BITS: usize = BANK_ADDR_BITS + 1;

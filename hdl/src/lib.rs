@@ -4,6 +4,7 @@ pub mod add_suppress;
 pub mod arith;
 pub mod binarize;
 pub mod camera_capture;
+pub mod camera_setup;
 pub mod extract;
 pub mod fiht2;
 pub mod front_half;
@@ -13,6 +14,8 @@ pub mod overlay;
 pub mod params;
 pub mod pipeline_slice;
 pub mod rc_pwm;
+pub mod telemetry;
+pub mod video_sync;
 pub mod top;
 pub mod yaw_control;
 

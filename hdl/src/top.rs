@@ -13,6 +13,12 @@
 //! lines only after its last pixel has already been processed: its result
 //! stands, and the LED reports it.
 //!
+//! Bring-up: the camera's reset and SCCB register table (`CameraSetup`) run
+//! once after power-up; camera frames are dropped until they are done (up
+//! to the first frame whose first pixel comes after). Each frame result goes
+//! out as a telemetry line on `uart_tx`; the video carries VGA-style syncs.
+//! XCLK is made in the board wrapper (the family's clock primitive).
+//!
 //! Reset (`reset_n`, synchronized) returns the system-clock side to its
 //! power-up state: work in progress is aborted (banks cleared), the filter
 //! and the controller emptied, the command back to T_stable, the LEDs off;
@@ -21,6 +27,9 @@
 //! on (no pulse is cut short); the video keeps the last detection drawn.
 
 use crate::camera_capture::{CameraCapture, KIND_END_BAD, KIND_END_OK, KIND_PIXEL};
+use crate::camera_setup::CameraSetup;
+use crate::telemetry::Telemetry;
+use crate::video_sync::VideoSync;
 use crate::extract::Extractor;
 use crate::front_half::FrontHalf;
 use crate::overlay::VideoOverlay;
@@ -39,6 +48,14 @@ pub struct PerchTop {
     pub cam_href: Signal<In, Bit>,
     pub cam_vsync: Signal<In, Bit>,
     pub cam_data: Signal<In, Bits<10>>,
+    /// The camera's reset (active low) and power-down (held off).
+    pub cam_reset_n: Signal<Out, Bit>,
+    pub cam_pwdn: Signal<Out, Bit>,
+    /// SCCB, open drain: pull SIOC / SIOD low (the wrapper drives 0 or Z).
+    pub cam_sioc_low: Signal<Out, Bit>,
+    pub cam_siod_low: Signal<Out, Bit>,
+    /// Telemetry, one line per frame result.
+    pub uart_tx: Signal<Out, Bit>,
     pub rc_yaw: Signal<In, Bit>,
     pub rc_trigger: Signal<In, Bit>,
     pub pwm_yaw: Signal<Out, Bit>,
@@ -50,9 +67,14 @@ pub struct PerchTop {
     pub vid_r: Signal<Out, Bits<8>>,
     pub vid_g: Signal<Out, Bits<8>>,
     pub vid_b: Signal<Out, Bits<8>>,
-    pub vid_href: Signal<Out, Bit>,
+    /// Data enable (the camera's HREF, delayed like the pixels).
+    pub vid_de: Signal<Out, Bit>,
+    pub vid_hsync: Signal<Out, Bit>,
     pub vid_vsync: Signal<Out, Bit>,
 
+    pub setup: CameraSetup,
+    pub telemetry: Telemetry,
+    pub sync: VideoSync,
     pub capture: CameraCapture,
     pub front: FrontHalf,
     pub extractor: Extractor,
@@ -81,6 +103,7 @@ pub struct PerchTop {
     kind_end_bad: Constant<Bits<2>>,
     kind_end_ok: Constant<Bits<2>>,
     found_bit: Constant<Bits<33>>,
+    power_down: Constant<Bit>,
     detection_word: Signal<Local, Bits<33>>,
 }
 
@@ -93,6 +116,11 @@ impl PerchTop {
             cam_href: Default::default(),
             cam_vsync: Default::default(),
             cam_data: Default::default(),
+            cam_reset_n: Default::default(),
+            cam_pwdn: Default::default(),
+            cam_sioc_low: Default::default(),
+            cam_siod_low: Default::default(),
+            uart_tx: Default::default(),
             rc_yaw: Default::default(),
             rc_trigger: Default::default(),
             pwm_yaw: Default::default(),
@@ -102,8 +130,12 @@ impl PerchTop {
             vid_r: Default::default(),
             vid_g: Default::default(),
             vid_b: Default::default(),
-            vid_href: Default::default(),
+            vid_de: Default::default(),
+            vid_hsync: Default::default(),
             vid_vsync: Default::default(),
+            setup: CameraSetup::new(p),
+            telemetry: Telemetry::new(p),
+            sync: VideoSync::new(p),
             capture: CameraCapture::new(p),
             front: FrontHalf::new(p),
             extractor: Extractor::new(p),
@@ -128,6 +160,7 @@ impl PerchTop {
             kind_end_bad: Constant::new(KIND_END_BAD.to_bits()),
             kind_end_ok: Constant::new(KIND_END_OK.to_bits()),
             found_bit: Constant::new((1u64 << 32).to_bits()),
+            power_down: Constant::new(false),
             detection_word: Default::default(),
         }
     }
@@ -155,15 +188,25 @@ impl Logic for PerchTop {
         self.capture.data.next = self.cam_data.val();
         self.capture.clock.next = self.clock.val();
 
+        // The camera's reset and register table, once after power-up.
+        self.setup.clock.next = self.clock.val();
+        self.setup.us_tick.next = self.us_tick.tick.val();
+        self.cam_reset_n.next = self.setup.cam_reset_n.val();
+        self.cam_pwdn.next = self.power_down.val();
+        self.cam_sioc_low.next = self.setup.scl_low.val();
+        self.cam_siod_low.next = self.setup.sda_low.val();
+
         // Tokens into the front half while it votes, at most one every other
-        // clock; after a reset, tokens up to the next frame's first pixel
-        // are dropped (during the reset too, so the FIFO never overflows).
-        self.drop_token.next = (self.discarding.q.val() | self.reset_sync2.q.val())
-            & !((self.capture.kind.val() == self.kind_pixel.val()) & self.capture.sof.val());
+        // clock; until the camera is set up and after a reset, tokens up to
+        // the next frame's first pixel are dropped (during the reset too, so
+        // the FIFO never overflows).
+        self.drop_token.next =
+            (self.discarding.q.val() | self.reset_sync2.q.val() | !self.setup.done.val())
+                & !((self.capture.kind.val() == self.kind_pixel.val()) & self.capture.sof.val());
         self.take.next =
             self.capture.valid.val() & (self.front.ready.val() | self.drop_token.val());
         self.capture.take.next = self.take.val();
-        if self.reset_sync2.q.val() {
+        if self.reset_sync2.q.val() | !self.setup.done.val() {
             self.discarding.d.next = true;
         } else if self.capture.valid.val() & !self.drop_token.val() {
             self.discarding.d.next = false;
@@ -252,8 +295,26 @@ impl Logic for PerchTop {
         self.vid_r.next = self.overlay.red.val();
         self.vid_g.next = self.overlay.green.val();
         self.vid_b.next = self.overlay.blue.val();
-        self.vid_href.next = self.overlay.vid_href.val();
-        self.vid_vsync.next = self.overlay.vid_vsync.val();
+        self.sync.pclk.next = self.cam_pclk.val();
+        self.sync.de.next = self.overlay.vid_href.val();
+        self.sync.vsync.next = self.overlay.vid_vsync.val();
+        self.vid_de.next = self.overlay.vid_href.val();
+        self.vid_hsync.next = self.sync.hsync_out.val();
+        self.vid_vsync.next = self.sync.vsync_out.val();
+
+        // Telemetry: the record of each frame result, as the yaw control answers.
+        self.telemetry.clock.next = self.clock.val();
+        self.telemetry.reset.next = self.reset_sync2.q.val();
+        self.telemetry.send.next = self.yaw.done.val();
+        self.telemetry.found.next = self.extractor.found.val();
+        self.telemetry.index_q.next = self.extractor.index_q.val();
+        self.telemetry.rho_q.next = self.extractor.rho_q.val();
+        self.telemetry.length.next = bit_cast::<12, 9>(self.extractor.length.val());
+        self.telemetry.outcome.next = self.yaw.outcome.val();
+        self.telemetry.pulse_us.next = self.yaw.pulse_us.val();
+        self.telemetry.auto_mode.next = self.select.auto_mode.val();
+        self.telemetry.camera_error.next = self.error_led.q.val();
+        self.uart_tx.next = self.telemetry.tx.val();
 
         self.pwm_yaw.next = self.pwm.pin.val();
         self.led_auto.next = self.select.auto_mode.val();

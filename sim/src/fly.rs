@@ -26,7 +26,6 @@ use crate::model::{geometry, Detector, Mode};
 use crate::scene::{render_bar, Bar};
 use crate::stimulus::{
     post_frame_clocks, reset_ps, system_clock_ps, CameraTiming, RcTrain, TriggerSchedule,
-    LEAD_CYCLES,
 };
 use perch_hdl::Params;
 use rand::{Rng, SeedableRng};
@@ -260,7 +259,7 @@ impl FlyTiming {
         let spacing = if thirds % 3 == 0 { pwm_ps } else { pwm_ps / 3 };
         let centre = last_pixel_ps + work_ps / 2;
         let mut lead_ps = (spacing / 2 + spacing - centre % spacing) % spacing;
-        while lead_ps < LEAD_CYCLES as u64 * pclk {
+        while lead_ps < camera.lead_cycles * pclk {
             lead_ps += spacing;
         }
         let timing = FlyTiming {

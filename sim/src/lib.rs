@@ -11,5 +11,6 @@ pub mod harness;
 pub mod model;
 pub mod scene;
 pub mod stimulus;
+pub mod telemetry;
 
 pub use frame::{Frame, FrameError};

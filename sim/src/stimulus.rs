@@ -13,6 +13,9 @@ use perch_hdl::Params;
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct CameraTiming {
     pub pclk_ps: u64,
+    /// Idle PCLK cycles before the first VSYNC: `LEAD_CYCLES`, and the
+    /// camera setup after power-up (the chip drops frames until it is done).
+    pub lead_cycles: u64,
     pub vsync_cycles: u64,
     pub back_porch_cycles: u64,
     pub h_blank_cycles: u64,
@@ -41,8 +44,10 @@ impl CameraTiming {
         let vsync_lines = (blank_lines / 10).max(1);
         let back_lines = (blank_lines * 17 / 30).max(1);
         let front_lines = blank_lines - vsync_lines - back_lines;
+        let pclk_ps = 1_000_000_000_000 / pclk_hz;
         CameraTiming {
-            pclk_ps: 1_000_000_000_000 / pclk_hz,
+            pclk_ps,
+            lead_cycles: lead_cycles(p, pclk_ps),
             vsync_cycles: vsync_lines * line_cycles,
             back_porch_cycles: back_lines * line_cycles - h_blank,
             h_blank_cycles: h_blank,
@@ -58,8 +63,10 @@ impl CameraTiming {
         let pclk_hz = p.clock.system_hz as u64 * 4 / 5;
         let h_blank = 32;
         let line_cycles = 2 * p.frame.width as u64 + h_blank;
+        let pclk_ps = 1_000_000_000_000 / pclk_hz;
         CameraTiming {
-            pclk_ps: 1_000_000_000_000 / pclk_hz,
+            pclk_ps,
+            lead_cycles: lead_cycles(p, pclk_ps),
             vsync_cycles: line_cycles,
             back_porch_cycles: line_cycles,
             h_blank_cycles: h_blank,
@@ -71,6 +78,7 @@ impl CameraTiming {
     pub fn short(pclk_ps: u64) -> CameraTiming {
         CameraTiming {
             pclk_ps,
+            lead_cycles: LEAD_CYCLES as u64,
             vsync_cycles: 12,
             back_porch_cycles: 20,
             h_blank_cycles: 16,
@@ -93,6 +101,13 @@ impl CameraTiming {
             + p.frame.height as u64 * (2 * w + self.h_blank_cycles)
             + self.v_blank_cycles
     }
+}
+
+/// PCLK cycles before the first VSYNC: the chip's camera setup
+/// (`camera_setup::setup_clocks`, from power-up) and `LEAD_CYCLES` more.
+pub fn lead_cycles(p: &Params, pclk_ps: u64) -> u64 {
+    let setup_ps = perch_hdl::camera_setup::setup_clocks(p) * system_clock_ps(p);
+    LEAD_CYCLES as u64 + setup_ps.div_ceil(pclk_ps)
 }
 
 /// System clocks of the post-frame work, generously bounded: the front
@@ -150,7 +165,7 @@ pub fn dvp_stream(frames: &[Vec<Vec<u16>>], t: &CameraTiming) -> Vec<DvpCycle> {
         ..idle
     };
     let n = |c: u64| c as usize;
-    let mut out = vec![idle; LEAD_CYCLES];
+    let mut out = vec![idle; n(t.lead_cycles)];
     for lines in frames {
         out.extend(std::iter::repeat(vsync).take(n(t.vsync_cycles)));
         out.extend(std::iter::repeat(idle).take(n(t.back_porch_cycles)));
@@ -190,17 +205,32 @@ impl<'a> DvpPlayer<'a> {
     }
 }
 
-/// Frames as the camera's 4:2:2 lines, in the configured order.
+/// Frames as the camera's 4:2:2 lines on its `frame.data_bits` pins, in
+/// the configured order (an 8-bit camera has the top 8 of each Y10).
 pub fn camera_lines(p: &Params, frames: &[Frame]) -> Vec<Vec<Vec<u16>>> {
+    let drop = 10 - p.frame.data_bits;
     frames
         .iter()
         .map(|f| {
             f.to_yuv422(p.frame.yuv_order)
+                .into_iter()
+                .map(|w| w >> drop)
+                .collect::<Vec<_>>()
                 .chunks(2 * f.width)
                 .map(|l| l.to_vec())
                 .collect()
         })
         .collect()
+}
+
+/// A frame as the chip sees it through a `frame.data_bits` camera: an
+/// 8-bit camera's Y8 enters as Y10 = Y8 << 2 (the two low bits zero).
+pub fn delivered(p: &Params, frame: &Frame) -> Frame {
+    let drop = 10 - p.frame.data_bits;
+    Frame {
+        y: frame.y.iter().map(|&y| (y >> drop) << drop).collect(),
+        ..frame.clone()
+    }
 }
 
 /// Where a receiver pulse starts within its period.
@@ -296,6 +326,18 @@ pub enum RcScenario {
     Lost,
 }
 
+impl RcScenario {
+    /// The chip's mode throughout the scenario, where it has one (the
+    /// telemetry's mode digit is compared then).
+    pub fn telemetry_mode(self) -> Option<bool> {
+        match self {
+            RcScenario::Auto => Some(true),
+            RcScenario::Manual => Some(false),
+            RcScenario::Switching | RcScenario::Lost => None,
+        }
+    }
+}
+
 impl Receiver {
     /// `RcScenario::Auto` until `end_ps`.
     pub fn automatic(p: &Params, end_ps: u64) -> Receiver {
@@ -367,7 +409,7 @@ impl Receiver {
                 let k = (end_ps * 6 / 10) / frame_ps.max(1);
                 let work = post_frame_clocks(p) * system_clock_ps(p);
                 let on_end =
-                    (LEAD_CYCLES as u64 + k * timing.frame_cycles(p) + timing.last_pixel_cycles(p))
+                    (timing.lead_cycles + k * timing.frame_cycles(p) + timing.last_pixel_cycles(p))
                         * timing.pclk_ps
                         + work / 3;
                 let mut pulses: Vec<(u64, u32)> = vec![];

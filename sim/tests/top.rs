@@ -26,6 +26,7 @@ fn chip_follows_the_model_frame_after_frame_in_auto_mode() {
     let stim = ChipStimulus {
         timing: CameraTiming {
             pclk_ps: 600_000,
+            lead_cycles: perch_sim::stimulus::lead_cycles(&p, 600_000),
             vsync_cycles: 20,
             back_porch_cycles: 40,
             h_blank_cycles: 10,

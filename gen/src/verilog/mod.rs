@@ -6,6 +6,7 @@ pub mod paths;
 pub mod ramb16bwer;
 pub mod widths;
 mod wrapper;
+pub mod xclk;
 
 use perch_hdl::top::PerchTop;
 use perch_hdl::Params;
@@ -274,13 +275,30 @@ pub struct Emitted {
     pub unrewritten: Vec<String>,
 }
 
-/// The whole design as one Verilog-2001 file, deterministic for the same parameters.
+/// The whole design as one Verilog-2001 file, deterministic for the same
+/// parameters, with XCLK from a Spartan-6 DCM_SP (the default board's).
 pub fn emit(params: &Params) -> String {
     emit_checked(params).text
 }
 
+/// XCLK on the default board's family: a DCM_SP at the ratio every valid
+/// configuration has.
+pub fn default_xclk(params: &Params) -> xclk::XclkPlan {
+    let (multiply, divide) = xclk::dcm_ratio(
+        params.clock.system_hz as u64,
+        params.camera.xclk_hz as u64,
+    )
+    .expect("Params::validate checks the XCLK ratio");
+    xclk::XclkPlan::Dcm { multiply, divide }
+}
+
 /// `emit`, with the statements the width rewriter left as they were.
 pub fn emit_checked(params: &Params) -> Emitted {
+    emit_with(params, default_xclk(params))
+}
+
+/// `emit_checked` with XCLK made as `plan` says (the board's family).
+pub fn emit_with(params: &Params, plan: xclk::XclkPlan) -> Emitted {
     let mut uut = PerchTop::new(params);
     uut.connect_all();
     let netlist = generate_verilog(&uut);
@@ -312,6 +330,8 @@ pub fn emit_checked(params: &Params) -> Emitted {
         modules.len() + 1
     );
     out.push_str(&wrapper::wrapper(params));
+    out.push('\n');
+    out.push_str(&xclk::module(plan, params.clock.system_hz));
     for m in &modules {
         out.push('\n');
         out.push_str(&m.text);

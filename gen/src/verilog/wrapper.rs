@@ -1,17 +1,25 @@
 //! `perch_top`: the board-level module around rust-hdl's core, written from
-//! the port declaration. A port the board wires narrower than the core (the
-//! video channels at `video.color_bits`) takes the core's top bits.
+//! the port declaration. A port the board wires narrower than the core: an
+//! output (the video channels at `video.color_bits`) takes the core's top
+//! bits, an input (an 8-bit camera's data) enters at the top with zeros
+//! below. Open-drain pins drive 0 or Z; XCLK comes from `perch_xclk`.
 
-use crate::ports::{ports, Group, Port};
+use crate::ports::{ports, Dir, Group, Port, Source};
 use perch_hdl::Params;
 
 /// The instance name of the core inside `perch_top` (hierarchical paths start here).
 pub const CORE_INSTANCE: &str = "core";
 
-/// The core-side net of a port cut to fewer bits.
+/// The core-side net of a port cut to fewer bits, or open drain.
 fn core_net(p: &Port) -> String {
-    format!("{}_core", p.name)
+    match p.source {
+        Source::OpenDrain => p.core.to_string(),
+        _ => format!("{}_core", p.name),
+    }
 }
+
+/// The instance name of `perch_xclk` inside `perch_top`.
+pub const XCLK_INSTANCE: &str = "xclk_gen";
 
 pub fn wrapper(params: &Params) -> String {
     let ports = ports(params);
@@ -19,8 +27,48 @@ pub fn wrapper(params: &Params) -> String {
         .iter()
         .map(|p| format!("    {} wire {}{}", p.dir.verilog(), p.range(), p.name))
         .collect();
-    let cut: Vec<&Port> = ports.iter().filter(|p| p.core_width > p.width).collect();
+    let cut: Vec<&Port> = ports
+        .iter()
+        .filter(|p| p.core_width > p.width && p.dir == Dir::Output)
+        .collect();
     let mut body = String::new();
+    for p in ports.iter().filter(|p| p.core_width > p.width && p.dir == Dir::Input) {
+        body += &format!(
+            "    // The board wires {} of {} bits: they enter at the top.
+    wire [{}:0] {} = {{{}, {}'b0}};
+",
+            p.width,
+            p.core_width,
+            p.core_width - 1,
+            core_net(p),
+            p.name,
+            p.core_width - p.width
+        );
+    }
+    for p in ports.iter().filter(|p| p.source == Source::OpenDrain) {
+        body += &format!(
+            "    // Open drain (pull-up on the pin).
+    wire {n};
+    assign {} = {n} ? 1'b0 : 1'bz;
+",
+            p.name,
+            n = core_net(p)
+        );
+    }
+    for p in ports.iter().filter(|p| p.source == Source::Xclk) {
+        body += &format!(
+            "    // verilator lint_off UNUSEDSIGNAL
+    wire xclk_locked;
+    // verilator lint_on UNUSEDSIGNAL
+                 perch_xclk {XCLK_INSTANCE}(.clk({}), .xclk({}), .locked(xclk_locked));
+",
+            ports
+                .iter()
+                .find(|c| c.clock == Some(crate::ports::ClockKind::System))
+                .map_or("clk", |c| c.name),
+            p.name
+        );
+    }
     if !cut.is_empty() {
         // The board wires the top bits only.
         body += "    // verilator lint_off UNUSEDSIGNAL\n";
@@ -39,8 +87,8 @@ pub fn wrapper(params: &Params) -> String {
         }
     }
     let mut lines: Vec<(Group, Vec<String>)> = vec![];
-    for p in &ports {
-        let net = if p.core_width > p.width {
+    for p in ports.iter().filter(|p| p.source != Source::Xclk) {
+        let net = if p.core_width > p.width || p.source == Source::OpenDrain {
             core_net(p)
         } else {
             p.name.to_string()
@@ -56,7 +104,8 @@ pub fn wrapper(params: &Params) -> String {
         .map(|(_, l)| format!("        {}", l.join(", ")))
         .collect();
     format!(
-        "// The board-level top: the core with the video channels cut to video.color_bits.\n\
+        "// The board-level top: the core with the video channels cut to video.color_bits,\n\
+         // the camera's data to frame.data_bits, the SCCB pins open drain, and XCLK.\n\
          module perch_top(\n{}\n);\n\
          {body}\
          \x20   perch_core {CORE_INSTANCE}(\n{}\n    );\n\

@@ -175,4 +175,34 @@ impl Params {
         }
         format!("{h:016x}")
     }
+
+    /// System clocks per quarter of an SCCB bit (SIOC never faster than `camera.sccb_hz`).
+    pub fn sccb_quarter_clocks(&self) -> u32 {
+        self.clock.system_hz.div_ceil(4 * self.camera.sccb_hz)
+    }
+
+    /// System clocks per telemetry UART bit (the nearest to `telemetry.baud`).
+    pub fn uart_clocks_per_bit(&self) -> u32 {
+        let (sys, baud) = (self.clock.system_hz as u64, self.telemetry.baud.max(1) as u64);
+        ((sys + baud / 2) / baud).max(1) as u32
+    }
+
+    /// How far the UART's bit rate is off `telemetry.baud` (a fraction).
+    pub fn uart_baud_error(&self) -> f64 {
+        let actual = self.clock.system_hz as f64 / self.uart_clocks_per_bit() as f64;
+        (actual / self.telemetry.baud as f64 - 1.0).abs()
+    }
+}
+
+/// The first exact XCLK = system x M / D with M 2..=32, D 1..=32 (a
+/// Spartan-6 DCM_SP's ranges; the 7-series MMCM's are wider): every XCLK
+/// the configuration accepts has one.
+pub fn dcm_ratio(system_hz: u64, xclk_hz: u64) -> Option<(u32, u32)> {
+    (1..=32u32).find_map(|d| {
+        let num = xclk_hz * d as u64;
+        (num % system_hz == 0)
+            .then(|| (num / system_hz) as u32)
+            .filter(|m| (2..=32).contains(m))
+            .map(|m| (m, d))
+    })
 }

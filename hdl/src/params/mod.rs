@@ -10,8 +10,12 @@
 //! range and cross checks; `derived.rs`: the values computed from the set.
 //! The fixed hardware widths are in `crate::layout`.
 
+mod camera;
 mod derived;
 mod validate;
+
+pub use camera::{CameraParams, Register, TelemetryParams};
+pub use derived::dcm_ratio;
 
 pub use validate::ConfigError;
 
@@ -35,6 +39,9 @@ pub struct FrameParams {
     pub height: u32,
     /// Order of the 10-bit words of the camera's 4:2:2 stream.
     pub yuv_order: YuvOrder,
+    /// Data pins of the camera: 10, or 8 (an 8-bit camera's Y8 enters as
+    /// Y10 = Y8 << 2, as `perch detect` reads an 8-bit image).
+    pub data_bits: u32,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -157,6 +164,16 @@ pub struct RcParams {
 pub struct VideoParams {
     /// Bits per colour channel of the overlay output (a board may wire fewer pins).
     pub color_bits: u32,
+    /// HSYNC starts this many pixel times after a line's last pixel leaves
+    /// (the front porch) ...
+    pub hsync_front_px: u32,
+    /// ... and lasts this many (cut short if the next line begins first).
+    pub hsync_width_px: u32,
+    /// HSYNC is low during the pulse (VGA 640x480: negative).
+    pub hsync_active_low: bool,
+    /// VSYNC (the camera's VSYNC pulse, delayed like the pixels) is low during
+    /// the pulse.
+    pub vsync_active_low: bool,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -180,6 +197,8 @@ pub struct Params {
     pub rc: RcParams,
     pub video: VideoParams,
     pub clock: ClockParams,
+    pub camera: CameraParams,
+    pub telemetry: TelemetryParams,
 }
 
 impl Default for FrameParams {
@@ -188,6 +207,7 @@ impl Default for FrameParams {
             width: 640,
             height: 480,
             yuv_order: YuvOrder::Yuyv,
+            data_bits: 10,
         }
     }
 }
@@ -266,7 +286,13 @@ impl Default for RcParams {
 }
 impl Default for VideoParams {
     fn default() -> Self {
-        VideoParams { color_bits: 8 }
+        VideoParams {
+            color_bits: 8,
+            hsync_front_px: 16,
+            hsync_width_px: 96,
+            hsync_active_low: true,
+            vsync_active_low: true,
+        }
     }
 }
 impl Default for ClockParams {

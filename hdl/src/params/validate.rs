@@ -60,6 +60,12 @@ impl Params {
                 format!("must be even (4:2:2 pixel pairs), got {}", f.width),
             ));
         }
+        if f.data_bits != 8 && f.data_bits != 10 {
+            return Err(invalid(
+                "frame.data_bits",
+                format!("must be 8 or 10 (camera data pins), got {}", f.data_bits),
+            ));
+        }
         check_range("binarize.y_threshold", self.binarize.y_threshold, 1, 1023)?;
 
         let r = &self.region;
@@ -233,7 +239,17 @@ impl Params {
                 ),
             )
         })?;
-        check_range("video.color_bits", self.video.color_bits, 1, 8)?;
+        let v = &self.video;
+        check_range("video.color_bits", v.color_bits, 1, 8)?;
+        // The sync generator counts PCLK words (two per pixel) in LINE_COUNT_BITS bits.
+        let sync_hi = (1u32 << (LINE_COUNT_BITS - 1)) - 1;
+        check_range("video.hsync_front_px", v.hsync_front_px, 0, sync_hi)?;
+        check_range(
+            "video.hsync_width_px",
+            v.hsync_width_px,
+            1,
+            sync_hi - v.hsync_front_px.min(sync_hi - 1),
+        )?;
 
         let y = &self.yaw;
         check_range("yaw.derivative_frames", y.derivative_frames, 0.0, 30.0)?;
@@ -252,6 +268,83 @@ impl Params {
                 format!(
                     "must be a whole number of MHz (pulse widths are counted in µs), got {}",
                     self.clock.system_hz
+                ),
+            ));
+        }
+        self.validate_bring_up()
+    }
+
+    /// The camera's clock, reset and SCCB table, and the telemetry UART.
+    fn validate_bring_up(&self) -> Result<(), ConfigError> {
+        let c = &self.camera;
+        let sys = self.clock.system_hz;
+        check_range("camera.xclk_hz", c.xclk_hz, 100_000, 100_000_000)?;
+        if super::dcm_ratio(sys as u64, c.xclk_hz as u64).is_none() {
+            return Err(invalid(
+                "camera.xclk_hz",
+                format!(
+                    "must be clock.system_hz ({sys}) x M / D with M in 2..=32 and D in 1..=32 \
+                     (the clock primitive's ratio), got {}",
+                    c.xclk_hz
+                ),
+            ));
+        }
+        check_range("camera.sccb_hz", c.sccb_hz, 1_000, 100_000)?;
+        check_range("camera.sccb_address", c.sccb_address, 0, 0xfe)?;
+        if c.sccb_address % 2 != 0 {
+            return Err(invalid(
+                "camera.sccb_address",
+                format!(
+                    "must be the 8-bit write address (even), got {:#04x}",
+                    c.sccb_address
+                ),
+            ));
+        }
+        check_range("camera.reset_us", c.reset_us, 0, SETUP_MAX_US)?;
+        check_range("camera.boot_us", c.boot_us, 0, SETUP_MAX_US)?;
+        check_range(
+            "camera.registers",
+            c.registers.len(),
+            0,
+            (1usize << SETUP_ROM_BITS) - 1,
+        )
+        .map_err(|_| {
+            invalid(
+                "camera.registers",
+                format!(
+                    "at most {} entries (the table's ROM), got {}",
+                    (1usize << SETUP_ROM_BITS) - 1,
+                    c.registers.len()
+                ),
+            )
+        })?;
+        for (i, r) in c.registers.iter().enumerate() {
+            for (what, v, hi) in [
+                ("reg", r.reg, 255),
+                ("value", r.value, 255),
+                ("delay_ms", r.delay_ms, 255),
+            ] {
+                if v > hi {
+                    return Err(invalid(
+                        "camera.registers",
+                        format!("entry {i}: {what} must be in 0..={hi}, got {v}"),
+                    ));
+                }
+            }
+        }
+        let t = &self.telemetry;
+        check_range("telemetry.baud", t.baud, 1_200, sys / 8)?;
+        let err = self.uart_baud_error();
+        if err > UART_MAX_BAUD_ERROR {
+            return Err(invalid(
+                "telemetry.baud",
+                format!(
+                    "{} clocks per bit at {} Hz is {:.1} % off {} baud (at most {:.1} %)",
+                    self.uart_clocks_per_bit(),
+                    sys,
+                    err * 100.0,
+                    t.baud,
+                    UART_MAX_BAUD_ERROR * 100.0
                 ),
             ));
         }

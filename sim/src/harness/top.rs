@@ -99,7 +99,9 @@ pub fn run_chip(
                     let c = camera.next_cycle();
                     uut.cam_vsync.next = c.vsync;
                     uut.cam_href.next = c.href;
-                    uut.cam_data.next = (c.data as u64).to_bits();
+                    // The pins' bits enter the core at the top (an 8-bit camera).
+                    let shift = 10 - params.frame.data_bits;
+                    uut.cam_data.next = ((c.data as u64) << shift).to_bits();
                 }
                 uut.cam_pclk.next = Clock::from(level);
             }
@@ -118,11 +120,13 @@ pub fn run_chip(
         }
         if toggle == Toggle::Pclk(true) {
             // The video: a frame starts at VSYNC; a pixel lasts two PCLK.
-            if uut.vid_vsync.val() && !vid_vsync {
+            // VSYNC at its configured polarity.
+            let vsync = uut.vid_vsync.val() ^ params.video.vsync_active_low;
+            if vsync && !vid_vsync {
                 run.video.push(vec![]);
             }
-            vid_vsync = uut.vid_vsync.val();
-            if uut.vid_href.val() {
+            vid_vsync = vsync;
+            if uut.vid_de.val() {
                 if vid_phase % 2 == 0 {
                     if let Some(frame) = run.video.last_mut() {
                         frame.push(

@@ -1,0 +1,246 @@
+//! `perch_xclk`: the camera's XCLK, made from the system clock by the
+//! family's clock primitive and forwarded to the pin through a DDR output
+//! register (a clock net never drives a pin directly): on Spartan-6 a
+//! DCM_SP's CLKFX (M/D) on a BUFG into an ODDR2 (UG382, UG381); on
+//! 7-series an MMCME2_BASE's CLKOUT0 on a BUFG into an ODDR (UG472, UG471).
+//! `models()` are small behavioural models of those primitives for
+//! simulation (frequency and lock only), written for perch: not Xilinx's.
+
+use crate::board::Family;
+
+/// How XCLK is made from the system clock.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum XclkPlan {
+    /// DCM_SP: CLKFX = CLKIN x multiply / divide.
+    Dcm { multiply: u32, divide: u32 },
+    /// MMCME2_BASE: VCO = CLKIN x multiply / divide, CLKOUT0 = VCO / out_divide.
+    Mmcm {
+        multiply: u32,
+        divide: u32,
+        out_divide: u32,
+    },
+}
+
+// Spartan-6 DCM_SP frequency synthesis (DS162): M 2..=32, D 1..=32,
+// CLKIN 0.5..=375 MHz, CLKFX 5..=375 MHz (speed grade -3; -2 reaches 333).
+const DCM_FX_MIN_HZ: u64 = 5_000_000;
+const DCM_FX_MAX_HZ: u64 = 333_000_000;
+// 7-series MMCM (DS181, speed grade -1): VCO 600..=1200 MHz, PFD 10..=450 MHz,
+// M 2..=64, D 1..=106, O 1..=128.
+const VCO_MIN_HZ: u64 = 600_000_000;
+const VCO_MAX_HZ: u64 = 1_200_000_000;
+const PFD_MIN_HZ: u64 = 10_000_000;
+const PFD_MAX_HZ: u64 = 450_000_000;
+
+pub use perch_hdl::params::dcm_ratio;
+
+/// The plan for `family`, or why none exists (naming `camera.xclk_hz`).
+pub fn plan(family: Family, system_hz: u32, xclk_hz: u32) -> Result<XclkPlan, String> {
+    let (sys, want) = (system_hz as u64, xclk_hz as u64);
+    match family {
+        Family::Spartan6 => {
+            let Some((m, d)) = dcm_ratio(sys, want) else {
+                return Err(format!(
+                    "camera.xclk_hz = {xclk_hz}: no DCM_SP ratio M/D (M 2..=32, D 1..=32) makes it exactly from clock.system_hz = {system_hz}"
+                ));
+            };
+            if !(DCM_FX_MIN_HZ..=DCM_FX_MAX_HZ).contains(&want) {
+                return Err(format!(
+                    "camera.xclk_hz = {xclk_hz}: a Spartan-6 DCM_SP's CLKFX runs at {DCM_FX_MIN_HZ}..={DCM_FX_MAX_HZ} Hz"
+                ));
+            }
+            Ok(XclkPlan::Dcm {
+                multiply: m,
+                divide: d,
+            })
+        }
+        Family::Artix7 => {
+            for divide in 1..=106u64 {
+                if !(PFD_MIN_HZ..=PFD_MAX_HZ).contains(&(sys / divide)) || sys % divide != 0 {
+                    continue;
+                }
+                for multiply in 2..=64u64 {
+                    let vco = sys * multiply / divide;
+                    if !(VCO_MIN_HZ..=VCO_MAX_HZ).contains(&vco) || vco % want != 0 {
+                        continue;
+                    }
+                    let out = vco / want;
+                    if (1..=128).contains(&out) {
+                        return Ok(XclkPlan::Mmcm {
+                            multiply: multiply as u32,
+                            divide: divide as u32,
+                            out_divide: out as u32,
+                        });
+                    }
+                }
+            }
+            Err(format!(
+                "camera.xclk_hz = {xclk_hz}: no MMCME2_BASE setting (VCO 600..=1200 MHz, integer M, D, O) makes it exactly from clock.system_hz = {system_hz}"
+            ))
+        }
+    }
+}
+
+/// The clock input's period in ns, as the primitives' attribute wants it.
+fn period_ns(system_hz: u32) -> String {
+    format!("{:.3}", 1e9 / system_hz as f64)
+}
+
+/// The `perch_xclk` module: `clk` in, `xclk` (the pin) and `locked` out.
+pub fn module(plan: XclkPlan, system_hz: u32) -> String {
+    let p = period_ns(system_hz);
+    let body = match plan {
+        XclkPlan::Dcm { multiply, divide } => format!(
+            "    // DCM_SP frequency synthesis: CLKFX = clk x {multiply} / {divide}.\n\
+             \x20   wire fx, fx_g;\n\
+             \x20   DCM_SP #(.CLKFX_MULTIPLY({multiply}), .CLKFX_DIVIDE({divide}), .CLKIN_PERIOD({p}), .CLK_FEEDBACK(\"NONE\")) dcm (\n\
+             \x20       .CLKIN(clk), .CLKFB(1'b0), .RST(1'b0), .PSEN(1'b0), .PSCLK(1'b0), .PSINCDEC(1'b0), .DSSEN(1'b0),\n\
+             \x20       .CLKFX(fx), .LOCKED(locked));\n\
+             \x20   BUFG fx_buf(.I(fx), .O(fx_g));\n\
+             \x20   // Forwarded: 1 on the rising edge, 0 on the falling one.\n\
+             \x20   ODDR2 #(.DDR_ALIGNMENT(\"NONE\"), .INIT(1'b0), .SRTYPE(\"SYNC\")) forward (\n\
+             \x20       .Q(xclk), .C0(fx_g), .C1(~fx_g), .CE(1'b1), .D0(1'b1), .D1(1'b0), .R(1'b0), .S(1'b0));\n"
+        ),
+        XclkPlan::Mmcm {
+            multiply,
+            divide,
+            out_divide,
+        } => format!(
+            "    // MMCM: VCO = clk x {multiply} / {divide}, CLKOUT0 = VCO / {out_divide}.\n\
+             \x20   wire fb, out0, out0_g;\n\
+             \x20   MMCME2_BASE #(.CLKIN1_PERIOD({p}), .CLKFBOUT_MULT_F({multiply}.0), .DIVCLK_DIVIDE({divide}), .CLKOUT0_DIVIDE_F({out_divide}.0)) mmcm (\n\
+             \x20       .CLKIN1(clk), .CLKFBIN(fb), .CLKFBOUT(fb), .CLKOUT0(out0), .LOCKED(locked), .PWRDWN(1'b0), .RST(1'b0));\n\
+             \x20   BUFG out_buf(.I(out0), .O(out0_g));\n\
+             \x20   // Forwarded: 1 on the rising edge, 0 on the falling one.\n\
+             \x20   ODDR #(.DDR_CLK_EDGE(\"OPPOSITE_EDGE\"), .INIT(1'b0), .SRTYPE(\"SYNC\")) forward (\n\
+             \x20       .Q(xclk), .C(out0_g), .CE(1'b1), .D1(1'b1), .D2(1'b0), .R(1'b0), .S(1'b0));\n"
+        ),
+    };
+    format!(
+        "// The camera's XCLK from the system clock (the family's clock primitive).\n\
+         // verilator lint_off PINCONNECTEMPTY\n\
+         module perch_xclk(\n    input wire clk,\n    output wire xclk,\n    output wire locked\n);\n{body}endmodule\n\
+         // verilator lint_on PINCONNECTEMPTY\n"
+    )
+}
+
+/// The XCLK frequency a plan makes.
+pub fn plan_hz(plan: XclkPlan, system_hz: u32) -> f64 {
+    let sys = system_hz as f64;
+    match plan {
+        XclkPlan::Dcm { multiply, divide } => sys * multiply as f64 / divide as f64,
+        XclkPlan::Mmcm {
+            multiply,
+            divide,
+            out_divide,
+        } => sys * multiply as f64 / divide as f64 / out_divide as f64,
+    }
+}
+
+/// Behavioural models of DCM_SP, MMCME2_BASE, ODDR2, ODDR and (with
+/// `with_bufg`; yosys's cells_sim.v has its own) BUFG, for simulation only.
+pub fn models(with_bufg: bool) -> String {
+    let bufg = if with_bufg {
+        "module BUFG(input wire I, output wire O);\n    assign O = I;\nendmodule\n\n"
+    } else {
+        ""
+    };
+    format!(
+        "// SIMULATION MODELS, not for synthesis: the Xilinx clock primitives perch_xclk\n\
+         // uses, written for perch from their documented behaviour (UG382, UG472,\n\
+         // UG381, UG471): the output frequency and LOCKED after 8 input clocks; no\n\
+         // phase alignment, jitter, duty-cycle or attribute checks. Not Xilinx's models.\n\
+         `timescale 1ns/1ps\n\
+         // verilator lint_off UNUSEDSIGNAL\n\
+         // verilator lint_off UNUSEDPARAM\n\
+         // verilator lint_off MULTIDRIVEN\n\
+         {bufg}\
+         module DCM_SP #(\n\
+         \x20   parameter integer CLKFX_MULTIPLY = 4,\n\
+         \x20   parameter integer CLKFX_DIVIDE = 1,\n\
+         \x20   parameter real CLKIN_PERIOD = 10.0,\n\
+         \x20   parameter CLK_FEEDBACK = \"1X\"\n\
+         ) (\n\
+         \x20   input wire CLKIN, CLKFB, RST, PSEN, PSCLK, PSINCDEC, DSSEN,\n\
+         \x20   output reg CLKFX = 1'b0,\n\
+         \x20   output reg LOCKED = 1'b0\n\
+         );\n\
+         \x20   localparam real HALF = CLKIN_PERIOD * CLKFX_DIVIDE / (2.0 * CLKFX_MULTIPLY);\n\
+         \x20   integer edges = 0;\n\
+         \x20   always @(posedge CLKIN or posedge RST)\n\
+         \x20       if (RST) begin edges <= 0; LOCKED <= 1'b0; end\n\
+         \x20       else if (edges < 8) edges <= edges + 1;\n\
+         \x20       else LOCKED <= 1'b1;\n\
+         \x20   always begin #(HALF); CLKFX = LOCKED ? ~CLKFX : 1'b0; end\n\
+         endmodule\n\n\
+         module MMCME2_BASE #(\n\
+         \x20   parameter real CLKIN1_PERIOD = 10.0,\n\
+         \x20   parameter real CLKFBOUT_MULT_F = 5.0,\n\
+         \x20   parameter integer DIVCLK_DIVIDE = 1,\n\
+         \x20   parameter real CLKOUT0_DIVIDE_F = 1.0\n\
+         ) (\n\
+         \x20   input wire CLKIN1, CLKFBIN, PWRDWN, RST,\n\
+         \x20   output wire CLKFBOUT,\n\
+         \x20   output reg CLKOUT0 = 1'b0,\n\
+         \x20   output reg LOCKED = 1'b0\n\
+         );\n\
+         \x20   localparam real HALF = CLKIN1_PERIOD * DIVCLK_DIVIDE * CLKOUT0_DIVIDE_F / (2.0 * CLKFBOUT_MULT_F);\n\
+         \x20   integer edges = 0;\n\
+         \x20   assign CLKFBOUT = CLKIN1;\n\
+         \x20   always @(posedge CLKIN1 or posedge RST)\n\
+         \x20       if (RST) begin edges <= 0; LOCKED <= 1'b0; end\n\
+         \x20       else if (edges < 8) edges <= edges + 1;\n\
+         \x20       else LOCKED <= 1'b1;\n\
+         \x20   always begin #(HALF); CLKOUT0 = LOCKED ? ~CLKOUT0 : 1'b0; end\n\
+         endmodule\n\n\
+         module ODDR2 #(\n\
+         \x20   parameter DDR_ALIGNMENT = \"NONE\",\n\
+         \x20   parameter [0:0] INIT = 1'b0,\n\
+         \x20   parameter SRTYPE = \"SYNC\"\n\
+         ) (\n\
+         \x20   output reg Q = INIT,\n\
+         \x20   input wire C0, C1, CE, D0, D1, R, S\n\
+         );\n\
+         \x20   // C1 is C0 inverted here: a rising C0 takes D0, a rising C1 takes D1.\n\
+         \x20   always @(posedge C0 or posedge C1)\n\
+         \x20       if (R) Q <= 1'b0; else if (S) Q <= 1'b1; else if (CE) Q <= C0 ? D0 : D1;\n\
+         endmodule\n\n\
+         module ODDR #(\n\
+         \x20   parameter DDR_CLK_EDGE = \"OPPOSITE_EDGE\",\n\
+         \x20   parameter [0:0] INIT = 1'b0,\n\
+         \x20   parameter SRTYPE = \"SYNC\"\n\
+         ) (\n\
+         \x20   output reg Q = INIT,\n\
+         \x20   input wire C, CE, D1, D2, R, S\n\
+         );\n\
+         \x20   always @(C)\n\
+         \x20       if (R) Q <= 1'b0; else if (S) Q <= 1'b1; else if (CE) Q <= C ? D1 : D2;\n\
+         endmodule\n\
+         // verilator lint_on MULTIDRIVEN\n\
+         // verilator lint_on UNUSEDPARAM\n\
+         // verilator lint_on UNUSEDSIGNAL\n"
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_default_xclk_is_exact_on_both_families() {
+        let s6 = plan(Family::Spartan6, 100_000_000, 24_000_000).unwrap();
+        assert_eq!(s6, XclkPlan::Dcm { multiply: 6, divide: 25 });
+        assert_eq!(plan_hz(s6, 100_000_000), 24e6);
+        let a7 = plan(Family::Artix7, 100_000_000, 24_000_000).unwrap();
+        assert_eq!(plan_hz(a7, 100_000_000), 24e6);
+    }
+
+    #[test]
+    fn an_unreachable_xclk_is_named() {
+        let e = plan(Family::Spartan6, 100_000_000, 23_456_789).unwrap_err();
+        assert!(e.starts_with("camera.xclk_hz = 23456789"), "{e}");
+        let e = plan(Family::Spartan6, 2_000_000, 1_000_000).unwrap_err();
+        assert!(e.contains("CLKFX runs at"), "{e}");
+        assert!(plan(Family::Artix7, 100_000_000, 23_456_789).is_err());
+    }
+}

@@ -1,0 +1,231 @@
+//! The telemetry line (`perch_hdl::telemetry`'s format) written and read in
+//! software: the model's expected lines for a stream, and the decoder
+//! `perch telemetry` uses on a capture of `uart_tx`.
+//!
+//! The encoder is written from the format's description (the field table,
+//! `$…*CC\r\n`, the XOR checksum), not from the hardware's template.
+
+use crate::expect::{FaultExpectations, FrameRecord};
+use crate::faults::{Effect, Fault};
+use perch_hdl::telemetry::{FIELDS, FLAG_CAMERA_ERROR};
+use perch_hdl::Params;
+
+/// One telemetry record, the fields' values as the line carries them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Record {
+    pub frame: u32,
+    pub found: bool,
+    pub index_q: u32,
+    /// Two's complement in 16 bits on the line; signed here.
+    pub rho_q: i32,
+    pub length: u32,
+    /// 0 no bar, 1 jump, 2 command (`expect::OUTCOME_*`).
+    pub filter: u32,
+    pub pulse_us: u32,
+    pub auto_mode: bool,
+    pub flags: u32,
+}
+
+impl Record {
+    /// The values in `FIELDS` order.
+    fn values(&self) -> [u64; FIELDS.len()] {
+        [
+            self.frame as u64,
+            self.found as u64,
+            self.index_q as u64,
+            (self.rho_q as u64) & 0xFFFF,
+            self.length as u64,
+            self.filter as u64,
+            self.pulse_us as u64,
+            self.auto_mode as u64,
+            self.flags as u64,
+        ]
+    }
+
+    /// The record of a frame the chip answered: `frame` results since
+    /// power-up or reset, the mode it was in.
+    pub fn of(frame: u32, r: &FrameRecord, auto_mode: bool) -> Record {
+        let e = &r.extraction;
+        Record {
+            frame: frame & 0xFFFF,
+            found: e.found,
+            index_q: e.index_q,
+            rho_q: e.rho_q,
+            length: e.length,
+            filter: r.outcome,
+            pulse_us: r.pulse_us,
+            auto_mode,
+            flags: if r.led_error { FLAG_CAMERA_ERROR as u32 } else { 0 },
+        }
+    }
+}
+
+/// XOR of the bytes (the checksum between `$` and `*`).
+fn checksum(body: &str) -> u8 {
+    body.bytes().fold(0, |a, b| a ^ b)
+}
+
+/// The line for `r`, `\r\n` included.
+pub fn encode(r: &Record) -> String {
+    let fields: Vec<String> = FIELDS
+        .iter()
+        .zip(r.values())
+        .map(|(&(_, digits), v)| format!("{v:0digits$X}"))
+        .collect();
+    let body = fields.join(",");
+    format!("${body}*{:02X}\r\n", checksum(&body))
+}
+
+/// Why a line is not a record.
+pub fn decode_line(line: &str) -> Result<Record, String> {
+    let line = line.trim_end_matches(['\r', '\n']);
+    let rest = line
+        .strip_prefix('$')
+        .ok_or_else(|| "does not start with `$`".to_string())?;
+    let (body, sum) = rest
+        .rsplit_once('*')
+        .ok_or_else(|| "no `*` before the checksum".to_string())?;
+    let want = u8::from_str_radix(sum, 16)
+        .ok()
+        .filter(|_| sum.len() == 2)
+        .ok_or_else(|| format!("checksum `{sum}` is not two hex digits"))?;
+    let got = checksum(body);
+    if got != want {
+        return Err(format!(
+            "checksum {want:02X} does not match the line's {got:02X}"
+        ));
+    }
+    let parts: Vec<&str> = body.split(',').collect();
+    if parts.len() != FIELDS.len() {
+        return Err(format!(
+            "{} fields, the format has {}",
+            parts.len(),
+            FIELDS.len()
+        ));
+    }
+    let mut v = [0u64; FIELDS.len()];
+    for (i, (&(name, digits), text)) in FIELDS.iter().zip(&parts).enumerate() {
+        if text.len() != digits || !text.bytes().all(|b| b.is_ascii_hexdigit()) {
+            return Err(format!("field `{name}` `{text}` is not {digits} hex digits"));
+        }
+        v[i] = u64::from_str_radix(text, 16).map_err(|e| format!("field `{name}`: {e}"))?;
+    }
+    Ok(Record {
+        frame: v[0] as u32,
+        found: v[1] != 0,
+        index_q: v[2] as u32,
+        rho_q: v[3] as u16 as i16 as i32,
+        length: v[4] as u32,
+        filter: v[5] as u32,
+        pulse_us: v[6] as u32,
+        auto_mode: v[7] != 0,
+        flags: v[8] as u32,
+    })
+}
+
+/// A capture cut into lines at each `$` (a reader resynchronises there):
+/// each with its byte offset, the text, and the record or why not.
+pub fn decode_stream(bytes: &[u8]) -> Vec<(usize, String, Result<Record, String>)> {
+    let mut out = vec![];
+    let starts: Vec<usize> = bytes
+        .iter()
+        .enumerate()
+        .filter(|(_, &b)| b == b'$')
+        .map(|(i, _)| i)
+        .collect();
+    if let Some(&first) = starts.first() {
+        if first > 0 {
+            let text = String::from_utf8_lossy(&bytes[..first]).into_owned();
+            out.push((0, text, Err("garbage before the first `$`".to_string())));
+        }
+    }
+    for (k, &s) in starts.iter().enumerate() {
+        let end = starts.get(k + 1).copied().unwrap_or(bytes.len());
+        let chunk = &bytes[s..end];
+        let text = String::from_utf8_lossy(chunk).into_owned();
+        let result = match text.find("\r\n") {
+            Some(n) if n + 2 == text.len() => decode_line(&text),
+            Some(_) => Err("bytes after the line's end".to_string()),
+            None if end == bytes.len() => Err("cut off (no line end)".to_string()),
+            None => Err("no line end before the next `$`".to_string()),
+        };
+        out.push((s, text.trim_end().to_string(), result));
+    }
+    out
+}
+
+/// The model's telemetry for a stream: every result's line in order, with
+/// a per-byte mask (false: not compared) for the mode digit and the
+/// checksum when the receiver scenario switches modes (`auto_mode: None`).
+pub fn expected_bytes(
+    p: &Params,
+    plan: &[Option<Fault>],
+    expect: &FaultExpectations,
+    auto_mode: Option<bool>,
+) -> Vec<(u8, bool)> {
+    // Results since power-up or the last reset (a reset fault's frame
+    // resets the counter before any result of its own).
+    let mut out = vec![];
+    let mut next = 0usize;
+    let mut count = 0u32;
+    for (slot, fault) in plan.iter().enumerate() {
+        if fault.is_some_and(|f| f.effect(p) == Effect::Reset) {
+            count = 0;
+        }
+        while next < expect.results.len() && expect.results[next].0 == slot {
+            let line = encode(&Record::of(count, &expect.results[next].1, auto_mode.unwrap_or(false)));
+            let mode_at = mode_offset();
+            let check_len = line.len() - 4;
+            out.extend(line.bytes().enumerate().map(|(i, b)| {
+                let known = auto_mode.is_some() || (i != mode_at && !(check_len..check_len + 2).contains(&i));
+                (b, known)
+            }));
+            count += 1;
+            next += 1;
+        }
+    }
+    out
+}
+
+/// The byte offset of the mode digit in a line.
+fn mode_offset() -> usize {
+    let at = FIELDS
+        .iter()
+        .position(|&(n, _)| n == "mode")
+        .expect("the format has a mode field");
+    1 + FIELDS[..at].iter().map(|&(_, d)| d + 1).sum::<usize>()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_record_round_trips_and_a_damaged_line_is_named() {
+        let r = Record {
+            frame: 0x12,
+            found: true,
+            index_q: 0x0A3F,
+            rho_q: -223,
+            length: 0x38,
+            filter: 2,
+            pulse_us: 1500,
+            auto_mode: true,
+            flags: 0,
+        };
+        let line = encode(&r);
+        assert_eq!(&line[..25], "$0012,1,0A3F,FF21,038,2,0");
+        assert_eq!(line.len(), perch_hdl::telemetry::LINE_CHARS);
+        assert_eq!(decode_line(&line), Ok(r));
+        assert_eq!(&line[mode_offset()..mode_offset() + 1], "1");
+        let bad = line.replace("0A3F", "0A3E");
+        assert!(decode_line(&bad).unwrap_err().contains("checksum"));
+        let mut stream = b"xx".to_vec();
+        stream.extend(line.as_bytes());
+        stream.extend(&line.as_bytes()[..10]);
+        stream.extend(line.as_bytes());
+        let d = decode_stream(&stream);
+        assert_eq!(d.len(), 4);
+        assert!(d[0].2.is_err() && d[1].2.is_ok() && d[2].2.is_err() && d[3].2.is_ok());
+    }
+}
