@@ -71,6 +71,17 @@ pub struct Clock {
     pub period_ns: f64,
 }
 
+/// The camera's inputs against PCLK's rising edge, as the camera (and the
+/// wiring) guarantees them: the UCF's `OFFSET = IN`, the XDC's `set_input_delay`.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CameraInput {
+    /// Valid at least this long before the edge (ns).
+    pub setup_ns: f64,
+    /// Held at least this long after it (ns).
+    pub hold_ns: f64,
+}
+
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Board {
@@ -90,6 +101,9 @@ pub struct Board {
     /// Bits per colour channel the board wires; sets `video.color_bits`.
     #[serde(default)]
     pub video_color_bits: Option<u32>,
+    /// The camera's input timing; required.
+    #[serde(default)]
+    pub camera_input: Option<CameraInput>,
     pub clocks: Vec<Clock>,
     /// Port bit (`name` or `name<i>`) → package pin.
     pub pins: BTreeMap<String, String>,
@@ -230,6 +244,28 @@ pub fn validate(params: &Params, board: &Board) -> Vec<String> {
         }
         _ => {}
     }
+    let pclk = clock_port(params, ClockKind::Camera).name;
+    match (board.camera_input, board.period_ns(pclk)) {
+        (None, _) => errors.push(
+            "the board needs `[camera_input]` (setup_ns, hold_ns: the camera's data against PCLK, \
+             for the UCF's OFFSET IN and the XDC's set_input_delay)"
+                .into(),
+        ),
+        (Some(c), Some(t)) if !(c.setup_ns >= 0.0 && c.hold_ns >= 0.0 && c.setup_ns + c.hold_ns < t) => {
+            errors.push(format!(
+                "camera_input: setup_ns ({}) and hold_ns ({}) must be non-negative and together below `{pclk}`'s period ({t} ns)",
+                c.setup_ns, c.hold_ns
+            ))
+        }
+        _ => {}
+    }
+    if let Err(e) = crate::verilog::xclk::plan(
+        board.family,
+        params.clock.system_hz,
+        params.camera.xclk_hz,
+    ) {
+        errors.push(format!("{e} on the {} board", board.family.name()));
+    }
     let bits = port_bits(params);
     let wanted: BTreeSet<&str> = bits.iter().map(String::as_str).collect();
     for bit in &bits {
@@ -237,15 +273,26 @@ pub fn validate(params: &Params, board: &Board) -> Vec<String> {
             errors.push(format!("port bit `{bit}` has no pin"));
         }
     }
+    // A board may place more bits of a port than the configuration uses (an
+    // 8-bit camera on a 10-bit connector, fewer colour bits): those pins stay unused.
+    let all_bits: BTreeSet<String> = ports(params)
+        .iter()
+        .flat_map(|p| {
+            (0..p.core_width.max(p.width)).map(move |i| match p.width {
+                1 => p.name.to_string(),
+                _ => format!("{}<{i}>", p.name),
+            })
+        })
+        .collect();
     for bit in board.pins.keys() {
-        if !wanted.contains(bit.as_str()) {
+        if !wanted.contains(bit.as_str()) && !all_bits.contains(bit) {
             errors.push(format!(
                 "pin map names `{bit}`, which is not a port bit of perch_top"
             ));
         }
     }
     let mut used: BTreeMap<&str, &str> = BTreeMap::new();
-    for (bit, pin) in &board.pins {
+    for (bit, pin) in board.pins.iter().filter(|(b, _)| wanted.contains(b.as_str())) {
         if let Some(other) = used.insert(pin.as_str(), bit.as_str()) {
             errors.push(format!("pin {pin} is used twice: `{other}` and `{bit}`"));
         }
@@ -364,10 +411,36 @@ mod tests {
 
     #[test]
     fn the_default_board_fits_the_default_design() {
-        assert_eq!(
-            validate(&Params::default(), &load("atlys")),
-            Vec::<String>::new()
-        );
+        let board = load("atlys");
+        let p = adapt_params(&Params::default(), &board, false).unwrap();
+        assert_eq!(p.video.color_bits, 6);
+        assert_eq!(validate(&p, &board), Vec::<String>::new());
+        // The camera and the video on the VHDCI connector: 39 of its 40 I/O.
+        let vhdci = board
+            .placements(&p)
+            .iter()
+            .filter(|(b, _, _)| b.starts_with("cam_") || b.starts_with("vid_"))
+            .count();
+        assert_eq!(vhdci, 39);
+    }
+
+    #[test]
+    fn bring_up_needs_the_camera_timing_and_an_xclk_the_primitive_makes() {
+        let mut board = load("atlys");
+        let p = adapt_params(&Params::default(), &board, false).unwrap();
+        board.camera_input = None;
+        let errors = validate(&p, &board).join("\n");
+        assert!(errors.contains("needs `[camera_input]`"), "{errors}");
+        let board = load("atlys");
+        // Slower than a DCM_SP's CLKFX can run (the small simulation chip's XCLK).
+        let q = perch_sim::configs::chip_64x48();
+        let errors = validate(&q, &board).join("\n");
+        assert!(errors.contains("camera.xclk_hz = 1000000: a Spartan-6 DCM_SP's CLKFX runs at"), "{errors}");
+        // An 8-bit camera on the board's 10 data pins: the top two stay unused.
+        let mut q = p.clone();
+        q.frame.data_bits = 8;
+        assert_eq!(validate(&q, &board), Vec::<String>::new());
+        assert!(!board.placements(&q).iter().any(|(b, _, _)| b == "cam_data<8>"));
     }
 
     #[test]
@@ -408,16 +481,14 @@ mod tests {
     }
 
     #[test]
-    fn fewer_colour_bits_need_fewer_pins() {
+    fn fewer_colour_bits_leave_pins_unused() {
         let mut p = Params::default();
         p.video.color_bits = 4;
-        let errors = validate(&p, &load("atlys"));
-        assert!(
-            errors
-                .iter()
-                .any(|e| e.contains("`vid_r<7>`, which is not a port bit")),
-            "{errors:?}"
-        );
+        let board = load("atlys");
+        assert_eq!(validate(&p, &board), Vec::<String>::new());
+        let placed = board.placements(&p);
+        assert!(placed.iter().any(|(b, _, _)| b == "vid_r<3>"));
+        assert!(!placed.iter().any(|(b, _, _)| b == "vid_r<4>"));
     }
 
     #[test]
@@ -485,7 +556,8 @@ mod tests {
         // Its pin table is the built-in one (the folder has none).
         let b = src.load("my-atlys").unwrap();
         assert_eq!(b.name, "my-atlys");
-        assert!(validate(&Params::default(), &b).is_empty());
+        let p = adapt_params(&Params::default(), &b, false).unwrap();
+        assert!(validate(&p, &b).is_empty());
         let err = src.load("zedboard").unwrap_err().to_string();
         assert!(
             err.contains("unknown board `zedboard`") && err.contains("atlys, my-atlys, nexys-a7"),

@@ -293,6 +293,10 @@ pub struct SimOptions {
     /// but for the Hough RAM words and registers synthesis renamed.
     #[arg(long)]
     pub netlist: bool,
+    /// Write the bytes the testbench received on `uart_tx` here (decode
+    /// them with `perch telemetry`).
+    #[arg(long, value_name = "FILE")]
+    pub telemetry: Option<PathBuf>,
 }
 
 /// Run the frames; print one line per frame and a summary. `Ok(false)` on a mismatch.
@@ -312,6 +316,9 @@ pub fn sim(
         }
         if stream.faults > 0 {
             bail!("--faults runs in the Verilog testbench: --simulator verilator or icarus");
+        }
+        if options.telemetry.is_some() {
+            bail!("--telemetry is captured by the Verilog testbench: --simulator verilator or icarus");
         }
         return sim_rust_hdl(
             params,
@@ -392,6 +399,12 @@ pub fn sim(
     bar.finish_and_clear();
     if !run.success() && !run.stdout.contains("CYCLES") {
         bail!("the simulation stopped ({}):\n{}", run.status, run.text());
+    }
+    if let Some(out) = &options.telemetry {
+        let captured = dir.path().join(crate::bringup_tb::UART_CAPTURE);
+        std::fs::copy(&captured, out)
+            .with_context(|| format!("writing the telemetry capture to {}", out.display()))?;
+        eprintln!("perch sim: wrote {}", out.display());
     }
     let report = parse_output(&run.stdout, tb.frames);
     let mut handled = 0;

@@ -44,7 +44,9 @@ pub fn gen(
         );
         return Ok(false);
     }
-    let emitted = verilog::emit_checked(params);
+    let plan = verilog::xclk::plan(board.family, params.clock.system_hz, params.camera.xclk_hz)
+        .map_err(|e| anyhow::anyhow!(e))?;
+    let emitted = verilog::emit_with(params, plan);
     if !emitted.unrewritten.is_empty() {
         eprintln!(
             "perch gen: warning: {} statement(s) keep rust-hdl's operand widths (the rewriter \

@@ -5,7 +5,11 @@
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use perch_hdl::Params;
+use perch_hdl::telemetry::{FLAG_CAMERA_ERROR, FLAG_DROPPED};
+use perch_sim::expect::{OUTCOME_JUMP, OUTCOME_NO_BAR};
+use perch_sim::model::extract::Extraction;
 use perch_sim::model::filter::FilterOutcome;
+use perch_sim::telemetry;
 use perch_sim::model::overlay;
 use perch_sim::model::{geometry, process_frame, Detector, FrameResult, Mode, Step};
 use perch_sim::scene::{synthesize, SceneKind};
@@ -19,29 +23,111 @@ fn round2(v: f64) -> f64 {
     (v * 100.0).round() / 100.0
 }
 
-fn detection_json(params: &Params, file: &str, step: &Step) -> serde_json::Value {
-    let r = &step.frame;
-    let g = geometry(params, &r.extraction);
-    let filter = match step.filter {
+/// The filter's outcome as the JSON outputs name it.
+fn filter_name(outcome: FilterOutcome) -> &'static str {
+    match outcome {
         FilterOutcome::NoBar => "no_bar",
         FilterOutcome::Jump => "jump",
         FilterOutcome::Command(_) => "command",
-    };
-    json!({
-        "file": file,
-        "found": r.extraction.found,
+    }
+}
+
+/// The fields `perch detect --json` and `perch telemetry` share.
+fn result_json(
+    params: &Params,
+    e: &Extraction,
+    pulse_us: u32,
+    filter: FilterOutcome,
+) -> serde_json::Map<String, serde_json::Value> {
+    let g = geometry(params, e);
+    let v = json!({
+        "found": e.found,
         "theta_deg": g.map(|g| round2(g.theta_deg)),
         "rho_px": g.map(|g| round2(g.rho_px)),
         "diameter_px": g.map(|g| round2(g.diameter_px)),
-        "pwm_us": step.pulse_us,
-        "filter": filter,
+        "pwm_us": pulse_us,
+        "filter": filter_name(filter),
+    });
+    match v {
+        serde_json::Value::Object(m) => m,
+        _ => unreachable!("a JSON object literal"),
+    }
+}
+
+fn detection_json(params: &Params, file: &str, step: &Step) -> serde_json::Value {
+    let r = &step.frame;
+    let mut out = serde_json::Map::new();
+    out.insert("file".into(), json!(file));
+    out.extend(result_json(params, &r.extraction, step.pulse_us, step.filter));
+    out.extend(match json!({
         "angle_index_q4": r.extraction.found.then_some(r.extraction.index_q),
         "rho_bins_q4": r.extraction.found.then_some(r.extraction.rho_q),
         "length_bins": r.extraction.found.then_some(r.extraction.length),
         "rows_averaged": r.extraction.rows,
         "max_vote": r.combined.max_vote,
         "hough_threshold": r.threshold,
-    })
+    }) {
+        serde_json::Value::Object(m) => m,
+        _ => unreachable!("a JSON object literal"),
+    });
+    serde_json::Value::Object(out)
+}
+
+/// `perch telemetry`: a capture of `uart_tx` as JSON lines; `Ok(false)`
+/// (exit 1) when no line in it decodes.
+pub fn telemetry(params: &Params, input: &Path) -> Result<bool> {
+    use std::io::Read as _;
+    let mut bytes = vec![];
+    if input == Path::new("-") {
+        std::io::stdin()
+            .read_to_end(&mut bytes)
+            .context("reading standard input")?;
+    } else {
+        bytes = std::fs::read(input).with_context(|| format!("cannot read {}", input.display()))?;
+    }
+    let (mut good, mut bad) = (0, 0);
+    for (at, text, record) in telemetry::decode_stream(&bytes) {
+        let r = match record {
+            Ok(r) => r,
+            Err(why) => {
+                bad += 1;
+                eprintln!("perch telemetry: byte {at}: skipped ({why}): {text:?}");
+                continue;
+            }
+        };
+        good += 1;
+        let e = Extraction {
+            found: r.found,
+            index_q: r.index_q,
+            rho_q: r.rho_q,
+            length: r.length,
+            rows: 0,
+        };
+        let filter = match r.filter {
+            OUTCOME_NO_BAR => FilterOutcome::NoBar,
+            OUTCOME_JUMP => FilterOutcome::Jump,
+            // The command's angle is not on the line; the name is what counts.
+            _ => FilterOutcome::Command(0),
+        };
+        let mut out = serde_json::Map::new();
+        out.insert("frame".into(), json!(r.frame));
+        out.extend(result_json(params, &e, r.pulse_us, filter));
+        out.insert(
+            "mode".into(),
+            json!(if r.auto_mode { "auto" } else { "manual" }),
+        );
+        out.insert(
+            "camera_error".into(),
+            json!(r.flags as u64 & FLAG_CAMERA_ERROR != 0),
+        );
+        out.insert(
+            "dropped_before".into(),
+            json!(r.flags as u64 & FLAG_DROPPED != 0),
+        );
+        println!("{}", serde_json::Value::Object(out));
+    }
+    eprintln!("perch telemetry: {good} records, {bad} lines skipped");
+    Ok(good > 0)
 }
 
 fn detection_line(params: &Params, file: &str, step: &Step) -> String {

@@ -138,6 +138,17 @@ enum Command {
         #[command(flatten)]
         options: golden::FlyOptions,
     },
+    /// Decode a capture of the chip's `uart_tx` (a flight log) into JSON
+    /// lines, the fields `perch detect --json --sequence` prints for the
+    /// same frames plus `frame`, `mode` and `flags`; a corrupted line is
+    /// reported on standard error and skipped.
+    Telemetry {
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// The capture (raw bytes as a terminal program logs them), or `-` for standard input.
+        #[arg(value_name = "FILE")]
+        input: PathBuf,
+    },
     /// Write a synthesized scene as an 8-bit PNG (and print its ground truth).
     Scene {
         #[arg(long)]
@@ -229,6 +240,9 @@ fn run(cli: Cli) -> Result<bool> {
         Command::Fly { config, options } => {
             golden::fly(&load_params(config.as_deref())?, &options)?;
             Ok(true)
+        }
+        Command::Telemetry { config, input } => {
+            golden::telemetry(&load_params(config.as_deref())?, &input)
         }
         Command::Scene {
             config,

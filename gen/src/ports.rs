@@ -156,6 +156,14 @@ pub fn ports(params: &Params) -> Vec<Port> {
     ]
 }
 
+/// The camera's inputs timed against PCLK (data, HREF, VSYNC).
+pub fn camera_inputs(params: &Params) -> Vec<Port> {
+    ports(params)
+        .into_iter()
+        .filter(|p| p.group == Group::Camera && p.dir == Dir::Input && p.clock.is_none())
+        .collect()
+}
+
 /// Every bit of every port, as the UCF and board files name them.
 pub fn port_bits(params: &Params) -> Vec<String> {
     ports(params).iter().flat_map(Port::bits).collect()

@@ -3,6 +3,8 @@
 //! prefer a .xise project.
 
 use crate::board::Board;
+use crate::ports::{camera_inputs, clock_port, ports, ClockKind, Source};
+use crate::verilog::xclk;
 use crate::tools::vendor_tool_lookup;
 use perch_hdl::Params;
 
@@ -103,12 +105,39 @@ pub fn ucf(params: &Params, board: &Board) -> String {
     for (bit, pin, std) in board.placements(params) {
         out += &format!("NET \"{bit}\" LOC = \"{pin}\" | IOSTANDARD = {std};\n");
     }
+    for p in ports(params).iter().filter(|p| p.source == Source::OpenDrain) {
+        out += &format!("NET \"{}\" PULLUP; # open drain (SCCB)\n", p.name);
+    }
     out += "\n";
     for c in &board.clocks {
         out += &format!(
             "NET \"{p}\" TNM_NET = \"{p}\";\nTIMESPEC \"TS_{p}\" = PERIOD \"{p}\" {} ns HIGH 50%;\n",
             c.period_ns,
             p = c.port
+        );
+    }
+    // XCLK: ISE derives the DCM_SP's CLKFX period from TS_clk (x M / D).
+    if let Ok(plan) = xclk::plan(board.family, params.clock.system_hz, params.camera.xclk_hz) {
+        out += &format!(
+            "# cam_xclk: {:.3} MHz from the DCM_SP in perch_xclk (CLKFX = clk x M / D);
+             # ISE derives its period constraint from TS_clk.
+",
+            xclk::plan_hz(plan, params.clock.system_hz) / 1e6
+        );
+    }
+    if let Some(c) = board.camera_input {
+        let pclk = clock_port(params, ClockKind::Camera).name;
+        for p in camera_inputs(params) {
+            let net = if p.width == 1 { p.name.to_string() } else { format!("{}<*>", p.name) };
+            out += &format!("NET \"{net}\" TNM = \"cam_in\";\n");
+        }
+        out += &format!(
+            "# The camera's data, HREF and VSYNC: valid {} ns before PCLK rises, held {} ns after.\n\
+             TIMEGRP \"cam_in\" OFFSET = IN {} ns VALID {} ns BEFORE \"{pclk}\" RISING;\n",
+            c.setup_ns,
+            c.hold_ns,
+            c.setup_ns,
+            c.setup_ns + c.hold_ns
         );
     }
     if board.clocks.len() == 2 {

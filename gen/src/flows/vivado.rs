@@ -3,6 +3,8 @@
 //! wrapper that finds Vivado.
 
 use crate::board::Board;
+use crate::ports::{camera_inputs, clock_port, ports, ClockKind, Source};
+use crate::verilog::XCLK_INSTANCE;
 use crate::tools::vendor_tool_lookup;
 use perch_hdl::Params;
 
@@ -89,12 +91,42 @@ pub fn xdc(params: &Params, board: &Board) -> String {
             xdc_name(&bit)
         );
     }
+    for p in ports(params).iter().filter(|p| p.source == Source::OpenDrain) {
+        out += &format!("set_property PULLUP TRUE [get_ports {{ {} }}]\n", p.name);
+    }
     out += "\n";
     for c in &board.clocks {
         out += &format!(
             "create_clock -name {p} -period {:.3} [get_ports {{ {p} }}]\n",
             c.period_ns,
             p = c.port
+        );
+    }
+    // XCLK: the MMCM's output is derived by Vivado; the forwarded copy on the pin
+    // is a generated clock of the ODDR's clock pin.
+    for p in ports(params).iter().filter(|p| p.source == Source::Xclk) {
+        out += &format!(
+            "create_generated_clock -name {n} -source [get_pins {XCLK_INSTANCE}/forward/C] -divide_by 1 [get_ports {{ {n} }}]\n",
+            n = p.name
+        );
+    }
+    if let Some(c) = board.camera_input {
+        let pclk = clock_port(params, ClockKind::Camera).name;
+        let t = board.period_ns(pclk).unwrap_or(0.0);
+        let inputs: Vec<String> = camera_inputs(params)
+            .iter()
+            .map(|p| if p.width == 1 { p.name.to_string() } else { format!("{}[*]", p.name) })
+            .collect();
+        out += &format!(
+            "# The camera's data, HREF and VSYNC: valid {} ns before PCLK rises, held {} ns after.\n\
+             set_input_delay -clock [get_clocks {pclk}] -max {:.3} [get_ports {{ {} }}]\n\
+             set_input_delay -clock [get_clocks {pclk}] -min {:.3} [get_ports {{ {} }}]\n",
+            c.setup_ns,
+            c.hold_ns,
+            t - c.setup_ns,
+            inputs.join(" "),
+            c.hold_ns,
+            inputs.join(" ")
         );
     }
     if board.clocks.len() == 2 {

@@ -6,6 +6,7 @@ pub mod paths;
 pub mod ramb16bwer;
 pub mod widths;
 mod wrapper;
+pub use wrapper::XCLK_INSTANCE;
 pub mod xclk;
 
 use perch_hdl::top::PerchTop;
