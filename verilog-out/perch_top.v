@@ -14257,7 +14257,10 @@ module perch_telemetry(clock,reset,send,found,index_q,rho_q,length,outcome,pulse
             LineState$Idle:
                 begin
                     if (send) begin
-                        record$d = ({80'h0, frame$q} << 32'h50) | ({80'h0, index_q} << 32'h3c) | ({80'h0, rho_q} << 32'h2c) | ({84'h0, length} << 32'h20) | ({94'h0, outcome} << 32'h1c) | ({80'h0, pulse_us} << 32'hc) | flag_bits;
+                        record$d = ({80'h0, frame$q} << 32'h50) | ({94'h0, outcome} << 32'h1c) | ({80'h0, pulse_us} << 32'hc) | flag_bits;
+                        if (found) begin
+                            record$d = ({80'h0, frame$q} << 32'h50) | ({80'h0, index_q} << 32'h3c) | ({80'h0, rho_q} << 32'h2c) | ({84'h0, length} << 32'h20) | ({94'h0, outcome} << 32'h1c) | ({80'h0, pulse_us} << 32'hc) | flag_bits;
+                        end
                         dropped$d = 1'b0;
                         pos$d = 6'h0;
                         checksum$d = 8'h0;

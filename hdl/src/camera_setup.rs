@@ -253,3 +253,18 @@ impl Logic for CameraSetup {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_default_setup_takes_under_22_ms() {
+        let p = Params::default();
+        // 1 ms reset, 1 ms boot, 10 ms after the soft reset, 32 writes of
+        // 118 quarters of 2.5 µs (295 µs each), and the bound's slack.
+        assert_eq!(p.camera.registers.len(), 32);
+        let ms = setup_clocks(&p) as f64 / 1e5;
+        assert!((21.0..21.7).contains(&ms), "{ms} ms");
+    }
+}

@@ -7,7 +7,8 @@
 //! character between `$` and `*` (as NMEA does): a reader resynchronises at
 //! the next `$` and skips a line whose checksum fails. The record is latched
 //! when the yaw control answers a frame; a result that comes while a line is
-//! still going out is dropped and the next line's flags say so.
+//! still going out is dropped and the next line's flags say so. Without a
+//! bar, the extraction's fields (angle, distance, length) are zeros.
 
 use crate::params::Params;
 use rust_hdl::prelude::*;
@@ -295,13 +296,20 @@ impl Logic for Telemetry {
         match self.state.q.val() {
             LineState::Idle => {
                 if self.send.val() {
+                    // Without a bar, the extraction's fields go out as zeros.
                     self.record.d.next = (bit_cast::<RECORD_BITS, 16>(self.frame.q.val()) << 80)
-                        | (bit_cast::<RECORD_BITS, 16>(self.index_q.val()) << 60)
-                        | (bit_cast::<RECORD_BITS, 16>(self.rho_q.val()) << 44)
-                        | (bit_cast::<RECORD_BITS, 12>(self.length.val()) << 32)
                         | (bit_cast::<RECORD_BITS, 2>(self.outcome.val()) << 28)
                         | (bit_cast::<RECORD_BITS, 16>(self.pulse_us.val()) << 12)
                         | self.flag_bits.val();
+                    if self.found.val() {
+                        self.record.d.next = (bit_cast::<RECORD_BITS, 16>(self.frame.q.val()) << 80)
+                            | (bit_cast::<RECORD_BITS, 16>(self.index_q.val()) << 60)
+                            | (bit_cast::<RECORD_BITS, 16>(self.rho_q.val()) << 44)
+                            | (bit_cast::<RECORD_BITS, 12>(self.length.val()) << 32)
+                            | (bit_cast::<RECORD_BITS, 2>(self.outcome.val()) << 28)
+                            | (bit_cast::<RECORD_BITS, 16>(self.pulse_us.val()) << 12)
+                            | self.flag_bits.val();
+                    }
                     self.dropped.d.next = false;
                     self.pos.d.next = 0.into();
                     self.checksum.d.next = 0.into();

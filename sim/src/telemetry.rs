@@ -46,12 +46,14 @@ impl Record {
     /// power-up or reset, the mode it was in.
     pub fn of(frame: u32, r: &FrameRecord, auto_mode: bool) -> Record {
         let e = &r.extraction;
+        // Without a bar the line carries zeros for the extraction's fields.
+        let bar = |v: i64| if e.found { v } else { 0 };
         Record {
             frame: frame & 0xFFFF,
             found: e.found,
-            index_q: e.index_q,
-            rho_q: e.rho_q,
-            length: e.length,
+            index_q: bar(e.index_q as i64) as u32,
+            rho_q: bar(e.rho_q as i64) as i32,
+            length: bar(e.length as i64) as u32,
             filter: r.outcome,
             pulse_us: r.pulse_us,
             auto_mode,

@@ -160,8 +160,9 @@ mod tests {
     #[test]
     fn ucf_places_every_bit_and_constrains_both_clocks() {
         let board = BoardSource::default().load("atlys").unwrap();
-        let p = Params::default();
+        let p = crate::board::adapt_params(&Params::default(), &board, false).unwrap();
         let u = ucf(&p, &board);
+        assert!(!u.contains("LOC = \"\""), "{u}");
         for bit in port_bits(&p) {
             assert!(u.contains(&format!("NET \"{bit}\" LOC = ")), "{bit}");
         }
@@ -169,5 +170,13 @@ mod tests {
         assert!(u.contains("TIMESPEC \"TS_clk\" = PERIOD \"clk\" 10 ns HIGH 50%;"));
         assert!(u.contains("TIMESPEC \"TS_cam_pclk\" = PERIOD \"cam_pclk\" 40 ns HIGH 50%;"));
         assert!(u.contains("CONFIG VCCAUX = \"3.3\";"));
+        // Bring-up: the camera's input timing, the SCCB pull-ups, the telemetry pin.
+        assert!(u.contains("NET \"cam_data<*>\" TNM = \"cam_in\";"));
+        assert!(u.contains(
+            "TIMEGRP \"cam_in\" OFFSET = IN 15 ns VALID 23 ns BEFORE \"cam_pclk\" RISING;"
+        ));
+        assert!(u.contains("NET \"cam_siod\" PULLUP;"));
+        assert!(u.contains("NET \"uart_tx\" LOC = \"B16\""));
+        assert!(u.contains("# cam_xclk: 24.000 MHz"));
     }
 }

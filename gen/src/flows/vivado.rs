@@ -163,5 +163,13 @@ mod tests {
             "set_clock_groups -asynchronous -group [get_clocks clk] -group [get_clocks cam_pclk]"
         ));
         assert!(x.contains("set_property CONFIG_VOLTAGE 3.3 [current_design]"));
+        assert!(x.contains(
+            "set_input_delay -clock [get_clocks cam_pclk] -max 25.000 [get_ports { cam_href cam_vsync cam_data[*] }]"
+        ));
+        assert!(x.contains(
+            "set_input_delay -clock [get_clocks cam_pclk] -min 8.000 [get_ports { cam_href cam_vsync cam_data[*] }]"
+        ));
+        assert!(x.contains("set_property PULLUP TRUE [get_ports { cam_sioc }]"));
+        assert!(x.contains("create_generated_clock -name cam_xclk -source [get_pins xclk_gen/forward/C]"));
     }
 }

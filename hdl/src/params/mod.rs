@@ -399,6 +399,41 @@ mod tests {
     }
 
     #[test]
+    fn bring_up_values_are_range_checked_by_name() {
+        for (toml, key) in [
+            ("[frame]\ndata_bits = 9\n", "frame.data_bits"),
+            ("[camera]\nsccb_hz = 400000\n", "camera.sccb_hz"),
+            ("[camera]\nsccb_address = 0x43\n", "camera.sccb_address"),
+            ("[camera]\nxclk_hz = 23456789\n", "camera.xclk_hz"),
+            ("[camera]\nreset_us = 2000000\n", "camera.reset_us"),
+            (
+                "[camera]\nregisters = [{ reg = 0x112, value = 1 }]\n",
+                "camera.registers",
+            ),
+            (
+                "[camera]\nregisters = [{ reg = 0x12, value = 1, delay_ms = 300 }]\n",
+                "camera.registers",
+            ),
+            ("[telemetry]\nbaud = 100\n", "telemetry.baud"),
+            ("[video]\nhsync_width_px = 0\n", "video.hsync_width_px"),
+        ] {
+            let e = Params::from_toml(toml).unwrap_err().to_string();
+            assert!(e.starts_with(&format!("config key `{key}`")), "{toml}: {e}");
+        }
+        // 115200 baud from 2 MHz is 17 clocks a bit (2.1 % fast): accepted;
+        // 230400 is 9 (3.5 % slow): refused, naming the error.
+        let mut p = Params::default();
+        p.clock.system_hz = 2_000_000;
+        p.camera.xclk_hz = 1_000_000;
+        assert_eq!(p.validate(), Ok(()));
+        p.telemetry.baud = 230_400;
+        let e = p.validate().unwrap_err().to_string();
+        assert!(e.contains("9 clocks per bit at 2000000 Hz is 3.5 % off 230400 baud"), "{e}");
+        let e = Params::from_toml("[camera]\nregisters = [{ reg = 1 }]\n").unwrap_err();
+        assert!(matches!(e, ConfigError::Parse(_)), "{e:?}");
+    }
+
+    #[test]
     fn wrong_type_is_a_parse_error() {
         let e = Params::from_toml("[frame]\nwidth = \"wide\"\n").unwrap_err();
         assert!(matches!(e, ConfigError::Parse(_)), "{e:?}");

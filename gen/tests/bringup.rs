@@ -1,0 +1,208 @@
+//! Board bring-up through the emitted Verilog: XCLK from both families'
+//! clock primitives, the SCCB writes and timing, an 8-bit camera, the
+//! telemetry UART decoded by `perch telemetry` against `perch detect`, and
+//! the testbench's bring-up checks shown to fail on a broken chip.
+
+mod common;
+
+use common::{perch, rerun_in_verilator, scenes, small, text};
+use perch::cosim::{build_and_run, Simulator};
+use perch::verilog::xclk::{self, models, XclkPlan};
+use perch_sim::scene::SceneKind;
+use std::time::Duration;
+
+/// `perch_xclk` for `plan` alone in Icarus: the period it measures over
+/// 1000 cycles after lock, in ps.
+fn measured_xclk_ps(plan: XclkPlan, system_hz: u32) -> f64 {
+    let dir = tempfile::tempdir().unwrap();
+    let half_ps = 500_000_000_000u64 / system_hz as u64;
+    let tb = format!(
+        "`timescale 1ns/1ps\nmodule tb;\n  reg clk = 0;\n  wire xclk, locked;\n  always #{}.{:03} clk = ~clk;\n\
+         \x20 perch_xclk dut(.clk(clk), .xclk(xclk), .locked(locked));\n  integer n = 0;\n  realtime t0 = 0;\n\
+         \x20 always @(posedge xclk) begin\n    n = n + 1;\n    if (n == 100) t0 = $realtime;\n\
+         \x20   if (n == 1100) begin $display(\"PERIOD %0.3f LOCKED %0d\", $realtime - t0, locked); $finish; end\n  end\n\
+         \x20 initial begin #1000000; $display(\"NO XCLK\"); $finish; end\nendmodule\n",
+        half_ps / 1000,
+        half_ps % 1000
+    );
+    std::fs::write(dir.path().join("tb.v"), tb).unwrap();
+    std::fs::write(dir.path().join("xclk.v"), xclk::module(plan, system_hz)).unwrap();
+    std::fs::write(dir.path().join("models.v"), models(true)).unwrap();
+    let (run, _) = build_and_run(
+        Simulator::Icarus,
+        dir.path(),
+        "tb",
+        &["tb.v", "xclk.v", "models.v"],
+        false,
+        Duration::from_secs(120),
+        |_| {},
+    )
+    .unwrap();
+    let line = run
+        .stdout
+        .lines()
+        .find(|l| l.starts_with("PERIOD"))
+        .unwrap_or_else(|| panic!("{}", run.text()));
+    assert!(line.ends_with("LOCKED 1"), "{line}");
+    line.split(' ').nth(1).unwrap().parse().unwrap()
+}
+
+#[test]
+fn xclk_is_the_configured_frequency_from_both_families_primitives() {
+    for family in [perch::board::Family::Spartan6, perch::board::Family::Artix7] {
+        for (sys, want) in [(100_000_000, 24_000_000), (100_000_000, 12_500_000)] {
+            let plan = xclk::plan(family, sys, want).unwrap();
+            let ps = measured_xclk_ps(plan, sys);
+            let expected = 1e12 / want as f64;
+            assert!(
+                (ps - expected).abs() < expected * 1e-3,
+                "{family:?} {plan:?}: {ps} ps, want {expected}"
+            );
+        }
+    }
+}
+
+/// The small chip through `perch sim` with its telemetry captured; the
+/// decoded records equal what `perch detect --json --sequence` prints, and
+/// a damaged line is skipped and named.
+#[test]
+fn the_chips_telemetry_decodes_to_what_perch_detect_prints() {
+    let dir = tempfile::tempdir().unwrap();
+    let (p, cfg) = small(dir.path());
+    let images = scenes(
+        &p,
+        dir.path(),
+        &[
+            (SceneKind::Clean, 1),
+            (SceneKind::Cables, 3),
+            (SceneKind::ClutterOnly, 2),
+            (SceneKind::Clean, 4),
+        ],
+    );
+    let log = dir.path().join("flight.log");
+    let mut args = vec![
+        "sim",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--telemetry",
+        log.to_str().unwrap(),
+    ];
+    args.extend(images.iter().map(|i| i.to_str().unwrap()));
+    let out = perch(&args);
+    let all = text(&out);
+    assert!(out.status.success(), "{all}");
+    assert!(all.contains("verilator: 4 of 4 frames match"), "{all}");
+    assert!(all.contains("SCCB 3 writes"), "{all}");
+    assert!(all.contains("UART 148 bytes"), "{all}");
+
+    let decoded = perch(&["telemetry", "--config", cfg.to_str().unwrap(), log.to_str().unwrap()]);
+    assert!(decoded.status.success(), "{}", text(&decoded));
+    let mut detect = vec!["detect", "--config", cfg.to_str().unwrap(), "--json", "--sequence"];
+    detect.extend(images.iter().map(|i| i.to_str().unwrap()));
+    let model = perch(&detect);
+    let parse = |o: &std::process::Output| -> Vec<serde_json::Value> {
+        String::from_utf8_lossy(&o.stdout)
+            .lines()
+            .map(|l| serde_json::from_str(l).unwrap())
+            .collect()
+    };
+    let (chip, model) = (parse(&decoded), parse(&model));
+    assert_eq!(chip.len(), 4);
+    for (i, (c, m)) in chip.iter().zip(&model).enumerate() {
+        for key in ["found", "theta_deg", "rho_px", "diameter_px", "pwm_us", "filter"] {
+            assert_eq!(c[key], m[key], "frame {i} `{key}`: {c} vs {m}");
+        }
+        assert_eq!(c["frame"], i);
+        assert_eq!(c["mode"], "auto");
+    }
+
+    // One byte damaged, garbage in front: that line is skipped, the rest decode.
+    let mut bytes = std::fs::read(&log).unwrap();
+    bytes[40] ^= 0x01;
+    bytes.splice(0..0, b"\x00\xffnoise".iter().copied());
+    let damaged = dir.path().join("damaged.log");
+    std::fs::write(&damaged, &bytes).unwrap();
+    let out = perch(&["telemetry", "--config", cfg.to_str().unwrap(), damaged.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert_eq!(parse(&out).len(), 3, "{err}");
+    assert!(err.contains("garbage before the first `$`"), "{err}");
+    assert!(err.contains("checksum"), "{err}");
+    assert!(err.contains("3 records, 2 lines skipped"), "{err}");
+}
+
+/// An 8-bit camera: the pins carry Y8, the chip sees Y10 = Y8 << 2, and
+/// equals the model given the same.
+#[test]
+fn an_8_bit_camera_equals_the_model_through_the_pins() {
+    let dir = tempfile::tempdir().unwrap();
+    let (mut p, _) = small(dir.path());
+    p.frame.data_bits = 8;
+    let cfg = dir.path().join("eight.toml");
+    std::fs::write(&cfg, p.to_toml()).unwrap();
+    let images = scenes(&p, dir.path(), &[(SceneKind::Noisy, 1), (SceneKind::Clean, 2)]);
+    let mut args = vec!["sim", "--config", cfg.to_str().unwrap()];
+    args.extend(images.iter().map(|i| i.to_str().unwrap()));
+    let out = perch(&args);
+    let all = text(&out);
+    assert!(out.status.success(), "{all}");
+    assert!(all.contains("verilator: 2 of 2 frames match"), "{all}");
+    let v = std::fs::read_to_string(dir.path().join("eight.toml")).unwrap();
+    assert!(v.contains("data_bits = 8"));
+}
+
+/// The exported testbench's bring-up checks fail on a broken chip or
+/// broken expectations: a SCCB value, a telemetry byte, and a SIOC faster
+/// than 100 kHz are each named.
+#[test]
+fn the_bring_up_checks_catch_a_wrong_write_a_wrong_byte_and_a_fast_sioc() {
+    let dir = tempfile::tempdir().unwrap();
+    let (p, cfg) = small(dir.path());
+    let images = scenes(&p, dir.path(), &[(SceneKind::Clean, 1)]);
+    let tb = dir.path().join("tb");
+    let out = perch(&[
+        "testbench",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--image",
+        images[0].to_str().unwrap(),
+        "--out",
+        tb.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", text(&out));
+    let mut run = rerun_in_verilator(&tb);
+    let good = run();
+    assert!(good.lines().any(|l| l == "PASS"), "{good}");
+
+    let edit = |file: &str, line: usize, f: &dyn Fn(&str) -> String| {
+        let path = tb.join(file);
+        let text = std::fs::read_to_string(&path).unwrap();
+        let mut lines: Vec<String> = text.lines().map(String::from).collect();
+        lines[line] = f(&lines[line]);
+        std::fs::write(&path, lines.join("\n") + "\n").unwrap();
+        text
+    };
+    // The second write's value expected one higher.
+    let sccb = edit("exp_sccb.hex", 1, &|l| {
+        let v = u64::from_str_radix(l, 16).unwrap() + (1 << 24);
+        format!("{v:012x}")
+    });
+    let out = run();
+    assert!(out.contains("SCCB MISMATCH write 1: value: bus 64, want 65"), "{out}");
+    std::fs::write(tb.join("exp_sccb.hex"), sccb).unwrap();
+    // A telemetry byte (the frame counter's last digit) expected different.
+    let uart = edit("exp_uart.hex", 4, &|_| "131".to_string());
+    let out = run();
+    assert!(out.contains("UART MISMATCH byte 4 (line 0): hardware 30, model 31"), "{out}");
+    std::fs::write(tb.join("exp_uart.hex"), uart).unwrap();
+
+    // A chip whose SIOC runs at twice the rate: rebuilt from edited Verilog.
+    let top = std::fs::read_to_string(tb.join("perch_top.v")).unwrap();
+    let quarter = p.sccb_quarter_clocks() as u64;
+    let from = format!("localparam  quarter_last = 16'h{:x};", quarter - 1);
+    assert!(top.contains(&from), "the setup's quarter constant");
+    let to = format!("localparam  quarter_last = 16'h{:x};", quarter / 2 - 1);
+    std::fs::write(tb.join("perch_top.v"), top.replace(&from, &to)).unwrap();
+    let out = rerun_in_verilator(&tb)();
+    assert!(out.contains("SCCB MISMATCH write 0: SIOC period (ns)"), "{out}");
+}
