@@ -13995,6 +13995,7 @@ module perch_sync_2(pclk,de,vsync,hsync_out,vsync_out);
     output reg  vsync_out /*verilator isolate_assignments*/;
 
     // Constant declarations
+    localparam  line_words = 13'b10100000000;
     localparam  pulse_start = 13'b100000;
     localparam  pulse_end = 13'b11100000;
     localparam  top = 13'b1111111111111;
@@ -14017,6 +14018,12 @@ module perch_sync_2(pclk,de,vsync,hsync_out,vsync_out);
     reg  [12:0] line_len$d /*verilator isolate_assignments*/;
     reg  [12:0] line_len$q;
     reg  line_len$clock /*verilator isolate_assignments*/;
+    reg  [12:0] run$d /*verilator isolate_assignments*/;
+    reg  [12:0] run$q;
+    reg  run$clock /*verilator isolate_assignments*/;
+    reg  whole_line$d /*verilator isolate_assignments*/;
+    reg  whole_line$q;
+    reg  whole_line$clock /*verilator isolate_assignments*/;
 
     // Sub module instances
     initial since$q = 13'h0;
@@ -14029,6 +14036,10 @@ module perch_sync_2(pclk,de,vsync,hsync_out,vsync_out);
     always @(posedge period$clock) period$q <= period$d;
     initial line_len$q = 13'h0;
     always @(posedge line_len$clock) line_len$q <= line_len$d;
+    initial run$q = 13'h0;
+    always @(posedge run$clock) run$q <= run$d;
+    initial whole_line$q = 1'h0;
+    always @(posedge whole_line$clock) whole_line$q <= whole_line$d;
 
     // Update code
     always @(*) begin
@@ -14037,18 +14048,31 @@ module perch_sync_2(pclk,de,vsync,hsync_out,vsync_out);
         de_d$clock = pclk;
         period$clock = pclk;
         line_len$clock = pclk;
+        run$clock = pclk;
+        whole_line$clock = pclk;
         since$d = since$q;
         pulse$d = pulse$q;
         de_d$d = de_d$q;
         period$d = period$q;
         line_len$d = line_len$q;
+        run$d = run$q;
+        whole_line$d = whole_line$q;
         de_d$d = de;
         if (period$q != top) begin
             period$d = period$q + 13'h1;
         end
+        if (de & (run$q != top)) begin
+            run$d = run$q + 13'h1;
+        end
+        if (~de & de_d$q) begin
+            whole_line$d = run$q == line_words;
+        end
         if (de & ~de_d$q) begin
             period$d = 13'h1;
-            line_len$d = period$q;
+            run$d = 13'h1;
+            if (whole_line$q) begin
+                line_len$d = period$q;
+            end
         end
         if (de) begin
             since$d = 13'h0;

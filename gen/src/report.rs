@@ -68,13 +68,16 @@ pub struct Capacity {
 /// 2^-5, 2^-6 (K/2 = 26, 51, 101): 6,291 / 9,261 / 15,274 LUTs and 3,769 /
 /// 5,394 / 8,644 flip-flops, which the lines meet within 0.3 %. The other
 /// parameters change only a few register widths. On 7-series parts the same
-/// numbers stand in (LUT6 fabric too). `gen/tests/report.rs` holds the
-/// estimate to within 5 % of yosys at the default configuration.
+/// numbers stand in (LUT6 fabric too). The bring-up blocks (camera setup,
+/// telemetry, video syncs), which do not grow with K, add 855 LUTs and 291
+/// flip-flops (16,129 / 8,935 at the default on the Atlys, measured after
+/// them). `gen/tests/report.rs` holds the estimate to within 5 % of yosys at
+/// the default configuration.
 pub fn estimate(p: &Params) -> Resources {
     let h = p.half_angles() as u64;
     Resources {
-        luts: 3_165 + 120 * h,
-        ffs: 2_079 + 65 * h,
+        luts: 3_165 + 855 + 120 * h,
+        ffs: 2_079 + 291 + 65 * h,
         ramb16: h,
         ..Default::default()
     }

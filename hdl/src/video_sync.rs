@@ -6,8 +6,9 @@
 //! pixels. Polarities from `video.*_active_low`. HSYNC is a register: it
 //! starts `hsync_start_pclk` PCLK after data enable falls. Through the
 //! vertical blanking, where the camera sends no lines, HSYNC runs on at the
-//! camera's line period (measured from data enable's rising edges), so a
-//! monitor or grabber keeps its lock.
+//! camera's line period (measured from data enable's rising edges, after a
+//! whole line of 2·W words: a line a camera fault cut or split does not
+//! count), so a monitor or grabber keeps its lock.
 
 use crate::layout::LINE_COUNT_BITS;
 use crate::params::Params;
@@ -38,6 +39,10 @@ pub struct VideoSync {
     /// PCLK since data enable last rose, and the line period it measured (0: none yet).
     period: DFF<Bits<LINE_COUNT_BITS>>,
     line_len: DFF<Bits<LINE_COUNT_BITS>>,
+    /// PCLK data enable has been high, and whether the last run was a whole line.
+    run: DFF<Bits<LINE_COUNT_BITS>>,
+    whole_line: DFF<Bit>,
+    line_words: Constant<Bits<LINE_COUNT_BITS>>,
     pulse_start: Constant<Bits<LINE_COUNT_BITS>>,
     pulse_end: Constant<Bits<LINE_COUNT_BITS>>,
     top: Constant<Bits<LINE_COUNT_BITS>>,
@@ -60,6 +65,9 @@ impl VideoSync {
             de_d: Default::default(),
             period: Default::default(),
             line_len: Default::default(),
+            run: Default::default(),
+            whole_line: Default::default(),
+            line_words: c(2 * p.frame.width as u64),
             pulse_start: c(2 * v.hsync_front_px as u64),
             pulse_end: c(2 * (v.hsync_front_px + v.hsync_width_px) as u64),
             top: c((1 << LINE_COUNT_BITS) - 1),
@@ -72,14 +80,23 @@ impl VideoSync {
 impl Logic for VideoSync {
     #[hdl_gen]
     fn update(&mut self) {
-        dff_setup!(self, pclk, since, pulse, de_d, period, line_len);
+        dff_setup!(self, pclk, since, pulse, de_d, period, line_len, run, whole_line);
         self.de_d.d.next = self.de.val();
         if self.period.q.val() != self.top.val() {
             self.period.d.next = self.period.q.val() + 1;
         }
+        if self.de.val() & (self.run.q.val() != self.top.val()) {
+            self.run.d.next = self.run.q.val() + 1;
+        }
+        if !self.de.val() & self.de_d.q.val() {
+            self.whole_line.d.next = self.run.q.val() == self.line_words.val();
+        }
         if self.de.val() & !self.de_d.q.val() {
             self.period.d.next = 1.into();
-            self.line_len.d.next = self.period.q.val();
+            self.run.d.next = 1.into();
+            if self.whole_line.q.val() {
+                self.line_len.d.next = self.period.q.val();
+            }
         }
         if self.de.val() {
             self.since.d.next = 0.into();

@@ -542,7 +542,8 @@ pub fn fly_with(
             rho_px: offset * px_per_m,
             diameter_px: plant.bar_diameter_m * px_per_m,
         };
-        chip.frame(&render_bar(p, bar, rng.gen()))?;
+        // What the chip sees through the camera's data pins (8 or 10 bits).
+        chip.frame(&crate::stimulus::delivered(p, &render_bar(p, bar, rng.gen())))?;
         rows.push(Row {
             t_s: t,
             error_deg: wrap_error(theta),
