@@ -53,9 +53,11 @@ fn verilog_out_is_what_perch_gen_writes_now() {
 fn icarus_compiles_the_emitted_verilog() {
     let dir = tempfile::tempdir().unwrap();
     let file = committed().join("perch_top.v");
+    // The clock primitives' simulation models stand in for the vendor's.
+    std::fs::write(dir.path().join("models.v"), perch::verilog::xclk::models(true)).unwrap();
     let out = tools::run(
         Tool::Iverilog,
-        &["-g2001", "-o", "a.out", file.to_str().unwrap()],
+        &["-g2001", "-o", "a.out", file.to_str().unwrap(), "models.v"],
         dir.path(),
         Duration::from_secs(300),
     )
@@ -90,9 +92,14 @@ fn unknown_board_and_bad_config_are_refused() {
             dir.path().to_str().unwrap(),
         ])
     };
+    // The board wires 6 bits per colour whatever the configuration says.
     let out = gen_with("[video]\ncolor_bits = 4\n");
+    assert_eq!(out.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("wires 6 bits per colour"));
+    // An XCLK no clock primitive ratio makes.
+    let out = gen_with("[camera]\nxclk_hz = 23456789\n");
     assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("`vid_r<7>`, which is not a port bit"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("config key `camera.xclk_hz`"));
     // A system clock the board's oscillator does not give.
     let out = gen_with("[clock]\nsystem_hz = 50000000\n");
     assert_eq!(out.status.code(), Some(2));
@@ -123,15 +130,19 @@ fn verilator_lint_wall_is_silent_on_the_emitted_verilog() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
+    // With the clock primitives' simulation models (themselves lint-clean).
+    std::fs::write(dir.path().join("models.v"), perch::verilog::xclk::models(true)).unwrap();
     for file in [committed().join("perch_top.v"), nexys.join("perch_top.v")] {
         let out = tools::run(
             Tool::Verilator,
             &[
                 "--lint-only",
                 "-Wall",
+                "--timing",
                 "--top-module",
                 "perch_top",
                 file.to_str().unwrap(),
+                "models.v",
             ],
             dir.path(),
             Duration::from_secs(300),
@@ -242,7 +253,8 @@ fn icarus_runs_the_emitted_chip_and_the_pwm_idles_at_t_stable() {
     // A 1 MHz system clock keeps Icarus quick (no board: the Verilog alone).
     let p = perch_hdl::Params::from_toml(
         "[frame]\nwidth = 64\nheight = 48\n[region]\nvalid_radius = 10\nbar_diameter_min = 3\nbar_diameter_max = 16\n\
-         [hough]\nshift = 4\n[extract]\nhough_floor = 16\n[pwm]\nperiod_us = 2500\n[clock]\nsystem_hz = 1000000\n",
+         [hough]\nshift = 4\n[extract]\nhough_floor = 16\n[pwm]\nperiod_us = 2500\n[clock]\nsystem_hz = 1000000\n\
+         [telemetry]\nbaud = 100000\n",
     )
     .unwrap();
     std::fs::write(dir.path().join("perch_top.v"), perch::verilog::emit(&p)).unwrap();

@@ -150,7 +150,9 @@ pub fn models(with_bufg: bool) -> String {
          // uses, written for perch from their documented behaviour (UG382, UG472,\n\
          // UG381, UG471): the output frequency and LOCKED after 8 input clocks; no\n\
          // phase alignment, jitter, duty-cycle or attribute checks. Not Xilinx's models.\n\
-         `timescale 1ns/1ps\n\
+         // Delays are in ns: compile after a file with `timescale 1ns/1ps (the testbench).\n\
+         // verilator lint_off DECLFILENAME\n\
+         // verilator lint_off BLKSEQ\n\
          // verilator lint_off UNUSEDSIGNAL\n\
          // verilator lint_off UNUSEDPARAM\n\
          // verilator lint_off MULTIDRIVEN\n\
@@ -218,7 +220,9 @@ pub fn models(with_bufg: bool) -> String {
          endmodule\n\
          // verilator lint_on MULTIDRIVEN\n\
          // verilator lint_on UNUSEDPARAM\n\
-         // verilator lint_on UNUSEDSIGNAL\n"
+         // verilator lint_on UNUSEDSIGNAL\n\
+         // verilator lint_on BLKSEQ\n\
+         // verilator lint_on DECLFILENAME\n"
     )
 }
 
