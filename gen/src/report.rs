@@ -70,8 +70,9 @@ pub struct Capacity {
 /// parameters change only a few register widths. On 7-series parts the same
 /// numbers stand in (LUT6 fabric too). The bring-up blocks (camera setup,
 /// telemetry, video syncs), which do not grow with K, add 855 LUTs and 291
-/// flip-flops (16,129 / 8,935 at the default on the Atlys, measured after
-/// them). `gen/tests/report.rs` holds the estimate to within 5 % of yosys at
+/// flip-flops (measured at the default on the Atlys when they came: 16,129
+/// and 8,935; after the sync's whole-line check 15,869 and 8,949, yosys's
+/// mapping varying by a few hundred LUTs). `gen/tests/report.rs` holds the estimate to within 5 % of yosys at
 /// the default configuration.
 pub fn estimate(p: &Params) -> Resources {
     let h = p.half_angles() as u64;
