@@ -61,7 +61,8 @@ module perch_top(
         .rc_yaw(rc_yaw), .rc_trigger(rc_trigger), .pwm_yaw(pwm_yaw),
         .led_auto(led_auto), .led_found(led_found), .led_error(led_error),
         .uart_tx(uart_tx),
-        .vid_r(vid_r_core), .vid_g(vid_g_core), .vid_b(vid_b_core), .vid_de(vid_de), .vid_hsync(vid_hsync), .vid_vsync(vid_vsync)
+        .vid_r(vid_r_core), .vid_g(vid_g_core), .vid_b(vid_b_core), .vid_de(vid_de), .vid_hsync(vid_hsync), .vid_vsync(vid_vsync),
+        .xclk_locked(xclk_locked)
     );
 endmodule
 
@@ -84,11 +85,12 @@ module perch_xclk(
 endmodule
 // verilator lint_on PINCONNECTEMPTY
 
-module perch_core(clock,reset_n,cam_pclk,cam_href,cam_vsync,cam_data,cam_reset_n,cam_pwdn,cam_sioc_low,cam_siod_low,uart_tx,rc_yaw,rc_trigger,pwm_yaw,led_auto,led_found,led_error,vid_r,vid_g,vid_b,vid_de,vid_hsync,vid_vsync);
+module perch_core(clock,reset_n,xclk_locked,cam_pclk,cam_href,cam_vsync,cam_data,cam_reset_n,cam_pwdn,cam_sioc_low,cam_siod_low,uart_tx,rc_yaw,rc_trigger,pwm_yaw,led_auto,led_found,led_error,vid_r,vid_g,vid_b,vid_de,vid_hsync,vid_vsync);
 
     // Module arguments
     input wire  clock;
     input wire  reset_n;
+    input wire  xclk_locked;
     input wire  cam_pclk;
     input wire  cam_href;
     input wire  cam_vsync;
@@ -121,6 +123,7 @@ module perch_core(clock,reset_n,cam_pclk,cam_href,cam_vsync,cam_data,cam_reset_n
     // Stub signals
     reg  setup$clock /*verilator isolate_assignments*/;
     reg  setup$us_tick /*verilator isolate_assignments*/;
+    reg  setup$xclk_locked /*verilator isolate_assignments*/;
     wire  setup$cam_reset_n;
     wire  setup$scl_low;
     wire  setup$sda_low;
@@ -296,6 +299,7 @@ module perch_core(clock,reset_n,cam_pclk,cam_href,cam_vsync,cam_data,cam_reset_n
     perch_setup setup(
         .clock(setup$clock),
         .us_tick(setup$us_tick),
+        .xclk_locked(setup$xclk_locked),
         .cam_reset_n(setup$cam_reset_n),
         .scl_low(setup$scl_low),
         .sda_low(setup$sda_low),
@@ -492,6 +496,7 @@ module perch_core(clock,reset_n,cam_pclk,cam_href,cam_vsync,cam_data,cam_reset_n
         capture$clock = clock;
         setup$clock = clock;
         setup$us_tick = us_tick$tick;
+        setup$xclk_locked = xclk_locked;
         cam_reset_n = setup$cam_reset_n;
         cam_pwdn = power_down;
         cam_sioc_low = setup$scl_low;
@@ -13453,11 +13458,12 @@ module perch_select(auto_width,manual_width,manual_valid,trigger_width,trigger_v
 
 endmodule
 
-module perch_setup(clock,us_tick,cam_reset_n,scl_low,sda_low,done);
+module perch_setup(clock,us_tick,xclk_locked,cam_reset_n,scl_low,sda_low,done);
 
     // Module arguments
     input wire  clock;
     input wire  us_tick;
+    input wire  xclk_locked;
     output reg  cam_reset_n /*verilator isolate_assignments*/;
     output reg  scl_low /*verilator isolate_assignments*/;
     output reg  sda_low /*verilator isolate_assignments*/;
@@ -13515,6 +13521,12 @@ module perch_setup(clock,us_tick,cam_reset_n,scl_low,sda_low,done);
     reg  sda_q$d /*verilator isolate_assignments*/;
     reg  sda_q$q;
     reg  sda_q$clock /*verilator isolate_assignments*/;
+    reg  locked1$d /*verilator isolate_assignments*/;
+    reg  locked1$q;
+    reg  locked1$clock /*verilator isolate_assignments*/;
+    reg  locked2$d /*verilator isolate_assignments*/;
+    reg  locked2$q;
+    reg  locked2$clock /*verilator isolate_assignments*/;
 
     // Local signals
     reg  qtick /*verilator isolate_assignments*/;
@@ -13543,6 +13555,10 @@ module perch_setup(clock,us_tick,cam_reset_n,scl_low,sda_low,done);
     always @(posedge scl_q$clock) scl_q$q <= scl_q$d;
     initial sda_q$q = 1'h0;
     always @(posedge sda_q$clock) sda_q$q <= sda_q$d;
+    initial locked1$q = 1'h0;
+    always @(posedge locked1$clock) locked1$q <= locked1$d;
+    initial locked2$q = 1'h0;
+    always @(posedge locked2$clock) locked2$q <= locked2$d;
 
     // The low 21 of 34 bits (rust-hdl's bit_cast to a narrower width).
     // Inlined into the block's one process, its result variable looks like a
@@ -13580,6 +13596,8 @@ module perch_setup(clock,us_tick,cam_reset_n,scl_low,sda_low,done);
         shift$clock = clock;
         scl_q$clock = clock;
         sda_q$clock = clock;
+        locked1$clock = clock;
+        locked2$clock = clock;
         state$d = state$q;
         index$d = index$q;
         us$d = us$q;
@@ -13589,6 +13607,10 @@ module perch_setup(clock,us_tick,cam_reset_n,scl_low,sda_low,done);
         shift$d = shift$q;
         scl_q$d = scl_q$q;
         sda_q$d = sda_q$q;
+        locked1$d = locked1$q;
+        locked2$d = locked2$q;
+        locked1$d = xclk_locked;
+        locked2$d = locked1$q;
         rom$address = index$q;
         pause_us = perch_trunc_34_21(rom$data >> 32'h10);
         qtick = quarter$q == quarter_last;
@@ -13603,7 +13625,7 @@ module perch_setup(clock,us_tick,cam_reset_n,scl_low,sda_low,done);
         case (state$q)
             SetupState$Reset:
                 begin
-                    if (us$q >= reset_us) begin
+                    if ((us$q >= reset_us) & locked2$q) begin
                         us$d = 21'h0;
                         state$d = SetupState$Boot;
                     end

@@ -1,5 +1,5 @@
-//! Camera setup after power-up: `cam_reset_n` held low for `camera.reset_us`,
-//! a wait of `camera.boot_us`, then every entry of the `[camera]` register
+//! Camera setup after power-up: `cam_reset_n` held low for `camera.reset_us`
+//! and until XCLK's clock primitive is locked, a wait of `camera.boot_us`, then every entry of the `[camera]` register
 //! table written over SCCB (OmniVision's two-wire bus: a 3-phase write
 //! cycle of the write address, the sub-address and the value, each 8 bits
 //! and a "don't care" bit where the master releases SIOD), each followed by
@@ -46,6 +46,8 @@ pub struct CameraSetup {
     pub clock: Signal<In, Clock>,
     /// One clock in every µs.
     pub us_tick: Signal<In, Bit>,
+    /// XCLK's clock primitive is locked (synchronized here).
+    pub xclk_locked: Signal<In, Bit>,
     pub cam_reset_n: Signal<Out, Bit>,
     /// Pull SIOC / SIOD low (open drain).
     pub scl_low: Signal<Out, Bit>,
@@ -62,6 +64,8 @@ pub struct CameraSetup {
     shift: DFF<Bits<27>>,
     scl_q: DFF<Bit>,
     sda_q: DFF<Bit>,
+    locked1: DFF<Bit>,
+    locked2: DFF<Bit>,
     qtick: Signal<Local, Bit>,
     pause_us: Signal<Local, Bits<SETUP_US_BITS>>,
 
@@ -91,6 +95,7 @@ impl CameraSetup {
         CameraSetup {
             clock: Default::default(),
             us_tick: Default::default(),
+            xclk_locked: Default::default(),
             cam_reset_n: Default::default(),
             scl_low: Default::default(),
             sda_low: Default::default(),
@@ -105,6 +110,8 @@ impl CameraSetup {
             shift: Default::default(),
             scl_q: Default::default(),
             sda_q: Default::default(),
+            locked1: Default::default(),
+            locked2: Default::default(),
             qtick: Default::default(),
             pause_us: Default::default(),
             entries: Constant::new(words.len().to_bits()),
@@ -137,7 +144,12 @@ pub fn setup_clocks(p: &Params) -> u64 {
 impl Logic for CameraSetup {
     #[hdl_gen]
     fn update(&mut self) {
-        dff_setup!(self, clock, state, index, us, quarter, phase, bit, shift, scl_q, sda_q);
+        dff_setup!(
+            self, clock, state, index, us, quarter, phase, bit, shift, scl_q, sda_q, locked1,
+            locked2
+        );
+        self.locked1.d.next = self.xclk_locked.val();
+        self.locked2.d.next = self.locked1.q.val();
         self.rom.address.next = self.index.q.val();
         self.pause_us.next = bit_cast::<SETUP_US_BITS, ENTRY_BITS>(self.rom.data.val() >> 16);
         // A free-running quarter-bit strobe.
@@ -152,7 +164,7 @@ impl Logic for CameraSetup {
         self.done.next = self.state.q.val() == SetupState::Done;
         match self.state.q.val() {
             SetupState::Reset => {
-                if self.us.q.val() >= self.reset_us.val() {
+                if (self.us.q.val() >= self.reset_us.val()) & self.locked2.q.val() {
                     self.us.d.next = 0.into();
                     self.state.d.next = SetupState::Boot;
                 } else if self.us_tick.val() {

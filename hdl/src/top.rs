@@ -44,6 +44,8 @@ pub struct PerchTop {
     pub clock: Signal<In, Clock>,
     /// Reset button, active low, asynchronous; synchronized inside.
     pub reset_n: Signal<In, Bit>,
+    /// XCLK's clock primitive (in the board wrapper) is locked.
+    pub xclk_locked: Signal<In, Bit>,
     pub cam_pclk: Signal<In, Clock>,
     pub cam_href: Signal<In, Bit>,
     pub cam_vsync: Signal<In, Bit>,
@@ -112,6 +114,7 @@ impl PerchTop {
         PerchTop {
             clock: Default::default(),
             reset_n: Default::default(),
+            xclk_locked: Default::default(),
             cam_pclk: Default::default(),
             cam_href: Default::default(),
             cam_vsync: Default::default(),
@@ -191,6 +194,7 @@ impl Logic for PerchTop {
         // The camera's reset and register table, once after power-up.
         self.setup.clock.next = self.clock.val();
         self.setup.us_tick.next = self.us_tick.tick.val();
+        self.setup.xclk_locked.next = self.xclk_locked.val();
         self.cam_reset_n.next = self.setup.cam_reset_n.val();
         self.cam_pwdn.next = self.power_down.val();
         self.cam_sioc_low.next = self.setup.scl_low.val();

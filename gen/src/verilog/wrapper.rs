@@ -99,6 +99,10 @@ pub fn wrapper(params: &Params) -> String {
             _ => lines.push((p.group, vec![conn])),
         }
     }
+    // The core waits for XCLK before it lets the camera out of reset.
+    if ports.iter().any(|p| p.source == Source::Xclk) {
+        lines.push((Group::Camera, vec![".xclk_locked(xclk_locked)".to_string()]));
+    }
     let conns: Vec<String> = lines
         .iter()
         .map(|(_, l)| format!("        {}", l.join(", ")))

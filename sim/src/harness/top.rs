@@ -65,6 +65,8 @@ pub fn run_chip(
         .min(stim.max_ns.map_or(u64::MAX, |ns| ns * 1000));
     let (mut cycle, mut pwm_high, mut pwm_start) = (0u64, 0u64, None::<(u64, bool)>);
     uut.reset_n.next = true;
+    // XCLK's clock primitive is in the board wrapper, not in the core.
+    uut.xclk_locked.next = true;
     let mut waves = match &stim.vcd {
         Some(path) => {
             let file = std::io::BufWriter::new(std::fs::File::create(path)?);
