@@ -168,12 +168,7 @@ pub fn models(with_bufg: bool) -> String {
          \x20   output reg LOCKED = 1'b0\n\
          );\n\
          \x20   localparam real HALF = CLKIN_PERIOD * CLKFX_DIVIDE / (2.0 * CLKFX_MULTIPLY);\n\
-         \x20   integer edges = 0;\n\
-         \x20   always @(posedge CLKIN or posedge RST)\n\
-         \x20       if (RST) begin edges <= 0; LOCKED <= 1'b0; end\n\
-         \x20       else if (edges < 8) edges <= edges + 1;\n\
-         \x20       else LOCKED <= 1'b1;\n\
-         \x20   always begin #(HALF); CLKFX = LOCKED ? ~CLKFX : 1'b0; end\n\
+         {dcm_lock}\
          endmodule\n\n\
          module MMCME2_BASE #(\n\
          \x20   parameter real CLKIN1_PERIOD = 10.0,\n\
@@ -187,13 +182,8 @@ pub fn models(with_bufg: bool) -> String {
          \x20   output reg LOCKED = 1'b0\n\
          );\n\
          \x20   localparam real HALF = CLKIN1_PERIOD * DIVCLK_DIVIDE * CLKOUT0_DIVIDE_F / (2.0 * CLKFBOUT_MULT_F);\n\
-         \x20   integer edges = 0;\n\
          \x20   assign CLKFBOUT = CLKIN1;\n\
-         \x20   always @(posedge CLKIN1 or posedge RST)\n\
-         \x20       if (RST) begin edges <= 0; LOCKED <= 1'b0; end\n\
-         \x20       else if (edges < 8) edges <= edges + 1;\n\
-         \x20       else LOCKED <= 1'b1;\n\
-         \x20   always begin #(HALF); CLKOUT0 = LOCKED ? ~CLKOUT0 : 1'b0; end\n\
+         {mmcm_lock}\
          endmodule\n\n\
          module ODDR2 #(\n\
          \x20   parameter DDR_ALIGNMENT = \"NONE\",\n\
@@ -222,7 +212,22 @@ pub fn models(with_bufg: bool) -> String {
          // verilator lint_on UNUSEDPARAM\n\
          // verilator lint_on UNUSEDSIGNAL\n\
          // verilator lint_on BLKSEQ\n\
-         // verilator lint_on DECLFILENAME\n"
+         // verilator lint_on DECLFILENAME\n",
+        dcm_lock = lock_and_run("CLKIN", "CLKFX"),
+        mmcm_lock = lock_and_run("CLKIN1", "CLKOUT0"),
+    )
+}
+
+/// A clock model's body: LOCKED after 8 rising edges of `input` (cleared
+/// by RST), then `output` toggling every `HALF` ns.
+fn lock_and_run(input: &str, output: &str) -> String {
+    format!(
+        "    integer edges = 0;\n\
+         \x20   always @(posedge {input} or posedge RST)\n\
+         \x20       if (RST) begin edges <= 0; LOCKED <= 1'b0; end\n\
+         \x20       else if (edges < 8) edges <= edges + 1;\n\
+         \x20       else LOCKED <= 1'b1;\n\
+         \x20   always begin #(HALF); {output} = LOCKED ? ~{output} : 1'b0; end\n"
     )
 }
 
