@@ -218,6 +218,8 @@ mod tests {
         let line = encode(&r);
         assert_eq!(&line[..25], "$0012,1,0A3F,FF21,038,2,0");
         assert_eq!(line.len(), perch_hdl::telemetry::LINE_CHARS);
+        // docs/bring-up.md: 37 characters, 3.2 ms at 115200 baud.
+        assert_eq!(line.len(), 37);
         assert_eq!(decode_line(&line), Ok(r));
         assert_eq!(&line[mode_offset()..mode_offset() + 1], "1");
         let bad = line.replace("0A3F", "0A3E");
