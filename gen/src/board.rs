@@ -259,11 +259,9 @@ pub fn validate(params: &Params, board: &Board) -> Vec<String> {
         }
         _ => {}
     }
-    if let Err(e) = crate::verilog::xclk::plan(
-        board.family,
-        params.clock.system_hz,
-        params.camera.xclk_hz,
-    ) {
+    if let Err(e) =
+        crate::verilog::xclk::plan(board.family, params.clock.system_hz, params.camera.xclk_hz)
+    {
         errors.push(format!("{e} on the {} board", board.family.name()));
     }
     let bits = port_bits(params);
@@ -292,7 +290,11 @@ pub fn validate(params: &Params, board: &Board) -> Vec<String> {
         }
     }
     let mut used: BTreeMap<&str, &str> = BTreeMap::new();
-    for (bit, pin) in board.pins.iter().filter(|(b, _)| wanted.contains(b.as_str())) {
+    for (bit, pin) in board
+        .pins
+        .iter()
+        .filter(|(b, _)| wanted.contains(b.as_str()))
+    {
         if let Some(other) = used.insert(pin.as_str(), bit.as_str()) {
             errors.push(format!("pin {pin} is used twice: `{other}` and `{bit}`"));
         }
@@ -435,12 +437,18 @@ mod tests {
         // Slower than a DCM_SP's CLKFX can run (the small simulation chip's XCLK).
         let q = perch_sim::configs::chip_64x48();
         let errors = validate(&q, &board).join("\n");
-        assert!(errors.contains("camera.xclk_hz = 1000000: a Spartan-6 DCM_SP's CLKFX runs at"), "{errors}");
+        assert!(
+            errors.contains("camera.xclk_hz = 1000000: a Spartan-6 DCM_SP's CLKFX runs at"),
+            "{errors}"
+        );
         // An 8-bit camera on the board's 10 data pins: the top two stay unused.
         let mut q = p.clone();
         q.frame.data_bits = 8;
         assert_eq!(validate(&q, &board), Vec::<String>::new());
-        assert!(!board.placements(&q).iter().any(|(b, _, _)| b == "cam_data<8>"));
+        assert!(!board
+            .placements(&q)
+            .iter()
+            .any(|(b, _, _)| b == "cam_data<8>"));
     }
 
     #[test]

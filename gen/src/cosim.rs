@@ -119,7 +119,10 @@ pub fn build(
     // cells_sim.v, with a netlist, has its own BUFG).
     if sources.contains(&"perch_top.v") {
         let with_bufg = !sources.contains(&"cells_sim.v");
-        std::fs::write(dir.join(MODELS_FILE), crate::verilog::xclk::models(with_bufg))?;
+        std::fs::write(
+            dir.join(MODELS_FILE),
+            crate::verilog::xclk::models(with_bufg),
+        )?;
         args.push(MODELS_FILE);
     }
     let build = tools::run(tool, &args, dir, BUILD_LIMIT)?;
@@ -318,7 +321,9 @@ pub fn sim(
             bail!("--faults runs in the Verilog testbench: --simulator verilator or icarus");
         }
         if options.telemetry.is_some() {
-            bail!("--telemetry is captured by the Verilog testbench: --simulator verilator or icarus");
+            bail!(
+                "--telemetry is captured by the Verilog testbench: --simulator verilator or icarus"
+            );
         }
         return sim_rust_hdl(
             params,
@@ -499,7 +504,10 @@ fn sim_rust_hdl(
     vcd: Option<&Path>,
     limit_ms: Option<u64>,
 ) -> Result<bool> {
-    let frames: &[Frame] = &frames.iter().map(|f| delivered(params, f)).collect::<Vec<_>>();
+    let frames: &[Frame] = &frames
+        .iter()
+        .map(|f| delivered(params, f))
+        .collect::<Vec<_>>();
     let expect = expectations(params, frames);
     let timing = camera.timing(params);
     let receiver = run_receiver(params, &timing, &vec![None; frames.len()], rc);

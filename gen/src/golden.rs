@@ -4,15 +4,15 @@
 
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
-use perch_hdl::Params;
 use perch_hdl::telemetry::{FLAG_CAMERA_ERROR, FLAG_DROPPED};
+use perch_hdl::Params;
 use perch_sim::expect::{OUTCOME_JUMP, OUTCOME_NO_BAR};
 use perch_sim::model::extract::Extraction;
 use perch_sim::model::filter::FilterOutcome;
-use perch_sim::telemetry;
 use perch_sim::model::overlay;
 use perch_sim::model::{geometry, process_frame, Detector, FrameResult, Mode, Step};
 use perch_sim::scene::{synthesize, SceneKind};
+use perch_sim::telemetry;
 use perch_sim::{accuracy, Frame};
 use serde_json::json;
 use std::path::{Path, PathBuf};
@@ -58,18 +58,25 @@ fn detection_json(params: &Params, file: &str, step: &Step) -> serde_json::Value
     let r = &step.frame;
     let mut out = serde_json::Map::new();
     out.insert("file".into(), json!(file));
-    out.extend(result_json(params, &r.extraction, step.pulse_us, step.filter));
-    out.extend(match json!({
-        "angle_index_q4": r.extraction.found.then_some(r.extraction.index_q),
-        "rho_bins_q4": r.extraction.found.then_some(r.extraction.rho_q),
-        "length_bins": r.extraction.found.then_some(r.extraction.length),
-        "rows_averaged": r.extraction.rows,
-        "max_vote": r.combined.max_vote,
-        "hough_threshold": r.threshold,
-    }) {
-        serde_json::Value::Object(m) => m,
-        _ => unreachable!("a JSON object literal"),
-    });
+    out.extend(result_json(
+        params,
+        &r.extraction,
+        step.pulse_us,
+        step.filter,
+    ));
+    out.extend(
+        match json!({
+            "angle_index_q4": r.extraction.found.then_some(r.extraction.index_q),
+            "rho_bins_q4": r.extraction.found.then_some(r.extraction.rho_q),
+            "length_bins": r.extraction.found.then_some(r.extraction.length),
+            "rows_averaged": r.extraction.rows,
+            "max_vote": r.combined.max_vote,
+            "hough_threshold": r.threshold,
+        }) {
+            serde_json::Value::Object(m) => m,
+            _ => unreachable!("a JSON object literal"),
+        },
+    );
     serde_json::Value::Object(out)
 }
 

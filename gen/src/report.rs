@@ -308,8 +308,9 @@ pub fn report(
         .with_context(|| format!("no capacity known for part {}", board.part))?;
     let dir = tempfile::tempdir()?;
     let file = dir.path().join("perch_top.v");
-    let plan = crate::verilog::xclk::plan(board.family, params.clock.system_hz, params.camera.xclk_hz)
-        .map_err(|e| anyhow::anyhow!("board `{board_name}`: {e}"))?;
+    let plan =
+        crate::verilog::xclk::plan(board.family, params.clock.system_hz, params.camera.xclk_hz)
+            .map_err(|e| anyhow::anyhow!("board `{board_name}`: {e}"))?;
     std::fs::write(&file, crate::verilog::emit_with(&params, plan).text)?;
     let (res, _) = synthesize(&file, &cap)?;
     print!("{}", table(&res, &cap));

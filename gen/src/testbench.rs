@@ -879,9 +879,17 @@ pub fn parse_output(text: &str, frames: usize) -> TbReport {
             pulses = v.trim().parse().unwrap_or(0);
         } else if line == "PASS" {
             pass = true;
-        } else if ["PWM ", "INCOMPLETE", "NO PWM", "SCCB ", "XCLK ", "UART ", "HSYNC "]
-            .iter()
-            .any(|p| line.starts_with(p))
+        } else if [
+            "PWM ",
+            "INCOMPLETE",
+            "NO PWM",
+            "SCCB ",
+            "XCLK ",
+            "UART ",
+            "HSYNC ",
+        ]
+        .iter()
+        .any(|p| line.starts_with(p))
         {
             other.push(line.to_string());
         }

@@ -95,9 +95,20 @@ fn the_chips_telemetry_decodes_to_what_perch_detect_prints() {
     assert!(all.contains("SCCB 3 writes"), "{all}");
     assert!(all.contains("UART 148 bytes"), "{all}");
 
-    let decoded = perch(&["telemetry", "--config", cfg.to_str().unwrap(), log.to_str().unwrap()]);
+    let decoded = perch(&[
+        "telemetry",
+        "--config",
+        cfg.to_str().unwrap(),
+        log.to_str().unwrap(),
+    ]);
     assert!(decoded.status.success(), "{}", text(&decoded));
-    let mut detect = vec!["detect", "--config", cfg.to_str().unwrap(), "--json", "--sequence"];
+    let mut detect = vec![
+        "detect",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--json",
+        "--sequence",
+    ];
     detect.extend(images.iter().map(|i| i.to_str().unwrap()));
     let model = perch(&detect);
     let parse = |o: &std::process::Output| -> Vec<serde_json::Value> {
@@ -109,7 +120,14 @@ fn the_chips_telemetry_decodes_to_what_perch_detect_prints() {
     let (chip, model) = (parse(&decoded), parse(&model));
     assert_eq!(chip.len(), 4);
     for (i, (c, m)) in chip.iter().zip(&model).enumerate() {
-        for key in ["found", "theta_deg", "rho_px", "diameter_px", "pwm_us", "filter"] {
+        for key in [
+            "found",
+            "theta_deg",
+            "rho_px",
+            "diameter_px",
+            "pwm_us",
+            "filter",
+        ] {
             assert_eq!(c[key], m[key], "frame {i} `{key}`: {c} vs {m}");
         }
         assert_eq!(c["frame"], i);
@@ -122,7 +140,12 @@ fn the_chips_telemetry_decodes_to_what_perch_detect_prints() {
     bytes.splice(0..0, b"\x00\xffnoise".iter().copied());
     let damaged = dir.path().join("damaged.log");
     std::fs::write(&damaged, &bytes).unwrap();
-    let out = perch(&["telemetry", "--config", cfg.to_str().unwrap(), damaged.to_str().unwrap()]);
+    let out = perch(&[
+        "telemetry",
+        "--config",
+        cfg.to_str().unwrap(),
+        damaged.to_str().unwrap(),
+    ]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{err}");
     assert_eq!(parse(&out).len(), 3, "{err}");
@@ -140,7 +163,11 @@ fn an_8_bit_camera_equals_the_model_through_the_pins() {
     p.frame.data_bits = 8;
     let cfg = dir.path().join("eight.toml");
     std::fs::write(&cfg, p.to_toml()).unwrap();
-    let images = scenes(&p, dir.path(), &[(SceneKind::Noisy, 1), (SceneKind::Clean, 2)]);
+    let images = scenes(
+        &p,
+        dir.path(),
+        &[(SceneKind::Noisy, 1), (SceneKind::Clean, 2)],
+    );
     let mut args = vec!["sim", "--config", cfg.to_str().unwrap()];
     args.extend(images.iter().map(|i| i.to_str().unwrap()));
     let out = perch(&args);
@@ -188,12 +215,18 @@ fn the_bring_up_checks_catch_a_wrong_write_a_wrong_byte_and_a_fast_sioc() {
         format!("{v:012x}")
     });
     let out = run();
-    assert!(out.contains("SCCB MISMATCH write 1: value: bus 64, want 65"), "{out}");
+    assert!(
+        out.contains("SCCB MISMATCH write 1: value: bus 64, want 65"),
+        "{out}"
+    );
     std::fs::write(tb.join("exp_sccb.hex"), sccb).unwrap();
     // A telemetry byte (the frame counter's last digit) expected different.
     let uart = edit("exp_uart.hex", 4, &|_| "131".to_string());
     let out = run();
-    assert!(out.contains("UART MISMATCH byte 4 (line 0): hardware 30, model 31"), "{out}");
+    assert!(
+        out.contains("UART MISMATCH byte 4 (line 0): hardware 30, model 31"),
+        "{out}"
+    );
     std::fs::write(tb.join("exp_uart.hex"), uart).unwrap();
 
     // A chip whose SIOC runs at twice the rate: rebuilt from edited Verilog.
@@ -204,5 +237,8 @@ fn the_bring_up_checks_catch_a_wrong_write_a_wrong_byte_and_a_fast_sioc() {
     let to = format!("localparam  quarter_last = 16'h{:x};", quarter / 2 - 1);
     std::fs::write(tb.join("perch_top.v"), top.replace(&from, &to)).unwrap();
     let out = rerun_in_verilator(&tb)();
-    assert!(out.contains("SCCB MISMATCH write 0: SIOC period (ns)"), "{out}");
+    assert!(
+        out.contains("SCCB MISMATCH write 0: SIOC period (ns)"),
+        "{out}"
+    );
 }

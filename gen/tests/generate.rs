@@ -54,7 +54,11 @@ fn icarus_compiles_the_emitted_verilog() {
     let dir = tempfile::tempdir().unwrap();
     let file = committed().join("perch_top.v");
     // The clock primitives' simulation models stand in for the vendor's.
-    std::fs::write(dir.path().join("models.v"), perch::verilog::xclk::models(true)).unwrap();
+    std::fs::write(
+        dir.path().join("models.v"),
+        perch::verilog::xclk::models(true),
+    )
+    .unwrap();
     let out = tools::run(
         Tool::Iverilog,
         &["-g2001", "-o", "a.out", file.to_str().unwrap(), "models.v"],
@@ -131,7 +135,11 @@ fn verilator_lint_wall_is_silent_on_the_emitted_verilog() {
         String::from_utf8_lossy(&out.stderr)
     );
     // With the clock primitives' simulation models (themselves lint-clean).
-    std::fs::write(dir.path().join("models.v"), perch::verilog::xclk::models(true)).unwrap();
+    std::fs::write(
+        dir.path().join("models.v"),
+        perch::verilog::xclk::models(true),
+    )
+    .unwrap();
     for file in [committed().join("perch_top.v"), nexys.join("perch_top.v")] {
         let out = tools::run(
             Tool::Verilator,

@@ -89,8 +89,7 @@ impl CameraSetup {
             .map(|r| ((r.delay_ms as u64 * 1000) << 16) | ((r.reg as u64) << 8) | r.value as u64)
             .collect();
         let rom = ROM::<Bits<ENTRY_BITS>, SETUP_ROM_BITS>::from(
-            (0..1usize << SETUP_ROM_BITS)
-                .map(|i| words.get(i).copied().unwrap_or(0).to_bits()),
+            (0..1usize << SETUP_ROM_BITS).map(|i| words.get(i).copied().unwrap_or(0).to_bits()),
         );
         CameraSetup {
             clock: Default::default(),
@@ -185,7 +184,8 @@ impl Logic for CameraSetup {
                 } else if self.qtick.val() {
                     // {address, X, sub-address, X, value, X}: X released (1).
                     self.shift.d.next = self.address.val()
-                        | (bit_cast::<27, ENTRY_BITS>(self.rom.data.val() & self.reg_mask.val()) << 2)
+                        | (bit_cast::<27, ENTRY_BITS>(self.rom.data.val() & self.reg_mask.val())
+                            << 2)
                         | (bit_cast::<27, ENTRY_BITS>(self.rom.data.val() & self.value_mask.val())
                             << 1)
                         | self.ninth_bits.val();

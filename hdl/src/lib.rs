@@ -15,8 +15,8 @@ pub mod params;
 pub mod pipeline_slice;
 pub mod rc_pwm;
 pub mod telemetry;
-pub mod video_sync;
 pub mod top;
+pub mod video_sync;
 pub mod yaw_control;
 
 pub use layout::*;

@@ -145,9 +145,9 @@ impl Logic for UartTx {
         if self.bits_left.q.val() == 0 {
             if self.start.val() {
                 // {stop 1, data, start 0}, inverted.
-                self.frame_n.d.next =
-                    !((bit_cast::<10, 8>(self.data.val()) << 1) | self.stop_bit.val())
-                        & self.ones.val();
+                self.frame_n.d.next = !((bit_cast::<10, 8>(self.data.val()) << 1)
+                    | self.stop_bit.val())
+                    & self.ones.val();
                 self.bits_left.d.next = 10.into();
                 self.baud.d.next = 0.into();
             }
@@ -302,7 +302,8 @@ impl Logic for Telemetry {
                         | (bit_cast::<RECORD_BITS, 16>(self.pulse_us.val()) << 12)
                         | self.flag_bits.val();
                     if self.found.val() {
-                        self.record.d.next = (bit_cast::<RECORD_BITS, 16>(self.frame.q.val()) << 80)
+                        self.record.d.next = (bit_cast::<RECORD_BITS, 16>(self.frame.q.val())
+                            << 80)
                             | (bit_cast::<RECORD_BITS, 16>(self.index_q.val()) << 60)
                             | (bit_cast::<RECORD_BITS, 16>(self.rho_q.val()) << 44)
                             | (bit_cast::<RECORD_BITS, 12>(self.length.val()) << 32)

@@ -100,9 +100,7 @@ impl Logic for VideoSync {
         }
         if self.de.val() {
             self.since.d.next = 0.into();
-        } else if (self.line_len.q.val() != 0)
-            & (self.since.q.val() + 1 == self.line_len.q.val())
-        {
+        } else if (self.line_len.q.val() != 0) & (self.since.q.val() + 1 == self.line_len.q.val()) {
             self.since.d.next = 0.into();
         } else if self.since.q.val() != self.top.val() {
             self.since.d.next = self.since.q.val() + 1;

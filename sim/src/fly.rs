@@ -543,7 +543,10 @@ pub fn fly_with(
             diameter_px: plant.bar_diameter_m * px_per_m,
         };
         // What the chip sees through the camera's data pins (8 or 10 bits).
-        chip.frame(&crate::stimulus::delivered(p, &render_bar(p, bar, rng.gen())))?;
+        chip.frame(&crate::stimulus::delivered(
+            p,
+            &render_bar(p, bar, rng.gen()),
+        ))?;
         rows.push(Row {
             t_s: t,
             error_deg: wrap_error(theta),

@@ -57,7 +57,11 @@ impl Record {
             filter: r.outcome,
             pulse_us: r.pulse_us,
             auto_mode,
-            flags: if r.led_error { FLAG_CAMERA_ERROR as u32 } else { 0 },
+            flags: if r.led_error {
+                FLAG_CAMERA_ERROR as u32
+            } else {
+                0
+            },
         }
     }
 }
@@ -108,7 +112,9 @@ pub fn decode_line(line: &str) -> Result<Record, String> {
     let mut v = [0u64; FIELDS.len()];
     for (i, (&(name, digits), text)) in FIELDS.iter().zip(&parts).enumerate() {
         if text.len() != digits || !text.bytes().all(|b| b.is_ascii_hexdigit()) {
-            return Err(format!("field `{name}` `{text}` is not {digits} hex digits"));
+            return Err(format!(
+                "field `{name}` `{text}` is not {digits} hex digits"
+            ));
         }
         v[i] = u64::from_str_radix(text, 16).map_err(|e| format!("field `{name}`: {e}"))?;
     }
@@ -175,11 +181,16 @@ pub fn expected_bytes(
             count = 0;
         }
         while next < expect.results.len() && expect.results[next].0 == slot {
-            let line = encode(&Record::of(count, &expect.results[next].1, auto_mode.unwrap_or(false)));
+            let line = encode(&Record::of(
+                count,
+                &expect.results[next].1,
+                auto_mode.unwrap_or(false),
+            ));
             let mode_at = mode_offset();
             let check_len = line.len() - 4;
             out.extend(line.bytes().enumerate().map(|(i, b)| {
-                let known = auto_mode.is_some() || (i != mode_at && !(check_len..check_len + 2).contains(&i));
+                let known = auto_mode.is_some()
+                    || (i != mode_at && !(check_len..check_len + 2).contains(&i));
                 (b, known)
             }));
             count += 1;

@@ -109,8 +109,17 @@ fn the_telemetry_line_is_the_encoders_bit_for_bit() {
     send(&mut t, &records[0], 10, &mut samples);
     send(&mut t, &records[1], line_clocks, &mut samples);
     send(&mut t, &records[2], line_clocks, &mut samples);
-    let mut want: Vec<u8> = records.iter().flat_map(|r| encode(r).into_bytes()).collect();
-    want.extend(encode(&Record { frame: 3, ..records[0] }).into_bytes());
+    let mut want: Vec<u8> = records
+        .iter()
+        .flat_map(|r| encode(r).into_bytes())
+        .collect();
+    want.extend(
+        encode(&Record {
+            frame: 3,
+            ..records[0]
+        })
+        .into_bytes(),
+    );
     want.extend(
         encode(&Record {
             frame: 5,
@@ -120,7 +129,10 @@ fn the_telemetry_line_is_the_encoders_bit_for_bit() {
         .into_bytes(),
     );
     let got = uart_bytes(&samples, 20);
-    assert_eq!(String::from_utf8_lossy(&got), String::from_utf8_lossy(&want));
+    assert_eq!(
+        String::from_utf8_lossy(&got),
+        String::from_utf8_lossy(&want)
+    );
 }
 
 #[derive(LogicBlock)]
@@ -145,9 +157,21 @@ impl Logic for SetupRig {
 fn the_camera_setup_writes_the_table_over_sccb_after_reset_and_lock() {
     let mut p = params();
     p.camera.registers = vec![
-        Register { reg: 0x12, value: 0x80, delay_ms: 1 },
-        Register { reg: 0x3a, value: 0x04, delay_ms: 0 },
-        Register { reg: 0xff, value: 0x01, delay_ms: 0 },
+        Register {
+            reg: 0x12,
+            value: 0x80,
+            delay_ms: 1,
+        },
+        Register {
+            reg: 0x3a,
+            value: 0x04,
+            delay_ms: 0,
+        },
+        Register {
+            reg: 0xff,
+            value: 0x01,
+            delay_ms: 0,
+        },
     ];
     let mut r = SetupRig {
         clock: Default::default(),
@@ -187,7 +211,10 @@ fn the_camera_setup_writes_the_table_over_sccb_after_reset_and_lock() {
         }
     }
     let released = released_at.expect("the camera's reset released");
-    assert!(released >= lock_at, "reset released at {released}, before XCLK locked at {lock_at}");
+    assert!(
+        released >= lock_at,
+        "reset released at {released}, before XCLK locked at {lock_at}"
+    );
     let start = first_start.expect("a write");
     assert!(start >= released + p.camera.boot_us as u64 * per_us);
     let want: Vec<u32> = p

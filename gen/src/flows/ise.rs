@@ -4,8 +4,8 @@
 
 use crate::board::Board;
 use crate::ports::{camera_inputs, clock_port, ports, ClockKind, Source};
-use crate::verilog::xclk;
 use crate::tools::vendor_tool_lookup;
+use crate::verilog::xclk;
 use perch_hdl::Params;
 
 /// Every file of the flow besides the Verilog: (name, contents).
@@ -105,7 +105,10 @@ pub fn ucf(params: &Params, board: &Board) -> String {
     for (bit, pin, std) in board.placements(params) {
         out += &format!("NET \"{bit}\" LOC = \"{pin}\" | IOSTANDARD = {std};\n");
     }
-    for p in ports(params).iter().filter(|p| p.source == Source::OpenDrain) {
+    for p in ports(params)
+        .iter()
+        .filter(|p| p.source == Source::OpenDrain)
+    {
         out += &format!("NET \"{}\" PULLUP; # open drain (SCCB)\n", p.name);
     }
     out += "\n";
@@ -128,7 +131,11 @@ pub fn ucf(params: &Params, board: &Board) -> String {
     if let Some(c) = board.camera_input {
         let pclk = clock_port(params, ClockKind::Camera).name;
         for p in camera_inputs(params) {
-            let net = if p.width == 1 { p.name.to_string() } else { format!("{}<*>", p.name) };
+            let net = if p.width == 1 {
+                p.name.to_string()
+            } else {
+                format!("{}<*>", p.name)
+            };
             out += &format!("NET \"{net}\" TNM = \"cam_in\";\n");
         }
         out += &format!(

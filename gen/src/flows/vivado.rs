@@ -4,8 +4,8 @@
 
 use crate::board::Board;
 use crate::ports::{camera_inputs, clock_port, ports, ClockKind, Source};
-use crate::verilog::XCLK_INSTANCE;
 use crate::tools::vendor_tool_lookup;
+use crate::verilog::XCLK_INSTANCE;
 use perch_hdl::Params;
 
 /// Every file of the flow besides the Verilog: (name, contents).
@@ -91,7 +91,10 @@ pub fn xdc(params: &Params, board: &Board) -> String {
             xdc_name(&bit)
         );
     }
-    for p in ports(params).iter().filter(|p| p.source == Source::OpenDrain) {
+    for p in ports(params)
+        .iter()
+        .filter(|p| p.source == Source::OpenDrain)
+    {
         out += &format!("set_property PULLUP TRUE [get_ports {{ {} }}]\n", p.name);
     }
     out += "\n";
@@ -115,7 +118,13 @@ pub fn xdc(params: &Params, board: &Board) -> String {
         let t = board.period_ns(pclk).unwrap_or(0.0);
         let inputs: Vec<String> = camera_inputs(params)
             .iter()
-            .map(|p| if p.width == 1 { p.name.to_string() } else { format!("{}[*]", p.name) })
+            .map(|p| {
+                if p.width == 1 {
+                    p.name.to_string()
+                } else {
+                    format!("{}[*]", p.name)
+                }
+            })
             .collect();
         out += &format!(
             "# The camera's data, HREF and VSYNC: valid {} ns before PCLK rises, held {} ns after.\n\
@@ -170,6 +179,8 @@ mod tests {
             "set_input_delay -clock [get_clocks cam_pclk] -min 8.000 [get_ports { cam_href cam_vsync cam_data[*] }]"
         ));
         assert!(x.contains("set_property PULLUP TRUE [get_ports { cam_sioc }]"));
-        assert!(x.contains("create_generated_clock -name cam_xclk -source [get_pins xclk_gen/forward/C]"));
+        assert!(x.contains(
+            "create_generated_clock -name cam_xclk -source [get_pins xclk_gen/forward/C]"
+        ));
     }
 }

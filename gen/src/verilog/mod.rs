@@ -285,11 +285,9 @@ pub fn emit(params: &Params) -> String {
 /// XCLK on the default board's family: a DCM_SP at the ratio every valid
 /// configuration has.
 pub fn default_xclk(params: &Params) -> xclk::XclkPlan {
-    let (multiply, divide) = xclk::dcm_ratio(
-        params.clock.system_hz as u64,
-        params.camera.xclk_hz as u64,
-    )
-    .expect("Params::validate checks the XCLK ratio");
+    let (multiply, divide) =
+        xclk::dcm_ratio(params.clock.system_hz as u64, params.camera.xclk_hz as u64)
+            .expect("Params::validate checks the XCLK ratio");
     xclk::XclkPlan::Dcm { multiply, divide }
 }
 

@@ -32,7 +32,10 @@ pub fn wrapper(params: &Params) -> String {
         .filter(|p| p.core_width > p.width && p.dir == Dir::Output)
         .collect();
     let mut body = String::new();
-    for p in ports.iter().filter(|p| p.core_width > p.width && p.dir == Dir::Input) {
+    for p in ports
+        .iter()
+        .filter(|p| p.core_width > p.width && p.dir == Dir::Input)
+    {
         body += &format!(
             "    // The board wires {} of {} bits: they enter at the top.
     wire [{}:0] {} = {{{}, {}'b0}};

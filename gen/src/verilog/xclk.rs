@@ -238,7 +238,13 @@ mod tests {
     #[test]
     fn the_default_xclk_is_exact_on_both_families() {
         let s6 = plan(Family::Spartan6, 100_000_000, 24_000_000).unwrap();
-        assert_eq!(s6, XclkPlan::Dcm { multiply: 6, divide: 25 });
+        assert_eq!(
+            s6,
+            XclkPlan::Dcm {
+                multiply: 6,
+                divide: 25
+            }
+        );
         assert_eq!(plan_hz(s6, 100_000_000), 24e6);
         let a7 = plan(Family::Artix7, 100_000_000, 24_000_000).unwrap();
         assert_eq!(plan_hz(a7, 100_000_000), 24e6);

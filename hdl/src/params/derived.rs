@@ -183,7 +183,10 @@ impl Params {
 
     /// System clocks per telemetry UART bit (the nearest to `telemetry.baud`).
     pub fn uart_clocks_per_bit(&self) -> u32 {
-        let (sys, baud) = (self.clock.system_hz as u64, self.telemetry.baud.max(1) as u64);
+        let (sys, baud) = (
+            self.clock.system_hz as u64,
+            self.telemetry.baud.max(1) as u64,
+        );
         ((sys + baud / 2) / baud).max(1) as u32
     }
 

@@ -428,7 +428,10 @@ mod tests {
         assert_eq!(p.validate(), Ok(()));
         p.telemetry.baud = 230_400;
         let e = p.validate().unwrap_err().to_string();
-        assert!(e.contains("9 clocks per bit at 2000000 Hz is 3.5 % off 230400 baud"), "{e}");
+        assert!(
+            e.contains("9 clocks per bit at 2000000 Hz is 3.5 % off 230400 baud"),
+            "{e}"
+        );
         let e = Params::from_toml("[camera]\nregisters = [{ reg = 1 }]\n").unwrap_err();
         assert!(matches!(e, ConfigError::Parse(_)), "{e:?}");
     }
