@@ -67,7 +67,6 @@ module perch_top(
 endmodule
 
 // The camera's XCLK from the system clock (the family's clock primitive).
-// verilator lint_off PINCONNECTEMPTY
 module perch_xclk(
     input wire clk,
     output wire xclk,
@@ -83,7 +82,6 @@ module perch_xclk(
     ODDR2 #(.DDR_ALIGNMENT("NONE"), .INIT(1'b0), .SRTYPE("SYNC")) forward (
         .Q(xclk), .C0(fx_g), .C1(~fx_g), .CE(1'b1), .D0(1'b1), .D1(1'b0), .R(1'b0), .S(1'b0));
 endmodule
-// verilator lint_on PINCONNECTEMPTY
 
 module perch_core(clock,reset_n,xclk_locked,cam_pclk,cam_href,cam_vsync,cam_data,cam_reset_n,cam_pwdn,cam_sioc_low,cam_siod_low,uart_tx,rc_yaw,rc_trigger,pwm_yaw,led_auto,led_found,led_error,vid_r,vid_g,vid_b,vid_de,vid_hsync,vid_vsync);
 
@@ -14177,6 +14175,7 @@ module perch_telemetry(clock,reset,send,found,index_q,rho_q,length,outcome,pulse
     reg  [3:0] nibble /*verilator isolate_assignments*/;
     reg  [7:0] ch /*verilator isolate_assignments*/;
     reg  [95:0] flag_bits /*verilator isolate_assignments*/;
+    reg  [95:0] bar_fields /*verilator isolate_assignments*/;
 
     // Sub module instances
     perch_uart uart(
@@ -14285,6 +14284,10 @@ module perch_telemetry(clock,reset,send,found,index_q,rho_q,length,outcome,pulse
             end
         end
         uart$data = ch;
+        bar_fields = zero;
+        if (found) begin
+            bar_fields = ({80'h0, index_q} << 32'h3c) | ({80'h0, rho_q} << 32'h2c) | ({84'h0, length} << 32'h20);
+        end
         flag_bits = zero;
         if (found) begin
             flag_bits = flag_bits | found_digit;
@@ -14303,10 +14306,7 @@ module perch_telemetry(clock,reset,send,found,index_q,rho_q,length,outcome,pulse
             LineState$Idle:
                 begin
                     if (send) begin
-                        record$d = ({80'h0, frame$q} << 32'h50) | ({94'h0, outcome} << 32'h1c) | ({80'h0, pulse_us} << 32'hc) | flag_bits;
-                        if (found) begin
-                            record$d = ({80'h0, frame$q} << 32'h50) | ({80'h0, index_q} << 32'h3c) | ({80'h0, rho_q} << 32'h2c) | ({84'h0, length} << 32'h20) | ({94'h0, outcome} << 32'h1c) | ({80'h0, pulse_us} << 32'hc) | flag_bits;
-                        end
+                        record$d = ({80'h0, frame$q} << 32'h50) | bar_fields | ({94'h0, outcome} << 32'h1c) | ({80'h0, pulse_us} << 32'hc) | flag_bits;
                         dropped$d = 1'b0;
                         pos$d = 6'h0;
                         checksum$d = 8'h0;

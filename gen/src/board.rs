@@ -5,7 +5,7 @@
 //! `perch` needs no source tree. A folder of the user's own boards
 //! (`--boards DIR`, files `NAME.toml` and their pin tables) is searched first.
 
-use crate::ports::{clock_port, port_bits, ports, ClockKind};
+use crate::ports::{clock_port, port_bits, ports, ClockKind, Port};
 use anyhow::{bail, Context, Result};
 use perch_hdl::Params;
 use serde::Deserialize;
@@ -273,17 +273,9 @@ pub fn validate(params: &Params, board: &Board) -> Vec<String> {
     }
     // A board may place more bits of a port than the configuration uses (an
     // 8-bit camera on a 10-bit connector, fewer colour bits): those pins stay unused.
-    let all_bits: BTreeSet<String> = ports(params)
-        .iter()
-        .flat_map(|p| {
-            (0..p.core_width.max(p.width)).map(move |i| match p.width {
-                1 => p.name.to_string(),
-                _ => format!("{}<{i}>", p.name),
-            })
-        })
-        .collect();
+    let all_bits: BTreeSet<String> = ports(params).iter().flat_map(Port::wirable_bits).collect();
     for bit in board.pins.keys() {
-        if !wanted.contains(bit.as_str()) && !all_bits.contains(bit) {
+        if !all_bits.contains(bit) {
             errors.push(format!(
                 "pin map names `{bit}`, which is not a port bit of perch_top"
             ));

@@ -134,6 +134,7 @@ pub fn processes(p: &Params, timing: &CameraTiming, uart_bytes: usize) -> String
   end
 
   // ---- Bring-up: XCLK (the period over 1000 cycles after 100 of lock) ----
+  localparam real XCLK_PS = {xclk_ps:.3};
   integer xclk_edges = 0;
   realtime xclk_t0 = 0, xclk_t1 = 0;
   always @(posedge cam_xclk) begin
@@ -213,7 +214,7 @@ pub fn processes(p: &Params, timing: &CameraTiming, uart_bytes: usize) -> String
         capture = UART_CAPTURE,
         half_bit = bit_ns / 2.0,
         line_chars = perch_hdl::telemetry::LINE_CHARS,
-    ) + &format!("  localparam real XCLK_PS = {xclk_ps:.3};\n")
+    )
 }
 
 /// Whether the run may end: the telemetry is through.

@@ -32,52 +32,49 @@ fn filter_name(outcome: FilterOutcome) -> &'static str {
     }
 }
 
+/// `a`'s fields followed by `b`'s (both JSON objects).
+fn merged(mut a: serde_json::Value, b: serde_json::Value) -> serde_json::Value {
+    if let (Some(a), serde_json::Value::Object(b)) = (a.as_object_mut(), b) {
+        a.extend(b);
+    }
+    a
+}
+
 /// The fields `perch detect --json` and `perch telemetry` share.
 fn result_json(
     params: &Params,
     e: &Extraction,
     pulse_us: u32,
     filter: FilterOutcome,
-) -> serde_json::Map<String, serde_json::Value> {
+) -> serde_json::Value {
     let g = geometry(params, e);
-    let v = json!({
+    json!({
         "found": e.found,
         "theta_deg": g.map(|g| round2(g.theta_deg)),
         "rho_px": g.map(|g| round2(g.rho_px)),
         "diameter_px": g.map(|g| round2(g.diameter_px)),
         "pwm_us": pulse_us,
         "filter": filter_name(filter),
-    });
-    match v {
-        serde_json::Value::Object(m) => m,
-        _ => unreachable!("a JSON object literal"),
-    }
+    })
 }
 
 fn detection_json(params: &Params, file: &str, step: &Step) -> serde_json::Value {
     let r = &step.frame;
-    let mut out = serde_json::Map::new();
-    out.insert("file".into(), json!(file));
-    out.extend(result_json(
-        params,
-        &r.extraction,
-        step.pulse_us,
-        step.filter,
-    ));
-    out.extend(
-        match json!({
-            "angle_index_q4": r.extraction.found.then_some(r.extraction.index_q),
-            "rho_bins_q4": r.extraction.found.then_some(r.extraction.rho_q),
-            "length_bins": r.extraction.found.then_some(r.extraction.length),
-            "rows_averaged": r.extraction.rows,
+    let e = &r.extraction;
+    merged(
+        merged(
+            json!({ "file": file }),
+            result_json(params, e, step.pulse_us, step.filter),
+        ),
+        json!({
+            "angle_index_q4": e.found.then_some(e.index_q),
+            "rho_bins_q4": e.found.then_some(e.rho_q),
+            "length_bins": e.found.then_some(e.length),
+            "rows_averaged": e.rows,
             "max_vote": r.combined.max_vote,
             "hough_threshold": r.threshold,
-        }) {
-            serde_json::Value::Object(m) => m,
-            _ => unreachable!("a JSON object literal"),
-        },
-    );
-    serde_json::Value::Object(out)
+        }),
+    )
 }
 
 /// `perch telemetry`: a capture of `uart_tx` as JSON lines; `Ok(false)`
@@ -116,22 +113,18 @@ pub fn telemetry(params: &Params, input: &Path) -> Result<bool> {
             // The command's angle is not on the line; the name is what counts.
             _ => FilterOutcome::Command(0),
         };
-        let mut out = serde_json::Map::new();
-        out.insert("frame".into(), json!(r.frame));
-        out.extend(result_json(params, &e, r.pulse_us, filter));
-        out.insert(
-            "mode".into(),
-            json!(if r.auto_mode { "auto" } else { "manual" }),
+        let out = merged(
+            merged(
+                json!({ "frame": r.frame }),
+                result_json(params, &e, r.pulse_us, filter),
+            ),
+            json!({
+                "mode": if r.auto_mode { "auto" } else { "manual" },
+                "camera_error": r.flags as u64 & FLAG_CAMERA_ERROR != 0,
+                "dropped_before": r.flags as u64 & FLAG_DROPPED != 0,
+            }),
         );
-        out.insert(
-            "camera_error".into(),
-            json!(r.flags as u64 & FLAG_CAMERA_ERROR != 0),
-        );
-        out.insert(
-            "dropped_before".into(),
-            json!(r.flags as u64 & FLAG_DROPPED != 0),
-        );
-        println!("{}", serde_json::Value::Object(out));
+        println!("{out}");
     }
     eprintln!("perch telemetry: {good} records, {bad} lines skipped");
     Ok(good > 0)

@@ -70,12 +70,20 @@ pub struct Port {
 impl Port {
     /// Every bit as the UCF (and board files) name it: `name`, `name<3>`.
     pub fn bits(&self) -> Vec<String> {
-        if self.width == 1 {
+        self.bits_of(self.width)
+    }
+
+    /// Every bit a board may wire for the port, up to the core's width (a
+    /// configuration may use fewer: an 8-bit camera, fewer colour bits).
+    pub fn wirable_bits(&self) -> Vec<String> {
+        self.bits_of(self.width.max(self.core_width))
+    }
+
+    fn bits_of(&self, n: usize) -> Vec<String> {
+        if n == 1 {
             vec![self.name.to_string()]
         } else {
-            (0..self.width)
-                .map(|i| format!("{}<{i}>", self.name))
-                .collect()
+            (0..n).map(|i| format!("{}<{i}>", self.name)).collect()
         }
     }
 

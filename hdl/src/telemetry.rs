@@ -197,6 +197,7 @@ pub struct Telemetry {
     nibble: Signal<Local, Bits<4>>,
     ch: Signal<Local, Bits<8>>,
     flag_bits: Signal<Local, Bits<RECORD_BITS>>,
+    bar_fields: Signal<Local, Bits<RECORD_BITS>>,
     last_pos: Constant<Bits<6>>,
     low_byte: Constant<Bits<10>>,
     low_nibble: Constant<Bits<8>>,
@@ -239,6 +240,7 @@ impl Telemetry {
             nibble: Default::default(),
             ch: Default::default(),
             flag_bits: Default::default(),
+            bar_fields: Default::default(),
             last_pos: Constant::new((t.len() as u64 - 1).to_bits()),
             low_byte: Constant::new(0xFFu64.to_bits()),
             low_nibble: Constant::new(0xFu64.to_bits()),
@@ -277,6 +279,13 @@ impl Logic for Telemetry {
             }
         }
         self.uart.data.next = self.ch.val();
+        // The extraction's fields, zeros without a bar.
+        self.bar_fields.next = self.zero.val();
+        if self.found.val() {
+            self.bar_fields.next = (bit_cast::<RECORD_BITS, 16>(self.index_q.val()) << 60)
+                | (bit_cast::<RECORD_BITS, 16>(self.rho_q.val()) << 44)
+                | (bit_cast::<RECORD_BITS, 12>(self.length.val()) << 32);
+        }
         // The one-bit fields' digits: found, mode, the two flags.
         self.flag_bits.next = self.zero.val();
         if self.found.val() {
@@ -296,21 +305,11 @@ impl Logic for Telemetry {
         match self.state.q.val() {
             LineState::Idle => {
                 if self.send.val() {
-                    // Without a bar, the extraction's fields go out as zeros.
                     self.record.d.next = (bit_cast::<RECORD_BITS, 16>(self.frame.q.val()) << 80)
+                        | self.bar_fields.val()
                         | (bit_cast::<RECORD_BITS, 2>(self.outcome.val()) << 28)
                         | (bit_cast::<RECORD_BITS, 16>(self.pulse_us.val()) << 12)
                         | self.flag_bits.val();
-                    if self.found.val() {
-                        self.record.d.next = (bit_cast::<RECORD_BITS, 16>(self.frame.q.val())
-                            << 80)
-                            | (bit_cast::<RECORD_BITS, 16>(self.index_q.val()) << 60)
-                            | (bit_cast::<RECORD_BITS, 16>(self.rho_q.val()) << 44)
-                            | (bit_cast::<RECORD_BITS, 12>(self.length.val()) << 32)
-                            | (bit_cast::<RECORD_BITS, 2>(self.outcome.val()) << 28)
-                            | (bit_cast::<RECORD_BITS, 16>(self.pulse_us.val()) << 12)
-                            | self.flag_bits.val();
-                    }
                     self.dropped.d.next = false;
                     self.pos.d.next = 0.into();
                     self.checksum.d.next = 0.into();

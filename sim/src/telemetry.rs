@@ -7,7 +7,7 @@
 
 use crate::expect::{FaultExpectations, FrameRecord};
 use crate::faults::{Effect, Fault};
-use perch_hdl::telemetry::{FIELDS, FLAG_CAMERA_ERROR};
+use perch_hdl::telemetry::{FIELDS, FLAG_CAMERA_ERROR, LINE_CHARS};
 use perch_hdl::Params;
 
 /// One telemetry record, the fields' values as the line carries them.
@@ -47,13 +47,16 @@ impl Record {
     pub fn of(frame: u32, r: &FrameRecord, auto_mode: bool) -> Record {
         let e = &r.extraction;
         // Without a bar the line carries zeros for the extraction's fields.
-        let bar = |v: i64| if e.found { v } else { 0 };
+        let (index_q, rho_q, length) = match e.found {
+            true => (e.index_q, e.rho_q, e.length),
+            false => (0, 0, 0),
+        };
         Record {
             frame: frame & 0xFFFF,
             found: e.found,
-            index_q: bar(e.index_q as i64) as u32,
-            rho_q: bar(e.rho_q as i64) as i32,
-            length: bar(e.length as i64) as u32,
+            index_q,
+            rho_q,
+            length,
             filter: r.outcome,
             pulse_us: r.pulse_us,
             auto_mode,
@@ -171,30 +174,26 @@ pub fn expected_bytes(
     expect: &FaultExpectations,
     auto_mode: Option<bool>,
 ) -> Vec<(u8, bool)> {
+    // Unknown when the mode switches: the mode digit, and the checksum
+    // (the two digits after `*`, before CR LF).
+    let mode_at = mode_offset();
+    let checksum_at = LINE_CHARS - 4;
+    let known = |i: usize| {
+        auto_mode.is_some() || (i != mode_at && !(checksum_at..checksum_at + 2).contains(&i))
+    };
     // Results since power-up or the last reset (a reset fault's frame
     // resets the counter before any result of its own).
     let mut out = vec![];
-    let mut next = 0usize;
+    let mut results = expect.results.iter().peekable();
     let mut count = 0u32;
     for (slot, fault) in plan.iter().enumerate() {
         if fault.is_some_and(|f| f.effect(p) == Effect::Reset) {
             count = 0;
         }
-        while next < expect.results.len() && expect.results[next].0 == slot {
-            let line = encode(&Record::of(
-                count,
-                &expect.results[next].1,
-                auto_mode.unwrap_or(false),
-            ));
-            let mode_at = mode_offset();
-            let check_len = line.len() - 4;
-            out.extend(line.bytes().enumerate().map(|(i, b)| {
-                let known = auto_mode.is_some()
-                    || (i != mode_at && !(check_len..check_len + 2).contains(&i));
-                (b, known)
-            }));
+        while let Some((_, r)) = results.next_if(|(s, _)| *s == slot) {
+            let line = encode(&Record::of(count, r, auto_mode.unwrap_or(false)));
+            out.extend(line.bytes().enumerate().map(|(i, b)| (b, known(i))));
             count += 1;
-            next += 1;
         }
     }
     out

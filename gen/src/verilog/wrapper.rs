@@ -4,7 +4,7 @@
 //! bits, an input (an 8-bit camera's data) enters at the top with zeros
 //! below. Open-drain pins drive 0 or Z; XCLK comes from `perch_xclk`.
 
-use crate::ports::{ports, Dir, Group, Port, Source};
+use crate::ports::{clock_port, ports, ClockKind, Dir, Group, Port, Source};
 use perch_hdl::Params;
 
 /// The instance name of the core inside `perch_top` (hierarchical paths start here).
@@ -65,10 +65,7 @@ pub fn wrapper(params: &Params) -> String {
     // verilator lint_on UNUSEDSIGNAL
                  perch_xclk {XCLK_INSTANCE}(.clk({}), .xclk({}), .locked(xclk_locked));
 ",
-            ports
-                .iter()
-                .find(|c| c.clock == Some(crate::ports::ClockKind::System))
-                .map_or("clk", |c| c.name),
+            clock_port(params, ClockKind::System).name,
             p.name
         );
     }

@@ -118,9 +118,7 @@ pub fn module(plan: XclkPlan, system_hz: u32) -> String {
     };
     format!(
         "// The camera's XCLK from the system clock (the family's clock primitive).\n\
-         // verilator lint_off PINCONNECTEMPTY\n\
-         module perch_xclk(\n    input wire clk,\n    output wire xclk,\n    output wire locked\n);\n{body}endmodule\n\
-         // verilator lint_on PINCONNECTEMPTY\n"
+         module perch_xclk(\n    input wire clk,\n    output wire xclk,\n    output wire locked\n);\n{body}endmodule\n"
     )
 }
 
