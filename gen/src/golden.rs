@@ -5,7 +5,7 @@
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use perch_hdl::telemetry::{FLAG_CAMERA_ERROR, FLAG_DROPPED};
-use perch_hdl::Params;
+use perch_hdl::{Params, ThresholdMode};
 use perch_sim::expect::{OUTCOME_JUMP, OUTCOME_NO_BAR};
 use perch_sim::model::extract::Extraction;
 use perch_sim::model::filter::FilterOutcome;
@@ -254,11 +254,26 @@ pub fn detect(
     Ok(all_ok)
 }
 
-/// `perch accuracy`: the table for split and whole-image detection.
+/// `perch accuracy`: the table of the configuration's detector beside its
+/// static-threshold and Otsu variants and the whole-image comparison.
 pub fn accuracy_table(params: &Params, per_kind: usize) -> String {
-    let split = accuracy::score(params, per_kind, Mode::Split, &SceneKind::ALL);
-    let whole = accuracy::score(params, per_kind, Mode::Whole, &SceneKind::ALL);
-    accuracy::table(&split, &whole)
+    let with = |mode: ThresholdMode| {
+        let mut p = params.clone();
+        p.binarize.mode = mode;
+        p
+    };
+    let kinds = &SceneKind::ALL;
+    let (st, ot) = (with(ThresholdMode::Static), with(ThresholdMode::Otsu));
+    let this = accuracy::score(params, per_kind, Mode::Split, kinds);
+    let stat = accuracy::score(&st, per_kind, Mode::Split, kinds);
+    let otsu = accuracy::score(&ot, per_kind, Mode::Split, kinds);
+    let whole = accuracy::score(&st, per_kind, Mode::Whole, kinds);
+    accuracy::table(&[
+        ("this configuration", &this),
+        ("static threshold", &stat),
+        ("Otsu", &otsu),
+        ("whole image, static", &whole),
+    ])
 }
 
 /// `perch scene`: one synthesized scene as an 8-bit PNG; prints its ground truth.

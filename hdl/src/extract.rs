@@ -12,8 +12,9 @@
 //! rows −4..K−1 are measured.
 //!
 //! Per cell: tip = here ∧ no cell before it (b+1) in rows n−1, n, n+1 (the
-//! four tip templates); a run then lasts to the first blank cell (or the row
-//! end) and is a candidate when its length and centre are in range. Per row
+//! four tip templates); a run then lasts to the first `extract.max_gap_bins`
+//! + 1 blank cells in a row (or the row end), its tail its last set cell, and
+//! is a candidate when its length and centre are in range. Per row
 //! the longest candidate wins (ties to the centre); at the row end the global
 //! rules of Algorithm 1 apply (blunt-tip continuation or a new object). The
 //! averaged angle index and distance are divided out at the end.
@@ -79,6 +80,10 @@ pub struct Extractor {
     below_before: DFF<Bit>,
     in_run: DFF<Bit>,
     run_tip: DFF<Bits<BANK_ADDR_BITS>>,
+    /// The run's lowest set bin so far, and the blank bins since.
+    run_tail: DFF<Bits<BANK_ADDR_BITS>>,
+    gap: DFF<Bits<4>>,
+    max_gap: Constant<Bits<4>>,
     // The local (row) winner.
     loc_len: DFF<Bits<BANK_ADDR_BITS>>,
     loc_tip: DFF<Bits<BANK_ADDR_BITS>>,
@@ -180,6 +185,9 @@ impl Extractor {
             below_before: Default::default(),
             in_run: Default::default(),
             run_tip: Default::default(),
+            run_tail: Default::default(),
+            gap: Default::default(),
+            max_gap: Constant::new((p.extract.max_gap_bins as u64).to_bits()),
             loc_len: Default::default(),
             loc_tip: Default::default(),
             loc_c2: Default::default(),
@@ -258,6 +266,8 @@ impl Logic for Extractor {
             below_before,
             in_run,
             run_tip,
+            run_tail,
+            gap,
             loc_len,
             loc_tip,
             loc_c2,
@@ -321,20 +331,25 @@ impl Logic for Extractor {
             self.line_buffer.write_data.next = 1.into();
         }
 
-        // A candidate run: closed at a blank cell, or at the row end (CloseRun).
+        // A candidate run: closed at the first max_gap + 1 blank cells in a
+        // row, or at the row end (CloseRun); its tail is its last set cell.
         self.cand.next = false;
         self.cand_tip.next = self.run_tip.q.val();
-        self.cand_tail.next = self.d_cell.q.val() + 1;
+        self.cand_tail.next = self.run_tail.q.val();
         if self.state.q.val() == ExtractState::CloseRun {
             self.cand.next = self.in_run.q.val();
-            self.cand_tail.next = 0.into();
         }
         if (self.state.q.val() == ExtractState::Pass) & self.d_valid.q.val() & self.measuring.val()
         {
             if self.in_run.q.val() {
-                if !self.here.val() {
+                if self.here.val() {
+                    self.run_tail.d.next = self.d_cell.q.val();
+                    self.gap.d.next = 0.into();
+                } else if self.gap.q.val() >= self.max_gap.val() {
                     self.cand.next = true;
                     self.in_run.d.next = false;
+                } else {
+                    self.gap.d.next = self.gap.q.val() + 1;
                 }
             } else if self.here.val()
                 & !self.here_before.q.val()
@@ -343,6 +358,8 @@ impl Logic for Extractor {
             {
                 self.in_run.d.next = true;
                 self.run_tip.d.next = self.d_cell.q.val();
+                self.run_tail.d.next = self.d_cell.q.val();
+                self.gap.d.next = 0.into();
             }
         }
         if self.d_valid.q.val() {

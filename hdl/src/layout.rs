@@ -49,6 +49,17 @@ const _: () = assert!((SETUP_MAX_US as u64) < 1 << SETUP_US_BITS);
 /// The telemetry UART's bit time may be this far off the configured rate.
 pub const UART_MAX_BAUD_ERROR: f64 = 0.025;
 
+/// Otsu's histogram: Y10 >> OTSU_BIN_SHIFT, 256 bins of 4 levels.
+pub const OTSU_BIN_SHIFT: u32 = 2;
+pub const OTSU_BIN_BITS: usize = 8;
+pub const OTSU_BINS: usize = 1 << OTSU_BIN_BITS;
+/// Otsu's exact arithmetic fits 128 bits for frames of fewer pixels than this.
+pub const OTSU_MAX_PIXELS: u32 = 1 << 19;
+/// Width of a histogram bin's count (a frame's pixels).
+pub const OTSU_COUNT_BITS: usize = 19;
+/// The extraction's tail search bridges at most this many blank bins.
+pub const MAX_GAP_BINS: u32 = 15;
+
 /// Address bits of one bank: the angle bit above an angle's area and bin bits.
 pub const SLICE_ADDR_BITS: usize = BANK_ADDR_BITS + 1;
 /// Address of the outer area's cell 0 (within an angle).

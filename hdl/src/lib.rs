@@ -20,4 +20,4 @@ pub mod video_sync;
 pub mod yaw_control;
 
 pub use layout::*;
-pub use params::{ConfigError, Controller, Params, YuvOrder};
+pub use params::{ConfigError, Controller, Params, ThresholdMode, YuvOrder};

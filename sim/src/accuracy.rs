@@ -1,7 +1,7 @@
 //! Accuracy of the detector on synthesized scenes with ground truth.
 
-use crate::model::{geometry, process_frame, Mode};
-use crate::scene::{synthesize, SceneKind};
+use crate::model::{geometry, process_frame, Detector, Mode};
+use crate::scene::{light_sequence, synthesize, Scene, SceneKind};
 use perch_hdl::Params;
 
 /// Tolerances of a correct detection.
@@ -18,14 +18,33 @@ pub struct KindScore {
     pub wrong_seeds: Vec<u64>,
 }
 
-/// Is the model's answer on this scene correct?
-pub fn judge(params: &Params, scene: &crate::scene::Scene, mode: Mode) -> bool {
-    let r = process_frame(params, &scene.frame, mode);
-    match (scene.truth, geometry(params, &r.extraction)) {
+/// Is this extraction the right answer for the scene?
+fn right(params: &Params, scene: &Scene, e: &crate::model::extract::Extraction) -> bool {
+    match (scene.truth, geometry(params, e)) {
         (None, None) => true,
         (Some(bar), Some(g)) => bar.matches(g.theta_deg, g.rho_px, THETA_TOL_DEG, RHO_TOL_PX),
         _ => false,
     }
+}
+
+/// Is the model's answer on scene `seed` of `kind` correct? A single scene is
+/// one image (in Otsu mode binarized with its own threshold, as `perch
+/// detect` does); a lighting-change sequence goes through the detector frame
+/// by frame (each frame with the threshold of the one before, as the chip
+/// does) and is correct when every frame is.
+pub fn judge(params: &Params, kind: SceneKind, seed: u64, mode: Mode) -> bool {
+    if kind == SceneKind::LightingChange {
+        let mut detector = Detector::new(params, mode);
+        return light_sequence(params, seed)
+            .iter()
+            .all(|scene| right(params, scene, &detector.step(&scene.frame).frame.extraction));
+    }
+    let scene = synthesize(params, kind, seed);
+    right(
+        params,
+        &scene,
+        &process_frame(params, &scene.frame, mode).extraction,
+    )
 }
 
 /// Score `per_kind` scenes of each kind (seeds 0..per_kind).
@@ -40,7 +59,7 @@ pub fn score(params: &Params, per_kind: usize, mode: Mode, kinds: &[SceneKind]) 
                 wrong_seeds: vec![],
             };
             for seed in 0..per_kind as u64 {
-                if judge(params, &synthesize(params, kind, seed), mode) {
+                if judge(params, kind, seed, mode) {
                     s.correct += 1;
                 } else {
                     s.wrong_seeds.push(seed);
@@ -51,35 +70,44 @@ pub fn score(params: &Params, per_kind: usize, mode: Mode, kinds: &[SceneKind]) 
         .collect()
 }
 
-/// A Markdown table of split-mode and whole-image scores side by side.
-pub fn table(split: &[KindScore], whole: &[KindScore]) -> String {
-    let mut out = String::from(
-        "| scene kind | scenes | split (perch) | whole image |\n|---|---:|---:|---:|\n",
-    );
+/// Correct and total over some kinds.
+pub fn total(scores: &[KindScore]) -> (usize, usize) {
+    (
+        scores.iter().map(|s| s.correct).sum(),
+        scores.iter().map(|s| s.scenes).sum(),
+    )
+}
+
+/// A Markdown table of the scores of several detectors side by side (one
+/// column per detector, the same kinds in each), the first column in bold.
+pub fn table(columns: &[(&str, &[KindScore])]) -> String {
     let pct = |c: usize, n: usize| 100.0 * c as f64 / n.max(1) as f64;
-    for (s, w) in split.iter().zip(whole) {
-        out += &format!(
-            "| {} | {} | {} ({:.0}%) | {} ({:.0}%) |\n",
-            s.kind.name(),
-            s.scenes,
-            s.correct,
-            pct(s.correct, s.scenes),
-            w.correct,
-            pct(w.correct, w.scenes)
-        );
+    let mut out = String::from("| scene kind | scenes |");
+    for (name, _) in columns {
+        out += &format!(" {name} |");
     }
-    let total = |v: &[KindScore]| {
-        (
-            v.iter().map(|s| s.correct).sum::<usize>(),
-            v.iter().map(|s| s.scenes).sum::<usize>(),
-        )
-    };
-    let (sc, sn) = total(split);
-    let (wc, wn) = total(whole);
-    out += &format!(
-        "| **all** | {sn} | **{sc} ({:.1}%)** | {wc} ({:.1}%) |\n",
-        pct(sc, sn),
-        pct(wc, wn)
-    );
-    out
+    out += "\n|---|---:|";
+    out += &"---:|".repeat(columns.len());
+    out += "\n";
+    let rows = columns.first().map_or(0, |c| c.1.len());
+    for i in 0..rows {
+        let first = &columns[0].1[i];
+        out += &format!("| {} | {} |", first.kind.name(), first.scenes);
+        for (_, scores) in columns {
+            let s = &scores[i];
+            out += &format!(" {} ({:.0}%) |", s.correct, pct(s.correct, s.scenes));
+        }
+        out += "\n";
+    }
+    let (_, n) = total(columns.first().map_or(&[][..], |c| c.1));
+    out += &format!("| **all** | {n} |");
+    for (i, (_, scores)) in columns.iter().enumerate() {
+        let (c, n) = total(scores);
+        if i == 0 {
+            out += &format!(" **{c} ({:.1}%)** |", pct(c, n));
+        } else {
+            out += &format!(" {c} ({:.1}%) |", pct(c, n));
+        }
+    }
+    out + "\n"
 }

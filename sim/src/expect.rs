@@ -146,7 +146,7 @@ pub fn fault_expectations(
 /// A frame's video output at the pins' width, drawn with `drawn`.
 fn overlay_pixels(p: &Params, frame: &Frame, drawn: &Extraction) -> Vec<[u8; 3]> {
     let shift = 8 - p.video.color_bits;
-    video_pixels(p, frame, drawn)
+    video_pixels(p, frame, p.binarize.y_threshold, drawn)
         .into_iter()
         .map(|px| px.map(|c| c >> shift))
         .collect()

@@ -36,10 +36,45 @@ pub enum SceneKind {
     ClutterOnly,
     /// Negative: a pair of thin parallel cables.
     Cables,
+    /// One bar against a dim (dusk) sky darker than the static threshold.
+    Dusk,
+    /// One washed-out bar in haze: bright sky, the bar lighter than the
+    /// static threshold.
+    Haze,
+    /// A sequence whose light falls from day to dusk while the bar stays
+    /// (`sequence`); judged on every frame, the chip's way (the threshold of
+    /// the frame before).
+    LightingChange,
+    /// A shiny bar: a bright stripe a tenth to a sixth of its diameter wide
+    /// along most of its length, splitting its blob in two.
+    StrongSpecular,
+    /// Negative: nothing but sky, with a strong gradient and noise.
+    EmptySky,
 }
 
 impl SceneKind {
-    pub const ALL: [SceneKind; 11] = [
+    pub const ALL: [SceneKind; 16] = [
+        SceneKind::Clean,
+        SceneKind::Noisy,
+        SceneKind::Clutter,
+        SceneKind::TwoBars,
+        SceneKind::Specular,
+        SceneKind::WashedOutTrap,
+        SceneKind::NearVertical,
+        SceneKind::BrokenInner,
+        SceneKind::Outside,
+        SceneKind::ClutterOnly,
+        SceneKind::Cables,
+        SceneKind::Dusk,
+        SceneKind::Haze,
+        SceneKind::LightingChange,
+        SceneKind::StrongSpecular,
+        SceneKind::EmptySky,
+    ];
+
+    /// The kinds before Otsu's threshold and the highlight tolerance came
+    /// (the static threshold's table).
+    pub const DAYLIGHT: [SceneKind; 11] = [
         SceneKind::Clean,
         SceneKind::Noisy,
         SceneKind::Clutter,
@@ -67,6 +102,11 @@ impl SceneKind {
             SceneKind::Outside => "outside",
             SceneKind::ClutterOnly => "clutter-only",
             SceneKind::Cables => "cables",
+            SceneKind::Dusk => "dusk",
+            SceneKind::Haze => "haze",
+            SceneKind::LightingChange => "lighting-change",
+            SceneKind::StrongSpecular => "strong-specular",
+            SceneKind::EmptySky => "empty-sky",
         }
     }
 
@@ -89,6 +129,11 @@ impl SceneKind {
             SceneKind::Outside => "neg: outside inner circle",
             SceneKind::ClutterOnly => "neg: clutter alone",
             SceneKind::Cables => "neg: two thin cables",
+            SceneKind::Dusk => "dusk",
+            SceneKind::Haze => "haze (washed-out bar)",
+            SceneKind::LightingChange => "day to dusk (sequence)",
+            SceneKind::StrongSpecular => "strong specular highlight",
+            SceneKind::EmptySky => "neg: empty sky",
         }
     }
 
@@ -99,6 +144,7 @@ impl SceneKind {
                 | SceneKind::Outside
                 | SceneKind::ClutterOnly
                 | SceneKind::Cables
+                | SceneKind::EmptySky
         )
     }
 }
@@ -259,6 +305,21 @@ pub fn synthesize(params: &Params, kind: SceneKind, seed: u64) -> Scene {
     } else {
         rng.gen_range(80.0..220.0)
     };
+    // Other light (drawn after the daylight values, so daylight scenes keep theirs).
+    let (sky, dark, amp) = match kind {
+        SceneKind::Dusk => (
+            rng.gen_range(190.0..330.0),
+            rng.gen_range(20.0..90.0),
+            amp / 2.0,
+        ),
+        SceneKind::Haze => (
+            rng.gen_range(760.0..960.0),
+            rng.gen_range(420.0..540.0),
+            amp,
+        ),
+        SceneKind::EmptySky => (sky, dark, rng.gen_range(60.0..150.0)),
+        _ => (sky, dark, amp),
+    };
     let mut c = Canvas {
         w,
         h,
@@ -306,7 +367,12 @@ pub fn synthesize(params: &Params, kind: SceneKind, seed: u64) -> Scene {
     };
 
     let truth = match kind {
-        SceneKind::Clean | SceneKind::Noisy | SceneKind::Clutter | SceneKind::NearVertical => {
+        SceneKind::Clean
+        | SceneKind::Noisy
+        | SceneKind::Clutter
+        | SceneKind::NearVertical
+        | SceneKind::Dusk
+        | SceneKind::Haze => {
             let theta = if kind == SceneKind::NearVertical {
                 rng.gen_range(-3.0..3.0f64).rem_euclid(180.0)
             } else {
@@ -355,15 +421,26 @@ pub fn synthesize(params: &Params, kind: SceneKind, seed: u64) -> Scene {
                 diameter_px: a.2,
             })
         }
-        SceneKind::Specular => {
+        SceneKind::Specular | SceneKind::StrongSpecular => {
+            let strong = kind == SceneKind::StrongSpecular;
             let theta = rng.gen_range(0.0..180.0);
             let rho = r.rho(&mut rng, 0.8);
             let d = rng.gen_range((r.d_min + 10.0).min(r.d_max * 0.7)..=r.d_max * 0.7);
             bar(&mut c, theta, rho, d, dark);
             let off = rng.gen_range(-d / 4.0..=d / 4.0);
-            let stripe = rng.gen_range(2.0..3.0);
-            let len = rng.gen_range(0.15..0.25) * r.w;
-            let at = rng.gen_range(-r.w / 4.0..r.w / 4.0);
+            let (stripe, len, at) = if strong {
+                (
+                    rng.gen_range(0.1..0.17) * d,
+                    rng.gen_range(0.5..0.9) * 2.0 * half_diag,
+                    rng.gen_range(-r.w / 8.0..r.w / 8.0),
+                )
+            } else {
+                (
+                    rng.gen_range(2.0..3.0),
+                    rng.gen_range(0.15..0.25) * r.w,
+                    rng.gen_range(-r.w / 4.0..r.w / 4.0),
+                )
+            };
             let bright = rng.gen_range(850.0..1000.0) as f32;
             c.paint(
                 |x, y| {
@@ -462,6 +539,11 @@ pub fn synthesize(params: &Params, kind: SceneKind, seed: u64) -> Scene {
             }
             None
         }
+        SceneKind::EmptySky => None,
+        SceneKind::LightingChange => {
+            let frames = light_sequence(params, seed);
+            return frames.into_iter().last().expect("a sequence has frames");
+        }
         SceneKind::Cables => {
             let theta: f64 = rng.gen_range(0.0..180.0);
             let rho = r.rho(&mut rng, 0.6);
@@ -514,6 +596,51 @@ pub fn render_bar(params: &Params, b: Bar, seed: u64) -> Frame {
     );
     let y = c.quantize(&mut rng, sigma);
     Frame::new(w, h, y)
+}
+
+/// Frames of a `SceneKind::LightingChange` sequence.
+pub const LIGHT_SEQUENCE_FRAMES: usize = 6;
+
+/// A bar that stays while the light falls from day to dusk over
+/// `LIGHT_SEQUENCE_FRAMES` frames (a cloud, the sun setting behind a
+/// building): sky and bar dim by the same factor each frame, 1 down to
+/// 0.3–0.45, with fresh sensor noise every frame.
+pub fn light_sequence(params: &Params, seed: u64) -> Vec<Scene> {
+    let kind = SceneKind::LightingChange;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ (kind as u64) << 56);
+    let r = Ranges::new(params);
+    let (w, h) = (params.frame.width as usize, params.frame.height as usize);
+    let sky = rng.gen_range(600.0..850.0);
+    let dark = rng.gen_range(60.0..160.0);
+    let sigma = rng.gen_range(3.0..8.0);
+    let last = rng.gen_range(0.3..0.45);
+    let theta = rng.gen_range(0.0..180.0);
+    let (rho, d) = (r.rho(&mut rng, 0.8), r.diameter(&mut rng));
+    let truth = Bar {
+        theta_deg: theta,
+        rho_px: rho,
+        diameter_px: d,
+    };
+    (0..LIGHT_SEQUENCE_FRAMES)
+        .map(|i| {
+            let f = 1.0 - (1.0 - last) * i as f64 / (LIGHT_SEQUENCE_FRAMES - 1) as f64;
+            let mut c = Canvas {
+                w,
+                h,
+                lum: vec![(sky * f) as f32; w * h],
+            };
+            c.paint(
+                |x, y| line_coords(theta, rho, x, y).0.abs() <= d / 2.0,
+                |_| Some((dark * f) as f32),
+            );
+            Scene {
+                kind,
+                seed,
+                frame: Frame::new(w, h, c.quantize(&mut rng, sigma)),
+                truth: Some(truth),
+            }
+        })
+        .collect()
 }
 
 /// The centre of pixel `i` of a `w` x `h` frame, from the frame's centre.

@@ -1,30 +1,91 @@
-//! The detector on synthesized scenes with ground truth (the table in docs/figures.md).
+//! The detector on synthesized scenes with ground truth (the table in
+//! docs/figures.md): the targets of Otsu's threshold and the highlight
+//! tolerance, and the split's advantage over the whole image on the traps.
 
-use perch_hdl::Params;
-use perch_sim::accuracy::{score, table};
+use perch_hdl::{Params, ThresholdMode};
+use perch_sim::accuracy::{score, table, total, KindScore};
 use perch_sim::model::Mode;
 use perch_sim::scene::SceneKind;
 
 const PER_KIND: usize = 20;
 
-#[test]
-fn split_detector_is_correct_on_at_least_97_percent_and_beats_whole_image_on_traps() {
-    let p = Params::default();
-    let split = score(&p, PER_KIND, Mode::Split, &SceneKind::ALL);
-    let whole = score(&p, PER_KIND, Mode::Whole, &SceneKind::ALL);
-    println!("{}", table(&split, &whole));
-    let scenes: usize = split.iter().map(|s| s.scenes).sum();
-    let correct: usize = split.iter().map(|s| s.correct).sum();
-    assert!(scenes >= 200);
-    assert!(
-        correct * 100 >= 97 * scenes,
-        "split mode: {correct}/{scenes}\n{split:?}"
-    );
+fn with(mode: ThresholdMode) -> Params {
+    let mut p = Params::default();
+    p.binarize.mode = mode;
+    p
+}
 
-    let on = |v: &[perch_sim::accuracy::KindScore], k: SceneKind| {
-        v.iter().find(|s| s.kind == k).unwrap().correct
+fn on(v: &[KindScore], k: SceneKind) -> usize {
+    v.iter().find(|s| s.kind == k).unwrap().correct
+}
+
+#[test]
+fn otsu_meets_the_targets_and_static_fails_only_the_light_it_cannot_handle() {
+    let otsu = score(
+        &with(ThresholdMode::Otsu),
+        PER_KIND,
+        Mode::Split,
+        &SceneKind::ALL,
+    );
+    let stat = score(
+        &with(ThresholdMode::Static),
+        PER_KIND,
+        Mode::Split,
+        &SceneKind::ALL,
+    );
+    println!("{}", table(&[("otsu", &otsu), ("static", &stat)]));
+    let (c, n) = total(&otsu);
+    assert!(
+        n >= 300 && c * 100 >= 99 * n,
+        "otsu overall: {c}/{n}\n{otsu:?}"
+    );
+    let negatives: Vec<KindScore> = otsu
+        .iter()
+        .filter(|s| s.kind.is_negative())
+        .cloned()
+        .collect();
+    let (c, n) = total(&negatives);
+    assert!(c * 100 >= 99 * n, "otsu negatives: {c}/{n}\n{negatives:?}");
+    for kind in [
+        SceneKind::Specular,
+        SceneKind::StrongSpecular,
+        SceneKind::Dusk,
+        SceneKind::Haze,
+        SceneKind::LightingChange,
+    ] {
+        assert!(
+            on(&otsu, kind) * 100 >= 95 * PER_KIND,
+            "otsu on {kind:?}: {}/{PER_KIND}",
+            on(&otsu, kind)
+        );
+    }
+    // The static threshold: as good in daylight, lost at dusk and in haze.
+    let daylight = |v: &[KindScore]| {
+        total(
+            &v.iter()
+                .filter(|s| SceneKind::DAYLIGHT.contains(&s.kind))
+                .cloned()
+                .collect::<Vec<_>>(),
+        )
     };
-    for trap in [SceneKind::WashedOutTrap, SceneKind::BrokenInner] {
+    let (c, n) = daylight(&stat);
+    assert!(c * 100 >= 99 * n, "static in daylight: {c}/{n}");
+    for kind in [SceneKind::Dusk, SceneKind::Haze, SceneKind::LightingChange] {
+        assert!(
+            on(&stat, kind) * 2 < PER_KIND,
+            "static on {kind:?}: {}/{PER_KIND}",
+            on(&stat, kind)
+        );
+    }
+}
+
+#[test]
+fn split_beats_whole_image_on_the_traps() {
+    let p = with(ThresholdMode::Static);
+    let kinds = [SceneKind::WashedOutTrap, SceneKind::BrokenInner];
+    let split = score(&p, PER_KIND, Mode::Split, &kinds);
+    let whole = score(&p, PER_KIND, Mode::Whole, &kinds);
+    for trap in kinds {
         assert!(
             on(&whole, trap) + PER_KIND / 4 <= on(&split, trap),
             "{trap:?}: whole-image {} vs split {}",
@@ -32,4 +93,24 @@ fn split_detector_is_correct_on_at_least_97_percent_and_beats_whole_image_on_tra
             on(&split, trap)
         );
     }
+}
+
+#[test]
+fn bridging_gaps_is_what_finds_strong_highlights() {
+    // Without the tolerance (the paper's tail search) most shiny bars are lost.
+    let mut p = Params::default();
+    p.extract.max_gap_bins = 0;
+    let paper = score(&p, PER_KIND, Mode::Split, &[SceneKind::StrongSpecular]);
+    let tolerant = score(
+        &Params::default(),
+        PER_KIND,
+        Mode::Split,
+        &[SceneKind::StrongSpecular],
+    );
+    assert!(
+        paper[0].correct * 2 < tolerant[0].correct,
+        "no gap {} vs gap {}",
+        paper[0].correct,
+        tolerant[0].correct
+    );
 }

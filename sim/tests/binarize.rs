@@ -26,7 +26,7 @@ fn binarizer_classifies_and_places_every_pixel_like_the_model() {
         120,
         (0..160 * 120).map(|_| rng.gen_range(300..340)).collect(),
     );
-    let classes = classify(&p, &frame);
+    let classes = classify(&p, &frame, p.binarize.y_threshold);
     let f = Fiht2::new(&p);
     let mut uut = Binarizer::new(&p);
     uut.connect_all();

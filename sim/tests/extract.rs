@@ -25,19 +25,56 @@ fn check(p: &Params, combined: &Combined, what: &str) -> bool {
 
 #[test]
 fn extraction_equals_the_model_on_scene_spaces() {
-    let p = small();
-    for kind in [
-        SceneKind::Clean,
-        SceneKind::TwoBars,
-        SceneKind::NearVertical,
-        SceneKind::Cables,
-        SceneKind::Specular,
-    ] {
-        for seed in 0..3 {
-            let scene = synthesize(&p, kind, seed);
-            let combined = add_suppress(&p, &vote(&p, &classify(&p, &scene.frame)));
-            check(&p, &combined, &format!("{kind:?} seed {seed}"));
+    // The paper's tail search (no gap) and the default highlight tolerance.
+    for max_gap in [0, Params::default().extract.max_gap_bins] {
+        let mut p = small();
+        p.extract.max_gap_bins = max_gap;
+        for kind in [
+            SceneKind::Clean,
+            SceneKind::TwoBars,
+            SceneKind::NearVertical,
+            SceneKind::Cables,
+            SceneKind::Specular,
+            SceneKind::StrongSpecular,
+        ] {
+            for seed in 0..3 {
+                let scene = synthesize(&p, kind, seed);
+                let classes = classify(&p, &scene.frame, p.binarize.y_threshold);
+                let combined = add_suppress(&p, &vote(&p, &classes));
+                check(
+                    &p,
+                    &combined,
+                    &format!("gap {max_gap}: {kind:?} seed {seed}"),
+                );
+            }
         }
+    }
+}
+
+#[test]
+fn the_tail_search_bridges_gaps_up_to_max_gap_bins() {
+    // One row with set cells at bins 40..=45 and 38..=33 around a gap of g blank
+    // bins; the hardware and the model agree, and the run spans the gap exactly
+    // when g <= max_gap_bins.
+    let mut p = small();
+    p.extract.max_gap_bins = 3;
+    let bins = p.rho_bins();
+    let n = 7;
+    for g in 1..=5usize {
+        let mut s = HoughSpace::<u32>::zeros(&p);
+        let top = bins / 2 + 10;
+        for b in (top - 5..=top).chain(top - 5 - g - 5..top - 5 - g) {
+            s.cells[n * bins + b] = 300;
+        }
+        let combined = Combined {
+            space: s,
+            max_vote: 300,
+        };
+        check(&p, &combined, &format!("gap {g}"));
+        let thr = hough_threshold(&p, 300);
+        let e = extract(&p, &combined, thr);
+        let want = if g <= 3 { 6 + g + 5 } else { 6 };
+        assert_eq!(e.length as usize, want, "gap {g}");
     }
 }
 

@@ -28,7 +28,7 @@ fn fiht2_rho_error_is_bounded_over_the_whole_frame() {
 fn fiht2_hough_spaces_agree_with_the_gain_scaled_exact_transform() {
     let p = Params::default();
     let scene = synthesize(&p, SceneKind::Clutter, 5);
-    let classes = classify(&p, &scene.frame);
+    let classes = classify(&p, &scene.frame, p.binarize.y_threshold);
     let fiht2 = vote(&p, &classes);
     let exact = reference_spaces(&p, &classes, true);
     // Votes land in the same bin except where rounding tips a value the other way.

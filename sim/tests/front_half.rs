@@ -14,7 +14,7 @@ fn front_half_equals_the_model_on_scenes_frame_after_frame() {
     for (kind, seed) in [(SceneKind::Clutter, 1), (SceneKind::TwoBars, 2)] {
         let scene = synthesize(&p, kind, seed);
         let got = hw.run_frame(&scene.frame);
-        let classes = binarize::classify(&p, &scene.frame);
+        let classes = binarize::classify(&p, &scene.frame, p.binarize.y_threshold);
         let spaces = hough::vote(&p, &classes);
         let combined = add_suppress::add_suppress(&p, &spaces);
         assert_eq!(got.spaces.inner, spaces.inner, "{kind:?}: inner space");
@@ -36,7 +36,10 @@ fn front_half_equals_the_model_on_scenes_frame_after_frame() {
     assert!(hw.run_aborted(&broken.frame, 50).frame_error);
     let scene = synthesize(&p, SceneKind::Specular, 5);
     let got = hw.run_frame_read_back(&scene.frame);
-    let spaces = hough::vote(&p, &binarize::classify(&p, &scene.frame));
+    let spaces = hough::vote(
+        &p,
+        &binarize::classify(&p, &scene.frame, p.binarize.y_threshold),
+    );
     let combined = add_suppress::add_suppress(&p, &spaces);
     assert!(!got.frame_error);
     assert_eq!(got.spaces, spaces);
@@ -62,7 +65,7 @@ fn front_half_at_the_default_angle_count_saturating_on_an_all_dark_frame() {
     ];
     for frame in &frames {
         let got = hw.run_frame(frame);
-        let spaces = hough::vote(&p, &binarize::classify(&p, frame));
+        let spaces = hough::vote(&p, &binarize::classify(&p, frame, p.binarize.y_threshold));
         assert_eq!(got.spaces, spaces);
         assert_eq!(got.combined, add_suppress::add_suppress(&p, &spaces));
     }

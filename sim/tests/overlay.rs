@@ -57,7 +57,7 @@ fn overlay_pixels_equal_the_model_picture() {
         let got = run_overlay(&p, &frames);
         let mut greens = 0;
         for (i, (frame, detection)) in frames.iter().enumerate() {
-            let want = video_pixels(&p, frame, detection);
+            let want = video_pixels(&p, frame, p.binarize.y_threshold, detection);
             assert_eq!(got[i].len(), want.len(), "frame {i}: pixel count");
             if let Some(at) = (0..want.len()).find(|&j| got[i][j] != want[j]) {
                 panic!(

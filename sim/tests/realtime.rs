@@ -29,7 +29,10 @@ fn post_frame_work_fits_the_vertical_blanking_at_the_default_configuration() {
     let blanking_cycles = blank_lines * LINE_PIXELS * 2 * clock / pclk;
 
     let scene = synthesize(&p, SceneKind::Clutter, 1);
-    let combined = add_suppress(&p, &vote(&p, &classify(&p, &scene.frame)));
+    let combined = add_suppress(
+        &p,
+        &vote(&p, &classify(&p, &scene.frame, p.binarize.y_threshold)),
+    );
     let extraction = run_extractor(&p, &combined.space, combined.max_vote);
     assert!(extraction.extraction.found);
     let mut yaw = YawSim::new(&p);

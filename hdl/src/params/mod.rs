@@ -44,11 +44,32 @@ pub struct FrameParams {
     pub data_bits: u32,
 }
 
+/// Where the binarizer's threshold comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ThresholdMode {
+    /// `y_threshold` on every frame (the paper's static threshold).
+    Static,
+    /// Otsu's threshold of the previous frame's Y histogram, searched within
+    /// `otsu_min..=otsu_max` (§5's proposal); `y_threshold` on the first frame
+    /// and whenever the previous frame gave none.
+    Otsu,
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct BinarizeParams {
     /// A pixel is object (darker than the sky) when Y10 < this value.
     pub y_threshold: u32,
+    /// `static` or `otsu`.
+    pub mode: ThresholdMode,
+    /// Otsu's threshold is searched within these bounds (Y10, multiples of
+    /// the histogram's 4-level bins).
+    pub otsu_min: u32,
+    pub otsu_max: u32,
+    /// Otsu's threshold is used only when the means of its two classes are at
+    /// least this far apart (Y10); otherwise `y_threshold` (sky alone).
+    pub otsu_min_contrast: u32,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -88,6 +109,10 @@ pub struct ExtractParams {
     /// P of Algorithm 1: a row continues a blunt tip when its length is at
     /// least P times the global length.
     pub blunt_gain: f64,
+    /// The tail search steps over up to this many blank ρ bins inside a run
+    /// (a specular stripe along a bar splits its blob in two); 0 is the paper's
+    /// "first blank cell ends the run".
+    pub max_gap_bins: u32,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -213,7 +238,13 @@ impl Default for FrameParams {
 }
 impl Default for BinarizeParams {
     fn default() -> Self {
-        BinarizeParams { y_threshold: 320 }
+        BinarizeParams {
+            y_threshold: 320,
+            mode: ThresholdMode::Static,
+            otsu_min: 64,
+            otsu_max: 768,
+            otsu_min_contrast: 128,
+        }
     }
 }
 impl Default for RegionParams {
@@ -241,6 +272,7 @@ impl Default for ExtractParams {
             hough_ratio: 0.7,
             hough_floor: 160,
             blunt_gain: 0.9,
+            max_gap_bins: 7,
         }
     }
 }

@@ -67,6 +67,7 @@ impl Params {
             ));
         }
         check_range("binarize.y_threshold", self.binarize.y_threshold, 1, 1023)?;
+        self.validate_otsu()?;
 
         let r = &self.region;
         check_range("region.valid_radius", r.valid_radius, 1, 2048)?;
@@ -138,6 +139,7 @@ impl Params {
         check_range("extract.hough_ratio", e.hough_ratio, 1.0 / 256.0, 1.0)?;
         check_range("extract.hough_floor", e.hough_floor, 1, 2 * self.vote_max())?;
         check_range("extract.blunt_gain", e.blunt_gain, 0.0, 1.0)?;
+        check_range("extract.max_gap_bins", e.max_gap_bins, 0, MAX_GAP_BINS)?;
 
         let fl = &self.filter;
         check_range("filter.window", fl.window, 1, 16)?;
@@ -272,6 +274,47 @@ impl Params {
             ));
         }
         self.validate_bring_up()
+    }
+
+    /// Otsu's bounds (whole histogram bins) and the frame its arithmetic fits.
+    fn validate_otsu(&self) -> Result<(), ConfigError> {
+        let b = &self.binarize;
+        let step = 1u32 << OTSU_BIN_SHIFT;
+        let top = (OTSU_BINS as u32 - 1) * step;
+        for (key, v) in [
+            ("binarize.otsu_min", b.otsu_min),
+            ("binarize.otsu_max", b.otsu_max),
+        ] {
+            check_range(key, v, step, top)?;
+            if v % step != 0 {
+                return Err(invalid(
+                    key,
+                    format!("must be a multiple of {step} (a histogram bin is {step} Y10 levels), got {v}"),
+                ));
+            }
+        }
+        if b.otsu_max < b.otsu_min {
+            return Err(invalid(
+                "binarize.otsu_max",
+                format!(
+                    "must be at least binarize.otsu_min ({}), got {}",
+                    b.otsu_min, b.otsu_max
+                ),
+            ));
+        }
+        check_range("binarize.otsu_min_contrast", b.otsu_min_contrast, 0, 1023)?;
+        let pixels = self.frame.width * self.frame.height;
+        if b.mode == super::ThresholdMode::Otsu && pixels >= OTSU_MAX_PIXELS {
+            return Err(invalid(
+                "binarize.mode",
+                format!(
+                    "otsu needs a frame of fewer than {OTSU_MAX_PIXELS} pixels (its exact arithmetic is \
+                     128 bits wide), the {}x{} frame has {pixels}",
+                    self.frame.width, self.frame.height
+                ),
+            ));
+        }
+        Ok(())
     }
 
     /// The camera's clock, reset and SCCB table, and the telemetry UART.

@@ -28,16 +28,17 @@ pub fn is_inner(params: &Params, col: usize, row: usize) -> bool {
     (x2 as i64).pow(2) + (y2 as i64).pow(2) <= 4 * r * r
 }
 
-pub fn is_object(params: &Params, y10: u16) -> bool {
-    (y10 as u32) < params.binarize.y_threshold
+/// Object: darker than the sky, Y10 < the frame's threshold.
+pub fn is_object(y_threshold: u32, y10: u16) -> bool {
+    (y10 as u32) < y_threshold
 }
 
-/// Classify every pixel of the frame.
-pub fn classify(params: &Params, frame: &Frame) -> Vec<PixelClass> {
+/// Classify every pixel of the frame with the threshold `y_threshold`.
+pub fn classify(params: &Params, frame: &Frame, y_threshold: u32) -> Vec<PixelClass> {
     let mut out = Vec::with_capacity(frame.y.len());
     for row in 0..frame.height {
         for col in 0..frame.width {
-            out.push(if !is_object(params, frame.at(col, row)) {
+            out.push(if !is_object(y_threshold, frame.at(col, row)) {
                 PixelClass::Background
             } else if is_inner(params, col, row) {
                 PixelClass::Inner
@@ -78,8 +79,7 @@ mod tests {
 
     #[test]
     fn threshold_is_strictly_below() {
-        let p = Params::default();
-        assert!(is_object(&p, 319));
-        assert!(!is_object(&p, 320));
+        assert!(is_object(320, 319));
+        assert!(!is_object(320, 320));
     }
 }

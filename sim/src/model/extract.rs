@@ -4,7 +4,10 @@
 //! its combined vote is at least the threshold. For each angle row n the scan
 //! runs along ρ from the highest bin down: tip matching (see `tip_template`)
 //! until a tip is found, then tail searching until the first blank cell (or
-//! the end of the row); length = tip − tail + 1. A run qualifies when its
+//! the end of the row); length = tip − tail + 1. With `extract.max_gap_bins`
+//! = g the tail search steps over up to g blank bins: the run ends at the
+//! first g + 1 blank bins in a row, its tail the last set bin before them
+//! (a specular stripe along a bar leaves a gap in its row of votes). A run qualifies when its
 //! length is within the bar diameter range and its centre (tip + tail)/2 is
 //! within R_v. The local (per-row) winner is the longest run, ties going to the
 //! run nearer the centre.
@@ -126,20 +129,27 @@ fn local_run(params: &Params, tips: &[bool], rows: [&[bool]; 3]) -> Option<Run> 
             w | (set as usize) << i
         })
     };
-    let mut tip: Option<usize> = None;
+    // The run being searched: its tip, its lowest set bin so far, and the
+    // blank bins since (a run ends at the first gap wider than max_gap).
+    let max_gap = params.extract.max_gap_bins;
+    let mut run: Option<(usize, usize, u32)> = None;
     for b in (0..bins).rev() {
-        match tip {
-            Some(t) if !rows[1][b] => {
-                consider(t as i32, b as i32 + 1);
-                tip = None;
+        match run {
+            Some((t, tail, gap)) if !rows[1][b] => {
+                if gap + 1 > max_gap {
+                    consider(t as i32, tail as i32);
+                    run = None;
+                } else {
+                    run = Some((t, tail, gap + 1));
+                }
             }
-            Some(_) => {}
-            None if tips[window(b)] => tip = Some(b),
+            Some((t, _, _)) => run = Some((t, b, 0)),
+            None if tips[window(b)] => run = Some((b, b, 0)),
             None => {}
         }
     }
-    if let Some(t) = tip {
-        consider(t as i32, 0);
+    if let Some((t, tail, _)) = run {
+        consider(t as i32, tail as i32);
     }
     best
 }

@@ -90,7 +90,7 @@ mod tests {
         narrow.validate().unwrap();
         let wide = Params::default();
         let scene = synthesize(&wide, SceneKind::Clean, 2);
-        let classes = classify(&wide, &scene.frame);
+        let classes = classify(&wide, &scene.frame, wide.binarize.y_threshold);
         let (a, b) = (vote(&narrow, &classes), vote(&wide, &classes));
         let mut clipped = 0;
         for (x, y) in a

@@ -9,6 +9,7 @@ pub mod fiht2;
 pub mod filter;
 pub mod hough;
 pub mod hough_threshold;
+pub mod otsu;
 pub mod overlay;
 pub mod pwm;
 pub mod reference;
@@ -20,7 +21,8 @@ use binarize::PixelClass;
 use extract::Extraction;
 use filter::{FilterOutcome, LowPass};
 use hough::HoughSpaces;
-use perch_hdl::{Params, DEG_FRAC, IDX_FRAC};
+use otsu::Histogram;
+use perch_hdl::{Params, ThresholdMode, DEG_FRAC, IDX_FRAC};
 use pwm::YawLaw;
 
 /// With the paper's inner/outer split, or the whole-image comparison (Fig. 9/10).
@@ -33,6 +35,11 @@ pub enum Mode {
 /// Everything the model computes for one frame, stage by stage.
 #[derive(Debug, Clone)]
 pub struct FrameResult {
+    /// The binarizer's threshold on this frame (Y10: object when below).
+    pub y_threshold: u32,
+    /// The threshold the next frame is binarized with: Otsu's of this frame
+    /// (or the static one when it has none) in Otsu mode, else the static one.
+    pub next_threshold: u32,
     pub classes: Vec<PixelClass>,
     pub spaces: HoughSpaces,
     pub combined: Combined,
@@ -42,9 +49,30 @@ pub struct FrameResult {
     pub theta_q: Option<i32>,
 }
 
-/// Binarize, vote, add and suppress (or not), threshold and extract.
+/// The threshold the next frame gets after `frame`.
+pub fn next_threshold(params: &Params, frame: &Frame) -> u32 {
+    match params.binarize.mode {
+        ThresholdMode::Static => params.binarize.y_threshold,
+        ThresholdMode::Otsu => otsu::next_threshold(params, &Histogram::of(frame)),
+    }
+}
+
+/// One image on its own: binarized with the static threshold, or in Otsu
+/// mode with Otsu's threshold of the image itself (`perch detect` on single
+/// images; the chip uses the previous frame's, as `Detector` does).
 pub fn process_frame(params: &Params, frame: &Frame, mode: Mode) -> FrameResult {
-    let classes = binarize::classify(params, frame);
+    process_frame_at(params, frame, mode, next_threshold(params, frame))
+}
+
+/// Binarize with `y_threshold`, vote, add and suppress (or not), threshold
+/// and extract.
+pub fn process_frame_at(
+    params: &Params,
+    frame: &Frame,
+    mode: Mode,
+    y_threshold: u32,
+) -> FrameResult {
+    let classes = binarize::classify(params, frame, y_threshold);
     let spaces = hough::vote(params, &classes);
     let combined = match mode {
         Mode::Split => add_suppress::add_suppress(params, &spaces),
@@ -56,6 +84,8 @@ pub fn process_frame(params: &Params, frame: &Frame, mode: Mode) -> FrameResult 
         .found
         .then(|| pwm::index_to_theta_q(params, extraction.index_q));
     FrameResult {
+        y_threshold,
+        next_threshold: next_threshold(params, frame),
         classes,
         spaces,
         combined,
@@ -81,6 +111,8 @@ pub struct Detector {
     pub mode: Mode,
     pub filter: LowPass,
     pub law: YawLaw,
+    /// The threshold the next frame is binarized with (the static one first).
+    pub y_threshold: u32,
 }
 
 impl Detector {
@@ -90,17 +122,21 @@ impl Detector {
             mode,
             filter: LowPass::new(params),
             law: YawLaw::default(),
+            y_threshold: params.binarize.y_threshold,
         }
     }
 
+    /// The next frame of a sequence, binarized with the threshold the frames
+    /// before it left (the static one on the first frame).
     pub fn step(&mut self, frame: &Frame) -> Step {
-        let result = process_frame(&self.params, frame, self.mode);
+        let result = process_frame_at(&self.params, frame, self.mode, self.y_threshold);
         self.finish(result)
     }
 
-    /// The filter and the yaw pulse for a frame `process_frame` has done
+    /// The filter and the yaw pulse for a frame processed at `self.y_threshold`
     /// (frames can be processed on other threads; the filter takes them in order).
     pub fn finish(&mut self, result: FrameResult) -> Step {
+        self.y_threshold = result.next_threshold;
         let filter = self.filter.step(&self.params, result.theta_q);
         let pulse_us = self.law.step(&self.params, filter);
         Step {

@@ -16,12 +16,18 @@ const WHITE: Rgb<u8> = Rgb([255, 255, 255]);
 /// The overlay pixels exactly as the hardware's video output draws them
 /// (`color_bits` per channel, placed at the top of 8 bits): grey image,
 /// object pixels red, the detected line green, the valid circle black, the
-/// inner circle yellow, in that order of priority (Fig. 3B).
+/// inner circle yellow, in that order of priority (Fig. 3B); object pixels
+/// are those below the frame's binarizer threshold `y_threshold`.
 ///
 /// Rings are (2R − 1)² ≤ (2x)² + (2y)² ≤ (2R + 1)²; the line is
 /// |x2·C + y2·S − ρ_q·2^(LINE_FRAC+1−IDX_FRAC)| < LINE_HALF_WIDTH at the rounded
 /// angle index (`Params::overlay_line`; index K is index 0 with ρ negated).
-pub fn video_pixels(params: &Params, frame: &Frame, detection: &Extraction) -> Vec<[u8; 3]> {
+pub fn video_pixels(
+    params: &Params,
+    frame: &Frame,
+    y_threshold: u32,
+    detection: &Extraction,
+) -> Vec<[u8; 3]> {
     let bits = params.video.color_bits;
     let full = (((1u32 << bits) - 1) << (8 - bits)) as u8;
     let ring = |r: u32| {
@@ -57,7 +63,7 @@ pub fn video_pixels(params: &Params, frame: &Frame, detection: &Extraction) -> V
                 [0, 0, 0]
             } else if (inner.0..=inner.1).contains(&r2) {
                 [full, full, 0]
-            } else if is_object(params, y10) {
+            } else if is_object(y_threshold, y10) {
                 [full, 0, 0]
             } else {
                 let g = (((y10 >> (10 - bits)) as u32) << (8 - bits)) as u8;
@@ -70,7 +76,7 @@ pub fn video_pixels(params: &Params, frame: &Frame, detection: &Extraction) -> V
 
 /// The Fig. 3B picture of a frame: the hardware's video output, as a PNG.
 pub fn output_image(params: &Params, frame: &Frame, result: &FrameResult) -> RgbImage {
-    let pixels = video_pixels(params, frame, &result.extraction);
+    let pixels = video_pixels(params, frame, result.y_threshold, &result.extraction);
     RgbImage::from_fn(frame.width as u32, frame.height as u32, |col, row| {
         Rgb(pixels[row as usize * frame.width + col as usize])
     })

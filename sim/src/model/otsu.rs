@@ -1,0 +1,176 @@
+//! Otsu's threshold (the paper's §5 proposal for changing light): the Y
+//! histogram of a frame, and the threshold that maximises the between-class
+//! variance, searched within `binarize.otsu_min..=otsu_max`. The chip collects
+//! the histogram during a frame and searches it in the blanking; the next frame
+//! is binarized with the result.
+//!
+//! Exact integer arithmetic, as the hardware's: with N pixels, S = Σ i·h(i),
+//! and for a split after bin t the pixels w0 = Σ_{i≤t} h(i) and their sum
+//! s0 = Σ_{i≤t} i·h(i), the between-class variance is
+//!   σ²_B(t) = d(t)² / (N² · w0 · (N − w0)),  d(t) = N·s0 − S·w0,
+//! so t beats the best so far when d(t)²·den(best) > d(best)²·den(t), with
+//! den = w0·(N − w0): no division, and a tie keeps the lower t. Below
+//! `OTSU_MAX_PIXELS` pixels every product fits 128 bits.
+
+use crate::frame::Frame;
+use perch_hdl::{Params, OTSU_BINS, OTSU_BIN_SHIFT};
+
+/// Pixels per bin of Y10 >> OTSU_BIN_SHIFT over the whole frame.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Histogram {
+    pub bins: Vec<u32>,
+}
+
+impl Histogram {
+    pub fn of(frame: &Frame) -> Histogram {
+        let mut bins = vec![0u32; OTSU_BINS];
+        for &y in &frame.y {
+            bins[(y >> OTSU_BIN_SHIFT) as usize] += 1;
+        }
+        Histogram { bins }
+    }
+}
+
+/// The bins t whose split "object when bin ≤ t" is a threshold within the
+/// configured bounds: threshold = (t + 1) << OTSU_BIN_SHIFT.
+pub fn candidates(params: &Params) -> std::ops::RangeInclusive<usize> {
+    let b = &params.binarize;
+    let bin = |v: u32| (v >> OTSU_BIN_SHIFT) as usize - 1;
+    bin(b.otsu_min)..=bin(b.otsu_max)
+}
+
+/// The threshold of a split after bin t.
+pub fn threshold_of_bin(t: usize) -> u32 {
+    ((t + 1) as u32) << OTSU_BIN_SHIFT
+}
+
+/// Otsu's threshold (Y10: object when Y10 < it), or `None` when no candidate
+/// split has a positive between-class variance (a flat or one-sided frame) or
+/// the best split's class means are less than `binarize.otsu_min_contrast`
+/// apart (a frame of sky alone splits its own gradient and noise). The means
+/// differ by μ1 − μ0 = |d| / den bins, so the test is
+/// 4·|d| ≥ otsu_min_contrast · den (a bin is 4 Y10 levels).
+pub fn otsu_threshold(params: &Params, h: &Histogram) -> Option<u32> {
+    let n: u128 = h.bins.iter().map(|&c| c as u128).sum();
+    let s: u128 = h
+        .bins
+        .iter()
+        .enumerate()
+        .map(|(i, &c)| i as u128 * c as u128)
+        .sum();
+    let range = candidates(params);
+    let (mut w0, mut s0) = (0u128, 0u128);
+    // (t, |d|, d², den) of the best split so far.
+    let mut best: Option<(usize, u128, u128, u128)> = None;
+    for (t, &c) in h.bins.iter().enumerate().take(range.end() + 1) {
+        w0 += c as u128;
+        s0 += t as u128 * c as u128;
+        if t < *range.start() {
+            continue;
+        }
+        let d = (n * s0).abs_diff(s * w0);
+        let d2 = d * d;
+        let den = w0 * (n - w0);
+        let better = match best {
+            None => den > 0 && d2 > 0,
+            Some((_, _, b_d2, b_den)) => den > 0 && d2 * b_den > b_d2 * den,
+        };
+        if better {
+            best = Some((t, d, d2, den));
+        }
+    }
+    let contrast = params.binarize.otsu_min_contrast as u128;
+    best.filter(|&(_, d, _, den)| d << OTSU_BIN_SHIFT >= contrast * den)
+        .map(|(t, _, _, _)| threshold_of_bin(t))
+}
+
+/// The threshold a frame after this histogram's is binarized with: Otsu's,
+/// or the static one when Otsu's has none.
+pub fn next_threshold(params: &Params, h: &Histogram) -> u32 {
+    otsu_threshold(params, h).unwrap_or(params.binarize.y_threshold)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn hist(pairs: &[(usize, u32)]) -> Histogram {
+        let mut bins = vec![0; OTSU_BINS];
+        for &(i, c) in pairs {
+            bins[i] = c;
+        }
+        Histogram { bins }
+    }
+
+    #[test]
+    fn two_spikes_split_between_them_at_the_lower() {
+        let p = Params::default();
+        // Dark at bin 30, sky at bin 150: every t in 30..150 separates them
+        // equally; the first (lowest) wins.
+        let h = hist(&[(30, 1000), (150, 9000)]);
+        assert_eq!(otsu_threshold(&p, &h), Some(threshold_of_bin(30)));
+    }
+
+    #[test]
+    fn classes_closer_than_the_contrast_give_none() {
+        let mut p = Params::default();
+        // Means 32 bins = 128 levels apart: exactly the default contrast.
+        let h = hist(&[(100, 1000), (132, 1000)]);
+        assert_eq!(otsu_threshold(&p, &h), Some(threshold_of_bin(100)));
+        p.binarize.otsu_min_contrast = 129;
+        assert_eq!(otsu_threshold(&p, &h), None);
+    }
+
+    #[test]
+    fn a_flat_frame_has_no_threshold_and_falls_back() {
+        let p = Params::default();
+        assert_eq!(otsu_threshold(&p, &hist(&[(100, 5000)])), None);
+        assert_eq!(next_threshold(&p, &hist(&[(100, 5000)])), 320);
+    }
+
+    #[test]
+    fn the_search_stays_within_the_bounds() {
+        let p = Params::default();
+        // Spikes at 5 and 10 (below otsu_min = 64 → bin 15): the best split
+        // inside the bounds is the lowest candidate, everything above it sky.
+        let h = hist(&[(5, 100), (10, 100), (200, 5000)]);
+        assert_eq!(otsu_threshold(&p, &h), Some(p.binarize.otsu_min));
+        let h = hist(&[(140, 100), (160, 100), (250, 100)]);
+        assert_eq!(otsu_threshold(&p, &h), Some(p.binarize.otsu_max));
+    }
+
+    #[test]
+    fn matches_a_floating_point_otsu_on_a_bimodal_histogram() {
+        let mut p = Params::default();
+        p.binarize.otsu_max = 1020;
+        let mut bins = vec![0u32; OTSU_BINS];
+        for (i, b) in bins.iter_mut().enumerate() {
+            let g = |m: f64, s: f64, a: f64| a * (-((i as f64 - m) / s).powi(2) / 2.0).exp();
+            *b = (g(40.0, 6.0, 800.0) + g(170.0, 12.0, 3000.0)).round() as u32;
+        }
+        let h = Histogram { bins: bins.clone() };
+        let n: f64 = bins.iter().map(|&c| c as f64).sum();
+        let mu: f64 = bins
+            .iter()
+            .enumerate()
+            .map(|(i, &c)| i as f64 * c as f64)
+            .sum::<f64>()
+            / n;
+        let (mut w, mut m, mut best, mut arg) = (0.0, 0.0, -1.0, 0);
+        for t in candidates(&p) {
+            w = bins[..=t].iter().map(|&c| c as f64).sum::<f64>() / n;
+            m = bins[..=t]
+                .iter()
+                .enumerate()
+                .map(|(i, &c)| i as f64 * c as f64)
+                .sum::<f64>()
+                / n;
+            let v = (mu * w - m).powi(2) / (w * (1.0 - w));
+            if v > best {
+                (best, arg) = (v, t);
+            }
+        }
+        let _ = (w, m);
+        assert_eq!(otsu_threshold(&p, &h), Some(threshold_of_bin(arg)));
+    }
+}
