@@ -86,3 +86,40 @@ impl Logic for SeqDivider {
         self.quotient.next = self.q.q.val();
     }
 }
+
+/// Unsigned a × b of any widths (A-bit a, B-bit b, P-bit product, P ≥ A + B
+/// or the product known to fit): `start` loads, `busy` is high until
+/// `product` is valid, at most B clocks (one per bit of b, stopping when the
+/// rest of b is zero).
+#[derive(LogicBlock, Default)]
+pub struct WideMultiplier<const A: usize, const B: usize, const P: usize> {
+    pub clock: Signal<In, Clock>,
+    pub start: Signal<In, Bit>,
+    pub a: Signal<In, Bits<A>>,
+    pub b: Signal<In, Bits<B>>,
+    pub busy: Signal<Out, Bit>,
+    pub product: Signal<Out, Bits<P>>,
+    acc: DFF<Bits<P>>,
+    shifted: DFF<Bits<P>>,
+    rest: DFF<Bits<B>>,
+}
+
+impl<const A: usize, const B: usize, const P: usize> Logic for WideMultiplier<A, B, P> {
+    #[hdl_gen]
+    fn update(&mut self) {
+        dff_setup!(self, clock, acc, shifted, rest);
+        if self.start.val() {
+            self.acc.d.next = 0.into();
+            self.shifted.d.next = bit_cast::<P, A>(self.a.val());
+            self.rest.d.next = self.b.val();
+        } else if self.rest.q.val().any() {
+            if self.rest.q.val().get_bit(0) {
+                self.acc.d.next = self.acc.q.val() + self.shifted.q.val();
+            }
+            self.shifted.d.next = self.shifted.q.val() << 1;
+            self.rest.d.next = self.rest.q.val() >> 1;
+        }
+        self.busy.next = self.rest.q.val().any();
+        self.product.next = self.acc.q.val();
+    }
+}

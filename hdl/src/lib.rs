@@ -10,6 +10,7 @@ pub mod fiht2;
 pub mod front_half;
 pub mod hough_bank;
 pub mod layout;
+pub mod otsu;
 pub mod overlay;
 pub mod params;
 pub mod pipeline_slice;

@@ -5,6 +5,7 @@
 pub mod camera_capture;
 pub mod extract;
 pub mod front_half;
+pub mod otsu;
 pub mod overlay;
 pub mod top;
 pub mod yaw_control;

@@ -1,0 +1,409 @@
+//! Otsu's threshold (§5's proposal) in the chip: the frame's Y histogram in a
+//! block RAM (256 bins of Y10 >> 2), searched after the frame while the front
+//! half does its post-frame work, the result the binarizer's threshold for
+//! the next frame. The arithmetic is the model's (`perch_sim::model::otsu`),
+//! exact, one multiplier bit per clock:
+//!   A(t) = N·t − S (A(0) = −S, then + N per bin), d(t) = d(t−1) + h(t)·A(t)
+//!   (= N·s0 − S·w0), den(t) = w0·(N − w0); t beats the best when
+//!   den > 0 and d²·den_best > d_best²·den (ties keep the lower t); at the
+//!   end the best is used when 4·|d_best| ≥ otsu_min_contrast·den_best.
+//! Every bin is read once and zeroed behind the read, so the histogram is
+//! empty for the next frame. Pixels wait while the pass runs (`busy`): the
+//! pass is shorter than the front half's own post-frame work at the default.
+//!
+//! A pass follows every frame, whole or aborted (to clear the histogram);
+//! only a whole frame's result is taken (`commit`). Reset returns the
+//! threshold to the static one and voids a running pass's result.
+
+use crate::arith::WideMultiplier;
+use crate::layout::{OTSU_BINS, OTSU_BIN_BITS, OTSU_BIN_SHIFT, OTSU_COUNT_BITS};
+use crate::params::{Params, ThresholdMode};
+use rust_hdl::prelude::*;
+
+/// Widths of the pass: |A| < 2^27, |d| < 2^46, den < 2^36, d²·den < 2^128.
+const A_BITS: usize = 28;
+const D_BITS: usize = 47;
+const D2_BITS: usize = 92;
+const DEN_BITS: usize = 36;
+const CROSS_BITS: usize = 128;
+const SUM_BITS: usize = 27;
+
+#[derive(Copy, Clone, Debug, PartialEq, LogicState)]
+pub enum OtsuState {
+    Idle,
+    Latch,
+    Read,
+    Data,
+    Accumulate,
+    Square,
+    Cross,
+    Next,
+    Guard,
+    GuardWait,
+}
+
+/// The most clocks a pass takes (from `start` to `done`): per bin below the
+/// search range a read and the h·A product, per candidate bin also w0·(N − w0),
+/// d² and the two cross products, per bin above it a read and a clear.
+pub fn pass_clocks(p: &Params) -> u64 {
+    let lo = (p.binarize.otsu_min >> OTSU_BIN_SHIFT) as u64 - 1;
+    let hi = (p.binarize.otsu_max >> OTSU_BIN_SHIFT) as u64 - 1;
+    let accumulate = 2 + (OTSU_COUNT_BITS as u64 + 1) + 1;
+    let candidate = accumulate + (D_BITS as u64 + 1) + (DEN_BITS as u64 + 1);
+    let above = OTSU_BINS as u64 - 1 - hi;
+    1 + lo * accumulate + (hi - lo + 1) * candidate + above * 3 + 1 + 11 + 1
+}
+
+#[derive(LogicBlock)]
+pub struct Otsu {
+    pub clock: Signal<In, Clock>,
+    pub reset: Signal<In, Bit>,
+    /// A pixel of the frame (counted into the histogram).
+    pub pix_valid: Signal<In, Bit>,
+    pub y10: Signal<In, Bits<10>>,
+    /// The frame has ended (or was aborted): search and clear the histogram ...
+    pub start: Signal<In, Bit>,
+    /// ... and, with `start`, take the result (the frame was whole).
+    pub commit: Signal<In, Bit>,
+    /// The pass is running: no pixels may come.
+    pub busy: Signal<Out, Bit>,
+    /// One clock at the end of a pass.
+    pub done: Signal<Out, Bit>,
+    /// The binarizer's threshold (Y10: object when below).
+    pub threshold: Signal<Out, Bits<10>>,
+    /// The threshold the last frame to end was binarized with (observation).
+    pub used: Signal<Out, Bits<10>>,
+
+    hist: RAM<Bits<OTSU_COUNT_BITS>, OTSU_BIN_BITS>,
+    mul_ha: WideMultiplier<A_BITS, OTSU_COUNT_BITS, D_BITS>,
+    mul_den: WideMultiplier<OTSU_COUNT_BITS, OTSU_COUNT_BITS, 38>,
+    mul_sq: WideMultiplier<D_BITS, D_BITS, 94>,
+    mul_l: WideMultiplier<D2_BITS, DEN_BITS, CROSS_BITS>,
+    mul_r: WideMultiplier<D2_BITS, DEN_BITS, CROSS_BITS>,
+    mul_guard: WideMultiplier<DEN_BITS, 10, 46>,
+
+    state: DFF<OtsuState>,
+    inc_pending: DFF<Bit>,
+    inc_bin: DFF<Bits<OTSU_BIN_BITS>>,
+    n_count: DFF<Bits<OTSU_COUNT_BITS>>,
+    s_total: DFF<Bits<SUM_BITS>>,
+    n: DFF<Bits<OTSU_COUNT_BITS>>,
+    a: DFF<Bits<A_BITS>>,
+    d: DFF<Bits<D_BITS>>,
+    w0: DFF<Bits<OTSU_COUNT_BITS>>,
+    den: DFF<Bits<DEN_BITS>>,
+    d_abs: DFF<Bits<D_BITS>>,
+    d2: DFF<Bits<D2_BITS>>,
+    t: DFF<Bits<OTSU_BIN_BITS>>,
+    found: DFF<Bit>,
+    best_t: DFF<Bits<OTSU_BIN_BITS>>,
+    best_d_abs: DFF<Bits<D_BITS>>,
+    best_d2: DFF<Bits<D2_BITS>>,
+    best_den: DFF<Bits<DEN_BITS>>,
+    commit_flag: DFF<Bit>,
+    use_otsu: DFF<Bit>,
+    otsu_value: DFF<Bits<10>>,
+    used_reg: DFF<Bits<10>>,
+    done_reg: DFF<Bit>,
+
+    bin: Signal<Local, Bits<OTSU_BIN_BITS>>,
+    h: Signal<Local, Bits<OTSU_COUNT_BITS>>,
+    w0_new: Signal<Local, Bits<OTSU_COUNT_BITS>>,
+    a_abs: Signal<Local, Bits<A_BITS>>,
+    d_new: Signal<Local, Bits<D_BITS>>,
+    d_new_abs: Signal<Local, Bits<D_BITS>>,
+    current: Signal<Local, Bits<10>>,
+    scaled_d: Signal<Local, Bits<49>>,
+    guard_rhs: Signal<Local, Bits<49>>,
+
+    enabled: Constant<Bit>,
+    static_threshold: Constant<Bits<10>>,
+    contrast: Constant<Bits<10>>,
+    t_lo: Constant<Bits<OTSU_BIN_BITS>>,
+    t_hi: Constant<Bits<OTSU_BIN_BITS>>,
+    last_bin: Constant<Bits<OTSU_BIN_BITS>>,
+    sign_a: Constant<Bits<A_BITS>>,
+    sign_d: Constant<Bits<D_BITS>>,
+    zero_a: Constant<Bits<A_BITS>>,
+    zero_d: Constant<Bits<D_BITS>>,
+    one_den: Constant<Bits<DEN_BITS>>,
+}
+
+impl Otsu {
+    pub fn new(p: &Params) -> Otsu {
+        let b = &p.binarize;
+        let bin = |v: u32| ((v >> OTSU_BIN_SHIFT) as u64 - 1).to_bits();
+        Otsu {
+            clock: Default::default(),
+            reset: Default::default(),
+            pix_valid: Default::default(),
+            y10: Default::default(),
+            start: Default::default(),
+            commit: Default::default(),
+            busy: Default::default(),
+            done: Default::default(),
+            threshold: Default::default(),
+            used: Default::default(),
+            hist: RAM::from((0..OTSU_BINS).map(|_| Bits::<OTSU_COUNT_BITS>::from(0u64))),
+            mul_ha: Default::default(),
+            mul_den: Default::default(),
+            mul_sq: Default::default(),
+            mul_l: Default::default(),
+            mul_r: Default::default(),
+            mul_guard: Default::default(),
+            state: Default::default(),
+            inc_pending: Default::default(),
+            inc_bin: Default::default(),
+            n_count: Default::default(),
+            s_total: Default::default(),
+            n: Default::default(),
+            a: Default::default(),
+            d: Default::default(),
+            w0: Default::default(),
+            den: Default::default(),
+            d_abs: Default::default(),
+            d2: Default::default(),
+            t: Default::default(),
+            found: Default::default(),
+            best_t: Default::default(),
+            best_d_abs: Default::default(),
+            best_d2: Default::default(),
+            best_den: Default::default(),
+            commit_flag: Default::default(),
+            use_otsu: Default::default(),
+            otsu_value: Default::default(),
+            used_reg: Default::default(),
+            done_reg: Default::default(),
+            bin: Default::default(),
+            h: Default::default(),
+            w0_new: Default::default(),
+            a_abs: Default::default(),
+            d_new: Default::default(),
+            d_new_abs: Default::default(),
+            current: Default::default(),
+            scaled_d: Default::default(),
+            guard_rhs: Default::default(),
+            enabled: Constant::new(b.mode == ThresholdMode::Otsu),
+            static_threshold: Constant::new((b.y_threshold as u64).to_bits()),
+            contrast: Constant::new((b.otsu_min_contrast as u64).to_bits()),
+            t_lo: Constant::new(bin(b.otsu_min)),
+            t_hi: Constant::new(bin(b.otsu_max)),
+            last_bin: Constant::new(((OTSU_BINS - 1) as u64).to_bits()),
+            sign_a: Constant::new((1u64 << (A_BITS - 1)).to_bits()),
+            sign_d: Constant::new((1u64 << (D_BITS - 1)).to_bits()),
+            zero_a: Constant::new(0u64.to_bits()),
+            zero_d: Constant::new(0u64.to_bits()),
+            one_den: Constant::new(1u64.to_bits()),
+        }
+    }
+}
+
+impl Logic for Otsu {
+    #[hdl_gen]
+    fn update(&mut self) {
+        dff_setup!(
+            self,
+            clock,
+            state,
+            inc_pending,
+            inc_bin,
+            n_count,
+            s_total,
+            n,
+            a,
+            d,
+            w0,
+            den,
+            d_abs,
+            d2,
+            t,
+            found,
+            best_t,
+            best_d_abs,
+            best_d2,
+            best_den,
+            commit_flag,
+            use_otsu,
+            otsu_value,
+            used_reg,
+            done_reg
+        );
+        self.hist.read_clock.next = self.clock.val();
+        self.hist.write_clock.next = self.clock.val();
+        self.mul_ha.clock.next = self.clock.val();
+        self.mul_den.clock.next = self.clock.val();
+        self.mul_sq.clock.next = self.clock.val();
+        self.mul_l.clock.next = self.clock.val();
+        self.mul_r.clock.next = self.clock.val();
+        self.mul_guard.clock.next = self.clock.val();
+
+        self.current.next = self.static_threshold.val();
+        if self.use_otsu.q.val() {
+            self.current.next = self.otsu_value.q.val();
+        }
+        self.bin.next = bit_cast::<OTSU_BIN_BITS, 10>(self.y10.val() >> 2);
+        self.h.next = self.hist.read_data.val();
+        self.w0_new.next = self.w0.q.val() + self.h.val();
+        self.a_abs.next = self.a.q.val();
+        if (self.a.q.val() & self.sign_a.val()).any() {
+            self.a_abs.next = self.zero_a.val() - self.a.q.val();
+        }
+        self.d_new.next = self.d.q.val() + self.mul_ha.product.val();
+        if (self.a.q.val() & self.sign_a.val()).any() {
+            self.d_new.next = self.d.q.val() - self.mul_ha.product.val();
+        }
+        self.d_new_abs.next = self.d_new.val();
+        if (self.d_new.val() & self.sign_d.val()).any() {
+            self.d_new_abs.next = self.zero_d.val() - self.d_new.val();
+        }
+        self.scaled_d.next = bit_cast::<49, D_BITS>(self.best_d_abs.q.val()) << 2;
+        self.guard_rhs.next = bit_cast::<49, 46>(self.mul_guard.product.val());
+
+        // Defaults: the histogram counts pixels (read now, +1 written next clock).
+        self.hist.read_address.next = self.bin.val();
+        self.hist.write_enable.next = self.inc_pending.q.val();
+        self.hist.write_address.next = self.inc_bin.q.val();
+        self.hist.write_data.next = self.h.val() + 1;
+        self.inc_pending.d.next = false;
+        self.done_reg.d.next = false;
+        self.mul_ha.start.next = false;
+        self.mul_den.start.next = false;
+        self.mul_sq.start.next = false;
+        self.mul_l.start.next = false;
+        self.mul_r.start.next = false;
+        self.mul_guard.start.next = false;
+        self.mul_ha.a.next = self.a_abs.val();
+        self.mul_ha.b.next = self.h.val();
+        self.mul_den.a.next = self.w0_new.val();
+        self.mul_den.b.next = self.n.q.val() - self.w0_new.val();
+        self.mul_sq.a.next = self.d_new_abs.val();
+        self.mul_sq.b.next = self.d_new_abs.val();
+        self.mul_l.a.next = bit_cast::<D2_BITS, 94>(self.mul_sq.product.val());
+        self.mul_l.b.next = self.best_den.q.val();
+        self.mul_r.a.next = self.best_d2.q.val();
+        self.mul_r.b.next = self.den.q.val();
+        self.mul_guard.a.next = self.best_den.q.val();
+        self.mul_guard.b.next = self.contrast.val();
+
+        match self.state.q.val() {
+            OtsuState::Idle => {
+                if self.pix_valid.val() {
+                    self.inc_pending.d.next = true;
+                    self.inc_bin.d.next = self.bin.val();
+                    self.n_count.d.next = self.n_count.q.val() + 1;
+                    self.s_total.d.next =
+                        self.s_total.q.val() + bit_cast::<SUM_BITS, OTSU_BIN_BITS>(self.bin.val());
+                }
+                if self.start.val() & self.enabled.val() {
+                    self.state.d.next = OtsuState::Latch;
+                    self.commit_flag.d.next = self.commit.val();
+                }
+            }
+            OtsuState::Latch => {
+                // The last pixel's count is written this clock; reading starts next.
+                self.used_reg.d.next = self.current.val();
+                self.n.d.next = self.n_count.q.val();
+                self.a.d.next =
+                    self.zero_a.val() - bit_cast::<A_BITS, SUM_BITS>(self.s_total.q.val());
+                self.n_count.d.next = 0.into();
+                self.s_total.d.next = 0.into();
+                self.d.d.next = 0.into();
+                self.w0.d.next = 0.into();
+                self.t.d.next = 0.into();
+                self.found.d.next = false;
+                self.best_t.d.next = 0.into();
+                self.best_d_abs.d.next = 0.into();
+                self.best_d2.d.next = 0.into();
+                self.best_den.d.next = self.one_den.val();
+                self.state.d.next = OtsuState::Read;
+            }
+            OtsuState::Read => {
+                self.hist.read_address.next = self.t.q.val();
+                self.state.d.next = OtsuState::Data;
+            }
+            OtsuState::Data => {
+                // h(t) is here: zero its bin behind the read.
+                self.hist.write_enable.next = true;
+                self.hist.write_address.next = self.t.q.val();
+                self.hist.write_data.next = 0.into();
+                self.w0.d.next = self.w0_new.val();
+                self.state.d.next = OtsuState::Next;
+                if self.t.q.val() <= self.t_hi.val() {
+                    self.mul_ha.start.next = true;
+                    self.mul_den.start.next = true;
+                    self.state.d.next = OtsuState::Accumulate;
+                }
+            }
+            OtsuState::Accumulate => {
+                if !self.mul_ha.busy.val() & !self.mul_den.busy.val() {
+                    self.d.d.next = self.d_new.val();
+                    self.d_abs.d.next = self.d_new_abs.val();
+                    self.den.d.next = bit_cast::<DEN_BITS, 38>(self.mul_den.product.val());
+                    self.state.d.next = OtsuState::Next;
+                    if self.t.q.val() >= self.t_lo.val() {
+                        self.mul_sq.start.next = true;
+                        self.state.d.next = OtsuState::Square;
+                    }
+                }
+            }
+            OtsuState::Square => {
+                if !self.mul_sq.busy.val() {
+                    self.d2.d.next = bit_cast::<D2_BITS, 94>(self.mul_sq.product.val());
+                    self.mul_l.start.next = true;
+                    self.mul_r.start.next = true;
+                    self.state.d.next = OtsuState::Cross;
+                }
+            }
+            OtsuState::Cross => {
+                if !self.mul_l.busy.val() & !self.mul_r.busy.val() {
+                    if self.den.q.val().any()
+                        & (self.mul_l.product.val() > self.mul_r.product.val())
+                    {
+                        self.found.d.next = true;
+                        self.best_t.d.next = self.t.q.val();
+                        self.best_d_abs.d.next = self.d_abs.q.val();
+                        self.best_d2.d.next = self.d2.q.val();
+                        self.best_den.d.next = self.den.q.val();
+                    }
+                    self.state.d.next = OtsuState::Next;
+                }
+            }
+            OtsuState::Next => {
+                self.a.d.next =
+                    self.a.q.val() + bit_cast::<A_BITS, OTSU_COUNT_BITS>(self.n.q.val());
+                self.t.d.next = self.t.q.val() + 1;
+                self.state.d.next = OtsuState::Read;
+                if self.t.q.val() == self.last_bin.val() {
+                    self.mul_guard.start.next = true;
+                    self.state.d.next = OtsuState::Guard;
+                }
+            }
+            OtsuState::Guard => {
+                self.state.d.next = OtsuState::GuardWait;
+            }
+            OtsuState::GuardWait => {
+                if !self.mul_guard.busy.val() {
+                    if self.commit_flag.q.val() {
+                        self.use_otsu.d.next =
+                            self.found.q.val() & (self.scaled_d.val() >= self.guard_rhs.val());
+                        self.otsu_value.d.next =
+                            (bit_cast::<10, OTSU_BIN_BITS>(self.best_t.q.val()) + 1) << 2;
+                    }
+                    self.done_reg.d.next = true;
+                    self.state.d.next = OtsuState::Idle;
+                }
+            }
+            _ => {
+                self.state.d.next = OtsuState::Idle;
+            }
+        }
+        if self.reset.val() {
+            self.use_otsu.d.next = false;
+            self.commit_flag.d.next = false;
+        }
+        self.busy.next = self.state.q.val() != OtsuState::Idle;
+        self.done.next = self.done_reg.q.val();
+        self.threshold.next = self.current.val();
+        self.used.next = self.used_reg.q.val();
+    }
+}
