@@ -73,6 +73,8 @@ fn detection_json(params: &Params, file: &str, step: &Step) -> serde_json::Value
             "rows_averaged": e.rows,
             "max_vote": r.combined.max_vote,
             "hough_threshold": r.threshold,
+            "y_threshold": r.y_threshold,
+            "next_y_threshold": r.next_threshold,
         }),
     )
 }
@@ -133,12 +135,12 @@ pub fn telemetry(params: &Params, input: &Path) -> Result<bool> {
 fn detection_line(params: &Params, file: &str, step: &Step) -> String {
     match geometry(params, &step.frame.extraction) {
         Some(g) => format!(
-            "{file}: bar at theta {:.2} deg, rho {:.2} px, diameter {:.1} px; yaw pulse {} us",
-            g.theta_deg, g.rho_px, g.diameter_px, step.pulse_us
+            "{file}: bar at theta {:.2} deg, rho {:.2} px, diameter {:.1} px; yaw pulse {} us; Y threshold {}",
+            g.theta_deg, g.rho_px, g.diameter_px, step.pulse_us, step.frame.y_threshold
         ),
         None => format!(
-            "{file}: no bar; yaw pulse {} us (no rotation)",
-            step.pulse_us
+            "{file}: no bar; yaw pulse {} us (no rotation); Y threshold {}",
+            step.pulse_us, step.frame.y_threshold
         ),
     }
 }
@@ -168,7 +170,7 @@ fn write_overlays(
 
 /// One image read and processed (on a worker thread): the frame and its
 /// result, or the message naming the problem.
-type Processed = Result<(Frame, FrameResult), String>;
+type Processed = Result<(Frame, Option<FrameResult>), String>;
 
 /// `process` on every image, on all cores, in input order. Images are taken
 /// in batches so that memory stays bounded for long sequences.
@@ -205,8 +207,11 @@ fn process_all(
 
 /// `perch detect`: every image through the model, frames processed on all
 /// cores, results printed in input order. With `sequence` the low-pass
-/// filter takes the frames in order; otherwise each is a first frame.
-/// Returns whether every image was processed.
+/// filter takes the frames in order, and in Otsu mode each frame is
+/// binarized with the threshold of the frame before (the static one first),
+/// as the chip does; otherwise each is a first frame and, in Otsu mode,
+/// binarized with its own Otsu threshold. Returns whether every image was
+/// processed.
 pub fn detect(
     params: &Params,
     mode: Mode,
@@ -218,9 +223,12 @@ pub fn detect(
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let mut detector = Detector::new(params, mode);
     let mut all_ok = true;
+    // A frame's threshold in a sequence depends on the frame before: such
+    // frames are processed in order, below, not on the workers.
+    let in_order = sequence && params.binarize.mode == ThresholdMode::Otsu;
     let process = |image: &Path| -> Processed {
         let frame = Frame::load(image, params).map_err(|e| e.to_string())?;
-        let result = process_frame(params, &frame, mode);
+        let result = (!in_order).then(|| process_frame(params, &frame, mode));
         Ok((frame, result))
     };
     process_all(images, threads, process, |i, done| {
@@ -237,7 +245,10 @@ pub fn detect(
         if !sequence {
             detector = Detector::new(params, mode);
         }
-        let step = detector.finish(result);
+        let step = match result {
+            Some(result) => detector.finish(result),
+            None => detector.step(&frame),
+        };
         if json_out {
             println!("{}", detection_json(params, &file, &step));
         } else {

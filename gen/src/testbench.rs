@@ -44,6 +44,7 @@ pub struct Testbench {
 /// Where the hardware holds a record field.
 fn field_path(f: Field) -> HierPath {
     match f {
+        Field::YThreshold => paths::otsu_used(),
         Field::MaxVote => paths::front_max_vote(),
         Field::Found => paths::extractor("found"),
         Field::IndexQ => paths::extractor("index_q"),

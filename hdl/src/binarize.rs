@@ -1,4 +1,5 @@
-//! Binarizer and region classifier: a pixel is object when Y10 < threshold,
+//! Binarizer and region classifier: a pixel is object when Y10 < threshold
+//! (an input: the static one, or Otsu's of the frame before, constant over a frame),
 //! and inner when x² + y² ≤ R_i². Coordinates are doubled (2x = 2col + 1 − W)
 //! and the squares are kept incrementally along the line and down the frame,
 //! (2x + 2)² = (2x)² + 4·(2x) + 4, so no multiplier is needed.
@@ -25,6 +26,8 @@ pub struct Binarizer {
     /// The pixel is the first of its line.
     pub sol: Signal<In, Bit>,
     pub y10: Signal<In, Bits<10>>,
+    /// Object when Y10 is below this (static, or Otsu's of the frame before).
+    pub threshold: Signal<In, Bits<10>>,
 
     pub out_valid: Signal<Out, Bit>,
     pub object: Signal<Out, Bit>,
@@ -43,7 +46,6 @@ pub struct Binarizer {
     x_shifted: Signal<Local, Bits<COORD_BITS>>,
     y_shifted: Signal<Local, Bits<COORD_BITS>>,
 
-    threshold: Constant<Bits<10>>,
     x2_first: Constant<Bits<COORD_BITS>>,
     y2_first: Constant<Bits<COORD_BITS>>,
     sq_x_first: Constant<Bits<COORD_BITS>>,
@@ -63,6 +65,7 @@ impl Binarizer {
             sof: Default::default(),
             sol: Default::default(),
             y10: Default::default(),
+            threshold: Default::default(),
             out_valid: Default::default(),
             object: Default::default(),
             inner: Default::default(),
@@ -77,7 +80,6 @@ impl Binarizer {
             radius_sq: Default::default(),
             x_shifted: Default::default(),
             y_shifted: Default::default(),
-            threshold: Constant::new((p.binarize.y_threshold as u64).to_bits()),
             x2_first: Constant::new(twos(1 - w)),
             y2_first: Constant::new(twos(1 - h)),
             sq_x_first: Constant::new((((w - 1) * (w - 1)) as u64).to_bits()),

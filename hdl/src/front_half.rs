@@ -19,6 +19,7 @@
 
 use crate::add_suppress::AddSuppressLane;
 use crate::binarize::Binarizer;
+use crate::otsu::Otsu;
 use crate::layout::{BANK_ADDR_BITS, COUNT_BITS};
 use crate::layout::{SLICE_ADDR_BITS, UPPER_BASE};
 use crate::params::Params;
@@ -96,6 +97,8 @@ pub struct FrontHalf {
     pub ready: Signal<Out, Bit>,
     /// Not in the vote phase.
     pub busy: Signal<Out, Bit>,
+    /// The binarizer's threshold (for the overlay).
+    pub threshold: Signal<Out, Bits<10>>,
     /// One clock when the Hough result is ready (hold phase begins); `max_vote` is then valid.
     pub frame_done: Signal<Out, Bit>,
     /// The maximum combined vote within |ρ| ≤ R_v (valid from `frame_done` to the next scan).
@@ -112,6 +115,8 @@ pub struct FrontHalf {
     pub scan_slot: Signal<Out, Bits<10>>,
 
     pub binarizer: Binarizer,
+    /// The frame's histogram and Otsu's threshold for the next (in Otsu mode).
+    pub otsu: Otsu,
     pub slices: Vec<PipelineSlice>,
     /// Addition and suppression of the lower and the upper half of the slices.
     pub lane_lo: AddSuppressLane,
@@ -145,6 +150,8 @@ pub struct FrontHalf {
     aborted: DFF<Bit>,
     can_take: Signal<Local, Bit>,
     accept: Signal<Local, Bit>,
+    /// The vote phase ends this clock: a whole frame, an abort, a reset.
+    frame_ends: Signal<Local, Bit>,
     clearing: Signal<Local, Bit>,
     mux_lo: Signal<Local, Bits<10>>,
     mux_hi: Signal<Local, Bits<10>>,
@@ -200,6 +207,7 @@ impl FrontHalf {
             release_banks: Default::default(),
             ready: Default::default(),
             busy: Default::default(),
+            threshold: Default::default(),
             frame_done: Default::default(),
             max_vote: Default::default(),
             frame_error: Default::default(),
@@ -209,6 +217,7 @@ impl FrontHalf {
             scan_upper: Default::default(),
             scan_slot: Default::default(),
             binarizer: Binarizer::new(p),
+            otsu: Otsu::new(p),
             slices: (0..p.half_angles())
                 .map(|_| PipelineSlice::new(p))
                 .collect(),
@@ -237,6 +246,7 @@ impl FrontHalf {
             aborted: Default::default(),
             can_take: Default::default(),
             accept: Default::default(),
+            frame_ends: Default::default(),
             clearing: Default::default(),
             mux_lo: Default::default(),
             mux_hi: Default::default(),
@@ -303,8 +313,10 @@ impl Logic for FrontHalf {
             frame_open,
             aborted
         );
-        // Pixels: at most one every other clock, only while voting.
-        self.can_take.next = (self.phase.q.val() == Phase::Vote) & !self.took.q.val();
+        // Pixels: at most one every other clock, only while voting and not
+        // while Otsu's pass runs.
+        self.can_take.next =
+            (self.phase.q.val() == Phase::Vote) & !self.took.q.val() & !self.otsu.busy.val();
         self.accept.next = self.pix_valid.val() & self.can_take.val();
         self.took.d.next = self.accept.val();
         self.binarizer.clock.next = self.clock.val();
@@ -312,6 +324,19 @@ impl Logic for FrontHalf {
         self.binarizer.sof.next = self.pix_sof.val();
         self.binarizer.sol.next = self.pix_sol.val();
         self.binarizer.y10.next = self.pix_y.val();
+        self.binarizer.threshold.next = self.otsu.threshold.val();
+        // The histogram counts the frame's pixels; its pass starts as the
+        // vote phase ends and is taken only for a whole frame.
+        self.frame_ends.next = (self.phase.q.val() == Phase::Vote)
+            & ((self.accept.val() & self.pix_eof.val())
+                | ((self.abort.val() | self.reset.val()) & self.frame_open.q.val()));
+        self.otsu.clock.next = self.clock.val();
+        self.otsu.reset.next = self.reset.val();
+        self.otsu.pix_valid.next =
+            self.accept.val() & (self.frame_open.q.val() | self.pix_sof.val());
+        self.otsu.y10.next = self.pix_y.val();
+        self.otsu.start.next = self.frame_ends.val();
+        self.otsu.commit.next = self.accept.val() & self.pix_eof.val() & !self.reset.val();
 
         // Bank addresses of the scan, the extraction port and the clear pass.
         self.half_counter.next = self.counter.q.val() >> 1;
@@ -547,6 +572,7 @@ impl Logic for FrontHalf {
         self.frame_error.next = self.aborted.q.val();
         self.ready.next = self.can_take.val();
         self.busy.next = self.phase.q.val() != Phase::Vote;
+        self.threshold.next = self.otsu.threshold.val();
         self.frame_done.next = self.done.q.val();
         self.max_vote.next = self.global_max.q.val();
         self.overrun.next = self.overrun_flag.q.val();

@@ -294,14 +294,16 @@ impl Logic for Otsu {
                     self.s_total.d.next =
                         self.s_total.q.val() + bit_cast::<SUM_BITS, OTSU_BIN_BITS>(self.bin.val());
                 }
-                if self.start.val() & self.enabled.val() {
-                    self.state.d.next = OtsuState::Latch;
-                    self.commit_flag.d.next = self.commit.val();
+                if self.start.val() {
+                    self.used_reg.d.next = self.current.val();
+                    if self.enabled.val() {
+                        self.state.d.next = OtsuState::Latch;
+                        self.commit_flag.d.next = self.commit.val();
+                    }
                 }
             }
             OtsuState::Latch => {
                 // The last pixel's count is written this clock; reading starts next.
-                self.used_reg.d.next = self.current.val();
                 self.n.d.next = self.n_count.q.val();
                 self.a.d.next =
                     self.zero_a.val() - bit_cast::<A_BITS, SUM_BITS>(self.s_total.q.val());

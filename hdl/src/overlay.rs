@@ -11,7 +11,8 @@
 //! a ROM by angle; no multiplier, no divider. The detection result (from the
 //! system clock domain, through a handshake synchronizer in the top) is taken
 //! at each frame's first pixel, so a frame is drawn with one result
-//! throughout: the one the chip finished in the vertical blanking before.
+//! throughout: the one the chip finished in the vertical blanking before;
+//! object pixels are drawn with the binarizer's threshold, taken likewise.
 
 use crate::binarize::twos;
 use crate::layout::{COORD_BITS, IDX_FRAC, LINE_FRAC, LINE_HALF_WIDTH};
@@ -31,6 +32,8 @@ pub struct VideoOverlay {
     pub found: Signal<In, Bit>,
     pub index_q: Signal<In, Bits<16>>,
     pub rho_q: Signal<In, Bits<16>>,
+    /// The binarizer's latest threshold (already in the PCLK domain).
+    pub threshold: Signal<In, Bits<10>>,
 
     pub red: Signal<Out, Bits<8>>,
     pub green: Signal<Out, Bits<8>>,
@@ -93,7 +96,8 @@ pub struct VideoOverlay {
     inner_hi: Constant<Bits<{ COORD_BITS + 1 }>>,
     line_bias: Constant<Bits<32>>,
     line_span: Constant<Bits<32>>,
-    threshold: Constant<Bits<10>>,
+    /// The threshold of the frame being drawn, taken at its first pixel.
+    frame_threshold: DFF<Bits<10>>,
     grey_shift: Constant<Bits<5>>,
     grey_up: Constant<Bits<5>>,
     full: Constant<Bits<8>>,
@@ -126,6 +130,7 @@ impl VideoOverlay {
             found: Default::default(),
             index_q: Default::default(),
             rho_q: Default::default(),
+            threshold: Default::default(),
             red: Default::default(),
             green: Default::default(),
             blue: Default::default(),
@@ -183,7 +188,7 @@ impl VideoOverlay {
             inner_hi: c27(i_hi),
             line_bias: Constant::new(((LINE_HALF_WIDTH - 1) as u64).to_bits()),
             line_span: Constant::new(((2 * LINE_HALF_WIDTH - 1) as u64).to_bits()),
-            threshold: Constant::new((p.binarize.y_threshold as u64).to_bits()),
+            frame_threshold: Default::default(),
             grey_shift: Constant::new(((10 - bits) as u64).to_bits()),
             grey_up: Constant::new(((8 - bits) as u64).to_bits()),
             full: Constant::new((((1u64 << bits) - 1) << (8 - bits)).to_bits()),
@@ -196,7 +201,7 @@ impl Logic for VideoOverlay {
     fn update(&mut self) {
         dff_setup!(
             self, pclk, vsync_d, href_d1, href_d2, vsync_d1, vsync_d2, href_d3, vsync_d3, words,
-            first_line, line_on, c2, s2, luma, x2, y2, sq_x, sq_y, d, d_line, r_out, g_out, b_out
+            first_line, line_on, frame_threshold, c2, s2, luma, x2, y2, sq_x, sq_y, d, d_line, r_out, g_out, b_out
         );
         self.vsync_d.d.next = self.vsync.val();
         self.href_d1.d.next = self.href.val();
@@ -250,6 +255,7 @@ impl Logic for VideoOverlay {
                     // post-frame work fits in).
                     self.first_line.d.next = false;
                     self.line_on.d.next = self.found.val();
+                    self.frame_threshold.d.next = self.threshold.val();
                     self.c2.d.next = self.rom_c.data.val();
                     self.s2.d.next = self.rom_s.data.val();
                     self.y2.d.next = self.y2_first.val();
@@ -292,7 +298,7 @@ impl Logic for VideoOverlay {
                 self.r_out.d.next = self.full.val();
                 self.g_out.d.next = self.full.val();
                 self.b_out.d.next = 0.into();
-            } else if self.luma.q.val() < self.threshold.val() {
+            } else if self.luma.q.val() < self.frame_threshold.q.val() {
                 self.r_out.d.next = self.full.val();
                 self.g_out.d.next = 0.into();
                 self.b_out.d.next = 0.into();

@@ -89,6 +89,9 @@ pub struct PerchTop {
     pub overlay: VideoOverlay,
     /// The detection {found, index_q, rho_q} into the camera clock domain.
     pub to_video: VectorSynchronizer<Bits<33>>,
+    /// The binarizer's threshold into the camera clock domain, sent when it changes.
+    pub threshold_to_video: VectorSynchronizer<Bits<10>>,
+    threshold_sent: DFF<Bits<10>>,
 
     reset_sync1: DFF<Bit>,
     reset_sync2: DFF<Bit>,
@@ -150,6 +153,8 @@ impl PerchTop {
             select: YawSelect::new(p),
             overlay: VideoOverlay::new(p),
             to_video: Default::default(),
+            threshold_to_video: Default::default(),
+            threshold_sent: Default::default(),
             reset_sync1: Default::default(),
             reset_sync2: Default::default(),
             found_led: Default::default(),
@@ -179,7 +184,8 @@ impl Logic for PerchTop {
             reset_sync2,
             found_led,
             error_led,
-            discarding
+            discarding,
+            threshold_sent
         );
         // Reset synchronizer: the button through two flops into the system clock domain.
         self.reset_sync1.d.next = !self.reset_n.val();
@@ -296,6 +302,16 @@ impl Logic for PerchTop {
         self.overlay.found.next = self.to_video.sig_out.val().get_bit(32);
         self.overlay.index_q.next = bit_cast::<16, 33>(self.to_video.sig_out.val() >> 16);
         self.overlay.rho_q.next = bit_cast::<16, 33>(self.to_video.sig_out.val());
+        self.threshold_to_video.clock_in.next = self.clock.val();
+        self.threshold_to_video.clock_out.next = self.cam_pclk.val();
+        self.threshold_to_video.sig_in.next = self.front.threshold.val();
+        self.threshold_to_video.send.next = (self.front.threshold.val()
+            != self.threshold_sent.q.val())
+            & !self.threshold_to_video.busy.val();
+        if self.threshold_to_video.send.val() {
+            self.threshold_sent.d.next = self.front.threshold.val();
+        }
+        self.overlay.threshold.next = self.threshold_to_video.sig_out.val();
         self.vid_r.next = self.overlay.red.val();
         self.vid_g.next = self.overlay.green.val();
         self.vid_b.next = self.overlay.blue.val();

@@ -2,7 +2,7 @@
 //! scaled down so that rust-hdl simulations of whole frames stay short.
 
 use perch_hdl::params::Register;
-use perch_hdl::Params;
+use perch_hdl::{Params, ThresholdMode};
 
 /// A camera setup short enough for simulation: a soft reset with a 1 ms
 /// pause, two more writes, 20 µs of reset and of boot.
@@ -39,6 +39,9 @@ pub fn reduced(width: u32, height: u32, valid_radius: u32, shift: u32) -> Params
     p.region.bar_diameter_min = 3;
     p.region.bar_diameter_max = 16;
     p.hough.shift = shift;
+    // The static threshold: Otsu's pass (about 20,000 clocks) after every
+    // frame would lengthen every small simulation; `chip_otsu_64x48` has it.
+    p.binarize.mode = ThresholdMode::Static;
     short_camera_setup(&mut p);
     p.validate().expect("reduced configuration");
     p
@@ -57,6 +60,14 @@ pub fn chip_64x48() -> Params {
     p.video.hsync_width_px = 6;
     p.pwm.period_us = 2500;
     p.validate().expect("chip_64x48");
+    p
+}
+
+/// `chip_64x48` with Otsu's threshold.
+pub fn chip_otsu_64x48() -> Params {
+    let mut p = chip_64x48();
+    p.binarize.mode = ThresholdMode::Otsu;
+    p.validate().expect("chip_otsu_64x48");
     p
 }
 

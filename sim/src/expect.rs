@@ -32,6 +32,8 @@ pub struct FrameRecord {
     /// the combined space addition and suppression wrote back, with its
     /// maximum; `None` when a run did not observe them.
     pub spaces: Option<(HoughSpaces, Combined)>,
+    /// The binarizer's threshold on the frame (static, or Otsu's of the frame before).
+    pub y_threshold: u32,
     pub max_vote: u32,
     pub extraction: Extraction,
     /// `OUTCOME_*`.
@@ -75,6 +77,7 @@ fn record(detector: &mut Detector, frame: &Frame, led_error: bool) -> FrameRecor
     let lp = &detector.filter;
     let law = &detector.law;
     FrameRecord {
+        y_threshold: r.y_threshold,
         max_vote: r.combined.max_vote,
         spaces: Some((r.spaces, r.combined)),
         extraction: r.extraction,
@@ -126,7 +129,7 @@ pub fn fault_expectations(
         let effect = plan.get(i).copied().flatten().map(|f| f.effect(p));
         let video_on = effect.is_none_or(|e| e.video_intact());
         out.video
-            .push(video_on.then(|| overlay_pixels(p, frame, &drawn)));
+            .push(video_on.then(|| overlay_pixels(p, frame, detector.y_threshold, &drawn)));
         if effect.is_none_or(|e| e.has_result()) {
             let r = record(&mut detector, frame, error_before);
             drawn = r.extraction;
@@ -143,10 +146,11 @@ pub fn fault_expectations(
     out
 }
 
-/// A frame's video output at the pins' width, drawn with `drawn`.
-fn overlay_pixels(p: &Params, frame: &Frame, drawn: &Extraction) -> Vec<[u8; 3]> {
+/// A frame's video output at the pins' width, drawn with `drawn` and the
+/// frame's binarizer threshold.
+fn overlay_pixels(p: &Params, frame: &Frame, y_threshold: u32, drawn: &Extraction) -> Vec<[u8; 3]> {
     let shift = 8 - p.video.color_bits;
-    video_pixels(p, frame, p.binarize.y_threshold, drawn)
+    video_pixels(p, frame, y_threshold, drawn)
         .into_iter()
         .map(|px| px.map(|c| c >> shift))
         .collect()
@@ -155,7 +159,7 @@ fn overlay_pixels(p: &Params, frame: &Frame, drawn: &Extraction) -> Vec<[u8; 3]>
 /// Every pixel of the video output per frame, RGB at the pins' width
 /// (`video.color_bits`): frame i drawn with the detection of frame i − 1
 /// (handed to the camera clock in the blanking, taken at the frame's first
-/// pixel), none on the first.
+/// pixel), none on the first; object pixels with the frame's own threshold.
 pub fn video_expectations(
     p: &Params,
     frames: &[Frame],
@@ -169,7 +173,7 @@ pub fn video_expectations(
                 0 => Extraction::default(),
                 _ => records[i - 1].extraction,
             };
-            overlay_pixels(p, frame, &drawn)
+            overlay_pixels(p, frame, records[i].y_threshold, &drawn)
         })
         .collect()
 }
@@ -214,6 +218,7 @@ pub enum When {
 /// A compared value of a frame's record.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Field {
+    YThreshold,
     MaxVote,
     Found,
     IndexQ,
@@ -236,6 +241,7 @@ pub enum Field {
 impl Field {
     pub fn name(self) -> &'static str {
         match self {
+            Field::YThreshold => "binarizer threshold",
             Field::MaxVote => "maximum vote",
             Field::Found => "extraction found",
             Field::IndexQ => "extraction index_q",
@@ -266,7 +272,7 @@ impl Field {
 
     pub fn stage(self) -> Stage {
         match self {
-            Field::MaxVote => Stage::HoughResult,
+            Field::YThreshold | Field::MaxVote => Stage::HoughResult,
             Field::Found | Field::IndexQ | Field::RhoQ | Field::Length | Field::Rows => {
                 Stage::Extraction
             }
@@ -286,6 +292,7 @@ impl Field {
 /// Every compared field, in the order of a record (the testbench's record file).
 pub fn record_fields(p: &Params) -> Vec<Field> {
     let mut f = vec![
+        Field::YThreshold,
         Field::MaxVote,
         Field::Found,
         Field::IndexQ,
@@ -315,6 +322,7 @@ impl FrameRecord {
     pub fn get(&self, f: Field) -> u64 {
         let x = &self.extraction;
         match f {
+            Field::YThreshold => self.y_threshold as u64,
             Field::MaxVote => self.max_vote as u64,
             Field::Found => x.found as u64,
             Field::IndexQ => x.index_q as u64,

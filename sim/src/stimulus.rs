@@ -6,7 +6,7 @@
 
 use crate::frame::Frame;
 use perch_hdl::front_half::PhaseLengths;
-use perch_hdl::Params;
+use perch_hdl::{Params, ThresholdMode};
 
 /// Camera timing on the pins: the PCLK period and the blanking around the
 /// active video, in PCLK cycles (a pixel is two PCLK: Y and chroma).
@@ -112,12 +112,17 @@ pub fn lead_cycles(p: &Params, pclk_ps: u64) -> u64 {
 
 /// System clocks of the post-frame work, generously bounded: the front
 /// half's drain, scan and clear, the extraction (K + 6 passes of the bins
-/// and 10 clocks each) and the yaw control.
+/// and 10 clocks each) and the yaw control, or Otsu's pass (which runs
+/// beside them) when it is longer.
 pub fn post_frame_clocks(p: &Params) -> u64 {
     let bins = p.rho_bins() as u64;
     let k = p.angles() as u64;
     let lengths = PhaseLengths::new(p);
-    lengths.to_result() + (k + 6) * (bins + 10) + lengths.clear + 200
+    let work = lengths.to_result() + (k + 6) * (bins + 10) + lengths.clear + 200;
+    match p.binarize.mode {
+        ThresholdMode::Static => work,
+        ThresholdMode::Otsu => work.max(perch_hdl::otsu::pass_clocks(p) + 200),
+    }
 }
 
 /// PCLK cycles that cover the post-frame work with half again to spare.

@@ -30,12 +30,15 @@ fn overlay_pixels_equal_the_model_picture() {
         ] {
             let frame = synthesize(&p, kind, seed).frame;
             let detection = process_frame(&p, &frame, Mode::Split).extraction;
-            frames.push((frame, detection));
+            frames.push((frame, p.binarize.y_threshold, detection));
         }
         // Hand-made detections: the wrap at index K (rounded up from K − 0.25), a far line.
         let frame = synthesize(&p, SceneKind::Clean, 4).frame;
+        // A frame drawn with another threshold (Otsu's of the frame before).
+        frames.push((frame.clone(), 700, Extraction::default()));
         frames.push((
             frame.clone(),
+            p.binarize.y_threshold,
             Extraction {
                 found: true,
                 index_q: k16 - 4,
@@ -46,6 +49,7 @@ fn overlay_pixels_equal_the_model_picture() {
         ));
         frames.push((
             frame,
+            p.binarize.y_threshold,
             Extraction {
                 found: true,
                 index_q: 37 << IDX_FRAC,
@@ -56,8 +60,8 @@ fn overlay_pixels_equal_the_model_picture() {
         ));
         let got = run_overlay(&p, &frames);
         let mut greens = 0;
-        for (i, (frame, detection)) in frames.iter().enumerate() {
-            let want = video_pixels(&p, frame, p.binarize.y_threshold, detection);
+        for (i, (frame, threshold, detection)) in frames.iter().enumerate() {
+            let want = video_pixels(&p, frame, *threshold, detection);
             assert_eq!(got[i].len(), want.len(), "frame {i}: pixel count");
             if let Some(at) = (0..want.len()).find(|&j| got[i][j] != want[j]) {
                 panic!(

@@ -53,6 +53,11 @@ pub fn core_register(name: &str) -> HierPath {
 }
 
 /// The largest combined vote of the frame (addition and suppression).
+/// The threshold the last frame to end was binarized with.
+pub fn otsu_used() -> HierPath {
+    HierPath::new(&["front", "otsu"], "used_reg$q".into())
+}
+
 pub fn front_max_vote() -> HierPath {
     HierPath::new(&["front"], "global_max$q".into())
 }

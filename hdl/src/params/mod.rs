@@ -240,7 +240,7 @@ impl Default for BinarizeParams {
     fn default() -> Self {
         BinarizeParams {
             y_threshold: 320,
-            mode: ThresholdMode::Static,
+            mode: ThresholdMode::Otsu,
             otsu_min: 64,
             otsu_max: 768,
             otsu_min_contrast: 128,

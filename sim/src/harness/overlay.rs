@@ -8,15 +8,17 @@ use perch_hdl::overlay::VideoOverlay;
 use perch_hdl::Params;
 use rust_hdl::prelude::*;
 
-/// Stream each frame (with the detection to draw) and collect the RGB pixels
-/// the overlay puts out while its delayed HREF is high, one per pixel.
-pub fn run_overlay(params: &Params, frames: &[(Frame, Extraction)]) -> Vec<Vec<[u8; 3]>> {
+/// Stream each frame (with the binarizer's threshold and the detection to
+/// draw) and collect the RGB pixels the overlay puts out while its delayed
+/// HREF is high, one per pixel.
+pub fn run_overlay(params: &Params, frames: &[(Frame, u32, Extraction)]) -> Vec<Vec<[u8; 3]>> {
     let mut uut = VideoOverlay::new(params);
     uut.connect_all();
     // Only the PCLK edges matter here (the overlay runs on PCLK alone).
     let timing = CameraTiming::short(0);
     let mut out = vec![];
-    for (frame, detection) in frames {
+    for (frame, threshold, detection) in frames {
+        uut.threshold.next = (*threshold as u64).to_bits();
         uut.found.next = detection.found;
         uut.index_q.next = (detection.index_q as u64).to_bits();
         uut.rho_q.next = ((detection.rho_q as i64 as u64) & 0xFFFF).to_bits();

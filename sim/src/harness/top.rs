@@ -89,7 +89,7 @@ pub fn run_chip(
     };
     let mut scanning = new_spaces();
     let mut frame_spaces: Vec<(HoughSpaces, Combined)> = vec![];
-    let (mut extractions, mut max_votes) = (vec![], vec![]);
+    let (mut extractions, mut max_votes, mut thresholds) = (vec![], vec![], vec![]);
     let window = params.filter.window as usize;
     while clocks.now_ps() < end_ps {
         let t_ps = clocks.now_ps();
@@ -154,6 +154,7 @@ pub fn run_chip(
         if f.frame_done.val() {
             let max_vote = f.max_vote.val().index() as u32;
             max_votes.push(max_vote);
+            thresholds.push(f.otsu.used.val().index() as u32);
             if stim.observe_spaces {
                 let mut done = std::mem::replace(&mut scanning, new_spaces());
                 done.1.max_vote = max_vote;
@@ -170,6 +171,7 @@ pub fn run_chip(
             let max_vote = max_votes.get(i).copied().unwrap_or_default();
             run.records.push(FrameRecord {
                 spaces: frame_spaces.get(i).cloned(),
+                y_threshold: thresholds.get(i).copied().unwrap_or_default(),
                 max_vote,
                 extraction,
                 outcome: y.outcome.val().index() as u32,
