@@ -8647,6 +8647,9 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,done,threshold,use
     reg  [7:0] best_t$d /*verilator isolate_assignments*/;
     reg  [7:0] best_t$q;
     reg  best_t$clock /*verilator isolate_assignments*/;
+    reg  [7:0] best_last$d /*verilator isolate_assignments*/;
+    reg  [7:0] best_last$q;
+    reg  best_last$clock /*verilator isolate_assignments*/;
     reg  [46:0] best_d_abs$d /*verilator isolate_assignments*/;
     reg  [46:0] best_d_abs$q;
     reg  best_d_abs$clock /*verilator isolate_assignments*/;
@@ -8681,6 +8684,8 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,done,threshold,use
     reg  [46:0] d_new_abs /*verilator isolate_assignments*/;
     reg  [9:0] current /*verilator isolate_assignments*/;
     reg  [48:0] scaled_d /*verilator isolate_assignments*/;
+    reg  [8:0] plateau_sum /*verilator isolate_assignments*/;
+    reg  [7:0] after_best /*verilator isolate_assignments*/;
     reg  [48:0] guard_rhs /*verilator isolate_assignments*/;
 
     // Sub module instances
@@ -8771,6 +8776,8 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,done,threshold,use
     always @(posedge found$clock) found$q <= found$d;
     initial best_t$q = 8'h0;
     always @(posedge best_t$clock) best_t$q <= best_t$d;
+    initial best_last$q = 8'h0;
+    always @(posedge best_last$clock) best_last$q <= best_last$d;
     initial best_d_abs$q = 47'h0;
     always @(posedge best_d_abs$clock) best_d_abs$q <= best_d_abs$d;
     initial best_d2$q = 92'h0;
@@ -8842,6 +8849,7 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,done,threshold,use
         t$clock = clock;
         found$clock = clock;
         best_t$clock = clock;
+        best_last$clock = clock;
         best_d_abs$clock = clock;
         best_d2$clock = clock;
         best_den$clock = clock;
@@ -8865,6 +8873,7 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,done,threshold,use
         t$d = t$q;
         found$d = found$q;
         best_t$d = best_t$q;
+        best_last$d = best_last$q;
         best_d_abs$d = best_d_abs$q;
         best_d2$d = best_d2$q;
         best_den$d = best_den$q;
@@ -8902,6 +8911,8 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,done,threshold,use
         end
         scaled_d = {2'h0, best_d_abs$q} << 32'h2;
         guard_rhs = {3'h0, mul_guard$product};
+        plateau_sum = {1'h0, best_t$q} + {1'h0, best_last$q};
+        after_best = best_last$q + 8'h1;
         hist$read_address = bin;
         hist$write_enable = inc_pending$q;
         hist$write_address = inc_bin$q;
@@ -8954,6 +8965,7 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,done,threshold,use
                     t$d = 8'h0;
                     found$d = 1'b0;
                     best_t$d = 8'h0;
+                    best_last$d = 8'h0;
                     best_d_abs$d = 47'h0;
                     best_d2$d = 92'h0;
                     best_den$d = one_den;
@@ -9005,9 +9017,13 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,done,threshold,use
                         if (|den$q & (mul_l$product > mul_r$product)) begin
                             found$d = 1'b1;
                             best_t$d = t$q;
+                            best_last$d = t$q;
                             best_d_abs$d = d_abs$q;
                             best_d2$d = d2$q;
                             best_den$d = den$q;
+                        end
+                        else if (|den$q & found$q & (mul_l$product == mul_r$product) & (t$q == after_best)) begin
+                            best_last$d = t$q;
                         end
                         state$d = OtsuState$Next;
                     end
@@ -9031,7 +9047,7 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,done,threshold,use
                     if (~mul_guard$busy) begin
                         if (commit_flag$q) begin
                             use_otsu$d = found$q & (scaled_d >= guard_rhs);
-                            otsu_value$d = ({2'h0, best_t$q} + 10'h1) << 32'h2;
+                            otsu_value$d = ({1'h0, plateau_sum >> 32'h1} + 10'h1) << 32'h2;
                         end
                         done_reg$d = 1'b1;
                         state$d = OtsuState$Idle;

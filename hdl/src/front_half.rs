@@ -19,9 +19,9 @@
 
 use crate::add_suppress::AddSuppressLane;
 use crate::binarize::Binarizer;
-use crate::otsu::Otsu;
 use crate::layout::{BANK_ADDR_BITS, COUNT_BITS};
 use crate::layout::{SLICE_ADDR_BITS, UPPER_BASE};
+use crate::otsu::Otsu;
 use crate::params::Params;
 use crate::pipeline_slice::PipelineSlice;
 use rust_hdl::prelude::*;

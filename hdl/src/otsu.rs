@@ -5,8 +5,9 @@
 //! exact, one multiplier bit per clock:
 //!   A(t) = N·t − S (A(0) = −S, then + N per bin), d(t) = d(t−1) + h(t)·A(t)
 //!   (= N·s0 − S·w0), den(t) = w0·(N − w0); t beats the best when
-//!   den > 0 and d²·den_best > d_best²·den (ties keep the lower t); at the
-//!   end the best is used when 4·|d_best| ≥ otsu_min_contrast·den_best.
+//!   den > 0 and d²·den_best > d_best²·den; a tie right after the best (an
+//!   empty bin) extends its plateau, whose middle is the split; at the end
+//!   the best is used when 4·|d_best| ≥ otsu_min_contrast·den_best.
 //! Every bin is read once and zeroed behind the read, so the histogram is
 //! empty for the next frame. Pixels wait while the pass runs (`busy`): the
 //! pass is shorter than the front half's own post-frame work at the default.
@@ -97,6 +98,7 @@ pub struct Otsu {
     t: DFF<Bits<OTSU_BIN_BITS>>,
     found: DFF<Bit>,
     best_t: DFF<Bits<OTSU_BIN_BITS>>,
+    best_last: DFF<Bits<OTSU_BIN_BITS>>,
     best_d_abs: DFF<Bits<D_BITS>>,
     best_d2: DFF<Bits<D2_BITS>>,
     best_den: DFF<Bits<DEN_BITS>>,
@@ -114,6 +116,8 @@ pub struct Otsu {
     d_new_abs: Signal<Local, Bits<D_BITS>>,
     current: Signal<Local, Bits<10>>,
     scaled_d: Signal<Local, Bits<49>>,
+    plateau_sum: Signal<Local, Bits<9>>,
+    after_best: Signal<Local, Bits<OTSU_BIN_BITS>>,
     guard_rhs: Signal<Local, Bits<49>>,
 
     enabled: Constant<Bit>,
@@ -166,6 +170,7 @@ impl Otsu {
             t: Default::default(),
             found: Default::default(),
             best_t: Default::default(),
+            best_last: Default::default(),
             best_d_abs: Default::default(),
             best_d2: Default::default(),
             best_den: Default::default(),
@@ -182,6 +187,8 @@ impl Otsu {
             d_new_abs: Default::default(),
             current: Default::default(),
             scaled_d: Default::default(),
+            plateau_sum: Default::default(),
+            after_best: Default::default(),
             guard_rhs: Default::default(),
             enabled: Constant::new(b.mode == ThresholdMode::Otsu),
             static_threshold: Constant::new((b.y_threshold as u64).to_bits()),
@@ -219,6 +226,7 @@ impl Logic for Otsu {
             t,
             found,
             best_t,
+            best_last,
             best_d_abs,
             best_d2,
             best_den,
@@ -258,6 +266,9 @@ impl Logic for Otsu {
         }
         self.scaled_d.next = bit_cast::<49, D_BITS>(self.best_d_abs.q.val()) << 2;
         self.guard_rhs.next = bit_cast::<49, 46>(self.mul_guard.product.val());
+        self.plateau_sum.next = bit_cast::<9, OTSU_BIN_BITS>(self.best_t.q.val())
+            + bit_cast::<9, OTSU_BIN_BITS>(self.best_last.q.val());
+        self.after_best.next = self.best_last.q.val() + 1;
 
         // Defaults: the histogram counts pixels (read now, +1 written next clock).
         self.hist.read_address.next = self.bin.val();
@@ -314,6 +325,7 @@ impl Logic for Otsu {
                 self.t.d.next = 0.into();
                 self.found.d.next = false;
                 self.best_t.d.next = 0.into();
+                self.best_last.d.next = 0.into();
                 self.best_d_abs.d.next = 0.into();
                 self.best_d2.d.next = 0.into();
                 self.best_den.d.next = self.one_den.val();
@@ -363,9 +375,16 @@ impl Logic for Otsu {
                     {
                         self.found.d.next = true;
                         self.best_t.d.next = self.t.q.val();
+                        self.best_last.d.next = self.t.q.val();
                         self.best_d_abs.d.next = self.d_abs.q.val();
                         self.best_d2.d.next = self.d2.q.val();
                         self.best_den.d.next = self.den.q.val();
+                    } else if self.den.q.val().any()
+                        & self.found.q.val()
+                        & (self.mul_l.product.val() == self.mul_r.product.val())
+                        & (self.t.q.val() == self.after_best.val())
+                    {
+                        self.best_last.d.next = self.t.q.val();
                     }
                     self.state.d.next = OtsuState::Next;
                 }
@@ -389,7 +408,7 @@ impl Logic for Otsu {
                         self.use_otsu.d.next =
                             self.found.q.val() & (self.scaled_d.val() >= self.guard_rhs.val());
                         self.otsu_value.d.next =
-                            (bit_cast::<10, OTSU_BIN_BITS>(self.best_t.q.val()) + 1) << 2;
+                            (bit_cast::<10, 9>(self.plateau_sum.val() >> 1) + 1) << 2;
                     }
                     self.done_reg.d.next = true;
                     self.state.d.next = OtsuState::Idle;

@@ -200,8 +200,31 @@ impl Logic for VideoOverlay {
     #[hdl_gen]
     fn update(&mut self) {
         dff_setup!(
-            self, pclk, vsync_d, href_d1, href_d2, vsync_d1, vsync_d2, href_d3, vsync_d3, words,
-            first_line, line_on, frame_threshold, c2, s2, luma, x2, y2, sq_x, sq_y, d, d_line, r_out, g_out, b_out
+            self,
+            pclk,
+            vsync_d,
+            href_d1,
+            href_d2,
+            vsync_d1,
+            vsync_d2,
+            href_d3,
+            vsync_d3,
+            words,
+            first_line,
+            line_on,
+            frame_threshold,
+            c2,
+            s2,
+            luma,
+            x2,
+            y2,
+            sq_x,
+            sq_y,
+            d,
+            d_line,
+            r_out,
+            g_out,
+            b_out
         );
         self.vsync_d.d.next = self.vsync.val();
         self.href_d1.d.next = self.href.val();

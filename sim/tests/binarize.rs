@@ -26,11 +26,13 @@ fn binarizer_classifies_and_places_every_pixel_like_the_model() {
         120,
         (0..160 * 120).map(|_| rng.gen_range(300..340)).collect(),
     );
-    let classes = classify(&p, &frame, p.binarize.y_threshold);
     let f = Fiht2::new(&p);
     let mut uut = Binarizer::new(&p);
     uut.connect_all();
-    for _ in 0..2 {
+    // Two passes at two thresholds (the static one, then one Otsu might give).
+    for threshold in [p.binarize.y_threshold, 312] {
+        let classes = classify(&p, &frame, threshold);
+        uut.threshold.next = (threshold as u64).to_bits();
         for row in 0..120 {
             for col in 0..160 {
                 uut.valid.next = true;

@@ -65,6 +65,16 @@ fn post_frame_work_fits_the_vertical_blanking_at_the_default_configuration() {
         pclk / 2,
         clock / CLOCKS_PER_PIXEL
     );
+    // Otsu's pass runs beside the front half's work and ends before it, so
+    // the next frame's pixels never wait for it at the default.
+    let otsu = perch_hdl::otsu::pass_clocks(&p);
+    assert_eq!(p.binarize.mode, perch_hdl::ThresholdMode::Otsu);
+    println!("Otsu's pass at most {otsu} cycles ({:.1} us)", us(otsu));
+    assert!(
+        otsu < phases.to_result(),
+        "Otsu {otsu} vs front half {}",
+        phases.to_result()
+    );
     // A fifth of the blanking stays free for the camera's own timing tolerance.
     assert!(
         all_work * 5 < blanking_cycles * 4,

@@ -9,8 +9,12 @@
 //! s0 = Σ_{i≤t} i·h(i), the between-class variance is
 //!   σ²_B(t) = d(t)² / (N² · w0 · (N − w0)),  d(t) = N·s0 − S·w0,
 //! so t beats the best so far when d(t)²·den(best) > d(best)²·den(t), with
-//! den = w0·(N − w0): no division, and a tie keeps the lower t. Below
-//! `OTSU_MAX_PIXELS` pixels every product fits 128 bits.
+//! den = w0·(N − w0): no division. Empty bins after the best tie with it
+//! exactly (nothing moves between the classes): the best is then a plateau
+//! of bins, and its middle ((first + last) / 2, rounded down) is the split, so
+//! a threshold between two separated modes sits mid-gap rather than at the
+//! edge of the dark one (the next frame's bar may be a little lighter).
+//! Below `OTSU_MAX_PIXELS` pixels every product fits 128 bits.
 
 use crate::frame::Frame;
 use perch_hdl::{Params, OTSU_BINS, OTSU_BIN_SHIFT};
@@ -60,8 +64,8 @@ pub fn otsu_threshold(params: &Params, h: &Histogram) -> Option<u32> {
         .sum();
     let range = candidates(params);
     let (mut w0, mut s0) = (0u128, 0u128);
-    // (t, |d|, d², den) of the best split so far.
-    let mut best: Option<(usize, u128, u128, u128)> = None;
+    // The best split so far: its plateau first..=last, |d|, d², den.
+    let mut best: Option<(usize, usize, u128, u128, u128)> = None;
     for (t, &c) in h.bins.iter().enumerate().take(range.end() + 1) {
         w0 += c as u128;
         s0 += t as u128 * c as u128;
@@ -71,17 +75,23 @@ pub fn otsu_threshold(params: &Params, h: &Histogram) -> Option<u32> {
         let d = (n * s0).abs_diff(s * w0);
         let d2 = d * d;
         let den = w0 * (n - w0);
-        let better = match best {
-            None => den > 0 && d2 > 0,
-            Some((_, _, b_d2, b_den)) => den > 0 && d2 * b_den > b_d2 * den,
-        };
-        if better {
-            best = Some((t, d, d2, den));
+        if den == 0 {
+            continue;
+        }
+        match best {
+            None if d2 > 0 => best = Some((t, t, d, d2, den)),
+            Some((_, _, _, b_d2, b_den)) if d2 * b_den > b_d2 * den => {
+                best = Some((t, t, d, d2, den))
+            }
+            Some((first, last, b_d, b_d2, b_den)) if d2 * b_den == b_d2 * den && t == last + 1 => {
+                best = Some((first, t, b_d, b_d2, b_den))
+            }
+            _ => {}
         }
     }
     let contrast = params.binarize.otsu_min_contrast as u128;
-    best.filter(|&(_, d, _, den)| d << OTSU_BIN_SHIFT >= contrast * den)
-        .map(|(t, _, _, _)| threshold_of_bin(t))
+    best.filter(|&(_, _, d, _, den)| d << OTSU_BIN_SHIFT >= contrast * den)
+        .map(|(first, last, _, _, _)| threshold_of_bin((first + last) / 2))
 }
 
 /// The threshold a frame after this histogram's is binarized with: Otsu's,
@@ -103,12 +113,15 @@ mod tests {
     }
 
     #[test]
-    fn two_spikes_split_between_them_at_the_lower() {
+    fn two_spikes_split_mid_gap() {
         let p = Params::default();
         // Dark at bin 30, sky at bin 150: every t in 30..150 separates them
-        // equally; the first (lowest) wins.
+        // equally; the middle of that plateau is the split.
         let h = hist(&[(30, 1000), (150, 9000)]);
-        assert_eq!(otsu_threshold(&p, &h), Some(threshold_of_bin(30)));
+        assert_eq!(
+            otsu_threshold(&p, &h),
+            Some(threshold_of_bin((30 + 149) / 2))
+        );
     }
 
     #[test]
@@ -116,7 +129,10 @@ mod tests {
         let mut p = Params::default();
         // Means 32 bins = 128 levels apart: exactly the default contrast.
         let h = hist(&[(100, 1000), (132, 1000)]);
-        assert_eq!(otsu_threshold(&p, &h), Some(threshold_of_bin(100)));
+        assert_eq!(
+            otsu_threshold(&p, &h),
+            Some(threshold_of_bin((100 + 131) / 2))
+        );
         p.binarize.otsu_min_contrast = 129;
         assert_eq!(otsu_threshold(&p, &h), None);
     }
@@ -130,13 +146,16 @@ mod tests {
 
     #[test]
     fn the_search_stays_within_the_bounds() {
-        let p = Params::default();
-        // Spikes at 5 and 10 (below otsu_min = 64 → bin 15): the best split
-        // inside the bounds is the lowest candidate, everything above it sky.
-        let h = hist(&[(5, 100), (10, 100), (200, 5000)]);
-        assert_eq!(otsu_threshold(&p, &h), Some(p.binarize.otsu_min));
-        let h = hist(&[(140, 100), (160, 100), (250, 100)]);
-        assert_eq!(otsu_threshold(&p, &h), Some(p.binarize.otsu_max));
+        let mut p = Params::default();
+        // A flat histogram: the between-class variance peaks mid-range, so
+        // bounds below the middle give their top, bounds above their bottom.
+        let h = Histogram {
+            bins: vec![100; OTSU_BINS],
+        };
+        (p.binarize.otsu_min, p.binarize.otsu_max) = (64, 400);
+        assert_eq!(otsu_threshold(&p, &h), Some(400));
+        (p.binarize.otsu_min, p.binarize.otsu_max) = (600, 1020);
+        assert_eq!(otsu_threshold(&p, &h), Some(600));
     }
 
     #[test]
@@ -156,10 +175,11 @@ mod tests {
             .map(|(i, &c)| i as f64 * c as f64)
             .sum::<f64>()
             / n;
-        let (mut w, mut m, mut best, mut arg) = (0.0, 0.0, -1.0, 0);
+        // The textbook argmax, a plateau of empty bins split in its middle.
+        let (mut best, mut first, mut last) = (-1.0, 0, 0);
         for t in candidates(&p) {
-            w = bins[..=t].iter().map(|&c| c as f64).sum::<f64>() / n;
-            m = bins[..=t]
+            let w = bins[..=t].iter().map(|&c| c as f64).sum::<f64>() / n;
+            let m = bins[..=t]
                 .iter()
                 .enumerate()
                 .map(|(i, &c)| i as f64 * c as f64)
@@ -167,10 +187,15 @@ mod tests {
                 / n;
             let v = (mu * w - m).powi(2) / (w * (1.0 - w));
             if v > best {
-                (best, arg) = (v, t);
+                (best, first, last) = (v, t, t);
+            } else if v == best && t == last + 1 {
+                last = t;
             }
         }
-        let _ = (w, m);
-        assert_eq!(otsu_threshold(&p, &h), Some(threshold_of_bin(arg)));
+        assert!(last > first, "the mixture has empty bins between its modes");
+        assert_eq!(
+            otsu_threshold(&p, &h),
+            Some(threshold_of_bin((first + last) / 2))
+        );
     }
 }
