@@ -8895,7 +8895,10 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,done,threshold,use
             current = otsu_value$q;
         end
         bin = perch_trunc_10_8(y10 >> 32'h2);
-        h = hist$read_data;
+        h = 19'h0;
+        if (enabled) begin
+            h = hist$read_data;
+        end
         w0_new = w0$q + h;
         a_abs = a$q;
         if (|(a$q & sign_a)) begin
@@ -8914,7 +8917,7 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,done,threshold,use
         plateau_sum = {1'h0, best_t$q} + {1'h0, best_last$q};
         after_best = best_last$q + 8'h1;
         hist$read_address = bin;
-        hist$write_enable = inc_pending$q;
+        hist$write_enable = inc_pending$q & enabled;
         hist$write_address = inc_bin$q;
         hist$write_data = h + 19'h1;
         inc_pending$d = 1'b0;
@@ -8940,7 +8943,7 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,done,threshold,use
         case (state$q)
             OtsuState$Idle:
                 begin
-                    if (pix_valid) begin
+                    if (pix_valid & enabled) begin
                         inc_pending$d = 1'b1;
                         inc_bin$d = bin;
                         n_count$d = n_count$q + 19'h1;
@@ -8978,7 +8981,7 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,done,threshold,use
                 end
             OtsuState$Data:
                 begin
-                    hist$write_enable = 1'b1;
+                    hist$write_enable = enabled;
                     hist$write_address = t$q;
                     hist$write_data = 19'h0;
                     w0$d = w0_new;
@@ -9061,6 +9064,9 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,done,threshold,use
         if (reset) begin
             use_otsu$d = 1'b0;
             commit_flag$d = 1'b0;
+        end
+        if (~enabled) begin
+            state$d = OtsuState$Idle;
         end
         busy = state$q != OtsuState$Idle;
         done = done_reg$q;

@@ -72,14 +72,20 @@ pub struct Capacity {
 /// telemetry, video syncs), which do not grow with K, add 855 LUTs and 291
 /// flip-flops (measured at the default on the Atlys when they came: 16,129
 /// and 8,935; after the sync's whole-line check 15,869 and 8,949, yosys's
-/// mapping varying by a few hundred LUTs). `gen/tests/report.rs` holds the estimate to within 5 % of yosys at
-/// the default configuration.
+/// mapping varying by a few hundred LUTs). Otsu's unit adds 1,500 LUTs,
+/// 1,694 flip-flops and a RAMB8BWER (the default on the Atlys: 17,495 and
+/// 10,717 against 15,995 and 9,023 with `binarize.mode = "static"`, where
+/// synthesis removes the unit). `gen/tests/report.rs` holds the estimate to
+/// within 5 % of yosys at the default configuration.
 pub fn estimate(p: &Params) -> Resources {
     let h = p.half_angles() as u64;
+    // Otsu's unit (issue 16): its multipliers and registers, the histogram.
+    let otsu = p.binarize.mode == perch_hdl::ThresholdMode::Otsu;
     Resources {
-        luts: 3_165 + 855 + 120 * h,
-        ffs: 2_079 + 291 + 65 * h,
+        luts: 3_165 + 855 + 120 * h + if otsu { 1_500 } else { 0 },
+        ffs: 2_079 + 291 + 65 * h + if otsu { 1_694 } else { 0 },
         ramb16: h,
+        ramb8: otsu as u64,
         ..Default::default()
     }
 }

@@ -289,3 +289,77 @@ fn detect_on_all_cores_keeps_input_order_and_the_filter_sequence() {
         "the sequence must reach a filtered command"
     );
 }
+
+/// Otsu mode (the default): a single image is binarized with its own Otsu
+/// threshold; with `--sequence` each with the threshold the frame before
+/// left, the static one first, as the chip does. `--json` reports both.
+#[test]
+fn detect_in_otsu_mode_reports_the_threshold_it_used() {
+    use perch_sim::model::next_threshold;
+    use perch_sim::scene::{synthesize, SceneKind};
+    let dir = tempfile::tempdir().unwrap();
+    let p = perch_hdl::Params::default();
+    assert_eq!(p.binarize.mode, perch_hdl::ThresholdMode::Otsu);
+    let frames: Vec<_> = [
+        (SceneKind::Clean, 1),
+        (SceneKind::Dusk, 2),
+        (SceneKind::Haze, 3),
+    ]
+    .iter()
+    .map(|&(k, s)| synthesize(&p, k, s).frame)
+    .collect();
+    let paths: Vec<String> = frames
+        .iter()
+        .enumerate()
+        .map(|(i, f)| {
+            let path = dir.path().join(format!("{i}.png"));
+            common::save(f, &path);
+            path.display().to_string()
+        })
+        .collect();
+    // Frames go through the 8-bit PNG: the model sees what perch reads.
+    let own: Vec<u32> = paths
+        .iter()
+        .map(|f| {
+            next_threshold(
+                &p,
+                &perch_sim::Frame::load(std::path::Path::new(f), &p).unwrap(),
+            )
+        })
+        .collect();
+    assert!(own.iter().all(|&t| t != p.binarize.y_threshold), "{own:?}");
+    let run = |sequence: bool| -> Vec<(u64, u64)> {
+        let mut args = vec!["detect", "--json"];
+        if sequence {
+            args.push("--sequence");
+        }
+        args.extend(paths.iter().map(String::as_str));
+        let out = perch(&args);
+        assert!(out.status.success(), "{}", text(&out.stderr));
+        text(&out.stdout)
+            .lines()
+            .map(|l| {
+                let v: Value = serde_json::from_str(l).unwrap();
+                (
+                    v["y_threshold"].as_u64().unwrap(),
+                    v["next_y_threshold"].as_u64().unwrap(),
+                )
+            })
+            .collect()
+    };
+    let single = run(false);
+    let seq = run(true);
+    for i in 0..3 {
+        assert_eq!(single[i], (own[i] as u64, own[i] as u64), "image {i} alone");
+        let before = if i == 0 {
+            p.binarize.y_threshold
+        } else {
+            own[i - 1]
+        };
+        assert_eq!(
+            seq[i],
+            (before as u64, own[i] as u64),
+            "frame {i} of the sequence"
+        );
+    }
+}

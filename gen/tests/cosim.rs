@@ -17,16 +17,18 @@ fn ten_full_size_frames_in_verilator_equal_the_model_at_every_stage() {
         &p,
         dir.path(),
         &[
+            // Daylight, dusk and haze in turn: Otsu's threshold changes from
+            // frame to frame (and is a compared field).
             (SceneKind::Clean, 1),
-            (SceneKind::Clutter, 2),
-            (SceneKind::TwoBars, 3),
-            (SceneKind::NearVertical, 4),
-            (SceneKind::Noisy, 5),
+            (SceneKind::Dusk, 2),
+            (SceneKind::Dusk, 3),
+            (SceneKind::Haze, 4),
+            (SceneKind::TwoBars, 5),
             (SceneKind::ClutterOnly, 6),
-            (SceneKind::Specular, 7),
+            (SceneKind::StrongSpecular, 7),
             (SceneKind::WashedOutTrap, 8),
-            (SceneKind::Cables, 9),
-            (SceneKind::Clean, 10),
+            (SceneKind::EmptySky, 9),
+            (SceneKind::Cables, 10),
         ],
     );
     let mut args = vec!["sim"];
@@ -357,6 +359,57 @@ fn receiver_scenarios_through_the_emitted_verilog_equal_the_model() {
         assert!(
             all.contains("verilator: 4 of 4 frames match"),
             "{rc}: {all}"
+        );
+    }
+}
+
+/// The small chip with Otsu's threshold: its pass (about 20,000 clocks) is
+/// longer than the small front half's post-frame work, so the chip takes no
+/// pixel until it is done; dusk and daylight in turn change the threshold.
+/// Verilator in both camera timings, rust-hdl on the fast one.
+#[test]
+fn the_small_chip_with_otsu_equals_the_model_in_both_camera_timings() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = perch_sim::configs::chip_otsu_64x48();
+    assert!(
+        perch_hdl::otsu::pass_clocks(&p)
+            > perch_hdl::front_half::PhaseLengths::new(&p).to_result() * 2,
+        "the pass must outlast the front half's work here"
+    );
+    let cfg = dir.path().join("otsu.toml");
+    std::fs::write(&cfg, p.to_toml()).unwrap();
+    let images = scenes(
+        &p,
+        dir.path(),
+        &[
+            (SceneKind::Clean, 1),
+            (SceneKind::Dusk, 2),
+            (SceneKind::Haze, 3),
+            (SceneKind::Clean, 4),
+        ],
+    );
+    for (sim, camera) in [
+        ("verilator", "vga30"),
+        ("verilator", "fast"),
+        ("rust-hdl", "fast"),
+    ] {
+        let mut args = vec![
+            "sim",
+            "--config",
+            cfg.to_str().unwrap(),
+            "--simulator",
+            sim,
+            "--camera",
+            camera,
+        ];
+        args.extend(images.iter().map(|i| i.to_str().unwrap()));
+        let out = perch(&args);
+        let all = text(&out);
+        println!("{sim} {camera}: {all}");
+        assert!(out.status.success(), "{sim} {camera}: {all}");
+        assert!(
+            all.contains(&format!("{sim}: 4 of 4 frames match")),
+            "{sim} {camera}: {all}"
         );
     }
 }

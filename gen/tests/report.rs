@@ -26,12 +26,19 @@ fn report(args: &[&str]) -> (String, impl Fn(&str) -> u64) {
 }
 
 #[test]
-fn the_pid_controller_fits_too() {
+fn the_pid_controller_with_the_static_threshold_fits_without_a_histogram() {
     let dir = tempfile::tempdir().unwrap();
     let cfg = dir.path().join("pid.toml");
-    std::fs::write(&cfg, "[yaw]\ncontroller = \"pid\"\n").unwrap();
+    std::fs::write(
+        &cfg,
+        "[yaw]\ncontroller = \"pid\"\n[binarize]\nmode = \"static\"\n",
+    )
+    .unwrap();
     let (text, row) = report(&["--config", cfg.to_str().unwrap()]);
     assert_eq!(row("DSP48A1"), 0, "{text}");
+    // Otsu's histogram is never written in static mode: synthesis removes it.
+    assert_eq!(row("RAMB8BWER"), 0, "{text}");
+    assert_eq!(row("RAMB16BWER"), 101, "{text}");
     assert!(row("flip-flops") * 5 < 54_576 * 4, "{text}");
     assert!(row("LUTs (LUT1..LUT6)") * 5 < 27_288 * 4, "{text}");
     println!("{text}");
@@ -40,8 +47,9 @@ fn the_pid_controller_fits_too() {
 #[test]
 fn yosys_synthesizes_the_chip_for_xc6s() {
     let (text, row) = report(&[]);
+    // 101 Hough banks, and Otsu's histogram (256 x 19) in a RAMB8BWER.
     assert_eq!(row("RAMB16BWER"), 101, "{text}");
-    assert_eq!(row("RAMB8BWER"), 0, "{text}");
+    assert_eq!(row("RAMB8BWER"), 1, "{text}");
     assert_eq!(row("DSP48A1"), 0, "{text}");
     assert!(row("flip-flops") * 5 < 54_576 * 4, "{text}");
     assert!(row("LUTs (LUT1..LUT6)") * 5 < 27_288 * 4, "{text}");

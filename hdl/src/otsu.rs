@@ -250,7 +250,10 @@ impl Logic for Otsu {
             self.current.next = self.otsu_value.q.val();
         }
         self.bin.next = bit_cast::<OTSU_BIN_BITS, 10>(self.y10.val() >> 2);
-        self.h.next = self.hist.read_data.val();
+        self.h.next = 0.into();
+        if self.enabled.val() {
+            self.h.next = self.hist.read_data.val();
+        }
         self.w0_new.next = self.w0.q.val() + self.h.val();
         self.a_abs.next = self.a.q.val();
         if (self.a.q.val() & self.sign_a.val()).any() {
@@ -272,7 +275,8 @@ impl Logic for Otsu {
 
         // Defaults: the histogram counts pixels (read now, +1 written next clock).
         self.hist.read_address.next = self.bin.val();
-        self.hist.write_enable.next = self.inc_pending.q.val();
+        // (Never written in static mode, so synthesis removes the histogram.)
+        self.hist.write_enable.next = self.inc_pending.q.val() & self.enabled.val();
         self.hist.write_address.next = self.inc_bin.q.val();
         self.hist.write_data.next = self.h.val() + 1;
         self.inc_pending.d.next = false;
@@ -298,7 +302,7 @@ impl Logic for Otsu {
 
         match self.state.q.val() {
             OtsuState::Idle => {
-                if self.pix_valid.val() {
+                if self.pix_valid.val() & self.enabled.val() {
                     self.inc_pending.d.next = true;
                     self.inc_bin.d.next = self.bin.val();
                     self.n_count.d.next = self.n_count.q.val() + 1;
@@ -337,7 +341,7 @@ impl Logic for Otsu {
             }
             OtsuState::Data => {
                 // h(t) is here: zero its bin behind the read.
-                self.hist.write_enable.next = true;
+                self.hist.write_enable.next = self.enabled.val();
                 self.hist.write_address.next = self.t.q.val();
                 self.hist.write_data.next = 0.into();
                 self.w0.d.next = self.w0_new.val();
@@ -421,6 +425,11 @@ impl Logic for Otsu {
         if self.reset.val() {
             self.use_otsu.d.next = false;
             self.commit_flag.d.next = false;
+        }
+        // Static mode: the pass never starts, and synthesis sees it (a
+        // constant state and an unread histogram are removed).
+        if !self.enabled.val() {
+            self.state.d.next = OtsuState::Idle;
         }
         self.busy.next = self.state.q.val() != OtsuState::Idle;
         self.done.next = self.done_reg.q.val();

@@ -96,6 +96,19 @@ fn split_beats_whole_image_on_the_traps() {
 }
 
 #[test]
+fn without_the_contrast_floor_sky_alone_is_found_as_a_bar() {
+    let mut p = with(ThresholdMode::Otsu);
+    p.binarize.otsu_min_contrast = 0;
+    let s = score(&p, PER_KIND, Mode::Split, &[SceneKind::EmptySky]);
+    assert!(
+        s[0].scenes - s[0].correct >= 3,
+        "{} of {} empty skies right without the floor",
+        s[0].correct,
+        s[0].scenes
+    );
+}
+
+#[test]
 fn bridging_gaps_is_what_finds_strong_highlights() {
     // Without the tolerance (the paper's tail search) most shiny bars are lost.
     let mut p = Params::default();
