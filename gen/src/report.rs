@@ -73,7 +73,7 @@ pub struct Capacity {
 /// flip-flops (measured at the default on the Atlys when they came: 16,129
 /// and 8,935; after the sync's whole-line check 15,869 and 8,949, yosys's
 /// mapping varying by a few hundred LUTs). Otsu's unit adds 1,500 LUTs,
-/// 1,694 flip-flops and a RAMB8BWER (the default on the Atlys: 17,495 and
+/// 1,694 flip-flops and a RAMB8BWER (the default on the Atlys: 17,507 and
 /// 10,717 against 15,995 and 9,023 with `binarize.mode = "static"`, where
 /// synthesis removes the unit). `gen/tests/report.rs` holds the estimate to
 /// within 5 % of yosys at the default configuration.

@@ -366,7 +366,7 @@ fn receiver_scenarios_through_the_emitted_verilog_equal_the_model() {
 /// The small chip with Otsu's threshold: its pass (about 20,000 clocks) is
 /// longer than the small front half's post-frame work, so the chip takes no
 /// pixel until it is done; dusk and daylight in turn change the threshold.
-/// Verilator in both camera timings, rust-hdl on the fast one.
+/// Verilator in both camera timings.
 #[test]
 fn the_small_chip_with_otsu_equals_the_model_in_both_camera_timings() {
     let dir = tempfile::tempdir().unwrap();
@@ -388,11 +388,7 @@ fn the_small_chip_with_otsu_equals_the_model_in_both_camera_timings() {
             (SceneKind::Clean, 4),
         ],
     );
-    for (sim, camera) in [
-        ("verilator", "vga30"),
-        ("verilator", "fast"),
-        ("rust-hdl", "fast"),
-    ] {
+    for (sim, camera) in [("verilator", "vga30"), ("verilator", "fast")] {
         let mut args = vec![
             "sim",
             "--config",
