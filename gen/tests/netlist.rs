@@ -109,4 +109,13 @@ fn the_netlist_of_the_small_chip_equals_the_model() {
         .find_map(|l| l.strip_prefix("perch sim: not in the netlist by name, so not compared: "))
         .map_or(0, |l| l.split(", ").count());
     assert!(skipped <= 4, "{all}");
+    // Otsu's histogram maps to a primitive perch has no model of: refused, named.
+    let otsu = dir.path().join("otsu.toml");
+    std::fs::write(&otsu, perch_sim::configs::chip_otsu_64x48().to_toml()).unwrap();
+    let mut args = vec!["sim", "--netlist", "--config", otsu.to_str().unwrap()];
+    args.extend(images.iter().map(|i| i.to_str().unwrap()));
+    let out = perch(&args);
+    let all = text(&out);
+    assert!(!out.status.success(), "{all}");
+    assert!(all.contains("binarize.mode = \"static\""), "{all}");
 }
