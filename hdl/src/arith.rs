@@ -5,39 +5,8 @@
 
 use rust_hdl::prelude::*;
 
-/// Unsigned a × b; `start` loads the operands, `busy` is high until `product` is valid.
-#[derive(LogicBlock, Default)]
-pub struct SeqMultiplier {
-    pub clock: Signal<In, Clock>,
-    pub start: Signal<In, Bit>,
-    pub a: Signal<In, Bits<32>>,
-    pub b: Signal<In, Bits<32>>,
-    pub busy: Signal<Out, Bit>,
-    pub product: Signal<Out, Bits<64>>,
-    acc: DFF<Bits<64>>,
-    shifted: DFF<Bits<64>>,
-    rest: DFF<Bits<32>>,
-}
-
-impl Logic for SeqMultiplier {
-    #[hdl_gen]
-    fn update(&mut self) {
-        dff_setup!(self, clock, acc, shifted, rest);
-        if self.start.val() {
-            self.acc.d.next = 0.into();
-            self.shifted.d.next = bit_cast::<64, 32>(self.a.val());
-            self.rest.d.next = self.b.val();
-        } else if self.rest.q.val().any() {
-            if self.rest.q.val().get_bit(0) {
-                self.acc.d.next = self.acc.q.val() + self.shifted.q.val();
-            }
-            self.shifted.d.next = self.shifted.q.val() << 1;
-            self.rest.d.next = self.rest.q.val() >> 1;
-        }
-        self.busy.next = self.rest.q.val().any();
-        self.product.next = self.acc.q.val();
-    }
-}
+/// Unsigned 32 x 32 → 64-bit a × b (the extractor's and the yaw control's).
+pub type SeqMultiplier = WideMultiplier<32, 32, 64>;
 
 /// Unsigned floor(num / den), den > 0; `start` loads, `busy` until `quotient` is valid.
 #[derive(LogicBlock, Default)]

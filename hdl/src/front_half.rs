@@ -12,8 +12,11 @@
 //!   hold     —                      `frame_done`; the extraction reads the combined
 //!                                   space through the `ext_*` port until `release_banks`
 //!   clear    2·bins                 the combined cells are zeroed, every bank at once (510)
-//! `ready` says a pixel may come this clock (vote phase, none the clock
-//! before); a pixel at any other time is not counted and sets `overrun`.
+//! Beside them Otsu's unit searches the frame's histogram (`otsu`, at most
+//! `otsu::pass_clocks`, 19,667 at the default) for the next frame's threshold.
+//! `ready` says a pixel may come this clock (vote phase, Otsu's pass done,
+//! none the clock before); a pixel at any other time is not counted and sets
+//! `overrun`.
 //! `abort` ends a broken frame early: the same phases run (so the banks are
 //! clean for the next frame) and `frame_error` marks the result void.
 

@@ -3,7 +3,8 @@
 //! camera (PCLK domain) → capture → async FIFO → front half (system clock) →
 //! extraction → yaw control → yaw select (with the receiver's manual yaw and
 //! trigger) → PWM to the flight controller; status on LEDs; the video
-//! overlay on the camera's clock draws each frame with the latest detection.
+//! overlay on the camera's clock draws each frame with the latest detection
+//! and the binarizer's threshold (each handed over by a handshake synchronizer).
 //!
 //! Frame handling: tokens are taken from the capture FIFO only while the front
 //! half is in its vote phase. A capture `END_BAD` (bad line, wrong line count,

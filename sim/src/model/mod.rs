@@ -61,7 +61,8 @@ pub fn next_threshold(params: &Params, frame: &Frame) -> u32 {
 /// mode with Otsu's threshold of the image itself (`perch detect` on single
 /// images; the chip uses the previous frame's, as `Detector` does).
 pub fn process_frame(params: &Params, frame: &Frame, mode: Mode) -> FrameResult {
-    process_frame_at(params, frame, mode, next_threshold(params, frame))
+    let own = next_threshold(params, frame);
+    detect(params, frame, mode, own, own)
 }
 
 /// Binarize with `y_threshold`, vote, add and suppress (or not), threshold
@@ -71,6 +72,24 @@ pub fn process_frame_at(
     frame: &Frame,
     mode: Mode,
     y_threshold: u32,
+) -> FrameResult {
+    detect(
+        params,
+        frame,
+        mode,
+        y_threshold,
+        next_threshold(params, frame),
+    )
+}
+
+/// The stages of one frame binarized with `y_threshold`; `next_threshold`
+/// is the frame's own (computed once by the callers).
+fn detect(
+    params: &Params,
+    frame: &Frame,
+    mode: Mode,
+    y_threshold: u32,
+    next_threshold: u32,
 ) -> FrameResult {
     let classes = binarize::classify(params, frame, y_threshold);
     let spaces = hough::vote(params, &classes);
@@ -85,7 +104,7 @@ pub fn process_frame_at(
         .then(|| pwm::index_to_theta_q(params, extraction.index_q));
     FrameResult {
         y_threshold,
-        next_threshold: next_threshold(params, frame),
+        next_threshold,
         classes,
         spaces,
         combined,
@@ -133,8 +152,9 @@ impl Detector {
         self.finish(result)
     }
 
-    /// The filter and the yaw pulse for a frame processed at `self.y_threshold`
-    /// (frames can be processed on other threads; the filter takes them in order).
+    /// The filter and the yaw pulse for a processed frame (frames can be
+    /// processed on other threads; the filter takes them in order); the
+    /// frame's own threshold becomes the next frame's.
     pub fn finish(&mut self, result: FrameResult) -> Step {
         self.y_threshold = result.next_threshold;
         let filter = self.filter.step(&self.params, result.theta_q);
