@@ -265,24 +265,29 @@ pub fn detect(
     Ok(all_ok)
 }
 
-/// `perch accuracy`: the table of the configuration's detector beside its
-/// static-threshold and Otsu variants and the whole-image comparison.
+/// `perch accuracy`: the configuration's detector (bold), the same with the
+/// other threshold mode, and the whole-image comparison (static).
 pub fn accuracy_table(params: &Params, per_kind: usize) -> String {
     let with = |mode: ThresholdMode| {
         let mut p = params.clone();
         p.binarize.mode = mode;
         p
     };
+    let (name, other, other_name) = match params.binarize.mode {
+        ThresholdMode::Otsu => (
+            "Otsu (this configuration)",
+            ThresholdMode::Static,
+            "static threshold",
+        ),
+        ThresholdMode::Static => ("static (this configuration)", ThresholdMode::Otsu, "Otsu"),
+    };
     let kinds = &SceneKind::ALL;
-    let (st, ot) = (with(ThresholdMode::Static), with(ThresholdMode::Otsu));
     let this = accuracy::score(params, per_kind, Mode::Split, kinds);
-    let stat = accuracy::score(&st, per_kind, Mode::Split, kinds);
-    let otsu = accuracy::score(&ot, per_kind, Mode::Split, kinds);
-    let whole = accuracy::score(&st, per_kind, Mode::Whole, kinds);
+    let alt = accuracy::score(&with(other), per_kind, Mode::Split, kinds);
+    let whole = accuracy::score(&with(ThresholdMode::Static), per_kind, Mode::Whole, kinds);
     accuracy::table(&[
-        ("this configuration", &this),
-        ("static threshold", &stat),
-        ("Otsu", &otsu),
+        (name, &this),
+        (other_name, &alt),
         ("whole image, static", &whole),
     ])
 }
