@@ -16233,6 +16233,7 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
     localparam  has_d = 1'b0;
     localparam  has_i = 1'b0;
     localparam  i_limit = 32'h9600;
+    localparam  i_neg_limit = 32'hffff6a00;
     localparam  i_round = 64'h80;
     localparam  i_shift = 6'b1000;
     localparam  stable = 32'h5dc;
@@ -16245,6 +16246,7 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
     localparam  zero32 = 32'h0;
     localparam  zero64 = 64'h0;
     localparam  sixteen = 6'b10000;
+    localparam  settle_clocks = 3'b101;
 
     // Enums
     localparam YawState$Idle = 0;
@@ -16374,39 +16376,102 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
     reg  r_done$d /*verilator isolate_assignments*/;
     reg  r_done$q;
     reg  r_done$clock /*verilator isolate_assignments*/;
+    reg  [2:0] settle$d /*verilator isolate_assignments*/;
+    reg  [2:0] settle$q;
+    reg  settle$clock /*verilator isolate_assignments*/;
+    reg  upper_r$d /*verilator isolate_assignments*/;
+    reg  upper_r$q;
+    reg  upper_r$clock /*verilator isolate_assignments*/;
+    reg  [15:0] rounded_r$d /*verilator isolate_assignments*/;
+    reg  [15:0] rounded_r$q;
+    reg  rounded_r$clock /*verilator isolate_assignments*/;
+    reg  [15:0] theta_raw_r$d /*verilator isolate_assignments*/;
+    reg  [15:0] theta_raw_r$q;
+    reg  theta_raw_r$clock /*verilator isolate_assignments*/;
+    reg  [15:0] theta_red_r$d /*verilator isolate_assignments*/;
+    reg  [15:0] theta_red_r$q;
+    reg  theta_red_r$clock /*verilator isolate_assignments*/;
+    reg  [15:0] slot_r$d /*verilator isolate_assignments*/;
+    reg  [15:0] slot_r$q;
+    reg  slot_r$clock /*verilator isolate_assignments*/;
+    reg  [31:0] quarter_minus_theta_r$d /*verilator isolate_assignments*/;
+    reg  [31:0] quarter_minus_theta_r$q;
+    reg  quarter_minus_theta_r$clock /*verilator isolate_assignments*/;
+    reg  [31:0] diff_r$d /*verilator isolate_assignments*/;
+    reg  [31:0] diff_r$q;
+    reg  diff_r$clock /*verilator isolate_assignments*/;
+    reg  [31:0] wrapped_r$d /*verilator isolate_assignments*/;
+    reg  [31:0] wrapped_r$q;
+    reg  wrapped_r$clock /*verilator isolate_assignments*/;
+    reg  [31:0] rel_r$d /*verilator isolate_assignments*/;
+    reg  [31:0] rel_r$q;
+    reg  rel_r$clock /*verilator isolate_assignments*/;
+    reg  [31:0] mean_abs_r$d /*verilator isolate_assignments*/;
+    reg  [31:0] mean_abs_r$q;
+    reg  mean_abs_r$clock /*verilator isolate_assignments*/;
+    reg  [31:0] cmd_sum_r$d /*verilator isolate_assignments*/;
+    reg  [31:0] cmd_sum_r$q;
+    reg  cmd_sum_r$clock /*verilator isolate_assignments*/;
+    reg  [31:0] cmd_raw_r$d /*verilator isolate_assignments*/;
+    reg  [31:0] cmd_raw_r$q;
+    reg  cmd_raw_r$clock /*verilator isolate_assignments*/;
+    reg  [31:0] cmd_wrapped_r$d /*verilator isolate_assignments*/;
+    reg  [31:0] cmd_wrapped_r$q;
+    reg  cmd_wrapped_r$clock /*verilator isolate_assignments*/;
+    reg  [31:0] error_now_r$d /*verilator isolate_assignments*/;
+    reg  [31:0] error_now_r$q;
+    reg  error_now_r$clock /*verilator isolate_assignments*/;
+    reg  [31:0] quarter_minus_prev_r$d /*verilator isolate_assignments*/;
+    reg  [31:0] quarter_minus_prev_r$q;
+    reg  quarter_minus_prev_r$clock /*verilator isolate_assignments*/;
+    reg  [31:0] delta_raw_r$d /*verilator isolate_assignments*/;
+    reg  [31:0] delta_raw_r$q;
+    reg  delta_raw_r$clock /*verilator isolate_assignments*/;
+    reg  [31:0] delta_wrapped_r$d /*verilator isolate_assignments*/;
+    reg  [31:0] delta_wrapped_r$q;
+    reg  delta_wrapped_r$clock /*verilator isolate_assignments*/;
+    reg  [31:0] delta_rel_r$d /*verilator isolate_assignments*/;
+    reg  [31:0] delta_rel_r$q;
+    reg  delta_rel_r$clock /*verilator isolate_assignments*/;
+    reg  [31:0] integral_sum_r$d /*verilator isolate_assignments*/;
+    reg  [31:0] integral_sum_r$q;
+    reg  integral_sum_r$clock /*verilator isolate_assignments*/;
+    reg  [31:0] integral_next_r$d /*verilator isolate_assignments*/;
+    reg  [31:0] integral_next_r$q;
+    reg  integral_next_r$clock /*verilator isolate_assignments*/;
+    reg  [63:0] magnitude_r$d /*verilator isolate_assignments*/;
+    reg  [63:0] magnitude_r$q;
+    reg  magnitude_r$clock /*verilator isolate_assignments*/;
+    reg  [63:0] signed_term_r$d /*verilator isolate_assignments*/;
+    reg  [63:0] signed_term_r$q;
+    reg  signed_term_r$clock /*verilator isolate_assignments*/;
+    reg  [63:0] acc_next_r$d /*verilator isolate_assignments*/;
+    reg  [63:0] acc_next_r$q;
+    reg  acc_next_r$clock /*verilator isolate_assignments*/;
+    reg  [63:0] shifted_r$d /*verilator isolate_assignments*/;
+    reg  [63:0] shifted_r$q;
+    reg  shifted_r$clock /*verilator isolate_assignments*/;
+    reg  [31:0] pulse_r$d /*verilator isolate_assignments*/;
+    reg  [31:0] pulse_r$q;
+    reg  pulse_r$clock /*verilator isolate_assignments*/;
+    reg  [31:0] clamped_r$d /*verilator isolate_assignments*/;
+    reg  [31:0] clamped_r$q;
+    reg  clamped_r$clock /*verilator isolate_assignments*/;
 
     // Local signals
+    reg  ready /*verilator isolate_assignments*/;
     reg  upper_half /*verilator isolate_assignments*/;
     reg  [15:0] u_rel /*verilator isolate_assignments*/;
-    reg  [63:0] rounded /*verilator isolate_assignments*/;
-    reg  [15:0] theta_raw /*verilator isolate_assignments*/;
-    reg  [15:0] slot_value /*verilator isolate_assignments*/;
-    reg  [31:0] diff /*verilator isolate_assignments*/;
-    reg  [31:0] wrapped /*verilator isolate_assignments*/;
-    reg  [31:0] rel /*verilator isolate_assignments*/;
+    reg  [4:0] slot_select /*verilator isolate_assignments*/;
     reg  [31:0] mean /*verilator isolate_assignments*/;
-    reg  [31:0] mean_abs /*verilator isolate_assignments*/;
-    reg  [31:0] cmd_sum /*verilator isolate_assignments*/;
     reg  [31:0] new_mean /*verilator isolate_assignments*/;
-    reg  [31:0] cmd_raw /*verilator isolate_assignments*/;
-    reg  [31:0] cmd_wrapped /*verilator isolate_assignments*/;
-    reg  [31:0] clamped /*verilator isolate_assignments*/;
-    reg  [31:0] error_now /*verilator isolate_assignments*/;
-    reg  [31:0] delta_raw /*verilator isolate_assignments*/;
-    reg  [31:0] delta_wrapped /*verilator isolate_assignments*/;
-    reg  [31:0] integral_sum /*verilator isolate_assignments*/;
-    reg  [31:0] integral_next /*verilator isolate_assignments*/;
     reg  [1:0] next_term /*verilator isolate_assignments*/;
     reg  more_terms /*verilator isolate_assignments*/;
     reg  start_term /*verilator isolate_assignments*/;
     reg  [31:0] operand /*verilator isolate_assignments*/;
     reg  [31:0] operand_abs /*verilator isolate_assignments*/;
     reg  [31:0] term_gain /*verilator isolate_assignments*/;
-    reg  [63:0] magnitude /*verilator isolate_assignments*/;
-    reg  [63:0] signed_term /*verilator isolate_assignments*/;
-    reg  [63:0] acc_next /*verilator isolate_assignments*/;
     reg  [63:0] shifted /*verilator isolate_assignments*/;
-    reg  [31:0] pulse /*verilator isolate_assignments*/;
 
     // Sub module instances
     perch_mul mul(
@@ -16494,6 +16559,60 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
     always @(posedge r_outcome$clock) r_outcome$q <= r_outcome$d;
     initial r_done$q = 1'h0;
     always @(posedge r_done$clock) r_done$q <= r_done$d;
+    initial settle$q = 3'h0;
+    always @(posedge settle$clock) settle$q <= settle$d;
+    initial upper_r$q = 1'h0;
+    always @(posedge upper_r$clock) upper_r$q <= upper_r$d;
+    initial rounded_r$q = 16'h0;
+    always @(posedge rounded_r$clock) rounded_r$q <= rounded_r$d;
+    initial theta_raw_r$q = 16'h0;
+    always @(posedge theta_raw_r$clock) theta_raw_r$q <= theta_raw_r$d;
+    initial theta_red_r$q = 16'h0;
+    always @(posedge theta_red_r$clock) theta_red_r$q <= theta_red_r$d;
+    initial slot_r$q = 16'h0;
+    always @(posedge slot_r$clock) slot_r$q <= slot_r$d;
+    initial quarter_minus_theta_r$q = 32'h0;
+    always @(posedge quarter_minus_theta_r$clock) quarter_minus_theta_r$q <= quarter_minus_theta_r$d;
+    initial diff_r$q = 32'h0;
+    always @(posedge diff_r$clock) diff_r$q <= diff_r$d;
+    initial wrapped_r$q = 32'h0;
+    always @(posedge wrapped_r$clock) wrapped_r$q <= wrapped_r$d;
+    initial rel_r$q = 32'h0;
+    always @(posedge rel_r$clock) rel_r$q <= rel_r$d;
+    initial mean_abs_r$q = 32'h0;
+    always @(posedge mean_abs_r$clock) mean_abs_r$q <= mean_abs_r$d;
+    initial cmd_sum_r$q = 32'h0;
+    always @(posedge cmd_sum_r$clock) cmd_sum_r$q <= cmd_sum_r$d;
+    initial cmd_raw_r$q = 32'h0;
+    always @(posedge cmd_raw_r$clock) cmd_raw_r$q <= cmd_raw_r$d;
+    initial cmd_wrapped_r$q = 32'h0;
+    always @(posedge cmd_wrapped_r$clock) cmd_wrapped_r$q <= cmd_wrapped_r$d;
+    initial error_now_r$q = 32'h0;
+    always @(posedge error_now_r$clock) error_now_r$q <= error_now_r$d;
+    initial quarter_minus_prev_r$q = 32'h0;
+    always @(posedge quarter_minus_prev_r$clock) quarter_minus_prev_r$q <= quarter_minus_prev_r$d;
+    initial delta_raw_r$q = 32'h0;
+    always @(posedge delta_raw_r$clock) delta_raw_r$q <= delta_raw_r$d;
+    initial delta_wrapped_r$q = 32'h0;
+    always @(posedge delta_wrapped_r$clock) delta_wrapped_r$q <= delta_wrapped_r$d;
+    initial delta_rel_r$q = 32'h0;
+    always @(posedge delta_rel_r$clock) delta_rel_r$q <= delta_rel_r$d;
+    initial integral_sum_r$q = 32'h0;
+    always @(posedge integral_sum_r$clock) integral_sum_r$q <= integral_sum_r$d;
+    initial integral_next_r$q = 32'h0;
+    always @(posedge integral_next_r$clock) integral_next_r$q <= integral_next_r$d;
+    initial magnitude_r$q = 64'h0;
+    always @(posedge magnitude_r$clock) magnitude_r$q <= magnitude_r$d;
+    initial signed_term_r$q = 64'h0;
+    always @(posedge signed_term_r$clock) signed_term_r$q <= signed_term_r$d;
+    initial acc_next_r$q = 64'h0;
+    always @(posedge acc_next_r$clock) acc_next_r$q <= acc_next_r$d;
+    initial shifted_r$q = 64'h0;
+    always @(posedge shifted_r$clock) shifted_r$q <= shifted_r$d;
+    initial pulse_r$q = 32'h0;
+    always @(posedge pulse_r$clock) pulse_r$q <= pulse_r$d;
+    initial clamped_r$q = 32'h0;
+    always @(posedge clamped_r$clock) clamped_r$q <= clamped_r$d;
 
     // The low 16 of 32 bits (rust-hdl's bit_cast to a narrower width).
     // Inlined into the block's one process, its result variable looks like a
@@ -16555,6 +16674,33 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
         r_pulse$clock = clock;
         r_outcome$clock = clock;
         r_done$clock = clock;
+        settle$clock = clock;
+        upper_r$clock = clock;
+        rounded_r$clock = clock;
+        theta_raw_r$clock = clock;
+        theta_red_r$clock = clock;
+        slot_r$clock = clock;
+        quarter_minus_theta_r$clock = clock;
+        diff_r$clock = clock;
+        wrapped_r$clock = clock;
+        rel_r$clock = clock;
+        mean_abs_r$clock = clock;
+        cmd_sum_r$clock = clock;
+        cmd_raw_r$clock = clock;
+        cmd_wrapped_r$clock = clock;
+        error_now_r$clock = clock;
+        quarter_minus_prev_r$clock = clock;
+        delta_raw_r$clock = clock;
+        delta_wrapped_r$clock = clock;
+        delta_rel_r$clock = clock;
+        integral_sum_r$clock = clock;
+        integral_next_r$clock = clock;
+        magnitude_r$clock = clock;
+        signed_term_r$clock = clock;
+        acc_next_r$clock = clock;
+        shifted_r$clock = clock;
+        pulse_r$clock = clock;
+        clamped_r$clock = clock;
         state$d = state$q;
         filled$d = filled$q;
         next_slot$d = next_slot$q;
@@ -16576,6 +16722,33 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
         r_pulse$d = r_pulse$q;
         r_outcome$d = r_outcome$q;
         r_done$d = r_done$q;
+        settle$d = settle$q;
+        upper_r$d = upper_r$q;
+        rounded_r$d = rounded_r$q;
+        theta_raw_r$d = theta_raw_r$q;
+        theta_red_r$d = theta_red_r$q;
+        slot_r$d = slot_r$q;
+        quarter_minus_theta_r$d = quarter_minus_theta_r$q;
+        diff_r$d = diff_r$q;
+        wrapped_r$d = wrapped_r$q;
+        rel_r$d = rel_r$q;
+        mean_abs_r$d = mean_abs_r$q;
+        cmd_sum_r$d = cmd_sum_r$q;
+        cmd_raw_r$d = cmd_raw_r$q;
+        cmd_wrapped_r$d = cmd_wrapped_r$q;
+        error_now_r$d = error_now_r$q;
+        quarter_minus_prev_r$d = quarter_minus_prev_r$q;
+        delta_raw_r$d = delta_raw_r$q;
+        delta_wrapped_r$d = delta_wrapped_r$q;
+        delta_rel_r$d = delta_rel_r$q;
+        integral_sum_r$d = integral_sum_r$q;
+        integral_next_r$d = integral_next_r$q;
+        magnitude_r$d = magnitude_r$q;
+        signed_term_r$d = signed_term_r$q;
+        acc_next_r$d = acc_next_r$q;
+        shifted_r$d = shifted_r$q;
+        pulse_r$d = pulse_r$q;
+        clamped_r$d = clamped_r$q;
         window$0$clock = clock;
         window$0$d = window$0$q;
         window$1$clock = clock;
@@ -16612,6 +16785,13 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
         mul$start = 1'b0;
         start_term = 1'b0;
         r_done$d = 1'b0;
+        ready = (~|settle$q) & ~mul$busy;
+        if (|settle$q) begin
+            settle$d = settle$q - 3'h1;
+        end
+        if (mul$busy) begin
+            settle$d = settle_clocks;
+        end
         upper_half = index_q >= half_q;
         u_rel = index_q;
         if (upper_half) begin
@@ -16619,156 +16799,119 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
         end
         mul$a = {16'h0, u_rel};
         mul$b = deg_per_index;
-        rounded = (mul$product + round16) >> sixteen;
-        theta_raw = perch_trunc_64_16(rounded);
-        if (upper_half) begin
-            theta_raw = perch_trunc_64_16(rounded) + ninety;
+        rounded_r$d = perch_trunc_64_16((mul$product + round16) >> sixteen);
+        theta_raw_r$d = rounded_r$q;
+        if (upper_r$q) begin
+            theta_raw_r$d = rounded_r$q + ninety;
         end
-        slot_value = 16'h0;
-        if ((state$q == YawState$Filter) & (step$q == 5'h0)) begin
-            slot_value = window$0$q;
+        theta_red_r$d = theta_raw_r$q;
+        if (theta_raw_r$q >= half_turn16) begin
+            theta_red_r$d = theta_raw_r$q - half_turn16;
         end
-        if ((state$q == YawState$Replace) & (next_slot$q == 5'h0)) begin
-            slot_value = window$0$q;
+        slot_select = step$q;
+        if (state$q == YawState$Replace) begin
+            slot_select = next_slot$q;
         end
-        if ((state$q == YawState$Filter) & (step$q == 5'h1)) begin
-            slot_value = window$1$q;
+        slot_r$d = 16'h0;
+        if (slot_select == 5'h0) begin
+            slot_r$d = window$0$q;
         end
-        if ((state$q == YawState$Replace) & (next_slot$q == 5'h1)) begin
-            slot_value = window$1$q;
+        if (slot_select == 5'h1) begin
+            slot_r$d = window$1$q;
         end
-        if ((state$q == YawState$Filter) & (step$q == 5'h2)) begin
-            slot_value = window$2$q;
+        if (slot_select == 5'h2) begin
+            slot_r$d = window$2$q;
         end
-        if ((state$q == YawState$Replace) & (next_slot$q == 5'h2)) begin
-            slot_value = window$2$q;
+        if (slot_select == 5'h3) begin
+            slot_r$d = window$3$q;
         end
-        if ((state$q == YawState$Filter) & (step$q == 5'h3)) begin
-            slot_value = window$3$q;
+        if (slot_select == 5'h4) begin
+            slot_r$d = window$4$q;
         end
-        if ((state$q == YawState$Replace) & (next_slot$q == 5'h3)) begin
-            slot_value = window$3$q;
+        if (slot_select == 5'h5) begin
+            slot_r$d = window$5$q;
         end
-        if ((state$q == YawState$Filter) & (step$q == 5'h4)) begin
-            slot_value = window$4$q;
+        if (slot_select == 5'h6) begin
+            slot_r$d = window$6$q;
         end
-        if ((state$q == YawState$Replace) & (next_slot$q == 5'h4)) begin
-            slot_value = window$4$q;
+        if (slot_select == 5'h7) begin
+            slot_r$d = window$7$q;
         end
-        if ((state$q == YawState$Filter) & (step$q == 5'h5)) begin
-            slot_value = window$5$q;
+        if (slot_select == 5'h8) begin
+            slot_r$d = window$8$q;
         end
-        if ((state$q == YawState$Replace) & (next_slot$q == 5'h5)) begin
-            slot_value = window$5$q;
+        if (slot_select == 5'h9) begin
+            slot_r$d = window$9$q;
         end
-        if ((state$q == YawState$Filter) & (step$q == 5'h6)) begin
-            slot_value = window$6$q;
+        if (slot_select == 5'ha) begin
+            slot_r$d = window$10$q;
         end
-        if ((state$q == YawState$Replace) & (next_slot$q == 5'h6)) begin
-            slot_value = window$6$q;
+        if (slot_select == 5'hb) begin
+            slot_r$d = window$11$q;
         end
-        if ((state$q == YawState$Filter) & (step$q == 5'h7)) begin
-            slot_value = window$7$q;
+        if (slot_select == 5'hc) begin
+            slot_r$d = window$12$q;
         end
-        if ((state$q == YawState$Replace) & (next_slot$q == 5'h7)) begin
-            slot_value = window$7$q;
+        if (slot_select == 5'hd) begin
+            slot_r$d = window$13$q;
         end
-        if ((state$q == YawState$Filter) & (step$q == 5'h8)) begin
-            slot_value = window$8$q;
+        if (slot_select == 5'he) begin
+            slot_r$d = window$14$q;
         end
-        if ((state$q == YawState$Replace) & (next_slot$q == 5'h8)) begin
-            slot_value = window$8$q;
+        if (slot_select == 5'hf) begin
+            slot_r$d = window$15$q;
         end
-        if ((state$q == YawState$Filter) & (step$q == 5'h9)) begin
-            slot_value = window$9$q;
+        quarter_minus_theta_r$d = quarter_turn - {16'h0, theta$q};
+        diff_r$d = {16'h0, slot_r$q} + quarter_minus_theta_r$q;
+        wrapped_r$d = diff_r$q;
+        if (|(diff_r$q & sign32)) begin
+            wrapped_r$d = diff_r$q + half_turn;
         end
-        if ((state$q == YawState$Replace) & (next_slot$q == 5'h9)) begin
-            slot_value = window$9$q;
+        else if (diff_r$q >= half_turn) begin
+            wrapped_r$d = diff_r$q - half_turn;
         end
-        if ((state$q == YawState$Filter) & (step$q == 5'ha)) begin
-            slot_value = window$10$q;
-        end
-        if ((state$q == YawState$Replace) & (next_slot$q == 5'ha)) begin
-            slot_value = window$10$q;
-        end
-        if ((state$q == YawState$Filter) & (step$q == 5'hb)) begin
-            slot_value = window$11$q;
-        end
-        if ((state$q == YawState$Replace) & (next_slot$q == 5'hb)) begin
-            slot_value = window$11$q;
-        end
-        if ((state$q == YawState$Filter) & (step$q == 5'hc)) begin
-            slot_value = window$12$q;
-        end
-        if ((state$q == YawState$Replace) & (next_slot$q == 5'hc)) begin
-            slot_value = window$12$q;
-        end
-        if ((state$q == YawState$Filter) & (step$q == 5'hd)) begin
-            slot_value = window$13$q;
-        end
-        if ((state$q == YawState$Replace) & (next_slot$q == 5'hd)) begin
-            slot_value = window$13$q;
-        end
-        if ((state$q == YawState$Filter) & (step$q == 5'he)) begin
-            slot_value = window$14$q;
-        end
-        if ((state$q == YawState$Replace) & (next_slot$q == 5'he)) begin
-            slot_value = window$14$q;
-        end
-        if ((state$q == YawState$Filter) & (step$q == 5'hf)) begin
-            slot_value = window$15$q;
-        end
-        if ((state$q == YawState$Replace) & (next_slot$q == 5'hf)) begin
-            slot_value = window$15$q;
-        end
-        diff = {16'h0, slot_value} - {16'h0, theta$q} + quarter_turn;
-        wrapped = diff;
-        if (|(diff & sign32)) begin
-            wrapped = diff + half_turn;
-        end
-        else if (diff >= half_turn) begin
-            wrapped = diff - half_turn;
-        end
-        rel = wrapped - quarter_turn;
+        rel_r$d = wrapped_r$q - quarter_turn;
         mean = sum$q >> window_shift;
         if (|(sum$q & sign32)) begin
             mean = (sum$q >> window_shift) | mean_fill;
         end
-        mean_abs = mean;
+        mean_abs_r$d = mean;
         if (|(mean & sign32)) begin
-            mean_abs = zero32 - mean;
+            mean_abs_r$d = zero32 - mean;
         end
-        cmd_sum = sum$q - replaced_rel$q;
-        new_mean = cmd_sum >> window_shift;
-        if (|(cmd_sum & sign32)) begin
-            new_mean = (cmd_sum >> window_shift) | mean_fill;
+        cmd_sum_r$d = sum$q - replaced_rel$q;
+        new_mean = cmd_sum_r$q >> window_shift;
+        if (|(cmd_sum_r$q & sign32)) begin
+            new_mean = (cmd_sum_r$q >> window_shift) | mean_fill;
         end
-        cmd_raw = new_mean + {16'h0, theta$q};
-        cmd_wrapped = cmd_raw;
-        if (|(cmd_raw & sign32)) begin
-            cmd_wrapped = cmd_raw + half_turn;
+        cmd_raw_r$d = new_mean + {16'h0, theta$q};
+        cmd_wrapped_r$d = cmd_raw_r$q;
+        if (|(cmd_raw_r$q & sign32)) begin
+            cmd_wrapped_r$d = cmd_raw_r$q + half_turn;
         end
-        else if (cmd_raw >= half_turn) begin
-            cmd_wrapped = cmd_raw - half_turn;
+        else if (cmd_raw_r$q >= half_turn) begin
+            cmd_wrapped_r$d = cmd_raw_r$q - half_turn;
         end
-        error_now = {16'h0, ninety} - {16'h0, cmd$q};
-        delta_raw = error_now - prev_error$q + quarter_turn;
-        delta_wrapped = delta_raw;
-        if (|(delta_raw & sign32)) begin
-            delta_wrapped = delta_raw + half_turn;
+        error_now_r$d = {16'h0, ninety} - {16'h0, cmd$q};
+        quarter_minus_prev_r$d = quarter_turn - prev_error$q;
+        delta_raw_r$d = error_now_r$q + quarter_minus_prev_r$q;
+        delta_wrapped_r$d = delta_raw_r$q;
+        if (|(delta_raw_r$q & sign32)) begin
+            delta_wrapped_r$d = delta_raw_r$q + half_turn;
         end
-        else if (delta_raw >= half_turn) begin
-            delta_wrapped = delta_raw - half_turn;
+        else if (delta_raw_r$q >= half_turn) begin
+            delta_wrapped_r$d = delta_raw_r$q - half_turn;
         end
-        integral_sum = integral$q + error_now;
-        integral_next = integral_sum;
-        if (|(integral_sum & sign32)) begin
-            if ((zero32 - integral_sum) > i_limit) begin
-                integral_next = zero32 - i_limit;
+        delta_rel_r$d = delta_wrapped_r$q - quarter_turn;
+        integral_sum_r$d = integral$q + error_now_r$q;
+        integral_next_r$d = integral_sum_r$q;
+        if (|(integral_sum_r$q & sign32)) begin
+            if (integral_sum_r$q < i_neg_limit) begin
+                integral_next_r$d = i_neg_limit;
             end
         end
-        else if (integral_sum > i_limit) begin
-            integral_next = i_limit;
+        else if (integral_sum_r$q > i_limit) begin
+            integral_next_r$d = i_limit;
         end
         next_term = 2'h2;
         more_terms = (term$q != 2'h2) & has_i;
@@ -16783,7 +16926,7 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
         operand = integral$q;
         term_gain = i_gain;
         if (next_term == 2'h0) begin
-            operand = error_now;
+            operand = error_now_r$q;
             term_gain = gain;
         end
         else if (next_term == 2'h1) begin
@@ -16794,29 +16937,30 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
         if (|(operand & sign32)) begin
             operand_abs = zero32 - operand;
         end
-        magnitude = mul$product;
+        magnitude_r$d = mul$product;
         if (term$q == 2'h2) begin
-            magnitude = (mul$product + i_round) >> i_shift;
+            magnitude_r$d = (mul$product + i_round) >> i_shift;
         end
-        signed_term = magnitude;
+        signed_term_r$d = magnitude_r$q;
         if (negative$q) begin
-            signed_term = zero64 - magnitude;
+            signed_term_r$d = zero64 - magnitude_r$q;
         end
-        acc_next = acc$q + signed_term;
+        acc_next_r$d = acc$q + signed_term_r$q;
         shifted = (acc$q + round16) >> sixteen;
         if (|((acc$q + round16) & sign64)) begin
             shifted = ((acc$q + round16) >> sixteen) | fill16_64;
         end
-        pulse = stable + perch_trunc_64_32(shifted);
+        shifted_r$d = shifted;
+        pulse_r$d = stable + perch_trunc_64_32(shifted_r$q);
         if (reverse) begin
-            pulse = stable - perch_trunc_64_32(shifted);
+            pulse_r$d = stable - perch_trunc_64_32(shifted_r$q);
         end
-        clamped = pulse;
-        if (|(pulse & sign32) | (pulse < c_minus)) begin
-            clamped = c_minus;
+        clamped_r$d = pulse_r$q;
+        if (|(pulse_r$q & sign32) | (pulse_r$q < c_minus)) begin
+            clamped_r$d = c_minus;
         end
-        else if (pulse > c_plus) begin
-            clamped = c_plus;
+        else if (pulse_r$q > c_plus) begin
+            clamped_r$d = c_plus;
         end
         case (state$q)
             YawState$Idle:
@@ -16824,6 +16968,8 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
                     if (update) begin
                         if (found) begin
                             mul$start = 1'b1;
+                            upper_r$d = upper_half;
+                            settle$d = settle_clocks;
                             state$d = YawState$Angle;
                         end
                         else begin
@@ -16838,14 +16984,12 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
                 end
             YawState$Angle:
                 begin
-                    if (~mul$busy) begin
-                        theta$d = theta_raw;
-                        if (theta_raw >= half_turn16) begin
-                            theta$d = theta_raw - half_turn16;
-                        end
+                    if (ready) begin
+                        theta$d = theta_red_r$q;
                         step$d = 5'h0;
                         sum$d = 32'h0;
                         started$d = 1'b0;
+                        settle$d = settle_clocks;
                         state$d = YawState$Filter;
                         if (~filled$q) begin
                             state$d = YawState$Pulse;
@@ -16854,127 +16998,141 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
                 end
             YawState$Filter:
                 begin
-                    sum$d = sum$q + rel;
-                    step$d = step$q + 5'h1;
-                    if (step$q == window_last) begin
-                        state$d = YawState$Replace;
+                    if (ready) begin
+                        sum$d = sum$q + rel_r$q;
+                        step$d = step$q + 5'h1;
+                        settle$d = settle_clocks;
+                        if (step$q == window_last) begin
+                            state$d = YawState$Replace;
+                        end
                     end
                 end
             YawState$Replace:
                 begin
-                    replaced_rel$d = rel;
-                    state$d = YawState$Mean;
+                    if (ready) begin
+                        replaced_rel$d = rel_r$q;
+                        settle$d = settle_clocks;
+                        state$d = YawState$Mean;
+                    end
                 end
             YawState$Mean:
                 begin
-                    jump$d = mean_abs > max_jump;
-                    cmd$d = perch_trunc_32_16(cmd_wrapped);
-                    if (next_slot$q == 5'h0) begin
-                        window$0$d = theta$q;
+                    if (ready) begin
+                        jump$d = mean_abs_r$q > max_jump;
+                        cmd$d = perch_trunc_32_16(cmd_wrapped_r$q);
+                        if (next_slot$q == 5'h0) begin
+                            window$0$d = theta$q;
+                        end
+                        if (next_slot$q == 5'h1) begin
+                            window$1$d = theta$q;
+                        end
+                        if (next_slot$q == 5'h2) begin
+                            window$2$d = theta$q;
+                        end
+                        if (next_slot$q == 5'h3) begin
+                            window$3$d = theta$q;
+                        end
+                        if (next_slot$q == 5'h4) begin
+                            window$4$d = theta$q;
+                        end
+                        if (next_slot$q == 5'h5) begin
+                            window$5$d = theta$q;
+                        end
+                        if (next_slot$q == 5'h6) begin
+                            window$6$d = theta$q;
+                        end
+                        if (next_slot$q == 5'h7) begin
+                            window$7$d = theta$q;
+                        end
+                        if (next_slot$q == 5'h8) begin
+                            window$8$d = theta$q;
+                        end
+                        if (next_slot$q == 5'h9) begin
+                            window$9$d = theta$q;
+                        end
+                        if (next_slot$q == 5'ha) begin
+                            window$10$d = theta$q;
+                        end
+                        if (next_slot$q == 5'hb) begin
+                            window$11$d = theta$q;
+                        end
+                        if (next_slot$q == 5'hc) begin
+                            window$12$d = theta$q;
+                        end
+                        if (next_slot$q == 5'hd) begin
+                            window$13$d = theta$q;
+                        end
+                        if (next_slot$q == 5'he) begin
+                            window$14$d = theta$q;
+                        end
+                        if (next_slot$q == 5'hf) begin
+                            window$15$d = theta$q;
+                        end
+                        next_slot$d = next_slot$q + 5'h1;
+                        if (next_slot$q == window_last) begin
+                            next_slot$d = 5'h0;
+                        end
+                        settle$d = settle_clocks;
+                        state$d = YawState$Pulse;
+                        started$d = 1'b0;
                     end
-                    if (next_slot$q == 5'h1) begin
-                        window$1$d = theta$q;
-                    end
-                    if (next_slot$q == 5'h2) begin
-                        window$2$d = theta$q;
-                    end
-                    if (next_slot$q == 5'h3) begin
-                        window$3$d = theta$q;
-                    end
-                    if (next_slot$q == 5'h4) begin
-                        window$4$d = theta$q;
-                    end
-                    if (next_slot$q == 5'h5) begin
-                        window$5$d = theta$q;
-                    end
-                    if (next_slot$q == 5'h6) begin
-                        window$6$d = theta$q;
-                    end
-                    if (next_slot$q == 5'h7) begin
-                        window$7$d = theta$q;
-                    end
-                    if (next_slot$q == 5'h8) begin
-                        window$8$d = theta$q;
-                    end
-                    if (next_slot$q == 5'h9) begin
-                        window$9$d = theta$q;
-                    end
-                    if (next_slot$q == 5'ha) begin
-                        window$10$d = theta$q;
-                    end
-                    if (next_slot$q == 5'hb) begin
-                        window$11$d = theta$q;
-                    end
-                    if (next_slot$q == 5'hc) begin
-                        window$12$d = theta$q;
-                    end
-                    if (next_slot$q == 5'hd) begin
-                        window$13$d = theta$q;
-                    end
-                    if (next_slot$q == 5'he) begin
-                        window$14$d = theta$q;
-                    end
-                    if (next_slot$q == 5'hf) begin
-                        window$15$d = theta$q;
-                    end
-                    next_slot$d = next_slot$q + 5'h1;
-                    if (next_slot$q == window_last) begin
-                        next_slot$d = 5'h0;
-                    end
-                    state$d = YawState$Pulse;
-                    started$d = 1'b0;
                 end
             YawState$Pulse:
                 begin
-                    if (~filled$q) begin
-                        window$0$d = theta$q;
-                        window$1$d = theta$q;
-                        window$2$d = theta$q;
-                        window$3$d = theta$q;
-                        window$4$d = theta$q;
-                        window$5$d = theta$q;
-                        window$6$d = theta$q;
-                        window$7$d = theta$q;
-                        window$8$d = theta$q;
-                        window$9$d = theta$q;
-                        window$10$d = theta$q;
-                        window$11$d = theta$q;
-                        window$12$d = theta$q;
-                        window$13$d = theta$q;
-                        window$14$d = theta$q;
-                        window$15$d = theta$q;
-                        filled$d = 1'b1;
-                        cmd$d = theta$q;
-                        jump$d = 1'b0;
-                    end
-                    else if (jump$q) begin
-                        r_outcome$d = 2'h1;
-                        r_pulse$d = perch_trunc_32_16(stable);
-                        r_done$d = 1'b1;
-                        prev_valid$d = 1'b0;
-                        prev_error$d = 32'h0;
-                        integral$d = 32'h0;
-                        state$d = YawState$Idle;
-                    end
-                    else if (~started$q) begin
-                        started$d = 1'b1;
-                        error$d = error_now;
-                        delta$d = 32'h0;
-                        if (prev_valid$q) begin
-                            delta$d = delta_wrapped - quarter_turn;
+                    if (ready) begin
+                        if (~filled$q) begin
+                            window$0$d = theta$q;
+                            window$1$d = theta$q;
+                            window$2$d = theta$q;
+                            window$3$d = theta$q;
+                            window$4$d = theta$q;
+                            window$5$d = theta$q;
+                            window$6$d = theta$q;
+                            window$7$d = theta$q;
+                            window$8$d = theta$q;
+                            window$9$d = theta$q;
+                            window$10$d = theta$q;
+                            window$11$d = theta$q;
+                            window$12$d = theta$q;
+                            window$13$d = theta$q;
+                            window$14$d = theta$q;
+                            window$15$d = theta$q;
+                            filled$d = 1'b1;
+                            cmd$d = theta$q;
+                            jump$d = 1'b0;
+                            settle$d = settle_clocks;
                         end
-                        if (has_i) begin
-                            integral$d = integral_next;
+                        else if (jump$q) begin
+                            r_outcome$d = 2'h1;
+                            r_pulse$d = perch_trunc_32_16(stable);
+                            r_done$d = 1'b1;
+                            prev_valid$d = 1'b0;
+                            prev_error$d = 32'h0;
+                            integral$d = 32'h0;
+                            state$d = YawState$Idle;
                         end
-                        acc$d = 64'h0;
-                        start_term = 1'b1;
-                        state$d = YawState$Terms;
+                        else if (~started$q) begin
+                            started$d = 1'b1;
+                            error$d = error_now_r$q;
+                            delta$d = 32'h0;
+                            if (prev_valid$q) begin
+                                delta$d = delta_rel_r$q;
+                            end
+                            if (has_i) begin
+                                integral$d = integral_next_r$q;
+                            end
+                            acc$d = 64'h0;
+                            start_term = 1'b1;
+                            settle$d = settle_clocks;
+                            state$d = YawState$Terms;
+                        end
                     end
                 end
             YawState$Terms:
                 begin
-                    if (~mul$busy) begin
-                        acc$d = acc_next;
+                    if (ready) begin
+                        acc$d = acc_next_r$q;
+                        settle$d = settle_clocks;
                         state$d = YawState$Clamp;
                         if (more_terms) begin
                             start_term = 1'b1;
@@ -16984,12 +17142,14 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
                 end
             YawState$Clamp:
                 begin
-                    r_outcome$d = 2'h2;
-                    r_pulse$d = perch_trunc_32_16(clamped);
-                    r_done$d = 1'b1;
-                    prev_error$d = error$q;
-                    prev_valid$d = 1'b1;
-                    state$d = YawState$Idle;
+                    if (ready) begin
+                        r_outcome$d = 2'h2;
+                        r_pulse$d = perch_trunc_32_16(clamped_r$q);
+                        r_done$d = 1'b1;
+                        prev_error$d = error$q;
+                        prev_valid$d = 1'b1;
+                        state$d = YawState$Idle;
+                    end
                 end
             default:
                 begin
