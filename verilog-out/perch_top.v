@@ -1640,6 +1640,51 @@ module perch_extractor(clock,reset,start,max_vote,ext_addr,ext_slice,ext_upper,e
     reg  [15:0] loc_abs$d /*verilator isolate_assignments*/;
     reg  [15:0] loc_abs$q;
     reg  loc_abs$clock /*verilator isolate_assignments*/;
+    reg  ca_valid$d /*verilator isolate_assignments*/;
+    reg  ca_valid$q;
+    reg  ca_valid$clock /*verilator isolate_assignments*/;
+    reg  [8:0] ca_tip$d /*verilator isolate_assignments*/;
+    reg  [8:0] ca_tip$q;
+    reg  ca_tip$clock /*verilator isolate_assignments*/;
+    reg  [8:0] ca_tail$d /*verilator isolate_assignments*/;
+    reg  [8:0] ca_tail$q;
+    reg  ca_tail$clock /*verilator isolate_assignments*/;
+    reg  cb_valid$d /*verilator isolate_assignments*/;
+    reg  cb_valid$q;
+    reg  cb_valid$clock /*verilator isolate_assignments*/;
+    reg  [8:0] cb_tip$d /*verilator isolate_assignments*/;
+    reg  [8:0] cb_tip$q;
+    reg  cb_tip$clock /*verilator isolate_assignments*/;
+    reg  [8:0] cb_len$d /*verilator isolate_assignments*/;
+    reg  [8:0] cb_len$q;
+    reg  cb_len$clock /*verilator isolate_assignments*/;
+    reg  [15:0] cb_c2$d /*verilator isolate_assignments*/;
+    reg  [15:0] cb_c2$q;
+    reg  cb_c2$clock /*verilator isolate_assignments*/;
+    reg  cc_valid$d /*verilator isolate_assignments*/;
+    reg  cc_valid$q;
+    reg  cc_valid$clock /*verilator isolate_assignments*/;
+    reg  [8:0] cc_tip$d /*verilator isolate_assignments*/;
+    reg  [8:0] cc_tip$q;
+    reg  cc_tip$clock /*verilator isolate_assignments*/;
+    reg  [8:0] cc_len$d /*verilator isolate_assignments*/;
+    reg  [8:0] cc_len$q;
+    reg  cc_len$clock /*verilator isolate_assignments*/;
+    reg  [15:0] cc_c2$d /*verilator isolate_assignments*/;
+    reg  [15:0] cc_c2$q;
+    reg  cc_c2$clock /*verilator isolate_assignments*/;
+    reg  [15:0] cc_abs$d /*verilator isolate_assignments*/;
+    reg  [15:0] cc_abs$q;
+    reg  cc_abs$clock /*verilator isolate_assignments*/;
+    reg  [2:0] drain$d /*verilator isolate_assignments*/;
+    reg  [2:0] drain$q;
+    reg  drain$clock /*verilator isolate_assignments*/;
+    reg  blunt_ok$d /*verilator isolate_assignments*/;
+    reg  blunt_ok$q;
+    reg  blunt_ok$clock /*verilator isolate_assignments*/;
+    reg  mul_idle$d /*verilator isolate_assignments*/;
+    reg  mul_idle$q;
+    reg  mul_idle$clock /*verilator isolate_assignments*/;
     reg  [8:0] g_len$d /*verilator isolate_assignments*/;
     reg  [8:0] g_len$q;
     reg  g_len$clock /*verilator isolate_assignments*/;
@@ -1687,9 +1732,6 @@ module perch_extractor(clock,reset,start,max_vote,ext_addr,ext_slice,ext_upper,e
     reg  cand /*verilator isolate_assignments*/;
     reg  [8:0] cand_tip /*verilator isolate_assignments*/;
     reg  [8:0] cand_tail /*verilator isolate_assignments*/;
-    reg  [8:0] cand_len /*verilator isolate_assignments*/;
-    reg  [15:0] cand_c2 /*verilator isolate_assignments*/;
-    reg  [15:0] cand_abs /*verilator isolate_assignments*/;
     reg  [15:0] row_n /*verilator isolate_assignments*/;
     reg  [15:0] row_before /*verilator isolate_assignments*/;
     reg  mirrored /*verilator isolate_assignments*/;
@@ -1764,6 +1806,36 @@ module perch_extractor(clock,reset,start,max_vote,ext_addr,ext_slice,ext_upper,e
     always @(posedge loc_c2$clock) loc_c2$q <= loc_c2$d;
     initial loc_abs$q = 16'h0;
     always @(posedge loc_abs$clock) loc_abs$q <= loc_abs$d;
+    initial ca_valid$q = 1'h0;
+    always @(posedge ca_valid$clock) ca_valid$q <= ca_valid$d;
+    initial ca_tip$q = 9'h0;
+    always @(posedge ca_tip$clock) ca_tip$q <= ca_tip$d;
+    initial ca_tail$q = 9'h0;
+    always @(posedge ca_tail$clock) ca_tail$q <= ca_tail$d;
+    initial cb_valid$q = 1'h0;
+    always @(posedge cb_valid$clock) cb_valid$q <= cb_valid$d;
+    initial cb_tip$q = 9'h0;
+    always @(posedge cb_tip$clock) cb_tip$q <= cb_tip$d;
+    initial cb_len$q = 9'h0;
+    always @(posedge cb_len$clock) cb_len$q <= cb_len$d;
+    initial cb_c2$q = 16'h0;
+    always @(posedge cb_c2$clock) cb_c2$q <= cb_c2$d;
+    initial cc_valid$q = 1'h0;
+    always @(posedge cc_valid$clock) cc_valid$q <= cc_valid$d;
+    initial cc_tip$q = 9'h0;
+    always @(posedge cc_tip$clock) cc_tip$q <= cc_tip$d;
+    initial cc_len$q = 9'h0;
+    always @(posedge cc_len$clock) cc_len$q <= cc_len$d;
+    initial cc_c2$q = 16'h0;
+    always @(posedge cc_c2$clock) cc_c2$q <= cc_c2$d;
+    initial cc_abs$q = 16'h0;
+    always @(posedge cc_abs$clock) cc_abs$q <= cc_abs$d;
+    initial drain$q = 3'h0;
+    always @(posedge drain$clock) drain$q <= drain$d;
+    initial blunt_ok$q = 1'h0;
+    always @(posedge blunt_ok$clock) blunt_ok$q <= blunt_ok$d;
+    initial mul_idle$q = 1'h0;
+    always @(posedge mul_idle$clock) mul_idle$q <= mul_idle$d;
     initial g_len$q = 9'h0;
     always @(posedge g_len$clock) g_len$q <= g_len$d;
     initial g_tip$q = 9'h0;
@@ -1847,6 +1919,21 @@ module perch_extractor(clock,reset,start,max_vote,ext_addr,ext_slice,ext_upper,e
         run_tail$clock = clock;
         gap$clock = clock;
         loc_len$clock = clock;
+        ca_valid$clock = clock;
+        ca_tip$clock = clock;
+        ca_tail$clock = clock;
+        cb_valid$clock = clock;
+        cb_tip$clock = clock;
+        cb_len$clock = clock;
+        cb_c2$clock = clock;
+        cc_valid$clock = clock;
+        cc_tip$clock = clock;
+        cc_len$clock = clock;
+        cc_c2$clock = clock;
+        cc_abs$clock = clock;
+        drain$clock = clock;
+        blunt_ok$clock = clock;
+        mul_idle$clock = clock;
         loc_tip$clock = clock;
         loc_c2$clock = clock;
         loc_abs$clock = clock;
@@ -1880,6 +1967,21 @@ module perch_extractor(clock,reset,start,max_vote,ext_addr,ext_slice,ext_upper,e
         run_tail$d = run_tail$q;
         gap$d = gap$q;
         loc_len$d = loc_len$q;
+        ca_valid$d = ca_valid$q;
+        ca_tip$d = ca_tip$q;
+        ca_tail$d = ca_tail$q;
+        cb_valid$d = cb_valid$q;
+        cb_tip$d = cb_tip$q;
+        cb_len$d = cb_len$q;
+        cb_c2$d = cb_c2$q;
+        cc_valid$d = cc_valid$q;
+        cc_tip$d = cc_tip$q;
+        cc_len$d = cc_len$q;
+        cc_c2$d = cc_c2$q;
+        cc_abs$d = cc_abs$q;
+        drain$d = drain$q;
+        blunt_ok$d = blunt_ok$q;
+        mul_idle$d = mul_idle$q;
         loc_tip$d = loc_tip$q;
         loc_c2$d = loc_c2$q;
         loc_abs$d = loc_abs$q;
@@ -1965,17 +2067,28 @@ module perch_extractor(clock,reset,start,max_vote,ext_addr,ext_slice,ext_upper,e
             here_before$d = here;
             below_before$d = below;
         end
-        cand_len = cand_tip - cand_tail + 9'h1;
-        cand_c2 = {7'h0, cand_tip} + {7'h0, cand_tail} - two_rho_max;
-        cand_abs = cand_c2;
-        if (|(cand_c2 & sign16)) begin
-            cand_abs = zero16 - cand_c2;
+        blunt_ok$d = ({55'h0, loc_len$q} << 32'h8) >= mul$product;
+        mul_idle$d = ~mul$busy;
+        ca_valid$d = cand;
+        ca_tip$d = cand_tip;
+        ca_tail$d = cand_tail;
+        cb_valid$d = ca_valid$q;
+        cb_tip$d = ca_tip$q;
+        cb_len$d = ca_tip$q - ca_tail$q + 9'h1;
+        cb_c2$d = {7'h0, ca_tip$q} + {7'h0, ca_tail$q} - two_rho_max;
+        cc_valid$d = cb_valid$q;
+        cc_tip$d = cb_tip$q;
+        cc_len$d = cb_len$q;
+        cc_c2$d = cb_c2$q;
+        cc_abs$d = cb_c2$q;
+        if (|(cb_c2$q & sign16)) begin
+            cc_abs$d = zero16 - cb_c2$q;
         end
-        if (cand & (cand_len >= d_min) & (cand_len <= d_max) & (cand_abs <= two_r_v) & ((loc_len$q == 9'h0) | (cand_len > loc_len$q) | ((cand_len == loc_len$q) & (cand_abs < loc_abs$q)))) begin
-            loc_len$d = cand_len;
-            loc_tip$d = cand_tip;
-            loc_c2$d = cand_c2;
-            loc_abs$d = cand_abs;
+        if (cc_valid$q & (cc_len$q >= d_min) & (cc_len$q <= d_max) & (cc_abs$q <= two_r_v) & ((loc_len$q == 9'h0) | (cc_len$q > loc_len$q) | ((cc_len$q == loc_len$q) & (cc_abs$q < loc_abs$q)))) begin
+            loc_len$d = cc_len$q;
+            loc_tip$d = cc_tip$q;
+            loc_c2$d = cc_c2$q;
+            loc_abs$d = cc_abs$q;
         end
         div$den = {23'h0, count$q} << 32'h1;
         div_num = (sum_n$q << frac_shift_plus1) + {23'h0, count$q};
@@ -2032,21 +2145,25 @@ module perch_extractor(clock,reset,start,max_vote,ext_addr,ext_slice,ext_upper,e
                         end
                     end
                     if (d_valid$q & (d_cell$q == 9'h0)) begin
+                        drain$d = 3'h4;
                         state$d = ExtractState$CloseRun;
                     end
                 end
             ExtractState$CloseRun:
                 begin
                     in_run$d = 1'b0;
-                    state$d = ExtractState$RowEnd;
+                    drain$d = drain$q - 3'h1;
+                    if (~|drain$q) begin
+                        state$d = ExtractState$RowEnd;
+                    end
                 end
             ExtractState$RowEnd:
                 begin
-                    if (~mul$busy) begin
+                    if (~mul$busy & mul_idle$q) begin
                         mul$a = {23'h0, loc_len$q};
                         mul$b = blunt_q8;
                         if (measuring & |loc_len$q) begin
-                            if (|count$q & (loc_tip$q == g_tip$q) & (prev$q == row_before) & (({55'h0, loc_len$q} << 32'h8) >= mul$product)) begin
+                            if (|count$q & (loc_tip$q == g_tip$q) & (prev$q == row_before) & blunt_ok$q) begin
                                 if (loc_len$q > g_len$q) begin
                                     g_len$d = loc_len$q;
                                     mul$start = 1'b1;

@@ -89,6 +89,26 @@ pub struct Extractor {
     loc_tip: DFF<Bits<BANK_ADDR_BITS>>,
     loc_c2: DFF<Bits<16>>,
     loc_abs: DFF<Bits<16>>,
+    // A closed run on its way to the row's winner, a stage per step (length
+    // and centre, |centre|, the comparison), so each holds one carry chain.
+    ca_valid: DFF<Bit>,
+    ca_tip: DFF<Bits<BANK_ADDR_BITS>>,
+    ca_tail: DFF<Bits<BANK_ADDR_BITS>>,
+    cb_valid: DFF<Bit>,
+    cb_tip: DFF<Bits<BANK_ADDR_BITS>>,
+    cb_len: DFF<Bits<BANK_ADDR_BITS>>,
+    cb_c2: DFF<Bits<16>>,
+    cc_valid: DFF<Bit>,
+    cc_tip: DFF<Bits<BANK_ADDR_BITS>>,
+    cc_len: DFF<Bits<BANK_ADDR_BITS>>,
+    cc_c2: DFF<Bits<16>>,
+    cc_abs: DFF<Bits<16>>,
+    /// Clocks CloseRun waits for the last candidate to reach the winner.
+    drain: DFF<Bits<3>>,
+    /// The blunt-tip test (row length·256 ≥ the global length·blunt), a
+    /// register: valid a clock after the row's winner and the product settle.
+    blunt_ok: DFF<Bit>,
+    mul_idle: DFF<Bit>,
     // The global object and its running averages.
     g_len: DFF<Bits<BANK_ADDR_BITS>>,
     g_tip: DFF<Bits<BANK_ADDR_BITS>>,
@@ -111,9 +131,6 @@ pub struct Extractor {
     cand: Signal<Local, Bit>,
     cand_tip: Signal<Local, Bits<BANK_ADDR_BITS>>,
     cand_tail: Signal<Local, Bits<BANK_ADDR_BITS>>,
-    cand_len: Signal<Local, Bits<BANK_ADDR_BITS>>,
-    cand_c2: Signal<Local, Bits<16>>,
-    cand_abs: Signal<Local, Bits<16>>,
     row_n: Signal<Local, Bits<16>>,
     row_before: Signal<Local, Bits<16>>,
     mirrored: Signal<Local, Bit>,
@@ -192,6 +209,21 @@ impl Extractor {
             loc_tip: Default::default(),
             loc_c2: Default::default(),
             loc_abs: Default::default(),
+            ca_valid: Default::default(),
+            ca_tip: Default::default(),
+            ca_tail: Default::default(),
+            cb_valid: Default::default(),
+            cb_tip: Default::default(),
+            cb_len: Default::default(),
+            cb_c2: Default::default(),
+            cc_valid: Default::default(),
+            cc_tip: Default::default(),
+            cc_len: Default::default(),
+            cc_c2: Default::default(),
+            cc_abs: Default::default(),
+            drain: Default::default(),
+            blunt_ok: Default::default(),
+            mul_idle: Default::default(),
             g_len: Default::default(),
             g_tip: Default::default(),
             g_abs: Default::default(),
@@ -211,9 +243,6 @@ impl Extractor {
             cand: Default::default(),
             cand_tip: Default::default(),
             cand_tail: Default::default(),
-            cand_len: Default::default(),
-            cand_c2: Default::default(),
-            cand_abs: Default::default(),
             row_n: Default::default(),
             row_before: Default::default(),
             mirrored: Default::default(),
@@ -269,6 +298,21 @@ impl Logic for Extractor {
             run_tail,
             gap,
             loc_len,
+            ca_valid,
+            ca_tip,
+            ca_tail,
+            cb_valid,
+            cb_tip,
+            cb_len,
+            cb_c2,
+            cc_valid,
+            cc_tip,
+            cc_len,
+            cc_c2,
+            cc_abs,
+            drain,
+            blunt_ok,
+            mul_idle,
             loc_tip,
             loc_c2,
             loc_abs,
@@ -367,27 +411,39 @@ impl Logic for Extractor {
             self.here_before.d.next = self.here.val();
             self.below_before.d.next = self.below.val();
         }
-        self.cand_len.next = self.cand_tip.val() - self.cand_tail.val() + 1;
-        self.cand_c2.next = bit_cast::<16, BANK_ADDR_BITS>(self.cand_tip.val())
-            + bit_cast::<16, BANK_ADDR_BITS>(self.cand_tail.val())
+        self.blunt_ok.d.next = (bit_cast::<64, BANK_ADDR_BITS>(self.loc_len.q.val()) << 8)
+            >= self.mul.product.val();
+        self.mul_idle.d.next = !self.mul.busy.val();
+        self.ca_valid.d.next = self.cand.val();
+        self.ca_tip.d.next = self.cand_tip.val();
+        self.ca_tail.d.next = self.cand_tail.val();
+        self.cb_valid.d.next = self.ca_valid.q.val();
+        self.cb_tip.d.next = self.ca_tip.q.val();
+        self.cb_len.d.next = self.ca_tip.q.val() - self.ca_tail.q.val() + 1;
+        self.cb_c2.d.next = bit_cast::<16, BANK_ADDR_BITS>(self.ca_tip.q.val())
+            + bit_cast::<16, BANK_ADDR_BITS>(self.ca_tail.q.val())
             - self.two_rho_max.val();
-        self.cand_abs.next = self.cand_c2.val();
-        if (self.cand_c2.val() & self.sign16.val()).any() {
-            self.cand_abs.next = self.zero16.val() - self.cand_c2.val();
+        self.cc_valid.d.next = self.cb_valid.q.val();
+        self.cc_tip.d.next = self.cb_tip.q.val();
+        self.cc_len.d.next = self.cb_len.q.val();
+        self.cc_c2.d.next = self.cb_c2.q.val();
+        self.cc_abs.d.next = self.cb_c2.q.val();
+        if (self.cb_c2.q.val() & self.sign16.val()).any() {
+            self.cc_abs.d.next = self.zero16.val() - self.cb_c2.q.val();
         }
-        if self.cand.val()
-            & (self.cand_len.val() >= self.d_min.val())
-            & (self.cand_len.val() <= self.d_max.val())
-            & (self.cand_abs.val() <= self.two_r_v.val())
+        if self.cc_valid.q.val()
+            & (self.cc_len.q.val() >= self.d_min.val())
+            & (self.cc_len.q.val() <= self.d_max.val())
+            & (self.cc_abs.q.val() <= self.two_r_v.val())
             & ((self.loc_len.q.val() == 0)
-                | (self.cand_len.val() > self.loc_len.q.val())
-                | ((self.cand_len.val() == self.loc_len.q.val())
-                    & (self.cand_abs.val() < self.loc_abs.q.val())))
+                | (self.cc_len.q.val() > self.loc_len.q.val())
+                | ((self.cc_len.q.val() == self.loc_len.q.val())
+                    & (self.cc_abs.q.val() < self.loc_abs.q.val())))
         {
-            self.loc_len.d.next = self.cand_len.val();
-            self.loc_tip.d.next = self.cand_tip.val();
-            self.loc_c2.d.next = self.cand_c2.val();
-            self.loc_abs.d.next = self.cand_abs.val();
+            self.loc_len.d.next = self.cc_len.q.val();
+            self.loc_tip.d.next = self.cc_tip.q.val();
+            self.loc_c2.d.next = self.cc_c2.q.val();
+            self.loc_abs.d.next = self.cc_abs.q.val();
         }
 
         // Rounded signed division for the averages: floor((2·num + den) / (2·den)).
@@ -447,23 +503,29 @@ impl Logic for Extractor {
                     }
                 }
                 if self.d_valid.q.val() & (self.d_cell.q.val() == 0) {
+                    self.drain.d.next = 4.into();
                     self.state.d.next = ExtractState::CloseRun;
                 }
             }
             ExtractState::CloseRun => {
+                // The open run is a candidate on the first clock; the
+                // candidate stages empty and `blunt_ok` follows the row's
+                // winner before RowEnd reads them.
                 self.in_run.d.next = false;
-                self.state.d.next = ExtractState::RowEnd;
+                self.drain.d.next = self.drain.q.val() - 1;
+                if !self.drain.q.val().any() {
+                    self.state.d.next = ExtractState::RowEnd;
+                }
             }
             ExtractState::RowEnd => {
-                if !self.mul.busy.val() {
+                if !self.mul.busy.val() & self.mul_idle.q.val() {
                     self.mul.a.next = bit_cast::<32, BANK_ADDR_BITS>(self.loc_len.q.val());
                     self.mul.b.next = self.blunt_q8.val();
                     if self.measuring.val() & self.loc_len.q.val().any() {
                         if self.count.q.val().any()
                             & (self.loc_tip.q.val() == self.g_tip.q.val())
                             & (self.prev.q.val() == self.row_before.val())
-                            & ((bit_cast::<64, BANK_ADDR_BITS>(self.loc_len.q.val()) << 8)
-                                >= self.mul.product.val())
+                            & self.blunt_ok.q.val()
                         {
                             // Blunt tip: this row joins the average.
                             if self.loc_len.q.val() > self.g_len.q.val() {
