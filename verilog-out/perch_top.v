@@ -1601,6 +1601,12 @@ module perch_extractor(clock,reset,start,max_vote,ext_addr,ext_slice,ext_upper,e
     reg  issuing$d /*verilator isolate_assignments*/;
     reg  issuing$q;
     reg  issuing$clock /*verilator isolate_assignments*/;
+    reg  i_valid$d /*verilator isolate_assignments*/;
+    reg  i_valid$q;
+    reg  i_valid$clock /*verilator isolate_assignments*/;
+    reg  [8:0] i_cell$d /*verilator isolate_assignments*/;
+    reg  [8:0] i_cell$q;
+    reg  i_cell$clock /*verilator isolate_assignments*/;
     reg  d_valid$d /*verilator isolate_assignments*/;
     reg  d_valid$q;
     reg  d_valid$clock /*verilator isolate_assignments*/;
@@ -1780,6 +1786,10 @@ module perch_extractor(clock,reset,start,max_vote,ext_addr,ext_slice,ext_upper,e
     always @(posedge bin_at$clock) bin_at$q <= bin_at$d;
     initial issuing$q = 1'h0;
     always @(posedge issuing$clock) issuing$q <= issuing$d;
+    initial i_valid$q = 1'h0;
+    always @(posedge i_valid$clock) i_valid$q <= i_valid$d;
+    initial i_cell$q = 9'h0;
+    always @(posedge i_cell$clock) i_cell$q <= i_cell$d;
     initial d_valid$q = 1'h0;
     always @(posedge d_valid$clock) d_valid$q <= d_valid$d;
     initial d_cell$q = 9'h0;
@@ -1909,6 +1919,8 @@ module perch_extractor(clock,reset,start,max_vote,ext_addr,ext_slice,ext_upper,e
         upper$clock = clock;
         bin_at$clock = clock;
         issuing$clock = clock;
+        i_valid$clock = clock;
+        i_cell$clock = clock;
         d_valid$clock = clock;
         d_cell$clock = clock;
         above_before$clock = clock;
@@ -1957,6 +1969,8 @@ module perch_extractor(clock,reset,start,max_vote,ext_addr,ext_slice,ext_upper,e
         upper$d = upper$q;
         bin_at$d = bin_at$q;
         issuing$d = issuing$q;
+        i_valid$d = i_valid$q;
+        i_cell$d = i_cell$q;
         d_valid$d = d_valid$q;
         d_cell$d = d_cell$q;
         above_before$d = above_before$q;
@@ -2017,9 +2031,11 @@ module perch_extractor(clock,reset,start,max_vote,ext_addr,ext_slice,ext_upper,e
         if (mirrored) begin
             ext_addr = last_cell - bin_at$q;
         end
-        line_buffer$read_address = perch_trunc_9_8(bin_at$q);
-        d_valid$d = issuing$q;
-        d_cell$d = bin_at$q;
+        i_valid$d = issuing$q;
+        i_cell$d = bin_at$q;
+        line_buffer$read_address = perch_trunc_9_8(i_cell$q);
+        d_valid$d = i_valid$q;
+        d_cell$d = i_cell$q;
         below = ext_data >= thr$q;
         here = line_buffer$read_data[32'h0];
         above = line_buffer$read_data[32'h1];
@@ -2731,7 +2747,7 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     // Constant declarations
     localparam  drain_last = 16'h6a;
     localparam  scan_reads = 16'h1fe;
-    localparam  scan_last = 16'h200;
+    localparam  scan_last = 16'h201;
     localparam  last_slot = 10'b110010;
     localparam  lower_count = 10'b110011;
     localparam  clear_last = 16'h1fd;
@@ -4466,6 +4482,18 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     reg  [8:0] data_bin$d /*verilator isolate_assignments*/;
     reg  [8:0] data_bin$q;
     reg  data_bin$clock /*verilator isolate_assignments*/;
+    reg  data2_valid$d /*verilator isolate_assignments*/;
+    reg  data2_valid$q;
+    reg  data2_valid$clock /*verilator isolate_assignments*/;
+    reg  data2_outer$d /*verilator isolate_assignments*/;
+    reg  data2_outer$q;
+    reg  data2_outer$clock /*verilator isolate_assignments*/;
+    reg  data2_upper$d /*verilator isolate_assignments*/;
+    reg  data2_upper$q;
+    reg  data2_upper$clock /*verilator isolate_assignments*/;
+    reg  [8:0] data2_bin$d /*verilator isolate_assignments*/;
+    reg  [8:0] data2_bin$q;
+    reg  data2_bin$clock /*verilator isolate_assignments*/;
     reg  lane_in_valid$d /*verilator isolate_assignments*/;
     reg  lane_in_valid$q;
     reg  lane_in_valid$clock /*verilator isolate_assignments*/;
@@ -6420,6 +6448,14 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     always @(posedge data_upper$clock) data_upper$q <= data_upper$d;
     initial data_bin$q = 9'h0;
     always @(posedge data_bin$clock) data_bin$q <= data_bin$d;
+    initial data2_valid$q = 1'h0;
+    always @(posedge data2_valid$clock) data2_valid$q <= data2_valid$d;
+    initial data2_outer$q = 1'h0;
+    always @(posedge data2_outer$clock) data2_outer$q <= data2_outer$d;
+    initial data2_upper$q = 1'h0;
+    always @(posedge data2_upper$clock) data2_upper$q <= data2_upper$d;
+    initial data2_bin$q = 9'h0;
+    always @(posedge data2_bin$clock) data2_bin$q <= data2_bin$d;
     initial lane_in_valid$q = 1'h0;
     always @(posedge lane_in_valid$clock) lane_in_valid$q <= lane_in_valid$d;
     initial lane_in_outer$q = 1'h0;
@@ -6480,6 +6516,10 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         data_outer$clock = clock;
         data_upper$clock = clock;
         data_bin$clock = clock;
+        data2_valid$clock = clock;
+        data2_outer$clock = clock;
+        data2_upper$clock = clock;
+        data2_bin$clock = clock;
         lane_in_valid$clock = clock;
         lane_in_outer$clock = clock;
         lane_in_upper$clock = clock;
@@ -6501,6 +6541,10 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         data_outer$d = data_outer$q;
         data_upper$d = data_upper$q;
         data_bin$d = data_bin$q;
+        data2_valid$d = data2_valid$q;
+        data2_outer$d = data2_outer$q;
+        data2_upper$d = data2_upper$q;
+        data2_bin$d = data2_bin$q;
         lane_in_valid$d = lane_in_valid$q;
         lane_in_outer$d = lane_in_outer$q;
         lane_in_upper$d = lane_in_upper$q;
@@ -7991,10 +8035,14 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         end
         lane_in_lo$d = mux_data_lo;
         lane_in_hi$d = mux_data_hi;
-        lane_in_valid$d = data_valid$q;
-        lane_in_outer$d = data_outer$q;
-        lane_in_upper$d = data_upper$q;
-        lane_in_bin$d = data_bin$q;
+        data2_valid$d = data_valid$q;
+        data2_outer$d = data_outer$q;
+        data2_upper$d = data_upper$q;
+        data2_bin$d = data_bin$q;
+        lane_in_valid$d = data2_valid$q;
+        lane_in_outer$d = data2_outer$q;
+        lane_in_upper$d = data2_upper$q;
+        lane_in_bin$d = data2_bin$q;
         lane_lo$read_data = lane_in_lo$q;
         lane_hi$read_data = lane_in_hi$q;
         ext_data = mux_data_lo;
@@ -8668,12 +8716,15 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,done,threshold,use
     localparam OtsuState$Latch = 1;
     localparam OtsuState$Read = 2;
     localparam OtsuState$Data = 3;
-    localparam OtsuState$Accumulate = 4;
-    localparam OtsuState$Square = 5;
-    localparam OtsuState$Cross = 6;
-    localparam OtsuState$Next = 7;
-    localparam OtsuState$Guard = 8;
-    localparam OtsuState$GuardWait = 9;
+    localparam OtsuState$Sum = 4;
+    localparam OtsuState$Products = 5;
+    localparam OtsuState$Accumulate = 6;
+    localparam OtsuState$StartSquare = 7;
+    localparam OtsuState$Square = 8;
+    localparam OtsuState$Cross = 9;
+    localparam OtsuState$Next = 10;
+    localparam OtsuState$Guard = 11;
+    localparam OtsuState$GuardWait = 12;
 
     // Stub signals
     reg  [7:0] hist$read_address /*verilator isolate_assignments*/;
@@ -8791,14 +8842,25 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,done,threshold,use
     reg  done_reg$d /*verilator isolate_assignments*/;
     reg  done_reg$q;
     reg  done_reg$clock /*verilator isolate_assignments*/;
+    reg  [18:0] h_r$d /*verilator isolate_assignments*/;
+    reg  [18:0] h_r$q;
+    reg  h_r$clock /*verilator isolate_assignments*/;
+    reg  cross_gt$d /*verilator isolate_assignments*/;
+    reg  cross_gt$q;
+    reg  cross_gt$clock /*verilator isolate_assignments*/;
+    reg  cross_eq$d /*verilator isolate_assignments*/;
+    reg  cross_eq$q;
+    reg  cross_eq$clock /*verilator isolate_assignments*/;
+    reg  cross_idle$d /*verilator isolate_assignments*/;
+    reg  cross_idle$q;
+    reg  cross_idle$clock /*verilator isolate_assignments*/;
 
     // Local signals
     reg  [7:0] bin /*verilator isolate_assignments*/;
     reg  [18:0] h /*verilator isolate_assignments*/;
-    reg  [18:0] w0_new /*verilator isolate_assignments*/;
     reg  [27:0] a_abs /*verilator isolate_assignments*/;
     reg  [46:0] d_new /*verilator isolate_assignments*/;
-    reg  [46:0] d_new_abs /*verilator isolate_assignments*/;
+    reg  [46:0] d_now_abs /*verilator isolate_assignments*/;
     reg  [9:0] current /*verilator isolate_assignments*/;
     reg  [48:0] scaled_d /*verilator isolate_assignments*/;
     reg  [8:0] plateau_sum /*verilator isolate_assignments*/;
@@ -8911,6 +8973,14 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,done,threshold,use
     always @(posedge used_reg$clock) used_reg$q <= used_reg$d;
     initial done_reg$q = 1'h0;
     always @(posedge done_reg$clock) done_reg$q <= done_reg$d;
+    initial h_r$q = 19'h0;
+    always @(posedge h_r$clock) h_r$q <= h_r$d;
+    initial cross_gt$q = 1'h0;
+    always @(posedge cross_gt$clock) cross_gt$q <= cross_gt$d;
+    initial cross_eq$q = 1'h0;
+    always @(posedge cross_eq$clock) cross_eq$q <= cross_eq$d;
+    initial cross_idle$q = 1'h0;
+    always @(posedge cross_idle$clock) cross_idle$q <= cross_idle$d;
 
     // The low 8 of 10 bits (rust-hdl's bit_cast to a narrower width).
     // Inlined into the block's one process, its result variable looks like a
@@ -8975,6 +9045,10 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,done,threshold,use
         otsu_value$clock = clock;
         used_reg$clock = clock;
         done_reg$clock = clock;
+        h_r$clock = clock;
+        cross_gt$clock = clock;
+        cross_eq$clock = clock;
+        cross_idle$clock = clock;
         state$d = state$q;
         inc_pending$d = inc_pending$q;
         inc_bin$d = inc_bin$q;
@@ -8999,6 +9073,10 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,done,threshold,use
         otsu_value$d = otsu_value$q;
         used_reg$d = used_reg$q;
         done_reg$d = done_reg$q;
+        h_r$d = h_r$q;
+        cross_gt$d = cross_gt$q;
+        cross_eq$d = cross_eq$q;
+        cross_idle$d = cross_idle$q;
         hist$read_clock = clock;
         hist$write_clock = clock;
         mul_ha$clock = clock;
@@ -9016,7 +9094,9 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,done,threshold,use
         if (enabled) begin
             h = hist$read_data;
         end
-        w0_new = w0$q + h;
+        if (state$q == OtsuState$Data) begin
+            h_r$d = h;
+        end
         a_abs = a$q;
         if (|(a$q & sign_a)) begin
             a_abs = zero_a - a$q;
@@ -9025,10 +9105,13 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,done,threshold,use
         if (|(a$q & sign_a)) begin
             d_new = d$q - mul_ha$product;
         end
-        d_new_abs = d_new;
-        if (|(d_new & sign_d)) begin
-            d_new_abs = zero_d - d_new;
+        d_now_abs = d$q;
+        if (|(d$q & sign_d)) begin
+            d_now_abs = zero_d - d$q;
         end
+        cross_gt$d = mul_l$product > mul_r$product;
+        cross_eq$d = mul_l$product == mul_r$product;
+        cross_idle$d = ~mul_l$busy & ~mul_r$busy;
         scaled_d = {2'h0, best_d_abs$q} << 32'h2;
         guard_rhs = {3'h0, mul_guard$product};
         plateau_sum = {1'h0, best_t$q} + {1'h0, best_last$q};
@@ -9046,11 +9129,11 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,done,threshold,use
         mul_r$start = 1'b0;
         mul_guard$start = 1'b0;
         mul_ha$a = a_abs;
-        mul_ha$b = h;
-        mul_den$a = w0_new;
-        mul_den$b = n$q - w0_new;
-        mul_sq$a = d_new_abs;
-        mul_sq$b = d_new_abs;
+        mul_ha$b = h_r$q;
+        mul_den$a = w0$q;
+        mul_den$b = n$q - w0$q;
+        mul_sq$a = d_now_abs;
+        mul_sq$b = d_now_abs;
         mul_l$a = perch_trunc_94_92(mul_sq$product);
         mul_l$b = best_den$q;
         mul_r$a = best_d2$q;
@@ -9101,26 +9184,38 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,done,threshold,use
                     hist$write_enable = enabled;
                     hist$write_address = t$q;
                     hist$write_data = 19'h0;
-                    w0$d = w0_new;
+                    state$d = OtsuState$Sum;
+                end
+            OtsuState$Sum:
+                begin
+                    w0$d = w0$q + h_r$q;
                     state$d = OtsuState$Next;
                     if (t$q <= t_hi) begin
-                        mul_ha$start = 1'b1;
-                        mul_den$start = 1'b1;
-                        state$d = OtsuState$Accumulate;
+                        state$d = OtsuState$Products;
                     end
+                end
+            OtsuState$Products:
+                begin
+                    mul_ha$start = 1'b1;
+                    mul_den$start = 1'b1;
+                    state$d = OtsuState$Accumulate;
                 end
             OtsuState$Accumulate:
                 begin
                     if (~mul_ha$busy & ~mul_den$busy) begin
                         d$d = d_new;
-                        d_abs$d = d_new_abs;
                         den$d = perch_trunc_38_36(mul_den$product);
                         state$d = OtsuState$Next;
                         if (t$q >= t_lo) begin
-                            mul_sq$start = 1'b1;
-                            state$d = OtsuState$Square;
+                            state$d = OtsuState$StartSquare;
                         end
                     end
+                end
+            OtsuState$StartSquare:
+                begin
+                    d_abs$d = d_now_abs;
+                    mul_sq$start = 1'b1;
+                    state$d = OtsuState$Square;
                 end
             OtsuState$Square:
                 begin
@@ -9133,8 +9228,8 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,done,threshold,use
                 end
             OtsuState$Cross:
                 begin
-                    if (~mul_l$busy & ~mul_r$busy) begin
-                        if (|den$q & (mul_l$product > mul_r$product)) begin
+                    if (~mul_l$busy & ~mul_r$busy & cross_idle$q) begin
+                        if (|den$q & cross_gt$q) begin
                             found$d = 1'b1;
                             best_t$d = t$q;
                             best_last$d = t$q;
@@ -9142,7 +9237,7 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,done,threshold,use
                             best_d2$d = d2$q;
                             best_den$d = den$q;
                         end
-                        else if (|den$q & found$q & (mul_l$product == mul_r$product) & (t$q == after_best)) begin
+                        else if (|den$q & found$q & cross_eq$q & (t$q == after_best)) begin
                             best_last$d = t$q;
                         end
                         state$d = OtsuState$Next;
@@ -9775,6 +9870,9 @@ module perch_slices(clock,p_in,q_in,valid_in,inner_in,p_next,q_next,valid_out,in
     output reg  [11:0] read_data /*verilator isolate_assignments*/;
 
     // Stub signals
+    reg  [11:0] read_reg$d /*verilator isolate_assignments*/;
+    reg  [11:0] read_reg$q;
+    reg  read_reg$clock /*verilator isolate_assignments*/;
     reg  unit$clock /*verilator isolate_assignments*/;
     reg  [19:0] unit$p_in /*verilator isolate_assignments*/;
     reg  [19:0] unit$q_in /*verilator isolate_assignments*/;
@@ -9799,6 +9897,8 @@ module perch_slices(clock,p_in,q_in,valid_in,inner_in,p_next,q_next,valid_out,in
     wire  [11:0] bank$read_data;
 
     // Sub module instances
+    initial read_reg$q = 12'h0;
+    always @(posedge read_reg$clock) read_reg$q <= read_reg$d;
     perch_unit unit(
         .clock(unit$clock),
         .p_in(unit$p_in),
@@ -9847,7 +9947,9 @@ module perch_slices(clock,p_in,q_in,valid_in,inner_in,p_next,q_next,valid_out,in
         bank$write_en = selected & lane_write;
         bank$write_addr = lane_addr;
         bank$write_data = lane_data;
-        read_data = bank$read_data;
+        read_reg$clock = clock;
+        read_reg$d = bank$read_data;
+        read_data = read_reg$q;
     end
 
 endmodule

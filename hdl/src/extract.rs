@@ -73,6 +73,10 @@ pub struct Extractor {
     upper: DFF<Bit>,
     bin_at: DFF<Bits<BANK_ADDR_BITS>>,
     issuing: DFF<Bit>,
+    /// The cell issued a clock ago (the port's read takes `READ_LATENCY`;
+    /// the line buffer is read a clock later to match).
+    i_valid: DFF<Bit>,
+    i_cell: DFF<Bits<BANK_ADDR_BITS>>,
     d_valid: DFF<Bit>,
     d_cell: DFF<Bits<BANK_ADDR_BITS>>,
     above_before: DFF<Bit>,
@@ -195,6 +199,8 @@ impl Extractor {
             upper: Default::default(),
             bin_at: Default::default(),
             issuing: Default::default(),
+            i_valid: Default::default(),
+            i_cell: Default::default(),
             d_valid: Default::default(),
             d_cell: Default::default(),
             above_before: Default::default(),
@@ -288,6 +294,8 @@ impl Logic for Extractor {
             upper,
             bin_at,
             issuing,
+            i_valid,
+            i_cell,
             d_valid,
             d_cell,
             above_before,
@@ -355,9 +363,11 @@ impl Logic for Extractor {
         if self.mirrored.val() {
             self.ext_addr.next = self.last_cell.val() - self.bin_at.q.val();
         }
-        self.line_buffer.read_address.next = bit_cast::<8, BANK_ADDR_BITS>(self.bin_at.q.val());
-        self.d_valid.d.next = self.issuing.q.val();
-        self.d_cell.d.next = self.bin_at.q.val();
+        self.i_valid.d.next = self.issuing.q.val();
+        self.i_cell.d.next = self.bin_at.q.val();
+        self.line_buffer.read_address.next = bit_cast::<8, BANK_ADDR_BITS>(self.i_cell.q.val());
+        self.d_valid.d.next = self.i_valid.q.val();
+        self.d_cell.d.next = self.i_cell.q.val();
 
         // Data stage: rows n+1 (bank, thresholded), n and n−1 (line buffer).
         self.below.next = self.ext_data.val() >= self.thr.q.val();

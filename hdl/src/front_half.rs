@@ -5,9 +5,9 @@
 //!
 //! Phases after the frame's last pixel (cycles at the default configuration):
 //!   drain    K/2 + 6                the last pixel's votes leave the pipeline (107)
-//!   scan     ceil(K/4)·2·(2·bins+3) addition and suppression: two lanes, each
+//!   scan     ceil(K/4)·2·(2·bins+4) addition and suppression: two lanes, each
 //!                                   serving half of the slices, one slice at a
-//!                                   time, angle n then K/2 + n (52,326)
+//!                                   time, angle n then K/2 + n (52,428)
 //!   reduce   1                      the larger of the two lanes' maxima
 //!   hold     —                      `frame_done`; the extraction reads the combined
 //!                                   space through the `ext_*` port until `release_banks`
@@ -26,7 +26,7 @@ use crate::layout::{BANK_ADDR_BITS, COUNT_BITS};
 use crate::layout::{SLICE_ADDR_BITS, UPPER_BASE};
 use crate::otsu::Otsu;
 use crate::params::Params;
-use crate::pipeline_slice::PipelineSlice;
+use crate::pipeline_slice::{PipelineSlice, READ_LATENCY};
 use rust_hdl::prelude::*;
 
 #[derive(Copy, Clone, Debug, PartialEq, LogicState)]
@@ -53,7 +53,7 @@ impl PhaseLengths {
         let bins = p.rho_bins() as u64;
         PhaseLengths {
             drain: p.half_angles() as u64 + 6,
-            scan: lower_slices(p) as u64 * 2 * (2 * bins + 3),
+            scan: lower_slices(p) as u64 * 2 * scan_period(p),
             reduce: 1,
             clear: 2 * bins,
         }
@@ -62,6 +62,13 @@ impl PhaseLengths {
     pub fn to_result(&self) -> u64 {
         self.drain + self.scan + self.reduce
     }
+}
+
+/// Clocks one lane spends on one angle of a slice: 2·bins reads (inner and
+/// outer cell of each bin), the slice's read latency, and the lane's
+/// pipeline to its last write-back.
+pub fn scan_period(p: &Params) -> u64 {
+    2 * p.rho_bins() as u64 + READ_LATENCY + 2
 }
 
 /// Clocks per pixel the front half needs: a bank votes its two angles on two clocks.
@@ -137,6 +144,11 @@ pub struct FrontHalf {
     data_outer: DFF<Bit>,
     data_upper: DFF<Bit>,
     data_bin: DFF<Bits<BANK_ADDR_BITS>>,
+    // The same, a clock later: with the slices' read register.
+    data2_valid: DFF<Bit>,
+    data2_outer: DFF<Bit>,
+    data2_upper: DFF<Bit>,
+    data2_bin: DFF<Bits<BANK_ADDR_BITS>>,
     /// The same a clock later, with the banks' data registered after the read
     /// multiplexer: what the lanes work on (a pipeline stage between the
     /// block RAMs' outputs and the lanes' write-back).
@@ -236,6 +248,10 @@ impl FrontHalf {
             data_outer: Default::default(),
             data_upper: Default::default(),
             data_bin: Default::default(),
+            data2_valid: Default::default(),
+            data2_outer: Default::default(),
+            data2_upper: Default::default(),
+            data2_bin: Default::default(),
             lane_in_valid: Default::default(),
             lane_in_outer: Default::default(),
             lane_in_upper: Default::default(),
@@ -271,7 +287,7 @@ impl FrontHalf {
             w_hi_data: Default::default(),
             drain_last: c16(len.drain - 1),
             scan_reads: c16(2 * p.rho_bins() as u64),
-            scan_last: c16(2 * p.rho_bins() as u64 + 2),
+            scan_last: c16(scan_period(p) - 1),
             last_slot: Constant::new((lower - 1).to_bits()),
             lower_count: Constant::new(lower.to_bits()),
             clear_last: c16(len.clear - 1),
@@ -304,6 +320,10 @@ impl Logic for FrontHalf {
             data_outer,
             data_upper,
             data_bin,
+            data2_valid,
+            data2_outer,
+            data2_upper,
+            data2_bin,
             lane_in_valid,
             lane_in_outer,
             lane_in_upper,
@@ -445,10 +465,14 @@ impl Logic for FrontHalf {
         }
         self.lane_in_lo.d.next = self.mux_data_lo.val();
         self.lane_in_hi.d.next = self.mux_data_hi.val();
-        self.lane_in_valid.d.next = self.data_valid.q.val();
-        self.lane_in_outer.d.next = self.data_outer.q.val();
-        self.lane_in_upper.d.next = self.data_upper.q.val();
-        self.lane_in_bin.d.next = self.data_bin.q.val();
+        self.data2_valid.d.next = self.data_valid.q.val();
+        self.data2_outer.d.next = self.data_outer.q.val();
+        self.data2_upper.d.next = self.data_upper.q.val();
+        self.data2_bin.d.next = self.data_bin.q.val();
+        self.lane_in_valid.d.next = self.data2_valid.q.val();
+        self.lane_in_outer.d.next = self.data2_outer.q.val();
+        self.lane_in_upper.d.next = self.data2_upper.q.val();
+        self.lane_in_bin.d.next = self.data2_bin.q.val();
         self.lane_lo.read_data.next = self.lane_in_lo.q.val();
         self.lane_hi.read_data.next = self.lane_in_hi.q.val();
         self.ext_data.next = self.mux_data_lo.val();

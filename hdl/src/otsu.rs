@@ -34,9 +34,17 @@ pub enum OtsuState {
     Idle,
     Latch,
     Read,
+    /// h(t) registered out of the block RAM; its bin zeroed behind the read.
     Data,
+    /// w0 += h(t).
+    Sum,
+    /// The h·A and w0·(N − w0) products begin.
+    Products,
     Accumulate,
+    /// |d| into the squaring multiplier.
+    StartSquare,
     Square,
+    /// The cross products' comparison, registered, is read a clock after they end.
     Cross,
     Next,
     Guard,
@@ -44,15 +52,16 @@ pub enum OtsuState {
 }
 
 /// The most clocks a pass takes (from `start` to `done`): per bin below the
-/// search range a read and the h·A product, per candidate bin also w0·(N − w0),
-/// d² and the two cross products, per bin above it a read and a clear.
+/// search range a read, the sum and the h·A and w0·(N − w0) products, per
+/// candidate bin also d² and the two cross products, per bin above it a
+/// read, the sum and a clear.
 pub fn pass_clocks(p: &Params) -> u64 {
     let lo = (p.binarize.otsu_min >> OTSU_BIN_SHIFT) as u64 - 1;
     let hi = (p.binarize.otsu_max >> OTSU_BIN_SHIFT) as u64 - 1;
-    let accumulate = 2 + (OTSU_COUNT_BITS as u64 + 1) + 1;
-    let candidate = accumulate + (D_BITS as u64 + 1) + (DEN_BITS as u64 + 1);
+    let accumulate = 4 + (OTSU_COUNT_BITS as u64 + 1) + 1;
+    let candidate = accumulate + 1 + (D_BITS as u64 + 1) + (DEN_BITS as u64 + 1) + 1;
     let above = OTSU_BINS as u64 - 1 - hi;
-    1 + lo * accumulate + (hi - lo + 1) * candidate + above * 3 + 1 + 11 + 1
+    1 + lo * accumulate + (hi - lo + 1) * candidate + above * 4 + 1 + 11 + 1
 }
 
 #[derive(LogicBlock)]
@@ -107,13 +116,18 @@ pub struct Otsu {
     otsu_value: DFF<Bits<10>>,
     used_reg: DFF<Bits<10>>,
     done_reg: DFF<Bit>,
+    /// h(t), registered: the block RAM's output has no time to spare.
+    h_r: DFF<Bits<OTSU_COUNT_BITS>>,
+    /// The cross products' comparison, and both multipliers idle, registered.
+    cross_gt: DFF<Bit>,
+    cross_eq: DFF<Bit>,
+    cross_idle: DFF<Bit>,
 
     bin: Signal<Local, Bits<OTSU_BIN_BITS>>,
     h: Signal<Local, Bits<OTSU_COUNT_BITS>>,
-    w0_new: Signal<Local, Bits<OTSU_COUNT_BITS>>,
     a_abs: Signal<Local, Bits<A_BITS>>,
     d_new: Signal<Local, Bits<D_BITS>>,
-    d_new_abs: Signal<Local, Bits<D_BITS>>,
+    d_now_abs: Signal<Local, Bits<D_BITS>>,
     current: Signal<Local, Bits<10>>,
     scaled_d: Signal<Local, Bits<49>>,
     plateau_sum: Signal<Local, Bits<9>>,
@@ -179,12 +193,15 @@ impl Otsu {
             otsu_value: Default::default(),
             used_reg: Default::default(),
             done_reg: Default::default(),
+            h_r: Default::default(),
+            cross_gt: Default::default(),
+            cross_eq: Default::default(),
+            cross_idle: Default::default(),
             bin: Default::default(),
             h: Default::default(),
-            w0_new: Default::default(),
             a_abs: Default::default(),
             d_new: Default::default(),
-            d_new_abs: Default::default(),
+            d_now_abs: Default::default(),
             current: Default::default(),
             scaled_d: Default::default(),
             plateau_sum: Default::default(),
@@ -234,7 +251,11 @@ impl Logic for Otsu {
             use_otsu,
             otsu_value,
             used_reg,
-            done_reg
+            done_reg,
+            h_r,
+            cross_gt,
+            cross_eq,
+            cross_idle
         );
         self.hist.read_clock.next = self.clock.val();
         self.hist.write_clock.next = self.clock.val();
@@ -254,7 +275,9 @@ impl Logic for Otsu {
         if self.enabled.val() {
             self.h.next = self.hist.read_data.val();
         }
-        self.w0_new.next = self.w0.q.val() + self.h.val();
+        if self.state.q.val() == OtsuState::Data {
+            self.h_r.d.next = self.h.val();
+        }
         self.a_abs.next = self.a.q.val();
         if (self.a.q.val() & self.sign_a.val()).any() {
             self.a_abs.next = self.zero_a.val() - self.a.q.val();
@@ -263,10 +286,13 @@ impl Logic for Otsu {
         if (self.a.q.val() & self.sign_a.val()).any() {
             self.d_new.next = self.d.q.val() - self.mul_ha.product.val();
         }
-        self.d_new_abs.next = self.d_new.val();
-        if (self.d_new.val() & self.sign_d.val()).any() {
-            self.d_new_abs.next = self.zero_d.val() - self.d_new.val();
+        self.d_now_abs.next = self.d.q.val();
+        if (self.d.q.val() & self.sign_d.val()).any() {
+            self.d_now_abs.next = self.zero_d.val() - self.d.q.val();
         }
+        self.cross_gt.d.next = self.mul_l.product.val() > self.mul_r.product.val();
+        self.cross_eq.d.next = self.mul_l.product.val() == self.mul_r.product.val();
+        self.cross_idle.d.next = !self.mul_l.busy.val() & !self.mul_r.busy.val();
         self.scaled_d.next = bit_cast::<49, D_BITS>(self.best_d_abs.q.val()) << 2;
         self.guard_rhs.next = bit_cast::<49, 46>(self.mul_guard.product.val());
         self.plateau_sum.next = bit_cast::<9, OTSU_BIN_BITS>(self.best_t.q.val())
@@ -288,11 +314,11 @@ impl Logic for Otsu {
         self.mul_r.start.next = false;
         self.mul_guard.start.next = false;
         self.mul_ha.a.next = self.a_abs.val();
-        self.mul_ha.b.next = self.h.val();
-        self.mul_den.a.next = self.w0_new.val();
-        self.mul_den.b.next = self.n.q.val() - self.w0_new.val();
-        self.mul_sq.a.next = self.d_new_abs.val();
-        self.mul_sq.b.next = self.d_new_abs.val();
+        self.mul_ha.b.next = self.h_r.q.val();
+        self.mul_den.a.next = self.w0.q.val();
+        self.mul_den.b.next = self.n.q.val() - self.w0.q.val();
+        self.mul_sq.a.next = self.d_now_abs.val();
+        self.mul_sq.b.next = self.d_now_abs.val();
         self.mul_l.a.next = bit_cast::<D2_BITS, 94>(self.mul_sq.product.val());
         self.mul_l.b.next = self.best_den.q.val();
         self.mul_r.a.next = self.best_d2.q.val();
@@ -344,25 +370,34 @@ impl Logic for Otsu {
                 self.hist.write_enable.next = self.enabled.val();
                 self.hist.write_address.next = self.t.q.val();
                 self.hist.write_data.next = 0.into();
-                self.w0.d.next = self.w0_new.val();
+                self.state.d.next = OtsuState::Sum;
+            }
+            OtsuState::Sum => {
+                self.w0.d.next = self.w0.q.val() + self.h_r.q.val();
                 self.state.d.next = OtsuState::Next;
                 if self.t.q.val() <= self.t_hi.val() {
-                    self.mul_ha.start.next = true;
-                    self.mul_den.start.next = true;
-                    self.state.d.next = OtsuState::Accumulate;
+                    self.state.d.next = OtsuState::Products;
                 }
+            }
+            OtsuState::Products => {
+                self.mul_ha.start.next = true;
+                self.mul_den.start.next = true;
+                self.state.d.next = OtsuState::Accumulate;
             }
             OtsuState::Accumulate => {
                 if !self.mul_ha.busy.val() & !self.mul_den.busy.val() {
                     self.d.d.next = self.d_new.val();
-                    self.d_abs.d.next = self.d_new_abs.val();
                     self.den.d.next = bit_cast::<DEN_BITS, 38>(self.mul_den.product.val());
                     self.state.d.next = OtsuState::Next;
                     if self.t.q.val() >= self.t_lo.val() {
-                        self.mul_sq.start.next = true;
-                        self.state.d.next = OtsuState::Square;
+                        self.state.d.next = OtsuState::StartSquare;
                     }
                 }
+            }
+            OtsuState::StartSquare => {
+                self.d_abs.d.next = self.d_now_abs.val();
+                self.mul_sq.start.next = true;
+                self.state.d.next = OtsuState::Square;
             }
             OtsuState::Square => {
                 if !self.mul_sq.busy.val() {
@@ -373,10 +408,8 @@ impl Logic for Otsu {
                 }
             }
             OtsuState::Cross => {
-                if !self.mul_l.busy.val() & !self.mul_r.busy.val() {
-                    if self.den.q.val().any()
-                        & (self.mul_l.product.val() > self.mul_r.product.val())
-                    {
+                if !self.mul_l.busy.val() & !self.mul_r.busy.val() & self.cross_idle.q.val() {
+                    if self.den.q.val().any() & self.cross_gt.q.val() {
                         self.found.d.next = true;
                         self.best_t.d.next = self.t.q.val();
                         self.best_last.d.next = self.t.q.val();
@@ -385,7 +418,7 @@ impl Logic for Otsu {
                         self.best_den.d.next = self.den.q.val();
                     } else if self.den.q.val().any()
                         & self.found.q.val()
-                        & (self.mul_l.product.val() == self.mul_r.product.val())
+                        & self.cross_eq.q.val()
                         & (self.t.q.val() == self.after_best.val())
                     {
                         self.best_last.d.next = self.t.q.val();

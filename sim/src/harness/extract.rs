@@ -1,12 +1,15 @@
 //! The extraction FSM in rust-hdl simulation, fed from a combined Hough space
-//! the way the front half's extraction port serves it (one clock of read latency).
+//! the way the front half's extraction port serves it (`READ_LATENCY` clocks
+//! from the address to the data).
 
 use super::tick;
 use crate::model::extract::Extraction;
 use crate::model::hough::HoughSpace;
 use perch_hdl::extract::Extractor;
+use perch_hdl::pipeline_slice::READ_LATENCY;
 use perch_hdl::Params;
 use rust_hdl::prelude::*;
+use std::collections::VecDeque;
 
 /// What the hardware extracted, and how long it took.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -44,17 +47,20 @@ pub fn run_extractor(params: &Params, combined: &HoughSpace<u32>, max_vote: u32)
     tick(&mut uut, |u| &mut u.clock);
     uut.start.next = false;
     let mut cycles = 1;
+    // The values on their way out of the port, oldest first.
+    let mut in_flight: VecDeque<u32> = VecDeque::from(vec![0; READ_LATENCY as usize - 1]);
     while !uut.done.val() {
         assert!(cycles < 10_000_000, "extraction never finished");
         let bank = uut.ext_slice.val().index() + if uut.ext_upper.val() { half } else { 0 };
         let addr = uut.ext_addr.val().index();
-        tick(&mut uut, |u| &mut u.clock);
-        cycles += 1;
-        let value = if bank < combined.angles && addr < combined.bins {
+        in_flight.push_back(if bank < combined.angles && addr < combined.bins {
             combined.get(bank, addr)
         } else {
             0
-        };
+        });
+        tick(&mut uut, |u| &mut u.clock);
+        cycles += 1;
+        let value = in_flight.pop_front().unwrap_or(0);
         uut.ext_data.next = (value as u64).to_bits();
         assert!(simulate(&mut uut, 1000), "logic did not settle");
     }
