@@ -2745,7 +2745,7 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     output reg  [9:0] scan_slot /*verilator isolate_assignments*/;
 
     // Constant declarations
-    localparam  drain_last = 16'h6a;
+    localparam  drain_last = 16'h6b;
     localparam  scan_reads = 16'h1fe;
     localparam  scan_last = 16'h201;
     localparam  last_slot = 10'b110010;
@@ -9870,9 +9870,6 @@ module perch_slices(clock,p_in,q_in,valid_in,inner_in,p_next,q_next,valid_out,in
     output reg  [11:0] read_data /*verilator isolate_assignments*/;
 
     // Stub signals
-    reg  [11:0] read_reg$d /*verilator isolate_assignments*/;
-    reg  [11:0] read_reg$q;
-    reg  read_reg$clock /*verilator isolate_assignments*/;
     reg  unit$clock /*verilator isolate_assignments*/;
     reg  [19:0] unit$p_in /*verilator isolate_assignments*/;
     reg  [19:0] unit$q_in /*verilator isolate_assignments*/;
@@ -9897,8 +9894,6 @@ module perch_slices(clock,p_in,q_in,valid_in,inner_in,p_next,q_next,valid_out,in
     wire  [11:0] bank$read_data;
 
     // Sub module instances
-    initial read_reg$q = 12'h0;
-    always @(posedge read_reg$clock) read_reg$q <= read_reg$d;
     perch_unit unit(
         .clock(unit$clock),
         .p_in(unit$p_in),
@@ -9947,9 +9942,7 @@ module perch_slices(clock,p_in,q_in,valid_in,inner_in,p_next,q_next,valid_out,in
         bank$write_en = selected & lane_write;
         bank$write_addr = lane_addr;
         bank$write_data = lane_data;
-        read_reg$clock = clock;
-        read_reg$d = bank$read_data;
-        read_data = read_reg$q;
+        read_data = bank$read_data;
     end
 
 endmodule
@@ -10001,6 +9994,27 @@ module perch_bank(clock,vote_valid,vote_inner,vote_p,vote_q,scan,scan_addr,write
     reg  [9:0] b_addr$d /*verilator isolate_assignments*/;
     reg  [9:0] b_addr$q;
     reg  b_addr$clock /*verilator isolate_assignments*/;
+    reg  [11:0] read_reg$d /*verilator isolate_assignments*/;
+    reg  [11:0] read_reg$q;
+    reg  read_reg$clock /*verilator isolate_assignments*/;
+    reg  c_valid$d /*verilator isolate_assignments*/;
+    reg  c_valid$q;
+    reg  c_valid$clock /*verilator isolate_assignments*/;
+    reg  [9:0] c_addr$d /*verilator isolate_assignments*/;
+    reg  [9:0] c_addr$q;
+    reg  c_addr$clock /*verilator isolate_assignments*/;
+    reg  b_forward$d /*verilator isolate_assignments*/;
+    reg  b_forward$q;
+    reg  b_forward$clock /*verilator isolate_assignments*/;
+    reg  c_forward$d /*verilator isolate_assignments*/;
+    reg  c_forward$q;
+    reg  c_forward$clock /*verilator isolate_assignments*/;
+    reg  [11:0] written$d /*verilator isolate_assignments*/;
+    reg  [11:0] written$q;
+    reg  written$clock /*verilator isolate_assignments*/;
+    reg  [11:0] written2$d /*verilator isolate_assignments*/;
+    reg  [11:0] written2$q;
+    reg  written2$clock /*verilator isolate_assignments*/;
 
     // Local signals
     reg  [19:0] rho /*verilator isolate_assignments*/;
@@ -10009,6 +10023,7 @@ module perch_bank(clock,vote_valid,vote_inner,vote_p,vote_q,scan,scan_addr,write
     reg  [9:0] area /*verilator isolate_assignments*/;
     reg  [9:0] angle /*verilator isolate_assignments*/;
     reg  [11:0] bumped /*verilator isolate_assignments*/;
+    reg  [11:0] current /*verilator isolate_assignments*/;
 
     // Sub module instances
     perch_ram_2 ram(
@@ -10030,6 +10045,20 @@ module perch_bank(clock,vote_valid,vote_inner,vote_p,vote_q,scan,scan_addr,write
     always @(posedge b_valid$clock) b_valid$q <= b_valid$d;
     initial b_addr$q = 10'h0;
     always @(posedge b_addr$clock) b_addr$q <= b_addr$d;
+    initial read_reg$q = 12'h0;
+    always @(posedge read_reg$clock) read_reg$q <= read_reg$d;
+    initial c_valid$q = 1'h0;
+    always @(posedge c_valid$clock) c_valid$q <= c_valid$d;
+    initial c_addr$q = 10'h0;
+    always @(posedge c_addr$clock) c_addr$q <= c_addr$d;
+    initial b_forward$q = 1'h0;
+    always @(posedge b_forward$clock) b_forward$q <= b_forward$d;
+    initial c_forward$q = 1'h0;
+    always @(posedge c_forward$clock) c_forward$q <= c_forward$d;
+    initial written$q = 12'h0;
+    always @(posedge written$clock) written$q <= written$d;
+    initial written2$q = 12'h0;
+    always @(posedge written2$clock) written2$q <= written2$d;
 
     // The low 10 of 20 bits (rust-hdl's bit_cast to a narrower width).
     // Inlined into the block's one process, its result variable looks like a
@@ -10051,11 +10080,25 @@ module perch_bank(clock,vote_valid,vote_inner,vote_p,vote_q,scan,scan_addr,write
         a_addr$clock = clock;
         b_valid$clock = clock;
         b_addr$clock = clock;
+        read_reg$clock = clock;
+        c_valid$clock = clock;
+        c_addr$clock = clock;
+        b_forward$clock = clock;
+        c_forward$clock = clock;
+        written$clock = clock;
+        written2$clock = clock;
         second$d = second$q;
         a_valid$d = a_valid$q;
         a_addr$d = a_addr$q;
         b_valid$d = b_valid$q;
         b_addr$d = b_addr$q;
+        read_reg$d = read_reg$q;
+        c_valid$d = c_valid$q;
+        c_addr$d = c_addr$q;
+        b_forward$d = b_forward$q;
+        c_forward$d = c_forward$q;
+        written$d = written$q;
+        written2$d = written2$q;
         ram$read_clock = clock;
         ram$write_clock = clock;
         second$d = vote_valid;
@@ -10078,20 +10121,31 @@ module perch_bank(clock,vote_valid,vote_inner,vote_p,vote_q,scan,scan_addr,write
             ram$read_address = scan_addr;
         end
         b_valid$d = a_valid$q;
+        b_forward$d = a_valid$q & c_valid$q & (a_addr$q == c_addr$q);
+        c_forward$d = b_forward$q;
         b_addr$d = a_addr$q;
-        bumped = ram$read_data;
-        if (ram$read_data < saturate) begin
-            bumped = ram$read_data + 12'h1;
+        read_reg$d = ram$read_data;
+        c_valid$d = b_valid$q;
+        c_addr$d = b_addr$q;
+        current = read_reg$q;
+        if (c_forward$q) begin
+            current = written2$q;
         end
+        bumped = current;
+        if (current < saturate) begin
+            bumped = current + 12'h1;
+        end
+        written$d = bumped;
+        written2$d = written$q;
         ram$write_enable = write_en;
         ram$write_address = write_addr;
         ram$write_data = write_data;
-        if (b_valid$q) begin
+        if (c_valid$q) begin
             ram$write_enable = 1'b1;
-            ram$write_address = b_addr$q;
+            ram$write_address = c_addr$q;
             ram$write_data = bumped;
         end
-        read_data = ram$read_data;
+        read_data = read_reg$q;
     end
 
 endmodule

@@ -4,7 +4,7 @@
 //! next frame.
 //!
 //! Phases after the frame's last pixel (cycles at the default configuration):
-//!   drain    K/2 + 6                the last pixel's votes leave the pipeline (107)
+//!   drain    K/2 + 7                the last pixel's votes leave the pipeline (108)
 //!   scan     ceil(K/4)·2·(2·bins+4) addition and suppression: two lanes, each
 //!                                   serving half of the slices, one slice at a
 //!                                   time, angle n then K/2 + n (52,428)
@@ -52,7 +52,7 @@ impl PhaseLengths {
     pub fn new(p: &Params) -> PhaseLengths {
         let bins = p.rho_bins() as u64;
         PhaseLengths {
-            drain: p.half_angles() as u64 + 6,
+            drain: p.half_angles() as u64 + 7,
             scan: lower_slices(p) as u64 * 2 * scan_period(p),
             reduce: 1,
             clear: 2 * bins,

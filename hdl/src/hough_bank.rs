@@ -10,9 +10,12 @@
 //!            (ρ + 2^F + rho_max·2^(F+1)) >> (F+1) (exact: rho_max·2^(F+1) is a
 //!            whole number of bins); dropped when the sum is negative or the
 //!            cell is not below `bins`; the RAM read is issued.
-//!   stage B: the read data arrives; +1 unless saturated; written back.
-//! Two votes of one angle are at least two clocks apart, so a vote's read
-//! comes after the previous vote's write to the same angle: no forwarding.
+//!   stage B: the read data arrives and is registered (the block RAM's
+//!            output delay leaves no time for the arithmetic behind it).
+//!   stage C: +1 unless saturated; written back.
+//! Two votes of one angle are at least two clocks apart, so a vote's read may
+//! be taken on the very clock the previous vote of its angle writes the same
+//! cell: that vote's value is forwarded (`c_forward`) instead of the RAM's.
 //!
 //! Outside voting the read port and the write port serve the post-frame scan
 //! (addition and suppression, the extraction's reads, clearing), driven from outside.
@@ -39,7 +42,7 @@ pub struct HoughBank {
     pub write_en: Signal<In, Bit>,
     pub write_addr: Signal<In, Bits<SLICE_ADDR_BITS>>,
     pub write_data: Signal<In, Bits<COUNT_BITS>>,
-    /// RAM read data (one clock after the address).
+    /// RAM read data, registered (`READ_LATENCY` clocks after the address).
     pub read_data: Signal<Out, Bits<COUNT_BITS>>,
 
     ram: RAM<Bits<COUNT_BITS>, SLICE_ADDR_BITS>,
@@ -55,6 +58,17 @@ pub struct HoughBank {
     a_addr: DFF<Bits<SLICE_ADDR_BITS>>,
     b_valid: DFF<Bit>,
     b_addr: DFF<Bits<SLICE_ADDR_BITS>>,
+    read_reg: DFF<Bits<COUNT_BITS>>,
+    c_valid: DFF<Bit>,
+    c_addr: DFF<Bits<SLICE_ADDR_BITS>>,
+    /// The vote in stage B (C) had its read taken on the clock the vote
+    /// before it wrote the same cell: stage C uses that vote's value
+    /// (`written2`, the value written two clocks before its own write).
+    b_forward: DFF<Bit>,
+    c_forward: DFF<Bit>,
+    written: DFF<Bits<COUNT_BITS>>,
+    written2: DFF<Bits<COUNT_BITS>>,
+    current: Signal<Local, Bits<COUNT_BITS>>,
 
     bias: Constant<Bits<FIHT2_BITS>>,
     bin_shift: Constant<Bits<5>>,
@@ -92,6 +106,14 @@ impl HoughBank {
             a_addr: Default::default(),
             b_valid: Default::default(),
             b_addr: Default::default(),
+            read_reg: Default::default(),
+            c_valid: Default::default(),
+            c_addr: Default::default(),
+            b_forward: Default::default(),
+            c_forward: Default::default(),
+            written: Default::default(),
+            written2: Default::default(),
+            current: Default::default(),
             bias: Constant::new(((1u64 << f) + ((p.rho_max() as u64) << (f + 1))).to_bits()),
             bin_shift: Constant::new(((f + 1) as u64).to_bits()),
             sign: Constant::new((1u64 << (FIHT2_BITS - 1)).to_bits()),
@@ -106,7 +128,10 @@ impl HoughBank {
 impl Logic for HoughBank {
     #[hdl_gen]
     fn update(&mut self) {
-        dff_setup!(self, clock, second, a_valid, a_addr, b_valid, b_addr);
+        dff_setup!(
+            self, clock, second, a_valid, a_addr, b_valid, b_addr, read_reg, c_valid, c_addr,
+            b_forward, c_forward, written, written2
+        );
         self.ram.read_clock.next = self.clock.val();
         self.ram.write_clock.next = self.clock.val();
 
@@ -136,22 +161,37 @@ impl Logic for HoughBank {
             self.ram.read_address.next = self.scan_addr.val();
         }
 
-        // Stage B: increment (saturating) and write back.
+        // Stage B: the read data, registered; whether stage C's write was to
+        // the cell whose read was taken on the same clock.
         self.b_valid.d.next = self.a_valid.q.val();
+        self.b_forward.d.next =
+            self.a_valid.q.val() & self.c_valid.q.val() & (self.a_addr.q.val() == self.c_addr.q.val());
+        self.c_forward.d.next = self.b_forward.q.val();
         self.b_addr.d.next = self.a_addr.q.val();
-        self.bumped.next = self.ram.read_data.val();
-        if self.ram.read_data.val() < self.saturate.val() {
-            self.bumped.next = self.ram.read_data.val() + 1;
+        self.read_reg.d.next = self.ram.read_data.val();
+        self.c_valid.d.next = self.b_valid.q.val();
+        self.c_addr.d.next = self.b_addr.q.val();
+
+        // Stage C: increment (saturating) and write back.
+        self.current.next = self.read_reg.q.val();
+        if self.c_forward.q.val() {
+            self.current.next = self.written2.q.val();
         }
+        self.bumped.next = self.current.val();
+        if self.current.val() < self.saturate.val() {
+            self.bumped.next = self.current.val() + 1;
+        }
+        self.written.d.next = self.bumped.val();
+        self.written2.d.next = self.written.q.val();
 
         self.ram.write_enable.next = self.write_en.val();
         self.ram.write_address.next = self.write_addr.val();
         self.ram.write_data.next = self.write_data.val();
-        if self.b_valid.q.val() {
+        if self.c_valid.q.val() {
             self.ram.write_enable.next = true;
-            self.ram.write_address.next = self.b_addr.q.val();
+            self.ram.write_address.next = self.c_addr.q.val();
             self.ram.write_data.next = self.bumped.val();
         }
-        self.read_data.next = self.ram.read_data.val();
+        self.read_data.next = self.read_reg.q.val();
     }
 }

@@ -11,7 +11,7 @@ use crate::params::Params;
 use rust_hdl::prelude::*;
 
 /// Clocks from a scan or extraction address to the slice's `read_data`:
-/// the block RAM's one and the output register's.
+/// the block RAM's one and the bank's output register's.
 pub const READ_LATENCY: u64 = 2;
 
 #[derive(LogicBlock)]
@@ -38,7 +38,6 @@ pub struct PipelineSlice {
     /// address): the block RAM's output leaves no time for the read
     /// multiplexer over the slices behind it.
     pub read_data: Signal<Out, Bits<COUNT_BITS>>,
-    read_reg: DFF<Bits<COUNT_BITS>>,
 
     pub unit: Fiht2Unit,
     pub bank: HoughBank,
@@ -63,7 +62,6 @@ impl PipelineSlice {
             lane_addr: Default::default(),
             lane_data: Default::default(),
             read_data: Default::default(),
-            read_reg: Default::default(),
             unit: Fiht2Unit::new(p),
             bank: HoughBank::new(p),
         }
@@ -93,8 +91,6 @@ impl Logic for PipelineSlice {
         self.bank.write_en.next = self.selected.val() & self.lane_write.val();
         self.bank.write_addr.next = self.lane_addr.val();
         self.bank.write_data.next = self.lane_data.val();
-        self.read_reg.clock.next = self.clock.val();
-        self.read_reg.d.next = self.bank.read_data.val();
-        self.read_data.next = self.read_reg.q.val();
+        self.read_data.next = self.bank.read_data.val();
     }
 }

@@ -3,6 +3,7 @@
 
 use perch_hdl::hough_bank::HoughBank;
 use perch_hdl::layout::{cell_address, SLICE_ADDR_BITS};
+use perch_hdl::pipeline_slice::READ_LATENCY;
 use perch_hdl::Params;
 use perch_sim::harness::fiht2_bits;
 use perch_sim::harness::tick;
@@ -31,9 +32,12 @@ fn bank_after(p: &Params, votes: &[(i32, i32, bool)]) -> Vec<u64> {
     uut.scan.next = true;
     let mut cells = vec![];
     for addr in 0..1u64 << SLICE_ADDR_BITS {
-        // The address is sampled at the edge; the data is there right after it.
+        // The address is sampled at the edge; the data is there
+        // `READ_LATENCY` edges later (the address held meanwhile).
         uut.scan_addr.next = addr.to_bits();
-        tick(&mut uut, |u| &mut u.clock);
+        for _ in 0..READ_LATENCY {
+            tick(&mut uut, |u| &mut u.clock);
+        }
         cells.push(uut.read_data.val().index() as u64);
     }
     cells
