@@ -46,7 +46,7 @@ module perch_top(
     // verilator lint_off UNUSEDSIGNAL
     wire xclk_locked;
     // verilator lint_on UNUSEDSIGNAL
-                 perch_xclk xclk_gen(.clk(clk), .xclk(cam_xclk), .locked(xclk_locked));
+    perch_xclk xclk_gen(.clk(clk), .xclk(cam_xclk), .locked(xclk_locked));
     // verilator lint_off UNUSEDSIGNAL
     wire [7:0] vid_r_core;
     wire [7:0] vid_g_core;
@@ -1607,6 +1607,12 @@ module perch_extractor(clock,reset,start,max_vote,ext_addr,ext_slice,ext_upper,e
     reg  [8:0] i_cell$d /*verilator isolate_assignments*/;
     reg  [8:0] i_cell$q;
     reg  i_cell$clock /*verilator isolate_assignments*/;
+    reg  i2_valid$d /*verilator isolate_assignments*/;
+    reg  i2_valid$q;
+    reg  i2_valid$clock /*verilator isolate_assignments*/;
+    reg  [8:0] i2_cell$d /*verilator isolate_assignments*/;
+    reg  [8:0] i2_cell$q;
+    reg  i2_cell$clock /*verilator isolate_assignments*/;
     reg  d_valid$d /*verilator isolate_assignments*/;
     reg  d_valid$q;
     reg  d_valid$clock /*verilator isolate_assignments*/;
@@ -1790,6 +1796,10 @@ module perch_extractor(clock,reset,start,max_vote,ext_addr,ext_slice,ext_upper,e
     always @(posedge i_valid$clock) i_valid$q <= i_valid$d;
     initial i_cell$q = 9'h0;
     always @(posedge i_cell$clock) i_cell$q <= i_cell$d;
+    initial i2_valid$q = 1'h0;
+    always @(posedge i2_valid$clock) i2_valid$q <= i2_valid$d;
+    initial i2_cell$q = 9'h0;
+    always @(posedge i2_cell$clock) i2_cell$q <= i2_cell$d;
     initial d_valid$q = 1'h0;
     always @(posedge d_valid$clock) d_valid$q <= d_valid$d;
     initial d_cell$q = 9'h0;
@@ -1921,6 +1931,8 @@ module perch_extractor(clock,reset,start,max_vote,ext_addr,ext_slice,ext_upper,e
         issuing$clock = clock;
         i_valid$clock = clock;
         i_cell$clock = clock;
+        i2_valid$clock = clock;
+        i2_cell$clock = clock;
         d_valid$clock = clock;
         d_cell$clock = clock;
         above_before$clock = clock;
@@ -1971,6 +1983,8 @@ module perch_extractor(clock,reset,start,max_vote,ext_addr,ext_slice,ext_upper,e
         issuing$d = issuing$q;
         i_valid$d = i_valid$q;
         i_cell$d = i_cell$q;
+        i2_valid$d = i2_valid$q;
+        i2_cell$d = i2_cell$q;
         d_valid$d = d_valid$q;
         d_cell$d = d_cell$q;
         above_before$d = above_before$q;
@@ -2033,9 +2047,11 @@ module perch_extractor(clock,reset,start,max_vote,ext_addr,ext_slice,ext_upper,e
         end
         i_valid$d = issuing$q;
         i_cell$d = bin_at$q;
-        line_buffer$read_address = perch_trunc_9_8(i_cell$q);
-        d_valid$d = i_valid$q;
-        d_cell$d = i_cell$q;
+        i2_valid$d = i_valid$q;
+        i2_cell$d = i_cell$q;
+        line_buffer$read_address = perch_trunc_9_8(i2_cell$q);
+        d_valid$d = i2_valid$q;
+        d_cell$d = i2_cell$q;
         below = ext_data >= thr$q;
         here = line_buffer$read_data[32'h0];
         above = line_buffer$read_data[32'h1];
@@ -4527,14 +4543,24 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     reg  aborted$d /*verilator isolate_assignments*/;
     reg  aborted$q;
     reg  aborted$clock /*verilator isolate_assignments*/;
+    reg  [9:0] mux_lo$d /*verilator isolate_assignments*/;
+    reg  [9:0] mux_lo$q;
+    reg  mux_lo$clock /*verilator isolate_assignments*/;
+    reg  [9:0] mux_hi$d /*verilator isolate_assignments*/;
+    reg  [9:0] mux_hi$q;
+    reg  mux_hi$clock /*verilator isolate_assignments*/;
+    reg  ext_hi$d /*verilator isolate_assignments*/;
+    reg  ext_hi$q;
+    reg  ext_hi$clock /*verilator isolate_assignments*/;
+    reg  [11:0] ext_reg$d /*verilator isolate_assignments*/;
+    reg  [11:0] ext_reg$q;
+    reg  ext_reg$clock /*verilator isolate_assignments*/;
 
     // Local signals
     reg  can_take /*verilator isolate_assignments*/;
     reg  accept /*verilator isolate_assignments*/;
     reg  frame_ends /*verilator isolate_assignments*/;
     reg  clearing /*verilator isolate_assignments*/;
-    reg  [9:0] mux_lo /*verilator isolate_assignments*/;
-    reg  [9:0] mux_hi /*verilator isolate_assignments*/;
     reg  [11:0] mux_data_lo /*verilator isolate_assignments*/;
     reg  [11:0] mux_data_hi /*verilator isolate_assignments*/;
     reg  [15:0] half_counter /*verilator isolate_assignments*/;
@@ -6478,6 +6504,14 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     always @(posedge frame_open$clock) frame_open$q <= frame_open$d;
     initial aborted$q = 1'h0;
     always @(posedge aborted$clock) aborted$q <= aborted$d;
+    initial mux_lo$q = 10'h0;
+    always @(posedge mux_lo$clock) mux_lo$q <= mux_lo$d;
+    initial mux_hi$q = 10'h0;
+    always @(posedge mux_hi$clock) mux_hi$q <= mux_hi$d;
+    initial ext_hi$q = 1'h0;
+    always @(posedge ext_hi$clock) ext_hi$q <= ext_hi$d;
+    initial ext_reg$q = 12'h0;
+    always @(posedge ext_reg$clock) ext_reg$q <= ext_reg$d;
 
     // The low 9 of 16 bits (rust-hdl's bit_cast to a narrower width).
     // Inlined into the block's one process, its result variable looks like a
@@ -6520,6 +6554,10 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         data2_outer$clock = clock;
         data2_upper$clock = clock;
         data2_bin$clock = clock;
+        mux_lo$clock = clock;
+        mux_hi$clock = clock;
+        ext_hi$clock = clock;
+        ext_reg$clock = clock;
         lane_in_valid$clock = clock;
         lane_in_outer$clock = clock;
         lane_in_upper$clock = clock;
@@ -6545,6 +6583,10 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         data2_outer$d = data2_outer$q;
         data2_upper$d = data2_upper$q;
         data2_bin$d = data2_bin$q;
+        mux_lo$d = mux_lo$q;
+        mux_hi$d = mux_hi$q;
+        ext_hi$d = ext_hi$q;
+        ext_reg$d = ext_reg$q;
         lane_in_valid$d = lane_in_valid$q;
         lane_in_outer$d = lane_in_outer$q;
         lane_in_upper$d = lane_in_upper$q;
@@ -7722,315 +7764,315 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         slices$100$q_in = slices$99$q_next;
         slices$100$valid_in = slices$99$valid_out;
         slices$100$inner_in = slices$99$inner_out;
-        mux_lo = ext_slice;
-        mux_hi = ext_slice;
+        mux_lo$d = ext_slice;
+        mux_hi$d = ext_slice;
         if (phase$q == Phase$Scan) begin
-            mux_lo = slot$q;
-            mux_hi = slot_hi$q;
+            mux_lo$d = slot$q;
+            mux_hi$d = slot_hi$q;
         end
         mux_data_lo = 12'h0;
         mux_data_hi = 12'h0;
-        if (mux_lo == 10'h0) begin
+        if (mux_lo$q == 10'h0) begin
             mux_data_lo = slices$0$read_data;
         end
-        if (mux_lo == 10'h1) begin
+        if (mux_lo$q == 10'h1) begin
             mux_data_lo = slices$1$read_data;
         end
-        if (mux_lo == 10'h2) begin
+        if (mux_lo$q == 10'h2) begin
             mux_data_lo = slices$2$read_data;
         end
-        if (mux_lo == 10'h3) begin
+        if (mux_lo$q == 10'h3) begin
             mux_data_lo = slices$3$read_data;
         end
-        if (mux_lo == 10'h4) begin
+        if (mux_lo$q == 10'h4) begin
             mux_data_lo = slices$4$read_data;
         end
-        if (mux_lo == 10'h5) begin
+        if (mux_lo$q == 10'h5) begin
             mux_data_lo = slices$5$read_data;
         end
-        if (mux_lo == 10'h6) begin
+        if (mux_lo$q == 10'h6) begin
             mux_data_lo = slices$6$read_data;
         end
-        if (mux_lo == 10'h7) begin
+        if (mux_lo$q == 10'h7) begin
             mux_data_lo = slices$7$read_data;
         end
-        if (mux_lo == 10'h8) begin
+        if (mux_lo$q == 10'h8) begin
             mux_data_lo = slices$8$read_data;
         end
-        if (mux_lo == 10'h9) begin
+        if (mux_lo$q == 10'h9) begin
             mux_data_lo = slices$9$read_data;
         end
-        if (mux_lo == 10'ha) begin
+        if (mux_lo$q == 10'ha) begin
             mux_data_lo = slices$10$read_data;
         end
-        if (mux_lo == 10'hb) begin
+        if (mux_lo$q == 10'hb) begin
             mux_data_lo = slices$11$read_data;
         end
-        if (mux_lo == 10'hc) begin
+        if (mux_lo$q == 10'hc) begin
             mux_data_lo = slices$12$read_data;
         end
-        if (mux_lo == 10'hd) begin
+        if (mux_lo$q == 10'hd) begin
             mux_data_lo = slices$13$read_data;
         end
-        if (mux_lo == 10'he) begin
+        if (mux_lo$q == 10'he) begin
             mux_data_lo = slices$14$read_data;
         end
-        if (mux_lo == 10'hf) begin
+        if (mux_lo$q == 10'hf) begin
             mux_data_lo = slices$15$read_data;
         end
-        if (mux_lo == 10'h10) begin
+        if (mux_lo$q == 10'h10) begin
             mux_data_lo = slices$16$read_data;
         end
-        if (mux_lo == 10'h11) begin
+        if (mux_lo$q == 10'h11) begin
             mux_data_lo = slices$17$read_data;
         end
-        if (mux_lo == 10'h12) begin
+        if (mux_lo$q == 10'h12) begin
             mux_data_lo = slices$18$read_data;
         end
-        if (mux_lo == 10'h13) begin
+        if (mux_lo$q == 10'h13) begin
             mux_data_lo = slices$19$read_data;
         end
-        if (mux_lo == 10'h14) begin
+        if (mux_lo$q == 10'h14) begin
             mux_data_lo = slices$20$read_data;
         end
-        if (mux_lo == 10'h15) begin
+        if (mux_lo$q == 10'h15) begin
             mux_data_lo = slices$21$read_data;
         end
-        if (mux_lo == 10'h16) begin
+        if (mux_lo$q == 10'h16) begin
             mux_data_lo = slices$22$read_data;
         end
-        if (mux_lo == 10'h17) begin
+        if (mux_lo$q == 10'h17) begin
             mux_data_lo = slices$23$read_data;
         end
-        if (mux_lo == 10'h18) begin
+        if (mux_lo$q == 10'h18) begin
             mux_data_lo = slices$24$read_data;
         end
-        if (mux_lo == 10'h19) begin
+        if (mux_lo$q == 10'h19) begin
             mux_data_lo = slices$25$read_data;
         end
-        if (mux_lo == 10'h1a) begin
+        if (mux_lo$q == 10'h1a) begin
             mux_data_lo = slices$26$read_data;
         end
-        if (mux_lo == 10'h1b) begin
+        if (mux_lo$q == 10'h1b) begin
             mux_data_lo = slices$27$read_data;
         end
-        if (mux_lo == 10'h1c) begin
+        if (mux_lo$q == 10'h1c) begin
             mux_data_lo = slices$28$read_data;
         end
-        if (mux_lo == 10'h1d) begin
+        if (mux_lo$q == 10'h1d) begin
             mux_data_lo = slices$29$read_data;
         end
-        if (mux_lo == 10'h1e) begin
+        if (mux_lo$q == 10'h1e) begin
             mux_data_lo = slices$30$read_data;
         end
-        if (mux_lo == 10'h1f) begin
+        if (mux_lo$q == 10'h1f) begin
             mux_data_lo = slices$31$read_data;
         end
-        if (mux_lo == 10'h20) begin
+        if (mux_lo$q == 10'h20) begin
             mux_data_lo = slices$32$read_data;
         end
-        if (mux_lo == 10'h21) begin
+        if (mux_lo$q == 10'h21) begin
             mux_data_lo = slices$33$read_data;
         end
-        if (mux_lo == 10'h22) begin
+        if (mux_lo$q == 10'h22) begin
             mux_data_lo = slices$34$read_data;
         end
-        if (mux_lo == 10'h23) begin
+        if (mux_lo$q == 10'h23) begin
             mux_data_lo = slices$35$read_data;
         end
-        if (mux_lo == 10'h24) begin
+        if (mux_lo$q == 10'h24) begin
             mux_data_lo = slices$36$read_data;
         end
-        if (mux_lo == 10'h25) begin
+        if (mux_lo$q == 10'h25) begin
             mux_data_lo = slices$37$read_data;
         end
-        if (mux_lo == 10'h26) begin
+        if (mux_lo$q == 10'h26) begin
             mux_data_lo = slices$38$read_data;
         end
-        if (mux_lo == 10'h27) begin
+        if (mux_lo$q == 10'h27) begin
             mux_data_lo = slices$39$read_data;
         end
-        if (mux_lo == 10'h28) begin
+        if (mux_lo$q == 10'h28) begin
             mux_data_lo = slices$40$read_data;
         end
-        if (mux_lo == 10'h29) begin
+        if (mux_lo$q == 10'h29) begin
             mux_data_lo = slices$41$read_data;
         end
-        if (mux_lo == 10'h2a) begin
+        if (mux_lo$q == 10'h2a) begin
             mux_data_lo = slices$42$read_data;
         end
-        if (mux_lo == 10'h2b) begin
+        if (mux_lo$q == 10'h2b) begin
             mux_data_lo = slices$43$read_data;
         end
-        if (mux_lo == 10'h2c) begin
+        if (mux_lo$q == 10'h2c) begin
             mux_data_lo = slices$44$read_data;
         end
-        if (mux_lo == 10'h2d) begin
+        if (mux_lo$q == 10'h2d) begin
             mux_data_lo = slices$45$read_data;
         end
-        if (mux_lo == 10'h2e) begin
+        if (mux_lo$q == 10'h2e) begin
             mux_data_lo = slices$46$read_data;
         end
-        if (mux_lo == 10'h2f) begin
+        if (mux_lo$q == 10'h2f) begin
             mux_data_lo = slices$47$read_data;
         end
-        if (mux_lo == 10'h30) begin
+        if (mux_lo$q == 10'h30) begin
             mux_data_lo = slices$48$read_data;
         end
-        if (mux_lo == 10'h31) begin
+        if (mux_lo$q == 10'h31) begin
             mux_data_lo = slices$49$read_data;
         end
-        if (mux_lo == 10'h32) begin
+        if (mux_lo$q == 10'h32) begin
             mux_data_lo = slices$50$read_data;
         end
-        if (mux_hi == 10'h33) begin
+        if (mux_hi$q == 10'h33) begin
             mux_data_hi = slices$51$read_data;
         end
-        if (mux_hi == 10'h34) begin
+        if (mux_hi$q == 10'h34) begin
             mux_data_hi = slices$52$read_data;
         end
-        if (mux_hi == 10'h35) begin
+        if (mux_hi$q == 10'h35) begin
             mux_data_hi = slices$53$read_data;
         end
-        if (mux_hi == 10'h36) begin
+        if (mux_hi$q == 10'h36) begin
             mux_data_hi = slices$54$read_data;
         end
-        if (mux_hi == 10'h37) begin
+        if (mux_hi$q == 10'h37) begin
             mux_data_hi = slices$55$read_data;
         end
-        if (mux_hi == 10'h38) begin
+        if (mux_hi$q == 10'h38) begin
             mux_data_hi = slices$56$read_data;
         end
-        if (mux_hi == 10'h39) begin
+        if (mux_hi$q == 10'h39) begin
             mux_data_hi = slices$57$read_data;
         end
-        if (mux_hi == 10'h3a) begin
+        if (mux_hi$q == 10'h3a) begin
             mux_data_hi = slices$58$read_data;
         end
-        if (mux_hi == 10'h3b) begin
+        if (mux_hi$q == 10'h3b) begin
             mux_data_hi = slices$59$read_data;
         end
-        if (mux_hi == 10'h3c) begin
+        if (mux_hi$q == 10'h3c) begin
             mux_data_hi = slices$60$read_data;
         end
-        if (mux_hi == 10'h3d) begin
+        if (mux_hi$q == 10'h3d) begin
             mux_data_hi = slices$61$read_data;
         end
-        if (mux_hi == 10'h3e) begin
+        if (mux_hi$q == 10'h3e) begin
             mux_data_hi = slices$62$read_data;
         end
-        if (mux_hi == 10'h3f) begin
+        if (mux_hi$q == 10'h3f) begin
             mux_data_hi = slices$63$read_data;
         end
-        if (mux_hi == 10'h40) begin
+        if (mux_hi$q == 10'h40) begin
             mux_data_hi = slices$64$read_data;
         end
-        if (mux_hi == 10'h41) begin
+        if (mux_hi$q == 10'h41) begin
             mux_data_hi = slices$65$read_data;
         end
-        if (mux_hi == 10'h42) begin
+        if (mux_hi$q == 10'h42) begin
             mux_data_hi = slices$66$read_data;
         end
-        if (mux_hi == 10'h43) begin
+        if (mux_hi$q == 10'h43) begin
             mux_data_hi = slices$67$read_data;
         end
-        if (mux_hi == 10'h44) begin
+        if (mux_hi$q == 10'h44) begin
             mux_data_hi = slices$68$read_data;
         end
-        if (mux_hi == 10'h45) begin
+        if (mux_hi$q == 10'h45) begin
             mux_data_hi = slices$69$read_data;
         end
-        if (mux_hi == 10'h46) begin
+        if (mux_hi$q == 10'h46) begin
             mux_data_hi = slices$70$read_data;
         end
-        if (mux_hi == 10'h47) begin
+        if (mux_hi$q == 10'h47) begin
             mux_data_hi = slices$71$read_data;
         end
-        if (mux_hi == 10'h48) begin
+        if (mux_hi$q == 10'h48) begin
             mux_data_hi = slices$72$read_data;
         end
-        if (mux_hi == 10'h49) begin
+        if (mux_hi$q == 10'h49) begin
             mux_data_hi = slices$73$read_data;
         end
-        if (mux_hi == 10'h4a) begin
+        if (mux_hi$q == 10'h4a) begin
             mux_data_hi = slices$74$read_data;
         end
-        if (mux_hi == 10'h4b) begin
+        if (mux_hi$q == 10'h4b) begin
             mux_data_hi = slices$75$read_data;
         end
-        if (mux_hi == 10'h4c) begin
+        if (mux_hi$q == 10'h4c) begin
             mux_data_hi = slices$76$read_data;
         end
-        if (mux_hi == 10'h4d) begin
+        if (mux_hi$q == 10'h4d) begin
             mux_data_hi = slices$77$read_data;
         end
-        if (mux_hi == 10'h4e) begin
+        if (mux_hi$q == 10'h4e) begin
             mux_data_hi = slices$78$read_data;
         end
-        if (mux_hi == 10'h4f) begin
+        if (mux_hi$q == 10'h4f) begin
             mux_data_hi = slices$79$read_data;
         end
-        if (mux_hi == 10'h50) begin
+        if (mux_hi$q == 10'h50) begin
             mux_data_hi = slices$80$read_data;
         end
-        if (mux_hi == 10'h51) begin
+        if (mux_hi$q == 10'h51) begin
             mux_data_hi = slices$81$read_data;
         end
-        if (mux_hi == 10'h52) begin
+        if (mux_hi$q == 10'h52) begin
             mux_data_hi = slices$82$read_data;
         end
-        if (mux_hi == 10'h53) begin
+        if (mux_hi$q == 10'h53) begin
             mux_data_hi = slices$83$read_data;
         end
-        if (mux_hi == 10'h54) begin
+        if (mux_hi$q == 10'h54) begin
             mux_data_hi = slices$84$read_data;
         end
-        if (mux_hi == 10'h55) begin
+        if (mux_hi$q == 10'h55) begin
             mux_data_hi = slices$85$read_data;
         end
-        if (mux_hi == 10'h56) begin
+        if (mux_hi$q == 10'h56) begin
             mux_data_hi = slices$86$read_data;
         end
-        if (mux_hi == 10'h57) begin
+        if (mux_hi$q == 10'h57) begin
             mux_data_hi = slices$87$read_data;
         end
-        if (mux_hi == 10'h58) begin
+        if (mux_hi$q == 10'h58) begin
             mux_data_hi = slices$88$read_data;
         end
-        if (mux_hi == 10'h59) begin
+        if (mux_hi$q == 10'h59) begin
             mux_data_hi = slices$89$read_data;
         end
-        if (mux_hi == 10'h5a) begin
+        if (mux_hi$q == 10'h5a) begin
             mux_data_hi = slices$90$read_data;
         end
-        if (mux_hi == 10'h5b) begin
+        if (mux_hi$q == 10'h5b) begin
             mux_data_hi = slices$91$read_data;
         end
-        if (mux_hi == 10'h5c) begin
+        if (mux_hi$q == 10'h5c) begin
             mux_data_hi = slices$92$read_data;
         end
-        if (mux_hi == 10'h5d) begin
+        if (mux_hi$q == 10'h5d) begin
             mux_data_hi = slices$93$read_data;
         end
-        if (mux_hi == 10'h5e) begin
+        if (mux_hi$q == 10'h5e) begin
             mux_data_hi = slices$94$read_data;
         end
-        if (mux_hi == 10'h5f) begin
+        if (mux_hi$q == 10'h5f) begin
             mux_data_hi = slices$95$read_data;
         end
-        if (mux_hi == 10'h60) begin
+        if (mux_hi$q == 10'h60) begin
             mux_data_hi = slices$96$read_data;
         end
-        if (mux_hi == 10'h61) begin
+        if (mux_hi$q == 10'h61) begin
             mux_data_hi = slices$97$read_data;
         end
-        if (mux_hi == 10'h62) begin
+        if (mux_hi$q == 10'h62) begin
             mux_data_hi = slices$98$read_data;
         end
-        if (mux_hi == 10'h63) begin
+        if (mux_hi$q == 10'h63) begin
             mux_data_hi = slices$99$read_data;
         end
-        if (mux_hi == 10'h64) begin
+        if (mux_hi$q == 10'h64) begin
             mux_data_hi = slices$100$read_data;
         end
         lane_in_lo$d = mux_data_lo;
@@ -8045,10 +8087,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         lane_in_bin$d = data2_bin$q;
         lane_lo$read_data = lane_in_lo$q;
         lane_hi$read_data = lane_in_hi$q;
-        ext_data = mux_data_lo;
-        if (ext_slice >= lower_count) begin
-            ext_data = mux_data_hi;
+        ext_hi$d = ext_slice >= lower_count;
+        ext_reg$d = mux_data_lo;
+        if (ext_hi$q) begin
+            ext_reg$d = mux_data_hi;
         end
+        ext_data = ext_reg$q;
         lane_cell = {1'h0, lane_in_bin$q};
         if (lane_in_upper$q) begin
             lane_cell = {1'h0, lane_in_bin$q} | upper_base;

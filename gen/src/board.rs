@@ -27,6 +27,11 @@ const BUILTIN: &[(&str, &str)] = &[
         "nexys-a7-pins.csv",
         include_str!("../../constraints/nexys-a7-pins.csv"),
     ),
+    ("ulx3s.toml", include_str!("../../constraints/ulx3s.toml")),
+    (
+        "ulx3s-pins.csv",
+        include_str!("../../constraints/ulx3s-pins.csv"),
+    ),
 ];
 
 /// The FPGA families perch writes files for.
@@ -37,14 +42,19 @@ pub enum Family {
     Spartan6,
     /// 7-series (Artix-7): Vivado.
     Artix7,
+    /// Lattice ECP5: the open flow (yosys, nextpnr-ecp5, ecppack).
+    Ecp5,
 }
 
 impl Family {
     /// Whether a pin of this function can drive a global clock buffer:
     /// Spartan-6 `GCLK` pins; on 7-series the P side of a clock-capable pair
-    /// (`IO_L13P_T2_MRCC_15`).
+    /// (`IO_L13P_T2_MRCC_15`); on ECP5 a primary clock pin (`PCLK`).
     pub fn clock_capable(self, function: &str) -> bool {
         match self {
+            Family::Ecp5 => function
+                .split(|c: char| !c.is_ascii_alphanumeric() && c != '_')
+                .any(|w| w == "PCLK"),
             Family::Spartan6 => function.contains("GCLK"),
             Family::Artix7 => {
                 let p_side = function.strip_prefix("IO_L").is_some_and(|rest| {
@@ -60,6 +70,7 @@ impl Family {
         match self {
             Family::Spartan6 => "Spartan-6",
             Family::Artix7 => "7-series",
+            Family::Ecp5 => "ECP5",
         }
     }
 }
@@ -98,6 +109,10 @@ pub struct Board {
     #[serde(default)]
     pub config_voltage: Option<String>,
     pub iostandard: String,
+    /// ECP5: the system clock the family's PLL makes from the `clk` port
+    /// (the board's oscillator). Without it `clk` is the system clock.
+    #[serde(default)]
+    pub system_clock_hz: Option<u32>,
     /// Bits per colour channel the board wires; sets `video.color_bits`.
     #[serde(default)]
     pub video_color_bits: Option<u32>,
@@ -132,6 +147,25 @@ impl Board {
                 (bit, pin, std)
             })
             .collect()
+    }
+
+    /// The frequency of the clock the board feeds the `clk` port (the
+    /// system clock, or on ECP5 the oscillator into the PLL), in Hz.
+    pub fn input_hz(&self, params: &Params) -> Option<u32> {
+        self.period_ns(clock_port(params, ClockKind::System).name)
+            .filter(|t| *t > 0.0)
+            .map(hz_of)
+    }
+
+    /// How the family's clock primitive makes XCLK (and on ECP5 the system
+    /// clock) for these parameters, or why it cannot.
+    pub fn clock_plan(&self, params: &Params) -> Result<crate::verilog::xclk::XclkPlan, String> {
+        crate::verilog::xclk::plan(
+            self.family,
+            self.input_hz(params).unwrap_or(params.clock.system_hz),
+            params.clock.system_hz,
+            params.camera.xclk_hz,
+        )
     }
 
     /// The clock period the board gives a port, if any.
@@ -242,6 +276,16 @@ pub fn validate(params: &Params, board: &Board) -> Vec<String> {
         Family::Artix7 if board.config_voltage.is_none() => {
             errors.push("an artix7 board needs `config_voltage` (the XDC's CONFIG_VOLTAGE)".into())
         }
+        Family::Ecp5 if board.system_clock_hz.is_none() => errors.push(
+            "an ecp5 board needs `system_clock_hz` (the system clock its PLL makes from `clk`)"
+                .into(),
+        ),
+        Family::Spartan6 | Family::Artix7 if board.system_clock_hz.is_some() => errors.push(
+            format!(
+                "`system_clock_hz` is for ECP5 boards (their PLL makes the system clock); on a {} board `clk` is the system clock",
+                board.family.name()
+            ),
+        ),
         _ => {}
     }
     let pclk = clock_port(params, ClockKind::Camera).name;
@@ -259,9 +303,7 @@ pub fn validate(params: &Params, board: &Board) -> Vec<String> {
         }
         _ => {}
     }
-    if let Err(e) =
-        crate::verilog::xclk::plan(board.family, params.clock.system_hz, params.camera.xclk_hz)
-    {
+    if let Err(e) = board.clock_plan(params) {
         errors.push(format!("{e} on the {} board", board.family.name()));
     }
     let bits = port_bits(params);
@@ -364,7 +406,8 @@ fn hz_of(period_ns: f64) -> u32 {
 
 /// The parameters for `board`: `video.color_bits` set to what the board
 /// wires, and `clock.system_hz` from the board's system clock unless the
-/// configuration sets it (`system_hz_set`), in which case the two must agree.
+/// configuration sets it (`system_hz_set`), in which case the two must agree
+/// (on an ECP5 board the PLL makes the configuration's, within its ranges).
 pub fn adapt_params(params: &Params, board: &Board, system_hz_set: bool) -> Result<Params> {
     let mut p = params.clone();
     if let Some(bits) = board.video_color_bits {
@@ -377,7 +420,12 @@ pub fn adapt_params(params: &Params, board: &Board, system_hz_set: bool) -> Resu
         }
     }
     let clk = clock_port(&p, ClockKind::System).name;
-    if let Some(period) = board.period_ns(clk).filter(|t| *t > 0.0) {
+    if let Some(pll_hz) = board.system_clock_hz {
+        // The PLL makes what the configuration asks, else the board's figure.
+        if !system_hz_set {
+            p.clock.system_hz = pll_hz;
+        }
+    } else if let Some(period) = board.period_ns(clk).filter(|t| *t > 0.0) {
         let board_hz = hz_of(period);
         if system_hz_set && p.clock.system_hz != board_hz {
             bail!(

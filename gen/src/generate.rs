@@ -29,11 +29,11 @@ pub fn gen(
     flow.check(&board)?;
     let cap = report::capacity_of(&board.part).with_context(|| {
         format!(
-            "board `{board_name}`: no capacity known for part {} (perch knows xc6slx45, xc7a100t)",
+            "board `{board_name}`: no capacity known for part {} (perch knows xc6slx45, xc7a100t, LFE5U-85F)",
             board.part
         )
     })?;
-    let problems = report::estimate(params).fit_problems(&cap);
+    let problems = report::estimate_for(params, &cap).fit_problems(&cap);
     if !problems.is_empty() {
         eprintln!(
             "perch gen: the design would not fit the {} (estimate; `perch report` synthesizes):\n  {}\n\
@@ -44,8 +44,7 @@ pub fn gen(
         );
         return Ok(false);
     }
-    let plan = verilog::xclk::plan(board.family, params.clock.system_hz, params.camera.xclk_hz)
-        .map_err(|e| anyhow::anyhow!(e))?;
+    let plan = board.clock_plan(params).map_err(|e| anyhow::anyhow!(e))?;
     let emitted = verilog::emit_with(params, plan);
     if !emitted.unrewritten.is_empty() {
         eprintln!(

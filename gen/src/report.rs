@@ -38,19 +38,66 @@ pub const XC7A100T: Capacity = Capacity {
     dsp: 240,
 };
 
+/// LFE5U-85F capacity (FPGA-DS-02012): 83,640 LUT4 (two per slice, each
+/// with a flip-flop), 208 sysMEM EBRs (DP16KD, 18 Kb), 156 18x18 multipliers.
+pub const LFE5U_85F: Capacity = Capacity {
+    device: "LFE5U-85F",
+    yosys_family: "ecp5",
+    bram18_cell: "DP16KD",
+    dsp_cell: "MULT18X18D",
+    luts: 83_640,
+    ffs: 83_640,
+    ramb16: 208,
+    dsp: 156,
+};
+
+/// LUT4 cells per LUT6 of `estimate` on ECP5: 37,735 LUT4 (`synth_ecp5`,
+/// carry cells counted as two) against 17,507 LUT6 (`synth_xilinx -family
+/// xc6s`) for the default chip of issue 16, measured once.
+const LUT4_PER_LUT6: f64 = 2.16;
+/// Flip-flops on ECP5 per flip-flop on Spartan-6 for the same chip (14,077
+/// against 10,717, the same runs): yosys maps some logic to registers differently.
+const ECP5_FFS_PER_XC6S: f64 = 1.31;
+
 /// The capacity of a board's part (`xc6slx45`, `xc7a100t`).
 pub fn capacity_of(part: &str) -> Option<Capacity> {
     match part.to_ascii_lowercase().as_str() {
         "xc6slx45" => Some(XC6SLX45),
         "xc7a100t" => Some(XC7A100T),
+        "lfe5u-85f" => Some(LFE5U_85F),
         _ => None,
     }
+}
+
+impl Capacity {
+    pub fn is_ecp5(&self) -> bool {
+        self.yosys_family == "ecp5"
+    }
+
+    /// The yosys synthesis command for the part, top module `top`.
+    pub fn synth_command(&self, top: &str) -> String {
+        if self.is_ecp5() {
+            format!("synth_ecp5 -top {top}")
+        } else {
+            format!("synth_xilinx -family {} -top {top}", self.yosys_family)
+        }
+    }
+}
+
+/// `estimate` in the part's own LUTs (LUT4 on ECP5).
+pub fn estimate_for(p: &Params, cap: &Capacity) -> Resources {
+    let mut r = estimate(p);
+    if cap.is_ecp5() {
+        r.luts = (r.luts as f64 * LUT4_PER_LUT6).round() as u64;
+        r.ffs = (r.ffs as f64 * ECP5_FFS_PER_XC6S).round() as u64;
+    }
+    r
 }
 
 #[derive(Debug, Clone, Copy)]
 pub struct Capacity {
     pub device: &'static str,
-    /// `synth_xilinx -family` for the part.
+    /// `synth_xilinx -family` for the part, or `ecp5` (`synth_ecp5`).
     pub yosys_family: &'static str,
     /// The 18 Kb block RAM and the DSP cell of the family.
     pub bram18_cell: &'static str,
@@ -173,11 +220,13 @@ pub fn parse_stat(log: &str) -> Resources {
             .sum::<u64>()
     };
     Resources {
-        luts: sum(&|k| k.starts_with("LUT")),
-        ffs: sum(&|k| k.starts_with("FD")),
-        ramb16: sum(&|k| k == "RAMB16BWER" || k == "RAMB18E1") + 2 * sum(&|k| k == "RAMB36E1"),
+        // ECP5: a carry cell (CCU2C) is two LUT4s.
+        luts: sum(&|k| k.starts_with("LUT")) + 2 * sum(&|k| k == "CCU2C"),
+        ffs: sum(&|k| k.starts_with("FD") || k == "TRELLIS_FF"),
+        ramb16: sum(&|k| k == "RAMB16BWER" || k == "RAMB18E1" || k == "DP16KD")
+            + 2 * sum(&|k| k == "RAMB36E1"),
         ramb8: sum(&|k| k == "RAMB8BWER"),
-        dsp: sum(&|k| k.starts_with("DSP48")),
+        dsp: sum(&|k| k.starts_with("DSP48") || k == "MULT18X18D"),
         lut_levels: None,
         lut_path: vec![],
         block_levels: vec![],
@@ -210,10 +259,9 @@ pub fn synthesize(verilog: &Path, cap: &Capacity) -> Result<(Resources, String)>
     // `flatten` after mapping (cheap, unlike flattening before synthesis) so
     // that paths can be followed across module boundaries.
     let script = format!(
-        "read_verilog {}; synth_xilinx -family {} -top perch_top; stat -top perch_top; \
-         check -assert; flatten; write_json {}",
+        "read_verilog {}; {}; stat -top perch_top; check -assert; flatten; write_json {}",
         verilog.display(),
-        cap.yosys_family,
+        cap.synth_command("perch_top"),
         json_path.display()
     );
     let out = tools::run(
@@ -236,6 +284,10 @@ pub fn synthesize(verilog: &Path, cap: &Capacity) -> Result<(Resources, String)>
     let mut res = parse_stat(&log);
     let json = std::fs::read_to_string(&json_path)
         .with_context(|| format!("cannot read {}", json_path.display()))?;
+    if cap.is_ecp5() {
+        // The placed timing is nextpnr's (`perch build`); no proxy here.
+        return Ok((res, log));
+    }
     let paths = crate::lut_levels::paths(&json, "perch_top")?;
     res.lut_levels = Some(paths.levels);
     res.lut_path = paths.cells;
@@ -314,13 +366,13 @@ pub fn report(
         .with_context(|| format!("no capacity known for part {}", board.part))?;
     let dir = tempfile::tempdir()?;
     let file = dir.path().join("perch_top.v");
-    let plan =
-        crate::verilog::xclk::plan(board.family, params.clock.system_hz, params.camera.xclk_hz)
-            .map_err(|e| anyhow::anyhow!("board `{board_name}`: {e}"))?;
+    let plan = board
+        .clock_plan(&params)
+        .map_err(|e| anyhow::anyhow!("board `{board_name}`: {e}"))?;
     std::fs::write(&file, crate::verilog::emit_with(&params, plan).text)?;
     let (res, _) = synthesize(&file, &cap)?;
     print!("{}", table(&res, &cap));
-    let est = estimate(&params);
+    let est = estimate_for(&params, &cap);
     println!(
         "The estimate `perch gen` checks: {} LUTs, {} flip-flops, {} 18 Kb RAMs.",
         est.luts, est.ffs, est.ramb16

@@ -73,10 +73,12 @@ pub struct Extractor {
     upper: DFF<Bit>,
     bin_at: DFF<Bits<BANK_ADDR_BITS>>,
     issuing: DFF<Bit>,
-    /// The cell issued a clock ago (the port's read takes `READ_LATENCY`;
-    /// the line buffer is read a clock later to match).
+    /// The cell issued one and two clocks ago (the port's read takes
+    /// `EXT_LATENCY` = 3; the line buffer is read a clock before the data).
     i_valid: DFF<Bit>,
     i_cell: DFF<Bits<BANK_ADDR_BITS>>,
+    i2_valid: DFF<Bit>,
+    i2_cell: DFF<Bits<BANK_ADDR_BITS>>,
     d_valid: DFF<Bit>,
     d_cell: DFF<Bits<BANK_ADDR_BITS>>,
     above_before: DFF<Bit>,
@@ -201,6 +203,8 @@ impl Extractor {
             issuing: Default::default(),
             i_valid: Default::default(),
             i_cell: Default::default(),
+            i2_valid: Default::default(),
+            i2_cell: Default::default(),
             d_valid: Default::default(),
             d_cell: Default::default(),
             above_before: Default::default(),
@@ -296,6 +300,8 @@ impl Logic for Extractor {
             issuing,
             i_valid,
             i_cell,
+            i2_valid,
+            i2_cell,
             d_valid,
             d_cell,
             above_before,
@@ -365,9 +371,11 @@ impl Logic for Extractor {
         }
         self.i_valid.d.next = self.issuing.q.val();
         self.i_cell.d.next = self.bin_at.q.val();
-        self.line_buffer.read_address.next = bit_cast::<8, BANK_ADDR_BITS>(self.i_cell.q.val());
-        self.d_valid.d.next = self.i_valid.q.val();
-        self.d_cell.d.next = self.i_cell.q.val();
+        self.i2_valid.d.next = self.i_valid.q.val();
+        self.i2_cell.d.next = self.i_cell.q.val();
+        self.line_buffer.read_address.next = bit_cast::<8, BANK_ADDR_BITS>(self.i2_cell.q.val());
+        self.d_valid.d.next = self.i2_valid.q.val();
+        self.d_cell.d.next = self.i2_cell.q.val();
 
         // Data stage: rows n+1 (bank, thresholded), n and n−1 (line buffer).
         self.below.next = self.ext_data.val() >= self.thr.q.val();

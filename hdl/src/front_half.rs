@@ -71,6 +71,10 @@ pub fn scan_period(p: &Params) -> u64 {
     2 * p.rho_bins() as u64 + READ_LATENCY + 2
 }
 
+/// Clocks from the extraction port's address to its `ext_data`: the
+/// slices' read and the port's output register.
+pub const EXT_LATENCY: u64 = READ_LATENCY + 1;
+
 /// Clocks per pixel the front half needs: a bank votes its two angles on two clocks.
 pub const CLOCKS_PER_PIXEL: u64 = 2;
 
@@ -95,7 +99,7 @@ pub struct FrontHalf {
     /// clear the banks, and report `frame_error` with `frame_done`.
     pub abort: Signal<In, Bit>,
     /// Hold phase: read the combined cell `ext_addr` of angle ext_slice +
-    /// K/2·ext_upper; `ext_data` shows it from the next clock.
+    /// K/2·ext_upper; `ext_data` shows it `EXT_LATENCY` clocks later.
     pub ext_addr: Signal<In, Bits<BANK_ADDR_BITS>>,
     pub ext_slice: Signal<In, Bits<10>>,
     pub ext_upper: Signal<In, Bit>,
@@ -168,8 +172,12 @@ pub struct FrontHalf {
     /// The vote phase ends this clock: a whole frame, an abort, a reset.
     frame_ends: Signal<Local, Bit>,
     clearing: Signal<Local, Bit>,
-    mux_lo: Signal<Local, Bits<10>>,
-    mux_hi: Signal<Local, Bits<10>>,
+    // The read multiplexers' selects and the extraction port's output,
+    // registered (they change only between passes, before their data).
+    mux_lo: DFF<Bits<10>>,
+    mux_hi: DFF<Bits<10>>,
+    ext_hi: DFF<Bit>,
+    ext_reg: DFF<Bits<COUNT_BITS>>,
     mux_data_lo: Signal<Local, Bits<COUNT_BITS>>,
     mux_data_hi: Signal<Local, Bits<COUNT_BITS>>,
     half_counter: Signal<Local, Bits<16>>,
@@ -269,6 +277,8 @@ impl FrontHalf {
             clearing: Default::default(),
             mux_lo: Default::default(),
             mux_hi: Default::default(),
+            ext_hi: Default::default(),
+            ext_reg: Default::default(),
             mux_data_lo: Default::default(),
             mux_data_hi: Default::default(),
             half_counter: Default::default(),
@@ -324,6 +334,10 @@ impl Logic for FrontHalf {
             data2_outer,
             data2_upper,
             data2_bin,
+            mux_lo,
+            mux_hi,
+            ext_hi,
+            ext_reg,
             lane_in_valid,
             lane_in_outer,
             lane_in_upper,
@@ -442,11 +456,11 @@ impl Logic for FrontHalf {
         }
 
         // One read port per lane out of its banks: the scanned slice's, or the extraction's.
-        self.mux_lo.next = self.ext_slice.val();
-        self.mux_hi.next = self.ext_slice.val();
+        self.mux_lo.d.next = self.ext_slice.val();
+        self.mux_hi.d.next = self.ext_slice.val();
         if self.phase.q.val() == Phase::Scan {
-            self.mux_lo.next = self.slot.q.val();
-            self.mux_hi.next = self.slot_hi.q.val();
+            self.mux_lo.d.next = self.slot.q.val();
+            self.mux_hi.d.next = self.slot_hi.q.val();
         }
         // Selected into locals first: a lane input set to 0 and then to the
         // bank's data in one pass would glitch, and the lane's outputs feed
@@ -454,12 +468,12 @@ impl Logic for FrontHalf {
         self.mux_data_lo.next = 0.into();
         self.mux_data_hi.next = 0.into();
         for i in 0..self.lower_slices() {
-            if self.mux_lo.val().index() == i {
+            if self.mux_lo.q.val().index() == i {
                 self.mux_data_lo.next = self.slices[i].read_data.val();
             }
         }
         for i in self.lower_slices()..self.slices.len() {
-            if self.mux_hi.val().index() == i {
+            if self.mux_hi.q.val().index() == i {
                 self.mux_data_hi.next = self.slices[i].read_data.val();
             }
         }
@@ -475,10 +489,12 @@ impl Logic for FrontHalf {
         self.lane_in_bin.d.next = self.data2_bin.q.val();
         self.lane_lo.read_data.next = self.lane_in_lo.q.val();
         self.lane_hi.read_data.next = self.lane_in_hi.q.val();
-        self.ext_data.next = self.mux_data_lo.val();
-        if self.ext_slice.val() >= self.lower_count.val() {
-            self.ext_data.next = self.mux_data_hi.val();
+        self.ext_hi.d.next = self.ext_slice.val() >= self.lower_count.val();
+        self.ext_reg.d.next = self.mux_data_lo.val();
+        if self.ext_hi.q.val() {
+            self.ext_reg.d.next = self.mux_data_hi.val();
         }
+        self.ext_data.next = self.ext_reg.q.val();
 
         // The two lanes, in step.
         self.lane_cell.next = bit_cast::<SLICE_ADDR_BITS, BANK_ADDR_BITS>(self.lane_in_bin.q.val());

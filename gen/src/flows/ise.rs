@@ -120,7 +120,7 @@ pub fn ucf(params: &Params, board: &Board) -> String {
         );
     }
     // XCLK: ISE derives the DCM_SP's CLKFX period from TS_clk (x M / D).
-    if let Ok(plan) = xclk::plan(board.family, params.clock.system_hz, params.camera.xclk_hz) {
+    if let Ok(plan) = board.clock_plan(params) {
         out += &format!(
             "# cam_xclk: {:.3} MHz from the DCM_SP in perch_xclk (CLKFX = clk x M / D);
              # ISE derives its period constraint from TS_clk.

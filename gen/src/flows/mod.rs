@@ -2,6 +2,7 @@
 //! (constraints included) for a board of its family.
 
 pub mod ise;
+pub mod trellis;
 pub mod vivado;
 
 use crate::board::{Board, Family};
@@ -15,6 +16,8 @@ pub enum Flow {
     Ise,
     /// Vivado: XDC, build_vivado.tcl, build_vivado.sh (7-series).
     Vivado,
+    /// The open ECP5 flow: LPF, build_trellis.sh (yosys, nextpnr-ecp5, ecppack).
+    Trellis,
 }
 
 impl Flow {
@@ -23,6 +26,7 @@ impl Flow {
         match family {
             Family::Spartan6 => Flow::Ise,
             Family::Artix7 => Flow::Vivado,
+            Family::Ecp5 => Flow::Trellis,
         }
     }
 
@@ -32,18 +36,22 @@ impl Flow {
         if self == right {
             return Ok(());
         }
+        bail!(
+            "board `{}` has a {} part ({}), which the {} flow does not build: use --flow {}",
+            board.name,
+            board.family.name(),
+            board.part,
+            self.name(),
+            right.name()
+        )
+    }
+
+    /// The flow's name on the command line.
+    pub fn name(self) -> &'static str {
         match self {
-            Flow::Vivado => bail!(
-                "board `{}` has a Spartan-6 ({}), which Vivado does not support: use --flow ise",
-                board.name,
-                board.part
-            ),
-            Flow::Ise => bail!(
-                "board `{}` has a {} part ({}): perch writes Vivado files for it, use --flow vivado",
-                board.name,
-                board.family.name(),
-                board.part
-            ),
+            Flow::Ise => "ise",
+            Flow::Vivado => "vivado",
+            Flow::Trellis => "trellis",
         }
     }
 
@@ -52,6 +60,7 @@ impl Flow {
         match self {
             Flow::Ise => ise::files(params, board),
             Flow::Vivado => vivado::files(params, board),
+            Flow::Trellis => trellis::files(params, board),
         }
     }
 }

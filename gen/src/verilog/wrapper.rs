@@ -2,8 +2,11 @@
 //! the port declaration. A port the board wires narrower than the core: an
 //! output (the video channels at `video.color_bits`) takes the core's top
 //! bits, an input (an 8-bit camera's data) enters at the top with zeros
-//! below. Open-drain pins drive 0 or Z; XCLK comes from `perch_xclk`.
+//! below. Open-drain pins drive 0 or Z; XCLK comes from `perch_xclk`, and
+//! on ECP5 the system clock too (`sys_clk`; the core is held in reset
+//! until the PLL locks).
 
+use super::xclk::{makes_system_clock_plan, XclkPlan};
 use crate::ports::{clock_port, ports, ClockKind, Dir, Group, Port, Source};
 use perch_hdl::Params;
 
@@ -21,8 +24,13 @@ fn core_net(p: &Port) -> String {
 /// The instance name of `perch_xclk` inside `perch_top`.
 pub const XCLK_INSTANCE: &str = "xclk_gen";
 
-pub fn wrapper(params: &Params) -> String {
+/// The net the core's system clock comes from when the PLL makes it.
+pub const SYSTEM_CLOCK_NET: &str = "sys_clk";
+
+pub fn wrapper(params: &Params, plan: XclkPlan) -> String {
     let ports = ports(params);
+    let pll = makes_system_clock_plan(plan);
+    let system = clock_port(params, ClockKind::System);
     let decls: Vec<String> = ports
         .iter()
         .map(|p| format!("    {} wire {}{}", p.dir.verilog(), p.range(), p.name))
@@ -59,15 +67,30 @@ pub fn wrapper(params: &Params) -> String {
         );
     }
     for p in ports.iter().filter(|p| p.source == Source::Xclk) {
-        body += &format!(
-            "    // verilator lint_off UNUSEDSIGNAL
+        if pll {
+            body += &format!(
+                "    // The PLL makes the system clock: the core waits in reset for its lock.
+    wire {SYSTEM_CLOCK_NET}, xclk_locked;
+    perch_xclk {XCLK_INSTANCE}(.clk({}), .sys_clk({SYSTEM_CLOCK_NET}), .xclk({}), .locked(xclk_locked));
+    wire core_reset_n = {} & xclk_locked;
+",
+                system.name,
+                p.name,
+                ports
+                    .iter()
+                    .find(|q| q.core == "reset_n")
+                    .map_or("reset_n", |q| q.name)
+            );
+        } else {
+            body += &format!(
+                "    // verilator lint_off UNUSEDSIGNAL
     wire xclk_locked;
     // verilator lint_on UNUSEDSIGNAL
-                 perch_xclk {XCLK_INSTANCE}(.clk({}), .xclk({}), .locked(xclk_locked));
+    perch_xclk {XCLK_INSTANCE}(.clk({}), .xclk({}), .locked(xclk_locked));
 ",
-            clock_port(params, ClockKind::System).name,
-            p.name
-        );
+                system.name, p.name
+            );
+        }
     }
     if !cut.is_empty() {
         // The board wires the top bits only.
@@ -90,6 +113,10 @@ pub fn wrapper(params: &Params) -> String {
     for p in ports.iter().filter(|p| p.source != Source::Xclk) {
         let net = if p.core_width > p.width || p.source == Source::OpenDrain {
             core_net(p)
+        } else if pll && p.clock == Some(ClockKind::System) {
+            SYSTEM_CLOCK_NET.to_string()
+        } else if pll && p.core == "reset_n" {
+            "core_reset_n".to_string()
         } else {
             p.name.to_string()
         };

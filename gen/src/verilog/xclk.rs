@@ -3,8 +3,11 @@
 //! register (a clock net never drives a pin directly): on Spartan-6 a
 //! DCM_SP's CLKFX (M/D) on a BUFG into an ODDR2 (UG382, UG381); on
 //! 7-series an MMCME2_BASE's CLKOUT0 on a BUFG into an ODDR (UG472, UG471).
+//! On ECP5 the board's oscillator feeds an EHXPLLL that makes both the
+//! system clock (CLKOP, also its feedback) and XCLK (CLKOS, into an
+//! ODDRX1F) (FPGA-TN-02200 sysCLOCK, FPGA-TN-02035 sysIO).
 //! `models()` are small behavioural models of those primitives for
-//! simulation (frequency and lock only), written for perch: not Xilinx's.
+//! simulation (frequency and lock only), written for perch: not the vendors'.
 
 use crate::board::Family;
 
@@ -19,6 +22,14 @@ pub enum XclkPlan {
         divide: u32,
         out_divide: u32,
     },
+    /// EHXPLLL, fed back from CLKOP: CLKOP = CLKI x clkfb_div / clki_div
+    /// (the system clock), VCO = CLKOP x clkop_div, CLKOS = VCO / clkos_div.
+    Pll {
+        clki_div: u32,
+        clkfb_div: u32,
+        clkop_div: u32,
+        clkos_div: u32,
+    },
 }
 
 // Spartan-6 DCM_SP frequency synthesis (DS162): M 2..=32, D 1..=32,
@@ -32,12 +43,88 @@ const VCO_MAX_HZ: u64 = 1_200_000_000;
 const PFD_MIN_HZ: u64 = 10_000_000;
 const PFD_MAX_HZ: u64 = 450_000_000;
 
+// ECP5 EHXPLLL (FPGA-DS-02012, sysCLOCK PLL timing): CLKI 8..=400 MHz,
+// PFD 3.125..=400 MHz, VCO 400..=800 MHz, outputs 3.125..=400 MHz, every
+// divider 1..=128.
+const PLL_IN_MIN_HZ: u64 = 8_000_000;
+const PLL_IN_MAX_HZ: u64 = 400_000_000;
+const PLL_PFD_MIN_HZ: u64 = 3_125_000;
+const PLL_VCO_MIN_HZ: u64 = 400_000_000;
+const PLL_VCO_MAX_HZ: u64 = 800_000_000;
+const PLL_OUT_MIN_HZ: u64 = 3_125_000;
+const PLL_OUT_MAX_HZ: u64 = 400_000_000;
+const PLL_DIV_MAX: u64 = 128;
+
 pub use perch_hdl::params::dcm_ratio;
 
-/// The plan for `family`, or why none exists (naming `camera.xclk_hz`).
-pub fn plan(family: Family, system_hz: u32, xclk_hz: u32) -> Result<XclkPlan, String> {
+/// Whether the family's clock primitive makes the system clock too (from
+/// the board's oscillator), not only XCLK from it.
+pub fn makes_system_clock(family: Family) -> bool {
+    family == Family::Ecp5
+}
+
+/// Whether the plan's primitive makes the system clock (`sys_clk`).
+pub fn makes_system_clock_plan(plan: XclkPlan) -> bool {
+    matches!(plan, XclkPlan::Pll { .. })
+}
+
+/// EHXPLLL dividers making `system_hz` and `xclk_hz` exactly from `input_hz`.
+fn pll_plan(input_hz: u64, system_hz: u64, xclk_hz: u64) -> Result<XclkPlan, String> {
+    let out_range = PLL_OUT_MIN_HZ..=PLL_OUT_MAX_HZ;
+    if !(PLL_IN_MIN_HZ..=PLL_IN_MAX_HZ).contains(&input_hz) {
+        return Err(format!(
+            "the oscillator ({input_hz} Hz) is outside an ECP5 EHXPLLL's input range ({PLL_IN_MIN_HZ}..={PLL_IN_MAX_HZ} Hz)"
+        ));
+    }
+    for (name, hz) in [("clock.system_hz", system_hz), ("camera.xclk_hz", xclk_hz)] {
+        if !out_range.contains(&hz) {
+            return Err(format!(
+                "{name} = {hz}: an ECP5 EHXPLLL's outputs run at {PLL_OUT_MIN_HZ}..={PLL_OUT_MAX_HZ} Hz"
+            ));
+        }
+    }
+    for clki_div in 1..=PLL_DIV_MAX {
+        if input_hz < PLL_PFD_MIN_HZ * clki_div || (system_hz * clki_div) % input_hz != 0 {
+            continue;
+        }
+        let clkfb_div = system_hz * clki_div / input_hz;
+        if !(1..=PLL_DIV_MAX).contains(&clkfb_div) {
+            continue;
+        }
+        // The highest VCO first (less jitter).
+        for clkop_div in (1..=PLL_DIV_MAX).rev() {
+            let vco = system_hz * clkop_div;
+            if !(PLL_VCO_MIN_HZ..=PLL_VCO_MAX_HZ).contains(&vco) || vco % xclk_hz != 0 {
+                continue;
+            }
+            let clkos_div = vco / xclk_hz;
+            if (1..=PLL_DIV_MAX).contains(&clkos_div) {
+                return Ok(XclkPlan::Pll {
+                    clki_div: clki_div as u32,
+                    clkfb_div: clkfb_div as u32,
+                    clkop_div: clkop_div as u32,
+                    clkos_div: clkos_div as u32,
+                });
+            }
+        }
+    }
+    Err(format!(
+        "no ECP5 EHXPLLL setting (integer dividers 1..=128, VCO {PLL_VCO_MIN_HZ}..={PLL_VCO_MAX_HZ} Hz) makes both clock.system_hz = {system_hz} and camera.xclk_hz = {xclk_hz} exactly from the {input_hz} Hz oscillator"
+    ))
+}
+
+/// The plan for `family`, or why none exists (naming the value that cannot
+/// be made). `input_hz` is the clock the primitive is fed: the system clock
+/// itself on Spartan-6 and 7-series, the board's oscillator on ECP5.
+pub fn plan(
+    family: Family,
+    input_hz: u32,
+    system_hz: u32,
+    xclk_hz: u32,
+) -> Result<XclkPlan, String> {
     let (sys, want) = (system_hz as u64, xclk_hz as u64);
     match family {
+        Family::Ecp5 => pll_plan(input_hz as u64, sys, want),
         Family::Spartan6 => {
             let Some((m, d)) = dcm_ratio(sys, want) else {
                 return Err(format!(
@@ -86,10 +173,17 @@ fn period_ns(system_hz: u32) -> String {
     format!("{:.3}", 1e9 / system_hz as f64)
 }
 
-/// The `perch_xclk` module: `clk` in, `xclk` (the pin) and `locked` out.
-pub fn module(plan: XclkPlan, system_hz: u32) -> String {
-    let p = period_ns(system_hz);
+/// The `perch_xclk` module: `clk` in, `xclk` (the pin) and `locked` out,
+/// and on ECP5 `sys_clk`, the system clock. `input_hz` is `clk`'s frequency.
+pub fn module(plan: XclkPlan, input_hz: u32) -> String {
+    let p = period_ns(input_hz);
     let body = match plan {
+        XclkPlan::Pll {
+            clki_div,
+            clkfb_div,
+            clkop_div,
+            clkos_div,
+        } => return pll_module(input_hz, clki_div, clkfb_div, clkop_div, clkos_div),
         XclkPlan::Dcm { multiply, divide } => format!(
             "    // DCM_SP frequency synthesis: CLKFX = clk x {multiply} / {divide}.\n\
              \x20   wire fx, fx_g;\n\
@@ -122,10 +216,63 @@ pub fn module(plan: XclkPlan, system_hz: u32) -> String {
     )
 }
 
-/// The XCLK frequency a plan makes.
-pub fn plan_hz(plan: XclkPlan, system_hz: u32) -> f64 {
-    let sys = system_hz as f64;
+/// ECP5: one EHXPLLL makes the system clock (CLKOP, fed back) and XCLK
+/// (CLKOS, forwarded through an ODDRX1F). The phase settings are the
+/// dividers less one, as Lattice's tools and `ecppll` write them.
+fn pll_module(input_hz: u32, clki_div: u32, clkfb_div: u32, clkop_div: u32, clkos_div: u32) -> String {
+    let mhz = |hz: f64| format!("{:.6}", hz / 1e6);
+    let sys = input_hz as f64 * clkfb_div as f64 / clki_div as f64;
+    let xclk = sys * clkop_div as f64 / clkos_div as f64;
+    format!(
+        "// The system clock and the camera's XCLK from the board's oscillator (ECP5 EHXPLLL).\n\
+         module perch_xclk(\n    input wire clk,\n    output wire sys_clk,\n    output wire xclk,\n    output wire locked\n);\n\
+         \x20   // CLKOP = clk x {clkfb_div} / {clki_div} = {sys_mhz} MHz (VCO {vco_mhz} MHz), CLKOS = VCO / {clkos_div} = {xclk_mhz} MHz.\n\
+         \x20   wire xclk_pll;\n\
+         \x20   (* FREQUENCY_PIN_CLKI=\"{in_mhz}\", FREQUENCY_PIN_CLKOP=\"{sys_mhz}\", FREQUENCY_PIN_CLKOS=\"{xclk_mhz}\", ICP_CURRENT=\"12\", LPF_RESISTOR=\"8\", MFG_ENABLE_FILTEROPAMP=\"1\", MFG_GMCREF_SEL=\"2\" *)\n\
+         \x20   EHXPLLL #(.PLLRST_ENA(\"DISABLED\"), .INTFB_WAKE(\"DISABLED\"), .STDBY_ENABLE(\"DISABLED\"), .DPHASE_SOURCE(\"DISABLED\"),\n\
+         \x20       .OUTDIVIDER_MUXA(\"DIVA\"), .OUTDIVIDER_MUXB(\"DIVB\"), .OUTDIVIDER_MUXC(\"DIVC\"), .OUTDIVIDER_MUXD(\"DIVD\"),\n\
+         \x20       .CLKI_DIV({clki_div}), .CLKFB_DIV({clkfb_div}), .FEEDBK_PATH(\"CLKOP\"),\n\
+         \x20       .CLKOP_ENABLE(\"ENABLED\"), .CLKOP_DIV({clkop_div}), .CLKOP_CPHASE({op_phase}), .CLKOP_FPHASE(0),\n\
+         \x20       .CLKOS_ENABLE(\"ENABLED\"), .CLKOS_DIV({clkos_div}), .CLKOS_CPHASE({os_phase}), .CLKOS_FPHASE(0)) pll (\n\
+         \x20       .RST(1'b0), .STDBY(1'b0), .CLKI(clk), .CLKFB(sys_clk), .CLKOP(sys_clk), .CLKOS(xclk_pll),\n\
+         \x20       .PHASESEL0(1'b0), .PHASESEL1(1'b0), .PHASEDIR(1'b1), .PHASESTEP(1'b1), .PHASELOADREG(1'b1),\n\
+         \x20       .PLLWAKESYNC(1'b0), .ENCLKOP(1'b0), .LOCK(locked));\n\
+         \x20   // Forwarded: 1 on the rising edge, 0 on the falling one.\n\
+         \x20   ODDRX1F forward(.SCLK(xclk_pll), .RST(1'b0), .D0(1'b1), .D1(1'b0), .Q(xclk));\n\
+         endmodule\n",
+        in_mhz = mhz(input_hz as f64),
+        sys_mhz = mhz(sys),
+        xclk_mhz = mhz(xclk),
+        vco_mhz = mhz(sys * clkop_div as f64),
+        op_phase = clkop_div - 1,
+        os_phase = clkos_div - 1,
+    )
+}
+
+/// The frequency of the clock a plan's primitive is fed: the system clock,
+/// or on ECP5 the oscillator (CLKOP = CLKI x CLKFB_DIV / CLKI_DIV).
+pub fn input_hz(plan: XclkPlan, system_hz: u32) -> u32 {
     match plan {
+        XclkPlan::Pll {
+            clki_div,
+            clkfb_div,
+            ..
+        } => (system_hz as u64 * clki_div as u64 / clkfb_div as u64) as u32,
+        _ => system_hz,
+    }
+}
+
+/// The XCLK frequency a plan makes from its input (the system clock, or on
+/// ECP5 the oscillator).
+pub fn plan_hz(plan: XclkPlan, input_hz: u32) -> f64 {
+    let sys = input_hz as f64;
+    match plan {
+        XclkPlan::Pll {
+            clki_div,
+            clkfb_div,
+            clkop_div,
+            clkos_div,
+        } => sys * clkfb_div as f64 / clki_div as f64 * clkop_div as f64 / clkos_div as f64,
         XclkPlan::Dcm { multiply, divide } => sys * multiply as f64 / divide as f64,
         XclkPlan::Mmcm {
             multiply,
@@ -135,7 +282,7 @@ pub fn plan_hz(plan: XclkPlan, system_hz: u32) -> f64 {
     }
 }
 
-/// Behavioural models of DCM_SP, MMCME2_BASE, ODDR2, ODDR and (with
+/// Behavioural models of DCM_SP, MMCME2_BASE, ODDR2, ODDR, EHXPLLL, ODDRX1F and (with
 /// `with_bufg`; yosys's cells_sim.v has its own) BUFG, for simulation only.
 pub fn models(with_bufg: bool) -> String {
     let bufg = if with_bufg {
@@ -210,11 +357,16 @@ pub fn models(with_bufg: bool) -> String {
          // verilator lint_on UNUSEDPARAM\n\
          // verilator lint_on UNUSEDSIGNAL\n\
          // verilator lint_on BLKSEQ\n\
-         // verilator lint_on DECLFILENAME\n",
+         // verilator lint_on DECLFILENAME\n\n\
+         {ecp5}",
         dcm_lock = lock_and_run("CLKIN", "CLKFX"),
         mmcm_lock = lock_and_run("CLKIN1", "CLKOUT0"),
+        ecp5 = ECP5_MODELS,
     )
 }
+
+/// The ECP5 primitives' simulation models (EHXPLLL, ODDRX1F).
+pub const ECP5_MODELS: &str = include_str!("ecp5_models.v");
 
 /// A clock model's body: LOCKED after 8 rising edges of `input` (cleared
 /// by RST), then `output` toggling every `HALF` ns.
@@ -235,7 +387,7 @@ mod tests {
 
     #[test]
     fn the_default_xclk_is_exact_on_both_families() {
-        let s6 = plan(Family::Spartan6, 100_000_000, 24_000_000).unwrap();
+        let s6 = plan(Family::Spartan6, 100_000_000, 100_000_000, 24_000_000).unwrap();
         assert_eq!(
             s6,
             XclkPlan::Dcm {
@@ -244,16 +396,40 @@ mod tests {
             }
         );
         assert_eq!(plan_hz(s6, 100_000_000), 24e6);
-        let a7 = plan(Family::Artix7, 100_000_000, 24_000_000).unwrap();
+        let a7 = plan(Family::Artix7, 100_000_000, 100_000_000, 24_000_000).unwrap();
         assert_eq!(plan_hz(a7, 100_000_000), 24e6);
+        // ECP5: both clocks from the ULX3S's 25 MHz oscillator, VCO 600 MHz.
+        let ecp5 = plan(Family::Ecp5, 25_000_000, 100_000_000, 24_000_000).unwrap();
+        assert_eq!(
+            ecp5,
+            XclkPlan::Pll {
+                clki_div: 1,
+                clkfb_div: 4,
+                clkop_div: 6,
+                clkos_div: 25
+            }
+        );
+        assert_eq!(plan_hz(ecp5, 25_000_000), 24e6);
+        let at75 = plan(Family::Ecp5, 25_000_000, 75_000_000, 24_000_000).unwrap();
+        assert_eq!(plan_hz(at75, 25_000_000), 24e6);
     }
 
     #[test]
     fn an_unreachable_xclk_is_named() {
-        let e = plan(Family::Spartan6, 100_000_000, 23_456_789).unwrap_err();
+        let e = plan(Family::Spartan6, 100_000_000, 100_000_000, 23_456_789).unwrap_err();
         assert!(e.starts_with("camera.xclk_hz = 23456789"), "{e}");
-        let e = plan(Family::Spartan6, 2_000_000, 1_000_000).unwrap_err();
+        let e = plan(Family::Spartan6, 2_000_000, 2_000_000, 1_000_000).unwrap_err();
         assert!(e.contains("CLKFX runs at"), "{e}");
-        assert!(plan(Family::Artix7, 100_000_000, 23_456_789).is_err());
+        assert!(plan(Family::Artix7, 100_000_000, 100_000_000, 23_456_789).is_err());
+        // ECP5: both values named, and the ranges.
+        let e = plan(Family::Ecp5, 25_000_000, 100_000_000, 23_456_789).unwrap_err();
+        assert!(
+            e.contains("clock.system_hz = 100000000") && e.contains("camera.xclk_hz = 23456789"),
+            "{e}"
+        );
+        let e = plan(Family::Ecp5, 25_000_000, 500_000_000, 24_000_000).unwrap_err();
+        assert!(e.contains("clock.system_hz = 500000000: an ECP5 EHXPLLL's outputs run at"), "{e}");
+        let e = plan(Family::Ecp5, 1_000_000, 100_000_000, 24_000_000).unwrap_err();
+        assert!(e.contains("outside an ECP5 EHXPLLL's input range"), "{e}");
     }
 }

@@ -1,12 +1,12 @@
 //! The extraction FSM in rust-hdl simulation, fed from a combined Hough space
-//! the way the front half's extraction port serves it (`READ_LATENCY` clocks
+//! the way the front half's extraction port serves it (`EXT_LATENCY` clocks
 //! from the address to the data).
 
 use super::tick;
 use crate::model::extract::Extraction;
 use crate::model::hough::HoughSpace;
 use perch_hdl::extract::Extractor;
-use perch_hdl::pipeline_slice::READ_LATENCY;
+use perch_hdl::front_half::EXT_LATENCY;
 use perch_hdl::Params;
 use rust_hdl::prelude::*;
 use std::collections::VecDeque;
@@ -48,7 +48,7 @@ pub fn run_extractor(params: &Params, combined: &HoughSpace<u32>, max_vote: u32)
     uut.start.next = false;
     let mut cycles = 1;
     // The values on their way out of the port, oldest first.
-    let mut in_flight: VecDeque<u32> = VecDeque::from(vec![0; READ_LATENCY as usize - 1]);
+    let mut in_flight: VecDeque<u32> = VecDeque::from(vec![0; EXT_LATENCY as usize - 1]);
     while !uut.done.val() {
         assert!(cycles < 10_000_000, "extraction never finished");
         let bank = uut.ext_slice.val().index() + if uut.ext_upper.val() { half } else { 0 };

@@ -2,7 +2,7 @@
 //! rust-hdl simulation, frame after frame.
 
 use super::tick;
-use perch_hdl::pipeline_slice::READ_LATENCY;
+use perch_hdl::front_half::EXT_LATENCY;
 use crate::frame::Frame;
 use crate::model::add_suppress::Combined;
 use crate::model::hough::{HoughSpace, HoughSpaces};
@@ -171,9 +171,9 @@ impl FrontHalfSim {
             self.uut.ext_upper.next = n >= half;
             for b in 0..bins {
                 // The address is sampled at the edge; the data is there
-                // `READ_LATENCY` edges later (the address held meanwhile).
+                // `EXT_LATENCY` edges later (the address held meanwhile).
                 self.uut.ext_addr.next = (b as u64).to_bits();
-                for _ in 0..READ_LATENCY {
+                for _ in 0..EXT_LATENCY {
                     self.tick();
                 }
                 space.cells[n * bins + b] = self.uut.ext_data.val().index() as u32;

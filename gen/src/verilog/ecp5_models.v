@@ -1,0 +1,74 @@
+// SIMULATION MODELS, not for synthesis: the ECP5 clock primitives perch_xclk
+// uses on ECP5, written for perch from their documented behaviour
+// (FPGA-TN-02200 sysCLOCK, FPGA-TN-02035 sysIO): the output frequencies
+// from the dividers and the measured CLKI period, LOCK after 8 input clocks;
+// no phase, jitter, duty-cycle or attribute checks. Not Lattice's models.
+// Delays are in ns: compile after a file with `timescale 1ns/1ps (the testbench).
+// verilator lint_off DECLFILENAME
+// verilator lint_off BLKSEQ
+// verilator lint_off UNUSEDSIGNAL
+// verilator lint_off UNUSEDPARAM
+// verilator lint_off MULTIDRIVEN
+module EHXPLLL #(
+    parameter integer CLKI_DIV = 1,
+    parameter integer CLKFB_DIV = 1,
+    parameter integer CLKOP_DIV = 8,
+    parameter integer CLKOS_DIV = 8,
+    parameter integer CLKOP_CPHASE = 0,
+    parameter integer CLKOP_FPHASE = 0,
+    parameter integer CLKOS_CPHASE = 0,
+    parameter integer CLKOS_FPHASE = 0,
+    parameter FEEDBK_PATH = "CLKOP",
+    parameter CLKOP_ENABLE = "ENABLED",
+    parameter CLKOS_ENABLE = "ENABLED",
+    parameter PLLRST_ENA = "DISABLED",
+    parameter INTFB_WAKE = "DISABLED",
+    parameter STDBY_ENABLE = "DISABLED",
+    parameter DPHASE_SOURCE = "DISABLED",
+    parameter OUTDIVIDER_MUXA = "DIVA",
+    parameter OUTDIVIDER_MUXB = "DIVB",
+    parameter OUTDIVIDER_MUXC = "DIVC",
+    parameter OUTDIVIDER_MUXD = "DIVD"
+) (
+    input wire CLKI, CLKFB, RST, STDBY, PHASESEL0, PHASESEL1, PHASEDIR, PHASESTEP,
+    input wire PHASELOADREG, PLLWAKESYNC, ENCLKOP,
+    output reg CLKOP = 1'b0,
+    output reg CLKOS = 1'b0,
+    output reg LOCK = 1'b0
+);
+    // CLKI's period, measured between its rising edges.
+    realtime last = 0.0, period = 0.0;
+    integer edges = 0;
+    always @(posedge CLKI or posedge RST)
+        if (RST) begin edges <= 0; LOCK <= 1'b0; end
+        else begin
+            period = $realtime - last;
+            last = $realtime;
+            if (edges < 8) edges <= edges + 1;
+            else LOCK <= 1'b1;
+        end
+    // CLKOP = CLKI x CLKFB_DIV / CLKI_DIV; CLKOS = CLKOP x CLKOP_DIV / CLKOS_DIV.
+    always begin
+        if (LOCK) begin #(period * CLKI_DIV / (2.0 * CLKFB_DIV)); CLKOP = ~CLKOP; end
+        else begin #1; CLKOP = 1'b0; end
+    end
+    always begin
+        if (LOCK) begin
+            #(period * CLKI_DIV * CLKOS_DIV / (2.0 * CLKFB_DIV * CLKOP_DIV)); CLKOS = ~CLKOS;
+        end
+        else begin #1; CLKOS = 1'b0; end
+    end
+endmodule
+
+module ODDRX1F(
+    input wire D0, D1, SCLK, RST,
+    output reg Q = 1'b0
+);
+    always @(SCLK)
+        if (RST) Q <= 1'b0; else Q <= SCLK ? D0 : D1;
+endmodule
+// verilator lint_on MULTIDRIVEN
+// verilator lint_on UNUSEDPARAM
+// verilator lint_on UNUSEDSIGNAL
+// verilator lint_on BLKSEQ
+// verilator lint_on DECLFILENAME
