@@ -8,6 +8,7 @@
 
 pub mod board;
 pub mod bringup_tb;
+pub mod build;
 pub mod config;
 pub mod cosim;
 pub mod flows;
@@ -22,4 +23,5 @@ pub mod prove;
 pub mod report;
 pub mod testbench;
 pub mod tools;
+pub mod vendor_reports;
 pub mod verilog;

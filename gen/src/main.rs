@@ -26,7 +26,7 @@ struct Cli {
 /// Which board, and where to look for it.
 #[derive(clap::Args)]
 struct BoardArgs {
-    /// The board: a built-in one (atlys, nexys-a7) or NAME.toml in --boards.
+    /// The board: a built-in one (atlys, nexys-a7, ulx3s) or NAME.toml in --boards.
     #[arg(long, default_value = "atlys")]
     board: String,
     /// A folder of your own board definitions, searched first.
@@ -55,6 +55,17 @@ enum Command {
         /// Vendor flow: `ise` (Spartan-6) or `vivado` (7-series); default: the board's.
         #[arg(long, value_enum)]
         flow: Option<Flow>,
+    },
+    /// Build the bitstream with the board's flow (`perch gen`'s files, then
+    /// the tools) and summarize utilisation, Fmax per clock and the critical
+    /// paths from the tools' reports (exit 1 when a clock misses its constraint).
+    Build {
+        #[arg(long)]
+        config: Option<PathBuf>,
+        #[command(flatten)]
+        board: BoardArgs,
+        #[command(flatten)]
+        args: perch::build::BuildArgs,
     },
     /// Synthesize the emitted Verilog with yosys for the board's part and
     /// print the resources against its capacity.
@@ -187,6 +198,16 @@ fn run(cli: Cli) -> Result<bool> {
             &board.board,
             &out,
             flow,
+        ),
+        Command::Build {
+            config,
+            board,
+            args,
+        } => perch::build::build(
+            &config::load(config.as_deref())?,
+            &board.source(),
+            &board.board,
+            &args,
         ),
         Command::Report { config, board } => report::report(
             &config::load(config.as_deref())?,

@@ -429,8 +429,8 @@ impl Logic for Extractor {
             self.here_before.d.next = self.here.val();
             self.below_before.d.next = self.below.val();
         }
-        self.blunt_ok.d.next = (bit_cast::<64, BANK_ADDR_BITS>(self.loc_len.q.val()) << 8)
-            >= self.mul.product.val();
+        self.blunt_ok.d.next =
+            (bit_cast::<64, BANK_ADDR_BITS>(self.loc_len.q.val()) << 8) >= self.mul.product.val();
         self.mul_idle.d.next = !self.mul.busy.val();
         self.ca_valid.d.next = self.cand.val();
         self.ca_tip.d.next = self.cand_tip.val();

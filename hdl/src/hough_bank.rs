@@ -164,8 +164,9 @@ impl Logic for HoughBank {
         // Stage B: the read data, registered; whether stage C's write was to
         // the cell whose read was taken on the same clock.
         self.b_valid.d.next = self.a_valid.q.val();
-        self.b_forward.d.next =
-            self.a_valid.q.val() & self.c_valid.q.val() & (self.a_addr.q.val() == self.c_addr.q.val());
+        self.b_forward.d.next = self.a_valid.q.val()
+            & self.c_valid.q.val()
+            & (self.a_addr.q.val() == self.c_addr.q.val());
         self.c_forward.d.next = self.b_forward.q.val();
         self.b_addr.d.next = self.a_addr.q.val();
         self.read_reg.d.next = self.ram.read_data.val();

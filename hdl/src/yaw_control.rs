@@ -270,9 +270,7 @@ impl YawControl {
             has_d: Constant::new(p.yaw.controller != Controller::P),
             has_i: Constant::new(p.yaw.controller == Controller::Pid),
             i_limit: Constant::new((p.yaw_integral_limit_q() as u64).to_bits()),
-            i_neg_limit: Constant::new(
-                ((1u64 << 32) - p.yaw_integral_limit_q() as u64).to_bits(),
-            ),
+            i_neg_limit: Constant::new(((1u64 << 32) - p.yaw_integral_limit_q() as u64).to_bits()),
             i_round: Constant::new((1u64 << (Params::YAW_I_EXTRA_FRAC - 1)).to_bits()),
             i_shift: Constant::new((Params::YAW_I_EXTRA_FRAC as u64).to_bits()),
             stable: Constant::new((p.pwm.stable_us as u64).to_bits()),

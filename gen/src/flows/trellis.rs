@@ -72,7 +72,12 @@ pub fn commands(board: &Board, freq_mhz: f64, seed: u64) -> Vec<Step> {
                 s(&["--json", "perch_top.json", "--lpf", "perch_top.lpf"]),
                 vec!["--freq".into(), format!("{freq_mhz}")],
                 vec!["--seed".into(), seed.to_string()],
-                s(&["--report", "perch_top.report.json", "--textcfg", "perch_top.config"]),
+                s(&[
+                    "--report",
+                    "perch_top.report.json",
+                    "--textcfg",
+                    "perch_top.config",
+                ]),
                 s(&["-l", "nextpnr.log"]),
             ]
             .concat(),
@@ -229,7 +234,10 @@ mod tests {
                 "{bit}"
             );
         }
-        assert!(l.contains("LOCATE COMP \"cam_data[9]\" SITE \"C7\";"), "{l}");
+        assert!(
+            l.contains("LOCATE COMP \"cam_data[9]\" SITE \"C7\";"),
+            "{l}"
+        );
         assert!(l.contains("IOBUF PORT \"cam_siod\" IO_TYPE=LVCMOS33 PULLMODE=UP;"));
         assert!(l.contains("IOBUF PORT \"uart_tx\" IO_TYPE=LVCMOS33;"));
         assert!(l.contains("FREQUENCY PORT \"clk\" 25.000000 MHz;"));
@@ -245,7 +253,10 @@ mod tests {
         let p = crate::board::adapt_params(&Params::default(), &board, false).unwrap();
         let s = build_script(&p, &board);
         assert!(s.contains("elif command -v \"yowasp-$1\""));
-        assert!(s.contains("\"$NEXTPNR_ECP5\" --85k --package CABGA381 --speed 6"), "{s}");
+        assert!(
+            s.contains("\"$NEXTPNR_ECP5\" --85k --package CABGA381 --speed 6"),
+            "{s}"
+        );
         assert!(s.contains("--freq 100 --seed 1"), "{s}");
         assert!(s.contains("\"$ECPPACK\" --compress perch_top.config perch_top.bit"));
         assert_eq!(device_flag("lfe5u-45f"), Some("--45k"));

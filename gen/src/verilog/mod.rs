@@ -330,7 +330,10 @@ pub fn emit_with(params: &Params, plan: xclk::XclkPlan) -> Emitted {
     );
     out.push_str(&wrapper::wrapper(params, plan));
     out.push('\n');
-    out.push_str(&xclk::module(plan, xclk::input_hz(plan, params.clock.system_hz)));
+    out.push_str(&xclk::module(
+        plan,
+        xclk::input_hz(plan, params.clock.system_hz),
+    ));
     for m in &modules {
         out.push('\n');
         out.push_str(&m.text);

@@ -219,7 +219,13 @@ pub fn module(plan: XclkPlan, input_hz: u32) -> String {
 /// ECP5: one EHXPLLL makes the system clock (CLKOP, fed back) and XCLK
 /// (CLKOS, forwarded through an ODDRX1F). The phase settings are the
 /// dividers less one, as Lattice's tools and `ecppll` write them.
-fn pll_module(input_hz: u32, clki_div: u32, clkfb_div: u32, clkop_div: u32, clkos_div: u32) -> String {
+fn pll_module(
+    input_hz: u32,
+    clki_div: u32,
+    clkfb_div: u32,
+    clkop_div: u32,
+    clkos_div: u32,
+) -> String {
     let mhz = |hz: f64| format!("{:.6}", hz / 1e6);
     let sys = input_hz as f64 * clkfb_div as f64 / clki_div as f64;
     let xclk = sys * clkop_div as f64 / clkos_div as f64;
@@ -428,7 +434,10 @@ mod tests {
             "{e}"
         );
         let e = plan(Family::Ecp5, 25_000_000, 500_000_000, 24_000_000).unwrap_err();
-        assert!(e.contains("clock.system_hz = 500000000: an ECP5 EHXPLLL's outputs run at"), "{e}");
+        assert!(
+            e.contains("clock.system_hz = 500000000: an ECP5 EHXPLLL's outputs run at"),
+            "{e}"
+        );
         let e = plan(Family::Ecp5, 1_000_000, 100_000_000, 24_000_000).unwrap_err();
         assert!(e.contains("outside an ECP5 EHXPLLL's input range"), "{e}");
     }

@@ -2,11 +2,11 @@
 //! rust-hdl simulation, frame after frame.
 
 use super::tick;
-use perch_hdl::front_half::EXT_LATENCY;
 use crate::frame::Frame;
 use crate::model::add_suppress::Combined;
 use crate::model::hough::{HoughSpace, HoughSpaces};
 use perch_hdl::front_half::FrontHalf;
+use perch_hdl::front_half::EXT_LATENCY;
 use perch_hdl::Params;
 use rust_hdl::prelude::*;
 
