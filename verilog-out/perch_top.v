@@ -2800,7 +2800,10 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     reg  [9:0] otsu$y10 /*verilator isolate_assignments*/;
     reg  otsu$start /*verilator isolate_assignments*/;
     reg  otsu$commit /*verilator isolate_assignments*/;
+    // verilator lint_off UNUSEDSIGNAL
     wire  otsu$busy;
+    // verilator lint_on UNUSEDSIGNAL
+    wire  otsu$busy_next;
     // verilator lint_off UNUSEDSIGNAL
     wire  otsu$done;
     // verilator lint_on UNUSEDSIGNAL
@@ -4486,6 +4489,9 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     reg  took$d /*verilator isolate_assignments*/;
     reg  took$q;
     reg  took$clock /*verilator isolate_assignments*/;
+    reg  can_take_r$d /*verilator isolate_assignments*/;
+    reg  can_take_r$q;
+    reg  can_take_r$clock /*verilator isolate_assignments*/;
     reg  data_valid$d /*verilator isolate_assignments*/;
     reg  data_valid$q;
     reg  data_valid$clock /*verilator isolate_assignments*/;
@@ -4600,6 +4606,7 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .start(otsu$start),
         .commit(otsu$commit),
         .busy(otsu$busy),
+        .busy_next(otsu$busy_next),
         .done(otsu$done),
         .threshold(otsu$threshold),
         .used(otsu$used)
@@ -6466,6 +6473,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     always @(posedge upper$clock) upper$q <= upper$d;
     initial took$q = 1'h0;
     always @(posedge took$clock) took$q <= took$d;
+    initial can_take_r$q = 1'h0;
+    always @(posedge can_take_r$clock) can_take_r$q <= can_take_r$d;
     initial data_valid$q = 1'h0;
     always @(posedge data_valid$clock) data_valid$q <= data_valid$d;
     initial data_outer$q = 1'h0;
@@ -6546,6 +6555,7 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         slot_hi$clock = clock;
         upper$clock = clock;
         took$clock = clock;
+        can_take_r$clock = clock;
         data_valid$clock = clock;
         data_outer$clock = clock;
         data_upper$clock = clock;
@@ -6575,6 +6585,7 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         slot_hi$d = slot_hi$q;
         upper$d = upper$q;
         took$d = took$q;
+        can_take_r$d = can_take_r$q;
         data_valid$d = data_valid$q;
         data_outer$d = data_outer$q;
         data_upper$d = data_upper$q;
@@ -6598,7 +6609,7 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         overrun_flag$d = overrun_flag$q;
         frame_open$d = frame_open$q;
         aborted$d = aborted$q;
-        can_take = (phase$q == Phase$Vote) & ~took$q & ~otsu$busy;
+        can_take = can_take_r$q;
         accept = pix_valid & can_take;
         took$d = accept;
         binarizer$clock = clock;
@@ -8503,6 +8514,7 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
                 aborted$d = 1'b1;
             end
         end
+        can_take_r$d = (phase$d == Phase$Vote) & ~accept & ~otsu$busy_next;
         frame_error = aborted$q;
         ready = can_take;
         busy = phase$q != Phase$Vote;
@@ -8728,7 +8740,7 @@ module perch_lane_hi(clock,inner_now,outer_now,bin,in_valid_range,read_data,shif
 
 endmodule
 
-module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,done,threshold,used);
+module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,busy_next,done,threshold,used);
 
     // Module arguments
     input wire  clock;
@@ -8738,6 +8750,7 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,done,threshold,use
     input wire  start;
     input wire  commit;
     output reg  busy /*verilator isolate_assignments*/;
+    output reg  busy_next /*verilator isolate_assignments*/;
     output reg  done /*verilator isolate_assignments*/;
     output reg  [9:0] threshold /*verilator isolate_assignments*/;
     output reg  [9:0] used /*verilator isolate_assignments*/;
@@ -9325,6 +9338,7 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,done,threshold,use
             state$d = OtsuState$Idle;
         end
         busy = state$q != OtsuState$Idle;
+        busy_next = state$d != OtsuState$Idle;
         done = done_reg$q;
         threshold = current;
         used = used_reg$q;

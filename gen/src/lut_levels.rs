@@ -1,11 +1,14 @@
-//! The longest path between registers in LUT levels, from yosys's JSON of the
-//! mapped and flattened design: a speed proxy where yosys has no timing model.
+//! The longest path between registers in cells, from yosys's JSON of the
+//! mapped and flattened design: a speed proxy where yosys has no timing model
+//! (Spartan-6 has no open one).
 //!
 //! Paths start at flip-flop, block-RAM and input-buffer outputs and end at
-//! their inputs. A LUT is one level; carry chains (CARRY4), wide multiplexers
-//! (MUXF7/8) and inverters add none (they are dedicated fast logic beside the
-//! LUTs). A distributed RAM's read is a LUT level from its address inputs;
-//! its write side is clocked.
+//! their inputs. Every cell on the path counts one: a LUT, a carry cell
+//! (CARRY4, four bits of a carry chain), a wide multiplexer (MUXF7/8); only
+//! inverters count none. (Counting LUTs alone missed the paths that matter:
+//! on the chip of issue 16 it said 9 levels where the placed ECP5 path was
+//! about 50 cells deep, mostly carry chains and multiplexers.) A distributed
+//! RAM's read is a cell from its address inputs; its write side is clocked.
 
 use anyhow::{bail, Context, Result};
 use serde_json::Value;
@@ -35,8 +38,13 @@ fn kind(cell_type: &str) -> Kind {
         }
     } else if matches!(
         cell_type,
-        "CARRY4" | "MUXF7" | "MUXF8" | "INV" | "MUXCY" | "XORCY"
+        "CARRY4" | "MUXF7" | "MUXF8" | "MUXCY" | "XORCY"
     ) {
+        Kind::Comb {
+            levels: 1,
+            address_only: false,
+        }
+    } else if cell_type == "INV" {
         Kind::Comb {
             levels: 0,
             address_only: false,
@@ -231,7 +239,7 @@ mod tests {
 
     /// FF → LUT → CARRY4 → LUT → FF, and a LUT chain of three into an output port.
     #[test]
-    fn counts_luts_between_registers() {
+    fn counts_every_cell_between_registers_carry_included() {
         let json = r#"{"modules":{"t":{
           "ports":{"o":{"direction":"output","bits":[9]}},
           "cells":{
@@ -243,9 +251,13 @@ mod tests {
             "b":{"type":"LUT1","port_directions":{"I0":"input","O":"output"},"connections":{"I0":[6],"O":[7]}},
             "d":{"type":"LUT1","port_directions":{"I0":"input","O":"output"},"connections":{"I0":[7],"O":[9]}}
           }}}}"#;
+        // ff1 → l1 → carry → l2 → ff1 and ff1 → a → b → d → o: three cells each.
         assert_eq!(paths(json, "t").unwrap().levels, 3);
-        let two = json.replace(r#""O":[9]"#, r#""O":[13]"#);
-        assert_eq!(paths(&two, "t").unwrap().levels, 2);
+        // Without the output, the carry path alone: its CARRY4 counts.
+        let carry = json.replace(r#""O":[9]"#, r#""O":[13]"#);
+        let p = paths(&carry, "t").unwrap();
+        assert_eq!(p.levels, 3);
+        assert!(p.cells.contains(&"c".to_string()), "{:?}", p.cells);
     }
 
     #[test]

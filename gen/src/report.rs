@@ -335,8 +335,9 @@ pub fn table(r: &Resources, cap: &Capacity) -> String {
     );
     if let Some(levels) = r.lut_levels {
         out += &format!(
-            "\nLongest register-to-register path: {levels} LUT levels (a speed proxy: \
-             yosys has no {} timing model; the vendor's timing report decides).\n",
+            "\nLongest register-to-register path: {levels} cells deep (LUTs, carry and \
+             wide-multiplexer cells; a speed proxy: yosys has no {} timing model, the \
+             vendor's timing report decides).\n",
             cap.device
         );
         if let (Some(first), Some(last)) = (r.lut_path.first(), r.lut_path.last()) {

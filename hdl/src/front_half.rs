@@ -144,6 +144,9 @@ pub struct FrontHalf {
     slot_hi: DFF<Bits<10>>,
     upper: DFF<Bit>,
     took: DFF<Bit>,
+    /// `can_take`, registered: computed from the next clock's phase, pixel
+    /// and Otsu state, so that the capture FIFO's read starts at a register.
+    can_take_r: DFF<Bit>,
     data_valid: DFF<Bit>,
     data_outer: DFF<Bit>,
     data_upper: DFF<Bit>,
@@ -252,6 +255,7 @@ impl FrontHalf {
             slot_hi: Default::default(),
             upper: Default::default(),
             took: Default::default(),
+            can_take_r: Default::default(),
             data_valid: Default::default(),
             data_outer: Default::default(),
             data_upper: Default::default(),
@@ -326,6 +330,7 @@ impl Logic for FrontHalf {
             slot_hi,
             upper,
             took,
+            can_take_r,
             data_valid,
             data_outer,
             data_upper,
@@ -352,8 +357,7 @@ impl Logic for FrontHalf {
         );
         // Pixels: at most one every other clock, only while voting and not
         // while Otsu's pass runs.
-        self.can_take.next =
-            (self.phase.q.val() == Phase::Vote) & !self.took.q.val() & !self.otsu.busy.val();
+        self.can_take.next = self.can_take_r.q.val();
         self.accept.next = self.pix_valid.val() & self.can_take.val();
         self.took.d.next = self.accept.val();
         self.binarizer.clock.next = self.clock.val();
@@ -612,6 +616,10 @@ impl Logic for FrontHalf {
                 self.aborted.d.next = true;
             }
         }
+        // Next clock: voting, no pixel this clock, Otsu's pass not running.
+        self.can_take_r.d.next = (self.phase.d.val() == Phase::Vote)
+            & !self.accept.val()
+            & !self.otsu.busy_next.val();
         self.frame_error.next = self.aborted.q.val();
         self.ready.next = self.can_take.val();
         self.busy.next = self.phase.q.val() != Phase::Vote;

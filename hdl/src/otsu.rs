@@ -77,6 +77,8 @@ pub struct Otsu {
     pub commit: Signal<In, Bit>,
     /// The pass is running: no pixels may come.
     pub busy: Signal<Out, Bit>,
+    /// `busy` as it will be on the next clock (for a registered `ready`).
+    pub busy_next: Signal<Out, Bit>,
     /// One clock at the end of a pass.
     pub done: Signal<Out, Bit>,
     /// The binarizer's threshold (Y10: object when below).
@@ -159,6 +161,7 @@ impl Otsu {
             start: Default::default(),
             commit: Default::default(),
             busy: Default::default(),
+            busy_next: Default::default(),
             done: Default::default(),
             threshold: Default::default(),
             used: Default::default(),
@@ -465,6 +468,7 @@ impl Logic for Otsu {
             self.state.d.next = OtsuState::Idle;
         }
         self.busy.next = self.state.q.val() != OtsuState::Idle;
+        self.busy_next.next = self.state.d.val() != OtsuState::Idle;
         self.done.next = self.done_reg.q.val();
         self.threshold.next = self.current.val();
         self.used.next = self.used_reg.q.val();
