@@ -122,6 +122,10 @@ pub struct Board {
     pub clocks: Vec<Clock>,
     /// Port bit (`name` or `name<i>`) → package pin.
     pub pins: BTreeMap<String, String>,
+    /// Port bits that want the FPGA's pull-up (a button to ground); the
+    /// open-drain SCCB pins always get one.
+    #[serde(default)]
+    pub pullups: Vec<String>,
     /// Per-port-bit I/O standard where it differs from `iostandard`.
     #[serde(default)]
     pub iostandards: BTreeMap<String, String>,
@@ -321,6 +325,11 @@ pub fn validate(params: &Params, board: &Board) -> Vec<String> {
             errors.push(format!(
                 "pin map names `{bit}`, which is not a port bit of perch_top"
             ));
+        }
+    }
+    for bit in &board.pullups {
+        if !all_bits.contains(bit) {
+            errors.push(format!("`pullups` names `{bit}`, which is not a port bit of perch_top"));
         }
     }
     let mut used: BTreeMap<&str, &str> = BTreeMap::new();
@@ -589,6 +598,56 @@ mod tests {
         );
         p.clock.system_hz = 50_000_000;
         assert!(adapt_params(&p, &board, true).is_ok());
+    }
+
+    #[test]
+    fn the_ecp5_board_fits_the_design_with_its_pll_making_the_system_clock() {
+        let board = load("ulx3s");
+        assert_eq!(board.family, Family::Ecp5);
+        let p = adapt_params(&Params::default(), &board, false).unwrap();
+        assert_eq!(p.video.color_bits, 4);
+        assert_eq!(p.clock.system_hz, 100_000_000);
+        assert_eq!(board.input_hz(&p), Some(25_000_000));
+        assert_eq!(validate(&p, &board), Vec::<String>::new());
+        // The configuration's system clock is what the PLL makes, if it can.
+        let mut q = Params::default();
+        q.clock.system_hz = 75_000_000;
+        let q = adapt_params(&q, &board, true).unwrap();
+        assert_eq!(q.clock.system_hz, 75_000_000);
+        assert_eq!(validate(&q, &board), Vec::<String>::new());
+        let mut r = Params::default();
+        r.clock.system_hz = 99_999_999;
+        let r = adapt_params(&r, &board, true).unwrap();
+        let errors = validate(&r, &board).join("\n");
+        assert!(
+            errors.contains("clock.system_hz = 99999999")
+                && errors.contains("camera.xclk_hz = 24000000")
+                && errors.contains("on the ECP5 board"),
+            "{errors}"
+        );
+        // Only primary clock pins take a clock: PCLK, not GR_PCLK or IO.
+        assert!(Family::Ecp5.clock_capable("PCLK"));
+        assert!(!Family::Ecp5.clock_capable("GR_PCLK"));
+        assert!(!Family::Ecp5.clock_capable("IO"));
+        let mut bad = board.clone();
+        bad.pins.insert("cam_pclk".into(), "A9".into()); // gp2, GR_PCLK (and cam_data<0>'s)
+        let errors = validate(&p, &bad).join("\n");
+        assert!(
+            errors.contains("clock `cam_pclk` is on pin A9, which is not clock capable"),
+            "{errors}"
+        );
+        // The PLL's figure is the ECP5 board's; a Spartan-6 board has none.
+        let mut no_pll = board.clone();
+        no_pll.system_clock_hz = None;
+        assert!(validate(&p, &no_pll)
+            .join("\n")
+            .contains("an ecp5 board needs `system_clock_hz`"));
+        let mut atlys = load("atlys");
+        atlys.system_clock_hz = Some(100_000_000);
+        let pa = adapt_params(&Params::default(), &load("atlys"), false).unwrap();
+        assert!(validate(&pa, &atlys)
+            .join("\n")
+            .contains("`system_clock_hz` is for ECP5 boards"));
     }
 
     #[test]

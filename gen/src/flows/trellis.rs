@@ -167,8 +167,8 @@ pub fn lpf(params: &Params, board: &Board) -> String {
         .collect();
     for (bit, pin, std) in board.placements(params) {
         let name = lpf_bit(&bit);
-        let pull = if open_drain.contains(&bit.as_str()) {
-            " PULLMODE=UP" // open drain (SCCB)
+        let pull = if open_drain.contains(&bit.as_str()) || board.pullups.contains(&bit) {
+            " PULLMODE=UP" // open drain (SCCB), or the board's button to ground
         } else {
             ""
         };
@@ -240,6 +240,7 @@ mod tests {
         );
         assert!(l.contains("IOBUF PORT \"cam_siod\" IO_TYPE=LVCMOS33 PULLMODE=UP;"));
         assert!(l.contains("IOBUF PORT \"uart_tx\" IO_TYPE=LVCMOS33;"));
+        assert!(l.contains("IOBUF PORT \"reset_n\" IO_TYPE=LVCMOS33 PULLMODE=UP;"));
         assert!(l.contains("FREQUENCY PORT \"clk\" 25.000000 MHz;"));
         assert!(l.contains("FREQUENCY PORT \"cam_pclk\" 25.000000 MHz;"));
         assert!(l.contains("The system clock (100.000 MHz) and cam_xclk (24.000 MHz)"));
