@@ -1,5 +1,5 @@
-//! Board bring-up through the emitted Verilog: XCLK from both families'
-//! clock primitives, the SCCB writes and timing, an 8-bit camera, the
+//! Board bring-up through the emitted Verilog: XCLK (and on ECP5 the
+//! system clock) from the families' clock primitives, the SCCB writes and timing, an 8-bit camera, the
 //! telemetry UART decoded by `perch telemetry` against `perch detect`, and
 //! the testbench's bring-up checks shown to fail on a broken chip.
 
@@ -11,22 +11,28 @@ use perch::verilog::xclk::{self, models, XclkPlan};
 use perch_sim::scene::SceneKind;
 use std::time::Duration;
 
-/// `perch_xclk` for `plan` alone in Icarus: the period it measures over
-/// 1000 cycles after lock, in ps.
-fn measured_xclk_ps(plan: XclkPlan, system_hz: u32) -> f64 {
+/// `perch_xclk` for `plan`, fed `input_hz`, alone in Icarus: the period of
+/// its output `net` (`xclk`, or `sys_clk` on ECP5) measured over 1000
+/// cycles after lock, in ps.
+fn measured_ps(plan: XclkPlan, input_hz: u32, net: &str) -> f64 {
     let dir = tempfile::tempdir().unwrap();
-    let half_ps = 500_000_000_000u64 / system_hz as u64;
+    let half_ps = 500_000_000_000u64 / input_hz as u64;
+    let sys = if matches!(plan, XclkPlan::Pll { .. }) {
+        ", .sys_clk(sys_clk)"
+    } else {
+        ""
+    };
     let tb = format!(
-        "`timescale 1ns/1ps\nmodule tb;\n  reg clk = 0;\n  wire xclk, locked;\n  always #{}.{:03} clk = ~clk;\n\
-         \x20 perch_xclk dut(.clk(clk), .xclk(xclk), .locked(locked));\n  integer n = 0;\n  realtime t0 = 0;\n\
-         \x20 always @(posedge xclk) begin\n    n = n + 1;\n    if (n == 100) t0 = $realtime;\n\
+        "`timescale 1ns/1ps\nmodule tb;\n  reg clk = 0;\n  wire xclk, sys_clk, locked;\n  always #{}.{:03} clk = ~clk;\n\
+         \x20 perch_xclk dut(.clk(clk){sys}, .xclk(xclk), .locked(locked));\n  integer n = 0;\n  realtime t0 = 0;\n\
+         \x20 always @(posedge {net}) begin\n    n = n + 1;\n    if (n == 100) t0 = $realtime;\n\
          \x20   if (n == 1100) begin $display(\"PERIOD %0.3f LOCKED %0d\", $realtime - t0, locked); $finish; end\n  end\n\
          \x20 initial begin #1000000; $display(\"NO XCLK\"); $finish; end\nendmodule\n",
         half_ps / 1000,
         half_ps % 1000
     );
     std::fs::write(dir.path().join("tb.v"), tb).unwrap();
-    std::fs::write(dir.path().join("xclk.v"), xclk::module(plan, system_hz)).unwrap();
+    std::fs::write(dir.path().join("xclk.v"), xclk::module(plan, input_hz)).unwrap();
     std::fs::write(dir.path().join("models.v"), models(true)).unwrap();
     let (run, _) = build_and_run(
         Simulator::Icarus,
@@ -48,16 +54,25 @@ fn measured_xclk_ps(plan: XclkPlan, system_hz: u32) -> f64 {
 }
 
 #[test]
-fn xclk_is_the_configured_frequency_from_both_families_primitives() {
-    for family in [perch::board::Family::Spartan6, perch::board::Family::Artix7] {
+fn xclk_is_the_configured_frequency_from_every_familys_primitive() {
+    use perch::board::Family;
+    for family in [Family::Spartan6, Family::Artix7, Family::Ecp5] {
         for (sys, want) in [(100_000_000, 24_000_000), (100_000_000, 12_500_000)] {
-            let plan = xclk::plan(family, sys, want).unwrap();
-            let ps = measured_xclk_ps(plan, sys);
-            let expected = 1e12 / want as f64;
-            assert!(
-                (ps - expected).abs() < expected * 1e-3,
-                "{family:?} {plan:?}: {ps} ps, want {expected}"
-            );
+            // ECP5: the ULX3S's 25 MHz oscillator into the PLL.
+            let input = if family == Family::Ecp5 { 25_000_000 } else { sys };
+            let plan = xclk::plan(family, input, sys, want).unwrap();
+            let mut nets = vec![("xclk", want)];
+            if family == Family::Ecp5 {
+                nets.push(("sys_clk", sys));
+            }
+            for (net, hz) in nets {
+                let ps = measured_ps(plan, input, net);
+                let expected = 1e12 / hz as f64;
+                assert!(
+                    (ps - expected).abs() < expected * 1e-3,
+                    "{family:?} {plan:?} {net}: {ps} ps, want {expected}"
+                );
+            }
         }
     }
 }

@@ -13,7 +13,7 @@
 //!                                   space through the `ext_*` port until `release_banks`
 //!   clear    2·bins                 the combined cells are zeroed, every bank at once (510)
 //! Beside them Otsu's unit searches the frame's histogram (`otsu`, at most
-//! `otsu::pass_clocks`, 19,667 at the default) for the next frame's threshold.
+//! `otsu::pass_clocks`, 20,469 at the default) for the next frame's threshold.
 //! `ready` says a pixel may come this clock (vote phase, Otsu's pass done,
 //! none the clock before); a pixel at any other time is not counted and sets
 //! `overrun`.
