@@ -201,27 +201,43 @@ pub fn properties(p: &Params) -> Vec<Property> {
                 ("ram$write_enable".into(), 1, "we"),
                 ("ram$write_address".into(), SLICE_ADDR_BITS, "waddr"),
                 ("ram$read_address".into(), SLICE_ADDR_BITS, "raddr"),
-                ("b_valid$q".into(), 1, "b_valid"),
+                ("read_reg$q".into(), COUNT_BITS, "read_reg"),
+                ("c_valid$q".into(), 1, "c_valid"),
+                ("c_forward$q".into(), 1, "c_forward"),
+                ("written2$q".into(), COUNT_BITS, "written2"),
             ],
             body: format!(
-                "  // Observer: the address read a clock before, and whether the scan
-  // (not the votes) drove the read port then.
-  reg [{aw}:0] last_raddr = 0;
-  reg last_scan = 1'b1;
+                "  // Observer: the RAM's read data a clock before, the address read two
+  // clocks before and whether the scan (not the votes) drove the read port
+  // then, and the write two clocks before (the one a forwarded vote missed).
+  reg [{aw}:0] raddr1 = 0, raddr2 = 0, waddr1 = 0, waddr2 = 0;
+  reg [{cw}:0] rdata1 = 0, wdata1 = 0, wdata2 = 0;
+  reg scan1 = 1'b1, scan2 = 1'b1, we1 = 1'b0, we2 = 1'b0, past = 1'b0;
   always @(posedge clock) begin
-    last_raddr <= raddr;
-    last_scan <= scan;
+    past <= 1'b1;
+    raddr1 <= raddr; raddr2 <= raddr1;
+    scan1 <= scan; scan2 <= scan1;
+    rdata1 <= rdata;
+    we1 <= we; we2 <= we1;
+    waddr1 <= waddr; waddr2 <= waddr1;
+    wdata1 <= wdata; wdata2 <= wdata1;
   end
+  // The value the vote read: the RAM's, or the one written to its cell on
+  // the clock its read was taken.
+  wire [{cw}:0] value = c_forward ? written2 : read_reg;
   always @(*) begin
-    if (b_valid) begin
+    if (past) assert(read_reg == rdata1);
+    if (c_valid) begin
       assert(we);
-      if (!last_scan) assert(waddr == last_raddr);
-      assert(wdata >= rdata);
-      assert(wdata == (rdata < {vote_max} ? rdata + 1 : rdata));
+      if (!scan2) assert(waddr == raddr2);
+      if (c_forward) assert(we2 && waddr2 == waddr && written2 == wdata2);
+      assert(wdata >= value);
+      assert(wdata == (value < {vote_max} ? value + 1 : value));
     end
   end
 ",
-                aw = SLICE_ADDR_BITS - 1
+                aw = SLICE_ADDR_BITS - 1,
+                cw = COUNT_BITS - 1
             ),
         },
         Property {

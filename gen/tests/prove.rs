@@ -65,17 +65,17 @@ fn broken_variants_fail_with_a_trace() {
     let dir = tempfile::tempdir().unwrap();
     // The yaw control's upper clamp removed: the width property is no longer
     // inductive (a reachable violation needs a whole yaw computation, about
-    // 38 clocks, past this depth).
+    // 64 clocks, past this depth).
     let no_clamp = broken(
-        "        else if (pulse > c_plus) begin\n            clamped = c_plus;\n        end\n",
+        "        else if (pulse_r$q > c_plus) begin\n            clamped_r$d = c_plus;\n        end\n",
         "",
     );
     // The Hough bank's saturation removed: a counter at its maximum wraps,
     // reachable within a few clocks.
-    let no_saturation = broken("if (ram$read_data < saturate) begin", "if (1'b1) begin");
+    let no_saturation = broken("if (current < saturate) begin", "if (1'b1) begin");
     for (variant, fails) in [(no_clamp, "pwm-width"), (no_saturation, "hough-saturates")] {
         let out = dir.path().join(fails);
-        let results = prove(&p, &variant, 3, &out).unwrap();
+        let results = prove(&p, &variant, 5, &out).unwrap();
         perch::prove::report(&results);
         for (prop, o) in &results {
             if prop.name == fails {

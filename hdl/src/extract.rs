@@ -73,12 +73,14 @@ pub struct Extractor {
     upper: DFF<Bit>,
     bin_at: DFF<Bits<BANK_ADDR_BITS>>,
     issuing: DFF<Bit>,
-    /// The cell issued one and two clocks ago (the port's read takes
-    /// `EXT_LATENCY` = 3; the line buffer is read a clock before the data).
+    /// The cell issued one, two and three clocks ago (the port's read takes
+    /// `EXT_LATENCY` = 4; the line buffer is read a clock before the data).
     i_valid: DFF<Bit>,
     i_cell: DFF<Bits<BANK_ADDR_BITS>>,
     i2_valid: DFF<Bit>,
     i2_cell: DFF<Bits<BANK_ADDR_BITS>>,
+    i3_valid: DFF<Bit>,
+    i3_cell: DFF<Bits<BANK_ADDR_BITS>>,
     d_valid: DFF<Bit>,
     d_cell: DFF<Bits<BANK_ADDR_BITS>>,
     above_before: DFF<Bit>,
@@ -205,6 +207,8 @@ impl Extractor {
             i_cell: Default::default(),
             i2_valid: Default::default(),
             i2_cell: Default::default(),
+            i3_valid: Default::default(),
+            i3_cell: Default::default(),
             d_valid: Default::default(),
             d_cell: Default::default(),
             above_before: Default::default(),
@@ -302,6 +306,8 @@ impl Logic for Extractor {
             i_cell,
             i2_valid,
             i2_cell,
+            i3_valid,
+            i3_cell,
             d_valid,
             d_cell,
             above_before,
@@ -373,9 +379,11 @@ impl Logic for Extractor {
         self.i_cell.d.next = self.bin_at.q.val();
         self.i2_valid.d.next = self.i_valid.q.val();
         self.i2_cell.d.next = self.i_cell.q.val();
-        self.line_buffer.read_address.next = bit_cast::<8, BANK_ADDR_BITS>(self.i2_cell.q.val());
-        self.d_valid.d.next = self.i2_valid.q.val();
-        self.d_cell.d.next = self.i2_cell.q.val();
+        self.i3_valid.d.next = self.i2_valid.q.val();
+        self.i3_cell.d.next = self.i2_cell.q.val();
+        self.line_buffer.read_address.next = bit_cast::<8, BANK_ADDR_BITS>(self.i3_cell.q.val());
+        self.d_valid.d.next = self.i3_valid.q.val();
+        self.d_cell.d.next = self.i3_cell.q.val();
 
         // Data stage: rows n+1 (bank, thresholded), n and n−1 (line buffer).
         self.below.next = self.ext_data.val() >= self.thr.q.val();

@@ -72,8 +72,9 @@ pub fn scan_period(p: &Params) -> u64 {
 }
 
 /// Clocks from the extraction port's address to its `ext_data`: the
-/// slices' read and the port's output register.
-pub const EXT_LATENCY: u64 = READ_LATENCY + 1;
+/// address register (it fans out to every bank), the slices' read and the
+/// port's output register.
+pub const EXT_LATENCY: u64 = READ_LATENCY + 2;
 
 /// Clocks per pixel the front half needs: a bank votes its two angles on two clocks.
 pub const CLOCKS_PER_PIXEL: u64 = 2;
@@ -188,7 +189,8 @@ pub struct FrontHalf {
     scan_area: Signal<Local, Bits<SLICE_ADDR_BITS>>,
     scan_angle: Signal<Local, Bits<SLICE_ADDR_BITS>>,
     clear_angle: Signal<Local, Bits<SLICE_ADDR_BITS>>,
-    ext_address: Signal<Local, Bits<SLICE_ADDR_BITS>>,
+    /// The extraction port's bank address, registered: it fans out to every bank.
+    ext_address: DFF<Bits<SLICE_ADDR_BITS>>,
     clear_address: Signal<Local, Bits<SLICE_ADDR_BITS>>,
     lane_cell: Signal<Local, Bits<SLICE_ADDR_BITS>>,
     w_lo_en: Signal<Local, Bit>,
@@ -343,6 +345,7 @@ impl Logic for FrontHalf {
             mux_hi,
             ext_hi,
             ext_reg,
+            ext_address,
             lane_in_valid,
             lane_in_outer,
             lane_in_upper,
@@ -392,9 +395,9 @@ impl Logic for FrontHalf {
         self.scan_address.next = bit_cast::<SLICE_ADDR_BITS, 16>(self.half_counter.val())
             | self.scan_area.val()
             | self.scan_angle.val();
-        self.ext_address.next = bit_cast::<SLICE_ADDR_BITS, BANK_ADDR_BITS>(self.ext_addr.val());
+        self.ext_address.d.next = bit_cast::<SLICE_ADDR_BITS, BANK_ADDR_BITS>(self.ext_addr.val());
         if self.ext_upper.val() {
-            self.ext_address.next =
+            self.ext_address.d.next =
                 bit_cast::<SLICE_ADDR_BITS, BANK_ADDR_BITS>(self.ext_addr.val())
                     | self.upper_base.val();
         }
@@ -583,7 +586,7 @@ impl Logic for FrontHalf {
             Phase::Hold => {
                 for i in 0..self.slices.len() {
                     self.slices[i].scan.next = true;
-                    self.slices[i].scan_addr.next = self.ext_address.val();
+                    self.slices[i].scan_addr.next = self.ext_address.q.val();
                 }
                 if self.release_banks.val() {
                     self.phase.d.next = Phase::Clear;

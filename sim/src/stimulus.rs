@@ -112,13 +112,14 @@ pub fn lead_cycles(p: &Params, pclk_ps: u64) -> u64 {
 
 /// System clocks of the post-frame work, generously bounded: the front
 /// half's drain, scan and clear, the extraction (K + 6 passes of the bins
-/// and 10 clocks each) and the yaw control, or Otsu's pass (which runs
-/// beside them) when it is longer.
+/// and 16 clocks each: the port's latency, the candidate stages' drain and
+/// the row's end take about 10) and the yaw control, or Otsu's pass (which
+/// runs beside them) when it is longer.
 pub fn post_frame_clocks(p: &Params) -> u64 {
     let bins = p.rho_bins() as u64;
     let k = p.angles() as u64;
     let lengths = PhaseLengths::new(p);
-    let work = lengths.to_result() + (k + 6) * (bins + 10) + lengths.clear + 200;
+    let work = lengths.to_result() + (k + 6) * (bins + 16) + lengths.clear + 200;
     match p.binarize.mode {
         ThresholdMode::Static => work,
         ThresholdMode::Otsu => work.max(perch_hdl::otsu::pass_clocks(p) + 200),
