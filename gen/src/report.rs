@@ -51,13 +51,13 @@ pub const LFE5U_85F: Capacity = Capacity {
     dsp: 156,
 };
 
-/// LUT4 cells per LUT6 of `estimate` on ECP5: 37,735 LUT4 (`synth_ecp5`,
-/// carry cells counted as two) against 17,507 LUT6 (`synth_xilinx -family
-/// xc6s`) for the default chip of issue 16, measured once.
-const LUT4_PER_LUT6: f64 = 2.16;
-/// Flip-flops on ECP5 per flip-flop on Spartan-6 for the same chip (14,077
-/// against 10,717, the same runs): yosys maps some logic to registers differently.
-const ECP5_FFS_PER_XC6S: f64 = 1.31;
+/// ECP5 logic cells per LUT6 of `estimate`: 37,079 TRELLIS_COMB (nextpnr,
+/// the default chip on the ULX3S) against 19,431 LUT6 (`synth_xilinx
+/// -family xc6s`), measured once (issue 23).
+const LUT4_PER_LUT6: f64 = 1.91;
+/// ECP5 flip-flops per Spartan-6 flip-flop for the same chip (19,741
+/// against about 16,600).
+const ECP5_FFS_PER_XC6S: f64 = 1.19;
 
 /// The capacity of a board's part (`xc6slx45`, `xc7a100t`).
 pub fn capacity_of(part: &str) -> Option<Capacity> {
@@ -122,15 +122,19 @@ pub struct Capacity {
 /// mapping varying by a few hundred LUTs). Otsu's unit adds 1,500 LUTs,
 /// 1,694 flip-flops and a RAMB8BWER (the default on the Atlys: 17,507 and
 /// 10,717 against 15,995 and 9,023 with `binarize.mode = "static"`, where
-/// synthesis removes the unit). `gen/tests/report.rs` holds the estimate to
+/// synthesis removes the unit). Issue 23's pipeline registers (the banks'
+/// registered read data, forwarding and write stages, chiefly) add 21 LUTs
+/// and 59 flip-flops per slice: 18,242 LUTs and 14,925 flip-flops for the
+/// PID chip in static mode, 19,431 LUTs at the default, against 16,140,
+/// 8,935 and 17,640 before. `gen/tests/report.rs` holds the estimate to
 /// within 5 % of yosys at the default configuration.
 pub fn estimate(p: &Params) -> Resources {
     let h = p.half_angles() as u64;
     // Otsu's unit (issue 16): its multipliers and registers, the histogram.
     let otsu = p.binarize.mode == perch_hdl::ThresholdMode::Otsu;
     Resources {
-        luts: 3_165 + 855 + 120 * h + if otsu { 1_500 } else { 0 },
-        ffs: 2_079 + 291 + 65 * h + if otsu { 1_694 } else { 0 },
+        luts: 3_165 + 855 + (120 + 21) * h + if otsu { 1_500 } else { 0 },
+        ffs: 2_079 + 291 + (65 + 59) * h + if otsu { 1_694 } else { 0 },
         ramb16: h,
         ramb8: otsu as u64,
         ..Default::default()

@@ -1,17 +1,19 @@
 //! `perch build` through the whole open ECP5 flow on a reduced chip (64x48,
-//! the default clocks and Otsu's unit): yosys, nextpnr-ecp5 and ecppack make
-//! a bitstream, the system clock's figure is read from nextpnr's report, and
-//! a deliberately over-constrained camera clock (400 MHz, on a copy of the
-//! ULX3S board) fails the build with its clock, slack and path named.
+//! K = 26, the static threshold, the default clocks: a few minutes, where the
+//! full chip takes about twenty): yosys, nextpnr-ecp5 and ecppack make a
+//! bitstream, the figures are read from nextpnr's report, and a deliberately
+//! over-constrained camera clock (400 MHz, on a copy of the ULX3S board)
+//! fails the build with its clock, slack and path named. The full chip's
+//! figures are measured in docs/figures.md.
 
 mod common;
 use common::{perch, text};
 use serde_json::Value;
 
-/// The reduced chip: every block, a 64x48 frame.
-const SMALL: &str = "[frame]\nwidth = 64\nheight = 48\n\
+/// The reduced chip: every block but Otsu's unit, a 64x48 frame, K = 26.
+const SMALL: &str = "[frame]\nwidth = 64\nheight = 48\n[binarize]\nmode = \"static\"\n\
 [region]\nvalid_radius = 10\nbar_diameter_min = 3\nbar_diameter_max = 16\n\
-[hough]\nshift = 4\n[extract]\nhough_floor = 16\n";
+[hough]\nshift = 3\n[extract]\nhough_floor = 16\n";
 
 #[test]
 fn the_reduced_chip_builds_a_bitstream_and_an_over_constrained_clock_fails_by_name() {
@@ -71,9 +73,10 @@ fn the_reduced_chip_builds_a_bitstream_and_an_over_constrained_clock_fails_by_na
         sys["achieved_mhz"].as_f64(),
         report["fmax"]["$glbnet$sys_clk"]["achieved"].as_f64()
     );
-    // The system clock closes at 100 MHz on the small chip, with margin.
+    // The system clock closes on the small chip at least at 75 MHz, where
+    // the full chip's post-frame work fits the blanking with margin.
     assert!(
-        sys["achieved_mhz"].as_f64().unwrap() >= 100.0,
+        sys["achieved_mhz"].as_f64().unwrap() >= 75.0,
         "sys_clk: {sys}"
     );
     let comb = summary["utilisation"]

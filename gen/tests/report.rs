@@ -64,14 +64,15 @@ fn yosys_synthesizes_the_chip_for_xc6s() {
         est_luts.abs_diff(luts) * 20 <= luts,
         "estimate {est_luts} vs {luts} LUTs"
     );
-    // The speed proxy: the docs' figure (9 LUT levels) with one level of
-    // slack for yosys's mapping, which varies with the rest of the netlist.
+    // The speed proxy: the docs' figure (33 cells deep, carry and
+    // multiplexer cells counted) with two cells of slack for yosys's
+    // mapping, which varies with the rest of the netlist.
     let levels: u64 = text
         .lines()
         .find_map(|l| l.strip_prefix("Longest register-to-register path: "))
         .and_then(|l| l.split(' ').next())
         .and_then(|n| n.parse().ok())
-        .unwrap_or_else(|| panic!("no LUT-level line:\n{text}"));
-    assert!((2..=10).contains(&levels), "{levels} LUT levels");
+        .unwrap_or_else(|| panic!("no path-depth line:\n{text}"));
+    assert!((2..=35).contains(&levels), "{levels} cells deep:\n{text}");
     println!("{text}");
 }
