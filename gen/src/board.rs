@@ -616,11 +616,11 @@ mod tests {
         assert_eq!(q.clock.system_hz, 75_000_000);
         assert_eq!(validate(&q, &board), Vec::<String>::new());
         let mut r = Params::default();
-        r.clock.system_hz = 99_999_999;
+        r.clock.system_hz = 96_000_000; // 25 MHz x FB / CLKI: a PFD below 3.125 MHz
         let r = adapt_params(&r, &board, true).unwrap();
         let errors = validate(&r, &board).join("\n");
         assert!(
-            errors.contains("clock.system_hz = 99999999")
+            errors.contains("clock.system_hz = 96000000")
                 && errors.contains("camera.xclk_hz = 24000000")
                 && errors.contains("on the ECP5 board"),
             "{errors}"
