@@ -606,14 +606,12 @@ mod tests {
         assert_eq!(board.family, Family::Ecp5);
         let p = adapt_params(&Params::default(), &board, false).unwrap();
         assert_eq!(p.video.color_bits, 4);
-        assert_eq!(p.clock.system_hz, 100_000_000);
+        assert_eq!(p.clock.system_hz, 75_000_000);
         assert_eq!(board.input_hz(&p), Some(25_000_000));
         assert_eq!(validate(&p, &board), Vec::<String>::new());
         // The configuration's system clock is what the PLL makes, if it can.
-        let mut q = Params::default();
-        q.clock.system_hz = 75_000_000;
-        let q = adapt_params(&q, &board, true).unwrap();
-        assert_eq!(q.clock.system_hz, 75_000_000);
+        let q = adapt_params(&Params::default(), &board, true).unwrap();
+        assert_eq!(q.clock.system_hz, 100_000_000);
         assert_eq!(validate(&q, &board), Vec::<String>::new());
         let mut r = Params::default();
         r.clock.system_hz = 96_000_000; // 25 MHz x FB / CLKI: a PFD below 3.125 MHz

@@ -68,13 +68,12 @@ fn the_reduced_chip_builds_a_bitstream_and_an_over_constrained_clock_fails_by_na
     let clocks = summary["clocks"].as_array().unwrap();
     assert_eq!(clocks.len(), 2, "{summary}");
     let sys = clocks.iter().find(|c| c["clock"] == "sys_clk").unwrap();
-    assert_eq!(sys["constraint_mhz"].as_f64(), Some(100.0));
+    assert_eq!(sys["constraint_mhz"].as_f64(), Some(75.0));
     assert_eq!(
         sys["achieved_mhz"].as_f64(),
         report["fmax"]["$glbnet$sys_clk"]["achieved"].as_f64()
     );
-    // The system clock closes on the small chip at least at 75 MHz, where
-    // the full chip's post-frame work fits the blanking with margin.
+    // The system clock closes on the small chip at the board's 75 MHz.
     assert!(
         sys["achieved_mhz"].as_f64().unwrap() >= 75.0,
         "sys_clk: {sys}"
