@@ -561,7 +561,7 @@ module perch_core(clock,reset_n,xclk_locked,cam_pclk,cam_href,cam_vsync,cam_data
         front$ext_addr = extractor$ext_addr;
         front$ext_slice = extractor$ext_slice;
         front$ext_upper = extractor$ext_upper;
-        front$release_banks = extractor$done | (front$frame_done & front$frame_error);
+        front$release_banks = yaw$done | (front$frame_done & front$frame_error);
         yaw$clock = clock;
         yaw$reset = reset_sync2$q;
         yaw$update = extractor$done;

@@ -251,7 +251,10 @@ impl Logic for PerchTop {
         self.front.ext_addr.next = self.extractor.ext_addr.val();
         self.front.ext_slice.next = self.extractor.ext_slice.val();
         self.front.ext_upper.next = self.extractor.ext_upper.val();
-        self.front.release_banks.next = self.extractor.done.val()
+        // The banks are released (cleared, then voting resumes) once the
+        // yaw control has answered the result: the next frame's tokens, its
+        // END_OK among them (which turns the error LED off), wait until then.
+        self.front.release_banks.next = self.yaw.done.val()
             | (self.front.frame_done.val() & self.front.frame_error.val());
 
         self.yaw.clock.next = self.clock.val();

@@ -39,7 +39,8 @@ fn post_frame_work_fits_the_vertical_blanking_at_the_default_configuration() {
     let yaw_cycles = yaw.step(true, extraction.extraction.index_q).cycles;
     let phases = PhaseLengths::new(&p);
     let to_command = phases.to_result() + extraction.cycles + yaw_cycles;
-    let all_work = phases.to_result() + extraction.cycles + 1 + phases.clear.max(yaw_cycles);
+    // The banks are cleared once the yaw control has answered.
+    let all_work = to_command + 1 + phases.clear;
     let us = |c: u64| c as f64 * 1e6 / clock as f64;
     println!(
         "front half {} + extraction {} + yaw {} = {} cycles ({:.1} us) from the last pixel to the new command; \
