@@ -329,7 +329,9 @@ pub fn validate(params: &Params, board: &Board) -> Vec<String> {
     }
     for bit in &board.pullups {
         if !all_bits.contains(bit) {
-            errors.push(format!("`pullups` names `{bit}`, which is not a port bit of perch_top"));
+            errors.push(format!(
+                "`pullups` names `{bit}`, which is not a port bit of perch_top"
+            ));
         }
     }
     let mut used: BTreeMap<&str, &str> = BTreeMap::new();

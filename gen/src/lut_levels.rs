@@ -36,10 +36,7 @@ fn kind(cell_type: &str) -> Kind {
             levels: 1,
             address_only: true,
         }
-    } else if matches!(
-        cell_type,
-        "CARRY4" | "MUXF7" | "MUXF8" | "MUXCY" | "XORCY"
-    ) {
+    } else if matches!(cell_type, "CARRY4" | "MUXF7" | "MUXF8" | "MUXCY" | "XORCY") {
         Kind::Comb {
             levels: 1,
             address_only: false,

@@ -59,7 +59,11 @@ fn xclk_is_the_configured_frequency_from_every_familys_primitive() {
     for family in [Family::Spartan6, Family::Artix7, Family::Ecp5] {
         for (sys, want) in [(100_000_000, 24_000_000), (100_000_000, 12_500_000)] {
             // ECP5: the ULX3S's 25 MHz oscillator into the PLL.
-            let input = if family == Family::Ecp5 { 25_000_000 } else { sys };
+            let input = if family == Family::Ecp5 {
+                25_000_000
+            } else {
+                sys
+            };
             let plan = xclk::plan(family, input, sys, want).unwrap();
             let mut nets = vec![("xclk", want)];
             if family == Family::Ecp5 {

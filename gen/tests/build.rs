@@ -30,7 +30,10 @@ fn the_reduced_chip_builds_a_bitstream_and_an_over_constrained_clock_fails_by_na
             "port = \"cam_pclk\"\nperiod_ns = 40.0",
             "port = \"cam_pclk\"\nperiod_ns = 2.5",
         )
-        .replace("setup_ns = 15.0\nhold_ns = 8.0", "setup_ns = 1.0\nhold_ns = 0.5");
+        .replace(
+            "setup_ns = 15.0\nhold_ns = 8.0",
+            "setup_ns = 1.0\nhold_ns = 0.5",
+        );
     assert_ne!(fast, ulx3s);
     std::fs::write(boards.join("ulx3s-fast-pclk.toml"), fast).unwrap();
     let out = dir.path().join("build");
@@ -61,10 +64,9 @@ fn the_reduced_chip_builds_a_bitstream_and_an_over_constrained_clock_fails_by_na
     // The figures are nextpnr's: its report, read back.
     let summary: Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
-    let report: Value = serde_json::from_str(
-        &std::fs::read_to_string(out.join("perch_top.report.json")).unwrap(),
-    )
-    .unwrap();
+    let report: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("perch_top.report.json")).unwrap())
+            .unwrap();
     let clocks = summary["clocks"].as_array().unwrap();
     assert_eq!(clocks.len(), 2, "{summary}");
     let sys = clocks.iter().find(|c| c["clock"] == "sys_clk").unwrap();

@@ -225,7 +225,9 @@ fn vivado_flow_for_the_artix7_board_and_refused_for_spartan6() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("use --flow vivado"));
     let out = perch(&["gen", "--board", "ulx3s", "--flow", "vivado", "--out", d]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("ECP5 part (LFE5U-85F), which the vivado flow does not build: use --flow trellis"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains(
+        "ECP5 part (LFE5U-85F), which the vivado flow does not build: use --flow trellis"
+    ));
     assert!(std::fs::read_dir(dir.path()).unwrap().next().is_none());
 
     let out = perch(&["gen", "--board", "nexys-a7", "--out", d]);

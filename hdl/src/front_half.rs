@@ -620,9 +620,8 @@ impl Logic for FrontHalf {
             }
         }
         // Next clock: voting, no pixel this clock, Otsu's pass not running.
-        self.can_take_r.d.next = (self.phase.d.val() == Phase::Vote)
-            & !self.accept.val()
-            & !self.otsu.busy_next.val();
+        self.can_take_r.d.next =
+            (self.phase.d.val() == Phase::Vote) & !self.accept.val() & !self.otsu.busy_next.val();
         self.frame_error.next = self.aborted.q.val();
         self.ready.next = self.can_take.val();
         self.busy.next = self.phase.q.val() != Phase::Vote;

@@ -254,8 +254,8 @@ impl Logic for PerchTop {
         // The banks are released (cleared, then voting resumes) once the
         // yaw control has answered the result: the next frame's tokens, its
         // END_OK among them (which turns the error LED off), wait until then.
-        self.front.release_banks.next = self.yaw.done.val()
-            | (self.front.frame_done.val() & self.front.frame_error.val());
+        self.front.release_banks.next =
+            self.yaw.done.val() | (self.front.frame_done.val() & self.front.frame_error.val());
 
         self.yaw.clock.next = self.clock.val();
         self.yaw.reset.next = self.reset_sync2.q.val();

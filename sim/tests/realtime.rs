@@ -78,7 +78,10 @@ fn post_frame_work_fits_the_vertical_blanking_at_the_default_configuration() {
     );
     // The test stimulus's bound on the post-frame work covers it.
     let bound = perch_sim::stimulus::post_frame_clocks(&p);
-    assert!(all_work <= bound, "post-frame work {all_work} vs the stimulus's bound {bound}");
+    assert!(
+        all_work <= bound,
+        "post-frame work {all_work} vs the stimulus's bound {bound}"
+    );
     // A fifth of the blanking stays free for the camera's own timing tolerance.
     assert!(
         all_work * 5 < blanking_cycles * 4,
