@@ -284,6 +284,12 @@ pub fn validate(params: &Params, board: &Board) -> Vec<String> {
             "an ecp5 board needs `system_clock_hz` (the system clock its PLL makes from `clk`)"
                 .into(),
         ),
+        Family::Ecp5 if crate::flows::trellis::device_flag(&board.part).is_none() => errors.push(
+            format!(
+                "part `{}` is not an ECP5 part nextpnr-ecp5 knows (LFE5U-12F/25F/45F/85F, LFE5UM-25F/45F/85F)",
+                board.part
+            ),
+        ),
         Family::Spartan6 | Family::Artix7 if board.system_clock_hz.is_some() => errors.push(
             format!(
                 "`system_clock_hz` is for ECP5 boards (their PLL makes the system clock); on a {} board `clk` is the system clock",
@@ -637,6 +643,11 @@ mod tests {
             "{errors}"
         );
         // The PLL's figure is the ECP5 board's; a Spartan-6 board has none.
+        let mut odd = board.clone();
+        odd.part = "LFE5U-99F".into();
+        assert!(validate(&p, &odd)
+            .join("\n")
+            .contains("part `LFE5U-99F` is not an ECP5 part nextpnr-ecp5 knows"));
         let mut no_pll = board.clone();
         no_pll.system_clock_hz = None;
         assert!(validate(&p, &no_pll)

@@ -47,8 +47,8 @@ pub struct Step {
     pub what: &'static str,
 }
 
-/// The flow's steps for `board`, with nextpnr's clock target `freq_mhz`
-/// (the system clock) and placer `seed`.
+/// The flow's steps for `board` (validated: its part has a device flag),
+/// with nextpnr's clock target `freq_mhz` (the system clock) and placer `seed`.
 pub fn commands(board: &Board, freq_mhz: f64, seed: u64) -> Vec<Step> {
     let device = device_flag(&board.part).unwrap_or("--85k");
     let s = |v: &[&str]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>();
