@@ -67,6 +67,27 @@ pub fn build_and_run(
     Ok((run, built))
 }
 
+/// How perch builds a testbench with Verilator (and tells a user to). The
+/// optimisation flags are measured: a full-size two-frame testbench ran in
+/// 63 s instead of 100 s (Verilator's -O3 and no assertions; the generated
+/// C++ at -O2 rather than its -Os default).
+pub const VERILATOR_FLAGS: [&str; 14] = [
+    "--binary",
+    "-O3",
+    "--x-assign",
+    "fast",
+    "--x-initial",
+    "fast",
+    "--no-assert",
+    "-MAKEFLAGS",
+    "OPT_FAST=-O2",
+    "-Wno-fatal",
+    "-Wno-lint",
+    "-Wno-style",
+    "--timescale",
+    "1ns/1ps",
+];
+
 /// Build `sources` with a Verilog simulator: the command that runs the
 /// result (in `dir`), its name for messages, and the build's time.
 pub fn build(
@@ -80,22 +101,11 @@ pub fn build(
         match sim {
             Simulator::Verilator => (
                 Tool::Verilator,
-                vec![
-                    "--binary",
-                    "-j",
-                    "0",
-                    "-Wno-fatal",
-                    "-Wno-lint",
-                    "-Wno-style",
-                    "--timescale",
-                    "1ns/1ps",
-                    "--top-module",
-                    top,
-                    "--Mdir",
-                    "obj_dir",
-                    "-o",
-                    "sim_main",
-                ],
+                VERILATOR_FLAGS
+                    .iter()
+                    .copied()
+                    .chain(["-j", "0", "--top-module", top, "--Mdir", "obj_dir", "-o", "sim_main"])
+                    .collect(),
                 std::process::Command::new(dir.join("obj_dir").join("sim_main")),
                 "the Verilator simulation".into(),
             ),
@@ -611,9 +621,10 @@ pub fn write_testbench(
         .with_context(|| format!("writing the testbench to {}", out.display()))?;
     eprintln!(
         "run it: cd {} && iverilog -g2001 -o tb.vvp perch_tb.v perch_top.v {MODELS_FILE} && vvp -n tb.vvp\n\
-         \x20  or: verilator --binary --timescale 1ns/1ps -Wno-fatal -Wno-lint -Wno-style --top-module perch_tb perch_tb.v perch_top.v {MODELS_FILE} && obj_dir/Vperch_tb\n\
+         \x20  or: verilator {} --top-module perch_tb perch_tb.v perch_top.v {MODELS_FILE} && obj_dir/Vperch_tb\n\
          ({} system clock cycles; it prints PASS or the first mismatch per frame)",
         out.display(),
+        VERILATOR_FLAGS.join(" "),
         tb.cycles
     );
     Ok(())

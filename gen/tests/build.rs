@@ -70,14 +70,21 @@ fn the_reduced_chip_builds_a_bitstream_and_an_over_constrained_clock_fails_by_na
     let clocks = summary["clocks"].as_array().unwrap();
     assert_eq!(clocks.len(), 2, "{summary}");
     let sys = clocks.iter().find(|c| c["clock"] == "sys_clk").unwrap();
-    assert_eq!(sys["constraint_mhz"].as_f64(), Some(75.0));
+    // nextpnr derives the system clock's constraint through the PLL (from the
+    // oscillator's FREQUENCY), so it is 75 MHz to its float arithmetic.
+    let asked = sys["constraint_mhz"].as_f64().unwrap();
+    assert!((asked - 75.0).abs() < 75.0 * 1e-4, "{asked} MHz asked");
+    assert_eq!(
+        sys["constraint_mhz"].as_f64(),
+        report["fmax"]["$glbnet$sys_clk"]["constraint"].as_f64()
+    );
     assert_eq!(
         sys["achieved_mhz"].as_f64(),
         report["fmax"]["$glbnet$sys_clk"]["achieved"].as_f64()
     );
     // The system clock closes on the small chip at the board's 75 MHz.
     assert!(
-        sys["achieved_mhz"].as_f64().unwrap() >= 75.0,
+        sys["achieved_mhz"].as_f64().unwrap() >= asked,
         "sys_clk: {sys}"
     );
     let comb = summary["utilisation"]

@@ -1,13 +1,11 @@
 //! Co-simulation of the emitted Verilog against the golden model (`perch sim`,
 //! `perch testbench`): full-size frames in Verilator, the exported testbench
-//! in Icarus, and corrupted expectations the checker must catch (in Verilator).
+//! and corrupted expectations the checker must catch.
 
 mod common;
 use common::{perch, rerun_in_verilator, save, scenes, small, text};
-use perch::cosim::{build_and_run, Simulator};
 use perch_hdl::Params;
 use perch_sim::scene::{synthesize, SceneKind};
-use std::time::Duration;
 
 #[test]
 fn ten_full_size_frames_in_verilator_equal_the_model_at_every_stage() {
@@ -68,7 +66,7 @@ fn full_size_frames_from_the_fast_camera_equal_the_model_in_verilator() {
 }
 
 #[test]
-fn the_exported_testbench_passes_in_icarus_and_a_corrupted_expectation_is_caught() {
+fn the_exported_testbench_passes_and_a_corrupted_expectation_is_caught() {
     let dir = tempfile::tempdir().unwrap();
     let (p, cfg) = small(dir.path());
     let images = scenes(
@@ -100,29 +98,19 @@ fn the_exported_testbench_passes_in_icarus_and_a_corrupted_expectation_is_caught
         assert!(tb.join(f).exists(), "{f} not written");
     }
 
-    // As a user would run it in Icarus: it finishes by itself and says PASS.
-    let t = std::time::Instant::now();
-    let (run, _) = build_and_run(
-        Simulator::Icarus,
-        &tb,
-        "perch_tb",
-        &["perch_tb.v", "perch_top.v"],
-        false,
-        Duration::from_secs(600),
-        |_| {},
-    )
-    .unwrap();
-    let printed = run.stdout;
-    println!("{printed}({:?} in Icarus)", t.elapsed());
+    // As a user would run it (the command `perch testbench` prints): it
+    // finishes by itself and says PASS. Built once in Verilator; it reads
+    // its expectations when it starts, so each run below sees the edits.
+    // (The same testbench in Icarus, on these scenes and two more, is
+    // tests/top_icarus.rs.)
+    let mut run_again = rerun_in_verilator(&tb);
+    let printed = run_again();
+    println!("{printed}");
     assert!(
         printed.contains("FRAME 0 MATCH") && printed.contains("FRAME 1 MATCH"),
         "{printed}"
     );
     assert!(printed.lines().any(|l| l == "PASS"), "{printed}");
-
-    // The corrupted expectations in Verilator (the same testbench, built
-    // once; it reads the expectations when it starts).
-    let mut run_again = rerun_in_verilator(&tb);
 
     // One expected word off by one in frame 1's Hough space and one in frame
     // 0's combined space: the checker must name each frame, stage and cell.

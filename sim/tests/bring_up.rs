@@ -82,7 +82,7 @@ fn the_telemetry_line_is_the_encoders_bit_for_bit() {
     let mut samples = vec![true];
     // A line: 10 bits of 20 clocks a character, and two clocks between characters.
     let line_clocks = perch_hdl::telemetry::LINE_CHARS * (10 * 20 + 2) + 50;
-    let mut send = |t: &mut Telemetry, r: &Record, clocks: usize, samples: &mut Vec<bool>| {
+    let send = |t: &mut Telemetry, r: &Record, clocks: usize, samples: &mut Vec<bool>| {
         t.found.next = r.found;
         // A result without a bar: the hardware's stale fields must not show.
         t.index_q.next = (if r.found { r.index_q } else { 0x1234 } as u64).to_bits();
