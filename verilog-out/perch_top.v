@@ -29,6 +29,7 @@ module perch_top(
     output wire led_auto,
     output wire led_found,
     output wire led_error,
+    output wire led_refused,
     output wire uart_tx,
     output wire [5:0] vid_r,
     output wire [5:0] vid_g,
@@ -59,7 +60,7 @@ module perch_top(
         .clock(clk), .reset_n(reset_n),
         .cam_pclk(cam_pclk), .cam_href(cam_href), .cam_vsync(cam_vsync), .cam_data(cam_data), .cam_reset_n(cam_reset_n), .cam_pwdn(cam_pwdn), .cam_sioc_low(cam_sioc_low), .cam_siod_low(cam_siod_low),
         .rc_yaw(rc_yaw), .rc_trigger(rc_trigger), .pwm_yaw(pwm_yaw),
-        .led_auto(led_auto), .led_found(led_found), .led_error(led_error),
+        .led_auto(led_auto), .led_found(led_found), .led_error(led_error), .led_refused(led_refused),
         .uart_tx(uart_tx),
         .vid_r(vid_r_core), .vid_g(vid_g_core), .vid_b(vid_b_core), .vid_de(vid_de), .vid_hsync(vid_hsync), .vid_vsync(vid_vsync),
         .xclk_locked(xclk_locked)
@@ -83,7 +84,7 @@ module perch_xclk(
         .Q(xclk), .C0(fx_g), .C1(~fx_g), .CE(1'b1), .D0(1'b1), .D1(1'b0), .R(1'b0), .S(1'b0));
 endmodule
 
-module perch_core(clock,reset_n,xclk_locked,cam_pclk,cam_href,cam_vsync,cam_data,cam_reset_n,cam_pwdn,cam_sioc_low,cam_siod_low,uart_tx,rc_yaw,rc_trigger,pwm_yaw,led_auto,led_found,led_error,vid_r,vid_g,vid_b,vid_de,vid_hsync,vid_vsync);
+module perch_core(clock,reset_n,xclk_locked,cam_pclk,cam_href,cam_vsync,cam_data,cam_reset_n,cam_pwdn,cam_sioc_low,cam_siod_low,uart_tx,rc_yaw,rc_trigger,pwm_yaw,led_auto,led_found,led_error,led_refused,vid_r,vid_g,vid_b,vid_de,vid_hsync,vid_vsync);
 
     // Module arguments
     input wire  clock;
@@ -104,6 +105,7 @@ module perch_core(clock,reset_n,xclk_locked,cam_pclk,cam_href,cam_vsync,cam_data
     output reg  led_auto /*verilator isolate_assignments*/;
     output reg  led_found /*verilator isolate_assignments*/;
     output reg  led_error /*verilator isolate_assignments*/;
+    output reg  led_refused /*verilator isolate_assignments*/;
     output reg  [7:0] vid_r /*verilator isolate_assignments*/;
     output reg  [7:0] vid_g /*verilator isolate_assignments*/;
     output reg  [7:0] vid_b /*verilator isolate_assignments*/;
@@ -137,6 +139,7 @@ module perch_core(clock,reset_n,xclk_locked,cam_pclk,cam_href,cam_vsync,cam_data
     reg  [15:0] telemetry$pulse_us /*verilator isolate_assignments*/;
     reg  telemetry$auto_mode /*verilator isolate_assignments*/;
     reg  telemetry$camera_error /*verilator isolate_assignments*/;
+    reg  [1:0] telemetry$refusal /*verilator isolate_assignments*/;
     wire  telemetry$tx;
     reg  sync$pclk /*verilator isolate_assignments*/;
     reg  sync$de /*verilator isolate_assignments*/;
@@ -176,6 +179,10 @@ module perch_core(clock,reset_n,xclk_locked,cam_pclk,cam_href,cam_vsync,cam_data
     wire  front$frame_done;
     wire  [11:0] front$max_vote;
     wire  front$frame_error;
+    // verilator lint_off UNUSEDSIGNAL
+    wire  [15:0] front$inner_objects;
+    // verilator lint_on UNUSEDSIGNAL
+    wire  [1:0] front$refusal;
     // verilator lint_off UNUSEDSIGNAL
     wire  front$overrun;
     // verilator lint_on UNUSEDSIGNAL
@@ -293,6 +300,9 @@ module perch_core(clock,reset_n,xclk_locked,cam_pclk,cam_href,cam_vsync,cam_data
     reg  found_led$d /*verilator isolate_assignments*/;
     reg  found_led$q;
     reg  found_led$clock /*verilator isolate_assignments*/;
+    reg  refused_led$d /*verilator isolate_assignments*/;
+    reg  refused_led$q;
+    reg  refused_led$clock /*verilator isolate_assignments*/;
     reg  error_led$d /*verilator isolate_assignments*/;
     reg  error_led$q;
     reg  error_led$clock /*verilator isolate_assignments*/;
@@ -304,6 +314,7 @@ module perch_core(clock,reset_n,xclk_locked,cam_pclk,cam_href,cam_vsync,cam_data
     reg  take /*verilator isolate_assignments*/;
     reg  drop_token /*verilator isolate_assignments*/;
     reg  kept /*verilator isolate_assignments*/;
+    reg  accepted /*verilator isolate_assignments*/;
     reg  bad_frame /*verilator isolate_assignments*/;
     reg  [32:0] detection_word /*verilator isolate_assignments*/;
 
@@ -329,6 +340,7 @@ module perch_core(clock,reset_n,xclk_locked,cam_pclk,cam_href,cam_vsync,cam_data
         .pulse_us(telemetry$pulse_us),
         .auto_mode(telemetry$auto_mode),
         .camera_error(telemetry$camera_error),
+        .refusal(telemetry$refusal),
         .tx(telemetry$tx)
     );
     perch_sync_2 sync(
@@ -372,6 +384,8 @@ module perch_core(clock,reset_n,xclk_locked,cam_pclk,cam_href,cam_vsync,cam_data
         .frame_done(front$frame_done),
         .max_vote(front$max_vote),
         .frame_error(front$frame_error),
+        .inner_objects(front$inner_objects),
+        .refusal(front$refusal),
         .overrun(front$overrun),
         .scan_outer_now(front$scan_outer_now),
         .scan_bin(front$scan_bin),
@@ -482,6 +496,8 @@ module perch_core(clock,reset_n,xclk_locked,cam_pclk,cam_href,cam_vsync,cam_data
     always @(posedge reset_sync2$clock) reset_sync2$q <= reset_sync2$d;
     initial found_led$q = 1'h0;
     always @(posedge found_led$clock) found_led$q <= found_led$d;
+    initial refused_led$q = 1'h0;
+    always @(posedge refused_led$clock) refused_led$q <= refused_led$d;
     initial error_led$q = 1'h0;
     always @(posedge error_led$clock) error_led$q <= error_led$d;
     initial discarding$q = 1'h0;
@@ -505,12 +521,14 @@ module perch_core(clock,reset_n,xclk_locked,cam_pclk,cam_href,cam_vsync,cam_data
         reset_sync1$clock = clock;
         reset_sync2$clock = clock;
         found_led$clock = clock;
+        refused_led$clock = clock;
         error_led$clock = clock;
         discarding$clock = clock;
         threshold_sent$clock = clock;
         reset_sync1$d = reset_sync1$q;
         reset_sync2$d = reset_sync2$q;
         found_led$d = found_led$q;
+        refused_led$d = refused_led$q;
         error_led$d = error_led$q;
         discarding$d = discarding$q;
         threshold_sent$d = threshold_sent$q;
@@ -565,13 +583,16 @@ module perch_core(clock,reset_n,xclk_locked,cam_pclk,cam_href,cam_vsync,cam_data
         yaw$clock = clock;
         yaw$reset = reset_sync2$q;
         yaw$update = extractor$done;
-        yaw$found = extractor$found;
+        accepted = extractor$found & ~|front$refusal;
+        yaw$found = accepted;
         yaw$index_q = extractor$index_q;
         if (extractor$done) begin
-            found_led$d = extractor$found;
+            found_led$d = accepted;
+            refused_led$d = |front$refusal;
         end
         if (reset_sync2$q) begin
             found_led$d = 1'b0;
+            refused_led$d = 1'b0;
             error_led$d = 1'b0;
         end
         us_tick$clock = clock;
@@ -590,7 +611,7 @@ module perch_core(clock,reset_n,xclk_locked,cam_pclk,cam_href,cam_vsync,cam_data
         pwm$us_tick = us_tick$tick;
         pwm$width_us = select$width_us;
         detection_word = ({17'h0, extractor$index_q} << 32'h10) | {17'h0, extractor$rho_q};
-        if (extractor$found) begin
+        if (accepted) begin
             detection_word = ({17'h0, extractor$index_q} << 32'h10) | {17'h0, extractor$rho_q} | found_bit;
         end
         to_video$clock_in = clock;
@@ -624,7 +645,8 @@ module perch_core(clock,reset_n,xclk_locked,cam_pclk,cam_href,cam_vsync,cam_data
         telemetry$clock = clock;
         telemetry$reset = reset_sync2$q;
         telemetry$send = yaw$done;
-        telemetry$found = extractor$found;
+        telemetry$found = accepted;
+        telemetry$refusal = front$refusal;
         telemetry$index_q = extractor$index_q;
         telemetry$rho_q = extractor$rho_q;
         telemetry$length = {3'h0, extractor$length};
@@ -637,6 +659,7 @@ module perch_core(clock,reset_n,xclk_locked,cam_pclk,cam_href,cam_vsync,cam_data
         led_auto = select$auto_mode;
         led_found = found_led$q;
         led_error = error_led$q;
+        led_refused = refused_led$q;
     end
 
 endmodule
@@ -2748,7 +2771,7 @@ module perch_mul(clock,start,a,b,busy,product);
 
 endmodule
 
-module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext_addr,ext_slice,ext_upper,ext_data,release_banks,ready,busy,threshold,frame_done,max_vote,frame_error,overrun,scan_outer_now,scan_bin,scan_upper,scan_slot);
+module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext_addr,ext_slice,ext_upper,ext_data,release_banks,ready,busy,threshold,frame_done,max_vote,frame_error,inner_objects,refusal,overrun,scan_outer_now,scan_bin,scan_upper,scan_slot);
 
     // Module arguments
     input wire  clock;
@@ -2770,6 +2793,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     output reg  frame_done /*verilator isolate_assignments*/;
     output reg  [11:0] max_vote /*verilator isolate_assignments*/;
     output reg  frame_error /*verilator isolate_assignments*/;
+    output reg  [15:0] inner_objects /*verilator isolate_assignments*/;
+    output reg  [1:0] refusal /*verilator isolate_assignments*/;
     output reg  overrun /*verilator isolate_assignments*/;
     output reg  scan_outer_now /*verilator isolate_assignments*/;
     output reg  [8:0] scan_bin /*verilator isolate_assignments*/;
@@ -2787,6 +2812,7 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     localparam  valid_hi = 9'b11011111;
     localparam  outer_base = 10'b100000000;
     localparam  upper_base = 10'b1000000000;
+    localparam  cover_limit = 16'h3f58;
 
     // Enums
     localparam Phase$Vote = 0;
@@ -2827,6 +2853,10 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     // verilator lint_off UNUSEDSIGNAL
     wire  [9:0] otsu$used;
     // verilator lint_on UNUSEDSIGNAL
+    // verilator lint_off UNUSEDSIGNAL
+    wire  otsu$trusted;
+    // verilator lint_on UNUSEDSIGNAL
+    wire  otsu$used_trusted;
     reg  slices$0$clock /*verilator isolate_assignments*/;
     reg  [19:0] slices$0$p_in /*verilator isolate_assignments*/;
     reg  [19:0] slices$0$q_in /*verilator isolate_assignments*/;
@@ -4553,6 +4583,18 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     reg  [11:0] global_max$d /*verilator isolate_assignments*/;
     reg  [11:0] global_max$q;
     reg  global_max$clock /*verilator isolate_assignments*/;
+    reg  counting$d /*verilator isolate_assignments*/;
+    reg  counting$q;
+    reg  counting$clock /*verilator isolate_assignments*/;
+    reg  [15:0] inner_count$d /*verilator isolate_assignments*/;
+    reg  [15:0] inner_count$q;
+    reg  inner_count$clock /*verilator isolate_assignments*/;
+    reg  [15:0] inner_objects_reg$d /*verilator isolate_assignments*/;
+    reg  [15:0] inner_objects_reg$q;
+    reg  inner_objects_reg$clock /*verilator isolate_assignments*/;
+    reg  [1:0] refusal_reg$d /*verilator isolate_assignments*/;
+    reg  [1:0] refusal_reg$q;
+    reg  refusal_reg$clock /*verilator isolate_assignments*/;
     reg  done$d /*verilator isolate_assignments*/;
     reg  done$q;
     reg  done$clock /*verilator isolate_assignments*/;
@@ -4627,7 +4669,9 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .busy_next(otsu$busy_next),
         .done(otsu$done),
         .threshold(otsu$threshold),
-        .used(otsu$used)
+        .used(otsu$used),
+        .trusted(otsu$trusted),
+        .used_trusted(otsu$used_trusted)
     );
     perch_slices slices$0(
         .clock(slices$0$clock),
@@ -6523,6 +6567,14 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     always @(posedge lane_in_hi$clock) lane_in_hi$q <= lane_in_hi$d;
     initial global_max$q = 12'h0;
     always @(posedge global_max$clock) global_max$q <= global_max$d;
+    initial counting$q = 1'h0;
+    always @(posedge counting$clock) counting$q <= counting$d;
+    initial inner_count$q = 16'h0;
+    always @(posedge inner_count$clock) inner_count$q <= inner_count$d;
+    initial inner_objects_reg$q = 16'h0;
+    always @(posedge inner_objects_reg$clock) inner_objects_reg$q <= inner_objects_reg$d;
+    initial refusal_reg$q = 2'h0;
+    always @(posedge refusal_reg$clock) refusal_reg$q <= refusal_reg$d;
     initial done$q = 1'h0;
     always @(posedge done$clock) done$q <= done$d;
     initial overrun_flag$q = 1'h0;
@@ -6596,6 +6648,10 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         lane_in_lo$clock = clock;
         lane_in_hi$clock = clock;
         global_max$clock = clock;
+        counting$clock = clock;
+        inner_count$clock = clock;
+        inner_objects_reg$clock = clock;
+        refusal_reg$clock = clock;
         done$clock = clock;
         overrun_flag$clock = clock;
         frame_open$clock = clock;
@@ -6627,6 +6683,10 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         lane_in_lo$d = lane_in_lo$q;
         lane_in_hi$d = lane_in_hi$q;
         global_max$d = global_max$q;
+        counting$d = counting$q;
+        inner_count$d = inner_count$q;
+        inner_objects_reg$d = inner_objects_reg$q;
+        refusal_reg$d = refusal_reg$q;
         done$d = done$q;
         overrun_flag$d = overrun_flag$q;
         frame_open$d = frame_open$q;
@@ -6647,6 +6707,10 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         otsu$y10 = pix_y;
         otsu$start = frame_ends;
         otsu$commit = accept & pix_eof & ~reset;
+        counting$d = accept & (frame_open$q | pix_sof);
+        if (counting$q & binarizer$object & binarizer$inner) begin
+            inner_count$d = inner_count$q + 16'h1;
+        end
         half_counter = counter$q >> 32'h1;
         scan_area = 10'h0;
         if (counter$q[32'h0]) begin
@@ -8295,6 +8359,18 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
                 end
             Phase$Reduce:
                 begin
+                    inner_objects_reg$d = inner_count$q;
+                    refusal_reg$d = 2'h0;
+                    if (inner_count$q > cover_limit) begin
+                        refusal_reg$d = 2'h2;
+                        if (~otsu$used_trusted) begin
+                            refusal_reg$d = 2'h3;
+                        end
+                    end
+                    else if (~otsu$used_trusted) begin
+                        refusal_reg$d = 2'h1;
+                    end
+                    inner_count$d = 16'h0;
                     global_max$d = lane_lo$max_vote;
                     if (lane_hi$max_vote > lane_lo$max_vote) begin
                         global_max$d = lane_hi$max_vote;
@@ -8538,6 +8614,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         end
         can_take_r$d = (phase$d == Phase$Vote) & ~accept & ~otsu$busy_next;
         frame_error = aborted$q;
+        inner_objects = inner_objects_reg$q;
+        refusal = refusal_reg$q;
         ready = can_take;
         busy = phase$q != Phase$Vote;
         threshold = otsu$threshold;
@@ -8762,7 +8840,7 @@ module perch_lane_hi(clock,inner_now,outer_now,bin,in_valid_range,read_data,shif
 
 endmodule
 
-module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,busy_next,done,threshold,used);
+module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,busy_next,done,threshold,used,trusted,used_trusted);
 
     // Module arguments
     input wire  clock;
@@ -8776,11 +8854,18 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,busy_next,done,thr
     output reg  done /*verilator isolate_assignments*/;
     output reg  [9:0] threshold /*verilator isolate_assignments*/;
     output reg  [9:0] used /*verilator isolate_assignments*/;
+    output reg  trusted /*verilator isolate_assignments*/;
+    output reg  used_trusted /*verilator isolate_assignments*/;
 
     // Constant declarations
     localparam  enabled = 1'b1;
     localparam  static_threshold = 10'b101000000;
     localparam  contrast = 10'b10000000;
+    localparam  contrast12 = 12'h80;
+    localparam  otsu_min12 = 12'h40;
+    localparam  otsu_max12 = 12'h300;
+    localparam  otsu_min = 10'b1000000;
+    localparam  otsu_max = 10'b1100000000;
     localparam  t_lo = 8'hf;
     localparam  t_hi = 8'hbf;
     localparam  last_bin = 8'hff;
@@ -8918,9 +9003,24 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,busy_next,done,thr
     reg  [9:0] used_reg$d /*verilator isolate_assignments*/;
     reg  [9:0] used_reg$q;
     reg  used_reg$clock /*verilator isolate_assignments*/;
+    reg  used_trusted_reg$d /*verilator isolate_assignments*/;
+    reg  used_trusted_reg$q;
+    reg  used_trusted_reg$clock /*verilator isolate_assignments*/;
     reg  done_reg$d /*verilator isolate_assignments*/;
     reg  done_reg$q;
     reg  done_reg$clock /*verilator isolate_assignments*/;
+    reg  use_fallback$d /*verilator isolate_assignments*/;
+    reg  use_fallback$q;
+    reg  use_fallback$clock /*verilator isolate_assignments*/;
+    reg  [9:0] fallback_value$d /*verilator isolate_assignments*/;
+    reg  [9:0] fallback_value$q;
+    reg  fallback_value$clock /*verilator isolate_assignments*/;
+    reg  [7:0] mean_t$d /*verilator isolate_assignments*/;
+    reg  [7:0] mean_t$q;
+    reg  mean_t$clock /*verilator isolate_assignments*/;
+    reg  mean_seen$d /*verilator isolate_assignments*/;
+    reg  mean_seen$q;
+    reg  mean_seen$clock /*verilator isolate_assignments*/;
     reg  [18:0] h_r$d /*verilator isolate_assignments*/;
     reg  [18:0] h_r$q;
     reg  h_r$clock /*verilator isolate_assignments*/;
@@ -8945,6 +9045,8 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,busy_next,done,thr
     reg  [8:0] plateau_sum /*verilator isolate_assignments*/;
     reg  [7:0] after_best /*verilator isolate_assignments*/;
     reg  [48:0] guard_rhs /*verilator isolate_assignments*/;
+    reg  [11:0] below_mean /*verilator isolate_assignments*/;
+    reg  [9:0] fallback_now /*verilator isolate_assignments*/;
 
     // Sub module instances
     perch_hist hist(
@@ -9050,8 +9152,18 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,busy_next,done,thr
     always @(posedge otsu_value$clock) otsu_value$q <= otsu_value$d;
     initial used_reg$q = 10'h0;
     always @(posedge used_reg$clock) used_reg$q <= used_reg$d;
+    initial used_trusted_reg$q = 1'h0;
+    always @(posedge used_trusted_reg$clock) used_trusted_reg$q <= used_trusted_reg$d;
     initial done_reg$q = 1'h0;
     always @(posedge done_reg$clock) done_reg$q <= done_reg$d;
+    initial use_fallback$q = 1'h0;
+    always @(posedge use_fallback$clock) use_fallback$q <= use_fallback$d;
+    initial fallback_value$q = 10'h0;
+    always @(posedge fallback_value$clock) fallback_value$q <= fallback_value$d;
+    initial mean_t$q = 8'h0;
+    always @(posedge mean_t$clock) mean_t$q <= mean_t$d;
+    initial mean_seen$q = 1'h0;
+    always @(posedge mean_seen$clock) mean_seen$q <= mean_seen$d;
     initial h_r$q = 19'h0;
     always @(posedge h_r$clock) h_r$q <= h_r$d;
     initial cross_gt$q = 1'h0;
@@ -9071,6 +9183,18 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,busy_next,done,thr
         input [9:0] v;
         // verilator lint_on UNUSEDSIGNAL
         perch_trunc_10_8 = v[7:0];
+    endfunction
+    // verilator lint_on UNOPTFLAT
+    // The low 10 of 12 bits (rust-hdl's bit_cast to a narrower width).
+    // Inlined into the block's one process, its result variable looks like a
+    // loop to Verilator (UNOPTFLAT; there is none in the logic: yosys
+    // check -assert).
+    // verilator lint_off UNOPTFLAT
+    function [9:0] perch_trunc_12_10;
+        // verilator lint_off UNUSEDSIGNAL
+        input [11:0] v;
+        // verilator lint_on UNUSEDSIGNAL
+        perch_trunc_12_10 = v[9:0];
     endfunction
     // verilator lint_on UNOPTFLAT
     // The low 36 of 38 bits (rust-hdl's bit_cast to a narrower width).
@@ -9123,7 +9247,12 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,busy_next,done,thr
         use_otsu$clock = clock;
         otsu_value$clock = clock;
         used_reg$clock = clock;
+        used_trusted_reg$clock = clock;
         done_reg$clock = clock;
+        use_fallback$clock = clock;
+        fallback_value$clock = clock;
+        mean_t$clock = clock;
+        mean_seen$clock = clock;
         h_r$clock = clock;
         cross_gt$clock = clock;
         cross_eq$clock = clock;
@@ -9151,7 +9280,12 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,busy_next,done,thr
         use_otsu$d = use_otsu$q;
         otsu_value$d = otsu_value$q;
         used_reg$d = used_reg$q;
+        used_trusted_reg$d = used_trusted_reg$q;
         done_reg$d = done_reg$q;
+        use_fallback$d = use_fallback$q;
+        fallback_value$d = fallback_value$q;
+        mean_t$d = mean_t$q;
+        mean_seen$d = mean_seen$q;
         h_r$d = h_r$q;
         cross_gt$d = cross_gt$q;
         cross_eq$d = cross_eq$q;
@@ -9167,6 +9301,9 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,busy_next,done,thr
         current = static_threshold;
         if (use_otsu$q) begin
             current = otsu_value$q;
+        end
+        if (use_fallback$q) begin
+            current = fallback_value$q;
         end
         bin = perch_trunc_10_8(y10 >> 32'h2);
         h = 19'h0;
@@ -9195,6 +9332,14 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,busy_next,done,thr
         guard_rhs = {3'h0, mul_guard$product};
         plateau_sum = {1'h0, best_t$q} + {1'h0, best_last$q};
         after_best = best_last$q + 8'h1;
+        below_mean = ({4'h0, mean_t$q} << 32'h2) - contrast12;
+        fallback_now = perch_trunc_12_10(below_mean);
+        if (below_mean[32'hb] | (below_mean < otsu_min12)) begin
+            fallback_now = otsu_min;
+        end
+        else if (below_mean > otsu_max12) begin
+            fallback_now = otsu_max;
+        end
         hist$read_address = bin;
         hist$write_enable = inc_pending$q & enabled;
         hist$write_address = inc_bin$q;
@@ -9230,6 +9375,7 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,busy_next,done,thr
                     end
                     if (start) begin
                         used_reg$d = current;
+                        used_trusted_reg$d = ~use_fallback$q;
                         if (enabled) begin
                             state$d = OtsuState$Latch;
                             commit_flag$d = commit;
@@ -9251,6 +9397,8 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,busy_next,done,thr
                     best_d_abs$d = 47'h0;
                     best_d2$d = 92'h0;
                     best_den$d = one_den;
+                    mean_t$d = 8'h0;
+                    mean_seen$d = 1'b0;
                     state$d = OtsuState$Read;
                 end
             OtsuState$Read:
@@ -9268,6 +9416,10 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,busy_next,done,thr
             OtsuState$Sum:
                 begin
                     w0$d = w0$q + h_r$q;
+                    if (~mean_seen$q & ~|(a$q & sign_a)) begin
+                        mean_t$d = t$q;
+                        mean_seen$d = 1'b1;
+                    end
                     state$d = OtsuState$Next;
                     if (t$q <= t_hi) begin
                         state$d = OtsuState$Products;
@@ -9341,6 +9493,8 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,busy_next,done,thr
                     if (~mul_guard$busy) begin
                         if (commit_flag$q) begin
                             use_otsu$d = found$q & (scaled_d >= guard_rhs);
+                            use_fallback$d = ~(found$q & (scaled_d >= guard_rhs));
+                            fallback_value$d = fallback_now;
                             otsu_value$d = ({1'h0, plateau_sum >> 32'h1} + 10'h1) << 32'h2;
                         end
                         done_reg$d = 1'b1;
@@ -9354,6 +9508,7 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,busy_next,done,thr
         endcase
         if (reset) begin
             use_otsu$d = 1'b0;
+            use_fallback$d = 1'b0;
             commit_flag$d = 1'b0;
         end
         if (~enabled) begin
@@ -9364,6 +9519,8 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,busy_next,done,thr
         done = done_reg$q;
         threshold = current;
         used = used_reg$q;
+        trusted = ~use_fallback$q;
+        used_trusted = used_trusted_reg$q;
     end
 
 endmodule
@@ -15688,7 +15845,7 @@ module perch_sync_2(pclk,de,vsync,hsync_out,vsync_out);
 
 endmodule
 
-module perch_telemetry(clock,reset,send,found,index_q,rho_q,length,outcome,pulse_us,auto_mode,camera_error,tx);
+module perch_telemetry(clock,reset,send,found,index_q,rho_q,length,outcome,pulse_us,auto_mode,camera_error,refusal,tx);
 
     // Module arguments
     input wire  clock;
@@ -15702,6 +15859,7 @@ module perch_telemetry(clock,reset,send,found,index_q,rho_q,length,outcome,pulse
     input wire  [15:0] pulse_us;
     input wire  auto_mode;
     input wire  camera_error;
+    input wire  [1:0] refusal;
     output reg  tx /*verilator isolate_assignments*/;
 
     // Constant declarations
@@ -15879,6 +16037,7 @@ module perch_telemetry(clock,reset,send,found,index_q,rho_q,length,outcome,pulse
         if (dropped$q) begin
             flag_bits = flag_bits | dropped_flag;
         end
+        flag_bits = flag_bits | ({94'h0, refusal} << 32'h6);
         uart$start = state$q == LineState$Char;
         case (state$q)
             LineState$Idle:

@@ -104,7 +104,16 @@ pub fn build(
                 VERILATOR_FLAGS
                     .iter()
                     .copied()
-                    .chain(["-j", "0", "--top-module", top, "--Mdir", "obj_dir", "-o", "sim_main"])
+                    .chain([
+                        "-j",
+                        "0",
+                        "--top-module",
+                        top,
+                        "--Mdir",
+                        "obj_dir",
+                        "-o",
+                        "sim_main",
+                    ])
                     .collect(),
                 std::process::Command::new(dir.join("obj_dir").join("sim_main")),
                 "the Verilator simulation".into(),

@@ -4,13 +4,13 @@
 
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
-use perch_hdl::telemetry::{FLAG_CAMERA_ERROR, FLAG_DROPPED};
+use perch_hdl::telemetry::{FLAG_CAMERA_ERROR, FLAG_CROWDED, FLAG_DROPPED, FLAG_UNTRUSTED};
 use perch_hdl::{Params, ThresholdMode};
 use perch_sim::expect::{OUTCOME_JUMP, OUTCOME_NO_BAR};
 use perch_sim::model::extract::Extraction;
 use perch_sim::model::filter::FilterOutcome;
 use perch_sim::model::overlay;
-use perch_sim::model::{geometry, process_frame, Detector, FrameResult, Mode, Step};
+use perch_sim::model::{geometry, process_frame, Detector, FrameResult, Mode, Refusal, Step};
 use perch_sim::scene::{synthesize, SceneKind};
 use perch_sim::telemetry;
 use perch_sim::{accuracy, Frame};
@@ -40,16 +40,19 @@ fn merged(mut a: serde_json::Value, b: serde_json::Value) -> serde_json::Value {
     a
 }
 
-/// The fields `perch detect --json` and `perch telemetry` share.
+/// The fields `perch detect --json` and `perch telemetry` share: `e` is
+/// the extraction as the chip reports it (none when the frame was refused).
 fn result_json(
     params: &Params,
     e: &Extraction,
+    refusal: Refusal,
     pulse_us: u32,
     filter: FilterOutcome,
 ) -> serde_json::Value {
     let g = geometry(params, e);
     json!({
         "found": e.found,
+        "refused": refusal.name(),
         "theta_deg": g.map(|g| round2(g.theta_deg)),
         "rho_px": g.map(|g| round2(g.rho_px)),
         "diameter_px": g.map(|g| round2(g.diameter_px)),
@@ -61,11 +64,14 @@ fn result_json(
 fn detection_json(params: &Params, file: &str, step: &Step) -> serde_json::Value {
     let r = &step.frame;
     let e = &r.extraction;
+    let mut reported = *e;
+    reported.found = r.found();
     merged(
         merged(
             json!({ "file": file }),
-            result_json(params, e, step.pulse_us, step.filter),
+            result_json(params, &reported, r.refusal, step.pulse_us, step.filter),
         ),
+        // What the extraction found, refused or not (for tuning).
         json!({
             "angle_index_q4": e.found.then_some(e.index_q),
             "rho_bins_q4": e.found.then_some(e.rho_q),
@@ -74,7 +80,11 @@ fn detection_json(params: &Params, file: &str, step: &Step) -> serde_json::Value
             "max_vote": r.combined.max_vote,
             "hough_threshold": r.threshold,
             "y_threshold": r.y_threshold,
-            "next_y_threshold": r.next_threshold,
+            "threshold_trusted": r.trusted,
+            "next_y_threshold": r.next_threshold.value,
+            "next_threshold_trusted": r.next_threshold.trusted,
+            "inner_object_pixels": r.inner_objects,
+            "bar_cover_limit": params.bar_cover_limit(),
         }),
     )
 }
@@ -118,7 +128,16 @@ pub fn telemetry(params: &Params, input: &Path) -> Result<bool> {
         let out = merged(
             merged(
                 json!({ "frame": r.frame }),
-                result_json(params, &e, r.pulse_us, filter),
+                result_json(
+                    params,
+                    &e,
+                    Refusal {
+                        untrusted: r.flags as u64 & FLAG_UNTRUSTED != 0,
+                        crowded: r.flags as u64 & FLAG_CROWDED != 0,
+                    },
+                    r.pulse_us,
+                    filter,
+                ),
             ),
             json!({
                 "mode": if r.auto_mode { "auto" } else { "manual" },
@@ -133,14 +152,19 @@ pub fn telemetry(params: &Params, input: &Path) -> Result<bool> {
 }
 
 fn detection_line(params: &Params, file: &str, step: &Step) -> String {
-    match geometry(params, &step.frame.extraction) {
+    match geometry(params, &step.frame.reported()) {
         Some(g) => format!(
             "{file}: bar at theta {:.2} deg, rho {:.2} px, diameter {:.1} px; yaw pulse {} us; Y threshold {}",
             g.theta_deg, g.rho_px, g.diameter_px, step.pulse_us, step.frame.y_threshold
         ),
         None => format!(
-            "{file}: no bar; yaw pulse {} us (no rotation); Y threshold {}",
-            step.pulse_us, step.frame.y_threshold
+            "{file}: no bar{}; yaw pulse {} us (no rotation); Y threshold {}",
+            match step.frame.refusal.name() {
+                Some(why) => format!(" (refused: {why})"),
+                None => String::new(),
+            },
+            step.pulse_us,
+            step.frame.y_threshold
         ),
     }
 }

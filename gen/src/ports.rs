@@ -154,6 +154,7 @@ pub fn ports(params: &Params) -> Vec<Port> {
         port("led_auto", "led_auto", Output, 1, Group::Status),
         port("led_found", "led_found", Output, 1, Group::Status),
         port("led_error", "led_error", Output, 1, Group::Status),
+        port("led_refused", "led_refused", Output, 1, Group::Status),
         port("uart_tx", "uart_tx", Output, 1, Group::Telemetry),
         video("vid_r"),
         video("vid_g"),

@@ -45,6 +45,8 @@ pub struct Testbench {
 fn field_path(f: Field) -> HierPath {
     match f {
         Field::YThreshold => paths::otsu_used(),
+        Field::InnerObjects => paths::front_register("inner_objects_reg"),
+        Field::Refusal => paths::front_register("refusal_reg"),
         Field::MaxVote => paths::front_max_vote(),
         Field::Found => paths::extractor("found"),
         Field::IndexQ => paths::extractor("index_q"),

@@ -325,6 +325,7 @@ fn detect_in_otsu_mode_reports_the_threshold_it_used() {
                 &p,
                 &perch_sim::Frame::load(std::path::Path::new(f), &p).unwrap(),
             )
+            .value
         })
         .collect();
     assert!(own.iter().all(|&t| t != p.binarize.y_threshold), "{own:?}");

@@ -354,7 +354,10 @@ fn receiver_scenarios_through_the_emitted_verilog_equal_the_model() {
 /// The small chip with Otsu's threshold: its pass (about 20,000 clocks) is
 /// longer than the small front half's post-frame work, so the chip takes no
 /// pixel until it is done; dusk and daylight in turn change the threshold.
-/// Verilator in both camera timings.
+/// Refused frames among them: a dim sky under the first frame's configured
+/// threshold (crowded), and a bar after a sky alone (untrusted: the sky's
+/// split failed, its fallback in force); the counts and the refusal bits are
+/// compared fields. Verilator in both camera timings.
 #[test]
 fn the_small_chip_with_otsu_equals_the_model_in_both_camera_timings() {
     let dir = tempfile::tempdir().unwrap();
@@ -370,12 +373,29 @@ fn the_small_chip_with_otsu_equals_the_model_in_both_camera_timings() {
         &p,
         dir.path(),
         &[
+            (SceneKind::DimEmptySky, 1),
             (SceneKind::Clean, 1),
+            (SceneKind::Clean, 2),
             (SceneKind::Dusk, 2),
-            (SceneKind::Haze, 3),
+            (SceneKind::Dusk, 3),
+            (SceneKind::EmptySky, 3),
             (SceneKind::Clean, 4),
+            (SceneKind::Haze, 3),
         ],
     );
+    // The model on the same sequence: which frames are refused, and why.
+    let mut detector = perch_sim::model::Detector::new(&p, perch_sim::model::Mode::Split);
+    let steps: Vec<_> = images
+        .iter()
+        .map(|i| detector.step(&perch_sim::Frame::load(i, &p).unwrap()).frame)
+        .collect();
+    // Bit 1 crowded: the dim sky under the configured threshold, and dusk
+    // under daylight's split. Bit 0 untrusted: after the dim sky and after
+    // the sky alone (their splits failed), the second with a bar extracted.
+    let bits: Vec<u32> = steps.iter().map(|r| r.refusal.bits()).collect();
+    assert_eq!(bits, [2, 1, 0, 2, 0, 0, 1, 0]);
+    assert!(steps[6].extraction.found && !steps[6].found());
+    assert_eq!(steps.iter().filter(|r| r.found()).count(), 2);
     for (sim, camera) in [("verilator", "vga30"), ("verilator", "fast")] {
         let mut args = vec![
             "sim",
@@ -392,7 +412,7 @@ fn the_small_chip_with_otsu_equals_the_model_in_both_camera_timings() {
         println!("{sim} {camera}: {all}");
         assert!(out.status.success(), "{sim} {camera}: {all}");
         assert!(
-            all.contains(&format!("{sim}: 4 of 4 frames match")),
+            all.contains(&format!("{sim}: 8 of 8 frames match")),
             "{sim} {camera}: {all}"
         );
     }

@@ -17,12 +17,16 @@
 //! `ready` says a pixel may come this clock (vote phase, Otsu's pass done,
 //! none the clock before); a pixel at any other time is not counted and sets
 //! `overrun`.
+//! The object pixels inside the inner circle are counted while streaming;
+//! with `frame_done` comes `refusal`: bit 0 the frame was binarized with an
+//! untrusted threshold (Otsu's fallback), bit 1 its count exceeds
+//! `Params::bar_cover_limit`. Either way the frame gives no bar.
 //! `abort` ends a broken frame early: the same phases run (so the banks are
 //! clean for the next frame) and `frame_error` marks the result void.
 
 use crate::add_suppress::AddSuppressLane;
 use crate::binarize::Binarizer;
-use crate::layout::{BANK_ADDR_BITS, COUNT_BITS};
+use crate::layout::{BANK_ADDR_BITS, COUNT_BITS, INNER_COUNT_BITS};
 use crate::layout::{SLICE_ADDR_BITS, UPPER_BASE};
 use crate::otsu::Otsu;
 use crate::params::Params;
@@ -120,6 +124,11 @@ pub struct FrontHalf {
     pub max_vote: Signal<Out, Bits<COUNT_BITS>>,
     /// With `frame_done`: the frame was aborted, its Hough result is void.
     pub frame_error: Signal<Out, Bit>,
+    /// From `frame_done` to the next: the frame's object pixels inside the
+    /// inner circle, and why it gives no bar (bit 0 untrusted threshold,
+    /// bit 1 crowded; zero when it may).
+    pub inner_objects: Signal<Out, Bits<INNER_COUNT_BITS>>,
+    pub refusal: Signal<Out, Bits<2>>,
     pub overrun: Signal<Out, Bit>,
     /// The lanes' data this clock is the outer cell of bin `scan_bin` of angle
     /// slot + K/2·scan_upper (lower lane) and slot + lower_slices + K/2·scan_upper
@@ -167,6 +176,11 @@ pub struct FrontHalf {
     lane_in_lo: DFF<Bits<COUNT_BITS>>,
     lane_in_hi: DFF<Bits<COUNT_BITS>>,
     global_max: DFF<Bits<COUNT_BITS>>,
+    /// A pixel of an open frame is in the binarizer's register.
+    counting: DFF<Bit>,
+    inner_count: DFF<Bits<INNER_COUNT_BITS>>,
+    inner_objects_reg: DFF<Bits<INNER_COUNT_BITS>>,
+    refusal_reg: DFF<Bits<2>>,
     done: DFF<Bit>,
     overrun_flag: DFF<Bit>,
     frame_open: DFF<Bit>,
@@ -210,6 +224,7 @@ pub struct FrontHalf {
     valid_hi: Constant<Bits<BANK_ADDR_BITS>>,
     outer_base: Constant<Bits<SLICE_ADDR_BITS>>,
     upper_base: Constant<Bits<SLICE_ADDR_BITS>>,
+    cover_limit: Constant<Bits<INNER_COUNT_BITS>>,
 }
 
 impl FrontHalf {
@@ -239,6 +254,8 @@ impl FrontHalf {
             frame_done: Default::default(),
             max_vote: Default::default(),
             frame_error: Default::default(),
+            inner_objects: Default::default(),
+            refusal: Default::default(),
             overrun: Default::default(),
             scan_outer_now: Default::default(),
             scan_bin: Default::default(),
@@ -273,6 +290,10 @@ impl FrontHalf {
             lane_in_lo: Default::default(),
             lane_in_hi: Default::default(),
             global_max: Default::default(),
+            counting: Default::default(),
+            inner_count: Default::default(),
+            inner_objects_reg: Default::default(),
+            refusal_reg: Default::default(),
             done: Default::default(),
             overrun_flag: Default::default(),
             frame_open: Default::default(),
@@ -311,6 +332,7 @@ impl FrontHalf {
             valid_hi: Constant::new((rho_max + r_v).min(2 * rho_max).to_bits()),
             outer_base: Constant::new(crate::layout::OUTER_BASE.to_bits()),
             upper_base: Constant::new(UPPER_BASE.to_bits()),
+            cover_limit: Constant::new((p.bar_cover_limit() as u64).to_bits()),
         }
     }
 
@@ -353,6 +375,10 @@ impl Logic for FrontHalf {
             lane_in_lo,
             lane_in_hi,
             global_max,
+            counting,
+            inner_count,
+            inner_objects_reg,
+            refusal_reg,
             done,
             overrun_flag,
             frame_open,
@@ -381,6 +407,12 @@ impl Logic for FrontHalf {
         self.otsu.y10.next = self.pix_y.val();
         self.otsu.start.next = self.frame_ends.val();
         self.otsu.commit.next = self.accept.val() & self.pix_eof.val() & !self.reset.val();
+        // The frame's object pixels inside the inner circle, a clock behind
+        // the pixels (the binarizer's register).
+        self.counting.d.next = self.accept.val() & (self.frame_open.q.val() | self.pix_sof.val());
+        if self.counting.q.val() & self.binarizer.object.val() & self.binarizer.inner.val() {
+            self.inner_count.d.next = self.inner_count.q.val() + 1;
+        }
 
         // Bank addresses of the scan, the extraction port and the clear pass.
         self.half_counter.next = self.counter.q.val() >> 1;
@@ -576,6 +608,17 @@ impl Logic for FrontHalf {
                 }
             }
             Phase::Reduce => {
+                self.inner_objects_reg.d.next = self.inner_count.q.val();
+                self.refusal_reg.d.next = 0.into();
+                if self.inner_count.q.val() > self.cover_limit.val() {
+                    self.refusal_reg.d.next = 2.into();
+                    if !self.otsu.used_trusted.val() {
+                        self.refusal_reg.d.next = 3.into();
+                    }
+                } else if !self.otsu.used_trusted.val() {
+                    self.refusal_reg.d.next = 1.into();
+                }
+                self.inner_count.d.next = 0.into();
                 self.global_max.d.next = self.lane_lo.max_vote.val();
                 if self.lane_hi.max_vote.val() > self.lane_lo.max_vote.val() {
                     self.global_max.d.next = self.lane_hi.max_vote.val();
@@ -623,6 +666,8 @@ impl Logic for FrontHalf {
         self.can_take_r.d.next =
             (self.phase.d.val() == Phase::Vote) & !self.accept.val() & !self.otsu.busy_next.val();
         self.frame_error.next = self.aborted.q.val();
+        self.inner_objects.next = self.inner_objects_reg.q.val();
+        self.refusal.next = self.refusal_reg.q.val();
         self.ready.next = self.can_take.val();
         self.busy.next = self.phase.q.val() != Phase::Vote;
         self.threshold.next = self.otsu.threshold.val();

@@ -26,6 +26,9 @@ pub const COUNT_BITS: usize = 12;
 pub const BANK_ADDR_BITS: usize = 9;
 /// The largest inner radius whose 2 x (2 R_i − 1) cells fit one bank.
 pub const MAX_INNER_RADIUS: u32 = 1 << (BANK_ADDR_BITS - 2);
+/// Width of the count of object pixels inside the inner circle: its area at
+/// `MAX_INNER_RADIUS`, π·128² ≈ 51,472 pixels, fits.
+pub const INNER_COUNT_BITS: usize = 16;
 /// Width of the pixel coordinate and square registers of the binarizer.
 pub const COORD_BITS: usize = 26;
 /// Width of a pulse width in µs (the PWM command, a receiver pulse, which

@@ -8,6 +8,9 @@
 //!   den > 0 and d²·den_best > d_best²·den; a tie right after the best (an
 //!   empty bin) extends its plateau, whose middle is the split; at the end
 //!   the best is used when 4·|d_best| ≥ otsu_min_contrast·den_best.
+//! When it is not, the next frame gets the fallback, 4·m − otsu_min_contrast
+//! within the Otsu bounds, m the first bin with A(m) ≥ 0 (the mean rounded
+//! up), and is marked untrusted (`trusted` low): the frame gives no bar.
 //! Every bin is read once and zeroed behind the read, so the histogram is
 //! empty for the next frame. Pixels wait while the pass runs (`busy`): the
 //! pass is shorter than the front half's own post-frame work at the default.
@@ -85,6 +88,10 @@ pub struct Otsu {
     pub threshold: Signal<Out, Bits<10>>,
     /// The threshold the last frame to end was binarized with (observation).
     pub used: Signal<Out, Bits<10>>,
+    /// `threshold` may be trusted (Otsu's split passed, or the configured one).
+    pub trusted: Signal<Out, Bit>,
+    /// `used` could be trusted.
+    pub used_trusted: Signal<Out, Bit>,
 
     hist: RAM<Bits<OTSU_COUNT_BITS>, OTSU_BIN_BITS>,
     mul_ha: WideMultiplier<A_BITS, OTSU_COUNT_BITS, D_BITS>,
@@ -117,7 +124,14 @@ pub struct Otsu {
     use_otsu: DFF<Bit>,
     otsu_value: DFF<Bits<10>>,
     used_reg: DFF<Bits<10>>,
+    used_trusted_reg: DFF<Bit>,
     done_reg: DFF<Bit>,
+    /// The fallback is in force (the last committed split failed).
+    use_fallback: DFF<Bit>,
+    fallback_value: DFF<Bits<10>>,
+    /// The first bin with A(t) ≥ 0, and whether it has been passed.
+    mean_t: DFF<Bits<OTSU_BIN_BITS>>,
+    mean_seen: DFF<Bit>,
     /// h(t), registered: the block RAM's output has no time to spare.
     h_r: DFF<Bits<OTSU_COUNT_BITS>>,
     /// The cross products' comparison, and both multipliers idle, registered.
@@ -135,10 +149,18 @@ pub struct Otsu {
     plateau_sum: Signal<Local, Bits<9>>,
     after_best: Signal<Local, Bits<OTSU_BIN_BITS>>,
     guard_rhs: Signal<Local, Bits<49>>,
+    /// 4·mean_t − otsu_min_contrast, two's complement.
+    below_mean: Signal<Local, Bits<12>>,
+    fallback_now: Signal<Local, Bits<10>>,
 
     enabled: Constant<Bit>,
     static_threshold: Constant<Bits<10>>,
     contrast: Constant<Bits<10>>,
+    contrast12: Constant<Bits<12>>,
+    otsu_min12: Constant<Bits<12>>,
+    otsu_max12: Constant<Bits<12>>,
+    otsu_min: Constant<Bits<10>>,
+    otsu_max: Constant<Bits<10>>,
     t_lo: Constant<Bits<OTSU_BIN_BITS>>,
     t_hi: Constant<Bits<OTSU_BIN_BITS>>,
     last_bin: Constant<Bits<OTSU_BIN_BITS>>,
@@ -165,6 +187,8 @@ impl Otsu {
             done: Default::default(),
             threshold: Default::default(),
             used: Default::default(),
+            trusted: Default::default(),
+            used_trusted: Default::default(),
             hist: RAM::from((0..OTSU_BINS).map(|_| Bits::<OTSU_COUNT_BITS>::from(0u64))),
             mul_ha: Default::default(),
             mul_den: Default::default(),
@@ -195,7 +219,12 @@ impl Otsu {
             use_otsu: Default::default(),
             otsu_value: Default::default(),
             used_reg: Default::default(),
+            used_trusted_reg: Default::default(),
             done_reg: Default::default(),
+            use_fallback: Default::default(),
+            fallback_value: Default::default(),
+            mean_t: Default::default(),
+            mean_seen: Default::default(),
             h_r: Default::default(),
             cross_gt: Default::default(),
             cross_eq: Default::default(),
@@ -210,9 +239,16 @@ impl Otsu {
             plateau_sum: Default::default(),
             after_best: Default::default(),
             guard_rhs: Default::default(),
+            below_mean: Default::default(),
+            fallback_now: Default::default(),
             enabled: Constant::new(b.mode == ThresholdMode::Otsu),
             static_threshold: Constant::new((b.y_threshold as u64).to_bits()),
             contrast: Constant::new((b.otsu_min_contrast as u64).to_bits()),
+            contrast12: Constant::new((b.otsu_min_contrast as u64).to_bits()),
+            otsu_min12: Constant::new((b.otsu_min as u64).to_bits()),
+            otsu_max12: Constant::new((b.otsu_max as u64).to_bits()),
+            otsu_min: Constant::new((b.otsu_min as u64).to_bits()),
+            otsu_max: Constant::new((b.otsu_max as u64).to_bits()),
             t_lo: Constant::new(bin(b.otsu_min)),
             t_hi: Constant::new(bin(b.otsu_max)),
             last_bin: Constant::new(((OTSU_BINS - 1) as u64).to_bits()),
@@ -254,7 +290,12 @@ impl Logic for Otsu {
             use_otsu,
             otsu_value,
             used_reg,
+            used_trusted_reg,
             done_reg,
+            use_fallback,
+            fallback_value,
+            mean_t,
+            mean_seen,
             h_r,
             cross_gt,
             cross_eq,
@@ -272,6 +313,9 @@ impl Logic for Otsu {
         self.current.next = self.static_threshold.val();
         if self.use_otsu.q.val() {
             self.current.next = self.otsu_value.q.val();
+        }
+        if self.use_fallback.q.val() {
+            self.current.next = self.fallback_value.q.val();
         }
         self.bin.next = bit_cast::<OTSU_BIN_BITS, 10>(self.y10.val() >> 2);
         self.h.next = 0.into();
@@ -301,6 +345,16 @@ impl Logic for Otsu {
         self.plateau_sum.next = bit_cast::<9, OTSU_BIN_BITS>(self.best_t.q.val())
             + bit_cast::<9, OTSU_BIN_BITS>(self.best_last.q.val());
         self.after_best.next = self.best_last.q.val() + 1;
+        // The fallback: below the mean by the contrast, within the bounds
+        // (12 bits: 4·255 − 1023 is negative, and its sign is the top bit).
+        self.below_mean.next =
+            (bit_cast::<12, OTSU_BIN_BITS>(self.mean_t.q.val()) << 2) - self.contrast12.val();
+        self.fallback_now.next = bit_cast::<10, 12>(self.below_mean.val());
+        if self.below_mean.val().get_bit(11) | (self.below_mean.val() < self.otsu_min12.val()) {
+            self.fallback_now.next = self.otsu_min.val();
+        } else if self.below_mean.val() > self.otsu_max12.val() {
+            self.fallback_now.next = self.otsu_max.val();
+        }
 
         // Defaults: the histogram counts pixels (read now, +1 written next clock).
         self.hist.read_address.next = self.bin.val();
@@ -340,6 +394,7 @@ impl Logic for Otsu {
                 }
                 if self.start.val() {
                     self.used_reg.d.next = self.current.val();
+                    self.used_trusted_reg.d.next = !self.use_fallback.q.val();
                     if self.enabled.val() {
                         self.state.d.next = OtsuState::Latch;
                         self.commit_flag.d.next = self.commit.val();
@@ -362,6 +417,8 @@ impl Logic for Otsu {
                 self.best_d_abs.d.next = 0.into();
                 self.best_d2.d.next = 0.into();
                 self.best_den.d.next = self.one_den.val();
+                self.mean_t.d.next = 0.into();
+                self.mean_seen.d.next = false;
                 self.state.d.next = OtsuState::Read;
             }
             OtsuState::Read => {
@@ -377,6 +434,11 @@ impl Logic for Otsu {
             }
             OtsuState::Sum => {
                 self.w0.d.next = self.w0.q.val() + self.h_r.q.val();
+                // A(t) = N·t − S: the first t where it is not negative.
+                if !self.mean_seen.q.val() & !(self.a.q.val() & self.sign_a.val()).any() {
+                    self.mean_t.d.next = self.t.q.val();
+                    self.mean_seen.d.next = true;
+                }
                 self.state.d.next = OtsuState::Next;
                 if self.t.q.val() <= self.t_hi.val() {
                     self.state.d.next = OtsuState::Products;
@@ -447,6 +509,9 @@ impl Logic for Otsu {
                     if self.commit_flag.q.val() {
                         self.use_otsu.d.next =
                             self.found.q.val() & (self.scaled_d.val() >= self.guard_rhs.val());
+                        self.use_fallback.d.next =
+                            !(self.found.q.val() & (self.scaled_d.val() >= self.guard_rhs.val()));
+                        self.fallback_value.d.next = self.fallback_now.val();
                         self.otsu_value.d.next =
                             (bit_cast::<10, 9>(self.plateau_sum.val() >> 1) + 1) << 2;
                     }
@@ -460,6 +525,7 @@ impl Logic for Otsu {
         }
         if self.reset.val() {
             self.use_otsu.d.next = false;
+            self.use_fallback.d.next = false;
             self.commit_flag.d.next = false;
         }
         // Static mode: the pass never starts, and synthesis sees it (a
@@ -472,5 +538,7 @@ impl Logic for Otsu {
         self.done.next = self.done_reg.q.val();
         self.threshold.next = self.current.val();
         self.used.next = self.used_reg.q.val();
+        self.trusted.next = !self.use_fallback.q.val();
+        self.used_trusted.next = self.used_trusted_reg.q.val();
     }
 }

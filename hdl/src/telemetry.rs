@@ -32,13 +32,19 @@ pub const FIELDS: [(&str, usize); 9] = [
     // 1 in automatic yaw (the trigger on), 0 in manual.
     ("mode", 1),
     // Bit 0: a camera fault since the last good frame (the error LED);
-    // bit 1: a record was dropped before this one (the line was busy).
+    // bit 1: a record was dropped before this one (the line was busy);
+    // bits 2 and 3: the frame was refused (no bar whatever was extracted):
+    // its threshold untrusted, its inner circle crowded with object pixels.
     ("flags", 1),
 ];
 
 /// Flag bits of the `flags` field.
 pub const FLAG_CAMERA_ERROR: u64 = 1;
 pub const FLAG_DROPPED: u64 = 2;
+/// The first of the refusal's bits (`FrontHalf::refusal` shifted here).
+pub const FLAG_REFUSAL_SHIFT: u32 = 2;
+pub const FLAG_UNTRUSTED: u64 = 1 << FLAG_REFUSAL_SHIFT;
+pub const FLAG_CROWDED: u64 = 2 << FLAG_REFUSAL_SHIFT;
 
 /// Hex digits of a record.
 pub const RECORD_DIGITS: usize = {
@@ -183,6 +189,8 @@ pub struct Telemetry {
     pub pulse_us: Signal<In, Bits<16>>,
     pub auto_mode: Signal<In, Bit>,
     pub camera_error: Signal<In, Bit>,
+    /// The frame's refusal bits (`FrontHalf::refusal`).
+    pub refusal: Signal<In, Bits<2>>,
     pub tx: Signal<Out, Bit>,
 
     pub uart: UartTx,
@@ -225,6 +233,7 @@ impl Telemetry {
             pulse_us: Default::default(),
             auto_mode: Default::default(),
             camera_error: Default::default(),
+            refusal: Default::default(),
             tx: Default::default(),
             uart: UartTx::new(p),
             template: ROM::<Bits<10>, 6>::from(
@@ -300,6 +309,8 @@ impl Logic for Telemetry {
         if self.dropped.q.val() {
             self.flag_bits.next = self.flag_bits.val() | self.dropped_flag.val();
         }
+        self.flag_bits.next =
+            self.flag_bits.val() | (bit_cast::<RECORD_BITS, 2>(self.refusal.val()) << 6);
         self.uart.start.next = self.state.q.val() == LineState::Char;
 
         match self.state.q.val() {

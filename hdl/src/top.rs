@@ -65,6 +65,9 @@ pub struct PerchTop {
     pub led_auto: Signal<Out, Bit>,
     pub led_found: Signal<Out, Bit>,
     pub led_error: Signal<Out, Bit>,
+    /// The last result was refused: its threshold untrusted or its inner
+    /// circle crowded (no bar, whatever was extracted).
+    pub led_refused: Signal<Out, Bit>,
     /// The Fig. 3B video, on the camera's clock: `video.color_bits` per channel
     /// at the top of each byte.
     pub vid_r: Signal<Out, Bits<8>>,
@@ -97,6 +100,7 @@ pub struct PerchTop {
     reset_sync1: DFF<Bit>,
     reset_sync2: DFF<Bit>,
     found_led: DFF<Bit>,
+    refused_led: DFF<Bit>,
     error_led: DFF<Bit>,
     /// After a reset: the rest of the interrupted frame is taken from the
     /// capture FIFO and dropped, up to the next frame's first pixel.
@@ -104,6 +108,7 @@ pub struct PerchTop {
     take: Signal<Local, Bit>,
     drop_token: Signal<Local, Bit>,
     kept: Signal<Local, Bit>,
+    accepted: Signal<Local, Bit>,
     bad_frame: Signal<Local, Bit>,
     kind_pixel: Constant<Bits<2>>,
     kind_end_bad: Constant<Bits<2>>,
@@ -134,6 +139,7 @@ impl PerchTop {
             led_auto: Default::default(),
             led_found: Default::default(),
             led_error: Default::default(),
+            led_refused: Default::default(),
             vid_r: Default::default(),
             vid_g: Default::default(),
             vid_b: Default::default(),
@@ -159,10 +165,12 @@ impl PerchTop {
             reset_sync1: Default::default(),
             reset_sync2: Default::default(),
             found_led: Default::default(),
+            refused_led: Default::default(),
             error_led: Default::default(),
             discarding: Default::default(),
             drop_token: Default::default(),
             kept: Default::default(),
+            accepted: Default::default(),
             bad_frame: Default::default(),
             take: Default::default(),
             kind_pixel: Constant::new(KIND_PIXEL.to_bits()),
@@ -184,6 +192,7 @@ impl Logic for PerchTop {
             reset_sync1,
             reset_sync2,
             found_led,
+            refused_led,
             error_led,
             discarding,
             threshold_sent
@@ -260,13 +269,19 @@ impl Logic for PerchTop {
         self.yaw.clock.next = self.clock.val();
         self.yaw.reset.next = self.reset_sync2.q.val();
         self.yaw.update.next = self.extractor.done.val();
-        self.yaw.found.next = self.extractor.found.val();
+        // A bar counts only when the frame was not refused (its threshold
+        // untrusted, its inner circle crowded): the filter, the LEDs, the
+        // overlay and the telemetry see `accepted`.
+        self.accepted.next = self.extractor.found.val() & !self.front.refusal.val().any();
+        self.yaw.found.next = self.accepted.val();
         self.yaw.index_q.next = self.extractor.index_q.val();
         if self.extractor.done.val() {
-            self.found_led.d.next = self.extractor.found.val();
+            self.found_led.d.next = self.accepted.val();
+            self.refused_led.d.next = self.front.refusal.val().any();
         }
         if self.reset_sync2.q.val() {
             self.found_led.d.next = false;
+            self.refused_led.d.next = false;
             self.error_led.d.next = false;
         }
 
@@ -290,7 +305,7 @@ impl Logic for PerchTop {
         // The video overlay draws the latest detection, handed over once a frame.
         self.detection_word.next = (bit_cast::<33, 16>(self.extractor.index_q.val()) << 16)
             | bit_cast::<33, 16>(self.extractor.rho_q.val());
-        if self.extractor.found.val() {
+        if self.accepted.val() {
             self.detection_word.next = (bit_cast::<33, 16>(self.extractor.index_q.val()) << 16)
                 | bit_cast::<33, 16>(self.extractor.rho_q.val())
                 | self.found_bit.val();
@@ -330,7 +345,8 @@ impl Logic for PerchTop {
         self.telemetry.clock.next = self.clock.val();
         self.telemetry.reset.next = self.reset_sync2.q.val();
         self.telemetry.send.next = self.yaw.done.val();
-        self.telemetry.found.next = self.extractor.found.val();
+        self.telemetry.found.next = self.accepted.val();
+        self.telemetry.refusal.next = self.front.refusal.val();
         self.telemetry.index_q.next = self.extractor.index_q.val();
         self.telemetry.rho_q.next = self.extractor.rho_q.val();
         self.telemetry.length.next = bit_cast::<12, 9>(self.extractor.length.val());
@@ -344,5 +360,6 @@ impl Logic for PerchTop {
         self.led_auto.next = self.select.auto_mode.val();
         self.led_found.next = self.found_led.q.val();
         self.led_error.next = self.error_led.q.val();
+        self.led_refused.next = self.refused_led.q.val();
     }
 }

@@ -37,13 +37,13 @@ pub fn judge(params: &Params, kind: SceneKind, seed: u64, mode: Mode) -> bool {
         let mut detector = Detector::new(params, mode);
         return light_sequence(params, seed)
             .iter()
-            .all(|scene| right(params, scene, &detector.step(&scene.frame).frame.extraction));
+            .all(|scene| right(params, scene, &detector.step(&scene.frame).frame.reported()));
     }
     let scene = synthesize(params, kind, seed);
     right(
         params,
         &scene,
-        &process_frame(params, &scene.frame, mode).extraction,
+        &process_frame(params, &scene.frame, mode).reported(),
     )
 }
 

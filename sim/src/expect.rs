@@ -34,6 +34,10 @@ pub struct FrameRecord {
     pub spaces: Option<(HoughSpaces, Combined)>,
     /// The binarizer's threshold on the frame (static, or Otsu's of the frame before).
     pub y_threshold: u32,
+    /// Object pixels inside the inner circle.
+    pub inner_objects: u32,
+    /// `Refusal::bits`: why the frame gives no bar whatever was extracted.
+    pub refusal: u32,
     pub max_vote: u32,
     pub extraction: Extraction,
     /// `OUTCOME_*`.
@@ -76,8 +80,11 @@ fn record(detector: &mut Detector, frame: &Frame, led_error: bool) -> FrameRecor
     };
     let lp = &detector.filter;
     let law = &detector.law;
+    let led_found = r.found();
     FrameRecord {
         y_threshold: r.y_threshold,
+        inner_objects: r.inner_objects,
+        refusal: r.refusal.bits(),
         max_vote: r.combined.max_vote,
         spaces: Some((r.spaces, r.combined)),
         extraction: r.extraction,
@@ -90,7 +97,7 @@ fn record(detector: &mut Detector, frame: &Frame, led_error: bool) -> FrameRecor
         prev_error: law.prev_error.unwrap_or(0) as u32,
         prev_valid: law.prev_error.is_some(),
         integral: law.integral as u32,
-        led_found: r.extraction.found,
+        led_found,
         led_error,
     }
 }
@@ -129,10 +136,10 @@ pub fn fault_expectations(
         let effect = plan.get(i).copied().flatten().map(|f| f.effect(p));
         let video_on = effect.is_none_or(|e| e.video_intact());
         out.video
-            .push(video_on.then(|| overlay_pixels(p, frame, detector.y_threshold, &drawn)));
+            .push(video_on.then(|| overlay_pixels(p, frame, detector.y_threshold.value, &drawn)));
         if effect.is_none_or(|e| e.has_result()) {
             let r = record(&mut detector, frame, error_before);
-            drawn = r.extraction;
+            drawn = r.shown();
             out.results.push((i, r));
         }
         if effect.is_some_and(|e| e.aborts()) {
@@ -171,7 +178,7 @@ pub fn video_expectations(
         .map(|(i, frame)| {
             let drawn = match i {
                 0 => Extraction::default(),
-                _ => records[i - 1].extraction,
+                _ => records[i - 1].shown(),
             };
             overlay_pixels(p, frame, records[i].y_threshold, &drawn)
         })
@@ -219,6 +226,8 @@ pub enum When {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Field {
     YThreshold,
+    InnerObjects,
+    Refusal,
     MaxVote,
     Found,
     IndexQ,
@@ -242,6 +251,8 @@ impl Field {
     pub fn name(self) -> &'static str {
         match self {
             Field::YThreshold => "binarizer threshold",
+            Field::InnerObjects => "inner object pixels",
+            Field::Refusal => "refusal",
             Field::MaxVote => "maximum vote",
             Field::Found => "extraction found",
             Field::IndexQ => "extraction index_q",
@@ -272,7 +283,9 @@ impl Field {
 
     pub fn stage(self) -> Stage {
         match self {
-            Field::YThreshold | Field::MaxVote => Stage::HoughResult,
+            Field::YThreshold | Field::InnerObjects | Field::Refusal | Field::MaxVote => {
+                Stage::HoughResult
+            }
             Field::Found | Field::IndexQ | Field::RhoQ | Field::Length | Field::Rows => {
                 Stage::Extraction
             }
@@ -293,6 +306,8 @@ impl Field {
 pub fn record_fields(p: &Params) -> Vec<Field> {
     let mut f = vec![
         Field::YThreshold,
+        Field::InnerObjects,
+        Field::Refusal,
         Field::MaxVote,
         Field::Found,
         Field::IndexQ,
@@ -317,12 +332,21 @@ pub fn record_fields(p: &Params) -> Vec<Field> {
 }
 
 impl FrameRecord {
+    /// The extraction as the overlay draws it: none when refused.
+    pub fn shown(&self) -> Extraction {
+        let mut e = self.extraction;
+        e.found &= self.refusal == 0;
+        e
+    }
+
     /// A field's value as the hardware's register holds it (ρ as 16-bit
     /// two's complement).
     pub fn get(&self, f: Field) -> u64 {
         let x = &self.extraction;
         match f {
             Field::YThreshold => self.y_threshold as u64,
+            Field::InnerObjects => self.inner_objects as u64,
+            Field::Refusal => self.refusal as u64,
             Field::MaxVote => self.max_vote as u64,
             Field::Found => x.found as u64,
             Field::IndexQ => x.index_q as u64,

@@ -407,7 +407,7 @@ impl LoopChip for ModelChip {
         let step = self.detector.step(frame);
         let at = self.timing.result_ps(self.results.len());
         self.results.push((at, step.pulse_us));
-        let x = &step.frame.extraction;
+        let x = &step.frame.reported();
         self.pending.push(PinEvent::Result {
             found: x.found,
             index_q: x.index_q,

@@ -50,10 +50,14 @@ pub enum SceneKind {
     StrongSpecular,
     /// Negative: nothing but sky, with a strong gradient and noise.
     EmptySky,
+    /// Negative: a dim (dusk) sky darker than the static threshold, with a
+    /// gradient, dark clutter outside the inner circle and specks inside:
+    /// Otsu's split of it fails its contrast floor.
+    DimEmptySky,
 }
 
 impl SceneKind {
-    pub const ALL: [SceneKind; 16] = [
+    pub const ALL: [SceneKind; 17] = [
         SceneKind::Clean,
         SceneKind::Noisy,
         SceneKind::Clutter,
@@ -70,6 +74,7 @@ impl SceneKind {
         SceneKind::LightingChange,
         SceneKind::StrongSpecular,
         SceneKind::EmptySky,
+        SceneKind::DimEmptySky,
     ];
 
     /// The kinds before Otsu's threshold and the highlight tolerance came
@@ -107,6 +112,7 @@ impl SceneKind {
             SceneKind::LightingChange => "lighting-change",
             SceneKind::StrongSpecular => "strong-specular",
             SceneKind::EmptySky => "empty-sky",
+            SceneKind::DimEmptySky => "dim-empty-sky",
         }
     }
 
@@ -134,6 +140,7 @@ impl SceneKind {
             SceneKind::LightingChange => "day to dusk (sequence)",
             SceneKind::StrongSpecular => "strong specular highlight",
             SceneKind::EmptySky => "neg: empty sky",
+            SceneKind::DimEmptySky => "neg: dim empty sky, clutter",
         }
     }
 
@@ -145,6 +152,7 @@ impl SceneKind {
                 | SceneKind::ClutterOnly
                 | SceneKind::Cables
                 | SceneKind::EmptySky
+                | SceneKind::DimEmptySky
         )
     }
 }
@@ -318,6 +326,11 @@ pub fn synthesize(params: &Params, kind: SceneKind, seed: u64) -> Scene {
             amp,
         ),
         SceneKind::EmptySky => (sky, dark, rng.gen_range(60.0..150.0)),
+        SceneKind::DimEmptySky => (
+            rng.gen_range(170.0..330.0),
+            rng.gen_range(20.0..90.0),
+            rng.gen_range(30.0..120.0),
+        ),
         _ => (sky, dark, amp),
     };
     let mut c = Canvas {
@@ -339,7 +352,7 @@ pub fn synthesize(params: &Params, kind: SceneKind, seed: u64) -> Scene {
             |_| Some(lum as f32),
         );
     };
-    let blobs_outside = |c: &mut Canvas, rng: &mut ChaCha8Rng, count: usize| {
+    let blobs_outside = |c: &mut Canvas, rng: &mut ChaCha8Rng, count: usize, lum: (f64, f64)| {
         for _ in 0..count {
             let rad = rng.gen_range(0.04..0.12) * r.h;
             let (bx, by) = loop {
@@ -350,7 +363,7 @@ pub fn synthesize(params: &Params, kind: SceneKind, seed: u64) -> Scene {
                 }
             };
             let (ax, ay) = (rad * rng.gen_range(0.5..1.0), rad * rng.gen_range(0.5..1.0));
-            let lum = rng.gen_range(60.0..250.0) as f32;
+            let lum = rng.gen_range(lum.0..lum.1) as f32;
             let square = rng.gen_bool(0.5);
             c.paint(
                 |x, y| {
@@ -389,7 +402,7 @@ pub fn synthesize(params: &Params, kind: SceneKind, seed: u64) -> Scene {
             );
             if kind == SceneKind::Clutter {
                 let n = rng.gen_range(4..=10);
-                blobs_outside(&mut c, &mut rng, n);
+                blobs_outside(&mut c, &mut rng, n, (60.0, 250.0));
             }
             Some(Bar {
                 theta_deg: theta,
@@ -525,7 +538,7 @@ pub fn synthesize(params: &Params, kind: SceneKind, seed: u64) -> Scene {
         }
         SceneKind::ClutterOnly => {
             let n = rng.gen_range(5..=12);
-            blobs_outside(&mut c, &mut rng, n);
+            blobs_outside(&mut c, &mut rng, n, (60.0, 250.0));
             for _ in 0..rng.gen_range(2..=6) {
                 let (sx, sy) = (
                     rng.gen_range(-r.r_i..r.r_i) * 0.7,
@@ -540,6 +553,22 @@ pub fn synthesize(params: &Params, kind: SceneKind, seed: u64) -> Scene {
             None
         }
         SceneKind::EmptySky => None,
+        SceneKind::DimEmptySky => {
+            let n = rng.gen_range(3..=8);
+            blobs_outside(&mut c, &mut rng, n, (dark * 0.5, dark * 1.5));
+            for _ in 0..rng.gen_range(0..=4) {
+                let (sx, sy) = (
+                    rng.gen_range(-r.r_i..r.r_i) * 0.7,
+                    rng.gen_range(-r.r_i..r.r_i) * 0.7,
+                );
+                let rad = rng.gen_range(1.0..3.0);
+                c.paint(
+                    |x, y| (x - sx).powi(2) + (y - sy).powi(2) <= rad * rad,
+                    |_| Some(dark as f32),
+                );
+            }
+            None
+        }
         SceneKind::LightingChange => {
             let frames = light_sequence(params, seed);
             return frames.into_iter().last().expect("a sequence has frames");

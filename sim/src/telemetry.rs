@@ -7,7 +7,7 @@
 
 use crate::expect::{FaultExpectations, FrameRecord};
 use crate::faults::{Effect, Fault};
-use perch_hdl::telemetry::{FIELDS, FLAG_CAMERA_ERROR, LINE_CHARS};
+use perch_hdl::telemetry::{FIELDS, FLAG_CAMERA_ERROR, FLAG_REFUSAL_SHIFT, LINE_CHARS};
 use perch_hdl::Params;
 
 /// One telemetry record, the fields' values as the line carries them.
@@ -45,8 +45,9 @@ impl Record {
     /// The record of a frame the chip answered: `frame` results since
     /// power-up or reset, the mode it was in.
     pub fn of(frame: u32, r: &FrameRecord, auto_mode: bool) -> Record {
-        let e = &r.extraction;
-        // Without a bar the line carries zeros for the extraction's fields.
+        let e = &r.shown();
+        // Without a bar (none found, or the frame refused) the line carries
+        // zeros for the extraction's fields.
         let (index_q, rho_q, length) = match e.found {
             true => (e.index_q, e.rho_q, e.length),
             false => (0, 0, 0),
@@ -64,7 +65,7 @@ impl Record {
                 FLAG_CAMERA_ERROR as u32
             } else {
                 0
-            },
+            } | r.refusal << FLAG_REFUSAL_SHIFT,
         }
     }
 }

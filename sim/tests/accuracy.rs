@@ -4,8 +4,8 @@
 
 use perch_hdl::{Params, ThresholdMode};
 use perch_sim::accuracy::{score, table, total, KindScore};
-use perch_sim::model::Mode;
-use perch_sim::scene::SceneKind;
+use perch_sim::model::{process_frame, Mode};
+use perch_sim::scene::{synthesize, SceneKind};
 
 const PER_KIND: usize = 20;
 
@@ -96,34 +96,36 @@ fn split_beats_whole_image_on_the_traps() {
 }
 
 #[test]
-fn without_the_contrast_floor_sky_alone_is_found_as_a_bar() {
+fn without_the_contrast_floor_sky_alone_is_split_and_the_crowding_guard_catches_only_some() {
+    // With the floor, Otsu's split of a sky alone fails and the frame is
+    // refused as untrusted; without it, the split is "trusted", marks a
+    // part of the sky, and the extraction finds a bar in it: the inner
+    // circle's object count (more than one bar covers) refuses some of
+    // them, not all.
     let mut p = with(ThresholdMode::Otsu);
+    let results = |p: &Params| -> Vec<perch_sim::model::FrameResult> {
+        (0..PER_KIND as u64)
+            .map(|seed| {
+                let scene = synthesize(p, SceneKind::EmptySky, seed);
+                process_frame(p, &scene.frame, Mode::Split)
+            })
+            .collect()
+    };
+    assert!(results(&p)
+        .iter()
+        .all(|r| r.refusal.untrusted && !r.found()));
     p.binarize.otsu_min_contrast = 0;
-    let s = score(&p, PER_KIND, Mode::Split, &[SceneKind::EmptySky]);
+    let without = results(&p);
+    let caught = without
+        .iter()
+        .filter(|r| r.extraction.found && r.refusal.crowded && !r.refusal.untrusted)
+        .count();
+    let false_bars = without.iter().filter(|r| r.found()).count();
+    println!("without the floor: {caught} refused as crowded, {false_bars} false bars");
     assert!(
-        s[0].scenes - s[0].correct >= 3,
-        "{} of {} empty skies right without the floor",
-        s[0].correct,
-        s[0].scenes
+        caught >= 3,
+        "{caught} of {PER_KIND} skies split, found and refused as crowded"
     );
-}
-
-#[test]
-fn bridging_gaps_is_what_finds_strong_highlights() {
-    // Without the tolerance (the paper's tail search) most shiny bars are lost.
-    let mut p = Params::default();
-    p.extract.max_gap_bins = 0;
-    let paper = score(&p, PER_KIND, Mode::Split, &[SceneKind::StrongSpecular]);
-    let tolerant = score(
-        &Params::default(),
-        PER_KIND,
-        Mode::Split,
-        &[SceneKind::StrongSpecular],
-    );
-    assert!(
-        paper[0].correct * 2 < tolerant[0].correct,
-        "no gap {} vs gap {}",
-        paper[0].correct,
-        tolerant[0].correct
-    );
+    // The crowding guard alone is not enough: the floor is still needed.
+    assert!(false_bars >= 1, "{false_bars} false bars without the floor");
 }

@@ -6,7 +6,7 @@ use perch_hdl::otsu::pass_clocks;
 use perch_hdl::{Params, ThresholdMode};
 use perch_sim::configs::small_160x120 as small;
 use perch_sim::harness::otsu::{run_otsu, OtsuInput};
-use perch_sim::model::otsu::{next_threshold, Histogram};
+use perch_sim::model::otsu::{next_threshold, Histogram, Threshold};
 use perch_sim::scene::{synthesize, SceneKind};
 use perch_sim::Frame;
 
@@ -39,12 +39,12 @@ fn frames(p: &Params) -> Vec<Frame> {
 }
 
 /// The model's thresholds through a sequence: (used, next) per frame.
-fn model_chain(p: &Params, inputs: &[OtsuInput]) -> Vec<(u32, u32)> {
-    let mut current = p.binarize.y_threshold;
+fn model_chain(p: &Params, inputs: &[OtsuInput]) -> Vec<(Threshold, Threshold)> {
+    let mut current = Threshold::configured(p);
     let mut out = vec![];
     for input in inputs {
         match input {
-            OtsuInput::Reset => current = p.binarize.y_threshold,
+            OtsuInput::Reset => current = Threshold::configured(p),
             OtsuInput::Frame { y, whole } => {
                 let f = Frame::new(p.frame.width as usize, p.frame.height as usize, y.clone());
                 let used = current;
@@ -79,19 +79,26 @@ fn thresholds_equal_the_model_frame_by_frame() {
         })
         .collect();
     let want = model_chain(&p, &inputs);
-    // The sequence exercises Otsu's thresholds and both fallbacks.
-    let nexts: Vec<u32> = want.iter().map(|w| w.1).collect();
-    assert!(
-        nexts
-            .iter()
-            .filter(|&&t| t != p.binarize.y_threshold)
-            .count()
-            >= 4,
-        "{nexts:?}"
-    );
-    assert_eq!(nexts[6], p.binarize.y_threshold, "flat frame");
+    // The sequence exercises Otsu's thresholds and both fallbacks (the
+    // frame's mean less the contrast, untrusted), each a different value.
+    let nexts: Vec<Threshold> = want.iter().map(|w| w.1).collect();
+    assert!(nexts.iter().filter(|t| t.trusted).count() >= 4, "{nexts:?}");
     assert_eq!(
-        nexts[7], p.binarize.y_threshold,
+        nexts[6],
+        Threshold {
+            // Every pixel in bin 125: 4·125 − 128.
+            value: 372,
+            trusted: false
+        },
+        "flat frame"
+    );
+    assert_eq!(
+        nexts[7],
+        Threshold {
+            // Bins 150 and 140, two to one: mean bin 146.7, up to 147.
+            value: 4 * 147 - 128,
+            trusted: false
+        },
         "contrast below the minimum"
     );
     check(&p, &inputs);
@@ -150,6 +157,6 @@ fn static_mode_never_runs_a_pass() {
             whole: true,
         }],
     );
-    assert_eq!(got[0].next, p.binarize.y_threshold);
+    assert_eq!(got[0].next, Threshold::configured(&p));
     assert_eq!(got[0].cycles, 0, "{got:?}");
 }

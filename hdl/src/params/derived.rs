@@ -48,6 +48,30 @@ impl Params {
         (1.0 + e2).powf(m / 2.0)
     }
 
+    /// The most object pixels inside the inner circle a frame may have and
+    /// still be a bar: the inner pixels a bar of `bar_diameter_max` through
+    /// the centre covers (horizontal: |2y| ≤ d_max in doubled coordinates,
+    /// on this frame's pixel grid). More than this is no bar the detector
+    /// was asked to find (a dim sky under its threshold, a blob): the frame
+    /// is refused.
+    pub fn bar_cover_limit(&self) -> u32 {
+        let (w, h) = (self.frame.width as i64, self.frame.height as i64);
+        let r2 = 4 * (self.inner_radius() as i64).pow(2);
+        let d = self.region.bar_diameter_max as i64;
+        let mut n = 0;
+        for row in 0..h {
+            let y2 = 2 * row + 1 - h;
+            if y2.abs() > d {
+                continue;
+            }
+            n += (0..w)
+                .map(|col| 2 * col + 1 - w)
+                .filter(|x2| x2 * x2 + y2 * y2 <= r2)
+                .count() as u32;
+        }
+        n
+    }
+
     /// Largest |ρ| bin stored: R_i − 1 (a line at |ρ| ≥ R_i has no inner chord).
     pub fn rho_max(&self) -> i32 {
         self.inner_radius() as i32 - 1

@@ -379,6 +379,12 @@ mod tests {
         assert_eq!(p.c_plus_us(), 1725);
         assert_eq!(p.c_minus_us(), 1275);
         assert_eq!(p.t_in(), 64);
+        // A 64-pixel band through the centre of the R_i = 128 disk: its
+        // area, 2·(h·sqrt(R² − h²) + R²·asin(h/R)) with h = 32, on the grid.
+        let (r, h) = (128f64, 32f64);
+        let area = 2.0 * (h * (r * r - h * h).sqrt() + r * r * (h / r).asin());
+        let limit = p.bar_cover_limit() as f64;
+        assert!((limit - area).abs() < 0.01 * area, "{limit} pixels, {area}");
         // Every gap between neighbouring angles is under 1°.
         let k = p.angles();
         for n in 0..k {

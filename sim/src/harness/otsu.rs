@@ -2,6 +2,7 @@
 //! clock, as the front half takes them), a pass after each, the threshold out.
 
 use super::tick;
+use crate::model::otsu::Threshold;
 use perch_hdl::otsu::Otsu;
 use perch_hdl::Params;
 use rust_hdl::prelude::*;
@@ -10,9 +11,9 @@ use rust_hdl::prelude::*;
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct OtsuPass {
     /// The threshold the frame was binarized with.
-    pub used: u32,
+    pub used: Threshold,
     /// The threshold after the pass (the next frame's).
-    pub next: u32,
+    pub next: Threshold,
     /// Clocks from `start` to `done`.
     pub cycles: u64,
 }
@@ -62,8 +63,14 @@ pub fn run_otsu(params: &Params, inputs: &[OtsuInput]) -> Vec<OtsuPass> {
                     tick(&mut uut, |u| &mut u.clock);
                 }
                 out.push(OtsuPass {
-                    used: uut.used.val().index() as u32,
-                    next: uut.threshold.val().index() as u32,
+                    used: Threshold {
+                        value: uut.used.val().index() as u32,
+                        trusted: uut.used_trusted.val(),
+                    },
+                    next: Threshold {
+                        value: uut.threshold.val().index() as u32,
+                        trusted: uut.trusted.val(),
+                    },
                     cycles,
                 });
             }

@@ -90,6 +90,7 @@ pub fn run_chip(
     let mut scanning = new_spaces();
     let mut frame_spaces: Vec<(HoughSpaces, Combined)> = vec![];
     let (mut extractions, mut max_votes, mut thresholds) = (vec![], vec![], vec![]);
+    let mut refusals: Vec<(u32, u32)> = vec![];
     let window = params.filter.window as usize;
     while clocks.now_ps() < end_ps {
         let t_ps = clocks.now_ps();
@@ -155,6 +156,10 @@ pub fn run_chip(
             let max_vote = f.max_vote.val().index() as u32;
             max_votes.push(max_vote);
             thresholds.push(f.otsu.used.val().index() as u32);
+            refusals.push((
+                f.inner_objects.val().index() as u32,
+                f.refusal.val().index() as u32,
+            ));
             if stim.observe_spaces {
                 let mut done = std::mem::replace(&mut scanning, new_spaces());
                 done.1.max_vote = max_vote;
@@ -172,6 +177,8 @@ pub fn run_chip(
             run.records.push(FrameRecord {
                 spaces: frame_spaces.get(i).cloned(),
                 y_threshold: thresholds.get(i).copied().unwrap_or_default(),
+                inner_objects: refusals.get(i).map_or(0, |r| r.0),
+                refusal: refusals.get(i).map_or(0, |r| r.1),
                 max_vote,
                 extraction,
                 outcome: y.outcome.val().index() as u32,

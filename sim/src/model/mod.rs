@@ -21,7 +21,7 @@ use binarize::PixelClass;
 use extract::Extraction;
 use filter::{FilterOutcome, LowPass};
 use hough::HoughSpaces;
-use otsu::Histogram;
+use otsu::{Histogram, Threshold};
 use perch_hdl::{Params, ThresholdMode, DEG_FRAC, IDX_FRAC};
 use pwm::YawLaw;
 
@@ -32,27 +32,81 @@ pub enum Mode {
     Whole,
 }
 
+/// Why a frame gives no bar whatever its extraction found: the threshold
+/// cannot serve it. The chip's `refusal` bits (and telemetry's flags).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Refusal {
+    /// The frame was binarized with an untrusted threshold (Otsu's split of
+    /// the frame before failed its contrast floor).
+    pub untrusted: bool,
+    /// More object pixels inside the inner circle than a bar of
+    /// `bar_diameter_max` covers (`Params::bar_cover_limit`).
+    pub crowded: bool,
+}
+
+impl Refusal {
+    pub fn any(self) -> bool {
+        self.untrusted | self.crowded
+    }
+    /// As the chip's register holds it: bit 0 untrusted, bit 1 crowded.
+    pub fn bits(self) -> u32 {
+        self.untrusted as u32 | (self.crowded as u32) << 1
+    }
+    /// Its name in JSON (`perch detect`, `perch telemetry`); `None` when
+    /// the frame was not refused.
+    pub fn name(self) -> Option<&'static str> {
+        match (self.untrusted, self.crowded) {
+            (false, false) => None,
+            (true, false) => Some("untrusted-threshold"),
+            (false, true) => Some("crowded"),
+            (true, true) => Some("untrusted-threshold,crowded"),
+        }
+    }
+}
+
 /// Everything the model computes for one frame, stage by stage.
 #[derive(Debug, Clone)]
 pub struct FrameResult {
     /// The binarizer's threshold on this frame (Y10: object when below).
     pub y_threshold: u32,
+    /// Whether that threshold could be trusted.
+    pub trusted: bool,
     /// The threshold the next frame is binarized with: Otsu's of this frame
-    /// (or the static one when it has none) in Otsu mode, else the static one.
-    pub next_threshold: u32,
+    /// (or its fallback when Otsu's has none) in Otsu mode, else the static one.
+    pub next_threshold: Threshold,
+    /// Object pixels inside the inner circle.
+    pub inner_objects: u32,
+    /// Why the frame gives no bar, if it is refused.
+    pub refusal: Refusal,
     pub classes: Vec<PixelClass>,
     pub spaces: HoughSpaces,
     pub combined: Combined,
     pub threshold: u32,
     pub extraction: Extraction,
-    /// The extracted angle in Q8 degrees, when found.
+    /// The extracted angle in Q8 degrees, when found and not refused.
     pub theta_q: Option<i32>,
 }
 
+impl FrameResult {
+    /// A bar found and not refused: what the filter, the LED and the
+    /// telemetry see.
+    pub fn found(&self) -> bool {
+        self.extraction.found && !self.refusal.any()
+    }
+
+    /// The extraction as the chip reports it (LEDs, overlay, telemetry):
+    /// not found when the frame was refused.
+    pub fn reported(&self) -> Extraction {
+        let mut e = self.extraction;
+        e.found = self.found();
+        e
+    }
+}
+
 /// The threshold the next frame gets after `frame`.
-pub fn next_threshold(params: &Params, frame: &Frame) -> u32 {
+pub fn next_threshold(params: &Params, frame: &Frame) -> Threshold {
     match params.binarize.mode {
-        ThresholdMode::Static => params.binarize.y_threshold,
+        ThresholdMode::Static => Threshold::configured(params),
         ThresholdMode::Otsu => otsu::next_threshold(params, &Histogram::of(frame)),
     }
 }
@@ -71,7 +125,7 @@ pub fn process_frame_at(
     params: &Params,
     frame: &Frame,
     mode: Mode,
-    y_threshold: u32,
+    y_threshold: Threshold,
 ) -> FrameResult {
     detect(
         params,
@@ -88,10 +142,16 @@ fn detect(
     params: &Params,
     frame: &Frame,
     mode: Mode,
-    y_threshold: u32,
-    next_threshold: u32,
+    threshold_in_force: Threshold,
+    next_threshold: Threshold,
 ) -> FrameResult {
+    let y_threshold = threshold_in_force.value;
     let classes = binarize::classify(params, frame, y_threshold);
+    let inner_objects = classes.iter().filter(|&&c| c == PixelClass::Inner).count() as u32;
+    let refusal = Refusal {
+        untrusted: !threshold_in_force.trusted,
+        crowded: inner_objects > params.bar_cover_limit(),
+    };
     let spaces = hough::vote(params, &classes);
     let combined = match mode {
         Mode::Split => add_suppress::add_suppress(params, &spaces),
@@ -99,12 +159,14 @@ fn detect(
     };
     let threshold = hough_threshold::hough_threshold(params, combined.max_vote);
     let extraction = extract::extract(params, &combined, threshold);
-    let theta_q = extraction
-        .found
+    let theta_q = (extraction.found && !refusal.any())
         .then(|| pwm::index_to_theta_q(params, extraction.index_q));
     FrameResult {
         y_threshold,
+        trusted: threshold_in_force.trusted,
         next_threshold,
+        inner_objects,
+        refusal,
         classes,
         spaces,
         combined,
@@ -130,8 +192,8 @@ pub struct Detector {
     pub mode: Mode,
     pub filter: LowPass,
     pub law: YawLaw,
-    /// The threshold the next frame is binarized with (the static one first).
-    pub y_threshold: u32,
+    /// The threshold the next frame is binarized with (the configured one first).
+    pub y_threshold: Threshold,
 }
 
 impl Detector {
@@ -141,7 +203,7 @@ impl Detector {
             mode,
             filter: LowPass::new(params),
             law: YawLaw::default(),
-            y_threshold: params.binarize.y_threshold,
+            y_threshold: Threshold::configured(params),
         }
     }
 

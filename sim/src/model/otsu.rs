@@ -94,10 +94,67 @@ pub fn otsu_threshold(params: &Params, h: &Histogram) -> Option<u32> {
         .map(|(first, last, _, _, _)| threshold_of_bin((first + last) / 2))
 }
 
-/// The threshold a frame after this histogram's is binarized with: Otsu's,
-/// or the static one when Otsu's has none.
-pub fn next_threshold(params: &Params, h: &Histogram) -> u32 {
-    otsu_threshold(params, h).unwrap_or(params.binarize.y_threshold)
+/// A binarizer threshold and whether a detection may trust it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Threshold {
+    /// Y10: object when below.
+    pub value: u32,
+    /// Otsu's split of the frame before passed its contrast floor, or the
+    /// configured static threshold (static mode, the first frame). A frame
+    /// binarized with an untrusted threshold gives no bar.
+    pub trusted: bool,
+}
+
+impl Threshold {
+    /// The configured threshold (static mode; the first frame after reset).
+    pub fn configured(params: &Params) -> Threshold {
+        Threshold {
+            value: params.binarize.y_threshold,
+            trusted: true,
+        }
+    }
+}
+
+/// The bin the frame's mean Y lies in, rounded up: the first t with
+/// N·t ≥ S (S = Σ i·h(i)), as the chip finds it from the A(t) = N·t − S it
+/// accumulates anyway.
+pub fn mean_bin(h: &Histogram) -> usize {
+    let n: u64 = h.bins.iter().map(|&c| c as u64).sum();
+    let s: u64 = h
+        .bins
+        .iter()
+        .enumerate()
+        .map(|(i, &c)| i as u64 * c as u64)
+        .sum();
+    (0..OTSU_BINS)
+        .find(|&t| n * t as u64 >= s)
+        .unwrap_or(OTSU_BINS - 1)
+}
+
+/// The threshold when Otsu's split fails: the otsu_min_contrast below the
+/// frame's mean (Y10 = 4·mean_bin − otsu_min_contrast), within the Otsu
+/// bounds. A pixel is then object only when it is as much darker than the
+/// frame as a split's classes must differ, so a dim sky is not marked
+/// whole, as a fixed threshold above it would.
+pub fn fallback_threshold(params: &Params, h: &Histogram) -> u32 {
+    let b = &params.binarize;
+    let below = ((mean_bin(h) as i64) << OTSU_BIN_SHIFT) - b.otsu_min_contrast as i64;
+    below.clamp(b.otsu_min as i64, b.otsu_max as i64) as u32
+}
+
+/// The threshold a frame after this histogram's is binarized with: Otsu's
+/// (trusted), or the frame's fallback (untrusted) when Otsu's has none.
+pub fn next_threshold(params: &Params, h: &Histogram) -> Threshold {
+    match otsu_threshold(params, h) {
+        Some(value) => Threshold {
+            value,
+            trusted: true,
+        },
+        None => Threshold {
+            value: fallback_threshold(params, h),
+            trusted: false,
+        },
+    }
 }
 
 #[cfg(test)]
@@ -141,7 +198,36 @@ mod tests {
     fn a_flat_frame_has_no_threshold_and_falls_back() {
         let p = Params::default();
         assert_eq!(otsu_threshold(&p, &hist(&[(100, 5000)])), None);
-        assert_eq!(next_threshold(&p, &hist(&[(100, 5000)])), 320);
+        // Bin 100 is Y10 400..403: the fallback sits the contrast below it,
+        // untrusted.
+        assert_eq!(
+            next_threshold(&p, &hist(&[(100, 5000)])),
+            Threshold {
+                value: 400 - 128,
+                trusted: false
+            }
+        );
+    }
+
+    #[test]
+    fn the_fallback_is_the_contrast_below_the_rounded_up_mean() {
+        let p = Params::default();
+        // Mean bin 100.5 rounds up to 101.
+        let h = hist(&[(100, 500), (101, 500)]);
+        assert_eq!(mean_bin(&h), 101);
+        assert_eq!(fallback_threshold(&p, &h), 404 - 128);
+        // Mean exactly 100: no rounding.
+        assert_eq!(mean_bin(&hist(&[(99, 500), (101, 500)])), 100);
+        // Clamped to the Otsu bounds at both ends.
+        assert_eq!(
+            fallback_threshold(&p, &hist(&[(20, 10)])),
+            p.binarize.otsu_min
+        );
+        assert_eq!(
+            fallback_threshold(&p, &hist(&[(255, 10)])),
+            p.binarize.otsu_max
+        );
+        assert_eq!(mean_bin(&hist(&[(0, 10)])), 0);
     }
 
     #[test]

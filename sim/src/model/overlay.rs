@@ -76,7 +76,7 @@ pub fn video_pixels(
 
 /// The Fig. 3B picture of a frame: the hardware's video output, as a PNG.
 pub fn output_image(params: &Params, frame: &Frame, result: &FrameResult) -> RgbImage {
-    let pixels = video_pixels(params, frame, result.y_threshold, &result.extraction);
+    let pixels = video_pixels(params, frame, result.y_threshold, &result.reported());
     RgbImage::from_fn(frame.width as u32, frame.height as u32, |col, row| {
         Rgb(pixels[row as usize * frame.width + col as usize])
     })
