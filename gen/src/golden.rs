@@ -306,11 +306,20 @@ pub fn accuracy_table(params: &Params, per_kind: usize) -> String {
         ThresholdMode::Static => ("static (this configuration)", ThresholdMode::Otsu, "Otsu"),
     };
     let kinds = &SceneKind::ALL;
-    let this = accuracy::score(params, per_kind, Mode::Split, kinds);
-    let alt = accuracy::score(&with(other), per_kind, Mode::Split, kinds);
-    let whole = accuracy::score(&with(ThresholdMode::Static), per_kind, Mode::Whole, kinds);
+    use accuracy::Judging::ChipWay;
+    let this = accuracy::score_by(params, per_kind, Mode::Split, kinds, ChipWay);
+    let own = accuracy::score(params, per_kind, Mode::Split, kinds);
+    let alt = accuracy::score_by(&with(other), per_kind, Mode::Split, kinds, ChipWay);
+    let whole = accuracy::score_by(
+        &with(ThresholdMode::Static),
+        per_kind,
+        Mode::Whole,
+        kinds,
+        ChipWay,
+    );
     accuracy::table(&[
         (name, &this),
+        ("the same, each image on its own", &own),
         (other_name, &alt),
         ("whole image, static", &whole),
     ])

@@ -188,6 +188,41 @@ fn the_exported_testbench_passes_and_a_corrupted_expectation_is_caught() {
     );
     assert!(printed.contains(&want), "expected `{want}` in:\n{printed}");
     assert!(printed.contains("FRAME 0 MATCH"), "{printed}");
+
+    // The video restored; frame 0's count of inner object pixels one more,
+    // frame 1's refusal bits set where the model refuses nothing: both named.
+    std::fs::write(&hex, {
+        words[at] = was;
+        words.join("\n") + "\n"
+    })
+    .unwrap();
+    let fields = perch_sim::expect::record_fields(&p);
+    let rec = fields.len();
+    let pos = |f| fields.iter().position(|&g| g == f).unwrap();
+    let hex = tb.join("exp_rec.hex");
+    let mut words: Vec<String> = std::fs::read_to_string(&hex)
+        .unwrap()
+        .lines()
+        .map(str::to_string)
+        .collect();
+    assert_eq!(words.len(), 2 * rec);
+    let count_at = pos(perch_sim::expect::Field::InnerObjects);
+    let count = u32::from_str_radix(&words[count_at], 16).unwrap();
+    words[count_at] = format!("{:08x}", count + 1);
+    let refusal_at = rec + pos(perch_sim::expect::Field::Refusal);
+    assert_eq!(u32::from_str_radix(&words[refusal_at], 16).unwrap(), 0);
+    words[refusal_at] = format!("{:08x}", 1);
+    std::fs::write(&hex, words.join("\n") + "\n").unwrap();
+    let printed = run_again();
+    for want in [
+        format!(
+            "FRAME 0 MISMATCH inner object pixels 0: hardware {count}, model {}",
+            count + 1
+        ),
+        "FRAME 1 MISMATCH refusal 0: hardware 0, model 1".to_string(),
+    ] {
+        assert!(printed.contains(&want), "expected `{want}` in:\n{printed}");
+    }
 }
 
 #[test]

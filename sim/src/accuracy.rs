@@ -1,7 +1,7 @@
 //! Accuracy of the detector on synthesized scenes with ground truth.
 
 use crate::model::{geometry, process_frame, Detector, Mode};
-use crate::scene::{light_sequence, synthesize, Scene, SceneKind};
+use crate::scene::{light_sequence, synthesize, synthesize_pair, Scene, SceneKind};
 use perch_hdl::Params;
 
 /// Tolerances of a correct detection.
@@ -47,8 +47,44 @@ pub fn judge(params: &Params, kind: SceneKind, seed: u64, mode: Mode) -> bool {
     )
 }
 
-/// Score `per_kind` scenes of each kind (seeds 0..per_kind).
+/// The chip's way: the scene is the second frame of a pair (the first the
+/// same view with its own noise), binarized with the first one's threshold
+/// (Otsu's of it, untrusted when its split failed) from a fresh detector.
+/// A lighting-change sequence is judged frame by frame as in `judge`.
+pub fn judge_chip_way(params: &Params, kind: SceneKind, seed: u64, mode: Mode) -> bool {
+    if kind == SceneKind::LightingChange {
+        return judge(params, kind, seed, mode);
+    }
+    let (before, scene) = synthesize_pair(params, kind, seed);
+    let mut detector = Detector::new(params, mode);
+    detector.step(&before);
+    right(
+        params,
+        &scene,
+        &detector.step(&scene.frame).frame.reported(),
+    )
+}
+
+/// How a scene is judged: on its own (`judge`) or the chip's way.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Judging {
+    Own,
+    ChipWay,
+}
+
+/// Score `per_kind` scenes of each kind (seeds 0..per_kind), each on its own.
 pub fn score(params: &Params, per_kind: usize, mode: Mode, kinds: &[SceneKind]) -> Vec<KindScore> {
+    score_by(params, per_kind, mode, kinds, Judging::Own)
+}
+
+/// Score `per_kind` scenes of each kind, judged as `judging` says.
+pub fn score_by(
+    params: &Params,
+    per_kind: usize,
+    mode: Mode,
+    kinds: &[SceneKind],
+    judging: Judging,
+) -> Vec<KindScore> {
     kinds
         .iter()
         .map(|&kind| {
@@ -59,7 +95,11 @@ pub fn score(params: &Params, per_kind: usize, mode: Mode, kinds: &[SceneKind]) 
                 wrong_seeds: vec![],
             };
             for seed in 0..per_kind as u64 {
-                if judge(params, kind, seed, mode) {
+                let ok = match judging {
+                    Judging::Own => judge(params, kind, seed, mode),
+                    Judging::ChipWay => judge_chip_way(params, kind, seed, mode),
+                };
+                if ok {
                     s.correct += 1;
                 } else {
                     s.wrong_seeds.push(seed);

@@ -291,6 +291,14 @@ impl Ranges {
 
 /// Synthesize one scene. The same (params, kind, seed) always gives the same scene.
 pub fn synthesize(params: &Params, kind: SceneKind, seed: u64) -> Scene {
+    synthesize_pair(params, kind, seed).1
+}
+
+/// A scene and the camera frame before it: the same view with its own
+/// sensor noise (a lighting-change sequence's frame before its last). The
+/// chip binarizes a frame with the threshold of the one before, so this is
+/// how it sees a scene.
+pub fn synthesize_pair(params: &Params, kind: SceneKind, seed: u64) -> (Frame, Scene) {
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ (kind as u64) << 56);
     let r = Ranges::new(params);
     let (w, h) = (params.frame.width as usize, params.frame.height as usize);
@@ -570,8 +578,10 @@ pub fn synthesize(params: &Params, kind: SceneKind, seed: u64) -> Scene {
             None
         }
         SceneKind::LightingChange => {
-            let frames = light_sequence(params, seed);
-            return frames.into_iter().last().expect("a sequence has frames");
+            let mut frames = light_sequence(params, seed);
+            let last = frames.pop().expect("a sequence has frames");
+            let before = frames.pop().expect("a sequence has two frames");
+            return (before.frame, last);
         }
         SceneKind::Cables => {
             let theta: f64 = rng.gen_range(0.0..180.0);
@@ -585,12 +595,19 @@ pub fn synthesize(params: &Params, kind: SceneKind, seed: u64) -> Scene {
     };
 
     let y = c.quantize(&mut rng, sigma);
-    Scene {
-        kind,
-        seed,
-        frame: Frame::new(w, h, y),
-        truth,
-    }
+    // The frame before: fresh noise from its own stream (the scene's own
+    // draws above are untouched by it).
+    let mut before_rng = ChaCha8Rng::seed_from_u64(seed ^ (kind as u64) << 56 ^ 0x5eed_0001);
+    let before = Frame::new(w, h, c.quantize(&mut before_rng, sigma));
+    (
+        before,
+        Scene {
+            kind,
+            seed,
+            frame: Frame::new(w, h, y),
+            truth,
+        },
+    )
 }
 
 /// A clean scene with the given bar (θ, ρ, diameter in pixels): the sky, an illumination gradient and sensor noise drawn

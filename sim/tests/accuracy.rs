@@ -3,7 +3,7 @@
 //! tolerance, and the split's advantage over the whole image on the traps.
 
 use perch_hdl::{Params, ThresholdMode};
-use perch_sim::accuracy::{score, table, total, KindScore};
+use perch_sim::accuracy::{score, score_by, table, total, Judging, KindScore};
 use perch_sim::model::{process_frame, Mode};
 use perch_sim::scene::{synthesize, SceneKind};
 
@@ -80,6 +80,32 @@ fn otsu_meets_the_targets_and_static_fails_only_the_light_it_cannot_handle() {
 }
 
 #[test]
+fn judged_the_chips_way_otsu_meets_the_targets_with_no_false_bar_in_any_sky() {
+    // Each scene the second of a pair: binarized with Otsu's threshold of
+    // the frame before (its own noise), untrusted when that split failed.
+    let otsu = score_by(
+        &with(ThresholdMode::Otsu),
+        PER_KIND,
+        Mode::Split,
+        &SceneKind::ALL,
+        Judging::ChipWay,
+    );
+    println!("{}", table(&[("otsu, the chip's way", &otsu)]));
+    let (c, n) = total(&otsu);
+    assert!(n >= 340 && c * 100 >= 99 * n, "overall: {c}/{n}\n{otsu:?}");
+    for kind in [SceneKind::Dusk, SceneKind::Haze, SceneKind::LightingChange] {
+        assert!(
+            on(&otsu, kind) * 100 >= 98 * PER_KIND,
+            "{kind:?}: {}/{PER_KIND}",
+            on(&otsu, kind)
+        );
+    }
+    for kind in [SceneKind::EmptySky, SceneKind::DimEmptySky] {
+        assert_eq!(on(&otsu, kind), PER_KIND, "false bars in {kind:?}");
+    }
+}
+
+#[test]
 fn split_beats_whole_image_on_the_traps() {
     let p = with(ThresholdMode::Static);
     let kinds = [SceneKind::WashedOutTrap, SceneKind::BrokenInner];
@@ -128,4 +154,41 @@ fn without_the_contrast_floor_sky_alone_is_split_and_the_crowding_guard_catches_
     );
     // The crowding guard alone is not enough: the floor is still needed.
     assert!(false_bars >= 1, "{false_bars} false bars without the floor");
+}
+
+#[test]
+fn the_fallback_marks_what_is_darker_than_the_frame_not_a_dim_sky_whole() {
+    // Dim skies whose Otsu split fails: the fallback (the contrast below the
+    // frame's mean) marks almost nothing inside the inner circle, where the
+    // configured static threshold (320) marks most of it.
+    use perch_sim::model::binarize::{classify, PixelClass};
+    use perch_sim::model::otsu::{next_threshold, Histogram};
+    let p = with(ThresholdMode::Otsu);
+    let inner = |t: u32, f: &perch_sim::Frame| {
+        classify(&p, f, t)
+            .iter()
+            .filter(|&&c| c == PixelClass::Inner)
+            .count()
+    };
+    let limit = p.bar_cover_limit() as usize;
+    let mut failed = 0;
+    for seed in 0..PER_KIND as u64 {
+        let f = synthesize(&p, SceneKind::DimEmptySky, seed).frame;
+        let t = next_threshold(&p, &Histogram::of(&f));
+        if t.trusted {
+            continue;
+        }
+        failed += 1;
+        let (fallback, fixed) = (inner(t.value, &f), inner(p.binarize.y_threshold, &f));
+        println!(
+            "seed {seed}: fallback {} marks {fallback}, 320 marks {fixed}",
+            t.value
+        );
+        assert!(fallback * 100 < limit, "seed {seed}: {fallback} pixels");
+        assert!(fixed > 2 * limit, "seed {seed}: {fixed} pixels");
+    }
+    assert!(
+        failed >= PER_KIND / 4,
+        "{failed} dim skies failed Otsu's split"
+    );
 }
