@@ -165,7 +165,8 @@ enum Command {
         #[arg(long)]
         config: Option<PathBuf>,
         /// Scene kind: clean, noisy, clutter, two-bars, specular, trap,
-        /// near-vertical, broken-inner, outside, clutter-only, cables.
+        /// near-vertical, broken-inner, outside, clutter-only, cables, dusk,
+        /// haze, lighting-change, strong-specular, empty-sky, dim-empty-sky.
         #[arg(long, default_value = "clean")]
         kind: String,
         #[arg(long, default_value_t = 0)]

@@ -364,3 +364,28 @@ fn detect_in_otsu_mode_reports_the_threshold_it_used() {
         );
     }
 }
+
+#[test]
+fn scene_help_names_every_kind_and_a_dim_sky_is_refused_by_name() {
+    let help = text(&perch(&["scene", "--help"]).stdout).replace("\n", " ");
+    let help = help.split_whitespace().collect::<Vec<_>>().join(" ");
+    for k in perch_sim::scene::SceneKind::ALL {
+        assert!(
+            help.contains(k.cli_name()),
+            "{} missing from: {help}",
+            k.cli_name()
+        );
+    }
+    // A dim sky as a single image: Otsu's split of it fails, so it is
+    // binarized with its fallback and refused.
+    let dir = tempfile::tempdir().unwrap();
+    let sky = scene(dir.path(), "dim-empty-sky", 1);
+    let out = perch(&["detect", "--json", &sky]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let v: Value = serde_json::from_str(text(&out.stdout).lines().next().unwrap()).unwrap();
+    assert_eq!(v["found"], false);
+    assert_eq!(v["refused"], "untrusted-threshold");
+    assert_eq!(v["threshold_trusted"], false);
+    let out = perch(&["detect", &sky]);
+    assert!(text(&out.stdout).contains("no bar (refused: untrusted-threshold)"));
+}

@@ -192,3 +192,25 @@ fn the_fallback_marks_what_is_darker_than_the_frame_not_a_dim_sky_whole() {
         "{failed} dim skies failed Otsu's split"
     );
 }
+
+#[test]
+fn two_bars_stay_under_the_crowding_count_and_a_dim_sky_does_not() {
+    let p = with(ThresholdMode::Otsu);
+    let inner = |kind, seed| process_frame(&p, &synthesize(&p, kind, seed).frame, Mode::Split);
+    let most = (0..PER_KIND as u64)
+        .map(|seed| inner(SceneKind::TwoBars, seed).inner_objects)
+        .max()
+        .unwrap();
+    assert_eq!(p.bar_cover_limit(), 16_216);
+    assert_eq!(most, 15_694, "the most inner object pixels of two bars");
+    // A dim sky under the configured threshold (the chip's first frame).
+    let f = synthesize(&p, SceneKind::DimEmptySky, 0).frame;
+    let r = perch_sim::model::process_frame_at(
+        &p,
+        &f,
+        Mode::Split,
+        perch_sim::model::otsu::Threshold::configured(&p),
+    );
+    assert_eq!(r.inner_objects, 51_468, "the whole inner circle");
+    assert!(r.refusal.crowded && !r.refusal.untrusted && !r.found());
+}

@@ -385,6 +385,7 @@ mod tests {
         let area = 2.0 * (h * (r * r - h * h).sqrt() + r * r * (h / r).asin());
         let limit = p.bar_cover_limit() as f64;
         assert!((limit - area).abs() < 0.01 * area, "{limit} pixels, {area}");
+        assert_eq!(p.bar_cover_limit(), 16_216);
         // Every gap between neighbouring angles is under 1°.
         let k = p.angles();
         for n in 0..k {
