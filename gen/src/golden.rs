@@ -317,17 +317,23 @@ pub fn accuracy_table(params: &Params, per_kind: usize) -> String {
         kinds,
         ChipWay,
     );
+    let open = accuracy::score_by(params, per_kind, Mode::Split, &SceneKind::OPEN, ChipWay);
     accuracy::table(&[
         (name, &this),
         ("the same, each image on its own", &own),
         (other_name, &alt),
         ("whole image, static", &whole),
-    ])
+    ]) + "\nNot yet answered (issue 24: the whole shape, the nearer of two bars), the chip's way:\n\n"
+        + &accuracy::table(&[(name, &open)])
 }
 
 /// `perch scene`: one synthesized scene as an 8-bit PNG; prints its ground truth.
 pub fn scene(params: &Params, kind: &str, seed: u64, out: &Path) -> Result<()> {
-    let names: Vec<&str> = SceneKind::ALL.iter().map(|k| k.cli_name()).collect();
+    let names: Vec<&str> = SceneKind::ALL
+        .iter()
+        .chain(&SceneKind::OPEN)
+        .map(|k| k.cli_name())
+        .collect();
     let kind = SceneKind::from_cli_name(kind)
         .with_context(|| format!("unknown scene kind `{kind}` (kinds: {})", names.join(", ")))?;
     let scene = synthesize(params, kind, seed);

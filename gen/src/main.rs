@@ -166,7 +166,8 @@ enum Command {
         config: Option<PathBuf>,
         /// Scene kind: clean, noisy, clutter, two-bars, specular, trap,
         /// near-vertical, broken-inner, outside, clutter-only, cables, dusk,
-        /// haze, lighting-change, strong-specular, empty-sky, dim-empty-sky.
+        /// haze, lighting-change, strong-specular, empty-sky, dim-empty-sky,
+        /// cloud-shadow, close-cables, crossing-bars.
         #[arg(long, default_value = "clean")]
         kind: String,
         #[arg(long, default_value_t = 0)]

@@ -369,7 +369,8 @@ fn detect_in_otsu_mode_reports_the_threshold_it_used() {
 fn scene_help_names_every_kind_and_a_dim_sky_is_refused_by_name() {
     let help = text(&perch(&["scene", "--help"]).stdout).replace("\n", " ");
     let help = help.split_whitespace().collect::<Vec<_>>().join(" ");
-    for k in perch_sim::scene::SceneKind::ALL {
+    use perch_sim::scene::SceneKind;
+    for k in SceneKind::ALL.into_iter().chain(SceneKind::OPEN) {
         assert!(
             help.contains(k.cli_name()),
             "{} missing from: {help}",

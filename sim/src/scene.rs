@@ -54,6 +54,15 @@ pub enum SceneKind {
     /// gradient, dark clutter outside the inner circle and specks inside:
     /// Otsu's split of it fails its contrast floor.
     DimEmptySky,
+    /// Negative: a cloud's shadow, a large soft-edged darker region of the
+    /// sky, over the inner circle.
+    CloudShadow,
+    /// Negative: two thin cables only 2 to 8 px apart (a hollow "bar").
+    CloseCables,
+    /// Two crossing bars: the thicker one nearer the edge of the valid
+    /// region, so its chord in the frame is shorter than the thinner one's
+    /// (under 0.8 of it). The thicker (nearer) one is the answer.
+    CrossingBars,
 }
 
 impl SceneKind {
@@ -75,6 +84,15 @@ impl SceneKind {
         SceneKind::StrongSpecular,
         SceneKind::EmptySky,
         SceneKind::DimEmptySky,
+    ];
+
+    /// Kinds the detector does not yet answer (issue 24's open items: the
+    /// whole shape checked, the nearer of two bars); `perch accuracy`
+    /// reports them in a table of their own.
+    pub const OPEN: [SceneKind; 3] = [
+        SceneKind::CloudShadow,
+        SceneKind::CloseCables,
+        SceneKind::CrossingBars,
     ];
 
     /// The kinds before Otsu's threshold and the highlight tolerance came
@@ -113,12 +131,18 @@ impl SceneKind {
             SceneKind::StrongSpecular => "strong-specular",
             SceneKind::EmptySky => "empty-sky",
             SceneKind::DimEmptySky => "dim-empty-sky",
+            SceneKind::CloudShadow => "cloud-shadow",
+            SceneKind::CloseCables => "close-cables",
+            SceneKind::CrossingBars => "crossing-bars",
         }
     }
 
     /// The kind a command-line name stands for.
     pub fn from_cli_name(name: &str) -> Option<SceneKind> {
-        SceneKind::ALL.into_iter().find(|k| k.cli_name() == name)
+        SceneKind::ALL
+            .into_iter()
+            .chain(SceneKind::OPEN)
+            .find(|k| k.cli_name() == name)
     }
 
     /// The name in tables.
@@ -141,6 +165,9 @@ impl SceneKind {
             SceneKind::StrongSpecular => "strong specular highlight",
             SceneKind::EmptySky => "neg: empty sky",
             SceneKind::DimEmptySky => "neg: dim empty sky, clutter",
+            SceneKind::CloudShadow => "neg: cloud shadow",
+            SceneKind::CloseCables => "neg: cables 2-8 px apart",
+            SceneKind::CrossingBars => "crossing bars, thick one nearer",
         }
     }
 
@@ -153,6 +180,8 @@ impl SceneKind {
                 | SceneKind::Cables
                 | SceneKind::EmptySky
                 | SceneKind::DimEmptySky
+                | SceneKind::CloudShadow
+                | SceneKind::CloseCables
         )
     }
 }
@@ -416,6 +445,57 @@ pub fn synthesize_pair(params: &Params, kind: SceneKind, seed: u64) -> (Frame, S
                 theta_deg: theta,
                 rho_px: rho,
                 diameter_px: d,
+            })
+        }
+        SceneKind::CloudShadow => {
+            // A large disc darker by 150..300, its soft edge (a twentieth of
+            // its radius) crossing the inner circle within 0.6 R_i of the
+            // centre: a dark region whose edge is a curve across the view.
+            let rad = rng.gen_range(0.4..1.0) * r.h;
+            let phi = rng.gen_range(0.0..std::f64::consts::TAU);
+            let at = rad + rng.gen_range(-0.6..0.6) * r.r_i;
+            let (cx, cy) = (at * phi.cos(), at * phi.sin());
+            let depth = rng.gen_range(150.0..300.0);
+            for i in 0..c.lum.len() {
+                let (x, y) = c.xy(i);
+                let e = ((x - cx).powi(2) + (y - cy).powi(2)).sqrt() / rad;
+                let k = ((1.025 - e) / 0.05).clamp(0.0, 1.0);
+                c.lum[i] -= (depth * k) as f32;
+            }
+            None
+        }
+        SceneKind::CloseCables => {
+            let theta: f64 = rng.gen_range(0.0..180.0);
+            let rho = r.rho(&mut rng, 0.6);
+            let width = rng.gen_range(1.0..2.5f64);
+            let sep = width + rng.gen_range(2.0..8.0);
+            bar(&mut c, theta, rho - sep / 2.0, width, dark);
+            bar(&mut c, theta, rho + sep / 2.0, width, dark);
+            None
+        }
+        SceneKind::CrossingBars => {
+            let (a, b) = loop {
+                let t1: f64 = rng.gen_range(0.0..180.0);
+                let t2 = (t1 + rng.gen_range(30.0..150.0)).rem_euclid(180.0);
+                let r1 =
+                    rng.gen_range(0.5..0.85) * r.r_v * if rng.gen_bool(0.5) { 1.0 } else { -1.0 };
+                let r2 = r.rho(&mut rng, 0.3);
+                let d1 = rng.gen_range((r.d_min + 14.0).min(r.d_max * 0.7)..=r.d_max * 0.7);
+                let d2 = rng.gen_range((r.d_min + 2.0).min(d1 / 2.0)..=d1 / 2.0);
+                let (c1, c2) = (
+                    chord_in_frame(r.w, r.h, t1, r1),
+                    chord_in_frame(r.w, r.h, t2, r2),
+                );
+                if c1 < 0.8 * c2 {
+                    break ((t1, r1, d1), (t2, r2, d2));
+                }
+            };
+            bar(&mut c, b.0, b.1, b.2, dark);
+            bar(&mut c, a.0, a.1, a.2, dark);
+            Some(Bar {
+                theta_deg: a.0,
+                rho_px: a.1,
+                diameter_px: a.2,
             })
         }
         SceneKind::TwoBars => {
@@ -737,7 +817,7 @@ mod tests {
     #[test]
     fn negatives_have_no_truth_and_positives_have_one() {
         let p = Params::default();
-        for k in SceneKind::ALL {
+        for k in SceneKind::ALL.into_iter().chain(SceneKind::OPEN) {
             assert_eq!(
                 synthesize(&p, k, 1).truth.is_none(),
                 k.is_negative(),
