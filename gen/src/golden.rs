@@ -64,12 +64,10 @@ fn result_json(
 fn detection_json(params: &Params, file: &str, step: &Step) -> serde_json::Value {
     let r = &step.frame;
     let e = &r.extraction;
-    let mut reported = *e;
-    reported.found = r.found();
     merged(
         merged(
             json!({ "file": file }),
-            result_json(params, &reported, r.refusal, step.pulse_us, step.filter),
+            result_json(params, &r.reported(), r.refusal, step.pulse_us, step.filter),
         ),
         // What the extraction found, refused or not (for tuning).
         json!({

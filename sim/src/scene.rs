@@ -416,6 +416,21 @@ pub fn synthesize_pair(params: &Params, kind: SceneKind, seed: u64) -> (Frame, S
         }
     };
 
+    // Small dark specks (radius 1..3 px) within 0.7 R_i of the centre.
+    let specks_inside = |c: &mut Canvas, rng: &mut ChaCha8Rng, count: usize| {
+        for _ in 0..count {
+            let (sx, sy) = (
+                rng.gen_range(-r.r_i..r.r_i) * 0.7,
+                rng.gen_range(-r.r_i..r.r_i) * 0.7,
+            );
+            let rad = rng.gen_range(1.0..3.0);
+            c.paint(
+                |x, y| (x - sx).powi(2) + (y - sy).powi(2) <= rad * rad,
+                |_| Some(dark as f32),
+            );
+        }
+    };
+
     let truth = match kind {
         SceneKind::Clean
         | SceneKind::Noisy
@@ -627,34 +642,16 @@ pub fn synthesize_pair(params: &Params, kind: SceneKind, seed: u64) -> (Frame, S
         SceneKind::ClutterOnly => {
             let n = rng.gen_range(5..=12);
             blobs_outside(&mut c, &mut rng, n, (60.0, 250.0));
-            for _ in 0..rng.gen_range(2..=6) {
-                let (sx, sy) = (
-                    rng.gen_range(-r.r_i..r.r_i) * 0.7,
-                    rng.gen_range(-r.r_i..r.r_i) * 0.7,
-                );
-                let rad = rng.gen_range(1.0..3.0);
-                c.paint(
-                    |x, y| (x - sx).powi(2) + (y - sy).powi(2) <= rad * rad,
-                    |_| Some(dark as f32),
-                );
-            }
+            let n = rng.gen_range(2..=6);
+            specks_inside(&mut c, &mut rng, n);
             None
         }
         SceneKind::EmptySky => None,
         SceneKind::DimEmptySky => {
             let n = rng.gen_range(3..=8);
             blobs_outside(&mut c, &mut rng, n, (dark * 0.5, dark * 1.5));
-            for _ in 0..rng.gen_range(0..=4) {
-                let (sx, sy) = (
-                    rng.gen_range(-r.r_i..r.r_i) * 0.7,
-                    rng.gen_range(-r.r_i..r.r_i) * 0.7,
-                );
-                let rad = rng.gen_range(1.0..3.0);
-                c.paint(
-                    |x, y| (x - sx).powi(2) + (y - sy).powi(2) <= rad * rad,
-                    |_| Some(dark as f32),
-                );
-            }
+            let n = rng.gen_range(0..=4);
+            specks_inside(&mut c, &mut rng, n);
             None
         }
         SceneKind::LightingChange => {

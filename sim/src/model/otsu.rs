@@ -26,6 +26,18 @@ pub struct Histogram {
 }
 
 impl Histogram {
+    /// N, the pixels counted, and S = Σ i·h(i).
+    pub fn totals(&self) -> (u128, u128) {
+        let n = self.bins.iter().map(|&c| c as u128).sum();
+        let s = self
+            .bins
+            .iter()
+            .enumerate()
+            .map(|(i, &c)| i as u128 * c as u128)
+            .sum();
+        (n, s)
+    }
+
     pub fn of(frame: &Frame) -> Histogram {
         let mut bins = vec![0u32; OTSU_BINS];
         for &y in &frame.y {
@@ -55,13 +67,7 @@ pub fn threshold_of_bin(t: usize) -> u32 {
 /// differ by μ1 − μ0 = |d| / den bins, so the test is
 /// 4·|d| ≥ otsu_min_contrast · den (a bin is 4 Y10 levels).
 pub fn otsu_threshold(params: &Params, h: &Histogram) -> Option<u32> {
-    let n: u128 = h.bins.iter().map(|&c| c as u128).sum();
-    let s: u128 = h
-        .bins
-        .iter()
-        .enumerate()
-        .map(|(i, &c)| i as u128 * c as u128)
-        .sum();
+    let (n, s) = h.totals();
     let range = candidates(params);
     let (mut w0, mut s0) = (0u128, 0u128);
     // The best split so far: its plateau first..=last, |d|, d², den.
@@ -119,15 +125,9 @@ impl Threshold {
 /// N·t ≥ S (S = Σ i·h(i)), as the chip finds it from the A(t) = N·t − S it
 /// accumulates anyway.
 pub fn mean_bin(h: &Histogram) -> usize {
-    let n: u64 = h.bins.iter().map(|&c| c as u64).sum();
-    let s: u64 = h
-        .bins
-        .iter()
-        .enumerate()
-        .map(|(i, &c)| i as u64 * c as u64)
-        .sum();
+    let (n, s) = h.totals();
     (0..OTSU_BINS)
-        .find(|&t| n * t as u64 >= s)
+        .find(|&t| n * t as u128 >= s)
         .unwrap_or(OTSU_BINS - 1)
 }
 
