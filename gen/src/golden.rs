@@ -287,8 +287,10 @@ pub fn detect(
     Ok(all_ok)
 }
 
-/// `perch accuracy`: the configuration's detector (bold), the same with the
-/// other threshold mode, and the whole-image comparison (static).
+/// `perch accuracy`: the configuration's detector judged the chip's way
+/// (bold), the same on each image on its own, with the other threshold
+/// mode, tip-only (no whole-shape check, raw votes: the paper's extraction)
+/// and the whole-image comparison (static).
 pub fn accuracy_table(params: &Params, per_kind: usize) -> String {
     let with = |mode: ThresholdMode| {
         let mut p = params.clone();
@@ -303,35 +305,29 @@ pub fn accuracy_table(params: &Params, per_kind: usize) -> String {
         ),
         ThresholdMode::Static => ("static (this configuration)", ThresholdMode::Otsu, "Otsu"),
     };
+    let mut tip_only = params.clone();
+    tip_only.extract.shape_check = false;
+    tip_only.extract.chord_normalize = false;
     let kinds = &SceneKind::ALL;
     use accuracy::Judging::ChipWay;
-    let this = accuracy::score_by(params, per_kind, Mode::Split, kinds, ChipWay);
+    let chip_way = |p: &Params, mode: Mode| accuracy::score_by(p, per_kind, mode, kinds, ChipWay);
+    let this = chip_way(params, Mode::Split);
     let own = accuracy::score(params, per_kind, Mode::Split, kinds);
-    let alt = accuracy::score_by(&with(other), per_kind, Mode::Split, kinds, ChipWay);
-    let whole = accuracy::score_by(
-        &with(ThresholdMode::Static),
-        per_kind,
-        Mode::Whole,
-        kinds,
-        ChipWay,
-    );
-    let open = accuracy::score_by(params, per_kind, Mode::Split, &SceneKind::OPEN, ChipWay);
+    let alt = chip_way(&with(other), Mode::Split);
+    let tip = chip_way(&tip_only, Mode::Split);
+    let whole = chip_way(&with(ThresholdMode::Static), Mode::Whole);
     accuracy::table(&[
         (name, &this),
         ("the same, each image on its own", &own),
         (other_name, &alt),
+        ("tip-only, raw votes", &tip),
         ("whole image, static", &whole),
-    ]) + "\nNot yet answered (issue 24: the whole shape, the nearer of two bars), the chip's way:\n\n"
-        + &accuracy::table(&[(name, &open)])
+    ])
 }
 
 /// `perch scene`: one synthesized scene as an 8-bit PNG; prints its ground truth.
 pub fn scene(params: &Params, kind: &str, seed: u64, out: &Path) -> Result<()> {
-    let names: Vec<&str> = SceneKind::ALL
-        .iter()
-        .chain(&SceneKind::OPEN)
-        .map(|k| k.cli_name())
-        .collect();
+    let names: Vec<&str> = SceneKind::ALL.iter().map(|k| k.cli_name()).collect();
     let kind = SceneKind::from_cli_name(kind)
         .with_context(|| format!("unknown scene kind `{kind}` (kinds: {})", names.join(", ")))?;
     let scene = synthesize(params, kind, seed);

@@ -53,6 +53,7 @@ fn field_path(f: Field) -> HierPath {
         Field::RhoQ => paths::extractor("rho_q"),
         Field::Length => paths::extractor("length"),
         Field::Rows => paths::extractor("rows"),
+        Field::BarLike => paths::shape("bar_like"),
         Field::Outcome => paths::yaw("outcome"),
         Field::Command => paths::yaw("command"),
         Field::PulseUs => paths::yaw("pulse_us"),

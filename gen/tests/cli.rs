@@ -370,7 +370,7 @@ fn scene_help_names_every_kind_and_a_dim_sky_is_refused_by_name() {
     let help = text(&perch(&["scene", "--help"]).stdout).replace("\n", " ");
     let help = help.split_whitespace().collect::<Vec<_>>().join(" ");
     use perch_sim::scene::SceneKind;
-    for k in SceneKind::ALL.into_iter().chain(SceneKind::OPEN) {
+    for k in SceneKind::ALL {
         assert!(
             help.contains(k.cli_name()),
             "{} missing from: {help}",

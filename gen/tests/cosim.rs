@@ -5,6 +5,8 @@
 mod common;
 use common::{perch, rerun_in_verilator, save, scenes, small, text};
 use perch_hdl::Params;
+use perch_sim::frame::Frame;
+use perch_sim::model::{geometry, Detector, Mode};
 use perch_sim::scene::{synthesize, SceneKind};
 
 #[test]
@@ -18,17 +20,43 @@ fn ten_full_size_frames_in_verilator_equal_the_model_at_every_stage() {
             // Daylight, dusk and haze in turn: Otsu's threshold changes from
             // frame to frame (and is a compared field).
             (SceneKind::Clean, 1),
+            (SceneKind::CrossingBars, 0),
             (SceneKind::Dusk, 2),
             (SceneKind::Dusk, 3),
             (SceneKind::Haze, 4),
-            (SceneKind::TwoBars, 5),
-            (SceneKind::ClutterOnly, 6),
+            // A cable pair the whole-shape check refuses.
+            (SceneKind::CloseCables, 2),
             (SceneKind::StrongSpecular, 7),
             (SceneKind::WashedOutTrap, 8),
-            (SceneKind::EmptySky, 9),
+            (SceneKind::CloudShadow, 2),
             (SceneKind::Cables, 10),
         ],
     );
+    // The frames exercise both issue-24 checks in the model: runs the shape
+    // check refuses, and a crossing pair the chord-normalised votes decide.
+    let run = |p: &Params| {
+        let mut detector = Detector::new(p, Mode::Split);
+        let steps: Vec<_> = images
+            .iter()
+            .map(|i| detector.step(&Frame::load(i, p).unwrap()).frame)
+            .collect();
+        steps
+    };
+    let steps = run(&p);
+    let refused = steps
+        .iter()
+        .filter(|r| r.extraction.found && !r.bar_like)
+        .count();
+    assert!(refused >= 1, "shape-refused frames: {refused}");
+    let crossing = synthesize(&p, SceneKind::CrossingBars, 0).truth.unwrap();
+    let g = geometry(&p, &steps[1].reported()).expect("the crossing pair's nearer bar");
+    assert!(crossing.matches(g.theta_deg, g.rho_px, 2.0, 4.0), "{g:?}");
+    let mut raw = p.clone();
+    raw.extract.chord_normalize = false;
+    let thin = geometry(&raw, &run(&raw)[1].reported());
+    let right = thin.map(|g| crossing.matches(g.theta_deg, g.rho_px, 2.0, 4.0));
+    assert_ne!(right, Some(true), "raw votes choose the thinner bar here: {thin:?}");
+
     let mut args = vec!["sim"];
     args.extend(images.iter().map(|i| i.to_str().unwrap()));
     let t = std::time::Instant::now();

@@ -3,7 +3,8 @@
 //! and suppression.
 //!
 //! The extractor reads one angle row per pass through the front half's
-//! extraction port (one bank, every ρ bin from the highest down). Two earlier
+//! extraction port (one bank's outer cells, which hold the combined votes,
+//! every ρ bin from the highest down). Two earlier
 //! rows sit in a line buffer (a 256x2 RAM: bit 0 the previous row, bit 1 the
 //! one before), so each cell is seen with its neighbours at angles n−1 and
 //! n+1 while row n is scanned one pass late. Passes run over the virtual rows
@@ -21,7 +22,7 @@
 
 use crate::arith::{SeqDivider, SeqMultiplier};
 use crate::binarize::twos;
-use crate::layout::{BANK_ADDR_BITS, COUNT_BITS, IDX_FRAC, WRAP_ROWS};
+use crate::layout::{BANK_ADDR_BITS, COUNT_BITS, IDX_FRAC, OUTER_BASE, WRAP_ROWS};
 use crate::params::Params;
 use rust_hdl::prelude::*;
 
@@ -153,6 +154,7 @@ pub struct Extractor {
     first_v: Constant<Bits<16>>,
     first_measured_v: Constant<Bits<16>>,
     last_cell: Constant<Bits<BANK_ADDR_BITS>>,
+    outer_area: Constant<Bits<BANK_ADDR_BITS>>,
     two_rho_max: Constant<Bits<16>>,
     d_min: Constant<Bits<BANK_ADDR_BITS>>,
     d_max: Constant<Bits<BANK_ADDR_BITS>>,
@@ -270,6 +272,7 @@ impl Extractor {
             first_v: Constant::new(twos(-(WRAP_ROWS as i64) - 1)),
             first_measured_v: Constant::new(twos(-(WRAP_ROWS as i64) + 1)),
             last_cell: Constant::new((p.rho_bins() as u64 - 1).to_bits()),
+            outer_area: Constant::new(OUTER_BASE.to_bits()),
             two_rho_max: Constant::new((2 * p.rho_max() as u64).to_bits()),
             d_min: Constant::new((p.region.bar_diameter_min as u64).to_bits()),
             d_max: Constant::new((p.region.bar_diameter_max as u64).to_bits()),
@@ -371,9 +374,10 @@ impl Logic for Extractor {
         // Issue stage: the bank cell and the line-buffer cell of `cell`.
         self.ext_slice.next = self.slice.q.val();
         self.ext_upper.next = self.upper.q.val();
-        self.ext_addr.next = self.bin_at.q.val();
+        // The combined space is the outer area's cells.
+        self.ext_addr.next = self.bin_at.q.val() | self.outer_area.val();
         if self.mirrored.val() {
-            self.ext_addr.next = self.last_cell.val() - self.bin_at.q.val();
+            self.ext_addr.next = (self.last_cell.val() - self.bin_at.q.val()) | self.outer_area.val();
         }
         self.i_valid.d.next = self.issuing.q.val();
         self.i_cell.d.next = self.bin_at.q.val();

@@ -5,13 +5,15 @@
 //!
 //! Phases after the frame's last pixel (cycles at the default configuration):
 //!   drain    K/2 + 7                the last pixel's votes leave the pipeline (108)
-//!   scan     ceil(K/4)·2·(2·bins+4) addition and suppression: two lanes, each
+//!   scan     ceil(K/4)·2·(2·bins+6) addition and suppression: two lanes, each
 //!                                   serving half of the slices, one slice at a
-//!                                   time, angle n then K/2 + n (52,428)
+//!                                   time, angle n then K/2 + n (52,632)
 //!   reduce   1                      the larger of the two lanes' maxima
 //!   hold     —                      `frame_done`; the extraction reads the combined
-//!                                   space through the `ext_*` port until `release_banks`
-//!   clear    2·bins                 the combined cells are zeroed, every bank at once (510)
+//!                                   space (the outer cells) and the shape check the
+//!                                   inner votes through the `ext_*` port until
+//!                                   `release_banks`
+//!   clear    4·bins                 every cell is zeroed, every bank at once (1,020)
 //! Beside them Otsu's unit searches the frame's histogram (`otsu`, at most
 //! `otsu::pass_clocks`, 20,469 at the default) for the next frame's threshold.
 //! `ready` says a pixel may come this clock (vote phase, Otsu's pass done,
@@ -24,7 +26,7 @@
 //! `abort` ends a broken frame early: the same phases run (so the banks are
 //! clean for the next frame) and `frame_error` marks the result void.
 
-use crate::add_suppress::AddSuppressLane;
+use crate::add_suppress::{AddSuppressLane, LANE_LATENCY};
 use crate::binarize::Binarizer;
 use crate::layout::{BANK_ADDR_BITS, COUNT_BITS, INNER_COUNT_BITS};
 use crate::layout::{SLICE_ADDR_BITS, UPPER_BASE};
@@ -59,7 +61,7 @@ impl PhaseLengths {
             drain: p.half_angles() as u64 + 7,
             scan: lower_slices(p) as u64 * 2 * scan_period(p),
             reduce: 1,
-            clear: 2 * bins,
+            clear: 4 * bins,
         }
     }
     /// From the last pixel to `frame_done` (the Hough result ready).
@@ -72,7 +74,7 @@ impl PhaseLengths {
 /// outer cell of each bin), the slice's read latency, and the lane's
 /// pipeline to its last write-back.
 pub fn scan_period(p: &Params) -> u64 {
-    2 * p.rho_bins() as u64 + READ_LATENCY + 2
+    2 * p.rho_bins() as u64 + READ_LATENCY + 2 + LANE_LATENCY
 }
 
 /// Clocks from the extraction port's address to its `ext_data`: the
@@ -103,8 +105,9 @@ pub struct FrontHalf {
     /// The frame in progress is broken (capture saw a bad line): end it now,
     /// clear the banks, and report `frame_error` with `frame_done`.
     pub abort: Signal<In, Bit>,
-    /// Hold phase: read the combined cell `ext_addr` of angle ext_slice +
-    /// K/2·ext_upper; `ext_data` shows it `EXT_LATENCY` clocks later.
+    /// Hold phase: read cell `ext_addr` of angle ext_slice + K/2·ext_upper
+    /// (its area bit set: the combined value; clear: the inner vote);
+    /// `ext_data` shows it `EXT_LATENCY` clocks later.
     pub ext_addr: Signal<In, Bits<BANK_ADDR_BITS>>,
     pub ext_slice: Signal<In, Bits<10>>,
     pub ext_upper: Signal<In, Bit>,
@@ -203,6 +206,7 @@ pub struct FrontHalf {
     scan_area: Signal<Local, Bits<SLICE_ADDR_BITS>>,
     scan_angle: Signal<Local, Bits<SLICE_ADDR_BITS>>,
     clear_angle: Signal<Local, Bits<SLICE_ADDR_BITS>>,
+    clear_area: Signal<Local, Bits<SLICE_ADDR_BITS>>,
     /// The extraction port's bank address, registered: it fans out to every bank.
     ext_address: DFF<Bits<SLICE_ADDR_BITS>>,
     clear_address: Signal<Local, Bits<SLICE_ADDR_BITS>>,
@@ -313,6 +317,7 @@ impl FrontHalf {
             scan_area: Default::default(),
             scan_angle: Default::default(),
             clear_angle: Default::default(),
+            clear_area: Default::default(),
             ext_address: Default::default(),
             clear_address: Default::default(),
             lane_cell: Default::default(),
@@ -433,13 +438,18 @@ impl Logic for FrontHalf {
                 bit_cast::<SLICE_ADDR_BITS, BANK_ADDR_BITS>(self.ext_addr.val())
                     | self.upper_base.val();
         }
-        // Clear: counter 2b + u zeroes the inner cell of bin b, angle u.
+        // Clear: counter 4b + 2a + u zeroes area a's cell of bin b, angle u.
         self.clear_angle.next = 0.into();
         if self.counter.q.val().get_bit(0) {
             self.clear_angle.next = self.upper_base.val();
         }
-        self.clear_address.next =
-            bit_cast::<SLICE_ADDR_BITS, 16>(self.half_counter.val()) | self.clear_angle.val();
+        self.clear_area.next = 0.into();
+        if self.counter.q.val().get_bit(1) {
+            self.clear_area.next = self.outer_base.val();
+        }
+        self.clear_address.next = bit_cast::<SLICE_ADDR_BITS, 16>(self.counter.q.val() >> 2)
+            | self.clear_angle.val()
+            | self.clear_area.val();
         self.clearing.next = self.phase.q.val() == Phase::Clear;
 
         // Sequencer outputs, overridden per phase below.

@@ -11,6 +11,9 @@ pub const DEG_FRAC: u32 = 8;
 /// rho negated) so that a blunt tip straddling 0°/180° is averaged as one.
 pub const WRAP_ROWS: usize = 4;
 
+/// Fraction bits of a combined vote's chord weight (`Params::chord_weight`).
+pub const CHORD_WEIGHT_FRAC: u32 = 6;
+
 /// Fraction bits of the overlay's line coefficients.
 pub const LINE_FRAC: u32 = 12;
 /// Half the overlay line's width: 0.75 px in doubled coordinates at 2^LINE_FRAC.

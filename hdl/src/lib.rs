@@ -15,6 +15,7 @@ pub mod overlay;
 pub mod params;
 pub mod pipeline_slice;
 pub mod rc_pwm;
+pub mod shape;
 pub mod telemetry;
 pub mod top;
 pub mod video_sync;

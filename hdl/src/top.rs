@@ -30,6 +30,7 @@
 use crate::camera_capture::{CameraCapture, KIND_END_BAD, KIND_END_OK, KIND_PIXEL};
 use crate::camera_setup::CameraSetup;
 use crate::extract::Extractor;
+use crate::shape::ShapeCheck;
 use crate::front_half::FrontHalf;
 use crate::overlay::VideoOverlay;
 use crate::params::Params;
@@ -84,6 +85,7 @@ pub struct PerchTop {
     pub capture: CameraCapture,
     pub front: FrontHalf,
     pub extractor: Extractor,
+    pub shape: ShapeCheck,
     pub yaw: YawControl,
     pub us_tick: MicroTick,
     pub pwm: PwmOut,
@@ -109,6 +111,9 @@ pub struct PerchTop {
     drop_token: Signal<Local, Bit>,
     kept: Signal<Local, Bit>,
     accepted: Signal<Local, Bit>,
+    /// The extraction passed the whole-shape check, or the check is off.
+    shape_ok: Signal<Local, Bit>,
+    shape_check_on: Constant<Bit>,
     bad_frame: Signal<Local, Bit>,
     kind_pixel: Constant<Bits<2>>,
     kind_end_bad: Constant<Bits<2>>,
@@ -152,6 +157,7 @@ impl PerchTop {
             capture: CameraCapture::new(p),
             front: FrontHalf::new(p),
             extractor: Extractor::new(p),
+            shape: ShapeCheck::new(p),
             yaw: YawControl::new(p),
             us_tick: MicroTick::new(p),
             pwm: PwmOut::new(p),
@@ -171,6 +177,8 @@ impl PerchTop {
             drop_token: Default::default(),
             kept: Default::default(),
             accepted: Default::default(),
+            shape_ok: Default::default(),
+            shape_check_on: Constant::new(p.extract.shape_check),
             bad_frame: Default::default(),
             take: Default::default(),
             kind_pixel: Constant::new(KIND_PIXEL.to_bits()),
@@ -257,9 +265,23 @@ impl Logic for PerchTop {
         self.extractor.start.next = self.front.frame_done.val() & !self.front.frame_error.val();
         self.extractor.max_vote.next = self.front.max_vote.val();
         self.extractor.ext_data.next = self.front.ext_data.val();
+        // Then the whole-shape check of its band; the port is the check's while it runs.
+        self.shape.clock.next = self.clock.val();
+        self.shape.reset.next = self.reset_sync2.q.val();
+        self.shape.start.next = self.extractor.done.val();
+        self.shape.found.next = self.extractor.found.val();
+        self.shape.index_q.next = self.extractor.index_q.val();
+        self.shape.rho_q.next = self.extractor.rho_q.val();
+        self.shape.length.next = self.extractor.length.val();
+        self.shape.ext_data.next = self.front.ext_data.val();
         self.front.ext_addr.next = self.extractor.ext_addr.val();
         self.front.ext_slice.next = self.extractor.ext_slice.val();
         self.front.ext_upper.next = self.extractor.ext_upper.val();
+        if self.shape.busy.val() {
+            self.front.ext_addr.next = self.shape.ext_addr.val();
+            self.front.ext_slice.next = self.shape.ext_slice.val();
+            self.front.ext_upper.next = self.shape.ext_upper.val();
+        }
         // The banks are released (cleared, then voting resumes) once the
         // yaw control has answered the result: the next frame's tokens, its
         // END_OK among them (which turns the error LED off), wait until then.
@@ -268,14 +290,16 @@ impl Logic for PerchTop {
 
         self.yaw.clock.next = self.clock.val();
         self.yaw.reset.next = self.reset_sync2.q.val();
-        self.yaw.update.next = self.extractor.done.val();
-        // A bar counts only when the frame was not refused (its threshold
-        // untrusted, its inner circle crowded): the filter, the LEDs, the
-        // overlay and the telemetry see `accepted`.
-        self.accepted.next = self.extractor.found.val() & !self.front.refusal.val().any();
+        self.yaw.update.next = self.shape.done.val();
+        // A bar counts only when it is bar-like and the frame was not refused
+        // (its threshold untrusted, its inner circle crowded): the filter,
+        // the LEDs, the overlay and the telemetry see `accepted`.
+        self.shape_ok.next = self.shape.bar_like.val() | !self.shape_check_on.val();
+        self.accepted.next =
+            self.extractor.found.val() & self.shape_ok.val() & !self.front.refusal.val().any();
         self.yaw.found.next = self.accepted.val();
         self.yaw.index_q.next = self.extractor.index_q.val();
-        if self.extractor.done.val() {
+        if self.shape.done.val() {
             self.found_led.d.next = self.accepted.val();
             self.refused_led.d.next = self.front.refusal.val().any();
         }
@@ -313,7 +337,7 @@ impl Logic for PerchTop {
         self.to_video.clock_in.next = self.clock.val();
         self.to_video.clock_out.next = self.cam_pclk.val();
         self.to_video.sig_in.next = self.detection_word.val();
-        self.to_video.send.next = self.extractor.done.val() & !self.to_video.busy.val();
+        self.to_video.send.next = self.shape.done.val() & !self.to_video.busy.val();
         self.overlay.pclk.next = self.cam_pclk.val();
         self.overlay.href.next = self.cam_href.val();
         self.overlay.vsync.next = self.cam_vsync.val();

@@ -40,6 +40,9 @@ pub struct FrameRecord {
     pub refusal: u32,
     pub max_vote: u32,
     pub extraction: Extraction,
+    /// The whole-shape check's verdict on the extraction (false when
+    /// nothing was extracted), whether or not the check is on.
+    pub bar_like: bool,
     /// `OUTCOME_*`.
     pub outcome: u32,
     /// The filtered angle command (meaningful when the outcome is a command).
@@ -88,6 +91,7 @@ fn record(detector: &mut Detector, frame: &Frame, led_error: bool) -> FrameRecor
         max_vote: r.combined.max_vote,
         spaces: Some((r.spaces, r.combined)),
         extraction: r.extraction,
+        bar_like: r.shape.bar_like,
         outcome,
         command,
         pulse_us: step.pulse_us,
@@ -139,7 +143,7 @@ pub fn fault_expectations(
             .push(video_on.then(|| overlay_pixels(p, frame, detector.y_threshold.value, &drawn)));
         if effect.is_none_or(|e| e.has_result()) {
             let r = record(&mut detector, frame, error_before);
-            drawn = r.shown();
+            drawn = r.shown(p);
             out.results.push((i, r));
         }
         if effect.is_some_and(|e| e.aborts()) {
@@ -178,7 +182,7 @@ pub fn video_expectations(
         .map(|(i, frame)| {
             let drawn = match i {
                 0 => Extraction::default(),
-                _ => records[i - 1].shown(),
+                _ => records[i - 1].shown(p),
             };
             overlay_pixels(p, frame, records[i].y_threshold, &drawn)
         })
@@ -234,6 +238,7 @@ pub enum Field {
     RhoQ,
     Length,
     Rows,
+    BarLike,
     Outcome,
     Command,
     PulseUs,
@@ -259,6 +264,7 @@ impl Field {
             Field::RhoQ => "extraction rho_q",
             Field::Length => "extraction length",
             Field::Rows => "extraction rows",
+            Field::BarLike => "shape bar-like",
             Field::Outcome => "filter outcome",
             Field::Command => "filter command",
             Field::PulseUs => "yaw pulse us",
@@ -314,6 +320,7 @@ pub fn record_fields(p: &Params) -> Vec<Field> {
         Field::RhoQ,
         Field::Length,
         Field::Rows,
+        Field::BarLike,
         Field::Outcome,
         Field::Command,
         Field::PulseUs,
@@ -332,10 +339,11 @@ pub fn record_fields(p: &Params) -> Vec<Field> {
 }
 
 impl FrameRecord {
-    /// The extraction as the overlay draws it: none when refused.
-    pub fn shown(&self) -> Extraction {
+    /// The extraction as the overlay and the telemetry show it: none when
+    /// the frame was refused or (with the check on) the band not bar-like.
+    pub fn shown(&self, p: &Params) -> Extraction {
         let mut e = self.extraction;
-        e.found &= self.refusal == 0;
+        e.found &= self.refusal == 0 && (self.bar_like || !p.extract.shape_check);
         e
     }
 
@@ -353,6 +361,7 @@ impl FrameRecord {
             Field::RhoQ => (x.rho_q as u16) as u64,
             Field::Length => x.length as u64,
             Field::Rows => x.rows as u64,
+            Field::BarLike => self.bar_like as u64,
             Field::Outcome => self.outcome as u64,
             Field::Command => self.command as u64,
             Field::PulseUs => self.pulse_us as u64,
@@ -376,7 +385,8 @@ impl FrameRecord {
     }
 
     /// The record's spaces as the Hough banks hold them: slice-major, each
-    /// bank in `cell_address` order; (voted inner and outer, combined).
+    /// bank in `cell_address` order; (voted inner and outer, after addition
+    /// and suppression: the inner votes kept, the combined in the outer cells).
     pub fn bank_words(&self, p: &Params) -> Option<(Vec<u16>, Vec<u16>)> {
         let (spaces, combined) = self.spaces.as_ref()?;
         let (half, bins) = (p.half_angles(), p.rho_bins());
@@ -388,7 +398,8 @@ impl FrameRecord {
                 let at = |outer| slice * BANK_WORDS + cell_address(upper, outer, b);
                 raw[at(false)] = spaces.inner.cells[n * bins + b];
                 raw[at(true)] = spaces.outer.cells[n * bins + b];
-                comb[at(false)] = combined.space.cells[n * bins + b] as u16;
+                comb[at(false)] = spaces.inner.cells[n * bins + b];
+                comb[at(true)] = combined.space.cells[n * bins + b] as u16;
             }
         }
         Some((raw, comb))

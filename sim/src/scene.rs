@@ -66,7 +66,7 @@ pub enum SceneKind {
 }
 
 impl SceneKind {
-    pub const ALL: [SceneKind; 17] = [
+    pub const ALL: [SceneKind; 20] = [
         SceneKind::Clean,
         SceneKind::Noisy,
         SceneKind::Clutter,
@@ -84,12 +84,6 @@ impl SceneKind {
         SceneKind::StrongSpecular,
         SceneKind::EmptySky,
         SceneKind::DimEmptySky,
-    ];
-
-    /// Kinds the detector does not yet answer (issue 24's open items: the
-    /// whole shape checked, the nearer of two bars); `perch accuracy`
-    /// reports them in a table of their own.
-    pub const OPEN: [SceneKind; 3] = [
         SceneKind::CloudShadow,
         SceneKind::CloseCables,
         SceneKind::CrossingBars,
@@ -139,10 +133,7 @@ impl SceneKind {
 
     /// The kind a command-line name stands for.
     pub fn from_cli_name(name: &str) -> Option<SceneKind> {
-        SceneKind::ALL
-            .into_iter()
-            .chain(SceneKind::OPEN)
-            .find(|k| k.cli_name() == name)
+        SceneKind::ALL.into_iter().find(|k| k.cli_name() == name)
     }
 
     /// The name in tables.
@@ -814,7 +805,7 @@ mod tests {
     #[test]
     fn negatives_have_no_truth_and_positives_have_one() {
         let p = Params::default();
-        for k in SceneKind::ALL.into_iter().chain(SceneKind::OPEN) {
+        for k in SceneKind::ALL {
             assert_eq!(
                 synthesize(&p, k, 1).truth.is_none(),
                 k.is_negative(),

@@ -44,8 +44,8 @@ impl Record {
 
     /// The record of a frame the chip answered: `frame` results since
     /// power-up or reset, the mode it was in.
-    pub fn of(frame: u32, r: &FrameRecord, auto_mode: bool) -> Record {
-        let e = &r.shown();
+    pub fn of(p: &Params, frame: u32, r: &FrameRecord, auto_mode: bool) -> Record {
+        let e = &r.shown(p);
         // Without a bar (none found, or the frame refused) the line carries
         // zeros for the extraction's fields.
         let (index_q, rho_q, length) = match e.found {
@@ -192,7 +192,7 @@ pub fn expected_bytes(
             count = 0;
         }
         while let Some((_, r)) = results.next_if(|(s, _)| *s == slot) {
-            let line = encode(&Record::of(count, r, auto_mode.unwrap_or(false)));
+            let line = encode(&Record::of(p, count, r, auto_mode.unwrap_or(false)));
             out.extend(line.bytes().enumerate().map(|(i, b)| (b, known(i))));
             count += 1;
         }

@@ -92,7 +92,7 @@ fn judged_the_chips_way_otsu_meets_the_targets_with_no_false_bar_in_any_sky() {
     );
     println!("{}", table(&[("otsu, the chip's way", &otsu)]));
     let (c, n) = total(&otsu);
-    assert!(n >= 340 && c * 100 >= 99 * n, "overall: {c}/{n}\n{otsu:?}");
+    assert!(n >= 400 && c * 100 >= 99 * n, "overall: {c}/{n}\n{otsu:?}");
     for kind in [SceneKind::Dusk, SceneKind::Haze, SceneKind::LightingChange] {
         assert!(
             on(&otsu, kind) * 100 >= 98 * PER_KIND,
@@ -105,9 +105,47 @@ fn judged_the_chips_way_otsu_meets_the_targets_with_no_false_bar_in_any_sky() {
     }
 }
 
+/// Issue 24's scenes at 50 a kind, the chip's way: the whole-shape check
+/// refuses cable pairs and cloud edges, the chord-normalised votes choose
+/// the nearer of two crossing bars; tip-only with raw votes (the broken
+/// twin: the paper's extraction) does not.
+#[test]
+fn the_whole_shape_and_normalised_votes_answer_cables_clouds_and_crossing_bars() {
+    const N: usize = 50;
+    let p = Params::default();
+    let mut tip_only = p.clone();
+    tip_only.extract.shape_check = false;
+    tip_only.extract.chord_normalize = false;
+    let mut shape_only = p.clone();
+    shape_only.extract.chord_normalize = false;
+    let kinds = [
+        SceneKind::CloudShadow,
+        SceneKind::CloseCables,
+        SceneKind::CrossingBars,
+    ];
+    let chip_way = |p: &Params| score_by(p, N, Mode::Split, &kinds, Judging::ChipWay);
+    let (now, tip, shaped) = (chip_way(&p), chip_way(&tip_only), chip_way(&shape_only));
+    println!(
+        "{}",
+        table(&[("this", &now), ("tip-only", &tip), ("shape, raw votes", &shaped)])
+    );
+    assert_eq!(on(&now, SceneKind::CloseCables), N, "{now:?}");
+    assert!(on(&now, SceneKind::CloudShadow) * 100 >= 98 * N, "{now:?}");
+    assert!(on(&now, SceneKind::CrossingBars) * 100 >= 95 * N, "{now:?}");
+    // Without the check, cables and clouds are bars; without the
+    // normalisation, the thinner crossing bar often wins.
+    assert!(on(&tip, SceneKind::CloseCables) * 4 < N, "{tip:?}");
+    assert!(on(&tip, SceneKind::CloudShadow) * 100 < 90 * N, "{tip:?}");
+    assert!(on(&shaped, SceneKind::CrossingBars) * 100 < 80 * N, "{shaped:?}");
+}
+
 #[test]
 fn split_beats_whole_image_on_the_traps() {
-    let p = with(ThresholdMode::Static);
+    // The paper's comparison (Fig. 9/10): its tip-only extraction on raw
+    // votes (the whole-shape check refuses the broken bar either way).
+    let mut p = with(ThresholdMode::Static);
+    p.extract.shape_check = false;
+    p.extract.chord_normalize = false;
     let kinds = [SceneKind::WashedOutTrap, SceneKind::BrokenInner];
     let split = score(&p, PER_KIND, Mode::Split, &kinds);
     let whole = score(&p, PER_KIND, Mode::Whole, &kinds);
@@ -122,7 +160,7 @@ fn split_beats_whole_image_on_the_traps() {
 }
 
 #[test]
-fn without_the_contrast_floor_sky_alone_is_split_and_the_crowding_guard_catches_only_some() {
+fn without_the_contrast_floor_sky_alone_is_split_and_the_guards_catch_it() {
     // With the floor, Otsu's split of a sky alone fails and the frame is
     // refused as untrusted; without it, the split is "trusted", marks a
     // part of the sky, and the extraction finds a bar in it: the inner
@@ -152,8 +190,13 @@ fn without_the_contrast_floor_sky_alone_is_split_and_the_crowding_guard_catches_
         caught >= 3,
         "{caught} of {PER_KIND} skies split, found and refused as crowded"
     );
-    // The crowding guard alone is not enough: the floor is still needed.
-    assert!(false_bars >= 1, "{false_bars} false bars without the floor");
+    // The crowding guard alone is not enough; the whole-shape check refuses
+    // the rest, but without the floor or the check a sky gives a bar.
+    assert_eq!(false_bars, 0, "{false_bars} false bars without the floor");
+    p.extract.shape_check = false;
+    p.extract.chord_normalize = false;
+    let tip_only = results(&p).iter().filter(|r| r.found()).count();
+    assert!(tip_only >= 1, "{tip_only} false bars without the floor and the check");
 }
 
 #[test]

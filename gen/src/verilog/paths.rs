@@ -80,6 +80,11 @@ pub fn extractor(signal: &str) -> HierPath {
     HierPath::new(&[], format!("extractor${signal}"))
 }
 
+/// An output of the whole-shape check (`done`, `bar_like`), in the core.
+pub fn shape(signal: &str) -> HierPath {
+    HierPath::new(&[], format!("shape${signal}"))
+}
+
 /// An output of the yaw control (`done`, `outcome`, `command`, `pulse_us`), in the core.
 pub fn yaw(signal: &str) -> HierPath {
     HierPath::new(&[], format!("yaw${signal}"))

@@ -48,6 +48,31 @@ impl Params {
         (1.0 + e2).powf(m / 2.0)
     }
 
+    /// The chord the inner circle allows at distance `r` bins from its
+    /// centre, in pixels: 2·⌊√(R_i² − r²)⌋ (0 beyond R_i). A line of that
+    /// many object pixels fills its ρ bin (FIHT2's gain is within 1.3 % of
+    /// 1 at the default shift): the whole-shape check's measure of a band.
+    pub fn inner_chord(&self, r: u32) -> u32 {
+        let ri = self.inner_radius() as u64;
+        let r = r as u64;
+        if r > ri {
+            return 0;
+        }
+        2 * (ri * ri - r * r).isqrt() as u32
+    }
+
+    /// The weight of a combined vote at distance `r` bins from the centre,
+    /// `CHORD_WEIGHT_FRAC` fraction bits: chord(0)/chord(r) rounded (1 at
+    /// every r when `extract.chord_normalize` is off).
+    pub fn chord_weight(&self, r: u32) -> u32 {
+        let one = 1 << CHORD_WEIGHT_FRAC;
+        if !self.extract.chord_normalize {
+            return one;
+        }
+        let (c0, c) = (self.inner_chord(0), self.inner_chord(r).max(1));
+        (2 * c0 * one + c) / (2 * c)
+    }
+
     /// The most object pixels inside the inner circle a frame may have and
     /// still be a bar: the inner pixels a bar of `bar_diameter_max` through
     /// the centre covers (horizontal: |2y| ≤ d_max in doubled coordinates,

@@ -113,6 +113,16 @@ pub struct ExtractParams {
     /// (a specular stripe along a bar splits its blob in two); 0 is the paper's
     /// "first blank cell ends the run".
     pub max_gap_bins: u32,
+    /// The whole-shape check (§5): a found bar is accepted only when its
+    /// band in the inner Hough space at the found angle is bar-like across
+    /// the inner circle (filled, or evenly half filled); `false` is the
+    /// paper's tip-only extraction.
+    pub shape_check: bool,
+    /// Votes normalised by the chord the inner circle allows at their ρ
+    /// before the maximum search and the Hough threshold (the nearer of two
+    /// crossing bars wins by its thickness, not its chord's length); `false`
+    /// is the paper's raw votes.
+    pub chord_normalize: bool,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -273,6 +283,8 @@ impl Default for ExtractParams {
             hough_floor: 160,
             blunt_gain: 0.9,
             max_gap_bins: 7,
+            shape_check: true,
+            chord_normalize: true,
         }
     }
 }

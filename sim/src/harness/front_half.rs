@@ -7,7 +7,7 @@ use crate::model::add_suppress::Combined;
 use crate::model::hough::{HoughSpace, HoughSpaces};
 use perch_hdl::front_half::FrontHalf;
 use perch_hdl::front_half::EXT_LATENCY;
-use perch_hdl::Params;
+use perch_hdl::{Params, BIN_BITS, OUTER_BASE, UPPER_BIT};
 use rust_hdl::prelude::*;
 
 /// What the hardware holds after one frame.
@@ -31,25 +31,28 @@ pub struct FrontHalfFrame {
 }
 
 /// When the scan shows a bin's outer cell this clock, copy what the two lanes
-/// hold (inner vote, outer vote, combined value, one angle each) into the
-/// model-shaped spaces.
+/// hold (inner vote, outer vote, one angle each) into the model-shaped
+/// spaces; when a lane writes a combined value, copy it too.
 pub fn record_scan(uut: &FrontHalf, spaces: &mut HoughSpaces, combined: &mut HoughSpace<u32>) {
-    if !uut.scan_outer_now.val() {
-        return;
-    }
     let (half, bins) = (uut.slices.len(), spaces.inner.bins);
-    let b = uut.scan_bin.val().index();
     let slot = uut.scan_slot.val().index();
-    let upper = if uut.scan_upper.val() { half } else { 0 };
     let lanes = [
         (slot, &uut.lane_lo),
         (slot + uut.lower_slices(), &uut.lane_hi),
     ];
     for (slice, lane) in lanes.into_iter().filter(|(s, _)| *s < half) {
-        let at = (slice + upper) * bins + b;
-        spaces.inner.cells[at] = lane.inner_vote.val().index() as u16;
-        spaces.outer.cells[at] = lane.read_data.val().index() as u16;
-        combined.cells[at] = lane.combined.val().index() as u32;
+        if uut.scan_outer_now.val() {
+            let upper = if uut.scan_upper.val() { half } else { 0 };
+            let at = (slice + upper) * bins + uut.scan_bin.val().index();
+            spaces.inner.cells[at] = lane.inner_vote.val().index() as u16;
+            spaces.outer.cells[at] = lane.read_data.val().index() as u16;
+        }
+        if lane.write_en.val() {
+            let addr = lane.write_addr.val().index();
+            let upper = if addr >> UPPER_BIT & 1 == 1 { half } else { 0 };
+            let at = (slice + upper) * bins + (addr & ((1 << BIN_BITS) - 1));
+            combined.cells[at] = lane.write_data.val().index() as u32;
+        }
     }
 }
 
@@ -162,7 +165,8 @@ impl FrontHalfSim {
         }
     }
 
-    /// Every bank's combined cells through the `ext_*` port (hold phase).
+    /// Every bank's combined cells (the outer area's) through the `ext_*`
+    /// port (hold phase).
     fn read_combined(&mut self) -> HoughSpace<u32> {
         let mut space = HoughSpace::<u32>::zeros(&self.params);
         let (half, bins) = (self.params.half_angles(), space.bins);
@@ -172,7 +176,7 @@ impl FrontHalfSim {
             for b in 0..bins {
                 // The address is sampled at the edge; the data is there
                 // `EXT_LATENCY` edges later (the address held meanwhile).
-                self.uut.ext_addr.next = (b as u64).to_bits();
+                self.uut.ext_addr.next = (b as u64 | OUTER_BASE).to_bits();
                 for _ in 0..EXT_LATENCY {
                     self.tick();
                 }

@@ -90,6 +90,7 @@ pub fn run_chip(
     let mut scanning = new_spaces();
     let mut frame_spaces: Vec<(HoughSpaces, Combined)> = vec![];
     let (mut extractions, mut max_votes, mut thresholds) = (vec![], vec![], vec![]);
+    let mut verdicts = vec![];
     let mut refusals: Vec<(u32, u32)> = vec![];
     let window = params.filter.window as usize;
     while clocks.now_ps() < end_ps {
@@ -169,6 +170,9 @@ pub fn run_chip(
         if uut.extractor.done.val() {
             extractions.push(read_extraction(&uut.extractor));
         }
+        if uut.shape.done.val() {
+            verdicts.push(uut.shape.bar_like.val());
+        }
         if uut.yaw.done.val() {
             let y = &uut.yaw;
             let i = run.records.len();
@@ -181,6 +185,7 @@ pub fn run_chip(
                 refusal: refusals.get(i).map_or(0, |r| r.1),
                 max_vote,
                 extraction,
+                bar_like: verdicts.get(i).copied().unwrap_or_default(),
                 outcome: y.outcome.val().index() as u32,
                 command: y.command.val().index() as u32,
                 pulse_us: y.pulse_us.val().index() as u32,

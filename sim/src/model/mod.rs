@@ -13,6 +13,7 @@ pub mod otsu;
 pub mod overlay;
 pub mod pwm;
 pub mod reference;
+pub mod shape;
 pub mod tip_template;
 
 use crate::frame::Frame;
@@ -24,6 +25,7 @@ use hough::HoughSpaces;
 use otsu::{Histogram, Threshold};
 use perch_hdl::{Params, ThresholdMode, DEG_FRAC, IDX_FRAC};
 use pwm::YawLaw;
+use shape::Shape;
 
 /// With the paper's inner/outer split, or the whole-image comparison (Fig. 9/10).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -83,15 +85,20 @@ pub struct FrameResult {
     pub combined: Combined,
     pub threshold: u32,
     pub extraction: Extraction,
+    /// The whole-shape check of the extraction's band (zero when nothing
+    /// was extracted).
+    pub shape: Shape,
+    /// The extraction passed the whole-shape check (or the check is off).
+    pub bar_like: bool,
     /// The extracted angle in Q8 degrees, when found and not refused.
     pub theta_q: Option<i32>,
 }
 
 impl FrameResult {
-    /// A bar found and not refused: what the filter, the LED and the
-    /// telemetry see.
+    /// A bar found, bar-like and not refused: what the filter, the LED and
+    /// the telemetry see.
     pub fn found(&self) -> bool {
-        self.extraction.found && !self.refusal.any()
+        self.extraction.found && self.bar_like && !self.refusal.any()
     }
 
     /// The extraction as the chip reports it (LEDs, overlay, telemetry):
@@ -159,7 +166,13 @@ fn detect(
     };
     let threshold = hough_threshold::hough_threshold(params, combined.max_vote);
     let extraction = extract::extract(params, &combined, threshold);
-    let theta_q = (extraction.found && !refusal.any())
+    let shape = if extraction.found {
+        shape::check(params, &spaces.inner, &extraction)
+    } else {
+        Shape::default()
+    };
+    let bar_like = !params.extract.shape_check || shape.bar_like;
+    let theta_q = (extraction.found && bar_like && !refusal.any())
         .then(|| pwm::index_to_theta_q(params, extraction.index_q));
     FrameResult {
         y_threshold,
@@ -172,6 +185,8 @@ fn detect(
         combined,
         threshold,
         extraction,
+        shape,
+        bar_like,
         theta_q,
     }
 }
