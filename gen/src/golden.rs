@@ -83,6 +83,10 @@ fn detection_json(params: &Params, file: &str, step: &Step) -> serde_json::Value
             "next_threshold_trusted": r.next_threshold.trusted,
             "inner_object_pixels": r.inner_objects,
             "bar_cover_limit": params.bar_cover_limit(),
+            // The whole-shape check of the extracted band (sim/src/model/shape.rs).
+            "bar_like": e.found.then_some(r.shape.bar_like),
+            "band_fill": e.found.then(|| round2(r.shape.pixels as f64 / r.shape.area.max(1) as f64)),
+            "band_bins": e.found.then(|| [r.shape.empty, r.shape.partial, r.shape.full]),
         }),
     )
 }
@@ -157,9 +161,13 @@ fn detection_line(params: &Params, file: &str, step: &Step) -> String {
         ),
         None => format!(
             "{file}: no bar{}; yaw pulse {} us (no rotation); Y threshold {}",
-            match step.frame.refusal.name() {
-                Some(why) => format!(" (refused: {why})"),
-                None => String::new(),
+            match (step.frame.refusal.name(), step.frame.bar_like) {
+                (Some(why), _) => format!(" (refused: {why})"),
+                (None, false) if step.frame.extraction.found => format!(
+                    " (not bar-like: the band {:.2} filled)",
+                    step.frame.shape.pixels as f64 / step.frame.shape.area.max(1) as f64
+                ),
+                _ => String::new(),
             },
             step.pulse_us,
             step.frame.y_threshold

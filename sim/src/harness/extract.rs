@@ -6,8 +6,9 @@ use super::tick;
 use crate::model::extract::Extraction;
 use crate::model::hough::HoughSpace;
 use perch_hdl::extract::Extractor;
+use perch_hdl::shape::ShapeCheck;
 use perch_hdl::front_half::EXT_LATENCY;
-use perch_hdl::Params;
+use perch_hdl::{Params, OUTER_BASE};
 use rust_hdl::prelude::*;
 use std::collections::VecDeque;
 
@@ -52,9 +53,12 @@ pub fn run_extractor(params: &Params, combined: &HoughSpace<u32>, max_vote: u32)
     while !uut.done.val() {
         assert!(cycles < 10_000_000, "extraction never finished");
         let bank = uut.ext_slice.val().index() + if uut.ext_upper.val() { half } else { 0 };
-        let addr = uut.ext_addr.val().index();
-        in_flight.push_back(if bank < combined.angles && addr < combined.bins {
-            combined.get(bank, addr)
+        // The combined votes are the outer area's cells.
+        let addr = uut.ext_addr.val().index() as u64;
+        let bin = (addr & (OUTER_BASE - 1)) as usize;
+        let outer = addr & OUTER_BASE != 0;
+        in_flight.push_back(if outer && bank < combined.angles && bin < combined.bins {
+            combined.get(bank, bin)
         } else {
             0
         });
@@ -69,4 +73,44 @@ pub fn run_extractor(params: &Params, combined: &HoughSpace<u32>, max_vote: u32)
         threshold: uut.threshold.val().index() as u32,
         cycles,
     }
+}
+
+/// What the whole-shape check decided on `extraction`'s band of `inner`
+/// (served as the extraction port serves the inner area), and how long it took.
+pub fn run_shape_check(
+    params: &Params,
+    inner: &HoughSpace<u16>,
+    extraction: &Extraction,
+) -> (bool, u64) {
+    let mut uut = ShapeCheck::new(params);
+    uut.connect_all();
+    let half = params.half_angles();
+    let e = extraction;
+    uut.found.next = e.found;
+    uut.index_q.next = (e.index_q as u64).to_bits();
+    uut.rho_q.next = ((e.rho_q as u16) as u64).to_bits();
+    uut.length.next = (e.length as u64).to_bits();
+    uut.start.next = true;
+    tick(&mut uut, |u| &mut u.clock);
+    uut.start.next = false;
+    let mut cycles = 1;
+    let mut in_flight: VecDeque<u16> = VecDeque::from(vec![0; EXT_LATENCY as usize - 1]);
+    while !uut.done.val() {
+        assert!(cycles < 100_000, "shape check never finished");
+        let bank = uut.ext_slice.val().index() + if uut.ext_upper.val() { half } else { 0 };
+        let addr = uut.ext_addr.val().index() as u64;
+        let bin = (addr & (OUTER_BASE - 1)) as usize;
+        let inner_area = addr & OUTER_BASE == 0;
+        in_flight.push_back(if inner_area && bank < inner.angles && bin < inner.bins {
+            inner.get(bank, bin)
+        } else {
+            0
+        });
+        tick(&mut uut, |u| &mut u.clock);
+        cycles += 1;
+        let value = in_flight.pop_front().unwrap_or(0);
+        uut.ext_data.next = (value as u64).to_bits();
+        assert!(simulate(&mut uut, 1000), "logic did not settle");
+    }
+    (uut.bar_like.val(), cycles)
 }
