@@ -1,6 +1,7 @@
 //! yosys synthesizes the emitted Verilog for Spartan-6 with no latch and no
 //! combinational loop (`check -assert`), one RAMB16 per pipeline slice (two
-//! angles), no DSP, and the default design fits the XC6SLX45 with a fifth of
+//! angles), a DSP for each scan lane's chord weight and no other, and the
+//! default design fits the XC6SLX45 with a fifth of
 //! its LUTs and flip-flops free; so does the design with PID yaw control.
 
 mod common;
@@ -35,7 +36,7 @@ fn the_pid_controller_with_the_static_threshold_fits_without_a_histogram() {
     )
     .unwrap();
     let (text, row) = report(&["--config", cfg.to_str().unwrap()]);
-    assert_eq!(row("DSP48A1"), 0, "{text}");
+    assert_eq!(row("DSP48A1"), 2, "{text}");
     // Otsu's histogram is never written in static mode: synthesis removes it.
     assert_eq!(row("RAMB8BWER"), 0, "{text}");
     assert_eq!(row("RAMB16BWER"), 101, "{text}");
@@ -50,7 +51,8 @@ fn yosys_synthesizes_the_chip_for_xc6s() {
     // 101 Hough banks, and Otsu's histogram (256 x 19) in a RAMB8BWER.
     assert_eq!(row("RAMB16BWER"), 101, "{text}");
     assert_eq!(row("RAMB8BWER"), 1, "{text}");
-    assert_eq!(row("DSP48A1"), 0, "{text}");
+    // The two scan lanes' chord weights (issue 24), one multiplier each.
+    assert_eq!(row("DSP48A1"), 2, "{text}");
     assert!(row("flip-flops") * 5 < 54_576 * 4, "{text}");
     assert!(row("LUTs (LUT1..LUT6)") * 5 < 27_288 * 4, "{text}");
     // The estimate `perch gen` checks is within 5 % of the synthesized count.
