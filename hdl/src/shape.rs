@@ -9,13 +9,18 @@
 //! All of it shifts and adds.
 //!
 //! Latency after the extraction's `done`: 5 clocks to place the band, one
-//! clock a bin of it (at most `bar_diameter_max`), `EXT_LATENCY` + 2 to
-//! drain, 2 to judge: under 80 clocks at the default.
+//! clock a bin of it (at most `bar_diameter_max`), `EXT_LATENCY` + 3 to
+//! drain, 2 to judge (`max_clocks`: 80 at the default).
 
 use crate::binarize::twos;
 use crate::layout::{BANK_ADDR_BITS, BIN_BITS, COUNT_BITS, IDX_FRAC};
 use crate::params::Params;
 use rust_hdl::prelude::*;
+
+/// The most clocks from the extraction's `done` to the check's `done`.
+pub fn max_clocks(p: &Params) -> u64 {
+    p.region.bar_diameter_max as u64 + 16
+}
 
 /// Width of the band's sums of pixels and of chords.
 pub const SHAPE_SUM_BITS: usize = 24;

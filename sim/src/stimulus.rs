@@ -119,7 +119,8 @@ pub fn post_frame_clocks(p: &Params) -> u64 {
     let bins = p.rho_bins() as u64;
     let k = p.angles() as u64;
     let lengths = PhaseLengths::new(p);
-    let work = lengths.to_result() + (k + 6) * (bins + 16) + lengths.clear + 200;
+    let shape = perch_hdl::shape::max_clocks(p);
+    let work = lengths.to_result() + (k + 6) * (bins + 16) + shape + lengths.clear + 200;
     match p.binarize.mode {
         ThresholdMode::Static => work,
         ThresholdMode::Otsu => work.max(perch_hdl::otsu::pass_clocks(p) + 200),

@@ -9,7 +9,7 @@
 
 use perch_hdl::front_half::{PhaseLengths, CLOCKS_PER_PIXEL};
 use perch_hdl::Params;
-use perch_sim::harness::extract::run_extractor;
+use perch_sim::harness::extract::{run_extractor, run_shape_check};
 use perch_sim::harness::yaw_control::YawSim;
 use perch_sim::model::add_suppress::add_suppress;
 use perch_sim::model::binarize::classify;
@@ -29,25 +29,26 @@ fn post_frame_work_fits_the_vertical_blanking_at_the_default_configuration() {
     let blanking_cycles = blank_lines * LINE_PIXELS * 2 * clock / pclk;
 
     let scene = synthesize(&p, SceneKind::Clutter, 1);
-    let combined = add_suppress(
-        &p,
-        &vote(&p, &classify(&p, &scene.frame, p.binarize.y_threshold)),
-    );
+    let spaces = vote(&p, &classify(&p, &scene.frame, p.binarize.y_threshold));
+    let combined = add_suppress(&p, &spaces);
     let extraction = run_extractor(&p, &combined.space, combined.max_vote);
     assert!(extraction.extraction.found);
+    let (bar_like, shape_cycles) = run_shape_check(&p, &spaces.inner, &extraction.extraction);
+    assert!(bar_like && shape_cycles <= perch_hdl::shape::max_clocks(&p));
     let mut yaw = YawSim::new(&p);
     let yaw_cycles = yaw.step(true, extraction.extraction.index_q).cycles;
     let phases = PhaseLengths::new(&p);
-    let to_command = phases.to_result() + extraction.cycles + yaw_cycles;
+    let to_command = phases.to_result() + extraction.cycles + shape_cycles + yaw_cycles;
     // The banks are cleared once the yaw control has answered.
     let all_work = to_command + 1 + phases.clear;
     let us = |c: u64| c as f64 * 1e6 / clock as f64;
     println!(
-        "front half {} + extraction {} + yaw {} = {} cycles ({:.1} us) from the last pixel to the new command; \
+        "front half {} + extraction {} + shape check {} + yaw {} = {} cycles ({:.1} us) from the last pixel to the new command; \
          all post-frame work {} cycles ({:.1} us); blanking {} cycles ({:.1} us); \
          at most {:.0} frames/s at one pixel every {} clocks",
         phases.to_result(),
         extraction.cycles,
+        shape_cycles,
         yaw_cycles,
         to_command,
         us(to_command),
