@@ -16177,7 +16177,7 @@ module perch_shape(clock,reset,start,found,index_q,rho_q,length,ext_addr,ext_sli
     wire  [11:0] chords$data;
 
     // Local signals
-    reg  [7:0] issue_r /*verilator isolate_assignments*/;
+    reg  [7:0] issue_bin /*verilator isolate_assignments*/;
     reg  [15:0] four_v /*verilator isolate_assignments*/;
     reg  [15:0] three_c /*verilator isolate_assignments*/;
     reg  [15:0] lo_shifted /*verilator isolate_assignments*/;
@@ -16373,12 +16373,12 @@ module perch_shape(clock,reset,start,found,index_q,rho_q,length,ext_addr,ext_sli
         ext_addr = bin_at$q;
         ext_slice = slice$q;
         ext_upper = upper$q;
-        issue_r = perch_trunc_9_8(bin_at$q) - rho_max;
-        if (perch_trunc_9_8(bin_at$q) < rho_max) begin
-            issue_r = rho_max - perch_trunc_9_8(bin_at$q);
+        issue_bin = perch_trunc_9_8(bin_at$q);
+        p1_r$d = perch_trunc_8_7(issue_bin - rho_max);
+        if (issue_bin < rho_max) begin
+            p1_r$d = perch_trunc_8_7(rho_max - issue_bin);
         end
         p1_valid$d = issuing$q;
-        p1_r$d = perch_trunc_8_7(issue_r);
         p2_valid$d = p1_valid$q;
         p2_r$d = p1_r$q;
         p3_valid$d = p2_valid$q;

@@ -97,7 +97,7 @@ pub struct ShapeCheck {
     verdict: DFF<Bit>,
     r_done: DFF<Bit>,
 
-    issue_r: Signal<Local, Bits<BIN_BITS>>,
+    issue_bin: Signal<Local, Bits<BIN_BITS>>,
     four_v: Signal<Local, Bits<16>>,
     three_c: Signal<Local, Bits<16>>,
     lo_shifted: Signal<Local, Bits<16>>,
@@ -171,7 +171,7 @@ impl ShapeCheck {
             full: Default::default(),
             verdict: Default::default(),
             r_done: Default::default(),
-            issue_r: Default::default(),
+            issue_bin: Default::default(),
             four_v: Default::default(),
             three_c: Default::default(),
             lo_shifted: Default::default(),
@@ -207,14 +207,14 @@ impl Logic for ShapeCheck {
         self.ext_addr.next = self.bin_at.q.val();
         self.ext_slice.next = self.slice.q.val();
         self.ext_upper.next = self.upper.q.val();
-        self.issue_r.next = bit_cast::<BIN_BITS, BANK_ADDR_BITS>(self.bin_at.q.val())
-            - self.rho_max.val();
-        if bit_cast::<BIN_BITS, BANK_ADDR_BITS>(self.bin_at.q.val()) < self.rho_max.val() {
-            self.issue_r.next =
-                self.rho_max.val() - bit_cast::<BIN_BITS, BANK_ADDR_BITS>(self.bin_at.q.val());
+        self.issue_bin.next = bit_cast::<BIN_BITS, BANK_ADDR_BITS>(self.bin_at.q.val());
+        self.p1_r.d.next =
+            bit_cast::<CHORD_ADDR_BITS, BIN_BITS>(self.issue_bin.val() - self.rho_max.val());
+        if self.issue_bin.val() < self.rho_max.val() {
+            self.p1_r.d.next =
+                bit_cast::<CHORD_ADDR_BITS, BIN_BITS>(self.rho_max.val() - self.issue_bin.val());
         }
         self.p1_valid.d.next = self.issuing.q.val();
-        self.p1_r.d.next = bit_cast::<CHORD_ADDR_BITS, BIN_BITS>(self.issue_r.val());
         self.p2_valid.d.next = self.p1_valid.q.val();
         self.p2_r.d.next = self.p1_r.q.val();
         self.p3_valid.d.next = self.p2_valid.q.val();
