@@ -324,6 +324,9 @@ module perch_core(clock,reset_n,xclk_locked,cam_pclk,cam_href,cam_vsync,cam_data
     reg  discarding$d /*verilator isolate_assignments*/;
     reg  discarding$q;
     reg  discarding$clock /*verilator isolate_assignments*/;
+    reg  setup_done$d /*verilator isolate_assignments*/;
+    reg  setup_done$q;
+    reg  setup_done$clock /*verilator isolate_assignments*/;
 
     // Local signals
     reg  take /*verilator isolate_assignments*/;
@@ -534,6 +537,8 @@ module perch_core(clock,reset_n,xclk_locked,cam_pclk,cam_href,cam_vsync,cam_data
     always @(posedge error_led$clock) error_led$q <= error_led$d;
     initial discarding$q = 1'h0;
     always @(posedge discarding$clock) discarding$q <= discarding$d;
+    initial setup_done$q = 1'h0;
+    always @(posedge setup_done$clock) setup_done$q <= setup_done$d;
 
     // The low 16 of 33 bits (rust-hdl's bit_cast to a narrower width).
     // Inlined into the block's one process, its result variable looks like a
@@ -556,6 +561,7 @@ module perch_core(clock,reset_n,xclk_locked,cam_pclk,cam_href,cam_vsync,cam_data
         refused_led$clock = clock;
         error_led$clock = clock;
         discarding$clock = clock;
+        setup_done$clock = clock;
         threshold_sent$clock = clock;
         reset_sync1$d = reset_sync1$q;
         reset_sync2$d = reset_sync2$q;
@@ -563,6 +569,7 @@ module perch_core(clock,reset_n,xclk_locked,cam_pclk,cam_href,cam_vsync,cam_data
         refused_led$d = refused_led$q;
         error_led$d = error_led$q;
         discarding$d = discarding$q;
+        setup_done$d = setup_done$q;
         threshold_sent$d = threshold_sent$q;
         reset_sync1$d = ~reset_n;
         reset_sync2$d = reset_sync1$q;
@@ -578,10 +585,11 @@ module perch_core(clock,reset_n,xclk_locked,cam_pclk,cam_href,cam_vsync,cam_data
         cam_pwdn = power_down;
         cam_sioc_low = setup$scl_low;
         cam_siod_low = setup$sda_low;
-        drop_token = (discarding$q | reset_sync2$q | ~setup$done) & ~((capture$kind == kind_pixel) & capture$sof);
+        setup_done$d = setup$done;
+        drop_token = (discarding$q | reset_sync2$q | ~setup_done$q) & ~((capture$kind == kind_pixel) & capture$sof);
         take = capture$valid & (front$ready | drop_token);
         capture$take = take;
-        if (reset_sync2$q | ~setup$done) begin
+        if (reset_sync2$q | ~setup_done$q) begin
             discarding$d = 1'b1;
         end
         else if (capture$valid & ~drop_token) begin

@@ -107,6 +107,9 @@ pub struct PerchTop {
     /// After a reset: the rest of the interrupted frame is taken from the
     /// capture FIFO and dropped, up to the next frame's first pixel.
     pub discarding: DFF<Bit>,
+    /// The camera setup is done, a clock late: its state machine's compare
+    /// stays out of the token path into the front half (timing).
+    setup_done: DFF<Bit>,
     take: Signal<Local, Bit>,
     drop_token: Signal<Local, Bit>,
     kept: Signal<Local, Bit>,
@@ -174,6 +177,7 @@ impl PerchTop {
             refused_led: Default::default(),
             error_led: Default::default(),
             discarding: Default::default(),
+            setup_done: Default::default(),
             drop_token: Default::default(),
             kept: Default::default(),
             accepted: Default::default(),
@@ -203,6 +207,7 @@ impl Logic for PerchTop {
             refused_led,
             error_led,
             discarding,
+            setup_done,
             threshold_sent
         );
         // Reset synchronizer: the button through two flops into the system clock domain.
@@ -228,13 +233,14 @@ impl Logic for PerchTop {
         // clock; until the camera is set up and after a reset, tokens up to
         // the next frame's first pixel are dropped (during the reset too, so
         // the FIFO never overflows).
+        self.setup_done.d.next = self.setup.done.val();
         self.drop_token.next =
-            (self.discarding.q.val() | self.reset_sync2.q.val() | !self.setup.done.val())
+            (self.discarding.q.val() | self.reset_sync2.q.val() | !self.setup_done.q.val())
                 & !((self.capture.kind.val() == self.kind_pixel.val()) & self.capture.sof.val());
         self.take.next =
             self.capture.valid.val() & (self.front.ready.val() | self.drop_token.val());
         self.capture.take.next = self.take.val();
-        if self.reset_sync2.q.val() | !self.setup.done.val() {
+        if self.reset_sync2.q.val() | !self.setup_done.q.val() {
             self.discarding.d.next = true;
         } else if self.capture.valid.val() & !self.drop_token.val() {
             self.discarding.d.next = false;
