@@ -50,7 +50,14 @@ impl Top {
 
 /// The core's blocks upstream of the yaw control, the PWM and the receiver:
 /// cut, so that their outputs are arbitrary.
-const CORE_CUT: [&str; 6] = ["capture", "front", "extractor", "shape", "overlay", "to_video"];
+const CORE_CUT: [&str; 6] = [
+    "capture",
+    "front",
+    "extractor",
+    "shape",
+    "overlay",
+    "to_video",
+];
 
 /// A property: its name, what it claims, the wrapper's observers and
 /// assertions over the module's ports and the exposed nets.

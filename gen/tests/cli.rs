@@ -396,7 +396,14 @@ fn scene_help_names_every_kind_and_a_dim_sky_is_refused_by_name() {
     let v: Value = serde_json::from_str(text(&out.stdout).lines().next().unwrap()).unwrap();
     assert_eq!(v["found"], false, "{v}");
     assert_eq!(v["bar_like"], false, "{v}");
-    assert!(v["length_bins"].is_u64() && v["band_bins"][0].as_u64().unwrap() > 0, "{v}");
+    assert!(
+        v["length_bins"].is_u64() && v["band_bins"][0].as_u64().unwrap() > 0,
+        "{v}"
+    );
     let out = perch(&["detect", &cables]);
-    assert!(text(&out.stdout).contains("(not bar-like: the band"), "{}", text(&out.stdout));
+    assert!(
+        text(&out.stdout).contains("(not bar-like: the band"),
+        "{}",
+        text(&out.stdout)
+    );
 }

@@ -55,7 +55,11 @@ fn ten_full_size_frames_in_verilator_equal_the_model_at_every_stage() {
     raw.extract.chord_normalize = false;
     let thin = geometry(&raw, &run(&raw)[1].reported());
     let right = thin.map(|g| crossing.matches(g.theta_deg, g.rho_px, 2.0, 4.0));
-    assert_ne!(right, Some(true), "raw votes choose the thinner bar here: {thin:?}");
+    assert_ne!(
+        right,
+        Some(true),
+        "raw votes choose the thinner bar here: {thin:?}"
+    );
 
     let mut args = vec!["sim"];
     args.extend(images.iter().map(|i| i.to_str().unwrap()));

@@ -14,7 +14,7 @@
 //! start of a scan). Clearing is not the lanes' job: the front half clears
 //! every bank at once.
 
-use crate::layout::{BIN_BITS, COUNT_BITS, CHORD_WEIGHT_FRAC};
+use crate::layout::{BIN_BITS, CHORD_WEIGHT_FRAC, COUNT_BITS};
 use crate::layout::{OUTER_BASE, SLICE_ADDR_BITS};
 use crate::params::Params;
 use rust_hdl::prelude::*;
@@ -73,7 +73,13 @@ pub struct AddSuppressLane {
 impl AddSuppressLane {
     pub fn new(p: &Params) -> AddSuppressLane {
         // |ρ| ≤ rho_max; the entries beyond are never read.
-        let weight = |r: u32| if r as i32 <= p.rho_max() { p.chord_weight(r) } else { 0 };
+        let weight = |r: u32| {
+            if r as i32 <= p.rho_max() {
+                p.chord_weight(r)
+            } else {
+                0
+            }
+        };
         let weights = (0..1u32 << WEIGHT_ADDR_BITS).map(|r| (weight(r) as u64).to_bits());
         AddSuppressLane {
             clock: Default::default(),
@@ -144,7 +150,8 @@ impl Logic for AddSuppressLane {
                 + bit_cast::<16, COUNT_BITS>(self.read_data.val());
         }
         self.bin_rho.next = bit_cast::<BIN_BITS, SLICE_ADDR_BITS>(self.bin.val());
-        self.s1_r.d.next = bit_cast::<WEIGHT_ADDR_BITS, BIN_BITS>(self.bin_rho.val() - self.rho_max.val());
+        self.s1_r.d.next =
+            bit_cast::<WEIGHT_ADDR_BITS, BIN_BITS>(self.bin_rho.val() - self.rho_max.val());
         if self.bin_rho.val() < self.rho_max.val() {
             self.s1_r.d.next =
                 bit_cast::<WEIGHT_ADDR_BITS, BIN_BITS>(self.rho_max.val() - self.bin_rho.val());

@@ -377,7 +377,8 @@ impl Logic for Extractor {
         // The combined space is the outer area's cells.
         self.ext_addr.next = self.bin_at.q.val() | self.outer_area.val();
         if self.mirrored.val() {
-            self.ext_addr.next = (self.last_cell.val() - self.bin_at.q.val()) | self.outer_area.val();
+            self.ext_addr.next =
+                (self.last_cell.val() - self.bin_at.q.val()) | self.outer_area.val();
         }
         self.i_valid.d.next = self.issuing.q.val();
         self.i_cell.d.next = self.bin_at.q.val();

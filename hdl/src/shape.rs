@@ -120,7 +120,13 @@ pub struct ShapeCheck {
 
 impl ShapeCheck {
     pub fn new(p: &Params) -> ShapeCheck {
-        let chord = |r: u32| if r as i32 <= p.rho_max() { p.inner_chord(r) } else { 0 };
+        let chord = |r: u32| {
+            if r as i32 <= p.rho_max() {
+                p.inner_chord(r)
+            } else {
+                0
+            }
+        };
         let chords = (0..1u32 << CHORD_ADDR_BITS).map(|r| (chord(r) as u64).to_bits());
         // The bits an arithmetic shift right by IDX_FRAC brings in for a negative value.
         let sext = (0xFFFFu64 << (16 - IDX_FRAC)) & 0xFFFF;
@@ -198,8 +204,8 @@ impl Logic for ShapeCheck {
     fn update(&mut self) {
         dff_setup!(
             self, clock, state, index, rho, len, row, lo_q, lo, hi, slice, upper, bin_at, issuing,
-            drain, p1_valid, p1_r, p2_valid, p2_r, p3_valid, p3_r, p4_valid, p4_chord, v_valid,
-            v, c, pixels, area, bins, empty, partial, full, verdict, r_done
+            drain, p1_valid, p1_r, p2_valid, p2_r, p3_valid, p3_r, p4_valid, p4_chord, v_valid, v,
+            c, pixels, area, bins, empty, partial, full, verdict, r_done
         );
         self.r_done.d.next = false;
 
@@ -231,8 +237,10 @@ impl Logic for ShapeCheck {
         self.three_c.next = bit_cast::<16, COUNT_BITS>(self.c.q.val())
             + (bit_cast::<16, COUNT_BITS>(self.c.q.val()) << 1);
         if self.v_valid.q.val() {
-            self.pixels.d.next = self.pixels.q.val() + bit_cast::<SHAPE_SUM_BITS, COUNT_BITS>(self.v.q.val());
-            self.area.d.next = self.area.q.val() + bit_cast::<SHAPE_SUM_BITS, COUNT_BITS>(self.c.q.val());
+            self.pixels.d.next =
+                self.pixels.q.val() + bit_cast::<SHAPE_SUM_BITS, COUNT_BITS>(self.v.q.val());
+            self.area.d.next =
+                self.area.q.val() + bit_cast::<SHAPE_SUM_BITS, COUNT_BITS>(self.c.q.val());
             self.bins.d.next = self.bins.q.val() + 1;
             if self.four_v.val() < bit_cast::<16, COUNT_BITS>(self.c.q.val()) {
                 self.empty.d.next = self.empty.q.val() + 1;
@@ -255,7 +263,8 @@ impl Logic for ShapeCheck {
         // Band placement: arithmetic shift of lo_q by IDX_FRAC.
         self.lo_shifted.next = self.lo_q.q.val() >> self.frac_shift.val();
         if (self.lo_q.q.val() & self.sign16.val()).any() {
-            self.lo_shifted.next = (self.lo_q.q.val() >> self.frac_shift.val()) | self.sext_frac.val();
+            self.lo_shifted.next =
+                (self.lo_q.q.val() >> self.frac_shift.val()) | self.sext_frac.val();
         }
 
         match self.state.q.val() {
@@ -278,7 +287,8 @@ impl Logic for ShapeCheck {
             }
             ShapeState::Row => {
                 // The nearest row; index K is row 0 with ρ negated.
-                self.row.d.next = (self.index.q.val() + self.round_half.val()) >> self.frac_shift.val();
+                self.row.d.next =
+                    (self.index.q.val() + self.round_half.val()) >> self.frac_shift.val();
                 if ((self.index.q.val() + self.round_half.val()) >> self.frac_shift.val())
                     == self.k_angles.val()
                 {
@@ -290,12 +300,14 @@ impl Logic for ShapeCheck {
             ShapeState::BandLow => {
                 // lo_q = ρ − (length − 1)·2^(IDX_FRAC−1), plus a half for rounding.
                 self.lo_q.d.next = self.rho.q.val()
-                    - ((bit_cast::<16, BANK_ADDR_BITS>(self.len.q.val()) - 1) << self.half_shift.val())
+                    - ((bit_cast::<16, BANK_ADDR_BITS>(self.len.q.val()) - 1)
+                        << self.half_shift.val())
                     + self.round_half.val();
                 self.slice.d.next = bit_cast::<10, 16>(self.row.q.val());
                 self.upper.d.next = false;
                 if self.row.q.val() >= self.half_angles.val() {
-                    self.slice.d.next = bit_cast::<10, 16>(self.row.q.val() - self.half_angles.val());
+                    self.slice.d.next =
+                        bit_cast::<10, 16>(self.row.q.val() - self.half_angles.val());
                     self.upper.d.next = true;
                 }
                 self.state.d.next = ShapeState::BandPlace;

@@ -30,11 +30,11 @@
 use crate::camera_capture::{CameraCapture, KIND_END_BAD, KIND_END_OK, KIND_PIXEL};
 use crate::camera_setup::CameraSetup;
 use crate::extract::Extractor;
-use crate::shape::ShapeCheck;
 use crate::front_half::FrontHalf;
 use crate::overlay::VideoOverlay;
 use crate::params::Params;
 use crate::rc_pwm::{MicroTick, PulseCapture, PwmOut, YawSelect};
+use crate::shape::ShapeCheck;
 use crate::telemetry::Telemetry;
 use crate::video_sync::VideoSync;
 use crate::yaw_control::YawControl;

@@ -127,7 +127,11 @@ fn the_whole_shape_and_normalised_votes_answer_cables_clouds_and_crossing_bars()
     let (now, tip, shaped) = (chip_way(&p), chip_way(&tip_only), chip_way(&shape_only));
     println!(
         "{}",
-        table(&[("this", &now), ("tip-only", &tip), ("shape, raw votes", &shaped)])
+        table(&[
+            ("this", &now),
+            ("tip-only", &tip),
+            ("shape, raw votes", &shaped)
+        ])
     );
     assert_eq!(on(&now, SceneKind::CloseCables), N, "{now:?}");
     assert!(on(&now, SceneKind::CloudShadow) * 100 >= 98 * N, "{now:?}");
@@ -136,7 +140,10 @@ fn the_whole_shape_and_normalised_votes_answer_cables_clouds_and_crossing_bars()
     // normalisation, the thinner crossing bar often wins.
     assert!(on(&tip, SceneKind::CloseCables) * 4 < N, "{tip:?}");
     assert!(on(&tip, SceneKind::CloudShadow) * 100 < 90 * N, "{tip:?}");
-    assert!(on(&shaped, SceneKind::CrossingBars) * 100 < 80 * N, "{shaped:?}");
+    assert!(
+        on(&shaped, SceneKind::CrossingBars) * 100 < 80 * N,
+        "{shaped:?}"
+    );
 }
 
 #[test]
@@ -196,7 +203,10 @@ fn without_the_contrast_floor_sky_alone_is_split_and_the_guards_catch_it() {
     p.extract.shape_check = false;
     p.extract.chord_normalize = false;
     let tip_only = results(&p).iter().filter(|r| r.found()).count();
-    assert!(tip_only >= 1, "{tip_only} false bars without the floor and the check");
+    assert!(
+        tip_only >= 1,
+        "{tip_only} false bars without the floor and the check"
+    );
 }
 
 #[test]

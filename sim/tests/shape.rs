@@ -31,7 +31,10 @@ fn the_shape_check_equals_the_model_on_scene_extractions() {
             let want = check(&p, &r.spaces.inner, &r.extraction);
             let (got, cycles) = run_shape_check(&p, &r.spaces.inner, &r.extraction);
             assert_eq!(got, want.bar_like, "{kind:?} seed {seed}: {want:?}");
-            assert!(cycles < 80 + p.region.bar_diameter_max as u64, "{cycles} clocks");
+            assert!(
+                cycles < 80 + p.region.bar_diameter_max as u64,
+                "{cycles} clocks"
+            );
             if r.extraction.found {
                 if want.bar_like {
                     bar_like += 1;
@@ -68,16 +71,37 @@ fn the_shape_check_equals_the_model_at_the_edges_of_its_rules() {
         rows: 1,
     };
     let cases: Vec<(HoughSpace<u16>, Extraction)> = vec![
-        (space(7, &|r| ((r - 3).abs() <= 4) as u8 as f64), found(7 << IDX_FRAC, 3 << IDX_FRAC, 9)),
+        (
+            space(7, &|r| ((r - 3).abs() <= 4) as u8 as f64),
+            found(7 << IDX_FRAC, 3 << IDX_FRAC, 9),
+        ),
         (space(7, &|_| 0.5), found(7 << IDX_FRAC, 3 << IDX_FRAC, 9)),
         (space(7, &|_| 0.38), found(7 << IDX_FRAC, 3 << IDX_FRAC, 9)),
-        (space(7, &|_| 0.76), found((7 << IDX_FRAC) + 7, 3 << IDX_FRAC, 8)),
-        (space(7, &|r| 1.0 - (r + 1) as f64 / 12.0), found(7 << IDX_FRAC, 3 << IDX_FRAC, 9)),
-        (space(7, &|r| ((r - 3).abs() >= 3) as u8 as f64), found(7 << IDX_FRAC, 3 << IDX_FRAC, 9)),
+        (
+            space(7, &|_| 0.76),
+            found((7 << IDX_FRAC) + 7, 3 << IDX_FRAC, 8),
+        ),
+        (
+            space(7, &|r| 1.0 - (r + 1) as f64 / 12.0),
+            found(7 << IDX_FRAC, 3 << IDX_FRAC, 9),
+        ),
+        (
+            space(7, &|r| ((r - 3).abs() >= 3) as u8 as f64),
+            found(7 << IDX_FRAC, 3 << IDX_FRAC, 9),
+        ),
         // Index K rounds to row 0 with ρ negated; the band near the row's end is clamped.
-        (space(0, &|r| (r <= -1) as u8 as f64), found((k << IDX_FRAC) - 2, 5 << IDX_FRAC, 9)),
-        (space(3, &|_| 1.0), found(3 << IDX_FRAC, (c - 2) << IDX_FRAC, 9)),
-        (space(3, &|_| 1.0), found(3 << IDX_FRAC, -(c - 2) << IDX_FRAC, 9)),
+        (
+            space(0, &|r| (r <= -1) as u8 as f64),
+            found((k << IDX_FRAC) - 2, 5 << IDX_FRAC, 9),
+        ),
+        (
+            space(3, &|_| 1.0),
+            found(3 << IDX_FRAC, (c - 2) << IDX_FRAC, 9),
+        ),
+        (
+            space(3, &|_| 1.0),
+            found(3 << IDX_FRAC, -(c - 2) << IDX_FRAC, 9),
+        ),
         // Nothing found: no band, not bar-like.
         (space(7, &|_| 1.0), Extraction::default()),
     ];

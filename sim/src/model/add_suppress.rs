@@ -34,11 +34,7 @@ pub fn whole_image(params: &Params, spaces: &HoughSpaces) -> Combined {
 }
 
 /// `cell(ρ, inner, outer)` for every cell.
-fn combine(
-    params: &Params,
-    spaces: &HoughSpaces,
-    cell: impl Fn(i32, u32, u32) -> u32,
-) -> Combined {
+fn combine(params: &Params, spaces: &HoughSpaces, cell: impl Fn(i32, u32, u32) -> u32) -> Combined {
     let mut space = HoughSpace::<u32>::zeros(params);
     let bins = space.bins;
     let rho_max = params.rho_max();
@@ -46,7 +42,11 @@ fn combine(
     let mut max_vote = 0;
     for (i, out) in space.cells.iter_mut().enumerate() {
         let rho = (i % bins) as i32 - rho_max;
-        *out = cell(rho, spaces.inner.cells[i] as u32, spaces.outer.cells[i] as u32);
+        *out = cell(
+            rho,
+            spaces.inner.cells[i] as u32,
+            spaces.outer.cells[i] as u32,
+        );
         if rho.abs() <= r_v {
             max_vote = max_vote.max(*out);
         }
