@@ -85,7 +85,7 @@ fn detection_json(params: &Params, file: &str, step: &Step) -> serde_json::Value
             "bar_cover_limit": params.bar_cover_limit(),
             // The whole-shape check of the extracted band (sim/src/model/shape.rs).
             "bar_like": e.found.then_some(r.shape.bar_like),
-            "band_fill": e.found.then(|| round2(r.shape.pixels as f64 / r.shape.area.max(1) as f64)),
+            "band_fill": e.found.then(|| round2(r.shape.fill())),
             "band_bins": e.found.then(|| [r.shape.empty, r.shape.partial, r.shape.full]),
         }),
     )
@@ -165,7 +165,7 @@ fn detection_line(params: &Params, file: &str, step: &Step) -> String {
                 (Some(why), _) => format!(" (refused: {why})"),
                 (None, false) if step.frame.extraction.found => format!(
                     " (not bar-like: the band {:.2} filled)",
-                    step.frame.shape.pixels as f64 / step.frame.shape.area.max(1) as f64
+                    step.frame.shape.fill()
                 ),
                 _ => String::new(),
             },

@@ -120,14 +120,8 @@ pub struct ShapeCheck {
 
 impl ShapeCheck {
     pub fn new(p: &Params) -> ShapeCheck {
-        let chord = |r: u32| {
-            if r as i32 <= p.rho_max() {
-                p.inner_chord(r)
-            } else {
-                0
-            }
-        };
-        let chords = (0..1u32 << CHORD_ADDR_BITS).map(|r| (chord(r) as u64).to_bits());
+        // inner_chord is 0 from R_i on: the entries beyond rho_max are never read.
+        let chords = (0..1u32 << CHORD_ADDR_BITS).map(|r| (p.inner_chord(r) as u64).to_bits());
         // The bits an arithmetic shift right by IDX_FRAC brings in for a negative value.
         let sext = (0xFFFFu64 << (16 - IDX_FRAC)) & 0xFFFF;
         ShapeCheck {

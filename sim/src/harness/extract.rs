@@ -39,6 +39,25 @@ pub fn read_extraction(uut: &Extractor) -> Extraction {
     }
 }
 
+/// What the front half's extraction port returns for (`slice`, `upper`,
+/// `addr`): the cell of `space` when the address's area is the one `space`
+/// is held in (`outer`: the combined votes; inner: the inner votes), else 0.
+fn port_cell<T: Copy + Default>(
+    space: &HoughSpace<T>,
+    half: usize,
+    (slice, upper, addr): (usize, bool, u64),
+    outer: bool,
+) -> T {
+    let bank = slice + if upper { half } else { 0 };
+    let bin = (addr & (OUTER_BASE - 1)) as usize;
+    let in_area = (addr & OUTER_BASE != 0) == outer;
+    if in_area && bank < space.angles && bin < space.bins {
+        space.get(bank, bin)
+    } else {
+        T::default()
+    }
+}
+
 pub fn run_extractor(params: &Params, combined: &HoughSpace<u32>, max_vote: u32) -> HwExtraction {
     let mut uut = Extractor::new(params);
     uut.connect_all();
@@ -52,16 +71,12 @@ pub fn run_extractor(params: &Params, combined: &HoughSpace<u32>, max_vote: u32)
     let mut in_flight: VecDeque<u32> = VecDeque::from(vec![0; EXT_LATENCY as usize - 1]);
     while !uut.done.val() {
         assert!(cycles < 10_000_000, "extraction never finished");
-        let bank = uut.ext_slice.val().index() + if uut.ext_upper.val() { half } else { 0 };
-        // The combined votes are the outer area's cells.
-        let addr = uut.ext_addr.val().index() as u64;
-        let bin = (addr & (OUTER_BASE - 1)) as usize;
-        let outer = addr & OUTER_BASE != 0;
-        in_flight.push_back(if outer && bank < combined.angles && bin < combined.bins {
-            combined.get(bank, bin)
-        } else {
-            0
-        });
+        let at = (
+            uut.ext_slice.val().index(),
+            uut.ext_upper.val(),
+            uut.ext_addr.val().index() as u64,
+        );
+        in_flight.push_back(port_cell(combined, half, at, true));
         tick(&mut uut, |u| &mut u.clock);
         cycles += 1;
         let value = in_flight.pop_front().unwrap_or(0);
@@ -97,15 +112,12 @@ pub fn run_shape_check(
     let mut in_flight: VecDeque<u16> = VecDeque::from(vec![0; EXT_LATENCY as usize - 1]);
     while !uut.done.val() {
         assert!(cycles < 100_000, "shape check never finished");
-        let bank = uut.ext_slice.val().index() + if uut.ext_upper.val() { half } else { 0 };
-        let addr = uut.ext_addr.val().index() as u64;
-        let bin = (addr & (OUTER_BASE - 1)) as usize;
-        let inner_area = addr & OUTER_BASE == 0;
-        in_flight.push_back(if inner_area && bank < inner.angles && bin < inner.bins {
-            inner.get(bank, bin)
-        } else {
-            0
-        });
+        let at = (
+            uut.ext_slice.val().index(),
+            uut.ext_upper.val(),
+            uut.ext_addr.val().index() as u64,
+        );
+        in_flight.push_back(port_cell(inner, half, at, false));
         tick(&mut uut, |u| &mut u.clock);
         cycles += 1;
         let value = in_flight.pop_front().unwrap_or(0);

@@ -34,6 +34,13 @@ pub struct Shape {
     pub bar_like: bool,
 }
 
+impl Shape {
+    /// The band's object pixels over its area (0 for no band).
+    pub fn fill(&self) -> f64 {
+        self.pixels as f64 / self.area.max(1) as f64
+    }
+}
+
 /// The found bar's band: the inner-space row nearest its averaged angle and
 /// the bins lo..=hi of its length about its averaged centre. Index K is row
 /// 0 with ρ negated.
