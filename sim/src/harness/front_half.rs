@@ -49,7 +49,11 @@ pub fn record_scan(uut: &FrontHalf, spaces: &mut HoughSpaces, combined: &mut Hou
         }
         if lane.write_en.val() {
             let addr = lane.write_addr.val().index();
-            let upper = if addr >> UPPER_BIT & 1 == 1 { half } else { 0 };
+            let upper = if (addr >> UPPER_BIT) & 1 == 1 {
+                half
+            } else {
+                0
+            };
             let at = (slice + upper) * bins + (addr & ((1 << BIN_BITS) - 1));
             combined.cells[at] = lane.write_data.val().index() as u32;
         }
