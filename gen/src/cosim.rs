@@ -332,12 +332,6 @@ pub fn sim(
     let camera = stream.camera.camera();
     let (vcd, limit_ms) = (options.vcd.as_deref(), options.stop_after_ms);
     let plan = stream.plan(params, frames.len())?;
-    if options.netlist && params.binarize.mode == perch_hdl::ThresholdMode::Otsu {
-        bail!(
-            "--netlist: yosys maps Otsu's histogram to a RAMB8BWER, which perch has no \
-             simulation model of yet; set binarize.mode = \"static\" for the netlist"
-        );
-    }
     if simulator == Simulator::RustHdl {
         if options.netlist {
             bail!("--netlist runs in a Verilog simulator: --simulator verilator or icarus");

@@ -1,12 +1,17 @@
 //! The gate-level netlist: yosys's `synth_xilinx -family xc6s` of the
 //! emitted Verilog, written back as Verilog of Xilinx primitives, and what
 //! a simulator needs besides to run it (yosys's `cells_sim.v` for the LUTs,
-//! carry chains and flip-flops; perch's RAMB16BWER model).
+//! carry chains, flip-flops and DSP48A1; perch's RAMB16BWER and RAMB8BWER
+//! models).
 
 use crate::tools::{self, Tool};
 use anyhow::{bail, Context, Result};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
+
+/// perch's model of Spartan-6's 9 Kb block RAM (the 18 Kb one is
+/// `verilog::ramb16bwer`).
+pub const RAMB8BWER_MODEL: &str = include_str!("verilog/ramb8bwer.v");
 
 /// How long synthesis may take (the full chip takes minutes).
 const SYNTH_LIMIT: Duration = Duration::from_secs(3600);
@@ -47,12 +52,17 @@ pub fn cells_sim() -> Result<PathBuf> {
 }
 
 /// Write the primitives' models next to a netlist in `dir`: `cells_sim.v`
-/// (copied) and `ramb16bwer.v`; the file names to compile.
+/// (copied), `ramb16bwer.v` and `ramb8bwer.v`; the file names to compile.
 pub fn write_models(dir: &Path) -> Result<Vec<String>> {
     std::fs::copy(cells_sim()?, dir.join("cells_sim.v")).context("copying cells_sim.v")?;
     std::fs::write(
         dir.join("ramb16bwer.v"),
         crate::verilog::ramb16bwer::model(),
     )?;
-    Ok(vec!["cells_sim.v".into(), "ramb16bwer.v".into()])
+    std::fs::write(dir.join("ramb8bwer.v"), RAMB8BWER_MODEL)?;
+    Ok(vec![
+        "cells_sim.v".into(),
+        "ramb16bwer.v".into(),
+        "ramb8bwer.v".into(),
+    ])
 }
