@@ -145,13 +145,17 @@ pub fn processes(p: &Params, timing: &CameraTiming, uart_bytes: usize) -> String
 
   // ---- Bring-up: HSYNC, each pulse {hstart} PCLK after data enable
   // falls (or whole line periods, {line_pclk} PCLK, after: it runs on
-  // through the vertical blanking), {hwidth} PCLK long unless a line begins ----
-  integer de_low = 0, hs_len = 0, hs_pulses = 0, hs_bad = 0;
+  // through the vertical blanking), {hwant} PCLK long ({hwidth}, cut where
+  // the line period ends) unless a line begins; every frame has pulses ----
+  integer de_low = 0, hs_len = 0, hs_pulses = 0, hs_bad = 0, hs_slot;
+  integer hs_per_slot [0:SLOTS-1];
+  initial for (hs_slot = 0; hs_slot < SLOTS; hs_slot = hs_slot + 1) hs_per_slot[hs_slot] = 0;
   reg hs_last = 1'b0;
   wire hs_on = vid_hsync ^ {h_low};
   always @(negedge cam_pclk) begin
     if (hs_on && !hs_last) begin
       hs_pulses = hs_pulses + 1;
+      if (vslot >= 0 && vslot < SLOTS) hs_per_slot[vslot] = hs_per_slot[vslot] + 1;
       if (vslot >= 0 && vslot < SLOTS && slot_tab[vslot][49] && vid_de !== 1'b1
           && (de_low < {hstart} || (de_low - {hstart}) % {line_pclk} != 0)) begin
         hs_bad = hs_bad + 1;
@@ -162,10 +166,10 @@ pub fn processes(p: &Params, timing: &CameraTiming, uart_bytes: usize) -> String
       hs_len = 0;
     end
     if (hs_on) hs_len = hs_len + 1;
-    if (!hs_on && hs_last && vid_de !== 1'b1 && hs_len != {hwidth} && vslot >= 0 && vslot < SLOTS && slot_tab[vslot][49]) begin
+    if (!hs_on && hs_last && vid_de !== 1'b1 && hs_len != {hwant} && vslot >= 0 && vslot < SLOTS && slot_tab[vslot][49]) begin
       hs_bad = hs_bad + 1;
       mismatches = mismatches + 1;
-      if (bad[vslot] == 0) $display("FRAME %0d MISMATCH HSYNC lasted %0d PCLK, want {hwidth}", vslot, hs_len);
+      if (bad[vslot] == 0) $display("FRAME %0d MISMATCH HSYNC lasted %0d PCLK, want {hwant}", vslot, hs_len);
       slot_mismatch(vslot);
     end
     hs_last = hs_on;
@@ -209,6 +213,7 @@ pub fn processes(p: &Params, timing: &CameraTiming, uart_bytes: usize) -> String
 "#,
         hstart = hsync_start_pclk(p),
         hwidth = hsync_width_pclk(p),
+        hwant = hsync_width_pclk(p).min(line_pclk.saturating_sub(hsync_start_pclk(p) - 1)),
         h_low = p.video.hsync_active_low as u8,
         baud = p.telemetry.baud,
         capture = UART_CAPTURE,
@@ -238,6 +243,11 @@ pub fn summary() -> &'static str {
       $display("XCLK MISMATCH period %0.1f ps, want %0.1f", xclk_t1 - xclk_t0, XCLK_PS);
     end else
       $display("XCLK %0.1f ps", xclk_t1 - xclk_t0);
+    for (hs_slot = 0; hs_slot < SLOTS; hs_slot = hs_slot + 1)
+      if (slot_tab[hs_slot][49] && hs_per_slot[hs_slot] == 0) begin
+        mismatches = mismatches + 1;
+        $display("FRAME %0d MISMATCH no HSYNC pulse in the frame", hs_slot);
+      end
     $display("HSYNC %0d pulses", hs_pulses);
     if (uart_count != UART_N) begin
       mismatches = mismatches + 1;

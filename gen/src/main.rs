@@ -76,7 +76,8 @@ enum Command {
         board: BoardArgs,
     },
     /// Prove safety properties of the emitted Verilog with yosys (PWM width
-    /// and period, saturating Hough counters, the command only on a result).
+    /// and period, saturating Hough counters, the command only on a result,
+    /// votes in their bank's cells); refute one with a trace from ABC.
     Prove {
         #[arg(long)]
         config: Option<PathBuf>,

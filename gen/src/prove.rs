@@ -1,5 +1,7 @@
 //! `perch prove`: safety properties of the emitted Verilog, proved by
-//! yosys's SAT-based temporal induction (`sat -tempinduct`), unbounded.
+//! yosys's SAT-based temporal induction (`sat -tempinduct`, unbounded), and
+//! refuted by a trace from power-up that ABC's bounded model checker finds
+//! (`bmc3`, as yosys ships it in `yosys-abc`).
 //!
 //! Each property is a formal wrapper (Verilog with `assert`) around a module
 //! of the emitted text. The blocks upstream of what the property is about
@@ -11,10 +13,13 @@
 //! property inductive next to the property itself.
 //!
 //! Verdicts: `PROVED` when the induction closes (the base case from the
-//! power-up state and the step, at some depth up to `--depth`); `FAILED`
-//! with a trace either reachable from power-up (a real counterexample) or,
-//! when the step still fails at the depth limit, a counterexample to
-//! induction (not necessarily reachable).
+//! power-up state and the step, at some depth up to `--depth`). Otherwise
+//! yosys reduces the wrapper to an and-inverter graph (AIGER, the registers
+//! at their power-up values); bmc3 searches for a trace from power-up to
+//! `--search` clocks, then ABC's pdr (property-directed reachability) looks
+//! for an invariant of its own for a minute: `PROVED` by pdr, `FAILED` with
+//! the trace (ABC's witness, kept), or `NOT PROVED` when the step fails and
+//! no trace is found (a weak invariant or a deep bug: not told apart).
 
 use crate::ports::Dir;
 use crate::tools::{self, Tool};
@@ -86,6 +91,7 @@ pub fn properties(p: &Params) -> Vec<Property> {
     let last_tick = p.clock.system_hz / 1_000_000 - 1;
     let vote_max = p.vote_max();
     let state_bits = <YawState as Synth>::BITS;
+    let bins = p.rho_bins();
     let core_cut = CORE_CUT.to_vec();
     vec![
         Property {
@@ -285,6 +291,40 @@ pub fn properties(p: &Params) -> Vec<Property> {
                 w = PULSE_BITS - 1
             ),
         },
+        Property {
+            name: "bank-cells",
+            claim: format!(
+                "a vote writes only a cell of its own angle and area, one of the {bins} rho bins \
+                 (any FIHT2 value)"
+            ),
+            top: Top::Bank,
+            cut: vec!["ram"],
+            exposed: vec![
+                ("ram$write_address".into(), SLICE_ADDR_BITS, "waddr"),
+                ("c_valid$q".into(), 1, "c_valid"),
+                ("second$q".into(), 1, "second"),
+            ],
+            body: format!(
+                "  // Observer: the angle (the second of a pixel's two votes) and the area
+  // (outer when not inner) of the vote taken three clocks before.
+  reg [1:0] region1 = 0, region2 = 0, region3 = 0;
+  always @(posedge clock) begin
+    region1 <= {{second, !vote_inner}};
+    region2 <= region1;
+    region3 <= region2;
+  end
+  always @(*) begin
+    if (c_valid) begin
+      assert(waddr[{bin_bits}:0] < {bins});
+      assert(waddr[{aw}:{area_bit}] == region3);
+    end
+  end
+",
+                bin_bits = SLICE_ADDR_BITS - 3,
+                area_bit = SLICE_ADDR_BITS - 2,
+                aw = SLICE_ADDR_BITS - 1,
+            ),
+        },
     ]
 }
 
@@ -368,8 +408,27 @@ fn wrapper(ports: &[(Dir, usize, String)], prop: &Property) -> String {
     out + &prop.body + "endmodule\n"
 }
 
-/// The yosys script that proves `prop` (design in `design.v`, wrapper in `props.v`).
-fn script(prop: &Property, depth: usize, vcd: &str) -> String {
+/// The yosys script that proves `prop` by induction (design in `design.v`,
+/// wrapper in `props.v`).
+fn induction_script(prop: &Property, depth: usize) -> String {
+    format!(
+        "{}opt -fast\nsat -tempinduct -prove-asserts -set-init-zero -maxsteps {depth}\n",
+        read_script(prop)
+    )
+}
+
+/// The yosys script that reduces `prop`'s wrapper to `props.aig` (its map
+/// `props.aim`): registers at their power-up values (`-zinit`).
+fn aiger_script(prop: &Property) -> String {
+    format!(
+        "{}opt -fast\nasync2sync\ndffunmap\nmemory_map\nopt -fast\ntechmap\nopt -fast\ndffunmap\n\
+         setundef -undriven -anyseq\naigmap\nopt_clean\nwrite_aiger -zinit -map props.aim props.aig\n",
+        read_script(prop)
+    )
+}
+
+/// The design with its cuts and exposed nets, and the wrapper around it.
+fn read_script(prop: &Property) -> String {
     let m = prop.top.module();
     let cut: Vec<String> = prop.cut.iter().map(|c| format!("{m}/{c}")).collect();
     let exposed: Vec<String> = prop
@@ -377,11 +436,13 @@ fn script(prop: &Property, depth: usize, vcd: &str) -> String {
         .iter()
         .map(|(name, _, _)| format!("{m}/w:{name}"))
         .collect();
+    let cut = match cut.is_empty() {
+        true => String::new(),
+        false => format!("cutpoint {}\n", cut.join(" ")),
+    };
     format!(
-        "read_verilog design.v\nhierarchy -top {m}\ncutpoint {}\nproc\nflatten\nexpose {}\n\
-         read_verilog -formal props.v\nhierarchy -top perch_props\nproc\nflatten\nopt -fast\n\
-         sat -tempinduct -prove-asserts -set-init-zero -maxsteps {depth} -dump_vcd {vcd}\n",
-        cut.join(" "),
+        "read_verilog design.v\nhierarchy -top {m}\n{cut}proc\nflatten\nexpose {}\n\
+         read_verilog -formal props.v\nhierarchy -top perch_props\nproc\nflatten\n",
         exposed.join(" ")
     )
 }
@@ -391,73 +452,131 @@ fn script(prop: &Property, depth: usize, vcd: &str) -> String {
 pub enum Outcome {
     /// The induction closed at this depth.
     Proved { depth: usize },
-    /// A trace from power-up that violates the property, this many clocks long.
-    Reachable { depth: usize, vcd: PathBuf },
-    /// The induction step still fails at the depth limit.
-    NotInductive { depth: usize, vcd: PathBuf },
+    /// ABC's pdr found an inductive invariant of its own (the wrapper's
+    /// helpers were not enough for k-induction).
+    ProvedPdr,
+    /// A trace from power-up that violates one of the property's
+    /// assertions `depth` clocks after power-up: an AIGER witness (`.aiw`,
+    /// its bits named by the `.aim` beside it).
+    Reachable { depth: usize, witness: PathBuf },
+    /// The induction step still fails at `depth` and bmc3 found no trace
+    /// within `search` clocks of power-up.
+    NotProved { depth: usize, search: usize },
 }
 
-/// Read yosys's log of one proof.
-fn outcome(log: &str, depth: usize, vcd: PathBuf) -> Result<Outcome> {
+/// How long pdr and bmc3 may search.
+const PDR_LIMIT_S: u64 = 60;
+const BMC_LIMIT_S: u64 = 600;
+
+/// The depth at which yosys's induction closed, if it did.
+fn induction_depth(log: &str) -> Option<usize> {
     let mut at = 0;
     for line in log.lines() {
         if let Some(rest) = line.strip_prefix("** Trying induction with length ") {
             at = rest.trim_end_matches(" **").trim().parse().unwrap_or(at);
         }
         if line.contains("Induction step proven: SUCCESS!") {
-            return Ok(Outcome::Proved { depth: at });
-        }
-        if line.contains("model found for base case: FAIL!") {
-            return Ok(Outcome::Reachable { depth: at, vcd });
-        }
-        if line.contains("Reached maximum number of time steps") {
-            return Ok(Outcome::NotInductive { depth, vcd });
+            return Some(at);
         }
     }
-    bail!(
-        "yosys gave no verdict:\n{}",
-        log.lines()
-            .filter(|l| l.contains("ERROR") || l.contains("rror:"))
-            .collect::<Vec<_>>()
-            .join("\n")
-    )
+    None
+}
+
+/// The frame ABC says an output was asserted in (`Output 0 of miter "x"
+/// was asserted in frame 62.`), if it said so.
+fn asserted_frame(log: &str) -> Option<usize> {
+    log.lines().find_map(|l| {
+        let rest = l.split_once("was asserted in frame ")?.1;
+        rest.split(|c: char| !c.is_ascii_digit())
+            .next()?
+            .parse()
+            .ok()
+    })
+}
+
+/// Run one ABC engine on `props.aig` in `dir`; writes `props.cex` when it
+/// finds a trace. The log.
+fn abc(dir: &Path, engine: &str) -> Result<String> {
+    let cmd = format!("read_aiger props.aig; {engine}; write_cex -a props.cex");
+    let run = tools::run(Tool::YosysAbc, &["-c", &cmd], dir, PROOF_LIMIT)?;
+    let log = run.text();
+    if !run.success() {
+        bail!("yosys-abc failed ({engine}):\n{log}");
+    }
+    Ok(log)
 }
 
 /// Prove every property of `p` on `verilog` (the emitted text, or a variant
-/// of it), up to induction depth `depth`; counterexamples go into `out`.
+/// of it): induction to `depth`, else a trace searched to `search` clocks;
+/// traces go into `out`.
 pub fn prove(
     p: &Params,
     verilog: &str,
     depth: usize,
+    search: usize,
     out: &Path,
 ) -> Result<Vec<(Property, Outcome)>> {
     let mut results = vec![];
     for prop in properties(p) {
-        let dir = tempfile::tempdir()?;
-        std::fs::write(dir.path().join("design.v"), verilog)?;
-        let ports = module_ports(verilog, prop.top.module())?;
-        std::fs::write(dir.path().join("props.v"), wrapper(&ports, &prop))?;
-        let vcd = format!("{}.vcd", prop.name);
-        let run = tools::run(
-            Tool::Yosys,
-            &["-p", &script(&prop, depth, &vcd)],
-            dir.path(),
-            PROOF_LIMIT,
-        )?;
-        let log = run.text();
-        if !run.success() {
-            bail!("yosys failed on {}:\n{}", prop.name, log);
-        }
-        let kept = out.join(&vcd);
-        let verdict = outcome(&log, depth, kept.clone())?;
-        if !matches!(verdict, Outcome::Proved { .. }) {
-            std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-            std::fs::copy(dir.path().join(&vcd), &kept)
-                .with_context(|| format!("keeping the counterexample as {}", kept.display()))?;
-        }
+        let verdict = check(&prop, verilog, depth, search, out)?;
         results.push((prop, verdict));
     }
     Ok(results)
+}
+
+/// One property's verdict: induction to `depth`, else a trace searched to
+/// `search` clocks.
+pub fn check(
+    prop: &Property,
+    verilog: &str,
+    depth: usize,
+    search: usize,
+    out: &Path,
+) -> Result<Outcome> {
+    let dir = tempfile::tempdir()?;
+    std::fs::write(dir.path().join("design.v"), verilog)?;
+    let ports = module_ports(verilog, prop.top.module())?;
+    let wrapper = wrapper(&ports, prop);
+    std::fs::write(dir.path().join("props.v"), &wrapper)?;
+    let yosys = |script: &str| -> Result<String> {
+        let run = tools::run(Tool::Yosys, &["-p", script], dir.path(), PROOF_LIMIT)?;
+        match run.success() {
+            true => Ok(run.text()),
+            false => bail!("yosys failed on {}:\n{}", prop.name, run.text()),
+        }
+    };
+    let log = yosys(&induction_script(prop, depth))?;
+    if let Some(at) = induction_depth(&log) {
+        return Ok(Outcome::Proved { depth: at });
+    }
+    // Not k-inductive with the wrapper's helpers: bmc3 searches for a
+    // trace, then pdr for an invariant of its own (or a deeper trace).
+    yosys(&aiger_script(prop))?;
+    let log = abc(dir.path(), &format!("bmc3 -F {search} -T {BMC_LIMIT_S}"))?;
+    let mut frame = asserted_frame(&log);
+    if frame.is_none() {
+        let log = abc(dir.path(), &format!("pdr -T {PDR_LIMIT_S}"))?;
+        if log.contains("Property proved") {
+            return Ok(Outcome::ProvedPdr);
+        }
+        frame = asserted_frame(&log);
+    }
+    let Some(frame) = frame else {
+        return Ok(Outcome::NotProved { depth, search });
+    };
+    // Keep the trace: ABC's witness (the power-up state, then the inputs of
+    // each clock, one line each) and the map that names its bits.
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let witness = out.join(format!("{}.aiw", prop.name));
+    let cex =
+        std::fs::read_to_string(dir.path().join("props.cex")).context("reading ABC's trace")?;
+    std::fs::write(&witness, format!("1\nb0\n{cex}.\n"))
+        .with_context(|| format!("writing {}", witness.display()))?;
+    std::fs::copy(dir.path().join("props.aim"), witness.with_extension("aim"))?;
+    Ok(Outcome::Reachable {
+        depth: frame,
+        witness,
+    })
 }
 
 /// `perch prove`'s options.
@@ -466,6 +585,10 @@ pub struct ProveArgs {
     /// The deepest induction tried (clocks).
     #[arg(long, default_value_t = 6)]
     pub depth: usize,
+    /// How far from power-up (clocks) bmc3 looks for a trace when the
+    /// induction does not close.
+    #[arg(long, default_value_t = 200)]
+    pub search: usize,
     /// Where counterexample traces (VCD) are written.
     #[arg(long, default_value = "perch-prove")]
     pub out: PathBuf,
@@ -474,43 +597,40 @@ pub struct ProveArgs {
 /// Prove the emitted Verilog's properties; print a verdict per property.
 /// `Ok(false)` when one is not proved.
 pub fn run(p: &Params, args: &ProveArgs) -> Result<bool> {
-    if args.depth == 0 {
-        bail!("--depth must be at least 1");
+    if args.depth == 0 || args.search == 0 {
+        bail!("--depth and --search must be at least 1");
     }
     let verilog = crate::verilog::emit(p);
-    let results = prove(p, &verilog, args.depth, &args.out)?;
+    let results = prove(p, &verilog, args.depth, args.search, &args.out)?;
     Ok(report(&results))
 }
 
 /// Print the verdicts; true when all are proved.
 pub fn report(results: &[(Property, Outcome)]) -> bool {
-    let mut all = true;
     for (prop, o) in results {
         match o {
             Outcome::Proved { depth } => println!(
                 "PROVED {}: {} (unbounded: induction closes at depth {depth})",
                 prop.name, prop.claim
             ),
-            Outcome::Reachable { depth, vcd } => {
-                all = false;
-                println!(
-                    "FAILED {}: {}: violated {depth} clocks after power-up (counterexample: {})",
-                    prop.name,
-                    prop.claim,
-                    vcd.display()
-                );
-            }
-            Outcome::NotInductive { depth, vcd } => {
-                all = false;
-                println!(
-                    "FAILED {}: {}: not proved, the induction step still fails at depth {depth} \
-                     (counterexample to induction, not necessarily reachable: {})",
-                    prop.name,
-                    prop.claim,
-                    vcd.display()
-                );
-            }
+            Outcome::ProvedPdr => println!(
+                "PROVED {}: {} (unbounded: pdr found an inductive invariant)",
+                prop.name, prop.claim
+            ),
+            Outcome::Reachable { depth, witness } => println!(
+                "FAILED {}: {}: violated {depth} clocks after power-up (the trace: {})",
+                prop.name,
+                prop.claim,
+                witness.display()
+            ),
+            Outcome::NotProved { depth, search } => println!(
+                "NOT PROVED {}: {}: the induction step still fails at depth {depth}, and no trace \
+                 violates it within {search} clocks of power-up",
+                prop.name, prop.claim
+            ),
         }
     }
-    all
+    results
+        .iter()
+        .all(|(_, o)| matches!(o, Outcome::Proved { .. } | Outcome::ProvedPdr))
 }

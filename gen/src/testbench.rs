@@ -338,7 +338,12 @@ pub fn testbench(
     // pulse has passed through a PWM frame.
     let pwm_ps = p.pwm.period_us as u64 * 1_000_000;
     let rc_end_ps = receiver.end_ps() + pwm_ps;
-    let mut end_ps = stream_end_ps(p, timing, plan).max(rc_end_ps + 2 * pwm_ps);
+    // Time enough after the stream for two telemetry lines: the last
+    // frame's line may begin as the stream ends, behind the one before it.
+    let uart_line_ps =
+        perch_hdl::telemetry::LINE_CHARS as u64 * 10 * 1_000_000_000_000 / p.telemetry.baud as u64;
+    let mut end_ps =
+        (stream_end_ps(p, timing, plan) + 2 * uart_line_ps).max(rc_end_ps + 2 * pwm_ps);
     if let Some(ms) = limit_ms {
         end_ps = end_ps.min(ms * 1_000_000_000);
     }

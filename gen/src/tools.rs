@@ -15,6 +15,8 @@ use std::time::{Duration, Instant};
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Tool {
     Yosys,
+    /// ABC as yosys ships it (the model checkers `pdr` and `bmc3`).
+    YosysAbc,
     Verilator,
     Iverilog,
     Vvp,
@@ -24,6 +26,7 @@ impl Tool {
     pub fn program(self) -> &'static str {
         match self {
             Tool::Yosys => "yosys",
+            Tool::YosysAbc => "yosys-abc",
             Tool::Verilator => "verilator",
             Tool::Iverilog => "iverilog",
             Tool::Vvp => "vvp",
@@ -33,7 +36,7 @@ impl Tool {
     /// The Debian package that provides it.
     fn package(self) -> &'static str {
         match self {
-            Tool::Yosys => "yosys",
+            Tool::Yosys | Tool::YosysAbc => "yosys",
             Tool::Verilator => "verilator",
             Tool::Iverilog | Tool::Vvp => "iverilog",
         }

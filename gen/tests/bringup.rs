@@ -198,8 +198,8 @@ fn an_8_bit_camera_equals_the_model_through_the_pins() {
 }
 
 /// The exported testbench's bring-up checks fail on a broken chip or
-/// broken expectations: a SCCB value, a telemetry byte, and a SIOC faster
-/// than 100 kHz are each named.
+/// broken expectations: a SCCB value, a telemetry byte, a SIOC faster
+/// than 100 kHz and a stuck HSYNC are each named.
 #[test]
 fn the_bring_up_checks_catch_a_wrong_write_a_wrong_byte_and_a_fast_sioc() {
     let dir = tempfile::tempdir().unwrap();
@@ -260,4 +260,20 @@ fn the_bring_up_checks_catch_a_wrong_write_a_wrong_byte_and_a_fast_sioc() {
         out.contains("SCCB MISMATCH write 0: SIOC period (ns)"),
         "{out}"
     );
+
+    // A chip whose HSYNC is stuck inactive: every frame is named.
+    let stuck = "hsync_out = pulse$q ^ h_low;";
+    assert_eq!(top.matches(stuck).count(), 1, "the sync block's output");
+    std::fs::write(
+        tb.join("perch_top.v"),
+        top.replace(stuck, "hsync_out = h_low;"),
+    )
+    .unwrap();
+    let out = rerun_in_verilator(&tb)();
+    assert!(
+        out.contains("FRAME 0 MISMATCH no HSYNC pulse in the frame")
+            && out.contains("HSYNC 0 pulses"),
+        "{out}"
+    );
+    assert!(!out.lines().any(|l| l == "PASS"), "{out}");
 }

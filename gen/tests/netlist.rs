@@ -12,7 +12,10 @@ use std::time::Duration;
 /// every read compared; the number of reads that differ.
 fn block_ram_against_rtl(rtl: &str, module: &str, primitive: &str, aw: u32, dw: u32) -> String {
     let gl = synthesize(rtl, module).unwrap();
-    assert!(gl.contains(primitive), "{module} not mapped to a {primitive}:\n{gl}");
+    assert!(
+        gl.contains(primitive),
+        "{module} not mapped to a {primitive}:\n{gl}"
+    );
     let decl = format!("module {module}(");
     let gl = gl.replace(&decl, "module ram_gl(");
     let rtl = rtl.replace(&decl, "module ram_rtl(");
