@@ -199,7 +199,8 @@ fn an_8_bit_camera_equals_the_model_through_the_pins() {
 
 /// The exported testbench's bring-up checks fail on a broken chip or
 /// broken expectations: a SCCB value, a telemetry byte, a SIOC faster
-/// than 100 kHz and a stuck HSYNC are each named.
+/// than 100 kHz, a stuck HSYNC, a clock primitive multiplying one more and
+/// a UART bit a fifth too long are each named.
 #[test]
 fn the_bring_up_checks_catch_a_wrong_write_a_wrong_byte_and_a_fast_sioc() {
     let dir = tempfile::tempdir().unwrap();
@@ -276,4 +277,27 @@ fn the_bring_up_checks_catch_a_wrong_write_a_wrong_byte_and_a_fast_sioc() {
         "{out}"
     );
     assert!(!out.lines().any(|l| l == "PASS"), "{out}");
+
+    // A chip whose clock primitive multiplies one more: XCLK's period fails.
+    let at = top.find(".CLKFX_MULTIPLY(").expect("the DCM's multiplier") + ".CLKFX_MULTIPLY(".len();
+    let digits: String = top[at..].chars().take_while(char::is_ascii_digit).collect();
+    let wrong = format!(
+        "{}{}{}",
+        &top[..at],
+        digits.parse::<u32>().unwrap() + 1,
+        &top[at + digits.len()..]
+    );
+    std::fs::write(tb.join("perch_top.v"), wrong).unwrap();
+    let out = rerun_in_verilator(&tb)();
+    assert!(out.contains("XCLK MISMATCH period"), "{out}");
+
+    // A chip whose UART bit is a fifth too long: a PC's receiver, sampling
+    // at the nominal baud from each start bit, reads wrong bytes.
+    let bit = p.uart_clocks_per_bit() as u64;
+    let from = format!("localparam  baud_last = 16'h{:x};", bit - 1);
+    assert_eq!(top.matches(&from).count(), 1, "the UART's bit constant");
+    let to = format!("localparam  baud_last = 16'h{:x};", bit * 6 / 5 - 1);
+    std::fs::write(tb.join("perch_top.v"), top.replace(&from, &to)).unwrap();
+    let out = rerun_in_verilator(&tb)();
+    assert!(out.contains("UART MISMATCH byte"), "{out}");
 }

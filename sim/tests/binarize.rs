@@ -13,7 +13,8 @@ use rust_hdl::prelude::*;
 
 #[test]
 fn binarizer_classifies_and_places_every_pixel_like_the_model() {
-    // Random luma around the threshold on a 160x120 frame, twice (resync at sof).
+    // Two frames of random luma around the threshold, 160x120, one after the
+    // other (the second resyncs at its sof), each at its own threshold.
     let mut p = Params::default();
     p.frame.width = 160;
     p.frame.height = 120;
@@ -21,17 +22,21 @@ fn binarizer_classifies_and_places_every_pixel_like_the_model() {
     p.region.bar_diameter_max = 20;
     p.validate().unwrap();
     let mut rng = ChaCha8Rng::seed_from_u64(9);
-    let frame = Frame::new(
-        160,
-        120,
-        (0..160 * 120).map(|_| rng.gen_range(300..340)).collect(),
-    );
+    let mut frame = || {
+        Frame::new(
+            160,
+            120,
+            (0..160 * 120).map(|_| rng.gen_range(300..340)).collect(),
+        )
+    };
+    let frames = [frame(), frame()];
+    assert_ne!(frames[0], frames[1]);
     let f = Fiht2::new(&p);
     let mut uut = Binarizer::new(&p);
     uut.connect_all();
-    // Two passes at two thresholds (the static one, then one Otsu might give).
-    for threshold in [p.binarize.y_threshold, 312] {
-        let classes = classify(&p, &frame, threshold);
+    // The static threshold, then one Otsu might give.
+    for (frame, threshold) in frames.iter().zip([p.binarize.y_threshold, 312]) {
+        let classes = classify(&p, frame, threshold);
         uut.threshold.next = (threshold as u64).to_bits();
         for row in 0..120 {
             for col in 0..160 {

@@ -1,6 +1,6 @@
 //! At the default configuration, all post-frame work ends inside the camera's
 //! vertical blanking, and the latency from the last pixel to the new PWM
-//! command is what docs/figures.md states.
+//! command is what docs/figures.md states (asserted exactly).
 //!
 //! Camera timing assumed (OV7670-style VGA at 30 fps, 10-bit YUYV): 784 pixel
 //! times per line (640 active), 510 lines per frame (480 active), two PCLK per
@@ -60,6 +60,21 @@ fn post_frame_work_fits_the_vertical_blanking_at_the_default_configuration() {
             / (CLOCKS_PER_PIXEL * p.frame.width as u64 * p.frame.height as u64 + all_work) as f64,
         CLOCKS_PER_PIXEL
     );
+    // The figures docs/figures.md states, exactly (this scene, the default):
+    // a change to the hardware that moves one moves the docs with it.
+    assert_eq!(
+        (
+            phases.to_result(),
+            extraction.cycles,
+            shape_cycles,
+            yaw_cycles
+        ),
+        (52_741, 55_199, 25, 62)
+    );
+    assert_eq!((to_command, all_work), (108_027, 109_048));
+    let fps = clock as f64
+        / (CLOCKS_PER_PIXEL * p.frame.width as u64 * p.frame.height as u64 + all_work) as f64;
+    assert_eq!(fps.floor(), 138.0, "{fps}");
     // The camera's pixels (one per two PCLK) arrive slower than the front half takes them.
     assert!(
         pclk / 2 * CLOCKS_PER_PIXEL * 5 < clock * 4,

@@ -299,7 +299,8 @@ pub fn models(with_bufg: bool) -> String {
     format!(
         "// SIMULATION MODELS, not for synthesis: the Xilinx clock primitives perch_xclk\n\
          // uses, written for perch from their documented behaviour (UG382, UG472,\n\
-         // UG381, UG471): the output frequency and LOCKED after 8 input clocks; no\n\
+         // UG381, UG471): the output frequency from the measured input period and\n\
+         // the ratio, LOCKED after 8 input clocks; no\n\
          // phase alignment, jitter, duty-cycle or attribute checks. Not Xilinx's models.\n\
          // Delays are in ns: compile after a file with `timescale 1ns/1ps (the testbench).\n\
          // verilator lint_off DECLFILENAME\n\
@@ -318,7 +319,8 @@ pub fn models(with_bufg: bool) -> String {
          \x20   output reg CLKFX = 1'b0,\n\
          \x20   output reg LOCKED = 1'b0\n\
          );\n\
-         \x20   localparam real HALF = CLKIN_PERIOD * CLKFX_DIVIDE / (2.0 * CLKFX_MULTIPLY);\n\
+         \x20   // CLKIN_PERIOD is the tools' hint; the output follows the input itself.\n\
+         \x20   localparam real RATIO = 1.0 * CLKFX_DIVIDE / CLKFX_MULTIPLY;\n\
          {dcm_lock}\
          endmodule\n\n\
          module MMCME2_BASE #(\n\
@@ -332,7 +334,7 @@ pub fn models(with_bufg: bool) -> String {
          \x20   output reg CLKOUT0 = 1'b0,\n\
          \x20   output reg LOCKED = 1'b0\n\
          );\n\
-         \x20   localparam real HALF = CLKIN1_PERIOD * DIVCLK_DIVIDE * CLKOUT0_DIVIDE_F / (2.0 * CLKFBOUT_MULT_F);\n\
+         \x20   localparam real RATIO = DIVCLK_DIVIDE * CLKOUT0_DIVIDE_F / CLKFBOUT_MULT_F;\n\
          \x20   assign CLKFBOUT = CLKIN1;\n\
          {mmcm_lock}\
          endmodule\n\n\
@@ -374,16 +376,26 @@ pub fn models(with_bufg: bool) -> String {
 /// The ECP5 primitives' simulation models (EHXPLLL, ODDRX1F).
 pub const ECP5_MODELS: &str = include_str!("ecp5_models.v");
 
-/// A clock model's body: LOCKED after 8 rising edges of `input` (cleared
-/// by RST), then `output` toggling every `HALF` ns.
+/// A clock model's body: `input`'s period measured between its rising
+/// edges, LOCKED after 8 of them (cleared by RST), then `output` at the
+/// measured period times `RATIO` (so a wrong input clock or a wrong
+/// multiplier shows at the output, whatever CLKIN_PERIOD says).
 fn lock_and_run(input: &str, output: &str) -> String {
     format!(
         "    integer edges = 0;\n\
+         \x20   realtime last = 0.0, period = 0.0;\n\
          \x20   always @(posedge {input} or posedge RST)\n\
          \x20       if (RST) begin edges <= 0; LOCKED <= 1'b0; end\n\
-         \x20       else if (edges < 8) edges <= edges + 1;\n\
-         \x20       else LOCKED <= 1'b1;\n\
-         \x20   always begin #(HALF); {output} = LOCKED ? ~{output} : 1'b0; end\n"
+         \x20       else begin\n\
+         \x20           period = $realtime - last;\n\
+         \x20           last = $realtime;\n\
+         \x20           if (edges < 8) edges <= edges + 1;\n\
+         \x20           else LOCKED <= 1'b1;\n\
+         \x20       end\n\
+         \x20   always begin\n\
+         \x20       if (LOCKED) begin #(period * RATIO / 2.0); {output} = ~{output}; end\n\
+         \x20       else begin #1; {output} = 1'b0; end\n\
+         \x20   end\n"
     )
 }
 
