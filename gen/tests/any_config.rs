@@ -414,7 +414,15 @@ fn co_simulates(p: &Params, seed: u64) {
 /// (accepted, and it builds) and one beyond (refused by name).
 #[test]
 fn every_width_limit_builds_and_one_beyond_is_refused() {
-    let mut p = perch_sim::configs::chip_64x48();
+    // The small chip at 4 MHz with XCLK at 8 (the Atlys's DCM makes no
+    // XCLK below 5 MHz, so the small chip's own clocks would stop at gen).
+    let small = || {
+        let mut p = perch_sim::configs::chip_64x48();
+        p.clock.system_hz = 4_000_000;
+        p.camera.xclk_hz = 8_000_000;
+        p
+    };
+    let mut p = small();
     // At the limits.
     p.pwm.period_us = 100_000;
     p.pwm.min_us = 1000;
@@ -428,7 +436,7 @@ fn every_width_limit_builds_and_one_beyond_is_refused() {
     p.video.color_bits = 1;
     p.validate().unwrap();
     assert!(builds_or_names_the_key(&p).unwrap().is_some());
-    let mut wide = perch_sim::configs::chip_64x48();
+    let mut wide = small();
     wide.frame.width = 4094;
     wide.hough.frac_bits = 4;
     wide.video.color_bits = 8;
