@@ -196,12 +196,6 @@ prop_compose! {
         p.rc.valid_max_us = rc.0 + ((rc_top.saturating_sub(rc.0)) as f64 * rc.1) as u32;
         p.rc.trigger_on_us = rc.0 + ((p.rc.valid_max_us - rc.0) as f64 * rc.2) as u32;
         p.rc.timeout_ms = timeout;
-        if !r.wild {
-            // The receiver's keys stay the small chip's: drawn, the telemetry's
-            // mode differed from the model's (seed 1797626694: trigger_on_us
-            // 1975, timeout_ms 7708; not yet explained).
-            p.rc = (r.base)().rc;
-        }
         p.video.color_bits = color_bits;
         p.clock.system_hz = mhz * 1_000_000;
         if !r.wild {

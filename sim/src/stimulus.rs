@@ -310,6 +310,27 @@ pub struct Receiver {
 pub const TRIGGER_AUTO_US: u32 = 1900;
 pub const MANUAL_US: u32 = 1300;
 
+/// The trigger pulse the receiver scenarios send for automatic yaw:
+/// `TRIGGER_AUTO_US`, or the top of the valid range when the configuration
+/// switches at more (`rc.trigger_on_us` above 1,900 µs: the fixed width
+/// then left the chip in manual mode while the model expected automatic,
+/// found by the configuration fuzzer).
+pub fn trigger_auto_us(p: &Params) -> u32 {
+    match TRIGGER_AUTO_US >= p.rc.trigger_on_us && TRIGGER_AUTO_US <= p.rc.valid_max_us {
+        true => TRIGGER_AUTO_US,
+        false => p.rc.valid_max_us,
+    }
+}
+
+/// The trigger pulse for manual yaw: `TRIGGER_OFF_US`, or the bottom of the
+/// valid range when that is not below `rc.trigger_on_us`.
+pub fn trigger_off_us(p: &Params) -> u32 {
+    match TRIGGER_OFF_US < p.rc.trigger_on_us && TRIGGER_OFF_US >= p.rc.valid_min_us {
+        true => TRIGGER_OFF_US,
+        false => p.rc.valid_min_us,
+    }
+}
+
 /// The receiver's period: 50 Hz, or faster with a short PWM frame (reduced
 /// configurations), so that automatic mode is on early.
 pub fn rc_period_us(p: &Params) -> u32 {
@@ -359,7 +380,7 @@ impl Receiver {
             )
         };
         Receiver {
-            trigger: channel(TRIGGER_AUTO_US),
+            trigger: channel(trigger_auto_us(p)),
             manual: channel(MANUAL_US),
         }
     }
@@ -399,7 +420,7 @@ impl Receiver {
             RcScenario::Manual => Receiver {
                 trigger: RcTrain::periodic(
                     &RcPulses {
-                        width_us: TRIGGER_OFF_US,
+                        width_us: trigger_off_us(p),
                         period_us,
                     },
                     end_ps,
@@ -421,15 +442,16 @@ impl Receiver {
                         + work / 3;
                 let mut pulses: Vec<(u64, u32)> = vec![];
                 for &(start, _) in &auto.trigger.0 {
-                    let (w_off, w_on) = (TRIGGER_OFF_US as u64 * us, TRIGGER_AUTO_US as u64 * us);
+                    let (off_us, on_us) = (trigger_off_us(p), trigger_auto_us(p));
+                    let (w_off, w_on) = (off_us as u64 * us, on_us as u64 * us);
                     let pulse = if start + period > off_end && start <= off_end - w_off {
-                        (off_end - w_off, TRIGGER_OFF_US)
+                        (off_end - w_off, off_us)
                     } else if start + period > on_end && start <= on_end.saturating_sub(w_on) {
-                        (on_end - w_on, TRIGGER_AUTO_US)
+                        (on_end - w_on, on_us)
                     } else if start > off_end && start < on_end {
-                        (start, TRIGGER_OFF_US)
+                        (start, off_us)
                     } else {
-                        (start, TRIGGER_AUTO_US)
+                        (start, on_us)
                     };
                     // A moved pulse may leave no room for the next: drop that one.
                     let clear = pulses
@@ -477,7 +499,7 @@ impl Receiver {
                     )
                 };
                 Receiver {
-                    trigger: channel(TRIGGER_AUTO_US),
+                    trigger: channel(trigger_auto_us(p)),
                     manual: channel(MANUAL_US),
                 }
             }

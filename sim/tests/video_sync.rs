@@ -21,11 +21,11 @@ fn stimulus(p: &Params, lines: usize, blank: usize) -> (Vec<bool>, Vec<bool>) {
             } else {
                 whole
             };
-            de.extend(std::iter::repeat(true).take(high));
-            de.extend(std::iter::repeat(false).take(blank + whole - high));
+            de.extend(std::iter::repeat_n(true, high));
+            de.extend(std::iter::repeat_n(false, blank + whole - high));
         }
         let vblank = 5 * (whole + blank);
-        de.extend(std::iter::repeat(false).take(vblank));
+        de.extend(std::iter::repeat_n(false, vblank));
         vsync.resize(de.len() - vblank, false);
         vsync.extend((0..vblank).map(|i| (whole + blank..2 * (whole + blank)).contains(&i)));
     }
