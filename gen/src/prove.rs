@@ -589,7 +589,7 @@ pub struct ProveArgs {
     /// induction does not close.
     #[arg(long, default_value_t = 200)]
     pub search: usize,
-    /// Where counterexample traces (VCD) are written.
+    /// Where counterexample traces (AIGER witnesses, with their maps) are written.
     #[arg(long, default_value = "perch-prove")]
     pub out: PathBuf,
 }
