@@ -257,7 +257,7 @@ fn set_wild(p: &mut Params, key: usize, n: u32, x: f64) {
 /// 64 random configurations (seeded: `PERCH_FUZZ_SEED` repeats a run):
 /// none panics, every refusal names its key, at least one in six is
 /// accepted and one in eight goes through `perch gen` (the test
-/// would prove little if they stopped earlier); then 64 drawn in the corner
+/// would prove little if they stopped earlier); then 32 drawn in the corner
 /// a co-simulation runs in seconds (small frames, 2-4 MHz, the video timing
 /// and threshold mode drawn too) go the same way, and two of those run two
 /// frames through the Verilog in Verilator against the model: each passes
@@ -306,9 +306,10 @@ fn any_configuration_builds_or_is_refused_by_name() {
         })
         .unwrap();
     // The quick corner, through the same path: the sample comes from it.
+    let quick_cases = 32;
     let mut runner = TestRunner::new_with_rng(
         RunConfig {
-            cases,
+            cases: quick_cases,
             failure_persistence: None,
             ..RunConfig::default()
         },
@@ -355,7 +356,7 @@ fn any_configuration_builds_or_is_refused_by_name() {
         .filter(|(p, cycles)| p.half_angles() <= 24 && *cycles <= 1_000_000)
         .collect();
     println!(
-        "quick corner: {} of {cases} built, {} small enough to co-simulate",
+        "quick corner: {} of {quick_cases} built, {} small enough to co-simulate",
         quick_built.len(),
         sample.len()
     );

@@ -135,7 +135,7 @@ fn broken_twins_fail_with_a_reachable_trace() {
             .find(|p| p.name == twin.fails)
             .unwrap();
         let t = std::time::Instant::now();
-        let o = perch::prove::check(&prop, &variant, 4, 6000, &out).unwrap();
+        let o = perch::prove::check(&prop, &variant, 1, 6000, &out).unwrap();
         println!(
             "{}: {} {o:?} in {:.0} s",
             twin.what,
