@@ -279,15 +279,19 @@ fn any_configuration_builds_or_is_refused_by_name() {
     let accepted = std::cell::Cell::new(0);
     let built = std::cell::RefCell::new(Vec::<(Params, u64)>::new());
     let cases = 64;
-    let mut runner = TestRunner::new_with_rng(
-        RunConfig {
-            cases,
-            failure_persistence: None,
-            ..RunConfig::default()
-        },
-        TestRng::from_seed(RngAlgorithm::ChaCha, &bytes),
-    );
-    runner
+    // A runner of `cases` draws from the seed (a fresh one per set: a
+    // runner stops once it has run its cases).
+    let runner = |cases: u32| {
+        TestRunner::new_with_rng(
+            RunConfig {
+                cases,
+                failure_persistence: None,
+                ..RunConfig::default()
+            },
+            TestRng::from_seed(RngAlgorithm::ChaCha, &bytes),
+        )
+    };
+    runner(cases)
         .run(&any_params(everywhere()), |p| {
             let r = builds_or_names_the_key(&p);
             prop_assert!(
@@ -307,16 +311,8 @@ fn any_configuration_builds_or_is_refused_by_name() {
         .unwrap();
     // The quick corner, through the same path: the sample comes from it.
     let quick_cases = 32;
-    let mut runner = TestRunner::new_with_rng(
-        RunConfig {
-            cases: quick_cases,
-            failure_persistence: None,
-            ..RunConfig::default()
-        },
-        TestRng::from_seed(RngAlgorithm::ChaCha, &bytes),
-    );
     let quick_built = std::cell::RefCell::new(Vec::<(Params, u64)>::new());
-    runner
+    runner(quick_cases)
         .run(&any_params(quick()), |p| {
             let r = builds_or_names_the_key(&p);
             prop_assert!(
