@@ -66,6 +66,15 @@ impl Family {
         }
     }
 
+    /// The yosys synthesis command for the family, top module `top`.
+    pub fn synth_command(self, top: &str) -> String {
+        match self {
+            Family::Spartan6 => format!("synth_xilinx -family xc6s -top {top}"),
+            Family::Artix7 => format!("synth_xilinx -family xc7 -top {top}"),
+            Family::Ecp5 => format!("synth_ecp5 -top {top}"),
+        }
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             Family::Spartan6 => "Spartan-6",

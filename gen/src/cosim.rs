@@ -530,10 +530,11 @@ fn sim_rust_hdl(
     let expect = expectations(params, frames);
     let timing = camera.timing(params);
     let receiver = run_receiver(params, &timing, &vec![None; frames.len()], rc);
-    // On until the receiver's last pulse has passed through a PWM frame.
-    let pwm_us = params.pwm.period_us as u64;
-    let rc_tail_us = (receiver.end_ps() / 1_000_000 + 2 * pwm_us)
-        .saturating_sub(run_end_ps(params, &timing, frames.len()) / 1_000_000);
+    // On until a receiver that goes on longer is through.
+    let end_ps = run_end_ps(params, &timing, frames.len());
+    let rc_tail_us = receiver
+        .overrun_ps(params, end_ps)
+        .map_or(0, |t| t.saturating_sub(end_ps) / 1_000_000);
     let stim = ChipStimulus {
         timing,
         receiver: receiver.clone(),

@@ -29,8 +29,9 @@ pub fn gen(
     flow.check(&board)?;
     let cap = report::capacity_of(&board.part).with_context(|| {
         format!(
-            "board `{board_name}`: no capacity known for part {} (perch knows xc6slx45, xc7a100t, LFE5U-85F)",
-            board.part
+            "board `{board_name}`: no capacity known for part {} (perch knows {})",
+            board.part,
+            report::PARTS.map(|c| c.device).join(", ")
         )
     })?;
     let problems = report::estimate_for(params, &cap).fit_problems(&cap);

@@ -91,6 +91,15 @@ fn detection_json(params: &Params, file: &str, step: &Step) -> serde_json::Value
     )
 }
 
+/// Every image as a frame of the configuration's size; the first that is
+/// not (unreadable, corrupt, the wrong size) is a bad-input error.
+pub fn load_frames(params: &Params, images: &[std::path::PathBuf]) -> Result<Vec<Frame>> {
+    images
+        .iter()
+        .map(|i| Frame::load(i, params).map_err(|e| anyhow::anyhow!("{e}")))
+        .collect()
+}
+
 /// `perch telemetry`: a capture of `uart_tx` as JSON lines; `Ok(false)`
 /// (exit 1) when no line in it decodes.
 pub fn telemetry(params: &Params, input: &Path) -> Result<bool> {

@@ -17,6 +17,7 @@ pub mod generate;
 pub mod golden;
 pub mod lut_levels;
 pub mod netlist;
+pub mod params_doc;
 pub mod plot;
 pub mod ports;
 pub mod prove;

@@ -8,7 +8,7 @@ use perch::cosim::{self, SimOptions};
 use perch::flows::Flow;
 use perch::{generate, golden, report};
 use perch_sim::model::Mode;
-use perch_sim::Frame;
+use perch_sim::scene::SceneKind;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -19,6 +19,9 @@ use std::process::ExitCode;
     about = "FPGA bar detector for aerial perching: golden model, Verilog generator, simulations"
 )]
 struct Cli {
+    /// Configuration file (TOML); missing keys take the defaults.
+    #[arg(long, global = true, value_name = "FILE")]
+    config: Option<PathBuf>,
     #[command(subcommand)]
     command: Command,
 }
@@ -46,8 +49,6 @@ impl BoardArgs {
 enum Command {
     /// Write the chip's Verilog, the board's constraints and the vendor build files.
     Gen {
-        #[arg(long)]
-        config: Option<PathBuf>,
         #[command(flatten)]
         board: BoardArgs,
         #[arg(long, default_value = "verilog-out")]
@@ -60,8 +61,6 @@ enum Command {
     /// the tools) and summarize utilisation, Fmax per clock and the critical
     /// paths from the tools' reports (exit 1 when a clock misses its constraint).
     Build {
-        #[arg(long)]
-        config: Option<PathBuf>,
         #[command(flatten)]
         board: BoardArgs,
         #[command(flatten)]
@@ -70,8 +69,6 @@ enum Command {
     /// Synthesize the emitted Verilog with yosys for the board's part and
     /// print the resources against its capacity.
     Report {
-        #[arg(long)]
-        config: Option<PathBuf>,
         #[command(flatten)]
         board: BoardArgs,
     },
@@ -79,16 +76,12 @@ enum Command {
     /// and period, saturating Hough counters, the command only on a result,
     /// votes in their bank's cells); refute one with a trace from ABC.
     Prove {
-        #[arg(long)]
-        config: Option<PathBuf>,
         #[command(flatten)]
         args: perch::prove::ProveArgs,
     },
     /// Co-simulate the emitted Verilog on camera images against the golden
     /// model, stage by stage (exit 1 on any mismatch).
     Sim {
-        #[arg(long)]
-        config: Option<PathBuf>,
         #[command(flatten)]
         options: SimOptions,
         /// The frames, in order (the low-pass filter carries over).
@@ -98,8 +91,6 @@ enum Command {
     /// Write a self-checking Verilog-2001 testbench for perch_top.v, with the
     /// images and the model's results as $readmemh files.
     Testbench {
-        #[arg(long)]
-        config: Option<PathBuf>,
         /// The frames, in order (`--image a.png b.png`, or the flag repeated).
         #[arg(long = "image", required = true, num_args = 1.., value_name = "FILE")]
         images: Vec<PathBuf>,
@@ -110,14 +101,13 @@ enum Command {
     },
     /// Print the configuration as TOML (the defaults, or FILE after validation).
     Config {
-        /// Configuration file (TOML); missing keys take the defaults.
+        /// The parameter reference instead: every key, its value, its
+        /// meaning and its limits, as Markdown (docs/parameters.md).
         #[arg(long)]
-        config: Option<PathBuf>,
+        markdown: bool,
     },
     /// Run the golden model on camera images (PNG, PGM, BMP, JPEG).
     Detect {
-        #[arg(long)]
-        config: Option<PathBuf>,
         /// Whole-image Hough transform, without the inner/outer split (Fig. 9/10).
         #[arg(long)]
         no_split: bool,
@@ -136,8 +126,6 @@ enum Command {
     },
     /// Accuracy on synthesized scenes with ground truth, per scene kind.
     Accuracy {
-        #[arg(long)]
-        config: Option<PathBuf>,
         /// Scenes of each kind (seeds 0..N).
         #[arg(long, default_value_t = 20)]
         per_kind: usize,
@@ -145,8 +133,6 @@ enum Command {
     /// The closed loop: a simulated drone's yaw with the golden model as the
     /// chip (scenarios: align, gain-sweep, wind, swinging-bar, lost-bar).
     Fly {
-        #[arg(long)]
-        config: Option<PathBuf>,
         #[command(flatten)]
         options: golden::FlyOptions,
     },
@@ -155,21 +141,14 @@ enum Command {
     /// same frames plus `frame`, `mode` and `flags`; a corrupted line is
     /// reported on standard error and skipped.
     Telemetry {
-        #[arg(long)]
-        config: Option<PathBuf>,
         /// The capture (raw bytes as a terminal program logs them), or `-` for standard input.
         #[arg(value_name = "FILE")]
         input: PathBuf,
     },
     /// Write a synthesized scene as an 8-bit PNG (and print its ground truth).
     Scene {
-        #[arg(long)]
-        config: Option<PathBuf>,
-        /// Scene kind: clean, noisy, clutter, two-bars, specular, trap,
-        /// near-vertical, broken-inner, outside, clutter-only, cables, dusk,
-        /// haze, lighting-change, strong-specular, empty-sky, dim-empty-sky,
-        /// cloud-shadow, close-cables, crossing-bars.
-        #[arg(long, default_value = "clean")]
+        /// Scene kind.
+        #[arg(long, default_value = "clean", value_parser = scene_kinds())]
         kind: String,
         #[arg(long, default_value_t = 0)]
         seed: u64,
@@ -178,103 +157,76 @@ enum Command {
     },
 }
 
-/// Every image as a frame of the configuration's size; the first that is
-/// not (unreadable, corrupt, the wrong size) is a bad-input error.
-fn load_frames(params: &perch_hdl::Params, images: &[PathBuf]) -> Result<Vec<Frame>> {
-    images
-        .iter()
-        .map(|i| Frame::load(i, params).map_err(|e| anyhow::anyhow!("{e}")))
-        .collect()
+/// `--kind`'s values: every scene kind's command-line name.
+fn scene_kinds() -> clap::builder::PossibleValuesParser {
+    clap::builder::PossibleValuesParser::new(SceneKind::ALL.map(SceneKind::cli_name))
 }
 
 /// `Ok(false)`: the command ran and the answer is no (exit 1).
 fn run(cli: Cli) -> Result<bool> {
+    let cfg = cli.config.as_deref();
     match cli.command {
-        Command::Gen {
-            config,
-            board,
-            out,
-            flow,
-        } => generate::gen(
-            &config::load(config.as_deref())?,
+        Command::Gen { board, out, flow } => generate::gen(
+            &config::load(cfg)?,
             &board.source(),
             &board.board,
             &out,
             flow,
         ),
-        Command::Build {
-            config,
-            board,
-            args,
-        } => perch::build::build(
-            &config::load(config.as_deref())?,
-            &board.source(),
-            &board.board,
-            &args,
-        ),
-        Command::Report { config, board } => report::report(
-            &config::load(config.as_deref())?,
-            &board.source(),
-            &board.board,
-        ),
-        Command::Prove { config, args } => {
-            perch::prove::run(&load_params(config.as_deref())?, &args)
+        Command::Build { board, args } => {
+            perch::build::build(&config::load(cfg)?, &board.source(), &board.board, &args)
         }
-        Command::Sim {
-            config,
-            options,
-            images,
-        } => {
-            let params = load_params(config.as_deref())?;
-            let frames = load_frames(&params, &images)?;
+        Command::Report { board } => {
+            report::report(&config::load(cfg)?, &board.source(), &board.board)
+        }
+        Command::Prove { args } => perch::prove::run(&load_params(cfg)?, &args),
+        Command::Sim { options, images } => {
+            let params = load_params(cfg)?;
+            let frames = golden::load_frames(&params, &images)?;
             cosim::sim(&params, &images, &frames, &options)
         }
         Command::Testbench {
-            config,
             images,
             stream,
             out,
         } => {
-            let params = load_params(config.as_deref())?;
-            let frames = load_frames(&params, &images)?;
+            let params = load_params(cfg)?;
+            let frames = golden::load_frames(&params, &images)?;
             cosim::write_testbench(&params, &frames, &stream, &out)?;
             Ok(true)
         }
-        Command::Config { config } => {
-            print!("{}", load_params(config.as_deref())?.to_toml());
+        Command::Config { markdown } => {
+            let params = load_params(cfg)?;
+            if markdown {
+                print!("{}", perch::params_doc::markdown(&params));
+            } else {
+                print!("{}", params.to_toml());
+            }
             Ok(true)
         }
         Command::Detect {
-            config,
             no_split,
             overlay,
             json,
             sequence,
             images,
         } => {
-            let params = load_params(config.as_deref())?;
+            let params = load_params(cfg)?;
             let mode = if no_split { Mode::Whole } else { Mode::Split };
             golden::detect(&params, mode, overlay.as_deref(), json, sequence, &images)
         }
-        Command::Accuracy { config, per_kind } => {
-            let params = load_params(config.as_deref())?;
+        Command::Accuracy { per_kind } => {
+            let params = load_params(cfg)?;
             print!("{}", golden::accuracy_table(&params, per_kind));
             Ok(true)
         }
-        Command::Fly { config, options } => {
-            golden::fly(&load_params(config.as_deref())?, &options)?;
+        Command::Fly { options } => {
+            golden::fly(&load_params(cfg)?, &options)?;
             Ok(true)
         }
-        Command::Telemetry { config, input } => {
-            golden::telemetry(&load_params(config.as_deref())?, &input)
-        }
-        Command::Scene {
-            config,
-            kind,
-            seed,
-            out,
-        } => {
-            golden::scene(&load_params(config.as_deref())?, &kind, seed, &out)?;
+        Command::Telemetry { input } => golden::telemetry(&load_params(cfg)?, &input),
+        Command::Scene { kind, seed, out } => {
+            golden::scene(&load_params(cfg)?, &kind, seed, &out)?;
             Ok(true)
         }
     }

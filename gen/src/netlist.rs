@@ -4,6 +4,7 @@
 //! carry chains, flip-flops and DSP48A1; perch's RAMB16BWER and RAMB8BWER
 //! models).
 
+use crate::board::Family;
 use crate::tools::{self, Tool};
 use anyhow::{bail, Context, Result};
 use std::path::{Path, PathBuf};
@@ -22,7 +23,8 @@ pub fn synthesize(verilog: &str, top: &str) -> Result<String> {
     let dir = tempfile::tempdir()?;
     std::fs::write(dir.path().join("rtl.v"), verilog)?;
     let script = format!(
-        "read_verilog rtl.v; synth_xilinx -family xc6s -top {top}; write_verilog -noattr netlist.v"
+        "read_verilog rtl.v; {}; write_verilog -noattr netlist.v",
+        Family::Spartan6.synth_command(top)
     );
     let run = tools::run(Tool::Yosys, &["-q", "-p", &script], dir.path(), SYNTH_LIMIT)?;
     if !run.success() {
@@ -55,10 +57,7 @@ pub fn cells_sim() -> Result<PathBuf> {
 /// (copied), `ramb16bwer.v` and `ramb8bwer.v`; the file names to compile.
 pub fn write_models(dir: &Path) -> Result<Vec<String>> {
     std::fs::copy(cells_sim()?, dir.join("cells_sim.v")).context("copying cells_sim.v")?;
-    std::fs::write(
-        dir.join("ramb16bwer.v"),
-        crate::verilog::ramb16bwer::model(),
-    )?;
+    std::fs::write(dir.join("ramb16bwer.v"), crate::verilog::ramb16bwer::MODEL)?;
     std::fs::write(dir.join("ramb8bwer.v"), RAMB8BWER_MODEL)?;
     Ok(vec![
         "cells_sim.v".into(),

@@ -3,6 +3,7 @@
 //! timing analysis here), and `estimate`, the synthesis-free estimate `perch
 //! gen` checks before writing anything.
 
+use crate::board::Family;
 use crate::tools::{self, Tool};
 use anyhow::{bail, Context, Result};
 use perch_hdl::Params;
@@ -17,7 +18,7 @@ const YOSYS_LIMIT: Duration = Duration::from_secs(900);
 /// splits into two 9 Kb RAMB8BWER), DSP48A1 slices.
 pub const XC6SLX45: Capacity = Capacity {
     device: "XC6SLX45",
-    yosys_family: "xc6s",
+    family: Family::Spartan6,
     bram18_cell: "RAMB16BWER",
     dsp_cell: "DSP48A1",
     luts: 27_288,
@@ -29,7 +30,7 @@ pub const XC6SLX45: Capacity = Capacity {
 /// XC7A100T capacity (DS180): LUT6, flip-flops, 135 RAMB36E1 = 270 RAMB18E1, DSP48E1.
 pub const XC7A100T: Capacity = Capacity {
     device: "XC7A100T",
-    yosys_family: "xc7",
+    family: Family::Artix7,
     bram18_cell: "RAMB18E1",
     dsp_cell: "DSP48E1",
     luts: 63_400,
@@ -42,7 +43,7 @@ pub const XC7A100T: Capacity = Capacity {
 /// with a flip-flop), 208 sysMEM EBRs (DP16KD, 18 Kb), 156 18x18 multipliers.
 pub const LFE5U_85F: Capacity = Capacity {
     device: "LFE5U-85F",
-    yosys_family: "ecp5",
+    family: Family::Ecp5,
     bram18_cell: "DP16KD",
     dsp_cell: "MULT18X18D",
     luts: 83_640,
@@ -59,28 +60,19 @@ const LUT4_PER_LUT6: f64 = 1.91;
 /// against about 16,600).
 const ECP5_FFS_PER_XC6S: f64 = 1.19;
 
-/// The capacity of a board's part (`xc6slx45`, `xc7a100t`).
+/// The parts perch knows, each with its family.
+pub const PARTS: [Capacity; 3] = [XC6SLX45, XC7A100T, LFE5U_85F];
+
+/// The capacity of a board's part (`xc6slx45`, `xc7a100t`, `LFE5U-85F`).
 pub fn capacity_of(part: &str) -> Option<Capacity> {
-    match part.to_ascii_lowercase().as_str() {
-        "xc6slx45" => Some(XC6SLX45),
-        "xc7a100t" => Some(XC7A100T),
-        "lfe5u-85f" => Some(LFE5U_85F),
-        _ => None,
-    }
+    PARTS
+        .into_iter()
+        .find(|c| c.device.eq_ignore_ascii_case(part))
 }
 
 impl Capacity {
     pub fn is_ecp5(&self) -> bool {
-        self.yosys_family == "ecp5"
-    }
-
-    /// The yosys synthesis command for the part, top module `top`.
-    pub fn synth_command(&self, top: &str) -> String {
-        if self.is_ecp5() {
-            format!("synth_ecp5 -top {top}")
-        } else {
-            format!("synth_xilinx -family {} -top {top}", self.yosys_family)
-        }
+        self.family == Family::Ecp5
     }
 }
 
@@ -97,8 +89,8 @@ pub fn estimate_for(p: &Params, cap: &Capacity) -> Resources {
 #[derive(Debug, Clone, Copy)]
 pub struct Capacity {
     pub device: &'static str,
-    /// `synth_xilinx -family` for the part, or `ecp5` (`synth_ecp5`).
-    pub yosys_family: &'static str,
+    /// The family: its synthesis command, its cells.
+    pub family: Family,
     /// The 18 Kb block RAM and the DSP cell of the family.
     pub bram18_cell: &'static str,
     pub dsp_cell: &'static str,
@@ -239,14 +231,15 @@ pub fn parse_stat(log: &str) -> Resources {
 }
 
 /// The cells yosys maps one module to (`verilog`'s module `top`) for a
-/// family (`xc6s`, `xc7`), from its `stat`.
-pub fn synthesize_block(verilog: &str, top: &str, yosys_family: &str) -> Result<Resources> {
+/// family, from its `stat`.
+pub fn synthesize_block(verilog: &str, top: &str, family: Family) -> Result<Resources> {
     let dir = tempfile::tempdir()?;
     let file = dir.path().join("block.v");
     std::fs::write(&file, verilog)?;
     let script = format!(
-        "read_verilog {}; synth_xilinx -family {yosys_family} -top {top}; stat",
-        file.display()
+        "read_verilog {}; {}; stat",
+        file.display(),
+        family.synth_command(top)
     );
     let out = tools::run(Tool::Yosys, &["-p", &script], dir.path(), YOSYS_LIMIT)?;
     if !out.success() {
@@ -265,7 +258,7 @@ pub fn synthesize(verilog: &Path, cap: &Capacity) -> Result<(Resources, String)>
     let script = format!(
         "read_verilog {}; {}; stat -top perch_top; check -assert; flatten; write_json {}",
         verilog.display(),
-        cap.synth_command("perch_top"),
+        cap.family.synth_command("perch_top"),
         json_path.display()
     );
     let out = tools::run(
@@ -321,7 +314,7 @@ pub fn table(r: &Resources, cap: &Capacity) -> String {
         "| {} | {} | {} | |\n",
         cap.bram18_cell, r.ramb16, cap.ramb16
     );
-    if cap.yosys_family == "xc6s" {
+    if cap.family == Family::Spartan6 {
         out += &format!("| RAMB8BWER | {} | {} | |\n", r.ramb8, 2 * cap.ramb16);
     }
     out += &format!(

@@ -24,7 +24,9 @@ use perch_sim::expect::{
     OUTCOME_COMMAND,
 };
 use perch_sim::faults::{stream_end_ps, Fault, FaultKind};
-use perch_sim::stimulus::{reset_ps, system_clock_ps, CameraTiming, RcTrain, Receiver};
+use perch_sim::stimulus::{
+    reset_ps, system_clock_ps, tail_us, CameraTiming, RcTrain, Receiver, POST_FRAME_US,
+};
 use perch_sim::Frame;
 use std::fmt::Write as _;
 
@@ -334,16 +336,18 @@ pub fn testbench(
     let n = expect.results.len();
     let sys_ps = system_clock_ps(p);
     let reset_ps = reset_ps(p);
-    // Until the last frame's result is on the pin, and the receiver's last
-    // pulse has passed through a PWM frame.
     let pwm_ps = p.pwm.period_us as u64 * 1_000_000;
-    let rc_end_ps = receiver.end_ps() + pwm_ps;
     // Time enough after the stream for two telemetry lines: the last
     // frame's line may begin as the stream ends, behind the one before it.
     let uart_line_ps =
         perch_hdl::telemetry::LINE_CHARS as u64 * 10 * 1_000_000_000_000 / p.telemetry.baud as u64;
-    let mut end_ps =
-        (stream_end_ps(p, timing, plan) + 2 * uart_line_ps).max(rc_end_ps + 2 * pwm_ps);
+    let stream_end = stream_end_ps(p, timing, plan);
+    let lines_end = stream_end - (tail_us(p) - POST_FRAME_US) * 1_000_000 + 2 * uart_line_ps;
+    // The run is done once the last frame's command is on the pin, the
+    // bring-up's lines are out and a receiver that goes on longer is
+    // through; these are time limits.
+    let rc_end_ps = receiver.overrun_ps(p, stream_end).unwrap_or(0);
+    let mut end_ps = stream_end.max(lines_end).max(rc_end_ps);
     if let Some(ms) = limit_ms {
         end_ps = end_ps.min(ms * 1_000_000_000);
     }

@@ -227,6 +227,27 @@ fn config_prints_defaults_that_load_back() {
     assert_eq!(text(&again.stdout), toml_text);
 }
 
+/// docs/parameters.md is what `perch config --markdown` writes now; with a
+/// configuration its values are the configuration's.
+#[test]
+fn the_parameter_reference_is_current_and_follows_the_configuration() {
+    let out = perch(&["config", "--markdown"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let doc = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/parameters.md");
+    let committed = std::fs::read_to_string(&doc).unwrap();
+    assert!(
+        text(&out.stdout) == committed,
+        "docs/parameters.md is stale: run `perch config --markdown > docs/parameters.md`"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = dir.path().join("c.toml");
+    std::fs::write(&cfg, "[filter]\nwindow = 8\n").unwrap();
+    let mine = text(&perch(&["config", "--markdown", "--config", cfg.to_str().unwrap()]).stdout);
+    assert_ne!(mine, committed);
+    assert!(mine.contains("| `filter.window` | 8 |"), "{mine}");
+    assert!(committed.contains("| `filter.window` | 4 |"));
+}
+
 /// Frames are processed on all cores, yet the lines come in input order and
 /// `--sequence` runs the low-pass filter over them in order: the same pulses
 /// as the model taking the frames one by one. Twelve frames span more than

@@ -61,7 +61,10 @@ fn ten_full_size_frames_in_verilator_equal_the_model_at_every_stage() {
         "raw votes choose the thinner bar here: {thin:?}"
     );
 
-    let mut args = vec!["sim"];
+    // The fast camera (a pixel every 2.5 clocks, the blanking cut to the
+    // post-frame work): the same frames in under a third of the cycles of
+    // VGA timing, which the full-size fault campaign (`faults.rs`) runs.
+    let mut args = vec!["sim", "--camera", "fast"];
     args.extend(images.iter().map(|i| i.to_str().unwrap()));
     let t = std::time::Instant::now();
     let out = perch(&args);
@@ -71,30 +74,6 @@ fn ten_full_size_frames_in_verilator_equal_the_model_at_every_stage() {
     let matches = all.lines().filter(|l| l.ends_with(": match")).count();
     assert_eq!(matches, 10, "{all}");
     assert!(all.contains("verilator: 10 of 10 frames match"), "{all}");
-}
-
-/// The fast camera at full size: pixels as fast as the chip takes them, the
-/// blanking cut to the post-frame work, bit-exact with the model.
-#[test]
-fn full_size_frames_from_the_fast_camera_equal_the_model_in_verilator() {
-    let p = Params::default();
-    let dir = tempfile::tempdir().unwrap();
-    let images = scenes(
-        &p,
-        dir.path(),
-        &[
-            (SceneKind::Clutter, 11),
-            (SceneKind::Cables, 12),
-            (SceneKind::Clean, 13),
-        ],
-    );
-    let mut args = vec!["sim", "--camera", "fast"];
-    args.extend(images.iter().map(|i| i.to_str().unwrap()));
-    let out = perch(&args);
-    let all = text(&out);
-    println!("{all}");
-    assert!(out.status.success(), "{all}");
-    assert!(all.contains("verilator: 3 of 3 frames match"), "{all}");
 }
 
 #[test]

@@ -166,6 +166,83 @@ fn verilator_lint_wall_is_silent_on_the_emitted_verilog() {
     }
 }
 
+/// Verilator's full lint of `file`'s module `module`, alone: its warnings.
+fn lint_module(dir: &Path, file: &Path, module: &str) -> String {
+    let out = tools::run(
+        Tool::Verilator,
+        &[
+            "--lint-only",
+            "-Wall",
+            "--timing",
+            "--top-module",
+            module,
+            file.to_str().unwrap(),
+        ],
+        dir,
+        Duration::from_secs(120),
+    )
+    .unwrap();
+    if out.status.success() {
+        String::new()
+    } else {
+        out.stderr
+    }
+}
+
+/// The fixed Verilog perch brings in with `include_str!` (the primitives'
+/// models): each file, each module in it, lint-clean alone, its waivers
+/// stated in the file. A copy with a truncating assignment added is not.
+#[test]
+fn every_fixed_verilog_file_is_lint_clean_on_its_own() {
+    let dir = tempfile::tempdir().unwrap();
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src/verilog");
+    let mut files: Vec<_> = std::fs::read_dir(&src)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "v"))
+        .collect();
+    files.sort();
+    let mut modules = 0;
+    for file in &files {
+        let text = std::fs::read_to_string(file).unwrap();
+        let names: Vec<&str> = text
+            .lines()
+            .filter_map(|l| l.strip_prefix("module "))
+            .map(|l| {
+                l.split(|c: char| !c.is_alphanumeric() && c != '_')
+                    .next()
+                    .unwrap()
+            })
+            .collect();
+        assert!(!names.is_empty(), "{}: no module", file.display());
+        for m in names {
+            let warnings = lint_module(dir.path(), file, m);
+            assert!(warnings.is_empty(), "{} {m}:\n{warnings}", file.display());
+            modules += 1;
+        }
+    }
+    assert_eq!(files.len(), 4, "{files:?}");
+    assert_eq!(modules, 8);
+    // The broken twin: a 13-bit address into 4 bits in the RAMB8BWER model.
+    let model = std::fs::read_to_string(src.join("ramb8bwer.v")).unwrap();
+    let at = model.find("    parameter integer DATA_WIDTH_A").unwrap();
+    let twin = dir.path().join("twin.v");
+    std::fs::write(
+        &twin,
+        format!(
+            "{}    wire [3:0] twin_narrow = ADDRAWRADDR;\n{}",
+            &model[..at],
+            &model[at..]
+        ),
+    )
+    .unwrap();
+    let warnings = lint_module(dir.path(), &twin, "RAMB8BWER");
+    assert!(
+        warnings.contains("%Warning-WIDTH") && warnings.contains("twin_narrow"),
+        "{warnings}"
+    );
+}
+
 #[test]
 fn a_design_that_would_not_fit_is_refused_and_nothing_written() {
     let dir = tempfile::tempdir().unwrap();
@@ -318,7 +395,12 @@ fn one_hough_bank_is_one_ramb16_on_spartan6() {
     use rust_hdl::prelude::*;
     let mut bank = perch_hdl::hough_bank::HoughBank::new(&perch_hdl::Params::default());
     bank.connect_all();
-    let r = perch::report::synthesize_block(&generate_verilog(&bank), "top", "xc6s").unwrap();
+    let r = perch::report::synthesize_block(
+        &generate_verilog(&bank),
+        "top",
+        perch::board::Family::Spartan6,
+    )
+    .unwrap();
     let count = |cell: &str| r.cells.get(cell).copied().unwrap_or(0);
     assert_eq!(count("RAMB8BWER"), 0, "{:?}", r.cells);
     assert_eq!(count("RAMB16BWER"), 1, "{:?}", r.cells);

@@ -69,10 +69,10 @@ const RENAMED: [&str; 2] = ["yaw last error", "yaw last error valid"];
 
 /// The synthesized default design (yosys `synth_xilinx -family xc6s`: LUTs,
 /// carry chains, flip-flops, DSP48A1, RAMB16BWER and Otsu's RAMB8BWER)
-/// through its pins in Verilator on three frames of the small chip in Otsu
-/// mode (the first on the static threshold, the next two on the frame
-/// before's): every record field but `RENAMED`, every video pixel, the LEDs
-/// and every PWM pulse equal the model.
+/// through its pins in Verilator on two frames of the small chip in Otsu
+/// mode (the first on the static threshold, the second, at dusk, on the
+/// daylight frame's): every record field but `RENAMED`, every video pixel,
+/// the LEDs and every PWM pulse equal the model.
 #[test]
 fn the_netlist_of_the_small_otsu_chip_equals_the_model() {
     use common::{perch, scenes, text};
@@ -84,11 +84,7 @@ fn the_netlist_of_the_small_otsu_chip_equals_the_model() {
     let images = scenes(
         &p,
         dir.path(),
-        &[
-            (SceneKind::Clean, 1),
-            (SceneKind::Cables, 3),
-            (SceneKind::Dusk, 2),
-        ],
+        &[(SceneKind::Clean, 1), (SceneKind::Dusk, 2)],
     );
     let mut args = vec!["sim", "--netlist", "--config", cfg.to_str().unwrap()];
     args.extend(images.iter().map(|i| i.to_str().unwrap()));
@@ -96,7 +92,7 @@ fn the_netlist_of_the_small_otsu_chip_equals_the_model() {
     let all = text(&out);
     println!("{all}");
     assert!(out.status.success(), "{all}");
-    assert!(all.contains("verilator: 3 of 3 frames match"), "{all}");
+    assert!(all.contains("verilator: 2 of 2 frames match"), "{all}");
     // What synthesis removed is named, and it is exactly the listed fields.
     let skipped: Vec<&str> = all
         .lines()

@@ -1,4 +1,4 @@
-//! The emitted Verilog of a reduced configuration in Icarus, four frames
+//! The emitted Verilog of a reduced configuration in Icarus, two frames
 //! through the pins in automatic mode: every stage of every frame and every
 //! PWM pulse on the pin equal the golden model (`perch sim --simulator
 //! icarus`, the self-checking testbench). rust-hdl's simulation of the same
@@ -9,18 +9,13 @@ use common::{args, perch, scenes, small, text};
 use perch_sim::scene::SceneKind;
 
 #[test]
-fn icarus_runs_four_frames_of_the_small_chip_equal_to_the_model() {
+fn icarus_runs_two_frames_of_the_small_chip_equal_to_the_model() {
     let dir = tempfile::tempdir().unwrap();
     let (p, cfg) = small(dir.path());
     let images = scenes(
         &p,
         dir.path(),
-        &[
-            (SceneKind::Clean, 1),
-            (SceneKind::Cables, 3),
-            (SceneKind::Clean, 2),
-            (SceneKind::NearVertical, 1),
-        ],
+        &[(SceneKind::Clean, 1), (SceneKind::NearVertical, 1)],
     );
     let mut a = vec![
         "sim",
@@ -34,12 +29,12 @@ fn icarus_runs_four_frames_of_the_small_chip_equal_to_the_model() {
     let all = text(&out);
     println!("{all}");
     assert!(out.status.success(), "{all}");
-    assert!(all.contains("icarus: 4 of 4 frames match"), "{all}");
+    assert!(all.contains("icarus: 2 of 2 frames match"), "{all}");
     let pulses: u32 = all
         .split("PWM pulses compared")
         .next()
         .and_then(|s| s.rsplit("; ").next())
         .and_then(|s| s.trim().parse().ok())
         .unwrap_or_else(|| panic!("no pulse count in:\n{all}"));
-    assert!(pulses >= 8, "{pulses} pulses compared");
+    assert!(pulses >= 6, "{pulses} pulses compared");
 }

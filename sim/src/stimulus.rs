@@ -510,6 +510,16 @@ impl Receiver {
     pub fn end_ps(&self) -> u64 {
         self.trigger.end_ps().max(self.manual.end_ps())
     }
+
+    /// When a run of `end_ps` must go on to for this receiver: `None` when
+    /// its pulses end with the run; for a scenario whose pulses go on longer
+    /// (more than a receiver period past `end_ps`), a PWM frame after its
+    /// last pulse, so that the pulse is selected and its frame on the pin.
+    pub fn overrun_ps(&self, p: &Params, end_ps: u64) -> Option<u64> {
+        let us = 1_000_000;
+        (self.end_ps() > end_ps + rc_period_us(p) as u64 * us)
+            .then(|| self.end_ps() + p.pwm.period_us as u64 * us)
+    }
 }
 
 /// The trigger channel's pulse in manual mode (the switch off).
@@ -569,18 +579,26 @@ impl TriggerSchedule {
     }
 }
 
-/// How long a run may go on after the camera's last frame: two PWM frames
-/// (the last command reaches the pin) and 4 ms for the post-frame work.
+/// How long a run goes on after the camera's stream: 4 ms for the post-frame
+/// work, then up to a PWM frame until the last result's command is latched
+/// and the longest pulse it can be on the pin.
 pub fn tail_us(p: &Params) -> u64 {
-    2 * p.pwm.period_us as u64 + 4_000
+    let longest = p.c_plus_us().max(p.rc.valid_max_us).max(p.pwm.stable_us);
+    POST_FRAME_US + p.pwm.period_us as u64 + longest as u64
 }
 
-/// When a co-simulation of `frames` frames ends: reset, the frames, one
-/// frame more, and the tail.
+/// The time allowed for the post-frame work after a stream's last frame.
+pub const POST_FRAME_US: u64 = 4_000;
+
+/// The PCLK cycles of `dvp_stream` for `frames` well-formed frames of `t`.
+pub fn stream_cycles(p: &Params, t: &CameraTiming, frames: usize) -> u64 {
+    t.lead_cycles + frames as u64 * t.frame_cycles(p) + t.vsync_cycles + TRAIL_CYCLES as u64
+}
+
+/// When a co-simulation of `frames` frames ends: reset, the camera's
+/// stream, and the tail.
 pub fn run_end_ps(p: &Params, timing: &CameraTiming, frames: usize) -> u64 {
-    reset_ps(p)
-        + (frames as u64 + 1) * timing.frame_cycles(p) * timing.pclk_ps
-        + tail_us(p) * 1_000_000
+    reset_ps(p) + stream_cycles(p, timing, frames) * timing.pclk_ps + tail_us(p) * 1_000_000
 }
 
 /// How long the testbenches hold the chip in reset: 20 system clocks.

@@ -17,6 +17,7 @@
 // against the RTL memory; the TDP paths are the RAMB16BWER model's, unexercised.
 // A behavioural model: its edges compute the word with blocking assignments
 // and write the array from both ports' clocks, as the primitive does.
+/* verilator lint_off DECLFILENAME */
 /* verilator lint_off BLKSEQ */
 /* verilator lint_off MULTIDRIVEN */
 module RAMB8BWER(
@@ -268,3 +269,4 @@ module RAMB8BWER(
 endmodule
 /* verilator lint_on MULTIDRIVEN */
 /* verilator lint_on BLKSEQ */
+/* verilator lint_on DECLFILENAME */

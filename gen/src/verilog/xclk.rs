@@ -291,113 +291,20 @@ pub fn plan_hz(plan: XclkPlan, input_hz: u32) -> f64 {
 /// Behavioural models of DCM_SP, MMCME2_BASE, ODDR2, ODDR, EHXPLLL, ODDRX1F and (with
 /// `with_bufg`; yosys's cells_sim.v has its own) BUFG, for simulation only.
 pub fn models(with_bufg: bool) -> String {
-    let bufg = if with_bufg {
-        "module BUFG(input wire I, output wire O);\n    assign O = I;\nendmodule\n\n"
-    } else {
-        ""
-    };
-    format!(
-        "// SIMULATION MODELS, not for synthesis: the Xilinx clock primitives perch_xclk\n\
-         // uses, written for perch from their documented behaviour (UG382, UG472,\n\
-         // UG381, UG471): the output frequency from the measured input period and\n\
-         // the ratio, LOCKED after 8 input clocks; no\n\
-         // phase alignment, jitter, duty-cycle or attribute checks. Not Xilinx's models.\n\
-         // Delays are in ns: compile after a file with `timescale 1ns/1ps (the testbench).\n\
-         // verilator lint_off DECLFILENAME\n\
-         // verilator lint_off BLKSEQ\n\
-         // verilator lint_off UNUSEDSIGNAL\n\
-         // verilator lint_off UNUSEDPARAM\n\
-         // verilator lint_off MULTIDRIVEN\n\
-         {bufg}\
-         module DCM_SP #(\n\
-         \x20   parameter integer CLKFX_MULTIPLY = 4,\n\
-         \x20   parameter integer CLKFX_DIVIDE = 1,\n\
-         \x20   parameter real CLKIN_PERIOD = 10.0,\n\
-         \x20   parameter CLK_FEEDBACK = \"1X\"\n\
-         ) (\n\
-         \x20   input wire CLKIN, CLKFB, RST, PSEN, PSCLK, PSINCDEC, DSSEN,\n\
-         \x20   output reg CLKFX = 1'b0,\n\
-         \x20   output reg LOCKED = 1'b0\n\
-         );\n\
-         \x20   // CLKIN_PERIOD is the tools' hint; the output follows the input itself.\n\
-         \x20   localparam real RATIO = 1.0 * CLKFX_DIVIDE / CLKFX_MULTIPLY;\n\
-         {dcm_lock}\
-         endmodule\n\n\
-         module MMCME2_BASE #(\n\
-         \x20   parameter real CLKIN1_PERIOD = 10.0,\n\
-         \x20   parameter real CLKFBOUT_MULT_F = 5.0,\n\
-         \x20   parameter integer DIVCLK_DIVIDE = 1,\n\
-         \x20   parameter real CLKOUT0_DIVIDE_F = 1.0\n\
-         ) (\n\
-         \x20   input wire CLKIN1, CLKFBIN, PWRDWN, RST,\n\
-         \x20   output wire CLKFBOUT,\n\
-         \x20   output reg CLKOUT0 = 1'b0,\n\
-         \x20   output reg LOCKED = 1'b0\n\
-         );\n\
-         \x20   localparam real RATIO = DIVCLK_DIVIDE * CLKOUT0_DIVIDE_F / CLKFBOUT_MULT_F;\n\
-         \x20   assign CLKFBOUT = CLKIN1;\n\
-         {mmcm_lock}\
-         endmodule\n\n\
-         module ODDR2 #(\n\
-         \x20   parameter DDR_ALIGNMENT = \"NONE\",\n\
-         \x20   parameter [0:0] INIT = 1'b0,\n\
-         \x20   parameter SRTYPE = \"SYNC\"\n\
-         ) (\n\
-         \x20   output reg Q = INIT,\n\
-         \x20   input wire C0, C1, CE, D0, D1, R, S\n\
-         );\n\
-         \x20   // C1 is C0 inverted here: a rising C0 takes D0, a rising C1 takes D1.\n\
-         \x20   always @(posedge C0 or posedge C1)\n\
-         \x20       if (R) Q <= 1'b0; else if (S) Q <= 1'b1; else if (CE) Q <= C0 ? D0 : D1;\n\
-         endmodule\n\n\
-         module ODDR #(\n\
-         \x20   parameter DDR_CLK_EDGE = \"OPPOSITE_EDGE\",\n\
-         \x20   parameter [0:0] INIT = 1'b0,\n\
-         \x20   parameter SRTYPE = \"SYNC\"\n\
-         ) (\n\
-         \x20   output reg Q = INIT,\n\
-         \x20   input wire C, CE, D1, D2, R, S\n\
-         );\n\
-         \x20   always @(C)\n\
-         \x20       if (R) Q <= 1'b0; else if (S) Q <= 1'b1; else if (CE) Q <= C ? D1 : D2;\n\
-         endmodule\n\
-         // verilator lint_on MULTIDRIVEN\n\
-         // verilator lint_on UNUSEDPARAM\n\
-         // verilator lint_on UNUSEDSIGNAL\n\
-         // verilator lint_on BLKSEQ\n\
-         // verilator lint_on DECLFILENAME\n\n\
-         {ecp5}",
-        dcm_lock = lock_and_run("CLKIN", "CLKFX"),
-        mmcm_lock = lock_and_run("CLKIN1", "CLKOUT0"),
-        ecp5 = ECP5_MODELS,
-    )
+    let bufg = if with_bufg { BUFG_MODEL } else { "" };
+    format!("{bufg}{XILINX_CLOCK_MODELS}\n{ECP5_MODELS}")
 }
+
+/// BUFG as a wire (the clock buffer has no behaviour to model).
+const BUFG_MODEL: &str = "// verilator lint_off DECLFILENAME\n\
+    module BUFG(input wire I, output wire O);\n    assign O = I;\nendmodule\n\
+    // verilator lint_on DECLFILENAME\n\n";
+
+/// The Xilinx primitives' simulation models (DCM_SP, MMCME2_BASE, ODDR2, ODDR).
+pub const XILINX_CLOCK_MODELS: &str = include_str!("xilinx_clocks.v");
 
 /// The ECP5 primitives' simulation models (EHXPLLL, ODDRX1F).
 pub const ECP5_MODELS: &str = include_str!("ecp5_models.v");
-
-/// A clock model's body: `input`'s period measured between its rising
-/// edges, LOCKED after 8 of them (cleared by RST), then `output` at the
-/// measured period times `RATIO` (so a wrong input clock or a wrong
-/// multiplier shows at the output, whatever CLKIN_PERIOD says).
-fn lock_and_run(input: &str, output: &str) -> String {
-    format!(
-        "    integer edges = 0;\n\
-         \x20   realtime last = 0.0, period = 0.0;\n\
-         \x20   always @(posedge {input} or posedge RST)\n\
-         \x20       if (RST) begin edges <= 0; LOCKED <= 1'b0; end\n\
-         \x20       else begin\n\
-         \x20           period = $realtime - last;\n\
-         \x20           last = $realtime;\n\
-         \x20           if (edges < 8) edges <= edges + 1;\n\
-         \x20           else LOCKED <= 1'b1;\n\
-         \x20       end\n\
-         \x20   always begin\n\
-         \x20       if (LOCKED) begin #(period * RATIO / 2.0); {output} = ~{output}; end\n\
-         \x20       else begin #1; {output} = 1'b0; end\n\
-         \x20   end\n"
-    )
-}
 
 #[cfg(test)]
 mod tests {

@@ -63,9 +63,10 @@ pub struct BinarizeParams {
     pub y_threshold: u32,
     /// `static` or `otsu`.
     pub mode: ThresholdMode,
-    /// Otsu's threshold is searched within these bounds (Y10, multiples of
-    /// the histogram's 4-level bins).
+    /// The lower bound of Otsu's threshold search (Y10, a multiple of the
+    /// histogram's 4-level bins).
     pub otsu_min: u32,
+    /// The upper bound of Otsu's search (Y10, a multiple of 4).
     pub otsu_max: u32,
     /// Otsu's threshold is used only when the means of its two classes are at
     /// least this far apart (Y10); otherwise `y_threshold` (sky alone).
@@ -173,6 +174,7 @@ pub enum Controller {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct YawParams {
+    /// The control law: `p` (eq. 2, the paper's), `pd` or `pid`.
     pub controller: Controller,
     /// T_d in frames (with `pd` and `pid`).
     pub derivative_frames: f64,
@@ -185,8 +187,9 @@ pub struct YawParams {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RcParams {
-    /// A receiver pulse is well formed when its width is within these bounds (µs).
+    /// A receiver pulse is well formed when its width is at least this (µs) ...
     pub valid_min_us: u32,
+    /// The upper bound of a well-formed pulse (µs).
     pub valid_max_us: u32,
     /// With no well-formed pulse for this long a channel is lost (ms).
     pub timeout_ms: u32,

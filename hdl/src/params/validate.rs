@@ -217,7 +217,7 @@ impl Params {
             return Err(invalid(
                 "rc.valid_max_us",
                 format!(
-                    "must be in rc.valid_min_us ({})..={max_hi} (below pwm.period_us, {}, and the                      hardware's {PULSE_BITS}-bit pulse count), got {}",
+                    "must be in rc.valid_min_us ({})..={max_hi} (below pwm.period_us, {}, and the hardware's {PULSE_BITS}-bit pulse count), got {}",
                     rc.valid_min_us, p.period_us, rc.valid_max_us
                 ),
             ));
