@@ -89,11 +89,16 @@ impl Port {
 
     /// The Verilog declaration's range, `[9:0] ` or nothing for one bit.
     pub fn range(&self) -> String {
-        if self.width == 1 {
-            String::new()
-        } else {
-            format!("[{}:0] ", self.width - 1)
-        }
+        range(self.width)
+    }
+}
+
+/// A declaration's range for `width` bits: `[9:0] `, or nothing for one bit.
+pub fn range(width: usize) -> String {
+    if width == 1 {
+        String::new()
+    } else {
+        format!("[{}:0] ", width - 1)
     }
 }
 

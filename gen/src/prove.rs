@@ -21,7 +21,7 @@
 //! the trace (ABC's witness, kept), or `NOT PROVED` when the step fails and
 //! no trace is found (a weak invariant or a deep bug: not told apart).
 
-use crate::ports::Dir;
+use crate::ports::{range, Dir};
 use crate::tools::{self, Tool};
 use anyhow::{bail, Context, Result};
 use perch_hdl::layout::{COUNT_BITS, PULSE_BITS, PWM_COUNT_BITS, SLICE_ADDR_BITS, TICK_BITS};
@@ -368,14 +368,6 @@ fn module_ports(verilog: &str, module: &str) -> Result<Vec<(Dir, usize, String)>
         bail!("module {module} declares no ports");
     }
     Ok(out)
-}
-
-fn range(w: usize) -> String {
-    if w == 1 {
-        String::new()
-    } else {
-        format!("[{}:0] ", w - 1)
-    }
 }
 
 /// The formal wrapper of `prop`.

@@ -23,7 +23,7 @@ use perch_sim::expect::{
     pwm_frames, record_fields, FaultExpectations, Field, FrameRecord, Stage, When, BANK_WORDS,
     OUTCOME_COMMAND,
 };
-use perch_sim::faults::{stream_end_ps, Fault, FaultKind};
+use perch_sim::faults::{stream_end_ps, Fault, FaultKind, FAULT_WORD};
 use perch_sim::stimulus::{
     reset_ps, system_clock_ps, tail_us, CameraTiming, RcTrain, Receiver, POST_FRAME_US,
 };
@@ -41,6 +41,23 @@ pub struct Testbench {
     /// Record fields not compared (a netlist's registers that synthesis
     /// removed or renamed).
     pub uncompared: Vec<String>,
+}
+
+/// The camera process's registers for a slot's fault, unpacked from its
+/// table word as `perch_sim::faults::FAULT_WORD` lays it out.
+fn fault_fields() -> String {
+    FAULT_WORD
+        .iter()
+        .map(|f| {
+            let reg = match f.name {
+                "kind" => "fk",
+                "row" => "frow",
+                "col" => "fcol",
+                _ => "famt",
+            };
+            format!("      {reg} = slot_tab[f]{};\n", f.slice())
+        })
+        .collect()
 }
 
 /// Where the hardware holds a record field.
@@ -484,11 +501,7 @@ module perch_tb;
     repeat ({lead}) @(negedge cam_pclk);
     for (f = 0; f < SLOTS; f = f + 1) begin
       cam_slot = f;
-      fk = slot_tab[f][47:44];
-      frow = slot_tab[f][43:32];
-      fcol = slot_tab[f][31:20];
-      famt = slot_tab[f][19:0];
-{camera_frame}    end
+{fault_fields}{camera_frame}    end
     fk = 0;
     cam_vsync = 1'b1;
     repeat (VSYNC_CYCLES) @(negedge cam_pclk);
@@ -788,6 +801,7 @@ endmodule
         scan = Phase::Scan as u64,
         hold = Phase::Hold as u64,
         camera_params = camera_localparams(p, timing),
+        fault_fields = fault_fields(),
         camera_frame = camera_frame("pixels[(f*H + prow)*W + pcol]", ""),
         clocks = clocks(p, timing),
         dut = testbench_dut(p),

@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{perch, rerun_in_verilator, scenes, small, text};
+use common::{perch, rerun_in_verilator, scenes, sim_matches, small, text};
 use perch::cosim::{build_and_run, Simulator};
 use perch::verilog::xclk::{self, models, XclkPlan};
 use perch_sim::scene::SceneKind;
@@ -107,10 +107,7 @@ fn the_chips_telemetry_decodes_to_what_perch_detect_prints() {
         log.to_str().unwrap(),
     ];
     args.extend(images.iter().map(|i| i.to_str().unwrap()));
-    let out = perch(&args);
-    let all = text(&out);
-    assert!(out.status.success(), "{all}");
-    assert!(all.contains("verilator: 4 of 4 frames match"), "{all}");
+    let all = sim_matches(&args, "verilator", 4);
     assert!(all.contains("SCCB 3 writes"), "{all}");
     assert!(all.contains("UART 148 bytes"), "{all}");
 
@@ -189,10 +186,7 @@ fn an_8_bit_camera_equals_the_model_through_the_pins() {
     );
     let mut args = vec!["sim", "--config", cfg.to_str().unwrap()];
     args.extend(images.iter().map(|i| i.to_str().unwrap()));
-    let out = perch(&args);
-    let all = text(&out);
-    assert!(out.status.success(), "{all}");
-    assert!(all.contains("verilator: 2 of 2 frames match"), "{all}");
+    sim_matches(&args, "verilator", 2);
     let v = std::fs::read_to_string(dir.path().join("eight.toml")).unwrap();
     assert!(v.contains("data_bits = 8"));
 }

@@ -3,7 +3,7 @@
 //! and corrupted expectations the checker must catch.
 
 mod common;
-use common::{perch, rerun_in_verilator, save, scenes, small, text};
+use common::{perch, rerun_in_verilator, save, scenes, sim_matches, small, text};
 use perch_hdl::Params;
 use perch_sim::frame::Frame;
 use perch_sim::model::{geometry, Detector, Mode};
@@ -360,10 +360,7 @@ fn pid_control_equals_the_model_at_chip_level() {
         .collect();
     let mut args = vec!["sim", "--config", cfg.to_str().unwrap()];
     args.extend(paths.iter().map(|p| p.to_str().unwrap()));
-    let out = perch(&args);
-    let all = text(&out);
-    assert!(out.status.success(), "{all}");
-    assert!(all.contains("verilator: 6 of 6 frames match"), "{all}");
+    sim_matches(&args, "verilator", 6);
 }
 
 /// The receiver scenarios through the emitted Verilog: the operator's

@@ -75,7 +75,7 @@ const RENAMED: [&str; 2] = ["yaw last error", "yaw last error valid"];
 /// the LEDs and every PWM pulse equal the model.
 #[test]
 fn the_netlist_of_the_small_otsu_chip_equals_the_model() {
-    use common::{perch, scenes, text};
+    use common::{scenes, sim_matches};
     use perch_sim::scene::SceneKind;
     let dir = tempfile::tempdir().unwrap();
     let p = perch_sim::configs::chip_otsu_64x48();
@@ -88,11 +88,7 @@ fn the_netlist_of_the_small_otsu_chip_equals_the_model() {
     );
     let mut args = vec!["sim", "--netlist", "--config", cfg.to_str().unwrap()];
     args.extend(images.iter().map(|i| i.to_str().unwrap()));
-    let out = perch(&args);
-    let all = text(&out);
-    println!("{all}");
-    assert!(out.status.success(), "{all}");
-    assert!(all.contains("verilator: 2 of 2 frames match"), "{all}");
+    let all = sim_matches(&args, "verilator", 2);
     // What synthesis removed is named, and it is exactly the listed fields.
     let skipped: Vec<&str> = all
         .lines()

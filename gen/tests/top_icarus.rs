@@ -5,7 +5,7 @@
 //! chip is `sim/tests/top.rs`.
 
 mod common;
-use common::{args, perch, scenes, small, text};
+use common::{args, scenes, sim_matches, small};
 use perch_sim::scene::SceneKind;
 
 #[test]
@@ -25,11 +25,7 @@ fn icarus_runs_two_frames_of_the_small_chip_equal_to_the_model() {
         cfg.to_str().unwrap(),
     ];
     a.extend(args(&images));
-    let out = perch(&a);
-    let all = text(&out);
-    println!("{all}");
-    assert!(out.status.success(), "{all}");
-    assert!(all.contains("icarus: 2 of 2 frames match"), "{all}");
+    let all = sim_matches(&a, "icarus", 2);
     let pulses: u32 = all
         .split("PWM pulses compared")
         .next()

@@ -71,6 +71,46 @@ impl FaultKind {
     }
 }
 
+/// A field of a packed word: its name, lowest bit and width.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct WordField {
+    pub name: &'static str,
+    pub low: u32,
+    pub bits: u32,
+}
+
+impl WordField {
+    /// Its bits as a Verilog part-select, `[47:44]`.
+    pub fn slice(&self) -> String {
+        format!("[{}:{}]", self.low + self.bits - 1, self.low)
+    }
+}
+
+/// The fault word of the testbench's table, declared once: the kind's code
+/// (0 for none), the row, the column and the amount, in these bits.
+pub const FAULT_WORD: [WordField; 4] = [
+    WordField {
+        name: "kind",
+        low: 44,
+        bits: 4,
+    },
+    WordField {
+        name: "row",
+        low: 32,
+        bits: 12,
+    },
+    WordField {
+        name: "col",
+        low: 20,
+        bits: 12,
+    },
+    WordField {
+        name: "amount",
+        low: 0,
+        bits: 20,
+    },
+];
+
 /// What the chip does with a faulty frame.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Effect {
@@ -134,12 +174,19 @@ impl Fault {
         }
     }
 
-    /// The word of the testbench's fault table.
+    /// The word of the testbench's fault table (`FAULT_WORD`'s fields).
     pub fn word(&self) -> u64 {
-        (self.kind.code() << 44)
-            | ((self.row as u64 & 0xFFF) << 32)
-            | ((self.col as u64 & 0xFFF) << 20)
-            | (self.amount as u64 & 0xF_FFFF)
+        let values = [
+            self.kind.code(),
+            self.row as u64,
+            self.col as u64,
+            self.amount as u64,
+        ];
+        FAULT_WORD
+            .iter()
+            .zip(values)
+            .map(|(f, v)| (v & ((1 << f.bits) - 1)) << f.low)
+            .fold(0, |w, field| w | field)
     }
 
     pub fn describe(&self) -> String {

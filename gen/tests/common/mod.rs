@@ -55,6 +55,20 @@ pub fn small(dir: &Path) -> (Params, PathBuf) {
     (p, cfg)
 }
 
+/// `perch ARGS` (a `sim` run), printed; it must succeed with every one of
+/// `frames` frames matching in `simulator`. What it printed.
+pub fn sim_matches(args: &[&str], simulator: &str, frames: usize) -> String {
+    let out = perch(args);
+    let all = text(&out);
+    println!("{all}");
+    let verdict = format!("{simulator}: {frames} of {frames} frames match");
+    assert!(
+        out.status.success() && all.contains(&verdict),
+        "want `{verdict}`:\n{all}"
+    );
+    all
+}
+
 /// Paths as arguments.
 pub fn args(paths: &[PathBuf]) -> Vec<&str> {
     paths.iter().map(|p| p.to_str().unwrap()).collect()
