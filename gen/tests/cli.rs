@@ -211,6 +211,10 @@ fn bad_config_key_and_value_are_named() {
         "{}",
         text(&out.stderr)
     );
+    // `--config` is global: before the subcommand it is the same option.
+    let before = perch(&["--config", cfg.to_str().unwrap(), "config"]);
+    assert_eq!(before.status.code(), Some(2));
+    assert_eq!(text(&before.stderr), text(&out.stderr));
 }
 
 #[test]
