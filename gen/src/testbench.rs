@@ -53,7 +53,8 @@ fn fault_fields() -> String {
                 "kind" => "fk",
                 "row" => "frow",
                 "col" => "fcol",
-                _ => "famt",
+                "amount" => "famt",
+                other => unreachable!("no camera register for fault field `{other}`"),
             };
             format!("      {reg} = slot_tab[f]{};\n", f.slice())
         })
@@ -359,7 +360,8 @@ pub fn testbench(
     let uart_line_ps =
         perch_hdl::telemetry::LINE_CHARS as u64 * 10 * 1_000_000_000_000 / p.telemetry.baud as u64;
     let stream_end = stream_end_ps(p, timing, plan);
-    let lines_end = stream_end - (tail_us(p) - POST_FRAME_US) * 1_000_000 + 2 * uart_line_ps;
+    let camera_end = stream_end - tail_us(p) * 1_000_000;
+    let lines_end = camera_end + POST_FRAME_US * 1_000_000 + 2 * uart_line_ps;
     // The run is done once the last frame's command is on the pin, the
     // bring-up's lines are out and a receiver that goes on longer is
     // through; these are time limits.

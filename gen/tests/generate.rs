@@ -141,24 +141,13 @@ fn verilator_lint_wall_is_silent_on_the_emitted_verilog() {
     )
     .unwrap();
     for file in [committed().join("perch_top.v"), nexys.join("perch_top.v")] {
-        let out = tools::run(
-            Tool::Verilator,
-            &[
-                "--lint-only",
-                "-Wall",
-                "--timing",
-                "--top-module",
-                "perch_top",
-                file.to_str().unwrap(),
-                "models.v",
-            ],
+        let text = lint(
             dir.path(),
-            Duration::from_secs(300),
-        )
-        .unwrap();
-        let text = out.stderr;
+            &[file.to_str().unwrap(), "models.v"],
+            "perch_top",
+        );
         assert!(
-            out.status.success() && !text.contains("%Warning") && !text.contains("%Error"),
+            text.is_empty(),
             "{}:\n{}",
             file.display(),
             text.lines().take(40).collect::<Vec<_>>().join("\n")
@@ -166,23 +155,15 @@ fn verilator_lint_wall_is_silent_on_the_emitted_verilog() {
     }
 }
 
-/// Verilator's full lint of `file`'s module `module`, alone: its warnings.
-fn lint_module(dir: &Path, file: &Path, module: &str) -> String {
-    let out = tools::run(
-        Tool::Verilator,
-        &[
-            "--lint-only",
-            "-Wall",
-            "--timing",
-            "--top-module",
-            module,
-            file.to_str().unwrap(),
-        ],
-        dir,
-        Duration::from_secs(120),
-    )
-    .unwrap();
-    if out.status.success() {
+/// Verilator's full lint of module `module` in `files`: its warnings and
+/// errors, or nothing.
+fn lint(dir: &Path, files: &[&str], module: &str) -> String {
+    let mut args = vec!["--lint-only", "-Wall", "--timing", "--top-module", module];
+    args.extend_from_slice(files);
+    let out = tools::run(Tool::Verilator, &args, dir, Duration::from_secs(300)).unwrap();
+    let clean =
+        out.status.success() && !out.stderr.contains("%Warning") && !out.stderr.contains("%Error");
+    if clean {
         String::new()
     } else {
         out.stderr
@@ -216,13 +197,13 @@ fn every_fixed_verilog_file_is_lint_clean_on_its_own() {
             .collect();
         assert!(!names.is_empty(), "{}: no module", file.display());
         for m in names {
-            let warnings = lint_module(dir.path(), file, m);
+            let warnings = lint(dir.path(), &[file.to_str().unwrap()], m);
             assert!(warnings.is_empty(), "{} {m}:\n{warnings}", file.display());
             modules += 1;
         }
     }
     assert_eq!(files.len(), 4, "{files:?}");
-    assert_eq!(modules, 8);
+    assert_eq!(modules, 9);
     // The broken twin: a 13-bit address into 4 bits in the RAMB8BWER model.
     let model = std::fs::read_to_string(src.join("ramb8bwer.v")).unwrap();
     let at = model.find("    parameter integer DATA_WIDTH_A").unwrap();
@@ -236,7 +217,7 @@ fn every_fixed_verilog_file_is_lint_clean_on_its_own() {
         ),
     )
     .unwrap();
-    let warnings = lint_module(dir.path(), &twin, "RAMB8BWER");
+    let warnings = lint(dir.path(), &[twin.to_str().unwrap()], "RAMB8BWER");
     assert!(
         warnings.contains("%Warning-WIDTH") && warnings.contains("twin_narrow"),
         "{warnings}"

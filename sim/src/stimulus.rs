@@ -668,6 +668,23 @@ mod tests {
     use super::*;
 
     #[test]
+    fn stream_cycles_is_the_length_of_the_stream() {
+        for p in [Params::default(), crate::configs::chip_64x48()] {
+            let frames: Vec<Frame> = (0..3)
+                .map(|_| Frame {
+                    width: p.frame.width as usize,
+                    height: p.frame.height as usize,
+                    y: vec![512; (p.frame.width * p.frame.height) as usize],
+                })
+                .collect();
+            for t in [CameraTiming::for_params(&p), CameraTiming::fast(&p)] {
+                let stream = dvp_stream(&camera_lines(&p, &frames), &t);
+                assert_eq!(stream_cycles(&p, &t, 3), stream.len() as u64);
+            }
+        }
+    }
+
+    #[test]
     fn the_default_camera_is_vga_at_30_fps() {
         let p = Params::default();
         let t = CameraTiming::for_params(&p);

@@ -9,21 +9,20 @@
 // verilator lint_off UNUSEDSIGNAL
 // verilator lint_off UNUSEDPARAM
 // verilator lint_off MULTIDRIVEN
-module DCM_SP #(
-    parameter integer CLKFX_MULTIPLY = 4,
-    parameter integer CLKFX_DIVIDE = 1,
-    parameter real CLKIN_PERIOD = 10.0,
-    parameter CLK_FEEDBACK = "1X"
+// Both clock managers' output: IN's period measured between its rising
+// edges, LOCKED after 8 of them (cleared by RST), then OUT at the measured
+// period times RATIO (so a wrong input clock or a wrong multiplier shows at
+// the output, whatever CLKIN_PERIOD says).
+module perch_measured_clock #(
+    parameter real RATIO = 1.0
 ) (
-    input wire CLKIN, CLKFB, RST, PSEN, PSCLK, PSINCDEC, DSSEN,
-    output reg CLKFX = 1'b0,
+    input wire IN, RST,
+    output reg OUT = 1'b0,
     output reg LOCKED = 1'b0
 );
-    // CLKIN_PERIOD is the tools' hint; the output follows the input itself.
-    localparam real RATIO = 1.0 * CLKFX_DIVIDE / CLKFX_MULTIPLY;
     integer edges = 0;
     realtime last = 0.0, period = 0.0;
-    always @(posedge CLKIN or posedge RST)
+    always @(posedge IN or posedge RST)
         if (RST) begin edges <= 0; LOCKED <= 1'b0; end
         else begin
             period = $realtime - last;
@@ -32,9 +31,24 @@ module DCM_SP #(
             else LOCKED <= 1'b1;
         end
     always begin
-        if (LOCKED) begin #(period * RATIO / 2.0); CLKFX = ~CLKFX; end
-        else begin #1; CLKFX = 1'b0; end
+        if (LOCKED) begin #(period * RATIO / 2.0); OUT = ~OUT; end
+        else begin #1; OUT = 1'b0; end
     end
+endmodule
+
+module DCM_SP #(
+    parameter integer CLKFX_MULTIPLY = 4,
+    parameter integer CLKFX_DIVIDE = 1,
+    parameter real CLKIN_PERIOD = 10.0,
+    parameter CLK_FEEDBACK = "1X"
+) (
+    input wire CLKIN, CLKFB, RST, PSEN, PSCLK, PSINCDEC, DSSEN,
+    output wire CLKFX,
+    output wire LOCKED
+);
+    // CLKIN_PERIOD is the tools' hint; the output follows the input itself.
+    localparam real RATIO = 1.0 * CLKFX_DIVIDE / CLKFX_MULTIPLY;
+    perch_measured_clock #(.RATIO(RATIO)) out(.IN(CLKIN), .RST(RST), .OUT(CLKFX), .LOCKED(LOCKED));
 endmodule
 
 module MMCME2_BASE #(
@@ -45,25 +59,12 @@ module MMCME2_BASE #(
 ) (
     input wire CLKIN1, CLKFBIN, PWRDWN, RST,
     output wire CLKFBOUT,
-    output reg CLKOUT0 = 1'b0,
-    output reg LOCKED = 1'b0
+    output wire CLKOUT0,
+    output wire LOCKED
 );
     localparam real RATIO = DIVCLK_DIVIDE * CLKOUT0_DIVIDE_F / CLKFBOUT_MULT_F;
     assign CLKFBOUT = CLKIN1;
-    integer edges = 0;
-    realtime last = 0.0, period = 0.0;
-    always @(posedge CLKIN1 or posedge RST)
-        if (RST) begin edges <= 0; LOCKED <= 1'b0; end
-        else begin
-            period = $realtime - last;
-            last = $realtime;
-            if (edges < 8) edges <= edges + 1;
-            else LOCKED <= 1'b1;
-        end
-    always begin
-        if (LOCKED) begin #(period * RATIO / 2.0); CLKOUT0 = ~CLKOUT0; end
-        else begin #1; CLKOUT0 = 1'b0; end
-    end
+    perch_measured_clock #(.RATIO(RATIO)) out(.IN(CLKIN1), .RST(RST), .OUT(CLKOUT0), .LOCKED(LOCKED));
 endmodule
 
 module ODDR2 #(
