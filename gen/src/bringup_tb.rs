@@ -58,201 +58,47 @@ pub fn uart_table(bytes: &[(u8, bool)]) -> String {
     s
 }
 
-/// The processes (inside `perch_tb`, after the DUT's nets).
-pub fn processes(p: &Params, timing: &CameraTiming, uart_bytes: usize) -> String {
+/// The bring-up checks' fixed part (`testbench/bringup.v`).
+pub const CHECKS_V: &str = include_str!("testbench/bringup.v");
+
+/// The localparams `CHECKS_V` reads: the camera's register table and its
+/// timing, XCLK, HSYNC, the UART and the bytes the model sends.
+pub fn localparams(p: &Params, timing: &CameraTiming, uart_bytes: usize) -> String {
     let c = &p.camera;
-    let entries = c.registers.len();
-    let setup_ns = (c.reset_us as u64 + c.boot_us as u64) * 1000;
     let bit_ns = 1e9 / p.telemetry.baud as f64;
-    let xclk_ps = 1e12 / c.xclk_hz as f64;
     let line_pclk = 2 * p.frame.width as u64 + timing.h_blank_cycles;
-    format!(
-        r#"  // ---- Bring-up: the camera's SCCB bus (an SCCB slave model) ----
-  localparam SCCB_N = {entries};
-  reg [47:0] exp_sccb [0:(SCCB_N > 0 ? SCCB_N : 1)-1];
-  initial $readmemh("exp_sccb.hex", exp_sccb);
-  integer sccb_writes = 0, sccb_bits = 0, sccb_bad = 0;
-  reg [27:0] sccb_word;
-  reg sccb_busy = 1'b0;
-  time scl_rise = 0, scl_fall = 0, sda_edge = 0, sccb_stop = 0, sccb_start = 0;
-  task sccb_mismatch;
-    input [8*48-1:0] what;
-    input integer got;
-    input integer want;
-    begin
-      sccb_bad = sccb_bad + 1;
-      mismatches = mismatches + 1;
-      if (sccb_bad <= 5)
-        $display("SCCB MISMATCH write %0d: %0s: bus %0d, want %0d", sccb_writes, what, got, want);
-    end
-  endtask
-  always @(cam_siod) begin
-    sda_edge = $time;
-    if (cam_sioc === 1'b1 && cam_siod === 1'b0) begin
-      // Start: SIOD falls while SIOC is high.
-      if (sccb_stop != 0 && $time - sccb_stop < {T_BUF_NS}) sccb_mismatch("bus free time (ns)", $time - sccb_stop, {T_BUF_NS});
-      if (sccb_writes == 0 && $time < {setup_ns}) sccb_mismatch("first start before reset and boot (ns)", $time, {setup_ns});
-      if (sccb_writes > 0 && sccb_writes <= SCCB_N && $time - sccb_stop < exp_sccb[sccb_writes-1][23:0] * 1000)
-        sccb_mismatch("pause after the write before (us)", ($time - sccb_stop) / 1000, exp_sccb[sccb_writes-1][23:0]);
-      if (cam_reset_n !== 1'b1 || cam_pwdn !== 1'b0) sccb_mismatch("camera in reset or powered down", cam_reset_n, 1);
-      sccb_busy = 1'b1;
-      sccb_bits = 0;
-      sccb_start = $time;
-    end else if (cam_sioc === 1'b1 && cam_siod === 1'b1 && sccb_busy) begin
-      // Stop: SIOD rises while SIOC is high.
-      if ($time - scl_rise < {T_SU_STO_NS}) sccb_mismatch("stop setup (ns)", $time - scl_rise, {T_SU_STO_NS});
-      // SIOC's last rise before the stop is not a bit.
-      if (sccb_bits != {WRITE_BITS} + 1) sccb_mismatch("bits in the write", sccb_bits - 1, {WRITE_BITS});
-      else if (sccb_writes >= SCCB_N) sccb_mismatch("writes", sccb_writes + 1, SCCB_N);
-      else begin
-        if (sccb_word[27:20] != exp_sccb[sccb_writes][47:40]) sccb_mismatch("address", sccb_word[27:20], exp_sccb[sccb_writes][47:40]);
-        if (sccb_word[18:11] != exp_sccb[sccb_writes][39:32]) sccb_mismatch("register", sccb_word[18:11], exp_sccb[sccb_writes][39:32]);
-        if (sccb_word[9:2] != exp_sccb[sccb_writes][31:24]) sccb_mismatch("value", sccb_word[9:2], exp_sccb[sccb_writes][31:24]);
-        if (sccb_word[19] !== 1'b1 || sccb_word[10] !== 1'b1 || sccb_word[1] !== 1'b1) sccb_mismatch("a ninth bit not released", 0, 1);
-      end
-      sccb_busy = 1'b0;
-      sccb_writes = sccb_writes + 1;
-      sccb_stop = $time;
-    end
-  end
-  always @(posedge cam_sioc) begin
-    if (sccb_busy) begin
-      if (scl_rise > sccb_start && $time - scl_rise < {T_CYC_NS}) sccb_mismatch("SIOC period (ns)", $time - scl_rise, {T_CYC_NS});
-      if ($time - scl_fall < {T_LOW_NS}) sccb_mismatch("SIOC low (ns)", $time - scl_fall, {T_LOW_NS});
-      if ($time - sda_edge < {T_SU_DAT_NS}) sccb_mismatch("data setup (ns)", $time - sda_edge, {T_SU_DAT_NS});
-      sccb_word = {{sccb_word[26:0], cam_siod === 1'b1}};
-      sccb_bits = sccb_bits + 1;
-    end
-    scl_rise = $time;
-  end
-  always @(negedge cam_sioc) begin
-    if (sccb_busy) begin
-      if (sccb_bits == 0 && $time - sccb_start < {T_HD_STA_NS}) sccb_mismatch("start hold (ns)", $time - sccb_start, {T_HD_STA_NS});
-      if (sccb_bits > 0 && $time - scl_rise < {T_HIGH_NS}) sccb_mismatch("SIOC high (ns)", $time - scl_rise, {T_HIGH_NS});
-    end
-    scl_fall = $time;
-  end
-
-  // ---- Bring-up: XCLK (the period over 1000 cycles after 100 of lock) ----
-  localparam real XCLK_PS = {xclk_ps:.3};
-  integer xclk_edges = 0;
-  realtime xclk_t0 = 0, xclk_t1 = 0;
-  always @(posedge cam_xclk) begin
-    xclk_edges = xclk_edges + 1;
-    if (xclk_edges == 100) xclk_t0 = $realtime;
-    if (xclk_edges == 1100) xclk_t1 = $realtime;
-  end
-
-  // ---- Bring-up: HSYNC, each pulse {hstart} PCLK after data enable
-  // falls (or whole line periods, {line_pclk} PCLK, after: it runs on
-  // through the vertical blanking), {hwant} PCLK long ({hwidth}, cut where
-  // the line period ends) unless a line begins; every frame has pulses ----
-  integer de_low = 0, hs_len = 0, hs_pulses = 0, hs_bad = 0, hs_slot;
-  integer hs_per_slot [0:SLOTS-1];
-  initial for (hs_slot = 0; hs_slot < SLOTS; hs_slot = hs_slot + 1) hs_per_slot[hs_slot] = 0;
-  reg hs_last = 1'b0;
-  wire hs_on = vid_hsync ^ {h_low};
-  always @(negedge cam_pclk) begin
-    if (hs_on && !hs_last) begin
-      hs_pulses = hs_pulses + 1;
-      if (vslot >= 0 && vslot < SLOTS) hs_per_slot[vslot] = hs_per_slot[vslot] + 1;
-      if (vslot >= 0 && vslot < SLOTS && slot_tab[vslot][49] && vid_de !== 1'b1
-          && (de_low < {hstart} || (de_low - {hstart}) % {line_pclk} != 0)) begin
-        hs_bad = hs_bad + 1;
-        mismatches = mismatches + 1;
-        if (bad[vslot] == 0) $display("FRAME %0d MISMATCH HSYNC began %0d PCLK after data enable fell, want {hstart} (+ whole lines of {line_pclk})", vslot, de_low);
-        slot_mismatch(vslot);
-      end
-      hs_len = 0;
-    end
-    if (hs_on) hs_len = hs_len + 1;
-    if (!hs_on && hs_last && vid_de !== 1'b1 && hs_len != {hwant} && vslot >= 0 && vslot < SLOTS && slot_tab[vslot][49]) begin
-      hs_bad = hs_bad + 1;
-      mismatches = mismatches + 1;
-      if (bad[vslot] == 0) $display("FRAME %0d MISMATCH HSYNC lasted %0d PCLK, want {hwant}", vslot, hs_len);
-      slot_mismatch(vslot);
-    end
-    hs_last = hs_on;
-    de_low = (vid_de === 1'b1) ? 0 : de_low + 1;
-  end
-
-  // ---- Bring-up: the telemetry UART (8N1 at {baud} baud) ----
-  localparam UART_N = {uart_bytes};
-  reg [8:0] exp_uart [0:(UART_N > 0 ? UART_N : 1)-1];
-  initial $readmemh("exp_uart.hex", exp_uart);
-  integer uart_fd, uart_count = 0, uart_bad = 0, ub;
-  reg [7:0] uart_byte;
-  initial uart_fd = $fopen("{capture}", "wb");
-  always begin
-    @(negedge uart_tx);
-    #({half_bit:.3});
-    if (uart_tx === 1'b0) begin
-      for (ub = 0; ub < 8; ub = ub + 1) begin
-        #({bit_ns:.3});
-        uart_byte[ub] = uart_tx;
-      end
-      #({bit_ns:.3});
-      if (uart_tx !== 1'b1) begin
-        mismatches = mismatches + 1;
-        $display("UART MISMATCH byte %0d: no stop bit", uart_count);
-      end
-      $fwrite(uart_fd, "%c", uart_byte);
-      $fflush(uart_fd);
-      if (uart_count >= UART_N) begin
-        uart_bad = uart_bad + 1;
-        mismatches = mismatches + 1;
-        if (uart_bad <= 5) $display("UART MISMATCH byte %0d: %h where the model has no more", uart_count, uart_byte);
-      end else if (exp_uart[uart_count][8] && uart_byte !== exp_uart[uart_count][7:0]) begin
-        uart_bad = uart_bad + 1;
-        mismatches = mismatches + 1;
-        if (uart_bad <= 5) $display("UART MISMATCH byte %0d (line %0d): hardware %h, model %h", uart_count, uart_count / {line_chars}, uart_byte, exp_uart[uart_count][7:0]);
-      end
-      uart_count = uart_count + 1;
-    end
-  end
-"#,
-        hstart = hsync_start_pclk(p),
-        hwidth = hsync_width_pclk(p),
-        hwant = hsync_width_pclk(p).min(line_pclk.saturating_sub(hsync_start_pclk(p) - 1)),
-        h_low = p.video.hsync_active_low as u8,
-        baud = p.telemetry.baud,
-        capture = UART_CAPTURE,
-        half_bit = bit_ns / 2.0,
-        line_chars = perch_hdl::telemetry::LINE_CHARS,
-    )
-}
-
-/// Whether the run may end: the telemetry is through.
-pub fn done_condition() -> &'static str {
-    "uart_count >= UART_N"
-}
-
-/// The summary lines (inside the testbench's `summary` task).
-pub fn summary() -> &'static str {
-    r#"    if (sccb_writes != SCCB_N) begin
-      mismatches = mismatches + 1;
-      $display("SCCB MISMATCH %0d writes, the table has %0d", sccb_writes, SCCB_N);
-    end
-    $display("SCCB %0d writes", sccb_writes);
-    if (xclk_edges < 1100) begin
-      mismatches = mismatches + 1;
-      $display("XCLK MISMATCH %0d cycles seen (1100 needed)", xclk_edges);
-    end else if (xclk_t1 - xclk_t0 > XCLK_PS * 1.001 || xclk_t1 - xclk_t0 < XCLK_PS * 0.999) begin
-      // 1000 periods in ns: the period in ps.
-      mismatches = mismatches + 1;
-      $display("XCLK MISMATCH period %0.1f ps, want %0.1f", xclk_t1 - xclk_t0, XCLK_PS);
-    end else
-      $display("XCLK %0.1f ps", xclk_t1 - xclk_t0);
-    for (hs_slot = 0; hs_slot < SLOTS; hs_slot = hs_slot + 1)
-      if (slot_tab[hs_slot][49] && hs_per_slot[hs_slot] == 0) begin
-        mismatches = mismatches + 1;
-        $display("FRAME %0d MISMATCH no HSYNC pulse in the frame", hs_slot);
-      end
-    $display("HSYNC %0d pulses", hs_pulses);
-    if (uart_count != UART_N) begin
-      mismatches = mismatches + 1;
-      $display("UART MISMATCH %0d bytes, the model %0d", uart_count, UART_N);
-    end
-    $display("UART %0d bytes", uart_count);
-"#
+    let (hstart, hwidth) = (hsync_start_pclk(p), hsync_width_pclk(p));
+    let mut out = String::from("  // The bring-up checks' localparams.\n");
+    let mut int = |name: &str, v: u64| {
+        let _ = writeln!(out, "  localparam {name} = {v};");
+    };
+    int("SCCB_N", c.registers.len() as u64);
+    int("SETUP_NS", (c.reset_us as u64 + c.boot_us as u64) * 1000);
+    int("WRITE_BITS", WRITE_BITS as u64);
+    for (name, ns) in [
+        ("T_CYC_NS", T_CYC_NS),
+        ("T_LOW_NS", T_LOW_NS),
+        ("T_HIGH_NS", T_HIGH_NS),
+        ("T_HD_STA_NS", T_HD_STA_NS),
+        ("T_SU_STO_NS", T_SU_STO_NS),
+        ("T_BUF_NS", T_BUF_NS),
+        ("T_SU_DAT_NS", T_SU_DAT_NS),
+    ] {
+        int(name, ns);
+    }
+    int("HSYNC_LOW", p.video.hsync_active_low as u64);
+    int("HS_START", hstart);
+    // The configured width, cut where the line period ends.
+    int("HS_WANT", hwidth.min(line_pclk.saturating_sub(hstart - 1)));
+    int("LINE_PCLK", line_pclk);
+    int("UART_N", uart_bytes as u64);
+    int("LINE_CHARS", perch_hdl::telemetry::LINE_CHARS as u64);
+    let _ = writeln!(
+        out,
+        "  localparam real XCLK_PS = {:.3};\n  localparam real UART_BIT_NS = {bit_ns:.3};\n  \
+         localparam real UART_HALF_BIT_NS = {:.3};\n  localparam UART_FILE = \"{UART_CAPTURE}\";",
+        1e12 / c.xclk_hz as f64,
+        bit_ns / 2.0,
+    );
+    out
 }

@@ -5,6 +5,7 @@ mod common;
 use common::perch;
 use perch::cosim::{build_and_run, Simulator};
 use perch::tools::{self, Tool};
+use perch_sim::scene::SceneKind;
 use std::path::Path;
 use std::time::Duration;
 
@@ -443,4 +444,87 @@ fn a_copied_binary_generates_both_boards_without_the_source_tree() {
         err.contains("the boards perch knows: atlys, nexys-a7"),
         "{err}"
     );
+}
+
+/// The testbenches perch writes, Verilator `-Wall` clean, their waivers
+/// stated at their head (testbench style: blocking assignments, widening,
+/// narrow indices): `perch_tb` (with faults, for the small chip) and the
+/// closed loop's `perch_fly_tb`, which between them hold every fixed part
+/// (`gen/src/testbench/*.v`, each found verbatim). A copy that reads a net
+/// nobody declared is not clean.
+#[test]
+fn every_testbench_and_its_fixed_parts_are_lint_clean() {
+    let dir = tempfile::tempdir().unwrap();
+    let (p, cfg) = common::small(dir.path());
+    let mut images = common::scenes(
+        &p,
+        dir.path(),
+        &[(SceneKind::Clean, 1), (SceneKind::Dusk, 2)],
+    );
+    images = [
+        images.clone(),
+        images.clone(),
+        images.clone(),
+        images[..1].to_vec(),
+    ]
+    .concat();
+    let out_dir = dir.path().join("tb");
+    let mut args = vec![
+        "testbench",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--faults",
+        "3",
+    ];
+    args.extend(["--out", out_dir.to_str().unwrap(), "--image"]);
+    args.extend(common::args(&images));
+    let out = perch(&args);
+    assert!(out.status.success(), "{}", common::text(&out));
+    let perch_tb = std::fs::read_to_string(out_dir.join("perch_tb.v")).unwrap();
+    // The closed loop's timing wants the 50 Hz PWM frame.
+    let mut fly = p.clone();
+    fly.pwm.period_us = 20_000;
+    let verilog = perch::verilog::emit(&fly);
+    let timing = perch_sim::fly::FlyTiming::new(&fly, 2.0).unwrap();
+    let flight = perch_sim::fly::Flight::new(perch_sim::fly::Scenario::Align, 2.0, 1, None);
+    let fly_tb = perch::fly_chip::fly_testbench(&fly, &verilog, &timing, &flight).unwrap();
+    std::fs::write(out_dir.join("perch_fly_tb.v"), &fly_tb).unwrap();
+    let parts = Path::new(env!("CARGO_MANIFEST_DIR")).join("src/testbench");
+    let mut fixed: Vec<_> = std::fs::read_dir(&parts)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "v"))
+        .collect();
+    fixed.sort();
+    assert_eq!(fixed.len(), 4, "{fixed:?}");
+    for file in &fixed {
+        let text = std::fs::read_to_string(file).unwrap();
+        assert!(
+            perch_tb.contains(&text) || fly_tb.contains(&text),
+            "{} is in no testbench",
+            file.display()
+        );
+    }
+    let dut = ["perch_top.v", "perch_models.v"];
+    for (tb, top) in [
+        ("perch_tb.v", "perch_tb"),
+        ("perch_fly_tb.v", "perch_fly_tb"),
+    ] {
+        let warnings = lint(&out_dir, &[&[tb][..], &dut[..]].concat(), top);
+        assert!(warnings.is_empty(), "{tb}:\n{warnings}");
+    }
+    // The broken twin.
+    let at = perch_tb.rfind("endmodule").unwrap();
+    let twin = format!(
+        "{}  wire twin = no_such_net;\n{}",
+        &perch_tb[..at],
+        &perch_tb[at..]
+    );
+    std::fs::write(out_dir.join("twin_tb.v"), twin).unwrap();
+    let warnings = lint(
+        &out_dir,
+        &[&["twin_tb.v"][..], &dut[..]].concat(),
+        "perch_tb",
+    );
+    assert!(warnings.contains("no_such_net"), "{warnings}");
 }

@@ -101,20 +101,21 @@ pub fn filter_window(i: usize) -> HierPath {
 }
 
 /// What the emitted text declares: per module, its instances (name → module)
-/// and its nets.
+/// and its nets (name → width in bits).
 pub struct Netlist {
-    modules: HashMap<String, (HashMap<String, String>, Vec<String>)>,
+    modules: HashMap<String, (HashMap<String, String>, HashMap<String, usize>)>,
 }
 
 impl Netlist {
     pub fn read(verilog: &str) -> Netlist {
         let mut modules = HashMap::new();
-        let mut current: Option<(String, HashMap<String, String>, Vec<String>)> = None;
+        type Module = (String, HashMap<String, String>, HashMap<String, usize>);
+        let mut current: Option<Module> = None;
         for raw in verilog.lines() {
             let line = &normalize(raw);
             if let Some(rest) = line.strip_prefix("module ") {
                 let name = rest.split('(').next().unwrap_or(rest).trim().to_string();
-                current = Some((name, HashMap::new(), vec![]));
+                current = Some((name, HashMap::new(), HashMap::new()));
                 continue;
             }
             let Some((_, instances, nets)) = current.as_mut() else {
@@ -126,8 +127,8 @@ impl Netlist {
                 modules.insert(name, (i, n));
             } else if let Some((ty, inst)) = super::instance(line) {
                 instances.insert(inst.to_string(), ty.to_string());
-            } else if let Some(name) = declared_net(t) {
-                nets.push(name);
+            } else if let Some((name, width)) = declared_net(t) {
+                nets.insert(name, width);
             }
         }
         Netlist { modules }
@@ -135,17 +136,20 @@ impl Netlist {
 
     /// Whether `path` names a net of the design below `perch_top`.
     pub fn resolves(&self, path: &HierPath) -> bool {
+        self.width(path).is_some()
+    }
+
+    /// The width of the net `path` names, if it is there.
+    pub fn width(&self, path: &HierPath) -> Option<usize> {
         let mut module = "perch_top".to_string();
         for inst in std::iter::once(CORE_INSTANCE).chain(path.instances.iter().map(String::as_str))
         {
             match self.modules.get(&module).and_then(|(i, _)| i.get(inst)) {
                 Some(ty) => module = ty.clone(),
-                None => return false,
+                None => return None,
             }
         }
-        self.modules
-            .get(&module)
-            .is_some_and(|(_, nets)| nets.iter().any(|n| *n == path.net))
+        self.modules.get(&module)?.1.get(&path.net).copied()
     }
 
     /// An error naming every path that does not resolve.
@@ -180,8 +184,9 @@ fn normalize(line: &str) -> String {
     out
 }
 
-/// The net a declaration line declares (`reg [3:0] x$q;`, `reg[11:0] mem[1023:0];`).
-fn declared_net(t: &str) -> Option<String> {
+/// The net a declaration line declares and its width (`reg [3:0] x$q;`,
+/// `reg[11:0] mem[1023:0];`: a memory's word width).
+fn declared_net(t: &str) -> Option<(String, usize)> {
     let t = t.split("/*").next().unwrap_or(t).trim_end();
     let rest = [
         "input wire",
@@ -195,12 +200,17 @@ fn declared_net(t: &str) -> Option<String> {
     .iter()
     .find_map(|k| t.strip_prefix(k).filter(|r| r.starts_with([' ', '['])))?;
     let rest = rest.trim().trim_end_matches(';').trim_end();
-    let rest = match rest.strip_prefix('[') {
-        Some(r) => r.split_once(']')?.1,
-        None => rest,
+    let (width, rest) = match rest.strip_prefix('[') {
+        Some(r) => {
+            let (range, rest) = r.split_once(']')?;
+            let (hi, lo) = range.split_once(':')?;
+            let (hi, lo): (usize, usize) = (hi.trim().parse().ok()?, lo.trim().parse().ok()?);
+            (hi.abs_diff(lo) + 1, rest)
+        }
+        None => (1, rest),
     };
     let name = rest.trim().split('[').next()?.trim();
-    (!name.is_empty() && !name.contains([' ', ',', '='])).then(|| name.to_string())
+    (!name.is_empty() && !name.contains([' ', ',', '='])).then(|| (name.to_string(), width))
 }
 
 #[cfg(test)]
@@ -232,6 +242,9 @@ mod tests {
         net.check(&all).unwrap();
         assert!(!net.resolves(&bank_memory(p.half_angles())));
         assert!(!net.resolves(&yaw_register("no_such_register")));
+        assert_eq!(net.width(&extractor("index_q")), Some(16));
+        assert_eq!(net.width(&extractor("found")), Some(1));
+        assert_eq!(net.width(&bank_memory(0)), Some(perch_hdl::COUNT_BITS));
         // The sequencer's phase numbers are the enum's order.
         for (name, value) in [("Scan", Phase::Scan as u64), ("Hold", Phase::Hold as u64)] {
             assert!(
