@@ -74,7 +74,7 @@ pub fn localparams(p: &Params, timing: &CameraTiming, uart_bytes: usize) -> Stri
     };
     int("SCCB_N", c.registers.len() as u64);
     int("SETUP_NS", (c.reset_us as u64 + c.boot_us as u64) * 1000);
-    int("WRITE_BITS", WRITE_BITS as u64);
+    int("WRITE_BITS", WRITE_BITS);
     for (name, ns) in [
         ("T_CYC_NS", T_CYC_NS),
         ("T_LOW_NS", T_LOW_NS),

@@ -328,46 +328,15 @@ pub fn properties(p: &Params) -> Vec<Property> {
     ]
 }
 
-/// The ports of `module` as the emitted text declares them (rust-hdl's
-/// `input wire  [9:0] name;` lines), for the wrapper to declare and connect.
+/// The ports of `module` as the emitted text declares them, for the
+/// wrapper to declare and connect.
 fn module_ports(verilog: &str, module: &str) -> Result<Vec<(Dir, usize, String)>> {
-    let head = format!("module {module}(");
-    let body = verilog
-        .split_once(&head)
-        .map(|(_, rest)| rest.split("endmodule").next().unwrap_or(rest))
+    let ports = crate::verilog::reader::ports(verilog, module)
         .with_context(|| format!("the Verilog has no module {module}"))?;
-    let mut out = vec![];
-    for line in body.lines().map(str::trim) {
-        let (dir, rest) = if let Some(r) = line.strip_prefix("input wire") {
-            (Dir::Input, r)
-        } else if let Some(r) = line
-            .strip_prefix("output reg")
-            .or_else(|| line.strip_prefix("output wire"))
-        {
-            (Dir::Output, r)
-        } else {
-            continue;
-        };
-        let rest = rest
-            .split("/*")
-            .next()
-            .unwrap_or(rest)
-            .trim()
-            .trim_end_matches(';');
-        let (width, name) = match rest.strip_prefix('[') {
-            Some(r) => {
-                let (range, name) = r.split_once(']').context("a port range")?;
-                let hi: usize = range.split(':').next().unwrap_or("").trim().parse()?;
-                (hi + 1, name)
-            }
-            None => (1, rest),
-        };
-        out.push((dir, width, name.trim().to_string()));
-    }
-    if out.is_empty() {
+    if ports.is_empty() {
         bail!("module {module} declares no ports");
     }
-    Ok(out)
+    Ok(ports)
 }
 
 /// The formal wrapper of `prop`.

@@ -4,6 +4,7 @@
 
 pub mod paths;
 pub mod ramb16bwer;
+pub(crate) mod reader;
 pub mod widths;
 mod wrapper;
 pub use wrapper::XCLK_INSTANCE;
@@ -11,52 +12,9 @@ pub mod xclk;
 
 use perch_hdl::top::PerchTop;
 use perch_hdl::Params;
+use reader::{declaration, dff_initial_value, instance, is_dff, Kind, Module};
 use rust_hdl::prelude::*;
 use std::collections::{BTreeMap, HashMap, HashSet};
-
-/// One `module ... endmodule` block of the netlist.
-struct Module {
-    name: String,
-    text: String,
-}
-
-fn split_modules(netlist: &str) -> Vec<Module> {
-    let mut out = vec![];
-    let mut current: Option<Module> = None;
-    for line in netlist.lines() {
-        if let Some(rest) = line.strip_prefix("module ") {
-            let name = rest.split('(').next().unwrap_or(rest).trim().to_string();
-            current = Some(Module {
-                name,
-                text: String::new(),
-            });
-        }
-        if let Some(m) = current.as_mut() {
-            // rust-hdl writes `endmodule // name`; the name would keep twins apart.
-            let line = if line.trim_start().starts_with("endmodule") {
-                "endmodule"
-            } else {
-                line.trim_end()
-            };
-            m.text.push_str(line);
-            m.text.push('\n');
-            if line.trim_start().starts_with("endmodule") {
-                out.push(current.take().unwrap());
-            }
-        }
-    }
-    out
-}
-
-/// The module type and instance name of an instantiation line (`    type inst(`).
-pub(crate) fn instance(line: &str) -> Option<(&str, &str)> {
-    let t = line.trim_start();
-    let mut parts = t.split(' ');
-    let ty = parts.next()?;
-    let inst = parts.next()?;
-    let named = ty.contains('$') || ty.starts_with("perch_");
-    (parts.next().is_none() && inst.ends_with('(') && named).then(|| (ty, &inst[..inst.len() - 1]))
-}
 
 /// The module type of an instantiation line of rust-hdl's netlist.
 fn instance_type(line: &str) -> Option<&str> {
@@ -71,31 +29,6 @@ fn rename_instance<'a>(line: &str, rename: impl Fn(&str) -> Option<&'a String>) 
         Some((ty, to)) => line.replacen(ty, to, 1),
         None => line.to_string(),
     }
-}
-
-/// The initial value of a rust-hdl `DFF` module (`module X(d,q,clock)` doing
-/// `q <= d` on the clock), when `m` is one and its value is a plain literal.
-fn dff_initial_value(m: &Module) -> Option<String> {
-    if !m
-        .text
-        .starts_with(&format!("module {}(d,q,clock);", m.name))
-        || !m
-            .text
-            .contains("always @(posedge clock) begin\n       q <= d;\n    end")
-    {
-        return None;
-    }
-    let after = m.text.split("initial begin\n").nth(1)?;
-    let value = after
-        .lines()
-        .next()?
-        .trim()
-        .strip_prefix("q = ")?
-        .strip_suffix(';')?;
-    let literal = value.split_once("'h").is_some_and(|(w, v)| {
-        w.chars().all(|c| c.is_ascii_digit()) && v.chars().all(|c| c.is_ascii_hexdigit())
-    });
-    literal.then(|| value.to_string())
 }
 
 /// Write every flip-flop in the block that owns it: rust-hdl puts each `DFF`
@@ -120,8 +53,9 @@ fn inline_dffs(modules: Vec<Module>) -> Vec<Module> {
             let port = |k: usize, name: &str| {
                 lines
                     .get(i + k)
-                    .and_then(|l| l.trim().strip_prefix(&format!(".{name}(")))
-                    .map(|r| r.trim_end_matches(',').trim_end_matches(')').to_string())
+                    .and_then(|l| reader::connection(l))
+                    .filter(|(port, _)| *port == name)
+                    .map(|(_, net)| net.to_string())
             };
             let value = instance_type(lines[i]).and_then(|ty| dffs.get(ty));
             if let (Some(value), Some(d), Some(q), Some(clock), Some(");")) = (
@@ -142,11 +76,10 @@ fn inline_dffs(modules: Vec<Module>) -> Vec<Module> {
         }
         // The flops' outputs were wires driven by the instances; now they are regs.
         for line in body.iter_mut() {
-            if let Some(rest) = line.strip_prefix("    wire  ") {
-                let name = rest.rsplit(' ').next().unwrap_or("").trim_end_matches(';');
-                if regs.contains(name) {
-                    *line = format!("    reg  {rest}");
-                }
+            let flop =
+                declaration(line).is_some_and(|d| d.kind == Kind::Wire && regs.contains(&d.name));
+            if flop {
+                *line = line.replacen("wire", "reg", 1);
             }
         }
         out.push(Module {
@@ -196,10 +129,7 @@ fn readable_names(modules: &mut [Module]) {
     for m in modules.iter() {
         let base = if m.name == "top" {
             "perch_core".to_string()
-        } else if m
-            .text
-            .starts_with(&format!("module {}(d,q,clock);", m.name))
-        {
+        } else if is_dff(m) {
             // rust-hdl's DFF, one module per width
             "perch_dff".to_string()
         } else {
@@ -225,7 +155,7 @@ fn readable_names(modules: &mut [Module]) {
             .text
             .lines()
             .map(|line| {
-                if line.starts_with("module ") {
+                if reader::module_head(line).is_some() {
                     return line.replacen(&m.name, &rename[&m.name], 1);
                 }
                 rename_instance(line, |ty| rename.get(ty))
@@ -247,20 +177,20 @@ fn readable_names(modules: &mut [Module]) {
 fn isolate_assignments(text: &str) -> String {
     text.lines()
         .map(|line| {
-            let decl = line
-                .strip_prefix("    reg  ")
-                .or_else(|| line.strip_prefix("    output reg  "));
-            let name = decl
-                .and_then(|d| d.strip_suffix(';'))
-                .map(|d| d.rsplit(' ').next().unwrap_or(d));
-            match name {
-                Some(n) if !n.ends_with("$q") && !n.contains('[') => {
-                    format!(
-                        "{} /*verilator isolate_assignments*/;",
-                        &line[..line.len() - 1]
-                    )
-                }
-                _ => line.to_string(),
+            let combinational = line.ends_with(';')
+                && declaration(line).is_some_and(|d| {
+                    matches!(d.kind, Kind::Reg | Kind::Output)
+                        && d.reg
+                        && !d.memory
+                        && !d.name.ends_with("$q")
+                });
+            if combinational {
+                format!(
+                    "{} /*verilator isolate_assignments*/;",
+                    &line[..line.len() - 1]
+                )
+            } else {
+                line.to_string()
             }
         })
         .collect::<Vec<_>>()
@@ -301,7 +231,7 @@ pub fn emit_with(params: &Params, plan: xclk::XclkPlan) -> Emitted {
     let mut uut = PerchTop::new(params);
     uut.connect_all();
     let netlist = generate_verilog(&uut);
-    let mut modules = inline_dffs(split_modules(&netlist));
+    let mut modules = inline_dffs(reader::modules(&netlist));
     let mut unrewritten = vec![];
     for m in modules.iter_mut() {
         let (text, left) = widths::normalize_module(&widths::drop_unused_localparams(&m.text));

@@ -3,12 +3,14 @@
 //! field names of `perch_hdl`'s structs) and checked against the emitted
 //! text, so a renamed field fails at generation, not in a simulator.
 //!
+//! `Netlist` (the reader's view of the design's hierarchy) checks them.
+//!
 //! rust-hdl's naming: a child's output as its parent sees it is
 //! `child$signal`; a register (a `DFF` written inline by `perch gen`) is
 //! `name$q`; an element of an array of blocks is `name$i`.
 
+pub use super::reader::Netlist;
 use super::wrapper::CORE_INSTANCE;
-use std::collections::HashMap;
 
 /// The testbench's instance of `perch_top`.
 pub const DUT: &str = "dut";
@@ -98,119 +100,6 @@ pub fn yaw_register(name: &str) -> HierPath {
 /// Slot `i` of the low-pass filter's window.
 pub fn filter_window(i: usize) -> HierPath {
     HierPath::new(&["yaw"], format!("window${i}$q"))
-}
-
-/// What the emitted text declares: per module, its instances (name → module)
-/// and its nets (name → width in bits).
-pub struct Netlist {
-    modules: HashMap<String, (HashMap<String, String>, HashMap<String, usize>)>,
-}
-
-impl Netlist {
-    pub fn read(verilog: &str) -> Netlist {
-        let mut modules = HashMap::new();
-        type Module = (String, HashMap<String, String>, HashMap<String, usize>);
-        let mut current: Option<Module> = None;
-        for raw in verilog.lines() {
-            let line = &normalize(raw);
-            if let Some(rest) = line.strip_prefix("module ") {
-                let name = rest.split('(').next().unwrap_or(rest).trim().to_string();
-                current = Some((name, HashMap::new(), HashMap::new()));
-                continue;
-            }
-            let Some((_, instances, nets)) = current.as_mut() else {
-                continue;
-            };
-            let t = line.trim();
-            if t.starts_with("endmodule") {
-                let (name, i, n) = current.take().expect("in a module");
-                modules.insert(name, (i, n));
-            } else if let Some((ty, inst)) = super::instance(line) {
-                instances.insert(inst.to_string(), ty.to_string());
-            } else if let Some((name, width)) = declared_net(t) {
-                nets.insert(name, width);
-            }
-        }
-        Netlist { modules }
-    }
-
-    /// Whether `path` names a net of the design below `perch_top`.
-    pub fn resolves(&self, path: &HierPath) -> bool {
-        self.width(path).is_some()
-    }
-
-    /// The width of the net `path` names, if it is there.
-    pub fn width(&self, path: &HierPath) -> Option<usize> {
-        let mut module = "perch_top".to_string();
-        for inst in std::iter::once(CORE_INSTANCE).chain(path.instances.iter().map(String::as_str))
-        {
-            match self.modules.get(&module).and_then(|(i, _)| i.get(inst)) {
-                Some(ty) => module = ty.clone(),
-                None => return None,
-            }
-        }
-        self.modules.get(&module)?.1.get(&path.net).copied()
-    }
-
-    /// An error naming every path that does not resolve.
-    pub fn check(&self, paths: &[HierPath]) -> Result<(), String> {
-        let missing: Vec<String> = paths
-            .iter()
-            .filter(|p| !self.resolves(p))
-            .map(HierPath::verilog)
-            .collect();
-        if missing.is_empty() {
-            Ok(())
-        } else {
-            Err(format!(
-                "the emitted Verilog has no {}: the testbench's paths and the design disagree",
-                missing.join(", ")
-            ))
-        }
-    }
-}
-
-/// A line of yosys's netlist in rust-hdl's spelling: escaped identifiers
-/// (`\\phase$q `) unescaped, `name (` as `name(`.
-fn normalize(line: &str) -> String {
-    let mut out = line.replace('\\', "");
-    while out.contains(" (") && !out.trim_start().starts_with('.') {
-        let before = out.clone();
-        out = out.replace(" (", "(");
-        if out == before {
-            break;
-        }
-    }
-    out
-}
-
-/// The net a declaration line declares and its width (`reg [3:0] x$q;`,
-/// `reg[11:0] mem[1023:0];`: a memory's word width).
-fn declared_net(t: &str) -> Option<(String, usize)> {
-    let t = t.split("/*").next().unwrap_or(t).trim_end();
-    let rest = [
-        "input wire",
-        "output reg",
-        "output wire",
-        "input",
-        "output",
-        "reg",
-        "wire",
-    ]
-    .iter()
-    .find_map(|k| t.strip_prefix(k).filter(|r| r.starts_with([' ', '['])))?;
-    let rest = rest.trim().trim_end_matches(';').trim_end();
-    let (width, rest) = match rest.strip_prefix('[') {
-        Some(r) => {
-            let (range, rest) = r.split_once(']')?;
-            let (hi, lo) = range.split_once(':')?;
-            let (hi, lo): (usize, usize) = (hi.trim().parse().ok()?, lo.trim().parse().ok()?);
-            (hi.abs_diff(lo) + 1, rest)
-        }
-        None => (1, rest),
-    };
-    let name = rest.trim().split('[').next()?.trim();
-    (!name.is_empty() && !name.contains([' ', ',', '='])).then(|| (name.to_string(), width))
 }
 
 #[cfg(test)]

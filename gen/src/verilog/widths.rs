@@ -19,212 +19,9 @@
 //! cannot slip through unnoticed. Structural lines (`begin`, `end`,
 //! `case (x)`, case labels, `always @(...)`) have no operands to rewrite.
 
+use super::reader::expr::{print, print_statement, statement, Expr, Statement};
+use super::reader::{declaration, localparam_name, structural, uses, Kind};
 use std::collections::{BTreeSet, HashMap};
-
-#[derive(Debug, Clone, PartialEq)]
-enum Expr {
-    Id(String),
-    /// A literal: width (None: unsized), value, and its text.
-    Lit(Option<u32>, u128, String),
-    Index(Box<Expr>, Box<Expr>),
-    Unary(String, Box<Expr>),
-    Binary(String, Box<Expr>, Box<Expr>),
-    Ternary(Box<Expr>, Box<Expr>, Box<Expr>),
-    Paren(Box<Expr>),
-    Concat(Vec<Expr>),
-}
-
-fn tokenize(s: &str) -> Option<Vec<String>> {
-    let c: Vec<char> = s.chars().collect();
-    let mut out = vec![];
-    let mut i = 0;
-    while i < c.len() {
-        let ch = c[i];
-        if ch.is_whitespace() {
-            i += 1;
-        } else if ch.is_ascii_alphabetic() || ch == '_' {
-            let st = i;
-            while i < c.len() && (c[i].is_ascii_alphanumeric() || c[i] == '_' || c[i] == '$') {
-                i += 1;
-            }
-            out.push(c[st..i].iter().collect());
-        } else if ch.is_ascii_digit() {
-            let st = i;
-            while i < c.len() && c[i].is_ascii_digit() {
-                i += 1;
-            }
-            if i < c.len() && c[i] == '\'' {
-                i += 1;
-                if i >= c.len() || !matches!(c[i], 'b' | 'h' | 'd') {
-                    return None;
-                }
-                i += 1;
-                while i < c.len() && (c[i].is_ascii_hexdigit() || c[i] == '_') {
-                    i += 1;
-                }
-            }
-            out.push(c[st..i].iter().collect());
-        } else {
-            let three: String = c[i..(i + 3).min(c.len())].iter().collect();
-            let two: String = c[i..(i + 2).min(c.len())].iter().collect();
-            if three == ">>>" || three == "<<<" {
-                out.push(three);
-                i += 3;
-            } else if ["<<", ">>", "<=", ">=", "==", "!=", "&&", "||"].contains(&two.as_str()) {
-                out.push(two);
-                i += 2;
-            } else if "+-*&|^~!<>()[]{}?:,".contains(ch) {
-                out.push(ch.to_string());
-                i += 1;
-            } else {
-                return None;
-            }
-        }
-    }
-    Some(out)
-}
-
-fn parse_literal(t: &str) -> Option<Expr> {
-    if let Some((w, rest)) = t.split_once('\'') {
-        let width: u32 = w.parse().ok()?;
-        let (base, digits) = rest.split_at(1);
-        let digits = digits.replace('_', "");
-        let radix = match base {
-            "b" => 2,
-            "h" => 16,
-            _ => 10,
-        };
-        let value = u128::from_str_radix(&digits, radix).ok()?;
-        Some(Expr::Lit(Some(width), value, t.to_string()))
-    } else {
-        let value: u128 = t.parse().ok()?;
-        Some(Expr::Lit(None, value, t.to_string()))
-    }
-}
-
-struct Parser {
-    toks: Vec<String>,
-    pos: usize,
-}
-
-/// Binary operators by binding strength (weakest first).
-const LEVELS: &[&[&str]] = &[
-    &["||"],
-    &["&&"],
-    &["|"],
-    &["^"],
-    &["&"],
-    &["==", "!="],
-    &["<", "<=", ">", ">="],
-    &["<<", ">>", ">>>", "<<<"],
-    &["+", "-"],
-    &["*"],
-];
-
-impl Parser {
-    fn peek(&self) -> Option<&str> {
-        self.toks.get(self.pos).map(String::as_str)
-    }
-    fn eat(&mut self, t: &str) -> bool {
-        if self.peek() == Some(t) {
-            self.pos += 1;
-            true
-        } else {
-            false
-        }
-    }
-    fn expr(&mut self) -> Option<Expr> {
-        let cond = self.binary(0)?;
-        if self.eat("?") {
-            let a = self.expr()?;
-            if !self.eat(":") {
-                return None;
-            }
-            let b = self.expr()?;
-            return Some(Expr::Ternary(Box::new(cond), Box::new(a), Box::new(b)));
-        }
-        Some(cond)
-    }
-    fn binary(&mut self, level: usize) -> Option<Expr> {
-        if level == LEVELS.len() {
-            return self.unary();
-        }
-        let mut lhs = self.binary(level + 1)?;
-        while let Some(op) = self
-            .peek()
-            .filter(|t| LEVELS[level].contains(t))
-            .map(str::to_string)
-        {
-            self.pos += 1;
-            let rhs = self.binary(level + 1)?;
-            lhs = Expr::Binary(op, Box::new(lhs), Box::new(rhs));
-        }
-        Some(lhs)
-    }
-    fn unary(&mut self) -> Option<Expr> {
-        for op in ["~", "!", "&", "|", "^", "-"] {
-            if self.eat(op) {
-                return Some(Expr::Unary(op.to_string(), Box::new(self.unary()?)));
-            }
-        }
-        self.postfix()
-    }
-    fn postfix(&mut self) -> Option<Expr> {
-        let mut e = self.primary()?;
-        while self.eat("[") {
-            let i = self.expr()?;
-            if !self.eat("]") {
-                return None;
-            }
-            e = Expr::Index(Box::new(e), Box::new(i));
-        }
-        Some(e)
-    }
-    fn primary(&mut self) -> Option<Expr> {
-        let t = self.peek()?.to_string();
-        self.pos += 1;
-        if t == "(" {
-            let e = self.expr()?;
-            return self.eat(")").then(|| Expr::Paren(Box::new(e)));
-        }
-        if t == "{" {
-            let mut parts = vec![self.expr()?];
-            while self.eat(",") {
-                parts.push(self.expr()?);
-            }
-            return self.eat("}").then_some(Expr::Concat(parts));
-        }
-        if t.starts_with(|c: char| c.is_ascii_digit()) {
-            return parse_literal(&t);
-        }
-        if t.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_') {
-            return Some(Expr::Id(t));
-        }
-        None
-    }
-}
-
-fn parse(s: &str) -> Option<Expr> {
-    let mut p = Parser {
-        toks: tokenize(s)?,
-        pos: 0,
-    };
-    let e = p.expr()?;
-    (p.pos == p.toks.len()).then_some(e)
-}
-
-fn print(e: &Expr) -> String {
-    match e {
-        Expr::Id(n) => n.clone(),
-        Expr::Lit(_, _, t) => t.clone(),
-        Expr::Index(a, i) => format!("{}[{}]", print(a), print(i)),
-        Expr::Unary(op, a) => format!("{op}{}", print(a)),
-        Expr::Binary(op, a, b) => format!("{} {op} {}", print(a), print(b)),
-        Expr::Ternary(c, a, b) => format!("{} ? {} : {}", print(c), print(a), print(b)),
-        Expr::Paren(a) => format!("({})", print(a)),
-        Expr::Concat(v) => format!("{{{}}}", v.iter().map(print).collect::<Vec<_>>().join(", ")),
-    }
-}
 
 fn lit(width: u32, value: u128) -> Expr {
     Expr::Lit(Some(width), value, format!("{width}'h{value:x}"))
@@ -395,87 +192,30 @@ fn is_cast_mask(e: &Expr) -> bool {
         && (*n == 128 && *v == u128::MAX || *n < 128 && *v == (1u128 << n) - 1))
 }
 
-/// A declaration line's name and width: `    output reg  [14:0] data_out;`,
-/// `    reg[14:0] mem[63:0];`, `    localparam  sign = 20'h80000;`.
-fn declaration(line: &str) -> Option<(String, u32)> {
-    let t = line.trim();
-    if let Some(rest) = t.strip_prefix("localparam") {
-        let (name, value) = rest.split_once('=')?;
-        let value = value.trim().trim_end_matches(';');
-        let w = value.split_once('\'')?.0.parse().ok()?;
-        return Some((name.trim().to_string(), w));
-    }
-    let rest = ["input wire", "output reg", "output wire", "reg", "wire"]
-        .iter()
-        .find_map(|k| t.strip_prefix(k).filter(|r| r.starts_with([' ', '['])))?;
-    let rest = rest.trim().trim_end_matches(';');
-    let (w, name) = if let Some(r) = rest.strip_prefix('[') {
-        let (range, name) = r.split_once(']')?;
-        let (hi, lo) = range.split_once(':')?;
-        (
-            hi.trim().parse::<u32>().ok()? - lo.trim().parse::<u32>().ok()? + 1,
-            name.trim(),
-        )
-    } else {
-        (1, rest)
-    };
-    // A memory: `mem[63:0]` → element width.
-    let name = name.split('[').next()?.trim();
-    (!name.is_empty() && !name.contains(' ') && !name.contains(',')).then(|| (name.to_string(), w))
-}
-
 /// One statement line rewritten, or None to keep it.
 fn rewrite_line(scope: &mut Scope, line: &str) -> Option<String> {
     let indent = &line[..line.len() - line.trim_start().len()];
-    let t = line.trim();
-    // `if (e) begin`, `end else if (e) begin`
-    for head in ["if (", "end else if (", "else if ("] {
-        if let Some(rest) = t.strip_prefix(head) {
-            let cond = rest.strip_suffix(") begin")?;
-            let e = parse(cond)?;
-            let e = scope.fix(e, None);
-            return Some(format!("{indent}{head}{}) begin", print(&e)));
+    let fixed = match statement(line.trim())? {
+        Statement::If { head, cond } => Statement::If {
+            head,
+            cond: scope.fix(cond, None),
+        },
+        Statement::Assign {
+            prefix,
+            target,
+            op,
+            value,
+        } => {
+            let want = scope.width(&target);
+            Statement::Assign {
+                value: scope.fix(value, want),
+                prefix,
+                target,
+                op,
+            }
         }
-    }
-    // `[initial ]lhs = e;`, `lhs <= e;`, `label: lhs = e;`
-    let body = t.strip_suffix(';')?;
-    let (prefix, body) = match body.split_once(": ") {
-        Some((label, rest)) if !label.contains('=') => (format!("{label}: "), rest),
-        _ => (String::new(), body),
     };
-    let (prefix, body) = match body.strip_prefix("initial ") {
-        Some(rest) => (format!("{prefix}initial "), rest),
-        None => (prefix, body),
-    };
-    // The first of ` = ` and ` <= ` assigns; a later ` <= ` is a comparison.
-    let blocking = body.find(" = ");
-    let nonblocking = body.find(" <= ");
-    let (lhs, op, rhs) = match (blocking, nonblocking) {
-        (Some(b), Some(n)) if b < n => (&body[..b], "=", &body[b + 3..]),
-        (_, Some(n)) => (&body[..n], "<=", &body[n + 4..]),
-        (Some(b), None) => (&body[..b], "=", &body[b + 3..]),
-        (None, None) => return None,
-    };
-    let target = parse(lhs)?;
-    let want = scope.width(&target);
-    let e = scope.fix(parse(rhs)?, want);
-    Some(format!(
-        "{indent}{prefix}{} {op} {};",
-        print(&target),
-        print(&e)
-    ))
-}
-
-/// How often `name` occurs in `text` as a whole identifier.
-fn uses(text: &str, name: &str) -> usize {
-    let is_ident = |c: char| c.is_ascii_alphanumeric() || c == '_' || c == '$';
-    text.match_indices(name)
-        .filter(|(i, _)| {
-            let before = text[..*i].chars().next_back();
-            let after = text[i + name.len()..].chars().next();
-            !before.is_some_and(is_ident) && !after.is_some_and(is_ident)
-        })
-        .count()
+    Some(format!("{indent}{}", print_statement(&fixed)))
 }
 
 /// Outputs of a child block the module never reads (observation ports for
@@ -486,10 +226,12 @@ pub fn mark_unread_outputs(text: &str) -> String {
     let count = |name: &str| uses(text, name);
     let mut out = vec![];
     for line in text.lines() {
-        let unread = line.trim().starts_with("wire ")
-            && declaration(line).is_some_and(|(name, _)| {
-                name.contains('$') && count(&name) == 2 && text.contains(&format!("({name})"))
-            });
+        let unread = declaration(line).is_some_and(|d| {
+            d.kind == Kind::Wire
+                && d.name.contains('$')
+                && count(&d.name) == 2
+                && text.contains(&format!("({})", d.name))
+        });
         if unread {
             out.push("    // verilator lint_off UNUSEDSIGNAL".to_string());
             out.push(line.to_string());
@@ -506,50 +248,10 @@ pub fn mark_unread_outputs(text: &str) -> String {
 pub fn drop_unused_localparams(text: &str) -> String {
     let uses = |name: &str| uses(text, name);
     text.lines()
-        .filter(|line| {
-            let t = line.trim();
-            match t.strip_prefix("localparam").and_then(|r| r.split_once('=')) {
-                Some((name, _)) => uses(name.trim()) > 1,
-                None => true,
-            }
-        })
+        .filter(|line| localparam_name(line).is_none_or(|name| uses(name) > 1))
         .collect::<Vec<_>>()
         .join("\n")
         + "\n"
-}
-
-/// A line of an always or initial block with no operation to rewrite: block
-/// structure, case selectors and labels (a case compares unsigned values
-/// zero-extended, as rust-hdl does), event controls, comments.
-fn structural(t: &str) -> bool {
-    const WORDS: [&str; 8] = [
-        "",
-        "begin",
-        "end",
-        "else begin",
-        "end else begin",
-        "endcase",
-        "endmodule",
-        "endfunction",
-    ];
-    WORDS.contains(&t)
-        || t.starts_with("//")
-        || t.starts_with("always @(")
-        || t == "always @*"
-        || t == ");"
-        || (t.starts_with('.') && t.trim_end_matches(',').ends_with(')'))
-        || super::instance(t).is_some()
-        || t.strip_suffix(':').is_some_and(|label| {
-            !label.is_empty()
-                && label
-                    .chars()
-                    .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '$' || c == '\'')
-        })
-        || t == "initial begin"
-        || (t.starts_with("case (") && t.ends_with(')'))
-        || (t.ends_with(": begin") && !t.contains('='))
-        || t.starts_with("function ")
-        || t.starts_with("input ")
 }
 
 /// One module's text with explicit widths (see the module comment), and the
@@ -560,8 +262,8 @@ pub fn normalize_module(text: &str) -> (String, Vec<String>) {
         truncations: BTreeSet::new(),
     };
     for line in text.lines() {
-        if let Some((name, w)) = declaration(line) {
-            scope.widths.insert(name, w);
+        if let Some(d) = declaration(line) {
+            scope.widths.insert(d.name, d.width);
         }
     }
     let mut out: Vec<String> = vec![];
@@ -572,13 +274,13 @@ pub fn normalize_module(text: &str) -> (String, Vec<String>) {
         if t.starts_with("always") || t.starts_with("initial") {
             in_statements = true;
         }
-        let statement = in_statements && !t.starts_with("//") && declaration(line).is_none();
-        let fixed = if statement {
+        let is_statement = in_statements && !t.starts_with("//") && declaration(line).is_none();
+        let fixed = if is_statement {
             rewrite_line(&mut scope, line)
         } else {
             None
         };
-        if statement && fixed.is_none() && !structural(t) {
+        if is_statement && fixed.is_none() && !structural(t) {
             left.push(t.to_string());
         }
         out.push(fixed.unwrap_or_else(|| line.to_string()));
