@@ -1,12 +1,60 @@
 //! `perch gen`: validate the board and the fit, then write the Verilog and
 //! the flow's files.
 
-use crate::board::{adapt_params, validate, BoardSource};
+use crate::board::{adapt_params, validate, Board, BoardSource};
 use crate::config::Config;
 use crate::flows::Flow;
+use crate::report::Capacity;
+use crate::verilog::Emitted;
 use crate::{report, verilog};
 use anyhow::{Context, Result};
+use perch_hdl::Params;
 use std::path::Path;
+
+/// A board's design: the board, the configuration adapted to it (its
+/// oscillator, its colour depth), the part's capacity and the emitted
+/// Verilog with XCLK from the board's clock primitive. The one way from a
+/// board and a configuration to the chip: `perch gen`, `perch report` and
+/// (through `gen`) `perch build` take it.
+pub struct BoardDesign {
+    pub board: Board,
+    pub params: Params,
+    pub capacity: Capacity,
+    pub emitted: Emitted,
+}
+
+impl BoardDesign {
+    /// Load `board_name`, adapt and check the configuration against it
+    /// (pins, clocks, the part's capacity known) and emit the chip.
+    pub fn resolve(config: &Config, boards: &BoardSource, board_name: &str) -> Result<BoardDesign> {
+        let board = boards.load(board_name)?;
+        let params = adapt_params(&config.params, &board, config.sets_system_hz)?;
+        let errors = validate(&params, &board);
+        if !errors.is_empty() {
+            anyhow::bail!(
+                "board `{board_name}` does not fit perch_top:\n  {}",
+                errors.join("\n  ")
+            );
+        }
+        let capacity = report::capacity_of(&board.part).with_context(|| {
+            format!(
+                "board `{board_name}`: no capacity known for part {} (perch knows {})",
+                board.part,
+                report::PARTS.map(|c| c.device).join(", ")
+            )
+        })?;
+        let plan = board
+            .clock_plan(&params)
+            .map_err(|e| anyhow::anyhow!("board `{board_name}`: {e}"))?;
+        let emitted = verilog::emit_with(&params, plan);
+        Ok(BoardDesign {
+            board,
+            params,
+            capacity,
+            emitted,
+        })
+    }
+}
 
 /// `Ok(false)`: the design would not fit the part (nothing written).
 pub fn gen(
@@ -16,25 +64,11 @@ pub fn gen(
     out: &Path,
     flow: Option<Flow>,
 ) -> Result<bool> {
-    let board = boards.load(board_name)?;
-    let params = &adapt_params(&config.params, &board, config.sets_system_hz)?;
-    let errors = validate(params, &board);
-    if !errors.is_empty() {
-        anyhow::bail!(
-            "board `{board_name}` does not fit perch_top:\n  {}",
-            errors.join("\n  ")
-        );
-    }
+    let design = BoardDesign::resolve(config, boards, board_name)?;
+    let (board, params, cap) = (&design.board, &design.params, &design.capacity);
     let flow = flow.unwrap_or(Flow::of(board.family));
-    flow.check(&board)?;
-    let cap = report::capacity_of(&board.part).with_context(|| {
-        format!(
-            "board `{board_name}`: no capacity known for part {} (perch knows {})",
-            board.part,
-            report::PARTS.map(|c| c.device).join(", ")
-        )
-    })?;
-    let problems = report::estimate_for(params, &cap).fit_problems(&cap);
+    flow.check(board)?;
+    let problems = report::estimate_for(params, cap).fit_problems(cap);
     if !problems.is_empty() {
         eprintln!(
             "perch gen: the design would not fit the {} (estimate; `perch report` synthesizes):\n  {}\n\
@@ -45,18 +79,17 @@ pub fn gen(
         );
         return Ok(false);
     }
-    let plan = board.clock_plan(params).map_err(|e| anyhow::anyhow!(e))?;
-    let emitted = verilog::emit_with(params, plan);
-    if !emitted.unrewritten.is_empty() {
+    let unrewritten = &design.emitted.unrewritten;
+    if !unrewritten.is_empty() {
         eprintln!(
             "perch gen: warning: {} statement(s) keep rust-hdl's operand widths (the rewriter \
              cannot parse them; Verilog may widen their arithmetic), first: {}",
-            emitted.unrewritten.len(),
-            emitted.unrewritten[0]
+            unrewritten.len(),
+            unrewritten[0]
         );
     }
-    let mut files = vec![("perch_top.v", emitted.text)];
-    files.extend(flow.files(params, &board));
+    let mut files = vec![("perch_top.v", design.emitted.text.clone())];
+    files.extend(flow.files(params, board));
     write_files(out, &files, "perch gen")?;
     Ok(true)
 }

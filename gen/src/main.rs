@@ -1,10 +1,12 @@
 //! `perch`: the command line (clap) and the dispatch to the library.
 
+mod args;
+
 use anyhow::Result;
 use clap::{Parser, Subcommand};
 use perch::board::BoardSource;
 use perch::config::{self, load_params};
-use perch::cosim::{self, SimOptions};
+use perch::cosim;
 use perch::flows::Flow;
 use perch::{generate, golden, report};
 use perch_sim::model::Mode;
@@ -83,7 +85,7 @@ enum Command {
     /// model, stage by stage (exit 1 on any mismatch).
     Sim {
         #[command(flatten)]
-        options: SimOptions,
+        options: args::SimArgs,
         /// The frames, in order (the low-pass filter carries over).
         #[arg(required = true, value_name = "IMAGE")]
         images: Vec<PathBuf>,
@@ -95,7 +97,7 @@ enum Command {
         #[arg(long = "image", required = true, num_args = 1.., value_name = "FILE")]
         images: Vec<PathBuf>,
         #[command(flatten)]
-        stream: cosim::StreamArgs,
+        stream: args::StreamArgs,
         #[arg(long)]
         out: PathBuf,
     },
@@ -183,7 +185,7 @@ fn run(cli: Cli) -> Result<bool> {
         Command::Sim { options, images } => {
             let params = load_params(cfg)?;
             let frames = golden::load_frames(&params, &images)?;
-            cosim::sim(&params, &images, &frames, &options)
+            cosim::sim(&params, &images, &frames, &options.run())
         }
         Command::Testbench {
             images,
@@ -192,7 +194,7 @@ fn run(cli: Cli) -> Result<bool> {
         } => {
             let params = load_params(cfg)?;
             let frames = golden::load_frames(&params, &images)?;
-            cosim::write_testbench(&params, &frames, &stream, &out)?;
+            cosim::write_testbench(&params, &frames, &stream.stream(), &out)?;
             Ok(true)
         }
         Command::Config { markdown } => {

@@ -358,24 +358,19 @@ pub fn report(
     boards: &crate::board::BoardSource,
     board_name: &str,
 ) -> Result<bool> {
-    let board = boards.load(board_name)?;
-    let params = crate::board::adapt_params(&config.params, &board, config.sets_system_hz)?;
-    let cap = capacity_of(&board.part)
-        .with_context(|| format!("no capacity known for part {}", board.part))?;
+    let design = crate::generate::BoardDesign::resolve(config, boards, board_name)?;
+    let (params, cap) = (&design.params, &design.capacity);
     let dir = tempfile::tempdir()?;
     let file = dir.path().join("perch_top.v");
-    let plan = board
-        .clock_plan(&params)
-        .map_err(|e| anyhow::anyhow!("board `{board_name}`: {e}"))?;
-    std::fs::write(&file, crate::verilog::emit_with(&params, plan).text)?;
-    let (res, _) = synthesize(&file, &cap)?;
-    print!("{}", table(&res, &cap));
-    let est = estimate_for(&params, &cap);
+    std::fs::write(&file, &design.emitted.text)?;
+    let (res, _) = synthesize(&file, cap)?;
+    print!("{}", table(&res, cap));
+    let est = estimate_for(params, cap);
     println!(
         "The estimate `perch gen` checks: {} LUTs, {} flip-flops, {} 18 Kb RAMs.",
         est.luts, est.ffs, est.ramb16
     );
-    let problems = res.fit_problems(&cap);
+    let problems = res.fit_problems(cap);
     if problems.is_empty() {
         println!(
             "fits the {} with at least 20 % of LUTs and flip-flops free",

@@ -142,6 +142,26 @@ pub enum Camera {
 }
 
 impl Camera {
+    pub const ALL: [Camera; 2] = [Camera::Vga30, Camera::Fast];
+
+    /// The name on the command line (`perch sim --camera`).
+    pub fn cli_name(self) -> &'static str {
+        match self {
+            Camera::Vga30 => "vga30",
+            Camera::Fast => "fast",
+        }
+    }
+
+    /// What it is, in a line (the command line's help).
+    pub fn about(self) -> &'static str {
+        match self {
+            Camera::Vga30 => "The configuration's camera (VGA at 30 fps at 640x480)",
+            Camera::Fast => {
+                "Pixels as fast as the chip takes them, blanking cut to the post-frame work"
+            }
+        }
+    }
+
     pub fn timing(self, p: &Params) -> CameraTiming {
         match self {
             Camera::Vga30 => CameraTiming::for_params(p),
@@ -355,6 +375,37 @@ pub enum RcScenario {
 }
 
 impl RcScenario {
+    pub const ALL: [RcScenario; 4] = [
+        RcScenario::Auto,
+        RcScenario::Manual,
+        RcScenario::Switching,
+        RcScenario::Lost,
+    ];
+
+    /// The name on the command line (`perch sim --rc`).
+    pub fn cli_name(self) -> &'static str {
+        match self {
+            RcScenario::Auto => "auto",
+            RcScenario::Manual => "manual",
+            RcScenario::Switching => "switching",
+            RcScenario::Lost => "lost",
+        }
+    }
+
+    /// What the operator does, in a line (the command line's help).
+    pub fn about(self) -> &'static str {
+        match self {
+            RcScenario::Auto => "The trigger on throughout (automatic yaw)",
+            RcScenario::Manual => {
+                "The trigger off; the manual stick moving, jittered: it must pass through"
+            }
+            RcScenario::Switching => {
+                "The trigger switched off mid PWM frame and on during the post-frame work"
+            }
+            RcScenario::Lost => "Silent past the timeout, then malformed pulses, then good again",
+        }
+    }
+
     /// The chip's mode throughout the scenario, where it has one (the
     /// telemetry's mode digit is compared then).
     pub fn telemetry_mode(self) -> Option<bool> {

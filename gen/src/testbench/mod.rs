@@ -550,15 +550,27 @@ pub struct TbReport {
     pub pass: bool,
 }
 
+/// A verdict line of the testbench (`FRAME n MATCH`, `FRAME n MISMATCH
+/// ...`): the frame and what follows its number.
+fn frame_line(line: &str) -> Option<(usize, &str)> {
+    let rest = line.trim().strip_prefix("FRAME ")?;
+    let (num, what) = rest.split_once(' ').unwrap_or((rest, ""));
+    Some((num.parse().ok()?, what))
+}
+
+/// The frame a line of the testbench's printout gives a verdict on.
+pub fn judged_frame(line: &str) -> Option<usize> {
+    frame_line(line).map(|(frame, _)| frame)
+}
+
 /// Read the testbench's printout (`frames`: how many it was given).
 pub fn parse_output(text: &str, frames: usize) -> TbReport {
     let mut verdicts = vec![Verdict::Missing; frames];
     let mut other = vec![];
     let (mut cycles, mut pulses, mut pass) = (0, 0, false);
     for line in text.lines().map(str::trim) {
-        if let Some(rest) = line.strip_prefix("FRAME ") {
-            let (num, what) = rest.split_once(' ').unwrap_or((rest, ""));
-            let Ok(i) = num.parse::<usize>() else {
+        if line.starts_with("FRAME ") {
+            let Some((i, what)) = frame_line(line) else {
                 continue;
             };
             if i >= frames {

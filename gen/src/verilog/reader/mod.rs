@@ -259,10 +259,13 @@ pub(crate) fn is_dff(m: &Module) -> bool {
         .starts_with(&format!("module {}(d,q,clock);", m.name))
 }
 
-/// What the emitted text declares: per module, its instances (name → module)
-/// and its nets (name → width in bits).
+/// One module as `Netlist` holds it: its instances (name → module) and its
+/// nets (name → width in bits).
+type Scope = (HashMap<String, String>, HashMap<String, usize>);
+
+/// What the emitted text declares: per module, its instances and nets.
 pub struct Netlist {
-    modules: HashMap<String, (HashMap<String, String>, HashMap<String, usize>)>,
+    modules: HashMap<String, Scope>,
 }
 
 impl Netlist {
