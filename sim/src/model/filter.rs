@@ -47,7 +47,7 @@ impl LowPass {
     }
 
     /// Mean of the window relative to `a` (floor division by the power-of-two window).
-    fn mean_rel(&self, a: i32) -> i32 {
+    pub fn mean_rel(&self, a: i32) -> i32 {
         let sum: i32 = self.window.iter().map(|&w| wrap_diff(w, a)).sum();
         sum >> self.window.len().trailing_zeros()
     }

@@ -34,36 +34,62 @@ pub struct YawLaw {
 }
 
 /// sign(x)·((|x|·g + round) >> shift): a term of the sum, rounded half away from zero.
-fn term(x: i64, g: i64, shift: u32) -> i64 {
+pub fn term(x: i64, g: i64, shift: u32) -> i64 {
     let round = if shift == 0 { 0 } else { 1i64 << (shift - 1) };
     x.signum() * ((x.abs() * g + round) >> shift)
 }
 
+/// The pulse for eq. (2)'s Q16 sum: T_stable ± (sum + 2^15) >> 16, clamped
+/// to C−..C+.
+pub fn pulse_from_sum(params: &Params, sum: i64) -> u32 {
+    let off = (sum + (1 << 15)) >> 16;
+    let off = if params.pwm.reverse { -off } else { off };
+    let stable = params.pwm.stable_us as i64;
+    (stable + off).clamp(params.c_minus_us() as i64, params.c_plus_us() as i64) as u32
+}
+
+/// The controller's operands for a commanded angle θ.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Operands {
+    /// e = 90° − θ.
+    pub error: i32,
+    /// e − e_prev on the 180° circle (0 without a previous e).
+    pub delta: i32,
+    /// Σe + e, clamped to ±limit (what PID keeps).
+    pub integral: i64,
+}
+
 impl YawLaw {
+    /// The operands of eq. (2)'s terms for θ, from the law's memory.
+    pub fn operands(&self, params: &Params, theta: i32) -> Operands {
+        let error = (90i32 << DEG_FRAC) - theta;
+        let limit = params.yaw_integral_limit_q();
+        Operands {
+            error,
+            delta: self.prev_error.map_or(0, |prev| wrap_diff(error, prev)),
+            integral: (self.integral + error as i64).clamp(-limit, limit),
+        }
+    }
+
     /// The pulse width in µs for the filter's outcome of a frame.
     pub fn step(&mut self, params: &Params, outcome: FilterOutcome) -> u32 {
-        let stable = params.pwm.stable_us as i64;
         let FilterOutcome::Command(theta) = outcome else {
             *self = YawLaw::default();
-            return stable as u32;
+            return params.pwm.stable_us;
         };
-        let e = (90i32 << DEG_FRAC) - theta;
-        let de = self.prev_error.map_or(0, |prev| wrap_diff(e, prev)) as i64;
+        let op = self.operands(params, theta);
         if params.yaw.controller == Controller::Pid {
-            let limit = params.yaw_integral_limit_q();
-            self.integral = (self.integral + e as i64).clamp(-limit, limit);
+            self.integral = op.integral;
         }
-        self.prev_error = Some(e);
-        let sum = e as i64 * params.pwm_gain_q()
-            + term(de, params.yaw_d_gain_q(), 0)
+        self.prev_error = Some(op.error);
+        let sum = op.error as i64 * params.pwm_gain_q()
+            + term(op.delta as i64, params.yaw_d_gain_q(), 0)
             + term(
                 self.integral,
                 params.yaw_i_gain_q(),
                 Params::YAW_I_EXTRA_FRAC,
             );
-        let off = (sum + (1 << 15)) >> 16;
-        let off = if params.pwm.reverse { -off } else { off };
-        (stable + off).clamp(params.c_minus_us() as i64, params.c_plus_us() as i64) as u32
+        pulse_from_sum(params, sum)
     }
 }
 
