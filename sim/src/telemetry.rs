@@ -5,8 +5,9 @@
 //! The encoder is written from the format's description (the field table,
 //! `$…*CC\r\n`, the XOR checksum), not from the hardware's template.
 
-use crate::expect::{FaultExpectations, FrameRecord};
+use crate::expect::{captured, FaultExpectations, FrameRecord};
 use crate::faults::{Effect, Fault};
+use crate::stimulus::{post_frame_clocks, reset_ps, system_clock_ps, CameraTiming, Receiver};
 use perch_hdl::telemetry::{FIELDS, FLAG_CAMERA_ERROR, FLAG_REFUSAL_SHIFT, LINE_CHARS};
 use perch_hdl::Params;
 
@@ -166,34 +167,75 @@ pub fn decode_stream(bytes: &[u8]) -> Vec<(usize, String, Result<Record, String>
     out
 }
 
+/// The mode each result's line reports (`modes[i]` for `expect.results[i]`):
+/// the chip's automatic mode (the captured trigger valid and at least
+/// `rc.trigger_on_us`) when the record is latched, somewhere between the
+/// frame's last pixel and the end of its post-frame work; None (not
+/// compared) where the mode may change within that window, or throughout
+/// when the scenario switches modes (`scenario_mode: None`).
+pub fn result_modes(
+    p: &Params,
+    timing: &CameraTiming,
+    plan: &[Option<Fault>],
+    expect: &FaultExpectations,
+    receiver: &Receiver,
+    scenario_mode: Option<bool>,
+) -> Vec<Option<bool>> {
+    let auto_at =
+        |t: u64| captured(p, &receiver.trigger, t).is_some_and(|w| w >= p.rc.trigger_on_us);
+    let post_ps = post_frame_clocks(p) * system_clock_ps(p);
+    expect
+        .results
+        .iter()
+        .map(|&(slot, _)| {
+            scenario_mode?;
+            // The last pixel: the good frames before it, and at most every
+            // fault's extra time up to and including its own.
+            let start = reset_ps(p) + timing.lead_cycles * timing.pclk_ps;
+            let earliest = start
+                + (slot as u64 * timing.frame_cycles(p) + timing.last_pixel_cycles(p))
+                    * timing.pclk_ps;
+            let extra: u64 = plan[..=slot]
+                .iter()
+                .flatten()
+                .map(|f| f.extra_ps(p, timing))
+                .sum();
+            let latest = earliest + extra + post_ps + 2 * timing.pclk_ps;
+            let mode = auto_at(earliest);
+            (auto_at(latest) == mode).then_some(mode)
+        })
+        .collect()
+}
+
 /// The model's telemetry for a stream: every result's line in order, with
 /// a per-byte mask (false: not compared) for the mode digit and the
-/// checksum when the receiver scenario switches modes (`auto_mode: None`).
+/// checksum where the result's mode is not known (`modes`, one per result:
+/// `result_modes`).
 pub fn expected_bytes(
     p: &Params,
     plan: &[Option<Fault>],
     expect: &FaultExpectations,
-    auto_mode: Option<bool>,
+    modes: &[Option<bool>],
 ) -> Vec<(u8, bool)> {
-    // Unknown when the mode switches: the mode digit, and the checksum
-    // (the two digits after `*`, before CR LF).
+    // Where the mode is unknown: the mode digit, and the checksum (the two
+    // digits after `*`, before CR LF).
     let mode_at = mode_offset();
     let checksum_at = LINE_CHARS - 4;
-    let known = |i: usize| {
-        auto_mode.is_some() || (i != mode_at && !(checksum_at..checksum_at + 2).contains(&i))
+    let known = |mode: Option<bool>, i: usize| {
+        mode.is_some() || (i != mode_at && !(checksum_at..checksum_at + 2).contains(&i))
     };
     // Results since power-up or the last reset (a reset fault's frame
     // resets the counter before any result of its own).
     let mut out = vec![];
-    let mut results = expect.results.iter().peekable();
+    let mut results = expect.results.iter().zip(modes).peekable();
     let mut count = 0u32;
     for (slot, fault) in plan.iter().enumerate() {
         if fault.is_some_and(|f| f.effect(p) == Effect::Reset) {
             count = 0;
         }
-        while let Some((_, r)) = results.next_if(|(s, _)| *s == slot) {
-            let line = encode(&Record::of(p, count, r, auto_mode.unwrap_or(false)));
-            out.extend(line.bytes().enumerate().map(|(i, b)| (b, known(i))));
+        while let Some(((_, r), &mode)) = results.next_if(|((s, _), _)| *s == slot) {
+            let line = encode(&Record::of(p, count, r, mode.unwrap_or(false)));
+            out.extend(line.bytes().enumerate().map(|(i, b)| (b, known(mode, i))));
             count += 1;
         }
     }
@@ -212,6 +254,56 @@ fn mode_offset() -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A line's mode is the chip's when its record is latched: before the
+    /// receiver's first trigger pulse has been captured the chip is still
+    /// in manual mode (found by the configuration fuzzer: a small fast
+    /// frame's first result came before it), after it automatic, and not
+    /// compared where the latch window straddles the capture.
+    #[test]
+    fn a_lines_mode_is_the_chips_when_its_record_is_latched() {
+        use crate::configs::chip_64x48;
+        use crate::expect::fault_expectations;
+        use crate::scene::{synthesize, SceneKind};
+        use crate::stimulus::{delivered, Camera};
+        let p = chip_64x48();
+        let frames: Vec<_> = (0..8)
+            .map(|i| delivered(&p, &synthesize(&p, SceneKind::Clean, i).frame))
+            .collect();
+        let plan = vec![None; frames.len()];
+        let expect = fault_expectations(&p, &frames, &plan);
+        let timing = Camera::Fast.timing(&p);
+        // The trigger's first pulse only after a few frames.
+        let mut receiver = Receiver::automatic(&p, 1_000_000_000_000);
+        let late = 4 * timing.frame_cycles(&p) * timing.pclk_ps;
+        for pulse in receiver.trigger.0.iter_mut() {
+            pulse.0 += late;
+        }
+        let modes = result_modes(&p, &timing, &plan, &expect, &receiver, Some(true));
+        assert_eq!(modes.len(), expect.results.len());
+        let manual = modes.iter().filter(|m| **m == Some(false)).count();
+        let auto = modes.iter().filter(|m| **m == Some(true)).count();
+        assert!(manual >= 2 && auto >= 2, "{modes:?}");
+        // Manual, then at most one unknown, then automatic: never back.
+        let first_auto = modes.iter().position(|m| *m == Some(true)).unwrap();
+        assert!(
+            modes[..first_auto].iter().filter(|m| m.is_none()).count() <= 1,
+            "{modes:?}"
+        );
+        assert!(
+            modes[first_auto..].iter().all(|m| *m == Some(true)),
+            "{modes:?}"
+        );
+        // A switching scenario compares no mode.
+        let none = result_modes(&p, &timing, &plan, &expect, &receiver, None);
+        assert!(none.iter().all(Option::is_none));
+        // The bytes: the manual lines say 0, the automatic ones 1.
+        let bytes = expected_bytes(&p, &plan, &expect, &modes);
+        let at = mode_offset();
+        let line = |k: usize| &bytes[k * LINE_CHARS..(k + 1) * LINE_CHARS];
+        assert_eq!(line(0)[at], (b'0', true));
+        assert_eq!(line(modes.len() - 1)[at], (b'1', true));
+    }
 
     #[test]
     fn a_record_round_trips_and_a_damaged_line_is_named() {

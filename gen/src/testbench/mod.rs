@@ -379,7 +379,8 @@ pub fn testbench(
     );
 
     let pixels = hex_lines(frames.iter().flat_map(|f| f.y.iter().map(|&v| v as u64)), 3);
-    let uart = perch_sim::telemetry::expected_bytes(p, plan, expect, auto_mode);
+    let modes = perch_sim::telemetry::result_modes(p, timing, plan, expect, receiver, auto_mode);
+    let uart = perch_sim::telemetry::expected_bytes(p, plan, expect, &modes);
     let records: Vec<&FrameRecord> = expect.results.iter().map(|(_, r)| r).collect();
     let words: Vec<(Vec<u16>, Vec<u16>)> = records
         .iter()
