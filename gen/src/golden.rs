@@ -343,10 +343,7 @@ pub fn accuracy_table(params: &Params, per_kind: usize) -> String {
 }
 
 /// `perch scene`: one synthesized scene as an 8-bit PNG; prints its ground truth.
-pub fn scene(params: &Params, kind: &str, seed: u64, out: &Path) -> Result<()> {
-    let names: Vec<&str> = SceneKind::ALL.iter().map(|k| k.cli_name()).collect();
-    let kind = SceneKind::from_cli_name(kind)
-        .with_context(|| format!("unknown scene kind `{kind}` (kinds: {})", names.join(", ")))?;
+pub fn scene(params: &Params, kind: SceneKind, seed: u64, out: &Path) -> Result<()> {
     let scene = synthesize(params, kind, seed);
     let f = &scene.frame;
     let bytes: Vec<u8> = f.y.iter().map(|&v| (v >> 2) as u8).collect();

@@ -150,18 +150,14 @@ enum Command {
     /// Write a synthesized scene as an 8-bit PNG (and print its ground truth).
     Scene {
         /// Scene kind.
-        #[arg(long, default_value = "clean", value_parser = scene_kinds())]
-        kind: String,
+        #[arg(long, default_value = "clean",
+              value_parser = args::choices(&SceneKind::ALL, SceneKind::cli_name, SceneKind::name))]
+        kind: SceneKind,
         #[arg(long, default_value_t = 0)]
         seed: u64,
         #[arg(long)]
         out: PathBuf,
     },
-}
-
-/// `--kind`'s values: every scene kind's command-line name.
-fn scene_kinds() -> clap::builder::PossibleValuesParser {
-    clap::builder::PossibleValuesParser::new(SceneKind::ALL.map(SceneKind::cli_name))
 }
 
 /// `Ok(false)`: the command ran and the answer is no (exit 1).
@@ -228,7 +224,7 @@ fn run(cli: Cli) -> Result<bool> {
         }
         Command::Telemetry { input } => golden::telemetry(&load_params(cfg)?, &input),
         Command::Scene { kind, seed, out } => {
-            golden::scene(&load_params(cfg)?, &kind, seed, &out)?;
+            golden::scene(&load_params(cfg)?, kind, seed, &out)?;
             Ok(true)
         }
     }
