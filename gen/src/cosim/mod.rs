@@ -14,7 +14,7 @@ pub use verilog_sim::{
     build, build_and_run, make_testbench, run_limit, MODELS_FILE, VERILATOR_FLAGS,
 };
 
-use crate::testbench::Verdict;
+use crate::testbench::{TbReport, Verdict};
 use anyhow::{bail, Result};
 use perch_hdl::Params;
 use perch_sim::faults::{self, Effect, Fault};
@@ -99,19 +99,10 @@ pub struct Stimulus<'a> {
     pub limit_ms: Option<u64>,
 }
 
-/// What a backend says of a run.
+/// What a backend says of a run: its report and how long it took.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Verdicts {
-    /// One per frame of the stream.
-    pub frames: Vec<Verdict>,
-    /// Lines about the run as a whole (PWM before the first frame, the
-    /// bring-up's summaries, an incomplete run).
-    pub other: Vec<String>,
-    /// PWM pulses compared.
-    pub pulses: u64,
-    pub cycles: u64,
-    /// The backend's own verdict on the whole run.
-    pub pass: bool,
+    pub report: TbReport,
     pub elapsed: Duration,
     /// Building the simulation, for the backends that build one.
     pub build: Option<Duration>,
@@ -168,8 +159,9 @@ fn print_verdicts(
     images: &[PathBuf],
     plan: &[Option<Fault>],
     simulator: Simulator,
-    v: &Verdicts,
+    verdicts: &Verdicts,
 ) -> bool {
+    let v = &verdicts.report;
     let mut handled = 0;
     for (i, verdict) in v.frames.iter().enumerate() {
         let file = images[i].display();
@@ -203,7 +195,7 @@ fn print_verdicts(
         .zip(plan)
         .filter(|(v, f)| f.is_none() && **v == Verdict::Match)
         .count();
-    let secs = v.elapsed.as_secs_f64();
+    let secs = verdicts.elapsed.as_secs_f64();
     println!(
         "{}: {matched} of {good} frames match{}; {} PWM pulses compared; {} simulated cycles in {secs:.1} s ({:.0} cycles/s){}",
         simulator.name(),
@@ -214,7 +206,8 @@ fn print_verdicts(
         v.pulses,
         v.cycles,
         v.cycles as f64 / secs.max(1e-9),
-        v.build
+        verdicts
+            .build
             .map_or(String::new(), |b| format!(", build {:.1} s", b.as_secs_f64())),
     );
     v.pass

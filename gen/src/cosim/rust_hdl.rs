@@ -4,7 +4,7 @@
 
 use super::verilog_sim::run_receiver;
 use super::{Stimulus, Verdicts};
-use crate::testbench::Verdict;
+use crate::testbench::{TbReport, Verdict};
 use anyhow::{Context, Result};
 use perch_sim::expect::{
     expectations, first_difference, pulse_differences, pwm_frames, video_difference,
@@ -75,11 +75,13 @@ pub(super) fn run(stim: &Stimulus) -> Result<Verdicts> {
         .collect();
     let compared = run.pulses.len() as u64;
     Ok(Verdicts {
-        pass: verdicts.iter().all(|v| *v == Verdict::Match) && other.is_empty() && compared > 0,
-        frames: verdicts,
-        other,
-        pulses: compared,
-        cycles: run.cycles,
+        report: TbReport {
+            pass: verdicts.iter().all(|v| *v == Verdict::Match) && other.is_empty() && compared > 0,
+            frames: verdicts,
+            other,
+            pulses: compared,
+            cycles: run.cycles,
+        },
         elapsed,
         build: None,
     })

@@ -276,13 +276,8 @@ pub(super) fn run(
             .with_context(|| format!("writing the telemetry capture to {}", out.display()))?;
         eprintln!("perch sim: wrote {}", out.display());
     }
-    let report = parse_output(&run.stdout, tb.frames);
     Ok(Verdicts {
-        frames: report.frames,
-        other: report.other,
-        pulses: report.pulses,
-        cycles: report.cycles,
-        pass: report.pass,
+        report: parse_output(&run.stdout, tb.frames),
         elapsed: run.elapsed,
         build: Some(build),
     })

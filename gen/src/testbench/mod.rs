@@ -540,14 +540,18 @@ pub enum Verdict {
     Missing,
 }
 
-/// What a testbench run said.
+/// What a run said (the testbench's printout read, or a rust-hdl run judged).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct TbReport {
+    /// One per frame of the stream.
     pub frames: Vec<Verdict>,
-    /// Lines about the run as a whole (PWM before the first frame, incomplete run).
+    /// Lines about the run as a whole (PWM before the first frame, the
+    /// bring-up's summaries, an incomplete run).
     pub other: Vec<String>,
     pub cycles: u64,
+    /// PWM pulses compared.
     pub pulses: u64,
+    /// The run's own verdict on the whole (every frame matching included).
     pub pass: bool,
 }
 
