@@ -92,3 +92,71 @@ impl<const A: usize, const B: usize, const P: usize> Logic for WideMultiplier<A,
         self.product.next = self.acc.q.val();
     }
 }
+
+/// The sign bit of an N-bit two's complement word, as a constant.
+pub fn sign_bit<const N: usize>() -> Constant<Bits<N>> {
+    Constant::new((1u64 << (N - 1)).to_bits())
+}
+
+/// An N-bit zero, for negating (0 − x) a word of N bits.
+pub fn zero<const N: usize>() -> Constant<Bits<N>> {
+    Constant::new(0u64.to_bits())
+}
+
+/// Signed floor(num / den) for a two's complement num and den > 0, on the
+/// unsigned `SeqDivider`: a negative num is divided as −ceil(|num| / den) =
+/// −floor((|num| + den − 1) / den). `start` loads (and latches the sign),
+/// `busy` until `quotient` (two's complement) is valid.
+#[derive(LogicBlock)]
+pub struct SignedDivider {
+    pub clock: Signal<In, Clock>,
+    pub start: Signal<In, Bit>,
+    pub num: Signal<In, Bits<32>>,
+    pub den: Signal<In, Bits<32>>,
+    pub busy: Signal<Out, Bit>,
+    pub quotient: Signal<Out, Bits<32>>,
+    div: SeqDivider,
+    negative: DFF<Bit>,
+    sign32: Constant<Bits<32>>,
+    zero32: Constant<Bits<32>>,
+}
+
+impl Default for SignedDivider {
+    fn default() -> SignedDivider {
+        SignedDivider {
+            clock: Default::default(),
+            start: Default::default(),
+            num: Default::default(),
+            den: Default::default(),
+            busy: Default::default(),
+            quotient: Default::default(),
+            div: Default::default(),
+            negative: Default::default(),
+            sign32: sign_bit(),
+            zero32: zero(),
+        }
+    }
+}
+
+impl Logic for SignedDivider {
+    #[hdl_gen]
+    fn update(&mut self) {
+        dff_setup!(self, clock, negative);
+        self.div.clock.next = self.clock.val();
+        self.div.start.next = self.start.val();
+        self.div.den.next = self.den.val();
+        self.div.num.next = self.num.val();
+        if (self.num.val() & self.sign32.val()).any() {
+            // floor(−a / d) = −ceil(a / d) = −floor((a + d − 1) / d)
+            self.div.num.next = self.den.val() - self.num.val() - 1;
+        }
+        if self.start.val() {
+            self.negative.d.next = (self.num.val() & self.sign32.val()).any();
+        }
+        self.quotient.next = self.div.quotient.val();
+        if self.negative.q.val() {
+            self.quotient.next = self.zero32.val() - self.div.quotient.val();
+        }
+        self.busy.next = self.div.busy.val();
+    }
+}

@@ -140,3 +140,252 @@ fn extraction_equals_the_model_on_random_blobs_and_edge_cases() {
     }
     assert!(found >= 20, "only {found} random cases had an object");
 }
+
+// ---- The extractor's child blocks, each against its part of the model ----
+
+use perch_hdl::arith::SignedDivider;
+use perch_hdl::extract::rules::GlobalRules;
+use perch_hdl::extract::run::{RowWinner, RunDetector};
+use perch_sim::harness::tick;
+use perch_sim::model::extract::{div_round, row_runs, row_winner, tip_table, GlobalObject, Run};
+use rust_hdl::prelude::*;
+
+/// `block` with its inputs settled, before the next clock edge.
+fn settle<B: Block>(block: &mut B) {
+    assert!(simulate(block, 1000), "logic did not settle");
+}
+
+fn bits16(v: i64) -> Bits<16> {
+    ((v as u64) & 0xFFFF).to_bits()
+}
+
+fn signed32(b: Bits<32>) -> i64 {
+    b.index() as u32 as i32 as i64
+}
+
+/// A random row of cells with set stretches (density `fill` per stretch start).
+fn random_row(rng: &mut ChaCha8Rng, bins: usize, fill: f64) -> Vec<bool> {
+    let mut row = vec![false; bins];
+    let mut b = 0;
+    while b < bins {
+        if rng.gen_bool(fill) {
+            let len = rng.gen_range(1..12);
+            row[b..(b + len).min(bins)].fill(true);
+            b += len;
+        }
+        b += rng.gen_range(1..4);
+    }
+    row
+}
+
+/// The runs the run detector closes over one row, as (tip, tail).
+fn detected_runs(p: &Params, rows: [&[bool]; 3]) -> Vec<(i32, i32)> {
+    let mut b = RunDetector::new(p);
+    b.connect_all();
+    b.clear.next = true;
+    tick(&mut b, |b| &mut b.clock);
+    b.clear.next = false;
+    let mut runs = Vec::new();
+    let mut record = |b: &mut RunDetector, runs: &mut Vec<(i32, i32)>| {
+        settle(b);
+        if b.cand.val() {
+            runs.push((
+                b.cand_tip.val().index() as i32,
+                b.cand_tail.val().index() as i32,
+            ));
+        }
+        tick(b, |b| &mut b.clock);
+    };
+    b.shift.next = true;
+    b.step.next = true;
+    for bin in (0..rows[1].len()).rev() {
+        b.cell.next = (bin as u64).to_bits();
+        b.above.next = rows[0][bin];
+        b.here.next = rows[1][bin];
+        b.below.next = rows[2][bin];
+        record(&mut b, &mut runs);
+    }
+    b.shift.next = false;
+    b.step.next = false;
+    b.close.next = true;
+    record(&mut b, &mut runs);
+    runs
+}
+
+#[test]
+fn the_run_detector_closes_the_models_runs_of_a_row() {
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let tips = tip_table();
+    let (mut rows_seen, mut runs_seen, mut gapped) = (0, 0, 0);
+    for max_gap in [0, 1, 3] {
+        let mut p = small();
+        p.extract.max_gap_bins = max_gap;
+        let bins = p.rho_bins();
+        for _ in 0..50 {
+            let rows: Vec<Vec<bool>> = (0..3).map(|_| random_row(&mut rng, bins, 0.4)).collect();
+            let rows = [&rows[0][..], &rows[1][..], &rows[2][..]];
+            let want = row_runs(&p, &tips, rows);
+            assert_eq!(detected_runs(&p, rows), want, "max gap {max_gap}");
+            rows_seen += 1;
+            runs_seen += want.len();
+            gapped += want
+                .iter()
+                .filter(|&&(t, l)| (l..=t).any(|b| !rows[1][b as usize]))
+                .count();
+        }
+    }
+    assert_eq!(rows_seen, 150);
+    assert!(runs_seen > 200, "{runs_seen} runs");
+    assert!(gapped > 20, "{gapped} runs bridge a gap");
+}
+
+#[test]
+fn the_row_winner_is_the_models_among_the_rows_runs() {
+    let p = small();
+    let bins = p.rho_bins() as i32;
+    let mut rng = ChaCha8Rng::seed_from_u64(12);
+    let (mut won, mut none) = (0, 0);
+    for _ in 0..300 {
+        // Runs in scan order (tips from the top down), some out of range.
+        let mut runs = Vec::new();
+        let mut at = bins - 1 - rng.gen_range(0..8);
+        while at > 0 && runs.len() < 6 {
+            let len = rng
+                .gen_range(1..=p.region.bar_diameter_max as i32 + 4)
+                .min(at + 1);
+            runs.push((at, at - len + 1));
+            at -= len + rng.gen_range(1..20);
+        }
+        let mut b = RowWinner::new(&p);
+        b.connect_all();
+        b.clear.next = true;
+        tick(&mut b, |b| &mut b.clock);
+        b.clear.next = false;
+        for &(tip, tail) in &runs {
+            b.cand.next = true;
+            b.cand_tip.next = (tip as u64).to_bits();
+            b.cand_tail.next = (tail as u64).to_bits();
+            tick(&mut b, |b| &mut b.clock);
+            b.cand.next = false;
+            for _ in 0..rng.gen_range(0..3) {
+                tick(&mut b, |b| &mut b.clock);
+            }
+        }
+        for _ in 0..3 {
+            tick(&mut b, |b| &mut b.clock);
+        }
+        let got = (b.length.val().index() > 0).then(|| Run {
+            tip: b.tip.val().index() as i32,
+            tail: b.tip.val().index() as i32 - b.length.val().index() as i32 + 1,
+            centre2: b.centre2.val().index() as u16 as i16 as i32,
+        });
+        let want = row_winner(&p, &runs);
+        assert_eq!(got, want, "{runs:?}");
+        if let Some(w) = want {
+            assert_eq!(b.centre2_abs.val().index() as i32, w.centre2.abs());
+            won += 1;
+        } else {
+            none += 1;
+        }
+    }
+    assert!(
+        won > 100 && none > 20,
+        "{won} rows with a winner, {none} without"
+    );
+}
+
+#[test]
+fn the_global_rules_are_the_models_over_a_frames_rows() {
+    let p = small();
+    let p_q8 = p.blunt_gain_q8();
+    let mut rng = ChaCha8Rng::seed_from_u64(13);
+    let (mut joined, mut replaced) = (0, 0);
+    for _ in 0..60 {
+        let mut b = GlobalRules::default();
+        b.connect_all();
+        b.clear.next = true;
+        tick(&mut b, |b| &mut b.clock);
+        b.clear.next = false;
+        let mut model = GlobalObject::default();
+        for n in -(perch_hdl::WRAP_ROWS as i64)..p.angles() as i64 {
+            // Few tips and lengths, so blunt tips and ties happen.
+            let Some(local) = rng.gen_bool(0.85).then(|| {
+                let tip = 40 + rng.gen_range(0..2);
+                let len = rng.gen_range(6..9);
+                let tail = tip - len + 1;
+                Run {
+                    tip,
+                    tail,
+                    centre2: tip + tail - 2 * p.rho_max(),
+                }
+            }) else {
+                continue;
+            };
+            let blunt_ok = model.blunt_enough(local.length(), p_q8);
+            let before = model;
+            model.take_row(n, local, blunt_ok);
+            let joins = model.count > before.count && before.count > 0;
+            let replaces = model.count == 1 && model != before;
+            joined += joins as usize;
+            replaced += replaces as usize;
+            b.take.next = true;
+            b.row_n.next = bits16(n);
+            b.loc_len.next = (local.length() as u64).to_bits();
+            b.loc_tip.next = (local.tip as u64).to_bits();
+            b.loc_c2.next = bits16(local.centre2 as i64);
+            b.loc_abs.next = (local.centre2.unsigned_abs() as u64).to_bits();
+            b.blunt_ok.next = blunt_ok;
+            settle(&mut b);
+            // The blunt product is made again for a new object or a longer blunt tip.
+            let grew = replaces || joins && model.length > before.length;
+            assert_eq!(b.grew.val(), grew, "row {n}");
+            tick(&mut b, |b| &mut b.clock);
+            b.take.next = false;
+            let got = (
+                b.length.val().index() as u32,
+                b.count.val().index() as u32,
+                signed32(b.sum_n.val()),
+                signed32(b.sum_c2.val()),
+            );
+            let want = (model.length, model.count, model.sum_n, model.sum_c2);
+            assert_eq!(got, want, "row {n}");
+        }
+    }
+    assert!(
+        joined > 30 && replaced > 100,
+        "{joined} rows joined, {replaced} replaced"
+    );
+}
+
+#[test]
+fn the_signed_divider_rounds_as_the_models_average() {
+    let mut b = SignedDivider::default();
+    b.connect_all();
+    let mut rng = ChaCha8Rng::seed_from_u64(14);
+    let mut negative = 0;
+    for _ in 0..400 {
+        let (sum, count) = (
+            rng.gen_range(-(1i64 << 20)..1 << 20),
+            rng.gen_range(1i64..200),
+        );
+        negative += (sum < 0) as usize;
+        // The extractor's operands: floor((2·sum + count) / (2·count)).
+        b.num.next = (((2 * sum + count) as u64) & 0xFFFF_FFFF).to_bits();
+        b.den.next = ((2 * count) as u64).to_bits();
+        b.start.next = true;
+        tick(&mut b, |b| &mut b.clock);
+        b.start.next = false;
+        let mut clocks = 0;
+        while b.busy.val() {
+            tick(&mut b, |b| &mut b.clock);
+            clocks += 1;
+        }
+        assert_eq!(clocks, 32);
+        assert_eq!(
+            signed32(b.quotient.val()),
+            div_round(sum, count),
+            "{sum} / {count}"
+        );
+    }
+    assert!(negative > 150, "{negative} negative sums");
+}

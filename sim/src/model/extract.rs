@@ -62,7 +62,7 @@ impl Run {
 
 /// The thresholded space seen through the wrap: row n of any integer index
 /// (row n + K is row n with ρ negated, i.e. the bins reversed).
-fn virtual_row(set: &[bool], angles: i64, bins: usize, n: i64) -> Vec<bool> {
+pub fn virtual_row(set: &[bool], angles: i64, bins: usize, n: i64) -> Vec<bool> {
     let m = n.rem_euclid(angles) as usize;
     let row = &set[m * bins..(m + 1) * bins];
     if n.div_euclid(angles) % 2 != 0 {
@@ -73,7 +73,7 @@ fn virtual_row(set: &[bool], angles: i64, bins: usize, n: i64) -> Vec<bool> {
 }
 
 /// Every 3x3 window (bit 3·row + column) that the tip templates accept.
-fn tip_table() -> Vec<bool> {
+pub fn tip_table() -> Vec<bool> {
     (0u32..512)
         .map(|bits| {
             is_tip(&std::array::from_fn(|r| {
@@ -88,36 +88,10 @@ pub fn div_round(num: i64, den: i64) -> i64 {
     (2 * num + den).div_euclid(2 * den)
 }
 
-/// The local winner of row n (tip matching, tail search, range checks).
-/// `rows` are the virtual rows n−1, n, n+1.
-fn local_run(params: &Params, tips: &[bool], rows: [&[bool]; 3]) -> Option<Run> {
-    let rho_max = params.rho_max();
-    let (d_min, d_max) = (
-        params.region.bar_diameter_min,
-        params.region.bar_diameter_max,
-    );
-    let r_v2 = 2 * params.region.valid_radius as i32;
-    let mut best: Option<Run> = None;
-    let mut consider = |tip: i32, tail: i32| {
-        let run = Run {
-            tip,
-            tail,
-            centre2: tip + tail - 2 * rho_max,
-        };
-        let len = run.length();
-        if len < d_min || len > d_max || run.centre2.abs() > r_v2 {
-            return;
-        }
-        let better = match best {
-            None => true,
-            Some(b) => {
-                len > b.length() || (len == b.length() && run.centre2.abs() < b.centre2.abs())
-            }
-        };
-        if better {
-            best = Some(run);
-        }
-    };
+/// The runs of row n in scan order, as (tip, tail) bins: tip matching,
+/// then the tail search to the first `max_gap_bins` + 1 blank bins (or the
+/// row end). `rows` are the virtual rows n−1, n, n+1.
+pub fn row_runs(params: &Params, tips: &[bool], rows: [&[bool]; 3]) -> Vec<(i32, i32)> {
     let bins = rows[1].len();
     // Cell (r, b) of the window, blank outside the row.
     let cell = |r: usize, b: usize| rows[r].get(b).copied().unwrap_or(false);
@@ -132,12 +106,13 @@ fn local_run(params: &Params, tips: &[bool], rows: [&[bool]; 3]) -> Option<Run> 
     // The run being searched: its tip, its lowest set bin so far, and the
     // blank bins since (a run ends at the first gap wider than max_gap).
     let max_gap = params.extract.max_gap_bins;
+    let mut runs = Vec::new();
     let mut run: Option<(usize, usize, u32)> = None;
     for b in (0..bins).rev() {
         match run {
             Some((t, tail, gap)) if !rows[1][b] => {
                 if gap + 1 > max_gap {
-                    consider(t as i32, tail as i32);
+                    runs.push((t as i32, tail as i32));
                     run = None;
                 } else {
                     run = Some((t, tail, gap + 1));
@@ -149,9 +124,104 @@ fn local_run(params: &Params, tips: &[bool], rows: [&[bool]; 3]) -> Option<Run> 
         }
     }
     if let Some((t, tail, _)) = run {
-        consider(t as i32, tail as i32);
+        runs.push((t as i32, tail as i32));
+    }
+    runs
+}
+
+/// The row's winner among its runs: the longest qualifying run (length in
+/// the bar diameter range, centre within R_v), ties to the one nearer the
+/// centre, the earlier on a full tie.
+pub fn row_winner(params: &Params, runs: &[(i32, i32)]) -> Option<Run> {
+    let rho_max = params.rho_max();
+    let (d_min, d_max) = (
+        params.region.bar_diameter_min,
+        params.region.bar_diameter_max,
+    );
+    let r_v2 = 2 * params.region.valid_radius as i32;
+    let mut best: Option<Run> = None;
+    for &(tip, tail) in runs {
+        let run = Run {
+            tip,
+            tail,
+            centre2: tip + tail - 2 * rho_max,
+        };
+        let len = run.length();
+        if len < d_min || len > d_max || run.centre2.abs() > r_v2 {
+            continue;
+        }
+        let better = match best {
+            None => true,
+            Some(b) => {
+                len > b.length() || (len == b.length() && run.centre2.abs() < b.centre2.abs())
+            }
+        };
+        if better {
+            best = Some(run);
+        }
     }
     best
+}
+
+/// The global object of Algorithm 1 as the rows' winners arrive, and its
+/// running sums.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct GlobalObject {
+    pub length: u32,
+    pub tip: i32,
+    pub centre2: i32,
+    pub sum_n: i64,
+    pub sum_c2: i64,
+    pub count: u32,
+    /// The last averaged row.
+    pub prev: i64,
+}
+
+impl Default for GlobalObject {
+    fn default() -> GlobalObject {
+        GlobalObject {
+            length: 0,
+            tip: 0,
+            centre2: 0,
+            sum_n: 0,
+            sum_c2: 0,
+            count: 0,
+            prev: -2,
+        }
+    }
+}
+
+impl GlobalObject {
+    /// The blunt-tip test's length condition, length·256 ≥ P·global length.
+    pub fn blunt_enough(&self, len: u32, p_q8: u32) -> bool {
+        len * 256 >= p_q8 * self.length
+    }
+
+    /// Row n's winner through the global rules: a blunt tip's next row
+    /// joins the average (`blunt_ok`: `blunt_enough`), a longer (or as long
+    /// and nearer) row starts a new object, any other changes nothing.
+    pub fn take_row(&mut self, n: i64, local: Run, blunt_ok: bool) {
+        let len = local.length();
+        if self.count > 0 && local.tip == self.tip && self.prev == n - 1 && blunt_ok {
+            self.length = self.length.max(len);
+            self.sum_n += n;
+            self.sum_c2 += local.centre2 as i64;
+            self.count += 1;
+            self.prev = n;
+        } else if len > self.length
+            || (len == self.length && local.centre2.abs() < self.centre2.abs())
+        {
+            *self = GlobalObject {
+                length: len,
+                tip: local.tip,
+                centre2: local.centre2,
+                sum_n: n,
+                sum_c2: local.centre2 as i64,
+                count: 1,
+                prev: n,
+            };
+        }
+    }
 }
 
 /// Algorithm 1 on the combined space with the given Hough threshold.
@@ -170,41 +240,24 @@ pub fn extract(params: &Params, combined: &Combined, threshold: u32) -> Extracti
     let first = -(WRAP_ROWS as i64);
     let (mut above, mut here) = (row(first - 1), row(first));
 
-    let mut g_len = 0u32;
-    let mut g_tip = 0i32;
-    let mut g_centre2 = 0i32;
-    let (mut sum_n, mut sum_c2, mut count) = (0i64, 0i64, 0u32);
-    let mut prev = -2i64;
+    let mut global = GlobalObject::default();
     for n in first..k {
         let below = row(n + 1);
-        let local = local_run(params, &tips, [&above, &here, &below]);
+        let runs = row_runs(params, &tips, [&above, &here, &below]);
         (above, here) = (here, below);
-        let Some(local) = local else { continue };
-        let len = local.length();
-        let blunt = count > 0 && local.tip == g_tip && prev == n - 1 && len * 256 >= p_q8 * g_len;
-        if blunt {
-            g_len = g_len.max(len);
-            sum_n += n;
-            sum_c2 += local.centre2 as i64;
-            count += 1;
-            prev = n;
-        } else if len > g_len || (len == g_len && local.centre2.abs() < g_centre2.abs()) {
-            g_len = len;
-            g_tip = local.tip;
-            g_centre2 = local.centre2;
-            sum_n = n;
-            sum_c2 = local.centre2 as i64;
-            count = 1;
-            prev = n;
+        if let Some(local) = row_winner(params, &runs) {
+            let blunt_ok = global.blunt_enough(local.length(), p_q8);
+            global.take_row(n, local, blunt_ok);
         }
     }
-    if count == 0 {
+    if global.count == 0 {
         return Extraction::default();
     }
     let one = 1i64 << IDX_FRAC;
-    let mut index_q = div_round(sum_n * one, count as i64);
+    let count = global.count as i64;
+    let mut index_q = div_round(global.sum_n * one, count);
     // centre = centre2 / 2, so centre·2^IDX_FRAC = centre2·2^(IDX_FRAC−1).
-    let mut rho_q = div_round(sum_c2 * (one / 2), count as i64);
+    let mut rho_q = div_round(global.sum_c2 * (one / 2), count);
     if index_q < 0 {
         index_q += k * one;
         rho_q = -rho_q;
@@ -213,8 +266,8 @@ pub fn extract(params: &Params, combined: &Combined, threshold: u32) -> Extracti
         found: true,
         index_q: index_q as u32,
         rho_q: rho_q as i32,
-        length: g_len,
-        rows: count,
+        length: global.length,
+        rows: global.count,
     }
 }
 

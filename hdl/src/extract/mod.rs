@@ -13,17 +13,26 @@
 //! rows −4..K−1 are measured.
 //!
 //! Per cell: tip = here ∧ no cell before it (b+1) in rows n−1, n, n+1 (the
-//! four tip templates); a run then lasts to the first `extract.max_gap_bins`
-//! + 1 blank cells in a row (or the row end), its tail its last set cell, and
-//! is a candidate when its length and centre are in range. Per row
+//! four tip templates); a run then lasts to the first
+//! `extract.max_gap_bins` + 1 blank cells in a row (or the row end), its tail
+//! its last set cell, and is a candidate when its length and centre are in
+//! range. Per row
 //! the longest candidate wins (ties to the centre); at the row end the global
 //! rules of Algorithm 1 apply (blunt-tip continuation or a new object). The
 //! averaged angle index and distance are divided out at the end.
+//!
+//! Here: the passes, the line buffer and the sequence; in `run`, the row's
+//! runs and its winner; in `rules`, the global rules.
 
-use crate::arith::{SeqDivider, SeqMultiplier};
+pub mod rules;
+pub mod run;
+
+use crate::arith::{sign_bit, SeqMultiplier, SignedDivider};
 use crate::binarize::twos;
 use crate::layout::{BANK_ADDR_BITS, COUNT_BITS, IDX_FRAC, OUTER_BASE, WRAP_ROWS};
 use crate::params::Params;
+use rules::GlobalRules;
+use run::{RowWinner, RunDetector};
 use rust_hdl::prelude::*;
 
 #[derive(Copy, Clone, Debug, PartialEq, LogicState)]
@@ -64,7 +73,10 @@ pub struct Extractor {
     pub rows: Signal<Out, Bits<BANK_ADDR_BITS>>,
 
     mul: SeqMultiplier,
-    div: SeqDivider,
+    div: SignedDivider,
+    runs: RunDetector,
+    winner: RowWinner,
+    rules: GlobalRules,
     line_buffer: RAM<Bits<2>, 8>,
     state: DFF<ExtractState>,
     thr: DFF<Bits<COUNT_BITS>>,
@@ -84,49 +96,12 @@ pub struct Extractor {
     i3_cell: DFF<Bits<BANK_ADDR_BITS>>,
     d_valid: DFF<Bit>,
     d_cell: DFF<Bits<BANK_ADDR_BITS>>,
-    above_before: DFF<Bit>,
-    here_before: DFF<Bit>,
-    below_before: DFF<Bit>,
-    in_run: DFF<Bit>,
-    run_tip: DFF<Bits<BANK_ADDR_BITS>>,
-    /// The run's lowest set bin so far, and the blank bins since.
-    run_tail: DFF<Bits<BANK_ADDR_BITS>>,
-    gap: DFF<Bits<4>>,
-    max_gap: Constant<Bits<4>>,
-    // The local (row) winner.
-    loc_len: DFF<Bits<BANK_ADDR_BITS>>,
-    loc_tip: DFF<Bits<BANK_ADDR_BITS>>,
-    loc_c2: DFF<Bits<16>>,
-    loc_abs: DFF<Bits<16>>,
-    // A closed run on its way to the row's winner, a stage per step (length
-    // and centre, |centre|, the comparison), so each holds one carry chain.
-    ca_valid: DFF<Bit>,
-    ca_tip: DFF<Bits<BANK_ADDR_BITS>>,
-    ca_tail: DFF<Bits<BANK_ADDR_BITS>>,
-    cb_valid: DFF<Bit>,
-    cb_tip: DFF<Bits<BANK_ADDR_BITS>>,
-    cb_len: DFF<Bits<BANK_ADDR_BITS>>,
-    cb_c2: DFF<Bits<16>>,
-    cc_valid: DFF<Bit>,
-    cc_tip: DFF<Bits<BANK_ADDR_BITS>>,
-    cc_len: DFF<Bits<BANK_ADDR_BITS>>,
-    cc_c2: DFF<Bits<16>>,
-    cc_abs: DFF<Bits<16>>,
     /// Clocks CloseRun waits for the last candidate to reach the winner.
     drain: DFF<Bits<3>>,
     /// The blunt-tip test (row length·256 ≥ the global length·blunt), a
     /// register: valid a clock after the row's winner and the product settle.
     blunt_ok: DFF<Bit>,
     mul_idle: DFF<Bit>,
-    // The global object and its running averages.
-    g_len: DFF<Bits<BANK_ADDR_BITS>>,
-    g_tip: DFF<Bits<BANK_ADDR_BITS>>,
-    g_abs: DFF<Bits<16>>,
-    sum_n: DFF<Bits<32>>,
-    sum_c2: DFF<Bits<32>>,
-    count: DFF<Bits<BANK_ADDR_BITS>>,
-    prev: DFF<Bits<16>>,
-    div_negative: DFF<Bit>,
     div_started: DFF<Bit>,
     r_found: DFF<Bit>,
     r_index: DFF<Bits<32>>,
@@ -137,16 +112,13 @@ pub struct Extractor {
     here: Signal<Local, Bit>,
     above: Signal<Local, Bit>,
     below: Signal<Local, Bit>,
-    cand: Signal<Local, Bit>,
-    cand_tip: Signal<Local, Bits<BANK_ADDR_BITS>>,
-    cand_tail: Signal<Local, Bits<BANK_ADDR_BITS>>,
     row_n: Signal<Local, Bits<16>>,
-    row_before: Signal<Local, Bits<16>>,
     mirrored: Signal<Local, Bit>,
     measuring: Signal<Local, Bit>,
-    div_num: Signal<Local, Bits<32>>,
-    div_den: Signal<Local, Bits<32>>,
-    signed_q: Signal<Local, Bits<32>>,
+    /// The RowEnd step fires (the multiplier is free for the blunt product).
+    row_end: Signal<Local, Bit>,
+    /// Threshold's last clock: a new frame's scan begins.
+    begin: Signal<Local, Bit>,
 
     k_angles: Constant<Bits<16>>,
     last_slice: Constant<Bits<10>>,
@@ -155,19 +127,12 @@ pub struct Extractor {
     first_measured_v: Constant<Bits<16>>,
     last_cell: Constant<Bits<BANK_ADDR_BITS>>,
     outer_area: Constant<Bits<BANK_ADDR_BITS>>,
-    two_rho_max: Constant<Bits<16>>,
-    d_min: Constant<Bits<BANK_ADDR_BITS>>,
-    d_max: Constant<Bits<BANK_ADDR_BITS>>,
-    two_r_v: Constant<Bits<16>>,
     ratio_q8: Constant<Bits<32>>,
     blunt_q8: Constant<Bits<32>>,
     floor: Constant<Bits<COUNT_BITS>>,
     sign16: Constant<Bits<16>>,
     sign32: Constant<Bits<32>>,
     wrap_q: Constant<Bits<32>>,
-    /// Sign extension of a negative 16-bit value to 32 bits.
-    sext16: Constant<Bits<32>>,
-    zero16: Constant<Bits<16>>,
     zero32: Constant<Bits<32>>,
     frac_shift: Constant<Bits<6>>,
     frac_shift_plus1: Constant<Bits<6>>,
@@ -197,6 +162,9 @@ impl Extractor {
             rows: Default::default(),
             mul: Default::default(),
             div: Default::default(),
+            runs: RunDetector::new(p),
+            winner: RowWinner::new(p),
+            rules: Default::default(),
             line_buffer: RAM::from((0..256).map(|_| Bits::<2>::from(0u64))),
             state: Default::default(),
             thr: Default::default(),
@@ -213,41 +181,9 @@ impl Extractor {
             i3_cell: Default::default(),
             d_valid: Default::default(),
             d_cell: Default::default(),
-            above_before: Default::default(),
-            here_before: Default::default(),
-            below_before: Default::default(),
-            in_run: Default::default(),
-            run_tip: Default::default(),
-            run_tail: Default::default(),
-            gap: Default::default(),
-            max_gap: Constant::new((p.extract.max_gap_bins as u64).to_bits()),
-            loc_len: Default::default(),
-            loc_tip: Default::default(),
-            loc_c2: Default::default(),
-            loc_abs: Default::default(),
-            ca_valid: Default::default(),
-            ca_tip: Default::default(),
-            ca_tail: Default::default(),
-            cb_valid: Default::default(),
-            cb_tip: Default::default(),
-            cb_len: Default::default(),
-            cb_c2: Default::default(),
-            cc_valid: Default::default(),
-            cc_tip: Default::default(),
-            cc_len: Default::default(),
-            cc_c2: Default::default(),
-            cc_abs: Default::default(),
             drain: Default::default(),
             blunt_ok: Default::default(),
             mul_idle: Default::default(),
-            g_len: Default::default(),
-            g_tip: Default::default(),
-            g_abs: Default::default(),
-            sum_n: Default::default(),
-            sum_c2: Default::default(),
-            count: Default::default(),
-            prev: Default::default(),
-            div_negative: Default::default(),
             div_started: Default::default(),
             r_found: Default::default(),
             r_index: Default::default(),
@@ -256,16 +192,11 @@ impl Extractor {
             here: Default::default(),
             above: Default::default(),
             below: Default::default(),
-            cand: Default::default(),
-            cand_tip: Default::default(),
-            cand_tail: Default::default(),
             row_n: Default::default(),
-            row_before: Default::default(),
             mirrored: Default::default(),
             measuring: Default::default(),
-            div_num: Default::default(),
-            div_den: Default::default(),
-            signed_q: Default::default(),
+            row_end: Default::default(),
+            begin: Default::default(),
             k_angles: Constant::new((k as u64).to_bits()),
             last_slice: Constant::new((half - 1).to_bits()),
             first_slice: Constant::new(((first as u64) % half).to_bits()),
@@ -273,19 +204,13 @@ impl Extractor {
             first_measured_v: Constant::new(twos(-(WRAP_ROWS as i64) + 1)),
             last_cell: Constant::new((p.rho_bins() as u64 - 1).to_bits()),
             outer_area: Constant::new(OUTER_BASE.to_bits()),
-            two_rho_max: Constant::new((2 * p.rho_max() as u64).to_bits()),
-            d_min: Constant::new((p.region.bar_diameter_min as u64).to_bits()),
-            d_max: Constant::new((p.region.bar_diameter_max as u64).to_bits()),
-            two_r_v: Constant::new((2 * p.region.valid_radius as u64).to_bits()),
             ratio_q8: Constant::new((p.hough_ratio_q8() as u64).to_bits()),
             blunt_q8: Constant::new((p.blunt_gain_q8() as u64).to_bits()),
             floor: Constant::new((p.extract.hough_floor as u64).to_bits()),
-            sign16: Constant::new((1u64 << 15).to_bits()),
-            sign32: Constant::new((1u64 << 31).to_bits()),
+            sign16: sign_bit(),
+            sign32: sign_bit(),
             wrap_q: Constant::new(((k as u64) << IDX_FRAC).to_bits()),
-            sext16: Constant::new(0xFFFF_0000u64.to_bits()),
-            zero16: Constant::new(0u64.to_bits()),
-            zero32: Constant::new(0u64.to_bits()),
+            zero32: crate::arith::zero(),
             frac_shift: Constant::new((IDX_FRAC as u64).to_bits()),
             frac_shift_plus1: Constant::new((IDX_FRAC as u64 + 1).to_bits()),
         }
@@ -313,40 +238,9 @@ impl Logic for Extractor {
             i3_cell,
             d_valid,
             d_cell,
-            above_before,
-            here_before,
-            below_before,
-            in_run,
-            run_tip,
-            run_tail,
-            gap,
-            loc_len,
-            ca_valid,
-            ca_tip,
-            ca_tail,
-            cb_valid,
-            cb_tip,
-            cb_len,
-            cb_c2,
-            cc_valid,
-            cc_tip,
-            cc_len,
-            cc_c2,
-            cc_abs,
             drain,
             blunt_ok,
             mul_idle,
-            loc_tip,
-            loc_c2,
-            loc_abs,
-            g_len,
-            g_tip,
-            g_abs,
-            sum_n,
-            sum_c2,
-            count,
-            prev,
-            div_negative,
             div_started,
             r_found,
             r_index,
@@ -355,6 +249,9 @@ impl Logic for Extractor {
         );
         self.mul.clock.next = self.clock.val();
         self.div.clock.next = self.clock.val();
+        self.runs.clock.next = self.clock.val();
+        self.winner.clock.next = self.clock.val();
+        self.rules.clock.next = self.clock.val();
         self.line_buffer.read_clock.next = self.clock.val();
         self.line_buffer.write_clock.next = self.clock.val();
         self.mul.start.next = false;
@@ -369,7 +266,10 @@ impl Logic for Extractor {
         self.measuring.next =
             !((self.v.q.val() - self.first_measured_v.val()) & self.sign16.val()).any();
         self.row_n.next = self.v.q.val() - 1;
-        self.row_before.next = self.v.q.val() - 2;
+        self.begin.next = (self.state.q.val() == ExtractState::Threshold) & !self.mul.busy.val();
+        self.row_end.next = (self.state.q.val() == ExtractState::RowEnd)
+            & !self.mul.busy.val()
+            & self.mul_idle.q.val();
 
         // Issue stage: the bank cell and the line-buffer cell of `cell`.
         self.ext_slice.next = self.slice.q.val();
@@ -406,94 +306,41 @@ impl Logic for Extractor {
             self.line_buffer.write_data.next = 1.into();
         }
 
-        // A candidate run: closed at the first max_gap + 1 blank cells in a
-        // row, or at the row end (CloseRun); its tail is its last set cell.
-        self.cand.next = false;
-        self.cand_tip.next = self.run_tip.q.val();
-        self.cand_tail.next = self.run_tail.q.val();
-        if self.state.q.val() == ExtractState::CloseRun {
-            self.cand.next = self.in_run.q.val();
-        }
-        if (self.state.q.val() == ExtractState::Pass) & self.d_valid.q.val() & self.measuring.val()
-        {
-            if self.in_run.q.val() {
-                if self.here.val() {
-                    self.run_tail.d.next = self.d_cell.q.val();
-                    self.gap.d.next = 0.into();
-                } else if self.gap.q.val() >= self.max_gap.val() {
-                    self.cand.next = true;
-                    self.in_run.d.next = false;
-                } else {
-                    self.gap.d.next = self.gap.q.val() + 1;
-                }
-            } else if self.here.val()
-                & !self.here_before.q.val()
-                & !self.above_before.q.val()
-                & !self.below_before.q.val()
-            {
-                self.in_run.d.next = true;
-                self.run_tip.d.next = self.d_cell.q.val();
-                self.run_tail.d.next = self.d_cell.q.val();
-                self.gap.d.next = 0.into();
-            }
-        }
-        if self.d_valid.q.val() {
-            self.above_before.d.next = self.above.val();
-            self.here_before.d.next = self.here.val();
-            self.below_before.d.next = self.below.val();
-        }
-        self.blunt_ok.d.next =
-            (bit_cast::<64, BANK_ADDR_BITS>(self.loc_len.q.val()) << 8) >= self.mul.product.val();
+        // Row n's runs, its winner, and the global rules at the row's end.
+        self.runs.cell.next = self.d_cell.q.val();
+        self.runs.above.next = self.above.val();
+        self.runs.here.next = self.here.val();
+        self.runs.below.next = self.below.val();
+        self.runs.shift.next = self.d_valid.q.val();
+        self.runs.step.next = (self.state.q.val() == ExtractState::Pass)
+            & self.d_valid.q.val()
+            & self.measuring.val();
+        self.runs.close.next = self.state.q.val() == ExtractState::CloseRun;
+        self.runs.clear.next = self.begin.val() | self.row_end.val();
+        self.winner.cand.next = self.runs.cand.val();
+        self.winner.cand_tip.next = self.runs.cand_tip.val();
+        self.winner.cand_tail.next = self.runs.cand_tail.val();
+        self.winner.clear.next = self.begin.val() | self.row_end.val();
+        self.rules.row_n.next = self.row_n.val();
+        self.rules.loc_len.next = self.winner.length.val();
+        self.rules.loc_tip.next = self.winner.tip.val();
+        self.rules.loc_c2.next = self.winner.centre2.val();
+        self.rules.loc_abs.next = self.winner.centre2_abs.val();
+        self.rules.blunt_ok.next = self.blunt_ok.q.val();
+        self.rules.take.next =
+            self.row_end.val() & self.measuring.val() & self.winner.length.val().any();
+        self.rules.clear.next = self.begin.val();
+        self.blunt_ok.d.next = (bit_cast::<64, BANK_ADDR_BITS>(self.winner.length.val()) << 8)
+            >= self.mul.product.val();
         self.mul_idle.d.next = !self.mul.busy.val();
-        self.ca_valid.d.next = self.cand.val();
-        self.ca_tip.d.next = self.cand_tip.val();
-        self.ca_tail.d.next = self.cand_tail.val();
-        self.cb_valid.d.next = self.ca_valid.q.val();
-        self.cb_tip.d.next = self.ca_tip.q.val();
-        self.cb_len.d.next = self.ca_tip.q.val() - self.ca_tail.q.val() + 1;
-        self.cb_c2.d.next = bit_cast::<16, BANK_ADDR_BITS>(self.ca_tip.q.val())
-            + bit_cast::<16, BANK_ADDR_BITS>(self.ca_tail.q.val())
-            - self.two_rho_max.val();
-        self.cc_valid.d.next = self.cb_valid.q.val();
-        self.cc_tip.d.next = self.cb_tip.q.val();
-        self.cc_len.d.next = self.cb_len.q.val();
-        self.cc_c2.d.next = self.cb_c2.q.val();
-        self.cc_abs.d.next = self.cb_c2.q.val();
-        if (self.cb_c2.q.val() & self.sign16.val()).any() {
-            self.cc_abs.d.next = self.zero16.val() - self.cb_c2.q.val();
-        }
-        if self.cc_valid.q.val()
-            & (self.cc_len.q.val() >= self.d_min.val())
-            & (self.cc_len.q.val() <= self.d_max.val())
-            & (self.cc_abs.q.val() <= self.two_r_v.val())
-            & ((self.loc_len.q.val() == 0)
-                | (self.cc_len.q.val() > self.loc_len.q.val())
-                | ((self.cc_len.q.val() == self.loc_len.q.val())
-                    & (self.cc_abs.q.val() < self.loc_abs.q.val())))
-        {
-            self.loc_len.d.next = self.cc_len.q.val();
-            self.loc_tip.d.next = self.cc_tip.q.val();
-            self.loc_c2.d.next = self.cc_c2.q.val();
-            self.loc_abs.d.next = self.cc_abs.q.val();
-        }
 
-        // Rounded signed division for the averages: floor((2·num + den) / (2·den)).
-        self.div.den.next = bit_cast::<32, BANK_ADDR_BITS>(self.count.q.val()) << 1;
-        self.div_num.next = (self.sum_n.q.val() << self.frac_shift_plus1.val())
-            + bit_cast::<32, BANK_ADDR_BITS>(self.count.q.val());
+        // Rounded division for the averages: floor((2·num + den) / (2·den)).
+        self.div.den.next = bit_cast::<32, BANK_ADDR_BITS>(self.rules.count.val()) << 1;
+        self.div.num.next = (self.rules.sum_n.val() << self.frac_shift_plus1.val())
+            + bit_cast::<32, BANK_ADDR_BITS>(self.rules.count.val());
         if self.state.q.val() == ExtractState::DivRho {
-            self.div_num.next = (self.sum_c2.q.val() << self.frac_shift.val())
-                + bit_cast::<32, BANK_ADDR_BITS>(self.count.q.val());
-        }
-        self.div_den.next = bit_cast::<32, BANK_ADDR_BITS>(self.count.q.val()) << 1;
-        self.div.num.next = self.div_num.val();
-        if (self.div_num.val() & self.sign32.val()).any() {
-            // floor(−a / d) = −ceil(a / d) = −floor((a + d − 1) / d)
-            self.div.num.next = self.div_den.val() - self.div_num.val() - 1;
-        }
-        self.signed_q.next = self.div.quotient.val();
-        if self.div_negative.q.val() {
-            self.signed_q.next = self.zero32.val() - self.div.quotient.val();
+            self.div.num.next = (self.rules.sum_c2.val() << self.frac_shift.val())
+                + bit_cast::<32, BANK_ADDR_BITS>(self.rules.count.val());
         }
 
         match self.state.q.val() {
@@ -504,7 +351,7 @@ impl Logic for Extractor {
                 }
             }
             ExtractState::Threshold => {
-                if !self.mul.busy.val() {
+                if self.begin.val() {
                     self.thr.d.next = bit_cast::<COUNT_BITS, 64>(self.mul.product.val() >> 8);
                     if bit_cast::<COUNT_BITS, 64>(self.mul.product.val() >> 8) < self.floor.val() {
                         self.thr.d.next = self.floor.val();
@@ -514,15 +361,6 @@ impl Logic for Extractor {
                     self.upper.d.next = true;
                     self.bin_at.d.next = self.last_cell.val();
                     self.issuing.d.next = true;
-                    self.above_before.d.next = false;
-                    self.here_before.d.next = false;
-                    self.below_before.d.next = false;
-                    self.in_run.d.next = false;
-                    self.loc_len.d.next = 0.into();
-                    self.g_len.d.next = 0.into();
-                    self.count.d.next = 0.into();
-                    self.sum_n.d.next = 0.into();
-                    self.sum_c2.d.next = 0.into();
                     self.state.d.next = ExtractState::Pass;
                 }
             }
@@ -542,69 +380,18 @@ impl Logic for Extractor {
                 // The open run is a candidate on the first clock; the
                 // candidate stages empty and `blunt_ok` follows the row's
                 // winner before RowEnd reads them.
-                self.in_run.d.next = false;
                 self.drain.d.next = self.drain.q.val() - 1;
                 if !self.drain.q.val().any() {
                     self.state.d.next = ExtractState::RowEnd;
                 }
             }
             ExtractState::RowEnd => {
-                if !self.mul.busy.val() & self.mul_idle.q.val() {
-                    self.mul.a.next = bit_cast::<32, BANK_ADDR_BITS>(self.loc_len.q.val());
+                if self.row_end.val() {
+                    // The blunt product of a new global length.
+                    self.mul.a.next = bit_cast::<32, BANK_ADDR_BITS>(self.winner.length.val());
                     self.mul.b.next = self.blunt_q8.val();
-                    if self.measuring.val() & self.loc_len.q.val().any() {
-                        if self.count.q.val().any()
-                            & (self.loc_tip.q.val() == self.g_tip.q.val())
-                            & (self.prev.q.val() == self.row_before.val())
-                            & self.blunt_ok.q.val()
-                        {
-                            // Blunt tip: this row joins the average.
-                            if self.loc_len.q.val() > self.g_len.q.val() {
-                                self.g_len.d.next = self.loc_len.q.val();
-                                self.mul.start.next = true;
-                            }
-                            self.sum_n.d.next =
-                                self.sum_n.q.val() + bit_cast::<32, 16>(self.row_n.val());
-                            if (self.row_n.val() & self.sign16.val()).any() {
-                                self.sum_n.d.next = self.sum_n.q.val()
-                                    + (bit_cast::<32, 16>(self.row_n.val()) | self.sext16.val());
-                            }
-                            self.sum_c2.d.next =
-                                self.sum_c2.q.val() + bit_cast::<32, 16>(self.loc_c2.q.val());
-                            if (self.loc_c2.q.val() & self.sign16.val()).any() {
-                                self.sum_c2.d.next = self.sum_c2.q.val()
-                                    + (bit_cast::<32, 16>(self.loc_c2.q.val()) | self.sext16.val());
-                            }
-                            self.count.d.next = self.count.q.val() + 1;
-                            self.prev.d.next = self.row_n.val();
-                        } else if (self.loc_len.q.val() > self.g_len.q.val())
-                            | ((self.loc_len.q.val() == self.g_len.q.val())
-                                & (self.loc_abs.q.val() < self.g_abs.q.val()))
-                        {
-                            // A new global object.
-                            self.g_len.d.next = self.loc_len.q.val();
-                            self.g_tip.d.next = self.loc_tip.q.val();
-                            self.g_abs.d.next = self.loc_abs.q.val();
-                            self.mul.start.next = true;
-                            self.sum_n.d.next = bit_cast::<32, 16>(self.row_n.val());
-                            if (self.row_n.val() & self.sign16.val()).any() {
-                                self.sum_n.d.next =
-                                    bit_cast::<32, 16>(self.row_n.val()) | self.sext16.val();
-                            }
-                            self.sum_c2.d.next = bit_cast::<32, 16>(self.loc_c2.q.val());
-                            if (self.loc_c2.q.val() & self.sign16.val()).any() {
-                                self.sum_c2.d.next =
-                                    bit_cast::<32, 16>(self.loc_c2.q.val()) | self.sext16.val();
-                            }
-                            self.count.d.next = 1.into();
-                            self.prev.d.next = self.row_n.val();
-                        }
-                    }
-                    self.loc_len.d.next = 0.into();
+                    self.mul.start.next = self.rules.grew.val();
                     // The next pass.
-                    self.above_before.d.next = false;
-                    self.here_before.d.next = false;
-                    self.below_before.d.next = false;
                     self.v.d.next = self.v.q.val() + 1;
                     self.slice.d.next = self.slice.q.val() + 1;
                     if self.slice.q.val() == self.last_slice.val() {
@@ -622,15 +409,14 @@ impl Logic for Extractor {
                 }
             }
             ExtractState::DivIndex => {
-                if !self.count.q.val().any() {
+                if !self.rules.count.val().any() {
                     self.r_found.d.next = false;
                     self.state.d.next = ExtractState::Finish;
                 } else if !self.div_started.q.val() {
                     self.div.start.next = true;
                     self.div_started.d.next = true;
-                    self.div_negative.d.next = (self.div_num.val() & self.sign32.val()).any();
                 } else if !self.div.busy.val() {
-                    self.r_index.d.next = self.signed_q.val();
+                    self.r_index.d.next = self.div.quotient.val();
                     self.div_started.d.next = false;
                     self.state.d.next = ExtractState::DivRho;
                 }
@@ -639,14 +425,13 @@ impl Logic for Extractor {
                 if !self.div_started.q.val() {
                     self.div.start.next = true;
                     self.div_started.d.next = true;
-                    self.div_negative.d.next = (self.div_num.val() & self.sign32.val()).any();
                 } else if !self.div.busy.val() {
-                    self.r_rho.d.next = self.signed_q.val();
+                    self.r_rho.d.next = self.div.quotient.val();
                     self.r_found.d.next = true;
                     if (self.r_index.q.val() & self.sign32.val()).any() {
                         // Index below 0: the same line at index + K with ρ negated.
                         self.r_index.d.next = self.r_index.q.val() + self.wrap_q.val();
-                        self.r_rho.d.next = self.zero32.val() - self.signed_q.val();
+                        self.r_rho.d.next = self.zero32.val() - self.div.quotient.val();
                     }
                     self.state.d.next = ExtractState::Finish;
                 }
@@ -670,7 +455,7 @@ impl Logic for Extractor {
         self.found.next = self.r_found.q.val();
         self.index_q.next = bit_cast::<16, 32>(self.r_index.q.val());
         self.rho_q.next = bit_cast::<16, 32>(self.r_rho.q.val());
-        self.length.next = self.g_len.q.val();
-        self.rows.next = self.count.q.val();
+        self.length.next = self.rules.length.val();
+        self.rows.next = self.rules.count.val();
     }
 }
