@@ -62,16 +62,11 @@ fn the_ramb8bwer_model_equals_the_rtl_memory() {
     assert!(out.contains("READS 19999 MISMATCHES 0"), "{out}");
 }
 
-/// The record fields synthesis removes by name at the small chip's P
-/// control (the controller's last error and its validity are constant
-/// zero without a D term), which docs/verification.md lists.
-const RENAMED: [&str; 2] = ["yaw last error", "yaw last error valid"];
-
 /// The synthesized default design (yosys `synth_xilinx -family xc6s`: LUTs,
 /// carry chains, flip-flops, DSP48A1, RAMB16BWER and Otsu's RAMB8BWER)
 /// through its pins in Verilator on two frames of the small chip in Otsu
 /// mode (the first on the static threshold, the second, at dusk, on the
-/// daylight frame's): every record field but `RENAMED`, every video pixel,
+/// daylight frame's): every record field (none lost by name in synthesis), every video pixel,
 /// the LEDs and every PWM pulse equal the model.
 #[test]
 fn the_netlist_of_the_small_otsu_chip_equals_the_model() {
@@ -89,7 +84,7 @@ fn the_netlist_of_the_small_otsu_chip_equals_the_model() {
     let mut args = vec!["sim", "--netlist", "--config", cfg.to_str().unwrap()];
     args.extend(images.iter().map(|i| i.to_str().unwrap()));
     let all = sim_matches(&args, "verilator", 2);
-    // What synthesis removed is named, and it is exactly the listed fields.
+    // What synthesis removed by name would be named here: nothing is.
     let skipped: Vec<&str> = all
         .lines()
         .find_map(|l| l.strip_prefix("perch sim: not in the netlist by name, so not compared: "))
@@ -98,5 +93,5 @@ fn the_netlist_of_the_small_otsu_chip_equals_the_model() {
         .iter()
         .map(|s| s.rsplit_once(' ').map_or(*s, |(n, _)| n).to_string())
         .collect();
-    assert_eq!(named, RENAMED, "{all}");
+    assert_eq!(named, Vec::<String>::new(), "{all}");
 }

@@ -70,3 +70,134 @@ fn front_half_at_the_default_angle_count_saturating_on_an_all_dark_frame() {
         assert_eq!(got.combined, add_suppress::add_suppress(&p, &spaces));
     }
 }
+
+// ---- The front half's child blocks ----
+
+use perch_hdl::front_half::sequencer::{InnerCover, PhaseSequencer};
+use perch_hdl::front_half::{lower_slices, Phase};
+use perch_sim::harness::tick;
+use perch_sim::model::Refusal;
+use rand::{Rng, SeedableRng};
+use rust_hdl::prelude::*;
+
+/// Clocks `s` until its phase is not `phase`, returning how many it stayed.
+fn stay(s: &mut PhaseSequencer, phase: Phase, reads: &mut Vec<(usize, bool, usize, bool)>) -> u64 {
+    let mut clocks = 0;
+    while s.phase.val() == phase {
+        tick(s, |s| &mut s.clock);
+        clocks += 1;
+        assert!(clocks < 1 << 20, "stuck in {phase:?}");
+        if s.read_valid.val() {
+            reads.push((
+                s.slot.val().index(),
+                s.read_upper.val(),
+                s.read_bin.val().index(),
+                s.read_outer.val(),
+            ));
+        }
+    }
+    clocks
+}
+
+#[test]
+fn the_sequencer_runs_the_phases_for_their_lengths_and_reads_every_cell_once() {
+    for p in [small_160x120(), reduced(80, 60, 12, 6)] {
+        let len = PhaseLengths::new(&p);
+        let mut s = PhaseSequencer::new(&p);
+        s.connect_all();
+        tick(&mut s, |s| &mut s.clock);
+        // A frame: its first pixel, some more, its last.
+        s.accept.next = true;
+        s.pix_sof.next = true;
+        tick(&mut s, |s| &mut s.clock);
+        s.pix_sof.next = false;
+        assert!(s.frame_open.val());
+        tick(&mut s, |s| &mut s.clock);
+        s.pix_eof.next = true;
+        tick(&mut s, |s| &mut s.clock);
+        s.accept.next = false;
+        s.pix_eof.next = false;
+        let mut reads = Vec::new();
+        assert_eq!(stay(&mut s, Phase::Drain, &mut reads), len.drain);
+        assert_eq!(stay(&mut s, Phase::Scan, &mut reads), len.scan);
+        assert_eq!(stay(&mut s, Phase::Reduce, &mut reads), len.reduce);
+        assert!(s.frame_done.val() && !s.aborted.val());
+        for _ in 0..5 {
+            tick(&mut s, |s| &mut s.clock);
+        }
+        assert_eq!(s.phase.val(), Phase::Hold, "held until released");
+        s.release_banks.next = true;
+        tick(&mut s, |s| &mut s.clock);
+        s.release_banks.next = false;
+        assert_eq!(stay(&mut s, Phase::Clear, &mut reads), len.clear);
+        assert_eq!(s.phase.val(), Phase::Vote);
+        // Every slot, angle n then K/2 + n, each bin's inner cell then outer.
+        let bins = p.rho_bins();
+        let want: Vec<_> = (0..lower_slices(&p))
+            .flat_map(|slot| [false, true].map(move |u| (slot, u)))
+            .flat_map(|(slot, u)| (0..2 * bins).map(move |r| (slot, u, r / 2, r % 2 == 1)))
+            .collect();
+        assert_eq!(reads.len(), lower_slices(&p) * 4 * bins);
+        assert_eq!(reads, want);
+
+        // An abort of an open frame voids its pass; a reset when idle does nothing.
+        s.accept.next = true;
+        s.pix_sof.next = true;
+        tick(&mut s, |s| &mut s.clock);
+        s.accept.next = false;
+        s.pix_sof.next = false;
+        s.abort.next = true;
+        tick(&mut s, |s| &mut s.clock);
+        s.abort.next = false;
+        assert_eq!(s.phase.val(), Phase::Drain);
+        for phase in [Phase::Drain, Phase::Scan, Phase::Reduce] {
+            stay(&mut s, phase, &mut reads);
+        }
+        assert!(s.frame_done.val() && s.aborted.val());
+        s.release_banks.next = true;
+        tick(&mut s, |s| &mut s.clock);
+        s.release_banks.next = false;
+        stay(&mut s, Phase::Clear, &mut reads);
+        s.reset.next = true;
+        tick(&mut s, |s| &mut s.clock);
+        s.reset.next = false;
+        assert_eq!(s.phase.val(), Phase::Vote);
+    }
+}
+
+#[test]
+fn the_inner_cover_counts_inner_object_pixels_and_refuses_as_the_model() {
+    let mut p = small_160x120();
+    p.region.bar_diameter_max = 6;
+    let limit = p.bar_cover_limit();
+    let mut b = InnerCover::new(&p);
+    b.connect_all();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(21);
+    let mut seen = [0usize; 4];
+    for _ in 0..80 {
+        let (mut count, trusted) = (0u32, rng.gen_bool(0.5));
+        // Around the limit: a frame's pixels, some counted, some object, some inner.
+        let pixels = rng.gen_range(0..4 * limit as usize + 8);
+        for _ in 0..pixels {
+            let (c, o, i) = (rng.gen_bool(0.9), rng.gen_bool(0.7), rng.gen_bool(0.7));
+            count += (c && o && i) as u32;
+            b.counting.next = c;
+            b.object.next = o;
+            b.inner.next = i;
+            tick(&mut b, |b| &mut b.clock);
+        }
+        b.counting.next = false;
+        b.trusted.next = trusted;
+        b.latch.next = true;
+        tick(&mut b, |b| &mut b.clock);
+        b.latch.next = false;
+        let want = Refusal {
+            untrusted: !trusted,
+            crowded: count > limit,
+        };
+        assert_eq!(b.inner_objects.val().index() as u32, count);
+        assert_eq!(b.refusal.val().index() as u32, want.bits());
+        seen[want.bits() as usize] += 1;
+    }
+    assert!(seen.iter().all(|&n| n >= 8), "each refusal: {seen:?}");
+}

@@ -118,7 +118,7 @@ pub struct Extractor {
     /// The RowEnd step fires (the multiplier is free for the blunt product).
     row_end: Signal<Local, Bit>,
     /// Threshold's last clock: a new frame's scan begins.
-    begin: Signal<Local, Bit>,
+    scan_begins: Signal<Local, Bit>,
 
     k_angles: Constant<Bits<16>>,
     last_slice: Constant<Bits<10>>,
@@ -196,7 +196,7 @@ impl Extractor {
             mirrored: Default::default(),
             measuring: Default::default(),
             row_end: Default::default(),
-            begin: Default::default(),
+            scan_begins: Default::default(),
             k_angles: Constant::new((k as u64).to_bits()),
             last_slice: Constant::new((half - 1).to_bits()),
             first_slice: Constant::new(((first as u64) % half).to_bits()),
@@ -266,7 +266,8 @@ impl Logic for Extractor {
         self.measuring.next =
             !((self.v.q.val() - self.first_measured_v.val()) & self.sign16.val()).any();
         self.row_n.next = self.v.q.val() - 1;
-        self.begin.next = (self.state.q.val() == ExtractState::Threshold) & !self.mul.busy.val();
+        self.scan_begins.next =
+            (self.state.q.val() == ExtractState::Threshold) & !self.mul.busy.val();
         self.row_end.next = (self.state.q.val() == ExtractState::RowEnd)
             & !self.mul.busy.val()
             & self.mul_idle.q.val();
@@ -316,11 +317,11 @@ impl Logic for Extractor {
             & self.d_valid.q.val()
             & self.measuring.val();
         self.runs.close.next = self.state.q.val() == ExtractState::CloseRun;
-        self.runs.clear.next = self.begin.val() | self.row_end.val();
+        self.runs.clear.next = self.scan_begins.val() | self.row_end.val();
         self.winner.cand.next = self.runs.cand.val();
         self.winner.cand_tip.next = self.runs.cand_tip.val();
         self.winner.cand_tail.next = self.runs.cand_tail.val();
-        self.winner.clear.next = self.begin.val() | self.row_end.val();
+        self.winner.clear.next = self.scan_begins.val() | self.row_end.val();
         self.rules.row_n.next = self.row_n.val();
         self.rules.loc_len.next = self.winner.length.val();
         self.rules.loc_tip.next = self.winner.tip.val();
@@ -329,7 +330,7 @@ impl Logic for Extractor {
         self.rules.blunt_ok.next = self.blunt_ok.q.val();
         self.rules.take.next =
             self.row_end.val() & self.measuring.val() & self.winner.length.val().any();
-        self.rules.clear.next = self.begin.val();
+        self.rules.clear.next = self.scan_begins.val();
         self.blunt_ok.d.next = (bit_cast::<64, BANK_ADDR_BITS>(self.winner.length.val()) << 8)
             >= self.mul.product.val();
         self.mul_idle.d.next = !self.mul.busy.val();
@@ -351,7 +352,7 @@ impl Logic for Extractor {
                 }
             }
             ExtractState::Threshold => {
-                if self.begin.val() {
+                if self.scan_begins.val() {
                     self.thr.d.next = bit_cast::<COUNT_BITS, 64>(self.mul.product.val() >> 8);
                     if bit_cast::<COUNT_BITS, 64>(self.mul.product.val() >> 8) < self.floor.val() {
                         self.thr.d.next = self.floor.val();

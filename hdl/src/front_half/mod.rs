@@ -25,6 +25,11 @@
 //! `Params::bar_cover_limit`. Either way the frame gives no bar.
 //! `abort` ends a broken frame early: the same phases run (so the banks are
 //! clean for the next frame) and `frame_error` marks the result void.
+//!
+//! Here: the pixels, the banks' addresses and data paths, the lanes; in
+//! `sequencer`, the phases and the inner-circle count.
+
+pub mod sequencer;
 
 use crate::add_suppress::{AddSuppressLane, LANE_LATENCY};
 use crate::binarize::Binarizer;
@@ -34,6 +39,7 @@ use crate::otsu::Otsu;
 use crate::params::Params;
 use crate::pipeline_slice::{PipelineSlice, READ_LATENCY};
 use rust_hdl::prelude::*;
+use sequencer::{InnerCover, PhaseSequencer};
 
 #[derive(Copy, Clone, Debug, PartialEq, LogicState)]
 pub enum Phase {
@@ -149,21 +155,12 @@ pub struct FrontHalf {
     pub lane_lo: AddSuppressLane,
     pub lane_hi: AddSuppressLane,
 
-    phase: DFF<Phase>,
-    counter: DFF<Bits<16>>,
-    /// The slices being scanned: `slot` by the lower lane, `slot_hi` = slot +
-    /// lower_slices by the upper lane; `upper`: their angle K/2 + n.
-    slot: DFF<Bits<10>>,
-    slot_hi: DFF<Bits<10>>,
-    upper: DFF<Bit>,
+    sequencer: PhaseSequencer,
+    cover: InnerCover,
     took: DFF<Bit>,
     /// `can_take`, registered: computed from the next clock's phase, pixel
     /// and Otsu state, so that the capture FIFO's read starts at a register.
     can_take_r: DFF<Bit>,
-    data_valid: DFF<Bit>,
-    data_outer: DFF<Bit>,
-    data_upper: DFF<Bit>,
-    data_bin: DFF<Bits<BANK_ADDR_BITS>>,
     // The same, a clock later: with the slices' read register.
     data2_valid: DFF<Bit>,
     data2_outer: DFF<Bit>,
@@ -181,13 +178,7 @@ pub struct FrontHalf {
     global_max: DFF<Bits<COUNT_BITS>>,
     /// A pixel of an open frame is in the binarizer's register.
     counting: DFF<Bit>,
-    inner_count: DFF<Bits<INNER_COUNT_BITS>>,
-    inner_objects_reg: DFF<Bits<INNER_COUNT_BITS>>,
-    refusal_reg: DFF<Bits<2>>,
-    done: DFF<Bit>,
     overrun_flag: DFF<Bit>,
-    frame_open: DFF<Bit>,
-    aborted: DFF<Bit>,
     can_take: Signal<Local, Bit>,
     accept: Signal<Local, Bit>,
     /// The vote phase ends this clock: a whole frame, an abort, a reset.
@@ -218,23 +209,15 @@ pub struct FrontHalf {
     w_hi_addr: Signal<Local, Bits<SLICE_ADDR_BITS>>,
     w_hi_data: Signal<Local, Bits<COUNT_BITS>>,
 
-    drain_last: Constant<Bits<16>>,
-    scan_reads: Constant<Bits<16>>,
-    scan_last: Constant<Bits<16>>,
-    last_slot: Constant<Bits<10>>,
     lower_count: Constant<Bits<10>>,
-    clear_last: Constant<Bits<16>>,
     valid_lo: Constant<Bits<BANK_ADDR_BITS>>,
     valid_hi: Constant<Bits<BANK_ADDR_BITS>>,
     outer_base: Constant<Bits<SLICE_ADDR_BITS>>,
     upper_base: Constant<Bits<SLICE_ADDR_BITS>>,
-    cover_limit: Constant<Bits<INNER_COUNT_BITS>>,
 }
 
 impl FrontHalf {
     pub fn new(p: &Params) -> FrontHalf {
-        let len = PhaseLengths::new(p);
-        let c16 = |v: u64| Constant::new(v.to_bits::<16>());
         let rho_max = p.rho_max() as u64;
         let r_v = p.region.valid_radius as u64;
         let lower = lower_slices(p) as u64;
@@ -272,17 +255,10 @@ impl FrontHalf {
                 .collect(),
             lane_lo: AddSuppressLane::new(p),
             lane_hi: AddSuppressLane::new(p),
-            phase: Default::default(),
-            counter: Default::default(),
-            slot: Default::default(),
-            slot_hi: Default::default(),
-            upper: Default::default(),
+            sequencer: PhaseSequencer::new(p),
+            cover: InnerCover::new(p),
             took: Default::default(),
             can_take_r: Default::default(),
-            data_valid: Default::default(),
-            data_outer: Default::default(),
-            data_upper: Default::default(),
-            data_bin: Default::default(),
             data2_valid: Default::default(),
             data2_outer: Default::default(),
             data2_upper: Default::default(),
@@ -295,13 +271,7 @@ impl FrontHalf {
             lane_in_hi: Default::default(),
             global_max: Default::default(),
             counting: Default::default(),
-            inner_count: Default::default(),
-            inner_objects_reg: Default::default(),
-            refusal_reg: Default::default(),
-            done: Default::default(),
             overrun_flag: Default::default(),
-            frame_open: Default::default(),
-            aborted: Default::default(),
             can_take: Default::default(),
             accept: Default::default(),
             frame_ends: Default::default(),
@@ -327,17 +297,11 @@ impl FrontHalf {
             w_hi_en: Default::default(),
             w_hi_addr: Default::default(),
             w_hi_data: Default::default(),
-            drain_last: c16(len.drain - 1),
-            scan_reads: c16(2 * p.rho_bins() as u64),
-            scan_last: c16(scan_period(p) - 1),
-            last_slot: Constant::new((lower - 1).to_bits()),
             lower_count: Constant::new(lower.to_bits()),
-            clear_last: c16(len.clear - 1),
             valid_lo: Constant::new((rho_max.saturating_sub(r_v)).to_bits()),
             valid_hi: Constant::new((rho_max + r_v).min(2 * rho_max).to_bits()),
             outer_base: Constant::new(crate::layout::OUTER_BASE.to_bits()),
             upper_base: Constant::new(UPPER_BASE.to_bits()),
-            cover_limit: Constant::new((p.bar_cover_limit() as u64).to_bits()),
         }
     }
 
@@ -353,17 +317,8 @@ impl Logic for FrontHalf {
         dff_setup!(
             self,
             clock,
-            phase,
-            counter,
-            slot,
-            slot_hi,
-            upper,
             took,
             can_take_r,
-            data_valid,
-            data_outer,
-            data_upper,
-            data_bin,
             data2_valid,
             data2_outer,
             data2_upper,
@@ -381,13 +336,7 @@ impl Logic for FrontHalf {
             lane_in_hi,
             global_max,
             counting,
-            inner_count,
-            inner_objects_reg,
-            refusal_reg,
-            done,
-            overrun_flag,
-            frame_open,
-            aborted
+            overrun_flag
         );
         // Pixels: at most one every other clock, only while voting and not
         // while Otsu's pass runs.
@@ -400,33 +349,48 @@ impl Logic for FrontHalf {
         self.binarizer.sol.next = self.pix_sol.val();
         self.binarizer.y10.next = self.pix_y.val();
         self.binarizer.threshold.next = self.otsu.threshold.val();
+
+        // The phases.
+        self.sequencer.clock.next = self.clock.val();
+        self.sequencer.reset.next = self.reset.val();
+        self.sequencer.abort.next = self.abort.val();
+        self.sequencer.accept.next = self.accept.val();
+        self.sequencer.pix_sof.next = self.pix_sof.val();
+        self.sequencer.pix_eof.next = self.pix_eof.val();
+        self.sequencer.release_banks.next = self.release_banks.val();
+        self.clearing.next = self.sequencer.phase.val() == Phase::Clear;
+
         // The histogram counts the frame's pixels; its pass starts as the
         // vote phase ends and is taken only for a whole frame.
-        self.frame_ends.next = (self.phase.q.val() == Phase::Vote)
+        self.frame_ends.next = (self.sequencer.phase.val() == Phase::Vote)
             & ((self.accept.val() & self.pix_eof.val())
-                | ((self.abort.val() | self.reset.val()) & self.frame_open.q.val()));
+                | ((self.abort.val() | self.reset.val()) & self.sequencer.frame_open.val()));
         self.otsu.clock.next = self.clock.val();
         self.otsu.reset.next = self.reset.val();
         self.otsu.pix_valid.next =
-            self.accept.val() & (self.frame_open.q.val() | self.pix_sof.val());
+            self.accept.val() & (self.sequencer.frame_open.val() | self.pix_sof.val());
         self.otsu.y10.next = self.pix_y.val();
         self.otsu.start.next = self.frame_ends.val();
         self.otsu.commit.next = self.accept.val() & self.pix_eof.val() & !self.reset.val();
         // The frame's object pixels inside the inner circle, a clock behind
-        // the pixels (the binarizer's register).
-        self.counting.d.next = self.accept.val() & (self.frame_open.q.val() | self.pix_sof.val());
-        if self.counting.q.val() & self.binarizer.object.val() & self.binarizer.inner.val() {
-            self.inner_count.d.next = self.inner_count.q.val() + 1;
-        }
+        // the pixels (the binarizer's register), and the refusal at Reduce.
+        self.counting.d.next =
+            self.accept.val() & (self.sequencer.frame_open.val() | self.pix_sof.val());
+        self.cover.clock.next = self.clock.val();
+        self.cover.counting.next = self.counting.q.val();
+        self.cover.object.next = self.binarizer.object.val();
+        self.cover.inner.next = self.binarizer.inner.val();
+        self.cover.latch.next = self.sequencer.phase.val() == Phase::Reduce;
+        self.cover.trusted.next = self.otsu.used_trusted.val();
 
         // Bank addresses of the scan, the extraction port and the clear pass.
-        self.half_counter.next = self.counter.q.val() >> 1;
+        self.half_counter.next = self.sequencer.counter.val() >> 1;
         self.scan_area.next = 0.into();
-        if self.counter.q.val().get_bit(0) {
+        if self.sequencer.counter.val().get_bit(0) {
             self.scan_area.next = self.outer_base.val();
         }
         self.scan_angle.next = 0.into();
-        if self.upper.q.val() {
+        if self.sequencer.upper.val() {
             self.scan_angle.next = self.upper_base.val();
         }
         self.scan_address.next = bit_cast::<SLICE_ADDR_BITS, 16>(self.half_counter.val())
@@ -440,24 +404,17 @@ impl Logic for FrontHalf {
         }
         // Clear: counter 4b + 2a + u zeroes area a's cell of bin b, angle u.
         self.clear_angle.next = 0.into();
-        if self.counter.q.val().get_bit(0) {
+        if self.sequencer.counter.val().get_bit(0) {
             self.clear_angle.next = self.upper_base.val();
         }
         self.clear_area.next = 0.into();
-        if self.counter.q.val().get_bit(1) {
+        if self.sequencer.counter.val().get_bit(1) {
             self.clear_area.next = self.outer_base.val();
         }
-        self.clear_address.next = bit_cast::<SLICE_ADDR_BITS, 16>(self.counter.q.val() >> 2)
-            | self.clear_angle.val()
-            | self.clear_area.val();
-        self.clearing.next = self.phase.q.val() == Phase::Clear;
-
-        // Sequencer outputs, overridden per phase below.
-        self.done.d.next = false;
-        self.data_valid.d.next = false;
-        self.data_outer.d.next = self.counter.q.val().get_bit(0);
-        self.data_upper.d.next = self.upper.q.val();
-        self.data_bin.d.next = bit_cast::<BANK_ADDR_BITS, 16>(self.half_counter.val());
+        self.clear_address.next =
+            bit_cast::<SLICE_ADDR_BITS, 16>(self.sequencer.counter.val() >> 2)
+                | self.clear_angle.val()
+                | self.clear_area.val();
 
         // The lanes' writes, or the clear pass's zeros.
         self.w_lo_en.next = self.lane_lo.write_en.val();
@@ -474,20 +431,26 @@ impl Logic for FrontHalf {
             self.w_hi_addr.next = self.clear_address.val();
             self.w_hi_data.next = 0.into();
         }
+        // The banks: read by the scan (Scan) or the extraction port (Hold).
         for i in 0..self.slices.len() {
             self.slices[i].clock.next = self.clock.val();
-            self.slices[i].scan.next = false;
+            self.slices[i].scan.next = (self.sequencer.phase.val() == Phase::Scan)
+                | (self.sequencer.phase.val() == Phase::Hold);
             self.slices[i].scan_addr.next = self.scan_address.val();
+            if self.sequencer.phase.val() == Phase::Hold {
+                self.slices[i].scan_addr.next = self.ext_address.q.val();
+            }
         }
         for i in 0..self.lower_slices() {
-            self.slices[i].selected.next = (self.slot.q.val().index() == i) | self.clearing.val();
+            self.slices[i].selected.next =
+                (self.sequencer.slot.val().index() == i) | self.clearing.val();
             self.slices[i].lane_write.next = self.w_lo_en.val();
             self.slices[i].lane_addr.next = self.w_lo_addr.val();
             self.slices[i].lane_data.next = self.w_lo_data.val();
         }
         for i in self.lower_slices()..self.slices.len() {
             self.slices[i].selected.next =
-                (self.slot_hi.q.val().index() == i) | self.clearing.val();
+                (self.sequencer.slot_hi.val().index() == i) | self.clearing.val();
             self.slices[i].lane_write.next = self.w_hi_en.val();
             self.slices[i].lane_addr.next = self.w_hi_addr.val();
             self.slices[i].lane_data.next = self.w_hi_data.val();
@@ -507,9 +470,9 @@ impl Logic for FrontHalf {
         // One read port per lane out of its banks: the scanned slice's, or the extraction's.
         self.mux_lo.d.next = self.ext_slice.val();
         self.mux_hi.d.next = self.ext_slice.val();
-        if self.phase.q.val() == Phase::Scan {
-            self.mux_lo.d.next = self.slot.q.val();
-            self.mux_hi.d.next = self.slot_hi.q.val();
+        if self.sequencer.phase.val() == Phase::Scan {
+            self.mux_lo.d.next = self.sequencer.slot.val();
+            self.mux_hi.d.next = self.sequencer.slot_hi.val();
         }
         // Selected into locals first: a lane input set to 0 and then to the
         // bank's data in one pass would glitch, and the lane's outputs feed
@@ -528,10 +491,10 @@ impl Logic for FrontHalf {
         }
         self.lane_in_lo.d.next = self.mux_data_lo.val();
         self.lane_in_hi.d.next = self.mux_data_hi.val();
-        self.data2_valid.d.next = self.data_valid.q.val();
-        self.data2_outer.d.next = self.data_outer.q.val();
-        self.data2_upper.d.next = self.data_upper.q.val();
-        self.data2_bin.d.next = self.data_bin.q.val();
+        self.data2_valid.d.next = self.sequencer.read_valid.val();
+        self.data2_outer.d.next = self.sequencer.read_outer.val();
+        self.data2_upper.d.next = self.sequencer.read_upper.val();
+        self.data2_bin.d.next = self.sequencer.read_bin.val();
         self.lane_in_valid.d.next = self.data2_valid.q.val();
         self.lane_in_outer.d.next = self.data2_outer.q.val();
         self.lane_in_upper.d.next = self.data2_upper.q.val();
@@ -566,127 +529,39 @@ impl Logic for FrontHalf {
             & (self.lane_in_bin.q.val() <= self.valid_hi.val());
         self.lane_lo.shift_in.next = 0.into();
         self.lane_hi.shift_in.next = 0.into();
-        self.lane_lo.shift_en.next = false;
-        self.lane_hi.shift_en.next = false;
-
-        match self.phase.q.val() {
-            Phase::Vote => {
-                if self.accept.val() & self.pix_sof.val() {
-                    self.frame_open.d.next = true;
-                    self.aborted.d.next = false;
-                }
-                if self.accept.val() & self.pix_eof.val() {
-                    self.phase.d.next = Phase::Drain;
-                    self.counter.d.next = 0.into();
-                    self.frame_open.d.next = false;
-                } else if self.abort.val() & self.frame_open.q.val() {
-                    self.phase.d.next = Phase::Drain;
-                    self.counter.d.next = 0.into();
-                    self.frame_open.d.next = false;
-                    self.aborted.d.next = true;
-                }
-            }
-            Phase::Drain => {
-                self.counter.d.next = self.counter.q.val() + 1;
-                if self.counter.q.val() == self.drain_last.val() {
-                    self.phase.d.next = Phase::Scan;
-                    self.counter.d.next = 0.into();
-                    self.slot.d.next = 0.into();
-                    self.slot_hi.d.next = self.lower_count.val();
-                    self.upper.d.next = false;
-                    // Start both lanes' maxima from zero.
-                    self.lane_lo.shift_en.next = true;
-                    self.lane_hi.shift_en.next = true;
-                }
-            }
-            Phase::Scan => {
-                for i in 0..self.slices.len() {
-                    self.slices[i].scan.next = true;
-                }
-                self.data_valid.d.next = self.counter.q.val() < self.scan_reads.val();
-                self.counter.d.next = self.counter.q.val() + 1;
-                if self.counter.q.val() == self.scan_last.val() {
-                    self.counter.d.next = 0.into();
-                    self.upper.d.next = !self.upper.q.val();
-                    if self.upper.q.val() {
-                        self.slot.d.next = self.slot.q.val() + 1;
-                        self.slot_hi.d.next = self.slot_hi.q.val() + 1;
-                        if self.slot.q.val() == self.last_slot.val() {
-                            self.phase.d.next = Phase::Reduce;
-                        }
-                    }
-                }
-            }
-            Phase::Reduce => {
-                self.inner_objects_reg.d.next = self.inner_count.q.val();
-                self.refusal_reg.d.next = 0.into();
-                if self.inner_count.q.val() > self.cover_limit.val() {
-                    self.refusal_reg.d.next = 2.into();
-                    if !self.otsu.used_trusted.val() {
-                        self.refusal_reg.d.next = 3.into();
-                    }
-                } else if !self.otsu.used_trusted.val() {
-                    self.refusal_reg.d.next = 1.into();
-                }
-                self.inner_count.d.next = 0.into();
-                self.global_max.d.next = self.lane_lo.max_vote.val();
-                if self.lane_hi.max_vote.val() > self.lane_lo.max_vote.val() {
-                    self.global_max.d.next = self.lane_hi.max_vote.val();
-                }
-                self.phase.d.next = Phase::Hold;
-                self.done.d.next = true;
-            }
-            Phase::Hold => {
-                for i in 0..self.slices.len() {
-                    self.slices[i].scan.next = true;
-                    self.slices[i].scan_addr.next = self.ext_address.q.val();
-                }
-                if self.release_banks.val() {
-                    self.phase.d.next = Phase::Clear;
-                    self.counter.d.next = 0.into();
-                }
-            }
-            Phase::Clear => {
-                self.counter.d.next = self.counter.q.val() + 1;
-                if self.counter.q.val() == self.clear_last.val() {
-                    self.phase.d.next = Phase::Vote;
-                    self.counter.d.next = 0.into();
-                }
-            }
-            _ => {
-                self.phase.d.next = Phase::Vote;
+        // Both lanes' maxima start from zero as the scan begins.
+        self.lane_lo.shift_en.next = self.sequencer.start_maxima.val();
+        self.lane_hi.shift_en.next = self.sequencer.start_maxima.val();
+        // Reduce: the larger of the two lanes' maxima.
+        if self.sequencer.phase.val() == Phase::Reduce {
+            self.global_max.d.next = self.lane_lo.max_vote.val();
+            if self.lane_hi.max_vote.val() > self.lane_lo.max_vote.val() {
+                self.global_max.d.next = self.lane_hi.max_vote.val();
             }
         }
+
         if self.pix_valid.val() & !self.can_take.val() {
             self.overrun_flag.d.next = true;
         }
-        // Reset: work in progress (a frame open, or the post-frame phases)
-        // becomes an aborted pass, which drains the pipeline and clears the
-        // banks; an idle front half stays idle.
         if self.reset.val() {
             self.overrun_flag.d.next = false;
-            self.frame_open.d.next = false;
-            if (self.phase.q.val() != Phase::Vote) | self.frame_open.q.val() {
-                self.phase.d.next = Phase::Drain;
-                self.counter.d.next = 0.into();
-                self.aborted.d.next = true;
-            }
         }
         // Next clock: voting, no pixel this clock, Otsu's pass not running.
-        self.can_take_r.d.next =
-            (self.phase.d.val() == Phase::Vote) & !self.accept.val() & !self.otsu.busy_next.val();
-        self.frame_error.next = self.aborted.q.val();
-        self.inner_objects.next = self.inner_objects_reg.q.val();
-        self.refusal.next = self.refusal_reg.q.val();
+        self.can_take_r.d.next = (self.sequencer.phase_next.val() == Phase::Vote)
+            & !self.accept.val()
+            & !self.otsu.busy_next.val();
+        self.frame_error.next = self.sequencer.aborted.val();
+        self.inner_objects.next = self.cover.inner_objects.val();
+        self.refusal.next = self.cover.refusal.val();
         self.ready.next = self.can_take.val();
-        self.busy.next = self.phase.q.val() != Phase::Vote;
+        self.busy.next = self.sequencer.phase.val() != Phase::Vote;
         self.threshold.next = self.otsu.threshold.val();
-        self.frame_done.next = self.done.q.val();
+        self.frame_done.next = self.sequencer.frame_done.val();
         self.max_vote.next = self.global_max.q.val();
         self.overrun.next = self.overrun_flag.q.val();
         self.scan_outer_now.next = self.lane_in_valid.q.val() & self.lane_in_outer.q.val();
         self.scan_bin.next = self.lane_in_bin.q.val();
         self.scan_upper.next = self.lane_in_upper.q.val();
-        self.scan_slot.next = self.slot.q.val();
+        self.scan_slot.next = self.sequencer.slot.val();
     }
 }

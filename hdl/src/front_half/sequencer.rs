@@ -1,0 +1,300 @@
+//! The front half's sequencer: the phases after a frame's last pixel (see
+//! `PhaseLengths`), the slices the two lanes scan, and each scan read's
+//! place (bin, inner or outer cell, angle n or K/2 + n).
+
+use super::{lower_slices, scan_period, Phase, PhaseLengths};
+use crate::layout::BANK_ADDR_BITS;
+use crate::params::Params;
+use rust_hdl::prelude::*;
+
+/// Vote until the frame's last pixel (`accept` with `pix_eof`) or an
+/// `abort` of an open frame; then Drain, Scan (every slot, angle n then
+/// K/2 + n, `scan_period` clocks each: 2·bins reads, inner cell then outer
+/// of each bin), Reduce (`frame_done` follows), Hold until `release_banks`,
+/// Clear, and Vote again. A `reset` turns work in progress into an aborted
+/// pass (drained and cleared).
+#[derive(LogicBlock)]
+pub struct PhaseSequencer {
+    pub clock: Signal<In, Clock>,
+    pub reset: Signal<In, Bit>,
+    pub abort: Signal<In, Bit>,
+    /// A pixel is taken this clock, and its frame marks.
+    pub accept: Signal<In, Bit>,
+    pub pix_sof: Signal<In, Bit>,
+    pub pix_eof: Signal<In, Bit>,
+    pub release_banks: Signal<In, Bit>,
+    pub phase: Signal<Out, Phase>,
+    /// The phase of the next clock.
+    pub phase_next: Signal<Out, Phase>,
+    pub counter: Signal<Out, Bits<16>>,
+    /// The slots being scanned (the lower lane's, the upper lane's) and
+    /// whether their angle is K/2 + n.
+    pub slot: Signal<Out, Bits<10>>,
+    pub slot_hi: Signal<Out, Bits<10>>,
+    pub upper: Signal<Out, Bit>,
+    /// Drain's last clock: the lanes' maxima start from zero.
+    pub start_maxima: Signal<Out, Bit>,
+    /// A frame is open (its first pixel taken, its last not yet).
+    pub frame_open: Signal<Out, Bit>,
+    /// The pass in progress was aborted: its result is void.
+    pub aborted: Signal<Out, Bit>,
+    /// One clock after Reduce: the Hough result is ready.
+    pub frame_done: Signal<Out, Bit>,
+    /// The scan read issued last clock: valid, outer cell, upper angle, bin.
+    pub read_valid: Signal<Out, Bit>,
+    pub read_outer: Signal<Out, Bit>,
+    pub read_upper: Signal<Out, Bit>,
+    pub read_bin: Signal<Out, Bits<BANK_ADDR_BITS>>,
+    phase_r: DFF<Phase>,
+    counter_r: DFF<Bits<16>>,
+    slot_r: DFF<Bits<10>>,
+    slot_hi_r: DFF<Bits<10>>,
+    upper_r: DFF<Bit>,
+    frame_open_r: DFF<Bit>,
+    aborted_r: DFF<Bit>,
+    done: DFF<Bit>,
+    data_valid: DFF<Bit>,
+    data_outer: DFF<Bit>,
+    data_upper: DFF<Bit>,
+    data_bin: DFF<Bits<BANK_ADDR_BITS>>,
+    drain_last: Constant<Bits<16>>,
+    scan_reads: Constant<Bits<16>>,
+    scan_last: Constant<Bits<16>>,
+    last_slot: Constant<Bits<10>>,
+    lower_count: Constant<Bits<10>>,
+    clear_last: Constant<Bits<16>>,
+}
+
+impl PhaseSequencer {
+    pub fn new(p: &Params) -> PhaseSequencer {
+        let len = PhaseLengths::new(p);
+        let c16 = |v: u64| Constant::new(v.to_bits::<16>());
+        let lower = lower_slices(p) as u64;
+        PhaseSequencer {
+            clock: Default::default(),
+            reset: Default::default(),
+            abort: Default::default(),
+            accept: Default::default(),
+            pix_sof: Default::default(),
+            pix_eof: Default::default(),
+            release_banks: Default::default(),
+            phase: Default::default(),
+            phase_next: Default::default(),
+            counter: Default::default(),
+            slot: Default::default(),
+            slot_hi: Default::default(),
+            upper: Default::default(),
+            start_maxima: Default::default(),
+            frame_open: Default::default(),
+            aborted: Default::default(),
+            frame_done: Default::default(),
+            read_valid: Default::default(),
+            read_outer: Default::default(),
+            read_upper: Default::default(),
+            read_bin: Default::default(),
+            phase_r: Default::default(),
+            counter_r: Default::default(),
+            slot_r: Default::default(),
+            slot_hi_r: Default::default(),
+            upper_r: Default::default(),
+            frame_open_r: Default::default(),
+            aborted_r: Default::default(),
+            done: Default::default(),
+            data_valid: Default::default(),
+            data_outer: Default::default(),
+            data_upper: Default::default(),
+            data_bin: Default::default(),
+            drain_last: c16(len.drain - 1),
+            scan_reads: c16(2 * p.rho_bins() as u64),
+            scan_last: c16(scan_period(p) - 1),
+            last_slot: Constant::new((lower - 1).to_bits()),
+            lower_count: Constant::new(lower.to_bits()),
+            clear_last: c16(len.clear - 1),
+        }
+    }
+}
+
+impl Logic for PhaseSequencer {
+    #[hdl_gen]
+    fn update(&mut self) {
+        dff_setup!(
+            self,
+            clock,
+            phase_r,
+            counter_r,
+            slot_r,
+            slot_hi_r,
+            upper_r,
+            frame_open_r,
+            aborted_r,
+            done,
+            data_valid,
+            data_outer,
+            data_upper,
+            data_bin
+        );
+        self.done.d.next = false;
+        self.start_maxima.next = false;
+        // A scan read's place: counter 2b + o reads cell o of bin b.
+        self.data_valid.d.next = false;
+        self.data_outer.d.next = self.counter_r.q.val().get_bit(0);
+        self.data_upper.d.next = self.upper_r.q.val();
+        self.data_bin.d.next = bit_cast::<BANK_ADDR_BITS, 16>(self.counter_r.q.val() >> 1);
+        match self.phase_r.q.val() {
+            Phase::Vote => {
+                if self.accept.val() & self.pix_sof.val() {
+                    self.frame_open_r.d.next = true;
+                    self.aborted_r.d.next = false;
+                }
+                if self.accept.val() & self.pix_eof.val() {
+                    self.phase_r.d.next = Phase::Drain;
+                    self.counter_r.d.next = 0.into();
+                    self.frame_open_r.d.next = false;
+                } else if self.abort.val() & self.frame_open_r.q.val() {
+                    self.phase_r.d.next = Phase::Drain;
+                    self.counter_r.d.next = 0.into();
+                    self.frame_open_r.d.next = false;
+                    self.aborted_r.d.next = true;
+                }
+            }
+            Phase::Drain => {
+                self.counter_r.d.next = self.counter_r.q.val() + 1;
+                if self.counter_r.q.val() == self.drain_last.val() {
+                    self.phase_r.d.next = Phase::Scan;
+                    self.counter_r.d.next = 0.into();
+                    self.slot_r.d.next = 0.into();
+                    self.slot_hi_r.d.next = self.lower_count.val();
+                    self.upper_r.d.next = false;
+                    self.start_maxima.next = true;
+                }
+            }
+            Phase::Scan => {
+                self.data_valid.d.next = self.counter_r.q.val() < self.scan_reads.val();
+                self.counter_r.d.next = self.counter_r.q.val() + 1;
+                if self.counter_r.q.val() == self.scan_last.val() {
+                    self.counter_r.d.next = 0.into();
+                    self.upper_r.d.next = !self.upper_r.q.val();
+                    if self.upper_r.q.val() {
+                        self.slot_r.d.next = self.slot_r.q.val() + 1;
+                        self.slot_hi_r.d.next = self.slot_hi_r.q.val() + 1;
+                        if self.slot_r.q.val() == self.last_slot.val() {
+                            self.phase_r.d.next = Phase::Reduce;
+                        }
+                    }
+                }
+            }
+            Phase::Reduce => {
+                self.phase_r.d.next = Phase::Hold;
+                self.done.d.next = true;
+            }
+            Phase::Hold => {
+                if self.release_banks.val() {
+                    self.phase_r.d.next = Phase::Clear;
+                    self.counter_r.d.next = 0.into();
+                }
+            }
+            Phase::Clear => {
+                self.counter_r.d.next = self.counter_r.q.val() + 1;
+                if self.counter_r.q.val() == self.clear_last.val() {
+                    self.phase_r.d.next = Phase::Vote;
+                    self.counter_r.d.next = 0.into();
+                }
+            }
+            _ => {
+                self.phase_r.d.next = Phase::Vote;
+            }
+        }
+        // Reset: work in progress (a frame open, or the post-frame phases)
+        // becomes an aborted pass, which drains the pipeline and clears the
+        // banks; an idle front half stays idle.
+        if self.reset.val() {
+            self.frame_open_r.d.next = false;
+            if (self.phase_r.q.val() != Phase::Vote) | self.frame_open_r.q.val() {
+                self.phase_r.d.next = Phase::Drain;
+                self.counter_r.d.next = 0.into();
+                self.aborted_r.d.next = true;
+            }
+        }
+        self.phase.next = self.phase_r.q.val();
+        self.phase_next.next = self.phase_r.d.val();
+        self.counter.next = self.counter_r.q.val();
+        self.slot.next = self.slot_r.q.val();
+        self.slot_hi.next = self.slot_hi_r.q.val();
+        self.upper.next = self.upper_r.q.val();
+        self.frame_open.next = self.frame_open_r.q.val();
+        self.aborted.next = self.aborted_r.q.val();
+        self.frame_done.next = self.done.q.val();
+        self.read_valid.next = self.data_valid.q.val();
+        self.read_outer.next = self.data_outer.q.val();
+        self.read_upper.next = self.data_upper.q.val();
+        self.read_bin.next = self.data_bin.q.val();
+    }
+}
+
+/// The frame's object pixels inside the inner circle, counted a clock
+/// behind the pixels (`counting`: a pixel of an open frame is in the
+/// binarizer's register), and at `latch` (Reduce) why the frame gives no
+/// bar: bit 0 its threshold was untrusted, bit 1 the count exceeds
+/// `Params::bar_cover_limit` (the model's `Refusal::bits`). The count
+/// starts again after the latch.
+#[derive(LogicBlock)]
+pub struct InnerCover {
+    pub clock: Signal<In, Clock>,
+    pub counting: Signal<In, Bit>,
+    pub object: Signal<In, Bit>,
+    pub inner: Signal<In, Bit>,
+    pub latch: Signal<In, Bit>,
+    pub trusted: Signal<In, Bit>,
+    pub inner_objects: Signal<Out, Bits<INNER_COUNT_BITS>>,
+    pub refusal: Signal<Out, Bits<2>>,
+    count: DFF<Bits<INNER_COUNT_BITS>>,
+    objects_r: DFF<Bits<INNER_COUNT_BITS>>,
+    refusal_r: DFF<Bits<2>>,
+    cover_limit: Constant<Bits<INNER_COUNT_BITS>>,
+}
+
+use crate::layout::INNER_COUNT_BITS;
+
+impl InnerCover {
+    pub fn new(p: &Params) -> InnerCover {
+        InnerCover {
+            clock: Default::default(),
+            counting: Default::default(),
+            object: Default::default(),
+            inner: Default::default(),
+            latch: Default::default(),
+            trusted: Default::default(),
+            inner_objects: Default::default(),
+            refusal: Default::default(),
+            count: Default::default(),
+            objects_r: Default::default(),
+            refusal_r: Default::default(),
+            cover_limit: Constant::new((p.bar_cover_limit() as u64).to_bits()),
+        }
+    }
+}
+
+impl Logic for InnerCover {
+    #[hdl_gen]
+    fn update(&mut self) {
+        dff_setup!(self, clock, count, objects_r, refusal_r);
+        if self.counting.val() & self.object.val() & self.inner.val() {
+            self.count.d.next = self.count.q.val() + 1;
+        }
+        if self.latch.val() {
+            self.objects_r.d.next = self.count.q.val();
+            self.refusal_r.d.next = 0.into();
+            if self.count.q.val() > self.cover_limit.val() {
+                self.refusal_r.d.next = 2.into();
+                if !self.trusted.val() {
+                    self.refusal_r.d.next = 3.into();
+                }
+            } else if !self.trusted.val() {
+                self.refusal_r.d.next = 1.into();
+            }
+            self.count.d.next = 0.into();
+        }
+        self.inner_objects.next = self.objects_r.q.val();
+        self.refusal.next = self.refusal_r.q.val();
+    }
+}
