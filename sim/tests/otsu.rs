@@ -160,3 +160,138 @@ fn static_mode_never_runs_a_pass() {
     assert_eq!(got[0].next, Threshold::configured(&p));
     assert_eq!(got[0].cycles, 0, "{got:?}");
 }
+
+// ---- Otsu's child blocks, each against its part of the model ----
+
+use perch_hdl::otsu::choice::{BestSplit, ThresholdChoice};
+use perch_sim::harness::tick;
+use perch_sim::model::otsu::{fallback_of_mean, BestSplit as ModelBest};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rust_hdl::prelude::*;
+
+fn bits_of<const N: usize>(v: u128) -> Bits<N> {
+    let mut b = Bits::<N>::default();
+    for i in 0..N {
+        b = b.replace_bit(i, (v >> i) & 1 == 1);
+    }
+    b
+}
+
+fn value_of<const N: usize>(b: Bits<N>) -> u128 {
+    (0..N).map(|i| (b.get_bit(i) as u128) << i).sum()
+}
+
+#[test]
+fn the_best_split_is_the_models_over_a_passes_candidates() {
+    let mut rng = ChaCha8Rng::seed_from_u64(31);
+    let (mut beats, mut extends, mut zero_den) = (0, 0, 0);
+    for _ in 0..40 {
+        let mut hw = BestSplit::default();
+        hw.connect_all();
+        hw.clear.next = true;
+        tick(&mut hw, |b| &mut b.clock);
+        hw.clear.next = false;
+        let mut model = ModelBest::default();
+        let (mut d, mut den) = (rng.gen_range(1u128..1 << 20), rng.gen_range(1u128..1 << 30));
+        for t in 10..70usize {
+            // Repeat the last split now and then (an empty bin ties), or a new one.
+            match rng.gen_range(0..10) {
+                0..=2 => {}
+                3 => den = 0,
+                _ => {
+                    d = rng.gen_range(0u128..1 << 40);
+                    den = rng.gen_range(1u128..1 << 36);
+                }
+            }
+            let before = model;
+            model.offer(t, d, den);
+            beats += (model.plateau != before.plateau && model.d != before.d) as usize;
+            extends += (model.plateau != before.plateau && model.d == before.d) as usize;
+            zero_den += (den == 0) as usize;
+            hw.t.next = (t as u64).to_bits();
+            hw.d_abs.next = bits_of(d);
+            hw.square.next = bits_of(d * d);
+            hw.d2.next = bits_of(d * d);
+            hw.den.next = bits_of(den);
+            hw.start.next = true;
+            tick(&mut hw, |b| &mut b.clock);
+            hw.start.next = false;
+            hw.decide.next = true;
+            let mut clocks = 0;
+            while !hw.ready.val() {
+                tick(&mut hw, |b| &mut b.clock);
+                clocks += 1;
+                assert!(clocks < 200);
+            }
+            tick(&mut hw, |b| &mut b.clock);
+            hw.decide.next = false;
+            let got = hw
+                .found
+                .val()
+                .then(|| (hw.best_t.val().index(), hw.best_last.val().index()));
+            assert_eq!(got, model.plateau, "bin {t}");
+            if model.plateau.is_some() {
+                assert_eq!(value_of(hw.best_d_abs.val()), model.d);
+                assert_eq!(value_of(hw.best_den.val()), model.den);
+            }
+        }
+    }
+    assert!(
+        beats > 100 && extends > 50 && zero_den > 100,
+        "{beats} beat, {extends} extend, {zero_den} den 0"
+    );
+}
+
+#[test]
+fn the_threshold_choice_is_the_models_split_or_fallback() {
+    let p = otsu_params();
+    let mut rng = ChaCha8Rng::seed_from_u64(32);
+    let mut hw = ThresholdChoice::new(&p);
+    hw.connect_all();
+    let mut seen = [0usize; 2];
+    for _ in 0..200 {
+        let first = rng.gen_range(20..200usize);
+        let last = first + rng.gen_range(0..20);
+        let den = rng.gen_range(1u128..1 << 30);
+        // |d| about the contrast guard's edge, 4·|d| ≥ contrast·den.
+        let edge = p.binarize.otsu_min_contrast as u128 * den / 4;
+        let d = (edge as f64 * rng.gen_range(0.8..1.2)) as u128;
+        let found = rng.gen_bool(0.8);
+        let mean = rng.gen_range(0..256usize);
+        let model = ModelBest {
+            plateau: found.then_some((first, last)),
+            d,
+            d2: d * d,
+            den,
+        };
+        hw.found.next = found;
+        hw.best_t.next = (first as u64).to_bits();
+        hw.best_last.next = (last as u64).to_bits();
+        hw.best_d_abs.next = bits_of(d);
+        hw.best_den.next = bits_of(den);
+        hw.mean_t.next = (mean as u64).to_bits();
+        hw.guard_start.next = true;
+        tick(&mut hw, |b| &mut b.clock);
+        hw.guard_start.next = false;
+        while hw.guard_busy.val() {
+            tick(&mut hw, |b| &mut b.clock);
+        }
+        hw.take.next = true;
+        tick(&mut hw, |b| &mut b.clock);
+        hw.take.next = false;
+        let want = match model.threshold(&p) {
+            Some(v) => (v, true),
+            None => (fallback_of_mean(&p, mean), false),
+        };
+        let got = (hw.threshold.val().index() as u32, hw.trusted.val());
+        assert_eq!(got, want, "{model:?}, mean bin {mean}");
+        seen[want.1 as usize] += 1;
+    }
+    assert!(
+        seen[0] > 40 && seen[1] > 40,
+        "fallback {}, split {}",
+        seen[0],
+        seen[1]
+    );
+}

@@ -70,34 +70,63 @@ pub fn otsu_threshold(params: &Params, h: &Histogram) -> Option<u32> {
     let (n, s) = h.totals();
     let range = candidates(params);
     let (mut w0, mut s0) = (0u128, 0u128);
-    // The best split so far: its plateau first..=last, |d|, d², den.
-    let mut best: Option<(usize, usize, u128, u128, u128)> = None;
+    let mut best = BestSplit::default();
     for (t, &c) in h.bins.iter().enumerate().take(range.end() + 1) {
         w0 += c as u128;
         s0 += t as u128 * c as u128;
         if t < *range.start() {
             continue;
         }
-        let d = (n * s0).abs_diff(s * w0);
+        best.offer(t, (n * s0).abs_diff(s * w0), w0 * (n - w0));
+    }
+    best.threshold(params)
+}
+
+/// The best split of the search so far: its plateau of bins first..=last,
+/// |d|, d² and den (none yet: `plateau` is `None`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct BestSplit {
+    pub plateau: Option<(usize, usize)>,
+    pub d: u128,
+    pub d2: u128,
+    pub den: u128,
+}
+
+impl BestSplit {
+    /// The split after bin t (|d| and den = w0·(N − w0)): it beats the best
+    /// when d²·den_best > d_best²·den, extends the best's plateau when it
+    /// ties right after it, and counts not at all when den = 0.
+    pub fn offer(&mut self, t: usize, d: u128, den: u128) {
         let d2 = d * d;
-        let den = w0 * (n - w0);
         if den == 0 {
-            continue;
+            return;
         }
-        match best {
-            None if d2 > 0 => best = Some((t, t, d, d2, den)),
-            Some((_, _, _, b_d2, b_den)) if d2 * b_den > b_d2 * den => {
-                best = Some((t, t, d, d2, den))
+        let beats = match self.plateau {
+            None => d2 > 0,
+            Some(_) => d2 * self.den > self.d2 * den,
+        };
+        if beats {
+            *self = BestSplit {
+                plateau: Some((t, t)),
+                d,
+                d2,
+                den,
+            };
+        } else if let Some((first, last)) = self.plateau {
+            if d2 * self.den == self.d2 * den && t == last + 1 {
+                self.plateau = Some((first, t));
             }
-            Some((first, last, b_d, b_d2, b_den)) if d2 * b_den == b_d2 * den && t == last + 1 => {
-                best = Some((first, t, b_d, b_d2, b_den))
-            }
-            _ => {}
         }
     }
-    let contrast = params.binarize.otsu_min_contrast as u128;
-    best.filter(|&(_, _, d, _, den)| d << OTSU_BIN_SHIFT >= contrast * den)
-        .map(|(first, last, _, _, _)| threshold_of_bin((first + last) / 2))
+
+    /// Its threshold (the plateau's middle), when its class means are at
+    /// least `otsu_min_contrast` apart: 4·|d| ≥ otsu_min_contrast·den.
+    pub fn threshold(&self, params: &Params) -> Option<u32> {
+        let contrast = params.binarize.otsu_min_contrast as u128;
+        let (first, last) = self.plateau?;
+        (self.d << OTSU_BIN_SHIFT >= contrast * self.den)
+            .then(|| threshold_of_bin((first + last) / 2))
+    }
 }
 
 /// A binarizer threshold and whether a detection may trust it.
@@ -137,8 +166,13 @@ pub fn mean_bin(h: &Histogram) -> usize {
 /// frame as a split's classes must differ, so a dim sky is not marked
 /// whole, as a fixed threshold above it would.
 pub fn fallback_threshold(params: &Params, h: &Histogram) -> u32 {
+    fallback_of_mean(params, mean_bin(h))
+}
+
+/// The fallback for a frame whose mean lies in bin `mean`.
+pub fn fallback_of_mean(params: &Params, mean: usize) -> u32 {
     let b = &params.binarize;
-    let below = ((mean_bin(h) as i64) << OTSU_BIN_SHIFT) - b.otsu_min_contrast as i64;
+    let below = ((mean as i64) << OTSU_BIN_SHIFT) - b.otsu_min_contrast as i64;
     below.clamp(b.otsu_min as i64, b.otsu_max as i64) as u32
 }
 

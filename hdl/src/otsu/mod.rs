@@ -18,18 +18,24 @@
 //! A pass follows every frame, whole or aborted (to clear the histogram);
 //! only a whole frame's result is taken (`commit`). Reset returns the
 //! threshold to the static one and voids a running pass's result.
+//!
+//! Here: the histogram and the pass's sums; in `choice`, the best split
+//! and the threshold chosen from it.
 
-use crate::arith::WideMultiplier;
+pub mod choice;
+
+use crate::arith::{sign_bit, zero, WideMultiplier};
 use crate::layout::{OTSU_BINS, OTSU_BIN_BITS, OTSU_BIN_SHIFT, OTSU_COUNT_BITS};
 use crate::params::{Params, ThresholdMode};
+use choice::{BestSplit, ThresholdChoice};
 use rust_hdl::prelude::*;
 
 /// Widths of the pass: |A| < 2^27, |d| < 2^46, den < 2^36, d²·den < 2^128.
 const A_BITS: usize = 28;
-const D_BITS: usize = 47;
-const D2_BITS: usize = 92;
-const DEN_BITS: usize = 36;
-const CROSS_BITS: usize = 128;
+pub const D_BITS: usize = 47;
+pub const D2_BITS: usize = 92;
+pub const DEN_BITS: usize = 36;
+pub const CROSS_BITS: usize = 128;
 const SUM_BITS: usize = 27;
 
 #[derive(Copy, Clone, Debug, PartialEq, LogicState)]
@@ -97,9 +103,8 @@ pub struct Otsu {
     mul_ha: WideMultiplier<A_BITS, OTSU_COUNT_BITS, D_BITS>,
     mul_den: WideMultiplier<OTSU_COUNT_BITS, OTSU_COUNT_BITS, 38>,
     mul_sq: WideMultiplier<D_BITS, D_BITS, 94>,
-    mul_l: WideMultiplier<D2_BITS, DEN_BITS, CROSS_BITS>,
-    mul_r: WideMultiplier<D2_BITS, DEN_BITS, CROSS_BITS>,
-    mul_guard: WideMultiplier<DEN_BITS, 10, 46>,
+    best: BestSplit,
+    choice: ThresholdChoice,
 
     state: DFF<OtsuState>,
     inc_pending: DFF<Bit>,
@@ -114,53 +119,21 @@ pub struct Otsu {
     d_abs: DFF<Bits<D_BITS>>,
     d2: DFF<Bits<D2_BITS>>,
     t: DFF<Bits<OTSU_BIN_BITS>>,
-    found: DFF<Bit>,
-    best_t: DFF<Bits<OTSU_BIN_BITS>>,
-    best_last: DFF<Bits<OTSU_BIN_BITS>>,
-    best_d_abs: DFF<Bits<D_BITS>>,
-    best_d2: DFF<Bits<D2_BITS>>,
-    best_den: DFF<Bits<DEN_BITS>>,
     commit_flag: DFF<Bit>,
-    use_otsu: DFF<Bit>,
-    otsu_value: DFF<Bits<10>>,
-    used_reg: DFF<Bits<10>>,
-    used_trusted_reg: DFF<Bit>,
     done_reg: DFF<Bit>,
-    /// The fallback is in force (the last committed split failed).
-    use_fallback: DFF<Bit>,
-    fallback_value: DFF<Bits<10>>,
     /// The first bin with A(t) ≥ 0, and whether it has been passed.
     mean_t: DFF<Bits<OTSU_BIN_BITS>>,
     mean_seen: DFF<Bit>,
     /// h(t), registered: the block RAM's output has no time to spare.
     h_r: DFF<Bits<OTSU_COUNT_BITS>>,
-    /// The cross products' comparison, and both multipliers idle, registered.
-    cross_gt: DFF<Bit>,
-    cross_eq: DFF<Bit>,
-    cross_idle: DFF<Bit>,
 
     bin: Signal<Local, Bits<OTSU_BIN_BITS>>,
     h: Signal<Local, Bits<OTSU_COUNT_BITS>>,
     a_abs: Signal<Local, Bits<A_BITS>>,
     d_new: Signal<Local, Bits<D_BITS>>,
     d_now_abs: Signal<Local, Bits<D_BITS>>,
-    current: Signal<Local, Bits<10>>,
-    scaled_d: Signal<Local, Bits<49>>,
-    plateau_sum: Signal<Local, Bits<9>>,
-    after_best: Signal<Local, Bits<OTSU_BIN_BITS>>,
-    guard_rhs: Signal<Local, Bits<49>>,
-    /// 4·mean_t − otsu_min_contrast, two's complement.
-    below_mean: Signal<Local, Bits<12>>,
-    fallback_now: Signal<Local, Bits<10>>,
 
     enabled: Constant<Bit>,
-    static_threshold: Constant<Bits<10>>,
-    contrast: Constant<Bits<10>>,
-    contrast12: Constant<Bits<12>>,
-    otsu_min12: Constant<Bits<12>>,
-    otsu_max12: Constant<Bits<12>>,
-    otsu_min: Constant<Bits<10>>,
-    otsu_max: Constant<Bits<10>>,
     t_lo: Constant<Bits<OTSU_BIN_BITS>>,
     t_hi: Constant<Bits<OTSU_BIN_BITS>>,
     last_bin: Constant<Bits<OTSU_BIN_BITS>>,
@@ -168,7 +141,6 @@ pub struct Otsu {
     sign_d: Constant<Bits<D_BITS>>,
     zero_a: Constant<Bits<A_BITS>>,
     zero_d: Constant<Bits<D_BITS>>,
-    one_den: Constant<Bits<DEN_BITS>>,
 }
 
 impl Otsu {
@@ -189,13 +161,12 @@ impl Otsu {
             used: Default::default(),
             trusted: Default::default(),
             used_trusted: Default::default(),
+            best: Default::default(),
+            choice: ThresholdChoice::new(p),
             hist: RAM::from((0..OTSU_BINS).map(|_| Bits::<OTSU_COUNT_BITS>::from(0u64))),
             mul_ha: Default::default(),
             mul_den: Default::default(),
             mul_sq: Default::default(),
-            mul_l: Default::default(),
-            mul_r: Default::default(),
-            mul_guard: Default::default(),
             state: Default::default(),
             inc_pending: Default::default(),
             inc_bin: Default::default(),
@@ -209,54 +180,24 @@ impl Otsu {
             d_abs: Default::default(),
             d2: Default::default(),
             t: Default::default(),
-            found: Default::default(),
-            best_t: Default::default(),
-            best_last: Default::default(),
-            best_d_abs: Default::default(),
-            best_d2: Default::default(),
-            best_den: Default::default(),
             commit_flag: Default::default(),
-            use_otsu: Default::default(),
-            otsu_value: Default::default(),
-            used_reg: Default::default(),
-            used_trusted_reg: Default::default(),
             done_reg: Default::default(),
-            use_fallback: Default::default(),
-            fallback_value: Default::default(),
             mean_t: Default::default(),
             mean_seen: Default::default(),
             h_r: Default::default(),
-            cross_gt: Default::default(),
-            cross_eq: Default::default(),
-            cross_idle: Default::default(),
             bin: Default::default(),
             h: Default::default(),
             a_abs: Default::default(),
             d_new: Default::default(),
             d_now_abs: Default::default(),
-            current: Default::default(),
-            scaled_d: Default::default(),
-            plateau_sum: Default::default(),
-            after_best: Default::default(),
-            guard_rhs: Default::default(),
-            below_mean: Default::default(),
-            fallback_now: Default::default(),
             enabled: Constant::new(b.mode == ThresholdMode::Otsu),
-            static_threshold: Constant::new((b.y_threshold as u64).to_bits()),
-            contrast: Constant::new((b.otsu_min_contrast as u64).to_bits()),
-            contrast12: Constant::new((b.otsu_min_contrast as u64).to_bits()),
-            otsu_min12: Constant::new((b.otsu_min as u64).to_bits()),
-            otsu_max12: Constant::new((b.otsu_max as u64).to_bits()),
-            otsu_min: Constant::new((b.otsu_min as u64).to_bits()),
-            otsu_max: Constant::new((b.otsu_max as u64).to_bits()),
             t_lo: Constant::new(bin(b.otsu_min)),
             t_hi: Constant::new(bin(b.otsu_max)),
             last_bin: Constant::new(((OTSU_BINS - 1) as u64).to_bits()),
-            sign_a: Constant::new((1u64 << (A_BITS - 1)).to_bits()),
-            sign_d: Constant::new((1u64 << (D_BITS - 1)).to_bits()),
-            zero_a: Constant::new(0u64.to_bits()),
-            zero_d: Constant::new(0u64.to_bits()),
-            one_den: Constant::new(1u64.to_bits()),
+            sign_a: sign_bit(),
+            sign_d: sign_bit(),
+            zero_a: zero(),
+            zero_d: zero(),
         }
     }
 }
@@ -280,43 +221,20 @@ impl Logic for Otsu {
             d_abs,
             d2,
             t,
-            found,
-            best_t,
-            best_last,
-            best_d_abs,
-            best_d2,
-            best_den,
             commit_flag,
-            use_otsu,
-            otsu_value,
-            used_reg,
-            used_trusted_reg,
             done_reg,
-            use_fallback,
-            fallback_value,
             mean_t,
             mean_seen,
-            h_r,
-            cross_gt,
-            cross_eq,
-            cross_idle
+            h_r
         );
         self.hist.read_clock.next = self.clock.val();
         self.hist.write_clock.next = self.clock.val();
         self.mul_ha.clock.next = self.clock.val();
         self.mul_den.clock.next = self.clock.val();
         self.mul_sq.clock.next = self.clock.val();
-        self.mul_l.clock.next = self.clock.val();
-        self.mul_r.clock.next = self.clock.val();
-        self.mul_guard.clock.next = self.clock.val();
+        self.best.clock.next = self.clock.val();
+        self.choice.clock.next = self.clock.val();
 
-        self.current.next = self.static_threshold.val();
-        if self.use_otsu.q.val() {
-            self.current.next = self.otsu_value.q.val();
-        }
-        if self.use_fallback.q.val() {
-            self.current.next = self.fallback_value.q.val();
-        }
         self.bin.next = bit_cast::<OTSU_BIN_BITS, 10>(self.y10.val() >> 2);
         self.h.next = 0.into();
         if self.enabled.val() {
@@ -337,24 +255,28 @@ impl Logic for Otsu {
         if (self.d.q.val() & self.sign_d.val()).any() {
             self.d_now_abs.next = self.zero_d.val() - self.d.q.val();
         }
-        self.cross_gt.d.next = self.mul_l.product.val() > self.mul_r.product.val();
-        self.cross_eq.d.next = self.mul_l.product.val() == self.mul_r.product.val();
-        self.cross_idle.d.next = !self.mul_l.busy.val() & !self.mul_r.busy.val();
-        self.scaled_d.next = bit_cast::<49, D_BITS>(self.best_d_abs.q.val()) << 2;
-        self.guard_rhs.next = bit_cast::<49, 46>(self.mul_guard.product.val());
-        self.plateau_sum.next = bit_cast::<9, OTSU_BIN_BITS>(self.best_t.q.val())
-            + bit_cast::<9, OTSU_BIN_BITS>(self.best_last.q.val());
-        self.after_best.next = self.best_last.q.val() + 1;
-        // The fallback: below the mean by the contrast, within the bounds
-        // (12 bits: 4·255 − 1023 is negative, and its sign is the top bit).
-        self.below_mean.next =
-            (bit_cast::<12, OTSU_BIN_BITS>(self.mean_t.q.val()) << 2) - self.contrast12.val();
-        self.fallback_now.next = bit_cast::<10, 12>(self.below_mean.val());
-        if self.below_mean.val().get_bit(11) | (self.below_mean.val() < self.otsu_min12.val()) {
-            self.fallback_now.next = self.otsu_min.val();
-        } else if self.below_mean.val() > self.otsu_max12.val() {
-            self.fallback_now.next = self.otsu_max.val();
-        }
+
+        // The best split, and the threshold chosen from it.
+        self.best.clear.next = self.state.q.val() == OtsuState::Latch;
+        self.best.start.next = false;
+        self.best.decide.next = self.state.q.val() == OtsuState::Cross;
+        self.best.t.next = self.t.q.val();
+        self.best.square.next = bit_cast::<D2_BITS, 94>(self.mul_sq.product.val());
+        self.best.d_abs.next = self.d_abs.q.val();
+        self.best.d2.next = self.d2.q.val();
+        self.best.den.next = self.den.q.val();
+        self.choice.reset.next = self.reset.val();
+        self.choice.latch_used.next = (self.state.q.val() == OtsuState::Idle) & self.start.val();
+        self.choice.guard_start.next = false;
+        self.choice.take.next = (self.state.q.val() == OtsuState::GuardWait)
+            & !self.choice.guard_busy.val()
+            & self.commit_flag.q.val();
+        self.choice.found.next = self.best.found.val();
+        self.choice.best_t.next = self.best.best_t.val();
+        self.choice.best_last.next = self.best.best_last.val();
+        self.choice.best_d_abs.next = self.best.best_d_abs.val();
+        self.choice.best_den.next = self.best.best_den.val();
+        self.choice.mean_t.next = self.mean_t.q.val();
 
         // Defaults: the histogram counts pixels (read now, +1 written next clock).
         self.hist.read_address.next = self.bin.val();
@@ -367,21 +289,12 @@ impl Logic for Otsu {
         self.mul_ha.start.next = false;
         self.mul_den.start.next = false;
         self.mul_sq.start.next = false;
-        self.mul_l.start.next = false;
-        self.mul_r.start.next = false;
-        self.mul_guard.start.next = false;
         self.mul_ha.a.next = self.a_abs.val();
         self.mul_ha.b.next = self.h_r.q.val();
         self.mul_den.a.next = self.w0.q.val();
         self.mul_den.b.next = self.n.q.val() - self.w0.q.val();
         self.mul_sq.a.next = self.d_now_abs.val();
         self.mul_sq.b.next = self.d_now_abs.val();
-        self.mul_l.a.next = bit_cast::<D2_BITS, 94>(self.mul_sq.product.val());
-        self.mul_l.b.next = self.best_den.q.val();
-        self.mul_r.a.next = self.best_d2.q.val();
-        self.mul_r.b.next = self.den.q.val();
-        self.mul_guard.a.next = self.best_den.q.val();
-        self.mul_guard.b.next = self.contrast.val();
 
         match self.state.q.val() {
             OtsuState::Idle => {
@@ -392,13 +305,9 @@ impl Logic for Otsu {
                     self.s_total.d.next =
                         self.s_total.q.val() + bit_cast::<SUM_BITS, OTSU_BIN_BITS>(self.bin.val());
                 }
-                if self.start.val() {
-                    self.used_reg.d.next = self.current.val();
-                    self.used_trusted_reg.d.next = !self.use_fallback.q.val();
-                    if self.enabled.val() {
-                        self.state.d.next = OtsuState::Latch;
-                        self.commit_flag.d.next = self.commit.val();
-                    }
+                if self.start.val() & self.enabled.val() {
+                    self.state.d.next = OtsuState::Latch;
+                    self.commit_flag.d.next = self.commit.val();
                 }
             }
             OtsuState::Latch => {
@@ -411,12 +320,6 @@ impl Logic for Otsu {
                 self.d.d.next = 0.into();
                 self.w0.d.next = 0.into();
                 self.t.d.next = 0.into();
-                self.found.d.next = false;
-                self.best_t.d.next = 0.into();
-                self.best_last.d.next = 0.into();
-                self.best_d_abs.d.next = 0.into();
-                self.best_d2.d.next = 0.into();
-                self.best_den.d.next = self.one_den.val();
                 self.mean_t.d.next = 0.into();
                 self.mean_seen.d.next = false;
                 self.state.d.next = OtsuState::Read;
@@ -467,27 +370,12 @@ impl Logic for Otsu {
             OtsuState::Square => {
                 if !self.mul_sq.busy.val() {
                     self.d2.d.next = bit_cast::<D2_BITS, 94>(self.mul_sq.product.val());
-                    self.mul_l.start.next = true;
-                    self.mul_r.start.next = true;
+                    self.best.start.next = true;
                     self.state.d.next = OtsuState::Cross;
                 }
             }
             OtsuState::Cross => {
-                if !self.mul_l.busy.val() & !self.mul_r.busy.val() & self.cross_idle.q.val() {
-                    if self.den.q.val().any() & self.cross_gt.q.val() {
-                        self.found.d.next = true;
-                        self.best_t.d.next = self.t.q.val();
-                        self.best_last.d.next = self.t.q.val();
-                        self.best_d_abs.d.next = self.d_abs.q.val();
-                        self.best_d2.d.next = self.d2.q.val();
-                        self.best_den.d.next = self.den.q.val();
-                    } else if self.den.q.val().any()
-                        & self.found.q.val()
-                        & self.cross_eq.q.val()
-                        & (self.t.q.val() == self.after_best.val())
-                    {
-                        self.best_last.d.next = self.t.q.val();
-                    }
+                if self.best.ready.val() {
                     self.state.d.next = OtsuState::Next;
                 }
             }
@@ -497,7 +385,7 @@ impl Logic for Otsu {
                 self.t.d.next = self.t.q.val() + 1;
                 self.state.d.next = OtsuState::Read;
                 if self.t.q.val() == self.last_bin.val() {
-                    self.mul_guard.start.next = true;
+                    self.choice.guard_start.next = true;
                     self.state.d.next = OtsuState::Guard;
                 }
             }
@@ -505,16 +393,7 @@ impl Logic for Otsu {
                 self.state.d.next = OtsuState::GuardWait;
             }
             OtsuState::GuardWait => {
-                if !self.mul_guard.busy.val() {
-                    if self.commit_flag.q.val() {
-                        self.use_otsu.d.next =
-                            self.found.q.val() & (self.scaled_d.val() >= self.guard_rhs.val());
-                        self.use_fallback.d.next =
-                            !(self.found.q.val() & (self.scaled_d.val() >= self.guard_rhs.val()));
-                        self.fallback_value.d.next = self.fallback_now.val();
-                        self.otsu_value.d.next =
-                            (bit_cast::<10, 9>(self.plateau_sum.val() >> 1) + 1) << 2;
-                    }
+                if !self.choice.guard_busy.val() {
                     self.done_reg.d.next = true;
                     self.state.d.next = OtsuState::Idle;
                 }
@@ -524,8 +403,6 @@ impl Logic for Otsu {
             }
         }
         if self.reset.val() {
-            self.use_otsu.d.next = false;
-            self.use_fallback.d.next = false;
             self.commit_flag.d.next = false;
         }
         // Static mode: the pass never starts, and synthesis sees it (a
@@ -536,9 +413,9 @@ impl Logic for Otsu {
         self.busy.next = self.state.q.val() != OtsuState::Idle;
         self.busy_next.next = self.state.d.val() != OtsuState::Idle;
         self.done.next = self.done_reg.q.val();
-        self.threshold.next = self.current.val();
-        self.used.next = self.used_reg.q.val();
-        self.trusted.next = !self.use_fallback.q.val();
-        self.used_trusted.next = self.used_trusted_reg.q.val();
+        self.threshold.next = self.choice.threshold.val();
+        self.used.next = self.choice.used.val();
+        self.trusted.next = self.choice.trusted.val();
+        self.used_trusted.next = self.choice.used_trusted.val();
     }
 }
