@@ -1649,7 +1649,7 @@ module perch_extractor(clock,reset,start,max_vote,ext_addr,ext_slice,ext_upper,e
     reg  runs$step /*verilator isolate_assignments*/;
     reg  runs$close /*verilator isolate_assignments*/;
     reg  runs$clear /*verilator isolate_assignments*/;
-    reg  [8:0] runs$cell /*verilator isolate_assignments*/;
+    reg  [8:0] runs$bin /*verilator isolate_assignments*/;
     reg  runs$above /*verilator isolate_assignments*/;
     reg  runs$here /*verilator isolate_assignments*/;
     reg  runs$below /*verilator isolate_assignments*/;
@@ -1789,7 +1789,7 @@ module perch_extractor(clock,reset,start,max_vote,ext_addr,ext_slice,ext_upper,e
         .step(runs$step),
         .close(runs$close),
         .clear(runs$clear),
-        .cell(runs$cell),
+        .bin(runs$bin),
         .above(runs$above),
         .here(runs$here),
         .below(runs$below),
@@ -2012,7 +2012,7 @@ module perch_extractor(clock,reset,start,max_vote,ext_addr,ext_slice,ext_upper,e
         else if (below) begin
             line_buffer$write_data = 2'h1;
         end
-        runs$cell = d_cell$q;
+        runs$bin = d_cell$q;
         runs$above = above;
         runs$here = here;
         runs$below = below;
@@ -2772,7 +2772,7 @@ module perch_rules(clock,clear,take,row_n,loc_len,loc_tip,loc_c2,loc_abs,blunt_o
 
 endmodule
 
-module perch_runs(clock,shift,step,close,clear,cell,above,here,below,cand,cand_tip,cand_tail);
+module perch_runs(clock,shift,step,close,clear,bin,above,here,below,cand,cand_tip,cand_tail);
 
     // Module arguments
     input wire  clock;
@@ -2780,7 +2780,7 @@ module perch_runs(clock,shift,step,close,clear,cell,above,here,below,cand,cand_t
     input wire  step;
     input wire  close;
     input wire  clear;
-    input wire  [8:0] cell;
+    input wire  [8:0] bin;
     input wire  above;
     input wire  here;
     input wire  below;
@@ -2856,7 +2856,7 @@ module perch_runs(clock,shift,step,close,clear,cell,above,here,below,cand,cand_t
         if (step) begin
             if (in_run$q) begin
                 if (here) begin
-                    run_tail$d = cell;
+                    run_tail$d = bin;
                     gap$d = 4'h0;
                 end
                 else if (gap$q >= max_gap) begin
@@ -2869,8 +2869,8 @@ module perch_runs(clock,shift,step,close,clear,cell,above,here,below,cand,cand_t
             end
             else if (here & ~here_before$q & ~above_before$q & ~below_before$q) begin
                 in_run$d = 1'b1;
-                run_tip$d = cell;
-                run_tail$d = cell;
+                run_tip$d = bin;
+                run_tail$d = bin;
                 gap$d = 4'h0;
             end
         end
@@ -4814,14 +4814,14 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  sequencer$read_outer;
     wire  sequencer$read_upper;
     wire  [8:0] sequencer$read_bin;
-    reg  cover$clock /*verilator isolate_assignments*/;
-    reg  cover$counting /*verilator isolate_assignments*/;
-    reg  cover$object /*verilator isolate_assignments*/;
-    reg  cover$inner /*verilator isolate_assignments*/;
-    reg  cover$latch /*verilator isolate_assignments*/;
-    reg  cover$trusted /*verilator isolate_assignments*/;
-    wire  [15:0] cover$inner_objects;
-    wire  [1:0] cover$refusal;
+    reg  inner_cover$clock /*verilator isolate_assignments*/;
+    reg  inner_cover$counting /*verilator isolate_assignments*/;
+    reg  inner_cover$object /*verilator isolate_assignments*/;
+    reg  inner_cover$inner /*verilator isolate_assignments*/;
+    reg  inner_cover$latch /*verilator isolate_assignments*/;
+    reg  inner_cover$trusted /*verilator isolate_assignments*/;
+    wire  [15:0] inner_cover$inner_objects;
+    wire  [1:0] inner_cover$refusal;
     reg  took$d /*verilator isolate_assignments*/;
     reg  took$q;
     reg  took$clock /*verilator isolate_assignments*/;
@@ -6805,15 +6805,15 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .read_upper(sequencer$read_upper),
         .read_bin(sequencer$read_bin)
     );
-    perch_cover cover(
-        .clock(cover$clock),
-        .counting(cover$counting),
-        .object(cover$object),
-        .inner(cover$inner),
-        .latch(cover$latch),
-        .trusted(cover$trusted),
-        .inner_objects(cover$inner_objects),
-        .refusal(cover$refusal)
+    perch_inner_cover inner_cover(
+        .clock(inner_cover$clock),
+        .counting(inner_cover$counting),
+        .object(inner_cover$object),
+        .inner(inner_cover$inner),
+        .latch(inner_cover$latch),
+        .trusted(inner_cover$trusted),
+        .inner_objects(inner_cover$inner_objects),
+        .refusal(inner_cover$refusal)
     );
     initial took$q = 1'h0;
     always @(posedge took$clock) took$q <= took$d;
@@ -6936,12 +6936,12 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         otsu$start = frame_ends;
         otsu$commit = accept & pix_eof & ~reset;
         counting$d = accept & (sequencer$frame_open | pix_sof);
-        cover$clock = clock;
-        cover$counting = counting$q;
-        cover$object = binarizer$object;
-        cover$inner = binarizer$inner;
-        cover$latch = sequencer$phase == Phase$Reduce;
-        cover$trusted = otsu$used_trusted;
+        inner_cover$clock = clock;
+        inner_cover$counting = counting$q;
+        inner_cover$object = binarizer$object;
+        inner_cover$inner = binarizer$inner;
+        inner_cover$latch = sequencer$phase == Phase$Reduce;
+        inner_cover$trusted = otsu$used_trusted;
         half_counter = sequencer$counter >> 32'h1;
         scan_area = 10'h0;
         if (sequencer$counter[32'h0]) begin
@@ -8754,8 +8754,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         end
         can_take_r$d = (sequencer$phase_next == Phase$Vote) & ~accept & ~otsu$busy_next;
         frame_error = sequencer$aborted;
-        inner_objects = cover$inner_objects;
-        refusal = cover$refusal;
+        inner_objects = inner_cover$inner_objects;
+        refusal = inner_cover$refusal;
         ready = can_take;
         busy = sequencer$phase != Phase$Vote;
         threshold = otsu$threshold;
@@ -8891,7 +8891,7 @@ module perch_binarizer(clock,valid,sof,sol,y10,threshold,out_valid,object,inner,
 
 endmodule
 
-module perch_cover(clock,counting,object,inner,latch,trusted,inner_objects,refusal);
+module perch_inner_cover(clock,counting,object,inner,latch,trusted,inner_objects,refusal);
 
     // Module arguments
     input wire  clock;

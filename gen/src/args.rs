@@ -95,3 +95,42 @@ impl SimArgs {
         }
     }
 }
+
+/// Where `perch telemetry` reads: a capture file, or the serial port.
+#[derive(Clone, Debug, clap::Args)]
+pub struct TelemetryArgs {
+    /// The capture (raw bytes as a terminal program logs them), or `-` for standard input.
+    #[arg(
+        value_name = "FILE",
+        required_unless_present = "port",
+        conflicts_with = "port"
+    )]
+    pub input: Option<PathBuf>,
+    /// Read live from this serial port (the board's USB-UART, e.g.
+    /// /dev/ttyUSB0) until Ctrl-C, showing what the chip decides now.
+    #[arg(long, value_name = "PATH")]
+    pub port: Option<String>,
+    /// The port's baud rate (the chip's `telemetry.baud`; 8N1).
+    #[arg(long, default_value_t = 115_200, requires = "port")]
+    pub baud: u32,
+    /// With --port: write each record's JSON line here as it arrives.
+    #[arg(long, value_name = "FILE", requires = "port")]
+    pub log: Option<PathBuf>,
+}
+
+impl TelemetryArgs {
+    pub fn run(self, params: &perch_hdl::Params) -> anyhow::Result<bool> {
+        match (self.port, self.input) {
+            (Some(port), _) => perch::telemetry::live::run(
+                params,
+                &perch::telemetry::live::LiveOptions {
+                    port,
+                    baud: self.baud,
+                    log: self.log,
+                },
+            ),
+            (None, Some(input)) => perch::telemetry::decode_file(params, &input),
+            (None, None) => unreachable!("clap requires FILE or --port"),
+        }
+    }
+}

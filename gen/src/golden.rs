@@ -4,15 +4,12 @@
 
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
-use perch_hdl::telemetry::{FLAG_CAMERA_ERROR, FLAG_CROWDED, FLAG_DROPPED, FLAG_UNTRUSTED};
 use perch_hdl::{Params, ThresholdMode};
-use perch_sim::expect::{OUTCOME_JUMP, OUTCOME_NO_BAR};
 use perch_sim::model::extract::Extraction;
 use perch_sim::model::filter::FilterOutcome;
 use perch_sim::model::overlay;
 use perch_sim::model::{geometry, process_frame, Detector, FrameResult, Mode, Refusal, Step};
 use perch_sim::scene::{synthesize, SceneKind};
-use perch_sim::telemetry;
 use perch_sim::{accuracy, Frame};
 use serde_json::json;
 use std::path::{Path, PathBuf};
@@ -33,7 +30,7 @@ fn filter_name(outcome: FilterOutcome) -> &'static str {
 }
 
 /// `a`'s fields followed by `b`'s (both JSON objects).
-fn merged(mut a: serde_json::Value, b: serde_json::Value) -> serde_json::Value {
+pub(crate) fn merged(mut a: serde_json::Value, b: serde_json::Value) -> serde_json::Value {
     if let (Some(a), serde_json::Value::Object(b)) = (a.as_object_mut(), b) {
         a.extend(b);
     }
@@ -42,7 +39,7 @@ fn merged(mut a: serde_json::Value, b: serde_json::Value) -> serde_json::Value {
 
 /// The fields `perch detect --json` and `perch telemetry` share: `e` is
 /// the extraction as the chip reports it (none when the frame was refused).
-fn result_json(
+pub(crate) fn result_json(
     params: &Params,
     e: &Extraction,
     refusal: Refusal,
@@ -98,68 +95,6 @@ pub fn load_frames(params: &Params, images: &[std::path::PathBuf]) -> Result<Vec
         .iter()
         .map(|i| Frame::load(i, params).map_err(|e| anyhow::anyhow!("{e}")))
         .collect()
-}
-
-/// `perch telemetry`: a capture of `uart_tx` as JSON lines; `Ok(false)`
-/// (exit 1) when no line in it decodes.
-pub fn telemetry(params: &Params, input: &Path) -> Result<bool> {
-    use std::io::Read as _;
-    let mut bytes = vec![];
-    if input == Path::new("-") {
-        std::io::stdin()
-            .read_to_end(&mut bytes)
-            .context("reading standard input")?;
-    } else {
-        bytes = std::fs::read(input).with_context(|| format!("cannot read {}", input.display()))?;
-    }
-    let (mut good, mut bad) = (0, 0);
-    for (at, text, record) in telemetry::decode_stream(&bytes) {
-        let r = match record {
-            Ok(r) => r,
-            Err(why) => {
-                bad += 1;
-                eprintln!("perch telemetry: byte {at}: skipped ({why}): {text:?}");
-                continue;
-            }
-        };
-        good += 1;
-        let e = Extraction {
-            found: r.found,
-            index_q: r.index_q,
-            rho_q: r.rho_q,
-            length: r.length,
-            rows: 0,
-        };
-        let filter = match r.filter {
-            OUTCOME_NO_BAR => FilterOutcome::NoBar,
-            OUTCOME_JUMP => FilterOutcome::Jump,
-            // The command's angle is not on the line; the name is what counts.
-            _ => FilterOutcome::Command(0),
-        };
-        let out = merged(
-            merged(
-                json!({ "frame": r.frame }),
-                result_json(
-                    params,
-                    &e,
-                    Refusal {
-                        untrusted: r.flags as u64 & FLAG_UNTRUSTED != 0,
-                        crowded: r.flags as u64 & FLAG_CROWDED != 0,
-                    },
-                    r.pulse_us,
-                    filter,
-                ),
-            ),
-            json!({
-                "mode": if r.auto_mode { "auto" } else { "manual" },
-                "camera_error": r.flags as u64 & FLAG_CAMERA_ERROR != 0,
-                "dropped_before": r.flags as u64 & FLAG_DROPPED != 0,
-            }),
-        );
-        println!("{out}");
-    }
-    eprintln!("perch telemetry: {good} records, {bad} lines skipped");
-    Ok(good > 0)
 }
 
 fn detection_line(params: &Params, file: &str, step: &Step) -> String {

@@ -19,7 +19,8 @@
 //! - `generate` (`BoardDesign::resolve`: board + configuration → the chip),
 //!   `board`, `ports`, `flows`, `report`, `build`, `netlist`, `prove`: the
 //!   boards, the vendor and open flows, resources, timing, proofs.
-//! - `golden`, `plot`, `params_doc`, `config`: the model's commands.
+//! - `golden`, `plot`, `params_doc`, `config`: the model's commands;
+//!   `telemetry`: the chip's telemetry from a capture or the serial port.
 //! - `main.rs` and `args.rs`: the command line only, mapping its arguments
 //!   onto the library's types.
 //!
@@ -48,6 +49,7 @@ pub mod plot;
 pub mod ports;
 pub mod prove;
 pub mod report;
+pub mod telemetry;
 pub mod testbench;
 pub mod tools;
 pub mod vendor_reports;

@@ -138,14 +138,13 @@ enum Command {
         #[command(flatten)]
         options: golden::FlyOptions,
     },
-    /// Decode a capture of the chip's `uart_tx` (a flight log) into JSON
-    /// lines, the fields `perch detect --json --sequence` prints for the
-    /// same frames plus `frame`, `mode` and `flags`; a corrupted line is
-    /// reported on standard error and skipped.
+    /// Decode the chip's telemetry (a capture of `uart_tx`, or live from the
+    /// serial port) into JSON lines, the fields `perch detect --json
+    /// --sequence` prints for the same frames plus `frame`, `mode` and
+    /// `flags`; a corrupted line is reported on standard error and skipped.
     Telemetry {
-        /// The capture (raw bytes as a terminal program logs them), or `-` for standard input.
-        #[arg(value_name = "FILE")]
-        input: PathBuf,
+        #[command(flatten)]
+        source: args::TelemetryArgs,
     },
     /// Write a synthesized scene as an 8-bit PNG (and print its ground truth).
     Scene {
@@ -222,7 +221,7 @@ fn run(cli: Cli) -> Result<bool> {
             golden::fly(&load_params(cfg)?, &options)?;
             Ok(true)
         }
-        Command::Telemetry { input } => golden::telemetry(&load_params(cfg)?, &input),
+        Command::Telemetry { source } => source.run(&load_params(cfg)?),
         Command::Scene { kind, seed, out } => {
             golden::scene(&load_params(cfg)?, kind, seed, &out)?;
             Ok(true)

@@ -9,6 +9,7 @@ use common::{perch, rerun_in_verilator, scenes, sim_matches, small, text};
 use perch::cosim::{build_and_run, Simulator};
 use perch::verilog::xclk::{self, models, XclkPlan};
 use perch_sim::scene::SceneKind;
+use std::path::Path;
 use std::time::Duration;
 
 /// `perch_xclk` for `plan`, fed `input_hz`, alone in Icarus: the period of
@@ -168,6 +169,122 @@ fn the_chips_telemetry_decodes_to_what_perch_detect_prints() {
     assert!(err.contains("garbage before the first `$`"), "{err}");
     assert!(err.contains("checksum"), "{err}");
     assert!(err.contains("3 records, 2 lines skipped"), "{err}");
+
+    // The same capture live, through a pseudo-terminal as the serial port.
+    let capture = std::fs::read(&log).unwrap();
+    live_port_unplugged(dir.path(), &cfg, &capture, &chip);
+    live_port_ended_by_ctrl_c(dir.path(), &cfg, &capture);
+    // A port that does not exist: named, exit non-zero.
+    let out = perch(&["telemetry", "--port", "/dev/perch-no-such-port"]);
+    assert!(!out.status.success());
+    assert!(
+        text(&out).contains("cannot open serial port /dev/perch-no-such-port"),
+        "{}",
+        text(&out)
+    );
+}
+
+/// The chip's telemetry lines (37 bytes each) of a capture.
+fn lines(capture: &[u8]) -> Vec<&[u8]> {
+    capture.chunks(perch_hdl::telemetry::LINE_CHARS).collect()
+}
+
+/// `perch telemetry --port` on the far end of a new pseudo-terminal pair,
+/// logging to `log`; the pair's near end and the running command.
+fn live(
+    cfg: &Path,
+    log: &Path,
+) -> (
+    serialport::TTYPort,
+    serialport::TTYPort,
+    std::process::Child,
+) {
+    use serialport::SerialPort as _;
+    use std::os::fd::AsRawFd as _;
+    let (near, far) = serialport::TTYPort::pair().expect("a pseudo-terminal pair");
+    // Not inherited by the command: closing the near end must hang it up.
+    for fd in [near.as_raw_fd(), far.as_raw_fd()] {
+        // SAFETY: fcntl(2) on a descriptor this process owns.
+        assert_eq!(
+            unsafe { libc::fcntl(fd, libc::F_SETFD, libc::FD_CLOEXEC) },
+            0
+        );
+    }
+    let child = std::process::Command::new(env!("CARGO_BIN_EXE_perch"))
+        .args(["telemetry", "--config", cfg.to_str().unwrap(), "--port"])
+        .arg(far.name().expect("the far end's path"))
+        .arg("--log")
+        .arg(log)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("run perch telemetry --port");
+    // The command opens the port before bytes come.
+    std::thread::sleep(Duration::from_millis(500));
+    (near, far, child)
+}
+
+/// Garbage, two lines, a pause, a damaged line, the fourth, then the port
+/// unplugged (the near end closed): a clear error, and the log keeps the
+/// three records decoded, equal to the capture file's decoding.
+fn live_port_unplugged(dir: &Path, cfg: &Path, capture: &[u8], chip: &[serde_json::Value]) {
+    use std::io::Write as _;
+    let log = dir.join("live.jsonl");
+    let (mut near, far, child) = live(cfg, &log);
+    let l = lines(capture);
+    assert_eq!(l.len(), 4);
+    near.write_all(b"\x00\xffnoise").unwrap();
+    near.write_all(l[0]).unwrap();
+    near.write_all(l[1]).unwrap();
+    std::thread::sleep(Duration::from_millis(700));
+    let mut damaged = l[2].to_vec();
+    damaged[5] ^= 0x01;
+    near.write_all(&damaged).unwrap();
+    near.write_all(l[3]).unwrap();
+    std::thread::sleep(Duration::from_millis(700));
+    drop(near);
+    drop(far);
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{err}");
+    assert!(err.contains("stopped"), "{err}");
+    assert!(err.contains("3 records decoded before are kept"), "{err}");
+    assert!(err.contains("garbage before the first `$`"), "{err}");
+    assert!(
+        err.contains("3 records, 2 lines skipped (1 checksum errors)"),
+        "{err}"
+    );
+    let logged: Vec<serde_json::Value> = std::fs::read_to_string(&log)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(logged, [chip[0].clone(), chip[1].clone(), chip[3].clone()]);
+    // Standard output is not a terminal: the same JSON lines there.
+    assert_eq!(
+        String::from_utf8_lossy(&out.stdout),
+        std::fs::read_to_string(&log).unwrap()
+    );
+}
+
+/// The whole capture, then Ctrl-C: a summary, exit 0, every record logged.
+fn live_port_ended_by_ctrl_c(dir: &Path, cfg: &Path, capture: &[u8]) {
+    use std::io::Write as _;
+    let log = dir.join("live-ctrl-c.jsonl");
+    let (mut near, _far, child) = live(cfg, &log);
+    near.write_all(capture).unwrap();
+    std::thread::sleep(Duration::from_millis(700));
+    // SAFETY: kill(2) on our own child's pid.
+    assert_eq!(unsafe { libc::kill(child.id() as i32, libc::SIGINT) }, 0);
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(
+        err.contains("4 records, 0 lines skipped (0 checksum errors), 0 dropped"),
+        "{err}"
+    );
+    assert!(err.contains("frames 4 | found"), "{err}");
+    assert_eq!(std::fs::read_to_string(&log).unwrap().lines().count(), 4);
 }
 
 /// An 8-bit camera: the pins carry Y8, the chip sees Y10 = Y8 << 2, and

@@ -136,34 +136,99 @@ pub fn decode_line(line: &str) -> Result<Record, String> {
     })
 }
 
-/// A capture cut into lines at each `$` (a reader resynchronises there):
-/// each with its byte offset, the text, and the record or why not.
-pub fn decode_stream(bytes: &[u8]) -> Vec<(usize, String, Result<Record, String>)> {
-    let mut out = vec![];
-    let starts: Vec<usize> = bytes
-        .iter()
-        .enumerate()
-        .filter(|(_, &b)| b == b'$')
-        .map(|(i, _)| i)
-        .collect();
-    if let Some(&first) = starts.first() {
-        if first > 0 {
-            let text = String::from_utf8_lossy(&bytes[..first]).into_owned();
-            out.push((0, text, Err("garbage before the first `$`".to_string())));
+/// One piece of a telemetry stream: a line (from its `$`), or bytes that
+/// are not one; its byte offset in the stream, its text, and the record or
+/// why not.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Piece {
+    pub at: usize,
+    pub text: String,
+    pub record: Result<Record, String>,
+}
+
+/// The stream cut into lines as the bytes arrive, at each `$` (a reader
+/// resynchronises there): a line is complete at its `\r\n`, so it is
+/// decoded as soon as it has arrived; bytes between a line's end and the
+/// next `$` are a piece of their own. The same decoder serves a capture
+/// file (`decode_stream`) and a serial port.
+#[derive(Debug, Default)]
+pub struct LineDecoder {
+    /// The bytes of the piece in progress, and where it began.
+    pending: Vec<u8>,
+    at: usize,
+    /// Bytes seen so far.
+    seen: usize,
+    /// A `$` has been seen (anything before the first is garbage).
+    started: bool,
+}
+
+impl LineDecoder {
+    pub fn new() -> LineDecoder {
+        LineDecoder::default()
+    }
+
+    /// The pieces these bytes complete.
+    pub fn push(&mut self, bytes: &[u8]) -> Vec<Piece> {
+        let mut out = vec![];
+        for &b in bytes {
+            if b == b'$' {
+                out.extend(self.close_pending());
+                self.started = true;
+                self.at = self.seen;
+            }
+            if self.pending.is_empty() {
+                self.at = self.seen;
+            }
+            self.pending.push(b);
+            self.seen += 1;
+            if self.pending.first() == Some(&b'$') && self.pending.ends_with(b"\r\n") {
+                let text = String::from_utf8_lossy(&self.pending).into_owned();
+                out.push(Piece {
+                    at: self.at,
+                    record: decode_line(&text),
+                    text: text.trim_end().to_string(),
+                });
+                self.pending.clear();
+            }
         }
+        out
     }
-    for (k, &s) in starts.iter().enumerate() {
-        let end = starts.get(k + 1).copied().unwrap_or(bytes.len());
-        let chunk = &bytes[s..end];
-        let text = String::from_utf8_lossy(chunk).into_owned();
-        let result = match text.find("\r\n") {
-            Some(n) if n + 2 == text.len() => decode_line(&text),
-            Some(_) => Err("bytes after the line's end".to_string()),
-            None if end == bytes.len() => Err("cut off (no line end)".to_string()),
-            None => Err("no line end before the next `$`".to_string()),
+
+    /// The end of the stream: what is left is a piece cut off.
+    pub fn finish(&mut self) -> Vec<Piece> {
+        let line = self.pending.first() == Some(&b'$');
+        let mut out = self.close_pending();
+        if let (true, Some(p)) = (line, out.as_mut()) {
+            p.record = Err("cut off (no line end)".to_string());
+        }
+        out.into_iter().collect()
+    }
+
+    /// Bytes that a `$` (or the end) interrupts.
+    fn close_pending(&mut self) -> Option<Piece> {
+        if self.pending.is_empty() {
+            return None;
+        }
+        let text = String::from_utf8_lossy(&self.pending).into_owned();
+        let why = match (self.pending[0] == b'$', self.started) {
+            (true, _) => "no line end before the next `$`",
+            (false, false) => "garbage before the first `$`",
+            (false, true) => "bytes after the line's end",
         };
-        out.push((s, text.trim_end().to_string(), result));
+        self.pending.clear();
+        Some(Piece {
+            at: self.at,
+            text: text.trim_end().to_string(),
+            record: Err(why.to_string()),
+        })
     }
+}
+
+/// A whole capture through the `LineDecoder`.
+pub fn decode_stream(bytes: &[u8]) -> Vec<Piece> {
+    let mut d = LineDecoder::new();
+    let mut out = d.push(bytes);
+    out.extend(d.finish());
     out
 }
 
@@ -331,8 +396,32 @@ mod tests {
         stream.extend(line.as_bytes());
         stream.extend(&line.as_bytes()[..10]);
         stream.extend(line.as_bytes());
+        stream.extend(b"\n~");
+        stream.extend(line.as_bytes());
+        stream.extend(&line.as_bytes()[..20]);
         let d = decode_stream(&stream);
-        assert_eq!(d.len(), 4);
-        assert!(d[0].2.is_err() && d[1].2.is_ok() && d[2].2.is_err() && d[3].2.is_ok());
+        let why: Vec<&str> = d
+            .iter()
+            .map(|p| p.record.as_ref().err().map_or("ok", |e| e.as_str()))
+            .collect();
+        assert_eq!(
+            why,
+            [
+                "garbage before the first `$`",
+                "ok",
+                "no line end before the next `$`",
+                "ok",
+                "bytes after the line's end",
+                "ok",
+                "cut off (no line end)"
+            ]
+        );
+        assert_eq!(d[1].at, 2);
+        assert_eq!(d[4].at, 2 + 2 * 37 + 10);
+        // The same pieces however the bytes arrive: a byte at a time.
+        let mut one = LineDecoder::new();
+        let mut pieces: Vec<Piece> = stream.iter().flat_map(|b| one.push(&[*b])).collect();
+        pieces.extend(one.finish());
+        assert_eq!(pieces, d);
     }
 }

@@ -199,7 +199,7 @@ fn detected_runs(p: &Params, rows: [&[bool]; 3]) -> Vec<(i32, i32)> {
     b.shift.next = true;
     b.step.next = true;
     for bin in (0..rows[1].len()).rev() {
-        b.cell.next = (bin as u64).to_bits();
+        b.bin.next = (bin as u64).to_bits();
         b.above.next = rows[0][bin];
         b.here.next = rows[1][bin];
         b.below.next = rows[2][bin];

@@ -68,8 +68,8 @@ fn unpack_fault() -> String {
 fn field_path(f: Field) -> HierPath {
     match f {
         Field::YThreshold => paths::otsu_used(),
-        Field::InnerObjects => paths::front_register("inner_objects_reg"),
-        Field::Refusal => paths::front_register("refusal_reg"),
+        Field::InnerObjects => paths::inner_objects(),
+        Field::Refusal => paths::refusal(),
         Field::MaxVote => paths::front_max_vote(),
         Field::Found => paths::extractor("found"),
         Field::IndexQ => paths::extractor("index_q"),
@@ -324,7 +324,7 @@ pub fn testbench(
     let half = p.half_angles();
     let fields = record_fields(p);
     let rec = fields.len();
-    let aborted = paths::front_register("aborted");
+    let aborted = paths::front_aborted();
     let reset = paths::core_register("reset_sync2");
     let netlist = Netlist::read(design.text());
     let gate_level = matches!(design, Design::Netlist(_));

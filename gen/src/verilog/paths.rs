@@ -41,12 +41,22 @@ impl HierPath {
 
 /// The front half's sequencer phase register.
 pub fn front_phase() -> HierPath {
-    HierPath::new(&["front"], "phase$q".into())
+    HierPath::new(&["front", "sequencer"], "phase_r$q".into())
 }
 
-/// A register of the front half (`aborted`: the pass under way is void).
-pub fn front_register(name: &str) -> HierPath {
-    HierPath::new(&["front"], format!("{name}$q"))
+/// Whether the front half's pass under way is void (aborted).
+pub fn front_aborted() -> HierPath {
+    HierPath::new(&["front", "sequencer"], "aborted_r$q".into())
+}
+
+/// The frame's object pixels inside the inner circle, and its refusal bits,
+/// as latched at Reduce.
+pub fn inner_objects() -> HierPath {
+    HierPath::new(&["front", "inner_cover"], "objects_r$q".into())
+}
+
+pub fn refusal() -> HierPath {
+    HierPath::new(&["front", "inner_cover"], "refusal_r$q".into())
 }
 
 /// A register of the core itself (`reset_sync2`: the synchronized reset).
@@ -57,7 +67,7 @@ pub fn core_register(name: &str) -> HierPath {
 /// The largest combined vote of the frame (addition and suppression).
 /// The threshold the last frame to end was binarized with.
 pub fn otsu_used() -> HierPath {
-    HierPath::new(&["front", "otsu"], "used_reg$q".into())
+    HierPath::new(&["front", "otsu", "choice"], "used_reg$q".into())
 }
 
 pub fn front_max_vote() -> HierPath {
@@ -114,7 +124,15 @@ mod tests {
         p.hough.shift = 4;
         let v = crate::verilog::emit(&p);
         let net = Netlist::read(&v);
-        let mut all = vec![front_phase(), front_max_vote(), bank_memory(0)];
+        let mut all = vec![
+            front_phase(),
+            front_aborted(),
+            inner_objects(),
+            refusal(),
+            otsu_used(),
+            front_max_vote(),
+            bank_memory(0),
+        ];
         all.extend(["done", "found", "index_q", "rho_q", "length", "rows"].map(extractor));
         all.extend(["done", "outcome", "command", "pulse_us"].map(yaw));
         all.extend(

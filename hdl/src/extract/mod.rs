@@ -308,7 +308,7 @@ impl Logic for Extractor {
         }
 
         // Row n's runs, its winner, and the global rules at the row's end.
-        self.runs.cell.next = self.d_cell.q.val();
+        self.runs.bin.next = self.d_cell.q.val();
         self.runs.above.next = self.above.val();
         self.runs.here.next = self.here.val();
         self.runs.below.next = self.below.val();

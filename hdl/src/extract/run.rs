@@ -22,7 +22,7 @@ pub struct RunDetector {
     pub step: Signal<In, Bit>,
     pub close: Signal<In, Bit>,
     pub clear: Signal<In, Bit>,
-    pub cell: Signal<In, Bits<BANK_ADDR_BITS>>,
+    pub bin: Signal<In, Bits<BANK_ADDR_BITS>>,
     pub above: Signal<In, Bit>,
     pub here: Signal<In, Bit>,
     pub below: Signal<In, Bit>,
@@ -48,7 +48,7 @@ impl RunDetector {
             step: Default::default(),
             close: Default::default(),
             clear: Default::default(),
-            cell: Default::default(),
+            bin: Default::default(),
             above: Default::default(),
             here: Default::default(),
             below: Default::default(),
@@ -91,7 +91,7 @@ impl Logic for RunDetector {
         if self.step.val() {
             if self.in_run.q.val() {
                 if self.here.val() {
-                    self.run_tail.d.next = self.cell.val();
+                    self.run_tail.d.next = self.bin.val();
                     self.gap.d.next = 0.into();
                 } else if self.gap.q.val() >= self.max_gap.val() {
                     self.cand.next = true;
@@ -105,8 +105,8 @@ impl Logic for RunDetector {
                 & !self.below_before.q.val()
             {
                 self.in_run.d.next = true;
-                self.run_tip.d.next = self.cell.val();
-                self.run_tail.d.next = self.cell.val();
+                self.run_tip.d.next = self.bin.val();
+                self.run_tail.d.next = self.bin.val();
                 self.gap.d.next = 0.into();
             }
         }

@@ -156,7 +156,7 @@ pub struct FrontHalf {
     pub lane_hi: AddSuppressLane,
 
     sequencer: PhaseSequencer,
-    cover: InnerCover,
+    inner_cover: InnerCover,
     took: DFF<Bit>,
     /// `can_take`, registered: computed from the next clock's phase, pixel
     /// and Otsu state, so that the capture FIFO's read starts at a register.
@@ -256,7 +256,7 @@ impl FrontHalf {
             lane_lo: AddSuppressLane::new(p),
             lane_hi: AddSuppressLane::new(p),
             sequencer: PhaseSequencer::new(p),
-            cover: InnerCover::new(p),
+            inner_cover: InnerCover::new(p),
             took: Default::default(),
             can_take_r: Default::default(),
             data2_valid: Default::default(),
@@ -376,12 +376,12 @@ impl Logic for FrontHalf {
         // the pixels (the binarizer's register), and the refusal at Reduce.
         self.counting.d.next =
             self.accept.val() & (self.sequencer.frame_open.val() | self.pix_sof.val());
-        self.cover.clock.next = self.clock.val();
-        self.cover.counting.next = self.counting.q.val();
-        self.cover.object.next = self.binarizer.object.val();
-        self.cover.inner.next = self.binarizer.inner.val();
-        self.cover.latch.next = self.sequencer.phase.val() == Phase::Reduce;
-        self.cover.trusted.next = self.otsu.used_trusted.val();
+        self.inner_cover.clock.next = self.clock.val();
+        self.inner_cover.counting.next = self.counting.q.val();
+        self.inner_cover.object.next = self.binarizer.object.val();
+        self.inner_cover.inner.next = self.binarizer.inner.val();
+        self.inner_cover.latch.next = self.sequencer.phase.val() == Phase::Reduce;
+        self.inner_cover.trusted.next = self.otsu.used_trusted.val();
 
         // Bank addresses of the scan, the extraction port and the clear pass.
         self.half_counter.next = self.sequencer.counter.val() >> 1;
@@ -551,8 +551,8 @@ impl Logic for FrontHalf {
             & !self.accept.val()
             & !self.otsu.busy_next.val();
         self.frame_error.next = self.sequencer.aborted.val();
-        self.inner_objects.next = self.cover.inner_objects.val();
-        self.refusal.next = self.cover.refusal.val();
+        self.inner_objects.next = self.inner_cover.inner_objects.val();
+        self.refusal.next = self.inner_cover.refusal.val();
         self.ready.next = self.can_take.val();
         self.busy.next = self.sequencer.phase.val() != Phase::Vote;
         self.threshold.next = self.otsu.threshold.val();
