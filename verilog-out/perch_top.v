@@ -1764,6 +1764,7 @@ module perch_extractor(clock,reset,start,max_vote,ext_addr,ext_slice,ext_upper,e
     reg  mirrored /*verilator isolate_assignments*/;
     reg  measuring /*verilator isolate_assignments*/;
     reg  row_end /*verilator isolate_assignments*/;
+    reg  [31:0] avg_num /*verilator isolate_assignments*/;
     reg  scan_begins /*verilator isolate_assignments*/;
 
     // Sub module instances
@@ -2035,10 +2036,11 @@ module perch_extractor(clock,reset,start,max_vote,ext_addr,ext_slice,ext_upper,e
         blunt_ok$d = ({55'h0, winner$length} << 32'h8) >= mul$product;
         mul_idle$d = ~mul$busy;
         div$den = {23'h0, rules$count} << 32'h1;
-        div$num = (rules$sum_n << frac_shift_plus1) + {23'h0, rules$count};
+        avg_num = (rules$sum_n << frac_shift_plus1) + {23'h0, rules$count};
         if (state$q == ExtractState$DivRho) begin
-            div$num = (rules$sum_c2 << frac_shift) + {23'h0, rules$count};
+            avg_num = (rules$sum_c2 << frac_shift) + {23'h0, rules$count};
         end
+        div$num = avg_num;
         case (state$q)
             ExtractState$Idle:
                 begin
@@ -2187,6 +2189,9 @@ module perch_div(clock,start,num,den,busy,quotient);
     reg  negative$q;
     reg  negative$clock /*verilator isolate_assignments*/;
 
+    // Local signals
+    reg  [31:0] signed_q /*verilator isolate_assignments*/;
+
     // Sub module instances
     perch_div_2 div(
         .clock(div$clock),
@@ -2213,10 +2218,11 @@ module perch_div(clock,start,num,den,busy,quotient);
         if (start) begin
             negative$d = |(num & sign32);
         end
-        quotient = div$quotient;
+        signed_q = div$quotient;
         if (negative$q) begin
-            quotient = zero32 - div$quotient;
+            signed_q = zero32 - div$quotient;
         end
+        quotient = signed_q;
         busy = div$busy;
     end
 
@@ -2694,6 +2700,7 @@ module perch_rules(clock,clear,take,row_n,loc_len,loc_tip,loc_c2,loc_abs,blunt_o
     // Local signals
     reg  [31:0] row_n32 /*verilator isolate_assignments*/;
     reg  [31:0] loc_c2_32 /*verilator isolate_assignments*/;
+    reg  grows /*verilator isolate_assignments*/;
 
     // Sub module instances
     initial g_len$q = 9'h0;
@@ -2735,12 +2742,12 @@ module perch_rules(clock,clear,take,row_n,loc_len,loc_tip,loc_c2,loc_abs,blunt_o
         if (|(loc_c2 & sign16)) begin
             loc_c2_32 = {16'h0, loc_c2} | sext16;
         end
-        grew = 1'b0;
+        grows = 1'b0;
         if (take) begin
             if (|count_r$q & (loc_tip == g_tip$q) & (prev$q == row_n - 16'h1) & blunt_ok) begin
                 if (loc_len > g_len$q) begin
                     g_len$d = loc_len;
-                    grew = 1'b1;
+                    grows = 1'b1;
                 end
                 sum_n_r$d = sum_n_r$q + row_n32;
                 sum_c2_r$d = sum_c2_r$q + loc_c2_32;
@@ -2751,7 +2758,7 @@ module perch_rules(clock,clear,take,row_n,loc_len,loc_tip,loc_c2,loc_abs,blunt_o
                 g_len$d = loc_len;
                 g_tip$d = loc_tip;
                 g_abs$d = loc_abs;
-                grew = 1'b1;
+                grows = 1'b1;
                 sum_n_r$d = row_n32;
                 sum_c2_r$d = loc_c2_32;
                 count_r$d = 9'h1;
@@ -2764,6 +2771,7 @@ module perch_rules(clock,clear,take,row_n,loc_len,loc_tip,loc_c2,loc_abs,blunt_o
             sum_n_r$d = 32'h0;
             sum_c2_r$d = 32'h0;
         end
+        grew = grows;
         length = g_len$q;
         count = count_r$q;
         sum_n = sum_n_r$q;
@@ -2814,6 +2822,9 @@ module perch_runs(clock,shift,step,close,clear,bin,above,here,below,cand,cand_ti
     reg  [3:0] gap$q;
     reg  gap$clock /*verilator isolate_assignments*/;
 
+    // Local signals
+    reg  closing /*verilator isolate_assignments*/;
+
     // Sub module instances
     initial above_before$q = 1'h0;
     always @(posedge above_before$clock) above_before$q <= above_before$d;
@@ -2846,11 +2857,11 @@ module perch_runs(clock,shift,step,close,clear,bin,above,here,below,cand,cand_ti
         run_tip$d = run_tip$q;
         run_tail$d = run_tail$q;
         gap$d = gap$q;
-        cand = 1'b0;
+        closing = 1'b0;
         cand_tip = run_tip$q;
         cand_tail = run_tail$q;
         if (close) begin
-            cand = in_run$q;
+            closing = in_run$q;
             in_run$d = 1'b0;
         end
         if (step) begin
@@ -2860,7 +2871,7 @@ module perch_runs(clock,shift,step,close,clear,bin,above,here,below,cand,cand_ti
                     gap$d = 4'h0;
                 end
                 else if (gap$q >= max_gap) begin
-                    cand = 1'b1;
+                    closing = 1'b1;
                     in_run$d = 1'b0;
                 end
                 else begin
@@ -2885,6 +2896,7 @@ module perch_runs(clock,shift,step,close,clear,bin,above,here,below,cand,cand_ti
             below_before$d = 1'b0;
             in_run$d = 1'b0;
         end
+        cand = closing;
     end
 
 endmodule
@@ -9665,7 +9677,7 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,busy_next,done,thr
             d_now_abs = zero_d - d$q;
         end
         best$clear = state$q == OtsuState$Latch;
-        best$start = 1'b0;
+        best$start = (state$q == OtsuState$Square) & ~mul_sq$busy;
         best$decide = state$q == OtsuState$Cross;
         best$t = t$q;
         best$square = perch_trunc_94_92(mul_sq$product);
@@ -9674,7 +9686,7 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,busy_next,done,thr
         best$den = den$q;
         choice$reset = reset;
         choice$latch_used = (state$q == OtsuState$Idle) & start;
-        choice$guard_start = 1'b0;
+        choice$guard_start = (state$q == OtsuState$Next) & (t$q == last_bin);
         choice$take = (state$q == OtsuState$GuardWait) & ~choice$guard_busy & commit_flag$q;
         choice$found = best$found;
         choice$best_t = best$best_t;
@@ -9775,7 +9787,6 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,busy_next,done,thr
                 begin
                     if (~mul_sq$busy) begin
                         d2$d = perch_trunc_94_92(mul_sq$product);
-                        best$start = 1'b1;
                         state$d = OtsuState$Cross;
                     end
                 end
@@ -9791,7 +9802,6 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,busy_next,done,thr
                     t$d = t$q + 8'h1;
                     state$d = OtsuState$Read;
                     if (t$q == last_bin) begin
-                        choice$guard_start = 1'b1;
                         state$d = OtsuState$Guard;
                     end
                 end
@@ -10785,6 +10795,9 @@ module perch_sequencer(clock,reset,abort,accept,pix_sof,pix_eof,release_banks,ph
     reg  [8:0] data_bin$q;
     reg  data_bin$clock /*verilator isolate_assignments*/;
 
+    // Local signals
+    reg  maxima_start /*verilator isolate_assignments*/;
+
     // Sub module instances
     initial phase_r$q = 3'h0;
     always @(posedge phase_r$clock) phase_r$q <= phase_r$d;
@@ -10851,7 +10864,7 @@ module perch_sequencer(clock,reset,abort,accept,pix_sof,pix_eof,release_banks,ph
         data_upper$d = data_upper$q;
         data_bin$d = data_bin$q;
         done$d = 1'b0;
-        start_maxima = 1'b0;
+        maxima_start = 1'b0;
         data_valid$d = 1'b0;
         data_outer$d = counter_r$q[32'h0];
         data_upper$d = upper_r$q;
@@ -10884,7 +10897,7 @@ module perch_sequencer(clock,reset,abort,accept,pix_sof,pix_eof,release_banks,ph
                         slot_r$d = 10'h0;
                         slot_hi_r$d = lower_count;
                         upper_r$d = 1'b0;
-                        start_maxima = 1'b1;
+                        maxima_start = 1'b1;
                     end
                 end
             Phase$Scan:
@@ -10936,6 +10949,7 @@ module perch_sequencer(clock,reset,abort,accept,pix_sof,pix_eof,release_banks,ph
                 aborted_r$d = 1'b1;
             end
         end
+        start_maxima = maxima_start;
         phase = phase_r$q;
         phase_next = phase_r$d;
         counter = counter_r$q;

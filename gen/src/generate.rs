@@ -90,6 +90,9 @@ pub fn gen(
     }
     let mut files = vec![("perch_top.v", design.emitted.text.clone())];
     files.extend(flow.files(params, board));
+    let names: Vec<&str> = files.iter().map(|(n, _)| *n).collect();
+    let core = crate::fusesoc::board_core(board, &names);
+    files.push((crate::fusesoc::CORE_FILE, core));
     write_files(out, &files, "perch gen")?;
     Ok(true)
 }

@@ -1,5 +1,6 @@
 //! Every external program perch runs, found and run in one place: yosys,
-//! Verilator, Icarus Verilog (`iverilog`, `vvp`) and the programs they build.
+//! Verilator, Icarus Verilog (`iverilog`, `vvp`), FuseSoC (the tests run a
+//! core's targets through it) and the programs they build.
 //! Each run has a wall-clock limit: a simulation stuck in a zero-delay loop,
 //! or a tool that hangs, is killed and reported by name instead of hanging the
 //! caller. The vendor tools (ISE, Vivado) run only on the user's machine, from
@@ -20,6 +21,8 @@ pub enum Tool {
     Verilator,
     Iverilog,
     Vvp,
+    /// FuseSoC (PyPI), which runs a core's targets through edalize.
+    Fusesoc,
 }
 
 impl Tool {
@@ -30,15 +33,17 @@ impl Tool {
             Tool::Verilator => "verilator",
             Tool::Iverilog => "iverilog",
             Tool::Vvp => "vvp",
+            Tool::Fusesoc => "fusesoc",
         }
     }
 
-    /// The Debian package that provides it.
-    fn package(self) -> &'static str {
+    /// How to install it.
+    fn install(self) -> &'static str {
         match self {
-            Tool::Yosys | Tool::YosysAbc => "yosys",
-            Tool::Verilator => "verilator",
-            Tool::Iverilog | Tool::Vvp => "iverilog",
+            Tool::Yosys | Tool::YosysAbc => "apt-get install -y yosys",
+            Tool::Verilator => "apt-get install -y verilator",
+            Tool::Iverilog | Tool::Vvp => "apt-get install -y iverilog",
+            Tool::Fusesoc => "python3 -m pip install fusesoc",
         }
     }
 
@@ -131,12 +136,7 @@ pub fn run_streaming(
             what: what.to_string(),
             error,
             hint: tool
-                .map(|t| {
-                    format!(
-                        ": install it (apt-get install -y {}; ./scripts/test-all.sh does)",
-                        t.package()
-                    )
-                })
+                .map(|t| format!(": install it ({}; ./scripts/test-all.sh does)", t.install()))
                 .unwrap_or_default(),
         })?;
     let (rx, out_thread, err_thread) = read_output(&mut child);

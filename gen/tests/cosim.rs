@@ -294,6 +294,51 @@ fn perch_sim_runs_each_simulator_and_refuses_bad_images() {
         "{}",
         &waves[..waves.len().min(2000)]
     );
+    // Icarus's waveform and its GTKWave save file: every trace it lists is
+    // a variable of the VCD, grouped by block, none left out.
+    let vcd = dir.path().join("icarus.vcd");
+    let out = perch(&[
+        "sim",
+        "--config",
+        cfg_s,
+        "--simulator",
+        "icarus",
+        "--vcd",
+        vcd.to_str().unwrap(),
+        "--stop-after-ms",
+        "1",
+        images[0].to_str().unwrap(),
+    ]);
+    let all = text(&out);
+    assert!(!all.contains("not in the waveform"), "{all}");
+    let gtkw = std::fs::read_to_string(dir.path().join("icarus.gtkw")).unwrap();
+    let header: String = std::fs::read_to_string(&vcd)
+        .unwrap()
+        .lines()
+        .take_while(|l| !l.contains("$enddefinitions"))
+        .collect::<Vec<_>>()
+        .join("\n");
+    let traces: Vec<&str> = gtkw
+        .lines()
+        .filter(|l| l.starts_with("perch_tb.dut."))
+        .collect();
+    let groups = gtkw.lines().filter(|l| l.starts_with("@800200")).count();
+    assert_eq!(groups, 9, "{gtkw}");
+    assert!(traces.len() > 40, "{gtkw}");
+    for t in &traces {
+        // The variable's own name, as the VCD declares it (`$var wire 10 ! cam_data [9:0] $end`).
+        let leaf = t.rsplit('.').next().unwrap().split('[').next().unwrap();
+        assert!(header.contains(&format!(" {leaf} ")), "{t} not in the VCD");
+    }
+    assert!(
+        gtkw.contains("perch_tb.dut.core.front.sequencer.\\phase_r$q[2:0]"),
+        "{gtkw}"
+    );
+    assert!(
+        gtkw.contains(&format!("[dumpfile] \"{}\"", vcd.display())),
+        "{gtkw}"
+    );
+
     // A full-size image with the small configuration, and a file that is no image.
     let big = dir.path().join("big.png");
     save(

@@ -117,6 +117,9 @@ pub struct SignedDivider {
     pub quotient: Signal<Out, Bits<32>>,
     div: SeqDivider,
     negative: DFF<Bit>,
+    /// The quotient, signed: outputs are assigned once (a glitch on an
+    /// output that feeds its own inputs back runs an event simulator forever).
+    signed_q: Signal<Local, Bits<32>>,
     sign32: Constant<Bits<32>>,
     zero32: Constant<Bits<32>>,
 }
@@ -132,6 +135,7 @@ impl Default for SignedDivider {
             quotient: Default::default(),
             div: Default::default(),
             negative: Default::default(),
+            signed_q: Default::default(),
             sign32: sign_bit(),
             zero32: zero(),
         }
@@ -153,10 +157,11 @@ impl Logic for SignedDivider {
         if self.start.val() {
             self.negative.d.next = (self.num.val() & self.sign32.val()).any();
         }
-        self.quotient.next = self.div.quotient.val();
+        self.signed_q.next = self.div.quotient.val();
         if self.negative.q.val() {
-            self.quotient.next = self.zero32.val() - self.div.quotient.val();
+            self.signed_q.next = self.zero32.val() - self.div.quotient.val();
         }
+        self.quotient.next = self.signed_q.val();
         self.busy.next = self.div.busy.val();
     }
 }

@@ -8,7 +8,7 @@
 //! printout has one parser (`testbench::parse_output`).
 
 mod rust_hdl;
-mod verilog_sim;
+pub mod verilog_sim;
 
 pub use verilog_sim::{
     build, build_and_run, make_testbench, run_limit, MODELS_FILE, VERILATOR_FLAGS,
@@ -147,6 +147,19 @@ pub fn sim(params: &Params, images: &[PathBuf], frames: &[Frame], run: &SimRun) 
     let pass = print_verdicts(params, images, &stim.plan, run.simulator, &verdicts);
     if let Some(v) = &run.vcd {
         println!("waveform: {}", v.display());
+        // The emitted Verilog's signals, grouped (rust-hdl's VCD names its
+        // own hierarchy, so it gets none).
+        if run.simulator != Simulator::RustHdl && v.exists() {
+            let verilog = crate::verilog::emit(params);
+            let (save, missing) = crate::gtkw::write_beside(params, &verilog, v)?;
+            println!("GTKWave save file: {0} (open: gtkwave {0})", save.display());
+            if !missing.is_empty() {
+                eprintln!(
+                    "perch sim: not in the waveform, so not in the save file: {}",
+                    missing.join(", ")
+                );
+            }
+        }
     }
     Ok(pass)
 }

@@ -308,10 +308,14 @@ pub(super) fn write_testbench(
         (MODELS_FILE.to_string(), verilog::xclk::models(true)),
     ];
     files.extend(tb.files.iter().cloned());
+    let names: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();
+    let core = crate::fusesoc::testbench_core(&names);
+    files.push((crate::fusesoc::CORE_FILE.to_string(), core));
     crate::generate::write_files(out, &files, "perch testbench")
         .with_context(|| format!("writing the testbench to {}", out.display()))?;
     eprintln!(
-        "run it: cd {} && iverilog -g2001 -o tb.vvp perch_tb.v perch_top.v {MODELS_FILE} && vvp -n tb.vvp\n\
+        "run it: cd {} && fusesoc --cores-root . run --target sim perch:perch:perch_top\n\
+         \x20  or: iverilog -g2001 -o tb.vvp perch_tb.v perch_top.v {MODELS_FILE} && vvp -n tb.vvp\n\
          \x20  or: verilator {} --top-module perch_tb perch_tb.v perch_top.v {MODELS_FILE} && obj_dir/Vperch_tb\n\
          ({} system clock cycles; it prints PASS or the first mismatch per frame)",
         out.display(),

@@ -55,6 +55,32 @@ impl Flow {
         }
     }
 
+    /// The flow as an edalize tool of a FuseSoC target, and its options
+    /// for the board's part (YAML under the target's `tools:`).
+    pub fn fusesoc_tool(self, board: &Board) -> (&'static str, String) {
+        match self {
+            Flow::Ise => (
+                "ise",
+                format!(
+                    "      ise:\n        family: Spartan6\n        device: {}\n        package: {}\n        speed: {}\n",
+                    board.part, board.package, board.speed
+                ),
+            ),
+            Flow::Vivado => (
+                "vivado",
+                format!("      vivado:\n        part: {}\n", vivado::part(board)),
+            ),
+            Flow::Trellis => (
+                "trellis",
+                format!(
+                    "      trellis:\n        nextpnr_options: [{}, --package, {}]\n",
+                    trellis::device_flag(&board.part).unwrap_or("--85k"),
+                    board.package
+                ),
+            ),
+        }
+    }
+
     /// Every file of the flow besides the Verilog: (name, contents).
     pub fn files(self, params: &Params, board: &Board) -> Vec<(&'static str, String)> {
         match self {

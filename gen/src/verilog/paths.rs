@@ -87,6 +87,12 @@ pub fn core_output(name: &str) -> HierPath {
     HierPath::new(&[], name.to_string())
 }
 
+/// An output of the camera capture (`valid`, `kind`, `y`, ...: its tokens
+/// out of the FIFO), in the core.
+pub fn capture(signal: &str) -> HierPath {
+    HierPath::new(&[], format!("capture${signal}"))
+}
+
 /// An output of the extractor (`done`, `found`, `index_q`, ...), in the core.
 pub fn extractor(signal: &str) -> HierPath {
     HierPath::new(&[], format!("extractor${signal}"))

@@ -117,6 +117,8 @@ pub struct Extractor {
     measuring: Signal<Local, Bit>,
     /// The RowEnd step fires (the multiplier is free for the blunt product).
     row_end: Signal<Local, Bit>,
+    /// The average's numerator (index or ρ), assigned to the divider once.
+    avg_num: Signal<Local, Bits<32>>,
     /// Threshold's last clock: a new frame's scan begins.
     scan_begins: Signal<Local, Bit>,
 
@@ -197,6 +199,7 @@ impl Extractor {
             measuring: Default::default(),
             row_end: Default::default(),
             scan_begins: Default::default(),
+            avg_num: Default::default(),
             k_angles: Constant::new((k as u64).to_bits()),
             last_slice: Constant::new((half - 1).to_bits()),
             first_slice: Constant::new(((first as u64) % half).to_bits()),
@@ -337,12 +340,13 @@ impl Logic for Extractor {
 
         // Rounded division for the averages: floor((2·num + den) / (2·den)).
         self.div.den.next = bit_cast::<32, BANK_ADDR_BITS>(self.rules.count.val()) << 1;
-        self.div.num.next = (self.rules.sum_n.val() << self.frac_shift_plus1.val())
+        self.avg_num.next = (self.rules.sum_n.val() << self.frac_shift_plus1.val())
             + bit_cast::<32, BANK_ADDR_BITS>(self.rules.count.val());
         if self.state.q.val() == ExtractState::DivRho {
-            self.div.num.next = (self.rules.sum_c2.val() << self.frac_shift.val())
+            self.avg_num.next = (self.rules.sum_c2.val() << self.frac_shift.val())
                 + bit_cast::<32, BANK_ADDR_BITS>(self.rules.count.val());
         }
+        self.div.num.next = self.avg_num.val();
 
         match self.state.q.val() {
             ExtractState::Idle => {

@@ -40,6 +40,8 @@ pub struct GlobalRules {
     prev: DFF<Bits<16>>,
     row_n32: Signal<Local, Bits<32>>,
     loc_c2_32: Signal<Local, Bits<32>>,
+    /// `grew` as it is decided (the output is assigned once).
+    grows: Signal<Local, Bit>,
     sign16: Constant<Bits<16>>,
     /// Sign extension of a negative 16-bit value to 32 bits.
     sext16: Constant<Bits<32>>,
@@ -71,6 +73,7 @@ impl Default for GlobalRules {
             prev: Default::default(),
             row_n32: Default::default(),
             loc_c2_32: Default::default(),
+            grows: Default::default(),
             sign16: sign_bit(),
             sext16: Constant::new(0xFFFF_0000u64.to_bits()),
         }
@@ -90,7 +93,7 @@ impl Logic for GlobalRules {
         if (self.loc_c2.val() & self.sign16.val()).any() {
             self.loc_c2_32.next = bit_cast::<32, 16>(self.loc_c2.val()) | self.sext16.val();
         }
-        self.grew.next = false;
+        self.grows.next = false;
         if self.take.val() {
             if self.count_r.q.val().any()
                 & (self.loc_tip.val() == self.g_tip.q.val())
@@ -100,7 +103,7 @@ impl Logic for GlobalRules {
                 // Blunt tip: this row joins the average.
                 if self.loc_len.val() > self.g_len.q.val() {
                     self.g_len.d.next = self.loc_len.val();
-                    self.grew.next = true;
+                    self.grows.next = true;
                 }
                 self.sum_n_r.d.next = self.sum_n_r.q.val() + self.row_n32.val();
                 self.sum_c2_r.d.next = self.sum_c2_r.q.val() + self.loc_c2_32.val();
@@ -114,7 +117,7 @@ impl Logic for GlobalRules {
                 self.g_len.d.next = self.loc_len.val();
                 self.g_tip.d.next = self.loc_tip.val();
                 self.g_abs.d.next = self.loc_abs.val();
-                self.grew.next = true;
+                self.grows.next = true;
                 self.sum_n_r.d.next = self.row_n32.val();
                 self.sum_c2_r.d.next = self.loc_c2_32.val();
                 self.count_r.d.next = 1.into();
@@ -127,6 +130,7 @@ impl Logic for GlobalRules {
             self.sum_n_r.d.next = 0.into();
             self.sum_c2_r.d.next = 0.into();
         }
+        self.grew.next = self.grows.val();
         self.length.next = self.g_len.q.val();
         self.count.next = self.count_r.q.val();
         self.sum_n.next = self.sum_n_r.q.val();

@@ -37,6 +37,8 @@ pub struct RunDetector {
     /// The run's lowest set bin so far, and the blank bins since.
     run_tail: DFF<Bits<BANK_ADDR_BITS>>,
     gap: DFF<Bits<4>>,
+    /// `cand` as it is decided (the output is assigned once).
+    closing: Signal<Local, Bit>,
     max_gap: Constant<Bits<4>>,
 }
 
@@ -62,6 +64,7 @@ impl RunDetector {
             run_tip: Default::default(),
             run_tail: Default::default(),
             gap: Default::default(),
+            closing: Default::default(),
             max_gap: Constant::new((p.extract.max_gap_bins as u64).to_bits()),
         }
     }
@@ -81,11 +84,11 @@ impl Logic for RunDetector {
             run_tail,
             gap
         );
-        self.cand.next = false;
+        self.closing.next = false;
         self.cand_tip.next = self.run_tip.q.val();
         self.cand_tail.next = self.run_tail.q.val();
         if self.close.val() {
-            self.cand.next = self.in_run.q.val();
+            self.closing.next = self.in_run.q.val();
             self.in_run.d.next = false;
         }
         if self.step.val() {
@@ -94,7 +97,7 @@ impl Logic for RunDetector {
                     self.run_tail.d.next = self.bin.val();
                     self.gap.d.next = 0.into();
                 } else if self.gap.q.val() >= self.max_gap.val() {
-                    self.cand.next = true;
+                    self.closing.next = true;
                     self.in_run.d.next = false;
                 } else {
                     self.gap.d.next = self.gap.q.val() + 1;
@@ -121,6 +124,7 @@ impl Logic for RunDetector {
             self.below_before.d.next = false;
             self.in_run.d.next = false;
         }
+        self.cand.next = self.closing.val();
     }
 }
 

@@ -57,6 +57,8 @@ pub struct PhaseSequencer {
     data_outer: DFF<Bit>,
     data_upper: DFF<Bit>,
     data_bin: DFF<Bits<BANK_ADDR_BITS>>,
+    /// `start_maxima` as it is decided (the output is assigned once).
+    maxima_start: Signal<Local, Bit>,
     drain_last: Constant<Bits<16>>,
     scan_reads: Constant<Bits<16>>,
     scan_last: Constant<Bits<16>>,
@@ -104,6 +106,7 @@ impl PhaseSequencer {
             data_outer: Default::default(),
             data_upper: Default::default(),
             data_bin: Default::default(),
+            maxima_start: Default::default(),
             drain_last: c16(len.drain - 1),
             scan_reads: c16(2 * p.rho_bins() as u64),
             scan_last: c16(scan_period(p) - 1),
@@ -134,7 +137,7 @@ impl Logic for PhaseSequencer {
             data_bin
         );
         self.done.d.next = false;
-        self.start_maxima.next = false;
+        self.maxima_start.next = false;
         // A scan read's place: counter 2b + o reads cell o of bin b.
         self.data_valid.d.next = false;
         self.data_outer.d.next = self.counter_r.q.val().get_bit(0);
@@ -165,7 +168,7 @@ impl Logic for PhaseSequencer {
                     self.slot_r.d.next = 0.into();
                     self.slot_hi_r.d.next = self.lower_count.val();
                     self.upper_r.d.next = false;
-                    self.start_maxima.next = true;
+                    self.maxima_start.next = true;
                 }
             }
             Phase::Scan => {
@@ -215,6 +218,7 @@ impl Logic for PhaseSequencer {
                 self.aborted_r.d.next = true;
             }
         }
+        self.start_maxima.next = self.maxima_start.val();
         self.phase.next = self.phase_r.q.val();
         self.phase_next.next = self.phase_r.d.val();
         self.counter.next = self.counter_r.q.val();

@@ -258,7 +258,9 @@ impl Logic for Otsu {
 
         // The best split, and the threshold chosen from it.
         self.best.clear.next = self.state.q.val() == OtsuState::Latch;
-        self.best.start.next = false;
+        // Each child input assigned once: a glitch into a child whose
+        // outputs come back here would run an event simulator forever.
+        self.best.start.next = (self.state.q.val() == OtsuState::Square) & !self.mul_sq.busy.val();
         self.best.decide.next = self.state.q.val() == OtsuState::Cross;
         self.best.t.next = self.t.q.val();
         self.best.square.next = bit_cast::<D2_BITS, 94>(self.mul_sq.product.val());
@@ -267,7 +269,8 @@ impl Logic for Otsu {
         self.best.den.next = self.den.q.val();
         self.choice.reset.next = self.reset.val();
         self.choice.latch_used.next = (self.state.q.val() == OtsuState::Idle) & self.start.val();
-        self.choice.guard_start.next = false;
+        self.choice.guard_start.next =
+            (self.state.q.val() == OtsuState::Next) & (self.t.q.val() == self.last_bin.val());
         self.choice.take.next = (self.state.q.val() == OtsuState::GuardWait)
             & !self.choice.guard_busy.val()
             & self.commit_flag.q.val();
@@ -370,7 +373,6 @@ impl Logic for Otsu {
             OtsuState::Square => {
                 if !self.mul_sq.busy.val() {
                     self.d2.d.next = bit_cast::<D2_BITS, 94>(self.mul_sq.product.val());
-                    self.best.start.next = true;
                     self.state.d.next = OtsuState::Cross;
                 }
             }
@@ -385,7 +387,6 @@ impl Logic for Otsu {
                 self.t.d.next = self.t.q.val() + 1;
                 self.state.d.next = OtsuState::Read;
                 if self.t.q.val() == self.last_bin.val() {
-                    self.choice.guard_start.next = true;
                     self.state.d.next = OtsuState::Guard;
                 }
             }
