@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{perch, rerun_in_verilator, scenes, sim_matches, small, text};
+use common::{export_small_testbench, perch, rerun_in_verilator, scenes, sim_matches, small, text};
 use perch::cosim::{build_and_run, Simulator};
 use perch::verilog::xclk::{self, models, XclkPlan};
 use perch_sim::scene::SceneKind;
@@ -315,19 +315,7 @@ fn an_8_bit_camera_equals_the_model_through_the_pins() {
 #[test]
 fn the_bring_up_checks_catch_a_wrong_write_a_wrong_byte_and_a_fast_sioc() {
     let dir = tempfile::tempdir().unwrap();
-    let (p, cfg) = small(dir.path());
-    let images = scenes(&p, dir.path(), &[(SceneKind::Clean, 1)]);
-    let tb = dir.path().join("tb");
-    let out = perch(&[
-        "testbench",
-        "--config",
-        cfg.to_str().unwrap(),
-        "--image",
-        images[0].to_str().unwrap(),
-        "--out",
-        tb.to_str().unwrap(),
-    ]);
-    assert!(out.status.success(), "{}", text(&out));
+    let (p, tb, _) = export_small_testbench(dir.path(), &[(SceneKind::Clean, 1)]);
     let mut run = rerun_in_verilator(&tb);
     let good = run();
     assert!(good.lines().any(|l| l == "PASS"), "{good}");

@@ -3,7 +3,9 @@
 //! and corrupted expectations the checker must catch.
 
 mod common;
-use common::{perch, rerun_in_verilator, save, scenes, sim_matches, small, text};
+use common::{
+    export_small_testbench, perch, rerun_in_verilator, save, scenes, sim_matches, small, text,
+};
 use perch_hdl::Params;
 use perch_sim::frame::Frame;
 use perch_sim::model::{geometry, Detector, Mode};
@@ -79,24 +81,8 @@ fn ten_full_size_frames_in_verilator_equal_the_model_at_every_stage() {
 #[test]
 fn the_exported_testbench_passes_and_a_corrupted_expectation_is_caught() {
     let dir = tempfile::tempdir().unwrap();
-    let (p, cfg) = small(dir.path());
-    let images = scenes(
-        &p,
-        dir.path(),
-        &[(SceneKind::Clean, 1), (SceneKind::Cables, 3)],
-    );
-    let tb = dir.path().join("tb");
-    let out = perch(&[
-        "testbench",
-        "--config",
-        cfg.to_str().unwrap(),
-        "--image",
-        images[0].to_str().unwrap(),
-        images[1].to_str().unwrap(),
-        "--out",
-        tb.to_str().unwrap(),
-    ]);
-    assert!(out.status.success(), "{}", text(&out));
+    let (p, tb, _) =
+        export_small_testbench(dir.path(), &[(SceneKind::Clean, 1), (SceneKind::Cables, 3)]);
     for f in [
         "perch_top.v",
         "perch_tb.v",

@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{perch, scenes, small, text};
+use common::{export_small_testbench, perch, text};
 use perch::tools::{run, Tool};
 use perch_sim::scene::SceneKind;
 use std::path::Path;
@@ -30,23 +30,10 @@ fn fusesoc(root: &Path, build: &Path, args: &[&str]) -> perch::tools::Finished {
 #[test]
 fn fusesoc_lints_and_simulates_the_exported_testbench() {
     let dir = tempfile::tempdir().unwrap();
-    let (p, cfg) = small(dir.path());
-    let images = scenes(&p, dir.path(), &[(SceneKind::Clean, 1)]);
-    let tb = dir.path().join("tb");
-    let out = perch(&[
-        "testbench",
-        "--config",
-        cfg.to_str().unwrap(),
-        "--image",
-        images[0].to_str().unwrap(),
-        "--out",
-        tb.to_str().unwrap(),
-    ]);
-    assert!(out.status.success(), "{}", text(&out));
+    let (_, tb, printed) = export_small_testbench(dir.path(), &[(SceneKind::Clean, 1)]);
     assert!(
-        text(&out).contains("fusesoc --cores-root . run --target sim"),
-        "{}",
-        text(&out)
+        printed.contains("fusesoc --cores-root . run --target sim"),
+        "{printed}"
     );
 
     let lint = fusesoc(&tb, &dir.path().join("build-lint"), &["--target", "lint"]);

@@ -88,3 +88,17 @@ pub fn rerun_in_verilator(dir: &Path) -> impl FnMut() -> String {
     .expect("build the testbench in Verilator");
     move || String::from_utf8_lossy(&sim.output().expect("run the testbench").stdout).into_owned()
 }
+
+/// `perch testbench` of the small chip on these scenes, into `dir/tb`;
+/// its parameters, the folder (the run must succeed) and what it printed.
+pub fn export_small_testbench(dir: &Path, list: &[(SceneKind, u64)]) -> (Params, PathBuf, String) {
+    let (p, cfg) = small(dir);
+    let images = scenes(&p, dir, list);
+    let tb = dir.join("tb");
+    let mut a = vec!["testbench", "--config", cfg.to_str().unwrap(), "--image"];
+    a.extend(args(&images));
+    a.extend(["--out", tb.to_str().unwrap()]);
+    let out = perch(&a);
+    assert!(out.status.success(), "{}", text(&out));
+    (p, tb, text(&out))
+}
