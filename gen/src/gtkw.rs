@@ -102,7 +102,7 @@ pub fn groups(params: &Params, verilog: &str) -> Vec<TraceGroup> {
                 ["done", "outcome", "command", "pulse_us"]
                     .map(paths::yaw)
                     .into_iter()
-                    .chain(["filled", "next_slot"].map(paths::yaw_register))
+                    .chain(["filled_r", "next_slot"].map(paths::filter_register))
                     .chain((0..window).map(paths::filter_window))
                     .collect(),
             ),

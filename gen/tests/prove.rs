@@ -99,8 +99,8 @@ fn twins() -> Vec<Twin> {
         Twin {
             what: "the yaw control's answer (done) dropped after the clamp",
             params: p.clone(),
-            from: "r_pulse$d = perch_trunc_32_16(eq2$pulse);\n                        r_done$d = 1'b1;\n".into(),
-            to: "r_pulse$d = perch_trunc_32_16(eq2$pulse);\n".into(),
+            from: "r_pulse$d = perch_trunc_32_16(terms$pulse);\n                        r_done$d = 1'b1;\n".into(),
+            to: "r_pulse$d = perch_trunc_32_16(terms$pulse);\n".into(),
             fails: "command-on-result",
         },
         Twin {

@@ -3,6 +3,9 @@
 use perch_hdl::yaw_control::arith::{
     AngleOfIndex, CircleWrap, ControllerOperands, Eq2Output, LowPassArith, NextTerm,
 };
+use perch_hdl::yaw_control::filter::LowPassFilter;
+use perch_hdl::yaw_control::history::ControllerHistory;
+use perch_hdl::yaw_control::terms::TermSum;
 use perch_hdl::yaw_control::SETTLE;
 use perch_hdl::Controller;
 use perch_hdl::{Params, IDX_FRAC};
@@ -353,5 +356,197 @@ fn next_term_takes_the_laws_terms_in_order_with_their_gains() {
             }
         }
         assert_eq!(got, want, "{controller:?}");
+    }
+}
+
+// ---- The yaw control's children: the filter, the controller's memory, eq. (2)'s sum ----
+
+/// One clock with `set` applied, then back to idle inputs (`unset`), then
+/// `SETTLE` clocks for the pipeline.
+fn pulse<B: Block>(
+    b: &mut B,
+    clock: fn(&mut B) -> &mut Signal<In, Clock>,
+    set: fn(&mut B, bool),
+) {
+    set(b, true);
+    tick(b, clock);
+    set(b, false);
+    settled(b, clock);
+}
+
+#[test]
+fn low_pass_filter_is_the_models_window_jump_and_command() {
+    for window in [4, 16] {
+        let mut p = Params::default();
+        p.filter.window = window;
+        p.validate().unwrap();
+        let mut b = LowPassFilter::new(&p);
+        b.connect_all();
+        let mut model = LowPass::new(&p);
+        let mut rng = ChaCha8Rng::seed_from_u64(12 + window as u64);
+        let mut theta = rng.gen_range(0..HALF_TURN_Q);
+        let (mut fills, mut jumps, mut commands) = (0, 0, 0);
+        for step in 0..200 {
+            if step == 100 {
+                // A reset empties the window: the next angle fills it again.
+                pulse(&mut b, |b| &mut b.clock, |b, on| b.reset.next = on);
+                model = LowPass::new(&p);
+            }
+            theta = if rng.gen_bool(0.1) {
+                rng.gen_range(0..HALF_TURN_Q)
+            } else {
+                (theta + rng.gen_range(-(4 << 8)..(4 << 8))).rem_euclid(HALF_TURN_Q)
+            };
+            b.theta.next = (theta as u64).to_bits();
+            settled(&mut b, |b| &mut b.clock);
+            if !b.filled.val() {
+                pulse(&mut b, |b| &mut b.clock, |b, on| b.fill.next = on);
+                fills += 1;
+            } else {
+                // The pass: a step on each ready, until it is done.
+                b.run.next = true;
+                let mut steps = 0;
+                loop {
+                    b.ready.next = true;
+                    assert!(simulate(&mut b, 100));
+                    let done = b.done.val();
+                    tick(&mut b, |b| &mut b.clock);
+                    b.ready.next = false;
+                    settled(&mut b, |b| &mut b.clock);
+                    steps += 1;
+                    if done {
+                        break;
+                    }
+                }
+                b.run.next = false;
+                // Each slot, the replaced one, the mean.
+                assert_eq!(steps, window as usize + 2, "step {step}");
+            }
+            let want = model.step(&p, Some(theta as i32));
+            let got = if b.jump.val() {
+                jumps += 1;
+                FilterOutcome::Jump
+            } else {
+                commands += 1;
+                FilterOutcome::Command(b.command.val().index() as i32)
+            };
+            assert_eq!(got, want, "step {step}, θ {theta}");
+            let slots: Vec<i32> = b.window.slots[..window as usize]
+                .iter()
+                .map(|r| r.q.val().index() as i32)
+                .collect();
+            assert_eq!(slots, model.window, "step {step}: window");
+            assert_eq!(b.window.next_slot.q.val().index(), model.next, "step {step}");
+        }
+        assert_eq!(fills, 2, "the first angle, and the first after the reset");
+        assert!(jumps > 5 && commands > 100, "jumps {jumps}, commands {commands}");
+    }
+}
+
+#[test]
+fn controller_history_is_the_laws_memory() {
+    for controller in [Controller::P, Controller::Pid] {
+        let mut p = Params::default();
+        p.yaw.controller = controller;
+        p.yaw.integral_frames = 3.0;
+        p.yaw.integral_limit_deg = 4.0;
+        p.validate().unwrap();
+        let mut b = ControllerHistory::new(&p);
+        b.connect_all();
+        let mut law = YawLaw::default();
+        let mut rng = ChaCha8Rng::seed_from_u64(13);
+        let (mut forgot, mut remembered) = (0, 0);
+        for i in 0..300 {
+            let outcome = if rng.gen_bool(0.2) {
+                b.forget.next = true;
+                tick(&mut b, |b| &mut b.clock);
+                b.forget.next = false;
+                forgot += 1;
+                FilterOutcome::NoBar
+            } else {
+                let theta = rng.gen_range(0..HALF_TURN_Q);
+                let op = law.operands(&p, theta);
+                b.integral_next.next = word(op.integral);
+                b.error.next = word(op.error as i64);
+                pulse(&mut b, |b| &mut b.clock, |b, on| b.integrate.next = on);
+                pulse(&mut b, |b| &mut b.clock, |b, on| b.remember.next = on);
+                remembered += 1;
+                FilterOutcome::Command(theta)
+            };
+            law.step(&p, outcome);
+            let got = (
+                b.prev_error.q.val().index() as u32,
+                b.prev_valid.q.val(),
+                b.integral.q.val().index() as u32,
+            );
+            let want = (
+                law.prev_error.unwrap_or(0) as u32,
+                law.prev_error.is_some(),
+                law.integral as u32,
+            );
+            assert_eq!(got, want, "{controller:?} step {i}");
+        }
+        assert!(forgot > 30 && remembered > 200, "{forgot} forgotten, {remembered} kept");
+    }
+}
+
+#[test]
+fn term_sum_is_eq2s_pulse_one_multiply_per_term() {
+    let mut rng = ChaCha8Rng::seed_from_u64(14);
+    for controller in [Controller::P, Controller::Pd, Controller::Pid] {
+        let mut p = Params::default();
+        p.yaw.controller = controller;
+        p.validate().unwrap();
+        let mut b = TermSum::new(&p);
+        b.connect_all();
+        let mut clamped = 0;
+        for trial in 0..60 {
+            let law = YawLaw {
+                prev_error: Some(rng.gen_range(-(90 << 8)..(90 << 8))),
+                integral: rng.gen_range(-(10 << 8)..(10 << 8)),
+            };
+            let theta = rng.gen_range(0..HALF_TURN_Q);
+            let op = law.operands(&p, theta);
+            b.error.next = word(op.error as i64);
+            b.delta.next = word(op.delta as i64);
+            b.integral.next = word(op.integral);
+            // The multiplier, as the parent's: a·b from `start`, ready after `SETTLE`.
+            let mut multiplies = 0;
+            b.begin.next = true;
+            loop {
+                assert!(simulate(&mut b, 100));
+                assert!(b.start.val(), "a term to multiply");
+                let product = b.mul_a.val().to_u64() * b.mul_b.val().to_u64();
+                tick(&mut b, |b| &mut b.clock);
+                b.begin.next = false;
+                b.add.next = false;
+                b.product.next = product.to_bits();
+                settled(&mut b, |b| &mut b.clock);
+                multiplies += 1;
+                b.add.next = true;
+                assert!(simulate(&mut b, 100));
+                let more = b.more.val();
+                if !more {
+                    assert!(!b.start.val());
+                    tick(&mut b, |b| &mut b.clock);
+                    b.add.next = false;
+                    break;
+                }
+            }
+            settled(&mut b, |b| &mut b.clock);
+            settled(&mut b, |b| &mut b.clock);
+            let want_terms = match controller {
+                Controller::P => 1,
+                Controller::Pd => 2,
+                Controller::Pid => 3,
+            };
+            assert_eq!(multiplies, want_terms, "{controller:?}");
+            let mut model = law;
+            let want = model.step(&p, FilterOutcome::Command(theta));
+            let pulse = b.pulse.val().index() as u32;
+            assert_eq!(pulse, want, "{controller:?} trial {trial}: θ {theta}, {law:?}");
+            clamped += (want == p.c_minus_us() || want == p.c_plus_us()) as usize;
+        }
+        assert!(clamped < 60, "{controller:?}: not every pulse clamped");
     }
 }

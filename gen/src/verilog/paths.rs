@@ -108,14 +108,19 @@ pub fn yaw(signal: &str) -> HierPath {
     HierPath::new(&[], format!("yaw${signal}"))
 }
 
-/// A register of the yaw control's low-pass filter (`filled`, `next_slot`).
-pub fn yaw_register(name: &str) -> HierPath {
-    HierPath::new(&["yaw"], format!("{name}$q"))
+/// A register of the low-pass filter's window (`filled_r`, `next_slot`).
+pub fn filter_register(name: &str) -> HierPath {
+    HierPath::new(&["yaw", "filter", "window"], format!("{name}$q"))
 }
 
 /// Slot `i` of the low-pass filter's window.
 pub fn filter_window(i: usize) -> HierPath {
-    HierPath::new(&["yaw"], format!("window${i}$q"))
+    HierPath::new(&["yaw", "filter", "window"], format!("slots${i}$q"))
+}
+
+/// A register of the controller's memory (`prev_error`, `prev_valid`, `integral`).
+pub fn controller_register(name: &str) -> HierPath {
+    HierPath::new(&["yaw", "history"], format!("{name}$q"))
 }
 
 #[cfg(test)]
@@ -141,20 +146,12 @@ mod tests {
         ];
         all.extend(["done", "found", "index_q", "rho_q", "length", "rows"].map(extractor));
         all.extend(["done", "outcome", "command", "pulse_us"].map(yaw));
-        all.extend(
-            [
-                "filled",
-                "next_slot",
-                "prev_error",
-                "prev_valid",
-                "integral",
-            ]
-            .map(yaw_register),
-        );
+        all.extend(["filled_r", "next_slot"].map(filter_register));
+        all.extend(["prev_error", "prev_valid", "integral"].map(controller_register));
         all.push(filter_window(p.filter.window as usize - 1));
         net.check(&all).unwrap();
         assert!(!net.resolves(&bank_memory(p.half_angles())));
-        assert!(!net.resolves(&yaw_register("no_such_register")));
+        assert!(!net.resolves(&controller_register("no_such_register")));
         assert_eq!(net.width(&extractor("index_q")), Some(16));
         assert_eq!(net.width(&extractor("found")), Some(1));
         assert_eq!(net.width(&bank_memory(0)), Some(perch_hdl::COUNT_BITS));

@@ -189,15 +189,15 @@ pub fn run_chip(
                 outcome: y.outcome.val().index() as u32,
                 command: y.command.val().index() as u32,
                 pulse_us: y.pulse_us.val().index() as u32,
-                filled: y.filled.q.val(),
-                next_slot: y.next_slot.q.val().index() as u32,
-                window: y.window[..window]
+                filled: y.filter.window.filled_r.q.val(),
+                next_slot: y.filter.window.next_slot.q.val().index() as u32,
+                window: y.filter.window.slots[..window]
                     .iter()
                     .map(|r| r.q.val().index() as u32)
                     .collect(),
-                prev_error: y.prev_error.q.val().index() as u32,
-                prev_valid: y.prev_valid.q.val(),
-                integral: y.integral.q.val().index() as u32,
+                prev_error: y.history.prev_error.q.val().index() as u32,
+                prev_valid: y.history.prev_valid.q.val(),
+                integral: y.history.integral.q.val().index() as u32,
                 led_found: uut.led_found.val(),
                 led_error: uut.led_error.val(),
             });

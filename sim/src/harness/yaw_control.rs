@@ -53,9 +53,9 @@ impl YawSim {
             outcome: self.uut.outcome.val().index() as u8,
             command: self.uut.command.val().index() as u32,
             pulse_us: self.pulse_us(),
-            prev_error: self.uut.prev_error.q.val().index() as u32,
-            prev_valid: self.uut.prev_valid.q.val(),
-            integral: self.uut.integral.q.val().index() as u32,
+            prev_error: self.uut.history.prev_error.q.val().index() as u32,
+            prev_valid: self.uut.history.prev_valid.q.val(),
+            integral: self.uut.history.integral.q.val().index() as u32,
             cycles,
         }
     }
