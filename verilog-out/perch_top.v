@@ -18279,7 +18279,7 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
     wire  [31:0] operands$delta;
     wire  [31:0] operands$integral_next;
     reg  terms$clock /*verilator isolate_assignments*/;
-    reg  terms$begin /*verilator isolate_assignments*/;
+    reg  terms$first /*verilator isolate_assignments*/;
     reg  terms$add /*verilator isolate_assignments*/;
     reg  [31:0] terms$error /*verilator isolate_assignments*/;
     reg  [31:0] terms$delta /*verilator isolate_assignments*/;
@@ -18378,7 +18378,7 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
     );
     perch_terms terms(
         .clock(terms$clock),
-        .begin(terms$begin),
+        .first(terms$first),
         .add(terms$add),
         .error(terms$error),
         .delta(terms$delta),
@@ -18566,7 +18566,7 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
         operands$prev_error = history$prev_error$q;
         operands$integral = history$integral$q;
         terms$clock = clock;
-        terms$begin = begin_terms;
+        terms$first = begin_terms;
         terms$add = add_term;
         terms$error = operands$error;
         terms$delta = delta$q;
@@ -19559,11 +19559,11 @@ module perch_dff(d,q,clock);
 
 endmodule
 
-module perch_terms(clock,begin,add,error,delta,integral,product,start,mul_a,mul_b,more,pulse);
+module perch_terms(clock,first,add,error,delta,integral,product,start,mul_a,mul_b,more,pulse);
 
     // Module arguments
     input wire  clock;
-    input wire  begin;
+    input wire  first;
     input wire  add;
     input wire  [31:0] error;
     input wire  [31:0] delta;
@@ -19640,7 +19640,7 @@ module perch_terms(clock,begin,add,error,delta,integral,product,start,mul_a,mul_
         term$d = term$q;
         negative$d = negative$q;
         acc$d = acc$q;
-        next_term$beginning = begin;
+        next_term$beginning = first;
         next_term$term = term$q;
         next_term$error = error;
         next_term$delta = delta;
@@ -19650,8 +19650,8 @@ module perch_terms(clock,begin,add,error,delta,integral,product,start,mul_a,mul_
         eq2$integral_term = term$q == 2'h2;
         eq2$negative = negative$q;
         eq2$acc = acc$q;
-        start = begin | (add & next_term$more);
-        if (begin) begin
+        start = first | (add & next_term$more);
+        if (first) begin
             acc$d = 64'h0;
         end
         if (add) begin

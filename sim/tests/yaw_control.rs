@@ -512,13 +512,13 @@ fn term_sum_is_eq2s_pulse_one_multiply_per_term() {
             b.integral.next = word(op.integral);
             // The multiplier, as the parent's: a·b from `start`, ready after `SETTLE`.
             let mut multiplies = 0;
-            b.begin.next = true;
+            b.first.next = true;
             loop {
                 assert!(simulate(&mut b, 100));
                 assert!(b.start.val(), "a term to multiply");
                 let product = b.mul_a.val().to_u64() * b.mul_b.val().to_u64();
                 tick(&mut b, |b| &mut b.clock);
-                b.begin.next = false;
+                b.first.next = false;
                 b.add.next = false;
                 b.product.next = product.to_bits();
                 settled(&mut b, |b| &mut b.clock);

@@ -284,7 +284,7 @@ impl Logic for YawControl {
         self.operands.prev_error.next = self.history.prev_error.q.val();
         self.operands.integral.next = self.history.integral.q.val();
         self.terms.clock.next = self.clock.val();
-        self.terms.begin.next = self.begin_terms.val();
+        self.terms.first.next = self.begin_terms.val();
         self.terms.add.next = self.add_term.val();
         self.terms.error.next = self.operands.error.val();
         self.terms.delta.next = self.delta.q.val();

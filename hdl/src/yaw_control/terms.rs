@@ -10,7 +10,7 @@ use rust_hdl::prelude::*;
 pub struct TermSum {
     pub clock: Signal<In, Clock>,
     /// Begin the sum: 0, and the P term into the multiplier.
-    pub begin: Signal<In, Bit>,
+    pub first: Signal<In, Bit>,
     /// The multiplier's product is the term's: into the sum, and the next
     /// term (if `more`) into the multiplier.
     pub add: Signal<In, Bit>,
@@ -40,7 +40,7 @@ impl TermSum {
     pub fn new(p: &Params) -> TermSum {
         TermSum {
             clock: Default::default(),
-            begin: Default::default(),
+            first: Default::default(),
             add: Default::default(),
             error: Default::default(),
             delta: Default::default(),
@@ -64,7 +64,7 @@ impl Logic for TermSum {
     #[hdl_gen]
     fn update(&mut self) {
         dff_setup!(self, clock, term, negative, acc);
-        self.next_term.beginning.next = self.begin.val();
+        self.next_term.beginning.next = self.first.val();
         self.next_term.term.next = self.term.q.val();
         self.next_term.error.next = self.error.val();
         self.next_term.delta.next = self.delta.val();
@@ -74,8 +74,8 @@ impl Logic for TermSum {
         self.eq2.integral_term.next = self.term.q.val() == 2;
         self.eq2.negative.next = self.negative.q.val();
         self.eq2.acc.next = self.acc.q.val();
-        self.start.next = self.begin.val() | (self.add.val() & self.next_term.more.val());
-        if self.begin.val() {
+        self.start.next = self.first.val() | (self.add.val() & self.next_term.more.val());
+        if self.first.val() {
             self.acc.d.next = 0.into();
         }
         if self.add.val() {
