@@ -18267,6 +18267,9 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
     reg  [31:0] history$integral_next /*verilator isolate_assignments*/;
     reg  history$remember /*verilator isolate_assignments*/;
     reg  [31:0] history$error /*verilator isolate_assignments*/;
+    wire  [31:0] history$last_error;
+    wire  history$has_last;
+    wire  [31:0] history$error_sum;
     reg  angle$clock /*verilator isolate_assignments*/;
     reg  [63:0] angle$product /*verilator isolate_assignments*/;
     reg  angle$upper /*verilator isolate_assignments*/;
@@ -18359,7 +18362,10 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
         .integrate(history$integrate),
         .integral_next(history$integral_next),
         .remember(history$remember),
-        .error(history$error)
+        .error(history$error),
+        .last_error(history$last_error),
+        .has_last(history$has_last),
+        .error_sum(history$error_sum)
     );
     perch_angle angle(
         .clock(angle$clock),
@@ -18514,7 +18520,7 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
                             started$d = 1'b1;
                             error$d = operands$error;
                             delta$d = 32'h0;
-                            if (history$prev_valid$q) begin
+                            if (history$has_last) begin
                                 delta$d = operands$delta;
                             end
                             begin_terms = 1'b1;
@@ -18563,14 +18569,14 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
         history$error = error$q;
         operands$clock = clock;
         operands$command = filter$command;
-        operands$prev_error = history$prev_error$q;
-        operands$integral = history$integral$q;
+        operands$prev_error = history$last_error;
+        operands$integral = history$error_sum;
         terms$clock = clock;
         terms$first = begin_terms;
         terms$add = add_term;
         terms$error = operands$error;
         terms$delta = delta$q;
-        terms$integral = history$integral$q;
+        terms$integral = history$error_sum;
         terms$product = mul$product;
         mul$clock = clock;
         mul$start = start_angle | terms$start;
@@ -19378,7 +19384,7 @@ module perch_window(clock,reset,theta,fill,push,read_index,read_oldest,slot,fill
 
 endmodule
 
-module perch_history(clock,forget,integrate,integral_next,remember,error);
+module perch_history(clock,forget,integrate,integral_next,remember,error,last_error,has_last,error_sum);
 
     // Module arguments
     input wire  clock;
@@ -19387,6 +19393,9 @@ module perch_history(clock,forget,integrate,integral_next,remember,error);
     input wire  [31:0] integral_next;
     input wire  remember;
     input wire  [31:0] error;
+    output reg  [31:0] last_error /*verilator isolate_assignments*/;
+    output reg  has_last /*verilator isolate_assignments*/;
+    output reg  [31:0] error_sum /*verilator isolate_assignments*/;
 
     // Constant declarations
     localparam  has_i = 1'b0;
@@ -19430,6 +19439,9 @@ module perch_history(clock,forget,integrate,integral_next,remember,error);
             prev_valid$d = 1'b0;
             integral$d = 32'h0;
         end
+        last_error = prev_error$q;
+        has_last = prev_valid$q;
+        error_sum = integral$q;
     end
 
 endmodule

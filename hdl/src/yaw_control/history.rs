@@ -16,6 +16,10 @@ pub struct ControllerHistory {
     /// Keep `error` as the last commanding frame's e.
     pub remember: Signal<In, Bit>,
     pub error: Signal<In, Bits<32>>,
+    /// The registers below, as outputs.
+    pub last_error: Signal<Out, Bits<32>>,
+    pub has_last: Signal<Out, Bit>,
+    pub error_sum: Signal<Out, Bits<32>>,
 
     /// Two's complement Q8 (public for the simulations to compare).
     pub prev_error: DFF<Bits<32>>,
@@ -33,6 +37,9 @@ impl ControllerHistory {
             integral_next: Default::default(),
             remember: Default::default(),
             error: Default::default(),
+            last_error: Default::default(),
+            has_last: Default::default(),
+            error_sum: Default::default(),
             prev_error: Default::default(),
             prev_valid: Default::default(),
             integral: Default::default(),
@@ -57,5 +64,8 @@ impl Logic for ControllerHistory {
             self.prev_valid.d.next = false;
             self.integral.d.next = 0.into();
         }
+        self.last_error.next = self.prev_error.q.val();
+        self.has_last.next = self.prev_valid.q.val();
+        self.error_sum.next = self.integral.q.val();
     }
 }

@@ -228,7 +228,7 @@ impl Logic for YawControl {
                         self.started.d.next = true;
                         self.error.d.next = self.operands.error.val();
                         self.delta.d.next = 0.into();
-                        if self.history.prev_valid.q.val() {
+                        if self.history.has_last.val() {
                             self.delta.d.next = self.operands.delta.val();
                         }
                         self.begin_terms.next = true;
@@ -281,14 +281,14 @@ impl Logic for YawControl {
         self.history.error.next = self.error.q.val();
         self.operands.clock.next = self.clock.val();
         self.operands.command.next = self.filter.command.val();
-        self.operands.prev_error.next = self.history.prev_error.q.val();
-        self.operands.integral.next = self.history.integral.q.val();
+        self.operands.prev_error.next = self.history.last_error.val();
+        self.operands.integral.next = self.history.error_sum.val();
         self.terms.clock.next = self.clock.val();
         self.terms.first.next = self.begin_terms.val();
         self.terms.add.next = self.add_term.val();
         self.terms.error.next = self.operands.error.val();
         self.terms.delta.next = self.delta.q.val();
-        self.terms.integral.next = self.history.integral.q.val();
+        self.terms.integral.next = self.history.error_sum.val();
         self.terms.product.next = self.mul.product.val();
 
         // The multiplier: the index times δ for the angle, or a term's |operand|·gain.
