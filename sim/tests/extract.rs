@@ -389,3 +389,185 @@ fn the_signed_divider_rounds_as_the_models_average() {
     }
     assert!(negative > 150, "{negative} negative sums");
 }
+
+// ---- The passes, the cells' neighbours and the averages ----
+
+use perch_hdl::extract::average::Averages;
+use perch_hdl::extract::pass::{CellNeighbours, PassAddress};
+use perch_hdl::front_half::EXT_LATENCY;
+use perch_hdl::{IDX_FRAC, OUTER_BASE, WRAP_ROWS};
+use std::collections::VecDeque;
+use perch_sim::model::extract::{averaged, virtual_row};
+
+/// One pass as `PassAddress` issues it: (row m, mirrored) for each cell, in
+/// issue order, with the pass's measuring, row n and last flags.
+fn issued_pass(b: &mut PassAddress, p: &Params) -> (Vec<(usize, usize)>, bool, i64, bool) {
+    let half = p.half_angles();
+    let bins = p.rho_bins();
+    let mut cells = vec![];
+    settle(b);
+    let (measuring, row_n, last) = (
+        b.measuring.val(),
+        b.row_n.val().index() as u16 as i16 as i64,
+        b.last_pass.val(),
+    );
+    while b.issuing.val() {
+        let m = b.ext_slice.val().index() + if b.ext_upper.val() { half } else { 0 };
+        let addr = b.ext_addr.val().index() as u64;
+        assert_ne!(addr & OUTER_BASE, 0, "the combined space is the outer area");
+        let read = (addr & (OUTER_BASE - 1)) as usize;
+        let bin = b.bin.val().index();
+        assert!(read < bins && bin < bins);
+        cells.push((m, read));
+        // The read address is the bin, or the bin mirrored.
+        assert!(read == bin || read == bins - 1 - bin);
+        tick(b, |b| &mut b.clock);
+        settle(b);
+        assert!(cells.len() <= bins, "a pass issues each bin once");
+    }
+    (cells, measuring, row_n, last)
+}
+
+#[test]
+fn the_pass_address_reads_the_models_virtual_rows() {
+    for p in [small(), Params::default()] {
+        let k = p.angles() as i64;
+        let bins = p.rho_bins();
+        let mut b = PassAddress::new(&p);
+        b.connect_all();
+        b.first_pass.next = true;
+        tick(&mut b, |b| &mut b.clock);
+        b.first_pass.next = false;
+        let (mut passes, mut mirrored) = (0, 0);
+        let mut v = -(WRAP_ROWS as i64) - 1;
+        loop {
+            let (cells, measuring, row_n, last) = issued_pass(&mut b, &p);
+            // The model's virtual row v: bank v mod K, reversed on odd turns.
+            let m = v.rem_euclid(k) as usize;
+            let reversed = v.div_euclid(k) % 2 != 0;
+            let want: Vec<(usize, usize)> = (0..bins)
+                .rev()
+                .map(|bin| (m, if reversed { bins - 1 - bin } else { bin }))
+                .collect();
+            assert_eq!(cells, want, "pass v = {v}");
+            // The cells of row v as read equal the model's virtual row.
+            let set: Vec<bool> = (0..k as usize * bins).map(|i| i % 7 == i / bins % 5).collect();
+            let row = virtual_row(&set, k, bins, v);
+            for (bin, &(m, read)) in (0..bins).rev().zip(&cells) {
+                assert_eq!(set[m * bins + read], row[bin], "v {v} bin {bin}");
+            }
+            assert_eq!(measuring, v >= -(WRAP_ROWS as i64) + 1, "v {v}");
+            assert_eq!(row_n, v - 1);
+            assert_eq!(last, v == k);
+            passes += 1;
+            mirrored += reversed as usize;
+            b.next_pass.next = true;
+            tick(&mut b, |b| &mut b.clock);
+            b.next_pass.next = false;
+            if last {
+                break;
+            }
+            v += 1;
+        }
+        settle(&mut b);
+        assert!(!b.issuing.val(), "no pass after v = K");
+        assert_eq!(passes, k + WRAP_ROWS as i64 + 2, "passes −5..=K");
+        assert_eq!(mirrored, WRAP_ROWS + 2, "rows −5..−1 and K mirrored");
+    }
+}
+
+#[test]
+fn cell_neighbours_are_each_cell_in_rows_n_minus_1_n_and_n_plus_1() {
+    let p = small();
+    let bins = p.rho_bins();
+    let mut rng = ChaCha8Rng::seed_from_u64(15);
+    let threshold = 40u64;
+    let rows: Vec<Vec<u64>> = (0..12)
+        .map(|_| (0..bins).map(|_| rng.gen_range(0..80)).collect())
+        .collect();
+    let mut b = CellNeighbours::default();
+    b.connect_all();
+    b.threshold.next = threshold.to_bits();
+    let set = |r: usize, bin: usize| rows[r][bin] >= threshold;
+    let (mut checked, mut set_cells) = (0, [0; 3]);
+    for (r, row) in rows.iter().enumerate() {
+        // Each bin from the highest down, as a pass issues them, the port's
+        // count arriving `EXT_LATENCY` clocks after its address.
+        let mut in_flight: VecDeque<Option<usize>> =
+            VecDeque::from(vec![None; EXT_LATENCY as usize]);
+        let issue: Vec<Option<usize>> = (0..bins).rev().map(Some).chain([None; 8]).collect();
+        for cell in issue {
+            b.issuing.next = cell.is_some();
+            b.bin.next = (cell.unwrap_or(0) as u64).to_bits();
+            in_flight.push_back(cell);
+            let arriving = in_flight.pop_front().unwrap();
+            b.ext_data.next = arriving.map_or(0, |c| row[c]).to_bits();
+            settle(&mut b);
+            if b.valid.val() {
+                let bin = b.cell.val().index();
+                assert_eq!(Some(bin), arriving, "the data stage's cell is the arriving one");
+                let got = [b.above.val(), b.here.val(), b.below.val()];
+                let want = [
+                    r >= 2 && set(r - 2, bin),
+                    r >= 1 && set(r - 1, bin),
+                    set(r, bin),
+                ];
+                assert_eq!(got, want, "row {r} bin {bin}");
+                for (n, &s) in set_cells.iter_mut().zip(&got) {
+                    *n += s as usize;
+                }
+                checked += 1;
+            }
+            tick(&mut b, |b| &mut b.clock);
+        }
+    }
+    assert_eq!(checked, rows.len() * bins, "every cell of every pass");
+    assert!(set_cells.iter().all(|&n| n > bins), "set cells seen: {set_cells:?}");
+}
+
+#[test]
+fn the_averages_are_the_models_with_the_angle_wrap() {
+    let p = Params::default();
+    let k = p.angles() as i64;
+    let mut b = Averages::new(&p);
+    b.connect_all();
+    let mut rng = ChaCha8Rng::seed_from_u64(16);
+    let (mut wrapped, mut none) = (0, 0);
+    for trial in 0..200 {
+        let count: i64 = if trial % 10 == 0 { 0 } else { rng.gen_range(1..60) };
+        // Rows n near the wrap (−4..3, so that about half average below 0),
+        // centres (2·centre) within ±2·bins.
+        let sum_n: i64 = (0..count).map(|_| rng.gen_range(-4..4)).sum();
+        let sum_c2: i64 = (0..count).map(|_| rng.gen_range(-200..200)).sum();
+        b.count.next = (count as u64).to_bits();
+        b.sum_n.next = ((sum_n as u64) & 0xFFFF_FFFF).to_bits();
+        b.sum_c2.next = ((sum_c2 as u64) & 0xFFFF_FFFF).to_bits();
+        b.start.next = true;
+        tick(&mut b, |b| &mut b.clock);
+        b.start.next = false;
+        let mut clocks = 0;
+        loop {
+            settle(&mut b);
+            let done = b.done.val();
+            tick(&mut b, |b| &mut b.clock);
+            clocks += 1;
+            assert!(clocks < 200, "the averages never finished");
+            if done {
+                break;
+            }
+        }
+        settle(&mut b);
+        if count == 0 {
+            assert!(!b.found.val(), "no rows, nothing found");
+            none += 1;
+            continue;
+        }
+        let (index_q, rho_q) = averaged(k, count, sum_n, sum_c2);
+        assert!(b.found.val());
+        assert_eq!(b.index_q.val().index() as u32, index_q, "{sum_n} / {count}");
+        assert_eq!(b.rho_q.val().index() as u16 as i16 as i32, rho_q, "{sum_c2} / {count}");
+        wrapped += (sum_n < 0 && div_round(sum_n << IDX_FRAC, count) < 0) as usize;
+    }
+    assert_eq!(none, 20);
+    assert!(wrapped > 10, "{wrapped} indices below 0 wrapped");
+}

@@ -253,22 +253,29 @@ pub fn extract(params: &Params, combined: &Combined, threshold: u32) -> Extracti
     if global.count == 0 {
         return Extraction::default();
     }
-    let one = 1i64 << IDX_FRAC;
-    let count = global.count as i64;
-    let mut index_q = div_round(global.sum_n * one, count);
-    // centre = centre2 / 2, so centre·2^IDX_FRAC = centre2·2^(IDX_FRAC−1).
-    let mut rho_q = div_round(global.sum_c2 * (one / 2), count);
-    if index_q < 0 {
-        index_q += k * one;
-        rho_q = -rho_q;
-    }
+    let (index_q, rho_q) = averaged(k, global.count as i64, global.sum_n, global.sum_c2);
     Extraction {
         found: true,
-        index_q: index_q as u32,
-        rho_q: rho_q as i32,
+        index_q,
+        rho_q,
         length: global.length,
         rows: global.count,
     }
+}
+
+/// The object's averaged angle index and centre distance (IDX_FRAC
+/// fraction bits) from its rows' Σn and Σ(2·centre); an index below 0 is
+/// the same line at index + K with ρ negated. `count` > 0.
+pub fn averaged(angles: i64, count: i64, sum_n: i64, sum_c2: i64) -> (u32, i32) {
+    let one = 1i64 << IDX_FRAC;
+    let mut index_q = div_round(sum_n * one, count);
+    // centre = centre2 / 2, so centre·2^IDX_FRAC = centre2·2^(IDX_FRAC−1).
+    let mut rho_q = div_round(sum_c2 * (one / 2), count);
+    if index_q < 0 {
+        index_q += angles * one;
+        rho_q = -rho_q;
+    }
+    (index_q as u32, rho_q as i32)
 }
 
 #[cfg(test)]
