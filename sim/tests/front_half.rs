@@ -201,3 +201,165 @@ fn the_inner_cover_counts_inner_object_pixels_and_refuses_as_the_model() {
     }
     assert!(seen.iter().all(|&n| n >= 8), "each refusal: {seen:?}");
 }
+
+// ---- The banks' addresses and the two lanes ----
+
+use perch_hdl::cell_address;
+use perch_hdl::front_half::addresses::BankAddresses;
+use perch_hdl::front_half::lanes::ScanLanes;
+use perch_hdl::OUTER_BASE;
+use perch_sim::model::hough::{HoughSpace, HoughSpaces};
+use rand_chacha::ChaCha8Rng;
+use std::collections::BTreeSet;
+
+#[test]
+fn bank_addresses_are_the_layouts_cells_for_the_scan_the_port_and_the_clear() {
+    let p = small_160x120();
+    let bins = p.rho_bins();
+    let mut s = PhaseSequencer::new(&p);
+    let mut a = BankAddresses::default();
+    s.connect_all();
+    a.connect_all();
+    let follow = |s: &mut PhaseSequencer, a: &mut BankAddresses| {
+        tick(s, |s| &mut s.clock);
+        a.counter.next = s.counter.val();
+        a.upper.next = s.upper.val();
+        a.hold.next = s.phase.val() == Phase::Hold;
+        tick(a, |a| &mut a.clock);
+        assert!(simulate(a, 100));
+    };
+    // A one-pixel frame, then the scan: each read is its cell's address.
+    s.accept.next = true;
+    s.pix_sof.next = true;
+    s.pix_eof.next = true;
+    follow(&mut s, &mut a);
+    s.accept.next = false;
+    s.pix_sof.next = false;
+    s.pix_eof.next = false;
+    // The sequencer names each read a clock after it is issued.
+    let mut scanned = 0;
+    let mut issued = a.read_address.val().index();
+    while s.phase.val() != Phase::Hold {
+        if s.read_valid.val() {
+            let want = cell_address(s.read_upper.val(), s.read_outer.val(), s.read_bin.val().index());
+            assert_eq!(issued, want, "scan read {scanned}");
+            scanned += 1;
+        }
+        issued = a.read_address.val().index();
+        follow(&mut s, &mut a);
+    }
+    assert_eq!(scanned, lower_slices(&p) * 4 * bins);
+    // Hold: the port's address, a clock later.
+    let mut rng = ChaCha8Rng::seed_from_u64(17);
+    for _ in 0..50 {
+        let (upper, outer, bin) = (rng.gen_bool(0.5), rng.gen_bool(0.5), rng.gen_range(0..bins));
+        a.ext_addr.next = ((bin + if outer { OUTER_BASE as usize } else { 0 }) as u64).to_bits();
+        a.ext_upper.next = upper;
+        follow(&mut s, &mut a);
+        assert_eq!(a.read_address.val().index(), cell_address(upper, outer, bin));
+    }
+    // The clear pass zeroes every cell once.
+    s.release_banks.next = true;
+    follow(&mut s, &mut a);
+    s.release_banks.next = false;
+    let mut cleared = BTreeSet::new();
+    while s.phase.val() == Phase::Clear {
+        assert!(cleared.insert(a.clear_address.val().index()), "a cell cleared twice");
+        follow(&mut s, &mut a);
+    }
+    let every: BTreeSet<usize> = [false, true]
+        .into_iter()
+        .flat_map(|u| [false, true].map(move |o| (u, o)))
+        .flat_map(|(u, o)| (0..bins).map(move |b| cell_address(u, o, b)))
+        .collect();
+    assert_eq!(cleared, every);
+}
+
+#[test]
+fn scan_lanes_write_the_models_combined_cells_and_keep_the_larger_maximum() {
+    let p = small_160x120();
+    let bins = p.rho_bins();
+    let lower = lower_slices(&p);
+    let mut rng = ChaCha8Rng::seed_from_u64(18);
+    let mut bigger_hi = 0;
+    for trial in 0..6 {
+        // Angle 0 for the lower lane, angle `lower` for the upper; votes
+        // around T_in so that both sides of the suppression occur.
+        let mut spaces = HoughSpaces {
+            inner: HoughSpace::<u16>::zeros(&p),
+            outer: HoughSpace::<u16>::zeros(&p),
+        };
+        let t_in = p.t_in() as u16;
+        for n in [0, lower] {
+            for b in 0..bins {
+                spaces.inner.cells[n * bins + b] = rng.gen_range(0..2 * t_in + 4);
+                spaces.outer.cells[n * bins + b] = rng.gen_range(0..400);
+            }
+        }
+        let want = add_suppress::add_suppress(&p, &spaces);
+        let mut l = ScanLanes::new(&p);
+        l.connect_all();
+        l.start_maxima.next = true;
+        tick(&mut l, |l| &mut l.clock);
+        l.start_maxima.next = false;
+        // The sequencer's reads (each bin's inner cell, then its outer), the
+        // banks' data a clock after each read.
+        let reads: Vec<Option<(usize, bool)>> = (0..2 * bins)
+            .map(|r| Some((r / 2, r % 2 == 1)))
+            .chain([None; 6])
+            .collect();
+        let mut last = None;
+        let mut writes = [vec![], vec![]];
+        for read in reads {
+            l.read_valid.next = read.is_some();
+            let (bin, outer) = read.unwrap_or((0, false));
+            l.read_bin.next = (bin as u64).to_bits();
+            l.read_outer.next = outer;
+            let data = |n: usize| match last {
+                Some((b, false)) => spaces.inner.get(n, b) as u64,
+                Some((b, true)) => spaces.outer.get(n, b) as u64,
+                None => 0,
+            };
+            l.data_lo.next = data(0).to_bits();
+            l.data_hi.next = data(lower).to_bits();
+            last = read;
+            assert!(simulate(&mut l, 100));
+            for (lane, (en, addr, d)) in [
+                (l.w_lo_en.val(), l.w_lo_addr.val(), l.w_lo_data.val()),
+                (l.w_hi_en.val(), l.w_hi_addr.val(), l.w_hi_data.val()),
+            ]
+            .into_iter()
+            .enumerate()
+            {
+                if en {
+                    writes[lane].push((addr.index(), d.index() as u32));
+                }
+            }
+            tick(&mut l, |l| &mut l.clock);
+        }
+        for (lane, n) in [(0, 0), (1, lower)] {
+            let expect: Vec<(usize, u32)> = (0..bins)
+                .map(|b| (cell_address(false, true, b), want.space.get(n, b)))
+                .collect();
+            assert_eq!(writes[lane], expect, "trial {trial}, lane {lane}");
+        }
+        l.reduce.next = true;
+        tick(&mut l, |l| &mut l.clock);
+        l.reduce.next = false;
+        assert!(simulate(&mut l, 100));
+        assert_eq!(l.max_vote.val().index() as u32, want.max_vote, "trial {trial}");
+        // The clear pass overrides both buses with zeros.
+        l.clearing.next = true;
+        l.clear_address.next = 77u64.to_bits();
+        assert!(simulate(&mut l, 100));
+        assert!(l.w_lo_en.val() && l.w_hi_en.val());
+        assert_eq!((l.w_lo_addr.val().index(), l.w_lo_data.val().index()), (77, 0));
+        assert_eq!((l.w_hi_addr.val().index(), l.w_hi_data.val().index()), (77, 0));
+        let max_of = |n: usize| {
+            let (rho_max, r_v) = (p.rho_max() as usize, p.region.valid_radius as usize);
+            (rho_max.saturating_sub(r_v)..=(rho_max + r_v).min(2 * rho_max)).map(|b| want.space.get(n, b)).max().unwrap_or(0)
+        };
+        bigger_hi += (max_of(lower) > max_of(0)) as usize;
+    }
+    assert!((1..6).contains(&bigger_hi), "either lane's maximum wins: {bigger_hi} of 6");
+}

@@ -71,7 +71,7 @@ pub fn otsu_used() -> HierPath {
 }
 
 pub fn front_max_vote() -> HierPath {
-    HierPath::new(&["front"], "global_max$q".into())
+    HierPath::new(&["front", "lanes"], "global_max$q".into())
 }
 
 /// The memory of slice `slice`'s Hough bank (both angles, both areas).

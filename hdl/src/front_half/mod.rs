@@ -26,19 +26,23 @@
 //! `abort` ends a broken frame early: the same phases run (so the banks are
 //! clean for the next frame) and `frame_error` marks the result void.
 //!
-//! Here: the pixels, the banks' addresses and data paths, the lanes; in
-//! `sequencer`, the phases and the inner-circle count.
+//! Here: the pixels, the banks and their read multiplexers; in `sequencer`,
+//! the phases and the inner-circle count; in `addresses`, the banks'
+//! addresses; in `lanes`, addition and suppression's two lanes.
 
+pub mod addresses;
+pub mod lanes;
 pub mod sequencer;
 
-use crate::add_suppress::{AddSuppressLane, LANE_LATENCY};
+use crate::add_suppress::LANE_LATENCY;
 use crate::binarize::Binarizer;
 use crate::layout::{BANK_ADDR_BITS, COUNT_BITS, INNER_COUNT_BITS};
-use crate::layout::{SLICE_ADDR_BITS, UPPER_BASE};
 use crate::otsu::Otsu;
 use crate::params::Params;
 use crate::pipeline_slice::{PipelineSlice, READ_LATENCY};
 use rust_hdl::prelude::*;
+use addresses::BankAddresses;
+use lanes::ScanLanes;
 use sequencer::{InnerCover, PhaseSequencer};
 
 #[derive(Copy, Clone, Debug, PartialEq, LogicState)]
@@ -152,8 +156,8 @@ pub struct FrontHalf {
     pub otsu: Otsu,
     pub slices: Vec<PipelineSlice>,
     /// Addition and suppression of the lower and the upper half of the slices.
-    pub lane_lo: AddSuppressLane,
-    pub lane_hi: AddSuppressLane,
+    pub lanes: ScanLanes,
+    addresses: BankAddresses,
 
     sequencer: PhaseSequencer,
     inner_cover: InnerCover,
@@ -161,21 +165,6 @@ pub struct FrontHalf {
     /// `can_take`, registered: computed from the next clock's phase, pixel
     /// and Otsu state, so that the capture FIFO's read starts at a register.
     can_take_r: DFF<Bit>,
-    // The same, a clock later: with the slices' read register.
-    data2_valid: DFF<Bit>,
-    data2_outer: DFF<Bit>,
-    data2_upper: DFF<Bit>,
-    data2_bin: DFF<Bits<BANK_ADDR_BITS>>,
-    /// The same a clock later, with the banks' data registered after the read
-    /// multiplexer: what the lanes work on (a pipeline stage between the
-    /// block RAMs' outputs and the lanes' write-back).
-    lane_in_valid: DFF<Bit>,
-    lane_in_outer: DFF<Bit>,
-    lane_in_upper: DFF<Bit>,
-    lane_in_bin: DFF<Bits<BANK_ADDR_BITS>>,
-    lane_in_lo: DFF<Bits<COUNT_BITS>>,
-    lane_in_hi: DFF<Bits<COUNT_BITS>>,
-    global_max: DFF<Bits<COUNT_BITS>>,
     /// A pixel of an open frame is in the binarizer's register.
     counting: DFF<Bit>,
     overrun_flag: DFF<Bit>,
@@ -192,34 +181,11 @@ pub struct FrontHalf {
     ext_reg: DFF<Bits<COUNT_BITS>>,
     mux_data_lo: Signal<Local, Bits<COUNT_BITS>>,
     mux_data_hi: Signal<Local, Bits<COUNT_BITS>>,
-    half_counter: Signal<Local, Bits<16>>,
-    scan_address: Signal<Local, Bits<SLICE_ADDR_BITS>>,
-    scan_area: Signal<Local, Bits<SLICE_ADDR_BITS>>,
-    scan_angle: Signal<Local, Bits<SLICE_ADDR_BITS>>,
-    clear_angle: Signal<Local, Bits<SLICE_ADDR_BITS>>,
-    clear_area: Signal<Local, Bits<SLICE_ADDR_BITS>>,
-    /// The extraction port's bank address, registered: it fans out to every bank.
-    ext_address: DFF<Bits<SLICE_ADDR_BITS>>,
-    clear_address: Signal<Local, Bits<SLICE_ADDR_BITS>>,
-    lane_cell: Signal<Local, Bits<SLICE_ADDR_BITS>>,
-    w_lo_en: Signal<Local, Bit>,
-    w_lo_addr: Signal<Local, Bits<SLICE_ADDR_BITS>>,
-    w_lo_data: Signal<Local, Bits<COUNT_BITS>>,
-    w_hi_en: Signal<Local, Bit>,
-    w_hi_addr: Signal<Local, Bits<SLICE_ADDR_BITS>>,
-    w_hi_data: Signal<Local, Bits<COUNT_BITS>>,
-
     lower_count: Constant<Bits<10>>,
-    valid_lo: Constant<Bits<BANK_ADDR_BITS>>,
-    valid_hi: Constant<Bits<BANK_ADDR_BITS>>,
-    outer_base: Constant<Bits<SLICE_ADDR_BITS>>,
-    upper_base: Constant<Bits<SLICE_ADDR_BITS>>,
 }
 
 impl FrontHalf {
     pub fn new(p: &Params) -> FrontHalf {
-        let rho_max = p.rho_max() as u64;
-        let r_v = p.region.valid_radius as u64;
         let lower = lower_slices(p) as u64;
         FrontHalf {
             clock: Default::default(),
@@ -253,23 +219,12 @@ impl FrontHalf {
             slices: (0..p.half_angles())
                 .map(|_| PipelineSlice::new(p))
                 .collect(),
-            lane_lo: AddSuppressLane::new(p),
-            lane_hi: AddSuppressLane::new(p),
+            lanes: ScanLanes::new(p),
+            addresses: Default::default(),
             sequencer: PhaseSequencer::new(p),
             inner_cover: InnerCover::new(p),
             took: Default::default(),
             can_take_r: Default::default(),
-            data2_valid: Default::default(),
-            data2_outer: Default::default(),
-            data2_upper: Default::default(),
-            data2_bin: Default::default(),
-            lane_in_valid: Default::default(),
-            lane_in_outer: Default::default(),
-            lane_in_upper: Default::default(),
-            lane_in_bin: Default::default(),
-            lane_in_lo: Default::default(),
-            lane_in_hi: Default::default(),
-            global_max: Default::default(),
             counting: Default::default(),
             overrun_flag: Default::default(),
             can_take: Default::default(),
@@ -282,26 +237,7 @@ impl FrontHalf {
             ext_reg: Default::default(),
             mux_data_lo: Default::default(),
             mux_data_hi: Default::default(),
-            half_counter: Default::default(),
-            scan_address: Default::default(),
-            scan_area: Default::default(),
-            scan_angle: Default::default(),
-            clear_angle: Default::default(),
-            clear_area: Default::default(),
-            ext_address: Default::default(),
-            clear_address: Default::default(),
-            lane_cell: Default::default(),
-            w_lo_en: Default::default(),
-            w_lo_addr: Default::default(),
-            w_lo_data: Default::default(),
-            w_hi_en: Default::default(),
-            w_hi_addr: Default::default(),
-            w_hi_data: Default::default(),
             lower_count: Constant::new(lower.to_bits()),
-            valid_lo: Constant::new((rho_max.saturating_sub(r_v)).to_bits()),
-            valid_hi: Constant::new((rho_max + r_v).min(2 * rho_max).to_bits()),
-            outer_base: Constant::new(crate::layout::OUTER_BASE.to_bits()),
-            upper_base: Constant::new(UPPER_BASE.to_bits()),
         }
     }
 
@@ -319,22 +255,10 @@ impl Logic for FrontHalf {
             clock,
             took,
             can_take_r,
-            data2_valid,
-            data2_outer,
-            data2_upper,
-            data2_bin,
             mux_lo,
             mux_hi,
             ext_hi,
             ext_reg,
-            ext_address,
-            lane_in_valid,
-            lane_in_outer,
-            lane_in_upper,
-            lane_in_bin,
-            lane_in_lo,
-            lane_in_hi,
-            global_max,
             counting,
             overrun_flag
         );
@@ -383,77 +307,44 @@ impl Logic for FrontHalf {
         self.inner_cover.latch.next = self.sequencer.phase.val() == Phase::Reduce;
         self.inner_cover.trusted.next = self.otsu.used_trusted.val();
 
-        // Bank addresses of the scan, the extraction port and the clear pass.
-        self.half_counter.next = self.sequencer.counter.val() >> 1;
-        self.scan_area.next = 0.into();
-        if self.sequencer.counter.val().get_bit(0) {
-            self.scan_area.next = self.outer_base.val();
-        }
-        self.scan_angle.next = 0.into();
-        if self.sequencer.upper.val() {
-            self.scan_angle.next = self.upper_base.val();
-        }
-        self.scan_address.next = bit_cast::<SLICE_ADDR_BITS, 16>(self.half_counter.val())
-            | self.scan_area.val()
-            | self.scan_angle.val();
-        self.ext_address.d.next = bit_cast::<SLICE_ADDR_BITS, BANK_ADDR_BITS>(self.ext_addr.val());
-        if self.ext_upper.val() {
-            self.ext_address.d.next =
-                bit_cast::<SLICE_ADDR_BITS, BANK_ADDR_BITS>(self.ext_addr.val())
-                    | self.upper_base.val();
-        }
-        // Clear: counter 4b + 2a + u zeroes area a's cell of bin b, angle u.
-        self.clear_angle.next = 0.into();
-        if self.sequencer.counter.val().get_bit(0) {
-            self.clear_angle.next = self.upper_base.val();
-        }
-        self.clear_area.next = 0.into();
-        if self.sequencer.counter.val().get_bit(1) {
-            self.clear_area.next = self.outer_base.val();
-        }
-        self.clear_address.next =
-            bit_cast::<SLICE_ADDR_BITS, 16>(self.sequencer.counter.val() >> 2)
-                | self.clear_angle.val()
-                | self.clear_area.val();
-
-        // The lanes' writes, or the clear pass's zeros.
-        self.w_lo_en.next = self.lane_lo.write_en.val();
-        self.w_lo_addr.next = self.lane_lo.write_addr.val();
-        self.w_lo_data.next = self.lane_lo.write_data.val();
-        self.w_hi_en.next = self.lane_hi.write_en.val();
-        self.w_hi_addr.next = self.lane_hi.write_addr.val();
-        self.w_hi_data.next = self.lane_hi.write_data.val();
-        if self.clearing.val() {
-            self.w_lo_en.next = true;
-            self.w_lo_addr.next = self.clear_address.val();
-            self.w_lo_data.next = 0.into();
-            self.w_hi_en.next = true;
-            self.w_hi_addr.next = self.clear_address.val();
-            self.w_hi_data.next = 0.into();
-        }
+        // The banks' addresses, and addition and suppression's two lanes.
+        self.addresses.clock.next = self.clock.val();
+        self.addresses.counter.next = self.sequencer.counter.val();
+        self.addresses.upper.next = self.sequencer.upper.val();
+        self.addresses.hold.next = self.sequencer.phase.val() == Phase::Hold;
+        self.addresses.ext_addr.next = self.ext_addr.val();
+        self.addresses.ext_upper.next = self.ext_upper.val();
+        self.lanes.clock.next = self.clock.val();
+        self.lanes.read_valid.next = self.sequencer.read_valid.val();
+        self.lanes.read_outer.next = self.sequencer.read_outer.val();
+        self.lanes.read_upper.next = self.sequencer.read_upper.val();
+        self.lanes.read_bin.next = self.sequencer.read_bin.val();
+        self.lanes.data_lo.next = self.mux_data_lo.val();
+        self.lanes.data_hi.next = self.mux_data_hi.val();
+        self.lanes.start_maxima.next = self.sequencer.start_maxima.val();
+        self.lanes.reduce.next = self.sequencer.phase.val() == Phase::Reduce;
+        self.lanes.clearing.next = self.clearing.val();
+        self.lanes.clear_address.next = self.addresses.clear_address.val();
         // The banks: read by the scan (Scan) or the extraction port (Hold).
         for i in 0..self.slices.len() {
             self.slices[i].clock.next = self.clock.val();
             self.slices[i].scan.next = (self.sequencer.phase.val() == Phase::Scan)
                 | (self.sequencer.phase.val() == Phase::Hold);
-            self.slices[i].scan_addr.next = self.scan_address.val();
-            if self.sequencer.phase.val() == Phase::Hold {
-                self.slices[i].scan_addr.next = self.ext_address.q.val();
-            }
+            self.slices[i].scan_addr.next = self.addresses.read_address.val();
         }
         for i in 0..self.lower_slices() {
             self.slices[i].selected.next =
                 (self.sequencer.slot.val().index() == i) | self.clearing.val();
-            self.slices[i].lane_write.next = self.w_lo_en.val();
-            self.slices[i].lane_addr.next = self.w_lo_addr.val();
-            self.slices[i].lane_data.next = self.w_lo_data.val();
+            self.slices[i].lane_write.next = self.lanes.w_lo_en.val();
+            self.slices[i].lane_addr.next = self.lanes.w_lo_addr.val();
+            self.slices[i].lane_data.next = self.lanes.w_lo_data.val();
         }
         for i in self.lower_slices()..self.slices.len() {
             self.slices[i].selected.next =
                 (self.sequencer.slot_hi.val().index() == i) | self.clearing.val();
-            self.slices[i].lane_write.next = self.w_hi_en.val();
-            self.slices[i].lane_addr.next = self.w_hi_addr.val();
-            self.slices[i].lane_data.next = self.w_hi_data.val();
+            self.slices[i].lane_write.next = self.lanes.w_hi_en.val();
+            self.slices[i].lane_addr.next = self.lanes.w_hi_addr.val();
+            self.slices[i].lane_data.next = self.lanes.w_hi_data.val();
         }
         // The FIHT2 chain: the binarizer feeds unit 0, unit n feeds unit n+1.
         self.slices[0].p_in.next = self.binarizer.p0.val();
@@ -489,56 +380,12 @@ impl Logic for FrontHalf {
                 self.mux_data_hi.next = self.slices[i].read_data.val();
             }
         }
-        self.lane_in_lo.d.next = self.mux_data_lo.val();
-        self.lane_in_hi.d.next = self.mux_data_hi.val();
-        self.data2_valid.d.next = self.sequencer.read_valid.val();
-        self.data2_outer.d.next = self.sequencer.read_outer.val();
-        self.data2_upper.d.next = self.sequencer.read_upper.val();
-        self.data2_bin.d.next = self.sequencer.read_bin.val();
-        self.lane_in_valid.d.next = self.data2_valid.q.val();
-        self.lane_in_outer.d.next = self.data2_outer.q.val();
-        self.lane_in_upper.d.next = self.data2_upper.q.val();
-        self.lane_in_bin.d.next = self.data2_bin.q.val();
-        self.lane_lo.read_data.next = self.lane_in_lo.q.val();
-        self.lane_hi.read_data.next = self.lane_in_hi.q.val();
         self.ext_hi.d.next = self.ext_slice.val() >= self.lower_count.val();
         self.ext_reg.d.next = self.mux_data_lo.val();
         if self.ext_hi.q.val() {
             self.ext_reg.d.next = self.mux_data_hi.val();
         }
         self.ext_data.next = self.ext_reg.q.val();
-
-        // The two lanes, in step.
-        self.lane_cell.next = bit_cast::<SLICE_ADDR_BITS, BANK_ADDR_BITS>(self.lane_in_bin.q.val());
-        if self.lane_in_upper.q.val() {
-            self.lane_cell.next =
-                bit_cast::<SLICE_ADDR_BITS, BANK_ADDR_BITS>(self.lane_in_bin.q.val())
-                    | self.upper_base.val();
-        }
-        self.lane_lo.clock.next = self.clock.val();
-        self.lane_hi.clock.next = self.clock.val();
-        self.lane_lo.inner_now.next = self.lane_in_valid.q.val() & !self.lane_in_outer.q.val();
-        self.lane_hi.inner_now.next = self.lane_in_valid.q.val() & !self.lane_in_outer.q.val();
-        self.lane_lo.outer_now.next = self.lane_in_valid.q.val() & self.lane_in_outer.q.val();
-        self.lane_hi.outer_now.next = self.lane_in_valid.q.val() & self.lane_in_outer.q.val();
-        self.lane_lo.bin.next = self.lane_cell.val();
-        self.lane_hi.bin.next = self.lane_cell.val();
-        self.lane_lo.in_valid_range.next = (self.lane_in_bin.q.val() >= self.valid_lo.val())
-            & (self.lane_in_bin.q.val() <= self.valid_hi.val());
-        self.lane_hi.in_valid_range.next = (self.lane_in_bin.q.val() >= self.valid_lo.val())
-            & (self.lane_in_bin.q.val() <= self.valid_hi.val());
-        self.lane_lo.shift_in.next = 0.into();
-        self.lane_hi.shift_in.next = 0.into();
-        // Both lanes' maxima start from zero as the scan begins.
-        self.lane_lo.shift_en.next = self.sequencer.start_maxima.val();
-        self.lane_hi.shift_en.next = self.sequencer.start_maxima.val();
-        // Reduce: the larger of the two lanes' maxima.
-        if self.sequencer.phase.val() == Phase::Reduce {
-            self.global_max.d.next = self.lane_lo.max_vote.val();
-            if self.lane_hi.max_vote.val() > self.lane_lo.max_vote.val() {
-                self.global_max.d.next = self.lane_hi.max_vote.val();
-            }
-        }
 
         if self.pix_valid.val() & !self.can_take.val() {
             self.overrun_flag.d.next = true;
@@ -557,11 +404,11 @@ impl Logic for FrontHalf {
         self.busy.next = self.sequencer.phase.val() != Phase::Vote;
         self.threshold.next = self.otsu.threshold.val();
         self.frame_done.next = self.sequencer.frame_done.val();
-        self.max_vote.next = self.global_max.q.val();
+        self.max_vote.next = self.lanes.max_vote.val();
         self.overrun.next = self.overrun_flag.q.val();
-        self.scan_outer_now.next = self.lane_in_valid.q.val() & self.lane_in_outer.q.val();
-        self.scan_bin.next = self.lane_in_bin.q.val();
-        self.scan_upper.next = self.lane_in_upper.q.val();
+        self.scan_outer_now.next = self.lanes.scan_outer_now.val();
+        self.scan_bin.next = self.lanes.scan_bin.val();
+        self.scan_upper.next = self.lanes.scan_upper.val();
         self.scan_slot.next = self.sequencer.slot.val();
     }
 }

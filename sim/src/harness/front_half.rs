@@ -37,8 +37,8 @@ pub fn record_scan(uut: &FrontHalf, spaces: &mut HoughSpaces, combined: &mut Hou
     let (half, bins) = (uut.slices.len(), spaces.inner.bins);
     let slot = uut.scan_slot.val().index();
     let lanes = [
-        (slot, &uut.lane_lo),
-        (slot + uut.lower_slices(), &uut.lane_hi),
+        (slot, &uut.lanes.lane_lo),
+        (slot + uut.lower_slices(), &uut.lanes.lane_hi),
     ];
     for (slice, lane) in lanes.into_iter().filter(|(s, _)| *s < half) {
         if uut.scan_outer_now.val() {
