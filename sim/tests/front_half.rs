@@ -210,7 +210,7 @@ use perch_hdl::front_half::lanes::ScanLanes;
 use perch_hdl::OUTER_BASE;
 use perch_sim::model::hough::{HoughSpace, HoughSpaces};
 use rand_chacha::ChaCha8Rng;
-use std::collections::BTreeSet;
+use std::collections::{BTreeSet, VecDeque};
 
 #[test]
 fn bank_addresses_are_the_layouts_cells_for_the_scan_the_port_and_the_clear() {
@@ -303,18 +303,19 @@ fn scan_lanes_write_the_models_combined_cells_and_keep_the_larger_maximum() {
         tick(&mut l, |l| &mut l.clock);
         l.start_maxima.next = false;
         // The sequencer's reads (each bin's inner cell, then its outer), the
-        // banks' data a clock after each read.
+        // banks' data (registered after the multiplexers) two clocks after each.
         let reads: Vec<Option<(usize, bool)>> = (0..2 * bins)
             .map(|r| Some((r / 2, r % 2 == 1)))
             .chain([None; 6])
             .collect();
-        let mut last = None;
+        let mut earlier: VecDeque<Option<(usize, bool)>> = VecDeque::from([None, None]);
         let mut writes = [vec![], vec![]];
         for read in reads {
             l.read_valid.next = read.is_some();
             let (bin, outer) = read.unwrap_or((0, false));
             l.read_bin.next = (bin as u64).to_bits();
             l.read_outer.next = outer;
+            let last = earlier.pop_front().unwrap();
             let data = |n: usize| match last {
                 Some((b, false)) => spaces.inner.get(n, b) as u64,
                 Some((b, true)) => spaces.outer.get(n, b) as u64,
@@ -322,7 +323,7 @@ fn scan_lanes_write_the_models_combined_cells_and_keep_the_larger_maximum() {
             };
             l.data_lo.next = data(0).to_bits();
             l.data_hi.next = data(lower).to_bits();
-            last = read;
+            earlier.push_back(read);
             assert!(simulate(&mut l, 100));
             for (lane, (en, addr, d)) in [
                 (l.w_lo_en.val(), l.w_lo_addr.val(), l.w_lo_data.val()),

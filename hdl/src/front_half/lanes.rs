@@ -16,7 +16,9 @@ pub struct ScanLanes {
     pub read_outer: Signal<In, Bit>,
     pub read_upper: Signal<In, Bit>,
     pub read_bin: Signal<In, Bits<BANK_ADDR_BITS>>,
-    /// The read multiplexers' data, a clock after the slices' read register.
+    /// The read multiplexers' data, registered: two clocks after the sequencer
+    /// names the read (a register in the parent, where the multiplexers are:
+    /// rust-hdl sees a loop through a child block's inputs and outputs).
     pub data_lo: Signal<In, Bits<COUNT_BITS>>,
     pub data_hi: Signal<In, Bits<COUNT_BITS>>,
     /// Both maxima start from zero (the scan begins).
@@ -48,14 +50,11 @@ pub struct ScanLanes {
     data2_upper: DFF<Bit>,
     data2_bin: DFF<Bits<BANK_ADDR_BITS>>,
     /// The same a clock later, with the banks' data registered after the read
-    /// multiplexer: what the lanes work on (a pipeline stage between the
-    /// block RAMs' outputs and the lanes' write-back).
+    /// multiplexer (`data_lo`, `data_hi`): what the lanes work on.
     lane_in_valid: DFF<Bit>,
     lane_in_outer: DFF<Bit>,
     lane_in_upper: DFF<Bit>,
     lane_in_bin: DFF<Bits<BANK_ADDR_BITS>>,
-    lane_in_lo: DFF<Bits<COUNT_BITS>>,
-    lane_in_hi: DFF<Bits<COUNT_BITS>>,
     global_max: DFF<Bits<COUNT_BITS>>,
     lane_cell: Signal<Local, Bits<SLICE_ADDR_BITS>>,
     in_range: Signal<Local, Bit>,
@@ -100,8 +99,6 @@ impl ScanLanes {
             lane_in_outer: Default::default(),
             lane_in_upper: Default::default(),
             lane_in_bin: Default::default(),
-            lane_in_lo: Default::default(),
-            lane_in_hi: Default::default(),
             global_max: Default::default(),
             lane_cell: Default::default(),
             in_range: Default::default(),
@@ -126,8 +123,6 @@ impl Logic for ScanLanes {
             lane_in_outer,
             lane_in_upper,
             lane_in_bin,
-            lane_in_lo,
-            lane_in_hi,
             global_max
         );
         self.data2_valid.d.next = self.read_valid.val();
@@ -138,8 +133,6 @@ impl Logic for ScanLanes {
         self.lane_in_outer.d.next = self.data2_outer.q.val();
         self.lane_in_upper.d.next = self.data2_upper.q.val();
         self.lane_in_bin.d.next = self.data2_bin.q.val();
-        self.lane_in_lo.d.next = self.data_lo.val();
-        self.lane_in_hi.d.next = self.data_hi.val();
 
         // The two lanes, in step: the same cell of their own slices.
         self.lane_cell.next = bit_cast::<SLICE_ADDR_BITS, BANK_ADDR_BITS>(self.lane_in_bin.q.val());
@@ -160,8 +153,8 @@ impl Logic for ScanLanes {
         self.lane_hi.bin.next = self.lane_cell.val();
         self.lane_lo.in_valid_range.next = self.in_range.val();
         self.lane_hi.in_valid_range.next = self.in_range.val();
-        self.lane_lo.read_data.next = self.lane_in_lo.q.val();
-        self.lane_hi.read_data.next = self.lane_in_hi.q.val();
+        self.lane_lo.read_data.next = self.data_lo.val();
+        self.lane_hi.read_data.next = self.data_hi.val();
         self.lane_lo.shift_in.next = 0.into();
         self.lane_hi.shift_in.next = 0.into();
         self.lane_lo.shift_en.next = self.start_maxima.val();

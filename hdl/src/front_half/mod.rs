@@ -165,6 +165,11 @@ pub struct FrontHalf {
     /// `can_take`, registered: computed from the next clock's phase, pixel
     /// and Otsu state, so that the capture FIFO's read starts at a register.
     can_take_r: DFF<Bit>,
+    /// The banks' data registered after the read multiplexers: what the lanes
+    /// work on (a pipeline stage between the block RAMs' outputs and the
+    /// lanes' write-back).
+    lane_in_lo: DFF<Bits<COUNT_BITS>>,
+    lane_in_hi: DFF<Bits<COUNT_BITS>>,
     /// A pixel of an open frame is in the binarizer's register.
     counting: DFF<Bit>,
     overrun_flag: DFF<Bit>,
@@ -225,6 +230,8 @@ impl FrontHalf {
             inner_cover: InnerCover::new(p),
             took: Default::default(),
             can_take_r: Default::default(),
+            lane_in_lo: Default::default(),
+            lane_in_hi: Default::default(),
             counting: Default::default(),
             overrun_flag: Default::default(),
             can_take: Default::default(),
@@ -259,6 +266,8 @@ impl Logic for FrontHalf {
             mux_hi,
             ext_hi,
             ext_reg,
+            lane_in_lo,
+            lane_in_hi,
             counting,
             overrun_flag
         );
@@ -319,8 +328,8 @@ impl Logic for FrontHalf {
         self.lanes.read_outer.next = self.sequencer.read_outer.val();
         self.lanes.read_upper.next = self.sequencer.read_upper.val();
         self.lanes.read_bin.next = self.sequencer.read_bin.val();
-        self.lanes.data_lo.next = self.mux_data_lo.val();
-        self.lanes.data_hi.next = self.mux_data_hi.val();
+        self.lanes.data_lo.next = self.lane_in_lo.q.val();
+        self.lanes.data_hi.next = self.lane_in_hi.q.val();
         self.lanes.start_maxima.next = self.sequencer.start_maxima.val();
         self.lanes.reduce.next = self.sequencer.phase.val() == Phase::Reduce;
         self.lanes.clearing.next = self.clearing.val();
@@ -380,6 +389,8 @@ impl Logic for FrontHalf {
                 self.mux_data_hi.next = self.slices[i].read_data.val();
             }
         }
+        self.lane_in_lo.d.next = self.mux_data_lo.val();
+        self.lane_in_hi.d.next = self.mux_data_hi.val();
         self.ext_hi.d.next = self.ext_slice.val() >= self.lower_count.val();
         self.ext_reg.d.next = self.mux_data_lo.val();
         if self.ext_hi.q.val() {
