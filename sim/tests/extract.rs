@@ -504,7 +504,7 @@ fn cell_neighbours_are_each_cell_in_rows_n_minus_1_n_and_n_plus_1() {
             b.ext_data.next = arriving.map_or(0, |c| row[c]).to_bits();
             settle(&mut b);
             if b.valid.val() {
-                let bin = b.cell.val().index();
+                let bin = b.at_bin.val().index();
                 assert_eq!(Some(bin), arriving, "the data stage's cell is the arriving one");
                 let got = [b.above.val(), b.here.val(), b.below.val()];
                 let want = [

@@ -179,7 +179,7 @@ impl Logic for Extractor {
         self.cells.threshold.next = self.thr.q.val();
 
         // Row n's runs, its winner, and the global rules at the row's end.
-        self.runs.bin.next = self.cells.cell.val();
+        self.runs.bin.next = self.cells.at_bin.val();
         self.runs.above.next = self.cells.above.val();
         self.runs.here.next = self.cells.here.val();
         self.runs.below.next = self.cells.below.val();
@@ -231,7 +231,7 @@ impl Logic for Extractor {
                 }
             }
             ExtractState::Pass => {
-                if self.cells.valid.val() & (self.cells.cell.val() == 0) {
+                if self.cells.valid.val() & (self.cells.at_bin.val() == 0) {
                     self.drain.d.next = 4.into();
                     self.state.d.next = ExtractState::CloseRun;
                 }

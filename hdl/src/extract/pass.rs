@@ -152,9 +152,9 @@ pub struct CellNeighbours {
     /// The port's count for the cell issued `EXT_LATENCY` clocks ago.
     pub ext_data: Signal<In, Bits<COUNT_BITS>>,
     pub threshold: Signal<In, Bits<COUNT_BITS>>,
-    /// The data stage: its cell, and that cell in rows n−1, n and n+1.
+    /// The data stage: its bin, and that cell in rows n−1, n and n+1.
     pub valid: Signal<Out, Bit>,
-    pub cell: Signal<Out, Bits<BANK_ADDR_BITS>>,
+    pub at_bin: Signal<Out, Bits<BANK_ADDR_BITS>>,
     pub above: Signal<Out, Bit>,
     pub here: Signal<Out, Bit>,
     pub below: Signal<Out, Bit>,
@@ -181,7 +181,7 @@ impl Default for CellNeighbours {
             ext_data: Default::default(),
             threshold: Default::default(),
             valid: Default::default(),
-            cell: Default::default(),
+            at_bin: Default::default(),
             above: Default::default(),
             here: Default::default(),
             below: Default::default(),
@@ -229,7 +229,7 @@ impl Logic for CellNeighbours {
             self.line_buffer.write_data.next = 1.into();
         }
         self.valid.next = self.d_valid.q.val();
-        self.cell.next = self.d_cell.q.val();
+        self.at_bin.next = self.d_cell.q.val();
         self.above.next = self.line_buffer.read_data.val().get_bit(1);
         self.here.next = self.set_here.val();
         self.below.next = self.set_below.val();

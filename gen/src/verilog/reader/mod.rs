@@ -12,6 +12,7 @@
 //! statements in `expr`.
 
 pub(crate) mod expr;
+mod keywords;
 
 use super::paths::HierPath;
 use super::wrapper::CORE_INSTANCE;
@@ -132,6 +133,30 @@ pub(crate) fn declaration(line: &str) -> Option<Decl> {
         width,
         memory: name.len() < rest.len(),
     })
+}
+
+/// Every module, instance, port, net and localparam of `text` named with a
+/// word Verilog or SystemVerilog reserves, as `module: name`.
+pub(crate) fn reserved_names(text: &str) -> Vec<String> {
+    let mut found = vec![];
+    for m in modules(text) {
+        for line in m.text.lines() {
+            let mut names: Vec<String> = [module_head(line), instance(line).map(|(_, i)| i)]
+                .into_iter()
+                .flatten()
+                .chain(localparam_name(line))
+                .map(str::to_string)
+                .collect();
+            names.extend(declaration(line).map(|d| d.name));
+            names.dedup();
+            for name in names {
+                if keywords::RESERVED.contains(&name.as_str()) {
+                    found.push(format!("{}: {name}", m.name));
+                }
+            }
+        }
+    }
+    found
 }
 
 /// The name a `localparam` line declares, sized or not.
@@ -344,4 +369,29 @@ fn normalize(line: &str) -> String {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod reserved_tests {
+    use super::reserved_names;
+    use perch_hdl::{Controller, Params, ThresholdMode};
+
+    /// Verilator and yosys refuse a block port named `cell` or `begin` with
+    /// a syntax error far from its cause; this names it.
+    #[test]
+    fn no_emitted_name_is_a_reserved_word_and_one_that_is_is_named() {
+        let mut p = Params::default();
+        p.binarize.mode = ThresholdMode::Otsu;
+        p.yaw.controller = Controller::Pid;
+        p.validate().unwrap();
+        for p in [Params::default(), p] {
+            let v = crate::verilog::emit(&p);
+            assert_eq!(reserved_names(&v), Vec::<String>::new());
+        }
+        let twin = "module perch_run(clock,cell);\n    input wire  clock;\n    output reg  [8:0] cell;\n    localparam  begin = 1'b1;\nendmodule\n";
+        assert_eq!(
+            reserved_names(twin),
+            ["perch_run: cell", "perch_run: begin"]
+        );
+    }
 }
