@@ -295,3 +295,134 @@ fn the_threshold_choice_is_the_models_split_or_fallback() {
         seen[1]
     );
 }
+
+// ---- The histogram and the pass's sums ----
+
+use perch_hdl::otsu::histogram::Histogram as HistogramRam;
+use perch_hdl::otsu::sums::PassSums;
+use perch_hdl::OTSU_BINS;
+use perch_sim::model::otsu::{candidates, mean_bin};
+
+/// A frame's Y10 values bunched in two groups, so that bins are shared.
+fn random_levels(rng: &mut ChaCha8Rng, pixels: usize) -> Vec<u16> {
+    (0..pixels)
+        .map(|_| {
+            let centre = if rng.gen_bool(0.3) { 200 } else { 700 };
+            (centre + rng.gen_range(-150i32..150)) as u16
+        })
+        .collect()
+}
+
+#[test]
+fn the_histogram_counts_the_models_bins_and_is_empty_behind_the_pass() {
+    let p = otsu_params();
+    let mut rng = ChaCha8Rng::seed_from_u64(19);
+    let mut b = HistogramRam::new(&p);
+    b.connect_all();
+    for frame in 0..2 {
+        let levels = random_levels(&mut rng, 3000);
+        // A pixel at most every other clock, as the front half gives them.
+        for &y in &levels {
+            b.y10.next = (y as u64).to_bits();
+            b.count_pixel.next = true;
+            tick(&mut b, |b| &mut b.clock);
+            b.count_pixel.next = false;
+            tick(&mut b, |b| &mut b.clock);
+        }
+        let model = Histogram::of(&Frame {
+            width: levels.len(),
+            height: 1,
+            y: levels.clone(),
+        });
+        let (n, s) = model.totals();
+        assert_eq!(value_of(b.count.val()), n, "frame {frame}: N");
+        assert_eq!(value_of(b.total.val()), s, "frame {frame}: S");
+        b.restart.next = true;
+        tick(&mut b, |b| &mut b.clock);
+        b.restart.next = false;
+        assert_eq!(value_of(b.count.val()), 0);
+        // The pass: read, take, h(t) on the next clock.
+        let mut occupied = 0;
+        for t in 0..OTSU_BINS {
+            b.t.next = (t as u64).to_bits();
+            b.read.next = true;
+            tick(&mut b, |b| &mut b.clock);
+            b.read.next = false;
+            b.take.next = true;
+            tick(&mut b, |b| &mut b.clock);
+            b.take.next = false;
+            assert!(simulate(&mut b, 100));
+            assert_eq!(value_of(b.h.val()) as u32, model.bins[t], "frame {frame}, bin {t}");
+            occupied += (model.bins[t] > 0) as usize;
+        }
+        assert!(occupied > 100, "{occupied} bins with pixels");
+    }
+}
+
+#[test]
+fn the_pass_sums_are_the_models_d_den_and_mean_bin_by_bin() {
+    let p = otsu_params();
+    let range = candidates(&p);
+    let mut rng = ChaCha8Rng::seed_from_u64(20);
+    for trial in 0..3 {
+        let levels = random_levels(&mut rng, 20_000 + 50_000 * trial);
+        let model = Histogram::of(&Frame {
+            width: levels.len(),
+            height: 1,
+            y: levels,
+        });
+        let (n, s) = model.totals();
+        let mut b = PassSums::default();
+        b.connect_all();
+        b.count.next = (n as u64).to_bits();
+        b.total.next = (s as u64).to_bits();
+        b.begin.next = true;
+        tick(&mut b, |b| &mut b.clock);
+        b.begin.next = false;
+        let (mut w0, mut s0) = (0u128, 0u128);
+        let mut compared = 0;
+        for (t, &h) in model.bins.iter().enumerate() {
+            b.t.next = (t as u64).to_bits();
+            b.h.next = (h as u64).to_bits();
+            b.add_bin.next = true;
+            tick(&mut b, |b| &mut b.clock);
+            b.add_bin.next = false;
+            (w0, s0) = (w0 + h as u128, s0 + t as u128 * h as u128);
+            if t <= *range.end() {
+                let wait = |b: &mut PassSums, busy: fn(&PassSums) -> bool| loop {
+                    assert!(simulate(b, 100));
+                    if !busy(b) {
+                        break;
+                    }
+                    tick(b, |b| &mut b.clock);
+                };
+                b.products.next = true;
+                tick(&mut b, |b| &mut b.clock);
+                b.products.next = false;
+                wait(&mut b, |b| b.products_busy.val());
+                b.accumulate.next = true;
+                tick(&mut b, |b| &mut b.clock);
+                b.accumulate.next = false;
+                b.square.next = true;
+                tick(&mut b, |b| &mut b.clock);
+                b.square.next = false;
+                wait(&mut b, |b| b.square_busy.val());
+                b.keep_square.next = true;
+                tick(&mut b, |b| &mut b.clock);
+                b.keep_square.next = false;
+                assert!(simulate(&mut b, 100));
+                let d = (n * s0).abs_diff(s * w0);
+                assert_eq!(value_of(b.d_abs.val()), d, "trial {trial}, bin {t}: |d|");
+                assert_eq!(value_of(b.d2.val()), d * d, "bin {t}: d²");
+                assert_eq!(value_of(b.den.val()), w0 * (n - w0), "bin {t}: den");
+                compared += 1;
+            }
+            b.next_bin.next = true;
+            tick(&mut b, |b| &mut b.clock);
+            b.next_bin.next = false;
+        }
+        assert_eq!(compared, range.end() + 1);
+        assert!(simulate(&mut b, 100));
+        assert_eq!(b.mean_t.val().index(), mean_bin(&model), "trial {trial}: the mean bin");
+    }
+}

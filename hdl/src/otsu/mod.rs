@@ -19,24 +19,27 @@
 //! only a whole frame's result is taken (`commit`). Reset returns the
 //! threshold to the static one and voids a running pass's result.
 //!
-//! Here: the histogram and the pass's sums; in `choice`, the best split
-//! and the threshold chosen from it.
+//! Here: the pass's sequence; in `histogram`, the histogram; in `sums`,
+//! the pass's sums bin by bin; in `choice`, the best split and the
+//! threshold chosen from it.
 
 pub mod choice;
+pub mod histogram;
+pub mod sums;
 
-use crate::arith::{sign_bit, zero, WideMultiplier};
 use crate::layout::{OTSU_BINS, OTSU_BIN_BITS, OTSU_BIN_SHIFT, OTSU_COUNT_BITS};
 use crate::params::{Params, ThresholdMode};
 use choice::{BestSplit, ThresholdChoice};
+use histogram::Histogram;
 use rust_hdl::prelude::*;
+use sums::PassSums;
 
 /// Widths of the pass: |A| < 2^27, |d| < 2^46, den < 2^36, d²·den < 2^128.
-const A_BITS: usize = 28;
+pub const A_BITS: usize = 28;
 pub const D_BITS: usize = 47;
 pub const D2_BITS: usize = 92;
 pub const DEN_BITS: usize = 36;
 pub const CROSS_BITS: usize = 128;
-const SUM_BITS: usize = 27;
 
 #[derive(Copy, Clone, Debug, PartialEq, LogicState)]
 pub enum OtsuState {
@@ -99,48 +102,19 @@ pub struct Otsu {
     /// `used` could be trusted.
     pub used_trusted: Signal<Out, Bit>,
 
-    hist: RAM<Bits<OTSU_COUNT_BITS>, OTSU_BIN_BITS>,
-    mul_ha: WideMultiplier<A_BITS, OTSU_COUNT_BITS, D_BITS>,
-    mul_den: WideMultiplier<OTSU_COUNT_BITS, OTSU_COUNT_BITS, 38>,
-    mul_sq: WideMultiplier<D_BITS, D_BITS, 94>,
+    hist: Histogram,
+    sums: PassSums,
     best: BestSplit,
     choice: ThresholdChoice,
-
     state: DFF<OtsuState>,
-    inc_pending: DFF<Bit>,
-    inc_bin: DFF<Bits<OTSU_BIN_BITS>>,
-    n_count: DFF<Bits<OTSU_COUNT_BITS>>,
-    s_total: DFF<Bits<SUM_BITS>>,
-    n: DFF<Bits<OTSU_COUNT_BITS>>,
-    a: DFF<Bits<A_BITS>>,
-    d: DFF<Bits<D_BITS>>,
-    w0: DFF<Bits<OTSU_COUNT_BITS>>,
-    den: DFF<Bits<DEN_BITS>>,
-    d_abs: DFF<Bits<D_BITS>>,
-    d2: DFF<Bits<D2_BITS>>,
     t: DFF<Bits<OTSU_BIN_BITS>>,
     commit_flag: DFF<Bit>,
     done_reg: DFF<Bit>,
-    /// The first bin with A(t) ≥ 0, and whether it has been passed.
-    mean_t: DFF<Bits<OTSU_BIN_BITS>>,
-    mean_seen: DFF<Bit>,
-    /// h(t), registered: the block RAM's output has no time to spare.
-    h_r: DFF<Bits<OTSU_COUNT_BITS>>,
-
-    bin: Signal<Local, Bits<OTSU_BIN_BITS>>,
-    h: Signal<Local, Bits<OTSU_COUNT_BITS>>,
-    a_abs: Signal<Local, Bits<A_BITS>>,
-    d_new: Signal<Local, Bits<D_BITS>>,
-    d_now_abs: Signal<Local, Bits<D_BITS>>,
 
     enabled: Constant<Bit>,
     t_lo: Constant<Bits<OTSU_BIN_BITS>>,
     t_hi: Constant<Bits<OTSU_BIN_BITS>>,
     last_bin: Constant<Bits<OTSU_BIN_BITS>>,
-    sign_a: Constant<Bits<A_BITS>>,
-    sign_d: Constant<Bits<D_BITS>>,
-    zero_a: Constant<Bits<A_BITS>>,
-    zero_d: Constant<Bits<D_BITS>>,
 }
 
 impl Otsu {
@@ -161,43 +135,18 @@ impl Otsu {
             used: Default::default(),
             trusted: Default::default(),
             used_trusted: Default::default(),
+            hist: Histogram::new(p),
+            sums: Default::default(),
             best: Default::default(),
             choice: ThresholdChoice::new(p),
-            hist: RAM::from((0..OTSU_BINS).map(|_| Bits::<OTSU_COUNT_BITS>::from(0u64))),
-            mul_ha: Default::default(),
-            mul_den: Default::default(),
-            mul_sq: Default::default(),
             state: Default::default(),
-            inc_pending: Default::default(),
-            inc_bin: Default::default(),
-            n_count: Default::default(),
-            s_total: Default::default(),
-            n: Default::default(),
-            a: Default::default(),
-            d: Default::default(),
-            w0: Default::default(),
-            den: Default::default(),
-            d_abs: Default::default(),
-            d2: Default::default(),
             t: Default::default(),
             commit_flag: Default::default(),
             done_reg: Default::default(),
-            mean_t: Default::default(),
-            mean_seen: Default::default(),
-            h_r: Default::default(),
-            bin: Default::default(),
-            h: Default::default(),
-            a_abs: Default::default(),
-            d_new: Default::default(),
-            d_now_abs: Default::default(),
             enabled: Constant::new(b.mode == ThresholdMode::Otsu),
             t_lo: Constant::new(bin(b.otsu_min)),
             t_hi: Constant::new(bin(b.otsu_max)),
             last_bin: Constant::new(((OTSU_BINS - 1) as u64).to_bits()),
-            sign_a: sign_bit(),
-            sign_d: sign_bit(),
-            zero_a: zero(),
-            zero_d: zero(),
         }
     }
 }
@@ -205,68 +154,46 @@ impl Otsu {
 impl Logic for Otsu {
     #[hdl_gen]
     fn update(&mut self) {
-        dff_setup!(
-            self,
-            clock,
-            state,
-            inc_pending,
-            inc_bin,
-            n_count,
-            s_total,
-            n,
-            a,
-            d,
-            w0,
-            den,
-            d_abs,
-            d2,
-            t,
-            commit_flag,
-            done_reg,
-            mean_t,
-            mean_seen,
-            h_r
-        );
-        self.hist.read_clock.next = self.clock.val();
-        self.hist.write_clock.next = self.clock.val();
-        self.mul_ha.clock.next = self.clock.val();
-        self.mul_den.clock.next = self.clock.val();
-        self.mul_sq.clock.next = self.clock.val();
+        dff_setup!(self, clock, state, t, commit_flag, done_reg);
+        self.hist.clock.next = self.clock.val();
+        self.sums.clock.next = self.clock.val();
         self.best.clock.next = self.clock.val();
         self.choice.clock.next = self.clock.val();
 
-        self.bin.next = bit_cast::<OTSU_BIN_BITS, 10>(self.y10.val() >> 2);
-        self.h.next = 0.into();
-        if self.enabled.val() {
-            self.h.next = self.hist.read_data.val();
-        }
-        if self.state.q.val() == OtsuState::Data {
-            self.h_r.d.next = self.h.val();
-        }
-        self.a_abs.next = self.a.q.val();
-        if (self.a.q.val() & self.sign_a.val()).any() {
-            self.a_abs.next = self.zero_a.val() - self.a.q.val();
-        }
-        self.d_new.next = self.d.q.val() + self.mul_ha.product.val();
-        if (self.a.q.val() & self.sign_a.val()).any() {
-            self.d_new.next = self.d.q.val() - self.mul_ha.product.val();
-        }
-        self.d_now_abs.next = self.d.q.val();
-        if (self.d.q.val() & self.sign_d.val()).any() {
-            self.d_now_abs.next = self.zero_d.val() - self.d.q.val();
-        }
+        // The histogram: pixels between passes; in a pass, bin t read and taken.
+        // Each child input is assigned once: a glitch into a child whose
+        // outputs come back here would run an event simulator forever.
+        self.hist.count_pixel.next = (self.state.q.val() == OtsuState::Idle) & self.pix_valid.val();
+        self.hist.y10.next = self.y10.val();
+        self.hist.restart.next = self.state.q.val() == OtsuState::Latch;
+        self.hist.read.next = self.state.q.val() == OtsuState::Read;
+        self.hist.take.next = self.state.q.val() == OtsuState::Data;
+        self.hist.t.next = self.t.q.val();
+
+        // The sums, bin by bin.
+        self.sums.begin.next = self.state.q.val() == OtsuState::Latch;
+        self.sums.count.next = self.hist.count.val();
+        self.sums.total.next = self.hist.total.val();
+        self.sums.h.next = self.hist.h.val();
+        self.sums.t.next = self.t.q.val();
+        self.sums.add_bin.next = self.state.q.val() == OtsuState::Sum;
+        self.sums.products.next = self.state.q.val() == OtsuState::Products;
+        self.sums.accumulate.next =
+            (self.state.q.val() == OtsuState::Accumulate) & !self.sums.products_busy.val();
+        self.sums.square.next = self.state.q.val() == OtsuState::StartSquare;
+        self.sums.keep_square.next =
+            (self.state.q.val() == OtsuState::Square) & !self.sums.square_busy.val();
+        self.sums.next_bin.next = self.state.q.val() == OtsuState::Next;
 
         // The best split, and the threshold chosen from it.
         self.best.clear.next = self.state.q.val() == OtsuState::Latch;
-        // Each child input assigned once: a glitch into a child whose
-        // outputs come back here would run an event simulator forever.
-        self.best.start.next = (self.state.q.val() == OtsuState::Square) & !self.mul_sq.busy.val();
+        self.best.start.next = self.sums.keep_square.val();
         self.best.decide.next = self.state.q.val() == OtsuState::Cross;
         self.best.t.next = self.t.q.val();
-        self.best.square.next = bit_cast::<D2_BITS, 94>(self.mul_sq.product.val());
-        self.best.d_abs.next = self.d_abs.q.val();
-        self.best.d2.next = self.d2.q.val();
-        self.best.den.next = self.den.q.val();
+        self.best.square.next = self.sums.square_now.val();
+        self.best.d_abs.next = self.sums.d_abs.val();
+        self.best.d2.next = self.sums.d2.val();
+        self.best.den.next = self.sums.den.val();
         self.choice.reset.next = self.reset.val();
         self.choice.latch_used.next = (self.state.q.val() == OtsuState::Idle) & self.start.val();
         self.choice.guard_start.next =
@@ -279,35 +206,11 @@ impl Logic for Otsu {
         self.choice.best_last.next = self.best.best_last.val();
         self.choice.best_d_abs.next = self.best.best_d_abs.val();
         self.choice.best_den.next = self.best.best_den.val();
-        self.choice.mean_t.next = self.mean_t.q.val();
+        self.choice.mean_t.next = self.sums.mean_t.val();
 
-        // Defaults: the histogram counts pixels (read now, +1 written next clock).
-        self.hist.read_address.next = self.bin.val();
-        // (Never written in static mode, so synthesis removes the histogram.)
-        self.hist.write_enable.next = self.inc_pending.q.val() & self.enabled.val();
-        self.hist.write_address.next = self.inc_bin.q.val();
-        self.hist.write_data.next = self.h.val() + 1;
-        self.inc_pending.d.next = false;
         self.done_reg.d.next = false;
-        self.mul_ha.start.next = false;
-        self.mul_den.start.next = false;
-        self.mul_sq.start.next = false;
-        self.mul_ha.a.next = self.a_abs.val();
-        self.mul_ha.b.next = self.h_r.q.val();
-        self.mul_den.a.next = self.w0.q.val();
-        self.mul_den.b.next = self.n.q.val() - self.w0.q.val();
-        self.mul_sq.a.next = self.d_now_abs.val();
-        self.mul_sq.b.next = self.d_now_abs.val();
-
         match self.state.q.val() {
             OtsuState::Idle => {
-                if self.pix_valid.val() & self.enabled.val() {
-                    self.inc_pending.d.next = true;
-                    self.inc_bin.d.next = self.bin.val();
-                    self.n_count.d.next = self.n_count.q.val() + 1;
-                    self.s_total.d.next =
-                        self.s_total.q.val() + bit_cast::<SUM_BITS, OTSU_BIN_BITS>(self.bin.val());
-                }
                 if self.start.val() & self.enabled.val() {
                     self.state.d.next = OtsuState::Latch;
                     self.commit_flag.d.next = self.commit.val();
@@ -315,50 +218,26 @@ impl Logic for Otsu {
             }
             OtsuState::Latch => {
                 // The last pixel's count is written this clock; reading starts next.
-                self.n.d.next = self.n_count.q.val();
-                self.a.d.next =
-                    self.zero_a.val() - bit_cast::<A_BITS, SUM_BITS>(self.s_total.q.val());
-                self.n_count.d.next = 0.into();
-                self.s_total.d.next = 0.into();
-                self.d.d.next = 0.into();
-                self.w0.d.next = 0.into();
                 self.t.d.next = 0.into();
-                self.mean_t.d.next = 0.into();
-                self.mean_seen.d.next = false;
                 self.state.d.next = OtsuState::Read;
             }
             OtsuState::Read => {
-                self.hist.read_address.next = self.t.q.val();
                 self.state.d.next = OtsuState::Data;
             }
             OtsuState::Data => {
-                // h(t) is here: zero its bin behind the read.
-                self.hist.write_enable.next = self.enabled.val();
-                self.hist.write_address.next = self.t.q.val();
-                self.hist.write_data.next = 0.into();
                 self.state.d.next = OtsuState::Sum;
             }
             OtsuState::Sum => {
-                self.w0.d.next = self.w0.q.val() + self.h_r.q.val();
-                // A(t) = N·t − S: the first t where it is not negative.
-                if !self.mean_seen.q.val() & !(self.a.q.val() & self.sign_a.val()).any() {
-                    self.mean_t.d.next = self.t.q.val();
-                    self.mean_seen.d.next = true;
-                }
                 self.state.d.next = OtsuState::Next;
                 if self.t.q.val() <= self.t_hi.val() {
                     self.state.d.next = OtsuState::Products;
                 }
             }
             OtsuState::Products => {
-                self.mul_ha.start.next = true;
-                self.mul_den.start.next = true;
                 self.state.d.next = OtsuState::Accumulate;
             }
             OtsuState::Accumulate => {
-                if !self.mul_ha.busy.val() & !self.mul_den.busy.val() {
-                    self.d.d.next = self.d_new.val();
-                    self.den.d.next = bit_cast::<DEN_BITS, 38>(self.mul_den.product.val());
+                if self.sums.accumulate.val() {
                     self.state.d.next = OtsuState::Next;
                     if self.t.q.val() >= self.t_lo.val() {
                         self.state.d.next = OtsuState::StartSquare;
@@ -366,13 +245,10 @@ impl Logic for Otsu {
                 }
             }
             OtsuState::StartSquare => {
-                self.d_abs.d.next = self.d_now_abs.val();
-                self.mul_sq.start.next = true;
                 self.state.d.next = OtsuState::Square;
             }
             OtsuState::Square => {
-                if !self.mul_sq.busy.val() {
-                    self.d2.d.next = bit_cast::<D2_BITS, 94>(self.mul_sq.product.val());
+                if self.sums.keep_square.val() {
                     self.state.d.next = OtsuState::Cross;
                 }
             }
@@ -382,8 +258,6 @@ impl Logic for Otsu {
                 }
             }
             OtsuState::Next => {
-                self.a.d.next =
-                    self.a.q.val() + bit_cast::<A_BITS, OTSU_COUNT_BITS>(self.n.q.val());
                 self.t.d.next = self.t.q.val() + 1;
                 self.state.d.next = OtsuState::Read;
                 if self.t.q.val() == self.last_bin.val() {
