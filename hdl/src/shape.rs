@@ -84,25 +84,12 @@ pub struct ShapeCheck {
     p3_r: DFF<Bits<CHORD_ADDR_BITS>>,
     p4_valid: DFF<Bit>,
     p4_chord: DFF<Bits<COUNT_BITS>>,
-    // The bin's vote and chord, registered; then the tallies.
-    v_valid: DFF<Bit>,
-    v: DFF<Bits<COUNT_BITS>>,
-    c: DFF<Bits<COUNT_BITS>>,
-    pixels: DFF<Bits<SHAPE_SUM_BITS>>,
-    area: DFF<Bits<SHAPE_SUM_BITS>>,
-    bins: DFF<Bits<BANK_ADDR_BITS>>,
-    empty: DFF<Bits<BANK_ADDR_BITS>>,
-    partial: DFF<Bits<BANK_ADDR_BITS>>,
-    full: DFF<Bits<BANK_ADDR_BITS>>,
-    verdict: DFF<Bit>,
+    /// The bins' votes beside their chords, tallied and judged.
+    pub tally: BandTally,
     r_done: DFF<Bit>,
 
     issue_bin: Signal<Local, Bits<BIN_BITS>>,
-    four_v: Signal<Local, Bits<16>>,
-    three_c: Signal<Local, Bits<16>>,
     lo_shifted: Signal<Local, Bits<16>>,
-    filled: Signal<Local, Bit>,
-    even: Signal<Local, Bit>,
     chords: ROM<Bits<COUNT_BITS>, CHORD_ADDR_BITS>,
 
     k_angles: Constant<Bits<16>>,
@@ -160,23 +147,10 @@ impl ShapeCheck {
             p3_r: Default::default(),
             p4_valid: Default::default(),
             p4_chord: Default::default(),
-            v_valid: Default::default(),
-            v: Default::default(),
-            c: Default::default(),
-            pixels: Default::default(),
-            area: Default::default(),
-            bins: Default::default(),
-            empty: Default::default(),
-            partial: Default::default(),
-            full: Default::default(),
-            verdict: Default::default(),
+            tally: Default::default(),
             r_done: Default::default(),
             issue_bin: Default::default(),
-            four_v: Default::default(),
-            three_c: Default::default(),
             lo_shifted: Default::default(),
-            filled: Default::default(),
-            even: Default::default(),
             chords: ROM::<Bits<COUNT_BITS>, CHORD_ADDR_BITS>::from(chords),
             k_angles: Constant::new((p.angles() as u64).to_bits()),
             half_angles: Constant::new((p.half_angles() as u64).to_bits()),
@@ -198,8 +172,7 @@ impl Logic for ShapeCheck {
     fn update(&mut self) {
         dff_setup!(
             self, clock, state, index, rho, len, row, lo_q, lo, hi, slice, upper, bin_at, issuing,
-            drain, p1_valid, p1_r, p2_valid, p2_r, p3_valid, p3_r, p4_valid, p4_chord, v_valid, v,
-            c, pixels, area, bins, empty, partial, full, verdict, r_done
+            drain, p1_valid, p1_r, p2_valid, p2_r, p3_valid, p3_r, p4_valid, p4_chord, r_done
         );
         self.r_done.d.next = false;
 
@@ -223,36 +196,13 @@ impl Logic for ShapeCheck {
         self.p4_valid.d.next = self.p3_valid.q.val();
         self.p4_chord.d.next = self.chords.data.val();
 
-        // Data: the bin's inner vote beside its chord; then its class.
-        self.v_valid.d.next = self.p4_valid.q.val();
-        self.v.d.next = self.ext_data.val();
-        self.c.d.next = self.p4_chord.q.val();
-        self.four_v.next = bit_cast::<16, COUNT_BITS>(self.v.q.val()) << 2;
-        self.three_c.next = bit_cast::<16, COUNT_BITS>(self.c.q.val())
-            + (bit_cast::<16, COUNT_BITS>(self.c.q.val()) << 1);
-        if self.v_valid.q.val() {
-            self.pixels.d.next =
-                self.pixels.q.val() + bit_cast::<SHAPE_SUM_BITS, COUNT_BITS>(self.v.q.val());
-            self.area.d.next =
-                self.area.q.val() + bit_cast::<SHAPE_SUM_BITS, COUNT_BITS>(self.c.q.val());
-            self.bins.d.next = self.bins.q.val() + 1;
-            if self.four_v.val() < bit_cast::<16, COUNT_BITS>(self.c.q.val()) {
-                self.empty.d.next = self.empty.q.val() + 1;
-            } else if self.four_v.val() >= self.three_c.val() {
-                self.full.d.next = self.full.q.val() + 1;
-            } else {
-                self.partial.d.next = self.partial.q.val() + 1;
-            }
-        }
-
-        // The verdict: filled, or evenly half filled.
-        self.filled.next = ((self.pixels.q.val() << 2)
-            >= (self.area.q.val() + (self.area.q.val() << 1)))
-            & ((bit_cast::<16, BANK_ADDR_BITS>(self.partial.q.val()) << 2)
-                <= bit_cast::<16, BANK_ADDR_BITS>(self.bins.q.val()));
-        self.even.next = !self.empty.q.val().any()
-            & !self.full.q.val().any()
-            & ((self.pixels.q.val() + (self.pixels.q.val() << 2)) >= (self.area.q.val() << 1));
+        // Data: the bin's inner vote beside its chord, tallied; the verdict.
+        self.tally.clock.next = self.clock.val();
+        self.tally.clear.next = (self.state.q.val() == ShapeState::Idle) & self.start.val();
+        self.tally.valid.next = self.p4_valid.q.val();
+        self.tally.vote.next = self.ext_data.val();
+        self.tally.chord.next = self.p4_chord.q.val();
+        self.tally.judge.next = self.state.q.val() == ShapeState::Judge;
 
         // Band placement: arithmetic shift of lo_q by IDX_FRAC.
         self.lo_shifted.next = self.lo_q.q.val() >> self.frac_shift.val();
@@ -267,12 +217,6 @@ impl Logic for ShapeCheck {
                     self.index.d.next = self.index_q.val();
                     self.rho.d.next = self.rho_q.val();
                     self.len.d.next = self.length.val();
-                    self.pixels.d.next = 0.into();
-                    self.area.d.next = 0.into();
-                    self.bins.d.next = 0.into();
-                    self.empty.d.next = 0.into();
-                    self.partial.d.next = 0.into();
-                    self.full.d.next = 0.into();
                     self.state.d.next = ShapeState::Judge;
                     if self.found.val() {
                         self.state.d.next = ShapeState::Row;
@@ -342,10 +286,6 @@ impl Logic for ShapeCheck {
                 }
             }
             ShapeState::Judge => {
-                self.verdict.d.next = self.filled.val() | self.even.val();
-                if !self.bins.q.val().any() {
-                    self.verdict.d.next = false;
-                }
                 self.state.d.next = ShapeState::Finish;
             }
             ShapeState::Finish => {
@@ -363,6 +303,114 @@ impl Logic for ShapeCheck {
         }
         self.busy.next = self.state.q.val() != ShapeState::Idle;
         self.done.next = self.r_done.q.val();
+        self.bar_like.next = self.tally.bar_like.val();
+    }
+}
+
+/// The band's bins tallied (the model's `shape::Shape::tally`) and judged
+/// (`Shape::judge`): each bin's inner vote v beside its chord c, registered;
+/// then the sums, the empty, partial and full bins, and the verdict.
+#[derive(LogicBlock)]
+pub struct BandTally {
+    pub clock: Signal<In, Clock>,
+    /// A new band: the tallies start from zero.
+    pub clear: Signal<In, Bit>,
+    /// A bin of the band: its vote and its chord.
+    pub valid: Signal<In, Bit>,
+    pub vote: Signal<In, Bits<COUNT_BITS>>,
+    pub chord: Signal<In, Bits<COUNT_BITS>>,
+    /// Judge the bins tallied: the verdict from the next clock.
+    pub judge: Signal<In, Bit>,
+    pub bar_like: Signal<Out, Bit>,
+
+    v_valid: DFF<Bit>,
+    v: DFF<Bits<COUNT_BITS>>,
+    c: DFF<Bits<COUNT_BITS>>,
+    /// The tallies (public for the simulations to compare).
+    pub pixels: DFF<Bits<SHAPE_SUM_BITS>>,
+    pub area: DFF<Bits<SHAPE_SUM_BITS>>,
+    pub bins: DFF<Bits<BANK_ADDR_BITS>>,
+    pub empty: DFF<Bits<BANK_ADDR_BITS>>,
+    pub partial: DFF<Bits<BANK_ADDR_BITS>>,
+    pub full: DFF<Bits<BANK_ADDR_BITS>>,
+    verdict: DFF<Bit>,
+    four_v: Signal<Local, Bits<16>>,
+    three_c: Signal<Local, Bits<16>>,
+    filled: Signal<Local, Bit>,
+    even: Signal<Local, Bit>,
+}
+
+impl Default for BandTally {
+    fn default() -> BandTally {
+        BandTally {
+            clock: Default::default(),
+            clear: Default::default(),
+            valid: Default::default(),
+            vote: Default::default(),
+            chord: Default::default(),
+            judge: Default::default(),
+            bar_like: Default::default(),
+            v_valid: Default::default(),
+            v: Default::default(),
+            c: Default::default(),
+            pixels: Default::default(),
+            area: Default::default(),
+            bins: Default::default(),
+            empty: Default::default(),
+            partial: Default::default(),
+            full: Default::default(),
+            verdict: Default::default(),
+            four_v: Default::default(),
+            three_c: Default::default(),
+            filled: Default::default(),
+            even: Default::default(),
+        }
+    }
+}
+
+impl Logic for BandTally {
+    #[hdl_gen]
+    fn update(&mut self) {
+        dff_setup!(self, clock, v_valid, v, c, pixels, area, bins, empty, partial, full, verdict);
+        self.v_valid.d.next = self.valid.val();
+        self.v.d.next = self.vote.val();
+        self.c.d.next = self.chord.val();
+        self.four_v.next = bit_cast::<16, COUNT_BITS>(self.v.q.val()) << 2;
+        self.three_c.next = bit_cast::<16, COUNT_BITS>(self.c.q.val())
+            + (bit_cast::<16, COUNT_BITS>(self.c.q.val()) << 1);
+        if self.v_valid.q.val() {
+            self.pixels.d.next =
+                self.pixels.q.val() + bit_cast::<SHAPE_SUM_BITS, COUNT_BITS>(self.v.q.val());
+            self.area.d.next =
+                self.area.q.val() + bit_cast::<SHAPE_SUM_BITS, COUNT_BITS>(self.c.q.val());
+            self.bins.d.next = self.bins.q.val() + 1;
+            if self.four_v.val() < bit_cast::<16, COUNT_BITS>(self.c.q.val()) {
+                self.empty.d.next = self.empty.q.val() + 1;
+            } else if self.four_v.val() >= self.three_c.val() {
+                self.full.d.next = self.full.q.val() + 1;
+            } else {
+                self.partial.d.next = self.partial.q.val() + 1;
+            }
+        }
+        if self.clear.val() {
+            self.pixels.d.next = 0.into();
+            self.area.d.next = 0.into();
+            self.bins.d.next = 0.into();
+            self.empty.d.next = 0.into();
+            self.partial.d.next = 0.into();
+            self.full.d.next = 0.into();
+        }
+        // The verdict: filled, or evenly half filled; none without bins.
+        self.filled.next = ((self.pixels.q.val() << 2)
+            >= (self.area.q.val() + (self.area.q.val() << 1)))
+            & ((bit_cast::<16, BANK_ADDR_BITS>(self.partial.q.val()) << 2)
+                <= bit_cast::<16, BANK_ADDR_BITS>(self.bins.q.val()));
+        self.even.next = !self.empty.q.val().any()
+            & !self.full.q.val().any()
+            & ((self.pixels.q.val() + (self.pixels.q.val() << 2)) >= (self.area.q.val() << 1));
+        if self.judge.val() {
+            self.verdict.d.next = (self.filled.val() | self.even.val()) & self.bins.q.val().any();
+        }
         self.bar_like.next = self.verdict.q.val();
     }
 }

@@ -115,3 +115,64 @@ fn the_shape_check_equals_the_model_at_the_edges_of_its_rules() {
     let yes = verdicts.iter().filter(|&&v| v).count();
     assert!(yes >= 3 && verdicts.len() - yes >= 3, "{verdicts:?}");
 }
+
+// ---- The band's tally, against the model's ----
+
+use perch_hdl::shape::BandTally;
+use perch_sim::harness::tick;
+use perch_sim::model::shape::Shape;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rust_hdl::prelude::*;
+
+#[test]
+fn the_band_tally_is_the_models_bin_classes_and_verdict() {
+    let mut b = BandTally::default();
+    b.connect_all();
+    let mut rng = ChaCha8Rng::seed_from_u64(21);
+    let mut verdicts = [0; 2];
+    let mut classes = [0; 3];
+    for band in 0..300 {
+        b.clear.next = true;
+        tick(&mut b, |b| &mut b.clock);
+        b.clear.next = false;
+        let mut model = Shape::default();
+        // Bands of every kind: filled, half filled, ramps, none at all.
+        let bins = if band % 50 == 0 { 0 } else { rng.gen_range(1..40) };
+        let level = rng.gen_range(0.0..1.0f64);
+        for _ in 0..bins {
+            let c: u32 = rng.gen_range(1..200);
+            let fill = (level + rng.gen_range(-0.3..0.3f64)).clamp(0.0, 1.0);
+            let v = (fill * c as f64) as u32;
+            b.valid.next = true;
+            b.vote.next = (v as u64).to_bits();
+            b.chord.next = (c as u64).to_bits();
+            tick(&mut b, |b| &mut b.clock);
+            model.tally(v, c);
+        }
+        b.valid.next = false;
+        // The last bin's registers drain into the tallies.
+        tick(&mut b, |b| &mut b.clock);
+        tick(&mut b, |b| &mut b.clock);
+        b.judge.next = true;
+        tick(&mut b, |b| &mut b.clock);
+        b.judge.next = false;
+        model.judge();
+        let got = Shape {
+            pixels: b.pixels.q.val().index() as u32,
+            area: b.area.q.val().index() as u32,
+            bins: b.bins.q.val().index() as u32,
+            empty: b.empty.q.val().index() as u32,
+            partial: b.partial.q.val().index() as u32,
+            full: b.full.q.val().index() as u32,
+            bar_like: b.bar_like.val(),
+        };
+        assert_eq!(got, model, "band {band}");
+        verdicts[model.bar_like as usize] += 1;
+        for (n, k) in classes.iter_mut().zip([model.empty, model.partial, model.full]) {
+            *n += k;
+        }
+    }
+    assert!(verdicts.iter().all(|&n| n > 30), "bar-like and not: {verdicts:?}");
+    assert!(classes.iter().all(|&n| n > 200), "empty, partial, full bins: {classes:?}");
+}

@@ -59,27 +59,38 @@ pub fn band(params: &Params, e: &Extraction) -> (usize, i32, i32) {
     (row, lo.max(0), hi.min(params.rho_bins() as i32 - 1))
 }
 
+impl Shape {
+    /// One bin of the band: its object pixels v beside its chord c.
+    pub fn tally(&mut self, v: u32, c: u32) {
+        self.pixels += v;
+        self.area += c;
+        self.bins += 1;
+        if 4 * v < c {
+            self.empty += 1;
+        } else if 4 * v >= 3 * c {
+            self.full += 1;
+        } else {
+            self.partial += 1;
+        }
+    }
+
+    /// The verdict on the bins tallied: filled, or evenly half filled.
+    pub fn judge(&mut self) {
+        let filled = 4 * self.pixels >= 3 * self.area && 4 * self.partial <= self.bins;
+        let even = self.empty == 0 && self.full == 0 && 5 * self.pixels >= 2 * self.area;
+        self.bar_like = self.bins > 0 && (filled || even);
+    }
+}
+
 /// Measure the band of extraction `e` in the inner space.
 pub fn check(params: &Params, inner: &HoughSpace<u16>, e: &Extraction) -> Shape {
     let (row, lo, hi) = band(params, e);
     let mut s = Shape::default();
     for b in lo..=hi {
         let v = inner.get(row, b as usize) as u32;
-        let c = params.inner_chord((b - params.rho_max()).unsigned_abs());
-        s.pixels += v;
-        s.area += c;
-        s.bins += 1;
-        if 4 * v < c {
-            s.empty += 1;
-        } else if 4 * v >= 3 * c {
-            s.full += 1;
-        } else {
-            s.partial += 1;
-        }
+        s.tally(v, params.inner_chord((b - params.rho_max()).unsigned_abs()));
     }
-    let filled = 4 * s.pixels >= 3 * s.area && 4 * s.partial <= s.bins;
-    let even = s.empty == 0 && s.full == 0 && 5 * s.pixels >= 2 * s.area;
-    s.bar_like = s.bins > 0 && (filled || even);
+    s.judge();
     s
 }
 
