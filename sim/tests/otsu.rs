@@ -376,9 +376,9 @@ fn the_pass_sums_are_the_models_d_den_and_mean_bin_by_bin() {
         b.connect_all();
         b.count.next = (n as u64).to_bits();
         b.total.next = (s as u64).to_bits();
-        b.begin.next = true;
+        b.start_pass.next = true;
         tick(&mut b, |b| &mut b.clock);
-        b.begin.next = false;
+        b.start_pass.next = false;
         let (mut w0, mut s0) = (0u128, 0u128);
         let mut compared = 0;
         for (t, &h) in model.bins.iter().enumerate() {

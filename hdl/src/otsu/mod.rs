@@ -171,7 +171,7 @@ impl Logic for Otsu {
         self.hist.t.next = self.t.q.val();
 
         // The sums, bin by bin.
-        self.sums.begin.next = self.state.q.val() == OtsuState::Latch;
+        self.sums.start_pass.next = self.state.q.val() == OtsuState::Latch;
         self.sums.count.next = self.hist.count.val();
         self.sums.total.next = self.hist.total.val();
         self.sums.h.next = self.hist.h.val();

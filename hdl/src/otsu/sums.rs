@@ -13,7 +13,7 @@ use rust_hdl::prelude::*;
 pub struct PassSums {
     pub clock: Signal<In, Clock>,
     /// The pass begins with the frame's N and S: A = −S, d = w0 = 0.
-    pub begin: Signal<In, Bit>,
+    pub start_pass: Signal<In, Bit>,
     pub count: Signal<In, Bits<OTSU_COUNT_BITS>>,
     pub total: Signal<In, Bits<SUM_BITS>>,
     /// Bin t's count h(t): into w0 (`add_bin`), then the products h·|A| and
@@ -64,7 +64,7 @@ impl Default for PassSums {
     fn default() -> PassSums {
         PassSums {
             clock: Default::default(),
-            begin: Default::default(),
+            start_pass: Default::default(),
             count: Default::default(),
             total: Default::default(),
             h: Default::default(),
@@ -136,7 +136,7 @@ impl Logic for PassSums {
         self.mul_sq.a.next = self.d_now_abs.val();
         self.mul_sq.b.next = self.d_now_abs.val();
 
-        if self.begin.val() {
+        if self.start_pass.val() {
             self.n.d.next = self.count.val();
             self.a.d.next = self.zero_a.val() - bit_cast::<A_BITS, SUM_BITS>(self.total.val());
             self.d.d.next = 0.into();
