@@ -9409,16 +9409,16 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,busy_next,done,thr
     localparam OtsuState$GuardWait = 12;
 
     // Stub signals
-    reg  hist$clock /*verilator isolate_assignments*/;
-    reg  hist$count_pixel /*verilator isolate_assignments*/;
-    reg  [9:0] hist$y10 /*verilator isolate_assignments*/;
-    reg  hist$restart /*verilator isolate_assignments*/;
-    reg  hist$read /*verilator isolate_assignments*/;
-    reg  hist$take /*verilator isolate_assignments*/;
-    reg  [7:0] hist$t /*verilator isolate_assignments*/;
-    wire  [18:0] hist$h;
-    wire  [18:0] hist$count;
-    wire  [26:0] hist$total;
+    reg  histogram$clock /*verilator isolate_assignments*/;
+    reg  histogram$count_pixel /*verilator isolate_assignments*/;
+    reg  [9:0] histogram$y10 /*verilator isolate_assignments*/;
+    reg  histogram$restart /*verilator isolate_assignments*/;
+    reg  histogram$read /*verilator isolate_assignments*/;
+    reg  histogram$take /*verilator isolate_assignments*/;
+    reg  [7:0] histogram$t /*verilator isolate_assignments*/;
+    wire  [18:0] histogram$h;
+    wire  [18:0] histogram$count;
+    wire  [26:0] histogram$total;
     reg  sums$clock /*verilator isolate_assignments*/;
     reg  sums$start_pass /*verilator isolate_assignments*/;
     reg  [18:0] sums$count /*verilator isolate_assignments*/;
@@ -9483,17 +9483,17 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,busy_next,done,thr
     reg  done_reg$clock /*verilator isolate_assignments*/;
 
     // Sub module instances
-    perch_hist hist(
-        .clock(hist$clock),
-        .count_pixel(hist$count_pixel),
-        .y10(hist$y10),
-        .restart(hist$restart),
-        .read(hist$read),
-        .take(hist$take),
-        .t(hist$t),
-        .h(hist$h),
-        .count(hist$count),
-        .total(hist$total)
+    perch_histogram histogram(
+        .clock(histogram$clock),
+        .count_pixel(histogram$count_pixel),
+        .y10(histogram$y10),
+        .restart(histogram$restart),
+        .read(histogram$read),
+        .take(histogram$take),
+        .t(histogram$t),
+        .h(histogram$h),
+        .count(histogram$count),
+        .total(histogram$total)
     );
     perch_sums sums(
         .clock(sums$clock),
@@ -9570,20 +9570,20 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,busy_next,done,thr
         t$d = t$q;
         commit_flag$d = commit_flag$q;
         done_reg$d = done_reg$q;
-        hist$clock = clock;
+        histogram$clock = clock;
         sums$clock = clock;
         best$clock = clock;
         choice$clock = clock;
-        hist$count_pixel = (state$q == OtsuState$Idle) & pix_valid;
-        hist$y10 = y10;
-        hist$restart = state$q == OtsuState$Latch;
-        hist$read = state$q == OtsuState$Read;
-        hist$take = state$q == OtsuState$Data;
-        hist$t = t$q;
+        histogram$count_pixel = (state$q == OtsuState$Idle) & pix_valid;
+        histogram$y10 = y10;
+        histogram$restart = state$q == OtsuState$Latch;
+        histogram$read = state$q == OtsuState$Read;
+        histogram$take = state$q == OtsuState$Data;
+        histogram$t = t$q;
         sums$start_pass = state$q == OtsuState$Latch;
-        sums$count = hist$count;
-        sums$total = hist$total;
-        sums$h = hist$h;
+        sums$count = histogram$count;
+        sums$total = histogram$total;
+        sums$h = histogram$h;
         sums$t = t$q;
         sums$add_bin = state$q == OtsuState$Sum;
         sums$products = state$q == OtsuState$Products;
@@ -10135,7 +10135,7 @@ module perch_mul_guard(clock,start,a,b,busy,product);
 
 endmodule
 
-module perch_hist(clock,count_pixel,y10,restart,read,take,t,h,count,total);
+module perch_histogram(clock,count_pixel,y10,restart,read,take,t,h,count,total);
 
     // Module arguments
     input wire  clock;
@@ -10153,13 +10153,13 @@ module perch_hist(clock,count_pixel,y10,restart,read,take,t,h,count,total);
     localparam  enabled = 1'b1;
 
     // Stub signals
-    reg  [7:0] ram$read_address /*verilator isolate_assignments*/;
-    reg  ram$read_clock /*verilator isolate_assignments*/;
-    wire  [18:0] ram$read_data;
-    reg  [7:0] ram$write_address /*verilator isolate_assignments*/;
-    reg  ram$write_clock /*verilator isolate_assignments*/;
-    reg  [18:0] ram$write_data /*verilator isolate_assignments*/;
-    reg  ram$write_enable /*verilator isolate_assignments*/;
+    reg  [7:0] hist$read_address /*verilator isolate_assignments*/;
+    reg  hist$read_clock /*verilator isolate_assignments*/;
+    wire  [18:0] hist$read_data;
+    reg  [7:0] hist$write_address /*verilator isolate_assignments*/;
+    reg  hist$write_clock /*verilator isolate_assignments*/;
+    reg  [18:0] hist$write_data /*verilator isolate_assignments*/;
+    reg  hist$write_enable /*verilator isolate_assignments*/;
     reg  inc_pending$d /*verilator isolate_assignments*/;
     reg  inc_pending$q;
     reg  inc_pending$clock /*verilator isolate_assignments*/;
@@ -10181,14 +10181,14 @@ module perch_hist(clock,count_pixel,y10,restart,read,take,t,h,count,total);
     reg  [18:0] read_data /*verilator isolate_assignments*/;
 
     // Sub module instances
-    perch_ram_2 ram(
-        .read_address(ram$read_address),
-        .read_clock(ram$read_clock),
-        .read_data(ram$read_data),
-        .write_address(ram$write_address),
-        .write_clock(ram$write_clock),
-        .write_data(ram$write_data),
-        .write_enable(ram$write_enable)
+    perch_hist hist(
+        .read_address(hist$read_address),
+        .read_clock(hist$read_clock),
+        .read_data(hist$read_data),
+        .write_address(hist$write_address),
+        .write_clock(hist$write_clock),
+        .write_data(hist$write_data),
+        .write_enable(hist$write_enable)
     );
     initial inc_pending$q = 1'h0;
     always @(posedge inc_pending$clock) inc_pending$q <= inc_pending$d;
@@ -10226,17 +10226,17 @@ module perch_hist(clock,count_pixel,y10,restart,read,take,t,h,count,total);
         n_count$d = n_count$q;
         s_total$d = s_total$q;
         h_r$d = h_r$q;
-        ram$read_clock = clock;
-        ram$write_clock = clock;
+        hist$read_clock = clock;
+        hist$write_clock = clock;
         bin = perch_trunc_10_8(y10 >> 32'h2);
         read_data = 19'h0;
         if (enabled) begin
-            read_data = ram$read_data;
+            read_data = hist$read_data;
         end
-        ram$read_address = bin;
-        ram$write_enable = inc_pending$q & enabled;
-        ram$write_address = inc_bin$q;
-        ram$write_data = read_data + 19'h1;
+        hist$read_address = bin;
+        hist$write_enable = inc_pending$q & enabled;
+        hist$write_address = inc_bin$q;
+        hist$write_data = read_data + 19'h1;
         inc_pending$d = count_pixel & enabled;
         if (count_pixel & enabled) begin
             inc_bin$d = bin;
@@ -10248,13 +10248,13 @@ module perch_hist(clock,count_pixel,y10,restart,read,take,t,h,count,total);
             s_total$d = 27'h0;
         end
         if (read) begin
-            ram$read_address = t;
+            hist$read_address = t;
         end
         if (take) begin
             h_r$d = read_data;
-            ram$write_enable = enabled;
-            ram$write_address = t;
-            ram$write_data = 19'h0;
+            hist$write_enable = enabled;
+            hist$write_address = t;
+            hist$write_data = 19'h0;
         end
         h = h_r$q;
         count = n_count$q;
@@ -10263,7 +10263,7 @@ module perch_hist(clock,count_pixel,y10,restart,read,take,t,h,count,total);
 
 endmodule
 
-module perch_ram_2(read_address,read_clock,read_data,write_address,write_clock,write_data,write_enable);
+module perch_hist(read_address,read_clock,read_data,write_address,write_clock,write_data,write_enable);
 
     // Module arguments
     input wire  [7:0] read_address;
@@ -11377,7 +11377,7 @@ module perch_bank(clock,vote_valid,vote_inner,vote_p,vote_q,scan,scan_addr,write
     reg  [11:0] current /*verilator isolate_assignments*/;
 
     // Sub module instances
-    perch_ram_3 ram(
+    perch_ram_2 ram(
         .read_address(ram$read_address),
         .read_clock(ram$read_clock),
         .read_data(ram$read_data),
@@ -11501,7 +11501,7 @@ module perch_bank(clock,vote_valid,vote_inner,vote_p,vote_q,scan,scan_addr,write
 
 endmodule
 
-module perch_ram_3(read_address,read_clock,read_data,write_address,write_clock,write_data,write_enable);
+module perch_ram_2(read_address,read_clock,read_data,write_address,write_clock,write_data,write_enable);
 
     // Module arguments
     input wire  [9:0] read_address;

@@ -1,4 +1,5 @@
-//! The command line's arguments for `perch sim` and `perch testbench`,
+//! The command line's arguments for `perch sim`, `perch testbench`,
+//! `perch detect` and `perch telemetry`,
 //! mapping onto the library's types (`perch::cosim::Stream`, `SimRun`,
 //! `perch_sim`'s `Camera` and `RcScenario`): the values and their help
 //! come from the library's own lists, not from copies.
@@ -116,6 +117,15 @@ pub struct TelemetryArgs {
     /// With --port: write each record's JSON line here as it arrives.
     #[arg(long, value_name = "FILE", requires = "port")]
     pub log: Option<PathBuf>,
+    /// Draw the log (a capture, or the JSON lines --log wrote): the detected
+    /// angle, found or not, and the pulse against the frame, manual mode shaded.
+    #[arg(long, value_name = "OUT.png", conflicts_with = "port")]
+    pub plot: Option<PathBuf>,
+    /// Run the model on the flight's recorded clip beside the log, frame
+    /// for frame (the first record is the clip's frame 0); name the first
+    /// disagreement.
+    #[arg(long, value_name = "CLIP.y4m", conflicts_with = "port")]
+    pub replay: Option<PathBuf>,
 }
 
 impl TelemetryArgs {
@@ -129,8 +139,94 @@ impl TelemetryArgs {
                     log: self.log,
                 },
             ),
+            (None, Some(input)) if self.plot.is_some() || self.replay.is_some() => {
+                use perch::telemetry::replay;
+                let mut ok = true;
+                if let Some(out) = &self.plot {
+                    let records = replay::load_log(params, &input)?;
+                    let title = format!("perch telemetry: {}", input.display());
+                    perch::plot::telemetry_plot(&records, &title, out)?;
+                    eprintln!("perch telemetry: wrote {}", out.display());
+                }
+                if let Some(clip) = &self.replay {
+                    ok = replay::run_replay(params, &input, clip)?;
+                }
+                Ok(ok)
+            }
             (None, Some(input)) => perch::telemetry::decode_file(params, &input),
             (None, None) => unreachable!("clap requires FILE or --port"),
+        }
+    }
+}
+
+/// The frames `perch sim` takes: images, or a clip's.
+#[derive(Clone, Debug, clap::Args)]
+pub struct FramesArgs {
+    /// The frames, in order (the low-pass filter carries over).
+    #[arg(value_name = "IMAGE", required_unless_present = "video", conflicts_with = "video")]
+    pub images: Vec<PathBuf>,
+    /// A YUV4MPEG2 clip's frames instead (its Y plane, 8-bit, progressive).
+    #[arg(long, value_name = "CLIP.y4m")]
+    pub video: Option<PathBuf>,
+    /// With --video: only frames A..B (numbered from 0, B excluded).
+    #[arg(long, value_name = "A..B", requires = "video", value_parser = perch::clips::parse_range)]
+    pub frames: Option<std::ops::Range<usize>>,
+}
+
+impl FramesArgs {
+    /// The frames and their names (a clip's frame k is `CLIP#k`).
+    pub fn load(
+        &self,
+        params: &perch_hdl::Params,
+    ) -> anyhow::Result<(Vec<PathBuf>, Vec<perch_sim::Frame>)> {
+        match &self.video {
+            Some(clip) => perch::clips::clip_frames(params, clip, self.frames.clone()),
+            None => Ok((
+                self.images.clone(),
+                perch::golden::load_frames(params, &self.images)?,
+            )),
+        }
+    }
+}
+
+/// `perch detect`'s arguments.
+#[derive(Clone, Debug, clap::Args)]
+pub struct DetectArgs {
+    /// Whole-image Hough transform, without the inner/outer split (Fig. 9/10).
+    #[arg(long)]
+    pub no_split: bool,
+    /// Write the Fig. 3B output image and the Hough-space panel per image here.
+    #[arg(long, value_name = "DIR")]
+    pub overlay: Option<PathBuf>,
+    /// Write the Fig. 3B output of every frame as a YUV4MPEG2 clip (4:4:4).
+    #[arg(long, value_name = "OUT.y4m")]
+    pub overlay_video: Option<PathBuf>,
+    /// One JSON object per image on stdout, in input order.
+    #[arg(long)]
+    pub json: bool,
+    /// Treat the images as consecutive frames (the low-pass filter carries
+    /// over); by default every image is a first frame.
+    #[arg(long)]
+    pub sequence: bool,
+    /// A YUV4MPEG2 clip's frames, in order (as --sequence), instead of images.
+    #[arg(long, value_name = "CLIP.y4m", conflicts_with_all = ["images", "sequence"])]
+    pub video: Option<PathBuf>,
+    #[arg(required_unless_present = "video", value_name = "IMAGE")]
+    pub images: Vec<PathBuf>,
+}
+
+impl DetectArgs {
+    pub fn run(self, params: &perch_hdl::Params) -> anyhow::Result<bool> {
+        use perch_sim::model::Mode;
+        let mode = if self.no_split { Mode::Whole } else { Mode::Split };
+        let out = perch::golden::DetectOutputs {
+            overlay_dir: self.overlay,
+            overlay_video: self.overlay_video,
+            json: self.json,
+        };
+        match &self.video {
+            Some(clip) => perch::clips::detect_video(params, mode, &out, clip),
+            None => perch::golden::detect(params, mode, &out, self.sequence, &self.images),
         }
     }
 }

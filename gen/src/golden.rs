@@ -58,12 +58,18 @@ pub(crate) fn result_json(
     })
 }
 
-fn detection_json(params: &Params, file: &str, step: &Step) -> serde_json::Value {
+/// A detection as its JSON line: `source` (the file, and a clip's frame)
+/// first, then the result.
+pub(crate) fn detection_json(
+    params: &Params,
+    source: serde_json::Value,
+    step: &Step,
+) -> serde_json::Value {
     let r = &step.frame;
     let e = &r.extraction;
     merged(
         merged(
-            json!({ "file": file }),
+            source,
             result_json(params, &r.reported(), r.refusal, step.pulse_us, step.filter),
         ),
         // What the extraction found, refused or not (for tuning).
@@ -97,7 +103,7 @@ pub fn load_frames(params: &Params, images: &[std::path::PathBuf]) -> Result<Vec
         .collect()
 }
 
-fn detection_line(params: &Params, file: &str, step: &Step) -> String {
+pub(crate) fn detection_line(params: &Params, file: &str, step: &Step) -> String {
     match geometry(params, &step.frame.reported()) {
         Some(g) => format!(
             "{file}: bar at theta {:.2} deg, rho {:.2} px, diameter {:.1} px; yaw pulse {} us; Y threshold {}",
@@ -179,6 +185,17 @@ fn process_all(
     Ok(())
 }
 
+/// What `perch detect` writes besides its lines.
+#[derive(Debug, Clone, Default)]
+pub struct DetectOutputs {
+    /// The Fig. 3B image and the Hough panel per image, in this folder.
+    pub overlay_dir: Option<PathBuf>,
+    /// The Fig. 3B image of every frame, as a clip.
+    pub overlay_video: Option<PathBuf>,
+    /// JSON lines instead of sentences.
+    pub json: bool,
+}
+
 /// `perch detect`: every image through the model, frames processed on all
 /// cores, results printed in input order. With `sequence` the low-pass
 /// filter takes the frames in order, and in Otsu mode each frame is
@@ -189,11 +206,14 @@ fn process_all(
 pub fn detect(
     params: &Params,
     mode: Mode,
-    overlay_dir: Option<&Path>,
-    json_out: bool,
+    out: &DetectOutputs,
     sequence: bool,
     images: &[PathBuf],
 ) -> Result<bool> {
+    let mut video = match &out.overlay_video {
+        Some(path) => Some(crate::clips::OverlayClip::create(params, path, (30, 1))?),
+        None => None,
+    };
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let mut detector = Detector::new(params, mode);
     let mut all_ok = true;
@@ -223,12 +243,15 @@ pub fn detect(
             Some(result) => detector.finish(result),
             None => detector.step(&frame),
         };
-        if json_out {
-            println!("{}", detection_json(params, &file, &step));
+        if out.json {
+            println!("{}", detection_json(params, json!({ "file": file }), &step));
         } else {
             println!("{}", detection_line(params, &file, &step));
         }
-        if let Some(dir) = overlay_dir {
+        if let Some(v) = video.as_mut() {
+            v.push(params, &frame, &step)?;
+        }
+        if let Some(dir) = &out.overlay_dir {
             if let Err(e) = write_overlays(params, dir, image, &frame, &step) {
                 eprintln!("perch: error: {file}: {e:#}");
                 all_ok = false;
@@ -236,6 +259,9 @@ pub fn detect(
         }
         Ok(())
     })?;
+    if let Some(v) = video {
+        v.finish()?;
+    }
     Ok(all_ok)
 }
 
@@ -330,6 +356,10 @@ pub struct FlyOptions {
     /// The error against time as a PNG (one line per gain, the manual span shaded).
     #[arg(long, value_name = "FILE.png")]
     pub plot: Option<PathBuf>,
+    /// The camera's view of the flight with the Fig. 3B overlay, as the
+    /// paper's grabber recorded it: a YUV4MPEG2 clip (4:4:4), a frame per camera frame.
+    #[arg(long, value_name = "OUT.y4m")]
+    pub video: Option<PathBuf>,
 }
 
 /// The chip `perch fly` flies with.
@@ -384,7 +414,15 @@ pub fn fly(params: &Params, options: &FlyOptions) -> Result<()> {
         }
     };
     let mut rows = vec![];
-    for p in fly::flight_params(params, flight.scenario) {
+    let flights = fly::flight_params(params, flight.scenario);
+    if options.video.is_some() && flights.len() > 1 {
+        anyhow::bail!(
+            "--video records one flight; {} flies {} (one per gain): pick one with --config",
+            flight.scenario.name(),
+            flights.len()
+        );
+    }
+    for p in flights {
         let timing = FlyTiming::new(&p, flight.seconds).map_err(|e| anyhow::anyhow!(e))?;
         let bar = ProgressBar::new(timing.frames_in(flight.seconds) as u64);
         bar.set_style(
@@ -393,16 +431,34 @@ pub fn fly(params: &Params, options: &FlyOptions) -> Result<()> {
         );
         bar.set_message(format!("gain {:.2}", p.pwm.max_speed_gain));
         let mut progress = |k: usize, _: usize| bar.set_position(k as u64);
-        let run = match options.chip {
+        let mut model;
+        let mut verilator;
+        let chip: &mut dyn fly::LoopChip = match options.chip {
             ChipArg::Model => {
-                let mut chip = ModelChip::new(&p, &timing, flight.schedule, flight.seconds);
-                fly::fly_with(&p, &plant, &flight, &timing, &mut chip, &mut progress)
+                model = ModelChip::new(&p, &timing, flight.schedule, flight.seconds);
+                &mut model
             }
             ChipArg::Verilator => {
                 bar.set_message(format!("gain {:.2}: building", p.pwm.max_speed_gain));
-                let mut chip = crate::fly_chip::VerilatorChip::start(&p, &timing, &flight)?;
+                verilator = crate::fly_chip::VerilatorChip::start(&p, &timing, &flight)?;
                 bar.set_message(format!("gain {:.2}: verilator", p.pwm.max_speed_gain));
-                fly::fly_with(&p, &plant, &flight, &timing, &mut chip, &mut progress)
+                &mut verilator
+            }
+        };
+        let run = match &options.video {
+            None => fly::fly_with(&p, &plant, &flight, &timing, chip, &mut progress),
+            Some(path) => {
+                // Frames per second as a fraction: 10^6 over the frame in µs.
+                let rate = (1_000_000, (timing.frame_ps / 1_000_000) as u32);
+                let mut recording = crate::clips::RecordingChip {
+                    chip,
+                    params: p.clone(),
+                    detector: perch_sim::model::Detector::new(&p, Mode::Split),
+                    clip: crate::clips::OverlayClip::create(&p, path, rate)?,
+                };
+                let run = fly::fly_with(&p, &plant, &flight, &timing, &mut recording, &mut progress);
+                recording.clip.finish()?;
+                run
             }
         };
         bar.finish_and_clear();

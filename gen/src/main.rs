@@ -9,7 +9,6 @@ use perch::config::{self, load_params};
 use perch::cosim;
 use perch::flows::Flow;
 use perch::{generate, golden, report};
-use perch_sim::model::Mode;
 use perch_sim::scene::SceneKind;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -86,9 +85,8 @@ enum Command {
     Sim {
         #[command(flatten)]
         options: args::SimArgs,
-        /// The frames, in order (the low-pass filter carries over).
-        #[arg(required = true, value_name = "IMAGE")]
-        images: Vec<PathBuf>,
+        #[command(flatten)]
+        frames: args::FramesArgs,
     },
     /// Write a self-checking Verilog-2001 testbench for perch_top.v, with the
     /// images and the model's results as $readmemh files.
@@ -108,23 +106,11 @@ enum Command {
         #[arg(long)]
         markdown: bool,
     },
-    /// Run the golden model on camera images (PNG, PGM, BMP, JPEG).
+    /// Run the golden model on camera images (PNG, PGM, BMP, JPEG) or a
+    /// YUV4MPEG2 clip.
     Detect {
-        /// Whole-image Hough transform, without the inner/outer split (Fig. 9/10).
-        #[arg(long)]
-        no_split: bool,
-        /// Write the Fig. 3B output image and the Hough-space panel per image here.
-        #[arg(long, value_name = "DIR")]
-        overlay: Option<PathBuf>,
-        /// One JSON object per image on stdout, in input order.
-        #[arg(long)]
-        json: bool,
-        /// Treat the images as consecutive frames (the low-pass filter carries
-        /// over); by default every image is a first frame.
-        #[arg(long)]
-        sequence: bool,
-        #[arg(required = true, value_name = "IMAGE")]
-        images: Vec<PathBuf>,
+        #[command(flatten)]
+        args: args::DetectArgs,
     },
     /// Accuracy on synthesized scenes with ground truth, per scene kind.
     Accuracy {
@@ -177,10 +163,10 @@ fn run(cli: Cli) -> Result<bool> {
             report::report(&config::load(cfg)?, &board.source(), &board.board)
         }
         Command::Prove { args } => perch::prove::run(&load_params(cfg)?, &args),
-        Command::Sim { options, images } => {
+        Command::Sim { options, frames } => {
             let params = load_params(cfg)?;
-            let frames = golden::load_frames(&params, &images)?;
-            cosim::sim(&params, &images, &frames, &options.run())
+            let (names, frames) = frames.load(&params)?;
+            cosim::sim(&params, &names, &frames, &options.run())
         }
         Command::Testbench {
             images,
@@ -201,17 +187,7 @@ fn run(cli: Cli) -> Result<bool> {
             }
             Ok(true)
         }
-        Command::Detect {
-            no_split,
-            overlay,
-            json,
-            sequence,
-            images,
-        } => {
-            let params = load_params(cfg)?;
-            let mode = if no_split { Mode::Whole } else { Mode::Split };
-            golden::detect(&params, mode, overlay.as_deref(), json, sequence, &images)
-        }
+        Command::Detect { args } => args.run(&load_params(cfg)?),
         Command::Accuracy { per_kind } => {
             let params = load_params(cfg)?;
             print!("{}", golden::accuracy_table(&params, per_kind));

@@ -3,28 +3,7 @@
 //! are named.
 
 mod common;
-use common::{perch, small, text};
-use perch_hdl::Params;
-use std::path::Path;
-
-/// The small chip with the 50 Hz PWM frame (the loop's timing needs the
-/// post-frame work within a sixth of the PWM frame), and a plant with the bar
-/// near enough to be a few pixels wide in a 64x48 image.
-fn small_flight(dir: &Path) -> (Params, String, String) {
-    let (mut p, _) = small(dir);
-    p.pwm.period_us = 20_000;
-    p.validate().unwrap();
-    let cfg = dir.join("fly.toml");
-    std::fs::write(&cfg, p.to_toml()).unwrap();
-    let plant = dir.join("plant.toml");
-    std::fs::write(
-        &plant,
-        "bar_height_m = 0.4\noffset_m = 0.01\njitter_m = 0.002\n",
-    )
-    .unwrap();
-    let s = |q: &Path| q.to_str().unwrap().to_string();
-    (p, s(&cfg), s(&plant))
-}
+use common::{perch, small, small_flight, text};
 
 #[test]
 fn verilator_in_the_loop_flies_exactly_as_the_model() {

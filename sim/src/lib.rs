@@ -12,5 +12,6 @@ pub mod model;
 pub mod scene;
 pub mod stimulus;
 pub mod telemetry;
+pub mod video;
 
 pub use frame::{Frame, FrameError};

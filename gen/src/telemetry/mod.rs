@@ -3,6 +3,7 @@
 //! Both go through the one decoder, `perch_sim::telemetry::LineDecoder`.
 
 pub mod live;
+pub mod replay;
 
 use crate::golden::{merged, result_json};
 use anyhow::{Context, Result};

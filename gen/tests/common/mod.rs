@@ -55,6 +55,25 @@ pub fn small(dir: &Path) -> (Params, PathBuf) {
     (p, cfg)
 }
 
+/// The small chip with the 50 Hz PWM frame (the loop's timing needs the
+/// post-frame work within a sixth of the PWM frame), and a plant with the bar
+/// near enough to be a few pixels wide in a 64x48 image.
+pub fn small_flight(dir: &Path) -> (Params, String, String) {
+    let (mut p, _) = small(dir);
+    p.pwm.period_us = 20_000;
+    p.validate().unwrap();
+    let cfg = dir.join("fly.toml");
+    std::fs::write(&cfg, p.to_toml()).unwrap();
+    let plant = dir.join("plant.toml");
+    std::fs::write(
+        &plant,
+        "bar_height_m = 0.4\noffset_m = 0.01\njitter_m = 0.002\n",
+    )
+    .unwrap();
+    let s = |q: &Path| q.to_str().unwrap().to_string();
+    (p, s(&cfg), s(&plant))
+}
+
 /// `perch ARGS` (a `sim` run), printed; it must succeed with every one of
 /// `frames` frames matching in `simulator`. What it printed.
 pub fn sim_matches(args: &[&str], simulator: &str, frames: usize) -> String {

@@ -29,7 +29,7 @@ pub struct Histogram {
     pub count: Signal<Out, Bits<OTSU_COUNT_BITS>>,
     pub total: Signal<Out, Bits<SUM_BITS>>,
 
-    ram: RAM<Bits<OTSU_COUNT_BITS>, OTSU_BIN_BITS>,
+    hist: RAM<Bits<OTSU_COUNT_BITS>, OTSU_BIN_BITS>,
     inc_pending: DFF<Bit>,
     inc_bin: DFF<Bits<OTSU_BIN_BITS>>,
     n_count: DFF<Bits<OTSU_COUNT_BITS>>,
@@ -54,7 +54,7 @@ impl Histogram {
             h: Default::default(),
             count: Default::default(),
             total: Default::default(),
-            ram: RAM::from((0..OTSU_BINS).map(|_| Bits::<OTSU_COUNT_BITS>::from(0u64))),
+            hist: RAM::from((0..OTSU_BINS).map(|_| Bits::<OTSU_COUNT_BITS>::from(0u64))),
             inc_pending: Default::default(),
             inc_bin: Default::default(),
             n_count: Default::default(),
@@ -71,19 +71,19 @@ impl Logic for Histogram {
     #[hdl_gen]
     fn update(&mut self) {
         dff_setup!(self, clock, inc_pending, inc_bin, n_count, s_total, h_r);
-        self.ram.read_clock.next = self.clock.val();
-        self.ram.write_clock.next = self.clock.val();
+        self.hist.read_clock.next = self.clock.val();
+        self.hist.write_clock.next = self.clock.val();
         self.bin.next = bit_cast::<OTSU_BIN_BITS, 10>(self.y10.val() >> 2);
         self.read_data.next = 0.into();
         if self.enabled.val() {
-            self.read_data.next = self.ram.read_data.val();
+            self.read_data.next = self.hist.read_data.val();
         }
         // A pixel: its bin read now, + 1 written next clock. (Never written
         // in static mode, so synthesis removes the histogram.)
-        self.ram.read_address.next = self.bin.val();
-        self.ram.write_enable.next = self.inc_pending.q.val() & self.enabled.val();
-        self.ram.write_address.next = self.inc_bin.q.val();
-        self.ram.write_data.next = self.read_data.val() + 1;
+        self.hist.read_address.next = self.bin.val();
+        self.hist.write_enable.next = self.inc_pending.q.val() & self.enabled.val();
+        self.hist.write_address.next = self.inc_bin.q.val();
+        self.hist.write_data.next = self.read_data.val() + 1;
         self.inc_pending.d.next = self.count_pixel.val() & self.enabled.val();
         if self.count_pixel.val() & self.enabled.val() {
             self.inc_bin.d.next = self.bin.val();
@@ -97,13 +97,13 @@ impl Logic for Histogram {
         }
         // The pass: bin t read, then taken and zeroed behind the read.
         if self.read.val() {
-            self.ram.read_address.next = self.t.val();
+            self.hist.read_address.next = self.t.val();
         }
         if self.take.val() {
             self.h_r.d.next = self.read_data.val();
-            self.ram.write_enable.next = self.enabled.val();
-            self.ram.write_address.next = self.t.val();
-            self.ram.write_data.next = 0.into();
+            self.hist.write_enable.next = self.enabled.val();
+            self.hist.write_address.next = self.t.val();
+            self.hist.write_data.next = 0.into();
         }
         self.h.next = self.h_r.q.val();
         self.count.next = self.n_count.q.val();

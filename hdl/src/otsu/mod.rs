@@ -102,7 +102,7 @@ pub struct Otsu {
     /// `used` could be trusted.
     pub used_trusted: Signal<Out, Bit>,
 
-    hist: Histogram,
+    histogram: Histogram,
     sums: PassSums,
     best: BestSplit,
     choice: ThresholdChoice,
@@ -135,7 +135,7 @@ impl Otsu {
             used: Default::default(),
             trusted: Default::default(),
             used_trusted: Default::default(),
-            hist: Histogram::new(p),
+            histogram: Histogram::new(p),
             sums: Default::default(),
             best: Default::default(),
             choice: ThresholdChoice::new(p),
@@ -155,7 +155,7 @@ impl Logic for Otsu {
     #[hdl_gen]
     fn update(&mut self) {
         dff_setup!(self, clock, state, t, commit_flag, done_reg);
-        self.hist.clock.next = self.clock.val();
+        self.histogram.clock.next = self.clock.val();
         self.sums.clock.next = self.clock.val();
         self.best.clock.next = self.clock.val();
         self.choice.clock.next = self.clock.val();
@@ -163,18 +163,18 @@ impl Logic for Otsu {
         // The histogram: pixels between passes; in a pass, bin t read and taken.
         // Each child input is assigned once: a glitch into a child whose
         // outputs come back here would run an event simulator forever.
-        self.hist.count_pixel.next = (self.state.q.val() == OtsuState::Idle) & self.pix_valid.val();
-        self.hist.y10.next = self.y10.val();
-        self.hist.restart.next = self.state.q.val() == OtsuState::Latch;
-        self.hist.read.next = self.state.q.val() == OtsuState::Read;
-        self.hist.take.next = self.state.q.val() == OtsuState::Data;
-        self.hist.t.next = self.t.q.val();
+        self.histogram.count_pixel.next = (self.state.q.val() == OtsuState::Idle) & self.pix_valid.val();
+        self.histogram.y10.next = self.y10.val();
+        self.histogram.restart.next = self.state.q.val() == OtsuState::Latch;
+        self.histogram.read.next = self.state.q.val() == OtsuState::Read;
+        self.histogram.take.next = self.state.q.val() == OtsuState::Data;
+        self.histogram.t.next = self.t.q.val();
 
         // The sums, bin by bin.
         self.sums.start_pass.next = self.state.q.val() == OtsuState::Latch;
-        self.sums.count.next = self.hist.count.val();
-        self.sums.total.next = self.hist.total.val();
-        self.sums.h.next = self.hist.h.val();
+        self.sums.count.next = self.histogram.count.val();
+        self.sums.total.next = self.histogram.total.val();
+        self.sums.h.next = self.histogram.h.val();
         self.sums.t.next = self.t.q.val();
         self.sums.add_bin.next = self.state.q.val() == OtsuState::Sum;
         self.sums.products.next = self.state.q.val() == OtsuState::Products;

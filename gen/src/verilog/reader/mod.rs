@@ -12,6 +12,7 @@
 //! statements in `expr`.
 
 pub(crate) mod expr;
+#[cfg(test)]
 mod keywords;
 
 use super::paths::HierPath;
@@ -135,6 +136,7 @@ pub(crate) fn declaration(line: &str) -> Option<Decl> {
     })
 }
 
+#[cfg(test)]
 /// Every module, instance, port, net and localparam of `text` named with a
 /// word Verilog or SystemVerilog reserves, as `module: name`.
 pub(crate) fn reserved_names(text: &str) -> Vec<String> {
