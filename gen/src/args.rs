@@ -163,7 +163,11 @@ impl TelemetryArgs {
 #[derive(Clone, Debug, clap::Args)]
 pub struct FramesArgs {
     /// The frames, in order (the low-pass filter carries over).
-    #[arg(value_name = "IMAGE", required_unless_present = "video", conflicts_with = "video")]
+    #[arg(
+        value_name = "IMAGE",
+        required_unless_present = "video",
+        conflicts_with = "video"
+    )]
     pub images: Vec<PathBuf>,
     /// A YUV4MPEG2 clip's frames instead (its Y plane, 8-bit, progressive).
     #[arg(long, value_name = "CLIP.y4m")]
@@ -218,7 +222,11 @@ pub struct DetectArgs {
 impl DetectArgs {
     pub fn run(self, params: &perch_hdl::Params) -> anyhow::Result<bool> {
         use perch_sim::model::Mode;
-        let mode = if self.no_split { Mode::Whole } else { Mode::Split };
+        let mode = if self.no_split {
+            Mode::Whole
+        } else {
+            Mode::Split
+        };
         let out = perch::golden::DetectOutputs {
             overlay_dir: self.overlay,
             overlay_video: self.overlay_video,

@@ -24,7 +24,8 @@ pub struct OverlayClip {
 impl OverlayClip {
     /// A 4:4:4 clip at `path`, the configuration's frame size at `rate` frames a second.
     pub fn create(params: &Params, path: &Path, rate: (u32, u32)) -> Result<OverlayClip> {
-        let file = File::create(path).with_context(|| format!("cannot write {}", path.display()))?;
+        let file =
+            File::create(path).with_context(|| format!("cannot write {}", path.display()))?;
         let writer = ClipWriter::new(BufWriter::new(file), header_for(params, rate, Chroma::C444))
             .with_context(|| format!("cannot write {}", path.display()))?;
         Ok(OverlayClip {
@@ -79,7 +80,10 @@ pub fn detect_video(params: &Params, mode: Mode, out: &DetectOutputs, clip: &Pat
             let source = json!({ "file": file, "frame": k });
             println!("{}", detection_json(params, source, &step));
         } else {
-            println!("{}", detection_line(params, &format!("{file} frame {k}"), &step));
+            println!(
+                "{}",
+                detection_line(params, &format!("{file} frame {k}"), &step)
+            );
         }
         if let Some(v) = video.as_mut() {
             v.push(params, &frame, &step)?;
@@ -118,8 +122,12 @@ pub fn parse_range(s: &str) -> std::result::Result<Range<usize>, String> {
         .split_once("..")
         .ok_or_else(|| format!("`{s}` is not A..B (frames A to B, B excluded)"))?;
     let (a, b): (usize, usize) = (
-        a.trim().parse().map_err(|_| format!("`{a}` is not a frame number"))?,
-        b.trim().parse().map_err(|_| format!("`{b}` is not a frame number"))?,
+        a.trim()
+            .parse()
+            .map_err(|_| format!("`{a}` is not a frame number"))?,
+        b.trim()
+            .parse()
+            .map_err(|_| format!("`{b}` is not a frame number"))?,
     );
     if a >= b {
         return Err(format!("`{s}` holds no frame: A must be below B"));
@@ -163,6 +171,8 @@ mod tests {
         assert_eq!(parse_range("2..5"), Ok(2..5));
         assert!(parse_range("5..5").unwrap_err().contains("holds no frame"));
         assert!(parse_range("3").unwrap_err().contains("is not A..B"));
-        assert!(parse_range("a..4").unwrap_err().contains("not a frame number"));
+        assert!(parse_range("a..4")
+            .unwrap_err()
+            .contains("not a frame number"));
     }
 }

@@ -456,7 +456,8 @@ pub fn fly(params: &Params, options: &FlyOptions) -> Result<()> {
                     detector: perch_sim::model::Detector::new(&p, Mode::Split),
                     clip: crate::clips::OverlayClip::create(&p, path, rate)?,
                 };
-                let run = fly::fly_with(&p, &plant, &flight, &timing, &mut recording, &mut progress);
+                let run =
+                    fly::fly_with(&p, &plant, &flight, &timing, &mut recording, &mut progress);
                 recording.clip.finish()?;
                 run
             }

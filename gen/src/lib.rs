@@ -36,8 +36,8 @@
 pub mod board;
 pub mod bringup_tb;
 pub mod build;
-pub mod config;
 pub mod clips;
+pub mod config;
 pub mod cosim;
 pub mod flows;
 pub mod fly_chip;

@@ -102,7 +102,10 @@ pub fn telemetry_plot(records: &[serde_json::Value], title: &str, path: &Path) -
     register_font();
     let frames = crate::telemetry::replay::frames_from_first(records);
     let end = frames.last().copied().unwrap_or(0) as f64 + 1.0;
-    let pulses: Vec<f64> = records.iter().filter_map(|r| r["pwm_us"].as_f64()).collect();
+    let pulses: Vec<f64> = records
+        .iter()
+        .filter_map(|r| r["pwm_us"].as_f64())
+        .collect();
     let (p_lo, p_hi) = (
         pulses.iter().copied().fold(1000.0, f64::min) - 20.0,
         pulses.iter().copied().fold(2000.0, f64::max) + 20.0,
@@ -137,12 +140,18 @@ pub fn telemetry_plot(records: &[serde_json::Value], title: &str, path: &Path) -
             .draw()
             .map_err(err)?;
         angle
-            .draw_series(manual.iter().map(|&(a, b)| Rectangle::new([(a, -10.0), (b, 180.0)], shade)))
+            .draw_series(
+                manual
+                    .iter()
+                    .map(|&(a, b)| Rectangle::new([(a, -10.0), (b, 180.0)], shade)),
+            )
             .map_err(err)?
             .label("manual")
             .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 20, y + 6)], shade));
         let found = records.iter().zip(&frames).filter_map(|(r, &f)| {
-            r["theta_deg"].as_f64().map(|t| Circle::new((f as f64, t), 2, BLUE.filled()))
+            r["theta_deg"]
+                .as_f64()
+                .map(|t| Circle::new((f as f64, t), 2, BLUE.filled()))
         });
         angle
             .draw_series(found)
@@ -180,7 +189,11 @@ pub fn telemetry_plot(records: &[serde_json::Value], title: &str, path: &Path) -
             .draw()
             .map_err(err)?;
         pulse
-            .draw_series(manual.iter().map(|&(a, b)| Rectangle::new([(a, p_lo), (b, p_hi)], shade)))
+            .draw_series(
+                manual
+                    .iter()
+                    .map(|&(a, b)| Rectangle::new([(a, p_lo), (b, p_hi)], shade)),
+            )
             .map_err(err)?;
         pulse
             .draw_series(LineSeries::new(

@@ -77,7 +77,12 @@ fn a_clip_is_detected_as_its_frames_in_sequence_and_bad_clips_are_named() {
     let overlay = dir.path().join("overlay.y4m");
     let (ok, out) = detect_json(
         &cfg,
-        &["--video", clip.to_str().unwrap(), "--overlay-video", overlay.to_str().unwrap()],
+        &[
+            "--video",
+            clip.to_str().unwrap(),
+            "--overlay-video",
+            overlay.to_str().unwrap(),
+        ],
     );
     assert!(ok, "{out}");
     let from_clip = results(&out);
@@ -86,7 +91,11 @@ fn a_clip_is_detected_as_its_frames_in_sequence_and_bad_clips_are_named() {
     let (ok, out_png) = detect_json(&cfg, &seq);
     assert!(ok, "{out_png}");
     assert_eq!(from_clip.len(), SCENES.len());
-    assert_eq!(from_clip, results(&out_png), "the clip's frames are the images in sequence");
+    assert_eq!(
+        from_clip,
+        results(&out_png),
+        "the clip's frames are the images in sequence"
+    );
     assert_eq!(from_clip.iter().filter(|r| r["found"] == true).count(), 3);
     assert!(out.contains("\"frame\":3"), "{out}");
     // The overlay clip: a 4:4:4 frame per frame, at the clip's rate.
@@ -104,22 +113,46 @@ fn a_clip_is_detected_as_its_frames_in_sequence_and_bad_clips_are_named() {
     let bytes = std::fs::read(&clip).unwrap();
     let cut = dir.path().join("cut.y4m");
     std::fs::write(&cut, &bytes[..bytes.len() - 100]).unwrap();
-    let (ok, out) = detect_json(&cfg, &["--video", cut.to_str().unwrap()]);
-    assert!(!ok);
+    let o = perch(&[
+        "detect",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--json",
+        "--video",
+        cut.to_str().unwrap(),
+    ]);
+    let out = text(&o);
+    assert_eq!(o.status.code(), Some(1), "{out}");
     assert_eq!(results(&out), from_clip[..3], "{out}");
     assert!(out.contains("its last whole frame is frame 2"), "{out}");
     // A clip of another size, and an interlaced one: refused, no line.
     let text = String::from_utf8_lossy(&bytes[..20]).into_owned();
     for (from, to, why) in [
-        ("W64", "W80", "the clip's frames are 80x48, the configuration's are 64x48"),
+        (
+            "W64",
+            "W80",
+            "the clip's frames are 80x48, the configuration's are 64x48",
+        ),
         ("Ip", "Ib", "interlaced clips (Ib)"),
     ] {
         assert!(text.contains(from) || from == "Ip", "{text}");
-        let at = bytes.windows(from.len()).position(|w| w == from.as_bytes()).unwrap();
-        let bad = dir.path().join("bad.y4m");
-        std::fs::write(&bad, [&bytes[..at], to.as_bytes(), &bytes[at + from.len()..]].concat())
+        let at = bytes
+            .windows(from.len())
+            .position(|w| w == from.as_bytes())
             .unwrap();
-        let o = perch(&["detect", "--config", cfg.to_str().unwrap(), "--video", bad.to_str().unwrap()]);
+        let bad = dir.path().join("bad.y4m");
+        std::fs::write(
+            &bad,
+            [&bytes[..at], to.as_bytes(), &bytes[at + from.len()..]].concat(),
+        )
+        .unwrap();
+        let o = perch(&[
+            "detect",
+            "--config",
+            cfg.to_str().unwrap(),
+            "--video",
+            bad.to_str().unwrap(),
+        ]);
         let all = common::text(&o);
         assert_eq!(o.status.code(), Some(2), "{all}");
         assert!(all.contains(why), "{all}");
@@ -134,11 +167,23 @@ fn a_clip_through_the_chip_and_the_flight_log_replayed_beside_it() {
     let c = cfg.to_str().unwrap();
     let v = clip.to_str().unwrap();
     // Frames 1..3 of the clip through the emitted Verilog.
-    common::sim_matches(&["sim", "--config", c, "--video", v, "--frames", "1..3"], "verilator", 2);
+    common::sim_matches(
+        &["sim", "--config", c, "--video", v, "--frames", "1..3"],
+        "verilator",
+        2,
+    );
     // The whole clip, its telemetry captured: the replay agrees frame for frame.
     let cap = dir.path().join("uart.bin");
     common::sim_matches(
-        &["sim", "--config", c, "--video", v, "--telemetry", cap.to_str().unwrap()],
+        &[
+            "sim",
+            "--config",
+            c,
+            "--video",
+            v,
+            "--telemetry",
+            cap.to_str().unwrap(),
+        ],
         "verilator",
         SCENES.len(),
     );
@@ -149,16 +194,31 @@ fn a_clip_through_the_chip_and_the_flight_log_replayed_beside_it() {
     assert!(all.contains("4 of 4 frames agree with the model"), "{all}");
     // The same log as JSON lines, one pulse corrupted: the replay names it.
     let o = perch(&["telemetry", "--config", c, cap_s]);
-    let lines: Vec<String> = String::from_utf8_lossy(&o.stdout).lines().map(String::from).collect();
+    let lines: Vec<String> = String::from_utf8_lossy(&o.stdout)
+        .lines()
+        .map(String::from)
+        .collect();
     assert_eq!(lines.len(), 4);
     let mut second: Value = serde_json::from_str(&lines[1]).unwrap();
     let pulse = second["pwm_us"].as_u64().unwrap();
     second["pwm_us"] = (pulse + 7).into();
     let frame = second["frame"].as_u64().unwrap();
     let log = dir.path().join("log.jsonl");
-    let corrupted = [lines[0].clone(), second.to_string(), lines[2].clone(), lines[3].clone()];
+    let corrupted = [
+        lines[0].clone(),
+        second.to_string(),
+        lines[2].clone(),
+        lines[3].clone(),
+    ];
     std::fs::write(&log, corrupted.join("\n") + "\n").unwrap();
-    let o = perch(&["telemetry", "--config", c, log.to_str().unwrap(), "--replay", v]);
+    let o = perch(&[
+        "telemetry",
+        "--config",
+        c,
+        log.to_str().unwrap(),
+        "--replay",
+        v,
+    ]);
     let all = text(&o);
     assert_eq!(o.status.code(), Some(1), "{all}");
     let want = format!(
@@ -169,7 +229,14 @@ fn a_clip_through_the_chip_and_the_flight_log_replayed_beside_it() {
     assert!(all.contains("3 of 4 frames agree"), "{all}");
     // The log drawn.
     let png = dir.path().join("log.png");
-    let o = perch(&["telemetry", "--config", c, log.to_str().unwrap(), "--plot", png.to_str().unwrap()]);
+    let o = perch(&[
+        "telemetry",
+        "--config",
+        c,
+        log.to_str().unwrap(),
+        "--plot",
+        png.to_str().unwrap(),
+    ]);
     assert!(o.status.success(), "{}", text(&o));
     let img = image::open(&png).unwrap().to_rgb8();
     assert_eq!(img.dimensions(), (1000, 600));
@@ -178,9 +245,20 @@ fn a_clip_through_the_chip_and_the_flight_log_replayed_beside_it() {
     // A log with nothing in it.
     let empty = dir.path().join("empty.bin");
     std::fs::write(&empty, b"garbage\r\n").unwrap();
-    let o = perch(&["telemetry", "--config", c, empty.to_str().unwrap(), "--plot", png.to_str().unwrap()]);
+    let o = perch(&[
+        "telemetry",
+        "--config",
+        c,
+        empty.to_str().unwrap(),
+        "--plot",
+        png.to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(text(&o).contains("no telemetry record in it"), "{}", text(&o));
+    assert!(
+        text(&o).contains("no telemetry record in it"),
+        "{}",
+        text(&o)
+    );
 }
 
 #[test]
@@ -221,7 +299,14 @@ fn a_flight_is_recorded_as_the_cameras_view_with_the_overlay() {
     let (p, cfg, plant) = common::small_flight(dir.path());
     let out = dir.path().join("flight.y4m");
     let o = perch(&[
-        "fly", "--config", &cfg, "--plant", &plant, "--seconds", "2", "--video",
+        "fly",
+        "--config",
+        &cfg,
+        "--plant",
+        &plant,
+        "--seconds",
+        "2",
+        "--video",
         out.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", text(&o));
@@ -235,11 +320,24 @@ fn a_flight_is_recorded_as_the_cameras_view_with_the_overlay() {
     }
     // Two seconds at the flight's frame rate.
     assert!((fps - 30.0).abs() < 3.0, "{fps} fps");
-    assert!((frames as f64 - 2.0 * fps).abs() <= 2.0, "{frames} frames at {fps} fps");
+    assert!(
+        (frames as f64 - 2.0 * fps).abs() <= 2.0,
+        "{frames} frames at {fps} fps"
+    );
     // A sweep flies several: refused.
     let o = perch(&[
-        "fly", "--config", &cfg, "--scenario", "gain-sweep", "--video", out.to_str().unwrap(),
+        "fly",
+        "--config",
+        &cfg,
+        "--scenario",
+        "gain-sweep",
+        "--video",
+        out.to_str().unwrap(),
     ]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(text(&o).contains("--video records one flight"), "{}", text(&o));
+    assert!(
+        text(&o).contains("--video records one flight"),
+        "{}",
+        text(&o)
+    );
 }

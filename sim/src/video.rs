@@ -60,9 +60,15 @@ pub struct ClipHeader {
 /// Why a clip could not be read.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum VideoError {
-    Io { file: String, message: String },
+    Io {
+        file: String,
+        message: String,
+    },
     /// Not a YUV4MPEG2 stream, or a header perch does not read.
-    Header { file: String, message: String },
+    Header {
+        file: String,
+        message: String,
+    },
     /// The clip's frames are not the configuration's size.
     WrongSize {
         file: String,
@@ -77,7 +83,10 @@ pub enum VideoError {
         want: usize,
     },
     /// A `FRAME` line is missing where a frame should begin.
-    BadFrame { file: String, frame: usize },
+    BadFrame {
+        file: String,
+        frame: usize,
+    },
 }
 
 impl fmt::Display for VideoError {
@@ -97,7 +106,10 @@ impl fmt::Display for VideoError {
                 got,
                 want,
             } => {
-                write!(f, "{file}: the clip is cut short in frame {frame} ({got} of {want} bytes); ")?;
+                write!(
+                    f,
+                    "{file}: the clip is cut short in frame {frame} ({got} of {want} bytes); "
+                )?;
                 match frame {
                     0 => write!(f, "it has no whole frame"),
                     n => write!(f, "its last whole frame is frame {}", n - 1),
@@ -194,7 +206,11 @@ impl ClipReader {
     }
 
     /// Reads a clip from `input` (named `file` in errors).
-    pub fn new(file: &str, input: Box<dyn Read>, params: &Params) -> Result<ClipReader, VideoError> {
+    pub fn new(
+        file: &str,
+        input: Box<dyn Read>,
+        params: &Params,
+    ) -> Result<ClipReader, VideoError> {
         let mut input = BufReader::new(input);
         let mut line = Vec::new();
         input
@@ -337,8 +353,15 @@ impl<W: Write> ClipWriter<W> {
 
     /// A frame of Y10 (written as Y8 = Y10 >> 2; mono clips only).
     pub fn write_frame(&mut self, frame: &Frame) -> std::io::Result<()> {
-        assert_eq!(self.header.chroma, Chroma::Mono, "a Y frame goes into a mono clip");
-        assert_eq!((frame.width, frame.height), (self.header.width, self.header.height));
+        assert_eq!(
+            self.header.chroma,
+            Chroma::Mono,
+            "a Y frame goes into a mono clip"
+        );
+        assert_eq!(
+            (frame.width, frame.height),
+            (self.header.width, self.header.height)
+        );
         self.out.write_all(b"FRAME\n")?;
         let y: Vec<u8> = frame.y.iter().map(|&v| (v >> 2).min(255) as u8).collect();
         self.out.write_all(&y)
@@ -346,7 +369,11 @@ impl<W: Write> ClipWriter<W> {
 
     /// An RGB picture as full-range BT.601 Y, Cb, Cr planes (4:4:4 clips only).
     pub fn write_rgb(&mut self, picture: &RgbImage) -> std::io::Result<()> {
-        assert_eq!(self.header.chroma, Chroma::C444, "an RGB picture goes into a 4:4:4 clip");
+        assert_eq!(
+            self.header.chroma,
+            Chroma::C444,
+            "an RGB picture goes into a 4:4:4 clip"
+        );
         let (w, h) = (picture.width() as usize, picture.height() as usize);
         assert_eq!((w, h), (self.header.width, self.header.height));
         let mut planes = vec![0u8; 3 * w * h];
@@ -404,16 +431,21 @@ mod tests {
             let y = (0..p.frame.width as usize * p.frame.height as usize)
                 .map(|i| (((i + 7 * k) % 256) as u16) << 2)
                 .collect();
-            w.write_frame(&Frame::new(p.frame.width as usize, p.frame.height as usize, y))
-                .unwrap();
+            w.write_frame(&Frame::new(
+                p.frame.width as usize,
+                p.frame.height as usize,
+                y,
+            ))
+            .unwrap();
         }
         let bytes = w.finish().unwrap();
         if chroma == Chroma::Mono {
             return bytes;
         }
         // The same Y planes with chroma planes after each.
-        let text = String::from_utf8_lossy(&bytes[..bytes.iter().position(|&b| b == b'\n').unwrap()])
-            .replace("Cmono", &format!("C{}", chroma.tag()));
+        let text =
+            String::from_utf8_lossy(&bytes[..bytes.iter().position(|&b| b == b'\n').unwrap()])
+                .replace("Cmono", &format!("C{}", chroma.tag()));
         let (w, h) = (p.frame.width as usize, p.frame.height as usize);
         let mut out = format!("{text}\n").into_bytes();
         let start = bytes.iter().position(|&b| b == b'\n').unwrap() + 1;
@@ -453,7 +485,10 @@ mod tests {
         let cut = whole[..whole.len() - 10].to_vec();
         let e = read(&p, cut).unwrap_err();
         assert!(matches!(e, VideoError::Truncated { frame: 2, .. }), "{e}");
-        assert!(e.to_string().contains("its last whole frame is frame 1"), "{e}");
+        assert!(
+            e.to_string().contains("its last whole frame is frame 1"),
+            "{e}"
+        );
         let retag = |from: &str, to: &str| {
             let at = whole
                 .windows(from.len())

@@ -396,8 +396,8 @@ use perch_hdl::extract::average::Averages;
 use perch_hdl::extract::pass::{CellNeighbours, PassAddress};
 use perch_hdl::front_half::EXT_LATENCY;
 use perch_hdl::{IDX_FRAC, OUTER_BASE, WRAP_ROWS};
-use std::collections::VecDeque;
 use perch_sim::model::extract::{averaged, virtual_row};
+use std::collections::VecDeque;
 
 /// One pass as `PassAddress` issues it: (row m, mirrored) for each cell, in
 /// issue order, with the pass's measuring, row n and last flags.
@@ -451,7 +451,9 @@ fn the_pass_address_reads_the_models_virtual_rows() {
                 .collect();
             assert_eq!(cells, want, "pass v = {v}");
             // The cells of row v as read equal the model's virtual row.
-            let set: Vec<bool> = (0..k as usize * bins).map(|i| i % 7 == i / bins % 5).collect();
+            let set: Vec<bool> = (0..k as usize * bins)
+                .map(|i| i % 7 == i / bins % 5)
+                .collect();
             let row = virtual_row(&set, k, bins, v);
             for (bin, &(m, read)) in (0..bins).rev().zip(&cells) {
                 assert_eq!(set[m * bins + read], row[bin], "v {v} bin {bin}");
@@ -505,7 +507,11 @@ fn cell_neighbours_are_each_cell_in_rows_n_minus_1_n_and_n_plus_1() {
             settle(&mut b);
             if b.valid.val() {
                 let bin = b.at_bin.val().index();
-                assert_eq!(Some(bin), arriving, "the data stage's cell is the arriving one");
+                assert_eq!(
+                    Some(bin),
+                    arriving,
+                    "the data stage's cell is the arriving one"
+                );
                 let got = [b.above.val(), b.here.val(), b.below.val()];
                 let want = [
                     r >= 2 && set(r - 2, bin),
@@ -522,7 +528,10 @@ fn cell_neighbours_are_each_cell_in_rows_n_minus_1_n_and_n_plus_1() {
         }
     }
     assert_eq!(checked, rows.len() * bins, "every cell of every pass");
-    assert!(set_cells.iter().all(|&n| n > bins), "set cells seen: {set_cells:?}");
+    assert!(
+        set_cells.iter().all(|&n| n > bins),
+        "set cells seen: {set_cells:?}"
+    );
 }
 
 #[test]
@@ -534,7 +543,11 @@ fn the_averages_are_the_models_with_the_angle_wrap() {
     let mut rng = ChaCha8Rng::seed_from_u64(16);
     let (mut wrapped, mut none) = (0, 0);
     for trial in 0..200 {
-        let count: i64 = if trial % 10 == 0 { 0 } else { rng.gen_range(1..60) };
+        let count: i64 = if trial % 10 == 0 {
+            0
+        } else {
+            rng.gen_range(1..60)
+        };
         // Rows n near the wrap (−4..3, so that about half average below 0),
         // centres (2·centre) within ±2·bins.
         let sum_n: i64 = (0..count).map(|_| rng.gen_range(-4..4)).sum();
@@ -565,7 +578,11 @@ fn the_averages_are_the_models_with_the_angle_wrap() {
         let (index_q, rho_q) = averaged(k, count, sum_n, sum_c2);
         assert!(b.found.val());
         assert_eq!(b.index_q.val().index() as u32, index_q, "{sum_n} / {count}");
-        assert_eq!(b.rho_q.val().index() as u16 as i16 as i32, rho_q, "{sum_c2} / {count}");
+        assert_eq!(
+            b.rho_q.val().index() as u16 as i16 as i32,
+            rho_q,
+            "{sum_c2} / {count}"
+        );
         wrapped += (sum_n < 0 && div_round(sum_n << IDX_FRAC, count) < 0) as usize;
     }
     assert_eq!(none, 20);

@@ -241,7 +241,11 @@ fn bank_addresses_are_the_layouts_cells_for_the_scan_the_port_and_the_clear() {
     let mut issued = a.read_address.val().index();
     while s.phase.val() != Phase::Hold {
         if s.read_valid.val() {
-            let want = cell_address(s.read_upper.val(), s.read_outer.val(), s.read_bin.val().index());
+            let want = cell_address(
+                s.read_upper.val(),
+                s.read_outer.val(),
+                s.read_bin.val().index(),
+            );
             assert_eq!(issued, want, "scan read {scanned}");
             scanned += 1;
         }
@@ -256,7 +260,10 @@ fn bank_addresses_are_the_layouts_cells_for_the_scan_the_port_and_the_clear() {
         a.ext_addr.next = ((bin + if outer { OUTER_BASE as usize } else { 0 }) as u64).to_bits();
         a.ext_upper.next = upper;
         follow(&mut s, &mut a);
-        assert_eq!(a.read_address.val().index(), cell_address(upper, outer, bin));
+        assert_eq!(
+            a.read_address.val().index(),
+            cell_address(upper, outer, bin)
+        );
     }
     // The clear pass zeroes every cell once.
     s.release_banks.next = true;
@@ -264,7 +271,10 @@ fn bank_addresses_are_the_layouts_cells_for_the_scan_the_port_and_the_clear() {
     s.release_banks.next = false;
     let mut cleared = BTreeSet::new();
     while s.phase.val() == Phase::Clear {
-        assert!(cleared.insert(a.clear_address.val().index()), "a cell cleared twice");
+        assert!(
+            cleared.insert(a.clear_address.val().index()),
+            "a cell cleared twice"
+        );
         follow(&mut s, &mut a);
     }
     let every: BTreeSet<usize> = [false, true]
@@ -348,19 +358,35 @@ fn scan_lanes_write_the_models_combined_cells_and_keep_the_larger_maximum() {
         tick(&mut l, |l| &mut l.clock);
         l.reduce.next = false;
         assert!(simulate(&mut l, 100));
-        assert_eq!(l.max_vote.val().index() as u32, want.max_vote, "trial {trial}");
+        assert_eq!(
+            l.max_vote.val().index() as u32,
+            want.max_vote,
+            "trial {trial}"
+        );
         // The clear pass overrides both buses with zeros.
         l.clearing.next = true;
         l.clear_address.next = 77u64.to_bits();
         assert!(simulate(&mut l, 100));
         assert!(l.w_lo_en.val() && l.w_hi_en.val());
-        assert_eq!((l.w_lo_addr.val().index(), l.w_lo_data.val().index()), (77, 0));
-        assert_eq!((l.w_hi_addr.val().index(), l.w_hi_data.val().index()), (77, 0));
+        assert_eq!(
+            (l.w_lo_addr.val().index(), l.w_lo_data.val().index()),
+            (77, 0)
+        );
+        assert_eq!(
+            (l.w_hi_addr.val().index(), l.w_hi_data.val().index()),
+            (77, 0)
+        );
         let max_of = |n: usize| {
             let (rho_max, r_v) = (p.rho_max() as usize, p.region.valid_radius as usize);
-            (rho_max.saturating_sub(r_v)..=(rho_max + r_v).min(2 * rho_max)).map(|b| want.space.get(n, b)).max().unwrap_or(0)
+            (rho_max.saturating_sub(r_v)..=(rho_max + r_v).min(2 * rho_max))
+                .map(|b| want.space.get(n, b))
+                .max()
+                .unwrap_or(0)
         };
         bigger_hi += (max_of(lower) > max_of(0)) as usize;
     }
-    assert!((1..6).contains(&bigger_hi), "either lane's maximum wins: {bigger_hi} of 6");
+    assert!(
+        (1..6).contains(&bigger_hi),
+        "either lane's maximum wins: {bigger_hi} of 6"
+    );
 }

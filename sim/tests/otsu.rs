@@ -352,7 +352,11 @@ fn the_histogram_counts_the_models_bins_and_is_empty_behind_the_pass() {
             tick(&mut b, |b| &mut b.clock);
             b.take.next = false;
             assert!(simulate(&mut b, 100));
-            assert_eq!(value_of(b.h.val()) as u32, model.bins[t], "frame {frame}, bin {t}");
+            assert_eq!(
+                value_of(b.h.val()) as u32,
+                model.bins[t],
+                "frame {frame}, bin {t}"
+            );
             occupied += (model.bins[t] > 0) as usize;
         }
         assert!(occupied > 100, "{occupied} bins with pixels");
@@ -423,6 +427,10 @@ fn the_pass_sums_are_the_models_d_den_and_mean_bin_by_bin() {
         }
         assert_eq!(compared, range.end() + 1);
         assert!(simulate(&mut b, 100));
-        assert_eq!(b.mean_t.val().index(), mean_bin(&model), "trial {trial}: the mean bin");
+        assert_eq!(
+            b.mean_t.val().index(),
+            mean_bin(&model),
+            "trial {trial}: the mean bin"
+        );
     }
 }

@@ -138,7 +138,11 @@ fn the_band_tally_is_the_models_bin_classes_and_verdict() {
         b.clear.next = false;
         let mut model = Shape::default();
         // Bands of every kind: filled, half filled, ramps, none at all.
-        let bins = if band % 50 == 0 { 0 } else { rng.gen_range(1..40) };
+        let bins = if band % 50 == 0 {
+            0
+        } else {
+            rng.gen_range(1..40)
+        };
         let level = rng.gen_range(0.0..1.0f64);
         for _ in 0..bins {
             let c: u32 = rng.gen_range(1..200);
@@ -169,10 +173,19 @@ fn the_band_tally_is_the_models_bin_classes_and_verdict() {
         };
         assert_eq!(got, model, "band {band}");
         verdicts[model.bar_like as usize] += 1;
-        for (n, k) in classes.iter_mut().zip([model.empty, model.partial, model.full]) {
+        for (n, k) in classes
+            .iter_mut()
+            .zip([model.empty, model.partial, model.full])
+        {
             *n += k;
         }
     }
-    assert!(verdicts.iter().all(|&n| n > 30), "bar-like and not: {verdicts:?}");
-    assert!(classes.iter().all(|&n| n > 200), "empty, partial, full bins: {classes:?}");
+    assert!(
+        verdicts.iter().all(|&n| n > 30),
+        "bar-like and not: {verdicts:?}"
+    );
+    assert!(
+        classes.iter().all(|&n| n > 200),
+        "empty, partial, full bins: {classes:?}"
+    );
 }

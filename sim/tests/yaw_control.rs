@@ -363,11 +363,7 @@ fn next_term_takes_the_laws_terms_in_order_with_their_gains() {
 
 /// One clock with `set` applied, then back to idle inputs (`unset`), then
 /// `SETTLE` clocks for the pipeline.
-fn pulse<B: Block>(
-    b: &mut B,
-    clock: fn(&mut B) -> &mut Signal<In, Clock>,
-    set: fn(&mut B, bool),
-) {
+fn pulse<B: Block>(b: &mut B, clock: fn(&mut B) -> &mut Signal<In, Clock>, set: fn(&mut B, bool)) {
     set(b, true);
     tick(b, clock);
     set(b, false);
@@ -436,10 +432,17 @@ fn low_pass_filter_is_the_models_window_jump_and_command() {
                 .map(|r| r.q.val().index() as i32)
                 .collect();
             assert_eq!(slots, model.window, "step {step}: window");
-            assert_eq!(b.window.next_slot.q.val().index(), model.next, "step {step}");
+            assert_eq!(
+                b.window.next_slot.q.val().index(),
+                model.next,
+                "step {step}"
+            );
         }
         assert_eq!(fills, 2, "the first angle, and the first after the reset");
-        assert!(jumps > 5 && commands > 100, "jumps {jumps}, commands {commands}");
+        assert!(
+            jumps > 5 && commands > 100,
+            "jumps {jumps}, commands {commands}"
+        );
     }
 }
 
@@ -486,7 +489,10 @@ fn controller_history_is_the_laws_memory() {
             );
             assert_eq!(got, want, "{controller:?} step {i}");
         }
-        assert!(forgot > 30 && remembered > 200, "{forgot} forgotten, {remembered} kept");
+        assert!(
+            forgot > 30 && remembered > 200,
+            "{forgot} forgotten, {remembered} kept"
+        );
     }
 }
 
@@ -544,7 +550,10 @@ fn term_sum_is_eq2s_pulse_one_multiply_per_term() {
             let mut model = law;
             let want = model.step(&p, FilterOutcome::Command(theta));
             let pulse = b.pulse.val().index() as u32;
-            assert_eq!(pulse, want, "{controller:?} trial {trial}: θ {theta}, {law:?}");
+            assert_eq!(
+                pulse, want,
+                "{controller:?} trial {trial}: θ {theta}, {law:?}"
+            );
             clamped += (want == p.c_minus_us() || want == p.c_plus_us()) as usize;
         }
         assert!(clamped < 60, "{controller:?}: not every pulse clamped");

@@ -203,7 +203,9 @@ impl Default for CellNeighbours {
 impl Logic for CellNeighbours {
     #[hdl_gen]
     fn update(&mut self) {
-        dff_setup!(self, clock, i_valid, i_cell, i2_valid, i2_cell, i3_valid, i3_cell, d_valid, d_cell);
+        dff_setup!(
+            self, clock, i_valid, i_cell, i2_valid, i2_cell, i3_valid, i3_cell, d_valid, d_cell
+        );
         self.line_buffer.read_clock.next = self.clock.val();
         self.line_buffer.write_clock.next = self.clock.val();
         self.i_valid.d.next = self.issuing.val();

@@ -40,9 +40,9 @@ use crate::layout::{BANK_ADDR_BITS, COUNT_BITS, INNER_COUNT_BITS};
 use crate::otsu::Otsu;
 use crate::params::Params;
 use crate::pipeline_slice::{PipelineSlice, READ_LATENCY};
-use rust_hdl::prelude::*;
 use addresses::BankAddresses;
 use lanes::ScanLanes;
+use rust_hdl::prelude::*;
 use sequencer::{InnerCover, PhaseSequencer};
 
 #[derive(Copy, Clone, Debug, PartialEq, LogicState)]

@@ -163,7 +163,8 @@ impl Logic for Otsu {
         // The histogram: pixels between passes; in a pass, bin t read and taken.
         // Each child input is assigned once: a glitch into a child whose
         // outputs come back here would run an event simulator forever.
-        self.histogram.count_pixel.next = (self.state.q.val() == OtsuState::Idle) & self.pix_valid.val();
+        self.histogram.count_pixel.next =
+            (self.state.q.val() == OtsuState::Idle) & self.pix_valid.val();
         self.histogram.y10.next = self.y10.val();
         self.histogram.restart.next = self.state.q.val() == OtsuState::Latch;
         self.histogram.read.next = self.state.q.val() == OtsuState::Read;

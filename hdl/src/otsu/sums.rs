@@ -162,8 +162,7 @@ impl Logic for PassSums {
             self.d2_r.d.next = bit_cast::<D2_BITS, 94>(self.mul_sq.product.val());
         }
         if self.next_bin.val() {
-            self.a.d.next =
-                self.a.q.val() + bit_cast::<A_BITS, OTSU_COUNT_BITS>(self.n.q.val());
+            self.a.d.next = self.a.q.val() + bit_cast::<A_BITS, OTSU_COUNT_BITS>(self.n.q.val());
         }
         self.products_busy.next = self.mul_ha.busy.val() | self.mul_den.busy.val();
         self.square_busy.next = self.mul_sq.busy.val();

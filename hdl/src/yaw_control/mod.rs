@@ -31,8 +31,8 @@ use crate::params::Params;
 use arith::{AngleOfIndex, ControllerOperands};
 use filter::LowPassFilter;
 use history::ControllerHistory;
-use terms::TermSum;
 use rust_hdl::prelude::*;
+use terms::TermSum;
 
 /// Largest filter window (a power of two up to 16, validated in `Params`).
 pub const MAX_WINDOW: usize = 16;
