@@ -85,247 +85,272 @@ fn net(block: &str, name: &str) -> String {
 
 /// The properties for `p`.
 pub fn properties(p: &Params) -> Vec<Property> {
+    vec![
+        pwm_width(p),
+        pwm_period(p),
+        hough_saturates(p),
+        command_on_result(),
+        bank_cells(p),
+    ]
+}
+
+/// The PWM pulse's width in each mode, and the pin a register.
+fn pwm_width(p: &Params) -> Property {
     let (c_minus, c_plus, stable) = (p.c_minus_us(), p.c_plus_us(), p.pwm.stable_us);
     let (rc_min, rc_max) = (p.rc.valid_min_us, p.rc.valid_max_us);
     let last_us = p.pwm.period_us - 1;
-    let last_tick = p.clock.system_hz / 1_000_000 - 1;
-    let vote_max = p.vote_max();
-    let state_bits = <YawState as Synth>::BITS;
-    let bins = p.rho_bins();
-    let core_cut = CORE_CUT.to_vec();
-    vec![
-        Property {
-            name: "pwm-width",
-            claim: format!(
-                "every PWM pulse begun in automatic mode is high {c_minus}..={c_plus} us (C- to C+); \
-                 every other pulse is T_stable ({stable} us) or a receiver width ({rc_min}..={rc_max} us)"
-            ),
-            top: Top::Core,
-            cut: core_cut.clone(),
-            exposed: vec![
-                (net("yaw", "pulse_us"), PULSE_BITS, "pulse"),
-                (net("rc_manual", "width_us"), PULSE_BITS, "man_width"),
-                (net("rc_manual", "valid"), 1, "man_valid"),
-                (net("pwm", "us$q"), PWM_COUNT_BITS, "us"),
-                (net("pwm", "latched$q"), PWM_COUNT_BITS, "latched"),
-                (net("pwm", "frame_start"), 1, "frame_start"),
-                (net("pwm", "high$d"), 1, "pin_next"),
-                (net("us_tick", "tick"), 1, "tick"),
-            ],
-            body: format!(
-                "  // Observer: the mode of the PWM frame under way (as it began) and
+    Property {
+        name: "pwm-width",
+        claim: format!(
+            "every PWM pulse begun in automatic mode is high {c_minus}..={c_plus} us (C- to C+); \
+             every other pulse is T_stable ({stable} us) or a receiver width ({rc_min}..={rc_max} us)"
+        ),
+        top: Top::Core,
+        cut: CORE_CUT.to_vec(),
+        exposed: vec![
+            (net("yaw", "pulse_us"), PULSE_BITS, "pulse"),
+            (net("rc_manual", "width_us"), PULSE_BITS, "man_width"),
+            (net("rc_manual", "valid"), 1, "man_valid"),
+            (net("pwm", "us$q"), PWM_COUNT_BITS, "us"),
+            (net("pwm", "latched$q"), PWM_COUNT_BITS, "latched"),
+            (net("pwm", "frame_start"), 1, "frame_start"),
+            (net("pwm", "high$d"), 1, "pin_next"),
+            (net("us_tick", "tick"), 1, "tick"),
+        ],
+        body: format!(
+            "  // Observer: the mode of the PWM frame under way (as it began) and
   // the microseconds in it so far for which the pin's register is set
   // (the pin follows it a clock later: asserted below).
   reg started = 1'b0, frame_auto = 1'b0, past = 1'b0, last_next = 1'b0;
   reg [{w}:0] high = 0;
   wire [{w}:0] high_now = high + (tick && pin_next);
   always @(posedge clock) begin
-    past <= 1'b1;
-    last_next <= pin_next;
-    if (frame_start) begin
-      started <= 1'b1;
-      frame_auto <= led_auto;
-      high <= 0;
-    end else if (tick && pin_next)
-      high <= high + 1;
+past <= 1'b1;
+last_next <= pin_next;
+if (frame_start) begin
+  started <= 1'b1;
+  frame_auto <= led_auto;
+  high <= 0;
+end else if (tick && pin_next)
+  high <= high + 1;
   end
   always @(*) begin
-    // The pin is its register: a clock late, never a glitch.
-    if (past) assert(pwm_yaw == last_next);
-    // The property, at the end of every PWM frame.
-    if (frame_start && started) begin
-      if (frame_auto) assert(high_now >= {c_minus} && high_now <= {c_plus});
-      else assert(high_now == {stable} || (high_now >= {rc_min} && high_now <= {rc_max}));
-    end
-    // Helpers: the command and the receiver's width in range, the pin
-    // high while the frame's counter is below the latched width.
-    assert(pulse >= {c_minus} && pulse <= {c_plus});
-    assert(!man_valid || (man_width >= {rc_min} && man_width <= {rc_max}));
-    assert(us <= {last_us});
-    if (started) begin
-      assert(high == (us < latched ? us : latched));
-      if (frame_auto) assert(latched >= {c_minus} && latched <= {c_plus});
-      else assert(latched == {stable} || (latched >= {rc_min} && latched <= {rc_max}));
-    end
+// The pin is its register: a clock late, never a glitch.
+if (past) assert(pwm_yaw == last_next);
+// The property, at the end of every PWM frame.
+if (frame_start && started) begin
+  if (frame_auto) assert(high_now >= {c_minus} && high_now <= {c_plus});
+  else assert(high_now == {stable} || (high_now >= {rc_min} && high_now <= {rc_max}));
+end
+// Helpers: the command and the receiver's width in range, the pin
+// high while the frame's counter is below the latched width.
+assert(pulse >= {c_minus} && pulse <= {c_plus});
+assert(!man_valid || (man_width >= {rc_min} && man_width <= {rc_max}));
+assert(us <= {last_us});
+if (started) begin
+  assert(high == (us < latched ? us : latched));
+  if (frame_auto) assert(latched >= {c_minus} && latched <= {c_plus});
+  else assert(latched == {stable} || (latched >= {rc_min} && latched <= {rc_max}));
+end
   end
 ",
-                w = PWM_COUNT_BITS - 1
-            ),
-        },
-        Property {
-            name: "pwm-period",
-            claim: format!(
-                "a microsecond is {} clocks and a PWM frame {} microseconds, exactly",
-                last_tick + 1,
-                last_us + 1
-            ),
-            top: Top::Core,
-            cut: core_cut.clone(),
-            exposed: vec![
-                (net("pwm", "us$q"), PWM_COUNT_BITS, "us"),
-                (net("pwm", "frame_start"), 1, "frame_start"),
-                (net("us_tick", "tick"), 1, "tick"),
-                (net("us_tick", "count$q"), TICK_BITS, "count"),
-            ],
-            body: format!(
-                "  // Observer: clocks since the last microsecond tick, ticks since the
+            w = PWM_COUNT_BITS - 1
+        ),
+    }
+}
+
+/// The PWM frame's length.
+fn pwm_period(p: &Params) -> Property {
+    let last_us = p.pwm.period_us - 1;
+    let last_tick = p.clock.system_hz / 1_000_000 - 1;
+    Property {
+        name: "pwm-period",
+        claim: format!(
+            "a microsecond is {} clocks and a PWM frame {} microseconds, exactly",
+            last_tick + 1,
+            last_us + 1
+        ),
+        top: Top::Core,
+        cut: CORE_CUT.to_vec(),
+        exposed: vec![
+            (net("pwm", "us$q"), PWM_COUNT_BITS, "us"),
+            (net("pwm", "frame_start"), 1, "frame_start"),
+            (net("us_tick", "tick"), 1, "tick"),
+            (net("us_tick", "count$q"), TICK_BITS, "count"),
+        ],
+        body: format!(
+            "  // Observer: clocks since the last microsecond tick, ticks since the
   // last PWM frame start.
   reg ticked = 1'b0, started = 1'b0;
   reg [{tw}:0] clocks = 0;
   reg [{pw}:0] ticks = 0;
   always @(posedge clock) begin
-    if (tick) begin
-      ticked <= 1'b1;
-      clocks <= 0;
-    end else
-      clocks <= clocks + 1;
-    if (frame_start) begin
-      started <= 1'b1;
-      ticks <= 0;
-    end else if (tick)
-      ticks <= ticks + 1;
+if (tick) begin
+  ticked <= 1'b1;
+  clocks <= 0;
+end else
+  clocks <= clocks + 1;
+if (frame_start) begin
+  started <= 1'b1;
+  ticks <= 0;
+end else if (tick)
+  ticks <= ticks + 1;
   end
   always @(*) begin
-    // The property.
-    if (tick && ticked) assert(clocks == {last_tick});
-    if (frame_start && started) assert(ticks == {last_us});
-    assert(!frame_start || tick);
-    // Helpers: the observers follow the chip's counters.
-    assert(count <= {last_tick} && us <= {last_us});
-    if (ticked) assert(clocks == count);
-    if (started) assert(ticks == us);
+// The property.
+if (tick && ticked) assert(clocks == {last_tick});
+if (frame_start && started) assert(ticks == {last_us});
+assert(!frame_start || tick);
+// Helpers: the observers follow the chip's counters.
+assert(count <= {last_tick} && us <= {last_us});
+if (ticked) assert(clocks == count);
+if (started) assert(ticks == us);
   end
 ",
-                tw = TICK_BITS - 1,
-                pw = PWM_COUNT_BITS - 1
-            ),
-        },
-        Property {
-            name: "hough-saturates",
-            claim: format!(
-                "a vote writes back to the cell it read that cell's value plus one, saturating at \
-                 {vote_max}: no Hough counter wraps (any RAM contents)"
-            ),
-            top: Top::Bank,
-            cut: vec!["ram"],
-            exposed: vec![
-                ("ram$read_data".into(), COUNT_BITS, "rdata"),
-                ("ram$write_data".into(), COUNT_BITS, "wdata"),
-                ("ram$write_enable".into(), 1, "we"),
-                ("ram$write_address".into(), SLICE_ADDR_BITS, "waddr"),
-                ("ram$read_address".into(), SLICE_ADDR_BITS, "raddr"),
-                ("read_reg$q".into(), COUNT_BITS, "read_reg"),
-                ("c_valid$q".into(), 1, "c_valid"),
-                ("c_forward$q".into(), 1, "c_forward"),
-                ("written2$q".into(), COUNT_BITS, "written2"),
-            ],
-            body: format!(
-                "  // Observer: the RAM's read data a clock before, the address read two
+            tw = TICK_BITS - 1,
+            pw = PWM_COUNT_BITS - 1
+        ),
+    }
+}
+
+/// A Hough vote saturates at the counter's top.
+fn hough_saturates(p: &Params) -> Property {
+    let vote_max = p.vote_max();
+    Property {
+        name: "hough-saturates",
+        claim: format!(
+            "a vote writes back to the cell it read that cell's value plus one, saturating at \
+             {vote_max}: no Hough counter wraps (any RAM contents)"
+        ),
+        top: Top::Bank,
+        cut: vec!["ram"],
+        exposed: vec![
+            ("ram$read_data".into(), COUNT_BITS, "rdata"),
+            ("ram$write_data".into(), COUNT_BITS, "wdata"),
+            ("ram$write_enable".into(), 1, "we"),
+            ("ram$write_address".into(), SLICE_ADDR_BITS, "waddr"),
+            ("ram$read_address".into(), SLICE_ADDR_BITS, "raddr"),
+            ("read_reg$q".into(), COUNT_BITS, "read_reg"),
+            ("c_valid$q".into(), 1, "c_valid"),
+            ("c_forward$q".into(), 1, "c_forward"),
+            ("written2$q".into(), COUNT_BITS, "written2"),
+        ],
+        body: format!(
+            "  // Observer: the RAM's read data a clock before, the address read two
   // clocks before and whether the scan (not the votes) drove the read port
   // then, and the write two clocks before (the one a forwarded vote missed).
   reg [{aw}:0] raddr1 = 0, raddr2 = 0, waddr1 = 0, waddr2 = 0;
   reg [{cw}:0] rdata1 = 0, wdata1 = 0, wdata2 = 0;
   reg scan1 = 1'b1, scan2 = 1'b1, we1 = 1'b0, we2 = 1'b0, past = 1'b0;
   always @(posedge clock) begin
-    past <= 1'b1;
-    raddr1 <= raddr; raddr2 <= raddr1;
-    scan1 <= scan; scan2 <= scan1;
-    rdata1 <= rdata;
-    we1 <= we; we2 <= we1;
-    waddr1 <= waddr; waddr2 <= waddr1;
-    wdata1 <= wdata; wdata2 <= wdata1;
+past <= 1'b1;
+raddr1 <= raddr; raddr2 <= raddr1;
+scan1 <= scan; scan2 <= scan1;
+rdata1 <= rdata;
+we1 <= we; we2 <= we1;
+waddr1 <= waddr; waddr2 <= waddr1;
+wdata1 <= wdata; wdata2 <= wdata1;
   end
   // The value the vote read: the RAM's, or the one written to its cell on
   // the clock its read was taken.
   wire [{cw}:0] value = c_forward ? written2 : read_reg;
   always @(*) begin
-    if (past) assert(read_reg == rdata1);
-    if (c_valid) begin
-      assert(we);
-      if (!scan2) assert(waddr == raddr2);
-      if (c_forward) assert(we2 && waddr2 == waddr && written2 == wdata2);
-      assert(wdata >= value);
-      assert(wdata == (value < {vote_max} ? value + 1 : value));
-    end
+if (past) assert(read_reg == rdata1);
+if (c_valid) begin
+  assert(we);
+  if (!scan2) assert(waddr == raddr2);
+  if (c_forward) assert(we2 && waddr2 == waddr && written2 == wdata2);
+  assert(wdata >= value);
+  assert(wdata == (value < {vote_max} ? value + 1 : value));
+end
   end
 ",
-                aw = SLICE_ADDR_BITS - 1,
-                cw = COUNT_BITS - 1
-            ),
-        },
-        Property {
-            name: "command-on-result",
-            claim: "the yaw command changes only when the yaw control answers a frame result \
-                    (the extractor's done), or after a reset"
-                .into(),
-            top: Top::Core,
-            cut: core_cut,
-            exposed: vec![
-                (net("yaw", "pulse_us"), PULSE_BITS, "pulse"),
-                (net("yaw", "done"), 1, "done"),
-                (net("yaw", "update"), 1, "update"),
-                (net("yaw", "reset"), 1, "reset"),
-                (net("yaw", "state$q"), state_bits, "state"),
-            ],
-            body: format!(
-                "  // Observer: the command a clock ago, reset a clock ago, and whether
+            aw = SLICE_ADDR_BITS - 1,
+            cw = COUNT_BITS - 1
+        ),
+    }
+}
+
+/// The yaw command changes only on a frame result (or a reset).
+fn command_on_result() -> Property {
+    let state_bits = <YawState as Synth>::BITS;
+    Property {
+        name: "command-on-result",
+        claim: "the yaw command changes only when the yaw control answers a frame result \
+                (the extractor's done), or after a reset"
+            .into(),
+        top: Top::Core,
+        cut: CORE_CUT.to_vec(),
+        exposed: vec![
+            (net("yaw", "pulse_us"), PULSE_BITS, "pulse"),
+            (net("yaw", "done"), 1, "done"),
+            (net("yaw", "update"), 1, "update"),
+            (net("yaw", "reset"), 1, "reset"),
+            (net("yaw", "state$q"), state_bits, "state"),
+        ],
+        body: format!(
+            "  // Observer: the command a clock ago, reset a clock ago, and whether
   // a frame result has come since the yaw control's last answer.
   reg [{w}:0] last_pulse = 0;
   reg was_reset = 1'b0, pending = 1'b0, past = 1'b0;
   always @(posedge clock) begin
-    last_pulse <= pulse;
-    was_reset <= reset;
-    past <= 1'b1;
-    if (reset) pending <= 1'b0;
-    else if (update) pending <= 1'b1;
-    else if (done) pending <= 1'b0;
+last_pulse <= pulse;
+was_reset <= reset;
+past <= 1'b1;
+if (reset) pending <= 1'b0;
+else if (update) pending <= 1'b1;
+else if (done) pending <= 1'b0;
   end
   always @(*) begin
-    // The property.
-    if (past && pulse != last_pulse) assert(done || was_reset);
-    if (done) assert(pending);
-    // Helpers: busy means a result is pending.
-    if (state != 0) assert(pending);
+// The property.
+if (past && pulse != last_pulse) assert(done || was_reset);
+if (done) assert(pending);
+// Helpers: busy means a result is pending.
+if (state != 0) assert(pending);
   end
 ",
-                w = PULSE_BITS - 1
-            ),
-        },
-        Property {
-            name: "bank-cells",
-            claim: format!(
-                "a vote writes only a cell of its own angle and area, one of the {bins} rho bins \
-                 (any FIHT2 value)"
-            ),
-            top: Top::Bank,
-            cut: vec!["ram"],
-            exposed: vec![
-                ("ram$write_address".into(), SLICE_ADDR_BITS, "waddr"),
-                ("c_valid$q".into(), 1, "c_valid"),
-                ("second$q".into(), 1, "second"),
-            ],
-            body: format!(
-                "  // Observer: the angle (the second of a pixel's two votes) and the area
+            w = PULSE_BITS - 1
+        ),
+    }
+}
+
+/// A vote writes only a cell of its own angle and area.
+fn bank_cells(p: &Params) -> Property {
+    let bins = p.rho_bins();
+    Property {
+        name: "bank-cells",
+        claim: format!(
+            "a vote writes only a cell of its own angle and area, one of the {bins} rho bins \
+             (any FIHT2 value)"
+        ),
+        top: Top::Bank,
+        cut: vec!["ram"],
+        exposed: vec![
+            ("ram$write_address".into(), SLICE_ADDR_BITS, "waddr"),
+            ("c_valid$q".into(), 1, "c_valid"),
+            ("second$q".into(), 1, "second"),
+        ],
+        body: format!(
+            "  // Observer: the angle (the second of a pixel's two votes) and the area
   // (outer when not inner) of the vote taken three clocks before.
   reg [1:0] region1 = 0, region2 = 0, region3 = 0;
   always @(posedge clock) begin
-    region1 <= {{second, !vote_inner}};
-    region2 <= region1;
-    region3 <= region2;
+region1 <= {{second, !vote_inner}};
+region2 <= region1;
+region3 <= region2;
   end
   always @(*) begin
-    if (c_valid) begin
-      assert(waddr[{bin_bits}:0] < {bins});
-      assert(waddr[{aw}:{area_bit}] == region3);
-    end
+if (c_valid) begin
+  assert(waddr[{bin_bits}:0] < {bins});
+  assert(waddr[{aw}:{area_bit}] == region3);
+end
   end
 ",
-                bin_bits = SLICE_ADDR_BITS - 3,
-                area_bit = SLICE_ADDR_BITS - 2,
-                aw = SLICE_ADDR_BITS - 1,
-            ),
-        },
-    ]
+            bin_bits = SLICE_ADDR_BITS - 3,
+            area_bit = SLICE_ADDR_BITS - 2,
+            aw = SLICE_ADDR_BITS - 1,
+        ),
+    }
 }
 
 /// The ports of `module` as the emitted text declares them, for the

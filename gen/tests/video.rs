@@ -204,9 +204,11 @@ fn a_clip_through_the_chip_and_the_flight_log_replayed_beside_it() {
     second["pwm_us"] = (pulse + 7).into();
     let frame = second["frame"].as_u64().unwrap();
     let log = dir.path().join("log.jsonl");
+    // A damaged line as well: named and skipped, the rest kept.
     let corrupted = [
         lines[0].clone(),
         second.to_string(),
+        "{\"frame\": 7, \"fou".into(),
         lines[2].clone(),
         lines[3].clone(),
     ];
@@ -227,6 +229,10 @@ fn a_clip_through_the_chip_and_the_flight_log_replayed_beside_it() {
     );
     assert!(all.contains(&want), "want `{want}`:\n{all}");
     assert!(all.contains("3 of 4 frames agree"), "{all}");
+    assert!(
+        all.contains("line 3: skipped (not a telemetry record)"),
+        "{all}"
+    );
     // The log drawn.
     let png = dir.path().join("log.png");
     let o = perch(&[

@@ -356,21 +356,7 @@ pub fn testbench(
     let sys_ps = system_clock_ps(p);
     let reset_ps = reset_ps(p);
     let pwm_ps = p.pwm.period_us as u64 * 1_000_000;
-    // Time enough after the stream for two telemetry lines: the last
-    // frame's line may begin as the stream ends, behind the one before it.
-    let uart_line_ps =
-        perch_hdl::telemetry::LINE_CHARS as u64 * 10 * 1_000_000_000_000 / p.telemetry.baud as u64;
-    let stream_end = stream_end_ps(p, timing, plan);
-    let camera_end = stream_end - tail_us(p) * 1_000_000;
-    let lines_end = camera_end + POST_FRAME_US * 1_000_000 + 2 * uart_line_ps;
-    // The run is done once the last frame's command is on the pin, the
-    // bring-up's lines are out and a receiver that goes on longer is
-    // through; these are time limits.
-    let rc_end_ps = receiver.overrun_ps(p, stream_end).unwrap_or(0);
-    let mut end_ps = stream_end.max(lines_end).max(rc_end_ps);
-    if let Some(ms) = limit_ms {
-        end_ps = end_ps.min(ms * 1_000_000_000);
-    }
+    let (end_ps, rc_end_ps) = time_limits(p, timing, plan, receiver, limit_ms);
     let pwm = pwm_frames(p, receiver, reset_ps, (end_ps / pwm_ps) as usize + 1);
     let pwm_hex = hex_lines(
         pwm.iter()
@@ -378,55 +364,10 @@ pub fn testbench(
         (PWM_AUTO_BIT + 1).div_ceil(4),
     );
 
-    let pixels = hex_lines(frames.iter().flat_map(|f| f.y.iter().map(|&v| v as u64)), 3);
     let modes = perch_sim::telemetry::result_modes(p, timing, plan, expect, receiver, auto_mode);
     let uart = perch_sim::telemetry::expected_bytes(p, plan, expect, &modes);
-    let records: Vec<&FrameRecord> = expect.results.iter().map(|(_, r)| r).collect();
-    let words: Vec<(Vec<u16>, Vec<u16>)> = records
-        .iter()
-        .map(|e| {
-            e.bank_words(p)
-                .ok_or("an expectation without its Hough spaces".to_string())
-        })
-        .collect::<Result<_, _>>()?;
-    let raw = hex_lines(
-        words.iter().flat_map(|(r, _)| r.iter().map(|&v| v as u64)),
-        3,
-    );
-    let comb = hex_lines(
-        words.iter().flat_map(|(_, c)| c.iter().map(|&v| v as u64)),
-        3,
-    );
-    let recs = hex_lines(
-        records
-            .iter()
-            .flat_map(|e| fields.iter().map(move |&f| e.get(f))),
-        8,
-    );
-    let result_slots = hex_lines(expect.results.iter().map(|(s, _)| *s as u64), 4);
-    let has_result: Vec<bool> = (0..slots)
-        .map(|s| expect.results.iter().any(|(r, _)| *r == s))
-        .collect();
-    let slot_words = hex_lines(
-        (0..slots).map(|s| {
-            ((expect.video[s].is_some() as u64) << SLOT_VIDEO_BIT)
-                | ((has_result[s] as u64) << SLOT_RESULT_BIT)
-                | plan[s].map_or(0, |f| f.word())
-        }),
-        SLOT_BITS.div_ceil(4),
-    );
-    let aborts = hex_lines(expect.aborts.iter().map(|&s| s as u64).chain([0]), 4);
-
+    let mem = memory_files(p, frames, plan, expect, &fields)?;
     let bits = p.video.color_bits as usize;
-    let blank = vec![[0u8; 3]; w * h];
-    let video_hex = hex_lines(
-        expect
-            .video
-            .iter()
-            .flat_map(|v| v.as_ref().unwrap_or(&blank))
-            .map(|&[r, g, b]| ((r as u64) << (2 * bits)) | ((g as u64) << bits) | b as u64),
-        (3 * bits).div_ceil(4),
-    );
 
     let pulse_at = fields
         .iter()
@@ -509,14 +450,14 @@ pub fn testbench(
     Ok(Testbench {
         files: vec![
             ("perch_tb.v".into(), tb),
-            ("pixels.hex".into(), pixels),
-            ("slots.hex".into(), slot_words),
-            ("exp_slot.hex".into(), result_slots),
-            ("exp_abort.hex".into(), aborts),
-            ("exp_raw.hex".into(), raw),
-            ("exp_comb.hex".into(), comb),
-            ("exp_rec.hex".into(), recs),
-            ("exp_video.hex".into(), video_hex),
+            ("pixels.hex".into(), mem.pixels),
+            ("slots.hex".into(), mem.slots),
+            ("exp_slot.hex".into(), mem.results),
+            ("exp_abort.hex".into(), mem.aborts),
+            ("exp_raw.hex".into(), mem.raw),
+            ("exp_comb.hex".into(), mem.comb),
+            ("exp_rec.hex".into(), mem.recs),
+            ("exp_video.hex".into(), mem.video),
             ("exp_pwm.hex".into(), pwm_hex),
             ("exp_sccb.hex".into(), crate::bringup_tb::sccb_table(p)),
             ("exp_uart.hex".into(), crate::bringup_tb::uart_table(&uart)),
@@ -527,6 +468,118 @@ pub fn testbench(
             .iter()
             .map(|f| format!("{} {}", f.name(), f.index()))
             .collect(),
+    })
+}
+
+/// When the run ends (ps from the start): once the last frame's command is
+/// on the pin, the bring-up's lines are out and a receiver that goes on
+/// longer is through, or at `limit_ms`; and when the receiver's pulses end.
+fn time_limits(
+    p: &Params,
+    timing: &CameraTiming,
+    plan: &[Option<Fault>],
+    receiver: &Receiver,
+    limit_ms: Option<u64>,
+) -> (u64, u64) {
+    // Time enough after the stream for two telemetry lines: the last
+    // frame's line may begin as the stream ends, behind the one before it.
+    let uart_line_ps =
+        perch_hdl::telemetry::LINE_CHARS as u64 * 10 * 1_000_000_000_000 / p.telemetry.baud as u64;
+    let stream_end = stream_end_ps(p, timing, plan);
+    let camera_end = stream_end - tail_us(p) * 1_000_000;
+    let lines_end = camera_end + POST_FRAME_US * 1_000_000 + 2 * uart_line_ps;
+    // The run is done once the last frame's command is on the pin, the
+    // bring-up's lines are out and a receiver that goes on longer is
+    // through; these are time limits.
+    let rc_end_ps = receiver.overrun_ps(p, stream_end).unwrap_or(0);
+    let mut end_ps = stream_end.max(lines_end).max(rc_end_ps);
+    if let Some(ms) = limit_ms {
+        end_ps = end_ps.min(ms * 1_000_000_000);
+    }
+    (end_ps, rc_end_ps)
+}
+
+/// The `$readmemh` files of the stimulus and the expectations: the pixels,
+/// each slot's word (fault, result, video), the result slots, the aborts,
+/// the Hough words before and after addition and suppression, the records
+/// and the video.
+struct MemoryFiles {
+    pixels: String,
+    slots: String,
+    results: String,
+    aborts: String,
+    raw: String,
+    comb: String,
+    recs: String,
+    video: String,
+}
+
+fn memory_files(
+    p: &Params,
+    frames: &[Frame],
+    plan: &[Option<Fault>],
+    expect: &FaultExpectations,
+    fields: &[Field],
+) -> Result<MemoryFiles, String> {
+    let slots = frames.len();
+    let pixels = hex_lines(frames.iter().flat_map(|f| f.y.iter().map(|&v| v as u64)), 3);
+    let records: Vec<&FrameRecord> = expect.results.iter().map(|(_, r)| r).collect();
+    let words: Vec<(Vec<u16>, Vec<u16>)> = records
+        .iter()
+        .map(|e| {
+            e.bank_words(p)
+                .ok_or("an expectation without its Hough spaces".to_string())
+        })
+        .collect::<Result<_, _>>()?;
+    let raw = hex_lines(
+        words.iter().flat_map(|(r, _)| r.iter().map(|&v| v as u64)),
+        3,
+    );
+    let comb = hex_lines(
+        words.iter().flat_map(|(_, c)| c.iter().map(|&v| v as u64)),
+        3,
+    );
+    let recs = hex_lines(
+        records
+            .iter()
+            .flat_map(|e| fields.iter().map(move |&f| e.get(f))),
+        8,
+    );
+    let result_slots = hex_lines(expect.results.iter().map(|(s, _)| *s as u64), 4);
+    let has_result: Vec<bool> = (0..slots)
+        .map(|s| expect.results.iter().any(|(r, _)| *r == s))
+        .collect();
+    let slot_words = hex_lines(
+        (0..slots).map(|s| {
+            ((expect.video[s].is_some() as u64) << SLOT_VIDEO_BIT)
+                | ((has_result[s] as u64) << SLOT_RESULT_BIT)
+                | plan[s].map_or(0, |f| f.word())
+        }),
+        SLOT_BITS.div_ceil(4),
+    );
+    let aborts = hex_lines(expect.aborts.iter().map(|&s| s as u64).chain([0]), 4);
+
+    let bits = p.video.color_bits as usize;
+    let (w, h) = (p.frame.width as usize, p.frame.height as usize);
+    let blank = vec![[0u8; 3]; w * h];
+    let video_hex = hex_lines(
+        expect
+            .video
+            .iter()
+            .flat_map(|v| v.as_ref().unwrap_or(&blank))
+            .map(|&[r, g, b]| ((r as u64) << (2 * bits)) | ((g as u64) << bits) | b as u64),
+        (3 * bits).div_ceil(4),
+    );
+
+    Ok(MemoryFiles {
+        pixels,
+        slots: slot_words,
+        results: result_slots,
+        aborts,
+        raw,
+        comb,
+        recs,
+        video: video_hex,
     })
 }
 
