@@ -314,74 +314,97 @@ pub fn synthesize(params: &Params, kind: SceneKind, seed: u64) -> Scene {
     synthesize_pair(params, kind, seed).1
 }
 
-/// A scene and the camera frame before it: the same view with its own
-/// sensor noise (a lighting-change sequence's frame before its last). The
-/// chip binarizes a frame with the threshold of the one before, so this is
-/// how it sees a scene.
-pub fn synthesize_pair(params: &Params, kind: SceneKind, seed: u64) -> (Frame, Scene) {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ (kind as u64) << 56);
-    let r = Ranges::new(params);
-    let (w, h) = (params.frame.width as usize, params.frame.height as usize);
+/// A scene's light: the sky, the dark of its objects, the illumination
+/// gradient (amplitude, direction) and the sensor noise.
+struct Light {
+    sky: f64,
+    dark: f64,
+    amp: f64,
+    dir: f64,
+    sigma: f64,
+}
 
-    let noisy = kind == SceneKind::Noisy;
-    let sky = rng.gen_range(560.0..900.0);
-    let amp = if noisy {
-        rng.gen_range(80.0..150.0)
-    } else {
-        rng.gen_range(0.0..40.0)
-    };
-    let dir = rng.gen_range(0.0..std::f64::consts::TAU);
-    let sigma = if noisy {
-        rng.gen_range(20.0..35.0)
-    } else {
-        rng.gen_range(3.0..10.0)
-    };
-    let dark = if noisy {
-        rng.gen_range(60.0..140.0)
-    } else {
-        rng.gen_range(80.0..220.0)
-    };
-    // Other light (drawn after the daylight values, so daylight scenes keep theirs).
-    let (sky, dark, amp) = match kind {
-        SceneKind::Dusk => (
-            rng.gen_range(190.0..330.0),
-            rng.gen_range(20.0..90.0),
-            amp / 2.0,
-        ),
-        SceneKind::Haze => (
-            rng.gen_range(760.0..960.0),
-            rng.gen_range(420.0..540.0),
+impl Light {
+    /// Daylight, noisier for `Noisy`; other light for dusk, haze and the
+    /// empty skies (drawn after the daylight values, so daylight scenes keep theirs).
+    fn draw(kind: SceneKind, rng: &mut ChaCha8Rng) -> Light {
+        let noisy = kind == SceneKind::Noisy;
+        let sky = rng.gen_range(560.0..900.0);
+        let amp = if noisy {
+            rng.gen_range(80.0..150.0)
+        } else {
+            rng.gen_range(0.0..40.0)
+        };
+        let dir = rng.gen_range(0.0..std::f64::consts::TAU);
+        let sigma = if noisy {
+            rng.gen_range(20.0..35.0)
+        } else {
+            rng.gen_range(3.0..10.0)
+        };
+        let dark = if noisy {
+            rng.gen_range(60.0..140.0)
+        } else {
+            rng.gen_range(80.0..220.0)
+        };
+        let (sky, dark, amp) = match kind {
+            SceneKind::Dusk => (
+                rng.gen_range(190.0..330.0),
+                rng.gen_range(20.0..90.0),
+                amp / 2.0,
+            ),
+            SceneKind::Haze => (
+                rng.gen_range(760.0..960.0),
+                rng.gen_range(420.0..540.0),
+                amp,
+            ),
+            SceneKind::EmptySky => (sky, dark, rng.gen_range(60.0..150.0)),
+            SceneKind::DimEmptySky => (
+                rng.gen_range(170.0..330.0),
+                rng.gen_range(20.0..90.0),
+                rng.gen_range(30.0..120.0),
+            ),
+            _ => (sky, dark, amp),
+        };
+        Light {
+            sky,
+            dark,
             amp,
-        ),
-        SceneKind::EmptySky => (sky, dark, rng.gen_range(60.0..150.0)),
-        SceneKind::DimEmptySky => (
-            rng.gen_range(170.0..330.0),
-            rng.gen_range(20.0..90.0),
-            rng.gen_range(30.0..120.0),
-        ),
-        _ => (sky, dark, amp),
-    };
-    let mut c = Canvas {
-        w,
-        h,
-        lum: vec![sky as f32; w * h],
-    };
-    // Illumination gradient across the frame: full strength on the sky.
-    let half_diag = (r.w * r.w + r.h * r.h).sqrt() / 2.0;
-    let grad = |x: f64, y: f64| amp * (x * dir.cos() + y * dir.sin()) / half_diag;
-    for i in 0..c.lum.len() {
-        let (x, y) = c.xy(i);
-        c.lum[i] += grad(x, y) as f32;
+            dir,
+            sigma,
+        }
+    }
+}
+
+/// A scene being drawn: its canvas, its random stream, the ranges and the light.
+struct Sketch<'a> {
+    c: Canvas,
+    rng: ChaCha8Rng,
+    r: &'a Ranges,
+    light: Light,
+    half_diag: f64,
+    seed: u64,
+}
+
+impl Sketch<'_> {
+    /// The illumination gradient at (x, y): full strength on the sky.
+    fn gradient(&self) -> impl Fn(f64, f64) -> f64 {
+        let (amp, dir, half_diag) = (self.light.amp, self.light.dir, self.half_diag);
+        move |x, y| amp * (x * dir.cos() + y * dir.sin()) / half_diag
     }
 
-    let bar = |c: &mut Canvas, theta: f64, rho: f64, d: f64, lum: f64| {
-        c.paint(
+    /// A bar (θ, ρ, diameter) of luminance `lum`.
+    fn bar(&mut self, theta: f64, rho: f64, d: f64, lum: f64) {
+        self.c.paint(
             |x, y| line_coords(theta, rho, x, y).0.abs() <= d / 2.0,
             |_| Some(lum as f32),
         );
-    };
-    let blobs_outside = |c: &mut Canvas, rng: &mut ChaCha8Rng, count: usize, lum: (f64, f64)| {
+    }
+
+    /// `count` blobs (ellipses or rectangles) clear of the inner circle.
+    fn blobs_outside(&mut self, count: usize, lum: (f64, f64)) {
+        let r = self.r;
         for _ in 0..count {
+            let rng = &mut self.rng;
             let rad = rng.gen_range(0.04..0.12) * r.h;
             let (bx, by) = loop {
                 let bx = rng.gen_range(-r.w / 2.0..r.w / 2.0);
@@ -393,7 +416,7 @@ pub fn synthesize_pair(params: &Params, kind: SceneKind, seed: u64) -> (Frame, S
             let (ax, ay) = (rad * rng.gen_range(0.5..1.0), rad * rng.gen_range(0.5..1.0));
             let lum = rng.gen_range(lum.0..lum.1) as f32;
             let square = rng.gen_bool(0.5);
-            c.paint(
+            self.c.paint(
                 |x, y| {
                     let (u, v) = ((x - bx) / ax, (y - by) / ay);
                     if square {
@@ -405,268 +428,347 @@ pub fn synthesize_pair(params: &Params, kind: SceneKind, seed: u64) -> (Frame, S
                 |_| Some(lum),
             );
         }
-    };
+    }
 
-    // Small dark specks (radius 1..3 px) within 0.7 R_i of the centre.
-    let specks_inside = |c: &mut Canvas, rng: &mut ChaCha8Rng, count: usize| {
+    /// Small dark specks (radius 1..3 px) within 0.7 R_i of the centre.
+    fn specks_inside(&mut self, count: usize) {
+        let (r_i, dark) = (self.r.r_i, self.light.dark);
         for _ in 0..count {
             let (sx, sy) = (
-                rng.gen_range(-r.r_i..r.r_i) * 0.7,
-                rng.gen_range(-r.r_i..r.r_i) * 0.7,
+                self.rng.gen_range(-r_i..r_i) * 0.7,
+                self.rng.gen_range(-r_i..r_i) * 0.7,
             );
-            let rad = rng.gen_range(1.0..3.0);
-            c.paint(
+            let rad = self.rng.gen_range(1.0..3.0);
+            self.c.paint(
                 |x, y| (x - sx).powi(2) + (y - sy).powi(2) <= rad * rad,
                 |_| Some(dark as f32),
             );
         }
-    };
+    }
 
-    let truth = match kind {
-        SceneKind::Clean
-        | SceneKind::Noisy
-        | SceneKind::Clutter
-        | SceneKind::NearVertical
-        | SceneKind::Dusk
-        | SceneKind::Haze => {
-            let theta = if kind == SceneKind::NearVertical {
-                rng.gen_range(-3.0..3.0f64).rem_euclid(180.0)
-            } else {
-                rng.gen_range(0.0..180.0)
-            };
-            let (rho, d) = (r.rho(&mut rng, 0.8), r.diameter(&mut rng));
-            // The bar is partly shadowed: a fraction of the gradient reaches it.
-            c.paint(
-                |x, y| line_coords(theta, rho, x, y).0.abs() <= d / 2.0,
-                |i| {
-                    let (x, y) = (((i % w) as f64) - r.w / 2.0, ((i / w) as f64) - r.h / 2.0);
-                    Some((dark + 0.3 * grad(x, y)) as f32)
-                },
-            );
-            if kind == SceneKind::Clutter {
-                let n = rng.gen_range(4..=10);
-                blobs_outside(&mut c, &mut rng, n, (60.0, 250.0));
+    /// What the scene kind draws, and its bar if it has one to find.
+    fn objects(&mut self, kind: SceneKind) -> Option<Bar> {
+        match kind {
+            SceneKind::Clean
+            | SceneKind::Noisy
+            | SceneKind::Clutter
+            | SceneKind::NearVertical
+            | SceneKind::Dusk
+            | SceneKind::Haze => self.shadowed_bar(kind),
+            SceneKind::CloudShadow => self.cloud_shadow(),
+            SceneKind::CloseCables => {
+                let theta: f64 = self.rng.gen_range(0.0..180.0);
+                let rho = self.r.rho(&mut self.rng, 0.6);
+                let width = self.rng.gen_range(1.0..2.5f64);
+                let sep = width + self.rng.gen_range(2.0..8.0);
+                self.cable_pair(theta, rho, width, sep)
             }
-            Some(Bar {
-                theta_deg: theta,
-                rho_px: rho,
-                diameter_px: d,
-            })
-        }
-        SceneKind::CloudShadow => {
-            // A large disc darker by 150..300, its soft edge (a twentieth of
-            // its radius) crossing the inner circle within 0.6 R_i of the
-            // centre: a dark region whose edge is a curve across the view.
-            let rad = rng.gen_range(0.4..1.0) * r.h;
-            let phi = rng.gen_range(0.0..std::f64::consts::TAU);
-            let at = rad + rng.gen_range(-0.6..0.6) * r.r_i;
-            let (cx, cy) = (at * phi.cos(), at * phi.sin());
-            let depth = rng.gen_range(150.0..300.0);
-            for i in 0..c.lum.len() {
-                let (x, y) = c.xy(i);
-                let e = ((x - cx).powi(2) + (y - cy).powi(2)).sqrt() / rad;
-                let k = ((1.025 - e) / 0.05).clamp(0.0, 1.0);
-                c.lum[i] -= (depth * k) as f32;
+            SceneKind::CrossingBars => self.crossing_bars(),
+            SceneKind::TwoBars => self.two_bars(),
+            SceneKind::Specular | SceneKind::StrongSpecular => {
+                self.specular(kind == SceneKind::StrongSpecular)
             }
-            None
-        }
-        SceneKind::CloseCables => {
-            let theta: f64 = rng.gen_range(0.0..180.0);
-            let rho = r.rho(&mut rng, 0.6);
-            let width = rng.gen_range(1.0..2.5f64);
-            let sep = width + rng.gen_range(2.0..8.0);
-            bar(&mut c, theta, rho - sep / 2.0, width, dark);
-            bar(&mut c, theta, rho + sep / 2.0, width, dark);
-            None
-        }
-        SceneKind::CrossingBars => {
-            let (a, b) = loop {
-                let t1: f64 = rng.gen_range(0.0..180.0);
-                let t2 = (t1 + rng.gen_range(30.0..150.0)).rem_euclid(180.0);
-                let r1 =
-                    rng.gen_range(0.5..0.85) * r.r_v * if rng.gen_bool(0.5) { 1.0 } else { -1.0 };
-                let r2 = r.rho(&mut rng, 0.3);
-                let d1 = rng.gen_range((r.d_min + 14.0).min(r.d_max * 0.7)..=r.d_max * 0.7);
-                let d2 = rng.gen_range((r.d_min + 2.0).min(d1 / 2.0)..=d1 / 2.0);
-                let (c1, c2) = (
-                    chord_in_frame(r.w, r.h, t1, r1),
-                    chord_in_frame(r.w, r.h, t2, r2),
-                );
-                if c1 < 0.8 * c2 {
-                    break ((t1, r1, d1), (t2, r2, d2));
-                }
-            };
-            bar(&mut c, b.0, b.1, b.2, dark);
-            bar(&mut c, a.0, a.1, a.2, dark);
-            Some(Bar {
-                theta_deg: a.0,
-                rho_px: a.1,
-                diameter_px: a.2,
-            })
-        }
-        SceneKind::TwoBars => {
-            // Comparable chords: the Hough threshold is relative to the strongest vote.
-            let (a, b) = loop {
-                let t1: f64 = rng.gen_range(0.0..180.0);
-                let t2 = (t1 + rng.gen_range(20.0..160.0)).rem_euclid(180.0);
-                let (r1, r2) = (r.rho(&mut rng, 0.8), r.rho(&mut rng, 0.8));
-                let d1 = rng.gen_range((r.d_min + 12.0).min(r.d_max * 0.7)..=r.d_max * 0.7);
-                let d2 = rng.gen_range((r.d_min + 4.0).min(d1 - 8.0)..=d1 - 8.0);
-                let (c1, c2) = (
-                    chord_in_frame(r.w, r.h, t1, r1),
-                    chord_in_frame(r.w, r.h, t2, r2),
-                );
-                if c1.min(c2) >= 0.85 * c1.max(c2) {
-                    break ((t1, r1, d1), (t2, r2, d2));
-                }
-            };
-            bar(&mut c, b.0, b.1, b.2, dark);
-            bar(&mut c, a.0, a.1, a.2, dark);
-            Some(Bar {
-                theta_deg: a.0,
-                rho_px: a.1,
-                diameter_px: a.2,
-            })
-        }
-        SceneKind::Specular | SceneKind::StrongSpecular => {
-            let strong = kind == SceneKind::StrongSpecular;
-            let theta = rng.gen_range(0.0..180.0);
-            let rho = r.rho(&mut rng, 0.8);
-            let d = rng.gen_range((r.d_min + 10.0).min(r.d_max * 0.7)..=r.d_max * 0.7);
-            bar(&mut c, theta, rho, d, dark);
-            let off = rng.gen_range(-d / 4.0..=d / 4.0);
-            let (stripe, len, at) = if strong {
-                (
-                    rng.gen_range(0.1..0.17) * d,
-                    rng.gen_range(0.5..0.9) * 2.0 * half_diag,
-                    rng.gen_range(-r.w / 8.0..r.w / 8.0),
-                )
-            } else {
-                (
-                    rng.gen_range(2.0..3.0),
-                    rng.gen_range(0.15..0.25) * r.w,
-                    rng.gen_range(-r.w / 4.0..r.w / 4.0),
-                )
-            };
-            let bright = rng.gen_range(850.0..1000.0) as f32;
-            c.paint(
-                |x, y| {
-                    let (dist, along) = line_coords(theta, rho, x, y);
-                    (dist - off).abs() <= stripe / 2.0 && (along - at).abs() <= len / 2.0
-                },
-                |_| Some(bright),
-            );
-            Some(Bar {
-                theta_deg: theta,
-                rho_px: rho,
-                diameter_px: d,
-            })
-        }
-        SceneKind::WashedOutTrap => {
-            let theta: f64 = rng.gen_range(0.0..180.0);
-            let rho = r.rho(&mut rng, 0.6);
-            let d = rng.gen_range((r.d_min + 8.0).min(r.d_max * 0.45)..=r.d_max * 0.45);
-            let coverage = rng.gen_range(0.45..0.55);
-            let faint = rng.gen_range(450.0..600.0) as f32;
-            let mut speckle = ChaCha8Rng::seed_from_u64(seed.wrapping_mul(31) + 7);
-            c.paint(
-                |x, y| line_coords(theta, rho, x, y).0.abs() <= d / 2.0,
-                |_| {
-                    Some(if speckle.gen_bool(coverage) {
-                        dark as f32
-                    } else {
-                        faint
-                    })
-                },
-            );
-            // Blocks along a second line, outside the inner circle, nearly touching.
-            let t2 = (theta + rng.gen_range(30.0..150.0)).rem_euclid(180.0);
-            let r2 = r.rho(&mut rng, 0.7);
-            let side = rng.gen_range(0.55..0.75) * r.d_max;
-            let gap = 0.1 * side;
-            let start = (r.r_i * r.r_i - r2 * r2).max(0.0).sqrt() + side * 0.75;
-            let block_lum = rng.gen_range(60.0..200.0) as f32;
-            for sign in [-1.0, 1.0] {
-                let mut at = start + side / 2.0;
-                while at < half_diag {
-                    let centre = sign * at;
-                    c.paint(
-                        |x, y| {
-                            let (dist, along) = line_coords(t2, r2, x, y);
-                            dist.abs() <= side / 2.0 && (along - centre).abs() <= side / 2.0
-                        },
-                        |_| Some(block_lum),
-                    );
-                    at += side + gap;
-                }
+            SceneKind::WashedOutTrap => self.washed_out_trap(),
+            SceneKind::BrokenInner => self.broken_inner(),
+            SceneKind::Outside => self.outside(),
+            SceneKind::ClutterOnly => {
+                let n = self.rng.gen_range(5..=12);
+                self.blobs_outside(n, (60.0, 250.0));
+                let n = self.rng.gen_range(2..=6);
+                self.specks_inside(n);
+                None
             }
-            Some(Bar {
-                theta_deg: theta,
-                rho_px: rho,
-                diameter_px: d,
-            })
+            SceneKind::EmptySky => None,
+            SceneKind::DimEmptySky => {
+                let dark = self.light.dark;
+                let n = self.rng.gen_range(3..=8);
+                self.blobs_outside(n, (dark * 0.5, dark * 1.5));
+                let n = self.rng.gen_range(0..=4);
+                self.specks_inside(n);
+                None
+            }
+            SceneKind::LightingChange => unreachable!("a sequence, drawn by light_sequence"),
+            SceneKind::Cables => {
+                let theta: f64 = self.rng.gen_range(0.0..180.0);
+                let rho = self.r.rho(&mut self.rng, 0.6);
+                let width = self
+                    .rng
+                    .gen_range(1.0..2.5f64)
+                    .min(self.r.d_min * 0.4)
+                    .max(1.0);
+                let sep = self.rng.gen_range(1.5..4.0) * self.r.d_min + width;
+                self.cable_pair(theta, rho, width, sep)
+            }
         }
-        SceneKind::BrokenInner => {
-            let (theta, rho, d) = (
-                rng.gen_range(0.0..180.0),
-                r.rho(&mut rng, 0.8),
-                r.diameter(&mut rng),
-            );
-            let gap = r.r_i + 6.0;
-            c.paint(
-                |x, y| {
-                    line_coords(theta, rho, x, y).0.abs() <= d / 2.0 && x * x + y * y > gap * gap
-                },
-                |_| Some(dark as f32),
-            );
-            None
-        }
-        SceneKind::Outside => {
-            let theta: f64 = rng.gen_range(0.0..180.0);
-            let d = r.diameter(&mut rng);
-            let near = r.r_i + d / 2.0 + 8.0;
-            let dist = rng.gen_range(near..near + 0.25 * r.h);
-            let rho = if rng.gen_bool(0.5) { dist } else { -dist };
-            bar(&mut c, theta, rho, d, dark);
-            None
-        }
-        SceneKind::ClutterOnly => {
-            let n = rng.gen_range(5..=12);
-            blobs_outside(&mut c, &mut rng, n, (60.0, 250.0));
-            let n = rng.gen_range(2..=6);
-            specks_inside(&mut c, &mut rng, n);
-            None
-        }
-        SceneKind::EmptySky => None,
-        SceneKind::DimEmptySky => {
-            let n = rng.gen_range(3..=8);
-            blobs_outside(&mut c, &mut rng, n, (dark * 0.5, dark * 1.5));
-            let n = rng.gen_range(0..=4);
-            specks_inside(&mut c, &mut rng, n);
-            None
-        }
-        SceneKind::LightingChange => {
-            let mut frames = light_sequence(params, seed);
-            let last = frames.pop().expect("a sequence has frames");
-            let before = frames.pop().expect("a sequence has two frames");
-            return (before.frame, last);
-        }
-        SceneKind::Cables => {
-            let theta: f64 = rng.gen_range(0.0..180.0);
-            let rho = r.rho(&mut rng, 0.6);
-            let width = rng.gen_range(1.0..2.5f64).min(r.d_min * 0.4).max(1.0);
-            let sep = rng.gen_range(1.5..4.0) * r.d_min + width;
-            bar(&mut c, theta, rho - sep / 2.0, width, dark);
-            bar(&mut c, theta, rho + sep / 2.0, width, dark);
-            None
-        }
-    };
+    }
 
-    let y = c.quantize(&mut rng, sigma);
+    /// One bar, partly shadowed (a fraction of the gradient reaches it);
+    /// clutter outside the inner circle for `Clutter`.
+    fn shadowed_bar(&mut self, kind: SceneKind) -> Option<Bar> {
+        let theta = if kind == SceneKind::NearVertical {
+            self.rng.gen_range(-3.0..3.0f64).rem_euclid(180.0)
+        } else {
+            self.rng.gen_range(0.0..180.0)
+        };
+        let (rho, d) = (
+            self.r.rho(&mut self.rng, 0.8),
+            self.r.diameter(&mut self.rng),
+        );
+        let (grad, dark, w, r) = (self.gradient(), self.light.dark, self.c.w, self.r);
+        self.c.paint(
+            |x, y| line_coords(theta, rho, x, y).0.abs() <= d / 2.0,
+            |i| {
+                let (x, y) = (((i % w) as f64) - r.w / 2.0, ((i / w) as f64) - r.h / 2.0);
+                Some((dark + 0.3 * grad(x, y)) as f32)
+            },
+        );
+        if kind == SceneKind::Clutter {
+            let n = self.rng.gen_range(4..=10);
+            self.blobs_outside(n, (60.0, 250.0));
+        }
+        Some(Bar {
+            theta_deg: theta,
+            rho_px: rho,
+            diameter_px: d,
+        })
+    }
+
+    /// A large disc darker by 150..300, its soft edge (a twentieth of its
+    /// radius) crossing the inner circle within 0.6 R_i of the centre: a
+    /// dark region whose edge is a curve across the view.
+    fn cloud_shadow(&mut self) -> Option<Bar> {
+        let rad = self.rng.gen_range(0.4..1.0) * self.r.h;
+        let phi = self.rng.gen_range(0.0..std::f64::consts::TAU);
+        let at = rad + self.rng.gen_range(-0.6..0.6) * self.r.r_i;
+        let (cx, cy) = (at * phi.cos(), at * phi.sin());
+        let depth = self.rng.gen_range(150.0..300.0);
+        for i in 0..self.c.lum.len() {
+            let (x, y) = self.c.xy(i);
+            let e = ((x - cx).powi(2) + (y - cy).powi(2)).sqrt() / rad;
+            let k = ((1.025 - e) / 0.05).clamp(0.0, 1.0);
+            self.c.lum[i] -= (depth * k) as f32;
+        }
+        None
+    }
+
+    /// Two thin parallel cables `sep` apart about ρ: not a bar.
+    fn cable_pair(&mut self, theta: f64, rho: f64, width: f64, sep: f64) -> Option<Bar> {
+        let dark = self.light.dark;
+        self.bar(theta, rho - sep / 2.0, width, dark);
+        self.bar(theta, rho + sep / 2.0, width, dark);
+        None
+    }
+
+    /// A thick bar crossed by a thinner one whose chord in the frame is
+    /// longer; the thick one is the bar to find.
+    fn crossing_bars(&mut self) -> Option<Bar> {
+        let (r, rng) = (self.r, &mut self.rng);
+        let (a, b) = loop {
+            let t1: f64 = rng.gen_range(0.0..180.0);
+            let t2 = (t1 + rng.gen_range(30.0..150.0)).rem_euclid(180.0);
+            let r1 = rng.gen_range(0.5..0.85) * r.r_v * if rng.gen_bool(0.5) { 1.0 } else { -1.0 };
+            let r2 = r.rho(rng, 0.3);
+            let d1 = rng.gen_range((r.d_min + 14.0).min(r.d_max * 0.7)..=r.d_max * 0.7);
+            let d2 = rng.gen_range((r.d_min + 2.0).min(d1 / 2.0)..=d1 / 2.0);
+            let (c1, c2) = (
+                chord_in_frame(r.w, r.h, t1, r1),
+                chord_in_frame(r.w, r.h, t2, r2),
+            );
+            if c1 < 0.8 * c2 {
+                break ((t1, r1, d1), (t2, r2, d2));
+            }
+        };
+        self.pair_of_bars(a, b)
+    }
+
+    /// Two bars of comparable chords (the Hough threshold is relative to
+    /// the strongest vote); the thicker is the bar to find.
+    fn two_bars(&mut self) -> Option<Bar> {
+        let (r, rng) = (self.r, &mut self.rng);
+        let (a, b) = loop {
+            let t1: f64 = rng.gen_range(0.0..180.0);
+            let t2 = (t1 + rng.gen_range(20.0..160.0)).rem_euclid(180.0);
+            let (r1, r2) = (r.rho(rng, 0.8), r.rho(rng, 0.8));
+            let d1 = rng.gen_range((r.d_min + 12.0).min(r.d_max * 0.7)..=r.d_max * 0.7);
+            let d2 = rng.gen_range((r.d_min + 4.0).min(d1 - 8.0)..=d1 - 8.0);
+            let (c1, c2) = (
+                chord_in_frame(r.w, r.h, t1, r1),
+                chord_in_frame(r.w, r.h, t2, r2),
+            );
+            if c1.min(c2) >= 0.85 * c1.max(c2) {
+                break ((t1, r1, d1), (t2, r2, d2));
+            }
+        };
+        self.pair_of_bars(a, b)
+    }
+
+    /// Bars `b` then `a` (θ, ρ, diameter); `a` is the truth.
+    fn pair_of_bars(&mut self, a: (f64, f64, f64), b: (f64, f64, f64)) -> Option<Bar> {
+        let dark = self.light.dark;
+        self.bar(b.0, b.1, b.2, dark);
+        self.bar(a.0, a.1, a.2, dark);
+        Some(Bar {
+            theta_deg: a.0,
+            rho_px: a.1,
+            diameter_px: a.2,
+        })
+    }
+
+    /// A bar with a bright stripe along it: short and thin, or (`strong`)
+    /// long and a tenth to a sixth of its width.
+    fn specular(&mut self, strong: bool) -> Option<Bar> {
+        let (r, half_diag) = (self.r, self.half_diag);
+        let theta = self.rng.gen_range(0.0..180.0);
+        let rho = r.rho(&mut self.rng, 0.8);
+        let d = self
+            .rng
+            .gen_range((r.d_min + 10.0).min(r.d_max * 0.7)..=r.d_max * 0.7);
+        self.bar(theta, rho, d, self.light.dark);
+        let rng = &mut self.rng;
+        let off = rng.gen_range(-d / 4.0..=d / 4.0);
+        let (stripe, len, at) = if strong {
+            (
+                rng.gen_range(0.1..0.17) * d,
+                rng.gen_range(0.5..0.9) * 2.0 * half_diag,
+                rng.gen_range(-r.w / 8.0..r.w / 8.0),
+            )
+        } else {
+            (
+                rng.gen_range(2.0..3.0),
+                rng.gen_range(0.15..0.25) * r.w,
+                rng.gen_range(-r.w / 4.0..r.w / 4.0),
+            )
+        };
+        let bright = rng.gen_range(850.0..1000.0) as f32;
+        self.c.paint(
+            |x, y| {
+                let (dist, along) = line_coords(theta, rho, x, y);
+                (dist - off).abs() <= stripe / 2.0 && (along - at).abs() <= len / 2.0
+            },
+            |_| Some(bright),
+        );
+        Some(Bar {
+            theta_deg: theta,
+            rho_px: rho,
+            diameter_px: d,
+        })
+    }
+
+    /// Fig. 10's trap: a washed-out bar half covered with dark speckle, and
+    /// dark blocks along a second line outside the inner circle, nearly touching.
+    fn washed_out_trap(&mut self) -> Option<Bar> {
+        let (r, half_diag, dark) = (self.r, self.half_diag, self.light.dark);
+        let rng = &mut self.rng;
+        let theta: f64 = rng.gen_range(0.0..180.0);
+        let rho = r.rho(rng, 0.6);
+        let d = rng.gen_range((r.d_min + 8.0).min(r.d_max * 0.45)..=r.d_max * 0.45);
+        let coverage = rng.gen_range(0.45..0.55);
+        let faint = rng.gen_range(450.0..600.0) as f32;
+        let mut speckle = ChaCha8Rng::seed_from_u64(self.seed.wrapping_mul(31) + 7);
+        self.c.paint(
+            |x, y| line_coords(theta, rho, x, y).0.abs() <= d / 2.0,
+            |_| {
+                Some(if speckle.gen_bool(coverage) {
+                    dark as f32
+                } else {
+                    faint
+                })
+            },
+        );
+        let rng = &mut self.rng;
+        let t2 = (theta + rng.gen_range(30.0..150.0)).rem_euclid(180.0);
+        let r2 = r.rho(rng, 0.7);
+        let side = rng.gen_range(0.55..0.75) * r.d_max;
+        let gap = 0.1 * side;
+        let start = (r.r_i * r.r_i - r2 * r2).max(0.0).sqrt() + side * 0.75;
+        let block_lum = rng.gen_range(60.0..200.0) as f32;
+        for sign in [-1.0, 1.0] {
+            let mut at = start + side / 2.0;
+            while at < half_diag {
+                let centre = sign * at;
+                self.c.paint(
+                    |x, y| {
+                        let (dist, along) = line_coords(t2, r2, x, y);
+                        dist.abs() <= side / 2.0 && (along - centre).abs() <= side / 2.0
+                    },
+                    |_| Some(block_lum),
+                );
+                at += side + gap;
+            }
+        }
+        Some(Bar {
+            theta_deg: theta,
+            rho_px: rho,
+            diameter_px: d,
+        })
+    }
+
+    /// A bar with a gap over the inner circle: no bar through the centre.
+    fn broken_inner(&mut self) -> Option<Bar> {
+        let (theta, rho, d) = (
+            self.rng.gen_range(0.0..180.0),
+            self.r.rho(&mut self.rng, 0.8),
+            self.r.diameter(&mut self.rng),
+        );
+        let (gap, dark) = (self.r.r_i + 6.0, self.light.dark);
+        self.c.paint(
+            |x, y| line_coords(theta, rho, x, y).0.abs() <= d / 2.0 && x * x + y * y > gap * gap,
+            |_| Some(dark as f32),
+        );
+        None
+    }
+
+    /// A bar clear of the inner circle.
+    fn outside(&mut self) -> Option<Bar> {
+        let theta: f64 = self.rng.gen_range(0.0..180.0);
+        let d = self.r.diameter(&mut self.rng);
+        let near = self.r.r_i + d / 2.0 + 8.0;
+        let dist = self.rng.gen_range(near..near + 0.25 * self.r.h);
+        let rho = if self.rng.gen_bool(0.5) { dist } else { -dist };
+        self.bar(theta, rho, d, self.light.dark);
+        None
+    }
+}
+
+/// A scene and the camera frame before it: the same view with its own
+/// sensor noise (a lighting-change sequence's frame before its last). The
+/// chip binarizes a frame with the threshold of the one before, so this is
+/// how it sees a scene.
+pub fn synthesize_pair(params: &Params, kind: SceneKind, seed: u64) -> (Frame, Scene) {
+    if kind == SceneKind::LightingChange {
+        let mut frames = light_sequence(params, seed);
+        let last = frames.pop().expect("a sequence has frames");
+        let before = frames.pop().expect("a sequence has two frames");
+        return (before.frame, last);
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ (kind as u64) << 56);
+    let r = Ranges::new(params);
+    let (w, h) = (params.frame.width as usize, params.frame.height as usize);
+    let light = Light::draw(kind, &mut rng);
+    let mut s = Sketch {
+        c: Canvas {
+            w,
+            h,
+            lum: vec![light.sky as f32; w * h],
+        },
+        rng,
+        r: &r,
+        light,
+        half_diag: (r.w * r.w + r.h * r.h).sqrt() / 2.0,
+        seed,
+    };
+    let grad = s.gradient();
+    for i in 0..s.c.lum.len() {
+        let (x, y) = s.c.xy(i);
+        s.c.lum[i] += grad(x, y) as f32;
+    }
+    let truth = s.objects(kind);
+    let sigma = s.light.sigma;
+    let y = s.c.quantize(&mut s.rng, sigma);
     // The frame before: fresh noise from its own stream (the scene's own
     // draws above are untouched by it).
     let mut before_rng = ChaCha8Rng::seed_from_u64(seed ^ (kind as u64) << 56 ^ 0x5eed_0001);
-    let before = Frame::new(w, h, c.quantize(&mut before_rng, sigma));
+    let before = Frame::new(w, h, s.c.quantize(&mut before_rng, sigma));
     (
         before,
         Scene {
