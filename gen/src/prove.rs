@@ -53,16 +53,9 @@ impl Top {
     }
 }
 
-/// The core's blocks upstream of the yaw control, the PWM and the receiver:
-/// cut, so that their outputs are arbitrary.
-const CORE_CUT: [&str; 6] = [
-    "capture",
-    "front",
-    "extractor",
-    "shape",
-    "overlay",
-    "to_video",
-];
+/// The core's blocks upstream of the yaw control, the PWM and the receiver,
+/// and the video output beside them: cut, so that their outputs are arbitrary.
+const CORE_CUT: [&str; 5] = ["capture", "front", "extractor", "shape", "video"];
 
 /// A property: its name, what it claims, the wrapper's observers and
 /// assertions over the module's ports and the exposed nets.

@@ -18,6 +18,7 @@ pub mod rc_pwm;
 pub mod shape;
 pub mod telemetry;
 pub mod top;
+pub mod video_out;
 pub mod video_sync;
 pub mod yaw_control;
 

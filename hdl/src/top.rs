@@ -31,12 +31,11 @@ use crate::camera_capture::{CameraCapture, KIND_END_BAD, KIND_END_OK, KIND_PIXEL
 use crate::camera_setup::CameraSetup;
 use crate::extract::Extractor;
 use crate::front_half::FrontHalf;
-use crate::overlay::VideoOverlay;
 use crate::params::Params;
 use crate::rc_pwm::{MicroTick, PulseCapture, PwmOut, YawSelect};
 use crate::shape::ShapeCheck;
 use crate::telemetry::Telemetry;
-use crate::video_sync::VideoSync;
+use crate::video_out::VideoOut;
 use crate::yaw_control::YawControl;
 use rust_hdl::prelude::*;
 
@@ -81,7 +80,6 @@ pub struct PerchTop {
 
     pub setup: CameraSetup,
     pub telemetry: Telemetry,
-    pub sync: VideoSync,
     pub capture: CameraCapture,
     pub front: FrontHalf,
     pub extractor: Extractor,
@@ -92,12 +90,8 @@ pub struct PerchTop {
     pub rc_manual: PulseCapture,
     pub rc_trig: PulseCapture,
     pub select: YawSelect,
-    pub overlay: VideoOverlay,
-    /// The detection {found, index_q, rho_q} into the camera clock domain.
-    pub to_video: VectorSynchronizer<Bits<33>>,
-    /// The binarizer's threshold into the camera clock domain, sent when it changes.
-    pub threshold_to_video: VectorSynchronizer<Bits<10>>,
-    threshold_sent: DFF<Bits<10>>,
+    /// The overlay on the camera's clock, with the handovers and the syncs.
+    pub video: VideoOut,
 
     reset_sync1: DFF<Bit>,
     reset_sync2: DFF<Bit>,
@@ -121,9 +115,7 @@ pub struct PerchTop {
     kind_pixel: Constant<Bits<2>>,
     kind_end_bad: Constant<Bits<2>>,
     kind_end_ok: Constant<Bits<2>>,
-    found_bit: Constant<Bits<33>>,
     power_down: Constant<Bit>,
-    detection_word: Signal<Local, Bits<33>>,
 }
 
 impl PerchTop {
@@ -156,7 +148,6 @@ impl PerchTop {
             vid_vsync: Default::default(),
             setup: CameraSetup::new(p),
             telemetry: Telemetry::new(p),
-            sync: VideoSync::new(p),
             capture: CameraCapture::new(p),
             front: FrontHalf::new(p),
             extractor: Extractor::new(p),
@@ -167,10 +158,7 @@ impl PerchTop {
             rc_manual: PulseCapture::new(p),
             rc_trig: PulseCapture::new(p),
             select: YawSelect::new(p),
-            overlay: VideoOverlay::new(p),
-            to_video: Default::default(),
-            threshold_to_video: Default::default(),
-            threshold_sent: Default::default(),
+            video: VideoOut::new(p),
             reset_sync1: Default::default(),
             reset_sync2: Default::default(),
             found_led: Default::default(),
@@ -188,9 +176,7 @@ impl PerchTop {
             kind_pixel: Constant::new(KIND_PIXEL.to_bits()),
             kind_end_bad: Constant::new(KIND_END_BAD.to_bits()),
             kind_end_ok: Constant::new(KIND_END_OK.to_bits()),
-            found_bit: Constant::new((1u64 << 32).to_bits()),
             power_down: Constant::new(false),
-            detection_word: Default::default(),
         }
     }
 }
@@ -207,8 +193,7 @@ impl Logic for PerchTop {
             refused_led,
             error_led,
             discarding,
-            setup_done,
-            threshold_sent
+            setup_done
         );
         // Reset synchronizer: the button through two flops into the system clock domain.
         self.reset_sync1.d.next = !self.reset_n.val();
@@ -333,43 +318,22 @@ impl Logic for PerchTop {
         self.pwm.width_us.next = self.select.width_us.val();
 
         // The video overlay draws the latest detection, handed over once a frame.
-        self.detection_word.next = (bit_cast::<33, 16>(self.extractor.index_q.val()) << 16)
-            | bit_cast::<33, 16>(self.extractor.rho_q.val());
-        if self.accepted.val() {
-            self.detection_word.next = (bit_cast::<33, 16>(self.extractor.index_q.val()) << 16)
-                | bit_cast::<33, 16>(self.extractor.rho_q.val())
-                | self.found_bit.val();
-        }
-        self.to_video.clock_in.next = self.clock.val();
-        self.to_video.clock_out.next = self.cam_pclk.val();
-        self.to_video.sig_in.next = self.detection_word.val();
-        self.to_video.send.next = self.shape.done.val() & !self.to_video.busy.val();
-        self.overlay.pclk.next = self.cam_pclk.val();
-        self.overlay.href.next = self.cam_href.val();
-        self.overlay.vsync.next = self.cam_vsync.val();
-        self.overlay.data.next = self.cam_data.val();
-        self.overlay.found.next = self.to_video.sig_out.val().get_bit(32);
-        self.overlay.index_q.next = bit_cast::<16, 33>(self.to_video.sig_out.val() >> 16);
-        self.overlay.rho_q.next = bit_cast::<16, 33>(self.to_video.sig_out.val());
-        self.threshold_to_video.clock_in.next = self.clock.val();
-        self.threshold_to_video.clock_out.next = self.cam_pclk.val();
-        self.threshold_to_video.sig_in.next = self.front.threshold.val();
-        self.threshold_to_video.send.next = (self.front.threshold.val()
-            != self.threshold_sent.q.val())
-            & !self.threshold_to_video.busy.val();
-        if self.threshold_to_video.send.val() {
-            self.threshold_sent.d.next = self.front.threshold.val();
-        }
-        self.overlay.threshold.next = self.threshold_to_video.sig_out.val();
-        self.vid_r.next = self.overlay.red.val();
-        self.vid_g.next = self.overlay.green.val();
-        self.vid_b.next = self.overlay.blue.val();
-        self.sync.pclk.next = self.cam_pclk.val();
-        self.sync.de.next = self.overlay.vid_href.val();
-        self.sync.vsync.next = self.overlay.vid_vsync.val();
-        self.vid_de.next = self.overlay.vid_href.val();
-        self.vid_hsync.next = self.sync.hsync_out.val();
-        self.vid_vsync.next = self.sync.vsync_out.val();
+        self.video.clock.next = self.clock.val();
+        self.video.cam_pclk.next = self.cam_pclk.val();
+        self.video.cam_href.next = self.cam_href.val();
+        self.video.cam_vsync.next = self.cam_vsync.val();
+        self.video.cam_data.next = self.cam_data.val();
+        self.video.send.next = self.shape.done.val();
+        self.video.found.next = self.accepted.val();
+        self.video.index_q.next = self.extractor.index_q.val();
+        self.video.rho_q.next = self.extractor.rho_q.val();
+        self.video.threshold.next = self.front.threshold.val();
+        self.vid_r.next = self.video.red.val();
+        self.vid_g.next = self.video.green.val();
+        self.vid_b.next = self.video.blue.val();
+        self.vid_de.next = self.video.de.val();
+        self.vid_hsync.next = self.video.hsync.val();
+        self.vid_vsync.next = self.video.vsync.val();
 
         // Telemetry: the record of each frame result, as the yaw control answers.
         self.telemetry.clock.next = self.clock.val();
