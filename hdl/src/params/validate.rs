@@ -49,6 +49,21 @@ fn invalid(key: &'static str, message: String) -> ConfigError {
 impl Params {
     /// Every range and cross check; the first violation is returned.
     pub fn validate(&self) -> Result<(), ConfigError> {
+        self.validate_frame()?;
+        self.validate_otsu()?;
+        self.validate_region()?;
+        self.validate_hough()?;
+        self.validate_extract()?;
+        self.validate_filter()?;
+        self.validate_pwm()?;
+        self.validate_receiver()?;
+        self.validate_video()?;
+        self.validate_yaw_and_clock()?;
+        self.validate_bring_up()
+    }
+
+    /// The frame: its size, the camera's data pins, the static threshold and Otsu's.
+    fn validate_frame(&self) -> Result<(), ConfigError> {
         let f = &self.frame;
         // The capture counts a line's 2·W words in LINE_COUNT_BITS bits.
         let max_width = ((1u32 << LINE_COUNT_BITS) - 1) / 2 & !1;
@@ -67,8 +82,12 @@ impl Params {
             ));
         }
         check_range("binarize.y_threshold", self.binarize.y_threshold, 1, 1023)?;
-        self.validate_otsu()?;
+        Ok(())
+    }
 
+    /// The valid region and the bar's diameters: the inner circle fits the frame and one bank.
+    fn validate_region(&self) -> Result<(), ConfigError> {
+        let f = &self.frame;
         let r = &self.region;
         check_range("region.valid_radius", r.valid_radius, 1, 2048)?;
         check_range("region.bar_diameter_min", r.bar_diameter_min, 1, 1024)?;
@@ -112,7 +131,12 @@ impl Params {
                 ),
             ));
         }
+        Ok(())
+    }
 
+    /// The Hough transform's widths and gains.
+    fn validate_hough(&self) -> Result<(), ConfigError> {
+        let f = &self.frame;
         let h = &self.hough;
         check_range("hough.shift", h.shift, 3, 8)?;
         check_range("hough.frac_bits", h.frac_bits, 0, 12)?;
@@ -134,13 +158,21 @@ impl Params {
                 ),
             ));
         }
+        Ok(())
+    }
 
+    /// The extraction's thresholds and tail search.
+    fn validate_extract(&self) -> Result<(), ConfigError> {
         let e = &self.extract;
         check_range("extract.hough_ratio", e.hough_ratio, 1.0 / 256.0, 1.0)?;
         check_range("extract.hough_floor", e.hough_floor, 1, 2 * self.vote_max())?;
         check_range("extract.blunt_gain", e.blunt_gain, 0.0, 1.0)?;
         check_range("extract.max_gap_bins", e.max_gap_bins, 0, MAX_GAP_BINS)?;
+        Ok(())
+    }
 
+    /// The low-pass filter's window and jump.
+    fn validate_filter(&self) -> Result<(), ConfigError> {
         let fl = &self.filter;
         check_range("filter.window", fl.window, 1, 16)?;
         if !fl.window.is_power_of_two() {
@@ -150,7 +182,11 @@ impl Params {
             ));
         }
         check_range("filter.max_jump_deg", fl.max_jump_deg, 0.5, 90.0)?;
+        Ok(())
+    }
 
+    /// The PWM frame and pulses (eq. 2's C− and C+ within them).
+    fn validate_pwm(&self) -> Result<(), ConfigError> {
         let p = &self.pwm;
         check_range("pwm.period_us", p.period_us, 2500, 100_000)?;
         check_range("pwm.min_us", p.min_us, 1, p.period_us - 1).map_err(|_| {
@@ -205,7 +241,13 @@ impl Params {
                 ),
             ));
         }
+        Ok(())
+    }
 
+    /// The receiver's valid pulses, trigger and timeout.
+    fn validate_receiver(&self) -> Result<(), ConfigError> {
+        let p = &self.pwm;
+        let widest = (1u32 << PULSE_BITS) - 1;
         let rc = &self.rc;
         // A receiver pulse is counted in PULSE_BITS bits; the top value means
         // "too long", so a valid pulse is one less at most. A manual pulse
@@ -241,6 +283,11 @@ impl Params {
                 ),
             )
         })?;
+        Ok(())
+    }
+
+    /// The video output's colour bits and syncs.
+    fn validate_video(&self) -> Result<(), ConfigError> {
         let v = &self.video;
         check_range("video.color_bits", v.color_bits, 1, 8)?;
         // The sync generator counts PCLK words (two per pixel) in LINE_COUNT_BITS bits.
@@ -252,7 +299,11 @@ impl Params {
             1,
             sync_hi - v.hsync_front_px.min(sync_hi - 1),
         )?;
+        Ok(())
+    }
 
+    /// The controller's terms and the system clock.
+    fn validate_yaw_and_clock(&self) -> Result<(), ConfigError> {
         let y = &self.yaw;
         check_range("yaw.derivative_frames", y.derivative_frames, 0.0, 30.0)?;
         check_range("yaw.integral_frames", y.integral_frames, 1.0, 3000.0)?;
@@ -273,7 +324,7 @@ impl Params {
                 ),
             ));
         }
-        self.validate_bring_up()
+        Ok(())
     }
 
     /// Otsu's bounds (whole histogram bins) and the frame its arithmetic fits.
