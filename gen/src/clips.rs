@@ -54,14 +54,14 @@ impl OverlayClip {
 /// line each with its frame number. A clip cut short gives its whole
 /// frames' lines, then the error (`Ok(false)`, exit 1).
 pub fn detect_video(params: &Params, mode: Mode, out: &DetectOutputs, clip: &Path) -> Result<bool> {
+    if out.overlay_dir.is_some() {
+        anyhow::bail!("--overlay DIR writes one image per file: with --video use --overlay-video");
+    }
     let mut reader = ClipReader::open(clip, params).map_err(|e| anyhow::anyhow!("{e}"))?;
     let mut video = match &out.overlay_video {
         Some(path) => Some(OverlayClip::create(params, path, reader.header.rate)?),
         None => None,
     };
-    if out.overlay_dir.is_some() {
-        anyhow::bail!("--overlay DIR writes one image per file: with --video use --overlay-video");
-    }
     let file = clip.display().to_string();
     let mut detector = Detector::new(params, mode);
     let mut whole = true;

@@ -109,6 +109,23 @@ fn a_clip_is_detected_as_its_frames_in_sequence_and_bad_clips_are_named() {
     }
     assert_eq!(n, SCENES.len());
 
+    // Per-image overlays do not apply to a clip.
+    let o = perch(&[
+        "detect",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--video",
+        clip.to_str().unwrap(),
+        "--overlay",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        text(&o).contains("with --video use --overlay-video"),
+        "{}",
+        text(&o)
+    );
+
     // Cut inside the last frame: the whole frames' lines, then the error.
     let bytes = std::fs::read(&clip).unwrap();
     let cut = dir.path().join("cut.y4m");
