@@ -135,6 +135,8 @@ pub fn telemetry_plot(records: &[serde_json::Value], title: &str, path: &Path) -
             .map_err(err)?;
         angle
             .configure_mesh()
+            .x_label_formatter(&|v| format!("{v:.0}"))
+            .y_label_formatter(&|v| format!("{v:.0}"))
             .y_desc("detected angle (deg)")
             .label_style(("sans-serif", 16))
             .draw()
@@ -170,6 +172,7 @@ pub fn telemetry_plot(records: &[serde_json::Value], title: &str, path: &Path) -
             .legend(|(x, y)| Cross::new((x + 10, y), 3, RED));
         angle
             .configure_series_labels()
+            .position(SeriesLabelPosition::LowerRight)
             .label_font(("sans-serif", 16))
             .background_style(WHITE.mix(0.8))
             .border_style(BLACK)
@@ -183,6 +186,8 @@ pub fn telemetry_plot(records: &[serde_json::Value], title: &str, path: &Path) -
             .map_err(err)?;
         pulse
             .configure_mesh()
+            .x_label_formatter(&|v| format!("{v:.0}"))
+            .y_label_formatter(&|v| format!("{v:.0}"))
             .x_desc("frame (from the log's first)")
             .y_desc("yaw pulse (us)")
             .label_style(("sans-serif", 16))
