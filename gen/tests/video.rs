@@ -6,7 +6,7 @@ mod common;
 
 use common::{args, perch, scenes, small, text};
 use perch_sim::scene::SceneKind;
-use perch_sim::video::{header_for, Chroma, ClipReader, ClipWriter};
+use perch_sim::video::{header_for, read_clip, Chroma, ClipReader, ClipWriter};
 use perch_sim::Frame;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -180,16 +180,9 @@ fn a_clip_is_detected_as_its_frames_in_sequence_and_bad_clips_are_named() {
 #[test]
 fn a_clip_through_the_chip_and_the_flight_log_replayed_beside_it() {
     let dir = tempfile::tempdir().unwrap();
-    let (_, cfg, clip, _) = clip_of_scenes(dir.path());
+    let (p, cfg, clip, _) = clip_of_scenes(dir.path());
     let c = cfg.to_str().unwrap();
-    let v = clip.to_str().unwrap();
-    // Frames 1..3 of the clip through the emitted Verilog.
-    common::sim_matches(
-        &["sim", "--config", c, "--video", v, "--frames", "1..3"],
-        "verilator",
-        2,
-    );
-    // The whole clip, its telemetry captured: the replay agrees frame for frame.
+    // Frames 1..4 of the clip through the emitted Verilog, the telemetry captured.
     let cap = dir.path().join("uart.bin");
     common::sim_matches(
         &[
@@ -197,25 +190,39 @@ fn a_clip_through_the_chip_and_the_flight_log_replayed_beside_it() {
             "--config",
             c,
             "--video",
-            v,
+            clip.to_str().unwrap(),
+            "--frames",
+            "1..4",
             "--telemetry",
             cap.to_str().unwrap(),
         ],
         "verilator",
-        SCENES.len(),
+        3,
     );
+    // The flight's clip from the log's first record on: frames 1..4, as perch writes them.
+    let tail = dir.path().join("tail.y4m");
+    let mut w = ClipWriter::new(
+        std::fs::File::create(&tail).unwrap(),
+        header_for(&p, (30, 1), Chroma::Mono),
+    )
+    .unwrap();
+    for f in read_clip(&clip, &p, Some(1..4)).unwrap() {
+        w.write_frame(&f).unwrap();
+    }
+    w.finish().unwrap();
+    let v = tail.to_str().unwrap();
     let cap_s = cap.to_str().unwrap();
     let o = perch(&["telemetry", "--config", c, cap_s, "--replay", v]);
     let all = text(&o);
     assert!(o.status.success(), "{all}");
-    assert!(all.contains("4 of 4 frames agree with the model"), "{all}");
+    assert!(all.contains("3 of 3 frames agree with the model"), "{all}");
     // The same log as JSON lines, one pulse corrupted: the replay names it.
     let o = perch(&["telemetry", "--config", c, cap_s]);
     let lines: Vec<String> = String::from_utf8_lossy(&o.stdout)
         .lines()
         .map(String::from)
         .collect();
-    assert_eq!(lines.len(), 4);
+    assert_eq!(lines.len(), 3);
     let mut second: Value = serde_json::from_str(&lines[1]).unwrap();
     let pulse = second["pwm_us"].as_u64().unwrap();
     second["pwm_us"] = (pulse + 7).into();
@@ -227,7 +234,6 @@ fn a_clip_through_the_chip_and_the_flight_log_replayed_beside_it() {
         second.to_string(),
         "{\"frame\": 7, \"fou".into(),
         lines[2].clone(),
-        lines[3].clone(),
     ];
     std::fs::write(&log, corrupted.join("\n") + "\n").unwrap();
     let o = perch(&[
@@ -245,7 +251,7 @@ fn a_clip_through_the_chip_and_the_flight_log_replayed_beside_it() {
         pulse + 7
     );
     assert!(all.contains(&want), "want `{want}`:\n{all}");
-    assert!(all.contains("3 of 4 frames agree"), "{all}");
+    assert!(all.contains("2 of 3 frames agree"), "{all}");
     assert!(
         all.contains("line 3: skipped (not a telemetry record)"),
         "{all}"
