@@ -141,15 +141,16 @@ impl TelemetryArgs {
             ),
             (None, Some(input)) if self.plot.is_some() || self.replay.is_some() => {
                 use perch::telemetry::replay;
+                // The log read once, for the plot and the replay alike.
+                let records = replay::load_log(params, &input)?;
                 let mut ok = true;
                 if let Some(out) = &self.plot {
-                    let records = replay::load_log(params, &input)?;
                     let title = format!("perch telemetry: {}", input.display());
                     perch::plot::telemetry_plot(&records, &title, out)?;
                     eprintln!("perch telemetry: wrote {}", out.display());
                 }
                 if let Some(clip) = &self.replay {
-                    ok = replay::run_replay(params, &input, clip)?;
+                    ok = replay::run_replay(params, &records, clip)?;
                 }
                 Ok(ok)
             }

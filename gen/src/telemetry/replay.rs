@@ -139,11 +139,10 @@ pub fn replay(params: &Params, records: &[Value], clip: &Path) -> Result<Replay>
     Ok(result)
 }
 
-/// `perch telemetry LOG --replay CLIP`: prints the verdict; `Ok(false)`
+/// `perch telemetry LOG --replay CLIP` on the log's records: prints the verdict; `Ok(false)`
 /// (exit 1) on a disagreement.
-pub fn run_replay(params: &Params, log: &Path, clip: &Path) -> Result<bool> {
-    let records = load_log(params, log)?;
-    let r = replay(params, &records, clip)?;
+pub fn run_replay(params: &Params, records: &[Value], clip: &Path) -> Result<bool> {
+    let r = replay(params, records, clip)?;
     if let Some((k, t, field, chip, model)) = &r.first {
         println!(
             "first disagreement: clip frame {k} (telemetry frame {t}): {field}: chip {chip}, model {model}"
