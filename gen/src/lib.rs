@@ -33,6 +33,7 @@
 //! `perch_hdl`, its model in `perch_sim::model`, and the test comparing them
 //! in `sim/tests`.
 
+pub mod accuracy;
 pub mod board;
 pub mod bringup_tb;
 pub mod build;

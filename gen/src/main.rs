@@ -112,11 +112,26 @@ enum Command {
         #[command(flatten)]
         args: args::DetectArgs,
     },
-    /// Accuracy on synthesized scenes with ground truth, per scene kind.
+    /// Accuracy on synthesized scenes with ground truth, per scene kind; or
+    /// on rendered scenes (--rendered DIR), in shards merged by --merge.
     Accuracy {
         /// Scenes of each kind (seeds 0..N).
         #[arg(long, default_value_t = 20)]
         per_kind: usize,
+        /// A folder of rendered scenes (NAME.png, NAME.prev.png, NAME.json;
+        /// scripts/render-scenes.sh): judged the chip's way, tuning and
+        /// judging splits side by side.
+        #[arg(long, conflicts_with = "merge")]
+        rendered: Option<PathBuf>,
+        /// With --rendered: only shard K of N (every Nth scene from the Kth).
+        #[arg(long, requires = "rendered", default_value = "1/1")]
+        shard: perch::accuracy::Shard,
+        /// With --rendered: also write each scene's verdict as a JSON line.
+        #[arg(long, requires = "rendered")]
+        verdicts: Option<PathBuf>,
+        /// Merge the verdict files of shards and print their table.
+        #[arg(long, num_args = 1..)]
+        merge: Vec<PathBuf>,
     },
     /// The closed loop: a simulated drone's yaw with the golden model as the
     /// chip (scenarios: align, gain-sweep, wind, swinging-bar, lost-bar).
@@ -188,9 +203,28 @@ fn run(cli: Cli) -> Result<bool> {
             Ok(true)
         }
         Command::Detect { args } => args.run(&load_params(cfg)?),
-        Command::Accuracy { per_kind } => {
+        Command::Accuracy {
+            per_kind,
+            rendered,
+            shard,
+            verdicts,
+            merge,
+        } => {
             let params = load_params(cfg)?;
-            print!("{}", golden::accuracy_table(&params, per_kind));
+            if !merge.is_empty() {
+                print!(
+                    "{}",
+                    perch::accuracy::report(&perch::accuracy::merge(&merge)?)
+                );
+            } else if let Some(dir) = rendered {
+                let v = perch::accuracy::judge_dir(&params, &dir, shard)?;
+                if let Some(path) = verdicts {
+                    perch::accuracy::write_verdicts(&path, &v)?;
+                }
+                print!("{}", perch::accuracy::report(&v));
+            } else {
+                print!("{}", golden::accuracy_table(&params, per_kind));
+            }
             Ok(true)
         }
         Command::Fly { options } => {

@@ -9,6 +9,7 @@ pub mod fly;
 pub mod frame;
 pub mod harness;
 pub mod model;
+pub mod rendered;
 pub mod scene;
 pub mod stimulus;
 pub mod telemetry;
