@@ -150,6 +150,8 @@ def describe(kind, seed):
     s["bars"] = bars
     if kind == "branches":
         s["branch"] = branch(rng)
+    # Drawn last, so adding it left every earlier draw as it was.
+    s["fstop"] = u(1.4, 2.8)
     return s
 
 
@@ -455,8 +457,10 @@ def build(s):
     cam_data.clip_end = 50000
     if s["defocus"]:
         cam_data.dof.use_dof = True
-        cam_data.dof.focus_distance = 3.0
-        cam_data.dof.aperture_fstop = 0.7
+        # The fixed-focus lens set at 1.5 m, wide open: a bar at 0.3-0.6 m
+        # is blurred by about 10 to 30 px.
+        cam_data.dof.focus_distance = 1.5
+        cam_data.dof.aperture_fstop = s["fstop"]
     cam = bpy.data.objects.new("cam", cam_data)
     scene.collection.objects.link(cam)
     scene.camera = cam
@@ -495,7 +499,9 @@ def render(s, samples, threads, path):
     scene.render.filepath = path
     bpy.ops.render.render(write_still=True)
     img = bpy.data.images.load(path)
-    rgba = np.array(img.pixels[:], dtype=np.float32).reshape(H, W, 4)[::-1]  # top row first
+    flat = np.empty(W * H * 4, dtype=np.float32)
+    img.pixels.foreach_get(flat)
+    rgba = flat.reshape(H, W, 4)[::-1]  # top row first
     bpy.data.images.remove(img)
     os.remove(path)
     return rgba[..., :3]
@@ -532,13 +538,14 @@ def save_grey(arr, path):
     img = bpy.data.images.new("out", W, H, alpha=False, float_buffer=False)
     flat = np.repeat((arr[::-1].astype(np.float32) / 255.0)[..., None], 4, axis=2)
     flat[..., 3] = 1
-    img.pixels[:] = flat.ravel()
+    img.pixels.foreach_set(flat.ravel())
     img.filepath_raw = path
     img.file_format = "PNG"
     scene = bpy.context.scene
     scene.render.image_settings.file_format = "PNG"
     scene.render.image_settings.color_mode = "BW"
     scene.render.image_settings.color_depth = "8"
+    scene.render.image_settings.compression = 100
     img.save_render(path, scene=scene)
     bpy.data.images.remove(img)
 

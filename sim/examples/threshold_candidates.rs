@@ -27,8 +27,10 @@ fn contrast_ok(p: &Params, h: &Histogram, t: usize) -> bool {
     w0 > 0.0 && w1 > 0.0 && (s1 / w1 - s0 / w0) * 4.0 >= p.binarize.otsu_min_contrast as f64
 }
 
-fn otsu_m(p: &Params, h: &Histogram, _f: f64) -> Option<u32> {
-    otsu::otsu_threshold(p, h)
+fn otsu_m(p: &Params, h: &Histogram, f: f64) -> Option<u32> {
+    let mut p = p.clone();
+    p.binarize.otsu_object_max = f;
+    otsu::otsu_threshold(&p, h)
 }
 
 fn otsu_in(h: &Histogram, lo: usize, hi: usize, range: (usize, usize)) -> Option<usize> {
@@ -213,8 +215,47 @@ fn judge(
     (ok, r.refusal.crowded)
 }
 
+fn detail(p: &Params, m: Method, f: f64, s: &rendered::RenderedScene) {
+    let h = Histogram::of(&s.prev);
+    let th = m(p, &h, f);
+    let t = th
+        .map(|v| Threshold {
+            value: v,
+            trusted: true,
+        })
+        .unwrap_or(Threshold {
+            value: otsu::fallback_threshold(p, &h),
+            trusted: false,
+        });
+    let r = process_frame_at(p, &s.frame, Mode::Split, t);
+    let g = geometry(p, &r.extraction);
+    println!(
+        "{:16} thr {:4} trusted {} inner {:6} refusal {:?} found {} bar_like {} g {:?} truth {:?}",
+        s.name,
+        t.value,
+        t.trusted,
+        r.inner_objects,
+        r.refusal.name(),
+        r.extraction.found,
+        r.bar_like,
+        g.map(|g| (g.theta_deg.round(), g.rho_px.round(), g.diameter_px.round())),
+        s.truth
+            .map(|b| (b.theta_deg.round(), b.rho_px.round(), b.diameter_px.round()))
+    );
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
+    if args.len() > 3 && args[3] == "detail" {
+        let p = Params::default();
+        let dir = Path::new(&args[1]);
+        let f: f64 = args[2].parse().unwrap();
+        for n in rendered::names(dir).unwrap() {
+            let s = rendered::load(&p, dir, &n).unwrap();
+            detail(&p, otsu_m, f, &s);
+        }
+        return;
+    }
     let dir = Path::new(&args[1]);
     let painted_seeds: u64 = args.get(2).map_or(10, |s| s.parse().unwrap());
     let judging = args.get(3).is_some_and(|s| s == "judge");
@@ -231,8 +272,9 @@ fn main() {
         .flat_map(|&k| (0..painted_seeds).map(move |s| (k, if judging { 1000 + s } else { s })))
         .map(|(k, s)| (k, synthesize_pair(&p, k, s)))
         .collect();
+    let only = std::env::var("METHODS").unwrap_or_default();
     let methods: [(&str, Method, &[f64]); 6] = [
-        ("otsu", otsu_m, &[0.0]),
+        ("model", otsu_m, &[1.0, 0.06, 0.08, 0.10, 0.12, 0.15]),
         ("recursive", recursive, &[0.1, 0.15, 0.2, 0.3]),
         ("constrained", constrained, &[0.1, 0.15, 0.2, 0.3]),
         ("otsu3", otsu3, &[0.0]),
@@ -240,6 +282,9 @@ fn main() {
         ("kapur", kapur, &[0.0]),
     ];
     for (name, m, fs) in methods {
+        if !only.is_empty() && !only.split(',').any(|o| o == name) {
+            continue;
+        }
         for &f in fs {
             let mut by_kind = std::collections::BTreeMap::<String, (usize, usize, usize)>::new();
             for s in &scenes {

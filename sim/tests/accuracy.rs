@@ -134,7 +134,10 @@ fn the_whole_shape_and_normalised_votes_answer_cables_clouds_and_crossing_bars()
         ])
     );
     assert_eq!(on(&now, SceneKind::CloseCables), N, "{now:?}");
-    assert!(on(&now, SceneKind::CloudShadow) * 100 >= 98 * N, "{now:?}");
+    // 47 of 50 since Otsu's object class is limited (binarize.otsu_object_max):
+    // the darkest tenth of the frame is part of a shadow, which the plain
+    // split refused as crowded; three such bands pass as evenly half filled.
+    assert!(on(&now, SceneKind::CloudShadow) * 100 >= 94 * N, "{now:?}");
     assert!(on(&now, SceneKind::CrossingBars) * 100 >= 95 * N, "{now:?}");
     // Without the check, cables and clouds are bars; without the
     // normalisation, the thinner crossing bar often wins.
@@ -173,7 +176,10 @@ fn without_the_contrast_floor_sky_alone_is_split_and_the_guards_catch_it() {
     // part of the sky, and the extraction finds a bar in it: the inner
     // circle's object count (more than one bar covers) refuses some of
     // them, not all.
+    // The plain two-class split: with Otsu's object class limited to a tenth
+    // of the frame (the default), no sky is crowded (see the next test).
     let mut p = with(ThresholdMode::Otsu);
+    p.binarize.otsu_object_max = 1.0;
     let results = |p: &Params| -> Vec<perch_sim::model::FrameResult> {
         (0..PER_KIND as u64)
             .map(|seed| {
@@ -207,6 +213,13 @@ fn without_the_contrast_floor_sky_alone_is_split_and_the_guards_catch_it() {
         tip_only >= 1,
         "{tip_only} false bars without the floor and the check"
     );
+    // With the object class limited, a sky split without the floor marks at
+    // most a tenth of the frame: none is crowded, and none gives a bar.
+    let mut limited = with(ThresholdMode::Otsu);
+    limited.binarize.otsu_min_contrast = 0;
+    let r = results(&limited);
+    assert_eq!(r.iter().filter(|r| r.refusal.crowded).count(), 0);
+    assert_eq!(r.iter().filter(|r| r.found()).count(), 0);
 }
 
 #[test]
@@ -255,7 +268,7 @@ fn two_bars_stay_under_the_crowding_count_and_a_dim_sky_does_not() {
         .max()
         .unwrap();
     assert_eq!(p.bar_cover_limit(), 16_216);
-    assert_eq!(most, 15_694, "the most inner object pixels of two bars");
+    assert_eq!(most, 13_681, "the most inner object pixels of two bars");
     // A dim sky under the configured threshold (the chip's first frame).
     let f = synthesize(&p, SceneKind::DimEmptySky, 0).frame;
     let r = perch_sim::model::process_frame_at(

@@ -434,3 +434,53 @@ fn the_pass_sums_are_the_models_d_den_and_mean_bin_by_bin() {
         );
     }
 }
+
+/// A cloudy sky's three brightness classes: a dark bar (4 % of the frame),
+/// blue sky (60 %) and white cloud (36 %), each with a little spread.
+fn three_classes(p: &Params) -> Frame {
+    let (w, h) = (p.frame.width as usize, p.frame.height as usize);
+    let y = (0..w * h)
+        .map(|i| {
+            let (col, row) = (i % w, i / w);
+            let spread = ((col * 7 + row * 13) % 9) as u16 * 4;
+            if col < w / 25 {
+                100 + spread
+            } else if row < h * 36 / 100 {
+                800 + spread
+            } else {
+                480 + spread
+            }
+        })
+        .collect();
+    Frame::new(w, h, y)
+}
+
+#[test]
+fn the_object_limit_keeps_the_split_below_the_sky_in_model_and_unit() {
+    let limited = otsu_params();
+    let mut plain = otsu_params();
+    plain.binarize.otsu_object_max = 1.0;
+    let f = three_classes(&limited);
+    let of = |p: &Params| next_threshold(p, &Histogram::of(&f));
+    // Plain Otsu splits sky from cloud (the whole sky object); limited to a
+    // tenth of the frame, the split lies between the bar and the sky.
+    let (a, b) = (of(&plain), of(&limited));
+    assert!(a.trusted && b.trusted, "{a:?} {b:?}");
+    assert!((516..=800).contains(&a.value), "plain {a:?}");
+    assert!((136..=480).contains(&b.value), "limited {b:?}");
+    // The unit follows the model under each setting, so a unit that ignored
+    // the limit (or applied it where it is off) would fail one of them.
+    for p in [&limited, &plain] {
+        let inputs = vec![
+            OtsuInput::Frame {
+                y: f.y.clone(),
+                whole: true,
+            },
+            OtsuInput::Frame {
+                y: f.y.clone(),
+                whole: true,
+            },
+        ];
+        check(p, &inputs);
+    }
+}

@@ -11,6 +11,8 @@
 //! When it is not, the next frame gets the fallback, 4·m − otsu_min_contrast
 //! within the Otsu bounds, m the first bin with A(m) ≥ 0 (the mean rounded
 //! up), and is marked untrusted (`trusted` low): the frame gives no bar.
+//! A bin whose w0 passes `Params::otsu_object_limit` is no candidate (the
+//! object class may not hold more than a bar covers).
 //! Every bin is read once and zeroed behind the read, so the histogram is
 //! empty for the next frame. Pixels wait while the pass runs (`busy`): the
 //! pass is shorter than the front half's own post-frame work at the default.
@@ -115,6 +117,7 @@ pub struct Otsu {
     t_lo: Constant<Bits<OTSU_BIN_BITS>>,
     t_hi: Constant<Bits<OTSU_BIN_BITS>>,
     last_bin: Constant<Bits<OTSU_BIN_BITS>>,
+    object_limit: Constant<Bits<OTSU_COUNT_BITS>>,
 }
 
 impl Otsu {
@@ -147,6 +150,7 @@ impl Otsu {
             t_lo: Constant::new(bin(b.otsu_min)),
             t_hi: Constant::new(bin(b.otsu_max)),
             last_bin: Constant::new(((OTSU_BINS - 1) as u64).to_bits()),
+            object_limit: Constant::new((p.otsu_object_limit() as u64).to_bits()),
         }
     }
 }
@@ -240,7 +244,9 @@ impl Logic for Otsu {
             OtsuState::Accumulate => {
                 if self.sums.accumulate.val() {
                     self.state.d.next = OtsuState::Next;
-                    if self.t.q.val() >= self.t_lo.val() {
+                    if (self.t.q.val() >= self.t_lo.val())
+                        & (self.sums.w0_now.val() <= self.object_limit.val())
+                    {
                         self.state.d.next = OtsuState::StartSquare;
                     }
                 }

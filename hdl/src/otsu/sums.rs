@@ -36,6 +36,8 @@ pub struct PassSums {
     pub d2: Signal<Out, Bits<D2_BITS>>,
     pub den: Signal<Out, Bits<DEN_BITS>>,
     pub mean_t: Signal<Out, Bits<OTSU_BIN_BITS>>,
+    /// w0, the pixels in bins 0..=t (after `add_bin`).
+    pub w0_now: Signal<Out, Bits<OTSU_COUNT_BITS>>,
 
     mul_ha: WideMultiplier<A_BITS, OTSU_COUNT_BITS, D_BITS>,
     mul_den: WideMultiplier<OTSU_COUNT_BITS, OTSU_COUNT_BITS, 38>,
@@ -82,6 +84,7 @@ impl Default for PassSums {
             d2: Default::default(),
             den: Default::default(),
             mean_t: Default::default(),
+            w0_now: Default::default(),
             mul_ha: Default::default(),
             mul_den: Default::default(),
             mul_sq: Default::default(),
@@ -171,5 +174,6 @@ impl Logic for PassSums {
         self.d2.next = self.d2_r.q.val();
         self.den.next = self.den_r.q.val();
         self.mean_t.next = self.mean_r.q.val();
+        self.w0_now.next = self.w0.q.val();
     }
 }

@@ -79,6 +79,13 @@ impl Params {
     /// on this frame's pixel grid). More than this is no bar the detector
     /// was asked to find (a dim sky under its threshold, a blob): the frame
     /// is refused.
+    /// The most pixels Otsu's object class may hold (`otsu_object_max` of
+    /// the frame, rounded down).
+    pub fn otsu_object_limit(&self) -> u32 {
+        let pixels = (self.frame.width * self.frame.height) as f64;
+        (self.binarize.otsu_object_max * pixels).floor() as u32
+    }
+
     pub fn bar_cover_limit(&self) -> u32 {
         let (w, h) = (self.frame.width as i64, self.frame.height as i64);
         let r2 = 4 * (self.inner_radius() as i64).pow(2);

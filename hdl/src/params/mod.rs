@@ -71,6 +71,12 @@ pub struct BinarizeParams {
     /// Otsu's threshold is used only when the means of its two classes are at
     /// least this far apart (Y10); otherwise `y_threshold` (sky alone).
     pub otsu_min_contrast: u32,
+    /// The largest share of the frame's pixels Otsu's darker (object) class
+    /// may hold: a split whose object class is larger is no candidate. Under
+    /// a sky with white clouds the plain two-class split falls between blue
+    /// sky and cloud and makes the whole sky object; a bar covers far less.
+    /// 1.0: no limit (the plain two-class split).
+    pub otsu_object_max: f64,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -257,6 +263,7 @@ impl Default for BinarizeParams {
             otsu_min: 64,
             otsu_max: 768,
             otsu_min_contrast: 128,
+            otsu_object_max: 0.10,
         }
     }
 }

@@ -14,6 +14,10 @@
 //! of bins, and its middle ((first + last) / 2, rounded down) is the split, so
 //! a threshold between two separated modes sits mid-gap rather than at the
 //! edge of the dark one (the next frame's bar may be a little lighter).
+//! A split whose object class holds more than `Params::otsu_object_limit`
+//! pixels is no candidate (`binarize.otsu_object_max`): w0 only grows with
+//! t, so the search ends there. Under white clouds the best two-class split
+//! lies between blue sky and cloud; limited, it lies below the sky.
 //! Below `OTSU_MAX_PIXELS` pixels every product fits 128 bits.
 
 use crate::frame::Frame;
@@ -69,12 +73,13 @@ pub fn threshold_of_bin(t: usize) -> u32 {
 pub fn otsu_threshold(params: &Params, h: &Histogram) -> Option<u32> {
     let (n, s) = h.totals();
     let range = candidates(params);
+    let limit = params.otsu_object_limit() as u128;
     let (mut w0, mut s0) = (0u128, 0u128);
     let mut best = BestSplit::default();
     for (t, &c) in h.bins.iter().enumerate().take(range.end() + 1) {
         w0 += c as u128;
         s0 += t as u128 * c as u128;
-        if t < *range.start() {
+        if t < *range.start() || w0 > limit {
             continue;
         }
         best.offer(t, (n * s0).abs_diff(s * w0), w0 * (n - w0));
