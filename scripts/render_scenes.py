@@ -70,7 +70,7 @@ def args():
     p.add_argument("--per-kind", type=int, default=32)
     p.add_argument("--first-seed", type=int, default=0)
     p.add_argument("--kinds", default=",".join(KIND_NAMES))
-    p.add_argument("--shard", default="1/1", help="K/N: render every Nth scene, starting at the Kth")
+    p.add_argument("--shard", default="1/1", help="K/N: render the seeds s with s mod N = K - 1")
     p.add_argument("--samples", type=int, default=8)
     p.add_argument("--threads", type=int, default=0)
     a = p.parse_args(argv)
@@ -561,8 +561,10 @@ def main():
     order = [s for pair in zip(tuning, judging) for s in pair]
     order += [s for s in seeds if s not in order]
     todo = [(k, seed) for seed in order for k in a.kinds]
+    # Shard K of N holds the seeds s with s mod N = K - 1, as
+    # `perch accuracy --rendered --shard K/N` judges them.
     k, n = a.shard
-    mine = todo[k - 1::n]
+    mine = [(kind, seed) for kind, seed in todo if seed % n == k - 1]
     for i, (kind, seed) in enumerate(mine):
         name = f"{kind}-{seed:03d}"
         if os.path.exists(os.path.join(a.out, name + ".json")):

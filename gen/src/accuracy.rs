@@ -8,7 +8,8 @@ use perch_sim::rendered::{self, Verdict};
 use std::io::Write;
 use std::path::Path;
 
-/// A shard K of N (1-based): every Nth scene, from the Kth.
+/// A shard K of N (1-based): the scenes whose seed s has s mod N = K − 1
+/// (the renderer's shards, `scripts/render_scenes.py --shard`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Shard {
     pub k: usize,
@@ -30,13 +31,16 @@ impl std::str::FromStr for Shard {
 
 /// Judge the scenes of `dir` in `shard` (all of them by default).
 pub fn judge_dir(params: &Params, dir: &Path, shard: Shard) -> Result<Vec<Verdict>> {
-    let names = rendered::names(dir)?;
-    names
-        .iter()
-        .skip(shard.k - 1)
-        .step_by(shard.n)
-        .map(|name| Ok(rendered::judge(params, &rendered::load(params, dir, name)?)))
-        .collect()
+    let mut verdicts = vec![];
+    for name in rendered::names(dir)? {
+        if rendered::seed_of(dir, &name)? % shard.n as u64 == shard.k as u64 - 1 {
+            verdicts.push(rendered::judge(
+                params,
+                &rendered::load(params, dir, &name)?,
+            ));
+        }
+    }
+    Ok(verdicts)
 }
 
 /// The verdicts as JSON lines.

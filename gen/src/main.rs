@@ -123,7 +123,8 @@ enum Command {
         /// judging splits side by side.
         #[arg(long, conflicts_with = "merge")]
         rendered: Option<PathBuf>,
-        /// With --rendered: only shard K of N (every Nth scene from the Kth).
+        /// With --rendered: only shard K of N (the seeds s with s mod N = K − 1,
+        /// as the renderer's --shard K/N).
         #[arg(long, requires = "rendered", default_value = "1/1")]
         shard: perch::accuracy::Shard,
         /// With --rendered: also write each scene's verdict as a JSON line.

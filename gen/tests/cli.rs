@@ -432,3 +432,52 @@ fn scene_help_names_every_kind_and_a_dim_sky_is_refused_by_name() {
         text(&out.stdout)
     );
 }
+
+/// `perch accuracy --rendered` on the committed rendered sample, in two
+/// shards whose merged verdicts give the whole folder's table; overlapping
+/// shards and a bad shard are refused by name.
+#[test]
+fn rendered_accuracy_in_shards_merges_to_the_whole() {
+    let sample = Path::new(env!("CARGO_MANIFEST_DIR")).join("../sim/tests/data/rendered");
+    let sample = sample.to_str().unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let whole = perch(&["accuracy", "--rendered", sample]);
+    assert!(whole.status.success(), "{}", text(&whole.stderr));
+    let mut files = vec![];
+    for k in 1..=2 {
+        let f = dir.path().join(format!("v{k}.jsonl"));
+        let out = perch(&[
+            "accuracy",
+            "--rendered",
+            sample,
+            "--shard",
+            &format!("{k}/2"),
+            "--verdicts",
+            f.to_str().unwrap(),
+        ]);
+        assert!(out.status.success(), "{}", text(&out.stderr));
+        files.push(f.to_str().unwrap().to_string());
+    }
+    let lines = |f: &str| std::fs::read_to_string(f).unwrap().lines().count();
+    assert_eq!(lines(&files[0]) + lines(&files[1]), 32);
+    // The sample's seeds are 16 and 17: shard 1 of 2 holds the even one.
+    assert_eq!(lines(&files[0]), 16);
+    let merged = perch(&["accuracy", "--merge", &files[0], &files[1]]);
+    assert!(merged.status.success(), "{}", text(&merged.stderr));
+    assert_eq!(text(&merged.stdout), text(&whole.stdout));
+    assert!(text(&whole.stdout).contains("| **all** |"));
+    // The same shard twice: a scene judged twice is refused.
+    let twice = perch(&["accuracy", "--merge", &files[0], &files[0]]);
+    assert_eq!(twice.status.code(), Some(2), "{}", text(&twice.stdout));
+    assert!(text(&twice.stderr).contains("more than one verdict file"));
+    let bad = perch(&["accuracy", "--rendered", sample, "--shard", "3/2"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(text(&bad.stderr).contains("K/N"), "{}", text(&bad.stderr));
+    let empty = perch(&["accuracy", "--rendered", dir.path().to_str().unwrap()]);
+    assert_eq!(empty.status.code(), Some(2));
+    assert!(
+        text(&empty.stderr).contains("no rendered scenes"),
+        "{}",
+        text(&empty.stderr)
+    );
+}

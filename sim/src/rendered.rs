@@ -128,16 +128,26 @@ pub fn names(dir: &Path) -> Result<Vec<String>, RenderedError> {
     Ok(names)
 }
 
-/// Load scene `name` of `dir`.
-pub fn load(params: &Params, dir: &Path, name: &str) -> Result<RenderedScene, RenderedError> {
-    let file = |ext: &str| -> PathBuf { dir.join(format!("{name}.{ext}")) };
-    let json = file("json");
+fn describe(dir: &Path, name: &str) -> Result<Description, RenderedError> {
+    let json = dir.join(format!("{name}.json"));
     let bad = |message: String| RenderedError::Description {
         file: json.display().to_string(),
         message,
     };
     let text = std::fs::read_to_string(&json).map_err(|e| bad(e.to_string()))?;
-    let d: Description = serde_json::from_str(&text).map_err(|e| bad(e.to_string()))?;
+    serde_json::from_str(&text).map_err(|e| bad(e.to_string()))
+}
+
+/// The seed of scene `name` of `dir` (its description alone is read):
+/// shard K of N holds the seeds s with s mod N = K − 1, as the renderer's.
+pub fn seed_of(dir: &Path, name: &str) -> Result<u64, RenderedError> {
+    Ok(describe(dir, name)?.seed)
+}
+
+/// Load scene `name` of `dir`.
+pub fn load(params: &Params, dir: &Path, name: &str) -> Result<RenderedScene, RenderedError> {
+    let file = |ext: &str| -> PathBuf { dir.join(format!("{name}.{ext}")) };
+    let d = describe(dir, name)?;
     let frame = Frame::load(&file("png"), params).map_err(RenderedError::Frame)?;
     let prev = Frame::load(&file("prev.png"), params).map_err(RenderedError::Frame)?;
     Ok(RenderedScene {
@@ -229,9 +239,9 @@ pub fn table(t: &Tally) -> String {
             cell(t.get(&(k.clone(), Split::Judging)))
         );
     }
-    let all = |s| {
-        let (c, n) = split_total(t, s);
-        format!("**{c}/{n} ({:.1}%)**", 100.0 * c as f64 / n.max(1) as f64)
+    let all = |s| match split_total(t, s) {
+        (_, 0) => "–".to_string(),
+        (c, n) => format!("**{c}/{n} ({:.1}%)**", 100.0 * c as f64 / n as f64),
     };
     out += &format!(
         "| **all** | {} | {} |\n",
