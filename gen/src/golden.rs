@@ -269,7 +269,7 @@ pub fn detect(
 /// (bold), the same on each image on its own, with the other threshold
 /// mode, tip-only (no whole-shape check, raw votes: the paper's extraction)
 /// and the whole-image comparison (static).
-pub fn accuracy_table(params: &Params, per_kind: usize) -> String {
+pub fn accuracy_table(params: &Params, seeds: std::ops::Range<u64>) -> String {
     let with = |mode: ThresholdMode| {
         let mut p = params.clone();
         p.binarize.mode = mode;
@@ -288,9 +288,11 @@ pub fn accuracy_table(params: &Params, per_kind: usize) -> String {
     tip_only.extract.chord_normalize = false;
     let kinds = &SceneKind::ALL;
     use accuracy::Judging::ChipWay;
-    let chip_way = |p: &Params, mode: Mode| accuracy::score_by(p, per_kind, mode, kinds, ChipWay);
+    use accuracy::Judging::Own;
+    let chip_way =
+        |p: &Params, mode: Mode| accuracy::score_seeds(p, seeds.clone(), mode, kinds, ChipWay);
     let this = chip_way(params, Mode::Split);
-    let own = accuracy::score(params, per_kind, Mode::Split, kinds);
+    let own = accuracy::score_seeds(params, seeds.clone(), Mode::Split, kinds, Own);
     let alt = chip_way(&with(other), Mode::Split);
     let tip = chip_way(&tip_only, Mode::Split);
     let whole = chip_way(&with(ThresholdMode::Static), Mode::Whole);

@@ -118,6 +118,10 @@ enum Command {
         /// Scenes of each kind (seeds 0..N).
         #[arg(long, default_value_t = 20)]
         per_kind: usize,
+        /// The painted judging split instead: seeds 1000..1000+N, never used
+        /// to choose a rule.
+        #[arg(long, conflicts_with_all = ["rendered", "merge"])]
+        judging: bool,
         /// A folder of rendered scenes (NAME.png, NAME.prev.png, NAME.json;
         /// scripts/render-scenes.sh): judged the chip's way, tuning and
         /// judging splits side by side.
@@ -206,6 +210,7 @@ fn run(cli: Cli) -> Result<bool> {
         Command::Detect { args } => args.run(&load_params(cfg)?),
         Command::Accuracy {
             per_kind,
+            judging,
             rendered,
             shard,
             verdicts,
@@ -224,7 +229,13 @@ fn run(cli: Cli) -> Result<bool> {
                 }
                 print!("{}", perch::accuracy::report(&v));
             } else {
-                print!("{}", golden::accuracy_table(&params, per_kind));
+                let first = if judging {
+                    perch_sim::accuracy::JUDGING_SEEDS
+                } else {
+                    0
+                };
+                let seeds = first..first + per_kind as u64;
+                print!("{}", golden::accuracy_table(&params, seeds));
             }
             Ok(true)
         }

@@ -54,6 +54,16 @@ fn otsu_in(h: &Histogram, lo: usize, hi: usize, range: (usize, usize)) -> Option
     best
 }
 
+/// The plain split when its object class holds at most `f` of the frame,
+/// else the split limited to a tenth.
+fn hybrid(p: &Params, h: &Histogram, f: f64) -> Option<u32> {
+    let n = stats(h, 0, OTSU_BINS - 1).0;
+    match otsu_m(p, h, 1.0) {
+        Some(v) if stats(h, 0, (v >> 2) as usize - 1).0 <= f * n => Some(v),
+        _ => otsu_m(p, h, 0.10),
+    }
+}
+
 fn range(p: &Params) -> (usize, usize) {
     let r = otsu::candidates(p);
     (*r.start(), *r.end())
@@ -273,7 +283,8 @@ fn main() {
         .map(|(k, s)| (k, synthesize_pair(&p, k, s)))
         .collect();
     let only = std::env::var("METHODS").unwrap_or_default();
-    let methods: [(&str, Method, &[f64]); 6] = [
+    let methods: [(&str, Method, &[f64]); 7] = [
+        ("hybrid", hybrid, &[0.2, 0.3, 0.4]),
         ("model", otsu_m, &[1.0, 0.06, 0.08, 0.10, 0.12, 0.15]),
         ("recursive", recursive, &[0.1, 0.15, 0.2, 0.3]),
         ("constrained", constrained, &[0.1, 0.15, 0.2, 0.3]),

@@ -85,6 +85,23 @@ pub fn score_by(
     kinds: &[SceneKind],
     judging: Judging,
 ) -> Vec<KindScore> {
+    score_seeds(params, 0..per_kind as u64, mode, kinds, judging)
+}
+
+/// The painted scenes' judging split starts here: seeds 0.. chose the rules
+/// (the tables and tests before issue 35 used seeds 0..50); seeds
+/// `JUDGING_SEEDS..` were never looked at while choosing one.
+pub const JUDGING_SEEDS: u64 = 1000;
+
+/// Score the scenes of `seeds` of each kind, judged as `judging` says.
+pub fn score_seeds(
+    params: &Params,
+    seeds: std::ops::Range<u64>,
+    mode: Mode,
+    kinds: &[SceneKind],
+    judging: Judging,
+) -> Vec<KindScore> {
+    let per_kind = (seeds.end - seeds.start) as usize;
     kinds
         .iter()
         .map(|&kind| {
@@ -94,7 +111,7 @@ pub fn score_by(
                 correct: 0,
                 wrong_seeds: vec![],
             };
-            for seed in 0..per_kind as u64 {
+            for seed in seeds.clone() {
                 let ok = match judging {
                     Judging::Own => judge(params, kind, seed, mode),
                     Judging::ChipWay => judge_chip_way(params, kind, seed, mode),

@@ -3,7 +3,9 @@
 //! tolerance, and the split's advantage over the whole image on the traps.
 
 use perch_hdl::{Params, ThresholdMode};
-use perch_sim::accuracy::{score, score_by, table, total, Judging, KindScore};
+use perch_sim::accuracy::{
+    score, score_by, score_seeds, table, total, Judging, KindScore, JUDGING_SEEDS,
+};
 use perch_sim::model::{process_frame, Mode};
 use perch_sim::scene::{synthesize, SceneKind};
 
@@ -279,4 +281,21 @@ fn two_bars_stay_under_the_crowding_count_and_a_dim_sky_does_not() {
     );
     assert_eq!(r.inner_objects, 51_468, "the whole inner circle");
     assert!(r.refusal.crowded && !r.refusal.untrusted && !r.found());
+}
+
+/// The painted judging split: seeds never used to choose a rule, the
+/// chip's way. Below issue 35's targets (99 %, two bars 97 %): the floor is
+/// what was measured when the split was made (393 of 400).
+#[test]
+fn the_painted_judging_split_holds_its_measured_floor() {
+    let p = Params::default();
+    let seeds = JUDGING_SEEDS..JUDGING_SEEDS + PER_KIND as u64;
+    let v = score_seeds(&p, seeds, Mode::Split, &SceneKind::ALL, Judging::ChipWay);
+    println!("{}", table(&[("judging split", &v)]));
+    let (c, n) = total(&v);
+    assert_eq!(n, 400);
+    assert!(c * 100 >= 98 * n, "judging split: {c}/{n}\n{v:?}");
+    for kind in [SceneKind::EmptySky, SceneKind::DimEmptySky] {
+        assert_eq!(on(&v, kind), PER_KIND, "false bars in {kind:?}");
+    }
 }
