@@ -84,6 +84,8 @@ pub fn merge(files: &[std::path::PathBuf]) -> Result<Vec<Verdict>> {
 /// The table of the verdicts, and the wrong scenes by name.
 pub fn report(verdicts: &[Verdict]) -> String {
     let mut out = rendered::table(&rendered::tally(verdicts));
+    out += "\n";
+    out += &rendered::contrast_table(verdicts);
     let wrong: Vec<String> = verdicts
         .iter()
         .filter(|v| !v.correct)

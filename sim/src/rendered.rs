@@ -10,6 +10,7 @@
 
 use crate::accuracy::{RHO_TOL_PX, THETA_TOL_DEG};
 use crate::frame::Frame;
+use crate::model::binarize::is_inner;
 use crate::model::{geometry, Detector, Mode};
 use crate::scene::Bar;
 use perch_hdl::Params;
@@ -177,6 +178,49 @@ pub struct Verdict {
     /// The frame's refusal, if it was refused.
     pub refused: Option<String>,
     pub negative: bool,
+    /// The bar's contrast with the sky beside it (`contrast`); none for a
+    /// negative.
+    #[serde(default)]
+    pub contrast: Option<f64>,
+}
+
+/// Bars whose contrast is below this are darker than the sky beside them
+/// by at least a fifth: what a detector that marks the pixels darker than
+/// the sky can see. A class of the scenes, for reporting (not a rule of the
+/// detector's).
+pub const DARK_BAR_CONTRAST: f64 = 0.8;
+
+/// How dark bar `b` is against the sky beside it in `frame`: the median Y
+/// of its core (more than 1.5 px inside its edges) over the median of the
+/// band 4 to 24 px beyond its edges, both inside the inner circle, where
+/// the detector looks. Under 1 the bar is darker. A bare metal pipe
+/// mirrors the sky (about 1), a sunlit white tube is brighter.
+pub fn contrast(params: &Params, frame: &Frame, b: Bar) -> f64 {
+    let (cos, sin) = (
+        b.theta_deg.to_radians().cos(),
+        b.theta_deg.to_radians().sin(),
+    );
+    let (w, h) = (frame.width as f64, frame.height as f64);
+    let (mut core, mut beside) = (vec![], vec![]);
+    for row in 0..frame.height {
+        for col in 0..frame.width {
+            if !is_inner(params, col, row) {
+                continue;
+            }
+            let (x, y) = (col as f64 + 0.5 - w / 2.0, row as f64 + 0.5 - h / 2.0);
+            let beyond_edge = (x * cos + y * sin - b.rho_px).abs() - b.diameter_px / 2.0;
+            if beyond_edge < -1.5 {
+                core.push(frame.at(col, row));
+            } else if (4.0..24.0).contains(&beyond_edge) {
+                beside.push(frame.at(col, row));
+            }
+        }
+    }
+    let median = |v: &mut Vec<u16>| {
+        v.sort_unstable();
+        v.get(v.len() / 2).copied().unwrap_or(0) as f64
+    };
+    median(&mut core) / median(&mut beside).max(1.0)
 }
 
 /// The scene the chip's way: a fresh detector takes the frame before, then
@@ -200,6 +244,7 @@ pub fn judge(params: &Params, scene: &RenderedScene) -> Verdict {
         found: g.map(|g| (g.theta_deg, g.rho_px)),
         refused: result.refusal.name().map(str::to_string),
         negative: scene.truth.is_none(),
+        contrast: scene.truth.map(|b| contrast(params, &scene.frame, b)),
     }
 }
 
@@ -249,4 +294,24 @@ pub fn table(t: &Tally) -> String {
         all(Split::Judging)
     );
     out
+}
+
+/// The scenes by what a darkness detector can see: bars darker than the sky
+/// beside them (`DARK_BAR_CONTRAST`), bars as bright as it or brighter, and
+/// the negatives; correct and total per split.
+pub fn contrast_table(verdicts: &[Verdict]) -> String {
+    let class = |v: &Verdict| match v.contrast {
+        None => "no bar (negatives)",
+        Some(c) if c < DARK_BAR_CONTRAST => {
+            "bar darker than the sky beside it (contrast under 0.8)"
+        }
+        Some(_) => "bar as bright as the sky beside it or brighter (0.8 or more)",
+    };
+    let mut t = Tally::new();
+    for v in verdicts {
+        let e = t.entry((class(v).to_string(), v.split)).or_default();
+        e.0 += v.correct as usize;
+        e.1 += 1;
+    }
+    table(&t).replacen("| rendered kind |", "| rendered scenes |", 1)
 }

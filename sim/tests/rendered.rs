@@ -61,6 +61,56 @@ fn the_rendered_sample_is_judged_and_the_twins_fall_below() {
     assert_eq!(false_bars, FALSE_BARS, "{now:?}");
 }
 
+/// The bars' contrast with the sky beside them, measured on the frames:
+/// the sample's dark painted bars are well under the class boundary and its
+/// bare metal pipes at it or above (they mirror the sky); what the default
+/// finds of each class is asserted as measured. A bar as bright as the sky
+/// is what no detector of darker-than-the-sky pixels sees: the table
+/// `perch accuracy --rendered` prints beside the kinds says how many of a
+/// set are such.
+#[test]
+fn bars_as_bright_as_the_sky_are_told_from_dark_ones() {
+    let p = Params::default();
+    let dir = sample();
+    let scene = |n: &str| rendered::load(&p, &dir, n).unwrap();
+    let c = |n: &str| {
+        let s = scene(n);
+        rendered::contrast(&p, &s.frame, s.truth.unwrap())
+    };
+    for dark in ["steel-016", "steel-017", "overcast-016", "wood-016"] {
+        assert!(c(dark) < 0.5, "{dark}: {}", c(dark));
+    }
+    for bright in ["metal-016", "metal-017"] {
+        assert!(
+            c(bright) >= rendered::DARK_BAR_CONTRAST,
+            "{bright}: {}",
+            c(bright)
+        );
+    }
+    // A corrupted truth (the bar moved off itself by two diameters) is sky
+    // against sky: about 1, not dark.
+    let s = scene("steel-016");
+    let mut off = s.truth.unwrap();
+    off.rho_px += 2.0 * off.diameter_px + 30.0;
+    let moved = rendered::contrast(&p, &s.frame, off);
+    assert!(moved > 0.8, "{moved}");
+
+    let v = verdicts(&p);
+    let class = |v: &&Verdict| v.contrast.map(|c| c < rendered::DARK_BAR_CONTRAST);
+    let count = |dark: bool| {
+        let of: Vec<&Verdict> = v.iter().filter(|x| class(x) == Some(dark)).collect();
+        (of.iter().filter(|x| x.correct).count(), of.len())
+    };
+    println!("{}", rendered::contrast_table(&v));
+    assert_eq!(count(true), DARK_BARS, "dark bars: correct, of");
+    assert_eq!(count(false), BRIGHT_BARS, "bright bars: correct, of");
+}
+
+/// Of the sample's 22 bars, the dark ones (correct, of) and the bright ones,
+/// as measured.
+const DARK_BARS: (usize, usize) = (12, 17);
+const BRIGHT_BARS: (usize, usize) = (0, 5);
+
 /// The default's correct scenes of the 32, as measured when the sample was
 /// committed: a floor the next change may raise, never lower.
 const MEASURED: usize = 22;

@@ -73,12 +73,6 @@ impl Params {
         (2 * c0 * one + c) / (2 * c)
     }
 
-    /// The most object pixels inside the inner circle a frame may have and
-    /// still be a bar: the inner pixels a bar of `bar_diameter_max` through
-    /// the centre covers (horizontal: |2y| ≤ d_max in doubled coordinates,
-    /// on this frame's pixel grid). More than this is no bar the detector
-    /// was asked to find (a dim sky under its threshold, a blob): the frame
-    /// is refused.
     /// The most pixels Otsu's object class may hold (`otsu_object_max` of
     /// the frame, rounded down).
     pub fn otsu_object_limit(&self) -> u32 {
@@ -86,6 +80,12 @@ impl Params {
         (self.binarize.otsu_object_max * pixels).floor() as u32
     }
 
+    /// The most object pixels inside the inner circle a frame may have and
+    /// still be a bar: the inner pixels a bar of `bar_diameter_max` through
+    /// the centre covers (horizontal: |2y| ≤ d_max in doubled coordinates,
+    /// on this frame's pixel grid). More than this is no bar the detector
+    /// was asked to find (a dim sky under its threshold, a blob): the frame
+    /// is refused.
     pub fn bar_cover_limit(&self) -> u32 {
         let (w, h) = (self.frame.width as i64, self.frame.height as i64);
         let r2 = 4 * (self.inner_radius() as i64).pow(2);
