@@ -126,7 +126,12 @@ fn detect(p: &Params, classes: &[PixelClass]) -> (Option<(f64, f64, f64)>, Strin
     );
     let cover: f64 = std::env::var("COVER").map_or(1.0, |c| c.parse().unwrap());
     let crowded = cover > 0.0 && inner as f64 > p.bar_cover_limit() as f64 * cover;
-    let ok = e.found && !crowded && (!p.extract.shape_check || s.bar_like);
+    // EDGE: partial bins allowed beyond a quarter of the band (its soft edges).
+    let edge: u32 = std::env::var("EDGE").map_or(0, |c| c.parse().unwrap());
+    let filled = 4 * s.pixels >= 3 * s.area && 4 * s.partial <= s.bins + 4 * edge;
+    let even = s.empty == 0 && s.full == 0 && 5 * s.pixels >= 2 * s.area;
+    let bar_like = s.bins > 0 && (filled || even);
+    let ok = e.found && !crowded && (!p.extract.shape_check || bar_like);
     (if ok { g } else { None }, why)
 }
 
