@@ -429,9 +429,9 @@ fn receiver_scenarios_through_the_emitted_verilog_equal_the_model() {
 /// longer than the small front half's post-frame work, so the chip takes no
 /// pixel until it is done; dusk and daylight in turn change the threshold.
 /// Refused frames among them: a dim sky under the first frame's configured
-/// threshold (crowded), and frames after a dusk frame and after a sky alone
-/// (untrusted: those splits failed, the fallback in force); the counts and
-/// the refusal bits are compared fields. Verilator in both camera timings.
+/// threshold and dusk under daylight's split (crowded), and frames after a
+/// dusk frame and after a sky alone (untrusted: those splits failed, the
+/// fallback in force); the counts and the refusal bits are compared fields. Verilator in both camera timings.
 #[test]
 fn the_small_chip_with_otsu_equals_the_model_in_both_camera_timings() {
     let dir = tempfile::tempdir().unwrap();
@@ -463,14 +463,14 @@ fn the_small_chip_with_otsu_equals_the_model_in_both_camera_timings() {
         .iter()
         .map(|i| detector.step(&perch_sim::Frame::load(i, &p).unwrap()).frame)
         .collect();
-    // Bit 1 crowded: the dim sky under the configured threshold. Bit 0
-    // untrusted: after the dim sky, after the first dusk frame (its split,
-    // the object class limited to a tenth of the frame, fails the contrast
-    // floor) and after the sky alone, the last with a bar extracted.
+    // Bit 1 crowded: the dim sky under the configured threshold, and dusk
+    // under daylight's split. Bit 0 untrusted: after the dim sky, after the
+    // first dusk frame (its split fails the contrast floor) and after the
+    // sky alone, the last with a bar extracted.
     let bits: Vec<u32> = steps.iter().map(|r| r.refusal.bits()).collect();
-    assert_eq!(bits, [2, 1, 0, 0, 1, 0, 1, 0]);
+    assert_eq!(bits, [2, 1, 0, 2, 1, 0, 1, 0]);
     assert!(steps[6].extraction.found && !steps[6].found());
-    assert_eq!(steps.iter().filter(|r| r.found()).count(), 2);
+    assert_eq!(steps.iter().filter(|r| r.found()).count(), 1);
     for (sim, camera) in [("verilator", "vga30"), ("verilator", "fast")] {
         let mut args = vec![
             "sim",

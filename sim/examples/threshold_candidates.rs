@@ -27,9 +27,11 @@ fn contrast_ok(p: &Params, h: &Histogram, t: usize) -> bool {
     w0 > 0.0 && w1 > 0.0 && (s1 / w1 - s0 / w0) * 4.0 >= p.binarize.otsu_min_contrast as f64
 }
 
+/// The split limited to `f` of the frame alone (the plain split not taken).
 fn otsu_m(p: &Params, h: &Histogram, f: f64) -> Option<u32> {
     let mut p = p.clone();
     p.binarize.otsu_object_max = f;
+    p.binarize.otsu_plain_max = 0.0;
     otsu::otsu_threshold(&p, h)
 }
 

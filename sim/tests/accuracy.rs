@@ -270,7 +270,9 @@ fn two_bars_stay_under_the_crowding_count_and_a_dim_sky_does_not() {
         .max()
         .unwrap();
     assert_eq!(p.bar_cover_limit(), 16_216);
-    assert_eq!(most, 13_681, "the most inner object pixels of two bars");
+    // Two bars take the plain split (their object class is within
+    // otsu_plain_max): 13,681 with the limited split alone.
+    assert_eq!(most, 15_694, "the most inner object pixels of two bars");
     // A dim sky under the configured threshold (the chip's first frame).
     let f = synthesize(&p, SceneKind::DimEmptySky, 0).frame;
     let r = perch_sim::model::process_frame_at(
@@ -285,7 +287,8 @@ fn two_bars_stay_under_the_crowding_count_and_a_dim_sky_does_not() {
 
 /// The painted judging split: seeds never used to choose a rule, the
 /// chip's way. Below issue 35's targets (99 %, two bars 97 %): the floor is
-/// what was measured when the split was made (393 of 400).
+/// what was measured when the split was made (393 of 400; 394 since the
+/// hybrid threshold).
 #[test]
 fn the_painted_judging_split_holds_its_measured_floor() {
     let p = Params::default();

@@ -165,7 +165,7 @@ fn static_mode_never_runs_a_pass() {
 
 use perch_hdl::otsu::choice::{BestSplit, ThresholdChoice};
 use perch_sim::harness::tick;
-use perch_sim::model::otsu::{fallback_of_mean, BestSplit as ModelBest};
+use perch_sim::model::otsu::{choose, fallback_of_mean, BestSplit as ModelBest};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rust_hdl::prelude::*;
@@ -205,7 +205,8 @@ fn the_best_split_is_the_models_over_a_passes_candidates() {
                 }
             }
             let before = model;
-            model.offer(t, d, den);
+            let w0 = rng.gen_range(1u128..1 << 19);
+            model.offer(t, d, den, w0);
             beats += (model.plateau != before.plateau && model.d != before.d) as usize;
             extends += (model.plateau != before.plateau && model.d == before.d) as usize;
             zero_den += (den == 0) as usize;
@@ -214,6 +215,7 @@ fn the_best_split_is_the_models_over_a_passes_candidates() {
             hw.square.next = bits_of(d * d);
             hw.d2.next = bits_of(d * d);
             hw.den.next = bits_of(den);
+            hw.w0.next = bits_of(w0);
             hw.start.next = true;
             tick(&mut hw, |b| &mut b.clock);
             hw.start.next = false;
@@ -234,6 +236,7 @@ fn the_best_split_is_the_models_over_a_passes_candidates() {
             if model.plateau.is_some() {
                 assert_eq!(value_of(hw.best_d_abs.val()), model.d);
                 assert_eq!(value_of(hw.best_den.val()), model.den);
+                assert_eq!(value_of(hw.best_w0.val()), model.w0);
             }
         }
     }
@@ -250,6 +253,7 @@ fn the_threshold_choice_is_the_models_split_or_fallback() {
     let mut hw = ThresholdChoice::new(&p);
     hw.connect_all();
     let mut seen = [0usize; 2];
+    let mut taken_plain = 0;
     for _ in 0..200 {
         let first = rng.gen_range(20..200usize);
         let last = first + rng.gen_range(0..20);
@@ -264,12 +268,33 @@ fn the_threshold_choice_is_the_models_split_or_fallback() {
             d,
             d2: d * d,
             den,
+            w0: 0,
+        };
+        // The plain split: another, its object class about the plain limit.
+        let pfirst = rng.gen_range(20..200usize);
+        let plast = pfirst + rng.gen_range(0..20);
+        let pden = rng.gen_range(1u128..1 << 30);
+        let pedge = p.binarize.otsu_min_contrast as u128 * pden / 4;
+        let pd = (pedge as f64 * rng.gen_range(0.8..1.2)) as u128;
+        let limit = p.otsu_plain_limit() as f64;
+        let plain = ModelBest {
+            plateau: rng.gen_bool(0.8).then_some((pfirst, plast)),
+            d: pd,
+            d2: pd * pd,
+            den: pden,
+            w0: (limit * rng.gen_range(0.8..1.2)) as u128,
         };
         hw.found.next = found;
         hw.best_t.next = (first as u64).to_bits();
         hw.best_last.next = (last as u64).to_bits();
         hw.best_d_abs.next = bits_of(d);
         hw.best_den.next = bits_of(den);
+        hw.plain_found.next = plain.plateau.is_some();
+        hw.plain_t.next = (pfirst as u64).to_bits();
+        hw.plain_last.next = (plast as u64).to_bits();
+        hw.plain_d_abs.next = bits_of(pd);
+        hw.plain_den.next = bits_of(pden);
+        hw.plain_w0.next = bits_of(plain.w0);
         hw.mean_t.next = (mean as u64).to_bits();
         hw.guard_start.next = true;
         tick(&mut hw, |b| &mut b.clock);
@@ -280,14 +305,21 @@ fn the_threshold_choice_is_the_models_split_or_fallback() {
         hw.take.next = true;
         tick(&mut hw, |b| &mut b.clock);
         hw.take.next = false;
-        let want = match model.threshold(&p) {
+        let chosen = choose(&p, &plain, &model);
+        let want = match chosen {
             Some(v) => (v, true),
             None => (fallback_of_mean(&p, mean), false),
         };
         let got = (hw.threshold.val().index() as u32, hw.trusted.val());
-        assert_eq!(got, want, "{model:?}, mean bin {mean}");
+        assert_eq!(got, want, "{plain:?} {model:?}, mean bin {mean}");
         seen[want.1 as usize] += 1;
+        taken_plain += (chosen.is_some()
+            && chosen == plain.threshold(&p)
+            && chosen != model.threshold(&p)) as usize;
     }
+    // Each way out is taken often: the fallback, a split, and the plain
+    // split where the limited one would differ.
+    assert!(taken_plain > 20, "plain taken {taken_plain}");
     assert!(
         seen[0] > 40 && seen[1] > 40,
         "fallback {}, split {}",
@@ -481,6 +513,56 @@ fn the_object_limit_keeps_the_split_below_the_sky_in_model_and_unit() {
                 whole: true,
             },
         ];
+        check(p, &inputs);
+    }
+}
+
+/// Two thick bars together (15 % of the frame) under a clear sky: more than
+/// the object limit covers, far less than a sky.
+fn thick_bars(p: &Params) -> Frame {
+    let (w, h) = (p.frame.width as usize, p.frame.height as usize);
+    let y = (0..w * h)
+        .map(|i| {
+            let (col, row) = (i % w, i / w);
+            let spread = ((col * 7 + row * 13) % 9) as u16 * 4;
+            if col < w * 15 / 100 {
+                100 + spread
+            } else {
+                600 + spread
+            }
+        })
+        .collect();
+    Frame::new(w, h, y)
+}
+
+#[test]
+fn the_plain_split_is_taken_when_its_object_class_is_a_bars_not_a_skys() {
+    let hybrid = otsu_params();
+    assert_eq!(hybrid.binarize.otsu_plain_max, 0.20);
+    let mut limited = otsu_params();
+    limited.binarize.otsu_plain_max = 0.0;
+    let bars = thick_bars(&hybrid);
+    let of = |p: &Params, f: &Frame| next_threshold(p, &Histogram::of(f));
+    // Two thick bars: the plain split (15 % object) lies between bars and
+    // sky; limited to a tenth it falls inside the bars' own spread.
+    let (a, b) = (of(&hybrid, &bars), of(&limited, &bars));
+    assert!(a.trusted && b.trusted, "{a:?} {b:?}");
+    assert!((136..=600).contains(&a.value), "hybrid {a:?}");
+    assert!(b.value <= 136, "limited {b:?}");
+    // Under clouds the plain split's class is the whole sky (64 %): the
+    // limited split is taken with the hybrid on as with it off.
+    let clouds = three_classes(&hybrid);
+    assert_eq!(of(&hybrid, &clouds), of(&limited, &clouds));
+    assert!((136..=480).contains(&of(&hybrid, &clouds).value));
+    // The unit follows the model with the hybrid on and off.
+    for p in [&hybrid, &limited] {
+        let inputs: Vec<OtsuInput> = [&bars, &clouds, &bars]
+            .iter()
+            .map(|f| OtsuInput::Frame {
+                y: f.y.clone(),
+                whole: true,
+            })
+            .collect();
         check(p, &inputs);
     }
 }

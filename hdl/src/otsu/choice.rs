@@ -4,7 +4,7 @@
 
 use super::{CROSS_BITS, D2_BITS, DEN_BITS, D_BITS};
 use crate::arith::WideMultiplier;
-use crate::layout::OTSU_BIN_BITS;
+use crate::layout::{OTSU_BIN_BITS, OTSU_COUNT_BITS};
 use crate::params::Params;
 use rust_hdl::prelude::*;
 
@@ -12,8 +12,9 @@ use rust_hdl::prelude::*;
 /// d²·den_best and d_best²·den of bin `t`'s split begin (`square`: its d²
 /// as the squaring multiplier holds it); with `decide` once `ready`, the
 /// split beats the best (den > 0, d²·den_best > d_best²·den) or, tying
-/// right after it, extends its plateau `best_t..=best_last`. `clear`
-/// forgets it (a new pass).
+/// right after it, extends its plateau `best_t..=best_last`; `best_w0` is
+/// its object class (the split's `w0` when it beat). `clear` forgets it (a
+/// new pass).
 #[derive(LogicBlock, Default)]
 pub struct BestSplit {
     pub clock: Signal<In, Clock>,
@@ -25,6 +26,7 @@ pub struct BestSplit {
     pub d_abs: Signal<In, Bits<D_BITS>>,
     pub d2: Signal<In, Bits<D2_BITS>>,
     pub den: Signal<In, Bits<DEN_BITS>>,
+    pub w0: Signal<In, Bits<OTSU_COUNT_BITS>>,
     /// The cross products are made and compared.
     pub ready: Signal<Out, Bit>,
     pub found: Signal<Out, Bit>,
@@ -32,6 +34,7 @@ pub struct BestSplit {
     pub best_last: Signal<Out, Bits<OTSU_BIN_BITS>>,
     pub best_d_abs: Signal<Out, Bits<D_BITS>>,
     pub best_den: Signal<Out, Bits<DEN_BITS>>,
+    pub best_w0: Signal<Out, Bits<OTSU_COUNT_BITS>>,
     mul_l: WideMultiplier<D2_BITS, DEN_BITS, CROSS_BITS>,
     mul_r: WideMultiplier<D2_BITS, DEN_BITS, CROSS_BITS>,
     /// The cross products' comparison, and both multipliers idle, registered.
@@ -44,6 +47,7 @@ pub struct BestSplit {
     best_d_abs_r: DFF<Bits<D_BITS>>,
     best_d2: DFF<Bits<D2_BITS>>,
     best_den_r: DFF<Bits<DEN_BITS>>,
+    best_w0_r: DFF<Bits<OTSU_COUNT_BITS>>,
 }
 
 impl Logic for BestSplit {
@@ -60,7 +64,8 @@ impl Logic for BestSplit {
             best_last_r,
             best_d_abs_r,
             best_d2,
-            best_den_r
+            best_den_r,
+            best_w0_r
         );
         self.mul_l.clock.next = self.clock.val();
         self.mul_r.clock.next = self.clock.val();
@@ -82,6 +87,7 @@ impl Logic for BestSplit {
                 self.best_d_abs_r.d.next = self.d_abs.val();
                 self.best_d2.d.next = self.d2.val();
                 self.best_den_r.d.next = self.den.val();
+                self.best_w0_r.d.next = self.w0.val();
             } else if self.den.val().any()
                 & self.found_r.q.val()
                 & self.cross_eq.q.val()
@@ -97,22 +103,26 @@ impl Logic for BestSplit {
             self.best_d_abs_r.d.next = 0.into();
             self.best_d2.d.next = 0.into();
             self.best_den_r.d.next = 1.into();
+            self.best_w0_r.d.next = 0.into();
         }
         self.found.next = self.found_r.q.val();
         self.best_t.next = self.best_t_r.q.val();
         self.best_last.next = self.best_last_r.q.val();
         self.best_d_abs.next = self.best_d_abs_r.q.val();
         self.best_den.next = self.best_den_r.q.val();
+        self.best_w0.next = self.best_w0_r.q.val();
     }
 }
 
 /// The threshold in force: the configured one (static mode, after reset),
-/// Otsu's split, or the fallback. With `guard_start` the contrast guard's
-/// product otsu_min_contrast·den_best begins; with `take` (a whole
-/// frame's pass, the guard made) the next frame's threshold is chosen: the
-/// best plateau's middle when found and 4·|d_best| ≥ that product
-/// (`BestSplit::threshold`), else the fallback below the mean bin
-/// `mean_t` (`fallback_of_mean`, untrusted). `latch_used` keeps the
+/// Otsu's split, or the fallback. With `guard_start` the contrast guards'
+/// products otsu_min_contrast·den of both best splits begin; with `take`
+/// (a whole frame's pass, the guards made) the next frame's threshold is
+/// chosen (`otsu_threshold`): the plain best plateau's middle when found,
+/// 4·|d| ≥ its product (`BestSplit::threshold`) and its object class
+/// within `Params::otsu_plain_limit`; else the limited best's, found and
+/// passing its guard; else the fallback below the mean bin `mean_t`
+/// (`fallback_of_mean`, untrusted). `latch_used` keeps the
 /// threshold a frame was binarized with as it ends.
 #[derive(LogicBlock)]
 pub struct ThresholdChoice {
@@ -126,6 +136,13 @@ pub struct ThresholdChoice {
     pub best_last: Signal<In, Bits<OTSU_BIN_BITS>>,
     pub best_d_abs: Signal<In, Bits<D_BITS>>,
     pub best_den: Signal<In, Bits<DEN_BITS>>,
+    /// The plain split (no object limit), and its object class.
+    pub plain_found: Signal<In, Bit>,
+    pub plain_t: Signal<In, Bits<OTSU_BIN_BITS>>,
+    pub plain_last: Signal<In, Bits<OTSU_BIN_BITS>>,
+    pub plain_d_abs: Signal<In, Bits<D_BITS>>,
+    pub plain_den: Signal<In, Bits<DEN_BITS>>,
+    pub plain_w0: Signal<In, Bits<OTSU_COUNT_BITS>>,
     pub mean_t: Signal<In, Bits<OTSU_BIN_BITS>>,
     pub guard_busy: Signal<Out, Bit>,
     pub threshold: Signal<Out, Bits<10>>,
@@ -133,6 +150,7 @@ pub struct ThresholdChoice {
     pub used: Signal<Out, Bits<10>>,
     pub used_trusted: Signal<Out, Bit>,
     mul_guard: WideMultiplier<DEN_BITS, 10, 46>,
+    mul_plain_guard: WideMultiplier<DEN_BITS, 10, 46>,
     use_otsu: DFF<Bit>,
     otsu_value: DFF<Bits<10>>,
     /// The fallback is in force (the last committed split failed).
@@ -145,6 +163,10 @@ pub struct ThresholdChoice {
     guard_rhs: Signal<Local, Bits<49>>,
     passes: Signal<Local, Bit>,
     plateau_sum: Signal<Local, Bits<9>>,
+    plain_scaled_d: Signal<Local, Bits<49>>,
+    plain_guard_rhs: Signal<Local, Bits<49>>,
+    plain_passes: Signal<Local, Bit>,
+    plain_plateau_sum: Signal<Local, Bits<9>>,
     /// 4·mean_t − otsu_min_contrast, two's complement.
     below_mean: Signal<Local, Bits<12>>,
     fallback_now: Signal<Local, Bits<10>>,
@@ -155,6 +177,7 @@ pub struct ThresholdChoice {
     otsu_max12: Constant<Bits<12>>,
     otsu_min: Constant<Bits<10>>,
     otsu_max: Constant<Bits<10>>,
+    plain_limit: Constant<Bits<OTSU_COUNT_BITS>>,
 }
 
 impl ThresholdChoice {
@@ -171,6 +194,12 @@ impl ThresholdChoice {
             best_last: Default::default(),
             best_d_abs: Default::default(),
             best_den: Default::default(),
+            plain_found: Default::default(),
+            plain_t: Default::default(),
+            plain_last: Default::default(),
+            plain_d_abs: Default::default(),
+            plain_den: Default::default(),
+            plain_w0: Default::default(),
             mean_t: Default::default(),
             guard_busy: Default::default(),
             threshold: Default::default(),
@@ -178,6 +207,7 @@ impl ThresholdChoice {
             used: Default::default(),
             used_trusted: Default::default(),
             mul_guard: Default::default(),
+            mul_plain_guard: Default::default(),
             use_otsu: Default::default(),
             otsu_value: Default::default(),
             use_fallback: Default::default(),
@@ -189,6 +219,10 @@ impl ThresholdChoice {
             guard_rhs: Default::default(),
             passes: Default::default(),
             plateau_sum: Default::default(),
+            plain_scaled_d: Default::default(),
+            plain_guard_rhs: Default::default(),
+            plain_passes: Default::default(),
+            plain_plateau_sum: Default::default(),
             below_mean: Default::default(),
             fallback_now: Default::default(),
             static_threshold: Constant::new((b.y_threshold as u64).to_bits()),
@@ -198,6 +232,7 @@ impl ThresholdChoice {
             otsu_max12: Constant::new((b.otsu_max as u64).to_bits()),
             otsu_min: Constant::new((b.otsu_min as u64).to_bits()),
             otsu_max: Constant::new((b.otsu_max as u64).to_bits()),
+            plain_limit: Constant::new((p.otsu_plain_limit() as u64).to_bits()),
         }
     }
 }
@@ -219,6 +254,10 @@ impl Logic for ThresholdChoice {
         self.mul_guard.start.next = self.guard_start.val();
         self.mul_guard.a.next = self.best_den.val();
         self.mul_guard.b.next = self.contrast.val();
+        self.mul_plain_guard.clock.next = self.clock.val();
+        self.mul_plain_guard.start.next = self.guard_start.val();
+        self.mul_plain_guard.a.next = self.plain_den.val();
+        self.mul_plain_guard.b.next = self.contrast.val();
         self.current.next = self.static_threshold.val();
         if self.use_otsu.q.val() {
             self.current.next = self.otsu_value.q.val();
@@ -231,6 +270,13 @@ impl Logic for ThresholdChoice {
         self.passes.next = self.found.val() & (self.scaled_d.val() >= self.guard_rhs.val());
         self.plateau_sum.next = bit_cast::<9, OTSU_BIN_BITS>(self.best_t.val())
             + bit_cast::<9, OTSU_BIN_BITS>(self.best_last.val());
+        self.plain_scaled_d.next = bit_cast::<49, D_BITS>(self.plain_d_abs.val()) << 2;
+        self.plain_guard_rhs.next = bit_cast::<49, 46>(self.mul_plain_guard.product.val());
+        self.plain_passes.next = self.plain_found.val()
+            & (self.plain_scaled_d.val() >= self.plain_guard_rhs.val())
+            & (self.plain_w0.val() <= self.plain_limit.val());
+        self.plain_plateau_sum.next = bit_cast::<9, OTSU_BIN_BITS>(self.plain_t.val())
+            + bit_cast::<9, OTSU_BIN_BITS>(self.plain_last.val());
         // The fallback: below the mean by the contrast, within the bounds
         // (12 bits: 4·255 − 1023 is negative, and its sign is the top bit).
         self.below_mean.next =
@@ -246,16 +292,20 @@ impl Logic for ThresholdChoice {
             self.used_trusted_reg.d.next = !self.use_fallback.q.val();
         }
         if self.take.val() {
-            self.use_otsu.d.next = self.passes.val();
-            self.use_fallback.d.next = !self.passes.val();
+            self.use_otsu.d.next = self.plain_passes.val() | self.passes.val();
+            self.use_fallback.d.next = !(self.plain_passes.val() | self.passes.val());
             self.fallback_value.d.next = self.fallback_now.val();
             self.otsu_value.d.next = (bit_cast::<10, 9>(self.plateau_sum.val() >> 1) + 1) << 2;
+            if self.plain_passes.val() {
+                self.otsu_value.d.next =
+                    (bit_cast::<10, 9>(self.plain_plateau_sum.val() >> 1) + 1) << 2;
+            }
         }
         if self.reset.val() {
             self.use_otsu.d.next = false;
             self.use_fallback.d.next = false;
         }
-        self.guard_busy.next = self.mul_guard.busy.val();
+        self.guard_busy.next = self.mul_guard.busy.val() | self.mul_plain_guard.busy.val();
         self.threshold.next = self.current.val();
         self.trusted.next = !self.use_fallback.q.val();
         self.used.next = self.used_reg.q.val();

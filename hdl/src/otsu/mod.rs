@@ -11,8 +11,11 @@
 //! When it is not, the next frame gets the fallback, 4·m − otsu_min_contrast
 //! within the Otsu bounds, m the first bin with A(m) ≥ 0 (the mean rounded
 //! up), and is marked untrusted (`trusted` low): the frame gives no bar.
-//! A bin whose w0 passes `Params::otsu_object_limit` is no candidate (the
-//! object class may not hold more than a bar covers).
+//! Two best splits are kept (`BestSplit` twice, their cross products made
+//! side by side): the plain one over every candidate bin, and the limited
+//! one over the bins whose w0 is within `Params::otsu_object_limit`; the
+//! plain one is taken when its object class is within
+//! `Params::otsu_plain_limit`, else the limited one (`choice`).
 //! Every bin is read once and zeroed behind the read, so the histogram is
 //! empty for the next frame. Pixels wait while the pass runs (`busy`): the
 //! pass is shorter than the front half's own post-frame work at the default.
@@ -107,11 +110,14 @@ pub struct Otsu {
     histogram: Histogram,
     sums: PassSums,
     best: BestSplit,
+    plain: BestSplit,
     choice: ThresholdChoice,
     state: DFF<OtsuState>,
     t: DFF<Bits<OTSU_BIN_BITS>>,
     commit_flag: DFF<Bit>,
     done_reg: DFF<Bit>,
+    /// The bin's w0 is within the object limit (a limited candidate).
+    within_limit: DFF<Bit>,
 
     enabled: Constant<Bit>,
     t_lo: Constant<Bits<OTSU_BIN_BITS>>,
@@ -141,11 +147,13 @@ impl Otsu {
             histogram: Histogram::new(p),
             sums: Default::default(),
             best: Default::default(),
+            plain: Default::default(),
             choice: ThresholdChoice::new(p),
             state: Default::default(),
             t: Default::default(),
             commit_flag: Default::default(),
             done_reg: Default::default(),
+            within_limit: Default::default(),
             enabled: Constant::new(b.mode == ThresholdMode::Otsu),
             t_lo: Constant::new(bin(b.otsu_min)),
             t_hi: Constant::new(bin(b.otsu_max)),
@@ -158,10 +166,11 @@ impl Otsu {
 impl Logic for Otsu {
     #[hdl_gen]
     fn update(&mut self) {
-        dff_setup!(self, clock, state, t, commit_flag, done_reg);
+        dff_setup!(self, clock, state, t, commit_flag, done_reg, within_limit);
         self.histogram.clock.next = self.clock.val();
         self.sums.clock.next = self.clock.val();
         self.best.clock.next = self.clock.val();
+        self.plain.clock.next = self.clock.val();
         self.choice.clock.next = self.clock.val();
 
         // The histogram: pixels between passes; in a pass, bin t read and taken.
@@ -190,15 +199,26 @@ impl Logic for Otsu {
             (self.state.q.val() == OtsuState::Square) & !self.sums.square_busy.val();
         self.sums.next_bin.next = self.state.q.val() == OtsuState::Next;
 
-        // The best split, and the threshold chosen from it.
+        // The best splits (limited and plain), and the threshold chosen.
         self.best.clear.next = self.state.q.val() == OtsuState::Latch;
         self.best.start.next = self.sums.keep_square.val();
-        self.best.decide.next = self.state.q.val() == OtsuState::Cross;
+        self.best.decide.next =
+            (self.state.q.val() == OtsuState::Cross) & self.within_limit.q.val();
         self.best.t.next = self.t.q.val();
         self.best.square.next = self.sums.square_now.val();
         self.best.d_abs.next = self.sums.d_abs.val();
         self.best.d2.next = self.sums.d2.val();
         self.best.den.next = self.sums.den.val();
+        self.best.w0.next = self.sums.w0_now.val();
+        self.plain.clear.next = self.state.q.val() == OtsuState::Latch;
+        self.plain.start.next = self.sums.keep_square.val();
+        self.plain.decide.next = self.state.q.val() == OtsuState::Cross;
+        self.plain.t.next = self.t.q.val();
+        self.plain.square.next = self.sums.square_now.val();
+        self.plain.d_abs.next = self.sums.d_abs.val();
+        self.plain.d2.next = self.sums.d2.val();
+        self.plain.den.next = self.sums.den.val();
+        self.plain.w0.next = self.sums.w0_now.val();
         self.choice.reset.next = self.reset.val();
         self.choice.latch_used.next = (self.state.q.val() == OtsuState::Idle) & self.start.val();
         self.choice.guard_start.next =
@@ -211,6 +231,12 @@ impl Logic for Otsu {
         self.choice.best_last.next = self.best.best_last.val();
         self.choice.best_d_abs.next = self.best.best_d_abs.val();
         self.choice.best_den.next = self.best.best_den.val();
+        self.choice.plain_found.next = self.plain.found.val();
+        self.choice.plain_t.next = self.plain.best_t.val();
+        self.choice.plain_last.next = self.plain.best_last.val();
+        self.choice.plain_d_abs.next = self.plain.best_d_abs.val();
+        self.choice.plain_den.next = self.plain.best_den.val();
+        self.choice.plain_w0.next = self.plain.best_w0.val();
         self.choice.mean_t.next = self.sums.mean_t.val();
 
         self.done_reg.d.next = false;
@@ -244,9 +270,8 @@ impl Logic for Otsu {
             OtsuState::Accumulate => {
                 if self.sums.accumulate.val() {
                     self.state.d.next = OtsuState::Next;
-                    if (self.t.q.val() >= self.t_lo.val())
-                        & (self.sums.w0_now.val() <= self.object_limit.val())
-                    {
+                    self.within_limit.d.next = self.sums.w0_now.val() <= self.object_limit.val();
+                    if self.t.q.val() >= self.t_lo.val() {
                         self.state.d.next = OtsuState::StartSquare;
                     }
                 }
@@ -260,7 +285,7 @@ impl Logic for Otsu {
                 }
             }
             OtsuState::Cross => {
-                if self.best.ready.val() {
+                if self.best.ready.val() & self.plain.ready.val() {
                     self.state.d.next = OtsuState::Next;
                 }
             }

@@ -80,6 +80,13 @@ impl Params {
         (self.binarize.otsu_object_max * pixels).floor() as u32
     }
 
+    /// The most pixels the plain split's object class may hold and still be
+    /// taken (`otsu_plain_max` of the frame, rounded down).
+    pub fn otsu_plain_limit(&self) -> u32 {
+        let pixels = (self.frame.width * self.frame.height) as f64;
+        (self.binarize.otsu_plain_max * pixels).floor() as u32
+    }
+
     /// The most object pixels inside the inner circle a frame may have and
     /// still be a bar: the inner pixels a bar of `bar_diameter_max` through
     /// the centre covers (horizontal: |2y| ≤ d_max in doubled coordinates,

@@ -77,6 +77,11 @@ pub struct BinarizeParams {
     /// sky and cloud and makes the whole sky object; a bar covers far less.
     /// 1.0: no limit (the plain two-class split).
     pub otsu_object_max: f64,
+    /// The plain two-class split is taken after all when its object class
+    /// holds at most this share of the frame (two thick bars together, a
+    /// wide cloud shadow: more than `otsu_object_max` covers, far less than
+    /// a whole sky); otherwise the limited split. 0: the limited split always.
+    pub otsu_plain_max: f64,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -264,6 +269,7 @@ impl Default for BinarizeParams {
             otsu_max: 768,
             otsu_min_contrast: 128,
             otsu_object_max: 0.10,
+            otsu_plain_max: 0.20,
         }
     }
 }

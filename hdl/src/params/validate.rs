@@ -355,6 +355,7 @@ impl Params {
         }
         check_range("binarize.otsu_min_contrast", b.otsu_min_contrast, 0, 1023)?;
         check_range("binarize.otsu_object_max", b.otsu_object_max, 0.01, 1.0)?;
+        check_range("binarize.otsu_plain_max", b.otsu_plain_max, 0.0, 1.0)?;
         let pixels = self.frame.width * self.frame.height;
         if b.mode == super::ThresholdMode::Otsu && pixels >= OTSU_MAX_PIXELS {
             return Err(invalid(

@@ -14,10 +14,14 @@
 //! of bins, and its middle ((first + last) / 2, rounded down) is the split, so
 //! a threshold between two separated modes sits mid-gap rather than at the
 //! edge of the dark one (the next frame's bar may be a little lighter).
-//! A split whose object class holds more than `Params::otsu_object_limit`
-//! pixels is no candidate (`binarize.otsu_object_max`): w0 only grows with
-//! t, so the search ends there. Under white clouds the best two-class split
-//! lies between blue sky and cloud; limited, it lies below the sky.
+//! Two best splits are searched in the same pass: the plain one over every
+//! candidate, and the limited one over the splits whose object class holds
+//! at most `Params::otsu_object_limit` pixels (`binarize.otsu_object_max`).
+//! Under white clouds the best two-class split lies between blue sky and
+//! cloud; limited, it lies below the sky. The plain split is taken when its
+//! object class holds at most `Params::otsu_plain_limit` pixels
+//! (`binarize.otsu_plain_max`: two thick bars together are more than the
+//! limit, a whole sky far more), else the limited one.
 //! Below `OTSU_MAX_PIXELS` pixels every product fits 128 bits.
 
 use crate::frame::Frame;
@@ -75,33 +79,49 @@ pub fn otsu_threshold(params: &Params, h: &Histogram) -> Option<u32> {
     let range = candidates(params);
     let limit = params.otsu_object_limit() as u128;
     let (mut w0, mut s0) = (0u128, 0u128);
-    let mut best = BestSplit::default();
+    let (mut limited, mut plain) = (BestSplit::default(), BestSplit::default());
     for (t, &c) in h.bins.iter().enumerate().take(range.end() + 1) {
         w0 += c as u128;
         s0 += t as u128 * c as u128;
-        if t < *range.start() || w0 > limit {
+        if t < *range.start() {
             continue;
         }
-        best.offer(t, (n * s0).abs_diff(s * w0), w0 * (n - w0));
+        let (d, den) = ((n * s0).abs_diff(s * w0), w0 * (n - w0));
+        plain.offer(t, d, den, w0);
+        if w0 <= limit {
+            limited.offer(t, d, den, w0);
+        }
     }
-    best.threshold(params)
+    choose(params, &plain, &limited)
+}
+
+/// The split taken at the end of the search: the plain one when it passes
+/// the contrast floor and its object class holds at most
+/// `Params::otsu_plain_limit` pixels, else the limited one when it passes.
+pub fn choose(params: &Params, plain: &BestSplit, limited: &BestSplit) -> Option<u32> {
+    plain
+        .threshold(params)
+        .filter(|_| plain.w0 <= params.otsu_plain_limit() as u128)
+        .or_else(|| limited.threshold(params))
 }
 
 /// The best split of the search so far: its plateau of bins first..=last,
-/// |d|, d² and den (none yet: `plateau` is `None`).
+/// |d|, d², den and its object class w0 (at its first bin: the plateau's
+/// bins are empty, so the same over it); none yet: `plateau` is `None`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct BestSplit {
     pub plateau: Option<(usize, usize)>,
     pub d: u128,
     pub d2: u128,
     pub den: u128,
+    pub w0: u128,
 }
 
 impl BestSplit {
-    /// The split after bin t (|d| and den = w0·(N − w0)): it beats the best
-    /// when d²·den_best > d_best²·den, extends the best's plateau when it
-    /// ties right after it, and counts not at all when den = 0.
-    pub fn offer(&mut self, t: usize, d: u128, den: u128) {
+    /// The split after bin t (|d|, den = w0·(N − w0) and w0): it beats the
+    /// best when d²·den_best > d_best²·den, extends the best's plateau when
+    /// it ties right after it, and counts not at all when den = 0.
+    pub fn offer(&mut self, t: usize, d: u128, den: u128, w0: u128) {
         let d2 = d * d;
         if den == 0 {
             return;
@@ -116,6 +136,7 @@ impl BestSplit {
                 d,
                 d2,
                 den,
+                w0,
             };
         } else if let Some((first, last)) = self.plateau {
             if d2 * self.den == self.d2 * den && t == last + 1 {
