@@ -114,7 +114,9 @@ pub struct Capacity {
 /// mapping varying by a few hundred LUTs). Otsu's unit adds 1,500 LUTs,
 /// 1,694 flip-flops and a RAMB8BWER (the default on the Atlys: 17,507 and
 /// 10,717 against 15,995 and 9,023 with `binarize.mode = "static"`, where
-/// synthesis removes the unit). Issue 23's pipeline registers (the banks'
+/// synthesis removes the unit); its second best split and contrast guard
+/// (issue 35's hybrid threshold) 795 LUTs and 920 flip-flops more (21,080
+/// and 18,025 at the default against 20,285 and 17,105). Issue 23's pipeline registers (the banks'
 /// registered read data, forwarding and write stages, chiefly) add 21 LUTs
 /// and 59 flip-flops per slice: 18,242 LUTs and 14,925 flip-flops for the
 /// PID chip in static mode, 19,431 LUTs at the default, against 16,140,
@@ -125,8 +127,8 @@ pub fn estimate(p: &Params) -> Resources {
     // Otsu's unit (issue 16): its multipliers and registers, the histogram.
     let otsu = p.binarize.mode == perch_hdl::ThresholdMode::Otsu;
     Resources {
-        luts: 3_165 + 855 + (120 + 21) * h + if otsu { 1_500 } else { 0 },
-        ffs: 2_079 + 291 + (65 + 59) * h + if otsu { 1_694 } else { 0 },
+        luts: 3_165 + 855 + (120 + 21) * h + if otsu { 1_500 + 795 } else { 0 },
+        ffs: 2_079 + 291 + (65 + 59) * h + if otsu { 1_694 + 920 } else { 0 },
         ramb16: h,
         ramb8: otsu as u64,
         ..Default::default()
