@@ -3,8 +3,8 @@
 //! then the brightest of the blocks within R blocks, is that block's sky.
 //! A pixel of the next frame is object when Y·256 < sky·α (α in Q8).
 //! Run: `local_sky DIR [judge]` (the rendered scenes in DIR and the painted
-//! ones of the same split), or `local_sky DIR pixels` (how much of each
-//! bar, and of what is not the bar, the rule marks).
+//! ones of the same split), `local_sky DIR pixels` (how much of each bar,
+//! and of what is not the bar, the rule marks) or `local_sky DIR contrast`.
 use perch_hdl::Params;
 use perch_sim::accuracy::{RHO_TOL_PX, THETA_TOL_DEG};
 use perch_sim::model::binarize::{is_inner, PixelClass};
@@ -146,24 +146,19 @@ fn correct(truth: Option<Bar>, g: Option<(f64, f64, f64)>) -> bool {
 /// Of the truth's bar inside the inner circle: the share of its core marked
 /// object, and the share of the rest of the inner circle marked.
 fn pixel_shares(p: &Params, f: &Frame, c: &[PixelClass], b: Bar) -> (f64, f64) {
-    let (t, s) = (
-        b.theta_deg.to_radians().cos(),
-        b.theta_deg.to_radians().sin(),
-    );
+    let beyond = rendered::beyond_edge(f, b);
     let (mut core, mut core_obj, mut rest, mut rest_obj) = (0, 0, 0, 0);
     for row in 0..f.height {
         for col in 0..f.width {
             if !is_inner(p, col, row) {
                 continue;
             }
-            let x = col as f64 + 0.5 - f.width as f64 / 2.0;
-            let y = row as f64 + 0.5 - f.height as f64 / 2.0;
-            let d = (x * t + y * s - b.rho_px).abs();
+            let d = beyond(col, row);
             let obj = c[row * f.width + col] != PixelClass::Background;
-            if d < b.diameter_px / 2.0 - 1.5 {
+            if d < -1.5 {
                 core += 1;
                 core_obj += obj as u32;
-            } else if d > b.diameter_px / 2.0 + 3.0 {
+            } else if d > 3.0 {
                 rest += 1;
                 rest_obj += obj as u32;
             }
@@ -173,34 +168,6 @@ fn pixel_shares(p: &Params, f: &Frame, c: &[PixelClass], b: Bar) -> (f64, f64) {
         core_obj as f64 / core.max(1) as f64,
         rest_obj as f64 / rest.max(1) as f64,
     )
-}
-
-fn medians(p: &Params, f: &Frame, b: Bar) -> (u16, u16) {
-    let (t, s) = (
-        b.theta_deg.to_radians().cos(),
-        b.theta_deg.to_radians().sin(),
-    );
-    let (mut bar, mut beside) = (vec![], vec![]);
-    for row in 0..f.height {
-        for col in 0..f.width {
-            if !is_inner(p, col, row) {
-                continue;
-            }
-            let x = col as f64 + 0.5 - f.width as f64 / 2.0;
-            let y = row as f64 + 0.5 - f.height as f64 / 2.0;
-            let d = (x * t + y * s - b.rho_px).abs() - b.diameter_px / 2.0;
-            if d < -1.5 {
-                bar.push(f.at(col, row));
-            } else if (4.0..24.0).contains(&d) {
-                beside.push(f.at(col, row));
-            }
-        }
-    }
-    let median = |v: &mut Vec<u16>| {
-        v.sort_unstable();
-        v.get(v.len() / 2).copied().unwrap_or(0)
-    };
-    (median(&mut bar), median(&mut beside))
 }
 
 fn main() {
@@ -251,16 +218,11 @@ fn main() {
         return;
     }
     if mode == "contrast" {
-        // Each bar's median Y inside the inner circle against the median of
-        // the sky beside it (4 to 24 px beyond its edges).
+        // Each bar's contrast with the sky beside it (`rendered::contrast`).
         for s in &scenes {
             if let Some(b) = s.truth {
-                let (bar, beside) = medians(&p, &s.frame, b);
-                println!(
-                    "{:16} bar {bar:4} beside {beside:4} ratio {:.2}",
-                    s.name,
-                    bar as f64 / beside.max(1) as f64
-                );
+                let c = rendered::contrast(&p, &s.frame, b);
+                println!("{:16} ratio {c:.2}", s.name);
             }
         }
         return;

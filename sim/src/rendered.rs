@@ -190,25 +190,34 @@ pub struct Verdict {
 /// detector's).
 pub const DARK_BAR_CONTRAST: f64 = 0.8;
 
+/// How far pixel (col, row) of `frame` lies beyond bar `b`'s nearer edge,
+/// in pixels (negative inside the bar), in perch's ρ/θ convention.
+pub fn beyond_edge(frame: &Frame, b: Bar) -> impl Fn(usize, usize) -> f64 {
+    let (cos, sin) = (
+        b.theta_deg.to_radians().cos(),
+        b.theta_deg.to_radians().sin(),
+    );
+    let (w, h) = (frame.width as f64, frame.height as f64);
+    move |col, row| {
+        let (x, y) = (col as f64 + 0.5 - w / 2.0, row as f64 + 0.5 - h / 2.0);
+        (x * cos + y * sin - b.rho_px).abs() - b.diameter_px / 2.0
+    }
+}
+
 /// How dark bar `b` is against the sky beside it in `frame`: the median Y
 /// of its core (more than 1.5 px inside its edges) over the median of the
 /// band 4 to 24 px beyond its edges, both inside the inner circle, where
 /// the detector looks. Under 1 the bar is darker. A bare metal pipe
 /// mirrors the sky (about 1), a sunlit white tube is brighter.
 pub fn contrast(params: &Params, frame: &Frame, b: Bar) -> f64 {
-    let (cos, sin) = (
-        b.theta_deg.to_radians().cos(),
-        b.theta_deg.to_radians().sin(),
-    );
-    let (w, h) = (frame.width as f64, frame.height as f64);
+    let beyond = beyond_edge(frame, b);
     let (mut core, mut beside) = (vec![], vec![]);
     for row in 0..frame.height {
         for col in 0..frame.width {
             if !is_inner(params, col, row) {
                 continue;
             }
-            let (x, y) = (col as f64 + 0.5 - w / 2.0, row as f64 + 0.5 - h / 2.0);
-            let beyond_edge = (x * cos + y * sin - b.rho_px).abs() - b.diameter_px / 2.0;
+            let beyond_edge = beyond(col, row);
             if beyond_edge < -1.5 {
                 core.push(frame.at(col, row));
             } else if (4.0..24.0).contains(&beyond_edge) {
