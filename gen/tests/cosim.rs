@@ -11,11 +11,15 @@ use perch_sim::frame::Frame;
 use perch_sim::model::{geometry, Detector, Mode};
 use perch_sim::scene::{synthesize, SceneKind};
 
+/// Rendered scenes of the committed sample (`sim/tests/data/rendered`), each
+/// as the chip sees it: the frame before, then the judged frame.
+const RENDERED: [&str; 3] = ["steel-016", "dusk-017", "empty-sky-016"];
+
 #[test]
-fn ten_full_size_frames_in_verilator_equal_the_model_at_every_stage() {
+fn painted_and_rendered_full_size_frames_in_verilator_equal_the_model_at_every_stage() {
     let p = Params::default();
     let dir = tempfile::tempdir().unwrap();
-    let images = scenes(
+    let mut images = scenes(
         &p,
         dir.path(),
         &[
@@ -34,6 +38,11 @@ fn ten_full_size_frames_in_verilator_equal_the_model_at_every_stage() {
             (SceneKind::Cables, 10),
         ],
     );
+    let sample = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../sim/tests/data/rendered");
+    for name in RENDERED {
+        images.push(sample.join(format!("{name}.prev.png")));
+        images.push(sample.join(format!("{name}.png")));
+    }
     // The frames exercise both issue-24 checks in the model: runs the shape
     // check refuses, and a crossing pair the chord-normalised votes decide.
     let run = |p: &Params| {
@@ -50,6 +59,12 @@ fn ten_full_size_frames_in_verilator_equal_the_model_at_every_stage() {
         .filter(|r| r.extraction.found && !r.bar_like)
         .count();
     assert!(refused >= 1, "shape-refused frames: {refused}");
+    // The rendered frames take the three ways out: the steel bar found,
+    // dusk refused on its threshold, the cloudy empty sky without a bar.
+    let judged: Vec<_> = (0..RENDERED.len()).map(|i| &steps[11 + 2 * i]).collect();
+    assert!(geometry(&p, &judged[0].reported()).is_some(), "steel: {:?}", judged[0].refusal);
+    assert_eq!(judged[1].refusal.name(), Some("untrusted-threshold"));
+    assert!(geometry(&p, &judged[2].reported()).is_none(), "the empty sky");
     let crossing = synthesize(&p, SceneKind::CrossingBars, 0).truth.unwrap();
     let g = geometry(&p, &steps[1].reported()).expect("the crossing pair's nearer bar");
     assert!(crossing.matches(g.theta_deg, g.rho_px, 2.0, 4.0), "{g:?}");
@@ -74,8 +89,8 @@ fn ten_full_size_frames_in_verilator_equal_the_model_at_every_stage() {
     println!("{all}\n({:?})", t.elapsed());
     assert!(out.status.success(), "{all}");
     let matches = all.lines().filter(|l| l.ends_with(": match")).count();
-    assert_eq!(matches, 10, "{all}");
-    assert!(all.contains("verilator: 10 of 10 frames match"), "{all}");
+    assert_eq!(matches, 16, "{all}");
+    assert!(all.contains("verilator: 16 of 16 frames match"), "{all}");
 }
 
 #[test]

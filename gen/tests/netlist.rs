@@ -66,24 +66,26 @@ fn the_ramb8bwer_model_equals_the_rtl_memory() {
 /// carry chains, flip-flops, DSP48A1, RAMB16BWER and Otsu's RAMB8BWER)
 /// through its pins in Verilator on two frames of the small chip in Otsu
 /// mode (the first on the static threshold, the second, at dusk, on the
-/// daylight frame's): every record field (none lost by name in synthesis), every video pixel,
+/// daylight frame's), then a rendered scene averaged down to its size (the
+/// frame before and the judged one, `common::rendered_scaled`): every record field (none lost by name in synthesis), every video pixel,
 /// the LEDs and every PWM pulse equal the model.
 #[test]
 fn the_netlist_of_the_small_otsu_chip_equals_the_model() {
-    use common::{scenes, sim_matches};
+    use common::{rendered_scaled, scenes, sim_matches};
     use perch_sim::scene::SceneKind;
     let dir = tempfile::tempdir().unwrap();
     let p = perch_sim::configs::chip_otsu_64x48();
     let cfg = dir.path().join("otsu.toml");
     std::fs::write(&cfg, p.to_toml()).unwrap();
-    let images = scenes(
+    let mut images = scenes(
         &p,
         dir.path(),
         &[(SceneKind::Clean, 1), (SceneKind::Dusk, 2)],
     );
+    images.extend(rendered_scaled(&p, dir.path(), "steel-016"));
     let mut args = vec!["sim", "--netlist", "--config", cfg.to_str().unwrap()];
     args.extend(images.iter().map(|i| i.to_str().unwrap()));
-    let all = sim_matches(&args, "verilator", 2);
+    let all = sim_matches(&args, "verilator", 4);
     // What synthesis removed by name would be named here: nothing is.
     let skipped: Vec<&str> = all
         .lines()

@@ -61,6 +61,27 @@ impl Frame {
         self.y[row * self.width + col]
     }
 
+    /// The frame averaged over blocks down to `width` x `height` (each
+    /// output pixel the mean of its block, rounded down): a full-size frame
+    /// as a reduced configuration's camera would see it. None unless both
+    /// sizes divide this frame's.
+    pub fn block_average(&self, width: usize, height: usize) -> Option<Frame> {
+        if width == 0 || height == 0 || self.width % width != 0 || self.height % height != 0 {
+            return None;
+        }
+        let (bx, by) = (self.width / width, self.height / height);
+        let block_sum = |c: usize, r: usize| -> usize {
+            (r * by..(r + 1) * by)
+                .flat_map(|row| (c * bx..(c + 1) * bx).map(move |col| (col, row)))
+                .map(|(col, row)| self.at(col, row) as usize)
+                .sum()
+        };
+        let y = (0..width * height)
+            .map(|i| (block_sum(i % width, i / width) / (bx * by)) as u16)
+            .collect();
+        Some(Frame::new(width, height, y))
+    }
+
     /// Extract Y from the camera's 10-bit 4:2:2 word stream (two words a pixel).
     pub fn from_yuv422(
         width: usize,
@@ -171,5 +192,17 @@ mod tests {
             assert_eq!(Frame::from_yuv422(4, 2, &s, order).unwrap(), f);
         }
         assert!(Frame::from_yuv422(4, 2, &[0; 15], YuvOrder::Yuyv).is_err());
+    }
+
+    #[test]
+    fn block_average_is_each_blocks_mean_rounded_down() {
+        let f = Frame::new(4, 2, vec![0, 1, 10, 10, 3, 3, 10, 11]);
+        assert_eq!(
+            f.block_average(2, 1),
+            Some(Frame::new(2, 1, vec![1, 10]))
+        );
+        assert_eq!(f.block_average(4, 2), Some(f.clone()));
+        assert_eq!(f.block_average(3, 1), None);
+        assert_eq!(f.block_average(0, 1), None);
     }
 }

@@ -566,3 +566,33 @@ fn the_plain_split_is_taken_when_its_object_class_is_a_bars_not_a_skys() {
         check(p, &inputs);
     }
 }
+
+/// Rendered frames of the committed sample (`sim/tests/data/rendered`),
+/// averaged down to the unit's frame size: a steel bar, a bright plastic
+/// one and two bars under clouds, overcast, dusk and an empty cloudy sky.
+#[test]
+fn rendered_skies_give_the_models_thresholds_in_the_unit() {
+    let p = otsu_params();
+    let sample = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/rendered");
+    let names = [
+        "steel-016",
+        "plastic-016",
+        "two-bars-016",
+        "overcast-016",
+        "dusk-017",
+        "empty-sky-016",
+    ];
+    let inputs: Vec<OtsuInput> = names
+        .iter()
+        .map(|n| {
+            let full = Frame::load(&sample.join(format!("{n}.png")), &Params::default()).unwrap();
+            let f = full.block_average(p.frame.width as usize, p.frame.height as usize).unwrap();
+            OtsuInput::Frame { y: f.y, whole: true }
+        })
+        .collect();
+    // Skies with different thresholds, so a unit stuck on one would fail.
+    let nexts: std::collections::BTreeSet<u32> =
+        model_chain(&p, &inputs).iter().map(|w| w.1.value).collect();
+    assert!(nexts.len() >= 5, "{nexts:?}");
+    check(&p, &inputs);
+}

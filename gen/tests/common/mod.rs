@@ -121,3 +121,22 @@ pub fn export_small_testbench(dir: &Path, list: &[(SceneKind, u64)]) -> (Params,
     assert!(out.status.success(), "{}", text(&out));
     (p, tb, text(&out))
 }
+
+/// A rendered scene of the committed sample (`sim/tests/data/rendered`) as
+/// the small chip's camera would see it: the frame before and the judged
+/// frame, each averaged over blocks down to `small`'s frame size
+/// (`Frame::block_average`) and saved in `dir`, in that order.
+pub fn rendered_scaled(small: &Params, dir: &Path, name: &str) -> Vec<PathBuf> {
+    let sample = Path::new(env!("CARGO_MANIFEST_DIR")).join("../sim/tests/data/rendered");
+    let (w, h) = (small.frame.width as usize, small.frame.height as usize);
+    ["prev.png", "png"]
+        .iter()
+        .map(|ext| {
+            let full = Frame::load(&sample.join(format!("{name}.{ext}")), &Params::default());
+            let scaled = full.unwrap().block_average(w, h).expect("a divisor of 640x480");
+            let path = dir.join(format!("{name}-{w}x{h}.{ext}"));
+            save(&scaled, &path);
+            path
+        })
+        .collect()
+}
