@@ -40,8 +40,10 @@ pub struct BuildArgs {
     /// nextpnr's placer seed (results vary with it and with nextpnr's version).
     #[arg(long, default_value_t = trellis::DEFAULT_SEED)]
     pub seed: u64,
-    /// Ask nextpnr for this system clock instead of the configuration's
-    /// (MHz; the design itself is unchanged): to find the margin, or to see
+    /// Judge the system clock at this frequency instead of the
+    /// configuration's (MHz; the open ECP5 flow): nextpnr is given it as the
+    /// constraint of the PLL's output, which still makes the configured
+    /// clock, so the bitstream is unchanged. To find the margin, or to see
     /// a failing path named.
     #[arg(long, value_name = "MHZ")]
     pub target_mhz: Option<f64>,
@@ -428,21 +430,36 @@ pub fn build(
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("build").join(board_name));
+    let board = boards.load(board_name)?;
+    let flow = Flow::of(board.family);
+    if args.target_mhz.is_some() && flow != Flow::Trellis {
+        bail!(
+            "--target-mhz is asked of nextpnr (the trellis flow); board `{}` builds with the {} \
+             flow, which times the clock its constraint file gives: change the board's period_ns instead",
+            board.name,
+            flow.name()
+        );
+    }
+    if let Some(target) = args.target_mhz {
+        trellis::check_target(target).map_err(anyhow::Error::msg)?;
+    }
     if !crate::generate::gen(config, boards, board_name, &out, None)? {
         return Ok(false);
     }
-    let board = boards.load(board_name)?;
     let params = crate::board::adapt_params(&config.params, &board, config.sets_system_hz)?;
-    let freq = args
-        .target_mhz
-        .unwrap_or(params.clock.system_hz as f64 / 1e6);
-    if !(freq > 0.0 && freq < 1000.0) {
-        bail!("--target-mhz {freq}: give a frequency between 0 and 1000 MHz");
+    let freq = params.clock.system_hz as f64 / 1e6;
+    if let Some(target) = args.target_mhz {
+        let lpf = out.join("perch_top.lpf");
+        let text = std::fs::read_to_string(&lpf)? + &trellis::target_lines(&params, target);
+        std::fs::write(&lpf, text)?;
     }
-    let summary = match Flow::of(board.family) {
+    let summary = match flow {
         Flow::Trellis => run_trellis(&out, &board, freq, args)?,
         Flow::Ise | Flow::Vivado => crate::vendor_reports::run_vendor(&out, &board)?,
     };
+    if let Some(target) = args.target_mhz {
+        check_target(&summary, target)?;
+    }
     let text = summary.text();
     print!("{text}");
     std::fs::write(out.join("summary.txt"), &text)?;
@@ -459,6 +476,22 @@ pub fn build(
         return Ok(false);
     }
     Ok(true)
+}
+
+/// The system clock was judged at the asked frequency: a constraint that
+/// did not reach nextpnr is an error, not a summary that looks met.
+fn check_target(summary: &Summary, target_mhz: f64) -> Result<()> {
+    let net = crate::verilog::SYSTEM_CLOCK_NET;
+    let Some(sys) = summary.clocks.iter().find(|c| c.clock == net) else {
+        bail!("--target-mhz {target_mhz}: nextpnr's report has no clock {net}");
+    };
+    if (sys.constraint_mhz - target_mhz).abs() > target_mhz * 1e-4 {
+        bail!(
+            "--target-mhz {target_mhz}: nextpnr judged {net} at {:.2} MHz, not the {target_mhz} MHz asked",
+            sys.constraint_mhz
+        );
+    }
+    Ok(())
 }
 
 #[cfg(test)]

@@ -1,10 +1,10 @@
 //! `perch build` through the whole open ECP5 flow on a reduced chip (64x48,
 //! K = 26, the static threshold, the default clocks: a few minutes, where the
 //! full chip takes about twenty): yosys, nextpnr-ecp5 and ecppack make a
-//! bitstream, the figures are read from nextpnr's report, and a deliberately
-//! over-constrained camera clock (400 MHz, on a copy of the ULX3S board)
-//! fails the build with its clock, slack and path named. The full chip's
-//! figures are measured in docs/figures.md.
+//! bitstream, the figures are read from nextpnr's report, and the system
+//! clock judged at 400 MHz (`--target-mhz 400`) fails the build with its
+//! clock, slack and path named. The full chip's figures are measured in
+//! docs/figures.md.
 
 mod common;
 use common::{perch, text};
@@ -16,35 +16,19 @@ const SMALL: &str = "[frame]\nwidth = 64\nheight = 48\n[binarize]\nmode = \"stat
 [hough]\nshift = 3\n[extract]\nhough_floor = 16\n";
 
 #[test]
-fn the_reduced_chip_builds_a_bitstream_and_an_over_constrained_clock_fails_by_name() {
+fn the_reduced_chip_builds_a_bitstream_and_a_system_clock_asked_too_fast_fails_by_name() {
     let dir = tempfile::tempdir().unwrap();
     let config = dir.path().join("small.toml");
     std::fs::write(&config, SMALL).unwrap();
-    // The ULX3S with PCLK asked at 400 MHz (and input timing that fits it).
-    let boards = dir.path().join("boards");
-    std::fs::create_dir(&boards).unwrap();
-    let ulx3s = include_str!("../../constraints/ulx3s.toml");
-    let fast = ulx3s
-        .replace("name = \"ulx3s\"", "name = \"ulx3s-fast-pclk\"")
-        .replace(
-            "port = \"cam_pclk\"\nperiod_ns = 40.0",
-            "port = \"cam_pclk\"\nperiod_ns = 2.5",
-        )
-        .replace(
-            "setup_ns = 15.0\nhold_ns = 8.0",
-            "setup_ns = 1.0\nhold_ns = 0.5",
-        );
-    assert_ne!(fast, ulx3s);
-    std::fs::write(boards.join("ulx3s-fast-pclk.toml"), fast).unwrap();
     let out = dir.path().join("build");
     let run = perch(&[
         "build",
         "--config",
         config.to_str().unwrap(),
-        "--boards",
-        boards.to_str().unwrap(),
         "--board",
-        "ulx3s-fast-pclk",
+        "ulx3s",
+        "--target-mhz",
+        "400",
         "--out",
         out.to_str().unwrap(),
     ]);
@@ -52,7 +36,7 @@ fn the_reduced_chip_builds_a_bitstream_and_an_over_constrained_clock_fails_by_na
     // The answer is no, and says why: the clock, its slack, its path.
     assert_eq!(run.status.code(), Some(1), "{said}");
     assert!(
-        said.contains("timing fails: clock cam_pclk reaches")
+        said.contains("timing fails: clock sys_clk reaches")
             && said.contains("against 400.00 MHz asked: slack -")
             && said.contains("its critical path")
             && said.contains("from core."),
@@ -70,10 +54,9 @@ fn the_reduced_chip_builds_a_bitstream_and_an_over_constrained_clock_fails_by_na
     let clocks = summary["clocks"].as_array().unwrap();
     assert_eq!(clocks.len(), 2, "{summary}");
     let sys = clocks.iter().find(|c| c["clock"] == "sys_clk").unwrap();
-    // nextpnr derives the system clock's constraint through the PLL (from the
-    // oscillator's FREQUENCY), so it is 75 MHz to its float arithmetic.
-    let asked = sys["constraint_mhz"].as_f64().unwrap();
-    assert!((asked - 75.0).abs() < 75.0 * 1e-4, "{asked} MHz asked");
+    // The asked frequency is the constraint nextpnr judged (not the 75 MHz
+    // it derives through the PLL), read back from its own report.
+    assert_eq!(sys["constraint_mhz"].as_f64(), Some(400.0), "{sys}");
     assert_eq!(
         sys["constraint_mhz"].as_f64(),
         report["fmax"]["$glbnet$sys_clk"]["constraint"].as_f64()
@@ -82,10 +65,17 @@ fn the_reduced_chip_builds_a_bitstream_and_an_over_constrained_clock_fails_by_na
         sys["achieved_mhz"].as_f64(),
         report["fmax"]["$glbnet$sys_clk"]["achieved"].as_f64()
     );
-    // The system clock closes on the small chip at the board's 75 MHz.
+    // The camera clock keeps the board's 25 MHz and closes.
+    let cam = clocks.iter().find(|c| c["clock"] == "cam_pclk").unwrap();
+    let asked = cam["constraint_mhz"].as_f64().unwrap();
+    assert!((asked - 25.0).abs() < 25.0 * 1e-4, "{cam}");
+    assert!(cam["achieved_mhz"].as_f64().unwrap() >= asked, "{cam}");
+    // The bitstream's PLL still makes the board's 75 MHz: the LPF says so.
+    let lpf = std::fs::read_to_string(out.join("perch_top.lpf")).unwrap();
     assert!(
-        sys["achieved_mhz"].as_f64().unwrap() >= asked,
-        "sys_clk: {sys}"
+        lpf.contains("FREQUENCY NET \"sys_clk\" 400.000000 MHz;")
+            && lpf.contains("(the PLL still makes 75.000000 MHz)"),
+        "{lpf}"
     );
     let comb = summary["utilisation"]
         .as_array()
@@ -99,5 +89,44 @@ fn the_reduced_chip_builds_a_bitstream_and_an_over_constrained_clock_fails_by_na
     );
     assert!(std::fs::read_to_string(out.join("summary.txt"))
         .unwrap()
-        .contains("critical path of cam_pclk"));
+        .contains("critical path of sys_clk"));
+}
+
+/// `--target-mhz` refused before anything is built: a frequency the ECP5's
+/// PLL could not make (both values named), and a board whose flow is not
+/// nextpnr's.
+#[test]
+fn a_target_the_pll_cannot_make_or_a_vendor_flow_is_refused_by_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("build");
+    let run = |board: &str, mhz: &str| {
+        perch(&[
+            "build",
+            "--board",
+            board,
+            "--target-mhz",
+            mhz,
+            "--out",
+            out.to_str().unwrap(),
+        ])
+    };
+    for mhz in ["450", "2", "0"] {
+        let r = run("ulx3s", mhz);
+        let said = text(&r);
+        assert_ne!(r.status.code(), Some(0), "{said}");
+        assert!(
+            said.contains(&format!(
+                "--target-mhz {mhz}: the ECP5's EHXPLLL makes its outputs at 3.125..=400 MHz"
+            )),
+            "{said}"
+        );
+    }
+    let r = run("atlys", "100");
+    let said = text(&r);
+    assert_ne!(r.status.code(), Some(0), "{said}");
+    assert!(
+        said.contains("board `atlys` builds with the ise flow"),
+        "{said}"
+    );
+    assert!(!out.exists(), "nothing is written for a refused build");
 }

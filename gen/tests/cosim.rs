@@ -38,7 +38,8 @@ fn painted_and_rendered_full_size_frames_in_verilator_equal_the_model_at_every_s
             (SceneKind::Cables, 10),
         ],
     );
-    let sample = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../sim/tests/data/rendered");
+    let sample =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../sim/tests/data/rendered");
     for name in RENDERED {
         images.push(sample.join(format!("{name}.prev.png")));
         images.push(sample.join(format!("{name}.png")));
@@ -62,9 +63,16 @@ fn painted_and_rendered_full_size_frames_in_verilator_equal_the_model_at_every_s
     // The rendered frames take the three ways out: the steel bar found,
     // dusk refused on its threshold, the cloudy empty sky without a bar.
     let judged: Vec<_> = (0..RENDERED.len()).map(|i| &steps[11 + 2 * i]).collect();
-    assert!(geometry(&p, &judged[0].reported()).is_some(), "steel: {:?}", judged[0].refusal);
+    assert!(
+        geometry(&p, &judged[0].reported()).is_some(),
+        "steel: {:?}",
+        judged[0].refusal
+    );
     assert_eq!(judged[1].refusal.name(), Some("untrusted-threshold"));
-    assert!(geometry(&p, &judged[2].reported()).is_none(), "the empty sky");
+    assert!(
+        geometry(&p, &judged[2].reported()).is_none(),
+        "the empty sky"
+    );
     let crossing = synthesize(&p, SceneKind::CrossingBars, 0).truth.unwrap();
     let g = geometry(&p, &steps[1].reported()).expect("the crossing pair's nearer bar");
     assert!(crossing.matches(g.theta_deg, g.rho_px, 2.0, 4.0), "{g:?}");

@@ -197,10 +197,7 @@ mod tests {
     #[test]
     fn block_average_is_each_blocks_mean_rounded_down() {
         let f = Frame::new(4, 2, vec![0, 1, 10, 10, 3, 3, 10, 11]);
-        assert_eq!(
-            f.block_average(2, 1),
-            Some(Frame::new(2, 1, vec![1, 10]))
-        );
+        assert_eq!(f.block_average(2, 1), Some(Frame::new(2, 1, vec![1, 10])));
         assert_eq!(f.block_average(4, 2), Some(f.clone()));
         assert_eq!(f.block_average(3, 1), None);
         assert_eq!(f.block_average(0, 1), None);

@@ -586,8 +586,13 @@ fn rendered_skies_give_the_models_thresholds_in_the_unit() {
         .iter()
         .map(|n| {
             let full = Frame::load(&sample.join(format!("{n}.png")), &Params::default()).unwrap();
-            let f = full.block_average(p.frame.width as usize, p.frame.height as usize).unwrap();
-            OtsuInput::Frame { y: f.y, whole: true }
+            let f = full
+                .block_average(p.frame.width as usize, p.frame.height as usize)
+                .unwrap();
+            OtsuInput::Frame {
+                y: f.y,
+                whole: true,
+            }
         })
         .collect();
     // Skies with different thresholds, so a unit stuck on one would fail.

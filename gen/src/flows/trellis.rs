@@ -217,6 +217,34 @@ pub fn lpf(params: &Params, board: &Board) -> String {
     out
 }
 
+/// `perch build --target-mhz`: refused unless the PLL could make the
+/// system clock at that frequency (the reason names both values).
+pub fn check_target(target_mhz: f64) -> Result<(), String> {
+    let range = xclk::PLL_OUTPUT_HZ;
+    let mhz = |hz: u64| hz as f64 / 1e6;
+    if (mhz(*range.start())..=mhz(*range.end())).contains(&target_mhz) {
+        return Ok(());
+    }
+    Err(format!(
+        "--target-mhz {target_mhz}: the ECP5's EHXPLLL makes its outputs at {}..={} MHz, so the system clock could not run at {target_mhz} MHz",
+        mhz(*range.start()),
+        mhz(*range.end())
+    ))
+}
+
+/// The LPF lines of `perch build --target-mhz`: nextpnr judges the system
+/// clock at `target_mhz` instead of the constraint it derives through the
+/// PLL (a user's constraint on the PLL's output net wins over the derived
+/// one). The PLL, and so the bitstream, is unchanged.
+pub fn target_lines(params: &Params, target_mhz: f64) -> String {
+    format!(
+        "\n# perch build --target-mhz {target_mhz}: the system clock judged at {target_mhz:.6} MHz\n\
+         # (the PLL still makes {:.6} MHz).\nFREQUENCY NET \"{}\" {target_mhz:.6} MHz;\n",
+        params.clock.system_hz as f64 / 1e6,
+        crate::verilog::SYSTEM_CLOCK_NET
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

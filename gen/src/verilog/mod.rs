@@ -7,7 +7,7 @@ pub mod ramb16bwer;
 pub(crate) mod reader;
 pub mod widths;
 mod wrapper;
-pub use wrapper::XCLK_INSTANCE;
+pub use wrapper::{SYSTEM_CLOCK_NET, XCLK_INSTANCE};
 pub mod xclk;
 
 use perch_hdl::top::PerchTop;

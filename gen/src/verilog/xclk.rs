@@ -53,6 +53,9 @@ const PLL_VCO_MIN_HZ: u64 = 400_000_000;
 const PLL_VCO_MAX_HZ: u64 = 800_000_000;
 const PLL_OUT_MIN_HZ: u64 = 3_125_000;
 const PLL_OUT_MAX_HZ: u64 = 400_000_000;
+
+/// The frequencies an EHXPLLL output can run at (Hz).
+pub const PLL_OUTPUT_HZ: std::ops::RangeInclusive<u64> = PLL_OUT_MIN_HZ..=PLL_OUT_MAX_HZ;
 const PLL_DIV_MAX: u64 = 128;
 
 pub use perch_hdl::params::dcm_ratio;

@@ -133,7 +133,10 @@ pub fn rendered_scaled(small: &Params, dir: &Path, name: &str) -> Vec<PathBuf> {
         .iter()
         .map(|ext| {
             let full = Frame::load(&sample.join(format!("{name}.{ext}")), &Params::default());
-            let scaled = full.unwrap().block_average(w, h).expect("a divisor of 640x480");
+            let scaled = full
+                .unwrap()
+                .block_average(w, h)
+                .expect("a divisor of 640x480");
             let path = dir.join(format!("{name}-{w}x{h}.{ext}"));
             save(&scaled, &path);
             path
