@@ -18,7 +18,8 @@
 //!   into one `Verdicts`, one printer.
 //! - `generate` (`BoardDesign::resolve`: board + configuration → the chip),
 //!   `board`, `ports`, `flows`, `report`, `build`, `netlist`, `prove`: the
-//!   boards, the vendor and open flows, resources, timing, proofs.
+//!   boards, the vendor and open flows, resources, timing, proofs;
+//!   `block_timing`: each block placed and routed alone (`perch timing`).
 //! - `golden`, `plot`, `params_doc`, `config`: the model's commands;
 //!   `telemetry`: the chip's telemetry from a capture or the serial port.
 //! - `main.rs` and `args.rs`: the command line only, mapping its arguments
@@ -34,6 +35,7 @@
 //! in `sim/tests`.
 
 pub mod accuracy;
+pub mod block_timing;
 pub mod board;
 pub mod bringup_tb;
 pub mod build;

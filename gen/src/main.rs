@@ -67,6 +67,38 @@ enum Command {
         #[command(flatten)]
         args: perch::build::BuildArgs,
     },
+    /// Place and route each block whose paths have set the system clock
+    /// alone with the open ECP5 flow, at the chip's clocks with 15 % margin,
+    /// and print each one's Fmax and critical path (exit 1 when one is too
+    /// slow); or one module of your own Verilog file.
+    Timing {
+        /// The ECP5 board whose part the blocks are placed on.
+        #[arg(long, default_value = "ulx3s")]
+        board: String,
+        /// A folder of your own board definitions, searched first.
+        #[arg(long, value_name = "DIR")]
+        boards: Option<PathBuf>,
+        /// Only this block (by its name in the table; repeat for more).
+        #[arg(long = "block", value_name = "NAME")]
+        blocks: Vec<String>,
+        /// Where the tools' files and logs and `timing.txt` go.
+        #[arg(long, value_name = "DIR", default_value = "build/timing")]
+        out: PathBuf,
+        /// nextpnr's placer seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Time module --module of this Verilog file instead of the chip's blocks.
+        #[arg(
+            long,
+            value_name = "FILE",
+            requires = "module",
+            conflicts_with = "blocks"
+        )]
+        verilog: Option<PathBuf>,
+        /// The module of --verilog to place.
+        #[arg(long, value_name = "NAME", requires = "verilog")]
+        module: Option<String>,
+    },
     /// Synthesize the emitted Verilog with yosys for the board's part and
     /// print the resources against its capacity.
     Report {
@@ -178,6 +210,28 @@ fn run(cli: Cli) -> Result<bool> {
         ),
         Command::Build { board, args } => {
             perch::build::build(&config::load(cfg)?, &board.source(), &board.board, &args)
+        }
+        Command::Timing {
+            board,
+            boards,
+            blocks,
+            out,
+            seed,
+            verilog,
+            module,
+        } => {
+            let source = BoardSource {
+                user_dir: boards.as_deref(),
+            };
+            let board = source.load(&board)?;
+            let request = perch::block_timing::Request {
+                board: &board,
+                out: &out,
+                only: &blocks,
+                seed,
+                module: verilog.as_deref().zip(module.as_deref()),
+            };
+            perch::block_timing::run(&load_params(cfg)?, &request)
         }
         Command::Report { board } => {
             report::report(&config::load(cfg)?, &board.source(), &board.board)

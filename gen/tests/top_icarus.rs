@@ -1,22 +1,22 @@
 //! The emitted Verilog of a reduced configuration in Icarus, two frames
 //! through the pins in automatic mode: every stage of every frame and every
 //! PWM pulse on the pin equal the golden model (`perch sim --simulator
-//! icarus`, the self-checking testbench). rust-hdl's simulation of the same
-//! chip is `sim/tests/top.rs`.
+//! icarus`, the self-checking testbench). The chip binarizes with Otsu's
+//! threshold (the hybrid), the frames a rendered scene averaged down to the
+//! chip's size: the frame before on the configured threshold, the judged
+//! frame on its split. rust-hdl's simulation of the small chip is
+//! `sim/tests/top.rs`.
 
 mod common;
-use common::{args, scenes, sim_matches, small};
-use perch_sim::scene::SceneKind;
+use common::{args, rendered_scaled, sim_matches};
 
 #[test]
-fn icarus_runs_two_frames_of_the_small_chip_equal_to_the_model() {
+fn icarus_runs_a_rendered_scene_through_the_small_otsu_chip_equal_to_the_model() {
     let dir = tempfile::tempdir().unwrap();
-    let (p, cfg) = small(dir.path());
-    let images = scenes(
-        &p,
-        dir.path(),
-        &[(SceneKind::Clean, 1), (SceneKind::NearVertical, 1)],
-    );
+    let p = perch_sim::configs::chip_otsu_64x48();
+    let cfg = dir.path().join("otsu.toml");
+    std::fs::write(&cfg, p.to_toml()).unwrap();
+    let images = rendered_scaled(&p, dir.path(), "steel-016");
     let mut a = vec![
         "sim",
         "--simulator",

@@ -5,8 +5,41 @@
 
 use rust_hdl::prelude::*;
 
-/// Unsigned 32 x 32 → 64-bit a × b (the extractor's and the yaw control's).
-pub type SeqMultiplier = WideMultiplier<32, 32, 64>;
+/// Unsigned 32 x 32 → 64-bit a × b (the extractor's and the yaw control's):
+/// `WideMultiplier` behind a register for its inputs, so the logic that
+/// chooses the operands ends at a register instead of running on into the
+/// 64-bit load (the path that set the yaw control's clock). `start`, `a` and
+/// `b` are taken a clock later; `busy` is high from the clock after `start`
+/// until `product` is valid, one clock longer than the bare multiplier's.
+#[derive(LogicBlock, Default)]
+pub struct SeqMultiplier {
+    pub clock: Signal<In, Clock>,
+    pub start: Signal<In, Bit>,
+    pub a: Signal<In, Bits<32>>,
+    pub b: Signal<In, Bits<32>>,
+    pub busy: Signal<Out, Bit>,
+    pub product: Signal<Out, Bits<64>>,
+    start_r: DFF<Bit>,
+    a_r: DFF<Bits<32>>,
+    b_r: DFF<Bits<32>>,
+    mul: WideMultiplier<32, 32, 64>,
+}
+
+impl Logic for SeqMultiplier {
+    #[hdl_gen]
+    fn update(&mut self) {
+        dff_setup!(self, clock, start_r, a_r, b_r);
+        self.mul.clock.next = self.clock.val();
+        self.start_r.d.next = self.start.val();
+        self.a_r.d.next = self.a.val();
+        self.b_r.d.next = self.b.val();
+        self.mul.start.next = self.start_r.q.val();
+        self.mul.a.next = self.a_r.q.val();
+        self.mul.b.next = self.b_r.q.val();
+        self.busy.next = self.start_r.q.val() | self.mul.busy.val();
+        self.product.next = self.mul.product.val();
+    }
+}
 
 /// Unsigned floor(num / den), den > 0; `start` loads, `busy` until `quotient` is valid.
 #[derive(LogicBlock, Default)]

@@ -330,15 +330,18 @@ impl Netlist {
 
     /// The width of the net `path` names, if it is there.
     pub fn width(&self, path: &HierPath) -> Option<usize> {
-        let mut module = "perch_top".to_string();
-        for inst in std::iter::once(CORE_INSTANCE).chain(path.instances.iter().map(String::as_str))
-        {
-            match self.modules.get(&module).and_then(|(i, _)| i.get(inst)) {
-                Some(ty) => module = ty.clone(),
-                None => return None,
-            }
+        let module = self.module_of(&path.instances)?;
+        self.modules.get(module)?.1.get(&path.net).copied()
+    }
+
+    /// The module of the instance `instances` names, from the core down
+    /// (the core's own module for none).
+    pub fn module_of<S: AsRef<str>>(&self, instances: &[S]) -> Option<&str> {
+        let mut module = self.modules.get_key_value("perch_top")?.0.as_str();
+        for inst in std::iter::once(CORE_INSTANCE).chain(instances.iter().map(|s| s.as_ref())) {
+            module = self.modules.get(module)?.0.get(inst)?.as_str();
         }
-        self.modules.get(&module)?.1.get(&path.net).copied()
+        Some(module)
     }
 
     /// An error naming every path that does not resolve.

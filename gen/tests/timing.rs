@@ -1,0 +1,141 @@
+//! `perch timing`: each block whose paths have set the system clock, placed
+//! and routed alone through the open ECP5 flow at the chip's clocks with
+//! 15 % margin (115 MHz for the default 100 MHz chip), in a couple of
+//! minutes; a twin with a long unregistered chain fails by name.
+
+mod common;
+use common::{perch, text};
+use perch::block_timing::BLOCKS;
+
+/// Blocks that do not yet close alone at the margin, each with the Fmax it
+/// reached when this list was written (seed 1): pipelining them to 115 MHz
+/// is the rest of the work towards 100 MHz on the chip.
+const NOT_YET: [(&str, f64); 4] = [
+    ("yaw control", 107.18),
+    ("extractor", 95.82),
+    ("Otsu's unit", 98.54),
+    ("front half: lanes", 94.31),
+];
+
+/// nextpnr's placement moves with any change to the emitted names (a block's
+/// Fmax by up to 4 % here with its own logic unchanged), so each block is
+/// held to this share of its figure: 115 MHz, or its entry in `NOT_YET`.
+const NOISE: f64 = 0.95;
+
+/// The table's line for `block` on `clock`: (Fmax, asked, verdict).
+fn line<'a>(table: &'a str, block: &str, clock: &str) -> Option<(f64, f64, &'a str)> {
+    table.lines().find_map(|l| {
+        let rest = l.strip_prefix(block)?;
+        let cols: Vec<&str> = rest.split_whitespace().collect();
+        // module, clock, Fmax, asked, slack, LUT4, FF, verdict...
+        if cols.get(1) != Some(&clock) {
+            return None;
+        }
+        Some((
+            cols[2].parse().ok()?,
+            cols[3].parse().ok()?,
+            l.rsplit("  ").next()?,
+        ))
+    })
+}
+
+#[test]
+fn every_block_alone_keeps_its_clock_and_a_slow_twin_fails_by_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("timing");
+    let run = perch(&["timing", "--out", out.to_str().unwrap()]);
+    let all = text(&run);
+    println!("{all}");
+    let table = std::fs::read_to_string(out.join("timing.txt")).unwrap();
+    assert!(table.contains("the system clock asked at 115.00 MHz, the camera's at 27.60 MHz"));
+    let mut short = 0;
+    for b in BLOCKS {
+        let (fmax, asked, verdict) = line(&table, b.name, "clock")
+            .unwrap_or_else(|| panic!("no line for {}:\n{table}", b.name));
+        assert_eq!(asked, 115.0, "{}", b.name);
+        let figure = NOT_YET
+            .iter()
+            .find(|(n, _)| *n == b.name)
+            .map_or(115.0, |(_, f)| *f);
+        assert!(
+            fmax >= figure * NOISE,
+            "{} slowed: {fmax} MHz, its figure {figure}",
+            b.name
+        );
+        // The verdict is against the asked 115 MHz, and a short block is named.
+        assert_eq!(
+            verdict,
+            if fmax >= 115.0 { "met" } else { "TOO SLOW" },
+            "{}",
+            b.name
+        );
+        if fmax < 115.0 {
+            short += 1;
+            let named = format!("{} (perch_", b.name);
+            let failing = all.split("too slow: ").nth(1).unwrap_or_default();
+            assert!(failing.contains(&named), "{all}");
+        }
+        if let Some(port) = b.camera_clock {
+            let (_, asked, verdict) = line(&table, b.name, port).expect("the camera clock's line");
+            assert_eq!((asked, verdict), (27.6, "met"), "{}", b.name);
+        }
+    }
+    // The answer is no while a block is short, naming each one.
+    assert_eq!(
+        run.status.code(),
+        Some(if short > 0 { 1 } else { 0 }),
+        "{all}"
+    );
+    assert_eq!(
+        all.matches("against 115.00 MHz asked").count(),
+        short,
+        "{all}"
+    );
+    // The Fmax printed is nextpnr's own, read back from its report.
+    let report: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join("perch_shape.report.json")).unwrap(),
+    )
+    .unwrap();
+    let achieved = report["fmax"]["$glbnet$clock$TRELLIS_IO_IN"]["achieved"]
+        .as_f64()
+        .unwrap();
+    let (fmax, _, _) = line(&table, "shape check", "clock").unwrap();
+    assert!((fmax - achieved).abs() < 0.006, "{fmax} vs {achieved}");
+
+    // The twin: a block whose product and sum run unregistered from one
+    // register to the next fails by its module's name.
+    let twin = dir.path().join("slow.v");
+    std::fs::write(
+        &twin,
+        "module slow_chain(input wire clock, input wire [31:0] a_in, b_in, output reg [63:0] p);\n\
+         reg [31:0] a, b;\n\
+         always @(posedge clock) begin a <= a_in; b <= b_in; p <= a * b + {a, b}; end\n\
+         endmodule\n",
+    )
+    .unwrap();
+    let out2 = dir.path().join("twin");
+    let run = perch(&[
+        "timing",
+        "--verilog",
+        twin.to_str().unwrap(),
+        "--module",
+        "slow_chain",
+        "--out",
+        out2.to_str().unwrap(),
+    ]);
+    let said = text(&run);
+    assert_eq!(run.status.code(), Some(1), "{said}");
+    assert!(
+        said.contains("too slow: slow_chain (slow_chain): clock clock reaches")
+            && said.contains("against 115.00 MHz asked, slack -"),
+        "{said}"
+    );
+    // A block name that is not one is refused, naming those that are.
+    let bad = perch(&["timing", "--block", "yaw", "--out", out2.to_str().unwrap()]);
+    assert_ne!(bad.status.code(), Some(0));
+    assert!(
+        text(&bad).contains("--block `yaw`: the blocks are yaw control, extractor"),
+        "{}",
+        text(&bad)
+    );
+}
