@@ -2902,6 +2902,15 @@ module perch_rules(clock,clear,take,row_n,loc_len,loc_tip,loc_c2,loc_abs,blunt_o
     reg  [15:0] prev$d /*verilator isolate_assignments*/;
     reg  [15:0] prev$q;
     reg  prev$clock /*verilator isolate_assignments*/;
+    reg  continues$d /*verilator isolate_assignments*/;
+    reg  continues$q;
+    reg  continues$clock /*verilator isolate_assignments*/;
+    reg  longer$d /*verilator isolate_assignments*/;
+    reg  longer$q;
+    reg  longer$clock /*verilator isolate_assignments*/;
+    reg  replaces$d /*verilator isolate_assignments*/;
+    reg  replaces$q;
+    reg  replaces$clock /*verilator isolate_assignments*/;
 
     // Local signals
     reg  [31:0] row_n32 /*verilator isolate_assignments*/;
@@ -2923,6 +2932,12 @@ module perch_rules(clock,clear,take,row_n,loc_len,loc_tip,loc_c2,loc_abs,blunt_o
     always @(posedge count_r$clock) count_r$q <= count_r$d;
     initial prev$q = 16'h0;
     always @(posedge prev$clock) prev$q <= prev$d;
+    initial continues$q = 1'h0;
+    always @(posedge continues$clock) continues$q <= continues$d;
+    initial longer$q = 1'h0;
+    always @(posedge longer$clock) longer$q <= longer$d;
+    initial replaces$q = 1'h0;
+    always @(posedge replaces$clock) replaces$q <= replaces$d;
 
     // Update code
     always @(*) begin
@@ -2933,6 +2948,9 @@ module perch_rules(clock,clear,take,row_n,loc_len,loc_tip,loc_c2,loc_abs,blunt_o
         sum_c2_r$clock = clock;
         count_r$clock = clock;
         prev$clock = clock;
+        continues$clock = clock;
+        longer$clock = clock;
+        replaces$clock = clock;
         g_len$d = g_len$q;
         g_tip$d = g_tip$q;
         g_abs$d = g_abs$q;
@@ -2940,6 +2958,12 @@ module perch_rules(clock,clear,take,row_n,loc_len,loc_tip,loc_c2,loc_abs,blunt_o
         sum_c2_r$d = sum_c2_r$q;
         count_r$d = count_r$q;
         prev$d = prev$q;
+        continues$d = continues$q;
+        longer$d = longer$q;
+        replaces$d = replaces$q;
+        continues$d = |count_r$q & (loc_tip == g_tip$q) & (prev$q == row_n - 16'h1);
+        longer$d = loc_len > g_len$q;
+        replaces$d = (loc_len > g_len$q) | ((loc_len == g_len$q) & (loc_abs < g_abs$q));
         row_n32 = {16'h0, row_n};
         if (|(row_n & sign16)) begin
             row_n32 = {16'h0, row_n} | sext16;
@@ -2950,8 +2974,8 @@ module perch_rules(clock,clear,take,row_n,loc_len,loc_tip,loc_c2,loc_abs,blunt_o
         end
         grows = 1'b0;
         if (take) begin
-            if (|count_r$q & (loc_tip == g_tip$q) & (prev$q == row_n - 16'h1) & blunt_ok) begin
-                if (loc_len > g_len$q) begin
+            if (continues$q & blunt_ok) begin
+                if (longer$q) begin
                     g_len$d = loc_len;
                     grows = 1'b1;
                 end
@@ -2960,7 +2984,7 @@ module perch_rules(clock,clear,take,row_n,loc_len,loc_tip,loc_c2,loc_abs,blunt_o
                 count_r$d = count_r$q + 9'h1;
                 prev$d = row_n;
             end
-            else if ((loc_len > g_len$q) | ((loc_len == g_len$q) & (loc_abs < g_abs$q))) begin
+            else if (replaces$q) begin
                 g_len$d = loc_len;
                 g_tip$d = loc_tip;
                 g_abs$d = loc_abs;
@@ -9058,9 +9082,9 @@ module perch_lane_hi(clock,inner_now,outer_now,bin,in_valid_range,read_data,shif
     reg  [15:0] s1_sum$d /*verilator isolate_assignments*/;
     reg  [15:0] s1_sum$q;
     reg  s1_sum$clock /*verilator isolate_assignments*/;
-    reg  [6:0] s1_r$d /*verilator isolate_assignments*/;
-    reg  [6:0] s1_r$q;
-    reg  s1_r$clock /*verilator isolate_assignments*/;
+    reg  [15:0] s1_weight$d /*verilator isolate_assignments*/;
+    reg  [15:0] s1_weight$q;
+    reg  s1_weight$clock /*verilator isolate_assignments*/;
     reg  s2_valid$d /*verilator isolate_assignments*/;
     reg  s2_valid$q;
     reg  s2_valid$clock /*verilator isolate_assignments*/;
@@ -9079,6 +9103,7 @@ module perch_lane_hi(clock,inner_now,outer_now,bin,in_valid_range,read_data,shif
     // Local signals
     reg  [15:0] sum /*verilator isolate_assignments*/;
     reg  [7:0] bin_rho /*verilator isolate_assignments*/;
+    reg  [6:0] abs_rho /*verilator isolate_assignments*/;
     reg  [31:0] weighted /*verilator isolate_assignments*/;
     reg  [11:0] combined /*verilator isolate_assignments*/;
 
@@ -9095,8 +9120,8 @@ module perch_lane_hi(clock,inner_now,outer_now,bin,in_valid_range,read_data,shif
     always @(posedge s1_cell$clock) s1_cell$q <= s1_cell$d;
     initial s1_sum$q = 16'h0;
     always @(posedge s1_sum$clock) s1_sum$q <= s1_sum$d;
-    initial s1_r$q = 7'h0;
-    always @(posedge s1_r$clock) s1_r$q <= s1_r$d;
+    initial s1_weight$q = 16'h0;
+    always @(posedge s1_weight$clock) s1_weight$q <= s1_weight$d;
     initial s2_valid$q = 1'h0;
     always @(posedge s2_valid$clock) s2_valid$q <= s2_valid$d;
     initial s2_in_range$q = 1'h0;
@@ -9155,7 +9180,7 @@ module perch_lane_hi(clock,inner_now,outer_now,bin,in_valid_range,read_data,shif
         s1_in_range$clock = clock;
         s1_cell$clock = clock;
         s1_sum$clock = clock;
-        s1_r$clock = clock;
+        s1_weight$clock = clock;
         s2_valid$clock = clock;
         s2_in_range$clock = clock;
         s2_cell$clock = clock;
@@ -9166,7 +9191,7 @@ module perch_lane_hi(clock,inner_now,outer_now,bin,in_valid_range,read_data,shif
         s1_in_range$d = s1_in_range$q;
         s1_cell$d = s1_cell$q;
         s1_sum$d = s1_sum$q;
-        s1_r$d = s1_r$q;
+        s1_weight$d = s1_weight$q;
         s2_valid$d = s2_valid$q;
         s2_in_range$d = s2_in_range$q;
         s2_cell$d = s2_cell$q;
@@ -9180,16 +9205,17 @@ module perch_lane_hi(clock,inner_now,outer_now,bin,in_valid_range,read_data,shif
             sum = {4'h0, inner_latch$q} + {4'h0, read_data};
         end
         bin_rho = perch_trunc_10_8(bin);
-        s1_r$d = perch_trunc_8_7(bin_rho - rho_max);
+        abs_rho = perch_trunc_8_7(bin_rho - rho_max);
         if (bin_rho < rho_max) begin
-            s1_r$d = perch_trunc_8_7(rho_max - bin_rho);
+            abs_rho = perch_trunc_8_7(rho_max - bin_rho);
         end
+        weights$address = abs_rho;
+        s1_weight$d = weights$data;
         s1_valid$d = outer_now;
         s1_in_range$d = in_valid_range;
         s1_cell$d = bin | outer_base;
         s1_sum$d = sum;
-        weights$address = s1_r$q;
-        s2_product$d = s1_sum$q * weights$data;
+        s2_product$d = s1_sum$q * s1_weight$q;
         s2_valid$d = s1_valid$q;
         s2_in_range$d = s1_in_range$q;
         s2_cell$d = s1_cell$q;

@@ -100,6 +100,8 @@ impl Targets {
 pub struct Timed {
     pub name: String,
     pub module: String,
+    /// The placer seed of the placement kept.
+    pub seed: u64,
     pub clocks: Vec<ClockTiming>,
     pub paths: Vec<CriticalPath>,
     pub utilisation: Vec<Use>,
@@ -125,6 +127,14 @@ impl Timed {
             .collect()
     }
 
+    /// The least slack over the block's clocks (ns).
+    pub fn worst_slack(&self) -> f64 {
+        self.clocks
+            .iter()
+            .map(ClockTiming::slack_ns)
+            .fold(f64::INFINITY, f64::min)
+    }
+
     fn used(&self, resource: &str) -> u64 {
         self.utilisation
             .iter()
@@ -135,14 +145,16 @@ impl Timed {
 
 /// Place and route `module` of the Verilog file `verilog` (in `dir`) alone
 /// on `board`'s part, its system clock at `targets.system_mhz` and its
-/// camera-clock port (if any) at `targets.camera_mhz`.
+/// camera-clock port (if any) at `targets.camera_mhz`, once per placer seed
+/// of `seeds`: the placement with the most slack stands (one placement's
+/// Fmax moves by several per cent with the names alone).
 pub fn time_module(
     dir: &Path,
     verilog: &str,
     board: &Board,
     block: (&str, &str, Option<&str>),
     targets: Targets,
-    seed: u64,
+    seeds: std::ops::RangeInclusive<u64>,
 ) -> Result<Timed> {
     let (name, module, camera_clock) = block;
     let json = format!("{module}.json");
@@ -155,11 +167,34 @@ pub fn time_module(
         format!("FREQUENCY PORT \"{port}\" {:.6} MHz;\n", targets.camera_mhz)
     });
     std::fs::write(dir.join(&lpf), lines)?;
-    let report = format!("{module}.report.json");
+    let mut best: Option<Timed> = None;
+    for seed in seeds {
+        let t = place(dir, board, block, targets, seed)?;
+        if best
+            .as_ref()
+            .map_or(true, |b| t.worst_slack() > b.worst_slack())
+        {
+            best = Some(t);
+        }
+    }
+    best.ok_or_else(|| anyhow!("{name}: no placer seed given"))
+}
+
+/// One placement of `block`'s synthesized module (`time_module`'s files).
+fn place(
+    dir: &Path,
+    board: &Board,
+    block: (&str, &str, Option<&str>),
+    targets: Targets,
+    seed: u64,
+) -> Result<Timed> {
+    let (name, module, camera_clock) = block;
     let device = trellis::device_flag(&board.part)
         .ok_or_else(|| anyhow!("board `{}`: {} is not an ECP5 part", board.name, board.part))?;
-    let (freq, seed) = (format!("{}", targets.system_mhz), seed.to_string());
-    let log = format!("{module}.nextpnr.log");
+    let (json, lpf) = (format!("{module}.json"), format!("{module}.lpf"));
+    let report = format!("{module}.seed{seed}.report.json");
+    let log = format!("{module}.seed{seed}.nextpnr.log");
+    let (freq, seed_arg) = (format!("{}", targets.system_mhz), seed.to_string());
     let args = [
         device,
         "--package",
@@ -173,7 +208,7 @@ pub fn time_module(
         "--freq",
         &freq,
         "--seed",
-        &seed,
+        &seed_arg,
         "--report",
         &report,
         "--lpf-allow-unconstrained",
@@ -185,7 +220,7 @@ pub fn time_module(
         &log,
     ];
     run_tool(dir, "nextpnr-ecp5", &args)
-        .with_context(|| format!("placing and routing {name} ({module})"))?;
+        .with_context(|| format!("placing and routing {name} ({module}), seed {seed}"))?;
     let text = std::fs::read_to_string(dir.join(&report))
         .with_context(|| format!("nextpnr wrote no report for {module}"))?;
     let (utilisation, clocks, paths) = build::parse_nextpnr_report(&text)?;
@@ -200,6 +235,7 @@ pub fn time_module(
     Ok(Timed {
         name: name.to_string(),
         module: module.to_string(),
+        seed,
         clocks,
         paths,
         utilisation,
@@ -235,7 +271,7 @@ pub fn time_blocks(
     params: &Params,
     board: &Board,
     only: &[String],
-    seed: u64,
+    seeds: u64,
 ) -> Result<Vec<Timed>> {
     let verilog = crate::verilog::emit(params);
     std::fs::write(dir.join("perch_top.v"), &verilog)?;
@@ -267,7 +303,7 @@ pub fn time_blocks(
             board,
             block,
             targets,
-            seed,
+            1..=seeds,
         )?);
     }
     Ok(out)
@@ -275,20 +311,20 @@ pub fn time_blocks(
 
 /// The table `perch timing` prints: a line per block and clock, each
 /// clock's critical path under it.
-pub fn table(timed: &[Timed], board: &Board, targets: Targets, seed: u64) -> String {
+pub fn table(timed: &[Timed], board: &Board, targets: Targets, seeds: u64) -> String {
     let mut out = format!(
-        "perch timing: each block placed and routed alone on the {}-{} {} (nextpnr-ecp5, seed {seed}), \
-         the system clock asked at {:.2} MHz, the camera's at {:.2} MHz\n\n",
+        "perch timing: each block placed and routed alone on the {}-{} {} (nextpnr-ecp5, the best of \
+         placer seeds 1..={seeds}), the system clock asked at {:.2} MHz, the camera's at {:.2} MHz\n\n",
         board.part, board.speed, board.package, targets.system_mhz, targets.camera_mhz
     );
     out += &format!(
-        "{:<22} {:<16} {:<10} {:>9} {:>9} {:>10} {:>6} {:>6}  verdict\n",
-        "block", "module", "clock", "Fmax MHz", "asked", "slack ns", "LUT4", "FF"
+        "{:<22} {:<16} {:<10} {:>9} {:>9} {:>10} {:>6} {:>6} {:>4}  verdict\n",
+        "block", "module", "clock", "Fmax MHz", "asked", "slack ns", "LUT4", "FF", "seed"
     );
     for t in timed {
         for c in &t.clocks {
             out += &format!(
-                "{:<22} {:<16} {:<10} {:>9.2} {:>9.2} {:>+10.2} {:>6} {:>6}  {}\n",
+                "{:<22} {:<16} {:<10} {:>9.2} {:>9.2} {:>+10.2} {:>6} {:>6} {:>4}  {}\n",
                 t.name,
                 t.module,
                 c.clock,
@@ -297,6 +333,7 @@ pub fn table(timed: &[Timed], board: &Board, targets: Targets, seed: u64) -> Str
                 c.slack_ns(),
                 t.used("TRELLIS_COMB"),
                 t.used("TRELLIS_FF"),
+                t.seed,
                 if c.meets() { "met" } else { "TOO SLOW" }
             );
             if let Some(p) = t.paths.iter().find(|p| p.clock == c.clock) {
@@ -317,7 +354,8 @@ pub struct Request<'a> {
     pub out: &'a Path,
     /// Only these of `BLOCKS` (by name); all when empty.
     pub only: &'a [String],
-    pub seed: u64,
+    /// Placer seeds 1..=`seeds` each, the best kept.
+    pub seeds: u64,
     /// One module of the user's own Verilog instead of the chip's blocks.
     pub module: Option<(&'a Path, &'a str)>,
 }
@@ -340,12 +378,17 @@ pub fn run(params: &Params, req: &Request) -> Result<bool> {
             std::fs::write(req.out.join("user.v"), text)?;
             let block = (module, module, None);
             vec![time_module(
-                req.out, "user.v", req.board, block, targets, req.seed,
+                req.out,
+                "user.v",
+                req.board,
+                block,
+                targets,
+                1..=req.seeds,
             )?]
         }
-        None => time_blocks(req.out, params, req.board, req.only, req.seed)?,
+        None => time_blocks(req.out, params, req.board, req.only, req.seeds)?,
     };
-    let text = table(&timed, req.board, targets, req.seed);
+    let text = table(&timed, req.board, targets, req.seeds);
     print!("{text}");
     std::fs::write(req.out.join("timing.txt"), &text)?;
     let failures: Vec<String> = timed.iter().flat_map(Timed::failures).collect();

@@ -84,9 +84,10 @@ enum Command {
         /// Where the tools' files and logs and `timing.txt` go.
         #[arg(long, value_name = "DIR", default_value = "build/timing")]
         out: PathBuf,
-        /// nextpnr's placer seed.
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
+        /// Place each block with placer seeds 1..=N and keep the best (one
+        /// placement's Fmax moves by several per cent with the names alone).
+        #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u64).range(1..=16))]
+        seeds: u64,
         /// Time module --module of this Verilog file instead of the chip's blocks.
         #[arg(
             long,
@@ -216,7 +217,7 @@ fn run(cli: Cli) -> Result<bool> {
             boards,
             blocks,
             out,
-            seed,
+            seeds,
             verilog,
             module,
         } => {
@@ -228,7 +229,7 @@ fn run(cli: Cli) -> Result<bool> {
                 board: &board,
                 out: &out,
                 only: &blocks,
-                seed,
+                seeds,
                 module: verilog.as_deref().zip(module.as_deref()),
             };
             perch::block_timing::run(&load_params(cfg)?, &request)

@@ -5,10 +5,11 @@
 //! arrives forms combined = inner + outer (inner > T_in) or 0, weighted by
 //! the bin's chord weight (`Params::chord_weight`: 1 unless
 //! `extract.chord_normalize`) and held at the word's top value, and writes it
-//! into the outer cell two clocks later (sum, then product: one carry chain
-//! or one multiplier a stage). The inner cell keeps its vote for the
-//! whole-shape check. The lane keeps the maximum combined vote of the bins
-//! inside |ρ| ≤ R_v over all the slices it scans.
+//! into the outer cell two clocks later (the sum and the weight, then the
+//! product: one carry chain and a table, or one multiplier, a stage). The
+//! inner cell keeps its vote for the whole-shape check. The lane keeps the
+//! maximum combined vote of the bins inside |ρ| ≤ R_v over all the slices
+//! it scans.
 //!
 //! `shift_en` loads `shift_in` into the maximum (the front half loads 0 at the
 //! start of a scan). Clearing is not the lanes' job: the front half clears
@@ -53,13 +54,17 @@ pub struct AddSuppressLane {
     s1_in_range: DFF<Bit>,
     s1_cell: DFF<Bits<SLICE_ADDR_BITS>>,
     s1_sum: DFF<Bits<16>>,
-    s1_r: DFF<Bits<WEIGHT_ADDR_BITS>>,
+    /// The bin's chord weight, looked up in stage 1 so that stage 2's
+    /// multiplier starts at a register (the table into the multiplier was
+    /// the lanes' longest path).
+    s1_weight: DFF<Bits<16>>,
     s2_valid: DFF<Bit>,
     s2_in_range: DFF<Bit>,
     s2_cell: DFF<Bits<SLICE_ADDR_BITS>>,
     s2_product: DFF<Bits<32>>,
     sum: Signal<Local, Bits<16>>,
     bin_rho: Signal<Local, Bits<BIN_BITS>>,
+    abs_rho: Signal<Local, Bits<WEIGHT_ADDR_BITS>>,
     weighted: Signal<Local, Bits<32>>,
     combined: Signal<Local, Bits<COUNT_BITS>>,
     weights: ROM<Bits<16>, WEIGHT_ADDR_BITS>,
@@ -101,13 +106,14 @@ impl AddSuppressLane {
             s1_in_range: Default::default(),
             s1_cell: Default::default(),
             s1_sum: Default::default(),
-            s1_r: Default::default(),
+            s1_weight: Default::default(),
             s2_valid: Default::default(),
             s2_in_range: Default::default(),
             s2_cell: Default::default(),
             s2_product: Default::default(),
             sum: Default::default(),
             bin_rho: Default::default(),
+            abs_rho: Default::default(),
             weighted: Default::default(),
             combined: Default::default(),
             weights: ROM::<Bits<16>, WEIGHT_ADDR_BITS>::from(weights),
@@ -132,7 +138,7 @@ impl Logic for AddSuppressLane {
             s1_in_range,
             s1_cell,
             s1_sum,
-            s1_r,
+            s1_weight,
             s2_valid,
             s2_in_range,
             s2_cell,
@@ -143,27 +149,29 @@ impl Logic for AddSuppressLane {
         }
         self.inner_vote.next = self.inner_latch.q.val();
 
-        // Stage 1: inner + outer where the inner vote passes T_in; |ρ| of the bin.
+        // Stage 1: inner + outer where the inner vote passes T_in; the
+        // weight of the bin's |ρ|.
         self.sum.next = 0.into();
         if self.inner_latch.q.val() > self.t_in.val() {
             self.sum.next = bit_cast::<16, COUNT_BITS>(self.inner_latch.q.val())
                 + bit_cast::<16, COUNT_BITS>(self.read_data.val());
         }
         self.bin_rho.next = bit_cast::<BIN_BITS, SLICE_ADDR_BITS>(self.bin.val());
-        self.s1_r.d.next =
+        self.abs_rho.next =
             bit_cast::<WEIGHT_ADDR_BITS, BIN_BITS>(self.bin_rho.val() - self.rho_max.val());
         if self.bin_rho.val() < self.rho_max.val() {
-            self.s1_r.d.next =
+            self.abs_rho.next =
                 bit_cast::<WEIGHT_ADDR_BITS, BIN_BITS>(self.rho_max.val() - self.bin_rho.val());
         }
+        self.weights.address.next = self.abs_rho.val();
+        self.s1_weight.d.next = self.weights.data.val();
         self.s1_valid.d.next = self.outer_now.val();
         self.s1_in_range.d.next = self.in_valid_range.val();
         self.s1_cell.d.next = self.bin.val() | self.outer_base.val();
         self.s1_sum.d.next = self.sum.val();
 
         // Stage 2: the weighted sum.
-        self.weights.address.next = self.s1_r.q.val();
-        self.s2_product.d.next = self.s1_sum.q.val() * self.weights.data.val();
+        self.s2_product.d.next = self.s1_sum.q.val() * self.s1_weight.q.val();
         self.s2_valid.d.next = self.s1_valid.q.val();
         self.s2_in_range.d.next = self.s1_in_range.q.val();
         self.s2_cell.d.next = self.s1_cell.q.val();

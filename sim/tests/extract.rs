@@ -328,13 +328,16 @@ fn the_global_rules_are_the_models_over_a_frames_rows() {
             let replaces = model.count == 1 && model != before;
             joined += joins as usize;
             replaced += replaces as usize;
-            b.take.next = true;
+            // The row's winner holds for a clock before `take`, as in the
+            // extractor (the drain before RowEnd).
             b.row_n.next = bits16(n);
             b.loc_len.next = (local.length() as u64).to_bits();
             b.loc_tip.next = (local.tip as u64).to_bits();
             b.loc_c2.next = bits16(local.centre2 as i64);
             b.loc_abs.next = (local.centre2.unsigned_abs() as u64).to_bits();
             b.blunt_ok.next = blunt_ok;
+            tick(&mut b, |b| &mut b.clock);
+            b.take.next = true;
             settle(&mut b);
             // The blunt product is made again for a new object or a longer blunt tip.
             let grew = replaces || joins && model.length > before.length;

@@ -13,6 +13,11 @@ use rust_hdl::prelude::*;
 /// centre), replaces it. `grew` is high on the clock the global length
 /// changes (the blunt test's product must be made again). `clear` forgets
 /// the object (a new frame).
+///
+/// The comparisons with the object are registered a clock ahead of `take`
+/// (its inputs hold for the clock before it: the row's winner is final by
+/// then, the object changes only at a `take` or `clear`), so the sums'
+/// multiplexers start from registers; `blunt_ok` is already a register.
 #[derive(LogicBlock)]
 pub struct GlobalRules {
     pub clock: Signal<In, Clock>,
@@ -38,6 +43,12 @@ pub struct GlobalRules {
     sum_c2_r: DFF<Bits<32>>,
     count_r: DFF<Bits<BANK_ADDR_BITS>>,
     prev: DFF<Bits<16>>,
+    /// An object exists, the row has its tip and follows its last row.
+    continues: DFF<Bit>,
+    /// The row is longer than the object.
+    longer: DFF<Bit>,
+    /// Longer, or as long and nearer the centre: it replaces the object.
+    replaces: DFF<Bit>,
     row_n32: Signal<Local, Bits<32>>,
     loc_c2_32: Signal<Local, Bits<32>>,
     /// `grew` as it is decided (the output is assigned once).
@@ -71,6 +82,9 @@ impl Default for GlobalRules {
             sum_c2_r: Default::default(),
             count_r: Default::default(),
             prev: Default::default(),
+            continues: Default::default(),
+            longer: Default::default(),
+            replaces: Default::default(),
             row_n32: Default::default(),
             loc_c2_32: Default::default(),
             grows: Default::default(),
@@ -83,7 +97,17 @@ impl Default for GlobalRules {
 impl Logic for GlobalRules {
     #[hdl_gen]
     fn update(&mut self) {
-        dff_setup!(self, clock, g_len, g_tip, g_abs, sum_n_r, sum_c2_r, count_r, prev);
+        dff_setup!(
+            self, clock, g_len, g_tip, g_abs, sum_n_r, sum_c2_r, count_r, prev, continues, longer,
+            replaces
+        );
+        self.continues.d.next = self.count_r.q.val().any()
+            & (self.loc_tip.val() == self.g_tip.q.val())
+            & (self.prev.q.val() == self.row_n.val() - 1);
+        self.longer.d.next = self.loc_len.val() > self.g_len.q.val();
+        self.replaces.d.next = (self.loc_len.val() > self.g_len.q.val())
+            | ((self.loc_len.val() == self.g_len.q.val())
+                & (self.loc_abs.val() < self.g_abs.q.val()));
         // The row's index and centre sign-extended to the sums' width.
         self.row_n32.next = bit_cast::<32, 16>(self.row_n.val());
         if (self.row_n.val() & self.sign16.val()).any() {
@@ -95,13 +119,9 @@ impl Logic for GlobalRules {
         }
         self.grows.next = false;
         if self.take.val() {
-            if self.count_r.q.val().any()
-                & (self.loc_tip.val() == self.g_tip.q.val())
-                & (self.prev.q.val() == self.row_n.val() - 1)
-                & self.blunt_ok.val()
-            {
+            if self.continues.q.val() & self.blunt_ok.val() {
                 // Blunt tip: this row joins the average.
-                if self.loc_len.val() > self.g_len.q.val() {
+                if self.longer.q.val() {
                     self.g_len.d.next = self.loc_len.val();
                     self.grows.next = true;
                 }
@@ -109,10 +129,7 @@ impl Logic for GlobalRules {
                 self.sum_c2_r.d.next = self.sum_c2_r.q.val() + self.loc_c2_32.val();
                 self.count_r.d.next = self.count_r.q.val() + 1;
                 self.prev.d.next = self.row_n.val();
-            } else if (self.loc_len.val() > self.g_len.q.val())
-                | ((self.loc_len.val() == self.g_len.q.val())
-                    & (self.loc_abs.val() < self.g_abs.q.val()))
-            {
+            } else if self.replaces.q.val() {
                 // A new global object.
                 self.g_len.d.next = self.loc_len.val();
                 self.g_tip.d.next = self.loc_tip.val();
