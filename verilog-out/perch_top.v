@@ -2899,9 +2899,9 @@ module perch_rules(clock,clear,take,row_n,loc_len,loc_tip,loc_c2,loc_abs,blunt_o
     reg  [8:0] count_r$d /*verilator isolate_assignments*/;
     reg  [8:0] count_r$q;
     reg  count_r$clock /*verilator isolate_assignments*/;
-    reg  [15:0] prev$d /*verilator isolate_assignments*/;
-    reg  [15:0] prev$q;
-    reg  prev$clock /*verilator isolate_assignments*/;
+    reg  [15:0] after$d /*verilator isolate_assignments*/;
+    reg  [15:0] after$q;
+    reg  after$clock /*verilator isolate_assignments*/;
     reg  continues$d /*verilator isolate_assignments*/;
     reg  continues$q;
     reg  continues$clock /*verilator isolate_assignments*/;
@@ -2930,8 +2930,8 @@ module perch_rules(clock,clear,take,row_n,loc_len,loc_tip,loc_c2,loc_abs,blunt_o
     always @(posedge sum_c2_r$clock) sum_c2_r$q <= sum_c2_r$d;
     initial count_r$q = 9'h0;
     always @(posedge count_r$clock) count_r$q <= count_r$d;
-    initial prev$q = 16'h0;
-    always @(posedge prev$clock) prev$q <= prev$d;
+    initial after$q = 16'h0;
+    always @(posedge after$clock) after$q <= after$d;
     initial continues$q = 1'h0;
     always @(posedge continues$clock) continues$q <= continues$d;
     initial longer$q = 1'h0;
@@ -2947,7 +2947,7 @@ module perch_rules(clock,clear,take,row_n,loc_len,loc_tip,loc_c2,loc_abs,blunt_o
         sum_n_r$clock = clock;
         sum_c2_r$clock = clock;
         count_r$clock = clock;
-        prev$clock = clock;
+        after$clock = clock;
         continues$clock = clock;
         longer$clock = clock;
         replaces$clock = clock;
@@ -2957,11 +2957,11 @@ module perch_rules(clock,clear,take,row_n,loc_len,loc_tip,loc_c2,loc_abs,blunt_o
         sum_n_r$d = sum_n_r$q;
         sum_c2_r$d = sum_c2_r$q;
         count_r$d = count_r$q;
-        prev$d = prev$q;
+        after$d = after$q;
         continues$d = continues$q;
         longer$d = longer$q;
         replaces$d = replaces$q;
-        continues$d = |count_r$q & (loc_tip == g_tip$q) & (prev$q == row_n - 16'h1);
+        continues$d = |count_r$q & (loc_tip == g_tip$q) & (after$q == row_n);
         longer$d = loc_len > g_len$q;
         replaces$d = (loc_len > g_len$q) | ((loc_len == g_len$q) & (loc_abs < g_abs$q));
         row_n32 = {16'h0, row_n};
@@ -2982,7 +2982,7 @@ module perch_rules(clock,clear,take,row_n,loc_len,loc_tip,loc_c2,loc_abs,blunt_o
                 sum_n_r$d = sum_n_r$q + row_n32;
                 sum_c2_r$d = sum_c2_r$q + loc_c2_32;
                 count_r$d = count_r$q + 9'h1;
-                prev$d = row_n;
+                after$d = row_n + 16'h1;
             end
             else if (replaces$q) begin
                 g_len$d = loc_len;
@@ -2992,7 +2992,7 @@ module perch_rules(clock,clear,take,row_n,loc_len,loc_tip,loc_c2,loc_abs,blunt_o
                 sum_n_r$d = row_n32;
                 sum_c2_r$d = loc_c2_32;
                 count_r$d = 9'h1;
-                prev$d = row_n;
+                after$d = row_n + 16'h1;
             end
         end
         if (clear) begin
@@ -9097,6 +9097,12 @@ module perch_lane_hi(clock,inner_now,outer_now,bin,in_valid_range,read_data,shif
     reg  [31:0] s2_product$d /*verilator isolate_assignments*/;
     reg  [31:0] s2_product$q;
     reg  s2_product$clock /*verilator isolate_assignments*/;
+    reg  s3_counts$d /*verilator isolate_assignments*/;
+    reg  s3_counts$q;
+    reg  s3_counts$clock /*verilator isolate_assignments*/;
+    reg  [11:0] s3_combined$d /*verilator isolate_assignments*/;
+    reg  [11:0] s3_combined$q;
+    reg  s3_combined$clock /*verilator isolate_assignments*/;
     reg  [6:0] weights$address /*verilator isolate_assignments*/;
     wire  [15:0] weights$data;
 
@@ -9130,6 +9136,10 @@ module perch_lane_hi(clock,inner_now,outer_now,bin,in_valid_range,read_data,shif
     always @(posedge s2_cell$clock) s2_cell$q <= s2_cell$d;
     initial s2_product$q = 32'h0;
     always @(posedge s2_product$clock) s2_product$q <= s2_product$d;
+    initial s3_counts$q = 1'h0;
+    always @(posedge s3_counts$clock) s3_counts$q <= s3_counts$d;
+    initial s3_combined$q = 12'h0;
+    always @(posedge s3_combined$clock) s3_combined$q <= s3_combined$d;
     perch_weights weights(
         .address(weights$address),
         .data(weights$data)
@@ -9185,6 +9195,8 @@ module perch_lane_hi(clock,inner_now,outer_now,bin,in_valid_range,read_data,shif
         s2_in_range$clock = clock;
         s2_cell$clock = clock;
         s2_product$clock = clock;
+        s3_counts$clock = clock;
+        s3_combined$clock = clock;
         inner_latch$d = inner_latch$q;
         lane_max$d = lane_max$q;
         s1_valid$d = s1_valid$q;
@@ -9196,6 +9208,8 @@ module perch_lane_hi(clock,inner_now,outer_now,bin,in_valid_range,read_data,shif
         s2_in_range$d = s2_in_range$q;
         s2_cell$d = s2_cell$q;
         s2_product$d = s2_product$q;
+        s3_counts$d = s3_counts$q;
+        s3_combined$d = s3_combined$q;
         if (inner_now) begin
             inner_latch$d = read_data;
         end
@@ -9227,11 +9241,13 @@ module perch_lane_hi(clock,inner_now,outer_now,bin,in_valid_range,read_data,shif
         write_en = s2_valid$q;
         write_addr = s2_cell$q;
         write_data = combined;
+        s3_counts$d = s2_valid$q & s2_in_range$q;
+        s3_combined$d = combined;
         if (shift_en) begin
             lane_max$d = shift_in;
         end
-        else if (s2_valid$q & s2_in_range$q & (combined > lane_max$q)) begin
-            lane_max$d = combined;
+        else if (s3_counts$q & (s3_combined$q > lane_max$q)) begin
+            lane_max$d = s3_combined$q;
         end
         max_vote = lane_max$q;
     end
@@ -11119,7 +11135,7 @@ module perch_sequencer(clock,reset,abort,accept,pix_sof,pix_eof,release_banks,ph
     // Constant declarations
     localparam  drain_last = 16'h6b;
     localparam  scan_reads = 16'h1fe;
-    localparam  scan_last = 16'h203;
+    localparam  scan_last = 16'h204;
     localparam  last_slot = 10'b110010;
     localparam  lower_count = 10'b110011;
     localparam  clear_last = 16'h3fb;

@@ -11,12 +11,7 @@ use perch::block_timing::BLOCKS;
 /// reached when this list was written (the best of seeds 1 and 2):
 /// pipelining them to 115 MHz is the rest of the work towards 100 MHz on
 /// the chip.
-const NOT_YET: [(&str, f64); 4] = [
-    ("yaw control", 112.80),
-    ("extractor", 108.83),
-    ("Otsu's unit", 103.91),
-    ("front half: lanes", 109.11),
-];
+const NOT_YET: [(&str, f64); 2] = [("yaw control", 112.80), ("Otsu's unit", 103.91)];
 
 /// nextpnr's placement moves with any change to the emitted names (one
 /// placement of the yaw control by 6 % with its logic unchanged; the best

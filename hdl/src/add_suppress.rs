@@ -23,6 +23,11 @@ use rust_hdl::prelude::*;
 /// Clocks from a bin's outer vote to the lane's write of its combined value.
 pub const LANE_LATENCY: u64 = 2;
 
+/// Clocks from a bin's outer vote to the lane's maximum holding it: the
+/// comparison with the maximum takes a stage of its own after the write's
+/// (the product's held value into the comparison was the lanes' longest path).
+pub const MAX_LATENCY: u64 = LANE_LATENCY + 1;
+
 /// Address bits of the chord-weight table (|ρ| in bins, below 2^7 = 128).
 const WEIGHT_ADDR_BITS: usize = BIN_BITS - 1;
 
@@ -62,6 +67,9 @@ pub struct AddSuppressLane {
     s2_in_range: DFF<Bit>,
     s2_cell: DFF<Bits<SLICE_ADDR_BITS>>,
     s2_product: DFF<Bits<32>>,
+    /// The written value and whether it counts for the maximum, a clock later.
+    s3_counts: DFF<Bit>,
+    s3_combined: DFF<Bits<COUNT_BITS>>,
     sum: Signal<Local, Bits<16>>,
     bin_rho: Signal<Local, Bits<BIN_BITS>>,
     abs_rho: Signal<Local, Bits<WEIGHT_ADDR_BITS>>,
@@ -111,6 +119,8 @@ impl AddSuppressLane {
             s2_in_range: Default::default(),
             s2_cell: Default::default(),
             s2_product: Default::default(),
+            s3_counts: Default::default(),
+            s3_combined: Default::default(),
             sum: Default::default(),
             bin_rho: Default::default(),
             abs_rho: Default::default(),
@@ -142,7 +152,9 @@ impl Logic for AddSuppressLane {
             s2_valid,
             s2_in_range,
             s2_cell,
-            s2_product
+            s2_product,
+            s3_counts,
+            s3_combined
         );
         if self.inner_now.val() {
             self.inner_latch.d.next = self.read_data.val();
@@ -186,13 +198,13 @@ impl Logic for AddSuppressLane {
         self.write_addr.next = self.s2_cell.q.val();
         self.write_data.next = self.combined.val();
 
+        // Stage 3: the maximum of the values written within |ρ| ≤ R_v.
+        self.s3_counts.d.next = self.s2_valid.q.val() & self.s2_in_range.q.val();
+        self.s3_combined.d.next = self.combined.val();
         if self.shift_en.val() {
             self.lane_max.d.next = self.shift_in.val();
-        } else if self.s2_valid.q.val()
-            & self.s2_in_range.q.val()
-            & (self.combined.val() > self.lane_max.q.val())
-        {
-            self.lane_max.d.next = self.combined.val();
+        } else if self.s3_counts.q.val() & (self.s3_combined.q.val() > self.lane_max.q.val()) {
+            self.lane_max.d.next = self.s3_combined.q.val();
         }
         self.max_vote.next = self.lane_max.q.val();
     }

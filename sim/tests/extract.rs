@@ -186,7 +186,7 @@ fn detected_runs(p: &Params, rows: [&[bool]; 3]) -> Vec<(i32, i32)> {
     tick(&mut b, |b| &mut b.clock);
     b.clear.next = false;
     let mut runs = Vec::new();
-    let mut record = |b: &mut RunDetector, runs: &mut Vec<(i32, i32)>| {
+    let record = |b: &mut RunDetector, runs: &mut Vec<(i32, i32)>| {
         settle(b);
         if b.cand.val() {
             runs.push((

@@ -42,7 +42,9 @@ pub struct GlobalRules {
     sum_n_r: DFF<Bits<32>>,
     sum_c2_r: DFF<Bits<32>>,
     count_r: DFF<Bits<BANK_ADDR_BITS>>,
-    prev: DFF<Bits<16>>,
+    /// The row after the object's last averaged one (kept one ahead, so the
+    /// comparison takes no subtraction).
+    after: DFF<Bits<16>>,
     /// An object exists, the row has its tip and follows its last row.
     continues: DFF<Bit>,
     /// The row is longer than the object.
@@ -81,7 +83,7 @@ impl Default for GlobalRules {
             sum_n_r: Default::default(),
             sum_c2_r: Default::default(),
             count_r: Default::default(),
-            prev: Default::default(),
+            after: Default::default(),
             continues: Default::default(),
             longer: Default::default(),
             replaces: Default::default(),
@@ -98,12 +100,12 @@ impl Logic for GlobalRules {
     #[hdl_gen]
     fn update(&mut self) {
         dff_setup!(
-            self, clock, g_len, g_tip, g_abs, sum_n_r, sum_c2_r, count_r, prev, continues, longer,
+            self, clock, g_len, g_tip, g_abs, sum_n_r, sum_c2_r, count_r, after, continues, longer,
             replaces
         );
         self.continues.d.next = self.count_r.q.val().any()
             & (self.loc_tip.val() == self.g_tip.q.val())
-            & (self.prev.q.val() == self.row_n.val() - 1);
+            & (self.after.q.val() == self.row_n.val());
         self.longer.d.next = self.loc_len.val() > self.g_len.q.val();
         self.replaces.d.next = (self.loc_len.val() > self.g_len.q.val())
             | ((self.loc_len.val() == self.g_len.q.val())
@@ -128,7 +130,7 @@ impl Logic for GlobalRules {
                 self.sum_n_r.d.next = self.sum_n_r.q.val() + self.row_n32.val();
                 self.sum_c2_r.d.next = self.sum_c2_r.q.val() + self.loc_c2_32.val();
                 self.count_r.d.next = self.count_r.q.val() + 1;
-                self.prev.d.next = self.row_n.val();
+                self.after.d.next = self.row_n.val() + 1;
             } else if self.replaces.q.val() {
                 // A new global object.
                 self.g_len.d.next = self.loc_len.val();
@@ -138,7 +140,7 @@ impl Logic for GlobalRules {
                 self.sum_n_r.d.next = self.row_n32.val();
                 self.sum_c2_r.d.next = self.loc_c2_32.val();
                 self.count_r.d.next = 1.into();
-                self.prev.d.next = self.row_n.val();
+                self.after.d.next = self.row_n.val() + 1;
             }
         }
         if self.clear.val() {

@@ -34,7 +34,7 @@ pub mod addresses;
 pub mod lanes;
 pub mod sequencer;
 
-use crate::add_suppress::LANE_LATENCY;
+use crate::add_suppress::MAX_LATENCY;
 use crate::binarize::Binarizer;
 use crate::layout::{BANK_ADDR_BITS, COUNT_BITS, INNER_COUNT_BITS};
 use crate::otsu::Otsu;
@@ -82,9 +82,9 @@ impl PhaseLengths {
 
 /// Clocks one lane spends on one angle of a slice: 2·bins reads (inner and
 /// outer cell of each bin), the slice's read latency, and the lane's
-/// pipeline to its last write-back.
+/// pipeline to its last write-back and its maximum.
 pub fn scan_period(p: &Params) -> u64 {
-    2 * p.rho_bins() as u64 + READ_LATENCY + 2 + LANE_LATENCY
+    2 * p.rho_bins() as u64 + READ_LATENCY + 2 + MAX_LATENCY
 }
 
 /// Clocks from the extraction port's address to its `ext_data`: the
