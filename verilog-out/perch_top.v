@@ -8770,6 +8770,9 @@ module perch_inner_cover(clock,counting,object,inner,latch,trusted,inner_objects
     localparam  cover_limit = 16'h3f58;
 
     // Stub signals
+    reg  hit$d /*verilator isolate_assignments*/;
+    reg  hit$q;
+    reg  hit$clock /*verilator isolate_assignments*/;
     reg  [15:0] count$d /*verilator isolate_assignments*/;
     reg  [15:0] count$q;
     reg  count$clock /*verilator isolate_assignments*/;
@@ -8781,6 +8784,8 @@ module perch_inner_cover(clock,counting,object,inner,latch,trusted,inner_objects
     reg  refusal_r$clock /*verilator isolate_assignments*/;
 
     // Sub module instances
+    initial hit$q = 1'h0;
+    always @(posedge hit$clock) hit$q <= hit$d;
     initial count$q = 16'h0;
     always @(posedge count$clock) count$q <= count$d;
     initial objects_r$q = 16'h0;
@@ -8790,13 +8795,16 @@ module perch_inner_cover(clock,counting,object,inner,latch,trusted,inner_objects
 
     // Update code
     always @(*) begin
+        hit$clock = clock;
         count$clock = clock;
         objects_r$clock = clock;
         refusal_r$clock = clock;
+        hit$d = hit$q;
         count$d = count$q;
         objects_r$d = objects_r$q;
         refusal_r$d = refusal_r$q;
-        if (counting & object & inner) begin
+        hit$d = counting & object & inner;
+        if (hit$q) begin
             count$d = count$q + 16'h1;
         end
         if (latch) begin

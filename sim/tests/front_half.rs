@@ -186,7 +186,9 @@ fn the_inner_cover_counts_inner_object_pixels_and_refuses_as_the_model() {
             b.inner.next = i;
             tick(&mut b, |b| &mut b.clock);
         }
+        // The latch comes after the drain: a clock at least after the last pixel.
         b.counting.next = false;
+        tick(&mut b, |b| &mut b.clock);
         b.trusted.next = trusted;
         b.latch.next = true;
         tick(&mut b, |b| &mut b.clock);

@@ -251,6 +251,10 @@ pub struct InnerCover {
     pub trusted: Signal<In, Bit>,
     pub inner_objects: Signal<Out, Bits<INNER_COUNT_BITS>>,
     pub refusal: Signal<Out, Bits<2>>,
+    /// An object pixel inside the inner circle, counted a clock later (the
+    /// circle's test into the count's carry chain was the chip's longest
+    /// path; the drain before the latch covers the clock).
+    hit: DFF<Bit>,
     count: DFF<Bits<INNER_COUNT_BITS>>,
     objects_r: DFF<Bits<INNER_COUNT_BITS>>,
     refusal_r: DFF<Bits<2>>,
@@ -270,6 +274,7 @@ impl InnerCover {
             trusted: Default::default(),
             inner_objects: Default::default(),
             refusal: Default::default(),
+            hit: Default::default(),
             count: Default::default(),
             objects_r: Default::default(),
             refusal_r: Default::default(),
@@ -281,8 +286,9 @@ impl InnerCover {
 impl Logic for InnerCover {
     #[hdl_gen]
     fn update(&mut self) {
-        dff_setup!(self, clock, count, objects_r, refusal_r);
-        if self.counting.val() & self.object.val() & self.inner.val() {
+        dff_setup!(self, clock, hit, count, objects_r, refusal_r);
+        self.hit.d.next = self.counting.val() & self.object.val() & self.inner.val();
+        if self.hit.q.val() {
             self.count.d.next = self.count.q.val() + 1;
         }
         if self.latch.val() {
