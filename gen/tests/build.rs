@@ -65,9 +65,14 @@ fn the_reduced_chip_builds_a_bitstream_and_a_system_clock_asked_too_fast_fails_b
     // decimal to within a unit in the last place).
     let (ours, theirs) = (
         sys["achieved_mhz"].as_f64().unwrap(),
-        report["fmax"]["$glbnet$sys_clk"]["achieved"].as_f64().unwrap(),
+        report["fmax"]["$glbnet$sys_clk"]["achieved"]
+            .as_f64()
+            .unwrap(),
     );
-    assert!((ours - theirs).abs() <= theirs * 1e-12, "{ours} vs {theirs}");
+    assert!(
+        (ours - theirs).abs() <= theirs * 1e-12,
+        "{ours} vs {theirs}"
+    );
     // The camera clock keeps the board's 25 MHz and closes.
     let cam = clocks.iter().find(|c| c["clock"] == "cam_pclk").unwrap();
     let asked = cam["constraint_mhz"].as_f64().unwrap();
