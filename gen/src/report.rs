@@ -116,8 +116,9 @@ pub struct Capacity {
 /// 10,717 against 15,995 and 9,023 with `binarize.mode = "static"`, where
 /// synthesis removes the unit); its second best split and contrast guard
 /// (issue 35's hybrid threshold) 795 LUTs and 920 flip-flops more (21,080
-/// and 18,025 at the default against 20,285 and 17,105). Issue 23's pipeline registers (the banks'
-/// registered read data, forwarding and write stages, chiefly) add 21 LUTs
+/// and 18,025 at the default against 20,285 and 17,105). Issue 23's
+/// pipeline registers (the banks' registered read data, forwarding and
+/// write stages, chiefly) add 21 LUTs
 /// and 59 flip-flops per slice: 18,242 LUTs and 14,925 flip-flops for the
 /// PID chip in static mode, 19,431 LUTs at the default, against 16,140,
 /// 8,935 and 17,640 before. `gen/tests/report.rs` holds the estimate to
