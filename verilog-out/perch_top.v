@@ -2238,6 +2238,12 @@ module perch_cells(clock,issuing,bin,ext_data,threshold,valid,at_bin,above,here,
     reg  [8:0] i3_cell$d /*verilator isolate_assignments*/;
     reg  [8:0] i3_cell$q;
     reg  i3_cell$clock /*verilator isolate_assignments*/;
+    reg  i4_valid$d /*verilator isolate_assignments*/;
+    reg  i4_valid$q;
+    reg  i4_valid$clock /*verilator isolate_assignments*/;
+    reg  [8:0] i4_cell$d /*verilator isolate_assignments*/;
+    reg  [8:0] i4_cell$q;
+    reg  i4_cell$clock /*verilator isolate_assignments*/;
     reg  d_valid$d /*verilator isolate_assignments*/;
     reg  d_valid$q;
     reg  d_valid$clock /*verilator isolate_assignments*/;
@@ -2271,6 +2277,10 @@ module perch_cells(clock,issuing,bin,ext_data,threshold,valid,at_bin,above,here,
     always @(posedge i3_valid$clock) i3_valid$q <= i3_valid$d;
     initial i3_cell$q = 9'h0;
     always @(posedge i3_cell$clock) i3_cell$q <= i3_cell$d;
+    initial i4_valid$q = 1'h0;
+    always @(posedge i4_valid$clock) i4_valid$q <= i4_valid$d;
+    initial i4_cell$q = 9'h0;
+    always @(posedge i4_cell$clock) i4_cell$q <= i4_cell$d;
     initial d_valid$q = 1'h0;
     always @(posedge d_valid$clock) d_valid$q <= d_valid$d;
     initial d_cell$q = 9'h0;
@@ -2297,6 +2307,8 @@ module perch_cells(clock,issuing,bin,ext_data,threshold,valid,at_bin,above,here,
         i2_cell$clock = clock;
         i3_valid$clock = clock;
         i3_cell$clock = clock;
+        i4_valid$clock = clock;
+        i4_cell$clock = clock;
         d_valid$clock = clock;
         d_cell$clock = clock;
         i_valid$d = i_valid$q;
@@ -2305,6 +2317,8 @@ module perch_cells(clock,issuing,bin,ext_data,threshold,valid,at_bin,above,here,
         i2_cell$d = i2_cell$q;
         i3_valid$d = i3_valid$q;
         i3_cell$d = i3_cell$q;
+        i4_valid$d = i4_valid$q;
+        i4_cell$d = i4_cell$q;
         d_valid$d = d_valid$q;
         d_cell$d = d_cell$q;
         line_buffer$read_clock = clock;
@@ -2315,9 +2329,11 @@ module perch_cells(clock,issuing,bin,ext_data,threshold,valid,at_bin,above,here,
         i2_cell$d = i_cell$q;
         i3_valid$d = i2_valid$q;
         i3_cell$d = i2_cell$q;
-        line_buffer$read_address = perch_trunc_9_8(i3_cell$q);
-        d_valid$d = i3_valid$q;
-        d_cell$d = i3_cell$q;
+        i4_valid$d = i3_valid$q;
+        i4_cell$d = i3_cell$q;
+        line_buffer$read_address = perch_trunc_9_8(i4_cell$q);
+        d_valid$d = i4_valid$q;
+        d_cell$d = i4_cell$q;
         set_below = ext_data >= threshold;
         set_here = line_buffer$read_data[32'h0];
         line_buffer$write_enable = d_valid$q;
@@ -5086,9 +5102,90 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     reg  ext_hi$d /*verilator isolate_assignments*/;
     reg  ext_hi$q;
     reg  ext_hi$clock /*verilator isolate_assignments*/;
+    reg  ext_hi2$d /*verilator isolate_assignments*/;
+    reg  ext_hi2$q;
+    reg  ext_hi2$clock /*verilator isolate_assignments*/;
     reg  [11:0] ext_reg$d /*verilator isolate_assignments*/;
     reg  [11:0] ext_reg$q;
     reg  ext_reg$clock /*verilator isolate_assignments*/;
+    reg  [11:0] group_lo$0$d /*verilator isolate_assignments*/;
+    reg  [11:0] group_lo$0$q;
+    reg  group_lo$0$clock /*verilator isolate_assignments*/;
+    reg  [11:0] group_lo$1$d /*verilator isolate_assignments*/;
+    reg  [11:0] group_lo$1$q;
+    reg  group_lo$1$clock /*verilator isolate_assignments*/;
+    reg  [11:0] group_lo$2$d /*verilator isolate_assignments*/;
+    reg  [11:0] group_lo$2$q;
+    reg  group_lo$2$clock /*verilator isolate_assignments*/;
+    reg  [11:0] group_lo$3$d /*verilator isolate_assignments*/;
+    reg  [11:0] group_lo$3$q;
+    reg  group_lo$3$clock /*verilator isolate_assignments*/;
+    reg  [11:0] group_lo$4$d /*verilator isolate_assignments*/;
+    reg  [11:0] group_lo$4$q;
+    reg  group_lo$4$clock /*verilator isolate_assignments*/;
+    reg  [11:0] group_lo$5$d /*verilator isolate_assignments*/;
+    reg  [11:0] group_lo$5$q;
+    reg  group_lo$5$clock /*verilator isolate_assignments*/;
+    reg  [11:0] group_lo$6$d /*verilator isolate_assignments*/;
+    reg  [11:0] group_lo$6$q;
+    reg  group_lo$6$clock /*verilator isolate_assignments*/;
+    reg  [11:0] group_lo$7$d /*verilator isolate_assignments*/;
+    reg  [11:0] group_lo$7$q;
+    reg  group_lo$7$clock /*verilator isolate_assignments*/;
+    reg  [11:0] group_lo$8$d /*verilator isolate_assignments*/;
+    reg  [11:0] group_lo$8$q;
+    reg  group_lo$8$clock /*verilator isolate_assignments*/;
+    reg  [11:0] group_lo$9$d /*verilator isolate_assignments*/;
+    reg  [11:0] group_lo$9$q;
+    reg  group_lo$9$clock /*verilator isolate_assignments*/;
+    reg  [11:0] group_lo$10$d /*verilator isolate_assignments*/;
+    reg  [11:0] group_lo$10$q;
+    reg  group_lo$10$clock /*verilator isolate_assignments*/;
+    reg  [11:0] group_lo$11$d /*verilator isolate_assignments*/;
+    reg  [11:0] group_lo$11$q;
+    reg  group_lo$11$clock /*verilator isolate_assignments*/;
+    reg  [11:0] group_lo$12$d /*verilator isolate_assignments*/;
+    reg  [11:0] group_lo$12$q;
+    reg  group_lo$12$clock /*verilator isolate_assignments*/;
+    reg  [11:0] group_hi$0$d /*verilator isolate_assignments*/;
+    reg  [11:0] group_hi$0$q;
+    reg  group_hi$0$clock /*verilator isolate_assignments*/;
+    reg  [11:0] group_hi$1$d /*verilator isolate_assignments*/;
+    reg  [11:0] group_hi$1$q;
+    reg  group_hi$1$clock /*verilator isolate_assignments*/;
+    reg  [11:0] group_hi$2$d /*verilator isolate_assignments*/;
+    reg  [11:0] group_hi$2$q;
+    reg  group_hi$2$clock /*verilator isolate_assignments*/;
+    reg  [11:0] group_hi$3$d /*verilator isolate_assignments*/;
+    reg  [11:0] group_hi$3$q;
+    reg  group_hi$3$clock /*verilator isolate_assignments*/;
+    reg  [11:0] group_hi$4$d /*verilator isolate_assignments*/;
+    reg  [11:0] group_hi$4$q;
+    reg  group_hi$4$clock /*verilator isolate_assignments*/;
+    reg  [11:0] group_hi$5$d /*verilator isolate_assignments*/;
+    reg  [11:0] group_hi$5$q;
+    reg  group_hi$5$clock /*verilator isolate_assignments*/;
+    reg  [11:0] group_hi$6$d /*verilator isolate_assignments*/;
+    reg  [11:0] group_hi$6$q;
+    reg  group_hi$6$clock /*verilator isolate_assignments*/;
+    reg  [11:0] group_hi$7$d /*verilator isolate_assignments*/;
+    reg  [11:0] group_hi$7$q;
+    reg  group_hi$7$clock /*verilator isolate_assignments*/;
+    reg  [11:0] group_hi$8$d /*verilator isolate_assignments*/;
+    reg  [11:0] group_hi$8$q;
+    reg  group_hi$8$clock /*verilator isolate_assignments*/;
+    reg  [11:0] group_hi$9$d /*verilator isolate_assignments*/;
+    reg  [11:0] group_hi$9$q;
+    reg  group_hi$9$clock /*verilator isolate_assignments*/;
+    reg  [11:0] group_hi$10$d /*verilator isolate_assignments*/;
+    reg  [11:0] group_hi$10$q;
+    reg  group_hi$10$clock /*verilator isolate_assignments*/;
+    reg  [11:0] group_hi$11$d /*verilator isolate_assignments*/;
+    reg  [11:0] group_hi$11$q;
+    reg  group_hi$11$clock /*verilator isolate_assignments*/;
+    reg  [11:0] group_hi$12$d /*verilator isolate_assignments*/;
+    reg  [11:0] group_hi$12$q;
+    reg  group_hi$12$clock /*verilator isolate_assignments*/;
 
     // Local signals
     reg  can_take /*verilator isolate_assignments*/;
@@ -5097,6 +5194,32 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     reg  clearing /*verilator isolate_assignments*/;
     reg  [11:0] mux_data_lo /*verilator isolate_assignments*/;
     reg  [11:0] mux_data_hi /*verilator isolate_assignments*/;
+    reg  [11:0] group_data_lo$0 /*verilator isolate_assignments*/;
+    reg  [11:0] group_data_lo$1 /*verilator isolate_assignments*/;
+    reg  [11:0] group_data_lo$2 /*verilator isolate_assignments*/;
+    reg  [11:0] group_data_lo$3 /*verilator isolate_assignments*/;
+    reg  [11:0] group_data_lo$4 /*verilator isolate_assignments*/;
+    reg  [11:0] group_data_lo$5 /*verilator isolate_assignments*/;
+    reg  [11:0] group_data_lo$6 /*verilator isolate_assignments*/;
+    reg  [11:0] group_data_lo$7 /*verilator isolate_assignments*/;
+    reg  [11:0] group_data_lo$8 /*verilator isolate_assignments*/;
+    reg  [11:0] group_data_lo$9 /*verilator isolate_assignments*/;
+    reg  [11:0] group_data_lo$10 /*verilator isolate_assignments*/;
+    reg  [11:0] group_data_lo$11 /*verilator isolate_assignments*/;
+    reg  [11:0] group_data_lo$12 /*verilator isolate_assignments*/;
+    reg  [11:0] group_data_hi$0 /*verilator isolate_assignments*/;
+    reg  [11:0] group_data_hi$1 /*verilator isolate_assignments*/;
+    reg  [11:0] group_data_hi$2 /*verilator isolate_assignments*/;
+    reg  [11:0] group_data_hi$3 /*verilator isolate_assignments*/;
+    reg  [11:0] group_data_hi$4 /*verilator isolate_assignments*/;
+    reg  [11:0] group_data_hi$5 /*verilator isolate_assignments*/;
+    reg  [11:0] group_data_hi$6 /*verilator isolate_assignments*/;
+    reg  [11:0] group_data_hi$7 /*verilator isolate_assignments*/;
+    reg  [11:0] group_data_hi$8 /*verilator isolate_assignments*/;
+    reg  [11:0] group_data_hi$9 /*verilator isolate_assignments*/;
+    reg  [11:0] group_data_hi$10 /*verilator isolate_assignments*/;
+    reg  [11:0] group_data_hi$11 /*verilator isolate_assignments*/;
+    reg  [11:0] group_data_hi$12 /*verilator isolate_assignments*/;
 
     // Sub module instances
     perch_binarizer binarizer(
@@ -7029,8 +7152,62 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     always @(posedge mux_hi$clock) mux_hi$q <= mux_hi$d;
     initial ext_hi$q = 1'h0;
     always @(posedge ext_hi$clock) ext_hi$q <= ext_hi$d;
+    initial ext_hi2$q = 1'h0;
+    always @(posedge ext_hi2$clock) ext_hi2$q <= ext_hi2$d;
     initial ext_reg$q = 12'h0;
     always @(posedge ext_reg$clock) ext_reg$q <= ext_reg$d;
+    initial group_lo$0$q = 12'h0;
+    always @(posedge group_lo$0$clock) group_lo$0$q <= group_lo$0$d;
+    initial group_lo$1$q = 12'h0;
+    always @(posedge group_lo$1$clock) group_lo$1$q <= group_lo$1$d;
+    initial group_lo$2$q = 12'h0;
+    always @(posedge group_lo$2$clock) group_lo$2$q <= group_lo$2$d;
+    initial group_lo$3$q = 12'h0;
+    always @(posedge group_lo$3$clock) group_lo$3$q <= group_lo$3$d;
+    initial group_lo$4$q = 12'h0;
+    always @(posedge group_lo$4$clock) group_lo$4$q <= group_lo$4$d;
+    initial group_lo$5$q = 12'h0;
+    always @(posedge group_lo$5$clock) group_lo$5$q <= group_lo$5$d;
+    initial group_lo$6$q = 12'h0;
+    always @(posedge group_lo$6$clock) group_lo$6$q <= group_lo$6$d;
+    initial group_lo$7$q = 12'h0;
+    always @(posedge group_lo$7$clock) group_lo$7$q <= group_lo$7$d;
+    initial group_lo$8$q = 12'h0;
+    always @(posedge group_lo$8$clock) group_lo$8$q <= group_lo$8$d;
+    initial group_lo$9$q = 12'h0;
+    always @(posedge group_lo$9$clock) group_lo$9$q <= group_lo$9$d;
+    initial group_lo$10$q = 12'h0;
+    always @(posedge group_lo$10$clock) group_lo$10$q <= group_lo$10$d;
+    initial group_lo$11$q = 12'h0;
+    always @(posedge group_lo$11$clock) group_lo$11$q <= group_lo$11$d;
+    initial group_lo$12$q = 12'h0;
+    always @(posedge group_lo$12$clock) group_lo$12$q <= group_lo$12$d;
+    initial group_hi$0$q = 12'h0;
+    always @(posedge group_hi$0$clock) group_hi$0$q <= group_hi$0$d;
+    initial group_hi$1$q = 12'h0;
+    always @(posedge group_hi$1$clock) group_hi$1$q <= group_hi$1$d;
+    initial group_hi$2$q = 12'h0;
+    always @(posedge group_hi$2$clock) group_hi$2$q <= group_hi$2$d;
+    initial group_hi$3$q = 12'h0;
+    always @(posedge group_hi$3$clock) group_hi$3$q <= group_hi$3$d;
+    initial group_hi$4$q = 12'h0;
+    always @(posedge group_hi$4$clock) group_hi$4$q <= group_hi$4$d;
+    initial group_hi$5$q = 12'h0;
+    always @(posedge group_hi$5$clock) group_hi$5$q <= group_hi$5$d;
+    initial group_hi$6$q = 12'h0;
+    always @(posedge group_hi$6$clock) group_hi$6$q <= group_hi$6$d;
+    initial group_hi$7$q = 12'h0;
+    always @(posedge group_hi$7$clock) group_hi$7$q <= group_hi$7$d;
+    initial group_hi$8$q = 12'h0;
+    always @(posedge group_hi$8$clock) group_hi$8$q <= group_hi$8$d;
+    initial group_hi$9$q = 12'h0;
+    always @(posedge group_hi$9$clock) group_hi$9$q <= group_hi$9$d;
+    initial group_hi$10$q = 12'h0;
+    always @(posedge group_hi$10$clock) group_hi$10$q <= group_hi$10$d;
+    initial group_hi$11$q = 12'h0;
+    always @(posedge group_hi$11$clock) group_hi$11$q <= group_hi$11$d;
+    initial group_hi$12$q = 12'h0;
+    always @(posedge group_hi$12$clock) group_hi$12$q <= group_hi$12$d;
 
     // Update code
     always @(*) begin
@@ -7039,6 +7216,7 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         mux_lo$clock = clock;
         mux_hi$clock = clock;
         ext_hi$clock = clock;
+        ext_hi2$clock = clock;
         ext_reg$clock = clock;
         lane_in_lo$clock = clock;
         lane_in_hi$clock = clock;
@@ -7049,6 +7227,7 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         mux_lo$d = mux_lo$q;
         mux_hi$d = mux_hi$q;
         ext_hi$d = ext_hi$q;
+        ext_hi2$d = ext_hi2$q;
         ext_reg$d = ext_reg$q;
         lane_in_lo$d = lane_in_lo$q;
         lane_in_hi$d = lane_in_hi$q;
@@ -8219,316 +8398,421 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
             mux_lo$d = sequencer$slot;
             mux_hi$d = sequencer$slot_hi;
         end
-        mux_data_lo = 12'h0;
-        mux_data_hi = 12'h0;
+        group_lo$0$clock = clock;
+        group_hi$0$clock = clock;
+        group_data_lo$0 = 12'h0;
+        group_data_hi$0 = 12'h0;
+        group_lo$1$clock = clock;
+        group_hi$1$clock = clock;
+        group_data_lo$1 = 12'h0;
+        group_data_hi$1 = 12'h0;
+        group_lo$2$clock = clock;
+        group_hi$2$clock = clock;
+        group_data_lo$2 = 12'h0;
+        group_data_hi$2 = 12'h0;
+        group_lo$3$clock = clock;
+        group_hi$3$clock = clock;
+        group_data_lo$3 = 12'h0;
+        group_data_hi$3 = 12'h0;
+        group_lo$4$clock = clock;
+        group_hi$4$clock = clock;
+        group_data_lo$4 = 12'h0;
+        group_data_hi$4 = 12'h0;
+        group_lo$5$clock = clock;
+        group_hi$5$clock = clock;
+        group_data_lo$5 = 12'h0;
+        group_data_hi$5 = 12'h0;
+        group_lo$6$clock = clock;
+        group_hi$6$clock = clock;
+        group_data_lo$6 = 12'h0;
+        group_data_hi$6 = 12'h0;
+        group_lo$7$clock = clock;
+        group_hi$7$clock = clock;
+        group_data_lo$7 = 12'h0;
+        group_data_hi$7 = 12'h0;
+        group_lo$8$clock = clock;
+        group_hi$8$clock = clock;
+        group_data_lo$8 = 12'h0;
+        group_data_hi$8 = 12'h0;
+        group_lo$9$clock = clock;
+        group_hi$9$clock = clock;
+        group_data_lo$9 = 12'h0;
+        group_data_hi$9 = 12'h0;
+        group_lo$10$clock = clock;
+        group_hi$10$clock = clock;
+        group_data_lo$10 = 12'h0;
+        group_data_hi$10 = 12'h0;
+        group_lo$11$clock = clock;
+        group_hi$11$clock = clock;
+        group_data_lo$11 = 12'h0;
+        group_data_hi$11 = 12'h0;
+        group_lo$12$clock = clock;
+        group_hi$12$clock = clock;
+        group_data_lo$12 = 12'h0;
+        group_data_hi$12 = 12'h0;
         if (mux_lo$q == 10'h0) begin
-            mux_data_lo = slices$0$read_data;
+            group_data_lo$0 = slices$0$read_data;
         end
         if (mux_lo$q == 10'h1) begin
-            mux_data_lo = slices$1$read_data;
+            group_data_lo$0 = slices$1$read_data;
         end
         if (mux_lo$q == 10'h2) begin
-            mux_data_lo = slices$2$read_data;
+            group_data_lo$0 = slices$2$read_data;
         end
         if (mux_lo$q == 10'h3) begin
-            mux_data_lo = slices$3$read_data;
+            group_data_lo$0 = slices$3$read_data;
         end
         if (mux_lo$q == 10'h4) begin
-            mux_data_lo = slices$4$read_data;
+            group_data_lo$0 = slices$4$read_data;
         end
         if (mux_lo$q == 10'h5) begin
-            mux_data_lo = slices$5$read_data;
+            group_data_lo$0 = slices$5$read_data;
         end
         if (mux_lo$q == 10'h6) begin
-            mux_data_lo = slices$6$read_data;
+            group_data_lo$0 = slices$6$read_data;
         end
         if (mux_lo$q == 10'h7) begin
-            mux_data_lo = slices$7$read_data;
+            group_data_lo$0 = slices$7$read_data;
         end
         if (mux_lo$q == 10'h8) begin
-            mux_data_lo = slices$8$read_data;
+            group_data_lo$1 = slices$8$read_data;
         end
         if (mux_lo$q == 10'h9) begin
-            mux_data_lo = slices$9$read_data;
+            group_data_lo$1 = slices$9$read_data;
         end
         if (mux_lo$q == 10'ha) begin
-            mux_data_lo = slices$10$read_data;
+            group_data_lo$1 = slices$10$read_data;
         end
         if (mux_lo$q == 10'hb) begin
-            mux_data_lo = slices$11$read_data;
+            group_data_lo$1 = slices$11$read_data;
         end
         if (mux_lo$q == 10'hc) begin
-            mux_data_lo = slices$12$read_data;
+            group_data_lo$1 = slices$12$read_data;
         end
         if (mux_lo$q == 10'hd) begin
-            mux_data_lo = slices$13$read_data;
+            group_data_lo$1 = slices$13$read_data;
         end
         if (mux_lo$q == 10'he) begin
-            mux_data_lo = slices$14$read_data;
+            group_data_lo$1 = slices$14$read_data;
         end
         if (mux_lo$q == 10'hf) begin
-            mux_data_lo = slices$15$read_data;
+            group_data_lo$1 = slices$15$read_data;
         end
         if (mux_lo$q == 10'h10) begin
-            mux_data_lo = slices$16$read_data;
+            group_data_lo$2 = slices$16$read_data;
         end
         if (mux_lo$q == 10'h11) begin
-            mux_data_lo = slices$17$read_data;
+            group_data_lo$2 = slices$17$read_data;
         end
         if (mux_lo$q == 10'h12) begin
-            mux_data_lo = slices$18$read_data;
+            group_data_lo$2 = slices$18$read_data;
         end
         if (mux_lo$q == 10'h13) begin
-            mux_data_lo = slices$19$read_data;
+            group_data_lo$2 = slices$19$read_data;
         end
         if (mux_lo$q == 10'h14) begin
-            mux_data_lo = slices$20$read_data;
+            group_data_lo$2 = slices$20$read_data;
         end
         if (mux_lo$q == 10'h15) begin
-            mux_data_lo = slices$21$read_data;
+            group_data_lo$2 = slices$21$read_data;
         end
         if (mux_lo$q == 10'h16) begin
-            mux_data_lo = slices$22$read_data;
+            group_data_lo$2 = slices$22$read_data;
         end
         if (mux_lo$q == 10'h17) begin
-            mux_data_lo = slices$23$read_data;
+            group_data_lo$2 = slices$23$read_data;
         end
         if (mux_lo$q == 10'h18) begin
-            mux_data_lo = slices$24$read_data;
+            group_data_lo$3 = slices$24$read_data;
         end
         if (mux_lo$q == 10'h19) begin
-            mux_data_lo = slices$25$read_data;
+            group_data_lo$3 = slices$25$read_data;
         end
         if (mux_lo$q == 10'h1a) begin
-            mux_data_lo = slices$26$read_data;
+            group_data_lo$3 = slices$26$read_data;
         end
         if (mux_lo$q == 10'h1b) begin
-            mux_data_lo = slices$27$read_data;
+            group_data_lo$3 = slices$27$read_data;
         end
         if (mux_lo$q == 10'h1c) begin
-            mux_data_lo = slices$28$read_data;
+            group_data_lo$3 = slices$28$read_data;
         end
         if (mux_lo$q == 10'h1d) begin
-            mux_data_lo = slices$29$read_data;
+            group_data_lo$3 = slices$29$read_data;
         end
         if (mux_lo$q == 10'h1e) begin
-            mux_data_lo = slices$30$read_data;
+            group_data_lo$3 = slices$30$read_data;
         end
         if (mux_lo$q == 10'h1f) begin
-            mux_data_lo = slices$31$read_data;
+            group_data_lo$3 = slices$31$read_data;
         end
         if (mux_lo$q == 10'h20) begin
-            mux_data_lo = slices$32$read_data;
+            group_data_lo$4 = slices$32$read_data;
         end
         if (mux_lo$q == 10'h21) begin
-            mux_data_lo = slices$33$read_data;
+            group_data_lo$4 = slices$33$read_data;
         end
         if (mux_lo$q == 10'h22) begin
-            mux_data_lo = slices$34$read_data;
+            group_data_lo$4 = slices$34$read_data;
         end
         if (mux_lo$q == 10'h23) begin
-            mux_data_lo = slices$35$read_data;
+            group_data_lo$4 = slices$35$read_data;
         end
         if (mux_lo$q == 10'h24) begin
-            mux_data_lo = slices$36$read_data;
+            group_data_lo$4 = slices$36$read_data;
         end
         if (mux_lo$q == 10'h25) begin
-            mux_data_lo = slices$37$read_data;
+            group_data_lo$4 = slices$37$read_data;
         end
         if (mux_lo$q == 10'h26) begin
-            mux_data_lo = slices$38$read_data;
+            group_data_lo$4 = slices$38$read_data;
         end
         if (mux_lo$q == 10'h27) begin
-            mux_data_lo = slices$39$read_data;
+            group_data_lo$4 = slices$39$read_data;
         end
         if (mux_lo$q == 10'h28) begin
-            mux_data_lo = slices$40$read_data;
+            group_data_lo$5 = slices$40$read_data;
         end
         if (mux_lo$q == 10'h29) begin
-            mux_data_lo = slices$41$read_data;
+            group_data_lo$5 = slices$41$read_data;
         end
         if (mux_lo$q == 10'h2a) begin
-            mux_data_lo = slices$42$read_data;
+            group_data_lo$5 = slices$42$read_data;
         end
         if (mux_lo$q == 10'h2b) begin
-            mux_data_lo = slices$43$read_data;
+            group_data_lo$5 = slices$43$read_data;
         end
         if (mux_lo$q == 10'h2c) begin
-            mux_data_lo = slices$44$read_data;
+            group_data_lo$5 = slices$44$read_data;
         end
         if (mux_lo$q == 10'h2d) begin
-            mux_data_lo = slices$45$read_data;
+            group_data_lo$5 = slices$45$read_data;
         end
         if (mux_lo$q == 10'h2e) begin
-            mux_data_lo = slices$46$read_data;
+            group_data_lo$5 = slices$46$read_data;
         end
         if (mux_lo$q == 10'h2f) begin
-            mux_data_lo = slices$47$read_data;
+            group_data_lo$5 = slices$47$read_data;
         end
         if (mux_lo$q == 10'h30) begin
-            mux_data_lo = slices$48$read_data;
+            group_data_lo$6 = slices$48$read_data;
         end
         if (mux_lo$q == 10'h31) begin
-            mux_data_lo = slices$49$read_data;
+            group_data_lo$6 = slices$49$read_data;
         end
         if (mux_lo$q == 10'h32) begin
-            mux_data_lo = slices$50$read_data;
+            group_data_lo$6 = slices$50$read_data;
         end
         if (mux_hi$q == 10'h33) begin
-            mux_data_hi = slices$51$read_data;
+            group_data_hi$6 = slices$51$read_data;
         end
         if (mux_hi$q == 10'h34) begin
-            mux_data_hi = slices$52$read_data;
+            group_data_hi$6 = slices$52$read_data;
         end
         if (mux_hi$q == 10'h35) begin
-            mux_data_hi = slices$53$read_data;
+            group_data_hi$6 = slices$53$read_data;
         end
         if (mux_hi$q == 10'h36) begin
-            mux_data_hi = slices$54$read_data;
+            group_data_hi$6 = slices$54$read_data;
         end
         if (mux_hi$q == 10'h37) begin
-            mux_data_hi = slices$55$read_data;
+            group_data_hi$6 = slices$55$read_data;
         end
         if (mux_hi$q == 10'h38) begin
-            mux_data_hi = slices$56$read_data;
+            group_data_hi$7 = slices$56$read_data;
         end
         if (mux_hi$q == 10'h39) begin
-            mux_data_hi = slices$57$read_data;
+            group_data_hi$7 = slices$57$read_data;
         end
         if (mux_hi$q == 10'h3a) begin
-            mux_data_hi = slices$58$read_data;
+            group_data_hi$7 = slices$58$read_data;
         end
         if (mux_hi$q == 10'h3b) begin
-            mux_data_hi = slices$59$read_data;
+            group_data_hi$7 = slices$59$read_data;
         end
         if (mux_hi$q == 10'h3c) begin
-            mux_data_hi = slices$60$read_data;
+            group_data_hi$7 = slices$60$read_data;
         end
         if (mux_hi$q == 10'h3d) begin
-            mux_data_hi = slices$61$read_data;
+            group_data_hi$7 = slices$61$read_data;
         end
         if (mux_hi$q == 10'h3e) begin
-            mux_data_hi = slices$62$read_data;
+            group_data_hi$7 = slices$62$read_data;
         end
         if (mux_hi$q == 10'h3f) begin
-            mux_data_hi = slices$63$read_data;
+            group_data_hi$7 = slices$63$read_data;
         end
         if (mux_hi$q == 10'h40) begin
-            mux_data_hi = slices$64$read_data;
+            group_data_hi$8 = slices$64$read_data;
         end
         if (mux_hi$q == 10'h41) begin
-            mux_data_hi = slices$65$read_data;
+            group_data_hi$8 = slices$65$read_data;
         end
         if (mux_hi$q == 10'h42) begin
-            mux_data_hi = slices$66$read_data;
+            group_data_hi$8 = slices$66$read_data;
         end
         if (mux_hi$q == 10'h43) begin
-            mux_data_hi = slices$67$read_data;
+            group_data_hi$8 = slices$67$read_data;
         end
         if (mux_hi$q == 10'h44) begin
-            mux_data_hi = slices$68$read_data;
+            group_data_hi$8 = slices$68$read_data;
         end
         if (mux_hi$q == 10'h45) begin
-            mux_data_hi = slices$69$read_data;
+            group_data_hi$8 = slices$69$read_data;
         end
         if (mux_hi$q == 10'h46) begin
-            mux_data_hi = slices$70$read_data;
+            group_data_hi$8 = slices$70$read_data;
         end
         if (mux_hi$q == 10'h47) begin
-            mux_data_hi = slices$71$read_data;
+            group_data_hi$8 = slices$71$read_data;
         end
         if (mux_hi$q == 10'h48) begin
-            mux_data_hi = slices$72$read_data;
+            group_data_hi$9 = slices$72$read_data;
         end
         if (mux_hi$q == 10'h49) begin
-            mux_data_hi = slices$73$read_data;
+            group_data_hi$9 = slices$73$read_data;
         end
         if (mux_hi$q == 10'h4a) begin
-            mux_data_hi = slices$74$read_data;
+            group_data_hi$9 = slices$74$read_data;
         end
         if (mux_hi$q == 10'h4b) begin
-            mux_data_hi = slices$75$read_data;
+            group_data_hi$9 = slices$75$read_data;
         end
         if (mux_hi$q == 10'h4c) begin
-            mux_data_hi = slices$76$read_data;
+            group_data_hi$9 = slices$76$read_data;
         end
         if (mux_hi$q == 10'h4d) begin
-            mux_data_hi = slices$77$read_data;
+            group_data_hi$9 = slices$77$read_data;
         end
         if (mux_hi$q == 10'h4e) begin
-            mux_data_hi = slices$78$read_data;
+            group_data_hi$9 = slices$78$read_data;
         end
         if (mux_hi$q == 10'h4f) begin
-            mux_data_hi = slices$79$read_data;
+            group_data_hi$9 = slices$79$read_data;
         end
         if (mux_hi$q == 10'h50) begin
-            mux_data_hi = slices$80$read_data;
+            group_data_hi$10 = slices$80$read_data;
         end
         if (mux_hi$q == 10'h51) begin
-            mux_data_hi = slices$81$read_data;
+            group_data_hi$10 = slices$81$read_data;
         end
         if (mux_hi$q == 10'h52) begin
-            mux_data_hi = slices$82$read_data;
+            group_data_hi$10 = slices$82$read_data;
         end
         if (mux_hi$q == 10'h53) begin
-            mux_data_hi = slices$83$read_data;
+            group_data_hi$10 = slices$83$read_data;
         end
         if (mux_hi$q == 10'h54) begin
-            mux_data_hi = slices$84$read_data;
+            group_data_hi$10 = slices$84$read_data;
         end
         if (mux_hi$q == 10'h55) begin
-            mux_data_hi = slices$85$read_data;
+            group_data_hi$10 = slices$85$read_data;
         end
         if (mux_hi$q == 10'h56) begin
-            mux_data_hi = slices$86$read_data;
+            group_data_hi$10 = slices$86$read_data;
         end
         if (mux_hi$q == 10'h57) begin
-            mux_data_hi = slices$87$read_data;
+            group_data_hi$10 = slices$87$read_data;
         end
         if (mux_hi$q == 10'h58) begin
-            mux_data_hi = slices$88$read_data;
+            group_data_hi$11 = slices$88$read_data;
         end
         if (mux_hi$q == 10'h59) begin
-            mux_data_hi = slices$89$read_data;
+            group_data_hi$11 = slices$89$read_data;
         end
         if (mux_hi$q == 10'h5a) begin
-            mux_data_hi = slices$90$read_data;
+            group_data_hi$11 = slices$90$read_data;
         end
         if (mux_hi$q == 10'h5b) begin
-            mux_data_hi = slices$91$read_data;
+            group_data_hi$11 = slices$91$read_data;
         end
         if (mux_hi$q == 10'h5c) begin
-            mux_data_hi = slices$92$read_data;
+            group_data_hi$11 = slices$92$read_data;
         end
         if (mux_hi$q == 10'h5d) begin
-            mux_data_hi = slices$93$read_data;
+            group_data_hi$11 = slices$93$read_data;
         end
         if (mux_hi$q == 10'h5e) begin
-            mux_data_hi = slices$94$read_data;
+            group_data_hi$11 = slices$94$read_data;
         end
         if (mux_hi$q == 10'h5f) begin
-            mux_data_hi = slices$95$read_data;
+            group_data_hi$11 = slices$95$read_data;
         end
         if (mux_hi$q == 10'h60) begin
-            mux_data_hi = slices$96$read_data;
+            group_data_hi$12 = slices$96$read_data;
         end
         if (mux_hi$q == 10'h61) begin
-            mux_data_hi = slices$97$read_data;
+            group_data_hi$12 = slices$97$read_data;
         end
         if (mux_hi$q == 10'h62) begin
-            mux_data_hi = slices$98$read_data;
+            group_data_hi$12 = slices$98$read_data;
         end
         if (mux_hi$q == 10'h63) begin
-            mux_data_hi = slices$99$read_data;
+            group_data_hi$12 = slices$99$read_data;
         end
         if (mux_hi$q == 10'h64) begin
-            mux_data_hi = slices$100$read_data;
+            group_data_hi$12 = slices$100$read_data;
         end
+        mux_data_lo = 12'h0;
+        mux_data_hi = 12'h0;
+        group_lo$0$d = group_data_lo$0;
+        group_hi$0$d = group_data_hi$0;
+        mux_data_lo = mux_data_lo | group_lo$0$q;
+        mux_data_hi = mux_data_hi | group_hi$0$q;
+        group_lo$1$d = group_data_lo$1;
+        group_hi$1$d = group_data_hi$1;
+        mux_data_lo = mux_data_lo | group_lo$1$q;
+        mux_data_hi = mux_data_hi | group_hi$1$q;
+        group_lo$2$d = group_data_lo$2;
+        group_hi$2$d = group_data_hi$2;
+        mux_data_lo = mux_data_lo | group_lo$2$q;
+        mux_data_hi = mux_data_hi | group_hi$2$q;
+        group_lo$3$d = group_data_lo$3;
+        group_hi$3$d = group_data_hi$3;
+        mux_data_lo = mux_data_lo | group_lo$3$q;
+        mux_data_hi = mux_data_hi | group_hi$3$q;
+        group_lo$4$d = group_data_lo$4;
+        group_hi$4$d = group_data_hi$4;
+        mux_data_lo = mux_data_lo | group_lo$4$q;
+        mux_data_hi = mux_data_hi | group_hi$4$q;
+        group_lo$5$d = group_data_lo$5;
+        group_hi$5$d = group_data_hi$5;
+        mux_data_lo = mux_data_lo | group_lo$5$q;
+        mux_data_hi = mux_data_hi | group_hi$5$q;
+        group_lo$6$d = group_data_lo$6;
+        group_hi$6$d = group_data_hi$6;
+        mux_data_lo = mux_data_lo | group_lo$6$q;
+        mux_data_hi = mux_data_hi | group_hi$6$q;
+        group_lo$7$d = group_data_lo$7;
+        group_hi$7$d = group_data_hi$7;
+        mux_data_lo = mux_data_lo | group_lo$7$q;
+        mux_data_hi = mux_data_hi | group_hi$7$q;
+        group_lo$8$d = group_data_lo$8;
+        group_hi$8$d = group_data_hi$8;
+        mux_data_lo = mux_data_lo | group_lo$8$q;
+        mux_data_hi = mux_data_hi | group_hi$8$q;
+        group_lo$9$d = group_data_lo$9;
+        group_hi$9$d = group_data_hi$9;
+        mux_data_lo = mux_data_lo | group_lo$9$q;
+        mux_data_hi = mux_data_hi | group_hi$9$q;
+        group_lo$10$d = group_data_lo$10;
+        group_hi$10$d = group_data_hi$10;
+        mux_data_lo = mux_data_lo | group_lo$10$q;
+        mux_data_hi = mux_data_hi | group_hi$10$q;
+        group_lo$11$d = group_data_lo$11;
+        group_hi$11$d = group_data_hi$11;
+        mux_data_lo = mux_data_lo | group_lo$11$q;
+        mux_data_hi = mux_data_hi | group_hi$11$q;
+        group_lo$12$d = group_data_lo$12;
+        group_hi$12$d = group_data_hi$12;
+        mux_data_lo = mux_data_lo | group_lo$12$q;
+        mux_data_hi = mux_data_hi | group_hi$12$q;
         lane_in_lo$d = mux_data_lo;
         lane_in_hi$d = mux_data_hi;
         ext_hi$d = ext_slice >= lower_count;
+        ext_hi2$d = ext_hi$q;
         ext_reg$d = mux_data_lo;
-        if (ext_hi$q) begin
+        if (ext_hi2$q) begin
             ext_reg$d = mux_data_hi;
         end
         ext_data = ext_reg$q;
@@ -8900,6 +9184,18 @@ module perch_lanes(clock,read_valid,read_outer,read_upper,read_bin,data_lo,data_
     reg  [8:0] data2_bin$d /*verilator isolate_assignments*/;
     reg  [8:0] data2_bin$q;
     reg  data2_bin$clock /*verilator isolate_assignments*/;
+    reg  data3_valid$d /*verilator isolate_assignments*/;
+    reg  data3_valid$q;
+    reg  data3_valid$clock /*verilator isolate_assignments*/;
+    reg  data3_outer$d /*verilator isolate_assignments*/;
+    reg  data3_outer$q;
+    reg  data3_outer$clock /*verilator isolate_assignments*/;
+    reg  data3_upper$d /*verilator isolate_assignments*/;
+    reg  data3_upper$q;
+    reg  data3_upper$clock /*verilator isolate_assignments*/;
+    reg  [8:0] data3_bin$d /*verilator isolate_assignments*/;
+    reg  [8:0] data3_bin$q;
+    reg  data3_bin$clock /*verilator isolate_assignments*/;
     reg  lane_in_valid$d /*verilator isolate_assignments*/;
     reg  lane_in_valid$q;
     reg  lane_in_valid$clock /*verilator isolate_assignments*/;
@@ -8959,6 +9255,14 @@ module perch_lanes(clock,read_valid,read_outer,read_upper,read_bin,data_lo,data_
     always @(posedge data2_upper$clock) data2_upper$q <= data2_upper$d;
     initial data2_bin$q = 9'h0;
     always @(posedge data2_bin$clock) data2_bin$q <= data2_bin$d;
+    initial data3_valid$q = 1'h0;
+    always @(posedge data3_valid$clock) data3_valid$q <= data3_valid$d;
+    initial data3_outer$q = 1'h0;
+    always @(posedge data3_outer$clock) data3_outer$q <= data3_outer$d;
+    initial data3_upper$q = 1'h0;
+    always @(posedge data3_upper$clock) data3_upper$q <= data3_upper$d;
+    initial data3_bin$q = 9'h0;
+    always @(posedge data3_bin$clock) data3_bin$q <= data3_bin$d;
     initial lane_in_valid$q = 1'h0;
     always @(posedge lane_in_valid$clock) lane_in_valid$q <= lane_in_valid$d;
     initial lane_in_outer$q = 1'h0;
@@ -8976,6 +9280,10 @@ module perch_lanes(clock,read_valid,read_outer,read_upper,read_bin,data_lo,data_
         data2_outer$clock = clock;
         data2_upper$clock = clock;
         data2_bin$clock = clock;
+        data3_valid$clock = clock;
+        data3_outer$clock = clock;
+        data3_upper$clock = clock;
+        data3_bin$clock = clock;
         lane_in_valid$clock = clock;
         lane_in_outer$clock = clock;
         lane_in_upper$clock = clock;
@@ -8985,6 +9293,10 @@ module perch_lanes(clock,read_valid,read_outer,read_upper,read_bin,data_lo,data_
         data2_outer$d = data2_outer$q;
         data2_upper$d = data2_upper$q;
         data2_bin$d = data2_bin$q;
+        data3_valid$d = data3_valid$q;
+        data3_outer$d = data3_outer$q;
+        data3_upper$d = data3_upper$q;
+        data3_bin$d = data3_bin$q;
         lane_in_valid$d = lane_in_valid$q;
         lane_in_outer$d = lane_in_outer$q;
         lane_in_upper$d = lane_in_upper$q;
@@ -8994,10 +9306,14 @@ module perch_lanes(clock,read_valid,read_outer,read_upper,read_bin,data_lo,data_
         data2_outer$d = read_outer;
         data2_upper$d = read_upper;
         data2_bin$d = read_bin;
-        lane_in_valid$d = data2_valid$q;
-        lane_in_outer$d = data2_outer$q;
-        lane_in_upper$d = data2_upper$q;
-        lane_in_bin$d = data2_bin$q;
+        data3_valid$d = data2_valid$q;
+        data3_outer$d = data2_outer$q;
+        data3_upper$d = data2_upper$q;
+        data3_bin$d = data2_bin$q;
+        lane_in_valid$d = data3_valid$q;
+        lane_in_outer$d = data3_outer$q;
+        lane_in_upper$d = data3_upper$q;
+        lane_in_bin$d = data3_bin$q;
         lane_cell = {1'h0, lane_in_bin$q};
         if (lane_in_upper$q) begin
             lane_cell = {1'h0, lane_in_bin$q} | upper_base;
@@ -10330,6 +10646,21 @@ module perch_histogram(clock,count_pixel,y10,restart,read,take,t,h,count,total);
     reg  [7:0] inc_bin$d /*verilator isolate_assignments*/;
     reg  [7:0] inc_bin$q;
     reg  inc_bin$clock /*verilator isolate_assignments*/;
+    reg  write_pending$d /*verilator isolate_assignments*/;
+    reg  write_pending$q;
+    reg  write_pending$clock /*verilator isolate_assignments*/;
+    reg  [7:0] write_bin$d /*verilator isolate_assignments*/;
+    reg  [7:0] write_bin$q;
+    reg  write_bin$clock /*verilator isolate_assignments*/;
+    reg  [18:0] count_r$d /*verilator isolate_assignments*/;
+    reg  [18:0] count_r$q;
+    reg  count_r$clock /*verilator isolate_assignments*/;
+    reg  forward$d /*verilator isolate_assignments*/;
+    reg  forward$q;
+    reg  forward$clock /*verilator isolate_assignments*/;
+    reg  [18:0] written$d /*verilator isolate_assignments*/;
+    reg  [18:0] written$q;
+    reg  written$clock /*verilator isolate_assignments*/;
     reg  [18:0] n_count$d /*verilator isolate_assignments*/;
     reg  [18:0] n_count$q;
     reg  n_count$clock /*verilator isolate_assignments*/;
@@ -10341,6 +10672,11 @@ module perch_histogram(clock,count_pixel,y10,restart,read,take,t,h,count,total);
     reg  h_r$clock /*verilator isolate_assignments*/;
 
     // Local signals
+    reg  [18:0] fresh /*verilator isolate_assignments*/;
+    reg  [7:0] rd_addr /*verilator isolate_assignments*/;
+    reg  wr_en /*verilator isolate_assignments*/;
+    reg  [7:0] wr_addr /*verilator isolate_assignments*/;
+    reg  [18:0] wr_data /*verilator isolate_assignments*/;
     reg  [7:0] bin /*verilator isolate_assignments*/;
     reg  [18:0] read_data /*verilator isolate_assignments*/;
 
@@ -10358,6 +10694,16 @@ module perch_histogram(clock,count_pixel,y10,restart,read,take,t,h,count,total);
     always @(posedge inc_pending$clock) inc_pending$q <= inc_pending$d;
     initial inc_bin$q = 8'h0;
     always @(posedge inc_bin$clock) inc_bin$q <= inc_bin$d;
+    initial write_pending$q = 1'h0;
+    always @(posedge write_pending$clock) write_pending$q <= write_pending$d;
+    initial write_bin$q = 8'h0;
+    always @(posedge write_bin$clock) write_bin$q <= write_bin$d;
+    initial count_r$q = 19'h0;
+    always @(posedge count_r$clock) count_r$q <= count_r$d;
+    initial forward$q = 1'h0;
+    always @(posedge forward$clock) forward$q <= forward$d;
+    initial written$q = 19'h0;
+    always @(posedge written$clock) written$q <= written$d;
     initial n_count$q = 19'h0;
     always @(posedge n_count$clock) n_count$q <= n_count$d;
     initial s_total$q = 27'h0;
@@ -10382,11 +10728,21 @@ module perch_histogram(clock,count_pixel,y10,restart,read,take,t,h,count,total);
     always @(*) begin
         inc_pending$clock = clock;
         inc_bin$clock = clock;
+        write_pending$clock = clock;
+        write_bin$clock = clock;
+        count_r$clock = clock;
+        forward$clock = clock;
+        written$clock = clock;
         n_count$clock = clock;
         s_total$clock = clock;
         h_r$clock = clock;
         inc_pending$d = inc_pending$q;
         inc_bin$d = inc_bin$q;
+        write_pending$d = write_pending$q;
+        write_bin$d = write_bin$q;
+        count_r$d = count_r$q;
+        forward$d = forward$q;
+        written$d = written$q;
         n_count$d = n_count$q;
         s_total$d = s_total$q;
         h_r$d = h_r$q;
@@ -10397,11 +10753,18 @@ module perch_histogram(clock,count_pixel,y10,restart,read,take,t,h,count,total);
         if (enabled) begin
             read_data = hist$read_data;
         end
-        hist$read_address = bin;
-        hist$write_enable = inc_pending$q & enabled;
-        hist$write_address = inc_bin$q;
-        hist$write_data = read_data + 19'h1;
+        fresh = read_data;
+        if (forward$q) begin
+            fresh = written$q;
+        end
+        rd_addr = bin;
+        wr_en = write_pending$q & enabled;
+        wr_addr = write_bin$q;
+        wr_data = count_r$q + 19'h1;
         inc_pending$d = count_pixel & enabled;
+        write_pending$d = inc_pending$q;
+        write_bin$d = inc_bin$q;
+        count_r$d = fresh;
         if (count_pixel & enabled) begin
             inc_bin$d = bin;
             n_count$d = n_count$q + 19'h1;
@@ -10412,14 +10775,20 @@ module perch_histogram(clock,count_pixel,y10,restart,read,take,t,h,count,total);
             s_total$d = 27'h0;
         end
         if (read) begin
-            hist$read_address = t;
+            rd_addr = t;
         end
         if (take) begin
-            h_r$d = read_data;
-            hist$write_enable = enabled;
-            hist$write_address = t;
-            hist$write_data = 19'h0;
+            h_r$d = fresh;
+            wr_en = enabled;
+            wr_addr = t;
+            wr_data = 19'h0;
         end
+        hist$read_address = rd_addr;
+        hist$write_enable = wr_en;
+        hist$write_address = wr_addr;
+        hist$write_data = wr_data;
+        forward$d = wr_en & (wr_addr == rd_addr);
+        written$d = wr_data;
         h = h_r$q;
         count = n_count$q;
         total = s_total$q;
@@ -11143,7 +11512,7 @@ module perch_sequencer(clock,reset,abort,accept,pix_sof,pix_eof,release_banks,ph
     // Constant declarations
     localparam  drain_last = 16'h6b;
     localparam  scan_reads = 16'h1fe;
-    localparam  scan_last = 16'h204;
+    localparam  scan_last = 16'h205;
     localparam  last_slot = 10'b110010;
     localparam  lower_count = 10'b110011;
     localparam  clear_last = 16'h3fb;
@@ -13644,9 +14013,15 @@ module perch_shape(clock,reset,start,found,index_q,rho_q,length,ext_addr,ext_sli
     reg  p4_valid$d /*verilator isolate_assignments*/;
     reg  p4_valid$q;
     reg  p4_valid$clock /*verilator isolate_assignments*/;
-    reg  [11:0] p4_chord$d /*verilator isolate_assignments*/;
-    reg  [11:0] p4_chord$q;
-    reg  p4_chord$clock /*verilator isolate_assignments*/;
+    reg  [6:0] p4_r$d /*verilator isolate_assignments*/;
+    reg  [6:0] p4_r$q;
+    reg  p4_r$clock /*verilator isolate_assignments*/;
+    reg  p5_valid$d /*verilator isolate_assignments*/;
+    reg  p5_valid$q;
+    reg  p5_valid$clock /*verilator isolate_assignments*/;
+    reg  [11:0] p5_chord$d /*verilator isolate_assignments*/;
+    reg  [11:0] p5_chord$q;
+    reg  p5_chord$clock /*verilator isolate_assignments*/;
     reg  tally$clock /*verilator isolate_assignments*/;
     reg  tally$clear /*verilator isolate_assignments*/;
     reg  tally$valid /*verilator isolate_assignments*/;
@@ -13705,8 +14080,12 @@ module perch_shape(clock,reset,start,found,index_q,rho_q,length,ext_addr,ext_sli
     always @(posedge p3_r$clock) p3_r$q <= p3_r$d;
     initial p4_valid$q = 1'h0;
     always @(posedge p4_valid$clock) p4_valid$q <= p4_valid$d;
-    initial p4_chord$q = 12'h0;
-    always @(posedge p4_chord$clock) p4_chord$q <= p4_chord$d;
+    initial p4_r$q = 7'h0;
+    always @(posedge p4_r$clock) p4_r$q <= p4_r$d;
+    initial p5_valid$q = 1'h0;
+    always @(posedge p5_valid$clock) p5_valid$q <= p5_valid$d;
+    initial p5_chord$q = 12'h0;
+    always @(posedge p5_chord$clock) p5_chord$q <= p5_chord$d;
     perch_tally tally(
         .clock(tally$clock),
         .clear(tally$clear),
@@ -13794,7 +14173,9 @@ module perch_shape(clock,reset,start,found,index_q,rho_q,length,ext_addr,ext_sli
         p3_valid$clock = clock;
         p3_r$clock = clock;
         p4_valid$clock = clock;
-        p4_chord$clock = clock;
+        p4_r$clock = clock;
+        p5_valid$clock = clock;
+        p5_chord$clock = clock;
         r_done$clock = clock;
         state$d = state$q;
         index$d = index$q;
@@ -13816,7 +14197,9 @@ module perch_shape(clock,reset,start,found,index_q,rho_q,length,ext_addr,ext_sli
         p3_valid$d = p3_valid$q;
         p3_r$d = p3_r$q;
         p4_valid$d = p4_valid$q;
-        p4_chord$d = p4_chord$q;
+        p4_r$d = p4_r$q;
+        p5_valid$d = p5_valid$q;
+        p5_chord$d = p5_chord$q;
         r_done$d = r_done$q;
         r_done$d = 1'b0;
         ext_addr = bin_at$q;
@@ -13832,14 +14215,16 @@ module perch_shape(clock,reset,start,found,index_q,rho_q,length,ext_addr,ext_sli
         p2_r$d = p1_r$q;
         p3_valid$d = p2_valid$q;
         p3_r$d = p2_r$q;
-        chords$address = p3_r$q;
         p4_valid$d = p3_valid$q;
-        p4_chord$d = chords$data;
+        p4_r$d = p3_r$q;
+        chords$address = p4_r$q;
+        p5_valid$d = p4_valid$q;
+        p5_chord$d = chords$data;
         tally$clock = clock;
         tally$clear = (state$q == ShapeState$Idle) & start;
-        tally$valid = p4_valid$q;
+        tally$valid = p5_valid$q;
         tally$vote = ext_data;
-        tally$chord = p4_chord$q;
+        tally$chord = p5_chord$q;
         tally$judge = state$q == ShapeState$Judge;
         lo_shifted = lo_q$q >> frac_shift;
         if (|(lo_q$q & sign16)) begin
@@ -13901,7 +14286,7 @@ module perch_shape(clock,reset,start,found,index_q,rho_q,length,ext_addr,ext_sli
                     bin_at$d = bin_at$q + 9'h1;
                     if (bin_at$q == hi$q) begin
                         issuing$d = 1'b0;
-                        drain$d = 4'h6;
+                        drain$d = 4'h7;
                         state$d = ShapeState$Drain;
                     end
                 end
@@ -18930,12 +19315,16 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
     reg  [2:0] settle$d /*verilator isolate_assignments*/;
     reg  [2:0] settle$q;
     reg  settle$clock /*verilator isolate_assignments*/;
+    reg  unsettled$d /*verilator isolate_assignments*/;
+    reg  unsettled$q;
+    reg  unsettled$clock /*verilator isolate_assignments*/;
     reg  upper_r$d /*verilator isolate_assignments*/;
     reg  upper_r$q;
     reg  upper_r$clock /*verilator isolate_assignments*/;
 
     // Local signals
     reg  ready /*verilator isolate_assignments*/;
+    reg  [2:0] settle_next /*verilator isolate_assignments*/;
     reg  upper_half /*verilator isolate_assignments*/;
     reg  [15:0] u_rel /*verilator isolate_assignments*/;
     reg  start_angle /*verilator isolate_assignments*/;
@@ -19027,6 +19416,8 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
     always @(posedge r_done$clock) r_done$q <= r_done$d;
     initial settle$q = 3'h0;
     always @(posedge settle$clock) settle$q <= settle$d;
+    initial unsettled$q = 1'h0;
+    always @(posedge unsettled$clock) unsettled$q <= unsettled$d;
     initial upper_r$q = 1'h0;
     always @(posedge upper_r$clock) upper_r$q <= upper_r$d;
 
@@ -19054,6 +19445,7 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
         r_outcome$clock = clock;
         r_done$clock = clock;
         settle$clock = clock;
+        unsettled$clock = clock;
         upper_r$clock = clock;
         state$d = state$q;
         started$d = started$q;
@@ -19064,6 +19456,7 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
         r_outcome$d = r_outcome$q;
         r_done$d = r_done$q;
         settle$d = settle$q;
+        unsettled$d = unsettled$q;
         upper_r$d = upper_r$q;
         start_angle = 1'b0;
         fill = 1'b0;
@@ -19072,9 +19465,10 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
         refuse = 1'b0;
         refuse_outcome = 2'h0;
         r_done$d = 1'b0;
-        ready = (~|settle$q) & ~mul$busy;
+        ready = ~unsettled$q & ~mul$busy;
+        settle_next = settle$q;
         if (|settle$q) begin
-            settle$d = settle$q - 3'h1;
+            settle_next = settle$q - 3'h1;
         end
         upper_half = index_q >= half_q;
         u_rel = index_q;
@@ -19163,8 +19557,10 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
                 end
         endcase
         if ((ready & (state$q != YawState$Idle)) | start_angle | mul$busy) begin
-            settle$d = settle_clocks;
+            settle_next = settle_clocks;
         end
+        settle$d = settle_next;
+        unsettled$d = |settle_next;
         filter$clock = clock;
         filter$reset = reset;
         filter$ready = ready;
@@ -19192,7 +19588,7 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
         mul$start = start_angle | terms$start;
         mul$a = {16'h0, u_rel};
         mul$b = deg_per_index;
-        if (terms$start) begin
+        if (state$q != YawState$Idle) begin
             mul$a = terms$mul_a;
             mul$b = terms$mul_b;
         end

@@ -74,7 +74,7 @@ pub struct ShapeCheck {
     bin_at: DFF<Bits<BANK_ADDR_BITS>>,
     issuing: DFF<Bit>,
     drain: DFF<Bits<4>>,
-    // The issued bins on their way to the data (EXT_LATENCY = 4 clocks),
+    // The issued bins on their way to the data (EXT_LATENCY = 5 clocks),
     // with their |ρ|; the chord is looked up on the last step.
     p1_valid: DFF<Bit>,
     p1_r: DFF<Bits<CHORD_ADDR_BITS>>,
@@ -83,7 +83,9 @@ pub struct ShapeCheck {
     p3_valid: DFF<Bit>,
     p3_r: DFF<Bits<CHORD_ADDR_BITS>>,
     p4_valid: DFF<Bit>,
-    p4_chord: DFF<Bits<COUNT_BITS>>,
+    p4_r: DFF<Bits<CHORD_ADDR_BITS>>,
+    p5_valid: DFF<Bit>,
+    p5_chord: DFF<Bits<COUNT_BITS>>,
     /// The bins' votes beside their chords, tallied and judged.
     pub tally: BandTally,
     r_done: DFF<Bit>,
@@ -146,7 +148,9 @@ impl ShapeCheck {
             p3_valid: Default::default(),
             p3_r: Default::default(),
             p4_valid: Default::default(),
-            p4_chord: Default::default(),
+            p4_r: Default::default(),
+            p5_valid: Default::default(),
+            p5_chord: Default::default(),
             tally: Default::default(),
             r_done: Default::default(),
             issue_bin: Default::default(),
@@ -172,7 +176,8 @@ impl Logic for ShapeCheck {
     fn update(&mut self) {
         dff_setup!(
             self, clock, state, index, rho, len, row, lo_q, lo, hi, slice, upper, bin_at, issuing,
-            drain, p1_valid, p1_r, p2_valid, p2_r, p3_valid, p3_r, p4_valid, p4_chord, r_done
+            drain, p1_valid, p1_r, p2_valid, p2_r, p3_valid, p3_r, p4_valid, p4_r, p5_valid,
+            p5_chord, r_done
         );
         self.r_done.d.next = false;
 
@@ -192,16 +197,18 @@ impl Logic for ShapeCheck {
         self.p2_r.d.next = self.p1_r.q.val();
         self.p3_valid.d.next = self.p2_valid.q.val();
         self.p3_r.d.next = self.p2_r.q.val();
-        self.chords.address.next = self.p3_r.q.val();
         self.p4_valid.d.next = self.p3_valid.q.val();
-        self.p4_chord.d.next = self.chords.data.val();
+        self.p4_r.d.next = self.p3_r.q.val();
+        self.chords.address.next = self.p4_r.q.val();
+        self.p5_valid.d.next = self.p4_valid.q.val();
+        self.p5_chord.d.next = self.chords.data.val();
 
         // Data: the bin's inner vote beside its chord, tallied; the verdict.
         self.tally.clock.next = self.clock.val();
         self.tally.clear.next = (self.state.q.val() == ShapeState::Idle) & self.start.val();
-        self.tally.valid.next = self.p4_valid.q.val();
+        self.tally.valid.next = self.p5_valid.q.val();
         self.tally.vote.next = self.ext_data.val();
-        self.tally.chord.next = self.p4_chord.q.val();
+        self.tally.chord.next = self.p5_chord.q.val();
         self.tally.judge.next = self.state.q.val() == ShapeState::Judge;
 
         // Band placement: arithmetic shift of lo_q by IDX_FRAC.
@@ -275,7 +282,7 @@ impl Logic for ShapeCheck {
                 self.bin_at.d.next = self.bin_at.q.val() + 1;
                 if self.bin_at.q.val() == self.hi.q.val() {
                     self.issuing.d.next = false;
-                    self.drain.d.next = 6.into();
+                    self.drain.d.next = 7.into();
                     self.state.d.next = ShapeState::Drain;
                 }
             }

@@ -74,7 +74,8 @@ fn front_half_at_the_default_angle_count_saturating_on_an_all_dark_frame() {
 // ---- The front half's child blocks ----
 
 use perch_hdl::front_half::sequencer::{InnerCover, PhaseSequencer};
-use perch_hdl::front_half::{lower_slices, Phase};
+use perch_hdl::front_half::{lower_slices, Phase, MUX_LATENCY};
+use perch_hdl::pipeline_slice::READ_LATENCY;
 use perch_sim::harness::tick;
 use perch_sim::model::Refusal;
 use rand::{Rng, SeedableRng};
@@ -315,12 +316,13 @@ fn scan_lanes_write_the_models_combined_cells_and_keep_the_larger_maximum() {
         tick(&mut l, |l| &mut l.clock);
         l.start_maxima.next = false;
         // The sequencer's reads (each bin's inner cell, then its outer), the
-        // banks' data (registered after the multiplexers) two clocks after each.
+        // banks' data (the read, then the multiplexers' registers) after each.
         let reads: Vec<Option<(usize, bool)>> = (0..2 * bins)
             .map(|r| Some((r / 2, r % 2 == 1)))
-            .chain([None; 6])
+            .chain([None; 7])
             .collect();
-        let mut earlier: VecDeque<Option<(usize, bool)>> = VecDeque::from([None, None]);
+        let mut earlier: VecDeque<Option<(usize, bool)>> =
+            VecDeque::from(vec![None; (READ_LATENCY + MUX_LATENCY) as usize - 1]);
         let mut writes = [vec![], vec![]];
         for read in reads {
             l.read_valid.next = read.is_some();

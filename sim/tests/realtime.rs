@@ -69,9 +69,9 @@ fn post_frame_work_fits_the_vertical_blanking_at_the_default_configuration() {
             shape_cycles,
             yaw_cycles
         ),
-        (52_843, 55_200, 25, 64)
+        (52_945, 55_408, 26, 64)
     );
-    assert_eq!((to_command, all_work), (108_132, 109_153));
+    assert_eq!((to_command, all_work), (108_443, 109_464));
     let fps = clock as f64
         / (CLOCKS_PER_PIXEL * p.frame.width as u64 * p.frame.height as u64 + all_work) as f64;
     assert_eq!(fps.floor(), 138.0, "{fps}");

@@ -137,8 +137,8 @@ impl Logic for PassAddress {
     }
 }
 
-/// The read pipeline: the cell issued one, two and three clocks ago (the
-/// port's read takes `EXT_LATENCY` = 4; the line buffer, a 256x2 RAM, is
+/// The read pipeline: the cell issued one to four clocks ago (the
+/// port's read takes `EXT_LATENCY` = 5; the line buffer, a 256x2 RAM, is
 /// read a clock before the data). At the data stage row n+1's cell is the
 /// port's count against the threshold, rows n and n−1's come from the line
 /// buffer (bit 0 the previous row, bit 1 the one before), and rows n+1 and
@@ -166,6 +166,8 @@ pub struct CellNeighbours {
     i2_cell: DFF<Bits<BANK_ADDR_BITS>>,
     i3_valid: DFF<Bit>,
     i3_cell: DFF<Bits<BANK_ADDR_BITS>>,
+    i4_valid: DFF<Bit>,
+    i4_cell: DFF<Bits<BANK_ADDR_BITS>>,
     d_valid: DFF<Bit>,
     d_cell: DFF<Bits<BANK_ADDR_BITS>>,
     set_below: Signal<Local, Bit>,
@@ -192,6 +194,8 @@ impl Default for CellNeighbours {
             i2_cell: Default::default(),
             i3_valid: Default::default(),
             i3_cell: Default::default(),
+            i4_valid: Default::default(),
+            i4_cell: Default::default(),
             d_valid: Default::default(),
             d_cell: Default::default(),
             set_below: Default::default(),
@@ -204,7 +208,8 @@ impl Logic for CellNeighbours {
     #[hdl_gen]
     fn update(&mut self) {
         dff_setup!(
-            self, clock, i_valid, i_cell, i2_valid, i2_cell, i3_valid, i3_cell, d_valid, d_cell
+            self, clock, i_valid, i_cell, i2_valid, i2_cell, i3_valid, i3_cell, i4_valid, i4_cell,
+            d_valid, d_cell
         );
         self.line_buffer.read_clock.next = self.clock.val();
         self.line_buffer.write_clock.next = self.clock.val();
@@ -214,9 +219,11 @@ impl Logic for CellNeighbours {
         self.i2_cell.d.next = self.i_cell.q.val();
         self.i3_valid.d.next = self.i2_valid.q.val();
         self.i3_cell.d.next = self.i2_cell.q.val();
-        self.line_buffer.read_address.next = bit_cast::<8, BANK_ADDR_BITS>(self.i3_cell.q.val());
-        self.d_valid.d.next = self.i3_valid.q.val();
-        self.d_cell.d.next = self.i3_cell.q.val();
+        self.i4_valid.d.next = self.i3_valid.q.val();
+        self.i4_cell.d.next = self.i3_cell.q.val();
+        self.line_buffer.read_address.next = bit_cast::<8, BANK_ADDR_BITS>(self.i4_cell.q.val());
+        self.d_valid.d.next = self.i4_valid.q.val();
+        self.d_cell.d.next = self.i4_cell.q.val();
 
         self.set_below.next = self.ext_data.val() >= self.threshold.val();
         self.set_here.next = self.line_buffer.read_data.val().get_bit(0);

@@ -16,9 +16,10 @@ pub struct ScanLanes {
     pub read_outer: Signal<In, Bit>,
     pub read_upper: Signal<In, Bit>,
     pub read_bin: Signal<In, Bits<BANK_ADDR_BITS>>,
-    /// The read multiplexers' data, registered: two clocks after the sequencer
-    /// names the read (a register in the parent, where the multiplexers are:
-    /// rust-hdl sees a loop through a child block's inputs and outputs).
+    /// The read multiplexers' data, registered: `READ_LATENCY` +
+    /// `MUX_LATENCY` clocks after the sequencer names the read (registers in
+    /// the parent, where the multiplexers are: rust-hdl sees a loop through a
+    /// child block's inputs and outputs).
     pub data_lo: Signal<In, Bits<COUNT_BITS>>,
     pub data_hi: Signal<In, Bits<COUNT_BITS>>,
     /// Both maxima start from zero (the scan begins).
@@ -49,6 +50,11 @@ pub struct ScanLanes {
     data2_outer: DFF<Bit>,
     data2_upper: DFF<Bit>,
     data2_bin: DFF<Bits<BANK_ADDR_BITS>>,
+    /// A clock later: with the multiplexers' group registers.
+    data3_valid: DFF<Bit>,
+    data3_outer: DFF<Bit>,
+    data3_upper: DFF<Bit>,
+    data3_bin: DFF<Bits<BANK_ADDR_BITS>>,
     /// The same a clock later, with the banks' data registered after the read
     /// multiplexer (`data_lo`, `data_hi`): what the lanes work on.
     lane_in_valid: DFF<Bit>,
@@ -95,6 +101,10 @@ impl ScanLanes {
             data2_outer: Default::default(),
             data2_upper: Default::default(),
             data2_bin: Default::default(),
+            data3_valid: Default::default(),
+            data3_outer: Default::default(),
+            data3_upper: Default::default(),
+            data3_bin: Default::default(),
             lane_in_valid: Default::default(),
             lane_in_outer: Default::default(),
             lane_in_upper: Default::default(),
@@ -119,6 +129,10 @@ impl Logic for ScanLanes {
             data2_outer,
             data2_upper,
             data2_bin,
+            data3_valid,
+            data3_outer,
+            data3_upper,
+            data3_bin,
             lane_in_valid,
             lane_in_outer,
             lane_in_upper,
@@ -129,10 +143,14 @@ impl Logic for ScanLanes {
         self.data2_outer.d.next = self.read_outer.val();
         self.data2_upper.d.next = self.read_upper.val();
         self.data2_bin.d.next = self.read_bin.val();
-        self.lane_in_valid.d.next = self.data2_valid.q.val();
-        self.lane_in_outer.d.next = self.data2_outer.q.val();
-        self.lane_in_upper.d.next = self.data2_upper.q.val();
-        self.lane_in_bin.d.next = self.data2_bin.q.val();
+        self.data3_valid.d.next = self.data2_valid.q.val();
+        self.data3_outer.d.next = self.data2_outer.q.val();
+        self.data3_upper.d.next = self.data2_upper.q.val();
+        self.data3_bin.d.next = self.data2_bin.q.val();
+        self.lane_in_valid.d.next = self.data3_valid.q.val();
+        self.lane_in_outer.d.next = self.data3_outer.q.val();
+        self.lane_in_upper.d.next = self.data3_upper.q.val();
+        self.lane_in_bin.d.next = self.data3_bin.q.val();
 
         // The two lanes, in step: the same cell of their own slices.
         self.lane_cell.next = bit_cast::<SLICE_ADDR_BITS, BANK_ADDR_BITS>(self.lane_in_bin.q.val());

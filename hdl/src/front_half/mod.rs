@@ -5,9 +5,9 @@
 //!
 //! Phases after the frame's last pixel (cycles at the default configuration):
 //!   drain    K/2 + 7                the last pixel's votes leave the pipeline (108)
-//!   scan     ceil(K/4)·2·(2·bins+6) addition and suppression: two lanes, each
+//!   scan     ceil(K/4)·2·(2·bins+7) addition and suppression: two lanes, each
 //!                                   serving half of the slices, one slice at a
-//!                                   time, angle n then K/2 + n (52,632)
+//!                                   time, angle n then K/2 + n (52,836)
 //!   reduce   1                      the larger of the two lanes' maxima
 //!   hold     —                      `frame_done`; the extraction reads the combined
 //!                                   space (the outer cells) and the shape check the
@@ -80,17 +80,28 @@ impl PhaseLengths {
     }
 }
 
+/// Clocks from a slice's `read_data` to its lane's or the extraction
+/// port's register: the read multiplexer is two-level, a register for each
+/// group of `READ_GROUP` slices (placed near their block RAMs) and then the
+/// OR of the groups across the chip, each a clock.
+pub const MUX_LATENCY: u64 = 2;
+
+/// Slices per first-level group of the read multiplexers. The index
+/// `i / 8` in `FrontHalf::update` spells it out (rust-hdl evaluates an index
+/// from loop variables and literals only); `new` checks the two agree.
+pub const READ_GROUP: usize = 8;
+
 /// Clocks one lane spends on one angle of a slice: 2·bins reads (inner and
-/// outer cell of each bin), the slice's read latency, and the lane's
-/// pipeline to its last write-back and its maximum.
+/// outer cell of each bin), the slice's read latency, the read multiplexer,
+/// and the lane's pipeline to its last write-back and its maximum.
 pub fn scan_period(p: &Params) -> u64 {
-    2 * p.rho_bins() as u64 + READ_LATENCY + 2 + MAX_LATENCY
+    2 * p.rho_bins() as u64 + READ_LATENCY + MUX_LATENCY + 1 + MAX_LATENCY
 }
 
 /// Clocks from the extraction port's address to its `ext_data`: the
 /// address register (it fans out to every bank), the slices' read and the
-/// port's output register.
-pub const EXT_LATENCY: u64 = READ_LATENCY + 2;
+/// read multiplexer's two levels (the second is the port's register).
+pub const EXT_LATENCY: u64 = READ_LATENCY + 1 + MUX_LATENCY;
 
 /// Clocks per pixel the front half needs: a bank votes its two angles on two clocks.
 pub const CLOCKS_PER_PIXEL: u64 = 2;
@@ -183,15 +194,24 @@ pub struct FrontHalf {
     mux_lo: DFF<Bits<10>>,
     mux_hi: DFF<Bits<10>>,
     ext_hi: DFF<Bit>,
+    ext_hi2: DFF<Bit>,
     ext_reg: DFF<Bits<COUNT_BITS>>,
+    /// The first level: each group of `READ_GROUP` slices' selected read
+    /// for each lane (zero when the lane's slice is elsewhere).
+    group_lo: Vec<DFF<Bits<COUNT_BITS>>>,
+    group_hi: Vec<DFF<Bits<COUNT_BITS>>>,
     mux_data_lo: Signal<Local, Bits<COUNT_BITS>>,
     mux_data_hi: Signal<Local, Bits<COUNT_BITS>>,
+    group_data_lo: Vec<Signal<Local, Bits<COUNT_BITS>>>,
+    group_data_hi: Vec<Signal<Local, Bits<COUNT_BITS>>>,
     lower_count: Constant<Bits<10>>,
 }
 
 impl FrontHalf {
     pub fn new(p: &Params) -> FrontHalf {
         let lower = lower_slices(p) as u64;
+        let groups = p.half_angles().div_ceil(READ_GROUP);
+        assert_eq!(READ_GROUP, 8, "FrontHalf::update's index i / 8");
         FrontHalf {
             clock: Default::default(),
             reset: Default::default(),
@@ -241,9 +261,14 @@ impl FrontHalf {
             mux_lo: Default::default(),
             mux_hi: Default::default(),
             ext_hi: Default::default(),
+            ext_hi2: Default::default(),
             ext_reg: Default::default(),
+            group_lo: (0..groups).map(|_| Default::default()).collect(),
+            group_hi: (0..groups).map(|_| Default::default()).collect(),
             mux_data_lo: Default::default(),
             mux_data_hi: Default::default(),
+            group_data_lo: (0..groups).map(|_| Default::default()).collect(),
+            group_data_hi: (0..groups).map(|_| Default::default()).collect(),
             lower_count: Constant::new(lower.to_bits()),
         }
     }
@@ -265,6 +290,7 @@ impl Logic for FrontHalf {
             mux_lo,
             mux_hi,
             ext_hi,
+            ext_hi2,
             ext_reg,
             lane_in_lo,
             lane_in_hi,
@@ -377,23 +403,38 @@ impl Logic for FrontHalf {
         // Selected into locals first: a lane input set to 0 and then to the
         // bank's data in one pass would glitch, and the lane's outputs feed
         // back into this block, which an event simulator runs forever.
-        self.mux_data_lo.next = 0.into();
-        self.mux_data_hi.next = 0.into();
+        // First level: within each group of eight slices, registered.
+        for g in 0..self.group_lo.len() {
+            self.group_lo[g].clock.next = self.clock.val();
+            self.group_hi[g].clock.next = self.clock.val();
+            self.group_data_lo[g].next = 0.into();
+            self.group_data_hi[g].next = 0.into();
+        }
         for i in 0..self.lower_slices() {
             if self.mux_lo.q.val().index() == i {
-                self.mux_data_lo.next = self.slices[i].read_data.val();
+                self.group_data_lo[i / 8].next = self.slices[i].read_data.val();
             }
         }
         for i in self.lower_slices()..self.slices.len() {
             if self.mux_hi.q.val().index() == i {
-                self.mux_data_hi.next = self.slices[i].read_data.val();
+                self.group_data_hi[i / 8].next = self.slices[i].read_data.val();
             }
+        }
+        // Second level: the groups' OR (only the selected one is not zero).
+        self.mux_data_lo.next = 0.into();
+        self.mux_data_hi.next = 0.into();
+        for g in 0..self.group_lo.len() {
+            self.group_lo[g].d.next = self.group_data_lo[g].val();
+            self.group_hi[g].d.next = self.group_data_hi[g].val();
+            self.mux_data_lo.next = self.mux_data_lo.val() | self.group_lo[g].q.val();
+            self.mux_data_hi.next = self.mux_data_hi.val() | self.group_hi[g].q.val();
         }
         self.lane_in_lo.d.next = self.mux_data_lo.val();
         self.lane_in_hi.d.next = self.mux_data_hi.val();
         self.ext_hi.d.next = self.ext_slice.val() >= self.lower_count.val();
+        self.ext_hi2.d.next = self.ext_hi.q.val();
         self.ext_reg.d.next = self.mux_data_lo.val();
-        if self.ext_hi.q.val() {
+        if self.ext_hi2.q.val() {
             self.ext_reg.d.next = self.mux_data_hi.val();
         }
         self.ext_data.next = self.ext_reg.q.val();

@@ -88,9 +88,13 @@ pub struct YawControl {
     r_done: DFF<Bit>,
     /// Clocks left before the pipeline registers hold the current state's values.
     settle: DFF<Bits<3>>,
+    /// `settle` is not zero: the same register's test, made a clock ahead,
+    /// so that `ready` is one gate from registers.
+    unsettled: DFF<Bit>,
     upper_r: DFF<Bit>,
 
     ready: Signal<Local, Bit>,
+    settle_next: Signal<Local, Bits<3>>,
     upper_half: Signal<Local, Bit>,
     u_rel: Signal<Local, Bits<16>>,
     start_angle: Signal<Local, Bit>,
@@ -139,8 +143,10 @@ impl YawControl {
             r_outcome: Default::default(),
             r_done: Default::default(),
             settle: Default::default(),
+            unsettled: Default::default(),
             upper_r: Default::default(),
             ready: Default::default(),
+            settle_next: Default::default(),
             upper_half: Default::default(),
             u_rel: Default::default(),
             start_angle: Default::default(),
@@ -162,7 +168,7 @@ impl Logic for YawControl {
     fn update(&mut self) {
         dff_setup!(
             self, clock, state, started, theta, error, delta, r_pulse, r_outcome, r_done, settle,
-            upper_r
+            unsettled, upper_r
         );
         self.start_angle.next = false;
         self.fill.next = false;
@@ -174,9 +180,10 @@ impl Logic for YawControl {
 
         // A state acts once the pipeline holds its operands: `SETTLE`
         // clocks after its last action, and never while multiplying.
-        self.ready.next = (!self.settle.q.val().any()) & !self.mul.busy.val();
+        self.ready.next = !self.unsettled.q.val() & !self.mul.busy.val();
+        self.settle_next.next = self.settle.q.val();
         if self.settle.q.val().any() {
-            self.settle.d.next = self.settle.q.val() - 1;
+            self.settle_next.next = self.settle.q.val() - 1;
         }
 
         // The angle: which half of the index range, and the index within it.
@@ -263,8 +270,12 @@ impl Logic for YawControl {
             | self.start_angle.val()
             | self.mul.busy.val()
         {
-            self.settle.d.next = self.settle_clocks.val();
+            self.settle_next.next = self.settle_clocks.val();
         }
+        // Through a local: a child's input read back here is a delta late
+        // in rust-hdl's simulation.
+        self.settle.d.next = self.settle_next.val();
+        self.unsettled.d.next = self.settle_next.val().any();
 
         // The filter's pass, the controller's memory and operands, eq. (2)'s sum.
         self.filter.clock.next = self.clock.val();
@@ -291,12 +302,15 @@ impl Logic for YawControl {
         self.terms.integral.next = self.history.error_sum.val();
         self.terms.product.next = self.mul.product.val();
 
-        // The multiplier: the index times δ for the angle, or a term's |operand|·gain.
+        // The multiplier: the index times δ for the angle (started from
+        // Idle), or a term's |operand|·gain (from the later states). The
+        // operands are chosen by the state, not by `start`: the multiplier
+        // registers them every clock and uses them the clock after `start`.
         self.mul.clock.next = self.clock.val();
         self.mul.start.next = self.start_angle.val() | self.terms.start.val();
         self.mul.a.next = bit_cast::<32, 16>(self.u_rel.val());
         self.mul.b.next = self.deg_per_index.val();
-        if self.terms.start.val() {
+        if self.state.q.val() != YawState::Idle {
             self.mul.a.next = self.terms.mul_a.val();
             self.mul.b.next = self.terms.mul_b.val();
         }
