@@ -2727,6 +2727,9 @@ module perch_mul_2(clock,start,a,b,busy,product);
     reg  [31:0] rest$d /*verilator isolate_assignments*/;
     reg  [31:0] rest$q;
     reg  rest$clock /*verilator isolate_assignments*/;
+    reg  busy_r$d /*verilator isolate_assignments*/;
+    reg  busy_r$q;
+    reg  busy_r$clock /*verilator isolate_assignments*/;
 
     // Sub module instances
     initial acc$q = 64'h0;
@@ -2735,19 +2738,25 @@ module perch_mul_2(clock,start,a,b,busy,product);
     always @(posedge shifted$clock) shifted$q <= shifted$d;
     initial rest$q = 32'h0;
     always @(posedge rest$clock) rest$q <= rest$d;
+    initial busy_r$q = 1'h0;
+    always @(posedge busy_r$clock) busy_r$q <= busy_r$d;
 
     // Update code
     always @(*) begin
         acc$clock = clock;
         shifted$clock = clock;
         rest$clock = clock;
+        busy_r$clock = clock;
         acc$d = acc$q;
         shifted$d = shifted$q;
         rest$d = rest$q;
+        busy_r$d = busy_r$q;
+        busy_r$d = 1'b0;
         if (start) begin
             acc$d = 64'h0;
             shifted$d = {32'h0, a};
             rest$d = b;
+            busy_r$d = 1'b1;
         end
         else if (|rest$q) begin
             if (rest$q[32'h0]) begin
@@ -2755,8 +2764,9 @@ module perch_mul_2(clock,start,a,b,busy,product);
             end
             shifted$d = shifted$q << 32'h1;
             rest$d = rest$q >> 32'h1;
+            busy_r$d = |(rest$q >> 32'h1);
         end
-        busy = |rest$q;
+        busy = busy_r$q;
         product = acc$q;
     end
 
@@ -10174,6 +10184,18 @@ module perch_best(clock,clear,start,decide,t,square,d_abs,d2,den,w0,ready,found,
     reg  [35:0] mul_r$b /*verilator isolate_assignments*/;
     wire  mul_r$busy;
     wire  [127:0] mul_r$product;
+    reg  hi_gt$d /*verilator isolate_assignments*/;
+    reg  hi_gt$q;
+    reg  hi_gt$clock /*verilator isolate_assignments*/;
+    reg  hi_eq$d /*verilator isolate_assignments*/;
+    reg  hi_eq$q;
+    reg  hi_eq$clock /*verilator isolate_assignments*/;
+    reg  lo_gt$d /*verilator isolate_assignments*/;
+    reg  lo_gt$q;
+    reg  lo_gt$clock /*verilator isolate_assignments*/;
+    reg  lo_eq$d /*verilator isolate_assignments*/;
+    reg  lo_eq$q;
+    reg  lo_eq$clock /*verilator isolate_assignments*/;
     reg  cross_gt$d /*verilator isolate_assignments*/;
     reg  cross_gt$q;
     reg  cross_gt$clock /*verilator isolate_assignments*/;
@@ -10183,6 +10205,9 @@ module perch_best(clock,clear,start,decide,t,square,d_abs,d2,den,w0,ready,found,
     reg  cross_idle$d /*verilator isolate_assignments*/;
     reg  cross_idle$q;
     reg  cross_idle$clock /*verilator isolate_assignments*/;
+    reg  cross_idle2$d /*verilator isolate_assignments*/;
+    reg  cross_idle2$q;
+    reg  cross_idle2$clock /*verilator isolate_assignments*/;
     reg  found_r$d /*verilator isolate_assignments*/;
     reg  found_r$q;
     reg  found_r$clock /*verilator isolate_assignments*/;
@@ -10222,12 +10247,22 @@ module perch_best(clock,clear,start,decide,t,square,d_abs,d2,den,w0,ready,found,
         .busy(mul_r$busy),
         .product(mul_r$product)
     );
+    initial hi_gt$q = 1'h0;
+    always @(posedge hi_gt$clock) hi_gt$q <= hi_gt$d;
+    initial hi_eq$q = 1'h0;
+    always @(posedge hi_eq$clock) hi_eq$q <= hi_eq$d;
+    initial lo_gt$q = 1'h0;
+    always @(posedge lo_gt$clock) lo_gt$q <= lo_gt$d;
+    initial lo_eq$q = 1'h0;
+    always @(posedge lo_eq$clock) lo_eq$q <= lo_eq$d;
     initial cross_gt$q = 1'h0;
     always @(posedge cross_gt$clock) cross_gt$q <= cross_gt$d;
     initial cross_eq$q = 1'h0;
     always @(posedge cross_eq$clock) cross_eq$q <= cross_eq$d;
     initial cross_idle$q = 1'h0;
     always @(posedge cross_idle$clock) cross_idle$q <= cross_idle$d;
+    initial cross_idle2$q = 1'h0;
+    always @(posedge cross_idle2$clock) cross_idle2$q <= cross_idle2$d;
     initial found_r$q = 1'h0;
     always @(posedge found_r$clock) found_r$q <= found_r$d;
     initial best_t_r$q = 8'h0;
@@ -10245,9 +10280,14 @@ module perch_best(clock,clear,start,decide,t,square,d_abs,d2,den,w0,ready,found,
 
     // Update code
     always @(*) begin
+        hi_gt$clock = clock;
+        hi_eq$clock = clock;
+        lo_gt$clock = clock;
+        lo_eq$clock = clock;
         cross_gt$clock = clock;
         cross_eq$clock = clock;
         cross_idle$clock = clock;
+        cross_idle2$clock = clock;
         found_r$clock = clock;
         best_t_r$clock = clock;
         best_last_r$clock = clock;
@@ -10255,9 +10295,14 @@ module perch_best(clock,clear,start,decide,t,square,d_abs,d2,den,w0,ready,found,
         best_d2$clock = clock;
         best_den_r$clock = clock;
         best_w0_r$clock = clock;
+        hi_gt$d = hi_gt$q;
+        hi_eq$d = hi_eq$q;
+        lo_gt$d = lo_gt$q;
+        lo_eq$d = lo_eq$q;
         cross_gt$d = cross_gt$q;
         cross_eq$d = cross_eq$q;
         cross_idle$d = cross_idle$q;
+        cross_idle2$d = cross_idle2$q;
         found_r$d = found_r$q;
         best_t_r$d = best_t_r$q;
         best_last_r$d = best_last_r$q;
@@ -10273,10 +10318,15 @@ module perch_best(clock,clear,start,decide,t,square,d_abs,d2,den,w0,ready,found,
         mul_l$b = best_den_r$q;
         mul_r$a = best_d2$q;
         mul_r$b = den;
-        cross_gt$d = mul_l$product > mul_r$product;
-        cross_eq$d = mul_l$product == mul_r$product;
+        hi_gt$d = mul_l$product[(32'h40)+:(64)] > mul_r$product[(32'h40)+:(64)];
+        hi_eq$d = mul_l$product[(32'h40)+:(64)] == mul_r$product[(32'h40)+:(64)];
+        lo_gt$d = mul_l$product[(32'h0)+:(64)] > mul_r$product[(32'h0)+:(64)];
+        lo_eq$d = mul_l$product[(32'h0)+:(64)] == mul_r$product[(32'h0)+:(64)];
+        cross_gt$d = hi_gt$q | (hi_eq$q & lo_gt$q);
+        cross_eq$d = hi_eq$q & lo_eq$q;
         cross_idle$d = ~mul_l$busy & ~mul_r$busy;
-        ready = ~mul_l$busy & ~mul_r$busy & cross_idle$q;
+        cross_idle2$d = cross_idle$q;
+        ready = ~mul_l$busy & ~mul_r$busy & cross_idle$q & cross_idle2$q;
         if (decide & ready) begin
             if (|den & cross_gt$q) begin
                 found_r$d = 1'b1;
@@ -10330,6 +10380,9 @@ module perch_mul_l(clock,start,a,b,busy,product);
     reg  [35:0] rest$d /*verilator isolate_assignments*/;
     reg  [35:0] rest$q;
     reg  rest$clock /*verilator isolate_assignments*/;
+    reg  busy_r$d /*verilator isolate_assignments*/;
+    reg  busy_r$q;
+    reg  busy_r$clock /*verilator isolate_assignments*/;
 
     // Sub module instances
     initial acc$q = 128'h0;
@@ -10338,19 +10391,25 @@ module perch_mul_l(clock,start,a,b,busy,product);
     always @(posedge shifted$clock) shifted$q <= shifted$d;
     initial rest$q = 36'h0;
     always @(posedge rest$clock) rest$q <= rest$d;
+    initial busy_r$q = 1'h0;
+    always @(posedge busy_r$clock) busy_r$q <= busy_r$d;
 
     // Update code
     always @(*) begin
         acc$clock = clock;
         shifted$clock = clock;
         rest$clock = clock;
+        busy_r$clock = clock;
         acc$d = acc$q;
         shifted$d = shifted$q;
         rest$d = rest$q;
+        busy_r$d = busy_r$q;
+        busy_r$d = 1'b0;
         if (start) begin
             acc$d = 128'h0;
             shifted$d = {36'h0, a};
             rest$d = b;
+            busy_r$d = 1'b1;
         end
         else if (|rest$q) begin
             if (rest$q[32'h0]) begin
@@ -10358,8 +10417,9 @@ module perch_mul_l(clock,start,a,b,busy,product);
             end
             shifted$d = shifted$q << 32'h1;
             rest$d = rest$q >> 32'h1;
+            busy_r$d = |(rest$q >> 32'h1);
         end
-        busy = |rest$q;
+        busy = busy_r$q;
         product = acc$q;
     end
 
@@ -10580,6 +10640,9 @@ module perch_mul_guard(clock,start,a,b,busy,product);
     reg  [9:0] rest$d /*verilator isolate_assignments*/;
     reg  [9:0] rest$q;
     reg  rest$clock /*verilator isolate_assignments*/;
+    reg  busy_r$d /*verilator isolate_assignments*/;
+    reg  busy_r$q;
+    reg  busy_r$clock /*verilator isolate_assignments*/;
 
     // Sub module instances
     initial acc$q = 46'h0;
@@ -10588,19 +10651,25 @@ module perch_mul_guard(clock,start,a,b,busy,product);
     always @(posedge shifted$clock) shifted$q <= shifted$d;
     initial rest$q = 10'h0;
     always @(posedge rest$clock) rest$q <= rest$d;
+    initial busy_r$q = 1'h0;
+    always @(posedge busy_r$clock) busy_r$q <= busy_r$d;
 
     // Update code
     always @(*) begin
         acc$clock = clock;
         shifted$clock = clock;
         rest$clock = clock;
+        busy_r$clock = clock;
         acc$d = acc$q;
         shifted$d = shifted$q;
         rest$d = rest$q;
+        busy_r$d = busy_r$q;
+        busy_r$d = 1'b0;
         if (start) begin
             acc$d = 46'h0;
             shifted$d = {10'h0, a};
             rest$d = b;
+            busy_r$d = 1'b1;
         end
         else if (|rest$q) begin
             if (rest$q[32'h0]) begin
@@ -10608,8 +10677,9 @@ module perch_mul_guard(clock,start,a,b,busy,product);
             end
             shifted$d = shifted$q << 32'h1;
             rest$d = rest$q >> 32'h1;
+            busy_r$d = |(rest$q >> 32'h1);
         end
-        busy = |rest$q;
+        busy = busy_r$q;
         product = acc$q;
     end
 
@@ -11339,6 +11409,9 @@ module perch_mul_den(clock,start,a,b,busy,product);
     reg  [18:0] rest$d /*verilator isolate_assignments*/;
     reg  [18:0] rest$q;
     reg  rest$clock /*verilator isolate_assignments*/;
+    reg  busy_r$d /*verilator isolate_assignments*/;
+    reg  busy_r$q;
+    reg  busy_r$clock /*verilator isolate_assignments*/;
 
     // Sub module instances
     initial acc$q = 38'h0;
@@ -11347,19 +11420,25 @@ module perch_mul_den(clock,start,a,b,busy,product);
     always @(posedge shifted$clock) shifted$q <= shifted$d;
     initial rest$q = 19'h0;
     always @(posedge rest$clock) rest$q <= rest$d;
+    initial busy_r$q = 1'h0;
+    always @(posedge busy_r$clock) busy_r$q <= busy_r$d;
 
     // Update code
     always @(*) begin
         acc$clock = clock;
         shifted$clock = clock;
         rest$clock = clock;
+        busy_r$clock = clock;
         acc$d = acc$q;
         shifted$d = shifted$q;
         rest$d = rest$q;
+        busy_r$d = busy_r$q;
+        busy_r$d = 1'b0;
         if (start) begin
             acc$d = 38'h0;
             shifted$d = {19'h0, a};
             rest$d = b;
+            busy_r$d = 1'b1;
         end
         else if (|rest$q) begin
             if (rest$q[32'h0]) begin
@@ -11367,8 +11446,9 @@ module perch_mul_den(clock,start,a,b,busy,product);
             end
             shifted$d = shifted$q << 32'h1;
             rest$d = rest$q >> 32'h1;
+            busy_r$d = |(rest$q >> 32'h1);
         end
-        busy = |rest$q;
+        busy = busy_r$q;
         product = acc$q;
     end
 
@@ -11394,6 +11474,9 @@ module perch_mul_ha(clock,start,a,b,busy,product);
     reg  [18:0] rest$d /*verilator isolate_assignments*/;
     reg  [18:0] rest$q;
     reg  rest$clock /*verilator isolate_assignments*/;
+    reg  busy_r$d /*verilator isolate_assignments*/;
+    reg  busy_r$q;
+    reg  busy_r$clock /*verilator isolate_assignments*/;
 
     // Sub module instances
     initial acc$q = 47'h0;
@@ -11402,19 +11485,25 @@ module perch_mul_ha(clock,start,a,b,busy,product);
     always @(posedge shifted$clock) shifted$q <= shifted$d;
     initial rest$q = 19'h0;
     always @(posedge rest$clock) rest$q <= rest$d;
+    initial busy_r$q = 1'h0;
+    always @(posedge busy_r$clock) busy_r$q <= busy_r$d;
 
     // Update code
     always @(*) begin
         acc$clock = clock;
         shifted$clock = clock;
         rest$clock = clock;
+        busy_r$clock = clock;
         acc$d = acc$q;
         shifted$d = shifted$q;
         rest$d = rest$q;
+        busy_r$d = busy_r$q;
+        busy_r$d = 1'b0;
         if (start) begin
             acc$d = 47'h0;
             shifted$d = {19'h0, a};
             rest$d = b;
+            busy_r$d = 1'b1;
         end
         else if (|rest$q) begin
             if (rest$q[32'h0]) begin
@@ -11422,8 +11511,9 @@ module perch_mul_ha(clock,start,a,b,busy,product);
             end
             shifted$d = shifted$q << 32'h1;
             rest$d = rest$q >> 32'h1;
+            busy_r$d = |(rest$q >> 32'h1);
         end
-        busy = |rest$q;
+        busy = busy_r$q;
         product = acc$q;
     end
 
@@ -11449,6 +11539,9 @@ module perch_mul_sq(clock,start,a,b,busy,product);
     reg  [46:0] rest$d /*verilator isolate_assignments*/;
     reg  [46:0] rest$q;
     reg  rest$clock /*verilator isolate_assignments*/;
+    reg  busy_r$d /*verilator isolate_assignments*/;
+    reg  busy_r$q;
+    reg  busy_r$clock /*verilator isolate_assignments*/;
 
     // Sub module instances
     initial acc$q = 94'h0;
@@ -11457,19 +11550,25 @@ module perch_mul_sq(clock,start,a,b,busy,product);
     always @(posedge shifted$clock) shifted$q <= shifted$d;
     initial rest$q = 47'h0;
     always @(posedge rest$clock) rest$q <= rest$d;
+    initial busy_r$q = 1'h0;
+    always @(posedge busy_r$clock) busy_r$q <= busy_r$d;
 
     // Update code
     always @(*) begin
         acc$clock = clock;
         shifted$clock = clock;
         rest$clock = clock;
+        busy_r$clock = clock;
         acc$d = acc$q;
         shifted$d = shifted$q;
         rest$d = rest$q;
+        busy_r$d = busy_r$q;
+        busy_r$d = 1'b0;
         if (start) begin
             acc$d = 94'h0;
             shifted$d = {47'h0, a};
             rest$d = b;
+            busy_r$d = 1'b1;
         end
         else if (|rest$q) begin
             if (rest$q[32'h0]) begin
@@ -11477,8 +11576,9 @@ module perch_mul_sq(clock,start,a,b,busy,product);
             end
             shifted$d = shifted$q << 32'h1;
             rest$d = rest$q >> 32'h1;
+            busy_r$d = |(rest$q >> 32'h1);
         end
-        busy = |rest$q;
+        busy = busy_r$q;
         product = acc$q;
     end
 
@@ -20594,6 +20694,7 @@ module perch_terms(clock,first,add,error,delta,integral,product,start,mul_a,mul_
     output reg  [31:0] pulse /*verilator isolate_assignments*/;
 
     // Stub signals
+    reg  next_term$clock /*verilator isolate_assignments*/;
     reg  next_term$beginning /*verilator isolate_assignments*/;
     reg  [1:0] next_term$term /*verilator isolate_assignments*/;
     reg  [31:0] next_term$error /*verilator isolate_assignments*/;
@@ -20623,6 +20724,7 @@ module perch_terms(clock,first,add,error,delta,integral,product,start,mul_a,mul_
 
     // Sub module instances
     perch_next_term next_term(
+        .clock(next_term$clock),
         .beginning(next_term$beginning),
         .term(next_term$term),
         .error(next_term$error),
@@ -20658,6 +20760,7 @@ module perch_terms(clock,first,add,error,delta,integral,product,start,mul_a,mul_
         term$d = term$q;
         negative$d = negative$q;
         acc$d = acc$q;
+        next_term$clock = clock;
         next_term$beginning = first;
         next_term$term = term$q;
         next_term$error = error;
@@ -20807,9 +20910,10 @@ module perch_eq2(clock,product,integral_term,negative,acc,acc_next,pulse);
 
 endmodule
 
-module perch_next_term(beginning,term,error,delta,integral,which,more,magnitude,negative,gain);
+module perch_next_term(clock,beginning,term,error,delta,integral,which,more,magnitude,negative,gain);
 
     // Module arguments
+    input wire  clock;
     input wire  beginning;
     input wire  [1:0] term;
     input wire  [31:0] error;
@@ -20830,11 +20934,54 @@ module perch_next_term(beginning,term,error,delta,integral,which,more,magnitude,
     localparam  sign32 = 32'h80000000;
     localparam  zero32 = 32'h0;
 
-    // Local signals
-    reg  [31:0] operand /*verilator isolate_assignments*/;
+    // Stub signals
+    reg  [31:0] error_abs$d /*verilator isolate_assignments*/;
+    reg  [31:0] error_abs$q;
+    reg  error_abs$clock /*verilator isolate_assignments*/;
+    reg  [31:0] delta_abs$d /*verilator isolate_assignments*/;
+    reg  [31:0] delta_abs$q;
+    reg  delta_abs$clock /*verilator isolate_assignments*/;
+    reg  [31:0] integral_abs$d /*verilator isolate_assignments*/;
+    reg  [31:0] integral_abs$q;
+    reg  integral_abs$clock /*verilator isolate_assignments*/;
+    reg  error_neg$d /*verilator isolate_assignments*/;
+    reg  error_neg$q;
+    reg  error_neg$clock /*verilator isolate_assignments*/;
+    reg  delta_neg$d /*verilator isolate_assignments*/;
+    reg  delta_neg$q;
+    reg  delta_neg$clock /*verilator isolate_assignments*/;
+    reg  integral_neg$d /*verilator isolate_assignments*/;
+    reg  integral_neg$q;
+    reg  integral_neg$clock /*verilator isolate_assignments*/;
+
+    // Sub module instances
+    initial error_abs$q = 32'h0;
+    always @(posedge error_abs$clock) error_abs$q <= error_abs$d;
+    initial delta_abs$q = 32'h0;
+    always @(posedge delta_abs$clock) delta_abs$q <= delta_abs$d;
+    initial integral_abs$q = 32'h0;
+    always @(posedge integral_abs$clock) integral_abs$q <= integral_abs$d;
+    initial error_neg$q = 1'h0;
+    always @(posedge error_neg$clock) error_neg$q <= error_neg$d;
+    initial delta_neg$q = 1'h0;
+    always @(posedge delta_neg$clock) delta_neg$q <= delta_neg$d;
+    initial integral_neg$q = 1'h0;
+    always @(posedge integral_neg$clock) integral_neg$q <= integral_neg$d;
 
     // Update code
     always @(*) begin
+        error_abs$clock = clock;
+        delta_abs$clock = clock;
+        integral_abs$clock = clock;
+        error_neg$clock = clock;
+        delta_neg$clock = clock;
+        integral_neg$clock = clock;
+        error_abs$d = error_abs$q;
+        delta_abs$d = delta_abs$q;
+        integral_abs$d = integral_abs$q;
+        error_neg$d = error_neg$q;
+        delta_neg$d = delta_neg$q;
+        integral_neg$d = integral_neg$q;
         which = 2'h2;
         more = (term != 2'h2) & has_i;
         if (beginning) begin
@@ -20845,20 +20992,33 @@ module perch_next_term(beginning,term,error,delta,integral,which,more,magnitude,
             which = 2'h1;
             more = 1'b1;
         end
-        operand = integral;
+        magnitude = integral_abs$q;
+        negative = integral_neg$q;
         gain = i_gain;
         if (which == 2'h0) begin
-            operand = error;
+            magnitude = error_abs$q;
+            negative = error_neg$q;
             gain = p_gain;
         end
         else if (which == 2'h1) begin
-            operand = delta;
+            magnitude = delta_abs$q;
+            negative = delta_neg$q;
             gain = d_gain;
         end
-        negative = |(operand & sign32);
-        magnitude = operand;
-        if (negative) begin
-            magnitude = zero32 - operand;
+        error_neg$d = |(error & sign32);
+        error_abs$d = error;
+        if (|(error & sign32)) begin
+            error_abs$d = zero32 - error;
+        end
+        delta_neg$d = |(delta & sign32);
+        delta_abs$d = delta;
+        if (|(delta & sign32)) begin
+            delta_abs$d = zero32 - delta;
+        end
+        integral_neg$d = |(integral & sign32);
+        integral_abs$d = integral;
+        if (|(integral & sign32)) begin
+            integral_abs$d = zero32 - integral;
         end
     end
 

@@ -8,10 +8,10 @@ use common::{perch, text};
 use perch::block_timing::BLOCKS;
 
 /// Blocks that do not yet close alone at the margin, each with the Fmax it
-/// reached when this list was written (the best of seeds 1 and 2):
-/// pipelining them to 115 MHz is the rest of the work towards 100 MHz on
-/// the chip.
-const NOT_YET: [(&str, f64); 2] = [("yaw control", 101.88), ("Otsu's unit", 105.09)];
+/// reached when this list was written (the best of seeds 1 and 2): none
+/// since issue 36's pipelining; a block that falls short again goes here,
+/// with its figure, only while it is being mended.
+const NOT_YET: [(&str, f64); 0] = [];
 
 /// nextpnr's placement moves with any change to the emitted names: the
 /// best of two seeds of the yaw control read 112.8 and then 101.9 MHz

@@ -92,7 +92,7 @@ impl Logic for SeqDivider {
 /// Unsigned a × b of any widths (A-bit a, B-bit b, P-bit product, P ≥ A + B
 /// or the product known to fit): `start` loads, `busy` is high until
 /// `product` is valid, at most B clocks (one per bit of b, stopping when the
-/// rest of b is zero).
+/// rest of b is zero; one clock when b is zero).
 #[derive(LogicBlock, Default)]
 pub struct WideMultiplier<const A: usize, const B: usize, const P: usize> {
     pub clock: Signal<In, Clock>,
@@ -104,24 +104,31 @@ pub struct WideMultiplier<const A: usize, const B: usize, const P: usize> {
     acc: DFF<Bits<P>>,
     shifted: DFF<Bits<P>>,
     rest: DFF<Bits<B>>,
+    /// Busy: from `start` (for a clock even when b is zero) while `rest`
+    /// has bits left, registered, so that `busy` leaves a register and not
+    /// a B-input OR behind the operand's own logic.
+    busy_r: DFF<Bit>,
 }
 
 impl<const A: usize, const B: usize, const P: usize> Logic for WideMultiplier<A, B, P> {
     #[hdl_gen]
     fn update(&mut self) {
-        dff_setup!(self, clock, acc, shifted, rest);
+        dff_setup!(self, clock, acc, shifted, rest, busy_r);
+        self.busy_r.d.next = false;
         if self.start.val() {
             self.acc.d.next = 0.into();
             self.shifted.d.next = bit_cast::<P, A>(self.a.val());
             self.rest.d.next = self.b.val();
+            self.busy_r.d.next = true;
         } else if self.rest.q.val().any() {
             if self.rest.q.val().get_bit(0) {
                 self.acc.d.next = self.acc.q.val() + self.shifted.q.val();
             }
             self.shifted.d.next = self.shifted.q.val() << 1;
             self.rest.d.next = self.rest.q.val() >> 1;
+            self.busy_r.d.next = (self.rest.q.val() >> 1).any();
         }
-        self.busy.next = self.rest.q.val().any();
+        self.busy.next = self.busy_r.q.val();
         self.product.next = self.acc.q.val();
     }
 }

@@ -52,9 +52,10 @@ fn the_multiplier_gives_every_product_and_is_busy_until_it_does() {
     for (a, b) in cases {
         let (clocks, product) = multiply(&mut m, a, b);
         assert_eq!(product, a * b, "{a} x {b}");
-        // A clock to take the operands, then one per bit of b up to its top one.
+        // A clock to take the operands, then one per bit of b up to its top
+        // one (one when b is zero: `busy` is registered from `start`).
         let bits = 64 - b.leading_zeros();
-        assert_eq!(clocks, 1 + bits, "{a} x {b}");
+        assert_eq!(clocks, 1 + bits.max(1), "{a} x {b}");
         most = most.max(clocks);
     }
     assert_eq!(most, 33);

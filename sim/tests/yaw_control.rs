@@ -322,6 +322,8 @@ fn next_term_takes_the_laws_terms_in_order_with_their_gains() {
         b.error.next = word(op.error as i64);
         b.delta.next = word(op.delta as i64);
         b.integral.next = word(op.integral);
+        // The operands' magnitudes are registered: a clock, then the terms.
+        tick(&mut b, |b| &mut b.clock);
         // The law's terms: P always, D with PD and PID, I with PID.
         let mut want = vec![(0u64, op.error as i64, p.pwm_gain_q())];
         if controller != Controller::P {
@@ -516,6 +518,8 @@ fn term_sum_is_eq2s_pulse_one_multiply_per_term() {
             b.error.next = word(op.error as i64);
             b.delta.next = word(op.delta as i64);
             b.integral.next = word(op.integral);
+            // The operands' magnitudes are registered a clock before the terms.
+            tick(&mut b, |b| &mut b.clock);
             // The multiplier, as the parent's: a·b from `start`, ready after `SETTLE`.
             let mut multiplies = 0;
             b.first.next = true;

@@ -8,6 +8,9 @@ use crate::layout::{OTSU_BIN_BITS, OTSU_COUNT_BITS};
 use crate::params::Params;
 use rust_hdl::prelude::*;
 
+// The comparison's halves below are 64 bits each.
+const _: () = assert!(CROSS_BITS == 128);
+
 /// The best split (`BestSplit::offer`): with `start`, the cross products
 /// d²·den_best and d_best²·den of bin `t`'s split begin (`square`: its d²
 /// as the squaring multiplier holds it); with `decide` once `ready`, the
@@ -37,10 +40,18 @@ pub struct BestSplit {
     pub best_w0: Signal<Out, Bits<OTSU_COUNT_BITS>>,
     mul_l: WideMultiplier<D2_BITS, DEN_BITS, CROSS_BITS>,
     mul_r: WideMultiplier<D2_BITS, DEN_BITS, CROSS_BITS>,
-    /// The cross products' comparison, and both multipliers idle, registered.
+    /// The cross products' comparison in two steps, each registered: their
+    /// halves (a 64-bit carry chain each, not one of 128), then the whole.
+    hi_gt: DFF<Bit>,
+    hi_eq: DFF<Bit>,
+    lo_gt: DFF<Bit>,
+    lo_eq: DFF<Bit>,
     cross_gt: DFF<Bit>,
     cross_eq: DFF<Bit>,
+    /// Both multipliers idle, one and two clocks ago: the comparison's two
+    /// steps have taken the finished products.
     cross_idle: DFF<Bit>,
+    cross_idle2: DFF<Bit>,
     found_r: DFF<Bit>,
     best_t_r: DFF<Bits<OTSU_BIN_BITS>>,
     best_last_r: DFF<Bits<OTSU_BIN_BITS>>,
@@ -56,9 +67,14 @@ impl Logic for BestSplit {
         dff_setup!(
             self,
             clock,
+            hi_gt,
+            hi_eq,
+            lo_gt,
+            lo_eq,
             cross_gt,
             cross_eq,
             cross_idle,
+            cross_idle2,
             found_r,
             best_t_r,
             best_last_r,
@@ -75,10 +91,22 @@ impl Logic for BestSplit {
         self.mul_l.b.next = self.best_den_r.q.val();
         self.mul_r.a.next = self.best_d2.q.val();
         self.mul_r.b.next = self.den.val();
-        self.cross_gt.d.next = self.mul_l.product.val() > self.mul_r.product.val();
-        self.cross_eq.d.next = self.mul_l.product.val() == self.mul_r.product.val();
+        self.hi_gt.d.next = self.mul_l.product.val().get_bits::<64>(64)
+            > self.mul_r.product.val().get_bits::<64>(64);
+        self.hi_eq.d.next = self.mul_l.product.val().get_bits::<64>(64)
+            == self.mul_r.product.val().get_bits::<64>(64);
+        self.lo_gt.d.next =
+            self.mul_l.product.val().get_bits::<64>(0) > self.mul_r.product.val().get_bits::<64>(0);
+        self.lo_eq.d.next = self.mul_l.product.val().get_bits::<64>(0)
+            == self.mul_r.product.val().get_bits::<64>(0);
+        self.cross_gt.d.next = self.hi_gt.q.val() | (self.hi_eq.q.val() & self.lo_gt.q.val());
+        self.cross_eq.d.next = self.hi_eq.q.val() & self.lo_eq.q.val();
         self.cross_idle.d.next = !self.mul_l.busy.val() & !self.mul_r.busy.val();
-        self.ready.next = !self.mul_l.busy.val() & !self.mul_r.busy.val() & self.cross_idle.q.val();
+        self.cross_idle2.d.next = self.cross_idle.q.val();
+        self.ready.next = !self.mul_l.busy.val()
+            & !self.mul_r.busy.val()
+            & self.cross_idle.q.val()
+            & self.cross_idle2.q.val();
         if self.decide.val() & self.ready.val() {
             if self.den.val().any() & self.cross_gt.q.val() {
                 self.found_r.d.next = true;

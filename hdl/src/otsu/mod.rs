@@ -70,13 +70,14 @@ pub enum OtsuState {
 
 /// The most clocks a pass takes (from `start` to `done`): per bin below the
 /// search range a read, the sum and the h·A and w0·(N − w0) products, per
-/// candidate bin also d² and the two cross products, per bin above it a
+/// candidate bin also d² and the two cross products (compared in two
+/// registered steps), per bin above it a
 /// read, the sum and a clear.
 pub fn pass_clocks(p: &Params) -> u64 {
     let lo = (p.binarize.otsu_min >> OTSU_BIN_SHIFT) as u64 - 1;
     let hi = (p.binarize.otsu_max >> OTSU_BIN_SHIFT) as u64 - 1;
     let accumulate = 4 + (OTSU_COUNT_BITS as u64 + 1) + 1;
-    let candidate = accumulate + 1 + (D_BITS as u64 + 1) + (DEN_BITS as u64 + 1) + 1;
+    let candidate = accumulate + 1 + (D_BITS as u64 + 1) + (DEN_BITS as u64 + 1) + 2;
     let above = OTSU_BINS as u64 - 1 - hi;
     1 + lo * accumulate + (hi - lo + 1) * candidate + above * 4 + 1 + 11 + 1
 }

@@ -432,11 +432,14 @@ impl Logic for Eq2Output {
     }
 }
 
-/// Which of eq. (2)'s terms the multiplier takes next (combinational): P
-/// when the pulse begins, then D (PD, PID), then I (PID); its operand (e,
-/// Δe or Σe) as a magnitude and a sign, and its gain.
+/// Which of eq. (2)'s terms the multiplier takes next: P when the pulse
+/// begins, then D (PD, PID), then I (PID); its operand (e, Δe or Σe) as a
+/// magnitude and a sign, and its gain. Each operand's magnitude and sign
+/// are registered (a clock behind the operands, which the yaw control's
+/// `SETTLE` covers), so the choice of term is a multiplexer, not a negation.
 #[derive(LogicBlock)]
 pub struct NextTerm {
+    pub clock: Signal<In, Clock>,
     /// The pulse begins: the first term (P) is next.
     pub beginning: Signal<In, Bit>,
     /// The term just multiplied (0 P, 1 D, 2 I).
@@ -451,7 +454,13 @@ pub struct NextTerm {
     pub magnitude: Signal<Out, Bits<32>>,
     pub negative: Signal<Out, Bit>,
     pub gain: Signal<Out, Bits<32>>,
-    operand: Signal<Local, Bits<32>>,
+    /// |e|, |Δe|, |Σe| and their signs, registered.
+    error_abs: DFF<Bits<32>>,
+    delta_abs: DFF<Bits<32>>,
+    integral_abs: DFF<Bits<32>>,
+    error_neg: DFF<Bit>,
+    delta_neg: DFF<Bit>,
+    integral_neg: DFF<Bit>,
     p_gain: Constant<Bits<32>>,
     d_gain: Constant<Bits<32>>,
     i_gain: Constant<Bits<32>>,
@@ -464,6 +473,7 @@ pub struct NextTerm {
 impl NextTerm {
     pub fn new(p: &Params) -> NextTerm {
         NextTerm {
+            clock: Default::default(),
             beginning: Default::default(),
             term: Default::default(),
             error: Default::default(),
@@ -474,7 +484,12 @@ impl NextTerm {
             magnitude: Default::default(),
             negative: Default::default(),
             gain: Default::default(),
-            operand: Default::default(),
+            error_abs: Default::default(),
+            delta_abs: Default::default(),
+            integral_abs: Default::default(),
+            error_neg: Default::default(),
+            delta_neg: Default::default(),
+            integral_neg: Default::default(),
             p_gain: Constant::new((p.pwm_gain_q() as u64).to_bits()),
             d_gain: Constant::new((p.yaw_d_gain_q() as u64).to_bits()),
             i_gain: Constant::new((p.yaw_i_gain_q() as u64).to_bits()),
@@ -489,6 +504,16 @@ impl NextTerm {
 impl Logic for NextTerm {
     #[hdl_gen]
     fn update(&mut self) {
+        dff_setup!(
+            self,
+            clock,
+            error_abs,
+            delta_abs,
+            integral_abs,
+            error_neg,
+            delta_neg,
+            integral_neg
+        );
         self.which.next = 2.into();
         self.more.next = (self.term.val() != 2) & self.has_i.val();
         if self.beginning.val() {
@@ -498,19 +523,34 @@ impl Logic for NextTerm {
             self.which.next = 1.into();
             self.more.next = true;
         }
-        self.operand.next = self.integral.val();
+        self.magnitude.next = self.integral_abs.q.val();
+        self.negative.next = self.integral_neg.q.val();
         self.gain.next = self.i_gain.val();
         if self.which.val() == 0 {
-            self.operand.next = self.error.val();
+            self.magnitude.next = self.error_abs.q.val();
+            self.negative.next = self.error_neg.q.val();
             self.gain.next = self.p_gain.val();
         } else if self.which.val() == 1 {
-            self.operand.next = self.delta.val();
+            self.magnitude.next = self.delta_abs.q.val();
+            self.negative.next = self.delta_neg.q.val();
             self.gain.next = self.d_gain.val();
         }
-        self.negative.next = (self.operand.val() & self.sign32.val()).any();
-        self.magnitude.next = self.operand.val();
-        if self.negative.val() {
-            self.magnitude.next = self.zero32.val() - self.operand.val();
+
+        // The operands' magnitudes and signs, a clock behind them.
+        self.error_neg.d.next = (self.error.val() & self.sign32.val()).any();
+        self.error_abs.d.next = self.error.val();
+        if (self.error.val() & self.sign32.val()).any() {
+            self.error_abs.d.next = self.zero32.val() - self.error.val();
+        }
+        self.delta_neg.d.next = (self.delta.val() & self.sign32.val()).any();
+        self.delta_abs.d.next = self.delta.val();
+        if (self.delta.val() & self.sign32.val()).any() {
+            self.delta_abs.d.next = self.zero32.val() - self.delta.val();
+        }
+        self.integral_neg.d.next = (self.integral.val() & self.sign32.val()).any();
+        self.integral_abs.d.next = self.integral.val();
+        if (self.integral.val() & self.sign32.val()).any() {
+            self.integral_abs.d.next = self.zero32.val() - self.integral.val();
         }
     }
 }

@@ -64,6 +64,7 @@ impl Logic for TermSum {
     #[hdl_gen]
     fn update(&mut self) {
         dff_setup!(self, clock, term, negative, acc);
+        self.next_term.clock.next = self.clock.val();
         self.next_term.beginning.next = self.first.val();
         self.next_term.term.next = self.term.q.val();
         self.next_term.error.next = self.error.val();
