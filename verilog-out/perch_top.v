@@ -13351,6 +13351,18 @@ module perch_rc_manual(clock,us_tick,pin,width_us,valid);
     reg  level$d /*verilator isolate_assignments*/;
     reg  level$q;
     reg  level$clock /*verilator isolate_assignments*/;
+    reg  high_r$d /*verilator isolate_assignments*/;
+    reg  high_r$q;
+    reg  high_r$clock /*verilator isolate_assignments*/;
+    reg  rise_r$d /*verilator isolate_assignments*/;
+    reg  rise_r$q;
+    reg  rise_r$clock /*verilator isolate_assignments*/;
+    reg  fall_r$d /*verilator isolate_assignments*/;
+    reg  fall_r$q;
+    reg  fall_r$clock /*verilator isolate_assignments*/;
+    reg  tick_r$d /*verilator isolate_assignments*/;
+    reg  tick_r$q;
+    reg  tick_r$clock /*verilator isolate_assignments*/;
     reg  [15:0] high_us$d /*verilator isolate_assignments*/;
     reg  [15:0] high_us$q;
     reg  high_us$clock /*verilator isolate_assignments*/;
@@ -13371,6 +13383,14 @@ module perch_rc_manual(clock,us_tick,pin,width_us,valid);
     always @(posedge sync2$clock) sync2$q <= sync2$d;
     initial level$q = 1'h0;
     always @(posedge level$clock) level$q <= level$d;
+    initial high_r$q = 1'h0;
+    always @(posedge high_r$clock) high_r$q <= high_r$d;
+    initial rise_r$q = 1'h0;
+    always @(posedge rise_r$clock) rise_r$q <= rise_r$d;
+    initial fall_r$q = 1'h0;
+    always @(posedge fall_r$clock) fall_r$q <= fall_r$d;
+    initial tick_r$q = 1'h0;
+    always @(posedge tick_r$clock) tick_r$q <= tick_r$d;
     initial high_us$q = 16'h0;
     always @(posedge high_us$clock) high_us$q <= high_us$d;
     initial age_us$q = 24'h0;
@@ -13385,6 +13405,10 @@ module perch_rc_manual(clock,us_tick,pin,width_us,valid);
         sync1$clock = clock;
         sync2$clock = clock;
         level$clock = clock;
+        high_r$clock = clock;
+        rise_r$clock = clock;
+        fall_r$clock = clock;
+        tick_r$clock = clock;
         high_us$clock = clock;
         age_us$clock = clock;
         width$clock = clock;
@@ -13392,6 +13416,10 @@ module perch_rc_manual(clock,us_tick,pin,width_us,valid);
         sync1$d = sync1$q;
         sync2$d = sync2$q;
         level$d = level$q;
+        high_r$d = high_r$q;
+        rise_r$d = rise_r$q;
+        fall_r$d = fall_r$q;
+        tick_r$d = tick_r$q;
         high_us$d = high_us$q;
         age_us$d = age_us$q;
         width$d = width$q;
@@ -13399,8 +13427,12 @@ module perch_rc_manual(clock,us_tick,pin,width_us,valid);
         sync1$d = pin;
         sync2$d = sync1$q;
         level$d = sync2$q;
-        if (us_tick) begin
-            if (sync2$q & (high_us$q != saturate)) begin
+        high_r$d = sync2$q;
+        rise_r$d = sync2$q & ~level$q;
+        fall_r$d = ~sync2$q & level$q;
+        tick_r$d = us_tick;
+        if (tick_r$q) begin
+            if (high_r$q & (high_us$q != saturate)) begin
                 high_us$d = high_us$q + 16'h1;
             end
             if (age_us$q < timeout_us) begin
@@ -13410,13 +13442,13 @@ module perch_rc_manual(clock,us_tick,pin,width_us,valid);
                 good$d = 1'b0;
             end
         end
-        if (sync2$q & ~level$q) begin
+        if (rise_r$q) begin
             high_us$d = 16'h0;
-            if (us_tick) begin
+            if (tick_r$q) begin
                 high_us$d = 16'h1;
             end
         end
-        if (~sync2$q & level$q) begin
+        if (fall_r$q) begin
             if ((high_us$q >= min_us) & (high_us$q <= max_us)) begin
                 width$d = high_us$q;
                 good$d = 1'b1;

@@ -65,27 +65,24 @@ fn the_ramb8bwer_model_equals_the_rtl_memory() {
 /// The synthesized default design (yosys `synth_xilinx -family xc6s`: LUTs,
 /// carry chains, flip-flops, DSP48A1, RAMB16BWER and Otsu's RAMB8BWER)
 /// through its pins in Verilator on two frames of the small chip in Otsu
-/// mode (the first on the static threshold, the second, at dusk, on the
-/// daylight frame's), then a rendered scene averaged down to its size (the
-/// frame before and the judged one, `common::rendered_scaled`): every record field (none lost by name in synthesis), every video pixel,
-/// the LEDs and every PWM pulse equal the model.
+/// mode: a rendered scene averaged down to its size (`common::rendered_scaled`),
+/// the frame before on the static threshold and the judged one on the frame
+/// before's Otsu split: every record field (none lost by name in
+/// synthesis), every video pixel, the LEDs and every PWM pulse equal the
+/// model. (Painted frames through the small Otsu chip are judged at RTL
+/// level, `cosim.rs`; at gate level the rendered pair alone, for the
+/// suite's time.)
 #[test]
 fn the_netlist_of_the_small_otsu_chip_equals_the_model() {
-    use common::{rendered_scaled, scenes, sim_matches};
-    use perch_sim::scene::SceneKind;
+    use common::{rendered_scaled, sim_matches};
     let dir = tempfile::tempdir().unwrap();
     let p = perch_sim::configs::chip_otsu_64x48();
     let cfg = dir.path().join("otsu.toml");
     std::fs::write(&cfg, p.to_toml()).unwrap();
-    let mut images = scenes(
-        &p,
-        dir.path(),
-        &[(SceneKind::Clean, 1), (SceneKind::Dusk, 2)],
-    );
-    images.extend(rendered_scaled(&p, dir.path(), "steel-016"));
+    let images = rendered_scaled(&p, dir.path(), "steel-016");
     let mut args = vec!["sim", "--netlist", "--config", cfg.to_str().unwrap()];
     args.extend(images.iter().map(|i| i.to_str().unwrap()));
-    let all = sim_matches(&args, "verilator", 4);
+    let all = sim_matches(&args, "verilator", 2);
     // What synthesis removed by name would be named here: nothing is.
     let skipped: Vec<&str> = all
         .lines()

@@ -111,6 +111,13 @@ pub struct PulseCapture {
     sync1: DFF<Bit>,
     sync2: DFF<Bit>,
     level: DFF<Bit>,
+    /// The synchronized pin, its edges and the µs tick, registered: the
+    /// counter and its judgement start from registers, wherever the placer
+    /// puts the synchronizer (near the pin).
+    high_r: DFF<Bit>,
+    rise_r: DFF<Bit>,
+    fall_r: DFF<Bit>,
+    tick_r: DFF<Bit>,
     high_us: DFF<Bits<PULSE_BITS>>,
     age_us: DFF<Bits<RC_AGE_BITS>>,
     width: DFF<Bits<PULSE_BITS>>,
@@ -132,6 +139,10 @@ impl PulseCapture {
             sync1: Default::default(),
             sync2: Default::default(),
             level: Default::default(),
+            high_r: Default::default(),
+            rise_r: Default::default(),
+            fall_r: Default::default(),
+            tick_r: Default::default(),
             high_us: Default::default(),
             age_us: Default::default(),
             width: Default::default(),
@@ -147,12 +158,19 @@ impl PulseCapture {
 impl Logic for PulseCapture {
     #[hdl_gen]
     fn update(&mut self) {
-        dff_setup!(self, clock, sync1, sync2, level, high_us, age_us, width, good);
+        dff_setup!(
+            self, clock, sync1, sync2, level, high_r, rise_r, fall_r, tick_r, high_us, age_us,
+            width, good
+        );
         self.sync1.d.next = self.pin.val();
         self.sync2.d.next = self.sync1.q.val();
         self.level.d.next = self.sync2.q.val();
-        if self.us_tick.val() {
-            if self.sync2.q.val() & (self.high_us.q.val() != self.saturate.val()) {
+        self.high_r.d.next = self.sync2.q.val();
+        self.rise_r.d.next = self.sync2.q.val() & !self.level.q.val();
+        self.fall_r.d.next = !self.sync2.q.val() & self.level.q.val();
+        self.tick_r.d.next = self.us_tick.val();
+        if self.tick_r.q.val() {
+            if self.high_r.q.val() & (self.high_us.q.val() != self.saturate.val()) {
                 self.high_us.d.next = self.high_us.q.val() + 1;
             }
             if self.age_us.q.val() < self.timeout_us.val() {
@@ -161,15 +179,15 @@ impl Logic for PulseCapture {
                 self.good.d.next = false;
             }
         }
-        if self.sync2.q.val() & !self.level.q.val() {
+        if self.rise_r.q.val() {
             // Rising edge: start counting, this clock's tick included (a
             // pulse of a whole number of µs then measures exactly that).
             self.high_us.d.next = 0.into();
-            if self.us_tick.val() {
+            if self.tick_r.q.val() {
                 self.high_us.d.next = 1.into();
             }
         }
-        if !self.sync2.q.val() & self.level.q.val() {
+        if self.fall_r.q.val() {
             // Falling edge: judge the pulse.
             if (self.high_us.q.val() >= self.min_us.val())
                 & (self.high_us.q.val() <= self.max_us.val())
