@@ -10230,6 +10230,12 @@ module perch_best(clock,clear,start,decide,t,square,d_abs,d2,den,w0,ready,found,
     reg  [18:0] best_w0_r$q;
     reg  best_w0_r$clock /*verilator isolate_assignments*/;
 
+    // Local signals
+    reg  [63:0] l_hi /*verilator isolate_assignments*/;
+    reg  [63:0] r_hi /*verilator isolate_assignments*/;
+    reg  [63:0] l_lo /*verilator isolate_assignments*/;
+    reg  [63:0] r_lo /*verilator isolate_assignments*/;
+
     // Sub module instances
     perch_mul_l mul_l(
         .clock(mul_l$clock),
@@ -10278,6 +10284,19 @@ module perch_best(clock,clear,start,decide,t,square,d_abs,d2,den,w0,ready,found,
     initial best_w0_r$q = 19'h0;
     always @(posedge best_w0_r$clock) best_w0_r$q <= best_w0_r$d;
 
+    // The low 64 of 128 bits (rust-hdl's bit_cast to a narrower width).
+    // Inlined into the block's one process, its result variable looks like a
+    // loop to Verilator (UNOPTFLAT; there is none in the logic: yosys
+    // check -assert).
+    // verilator lint_off UNOPTFLAT
+    function [63:0] perch_trunc_128_64;
+        // verilator lint_off UNUSEDSIGNAL
+        input [127:0] v;
+        // verilator lint_on UNUSEDSIGNAL
+        perch_trunc_128_64 = v[63:0];
+    endfunction
+    // verilator lint_on UNOPTFLAT
+
     // Update code
     always @(*) begin
         hi_gt$clock = clock;
@@ -10318,10 +10337,14 @@ module perch_best(clock,clear,start,decide,t,square,d_abs,d2,den,w0,ready,found,
         mul_l$b = best_den_r$q;
         mul_r$a = best_d2$q;
         mul_r$b = den;
-        hi_gt$d = mul_l$product[(32'h40)+:(64)] > mul_r$product[(32'h40)+:(64)];
-        hi_eq$d = mul_l$product[(32'h40)+:(64)] == mul_r$product[(32'h40)+:(64)];
-        lo_gt$d = mul_l$product[(32'h0)+:(64)] > mul_r$product[(32'h0)+:(64)];
-        lo_eq$d = mul_l$product[(32'h0)+:(64)] == mul_r$product[(32'h0)+:(64)];
+        l_hi = perch_trunc_128_64(mul_l$product >> 32'h40);
+        r_hi = perch_trunc_128_64(mul_r$product >> 32'h40);
+        l_lo = perch_trunc_128_64(mul_l$product);
+        r_lo = perch_trunc_128_64(mul_r$product);
+        hi_gt$d = l_hi > r_hi;
+        hi_eq$d = l_hi == r_hi;
+        lo_gt$d = l_lo > r_lo;
+        lo_eq$d = l_lo == r_lo;
         cross_gt$d = hi_gt$q | (hi_eq$q & lo_gt$q);
         cross_eq$d = hi_eq$q & lo_eq$q;
         cross_idle$d = ~mul_l$busy & ~mul_r$busy;

@@ -52,6 +52,11 @@ pub struct BestSplit {
     /// steps have taken the finished products.
     cross_idle: DFF<Bit>,
     cross_idle2: DFF<Bit>,
+    /// The products' halves.
+    l_hi: Signal<Local, Bits<64>>,
+    r_hi: Signal<Local, Bits<64>>,
+    l_lo: Signal<Local, Bits<64>>,
+    r_lo: Signal<Local, Bits<64>>,
     found_r: DFF<Bit>,
     best_t_r: DFF<Bits<OTSU_BIN_BITS>>,
     best_last_r: DFF<Bits<OTSU_BIN_BITS>>,
@@ -91,14 +96,14 @@ impl Logic for BestSplit {
         self.mul_l.b.next = self.best_den_r.q.val();
         self.mul_r.a.next = self.best_d2.q.val();
         self.mul_r.b.next = self.den.val();
-        self.hi_gt.d.next = self.mul_l.product.val().get_bits::<64>(64)
-            > self.mul_r.product.val().get_bits::<64>(64);
-        self.hi_eq.d.next = self.mul_l.product.val().get_bits::<64>(64)
-            == self.mul_r.product.val().get_bits::<64>(64);
-        self.lo_gt.d.next =
-            self.mul_l.product.val().get_bits::<64>(0) > self.mul_r.product.val().get_bits::<64>(0);
-        self.lo_eq.d.next = self.mul_l.product.val().get_bits::<64>(0)
-            == self.mul_r.product.val().get_bits::<64>(0);
+        self.l_hi.next = bit_cast::<64, CROSS_BITS>(self.mul_l.product.val() >> 64);
+        self.r_hi.next = bit_cast::<64, CROSS_BITS>(self.mul_r.product.val() >> 64);
+        self.l_lo.next = bit_cast::<64, CROSS_BITS>(self.mul_l.product.val());
+        self.r_lo.next = bit_cast::<64, CROSS_BITS>(self.mul_r.product.val());
+        self.hi_gt.d.next = self.l_hi.val() > self.r_hi.val();
+        self.hi_eq.d.next = self.l_hi.val() == self.r_hi.val();
+        self.lo_gt.d.next = self.l_lo.val() > self.r_lo.val();
+        self.lo_eq.d.next = self.l_lo.val() == self.r_lo.val();
         self.cross_gt.d.next = self.hi_gt.q.val() | (self.hi_eq.q.val() & self.lo_gt.q.val());
         self.cross_eq.d.next = self.hi_eq.q.val() & self.lo_eq.q.val();
         self.cross_idle.d.next = !self.mul_l.busy.val() & !self.mul_r.busy.val();
