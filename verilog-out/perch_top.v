@@ -15138,25 +15138,38 @@ module perch_us_tick(clock,tick);
 
     // Constant declarations
     localparam  last = 10'b1100011;
+    localparam  every_clock = 1'b0;
 
     // Stub signals
     reg  [9:0] count$d /*verilator isolate_assignments*/;
     reg  [9:0] count$q;
     reg  count$clock /*verilator isolate_assignments*/;
+    reg  tick_r$d /*verilator isolate_assignments*/;
+    reg  tick_r$q;
+    reg  tick_r$clock /*verilator isolate_assignments*/;
+
+    // Local signals
+    reg  [9:0] count_next /*verilator isolate_assignments*/;
 
     // Sub module instances
     initial count$q = 10'h0;
     always @(posedge count$clock) count$q <= count$d;
+    initial tick_r$q = 1'h0;
+    always @(posedge tick_r$clock) tick_r$q <= tick_r$d;
 
     // Update code
     always @(*) begin
         count$clock = clock;
+        tick_r$clock = clock;
         count$d = count$q;
-        tick = count$q == last;
-        count$d = count$q + 10'h1;
+        tick_r$d = tick_r$q;
+        count_next = count$q + 10'h1;
         if (count$q == last) begin
-            count$d = 10'h0;
+            count_next = 10'h0;
         end
+        count$d = count_next;
+        tick_r$d = count_next == last;
+        tick = tick_r$q | every_clock;
     end
 
 endmodule

@@ -22,7 +22,14 @@ pub struct MicroTick {
     pub clock: Signal<In, Clock>,
     pub tick: Signal<Out, Bit>,
     count: DFF<Bits<TICK_BITS>>,
+    /// The tick, registered (it fans out across the chip: the receivers, the
+    /// PWM, the camera's bring-up), high on the clock `count` is `last`, as
+    /// the comparison itself would be.
+    tick_r: DFF<Bit>,
+    count_next: Signal<Local, Bits<TICK_BITS>>,
     last: Constant<Bits<TICK_BITS>>,
+    /// One clock per µs: every clock ticks (the register starts low).
+    every_clock: Constant<Bit>,
 }
 
 impl MicroTick {
@@ -32,7 +39,10 @@ impl MicroTick {
             clock: Default::default(),
             tick: Default::default(),
             count: Default::default(),
+            tick_r: Default::default(),
+            count_next: Default::default(),
             last: Constant::new((per_us - 1).to_bits()),
+            every_clock: Constant::new(per_us == 1),
         }
     }
 }
@@ -40,12 +50,14 @@ impl MicroTick {
 impl Logic for MicroTick {
     #[hdl_gen]
     fn update(&mut self) {
-        dff_setup!(self, clock, count);
-        self.tick.next = self.count.q.val() == self.last.val();
-        self.count.d.next = self.count.q.val() + 1;
+        dff_setup!(self, clock, count, tick_r);
+        self.count_next.next = self.count.q.val() + 1;
         if self.count.q.val() == self.last.val() {
-            self.count.d.next = 0.into();
+            self.count_next.next = 0.into();
         }
+        self.count.d.next = self.count_next.val();
+        self.tick_r.d.next = self.count_next.val() == self.last.val();
+        self.tick.next = self.tick_r.q.val() | self.every_clock.val();
     }
 }
 
