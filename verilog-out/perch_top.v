@@ -9221,6 +9221,24 @@ module perch_lanes(clock,read_valid,read_outer,read_upper,read_bin,data_lo,data_
     reg  [11:0] global_max$d /*verilator isolate_assignments*/;
     reg  [11:0] global_max$q;
     reg  global_max$clock /*verilator isolate_assignments*/;
+    reg  w_lo_en_r$d /*verilator isolate_assignments*/;
+    reg  w_lo_en_r$q;
+    reg  w_lo_en_r$clock /*verilator isolate_assignments*/;
+    reg  [9:0] w_lo_addr_r$d /*verilator isolate_assignments*/;
+    reg  [9:0] w_lo_addr_r$q;
+    reg  w_lo_addr_r$clock /*verilator isolate_assignments*/;
+    reg  [11:0] w_lo_data_r$d /*verilator isolate_assignments*/;
+    reg  [11:0] w_lo_data_r$q;
+    reg  w_lo_data_r$clock /*verilator isolate_assignments*/;
+    reg  w_hi_en_r$d /*verilator isolate_assignments*/;
+    reg  w_hi_en_r$q;
+    reg  w_hi_en_r$clock /*verilator isolate_assignments*/;
+    reg  [9:0] w_hi_addr_r$d /*verilator isolate_assignments*/;
+    reg  [9:0] w_hi_addr_r$q;
+    reg  w_hi_addr_r$clock /*verilator isolate_assignments*/;
+    reg  [11:0] w_hi_data_r$d /*verilator isolate_assignments*/;
+    reg  [11:0] w_hi_data_r$q;
+    reg  w_hi_data_r$clock /*verilator isolate_assignments*/;
 
     // Local signals
     reg  [9:0] lane_cell /*verilator isolate_assignments*/;
@@ -9283,6 +9301,18 @@ module perch_lanes(clock,read_valid,read_outer,read_upper,read_bin,data_lo,data_
     always @(posedge lane_in_bin$clock) lane_in_bin$q <= lane_in_bin$d;
     initial global_max$q = 12'h0;
     always @(posedge global_max$clock) global_max$q <= global_max$d;
+    initial w_lo_en_r$q = 1'h0;
+    always @(posedge w_lo_en_r$clock) w_lo_en_r$q <= w_lo_en_r$d;
+    initial w_lo_addr_r$q = 10'h0;
+    always @(posedge w_lo_addr_r$clock) w_lo_addr_r$q <= w_lo_addr_r$d;
+    initial w_lo_data_r$q = 12'h0;
+    always @(posedge w_lo_data_r$clock) w_lo_data_r$q <= w_lo_data_r$d;
+    initial w_hi_en_r$q = 1'h0;
+    always @(posedge w_hi_en_r$clock) w_hi_en_r$q <= w_hi_en_r$d;
+    initial w_hi_addr_r$q = 10'h0;
+    always @(posedge w_hi_addr_r$clock) w_hi_addr_r$q <= w_hi_addr_r$d;
+    initial w_hi_data_r$q = 12'h0;
+    always @(posedge w_hi_data_r$clock) w_hi_data_r$q <= w_hi_data_r$d;
 
     // Update code
     always @(*) begin
@@ -9299,6 +9329,12 @@ module perch_lanes(clock,read_valid,read_outer,read_upper,read_bin,data_lo,data_
         lane_in_upper$clock = clock;
         lane_in_bin$clock = clock;
         global_max$clock = clock;
+        w_lo_en_r$clock = clock;
+        w_lo_addr_r$clock = clock;
+        w_lo_data_r$clock = clock;
+        w_hi_en_r$clock = clock;
+        w_hi_addr_r$clock = clock;
+        w_hi_data_r$clock = clock;
         data2_valid$d = data2_valid$q;
         data2_outer$d = data2_outer$q;
         data2_upper$d = data2_upper$q;
@@ -9312,6 +9348,12 @@ module perch_lanes(clock,read_valid,read_outer,read_upper,read_bin,data_lo,data_
         lane_in_upper$d = lane_in_upper$q;
         lane_in_bin$d = lane_in_bin$q;
         global_max$d = global_max$q;
+        w_lo_en_r$d = w_lo_en_r$q;
+        w_lo_addr_r$d = w_lo_addr_r$q;
+        w_lo_data_r$d = w_lo_data_r$q;
+        w_hi_en_r$d = w_hi_en_r$q;
+        w_hi_addr_r$d = w_hi_addr_r$q;
+        w_hi_data_r$d = w_hi_data_r$q;
         data2_valid$d = read_valid;
         data2_outer$d = read_outer;
         data2_upper$d = read_upper;
@@ -9345,12 +9387,18 @@ module perch_lanes(clock,read_valid,read_outer,read_upper,read_bin,data_lo,data_
         lane_hi$shift_in = 12'h0;
         lane_lo$shift_en = start_maxima;
         lane_hi$shift_en = start_maxima;
-        w_lo_en = lane_lo$write_en;
-        w_lo_addr = lane_lo$write_addr;
-        w_lo_data = lane_lo$write_data;
-        w_hi_en = lane_hi$write_en;
-        w_hi_addr = lane_hi$write_addr;
-        w_hi_data = lane_hi$write_data;
+        w_lo_en_r$d = lane_lo$write_en;
+        w_lo_addr_r$d = lane_lo$write_addr;
+        w_lo_data_r$d = lane_lo$write_data;
+        w_hi_en_r$d = lane_hi$write_en;
+        w_hi_addr_r$d = lane_hi$write_addr;
+        w_hi_data_r$d = lane_hi$write_data;
+        w_lo_en = w_lo_en_r$q;
+        w_lo_addr = w_lo_addr_r$q;
+        w_lo_data = w_lo_data_r$q;
+        w_hi_en = w_hi_en_r$q;
+        w_hi_addr = w_hi_addr_r$q;
+        w_hi_data = w_hi_data_r$q;
         if (clearing) begin
             w_lo_en = 1'b1;
             w_lo_addr = clear_address;

@@ -62,6 +62,16 @@ pub struct ScanLanes {
     lane_in_upper: DFF<Bit>,
     lane_in_bin: DFF<Bits<BANK_ADDR_BITS>>,
     global_max: DFF<Bits<COUNT_BITS>>,
+    /// The lanes' writes, registered: each fans out to its half of the
+    /// slices across the die (the placed chip's longest path ran from the
+    /// lane's sum to a bank's write port). A clock later they land with the
+    /// maximum's stage (`MAX_LATENCY`), inside the scan period.
+    w_lo_en_r: DFF<Bit>,
+    w_lo_addr_r: DFF<Bits<SLICE_ADDR_BITS>>,
+    w_lo_data_r: DFF<Bits<COUNT_BITS>>,
+    w_hi_en_r: DFF<Bit>,
+    w_hi_addr_r: DFF<Bits<SLICE_ADDR_BITS>>,
+    w_hi_data_r: DFF<Bits<COUNT_BITS>>,
     lane_cell: Signal<Local, Bits<SLICE_ADDR_BITS>>,
     in_range: Signal<Local, Bit>,
     valid_lo: Constant<Bits<BANK_ADDR_BITS>>,
@@ -110,6 +120,12 @@ impl ScanLanes {
             lane_in_upper: Default::default(),
             lane_in_bin: Default::default(),
             global_max: Default::default(),
+            w_lo_en_r: Default::default(),
+            w_lo_addr_r: Default::default(),
+            w_lo_data_r: Default::default(),
+            w_hi_en_r: Default::default(),
+            w_hi_addr_r: Default::default(),
+            w_hi_data_r: Default::default(),
             lane_cell: Default::default(),
             in_range: Default::default(),
             valid_lo: Constant::new((rho_max.saturating_sub(r_v)).to_bits()),
@@ -137,7 +153,13 @@ impl Logic for ScanLanes {
             lane_in_outer,
             lane_in_upper,
             lane_in_bin,
-            global_max
+            global_max,
+            w_lo_en_r,
+            w_lo_addr_r,
+            w_lo_data_r,
+            w_hi_en_r,
+            w_hi_addr_r,
+            w_hi_data_r
         );
         self.data2_valid.d.next = self.read_valid.val();
         self.data2_outer.d.next = self.read_outer.val();
@@ -179,12 +201,18 @@ impl Logic for ScanLanes {
         self.lane_hi.shift_en.next = self.start_maxima.val();
 
         // The lanes' writes, or the clear pass's zeros.
-        self.w_lo_en.next = self.lane_lo.write_en.val();
-        self.w_lo_addr.next = self.lane_lo.write_addr.val();
-        self.w_lo_data.next = self.lane_lo.write_data.val();
-        self.w_hi_en.next = self.lane_hi.write_en.val();
-        self.w_hi_addr.next = self.lane_hi.write_addr.val();
-        self.w_hi_data.next = self.lane_hi.write_data.val();
+        self.w_lo_en_r.d.next = self.lane_lo.write_en.val();
+        self.w_lo_addr_r.d.next = self.lane_lo.write_addr.val();
+        self.w_lo_data_r.d.next = self.lane_lo.write_data.val();
+        self.w_hi_en_r.d.next = self.lane_hi.write_en.val();
+        self.w_hi_addr_r.d.next = self.lane_hi.write_addr.val();
+        self.w_hi_data_r.d.next = self.lane_hi.write_data.val();
+        self.w_lo_en.next = self.w_lo_en_r.q.val();
+        self.w_lo_addr.next = self.w_lo_addr_r.q.val();
+        self.w_lo_data.next = self.w_lo_data_r.q.val();
+        self.w_hi_en.next = self.w_hi_en_r.q.val();
+        self.w_hi_addr.next = self.w_hi_addr_r.q.val();
+        self.w_hi_data.next = self.w_hi_data_r.q.val();
         if self.clearing.val() {
             self.w_lo_en.next = true;
             self.w_lo_addr.next = self.clear_address.val();
