@@ -68,6 +68,10 @@ pub struct CameraSetup {
     locked2: DFF<Bit>,
     qtick: Signal<Local, Bit>,
     pause_us: Signal<Local, Bits<SETUP_US_BITS>>,
+    /// The entry's pause, registered: the table's index last moved many
+    /// clocks before `Pause` reads it (a write's whole bus cycle), so the
+    /// comparison starts at a register, not behind the table's LUTs.
+    pause_r: DFF<Bits<SETUP_US_BITS>>,
 
     entries: Constant<Bits<SETUP_ROM_BITS>>,
     quarter_last: Constant<Bits<16>>,
@@ -113,6 +117,7 @@ impl CameraSetup {
             locked2: Default::default(),
             qtick: Default::default(),
             pause_us: Default::default(),
+            pause_r: Default::default(),
             entries: Constant::new(words.len().to_bits()),
             quarter_last: Constant::new((p.sccb_quarter_clocks() as u64 - 1).to_bits()),
             reset_us: Constant::new((c.reset_us as u64).to_bits()),
@@ -145,12 +150,13 @@ impl Logic for CameraSetup {
     fn update(&mut self) {
         dff_setup!(
             self, clock, state, index, us, quarter, phase, bit, shift, scl_q, sda_q, locked1,
-            locked2
+            locked2, pause_r
         );
         self.locked1.d.next = self.xclk_locked.val();
         self.locked2.d.next = self.locked1.q.val();
         self.rom.address.next = self.index.q.val();
         self.pause_us.next = bit_cast::<SETUP_US_BITS, ENTRY_BITS>(self.rom.data.val() >> 16);
+        self.pause_r.d.next = self.pause_us.val();
         // A free-running quarter-bit strobe.
         self.qtick.next = self.quarter.q.val() == self.quarter_last.val();
         self.quarter.d.next = self.quarter.q.val() + 1;
@@ -254,7 +260,7 @@ impl Logic for CameraSetup {
                 }
             }
             SetupState::Pause => {
-                if self.us.q.val() >= self.pause_us.val() {
+                if self.us.q.val() >= self.pause_r.q.val() {
                     self.index.d.next = self.index.q.val() + 1;
                     self.state.d.next = SetupState::Load;
                 } else if self.us_tick.val() {

@@ -195,6 +195,7 @@ pub struct FrontHalf {
     mux_hi: DFF<Bits<10>>,
     ext_hi: DFF<Bit>,
     ext_hi2: DFF<Bit>,
+    scan_r: DFF<Bit>,
     ext_reg: DFF<Bits<COUNT_BITS>>,
     /// The first level: each group of `READ_GROUP` slices' selected read
     /// for each lane (zero when the lane's slice is elsewhere).
@@ -262,6 +263,7 @@ impl FrontHalf {
             mux_hi: Default::default(),
             ext_hi: Default::default(),
             ext_hi2: Default::default(),
+            scan_r: Default::default(),
             ext_reg: Default::default(),
             group_lo: (0..groups).map(|_| Default::default()).collect(),
             group_hi: (0..groups).map(|_| Default::default()).collect(),
@@ -291,6 +293,7 @@ impl Logic for FrontHalf {
             mux_hi,
             ext_hi,
             ext_hi2,
+            scan_r,
             ext_reg,
             lane_in_lo,
             lane_in_hi,
@@ -361,10 +364,13 @@ impl Logic for FrontHalf {
         self.lanes.clearing.next = self.clearing.val();
         self.lanes.clear_address.next = self.addresses.clear_address.val();
         // The banks: read by the scan (Scan) or the extraction port (Hold).
+        // The banks' scan mode (Scan or Hold), registered from the next
+        // phase: the same value, leaving a register for every bank on the die.
+        self.scan_r.d.next = (self.sequencer.phase_next.val() == Phase::Scan)
+            | (self.sequencer.phase_next.val() == Phase::Hold);
         for i in 0..self.slices.len() {
             self.slices[i].clock.next = self.clock.val();
-            self.slices[i].scan.next = (self.sequencer.phase.val() == Phase::Scan)
-                | (self.sequencer.phase.val() == Phase::Hold);
+            self.slices[i].scan.next = self.scan_r.q.val();
             self.slices[i].scan_addr.next = self.addresses.read_address.val();
         }
         for i in 0..self.lower_slices() {
