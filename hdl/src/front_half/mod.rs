@@ -88,8 +88,10 @@ pub const MUX_LATENCY: u64 = 2;
 
 /// Slices per first-level group of the read multiplexers. The index
 /// `i / 8` in `FrontHalf::update` spells it out (rust-hdl evaluates an index
-/// from loop variables and literals only); `new` checks the two agree.
+/// from loop variables and literals only); a compile-time check keeps the two
+/// in step.
 pub const READ_GROUP: usize = 8;
+const _: () = assert!(READ_GROUP == 8, "FrontHalf::update's index i / 8");
 
 /// Clocks one lane spends on one angle of a slice: 2·bins reads (inner and
 /// outer cell of each bin), the slice's read latency, the read multiplexer,
@@ -212,7 +214,6 @@ impl FrontHalf {
     pub fn new(p: &Params) -> FrontHalf {
         let lower = lower_slices(p) as u64;
         let groups = p.half_angles().div_ceil(READ_GROUP);
-        assert_eq!(READ_GROUP, 8, "FrontHalf::update's index i / 8");
         FrontHalf {
             clock: Default::default(),
             reset: Default::default(),
