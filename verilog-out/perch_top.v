@@ -19697,7 +19697,7 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
         refuse = 1'b0;
         refuse_outcome = 2'h0;
         r_done$d = 1'b0;
-        ready = ~unsettled$q & ~mul$busy;
+        ready = ~unsettled$q;
         settle_next = settle$q;
         if (|settle$q) begin
             settle_next = settle$q - 3'h1;

@@ -89,7 +89,7 @@ pub struct YawControl {
     /// Clocks left before the pipeline registers hold the current state's values.
     settle: DFF<Bits<3>>,
     /// `settle` is not zero: the same register's test, made a clock ahead,
-    /// so that `ready` is one gate from registers.
+    /// so that `ready` is this register's output.
     unsettled: DFF<Bit>,
     upper_r: DFF<Bit>,
 
@@ -179,8 +179,12 @@ impl Logic for YawControl {
         self.r_done.d.next = false;
 
         // A state acts once the pipeline holds its operands: `SETTLE`
-        // clocks after its last action, and never while multiplying.
-        self.ready.next = !self.unsettled.q.val() & !self.mul.busy.val();
+        // clocks after its last action, and never while multiplying. The
+        // register alone says both: every clock the multiplier is busy, and
+        // every clock it is started, reloads `settle` below, so `unsettled`
+        // is high on each clock `mul.busy` is (the placed chip's path from
+        // `busy` across the die into `state` is gone).
+        self.ready.next = !self.unsettled.q.val();
         self.settle_next.next = self.settle.q.val();
         if self.settle.q.val().any() {
             self.settle_next.next = self.settle.q.val() - 1;
