@@ -697,6 +697,12 @@ module perch_capture(pclk,href,vsync,data,clock,take,valid,kind,y,sof,sol,eof);
     // verilator lint_off UNUSEDSIGNAL
     wire  [6:0] fifo$write_fill;
     // verilator lint_on UNUSEDSIGNAL
+    reg  [14:0] held$d /*verilator isolate_assignments*/;
+    reg  [14:0] held$q;
+    reg  held$clock /*verilator isolate_assignments*/;
+    reg  held_valid$d /*verilator isolate_assignments*/;
+    reg  held_valid$q;
+    reg  held_valid$clock /*verilator isolate_assignments*/;
     reg  [1:0] state$d /*verilator isolate_assignments*/;
     reg  [1:0] state$q;
     reg  state$clock /*verilator isolate_assignments*/;
@@ -720,6 +726,7 @@ module perch_capture(pclk,href,vsync,data,clock,take,valid,kind,y,sof,sol,eof);
     reg  lost$clock /*verilator isolate_assignments*/;
 
     // Local signals
+    reg  refill /*verilator isolate_assignments*/;
     reg  [12:0] col /*verilator isolate_assignments*/;
     reg  [14:0] token /*verilator isolate_assignments*/;
     reg  [14:0] head /*verilator isolate_assignments*/;
@@ -741,6 +748,10 @@ module perch_capture(pclk,href,vsync,data,clock,take,valid,kind,y,sof,sol,eof);
         .write_clock(fifo$write_clock),
         .write_fill(fifo$write_fill)
     );
+    initial held$q = 15'h0;
+    always @(posedge held$clock) held$q <= held$d;
+    initial held_valid$q = 1'h0;
+    always @(posedge held_valid$clock) held_valid$q <= held_valid$d;
     initial state$q = 2'h0;
     always @(posedge state$clock) state$q <= state$d;
     initial vsync_d$q = 1'h0;
@@ -858,9 +869,18 @@ module perch_capture(pclk,href,vsync,data,clock,take,valid,kind,y,sof,sol,eof);
         if (fifo$write & fifo$full) begin
             lost$d = 1'b1;
         end
-        fifo$read = take;
-        head = fifo$data_out;
-        valid = ~fifo$empty;
+        held$clock = clock;
+        held_valid$clock = clock;
+        refill = ~fifo$empty & (~held_valid$q | take);
+        fifo$read = refill;
+        held$d = held$q;
+        held_valid$d = held_valid$q & ~take;
+        if (refill) begin
+            held$d = fifo$data_out;
+            held_valid$d = 1'b1;
+        end
+        head = held$q;
+        valid = held_valid$q;
         y = perch_trunc_15_10(head);
         sof = head[32'ha];
         sol = head[32'hb];

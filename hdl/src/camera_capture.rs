@@ -17,6 +17,11 @@
 //!   capture resynchronizes.
 //!
 //! System side: `valid` shows a token, `take` pops it (first-word fall-through).
+//! The token shown is held in a register (`held`) refilled from the FIFO,
+//! so that `valid` and the token leave registers: the FIFO's empty test
+//! (its pointers compared) stays inside this block instead of running
+//! through the front half's accept (the placed chip's longest path at
+//! 100 MHz). It adds one clock between the camera and the front half.
 
 use crate::layout::LINE_COUNT_BITS;
 use crate::params::Params;
@@ -61,6 +66,11 @@ pub struct CameraCapture {
     pub eof: Signal<Out, Bit>,
 
     pub fifo: TokenFifo,
+    /// The token shown on the system side, and whether there is one.
+    held: DFF<Bits<TOKEN_BITS>>,
+    held_valid: DFF<Bit>,
+    /// The FIFO's head moves into `held` this clock.
+    refill: Signal<Local, Bit>,
     state: DFF<CaptureState>,
     vsync_d: DFF<Bit>,
     href_d: DFF<Bit>,
@@ -103,6 +113,9 @@ impl CameraCapture {
             sol: Default::default(),
             eof: Default::default(),
             fifo: Default::default(),
+            held: Default::default(),
+            held_valid: Default::default(),
+            refill: Default::default(),
             state: Default::default(),
             vsync_d: Default::default(),
             href_d: Default::default(),
@@ -205,9 +218,20 @@ impl Logic for CameraCapture {
         }
 
         // System side.
-        self.fifo.read.next = self.take.val();
-        self.head.next = self.fifo.data_out.val();
-        self.valid.next = !self.fifo.empty.val();
+        // `held` is refilled when it is empty or taken this clock, so a
+        // token a clock still flows.
+        self.held.clock.next = self.clock.val();
+        self.held_valid.clock.next = self.clock.val();
+        self.refill.next = !self.fifo.empty.val() & (!self.held_valid.q.val() | self.take.val());
+        self.fifo.read.next = self.refill.val();
+        self.held.d.next = self.held.q.val();
+        self.held_valid.d.next = self.held_valid.q.val() & !self.take.val();
+        if self.refill.val() {
+            self.held.d.next = self.fifo.data_out.val();
+            self.held_valid.d.next = true;
+        }
+        self.head.next = self.held.q.val();
+        self.valid.next = self.held_valid.q.val();
         self.y.next = bit_cast::<10, TOKEN_BITS>(self.head.val());
         self.sof.next = self.head.val().get_bit(10);
         self.sol.next = self.head.val().get_bit(11);
