@@ -14743,6 +14743,12 @@ module perch_tally(clock,clear,valid,vote,chord,judge,bar_like);
     reg  [8:0] full$d /*verilator isolate_assignments*/;
     reg  [8:0] full$q;
     reg  full$clock /*verilator isolate_assignments*/;
+    reg  filled_r$d /*verilator isolate_assignments*/;
+    reg  filled_r$q;
+    reg  filled_r$clock /*verilator isolate_assignments*/;
+    reg  even_r$d /*verilator isolate_assignments*/;
+    reg  even_r$q;
+    reg  even_r$clock /*verilator isolate_assignments*/;
     reg  verdict$d /*verilator isolate_assignments*/;
     reg  verdict$q;
     reg  verdict$clock /*verilator isolate_assignments*/;
@@ -14772,6 +14778,10 @@ module perch_tally(clock,clear,valid,vote,chord,judge,bar_like);
     always @(posedge partial$clock) partial$q <= partial$d;
     initial full$q = 9'h0;
     always @(posedge full$clock) full$q <= full$d;
+    initial filled_r$q = 1'h0;
+    always @(posedge filled_r$clock) filled_r$q <= filled_r$d;
+    initial even_r$q = 1'h0;
+    always @(posedge even_r$clock) even_r$q <= even_r$d;
     initial verdict$q = 1'h0;
     always @(posedge verdict$clock) verdict$q <= verdict$d;
 
@@ -14786,6 +14796,8 @@ module perch_tally(clock,clear,valid,vote,chord,judge,bar_like);
         empty$clock = clock;
         partial$clock = clock;
         full$clock = clock;
+        filled_r$clock = clock;
+        even_r$clock = clock;
         verdict$clock = clock;
         v_valid$d = v_valid$q;
         v$d = v$q;
@@ -14796,6 +14808,8 @@ module perch_tally(clock,clear,valid,vote,chord,judge,bar_like);
         empty$d = empty$q;
         partial$d = partial$q;
         full$d = full$q;
+        filled_r$d = filled_r$q;
+        even_r$d = even_r$q;
         verdict$d = verdict$q;
         v_valid$d = valid;
         v$d = vote;
@@ -14826,8 +14840,10 @@ module perch_tally(clock,clear,valid,vote,chord,judge,bar_like);
         end
         filled = ((pixels$q << 32'h2) >= (area$q + (area$q << 32'h1))) & (({7'h0, partial$q} << 32'h2) <= {7'h0, bins$q});
         even = ~|empty$q & ~|full$q & ((pixels$q + (pixels$q << 32'h2)) >= (area$q << 32'h1));
+        filled_r$d = filled;
+        even_r$d = even;
         if (judge) begin
-            verdict$d = (filled | even) & |bins$q;
+            verdict$d = (filled_r$q | even_r$q) & |bins$q;
         end
         bar_like = verdict$q;
     end
@@ -20341,6 +20357,9 @@ module perch_window(clock,reset,theta,fill,push,read_index,read_oldest,slot,fill
     reg  [15:0] slots$15$d /*verilator isolate_assignments*/;
     reg  [15:0] slots$15$q;
     reg  slots$15$clock /*verilator isolate_assignments*/;
+    reg  push_r$d /*verilator isolate_assignments*/;
+    reg  push_r$q;
+    reg  push_r$clock /*verilator isolate_assignments*/;
     reg  filled_r$d /*verilator isolate_assignments*/;
     reg  filled_r$q;
     reg  filled_r$clock /*verilator isolate_assignments*/;
@@ -20384,6 +20403,8 @@ module perch_window(clock,reset,theta,fill,push,read_index,read_oldest,slot,fill
     always @(posedge slots$14$clock) slots$14$q <= slots$14$d;
     initial slots$15$q = 16'h0;
     always @(posedge slots$15$clock) slots$15$q <= slots$15$d;
+    initial push_r$q = 1'h0;
+    always @(posedge push_r$clock) push_r$q <= push_r$d;
     initial filled_r$q = 1'h0;
     always @(posedge filled_r$clock) filled_r$q <= filled_r$d;
     initial next_slot$q = 5'h0;
@@ -20391,10 +20412,13 @@ module perch_window(clock,reset,theta,fill,push,read_index,read_oldest,slot,fill
 
     // Update code
     always @(*) begin
+        push_r$clock = clock;
         filled_r$clock = clock;
         next_slot$clock = clock;
+        push_r$d = push_r$q;
         filled_r$d = filled_r$q;
         next_slot$d = next_slot$q;
+        push_r$d = push & ~reset;
         read = read_index;
         if (read_oldest) begin
             read = next_slot$q;
@@ -20405,7 +20429,7 @@ module perch_window(clock,reset,theta,fill,push,read_index,read_oldest,slot,fill
         if (read == 5'h0) begin
             slot = slots$0$q;
         end
-        if (push) begin
+        if (push_r$q) begin
             if (next_slot$q == 5'h0) begin
                 slots$0$d = theta;
             end
@@ -20418,7 +20442,7 @@ module perch_window(clock,reset,theta,fill,push,read_index,read_oldest,slot,fill
         if (read == 5'h1) begin
             slot = slots$1$q;
         end
-        if (push) begin
+        if (push_r$q) begin
             if (next_slot$q == 5'h1) begin
                 slots$1$d = theta;
             end
@@ -20431,7 +20455,7 @@ module perch_window(clock,reset,theta,fill,push,read_index,read_oldest,slot,fill
         if (read == 5'h2) begin
             slot = slots$2$q;
         end
-        if (push) begin
+        if (push_r$q) begin
             if (next_slot$q == 5'h2) begin
                 slots$2$d = theta;
             end
@@ -20444,7 +20468,7 @@ module perch_window(clock,reset,theta,fill,push,read_index,read_oldest,slot,fill
         if (read == 5'h3) begin
             slot = slots$3$q;
         end
-        if (push) begin
+        if (push_r$q) begin
             if (next_slot$q == 5'h3) begin
                 slots$3$d = theta;
             end
@@ -20457,7 +20481,7 @@ module perch_window(clock,reset,theta,fill,push,read_index,read_oldest,slot,fill
         if (read == 5'h4) begin
             slot = slots$4$q;
         end
-        if (push) begin
+        if (push_r$q) begin
             if (next_slot$q == 5'h4) begin
                 slots$4$d = theta;
             end
@@ -20470,7 +20494,7 @@ module perch_window(clock,reset,theta,fill,push,read_index,read_oldest,slot,fill
         if (read == 5'h5) begin
             slot = slots$5$q;
         end
-        if (push) begin
+        if (push_r$q) begin
             if (next_slot$q == 5'h5) begin
                 slots$5$d = theta;
             end
@@ -20483,7 +20507,7 @@ module perch_window(clock,reset,theta,fill,push,read_index,read_oldest,slot,fill
         if (read == 5'h6) begin
             slot = slots$6$q;
         end
-        if (push) begin
+        if (push_r$q) begin
             if (next_slot$q == 5'h6) begin
                 slots$6$d = theta;
             end
@@ -20496,7 +20520,7 @@ module perch_window(clock,reset,theta,fill,push,read_index,read_oldest,slot,fill
         if (read == 5'h7) begin
             slot = slots$7$q;
         end
-        if (push) begin
+        if (push_r$q) begin
             if (next_slot$q == 5'h7) begin
                 slots$7$d = theta;
             end
@@ -20509,7 +20533,7 @@ module perch_window(clock,reset,theta,fill,push,read_index,read_oldest,slot,fill
         if (read == 5'h8) begin
             slot = slots$8$q;
         end
-        if (push) begin
+        if (push_r$q) begin
             if (next_slot$q == 5'h8) begin
                 slots$8$d = theta;
             end
@@ -20522,7 +20546,7 @@ module perch_window(clock,reset,theta,fill,push,read_index,read_oldest,slot,fill
         if (read == 5'h9) begin
             slot = slots$9$q;
         end
-        if (push) begin
+        if (push_r$q) begin
             if (next_slot$q == 5'h9) begin
                 slots$9$d = theta;
             end
@@ -20535,7 +20559,7 @@ module perch_window(clock,reset,theta,fill,push,read_index,read_oldest,slot,fill
         if (read == 5'ha) begin
             slot = slots$10$q;
         end
-        if (push) begin
+        if (push_r$q) begin
             if (next_slot$q == 5'ha) begin
                 slots$10$d = theta;
             end
@@ -20548,7 +20572,7 @@ module perch_window(clock,reset,theta,fill,push,read_index,read_oldest,slot,fill
         if (read == 5'hb) begin
             slot = slots$11$q;
         end
-        if (push) begin
+        if (push_r$q) begin
             if (next_slot$q == 5'hb) begin
                 slots$11$d = theta;
             end
@@ -20561,7 +20585,7 @@ module perch_window(clock,reset,theta,fill,push,read_index,read_oldest,slot,fill
         if (read == 5'hc) begin
             slot = slots$12$q;
         end
-        if (push) begin
+        if (push_r$q) begin
             if (next_slot$q == 5'hc) begin
                 slots$12$d = theta;
             end
@@ -20574,7 +20598,7 @@ module perch_window(clock,reset,theta,fill,push,read_index,read_oldest,slot,fill
         if (read == 5'hd) begin
             slot = slots$13$q;
         end
-        if (push) begin
+        if (push_r$q) begin
             if (next_slot$q == 5'hd) begin
                 slots$13$d = theta;
             end
@@ -20587,7 +20611,7 @@ module perch_window(clock,reset,theta,fill,push,read_index,read_oldest,slot,fill
         if (read == 5'he) begin
             slot = slots$14$q;
         end
-        if (push) begin
+        if (push_r$q) begin
             if (next_slot$q == 5'he) begin
                 slots$14$d = theta;
             end
@@ -20600,7 +20624,7 @@ module perch_window(clock,reset,theta,fill,push,read_index,read_oldest,slot,fill
         if (read == 5'hf) begin
             slot = slots$15$q;
         end
-        if (push) begin
+        if (push_r$q) begin
             if (next_slot$q == 5'hf) begin
                 slots$15$d = theta;
             end
@@ -20611,7 +20635,7 @@ module perch_window(clock,reset,theta,fill,push,read_index,read_oldest,slot,fill
         if (fill) begin
             filled_r$d = 1'b1;
         end
-        if (push) begin
+        if (push_r$q) begin
             next_slot$d = next_slot$q + 5'h1;
             if (next_slot$q == last) begin
                 next_slot$d = 5'h0;

@@ -326,7 +326,9 @@ pub struct BandTally {
     pub valid: Signal<In, Bit>,
     pub vote: Signal<In, Bits<COUNT_BITS>>,
     pub chord: Signal<In, Bits<COUNT_BITS>>,
-    /// Judge the bins tallied: the verdict from the next clock.
+    /// Judge the bins tallied (three clocks or more after the last
+    /// `valid`: the bin's registers, the tallies, the tests): the verdict
+    /// from the next clock.
     pub judge: Signal<In, Bit>,
     pub bar_like: Signal<Out, Bit>,
 
@@ -340,6 +342,10 @@ pub struct BandTally {
     pub empty: DFF<Bits<BANK_ADDR_BITS>>,
     pub partial: DFF<Bits<BANK_ADDR_BITS>>,
     pub full: DFF<Bits<BANK_ADDR_BITS>>,
+    /// The verdict's two tests of the tallies, registered (each is an
+    /// adder into a comparison: one chain per clock, not two).
+    filled_r: DFF<Bit>,
+    even_r: DFF<Bit>,
     verdict: DFF<Bit>,
     four_v: Signal<Local, Bits<16>>,
     three_c: Signal<Local, Bits<16>>,
@@ -366,6 +372,8 @@ impl Default for BandTally {
             empty: Default::default(),
             partial: Default::default(),
             full: Default::default(),
+            filled_r: Default::default(),
+            even_r: Default::default(),
             verdict: Default::default(),
             four_v: Default::default(),
             three_c: Default::default(),
@@ -378,7 +386,10 @@ impl Default for BandTally {
 impl Logic for BandTally {
     #[hdl_gen]
     fn update(&mut self) {
-        dff_setup!(self, clock, v_valid, v, c, pixels, area, bins, empty, partial, full, verdict);
+        dff_setup!(
+            self, clock, v_valid, v, c, pixels, area, bins, empty, partial, full, filled_r, even_r,
+            verdict
+        );
         self.v_valid.d.next = self.valid.val();
         self.v.d.next = self.vote.val();
         self.c.d.next = self.chord.val();
@@ -415,8 +426,13 @@ impl Logic for BandTally {
         self.even.next = !self.empty.q.val().any()
             & !self.full.q.val().any()
             & ((self.pixels.q.val() + (self.pixels.q.val() << 2)) >= (self.area.q.val() << 1));
+        self.filled_r.d.next = self.filled.val();
+        self.even_r.d.next = self.even.val();
+        // `bins` itself, not registered: a band without bins is judged the
+        // clock after its clear, before the tests have seen the zeros.
         if self.judge.val() {
-            self.verdict.d.next = (self.filled.val() | self.even.val()) & self.bins.q.val().any();
+            self.verdict.d.next =
+                (self.filled_r.q.val() | self.even_r.q.val()) & self.bins.q.val().any();
         }
         self.bar_like.next = self.verdict.q.val();
     }

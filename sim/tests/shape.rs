@@ -155,7 +155,9 @@ fn the_band_tally_is_the_models_bin_classes_and_verdict() {
             model.tally(v, c);
         }
         b.valid.next = false;
-        // The last bin's registers drain into the tallies.
+        // The last bin's registers drain into the tallies, and the tallies
+        // into the verdict's tests.
+        tick(&mut b, |b| &mut b.clock);
         tick(&mut b, |b| &mut b.clock);
         tick(&mut b, |b| &mut b.clock);
         b.judge.next = true;

@@ -15,7 +15,7 @@ pub struct FilterWindow {
     pub theta: Signal<In, Bits<16>>,
     /// Write θ into every slot and mark the window filled (the first angle).
     pub fill: Signal<In, Bit>,
-    /// Write θ over the oldest slot and advance to the next.
+    /// Write θ over the oldest slot and advance to the next (the clock after).
     pub push: Signal<In, Bit>,
     /// The slot `slot` reads: `read_index`, or the oldest with `read_oldest`.
     pub read_index: Signal<In, Bits<5>>,
@@ -25,6 +25,11 @@ pub struct FilterWindow {
 
     /// The slots (public for the simulations to compare).
     pub slots: Vec<DFF<Bits<16>>>,
+    /// `push`, registered: the write lands a clock later, from a register
+    /// placed beside the slots (the filter's `done`, the same function,
+    /// then stays beside the yaw control's state: the placed chip's path
+    /// ran from the state to the slots and back).
+    push_r: DFF<Bit>,
     pub filled_r: DFF<Bit>,
     pub next_slot: DFF<Bits<5>>,
     read: Signal<Local, Bits<5>>,
@@ -44,6 +49,7 @@ impl FilterWindow {
             slot: Default::default(),
             filled: Default::default(),
             slots: (0..MAX_WINDOW).map(|_| Default::default()).collect(),
+            push_r: Default::default(),
             filled_r: Default::default(),
             next_slot: Default::default(),
             read: Default::default(),
@@ -55,7 +61,8 @@ impl FilterWindow {
 impl Logic for FilterWindow {
     #[hdl_gen]
     fn update(&mut self) {
-        dff_setup!(self, clock, filled_r, next_slot);
+        dff_setup!(self, clock, push_r, filled_r, next_slot);
+        self.push_r.d.next = self.push.val() & !self.reset.val();
         self.read.next = self.read_index.val();
         if self.read_oldest.val() {
             self.read.next = self.next_slot.q.val();
@@ -67,7 +74,7 @@ impl Logic for FilterWindow {
             if self.read.val().index() == i {
                 self.slot.next = self.slots[i].q.val();
             }
-            if self.push.val() {
+            if self.push_r.q.val() {
                 if self.next_slot.q.val().index() == i {
                     self.slots[i].d.next = self.theta.val();
                 }
@@ -79,7 +86,7 @@ impl Logic for FilterWindow {
         if self.fill.val() {
             self.filled_r.d.next = true;
         }
-        if self.push.val() {
+        if self.push_r.q.val() {
             self.next_slot.d.next = self.next_slot.q.val() + 1;
             if self.next_slot.q.val() == self.last.val() {
                 self.next_slot.d.next = 0.into();
