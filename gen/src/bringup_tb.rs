@@ -62,7 +62,7 @@ pub fn uart_table(bytes: &[(u8, bool)]) -> String {
 pub const CHECKS_V: &str = include_str!("testbench/bringup.v");
 
 /// The localparams `CHECKS_V` reads: the camera's register table and its
-/// timing, XCLK, HSYNC, the UART and the bytes the model sends.
+/// timing, XCLK, the system clock, HSYNC, the UART and the bytes the model sends.
 pub fn localparams(p: &Params, timing: &CameraTiming, uart_bytes: usize) -> String {
     let c = &p.camera;
     let bit_ns = 1e9 / p.telemetry.baud as f64;
@@ -95,9 +95,10 @@ pub fn localparams(p: &Params, timing: &CameraTiming, uart_bytes: usize) -> Stri
     int("LINE_CHARS", perch_hdl::telemetry::LINE_CHARS as u64);
     let _ = writeln!(
         out,
-        "  localparam real XCLK_PS = {:.3};\n  localparam real UART_BIT_NS = {bit_ns:.3};\n  \
+        "  localparam real XCLK_PS = {:.3};\n  localparam real SYSCLK_PS = {:.3};\n  localparam real UART_BIT_NS = {bit_ns:.3};\n  \
          localparam real UART_HALF_BIT_NS = {:.3};\n  localparam UART_FILE = \"{UART_CAPTURE}\";",
         1e12 / c.xclk_hz as f64,
+        1e12 / p.clock.system_hz as f64,
         bit_ns / 2.0,
     );
     out

@@ -17,6 +17,7 @@ use crate::config::Config;
 use crate::flows::trellis::{self, Step};
 use crate::flows::Flow;
 use crate::tools::{self, RunError};
+use perch_hdl::Params;
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
@@ -494,9 +495,49 @@ pub fn build(
     let failures = summary.timing_failures();
     if !failures.is_empty() {
         eprintln!("perch build: timing fails: {}", failures.join("; "));
+        if let Some(plan) = slower_clock_plan(&board, &params, &summary) {
+            eprintln!("perch build: {plan}");
+        }
         return Ok(false);
     }
     Ok(true)
+}
+
+/// On a Spartan-6 board, whose core runs from the oscillator itself: when
+/// the report shows the system clock failing, the DCM plan that would
+/// lower it (docs/figures.md, "What is and is not known about Spartan-6").
+pub fn slower_clock_plan(board: &Board, params: &Params, summary: &Summary) -> Option<String> {
+    if board.family != Family::Spartan6 {
+        return None;
+    }
+    let sys_mhz = params.clock.system_hz as f64 / 1e6;
+    let failing = summary
+        .failing()
+        .into_iter()
+        .find(|c| (c.constraint_mhz - sys_mhz).abs() < sys_mhz * 1e-3)?;
+    let reached_hz = (failing.achieved_mhz * 1e6) as u64;
+    let plan = crate::verilog::xclk::dcm_system_clock_plan(
+        params.clock.system_hz as u64,
+        reached_hz,
+        params.camera.xclk_hz as u64,
+    );
+    Some(match plan {
+        Some((m, d, hz)) => format!(
+            "the core runs from the {sys_mhz:.0} MHz oscillator; the plan that would lower its \
+             clock to what ISE reached: a DCM_SP's CLKFX at {sys_mhz:.0} MHz x {m}/{d} = {:.2} MHz \
+             (XCLK's DCM still makes {:.0} MHz from it), the core held in reset until it locks, \
+             as the ULX3S's PLL does. perch does not build it yet (it takes this board's \
+             oscillator as the system clock); the post-frame work must still fit the camera's \
+             blanking at that clock (docs/figures.md)",
+            hz as f64 / 1e6,
+            params.camera.xclk_hz as f64 / 1e6
+        ),
+        None => format!(
+            "the core runs from the {sys_mhz:.0} MHz oscillator, and no DCM_SP ratio makes a \
+             clock at most {:.2} MHz from which XCLK is exact",
+            failing.achieved_mhz
+        ),
+    })
 }
 
 /// The system clock was judged at the asked frequency: a constraint that
@@ -549,6 +590,32 @@ mod tests {
         {"from": "posedge $glbnet$sys_clk", "to": "posedge $glbnet$cam_pclk$TRELLIS_IO_IN", "path": []}
       ]
     }"#;
+
+    #[test]
+    fn a_failing_atlys_gets_the_dcm_plan_and_the_ulx3s_none() {
+        let boards = crate::board::BoardSource::default();
+        let atlys = boards.load("atlys").unwrap();
+        let p = crate::board::adapt_params(&Params::default(), &atlys, false).unwrap();
+        let clock = |mhz: f64| ClockTiming {
+            clock: "clk".into(),
+            achieved_mhz: mhz,
+            constraint_mhz: 100.0,
+        };
+        let summary = |mhz| Summary {
+            board: "atlys".into(),
+            device: "xc6slx45".into(),
+            tool: "ise".into(),
+            seed: None,
+            utilisation: vec![],
+            clocks: vec![clock(mhz)],
+            critical_paths: vec![],
+        };
+        let plan = slower_clock_plan(&atlys, &p, &summary(87.0)).unwrap();
+        assert!(plan.contains("100 MHz x 21/25 = 84.00 MHz"), "{plan}");
+        assert_eq!(slower_clock_plan(&atlys, &p, &summary(101.0)), None, "met");
+        let ulx3s = boards.load("ulx3s").unwrap();
+        assert_eq!(slower_clock_plan(&ulx3s, &p, &summary(87.0)), None);
+    }
 
     #[test]
     fn the_report_gives_use_fmax_and_the_named_path() {

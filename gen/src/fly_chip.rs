@@ -11,12 +11,14 @@
 //! The plant obeys the measured pulses exactly as it obeys the model's.
 
 use crate::cosim::{build, run_limit, Simulator};
+use crate::sim_top::SimTop;
 use crate::testbench::{
-    camera_localparams, localparams, probes, ps_to_ns, rc_train_process, CAMERA_V, LINT_WAIVERS,
+    camera_localparams, localparams, probes, ps_to_ns, rc_train_process, TopClock, CAMERA_V,
+    LINT_WAIVERS,
 };
 use crate::tools::Interactive;
 use crate::verilog::paths::{self, Netlist};
-use crate::{ports::testbench_dut, verilog};
+use crate::ports::testbench_dut;
 use anyhow::{bail, Context, Result};
 use perch_hdl::Params;
 use perch_sim::fly::{Flight, FlyTiming, LoopChip, PinEvent};
@@ -31,6 +33,7 @@ const FLY_V: &str = include_str!("testbench/fly.v");
 pub fn fly_testbench(
     p: &Params,
     verilog: &str,
+    clock: &TopClock,
     timing: &FlyTiming,
     flight: &Flight,
 ) -> Result<String> {
@@ -70,8 +73,9 @@ pub fn fly_testbench(
         "  localparam real RESET_NS = {};",
         ps_to_ns(timing.reset_ps)
     );
-    tb += &camera_localparams(p, &timing.camera);
+    tb += &camera_localparams(p, &timing.camera, clock);
     tb += &testbench_dut(p);
+    tb += &clock.net();
     tb += &probes(
         &netlist,
         &[
@@ -103,11 +107,11 @@ pub struct VerilatorChip {
 
 impl VerilatorChip {
     /// Emit the chip, generate the testbench, build it and start it.
-    pub fn start(p: &Params, timing: &FlyTiming, flight: &Flight) -> Result<VerilatorChip> {
-        let verilog = verilog::emit(p);
-        let tb = fly_testbench(p, &verilog, timing, flight)?;
+    pub fn start(top: &SimTop, timing: &FlyTiming, flight: &Flight) -> Result<VerilatorChip> {
+        let (p, verilog) = (&top.params, &top.verilog);
+        let tb = fly_testbench(p, verilog, &top.clock, timing, flight)?;
         let dir = tempfile::tempdir()?;
-        std::fs::write(dir.path().join("perch_top.v"), &verilog)?;
+        std::fs::write(dir.path().join("perch_top.v"), verilog)?;
         std::fs::write(dir.path().join("perch_fly_tb.v"), &tb)?;
         let (mut cmd, what, _) = build(
             Simulator::Verilator,

@@ -5,6 +5,7 @@ use crate::board::{adapt_params, validate, Board, BoardSource};
 use crate::config::Config;
 use crate::flows::Flow;
 use crate::report::Capacity;
+use crate::verilog::xclk::XclkPlan;
 use crate::verilog::Emitted;
 use crate::{report, verilog};
 use anyhow::{Context, Result};
@@ -20,6 +21,8 @@ pub struct BoardDesign {
     pub board: Board,
     pub params: Params,
     pub capacity: Capacity,
+    /// How the board's clock primitive makes XCLK (and on ECP5 the system clock).
+    pub plan: XclkPlan,
     pub emitted: Emitted,
 }
 
@@ -51,6 +54,7 @@ impl BoardDesign {
             board,
             params,
             capacity,
+            plan,
             emitted,
         })
     }

@@ -404,7 +404,7 @@ pub fn flight(options: &FlyOptions) -> Result<perch_sim::fly::Flight> {
 
 /// `perch fly`: the closed loop; one summary line per gain, the CSV to
 /// `--csv` and the plot to `--plot` when given.
-pub fn fly(params: &Params, options: &FlyOptions) -> Result<()> {
+pub fn fly(params: &Params, options: &FlyOptions, top: &crate::sim_top::TopChoice) -> Result<()> {
     use perch_sim::fly::{self, FlyTiming, ModelChip, Plant};
     let flight = flight(options)?;
     let plant = match &options.plant {
@@ -425,6 +425,13 @@ pub fn fly(params: &Params, options: &FlyOptions) -> Result<()> {
         );
     }
     for p in flights {
+        // The Verilator chip is the board's top, the flight at the
+        // configuration the board adapts (its colour depth, its clock).
+        let chip_top = match options.chip {
+            ChipArg::Verilator => Some(top.top(&p)?),
+            ChipArg::Model => None,
+        };
+        let p = chip_top.as_ref().map_or(p, |t| t.params.clone());
         let timing = FlyTiming::new(&p, flight.seconds).map_err(|e| anyhow::anyhow!(e))?;
         let bar = ProgressBar::new(timing.frames_in(flight.seconds) as u64);
         bar.set_style(
@@ -442,7 +449,8 @@ pub fn fly(params: &Params, options: &FlyOptions) -> Result<()> {
             }
             ChipArg::Verilator => {
                 bar.set_message(format!("gain {:.2}: building", p.pwm.max_speed_gain));
-                verilator = crate::fly_chip::VerilatorChip::start(&p, &timing, &flight)?;
+                let chip_top = chip_top.as_ref().expect("made for --chip verilator");
+                verilator = crate::fly_chip::VerilatorChip::start(chip_top, &timing, &flight)?;
                 bar.set_message(format!("gain {:.2}: verilator", p.pwm.max_speed_gain));
                 &mut verilator
             }

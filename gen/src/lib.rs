@@ -54,6 +54,7 @@ pub mod params_doc;
 pub mod plot;
 pub mod ports;
 pub mod prove;
+pub mod sim_top;
 pub mod report;
 pub mod telemetry;
 pub mod testbench;

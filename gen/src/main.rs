@@ -38,6 +38,32 @@ struct BoardArgs {
     boards: Option<PathBuf>,
 }
 
+/// The board whose top a simulation runs, and where to look for it.
+#[derive(clap::Args)]
+struct SimBoardArgs {
+    /// The board whose `perch_top` (as `perch gen --board` writes it: its
+    /// clock primitive, its oscillator, the reset until lock) is simulated;
+    /// `none`: the core at the configuration's own clock, with no board
+    /// (for reduced configurations no board's oscillator gives).
+    #[arg(long, default_value = "atlys")]
+    board: String,
+    /// A folder of your own board definitions, searched first.
+    #[arg(long, value_name = "DIR")]
+    boards: Option<PathBuf>,
+}
+
+impl SimBoardArgs {
+    fn choice(&self, config: &perch::config::Config) -> perch::sim_top::TopChoice<'_> {
+        perch::sim_top::TopChoice {
+            board: self.board.clone(),
+            boards: BoardSource {
+                user_dir: self.boards.as_deref(),
+            },
+            sets_system_hz: config.sets_system_hz,
+        }
+    }
+}
+
 impl BoardArgs {
     fn source(&self) -> BoardSource<'_> {
         BoardSource {
@@ -112,12 +138,16 @@ enum Command {
     Prove {
         #[command(flatten)]
         args: perch::prove::ProveArgs,
+        #[command(flatten)]
+        board: SimBoardArgs,
     },
     /// Co-simulate the emitted Verilog on camera images against the golden
     /// model, stage by stage (exit 1 on any mismatch).
     Sim {
         #[command(flatten)]
         options: args::SimArgs,
+        #[command(flatten)]
+        board: SimBoardArgs,
         #[command(flatten)]
         frames: args::FramesArgs,
     },
@@ -129,6 +159,8 @@ enum Command {
         images: Vec<PathBuf>,
         #[command(flatten)]
         stream: args::StreamArgs,
+        #[command(flatten)]
+        board: SimBoardArgs,
         #[arg(long)]
         out: PathBuf,
     },
@@ -176,6 +208,9 @@ enum Command {
     Fly {
         #[command(flatten)]
         options: golden::FlyOptions,
+        /// With --chip verilator.
+        #[command(flatten)]
+        board: SimBoardArgs,
     },
     /// Decode the chip's telemetry (a capture of `uart_tx`, or live from the
     /// serial port) into JSON lines, the fields `perch detect --json
@@ -237,20 +272,30 @@ fn run(cli: Cli) -> Result<bool> {
         Command::Report { board } => {
             report::report(&config::load(cfg)?, &board.source(), &board.board)
         }
-        Command::Prove { args } => perch::prove::run(&load_params(cfg)?, &args),
-        Command::Sim { options, frames } => {
-            let params = load_params(cfg)?;
-            let (names, frames) = frames.load(&params)?;
-            cosim::sim(&params, &names, &frames, &options.run())
+        Command::Prove { args, board } => {
+            let config = config::load(cfg)?;
+            perch::prove::run(&board.choice(&config).top(&config.params)?, &args)
+        }
+        Command::Sim {
+            options,
+            board,
+            frames,
+        } => {
+            let config = config::load(cfg)?;
+            let top = board.choice(&config).top(&config.params)?;
+            let (names, frames) = frames.load(&top.params)?;
+            cosim::sim(&top, &names, &frames, &options.run())
         }
         Command::Testbench {
             images,
             stream,
+            board,
             out,
         } => {
-            let params = load_params(cfg)?;
-            let frames = golden::load_frames(&params, &images)?;
-            cosim::write_testbench(&params, &frames, &stream.stream(), &out)?;
+            let config = config::load(cfg)?;
+            let top = board.choice(&config).top(&config.params)?;
+            let frames = golden::load_frames(&top.params, &images)?;
+            cosim::write_testbench(&top, &frames, &stream.stream(), &out)?;
             Ok(true)
         }
         Command::Config { markdown } => {
@@ -294,8 +339,9 @@ fn run(cli: Cli) -> Result<bool> {
             }
             Ok(true)
         }
-        Command::Fly { options } => {
-            golden::fly(&load_params(cfg)?, &options)?;
+        Command::Fly { options, board } => {
+            let config = config::load(cfg)?;
+            golden::fly(&config.params, &options, &board.choice(&config))?;
             Ok(true)
         }
         Command::Telemetry { source } => source.run(&load_params(cfg)?),

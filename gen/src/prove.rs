@@ -575,12 +575,11 @@ pub struct ProveArgs {
 
 /// Prove the emitted Verilog's properties; print a verdict per property.
 /// `Ok(false)` when one is not proved.
-pub fn run(p: &Params, args: &ProveArgs) -> Result<bool> {
+pub fn run(top: &crate::sim_top::SimTop, args: &ProveArgs) -> Result<bool> {
     if args.depth == 0 || args.search == 0 {
         bail!("--depth and --search must be at least 1");
     }
-    let verilog = crate::verilog::emit(p);
-    let results = prove(p, &verilog, args.depth, args.search, &args.out)?;
+    let results = prove(&top.params, &top.verilog, args.depth, args.search, &args.out)?;
     Ok(report(&results))
 }
 

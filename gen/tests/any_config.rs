@@ -67,6 +67,7 @@ fn builds_or_names_the_key(p: &Params) -> Result<Option<u64>, String> {
     let tb = make_testbench(
         p,
         perch::testbench::Design::Rtl(&v),
+        &perch::testbench::TopClock::direct(p),
         &[frame],
         Camera::Vga30,
         RcScenario::Auto,
@@ -384,7 +385,7 @@ fn co_simulates(p: &Params, seed: u64) {
         dir.path(),
         &[(SceneKind::Clean, seed), (SceneKind::Cables, seed + 1)],
     );
-    let mut args = vec!["sim", "--config", cfg.to_str().unwrap()];
+    let mut args = vec!["sim", "--board", "none", "--config", cfg.to_str().unwrap()];
     args.extend(images.iter().map(|i| i.to_str().unwrap()));
     let out = perch(&args);
     let all = text(&out);

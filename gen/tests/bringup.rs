@@ -101,7 +101,7 @@ fn the_chips_telemetry_decodes_to_what_perch_detect_prints() {
     );
     let log = dir.path().join("flight.log");
     let mut args = vec![
-        "sim",
+        "sim", "--board", "none",
         "--config",
         cfg.to_str().unwrap(),
         "--telemetry",
@@ -301,7 +301,7 @@ fn an_8_bit_camera_equals_the_model_through_the_pins() {
         dir.path(),
         &[(SceneKind::Noisy, 1), (SceneKind::Clean, 2)],
     );
-    let mut args = vec!["sim", "--config", cfg.to_str().unwrap()];
+    let mut args = vec!["sim", "--board", "none", "--config", cfg.to_str().unwrap()];
     args.extend(images.iter().map(|i| i.to_str().unwrap()));
     sim_matches(&args, "verilator", 2);
     let v = std::fs::read_to_string(dir.path().join("eight.toml")).unwrap();

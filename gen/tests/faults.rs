@@ -32,7 +32,7 @@ fn stream(p: &Params, dir: &Path, n: usize) -> Vec<PathBuf> {
 /// at least `per_kind` times.
 fn campaign(config: Option<&Path>, images: &[PathBuf], faults: usize, seed: u64, per_kind: usize) {
     let (f, s) = (faults.to_string(), seed.to_string());
-    let mut args = vec!["sim", "--faults", &f, "--seed", &s];
+    let mut args = vec!["sim", "--board", "none", "--faults", &f, "--seed", &s];
     if let Some(c) = config {
         args.extend(["--config", c.to_str().unwrap()]);
     }
@@ -139,7 +139,7 @@ fn the_fault_checks_catch_a_chip_that_ignores_a_fault() {
     let (faults, seed) = (5, 11);
     let tb = dir.path().join("tb");
     let mut args = vec![
-        "testbench",
+        "testbench", "--board", "none",
         "--config",
         cfg.to_str().unwrap(),
         "--faults",
@@ -237,7 +237,7 @@ fn bad_fault_options_are_refused() {
         ),
         (vec!["--faults", "x"], "invalid value 'x'"),
     ] {
-        let mut args = vec!["sim", "--config", c];
+        let mut args = vec!["sim", "--board", "none", "--config", c];
         args.extend(extra.iter());
         args.extend(imgs.iter());
         let out = perch(&args);

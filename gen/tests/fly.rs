@@ -19,6 +19,8 @@ fn verilator_in_the_loop_flies_exactly_as_the_model() {
             &plant,
             "--chip",
             chip,
+            "--board",
+            "none",
             "--seconds",
             "2",
             "--csv",

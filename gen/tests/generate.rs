@@ -470,7 +470,7 @@ fn every_testbench_and_its_fixed_parts_are_lint_clean() {
     .concat();
     let out_dir = dir.path().join("tb");
     let mut args = vec![
-        "testbench",
+        "testbench", "--board", "none",
         "--config",
         cfg.to_str().unwrap(),
         "--faults",
@@ -487,7 +487,8 @@ fn every_testbench_and_its_fixed_parts_are_lint_clean() {
     let verilog = perch::verilog::emit(&fly);
     let timing = perch_sim::fly::FlyTiming::new(&fly, 2.0).unwrap();
     let flight = perch_sim::fly::Flight::new(perch_sim::fly::Scenario::Align, 2.0, 1, None);
-    let fly_tb = perch::fly_chip::fly_testbench(&fly, &verilog, &timing, &flight).unwrap();
+    let clock = perch::testbench::TopClock::direct(&fly);
+    let fly_tb = perch::fly_chip::fly_testbench(&fly, &verilog, &clock, &timing, &flight).unwrap();
     std::fs::write(out_dir.join("perch_fly_tb.v"), &fly_tb).unwrap();
     let parts = Path::new(env!("CARGO_MANIFEST_DIR")).join("src/testbench");
     let mut fixed: Vec<_> = std::fs::read_dir(&parts)

@@ -28,7 +28,7 @@ fn the_properties_are_proved_at_three_configurations() {
     .unwrap();
     for cfg in [None, Some(small_cfg.as_path()), Some(pid.as_path())] {
         let out = dir.path().join("cex");
-        let mut args = vec!["prove", "--out", out.to_str().unwrap()];
+        let mut args = vec!["prove", "--board", "none", "--out", out.to_str().unwrap()];
         if let Some(c) = cfg {
             args.extend(["--config", c.to_str().unwrap()]);
         }

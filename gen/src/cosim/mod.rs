@@ -14,6 +14,7 @@ pub use verilog_sim::{
     build, build_and_run, make_testbench, run_limit, MODELS_FILE, VERILATOR_FLAGS,
 };
 
+use crate::sim_top::SimTop;
 use crate::testbench::{TbReport, Verdict};
 use anyhow::{bail, Result};
 use perch_hdl::Params;
@@ -87,7 +88,11 @@ pub struct SimRun {
 
 /// What every backend is given.
 pub struct Stimulus<'a> {
+    /// The configuration the top was made for (`top.params`).
     pub params: &'a Params,
+    /// What the Verilog backends simulate (rust-hdl runs the core's Rust
+    /// description at the same configuration).
+    pub top: &'a SimTop,
     /// The frames as given; each backend sends them through the camera's
     /// data pins (`perch_sim::stimulus::delivered`).
     pub frames: &'a [Frame],
@@ -117,7 +122,8 @@ fn run_backend(run: &SimRun, stim: &Stimulus) -> Result<Verdicts> {
 }
 
 /// Run the frames; print one line per frame and a summary. `Ok(false)` on a mismatch.
-pub fn sim(params: &Params, images: &[PathBuf], frames: &[Frame], run: &SimRun) -> Result<bool> {
+pub fn sim(top: &SimTop, images: &[PathBuf], frames: &[Frame], run: &SimRun) -> Result<bool> {
+    let params = &top.params;
     let stream = &run.stream;
     let plan = stream.plan(params, frames.len())?;
     if run.simulator == Simulator::RustHdl {
@@ -134,8 +140,16 @@ pub fn sim(params: &Params, images: &[PathBuf], frames: &[Frame], run: &SimRun) 
             return refuse("--telemetry (captured by the testbench)");
         }
     }
+    if run.netlist && top.verilog.contains("EHXPLLL") {
+        bail!(
+            "--netlist synthesizes for the Spartan-6 (synth_xilinx): {} has an ECP5 PLL; \
+             simulate its RTL, or --board atlys",
+            top.describe()
+        );
+    }
     let stim = Stimulus {
         params,
+        top,
         frames,
         plan,
         camera: stream.camera,
@@ -150,8 +164,7 @@ pub fn sim(params: &Params, images: &[PathBuf], frames: &[Frame], run: &SimRun) 
         // The emitted Verilog's signals, grouped (rust-hdl's VCD names its
         // own hierarchy, so it gets none).
         if run.simulator != Simulator::RustHdl && v.exists() {
-            let verilog = crate::verilog::emit(params);
-            let (save, missing) = crate::gtkw::write_beside(params, &verilog, v)?;
+            let (save, missing) = crate::gtkw::write_beside(params, &top.verilog, v)?;
             println!("GTKWave save file: {0} (open: gtkwave {0})", save.display());
             if !missing.is_empty() {
                 eprintln!(
@@ -256,12 +269,7 @@ fn fault_verdict(
 }
 
 /// `perch testbench`: perch_top.v, perch_tb.v and the $readmemh files in `out`.
-pub fn write_testbench(
-    params: &Params,
-    frames: &[Frame],
-    stream: &Stream,
-    out: &Path,
-) -> Result<()> {
-    let plan = stream.plan(params, frames.len())?;
-    verilog_sim::write_testbench(params, frames, stream.camera, stream.rc, &plan, out)
+pub fn write_testbench(top: &SimTop, frames: &[Frame], stream: &Stream, out: &Path) -> Result<()> {
+    let plan = stream.plan(&top.params, frames.len())?;
+    verilog_sim::write_testbench(top, frames, stream.camera, stream.rc, &plan, out)
 }

@@ -3,7 +3,8 @@
 //! a testbench for a simulator, and the limits a run may take.
 
 use super::{Simulator, Stimulus, Verdicts};
-use crate::testbench::{self, judged_frame, parse_output, Testbench};
+use crate::sim_top::SimTop;
+use crate::testbench::{self, judged_frame, parse_output, Testbench, TopClock};
 use crate::tools::{self, Finished, Tool};
 use crate::verilog;
 use anyhow::{bail, Context, Result};
@@ -155,6 +156,7 @@ fn netlist_run_limit(sim: Simulator, cycles: u64) -> Duration {
 pub fn make_testbench(
     params: &Params,
     design: testbench::Design,
+    clock: &TopClock,
     frames: &[Frame],
     camera: Camera,
     rc: RcScenario,
@@ -170,6 +172,7 @@ pub fn make_testbench(
     testbench::testbench(
         params,
         design,
+        clock,
         &frames,
         plan,
         &expect,
@@ -201,7 +204,7 @@ pub(super) fn run(
     stim: &Stimulus,
 ) -> Result<Verdicts> {
     let params = stim.params;
-    let mut verilog = verilog::emit(params);
+    let mut verilog = stim.top.verilog.clone();
     let dir = tempfile::tempdir()?;
     let mut sources = vec!["perch_tb.v".to_string(), "perch_top.v".to_string()];
     if netlist {
@@ -222,6 +225,7 @@ pub(super) fn run(
     let tb = make_testbench(
         params,
         design,
+        &stim.top.clock,
         stim.frames,
         stim.camera,
         stim.rc,
@@ -285,17 +289,18 @@ pub(super) fn run(
 
 /// `perch testbench`: perch_top.v, perch_tb.v and the $readmemh files in `out`.
 pub(super) fn write_testbench(
-    params: &Params,
+    top: &SimTop,
     frames: &[Frame],
     camera: Camera,
     rc: RcScenario,
     plan: &[Option<Fault>],
     out: &Path,
 ) -> Result<()> {
-    let verilog = verilog::emit(params);
+    let (params, verilog) = (&top.params, top.verilog.clone());
     let tb = make_testbench(
         params,
         testbench::Design::Rtl(&verilog),
+        &top.clock,
         frames,
         camera,
         rc,

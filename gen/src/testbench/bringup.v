@@ -1,6 +1,6 @@
   // ---- The bring-up checks (perch_tb's fixed part, after the checker) ----
   // Generated before it: SCCB_N, SETUP_NS, the SCCB timing minimums T_*,
-  // WRITE_BITS, XCLK_PS, HSYNC_LOW, HS_START, HS_WANT, LINE_PCLK, UART_N,
+  // WRITE_BITS, XCLK_PS, SYSCLK_PS, HSYNC_LOW, HS_START, HS_WANT, LINE_PCLK, UART_N,
   // UART_BIT_NS, UART_HALF_BIT_NS, UART_FILE, LINE_CHARS. Each prints
   // `<WHAT> MISMATCH ...` on a difference and a summary line at the end
   // (bringup_summary).
@@ -77,6 +77,16 @@
     xclk_edges = xclk_edges + 1;
     if (xclk_edges == 100) xclk_t0 = $realtime;
     if (xclk_edges == 1100) xclk_t1 = $realtime;
+  end
+
+  // ---- The core's clock, likewise (a PLL on the board makes it: a wrong
+  // divider shows here first) ----
+  integer sys_edges = 0;
+  realtime sys_t0 = 0, sys_t1 = 0;
+  always @(posedge core_clk) begin
+    sys_edges = sys_edges + 1;
+    if (sys_edges == 100) sys_t0 = $realtime;
+    if (sys_edges == 1100) sys_t1 = $realtime;
   end
 
   // ---- HSYNC, each pulse HS_START PCLK after data enable falls (or
@@ -171,6 +181,14 @@
           mismatches = mismatches + 1;
           $display("FRAME %0d MISMATCH no HSYNC pulse in the frame", hs_slot);
         end
+      if (sys_edges < 1100) begin
+        mismatches = mismatches + 1;
+        $display("SYSCLK MISMATCH %0d cycles seen (1100 needed)", sys_edges);
+      end else if (sys_t1 - sys_t0 > SYSCLK_PS * 1.001 || sys_t1 - sys_t0 < SYSCLK_PS * 0.999) begin
+        mismatches = mismatches + 1;
+        $display("SYSCLK MISMATCH period %0.1f ps, want %0.1f", sys_t1 - sys_t0, SYSCLK_PS);
+      end else
+        $display("SYSCLK %0.1f ps", sys_t1 - sys_t0);
       $display("HSYNC %0d pulses", hs_pulses);
       if (uart_count != UART_N) begin
         mismatches = mismatches + 1;

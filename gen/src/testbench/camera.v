@@ -1,7 +1,7 @@
   // ---- The camera and the clocks (perch's testbenches share this part) ----
   // Generated before it: the localparams W, H, YUYV, DROP, CHROMA,
   // VSYNC_CYCLES, BACK_PORCH, H_BLANK, V_BLANK, the fault kinds F_*, the
-  // clocks' half periods CLK_HALF_NS and PCLK_HALF_NS, and the DUT's nets.
+  // half periods CLK_HALF_NS (the clock pin) and PCLK_HALF_NS, and the DUT's nets.
   // The testbench around it declares `pixel_y(f, row, col)`, the Y value
   // of frame f's pixel, and `lines_due(f)`, run when frame f's first line
   // is due (after VSYNC and the back porch).
@@ -15,7 +15,8 @@
   reg first_px = 1'b0;
   reg reset_req = 1'b0;
 
-  // The two clocks, unrelated: the system clock and the camera's PCLK
+  // The two clocks, unrelated: the clock pin (the system clock, or the
+  // oscillator the board's PLL makes it from) and the camera's PCLK
   // (which a fault may stop: pclk_run); and the reset button, pressed for
   // famt µs when a frame's fault asks (reset_req).
   reg pclk_run = 1'b1;

@@ -27,7 +27,7 @@
     $readmemh("exp_rec.hex", exp_rec);
   end
   integer cycles = 0;
-  always @(posedge clk) cycles = cycles + 1;
+  always @(posedge core_clk) cycles = cycles + 1;
 
   // The camera: each frame of the stream, shaped by its fault, if any.
   function [9:0] pixel_y;
@@ -147,7 +147,7 @@
   integer frame_scan = 0, frame_hold = 0, frame_ext = 0, frame_yaw = 0, aborts = 0;
   reg [2:0] last_phase = 3'd0;
   reg last_aborted = 1'b0;
-  always @(negedge clk) begin
+  always @(negedge core_clk) begin
     if (front_aborted && !last_aborted) begin
       // The abort is of the frame the chip has open: the model's next
       // abort, or a frame the model keeps.
@@ -223,7 +223,7 @@
   // a LUT output, may glitch within a time step); only 0 → 1 → 0: a
   // four-state simulator's edges from x at power-up are not pulses.
   reg pwm_s = 1'b0;
-  always @(negedge clk) pwm_s <= pwm_yaw;
+  always @(negedge core_clk) pwm_s <= pwm_yaw;
   reg rose = 1'b0;
   always @(posedge pwm_s) begin
     if (pwm_s === 1'b1) begin

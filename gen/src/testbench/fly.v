@@ -42,7 +42,7 @@
 
   // Every frame's result; the run ends with the last.
   integer results = 0;
-  always @(negedge clk) begin
+  always @(negedge core_clk) begin
     if (yaw_done) begin
       $display("RESULT %0d %0d", extractor_found, extractor_index_q);
       $fflush;

@@ -14,7 +14,8 @@
 //! then `CYCLES n`, `PULSES n` and `PASS` or `FAIL`. The expectations come
 //! from the model; the testbench only compares.
 
-use crate::ports::testbench_dut;
+use crate::ports::{clock_port, testbench_dut, ClockKind};
+use crate::verilog::wrapper::SYSTEM_CLOCK_NET;
 use crate::verilog::paths::{self, HierPath, Netlist};
 use perch_hdl::front_half::Phase;
 use perch_hdl::layout::{BIN_BITS, OUTER_BIT, UPPER_BIT};
@@ -41,6 +42,40 @@ pub struct Testbench {
     /// Record fields not compared (a netlist's registers that synthesis
     /// removed or renamed).
     pub uncompared: Vec<String>,
+}
+
+/// How a testbench clocks `perch_top`: the frequency it drives on the
+/// system clock's pin (the board's oscillator) and where the core's clock
+/// is (that pin, or the PLL's output inside `perch_top`). The checks sample
+/// on the core's clock (`core_clk`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct TopClock {
+    pub pin_hz: u32,
+    /// The core's clock as the testbench names it.
+    pub core: String,
+}
+
+impl TopClock {
+    /// The pin is the system clock (the clock primitive makes XCLK only).
+    pub fn direct(p: &Params) -> TopClock {
+        TopClock {
+            pin_hz: p.clock.system_hz,
+            core: clock_port(p, ClockKind::System).name.to_string(),
+        }
+    }
+
+    /// A PLL in `perch_top` makes the system clock from an oscillator at `pin_hz`.
+    pub fn from_pll(pin_hz: u32) -> TopClock {
+        TopClock {
+            pin_hz,
+            core: format!("dut.{SYSTEM_CLOCK_NET}"),
+        }
+    }
+
+    /// The testbench's `core_clk` (after the DUT's nets).
+    pub(crate) fn net(&self) -> String {
+        format!("  // The core's clock, which the checks sample on.\n  wire core_clk = {};\n", self.core)
+    }
 }
 
 /// The task that sets the camera's fault registers from frame `f`'s slot
@@ -136,8 +171,8 @@ pub(crate) fn localparams(list: &[(&str, u64)]) -> String {
 }
 
 /// The localparams `camera.v` reads: the frame, the camera's timing, the
-/// fault kinds' codes and the two clocks' half periods.
-pub(crate) fn camera_localparams(p: &Params, timing: &CameraTiming) -> String {
+/// fault kinds' codes and the half periods of the clock pin and PCLK.
+pub(crate) fn camera_localparams(p: &Params, timing: &CameraTiming, clock: &TopClock) -> String {
     let mut out = localparams(&[
         ("W", p.frame.width as u64),
         ("H", p.frame.height as u64),
@@ -160,7 +195,7 @@ pub(crate) fn camera_localparams(p: &Params, timing: &CameraTiming) -> String {
     let _ = writeln!(
         out,
         "  localparam real CLK_HALF_NS = {};\n  localparam real PCLK_HALF_NS = {};",
-        ps_to_ns(system_clock_ps(p) / 2),
+        ps_to_ns(1_000_000_000_000 / clock.pin_hz as u64 / 2),
         ps_to_ns(timing.pclk_ps / 2)
     );
     out
@@ -295,6 +330,7 @@ impl Design<'_> {
 pub fn testbench(
     p: &Params,
     design: Design,
+    clock: &TopClock,
     frames: &[Frame],
     plan: &[Option<Fault>],
     expect: &FaultExpectations,
@@ -414,9 +450,10 @@ pub fn testbench(
         ("END_MS", end_ps.div_ceil(1_000_000_000)),
     ]);
     let _ = writeln!(tb, "  localparam real RESET_NS = {};", ps_to_ns(reset_ps));
-    tb += &camera_localparams(p, timing);
+    tb += &camera_localparams(p, timing, clock);
     tb += &crate::bringup_tb::localparams(p, timing, uart.len());
     tb += &testbench_dut(p);
+    tb += &clock.net();
     tb += &probes(
         &netlist,
         &[
@@ -653,6 +690,7 @@ pub fn parse_output(text: &str, frames: usize) -> TbReport {
             "NO PWM",
             "SCCB ",
             "XCLK ",
+            "SYSCLK ",
             "UART ",
             "HSYNC ",
         ]

@@ -48,15 +48,29 @@ module EHXPLLL #(
             else LOCK <= 1'b1;
         end
     // CLKOP = CLKI x CLKFB_DIV / CLKI_DIV; CLKOS = CLKOP x CLKOP_DIV / CLKOS_DIV.
+    // Each edge at its exact time from the first after lock, rounded to the
+    // simulator's precision one at a time: a half period of 6.667 ns
+    // stays 75 MHz over a run instead of drifting with its rounding.
+    realtime op_t0 = 0.0, os_t0 = 0.0;
+    integer op_edges = 0, os_edges = 0;
     always begin
-        if (LOCK) begin #(period * CLKI_DIV / (2.0 * CLKFB_DIV)); CLKOP = ~CLKOP; end
-        else begin #1; CLKOP = 1'b0; end
+        if (LOCK) begin
+            if (op_edges == 0) op_t0 = $realtime;
+            op_edges = op_edges + 1;
+            #(op_t0 + op_edges * period * CLKI_DIV / (2.0 * CLKFB_DIV) - $realtime);
+            CLKOP = ~CLKOP;
+        end
+        else begin #1; CLKOP = 1'b0; op_edges = 0; end
     end
     always begin
         if (LOCK) begin
-            #(period * CLKI_DIV * CLKOS_DIV / (2.0 * CLKFB_DIV * CLKOP_DIV)); CLKOS = ~CLKOS;
+            if (os_edges == 0) os_t0 = $realtime;
+            os_edges = os_edges + 1;
+            #(os_t0 + os_edges * period * CLKI_DIV * CLKOS_DIV / (2.0 * CLKFB_DIV * CLKOP_DIV)
+              - $realtime);
+            CLKOS = ~CLKOS;
         end
-        else begin #1; CLKOS = 1'b0; end
+        else begin #1; CLKOS = 1'b0; os_edges = 0; end
     end
 endmodule
 

@@ -6,7 +6,7 @@ pub mod paths;
 pub mod ramb16bwer;
 pub(crate) mod reader;
 pub mod widths;
-mod wrapper;
+pub mod wrapper;
 pub use wrapper::{SYSTEM_CLOCK_NET, XCLK_INSTANCE};
 pub mod xclk;
 

@@ -171,6 +171,28 @@ pub fn plan(
     }
 }
 
+/// The Spartan-6 plan for a system clock slower than the oscillator, should
+/// ISE's report show the chip failing at the oscillator's frequency (not
+/// built: the Atlys's core runs from its oscillator): a DCM_SP's CLKFX
+/// making the fastest clock at most `at_most_hz` from `oscillator_hz`, from
+/// which XCLK's own DCM_SP still makes `xclk_hz` exactly. `(M, D, Hz)`.
+pub fn dcm_system_clock_plan(
+    oscillator_hz: u64,
+    at_most_hz: u64,
+    xclk_hz: u64,
+) -> Option<(u32, u32, u64)> {
+    (1..=32u32)
+        .flat_map(|d| (2..=32u32).map(move |m| (m, d)))
+        .filter(|&(m, d)| (oscillator_hz * m as u64) % d as u64 == 0)
+        .map(|(m, d)| (m, d, oscillator_hz * m as u64 / d as u64))
+        .filter(|&(_, _, hz)| {
+            hz <= at_most_hz
+                && (DCM_FX_MIN_HZ..=DCM_FX_MAX_HZ).contains(&hz)
+                && dcm_ratio(hz, xclk_hz).is_some()
+        })
+        .max_by_key(|&(m, d, hz)| (hz, std::cmp::Reverse(d), std::cmp::Reverse(m)))
+}
+
 /// The clock input's period in ns, as the primitives' attribute wants it.
 fn period_ns(system_hz: u32) -> String {
     format!("{:.3}", 1e9 / system_hz as f64)
@@ -312,6 +334,21 @@ pub const ECP5_MODELS: &str = include_str!("ecp5_models.v");
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_slower_atlys_clock_is_planned_from_its_oscillator() {
+        // ISE at 87 MHz: 100 MHz x 21/25 = 84 MHz, from which XCLK's DCM
+        // makes 24 MHz (M/D = 2/7); 85 and 86 MHz are not such ratios.
+        assert_eq!(
+            dcm_system_clock_plan(100_000_000, 87_000_000, 24_000_000),
+            Some((21, 25, 84_000_000))
+        );
+        assert_eq!(
+            dcm_system_clock_plan(100_000_000, 80_000_000, 24_000_000),
+            Some((4, 5, 80_000_000))
+        );
+        assert_eq!(dcm_system_clock_plan(100_000_000, 4_000_000, 24_000_000), None);
+    }
 
     #[test]
     fn the_default_xclk_is_exact_on_both_families() {

@@ -30,9 +30,18 @@ module perch_measured_clock #(
             if (edges < 8) edges <= edges + 1;
             else LOCKED <= 1'b1;
         end
+    // Each edge at its exact time from the first after lock, rounded to the
+    // simulator's precision one at a time (no drift from a rounded period).
+    realtime t0 = 0.0;
+    integer out_edges = 0;
     always begin
-        if (LOCKED) begin #(period * RATIO / 2.0); OUT = ~OUT; end
-        else begin #1; OUT = 1'b0; end
+        if (LOCKED) begin
+            if (out_edges == 0) t0 = $realtime;
+            out_edges = out_edges + 1;
+            #(t0 + out_edges * period * RATIO / 2.0 - $realtime);
+            OUT = ~OUT;
+        end
+        else begin #1; OUT = 1'b0; out_edges = 0; end
     end
 endmodule
 

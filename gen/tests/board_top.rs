@@ -1,0 +1,143 @@
+//! The board's own top in simulation: `perch sim --board NAME` runs the very
+//! `perch_top` that `perch gen --board NAME` writes (the board's clock
+//! primitive and its model, the oscillator at the board's frequency, the
+//! core in reset until lock) on the reduced chip, for every built-in board;
+//! and a top whose PLL has a wrong feedback divider fails.
+
+mod common;
+use common::{perch, scenes, text};
+use perch::board::BoardSource;
+use perch::config::Config;
+use perch::sim_top::SimTop;
+use perch_sim::scene::SceneKind;
+use std::path::{Path, PathBuf};
+
+/// The small chip with the clock left to the board (no `system_hz`), XCLK
+/// at 24 MHz (every board's primitive makes it), and a telemetry line
+/// short enough for the small frame at a board's clock (at 115,200 baud a
+/// line outlasts a 64x48 frame at 100 MHz and the chip drops the next
+/// result's line, which the model does not expect).
+fn board_config(dir: &Path) -> (Config, PathBuf) {
+    let mut p = perch_sim::configs::chip_64x48();
+    p.camera.xclk_hz = 24_000_000;
+    p.telemetry.baud = 1_000_000;
+    let toml: String = p
+        .to_toml()
+        .lines()
+        .filter(|l| !l.starts_with("system_hz"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let cfg = dir.join("board.toml");
+    std::fs::write(&cfg, toml).unwrap();
+    let config = perch::config::load(Some(&cfg)).unwrap();
+    assert!(!config.sets_system_hz);
+    (config, cfg)
+}
+
+/// `perch sim --board NAME` on two frames: both match, and the core's clock
+/// runs at the board's system clock.
+fn sim_on_board(name: &str) {
+    let dir = tempfile::tempdir().unwrap();
+    let (config, cfg) = board_config(dir.path());
+    let top = SimTop::resolve(&config, &BoardSource::default(), name).unwrap();
+    let images = scenes(
+        &top.params,
+        dir.path(),
+        &[(SceneKind::Clean, 1), (SceneKind::Clean, 2)],
+    );
+    let mut args = vec!["sim", "--board", name, "--config", cfg.to_str().unwrap()];
+    args.extend(images.iter().map(|i| i.to_str().unwrap()));
+    let out = perch(&args);
+    let all = text(&out);
+    println!("{all}");
+    assert!(out.status.success(), "{name}: {all}");
+    assert!(all.contains("verilator: 2 of 2 frames match"), "{name}: {all}");
+    let period_ps = 1e12 / top.params.clock.system_hz as f64;
+    assert!(
+        all.contains(&format!("SYSCLK {period_ps:.1} ps")),
+        "{name}: the core's clock at {period_ps:.1} ps: {all}"
+    );
+    assert!(!all.contains("MISMATCH"), "{name}: {all}");
+}
+
+#[test]
+fn the_atlys_top_equals_the_model() {
+    sim_on_board("atlys");
+}
+
+#[test]
+fn the_nexys_a7_top_equals_the_model() {
+    sim_on_board("nexys-a7");
+}
+
+#[test]
+fn the_ulx3s_top_with_its_pll_equals_the_model() {
+    sim_on_board("ulx3s");
+}
+
+#[test]
+fn every_builtin_board_is_simulated_here() {
+    let here = include_str!("board_top.rs");
+    let boards = BoardSource::default().known().unwrap();
+    assert_eq!(boards.len(), 3, "{boards:?}");
+    for b in boards {
+        assert!(
+            here.contains(&format!("sim_on_board(\"{b}\")")),
+            "board `{b}` has no `perch sim --board` test"
+        );
+    }
+}
+
+#[test]
+fn a_pll_with_a_wrong_feedback_divider_fails() {
+    let dir = tempfile::tempdir().unwrap();
+    let (config, cfg) = board_config(dir.path());
+    let top = SimTop::resolve(&config, &BoardSource::default(), "ulx3s").unwrap();
+    let images = scenes(&top.params, dir.path(), &[(SceneKind::Clean, 1)]);
+    let tb = dir.path().join("tb");
+    let out = perch(&[
+        "testbench",
+        "--board",
+        "ulx3s",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--out",
+        tb.to_str().unwrap(),
+        "--image",
+        images[0].to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", text(&out));
+    // The twin: the PLL's feedback divider one more than the plan's.
+    let path = tb.join("perch_top.v");
+    let verilog = std::fs::read_to_string(&path).unwrap();
+    let at = verilog.find(".CLKFB_DIV(").expect("the ULX3S top has its PLL") + 11;
+    let end = at + verilog[at..].find(')').unwrap();
+    let divider: u32 = verilog[at..end].parse().unwrap();
+    let twin = format!("{}{}{}", &verilog[..at], divider + 1, &verilog[end..]);
+    assert_eq!(twin.matches(".CLKFB_DIV(").count(), 1);
+    std::fs::write(&path, twin).unwrap();
+    let (run, _) = perch::cosim::build_and_run(
+        perch::cosim::Simulator::Verilator,
+        &tb,
+        "perch_tb",
+        &["perch_tb.v", "perch_top.v"],
+        false,
+        std::time::Duration::from_secs(600),
+        |_| {},
+    )
+    .unwrap();
+    let all = run.text();
+    let want = 1e12 / top.params.clock.system_hz as f64;
+    let got = want * divider as f64 / (divider + 1) as f64;
+    let measured: f64 = all
+        .split("SYSCLK MISMATCH period ")
+        .nth(1)
+        .and_then(|rest| rest.split(' ').next())
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("no SYSCLK mismatch: {all}"));
+    assert!(
+        (measured - got).abs() < got * 0.002,
+        "the core's clock at {measured} ps, the twin's PLL makes {got:.1} ps: {all}"
+    );
+    assert!(all.contains("FAIL") && !all.contains("PASS"), "{all}");
+}
