@@ -11,6 +11,7 @@
 //! The plant obeys the measured pulses exactly as it obeys the model's.
 
 use crate::cosim::{build, run_limit, Simulator};
+use crate::ports::testbench_dut;
 use crate::sim_top::SimTop;
 use crate::testbench::{
     camera_localparams, localparams, probes, ps_to_ns, rc_train_process, TopClock, CAMERA_V,
@@ -18,7 +19,6 @@ use crate::testbench::{
 };
 use crate::tools::Interactive;
 use crate::verilog::paths::{self, Netlist};
-use crate::ports::testbench_dut;
 use anyhow::{bail, Context, Result};
 use perch_hdl::Params;
 use perch_sim::fly::{Flight, FlyTiming, LoopChip, PinEvent};

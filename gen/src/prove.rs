@@ -579,7 +579,13 @@ pub fn run(top: &crate::sim_top::SimTop, args: &ProveArgs) -> Result<bool> {
     if args.depth == 0 || args.search == 0 {
         bail!("--depth and --search must be at least 1");
     }
-    let results = prove(&top.params, &top.verilog, args.depth, args.search, &args.out)?;
+    let results = prove(
+        &top.params,
+        &top.verilog,
+        args.depth,
+        args.search,
+        &args.out,
+    )?;
     Ok(report(&results))
 }
 

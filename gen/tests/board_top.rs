@@ -51,7 +51,10 @@ fn sim_on_board(name: &str) {
     let all = text(&out);
     println!("{all}");
     assert!(out.status.success(), "{name}: {all}");
-    assert!(all.contains("verilator: 2 of 2 frames match"), "{name}: {all}");
+    assert!(
+        all.contains("verilator: 2 of 2 frames match"),
+        "{name}: {all}"
+    );
     let period_ps = 1e12 / top.params.clock.system_hz as f64;
     assert!(
         all.contains(&format!("SYSCLK {period_ps:.1} ps")),
@@ -110,7 +113,10 @@ fn a_pll_with_a_wrong_feedback_divider_fails() {
     // The twin: the PLL's feedback divider one more than the plan's.
     let path = tb.join("perch_top.v");
     let verilog = std::fs::read_to_string(&path).unwrap();
-    let at = verilog.find(".CLKFB_DIV(").expect("the ULX3S top has its PLL") + 11;
+    let at = verilog
+        .find(".CLKFB_DIV(")
+        .expect("the ULX3S top has its PLL")
+        + 11;
     let end = at + verilog[at..].find(')').unwrap();
     let divider: u32 = verilog[at..end].parse().unwrap();
     let twin = format!("{}{}{}", &verilog[..at], divider + 1, &verilog[end..]);

@@ -101,7 +101,9 @@ fn the_chips_telemetry_decodes_to_what_perch_detect_prints() {
     );
     let log = dir.path().join("flight.log");
     let mut args = vec![
-        "sim", "--board", "none",
+        "sim",
+        "--board",
+        "none",
         "--config",
         cfg.to_str().unwrap(),
         "--telemetry",

@@ -259,7 +259,9 @@ fn perch_sim_runs_each_simulator_and_refuses_bad_images() {
     for sim in ["verilator", "rust-hdl"] {
         for camera in ["vga30", "fast"] {
             let mut args = vec![
-                "sim", "--board", "none",
+                "sim",
+                "--board",
+                "none",
                 "--config",
                 cfg_s,
                 "--simulator",
@@ -280,7 +282,9 @@ fn perch_sim_runs_each_simulator_and_refuses_bad_images() {
     // rust-hdl's waveform: a VCD of the chip's signals from the first millisecond.
     let vcd = dir.path().join("chip.vcd");
     let out = perch(&[
-        "sim", "--board", "none",
+        "sim",
+        "--board",
+        "none",
         "--config",
         cfg_s,
         "--simulator",
@@ -307,7 +311,9 @@ fn perch_sim_runs_each_simulator_and_refuses_bad_images() {
     // a variable of the VCD, grouped by block, none left out.
     let vcd = dir.path().join("icarus.vcd");
     let out = perch(&[
-        "sim", "--board", "none",
+        "sim",
+        "--board",
+        "none",
         "--config",
         cfg_s,
         "--simulator",
@@ -354,7 +360,14 @@ fn perch_sim_runs_each_simulator_and_refuses_bad_images() {
         &synthesize(&Params::default(), SceneKind::Clean, 1).frame,
         &big,
     );
-    let out = perch(&["sim", "--board", "none", "--config", cfg_s, big.to_str().unwrap()]);
+    let out = perch(&[
+        "sim",
+        "--board",
+        "none",
+        "--config",
+        cfg_s,
+        big.to_str().unwrap(),
+    ]);
     assert_eq!(out.status.code(), Some(2), "{}", text(&out));
     assert!(
         text(&out).contains("640x480") && text(&out).contains("64x48"),
@@ -363,7 +376,14 @@ fn perch_sim_runs_each_simulator_and_refuses_bad_images() {
     );
     let junk = dir.path().join("junk.png");
     std::fs::write(&junk, b"not a png").unwrap();
-    let out = perch(&["sim", "--board", "none", "--config", cfg_s, junk.to_str().unwrap()]);
+    let out = perch(&[
+        "sim",
+        "--board",
+        "none",
+        "--config",
+        cfg_s,
+        junk.to_str().unwrap(),
+    ]);
     assert_eq!(out.status.code(), Some(2), "{}", text(&out));
     assert!(text(&out).contains("junk.png"), "{}", text(&out));
 }
@@ -436,7 +456,15 @@ fn receiver_scenarios_through_the_emitted_verilog_equal_the_model() {
         ],
     );
     for rc in ["manual", "switching", "lost"] {
-        let mut args = vec!["sim", "--board", "none", "--config", cfg.to_str().unwrap(), "--rc", rc];
+        let mut args = vec![
+            "sim",
+            "--board",
+            "none",
+            "--config",
+            cfg.to_str().unwrap(),
+            "--rc",
+            rc,
+        ];
         args.extend(images.iter().map(|i| i.to_str().unwrap()));
         let out = perch(&args);
         let all = text(&out);
@@ -496,7 +524,9 @@ fn the_small_chip_with_otsu_equals_the_model_in_both_camera_timings() {
     assert_eq!(steps.iter().filter(|r| r.found()).count(), 1);
     for (sim, camera) in [("verilator", "vga30"), ("verilator", "fast")] {
         let mut args = vec![
-            "sim", "--board", "none",
+            "sim",
+            "--board",
+            "none",
             "--config",
             cfg.to_str().unwrap(),
             "--simulator",

@@ -139,7 +139,9 @@ fn the_fault_checks_catch_a_chip_that_ignores_a_fault() {
     let (faults, seed) = (5, 11);
     let tb = dir.path().join("tb");
     let mut args = vec![
-        "testbench", "--board", "none",
+        "testbench",
+        "--board",
+        "none",
         "--config",
         cfg.to_str().unwrap(),
         "--faults",

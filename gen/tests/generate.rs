@@ -470,7 +470,9 @@ fn every_testbench_and_its_fixed_parts_are_lint_clean() {
     .concat();
     let out_dir = dir.path().join("tb");
     let mut args = vec![
-        "testbench", "--board", "none",
+        "testbench",
+        "--board",
+        "none",
         "--config",
         cfg.to_str().unwrap(),
         "--faults",

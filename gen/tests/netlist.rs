@@ -80,7 +80,14 @@ fn the_netlist_of_the_small_otsu_chip_equals_the_model() {
     let cfg = dir.path().join("otsu.toml");
     std::fs::write(&cfg, p.to_toml()).unwrap();
     let images = rendered_scaled(&p, dir.path(), "steel-016");
-    let mut args = vec!["sim", "--board", "none", "--netlist", "--config", cfg.to_str().unwrap()];
+    let mut args = vec![
+        "sim",
+        "--board",
+        "none",
+        "--netlist",
+        "--config",
+        cfg.to_str().unwrap(),
+    ];
     args.extend(images.iter().map(|i| i.to_str().unwrap()));
     let all = sim_matches(&args, "verilator", 2);
     // What synthesis removed by name would be named here: nothing is.

@@ -18,7 +18,9 @@ fn icarus_runs_a_rendered_scene_through_the_small_otsu_chip_equal_to_the_model()
     std::fs::write(&cfg, p.to_toml()).unwrap();
     let images = rendered_scaled(&p, dir.path(), "steel-016");
     let mut a = vec![
-        "sim", "--board", "none",
+        "sim",
+        "--board",
+        "none",
         "--simulator",
         "icarus",
         "--config",

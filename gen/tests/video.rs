@@ -186,7 +186,9 @@ fn a_clip_through_the_chip_and_the_flight_log_replayed_beside_it() {
     let cap = dir.path().join("uart.bin");
     common::sim_matches(
         &[
-            "sim", "--board", "none",
+            "sim",
+            "--board",
+            "none",
             "--config",
             c,
             "--video",

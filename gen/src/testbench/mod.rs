@@ -15,8 +15,8 @@
 //! from the model; the testbench only compares.
 
 use crate::ports::{clock_port, testbench_dut, ClockKind};
-use crate::verilog::wrapper::SYSTEM_CLOCK_NET;
 use crate::verilog::paths::{self, HierPath, Netlist};
+use crate::verilog::wrapper::SYSTEM_CLOCK_NET;
 use perch_hdl::front_half::Phase;
 use perch_hdl::layout::{BIN_BITS, OUTER_BIT, UPPER_BIT};
 use perch_hdl::{Params, COUNT_BITS};
@@ -74,7 +74,10 @@ impl TopClock {
 
     /// The testbench's `core_clk` (after the DUT's nets).
     pub(crate) fn net(&self) -> String {
-        format!("  // The core's clock, which the checks sample on.\n  wire core_clk = {};\n", self.core)
+        format!(
+            "  // The core's clock, which the checks sample on.\n  wire core_clk = {};\n",
+            self.core
+        )
     }
 }
 

@@ -347,7 +347,10 @@ mod tests {
             dcm_system_clock_plan(100_000_000, 80_000_000, 24_000_000),
             Some((4, 5, 80_000_000))
         );
-        assert_eq!(dcm_system_clock_plan(100_000_000, 4_000_000, 24_000_000), None);
+        assert_eq!(
+            dcm_system_clock_plan(100_000_000, 4_000_000, 24_000_000),
+            None
+        );
     }
 
     #[test]

@@ -114,7 +114,14 @@ pub fn export_small_testbench(dir: &Path, list: &[(SceneKind, u64)]) -> (Params,
     let (p, cfg) = small(dir);
     let images = scenes(&p, dir, list);
     let tb = dir.join("tb");
-    let mut a = vec!["testbench", "--board", "none", "--config", cfg.to_str().unwrap(), "--image"];
+    let mut a = vec![
+        "testbench",
+        "--board",
+        "none",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--image",
+    ];
     a.extend(args(&images));
     a.extend(["--out", tb.to_str().unwrap()]);
     let out = perch(&a);
