@@ -191,7 +191,17 @@ pub struct ThresholdChoice {
     fallback_value: DFF<Bits<10>>,
     used_reg: DFF<Bits<10>>,
     used_trusted_reg: DFF<Bit>,
+    /// The threshold in force, registered from the next clock's choice
+    /// (the same value on every clock as the choice's registers give): the
+    /// binarizer's comparison, across the die, starts at a register.
+    current_r: DFFWithInit<Bits<10>>,
     current: Signal<Local, Bits<10>>,
+    /// The next clock's choice registers, and the threshold they give.
+    use_otsu_n: Signal<Local, Bit>,
+    use_fallback_n: Signal<Local, Bit>,
+    otsu_value_n: Signal<Local, Bits<10>>,
+    fallback_value_n: Signal<Local, Bits<10>>,
+    current_next: Signal<Local, Bits<10>>,
     scaled_d: Signal<Local, Bits<49>>,
     guard_rhs: Signal<Local, Bits<49>>,
     passes: Signal<Local, Bit>,
@@ -247,7 +257,13 @@ impl ThresholdChoice {
             fallback_value: Default::default(),
             used_reg: Default::default(),
             used_trusted_reg: Default::default(),
+            current_r: DFFWithInit::new((b.y_threshold as u64).to_bits()),
             current: Default::default(),
+            use_otsu_n: Default::default(),
+            use_fallback_n: Default::default(),
+            otsu_value_n: Default::default(),
+            fallback_value_n: Default::default(),
+            current_next: Default::default(),
             scaled_d: Default::default(),
             guard_rhs: Default::default(),
             passes: Default::default(),
@@ -281,7 +297,8 @@ impl Logic for ThresholdChoice {
             use_fallback,
             fallback_value,
             used_reg,
-            used_trusted_reg
+            used_trusted_reg,
+            current_r
         );
         self.mul_guard.clock.next = self.clock.val();
         self.mul_guard.start.next = self.guard_start.val();
@@ -291,13 +308,7 @@ impl Logic for ThresholdChoice {
         self.mul_plain_guard.start.next = self.guard_start.val();
         self.mul_plain_guard.a.next = self.plain_den.val();
         self.mul_plain_guard.b.next = self.contrast.val();
-        self.current.next = self.static_threshold.val();
-        if self.use_otsu.q.val() {
-            self.current.next = self.otsu_value.q.val();
-        }
-        if self.use_fallback.q.val() {
-            self.current.next = self.fallback_value.q.val();
-        }
+        self.current.next = self.current_r.q.val();
         self.scaled_d.next = bit_cast::<49, D_BITS>(self.best_d_abs.val()) << 2;
         self.guard_rhs.next = bit_cast::<49, 46>(self.mul_guard.product.val());
         self.passes.next = self.found.val() & (self.scaled_d.val() >= self.guard_rhs.val());
@@ -324,20 +335,36 @@ impl Logic for ThresholdChoice {
             self.used_reg.d.next = self.current.val();
             self.used_trusted_reg.d.next = !self.use_fallback.q.val();
         }
+        self.use_otsu_n.next = self.use_otsu.q.val();
+        self.use_fallback_n.next = self.use_fallback.q.val();
+        self.otsu_value_n.next = self.otsu_value.q.val();
+        self.fallback_value_n.next = self.fallback_value.q.val();
         if self.take.val() {
-            self.use_otsu.d.next = self.plain_passes.val() | self.passes.val();
-            self.use_fallback.d.next = !(self.plain_passes.val() | self.passes.val());
-            self.fallback_value.d.next = self.fallback_now.val();
-            self.otsu_value.d.next = (bit_cast::<10, 9>(self.plateau_sum.val() >> 1) + 1) << 2;
+            self.use_otsu_n.next = self.plain_passes.val() | self.passes.val();
+            self.use_fallback_n.next = !(self.plain_passes.val() | self.passes.val());
+            self.fallback_value_n.next = self.fallback_now.val();
+            self.otsu_value_n.next = (bit_cast::<10, 9>(self.plateau_sum.val() >> 1) + 1) << 2;
             if self.plain_passes.val() {
-                self.otsu_value.d.next =
+                self.otsu_value_n.next =
                     (bit_cast::<10, 9>(self.plain_plateau_sum.val() >> 1) + 1) << 2;
             }
         }
         if self.reset.val() {
-            self.use_otsu.d.next = false;
-            self.use_fallback.d.next = false;
+            self.use_otsu_n.next = false;
+            self.use_fallback_n.next = false;
         }
+        self.use_otsu.d.next = self.use_otsu_n.val();
+        self.use_fallback.d.next = self.use_fallback_n.val();
+        self.otsu_value.d.next = self.otsu_value_n.val();
+        self.fallback_value.d.next = self.fallback_value_n.val();
+        self.current_next.next = self.static_threshold.val();
+        if self.use_otsu_n.val() {
+            self.current_next.next = self.otsu_value_n.val();
+        }
+        if self.use_fallback_n.val() {
+            self.current_next.next = self.fallback_value_n.val();
+        }
+        self.current_r.d.next = self.current_next.val();
         self.guard_busy.next = self.mul_guard.busy.val() | self.mul_plain_guard.busy.val();
         self.threshold.next = self.current.val();
         self.trusted.next = !self.use_fallback.q.val();

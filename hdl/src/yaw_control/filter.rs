@@ -43,6 +43,12 @@ pub struct LowPassFilter {
     pub window: FilterWindow,
     arith: LowPassArith,
     phase: DFF<FilterPhase>,
+    /// `phase` is `Mean`, in a register of its own: `done` is computed
+    /// from it beside the yaw control's state, not in the LUT of the
+    /// window's write (`phase == Mean`), which the placer puts beside the
+    /// slots across the die.
+    at_mean: DFF<Bit>,
+    phase_next: Signal<Local, FilterPhase>,
     step: DFF<Bits<5>>,
     sum: DFF<Bits<32>>,
     replaced_rel: DFF<Bits<32>>,
@@ -66,6 +72,8 @@ impl LowPassFilter {
             filled: Default::default(),
             jump: Default::default(),
             command: Default::default(),
+            at_mean: Default::default(),
+            phase_next: Default::default(),
             window: FilterWindow::new(p),
             arith: LowPassArith::new(p),
             phase: Default::default(),
@@ -84,7 +92,18 @@ impl LowPassFilter {
 impl Logic for LowPassFilter {
     #[hdl_gen]
     fn update(&mut self) {
-        dff_setup!(self, clock, phase, step, sum, replaced_rel, jump_r, cmd);
+        dff_setup!(
+            self,
+            clock,
+            phase,
+            at_mean,
+            step,
+            sum,
+            replaced_rel,
+            jump_r,
+            cmd
+        );
+        self.phase_next.next = self.phase.q.val();
         self.acting.next = self.run.val() & self.ready.val();
         self.window.clock.next = self.clock.val();
         self.window.reset.next = self.reset.val();
@@ -98,30 +117,29 @@ impl Logic for LowPassFilter {
         self.arith.theta.next = self.theta.val();
         self.arith.sum.next = self.sum.q.val();
         self.arith.replaced_rel.next = self.replaced_rel.q.val();
-        self.done.next = false;
+        self.done.next = self.acting.val() & self.at_mean.q.val();
         if self.acting.val() {
             match self.phase.q.val() {
                 FilterPhase::Sum => {
                     self.sum.d.next = self.sum.q.val() + self.arith.rel.val();
                     self.step.d.next = self.step.q.val() + 1;
                     if self.step.q.val() == self.window_last.val() {
-                        self.phase.d.next = FilterPhase::Replace;
+                        self.phase_next.next = FilterPhase::Replace;
                     }
                 }
                 FilterPhase::Replace => {
                     self.replaced_rel.d.next = self.arith.rel.val();
-                    self.phase.d.next = FilterPhase::Mean;
+                    self.phase_next.next = FilterPhase::Mean;
                 }
                 FilterPhase::Mean => {
                     self.jump_r.d.next = self.arith.mean_abs.val() > self.max_jump.val();
                     self.cmd.d.next = bit_cast::<16, 32>(self.arith.command.val());
-                    self.done.next = true;
                     self.step.d.next = 0.into();
                     self.sum.d.next = 0.into();
-                    self.phase.d.next = FilterPhase::Sum;
+                    self.phase_next.next = FilterPhase::Sum;
                 }
                 _ => {
-                    self.phase.d.next = FilterPhase::Sum;
+                    self.phase_next.next = FilterPhase::Sum;
                 }
             }
         }
@@ -130,11 +148,15 @@ impl Logic for LowPassFilter {
             self.jump_r.d.next = false;
         }
         if self.reset.val() {
-            self.phase.d.next = FilterPhase::Sum;
+            self.phase_next.next = FilterPhase::Sum;
             self.step.d.next = 0.into();
             self.sum.d.next = 0.into();
             self.cmd.d.next = 0.into();
         }
+        // Through a local: a DFF's input read back here is a delta late
+        // in rust-hdl's simulation.
+        self.phase.d.next = self.phase_next.val();
+        self.at_mean.d.next = self.phase_next.val() == FilterPhase::Mean;
         self.filled.next = self.window.filled.val();
         self.jump.next = self.jump_r.q.val();
         self.command.next = self.cmd.q.val();
