@@ -2750,6 +2750,9 @@ module perch_mul_2(clock,start,a,b,busy,product);
     reg  busy_r$d /*verilator isolate_assignments*/;
     reg  busy_r$q;
     reg  busy_r$clock /*verilator isolate_assignments*/;
+    reg  nonzero$d /*verilator isolate_assignments*/;
+    reg  nonzero$q;
+    reg  nonzero$clock /*verilator isolate_assignments*/;
 
     // Sub module instances
     initial acc$q = 64'h0;
@@ -2760,6 +2763,8 @@ module perch_mul_2(clock,start,a,b,busy,product);
     always @(posedge rest$clock) rest$q <= rest$d;
     initial busy_r$q = 1'h0;
     always @(posedge busy_r$clock) busy_r$q <= busy_r$d;
+    initial nonzero$q = 1'h0;
+    always @(posedge nonzero$clock) nonzero$q <= nonzero$d;
 
     // Update code
     always @(*) begin
@@ -2767,24 +2772,29 @@ module perch_mul_2(clock,start,a,b,busy,product);
         shifted$clock = clock;
         rest$clock = clock;
         busy_r$clock = clock;
+        nonzero$clock = clock;
         acc$d = acc$q;
         shifted$d = shifted$q;
         rest$d = rest$q;
         busy_r$d = busy_r$q;
+        nonzero$d = nonzero$q;
         busy_r$d = 1'b0;
+        nonzero$d = 1'b0;
         if (start) begin
             acc$d = 64'h0;
             shifted$d = {32'h0, a};
             rest$d = b;
             busy_r$d = 1'b1;
+            nonzero$d = |b;
         end
-        else if (|rest$q) begin
+        else if (nonzero$q) begin
             if (rest$q[32'h0]) begin
                 acc$d = acc$q + shifted$q;
             end
             shifted$d = shifted$q << 32'h1;
             rest$d = rest$q >> 32'h1;
             busy_r$d = |(rest$q >> 32'h1);
+            nonzero$d = |(rest$q >> 32'h1);
         end
         busy = busy_r$q;
         product = acc$q;
@@ -10482,6 +10492,9 @@ module perch_mul_l(clock,start,a,b,busy,product);
     reg  busy_r$d /*verilator isolate_assignments*/;
     reg  busy_r$q;
     reg  busy_r$clock /*verilator isolate_assignments*/;
+    reg  nonzero$d /*verilator isolate_assignments*/;
+    reg  nonzero$q;
+    reg  nonzero$clock /*verilator isolate_assignments*/;
 
     // Sub module instances
     initial acc$q = 128'h0;
@@ -10492,6 +10505,8 @@ module perch_mul_l(clock,start,a,b,busy,product);
     always @(posedge rest$clock) rest$q <= rest$d;
     initial busy_r$q = 1'h0;
     always @(posedge busy_r$clock) busy_r$q <= busy_r$d;
+    initial nonzero$q = 1'h0;
+    always @(posedge nonzero$clock) nonzero$q <= nonzero$d;
 
     // Update code
     always @(*) begin
@@ -10499,24 +10514,29 @@ module perch_mul_l(clock,start,a,b,busy,product);
         shifted$clock = clock;
         rest$clock = clock;
         busy_r$clock = clock;
+        nonzero$clock = clock;
         acc$d = acc$q;
         shifted$d = shifted$q;
         rest$d = rest$q;
         busy_r$d = busy_r$q;
+        nonzero$d = nonzero$q;
         busy_r$d = 1'b0;
+        nonzero$d = 1'b0;
         if (start) begin
             acc$d = 128'h0;
             shifted$d = {36'h0, a};
             rest$d = b;
             busy_r$d = 1'b1;
+            nonzero$d = |b;
         end
-        else if (|rest$q) begin
+        else if (nonzero$q) begin
             if (rest$q[32'h0]) begin
                 acc$d = acc$q + shifted$q;
             end
             shifted$d = shifted$q << 32'h1;
             rest$d = rest$q >> 32'h1;
             busy_r$d = |(rest$q >> 32'h1);
+            nonzero$d = |(rest$q >> 32'h1);
         end
         busy = busy_r$q;
         product = acc$q;
@@ -10795,6 +10815,9 @@ module perch_mul_guard(clock,start,a,b,busy,product);
     reg  busy_r$d /*verilator isolate_assignments*/;
     reg  busy_r$q;
     reg  busy_r$clock /*verilator isolate_assignments*/;
+    reg  nonzero$d /*verilator isolate_assignments*/;
+    reg  nonzero$q;
+    reg  nonzero$clock /*verilator isolate_assignments*/;
 
     // Sub module instances
     initial acc$q = 46'h0;
@@ -10805,6 +10828,8 @@ module perch_mul_guard(clock,start,a,b,busy,product);
     always @(posedge rest$clock) rest$q <= rest$d;
     initial busy_r$q = 1'h0;
     always @(posedge busy_r$clock) busy_r$q <= busy_r$d;
+    initial nonzero$q = 1'h0;
+    always @(posedge nonzero$clock) nonzero$q <= nonzero$d;
 
     // Update code
     always @(*) begin
@@ -10812,24 +10837,29 @@ module perch_mul_guard(clock,start,a,b,busy,product);
         shifted$clock = clock;
         rest$clock = clock;
         busy_r$clock = clock;
+        nonzero$clock = clock;
         acc$d = acc$q;
         shifted$d = shifted$q;
         rest$d = rest$q;
         busy_r$d = busy_r$q;
+        nonzero$d = nonzero$q;
         busy_r$d = 1'b0;
+        nonzero$d = 1'b0;
         if (start) begin
             acc$d = 46'h0;
             shifted$d = {10'h0, a};
             rest$d = b;
             busy_r$d = 1'b1;
+            nonzero$d = |b;
         end
-        else if (|rest$q) begin
+        else if (nonzero$q) begin
             if (rest$q[32'h0]) begin
                 acc$d = acc$q + shifted$q;
             end
             shifted$d = shifted$q << 32'h1;
             rest$d = rest$q >> 32'h1;
             busy_r$d = |(rest$q >> 32'h1);
+            nonzero$d = |(rest$q >> 32'h1);
         end
         busy = busy_r$q;
         product = acc$q;
@@ -11564,6 +11594,9 @@ module perch_mul_den(clock,start,a,b,busy,product);
     reg  busy_r$d /*verilator isolate_assignments*/;
     reg  busy_r$q;
     reg  busy_r$clock /*verilator isolate_assignments*/;
+    reg  nonzero$d /*verilator isolate_assignments*/;
+    reg  nonzero$q;
+    reg  nonzero$clock /*verilator isolate_assignments*/;
 
     // Sub module instances
     initial acc$q = 38'h0;
@@ -11574,6 +11607,8 @@ module perch_mul_den(clock,start,a,b,busy,product);
     always @(posedge rest$clock) rest$q <= rest$d;
     initial busy_r$q = 1'h0;
     always @(posedge busy_r$clock) busy_r$q <= busy_r$d;
+    initial nonzero$q = 1'h0;
+    always @(posedge nonzero$clock) nonzero$q <= nonzero$d;
 
     // Update code
     always @(*) begin
@@ -11581,24 +11616,29 @@ module perch_mul_den(clock,start,a,b,busy,product);
         shifted$clock = clock;
         rest$clock = clock;
         busy_r$clock = clock;
+        nonzero$clock = clock;
         acc$d = acc$q;
         shifted$d = shifted$q;
         rest$d = rest$q;
         busy_r$d = busy_r$q;
+        nonzero$d = nonzero$q;
         busy_r$d = 1'b0;
+        nonzero$d = 1'b0;
         if (start) begin
             acc$d = 38'h0;
             shifted$d = {19'h0, a};
             rest$d = b;
             busy_r$d = 1'b1;
+            nonzero$d = |b;
         end
-        else if (|rest$q) begin
+        else if (nonzero$q) begin
             if (rest$q[32'h0]) begin
                 acc$d = acc$q + shifted$q;
             end
             shifted$d = shifted$q << 32'h1;
             rest$d = rest$q >> 32'h1;
             busy_r$d = |(rest$q >> 32'h1);
+            nonzero$d = |(rest$q >> 32'h1);
         end
         busy = busy_r$q;
         product = acc$q;
@@ -11629,6 +11669,9 @@ module perch_mul_ha(clock,start,a,b,busy,product);
     reg  busy_r$d /*verilator isolate_assignments*/;
     reg  busy_r$q;
     reg  busy_r$clock /*verilator isolate_assignments*/;
+    reg  nonzero$d /*verilator isolate_assignments*/;
+    reg  nonzero$q;
+    reg  nonzero$clock /*verilator isolate_assignments*/;
 
     // Sub module instances
     initial acc$q = 47'h0;
@@ -11639,6 +11682,8 @@ module perch_mul_ha(clock,start,a,b,busy,product);
     always @(posedge rest$clock) rest$q <= rest$d;
     initial busy_r$q = 1'h0;
     always @(posedge busy_r$clock) busy_r$q <= busy_r$d;
+    initial nonzero$q = 1'h0;
+    always @(posedge nonzero$clock) nonzero$q <= nonzero$d;
 
     // Update code
     always @(*) begin
@@ -11646,24 +11691,29 @@ module perch_mul_ha(clock,start,a,b,busy,product);
         shifted$clock = clock;
         rest$clock = clock;
         busy_r$clock = clock;
+        nonzero$clock = clock;
         acc$d = acc$q;
         shifted$d = shifted$q;
         rest$d = rest$q;
         busy_r$d = busy_r$q;
+        nonzero$d = nonzero$q;
         busy_r$d = 1'b0;
+        nonzero$d = 1'b0;
         if (start) begin
             acc$d = 47'h0;
             shifted$d = {19'h0, a};
             rest$d = b;
             busy_r$d = 1'b1;
+            nonzero$d = |b;
         end
-        else if (|rest$q) begin
+        else if (nonzero$q) begin
             if (rest$q[32'h0]) begin
                 acc$d = acc$q + shifted$q;
             end
             shifted$d = shifted$q << 32'h1;
             rest$d = rest$q >> 32'h1;
             busy_r$d = |(rest$q >> 32'h1);
+            nonzero$d = |(rest$q >> 32'h1);
         end
         busy = busy_r$q;
         product = acc$q;
@@ -11694,6 +11744,9 @@ module perch_mul_sq(clock,start,a,b,busy,product);
     reg  busy_r$d /*verilator isolate_assignments*/;
     reg  busy_r$q;
     reg  busy_r$clock /*verilator isolate_assignments*/;
+    reg  nonzero$d /*verilator isolate_assignments*/;
+    reg  nonzero$q;
+    reg  nonzero$clock /*verilator isolate_assignments*/;
 
     // Sub module instances
     initial acc$q = 94'h0;
@@ -11704,6 +11757,8 @@ module perch_mul_sq(clock,start,a,b,busy,product);
     always @(posedge rest$clock) rest$q <= rest$d;
     initial busy_r$q = 1'h0;
     always @(posedge busy_r$clock) busy_r$q <= busy_r$d;
+    initial nonzero$q = 1'h0;
+    always @(posedge nonzero$clock) nonzero$q <= nonzero$d;
 
     // Update code
     always @(*) begin
@@ -11711,24 +11766,29 @@ module perch_mul_sq(clock,start,a,b,busy,product);
         shifted$clock = clock;
         rest$clock = clock;
         busy_r$clock = clock;
+        nonzero$clock = clock;
         acc$d = acc$q;
         shifted$d = shifted$q;
         rest$d = rest$q;
         busy_r$d = busy_r$q;
+        nonzero$d = nonzero$q;
         busy_r$d = 1'b0;
+        nonzero$d = 1'b0;
         if (start) begin
             acc$d = 94'h0;
             shifted$d = {47'h0, a};
             rest$d = b;
             busy_r$d = 1'b1;
+            nonzero$d = |b;
         end
-        else if (|rest$q) begin
+        else if (nonzero$q) begin
             if (rest$q[32'h0]) begin
                 acc$d = acc$q + shifted$q;
             end
             shifted$d = shifted$q << 32'h1;
             rest$d = rest$q >> 32'h1;
             busy_r$d = |(rest$q >> 32'h1);
+            nonzero$d = |(rest$q >> 32'h1);
         end
         busy = busy_r$q;
         product = acc$q;

@@ -108,25 +108,32 @@ pub struct WideMultiplier<const A: usize, const B: usize, const P: usize> {
     /// has bits left, registered, so that `busy` leaves a register and not
     /// a B-input OR behind the operand's own logic.
     busy_r: DFF<Bit>,
+    /// `rest` is not zero: the same test made a clock ahead, so that the
+    /// step's enable (of `acc`, `shifted` and `rest`: a few hundred
+    /// flip-flops across the die) leaves a register, not a B-input OR.
+    nonzero: DFF<Bit>,
 }
 
 impl<const A: usize, const B: usize, const P: usize> Logic for WideMultiplier<A, B, P> {
     #[hdl_gen]
     fn update(&mut self) {
-        dff_setup!(self, clock, acc, shifted, rest, busy_r);
+        dff_setup!(self, clock, acc, shifted, rest, busy_r, nonzero);
         self.busy_r.d.next = false;
+        self.nonzero.d.next = false;
         if self.start.val() {
             self.acc.d.next = 0.into();
             self.shifted.d.next = bit_cast::<P, A>(self.a.val());
             self.rest.d.next = self.b.val();
             self.busy_r.d.next = true;
-        } else if self.rest.q.val().any() {
+            self.nonzero.d.next = self.b.val().any();
+        } else if self.nonzero.q.val() {
             if self.rest.q.val().get_bit(0) {
                 self.acc.d.next = self.acc.q.val() + self.shifted.q.val();
             }
             self.shifted.d.next = self.shifted.q.val() << 1;
             self.rest.d.next = self.rest.q.val() >> 1;
             self.busy_r.d.next = (self.rest.q.val() >> 1).any();
+            self.nonzero.d.next = (self.rest.q.val() >> 1).any();
         }
         self.busy.next = self.busy_r.q.val();
         self.product.next = self.acc.q.val();
