@@ -2688,6 +2688,9 @@ module perch_mul(clock,start,a,b,busy,product);
     reg  [31:0] mul$a /*verilator isolate_assignments*/;
     reg  [31:0] mul$b /*verilator isolate_assignments*/;
     wire  mul$busy;
+    // verilator lint_off UNUSEDSIGNAL
+    wire  mul$busy_next;
+    // verilator lint_on UNUSEDSIGNAL
     wire  [63:0] mul$product;
 
     // Sub module instances
@@ -2703,6 +2706,7 @@ module perch_mul(clock,start,a,b,busy,product);
         .a(mul$a),
         .b(mul$b),
         .busy(mul$busy),
+        .busy_next(mul$busy_next),
         .product(mul$product)
     );
 
@@ -2727,7 +2731,7 @@ module perch_mul(clock,start,a,b,busy,product);
 
 endmodule
 
-module perch_mul_2(clock,start,a,b,busy,product);
+module perch_mul_2(clock,start,a,b,busy,busy_next,product);
 
     // Module arguments
     input wire  clock;
@@ -2735,6 +2739,7 @@ module perch_mul_2(clock,start,a,b,busy,product);
     input wire  [31:0] a;
     input wire  [31:0] b;
     output reg  busy /*verilator isolate_assignments*/;
+    output reg  busy_next /*verilator isolate_assignments*/;
     output reg  [63:0] product /*verilator isolate_assignments*/;
 
     // Stub signals
@@ -2753,6 +2758,9 @@ module perch_mul_2(clock,start,a,b,busy,product);
     reg  nonzero$d /*verilator isolate_assignments*/;
     reg  nonzero$q;
     reg  nonzero$clock /*verilator isolate_assignments*/;
+
+    // Local signals
+    reg  busy_n /*verilator isolate_assignments*/;
 
     // Sub module instances
     initial acc$q = 64'h0;
@@ -2778,13 +2786,13 @@ module perch_mul_2(clock,start,a,b,busy,product);
         rest$d = rest$q;
         busy_r$d = busy_r$q;
         nonzero$d = nonzero$q;
-        busy_r$d = 1'b0;
+        busy_n = 1'b0;
         nonzero$d = 1'b0;
         if (start) begin
             acc$d = 64'h0;
             shifted$d = {32'h0, a};
             rest$d = b;
-            busy_r$d = 1'b1;
+            busy_n = 1'b1;
             nonzero$d = |b;
         end
         else if (nonzero$q) begin
@@ -2793,10 +2801,12 @@ module perch_mul_2(clock,start,a,b,busy,product);
             end
             shifted$d = shifted$q << 32'h1;
             rest$d = rest$q >> 32'h1;
-            busy_r$d = |(rest$q >> 32'h1);
+            busy_n = |(rest$q >> 32'h1);
             nonzero$d = |(rest$q >> 32'h1);
         end
+        busy_r$d = busy_n;
         busy = busy_r$q;
+        busy_next = busy_n;
         product = acc$q;
     end
 
@@ -5148,6 +5158,9 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     reg  scan_r$d /*verilator isolate_assignments*/;
     reg  scan_r$q;
     reg  scan_r$clock /*verilator isolate_assignments*/;
+    reg  hold_r$d /*verilator isolate_assignments*/;
+    reg  hold_r$q;
+    reg  hold_r$clock /*verilator isolate_assignments*/;
     reg  [11:0] ext_reg$d /*verilator isolate_assignments*/;
     reg  [11:0] ext_reg$q;
     reg  ext_reg$clock /*verilator isolate_assignments*/;
@@ -7199,6 +7212,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     always @(posedge ext_hi2$clock) ext_hi2$q <= ext_hi2$d;
     initial scan_r$q = 1'h0;
     always @(posedge scan_r$clock) scan_r$q <= scan_r$d;
+    initial hold_r$q = 1'h0;
+    always @(posedge hold_r$clock) hold_r$q <= hold_r$d;
     initial ext_reg$q = 12'h0;
     always @(posedge ext_reg$clock) ext_reg$q <= ext_reg$d;
     initial group_lo$0$q = 12'h0;
@@ -7263,6 +7278,7 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         ext_hi$clock = clock;
         ext_hi2$clock = clock;
         scan_r$clock = clock;
+        hold_r$clock = clock;
         ext_reg$clock = clock;
         lane_in_lo$clock = clock;
         lane_in_hi$clock = clock;
@@ -7275,6 +7291,7 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         ext_hi$d = ext_hi$q;
         ext_hi2$d = ext_hi2$q;
         scan_r$d = scan_r$q;
+        hold_r$d = hold_r$q;
         ext_reg$d = ext_reg$q;
         lane_in_lo$d = lane_in_lo$q;
         lane_in_hi$d = lane_in_hi$q;
@@ -7314,7 +7331,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         addresses$clock = clock;
         addresses$counter = sequencer$counter;
         addresses$upper = sequencer$upper;
-        addresses$hold = sequencer$phase == Phase$Hold;
+        hold_r$d = sequencer$phase_next == Phase$Hold;
+        addresses$hold = hold_r$q;
         addresses$ext_addr = ext_addr;
         addresses$ext_upper = ext_upper;
         lanes$clock = clock;
@@ -9879,7 +9897,10 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,busy_next,done,thr
     reg  sums$keep_square /*verilator isolate_assignments*/;
     reg  sums$next_bin /*verilator isolate_assignments*/;
     wire  sums$products_busy;
+    // verilator lint_off UNUSEDSIGNAL
     wire  sums$square_busy;
+    // verilator lint_on UNUSEDSIGNAL
+    wire  sums$square_busy_next;
     wire  [91:0] sums$square_now;
     wire  [46:0] sums$d_abs;
     wire  [91:0] sums$d2;
@@ -9947,6 +9968,9 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,busy_next,done,thr
     reg  [3:0] state$d /*verilator isolate_assignments*/;
     reg  [3:0] state$q;
     reg  state$clock /*verilator isolate_assignments*/;
+    reg  keep_r$d /*verilator isolate_assignments*/;
+    reg  keep_r$q;
+    reg  keep_r$clock /*verilator isolate_assignments*/;
     reg  [7:0] t$d /*verilator isolate_assignments*/;
     reg  [7:0] t$q;
     reg  t$clock /*verilator isolate_assignments*/;
@@ -9959,6 +9983,9 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,busy_next,done,thr
     reg  within_limit$d /*verilator isolate_assignments*/;
     reg  within_limit$q;
     reg  within_limit$clock /*verilator isolate_assignments*/;
+
+    // Local signals
+    reg  [3:0] state_next /*verilator isolate_assignments*/;
 
     // Sub module instances
     perch_histogram histogram(
@@ -9988,6 +10015,7 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,busy_next,done,thr
         .next_bin(sums$next_bin),
         .products_busy(sums$products_busy),
         .square_busy(sums$square_busy),
+        .square_busy_next(sums$square_busy_next),
         .square_now(sums$square_now),
         .d_abs(sums$d_abs),
         .d2(sums$d2),
@@ -10059,6 +10087,8 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,busy_next,done,thr
     );
     initial state$q = 4'h0;
     always @(posedge state$clock) state$q <= state$d;
+    initial keep_r$q = 1'h0;
+    always @(posedge keep_r$clock) keep_r$q <= keep_r$d;
     initial t$q = 8'h0;
     always @(posedge t$clock) t$q <= t$d;
     initial commit_flag$q = 1'h0;
@@ -10071,11 +10101,13 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,busy_next,done,thr
     // Update code
     always @(*) begin
         state$clock = clock;
+        keep_r$clock = clock;
         t$clock = clock;
         commit_flag$clock = clock;
         done_reg$clock = clock;
         within_limit$clock = clock;
         state$d = state$q;
+        keep_r$d = keep_r$q;
         t$d = t$q;
         commit_flag$d = commit_flag$q;
         done_reg$d = done_reg$q;
@@ -10100,7 +10132,7 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,busy_next,done,thr
         sums$products = state$q == OtsuState$Products;
         sums$accumulate = (state$q == OtsuState$Accumulate) & ~sums$products_busy;
         sums$square = state$q == OtsuState$StartSquare;
-        sums$keep_square = (state$q == OtsuState$Square) & ~sums$square_busy;
+        sums$keep_square = keep_r$q;
         sums$next_bin = state$q == OtsuState$Next;
         best$clear = state$q == OtsuState$Latch;
         best$start = sums$keep_square;
@@ -10137,96 +10169,99 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,busy_next,done,thr
         choice$plain_w0 = plain$best_w0;
         choice$mean_t = sums$mean_t;
         done_reg$d = 1'b0;
+        state_next = state$q;
         case (state$q)
             OtsuState$Idle:
                 begin
                     if (start & enabled) begin
-                        state$d = OtsuState$Latch;
+                        state_next = OtsuState$Latch;
                         commit_flag$d = commit;
                     end
                 end
             OtsuState$Latch:
                 begin
                     t$d = 8'h0;
-                    state$d = OtsuState$Read;
+                    state_next = OtsuState$Read;
                 end
             OtsuState$Read:
                 begin
-                    state$d = OtsuState$Data;
+                    state_next = OtsuState$Data;
                 end
             OtsuState$Data:
                 begin
-                    state$d = OtsuState$Sum;
+                    state_next = OtsuState$Sum;
                 end
             OtsuState$Sum:
                 begin
-                    state$d = OtsuState$Next;
+                    state_next = OtsuState$Next;
                     if (t$q <= t_hi) begin
-                        state$d = OtsuState$Products;
+                        state_next = OtsuState$Products;
                     end
                 end
             OtsuState$Products:
                 begin
-                    state$d = OtsuState$Accumulate;
+                    state_next = OtsuState$Accumulate;
                 end
             OtsuState$Accumulate:
                 begin
                     if (sums$accumulate) begin
-                        state$d = OtsuState$Next;
+                        state_next = OtsuState$Next;
                         within_limit$d = sums$w0_now <= object_limit;
                         if (t$q >= t_lo) begin
-                            state$d = OtsuState$StartSquare;
+                            state_next = OtsuState$StartSquare;
                         end
                     end
                 end
             OtsuState$StartSquare:
                 begin
-                    state$d = OtsuState$Square;
+                    state_next = OtsuState$Square;
                 end
             OtsuState$Square:
                 begin
-                    if (sums$keep_square) begin
-                        state$d = OtsuState$Cross;
+                    if (keep_r$q) begin
+                        state_next = OtsuState$Cross;
                     end
                 end
             OtsuState$Cross:
                 begin
                     if (best$ready & plain$ready) begin
-                        state$d = OtsuState$Next;
+                        state_next = OtsuState$Next;
                     end
                 end
             OtsuState$Next:
                 begin
                     t$d = t$q + 8'h1;
-                    state$d = OtsuState$Read;
+                    state_next = OtsuState$Read;
                     if (t$q == last_bin) begin
-                        state$d = OtsuState$Guard;
+                        state_next = OtsuState$Guard;
                     end
                 end
             OtsuState$Guard:
                 begin
-                    state$d = OtsuState$GuardWait;
+                    state_next = OtsuState$GuardWait;
                 end
             OtsuState$GuardWait:
                 begin
                     if (~choice$guard_busy) begin
                         done_reg$d = 1'b1;
-                        state$d = OtsuState$Idle;
+                        state_next = OtsuState$Idle;
                     end
                 end
             default:
                 begin
-                    state$d = OtsuState$Idle;
+                    state_next = OtsuState$Idle;
                 end
         endcase
         if (reset) begin
             commit_flag$d = 1'b0;
         end
         if (~enabled) begin
-            state$d = OtsuState$Idle;
+            state_next = OtsuState$Idle;
         end
+        state$d = state_next;
+        keep_r$d = (state_next == OtsuState$Square) & ~sums$square_busy_next;
         busy = state$q != OtsuState$Idle;
-        busy_next = state$d != OtsuState$Idle;
+        busy_next = state_next != OtsuState$Idle;
         done = done_reg$q;
         threshold = choice$threshold;
         used = choice$used;
@@ -10263,12 +10298,18 @@ module perch_best(clock,clear,start,decide,t,square,d_abs,d2,den,w0,ready,found,
     reg  [91:0] mul_l$a /*verilator isolate_assignments*/;
     reg  [35:0] mul_l$b /*verilator isolate_assignments*/;
     wire  mul_l$busy;
+    // verilator lint_off UNUSEDSIGNAL
+    wire  mul_l$busy_next;
+    // verilator lint_on UNUSEDSIGNAL
     wire  [127:0] mul_l$product;
     reg  mul_r$clock /*verilator isolate_assignments*/;
     reg  mul_r$start /*verilator isolate_assignments*/;
     reg  [91:0] mul_r$a /*verilator isolate_assignments*/;
     reg  [35:0] mul_r$b /*verilator isolate_assignments*/;
     wire  mul_r$busy;
+    // verilator lint_off UNUSEDSIGNAL
+    wire  mul_r$busy_next;
+    // verilator lint_on UNUSEDSIGNAL
     wire  [127:0] mul_r$product;
     reg  hi_gt$d /*verilator isolate_assignments*/;
     reg  hi_gt$q;
@@ -10329,6 +10370,7 @@ module perch_best(clock,clear,start,decide,t,square,d_abs,d2,den,w0,ready,found,
         .a(mul_l$a),
         .b(mul_l$b),
         .busy(mul_l$busy),
+        .busy_next(mul_l$busy_next),
         .product(mul_l$product)
     );
     perch_mul_l mul_r(
@@ -10337,6 +10379,7 @@ module perch_best(clock,clear,start,decide,t,square,d_abs,d2,den,w0,ready,found,
         .a(mul_r$a),
         .b(mul_r$b),
         .busy(mul_r$busy),
+        .busy_next(mul_r$busy_next),
         .product(mul_r$product)
     );
     initial hi_gt$q = 1'h0;
@@ -10469,7 +10512,7 @@ module perch_best(clock,clear,start,decide,t,square,d_abs,d2,den,w0,ready,found,
 
 endmodule
 
-module perch_mul_l(clock,start,a,b,busy,product);
+module perch_mul_l(clock,start,a,b,busy,busy_next,product);
 
     // Module arguments
     input wire  clock;
@@ -10477,6 +10520,7 @@ module perch_mul_l(clock,start,a,b,busy,product);
     input wire  [91:0] a;
     input wire  [35:0] b;
     output reg  busy /*verilator isolate_assignments*/;
+    output reg  busy_next /*verilator isolate_assignments*/;
     output reg  [127:0] product /*verilator isolate_assignments*/;
 
     // Stub signals
@@ -10495,6 +10539,9 @@ module perch_mul_l(clock,start,a,b,busy,product);
     reg  nonzero$d /*verilator isolate_assignments*/;
     reg  nonzero$q;
     reg  nonzero$clock /*verilator isolate_assignments*/;
+
+    // Local signals
+    reg  busy_n /*verilator isolate_assignments*/;
 
     // Sub module instances
     initial acc$q = 128'h0;
@@ -10520,13 +10567,13 @@ module perch_mul_l(clock,start,a,b,busy,product);
         rest$d = rest$q;
         busy_r$d = busy_r$q;
         nonzero$d = nonzero$q;
-        busy_r$d = 1'b0;
+        busy_n = 1'b0;
         nonzero$d = 1'b0;
         if (start) begin
             acc$d = 128'h0;
             shifted$d = {36'h0, a};
             rest$d = b;
-            busy_r$d = 1'b1;
+            busy_n = 1'b1;
             nonzero$d = |b;
         end
         else if (nonzero$q) begin
@@ -10535,10 +10582,12 @@ module perch_mul_l(clock,start,a,b,busy,product);
             end
             shifted$d = shifted$q << 32'h1;
             rest$d = rest$q >> 32'h1;
-            busy_r$d = |(rest$q >> 32'h1);
+            busy_n = |(rest$q >> 32'h1);
             nonzero$d = |(rest$q >> 32'h1);
         end
+        busy_r$d = busy_n;
         busy = busy_r$q;
+        busy_next = busy_n;
         product = acc$q;
     end
 
@@ -10586,12 +10635,18 @@ module perch_choice(clock,reset,latch_used,guard_start,take,found,best_t,best_la
     reg  [35:0] mul_guard$a /*verilator isolate_assignments*/;
     reg  [9:0] mul_guard$b /*verilator isolate_assignments*/;
     wire  mul_guard$busy;
+    // verilator lint_off UNUSEDSIGNAL
+    wire  mul_guard$busy_next;
+    // verilator lint_on UNUSEDSIGNAL
     wire  [45:0] mul_guard$product;
     reg  mul_plain_guard$clock /*verilator isolate_assignments*/;
     reg  mul_plain_guard$start /*verilator isolate_assignments*/;
     reg  [35:0] mul_plain_guard$a /*verilator isolate_assignments*/;
     reg  [9:0] mul_plain_guard$b /*verilator isolate_assignments*/;
     wire  mul_plain_guard$busy;
+    // verilator lint_off UNUSEDSIGNAL
+    wire  mul_plain_guard$busy_next;
+    // verilator lint_on UNUSEDSIGNAL
     wire  [45:0] mul_plain_guard$product;
     reg  use_otsu$d /*verilator isolate_assignments*/;
     reg  use_otsu$q;
@@ -10640,6 +10695,7 @@ module perch_choice(clock,reset,latch_used,guard_start,take,found,best_t,best_la
         .a(mul_guard$a),
         .b(mul_guard$b),
         .busy(mul_guard$busy),
+        .busy_next(mul_guard$busy_next),
         .product(mul_guard$product)
     );
     perch_mul_guard mul_plain_guard(
@@ -10648,6 +10704,7 @@ module perch_choice(clock,reset,latch_used,guard_start,take,found,best_t,best_la
         .a(mul_plain_guard$a),
         .b(mul_plain_guard$b),
         .busy(mul_plain_guard$busy),
+        .busy_next(mul_plain_guard$busy_next),
         .product(mul_plain_guard$product)
     );
     initial use_otsu$q = 1'h0;
@@ -10792,7 +10849,7 @@ module perch_dff(d,q,clock);
 
 endmodule
 
-module perch_mul_guard(clock,start,a,b,busy,product);
+module perch_mul_guard(clock,start,a,b,busy,busy_next,product);
 
     // Module arguments
     input wire  clock;
@@ -10800,6 +10857,7 @@ module perch_mul_guard(clock,start,a,b,busy,product);
     input wire  [35:0] a;
     input wire  [9:0] b;
     output reg  busy /*verilator isolate_assignments*/;
+    output reg  busy_next /*verilator isolate_assignments*/;
     output reg  [45:0] product /*verilator isolate_assignments*/;
 
     // Stub signals
@@ -10818,6 +10876,9 @@ module perch_mul_guard(clock,start,a,b,busy,product);
     reg  nonzero$d /*verilator isolate_assignments*/;
     reg  nonzero$q;
     reg  nonzero$clock /*verilator isolate_assignments*/;
+
+    // Local signals
+    reg  busy_n /*verilator isolate_assignments*/;
 
     // Sub module instances
     initial acc$q = 46'h0;
@@ -10843,13 +10904,13 @@ module perch_mul_guard(clock,start,a,b,busy,product);
         rest$d = rest$q;
         busy_r$d = busy_r$q;
         nonzero$d = nonzero$q;
-        busy_r$d = 1'b0;
+        busy_n = 1'b0;
         nonzero$d = 1'b0;
         if (start) begin
             acc$d = 46'h0;
             shifted$d = {10'h0, a};
             rest$d = b;
-            busy_r$d = 1'b1;
+            busy_n = 1'b1;
             nonzero$d = |b;
         end
         else if (nonzero$q) begin
@@ -10858,10 +10919,12 @@ module perch_mul_guard(clock,start,a,b,busy,product);
             end
             shifted$d = shifted$q << 32'h1;
             rest$d = rest$q >> 32'h1;
-            busy_r$d = |(rest$q >> 32'h1);
+            busy_n = |(rest$q >> 32'h1);
             nonzero$d = |(rest$q >> 32'h1);
         end
+        busy_r$d = busy_n;
         busy = busy_r$q;
+        busy_next = busy_n;
         product = acc$q;
     end
 
@@ -11334,7 +11397,7 @@ module perch_hist(read_address,read_clock,read_data,write_address,write_clock,wr
 
 endmodule
 
-module perch_sums(clock,start_pass,count,total,h,t,add_bin,products,accumulate,square,keep_square,next_bin,products_busy,square_busy,square_now,d_abs,d2,den,mean_t,w0_now);
+module perch_sums(clock,start_pass,count,total,h,t,add_bin,products,accumulate,square,keep_square,next_bin,products_busy,square_busy,square_busy_next,square_now,d_abs,d2,den,mean_t,w0_now);
 
     // Module arguments
     input wire  clock;
@@ -11351,6 +11414,7 @@ module perch_sums(clock,start_pass,count,total,h,t,add_bin,products,accumulate,s
     input wire  next_bin;
     output reg  products_busy /*verilator isolate_assignments*/;
     output reg  square_busy /*verilator isolate_assignments*/;
+    output reg  square_busy_next /*verilator isolate_assignments*/;
     output reg  [91:0] square_now /*verilator isolate_assignments*/;
     output reg  [46:0] d_abs /*verilator isolate_assignments*/;
     output reg  [91:0] d2 /*verilator isolate_assignments*/;
@@ -11370,18 +11434,25 @@ module perch_sums(clock,start_pass,count,total,h,t,add_bin,products,accumulate,s
     reg  [27:0] mul_ha$a /*verilator isolate_assignments*/;
     reg  [18:0] mul_ha$b /*verilator isolate_assignments*/;
     wire  mul_ha$busy;
+    // verilator lint_off UNUSEDSIGNAL
+    wire  mul_ha$busy_next;
+    // verilator lint_on UNUSEDSIGNAL
     wire  [46:0] mul_ha$product;
     reg  mul_den$clock /*verilator isolate_assignments*/;
     reg  mul_den$start /*verilator isolate_assignments*/;
     reg  [18:0] mul_den$a /*verilator isolate_assignments*/;
     reg  [18:0] mul_den$b /*verilator isolate_assignments*/;
     wire  mul_den$busy;
+    // verilator lint_off UNUSEDSIGNAL
+    wire  mul_den$busy_next;
+    // verilator lint_on UNUSEDSIGNAL
     wire  [37:0] mul_den$product;
     reg  mul_sq$clock /*verilator isolate_assignments*/;
     reg  mul_sq$start /*verilator isolate_assignments*/;
     reg  [46:0] mul_sq$a /*verilator isolate_assignments*/;
     reg  [46:0] mul_sq$b /*verilator isolate_assignments*/;
     wire  mul_sq$busy;
+    wire  mul_sq$busy_next;
     wire  [93:0] mul_sq$product;
     reg  [18:0] n$d /*verilator isolate_assignments*/;
     reg  [18:0] n$q;
@@ -11424,6 +11495,7 @@ module perch_sums(clock,start_pass,count,total,h,t,add_bin,products,accumulate,s
         .a(mul_ha$a),
         .b(mul_ha$b),
         .busy(mul_ha$busy),
+        .busy_next(mul_ha$busy_next),
         .product(mul_ha$product)
     );
     perch_mul_den mul_den(
@@ -11432,6 +11504,7 @@ module perch_sums(clock,start_pass,count,total,h,t,add_bin,products,accumulate,s
         .a(mul_den$a),
         .b(mul_den$b),
         .busy(mul_den$busy),
+        .busy_next(mul_den$busy_next),
         .product(mul_den$product)
     );
     perch_mul_sq mul_sq(
@@ -11440,6 +11513,7 @@ module perch_sums(clock,start_pass,count,total,h,t,add_bin,products,accumulate,s
         .a(mul_sq$a),
         .b(mul_sq$b),
         .busy(mul_sq$busy),
+        .busy_next(mul_sq$busy_next),
         .product(mul_sq$product)
     );
     initial n$q = 19'h0;
@@ -11561,6 +11635,7 @@ module perch_sums(clock,start_pass,count,total,h,t,add_bin,products,accumulate,s
         end
         products_busy = mul_ha$busy | mul_den$busy;
         square_busy = mul_sq$busy;
+        square_busy_next = mul_sq$busy_next;
         square_now = perch_trunc_94_92(mul_sq$product);
         d_abs = d_abs_r$q;
         d2 = d2_r$q;
@@ -11571,7 +11646,7 @@ module perch_sums(clock,start_pass,count,total,h,t,add_bin,products,accumulate,s
 
 endmodule
 
-module perch_mul_den(clock,start,a,b,busy,product);
+module perch_mul_den(clock,start,a,b,busy,busy_next,product);
 
     // Module arguments
     input wire  clock;
@@ -11579,6 +11654,7 @@ module perch_mul_den(clock,start,a,b,busy,product);
     input wire  [18:0] a;
     input wire  [18:0] b;
     output reg  busy /*verilator isolate_assignments*/;
+    output reg  busy_next /*verilator isolate_assignments*/;
     output reg  [37:0] product /*verilator isolate_assignments*/;
 
     // Stub signals
@@ -11597,6 +11673,9 @@ module perch_mul_den(clock,start,a,b,busy,product);
     reg  nonzero$d /*verilator isolate_assignments*/;
     reg  nonzero$q;
     reg  nonzero$clock /*verilator isolate_assignments*/;
+
+    // Local signals
+    reg  busy_n /*verilator isolate_assignments*/;
 
     // Sub module instances
     initial acc$q = 38'h0;
@@ -11622,13 +11701,13 @@ module perch_mul_den(clock,start,a,b,busy,product);
         rest$d = rest$q;
         busy_r$d = busy_r$q;
         nonzero$d = nonzero$q;
-        busy_r$d = 1'b0;
+        busy_n = 1'b0;
         nonzero$d = 1'b0;
         if (start) begin
             acc$d = 38'h0;
             shifted$d = {19'h0, a};
             rest$d = b;
-            busy_r$d = 1'b1;
+            busy_n = 1'b1;
             nonzero$d = |b;
         end
         else if (nonzero$q) begin
@@ -11637,16 +11716,18 @@ module perch_mul_den(clock,start,a,b,busy,product);
             end
             shifted$d = shifted$q << 32'h1;
             rest$d = rest$q >> 32'h1;
-            busy_r$d = |(rest$q >> 32'h1);
+            busy_n = |(rest$q >> 32'h1);
             nonzero$d = |(rest$q >> 32'h1);
         end
+        busy_r$d = busy_n;
         busy = busy_r$q;
+        busy_next = busy_n;
         product = acc$q;
     end
 
 endmodule
 
-module perch_mul_ha(clock,start,a,b,busy,product);
+module perch_mul_ha(clock,start,a,b,busy,busy_next,product);
 
     // Module arguments
     input wire  clock;
@@ -11654,6 +11735,7 @@ module perch_mul_ha(clock,start,a,b,busy,product);
     input wire  [27:0] a;
     input wire  [18:0] b;
     output reg  busy /*verilator isolate_assignments*/;
+    output reg  busy_next /*verilator isolate_assignments*/;
     output reg  [46:0] product /*verilator isolate_assignments*/;
 
     // Stub signals
@@ -11672,6 +11754,9 @@ module perch_mul_ha(clock,start,a,b,busy,product);
     reg  nonzero$d /*verilator isolate_assignments*/;
     reg  nonzero$q;
     reg  nonzero$clock /*verilator isolate_assignments*/;
+
+    // Local signals
+    reg  busy_n /*verilator isolate_assignments*/;
 
     // Sub module instances
     initial acc$q = 47'h0;
@@ -11697,13 +11782,13 @@ module perch_mul_ha(clock,start,a,b,busy,product);
         rest$d = rest$q;
         busy_r$d = busy_r$q;
         nonzero$d = nonzero$q;
-        busy_r$d = 1'b0;
+        busy_n = 1'b0;
         nonzero$d = 1'b0;
         if (start) begin
             acc$d = 47'h0;
             shifted$d = {19'h0, a};
             rest$d = b;
-            busy_r$d = 1'b1;
+            busy_n = 1'b1;
             nonzero$d = |b;
         end
         else if (nonzero$q) begin
@@ -11712,16 +11797,18 @@ module perch_mul_ha(clock,start,a,b,busy,product);
             end
             shifted$d = shifted$q << 32'h1;
             rest$d = rest$q >> 32'h1;
-            busy_r$d = |(rest$q >> 32'h1);
+            busy_n = |(rest$q >> 32'h1);
             nonzero$d = |(rest$q >> 32'h1);
         end
+        busy_r$d = busy_n;
         busy = busy_r$q;
+        busy_next = busy_n;
         product = acc$q;
     end
 
 endmodule
 
-module perch_mul_sq(clock,start,a,b,busy,product);
+module perch_mul_sq(clock,start,a,b,busy,busy_next,product);
 
     // Module arguments
     input wire  clock;
@@ -11729,6 +11816,7 @@ module perch_mul_sq(clock,start,a,b,busy,product);
     input wire  [46:0] a;
     input wire  [46:0] b;
     output reg  busy /*verilator isolate_assignments*/;
+    output reg  busy_next /*verilator isolate_assignments*/;
     output reg  [93:0] product /*verilator isolate_assignments*/;
 
     // Stub signals
@@ -11747,6 +11835,9 @@ module perch_mul_sq(clock,start,a,b,busy,product);
     reg  nonzero$d /*verilator isolate_assignments*/;
     reg  nonzero$q;
     reg  nonzero$clock /*verilator isolate_assignments*/;
+
+    // Local signals
+    reg  busy_n /*verilator isolate_assignments*/;
 
     // Sub module instances
     initial acc$q = 94'h0;
@@ -11772,13 +11863,13 @@ module perch_mul_sq(clock,start,a,b,busy,product);
         rest$d = rest$q;
         busy_r$d = busy_r$q;
         nonzero$d = nonzero$q;
-        busy_r$d = 1'b0;
+        busy_n = 1'b0;
         nonzero$d = 1'b0;
         if (start) begin
             acc$d = 94'h0;
             shifted$d = {47'h0, a};
             rest$d = b;
-            busy_r$d = 1'b1;
+            busy_n = 1'b1;
             nonzero$d = |b;
         end
         else if (nonzero$q) begin
@@ -11787,10 +11878,12 @@ module perch_mul_sq(clock,start,a,b,busy,product);
             end
             shifted$d = shifted$q << 32'h1;
             rest$d = rest$q >> 32'h1;
-            busy_r$d = |(rest$q >> 32'h1);
+            busy_n = |(rest$q >> 32'h1);
             nonzero$d = |(rest$q >> 32'h1);
         end
+        busy_r$d = busy_n;
         busy = busy_r$q;
+        busy_next = busy_n;
         product = acc$q;
     end
 

@@ -100,6 +100,8 @@ pub struct WideMultiplier<const A: usize, const B: usize, const P: usize> {
     pub a: Signal<In, Bits<A>>,
     pub b: Signal<In, Bits<B>>,
     pub busy: Signal<Out, Bit>,
+    /// `busy` on the next clock (for a parent that registers a test of it).
+    pub busy_next: Signal<Out, Bit>,
     pub product: Signal<Out, Bits<P>>,
     acc: DFF<Bits<P>>,
     shifted: DFF<Bits<P>>,
@@ -112,19 +114,20 @@ pub struct WideMultiplier<const A: usize, const B: usize, const P: usize> {
     /// step's enable (of `acc`, `shifted` and `rest`: a few hundred
     /// flip-flops across the die) leaves a register, not a B-input OR.
     nonzero: DFF<Bit>,
+    busy_n: Signal<Local, Bit>,
 }
 
 impl<const A: usize, const B: usize, const P: usize> Logic for WideMultiplier<A, B, P> {
     #[hdl_gen]
     fn update(&mut self) {
         dff_setup!(self, clock, acc, shifted, rest, busy_r, nonzero);
-        self.busy_r.d.next = false;
+        self.busy_n.next = false;
         self.nonzero.d.next = false;
         if self.start.val() {
             self.acc.d.next = 0.into();
             self.shifted.d.next = bit_cast::<P, A>(self.a.val());
             self.rest.d.next = self.b.val();
-            self.busy_r.d.next = true;
+            self.busy_n.next = true;
             self.nonzero.d.next = self.b.val().any();
         } else if self.nonzero.q.val() {
             if self.rest.q.val().get_bit(0) {
@@ -132,10 +135,12 @@ impl<const A: usize, const B: usize, const P: usize> Logic for WideMultiplier<A,
             }
             self.shifted.d.next = self.shifted.q.val() << 1;
             self.rest.d.next = self.rest.q.val() >> 1;
-            self.busy_r.d.next = (self.rest.q.val() >> 1).any();
+            self.busy_n.next = (self.rest.q.val() >> 1).any();
             self.nonzero.d.next = (self.rest.q.val() >> 1).any();
         }
+        self.busy_r.d.next = self.busy_n.val();
         self.busy.next = self.busy_r.q.val();
+        self.busy_next.next = self.busy_n.val();
         self.product.next = self.acc.q.val();
     }
 }

@@ -114,6 +114,12 @@ pub struct Otsu {
     plain: BestSplit,
     choice: ThresholdChoice,
     state: DFF<OtsuState>,
+    state_next: Signal<Local, OtsuState>,
+    /// The square is kept this clock (Square, its multiplier done): the
+    /// same test made a clock ahead from the next state, so that the cross
+    /// multipliers' `start`, which loads a few hundred flip-flops across
+    /// the die, leaves a register.
+    keep_r: DFF<Bit>,
     t: DFF<Bits<OTSU_BIN_BITS>>,
     commit_flag: DFF<Bit>,
     done_reg: DFF<Bit>,
@@ -151,6 +157,8 @@ impl Otsu {
             plain: Default::default(),
             choice: ThresholdChoice::new(p),
             state: Default::default(),
+            state_next: Default::default(),
+            keep_r: Default::default(),
             t: Default::default(),
             commit_flag: Default::default(),
             done_reg: Default::default(),
@@ -167,7 +175,16 @@ impl Otsu {
 impl Logic for Otsu {
     #[hdl_gen]
     fn update(&mut self) {
-        dff_setup!(self, clock, state, t, commit_flag, done_reg, within_limit);
+        dff_setup!(
+            self,
+            clock,
+            state,
+            keep_r,
+            t,
+            commit_flag,
+            done_reg,
+            within_limit
+        );
         self.histogram.clock.next = self.clock.val();
         self.sums.clock.next = self.clock.val();
         self.best.clock.next = self.clock.val();
@@ -196,8 +213,7 @@ impl Logic for Otsu {
         self.sums.accumulate.next =
             (self.state.q.val() == OtsuState::Accumulate) & !self.sums.products_busy.val();
         self.sums.square.next = self.state.q.val() == OtsuState::StartSquare;
-        self.sums.keep_square.next =
-            (self.state.q.val() == OtsuState::Square) & !self.sums.square_busy.val();
+        self.sums.keep_square.next = self.keep_r.q.val();
         self.sums.next_bin.next = self.state.q.val() == OtsuState::Next;
 
         // The best splits (limited and plain), and the threshold chosen.
@@ -241,73 +257,74 @@ impl Logic for Otsu {
         self.choice.mean_t.next = self.sums.mean_t.val();
 
         self.done_reg.d.next = false;
+        self.state_next.next = self.state.q.val();
         match self.state.q.val() {
             OtsuState::Idle => {
                 if self.start.val() & self.enabled.val() {
-                    self.state.d.next = OtsuState::Latch;
+                    self.state_next.next = OtsuState::Latch;
                     self.commit_flag.d.next = self.commit.val();
                 }
             }
             OtsuState::Latch => {
                 // The last pixel's count is written this clock; reading starts next.
                 self.t.d.next = 0.into();
-                self.state.d.next = OtsuState::Read;
+                self.state_next.next = OtsuState::Read;
             }
             OtsuState::Read => {
-                self.state.d.next = OtsuState::Data;
+                self.state_next.next = OtsuState::Data;
             }
             OtsuState::Data => {
-                self.state.d.next = OtsuState::Sum;
+                self.state_next.next = OtsuState::Sum;
             }
             OtsuState::Sum => {
-                self.state.d.next = OtsuState::Next;
+                self.state_next.next = OtsuState::Next;
                 if self.t.q.val() <= self.t_hi.val() {
-                    self.state.d.next = OtsuState::Products;
+                    self.state_next.next = OtsuState::Products;
                 }
             }
             OtsuState::Products => {
-                self.state.d.next = OtsuState::Accumulate;
+                self.state_next.next = OtsuState::Accumulate;
             }
             OtsuState::Accumulate => {
                 if self.sums.accumulate.val() {
-                    self.state.d.next = OtsuState::Next;
+                    self.state_next.next = OtsuState::Next;
                     self.within_limit.d.next = self.sums.w0_now.val() <= self.object_limit.val();
                     if self.t.q.val() >= self.t_lo.val() {
-                        self.state.d.next = OtsuState::StartSquare;
+                        self.state_next.next = OtsuState::StartSquare;
                     }
                 }
             }
             OtsuState::StartSquare => {
-                self.state.d.next = OtsuState::Square;
+                self.state_next.next = OtsuState::Square;
             }
             OtsuState::Square => {
-                if self.sums.keep_square.val() {
-                    self.state.d.next = OtsuState::Cross;
+                if self.keep_r.q.val() {
+                    self.state_next.next = OtsuState::Cross;
                 }
             }
             OtsuState::Cross => {
                 if self.best.ready.val() & self.plain.ready.val() {
-                    self.state.d.next = OtsuState::Next;
+                    self.state_next.next = OtsuState::Next;
                 }
             }
             OtsuState::Next => {
                 self.t.d.next = self.t.q.val() + 1;
-                self.state.d.next = OtsuState::Read;
+                self.state_next.next = OtsuState::Read;
                 if self.t.q.val() == self.last_bin.val() {
-                    self.state.d.next = OtsuState::Guard;
+                    self.state_next.next = OtsuState::Guard;
                 }
             }
             OtsuState::Guard => {
-                self.state.d.next = OtsuState::GuardWait;
+                self.state_next.next = OtsuState::GuardWait;
             }
             OtsuState::GuardWait => {
                 if !self.choice.guard_busy.val() {
                     self.done_reg.d.next = true;
-                    self.state.d.next = OtsuState::Idle;
+                    self.state_next.next = OtsuState::Idle;
                 }
             }
             _ => {
-                self.state.d.next = OtsuState::Idle;
+                self.state_next.next = OtsuState::Idle;
             }
         }
         if self.reset.val() {
@@ -316,10 +333,15 @@ impl Logic for Otsu {
         // Static mode: the pass never starts, and synthesis sees it (a
         // constant state and an unread histogram are removed).
         if !self.enabled.val() {
-            self.state.d.next = OtsuState::Idle;
+            self.state_next.next = OtsuState::Idle;
         }
+        // Through a local: a DFF's input read back here is a delta late in
+        // rust-hdl's simulation.
+        self.state.d.next = self.state_next.val();
+        self.keep_r.d.next =
+            (self.state_next.val() == OtsuState::Square) & !self.sums.square_busy_next.val();
         self.busy.next = self.state.q.val() != OtsuState::Idle;
-        self.busy_next.next = self.state.d.val() != OtsuState::Idle;
+        self.busy_next.next = self.state_next.val() != OtsuState::Idle;
         self.done.next = self.done_reg.q.val();
         self.threshold.next = self.choice.threshold.val();
         self.used.next = self.choice.used.val();

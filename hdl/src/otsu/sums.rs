@@ -30,6 +30,8 @@ pub struct PassSums {
     pub next_bin: Signal<In, Bit>,
     pub products_busy: Signal<Out, Bit>,
     pub square_busy: Signal<Out, Bit>,
+    /// `square_busy` on the next clock.
+    pub square_busy_next: Signal<Out, Bit>,
     /// The squaring multiplier's product as it ends, and the kept values.
     pub square_now: Signal<Out, Bits<D2_BITS>>,
     pub d_abs: Signal<Out, Bits<D_BITS>>,
@@ -79,6 +81,7 @@ impl Default for PassSums {
             next_bin: Default::default(),
             products_busy: Default::default(),
             square_busy: Default::default(),
+            square_busy_next: Default::default(),
             square_now: Default::default(),
             d_abs: Default::default(),
             d2: Default::default(),
@@ -169,6 +172,7 @@ impl Logic for PassSums {
         }
         self.products_busy.next = self.mul_ha.busy.val() | self.mul_den.busy.val();
         self.square_busy.next = self.mul_sq.busy.val();
+        self.square_busy_next.next = self.mul_sq.busy_next.val();
         self.square_now.next = bit_cast::<D2_BITS, 94>(self.mul_sq.product.val());
         self.d_abs.next = self.d_abs_r.q.val();
         self.d2.next = self.d2_r.q.val();
