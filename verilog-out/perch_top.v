@@ -10804,12 +10804,15 @@ module perch_choice(clock,reset,latch_used,guard_start,take,found,best_t,best_la
         use_fallback$d = use_fallback_n;
         otsu_value$d = otsu_value_n;
         fallback_value$d = fallback_value_n;
-        current_next = static_threshold;
-        if (use_otsu_n) begin
-            current_next = otsu_value_n;
-        end
-        if (use_fallback_n) begin
+        current_next = current_r$q;
+        if (take) begin
             current_next = fallback_value_n;
+            if (plain_passes | passes) begin
+                current_next = otsu_value_n;
+            end
+        end
+        if (reset) begin
+            current_next = static_threshold;
         end
         current_r$d = current_next;
         guard_busy = mul_guard$busy | mul_plain_guard$busy;

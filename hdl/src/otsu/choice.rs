@@ -357,12 +357,18 @@ impl Logic for ThresholdChoice {
         self.use_fallback.d.next = self.use_fallback_n.val();
         self.otsu_value.d.next = self.otsu_value_n.val();
         self.fallback_value.d.next = self.fallback_value_n.val();
-        self.current_next.next = self.static_threshold.val();
-        if self.use_otsu_n.val() {
-            self.current_next.next = self.otsu_value_n.val();
-        }
-        if self.use_fallback_n.val() {
+        // The threshold those registers give, from the decision itself
+        // (shorter than through them: the guard's comparison is a long
+        // carry chain): unchanged but for `take` and `reset`.
+        self.current_next.next = self.current_r.q.val();
+        if self.take.val() {
             self.current_next.next = self.fallback_value_n.val();
+            if self.plain_passes.val() | self.passes.val() {
+                self.current_next.next = self.otsu_value_n.val();
+            }
+        }
+        if self.reset.val() {
+            self.current_next.next = self.static_threshold.val();
         }
         self.current_r.d.next = self.current_next.val();
         self.guard_busy.next = self.mul_guard.busy.val() | self.mul_plain_guard.busy.val();
