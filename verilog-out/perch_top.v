@@ -5090,8 +5090,9 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  lanes$scan_upper;
     reg  addresses$clock /*verilator isolate_assignments*/;
     reg  [15:0] addresses$counter /*verilator isolate_assignments*/;
-    reg  addresses$upper /*verilator isolate_assignments*/;
-    reg  addresses$hold /*verilator isolate_assignments*/;
+    reg  [15:0] addresses$counter_next /*verilator isolate_assignments*/;
+    reg  addresses$upper_next /*verilator isolate_assignments*/;
+    reg  addresses$hold_next /*verilator isolate_assignments*/;
     reg  [8:0] addresses$ext_addr /*verilator isolate_assignments*/;
     reg  addresses$ext_upper /*verilator isolate_assignments*/;
     wire  [9:0] addresses$read_address;
@@ -5106,9 +5107,13 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     wire  [2:0] sequencer$phase;
     wire  [2:0] sequencer$phase_next;
     wire  [15:0] sequencer$counter;
+    wire  [15:0] sequencer$counter_next;
+    wire  sequencer$upper_next;
     wire  [9:0] sequencer$slot;
     wire  [9:0] sequencer$slot_hi;
+    // verilator lint_off UNUSEDSIGNAL
     wire  sequencer$upper;
+    // verilator lint_on UNUSEDSIGNAL
     wire  sequencer$start_maxima;
     wire  sequencer$frame_open;
     wire  sequencer$aborted;
@@ -5158,9 +5163,6 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     reg  scan_r$d /*verilator isolate_assignments*/;
     reg  scan_r$q;
     reg  scan_r$clock /*verilator isolate_assignments*/;
-    reg  hold_r$d /*verilator isolate_assignments*/;
-    reg  hold_r$q;
-    reg  hold_r$clock /*verilator isolate_assignments*/;
     reg  [11:0] ext_reg$d /*verilator isolate_assignments*/;
     reg  [11:0] ext_reg$q;
     reg  ext_reg$clock /*verilator isolate_assignments*/;
@@ -7150,8 +7152,9 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     perch_addresses addresses(
         .clock(addresses$clock),
         .counter(addresses$counter),
-        .upper(addresses$upper),
-        .hold(addresses$hold),
+        .counter_next(addresses$counter_next),
+        .upper_next(addresses$upper_next),
+        .hold_next(addresses$hold_next),
         .ext_addr(addresses$ext_addr),
         .ext_upper(addresses$ext_upper),
         .read_address(addresses$read_address),
@@ -7168,6 +7171,8 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .phase(sequencer$phase),
         .phase_next(sequencer$phase_next),
         .counter(sequencer$counter),
+        .counter_next(sequencer$counter_next),
+        .upper_next(sequencer$upper_next),
         .slot(sequencer$slot),
         .slot_hi(sequencer$slot_hi),
         .upper(sequencer$upper),
@@ -7212,8 +7217,6 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     always @(posedge ext_hi2$clock) ext_hi2$q <= ext_hi2$d;
     initial scan_r$q = 1'h0;
     always @(posedge scan_r$clock) scan_r$q <= scan_r$d;
-    initial hold_r$q = 1'h0;
-    always @(posedge hold_r$clock) hold_r$q <= hold_r$d;
     initial ext_reg$q = 12'h0;
     always @(posedge ext_reg$clock) ext_reg$q <= ext_reg$d;
     initial group_lo$0$q = 12'h0;
@@ -7278,7 +7281,6 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         ext_hi$clock = clock;
         ext_hi2$clock = clock;
         scan_r$clock = clock;
-        hold_r$clock = clock;
         ext_reg$clock = clock;
         lane_in_lo$clock = clock;
         lane_in_hi$clock = clock;
@@ -7291,7 +7293,6 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         ext_hi$d = ext_hi$q;
         ext_hi2$d = ext_hi2$q;
         scan_r$d = scan_r$q;
-        hold_r$d = hold_r$q;
         ext_reg$d = ext_reg$q;
         lane_in_lo$d = lane_in_lo$q;
         lane_in_hi$d = lane_in_hi$q;
@@ -7330,9 +7331,9 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         inner_cover$trusted = otsu$used_trusted;
         addresses$clock = clock;
         addresses$counter = sequencer$counter;
-        addresses$upper = sequencer$upper;
-        hold_r$d = sequencer$phase_next == Phase$Hold;
-        addresses$hold = hold_r$q;
+        addresses$counter_next = sequencer$counter_next;
+        addresses$upper_next = sequencer$upper_next;
+        addresses$hold_next = sequencer$phase_next == Phase$Hold;
         addresses$ext_addr = ext_addr;
         addresses$ext_upper = ext_upper;
         lanes$clock = clock;
@@ -8906,13 +8907,14 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
 
 endmodule
 
-module perch_addresses(clock,counter,upper,hold,ext_addr,ext_upper,read_address,clear_address);
+module perch_addresses(clock,counter,counter_next,upper_next,hold_next,ext_addr,ext_upper,read_address,clear_address);
 
     // Module arguments
     input wire  clock;
     input wire  [15:0] counter;
-    input wire  upper;
-    input wire  hold;
+    input wire  [15:0] counter_next;
+    input wire  upper_next;
+    input wire  hold_next;
     input wire  [8:0] ext_addr;
     input wire  ext_upper;
     output reg  [9:0] read_address /*verilator isolate_assignments*/;
@@ -8926,8 +8928,12 @@ module perch_addresses(clock,counter,upper,hold,ext_addr,ext_upper,read_address,
     reg  [9:0] ext_address$d /*verilator isolate_assignments*/;
     reg  [9:0] ext_address$q;
     reg  ext_address$clock /*verilator isolate_assignments*/;
+    reg  [9:0] read_address_r$d /*verilator isolate_assignments*/;
+    reg  [9:0] read_address_r$q;
+    reg  read_address_r$clock /*verilator isolate_assignments*/;
 
     // Local signals
+    reg  [9:0] ext_next /*verilator isolate_assignments*/;
     reg  [9:0] scan_area /*verilator isolate_assignments*/;
     reg  [9:0] scan_angle /*verilator isolate_assignments*/;
     reg  [9:0] clear_angle /*verilator isolate_assignments*/;
@@ -8936,6 +8942,8 @@ module perch_addresses(clock,counter,upper,hold,ext_addr,ext_upper,read_address,
     // Sub module instances
     initial ext_address$q = 10'h0;
     always @(posedge ext_address$clock) ext_address$q <= ext_address$d;
+    initial read_address_r$q = 10'h0;
+    always @(posedge read_address_r$clock) read_address_r$q <= read_address_r$d;
 
     // The low 10 of 16 bits (rust-hdl's bit_cast to a narrower width).
     // Inlined into the block's one process, its result variable looks like a
@@ -8953,23 +8961,27 @@ module perch_addresses(clock,counter,upper,hold,ext_addr,ext_upper,read_address,
     // Update code
     always @(*) begin
         ext_address$clock = clock;
+        read_address_r$clock = clock;
         ext_address$d = ext_address$q;
+        read_address_r$d = read_address_r$q;
         scan_area = 10'h0;
-        if (counter[32'h0]) begin
+        if (counter_next[32'h0]) begin
             scan_area = outer_base;
         end
         scan_angle = 10'h0;
-        if (upper) begin
+        if (upper_next) begin
             scan_angle = upper_base;
         end
-        ext_address$d = {1'h0, ext_addr};
+        ext_next = {1'h0, ext_addr};
         if (ext_upper) begin
-            ext_address$d = {1'h0, ext_addr} | upper_base;
+            ext_next = {1'h0, ext_addr} | upper_base;
         end
-        read_address = perch_trunc_16_10(counter >> 32'h1) | scan_area | scan_angle;
-        if (hold) begin
-            read_address = ext_address$q;
+        ext_address$d = ext_next;
+        read_address_r$d = perch_trunc_16_10(counter_next >> 32'h1) | scan_area | scan_angle;
+        if (hold_next) begin
+            read_address_r$d = ext_next;
         end
+        read_address = read_address_r$q;
         clear_angle = 10'h0;
         if (counter[32'h0]) begin
             clear_angle = upper_base;
@@ -11892,7 +11904,7 @@ module perch_mul_sq(clock,start,a,b,busy,busy_next,product);
 
 endmodule
 
-module perch_sequencer(clock,reset,abort,accept,pix_sof,pix_eof,release_banks,phase,phase_next,counter,slot,slot_hi,upper,start_maxima,frame_open,aborted,frame_done,read_valid,read_outer,read_upper,read_bin);
+module perch_sequencer(clock,reset,abort,accept,pix_sof,pix_eof,release_banks,phase,phase_next,counter,counter_next,upper_next,slot,slot_hi,upper,start_maxima,frame_open,aborted,frame_done,read_valid,read_outer,read_upper,read_bin);
 
     // Module arguments
     input wire  clock;
@@ -11905,6 +11917,8 @@ module perch_sequencer(clock,reset,abort,accept,pix_sof,pix_eof,release_banks,ph
     output reg  [2:0] phase /*verilator isolate_assignments*/;
     output reg  [2:0] phase_next /*verilator isolate_assignments*/;
     output reg  [15:0] counter /*verilator isolate_assignments*/;
+    output reg  [15:0] counter_next /*verilator isolate_assignments*/;
+    output reg  upper_next /*verilator isolate_assignments*/;
     output reg  [9:0] slot /*verilator isolate_assignments*/;
     output reg  [9:0] slot_hi /*verilator isolate_assignments*/;
     output reg  upper /*verilator isolate_assignments*/;
@@ -12129,6 +12143,8 @@ module perch_sequencer(clock,reset,abort,accept,pix_sof,pix_eof,release_banks,ph
         phase = phase_r$q;
         phase_next = phase_r$d;
         counter = counter_r$q;
+        counter_next = counter_r$d;
+        upper_next = upper_r$d;
         slot = slot_r$q;
         slot_hi = slot_hi_r$q;
         upper = upper_r$q;

@@ -223,12 +223,18 @@ fn bank_addresses_are_the_layouts_cells_for_the_scan_the_port_and_the_clear() {
     let mut a = BankAddresses::default();
     s.connect_all();
     a.connect_all();
+    // One clock of both: the addresses register what the sequencer will
+    // show after it (its next counter, half and phase), then the clear
+    // address follows its counter.
     let follow = |s: &mut PhaseSequencer, a: &mut BankAddresses| {
+        assert!(simulate(s, 100));
+        a.counter_next.next = s.counter_next.val();
+        a.upper_next.next = s.upper_next.val();
+        a.hold_next.next = s.phase_next.val() == Phase::Hold;
+        assert!(simulate(a, 100));
         tick(s, |s| &mut s.clock);
-        a.counter.next = s.counter.val();
-        a.upper.next = s.upper.val();
-        a.hold.next = s.phase.val() == Phase::Hold;
         tick(a, |a| &mut a.clock);
+        a.counter.next = s.counter.val();
         assert!(simulate(a, 100));
     };
     // A one-pixel frame, then the scan: each read is its cell's address.

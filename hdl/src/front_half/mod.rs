@@ -198,9 +198,6 @@ pub struct FrontHalf {
     ext_hi: DFF<Bit>,
     ext_hi2: DFF<Bit>,
     scan_r: DFF<Bit>,
-    /// The Hold phase, registered from the next phase likewise: the select
-    /// of the address every bank reads starts at a register.
-    hold_r: DFF<Bit>,
     ext_reg: DFF<Bits<COUNT_BITS>>,
     /// The first level: each group of `READ_GROUP` slices' selected read
     /// for each lane (zero when the lane's slice is elsewhere).
@@ -268,7 +265,6 @@ impl FrontHalf {
             ext_hi: Default::default(),
             ext_hi2: Default::default(),
             scan_r: Default::default(),
-            hold_r: Default::default(),
             ext_reg: Default::default(),
             group_lo: (0..groups).map(|_| Default::default()).collect(),
             group_hi: (0..groups).map(|_| Default::default()).collect(),
@@ -299,7 +295,6 @@ impl Logic for FrontHalf {
             ext_hi,
             ext_hi2,
             scan_r,
-            hold_r,
             ext_reg,
             lane_in_lo,
             lane_in_hi,
@@ -354,9 +349,9 @@ impl Logic for FrontHalf {
         // The banks' addresses, and addition and suppression's two lanes.
         self.addresses.clock.next = self.clock.val();
         self.addresses.counter.next = self.sequencer.counter.val();
-        self.addresses.upper.next = self.sequencer.upper.val();
-        self.hold_r.d.next = self.sequencer.phase_next.val() == Phase::Hold;
-        self.addresses.hold.next = self.hold_r.q.val();
+        self.addresses.counter_next.next = self.sequencer.counter_next.val();
+        self.addresses.upper_next.next = self.sequencer.upper_next.val();
+        self.addresses.hold_next.next = self.sequencer.phase_next.val() == Phase::Hold;
         self.addresses.ext_addr.next = self.ext_addr.val();
         self.addresses.ext_upper.next = self.ext_upper.val();
         self.lanes.clock.next = self.clock.val();

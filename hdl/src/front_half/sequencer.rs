@@ -27,6 +27,9 @@ pub struct PhaseSequencer {
     /// The phase of the next clock.
     pub phase_next: Signal<Out, Phase>,
     pub counter: Signal<Out, Bits<16>>,
+    /// `counter` and `upper` on the next clock.
+    pub counter_next: Signal<Out, Bits<16>>,
+    pub upper_next: Signal<Out, Bit>,
     /// The slots being scanned (the lower lane's, the upper lane's) and
     /// whether their angle is K/2 + n.
     pub slot: Signal<Out, Bits<10>>,
@@ -82,6 +85,8 @@ impl PhaseSequencer {
             release_banks: Default::default(),
             phase: Default::default(),
             phase_next: Default::default(),
+            counter_next: Default::default(),
+            upper_next: Default::default(),
             counter: Default::default(),
             slot: Default::default(),
             slot_hi: Default::default(),
@@ -222,6 +227,8 @@ impl Logic for PhaseSequencer {
         self.phase.next = self.phase_r.q.val();
         self.phase_next.next = self.phase_r.d.val();
         self.counter.next = self.counter_r.q.val();
+        self.counter_next.next = self.counter_r.d.val();
+        self.upper_next.next = self.upper_r.d.val();
         self.slot.next = self.slot_r.q.val();
         self.slot_hi.next = self.slot_hi_r.q.val();
         self.upper.next = self.upper_r.q.val();
