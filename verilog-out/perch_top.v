@@ -2793,7 +2793,7 @@ module perch_mul_2(clock,start,a,b,busy,busy_next,product);
             shifted$d = {32'h0, a};
             rest$d = b;
             busy_n = 1'b1;
-            nonzero$d = |b;
+            nonzero$d = 1'b1;
         end
         else if (nonzero$q) begin
             if (rest$q[32'h0]) begin
@@ -10586,7 +10586,7 @@ module perch_mul_l(clock,start,a,b,busy,busy_next,product);
             shifted$d = {36'h0, a};
             rest$d = b;
             busy_n = 1'b1;
-            nonzero$d = |b;
+            nonzero$d = 1'b1;
         end
         else if (nonzero$q) begin
             if (rest$q[32'h0]) begin
@@ -10926,7 +10926,7 @@ module perch_mul_guard(clock,start,a,b,busy,busy_next,product);
             shifted$d = {10'h0, a};
             rest$d = b;
             busy_n = 1'b1;
-            nonzero$d = |b;
+            nonzero$d = 1'b1;
         end
         else if (nonzero$q) begin
             if (rest$q[32'h0]) begin
@@ -11723,7 +11723,7 @@ module perch_mul_den(clock,start,a,b,busy,busy_next,product);
             shifted$d = {19'h0, a};
             rest$d = b;
             busy_n = 1'b1;
-            nonzero$d = |b;
+            nonzero$d = 1'b1;
         end
         else if (nonzero$q) begin
             if (rest$q[32'h0]) begin
@@ -11804,7 +11804,7 @@ module perch_mul_ha(clock,start,a,b,busy,busy_next,product);
             shifted$d = {19'h0, a};
             rest$d = b;
             busy_n = 1'b1;
-            nonzero$d = |b;
+            nonzero$d = 1'b1;
         end
         else if (nonzero$q) begin
             if (rest$q[32'h0]) begin
@@ -11885,7 +11885,7 @@ module perch_mul_sq(clock,start,a,b,busy,busy_next,product);
             shifted$d = {47'h0, a};
             rest$d = b;
             busy_n = 1'b1;
-            nonzero$d = |b;
+            nonzero$d = 1'b1;
         end
         else if (nonzero$q) begin
             if (rest$q[32'h0]) begin

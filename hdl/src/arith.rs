@@ -110,9 +110,10 @@ pub struct WideMultiplier<const A: usize, const B: usize, const P: usize> {
     /// has bits left, registered, so that `busy` leaves a register and not
     /// a B-input OR behind the operand's own logic.
     busy_r: DFF<Bit>,
-    /// `rest` is not zero: the same test made a clock ahead, so that the
-    /// step's enable (of `acc`, `shifted` and `rest`: a few hundred
-    /// flip-flops across the die) leaves a register, not a B-input OR.
+    /// `rest` is not zero (or `start` was just taken): the test made a
+    /// clock ahead, so that the step's enable (of `acc`, `shifted` and
+    /// `rest`: a few hundred flip-flops across the die) leaves a register,
+    /// not a B-input OR.
     nonzero: DFF<Bit>,
     busy_n: Signal<Local, Bit>,
 }
@@ -128,7 +129,10 @@ impl<const A: usize, const B: usize, const P: usize> Logic for WideMultiplier<A,
             self.shifted.d.next = bit_cast::<P, A>(self.a.val());
             self.rest.d.next = self.b.val();
             self.busy_n.next = true;
-            self.nonzero.d.next = self.b.val().any();
+            // Set whatever b is: with b zero, one step of a zero `rest`
+            // adds nothing and leaves the product 0 (no OR of b behind
+            // its operand's logic).
+            self.nonzero.d.next = true;
         } else if self.nonzero.q.val() {
             if self.rest.q.val().get_bit(0) {
                 self.acc.d.next = self.acc.q.val() + self.shifted.q.val();
