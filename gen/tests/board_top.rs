@@ -147,3 +147,40 @@ fn a_pll_with_a_wrong_feedback_divider_fails() {
     );
     assert!(all.contains("FAIL") && !all.contains("PASS"), "{all}");
 }
+
+#[test]
+fn a_clock_the_board_cannot_make_and_a_netlist_of_an_ecp5_top_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    // The 2 MHz chip on the default board (its 100 MHz oscillator).
+    let (p, small) = common::small(dir.path());
+    let images = scenes(&p, dir.path(), &[(SceneKind::Clean, 1)]);
+    let out = perch(&[
+        "sim",
+        "--config",
+        small.to_str().unwrap(),
+        images[0].to_str().unwrap(),
+    ]);
+    let all = text(&out);
+    assert_eq!(out.status.code(), Some(2), "{all}");
+    assert!(
+        all.contains("board `atlys`") && all.contains("--board none"),
+        "{all}"
+    );
+    // yosys's synth_xilinx netlist of the ULX3S top.
+    let (_, cfg) = board_config(dir.path());
+    let out = perch(&[
+        "sim",
+        "--board",
+        "ulx3s",
+        "--netlist",
+        "--config",
+        cfg.to_str().unwrap(),
+        images[0].to_str().unwrap(),
+    ]);
+    let all = text(&out);
+    assert_eq!(out.status.code(), Some(2), "{all}");
+    assert!(
+        all.contains("--netlist synthesizes for the Spartan-6"),
+        "{all}"
+    );
+}
