@@ -10681,9 +10681,25 @@ module perch_choice(clock,reset,latch_used,guard_start,take,found,best_t,best_la
     reg  [9:0] current_r$d /*verilator isolate_assignments*/;
     wire  [9:0] current_r$q;
     reg  current_r$clock /*verilator isolate_assignments*/;
+    reg  passes_r$d /*verilator isolate_assignments*/;
+    reg  passes_r$q;
+    reg  passes_r$clock /*verilator isolate_assignments*/;
+    reg  plain_passes_r$d /*verilator isolate_assignments*/;
+    reg  plain_passes_r$q;
+    reg  plain_passes_r$clock /*verilator isolate_assignments*/;
+    reg  settling$d /*verilator isolate_assignments*/;
+    reg  settling$q;
+    reg  settling$clock /*verilator isolate_assignments*/;
+    reg  [9:0] split_value_r$d /*verilator isolate_assignments*/;
+    reg  [9:0] split_value_r$q;
+    reg  split_value_r$clock /*verilator isolate_assignments*/;
+    reg  [9:0] plain_split_value_r$d /*verilator isolate_assignments*/;
+    reg  [9:0] plain_split_value_r$q;
+    reg  plain_split_value_r$clock /*verilator isolate_assignments*/;
 
     // Local signals
     reg  [9:0] current /*verilator isolate_assignments*/;
+    reg  either_passes /*verilator isolate_assignments*/;
     reg  use_otsu_n /*verilator isolate_assignments*/;
     reg  use_fallback_n /*verilator isolate_assignments*/;
     reg  [9:0] otsu_value_n /*verilator isolate_assignments*/;
@@ -10736,6 +10752,16 @@ module perch_choice(clock,reset,latch_used,guard_start,take,found,best_t,best_la
         .q(current_r$q),
         .clock(current_r$clock)
     );
+    initial passes_r$q = 1'h0;
+    always @(posedge passes_r$clock) passes_r$q <= passes_r$d;
+    initial plain_passes_r$q = 1'h0;
+    always @(posedge plain_passes_r$clock) plain_passes_r$q <= plain_passes_r$d;
+    initial settling$q = 1'h0;
+    always @(posedge settling$clock) settling$q <= settling$d;
+    initial split_value_r$q = 10'h0;
+    always @(posedge split_value_r$clock) split_value_r$q <= split_value_r$d;
+    initial plain_split_value_r$q = 10'h0;
+    always @(posedge plain_split_value_r$clock) plain_split_value_r$q <= plain_split_value_r$d;
 
     // The low 10 of 12 bits (rust-hdl's bit_cast to a narrower width).
     // Inlined into the block's one process, its result variable looks like a
@@ -10759,6 +10785,11 @@ module perch_choice(clock,reset,latch_used,guard_start,take,found,best_t,best_la
         used_reg$clock = clock;
         used_trusted_reg$clock = clock;
         current_r$clock = clock;
+        passes_r$clock = clock;
+        plain_passes_r$clock = clock;
+        settling$clock = clock;
+        split_value_r$clock = clock;
+        plain_split_value_r$clock = clock;
         use_otsu$d = use_otsu$q;
         otsu_value$d = otsu_value$q;
         use_fallback$d = use_fallback$q;
@@ -10766,6 +10797,11 @@ module perch_choice(clock,reset,latch_used,guard_start,take,found,best_t,best_la
         used_reg$d = used_reg$q;
         used_trusted_reg$d = used_trusted_reg$q;
         current_r$d = current_r$q;
+        passes_r$d = passes_r$q;
+        plain_passes_r$d = plain_passes_r$q;
+        settling$d = settling$q;
+        split_value_r$d = split_value_r$q;
+        plain_split_value_r$d = plain_split_value_r$q;
         mul_guard$clock = clock;
         mul_guard$start = guard_start;
         mul_guard$a = best_den;
@@ -10782,7 +10818,12 @@ module perch_choice(clock,reset,latch_used,guard_start,take,found,best_t,best_la
         plain_scaled_d = {2'h0, plain_d_abs} << 32'h2;
         plain_guard_rhs = {3'h0, mul_plain_guard$product};
         plain_passes = plain_found & (plain_scaled_d >= plain_guard_rhs) & (plain_w0 <= plain_limit);
+        passes_r$d = passes;
+        plain_passes_r$d = plain_passes;
+        either_passes = passes_r$q | plain_passes_r$q;
         plain_plateau_sum = {1'h0, plain_t} + {1'h0, plain_last};
+        split_value_r$d = ({1'h0, plateau_sum >> 32'h1} + 10'h1) << 32'h2;
+        plain_split_value_r$d = ({1'h0, plain_plateau_sum >> 32'h1} + 10'h1) << 32'h2;
         below_mean = ({4'h0, mean_t} << 32'h2) - contrast12;
         fallback_now = perch_trunc_12_10(below_mean);
         if (below_mean[32'hb] | (below_mean < otsu_min12)) begin
@@ -10800,12 +10841,12 @@ module perch_choice(clock,reset,latch_used,guard_start,take,found,best_t,best_la
         otsu_value_n = otsu_value$q;
         fallback_value_n = fallback_value$q;
         if (take) begin
-            use_otsu_n = plain_passes | passes;
-            use_fallback_n = ~(plain_passes | passes);
+            use_otsu_n = either_passes;
+            use_fallback_n = ~either_passes;
             fallback_value_n = fallback_now;
-            otsu_value_n = ({1'h0, plateau_sum >> 32'h1} + 10'h1) << 32'h2;
-            if (plain_passes) begin
-                otsu_value_n = ({1'h0, plain_plateau_sum >> 32'h1} + 10'h1) << 32'h2;
+            otsu_value_n = split_value_r$q;
+            if (plain_passes_r$q) begin
+                otsu_value_n = plain_split_value_r$q;
             end
         end
         if (reset) begin
@@ -10819,7 +10860,7 @@ module perch_choice(clock,reset,latch_used,guard_start,take,found,best_t,best_la
         current_next = current_r$q;
         if (take) begin
             current_next = fallback_value_n;
-            if (plain_passes | passes) begin
+            if (either_passes) begin
                 current_next = otsu_value_n;
             end
         end
@@ -10827,7 +10868,8 @@ module perch_choice(clock,reset,latch_used,guard_start,take,found,best_t,best_la
             current_next = static_threshold;
         end
         current_r$d = current_next;
-        guard_busy = mul_guard$busy | mul_plain_guard$busy;
+        settling$d = mul_guard$busy | mul_plain_guard$busy;
+        guard_busy = mul_guard$busy | mul_plain_guard$busy | settling$q;
         threshold = current;
         trusted = ~use_fallback$q;
         used = used_reg$q;

@@ -15,7 +15,7 @@
 //!                                   `release_banks`
 //!   clear    4·bins                 every cell is zeroed, every bank at once (1,020)
 //! Beside them Otsu's unit searches the frame's histogram (`otsu`, at most
-//! `otsu::pass_clocks`, 20,469 at the default) for the next frame's threshold.
+//! `otsu::pass_clocks`, 20,647 at the default) for the next frame's threshold.
 //! `ready` says a pixel may come this clock (vote phase, Otsu's pass done,
 //! none the clock before); a pixel at any other time is not counted and sets
 //! `overrun`.

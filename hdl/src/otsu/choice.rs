@@ -150,7 +150,8 @@ impl Logic for BestSplit {
 /// The threshold in force: the configured one (static mode, after reset),
 /// Otsu's split, or the fallback. With `guard_start` the contrast guards'
 /// products otsu_min_contrast·den of both best splits begin; with `take`
-/// (a whole frame's pass, the guards made) the next frame's threshold is
+/// (a whole frame's pass, `guard_busy` low: the guards made and their
+/// verdicts registered a clock after) the next frame's threshold is
 /// chosen (`otsu_threshold`): the plain best plateau's middle when found,
 /// 4·|d| ≥ its product (`BestSplit::threshold`) and its object class
 /// within `Params::otsu_plain_limit`; else the limited best's, found and
@@ -196,6 +197,18 @@ pub struct ThresholdChoice {
     /// binarizer's comparison, across the die, starts at a register.
     current_r: DFFWithInit<Bits<10>>,
     current: Signal<Local, Bits<10>>,
+    /// Each guard's verdict, registered every clock: `take` reads a
+    /// register, not the 49-bit comparison behind the product (`guard_busy`
+    /// is held a clock after the products end, so the verdict is theirs).
+    passes_r: DFF<Bit>,
+    plain_passes_r: DFF<Bit>,
+    /// The products were still being made on the last clock.
+    settling: DFF<Bit>,
+    /// Each split's threshold (its plateau's middle), registered every
+    /// clock: the splits are fixed long before `take`.
+    split_value_r: DFF<Bits<10>>,
+    plain_split_value_r: DFF<Bits<10>>,
+    either_passes: Signal<Local, Bit>,
     /// The next clock's choice registers, and the threshold they give.
     use_otsu_n: Signal<Local, Bit>,
     use_fallback_n: Signal<Local, Bit>,
@@ -259,6 +272,12 @@ impl ThresholdChoice {
             used_trusted_reg: Default::default(),
             current_r: DFFWithInit::new((b.y_threshold as u64).to_bits()),
             current: Default::default(),
+            passes_r: Default::default(),
+            plain_passes_r: Default::default(),
+            settling: Default::default(),
+            split_value_r: Default::default(),
+            plain_split_value_r: Default::default(),
+            either_passes: Default::default(),
             use_otsu_n: Default::default(),
             use_fallback_n: Default::default(),
             otsu_value_n: Default::default(),
@@ -298,7 +317,12 @@ impl Logic for ThresholdChoice {
             fallback_value,
             used_reg,
             used_trusted_reg,
-            current_r
+            current_r,
+            passes_r,
+            plain_passes_r,
+            settling,
+            split_value_r,
+            plain_split_value_r
         );
         self.mul_guard.clock.next = self.clock.val();
         self.mul_guard.start.next = self.guard_start.val();
@@ -319,8 +343,14 @@ impl Logic for ThresholdChoice {
         self.plain_passes.next = self.plain_found.val()
             & (self.plain_scaled_d.val() >= self.plain_guard_rhs.val())
             & (self.plain_w0.val() <= self.plain_limit.val());
+        self.passes_r.d.next = self.passes.val();
+        self.plain_passes_r.d.next = self.plain_passes.val();
+        self.either_passes.next = self.passes_r.q.val() | self.plain_passes_r.q.val();
         self.plain_plateau_sum.next = bit_cast::<9, OTSU_BIN_BITS>(self.plain_t.val())
             + bit_cast::<9, OTSU_BIN_BITS>(self.plain_last.val());
+        self.split_value_r.d.next = (bit_cast::<10, 9>(self.plateau_sum.val() >> 1) + 1) << 2;
+        self.plain_split_value_r.d.next =
+            (bit_cast::<10, 9>(self.plain_plateau_sum.val() >> 1) + 1) << 2;
         // The fallback: below the mean by the contrast, within the bounds
         // (12 bits: 4·255 − 1023 is negative, and its sign is the top bit).
         self.below_mean.next =
@@ -340,13 +370,12 @@ impl Logic for ThresholdChoice {
         self.otsu_value_n.next = self.otsu_value.q.val();
         self.fallback_value_n.next = self.fallback_value.q.val();
         if self.take.val() {
-            self.use_otsu_n.next = self.plain_passes.val() | self.passes.val();
-            self.use_fallback_n.next = !(self.plain_passes.val() | self.passes.val());
+            self.use_otsu_n.next = self.either_passes.val();
+            self.use_fallback_n.next = !self.either_passes.val();
             self.fallback_value_n.next = self.fallback_now.val();
-            self.otsu_value_n.next = (bit_cast::<10, 9>(self.plateau_sum.val() >> 1) + 1) << 2;
-            if self.plain_passes.val() {
-                self.otsu_value_n.next =
-                    (bit_cast::<10, 9>(self.plain_plateau_sum.val() >> 1) + 1) << 2;
+            self.otsu_value_n.next = self.split_value_r.q.val();
+            if self.plain_passes_r.q.val() {
+                self.otsu_value_n.next = self.plain_split_value_r.q.val();
             }
         }
         if self.reset.val() {
@@ -358,12 +387,11 @@ impl Logic for ThresholdChoice {
         self.otsu_value.d.next = self.otsu_value_n.val();
         self.fallback_value.d.next = self.fallback_value_n.val();
         // The threshold those registers give, from the decision itself
-        // (shorter than through them: the guard's comparison is a long
-        // carry chain): unchanged but for `take` and `reset`.
+        // (shorter than through them): unchanged but for `take` and `reset`.
         self.current_next.next = self.current_r.q.val();
         if self.take.val() {
             self.current_next.next = self.fallback_value_n.val();
-            if self.plain_passes.val() | self.passes.val() {
+            if self.either_passes.val() {
                 self.current_next.next = self.otsu_value_n.val();
             }
         }
@@ -371,7 +399,9 @@ impl Logic for ThresholdChoice {
             self.current_next.next = self.static_threshold.val();
         }
         self.current_r.d.next = self.current_next.val();
-        self.guard_busy.next = self.mul_guard.busy.val() | self.mul_plain_guard.busy.val();
+        self.settling.d.next = self.mul_guard.busy.val() | self.mul_plain_guard.busy.val();
+        self.guard_busy.next =
+            self.mul_guard.busy.val() | self.mul_plain_guard.busy.val() | self.settling.q.val();
         self.threshold.next = self.current.val();
         self.trusted.next = !self.use_fallback.q.val();
         self.used.next = self.used_reg.q.val();

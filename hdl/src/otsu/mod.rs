@@ -72,14 +72,15 @@ pub enum OtsuState {
 /// search range a read, the sum and the h·A and w0·(N − w0) products, per
 /// candidate bin also d² and the two cross products (compared in two
 /// registered steps), per bin above it a
-/// read, the sum and a clear.
+/// read, the sum and a clear; then the contrast guards' products (ten bits
+/// of the contrast) and a clock for their verdicts to be registered.
 pub fn pass_clocks(p: &Params) -> u64 {
     let lo = (p.binarize.otsu_min >> OTSU_BIN_SHIFT) as u64 - 1;
     let hi = (p.binarize.otsu_max >> OTSU_BIN_SHIFT) as u64 - 1;
     let accumulate = 4 + (OTSU_COUNT_BITS as u64 + 1) + 1;
     let candidate = accumulate + 1 + (D_BITS as u64 + 1) + (DEN_BITS as u64 + 1) + 2;
     let above = OTSU_BINS as u64 - 1 - hi;
-    1 + lo * accumulate + (hi - lo + 1) * candidate + above * 4 + 1 + 11 + 1
+    1 + lo * accumulate + (hi - lo + 1) * candidate + above * 4 + 1 + 12 + 1
 }
 
 #[derive(LogicBlock)]
