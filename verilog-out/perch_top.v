@@ -10347,6 +10347,9 @@ module perch_best(clock,clear,start,decide,t,square,d_abs,d2,den,w0,ready,found,
     reg  cross_idle2$d /*verilator isolate_assignments*/;
     reg  cross_idle2$q;
     reg  cross_idle2$clock /*verilator isolate_assignments*/;
+    reg  den_any$d /*verilator isolate_assignments*/;
+    reg  den_any$q;
+    reg  den_any$clock /*verilator isolate_assignments*/;
     reg  found_r$d /*verilator isolate_assignments*/;
     reg  found_r$q;
     reg  found_r$clock /*verilator isolate_assignments*/;
@@ -10410,6 +10413,8 @@ module perch_best(clock,clear,start,decide,t,square,d_abs,d2,den,w0,ready,found,
     always @(posedge cross_idle$clock) cross_idle$q <= cross_idle$d;
     initial cross_idle2$q = 1'h0;
     always @(posedge cross_idle2$clock) cross_idle2$q <= cross_idle2$d;
+    initial den_any$q = 1'h0;
+    always @(posedge den_any$clock) den_any$q <= den_any$d;
     initial found_r$q = 1'h0;
     always @(posedge found_r$clock) found_r$q <= found_r$d;
     initial best_t_r$q = 8'h0;
@@ -10448,6 +10453,7 @@ module perch_best(clock,clear,start,decide,t,square,d_abs,d2,den,w0,ready,found,
         cross_eq$clock = clock;
         cross_idle$clock = clock;
         cross_idle2$clock = clock;
+        den_any$clock = clock;
         found_r$clock = clock;
         best_t_r$clock = clock;
         best_last_r$clock = clock;
@@ -10463,6 +10469,7 @@ module perch_best(clock,clear,start,decide,t,square,d_abs,d2,den,w0,ready,found,
         cross_eq$d = cross_eq$q;
         cross_idle$d = cross_idle$q;
         cross_idle2$d = cross_idle2$q;
+        den_any$d = den_any$q;
         found_r$d = found_r$q;
         best_t_r$d = best_t_r$q;
         best_last_r$d = best_last_r$q;
@@ -10490,9 +10497,10 @@ module perch_best(clock,clear,start,decide,t,square,d_abs,d2,den,w0,ready,found,
         cross_eq$d = hi_eq$q & lo_eq$q;
         cross_idle$d = ~mul_l$busy & ~mul_r$busy;
         cross_idle2$d = cross_idle$q;
+        den_any$d = |den;
         ready = ~mul_l$busy & ~mul_r$busy & cross_idle$q & cross_idle2$q;
         if (decide & ready) begin
-            if (|den & cross_gt$q) begin
+            if (den_any$q & cross_gt$q) begin
                 found_r$d = 1'b1;
                 best_t_r$d = t;
                 best_last_r$d = t;
@@ -10501,7 +10509,7 @@ module perch_best(clock,clear,start,decide,t,square,d_abs,d2,den,w0,ready,found,
                 best_den_r$d = den;
                 best_w0_r$d = w0;
             end
-            else if (|den & found_r$q & cross_eq$q & (t == best_last_r$q + 8'h1)) begin
+            else if (den_any$q & found_r$q & cross_eq$q & (t == best_last_r$q + 8'h1)) begin
                 best_last_r$d = t;
             end
         end

@@ -52,6 +52,10 @@ pub struct BestSplit {
     /// steps have taken the finished products.
     cross_idle: DFF<Bit>,
     cross_idle2: DFF<Bit>,
+    /// den > 0, registered every clock (den is held while the products are
+    /// made): the decision's enable, of some 150 flip-flops, leaves a
+    /// register rather than a 38-input OR.
+    den_any: DFF<Bit>,
     /// The products' halves.
     l_hi: Signal<Local, Bits<64>>,
     r_hi: Signal<Local, Bits<64>>,
@@ -80,6 +84,7 @@ impl Logic for BestSplit {
             cross_eq,
             cross_idle,
             cross_idle2,
+            den_any,
             found_r,
             best_t_r,
             best_last_r,
@@ -108,12 +113,13 @@ impl Logic for BestSplit {
         self.cross_eq.d.next = self.hi_eq.q.val() & self.lo_eq.q.val();
         self.cross_idle.d.next = !self.mul_l.busy.val() & !self.mul_r.busy.val();
         self.cross_idle2.d.next = self.cross_idle.q.val();
+        self.den_any.d.next = self.den.val().any();
         self.ready.next = !self.mul_l.busy.val()
             & !self.mul_r.busy.val()
             & self.cross_idle.q.val()
             & self.cross_idle2.q.val();
         if self.decide.val() & self.ready.val() {
-            if self.den.val().any() & self.cross_gt.q.val() {
+            if self.den_any.q.val() & self.cross_gt.q.val() {
                 self.found_r.d.next = true;
                 self.best_t_r.d.next = self.t.val();
                 self.best_last_r.d.next = self.t.val();
@@ -121,7 +127,7 @@ impl Logic for BestSplit {
                 self.best_d2.d.next = self.d2.val();
                 self.best_den_r.d.next = self.den.val();
                 self.best_w0_r.d.next = self.w0.val();
-            } else if self.den.val().any()
+            } else if self.den_any.q.val()
                 & self.found_r.q.val()
                 & self.cross_eq.q.val()
                 & (self.t.val() == self.best_last_r.q.val() + 1)
