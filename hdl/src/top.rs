@@ -104,6 +104,12 @@ pub struct PerchTop {
     /// The camera setup is done, a clock late: its state machine's compare
     /// stays out of the token path into the front half (timing).
     setup_done: DFF<Bit>,
+    /// Tokens are being dropped (discarding, in reset or before the setup
+    /// is done): the three registers' OR, registered from their next
+    /// values, so that the pixel handshake into the front half starts at
+    /// one register.
+    dropping: DFFWithInit<Bit>,
+    discarding_next: Signal<Local, Bit>,
     take: Signal<Local, Bit>,
     drop_token: Signal<Local, Bit>,
     kept: Signal<Local, Bit>,
@@ -166,6 +172,8 @@ impl PerchTop {
             error_led: Default::default(),
             discarding: Default::default(),
             setup_done: Default::default(),
+            dropping: DFFWithInit::new(true),
+            discarding_next: Default::default(),
             drop_token: Default::default(),
             kept: Default::default(),
             accepted: Default::default(),
@@ -193,7 +201,8 @@ impl Logic for PerchTop {
             refused_led,
             error_led,
             discarding,
-            setup_done
+            setup_done,
+            dropping
         );
         // Reset synchronizer: the button through two flops into the system clock domain.
         self.reset_sync1.d.next = !self.reset_n.val();
@@ -219,17 +228,20 @@ impl Logic for PerchTop {
         // the next frame's first pixel are dropped (during the reset too, so
         // the FIFO never overflows).
         self.setup_done.d.next = self.setup.done.val();
-        self.drop_token.next =
-            (self.discarding.q.val() | self.reset_sync2.q.val() | !self.setup_done.q.val())
-                & !((self.capture.kind.val() == self.kind_pixel.val()) & self.capture.sof.val());
+        self.drop_token.next = self.dropping.q.val()
+            & !((self.capture.kind.val() == self.kind_pixel.val()) & self.capture.sof.val());
         self.take.next =
             self.capture.valid.val() & (self.front.ready.val() | self.drop_token.val());
         self.capture.take.next = self.take.val();
+        self.discarding_next.next = self.discarding.q.val();
         if self.reset_sync2.q.val() | !self.setup_done.q.val() {
-            self.discarding.d.next = true;
+            self.discarding_next.next = true;
         } else if self.capture.valid.val() & !self.drop_token.val() {
-            self.discarding.d.next = false;
+            self.discarding_next.next = false;
         }
+        self.discarding.d.next = self.discarding_next.val();
+        self.dropping.d.next =
+            self.discarding_next.val() | self.reset_sync1.q.val() | !self.setup.done.val();
         self.front.clock.next = self.clock.val();
         self.front.reset.next = self.reset_sync2.q.val();
         // A token taken and not dropped, and the capture's verdict in it.

@@ -132,6 +132,9 @@ fn the_sequencer_runs_the_phases_for_their_lengths_and_reads_every_cell_once() {
         s.release_banks.next = false;
         assert_eq!(stay(&mut s, Phase::Clear, &mut reads), len.clear);
         assert_eq!(s.phase.val(), Phase::Vote);
+        // The vote leaves the counter at 0 (the vote's own branches do not
+        // set it: the drain counts from here).
+        assert_eq!(s.counter.val().index(), 0, "counter in the vote");
         // Every slot, angle n then K/2 + n, each bin's inner cell then outer.
         let bins = p.rho_bins();
         let want: Vec<_> = (0..lower_slices(&p))
@@ -163,6 +166,7 @@ fn the_sequencer_runs_the_phases_for_their_lengths_and_reads_every_cell_once() {
         tick(&mut s, |s| &mut s.clock);
         s.reset.next = false;
         assert_eq!(s.phase.val(), Phase::Vote);
+        assert_eq!(s.counter.val().index(), 0, "counter in the vote");
     }
 }
 

@@ -154,13 +154,14 @@ impl Logic for PhaseSequencer {
                     self.frame_open_r.d.next = true;
                     self.aborted_r.d.next = false;
                 }
+                // The counter is 0 throughout the vote (every way in leaves
+                // it so), as the drain needs: not set here, so that the
+                // pixel handshake stays out of the banks' read address.
                 if self.accept.val() & self.pix_eof.val() {
                     self.phase_r.d.next = Phase::Drain;
-                    self.counter_r.d.next = 0.into();
                     self.frame_open_r.d.next = false;
                 } else if self.abort.val() & self.frame_open_r.q.val() {
                     self.phase_r.d.next = Phase::Drain;
-                    self.counter_r.d.next = 0.into();
                     self.frame_open_r.d.next = false;
                     self.aborted_r.d.next = true;
                 }
@@ -210,6 +211,7 @@ impl Logic for PhaseSequencer {
             }
             _ => {
                 self.phase_r.d.next = Phase::Vote;
+                self.counter_r.d.next = 0.into();
             }
         }
         // Reset: work in progress (a frame open, or the post-frame phases)
