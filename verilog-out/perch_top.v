@@ -19905,6 +19905,9 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
     reg  upper_r$d /*verilator isolate_assignments*/;
     reg  upper_r$q;
     reg  upper_r$clock /*verilator isolate_assignments*/;
+    reg  fill_r$d /*verilator isolate_assignments*/;
+    reg  fill_r$q;
+    reg  fill_r$clock /*verilator isolate_assignments*/;
 
     // Local signals
     reg  ready /*verilator isolate_assignments*/;
@@ -20004,6 +20007,8 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
     always @(posedge unsettled$clock) unsettled$q <= unsettled$d;
     initial upper_r$q = 1'h0;
     always @(posedge upper_r$clock) upper_r$q <= upper_r$d;
+    initial fill_r$q = 1'h0;
+    always @(posedge fill_r$clock) fill_r$q <= fill_r$d;
 
     // The low 16 of 32 bits (rust-hdl's bit_cast to a narrower width).
     // Inlined into the block's one process, its result variable looks like a
@@ -20031,6 +20036,7 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
         settle$clock = clock;
         unsettled$clock = clock;
         upper_r$clock = clock;
+        fill_r$clock = clock;
         state$d = state$q;
         started$d = started$q;
         theta$d = theta$q;
@@ -20042,6 +20048,7 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
         settle$d = settle$q;
         unsettled$d = unsettled$q;
         upper_r$d = upper_r$q;
+        fill_r$d = fill_r$q;
         start_angle = 1'b0;
         fill = 1'b0;
         begin_terms = 1'b0;
@@ -20149,7 +20156,8 @@ module perch_yaw(clock,reset,update,found,index_q,pulse_us,outcome,command,done)
         filter$reset = reset;
         filter$ready = ready;
         filter$run = state$q == YawState$Filter;
-        filter$fill = fill;
+        fill_r$d = fill & ~reset;
+        filter$fill = fill_r$q;
         filter$theta = theta$q;
         history$clock = clock;
         history$forget = refuse | reset;

@@ -92,6 +92,12 @@ pub struct YawControl {
     /// so that `ready` is this register's output.
     unsettled: DFF<Bit>,
     upper_r: DFF<Bit>,
+    /// The first angle's fill of the window, registered: it reaches the
+    /// window's slots a clock later (the state's `SETTLE` clocks after it
+    /// cover that), so the state's own logic does not wait on a net that
+    /// fans out to every slot. A reset in the clock of the fill cancels it,
+    /// as it did when the window saw both at once.
+    fill_r: DFF<Bit>,
 
     ready: Signal<Local, Bit>,
     settle_next: Signal<Local, Bits<3>>,
@@ -145,6 +151,7 @@ impl YawControl {
             settle: Default::default(),
             unsettled: Default::default(),
             upper_r: Default::default(),
+            fill_r: Default::default(),
             ready: Default::default(),
             settle_next: Default::default(),
             upper_half: Default::default(),
@@ -168,7 +175,7 @@ impl Logic for YawControl {
     fn update(&mut self) {
         dff_setup!(
             self, clock, state, started, theta, error, delta, r_pulse, r_outcome, r_done, settle,
-            unsettled, upper_r
+            unsettled, upper_r, fill_r
         );
         self.start_angle.next = false;
         self.fill.next = false;
@@ -286,7 +293,8 @@ impl Logic for YawControl {
         self.filter.reset.next = self.reset.val();
         self.filter.ready.next = self.ready.val();
         self.filter.run.next = self.state.q.val() == YawState::Filter;
-        self.filter.fill.next = self.fill.val();
+        self.fill_r.d.next = self.fill.val() & !self.reset.val();
+        self.filter.fill.next = self.fill_r.q.val();
         self.filter.theta.next = self.theta.q.val();
         self.history.clock.next = self.clock.val();
         self.history.forget.next = self.refuse.val() | self.reset.val();
