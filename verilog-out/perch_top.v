@@ -5147,7 +5147,10 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     reg  sequencer$pix_eof /*verilator isolate_assignments*/;
     reg  sequencer$release_banks /*verilator isolate_assignments*/;
     wire  [2:0] sequencer$phase;
+    // verilator lint_off UNUSEDSIGNAL
     wire  [2:0] sequencer$phase_next;
+    // verilator lint_on UNUSEDSIGNAL
+    wire  [2:0] sequencer$phase_next_no_eof;
     wire  [15:0] sequencer$counter;
     wire  [15:0] sequencer$counter_next;
     wire  sequencer$upper_next;
@@ -7212,6 +7215,7 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .release_banks(sequencer$release_banks),
         .phase(sequencer$phase),
         .phase_next(sequencer$phase_next),
+        .phase_next_no_eof(sequencer$phase_next_no_eof),
         .counter(sequencer$counter),
         .counter_next(sequencer$counter_next),
         .upper_next(sequencer$upper_next),
@@ -7375,7 +7379,7 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         addresses$counter = sequencer$counter;
         addresses$counter_next = sequencer$counter_next;
         addresses$upper_next = sequencer$upper_next;
-        addresses$hold_next = sequencer$phase_next == Phase$Hold;
+        addresses$hold_next = sequencer$phase_next_no_eof == Phase$Hold;
         addresses$ext_addr = ext_addr;
         addresses$ext_upper = ext_upper;
         lanes$clock = clock;
@@ -7389,7 +7393,7 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         lanes$reduce = sequencer$phase == Phase$Reduce;
         lanes$clearing = clearing;
         lanes$clear_address = addresses$clear_address;
-        scan_r$d = (sequencer$phase_next == Phase$Scan) | (sequencer$phase_next == Phase$Hold);
+        scan_r$d = (sequencer$phase_next_no_eof == Phase$Scan) | (sequencer$phase_next_no_eof == Phase$Hold);
         slices$0$clock = clock;
         slices$0$scan = scan_r$q;
         slices$0$scan_addr = addresses$read_address;
@@ -8931,7 +8935,7 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         if (reset) begin
             overrun_flag$d = 1'b0;
         end
-        can_take_r$d = (sequencer$phase_next == Phase$Vote) & ~accept & ~otsu$busy_next;
+        can_take_r$d = (sequencer$phase_next_no_eof == Phase$Vote) & ~accept & ~otsu$busy_next;
         frame_error = sequencer$aborted;
         inner_objects = inner_cover$inner_objects;
         refusal = inner_cover$refusal;
@@ -11996,7 +12000,7 @@ module perch_mul_sq(clock,start,a,b,busy,busy_next,product);
 
 endmodule
 
-module perch_sequencer(clock,reset,abort,accept,pix_sof,pix_eof,release_banks,phase,phase_next,counter,counter_next,upper_next,slot,slot_hi,upper,start_maxima,frame_open,aborted,frame_done,read_valid,read_outer,read_upper,read_bin);
+module perch_sequencer(clock,reset,abort,accept,pix_sof,pix_eof,release_banks,phase,phase_next,phase_next_no_eof,counter,counter_next,upper_next,slot,slot_hi,upper,start_maxima,frame_open,aborted,frame_done,read_valid,read_outer,read_upper,read_bin);
 
     // Module arguments
     input wire  clock;
@@ -12008,6 +12012,7 @@ module perch_sequencer(clock,reset,abort,accept,pix_sof,pix_eof,release_banks,ph
     input wire  release_banks;
     output reg  [2:0] phase /*verilator isolate_assignments*/;
     output reg  [2:0] phase_next /*verilator isolate_assignments*/;
+    output reg  [2:0] phase_next_no_eof /*verilator isolate_assignments*/;
     output reg  [15:0] counter /*verilator isolate_assignments*/;
     output reg  [15:0] counter_next /*verilator isolate_assignments*/;
     output reg  upper_next /*verilator isolate_assignments*/;
@@ -12079,6 +12084,8 @@ module perch_sequencer(clock,reset,abort,accept,pix_sof,pix_eof,release_banks,ph
 
     // Local signals
     reg  maxima_start /*verilator isolate_assignments*/;
+    reg  [2:0] phase_rest /*verilator isolate_assignments*/;
+    reg  [2:0] phase_n /*verilator isolate_assignments*/;
 
     // Sub module instances
     initial phase_r$q = 3'h0;
@@ -12151,6 +12158,7 @@ module perch_sequencer(clock,reset,abort,accept,pix_sof,pix_eof,release_banks,ph
         data_outer$d = counter_r$q[32'h0];
         data_upper$d = upper_r$q;
         data_bin$d = perch_trunc_16_9(counter_r$q >> 32'h1);
+        phase_rest = phase_r$q;
         case (phase_r$q)
             Phase$Vote:
                 begin
@@ -12158,21 +12166,19 @@ module perch_sequencer(clock,reset,abort,accept,pix_sof,pix_eof,release_banks,ph
                         frame_open_r$d = 1'b1;
                         aborted_r$d = 1'b0;
                     end
-                    if (accept & pix_eof) begin
-                        phase_r$d = Phase$Drain;
+                    if (abort & frame_open_r$q) begin
+                        phase_rest = Phase$Drain;
                         frame_open_r$d = 1'b0;
-                    end
-                    else if (abort & frame_open_r$q) begin
-                        phase_r$d = Phase$Drain;
-                        frame_open_r$d = 1'b0;
-                        aborted_r$d = 1'b1;
+                        if (~(accept & pix_eof)) begin
+                            aborted_r$d = 1'b1;
+                        end
                     end
                 end
             Phase$Drain:
                 begin
                     counter_r$d = counter_r$q + 16'h1;
                     if (counter_r$q == drain_last) begin
-                        phase_r$d = Phase$Scan;
+                        phase_rest = Phase$Scan;
                         counter_r$d = 16'h0;
                         slot_r$d = 10'h0;
                         slot_hi_r$d = lower_count;
@@ -12191,20 +12197,20 @@ module perch_sequencer(clock,reset,abort,accept,pix_sof,pix_eof,release_banks,ph
                             slot_r$d = slot_r$q + 10'h1;
                             slot_hi_r$d = slot_hi_r$q + 10'h1;
                             if (slot_r$q == last_slot) begin
-                                phase_r$d = Phase$Reduce;
+                                phase_rest = Phase$Reduce;
                             end
                         end
                     end
                 end
             Phase$Reduce:
                 begin
-                    phase_r$d = Phase$Hold;
+                    phase_rest = Phase$Hold;
                     done$d = 1'b1;
                 end
             Phase$Hold:
                 begin
                     if (release_banks) begin
-                        phase_r$d = Phase$Clear;
+                        phase_rest = Phase$Clear;
                         counter_r$d = 16'h0;
                     end
                 end
@@ -12212,27 +12218,34 @@ module perch_sequencer(clock,reset,abort,accept,pix_sof,pix_eof,release_banks,ph
                 begin
                     counter_r$d = counter_r$q + 16'h1;
                     if (counter_r$q == clear_last) begin
-                        phase_r$d = Phase$Vote;
+                        phase_rest = Phase$Vote;
                         counter_r$d = 16'h0;
                     end
                 end
             default:
                 begin
-                    phase_r$d = Phase$Vote;
+                    phase_rest = Phase$Vote;
                     counter_r$d = 16'h0;
                 end
         endcase
         if (reset) begin
             frame_open_r$d = 1'b0;
             if ((phase_r$q != Phase$Vote) | frame_open_r$q) begin
-                phase_r$d = Phase$Drain;
+                phase_rest = Phase$Drain;
                 counter_r$d = 16'h0;
                 aborted_r$d = 1'b1;
             end
         end
+        phase_n = phase_rest;
+        if ((phase_r$q == Phase$Vote) & accept & pix_eof) begin
+            phase_n = Phase$Drain;
+            frame_open_r$d = 1'b0;
+        end
+        phase_r$d = phase_n;
         start_maxima = maxima_start;
         phase = phase_r$q;
-        phase_next = phase_r$d;
+        phase_next = phase_n;
+        phase_next_no_eof = phase_rest;
         counter = counter_r$q;
         counter_next = counter_r$d;
         upper_next = upper_r$d;

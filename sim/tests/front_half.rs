@@ -85,6 +85,12 @@ use rust_hdl::prelude::*;
 fn stay(s: &mut PhaseSequencer, phase: Phase, reads: &mut Vec<(usize, bool, usize, bool)>) -> u64 {
     let mut clocks = 0;
     while s.phase.val() == phase {
+        // With no pixel taken the two next phases are one.
+        assert_eq!(
+            s.phase_next_no_eof.val(),
+            s.phase_next.val(),
+            "in {phase:?}"
+        );
         tick(s, |s| &mut s.clock);
         clocks += 1;
         assert!(clocks < 1 << 20, "stuck in {phase:?}");
@@ -115,6 +121,11 @@ fn the_sequencer_runs_the_phases_for_their_lengths_and_reads_every_cell_once() {
         assert!(s.frame_open.val());
         tick(&mut s, |s| &mut s.clock);
         s.pix_eof.next = true;
+        // The last pixel's clock: the next phase is Drain, and Vote had no
+        // pixel been taken.
+        assert!(simulate(&mut s, 100));
+        assert_eq!(s.phase_next.val(), Phase::Drain);
+        assert_eq!(s.phase_next_no_eof.val(), Phase::Vote);
         tick(&mut s, |s| &mut s.clock);
         s.accept.next = false;
         s.pix_eof.next = false;

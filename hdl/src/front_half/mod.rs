@@ -351,7 +351,8 @@ impl Logic for FrontHalf {
         self.addresses.counter.next = self.sequencer.counter.val();
         self.addresses.counter_next.next = self.sequencer.counter_next.val();
         self.addresses.upper_next.next = self.sequencer.upper_next.val();
-        self.addresses.hold_next.next = self.sequencer.phase_next.val() == Phase::Hold;
+        // (The frame's last pixel never leads to Hold, Scan or a vote.)
+        self.addresses.hold_next.next = self.sequencer.phase_next_no_eof.val() == Phase::Hold;
         self.addresses.ext_addr.next = self.ext_addr.val();
         self.addresses.ext_upper.next = self.ext_upper.val();
         self.lanes.clock.next = self.clock.val();
@@ -368,8 +369,8 @@ impl Logic for FrontHalf {
         // The banks: read by the scan (Scan) or the extraction port (Hold).
         // The banks' scan mode (Scan or Hold), registered from the next
         // phase: the same value, leaving a register for every bank on the die.
-        self.scan_r.d.next = (self.sequencer.phase_next.val() == Phase::Scan)
-            | (self.sequencer.phase_next.val() == Phase::Hold);
+        self.scan_r.d.next = (self.sequencer.phase_next_no_eof.val() == Phase::Scan)
+            | (self.sequencer.phase_next_no_eof.val() == Phase::Hold);
         for i in 0..self.slices.len() {
             self.slices[i].clock.next = self.clock.val();
             self.slices[i].scan.next = self.scan_r.q.val();
@@ -454,7 +455,7 @@ impl Logic for FrontHalf {
             self.overrun_flag.d.next = false;
         }
         // Next clock: voting, no pixel this clock, Otsu's pass not running.
-        self.can_take_r.d.next = (self.sequencer.phase_next.val() == Phase::Vote)
+        self.can_take_r.d.next = (self.sequencer.phase_next_no_eof.val() == Phase::Vote)
             & !self.accept.val()
             & !self.otsu.busy_next.val();
         self.frame_error.next = self.sequencer.aborted.val();

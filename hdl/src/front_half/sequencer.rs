@@ -26,6 +26,10 @@ pub struct PhaseSequencer {
     pub phase: Signal<Out, Phase>,
     /// The phase of the next clock.
     pub phase_next: Signal<Out, Phase>,
+    /// The same unless this clock's pixel is the frame's last (then it is
+    /// Drain): what a test of the next phase with no pixel taken reads, so
+    /// that the pixel handshake enters it at its last gate.
+    pub phase_next_no_eof: Signal<Out, Phase>,
     pub counter: Signal<Out, Bits<16>>,
     /// `counter` and `upper` on the next clock.
     pub counter_next: Signal<Out, Bits<16>>,
@@ -62,6 +66,9 @@ pub struct PhaseSequencer {
     data_bin: DFF<Bits<BANK_ADDR_BITS>>,
     /// `start_maxima` as it is decided (the output is assigned once).
     maxima_start: Signal<Local, Bit>,
+    /// The next phase before, and after, the frame's last pixel is seen.
+    phase_rest: Signal<Local, Phase>,
+    phase_n: Signal<Local, Phase>,
     drain_last: Constant<Bits<16>>,
     scan_reads: Constant<Bits<16>>,
     scan_last: Constant<Bits<16>>,
@@ -85,6 +92,7 @@ impl PhaseSequencer {
             release_banks: Default::default(),
             phase: Default::default(),
             phase_next: Default::default(),
+            phase_next_no_eof: Default::default(),
             counter_next: Default::default(),
             upper_next: Default::default(),
             counter: Default::default(),
@@ -112,6 +120,8 @@ impl PhaseSequencer {
             data_upper: Default::default(),
             data_bin: Default::default(),
             maxima_start: Default::default(),
+            phase_rest: Default::default(),
+            phase_n: Default::default(),
             drain_last: c16(len.drain - 1),
             scan_reads: c16(2 * p.rho_bins() as u64),
             scan_last: c16(scan_period(p) - 1),
@@ -148,6 +158,7 @@ impl Logic for PhaseSequencer {
         self.data_outer.d.next = self.counter_r.q.val().get_bit(0);
         self.data_upper.d.next = self.upper_r.q.val();
         self.data_bin.d.next = bit_cast::<BANK_ADDR_BITS, 16>(self.counter_r.q.val() >> 1);
+        self.phase_rest.next = self.phase_r.q.val();
         match self.phase_r.q.val() {
             Phase::Vote => {
                 if self.accept.val() & self.pix_sof.val() {
@@ -157,19 +168,21 @@ impl Logic for PhaseSequencer {
                 // The counter is 0 throughout the vote (every way in leaves
                 // it so), as the drain needs: not set here, so that the
                 // pixel handshake stays out of the banks' read address.
-                if self.accept.val() & self.pix_eof.val() {
-                    self.phase_r.d.next = Phase::Drain;
+                // The frame's last pixel ends the vote below, after the
+                // reset (so that `phase_next_no_eof` leaves it out); an
+                // abort in the same clock then does not void the frame.
+                if self.abort.val() & self.frame_open_r.q.val() {
+                    self.phase_rest.next = Phase::Drain;
                     self.frame_open_r.d.next = false;
-                } else if self.abort.val() & self.frame_open_r.q.val() {
-                    self.phase_r.d.next = Phase::Drain;
-                    self.frame_open_r.d.next = false;
-                    self.aborted_r.d.next = true;
+                    if !(self.accept.val() & self.pix_eof.val()) {
+                        self.aborted_r.d.next = true;
+                    }
                 }
             }
             Phase::Drain => {
                 self.counter_r.d.next = self.counter_r.q.val() + 1;
                 if self.counter_r.q.val() == self.drain_last.val() {
-                    self.phase_r.d.next = Phase::Scan;
+                    self.phase_rest.next = Phase::Scan;
                     self.counter_r.d.next = 0.into();
                     self.slot_r.d.next = 0.into();
                     self.slot_hi_r.d.next = self.lower_count.val();
@@ -187,30 +200,30 @@ impl Logic for PhaseSequencer {
                         self.slot_r.d.next = self.slot_r.q.val() + 1;
                         self.slot_hi_r.d.next = self.slot_hi_r.q.val() + 1;
                         if self.slot_r.q.val() == self.last_slot.val() {
-                            self.phase_r.d.next = Phase::Reduce;
+                            self.phase_rest.next = Phase::Reduce;
                         }
                     }
                 }
             }
             Phase::Reduce => {
-                self.phase_r.d.next = Phase::Hold;
+                self.phase_rest.next = Phase::Hold;
                 self.done.d.next = true;
             }
             Phase::Hold => {
                 if self.release_banks.val() {
-                    self.phase_r.d.next = Phase::Clear;
+                    self.phase_rest.next = Phase::Clear;
                     self.counter_r.d.next = 0.into();
                 }
             }
             Phase::Clear => {
                 self.counter_r.d.next = self.counter_r.q.val() + 1;
                 if self.counter_r.q.val() == self.clear_last.val() {
-                    self.phase_r.d.next = Phase::Vote;
+                    self.phase_rest.next = Phase::Vote;
                     self.counter_r.d.next = 0.into();
                 }
             }
             _ => {
-                self.phase_r.d.next = Phase::Vote;
+                self.phase_rest.next = Phase::Vote;
                 self.counter_r.d.next = 0.into();
             }
         }
@@ -220,14 +233,21 @@ impl Logic for PhaseSequencer {
         if self.reset.val() {
             self.frame_open_r.d.next = false;
             if (self.phase_r.q.val() != Phase::Vote) | self.frame_open_r.q.val() {
-                self.phase_r.d.next = Phase::Drain;
+                self.phase_rest.next = Phase::Drain;
                 self.counter_r.d.next = 0.into();
                 self.aborted_r.d.next = true;
             }
         }
+        self.phase_n.next = self.phase_rest.val();
+        if (self.phase_r.q.val() == Phase::Vote) & self.accept.val() & self.pix_eof.val() {
+            self.phase_n.next = Phase::Drain;
+            self.frame_open_r.d.next = false;
+        }
+        self.phase_r.d.next = self.phase_n.val();
         self.start_maxima.next = self.maxima_start.val();
         self.phase.next = self.phase_r.q.val();
-        self.phase_next.next = self.phase_r.d.val();
+        self.phase_next.next = self.phase_n.val();
+        self.phase_next_no_eof.next = self.phase_rest.val();
         self.counter.next = self.counter_r.q.val();
         self.counter_next.next = self.counter_r.d.val();
         self.upper_next.next = self.upper_r.d.val();
