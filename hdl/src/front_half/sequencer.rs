@@ -69,6 +69,17 @@ pub struct PhaseSequencer {
     /// The next phase before, and after, the frame's last pixel is seen.
     phase_rest: Signal<Local, Phase>,
     phase_n: Signal<Local, Phase>,
+    /// The counter and the lower lane's slot on the next clock.
+    counter_n: Signal<Local, Bits<16>>,
+    slot_n: Signal<Local, Bits<10>>,
+    /// The counter at each phase's last clock, the slot at the last: the
+    /// comparisons made a clock ahead from the next values, so that the
+    /// next phase (which the pixel handshake waits on across the die) is
+    /// a few gates from registers.
+    at_drain_last: DFFWithInit<Bit>,
+    at_scan_last: DFFWithInit<Bit>,
+    at_clear_last: DFFWithInit<Bit>,
+    at_last_slot: DFFWithInit<Bit>,
     drain_last: Constant<Bits<16>>,
     scan_reads: Constant<Bits<16>>,
     scan_last: Constant<Bits<16>>,
@@ -122,6 +133,13 @@ impl PhaseSequencer {
             maxima_start: Default::default(),
             phase_rest: Default::default(),
             phase_n: Default::default(),
+            counter_n: Default::default(),
+            slot_n: Default::default(),
+            // After reset the counter and the slot are 0.
+            at_drain_last: DFFWithInit::new(len.drain == 1),
+            at_scan_last: DFFWithInit::new(scan_period(p) == 1),
+            at_clear_last: DFFWithInit::new(len.clear == 1),
+            at_last_slot: DFFWithInit::new(lower == 1),
             drain_last: c16(len.drain - 1),
             scan_reads: c16(2 * p.rho_bins() as u64),
             scan_last: c16(scan_period(p) - 1),
@@ -149,8 +167,14 @@ impl Logic for PhaseSequencer {
             data_valid,
             data_outer,
             data_upper,
-            data_bin
+            data_bin,
+            at_drain_last,
+            at_scan_last,
+            at_clear_last,
+            at_last_slot
         );
+        self.counter_n.next = self.counter_r.q.val();
+        self.slot_n.next = self.slot_r.q.val();
         self.done.d.next = false;
         self.maxima_start.next = false;
         // A scan read's place: counter 2b + o reads cell o of bin b.
@@ -180,11 +204,11 @@ impl Logic for PhaseSequencer {
                 }
             }
             Phase::Drain => {
-                self.counter_r.d.next = self.counter_r.q.val() + 1;
-                if self.counter_r.q.val() == self.drain_last.val() {
+                self.counter_n.next = self.counter_r.q.val() + 1;
+                if self.at_drain_last.q.val() {
                     self.phase_rest.next = Phase::Scan;
-                    self.counter_r.d.next = 0.into();
-                    self.slot_r.d.next = 0.into();
+                    self.counter_n.next = 0.into();
+                    self.slot_n.next = 0.into();
                     self.slot_hi_r.d.next = self.lower_count.val();
                     self.upper_r.d.next = false;
                     self.maxima_start.next = true;
@@ -192,14 +216,14 @@ impl Logic for PhaseSequencer {
             }
             Phase::Scan => {
                 self.data_valid.d.next = self.counter_r.q.val() < self.scan_reads.val();
-                self.counter_r.d.next = self.counter_r.q.val() + 1;
-                if self.counter_r.q.val() == self.scan_last.val() {
-                    self.counter_r.d.next = 0.into();
+                self.counter_n.next = self.counter_r.q.val() + 1;
+                if self.at_scan_last.q.val() {
+                    self.counter_n.next = 0.into();
                     self.upper_r.d.next = !self.upper_r.q.val();
                     if self.upper_r.q.val() {
-                        self.slot_r.d.next = self.slot_r.q.val() + 1;
+                        self.slot_n.next = self.slot_r.q.val() + 1;
                         self.slot_hi_r.d.next = self.slot_hi_r.q.val() + 1;
-                        if self.slot_r.q.val() == self.last_slot.val() {
+                        if self.at_last_slot.q.val() {
                             self.phase_rest.next = Phase::Reduce;
                         }
                     }
@@ -212,19 +236,19 @@ impl Logic for PhaseSequencer {
             Phase::Hold => {
                 if self.release_banks.val() {
                     self.phase_rest.next = Phase::Clear;
-                    self.counter_r.d.next = 0.into();
+                    self.counter_n.next = 0.into();
                 }
             }
             Phase::Clear => {
-                self.counter_r.d.next = self.counter_r.q.val() + 1;
-                if self.counter_r.q.val() == self.clear_last.val() {
+                self.counter_n.next = self.counter_r.q.val() + 1;
+                if self.at_clear_last.q.val() {
                     self.phase_rest.next = Phase::Vote;
-                    self.counter_r.d.next = 0.into();
+                    self.counter_n.next = 0.into();
                 }
             }
             _ => {
                 self.phase_rest.next = Phase::Vote;
-                self.counter_r.d.next = 0.into();
+                self.counter_n.next = 0.into();
             }
         }
         // Reset: work in progress (a frame open, or the post-frame phases)
@@ -234,7 +258,7 @@ impl Logic for PhaseSequencer {
             self.frame_open_r.d.next = false;
             if (self.phase_r.q.val() != Phase::Vote) | self.frame_open_r.q.val() {
                 self.phase_rest.next = Phase::Drain;
-                self.counter_r.d.next = 0.into();
+                self.counter_n.next = 0.into();
                 self.aborted_r.d.next = true;
             }
         }
@@ -244,12 +268,18 @@ impl Logic for PhaseSequencer {
             self.frame_open_r.d.next = false;
         }
         self.phase_r.d.next = self.phase_n.val();
+        self.counter_r.d.next = self.counter_n.val();
+        self.slot_r.d.next = self.slot_n.val();
+        self.at_drain_last.d.next = self.counter_n.val() == self.drain_last.val();
+        self.at_scan_last.d.next = self.counter_n.val() == self.scan_last.val();
+        self.at_clear_last.d.next = self.counter_n.val() == self.clear_last.val();
+        self.at_last_slot.d.next = self.slot_n.val() == self.last_slot.val();
         self.start_maxima.next = self.maxima_start.val();
         self.phase.next = self.phase_r.q.val();
         self.phase_next.next = self.phase_n.val();
         self.phase_next_no_eof.next = self.phase_rest.val();
         self.counter.next = self.counter_r.q.val();
-        self.counter_next.next = self.counter_r.d.val();
+        self.counter_next.next = self.counter_n.val();
         self.upper_next.next = self.upper_r.d.val();
         self.slot.next = self.slot_r.q.val();
         self.slot_hi.next = self.slot_hi_r.q.val();
