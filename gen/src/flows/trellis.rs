@@ -271,7 +271,7 @@ mod tests {
         assert!(l.contains("IOBUF PORT \"reset_n\" IO_TYPE=LVCMOS33 PULLMODE=UP;"));
         assert!(l.contains("FREQUENCY PORT \"clk\" 25.000000 MHz;"));
         assert!(l.contains("FREQUENCY PORT \"cam_pclk\" 25.000000 MHz;"));
-        assert!(l.contains("The system clock (75.000 MHz) and cam_xclk (24.000 MHz)"));
+        assert!(l.contains("The system clock (100.000 MHz) and cam_xclk (24.000 MHz)"));
         assert!(l.contains("INPUT_SETUP PORT \"cam_href\" 15 ns HOLD 8 ns CLKPORT \"cam_pclk\";"));
         assert!(l.contains("BLOCK INTERCLOCKDOMAIN PATHS;"));
     }
@@ -286,7 +286,7 @@ mod tests {
             s.contains("\"$NEXTPNR_ECP5\" --85k --package CABGA381 --speed 6"),
             "{s}"
         );
-        assert!(s.contains("--freq 75 --seed 1"), "{s}");
+        assert!(s.contains("--freq 100 --seed 1"), "{s}");
         assert!(s.contains("\"$ECPPACK\" --compress perch_top.config perch_top.bit"));
         assert_eq!(device_flag("lfe5u-45f"), Some("--45k"));
         assert_eq!(device_flag("xc6slx45"), None);
