@@ -431,6 +431,22 @@ mod tests {
     }
 
     #[test]
+    fn an_integral_limit_that_rounds_to_zero_is_refused_by_name() {
+        for limit in ["0.0", "0.001"] {
+            let toml = format!("[yaw]\nintegral_frames = 1.0\nintegral_limit_deg = {limit}\n");
+            let e = Params::from_toml(&toml).unwrap_err().to_string();
+            assert!(
+                e.starts_with("config key `yaw.integral_limit_deg`: times"),
+                "{e}"
+            );
+        }
+        // The smallest bound that is not 0 is taken.
+        let p = Params::from_toml("[yaw]\nintegral_frames = 1.0\nintegral_limit_deg = 0.004\n")
+            .unwrap();
+        assert_eq!(p.yaw_integral_limit_q(), 1);
+    }
+
+    #[test]
     fn unknown_key_is_named() {
         let e = Params::from_toml("[hough]\nshfit = 6\n").unwrap_err();
         let m = e.to_string();

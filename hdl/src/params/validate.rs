@@ -308,6 +308,19 @@ impl Params {
         check_range("yaw.derivative_frames", y.derivative_frames, 0.0, 30.0)?;
         check_range("yaw.integral_frames", y.integral_frames, 1.0, 3000.0)?;
         check_range("yaw.integral_limit_deg", y.integral_limit_deg, 0.0, 90.0)?;
+        // The chip bounds Σe at ±limit·T_i in Q8 degree-frames: a bound that
+        // rounds to 0 has no two's complement negative in 32 bits.
+        if self.yaw_integral_limit_q() < 1 {
+            return Err(invalid(
+                "yaw.integral_limit_deg",
+                format!(
+                    "times yaw.integral_frames ({}) must be at least 1/256 of a degree \
+                     (the bound of the integral's sum in the chip's Q8), got {}; for no \
+                     integral term choose yaw.controller = \"p\" or \"pd\"",
+                    y.integral_frames, y.integral_limit_deg
+                ),
+            ));
+        }
 
         check_range(
             "clock.system_hz",
