@@ -34,30 +34,10 @@
 //! `perch_hdl`, its model in `perch_sim::model`, and the test comparing them
 //! in `sim/tests`.
 
-pub mod accuracy;
-pub mod block_timing;
-pub mod board;
-pub mod bringup_tb;
-pub mod build;
-pub mod clips;
-pub mod config;
-pub mod cosim;
+pub mod base;
+pub mod bench;
+pub mod boards;
+pub mod commands;
 pub mod flows;
-pub mod fly_chip;
-pub mod fusesoc;
-pub mod generate;
-pub mod golden;
-pub mod gtkw;
-pub mod lut_levels;
-pub mod netlist;
-pub mod params_doc;
-pub mod plot;
-pub mod ports;
-pub mod prove;
-pub mod report;
-pub mod sim_top;
-pub mod telemetry;
-pub mod testbench;
-pub mod tools;
-pub mod vendor_reports;
+pub mod verify;
 pub mod verilog;

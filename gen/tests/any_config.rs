@@ -5,10 +5,10 @@
 //! judged. Random configurations (proptest) and every key at its limits.
 
 mod common;
-use perch::board::BoardSource;
-use perch::config::Config;
-use perch::cosim::make_testbench;
-use perch::generate::gen;
+use perch::base::config::Config;
+use perch::boards::board::BoardSource;
+use perch::boards::design::gen;
+use perch::verify::cosim::make_testbench;
 use perch::verilog;
 use perch_hdl::{Controller, Params};
 use perch_sim::stimulus::{Camera, RcScenario};
@@ -66,8 +66,8 @@ fn builds_or_names_the_key(p: &Params) -> Result<Option<u64>, String> {
     let v = verilog::emit(p);
     let tb = make_testbench(
         p,
-        perch::testbench::Design::Rtl(&v),
-        &perch::testbench::TopClock::direct(p),
+        perch::verify::testbench::Design::Rtl(&v),
+        &perch::verify::testbench::TopClock::direct(p),
         &[frame],
         Camera::Vga30,
         RcScenario::Auto,

@@ -6,9 +6,9 @@
 
 mod common;
 use common::{perch, scenes, text};
-use perch::board::BoardSource;
-use perch::config::Config;
-use perch::sim_top::SimTop;
+use perch::base::config::Config;
+use perch::boards::board::BoardSource;
+use perch::verify::sim_top::SimTop;
 use perch_sim::scene::SceneKind;
 use std::path::{Path, PathBuf};
 
@@ -29,7 +29,7 @@ fn board_config(dir: &Path) -> (Config, PathBuf) {
         .collect();
     let cfg = dir.join("board.toml");
     std::fs::write(&cfg, toml).unwrap();
-    let config = perch::config::load(Some(&cfg)).unwrap();
+    let config = perch::base::config::load(Some(&cfg)).unwrap();
     assert!(!config.sets_system_hz);
     (config, cfg)
 }
@@ -122,8 +122,8 @@ fn a_pll_with_a_wrong_feedback_divider_fails() {
     let twin = format!("{}{}{}", &verilog[..at], divider + 1, &verilog[end..]);
     assert_eq!(twin.matches(".CLKFB_DIV(").count(), 1);
     std::fs::write(&path, twin).unwrap();
-    let (run, _) = perch::cosim::build_and_run(
-        perch::cosim::Simulator::Verilator,
+    let (run, _) = perch::verify::cosim::build_and_run(
+        perch::verify::cosim::Simulator::Verilator,
         &tb,
         "perch_tb",
         &["perch_tb.v", "perch_top.v"],

@@ -6,7 +6,7 @@
 mod common;
 
 use common::{export_small_testbench, perch, rerun_in_verilator, scenes, sim_matches, small, text};
-use perch::cosim::{build_and_run, Simulator};
+use perch::verify::cosim::{build_and_run, Simulator};
 use perch::verilog::xclk::{self, models, XclkPlan};
 use perch_sim::scene::SceneKind;
 use std::path::Path;
@@ -56,7 +56,7 @@ fn measured_ps(plan: XclkPlan, input_hz: u32, net: &str) -> f64 {
 
 #[test]
 fn xclk_is_the_configured_frequency_from_every_familys_primitive() {
-    use perch::board::Family;
+    use perch::boards::board::Family;
     for family in [Family::Spartan6, Family::Artix7, Family::Ecp5] {
         for (sys, want) in [(100_000_000, 24_000_000), (100_000_000, 12_500_000)] {
             // ECP5: the ULX3S's 25 MHz oscillator into the PLL.

@@ -6,7 +6,7 @@
 mod common;
 
 use common::{export_small_testbench, perch, text};
-use perch::tools::{run, Tool};
+use perch::base::tools::{run, Tool};
 use perch_sim::scene::SceneKind;
 use std::path::Path;
 use std::time::Duration;
@@ -14,7 +14,7 @@ use std::time::Duration;
 const CORE: &str = "perch:perch:perch_top";
 
 /// `fusesoc --cores-root ROOT run --build-root BUILD ARGS... perch:perch:perch_top`.
-fn fusesoc(root: &Path, build: &Path, args: &[&str]) -> perch::tools::Finished {
+fn fusesoc(root: &Path, build: &Path, args: &[&str]) -> perch::base::tools::Finished {
     let mut all = vec![
         "--cores-root",
         root.to_str().unwrap(),

@@ -3,8 +3,8 @@
 
 mod common;
 use common::perch;
-use perch::cosim::{build_and_run, Simulator};
-use perch::tools::{self, Tool};
+use perch::base::tools::{self, Tool};
+use perch::verify::cosim::{build_and_run, Simulator};
 use perch_sim::scene::SceneKind;
 use std::path::Path;
 use std::time::Duration;
@@ -350,7 +350,7 @@ module tb;
   end
 endmodule
 "#,
-        dut = perch::ports::testbench_dut(&p)
+        dut = perch::base::ports::testbench_dut(&p)
     );
     std::fs::write(dir.path().join("tb.v"), tb).unwrap();
     let (run, _) = build_and_run(
@@ -377,10 +377,10 @@ fn one_hough_bank_is_one_ramb16_on_spartan6() {
     use rust_hdl::prelude::*;
     let mut bank = perch_hdl::hough_bank::HoughBank::new(&perch_hdl::Params::default());
     bank.connect_all();
-    let r = perch::report::synthesize_block(
+    let r = perch::flows::resources::synthesize_block(
         &generate_verilog(&bank),
         "top",
-        perch::board::Family::Spartan6,
+        perch::boards::board::Family::Spartan6,
     )
     .unwrap();
     let count = |cell: &str| r.cells.get(cell).copied().unwrap_or(0);
@@ -489,8 +489,9 @@ fn every_testbench_and_its_fixed_parts_are_lint_clean() {
     let verilog = perch::verilog::emit(&fly);
     let timing = perch_sim::fly::FlyTiming::new(&fly, 2.0).unwrap();
     let flight = perch_sim::fly::Flight::new(perch_sim::fly::Scenario::Align, 2.0, 1, None);
-    let clock = perch::testbench::TopClock::direct(&fly);
-    let fly_tb = perch::fly_chip::fly_testbench(&fly, &verilog, &clock, &timing, &flight).unwrap();
+    let clock = perch::verify::testbench::TopClock::direct(&fly);
+    let fly_tb =
+        perch::verify::fly_chip::fly_testbench(&fly, &verilog, &clock, &timing, &flight).unwrap();
     std::fs::write(out_dir.join("perch_fly_tb.v"), &fly_tb).unwrap();
     let parts = Path::new(env!("CARGO_MANIFEST_DIR")).join("src/testbench");
     let mut fixed: Vec<_> = std::fs::read_dir(&parts)

@@ -3,8 +3,8 @@
 //! golden model.
 
 mod common;
-use perch::cosim::{build_and_run, Simulator};
-use perch::netlist::{synthesize, write_models};
+use perch::verify::cosim::{build_and_run, Simulator};
+use perch::verify::netlist::{synthesize, write_models};
 use std::time::Duration;
 
 /// One of perch's memories as yosys maps it to `primitive`, against the RTL

@@ -4,7 +4,7 @@
 
 mod common;
 use common::{perch, small, text};
-use perch::prove::Outcome;
+use perch::verify::prove::Outcome;
 use perch_hdl::layout::PWM_COUNT_BITS;
 use perch_hdl::Params;
 
@@ -130,12 +130,12 @@ fn broken_twins_fail_with_a_reachable_trace() {
     for twin in twins() {
         let variant = broken(&twin.params, &twin.from, &twin.to);
         let out = dir.path().join(twin.fails);
-        let prop = perch::prove::properties(&twin.params)
+        let prop = perch::verify::prove::properties(&twin.params)
             .into_iter()
             .find(|p| p.name == twin.fails)
             .unwrap();
         let t = std::time::Instant::now();
-        let o = perch::prove::check(&prop, &variant, 1, 6000, &out).unwrap();
+        let o = perch::verify::prove::check(&prop, &variant, 1, 6000, &out).unwrap();
         println!(
             "{}: {} {o:?} in {:.0} s",
             twin.what,

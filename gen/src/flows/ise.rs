@@ -2,9 +2,9 @@
 //! ngdbuild → map → par → trce → bitgen) and an xtclsh script for users who
 //! prefer a .xise project.
 
-use crate::board::Board;
-use crate::ports::{camera_inputs, clock_port, ports, ClockKind, Source};
-use crate::tools::vendor_tool_lookup;
+use crate::base::ports::{camera_inputs, clock_port, ports, ClockKind, Source};
+use crate::base::tools::vendor_tool_lookup;
+use crate::boards::board::Board;
 use crate::verilog::xclk;
 use perch_hdl::Params;
 
@@ -161,13 +161,13 @@ pub fn ucf(params: &Params, board: &Board) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::board::BoardSource;
-    use crate::ports::port_bits;
+    use crate::base::ports::port_bits;
+    use crate::boards::board::BoardSource;
 
     #[test]
     fn ucf_places_every_bit_and_constrains_both_clocks() {
         let board = BoardSource::default().load("atlys").unwrap();
-        let p = crate::board::adapt_params(&Params::default(), &board, false).unwrap();
+        let p = crate::boards::board::adapt_params(&Params::default(), &board, false).unwrap();
         let u = ucf(&p, &board);
         assert!(!u.contains("LOC = \"\""), "{u}");
         for bit in port_bits(&p) {

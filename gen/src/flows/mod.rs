@@ -1,11 +1,17 @@
 //! The vendor flows, one module each, each writing all of its files
 //! (constraints included) for a board of its family.
 
+pub mod block_timing;
+pub mod build;
+pub mod fusesoc;
 pub mod ise;
+pub mod lut_levels;
+pub mod resources;
 pub mod trellis;
+pub mod vendor_reports;
 pub mod vivado;
 
-use crate::board::{Board, Family};
+use crate::boards::board::{Board, Family};
 use anyhow::{bail, Result};
 use perch_hdl::Params;
 

@@ -2,9 +2,9 @@
 //! synthesize, optimize, place, route, reports, bitstream) and a shell
 //! wrapper that finds Vivado.
 
-use crate::board::Board;
-use crate::ports::{camera_inputs, clock_port, ports, ClockKind, Source};
-use crate::tools::vendor_tool_lookup;
+use crate::base::ports::{camera_inputs, clock_port, ports, ClockKind, Source};
+use crate::base::tools::vendor_tool_lookup;
+use crate::boards::board::Board;
 use crate::verilog::XCLK_INSTANCE;
 use perch_hdl::Params;
 
@@ -151,8 +151,8 @@ pub fn xdc(params: &Params, board: &Board) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::board::{adapt_params, BoardSource};
-    use crate::ports::port_bits;
+    use crate::base::ports::port_bits;
+    use crate::boards::board::{adapt_params, BoardSource};
 
     #[test]
     fn xdc_places_every_bit_with_bus_brackets_and_both_clocks() {

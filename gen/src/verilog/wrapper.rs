@@ -7,7 +7,7 @@
 //! until the PLL locks).
 
 use super::xclk::{makes_system_clock_plan, XclkPlan};
-use crate::ports::{clock_port, ports, ClockKind, Dir, Group, Port, Source};
+use crate::base::ports::{clock_port, ports, ClockKind, Dir, Group, Port, Source};
 use perch_hdl::Params;
 
 /// The instance name of the core inside `perch_top` (hierarchical paths start here).

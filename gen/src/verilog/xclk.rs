@@ -9,7 +9,7 @@
 //! `models()` are small behavioural models of those primitives for
 //! simulation (frequency and lock only), written for perch: not the vendors'.
 
-use crate::board::Family;
+use crate::boards::board::Family;
 
 /// How XCLK is made from the system clock.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

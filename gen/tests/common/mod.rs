@@ -97,8 +97,8 @@ pub fn args(paths: &[PathBuf]) -> Vec<&str> {
 /// it again (it reads its `$readmemh` files when it starts, so edited
 /// expectations take effect) and returns what it printed.
 pub fn rerun_in_verilator(dir: &Path) -> impl FnMut() -> String {
-    let (mut sim, _, _) = perch::cosim::build(
-        perch::cosim::Simulator::Verilator,
+    let (mut sim, _, _) = perch::verify::cosim::build(
+        perch::verify::cosim::Simulator::Verilator,
         dir,
         "perch_tb",
         &["perch_tb.v", "perch_top.v"],

@@ -17,7 +17,7 @@ mod keywords;
 
 use super::paths::HierPath;
 use super::wrapper::CORE_INSTANCE;
-use crate::ports::Dir;
+use crate::base::ports::Dir;
 use std::collections::HashMap;
 
 /// One `module ... endmodule` block: its name and its text, `endmodule`

@@ -1,0 +1,7 @@
+//! The floor everything stands on: the one runner of external programs
+//! (`tools`), the configuration file (`config`) and `perch_top`'s ports
+//! (`ports`).
+
+pub mod config;
+pub mod ports;
+pub mod tools;

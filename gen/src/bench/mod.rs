@@ -1,0 +1,8 @@
+//! At the bench: the model's detection records (`golden`), clips,
+//! rendered scenes' accuracy, the chip's telemetry and the plots.
+
+pub mod accuracy;
+pub mod clips;
+pub mod golden;
+pub mod plot;
+pub mod telemetry;

@@ -1,0 +1,241 @@
+//! The command line's arguments for `perch sim`, `perch testbench`,
+//! `perch detect` and `perch telemetry`,
+//! mapping onto the library's types (`perch::verify::cosim::Stream`, `SimRun`,
+//! `perch_sim`'s `Camera` and `RcScenario`): the values and their help
+//! come from the library's own lists, not from copies.
+
+use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+use perch::verify::cosim::{SimRun, Simulator, Stream};
+use perch_sim::stimulus::{Camera, RcScenario};
+use std::path::PathBuf;
+
+/// A parser for one of `all`, by its command-line name, listing each with
+/// its help.
+pub fn choices<T: Copy + Send + Sync + 'static>(
+    all: &'static [T],
+    name: fn(T) -> &'static str,
+    about: fn(T) -> &'static str,
+) -> impl TypedValueParser<Value = T> {
+    let values = all
+        .iter()
+        .map(move |&v| PossibleValue::new(name(v)).help(about(v)));
+    PossibleValuesParser::new(values).map(move |s| {
+        *all.iter()
+            .find(|&&v| name(v) == s)
+            .expect("clap accepts only the listed names")
+    })
+}
+
+/// The stream `perch sim` and `perch testbench` drive: the camera, the
+/// receiver, the faults.
+#[derive(Clone, Debug, clap::Args)]
+pub struct StreamArgs {
+    /// The camera's timing on the pins.
+    #[arg(long, default_value = "vga30",
+          value_parser = choices(&Camera::ALL, Camera::cli_name, Camera::about))]
+    pub camera: Camera,
+    /// What the operator does with the receiver; every PWM pulse is compared.
+    #[arg(long, default_value = "auto",
+          value_parser = choices(&RcScenario::ALL, RcScenario::cli_name, RcScenario::about))]
+    pub rc: RcScenario,
+    /// Inject N camera faults into randomly chosen frames (never the first
+    /// or the last, never two in a row: at least 2N + 1 images).
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub faults: usize,
+    /// The seed that chooses the faults' frames, kinds and places.
+    #[arg(long, value_name = "S", default_value_t = 1)]
+    pub seed: u64,
+}
+
+impl StreamArgs {
+    pub fn stream(&self) -> Stream {
+        Stream {
+            camera: self.camera,
+            rc: self.rc,
+            faults: self.faults,
+            seed: self.seed,
+        }
+    }
+}
+
+/// How `perch sim` runs.
+#[derive(Clone, Debug, clap::Args)]
+pub struct SimArgs {
+    #[arg(long, value_enum, default_value = "verilator")]
+    pub simulator: Simulator,
+    #[command(flatten)]
+    pub stream: StreamArgs,
+    /// Write a waveform (VCD) of the whole run here (large: about a
+    /// gigabyte per full-size frame).
+    #[arg(long, value_name = "FILE")]
+    pub vcd: Option<PathBuf>,
+    /// Stop after this many milliseconds of simulated time (to measure a
+    /// slow simulator's speed; frames not reached are reported missing).
+    #[arg(long, value_name = "MS")]
+    pub stop_after_ms: Option<u64>,
+    /// Simulate yosys's gate-level netlist (synth_xilinx -family xc6s,
+    /// Xilinx primitives) instead of the RTL: the same stimulus and checks,
+    /// but for the Hough RAM words and registers synthesis renamed.
+    #[arg(long)]
+    pub netlist: bool,
+    /// Write the bytes the testbench received on `uart_tx` here (decode
+    /// them with `perch telemetry`).
+    #[arg(long, value_name = "FILE")]
+    pub telemetry: Option<PathBuf>,
+}
+
+impl SimArgs {
+    pub fn run(self) -> SimRun {
+        SimRun {
+            simulator: self.simulator,
+            stream: self.stream.stream(),
+            vcd: self.vcd,
+            stop_after_ms: self.stop_after_ms,
+            netlist: self.netlist,
+            telemetry: self.telemetry,
+        }
+    }
+}
+
+/// Where `perch telemetry` reads: a capture file, or the serial port.
+#[derive(Clone, Debug, clap::Args)]
+pub struct TelemetryArgs {
+    /// The capture (raw bytes as a terminal program logs them), or `-` for standard input.
+    #[arg(
+        value_name = "FILE",
+        required_unless_present = "port",
+        conflicts_with = "port"
+    )]
+    pub input: Option<PathBuf>,
+    /// Read live from this serial port (the board's USB-UART, e.g.
+    /// /dev/ttyUSB0) until Ctrl-C, showing what the chip decides now.
+    #[arg(long, value_name = "PATH")]
+    pub port: Option<String>,
+    /// The port's baud rate (the chip's `telemetry.baud`; 8N1).
+    #[arg(long, default_value_t = 115_200, requires = "port")]
+    pub baud: u32,
+    /// With --port: write each record's JSON line here as it arrives.
+    #[arg(long, value_name = "FILE", requires = "port")]
+    pub log: Option<PathBuf>,
+    /// Draw the log (a capture, or the JSON lines --log wrote): the detected
+    /// angle, found or not, and the pulse against the frame, manual mode shaded.
+    #[arg(long, value_name = "OUT.png", conflicts_with = "port")]
+    pub plot: Option<PathBuf>,
+    /// Run the model on the flight's recorded clip beside the log, frame
+    /// for frame (the first record is the clip's frame 0); name the first
+    /// disagreement.
+    #[arg(long, value_name = "CLIP.y4m", conflicts_with = "port")]
+    pub replay: Option<PathBuf>,
+}
+
+impl TelemetryArgs {
+    pub fn run(self, params: &perch_hdl::Params) -> anyhow::Result<bool> {
+        match (self.port, self.input) {
+            (Some(port), _) => perch::bench::telemetry::live::run(
+                params,
+                &perch::bench::telemetry::live::LiveOptions {
+                    port,
+                    baud: self.baud,
+                    log: self.log,
+                },
+            ),
+            (None, Some(input)) if self.plot.is_some() || self.replay.is_some() => {
+                use perch::bench::telemetry::replay;
+                // The log read once, for the plot and the replay alike.
+                let records = replay::load_log(params, &input)?;
+                let mut ok = true;
+                if let Some(out) = &self.plot {
+                    let title = format!("perch telemetry: {}", input.display());
+                    perch::bench::plot::telemetry_plot(&records, &title, out)?;
+                    eprintln!("perch telemetry: wrote {}", out.display());
+                }
+                if let Some(clip) = &self.replay {
+                    ok = replay::run_replay(params, &records, clip)?;
+                }
+                Ok(ok)
+            }
+            (None, Some(input)) => perch::bench::telemetry::decode_file(params, &input),
+            (None, None) => unreachable!("clap requires FILE or --port"),
+        }
+    }
+}
+
+/// The frames `perch sim` takes: images, or a clip's.
+#[derive(Clone, Debug, clap::Args)]
+pub struct FramesArgs {
+    /// The frames, in order (the low-pass filter carries over).
+    #[arg(
+        value_name = "IMAGE",
+        required_unless_present = "video",
+        conflicts_with = "video"
+    )]
+    pub images: Vec<PathBuf>,
+    /// A YUV4MPEG2 clip's frames instead (its Y plane, 8-bit, progressive).
+    #[arg(long, value_name = "CLIP.y4m")]
+    pub video: Option<PathBuf>,
+    /// With --video: only frames A..B (numbered from 0, B excluded).
+    #[arg(long, value_name = "A..B", requires = "video", value_parser = perch::bench::clips::parse_range)]
+    pub frames: Option<std::ops::Range<usize>>,
+}
+
+impl FramesArgs {
+    /// The frames and their names (a clip's frame k is `CLIP#k`).
+    pub fn load(
+        &self,
+        params: &perch_hdl::Params,
+    ) -> anyhow::Result<(Vec<PathBuf>, Vec<perch_sim::Frame>)> {
+        match &self.video {
+            Some(clip) => perch::bench::clips::clip_frames(params, clip, self.frames.clone()),
+            None => Ok((
+                self.images.clone(),
+                perch::bench::golden::load_frames(params, &self.images)?,
+            )),
+        }
+    }
+}
+
+/// `perch detect`'s arguments.
+#[derive(Clone, Debug, clap::Args)]
+pub struct DetectArgs {
+    /// Whole-image Hough transform, without the inner/outer split (Fig. 9/10).
+    #[arg(long)]
+    pub no_split: bool,
+    /// Write the Fig. 3B output image and the Hough-space panel per image here.
+    #[arg(long, value_name = "DIR")]
+    pub overlay: Option<PathBuf>,
+    /// Write the Fig. 3B output of every frame as a YUV4MPEG2 clip (4:4:4).
+    #[arg(long, value_name = "OUT.y4m")]
+    pub overlay_video: Option<PathBuf>,
+    /// One JSON object per image on stdout, in input order.
+    #[arg(long)]
+    pub json: bool,
+    /// Treat the images as consecutive frames (the low-pass filter carries
+    /// over); by default every image is a first frame.
+    #[arg(long)]
+    pub sequence: bool,
+    /// A YUV4MPEG2 clip's frames, in order (as --sequence), instead of images.
+    #[arg(long, value_name = "CLIP.y4m", conflicts_with_all = ["images", "sequence"])]
+    pub video: Option<PathBuf>,
+    #[arg(required_unless_present = "video", value_name = "IMAGE")]
+    pub images: Vec<PathBuf>,
+}
+
+impl DetectArgs {
+    pub fn run(self, params: &perch_hdl::Params) -> anyhow::Result<bool> {
+        use perch_sim::model::Mode;
+        let mode = if self.no_split {
+            Mode::Whole
+        } else {
+            Mode::Split
+        };
+        let out = perch::bench::golden::DetectOutputs {
+            overlay_dir: self.overlay,
+            overlay_video: self.overlay_video,
+            json: self.json,
+        };
+        match &self.video {
+            Some(clip) => perch::bench::clips::detect_video(params, mode, &out, clip),
+            None => perch::bench::golden::detect(params, mode, &out, self.sequence, &self.images),
+        }
+    }
+}

@@ -1,0 +1,3 @@
+//! One file per subcommand; only the binary calls them.
+
+pub mod params_doc;
