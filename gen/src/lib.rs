@@ -39,5 +39,6 @@ pub mod bench;
 pub mod boards;
 pub mod commands;
 pub mod flows;
+pub mod fpga;
 pub mod verify;
 pub mod verilog;

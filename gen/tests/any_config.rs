@@ -7,7 +7,7 @@
 mod common;
 use perch::base::config::Config;
 use perch::boards::board::BoardSource;
-use perch::boards::design::gen;
+use perch::flows::project::gen;
 use perch::verify::cosim::make_testbench;
 use perch::verilog;
 use perch_hdl::{Controller, Params};

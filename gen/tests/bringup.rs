@@ -6,8 +6,9 @@
 mod common;
 
 use common::{export_small_testbench, perch, rerun_in_verilator, scenes, sim_matches, small, text};
+use perch::fpga::clocks::{self, XclkPlan};
 use perch::verify::cosim::{build_and_run, Simulator};
-use perch::verilog::xclk::{self, models, XclkPlan};
+use perch::verilog::xclk::{self, models};
 use perch_sim::scene::SceneKind;
 use std::path::Path;
 use std::time::Duration;
@@ -56,7 +57,7 @@ fn measured_ps(plan: XclkPlan, input_hz: u32, net: &str) -> f64 {
 
 #[test]
 fn xclk_is_the_configured_frequency_from_every_familys_primitive() {
-    use perch::boards::board::Family;
+    use perch::fpga::family::Family;
     for family in [Family::Spartan6, Family::Artix7, Family::Ecp5] {
         for (sys, want) in [(100_000_000, 24_000_000), (100_000_000, 12_500_000)] {
             // ECP5: the ULX3S's 25 MHz oscillator into the PLL.
@@ -65,7 +66,7 @@ fn xclk_is_the_configured_frequency_from_every_familys_primitive() {
             } else {
                 sys
             };
-            let plan = xclk::plan(family, input, sys, want).unwrap();
+            let plan = clocks::plan(family, input, sys, want).unwrap();
             let mut nets = vec![("xclk", want)];
             if family == Family::Ecp5 {
                 nets.push(("sys_clk", sys));

@@ -380,7 +380,7 @@ fn one_hough_bank_is_one_ramb16_on_spartan6() {
     let r = perch::flows::resources::synthesize_block(
         &generate_verilog(&bank),
         "top",
-        perch::boards::board::Family::Spartan6,
+        perch::fpga::family::Family::Spartan6,
     )
     .unwrap();
     let count = |cell: &str| r.cells.get(cell).copied().unwrap_or(0);

@@ -3,5 +3,6 @@
 //! (`ports`).
 
 pub mod config;
+pub mod files;
 pub mod ports;
 pub mod tools;

@@ -6,6 +6,8 @@
 //! (`--boards DIR`, files `NAME.toml` and their pin tables) is searched first.
 
 use crate::base::ports::{clock_port, port_bits, ports, ClockKind, Port};
+use crate::fpga::family::Family;
+use crate::fpga::parts::device_flag;
 use anyhow::{bail, Context, Result};
 use perch_hdl::Params;
 use serde::Deserialize;
@@ -39,56 +41,6 @@ const BUILTIN: &[(&str, &str)] = &[
         include_str!("../../../constraints/ulx3s-pins.csv"),
     ),
 ];
-
-/// The FPGA families perch writes files for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Family {
-    /// Spartan-6: ISE.
-    Spartan6,
-    /// 7-series (Artix-7): Vivado.
-    Artix7,
-    /// Lattice ECP5: the open flow (yosys, nextpnr-ecp5, ecppack).
-    Ecp5,
-}
-
-impl Family {
-    /// Whether a pin of this function can drive a global clock buffer:
-    /// Spartan-6 `GCLK` pins; on 7-series the P side of a clock-capable pair
-    /// (`IO_L13P_T2_MRCC_15`); on ECP5 a primary clock pin (`PCLK`).
-    pub fn clock_capable(self, function: &str) -> bool {
-        match self {
-            Family::Ecp5 => function
-                .split(|c: char| !c.is_ascii_alphanumeric() && c != '_')
-                .any(|w| w == "PCLK"),
-            Family::Spartan6 => function.contains("GCLK"),
-            Family::Artix7 => {
-                let p_side = function.strip_prefix("IO_L").is_some_and(|rest| {
-                    rest.trim_start_matches(|c: char| c.is_ascii_digit())
-                        .starts_with('P')
-                });
-                p_side && (function.contains("MRCC") || function.contains("SRCC"))
-            }
-        }
-    }
-
-    /// The yosys synthesis command for the family, top module `top`.
-    pub fn synth_command(self, top: &str) -> String {
-        match self {
-            Family::Spartan6 => format!("synth_xilinx -family xc6s -top {top}"),
-            Family::Artix7 => format!("synth_xilinx -family xc7 -top {top}"),
-            Family::Ecp5 => format!("synth_ecp5 -top {top}"),
-        }
-    }
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Family::Spartan6 => "Spartan-6",
-            Family::Artix7 => "7-series",
-            Family::Ecp5 => "ECP5",
-        }
-    }
-}
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -178,8 +130,8 @@ impl Board {
 
     /// How the family's clock primitive makes XCLK (and on ECP5 the system
     /// clock) for these parameters, or why it cannot.
-    pub fn clock_plan(&self, params: &Params) -> Result<crate::verilog::xclk::XclkPlan, String> {
-        crate::verilog::xclk::plan(
+    pub fn clock_plan(&self, params: &Params) -> Result<crate::fpga::clocks::XclkPlan, String> {
+        crate::fpga::clocks::plan(
             self.family,
             self.input_hz(params).unwrap_or(params.clock.system_hz),
             params.clock.system_hz,
@@ -299,7 +251,7 @@ pub fn validate(params: &Params, board: &Board) -> Vec<String> {
             "an ecp5 board needs `system_clock_hz` (the system clock its PLL makes from `clk`)"
                 .into(),
         ),
-        Family::Ecp5 if crate::flows::trellis::device_flag(&board.part).is_none() => errors.push(
+        Family::Ecp5 if device_flag(&board.part).is_none() => errors.push(
             format!(
                 "part `{}` is not an ECP5 part nextpnr-ecp5 knows (LFE5U-12F/25F/45F/85F, LFE5UM-25F/45F/85F)",
                 board.part

@@ -7,7 +7,6 @@ use clap::{Parser, Subcommand};
 use perch::base::config::{self, load_params};
 use perch::bench::golden;
 use perch::boards::board::BoardSource;
-use perch::boards::design as generate;
 use perch::flows::resources as report;
 use perch::flows::Flow;
 use perch::verify::cosim;
@@ -242,7 +241,7 @@ enum Command {
 fn run(cli: Cli) -> Result<bool> {
     let cfg = cli.config.as_deref();
     match cli.command {
-        Command::Gen { board, out, flow } => generate::gen(
+        Command::Gen { board, out, flow } => perch::flows::project::gen(
             &config::load(cfg)?,
             &board.source(),
             &board.board,

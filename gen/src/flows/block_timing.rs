@@ -9,7 +9,7 @@
 
 use crate::boards::board::Board;
 use crate::flows::build::{self, ClockTiming, CriticalPath, Use};
-use crate::flows::trellis;
+use crate::fpga::parts::device_flag;
 use crate::verilog::paths::Netlist;
 use anyhow::{anyhow, bail, Context, Result};
 use perch_hdl::Params;
@@ -187,7 +187,7 @@ fn place(
     seed: u64,
 ) -> Result<Timed> {
     let (name, module, camera_clock) = block;
-    let device = trellis::device_flag(&board.part)
+    let device = device_flag(&board.part)
         .ok_or_else(|| anyhow!("board `{}`: {} is not an ECP5 part", board.name, board.part))?;
     let (json, lpf) = (format!("{module}.json"), format!("{module}.lpf"));
     let report = format!("{module}.seed{seed}.report.json");
@@ -341,7 +341,7 @@ pub struct Request<'a> {
 
 /// `perch timing`: `Ok(false)` when a block is too slow (exit 1).
 pub fn run(params: &Params, req: &Request) -> Result<bool> {
-    if req.board.family != crate::boards::board::Family::Ecp5 {
+    if req.board.family != crate::fpga::family::Family::Ecp5 {
         bail!(
             "perch timing places blocks with nextpnr-ecp5: board `{}` has a {} part; give an ECP5 board (--board ulx3s)",
             req.board.name,

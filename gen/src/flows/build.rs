@@ -14,9 +14,10 @@
 
 use crate::base::config::Config;
 use crate::base::tools::{self, RunError};
-use crate::boards::board::{Board, Family};
+use crate::boards::board::Board;
 use crate::flows::trellis::{self, Step};
 use crate::flows::Flow;
+use crate::fpga::family::Family;
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use perch_hdl::Params;
@@ -465,7 +466,7 @@ pub fn build(
     if let Some(target) = args.target_mhz {
         trellis::check_target(target).map_err(anyhow::Error::msg)?;
     }
-    if !crate::boards::design::gen(config, boards, board_name, &out, None)? {
+    if !crate::flows::project::gen(config, boards, board_name, &out, None)? {
         return Ok(false);
     }
     let params = crate::boards::board::adapt_params(&config.params, &board, config.sets_system_hz)?;
@@ -516,7 +517,7 @@ pub fn slower_clock_plan(board: &Board, params: &Params, summary: &Summary) -> O
         .into_iter()
         .find(|c| (c.constraint_mhz - sys_mhz).abs() < sys_mhz * 1e-3)?;
     let reached_hz = (failing.achieved_mhz * 1e6) as u64;
-    let plan = crate::verilog::xclk::dcm_system_clock_plan(
+    let plan = crate::fpga::clocks::dcm_system_clock_plan(
         params.clock.system_hz as u64,
         reached_hz,
         params.camera.xclk_hz as u64,

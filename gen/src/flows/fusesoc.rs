@@ -11,7 +11,7 @@
 
 use crate::boards::board::Board;
 use crate::flows::Flow;
-use crate::verify::cosim::verilog_sim::MODELS_FILE;
+use crate::verilog::xclk::MODELS_FILE;
 
 /// The core's file name.
 pub const CORE_FILE: &str = "perch.core";

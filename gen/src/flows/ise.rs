@@ -5,7 +5,7 @@
 use crate::base::ports::{camera_inputs, clock_port, ports, ClockKind, Source};
 use crate::base::tools::vendor_tool_lookup;
 use crate::boards::board::Board;
-use crate::verilog::xclk;
+use crate::fpga::clocks;
 use perch_hdl::Params;
 
 /// Every file of the flow besides the Verilog: (name, contents).
@@ -125,7 +125,7 @@ pub fn ucf(params: &Params, board: &Board) -> String {
             "# cam_xclk: {:.3} MHz from the DCM_SP in perch_xclk (CLKFX = clk x M / D);
              # ISE derives its period constraint from TS_clk.
 ",
-            xclk::plan_hz(plan, params.clock.system_hz) / 1e6
+            clocks::plan_hz(plan, params.clock.system_hz) / 1e6
         );
     }
     if let Some(c) = board.camera_input {

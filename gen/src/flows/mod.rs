@@ -6,12 +6,15 @@ pub mod build;
 pub mod fusesoc;
 pub mod ise;
 pub mod lut_levels;
+pub mod project;
 pub mod resources;
 pub mod trellis;
 pub mod vendor_reports;
 pub mod vivado;
 
-use crate::boards::board::{Board, Family};
+use crate::boards::board::Board;
+use crate::fpga::family::Family;
+use crate::fpga::parts::device_flag;
 use anyhow::{bail, Result};
 use perch_hdl::Params;
 
@@ -80,7 +83,7 @@ impl Flow {
                 "trellis",
                 format!(
                     "      trellis:\n        nextpnr_options: [{}, --package, {}]\n",
-                    trellis::device_flag(&board.part).unwrap_or("--85k"),
+                    device_flag(&board.part).unwrap_or("--85k"),
                     board.package
                 ),
             ),

@@ -4,7 +4,8 @@
 //! gen` checks before writing anything.
 
 use crate::base::tools::{self, Tool};
-use crate::boards::board::Family;
+use crate::fpga::family::Family;
+use crate::fpga::parts::Capacity;
 use anyhow::{bail, Context, Result};
 use perch_hdl::Params;
 use std::collections::BTreeMap;
@@ -14,44 +15,6 @@ use std::time::Duration;
 /// How long yosys may take on the whole chip (about 40 s at the default).
 const YOSYS_LIMIT: Duration = Duration::from_secs(900);
 
-/// XC6SLX45 capacity (DS160): LUT6, flip-flops, 18 Kb block RAMs (each
-/// splits into two 9 Kb RAMB8BWER), DSP48A1 slices.
-pub const XC6SLX45: Capacity = Capacity {
-    device: "XC6SLX45",
-    family: Family::Spartan6,
-    bram18_cell: "RAMB16BWER",
-    dsp_cell: "DSP48A1",
-    luts: 27_288,
-    ffs: 54_576,
-    ramb16: 116,
-    dsp: 58,
-};
-
-/// XC7A100T capacity (DS180): LUT6, flip-flops, 135 RAMB36E1 = 270 RAMB18E1, DSP48E1.
-pub const XC7A100T: Capacity = Capacity {
-    device: "XC7A100T",
-    family: Family::Artix7,
-    bram18_cell: "RAMB18E1",
-    dsp_cell: "DSP48E1",
-    luts: 63_400,
-    ffs: 126_800,
-    ramb16: 270,
-    dsp: 240,
-};
-
-/// LFE5U-85F capacity (FPGA-DS-02012): 83,640 LUT4 (two per slice, each
-/// with a flip-flop), 208 sysMEM EBRs (DP16KD, 18 Kb), 156 18x18 multipliers.
-pub const LFE5U_85F: Capacity = Capacity {
-    device: "LFE5U-85F",
-    family: Family::Ecp5,
-    bram18_cell: "DP16KD",
-    dsp_cell: "MULT18X18D",
-    luts: 83_640,
-    ffs: 83_640,
-    ramb16: 208,
-    dsp: 156,
-};
-
 /// ECP5 logic cells per LUT6 of `estimate`: 37,079 TRELLIS_COMB (nextpnr,
 /// the default chip on the ULX3S) against 19,431 LUT6 (`synth_xilinx
 /// -family xc6s`), measured once (issue 23).
@@ -59,22 +22,6 @@ const LUT4_PER_LUT6: f64 = 1.91;
 /// ECP5 flip-flops per Spartan-6 flip-flop for the same chip (19,741
 /// against about 16,600).
 const ECP5_FFS_PER_XC6S: f64 = 1.19;
-
-/// The parts perch knows, each with its family.
-pub const PARTS: [Capacity; 3] = [XC6SLX45, XC7A100T, LFE5U_85F];
-
-/// The capacity of a board's part (`xc6slx45`, `xc7a100t`, `LFE5U-85F`).
-pub fn capacity_of(part: &str) -> Option<Capacity> {
-    PARTS
-        .into_iter()
-        .find(|c| c.device.eq_ignore_ascii_case(part))
-}
-
-impl Capacity {
-    pub fn is_ecp5(&self) -> bool {
-        self.family == Family::Ecp5
-    }
-}
 
 /// `estimate` in the part's own LUTs (LUT4 on ECP5).
 pub fn estimate_for(p: &Params, cap: &Capacity) -> Resources {
@@ -84,21 +31,6 @@ pub fn estimate_for(p: &Params, cap: &Capacity) -> Resources {
         r.ffs = (r.ffs as f64 * ECP5_FFS_PER_XC6S).round() as u64;
     }
     r
-}
-
-#[derive(Debug, Clone, Copy)]
-pub struct Capacity {
-    pub device: &'static str,
-    /// The family: its synthesis command, its cells.
-    pub family: Family,
-    /// The 18 Kb block RAM and the DSP cell of the family.
-    pub bram18_cell: &'static str,
-    pub dsp_cell: &'static str,
-    pub luts: u64,
-    pub ffs: u64,
-    /// 18 Kb block RAMs.
-    pub ramb16: u64,
-    pub dsp: u64,
 }
 
 /// The resources of a configuration without synthesis: straight lines in
@@ -392,6 +324,7 @@ pub fn report(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::fpga::parts::XC6SLX45;
 
     #[test]
     fn stat_totals_are_read_from_the_hierarchy_section() {

@@ -7,7 +7,8 @@
 
 use crate::base::ports::{camera_inputs, clock_port, ports, ClockKind, Source};
 use crate::boards::board::Board;
-use crate::verilog::xclk;
+use crate::fpga::clocks;
+use crate::fpga::parts::device_flag;
 use perch_hdl::Params;
 
 /// Every file of the flow besides the Verilog: (name, contents).
@@ -16,20 +17,6 @@ pub fn files(params: &Params, board: &Board) -> Vec<(&'static str, String)> {
         ("perch_top.lpf", lpf(params, board)),
         ("build_trellis.sh", build_script(params, board)),
     ]
-}
-
-/// nextpnr-ecp5's device flag for a part (`LFE5U-85F` → `--85k`).
-pub fn device_flag(part: &str) -> Option<&'static str> {
-    match part.to_ascii_uppercase().as_str() {
-        "LFE5U-12F" => Some("--12k"),
-        "LFE5U-25F" => Some("--25k"),
-        "LFE5U-45F" => Some("--45k"),
-        "LFE5U-85F" => Some("--85k"),
-        "LFE5UM-25F" => Some("--um-25k"),
-        "LFE5UM-45F" => Some("--um-45k"),
-        "LFE5UM-85F" => Some("--um-85k"),
-        _ => None,
-    }
 }
 
 /// An LPF name for a board port bit: `cam_data<3>` → `cam_data[3]`.
@@ -185,12 +172,12 @@ pub fn lpf(params: &Params, board: &Board) -> String {
         );
     }
     if let Ok(plan) = board.clock_plan(params) {
-        let input = xclk::input_hz(plan, params.clock.system_hz);
+        let input = clocks::input_hz(plan, params.clock.system_hz);
         out += &format!(
             "# The system clock ({:.3} MHz) and cam_xclk ({:.3} MHz) come from the EHXPLLL in\n\
              # perch_xclk; nextpnr derives their constraints from the oscillator's.\n",
             params.clock.system_hz as f64 / 1e6,
-            xclk::plan_hz(plan, input) / 1e6
+            clocks::plan_hz(plan, input) / 1e6
         );
     }
     if let Some(c) = board.camera_input {
@@ -220,7 +207,7 @@ pub fn lpf(params: &Params, board: &Board) -> String {
 /// `perch build --target-mhz`: refused unless the PLL could make the
 /// system clock at that frequency (the reason names both values).
 pub fn check_target(target_mhz: f64) -> Result<(), String> {
-    let range = xclk::PLL_OUTPUT_HZ;
+    let range = clocks::PLL_OUTPUT_HZ;
     let mhz = |hz: u64| hz as f64 / 1e6;
     if (mhz(*range.start())..=mhz(*range.end())).contains(&target_mhz) {
         return Ok(());

@@ -5,7 +5,7 @@
 //! models).
 
 use crate::base::tools::{self, Tool};
-use crate::boards::board::Family;
+use crate::fpga::family::Family;
 use anyhow::{bail, Context, Result};
 use std::path::{Path, PathBuf};
 use std::time::Duration;

@@ -17,8 +17,9 @@
 use crate::base::config::Config;
 use crate::boards::board::BoardSource;
 use crate::boards::design::BoardDesign;
+use crate::fpga::clocks;
 use crate::verify::testbench::TopClock;
-use crate::verilog::{self, xclk};
+use crate::verilog;
 use anyhow::{Context, Result};
 use perch_hdl::Params;
 
@@ -68,7 +69,7 @@ impl SimTop {
                  configuration's own clock, with no board)"
             )
         })?;
-        let clock = if xclk::makes_system_clock_plan(design.plan) {
+        let clock = if clocks::makes_system_clock_plan(design.plan) {
             let osc = design
                 .board
                 .input_hz(&design.params)

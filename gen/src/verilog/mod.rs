@@ -10,6 +10,7 @@ pub mod wrapper;
 pub use wrapper::{SYSTEM_CLOCK_NET, XCLK_INSTANCE};
 pub mod xclk;
 
+use crate::fpga::clocks;
 use perch_hdl::top::PerchTop;
 use perch_hdl::Params;
 use reader::{declaration, dff_initial_value, instance, is_dff, Kind, Module};
@@ -214,11 +215,11 @@ pub fn emit(params: &Params) -> String {
 
 /// XCLK on the default board's family: a DCM_SP at the ratio every valid
 /// configuration has.
-pub fn default_xclk(params: &Params) -> xclk::XclkPlan {
+pub fn default_xclk(params: &Params) -> clocks::XclkPlan {
     let (multiply, divide) =
-        xclk::dcm_ratio(params.clock.system_hz as u64, params.camera.xclk_hz as u64)
+        clocks::dcm_ratio(params.clock.system_hz as u64, params.camera.xclk_hz as u64)
             .expect("Params::validate checks the XCLK ratio");
-    xclk::XclkPlan::Dcm { multiply, divide }
+    clocks::XclkPlan::Dcm { multiply, divide }
 }
 
 /// `emit`, with the statements the width rewriter left as they were.
@@ -227,7 +228,7 @@ pub fn emit_checked(params: &Params) -> Emitted {
 }
 
 /// `emit_checked` with XCLK made as `plan` says (the board's family).
-pub fn emit_with(params: &Params, plan: xclk::XclkPlan) -> Emitted {
+pub fn emit_with(params: &Params, plan: clocks::XclkPlan) -> Emitted {
     let mut uut = PerchTop::new(params);
     uut.connect_all();
     let netlist = generate_verilog(&uut);
@@ -262,7 +263,7 @@ pub fn emit_with(params: &Params, plan: xclk::XclkPlan) -> Emitted {
     out.push('\n');
     out.push_str(&xclk::module(
         plan,
-        xclk::input_hz(plan, params.clock.system_hz),
+        clocks::input_hz(plan, params.clock.system_hz),
     ));
     for m in &modules {
         out.push('\n');

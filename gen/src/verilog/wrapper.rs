@@ -6,8 +6,8 @@
 //! on ECP5 the system clock too (`sys_clk`; the core is held in reset
 //! until the PLL locks).
 
-use super::xclk::{makes_system_clock_plan, XclkPlan};
 use crate::base::ports::{clock_port, ports, ClockKind, Dir, Group, Port, Source};
+use crate::fpga::clocks::{makes_system_clock_plan, XclkPlan};
 use perch_hdl::Params;
 
 /// The instance name of the core inside `perch_top` (hierarchical paths start here).

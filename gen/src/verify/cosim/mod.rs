@@ -10,9 +10,7 @@
 mod rust_hdl;
 pub mod verilog_sim;
 
-pub use verilog_sim::{
-    build, build_and_run, make_testbench, run_limit, MODELS_FILE, VERILATOR_FLAGS,
-};
+pub use verilog_sim::{build, build_and_run, make_testbench, run_limit, VERILATOR_FLAGS};
 
 use crate::verify::sim_top::SimTop;
 use crate::verify::testbench::{TbReport, Verdict};

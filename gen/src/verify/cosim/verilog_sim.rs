@@ -3,10 +3,12 @@
 //! a testbench for a simulator, and the limits a run may take.
 
 use super::{Simulator, Stimulus, Verdicts};
+use crate::base::files::write_files;
 use crate::base::tools::{self, Finished, Tool};
 use crate::verify::sim_top::SimTop;
 use crate::verify::testbench::{self, judged_frame, parse_output, Testbench, TopClock};
 use crate::verilog;
+use crate::verilog::xclk::MODELS_FILE;
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use perch_hdl::Params;
@@ -16,9 +18,6 @@ use perch_sim::stimulus::{delivered, Camera, CameraTiming, RcScenario, Receiver}
 use perch_sim::Frame;
 use std::path::Path;
 use std::time::Duration;
-
-/// The simulation models of the Xilinx clock primitives, next to perch_top.v.
-pub const MODELS_FILE: &str = "perch_models.v";
 
 /// How long building a testbench may take (Verilator compiles C++).
 const BUILD_LIMIT: Duration = Duration::from_secs(1200);
@@ -316,7 +315,7 @@ pub(super) fn write_testbench(
     let names: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();
     let core = crate::flows::fusesoc::testbench_core(&names);
     files.push((crate::flows::fusesoc::CORE_FILE.to_string(), core));
-    crate::boards::design::write_files(out, &files, "perch testbench")
+    write_files(out, &files, "perch testbench")
         .with_context(|| format!("writing the testbench to {}", out.display()))?;
     eprintln!(
         "run it: cd {} && fusesoc --cores-root . run --target sim perch:perch:perch_top\n\
