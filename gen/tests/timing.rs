@@ -5,7 +5,7 @@
 
 mod common;
 use common::{perch, text};
-use perch::flows::block_timing::BLOCKS;
+use perch::flows::trellis::blocks::BLOCKS;
 
 /// Blocks that do not yet close alone at the margin, each with the Fmax it
 /// reached when this list was written (the best of seeds 1 and 2): none

@@ -5,6 +5,8 @@
 //! come from the library's own lists, not from copies.
 
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+use perch::commands::build::BuildOptions;
+use perch::flows::trellis::run::RunOptions;
 use perch::verify::cosim::{SimRun, Simulator, Stream};
 use perch_sim::stimulus::{Camera, RcScenario};
 use std::path::PathBuf;
@@ -24,6 +26,41 @@ pub fn choices<T: Copy + Send + Sync + 'static>(
             .find(|&&v| name(v) == s)
             .expect("clap accepts only the listed names")
     })
+}
+
+/// What `perch build` was asked.
+#[derive(Debug, Clone, clap::Args)]
+pub struct BuildArgs {
+    /// Where the generated files, the tools' logs, the bitstream and the
+    /// summary go (default: build/BOARD).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// nextpnr's placer seed (results vary with it and with nextpnr's version).
+    #[arg(long, default_value_t = perch::flows::trellis::DEFAULT_SEED)]
+    pub seed: u64,
+    /// Judge the system clock at this frequency instead of the
+    /// configuration's (MHz; the open ECP5 flow): nextpnr is given it as the
+    /// constraint of the PLL's output, which still makes the configured
+    /// clock, so the bitstream is unchanged. To find the margin, or to see
+    /// a failing path named.
+    #[arg(long, value_name = "MHZ")]
+    pub target_mhz: Option<f64>,
+    /// Worker threads for nextpnr.
+    #[arg(long, default_value_t = 2)]
+    pub threads: u32,
+}
+
+impl BuildArgs {
+    pub fn options(&self) -> BuildOptions {
+        BuildOptions {
+            out: self.out.clone(),
+            run: RunOptions {
+                seed: self.seed,
+                threads: self.threads,
+            },
+            target_mhz: self.target_mhz,
+        }
+    }
 }
 
 /// The stream `perch sim` and `perch testbench` drive: the camera, the

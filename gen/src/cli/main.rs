@@ -95,7 +95,7 @@ enum Command {
         #[command(flatten)]
         board: BoardArgs,
         #[command(flatten)]
-        args: perch::flows::build::BuildArgs,
+        args: args::BuildArgs,
     },
     /// Place and route each block whose paths have set the system clock
     /// alone with the open ECP5 flow, at the chip's clocks with 15 % margin,
@@ -248,9 +248,12 @@ fn run(cli: Cli) -> Result<bool> {
             &out,
             flow,
         ),
-        Command::Build { board, args } => {
-            perch::flows::build::build(&config::load(cfg)?, &board.source(), &board.board, &args)
-        }
+        Command::Build { board, args } => perch::commands::build::build(
+            &config::load(cfg)?,
+            &board.source(),
+            &board.board,
+            &args.options(),
+        ),
         Command::Timing {
             board,
             boards,
@@ -264,14 +267,14 @@ fn run(cli: Cli) -> Result<bool> {
                 user_dir: boards.as_deref(),
             };
             let board = source.load(&board)?;
-            let request = perch::flows::block_timing::Request {
+            let request = perch::flows::trellis::blocks::Request {
                 board: &board,
                 out: &out,
                 only: &blocks,
                 seeds,
                 module: verilog.as_deref().zip(module.as_deref()),
             };
-            perch::flows::block_timing::run(&load_params(cfg)?, &request)
+            perch::flows::trellis::blocks::run(&load_params(cfg)?, &request)
         }
         Command::Report { board } => {
             report::report(&config::load(cfg)?, &board.source(), &board.board)

@@ -1,15 +1,14 @@
 //! The vendor flows, one module each, each writing all of its files
 //! (constraints included) for a board of its family.
 
-pub mod block_timing;
-pub mod build;
 pub mod fusesoc;
 pub mod ise;
 pub mod lut_levels;
 pub mod project;
 pub mod resources;
+pub mod summary;
 pub mod trellis;
-pub mod vendor_reports;
+pub mod vendor;
 pub mod vivado;
 
 use crate::boards::board::Board;

@@ -14,6 +14,9 @@ use std::time::Duration;
 /// `verilog::ramb16bwer`).
 pub const RAMB8BWER_MODEL: &str = include_str!("../verilog/ramb8bwer.v");
 
+/// How long `yosys-config` may take to answer.
+const CONFIG_LIMIT: Duration = Duration::from_secs(60);
+
 /// How long synthesis may take (the full chip takes minutes).
 const SYNTH_LIMIT: Duration = Duration::from_secs(3600);
 
@@ -35,12 +38,15 @@ pub fn synthesize(verilog: &str, top: &str) -> Result<String> {
 
 /// yosys's simulation models of the Xilinx primitives (`cells_sim.v`).
 pub fn cells_sim() -> Result<PathBuf> {
-    let share = std::process::Command::new("yosys-config")
-        .arg("--datdir")
-        .output()
-        .ok()
-        .filter(|o| o.status.success())
-        .map(|o| PathBuf::from(String::from_utf8_lossy(&o.stdout).trim()));
+    let share = tools::run(
+        Tool::YosysConfig,
+        &["--datdir"],
+        Path::new("."),
+        CONFIG_LIMIT,
+    )
+    .ok()
+    .filter(|o| o.success())
+    .map(|o| PathBuf::from(o.stdout.trim()));
     let candidates = share
         .into_iter()
         .chain(["/usr/share/yosys", "/usr/local/share/yosys"].map(PathBuf::from));

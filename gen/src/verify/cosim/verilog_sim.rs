@@ -86,7 +86,7 @@ pub fn build(
                         "sim_main",
                     ])
                     .collect(),
-                std::process::Command::new(dir.join("obj_dir").join("sim_main")),
+                tools::built(&dir.join("obj_dir").join("sim_main")),
                 "the Verilator simulation".into(),
             ),
             Simulator::Icarus => {

@@ -7,8 +7,10 @@
 //! (no neighbours, short routes): the margin stands for that, and the whole
 //! chip's figure stays `perch build`'s.
 
+use super::report::parse_nextpnr_report;
+use crate::base::tools::{open_tool, run_open_tool, succeeded};
 use crate::boards::board::Board;
-use crate::flows::build::{self, ClockTiming, CriticalPath, Use};
+use crate::flows::summary::{ClockTiming, CriticalPath, Use};
 use crate::fpga::parts::device_flag;
 use crate::verilog::paths::Netlist;
 use anyhow::{anyhow, bail, Context, Result};
@@ -221,7 +223,7 @@ fn place(
         .with_context(|| format!("placing and routing {name} ({module}), seed {seed}"))?;
     let text = std::fs::read_to_string(dir.join(&report))
         .with_context(|| format!("nextpnr wrote no report for {module}"))?;
-    let (utilisation, clocks, paths) = build::parse_nextpnr_report(&text)?;
+    let (utilisation, clocks, paths) = parse_nextpnr_report(&text)?;
     if clocks.is_empty() {
         bail!("{name} ({module}): nextpnr timed no clock: the block has no path between registers to check");
     }
@@ -242,9 +244,9 @@ fn place(
 
 /// Run an open ECP5 tool (native, else YoWASP's) in `dir`.
 fn run_tool(dir: &Path, native: &str, args: &[&str]) -> Result<()> {
-    let program = build::open_tool(native)?;
-    let done = build::run_open_tool(dir, &program, args, STEP_LIMIT)?;
-    build::succeeded(&program, &done)
+    let program = open_tool(native)?;
+    let done = run_open_tool(dir, &program, args, STEP_LIMIT)?;
+    succeeded(&program, &done)
 }
 
 /// Each of `BLOCKS` of the chip `params` describes, in `dir`, in order.

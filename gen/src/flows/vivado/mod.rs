@@ -2,6 +2,8 @@
 //! synthesize, optimize, place, route, reports, bitstream) and a shell
 //! wrapper that finds Vivado.
 
+pub mod report;
+
 use crate::base::ports::{camera_inputs, clock_port, ports, ClockKind, Source};
 use crate::base::tools::vendor_tool_lookup;
 use crate::boards::board::Board;

@@ -2,6 +2,8 @@
 //! ngdbuild → map → par → trce → bitgen) and an xtclsh script for users who
 //! prefer a .xise project.
 
+pub mod report;
+
 use crate::base::ports::{camera_inputs, clock_port, ports, ClockKind, Source};
 use crate::base::tools::vendor_tool_lookup;
 use crate::boards::board::Board;
