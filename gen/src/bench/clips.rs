@@ -2,14 +2,12 @@
 //! `perch detect --video` and `--overlay-video`, `perch sim --video`,
 //! `perch fly --video`.
 
-use crate::bench::golden::{detection_json, detection_line, DetectOutputs};
 use anyhow::{Context, Result};
 use perch_hdl::Params;
 use perch_sim::fly::{LoopChip, PinEvent};
-use perch_sim::model::{overlay, Detector, Mode, Step};
-use perch_sim::video::{header_for, read_clip, Chroma, ClipReader, ClipWriter};
+use perch_sim::model::{overlay, Detector, Step};
+use perch_sim::video::{header_for, read_clip, Chroma, ClipWriter};
 use perch_sim::Frame;
-use serde_json::json;
 use std::fs::File;
 use std::io::BufWriter;
 use std::ops::Range;
@@ -48,51 +46,6 @@ impl OverlayClip {
         eprintln!("perch: wrote {}", self.path.display());
         Ok(())
     }
-}
-
-/// `perch detect --video`: the clip's frames in order (as `--sequence`), a
-/// line each with its frame number. A clip cut short gives its whole
-/// frames' lines, then the error (`Ok(false)`, exit 1).
-pub fn detect_video(params: &Params, mode: Mode, out: &DetectOutputs, clip: &Path) -> Result<bool> {
-    if out.overlay_dir.is_some() {
-        anyhow::bail!("--overlay DIR writes one image per file: with --video use --overlay-video");
-    }
-    let mut reader = ClipReader::open(clip, params).map_err(|e| anyhow::anyhow!("{e}"))?;
-    let mut video = match &out.overlay_video {
-        Some(path) => Some(OverlayClip::create(params, path, reader.header.rate)?),
-        None => None,
-    };
-    let file = clip.display().to_string();
-    let mut detector = Detector::new(params, mode);
-    let mut whole = true;
-    while let Some(frame) = reader.next_frame() {
-        let frame = match frame {
-            Ok(f) => f,
-            Err(e) => {
-                eprintln!("perch: error: {e}");
-                whole = false;
-                break;
-            }
-        };
-        let k = reader.frames - 1;
-        let step = detector.step(&frame);
-        if out.json {
-            let source = json!({ "file": file, "frame": k });
-            println!("{}", detection_json(params, source, &step));
-        } else {
-            println!(
-                "{}",
-                detection_line(params, &format!("{file} frame {k}"), &step)
-            );
-        }
-        if let Some(v) = video.as_mut() {
-            v.push(params, &frame, &step)?;
-        }
-    }
-    if let Some(v) = video {
-        v.finish()?;
-    }
-    Ok(whole)
 }
 
 /// A clip's frames `range` for `perch sim`, each named `CLIP#k`.

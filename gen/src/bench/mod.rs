@@ -3,6 +3,6 @@
 
 pub mod accuracy;
 pub mod clips;
-pub mod golden;
 pub mod plot;
+pub mod record;
 pub mod telemetry;

@@ -6,8 +6,14 @@
 
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use perch::commands::build::BuildOptions;
+use perch::commands::detect::{DetectOptions, DetectOutputs, Input};
+use perch::commands::fly::{Chip, FlyOptions};
+use perch::commands::prove::ProveOptions;
+use perch::commands::sim::Frames;
+use perch::commands::telemetry::{Source, TelemetryOptions};
 use perch::flows::trellis::run::RunOptions;
 use perch::verify::cosim::{SimRun, Simulator, Stream};
+use perch_sim::model::Mode;
 use perch_sim::stimulus::{Camera, RcScenario};
 use std::path::PathBuf;
 
@@ -59,6 +65,88 @@ impl BuildArgs {
                 threads: self.threads,
             },
             target_mhz: self.target_mhz,
+        }
+    }
+}
+
+/// What `perch fly` runs.
+#[derive(Clone, Debug, clap::Args)]
+pub struct FlyArgs {
+    /// align, gain-sweep, wind, swinging-bar or lost-bar.
+    #[arg(long, default_value = "align")]
+    pub scenario: String,
+    /// The chip in the loop: the golden model, or the emitted Verilog in Verilator.
+    #[arg(long, value_enum, default_value = "model")]
+    pub chip: ChipArg,
+    #[arg(long, default_value_t = 8.0)]
+    pub seconds: f64,
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// The plant (airframe, flight controller, camera lens, bar) as TOML;
+    /// every key optional, the defaults in the README.
+    #[arg(long, value_name = "FILE")]
+    pub plant: Option<PathBuf>,
+    /// The operator releases the trigger (back to manual yaw) at this time, s.
+    #[arg(long, value_name = "S")]
+    pub release_at: Option<f64>,
+    /// One row per camera frame: t_s,error_deg,found,detected_deg,pulse_us,mode,yaw_rate_dps,gain.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// The error against time as a PNG (one line per gain, the manual span shaded).
+    #[arg(long, value_name = "FILE.png")]
+    pub plot: Option<PathBuf>,
+    /// The camera's view of the flight with the Fig. 3B overlay, as the
+    /// paper's grabber recorded it: a YUV4MPEG2 clip (4:4:4), a frame per camera frame.
+    #[arg(long, value_name = "OUT.y4m")]
+    pub video: Option<PathBuf>,
+}
+
+/// The chip `perch fly` flies with.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum ChipArg {
+    Model,
+    Verilator,
+}
+
+impl FlyArgs {
+    pub fn options(self) -> FlyOptions {
+        FlyOptions {
+            scenario: self.scenario,
+            chip: match self.chip {
+                ChipArg::Model => Chip::Model,
+                ChipArg::Verilator => Chip::Verilator,
+            },
+            seconds: self.seconds,
+            seed: self.seed,
+            plant: self.plant,
+            release_at: self.release_at,
+            csv: self.csv,
+            plot: self.plot,
+            video: self.video,
+        }
+    }
+}
+
+#[derive(Clone, Debug, clap::Args)]
+pub struct ProveArgs {
+    /// The deepest induction tried (clocks).
+    #[arg(long, default_value_t = 6)]
+    pub depth: usize,
+    /// How far from power-up (clocks) bmc3 looks for a trace when the
+    /// induction does not close.
+    #[arg(long, default_value_t = 200)]
+    pub search: usize,
+    /// Where counterexample traces (AIGER witnesses, with their maps) are written.
+    #[arg(long, default_value = "perch-prove")]
+    pub out: PathBuf,
+}
+
+impl ProveArgs {
+    pub fn options(&self) -> ProveOptions {
+        ProveOptions {
+            depth: self.depth,
+            search: self.search,
+            out: self.out.clone(),
         }
     }
 }
@@ -166,33 +254,20 @@ pub struct TelemetryArgs {
 }
 
 impl TelemetryArgs {
-    pub fn run(self, params: &perch_hdl::Params) -> anyhow::Result<bool> {
-        match (self.port, self.input) {
-            (Some(port), _) => perch::bench::telemetry::live::run(
-                params,
-                &perch::bench::telemetry::live::LiveOptions {
-                    port,
-                    baud: self.baud,
-                    log: self.log,
-                },
-            ),
-            (None, Some(input)) if self.plot.is_some() || self.replay.is_some() => {
-                use perch::bench::telemetry::replay;
-                // The log read once, for the plot and the replay alike.
-                let records = replay::load_log(params, &input)?;
-                let mut ok = true;
-                if let Some(out) = &self.plot {
-                    let title = format!("perch telemetry: {}", input.display());
-                    perch::bench::plot::telemetry_plot(&records, &title, out)?;
-                    eprintln!("perch telemetry: wrote {}", out.display());
-                }
-                if let Some(clip) = &self.replay {
-                    ok = replay::run_replay(params, &records, clip)?;
-                }
-                Ok(ok)
-            }
-            (None, Some(input)) => perch::bench::telemetry::decode_file(params, &input),
+    pub fn options(self) -> TelemetryOptions {
+        let source = match (self.port, self.input) {
+            (Some(port), _) => Source::Port {
+                port,
+                baud: self.baud,
+                log: self.log,
+            },
+            (None, Some(input)) => Source::Capture(input),
             (None, None) => unreachable!("clap requires FILE or --port"),
+        };
+        TelemetryOptions {
+            source,
+            plot: self.plot,
+            replay: self.replay,
         }
     }
 }
@@ -216,17 +291,10 @@ pub struct FramesArgs {
 }
 
 impl FramesArgs {
-    /// The frames and their names (a clip's frame k is `CLIP#k`).
-    pub fn load(
-        &self,
-        params: &perch_hdl::Params,
-    ) -> anyhow::Result<(Vec<PathBuf>, Vec<perch_sim::Frame>)> {
+    pub fn source(&self) -> Frames {
         match &self.video {
-            Some(clip) => perch::bench::clips::clip_frames(params, clip, self.frames.clone()),
-            None => Ok((
-                self.images.clone(),
-                perch::bench::golden::load_frames(params, &self.images)?,
-            )),
+            Some(clip) => Frames::Clip(clip.clone(), self.frames.clone()),
+            None => Frames::Images(self.images.clone()),
         }
     }
 }
@@ -258,21 +326,25 @@ pub struct DetectArgs {
 }
 
 impl DetectArgs {
-    pub fn run(self, params: &perch_hdl::Params) -> anyhow::Result<bool> {
-        use perch_sim::model::Mode;
-        let mode = if self.no_split {
-            Mode::Whole
-        } else {
-            Mode::Split
-        };
-        let out = perch::bench::golden::DetectOutputs {
-            overlay_dir: self.overlay,
-            overlay_video: self.overlay_video,
-            json: self.json,
-        };
-        match &self.video {
-            Some(clip) => perch::bench::clips::detect_video(params, mode, &out, clip),
-            None => perch::bench::golden::detect(params, mode, &out, self.sequence, &self.images),
+    pub fn options(self) -> DetectOptions {
+        DetectOptions {
+            mode: if self.no_split {
+                Mode::Whole
+            } else {
+                Mode::Split
+            },
+            out: DetectOutputs {
+                overlay_dir: self.overlay,
+                overlay_video: self.overlay_video,
+                json: self.json,
+            },
+            input: match self.video {
+                Some(clip) => Input::Clip(clip),
+                None => Input::Images {
+                    images: self.images,
+                    sequence: self.sequence,
+                },
+            },
         }
     }
 }

@@ -5,11 +5,12 @@ mod args;
 use anyhow::Result;
 use clap::{Parser, Subcommand};
 use perch::base::config::{self, load_params};
-use perch::bench::golden;
+use perch::bench::record::load_frames;
 use perch::boards::board::BoardSource;
-use perch::flows::resources as report;
+use perch::commands;
+use perch::commands::accuracy::Scenes;
 use perch::flows::Flow;
-use perch::verify::cosim;
+use perch_sim::accuracy::JUDGING_SEEDS;
 use perch_sim::scene::SceneKind;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -141,7 +142,7 @@ enum Command {
     /// votes in their bank's cells); refute one with a trace from ABC.
     Prove {
         #[command(flatten)]
-        args: perch::verify::prove::ProveArgs,
+        args: args::ProveArgs,
         #[command(flatten)]
         board: SimBoardArgs,
     },
@@ -211,7 +212,7 @@ enum Command {
     /// chip (scenarios: align, gain-sweep, wind, swinging-bar, lost-bar).
     Fly {
         #[command(flatten)]
-        options: golden::FlyOptions,
+        options: args::FlyArgs,
         /// With --chip verilator.
         #[command(flatten)]
         board: SimBoardArgs,
@@ -241,14 +242,14 @@ enum Command {
 fn run(cli: Cli) -> Result<bool> {
     let cfg = cli.config.as_deref();
     match cli.command {
-        Command::Gen { board, out, flow } => perch::flows::project::gen(
+        Command::Gen { board, out, flow } => commands::gen::run(
             &config::load(cfg)?,
             &board.source(),
             &board.board,
             &out,
             flow,
         ),
-        Command::Build { board, args } => perch::commands::build::build(
+        Command::Build { board, args } => commands::build::build(
             &config::load(cfg)?,
             &board.source(),
             &board.board,
@@ -267,21 +268,21 @@ fn run(cli: Cli) -> Result<bool> {
                 user_dir: boards.as_deref(),
             };
             let board = source.load(&board)?;
-            let request = perch::flows::trellis::blocks::Request {
+            let request = commands::timing::Request {
                 board: &board,
                 out: &out,
                 only: &blocks,
                 seeds,
                 module: verilog.as_deref().zip(module.as_deref()),
             };
-            perch::flows::trellis::blocks::run(&load_params(cfg)?, &request)
+            commands::timing::run(&load_params(cfg)?, &request)
         }
         Command::Report { board } => {
-            report::report(&config::load(cfg)?, &board.source(), &board.board)
+            commands::report::report(&config::load(cfg)?, &board.source(), &board.board)
         }
         Command::Prove { args, board } => {
             let config = config::load(cfg)?;
-            perch::verify::prove::run(&board.choice(&config).top(&config.params)?, &args)
+            commands::prove::run(&board.choice(&config).top(&config.params)?, &args.options())
         }
         Command::Sim {
             options,
@@ -290,8 +291,7 @@ fn run(cli: Cli) -> Result<bool> {
         } => {
             let config = config::load(cfg)?;
             let top = board.choice(&config).top(&config.params)?;
-            let (names, frames) = frames.load(&top.params)?;
-            cosim::sim(&top, &names, &frames, &options.run())
+            commands::sim::run(&top, &frames.source(), &options.run())
         }
         Command::Testbench {
             images,
@@ -301,20 +301,15 @@ fn run(cli: Cli) -> Result<bool> {
         } => {
             let config = config::load(cfg)?;
             let top = board.choice(&config).top(&config.params)?;
-            let frames = golden::load_frames(&top.params, &images)?;
-            cosim::write_testbench(&top, &frames, &stream.stream(), &out)?;
+            let frames = load_frames(&top.params, &images)?;
+            commands::testbench::write_testbench(&top, &frames, &stream.stream(), &out)?;
             Ok(true)
         }
         Command::Config { markdown } => {
-            let params = load_params(cfg)?;
-            if markdown {
-                print!("{}", perch::commands::params_doc::markdown(&params));
-            } else {
-                print!("{}", params.to_toml());
-            }
+            print!("{}", commands::config::text(&load_params(cfg)?, markdown));
             Ok(true)
         }
-        Command::Detect { args } => args.run(&load_params(cfg)?),
+        Command::Detect { args } => commands::detect::run(&load_params(cfg)?, &args.options()),
         Command::Accuracy {
             per_kind,
             judging,
@@ -323,37 +318,31 @@ fn run(cli: Cli) -> Result<bool> {
             verdicts,
             merge,
         } => {
-            let params = load_params(cfg)?;
-            if !merge.is_empty() {
-                print!(
-                    "{}",
-                    perch::bench::accuracy::report(&perch::bench::accuracy::merge(&merge)?)
-                );
+            let scenes = if !merge.is_empty() {
+                Scenes::Merged(merge)
             } else if let Some(dir) = rendered {
-                let v = perch::bench::accuracy::judge_dir(&params, &dir, shard)?;
-                if let Some(path) = verdicts {
-                    perch::bench::accuracy::write_verdicts(&path, &v)?;
+                Scenes::Rendered {
+                    dir,
+                    shard,
+                    verdicts,
                 }
-                print!("{}", perch::bench::accuracy::report(&v));
             } else {
-                let first = if judging {
-                    perch_sim::accuracy::JUDGING_SEEDS
-                } else {
-                    0
-                };
-                let seeds = first..first + per_kind as u64;
-                print!("{}", golden::accuracy_table(&params, seeds));
-            }
+                let first = if judging { JUDGING_SEEDS } else { 0 };
+                Scenes::Painted(first..first + per_kind as u64)
+            };
+            commands::accuracy::run(&load_params(cfg)?, &scenes)?;
             Ok(true)
         }
         Command::Fly { options, board } => {
             let config = config::load(cfg)?;
-            golden::fly(&config.params, &options, &board.choice(&config))?;
+            commands::fly::fly(&config.params, &options.options(), &board.choice(&config))?;
             Ok(true)
         }
-        Command::Telemetry { source } => source.run(&load_params(cfg)?),
+        Command::Telemetry { source } => {
+            commands::telemetry::run(&load_params(cfg)?, source.options())
+        }
         Command::Scene { kind, seed, out } => {
-            golden::scene(&load_params(cfg)?, kind, seed, &out)?;
+            commands::scene::scene(&load_params(cfg)?, kind, seed, &out)?;
             Ok(true)
         }
     }

@@ -1,4 +1,15 @@
 //! One file per subcommand; only the binary calls them.
 
+pub mod accuracy;
 pub mod build;
-pub mod params_doc;
+pub mod config;
+pub mod detect;
+pub mod fly;
+pub mod gen;
+pub mod prove;
+pub mod report;
+pub mod scene;
+pub mod sim;
+pub mod telemetry;
+pub mod testbench;
+pub mod timing;

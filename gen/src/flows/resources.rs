@@ -286,41 +286,6 @@ pub fn table(r: &Resources, cap: &Capacity) -> String {
     out
 }
 
-/// `perch report`: synthesize the board's design and print the table;
-/// `Ok(false)` when it does not fit with the margins.
-pub fn report(
-    config: &crate::base::config::Config,
-    boards: &crate::boards::board::BoardSource,
-    board_name: &str,
-) -> Result<bool> {
-    let design = crate::boards::design::BoardDesign::resolve(config, boards, board_name)?;
-    let (params, cap) = (&design.params, &design.capacity);
-    let dir = tempfile::tempdir()?;
-    let file = dir.path().join("perch_top.v");
-    std::fs::write(&file, &design.emitted.text)?;
-    let (res, _) = synthesize(&file, cap)?;
-    print!("{}", table(&res, cap));
-    let est = estimate_for(params, cap);
-    println!(
-        "The estimate `perch gen` checks: {} LUTs, {} flip-flops, {} 18 Kb RAMs.",
-        est.luts, est.ffs, est.ramb16
-    );
-    let problems = res.fit_problems(cap);
-    if problems.is_empty() {
-        println!(
-            "fits the {} with at least 20 % of LUTs and flip-flops free",
-            cap.device
-        );
-    } else {
-        println!(
-            "does NOT fit the {} with the required margins:\n  {}",
-            cap.device,
-            problems.join("\n  ")
-        );
-    }
-    Ok(problems.is_empty())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -559,36 +559,6 @@ pub fn check(
 }
 
 /// `perch prove`'s options.
-#[derive(Clone, Debug, clap::Args)]
-pub struct ProveArgs {
-    /// The deepest induction tried (clocks).
-    #[arg(long, default_value_t = 6)]
-    pub depth: usize,
-    /// How far from power-up (clocks) bmc3 looks for a trace when the
-    /// induction does not close.
-    #[arg(long, default_value_t = 200)]
-    pub search: usize,
-    /// Where counterexample traces (AIGER witnesses, with their maps) are written.
-    #[arg(long, default_value = "perch-prove")]
-    pub out: PathBuf,
-}
-
-/// Prove the emitted Verilog's properties; print a verdict per property.
-/// `Ok(false)` when one is not proved.
-pub fn run(top: &crate::verify::sim_top::SimTop, args: &ProveArgs) -> Result<bool> {
-    if args.depth == 0 || args.search == 0 {
-        bail!("--depth and --search must be at least 1");
-    }
-    let results = prove(
-        &top.params,
-        &top.verilog,
-        args.depth,
-        args.search,
-        &args.out,
-    )?;
-    Ok(report(&results))
-}
-
 /// Print the verdicts; true when all are proved.
 pub fn report(results: &[(Property, Outcome)]) -> bool {
     for (prop, o) in results {

@@ -5,7 +5,7 @@
 pub mod live;
 pub mod replay;
 
-use crate::bench::golden::{merged, result_json};
+use crate::bench::record::{merged, result_json};
 use anyhow::{Context, Result};
 use perch_hdl::telemetry::{FLAG_CAMERA_ERROR, FLAG_CROWDED, FLAG_DROPPED, FLAG_UNTRUSTED};
 use perch_hdl::Params;

@@ -3,7 +3,7 @@
 //! (`--replay CLIP.y4m`), frame for frame, the first disagreement named.
 
 use super::{record_json, skipped};
-use crate::bench::golden::detection_json;
+use crate::bench::record::detection_json;
 use anyhow::{Context, Result};
 use perch_hdl::Params;
 use perch_sim::model::{Detector, Mode};

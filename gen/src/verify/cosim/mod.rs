@@ -265,9 +265,3 @@ fn fault_verdict(
         Effect::Reset => "frame aborted, the chip back to its power-up state",
     })
 }
-
-/// `perch testbench`: perch_top.v, perch_tb.v and the $readmemh files in `out`.
-pub fn write_testbench(top: &SimTop, frames: &[Frame], stream: &Stream, out: &Path) -> Result<()> {
-    let plan = stream.plan(&top.params, frames.len())?;
-    verilog_sim::write_testbench(top, frames, stream.camera, stream.rc, &plan, out)
-}

@@ -3,11 +3,8 @@
 //! a testbench for a simulator, and the limits a run may take.
 
 use super::{Simulator, Stimulus, Verdicts};
-use crate::base::files::write_files;
 use crate::base::tools::{self, Finished, Tool};
-use crate::verify::sim_top::SimTop;
 use crate::verify::testbench::{self, judged_frame, parse_output, Testbench, TopClock};
-use crate::verilog;
 use crate::verilog::xclk::MODELS_FILE;
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -284,47 +281,4 @@ pub(super) fn run(
         elapsed: run.elapsed,
         build: Some(build),
     })
-}
-
-/// `perch testbench`: perch_top.v, perch_tb.v and the $readmemh files in `out`.
-pub(super) fn write_testbench(
-    top: &SimTop,
-    frames: &[Frame],
-    camera: Camera,
-    rc: RcScenario,
-    plan: &[Option<Fault>],
-    out: &Path,
-) -> Result<()> {
-    let (params, verilog) = (&top.params, top.verilog.clone());
-    let tb = make_testbench(
-        params,
-        testbench::Design::Rtl(&verilog),
-        &top.clock,
-        frames,
-        camera,
-        rc,
-        plan,
-        None,
-        None,
-    )?;
-    let mut files = vec![
-        ("perch_top.v".to_string(), verilog),
-        (MODELS_FILE.to_string(), verilog::xclk::models(true)),
-    ];
-    files.extend(tb.files.iter().cloned());
-    let names: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();
-    let core = crate::flows::fusesoc::testbench_core(&names);
-    files.push((crate::flows::fusesoc::CORE_FILE.to_string(), core));
-    write_files(out, &files, "perch testbench")
-        .with_context(|| format!("writing the testbench to {}", out.display()))?;
-    eprintln!(
-        "run it: cd {} && fusesoc --cores-root . run --target sim perch:perch:perch_top\n\
-         \x20  or: iverilog -g2001 -o tb.vvp perch_tb.v perch_top.v {MODELS_FILE} && vvp -n tb.vvp\n\
-         \x20  or: verilator {} --top-module perch_tb perch_tb.v perch_top.v {MODELS_FILE} && obj_dir/Vperch_tb\n\
-         ({} system clock cycles; it prints PASS or the first mismatch per frame)",
-        out.display(),
-        VERILATOR_FLAGS.join(" "),
-        tb.cycles
-    );
-    Ok(())
 }

@@ -196,3 +196,14 @@ mod tests {
         );
     }
 }
+
+/// `perch config`: the configuration as TOML (the defaults, or the file
+/// after validation), or with `reference` every key, its value, its
+/// meaning and its limits as Markdown (docs/parameters.md).
+pub fn text(params: &Params, reference: bool) -> String {
+    if reference {
+        markdown(params)
+    } else {
+        params.to_toml()
+    }
+}
