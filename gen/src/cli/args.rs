@@ -186,7 +186,9 @@ impl StreamArgs {
 /// How `perch sim` runs.
 #[derive(Clone, Debug, clap::Args)]
 pub struct SimArgs {
-    #[arg(long, value_enum, default_value = "verilator")]
+    /// The simulator.
+    #[arg(long, default_value = "verilator",
+          value_parser = choices(&Simulator::ALL, Simulator::name, Simulator::about))]
     pub simulator: Simulator,
     #[command(flatten)]
     pub stream: StreamArgs,

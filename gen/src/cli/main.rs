@@ -85,8 +85,8 @@ enum Command {
         board: BoardArgs,
         #[arg(long, default_value = "verilog-out")]
         out: PathBuf,
-        /// Vendor flow: `ise` (Spartan-6) or `vivado` (7-series); default: the board's.
-        #[arg(long, value_enum)]
+        /// The toolchain's flow whose files are written; default: the board's.
+        #[arg(long, value_parser = args::choices(&Flow::ALL, Flow::name, Flow::about))]
         flow: Option<Flow>,
     },
     /// Build the bitstream with the board's flow (`perch gen`'s files, then

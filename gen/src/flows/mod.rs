@@ -17,18 +17,30 @@ use crate::fpga::parts::device_flag;
 use anyhow::{bail, Result};
 use perch_hdl::Params;
 
-/// A vendor flow.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+/// A toolchain's flow.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Flow {
-    /// Xilinx ISE 14.7: UCF, XST script, build_ise.sh, xtclsh project script (Spartan-6).
     Ise,
-    /// Vivado: XDC, build_vivado.tcl, build_vivado.sh (7-series).
     Vivado,
-    /// The open ECP5 flow: LPF, build_trellis.sh (yosys, nextpnr-ecp5, ecppack).
     Trellis,
 }
 
 impl Flow {
+    pub const ALL: [Flow; 3] = [Flow::Ise, Flow::Vivado, Flow::Trellis];
+
+    /// What the flow writes and runs (the command line's help).
+    pub fn about(self) -> &'static str {
+        match self {
+            Flow::Ise => {
+                "Xilinx ISE 14.7: UCF, XST script, build_ise.sh, xtclsh project script (Spartan-6)"
+            }
+            Flow::Vivado => "Vivado: XDC, build_vivado.tcl, build_vivado.sh (7-series)",
+            Flow::Trellis => {
+                "the open ECP5 flow: LPF, build_trellis.sh (yosys, nextpnr-ecp5, ecppack)"
+            }
+        }
+    }
+
     /// The flow for a family.
     pub fn of(family: Family) -> Flow {
         match family {

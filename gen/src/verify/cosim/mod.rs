@@ -23,18 +23,29 @@ use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 /// The simulator `perch sim` runs.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Simulator {
-    /// The emitted Verilog in Verilator (default).
     Verilator,
-    /// The emitted Verilog in Icarus Verilog (slow: reduced configurations).
     Icarus,
-    /// The Rust description in rust-hdl's own simulator, for comparison.
-    #[value(name = "rust-hdl")]
     RustHdl,
 }
 
 impl Simulator {
+    pub const ALL: [Simulator; 3] = [Simulator::Verilator, Simulator::Icarus, Simulator::RustHdl];
+
+    /// What it simulates (the command line's help).
+    pub fn about(self) -> &'static str {
+        match self {
+            Simulator::Verilator => "the emitted Verilog in Verilator (default)",
+            Simulator::Icarus => {
+                "the emitted Verilog in Icarus Verilog (slow: reduced configurations)"
+            }
+            Simulator::RustHdl => {
+                "the Rust description in rust-hdl's own simulator, for comparison"
+            }
+        }
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             Simulator::Verilator => "verilator",
