@@ -3,6 +3,7 @@
 //! a pixel buffer and saved with `image`; the font is compiled in
 //! (DejaVu Sans Mono, `gen/assets/`), so no system fonts are needed.
 
+use crate::bench::telemetry::replay;
 use anyhow::{Context, Result};
 use perch_sim::fly::Row;
 use plotters::prelude::*;
@@ -100,7 +101,7 @@ pub fn error_plot(rows: &[Row], title: &str, path: &Path) -> Result<()> {
 /// against the frame from the log's first, the manual-mode spans shaded.
 pub fn telemetry_plot(records: &[serde_json::Value], title: &str, path: &Path) -> Result<()> {
     register_font();
-    let frames = crate::bench::telemetry::replay::frames_from_first(records);
+    let frames = replay::frames_from_first(records);
     let end = frames.last().copied().unwrap_or(0) as f64 + 1.0;
     let pulses: Vec<f64> = records
         .iter()

@@ -6,6 +6,7 @@
 //! (`--boards DIR`, files `NAME.toml` and their pin tables) is searched first.
 
 use crate::base::ports::{clock_port, port_bits, ports, ClockKind, Port};
+use crate::fpga::clocks;
 use crate::fpga::family::Family;
 use crate::fpga::parts::device_flag;
 use anyhow::{bail, Context, Result};
@@ -130,8 +131,8 @@ impl Board {
 
     /// How the family's clock primitive makes XCLK (and on ECP5 the system
     /// clock) for these parameters, or why it cannot.
-    pub fn clock_plan(&self, params: &Params) -> Result<crate::fpga::clocks::XclkPlan, String> {
-        crate::fpga::clocks::plan(
+    pub fn clock_plan(&self, params: &Params) -> Result<clocks::XclkPlan, String> {
+        clocks::plan(
             self.family,
             self.input_hz(params).unwrap_or(params.clock.system_hz),
             params.clock.system_hz,

@@ -5,12 +5,14 @@
 //! come from the library's own lists, not from copies.
 
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+use perch::bench::clips;
 use perch::commands::build::BuildOptions;
 use perch::commands::detect::{DetectOptions, DetectOutputs, Input};
 use perch::commands::fly::{Chip, FlyOptions};
 use perch::commands::prove::ProveOptions;
 use perch::commands::sim::Frames;
 use perch::commands::telemetry::{Source, TelemetryOptions};
+use perch::flows::trellis;
 use perch::flows::trellis::run::RunOptions;
 use perch::verify::cosim::{SimRun, Simulator, Stream};
 use perch_sim::model::Mode;
@@ -42,7 +44,7 @@ pub struct BuildArgs {
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// nextpnr's placer seed (results vary with it and with nextpnr's version).
-    #[arg(long, default_value_t = perch::flows::trellis::DEFAULT_SEED)]
+    #[arg(long, default_value_t = trellis::DEFAULT_SEED)]
     pub seed: u64,
     /// Judge the system clock at this frequency instead of the
     /// configuration's (MHz; the open ECP5 flow): nextpnr is given it as the
@@ -288,7 +290,7 @@ pub struct FramesArgs {
     #[arg(long, value_name = "CLIP.y4m")]
     pub video: Option<PathBuf>,
     /// With --video: only frames A..B (numbered from 0, B excluded).
-    #[arg(long, value_name = "A..B", requires = "video", value_parser = perch::bench::clips::parse_range)]
+    #[arg(long, value_name = "A..B", requires = "video", value_parser = clips::parse_range)]
     pub frames: Option<std::ops::Range<usize>>,
 }
 

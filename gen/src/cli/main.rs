@@ -5,11 +5,13 @@ mod args;
 use anyhow::Result;
 use clap::{Parser, Subcommand};
 use perch::base::config::{self, load_params};
+use perch::bench::accuracy;
 use perch::bench::record::load_frames;
 use perch::boards::board::BoardSource;
 use perch::commands;
 use perch::commands::accuracy::Scenes;
 use perch::flows::Flow;
+use perch::verify::sim_top;
 use perch_sim::accuracy::JUDGING_SEEDS;
 use perch_sim::scene::SceneKind;
 use std::path::PathBuf;
@@ -55,11 +57,8 @@ struct SimBoardArgs {
 }
 
 impl SimBoardArgs {
-    fn choice(
-        &self,
-        config: &perch::base::config::Config,
-    ) -> perch::verify::sim_top::TopChoice<'_> {
-        perch::verify::sim_top::TopChoice {
+    fn choice(&self, config: &config::Config) -> sim_top::TopChoice<'_> {
+        sim_top::TopChoice {
             board: self.board.clone(),
             boards: BoardSource {
                 user_dir: self.boards.as_deref(),
@@ -200,7 +199,7 @@ enum Command {
         /// With --rendered: only shard K of N (the seeds s with s mod N = K − 1,
         /// as the renderer's --shard K/N).
         #[arg(long, requires = "rendered", default_value = "1/1")]
-        shard: perch::bench::accuracy::Shard,
+        shard: accuracy::Shard,
         /// With --rendered: also write each scene's verdict as a JSON line.
         #[arg(long, requires = "rendered")]
         verdicts: Option<PathBuf>,

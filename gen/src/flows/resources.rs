@@ -4,6 +4,7 @@
 //! gen` checks before writing anything.
 
 use crate::base::tools::{self, Tool};
+use crate::flows::lut_levels;
 use crate::fpga::family::Family;
 use crate::fpga::parts::Capacity;
 use anyhow::{bail, Context, Result};
@@ -220,7 +221,7 @@ pub fn synthesize(verilog: &Path, cap: &Capacity) -> Result<(Resources, String)>
         // The placed timing is nextpnr's (`perch build`); no proxy here.
         return Ok((res, log));
     }
-    let paths = crate::flows::lut_levels::paths(&json, "perch_top")?;
+    let paths = lut_levels::paths(&json, "perch_top")?;
     res.lut_levels = Some(paths.levels);
     res.lut_path = paths.cells;
     res.block_levels = paths.per_block;
@@ -275,8 +276,8 @@ pub fn table(r: &Resources, cap: &Capacity) -> String {
         if let (Some(first), Some(last)) = (r.lut_path.first(), r.lut_path.last()) {
             out += &format!(
                 "It runs from block {} to block {}. Deepest path into each block:\n",
-                crate::flows::lut_levels::block_of(first),
-                crate::flows::lut_levels::block_of(last)
+                lut_levels::block_of(first),
+                lut_levels::block_of(last)
             );
             for (block, levels) in r.block_levels.iter().take(8) {
                 out += &format!("  {levels:>3}  {block}\n");

@@ -6,6 +6,7 @@
 //! against the VCD's own declarations: a signal the waveform lacks is named
 //! and left out, never written as a blank trace.
 
+use crate::base::ports;
 use crate::base::ports::{ports, Dir, Group};
 use crate::verilog::paths::{self, HierPath, Netlist};
 use anyhow::{Context, Result};
@@ -38,7 +39,7 @@ fn below_dut(p: &HierPath) -> String {
 pub fn groups(params: &Params, verilog: &str) -> Vec<TraceGroup> {
     let net = Netlist::read(verilog);
     let pins = ports(params);
-    let pin_group = |keep: &dyn Fn(&crate::base::ports::Port) -> bool| -> Vec<Trace> {
+    let pin_group = |keep: &dyn Fn(&ports::Port) -> bool| -> Vec<Trace> {
         pins.iter()
             .filter(|p| keep(p))
             .map(|p| Trace {
@@ -57,9 +58,8 @@ pub fn groups(params: &Params, verilog: &str) -> Vec<TraceGroup> {
             })
             .collect()
     };
-    let camera_in = |p: &crate::base::ports::Port| p.group == Group::Camera && p.dir == Dir::Input;
-    let camera_out =
-        |p: &crate::base::ports::Port| p.group == Group::Camera && p.dir == Dir::Output;
+    let camera_in = |p: &ports::Port| p.group == Group::Camera && p.dir == Dir::Input;
+    let camera_out = |p: &ports::Port| p.group == Group::Camera && p.dir == Dir::Output;
     let window = params.filter.window as usize;
     vec![
         TraceGroup {

@@ -6,6 +6,7 @@
 
 use crate::base::tools::{self, Tool};
 use crate::fpga::family::Family;
+use crate::verilog::ramb16bwer;
 use anyhow::{bail, Context, Result};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -63,7 +64,7 @@ pub fn cells_sim() -> Result<PathBuf> {
 /// (copied), `ramb16bwer.v` and `ramb8bwer.v`; the file names to compile.
 pub fn write_models(dir: &Path) -> Result<Vec<String>> {
     std::fs::copy(cells_sim()?, dir.join("cells_sim.v")).context("copying cells_sim.v")?;
-    std::fs::write(dir.join("ramb16bwer.v"), crate::verilog::ramb16bwer::MODEL)?;
+    std::fs::write(dir.join("ramb16bwer.v"), ramb16bwer::MODEL)?;
     std::fs::write(dir.join("ramb8bwer.v"), RAMB8BWER_MODEL)?;
     Ok(vec![
         "cells_sim.v".into(),

@@ -23,6 +23,7 @@
 
 use crate::base::ports::{range, Dir};
 use crate::base::tools::{self, Tool};
+use crate::verilog::reader;
 use anyhow::{bail, Context, Result};
 use perch_hdl::layout::{COUNT_BITS, PULSE_BITS, PWM_COUNT_BITS, SLICE_ADDR_BITS, TICK_BITS};
 use perch_hdl::yaw_control::YawState;
@@ -349,7 +350,7 @@ end
 /// The ports of `module` as the emitted text declares them, for the
 /// wrapper to declare and connect.
 fn module_ports(verilog: &str, module: &str) -> Result<Vec<(Dir, usize, String)>> {
-    let ports = crate::verilog::reader::ports(verilog, module)
+    let ports = reader::ports(verilog, module)
         .with_context(|| format!("the Verilog has no module {module}"))?;
     if ports.is_empty() {
         bail!("module {module} declares no ports");

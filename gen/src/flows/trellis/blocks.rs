@@ -12,6 +12,7 @@ use crate::base::tools::{open_tool, run_open_tool, succeeded};
 use crate::boards::board::Board;
 use crate::flows::summary::{ClockTiming, CriticalPath, Use};
 use crate::fpga::parts::device_flag;
+use crate::verilog;
 use crate::verilog::paths::Netlist;
 use anyhow::{anyhow, bail, Context, Result};
 use perch_hdl::Params;
@@ -264,7 +265,7 @@ pub fn time_blocks(
     let chosen = BLOCKS
         .iter()
         .filter(|b| only.is_empty() || only.iter().any(|o| o == b.name));
-    let verilog = crate::verilog::emit(params);
+    let verilog = verilog::emit(params);
     std::fs::write(dir.join("perch_top.v"), &verilog)?;
     let netlist = Netlist::read(&verilog);
     let targets = Targets::of(params);

@@ -13,6 +13,7 @@ use crate::base::ports::{camera_inputs, clock_port, ports, ClockKind, Source};
 use crate::boards::board::Board;
 use crate::fpga::clocks;
 use crate::fpga::parts::device_flag;
+use crate::verilog;
 use perch_hdl::Params;
 
 /// Every file of the flow besides the Verilog: (name, contents).
@@ -232,7 +233,7 @@ pub fn target_lines(params: &Params, target_mhz: f64) -> String {
         "\n# perch build --target-mhz {target_mhz}: the system clock judged at {target_mhz:.6} MHz\n\
          # (the PLL still makes {:.6} MHz).\nFREQUENCY NET \"{}\" {target_mhz:.6} MHz;\n",
         params.clock.system_hz as f64 / 1e6,
-        crate::verilog::SYSTEM_CLOCK_NET
+        verilog::SYSTEM_CLOCK_NET
     )
 }
 

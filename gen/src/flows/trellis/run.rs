@@ -4,9 +4,11 @@
 
 use super::report::parse_nextpnr_report;
 use super::{commands, Step};
+use crate::base::tools;
 use crate::base::tools::{open_tool, run_open_tool, succeeded};
 use crate::boards::board::Board;
 use crate::flows::summary::Summary;
+use crate::verilog;
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::Path;
@@ -76,7 +78,7 @@ pub fn run_trellis(
     for (i, step) in steps.iter().enumerate() {
         run_step(dir, step, i, count)?;
         if step.program == "nextpnr-ecp5" {
-            pnr_program = crate::base::tools::program_for(step.program).unwrap_or_default();
+            pnr_program = tools::program_for(step.program).unwrap_or_default();
         }
     }
     let report = dir.join("perch_top.report.json");
@@ -97,7 +99,7 @@ pub fn run_trellis(
 /// The system clock was judged at the asked frequency: a constraint that
 /// did not reach nextpnr is an error, not a summary that looks met.
 pub fn check_judged_at(summary: &Summary, target_mhz: f64) -> Result<()> {
-    let net = crate::verilog::SYSTEM_CLOCK_NET;
+    let net = verilog::SYSTEM_CLOCK_NET;
     let Some(sys) = summary.clocks.iter().find(|c| c.clock == net) else {
         bail!("--target-mhz {target_mhz}: nextpnr's report has no clock {net}");
     };

@@ -12,6 +12,7 @@ pub mod verilog_sim;
 
 pub use verilog_sim::{build, build_and_run, make_testbench, run_limit, VERILATOR_FLAGS};
 
+use crate::verify::gtkw;
 use crate::verify::sim_top::SimTop;
 use crate::verify::testbench::{TbReport, Verdict};
 use anyhow::{bail, Result};
@@ -173,7 +174,7 @@ pub fn sim(top: &SimTop, images: &[PathBuf], frames: &[Frame], run: &SimRun) -> 
         // The emitted Verilog's signals, grouped (rust-hdl's VCD names its
         // own hierarchy, so it gets none).
         if run.simulator != Simulator::RustHdl && v.exists() {
-            let (save, missing) = crate::verify::gtkw::write_beside(params, &top.verilog, v)?;
+            let (save, missing) = gtkw::write_beside(params, &top.verilog, v)?;
             println!("GTKWave save file: {0} (open: gtkwave {0})", save.display());
             if !missing.is_empty() {
                 eprintln!(

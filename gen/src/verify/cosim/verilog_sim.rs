@@ -4,7 +4,10 @@
 
 use super::{Simulator, Stimulus, Verdicts};
 use crate::base::tools::{self, Finished, Tool};
+use crate::verify::bringup_tb;
+use crate::verify::netlist;
 use crate::verify::testbench::{self, judged_frame, parse_output, Testbench, TopClock};
+use crate::verilog::xclk;
 use crate::verilog::xclk::MODELS_FILE;
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -106,10 +109,7 @@ pub fn build(
     // cells_sim.v, with a netlist, has its own BUFG).
     if sources.contains(&"perch_top.v") {
         let with_bufg = !sources.contains(&"cells_sim.v");
-        std::fs::write(
-            dir.join(MODELS_FILE),
-            crate::verilog::xclk::models(with_bufg),
-        )?;
+        std::fs::write(dir.join(MODELS_FILE), xclk::models(with_bufg))?;
         args.push(MODELS_FILE);
     }
     let build = tools::run(tool, &args, dir, BUILD_LIMIT)?;
@@ -206,9 +206,9 @@ pub(super) fn run(
     if netlist {
         eprintln!("perch sim: synthesizing the netlist with yosys (synth_xilinx -family xc6s)...");
         let t = std::time::Instant::now();
-        verilog = crate::verify::netlist::synthesize(&verilog, "perch_top")?;
+        verilog = netlist::synthesize(&verilog, "perch_top")?;
         eprintln!("perch sim: netlist in {:.0} s", t.elapsed().as_secs_f64());
-        sources.extend(crate::verify::netlist::write_models(dir.path())?);
+        sources.extend(netlist::write_models(dir.path())?);
     }
     let design = match netlist {
         true => testbench::Design::Netlist(&verilog),
@@ -271,7 +271,7 @@ pub(super) fn run(
         bail!("the simulation stopped ({}):\n{}", run.status, run.text());
     }
     if let Some(out) = telemetry {
-        let captured = dir.path().join(crate::verify::bringup_tb::UART_CAPTURE);
+        let captured = dir.path().join(bringup_tb::UART_CAPTURE);
         std::fs::copy(&captured, out)
             .with_context(|| format!("writing the telemetry capture to {}", out.display()))?;
         eprintln!("perch sim: wrote {}", out.display());

@@ -14,7 +14,9 @@
 //! then `CYCLES n`, `PULSES n` and `PASS` or `FAIL`. The expectations come
 //! from the model; the testbench only compares.
 
+use crate::base::ports;
 use crate::base::ports::{clock_port, testbench_dut, ClockKind};
+use crate::verify::bringup_tb;
 use crate::verilog::paths::{self, HierPath, Netlist};
 use crate::verilog::wrapper::SYSTEM_CLOCK_NET;
 use perch_hdl::front_half::Phase;
@@ -248,7 +250,7 @@ pub(crate) fn probes(netlist: &Netlist, list: &[(&str, HierPath)]) -> String {
             let width = netlist.width(path).unwrap_or(1);
             format!(
                 "  wire {}{name} = {};\n",
-                crate::base::ports::range(width),
+                ports::range(width),
                 path.verilog()
             )
         })
@@ -454,7 +456,7 @@ pub fn testbench(
     ]);
     let _ = writeln!(tb, "  localparam real RESET_NS = {};", ps_to_ns(reset_ps));
     tb += &camera_localparams(p, timing, clock);
-    tb += &crate::verify::bringup_tb::localparams(p, timing, uart.len());
+    tb += &bringup_tb::localparams(p, timing, uart.len());
     tb += &testbench_dut(p);
     tb += &clock.net();
     tb += &probes(
@@ -481,7 +483,7 @@ pub fn testbench(
     tb += &stage_checks("hough_checks", &fields, &compared, Stage::HoughResult);
     tb += &stage_checks("extraction_checks", &fields, &compared, Stage::Extraction);
     tb += &stage_checks("yaw_checks", &fields, &compared, Stage::YawControl);
-    for part in [CAMERA_V, CHECKER_V, crate::verify::bringup_tb::CHECKS_V] {
+    for part in [CAMERA_V, CHECKER_V, bringup_tb::CHECKS_V] {
         tb += "\n";
         tb += part;
     }
@@ -499,14 +501,8 @@ pub fn testbench(
             ("exp_rec.hex".into(), mem.recs),
             ("exp_video.hex".into(), mem.video),
             ("exp_pwm.hex".into(), pwm_hex),
-            (
-                "exp_sccb.hex".into(),
-                crate::verify::bringup_tb::sccb_table(p),
-            ),
-            (
-                "exp_uart.hex".into(),
-                crate::verify::bringup_tb::uart_table(&uart),
-            ),
+            ("exp_sccb.hex".into(), bringup_tb::sccb_table(p)),
+            ("exp_uart.hex".into(), bringup_tb::uart_table(&uart)),
         ],
         frames: slots,
         cycles,

@@ -379,6 +379,7 @@ fn normalize(line: &str) -> String {
 #[cfg(test)]
 mod reserved_tests {
     use super::reserved_names;
+    use crate::verilog;
     use perch_hdl::{Controller, Params, ThresholdMode};
 
     /// Verilator and yosys refuse a block port named `cell` or `begin` with
@@ -390,7 +391,7 @@ mod reserved_tests {
         p.yaw.controller = Controller::Pid;
         p.validate().unwrap();
         for p in [Params::default(), p] {
-            let v = crate::verilog::emit(&p);
+            let v = verilog::emit(&p);
             assert_eq!(reserved_names(&v), Vec::<String>::new());
         }
         let twin = "module perch_run(clock,cell);\n    input wire  clock;\n    output reg  [8:0] cell;\n    localparam  begin = 1'b1;\nendmodule\n";
