@@ -79,6 +79,17 @@ fn builds_or_names_the_key(p: &Params) -> Result<Option<u64>, String> {
     Ok(built.then_some(tb.cycles))
 }
 
+/// A real key drawn in `lo..hi`, or one time in four at an end of it: `lo`
+/// itself, just above it (a bound that rounds to nothing in the chip's
+/// fixed point), or just below `hi`. The ends are where a configuration
+/// accepted by validation can still break the hardware's arithmetic.
+fn real(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
+    prop_oneof![
+        3 => lo..hi,
+        1 => prop_oneof![Just(lo), Just(lo + 1e-3), Just(hi - 1e-9)],
+    ]
+}
+
 fn controller() -> impl Strategy<Value = Controller> {
     prop_oneof![
         Just(Controller::P),
@@ -137,25 +148,25 @@ prop_compose! {
         shift in 3u32..=5,
         frac_bits in 0u32..=8,
         vote_bits in 4u32..=11,
-        inner_ratio in 0.01f64..1.0,
-        hough_ratio in 0.01f64..1.0,
+        inner_ratio in real(0.01, 1.0),
+        hough_ratio in real(0.01, 1.0),
         floor_frac in 0f64..1.0,
-        blunt in 0f64..1.0,
+        blunt in real(0.0, 1.0),
         window_log in 0u32..=4,
-        jump in 0.5f64..90.0,
+        jump in real(0.5, 90.0),
         period in r.period.clone(),
         pwm_fracs in (0f64..0.5, 0f64..1.0, 0.2f64..0.8),
-        gain in 0f64..0.3,
+        gain in real(0.0, 0.3),
         reverse in any::<bool>(),
         controller in controller(),
-        yaw in (0f64..30.0, 1f64..3000.0, 0f64..90.0),
+        yaw in (real(0.0, 30.0), real(1.0, 3000.0), real(0.0, 90.0)),
         rc in (1u32..2000, 0f64..1.0, 0f64..1.0),
         timeout in 1u32..=16_777,
         color_bits in 1u32..=8,
         mhz in r.mhz.clone(),
         hsync in (0u32..=24, 1u32..=120),
         otsu in any::<bool>(),
-        wild in prop_oneof![2 => Just(None), 1 => (0usize..32, any::<u32>(), -1e6f64..1e6).prop_map(Some)],
+        wild in prop_oneof![2 => Just(None), 1 => (0usize..32, any::<u32>(), prop_oneof![-1e6f64..1e6, -1f64..1.0, Just(0.0)]).prop_map(Some)],
     ) -> Params {
         let mut p = (r.base)();
         if !r.wild {
@@ -462,4 +473,68 @@ fn every_width_limit_builds_and_one_beyond_is_refused() {
         e.contains("rc.valid_max_us") && e.contains("below pwm.period_us"),
         "{e}"
     );
+}
+
+/// Every real key of the yaw control and the extraction, one at a time on
+/// the small chip with PID control, at the ends of its range and just
+/// inside them: validation refuses it by name, or the chip emits without a
+/// panic. (A limit of the integral that rounds to 0 in the chip's fixed
+/// point passed validation and panicked rust-hdl once; the first lines
+/// below are that case, refused now.)
+#[test]
+fn every_real_key_at_its_range_ends_builds_or_is_refused_by_name() {
+    let mut base = perch_sim::configs::chip_64x48();
+    base.yaw.controller = Controller::Pid;
+    base.validate().unwrap();
+    type Set = fn(&mut Params, f64);
+    let keys: [(&str, Set); 8] = [
+        ("yaw.integral_limit_deg", |p, x| {
+            p.yaw.integral_limit_deg = x
+        }),
+        ("yaw.integral_frames", |p, x| p.yaw.integral_frames = x),
+        ("yaw.derivative_frames", |p, x| p.yaw.derivative_frames = x),
+        ("pwm.max_speed_gain", |p, x| p.pwm.max_speed_gain = x),
+        ("filter.max_jump_deg", |p, x| p.filter.max_jump_deg = x),
+        ("extract.hough_ratio", |p, x| p.extract.hough_ratio = x),
+        ("extract.blunt_gain", |p, x| p.extract.blunt_gain = x),
+        ("hough.inner_vote_ratio", |p, x| {
+            p.hough.inner_vote_ratio = x
+        }),
+    ];
+    let ends = [0.0, 1e-9, 1e-3, 4e-3, 0.5, 1.0, 90.0, 3000.0, -1.0, 1e6];
+    let (mut refused, mut emitted) = (0, 0);
+    for (key, set) in keys {
+        for x in ends {
+            let mut p = base.clone();
+            set(&mut p, x);
+            match p.validate() {
+                Err(e) => {
+                    let m = e.to_string();
+                    assert!(
+                        m.starts_with(&format!("config key `{key}`")),
+                        "{key} = {x}: refused without naming it: {m}"
+                    );
+                    refused += 1;
+                }
+                Ok(()) => {
+                    let v = std::panic::catch_unwind(|| verilog::emit(&p)).unwrap_or_else(|_| {
+                        panic!("{key} = {x} is accepted and panics the emitter")
+                    });
+                    assert!(v.contains("module perch_top"), "{key} = {x}");
+                    emitted += 1;
+                }
+            }
+        }
+    }
+    // Both ways out are taken, every case one of them.
+    assert_eq!(refused + emitted, keys.len() * ends.len());
+    assert!(
+        refused >= keys.len() && emitted >= keys.len(),
+        "{refused} refused, {emitted} emitted"
+    );
+    // The case that panicked: refused by name, with the way out.
+    let mut zero = base.clone();
+    zero.yaw.integral_limit_deg = 0.0;
+    let m = zero.validate().unwrap_err().to_string();
+    assert!(m.starts_with("config key `yaw.integral_limit_deg`"), "{m}");
 }

@@ -50,6 +50,50 @@ fn verilog_out_is_what_perch_gen_writes_now() {
     );
 }
 
+/// docs/design.md's figures for the emitted file (its module count and
+/// size, "now N modules, X MB") are the committed file's, and the modules it
+/// names are modules of it. A doc figure that drifts fails here.
+#[test]
+fn the_design_notes_count_the_emitted_modules_and_size() {
+    let v = std::fs::read_to_string(committed().join("perch_top.v")).unwrap();
+    let modules: Vec<&str> = v
+        .lines()
+        .filter_map(|l| l.strip_prefix("module "))
+        .map(|l| l.split('(').next().unwrap().trim())
+        .collect();
+    let doc = std::fs::read_to_string(committed().join("../docs/design.md")).unwrap();
+    let doc = doc.split_whitespace().collect::<Vec<_>>().join(" ");
+    let at = doc
+        .find("now ")
+        .and_then(|i| doc[i..].find(" modules, ").map(|j| i + j));
+    let at = at.expect("docs/design.md: `now N modules, X MB`");
+    let n: usize = doc[..at].rsplit(' ').next().unwrap().parse().unwrap();
+    let mb: f64 = doc[at + " modules, ".len()..]
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert_eq!(n, modules.len(), "docs/design.md's module count");
+    let size_mb = v.len() as f64 / 1e6;
+    assert!(
+        (size_mb - mb).abs() <= 0.05,
+        "docs/design.md says {mb} MB, the file is {size_mb:.2} MB"
+    );
+    let named = &doc[at..at + doc[at..].find("module `perch_lane_hi`").unwrap() + 22];
+    for name in ["perch_bank", "perch_unit", "perch_lanes", "perch_lane_hi"] {
+        assert!(named.contains(&format!("`{name}`")), "{named}");
+        assert!(
+            modules.contains(&name),
+            "{name} is not a module of perch_top.v"
+        );
+    }
+    assert!(
+        !modules.contains(&"perch_lane_lo"),
+        "lane_lo is an instance, not a module"
+    );
+}
+
 #[test]
 fn icarus_compiles_the_emitted_verilog() {
     let dir = tempfile::tempdir().unwrap();
@@ -203,8 +247,8 @@ fn every_fixed_verilog_file_is_lint_clean_on_its_own() {
             modules += 1;
         }
     }
-    assert_eq!(files.len(), 4, "{files:?}");
-    assert_eq!(modules, 9);
+    assert_eq!(files.len(), 5, "{files:?}");
+    assert_eq!(modules, 10);
     // The broken twin: a 13-bit address into 4 bits in the RAMB8BWER model.
     let model = std::fs::read_to_string(src.join("ramb8bwer.v")).unwrap();
     let at = model.find("    parameter integer DATA_WIDTH_A").unwrap();
@@ -450,7 +494,7 @@ fn a_copied_binary_generates_both_boards_without_the_source_tree() {
 /// stated at their head (testbench style: blocking assignments, widening,
 /// narrow indices): `perch_tb` (with faults, for the small chip) and the
 /// closed loop's `perch_fly_tb`, which between them hold every fixed part
-/// (`gen/src/testbench/*.v`, each found verbatim). A copy that reads a net
+/// (`gen/src/verify/testbench/*.v`, each found verbatim). A copy that reads a net
 /// nobody declared is not clean.
 #[test]
 fn every_testbench_and_its_fixed_parts_are_lint_clean() {
@@ -493,7 +537,7 @@ fn every_testbench_and_its_fixed_parts_are_lint_clean() {
     let fly_tb =
         perch::verify::fly_chip::fly_testbench(&fly, &verilog, &clock, &timing, &flight).unwrap();
     std::fs::write(out_dir.join("perch_fly_tb.v"), &fly_tb).unwrap();
-    let parts = Path::new(env!("CARGO_MANIFEST_DIR")).join("src/testbench");
+    let parts = Path::new(env!("CARGO_MANIFEST_DIR")).join("src/verify/testbench");
     let mut fixed: Vec<_> = std::fs::read_dir(&parts)
         .unwrap()
         .map(|e| e.unwrap().path())

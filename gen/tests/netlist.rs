@@ -3,8 +3,10 @@
 //! golden model.
 
 mod common;
-use perch::verify::cosim::{build_and_run, Simulator};
+use perch::verify::cosim::{build_and_run, make_testbench, Simulator};
 use perch::verify::netlist::{synthesize, write_models};
+use perch::verify::testbench::{netlist_fields_line, Design, TopClock};
+use perch_sim::stimulus::{Camera, RcScenario};
 use std::time::Duration;
 
 /// One of perch's memories as yosys maps it to `primitive`, against the RTL
@@ -90,14 +92,56 @@ fn the_netlist_of_the_small_otsu_chip_equals_the_model() {
     ];
     args.extend(images.iter().map(|i| i.to_str().unwrap()));
     let all = sim_matches(&args, "verilator", 2);
-    // What synthesis removed by name would be named here: nothing is.
-    let skipped: Vec<&str> = all
+    // Every record field found by name in the netlist and compared.
+    let fields = all
         .lines()
-        .find_map(|l| l.strip_prefix("perch sim: not in the netlist by name, so not compared: "))
-        .map_or(vec![], |l| l.split(", ").collect());
-    let named: Vec<String> = skipped
-        .iter()
-        .map(|s| s.rsplit_once(' ').map_or(*s, |(n, _)| n).to_string())
-        .collect();
-    assert_eq!(named, Vec::<String>::new(), "{all}");
+        .filter_map(|l| l.strip_prefix("perch sim: "))
+        .find(|l| l.starts_with("the netlist's record fields: "))
+        .unwrap_or_else(|| panic!("perch sim --netlist names its record fields:\n{all}"));
+    let expected = netlist_fields_line(RECORD_FIELDS, &[]);
+    assert_eq!(fields, expected, "{all}");
+}
+
+/// The record fields a full testbench compares (every one, for RTL).
+const RECORD_FIELDS: usize = 24;
+
+/// The twin of the netlist's field check: the small Otsu chip's RTL given
+/// as a netlist with the core's net of the extractor's `rows` renamed leaves that
+/// one field uncompared, named, and the others compared.
+#[test]
+fn a_field_synthesis_renamed_is_named_and_left_uncompared() {
+    let p = perch_sim::configs::chip_otsu_64x48();
+    let rtl = perch::verilog::emit(&p);
+    let frame = perch_sim::Frame::filled(p.frame.width as usize, p.frame.height as usize, 0);
+    let build = |text: &str| {
+        make_testbench(
+            &p,
+            Design::Netlist(text),
+            &TopClock::direct(&p),
+            std::slice::from_ref(&frame),
+            Camera::Vga30,
+            RcScenario::Auto,
+            &[None],
+            None,
+            None,
+        )
+        .unwrap()
+    };
+    let whole = build(&rtl);
+    assert_eq!((whole.compared, whole.uncompared.len()), (RECORD_FIELDS, 0));
+    // The core's net of the extractor's `rows` declared under another name.
+    let renamed = rtl.replacen("extractor$rows;", "extractor$rows_renamed;", 1);
+    assert_ne!(renamed, rtl);
+    let tb = build(&renamed);
+    assert_eq!(tb.compared, RECORD_FIELDS - 1);
+    assert_eq!(tb.uncompared.len(), 1, "{:?}", tb.uncompared);
+    assert_eq!(tb.uncompared, ["extraction rows 0"]);
+    assert_eq!(
+        netlist_fields_line(tb.compared, &tb.uncompared),
+        format!(
+            "the netlist's record fields: {} of {RECORD_FIELDS} compared by name; not found by name: {}",
+            RECORD_FIELDS - 1,
+            tb.uncompared[0]
+        )
+    );
 }

@@ -66,15 +66,121 @@ fn yosys_synthesizes_the_chip_for_xc6s() {
         est_luts.abs_diff(luts) * 20 <= luts,
         "estimate {est_luts} vs {luts} LUTs"
     );
-    // The speed proxy: the docs' figure (33 cells deep, carry and
-    // multiplexer cells counted) with two cells of slack for yosys's
-    // mapping, which varies with the rest of the netlist.
-    let levels: u64 = text
-        .lines()
-        .find_map(|l| l.strip_prefix("Longest register-to-register path: "))
-        .and_then(|l| l.split(' ').next())
-        .and_then(|n| n.parse().ok())
-        .unwrap_or_else(|| panic!("no path-depth line:\n{text}"));
-    assert!((2..=35).contains(&levels), "{levels} cells deep:\n{text}");
+    // docs/figures.md's table and path depth are this run's, row by row.
+    let doc = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/figures.md"),
+    )
+    .unwrap();
+    let wrong = doc_mismatches(&doc, &text);
+    assert!(wrong.is_empty(), "docs/figures.md:\n{}", wrong.join("\n"));
     println!("{text}");
+}
+
+/// Where docs/figures.md's resource table (the first table after its
+/// `## Resources` heading) and its path depth ("N cells deep at the
+/// default") differ from `perch report`'s printout, one line each.
+fn doc_mismatches(doc: &str, report: &str) -> Vec<String> {
+    let section = doc
+        .split("## Resources")
+        .nth(1)
+        .expect("docs/figures.md has a Resources section");
+    let number = |s: &str| s.trim().replace(',', "");
+    let doc_rows: Vec<(String, String, String)> = section
+        .lines()
+        .skip_while(|l| !l.starts_with("| resource |"))
+        .skip(2)
+        .take_while(|l| l.starts_with('|'))
+        .map(|l| {
+            let c: Vec<&str> = l.split('|').collect();
+            (c[1].trim().to_string(), number(c[2]), number(c[4]))
+        })
+        .collect();
+    let mut wrong = vec![];
+    if doc_rows.len() != 6 {
+        wrong.push(format!(
+            "{} rows in the resource table, not 6",
+            doc_rows.len()
+        ));
+    }
+    for (name, used, share) in &doc_rows {
+        let Some(line) = report
+            .lines()
+            .find(|l| l.starts_with(&format!("| {name} |")))
+        else {
+            wrong.push(format!("the report has no row `{name}`"));
+            continue;
+        };
+        let c: Vec<&str> = line.split('|').collect();
+        if (number(c[2]), number(c[4])) != (used.clone(), share.clone()) {
+            wrong.push(format!(
+                "`{name}`: the docs say {used} ({share} %), the report {} ({} %)",
+                c[2].trim(),
+                c[4].trim()
+            ));
+        }
+    }
+    let depth = |text: &str, after: &str| -> Option<String> {
+        let at = text.find(after)? + after.len();
+        Some(text[at..].split_whitespace().next()?.to_string())
+    };
+    let doc_depth = section
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ")
+        .split(" cells deep at the default")
+        .next()
+        .and_then(|s| s.rsplit(' ').next().map(str::to_string));
+    let report_depth = depth(report, "Longest register-to-register path: ");
+    if doc_depth.is_none() || doc_depth != report_depth {
+        wrong.push(format!(
+            "the longest path: the docs say {doc_depth:?} cells deep, the report {report_depth:?}"
+        ));
+    }
+    wrong
+}
+
+/// The twin: a report one LUT and one cell apart from the docs is named on
+/// both counts.
+#[test]
+fn a_report_that_differs_from_the_docs_is_named() {
+    let doc = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/figures.md"),
+    )
+    .unwrap();
+    let section = doc.split("## Resources").nth(1).unwrap();
+    let table: String = section
+        .lines()
+        .skip_while(|l| !l.starts_with("| resource |"))
+        .take_while(|l| l.starts_with('|'))
+        .map(|l| format!("{}\n", l.replace(',', "")))
+        .collect();
+    let depth = section
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ")
+        .split(" cells deep at the default")
+        .next()
+        .unwrap()
+        .rsplit(' ')
+        .next()
+        .unwrap()
+        .to_string();
+    let same = format!("{table}\nLongest register-to-register path: {depth} cells deep (...)\n");
+    assert_eq!(doc_mismatches(&doc, &same), Vec::<String>::new());
+    let luts_line = table.lines().find(|l| l.starts_with("| LUTs")).unwrap();
+    let luts: u64 = luts_line.split('|').nth(2).unwrap().trim().parse().unwrap();
+    let off = same
+        .replace(&format!("| {luts} |"), &format!("| {} |", luts + 1))
+        .replace(
+            &format!("path: {depth} cells"),
+            &format!("path: {} cells", depth.parse::<u64>().unwrap() + 1),
+        );
+    let wrong = doc_mismatches(&doc, &off);
+    assert_eq!(wrong.len(), 2, "{wrong:#?}");
+    assert!(
+        wrong[0].starts_with("`LUTs (LUT1..LUT6)`: the docs say"),
+        "{}",
+        wrong[0]
+    );
+    assert!(wrong[1].starts_with("the longest path"), "{}", wrong[1]);
 }

@@ -65,6 +65,17 @@ fn the_same_seed_gives_the_same_run() {
     let b = perch_sim::fly::csv(&fly(&p, &Plant::default(), &flight).unwrap());
     assert_eq!(a, b);
     assert!(a.starts_with("t_s,error_deg,found,detected_deg,pulse_us,mode,yaw_rate_dps"));
+    // The seed is used: another one jitters the flight otherwise (the same
+    // number of rows, some of them different), and the same again on a
+    // second run.
+    let other = Flight::new(Scenario::SwingingBar, 1.5, 8, None);
+    let c = perch_sim::fly::csv(&fly(&p, &Plant::default(), &other).unwrap());
+    assert_ne!(a, c, "seed 8 flies seed 7's flight");
+    assert_eq!(a.lines().count(), c.lines().count());
+    assert_eq!(
+        c,
+        perch_sim::fly::csv(&fly(&p, &Plant::default(), &other).unwrap())
+    );
 }
 
 fn with_controller(controller: perch_hdl::Controller) -> Params {

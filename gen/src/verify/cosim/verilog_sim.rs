@@ -229,10 +229,10 @@ pub(super) fn run(
         vcd_name.as_deref(),
         stim.limit_ms,
     )?;
-    if !tb.uncompared.is_empty() {
+    if netlist {
         eprintln!(
-            "perch sim: not in the netlist by name, so not compared: {}",
-            tb.uncompared.join(", ")
+            "perch sim: {}",
+            testbench::netlist_fields_line(tb.compared, &tb.uncompared)
         );
     }
     std::fs::write(dir.path().join("perch_top.v"), &verilog)?;

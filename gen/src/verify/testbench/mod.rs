@@ -41,6 +41,9 @@ pub struct Testbench {
     pub frames: usize,
     /// System clock cycles the testbench runs at most.
     pub cycles: u64,
+    /// Record fields compared (every one for RTL; for a netlist those
+    /// whose registers kept their names).
+    pub compared: usize,
     /// Record fields not compared (a netlist's registers that synthesis
     /// removed or renamed).
     pub uncompared: Vec<String>,
@@ -506,11 +509,26 @@ pub fn testbench(
         ],
         frames: slots,
         cycles,
+        compared: compared.len(),
         uncompared: uncompared
             .iter()
             .map(|f| format!("{} {}", f.name(), f.index()))
             .collect(),
     })
+}
+
+/// The netlist's record fields as `perch sim --netlist` reports them:
+/// how many were found by name and compared, and which were not.
+pub fn netlist_fields_line(compared: usize, uncompared: &[String]) -> String {
+    let not = if uncompared.is_empty() {
+        "none".to_string()
+    } else {
+        uncompared.join(", ")
+    };
+    format!(
+        "the netlist's record fields: {compared} of {} compared by name; not found by name: {not}",
+        compared + uncompared.len()
+    )
 }
 
 /// When the run ends (ps from the start): once the last frame's command is
