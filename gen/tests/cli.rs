@@ -481,3 +481,43 @@ fn rendered_accuracy_in_shards_merges_to_the_whole() {
         text(&empty.stderr)
     );
 }
+
+/// `perch gen --flow` and `perch sim --simulator` list every value the
+/// library has, each with its help (trellis with the vendor flows), and
+/// refuse another by listing them.
+#[test]
+fn gen_and_sim_help_list_every_flow_and_simulator() {
+    use perch::flows::Flow;
+    use perch::verify::cosim::Simulator;
+    let flat = |args: &[&str]| {
+        let out = perch(args);
+        text(&out.stdout)
+            .split_whitespace()
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    let gen = flat(&["gen", "--help"]);
+    for f in Flow::ALL {
+        let about = f.about().split_whitespace().collect::<Vec<_>>().join(" ");
+        assert!(
+            gen.contains(&format!("- {}: {about}", f.name())),
+            "{}: {gen}",
+            f.name()
+        );
+    }
+    let sim = flat(&["sim", "--help"]);
+    for s in Simulator::ALL {
+        assert!(
+            sim.contains(&format!("- {}: {}", s.name(), s.about())),
+            "{}: {sim}",
+            s.name()
+        );
+    }
+    let out = perch(&["gen", "--flow", "quartus"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out.stderr).contains("[possible values: ise, vivado, trellis]"),
+        "{}",
+        text(&out.stderr)
+    );
+}
