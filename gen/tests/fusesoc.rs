@@ -107,3 +107,98 @@ fn each_boards_core_sets_up_for_its_own_tool() {
         }
     }
 }
+
+/// The core `perch gen` writes carries `lint` and `sim` besides the
+/// board's target. `lint` (Verilator -Wall on the chip and its clock
+/// primitives' models) passes on the committed verilog-out/ and fails on a
+/// copy with a truncating assignment; `sim` (Icarus, `perch_smoke_tb`) on
+/// the small chip, generated for an Atlys whose oscillator is its 2 MHz
+/// clock, prints SMOKE PASS (XCLK's period, the first yaw pulse at
+/// T_stable), and SMOKE FAIL with T_stable's expectation corrupted.
+#[test]
+fn the_generated_core_lints_and_runs_its_smoke_test() {
+    let dir = tempfile::tempdir().unwrap();
+    let committed = Path::new(env!("CARGO_MANIFEST_DIR")).join("../verilog-out");
+    let out = dir.path().join("out");
+    std::fs::create_dir_all(&out).unwrap();
+    for f in std::fs::read_dir(&committed).unwrap() {
+        let f = f.unwrap().path();
+        std::fs::copy(&f, out.join(f.file_name().unwrap())).unwrap();
+    }
+    let lint = fusesoc(&out, &dir.path().join("build-lint"), &["--target", "lint"]);
+    assert!(lint.success(), "{}", lint.text());
+    // The twin: a 4-bit wire from a wider port.
+    let top = std::fs::read_to_string(out.join("perch_top.v")).unwrap();
+    let at = top.find("    // Open drain").unwrap();
+    let broken = format!(
+        "{}    wire [3:0] twin_narrow = cam_data;\n{}",
+        &top[..at],
+        &top[at..]
+    );
+    std::fs::write(out.join("perch_top.v"), broken).unwrap();
+    let lint = fusesoc(
+        &out,
+        &dir.path().join("build-lint-twin"),
+        &["--target", "lint"],
+    );
+    assert!(!lint.success(), "{}", lint.text());
+    assert!(lint.text().contains("WIDTH"), "{}", lint.text());
+
+    // The smoke test on the small chip at 2 MHz.
+    let mut p = perch_sim::configs::chip_64x48();
+    p.camera.xclk_hz = 8_000_000;
+    p.validate().unwrap();
+    let cfg = dir.path().join("small.toml");
+    std::fs::write(&cfg, p.to_toml()).unwrap();
+    let boards = dir.path().join("boards");
+    std::fs::create_dir_all(&boards).unwrap();
+    let atlys = include_str!("../../constraints/atlys.toml");
+    let clk = "port = \"clk\"\nperiod_ns = 10.0";
+    assert_eq!(atlys.matches(clk).count(), 1, "the Atlys's system clock");
+    let slow = atlys
+        .replace("name = \"atlys\"", "name = \"slow\"")
+        .replace(clk, "port = \"clk\"\nperiod_ns = 500.0");
+    std::fs::write(boards.join("slow.toml"), slow).unwrap();
+    let small = dir.path().join("small");
+    let gen = perch(&[
+        "gen",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--boards",
+        boards.to_str().unwrap(),
+        "--board",
+        "slow",
+        "--out",
+        small.to_str().unwrap(),
+    ]);
+    assert!(gen.status.success(), "{}", text(&gen));
+    let sim = fusesoc(&small, &dir.path().join("build-sim"), &["--target", "sim"]);
+    assert!(sim.success(), "{}", sim.text());
+    let verdicts: Vec<&str> = sim.stdout.lines().filter(|l| l.contains("SMOKE")).collect();
+    assert_eq!(verdicts.len(), 1, "{}", sim.text());
+    assert!(
+        verdicts[0].starts_with("SMOKE PASS: XCLK 125.000 ns, the first yaw pulse 1500 us"),
+        "{}",
+        sim.text()
+    );
+    let tb = small.join("perch_smoke_tb.v");
+    let text_tb = std::fs::read_to_string(&tb).unwrap();
+    let stable = "localparam integer STABLE_US = 1500;";
+    assert_eq!(text_tb.matches(stable).count(), 1);
+    std::fs::write(
+        &tb,
+        text_tb.replace(stable, "localparam integer STABLE_US = 1501;"),
+    )
+    .unwrap();
+    let sim = fusesoc(
+        &small,
+        &dir.path().join("build-sim-twin"),
+        &["--target", "sim"],
+    );
+    assert!(
+        sim.stdout
+            .contains("SMOKE FAIL: the first yaw pulse is 1500 us, not T_stable (1501 us)"),
+        "{}",
+        sim.text()
+    );
+}

@@ -22,14 +22,22 @@ fn verilog_out_is_what_perch_gen_writes_now() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    for f in [
-        "perch_top.v",
-        "perch_top.ucf",
-        "perch_top.prj",
-        "perch_top.xst",
-        "build_ise.sh",
-        "perch_top.tcl",
-    ] {
+    let names = |d: &Path| -> Vec<String> {
+        let mut n: Vec<String> = std::fs::read_dir(d)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        n.sort();
+        n
+    };
+    let written = names(dir.path());
+    assert_eq!(
+        written,
+        names(&committed()),
+        "verilog-out/ holds what perch gen writes, no more"
+    );
+    assert_eq!(written.len(), 9, "{written:?}");
+    for f in &written {
         let fresh = std::fs::read(dir.path().join(f)).unwrap();
         let kept = std::fs::read(committed().join(f)).unwrap_or_else(|_| {
             panic!("verilog-out/{f} is missing: run `cargo run --release -p perch -- gen`")
@@ -553,10 +561,25 @@ fn every_testbench_and_its_fixed_parts_are_lint_clean() {
             file.display()
         );
     }
+    // The core's smoke test (`perch gen`'s `sim` target), its fixed part in it.
+    let (m, d) =
+        perch::fpga::clocks::dcm_ratio(p.clock.system_hz as u64, p.camera.xclk_hz as u64).unwrap();
+    let plan = perch::fpga::clocks::XclkPlan::Dcm {
+        multiply: m,
+        divide: d,
+    };
+    let smoke = perch::flows::smoke::smoke_testbench(&p, plan);
+    let smoke_part = include_str!("../src/flows/smoke_tb.v");
+    assert!(
+        smoke.contains(smoke_part),
+        "flows/smoke_tb.v is not in the smoke test"
+    );
+    std::fs::write(out_dir.join("perch_smoke_tb.v"), &smoke).unwrap();
     let dut = ["perch_top.v", "perch_models.v"];
     for (tb, top) in [
         ("perch_tb.v", "perch_tb"),
         ("perch_fly_tb.v", "perch_fly_tb"),
+        ("perch_smoke_tb.v", "perch_smoke_tb"),
     ] {
         let warnings = lint(&out_dir, &[&[tb][..], &dut[..]].concat(), top);
         assert!(warnings.is_empty(), "{tb}:\n{warnings}");

@@ -1,7 +1,8 @@
 //! FuseSoC cores (CAPI2) beside the files perch writes, so a FuseSoC or
 //! edalize flow takes perch's Verilog without copying by hand:
 //! - `perch gen`: the chip and the board's constraints, with a target for
-//!   the board's own tool (ISE, Vivado, or the open ECP5 flow, trellis);
+//!   the board's own tool (ISE, Vivado, or the open ECP5 flow, trellis),
+//!   `lint` (Verilator) and `sim` (Icarus, the smoke test);
 //! - `perch testbench`: the chip, the primitive models and the
 //!   self-checking testbench with its `$readmemh` files, with the targets
 //!   `sim` (Icarus, the testbench prints PASS) and `lint` (Verilator).
@@ -10,6 +11,7 @@
 //! and type, each target's file sets, top level and tool options.
 
 use crate::boards::board::Board;
+use crate::flows::smoke::{SMOKE_FILE, SMOKE_TOP};
 use crate::flows::Flow;
 use crate::verilog::xclk::MODELS_FILE;
 
@@ -45,13 +47,11 @@ fn fileset(name: &str, files: &[&str]) -> String {
 }
 
 /// The core `perch gen` writes: `files` are what it wrote (the chip, the
-/// constraints, the vendor scripts, which stay out of the core).
+/// constraints, the models and the smoke test; the vendor scripts stay out
+/// of the core). Targets: the board's tool, `lint` (Verilator `-Wall` on
+/// the chip and its clock primitives' models) and `sim` (Icarus: the smoke
+/// test, `perch_smoke_tb`, prints SMOKE PASS).
 pub fn board_core(board: &Board, files: &[&str]) -> String {
-    let rtl: Vec<&str> = files
-        .iter()
-        .copied()
-        .filter(|f| f.ends_with(".v"))
-        .collect();
     let constraints: Vec<&str> = files
         .iter()
         .copied()
@@ -61,14 +61,22 @@ pub fn board_core(board: &Board, files: &[&str]) -> String {
         "CAPI=2:\nname: {VLNV}\ndescription: perch's bar-perching vision chip for the {} board\n\nfilesets:\n",
         board.name
     );
-    out += &fileset("rtl", &rtl);
+    out += &fileset("rtl", &["perch_top.v"]);
     out += &fileset("constraints", &constraints);
+    out += &fileset("models", &[MODELS_FILE]);
+    out += &fileset("smoke", &[SMOKE_FILE]);
     out += "\ntargets:\n  default:\n    filesets: [rtl]\n    toplevel: perch_top\n";
     let (tool, options) = Flow::of(board.family).fusesoc_tool(board);
     out += &format!(
         "  {}:\n    default_tool: {tool}\n    filesets: [rtl, constraints]\n    toplevel: perch_top\n    tools:\n{options}",
         board.name
     );
+    out += &format!(
+        "  sim:\n    default_tool: icarus\n    filesets: [smoke, rtl, models]\n    toplevel: {SMOKE_TOP}\n    \
+            tools:\n      icarus:\n        iverilog_options: [-g2001]\n"
+    );
+    out += "  lint:\n    default_tool: verilator\n    filesets: [rtl, models]\n    toplevel: perch_top\n    \
+            tools:\n      verilator:\n        mode: lint-only\n        verilator_options: [-Wall, --timing]\n";
     out
 }
 

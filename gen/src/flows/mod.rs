@@ -6,6 +6,7 @@ pub mod ise;
 pub mod lut_levels;
 pub mod project;
 pub mod resources;
+pub mod smoke;
 pub mod summary;
 pub mod trellis;
 pub mod vendor;

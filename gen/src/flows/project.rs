@@ -7,7 +7,9 @@ use crate::base::files::write_files;
 use crate::boards::board::BoardSource;
 use crate::boards::design::BoardDesign;
 use crate::flows::resources::estimate_for;
+use crate::flows::smoke::{smoke_testbench, SMOKE_FILE};
 use crate::flows::{fusesoc, Flow};
+use crate::verilog::xclk::{models, MODELS_FILE};
 use anyhow::Result;
 use std::path::Path;
 
@@ -45,6 +47,10 @@ pub fn gen(
     }
     let mut files = vec![("perch_top.v", design.emitted.text.clone())];
     files.extend(flow.files(params, board));
+    // For the core's `lint` and `sim` targets (the vendor tools have their
+    // own primitives): the clock primitives' models and the smoke test.
+    files.push((MODELS_FILE, models(true)));
+    files.push((SMOKE_FILE, smoke_testbench(params, design.plan)));
     let names: Vec<&str> = files.iter().map(|(n, _)| *n).collect();
     let core = fusesoc::board_core(board, &names);
     files.push((fusesoc::CORE_FILE, core));

@@ -1,0 +1,202 @@
+// verilator lint_off DECLFILENAME
+module BUFG(input wire I, output wire O);
+    assign O = I;
+endmodule
+// verilator lint_on DECLFILENAME
+
+// SIMULATION MODELS, not for synthesis: the Xilinx clock primitives perch_xclk
+// uses, written for perch from their documented behaviour (UG382, UG472,
+// UG381, UG471): the output frequency from the measured input period and
+// the ratio, LOCKED after 8 input clocks; no
+// phase alignment, jitter, duty-cycle or attribute checks. Not Xilinx's models.
+// Delays are in ns: compile after a file with `timescale 1ns/1ps (the testbench).
+// verilator lint_off DECLFILENAME
+// verilator lint_off BLKSEQ
+// verilator lint_off UNUSEDSIGNAL
+// verilator lint_off UNUSEDPARAM
+// verilator lint_off MULTIDRIVEN
+// Both clock managers' output: IN's period measured between its rising
+// edges, LOCKED after 8 of them (cleared by RST), then OUT at the measured
+// period times RATIO (so a wrong input clock or a wrong multiplier shows at
+// the output, whatever CLKIN_PERIOD says).
+module perch_measured_clock #(
+    parameter real RATIO = 1.0
+) (
+    input wire IN, RST,
+    output reg OUT = 1'b0,
+    output reg LOCKED = 1'b0
+);
+    integer edges = 0;
+    realtime last = 0.0, period = 0.0;
+    always @(posedge IN or posedge RST)
+        if (RST) begin edges <= 0; LOCKED <= 1'b0; end
+        else begin
+            period = $realtime - last;
+            last = $realtime;
+            if (edges < 8) edges <= edges + 1;
+            else LOCKED <= 1'b1;
+        end
+    // Each edge at its exact time from the first after lock, rounded to the
+    // simulator's precision one at a time (no drift from a rounded period).
+    realtime t0 = 0.0;
+    integer out_edges = 0;
+    always begin
+        if (LOCKED) begin
+            if (out_edges == 0) t0 = $realtime;
+            out_edges = out_edges + 1;
+            #(t0 + out_edges * period * RATIO / 2.0 - $realtime);
+            OUT = ~OUT;
+        end
+        else begin #1; OUT = 1'b0; out_edges = 0; end
+    end
+endmodule
+
+module DCM_SP #(
+    parameter integer CLKFX_MULTIPLY = 4,
+    parameter integer CLKFX_DIVIDE = 1,
+    parameter real CLKIN_PERIOD = 10.0,
+    parameter CLK_FEEDBACK = "1X"
+) (
+    input wire CLKIN, CLKFB, RST, PSEN, PSCLK, PSINCDEC, DSSEN,
+    output wire CLKFX,
+    output wire LOCKED
+);
+    // CLKIN_PERIOD is the tools' hint; the output follows the input itself.
+    localparam real RATIO = 1.0 * CLKFX_DIVIDE / CLKFX_MULTIPLY;
+    perch_measured_clock #(.RATIO(RATIO)) out(.IN(CLKIN), .RST(RST), .OUT(CLKFX), .LOCKED(LOCKED));
+endmodule
+
+module MMCME2_BASE #(
+    parameter real CLKIN1_PERIOD = 10.0,
+    parameter real CLKFBOUT_MULT_F = 5.0,
+    parameter integer DIVCLK_DIVIDE = 1,
+    parameter real CLKOUT0_DIVIDE_F = 1.0
+) (
+    input wire CLKIN1, CLKFBIN, PWRDWN, RST,
+    output wire CLKFBOUT,
+    output wire CLKOUT0,
+    output wire LOCKED
+);
+    localparam real RATIO = DIVCLK_DIVIDE * CLKOUT0_DIVIDE_F / CLKFBOUT_MULT_F;
+    assign CLKFBOUT = CLKIN1;
+    perch_measured_clock #(.RATIO(RATIO)) out(.IN(CLKIN1), .RST(RST), .OUT(CLKOUT0), .LOCKED(LOCKED));
+endmodule
+
+module ODDR2 #(
+    parameter DDR_ALIGNMENT = "NONE",
+    parameter [0:0] INIT = 1'b0,
+    parameter SRTYPE = "SYNC"
+) (
+    output reg Q = INIT,
+    input wire C0, C1, CE, D0, D1, R, S
+);
+    // C1 is C0 inverted here: a rising C0 takes D0, a rising C1 takes D1.
+    always @(posedge C0 or posedge C1)
+        if (R) Q <= 1'b0; else if (S) Q <= 1'b1; else if (CE) Q <= C0 ? D0 : D1;
+endmodule
+
+module ODDR #(
+    parameter DDR_CLK_EDGE = "OPPOSITE_EDGE",
+    parameter [0:0] INIT = 1'b0,
+    parameter SRTYPE = "SYNC"
+) (
+    output reg Q = INIT,
+    input wire C, CE, D1, D2, R, S
+);
+    always @(C)
+        if (R) Q <= 1'b0; else if (S) Q <= 1'b1; else if (CE) Q <= C ? D1 : D2;
+endmodule
+// verilator lint_on MULTIDRIVEN
+// verilator lint_on UNUSEDPARAM
+// verilator lint_on UNUSEDSIGNAL
+// verilator lint_on BLKSEQ
+// verilator lint_on DECLFILENAME
+
+// SIMULATION MODELS, not for synthesis: the ECP5 clock primitives perch_xclk
+// uses on ECP5, written for perch from their documented behaviour
+// (FPGA-TN-02200 sysCLOCK, FPGA-TN-02035 sysIO): the output frequencies
+// from the dividers and the measured CLKI period, LOCK after 8 input clocks;
+// no phase, jitter, duty-cycle or attribute checks. Not Lattice's models.
+// Delays are in ns: compile after a file with `timescale 1ns/1ps (the testbench).
+// verilator lint_off DECLFILENAME
+// verilator lint_off BLKSEQ
+// verilator lint_off UNUSEDSIGNAL
+// verilator lint_off UNUSEDPARAM
+// verilator lint_off MULTIDRIVEN
+module EHXPLLL #(
+    parameter integer CLKI_DIV = 1,
+    parameter integer CLKFB_DIV = 1,
+    parameter integer CLKOP_DIV = 8,
+    parameter integer CLKOS_DIV = 8,
+    parameter integer CLKOP_CPHASE = 0,
+    parameter integer CLKOP_FPHASE = 0,
+    parameter integer CLKOS_CPHASE = 0,
+    parameter integer CLKOS_FPHASE = 0,
+    parameter FEEDBK_PATH = "CLKOP",
+    parameter CLKOP_ENABLE = "ENABLED",
+    parameter CLKOS_ENABLE = "ENABLED",
+    parameter PLLRST_ENA = "DISABLED",
+    parameter INTFB_WAKE = "DISABLED",
+    parameter STDBY_ENABLE = "DISABLED",
+    parameter DPHASE_SOURCE = "DISABLED",
+    parameter OUTDIVIDER_MUXA = "DIVA",
+    parameter OUTDIVIDER_MUXB = "DIVB",
+    parameter OUTDIVIDER_MUXC = "DIVC",
+    parameter OUTDIVIDER_MUXD = "DIVD"
+) (
+    input wire CLKI, CLKFB, RST, STDBY, PHASESEL0, PHASESEL1, PHASEDIR, PHASESTEP,
+    input wire PHASELOADREG, PLLWAKESYNC, ENCLKOP,
+    output reg CLKOP = 1'b0,
+    output reg CLKOS = 1'b0,
+    output reg LOCK = 1'b0
+);
+    // CLKI's period, measured between its rising edges.
+    realtime last = 0.0, period = 0.0;
+    integer edges = 0;
+    always @(posedge CLKI or posedge RST)
+        if (RST) begin edges <= 0; LOCK <= 1'b0; end
+        else begin
+            period = $realtime - last;
+            last = $realtime;
+            if (edges < 8) edges <= edges + 1;
+            else LOCK <= 1'b1;
+        end
+    // CLKOP = CLKI x CLKFB_DIV / CLKI_DIV; CLKOS = CLKOP x CLKOP_DIV / CLKOS_DIV.
+    // Each edge at its exact time from the first after lock, rounded to the
+    // simulator's precision one at a time: a half period of 6.667 ns
+    // stays 75 MHz over a run instead of drifting with its rounding.
+    realtime op_t0 = 0.0, os_t0 = 0.0;
+    integer op_edges = 0, os_edges = 0;
+    always begin
+        if (LOCK) begin
+            if (op_edges == 0) op_t0 = $realtime;
+            op_edges = op_edges + 1;
+            #(op_t0 + op_edges * period * CLKI_DIV / (2.0 * CLKFB_DIV) - $realtime);
+            CLKOP = ~CLKOP;
+        end
+        else begin #1; CLKOP = 1'b0; op_edges = 0; end
+    end
+    always begin
+        if (LOCK) begin
+            if (os_edges == 0) os_t0 = $realtime;
+            os_edges = os_edges + 1;
+            #(os_t0 + os_edges * period * CLKI_DIV * CLKOS_DIV / (2.0 * CLKFB_DIV * CLKOP_DIV)
+              - $realtime);
+            CLKOS = ~CLKOS;
+        end
+        else begin #1; CLKOS = 1'b0; os_edges = 0; end
+    end
+endmodule
+
+module ODDRX1F(
+    input wire D0, D1, SCLK, RST,
+    output reg Q = 1'b0
+);
+    always @(SCLK)
+        if (RST) Q <= 1'b0; else Q <= SCLK ? D0 : D1;
+endmodule
+// verilator lint_on MULTIDRIVEN
+// verilator lint_on UNUSEDPARAM
+// verilator lint_on UNUSEDSIGNAL
+// verilator lint_on BLKSEQ
+// verilator lint_on DECLFILENAME
