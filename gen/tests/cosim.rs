@@ -353,6 +353,38 @@ fn perch_sim_runs_each_simulator_and_refuses_bad_images() {
         gtkw.contains(&format!("[dumpfile] \"{}\"", vcd.display())),
         "{gtkw}"
     );
+    // It opens on the first frame (VSYNC to the end of its blanking), in
+    // the VCD's unit, at a zoom that shows that span, the window sized.
+    let unit_ps = perch::verify::gtkw::timescale_ps(&header).unwrap();
+    let timing = perch_sim::stimulus::Camera::Vga30.timing(&p);
+    let start_ps = timing.lead_cycles * timing.pclk_ps;
+    let end_ps = start_ps + timing.frame_cycles(&p) * timing.pclk_ps;
+    let view =
+        perch::verify::gtkw::view_lines(perch::verify::gtkw::View { start_ps, end_ps }, unit_ps);
+    assert!(gtkw.contains(&view), "{view}\nnot in\n{gtkw}");
+    assert!(
+        gtkw.contains(&format!(
+            "[timestart] {}\n",
+            (start_ps as f64 / unit_ps).round()
+        )),
+        "{gtkw}"
+    );
+    assert!(gtkw.contains("[size] 1600 900\n"), "{gtkw}");
+    // A span the user names, refused when it ends before it starts.
+    let out = perch(&[
+        "sim",
+        "--vcd",
+        "x.vcd",
+        "--view",
+        "5..2",
+        images[0].to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
+    assert!(
+        text(&out).contains("the view must end after it starts"),
+        "{}",
+        text(&out)
+    );
 
     // A full-size image with the small configuration, and a file that is no image.
     let big = dir.path().join("big.png");

@@ -99,10 +99,15 @@ pub fn error_plot(rows: &[Row], title: &str, path: &Path) -> Result<()> {
 /// `perch telemetry LOG --plot`: the detected angle (found frames as dots,
 /// frames without a bar as crosses at the bottom) above the pulse width,
 /// against the frame from the log's first, the manual-mode spans shaded.
+/// At most this many frame labels on the telemetry plot's axis.
+const FRAME_LABELS: usize = 12;
+
 pub fn telemetry_plot(records: &[serde_json::Value], title: &str, path: &Path) -> Result<()> {
     register_font();
     let frames = replay::frames_from_first(records);
-    let end = frames.last().copied().unwrap_or(0) as f64 + 1.0;
+    // Whole frames on the axis: an integer coordinate, so every label is a
+    // frame and no frame is labelled twice.
+    let end = frames.last().copied().unwrap_or(0) as i64 + 1;
     let pulses: Vec<f64> = records
         .iter()
         .filter_map(|r| r["pwm_us"].as_f64())
@@ -112,12 +117,13 @@ pub fn telemetry_plot(records: &[serde_json::Value], title: &str, path: &Path) -
         pulses.iter().copied().fold(2000.0, f64::max) + 20.0,
     );
     // Maximal runs of manual frames.
-    let mut manual: Vec<(f64, f64)> = vec![];
+    let mut manual: Vec<(i64, i64)> = vec![];
     for (r, &f) in records.iter().zip(&frames) {
+        let f = f as i64;
         if r["mode"] == "manual" {
             match manual.last_mut() {
-                Some(span) if span.1 == f as f64 => span.1 = f as f64 + 1.0,
-                _ => manual.push((f as f64, f as f64 + 1.0)),
+                Some(span) if span.1 == f => span.1 = f + 1,
+                _ => manual.push((f, f + 1)),
             }
         }
     }
@@ -132,11 +138,11 @@ pub fn telemetry_plot(records: &[serde_json::Value], title: &str, path: &Path) -
             .margin(15)
             .x_label_area_size(20)
             .y_label_area_size(60)
-            .build_cartesian_2d(0.0..end, -10.0..180.0)
+            .build_cartesian_2d(0..end, -10.0..180.0)
             .map_err(err)?;
         angle
             .configure_mesh()
-            .x_label_formatter(&|v| format!("{v:.0}"))
+            .x_labels(FRAME_LABELS)
             .y_label_formatter(&|v| format!("{v:.0}"))
             .y_desc("detected angle (deg)")
             .label_style(("sans-serif", 16))
@@ -154,7 +160,7 @@ pub fn telemetry_plot(records: &[serde_json::Value], title: &str, path: &Path) -
         let found = records.iter().zip(&frames).filter_map(|(r, &f)| {
             r["theta_deg"]
                 .as_f64()
-                .map(|t| Circle::new((f as f64, t), 2, BLUE.filled()))
+                .map(|t| Circle::new((f as i64, t), 2, BLUE.filled()))
         });
         angle
             .draw_series(found)
@@ -165,7 +171,7 @@ pub fn telemetry_plot(records: &[serde_json::Value], title: &str, path: &Path) -
             .iter()
             .zip(&frames)
             .filter(|(r, _)| r["found"] != true)
-            .map(|(_, &f)| Cross::new((f as f64, -5.0), 3, RED));
+            .map(|(_, &f)| Cross::new((f as i64, -5.0), 3, RED));
         angle
             .draw_series(missing)
             .map_err(err)?
@@ -183,11 +189,11 @@ pub fn telemetry_plot(records: &[serde_json::Value], title: &str, path: &Path) -
             .margin(15)
             .x_label_area_size(45)
             .y_label_area_size(60)
-            .build_cartesian_2d(0.0..end, p_lo..p_hi)
+            .build_cartesian_2d(0..end, p_lo..p_hi)
             .map_err(err)?;
         pulse
             .configure_mesh()
-            .x_label_formatter(&|v| format!("{v:.0}"))
+            .x_labels(FRAME_LABELS)
             .y_label_formatter(&|v| format!("{v:.0}"))
             .x_desc("frame (from the log's first)")
             .y_desc("yaw pulse (us)")
@@ -206,7 +212,7 @@ pub fn telemetry_plot(records: &[serde_json::Value], title: &str, path: &Path) -
                 records
                     .iter()
                     .zip(&frames)
-                    .filter_map(|(r, &f)| Some((f as f64, r["pwm_us"].as_f64()?))),
+                    .filter_map(|(r, &f)| Some((f as i64, r["pwm_us"].as_f64()?))),
                 BLACK.stroke_width(2),
             ))
             .map_err(err)?;
@@ -216,4 +222,33 @@ pub fn telemetry_plot(records: &[serde_json::Value], title: &str, path: &Path) -
         .context("plot buffer")?
         .save(path)
         .with_context(|| format!("cannot write {}", path.display()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use plotters::coord::ranged1d::{BoldPoints, Ranged};
+    use plotters::coord::types::RangedCoordi64;
+
+    /// The frame axis's labels, as plotters places them, are whole frames,
+    /// each once, for short logs and long ones.
+    #[test]
+    fn every_frame_label_is_a_whole_frame_once() {
+        for end in 1..=400i64 {
+            let axis: RangedCoordi64 = (0..end).into();
+            let keys = axis.key_points(BoldPoints(FRAME_LABELS));
+            assert!(
+                !keys.is_empty() && keys.len() <= FRAME_LABELS + 1,
+                "{end}: {keys:?}"
+            );
+            assert!(keys.windows(2).all(|w| w[0] < w[1]), "{end}: {keys:?}");
+            assert!(
+                keys.iter().all(|k| (0..=end).contains(k)),
+                "{end}: {keys:?}"
+            );
+        }
+        // A short log of 4 frames (0 to 3; the axis ends where frame 3 does).
+        let axis: RangedCoordi64 = (0..4).into();
+        assert_eq!(axis.key_points(BoldPoints(FRAME_LABELS)), [0, 1, 2, 3, 4]);
+    }
 }

@@ -153,6 +153,25 @@ impl ProveArgs {
     }
 }
 
+/// `A..B`, milliseconds with A < B, both at least 0.
+fn parse_view(s: &str) -> Result<(f64, f64), String> {
+    let (a, b) = s
+        .split_once("..")
+        .ok_or_else(|| format!("`{s}`: want A..B in ms, e.g. 2.5..40"))?;
+    let ms = |v: &str| {
+        v.trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|x| x.is_finite() && *x >= 0.0)
+            .ok_or_else(|| format!("`{v}` is not a time in ms (a number, at least 0)"))
+    };
+    let (a, b) = (ms(a)?, ms(b)?);
+    if a >= b {
+        return Err(format!("`{s}`: the view must end after it starts"));
+    }
+    Ok((a, b))
+}
+
 /// The stream `perch sim` and `perch testbench` drive: the camera, the
 /// receiver, the faults.
 #[derive(Clone, Debug, clap::Args)]
@@ -198,6 +217,10 @@ pub struct SimArgs {
     /// gigabyte per full-size frame).
     #[arg(long, value_name = "FILE")]
     pub vcd: Option<PathBuf>,
+    /// With --vcd: the span its GTKWave save file opens on, in ms of
+    /// simulated time (`2.5..40`); the first frame by default.
+    #[arg(long, value_name = "A..B", requires = "vcd", value_parser = parse_view)]
+    pub view: Option<(f64, f64)>,
     /// Stop after this many milliseconds of simulated time (to measure a
     /// slow simulator's speed; frames not reached are reported missing).
     #[arg(long, value_name = "MS")]
@@ -219,6 +242,7 @@ impl SimArgs {
             simulator: self.simulator,
             stream: self.stream.stream(),
             vcd: self.vcd,
+            view_ms: self.view,
             stop_after_ms: self.stop_after_ms,
             netlist: self.netlist,
             telemetry: self.telemetry,

@@ -188,12 +188,66 @@ fn vcd_header(vcd: &Path) -> Result<String> {
     Ok(header)
 }
 
-/// The save file's text for `groups` against the VCD's variables, and the
-/// traces the VCD lacks (named by the caller).
+/// The span the save file opens on (ps of simulated time).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct View {
+    pub start_ps: u64,
+    pub end_ps: u64,
+}
+
+/// The window the save file asks for, and the part of it the waves get
+/// (the signal list and the hierarchy take the rest).
+const WINDOW: (u32, u32) = (1600, 900);
+const SIGNALS_WIDTH: u32 = 320;
+const SST_WIDTH: u32 = 240;
+const WAVE_PX: u32 = WINDOW.0 - SIGNALS_WIDTH - SST_WIDTH - 40;
+
+/// The VCD's time unit in ps (`$timescale 1ps $end`, `1 ns`, `10ps`).
+pub fn timescale_ps(header: &str) -> Option<f64> {
+    let at = header.find("$timescale")? + "$timescale".len();
+    let spec: String = header[at..]
+        .split("$end")
+        .next()?
+        .split_whitespace()
+        .collect();
+    let digits: String = spec.chars().take_while(|c| c.is_ascii_digit()).collect();
+    let unit = &spec[digits.len()..];
+    let scale = match unit {
+        "s" => 1e12,
+        "ms" => 1e9,
+        "us" => 1e6,
+        "ns" => 1e3,
+        "ps" => 1.0,
+        "fs" => 1e-3,
+        _ => return None,
+    };
+    Some(digits.parse::<f64>().ok()? * scale)
+}
+
+/// The view's lines: where the window starts, its size, and the zoom that
+/// fits the span into the waves' width. GTKWave shows 2^-zoom time units
+/// per pixel.
+pub fn view_lines(view: View, unit_ps: f64) -> String {
+    let start = (view.start_ps as f64 / unit_ps).round() as u64;
+    let span = ((view.end_ps.saturating_sub(view.start_ps)) as f64 / unit_ps).max(1.0);
+    let zoom = -(span / WAVE_PX as f64).log2();
+    let markers = vec!["-1"; 26].join(" ");
+    format!(
+        "[timestart] {start}\n[size] {} {}\n[pos] -1 -1\n*{zoom:.6} {start} {markers}\n\
+         [signals_width] {SIGNALS_WIDTH}\n[sst_width] {SST_WIDTH}\n[sst_expanded] 1\n",
+        WINDOW.0, WINDOW.1
+    )
+}
+
+/// The save file's text for `groups` against the VCD's variables, opening
+/// on `view` (the VCD's time unit `unit_ps`), and the traces the VCD lacks
+/// (named by the caller).
 pub fn save_file(
     vcd: &Path,
     variables: &HashMap<String, VcdVar>,
     groups: &[TraceGroup],
+    view: View,
+    unit_ps: f64,
 ) -> (String, Vec<String>) {
     // The testbench's scope: the one holding `dut`.
     let prefix = variables
@@ -205,6 +259,7 @@ pub fn save_file(
         "[*] perch sim: the signals that matter, grouped by block\n[dumpfile] \"{}\"\n",
         vcd.display()
     );
+    out += &view_lines(view, unit_ps);
     let mut missing = vec![];
     for g in groups {
         let present: Vec<(&Trace, &VcdVar)> = g
@@ -233,15 +288,20 @@ pub fn save_file(
     (out, missing)
 }
 
-/// Write `VCD.gtkw` beside the waveform; the traces it lacks, named.
+/// Write `VCD.gtkw` beside the waveform, opening on `view`; the traces it
+/// lacks, named.
 pub fn write_beside(
     params: &Params,
     verilog: &str,
     vcd: &Path,
+    view: View,
 ) -> Result<(std::path::PathBuf, Vec<String>)> {
-    let variables = vcd_variables(&vcd_header(vcd)?);
+    let header = vcd_header(vcd)?;
+    let variables = vcd_variables(&header);
+    let unit_ps = timescale_ps(&header)
+        .with_context(|| format!("{}: no $timescale perch can read", vcd.display()))?;
     let abs = std::path::absolute(vcd).unwrap_or_else(|_| vcd.to_path_buf());
-    let (text, missing) = save_file(&abs, &variables, &groups(params, verilog));
+    let (text, missing) = save_file(&abs, &variables, &groups(params, verilog), view, unit_ps);
     let out = vcd.with_extension("gtkw");
     std::fs::write(&out, text).with_context(|| format!("cannot write {}", out.display()))?;
     Ok((out, missing))
@@ -294,12 +354,47 @@ mod tests {
                 },
             ],
         }];
-        let (text, missing) = save_file(Path::new("/w/x.vcd"), &vars, &groups);
+        let view = View {
+            start_ps: 0,
+            end_ps: 1_000_000,
+        };
+        let (text, missing) = save_file(Path::new("/w/x.vcd"), &vars, &groups, view, 1.0);
         assert_eq!(missing, ["cam_href (camera pins)"]);
         assert!(
             text.contains("@28\nperch_tb.dut.cam_pclk\n@22\nperch_tb.dut.cam_data[9:0]\n"),
             "{text}"
         );
         assert!(!text.contains("cam_href"), "{text}");
+    }
+
+    #[test]
+    fn the_view_opens_on_the_span_at_a_zoom_that_fits_it() {
+        assert_eq!(timescale_ps("$timescale 1ps $end"), Some(1.0));
+        assert_eq!(timescale_ps("$timescale\n  1 ns\n$end"), Some(1e3));
+        assert_eq!(timescale_ps("$timescale 10ps $end"), Some(10.0));
+        assert_eq!(timescale_ps("$timescale 1 parsec $end"), None);
+        // A 44 ms frame from 2 ms on, in ps: 2^-zoom ps per pixel, the
+        // span over the waves' width.
+        let view = View {
+            start_ps: 2_000_000_000,
+            end_ps: 46_000_000_000,
+        };
+        let lines = view_lines(view, 1.0);
+        assert!(
+            lines.starts_with("[timestart] 2000000000\n[size] 1600 900\n"),
+            "{lines}"
+        );
+        let zoom: f64 = lines
+            .lines()
+            .find_map(|l| l.strip_prefix('*'))
+            .and_then(|l| l.split(' ').next())
+            .unwrap()
+            .parse()
+            .unwrap();
+        let shown_ps = 2f64.powf(-zoom) * WAVE_PX as f64;
+        assert!((shown_ps / 44e9 - 1.0).abs() < 1e-6, "{shown_ps}");
+        // The same span in ns units: the same picture.
+        let ns = view_lines(view, 1e3);
+        assert!(ns.starts_with("[timestart] 2000000\n"), "{ns}");
     }
 }

@@ -88,12 +88,25 @@ pub struct SimRun {
     pub stream: Stream,
     /// A waveform (VCD) of the whole run.
     pub vcd: Option<PathBuf>,
+    /// The span its GTKWave save file opens on (ms of simulated time);
+    /// the first frame when not given.
+    pub view_ms: Option<(f64, f64)>,
     /// Simulated time after which the run stops.
     pub stop_after_ms: Option<u64>,
     /// yosys's gate-level netlist instead of the RTL.
     pub netlist: bool,
     /// Where the bytes the testbench received on `uart_tx` go.
     pub telemetry: Option<PathBuf>,
+}
+
+/// The first frame on the pins, from its VSYNC to the end of its blanking.
+fn first_frame(params: &Params, camera: Camera) -> gtkw::View {
+    let timing = camera.timing(params);
+    let start_ps = timing.lead_cycles * timing.pclk_ps;
+    gtkw::View {
+        start_ps,
+        end_ps: start_ps + timing.frame_cycles(params) * timing.pclk_ps,
+    }
 }
 
 /// What every backend is given.
@@ -174,7 +187,14 @@ pub fn sim(top: &SimTop, images: &[PathBuf], frames: &[Frame], run: &SimRun) -> 
         // The emitted Verilog's signals, grouped (rust-hdl's VCD names its
         // own hierarchy, so it gets none).
         if run.simulator != Simulator::RustHdl && v.exists() {
-            let (save, missing) = gtkw::write_beside(params, &top.verilog, v)?;
+            let view = match run.view_ms {
+                Some((a, b)) => gtkw::View {
+                    start_ps: (a * 1e9) as u64,
+                    end_ps: (b * 1e9) as u64,
+                },
+                None => first_frame(params, stream.camera),
+            };
+            let (save, missing) = gtkw::write_beside(params, &top.verilog, v, view)?;
             println!("GTKWave save file: {0} (open: gtkwave {0})", save.display());
             if !missing.is_empty() {
                 eprintln!(
