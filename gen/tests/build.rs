@@ -21,7 +21,19 @@ fn the_reduced_chip_builds_a_bitstream_and_a_system_clock_asked_too_fast_fails_b
     let config = dir.path().join("small.toml");
     std::fs::write(&config, SMALL).unwrap();
     let out = dir.path().join("build");
-    let run = perch(&[
+    // A stand-in openFPGALoader on PATH, recording its arguments: with
+    // --program a build that misses its clock is not loaded.
+    let bin = common::stand_in(dir.path(), "done", 0);
+    let record = bin.join("args.txt");
+    let path = format!("{}:{}", bin.display(), std::env::var("PATH").unwrap());
+    let with_loader = |args: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_perch"))
+            .args(args)
+            .env("PATH", &path)
+            .output()
+            .unwrap()
+    };
+    let run = with_loader(&[
         "build",
         "--config",
         config.to_str().unwrap(),
@@ -31,8 +43,14 @@ fn the_reduced_chip_builds_a_bitstream_and_a_system_clock_asked_too_fast_fails_b
         "400",
         "--out",
         out.to_str().unwrap(),
+        "--program",
     ]);
     let said = text(&run);
+    assert!(
+        said.contains("not programmed: a bitstream that misses its clocks"),
+        "{said}"
+    );
+    assert!(!record.exists(), "the loader ran on a failing build");
     // The answer is no, and says why: the clock, its slack, its path.
     assert_eq!(run.status.code(), Some(1), "{said}");
     assert!(
@@ -98,6 +116,12 @@ fn the_reduced_chip_builds_a_bitstream_and_a_system_clock_asked_too_fast_fails_b
     assert!(std::fs::read_to_string(out.join("summary.txt"))
         .unwrap()
         .contains("critical path of sys_clk"));
+    // `perch program` loads that bitstream into the board by its name.
+    let bit = out.join("perch_top.bit");
+    let run = with_loader(&["program", "--board", "ulx3s", bit.to_str().unwrap()]);
+    assert!(run.status.success(), "{}", text(&run));
+    let args = std::fs::read_to_string(&record).unwrap();
+    assert_eq!(args, format!("-b\nulx3s\n{}\n", bit.display()));
 }
 
 /// `--target-mhz` refused before anything is built: a frequency the ECP5's

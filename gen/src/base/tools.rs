@@ -25,6 +25,8 @@ pub enum Tool {
     Fusesoc,
     /// yosys's own configuration (where its simulation models are).
     YosysConfig,
+    /// openFPGALoader, which loads a bitstream into a board's FPGA or flash.
+    OpenFpgaLoader,
 }
 
 impl Tool {
@@ -37,16 +39,18 @@ impl Tool {
             Tool::Vvp => "vvp",
             Tool::Fusesoc => "fusesoc",
             Tool::YosysConfig => "yosys-config",
+            Tool::OpenFpgaLoader => "openFPGALoader",
         }
     }
 
     /// How to install it.
-    fn install(self) -> &'static str {
+    pub fn install(self) -> &'static str {
         match self {
             Tool::Yosys | Tool::YosysAbc | Tool::YosysConfig => "apt-get install -y yosys",
             Tool::Verilator => "apt-get install -y verilator",
             Tool::Iverilog | Tool::Vvp => "apt-get install -y iverilog",
             Tool::Fusesoc => "python3 -m pip install fusesoc",
+            Tool::OpenFpgaLoader => "apt-get install -y openfpgaloader",
         }
     }
 
@@ -139,7 +143,11 @@ pub fn run_streaming(
             what: what.to_string(),
             error,
             hint: tool
-                .map(|t| format!(": install it ({}; ./scripts/test-all.sh does)", t.install()))
+                .map(|t| match t {
+                    // Only the user's bench needs it; the suite runs a stand-in.
+                    Tool::OpenFpgaLoader => format!(": install it ({})", t.install()),
+                    _ => format!(": install it ({}; ./scripts/test-all.sh does)", t.install()),
+                })
                 .unwrap_or_default(),
         })?;
     let (rx, out_thread, err_thread) = read_output(&mut child);

@@ -43,6 +43,14 @@ const BUILTIN: &[(&str, &str)] = &[
     ),
 ];
 
+/// The board as openFPGALoader names it: its cable and part come with the
+/// name (`openFPGALoader -b NAME`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Program {
+    pub openfpgaloader_board: String,
+}
+
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Clock {
@@ -87,6 +95,10 @@ pub struct Board {
     /// The camera's input timing; required.
     #[serde(default)]
     pub camera_input: Option<CameraInput>,
+    /// How openFPGALoader reaches the board (`perch program`); none when
+    /// it has no board entry for it.
+    #[serde(default)]
+    pub program: Option<Program>,
     pub clocks: Vec<Clock>,
     /// Port bit (`name` or `name<i>`) → package pin.
     pub pins: BTreeMap<String, String>,

@@ -12,6 +12,7 @@ use perch::commands::fly::{Chip, FlyOptions};
 use perch::commands::prove::ProveOptions;
 use perch::commands::sim::Frames;
 use perch::commands::telemetry::{Source, TelemetryOptions};
+use perch::flows::program::Target;
 use perch::flows::trellis;
 use perch::flows::trellis::run::RunOptions;
 use perch::verify::cosim::{SimRun, Simulator, Stream};
@@ -56,6 +57,13 @@ pub struct BuildArgs {
     /// Worker threads for nextpnr.
     #[arg(long, default_value_t = 2)]
     pub threads: u32,
+    /// Once the clocks are met, load the bitstream into the board with
+    /// openFPGALoader (SRAM: until power-off).
+    #[arg(long)]
+    pub program: bool,
+    /// With --program: write the board's configuration flash instead.
+    #[arg(long, requires = "program")]
+    pub flash: bool,
 }
 
 impl BuildArgs {
@@ -67,6 +75,11 @@ impl BuildArgs {
                 threads: self.threads,
             },
             target_mhz: self.target_mhz,
+            program: self.program.then_some(if self.flash {
+                Target::Flash
+            } else {
+                Target::Sram
+            }),
         }
     }
 }

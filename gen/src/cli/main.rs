@@ -10,6 +10,7 @@ use perch::bench::record::load_frames;
 use perch::boards::board::BoardSource;
 use perch::commands;
 use perch::commands::accuracy::Scenes;
+use perch::flows::program::Target;
 use perch::flows::Flow;
 use perch::verify::sim_top;
 use perch_sim::accuracy::JUDGING_SEEDS;
@@ -96,6 +97,19 @@ enum Command {
         board: BoardArgs,
         #[command(flatten)]
         args: args::BuildArgs,
+    },
+    /// Load a bitstream into the board with openFPGALoader (the board's
+    /// cable and part from its board file): into the FPGA's SRAM, or with
+    /// --flash into its configuration flash.
+    Program {
+        #[command(flatten)]
+        board: BoardArgs,
+        /// Write the board's configuration flash (kept over power-off).
+        #[arg(long)]
+        flash: bool,
+        /// The bitstream; default build/BOARD/perch_top.bit (`perch build`'s).
+        #[arg(value_name = "FILE")]
+        bitstream: Option<PathBuf>,
     },
     /// Place and route each block whose paths have set the system clock
     /// alone with the open ECP5 flow, at the chip's clocks with 15 % margin,
@@ -254,6 +268,15 @@ fn run(cli: Cli) -> Result<bool> {
             &board.board,
             &args.options(),
         ),
+        Command::Program {
+            board,
+            flash,
+            bitstream,
+        } => {
+            let target = if flash { Target::Flash } else { Target::Sram };
+            commands::program::run(&board.source(), &board.board, bitstream.as_deref(), target)?;
+            Ok(true)
+        }
         Command::Timing {
             board,
             boards,

@@ -11,10 +11,12 @@
 //! run their generated scripts when the user has them (`flows::vendor`).
 
 use crate::base::config::Config;
+use crate::base::tools::{program_for, Tool};
 use crate::boards::board::{adapt_params, Board, BoardSource};
+use crate::flows::program::{arguments, program, Target};
 use crate::flows::summary::Summary;
 use crate::flows::trellis::run::{check_judged_at, run_trellis, RunOptions};
-use crate::flows::{project, trellis, vendor, Flow};
+use crate::flows::{project, trellis, vendor, Flow, BITSTREAM};
 use crate::fpga::clocks::dcm_system_clock_plan;
 use crate::fpga::family::Family;
 use anyhow::{bail, Result};
@@ -31,6 +33,8 @@ pub struct BuildOptions {
     pub run: RunOptions,
     /// Judge the system clock at this frequency (MHz; the open ECP5 flow).
     pub target_mhz: Option<f64>,
+    /// Load the bitstream into the board once its clocks are met.
+    pub program: Option<Target>,
 }
 
 /// `perch build`: `Ok(false)` when timing fails (exit 1).
@@ -57,6 +61,18 @@ pub fn build(
     if let Some(target) = options.target_mhz {
         trellis::check_target(target).map_err(anyhow::Error::msg)?;
     }
+    // Before hours of tools: the board can be programmed, and the loader is there.
+    if let Some(target) = options.program {
+        arguments(&board, &out.join(BITSTREAM), target)?;
+        let loader = Tool::OpenFpgaLoader;
+        if program_for(loader.program()).is_none() {
+            bail!(
+                "--program: {} is not on PATH: install it ({})",
+                loader.program(),
+                loader.install()
+            );
+        }
+    }
     if !project::gen(config, boards, board_name, &out, None)? {
         return Ok(false);
     }
@@ -81,8 +97,8 @@ pub fn build(
         out.join("summary.json"),
         serde_json::to_string_pretty(&summary)? + "\n",
     )?;
-    if board.family == Family::Ecp5 && out.join("perch_top.bit").exists() {
-        eprintln!("perch build: wrote {}", out.join("perch_top.bit").display());
+    if out.join(BITSTREAM).exists() {
+        eprintln!("perch build: wrote {}", out.join(BITSTREAM).display());
     }
     let failures = summary.timing_failures();
     if !failures.is_empty() {
@@ -90,7 +106,13 @@ pub fn build(
         if let Some(plan) = slower_clock_plan(&board, &params, &summary) {
             eprintln!("perch build: {plan}");
         }
+        if options.program.is_some() {
+            eprintln!("perch build: not programmed: a bitstream that misses its clocks");
+        }
         return Ok(false);
+    }
+    if let Some(target) = options.program {
+        program(&board, &out.join(BITSTREAM), target)?;
     }
     Ok(true)
 }

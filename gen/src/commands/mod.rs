@@ -6,6 +6,7 @@ pub mod config;
 pub mod detect;
 pub mod fly;
 pub mod gen;
+pub mod program;
 pub mod prove;
 pub mod report;
 pub mod scene;

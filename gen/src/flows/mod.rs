@@ -4,6 +4,7 @@
 pub mod fusesoc;
 pub mod ise;
 pub mod lut_levels;
+pub mod program;
 pub mod project;
 pub mod resources;
 pub mod smoke;
@@ -17,6 +18,9 @@ use crate::fpga::family::Family;
 use crate::fpga::parts::device_flag;
 use anyhow::{bail, Result};
 use perch_hdl::Params;
+
+/// The bitstream every flow writes in its folder.
+pub const BITSTREAM: &str = "perch_top.bit";
 
 /// A toolchain's flow.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

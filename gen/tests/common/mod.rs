@@ -150,3 +150,19 @@ pub fn rendered_scaled(small: &Params, dir: &Path, name: &str) -> Vec<PathBuf> {
         })
         .collect()
 }
+
+/// A folder holding an `openFPGALoader` that writes its arguments, one per
+/// line, to `args.txt` beside it, prints `say` and exits with `code`.
+pub fn stand_in(dir: &Path, say: &str, code: i32) -> std::path::PathBuf {
+    let bin = dir.join("bin");
+    std::fs::create_dir_all(&bin).unwrap();
+    let script = format!(
+        "#!/bin/sh\nprintf '%s\\n' \"$@\" > \"{}\"\necho \"{say}\"\nexit {code}\n",
+        bin.join("args.txt").display()
+    );
+    let path = bin.join("openFPGALoader");
+    std::fs::write(&path, script).unwrap();
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::set_permissions(&path, std::fs::Permissions::from_mode(0o755)).unwrap();
+    bin
+}
