@@ -15,6 +15,7 @@ pub mod pwm;
 pub mod reference;
 pub mod shape;
 pub mod tip_template;
+pub mod tmds;
 pub mod video_sync;
 
 use crate::frame::Frame;
