@@ -158,7 +158,7 @@ mod tests {
         // A constant value alternates plain and inverted: no drift.
         let mut e = TmdsEncoder::default();
         for _ in 0..1000 {
-            e.encode(true, (false, false), 0x10);
+            e.encode(true, (false, false), 0x00);
         }
         assert!(e.disparity.abs() <= 10, "{}", e.disparity);
         // The twin: an encoder that forgets its disparity every symbol
@@ -166,7 +166,7 @@ mod tests {
         let mut line = 0;
         for _ in 0..1000 {
             let mut forgetful = TmdsEncoder::default();
-            let sym = forgetful.encode(true, (false, false), 0x10);
+            let sym = forgetful.encode(true, (false, false), 0x00);
             line += ones(sym, 10) * 2 - 10;
         }
         assert!(line.abs() > 1000, "{line}");
