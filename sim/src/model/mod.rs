@@ -4,6 +4,7 @@
 
 pub mod add_suppress;
 pub mod binarize;
+pub mod dvi;
 pub mod extract;
 pub mod fiht2;
 pub mod filter;

@@ -1,0 +1,252 @@
+//! A DVI link, as the model of the chip's GPDI output (issue 38): a
+//! picture sent at the VESA 640x480 60 Hz timing, each pixel clock three
+//! TMDS symbols (blue, green, red), HSYNC and VSYNC on blue's control bits
+//! in the blanking, green's and red's control bits 0. `receive` is the
+//! monitor's side: it finds the blanking by its control symbols and reads
+//! the picture and the syncs back, refusing what no transmitter sends.
+
+use super::tmds::{decode, Decoded, TmdsEncoder};
+
+/// A video mode's timing: pixels per line and lines per frame, each as
+/// active, front porch, sync and back porch.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct VideoTiming {
+    pub h_active: usize,
+    pub h_front: usize,
+    pub h_sync: usize,
+    pub h_back: usize,
+    pub v_active: usize,
+    pub v_front: usize,
+    pub v_sync: usize,
+    pub v_back: usize,
+    /// The syncs are low during their pulse.
+    pub sync_low: bool,
+}
+
+/// VESA's 640x480 at 60 Hz (DMT 0x04): 800 pixel clocks a line, 525 lines,
+/// both syncs negative; 25.175 MHz nominal, 25 MHz within what monitors take.
+pub const VGA_640X480_60: VideoTiming = VideoTiming {
+    h_active: 640,
+    h_front: 16,
+    h_sync: 96,
+    h_back: 48,
+    v_active: 480,
+    v_front: 10,
+    v_sync: 2,
+    v_back: 33,
+    sync_low: true,
+};
+
+impl VideoTiming {
+    pub fn h_total(&self) -> usize {
+        self.h_active + self.h_front + self.h_sync + self.h_back
+    }
+
+    pub fn v_total(&self) -> usize {
+        self.v_active + self.v_front + self.v_sync + self.v_back
+    }
+
+    /// At pixel `x` of line `y` (from the first active pixel): whether it is
+    /// active, and the HSYNC and VSYNC levels on the wire.
+    pub fn at(&self, x: usize, y: usize) -> (bool, bool, bool) {
+        let de = x < self.h_active && y < self.v_active;
+        let h_pulse =
+            (self.h_active + self.h_front..self.h_active + self.h_front + self.h_sync).contains(&x);
+        let v_pulse =
+            (self.v_active + self.v_front..self.v_active + self.v_front + self.v_sync).contains(&y);
+        (de, h_pulse != self.sync_low, v_pulse != self.sync_low)
+    }
+}
+
+/// One frame of `picture` (`h_active` x `v_active` pixels, row by row, as
+/// [red, green, blue]) on the link: per pixel clock, the symbols of blue,
+/// green and red, the encoders' disparities carried from the frame before.
+pub fn frame_symbols(
+    timing: &VideoTiming,
+    picture: &[[u8; 3]],
+    encoders: &mut [TmdsEncoder; 3],
+) -> Vec<[u16; 3]> {
+    assert_eq!(
+        picture.len(),
+        timing.h_active * timing.v_active,
+        "the picture's size"
+    );
+    let mut out = Vec::with_capacity(timing.h_total() * timing.v_total());
+    for y in 0..timing.v_total() {
+        for x in 0..timing.h_total() {
+            let (de, hsync, vsync) = timing.at(x, y);
+            let px = if de {
+                picture[y * timing.h_active + x]
+            } else {
+                [0; 3]
+            };
+            out.push([
+                encoders[0].encode(de, (vsync, hsync), px[2]),
+                encoders[1].encode(de, (false, false), px[1]),
+                encoders[2].encode(de, (false, false), px[0]),
+            ]);
+        }
+    }
+    out
+}
+
+/// What a monitor reads from one frame's symbols.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Received {
+    /// The active pixels, row by row, as [red, green, blue].
+    pub picture: Vec<[u8; 3]>,
+    /// Pixel clocks per line, active pixels per line, active lines.
+    pub h_total: usize,
+    pub h_active: usize,
+    pub v_active: usize,
+    /// HSYNC pulses and their width (pixel clocks); VSYNC pulses and their
+    /// width (lines), the pulse being the level opposite the idle one.
+    pub hsync_pulses: usize,
+    pub hsync_width: usize,
+    pub vsync_pulses: usize,
+    pub vsync_lines: usize,
+}
+
+/// The frame `symbols` (one frame, starting at its first active pixel), as
+/// a receiver that knows the line length `h_total` reads it; an error names
+/// the first symbol it cannot take (a data symbol where the channels
+/// disagree on the blanking, a symbol no encoder sends).
+pub fn receive(symbols: &[[u16; 3]], h_total: usize, sync_low: bool) -> Result<Received, String> {
+    if h_total == 0 || symbols.len() % h_total != 0 {
+        return Err(format!(
+            "{} symbols are not whole lines of {h_total}",
+            symbols.len()
+        ));
+    }
+    let mut picture = vec![];
+    let mut line_active = vec![];
+    let (mut hsync_pulses, mut hsync_width, mut vsync_lines) = (0, 0, 0);
+    let mut vsync_pulses = 0;
+    let (mut h_prev, mut v_prev) = (false, false);
+    for (line, row) in symbols.chunks(h_total).enumerate() {
+        let mut active = 0;
+        let mut v_in_line = false;
+        for (x, s) in row.iter().enumerate() {
+            let blank = decode(s[0], false);
+            let where_ = || format!("line {line}, pixel clock {x}");
+            match blank {
+                Some(Decoded::Control(c1, c0)) => {
+                    for (ch, &sym) in s.iter().enumerate().skip(1) {
+                        if decode(sym, false) != Some(Decoded::Control(false, false)) {
+                            return Err(format!(
+                                "{}: channel {ch} sends {sym:#05x} in the blanking",
+                                where_()
+                            ));
+                        }
+                    }
+                    let (h, v) = (c0 != sync_low, c1 != sync_low);
+                    if h && !h_prev {
+                        hsync_pulses += 1;
+                    }
+                    if h && line == 0 {
+                        hsync_width += 1;
+                    }
+                    if v && !v_prev {
+                        vsync_pulses += 1;
+                    }
+                    v_in_line |= v;
+                    (h_prev, v_prev) = (h, v);
+                }
+                _ => {
+                    let mut px = [0u8; 3];
+                    for (ch, &sym) in s.iter().enumerate() {
+                        match decode(sym, true) {
+                            Some(Decoded::Data(d)) => px[2 - ch] = d,
+                            _ => {
+                                return Err(format!(
+                                    "{}: channel {ch} sends {sym:#05x}, no data symbol",
+                                    where_()
+                                ))
+                            }
+                        }
+                    }
+                    picture.push(px);
+                    active += 1;
+                    h_prev = false;
+                }
+            }
+        }
+        if v_in_line {
+            vsync_lines += 1;
+        }
+        line_active.push(active);
+    }
+    let h_active = line_active.iter().copied().max().unwrap_or(0);
+    let v_active = line_active.iter().filter(|&&a| a > 0).count();
+    if line_active.iter().any(|&a| a != 0 && a != h_active) {
+        return Err(format!(
+            "active lines of different lengths: {line_active:?}"
+        ));
+    }
+    Ok(Received {
+        picture,
+        h_total,
+        h_active,
+        v_active,
+        hsync_pulses,
+        hsync_width,
+        vsync_pulses,
+        vsync_lines,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn picture(t: &VideoTiming, seed: u32) -> Vec<[u8; 3]> {
+        (0..t.h_active * t.v_active)
+            .map(|i| {
+                let v = (i as u32 ^ seed).wrapping_mul(2_654_435_761);
+                [(v >> 24) as u8, (v >> 16) as u8, (v >> 8) as u8]
+            })
+            .collect()
+    }
+
+    /// A picture sent at 640x480 60 Hz comes back pixel for pixel, with
+    /// 525 HSYNC pulses of 96 pixel clocks and one VSYNC of 2 lines, for two
+    /// frames in a row (the disparity carried over).
+    #[test]
+    fn a_frame_round_trips_with_the_vesa_syncs() {
+        let t = VGA_640X480_60;
+        assert_eq!((t.h_total(), t.v_total()), (800, 525));
+        let mut enc = [TmdsEncoder::default(); 3];
+        for seed in [1, 2] {
+            let pic = picture(&t, seed);
+            let symbols = frame_symbols(&t, &pic, &mut enc);
+            assert_eq!(symbols.len(), 800 * 525);
+            let r = receive(&symbols, t.h_total(), t.sync_low).unwrap();
+            assert_eq!((r.h_active, r.v_active), (640, 480));
+            assert!(r.picture == pic, "frame {seed}: the picture differs");
+            assert_eq!((r.hsync_pulses, r.hsync_width), (525, 96));
+            assert_eq!((r.vsync_pulses, r.vsync_lines), (1, 2));
+        }
+    }
+
+    /// The twins: one symbol changed in the picture is a pixel that differs
+    /// (or a symbol refused), and a data symbol in green's blanking is named.
+    #[test]
+    fn a_wrong_symbol_is_seen() {
+        let t = VGA_640X480_60;
+        let pic = picture(&t, 3);
+        let good = frame_symbols(&t, &pic, &mut [TmdsEncoder::default(); 3]);
+        let mut bad = good.clone();
+        bad[5 * 800 + 7][1] ^= 1;
+        match receive(&bad, t.h_total(), t.sync_low) {
+            Ok(r) => assert_ne!(r.picture[5 * 640 + 7], pic[5 * 640 + 7]),
+            Err(e) => assert!(e.contains("line 5, pixel clock 7"), "{e}"),
+        }
+        let mut bad = good;
+        bad[700][1] = TmdsEncoder::default().encode(true, (false, false), 0x5a);
+        let e = receive(&bad, t.h_total(), t.sync_low).unwrap_err();
+        assert!(
+            e.starts_with("line 0, pixel clock 700: channel 1 sends"),
+            "{e}"
+        );
+    }
+}
