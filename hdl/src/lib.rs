@@ -17,6 +17,7 @@ pub mod pipeline_slice;
 pub mod rc_pwm;
 pub mod shape;
 pub mod telemetry;
+pub mod tmds;
 pub mod top;
 pub mod video_out;
 pub mod video_sync;
