@@ -224,8 +224,9 @@ fn lint(dir: &Path, files: &[&str], module: &str) -> String {
 }
 
 /// The fixed Verilog perch brings in with `include_str!` (the primitives'
-/// models): each file, each module in it, lint-clean alone, its waivers
-/// stated in the file. A copy with a truncating assignment added is not.
+/// models, the DVI serializer): each file, each module in it, lint-clean
+/// alone (the serializer with the ECP5 cells' models), its waivers stated
+/// in the file. A copy with a truncating assignment added is not.
 #[test]
 fn every_fixed_verilog_file_is_lint_clean_on_its_own() {
     let dir = tempfile::tempdir().unwrap();
@@ -249,14 +250,20 @@ fn every_fixed_verilog_file_is_lint_clean_on_its_own() {
             })
             .collect();
         assert!(!names.is_empty(), "{}: no module", file.display());
+        // A file built on the ECP5's cells is linted with their models.
+        let ecp5 = src.join("ecp5_models.v");
+        let mut with = vec![file.to_str().unwrap()];
+        if text.contains("ODDRX1F ") && !text.contains("module ODDRX1F") {
+            with.push(ecp5.to_str().unwrap());
+        }
         for m in names {
-            let warnings = lint(dir.path(), &[file.to_str().unwrap()], m);
+            let warnings = lint(dir.path(), &with, m);
             assert!(warnings.is_empty(), "{} {m}:\n{warnings}", file.display());
             modules += 1;
         }
     }
-    assert_eq!(files.len(), 5, "{files:?}");
-    assert_eq!(modules, 10);
+    assert_eq!(files.len(), 6, "{files:?}");
+    assert_eq!(modules, 11);
     // The broken twin: a 13-bit address into 4 bits in the RAMB8BWER model.
     let model = std::fs::read_to_string(src.join("ramb8bwer.v")).unwrap();
     let at = model.find("    parameter integer DATA_WIDTH_A").unwrap();

@@ -74,12 +74,16 @@ module EHXPLLL #(
     end
 endmodule
 
+// Both inputs taken at SCLK's rising edge, as the cell does: D0 out for
+// the high half, D1 for the low half (a serializer's pairs stay pairs).
 module ODDRX1F(
     input wire D0, D1, SCLK, RST,
     output reg Q = 1'b0
 );
+    reg d1_r = 1'b0;
+    always @(posedge SCLK) d1_r <= D1;
     always @(SCLK)
-        if (RST) Q <= 1'b0; else Q <= SCLK ? D0 : D1;
+        if (RST) Q <= 1'b0; else Q <= SCLK ? D0 : d1_r;
 endmodule
 // verilator lint_on MULTIDRIVEN
 // verilator lint_on UNUSEDPARAM
