@@ -26,13 +26,7 @@ fn the_reduced_chip_builds_a_bitstream_and_a_system_clock_asked_too_fast_fails_b
     let bin = common::stand_in(dir.path(), "done", 0);
     let record = bin.join("args.txt");
     let path = format!("{}:{}", bin.display(), std::env::var("PATH").unwrap());
-    let with_loader = |args: &[&str]| {
-        std::process::Command::new(env!("CARGO_BIN_EXE_perch"))
-            .args(args)
-            .env("PATH", &path)
-            .output()
-            .unwrap()
-    };
+    let with_loader = |args: &[&str]| common::perch_with_path(args, &path);
     let run = with_loader(&[
         "build",
         "--config",

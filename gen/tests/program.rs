@@ -5,18 +5,8 @@
 //! bitstream each refused with what to install, plug in or build.
 
 mod common;
-use common::{stand_in, text};
+use common::{perch_with_path, stand_in, text};
 use std::path::Path;
-use std::process::Output;
-
-/// `perch ARGS` with `path` first on PATH (or PATH without any loader).
-fn perch_with_path(args: &[&str], path: &str) -> Output {
-    std::process::Command::new(env!("CARGO_BIN_EXE_perch"))
-        .args(args)
-        .env("PATH", path)
-        .output()
-        .unwrap()
-}
 
 fn recorded(bin: &Path) -> Vec<String> {
     std::fs::read_to_string(bin.join("args.txt"))

@@ -54,6 +54,19 @@ impl Tool {
         }
     }
 
+    /// The message's hint: how to install it, and whether the suite's
+    /// script does (only the user's bench needs openFPGALoader; the suite
+    /// runs a stand-in).
+    fn install_hint(self) -> String {
+        match self {
+            Tool::OpenFpgaLoader => format!(": install it ({})", self.install()),
+            _ => format!(
+                ": install it ({}; ./scripts/test-all.sh does)",
+                self.install()
+            ),
+        }
+    }
+
     pub fn command(self) -> Command {
         Command::new(self.program())
     }
@@ -142,13 +155,7 @@ pub fn run_streaming(
         .map_err(|error| RunError::Missing {
             what: what.to_string(),
             error,
-            hint: tool
-                .map(|t| match t {
-                    // Only the user's bench needs it; the suite runs a stand-in.
-                    Tool::OpenFpgaLoader => format!(": install it ({})", t.install()),
-                    _ => format!(": install it ({}; ./scripts/test-all.sh does)", t.install()),
-                })
-                .unwrap_or_default(),
+            hint: tool.map(Tool::install_hint).unwrap_or_default(),
         })?;
     let (rx, out_thread, err_thread) = read_output(&mut child);
     let mut out = String::new();

@@ -166,3 +166,12 @@ pub fn stand_in(dir: &Path, say: &str, code: i32) -> std::path::PathBuf {
     std::fs::set_permissions(&path, std::fs::Permissions::from_mode(0o755)).unwrap();
     bin
 }
+
+/// `perch ARGS` with `path` first on PATH (or PATH without any loader).
+pub fn perch_with_path(args: &[&str], path: &str) -> Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_perch"))
+        .args(args)
+        .env("PATH", path)
+        .output()
+        .unwrap()
+}
