@@ -77,6 +77,13 @@ pub struct PerchTop {
     pub vid_de: Signal<Out, Bit>,
     pub vid_hsync: Signal<Out, Bit>,
     pub vid_vsync: Signal<Out, Bit>,
+    /// With `video.dvi`: the DVI output's pixel clock (`DVI_PIXEL_HZ`, from
+    /// the board's PLL) and its TMDS symbols (blue carries the syncs), for
+    /// the board top's serializer; constant 0 without.
+    pub dvi_clk: Signal<In, Clock>,
+    pub tmds_blue: Signal<Out, Bits<10>>,
+    pub tmds_green: Signal<Out, Bits<10>>,
+    pub tmds_red: Signal<Out, Bits<10>>,
 
     pub setup: CameraSetup,
     pub telemetry: Telemetry,
@@ -152,6 +159,10 @@ impl PerchTop {
             vid_de: Default::default(),
             vid_hsync: Default::default(),
             vid_vsync: Default::default(),
+            dvi_clk: Default::default(),
+            tmds_blue: Default::default(),
+            tmds_green: Default::default(),
+            tmds_red: Default::default(),
             setup: CameraSetup::new(p),
             telemetry: Telemetry::new(p),
             capture: CameraCapture::new(p),
@@ -346,6 +357,10 @@ impl Logic for PerchTop {
         self.vid_de.next = self.video.de.val();
         self.vid_hsync.next = self.video.hsync.val();
         self.vid_vsync.next = self.video.vsync.val();
+        self.video.dvi_clk.next = self.dvi_clk.val();
+        self.tmds_blue.next = self.video.tmds_blue.val();
+        self.tmds_green.next = self.video.tmds_green.val();
+        self.tmds_red.next = self.video.tmds_red.val();
 
         // Telemetry: the record of each frame result, as the yaw control answers.
         self.telemetry.clock.next = self.clock.val();

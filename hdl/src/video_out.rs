@@ -1,7 +1,9 @@
 //! The video output (Fig. 3B) on the camera's clock: the latest detection
 //! and the binarizer's threshold handed over from the system clock, the
-//! overlay drawn on the camera's pixels, and the VGA-style syncs.
+//! overlay drawn on the camera's pixels, and the VGA-style syncs; with
+//! `video.dvi` also the DVI output (`dvi_out`), on the pixel clock.
 
+use crate::dvi_out::DviOut;
 use crate::overlay::VideoOverlay;
 use crate::params::Params;
 use crate::video_sync::VideoSync;
@@ -28,8 +30,14 @@ pub struct VideoOut {
     pub de: Signal<Out, Bit>,
     pub hsync: Signal<Out, Bit>,
     pub vsync: Signal<Out, Bit>,
+    /// The DVI output's pixel clock and its three channels' TMDS symbols.
+    pub dvi_clk: Signal<In, Clock>,
+    pub tmds_blue: Signal<Out, Bits<10>>,
+    pub tmds_green: Signal<Out, Bits<10>>,
+    pub tmds_red: Signal<Out, Bits<10>>,
 
     pub overlay: VideoOverlay,
+    pub dvi: DviOut,
     pub sync: VideoSync,
     /// The detection {found, index_q, rho_q} into the camera clock domain.
     pub to_video: VectorSynchronizer<Bits<33>>,
@@ -59,7 +67,12 @@ impl VideoOut {
             de: Default::default(),
             hsync: Default::default(),
             vsync: Default::default(),
+            dvi_clk: Default::default(),
+            tmds_blue: Default::default(),
+            tmds_green: Default::default(),
+            tmds_red: Default::default(),
             overlay: VideoOverlay::new(p),
+            dvi: DviOut::new(p),
             sync: VideoSync::new(p),
             to_video: Default::default(),
             threshold_to_video: Default::default(),
@@ -110,5 +123,16 @@ impl Logic for VideoOut {
         self.de.next = self.overlay.vid_href.val();
         self.hsync.next = self.sync.hsync_out.val();
         self.vsync.next = self.sync.vsync_out.val();
+        self.dvi.cam_pclk.next = self.cam_pclk.val();
+        self.dvi.vid_href.next = self.overlay.vid_href.val();
+        self.dvi.vid_vsync.next = self.overlay.vid_vsync.val();
+        self.dvi.object.next = self.overlay.object.val();
+        self.dvi.found.next = self.overlay.drawn_found.val();
+        self.dvi.index_q.next = self.overlay.drawn_index_q.val();
+        self.dvi.rho_q.next = self.overlay.drawn_rho_q.val();
+        self.dvi.pix_clk.next = self.dvi_clk.val();
+        self.tmds_blue.next = self.dvi.tmds_blue.val();
+        self.tmds_green.next = self.dvi.tmds_green.val();
+        self.tmds_red.next = self.dvi.tmds_red.val();
     }
 }

@@ -50,6 +50,9 @@ pub enum Source {
     OpenDrain,
     /// The camera clock made by `perch_xclk` (the family's clock primitive).
     Xclk,
+    /// The DVI output's lanes (`video.dvi`): the core's TMDS symbols through
+    /// the board top's serializer, each pin a differential pair's true side.
+    Dvi,
 }
 
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -129,7 +132,7 @@ pub fn ports(params: &Params) -> Vec<Port> {
         ..port(name, name, Dir::Output, c, Group::Video)
     };
     use Dir::{Input, Output};
-    vec![
+    let mut list = vec![
         clock("clk", "clock", ClockKind::System, Group::System),
         port("reset_n", "reset_n", Input, 1, Group::System),
         clock("cam_pclk", "cam_pclk", ClockKind::Camera, Group::Camera),
@@ -167,8 +170,19 @@ pub fn ports(params: &Params) -> Vec<Port> {
         port("vid_de", "vid_de", Output, 1, Group::Video),
         port("vid_hsync", "vid_hsync", Output, 1, Group::Video),
         port("vid_vsync", "vid_vsync", Output, 1, Group::Video),
-    ]
+    ];
+    if params.video.dvi {
+        // Blue, green, red, clock: the order of the board files' gpdi_dp.
+        list.push(Port {
+            source: Source::Dvi,
+            ..port(DVI_PORT, "", Output, 4, Group::Video)
+        });
+    }
+    list
 }
+
+/// The DVI output's port (`video.dvi`).
+pub const DVI_PORT: &str = "gpdi_dp";
 
 /// The camera's inputs timed against PCLK (data, HREF, VSYNC).
 pub fn camera_inputs(params: &Params) -> Vec<Port> {

@@ -92,6 +92,10 @@ pub struct Board {
     /// Bits per colour channel the board wires; sets `video.color_bits`.
     #[serde(default)]
     pub video_color_bits: Option<u32>,
+    /// The board's HDMI port carries the overlay as DVI (`video.dvi`, ECP5:
+    /// its lanes on `gpdi_dp<0..3>`, their clocks from a PLL of their own).
+    #[serde(default)]
+    pub dvi: bool,
     /// The camera's input timing; required.
     #[serde(default)]
     pub camera_input: Option<CameraInput>,
@@ -251,6 +255,43 @@ impl BoardSource<'_> {
 }
 
 /// All violations of the board against the design, each naming the port or pin.
+/// The standard a bank's supply is judged by: an ECP5 emulated
+/// differential output (LVCMOS33D) is its single-ended standard's pair, on
+/// the same VCCIO.
+fn bank_supply(iostandard: &str) -> &str {
+    match iostandard.strip_suffix('D') {
+        Some(single) if single.starts_with("LVCMOS") => single,
+        _ => iostandard,
+    }
+}
+
+/// What keeps the DVI output off the board: a board without an HDMI port
+/// perch drives, a family other than ECP5, no PLL setting for its clocks.
+fn dvi_errors(params: &Params, board: &Board) -> Vec<String> {
+    if board.dvi && board.family != Family::Ecp5 {
+        return vec![format!(
+            "`dvi` is for ECP5 boards (their DDR output cells serialize the TMDS lanes); board `{}` is {}",
+            board.name,
+            board.family.name()
+        )];
+    }
+    if !params.video.dvi {
+        return vec![];
+    }
+    if !board.dvi {
+        return vec![format!(
+            "video.dvi: board `{}` has no HDMI port perch drives (the ULX3S's GPDI has one)",
+            board.name
+        )];
+    }
+    let osc = board.input_hz(params);
+    match osc.map(clocks::dvi_plan) {
+        Some(Ok(_)) => vec![],
+        Some(Err(e)) => vec![e],
+        None => vec!["video.dvi: the DVI PLL needs the oscillator's period_ns".to_string()],
+    }
+}
+
 pub fn validate(params: &Params, board: &Board) -> Vec<String> {
     let mut errors = vec![];
     match board.family {
@@ -278,6 +319,7 @@ pub fn validate(params: &Params, board: &Board) -> Vec<String> {
         ),
         _ => {}
     }
+    errors.extend(dvi_errors(params, board));
     let pclk = clock_port(params, ClockKind::Camera).name;
     match (board.camera_input, board.period_ns(pclk)) {
         (None, _) => errors.push(
@@ -381,7 +423,7 @@ pub fn validate(params: &Params, board: &Board) -> Vec<String> {
             per_bank
                 .entry(f.bank.as_str())
                 .or_default()
-                .insert(board.iostandard_of(bit), bit.as_str());
+                .insert(bank_supply(board.iostandard_of(bit)), bit.as_str());
         }
     }
     for (bank, stds) in per_bank {
@@ -415,6 +457,13 @@ pub fn adapt_params(params: &Params, board: &Board, system_hz_set: bool) -> Resu
             );
             p.video.color_bits = bits;
         }
+    }
+    if board.dvi && !p.video.dvi {
+        eprintln!(
+            "perch: note: board `{}` sends the overlay as DVI on its HDMI port: video.dvi = true",
+            board.name
+        );
+        p.video.dvi = true;
     }
     let clk = clock_port(&p, ClockKind::System).name;
     if let Some(pll_hz) = board.system_clock_hz {

@@ -3,6 +3,7 @@
 //! the system clock, exactly; or why none does.
 
 use crate::fpga::family::Family;
+use perch_hdl::params::{DVI_PIXEL_HZ, DVI_SERIAL_HZ};
 
 /// How XCLK is made from the system clock.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -107,6 +108,18 @@ fn pll_plan(input_hz: u64, system_hz: u64, xclk_hz: u64) -> Result<XclkPlan, Str
     Err(format!(
         "no ECP5 EHXPLLL setting (integer dividers 1..=128, VCO {PLL_VCO_MIN_HZ}..={PLL_VCO_MAX_HZ} Hz) makes both clock.system_hz = {system_hz} and camera.xclk_hz = {xclk_hz} exactly from the {input_hz} Hz oscillator"
     ))
+}
+
+/// The DVI output's EHXPLLL (`video.dvi`, ECP5 only), fed by the board's
+/// oscillator: CLKOP the serializer's `DVI_SERIAL_HZ` (fed back), CLKOS the
+/// pixel clock `DVI_PIXEL_HZ`.
+pub fn dvi_plan(input_hz: u32) -> Result<XclkPlan, String> {
+    pll_plan(input_hz as u64, DVI_SERIAL_HZ as u64, DVI_PIXEL_HZ as u64).map_err(|_| {
+        format!(
+            "video.dvi: no ECP5 EHXPLLL setting makes the DVI output's {DVI_SERIAL_HZ} Hz serial \
+             clock and {DVI_PIXEL_HZ} Hz pixel clock exactly from the {input_hz} Hz oscillator"
+        )
+    })
 }
 
 /// The plan for `family`, or why none exists (naming the value that cannot

@@ -1,5 +1,5 @@
-// perch_dvi_phy: the DVI output's serializer on ECP5 (issue 38; not yet in
-// the chip). Three TMDS symbols a pixel clock (blue, green, red), each sent
+// perch_dvi_phy: the DVI output's serializer on ECP5 (`video.dvi`, in
+// perch_top). Three TMDS symbols a pixel clock (blue, green, red), each sent
 // least significant bit first, two bits per fast clock through an ODDRX1F,
 // and the clock lane's 0000011111 beside them. `ser_clk` is five times
 // `pix_clk`, from the same PLL: a toggle of the pixel clock's, seen two

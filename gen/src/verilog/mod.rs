@@ -207,6 +207,9 @@ pub struct Emitted {
     pub unrewritten: Vec<String>,
 }
 
+/// The DVI output's serializer (ECP5 DDR output cells), fixed Verilog.
+pub const DVI_PHY: &str = include_str!("dvi_phy.v");
+
 /// The whole design as one Verilog-2001 file, deterministic for the same
 /// parameters, with XCLK from a Spartan-6 DCM_SP (the default board's).
 pub fn emit(params: &Params) -> String {
@@ -261,10 +264,15 @@ pub fn emit_with(params: &Params, plan: clocks::XclkPlan) -> Emitted {
     );
     out.push_str(&wrapper::wrapper(params, plan));
     out.push('\n');
-    out.push_str(&xclk::module(
-        plan,
-        clocks::input_hz(plan, params.clock.system_hz),
-    ));
+    let input_hz = clocks::input_hz(plan, params.clock.system_hz);
+    out.push_str(&xclk::module(plan, input_hz));
+    if wrapper::has_dvi(params, plan) {
+        let dvi = clocks::dvi_plan(input_hz).expect("the board's validation checks the DVI PLL");
+        out.push('\n');
+        out.push_str(&xclk::dvi_clock_module(dvi, input_hz));
+        out.push('\n');
+        out.push_str(DVI_PHY);
+    }
     for m in &modules {
         out.push('\n');
         out.push_str(&m.text);

@@ -4,10 +4,12 @@
 //! bits, an input (an 8-bit camera's data) enters at the top with zeros
 //! below. Open-drain pins drive 0 or Z; XCLK comes from `perch_xclk`, and
 //! on ECP5 the system clock too (`sys_clk`; the core is held in reset
-//! until the PLL locks).
+//! until the PLL locks). With `video.dvi` (ECP5) the DVI output's clocks come
+//! from a PLL of their own and its serializer drives the GPDI pins.
 
-use crate::base::ports::{clock_port, ports, ClockKind, Dir, Group, Port, Source};
+use crate::base::ports::{clock_port, ports, ClockKind, Dir, Group, Port, Source, DVI_PORT};
 use crate::fpga::clocks::{makes_system_clock_plan, XclkPlan};
+use crate::verilog::xclk::DVI_CLOCK_MODULE;
 use perch_hdl::Params;
 
 /// The instance name of the core inside `perch_top` (hierarchical paths start here).
@@ -26,6 +28,49 @@ pub const XCLK_INSTANCE: &str = "xclk_gen";
 
 /// The net the core's system clock comes from when the PLL makes it.
 pub const SYSTEM_CLOCK_NET: &str = "sys_clk";
+
+/// The instance names of the DVI output's PLL and serializer inside `perch_top`.
+pub const DVI_CLOCK_INSTANCE: &str = "dvi_clk_gen";
+pub const DVI_PHY_INSTANCE: &str = "dvi_phy";
+
+/// The nets of the core's TMDS symbols in `perch_top` (blue, green, red).
+pub const DVI_SYMBOL_NETS: [&str; 3] = ["dvi_sym_b", "dvi_sym_g", "dvi_sym_r"];
+
+/// Whether the top carries the DVI output: `video.dvi`, on a PLL board.
+pub fn has_dvi(params: &Params, plan: XclkPlan) -> bool {
+    params.video.dvi && makes_system_clock_plan(plan)
+}
+
+/// The DVI output: its PLL, the serializer, and the core's side of it (or
+/// the core's DVI inputs tied off and its constant symbols left unread).
+fn dvi_part(params: &Params, plan: XclkPlan, clk: &str) -> (String, String) {
+    let [b, g, r] = DVI_SYMBOL_NETS;
+    if !has_dvi(params, plan) {
+        return (
+            format!(
+                "    // No DVI output: the core's symbols are constant 0.\n\
+                 \x20   // verilator lint_off UNUSEDSIGNAL\n\
+                 \x20   wire [9:0] {b}, {g}, {r};\n\
+                 \x20   // verilator lint_on UNUSEDSIGNAL\n"
+            ),
+            format!(".dvi_clk(1'b0), .tmds_blue({b}), .tmds_green({g}), .tmds_red({r})"),
+        );
+    }
+    (
+        format!(
+            "    // The DVI output: its clocks from a PLL of their own, the core's symbols\n\
+             \x20   // serialized onto the GPDI pins.\n\
+             \x20   wire dvi_ser_clk, dvi_pix_clk;\n\
+             \x20   // verilator lint_off UNUSEDSIGNAL\n\
+             \x20   wire dvi_locked;\n\
+             \x20   // verilator lint_on UNUSEDSIGNAL\n\
+             \x20   {DVI_CLOCK_MODULE} {DVI_CLOCK_INSTANCE}(.clk({clk}), .ser_clk(dvi_ser_clk), .pix_clk(dvi_pix_clk), .locked(dvi_locked));\n\
+             \x20   wire [9:0] {b}, {g}, {r};\n\
+             \x20   perch_dvi_phy {DVI_PHY_INSTANCE}(.pix_clk(dvi_pix_clk), .ser_clk(dvi_ser_clk), .sym_b({b}), .sym_g({g}), .sym_r({r}), .gpdi_dp({DVI_PORT}));\n"
+        ),
+        format!(".dvi_clk(dvi_pix_clk), .tmds_blue({b}), .tmds_green({g}), .tmds_red({r})"),
+    )
+}
 
 pub fn wrapper(params: &Params, plan: XclkPlan) -> String {
     let ports = ports(params);
@@ -110,7 +155,12 @@ pub fn wrapper(params: &Params, plan: XclkPlan) -> String {
         }
     }
     let mut lines: Vec<(Group, Vec<String>)> = vec![];
-    for p in ports.iter().filter(|p| p.source != Source::Xclk) {
+    let (dvi_body, dvi_conns) = dvi_part(params, plan, system.name);
+    body += &dvi_body;
+    for p in ports
+        .iter()
+        .filter(|p| p.source != Source::Xclk && p.source != Source::Dvi)
+    {
         let net = if p.core_width > p.width || p.source == Source::OpenDrain {
             core_net(p)
         } else if pll && p.clock == Some(ClockKind::System) {
@@ -130,6 +180,7 @@ pub fn wrapper(params: &Params, plan: XclkPlan) -> String {
     if ports.iter().any(|p| p.source == Source::Xclk) {
         lines.push((Group::Camera, vec![".xclk_locked(xclk_locked)".to_string()]));
     }
+    lines.push((Group::Video, vec![dvi_conns]));
     let conns: Vec<String> = lines
         .iter()
         .map(|(_, l)| format!("        {}", l.join(", ")))

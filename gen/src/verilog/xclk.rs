@@ -60,8 +60,7 @@ pub fn module(plan: XclkPlan, input_hz: u32) -> String {
 }
 
 /// ECP5: one EHXPLLL makes the system clock (CLKOP, fed back) and XCLK
-/// (CLKOS, forwarded through an ODDRX1F). The phase settings are the
-/// dividers less one, as Lattice's tools and `ecppll` write them.
+/// (CLKOS, forwarded through an ODDRX1F).
 fn pll_module(
     input_hz: u32,
     clki_div: u32,
@@ -69,30 +68,77 @@ fn pll_module(
     clkop_div: u32,
     clkos_div: u32,
 ) -> String {
-    let mhz = |hz: f64| format!("{:.6}", hz / 1e6);
-    let sys = input_hz as f64 * clkfb_div as f64 / clki_div as f64;
-    let xclk = sys * clkop_div as f64 / clkos_div as f64;
+    let pll = ehxplll(
+        input_hz,
+        [clki_div, clkfb_div, clkop_div, clkos_div],
+        "sys_clk",
+        "xclk_pll",
+    );
     format!(
         "// The system clock and the camera's XCLK from the board's oscillator (ECP5 EHXPLLL).\n\
          module perch_xclk(\n    input wire clk,\n    output wire sys_clk,\n    output wire xclk,\n    output wire locked\n);\n\
-         \x20   // CLKOP = clk x {clkfb_div} / {clki_div} = {sys_mhz} MHz (VCO {vco_mhz} MHz), CLKOS = VCO / {clkos_div} = {xclk_mhz} MHz.\n\
          \x20   wire xclk_pll;\n\
-         \x20   (* FREQUENCY_PIN_CLKI=\"{in_mhz}\", FREQUENCY_PIN_CLKOP=\"{sys_mhz}\", FREQUENCY_PIN_CLKOS=\"{xclk_mhz}\", ICP_CURRENT=\"12\", LPF_RESISTOR=\"8\", MFG_ENABLE_FILTEROPAMP=\"1\", MFG_GMCREF_SEL=\"2\" *)\n\
+         {pll}\
+         \x20   // Forwarded: 1 on the rising edge, 0 on the falling one.\n\
+         \x20   ODDRX1F forward(.SCLK(xclk_pll), .RST(1'b0), .D0(1'b1), .D1(1'b0), .Q(xclk));\n\
+         endmodule\n"
+    )
+}
+
+/// ECP5: the DVI output's clocks from the board's oscillator, an EHXPLLL of
+/// their own (the system clock's VCO rarely divides to both): the
+/// serializer's (CLKOP, fed back) and the pixel clock (CLKOS).
+pub fn dvi_clock_module(plan: XclkPlan, input_hz: u32) -> String {
+    let XclkPlan::Pll {
+        clki_div,
+        clkfb_div,
+        clkop_div,
+        clkos_div,
+    } = plan
+    else {
+        panic!("the DVI clocks come from an ECP5 PLL plan, not {plan:?}");
+    };
+    let pll = ehxplll(
+        input_hz,
+        [clki_div, clkfb_div, clkop_div, clkos_div],
+        "ser_clk",
+        "pix_clk",
+    );
+    format!(
+        "// The DVI output's serial and pixel clocks from the board's oscillator (ECP5 EHXPLLL).\n\
+         module {DVI_CLOCK_MODULE}(\n    input wire clk,\n    output wire ser_clk,\n    output wire pix_clk,\n    output wire locked\n);\n\
+         {pll}\
+         endmodule\n"
+    )
+}
+
+/// The DVI clocks' module.
+pub const DVI_CLOCK_MODULE: &str = "perch_dvi_clk";
+
+/// An EHXPLLL instance `pll` fed by `clk`, fed back from CLKOP (`op`),
+/// CLKOS on `os`, LOCK on `locked`; `divs` = CLKI_DIV, CLKFB_DIV, CLKOP_DIV,
+/// CLKOS_DIV. The phase settings are the dividers less one, as Lattice's
+/// tools and `ecppll` write them.
+fn ehxplll(input_hz: u32, divs: [u32; 4], op: &str, os: &str) -> String {
+    let [clki_div, clkfb_div, clkop_div, clkos_div] = divs;
+    let mhz = |hz: f64| format!("{:.6}", hz / 1e6);
+    let op_hz = input_hz as f64 * clkfb_div as f64 / clki_div as f64;
+    let os_hz = op_hz * clkop_div as f64 / clkos_div as f64;
+    format!(
+        "\x20   // CLKOP = clk x {clkfb_div} / {clki_div} = {op_mhz} MHz (VCO {vco_mhz} MHz), CLKOS = VCO / {clkos_div} = {os_mhz} MHz.\n\
+         \x20   (* FREQUENCY_PIN_CLKI=\"{in_mhz}\", FREQUENCY_PIN_CLKOP=\"{op_mhz}\", FREQUENCY_PIN_CLKOS=\"{os_mhz}\", ICP_CURRENT=\"12\", LPF_RESISTOR=\"8\", MFG_ENABLE_FILTEROPAMP=\"1\", MFG_GMCREF_SEL=\"2\" *)\n\
          \x20   EHXPLLL #(.PLLRST_ENA(\"DISABLED\"), .INTFB_WAKE(\"DISABLED\"), .STDBY_ENABLE(\"DISABLED\"), .DPHASE_SOURCE(\"DISABLED\"),\n\
          \x20       .OUTDIVIDER_MUXA(\"DIVA\"), .OUTDIVIDER_MUXB(\"DIVB\"), .OUTDIVIDER_MUXC(\"DIVC\"), .OUTDIVIDER_MUXD(\"DIVD\"),\n\
          \x20       .CLKI_DIV({clki_div}), .CLKFB_DIV({clkfb_div}), .FEEDBK_PATH(\"CLKOP\"),\n\
          \x20       .CLKOP_ENABLE(\"ENABLED\"), .CLKOP_DIV({clkop_div}), .CLKOP_CPHASE({op_phase}), .CLKOP_FPHASE(0),\n\
          \x20       .CLKOS_ENABLE(\"ENABLED\"), .CLKOS_DIV({clkos_div}), .CLKOS_CPHASE({os_phase}), .CLKOS_FPHASE(0)) pll (\n\
-         \x20       .RST(1'b0), .STDBY(1'b0), .CLKI(clk), .CLKFB(sys_clk), .CLKOP(sys_clk), .CLKOS(xclk_pll),\n\
+         \x20       .RST(1'b0), .STDBY(1'b0), .CLKI(clk), .CLKFB({op}), .CLKOP({op}), .CLKOS({os}),\n\
          \x20       .PHASESEL0(1'b0), .PHASESEL1(1'b0), .PHASEDIR(1'b1), .PHASESTEP(1'b1), .PHASELOADREG(1'b1),\n\
-         \x20       .PLLWAKESYNC(1'b0), .ENCLKOP(1'b0), .LOCK(locked));\n\
-         \x20   // Forwarded: 1 on the rising edge, 0 on the falling one.\n\
-         \x20   ODDRX1F forward(.SCLK(xclk_pll), .RST(1'b0), .D0(1'b1), .D1(1'b0), .Q(xclk));\n\
-         endmodule\n",
+         \x20       .PLLWAKESYNC(1'b0), .ENCLKOP(1'b0), .LOCK(locked));\n",
         in_mhz = mhz(input_hz as f64),
-        sys_mhz = mhz(sys),
-        xclk_mhz = mhz(xclk),
-        vco_mhz = mhz(sys * clkop_div as f64),
+        op_mhz = mhz(op_hz),
+        os_mhz = mhz(os_hz),
+        vco_mhz = mhz(op_hz * clkop_div as f64),
         op_phase = clkop_div - 1,
         os_phase = clkos_div - 1,
     )

@@ -12,10 +12,12 @@
 
 mod camera;
 mod derived;
+mod dvi;
 mod validate;
 
 pub use camera::{CameraParams, Register, TelemetryParams};
 pub use derived::dcm_ratio;
+pub use dvi::{VideoTiming, DVI_BUFFERS, DVI_PIXEL_HZ, DVI_SERIAL_HZ, VGA_640X480_60};
 
 pub use validate::ConfigError;
 
@@ -223,6 +225,10 @@ pub struct VideoParams {
     /// VSYNC (the camera's VSYNC pulse, delayed like the pixels) is low during
     /// the pulse.
     pub vsync_active_low: bool,
+    /// Also send the overlay as DVI (a board with an HDMI port sets it: the
+    /// ULX3S's GPDI): the binarized frame, the bar and the circles from a
+    /// frame buffer in block RAM, at `Params::dvi_timing`, TMDS-encoded.
+    pub dvi: bool,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -352,6 +358,7 @@ impl Default for VideoParams {
             hsync_width_px: 96,
             hsync_active_low: true,
             vsync_active_low: true,
+            dvi: false,
         }
     }
 }

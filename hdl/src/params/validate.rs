@@ -299,6 +299,16 @@ impl Params {
             1,
             sync_hi - v.hsync_front_px.min(sync_hi - 1),
         )?;
+        let (w, h) = (self.frame.width, self.frame.height);
+        if v.dvi && (w > 640 || h > 480) {
+            return Err(invalid(
+                "video.dvi",
+                format!(
+                    "the DVI output sends at most VESA's 640x480 from its frame buffer; the \
+                     frame is {w}x{h}"
+                ),
+            ));
+        }
         Ok(())
     }
 

@@ -7,56 +7,7 @@
 
 use super::tmds::{decode, Decoded, TmdsEncoder};
 
-/// A video mode's timing: pixels per line and lines per frame, each as
-/// active, front porch, sync and back porch.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct VideoTiming {
-    pub h_active: usize,
-    pub h_front: usize,
-    pub h_sync: usize,
-    pub h_back: usize,
-    pub v_active: usize,
-    pub v_front: usize,
-    pub v_sync: usize,
-    pub v_back: usize,
-    /// The syncs are low during their pulse.
-    pub sync_low: bool,
-}
-
-/// VESA's 640x480 at 60 Hz (DMT 0x04): 800 pixel clocks a line, 525 lines,
-/// both syncs negative; 25.175 MHz nominal, 25 MHz within what monitors take.
-pub const VGA_640X480_60: VideoTiming = VideoTiming {
-    h_active: 640,
-    h_front: 16,
-    h_sync: 96,
-    h_back: 48,
-    v_active: 480,
-    v_front: 10,
-    v_sync: 2,
-    v_back: 33,
-    sync_low: true,
-};
-
-impl VideoTiming {
-    pub fn h_total(&self) -> usize {
-        self.h_active + self.h_front + self.h_sync + self.h_back
-    }
-
-    pub fn v_total(&self) -> usize {
-        self.v_active + self.v_front + self.v_sync + self.v_back
-    }
-
-    /// At pixel `x` of line `y` (from the first active pixel): whether it is
-    /// active, and the HSYNC and VSYNC levels on the wire.
-    pub fn at(&self, x: usize, y: usize) -> (bool, bool, bool) {
-        let de = x < self.h_active && y < self.v_active;
-        let h_pulse =
-            (self.h_active + self.h_front..self.h_active + self.h_front + self.h_sync).contains(&x);
-        let v_pulse =
-            (self.v_active + self.v_front..self.v_active + self.v_front + self.v_sync).contains(&y);
-        (de, h_pulse != self.sync_low, v_pulse != self.sync_low)
-    }
-}
+pub use perch_hdl::params::{VideoTiming, VGA_640X480_60};
 
 /// One frame of `picture` (`h_active` x `v_active` pixels, row by row, as
 /// [red, green, blue]) on the link: per pixel clock, the symbols of blue,

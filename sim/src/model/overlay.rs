@@ -74,6 +74,29 @@ pub fn video_pixels(
     out
 }
 
+/// The DVI output's picture (`video.dvi`, from the chip's frame buffer): the
+/// overlay of `video_pixels` drawn at 8 bits per colour on the binarized
+/// frame, object pixels red and the others white, the line and the circles
+/// as there.
+pub fn dvi_pixels(
+    params: &Params,
+    frame: &Frame,
+    y_threshold: u32,
+    detection: &Extraction,
+) -> Vec<[u8; 3]> {
+    let mut full_colour = params.clone();
+    full_colour.video.color_bits = 8;
+    let binarized = Frame {
+        y: frame
+            .y
+            .iter()
+            .map(|&y| if is_object(y_threshold, y) { 0 } else { 1023 })
+            .collect(),
+        ..frame.clone()
+    };
+    video_pixels(&full_colour, &binarized, 1, detection)
+}
+
 /// The Fig. 3B picture of a frame: the hardware's video output, as a PNG.
 pub fn output_image(params: &Params, frame: &Frame, result: &FrameResult) -> RgbImage {
     let pixels = video_pixels(params, frame, result.y_threshold, &result.reported());
