@@ -16006,6 +16006,9 @@ module perch_dvi(cam_pclk,vid_href,vid_vsync,object,found,index_q,rho_q,pix_clk,
     reg  [19:0] written$d /*verilator isolate_assignments*/;
     reg  [19:0] written$q;
     reg  written$clock /*verilator isolate_assignments*/;
+    reg  frame_whole$d /*verilator isolate_assignments*/;
+    reg  frame_whole$q;
+    reg  frame_whole$clock /*verilator isolate_assignments*/;
     reg  [9:0] h$d /*verilator isolate_assignments*/;
     reg  [9:0] h$q;
     reg  h$clock /*verilator isolate_assignments*/;
@@ -16121,6 +16124,8 @@ module perch_dvi(cam_pclk,vid_href,vid_vsync,object,found,index_q,rho_q,pix_clk,
     always @(posedge write_base$clock) write_base$q <= write_base$d;
     initial written$q = 20'h0;
     always @(posedge written$clock) written$q <= written$d;
+    initial frame_whole$q = 1'h0;
+    always @(posedge frame_whole$clock) frame_whole$q <= frame_whole$d;
     initial h$q = 10'h0;
     always @(posedge h$clock) h$q <= h$d;
     initial v$q = 10'h0;
@@ -16168,11 +16173,13 @@ module perch_dvi(cam_pclk,vid_href,vid_vsync,object,found,index_q,rho_q,pix_clk,
         write_buffer$clock = cam_pclk;
         write_base$clock = cam_pclk;
         written$clock = cam_pclk;
+        frame_whole$clock = cam_pclk;
         vsync_seen$d = vsync_seen$q;
         phase$d = phase$q;
         write_buffer$d = write_buffer$q;
         write_base$d = write_base$q;
         written$d = written$q;
+        frame_whole$d = frame_whole$q;
         h$clock = pix_clk;
         v$clock = pix_clk;
         shown$clock = pix_clk;
@@ -16208,16 +16215,34 @@ module perch_dvi(cam_pclk,vid_href,vid_vsync,object,found,index_q,rho_q,pix_clk,
         end
         write_now = vid_href & ~phase$q & (written$q < frame_pixels);
         last_pixel = write_now & ((written$q + 20'h1) == frame_pixels);
-        if (vid_vsync & ~vsync_seen$q) begin
-            written$d = 20'h0;
-        end
-        if (write_now) begin
-            written$d = written$q + 20'h1;
-        end
         store$write_clock = cam_pclk;
         store$write_address = write_base$q + written$q;
         store$write_data = object;
         store$write_enable = write_now;
+        if (write_now) begin
+            written$d = written$q + 20'h1;
+        end
+        if (last_pixel) begin
+            frame_whole$d = 1'b1;
+        end
+        if (vid_vsync & ~vsync_seen$q) begin
+            written$d = 20'h0;
+            frame_whole$d = 1'b0;
+            if (frame_whole$q) begin
+                if (write_buffer$q == 2'h2) begin
+                    write_buffer$d = 2'h0;
+                    write_base$d = 20'h0;
+                end
+                else if (write_buffer$q == 2'h1) begin
+                    write_buffer$d = 2'h2;
+                    write_base$d = base2;
+                end
+                else begin
+                    write_buffer$d = 2'h1;
+                    write_base$d = base1;
+                end
+            end
+        end
         published = valid_bit | ({34'h0, write_buffer$q} << 32'h21) | ({20'h0, index_q} << 32'h10) | {20'h0, rho_q};
         if (found) begin
             published = valid_bit | ({34'h0, write_buffer$q} << 32'h21) | found_bit | ({20'h0, index_q} << 32'h10) | {20'h0, rho_q};
@@ -16226,20 +16251,6 @@ module perch_dvi(cam_pclk,vid_href,vid_vsync,object,found,index_q,rho_q,pix_clk,
         to_pixels$clock_out = pix_clk;
         to_pixels$sig_in = published;
         to_pixels$send = last_pixel & ~to_pixels$busy;
-        if (last_pixel) begin
-            if (write_buffer$q == 2'h2) begin
-                write_buffer$d = 2'h0;
-                write_base$d = 20'h0;
-            end
-            else if (write_buffer$q == 2'h1) begin
-                write_buffer$d = 2'h2;
-                write_base$d = base2;
-            end
-            else begin
-                write_buffer$d = 2'h1;
-                write_base$d = base1;
-            end
-        end
         frame_end = (h$q == h_last) & (v$q == v_last);
         if (h$q == h_last) begin
             h$d = 10'h0;

@@ -57,6 +57,11 @@ pub struct DviOut {
     write_buffer: DFF<Bits<2>>,
     write_base: DFF<Bits<STORE_ADDR_BITS>>,
     written: DFF<Bits<STORE_ADDR_BITS>>,
+    /// The frame in the write buffer is whole (and published): the next
+    /// frame takes the next buffer. The buffer advances at the next frame's
+    /// start, not at once, because the synchronizer reads its input again
+    /// when it finishes the handshake.
+    frame_whole: DFF<Bit>,
     write_now: Signal<Local, Bit>,
     last_pixel: Signal<Local, Bit>,
     published: Signal<Local, Bits<36>>,
@@ -128,6 +133,7 @@ impl DviOut {
             write_buffer: Default::default(),
             write_base: Default::default(),
             written: Default::default(),
+            frame_whole: Default::default(),
             write_now: Default::default(),
             last_pixel: Default::default(),
             published: Default::default(),
@@ -179,7 +185,8 @@ impl Logic for DviOut {
             phase,
             write_buffer,
             write_base,
-            written
+            written,
+            frame_whole
         );
         dff_setup!(
             self, pix_clk, h, v, shown, read_at, active_d, hsync_d, vsync_d, de_out, hsync_out,
@@ -198,17 +205,35 @@ impl Logic for DviOut {
             & (self.written.q.val() < self.frame_pixels.val());
         self.last_pixel.next =
             self.write_now.val() & ((self.written.q.val() + 1) == self.frame_pixels.val());
-        if self.vid_vsync.val() & !self.vsync_seen.q.val() {
-            // A new frame: written over from its start (a frame cut short is never shown).
-            self.written.d.next = 0.into();
-        }
-        if self.write_now.val() {
-            self.written.d.next = self.written.q.val() + 1;
-        }
         self.store.write_clock.next = self.cam_pclk.val();
         self.store.write_address.next = self.write_base.q.val() + self.written.q.val();
         self.store.write_data.next = self.object.val();
         self.store.write_enable.next = self.write_now.val();
+        if self.write_now.val() {
+            self.written.d.next = self.written.q.val() + 1;
+        }
+        if self.last_pixel.val() {
+            self.frame_whole.d.next = true;
+        }
+        if self.vid_vsync.val() & !self.vsync_seen.q.val() {
+            // A new frame, written from its start: into the next buffer, in
+            // turn, when the last one was whole (else over it: a frame cut
+            // short is never shown).
+            self.written.d.next = 0.into();
+            self.frame_whole.d.next = false;
+            if self.frame_whole.q.val() {
+                if self.write_buffer.q.val() == 2 {
+                    self.write_buffer.d.next = 0.into();
+                    self.write_base.d.next = 0.into();
+                } else if self.write_buffer.q.val() == 1 {
+                    self.write_buffer.d.next = 2.into();
+                    self.write_base.d.next = self.base2.val();
+                } else {
+                    self.write_buffer.d.next = 1.into();
+                    self.write_base.d.next = self.base1.val();
+                }
+            }
+        }
         self.published.next = self.valid_bit.val()
             | (bit_cast::<36, 2>(self.write_buffer.q.val()) << 33)
             | (bit_cast::<36, 16>(self.index_q.val()) << 16)
@@ -224,19 +249,6 @@ impl Logic for DviOut {
         self.to_pixels.clock_out.next = self.pix_clk.val();
         self.to_pixels.sig_in.next = self.published.val();
         self.to_pixels.send.next = self.last_pixel.val() & !self.to_pixels.busy.val();
-        if self.last_pixel.val() {
-            // The next frame goes to the next buffer, in turn.
-            if self.write_buffer.q.val() == 2 {
-                self.write_buffer.d.next = 0.into();
-                self.write_base.d.next = 0.into();
-            } else if self.write_buffer.q.val() == 1 {
-                self.write_buffer.d.next = 2.into();
-                self.write_base.d.next = self.base2.val();
-            } else {
-                self.write_buffer.d.next = 1.into();
-                self.write_base.d.next = self.base1.val();
-            }
-        }
 
         // The pixel clock's side: the position, and the latest buffer taken
         // in the frame's last clock.

@@ -11,7 +11,7 @@ use crate::model::add_suppress::Combined;
 use crate::model::extract::Extraction;
 use crate::model::filter::FilterOutcome;
 use crate::model::hough::HoughSpaces;
-use crate::model::overlay::video_pixels;
+use crate::model::overlay::{dvi_pixels, video_pixels};
 use crate::model::{Detector, Mode};
 use crate::stimulus::{RcTrain, Receiver};
 use perch_hdl::layout::{cell_address, SLICE_ADDR_BITS};
@@ -116,6 +116,10 @@ pub struct FaultExpectations {
     pub aborts: Vec<usize>,
     /// Per frame of the stream: its video output, where it is compared.
     pub video: Vec<Option<Vec<[u8; 3]>>>,
+    /// Per frame, with `video.dvi`: the DVI output's picture of it (drawn
+    /// with the same detection), where the frame is whole; a frame cut
+    /// short is never shown.
+    pub dvi: Vec<Option<Vec<[u8; 3]>>>,
 }
 
 /// The model through a stream of `frames` with `plan`'s faults (one entry
@@ -133,6 +137,7 @@ pub fn fault_expectations(
         results: vec![],
         aborts: vec![],
         video: vec![],
+        dvi: vec![],
     };
     let mut drawn = Extraction::default();
     let mut error_before = false;
@@ -141,6 +146,10 @@ pub fn fault_expectations(
         let video_on = effect.is_none_or(|e| e.video_intact());
         out.video
             .push(video_on.then(|| overlay_pixels(p, frame, detector.y_threshold.value, &drawn)));
+        out.dvi.push(
+            (video_on && p.video.dvi)
+                .then(|| dvi_pixels(p, frame, detector.y_threshold.value, &drawn)),
+        );
         if effect.is_none_or(|e| e.has_result()) {
             let r = record(&mut detector, frame, error_before);
             drawn = r.shown(p);

@@ -6,6 +6,7 @@
 
 pub mod bringup_tb;
 pub mod cosim;
+pub mod dvi_tb;
 pub mod fly_chip;
 pub mod gtkw;
 pub mod netlist;

@@ -20,6 +20,7 @@ use crate::boards::design::BoardDesign;
 use crate::fpga::clocks;
 use crate::verify::testbench::TopClock;
 use crate::verilog;
+use crate::verilog::wrapper;
 use anyhow::{Context, Result};
 use perch_hdl::Params;
 
@@ -74,7 +75,7 @@ impl SimTop {
                 .board
                 .input_hz(&design.params)
                 .context("the board's PLL needs its oscillator's period_ns")?;
-            TopClock::from_pll(osc)
+            TopClock::from_pll(osc, wrapper::has_dvi(&design.params, design.plan))
         } else {
             TopClock::direct(&design.params)
         };

@@ -33,6 +33,9 @@ pub const SYSTEM_CLOCK_NET: &str = "sys_clk";
 pub const DVI_CLOCK_INSTANCE: &str = "dvi_clk_gen";
 pub const DVI_PHY_INSTANCE: &str = "dvi_phy";
 
+/// The DVI output's pixel clock net in `perch_top`.
+pub const DVI_PIXEL_NET: &str = "dvi_pix_clk";
+
 /// The nets of the core's TMDS symbols in `perch_top` (blue, green, red).
 pub const DVI_SYMBOL_NETS: [&str; 3] = ["dvi_sym_b", "dvi_sym_g", "dvi_sym_r"];
 
@@ -60,15 +63,15 @@ fn dvi_part(params: &Params, plan: XclkPlan, clk: &str) -> (String, String) {
         format!(
             "    // The DVI output: its clocks from a PLL of their own, the core's symbols\n\
              \x20   // serialized onto the GPDI pins.\n\
-             \x20   wire dvi_ser_clk, dvi_pix_clk;\n\
+             \x20   wire dvi_ser_clk, {DVI_PIXEL_NET};\n\
              \x20   // verilator lint_off UNUSEDSIGNAL\n\
              \x20   wire dvi_locked;\n\
              \x20   // verilator lint_on UNUSEDSIGNAL\n\
-             \x20   {DVI_CLOCK_MODULE} {DVI_CLOCK_INSTANCE}(.clk({clk}), .ser_clk(dvi_ser_clk), .pix_clk(dvi_pix_clk), .locked(dvi_locked));\n\
+             \x20   {DVI_CLOCK_MODULE} {DVI_CLOCK_INSTANCE}(.clk({clk}), .ser_clk(dvi_ser_clk), .pix_clk({DVI_PIXEL_NET}), .locked(dvi_locked));\n\
              \x20   wire [9:0] {b}, {g}, {r};\n\
-             \x20   perch_dvi_phy {DVI_PHY_INSTANCE}(.pix_clk(dvi_pix_clk), .ser_clk(dvi_ser_clk), .sym_b({b}), .sym_g({g}), .sym_r({r}), .gpdi_dp({DVI_PORT}));\n"
+             \x20   perch_dvi_phy {DVI_PHY_INSTANCE}(.pix_clk({DVI_PIXEL_NET}), .ser_clk(dvi_ser_clk), .sym_b({b}), .sym_g({g}), .sym_r({r}), .gpdi_dp({DVI_PORT}));\n"
         ),
-        format!(".dvi_clk(dvi_pix_clk), .tmds_blue({b}), .tmds_green({g}), .tmds_red({r})"),
+        format!(".dvi_clk({DVI_PIXEL_NET}), .tmds_blue({b}), .tmds_green({g}), .tmds_red({r})"),
     )
 }
 

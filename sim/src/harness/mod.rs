@@ -3,6 +3,7 @@
 //! They never call the model: the comparison is the test's business.
 
 pub mod camera_capture;
+pub mod dvi;
 pub mod extract;
 pub mod front_half;
 pub mod otsu;

@@ -41,6 +41,21 @@ pub fn frame_symbols(
     out
 }
 
+/// The symbols of `picture`'s active pixels, row by row, as the link sends
+/// them ([blue, green, red]): each line starts from disparity 0, the
+/// blanking before it having set it there, so a picture's symbols are the
+/// same in every frame that shows it.
+pub fn active_symbols(timing: &VideoTiming, picture: &[[u8; 3]]) -> Vec<[u16; 3]> {
+    let mut encoders = [TmdsEncoder::default(); 3];
+    let all = frame_symbols(timing, picture, &mut encoders);
+    let mut out = Vec::with_capacity(picture.len());
+    for y in 0..timing.v_active {
+        let line = &all[y * timing.h_total()..];
+        out.extend_from_slice(&line[..timing.h_active]);
+    }
+    out
+}
+
 /// What a monitor reads from one frame's symbols.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Received {

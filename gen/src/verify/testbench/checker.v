@@ -264,9 +264,9 @@
         pwm_mismatch("us", width_us, exp_width);
     end
     pulses = pulses + 1;
-    // Done once the last frame's command, the receiver's last pulse and
-    // the bring-up's lines are through.
-    if (pulse_frame == FRAMES - 1 && (RC_END_NS == 0 || $time >= RC_END_NS) && bringup_done) finish_run;
+    // Done once the last frame's command, the receiver's last pulse, the
+    // bring-up's lines and the DVI output's last picture are through.
+    if (pulse_frame == FRAMES - 1 && (RC_END_NS == 0 || $time >= RC_END_NS) && bringup_done && dvi_done) finish_run;
   end
 
   // Or when the time is up (a frame that never completes).
@@ -314,6 +314,7 @@
       $display("NO PWM pulse measured");
     end
     bringup_summary;
+    dvi_summary;
     $display("CYCLES %0d", cycles);
     $display("PULSES %0d", pulses);
     if (mismatches == 0) $display("PASS");

@@ -16,7 +16,7 @@
 
 use crate::base::ports;
 use crate::base::ports::{clock_port, testbench_dut, ClockKind};
-use crate::verify::bringup_tb;
+use crate::verify::{bringup_tb, dvi_tb};
 use crate::verilog::paths::{self, HierPath, Netlist};
 use crate::verilog::wrapper::SYSTEM_CLOCK_NET;
 use perch_hdl::front_half::Phase;
@@ -58,6 +58,8 @@ pub struct TopClock {
     pub pin_hz: u32,
     /// The core's clock as the testbench names it.
     pub core: String,
+    /// The top carries the DVI output (its PLL makes the pixel clock).
+    pub dvi: bool,
 }
 
 impl TopClock {
@@ -66,14 +68,17 @@ impl TopClock {
         TopClock {
             pin_hz: p.clock.system_hz,
             core: clock_port(p, ClockKind::System).name.to_string(),
+            dvi: false,
         }
     }
 
-    /// A PLL in `perch_top` makes the system clock from an oscillator at `pin_hz`.
-    pub fn from_pll(pin_hz: u32) -> TopClock {
+    /// A PLL in `perch_top` makes the system clock from an oscillator at
+    /// `pin_hz` (and with `dvi` another the DVI output's clocks).
+    pub fn from_pll(pin_hz: u32, dvi: bool) -> TopClock {
         TopClock {
             pin_hz,
             core: format!("dut.{SYSTEM_CLOCK_NET}"),
+            dvi,
         }
     }
 
@@ -490,6 +495,9 @@ pub fn testbench(
         tb += "\n";
         tb += part;
     }
+    let pictures = dvi_tb::pictures(p, &expect.dvi);
+    tb += "\n";
+    tb += &dvi_tb::check(p, clock.dvi, pictures.len());
     tb += "endmodule\n";
     let cycles = end_ps / sys_ps;
     Ok(Testbench {
@@ -506,7 +514,14 @@ pub fn testbench(
             ("exp_pwm.hex".into(), pwm_hex),
             ("exp_sccb.hex".into(), bringup_tb::sccb_table(p)),
             ("exp_uart.hex".into(), bringup_tb::uart_table(&uart)),
-        ],
+        ]
+        .into_iter()
+        .chain(
+            clock
+                .dvi
+                .then(|| ("exp_dvi.hex".into(), dvi_tb::symbols_table(p, &pictures))),
+        )
+        .collect(),
         frames: slots,
         cycles,
         compared: compared.len(),
@@ -716,6 +731,7 @@ pub fn parse_output(text: &str, frames: usize) -> TbReport {
             "SYSCLK ",
             "UART ",
             "HSYNC ",
+            "DVI ",
         ]
         .iter()
         .any(|p| line.starts_with(p))
