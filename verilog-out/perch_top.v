@@ -19780,15 +19780,17 @@ module perch_store(read_address,read_clock,read_data,write_address,write_clock,w
 
     // Update code (custom)
     reg mem[0:1];
+    wire [0:0] read_index = read_address[0:0];
+    wire [0:0] write_index = write_address[0:0];
     wire unused_address_bits = &{1'b0, read_address[19:1], write_address[19:1]};
 
     always @(posedge read_clock) begin
-       read_data <= mem[read_address[0:0]];
+       read_data <= mem[read_index];
     end
 
     always @(posedge write_clock) begin
        if (write_enable) begin
-          mem[write_address[0:0]] <= write_data;
+          mem[write_index] <= write_data;
        end
     end
 endmodule

@@ -5,34 +5,11 @@
 //! and a top whose PLL has a wrong feedback divider fails.
 
 mod common;
-use common::{perch, scenes, text};
-use perch::base::config::Config;
+use common::{board_config, perch, scenes, text};
 use perch::boards::board::BoardSource;
 use perch::verify::sim_top::SimTop;
 use perch_sim::scene::SceneKind;
 use std::path::{Path, PathBuf};
-
-/// The small chip with the clock left to the board (no `system_hz`), XCLK
-/// at 24 MHz (every board's primitive makes it), and a telemetry line
-/// short enough for the small frame at a board's clock (at 115,200 baud a
-/// line outlasts a 64x48 frame at 100 MHz and the chip drops the next
-/// result's line, which the model does not expect).
-fn board_config(dir: &Path) -> (Config, PathBuf) {
-    let mut p = perch_sim::configs::chip_64x48();
-    p.camera.xclk_hz = 24_000_000;
-    p.telemetry.baud = 1_000_000;
-    let toml: String = p
-        .to_toml()
-        .lines()
-        .filter(|l| !l.starts_with("system_hz"))
-        .map(|l| format!("{l}\n"))
-        .collect();
-    let cfg = dir.join("board.toml");
-    std::fs::write(&cfg, toml).unwrap();
-    let config = perch::base::config::load(Some(&cfg)).unwrap();
-    assert!(!config.sets_system_hz);
-    (config, cfg)
-}
 
 /// `perch sim --board NAME` on two frames: both match, and the core's clock
 /// runs at the board's system clock.
@@ -61,6 +38,87 @@ fn sim_on_board(name: &str) {
         "{name}: the core's clock at {period_ps:.1} ps: {all}"
     );
     assert!(!all.contains("MISMATCH"), "{name}: {all}");
+    if name == "ulx3s" {
+        // The GPDI port: black, then each frame's picture, each shown.
+        assert_eq!(dvi_shown(&all), 3, "{all}");
+    }
+}
+
+/// From `DVI n monitor frames; shown per picture: a b c`: how many pictures,
+/// each shown at least once.
+fn dvi_shown(all: &str) -> usize {
+    let line = all
+        .lines()
+        .find(|l| l.starts_with("DVI ") && l.contains("shown per picture:"))
+        .unwrap_or_else(|| panic!("no DVI summary: {all}"));
+    let counts: Vec<usize> = line
+        .split(':')
+        .nth(1)
+        .unwrap()
+        .split_whitespace()
+        .map(|n| n.parse().unwrap())
+        .collect();
+    assert!(counts.iter().all(|&n| n >= 1), "{line}");
+    counts.len()
+}
+
+#[test]
+fn a_dvi_symbol_the_model_does_not_send_fails() {
+    let dir = tempfile::tempdir().unwrap();
+    let (config, cfg) = board_config(dir.path());
+    let top = SimTop::resolve(&config, &BoardSource::default(), "ulx3s").unwrap();
+    let images = scenes(&top.params, dir.path(), &[(SceneKind::Clean, 1)]);
+    let tb = dir.path().join("tb");
+    let out = perch(&[
+        "testbench",
+        "--board",
+        "ulx3s",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--out",
+        tb.to_str().unwrap(),
+        "--image",
+        images[0].to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", text(&out));
+    let run = |tb: &Path| {
+        let (run, _) = perch::verify::cosim::build_and_run(
+            perch::verify::cosim::Simulator::Verilator,
+            tb,
+            "perch_tb",
+            &["perch_tb.v", "perch_top.v"],
+            false,
+            std::time::Duration::from_secs(600),
+            |_| {},
+        )
+        .unwrap();
+        run.text()
+    };
+    let all = run(&tb);
+    assert!(all.contains("PASS"), "{all}");
+    assert_eq!(dvi_shown(&all), 2, "{all}");
+    // The twin: the frame's picture with one symbol off (pixel (5, 3)'s red).
+    let hex = tb.join("exp_dvi.hex");
+    let mut lines: Vec<String> = std::fs::read_to_string(&hex)
+        .unwrap()
+        .lines()
+        .map(String::from)
+        .collect();
+    let w = top.params.frame.width as usize;
+    let at = w * top.params.frame.height as usize + 3 * w + 5;
+    let word = u32::from_str_radix(&lines[at], 16).unwrap() ^ 1;
+    lines[at] = format!("{word:08x}");
+    std::fs::write(&hex, lines.join("\n") + "\n").unwrap();
+    let all = run(&tb);
+    assert!(
+        all.contains("DVI MISMATCH monitor frame") && all.contains("pixel (5, 3)"),
+        "{all}"
+    );
+    assert!(
+        all.contains("DVI MISMATCH picture 1 was never shown"),
+        "{all}"
+    );
+    assert!(all.contains("FAIL") && !all.contains("PASS"), "{all}");
 }
 
 #[test]

@@ -552,6 +552,27 @@ fn every_testbench_and_its_fixed_parts_are_lint_clean() {
     let fly_tb =
         perch::verify::fly_chip::fly_testbench(&fly, &verilog, &clock, &timing, &flight).unwrap();
     std::fs::write(out_dir.join("perch_fly_tb.v"), &fly_tb).unwrap();
+    // The ULX3S's, with the DVI output's check.
+    let (_, board_cfg) = common::board_config(dir.path());
+    let dvi_dir = dir.path().join("tb_ulx3s");
+    let mut args = vec![
+        "testbench",
+        "--board",
+        "ulx3s",
+        "--config",
+        board_cfg.to_str().unwrap(),
+    ];
+    args.extend(["--out", dvi_dir.to_str().unwrap(), "--image"]);
+    args.extend(common::args(&images[..1]));
+    let out = perch(&args);
+    assert!(out.status.success(), "{}", common::text(&out));
+    let dvi_tb = std::fs::read_to_string(dvi_dir.join("perch_tb.v")).unwrap();
+    let warnings = lint(
+        &dvi_dir,
+        &["perch_tb.v", "perch_top.v", "perch_models.v"],
+        "perch_tb",
+    );
+    assert!(warnings.is_empty(), "the ULX3S's perch_tb.v:\n{warnings}");
     let parts = Path::new(env!("CARGO_MANIFEST_DIR")).join("src/verify/testbench");
     let mut fixed: Vec<_> = std::fs::read_dir(&parts)
         .unwrap()
@@ -559,11 +580,11 @@ fn every_testbench_and_its_fixed_parts_are_lint_clean() {
         .filter(|p| p.extension().is_some_and(|e| e == "v"))
         .collect();
     fixed.sort();
-    assert_eq!(fixed.len(), 4, "{fixed:?}");
+    assert_eq!(fixed.len(), 5, "{fixed:?}");
     for file in &fixed {
         let text = std::fs::read_to_string(file).unwrap();
         assert!(
-            perch_tb.contains(&text) || fly_tb.contains(&text),
+            perch_tb.contains(&text) || fly_tb.contains(&text) || dvi_tb.contains(&text),
             "{} is in no testbench",
             file.display()
         );

@@ -59,7 +59,8 @@ impl Logic for FrameStore {
     }
 
     fn hdl(&self) -> Verilog {
-        // The address bits the depth needs; the others are tied into a
+        // The address bits the depth needs, sliced before the processes (the
+        // width rewriter reads their statements); the others are tied into a
         // signal Verilator's -Wall takes as unused by its name.
         let depth = self._bits.len();
         let bits = usize::BITS - (depth - 1).leading_zeros();
@@ -75,14 +76,16 @@ impl Logic for FrameStore {
         Verilog::Custom(format!(
             "\
 reg mem[0:{last}];
+wire [{top}:0] read_index = read_address[{top}:0];
+wire [{top}:0] write_index = write_address[{top}:0];
 {unused}
 always @(posedge read_clock) begin
-   read_data <= mem[read_address[{top}:0]];
+   read_data <= mem[read_index];
 end
 
 always @(posedge write_clock) begin
    if (write_enable) begin
-      mem[write_address[{top}:0]] <= write_data;
+      mem[write_index] <= write_data;
    end
 end
 ",

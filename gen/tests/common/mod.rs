@@ -175,3 +175,25 @@ pub fn perch_with_path(args: &[&str], path: &str) -> Output {
         .output()
         .unwrap()
 }
+
+/// The small chip with the clock left to the board (no `system_hz`), XCLK
+/// at 24 MHz (every board's primitive makes it), and a telemetry line
+/// short enough for the small frame at a board's clock (at 115,200 baud a
+/// line outlasts a 64x48 frame at 100 MHz and the chip drops the next
+/// result's line, which the model does not expect).
+pub fn board_config(dir: &Path) -> (perch::base::config::Config, PathBuf) {
+    let mut p = perch_sim::configs::chip_64x48();
+    p.camera.xclk_hz = 24_000_000;
+    p.telemetry.baud = 1_000_000;
+    let toml: String = p
+        .to_toml()
+        .lines()
+        .filter(|l| !l.starts_with("system_hz"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let cfg = dir.join("board.toml");
+    std::fs::write(&cfg, toml).unwrap();
+    let config = perch::base::config::load(Some(&cfg)).unwrap();
+    assert!(!config.sets_system_hz);
+    (config, cfg)
+}
