@@ -538,6 +538,35 @@ mod tests {
     }
 
     #[test]
+    fn the_dvi_output_is_only_on_a_board_with_an_hdmi_port_perch_drives() {
+        let mut p = Params::default();
+        p.video.dvi = true;
+        let errors = validate(&p, &load("atlys")).join("\n");
+        assert!(
+            errors.contains("video.dvi: board `atlys` has no HDMI port perch drives"),
+            "{errors}"
+        );
+        let mut spartan = load("atlys");
+        spartan.dvi = true;
+        let errors = validate(&Params::default(), &spartan).join("\n");
+        assert!(errors.contains("`dvi` is for ECP5 boards"), "{errors}");
+        let ulx3s = load("ulx3s");
+        let q = adapt_params(&Params::default(), &ulx3s, false).unwrap();
+        assert!(q.video.dvi);
+        assert_eq!(validate(&q, &ulx3s), Vec::<String>::new());
+        // Its PLL: 25 MHz x 5 = 125 MHz, VCO 750 MHz / 30 = 25 MHz.
+        assert_eq!(
+            clocks::dvi_plan(25_000_000),
+            Ok(clocks::XclkPlan::Pll {
+                clki_div: 1,
+                clkfb_div: 5,
+                clkop_div: 6,
+                clkos_div: 30
+            })
+        );
+    }
+
+    #[test]
     fn every_violation_is_reported_by_name() {
         let mut board = load("atlys");
         board.pins.remove("vid_g<3>");

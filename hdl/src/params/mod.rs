@@ -404,6 +404,18 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_dvi_output_takes_at_most_vesas_640x480() {
+        let mut p = Params::default();
+        p.video.dvi = true;
+        assert_eq!(p.validate(), Ok(()));
+        assert_eq!(p.dvi_timing(), super::VGA_640X480_60);
+        assert_eq!(p.dvi_buffer_bits(), 3 * 640 * 480);
+        p.frame.width = 800;
+        let e = p.validate().unwrap_err().to_string();
+        assert!(e.contains("video.dvi") && e.contains("800x480"), "{e}");
+    }
+
+    #[test]
     fn defaults_are_valid_and_derive_the_paper_values() {
         let p = Params::default();
         p.validate().unwrap();
