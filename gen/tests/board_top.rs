@@ -171,14 +171,20 @@ fn a_pll_with_a_wrong_feedback_divider_fails() {
     // The twin: the PLL's feedback divider one more than the plan's.
     let path = tb.join("perch_top.v");
     let verilog = std::fs::read_to_string(&path).unwrap();
-    let at = verilog
-        .find(".CLKFB_DIV(")
-        .expect("the ULX3S top has its PLL")
+    // The system clock's PLL (the DVI output has one of its own).
+    let xclk = verilog
+        .find("module perch_xclk(")
+        .expect("the ULX3S top has perch_xclk");
+    let module_end = xclk + verilog[xclk..].find("endmodule").unwrap();
+    assert_eq!(verilog[xclk..module_end].matches(".CLKFB_DIV(").count(), 1);
+    let at = xclk
+        + verilog[xclk..]
+            .find(".CLKFB_DIV(")
+            .expect("the ULX3S top has its PLL")
         + 11;
     let end = at + verilog[at..].find(')').unwrap();
     let divider: u32 = verilog[at..end].parse().unwrap();
     let twin = format!("{}{}{}", &verilog[..at], divider + 1, &verilog[end..]);
-    assert_eq!(twin.matches(".CLKFB_DIV(").count(), 1);
     std::fs::write(&path, twin).unwrap();
     let (run, _) = perch::verify::cosim::build_and_run(
         perch::verify::cosim::Simulator::Verilator,

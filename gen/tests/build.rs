@@ -64,7 +64,16 @@ fn the_reduced_chip_builds_a_bitstream_and_a_system_clock_asked_too_fast_fails_b
         serde_json::from_str(&std::fs::read_to_string(out.join("perch_top.report.json")).unwrap())
             .unwrap();
     let clocks = summary["clocks"].as_array().unwrap();
-    assert_eq!(clocks.len(), 2, "{summary}");
+    // The system clock, the camera's, and the DVI output's pixel and serial clocks.
+    let names: Vec<&str> = clocks
+        .iter()
+        .map(|c| c["clock"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        ["cam_pclk", "dvi_pix_clk", "dvi_ser_clk", "sys_clk"],
+        "{summary}"
+    );
     let sys = clocks.iter().find(|c| c["clock"] == "sys_clk").unwrap();
     // The asked frequency is the constraint nextpnr judged (not the 100 MHz
     // it derives through the PLL), read back from its own report.

@@ -18,9 +18,12 @@
 
 use crate::frame_store::{FrameStore, STORE_ADDR_BITS};
 use crate::painter::Painter;
-use crate::params::Params;
+use crate::params::{Params, VGA_640X480_60};
 use crate::tmds::TmdsEncoder;
 use rust_hdl::prelude::*;
+
+/// Bits of the word published to the pixel clock.
+const PUBLISHED_BITS: usize = 99;
 
 /// Bits of the pixel clock's position counters (800 pixel clocks a line, 525 lines).
 const POS_BITS: usize = 10;
@@ -33,10 +36,12 @@ pub struct DviOut {
     pub vid_vsync: Signal<In, Bit>,
     /// ... whether each is an object pixel ...
     pub object: Signal<In, Bit>,
-    /// ... and the detection it draws on the frame.
+    /// ... and the line it draws on the frame (its painter's, taken at the
+    /// frame's first pixel: drawn at all, 2C, 2S, D at the first pixel).
     pub found: Signal<In, Bit>,
-    pub index_q: Signal<In, Bits<16>>,
-    pub rho_q: Signal<In, Bits<16>>,
+    pub c2: Signal<In, Bits<32>>,
+    pub s2: Signal<In, Bits<32>>,
+    pub d_first: Signal<In, Bits<32>>,
 
     pub pix_clk: Signal<In, Clock>,
     pub tmds_blue: Signal<Out, Bits<10>>,
@@ -44,8 +49,9 @@ pub struct DviOut {
     pub tmds_red: Signal<Out, Bits<10>>,
 
     pub store: FrameStore,
-    /// {valid, buffer (2), found, index_q, rho_q} into the pixel clock domain.
-    pub to_pixels: VectorSynchronizer<Bits<36>>,
+    /// {buffer + 1 (2 bits; 0: none yet), found, 2C, 2S, D} into the pixel
+    /// clock domain.
+    pub to_pixels: VectorSynchronizer<Bits<PUBLISHED_BITS>>,
     pub painter: Painter,
     pub blue: TmdsEncoder,
     pub green: TmdsEncoder,
@@ -64,12 +70,13 @@ pub struct DviOut {
     frame_whole: DFF<Bit>,
     write_now: Signal<Local, Bit>,
     last_pixel: Signal<Local, Bit>,
-    published: Signal<Local, Bits<36>>,
+    published: Signal<Local, Bits<PUBLISHED_BITS>>,
+    code_found: Signal<Local, Bits<3>>,
 
     // The pixel clock's side.
     h: DFF<Bits<POS_BITS>>,
     v: DFF<Bits<POS_BITS>>,
-    shown: DFF<Bits<36>>,
+    shown: DFF<Bits<PUBLISHED_BITS>>,
     read_at: DFF<Bits<STORE_ADDR_BITS>>,
     active_d: DFF<Bit>,
     hsync_d: DFF<Bit>,
@@ -99,14 +106,18 @@ pub struct DviOut {
     vsync_from: Constant<Bits<POS_BITS>>,
     vsync_to: Constant<Bits<POS_BITS>>,
     sync_low: Constant<Bit>,
-    valid_bit: Constant<Bits<36>>,
-    found_bit: Constant<Bits<36>>,
     full: Constant<Bits<8>>,
 }
 
 impl DviOut {
     pub fn new(p: &Params) -> DviOut {
-        let t = p.dvi_timing();
+        // Without `video.dvi` the logic is dead (its outputs constant): any
+        // frame size then takes VESA's timing, which the counters hold.
+        let t = if p.video.dvi {
+            p.dvi_timing()
+        } else {
+            VGA_640X480_60
+        };
         let pixels = (t.h_active * t.v_active) as u64;
         let pos = |v: usize| Constant::new((v as u64).to_bits::<POS_BITS>());
         let addr = |v: u64| Constant::new(v.to_bits::<STORE_ADDR_BITS>());
@@ -116,8 +127,9 @@ impl DviOut {
             vid_vsync: Default::default(),
             object: Default::default(),
             found: Default::default(),
-            index_q: Default::default(),
-            rho_q: Default::default(),
+            c2: Default::default(),
+            s2: Default::default(),
+            d_first: Default::default(),
             pix_clk: Default::default(),
             tmds_blue: Default::default(),
             tmds_green: Default::default(),
@@ -137,6 +149,7 @@ impl DviOut {
             write_now: Default::default(),
             last_pixel: Default::default(),
             published: Default::default(),
+            code_found: Default::default(),
             h: Default::default(),
             v: Default::default(),
             shown: Default::default(),
@@ -168,8 +181,6 @@ impl DviOut {
             vsync_from: pos(t.v_active + t.v_front),
             vsync_to: pos(t.v_active + t.v_front + t.v_sync),
             sync_low: Constant::new(t.sync_low),
-            valid_bit: Constant::new((1u64 << 35).to_bits()),
-            found_bit: Constant::new((1u64 << 32).to_bits()),
             full: Constant::new(0xFFu64.to_bits()),
         }
     }
@@ -234,17 +245,14 @@ impl Logic for DviOut {
                 }
             }
         }
-        self.published.next = self.valid_bit.val()
-            | (bit_cast::<36, 2>(self.write_buffer.q.val()) << 33)
-            | (bit_cast::<36, 16>(self.index_q.val()) << 16)
-            | bit_cast::<36, 16>(self.rho_q.val());
+        self.code_found.next = bit_cast::<3, 2>(self.write_buffer.q.val() + 1) << 1;
         if self.found.val() {
-            self.published.next = self.valid_bit.val()
-                | (bit_cast::<36, 2>(self.write_buffer.q.val()) << 33)
-                | self.found_bit.val()
-                | (bit_cast::<36, 16>(self.index_q.val()) << 16)
-                | bit_cast::<36, 16>(self.rho_q.val());
+            self.code_found.next = (bit_cast::<3, 2>(self.write_buffer.q.val() + 1) << 1) | 1;
         }
+        self.published.next = (bit_cast::<PUBLISHED_BITS, 3>(self.code_found.val()) << 96)
+            | (bit_cast::<PUBLISHED_BITS, 32>(self.c2.val()) << 64)
+            | (bit_cast::<PUBLISHED_BITS, 32>(self.s2.val()) << 32)
+            | bit_cast::<PUBLISHED_BITS, 32>(self.d_first.val());
         self.to_pixels.clock_in.next = self.cam_pclk.val();
         self.to_pixels.clock_out.next = self.pix_clk.val();
         self.to_pixels.sig_in.next = self.published.val();
@@ -264,12 +272,13 @@ impl Logic for DviOut {
         } else {
             self.h.d.next = self.h.q.val() + 1;
         }
+        // Buffer codes 1, 2, 3 (bits 97 and 98): bases 0, one frame, two.
         self.next_base.next = 0.into();
-        if self.to_pixels.sig_out.val().get_bit(33) {
+        if self.to_pixels.sig_out.val().get_bit(98) {
             self.next_base.next = self.base1.val();
-        }
-        if self.to_pixels.sig_out.val().get_bit(34) {
-            self.next_base.next = self.base2.val();
+            if self.to_pixels.sig_out.val().get_bit(97) {
+                self.next_base.next = self.base2.val();
+            }
         }
         if self.frame_end.val() {
             self.shown.d.next = self.to_pixels.sig_out.val();
@@ -286,9 +295,10 @@ impl Logic for DviOut {
         self.painter.step.next = self.active.val();
         self.painter.line_start.next = self.h.q.val() == 0;
         self.painter.frame_start.next = self.v.q.val() == 0;
-        self.painter.found.next = self.shown.q.val().get_bit(32);
-        self.painter.index_q.next = bit_cast::<16, 36>(self.shown.q.val() >> 16);
-        self.painter.rho_q.next = bit_cast::<16, 36>(self.shown.q.val());
+        self.painter.found.next = self.shown.q.val().get_bit(96);
+        self.painter.c2_in.next = bit_cast::<32, PUBLISHED_BITS>(self.shown.q.val() >> 64);
+        self.painter.s2_in.next = bit_cast::<32, PUBLISHED_BITS>(self.shown.q.val() >> 32);
+        self.painter.d_first.next = bit_cast::<32, PUBLISHED_BITS>(self.shown.q.val());
         self.hsync_level.next = ((self.h.q.val() >= self.hsync_from.val())
             & (self.h.q.val() < self.hsync_to.val()))
             != self.sync_low.val();
@@ -303,7 +313,7 @@ impl Logic for DviOut {
         self.de_out.d.next = self.active_d.q.val();
         self.hsync_out.d.next = self.hsync_d.q.val();
         self.vsync_out.d.next = self.vsync_d.q.val();
-        if !self.shown.q.val().get_bit(35) {
+        if !self.shown.q.val().get_bit(97) & !self.shown.q.val().get_bit(98) {
             self.r_out.d.next = 0.into();
             self.g_out.d.next = 0.into();
             self.b_out.d.next = 0.into();

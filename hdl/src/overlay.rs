@@ -10,7 +10,7 @@
 //! throughout: the one the chip finished in the vertical blanking before;
 //! object pixels are drawn with the binarizer's threshold, taken likewise.
 
-use crate::painter::Painter;
+use crate::painter::{LineCoefficients, Painter};
 use crate::params::{Params, YuvOrder};
 use rust_hdl::prelude::*;
 
@@ -34,11 +34,13 @@ pub struct VideoOverlay {
     pub vid_vsync: Signal<Out, Bit>,
     /// The pixel leaving is an object pixel (below the frame's threshold).
     pub object: Signal<Out, Bit>,
-    /// The detection drawn on the frame (taken at its first pixel).
+    /// The line drawn on the frame (the painter's, taken at its first pixel).
     pub drawn_found: Signal<Out, Bit>,
-    pub drawn_index_q: Signal<Out, Bits<16>>,
-    pub drawn_rho_q: Signal<Out, Bits<16>>,
+    pub drawn_c2: Signal<Out, Bits<32>>,
+    pub drawn_s2: Signal<Out, Bits<32>>,
+    pub drawn_d_first: Signal<Out, Bits<32>>,
 
+    pub line: LineCoefficients,
     pub painter: Painter,
     vsync_d: DFF<Bit>,
     href_d1: DFF<Bit>,
@@ -54,9 +56,6 @@ pub struct VideoOverlay {
     g_out: DFF<Bits<8>>,
     b_out: DFF<Bits<8>>,
     object_out: DFF<Bit>,
-    frame_found: DFF<Bit>,
-    frame_index_q: DFF<Bits<16>>,
-    frame_rho_q: DFF<Bits<16>>,
 
     y_word: Signal<Local, Bit>,
     grey: Signal<Local, Bits<8>>,
@@ -88,8 +87,10 @@ impl VideoOverlay {
             vid_vsync: Default::default(),
             object: Default::default(),
             drawn_found: Default::default(),
-            drawn_index_q: Default::default(),
-            drawn_rho_q: Default::default(),
+            drawn_c2: Default::default(),
+            drawn_s2: Default::default(),
+            drawn_d_first: Default::default(),
+            line: LineCoefficients::new(p),
             painter: Painter::new(p),
             vsync_d: Default::default(),
             href_d1: Default::default(),
@@ -105,9 +106,6 @@ impl VideoOverlay {
             g_out: Default::default(),
             b_out: Default::default(),
             object_out: Default::default(),
-            frame_found: Default::default(),
-            frame_index_q: Default::default(),
-            frame_rho_q: Default::default(),
             y_word: Default::default(),
             grey: Default::default(),
             y_phase: Constant::new(p.frame.yuv_order == YuvOrder::Uyvy),
@@ -139,10 +137,7 @@ impl Logic for VideoOverlay {
             r_out,
             g_out,
             b_out,
-            object_out,
-            frame_found,
-            frame_index_q,
-            frame_rho_q
+            object_out
         );
         self.vsync_d.d.next = self.vsync.val();
         self.href_d1.d.next = self.href.val();
@@ -171,17 +166,17 @@ impl Logic for VideoOverlay {
         self.painter.step.next = self.y_word.val();
         self.painter.line_start.next = self.words.q.val() < 2;
         self.painter.frame_start.next = self.first_line.q.val();
+        self.line.index_q.next = self.index_q.val();
+        self.line.rho_q.next = self.rho_q.val();
         self.painter.found.next = self.found.val();
-        self.painter.index_q.next = self.index_q.val();
-        self.painter.rho_q.next = self.rho_q.val();
+        self.painter.c2_in.next = self.line.c2.val();
+        self.painter.s2_in.next = self.line.s2.val();
+        self.painter.d_first.next = self.line.d_first.val();
         if self.y_word.val() {
             self.luma.d.next = self.data.val();
             if (self.words.q.val() < 2) & self.first_line.q.val() {
                 self.first_line.d.next = false;
                 self.frame_threshold.d.next = self.threshold.val();
-                self.frame_found.d.next = self.found.val();
-                self.frame_index_q.d.next = self.index_q.val();
-                self.frame_rho_q.d.next = self.rho_q.val();
             }
         }
 
@@ -216,9 +211,10 @@ impl Logic for VideoOverlay {
         self.green.next = self.g_out.q.val();
         self.blue.next = self.b_out.q.val();
         self.object.next = self.object_out.q.val();
-        self.drawn_found.next = self.frame_found.q.val();
-        self.drawn_index_q.next = self.frame_index_q.q.val();
-        self.drawn_rho_q.next = self.frame_rho_q.q.val();
+        self.drawn_found.next = self.painter.frame_found.val();
+        self.drawn_c2.next = self.painter.frame_c2.val();
+        self.drawn_s2.next = self.painter.frame_s2.val();
+        self.drawn_d_first.next = self.painter.frame_d_first.val();
         // HREF and VSYNC delayed to the pixels: two PCLK, three when Y comes second.
         self.vid_href.next = self.href_d2.q.val();
         self.vid_vsync.next = self.vsync_d2.q.val();

@@ -7,8 +7,11 @@
 //! the squares kept incrementally as in the binarizer. The line test is the
 //! incremental linear form of `Params::overlay_line`, D = x2·C + y2·S − ρ:
 //! +2C per pixel, +2S per line, E − ρ at the frame's first pixel, C, S, E from
-//! a ROM by angle; no multiplier, no divider. The detection is taken at the
-//! frame's first pixel, so a frame is painted with one result throughout.
+//! a ROM by angle (`LineCoefficients`, combinational, from the detection);
+//! no multiplier, no divider. The line is taken at the frame's first pixel,
+//! so a frame is painted with one result throughout, and the painter keeps
+//! what it took (`frame_*`), which the DVI output's painter is handed: one set
+//! of ROMs for both.
 
 use crate::binarize::twos;
 use crate::layout::{COORD_BITS, IDX_FRAC, LINE_FRAC, LINE_HALF_WIDTH};
@@ -25,20 +28,25 @@ pub struct Painter {
     pub step: Signal<In, Bit>,
     /// With `step`: the pixel is the first of its line ...
     pub line_start: Signal<In, Bit>,
-    /// ... and of its frame (with `line_start`): the detection is taken.
+    /// ... and of its frame (with `line_start`): the line is taken.
     pub frame_start: Signal<In, Bit>,
+    /// The line: drawn at all, 2C, 2S, and D at the frame's first pixel.
     pub found: Signal<In, Bit>,
-    pub index_q: Signal<In, Bits<16>>,
-    pub rho_q: Signal<In, Bits<16>>,
+    pub c2_in: Signal<In, Bits<32>>,
+    pub s2_in: Signal<In, Bits<32>>,
+    pub d_first: Signal<In, Bits<32>>,
 
     pub on_line: Signal<Out, Bit>,
     pub on_valid: Signal<Out, Bit>,
     pub on_inner: Signal<Out, Bit>,
+    /// The line the frame is painted with, as taken at its first pixel.
+    pub frame_found: Signal<Out, Bit>,
+    pub frame_c2: Signal<Out, Bits<32>>,
+    pub frame_s2: Signal<Out, Bits<32>>,
+    pub frame_d_first: Signal<Out, Bits<32>>,
 
-    rom_c: ROM<Bits<32>, ANGLE_BITS>,
-    rom_s: ROM<Bits<32>, ANGLE_BITS>,
-    rom_e: ROM<Bits<32>, ANGLE_BITS>,
     line_on: DFF<Bit>,
+    d0: DFF<Bits<32>>,
     c2: DFF<Bits<32>>,
     s2: DFF<Bits<32>>,
     x2: DFF<Bits<COORD_BITS>>,
@@ -48,22 +56,9 @@ pub struct Painter {
     d: DFF<Bits<32>>,
     d_line: DFF<Bits<32>>,
 
-    /// E − ρ for the detection: D at the frame's first pixel.
-    d_first: Signal<Local, Bits<32>>,
-    angle_raw: Signal<Local, Bits<16>>,
-    angle: Signal<Local, Bits<16>>,
-    rho_line: Signal<Local, Bits<32>>,
-    rho_shifted: Signal<Local, Bits<32>>,
     radius_sq: Signal<Local, Bits<{ COORD_BITS + 1 }>>,
     d_biased: Signal<Local, Bits<32>>,
 
-    k_angles: Constant<Bits<16>>,
-    round_index: Constant<Bits<16>>,
-    index_shift: Constant<Bits<5>>,
-    rho_shift: Constant<Bits<5>>,
-    sign16: Constant<Bits<16>>,
-    sext16: Constant<Bits<32>>,
-    zero32: Constant<Bits<32>>,
     x2_first: Constant<Bits<COORD_BITS>>,
     y2_first: Constant<Bits<COORD_BITS>>,
     sq_x_first: Constant<Bits<COORD_BITS>>,
@@ -85,13 +80,6 @@ fn ring(r: u32) -> (u64, u64) {
 impl Painter {
     pub fn new(p: &Params) -> Painter {
         let (w, h) = (p.frame.width as i64, p.frame.height as i64);
-        let k = p.angles();
-        let rom = |pick: fn((i64, i64, i64)) -> i64| {
-            ROM::<Bits<32>, ANGLE_BITS>::from((0..1usize << ANGLE_BITS).map(|n| {
-                let v = if n < k { pick(p.overlay_line(n)) } else { 0 };
-                twos::<32>(v)
-            }))
-        };
         let (v_lo, v_hi) = ring(p.region.valid_radius);
         let (i_lo, i_hi) = ring(p.inner_radius());
         let c27 = |v: u64| Constant::new(v.to_bits::<{ COORD_BITS + 1 }>());
@@ -101,15 +89,18 @@ impl Painter {
             line_start: Default::default(),
             frame_start: Default::default(),
             found: Default::default(),
-            index_q: Default::default(),
-            rho_q: Default::default(),
+            c2_in: Default::default(),
+            s2_in: Default::default(),
+            d_first: Default::default(),
             on_line: Default::default(),
             on_valid: Default::default(),
             on_inner: Default::default(),
-            rom_c: rom(|t| 2 * t.0),
-            rom_s: rom(|t| 2 * t.1),
-            rom_e: rom(|t| t.2),
+            frame_found: Default::default(),
+            frame_c2: Default::default(),
+            frame_s2: Default::default(),
+            frame_d_first: Default::default(),
             line_on: Default::default(),
+            d0: Default::default(),
             c2: Default::default(),
             s2: Default::default(),
             x2: Default::default(),
@@ -118,20 +109,8 @@ impl Painter {
             sq_y: Default::default(),
             d: Default::default(),
             d_line: Default::default(),
-            d_first: Default::default(),
-            angle_raw: Default::default(),
-            angle: Default::default(),
-            rho_line: Default::default(),
-            rho_shifted: Default::default(),
             radius_sq: Default::default(),
             d_biased: Default::default(),
-            k_angles: Constant::new((k as u64).to_bits()),
-            round_index: Constant::new((1u64 << (IDX_FRAC - 1)).to_bits()),
-            index_shift: Constant::new((IDX_FRAC as u64).to_bits()),
-            rho_shift: Constant::new(((LINE_FRAC + 1 - IDX_FRAC) as u64).to_bits()),
-            sign16: Constant::new((1u64 << 15).to_bits()),
-            sext16: Constant::new(0xFFFF_0000u64.to_bits()),
-            zero32: Constant::new(0u64.to_bits()),
             x2_first: Constant::new(twos(1 - w)),
             y2_first: Constant::new(twos(1 - h)),
             sq_x_first: Constant::new((((w - 1) * (w - 1)) as u64).to_bits()),
@@ -149,35 +128,16 @@ impl Painter {
 impl Logic for Painter {
     #[hdl_gen]
     fn update(&mut self) {
-        dff_setup!(self, clock, line_on, c2, s2, x2, y2, sq_x, sq_y, d, d_line);
-        // The detected line's coefficients, by the rounded angle index (index K is
-        // index 0 with ρ negated).
-        self.angle_raw.next =
-            (self.index_q.val() + self.round_index.val()) >> self.index_shift.val();
-        self.rho_shifted.next = bit_cast::<32, 16>(self.rho_q.val()) << self.rho_shift.val();
-        if (self.rho_q.val() & self.sign16.val()).any() {
-            self.rho_shifted.next =
-                (bit_cast::<32, 16>(self.rho_q.val()) | self.sext16.val()) << self.rho_shift.val();
-        }
-        self.angle.next = self.angle_raw.val();
-        self.rho_line.next = self.rho_shifted.val();
-        if self.angle_raw.val() == self.k_angles.val() {
-            self.angle.next = 0.into();
-            self.rho_line.next = self.zero32.val() - self.rho_shifted.val();
-        }
-        self.rom_c.address.next = bit_cast::<10, 16>(self.angle.val());
-        self.rom_s.address.next = bit_cast::<10, 16>(self.angle.val());
-        self.rom_e.address.next = bit_cast::<10, 16>(self.angle.val());
-        self.d_first.next = self.rom_e.data.val() - self.rho_line.val();
-
+        dff_setup!(self, clock, line_on, d0, c2, s2, x2, y2, sq_x, sq_y, d, d_line);
         if self.step.val() {
             if self.line_start.val() {
                 self.x2.d.next = self.x2_first.val();
                 self.sq_x.d.next = self.sq_x_first.val();
                 if self.frame_start.val() {
                     self.line_on.d.next = self.found.val();
-                    self.c2.d.next = self.rom_c.data.val();
-                    self.s2.d.next = self.rom_s.data.val();
+                    self.c2.d.next = self.c2_in.val();
+                    self.s2.d.next = self.s2_in.val();
+                    self.d0.d.next = self.d_first.val();
                     self.y2.d.next = self.y2_first.val();
                     self.sq_y.d.next = self.sq_y_first.val();
                     self.d_line.d.next = self.d_first.val();
@@ -203,5 +163,94 @@ impl Logic for Painter {
             & (self.radius_sq.val() <= self.valid_hi.val());
         self.on_inner.next = (self.radius_sq.val() >= self.inner_lo.val())
             & (self.radius_sq.val() <= self.inner_hi.val());
+        self.frame_found.next = self.line_on.q.val();
+        self.frame_c2.next = self.c2.q.val();
+        self.frame_s2.next = self.s2.q.val();
+        self.frame_d_first.next = self.d0.q.val();
+    }
+}
+
+/// The detected line's coefficients for the painter, by the rounded angle
+/// index (index K is index 0 with ρ negated): 2C, 2S and D = E − ρ at the
+/// frame's first pixel, from ROMs (combinational).
+#[derive(LogicBlock)]
+pub struct LineCoefficients {
+    pub index_q: Signal<In, Bits<16>>,
+    pub rho_q: Signal<In, Bits<16>>,
+    pub c2: Signal<Out, Bits<32>>,
+    pub s2: Signal<Out, Bits<32>>,
+    pub d_first: Signal<Out, Bits<32>>,
+
+    rom_c: ROM<Bits<32>, ANGLE_BITS>,
+    rom_s: ROM<Bits<32>, ANGLE_BITS>,
+    rom_e: ROM<Bits<32>, ANGLE_BITS>,
+    angle_raw: Signal<Local, Bits<16>>,
+    angle: Signal<Local, Bits<16>>,
+    rho_line: Signal<Local, Bits<32>>,
+    rho_shifted: Signal<Local, Bits<32>>,
+    k_angles: Constant<Bits<16>>,
+    round_index: Constant<Bits<16>>,
+    index_shift: Constant<Bits<5>>,
+    rho_shift: Constant<Bits<5>>,
+    sign16: Constant<Bits<16>>,
+    sext16: Constant<Bits<32>>,
+    zero32: Constant<Bits<32>>,
+}
+
+impl LineCoefficients {
+    pub fn new(p: &Params) -> LineCoefficients {
+        let k = p.angles();
+        let rom = |pick: fn((i64, i64, i64)) -> i64| {
+            ROM::<Bits<32>, ANGLE_BITS>::from((0..1usize << ANGLE_BITS).map(|n| {
+                let v = if n < k { pick(p.overlay_line(n)) } else { 0 };
+                twos::<32>(v)
+            }))
+        };
+        LineCoefficients {
+            index_q: Default::default(),
+            rho_q: Default::default(),
+            c2: Default::default(),
+            s2: Default::default(),
+            d_first: Default::default(),
+            rom_c: rom(|t| 2 * t.0),
+            rom_s: rom(|t| 2 * t.1),
+            rom_e: rom(|t| t.2),
+            angle_raw: Default::default(),
+            angle: Default::default(),
+            rho_line: Default::default(),
+            rho_shifted: Default::default(),
+            k_angles: Constant::new((k as u64).to_bits()),
+            round_index: Constant::new((1u64 << (IDX_FRAC - 1)).to_bits()),
+            index_shift: Constant::new((IDX_FRAC as u64).to_bits()),
+            rho_shift: Constant::new(((LINE_FRAC + 1 - IDX_FRAC) as u64).to_bits()),
+            sign16: Constant::new((1u64 << 15).to_bits()),
+            sext16: Constant::new(0xFFFF_0000u64.to_bits()),
+            zero32: Constant::new(0u64.to_bits()),
+        }
+    }
+}
+
+impl Logic for LineCoefficients {
+    #[hdl_gen]
+    fn update(&mut self) {
+        self.angle_raw.next =
+            (self.index_q.val() + self.round_index.val()) >> self.index_shift.val();
+        self.rho_shifted.next = bit_cast::<32, 16>(self.rho_q.val()) << self.rho_shift.val();
+        if (self.rho_q.val() & self.sign16.val()).any() {
+            self.rho_shifted.next =
+                (bit_cast::<32, 16>(self.rho_q.val()) | self.sext16.val()) << self.rho_shift.val();
+        }
+        self.angle.next = self.angle_raw.val();
+        self.rho_line.next = self.rho_shifted.val();
+        if self.angle_raw.val() == self.k_angles.val() {
+            self.angle.next = 0.into();
+            self.rho_line.next = self.zero32.val() - self.rho_shifted.val();
+        }
+        self.rom_c.address.next = bit_cast::<10, 16>(self.angle.val());
+        self.rom_s.address.next = bit_cast::<10, 16>(self.angle.val());
+        self.rom_e.address.next = bit_cast::<10, 16>(self.angle.val());
+        self.c2.next = self.rom_c.data.val();
+        self.s2.next = self.rom_s.data.val();
+        self.d_first.next = self.rom_e.data.val() - self.rho_line.val();
     }
 }

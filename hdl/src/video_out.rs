@@ -128,8 +128,9 @@ impl Logic for VideoOut {
         self.dvi.vid_vsync.next = self.overlay.vid_vsync.val();
         self.dvi.object.next = self.overlay.object.val();
         self.dvi.found.next = self.overlay.drawn_found.val();
-        self.dvi.index_q.next = self.overlay.drawn_index_q.val();
-        self.dvi.rho_q.next = self.overlay.drawn_rho_q.val();
+        self.dvi.c2.next = self.overlay.drawn_c2.val();
+        self.dvi.s2.next = self.overlay.drawn_s2.val();
+        self.dvi.d_first.next = self.overlay.drawn_d_first.val();
         self.dvi.pix_clk.next = self.dvi_clk.val();
         self.tmds_blue.next = self.dvi.tmds_blue.val();
         self.tmds_green.next = self.dvi.tmds_green.val();
