@@ -15936,10 +15936,11 @@ module perch_dvi(cam_pclk,vid_href,vid_vsync,object,found,c2,s2,d_first,pix_clk,
 
     // Constant declarations
     localparam  enabled = 1'b0;
-    localparam  frame_pixels = 20'h4b000;
-    localparam  base1 = 20'h4b000;
-    localparam  base2 = 20'h96000;
+    localparam  frame_pixels = 20'h12c00;
+    localparam  base1 = 20'h12c00;
+    localparam  base2 = 20'h25800;
     localparam  width = 10'b1010000000;
+    localparam  h_last_active = 10'b1001111111;
     localparam  height = 10'b111100000;
     localparam  h_last = 10'b1100011111;
     localparam  v_last = 10'b1000001100;
@@ -16023,6 +16024,15 @@ module perch_dvi(cam_pclk,vid_href,vid_vsync,object,found,c2,s2,d_first,pix_clk,
     reg  [19:0] written$d /*verilator isolate_assignments*/;
     reg  [19:0] written$q;
     reg  written$clock /*verilator isolate_assignments*/;
+    reg  col_odd$d /*verilator isolate_assignments*/;
+    reg  col_odd$q;
+    reg  col_odd$clock /*verilator isolate_assignments*/;
+    reg  row_odd$d /*verilator isolate_assignments*/;
+    reg  row_odd$q;
+    reg  row_odd$clock /*verilator isolate_assignments*/;
+    reg  href_seen$d /*verilator isolate_assignments*/;
+    reg  href_seen$q;
+    reg  href_seen$clock /*verilator isolate_assignments*/;
     reg  frame_whole$d /*verilator isolate_assignments*/;
     reg  frame_whole$q;
     reg  frame_whole$clock /*verilator isolate_assignments*/;
@@ -16038,6 +16048,9 @@ module perch_dvi(cam_pclk,vid_href,vid_vsync,object,found,c2,s2,d_first,pix_clk,
     reg  [19:0] read_at$d /*verilator isolate_assignments*/;
     reg  [19:0] read_at$q;
     reg  read_at$clock /*verilator isolate_assignments*/;
+    reg  [19:0] row_start$d /*verilator isolate_assignments*/;
+    reg  [19:0] row_start$q;
+    reg  row_start$clock /*verilator isolate_assignments*/;
     reg  active_d$d /*verilator isolate_assignments*/;
     reg  active_d$q;
     reg  active_d$clock /*verilator isolate_assignments*/;
@@ -16147,6 +16160,12 @@ module perch_dvi(cam_pclk,vid_href,vid_vsync,object,found,c2,s2,d_first,pix_clk,
     always @(posedge write_base$clock) write_base$q <= write_base$d;
     initial written$q = 20'h0;
     always @(posedge written$clock) written$q <= written$d;
+    initial col_odd$q = 1'h0;
+    always @(posedge col_odd$clock) col_odd$q <= col_odd$d;
+    initial row_odd$q = 1'h0;
+    always @(posedge row_odd$clock) row_odd$q <= row_odd$d;
+    initial href_seen$q = 1'h0;
+    always @(posedge href_seen$clock) href_seen$q <= href_seen$d;
     initial frame_whole$q = 1'h0;
     always @(posedge frame_whole$clock) frame_whole$q <= frame_whole$d;
     initial h$q = 10'h0;
@@ -16157,6 +16176,8 @@ module perch_dvi(cam_pclk,vid_href,vid_vsync,object,found,c2,s2,d_first,pix_clk,
     always @(posedge shown$clock) shown$q <= shown$d;
     initial read_at$q = 20'h0;
     always @(posedge read_at$clock) read_at$q <= read_at$d;
+    initial row_start$q = 20'h0;
+    always @(posedge row_start$clock) row_start$q <= row_start$d;
     initial active_d$q = 1'h0;
     always @(posedge active_d$clock) active_d$q <= active_d$d;
     initial hsync_d$q = 1'h0;
@@ -16197,16 +16218,23 @@ module perch_dvi(cam_pclk,vid_href,vid_vsync,object,found,c2,s2,d_first,pix_clk,
         write_base$clock = cam_pclk;
         written$clock = cam_pclk;
         frame_whole$clock = cam_pclk;
+        col_odd$clock = cam_pclk;
+        row_odd$clock = cam_pclk;
+        href_seen$clock = cam_pclk;
         vsync_seen$d = vsync_seen$q;
         phase$d = phase$q;
         write_buffer$d = write_buffer$q;
         write_base$d = write_base$q;
         written$d = written$q;
         frame_whole$d = frame_whole$q;
+        col_odd$d = col_odd$q;
+        row_odd$d = row_odd$q;
+        href_seen$d = href_seen$q;
         h$clock = pix_clk;
         v$clock = pix_clk;
         shown$clock = pix_clk;
         read_at$clock = pix_clk;
+        row_start$clock = pix_clk;
         active_d$clock = pix_clk;
         hsync_d$clock = pix_clk;
         vsync_d$clock = pix_clk;
@@ -16220,6 +16248,7 @@ module perch_dvi(cam_pclk,vid_href,vid_vsync,object,found,c2,s2,d_first,pix_clk,
         v$d = v$q;
         shown$d = shown$q;
         read_at$d = read_at$q;
+        row_start$d = row_start$q;
         active_d$d = active_d$q;
         hsync_d$d = hsync_d$q;
         vsync_d$d = vsync_d$q;
@@ -16236,7 +16265,17 @@ module perch_dvi(cam_pclk,vid_href,vid_vsync,object,found,c2,s2,d_first,pix_clk,
         else begin
             phase$d = 1'b0;
         end
-        write_now = vid_href & ~phase$q & (written$q < frame_pixels);
+        href_seen$d = vid_href;
+        if (vid_href & ~phase$q) begin
+            col_odd$d = ~col_odd$q;
+        end
+        if (~vid_href) begin
+            col_odd$d = 1'b0;
+        end
+        if (~vid_href & href_seen$q) begin
+            row_odd$d = ~row_odd$q;
+        end
+        write_now = vid_href & ~phase$q & ~col_odd$q & ~row_odd$q & (written$q < frame_pixels);
         last_pixel = write_now & ((written$q + 20'h1) == frame_pixels);
         store$write_clock = cam_pclk;
         store$write_address = write_base$q + written$q;
@@ -16250,6 +16289,7 @@ module perch_dvi(cam_pclk,vid_href,vid_vsync,object,found,c2,s2,d_first,pix_clk,
         end
         if (vid_vsync & ~vsync_seen$q) begin
             written$d = 20'h0;
+            row_odd$d = 1'b0;
             frame_whole$d = 1'b0;
             if (frame_whole$q) begin
                 if (write_buffer$q == 2'h2) begin
@@ -16298,10 +16338,19 @@ module perch_dvi(cam_pclk,vid_href,vid_vsync,object,found,c2,s2,d_first,pix_clk,
         if (frame_end) begin
             shown$d = to_pixels$sig_out;
             read_at$d = next_base;
+            row_start$d = next_base;
         end
         active = (h$q < width) & (v$q < height);
-        if (active) begin
+        if (active & h$q[32'h0]) begin
             read_at$d = read_at$q + 20'h1;
+            if (h$q == h_last_active) begin
+                if (v$q[32'h0]) begin
+                    row_start$d = read_at$q + 20'h1;
+                end
+                else begin
+                    read_at$d = row_start$q;
+                end
+            end
         end
         store$read_clock = pix_clk;
         store$read_address = read_at$q;

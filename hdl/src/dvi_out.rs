@@ -2,8 +2,10 @@
 //! camera frame sent at `Params::dvi_timing` on the board's 25 MHz pixel
 //! clock, TMDS-encoded, each camera frame shown for about two monitor frames.
 //!
-//! On the camera's clock the overlay's object bit of each pixel is written
-//! to one of the frame store's three buffers, in turn. A frame written
+//! On the camera's clock the overlay's object bit of each pixel of even
+//! column and even line (a bit for each 2x2 block: a quarter of the block
+//! RAM, which the placed chip's 100 MHz needs) is written to one of the
+//! frame store's three buffers, in turn. A frame written
 //! whole is published to the pixel clock (a handshake synchronizer) with
 //! the detection the overlay drew on it; a frame cut short is written over.
 //! On the pixel clock each monitor frame shows the latest published buffer,
@@ -63,6 +65,10 @@ pub struct DviOut {
     write_buffer: DFF<Bits<2>>,
     write_base: DFF<Bits<STORE_ADDR_BITS>>,
     written: DFF<Bits<STORE_ADDR_BITS>>,
+    /// The pixel's column and line are odd (only even ones are stored).
+    col_odd: DFF<Bit>,
+    row_odd: DFF<Bit>,
+    href_seen: DFF<Bit>,
     /// The frame in the write buffer is whole (and published): the next
     /// frame takes the next buffer. The buffer advances at the next frame's
     /// start, not at once, because the synchronizer reads its input again
@@ -78,6 +84,8 @@ pub struct DviOut {
     v: DFF<Bits<POS_BITS>>,
     shown: DFF<Bits<PUBLISHED_BITS>>,
     read_at: DFF<Bits<STORE_ADDR_BITS>>,
+    /// The stored row the line reads (each is read for two lines).
+    row_start: DFF<Bits<STORE_ADDR_BITS>>,
     active_d: DFF<Bit>,
     hsync_d: DFF<Bit>,
     vsync_d: DFF<Bit>,
@@ -98,6 +106,7 @@ pub struct DviOut {
     base1: Constant<Bits<STORE_ADDR_BITS>>,
     base2: Constant<Bits<STORE_ADDR_BITS>>,
     width: Constant<Bits<POS_BITS>>,
+    h_last_active: Constant<Bits<POS_BITS>>,
     height: Constant<Bits<POS_BITS>>,
     h_last: Constant<Bits<POS_BITS>>,
     v_last: Constant<Bits<POS_BITS>>,
@@ -118,7 +127,8 @@ impl DviOut {
         } else {
             VGA_640X480_60
         };
-        let pixels = (t.h_active * t.v_active) as u64;
+        // Stored bits per frame: one per 2x2 block of pixels.
+        let pixels = (t.h_active / 2 * (t.v_active / 2)) as u64;
         let pos = |v: usize| Constant::new((v as u64).to_bits::<POS_BITS>());
         let addr = |v: u64| Constant::new(v.to_bits::<STORE_ADDR_BITS>());
         DviOut {
@@ -145,6 +155,9 @@ impl DviOut {
             write_buffer: Default::default(),
             write_base: Default::default(),
             written: Default::default(),
+            col_odd: Default::default(),
+            row_odd: Default::default(),
+            href_seen: Default::default(),
             frame_whole: Default::default(),
             write_now: Default::default(),
             last_pixel: Default::default(),
@@ -154,6 +167,7 @@ impl DviOut {
             v: Default::default(),
             shown: Default::default(),
             read_at: Default::default(),
+            row_start: Default::default(),
             active_d: Default::default(),
             hsync_d: Default::default(),
             vsync_d: Default::default(),
@@ -173,6 +187,7 @@ impl DviOut {
             base1: addr(pixels),
             base2: addr(2 * pixels),
             width: pos(t.h_active),
+            h_last_active: pos(t.h_active - 1),
             height: pos(t.v_active),
             h_last: pos(t.h_total() - 1),
             v_last: pos(t.v_total() - 1),
@@ -197,11 +212,14 @@ impl Logic for DviOut {
             write_buffer,
             write_base,
             written,
-            frame_whole
+            frame_whole,
+            col_odd,
+            row_odd,
+            href_seen
         );
         dff_setup!(
-            self, pix_clk, h, v, shown, read_at, active_d, hsync_d, vsync_d, de_out, hsync_out,
-            vsync_out, r_out, g_out, b_out
+            self, pix_clk, h, v, shown, read_at, row_start, active_d, hsync_d, vsync_d, de_out,
+            hsync_out, vsync_out, r_out, g_out, b_out
         );
 
         // The camera's side: a pixel every two PCLK while the overlay's HREF is high.
@@ -211,8 +229,21 @@ impl Logic for DviOut {
         } else {
             self.phase.d.next = false;
         }
+        // Only the pixels of even column and even line are stored.
+        self.href_seen.d.next = self.vid_href.val();
+        if self.vid_href.val() & !self.phase.q.val() {
+            self.col_odd.d.next = !self.col_odd.q.val();
+        }
+        if !self.vid_href.val() {
+            self.col_odd.d.next = false;
+        }
+        if !self.vid_href.val() & self.href_seen.q.val() {
+            self.row_odd.d.next = !self.row_odd.q.val();
+        }
         self.write_now.next = self.vid_href.val()
             & !self.phase.q.val()
+            & !self.col_odd.q.val()
+            & !self.row_odd.q.val()
             & (self.written.q.val() < self.frame_pixels.val());
         self.last_pixel.next =
             self.write_now.val() & ((self.written.q.val() + 1) == self.frame_pixels.val());
@@ -231,6 +262,7 @@ impl Logic for DviOut {
             // turn, when the last one was whole (else over it: a frame cut
             // short is never shown).
             self.written.d.next = 0.into();
+            self.row_odd.d.next = false;
             self.frame_whole.d.next = false;
             if self.frame_whole.q.val() {
                 if self.write_buffer.q.val() == 2 {
@@ -283,11 +315,21 @@ impl Logic for DviOut {
         if self.frame_end.val() {
             self.shown.d.next = self.to_pixels.sig_out.val();
             self.read_at.d.next = self.next_base.val();
+            self.row_start.d.next = self.next_base.val();
         }
+        // Each stored bit is a 2x2 block: the next bit after an odd column;
+        // at a line's end the same row again after an even line, the next after an odd one.
         self.active.next =
             (self.h.q.val() < self.width.val()) & (self.v.q.val() < self.height.val());
-        if self.active.val() {
+        if self.active.val() & self.h.q.val().get_bit(0) {
             self.read_at.d.next = self.read_at.q.val() + 1;
+            if self.h.q.val() == self.h_last_active.val() {
+                if self.v.q.val().get_bit(0) {
+                    self.row_start.d.next = self.read_at.q.val() + 1;
+                } else {
+                    self.read_at.d.next = self.row_start.q.val();
+                }
+            }
         }
         self.store.read_clock.next = self.pix_clk.val();
         self.store.read_address.next = self.read_at.q.val();

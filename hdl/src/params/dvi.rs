@@ -90,11 +90,12 @@ impl Params {
         }
     }
 
-    /// Bits of the DVI frame buffer: one per pixel (object or not) for each
-    /// of `DVI_BUFFERS` frames; one bit when `video.dvi` is off.
+    /// Bits of the DVI frame buffer: one per 2x2 block of pixels (object or
+    /// not: its top-left pixel's) for each of `DVI_BUFFERS` frames; one bit
+    /// when `video.dvi` is off.
     pub fn dvi_buffer_bits(&self) -> usize {
         if self.video.dvi {
-            DVI_BUFFERS * (self.frame.width * self.frame.height) as usize
+            DVI_BUFFERS * (self.frame.width / 2 * (self.frame.height / 2)) as usize
         } else {
             1
         }

@@ -409,7 +409,7 @@ mod tests {
         p.video.dvi = true;
         assert_eq!(p.validate(), Ok(()));
         assert_eq!(p.dvi_timing(), super::VGA_640X480_60);
-        assert_eq!(p.dvi_buffer_bits(), 3 * 640 * 480);
+        assert_eq!(p.dvi_buffer_bits(), 3 * 320 * 240);
         p.frame.width = 800;
         let e = p.validate().unwrap_err().to_string();
         assert!(e.contains("video.dvi") && e.contains("800x480"), "{e}");

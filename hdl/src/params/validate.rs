@@ -300,6 +300,12 @@ impl Params {
             sync_hi - v.hsync_front_px.min(sync_hi - 1),
         )?;
         let (w, h) = (self.frame.width, self.frame.height);
+        if v.dvi && (w % 2 == 1 || h % 2 == 1) {
+            return Err(invalid(
+                "video.dvi",
+                format!("the DVI output stores a bit for each 2x2 block: the frame {w}x{h} must have even sides"),
+            ));
+        }
         if v.dvi && (w > 640 || h > 480) {
             return Err(invalid(
                 "video.dvi",

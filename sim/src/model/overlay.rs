@@ -76,8 +76,9 @@ pub fn video_pixels(
 
 /// The DVI output's picture (`video.dvi`, from the chip's frame buffer): the
 /// overlay of `video_pixels` drawn at 8 bits per colour on the binarized
-/// frame, object pixels red and the others white, the line and the circles
-/// as there.
+/// frame at half resolution (each 2x2 block its top-left pixel's class),
+/// object pixels red and the others white, the line and the circles as
+/// there, at full resolution.
 pub fn dvi_pixels(
     params: &Params,
     frame: &Frame,
@@ -86,14 +87,18 @@ pub fn dvi_pixels(
 ) -> Vec<[u8; 3]> {
     let mut full_colour = params.clone();
     full_colour.video.color_bits = 8;
-    let binarized = Frame {
-        y: frame
-            .y
-            .iter()
-            .map(|&y| if is_object(y_threshold, y) { 0 } else { 1023 })
-            .collect(),
-        ..frame.clone()
-    };
+    let mut y = Vec::with_capacity(frame.y.len());
+    for row in 0..frame.height {
+        for col in 0..frame.width {
+            let block = frame.at(col & !1, row & !1);
+            y.push(if is_object(y_threshold, block) {
+                0
+            } else {
+                1023
+            });
+        }
+    }
+    let binarized = Frame { y, ..frame.clone() };
     video_pixels(&full_colour, &binarized, 1, detection)
 }
 
