@@ -1,8 +1,9 @@
-//! The DVI output's frame buffer: one bit a pixel (object or not) for
-//! `DVI_BUFFERS` frames, written on the camera's clock and read on the
-//! pixel clock. rust-hdl's `RAM` has a power-of-two depth, which would cost
-//! 64 block RAMs for 3 × 640 × 480 bits where 57 hold it; this store declares
-//! exactly `Params::dvi_buffer_bits` (yosys maps it to DP16KD in 16K×1).
+//! The DVI output's frame buffer: one bit for each 2x2 block of pixels
+//! (object or not) for `DVI_BUFFERS` frames, written on the camera's clock
+//! and read on the pixel clock. rust-hdl's `RAM` has a power-of-two depth
+//! (2^18 bits, 16 block RAMs, for the 3 × 320 × 240 = 230,400 a 640x480
+//! frame needs, where 15 hold it); this store declares exactly
+//! `Params::dvi_buffer_bits` (yosys maps it to DP16KD in 16K×1).
 
 use crate::params::Params;
 use rust_hdl::prelude::*;
