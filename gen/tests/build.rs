@@ -75,7 +75,7 @@ fn the_reduced_chip_builds_a_bitstream_and_a_system_clock_asked_too_fast_fails_b
         "{summary}"
     );
     let sys = clocks.iter().find(|c| c["clock"] == "sys_clk").unwrap();
-    // The asked frequency is the constraint nextpnr judged (not the 100 MHz
+    // The asked frequency is the constraint nextpnr judged (not the board's
     // it derives through the PLL), read back from its own report.
     assert_eq!(sys["constraint_mhz"].as_f64(), Some(400.0), "{sys}");
     assert_eq!(
@@ -99,11 +99,19 @@ fn the_reduced_chip_builds_a_bitstream_and_a_system_clock_asked_too_fast_fails_b
     let asked = cam["constraint_mhz"].as_f64().unwrap();
     assert!((asked - 25.0).abs() < 25.0 * 1e-4, "{cam}");
     assert!(cam["achieved_mhz"].as_f64().unwrap() >= asked, "{cam}");
-    // The bitstream's PLL still makes the board's 100 MHz: the LPF says so.
+    // The bitstream's PLL still makes the board's system clock: the LPF says so.
+    let board_hz = perch::boards::board::BoardSource::default()
+        .load("ulx3s")
+        .unwrap()
+        .system_clock_hz
+        .unwrap();
     let lpf = std::fs::read_to_string(out.join("perch_top.lpf")).unwrap();
     assert!(
         lpf.contains("FREQUENCY NET \"sys_clk\" 400.000000 MHz;")
-            && lpf.contains("(the PLL still makes 100.000000 MHz)"),
+            && lpf.contains(&format!(
+                "(the PLL still makes {:.6} MHz)",
+                board_hz as f64 / 1e6
+            )),
         "{lpf}"
     );
     let comb = summary["utilisation"]

@@ -672,7 +672,7 @@ mod tests {
         assert_eq!(board.family, Family::Ecp5);
         let p = adapt_params(&Params::default(), &board, false).unwrap();
         assert_eq!(p.video.color_bits, 4);
-        assert_eq!(p.clock.system_hz, 100_000_000);
+        assert_eq!(p.clock.system_hz, 90_000_000);
         assert_eq!(board.input_hz(&p), Some(25_000_000));
         assert_eq!(validate(&p, &board), Vec::<String>::new());
         // The configuration's system clock is what the PLL makes, if it can.

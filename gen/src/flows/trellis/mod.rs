@@ -14,6 +14,8 @@ use crate::boards::board::Board;
 use crate::fpga::clocks;
 use crate::fpga::parts::device_flag;
 use crate::verilog;
+use crate::verilog::{wrapper, xclk};
+use perch_hdl::params::{DVI_PIXEL_HZ, DVI_SERIAL_HZ};
 use perch_hdl::Params;
 
 /// Every file of the flow besides the Verilog: (name, contents).
@@ -184,6 +186,15 @@ pub fn lpf(params: &Params, board: &Board) -> String {
             params.clock.system_hz as f64 / 1e6,
             clocks::plan_hz(plan, input) / 1e6
         );
+        if wrapper::has_dvi(params, plan) {
+            out += &format!(
+                "# The DVI output's serial ({:.3} MHz) and pixel ({:.3} MHz) clocks come from the\n\
+                 # EHXPLLL in {}; nextpnr derives their constraints too.\n",
+                DVI_SERIAL_HZ as f64 / 1e6,
+                DVI_PIXEL_HZ as f64 / 1e6,
+                xclk::DVI_CLOCK_MODULE
+            );
+        }
     }
     if let Some(c) = board.camera_input {
         let pclk = clock_port(params, ClockKind::Camera).name;
@@ -263,7 +274,17 @@ mod tests {
         assert!(l.contains("IOBUF PORT \"reset_n\" IO_TYPE=LVCMOS33 PULLMODE=UP;"));
         assert!(l.contains("FREQUENCY PORT \"clk\" 25.000000 MHz;"));
         assert!(l.contains("FREQUENCY PORT \"cam_pclk\" 25.000000 MHz;"));
-        assert!(l.contains("The system clock (100.000 MHz) and cam_xclk (24.000 MHz)"));
+        let sys_mhz = board.system_clock_hz.unwrap() as f64 / 1e6;
+        assert!(
+            l.contains(&format!(
+                "The system clock ({sys_mhz:.3} MHz) and cam_xclk (24.000 MHz)"
+            )),
+            "{l}"
+        );
+        assert!(
+            l.contains("The DVI output's serial (125.000 MHz) and pixel (25.000 MHz) clocks"),
+            "{l}"
+        );
         assert!(l.contains("INPUT_SETUP PORT \"cam_href\" 15 ns HOLD 8 ns CLKPORT \"cam_pclk\";"));
         assert!(l.contains("BLOCK INTERCLOCKDOMAIN PATHS;"));
     }
@@ -278,7 +299,8 @@ mod tests {
             s.contains("\"$NEXTPNR_ECP5\" --85k --package CABGA381 --speed 6"),
             "{s}"
         );
-        assert!(s.contains("--freq 100 --seed 1"), "{s}");
+        let sys_mhz = board.system_clock_hz.unwrap() / 1_000_000;
+        assert!(s.contains(&format!("--freq {sys_mhz} --seed 1")), "{s}");
         assert!(s.contains("\"$ECPPACK\" --compress perch_top.config perch_top.bit"));
         assert_eq!(device_flag("lfe5u-45f"), Some("--45k"));
         assert_eq!(device_flag("xc6slx45"), None);
