@@ -65,36 +65,8 @@ fn dvi_shown(all: &str) -> usize {
 #[test]
 fn a_dvi_symbol_the_model_does_not_send_fails() {
     let dir = tempfile::tempdir().unwrap();
-    let (config, cfg) = board_config(dir.path());
-    let top = SimTop::resolve(&config, &BoardSource::default(), "ulx3s").unwrap();
-    let images = scenes(&top.params, dir.path(), &[(SceneKind::Clean, 1)]);
-    let tb = dir.path().join("tb");
-    let out = perch(&[
-        "testbench",
-        "--board",
-        "ulx3s",
-        "--config",
-        cfg.to_str().unwrap(),
-        "--out",
-        tb.to_str().unwrap(),
-        "--image",
-        images[0].to_str().unwrap(),
-    ]);
-    assert!(out.status.success(), "{}", text(&out));
-    let run = |tb: &Path| {
-        let (run, _) = perch::verify::cosim::build_and_run(
-            perch::verify::cosim::Simulator::Verilator,
-            tb,
-            "perch_tb",
-            &["perch_tb.v", "perch_top.v"],
-            false,
-            std::time::Duration::from_secs(600),
-            |_| {},
-        )
-        .unwrap();
-        run.text()
-    };
-    let all = run(&tb);
+    let (top, tb) = ulx3s_testbench(dir.path());
+    let all = run_testbench(&tb);
     assert!(all.contains("PASS"), "{all}");
     assert_eq!(dvi_shown(&all), 2, "{all}");
     // The twin: the frame's picture with one symbol off (pixel (5, 3)'s red).
@@ -109,7 +81,7 @@ fn a_dvi_symbol_the_model_does_not_send_fails() {
     let word = u32::from_str_radix(&lines[at], 16).unwrap() ^ 1;
     lines[at] = format!("{word:08x}");
     std::fs::write(&hex, lines.join("\n") + "\n").unwrap();
-    let all = run(&tb);
+    let all = run_testbench(&tb);
     assert!(
         all.contains("DVI MISMATCH monitor frame") && all.contains("pixel (5, 3)"),
         "{all}"
@@ -149,13 +121,13 @@ fn every_builtin_board_is_simulated_here() {
     }
 }
 
-#[test]
-fn a_pll_with_a_wrong_feedback_divider_fails() {
-    let dir = tempfile::tempdir().unwrap();
-    let (config, cfg) = board_config(dir.path());
+/// `perch testbench --board ulx3s` on one clean frame of the small chip,
+/// into `dir/tb`: the top as the board adapts it, and the folder.
+fn ulx3s_testbench(dir: &Path) -> (SimTop, PathBuf) {
+    let (config, cfg) = board_config(dir);
     let top = SimTop::resolve(&config, &BoardSource::default(), "ulx3s").unwrap();
-    let images = scenes(&top.params, dir.path(), &[(SceneKind::Clean, 1)]);
-    let tb = dir.path().join("tb");
+    let images = scenes(&top.params, dir, &[(SceneKind::Clean, 1)]);
+    let tb = dir.join("tb");
     let out = perch(&[
         "testbench",
         "--board",
@@ -168,6 +140,28 @@ fn a_pll_with_a_wrong_feedback_divider_fails() {
         images[0].to_str().unwrap(),
     ]);
     assert!(out.status.success(), "{}", text(&out));
+    (top, tb)
+}
+
+/// The exported testbench in `tb`, built and run in Verilator: its printout.
+fn run_testbench(tb: &Path) -> String {
+    let (run, _) = perch::verify::cosim::build_and_run(
+        perch::verify::cosim::Simulator::Verilator,
+        tb,
+        "perch_tb",
+        &["perch_tb.v", "perch_top.v"],
+        false,
+        std::time::Duration::from_secs(600),
+        |_| {},
+    )
+    .unwrap();
+    run.text()
+}
+
+#[test]
+fn a_pll_with_a_wrong_feedback_divider_fails() {
+    let dir = tempfile::tempdir().unwrap();
+    let (top, tb) = ulx3s_testbench(dir.path());
     // The twin: the PLL's feedback divider one more than the plan's.
     let path = tb.join("perch_top.v");
     let verilog = std::fs::read_to_string(&path).unwrap();
@@ -186,17 +180,7 @@ fn a_pll_with_a_wrong_feedback_divider_fails() {
     let divider: u32 = verilog[at..end].parse().unwrap();
     let twin = format!("{}{}{}", &verilog[..at], divider + 1, &verilog[end..]);
     std::fs::write(&path, twin).unwrap();
-    let (run, _) = perch::verify::cosim::build_and_run(
-        perch::verify::cosim::Simulator::Verilator,
-        &tb,
-        "perch_tb",
-        &["perch_tb.v", "perch_top.v"],
-        false,
-        std::time::Duration::from_secs(600),
-        |_| {},
-    )
-    .unwrap();
-    let all = run.text();
+    let all = run_testbench(&tb);
     let want = 1e12 / top.params.clock.system_hz as f64;
     let got = want * divider as f64 / (divider + 1) as f64;
     let measured: f64 = all

@@ -34,13 +34,6 @@ impl FrameStore {
     }
 }
 
-impl FrameStore {
-    /// How many bits are set (for the simulation's checks).
-    pub fn ones(&self) -> usize {
-        self._bits.iter().filter(|b| **b).count()
-    }
-}
-
 impl Logic for FrameStore {
     fn update(&mut self) {
         if self.read_clock.pos_edge() {
