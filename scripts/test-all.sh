@@ -3,8 +3,8 @@
 # installs Icarus Verilog, Verilator and yosys from Debian (with the C++
 # compiler and make that Verilator builds with, and ffmpeg, which makes the
 # video tests' clips from PNG sequences), nextpnr-ecp5 and ecppack
-# from PyPI (YoWASP) when no native ones are on PATH, and FuseSoC from PyPI,
-# then runs every test in
+# from PyPI (YoWASP) when no native ones are on PATH, FuseSoC, and cocotb
+# with the bus models that judge its testbench from PyPI, then runs every test in
 # release mode (the simulation-heavy tests need optimized code).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -28,6 +28,18 @@ fi
 # FuseSoC (and edalize) for the cores perch writes (gen/tests/fusesoc.rs).
 if ! command -v fusesoc >/dev/null 2>&1; then
   python3 -m pip install --quiet fusesoc
+fi
+
+# cocotb 2 and the bus models perch's cocotb testbench is judged by
+# (gen/tests/cocotb.rs); cocotbext-dvi brings OpenCV, which needs libGL.
+if ! python3 -c "import cocotb, cocotbext.uart, cocotbext.i2c, cocotbext.dvi" >/dev/null 2>&1; then
+  python3 -m pip install --quiet "cocotb>=2,<3" cocotbext-uart cocotbext-i2c cocotbext-dvi
+fi
+if ! python3 -c "import cv2" >/dev/null 2>&1; then
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  $sudo apt-get update
+  $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y libgl1 libglib2.0-0
 fi
 
 # The tests two at a time (cargo-nextest, part of the machine's Rust

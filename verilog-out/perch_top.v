@@ -16363,7 +16363,7 @@ module perch_dvi(cam_pclk,vid_href,vid_vsync,object,found,c2,s2,d_first,pix_clk,
         painter$s2_in = perch_trunc_99_32(shown$q >> 32'h20);
         painter$d_first = perch_trunc_99_32(shown$q);
         hsync_level = ((h$q >= hsync_from) & (h$q < hsync_to)) != sync_low;
-        vsync_level = ((v$q >= vsync_from) & (v$q < vsync_to)) != sync_low;
+        vsync_level = (((v$q > vsync_from) | ((v$q == vsync_from) & (h$q >= hsync_from))) & ((v$q < vsync_to) | ((v$q == vsync_to) & (h$q < hsync_from)))) != sync_low;
         active_d$d = active;
         hsync_d$d = hsync_level;
         vsync_d$d = vsync_level;

@@ -1,8 +1,9 @@
-//! The DVI output's serializer (`gen/src/verilog/dvi_phy.v`, issue 38; not
-//! yet in the chip) in Icarus with perch's ODDRX1F model: the four lanes
-//! read back as a receiver would, the word boundary from the clock lane's
-//! 0000011111, every lane's words equal to the symbols sent, at one fixed
-//! latency; and its twin (blue's two bits per clock swapped) read wrong.
+//! The DVI output's serializer (`gen/src/verilog/dvi_phy.v`) in Icarus
+//! with perch's ODDRX1F model: the four lanes read back as a receiver
+//! would, the word boundary from the clock lane's 1111100000 (a symbol
+//! starts where it falls), every lane's words equal to the symbols sent, at
+//! one fixed latency; and its twin (blue's two bits per clock swapped) read
+//! wrong.
 
 use perch::verify::cosim::{build_and_run, Simulator};
 use std::time::Duration;
@@ -48,9 +49,9 @@ fn run(phy: &str) -> (Vec<[u16; 3]>, [Vec<u16>; 4]) {
             }
         }
     }
-    // Word boundaries: where the clock lane rises.
+    // Word boundaries: where the clock lane falls.
     let starts: Vec<usize> = (1..bits[3].len())
-        .filter(|&i| bits[3][i - 1] == 0 && bits[3][i] == 1 && i + 10 <= bits[3].len())
+        .filter(|&i| bits[3][i - 1] == 1 && bits[3][i] == 0 && i + 10 <= bits[3].len())
         .collect();
     let word = |lane: &Vec<u8>, s: usize| (0..10).map(|j| (lane[s + j] as u16) << j).sum::<u16>();
     let words = std::array::from_fn(|lane| starts.iter().map(|&s| word(&bits[lane], s)).collect());
@@ -73,7 +74,7 @@ fn latency(sent: &[[u16; 3]], received: &[u16], lane: usize) -> Option<usize> {
 fn every_lane_carries_the_symbols_sent_and_a_swapped_pair_does_not() {
     let (sent, words) = run(PHY);
     assert!(sent.len() >= 290, "{} symbols sent", sent.len());
-    assert!(words[3].len() > 250 && words[3].iter().all(|&w| w == 0b00000_11111));
+    assert!(words[3].len() > 250 && words[3].iter().all(|&w| w == 0b11111_00000));
     let lags: Vec<Option<usize>> = (0..3).map(|l| latency(&sent, &words[l], l)).collect();
     // Each word is the symbols registered at the pixel clock that loads it.
     assert_eq!(lags, [Some(0); 3]);

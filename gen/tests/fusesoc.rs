@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{export_small_testbench, perch, text};
+use common::{export_small_testbench_with, perch, text};
 use perch::base::tools::{run, Tool};
 use perch_sim::scene::SceneKind;
 use std::path::Path;
@@ -30,7 +30,10 @@ fn fusesoc(root: &Path, build: &Path, args: &[&str]) -> perch::base::tools::Fini
 #[test]
 fn fusesoc_lints_and_simulates_the_exported_testbench() {
     let dir = tempfile::tempdir().unwrap();
-    let (_, tb, printed) = export_small_testbench(dir.path(), &[(SceneKind::Clean, 1)]);
+    // The fast camera: Icarus runs the testbench twice, and the VGA timing
+    // is the exported testbench's in `cosim.rs` and `bringup.rs`.
+    let (_, tb, printed) =
+        export_small_testbench_with(dir.path(), &[(SceneKind::Clean, 1)], "fast");
     assert!(
         printed.contains("fusesoc --cores-root . run --target sim"),
         "{printed}"

@@ -23,6 +23,8 @@ fn icarus_runs_a_rendered_scene_through_the_small_otsu_chip_equal_to_the_model()
         "none",
         "--simulator",
         "icarus",
+        "--camera",
+        "fast",
         "--config",
         cfg.to_str().unwrap(),
     ];

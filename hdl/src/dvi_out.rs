@@ -344,8 +344,13 @@ impl Logic for DviOut {
         self.hsync_level.next = ((self.h.q.val() >= self.hsync_from.val())
             & (self.h.q.val() < self.hsync_to.val()))
             != self.sync_low.val();
-        self.vsync_level.next = ((self.v.q.val() >= self.vsync_from.val())
-            & (self.v.q.val() < self.vsync_to.val()))
+        // VSYNC's edges on HSYNC's leading edge (CEA-861; `VideoTiming::at`).
+        self.vsync_level.next = (((self.v.q.val() > self.vsync_from.val())
+            | ((self.v.q.val() == self.vsync_from.val())
+                & (self.h.q.val() >= self.hsync_from.val())))
+            & ((self.v.q.val() < self.vsync_to.val())
+                | ((self.v.q.val() == self.vsync_to.val())
+                    & (self.h.q.val() < self.hsync_from.val()))))
             != self.sync_low.val();
         self.active_d.d.next = self.active.val();
         self.hsync_d.d.next = self.hsync_level.val();

@@ -175,7 +175,7 @@ pub fn ports(params: &Params) -> Vec<Port> {
         // Blue, green, red, clock: the order of the board files' gpdi_dp.
         list.push(Port {
             source: Source::Dvi,
-            ..port(DVI_PORT, "", Output, 4, Group::Video)
+            ..port(DVI_PORT, "", Output, DVI_CLOCK_LANE + 1, Group::Video)
         });
     }
     list
@@ -183,6 +183,9 @@ pub fn ports(params: &Params) -> Vec<Port> {
 
 /// The DVI output's port (`video.dvi`).
 pub const DVI_PORT: &str = "gpdi_dp";
+/// The DVI port's clock lane, above the data lanes (blue at 0: the lane
+/// that carries the syncs).
+pub const DVI_CLOCK_LANE: usize = 3;
 
 /// The camera's inputs timed against PCLK (data, HREF, VSYNC).
 pub fn camera_inputs(params: &Params) -> Vec<Port> {

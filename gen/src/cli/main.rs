@@ -181,6 +181,11 @@ enum Command {
         board: SimBoardArgs,
         #[arg(long)]
         out: PathBuf,
+        /// A cocotb testbench instead (Python, cocotb 2, Icarus through
+        /// cocotb's Makefile: `make SIM=icarus`), judged by cocotbext's bus
+        /// models: the SCCB writes, the telemetry bytes, the DVI pictures.
+        #[arg(long)]
+        cocotb: bool,
     },
     /// Print the configuration as TOML (the defaults, or FILE after validation).
     Config {
@@ -320,11 +325,16 @@ fn run(cli: Cli) -> Result<bool> {
             stream,
             board,
             out,
+            cocotb,
         } => {
             let config = config::load(cfg)?;
             let top = board.choice(&config).top(&config.params)?;
             let frames = load_frames(&top.params, &images)?;
-            commands::testbench::write_testbench(&top, &frames, &stream.stream(), &out)?;
+            if cocotb {
+                commands::testbench::write_cocotb(&top, &frames, &stream.stream(), &out)?;
+            } else {
+                commands::testbench::write_testbench(&top, &frames, &stream.stream(), &out)?;
+            }
             Ok(true)
         }
         Command::Config { markdown } => {

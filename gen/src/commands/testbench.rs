@@ -1,9 +1,11 @@
 //! `perch testbench`: a self-checking Verilog-2001 testbench for
 //! perch_top.v, its frames and the model's results as $readmemh files, and
-//! a FuseSoC core that runs it, for the user's own simulator.
+//! a FuseSoC core that runs it, for the user's own simulator; or, with
+//! `--cocotb`, a cocotb testbench judged by cocotbext's bus models.
 
 use crate::base::files::write_files;
 use crate::flows::fusesoc::{testbench_core, CORE_FILE};
+use crate::verify::cocotb;
 use crate::verify::cosim::{make_testbench, Stream, VERILATOR_FLAGS};
 use crate::verify::sim_top::SimTop;
 use crate::verify::testbench;
@@ -45,6 +47,28 @@ pub fn write_testbench(top: &SimTop, frames: &[Frame], stream: &Stream, out: &Pa
         out.display(),
         VERILATOR_FLAGS.join(" "),
         tb.cycles
+    );
+    Ok(())
+}
+
+/// `perch testbench --cocotb`: the cocotb testbench in `out`.
+pub fn write_cocotb(top: &SimTop, frames: &[Frame], stream: &Stream, out: &Path) -> Result<()> {
+    let bench = cocotb::bench(top, frames, stream)?;
+    write_files(out, &bench.files, "perch testbench --cocotb")
+        .with_context(|| format!("writing the cocotb testbench to {}", out.display()))?;
+    for (name, picture) in &bench.pictures {
+        let path = out.join(name);
+        picture
+            .save(&path)
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        eprintln!("perch testbench --cocotb: wrote {}", path.display());
+    }
+    eprintln!(
+        "run it: cd {} && make SIM=icarus\n\
+         (cocotb 2 and its bus models: pip install cocotb cocotbext-uart cocotbext-i2c cocotbext-dvi;\n\
+         \x20each of {} in a simulation of its own, the verdicts in results.xml)",
+        out.display(),
+        cocotb::TESTS.join(", ")
     );
     Ok(())
 }

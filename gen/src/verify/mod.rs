@@ -5,6 +5,7 @@
 //! files (`gtkw`).
 
 pub mod bringup_tb;
+pub mod cocotb;
 pub mod cosim;
 pub mod dvi_tb;
 pub mod fly_chip;

@@ -1,10 +1,12 @@
 // perch_dvi_phy: the DVI output's serializer on ECP5 (`video.dvi`, in
 // perch_top). Three TMDS symbols a pixel clock (blue, green, red), each sent
 // least significant bit first, two bits per fast clock through an ODDRX1F,
-// and the clock lane's 0000011111 beside them. `ser_clk` is five times
-// `pix_clk`, from the same PLL: a toggle of the pixel clock's, seen two
-// fast clocks later, loads the next symbols while the pixel registers hold
-// them still.
+// and the clock lane's 1111100000 beside them: low for the first five bits,
+// so a symbol starts where the clock falls (cocotbext-dvi's receiver frames
+// symbols there; a monitor finds the boundary from the control symbols).
+// `ser_clk` is five times `pix_clk`, from the same PLL: a toggle of the
+// pixel clock's, seen two fast clocks later, loads the next symbols while
+// the pixel registers hold them still.
 // verilator lint_off DECLFILENAME
 module perch_dvi_phy(
     input wire pix_clk,
@@ -28,7 +30,7 @@ module perch_dvi_phy(
             sh_b <= sym_b;
             sh_g <= sym_g;
             sh_r <= sym_r;
-            sh_c <= 10'b0000011111;
+            sh_c <= 10'b1111100000;
         end else begin
             sh_b <= {2'b00, sh_b[9:2]};
             sh_g <= {2'b00, sh_g[9:2]};

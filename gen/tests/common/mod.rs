@@ -111,6 +111,16 @@ pub fn rerun_in_verilator(dir: &Path) -> impl FnMut() -> String {
 /// `perch testbench` of the small chip on these scenes, into `dir/tb`;
 /// its parameters, the folder (the run must succeed) and what it printed.
 pub fn export_small_testbench(dir: &Path, list: &[(SceneKind, u64)]) -> (Params, PathBuf, String) {
+    export_small_testbench_with(dir, list, "vga30")
+}
+
+/// `export_small_testbench` with the camera's timing `camera` (`fast`
+/// for a run that only needs the chip's answer, in a slow simulator).
+pub fn export_small_testbench_with(
+    dir: &Path,
+    list: &[(SceneKind, u64)],
+    camera: &str,
+) -> (Params, PathBuf, String) {
     let (p, cfg) = small(dir);
     let images = scenes(&p, dir, list);
     let tb = dir.join("tb");
@@ -118,6 +128,8 @@ pub fn export_small_testbench(dir: &Path, list: &[(SceneKind, u64)]) -> (Params,
         "testbench",
         "--board",
         "none",
+        "--camera",
+        camera,
         "--config",
         cfg.to_str().unwrap(),
         "--image",

@@ -56,13 +56,17 @@ impl VideoTiming {
     }
 
     /// At pixel `x` of line `y` (from the first active pixel): whether it is
-    /// active, and the HSYNC and VSYNC levels on the wire.
+    /// active, and the HSYNC and VSYNC levels on the wire. VSYNC's edges
+    /// fall on HSYNC's leading edge (CEA-861's rule for progressive modes,
+    /// which cocotbext-dvi's receiver holds the link to): its pulse runs
+    /// from the first pulse line's HSYNC to the first line after it's.
     pub fn at(&self, x: usize, y: usize) -> (bool, bool, bool) {
         let de = x < self.h_active && y < self.v_active;
-        let h_pulse =
-            (self.h_active + self.h_front..self.h_active + self.h_front + self.h_sync).contains(&x);
+        let h_from = self.h_active + self.h_front;
+        let h_pulse = (h_from..h_from + self.h_sync).contains(&x);
+        let v_from = (self.v_active + self.v_front) * self.h_total() + h_from;
         let v_pulse =
-            (self.v_active + self.v_front..self.v_active + self.v_front + self.v_sync).contains(&y);
+            (v_from..v_from + self.v_sync * self.h_total()).contains(&(y * self.h_total() + x));
         (de, h_pulse != self.sync_low, v_pulse != self.sync_low)
     }
 }

@@ -65,12 +65,14 @@ pub struct Received {
     pub h_total: usize,
     pub h_active: usize,
     pub v_active: usize,
-    /// HSYNC pulses and their width (pixel clocks); VSYNC pulses and their
-    /// width (lines), the pulse being the level opposite the idle one.
+    /// HSYNC pulses and their width (pixel clocks); VSYNC pulses, their
+    /// width (pixel clocks), and how many of VSYNC's edges fall on HSYNC's
+    /// leading edge; the pulse being the level opposite the idle one.
     pub hsync_pulses: usize,
     pub hsync_width: usize,
     pub vsync_pulses: usize,
-    pub vsync_lines: usize,
+    pub vsync_clocks: usize,
+    pub vsync_edges_on_hsync: usize,
 }
 
 /// The frame `symbols` (one frame, starting at its first active pixel), as
@@ -86,12 +88,11 @@ pub fn receive(symbols: &[[u16; 3]], h_total: usize, sync_low: bool) -> Result<R
     }
     let mut picture = vec![];
     let mut line_active = vec![];
-    let (mut hsync_pulses, mut hsync_width, mut vsync_lines) = (0, 0, 0);
-    let mut vsync_pulses = 0;
+    let (mut hsync_pulses, mut hsync_width) = (0, 0);
+    let (mut vsync_pulses, mut vsync_clocks, mut vsync_edges_on_hsync) = (0, 0, 0);
     let (mut h_prev, mut v_prev) = (false, false);
     for (line, row) in symbols.chunks(h_total).enumerate() {
         let mut active = 0;
-        let mut v_in_line = false;
         for (x, s) in row.iter().enumerate() {
             let blank = decode(s[0], false);
             let where_ = || format!("line {line}, pixel clock {x}");
@@ -115,7 +116,10 @@ pub fn receive(symbols: &[[u16; 3]], h_total: usize, sync_low: bool) -> Result<R
                     if v && !v_prev {
                         vsync_pulses += 1;
                     }
-                    v_in_line |= v;
+                    if v != v_prev && h && !h_prev {
+                        vsync_edges_on_hsync += 1;
+                    }
+                    vsync_clocks += v as usize;
                     (h_prev, v_prev) = (h, v);
                 }
                 _ => {
@@ -137,9 +141,6 @@ pub fn receive(symbols: &[[u16; 3]], h_total: usize, sync_low: bool) -> Result<R
                 }
             }
         }
-        if v_in_line {
-            vsync_lines += 1;
-        }
         line_active.push(active);
     }
     let h_active = line_active.iter().copied().max().unwrap_or(0);
@@ -157,7 +158,8 @@ pub fn receive(symbols: &[[u16; 3]], h_total: usize, sync_low: bool) -> Result<R
         hsync_pulses,
         hsync_width,
         vsync_pulses,
-        vsync_lines,
+        vsync_clocks,
+        vsync_edges_on_hsync,
     })
 }
 
@@ -175,8 +177,9 @@ mod tests {
     }
 
     /// A picture sent at 640x480 60 Hz comes back pixel for pixel, with
-    /// 525 HSYNC pulses of 96 pixel clocks and one VSYNC of 2 lines, for two
-    /// frames in a row (the disparity carried over).
+    /// 525 HSYNC pulses of 96 pixel clocks and one VSYNC of 2 lines, both
+    /// its edges on HSYNC's leading edge, for two frames in a row (the
+    /// disparity carried over).
     #[test]
     fn a_frame_round_trips_with_the_vesa_syncs() {
         let t = VGA_640X480_60;
@@ -190,7 +193,10 @@ mod tests {
             assert_eq!((r.h_active, r.v_active), (640, 480));
             assert!(r.picture == pic, "frame {seed}: the picture differs");
             assert_eq!((r.hsync_pulses, r.hsync_width), (525, 96));
-            assert_eq!((r.vsync_pulses, r.vsync_lines), (1, 2));
+            assert_eq!(
+                (r.vsync_pulses, r.vsync_clocks, r.vsync_edges_on_hsync),
+                (1, 2 * 800, 2)
+            );
         }
     }
 

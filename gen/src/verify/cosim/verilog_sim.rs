@@ -182,7 +182,7 @@ pub fn make_testbench(
 }
 
 /// The receiver of a run of the stream `plan` describes (the same seed every time).
-pub(super) fn run_receiver(
+pub(crate) fn run_receiver(
     p: &Params,
     timing: &CameraTiming,
     plan: &[Option<Fault>],

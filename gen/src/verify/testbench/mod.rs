@@ -549,7 +549,7 @@ pub fn netlist_fields_line(compared: usize, uncompared: &[String]) -> String {
 /// When the run ends (ps from the start): once the last frame's command is
 /// on the pin, the bring-up's lines are out and a receiver that goes on
 /// longer is through, or at `limit_ms`; and when the receiver's pulses end.
-fn time_limits(
+pub(crate) fn time_limits(
     p: &Params,
     timing: &CameraTiming,
     plan: &[Option<Fault>],
