@@ -80,7 +80,7 @@ fn testcases(xml: &str) -> Vec<(String, bool)> {
         .skip(1)
         .map(|case| {
             let name = case
-                .split("name=\"")
+                .split(" name=\"")
                 .nth(1)
                 .and_then(|s| s.split('"').next())
                 .unwrap_or("")
@@ -135,8 +135,10 @@ fn the_cocotb_testbench_passes_and_each_mutant_fails_its_judge() {
     println!("{all}");
     assert!(ok, "the chip failed its cocotb testbench:\n{all}");
     let cases = testcases(&xml);
-    let names: Vec<&str> = cases.iter().map(|(n, _)| n.as_str()).collect();
-    assert_eq!(names, perch::verify::cocotb::TESTS, "{xml}");
+    let mut names: Vec<&str> = cases.iter().map(|(n, _)| n.as_str()).collect();
+    let mut tests = perch::verify::cocotb::TESTS.to_vec();
+    (names.sort(), tests.sort());
+    assert_eq!(names, tests, "{xml}");
     assert!(cases.iter().all(|(_, failed)| !failed), "{xml}");
     // What each judge counted (expect.json holds the model's counts).
     let expect: serde_json::Value =

@@ -185,7 +185,7 @@ fn expectations(p: &Params, end_ps: u64, uart: &[(u8, bool)], pictures: &[&str])
         .registers
         .last()
         .map_or(0, |r| r.delay_ms as u64 * 1_000_000);
-    let settle_ns = last_pause_ns + 2 * (WRITE_BITS + 4) * sioc_ns;
+    let settle_ns = last_pause_ns + (WRITE_BITS + 4) * sioc_ns;
     json!({
         "end_ns": end_ps.div_ceil(1000),
         "sccb": {
