@@ -364,42 +364,41 @@ fn the_bring_up_checks_catch_a_wrong_write_a_wrong_byte_and_a_fast_sioc() {
         "{out}"
     );
 
-    // A chip whose HSYNC is stuck inactive: every frame is named.
+    // One chip with three faults, one per output, each named by its own
+    // check (one Verilator build, for the suite's time): HSYNC stuck
+    // inactive (every frame is named), the clock primitive multiplying one
+    // more (XCLK's period), and a UART bit a fifth too long (a PC's
+    // receiver, sampling at the nominal baud from each start bit, reads
+    // wrong bytes).
     let stuck = "hsync_out = pulse$q ^ h_low;";
     assert_eq!(top.matches(stuck).count(), 1, "the sync block's output");
-    std::fs::write(
-        tb.join("perch_top.v"),
-        top.replace(stuck, "hsync_out = h_low;"),
-    )
-    .unwrap();
+    let mut wrong = top.replace(stuck, "hsync_out = h_low;");
+    let at = wrong
+        .find(".CLKFX_MULTIPLY(")
+        .expect("the DCM's multiplier")
+        + ".CLKFX_MULTIPLY(".len();
+    let digits: String = wrong[at..]
+        .chars()
+        .take_while(char::is_ascii_digit)
+        .collect();
+    wrong = format!(
+        "{}{}{}",
+        &wrong[..at],
+        digits.parse::<u32>().unwrap() + 1,
+        &wrong[at + digits.len()..]
+    );
+    let bit = p.uart_clocks_per_bit() as u64;
+    let from = format!("localparam  baud_last = 16'h{:x};", bit - 1);
+    assert_eq!(wrong.matches(&from).count(), 1, "the UART's bit constant");
+    let to = format!("localparam  baud_last = 16'h{:x};", bit * 6 / 5 - 1);
+    std::fs::write(tb.join("perch_top.v"), wrong.replace(&from, &to)).unwrap();
     let out = rerun_in_verilator(&tb)();
     assert!(
         out.contains("FRAME 0 MISMATCH no HSYNC pulse in the frame")
             && out.contains("HSYNC 0 pulses"),
         "{out}"
     );
-    assert!(!out.lines().any(|l| l == "PASS"), "{out}");
-
-    // A chip whose clock primitive multiplies one more: XCLK's period fails.
-    let at = top.find(".CLKFX_MULTIPLY(").expect("the DCM's multiplier") + ".CLKFX_MULTIPLY(".len();
-    let digits: String = top[at..].chars().take_while(char::is_ascii_digit).collect();
-    let wrong = format!(
-        "{}{}{}",
-        &top[..at],
-        digits.parse::<u32>().unwrap() + 1,
-        &top[at + digits.len()..]
-    );
-    std::fs::write(tb.join("perch_top.v"), wrong).unwrap();
-    let out = rerun_in_verilator(&tb)();
     assert!(out.contains("XCLK MISMATCH period"), "{out}");
-
-    // A chip whose UART bit is a fifth too long: a PC's receiver, sampling
-    // at the nominal baud from each start bit, reads wrong bytes.
-    let bit = p.uart_clocks_per_bit() as u64;
-    let from = format!("localparam  baud_last = 16'h{:x};", bit - 1);
-    assert_eq!(top.matches(&from).count(), 1, "the UART's bit constant");
-    let to = format!("localparam  baud_last = 16'h{:x};", bit * 6 / 5 - 1);
-    std::fs::write(tb.join("perch_top.v"), top.replace(&from, &to)).unwrap();
-    let out = rerun_in_verilator(&tb)();
     assert!(out.contains("UART MISMATCH byte"), "{out}");
+    assert!(!out.lines().any(|l| l == "PASS"), "{out}");
 }

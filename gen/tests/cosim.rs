@@ -121,8 +121,8 @@ fn the_exported_testbench_passes_and_a_corrupted_expectation_is_caught() {
     // As a user would run it (the command `perch testbench` prints): it
     // finishes by itself and says PASS. Built once in Verilator; it reads
     // its expectations when it starts, so each run below sees the edits.
-    // (The same testbench in Icarus, on these scenes and two more, is
-    // tests/top_icarus.rs.)
+    // (An exported testbench in Icarus is tests/fusesoc.rs's; a rendered
+    // pair in Icarus, tests/top_icarus.rs.)
     let mut run_again = rerun_in_verilator(&tb);
     let printed = run_again();
     println!("{printed}");
@@ -255,9 +255,14 @@ fn perch_sim_runs_each_simulator_and_refuses_bad_images() {
         &[(SceneKind::Clean, 2), (SceneKind::NearVertical, 1)],
     );
     let cfg_s = cfg.to_str().unwrap();
-    // Both simulators in both camera timings, judged the same way.
-    for sim in ["verilator", "rust-hdl"] {
-        for camera in ["vga30", "fast"] {
+    // Both simulators, judged the same way: Verilator in both camera
+    // timings, rust-hdl (about 3,000 cycles a second) on the fast camera
+    // only, for the suite's time.
+    for (sim, cameras) in [
+        ("verilator", &["vga30", "fast"][..]),
+        ("rust-hdl", &["fast"][..]),
+    ] {
+        for &camera in cameras {
             let mut args = vec![
                 "sim",
                 "--board",

@@ -49,10 +49,16 @@ fn run(phy: &str) -> (Vec<[u16; 3]>, [Vec<u16>; 4]) {
             }
         }
     }
-    // Word boundaries: where the clock lane falls.
-    let starts: Vec<usize> = (1..bits[3].len())
+    // Word boundaries: where the clock lane falls, and ten bits before the
+    // first fall (the first symbol's start, hidden by the lane's low idle).
+    let mut starts: Vec<usize> = (1..bits[3].len())
         .filter(|&i| bits[3][i - 1] == 1 && bits[3][i] == 0 && i + 10 <= bits[3].len())
         .collect();
+    if let Some(&first) = starts.first() {
+        if first >= 10 {
+            starts.insert(0, first - 10);
+        }
+    }
     let word = |lane: &Vec<u8>, s: usize| (0..10).map(|j| (lane[s + j] as u16) << j).sum::<u16>();
     let words = std::array::from_fn(|lane| starts.iter().map(|&s| word(&bits[lane], s)).collect());
     (sent, words)

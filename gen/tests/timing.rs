@@ -41,7 +41,10 @@ fn line<'a>(table: &'a str, block: &str, clock: &str) -> Option<(f64, f64, &'a s
 fn every_block_alone_keeps_its_clock_and_a_slow_twin_fails_by_name() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("timing");
-    let run = perch(&["timing", "--out", out.to_str().unwrap()]);
+    // One placement a block (`--seeds 1`: the suite's time; every block's
+    // seed 1 has had 13 % or more above the floor); the best of two seeds
+    // is checked on the shape check below.
+    let run = perch(&["timing", "--seeds", "1", "--out", out.to_str().unwrap()]);
     let all = text(&run);
     println!("{all}");
     let table = std::fs::read_to_string(out.join("timing.txt")).unwrap();
@@ -89,8 +92,18 @@ fn every_block_alone_keeps_its_clock_and_a_slow_twin_fails_by_name() {
         short,
         "{all}"
     );
-    // The Fmax printed is nextpnr's own, the better of its two placements,
-    // read back from their reports.
+    // The Fmax printed is nextpnr's own, the better of its two placements
+    // (the default seeds, 1 and 2), read back from their reports.
+    let out = dir.path().join("shape");
+    let shape = perch(&[
+        "timing",
+        "--block",
+        "shape check",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(shape.status.success(), "{}", text(&shape));
+    let table = std::fs::read_to_string(out.join("timing.txt")).unwrap();
     let achieved = [1, 2]
         .iter()
         .map(|seed| {

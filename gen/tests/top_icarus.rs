@@ -1,20 +1,21 @@
 //! The emitted Verilog of a reduced configuration in Icarus, two frames
-//! through the pins in automatic mode: every stage of every frame and every
-//! PWM pulse on the pin equal the golden model (`perch sim --simulator
-//! icarus`, the self-checking testbench). The chip binarizes with Otsu's
-//! threshold (the hybrid), the frames a rendered scene averaged down to the
-//! chip's size: the frame before on the configured threshold, the judged
-//! frame on its split. rust-hdl's simulation of the small chip is
-//! `sim/tests/top.rs`.
+//! through the pins in automatic mode from the fast camera: every stage of
+//! every frame and every PWM pulse on the pin equal the golden model
+//! (`perch sim --simulator icarus`, the self-checking testbench), the
+//! frames a rendered scene averaged down to the chip's size. The chip
+//! binarizes with the static threshold: Otsu's pass (20,000 clocks a frame)
+//! would more than double Icarus's run, and the small Otsu chip is judged
+//! in Verilator, at RTL and at gate level (`cosim.rs`, `netlist.rs`).
+//! rust-hdl's simulation of the small chip is `sim/tests/top.rs`.
 
 mod common;
 use common::{args, rendered_scaled, sim_matches};
 
 #[test]
-fn icarus_runs_a_rendered_scene_through_the_small_otsu_chip_equal_to_the_model() {
+fn icarus_runs_a_rendered_scene_through_the_small_chip_equal_to_the_model() {
     let dir = tempfile::tempdir().unwrap();
-    let p = perch_sim::configs::chip_otsu_64x48();
-    let cfg = dir.path().join("otsu.toml");
+    let p = perch_sim::configs::chip_64x48();
+    let cfg = dir.path().join("small.toml");
     std::fs::write(&cfg, p.to_toml()).unwrap();
     let images = rendered_scaled(&p, dir.path(), "steel-016");
     let mut a = vec![

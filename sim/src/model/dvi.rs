@@ -200,6 +200,24 @@ mod tests {
         }
     }
 
+    /// The alignment's twin: VSYNC's pulse begun one pixel clock after
+    /// HSYNC's leading edge (its first symbol sent idle) leaves one edge of
+    /// two on HSYNC's.
+    #[test]
+    fn a_vsync_edge_off_hsyncs_is_counted() {
+        let t = VGA_640X480_60;
+        let mut symbols = frame_symbols(&t, &picture(&t, 4), &mut [TmdsEncoder::default(); 3]);
+        let start = (t.v_active + t.v_front) * t.h_total() + t.h_active + t.h_front;
+        assert_eq!(
+            t.at(start % t.h_total(), start / t.h_total()),
+            (false, false, false)
+        );
+        // HSYNC's pulse begins there; VSYNC still idle for one clock.
+        symbols[start][0] = TmdsEncoder::default().encode(false, (true, false), 0);
+        let r = receive(&symbols, t.h_total(), t.sync_low).unwrap();
+        assert_eq!((r.vsync_pulses, r.vsync_edges_on_hsync), (1, 1));
+    }
+
     /// The twins: one symbol changed in the picture is a pixel that differs
     /// (or a symbol refused), and a data symbol in green's blanking is named.
     #[test]
