@@ -72,8 +72,8 @@ fn the_ramb8bwer_model_equals_the_rtl_memory() {
 /// before's Otsu split: every record field (none lost by name in
 /// synthesis), every video pixel, the LEDs and every PWM pulse equal the
 /// model. (Painted frames through the small Otsu chip are judged at RTL
-/// level, `cosim.rs`; at gate level the rendered pair alone, for the
-/// suite's time.)
+/// level, `cosim.rs`, in both camera timings; at gate level the rendered
+/// pair alone, from the fast camera, for the suite's time.)
 #[test]
 fn the_netlist_of_the_small_otsu_chip_equals_the_model() {
     use common::{rendered_scaled, sim_matches};
@@ -87,6 +87,8 @@ fn the_netlist_of_the_small_otsu_chip_equals_the_model() {
         "--board",
         "none",
         "--netlist",
+        "--camera",
+        "fast",
         "--config",
         cfg.to_str().unwrap(),
     ];

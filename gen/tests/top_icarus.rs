@@ -1,11 +1,12 @@
-//! The emitted Verilog of a reduced configuration in Icarus, two frames
+//! The emitted Verilog of a reduced configuration in Icarus, a frame
 //! through the pins in automatic mode from the fast camera: every stage of
-//! every frame and every PWM pulse on the pin equal the golden model
-//! (`perch sim --simulator icarus`, the self-checking testbench), the
-//! frames a rendered scene averaged down to the chip's size. The chip
-//! binarizes with the static threshold: Otsu's pass (20,000 clocks a frame)
-//! would more than double Icarus's run, and the small Otsu chip is judged
-//! in Verilator, at RTL and at gate level (`cosim.rs`, `netlist.rs`).
+//! it and every PWM pulse on the pin equal the golden model (`perch sim
+//! --simulator icarus`, the self-checking testbench), the frame a rendered
+//! scene averaged down to the chip's size. The chip binarizes with the
+//! static threshold, which needs no frame before: Otsu's pass (20,000
+//! clocks a frame) would more than double Icarus's run, and the small Otsu
+//! chip is judged in Verilator, at RTL and at gate level (`cosim.rs`,
+//! `netlist.rs`).
 //! rust-hdl's simulation of the small chip is `sim/tests/top.rs`.
 
 mod common;
@@ -17,7 +18,8 @@ fn icarus_runs_a_rendered_scene_through_the_small_chip_equal_to_the_model() {
     let p = perch_sim::configs::chip_64x48();
     let cfg = dir.path().join("small.toml");
     std::fs::write(&cfg, p.to_toml()).unwrap();
-    let images = rendered_scaled(&p, dir.path(), "steel-016");
+    // The judged frame alone (the first is the frame before, for Otsu's).
+    let images = rendered_scaled(&p, dir.path(), "steel-016").split_off(1);
     let mut a = vec![
         "sim",
         "--board",
@@ -30,12 +32,13 @@ fn icarus_runs_a_rendered_scene_through_the_small_chip_equal_to_the_model() {
         cfg.to_str().unwrap(),
     ];
     a.extend(args(&images));
-    let all = sim_matches(&a, "icarus", 2);
+    let all = sim_matches(&a, "icarus", 1);
     let pulses: u32 = all
         .split("PWM pulses compared")
         .next()
         .and_then(|s| s.rsplit("; ").next())
         .and_then(|s| s.trim().parse().ok())
         .unwrap_or_else(|| panic!("no pulse count in:\n{all}"));
-    assert!(pulses >= 6, "{pulses} pulses compared");
+    println!("{pulses} PWM pulses compared");
+    assert!(pulses >= 5, "{pulses} pulses compared");
 }

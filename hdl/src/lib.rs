@@ -27,4 +27,6 @@ pub mod video_sync;
 pub mod yaw_control;
 
 pub use layout::*;
-pub use params::{ConfigError, Controller, Params, ThresholdMode, YuvOrder};
+pub use params::{
+    ConfigError, Controller, LensGrid, LensModel, LensParams, Params, ThresholdMode, YuvOrder,
+};

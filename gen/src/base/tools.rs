@@ -269,6 +269,17 @@ pub fn program_for(native: &str) -> Option<String> {
         .find(|p| on_path(p))
 }
 
+/// Verilator's make arguments that compile through ccache when it is on
+/// PATH: the runtime's objects (verilated.cpp and its kin), compiled for
+/// every testbench, and a design's unchanged files come from the cache.
+pub fn verilator_cache_flags() -> &'static [&'static str] {
+    if on_path("ccache") {
+        &["-MAKEFLAGS", "OBJCACHE=ccache"]
+    } else {
+        &[]
+    }
+}
+
 fn on_path(program: &str) -> bool {
     std::env::var_os("PATH").is_some_and(|paths| {
         std::env::split_paths(&paths).any(|dir| {

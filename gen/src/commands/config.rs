@@ -12,9 +12,10 @@ use perch_hdl::Params;
 use toml::Value;
 
 /// The schema's source: the structs and their doc comments.
-const SOURCES: [&str; 2] = [
+const SOURCES: [&str; 3] = [
     include_str!("../../../hdl/src/params/mod.rs"),
     include_str!("../../../hdl/src/params/camera.rs"),
+    include_str!("../../../hdl/src/params/lens.rs"),
 ];
 
 /// A field of a schema struct.
@@ -79,6 +80,20 @@ fn probes(v: &Value) -> Vec<Value> {
     }
 }
 
+/// A pinhole lens (a 90° view across 640 pixels, mild barrel), which the
+/// lens's keys are probed on.
+fn example_lens() -> perch_hdl::LensParams {
+    perch_hdl::LensParams {
+        model: perch_hdl::LensModel::Pinhole,
+        fx: 320.0,
+        fy: 320.0,
+        cx: 319.5,
+        cy: 239.5,
+        dist: vec![-0.1, 0.01, 0.0, 0.0, 0.0],
+        grid_px: 16,
+    }
+}
+
 /// What validation says of `section.key` set to values outside its limits
 /// (with the other keys of `base`), each statement once.
 fn limits(base: &Value, section: &str, key: &str) -> String {
@@ -86,6 +101,12 @@ fn limits(base: &Value, section: &str, key: &str) -> String {
     let mut said: Vec<String> = vec![];
     if base[section][key].is_bool() {
         return "`true` or `false`".into();
+    }
+    // The lens's numbers are checked only with a lens: they are probed on
+    // a pinhole lens (the example in docs/parameters.md's note).
+    let mut base = base.clone();
+    if section == "lens" && key != "model" {
+        base["lens"] = Value::try_from(example_lens()).expect("LensParams serializes");
     }
     for probe in probes(&base[section][key]) {
         let mut table = base.clone();

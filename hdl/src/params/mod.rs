@@ -13,11 +13,13 @@
 mod camera;
 mod derived;
 mod dvi;
+mod lens;
 mod validate;
 
 pub use camera::{CameraParams, Register, TelemetryParams};
 pub use derived::dcm_ratio;
 pub use dvi::{VideoTiming, DVI_BUFFERS, DVI_PIXEL_HZ, DVI_SERIAL_HZ, VGA_640X480_60};
+pub use lens::{LensGrid, LensModel, LensParams};
 
 pub use validate::ConfigError;
 
@@ -254,6 +256,7 @@ pub struct Params {
     pub clock: ClockParams,
     pub camera: CameraParams,
     pub telemetry: TelemetryParams,
+    pub lens: LensParams,
 }
 
 impl Default for FrameParams {

@@ -1,6 +1,6 @@
 //! Every range and cross check of the parameter set, each error naming its key.
 
-use super::Params;
+use super::{LensModel, Params};
 use crate::layout::*;
 
 // The PWM unit counts a whole PWM frame (at most 100 ms) in µs.
@@ -59,7 +59,8 @@ impl Params {
         self.validate_receiver()?;
         self.validate_video()?;
         self.validate_yaw_and_clock()?;
-        self.validate_bring_up()
+        self.validate_bring_up()?;
+        self.validate_lens()
     }
 
     /// The frame: its size, the camera's data pins, the static threshold and Otsu's.
@@ -474,5 +475,103 @@ impl Params {
             ));
         }
         Ok(())
+    }
+
+    /// The lens: its numbers, its coefficients' count, and an undistortion
+    /// that does not fold anywhere the grid reaches.
+    fn validate_lens(&self) -> Result<(), ConfigError> {
+        let l = &self.lens;
+        if l.is_none() {
+            return Ok(());
+        }
+        let (w, h) = (self.frame.width as f64, self.frame.height as f64);
+        check_range("lens.fx", l.fx, 1.0, 100_000.0)?;
+        check_range("lens.fy", l.fy, 1.0, 100_000.0)?;
+        check_range("lens.cx", l.cx, -0.5, w - 0.5)?;
+        check_range("lens.cy", l.cy, -0.5, h - 0.5)?;
+        check_range("lens.grid_px", l.grid_px, 2, 64)?;
+        if !l.grid_px.is_power_of_two() {
+            return Err(invalid(
+                "lens.grid_px",
+                format!("must be a power of two, got {}", l.grid_px),
+            ));
+        }
+        if let Some(k) = l.dist.iter().find(|k| !k.is_finite()) {
+            return Err(invalid(
+                "lens.dist",
+                format!("must be finite numbers, got {k}"),
+            ));
+        }
+        let (model, named, allowed): (&str, &str, &[usize]) = match l.model {
+            LensModel::Fisheye => ("fisheye", "k1, k2, k3, k4", &[4]),
+            _ => ("pinhole", "k1, k2, p1, p2[, k3]", &[4, 5, 8, 12, 14]),
+        };
+        if !allowed.contains(&l.dist.len()) {
+            return Err(invalid(
+                "lens.dist",
+                format!(
+                    "the {model} model takes {named}, got {} coefficients",
+                    l.dist.len()
+                ),
+            ));
+        }
+        // OpenCV's longer pinhole lists (rational, thin-prism, tilted
+        // models) are taken only when their extra terms are zero.
+        if let Some(i) = (5..l.dist.len()).find(|&i| l.dist[i] != 0.0) {
+            return Err(invalid(
+                "lens.dist",
+                format!(
+                    "coefficient {} is {}: perch takes OpenCV's k1, k2, p1, p2, k3 and no rational, \
+                     thin-prism or tilt terms (calibrate without those flags)",
+                    i + 1,
+                    l.dist[i]
+                ),
+            ));
+        }
+        self.validate_lens_fold()
+    }
+
+    /// The undistortion must be one-to-one out to the grid's last node: the
+    /// radial profile must rise that far (and a fisheye's reach stay short
+    /// of 90° off the axis, where a pinhole view has no place).
+    fn validate_lens_fold(&self) -> Result<(), ConfigError> {
+        let l = &self.lens;
+        let needed = self.lens_grid_radius();
+        let fold = l.fold_ray();
+        let reach = l.radial_profile(fold).0;
+        if reach > needed {
+            return match self.lens_node_positions() {
+                Ok(_) => Ok(()),
+                Err((u, v)) => Err(invalid(
+                    "lens.dist",
+                    format!(
+                        "the pixel at ({u}, {v}) cannot be undistorted: the tangential terms \
+                         p1, p2 fold the lens's map there"
+                    ),
+                )),
+            };
+        }
+        let px = |r: f64| (r * l.fx).round();
+        let corner = px(l.frame_radius(self.frame.width, self.frame.height));
+        if l.model == LensModel::Fisheye && fold >= std::f64::consts::FRAC_PI_2 - 1e-6 {
+            return Err(invalid(
+                "lens.dist",
+                format!(
+                    "the fisheye reaches 90° off the axis at {} px from the principal point, \
+                     inside the grid (the frame's farthest corner is {corner} px out): a pinhole \
+                     view has no place for it",
+                    px(reach)
+                ),
+            ));
+        }
+        Err(invalid(
+            "lens.dist",
+            format!(
+                "the undistortion folds at {} px from the principal point, inside the grid \
+                 (the frame's farthest corner is {corner} px out): these coefficients do not \
+                 describe the frame's edges (calibrate with corners near them)",
+                px(reach)
+            ),
+        ))
     }
 }

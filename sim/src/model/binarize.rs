@@ -1,6 +1,8 @@
 //! Static threshold on Y (the target is darker than the sky) and the split of
 //! object pixels into the inner area (inside the yellow circle) and the outer.
 
+use super::fiht2::Fiht2;
+use super::lens::Positions;
 use crate::frame::Frame;
 use perch_hdl::Params;
 
@@ -21,11 +23,11 @@ pub fn doubled_xy(params: &Params, col: usize, row: usize) -> (i32, i32) {
     (2 * col as i32 + 1 - w, 2 * row as i32 + 1 - h)
 }
 
-/// x² + y² ≤ R_i², computed in doubled coordinates: (2x)² + (2y)² ≤ 4 R_i².
+/// Pixel (col, row) is inside the inner circle where it is in the frame
+/// (no lens): x² + y² ≤ R_i².
 pub fn is_inner(params: &Params, col: usize, row: usize) -> bool {
     let (x2, y2) = doubled_xy(params, col, row);
-    let r = params.inner_radius() as i64;
-    (x2 as i64).pow(2) + (y2 as i64).pow(2) <= 4 * r * r
+    is_inner_at(params, Fiht2::new(params).start(x2, y2))
 }
 
 /// Object: darker than the sky, Y10 < the frame's threshold.
@@ -33,17 +35,34 @@ pub fn is_object(y_threshold: u32, y10: u16) -> bool {
     (y10 as u32) < y_threshold
 }
 
-/// Classify every pixel of the frame with the threshold `y_threshold`.
+/// Inner at a position in the pinhole view (FIHT2 start values, `lens`):
+/// x² + y² ≤ R_i² on the whole part of its doubled coordinates,
+/// (2x)² + (2y)² ≤ 4 R_i².
+pub fn is_inner_at(params: &Params, (p, q): (i32, i32)) -> bool {
+    let frac = params.hough.frac_bits;
+    let (x2, y2) = ((p >> frac) as i64, (q >> frac) as i64);
+    let r = params.inner_radius() as i64;
+    x2 * x2 + y2 * y2 <= 4 * r * r
+}
+
+/// Classify every pixel of the frame with the threshold `y_threshold`, at
+/// its position in the pinhole view (a pixel the view does not hold is
+/// background).
 pub fn classify(params: &Params, frame: &Frame, y_threshold: u32) -> Vec<PixelClass> {
+    let positions = Positions::of(params);
     let mut out = Vec::with_capacity(frame.y.len());
     for row in 0..frame.height {
         for col in 0..frame.width {
-            out.push(if !is_object(y_threshold, frame.at(col, row)) {
-                PixelClass::Background
-            } else if is_inner(params, col, row) {
-                PixelClass::Inner
-            } else {
-                PixelClass::Outer
+            let at = positions.get(row * frame.width + col);
+            out.push(match at {
+                Some(at) if is_object(y_threshold, frame.at(col, row)) => {
+                    if is_inner_at(params, at) {
+                        PixelClass::Inner
+                    } else {
+                        PixelClass::Outer
+                    }
+                }
+                _ => PixelClass::Background,
             });
         }
     }

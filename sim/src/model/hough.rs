@@ -1,8 +1,9 @@
 //! The parallel Hough transform's vote accumulation: one inner and one outer
 //! Hough space per angle, counters of `vote_bits` that saturate (never wrap).
 
-use super::binarize::{doubled_xy, PixelClass};
+use super::binarize::PixelClass;
 use super::fiht2::Fiht2;
+use super::lens::Positions;
 use perch_hdl::Params;
 
 /// K rows (angles) of `bins` cells (ρ = −rho_max..=rho_max), `cells[n * bins + b]`.
@@ -37,7 +38,8 @@ pub struct HoughSpaces {
     pub outer: HoughSpace<u16>,
 }
 
-/// Vote every object pixel into its area's space at every angle.
+/// Vote every object pixel into its area's space at every angle, from its
+/// position in the pinhole view (`lens`).
 pub fn vote(params: &Params, classes: &[PixelClass]) -> HoughSpaces {
     let mut inner = HoughSpace::<u16>::zeros(params);
     let mut outer = HoughSpace::<u16>::zeros(params);
@@ -45,7 +47,7 @@ pub fn vote(params: &Params, classes: &[PixelClass]) -> HoughSpaces {
     let bins = inner.bins;
     let rho_max = params.rho_max();
     let sat = params.vote_max() as u16;
-    let width = params.frame.width as usize;
+    let positions = Positions::of(params);
     let bump = |row: &mut [u16], p: i32| {
         // A bin outside −rho_max..=rho_max has no cell (negative wraps high).
         if let Some(cell) = row.get_mut((f.rho_bin(p) + rho_max) as usize) {
@@ -60,8 +62,10 @@ pub fn vote(params: &Params, classes: &[PixelClass]) -> HoughSpaces {
             PixelClass::Inner => &mut inner.cells,
             PixelClass::Outer => &mut outer.cells,
         };
-        let (x2, y2) = doubled_xy(params, i % width, i / width);
-        let (mut p, mut q) = f.start(x2, y2);
+        // Every object pixel has a position (`classify` makes the others background).
+        let Some((mut p, mut q)) = positions.get(i) else {
+            continue;
+        };
         // Unit n votes p into row n and q into row K/2 + n.
         let (rows_p, rows_q) = cells.split_at_mut(f.half * bins);
         for (row_p, row_q) in rows_p

@@ -10,6 +10,7 @@ pub mod fiht2;
 pub mod filter;
 pub mod hough;
 pub mod hough_threshold;
+pub mod lens;
 pub mod otsu;
 pub mod overlay;
 pub mod pwm;

@@ -75,6 +75,7 @@ pub fn build(
                 VERILATOR_FLAGS
                     .iter()
                     .copied()
+                    .chain(tools::verilator_cache_flags().iter().copied())
                     .chain([
                         "-j",
                         "0",
