@@ -4,7 +4,7 @@
 //! compiled in Verilator and co-simulated against the model, every output
 //! judged. Random configurations (proptest) and every key at its limits.
 
-mod common;
+use crate::common;
 use perch::base::config::Config;
 use perch::boards::board::BoardSource;
 use perch::flows::project::gen;

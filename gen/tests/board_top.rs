@@ -4,7 +4,7 @@
 //! core in reset until lock) on the reduced chip, for every built-in board;
 //! and a top whose PLL has a wrong feedback divider fails.
 
-mod common;
+use crate::common;
 use common::{board_config, perch, scenes, text};
 use perch::boards::board::BoardSource;
 use perch::verify::sim_top::SimTop;

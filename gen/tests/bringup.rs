@@ -3,7 +3,7 @@
 //! telemetry UART decoded by `perch telemetry` against `perch detect`, and
 //! the testbench's bring-up checks shown to fail on a broken chip.
 
-mod common;
+use crate::common;
 
 use common::{export_small_testbench, perch, rerun_in_verilator, scenes, sim_matches, small, text};
 use perch::fpga::clocks::{self, XclkPlan};

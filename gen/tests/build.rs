@@ -6,7 +6,7 @@
 //! clock, slack and path named. The full chip's figures are measured in
 //! docs/figures.md.
 
-mod common;
+use crate::common;
 use common::{perch, text};
 use serde_json::Value;
 

@@ -1,6 +1,6 @@
 //! The `perch` command line: detect, config, errors.
 
-mod common;
+use crate::common;
 use common::perch;
 use serde_json::Value;
 use std::path::Path;

@@ -10,7 +10,7 @@
 //! slow and a receiver's stop-bit sample, 9.5 bits after the start edge,
 //! falls in the last data bit (0 in ASCII).
 
-mod common;
+use crate::common;
 
 use common::{perch, scenes, text};
 use perch_sim::scene::SceneKind;
@@ -23,10 +23,11 @@ fn config(dir: &Path) -> PathBuf {
     p.clock.system_hz = 10_000_000;
     p.camera.xclk_hz = 5_000_000;
     p.telemetry.baud = 625_000;
-    // No pause after the camera's reset write: Icarus under cocotb runs
-    // about 40 µs of this chip a second, and the table's writes are what
-    // the SCCB judge compares.
+    // No pause after the camera's reset write, and two writes of the
+    // three: Icarus under cocotb runs about 40 µs of this chip a second,
+    // each test from power-up, and a write takes 0.3 ms at 100 kHz.
     p.camera.registers[0].delay_ms = 0;
+    p.camera.registers.truncate(2);
     p.validate().unwrap();
     assert_eq!(p.uart_clocks_per_bit(), 16);
     let cfg = dir.join("cocotb.toml");
@@ -147,7 +148,7 @@ fn the_cocotb_testbench_passes_and_each_mutant_fails_its_judge() {
     let bytes = expect["uart"]["bytes"].as_array().unwrap().len();
     let pictures = expect["dvi"]["pictures"].as_array().unwrap().len();
     assert!(
-        writes >= 3 && bytes >= 30 && pictures >= 2,
+        writes == 2 && bytes >= 30 && pictures >= 2,
         "{writes} {bytes} {pictures}"
     );
     assert!(

@@ -2,7 +2,7 @@
 //! `perch testbench`): full-size frames in Verilator, the exported testbench
 //! and corrupted expectations the checker must catch.
 
-mod common;
+use crate::common;
 use common::{
     export_small_testbench, perch, rerun_in_verilator, save, scenes, sim_matches, small, text,
 };

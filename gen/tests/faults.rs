@@ -3,7 +3,7 @@
 //! emitted Verilog in Verilator; each fault must be handled as the docs say
 //! (`perch_sim::faults`) and every good frame must match the model.
 
-mod common;
+use crate::common;
 use common::{perch, rerun_in_verilator, scenes, small, text};
 use perch_hdl::Params;
 use perch_sim::faults::{plan, Effect, FaultKind};

@@ -2,7 +2,7 @@
 //! flies exactly as the golden model does, every scenario runs, bad options
 //! are named.
 
-mod common;
+use crate::common;
 use common::{perch, small, small_flight, text};
 
 #[test]

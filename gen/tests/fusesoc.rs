@@ -1,9 +1,10 @@
 //! The FuseSoC cores perch writes, run through FuseSoC (PyPI) and edalize:
 //! the exported testbench's `lint` (Verilator) and `sim` (Icarus) targets on
 //! the small chip, the testbench's PASS through them and its FAIL on a
-//! corrupted expectation; each board's core set up for its own tool.
+//! corrupted expectation (the first SCCB write's); each board's core set up
+//! for its own tool.
 
-mod common;
+use crate::common;
 
 use common::{export_small_testbench_with, perch, text};
 use perch::base::tools::{run, Tool};
@@ -45,18 +46,34 @@ fn fusesoc_lints_and_simulates_the_exported_testbench() {
     assert!(sim.success(), "{}", sim.text());
     assert!(sim.stdout.contains("PASS"), "{}", sim.text());
 
-    // A corrupted expectation (the first record word's last digit): the
-    // same target now reports the mismatch instead of PASS.
-    let rec = tb.join("exp_rec.hex");
-    let mut words = std::fs::read_to_string(&rec).unwrap();
-    let at = words.find(|c: char| c.is_ascii_hexdigit()).unwrap();
-    let digit = words.as_bytes()[at] as char;
-    let flipped = if digit == '0' { '1' } else { '0' };
-    words.replace_range(at..at + 1, &flipped.to_string());
-    std::fs::write(&rec, words).unwrap();
+    // A corrupted expectation: the camera's first register write one
+    // higher. The same target now reports the mismatch instead of PASS. The
+    // write is on the bus within the first millisecond, so the broken run
+    // stops there (END_MS, the testbench's own end): Icarus takes about
+    // 350 cycles a second here.
+    let sccb = tb.join("exp_sccb.hex");
+    let table = std::fs::read_to_string(&sccb).unwrap();
+    // Each word: the address, the register, the value, the pause; the
+    // value's low digit (the sixth) made one higher.
+    let first = table.lines().next().unwrap();
+    let digit = first[5..6].chars().next().unwrap().to_digit(16).unwrap();
+    let wrong = format!("{}{:x}{}", &first[..5], (digit + 1) % 16, &first[6..]);
+    std::fs::write(&sccb, table.replacen(first, &wrong, 1)).unwrap();
+    let bench = tb.join("perch_tb.v");
+    let text_tb = std::fs::read_to_string(&bench).unwrap();
+    let end = text_tb
+        .lines()
+        .find(|l| l.trim_start().starts_with("localparam END_MS = "))
+        .expect("the testbench's END_MS")
+        .to_string();
+    std::fs::write(
+        &bench,
+        text_tb.replacen(&end, "  localparam END_MS = 1;", 1),
+    )
+    .unwrap();
     let broken = fusesoc(&tb, &dir.path().join("build-broken"), &["--target", "sim"]);
     assert!(
-        !broken.stdout.contains("PASS") && broken.stdout.contains("MISMATCH"),
+        !broken.stdout.contains("PASS") && broken.stdout.contains("SCCB MISMATCH write 0"),
         "{}",
         broken.text()
     );

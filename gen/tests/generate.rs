@@ -1,7 +1,7 @@
 //! `perch gen`: the committed verilog-out/ is what the generator writes now,
 //! and real tools accept it.
 
-mod common;
+use crate::common;
 use common::perch;
 use perch::base::tools::{self, Tool};
 use perch::verify::cosim::{build_and_run, Simulator};

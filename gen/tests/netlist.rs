@@ -2,7 +2,7 @@
 //! against the RTL memory it replaces, and the synthesized chip against the
 //! golden model.
 
-mod common;
+use crate::common;
 use perch::verify::cosim::{build_and_run, make_testbench, Simulator};
 use perch::verify::netlist::{synthesize, write_models};
 use perch::verify::testbench::{netlist_fields_line, Design, TopClock};

@@ -4,7 +4,7 @@
 //! board it cannot reach, a board perch cannot program and a missing
 //! bitstream each refused with what to install, plug in or build.
 
-mod common;
+use crate::common;
 use common::{perch_with_path, stand_in, text};
 use std::path::Path;
 

@@ -2,7 +2,7 @@
 //! several configurations, and broken variants of the same text that must
 //! fail (a proof that cannot fail proves nothing).
 
-mod common;
+use crate::common;
 use common::{perch, small, text};
 use perch::verify::prove::Outcome;
 use perch_hdl::layout::PWM_COUNT_BITS;

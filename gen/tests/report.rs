@@ -4,7 +4,7 @@
 //! default design fits the XC6SLX45 with a fifth of
 //! its LUTs and flip-flops free; so does the design with PID yaw control.
 
-mod common;
+use crate::common;
 use common::perch;
 
 /// `perch report` with `args`: its printout and a reader of its table's rows.

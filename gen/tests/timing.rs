@@ -3,7 +3,7 @@
 //! 15 % margin (115 MHz for the default 100 MHz chip), in a couple of
 //! minutes; a twin with a long unregistered chain fails by name.
 
-mod common;
+use crate::common;
 use common::{perch, text};
 use perch::flows::trellis::blocks::BLOCKS;
 

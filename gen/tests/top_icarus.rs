@@ -9,7 +9,7 @@
 //! `netlist.rs`).
 //! rust-hdl's simulation of the small chip is `sim/tests/top.rs`.
 
-mod common;
+use crate::common;
 use common::{args, rendered_scaled, sim_matches};
 
 #[test]

@@ -2,7 +2,7 @@
 //! `perch sim --video --frames`, `perch fly --video`, and after a flight
 //! `perch telemetry LOG --plot` and `--replay CLIP`, on the small chip.
 
-mod common;
+use crate::common;
 
 use common::{args, perch, scenes, small, text};
 use perch_sim::scene::SceneKind;

@@ -8,6 +8,7 @@ pub mod faults;
 pub mod fly;
 pub mod frame;
 pub mod harness;
+pub mod lensed;
 pub mod model;
 pub mod rendered;
 pub mod scene;

@@ -193,6 +193,15 @@ enum Command {
         /// meaning and its limits, as Markdown (docs/parameters.md).
         #[arg(long)]
         markdown: bool,
+        /// A camera calibration as OpenCV's `cv2.FileStorage` writes it
+        /// (YAML: `camera_matrix`, `distortion_coefficients`): the
+        /// configuration is printed with its `[lens]` section from it.
+        #[arg(long, value_name = "FILE", conflicts_with = "markdown")]
+        import_opencv: Option<PathBuf>,
+        /// The file is `cv2.fisheye.calibrate`'s (k1..k4), not
+        /// `cv2.calibrateCamera`'s (the file does not say which).
+        #[arg(long, requires = "import_opencv")]
+        fisheye: bool,
     },
     /// Run the golden model on camera images (PNG, PGM, BMP, JPEG) or a
     /// YUV4MPEG2 clip.
@@ -337,8 +346,16 @@ fn run(cli: Cli) -> Result<bool> {
             }
             Ok(true)
         }
-        Command::Config { markdown } => {
-            print!("{}", commands::config::text(&load_params(cfg)?, markdown));
+        Command::Config {
+            markdown,
+            import_opencv,
+            fisheye,
+        } => {
+            let mut params = load_params(cfg)?;
+            if let Some(file) = import_opencv {
+                params = commands::config::with_opencv_lens(params, &file, fisheye)?;
+            }
+            print!("{}", commands::config::text(&params, markdown));
             Ok(true)
         }
         Command::Detect { args } => commands::detect::run(&load_params(cfg)?, &args.options()),

@@ -218,6 +218,23 @@ mod tests {
     }
 }
 
+/// `params` with the `[lens]` of OpenCV's calibration `file`, validated.
+pub fn with_opencv_lens(
+    mut params: Params,
+    file: &std::path::Path,
+    fisheye: bool,
+) -> anyhow::Result<Params> {
+    use anyhow::Context;
+    let text = std::fs::read_to_string(file)
+        .with_context(|| format!("cannot read the calibration {}", file.display()))?;
+    params.lens = crate::base::opencv::lens_from_yaml(&text, fisheye, &params)
+        .with_context(|| format!("the calibration {}", file.display()))?;
+    params
+        .validate()
+        .with_context(|| format!("the lens of the calibration {}", file.display()))?;
+    Ok(params)
+}
+
 /// `perch config`: the configuration as TOML (the defaults, or the file
 /// after validation), or with `reference` every key, its value, its
 /// meaning and its limits as Markdown (docs/parameters.md).

@@ -147,54 +147,18 @@ impl LensParams {
 
     /// Inverse: distorted pixel (u, v) to the pinhole view's pixel; `None`
     /// where the lens cannot be undistorted (beyond its fold, or 90° or more
-    /// off the axis for a fisheye).
+    /// off the axis for a fisheye). For many pixels, `undistortion` finds
+    /// the fold once.
     pub fn undistort_px(&self, u: f64, v: f64) -> Option<(f64, f64)> {
-        if self.is_none() {
-            return Some((u, v));
-        }
-        let (xd, yd) = ((u - self.cx) / self.fx, (v - self.cy) / self.fy);
-        let (x, y) = self.undistort_normalized(xd, yd)?;
-        Some((x * self.fx + self.cx, y * self.fy + self.cy))
+        self.undistortion().px(u, v)
     }
 
-    /// Inverse, in normalized coordinates: the radial part solved along the
-    /// ray, then (pinhole) Newton's method on the whole map with tangential
-    /// terms, from there.
-    pub fn undistort_normalized(&self, xd: f64, yd: f64) -> Option<(f64, f64)> {
-        let rd = xd.hypot(yd);
-        if rd == 0.0 {
-            return Some((xd, yd));
+    /// The inverse map, with the lens's fold found once.
+    pub fn undistortion(&self) -> Undistortion<'_> {
+        Undistortion {
+            lens: self,
+            fold: if self.is_none() { 0.0 } else { self.fold_ray() },
         }
-        let t = self.ray_of_distorted(rd, self.fold_ray())?;
-        let r = match self.model {
-            LensModel::Fisheye => t.tan(),
-            _ => t,
-        };
-        let (mut x, mut y) = (xd * r / rd, yd * r / rd);
-        if self.model == LensModel::Pinhole {
-            for _ in 0..20 {
-                let (fx, fy) = self.distort_normalized(x, y);
-                let (ex, ey) = (fx - xd, fy - yd);
-                if ex.hypot(ey) < 1e-15 {
-                    break;
-                }
-                // The Jacobian by central differences (the map is smooth).
-                let h = 1e-7;
-                let (ax, ay) = self.distort_normalized(x + h, y);
-                let (bx, by) = self.distort_normalized(x - h, y);
-                let (cx, cy) = self.distort_normalized(x, y + h);
-                let (dx, dy) = self.distort_normalized(x, y - h);
-                let (j11, j21) = ((ax - bx) / (2.0 * h), (ay - by) / (2.0 * h));
-                let (j12, j22) = ((cx - dx) / (2.0 * h), (cy - dy) / (2.0 * h));
-                let det = j11 * j22 - j12 * j21;
-                if det <= 0.0 {
-                    return None;
-                }
-                x -= (j22 * ex - j12 * ey) / det;
-                y -= (j11 * ey - j21 * ex) / det;
-            }
-        }
-        Some((x, y))
     }
 
     /// The ray parameter where the radial profile stops rising (its fold),
@@ -222,6 +186,67 @@ impl LensParams {
             .iter()
             .map(|&(u, v)| ((u - self.cx) / self.fx).hypot((v - self.cy) / self.fy))
             .fold(0.0, f64::max)
+    }
+}
+
+/// The lens's inverse map (`LensParams::undistortion`).
+pub struct Undistortion<'a> {
+    lens: &'a LensParams,
+    /// `LensParams::fold_ray`: no ray beyond it is searched.
+    fold: f64,
+}
+
+impl Undistortion<'_> {
+    /// Distorted pixel (u, v) to the pinhole view's pixel (`undistort_px`).
+    pub fn px(&self, u: f64, v: f64) -> Option<(f64, f64)> {
+        let l = self.lens;
+        if l.is_none() {
+            return Some((u, v));
+        }
+        let (xd, yd) = ((u - l.cx) / l.fx, (v - l.cy) / l.fy);
+        let (x, y) = self.normalized(xd, yd)?;
+        Some((x * l.fx + l.cx, y * l.fy + l.cy))
+    }
+
+    /// Inverse, in normalized coordinates: the radial part solved along the
+    /// ray, then (pinhole) Newton's method on the whole map with tangential
+    /// terms, from there.
+    pub fn normalized(&self, xd: f64, yd: f64) -> Option<(f64, f64)> {
+        let rd = xd.hypot(yd);
+        if rd == 0.0 {
+            return Some((xd, yd));
+        }
+        let lens = self.lens;
+        let t = lens.ray_of_distorted(rd, self.fold)?;
+        let r = match lens.model {
+            LensModel::Fisheye => t.tan(),
+            _ => t,
+        };
+        let (mut x, mut y) = (xd * r / rd, yd * r / rd);
+        if lens.model == LensModel::Pinhole {
+            for _ in 0..20 {
+                let (fx, fy) = lens.distort_normalized(x, y);
+                let (ex, ey) = (fx - xd, fy - yd);
+                if ex.hypot(ey) < 1e-15 {
+                    break;
+                }
+                // The Jacobian by central differences (the map is smooth).
+                let h = 1e-7;
+                let (ax, ay) = lens.distort_normalized(x + h, y);
+                let (bx, by) = lens.distort_normalized(x - h, y);
+                let (cx, cy) = lens.distort_normalized(x, y + h);
+                let (dx, dy) = lens.distort_normalized(x, y - h);
+                let (j11, j21) = ((ax - bx) / (2.0 * h), (ay - by) / (2.0 * h));
+                let (j12, j22) = ((cx - dx) / (2.0 * h), (cy - dy) / (2.0 * h));
+                let det = j11 * j22 - j12 * j21;
+                if det <= 0.0 {
+                    return None;
+                }
+                x -= (j22 * ex - j12 * ey) / det;
+                y -= (j11 * ey - j21 * ex) / det;
+            }
+        }
+        Some((x, y))
     }
 }
 
@@ -272,11 +297,12 @@ impl super::Params {
     pub fn lens_node_positions(&self) -> Result<Vec<(f64, f64)>, (f64, f64)> {
         let (cols, rows) = self.lens_grid_size();
         let step = self.lens.grid_px as f64;
+        let undistortion = self.lens.undistortion();
         let mut out = Vec::with_capacity(cols * rows);
         for j in 0..rows {
             for i in 0..cols {
                 let (u, v) = (i as f64 * step, j as f64 * step);
-                let back = self.lens.undistort_px(u, v).filter(|&(x, y)| {
+                let back = undistortion.px(u, v).filter(|&(x, y)| {
                     let (du, dv) = self.lens.distort_px(x, y);
                     (du - u).hypot(dv - v) < 1e-6
                 });

@@ -19,7 +19,7 @@ mod validate;
 pub use camera::{CameraParams, Register, TelemetryParams};
 pub use derived::dcm_ratio;
 pub use dvi::{VideoTiming, DVI_BUFFERS, DVI_PIXEL_HZ, DVI_SERIAL_HZ, VGA_640X480_60};
-pub use lens::{LensGrid, LensModel, LensParams};
+pub use lens::{LensGrid, LensModel, LensParams, Undistortion};
 
 pub use validate::ConfigError;
 

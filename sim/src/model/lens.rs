@@ -121,9 +121,10 @@ mod tests {
         // the pixel (the lens bends 16 px cells least at the centre).
         let scale = (1u64 << (p.hough.frac_bits + 1)) as f64;
         let (mut near, mut far) = (0f64, 0f64);
+        let undistortion = p.lens.undistortion();
         for row in (0..480).step_by(3) {
             for col in (0..640).step_by(5) {
-                let (u, v) = p.lens.undistort_px(col as f64, row as f64).unwrap();
+                let (u, v) = undistortion.px(col as f64, row as f64).unwrap();
                 let (x, y) = interpolate(&g, col, row);
                 let (iu, iv) = (x as f64 / scale + 319.5, y as f64 / scale + 239.5);
                 let err = (iu - u).hypot(iv - v);

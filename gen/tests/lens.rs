@@ -1,0 +1,253 @@
+//! The lens (issue 39) against OpenCV, from PyPI (the test script installs
+//! it): perch's undistortion of pixels over the whole frame equals
+//! `cv2.undistortPoints` iterated to convergence (pinhole) and `cv2.fisheye.undistortPoints`
+//! within 0.05 px, and a lens one per cent off does not (the twin); the
+//! positions the model votes from, interpolated on the lens's grid, are
+//! measured against OpenCV too; `perch config --import-opencv` reads the
+//! YAML `cv2.FileStorage` writes.
+
+use crate::common;
+
+use common::{perch, text};
+use perch_hdl::{LensModel, LensParams, Params};
+use serde_json::{json, Value};
+use std::io::Write;
+use std::process::{Command, Stdio};
+
+/// Runs `script` in python3 with `input` on its standard input; its JSON output.
+fn python(script: &str, input: &Value) -> Value {
+    let mut child = Command::new("python3")
+        .args(["-c", script])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("python3 (the test script installs OpenCV for it)");
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(input.to_string().as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert!(out.status.success(), "{}", text(&out));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// OpenCV's undistortion of `points` through `lens`, into the pinhole view
+/// with the same camera matrix (P = K), iterated to convergence.
+const UNDISTORT: &str = r#"
+import json, sys
+import numpy as np
+import cv2
+q = json.load(sys.stdin)
+K = np.array([[q["fx"], 0, q["cx"]], [0, q["fy"], q["cy"]], [0, 0, 1]], dtype=np.float64)
+D = np.array(q["dist"], dtype=np.float64)
+pts = np.array(q["points"], dtype=np.float64).reshape(-1, 1, 2)
+crit = (cv2.TERM_CRITERIA_COUNT | cv2.TERM_CRITERIA_EPS, 200, 1e-14)
+if q["fisheye"]:
+    out = cv2.fisheye.undistortPoints(pts, K, D, R=np.eye(3), P=K, criteria=crit)
+else:
+    # OpenCV 5's undistortPoints takes the criteria; 4's named it undistortPointsIter.
+    iterate = getattr(cv2, "undistortPointsIter", None)
+    if iterate is None:
+        out = cv2.undistortPoints(pts, K, D, R=np.eye(3), P=K, criteria=crit)
+    else:
+        out = iterate(pts, K, D, np.eye(3), K, crit)
+print(json.dumps(out.reshape(-1, 2).tolist()))
+"#;
+
+/// The frame's pixel centres every 7 px (every phase of a power-of-two
+/// grid), and its last row and column.
+fn frame_points(p: &Params) -> Vec<(f64, f64)> {
+    let (w, h) = (p.frame.width as usize, p.frame.height as usize);
+    let along = |n: usize| (0..n).step_by(7).chain([n - 1]).map(|v| v as f64);
+    along(h)
+        .flat_map(|v| along(w).map(move |u| (u, v)))
+        .collect()
+}
+
+/// OpenCV's undistorted positions of `points`.
+fn opencv(lens: &LensParams, points: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let q = json!({
+        "fx": lens.fx, "fy": lens.fy, "cx": lens.cx, "cy": lens.cy,
+        "dist": lens.dist, "fisheye": lens.model == LensModel::Fisheye,
+        "points": points.iter().map(|&(u, v)| [u, v]).collect::<Vec<_>>(),
+    });
+    python(UNDISTORT, &q)
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| (p[0].as_f64().unwrap(), p[1].as_f64().unwrap()))
+        .collect()
+}
+
+/// A strong barrel lens (a 77° view across the frame) and a 120° fisheye.
+fn lenses() -> [(&'static str, Params); 2] {
+    let mut barrel = Params::default();
+    barrel.lens = LensParams {
+        model: LensModel::Pinhole,
+        fx: 400.0,
+        fy: 402.0,
+        cx: 322.5,
+        cy: 236.0,
+        dist: vec![-0.28, 0.07, 0.0012, -0.0009, -0.006],
+        grid_px: 16,
+    };
+    let mut fisheye = Params::default();
+    let f = 320.0 / std::f64::consts::FRAC_PI_3;
+    fisheye.lens = LensParams {
+        model: LensModel::Fisheye,
+        fx: f,
+        fy: f,
+        cx: 319.0,
+        cy: 241.5,
+        dist: vec![0.02, -0.004, 0.0008, -0.0001],
+        grid_px: 16,
+    };
+    for (_, p) in [&barrel, &fisheye].map(|p| ((), p)) {
+        p.validate().unwrap();
+    }
+    [("barrel", barrel), ("fisheye", fisheye)]
+}
+
+/// The largest distance between perch's and OpenCV's positions of `points`.
+fn worst(ours: &[(f64, f64)], theirs: &[(f64, f64)]) -> f64 {
+    ours.iter()
+        .zip(theirs)
+        .map(|(a, b)| (a.0 - b.0).hypot(a.1 - b.1))
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn the_undistortion_equals_opencvs_over_the_frame_and_a_lens_one_per_cent_off_does_not() {
+    for (name, p) in lenses() {
+        let points = frame_points(&p);
+        let theirs = opencv(&p.lens, &points);
+        let undistortion = p.lens.undistortion();
+        let ours: Vec<(f64, f64)> = points
+            .iter()
+            .map(|&(u, v)| undistortion.px(u, v).unwrap())
+            .collect();
+        let err = worst(&ours, &theirs);
+        println!(
+            "{name}: {} points, worst {err:.2e} px from OpenCV",
+            points.len()
+        );
+        assert!(err < 0.05, "{name}: {err} px");
+        // The twin: k1 one per cent off moves the frame's edges by more.
+        let mut off = p.clone();
+        off.lens.dist[0] *= 1.01;
+        let off_undistortion = off.lens.undistortion();
+        let skewed: Vec<(f64, f64)> = points
+            .iter()
+            .map(|&(u, v)| off_undistortion.px(u, v).unwrap())
+            .collect();
+        let twin = worst(&skewed, &theirs);
+        println!("{name}, k1 1 % off: worst {twin:.3} px");
+        assert!(twin > 0.05, "{name}: the twin is {twin} px off");
+    }
+}
+
+#[test]
+fn the_models_interpolated_positions_are_measured_against_opencv() {
+    use perch_sim::model::lens::interpolate;
+    for (name, lens) in lenses() {
+        let points = frame_points(&lens);
+        let theirs = opencv(&lens.lens, &points);
+        // The default grid (16 px) and one twice as fine: the error falls
+        // with the square of the step.
+        for (grid_px, near_max, view_max) in [(16, 0.15, 1.0), (8, 0.04, 0.25)] {
+            let mut p = lens.clone();
+            p.lens.grid_px = grid_px;
+            let grid = p.lens_grid().unwrap();
+            let scale = (1u64 << (p.hough.frac_bits + 1)) as f64;
+            let (cu, cv) = (319.5, 239.5);
+            // Out to the inner circle's radius, and over the pinhole view.
+            let (mut near, mut view) = (0f64, 0f64);
+            for (&(u, v), &(tu, tv)) in points.iter().zip(&theirs) {
+                let (x, y) = interpolate(&grid, u as usize, v as usize);
+                let (iu, iv) = (x as f64 / scale + cu, y as f64 / scale + cv);
+                let err = (iu - tu).hypot(iv - tv);
+                if (tu - cu).hypot(tv - cv) <= p.inner_radius() as f64 {
+                    near = near.max(err);
+                }
+                if (-0.5..639.5).contains(&tu) && (-0.5..479.5).contains(&tv) {
+                    view = view.max(err);
+                }
+            }
+            println!(
+                "{name}: grid {grid_px} px: within the inner circle {near:.3} px, over the view {view:.3} px"
+            );
+            assert!(
+                near < near_max && view < view_max,
+                "{name} {grid_px}: {near} {view}"
+            );
+        }
+    }
+}
+
+/// `cv2.FileStorage` writes a calibration (as OpenCV's calibration sample
+/// names its nodes) for `perch config --import-opencv` to read.
+const WRITE: &str = r#"
+import json, sys
+import numpy as np
+import cv2
+q = json.load(sys.stdin)
+fs = cv2.FileStorage(q["path"], cv2.FILE_STORAGE_WRITE)
+fs.write("image_width", 640)
+fs.write("image_height", 480)
+K = np.array([[q["fx"], 0, q["cx"]], [0, q["fy"], q["cy"]], [0, 0, 1]], dtype=np.float64)
+fs.write("camera_matrix", K)
+fs.write("distortion_coefficients", np.array(q["dist"], dtype=np.float64).reshape(1, -1))
+fs.write("avg_reprojection_error", 0.21)
+fs.release()
+print(json.dumps({"version": cv2.__version__}))
+"#;
+
+#[test]
+fn perch_config_imports_the_yaml_opencv_writes() {
+    let dir = tempfile::tempdir().unwrap();
+    for (name, p) in lenses() {
+        let file = dir.path().join(format!("{name}.yml"));
+        let l = &p.lens;
+        python(
+            WRITE,
+            &json!({"path": file, "fx": l.fx, "fy": l.fy, "cx": l.cx, "cy": l.cy, "dist": l.dist}),
+        );
+        let mut args = vec!["config", "--import-opencv", file.to_str().unwrap()];
+        if l.model == LensModel::Fisheye {
+            args.push("--fisheye");
+        }
+        let out = perch(&args);
+        assert!(out.status.success(), "{}", text(&out));
+        let back = Params::from_toml(&String::from_utf8_lossy(&out.stdout)).unwrap();
+        assert_eq!(back.lens, p.lens, "{name}");
+        assert_eq!(back.frame, p.frame, "{name}: the rest as it was");
+    }
+    // The pinhole's file read as a fisheye's: five coefficients, refused
+    // by name.
+    let barrel = dir.path().join("barrel.yml");
+    let out = perch(&[
+        "config",
+        "--import-opencv",
+        barrel.to_str().unwrap(),
+        "--fisheye",
+    ]);
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
+    assert!(
+        text(&out).contains("the fisheye model takes k1, k2, k3, k4, got 5 coefficients"),
+        "{}",
+        text(&out)
+    );
+    // Not a calibration file at all.
+    let toml = dir.path().join("perch.toml");
+    std::fs::write(&toml, "[frame]\nwidth = 640\n").unwrap();
+    let out = perch(&["config", "--import-opencv", toml.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out).contains("does not begin with `%YAML:1.0`"),
+        "{}",
+        text(&out)
+    );
+}

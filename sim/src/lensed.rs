@@ -1,0 +1,189 @@
+//! Scenes through a lens: a painted scene is what a pinhole camera with the
+//! lens's fx, fy, cx, cy sees; the lens moves each of its points to where
+//! `LensParams::distort_px` puts it. The distorted frame is made backwards,
+//! each of its pixels sampled (bilinearly) from the pinhole frame at its
+//! undistorted position, the edge pixels standing in beyond the pinhole
+//! frame (those pixels are not voted: `model::lens`). The truth stays the
+//! pinhole view's: what perch with the matching `[lens]` must report.
+
+use crate::frame::Frame;
+use crate::scene::{synthesize, synthesize_pair, Scene, SceneKind};
+use perch_hdl::Params;
+
+/// `pinhole` as the lens of `params` sees it.
+pub fn through_lens(params: &Params, pinhole: &Frame) -> Frame {
+    let (w, h) = (pinhole.width, pinhole.height);
+    let mut out = Frame::filled(w, h, 0);
+    let sample = |u: f64, v: f64| -> u16 {
+        let u = u.clamp(0.0, (w - 1) as f64);
+        let v = v.clamp(0.0, (h - 1) as f64);
+        let (c0, r0) = (u.floor() as usize, v.floor() as usize);
+        let (c1, r1) = ((c0 + 1).min(w - 1), (r0 + 1).min(h - 1));
+        let (a, b) = (u - c0 as f64, v - r0 as f64);
+        let at = |c: usize, r: usize| pinhole.at(c, r) as f64;
+        let top = at(c0, r0) * (1.0 - a) + at(c1, r0) * a;
+        let bottom = at(c0, r1) * (1.0 - a) + at(c1, r1) * a;
+        (top * (1.0 - b) + bottom * b).round() as u16
+    };
+    let undistortion = params.lens.undistortion();
+    for row in 0..h {
+        for col in 0..w {
+            let (u, v) = undistortion
+                .px(col as f64, row as f64)
+                .expect("a validated lens undistorts every pixel of its frame");
+            out.y[row * w + col] = sample(u, v);
+        }
+    }
+    out
+}
+
+/// Scene `seed` of `kind`, painted for the pinhole view and seen through
+/// the lens of `params`.
+pub fn synthesize_through_lens(params: &Params, kind: SceneKind, seed: u64) -> Scene {
+    let mut scene = synthesize(params, kind, seed);
+    scene.frame = through_lens(params, &scene.frame);
+    scene
+}
+
+/// `synthesize_pair` through the lens: the frame before and the scene.
+pub fn synthesize_pair_through_lens(params: &Params, kind: SceneKind, seed: u64) -> (Frame, Scene) {
+    let (before, mut scene) = synthesize_pair(params, kind, seed);
+    scene.frame = through_lens(params, &scene.frame);
+    (through_lens(params, &before), scene)
+}
+
+/// Where a lens's distortion is corrected, to measure the choice against
+/// the alternatives on the same frames.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Correction {
+    /// Not at all: the frames as the lens gives them (the broken twin).
+    None,
+    /// Each pixel's position before it votes (perch's: `model::lens`).
+    Positions,
+    /// The extracted line afterwards: points along it inside the inner
+    /// circle undistorted and a line fitted through them.
+    LineAfterwards,
+    /// The whole frame remapped to the pinhole view first (a frame buffer
+    /// the chip does not have: the ideal).
+    Remap,
+}
+
+impl Correction {
+    pub const ALL: [Correction; 4] = [
+        Correction::None,
+        Correction::Positions,
+        Correction::LineAfterwards,
+        Correction::Remap,
+    ];
+    pub fn name(self) -> &'static str {
+        match self {
+            Correction::None => "none",
+            Correction::Positions => "pixel positions",
+            Correction::LineAfterwards => "the line afterwards",
+            Correction::Remap => "a remapped frame",
+        }
+    }
+}
+
+/// The pinhole view of a distorted frame: each pinhole pixel sampled where
+/// the lens put it.
+pub fn remap(params: &Params, distorted: &Frame) -> Frame {
+    let (w, h) = (distorted.width, distorted.height);
+    let mut out = Frame::filled(w, h, 0);
+    for row in 0..h {
+        for col in 0..w {
+            let (u, v) = params.lens.distort_px(col as f64, row as f64);
+            let (c, r) = (
+                u.round().clamp(0.0, (w - 1) as f64) as usize,
+                v.round().clamp(0.0, (h - 1) as f64) as usize,
+            );
+            out.y[row * w + col] = distorted.at(c, r);
+        }
+    }
+    out
+}
+
+/// The line (θ°, ρ px) through points (x, y about the frame's centre) by
+/// total least squares, in the detector's convention ρ = x cos θ + y sin θ,
+/// 0 ≤ θ < 180.
+fn fit_line(points: &[(f64, f64)]) -> (f64, f64) {
+    let n = points.len() as f64;
+    let (mx, my) = points
+        .iter()
+        .fold((0.0, 0.0), |(a, b), &(x, y)| (a + x / n, b + y / n));
+    let (mut sxx, mut syy, mut sxy) = (0.0, 0.0, 0.0);
+    for &(x, y) in points {
+        let (dx, dy) = (x - mx, y - my);
+        sxx += dx * dx;
+        syy += dy * dy;
+        sxy += dx * dy;
+    }
+    // The normal is the direction of least spread.
+    let along = 0.5 * (2.0 * sxy).atan2(sxx - syy);
+    let mut theta = along + std::f64::consts::FRAC_PI_2;
+    let mut rho = mx * theta.cos() + my * theta.sin();
+    if theta >= std::f64::consts::PI {
+        theta -= std::f64::consts::PI;
+        rho = -rho;
+    }
+    if theta < 0.0 {
+        theta += std::f64::consts::PI;
+        rho = -rho;
+    }
+    (theta.to_degrees(), rho)
+}
+
+/// The distorted line (θ°, ρ px) as the pinhole view has it: its points
+/// inside the inner circle undistorted, and a line fitted through them.
+pub fn undistort_line(params: &Params, theta_deg: f64, rho_px: f64) -> (f64, f64) {
+    let (cu, cv) = (
+        (params.frame.width as f64 - 1.0) / 2.0,
+        (params.frame.height as f64 - 1.0) / 2.0,
+    );
+    let (s, c) = theta_deg.to_radians().sin_cos();
+    let reach = (params.inner_radius() as f64).powi(2) - rho_px * rho_px;
+    let half = reach.max(0.0).sqrt();
+    let undistortion = params.lens.undistortion();
+    let points: Vec<(f64, f64)> = (0..=64)
+        .filter_map(|i| {
+            let t = -half + 2.0 * half * i as f64 / 64.0;
+            let (x, y) = (rho_px * c - t * s, rho_px * s + t * c);
+            let (u, v) = undistortion.px(x + cu, y + cv)?;
+            Some((u - cu, v - cv))
+        })
+        .collect();
+    fit_line(&points)
+}
+
+/// Is the chip's answer (the pair's second frame, binarized with the
+/// first's threshold) on scene `seed` of `kind` through the lens of
+/// `params` right, with the distortion corrected by `correction`?
+pub fn judge_through_lens(
+    params: &Params,
+    kind: SceneKind,
+    seed: u64,
+    correction: Correction,
+) -> bool {
+    use crate::accuracy::{RHO_TOL_PX, THETA_TOL_DEG};
+    use crate::model::{geometry, Detector, Mode};
+    let (before, scene) = synthesize_pair_through_lens(params, kind, seed);
+    let mut plain = params.clone();
+    plain.lens = Default::default();
+    let (detect_with, frames) = match correction {
+        Correction::Positions => (params.clone(), [before, scene.frame.clone()]),
+        Correction::Remap => (plain, [remap(params, &before), remap(params, &scene.frame)]),
+        _ => (plain, [before, scene.frame.clone()]),
+    };
+    let mut detector = Detector::new(&detect_with, Mode::Split);
+    detector.step(&frames[0]);
+    let found = geometry(&detect_with, &detector.step(&frames[1]).frame.reported());
+    let found = found.map(|g| match correction {
+        Correction::LineAfterwards => undistort_line(params, g.theta_deg, g.rho_px),
+        _ => (g.theta_deg, g.rho_px),
+    });
+    match (scene.truth, found) {
+        (None, None) => true,
+        (Some(bar), Some((theta, rho))) => bar.matches(theta, rho, THETA_TOL_DEG, RHO_TOL_PX),
+        _ => false,
+    }
+}
