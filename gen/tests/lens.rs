@@ -10,6 +10,7 @@ use crate::common;
 
 use common::{perch, text};
 use perch_hdl::{LensModel, LensParams, Params};
+use perch_sim::lensed::wide_lenses as lenses;
 use serde_json::{json, Value};
 use std::io::Write;
 use std::process::{Command, Stdio};
@@ -80,35 +81,6 @@ fn opencv(lens: &LensParams, points: &[(f64, f64)]) -> Vec<(f64, f64)> {
         .iter()
         .map(|p| (p[0].as_f64().unwrap(), p[1].as_f64().unwrap()))
         .collect()
-}
-
-/// A strong barrel lens (a 77° view across the frame) and a 120° fisheye.
-fn lenses() -> [(&'static str, Params); 2] {
-    let mut barrel = Params::default();
-    barrel.lens = LensParams {
-        model: LensModel::Pinhole,
-        fx: 400.0,
-        fy: 402.0,
-        cx: 322.5,
-        cy: 236.0,
-        dist: vec![-0.28, 0.07, 0.0012, -0.0009, -0.006],
-        grid_px: 16,
-    };
-    let mut fisheye = Params::default();
-    let f = 320.0 / std::f64::consts::FRAC_PI_3;
-    fisheye.lens = LensParams {
-        model: LensModel::Fisheye,
-        fx: f,
-        fy: f,
-        cx: 319.0,
-        cy: 241.5,
-        dist: vec![0.02, -0.004, 0.0008, -0.0001],
-        grid_px: 16,
-    };
-    for (_, p) in [&barrel, &fisheye].map(|p| ((), p)) {
-        p.validate().unwrap();
-    }
-    [("barrel", barrel), ("fisheye", fisheye)]
 }
 
 /// The largest distance between perch's and OpenCV's positions of `points`.

@@ -8,7 +8,46 @@
 
 use crate::frame::Frame;
 use crate::scene::{synthesize, synthesize_pair, Scene, SceneKind};
-use perch_hdl::Params;
+use perch_hdl::{LensModel, LensParams, Params};
+
+/// The two wide lenses perch is measured with, on the default parameters:
+/// a strong barrel lens (pinhole model, k1 = −0.28 at fx = 400: a 77° view
+/// across the frame) and a 120° fisheye (equidistant, f = 320 / (π/3)).
+pub fn wide_lenses() -> [(&'static str, Params); 2] {
+    let with = |lens: LensParams| {
+        let mut p = Params::default();
+        p.lens = lens;
+        p.validate().expect("a wide lens");
+        p
+    };
+    let f = 320.0 / std::f64::consts::FRAC_PI_3;
+    [
+        (
+            "barrel",
+            with(LensParams {
+                model: LensModel::Pinhole,
+                fx: 400.0,
+                fy: 402.0,
+                cx: 322.5,
+                cy: 236.0,
+                dist: vec![-0.28, 0.07, 0.0012, -0.0009, -0.006],
+                grid_px: 16,
+            }),
+        ),
+        (
+            "fisheye",
+            with(LensParams {
+                model: LensModel::Fisheye,
+                fx: f,
+                fy: f,
+                cx: 319.0,
+                cy: 241.5,
+                dist: vec![0.02, -0.004, 0.0008, -0.0001],
+                grid_px: 16,
+            }),
+        ),
+    ]
+}
 
 /// `pinhole` as the lens of `params` sees it.
 pub fn through_lens(params: &Params, pinhole: &Frame) -> Frame {
@@ -185,5 +224,46 @@ pub fn judge_through_lens(
         (None, None) => true,
         (Some(bar), Some((theta, rho))) => bar.matches(theta, rho, THETA_TOL_DEG, RHO_TOL_PX),
         _ => false,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_scene_through_the_lens_and_remapped_back_is_the_scene_near_the_centre() {
+        for (name, p) in wide_lenses() {
+            let scene = synthesize(&p, SceneKind::Clean, 3);
+            let distorted = through_lens(&p, &scene.frame);
+            let back = remap(&p, &distorted);
+            // Inside the inner circle, where the bar is judged: the two
+            // resamplings blur an edge by at most a level or so on average.
+            let (mut diff, mut n) = (0f64, 0f64);
+            for row in 0..480 {
+                for col in 0..640 {
+                    let (x, y) = (col as f64 - 319.5, row as f64 - 239.5);
+                    if x.hypot(y) <= p.inner_radius() as f64 {
+                        diff += (back.at(col, row) as f64 - scene.frame.at(col, row) as f64).abs();
+                        n += 1.0;
+                    }
+                }
+            }
+            assert!(diff / n < 8.0, "{name}: {} levels on average", diff / n);
+            // The lens moved the picture: far from the centre it differs.
+            assert_ne!(distorted.y, scene.frame.y, "{name}");
+        }
+    }
+
+    #[test]
+    fn a_line_through_the_centre_is_undistorted_onto_itself() {
+        for (name, p) in wide_lenses() {
+            // Radial lenses keep lines through the principal point straight;
+            // the barrel's centre is 3 px off the frame's and its p1, p2
+            // small, so the fit moves such a line by a fraction of a degree.
+            let (theta, rho) = undistort_line(&p, 30.0, 0.0);
+            assert!((theta - 30.0).abs() < 0.5, "{name}: {theta}");
+            assert!(rho.abs() < 3.0, "{name}: {rho}");
+        }
     }
 }
