@@ -83,6 +83,15 @@ fn opencv(lens: &LensParams, points: &[(f64, f64)]) -> Vec<(f64, f64)> {
         .collect()
 }
 
+/// perch's undistorted positions of `points`.
+fn undistorted(lens: &LensParams, points: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let undistortion = lens.undistortion();
+    points
+        .iter()
+        .map(|&(u, v)| undistortion.px(u, v).unwrap())
+        .collect()
+}
+
 /// The largest distance between perch's and OpenCV's positions of `points`.
 fn worst(ours: &[(f64, f64)], theirs: &[(f64, f64)]) -> f64 {
     ours.iter()
@@ -96,11 +105,7 @@ fn the_undistortion_equals_opencvs_over_the_frame_and_a_lens_one_per_cent_off_do
     for (name, p) in lenses() {
         let points = frame_points(&p);
         let theirs = opencv(&p.lens, &points);
-        let undistortion = p.lens.undistortion();
-        let ours: Vec<(f64, f64)> = points
-            .iter()
-            .map(|&(u, v)| undistortion.px(u, v).unwrap())
-            .collect();
+        let ours = undistorted(&p.lens, &points);
         let err = worst(&ours, &theirs);
         println!(
             "{name}: {} points, worst {err:.2e} px from OpenCV",
@@ -110,11 +115,7 @@ fn the_undistortion_equals_opencvs_over_the_frame_and_a_lens_one_per_cent_off_do
         // The twin: k1 one per cent off moves the frame's edges by more.
         let mut off = p.clone();
         off.lens.dist[0] *= 1.01;
-        let off_undistortion = off.lens.undistortion();
-        let skewed: Vec<(f64, f64)> = points
-            .iter()
-            .map(|&(u, v)| off_undistortion.px(u, v).unwrap())
-            .collect();
+        let skewed = undistorted(&off.lens, &points);
         let twin = worst(&skewed, &theirs);
         println!("{name}, k1 1 % off: worst {twin:.3} px");
         assert!(twin > 0.05, "{name}: the twin is {twin} px off");

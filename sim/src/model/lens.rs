@@ -15,34 +15,41 @@ use super::fiht2::Fiht2;
 use perch_hdl::{LensGrid, Params};
 
 /// The FIHT2 start values (2x << F, 2y << F) of every pixel, row by row;
-/// `None` for a pixel outside the pinhole view.
-pub struct Positions {
-    at: Vec<Option<(i32, i32)>>,
+/// `None` for a pixel outside the pinhole view. Without a lens they are
+/// computed where asked (the default's pixel loop keeps no table).
+pub enum Positions {
+    Plain { params: Params, fiht2: Fiht2 },
+    Lens(Vec<Option<(i32, i32)>>),
 }
 
 impl Positions {
     pub fn of(params: &Params) -> Positions {
+        let Some(grid) = params.lens_grid() else {
+            return Positions::Plain {
+                params: params.clone(),
+                fiht2: Fiht2::new(params),
+            };
+        };
         let (w, h) = (params.frame.width as usize, params.frame.height as usize);
-        let fiht2 = Fiht2::new(params);
-        let grid = params.lens_grid();
         let mut at = Vec::with_capacity(w * h);
         for row in 0..h {
             for col in 0..w {
-                at.push(match &grid {
-                    None => {
-                        let (x2, y2) = doubled_xy(params, col, row);
-                        Some(fiht2.start(x2, y2))
-                    }
-                    Some(g) => in_view(params, interpolate(g, col, row)),
-                });
+                at.push(in_view(params, interpolate(&grid, col, row)));
             }
         }
-        Positions { at }
+        Positions::Lens(at)
     }
 
     /// Pixel `i` (row-major).
     pub fn get(&self, i: usize) -> Option<(i32, i32)> {
-        self.at[i]
+        match self {
+            Positions::Plain { params, fiht2 } => {
+                let width = params.frame.width as usize;
+                let (x2, y2) = doubled_xy(params, i % width, i / width);
+                Some(fiht2.start(x2, y2))
+            }
+            Positions::Lens(at) => at[i],
+        }
     }
 }
 
