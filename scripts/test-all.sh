@@ -18,7 +18,7 @@ if [ ${#need[@]} -gt 0 ]; then
   sudo=""
   [ "$(id -u)" -eq 0 ] || sudo="sudo"
   $sudo apt-get update
-  $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y iverilog verilator yosys g++ make ccache ffmpeg
+  $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends iverilog verilator yosys g++ make ccache ffmpeg
 fi
 
 # The open ECP5 flow (perch build): native tools if present, else YoWASP's.

@@ -187,13 +187,29 @@ fn verilator_lint_wall_is_silent_on_the_emitted_verilog() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
+    // The default board's chip with a lens unit (the barrel lens).
+    let lensed = dir.path().join("lensed");
+    let cfg = dir.path().join("barrel.toml");
+    std::fs::write(&cfg, perch_sim::lensed::wide_lenses()[0].1.to_toml()).unwrap();
+    let out = perch(&[
+        "gen",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--out",
+        lensed.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     // With the clock primitives' simulation models (themselves lint-clean).
     std::fs::write(
         dir.path().join("models.v"),
         perch::verilog::xclk::models(true),
     )
     .unwrap();
-    for file in [committed().join("perch_top.v"), nexys.join("perch_top.v")] {
+    for file in [
+        committed().join("perch_top.v"),
+        nexys.join("perch_top.v"),
+        lensed.join("perch_top.v"),
+    ] {
         let text = lint(
             dir.path(),
             &[file.to_str().unwrap(), "models.v"],
@@ -455,10 +471,13 @@ fn one_hough_bank_is_one_ramb16_on_spartan6() {
 fn the_width_rewriter_leaves_no_statement_unrewritten() {
     let mut four_bit = perch_hdl::Params::default();
     four_bit.video.color_bits = 4;
+    let [(_, barrel), (_, fisheye)] = perch_sim::lensed::wide_lenses();
     for p in [
         perch_hdl::Params::default(),
         perch_sim::configs::chip_64x48(),
         four_bit,
+        barrel,
+        fisheye,
     ] {
         let e = perch::verilog::emit_checked(&p);
         assert_eq!(e.unrewritten, Vec::<String>::new());

@@ -224,3 +224,45 @@ fn perch_config_imports_the_yaml_opencv_writes() {
         text(&out)
     );
 }
+
+/// Scenes through a wide lens on the reduced chip: the emitted Verilog with
+/// its lens unit equals the model frame for frame (every record field), in
+/// Verilator through both lenses and in Icarus through the fisheye.
+#[test]
+fn the_small_chip_through_a_wide_lens_equals_the_model_in_verilator_and_icarus() {
+    use perch_sim::lensed::{synthesize_through_lens, with_wide_lens};
+    use perch_sim::scene::SceneKind;
+    let dir = tempfile::tempdir().unwrap();
+    for (name, simulators) in [
+        ("barrel", &["verilator"][..]),
+        ("fisheye", &["verilator", "icarus"][..]),
+    ] {
+        let p = with_wide_lens(&perch_sim::configs::chip_64x48(), name, 8);
+        let cfg = dir.path().join(format!("{name}.toml"));
+        std::fs::write(&cfg, p.to_toml()).unwrap();
+        let images: Vec<String> = [(SceneKind::Clean, 1), (SceneKind::Clean, 2)]
+            .iter()
+            .map(|&(kind, seed)| {
+                let path = dir.path().join(format!("{name}-{seed}.png"));
+                common::save(&synthesize_through_lens(&p, kind, seed).frame, &path);
+                path.to_str().unwrap().to_string()
+            })
+            .collect();
+        for sim in simulators {
+            let frames = if *sim == "icarus" { 1 } else { 2 };
+            let mut args = vec![
+                "sim",
+                "--board",
+                "none",
+                "--camera",
+                "fast",
+                "--config",
+                cfg.to_str().unwrap(),
+                "--simulator",
+                sim,
+            ];
+            args.extend(images[..frames].iter().map(String::as_str));
+            common::sim_matches(&args, sim, frames);
+        }
+    }
+}

@@ -6,9 +6,15 @@
 //!
 //! Latency one clock: the registers hold the current pixel; the outputs (object,
 //! inner, FIHT2 start values x2 << F and y2 << F) are combinational from them.
+//!
+//! With a lens (`[lens]`) the lens unit (`undistort`) gives the pixel's
+//! position in the pinhole view instead, and whether that view holds it (a
+//! pixel it does not is no object); without one the unit is not built and
+//! the Verilog is the same as before it existed.
 
 use crate::layout::{COORD_BITS, FIHT2_BITS};
 use crate::params::Params;
+use crate::undistort::Undistorter;
 use rust_hdl::prelude::*;
 
 /// Two's complement of a small signed value in N bits.
@@ -36,6 +42,8 @@ pub struct Binarizer {
     pub p0: Signal<Out, Bits<FIHT2_BITS>>,
     pub q0: Signal<Out, Bits<FIHT2_BITS>>,
 
+    /// The lens unit: one with a lens, none without.
+    pub lens: Vec<Undistorter>,
     pix_valid: DFF<Bit>,
     luma: DFF<Bits<10>>,
     x2: DFF<Bits<COORD_BITS>>,
@@ -71,6 +79,10 @@ impl Binarizer {
             inner: Default::default(),
             p0: Default::default(),
             q0: Default::default(),
+            lens: (!p.lens.is_none())
+                .then(|| Undistorter::new(p))
+                .into_iter()
+                .collect(),
             pix_valid: Default::default(),
             luma: Default::default(),
             x2: Default::default(),
@@ -121,5 +133,17 @@ impl Logic for Binarizer {
         self.y_shifted.next = self.y2.q.val() << self.frac.val();
         self.p0.next = bit_cast::<FIHT2_BITS, COORD_BITS>(self.x_shifted.val());
         self.q0.next = bit_cast::<FIHT2_BITS, COORD_BITS>(self.y_shifted.val());
+        for i in 0..self.lens.len() {
+            self.lens[i].clock.next = self.clock.val();
+            self.lens[i].valid.next = self.valid.val();
+            self.lens[i].sof.next = self.sof.val();
+            self.lens[i].sol.next = self.sol.val();
+            self.object.next = self.pix_valid.q.val()
+                & (self.luma.q.val() < self.threshold.val())
+                & self.lens[i].in_view.val();
+            self.inner.next = self.lens[i].inner.val();
+            self.p0.next = self.lens[i].p0.val();
+            self.q0.next = self.lens[i].q0.val();
+        }
     }
 }

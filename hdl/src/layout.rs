@@ -83,3 +83,19 @@ pub const BIN_BITS: usize = BANK_ADDR_BITS - 1;
 pub fn cell_address(upper: bool, outer: bool, bin: usize) -> usize {
     bin + if outer { OUTER_BASE as usize } else { 0 } + if upper { UPPER_BASE as usize } else { 0 }
 }
+
+// The lens unit (`[lens]`, `undistort.rs`).
+/// Width of its position accumulator: a position in the pinhole view times
+/// the grid's S² (two's complement).
+pub const LENS_T_BITS: usize = 48;
+/// Width of a node interpolated down to a line (times S) and of a node's
+/// step down the grid (two's complement); `validate` keeps |S·N| < 2^30.
+pub const LENS_R_BITS: usize = 32;
+/// Address bits of the table of steps down the grid: (rows − 1)·cols ≤ 2^13.
+pub const LENS_ADDR_BITS: usize = 13;
+/// Address bits of the register file of one line's nodes: at most 256 columns.
+pub const LENS_COL_BITS: usize = 8;
+/// The finest grid the lens unit keeps up with: it fetches a column in three
+/// clocks and a line's first three columns before its pixel S (a pixel comes
+/// at most every other clock).
+pub const LENS_MIN_GRID_PX: u32 = 8;

@@ -22,6 +22,7 @@ pub mod shape;
 pub mod telemetry;
 pub mod tmds;
 pub mod top;
+pub mod undistort;
 pub mod video_out;
 pub mod video_sync;
 pub mod yaw_control;

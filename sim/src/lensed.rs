@@ -49,6 +49,29 @@ pub fn wide_lenses() -> [(&'static str, Params); 2] {
     ]
 }
 
+/// `params` with one of `wide_lenses` scaled to its frame (OpenCV's pixel
+/// centres: u' = (u + ½)·s − ½; the coefficients act on normalized
+/// coordinates and stay), on a grid every `grid_px` pixels.
+pub fn with_wide_lens(params: &Params, name: &str, grid_px: u32) -> Params {
+    let (_, wide) = wide_lenses()
+        .into_iter()
+        .find(|(n, _)| *n == name)
+        .unwrap_or_else(|| panic!("no wide lens named {name}"));
+    let scale = params.frame.width as f64 / wide.frame.width as f64;
+    let at = |c: f64| (c + 0.5) * scale - 0.5;
+    let mut p = params.clone();
+    p.lens = LensParams {
+        fx: wide.lens.fx * scale,
+        fy: wide.lens.fy * scale,
+        cx: at(wide.lens.cx),
+        cy: at(wide.lens.cy),
+        grid_px,
+        ..wide.lens
+    };
+    p.validate().expect("a wide lens scaled");
+    p
+}
+
 /// `pinhole` as the lens of `params` sees it.
 pub fn through_lens(params: &Params, pinhole: &Frame) -> Frame {
     let (w, h) = (pinhole.width, pinhole.height);

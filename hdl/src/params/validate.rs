@@ -489,7 +489,7 @@ impl Params {
         check_range("lens.fy", l.fy, 1.0, 100_000.0)?;
         check_range("lens.cx", l.cx, -0.5, w - 0.5)?;
         check_range("lens.cy", l.cy, -0.5, h - 0.5)?;
-        check_range("lens.grid_px", l.grid_px, 2, 64)?;
+        check_range("lens.grid_px", l.grid_px, LENS_MIN_GRID_PX, 64)?;
         if !l.grid_px.is_power_of_two() {
             return Err(invalid(
                 "lens.grid_px",
@@ -528,7 +528,44 @@ impl Params {
                 ),
             ));
         }
-        self.validate_lens_fold()
+        self.validate_lens_fold()?;
+        self.validate_lens_unit()
+    }
+
+    /// The chip's lens unit holds the grid: its columns, its table of steps,
+    /// and its positions (times the grid's S, two's complement).
+    fn validate_lens_unit(&self) -> Result<(), ConfigError> {
+        let (cols, rows) = self.lens_grid_size();
+        let s = self.lens.grid_px;
+        if cols > 1 << LENS_COL_BITS || (rows - 1) * cols > 1 << LENS_ADDR_BITS {
+            return Err(invalid(
+                "lens.grid_px",
+                format!(
+                    "a grid every {s} px is {cols} x {rows} nodes for a {}x{} frame; the chip's \
+                     lens unit holds at most {} columns and {} steps down (a coarser grid)",
+                    self.frame.width,
+                    self.frame.height,
+                    1 << LENS_COL_BITS,
+                    1 << LENS_ADDR_BITS
+                ),
+            ));
+        }
+        let grid = self.lens_grid().expect("a lens");
+        let reach = grid.nodes.iter().map(|&(x, y)| x.abs().max(y.abs())).max().unwrap_or(0);
+        let limit = (1i64 << (LENS_R_BITS - 2)) / s as i64;
+        if reach >= limit {
+            let px = |v: i64| v >> (self.hough.frac_bits + 1);
+            return Err(invalid(
+                "lens",
+                format!(
+                    "the pinhole view reaches {} px from the frame's centre at the grid's nodes; \
+                     the chip's lens unit holds {} px at grid_px = {s} (a smaller fx, fy or grid)",
+                    px(reach),
+                    px(limit)
+                ),
+            ));
+        }
+        Ok(())
     }
 
     /// The undistortion must be one-to-one out to the grid's last node: the

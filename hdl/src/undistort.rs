@@ -1,0 +1,503 @@
+//! The lens unit (`[lens]`): each pixel's position in the pinhole view, the
+//! model's bilinear interpolation between the grid's nodes
+//! (`perch_sim::model::lens`) done by forward differences, with adders.
+//!
+//! With S = `grid_px` = 2^k, a pixel at a columns into cell c of a line
+//! b rows into cell row j has the position T / S² (rounded), where
+//!   T = S·R_c + a·(R_{c+1} − R_c),  R_c = S·N(c,j) + b·(N(c,j+1) − N(c,j)).
+//! Along the line T grows by Δ_c = R_{c+1} − R_c a pixel; down the frame
+//! each R_c grows by its node's step N(c,j+1) − N(c,j) a line. So:
+//! - `first` holds S·N(c,0), the first line's R_c; `steps` every node's step;
+//! - `rows` holds the next line's R_c, rewritten (R_c + step) as a line passes;
+//! - a fetcher walks a line's columns, three clocks each, one column ahead
+//!   of the pixels (R_{c+2} when the pixels enter cell c+1), and keeps the
+//!   next line's R_0 and R_1 for its first pixel;
+//! - the position, in view or not and inner or not, is combinational from the
+//!   accumulator's registers: latency one, as the binarizer's.
+//! The arithmetic is exact, so it equals the model's closed form bit for bit.
+
+use crate::layout::{
+    FIHT2_BITS, LENS_ADDR_BITS, LENS_COL_BITS, LENS_R_BITS, LENS_T_BITS,
+};
+use crate::params::{LensGrid, Params};
+use rust_hdl::prelude::*;
+
+const T: usize = LENS_T_BITS;
+const R: usize = LENS_R_BITS;
+/// A table word: x in the upper half, y in the lower.
+const WORD: usize = 2 * LENS_R_BITS;
+
+/// The lens unit's two tables, from the grid: S·N(c,0) of the first row, and
+/// each node's step down, row by row (`rows − 1` rows).
+pub fn tables(grid: &LensGrid) -> (Vec<(i64, i64)>, Vec<(i64, i64)>) {
+    let s = 1i64 << grid.step_log2;
+    let first = (0..grid.cols)
+        .map(|c| {
+            let (x, y) = grid.node(c, 0);
+            (s * x, s * y)
+        })
+        .collect();
+    let mut steps = Vec::with_capacity((grid.rows - 1) * grid.cols);
+    for j in 0..grid.rows - 1 {
+        for c in 0..grid.cols {
+            let ((x0, y0), (x1, y1)) = (grid.node(c, j), grid.node(c, j + 1));
+            steps.push((x1 - x0, y1 - y0));
+        }
+    }
+    (first, steps)
+}
+
+fn word((x, y): (i64, i64)) -> Bits<WORD> {
+    let mask = (1u64 << R) - 1;
+    (((x as u64 & mask) << R) | (y as u64 & mask)).to_bits()
+}
+
+fn twos<const N: usize>(v: i64) -> Bits<N> {
+    let mask = if N >= 64 { u64::MAX } else { (1u64 << N) - 1 };
+    ((v as u64) & mask).to_bits()
+}
+
+/// A read-only table of exactly its words (block RAM), read a clock after
+/// its address. rust-hdl's `SyncROM` declares 2^address-bits words.
+#[derive(LogicBlock, Default)]
+pub struct LensTable {
+    pub clock: Signal<In, Clock>,
+    pub address: Signal<In, Bits<LENS_ADDR_BITS>>,
+    pub data: Signal<Out, Bits<WORD>>,
+    _words: Vec<Bits<WORD>>,
+}
+
+impl LensTable {
+    pub fn new(values: &[(i64, i64)]) -> LensTable {
+        LensTable {
+            _words: values.iter().map(|&v| word(v)).collect(),
+            ..Default::default()
+        }
+    }
+}
+
+impl Logic for LensTable {
+    fn update(&mut self) {
+        if self.clock.pos_edge() {
+            let at = self.address.val().index();
+            self.data.next = self._words.get(at).copied().unwrap_or_default();
+        }
+    }
+
+    fn connect(&mut self) {
+        self.data.connect();
+    }
+
+    fn hdl(&self) -> Verilog {
+        let init: String = self
+            ._words
+            .iter()
+            .enumerate()
+            .map(|(i, w)| format!("   mem[{i}] = {WORD}'h{:x};\n", w.to_u64()))
+            .collect();
+        // The address bits the depth needs; the others tied into a signal
+        // Verilator's -Wall takes as unused by its name (as `FrameStore`).
+        let depth = self._words.len().max(2);
+        let bits = usize::BITS - (depth - 1).leading_zeros();
+        let unused = if bits as usize == LENS_ADDR_BITS {
+            String::new()
+        } else {
+            format!(
+                "wire unused_address_bits = &{{1'b0, address[{hi}:{bits}]}};\n",
+                hi = LENS_ADDR_BITS - 1
+            )
+        };
+        Verilog::Custom(format!(
+            "\
+reg [{top}:0] mem[0:{last}];
+wire [{index_top}:0] index = address[{index_top}:0];
+{unused}
+initial begin
+{init}end
+
+always @(posedge clock) begin
+   data <= mem[index];
+end
+",
+            top = WORD - 1,
+            last = self._words.len() - 1,
+            index_top = bits - 1
+        ))
+    }
+
+    fn timing(&self) -> Vec<TimingInfo> {
+        vec![TimingInfo {
+            name: "lens_table".into(),
+            clock: "clock".into(),
+            inputs: vec!["address".into()],
+            outputs: vec!["data".into()],
+        }]
+    }
+}
+
+/// A 16-bit value squared. rust-hdl's 16x16 multiply is 32 bits wide,
+/// Verilog's the width of its context: this block spells the widths out.
+#[derive(LogicBlock, Default)]
+pub struct Square {
+    pub a: Signal<In, Bits<16>>,
+    pub square: Signal<Out, Bits<32>>,
+}
+
+impl Logic for Square {
+    fn update(&mut self) {
+        self.square.next = self.a.val() * self.a.val();
+    }
+
+    fn connect(&mut self) {
+        self.square.connect();
+    }
+
+    fn hdl(&self) -> Verilog {
+        Verilog::Custom("always @(*) square = {16'h0, a} * {16'h0, a};\n".into())
+    }
+}
+
+#[derive(LogicBlock)]
+pub struct Undistorter {
+    pub clock: Signal<In, Clock>,
+    /// A pixel is taken this clock (at most every other clock).
+    pub valid: Signal<In, Bit>,
+    pub sof: Signal<In, Bit>,
+    pub sol: Signal<In, Bit>,
+    /// The last pixel's position in the pinhole view (FIHT2 start values).
+    pub p0: Signal<Out, Bits<FIHT2_BITS>>,
+    pub q0: Signal<Out, Bits<FIHT2_BITS>>,
+    /// The pinhole view's frame holds it (−W ≤ 2x < W, −H ≤ 2y < H).
+    pub in_view: Signal<Out, Bit>,
+    /// x² + y² ≤ R_i² on its whole doubled coordinates (meaningful in view).
+    pub inner: Signal<Out, Bit>,
+
+    first: LensTable,
+    steps: LensTable,
+    rows: RAM<Bits<WORD>, LENS_COL_BITS>,
+
+    // The pixels' side: the accumulator T, its step Δ, R_{c+1}, a and b.
+    t_x: DFF<Bits<T>>,
+    t_y: DFF<Bits<T>>,
+    dl_x: DFF<Bits<T>>,
+    dl_y: DFF<Bits<T>>,
+    ahead_x: DFF<Bits<R>>,
+    ahead_y: DFF<Bits<R>>,
+    col_a: DFF<Bits<8>>,
+    row_b: DFF<Bits<8>>,
+    /// The steps table's first address for this line's cell row (j·cols).
+    step_base: DFF<Bits<LENS_ADDR_BITS>>,
+
+    // The fetcher: column, stage (0 address, 1 data, 2 hand over), the
+    // column's R_c and step, the slot the pixels take R_{c+2} from.
+    f_col: DFF<Bits<LENS_COL_BITS>>,
+    f_stage: DFF<Bits<2>>,
+    f_busy: DFF<Bit>,
+    f_top: DFF<Bit>,
+    f_r: DFF<Bits<WORD>>,
+    slot: DFF<Bits<WORD>>,
+    slot_full: DFF<Bit>,
+    next0: DFF<Bits<WORD>>,
+    next1: DFF<Bits<WORD>>,
+
+    r_now: Signal<Local, Bits<WORD>>,
+    r_x: Signal<Local, Bits<R>>,
+    r_y: Signal<Local, Bits<R>>,
+    step_x: Signal<Local, Bits<R>>,
+    step_y: Signal<Local, Bits<R>>,
+    sum_x: Signal<Local, Bits<R>>,
+    sum_y: Signal<Local, Bits<R>>,
+    // Two's complement R-bit values widened to T bits: (v ^ 2^(R−1)) − 2^(R−1).
+    n0_x: Signal<Local, Bits<R>>,
+    n0_y: Signal<Local, Bits<R>>,
+    d_sol_x: Signal<Local, Bits<R>>,
+    d_sol_y: Signal<Local, Bits<R>>,
+    d_cell_x: Signal<Local, Bits<R>>,
+    d_cell_y: Signal<Local, Bits<R>>,
+    slot_x: Signal<Local, Bits<R>>,
+    slot_y: Signal<Local, Bits<R>>,
+    n0_wide_x: Signal<Local, Bits<T>>,
+    n0_wide_y: Signal<Local, Bits<T>>,
+    // The position: x + O in offset binary, O = 2^(T−1−2k), its whole part,
+    // and the inner test on the magnitudes' squares.
+    pos_x: Signal<Local, Bits<T>>,
+    pos_y: Signal<Local, Bits<T>>,
+    whole_x: Signal<Local, Bits<T>>,
+    whole_y: Signal<Local, Bits<T>>,
+    low_x: Signal<Local, Bits<16>>,
+    low_y: Signal<Local, Bits<16>>,
+    mag_x: Signal<Local, Bits<16>>,
+    mag_y: Signal<Local, Bits<16>>,
+    square_x: Square,
+    square_y: Square,
+    radius_sq: Signal<Local, Bits<33>>,
+
+    t_first_x: Constant<Bits<T>>,
+    t_first_y: Constant<Bits<T>>,
+    dl_first_x: Constant<Bits<T>>,
+    dl_first_y: Constant<Bits<T>>,
+    ahead_first_x: Constant<Bits<R>>,
+    ahead_first_y: Constant<Bits<R>>,
+    last_a: Constant<Bits<8>>,
+    last_col: Constant<Bits<LENS_COL_BITS>>,
+    cols: Constant<Bits<LENS_ADDR_BITS>>,
+    step_log2: Constant<Bits<6>>,
+    two_step_log2: Constant<Bits<6>>,
+    frac: Constant<Bits<5>>,
+    sign_r: Constant<Bits<R>>,
+    sign_wide: Constant<Bits<T>>,
+    /// 2^(T−1) + S²/2: offset binary, rounded half up.
+    round_bias: Constant<Bits<T>>,
+    view_lo_x: Constant<Bits<T>>,
+    view_hi_x: Constant<Bits<T>>,
+    view_lo_y: Constant<Bits<T>>,
+    view_hi_y: Constant<Bits<T>>,
+    inner_sq: Constant<Bits<33>>,
+}
+
+impl Undistorter {
+    pub fn new(p: &Params) -> Undistorter {
+        let grid = p.lens_grid().expect("the lens unit needs a lens");
+        let (first, steps) = tables(&grid);
+        let k = grid.step_log2 as i64;
+        let s = 1i64 << k;
+        let frac = p.hough.frac_bits as i64;
+        let offset = 1i64 << (T as i64 - 1 - 2 * k);
+        let (w, h) = ((p.frame.width as i64) << frac, (p.frame.height as i64) << frac);
+        let r2 = 2 * p.inner_radius() as i64;
+        Undistorter {
+            clock: Default::default(),
+            valid: Default::default(),
+            sof: Default::default(),
+            sol: Default::default(),
+            p0: Default::default(),
+            q0: Default::default(),
+            in_view: Default::default(),
+            inner: Default::default(),
+            first: LensTable::new(&first),
+            steps: LensTable::new(&steps),
+            rows: RAM::from((0..1usize << LENS_COL_BITS).map(|_| Bits::<WORD>::from(0u64))),
+            t_x: Default::default(),
+            t_y: Default::default(),
+            dl_x: Default::default(),
+            dl_y: Default::default(),
+            ahead_x: Default::default(),
+            ahead_y: Default::default(),
+            col_a: Default::default(),
+            row_b: Default::default(),
+            step_base: Default::default(),
+            f_col: Default::default(),
+            f_stage: Default::default(),
+            f_busy: Default::default(),
+            f_top: Default::default(),
+            f_r: Default::default(),
+            slot: Default::default(),
+            slot_full: Default::default(),
+            next0: Default::default(),
+            next1: Default::default(),
+            r_now: Default::default(),
+            r_x: Default::default(),
+            r_y: Default::default(),
+            step_x: Default::default(),
+            step_y: Default::default(),
+            sum_x: Default::default(),
+            sum_y: Default::default(),
+            n0_x: Default::default(),
+            n0_y: Default::default(),
+            d_sol_x: Default::default(),
+            d_sol_y: Default::default(),
+            d_cell_x: Default::default(),
+            d_cell_y: Default::default(),
+            slot_x: Default::default(),
+            slot_y: Default::default(),
+            n0_wide_x: Default::default(),
+            n0_wide_y: Default::default(),
+            pos_x: Default::default(),
+            pos_y: Default::default(),
+            whole_x: Default::default(),
+            whole_y: Default::default(),
+            low_x: Default::default(),
+            low_y: Default::default(),
+            mag_x: Default::default(),
+            mag_y: Default::default(),
+            square_x: Default::default(),
+            square_y: Default::default(),
+            radius_sq: Default::default(),
+            t_first_x: Constant::new(twos(s * first[0].0)),
+            t_first_y: Constant::new(twos(s * first[0].1)),
+            dl_first_x: Constant::new(twos(first[1].0 - first[0].0)),
+            dl_first_y: Constant::new(twos(first[1].1 - first[0].1)),
+            ahead_first_x: Constant::new(twos(first[1].0)),
+            ahead_first_y: Constant::new(twos(first[1].1)),
+            last_a: Constant::new(((s - 1) as u64).to_bits()),
+            last_col: Constant::new(((grid.cols - 1) as u64).to_bits()),
+            cols: Constant::new((grid.cols as u64).to_bits()),
+            step_log2: Constant::new((k as u64).to_bits()),
+            two_step_log2: Constant::new((2 * k as u64).to_bits()),
+            frac: Constant::new((frac as u64).to_bits()),
+            sign_r: Constant::new((1u64 << (R - 1)).to_bits()),
+            sign_wide: Constant::new((1u64 << (R - 1)).to_bits()),
+            round_bias: Constant::new(((1u64 << (T - 1)) + (1u64 << (2 * k - 1))).to_bits()),
+            view_lo_x: Constant::new(((offset - w) as u64).to_bits()),
+            view_hi_x: Constant::new(((offset + w) as u64).to_bits()),
+            view_lo_y: Constant::new(((offset - h) as u64).to_bits()),
+            view_hi_y: Constant::new(((offset + h) as u64).to_bits()),
+            inner_sq: Constant::new(((r2 * r2) as u64).to_bits()),
+        }
+    }
+}
+
+impl Logic for Undistorter {
+    #[hdl_gen]
+    fn update(&mut self) {
+        dff_setup!(
+            self, clock, t_x, t_y, dl_x, dl_y, ahead_x, ahead_y, col_a, row_b, step_base, f_col,
+            f_stage, f_busy, f_top, f_r, slot, slot_full, next0, next1
+        );
+        self.first.clock.next = self.clock.val();
+        self.steps.clock.next = self.clock.val();
+        self.rows.read_clock.next = self.clock.val();
+        self.rows.write_clock.next = self.clock.val();
+
+        // The fetcher's column: R_c of this line (the first line's from
+        // `first`), its step, and R_c + step for the next line.
+        self.first.address.next = bit_cast::<LENS_ADDR_BITS, LENS_COL_BITS>(self.f_col.q.val());
+        self.steps.address.next =
+            self.step_base.q.val() + bit_cast::<LENS_ADDR_BITS, LENS_COL_BITS>(self.f_col.q.val());
+        self.rows.read_address.next = self.f_col.q.val();
+        self.rows.write_address.next = self.f_col.q.val();
+        self.r_now.next = self.rows.read_data.val();
+        if self.f_top.q.val() {
+            self.r_now.next = self.first.data.val();
+        }
+        self.r_x.next = bit_cast::<R, WORD>(self.r_now.val() >> 32);
+        self.r_y.next = bit_cast::<R, WORD>(self.r_now.val());
+        self.step_x.next = bit_cast::<R, WORD>(self.steps.data.val() >> 32);
+        self.step_y.next = bit_cast::<R, WORD>(self.steps.data.val());
+        self.sum_x.next = self.r_x.val() + self.step_x.val();
+        self.sum_y.next = self.r_y.val() + self.step_y.val();
+        self.rows.write_data.next = (bit_cast::<WORD, R>(self.sum_x.val()) << 32)
+            | bit_cast::<WORD, R>(self.sum_y.val());
+        self.rows.write_enable.next = false;
+        if self.f_busy.q.val() {
+            if self.f_stage.q.val() == 0 {
+                self.f_stage.d.next = 1.into();
+            } else if self.f_stage.q.val() == 1 {
+                self.rows.write_enable.next = true;
+                self.f_r.d.next = self.r_now.val();
+                if self.f_col.q.val() == 0 {
+                    self.next0.d.next = self.rows.write_data.val();
+                }
+                if self.f_col.q.val() == 1 {
+                    self.next1.d.next = self.rows.write_data.val();
+                }
+                self.f_stage.d.next = 2.into();
+            } else if (self.f_col.q.val() < 2) | !self.slot_full.q.val() {
+                // Columns 0 and 1 reach the pixels through next0 and next1.
+                if self.f_col.q.val() >= 2 {
+                    self.slot.d.next = self.f_r.q.val();
+                    self.slot_full.d.next = true;
+                }
+                self.f_stage.d.next = 0.into();
+                if self.f_col.q.val() == self.last_col.val() {
+                    self.f_busy.d.next = false;
+                } else {
+                    self.f_col.d.next = self.f_col.q.val() + 1;
+                }
+            }
+        }
+
+        // The pixels: the first of the frame and of a line start from the
+        // nodes' values; along a line T grows by Δ, which changes as the
+        // pixels enter a cell (R_{c+2} − R_{c+1}, from the slot).
+        self.n0_x.next = bit_cast::<R, WORD>(self.next0.q.val() >> 32) ^ self.sign_r.val();
+        self.n0_y.next = bit_cast::<R, WORD>(self.next0.q.val()) ^ self.sign_r.val();
+        self.n0_wide_x.next = bit_cast::<T, R>(self.n0_x.val()) - self.sign_wide.val();
+        self.n0_wide_y.next = bit_cast::<T, R>(self.n0_y.val()) - self.sign_wide.val();
+        self.d_sol_x.next = (bit_cast::<R, WORD>(self.next1.q.val() >> 32)
+            - bit_cast::<R, WORD>(self.next0.q.val() >> 32))
+            ^ self.sign_r.val();
+        self.d_sol_y.next = (bit_cast::<R, WORD>(self.next1.q.val())
+            - bit_cast::<R, WORD>(self.next0.q.val()))
+            ^ self.sign_r.val();
+        self.slot_x.next = bit_cast::<R, WORD>(self.slot.q.val() >> 32);
+        self.slot_y.next = bit_cast::<R, WORD>(self.slot.q.val());
+        self.d_cell_x.next = (self.slot_x.val() - self.ahead_x.q.val()) ^ self.sign_r.val();
+        self.d_cell_y.next = (self.slot_y.val() - self.ahead_y.q.val()) ^ self.sign_r.val();
+        if self.valid.val() {
+            if self.sof.val() | self.sol.val() {
+                self.col_a.d.next = 0.into();
+                self.f_col.d.next = 0.into();
+                self.f_stage.d.next = 0.into();
+                self.f_busy.d.next = true;
+                self.slot_full.d.next = false;
+            }
+            if self.sof.val() {
+                self.t_x.d.next = self.t_first_x.val();
+                self.t_y.d.next = self.t_first_y.val();
+                self.dl_x.d.next = self.dl_first_x.val();
+                self.dl_y.d.next = self.dl_first_y.val();
+                self.ahead_x.d.next = self.ahead_first_x.val();
+                self.ahead_y.d.next = self.ahead_first_y.val();
+                self.row_b.d.next = 0.into();
+                self.step_base.d.next = 0.into();
+                self.f_top.d.next = true;
+            } else if self.sol.val() {
+                self.t_x.d.next = self.n0_wide_x.val() << self.step_log2.val();
+                self.t_y.d.next = self.n0_wide_y.val() << self.step_log2.val();
+                self.dl_x.d.next = bit_cast::<T, R>(self.d_sol_x.val()) - self.sign_wide.val();
+                self.dl_y.d.next = bit_cast::<T, R>(self.d_sol_y.val()) - self.sign_wide.val();
+                self.ahead_x.d.next = bit_cast::<R, WORD>(self.next1.q.val() >> 32);
+                self.ahead_y.d.next = bit_cast::<R, WORD>(self.next1.q.val());
+                self.row_b.d.next = self.row_b.q.val() + 1;
+                if self.row_b.q.val() == self.last_a.val() {
+                    self.row_b.d.next = 0.into();
+                    self.step_base.d.next = self.step_base.q.val() + self.cols.val();
+                }
+                self.f_top.d.next = false;
+            } else {
+                self.t_x.d.next = self.t_x.q.val() + self.dl_x.q.val();
+                self.t_y.d.next = self.t_y.q.val() + self.dl_y.q.val();
+                self.col_a.d.next = self.col_a.q.val() + 1;
+                if self.col_a.q.val() == self.last_a.val() {
+                    self.col_a.d.next = 0.into();
+                    self.dl_x.d.next =
+                        bit_cast::<T, R>(self.d_cell_x.val()) - self.sign_wide.val();
+                    self.dl_y.d.next =
+                        bit_cast::<T, R>(self.d_cell_y.val()) - self.sign_wide.val();
+                    self.ahead_x.d.next = self.slot_x.val();
+                    self.ahead_y.d.next = self.slot_y.val();
+                    self.slot_full.d.next = false;
+                }
+            }
+        }
+
+        // The position (T + S²/2) >> 2k in offset binary, where the view
+        // holds it, and its whole part's magnitudes squared.
+        self.pos_x.next = (self.t_x.q.val() + self.round_bias.val()) >> self.two_step_log2.val();
+        self.pos_y.next = (self.t_y.q.val() + self.round_bias.val()) >> self.two_step_log2.val();
+        self.in_view.next = (self.pos_x.val() >= self.view_lo_x.val())
+            & (self.pos_x.val() < self.view_hi_x.val())
+            & (self.pos_y.val() >= self.view_lo_y.val())
+            & (self.pos_y.val() < self.view_hi_y.val());
+        self.p0.next = bit_cast::<FIHT2_BITS, T>(self.pos_x.val());
+        self.q0.next = bit_cast::<FIHT2_BITS, T>(self.pos_y.val());
+        self.whole_x.next = self.pos_x.val() >> self.frac.val();
+        self.whole_y.next = self.pos_y.val() >> self.frac.val();
+        self.low_x.next = bit_cast::<16, T>(self.whole_x.val());
+        self.low_y.next = bit_cast::<16, T>(self.whole_y.val());
+        self.mag_x.next = self.low_x.val();
+        if self.low_x.val().get_bit(15) {
+            self.mag_x.next = !self.low_x.val() + 1;
+        }
+        self.mag_y.next = self.low_y.val();
+        if self.low_y.val().get_bit(15) {
+            self.mag_y.next = !self.low_y.val() + 1;
+        }
+        self.square_x.a.next = self.mag_x.val();
+        self.square_y.a.next = self.mag_y.val();
+        self.radius_sq.next = bit_cast::<33, 32>(self.square_x.square.val())
+            + bit_cast::<33, 32>(self.square_y.square.val());
+        self.inner.next = self.radius_sq.val() <= self.inner_sq.val();
+    }
+}
