@@ -198,7 +198,11 @@ fn verilator_lint_wall_is_silent_on_the_emitted_verilog() {
         "--out",
         lensed.to_str().unwrap(),
     ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     // With the clock primitives' simulation models (themselves lint-clean).
     std::fs::write(
         dir.path().join("models.v"),

@@ -225,18 +225,16 @@ fn perch_config_imports_the_yaml_opencv_writes() {
     );
 }
 
-/// Scenes through a wide lens on the reduced chip: the emitted Verilog with
+/// Scenes through the fisheye on the reduced chip: the emitted Verilog with
 /// its lens unit equals the model frame for frame (every record field), in
-/// Verilator through both lenses and in Icarus through the fisheye.
+/// Verilator (two frames) and Icarus (one). (Both lenses, at full size and
+/// reduced, are compared in rust-hdl: `sim/tests/binarize.rs`.)
 #[test]
 fn the_small_chip_through_a_wide_lens_equals_the_model_in_verilator_and_icarus() {
     use perch_sim::lensed::{synthesize_through_lens, with_wide_lens};
     use perch_sim::scene::SceneKind;
     let dir = tempfile::tempdir().unwrap();
-    for (name, simulators) in [
-        ("barrel", &["verilator"][..]),
-        ("fisheye", &["verilator", "icarus"][..]),
-    ] {
+    for (name, simulators) in [("fisheye", &["verilator", "icarus"][..])] {
         let p = with_wide_lens(&perch_sim::configs::chip_64x48(), name, 8);
         let cfg = dir.path().join(format!("{name}.toml"));
         std::fs::write(&cfg, p.to_toml()).unwrap();

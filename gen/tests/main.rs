@@ -9,6 +9,7 @@ mod any_image;
 mod board_top;
 mod bringup;
 mod build;
+mod calibrate;
 mod cli;
 mod cocotb;
 mod cosim;

@@ -16,9 +16,7 @@
 //!   accumulator's registers: latency one, as the binarizer's.
 //! The arithmetic is exact, so it equals the model's closed form bit for bit.
 
-use crate::layout::{
-    FIHT2_BITS, LENS_ADDR_BITS, LENS_COL_BITS, LENS_R_BITS, LENS_T_BITS,
-};
+use crate::layout::{FIHT2_BITS, LENS_ADDR_BITS, LENS_COL_BITS, LENS_R_BITS, LENS_T_BITS};
 use crate::params::{LensGrid, Params};
 use rust_hdl::prelude::*;
 
@@ -263,7 +261,10 @@ impl Undistorter {
         let s = 1i64 << k;
         let frac = p.hough.frac_bits as i64;
         let offset = 1i64 << (T as i64 - 1 - 2 * k);
-        let (w, h) = ((p.frame.width as i64) << frac, (p.frame.height as i64) << frac);
+        let (w, h) = (
+            (p.frame.width as i64) << frac,
+            (p.frame.height as i64) << frac,
+        );
         let r2 = 2 * p.inner_radius() as i64;
         Undistorter {
             clock: Default::default(),
@@ -376,8 +377,8 @@ impl Logic for Undistorter {
         self.step_y.next = bit_cast::<R, WORD>(self.steps.data.val());
         self.sum_x.next = self.r_x.val() + self.step_x.val();
         self.sum_y.next = self.r_y.val() + self.step_y.val();
-        self.rows.write_data.next = (bit_cast::<WORD, R>(self.sum_x.val()) << 32)
-            | bit_cast::<WORD, R>(self.sum_y.val());
+        self.rows.write_data.next =
+            (bit_cast::<WORD, R>(self.sum_x.val()) << 32) | bit_cast::<WORD, R>(self.sum_y.val());
         self.rows.write_enable.next = false;
         if self.f_busy.q.val() {
             if self.f_stage.q.val() == 0 {
@@ -461,10 +462,8 @@ impl Logic for Undistorter {
                 self.col_a.d.next = self.col_a.q.val() + 1;
                 if self.col_a.q.val() == self.last_a.val() {
                     self.col_a.d.next = 0.into();
-                    self.dl_x.d.next =
-                        bit_cast::<T, R>(self.d_cell_x.val()) - self.sign_wide.val();
-                    self.dl_y.d.next =
-                        bit_cast::<T, R>(self.d_cell_y.val()) - self.sign_wide.val();
+                    self.dl_x.d.next = bit_cast::<T, R>(self.d_cell_x.val()) - self.sign_wide.val();
+                    self.dl_y.d.next = bit_cast::<T, R>(self.d_cell_y.val()) - self.sign_wide.val();
                     self.ahead_x.d.next = self.slot_x.val();
                     self.ahead_y.d.next = self.slot_y.val();
                     self.slot_full.d.next = false;

@@ -2,6 +2,7 @@
 //! check the hardware against the model.
 
 pub mod accuracy;
+pub mod chessboard;
 pub mod configs;
 pub mod expect;
 pub mod faults;

@@ -2,6 +2,7 @@
 //! rendered scenes' accuracy, the chip's telemetry and the plots.
 
 pub mod accuracy;
+pub mod calibrate;
 pub mod clips;
 pub mod plot;
 pub mod record;

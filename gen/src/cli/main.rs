@@ -252,6 +252,23 @@ enum Command {
         #[command(flatten)]
         source: args::TelemetryArgs,
     },
+    /// Fit the lens to frames of a chessboard (OpenCV's pinhole model, or its
+    /// fisheye model with --fisheye) and print the `[lens]` section and the
+    /// reprojection error; each frame must show the whole board.
+    Calibrate {
+        /// The frames (the configuration's size), at least 3, the board in a different pose in each.
+        #[arg(required = true)]
+        images: Vec<PathBuf>,
+        /// The board's inner corners across and down, COLSxROWS (10 x 7 squares: 9x6).
+        #[arg(long, default_value = "9x6")]
+        board_size: String,
+        /// The side of a square, mm (the fit's poses are in mm; the lens does not depend on it).
+        #[arg(long, default_value_t = 25.0)]
+        square_mm: f64,
+        /// Fit `cv2.fisheye`'s equidistant model (k1..k4) instead of the pinhole one.
+        #[arg(long)]
+        fisheye: bool,
+    },
     /// Write a synthesized scene as an 8-bit PNG (and print its ground truth).
     Scene {
         /// Scene kind.
@@ -389,6 +406,21 @@ fn run(cli: Cli) -> Result<bool> {
         }
         Command::Telemetry { source } => {
             commands::telemetry::run(&load_params(cfg)?, source.options())
+        }
+        Command::Calibrate {
+            images,
+            board_size,
+            square_mm,
+            fisheye,
+        } => {
+            commands::calibrate::calibrate(
+                &load_params(cfg)?,
+                &images,
+                &board_size,
+                square_mm,
+                fisheye,
+            )?;
+            Ok(true)
         }
         Command::Scene { kind, seed, out } => {
             commands::scene::scene(&load_params(cfg)?, kind, seed, &out)?;

@@ -2,6 +2,7 @@
 
 pub mod accuracy;
 pub mod build;
+pub mod calibrate;
 pub mod config;
 pub mod detect;
 pub mod fly;

@@ -551,7 +551,12 @@ impl Params {
             ));
         }
         let grid = self.lens_grid().expect("a lens");
-        let reach = grid.nodes.iter().map(|&(x, y)| x.abs().max(y.abs())).max().unwrap_or(0);
+        let reach = grid
+            .nodes
+            .iter()
+            .map(|&(x, y)| x.abs().max(y.abs()))
+            .max()
+            .unwrap_or(0);
         let limit = (1i64 << (LENS_R_BITS - 2)) / s as i64;
         if reach >= limit {
             let px = |v: i64| v >> (self.hough.frac_bits + 1);
