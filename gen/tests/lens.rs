@@ -264,3 +264,41 @@ fn the_small_chip_through_a_wide_lens_equals_the_model_in_verilator_and_icarus()
         }
     }
 }
+
+/// `perch accuracy` with `[lens]`: painted scenes of the judging split
+/// (seeds 1000–1002, never used to choose a rule) seen through each wide
+/// lens, judged the chip's way. With the matching `[lens]` at least 97 %
+/// of the scenes are right; without it (the twin) fewer: 5 fewer through
+/// the fisheye, 2 fewer through the barrel (its bend is small inside the
+/// valid radius).
+#[test]
+fn through_a_wide_lens_perch_accuracy_is_right_with_the_lens_and_worse_without() {
+    let dir = tempfile::tempdir().unwrap();
+    for ((name, p), fewer) in lenses().into_iter().zip([2, 5]) {
+        let cfg = dir.path().join(format!("{name}.toml"));
+        std::fs::write(&cfg, p.to_toml()).unwrap();
+        let out = perch(&[
+            "accuracy",
+            "--config",
+            cfg.to_str().unwrap(),
+            "--per-kind",
+            "3",
+            "--judging",
+        ]);
+        let all = text(&out);
+        println!("{name}:\n{all}");
+        assert!(out.status.success(), "{all}");
+        let last = all.lines().find(|l| l.starts_with("| **all** |")).expect("a total row");
+        let counts: Vec<usize> = last
+            .split('|')
+            .skip(3)
+            .filter_map(|c| c.trim().trim_start_matches("**").split(' ').next()?.parse().ok())
+            .collect();
+        let [with, without] = counts[..] else {
+            panic!("two columns: {last}");
+        };
+        assert!(last.contains("| 57 |"), "{last}");
+        assert!(with * 100 >= 97 * 57, "{name}: {with} of 57 with the lens");
+        assert!(without + fewer <= with, "{name}: {without} without against {with}");
+    }
+}

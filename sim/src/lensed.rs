@@ -72,31 +72,52 @@ pub fn with_wide_lens(params: &Params, name: &str, grid_px: u32) -> Params {
     p
 }
 
+/// A lens's view of the pinhole frame: each distorted pixel's undistorted
+/// position, found once (an undistortion a pixel is the slow part).
+pub struct LensView {
+    width: usize,
+    height: usize,
+    at: Vec<(f64, f64)>,
+}
+
+impl LensView {
+    pub fn of(params: &Params) -> LensView {
+        let (w, h) = (params.frame.width as usize, params.frame.height as usize);
+        let undistortion = params.lens.undistortion();
+        let mut at = Vec::with_capacity(w * h);
+        for row in 0..h {
+            for col in 0..w {
+                at.push(
+                    undistortion
+                        .px(col as f64, row as f64)
+                        .expect("a validated lens undistorts every pixel of its frame"),
+                );
+            }
+        }
+        LensView { width: w, height: h, at }
+    }
+
+    /// `pinhole` as the lens sees it.
+    pub fn see(&self, pinhole: &Frame) -> Frame {
+        let (w, h) = (self.width, self.height);
+        let sample = |u: f64, v: f64| -> u16 {
+            let u = u.clamp(0.0, (w - 1) as f64);
+            let v = v.clamp(0.0, (h - 1) as f64);
+            let (c0, r0) = (u.floor() as usize, v.floor() as usize);
+            let (c1, r1) = ((c0 + 1).min(w - 1), (r0 + 1).min(h - 1));
+            let (a, b) = (u - c0 as f64, v - r0 as f64);
+            let at = |c: usize, r: usize| pinhole.at(c, r) as f64;
+            let top = at(c0, r0) * (1.0 - a) + at(c1, r0) * a;
+            let bottom = at(c0, r1) * (1.0 - a) + at(c1, r1) * a;
+            (top * (1.0 - b) + bottom * b).round() as u16
+        };
+        Frame::new(w, h, self.at.iter().map(|&(u, v)| sample(u, v)).collect())
+    }
+}
+
 /// `pinhole` as the lens of `params` sees it.
 pub fn through_lens(params: &Params, pinhole: &Frame) -> Frame {
-    let (w, h) = (pinhole.width, pinhole.height);
-    let mut out = Frame::filled(w, h, 0);
-    let sample = |u: f64, v: f64| -> u16 {
-        let u = u.clamp(0.0, (w - 1) as f64);
-        let v = v.clamp(0.0, (h - 1) as f64);
-        let (c0, r0) = (u.floor() as usize, v.floor() as usize);
-        let (c1, r1) = ((c0 + 1).min(w - 1), (r0 + 1).min(h - 1));
-        let (a, b) = (u - c0 as f64, v - r0 as f64);
-        let at = |c: usize, r: usize| pinhole.at(c, r) as f64;
-        let top = at(c0, r0) * (1.0 - a) + at(c1, r0) * a;
-        let bottom = at(c0, r1) * (1.0 - a) + at(c1, r1) * a;
-        (top * (1.0 - b) + bottom * b).round() as u16
-    };
-    let undistortion = params.lens.undistortion();
-    for row in 0..h {
-        for col in 0..w {
-            let (u, v) = undistortion
-                .px(col as f64, row as f64)
-                .expect("a validated lens undistorts every pixel of its frame");
-            out.y[row * w + col] = sample(u, v);
-        }
-    }
-    out
+    LensView::of(params).see(pinhole)
 }
 
 /// Scene `seed` of `kind`, painted for the pinhole view and seen through
@@ -109,9 +130,13 @@ pub fn synthesize_through_lens(params: &Params, kind: SceneKind, seed: u64) -> S
 
 /// `synthesize_pair` through the lens: the frame before and the scene.
 pub fn synthesize_pair_through_lens(params: &Params, kind: SceneKind, seed: u64) -> (Frame, Scene) {
+    pair_through(&LensView::of(params), params, kind, seed)
+}
+
+fn pair_through(view: &LensView, params: &Params, kind: SceneKind, seed: u64) -> (Frame, Scene) {
     let (before, mut scene) = synthesize_pair(params, kind, seed);
-    scene.frame = through_lens(params, &scene.frame);
-    (through_lens(params, &before), scene)
+    scene.frame = view.see(&scene.frame);
+    (view.see(&before), scene)
 }
 
 /// Where a lens's distortion is corrected, to measure the choice against
@@ -226,9 +251,45 @@ pub fn judge_through_lens(
     seed: u64,
     correction: Correction,
 ) -> bool {
+    judge_in_view(&LensView::of(params), params, kind, seed, correction)
+}
+
+/// Scenes of `seeds` of each of `kinds` through the lens of `params`,
+/// judged the chip's way with `correction`, per kind.
+pub fn score_through_lens(
+    params: &Params,
+    seeds: std::ops::Range<u64>,
+    kinds: &[SceneKind],
+    correction: Correction,
+) -> Vec<crate::accuracy::KindScore> {
+    let view = LensView::of(params);
+    kinds
+        .iter()
+        .map(|&kind| {
+            let wrong_seeds: Vec<u64> = seeds
+                .clone()
+                .filter(|&seed| !judge_in_view(&view, params, kind, seed, correction))
+                .collect();
+            crate::accuracy::KindScore {
+                kind,
+                scenes: seeds.clone().count(),
+                correct: seeds.clone().count() - wrong_seeds.len(),
+                wrong_seeds,
+            }
+        })
+        .collect()
+}
+
+fn judge_in_view(
+    view: &LensView,
+    params: &Params,
+    kind: SceneKind,
+    seed: u64,
+    correction: Correction,
+) -> bool {
     use crate::accuracy::{RHO_TOL_PX, THETA_TOL_DEG};
     use crate::model::{geometry, Detector, Mode};
-    let (before, scene) = synthesize_pair_through_lens(params, kind, seed);
+    let (before, scene) = pair_through(view, params, kind, seed);
     let mut plain = params.clone();
     plain.lens = Default::default();
     let (detect_with, frames) = match correction {

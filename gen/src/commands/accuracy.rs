@@ -42,9 +42,30 @@ pub fn run(params: &Params, scenes: &Scenes) -> Result<()> {
             }
             print!("{}", report(&v));
         }
+        Scenes::Painted(seeds) if !params.lens.is_none() => {
+            print!("{}", lens_table(params, seeds.clone()))
+        }
         Scenes::Painted(seeds) => print!("{}", accuracy_table(params, seeds.clone())),
     }
     Ok(())
+}
+
+/// With `[lens]`: the painted scenes seen through the lens (the truth the
+/// pinhole view's), judged the chip's way with the lens corrected at each
+/// pixel's position, and without (the lens ignored: the broken twin). The
+/// lighting change is left out (its frame before is another scene's).
+pub fn lens_table(params: &Params, seeds: Range<u64>) -> String {
+    use perch_sim::lensed::{score_through_lens, Correction};
+    let kinds: Vec<SceneKind> = SceneKind::ALL
+        .into_iter()
+        .filter(|&k| k != SceneKind::LightingChange)
+        .collect();
+    let with = score_through_lens(params, seeds.clone(), &kinds, Correction::Positions);
+    let without = score_through_lens(params, seeds, &kinds, Correction::None);
+    accuracy::table(&[
+        ("through the lens, with [lens] (the chip's way)", &with),
+        ("the same without [lens]", &without),
+    ])
 }
 
 /// The painted scenes' table: the configuration's detector judged the chip's way
