@@ -288,17 +288,30 @@ fn through_a_wide_lens_perch_accuracy_is_right_with_the_lens_and_worse_without()
         let all = text(&out);
         println!("{name}:\n{all}");
         assert!(out.status.success(), "{all}");
-        let last = all.lines().find(|l| l.starts_with("| **all** |")).expect("a total row");
+        let last = all
+            .lines()
+            .find(|l| l.starts_with("| **all** |"))
+            .expect("a total row");
         let counts: Vec<usize> = last
             .split('|')
             .skip(3)
-            .filter_map(|c| c.trim().trim_start_matches("**").split(' ').next()?.parse().ok())
+            .filter_map(|c| {
+                c.trim()
+                    .trim_start_matches("**")
+                    .split(' ')
+                    .next()?
+                    .parse()
+                    .ok()
+            })
             .collect();
         let [with, without] = counts[..] else {
             panic!("two columns: {last}");
         };
         assert!(last.contains("| 57 |"), "{last}");
         assert!(with * 100 >= 97 * 57, "{name}: {with} of 57 with the lens");
-        assert!(without + fewer <= with, "{name}: {without} without against {with}");
+        assert!(
+            without + fewer <= with,
+            "{name}: {without} without against {with}"
+        );
     }
 }

@@ -94,7 +94,11 @@ impl LensView {
                 );
             }
         }
-        LensView { width: w, height: h, at }
+        LensView {
+            width: w,
+            height: h,
+            at,
+        }
     }
 
     /// `pinhole` as the lens sees it.
