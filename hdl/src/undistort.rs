@@ -12,8 +12,10 @@
 //! - a fetcher walks a line's columns, three clocks each, one column ahead
 //!   of the pixels (R_{c+2} when the pixels enter cell c+1), and keeps the
 //!   next line's R_0 and R_1 for its first pixel;
-//! - the position, in view or not and inner or not, is combinational from the
-//!   accumulator's registers: latency one, as the binarizer's.
+//! - the next pixel's placement (position, in view or not, inner or not)
+//!   is worked out before it comes, a pixel coming at most every other
+//!   clock (`Placement`), and leaves from registers: latency one, as the
+//!   binarizer's, and no long path after the accumulator.
 //! The arithmetic is exact, so it equals the model's closed form bit for bit.
 
 use crate::layout::{FIHT2_BITS, LENS_ADDR_BITS, LENS_COL_BITS, LENS_R_BITS, LENS_T_BITS};
@@ -133,25 +135,113 @@ end
     }
 }
 
-/// A 16-bit value squared. rust-hdl's 16x16 multiply is 32 bits wide,
-/// Verilog's the width of its context: this block spells the widths out.
-#[derive(LogicBlock, Default)]
-pub struct Square {
-    pub a: Signal<In, Bits<16>>,
-    pub square: Signal<Out, Bits<32>>,
+/// Where a position is, from the accumulator's value T + 2^(T−1) + S²/2
+/// (offset binary, rounded half up): its FIHT2 start values (the low bits
+/// of T >> 2k), whether the pinhole view holds it, and whether it is inner.
+/// Inner is x² + y² ≤ R_i² on the whole doubled coordinates, asked of a
+/// table instead of squares: |x| ≤ the widest |x| inside at |y|
+/// (`widest`, plus one; zero where no x is). Combinational.
+#[derive(LogicBlock)]
+pub struct Placement {
+    pub t_x: Signal<In, Bits<T>>,
+    pub t_y: Signal<In, Bits<T>>,
+    pub p0: Signal<Out, Bits<FIHT2_BITS>>,
+    pub q0: Signal<Out, Bits<FIHT2_BITS>>,
+    pub in_view: Signal<Out, Bit>,
+    pub inner: Signal<Out, Bit>,
+
+    widest: ROM<Bits<10>, 9>,
+    pos_x: Signal<Local, Bits<T>>,
+    pos_y: Signal<Local, Bits<T>>,
+    whole_x: Signal<Local, Bits<T>>,
+    whole_y: Signal<Local, Bits<T>>,
+    low_x: Signal<Local, Bits<16>>,
+    low_y: Signal<Local, Bits<16>>,
+    mag_x: Signal<Local, Bits<16>>,
+    mag_y: Signal<Local, Bits<16>>,
+    two_step_log2: Constant<Bits<6>>,
+    frac: Constant<Bits<5>>,
+    view_lo_x: Constant<Bits<T>>,
+    view_hi_x: Constant<Bits<T>>,
+    view_lo_y: Constant<Bits<T>>,
+    view_hi_y: Constant<Bits<T>>,
 }
 
-impl Logic for Square {
+impl Placement {
+    pub fn new(p: &Params) -> Placement {
+        let k = p.lens.grid_px.trailing_zeros() as i64;
+        let frac = p.hough.frac_bits as i64;
+        let offset = 1i64 << (T as i64 - 1 - 2 * k);
+        let (w, h) = (
+            (p.frame.width as i64) << frac,
+            (p.frame.height as i64) << frac,
+        );
+        let r2 = 2 * p.inner_radius() as i64;
+        // The widest |x| with x² + y² ≤ (2 R_i)² at each |y|, plus one.
+        let widest = (0..512i64).map(|y| {
+            let room = r2 * r2 - y * y;
+            let mut x = if room < 0 {
+                -1
+            } else {
+                (room as f64).sqrt() as i64 + 1
+            };
+            while x >= 0 && x * x > room {
+                x -= 1;
+            }
+            ((x + 1) as u64).to_bits::<10>()
+        });
+        Placement {
+            t_x: Default::default(),
+            t_y: Default::default(),
+            p0: Default::default(),
+            q0: Default::default(),
+            in_view: Default::default(),
+            inner: Default::default(),
+            widest: widest.into(),
+            pos_x: Default::default(),
+            pos_y: Default::default(),
+            whole_x: Default::default(),
+            whole_y: Default::default(),
+            low_x: Default::default(),
+            low_y: Default::default(),
+            mag_x: Default::default(),
+            mag_y: Default::default(),
+            two_step_log2: Constant::new((2 * k as u64).to_bits()),
+            frac: Constant::new((frac as u64).to_bits()),
+            view_lo_x: Constant::new(((offset - w) as u64).to_bits()),
+            view_hi_x: Constant::new(((offset + w) as u64).to_bits()),
+            view_lo_y: Constant::new(((offset - h) as u64).to_bits()),
+            view_hi_y: Constant::new(((offset + h) as u64).to_bits()),
+        }
+    }
+}
+
+impl Logic for Placement {
+    #[hdl_gen]
     fn update(&mut self) {
-        self.square.next = self.a.val() * self.a.val();
-    }
-
-    fn connect(&mut self) {
-        self.square.connect();
-    }
-
-    fn hdl(&self) -> Verilog {
-        Verilog::Custom("always @(*) square = {16'h0, a} * {16'h0, a};\n".into())
+        self.pos_x.next = self.t_x.val() >> self.two_step_log2.val();
+        self.pos_y.next = self.t_y.val() >> self.two_step_log2.val();
+        self.in_view.next = (self.pos_x.val() >= self.view_lo_x.val())
+            & (self.pos_x.val() < self.view_hi_x.val())
+            & (self.pos_y.val() >= self.view_lo_y.val())
+            & (self.pos_y.val() < self.view_hi_y.val());
+        self.p0.next = bit_cast::<FIHT2_BITS, T>(self.pos_x.val());
+        self.q0.next = bit_cast::<FIHT2_BITS, T>(self.pos_y.val());
+        self.whole_x.next = self.pos_x.val() >> self.frac.val();
+        self.whole_y.next = self.pos_y.val() >> self.frac.val();
+        self.low_x.next = bit_cast::<16, T>(self.whole_x.val());
+        self.low_y.next = bit_cast::<16, T>(self.whole_y.val());
+        self.mag_x.next = self.low_x.val();
+        if self.low_x.val().get_bit(15) {
+            self.mag_x.next = !self.low_x.val() + 1;
+        }
+        self.mag_y.next = self.low_y.val();
+        if self.low_y.val().get_bit(15) {
+            self.mag_y.next = !self.low_y.val() + 1;
+        }
+        self.widest.address.next = bit_cast::<9, 16>(self.mag_y.val());
+        self.inner.next = (self.mag_y.val() < 512)
+            & (self.mag_x.val() < bit_cast::<16, 10>(self.widest.data.val()));
     }
 }
 
@@ -214,21 +304,21 @@ pub struct Undistorter {
     d_cell_y: Signal<Local, Bits<R>>,
     slot_x: Signal<Local, Bits<R>>,
     slot_y: Signal<Local, Bits<R>>,
-    n0_wide_x: Signal<Local, Bits<T>>,
-    n0_wide_y: Signal<Local, Bits<T>>,
-    // The position: x + O in offset binary, O = 2^(T−1−2k), its whole part,
-    // and the inner test on the magnitudes' squares.
-    pos_x: Signal<Local, Bits<T>>,
-    pos_y: Signal<Local, Bits<T>>,
-    whole_x: Signal<Local, Bits<T>>,
-    whole_y: Signal<Local, Bits<T>>,
-    low_x: Signal<Local, Bits<16>>,
-    low_y: Signal<Local, Bits<16>>,
-    mag_x: Signal<Local, Bits<16>>,
-    mag_y: Signal<Local, Bits<16>>,
-    square_x: Square,
-    square_y: Square,
-    radius_sq: Signal<Local, Bits<33>>,
+    // The outputs, registered: the next pixel's placement is ready before
+    // it comes (a pixel at most every other clock). Along a line it is at
+    // T + Δ (`along`), a line's first pixel at the next line's node value
+    // (`line_start`), a frame's first a constant (`frame_start`).
+    along_x: DFF<Bits<T>>,
+    along_y: DFF<Bits<T>>,
+    line_x: DFF<Bits<T>>,
+    line_y: DFF<Bits<T>>,
+    along: Placement,
+    line_start: Placement,
+    frame_start: Placement,
+    out_p0: DFF<Bits<FIHT2_BITS>>,
+    out_q0: DFF<Bits<FIHT2_BITS>>,
+    out_view: DFF<Bit>,
+    out_inner: DFF<Bit>,
 
     t_first_x: Constant<Bits<T>>,
     t_first_y: Constant<Bits<T>>,
@@ -240,17 +330,11 @@ pub struct Undistorter {
     last_col: Constant<Bits<LENS_COL_BITS>>,
     cols: Constant<Bits<LENS_ADDR_BITS>>,
     step_log2: Constant<Bits<6>>,
-    two_step_log2: Constant<Bits<6>>,
-    frac: Constant<Bits<5>>,
     sign_r: Constant<Bits<R>>,
     sign_wide: Constant<Bits<T>>,
-    /// 2^(T−1) + S²/2: offset binary, rounded half up.
-    round_bias: Constant<Bits<T>>,
-    view_lo_x: Constant<Bits<T>>,
-    view_hi_x: Constant<Bits<T>>,
-    view_lo_y: Constant<Bits<T>>,
-    view_hi_y: Constant<Bits<T>>,
-    inner_sq: Constant<Bits<33>>,
+    /// 2^(T−1) + S²/2 − 2^(R−1)·S: a line start's node value, widened
+    /// from R bits (xor 2^(R−1)) and times S, in offset binary rounded.
+    line_bias: Constant<Bits<T>>,
 }
 
 impl Undistorter {
@@ -259,13 +343,8 @@ impl Undistorter {
         let (first, steps) = tables(&grid);
         let k = grid.step_log2 as i64;
         let s = 1i64 << k;
-        let frac = p.hough.frac_bits as i64;
-        let offset = 1i64 << (T as i64 - 1 - 2 * k);
-        let (w, h) = (
-            (p.frame.width as i64) << frac,
-            (p.frame.height as i64) << frac,
-        );
-        let r2 = 2 * p.inner_radius() as i64;
+        // Offset binary, rounded: (T + bias) >> 2k is the position + 2^(T−1−2k).
+        let bias = (1i64 << (T - 1)) + (1i64 << (2 * k - 1));
         Undistorter {
             clock: Default::default(),
             valid: Default::default(),
@@ -311,21 +390,19 @@ impl Undistorter {
             d_cell_y: Default::default(),
             slot_x: Default::default(),
             slot_y: Default::default(),
-            n0_wide_x: Default::default(),
-            n0_wide_y: Default::default(),
-            pos_x: Default::default(),
-            pos_y: Default::default(),
-            whole_x: Default::default(),
-            whole_y: Default::default(),
-            low_x: Default::default(),
-            low_y: Default::default(),
-            mag_x: Default::default(),
-            mag_y: Default::default(),
-            square_x: Default::default(),
-            square_y: Default::default(),
-            radius_sq: Default::default(),
-            t_first_x: Constant::new(twos(s * first[0].0)),
-            t_first_y: Constant::new(twos(s * first[0].1)),
+            along_x: Default::default(),
+            along_y: Default::default(),
+            line_x: Default::default(),
+            line_y: Default::default(),
+            along: Placement::new(p),
+            line_start: Placement::new(p),
+            frame_start: Placement::new(p),
+            out_p0: Default::default(),
+            out_q0: Default::default(),
+            out_view: Default::default(),
+            out_inner: Default::default(),
+            t_first_x: Constant::new(twos(s * first[0].0 + bias)),
+            t_first_y: Constant::new(twos(s * first[0].1 + bias)),
             dl_first_x: Constant::new(twos(first[1].0 - first[0].0)),
             dl_first_y: Constant::new(twos(first[1].1 - first[0].1)),
             ahead_first_x: Constant::new(twos(first[1].0)),
@@ -334,16 +411,9 @@ impl Undistorter {
             last_col: Constant::new(((grid.cols - 1) as u64).to_bits()),
             cols: Constant::new((grid.cols as u64).to_bits()),
             step_log2: Constant::new((k as u64).to_bits()),
-            two_step_log2: Constant::new((2 * k as u64).to_bits()),
-            frac: Constant::new((frac as u64).to_bits()),
             sign_r: Constant::new((1u64 << (R - 1)).to_bits()),
             sign_wide: Constant::new((1u64 << (R - 1)).to_bits()),
-            round_bias: Constant::new(((1u64 << (T - 1)) + (1u64 << (2 * k - 1))).to_bits()),
-            view_lo_x: Constant::new(((offset - w) as u64).to_bits()),
-            view_hi_x: Constant::new(((offset + w) as u64).to_bits()),
-            view_lo_y: Constant::new(((offset - h) as u64).to_bits()),
-            view_hi_y: Constant::new(((offset + h) as u64).to_bits()),
-            inner_sq: Constant::new(((r2 * r2) as u64).to_bits()),
+            line_bias: Constant::new(twos(bias - (s << (R - 1)))),
         }
     }
 }
@@ -353,7 +423,8 @@ impl Logic for Undistorter {
     fn update(&mut self) {
         dff_setup!(
             self, clock, t_x, t_y, dl_x, dl_y, ahead_x, ahead_y, col_a, row_b, step_base, f_col,
-            f_stage, f_busy, f_top, f_r, slot, slot_full, next0, next1
+            f_stage, f_busy, f_top, f_r, slot, slot_full, next0, next1, along_x, along_y, line_x,
+            line_y, out_p0, out_q0, out_view, out_inner
         );
         self.first.clock.next = self.clock.val();
         self.steps.clock.next = self.clock.val();
@@ -413,8 +484,19 @@ impl Logic for Undistorter {
         // pixels enter a cell (R_{c+2} − R_{c+1}, from the slot).
         self.n0_x.next = bit_cast::<R, WORD>(self.next0.q.val() >> 32) ^ self.sign_r.val();
         self.n0_y.next = bit_cast::<R, WORD>(self.next0.q.val()) ^ self.sign_r.val();
-        self.n0_wide_x.next = bit_cast::<T, R>(self.n0_x.val()) - self.sign_wide.val();
-        self.n0_wide_y.next = bit_cast::<T, R>(self.n0_y.val()) - self.sign_wide.val();
+        // A line's first pixel, S·R_0 of the line, and the next pixel along.
+        self.line_x.d.next =
+            (bit_cast::<T, R>(self.n0_x.val()) << self.step_log2.val()) + self.line_bias.val();
+        self.line_y.d.next =
+            (bit_cast::<T, R>(self.n0_y.val()) << self.step_log2.val()) + self.line_bias.val();
+        self.along_x.d.next = self.t_x.q.val() + self.dl_x.q.val();
+        self.along_y.d.next = self.t_y.q.val() + self.dl_y.q.val();
+        self.along.t_x.next = self.along_x.q.val();
+        self.along.t_y.next = self.along_y.q.val();
+        self.line_start.t_x.next = self.line_x.q.val();
+        self.line_start.t_y.next = self.line_y.q.val();
+        self.frame_start.t_x.next = self.t_first_x.val();
+        self.frame_start.t_y.next = self.t_first_y.val();
         self.d_sol_x.next = (bit_cast::<R, WORD>(self.next1.q.val() >> 32)
             - bit_cast::<R, WORD>(self.next0.q.val() >> 32))
             ^ self.sign_r.val();
@@ -444,8 +526,8 @@ impl Logic for Undistorter {
                 self.step_base.d.next = 0.into();
                 self.f_top.d.next = true;
             } else if self.sol.val() {
-                self.t_x.d.next = self.n0_wide_x.val() << self.step_log2.val();
-                self.t_y.d.next = self.n0_wide_y.val() << self.step_log2.val();
+                self.t_x.d.next = self.line_x.q.val();
+                self.t_y.d.next = self.line_y.q.val();
                 self.dl_x.d.next = bit_cast::<T, R>(self.d_sol_x.val()) - self.sign_wide.val();
                 self.dl_y.d.next = bit_cast::<T, R>(self.d_sol_y.val()) - self.sign_wide.val();
                 self.ahead_x.d.next = bit_cast::<R, WORD>(self.next1.q.val() >> 32);
@@ -471,32 +553,28 @@ impl Logic for Undistorter {
             }
         }
 
-        // The position (T + S²/2) >> 2k in offset binary, where the view
-        // holds it, and its whole part's magnitudes squared.
-        self.pos_x.next = (self.t_x.q.val() + self.round_bias.val()) >> self.two_step_log2.val();
-        self.pos_y.next = (self.t_y.q.val() + self.round_bias.val()) >> self.two_step_log2.val();
-        self.in_view.next = (self.pos_x.val() >= self.view_lo_x.val())
-            & (self.pos_x.val() < self.view_hi_x.val())
-            & (self.pos_y.val() >= self.view_lo_y.val())
-            & (self.pos_y.val() < self.view_hi_y.val());
-        self.p0.next = bit_cast::<FIHT2_BITS, T>(self.pos_x.val());
-        self.q0.next = bit_cast::<FIHT2_BITS, T>(self.pos_y.val());
-        self.whole_x.next = self.pos_x.val() >> self.frac.val();
-        self.whole_y.next = self.pos_y.val() >> self.frac.val();
-        self.low_x.next = bit_cast::<16, T>(self.whole_x.val());
-        self.low_y.next = bit_cast::<16, T>(self.whole_y.val());
-        self.mag_x.next = self.low_x.val();
-        if self.low_x.val().get_bit(15) {
-            self.mag_x.next = !self.low_x.val() + 1;
+        // The pixel taken leaves placed a clock later, from registers.
+        if self.valid.val() {
+            self.out_p0.d.next = self.along.p0.val();
+            self.out_q0.d.next = self.along.q0.val();
+            self.out_view.d.next = self.along.in_view.val();
+            self.out_inner.d.next = self.along.inner.val();
+            if self.sol.val() {
+                self.out_p0.d.next = self.line_start.p0.val();
+                self.out_q0.d.next = self.line_start.q0.val();
+                self.out_view.d.next = self.line_start.in_view.val();
+                self.out_inner.d.next = self.line_start.inner.val();
+            }
+            if self.sof.val() {
+                self.out_p0.d.next = self.frame_start.p0.val();
+                self.out_q0.d.next = self.frame_start.q0.val();
+                self.out_view.d.next = self.frame_start.in_view.val();
+                self.out_inner.d.next = self.frame_start.inner.val();
+            }
         }
-        self.mag_y.next = self.low_y.val();
-        if self.low_y.val().get_bit(15) {
-            self.mag_y.next = !self.low_y.val() + 1;
-        }
-        self.square_x.a.next = self.mag_x.val();
-        self.square_y.a.next = self.mag_y.val();
-        self.radius_sq.next = bit_cast::<33, 32>(self.square_x.square.val())
-            + bit_cast::<33, 32>(self.square_y.square.val());
-        self.inner.next = self.radius_sq.val() <= self.inner_sq.val();
+        self.p0.next = self.out_p0.q.val();
+        self.q0.next = self.out_q0.q.val();
+        self.in_view.next = self.out_view.q.val();
+        self.inner.next = self.out_inner.q.val();
     }
 }

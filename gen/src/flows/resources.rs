@@ -56,10 +56,10 @@ pub fn estimate_for(p: &Params, cap: &Capacity) -> Resources {
 /// PID chip in static mode, 19,431 LUTs at the default, against 16,140,
 /// 8,935 and 17,640 before. `gen/tests/report.rs` holds the estimate to
 /// within 5 % of yosys at the default configuration. The lens unit (issue
-/// 39) adds 761 LUTs, 458 flip-flops, two DSP48A1 and its table of steps
-/// in RAMB8BWERs of 9 Kb (the barrel lens of `perch_sim::lensed` on a 16 px
-/// grid: 21,920 LUTs and 19,066 flip-flops against 21,159 and 18,608, nine
-/// RAMB8BWER for 1,230 words of 64 bits).
+/// 39) adds 1,005 LUTs, 684 flip-flops and its table of steps in RAMB8BWERs
+/// of 9 Kb (the barrel lens of `perch_sim::lensed` on a 16 px grid: 22,164
+/// LUTs and 19,292 flip-flops against 21,159 and 18,608, nine RAMB8BWER for
+/// 1,230 words of 64 bits).
 pub fn estimate(p: &Params) -> Resources {
     let h = p.half_angles() as u64;
     // Otsu's unit (issue 16): its multipliers and registers, the histogram.
@@ -68,8 +68,12 @@ pub fn estimate(p: &Params) -> Resources {
     let (cols, rows) = p.lens_grid_size();
     let steps_bits = ((rows - 1) * cols * 2 * perch_hdl::LENS_R_BITS) as u64;
     Resources {
-        luts: 3_165 + 855 + (120 + 21) * h + if otsu { 1_500 + 795 } else { 0 } + 761 * lens as u64,
-        ffs: 2_079 + 291 + (65 + 59) * h + if otsu { 1_694 + 920 } else { 0 } + 458 * lens as u64,
+        luts: 3_165
+            + 855
+            + (120 + 21) * h
+            + if otsu { 1_500 + 795 } else { 0 }
+            + 1_005 * lens as u64,
+        ffs: 2_079 + 291 + (65 + 59) * h + if otsu { 1_694 + 920 } else { 0 } + 684 * lens as u64,
         ramb16: h,
         ramb8: otsu as u64
             + if lens {
@@ -77,7 +81,6 @@ pub fn estimate(p: &Params) -> Resources {
             } else {
                 0
             },
-        dsp: 2 * lens as u64,
         ..Default::default()
     }
 }
@@ -318,10 +321,10 @@ mod tests {
         // The estimate meets the synthesized default within 1 %: see gen/tests/report.rs.
         let e = estimate(&Params::default());
         assert_eq!((e.ramb16, e.dsp), (101, 0));
-        // The lens unit: its two squares and its table of 1,230 steps.
+        // The lens unit: no multiplier, and its table of 1,230 steps.
         let lensed = estimate(&perch_sim::lensed::wide_lenses()[0].1);
-        assert_eq!((lensed.dsp, lensed.ramb8 - e.ramb8), (2, 9));
-        assert_eq!((lensed.luts - e.luts, lensed.ffs - e.ffs), (761, 458));
+        assert_eq!((lensed.dsp, lensed.ramb8 - e.ramb8), (0, 9));
+        assert_eq!((lensed.luts - e.luts, lensed.ffs - e.ffs), (1_005, 684));
         let big = Resources {
             luts: 25_000,
             ramb8: 240,
