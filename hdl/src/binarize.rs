@@ -12,15 +12,10 @@
 //! pixel it does not is no object); without one the unit is not built and
 //! the Verilog is the same as before it existed.
 
-use crate::layout::{COORD_BITS, FIHT2_BITS};
+use crate::layout::{twos, COORD_BITS, FIHT2_BITS};
 use crate::params::Params;
 use crate::undistort::Undistorter;
 use rust_hdl::prelude::*;
-
-/// Two's complement of a small signed value in N bits.
-pub fn twos<const N: usize>(v: i64) -> Bits<N> {
-    ((v as u64) & ((1u64 << N) - 1)).to_bits()
-}
 
 #[derive(LogicBlock)]
 pub struct Binarizer {

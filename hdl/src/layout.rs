@@ -19,6 +19,13 @@ pub const LINE_FRAC: u32 = 12;
 /// Half the overlay line's width: 0.75 px in doubled coordinates at 2^LINE_FRAC.
 pub const LINE_HALF_WIDTH: i64 = 3 << (LINE_FRAC - 1);
 
+/// Two's complement of a small signed value in N bits (a `Constant`'s value).
+pub fn twos<const N: usize>(v: i64) -> rust_hdl::prelude::Bits<N> {
+    use rust_hdl::prelude::ToBits;
+    let mask = if N >= 64 { u64::MAX } else { (1u64 << N) - 1 };
+    ((v as u64) & mask).to_bits()
+}
+
 // Fixed widths of the hardware (rust-hdl widths are compile-time constants);
 // `validate` refuses configurations that do not fit them.
 /// Width of a FIHT2 register (two's complement).

@@ -13,7 +13,7 @@
 //! what it took (`frame_*`), which the DVI output's painter is handed: one set
 //! of ROMs for both.
 
-use crate::binarize::twos;
+use crate::layout::twos;
 use crate::layout::{COORD_BITS, IDX_FRAC, LINE_FRAC, LINE_HALF_WIDTH};
 use crate::params::Params;
 use rust_hdl::prelude::*;

@@ -12,7 +12,7 @@
 //! clock a bin of it (at most `bar_diameter_max`), `EXT_LATENCY` + 3 to
 //! drain, 2 to judge (`max_clocks`: 80 at the default).
 
-use crate::binarize::twos;
+use crate::layout::twos;
 use crate::layout::{BANK_ADDR_BITS, BIN_BITS, COUNT_BITS, IDX_FRAC};
 use crate::params::Params;
 use rust_hdl::prelude::*;

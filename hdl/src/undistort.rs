@@ -18,7 +18,7 @@
 //!   binarizer's, and no long path after the accumulator.
 //! The arithmetic is exact, so it equals the model's closed form bit for bit.
 
-use crate::layout::{FIHT2_BITS, LENS_ADDR_BITS, LENS_COL_BITS, LENS_R_BITS, LENS_T_BITS};
+use crate::layout::{twos, FIHT2_BITS, LENS_ADDR_BITS, LENS_COL_BITS, LENS_R_BITS, LENS_T_BITS};
 use crate::params::{LensGrid, Params};
 use rust_hdl::prelude::*;
 
@@ -50,11 +50,6 @@ pub fn tables(grid: &LensGrid) -> (Vec<(i64, i64)>, Vec<(i64, i64)>) {
 fn word((x, y): (i64, i64)) -> Bits<WORD> {
     let mask = (1u64 << R) - 1;
     (((x as u64 & mask) << R) | (y as u64 & mask)).to_bits()
-}
-
-fn twos<const N: usize>(v: i64) -> Bits<N> {
-    let mask = if N >= 64 { u64::MAX } else { (1u64 << N) - 1 };
-    ((v as u64) & mask).to_bits()
 }
 
 /// A read-only table of exactly its words (block RAM), read a clock after

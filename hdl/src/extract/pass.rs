@@ -4,7 +4,7 @@
 //! (`CellNeighbours`).
 
 use crate::arith::sign_bit;
-use crate::binarize::twos;
+use crate::layout::twos;
 use crate::layout::{BANK_ADDR_BITS, COUNT_BITS, OUTER_BASE, WRAP_ROWS};
 use crate::params::Params;
 use rust_hdl::prelude::*;
