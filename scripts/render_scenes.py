@@ -6,7 +6,15 @@ Run by `scripts/render-scenes.sh` (which installs Blender and numpy from
 Debian when missing):
 
     blender -b --python-exit-code 1 -P scripts/render_scenes.py -- \
-        --out DIR [--per-kind N] [--kinds a,b] [--shard K/N] [--samples S]
+        --out DIR [--per-kind N] [--kinds a,b] [--shard K/N] [--samples S] \
+        [--lens CONFIG.toml]
+
+With --lens (a perch configuration's [lens] section: OpenCV's pinhole or
+fisheye model), every frame is seen through that lens: Cycles renders an
+equidistant fisheye wide enough for it, and `wide_lens.warp` makes the
+lens's frame of it. The bars are sized for the lens's fx, and the truth is
+what the pinhole camera with the lens's fx, fy, cx, cy sees: the view perch
+reports in with the matching [lens].
 
 For every scene, DIR gets NAME.png (the judged frame: 8-bit Y, the camera's
 exposure, gamma and noise), NAME.prev.png (the frame before it: the same view
@@ -33,10 +41,17 @@ import bpy
 import numpy as np
 from mathutils import Matrix, Vector
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import wide_lens  # noqa: E402
+
 W, H = 640, 480
 # The OV7670 module's lens: about 60 degrees across the frame's width.
 HFOV_DEG = 60.0
 F_PX = (W / 2) / math.tan(math.radians(HFOV_DEG / 2))
+# The pinhole view the truth is in: fx, fy, cx, cy (OpenCV's pixels). The
+# lens's own with --lens.
+VIEW = {"fx": F_PX, "fy": F_PX, "cx": W / 2 - 0.5, "cy": H / 2 - 0.5}
+LENS = None
 
 # The kinds: (name, is_negative). The judging split is seeds >= JUDGE_FROM_SEED
 # of every kind (perch_sim::rendered::JUDGE_FROM_SEED); seeds below it are the
@@ -73,7 +88,13 @@ def args():
     p.add_argument("--shard", default="1/1", help="K/N: render the seeds s with s mod N = K - 1")
     p.add_argument("--samples", type=int, default=8)
     p.add_argument("--threads", type=int, default=0)
+    p.add_argument("--lens", help="a perch configuration: render through its [lens]")
     a = p.parse_args(argv)
+    if a.lens:
+        try:
+            a.lens = wide_lens.Lens.from_config(a.lens)
+        except (OSError, ValueError) as e:
+            p.error(f"--lens {a.lens}: {e}")
     k, n = (int(v) for v in a.shard.split("/"))
     if not 1 <= k <= n:
         p.error(f"--shard {a.shard}: K must be within 1..N")
@@ -159,7 +180,8 @@ def bar(rng, material, near_defocus=False):
     u = rng.uniform
     d = u(0.01, 0.06)
     # Apparent diameter 10..58 px: distance within 0.3..2 m where that holds.
-    lo, hi = max(0.3, F_PX * d / 58), min(2.0, F_PX * d / 10)
+    f = VIEW["fx"]
+    lo, hi = max(0.3, f * d / 58), min(2.0, f * d / 10)
     if near_defocus:
         hi = min(hi, 0.6)
         lo = min(lo, hi)
@@ -244,9 +266,13 @@ def image_line(point, direction, rot):
 
     p, d = model(point), model(direction)
     n = p.cross(d)
-    r = math.hypot(n.x, n.y)
-    theta = math.degrees(math.atan2(n.y, n.x))
-    rho = -n.z * F_PX / r
+    # The plane n·X = 0 meets the view at (n.x/fx)(u − cx) + (n.y/fy)(v − cy)
+    # + n.z = 0, with u = x − 0.5 + W/2 (perch's x from OpenCV's u).
+    a, b = n.x / VIEW["fx"], n.y / VIEW["fy"]
+    ox, oy = VIEW["cx"] + 0.5 - W / 2, VIEW["cy"] + 0.5 - H / 2
+    r = math.hypot(a, b)
+    theta = math.degrees(math.atan2(b, a))
+    rho = (a * ox + b * oy - n.z) / r
     if theta < 0:
         theta += 180
         rho = -rho
@@ -453,6 +479,11 @@ def build(s):
     cam_data.sensor_fit = "HORIZONTAL"
     cam_data.sensor_width = 36.0
     cam_data.lens = 18.0 / math.tan(math.radians(HFOV_DEG / 2))
+    if LENS is not None:
+        # Wide enough for the lens: an equidistant fisheye, warped after.
+        cam_data.type = "PANO"
+        cam_data.cycles.panorama_type = "FISHEYE_EQUIDISTANT"
+        cam_data.cycles.fisheye_fov = wide_lens.source_size(LENS, W, H)[0]
     cam_data.clip_start = 0.01
     cam_data.clip_end = 50000
     if s["defocus"]:
@@ -476,6 +507,9 @@ def build(s):
 
 
 def render(s, samples, threads, path):
+    """The render's linear RGB, top row first: the frame itself, or with a
+    lens the equidistant fisheye it is warped from."""
+    w, h = (W, H) if LENS is None else (wide_lens.source_size(LENS, W, H)[1],) * 2
     scene = bpy.context.scene
     scene.render.engine = "CYCLES"
     scene.cycles.device = "CPU"
@@ -488,7 +522,7 @@ def render(s, samples, threads, path):
     scene.render.threads_mode = "FIXED" if threads else "AUTO"
     if threads:
         scene.render.threads = threads
-    scene.render.resolution_x, scene.render.resolution_y = W, H
+    scene.render.resolution_x, scene.render.resolution_y = w, h
     scene.render.resolution_percentage = 100
     scene.view_settings.view_transform = "Standard"
     scene.view_settings.look = "None"
@@ -499,9 +533,9 @@ def render(s, samples, threads, path):
     scene.render.filepath = path
     bpy.ops.render.render(write_still=True)
     img = bpy.data.images.load(path)
-    flat = np.empty(W * H * 4, dtype=np.float32)
+    flat = np.empty(w * h * 4, dtype=np.float32)
     img.pixels.foreach_get(flat)
-    rgba = flat.reshape(H, W, 4)[::-1]  # top row first
+    rgba = flat.reshape(h, w, 4)[::-1]  # top row first
     bpy.data.images.remove(img)
     os.remove(path)
     return rgba[..., :3]
@@ -551,7 +585,11 @@ def save_grey(arr, path):
 
 
 def main():
+    global LENS
     a = args()
+    if a.lens is not None:
+        LENS = a.lens
+        VIEW.update(fx=LENS.fx, fy=LENS.fy, cx=LENS.cx, cy=LENS.cy)
     os.makedirs(a.out, exist_ok=True)
     # Seed by seed across the kinds, a tuning seed then a judging one, so a
     # partial run covers every kind and both splits.
@@ -572,6 +610,11 @@ def main():
         s = describe(kind, seed)
         build(s)
         rgb = render(s, a.samples, a.threads, os.path.join(a.out, name + ".exr"))
+        if LENS is not None:
+            fov, n = wide_lens.source_size(LENS, W, H)
+            rgb = wide_lens.warp(rgb, fov, LENS, W, H)
+            s["lens"] = LENS.as_json()
+            s["source"] = {"panorama": "FISHEYE_EQUIDISTANT", "fov_deg": math.degrees(fov), "size_px": n}
         (frame, prev), gain, amp = camera_frames(s, rgb)
         save_grey(frame, os.path.join(a.out, name + ".png"))
         save_grey(prev, os.path.join(a.out, name + ".prev.png"))

@@ -3,7 +3,8 @@
 //! `cv2.undistortPoints` iterated to convergence (pinhole) and `cv2.fisheye.undistortPoints`
 //! within 0.05 px, and a lens one per cent off does not (the twin); the
 //! positions the model votes from, interpolated on the lens's grid, are
-//! measured against OpenCV too; `perch config --import-opencv` reads the
+//! measured against OpenCV too, and so is the renderer's lens
+//! (`scripts/wide_lens.py`); `perch config --import-opencv` reads the
 //! YAML `cv2.FileStorage` writes.
 
 use crate::common;
@@ -92,6 +93,34 @@ fn undistorted(lens: &LensParams, points: &[(f64, f64)]) -> Vec<(f64, f64)> {
         .collect()
 }
 
+/// The renderer's undistorted positions of `points` (`scripts/wide_lens.py`,
+/// the lens the rendered scenes are warped through).
+fn renderer(lens: &LensParams, points: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    const SCRIPT: &str = r#"
+import json, sys
+import numpy as np
+q = json.load(sys.stdin)
+sys.path.insert(0, q["scripts"])
+from wide_lens import Lens
+lens = Lens(q["model"], q["fx"], q["fy"], q["cx"], q["cy"], q["dist"])
+pts = np.array(q["points"], dtype=np.float64)
+u, v = lens.undistort_px(pts[:, 0], pts[:, 1])
+print(json.dumps(np.stack([u, v], 1).tolist()))
+"#;
+    let scripts = concat!(env!("CARGO_MANIFEST_DIR"), "/../scripts");
+    let q = json!({
+        "scripts": scripts, "model": lens.model, "fx": lens.fx, "fy": lens.fy,
+        "cx": lens.cx, "cy": lens.cy, "dist": lens.dist,
+        "points": points.iter().map(|&(u, v)| [u, v]).collect::<Vec<_>>(),
+    });
+    python(SCRIPT, &q)
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| (p[0].as_f64().unwrap(), p[1].as_f64().unwrap()))
+        .collect()
+}
+
 /// The largest distance between perch's and OpenCV's positions of `points`.
 fn worst(ours: &[(f64, f64)], theirs: &[(f64, f64)]) -> f64 {
     ours.iter()
@@ -112,6 +141,10 @@ fn the_undistortion_equals_opencvs_over_the_frame_and_a_lens_one_per_cent_off_do
             points.len()
         );
         assert!(err < 0.05, "{name}: {err} px");
+        // The renderer's lens (its own code) is OpenCV's too.
+        let rendered = worst(&renderer(&p.lens, &points), &theirs);
+        println!("{name}: the renderer's lens, worst {rendered:.2e} px from OpenCV");
+        assert!(rendered < 0.05, "{name}: the renderer's lens is {rendered} px off");
         // The twin: k1 one per cent off moves the frame's edges by more.
         let mut off = p.clone();
         off.lens.dist[0] *= 1.01;

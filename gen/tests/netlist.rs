@@ -104,6 +104,41 @@ fn the_netlist_of_the_small_otsu_chip_equals_the_model() {
     assert_eq!(fields, expected, "{all}");
 }
 
+/// The lens unit at gate level: the small chip through the fisheye (8 px
+/// grid) synthesized the same way, one painted frame through its pins in
+/// Verilator: every record field (none lost by name) equals the model.
+/// (At RTL both lenses are compared at full size and reduced in rust-hdl,
+/// and the fisheye in Verilator and Icarus: `lens.rs`.)
+#[test]
+fn the_netlist_of_the_small_chip_through_a_wide_lens_equals_the_model() {
+    use perch_sim::lensed::{synthesize_through_lens, with_wide_lens};
+    use perch_sim::scene::SceneKind;
+    let dir = tempfile::tempdir().unwrap();
+    let p = with_wide_lens(&perch_sim::configs::chip_64x48(), "fisheye", 8);
+    let cfg = dir.path().join("fisheye.toml");
+    std::fs::write(&cfg, p.to_toml()).unwrap();
+    let image = dir.path().join("fisheye.png");
+    common::save(&synthesize_through_lens(&p, SceneKind::Clean, 1).frame, &image);
+    let args = [
+        "sim",
+        "--board",
+        "none",
+        "--netlist",
+        "--camera",
+        "fast",
+        "--config",
+        cfg.to_str().unwrap(),
+        image.to_str().unwrap(),
+    ];
+    let all = common::sim_matches(&args, "verilator", 1);
+    let fields = all
+        .lines()
+        .filter_map(|l| l.strip_prefix("perch sim: "))
+        .find(|l| l.starts_with("the netlist's record fields: "))
+        .unwrap_or_else(|| panic!("perch sim --netlist names its record fields:\n{all}"));
+    assert_eq!(fields, netlist_fields_line(RECORD_FIELDS, &[]), "{all}");
+}
+
 /// The record fields a full testbench compares (every one, for RTL).
 const RECORD_FIELDS: usize = 24;
 

@@ -9,13 +9,16 @@
 //! each R_c grows by its node's step N(c,j+1) − N(c,j) a line. So:
 //! - `first` holds S·N(c,0), the first line's R_c; `steps` every node's step;
 //! - `rows` holds the next line's R_c, rewritten (R_c + step) as a line passes;
-//! - a fetcher walks a line's columns, three clocks each, one column ahead
-//!   of the pixels (R_{c+2} when the pixels enter cell c+1), and keeps the
-//!   next line's R_0 and R_1 for its first pixel;
-//! - the next pixel's placement (position, in view or not, inner or not)
-//!   is worked out before it comes, a pixel coming at most every other
-//!   clock (`Placement`), and leaves from registers: latency one, as the
-//!   binarizer's, and no long path after the accumulator.
+//! - a fetcher walks a line's columns, four clocks each (the tables' block
+//!   RAM outputs registered before the sum), one column ahead of the pixels
+//!   (R_{c+2} when the pixels enter cell c+1), and keeps the next line's
+//!   R_0 and R_1 for its first pixel;
+//! - when a pixel is taken, the next one's T is loaded (`along`: this T
+//!   plus the Δ of its cell, the steps widened in registers beforehand), so
+//!   its placement (position, in view or not, inner or not) has the two
+//!   clocks until it comes (a pixel at most every other clock;
+//!   `Placement`, two stages) and leaves from registers: latency one, as
+//!   the binarizer's.
 //! The arithmetic is exact, so it equals the model's closed form bit for bit.
 
 use crate::layout::{twos, FIHT2_BITS, LENS_ADDR_BITS, LENS_COL_BITS, LENS_R_BITS, LENS_T_BITS};
@@ -135,9 +138,12 @@ end
 /// of T >> 2k), whether the pinhole view holds it, and whether it is inner.
 /// Inner is x² + y² ≤ R_i² on the whole doubled coordinates, asked of a
 /// table instead of squares: |x| ≤ the widest |x| inside at |y|
-/// (`widest`, plus one; zero where no x is). Combinational.
+/// (`widest`, plus one; zero where no x is). Two stages: the position,
+/// the view and the magnitudes are registered, the table is asked after,
+/// so an input held for two clocks is placed at the outputs.
 #[derive(LogicBlock)]
 pub struct Placement {
+    pub clock: Signal<In, Clock>,
     pub t_x: Signal<In, Bits<T>>,
     pub t_y: Signal<In, Bits<T>>,
     pub p0: Signal<Out, Bits<FIHT2_BITS>>,
@@ -152,8 +158,12 @@ pub struct Placement {
     whole_y: Signal<Local, Bits<T>>,
     low_x: Signal<Local, Bits<16>>,
     low_y: Signal<Local, Bits<16>>,
-    mag_x: Signal<Local, Bits<16>>,
-    mag_y: Signal<Local, Bits<16>>,
+    // The first stage's registers.
+    p0_r: DFF<Bits<FIHT2_BITS>>,
+    q0_r: DFF<Bits<FIHT2_BITS>>,
+    view_r: DFF<Bit>,
+    mag_x: DFF<Bits<16>>,
+    mag_y: DFF<Bits<16>>,
     two_step_log2: Constant<Bits<6>>,
     frac: Constant<Bits<5>>,
     view_lo_x: Constant<Bits<T>>,
@@ -186,6 +196,7 @@ impl Placement {
             ((x + 1) as u64).to_bits::<10>()
         });
         Placement {
+            clock: Default::default(),
             t_x: Default::default(),
             t_y: Default::default(),
             p0: Default::default(),
@@ -199,6 +210,9 @@ impl Placement {
             whole_y: Default::default(),
             low_x: Default::default(),
             low_y: Default::default(),
+            p0_r: Default::default(),
+            q0_r: Default::default(),
+            view_r: Default::default(),
             mag_x: Default::default(),
             mag_y: Default::default(),
             two_step_log2: Constant::new((2 * k as u64).to_bits()),
@@ -214,29 +228,33 @@ impl Placement {
 impl Logic for Placement {
     #[hdl_gen]
     fn update(&mut self) {
+        dff_setup!(self, clock, p0_r, q0_r, view_r, mag_x, mag_y);
         self.pos_x.next = self.t_x.val() >> self.two_step_log2.val();
         self.pos_y.next = self.t_y.val() >> self.two_step_log2.val();
-        self.in_view.next = (self.pos_x.val() >= self.view_lo_x.val())
+        self.view_r.d.next = (self.pos_x.val() >= self.view_lo_x.val())
             & (self.pos_x.val() < self.view_hi_x.val())
             & (self.pos_y.val() >= self.view_lo_y.val())
             & (self.pos_y.val() < self.view_hi_y.val());
-        self.p0.next = bit_cast::<FIHT2_BITS, T>(self.pos_x.val());
-        self.q0.next = bit_cast::<FIHT2_BITS, T>(self.pos_y.val());
+        self.p0_r.d.next = bit_cast::<FIHT2_BITS, T>(self.pos_x.val());
+        self.q0_r.d.next = bit_cast::<FIHT2_BITS, T>(self.pos_y.val());
         self.whole_x.next = self.pos_x.val() >> self.frac.val();
         self.whole_y.next = self.pos_y.val() >> self.frac.val();
         self.low_x.next = bit_cast::<16, T>(self.whole_x.val());
         self.low_y.next = bit_cast::<16, T>(self.whole_y.val());
-        self.mag_x.next = self.low_x.val();
+        self.mag_x.d.next = self.low_x.val();
         if self.low_x.val().get_bit(15) {
-            self.mag_x.next = !self.low_x.val() + 1;
+            self.mag_x.d.next = !self.low_x.val() + 1;
         }
-        self.mag_y.next = self.low_y.val();
+        self.mag_y.d.next = self.low_y.val();
         if self.low_y.val().get_bit(15) {
-            self.mag_y.next = !self.low_y.val() + 1;
+            self.mag_y.d.next = !self.low_y.val() + 1;
         }
-        self.widest.address.next = bit_cast::<9, 16>(self.mag_y.val());
-        self.inner.next = (self.mag_y.val() < 512)
-            & (self.mag_x.val() < bit_cast::<16, 10>(self.widest.data.val()));
+        self.p0.next = self.p0_r.q.val();
+        self.q0.next = self.q0_r.q.val();
+        self.in_view.next = self.view_r.q.val();
+        self.widest.address.next = bit_cast::<9, 16>(self.mag_y.q.val());
+        self.inner.next = (self.mag_y.q.val() < 512)
+            & (self.mag_x.q.val() < bit_cast::<16, 10>(self.widest.data.val()));
     }
 }
 
@@ -259,9 +277,10 @@ pub struct Undistorter {
     steps: LensTable,
     rows: RAM<Bits<WORD>, LENS_COL_BITS>,
 
-    // The pixels' side: the accumulator T, its step Δ, R_{c+1}, a and b.
-    t_x: DFF<Bits<T>>,
-    t_y: DFF<Bits<T>>,
+    // The pixels' side: the next pixel's T along the line, the step Δ of
+    // the last pixel's cell, R_{c+1}, a and b.
+    along_x: DFF<Bits<T>>,
+    along_y: DFF<Bits<T>>,
     dl_x: DFF<Bits<T>>,
     dl_y: DFF<Bits<T>>,
     ahead_x: DFF<Bits<R>>,
@@ -271,13 +290,16 @@ pub struct Undistorter {
     /// The steps table's first address for this line's cell row (j·cols).
     step_base: DFF<Bits<LENS_ADDR_BITS>>,
 
-    // The fetcher: column, stage (0 address, 1 data, 2 hand over), the
-    // column's R_c and step, the slot the pixels take R_{c+2} from.
+    // The fetcher: column, stage (0 address, 1 the tables read, 2 the sum
+    // written, 3 hand over), the column's R_c and step, the slot the
+    // pixels take R_{c+2} from.
     f_col: DFF<Bits<LENS_COL_BITS>>,
     f_stage: DFF<Bits<2>>,
     f_busy: DFF<Bit>,
     f_top: DFF<Bit>,
-    f_r: DFF<Bits<WORD>>,
+    /// The column's R_c and step as read (the tables' outputs registered).
+    f_now: DFF<Bits<WORD>>,
+    f_step: DFF<Bits<WORD>>,
     slot: DFF<Bits<WORD>>,
     slot_full: DFF<Bit>,
     next0: DFF<Bits<WORD>>,
@@ -299,14 +321,23 @@ pub struct Undistorter {
     d_cell_y: Signal<Local, Bits<R>>,
     slot_x: Signal<Local, Bits<R>>,
     slot_y: Signal<Local, Bits<R>>,
-    // The outputs, registered: the next pixel's placement is ready before
-    // it comes (a pixel at most every other clock). Along a line it is at
-    // T + Δ (`along`), a line's first pixel at the next line's node value
-    // (`line_start`), a frame's first a constant (`frame_start`).
-    along_x: DFF<Bits<T>>,
-    along_y: DFF<Bits<T>>,
+    /// The step from the pixel taken to the next: its cell's Δ.
+    delta_x: Signal<Local, Bits<T>>,
+    delta_y: Signal<Local, Bits<T>>,
+    // Widened, registered: they settle long before a pixel needs them.
+    cell_dl_x: DFF<Bits<T>>,
+    cell_dl_y: DFF<Bits<T>>,
+    sol_dl_x: DFF<Bits<T>>,
+    sol_dl_y: DFF<Bits<T>>,
+    // The outputs, registered: the next pixel's placement is worked out
+    // while it comes (a pixel at most every other clock, `Placement` takes
+    // two). Along a line it is at `along`, loaded when the pixel before is
+    // taken; a line's first pixel at the next line's node value
+    // (`line_start`, and `line_next` after it), a frame's first a constant.
     line_x: DFF<Bits<T>>,
     line_y: DFF<Bits<T>>,
+    line_next_x: DFF<Bits<T>>,
+    line_next_y: DFF<Bits<T>>,
     along: Placement,
     line_start: Placement,
     frame_start: Placement,
@@ -319,6 +350,8 @@ pub struct Undistorter {
     t_first_y: Constant<Bits<T>>,
     dl_first_x: Constant<Bits<T>>,
     dl_first_y: Constant<Bits<T>>,
+    along_first_x: Constant<Bits<T>>,
+    along_first_y: Constant<Bits<T>>,
     ahead_first_x: Constant<Bits<R>>,
     ahead_first_y: Constant<Bits<R>>,
     last_a: Constant<Bits<8>>,
@@ -352,8 +385,8 @@ impl Undistorter {
             first: LensTable::new(&first),
             steps: LensTable::new(&steps),
             rows: RAM::from((0..1usize << LENS_COL_BITS).map(|_| Bits::<WORD>::from(0u64))),
-            t_x: Default::default(),
-            t_y: Default::default(),
+            along_x: Default::default(),
+            along_y: Default::default(),
             dl_x: Default::default(),
             dl_y: Default::default(),
             ahead_x: Default::default(),
@@ -365,7 +398,8 @@ impl Undistorter {
             f_stage: Default::default(),
             f_busy: Default::default(),
             f_top: Default::default(),
-            f_r: Default::default(),
+            f_now: Default::default(),
+            f_step: Default::default(),
             slot: Default::default(),
             slot_full: Default::default(),
             next0: Default::default(),
@@ -385,10 +419,16 @@ impl Undistorter {
             d_cell_y: Default::default(),
             slot_x: Default::default(),
             slot_y: Default::default(),
-            along_x: Default::default(),
-            along_y: Default::default(),
+            delta_x: Default::default(),
+            delta_y: Default::default(),
+            cell_dl_x: Default::default(),
+            cell_dl_y: Default::default(),
+            sol_dl_x: Default::default(),
+            sol_dl_y: Default::default(),
             line_x: Default::default(),
             line_y: Default::default(),
+            line_next_x: Default::default(),
+            line_next_y: Default::default(),
             along: Placement::new(p),
             line_start: Placement::new(p),
             frame_start: Placement::new(p),
@@ -400,6 +440,8 @@ impl Undistorter {
             t_first_y: Constant::new(twos(s * first[0].1 + bias)),
             dl_first_x: Constant::new(twos(first[1].0 - first[0].0)),
             dl_first_y: Constant::new(twos(first[1].1 - first[0].1)),
+            along_first_x: Constant::new(twos(s * first[0].0 + bias + first[1].0 - first[0].0)),
+            along_first_y: Constant::new(twos(s * first[0].1 + bias + first[1].1 - first[0].1)),
             ahead_first_x: Constant::new(twos(first[1].0)),
             ahead_first_y: Constant::new(twos(first[1].1)),
             last_a: Constant::new(((s - 1) as u64).to_bits()),
@@ -417,10 +459,14 @@ impl Logic for Undistorter {
     #[hdl_gen]
     fn update(&mut self) {
         dff_setup!(
-            self, clock, t_x, t_y, dl_x, dl_y, ahead_x, ahead_y, col_a, row_b, step_base, f_col,
-            f_stage, f_busy, f_top, f_r, slot, slot_full, next0, next1, along_x, along_y, line_x,
-            line_y, out_p0, out_q0, out_view, out_inner
+            self, clock, along_x, along_y, dl_x, dl_y, ahead_x, ahead_y, col_a, row_b, step_base,
+            f_col, f_stage, f_busy, f_top, f_now, f_step, slot, slot_full, next0, next1, cell_dl_x,
+            cell_dl_y, sol_dl_x, sol_dl_y, line_x, line_y, line_next_x, line_next_y, out_p0,
+            out_q0, out_view, out_inner
         );
+        self.along.clock.next = self.clock.val();
+        self.line_start.clock.next = self.clock.val();
+        self.frame_start.clock.next = self.clock.val();
         self.first.clock.next = self.clock.val();
         self.steps.clock.next = self.clock.val();
         self.rows.read_clock.next = self.clock.val();
@@ -437,10 +483,10 @@ impl Logic for Undistorter {
         if self.f_top.q.val() {
             self.r_now.next = self.first.data.val();
         }
-        self.r_x.next = bit_cast::<R, WORD>(self.r_now.val() >> 32);
-        self.r_y.next = bit_cast::<R, WORD>(self.r_now.val());
-        self.step_x.next = bit_cast::<R, WORD>(self.steps.data.val() >> 32);
-        self.step_y.next = bit_cast::<R, WORD>(self.steps.data.val());
+        self.r_x.next = bit_cast::<R, WORD>(self.f_now.q.val() >> 32);
+        self.r_y.next = bit_cast::<R, WORD>(self.f_now.q.val());
+        self.step_x.next = bit_cast::<R, WORD>(self.f_step.q.val() >> 32);
+        self.step_y.next = bit_cast::<R, WORD>(self.f_step.q.val());
         self.sum_x.next = self.r_x.val() + self.step_x.val();
         self.sum_y.next = self.r_y.val() + self.step_y.val();
         self.rows.write_data.next =
@@ -450,19 +496,23 @@ impl Logic for Undistorter {
             if self.f_stage.q.val() == 0 {
                 self.f_stage.d.next = 1.into();
             } else if self.f_stage.q.val() == 1 {
+                // The tables' outputs registered: a block RAM's output is slow.
+                self.f_now.d.next = self.r_now.val();
+                self.f_step.d.next = self.steps.data.val();
+                self.f_stage.d.next = 2.into();
+            } else if self.f_stage.q.val() == 2 {
                 self.rows.write_enable.next = true;
-                self.f_r.d.next = self.r_now.val();
                 if self.f_col.q.val() == 0 {
                     self.next0.d.next = self.rows.write_data.val();
                 }
                 if self.f_col.q.val() == 1 {
                     self.next1.d.next = self.rows.write_data.val();
                 }
-                self.f_stage.d.next = 2.into();
+                self.f_stage.d.next = 3.into();
             } else if (self.f_col.q.val() < 2) | !self.slot_full.q.val() {
                 // Columns 0 and 1 reach the pixels through next0 and next1.
                 if self.f_col.q.val() >= 2 {
-                    self.slot.d.next = self.f_r.q.val();
+                    self.slot.d.next = self.f_now.q.val();
                     self.slot_full.d.next = true;
                 }
                 self.f_stage.d.next = 0.into();
@@ -476,16 +526,17 @@ impl Logic for Undistorter {
 
         // The pixels: the first of the frame and of a line start from the
         // nodes' values; along a line T grows by Δ, which changes as the
-        // pixels enter a cell (R_{c+2} − R_{c+1}, from the slot).
+        // pixels enter a cell (R_{c+2} − R_{c+1}, from the slot). `along`
+        // is loaded with the next pixel's T when a pixel is taken.
         self.n0_x.next = bit_cast::<R, WORD>(self.next0.q.val() >> 32) ^ self.sign_r.val();
         self.n0_y.next = bit_cast::<R, WORD>(self.next0.q.val()) ^ self.sign_r.val();
-        // A line's first pixel, S·R_0 of the line, and the next pixel along.
+        // A line's first pixel, S·R_0 of the line, and the pixel after it.
         self.line_x.d.next =
             (bit_cast::<T, R>(self.n0_x.val()) << self.step_log2.val()) + self.line_bias.val();
         self.line_y.d.next =
             (bit_cast::<T, R>(self.n0_y.val()) << self.step_log2.val()) + self.line_bias.val();
-        self.along_x.d.next = self.t_x.q.val() + self.dl_x.q.val();
-        self.along_y.d.next = self.t_y.q.val() + self.dl_y.q.val();
+        self.line_next_x.d.next = self.line_x.q.val() + self.sol_dl_x.q.val();
+        self.line_next_y.d.next = self.line_y.q.val() + self.sol_dl_y.q.val();
         self.along.t_x.next = self.along_x.q.val();
         self.along.t_y.next = self.along_y.q.val();
         self.line_start.t_x.next = self.line_x.q.val();
@@ -498,10 +549,21 @@ impl Logic for Undistorter {
         self.d_sol_y.next = (bit_cast::<R, WORD>(self.next1.q.val())
             - bit_cast::<R, WORD>(self.next0.q.val()))
             ^ self.sign_r.val();
+        self.sol_dl_x.d.next = bit_cast::<T, R>(self.d_sol_x.val()) - self.sign_wide.val();
+        self.sol_dl_y.d.next = bit_cast::<T, R>(self.d_sol_y.val()) - self.sign_wide.val();
         self.slot_x.next = bit_cast::<R, WORD>(self.slot.q.val() >> 32);
         self.slot_y.next = bit_cast::<R, WORD>(self.slot.q.val());
         self.d_cell_x.next = (self.slot_x.val() - self.ahead_x.q.val()) ^ self.sign_r.val();
         self.d_cell_y.next = (self.slot_y.val() - self.ahead_y.q.val()) ^ self.sign_r.val();
+        self.cell_dl_x.d.next = bit_cast::<T, R>(self.d_cell_x.val()) - self.sign_wide.val();
+        self.cell_dl_y.d.next = bit_cast::<T, R>(self.d_cell_y.val()) - self.sign_wide.val();
+        // A pixel along the line at a = 0 has entered a new cell.
+        self.delta_x.next = self.dl_x.q.val();
+        self.delta_y.next = self.dl_y.q.val();
+        if self.col_a.q.val() == self.last_a.val() {
+            self.delta_x.next = self.cell_dl_x.q.val();
+            self.delta_y.next = self.cell_dl_y.q.val();
+        }
         if self.valid.val() {
             if self.sof.val() | self.sol.val() {
                 self.col_a.d.next = 0.into();
@@ -511,8 +573,8 @@ impl Logic for Undistorter {
                 self.slot_full.d.next = false;
             }
             if self.sof.val() {
-                self.t_x.d.next = self.t_first_x.val();
-                self.t_y.d.next = self.t_first_y.val();
+                self.along_x.d.next = self.along_first_x.val();
+                self.along_y.d.next = self.along_first_y.val();
                 self.dl_x.d.next = self.dl_first_x.val();
                 self.dl_y.d.next = self.dl_first_y.val();
                 self.ahead_x.d.next = self.ahead_first_x.val();
@@ -521,10 +583,10 @@ impl Logic for Undistorter {
                 self.step_base.d.next = 0.into();
                 self.f_top.d.next = true;
             } else if self.sol.val() {
-                self.t_x.d.next = self.line_x.q.val();
-                self.t_y.d.next = self.line_y.q.val();
-                self.dl_x.d.next = bit_cast::<T, R>(self.d_sol_x.val()) - self.sign_wide.val();
-                self.dl_y.d.next = bit_cast::<T, R>(self.d_sol_y.val()) - self.sign_wide.val();
+                self.along_x.d.next = self.line_next_x.q.val();
+                self.along_y.d.next = self.line_next_y.q.val();
+                self.dl_x.d.next = self.sol_dl_x.q.val();
+                self.dl_y.d.next = self.sol_dl_y.q.val();
                 self.ahead_x.d.next = bit_cast::<R, WORD>(self.next1.q.val() >> 32);
                 self.ahead_y.d.next = bit_cast::<R, WORD>(self.next1.q.val());
                 self.row_b.d.next = self.row_b.q.val() + 1;
@@ -534,13 +596,13 @@ impl Logic for Undistorter {
                 }
                 self.f_top.d.next = false;
             } else {
-                self.t_x.d.next = self.t_x.q.val() + self.dl_x.q.val();
-                self.t_y.d.next = self.t_y.q.val() + self.dl_y.q.val();
+                self.along_x.d.next = self.along_x.q.val() + self.delta_x.val();
+                self.along_y.d.next = self.along_y.q.val() + self.delta_y.val();
+                self.dl_x.d.next = self.delta_x.val();
+                self.dl_y.d.next = self.delta_y.val();
                 self.col_a.d.next = self.col_a.q.val() + 1;
                 if self.col_a.q.val() == self.last_a.val() {
                     self.col_a.d.next = 0.into();
-                    self.dl_x.d.next = bit_cast::<T, R>(self.d_cell_x.val()) - self.sign_wide.val();
-                    self.dl_y.d.next = bit_cast::<T, R>(self.d_cell_y.val()) - self.sign_wide.val();
                     self.ahead_x.d.next = self.slot_x.val();
                     self.ahead_y.d.next = self.slot_y.val();
                     self.slot_full.d.next = false;

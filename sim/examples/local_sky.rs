@@ -221,7 +221,7 @@ fn main() {
         // Each bar's contrast with the sky beside it (`rendered::contrast`).
         for s in &scenes {
             if let Some(b) = s.truth {
-                let c = rendered::contrast(&p, &s.frame, b);
+                let c = rendered::contrast(&p, s, b);
                 println!("{:16} ratio {c:.2}", s.name);
             }
         }

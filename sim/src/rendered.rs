@@ -6,14 +6,15 @@
 //! `NAME.prev.png` (the same view with its own noise: the frame whose
 //! threshold the chip binarizes it with) and `NAME.json` (the renderer's
 //! description; `kind`, `seed` and `truth` are read here, `truth` null for a
-//! negative).
+//! negative, and `lens` when the frame was rendered through one: the truth
+//! is then what the pinhole camera with the lens's fx, fy, cx, cy sees).
 
 use crate::accuracy::{RHO_TOL_PX, THETA_TOL_DEG};
 use crate::frame::Frame;
 use crate::model::binarize::is_inner;
 use crate::model::{geometry, Detector, Mode};
 use crate::scene::Bar;
-use perch_hdl::Params;
+use perch_hdl::{LensParams, Params};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::fmt;
@@ -52,6 +53,8 @@ struct Description {
     kind: String,
     seed: u64,
     truth: Option<Truth>,
+    #[serde(default)]
+    lens: Option<LensParams>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -70,6 +73,9 @@ pub struct RenderedScene {
     pub frame: Frame,
     pub prev: Frame,
     pub truth: Option<Bar>,
+    /// The lens the frames were rendered through, if any (its `grid_px`
+    /// the default: a rendering has no grid).
+    pub lens: Option<LensParams>,
 }
 
 impl RenderedScene {
@@ -149,6 +155,16 @@ pub fn seed_of(dir: &Path, name: &str) -> Result<u64, RenderedError> {
 pub fn load(params: &Params, dir: &Path, name: &str) -> Result<RenderedScene, RenderedError> {
     let file = |ext: &str| -> PathBuf { dir.join(format!("{name}.{ext}")) };
     let d = describe(dir, name)?;
+    if let Some(lens) = &d.lens {
+        // A lens the chip's configuration would refuse is no scene's.
+        let mut p = params.clone();
+        p.lens = lens.clone();
+        p.validate()
+            .map_err(|e| RenderedError::Description {
+                file: file("json").display().to_string(),
+                message: format!("its lens: {e}"),
+            })?;
+    }
     let frame = Frame::load(&file("png"), params).map_err(RenderedError::Frame)?;
     let prev = Frame::load(&file("prev.png"), params).map_err(RenderedError::Frame)?;
     Ok(RenderedScene {
@@ -162,6 +178,7 @@ pub fn load(params: &Params, dir: &Path, name: &str) -> Result<RenderedScene, Re
             rho_px: t.rho_px,
             diameter_px: t.diameter_px,
         }),
+        lens: d.lens,
     })
 }
 
@@ -204,20 +221,39 @@ pub fn beyond_edge(frame: &Frame, b: Bar) -> impl Fn(usize, usize) -> f64 {
     }
 }
 
-/// How dark bar `b` is against the sky beside it in `frame`: the median Y
-/// of its core (more than 1.5 px inside its edges) over the median of the
-/// band 4 to 24 px beyond its edges, both inside the inner circle, where
-/// the detector looks. Under 1 the bar is darker. A bare metal pipe
-/// mirrors the sky (about 1), a sunlit white tube is brighter.
-pub fn contrast(params: &Params, frame: &Frame, b: Bar) -> f64 {
+/// How dark bar `b` is against the sky beside it in the scene's frame: the
+/// median Y of its core (more than 1.5 px inside its edges) over the median
+/// of the band 4 to 24 px beyond its edges, both inside the inner circle,
+/// where the detector looks. Under 1 the bar is darker. A bare metal pipe
+/// mirrors the sky (about 1), a sunlit white tube is brighter. Through a
+/// lens, each pixel is taken where the pinhole view of the truth has it.
+pub fn contrast(params: &Params, scene: &RenderedScene, b: Bar) -> f64 {
+    let frame = &scene.frame;
     let beyond = beyond_edge(frame, b);
+    let undistortion = scene
+        .lens
+        .as_ref()
+        .filter(|l| !l.is_none())
+        .map(LensParams::undistortion);
+    let (w, h) = (frame.width as f64, frame.height as f64);
+    let r_i = params.inner_radius() as f64;
+    // Beyond the edge, and inside the inner circle, at the pixel's place.
+    let place = |col: usize, row: usize| -> Option<f64> {
+        let Some(u) = &undistortion else {
+            return is_inner(params, col, row).then(|| beyond(col, row));
+        };
+        let (uu, vv) = u.px(col as f64, row as f64)?;
+        let (x, y) = (uu + 0.5 - w / 2.0, vv + 0.5 - h / 2.0);
+        let (cos, sin) = (b.theta_deg.to_radians().cos(), b.theta_deg.to_radians().sin());
+        (x * x + y * y <= r_i * r_i)
+            .then(|| (x * cos + y * sin - b.rho_px).abs() - b.diameter_px / 2.0)
+    };
     let (mut core, mut beside) = (vec![], vec![]);
     for row in 0..frame.height {
         for col in 0..frame.width {
-            if !is_inner(params, col, row) {
+            let Some(beyond_edge) = place(col, row) else {
                 continue;
-            }
-            let beyond_edge = beyond(col, row);
+            };
             if beyond_edge < -1.5 {
                 core.push(frame.at(col, row));
             } else if (4.0..24.0).contains(&beyond_edge) {
@@ -253,7 +289,7 @@ pub fn judge(params: &Params, scene: &RenderedScene) -> Verdict {
         found: g.map(|g| (g.theta_deg, g.rho_px)),
         refused: result.refusal.name().map(str::to_string),
         negative: scene.truth.is_none(),
-        contrast: scene.truth.map(|b| contrast(params, &scene.frame, b)),
+        contrast: scene.truth.map(|b| contrast(params, scene, b)),
     }
 }
 

@@ -3,7 +3,7 @@
 //! command merges.
 
 use anyhow::{bail, Context, Result};
-use perch_hdl::Params;
+use perch_hdl::{LensModel, LensParams, Params};
 use perch_sim::rendered::{self, Verdict};
 use std::io::Write;
 use std::path::Path;
@@ -30,17 +30,56 @@ impl std::str::FromStr for Shard {
 }
 
 /// Judge the scenes of `dir` in `shard` (all of them by default).
+/// A scene rendered through a lens other than the configuration's is
+/// judged all the same (without `[lens]` it is the broken twin), with a
+/// note on standard error, once per folder.
 pub fn judge_dir(params: &Params, dir: &Path, shard: Shard) -> Result<Vec<Verdict>> {
     let mut verdicts = vec![];
+    let mut noted = false;
     for name in rendered::names(dir)? {
         if rendered::seed_of(dir, &name)? % shard.n as u64 == shard.k as u64 - 1 {
-            verdicts.push(rendered::judge(
-                params,
-                &rendered::load(params, dir, &name)?,
-            ));
+            let scene = rendered::load(params, dir, &name)?;
+            if !noted {
+                if let Some(note) = lens_note(params, &scene) {
+                    eprintln!("perch accuracy: note: {}: {note}", dir.display());
+                    noted = true;
+                }
+            }
+            verdicts.push(rendered::judge(params, &scene));
         }
     }
     Ok(verdicts)
+}
+
+/// What to say when the scene's lens is not the configuration's.
+fn lens_note(params: &Params, scene: &rendered::RenderedScene) -> Option<String> {
+    let none = LensParams::default();
+    let rendered = scene.lens.as_ref().unwrap_or(&none);
+    let configured = &params.lens;
+    let same = rendered.model == configured.model
+        && (rendered.is_none()
+            || (rendered.fx, rendered.fy, rendered.cx, rendered.cy, &rendered.dist)
+                == (configured.fx, configured.fy, configured.cx, configured.cy, &configured.dist));
+    let describe = |l: &LensParams| match l.model {
+        LensModel::None => "an undistorted pinhole view (`model = \"none\"`)".to_string(),
+        m => format!(
+            "a {} lens (fx {}, fy {}, cx {}, cy {}, dist {:?})",
+            if m == LensModel::Pinhole { "pinhole" } else { "fisheye" },
+            l.fx,
+            l.fy,
+            l.cx,
+            l.cy,
+            l.dist
+        ),
+    };
+    (!same).then(|| {
+        format!(
+            "{} was rendered through {}; the configuration's [lens] is {}: judged with the configuration's",
+            scene.name,
+            describe(rendered),
+            describe(configured)
+        )
+    })
 }
 
 /// The verdicts as JSON lines.
