@@ -482,6 +482,53 @@ fn rendered_accuracy_in_shards_merges_to_the_whole() {
     );
 }
 
+/// Rendered scenes through the fisheye (`sim/tests/data/rendered-fisheye`):
+/// judged without `[lens]` with a note naming the lens they were rendered
+/// through, with the matching `[lens]` without one; a description whose lens
+/// validation refuses is refused with the reason.
+#[test]
+fn rendered_accuracy_through_a_lens_notes_a_configuration_without_it() {
+    let sample = Path::new(env!("CARGO_MANIFEST_DIR")).join("../sim/tests/data/rendered-fisheye");
+    let dir = tempfile::tempdir().unwrap();
+    let without = perch(&["accuracy", "--rendered", sample.to_str().unwrap()]);
+    assert!(without.status.success(), "{}", text(&without.stderr));
+    let note = text(&without.stderr);
+    assert!(note.contains("was rendered through a fisheye lens"), "{note}");
+    assert!(note.contains(r#"`model = "none"`"#), "{note}");
+    assert_eq!(note.matches("note:").count(), 1, "{note}");
+    let (_, fisheye) = perch_sim::lensed::wide_lenses()
+        .into_iter()
+        .find(|(n, _)| *n == "fisheye")
+        .unwrap();
+    let cfg = dir.path().join("fisheye.toml");
+    std::fs::write(&cfg, fisheye.to_toml()).unwrap();
+    let with = perch(&[
+        "--config",
+        cfg.to_str().unwrap(),
+        "accuracy",
+        "--rendered",
+        sample.to_str().unwrap(),
+    ]);
+    assert!(with.status.success(), "{}", text(&with.stderr));
+    assert!(!text(&with.stderr).contains("note:"), "{}", text(&with.stderr));
+    // One scene whose lens has a fifth coefficient: refused by name.
+    let bad = dir.path().join("bad");
+    std::fs::create_dir(&bad).unwrap();
+    for ext in ["png", "prev.png", "json"] {
+        let name = format!("steel-016.{ext}");
+        std::fs::copy(sample.join(&name), bad.join(&name)).unwrap();
+    }
+    let json = bad.join("steel-016.json");
+    let mut d: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    d["lens"]["dist"].as_array_mut().unwrap().push(0.0.into());
+    std::fs::write(&json, d.to_string()).unwrap();
+    let out = perch(&["accuracy", "--rendered", bad.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out.stdout));
+    let err = text(&out.stderr);
+    assert!(err.contains("steel-016.json: not a rendered scene's description: its lens:"), "{err}");
+}
+
 /// `perch gen --flow` and `perch sim --simulator` list every value the
 /// library has, each with its help (trellis with the vendor flows), and
 /// refuse another by listing them.

@@ -133,14 +133,96 @@ end
     }
 }
 
+/// The widest |x| inside the inner circle at whole doubled row y, plus one
+/// (zero where no x is), read a clock after y: a table of y's low 10 bits
+/// as two's complement (no magnitude before it), zero beyond ±512. Kept in
+/// logic (`rom_style`): as block RAM its output would be the slow part.
+#[derive(LogicBlock, Default)]
+pub struct WidestTable {
+    pub clock: Signal<In, Clock>,
+    pub y: Signal<In, Bits<16>>,
+    pub data: Signal<Out, Bits<10>>,
+    _words: Vec<u64>,
+}
+
+impl WidestTable {
+    pub fn new(p: &Params) -> WidestTable {
+        let r2 = 2 * p.inner_radius() as i64;
+        let widest = |y: i64| {
+            let room = r2 * r2 - y * y;
+            let mut x = if room < 0 {
+                -1
+            } else {
+                (room as f64).sqrt() as i64 + 1
+            };
+            while x >= 0 && x * x > room {
+                x -= 1;
+            }
+            (x + 1) as u64
+        };
+        WidestTable {
+            _words: (0..1024i64)
+                .map(|i| widest(if i < 512 { i } else { 1024 - i }))
+                .collect(),
+            ..Default::default()
+        }
+    }
+}
+
+impl Logic for WidestTable {
+    fn update(&mut self) {
+        if self.clock.pos_edge() {
+            let y = self.y.val().to_u64();
+            let in_range = matches!(y >> 9, 0 | 0x7f);
+            let at = (y & 1023) as usize;
+            self.data.next = if in_range { self._words[at] } else { 0 }.to_bits();
+        }
+    }
+
+    fn connect(&mut self) {
+        self.data.connect();
+    }
+
+    fn hdl(&self) -> Verilog {
+        let init: String = self
+            ._words
+            .iter()
+            .enumerate()
+            .map(|(i, w)| format!("   mem[{i}] = 10'd{w};\n"))
+            .collect();
+        Verilog::Custom(format!(
+            "\
+(* rom_style = \"logic\" *) reg [9:0] mem[0:1023];
+wire in_range = (y[15:9] == 7'd0) | (y[15:9] == 7'h7f);
+wire [9:0] word = in_range ? mem[y[9:0]] : 10'd0;
+initial begin
+{init}end
+
+always @(posedge clock) begin
+   data <= word;
+end
+"
+        ))
+    }
+
+    fn timing(&self) -> Vec<TimingInfo> {
+        vec![TimingInfo {
+            name: "widest_table".into(),
+            clock: "clock".into(),
+            inputs: vec!["y".into()],
+            outputs: vec!["data".into()],
+        }]
+    }
+}
+
 /// Where a position is, from the accumulator's value T + 2^(T−1) + S²/2
 /// (offset binary, rounded half up): its FIHT2 start values (the low bits
 /// of T >> 2k), whether the pinhole view holds it, and whether it is inner.
 /// Inner is x² + y² ≤ R_i² on the whole doubled coordinates, asked of a
-/// table instead of squares: |x| ≤ the widest |x| inside at |y|
-/// (`widest`, plus one; zero where no x is). Two stages: the position,
-/// the view and the magnitudes are registered, the table is asked after,
-/// so an input held for two clocks is placed at the outputs.
+/// table instead of squares: |x| ≤ the widest |x| inside at y
+/// (`WidestTable`). Two stages: the position, the view, |x| and the
+/// table's answer are registered, then compared, so an input held for two
+/// clocks is placed at the outputs.
 #[derive(LogicBlock)]
 pub struct Placement {
     pub clock: Signal<In, Clock>,
@@ -151,7 +233,7 @@ pub struct Placement {
     pub in_view: Signal<Out, Bit>,
     pub inner: Signal<Out, Bit>,
 
-    widest: ROM<Bits<10>, 9>,
+    widest: WidestTable,
     pos_x: Signal<Local, Bits<T>>,
     pos_y: Signal<Local, Bits<T>>,
     whole_x: Signal<Local, Bits<T>>,
@@ -163,7 +245,6 @@ pub struct Placement {
     q0_r: DFF<Bits<FIHT2_BITS>>,
     view_r: DFF<Bit>,
     mag_x: DFF<Bits<16>>,
-    mag_y: DFF<Bits<16>>,
     two_step_log2: Constant<Bits<6>>,
     frac: Constant<Bits<5>>,
     view_lo_x: Constant<Bits<T>>,
@@ -181,20 +262,6 @@ impl Placement {
             (p.frame.width as i64) << frac,
             (p.frame.height as i64) << frac,
         );
-        let r2 = 2 * p.inner_radius() as i64;
-        // The widest |x| with x² + y² ≤ (2 R_i)² at each |y|, plus one.
-        let widest = (0..512i64).map(|y| {
-            let room = r2 * r2 - y * y;
-            let mut x = if room < 0 {
-                -1
-            } else {
-                (room as f64).sqrt() as i64 + 1
-            };
-            while x >= 0 && x * x > room {
-                x -= 1;
-            }
-            ((x + 1) as u64).to_bits::<10>()
-        });
         Placement {
             clock: Default::default(),
             t_x: Default::default(),
@@ -203,7 +270,7 @@ impl Placement {
             q0: Default::default(),
             in_view: Default::default(),
             inner: Default::default(),
-            widest: widest.into(),
+            widest: WidestTable::new(p),
             pos_x: Default::default(),
             pos_y: Default::default(),
             whole_x: Default::default(),
@@ -214,7 +281,6 @@ impl Placement {
             q0_r: Default::default(),
             view_r: Default::default(),
             mag_x: Default::default(),
-            mag_y: Default::default(),
             two_step_log2: Constant::new((2 * k as u64).to_bits()),
             frac: Constant::new((frac as u64).to_bits()),
             view_lo_x: Constant::new(((offset - w) as u64).to_bits()),
@@ -228,7 +294,8 @@ impl Placement {
 impl Logic for Placement {
     #[hdl_gen]
     fn update(&mut self) {
-        dff_setup!(self, clock, p0_r, q0_r, view_r, mag_x, mag_y);
+        dff_setup!(self, clock, p0_r, q0_r, view_r, mag_x);
+        self.widest.clock.next = self.clock.val();
         self.pos_x.next = self.t_x.val() >> self.two_step_log2.val();
         self.pos_y.next = self.t_y.val() >> self.two_step_log2.val();
         self.view_r.d.next = (self.pos_x.val() >= self.view_lo_x.val())
@@ -245,16 +312,11 @@ impl Logic for Placement {
         if self.low_x.val().get_bit(15) {
             self.mag_x.d.next = !self.low_x.val() + 1;
         }
-        self.mag_y.d.next = self.low_y.val();
-        if self.low_y.val().get_bit(15) {
-            self.mag_y.d.next = !self.low_y.val() + 1;
-        }
+        self.widest.y.next = self.low_y.val();
         self.p0.next = self.p0_r.q.val();
         self.q0.next = self.q0_r.q.val();
         self.in_view.next = self.view_r.q.val();
-        self.widest.address.next = bit_cast::<9, 16>(self.mag_y.q.val());
-        self.inner.next = (self.mag_y.q.val() < 512)
-            & (self.mag_x.q.val() < bit_cast::<16, 10>(self.widest.data.val()));
+        self.inner.next = self.mag_x.q.val() < bit_cast::<16, 10>(self.widest.data.val());
     }
 }
 

@@ -75,7 +75,7 @@ fn bars_as_bright_as_the_sky_are_told_from_dark_ones() {
     let scene = |n: &str| rendered::load(&p, &dir, n).unwrap();
     let c = |n: &str| {
         let s = scene(n);
-        rendered::contrast(&p, &s.frame, s.truth.unwrap())
+        rendered::contrast(&p, &s, s.truth.unwrap())
     };
     for dark in ["steel-016", "steel-017", "overcast-016", "wood-016"] {
         assert!(c(dark) < 0.5, "{dark}: {}", c(dark));
@@ -92,7 +92,7 @@ fn bars_as_bright_as_the_sky_are_told_from_dark_ones() {
     let s = scene("steel-016");
     let mut off = s.truth.unwrap();
     off.rho_px += 2.0 * off.diameter_px + 30.0;
-    let moved = rendered::contrast(&p, &s.frame, off);
+    let moved = rendered::contrast(&p, &s, off);
     assert!(moved > 0.8, "{moved}");
 
     let v = verdicts(&p);
@@ -116,3 +116,61 @@ const BRIGHT_BARS: (usize, usize) = (0, 5);
 const MEASURED: usize = 22;
 /// False bars on the sample's 10 negatives, as measured.
 const FALSE_BARS: usize = 0;
+
+/// Rendered scenes through the two wide lenses (`sim/tests/data/rendered-barrel/`,
+/// `rendered-fisheye/`: seed 16 of every kind, rendered by
+/// `scripts/render_scenes.py --lens`), judged the chip's way with the lens
+/// they were rendered through as `[lens]` (that lens is perch's measured one,
+/// `wide_lenses`) and without it (the twin). The truth is the pinhole view's:
+/// with the lens at least as many are right as measured, without it no more,
+/// and the bars both find are placed closer to the truth with it (the mean
+/// |ρ error| at most half the one without).
+#[test]
+fn rendered_scenes_through_a_wide_lens_are_judged_with_the_lens_and_worse_without() {
+    use perch_sim::lensed::wide_lenses;
+    for (name, lensed) in wide_lenses() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("tests/data/rendered-{name}"));
+        let names = rendered::names(&dir).unwrap();
+        let none = Params::default();
+        let scenes: Vec<_> = names
+            .iter()
+            .map(|n| rendered::load(&none, &dir, n).unwrap())
+            .collect();
+        assert_eq!(scenes.len(), 16, "{name}");
+        // Every scene was rendered through perch's measured lens.
+        for s in &scenes {
+            let lens = s.lens.as_ref().unwrap_or_else(|| panic!("{}: no lens", s.name));
+            assert_eq!(*lens, lensed.lens, "{}", s.name);
+        }
+        let judged = |p: &Params| -> Vec<Verdict> { scenes.iter().map(|s| judge(p, s)).collect() };
+        let (with, without) = (judged(&lensed), judged(&none));
+        println!("{name}, with [lens]\n{}", table(&tally(&with)));
+        println!("{name}, without\n{}", table(&tally(&without)));
+        let correct = |v: &[Verdict]| v.iter().filter(|v| v.correct).count();
+        let (c, cw) = (correct(&with), correct(&without));
+        let &(_, at_least, fewer) = LENS_MEASURED.iter().find(|(n, _, _)| *n == name).unwrap();
+        assert!(c >= at_least, "{name} with [lens]: {c} of 16");
+        assert!(cw + fewer <= c, "{name} without [lens]: {cw} of 16 vs {c}");
+        // How far from the truth's ρ, on the bars both found right.
+        let rho_error = |v: &Verdict, s: &rendered::RenderedScene| {
+            let (t, (theta, rho)) = (s.truth.unwrap(), v.found.unwrap());
+            let flipped = (theta - t.theta_deg).abs() > 90.0;
+            ((if flipped { -rho } else { rho }) - t.rho_px).abs()
+        };
+        let both: Vec<(f64, f64)> = scenes
+            .iter()
+            .zip(with.iter().zip(&without))
+            .filter(|(s, (a, b))| s.truth.is_some() && a.correct && b.correct)
+            .map(|(s, (a, b))| (rho_error(a, s), rho_error(b, s)))
+            .collect();
+        let mean = |f: fn(&(f64, f64)) -> f64| both.iter().map(f).sum::<f64>() / both.len() as f64;
+        let (e, ew) = (mean(|p| p.0), mean(|p| p.1));
+        println!("{name}: {} bars both found, mean |ρ error| {e:.2} px with, {ew:.2} px without", both.len());
+        assert!(both.len() >= 3, "{name}: {} bars both found", both.len());
+        assert!(2.0 * e <= ew, "{name}: mean |ρ error| {e:.2} px with, {ew:.2} px without");
+    }
+}
+
+/// Through each wide lens: (lens, correct with `[lens]` at least, fewer
+/// without at least), as measured when the scenes were committed.
+const LENS_MEASURED: [(&str, usize, usize); 2] = [("barrel", 9, 0), ("fisheye", 9, 1)];
