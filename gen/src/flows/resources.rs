@@ -56,9 +56,9 @@ pub fn estimate_for(p: &Params, cap: &Capacity) -> Resources {
 /// PID chip in static mode, 19,431 LUTs at the default, against 16,140,
 /// 8,935 and 17,640 before. `gen/tests/report.rs` holds the estimate to
 /// within 5 % of yosys at the default configuration. The lens unit (issue
-/// 39) adds 1,005 LUTs, 684 flip-flops and its table of steps in RAMB8BWERs
-/// of 9 Kb (the barrel lens of `perch_sim::lensed` on a 16 px grid: 22,164
-/// LUTs and 19,292 flip-flops against 21,159 and 18,608, nine RAMB8BWER for
+/// 39) adds 1,461 LUTs, 1,106 flip-flops and its table of steps in RAMB8BWERs
+/// of 9 Kb (the barrel lens of `perch_sim::lensed` on a 16 px grid: 22,620
+/// LUTs and 19,714 flip-flops against 21,159 and 18,608, nine RAMB8BWER for
 /// 1,230 words of 64 bits).
 pub fn estimate(p: &Params) -> Resources {
     let h = p.half_angles() as u64;
@@ -72,8 +72,8 @@ pub fn estimate(p: &Params) -> Resources {
             + 855
             + (120 + 21) * h
             + if otsu { 1_500 + 795 } else { 0 }
-            + 1_005 * lens as u64,
-        ffs: 2_079 + 291 + (65 + 59) * h + if otsu { 1_694 + 920 } else { 0 } + 684 * lens as u64,
+            + 1_461 * lens as u64,
+        ffs: 2_079 + 291 + (65 + 59) * h + if otsu { 1_694 + 920 } else { 0 } + 1_106 * lens as u64,
         ramb16: h,
         ramb8: otsu as u64
             + if lens {
@@ -324,7 +324,7 @@ mod tests {
         // The lens unit: no multiplier, and its table of 1,230 steps.
         let lensed = estimate(&perch_sim::lensed::wide_lenses()[0].1);
         assert_eq!((lensed.dsp, lensed.ramb8 - e.ramb8), (0, 9));
-        assert_eq!((lensed.luts - e.luts, lensed.ffs - e.ffs), (1_005, 684));
+        assert_eq!((lensed.luts - e.luts, lensed.ffs - e.ffs), (1_461, 1_106));
         let big = Resources {
             luts: 25_000,
             ramb8: 240,
