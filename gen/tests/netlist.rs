@@ -76,12 +76,19 @@ fn the_ramb8bwer_model_equals_the_rtl_memory() {
 /// pair alone, from the fast camera, for the suite's time.)
 #[test]
 fn the_netlist_of_the_small_otsu_chip_equals_the_model() {
-    use common::{rendered_scaled, sim_matches};
+    use common::rendered_scaled;
     let dir = tempfile::tempdir().unwrap();
     let p = perch_sim::configs::chip_otsu_64x48();
     let cfg = dir.path().join("otsu.toml");
     std::fs::write(&cfg, p.to_toml()).unwrap();
     let images = rendered_scaled(&p, dir.path(), "steel-016");
+    netlist_matches_in_every_field(&cfg, &images);
+}
+
+/// `perch sim --netlist` from the fast camera with configuration `cfg` on
+/// `images` in Verilator: every frame equals the model, and every record
+/// field is found by name in the netlist and compared.
+fn netlist_matches_in_every_field(cfg: &std::path::Path, images: &[std::path::PathBuf]) {
     let mut args = vec![
         "sim",
         "--board",
@@ -93,15 +100,13 @@ fn the_netlist_of_the_small_otsu_chip_equals_the_model() {
         cfg.to_str().unwrap(),
     ];
     args.extend(images.iter().map(|i| i.to_str().unwrap()));
-    let all = sim_matches(&args, "verilator", 2);
-    // Every record field found by name in the netlist and compared.
+    let all = common::sim_matches(&args, "verilator", images.len());
     let fields = all
         .lines()
         .filter_map(|l| l.strip_prefix("perch sim: "))
         .find(|l| l.starts_with("the netlist's record fields: "))
         .unwrap_or_else(|| panic!("perch sim --netlist names its record fields:\n{all}"));
-    let expected = netlist_fields_line(RECORD_FIELDS, &[]);
-    assert_eq!(fields, expected, "{all}");
+    assert_eq!(fields, netlist_fields_line(RECORD_FIELDS, &[]), "{all}");
 }
 
 /// The lens unit at gate level: the small chip through the fisheye (8 px
@@ -119,24 +124,7 @@ fn the_netlist_of_the_small_chip_through_a_wide_lens_equals_the_model() {
     std::fs::write(&cfg, p.to_toml()).unwrap();
     let image = dir.path().join("fisheye.png");
     common::save(&synthesize_through_lens(&p, SceneKind::Clean, 1).frame, &image);
-    let args = [
-        "sim",
-        "--board",
-        "none",
-        "--netlist",
-        "--camera",
-        "fast",
-        "--config",
-        cfg.to_str().unwrap(),
-        image.to_str().unwrap(),
-    ];
-    let all = common::sim_matches(&args, "verilator", 1);
-    let fields = all
-        .lines()
-        .filter_map(|l| l.strip_prefix("perch sim: "))
-        .find(|l| l.starts_with("the netlist's record fields: "))
-        .unwrap_or_else(|| panic!("perch sim --netlist names its record fields:\n{all}"));
-    assert_eq!(fields, netlist_fields_line(RECORD_FIELDS, &[]), "{all}");
+    netlist_matches_in_every_field(&cfg, &[image]);
 }
 
 /// The record fields a full testbench compares (every one, for RTL).
