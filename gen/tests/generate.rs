@@ -187,12 +187,15 @@ fn verilator_lint_wall_is_silent_on_the_emitted_verilog() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    // The default board's chip with a lens unit (the barrel lens).
+    // The Nexys A7's chip with a lens unit (the barrel lens: over the
+    // Atlys's LUT margin, so `perch gen` refuses it there).
     let lensed = dir.path().join("lensed");
     let cfg = dir.path().join("barrel.toml");
     std::fs::write(&cfg, perch_sim::lensed::wide_lenses()[0].1.to_toml()).unwrap();
     let out = perch(&[
         "gen",
+        "--board",
+        "nexys-a7",
         "--config",
         cfg.to_str().unwrap(),
         "--out",
