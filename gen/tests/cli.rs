@@ -493,7 +493,10 @@ fn rendered_accuracy_through_a_lens_notes_a_configuration_without_it() {
     let without = perch(&["accuracy", "--rendered", sample.to_str().unwrap()]);
     assert!(without.status.success(), "{}", text(&without.stderr));
     let note = text(&without.stderr);
-    assert!(note.contains("was rendered through a fisheye lens"), "{note}");
+    assert!(
+        note.contains("was rendered through a fisheye lens"),
+        "{note}"
+    );
     assert!(note.contains(r#"`model = "none"`"#), "{note}");
     assert_eq!(note.matches("note:").count(), 1, "{note}");
     let (_, fisheye) = perch_sim::lensed::wide_lenses()
@@ -510,7 +513,11 @@ fn rendered_accuracy_through_a_lens_notes_a_configuration_without_it() {
         sample.to_str().unwrap(),
     ]);
     assert!(with.status.success(), "{}", text(&with.stderr));
-    assert!(!text(&with.stderr).contains("note:"), "{}", text(&with.stderr));
+    assert!(
+        !text(&with.stderr).contains("note:"),
+        "{}",
+        text(&with.stderr)
+    );
     // One scene whose lens has a fifth coefficient: refused by name.
     let bad = dir.path().join("bad");
     std::fs::create_dir(&bad).unwrap();
@@ -526,7 +533,10 @@ fn rendered_accuracy_through_a_lens_notes_a_configuration_without_it() {
     let out = perch(&["accuracy", "--rendered", bad.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2), "{}", text(&out.stdout));
     let err = text(&out.stderr);
-    assert!(err.contains("steel-016.json: not a rendered scene's description: its lens:"), "{err}");
+    assert!(
+        err.contains("steel-016.json: not a rendered scene's description: its lens:"),
+        "{err}"
+    );
 }
 
 /// `perch gen --flow` and `perch sim --simulator` list every value the

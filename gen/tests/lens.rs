@@ -144,7 +144,10 @@ fn the_undistortion_equals_opencvs_over_the_frame_and_a_lens_one_per_cent_off_do
         // The renderer's lens (its own code) is OpenCV's too.
         let rendered = worst(&renderer(&p.lens, &points), &theirs);
         println!("{name}: the renderer's lens, worst {rendered:.2e} px from OpenCV");
-        assert!(rendered < 0.05, "{name}: the renderer's lens is {rendered} px off");
+        assert!(
+            rendered < 0.05,
+            "{name}: the renderer's lens is {rendered} px off"
+        );
         // The twin: k1 one per cent off moves the frame's edges by more.
         let mut off = p.clone();
         off.lens.dist[0] *= 1.01;

@@ -123,7 +123,10 @@ fn the_netlist_of_the_small_chip_through_a_wide_lens_equals_the_model() {
     let cfg = dir.path().join("fisheye.toml");
     std::fs::write(&cfg, p.to_toml()).unwrap();
     let image = dir.path().join("fisheye.png");
-    common::save(&synthesize_through_lens(&p, SceneKind::Clean, 1).frame, &image);
+    common::save(
+        &synthesize_through_lens(&p, SceneKind::Clean, 1).frame,
+        &image,
+    );
     netlist_matches_in_every_field(&cfg, &[image]);
 }
 

@@ -521,10 +521,39 @@ impl Logic for Undistorter {
     #[hdl_gen]
     fn update(&mut self) {
         dff_setup!(
-            self, clock, along_x, along_y, dl_x, dl_y, ahead_x, ahead_y, col_a, row_b, step_base,
-            f_col, f_stage, f_busy, f_top, f_now, f_step, slot, slot_full, next0, next1, cell_dl_x,
-            cell_dl_y, sol_dl_x, sol_dl_y, line_x, line_y, line_next_x, line_next_y, out_p0,
-            out_q0, out_view, out_inner
+            self,
+            clock,
+            along_x,
+            along_y,
+            dl_x,
+            dl_y,
+            ahead_x,
+            ahead_y,
+            col_a,
+            row_b,
+            step_base,
+            f_col,
+            f_stage,
+            f_busy,
+            f_top,
+            f_now,
+            f_step,
+            slot,
+            slot_full,
+            next0,
+            next1,
+            cell_dl_x,
+            cell_dl_y,
+            sol_dl_x,
+            sol_dl_y,
+            line_x,
+            line_y,
+            line_next_x,
+            line_next_y,
+            out_p0,
+            out_q0,
+            out_view,
+            out_inner
         );
         self.along.clock.next = self.clock.val();
         self.line_start.clock.next = self.clock.val();

@@ -159,11 +159,10 @@ pub fn load(params: &Params, dir: &Path, name: &str) -> Result<RenderedScene, Re
         // A lens the chip's configuration would refuse is no scene's.
         let mut p = params.clone();
         p.lens = lens.clone();
-        p.validate()
-            .map_err(|e| RenderedError::Description {
-                file: file("json").display().to_string(),
-                message: format!("its lens: {e}"),
-            })?;
+        p.validate().map_err(|e| RenderedError::Description {
+            file: file("json").display().to_string(),
+            message: format!("its lens: {e}"),
+        })?;
     }
     let frame = Frame::load(&file("png"), params).map_err(RenderedError::Frame)?;
     let prev = Frame::load(&file("prev.png"), params).map_err(RenderedError::Frame)?;
@@ -244,7 +243,10 @@ pub fn contrast(params: &Params, scene: &RenderedScene, b: Bar) -> f64 {
         };
         let (uu, vv) = u.px(col as f64, row as f64)?;
         let (x, y) = (uu + 0.5 - w / 2.0, vv + 0.5 - h / 2.0);
-        let (cos, sin) = (b.theta_deg.to_radians().cos(), b.theta_deg.to_radians().sin());
+        let (cos, sin) = (
+            b.theta_deg.to_radians().cos(),
+            b.theta_deg.to_radians().sin(),
+        );
         (x * x + y * y <= r_i * r_i)
             .then(|| (x * cos + y * sin - b.rho_px).abs() - b.diameter_px / 2.0)
     };

@@ -139,7 +139,10 @@ fn rendered_scenes_through_a_wide_lens_are_judged_with_the_lens_and_worse_withou
         assert_eq!(scenes.len(), 16, "{name}");
         // Every scene was rendered through perch's measured lens.
         for s in &scenes {
-            let lens = s.lens.as_ref().unwrap_or_else(|| panic!("{}: no lens", s.name));
+            let lens = s
+                .lens
+                .as_ref()
+                .unwrap_or_else(|| panic!("{}: no lens", s.name));
             assert_eq!(*lens, lensed.lens, "{}", s.name);
         }
         let judged = |p: &Params| -> Vec<Verdict> { scenes.iter().map(|s| judge(p, s)).collect() };
@@ -165,9 +168,15 @@ fn rendered_scenes_through_a_wide_lens_are_judged_with_the_lens_and_worse_withou
             .collect();
         let mean = |f: fn(&(f64, f64)) -> f64| both.iter().map(f).sum::<f64>() / both.len() as f64;
         let (e, ew) = (mean(|p| p.0), mean(|p| p.1));
-        println!("{name}: {} bars both found, mean |ρ error| {e:.2} px with, {ew:.2} px without", both.len());
+        println!(
+            "{name}: {} bars both found, mean |ρ error| {e:.2} px with, {ew:.2} px without",
+            both.len()
+        );
         assert!(both.len() >= 3, "{name}: {} bars both found", both.len());
-        assert!(2.0 * e <= ew, "{name}: mean |ρ error| {e:.2} px with, {ew:.2} px without");
+        assert!(
+            2.0 * e <= ew,
+            "{name}: mean |ρ error| {e:.2} px with, {ew:.2} px without"
+        );
     }
 }
 

@@ -58,13 +58,28 @@ fn lens_note(params: &Params, scene: &rendered::RenderedScene) -> Option<String>
     let configured = &params.lens;
     let same = rendered.model == configured.model
         && (rendered.is_none()
-            || (rendered.fx, rendered.fy, rendered.cx, rendered.cy, &rendered.dist)
-                == (configured.fx, configured.fy, configured.cx, configured.cy, &configured.dist));
+            || (
+                rendered.fx,
+                rendered.fy,
+                rendered.cx,
+                rendered.cy,
+                &rendered.dist,
+            ) == (
+                configured.fx,
+                configured.fy,
+                configured.cx,
+                configured.cy,
+                &configured.dist,
+            ));
     let describe = |l: &LensParams| match l.model {
         LensModel::None => "an undistorted pinhole view (`model = \"none\"`)".to_string(),
         m => format!(
             "a {} lens (fx {}, fy {}, cx {}, cy {}, dist {:?})",
-            if m == LensModel::Pinhole { "pinhole" } else { "fisheye" },
+            if m == LensModel::Pinhole {
+                "pinhole"
+            } else {
+                "fisheye"
+            },
             l.fx,
             l.fy,
             l.cx,
