@@ -209,15 +209,18 @@ pub const DARK_BAR_CONTRAST: f64 = 0.8;
 /// How far pixel (col, row) of `frame` lies beyond bar `b`'s nearer edge,
 /// in pixels (negative inside the bar), in perch's ρ/θ convention.
 pub fn beyond_edge(frame: &Frame, b: Bar) -> impl Fn(usize, usize) -> f64 {
+    let (w, h) = (frame.width as f64, frame.height as f64);
+    let at = beyond_edge_at(b);
+    move |col, row| at(col as f64 + 0.5 - w / 2.0, row as f64 + 0.5 - h / 2.0)
+}
+
+/// How far the point (x, y) of the view lies beyond bar `b`'s nearer edge.
+fn beyond_edge_at(b: Bar) -> impl Fn(f64, f64) -> f64 {
     let (cos, sin) = (
         b.theta_deg.to_radians().cos(),
         b.theta_deg.to_radians().sin(),
     );
-    let (w, h) = (frame.width as f64, frame.height as f64);
-    move |col, row| {
-        let (x, y) = (col as f64 + 0.5 - w / 2.0, row as f64 + 0.5 - h / 2.0);
-        (x * cos + y * sin - b.rho_px).abs() - b.diameter_px / 2.0
-    }
+    move |x, y| (x * cos + y * sin - b.rho_px).abs() - b.diameter_px / 2.0
 }
 
 /// How dark bar `b` is against the sky beside it in the scene's frame: the
@@ -229,6 +232,7 @@ pub fn beyond_edge(frame: &Frame, b: Bar) -> impl Fn(usize, usize) -> f64 {
 pub fn contrast(params: &Params, scene: &RenderedScene, b: Bar) -> f64 {
     let frame = &scene.frame;
     let beyond = beyond_edge(frame, b);
+    let at = beyond_edge_at(b);
     let undistortion = scene
         .lens
         .as_ref()
@@ -243,12 +247,7 @@ pub fn contrast(params: &Params, scene: &RenderedScene, b: Bar) -> f64 {
         };
         let (uu, vv) = u.px(col as f64, row as f64)?;
         let (x, y) = (uu + 0.5 - w / 2.0, vv + 0.5 - h / 2.0);
-        let (cos, sin) = (
-            b.theta_deg.to_radians().cos(),
-            b.theta_deg.to_radians().sin(),
-        );
-        (x * x + y * y <= r_i * r_i)
-            .then(|| (x * cos + y * sin - b.rho_px).abs() - b.diameter_px / 2.0)
+        (x * x + y * y <= r_i * r_i).then(|| at(x, y))
     };
     let (mut core, mut beside) = (vec![], vec![]);
     for row in 0..frame.height {
