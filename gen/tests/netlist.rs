@@ -67,21 +67,25 @@ fn the_ramb8bwer_model_equals_the_rtl_memory() {
 /// The synthesized default design (yosys `synth_xilinx -family xc6s`: LUTs,
 /// carry chains, flip-flops, DSP48A1, RAMB16BWER and Otsu's RAMB8BWER)
 /// through its pins in Verilator on two frames of the small chip in Otsu
-/// mode: a rendered scene averaged down to its size (`common::rendered_scaled`),
-/// the frame before on the static threshold and the judged one on the frame
-/// before's Otsu split: every record field (none lost by name in
-/// synthesis), every video pixel, the LEDs and every PWM pulse equal the
-/// model. (Painted frames through the small Otsu chip are judged at RTL
-/// level, `cosim.rs`, in both camera timings; at gate level the rendered
-/// pair alone, from the fast camera, for the suite's time.)
+/// mode through the fisheye (8 px grid): a scene rendered through that
+/// lens averaged down to its size (`common::rendered_scaled`), the frame
+/// before on the static threshold and the judged one on the frame before's
+/// Otsu split: every record field (none lost by name in synthesis), every
+/// video pixel (the overlay through the lens), the LEDs and every PWM
+/// pulse equal the model. One synthesis for Otsu's unit and both lens
+/// units, for the suite's time. (Painted frames through the small Otsu
+/// chip are judged at RTL level, `cosim.rs`, in both camera timings, and
+/// both lenses in rust-hdl, Verilator and Icarus, `lens.rs`; at gate level
+/// the rendered pair alone, from the fast camera.)
 #[test]
-fn the_netlist_of_the_small_otsu_chip_equals_the_model() {
+fn the_netlist_of_the_small_otsu_chip_through_a_wide_lens_equals_the_model() {
     use common::rendered_scaled;
+    use perch_sim::lensed::with_wide_lens;
     let dir = tempfile::tempdir().unwrap();
-    let p = perch_sim::configs::chip_otsu_64x48();
-    let cfg = dir.path().join("otsu.toml");
+    let p = with_wide_lens(&perch_sim::configs::chip_otsu_64x48(), "fisheye", 8);
+    let cfg = dir.path().join("otsu-fisheye.toml");
     std::fs::write(&cfg, p.to_toml()).unwrap();
-    let images = rendered_scaled(&p, dir.path(), "steel-016");
+    let images = rendered_scaled(&p, dir.path(), "rendered-fisheye", "steel-016");
     netlist_matches_in_every_field(&cfg, &images);
 }
 
@@ -107,27 +111,6 @@ fn netlist_matches_in_every_field(cfg: &std::path::Path, images: &[std::path::Pa
         .find(|l| l.starts_with("the netlist's record fields: "))
         .unwrap_or_else(|| panic!("perch sim --netlist names its record fields:\n{all}"));
     assert_eq!(fields, netlist_fields_line(RECORD_FIELDS, &[]), "{all}");
-}
-
-/// The lens unit at gate level: the small chip through the fisheye (8 px
-/// grid) synthesized the same way, one painted frame through its pins in
-/// Verilator: every record field (none lost by name) equals the model.
-/// (At RTL both lenses are compared at full size and reduced in rust-hdl,
-/// and the fisheye in Verilator and Icarus: `lens.rs`.)
-#[test]
-fn the_netlist_of_the_small_chip_through_a_wide_lens_equals_the_model() {
-    use perch_sim::lensed::{synthesize_through_lens, with_wide_lens};
-    use perch_sim::scene::SceneKind;
-    let dir = tempfile::tempdir().unwrap();
-    let p = with_wide_lens(&perch_sim::configs::chip_64x48(), "fisheye", 8);
-    let cfg = dir.path().join("fisheye.toml");
-    std::fs::write(&cfg, p.to_toml()).unwrap();
-    let image = dir.path().join("fisheye.png");
-    common::save(
-        &synthesize_through_lens(&p, SceneKind::Clean, 1).frame,
-        &image,
-    );
-    netlist_matches_in_every_field(&cfg, &[image]);
 }
 
 /// The record fields a full testbench compares (every one, for RTL).

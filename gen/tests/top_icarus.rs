@@ -19,7 +19,7 @@ fn icarus_runs_a_rendered_scene_through_the_small_chip_equal_to_the_model() {
     let cfg = dir.path().join("small.toml");
     std::fs::write(&cfg, p.to_toml()).unwrap();
     // The judged frame alone (the first is the frame before, for Otsu's).
-    let images = rendered_scaled(&p, dir.path(), "steel-016").split_off(1);
+    let images = rendered_scaled(&p, dir.path(), "rendered", "steel-016").split_off(1);
     let mut a = vec![
         "sim",
         "--board",

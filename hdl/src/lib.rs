@@ -12,6 +12,7 @@ pub mod frame_store;
 pub mod front_half;
 pub mod hough_bank;
 pub mod layout;
+pub mod lens_marks;
 pub mod otsu;
 pub mod overlay;
 pub mod painter;

@@ -4,7 +4,8 @@
 //! whose lines start with a chroma word): grey image, object pixels red, the detected line green,
 //! the valid circle black, the inner circle yellow (that order of priority).
 //!
-//! The rings and the line are the painter's (`painter`). The detection result (from the
+//! The rings and the line are the painter's (`painter`), through the lens
+//! when there is one. The detection result (from the
 //! system clock domain, through a handshake synchronizer in the top) is taken
 //! at each frame's first pixel, so a frame is drawn with one result
 //! throughout: the one the chip finished in the vertical blanking before;
@@ -91,7 +92,7 @@ impl VideoOverlay {
             drawn_s2: Default::default(),
             drawn_d_first: Default::default(),
             line: LineCoefficients::new(p),
-            painter: Painter::new(p),
+            painter: Painter::through_lens(p),
             vsync_d: Default::default(),
             href_d1: Default::default(),
             href_d2: Default::default(),

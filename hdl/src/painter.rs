@@ -12,9 +12,16 @@
 //! so a frame is painted with one result throughout, and the painter keeps
 //! what it took (`frame_*`), which the DVI output's painter is handed: one set
 //! of ROMs for both.
+//!
+//! The camera's painter draws through a lens (`[lens]`) where the pinhole
+//! view has the line and the rings (`lens_marks`, built only with a lens:
+//! without one the Verilog is the same as before it existed). The DVI
+//! output's paints a pixel every clock, faster than a lens unit places
+//! them, and keeps the pinhole view's geometry.
 
 use crate::layout::twos;
 use crate::layout::{COORD_BITS, IDX_FRAC, LINE_FRAC, LINE_HALF_WIDTH};
+use crate::lens_marks::LensMarks;
 use crate::params::Params;
 use rust_hdl::prelude::*;
 
@@ -45,6 +52,9 @@ pub struct Painter {
     pub frame_s2: Signal<Out, Bits<32>>,
     pub frame_d_first: Signal<Out, Bits<32>>,
 
+    /// The marks through the lens: one for the camera's painter with a
+    /// lens, none otherwise.
+    pub lens: Vec<LensMarks>,
     line_on: DFF<Bit>,
     d0: DFF<Bits<32>>,
     c2: DFF<Bits<32>>,
@@ -78,6 +88,18 @@ fn ring(r: u32) -> (u64, u64) {
 }
 
 impl Painter {
+    /// The camera's painter: through the lens when there is one.
+    pub fn through_lens(p: &Params) -> Painter {
+        Painter {
+            lens: (!p.lens.is_none())
+                .then(|| LensMarks::new(p))
+                .into_iter()
+                .collect(),
+            ..Painter::new(p)
+        }
+    }
+
+    /// A painter of the pinhole view's geometry on the frame as it is.
     pub fn new(p: &Params) -> Painter {
         let (w, h) = (p.frame.width as i64, p.frame.height as i64);
         let (v_lo, v_hi) = ring(p.region.valid_radius);
@@ -99,6 +121,7 @@ impl Painter {
             frame_c2: Default::default(),
             frame_s2: Default::default(),
             frame_d_first: Default::default(),
+            lens: Vec::new(),
             line_on: Default::default(),
             d0: Default::default(),
             c2: Default::default(),
@@ -167,6 +190,19 @@ impl Logic for Painter {
         self.frame_c2.next = self.c2.q.val();
         self.frame_s2.next = self.s2.q.val();
         self.frame_d_first.next = self.d0.q.val();
+        for i in 0..self.lens.len() {
+            self.lens[i].clock.next = self.clock.val();
+            self.lens[i].step.next = self.step.val();
+            self.lens[i].line_start.next = self.line_start.val();
+            self.lens[i].frame_start.next = self.frame_start.val();
+            self.lens[i].found.next = self.line_on.q.val();
+            self.lens[i].c2.next = self.c2.q.val();
+            self.lens[i].s2.next = self.s2.q.val();
+            self.lens[i].d_first.next = self.d0.q.val();
+            self.on_line.next = self.lens[i].on_line.val();
+            self.on_valid.next = self.lens[i].on_valid.val();
+            self.on_inner.next = self.lens[i].on_inner.val();
+        }
     }
 }
 

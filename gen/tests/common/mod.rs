@@ -141,12 +141,15 @@ pub fn export_small_testbench_with(
     (p, tb, text(&out))
 }
 
-/// A rendered scene of the committed sample (`sim/tests/data/rendered`) as
-/// the small chip's camera would see it: the frame before and the judged
+/// A rendered scene of a committed sample (`sim/tests/data/SAMPLE`:
+/// `rendered`, the pinhole camera's, or `rendered-barrel`, `rendered-fisheye`)
+/// as the small chip's camera would see it: the frame before and the judged
 /// frame, each averaged over blocks down to `small`'s frame size
 /// (`Frame::block_average`) and saved in `dir`, in that order.
-pub fn rendered_scaled(small: &Params, dir: &Path, name: &str) -> Vec<PathBuf> {
-    let sample = Path::new(env!("CARGO_MANIFEST_DIR")).join("../sim/tests/data/rendered");
+pub fn rendered_scaled(small: &Params, dir: &Path, sample: &str, name: &str) -> Vec<PathBuf> {
+    let sample = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../sim/tests/data")
+        .join(sample);
     let (w, h) = (small.frame.width as usize, small.frame.height as usize);
     ["prev.png", "png"]
         .iter()

@@ -2,9 +2,10 @@
 //! Hough spaces. (The hardware draws the same overlay on its video output.)
 
 use crate::frame::Frame;
-use crate::model::binarize::{doubled_xy, is_object};
+use crate::model::binarize::{doubled_xy, is_inner_at, is_object};
 use crate::model::extract::Extraction;
 use crate::model::hough::HoughSpace;
+use crate::model::lens::Positions;
 use crate::model::FrameResult;
 use image::{Rgb, RgbImage};
 use perch_hdl::{Params, IDX_FRAC, LINE_FRAC, LINE_HALF_WIDTH};
@@ -22,6 +23,8 @@ const WHITE: Rgb<u8> = Rgb([255, 255, 255]);
 /// Rings are (2R − 1)² ≤ (2x)² + (2y)² ≤ (2R + 1)²; the line is
 /// |x2·C + y2·S − ρ_q·2^(LINE_FRAC+1−IDX_FRAC)| < LINE_HALF_WIDTH at the rounded
 /// angle index (`Params::overlay_line`; index K is index 0 with ρ negated).
+/// Through a lens (`[lens]`) they are drawn where the pinhole view has
+/// them instead (`through_lens`).
 pub fn video_pixels(
     params: &Params,
     frame: &Frame,
@@ -48,6 +51,7 @@ pub fn video_pixels(
         let (c, s, _) = params.overlay_line(n);
         (c, s, rho << (LINE_FRAC + 1 - IDX_FRAC))
     });
+    let lensed = (!params.lens.is_none()).then(|| through_lens(params, line));
     let mut out = Vec::with_capacity(frame.y.len());
     for row in 0..frame.height {
         for col in 0..frame.width {
@@ -55,13 +59,19 @@ pub fn video_pixels(
             let (x2, y2) = (x2 as i64, y2 as i64);
             let r2 = x2 * x2 + y2 * y2;
             let y10 = frame.at(col, row);
-            let on_line =
-                line.is_some_and(|(c, s, rho)| (x2 * c + y2 * s - rho).abs() < LINE_HALF_WIDTH);
+            let [on_line, on_valid, on_inner] = match &lensed {
+                Some(marks) => marks[row * frame.width + col],
+                None => [
+                    line.is_some_and(|(c, s, rho)| (x2 * c + y2 * s - rho).abs() < LINE_HALF_WIDTH),
+                    (valid.0..=valid.1).contains(&r2),
+                    (inner.0..=inner.1).contains(&r2),
+                ],
+            };
             out.push(if on_line {
                 [0, full, 0]
-            } else if (valid.0..=valid.1).contains(&r2) {
+            } else if on_valid {
                 [0, 0, 0]
-            } else if (inner.0..=inner.1).contains(&r2) {
+            } else if on_inner {
                 [full, full, 0]
             } else if is_object(y_threshold, y10) {
                 [full, 0, 0]
@@ -74,11 +84,69 @@ pub fn video_pixels(
     out
 }
 
+/// Where a pixel lies in the pinhole view through a lens: on which side of
+/// the line (x2·C + y2·S < ρ), inside the valid circle (x² + y² ≤ R_v²),
+/// inside the inner circle (as it votes), on its whole doubled coordinates;
+/// `None` where that view does not hold the pixel.
+#[derive(Clone, Copy)]
+struct Place {
+    below: bool,
+    valid: bool,
+    inner: bool,
+}
+
+/// The line and the rings through a lens, [on_line, on_valid, on_inner] for
+/// every pixel: each pixel is placed where it votes (`Positions`) and marked
+/// where its place differs from its left or upper neighbour's (the line:
+/// the side, both in view; a ring: inside or not). So they are one pixel
+/// wide in the distorted picture, without gaps where the lens squeezes the
+/// view, and bend with the bar.
+fn through_lens(params: &Params, line: Option<(i64, i64, i64)>) -> Vec<[bool; 3]> {
+    let (w, h) = (params.frame.width as usize, params.frame.height as usize);
+    let frac = params.hough.frac_bits;
+    let rv = params.region.valid_radius as i64;
+    let positions = Positions::of(params);
+    let places: Vec<Option<Place>> = (0..w * h)
+        .map(|i| {
+            positions.get(i).map(|(p, q)| {
+                let (x2, y2) = ((p >> frac) as i64, (q >> frac) as i64);
+                Place {
+                    below: line.is_some_and(|(c, s, rho)| x2 * c + y2 * s - rho < 0),
+                    valid: x2 * x2 + y2 * y2 <= 4 * rv * rv,
+                    inner: is_inner_at(params, (p, q)),
+                }
+            })
+        })
+        .collect();
+    let ring = |a: Option<Place>, b: Option<Place>, pick: fn(Place) -> bool| {
+        a.is_some_and(pick) != b.is_some_and(pick)
+    };
+    let mut marks = Vec::with_capacity(w * h);
+    for row in 0..h {
+        for col in 0..w {
+            let here = places[row * w + col];
+            let neighbours = [
+                (col > 0).then(|| places[row * w + col - 1]),
+                (row > 0).then(|| places[(row - 1) * w + col]),
+            ];
+            let mut mark = [false; 3];
+            for there in neighbours.into_iter().flatten() {
+                mark[0] |= line.is_some()
+                    && matches!((here, there), (Some(a), Some(b)) if a.below != b.below);
+                mark[1] |= ring(here, there, |p| p.valid);
+                mark[2] |= ring(here, there, |p| p.inner);
+            }
+            marks.push(mark);
+        }
+    }
+    marks
+}
+
 /// The DVI output's picture (`video.dvi`, from the chip's frame buffer): the
 /// overlay of `video_pixels` drawn at 8 bits per colour on the binarized
 /// frame at half resolution (each 2x2 block its top-left pixel's class),
 /// object pixels red and the others white, the line and the circles as
-/// there, at full resolution.
+/// there without a lens, at full resolution.
 pub fn dvi_pixels(
     params: &Params,
     frame: &Frame,
@@ -87,6 +155,10 @@ pub fn dvi_pixels(
 ) -> Vec<[u8; 3]> {
     let mut full_colour = params.clone();
     full_colour.video.color_bits = 8;
+    // Its painter draws a pixel every clock, which the lens unit cannot
+    // place (one every other clock): the DVI picture keeps the pinhole
+    // view's geometry, drawn on the frame as it is.
+    full_colour.lens = Default::default();
     let mut y = Vec::with_capacity(frame.y.len());
     for row in 0..frame.height {
         for col in 0..frame.width {
