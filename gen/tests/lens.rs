@@ -262,43 +262,40 @@ fn perch_config_imports_the_yaml_opencv_writes() {
 }
 
 /// Scenes through the fisheye on the reduced chip: the emitted Verilog with
-/// its lens unit equals the model frame for frame (every record field), in
-/// Verilator (two frames) and Icarus (one). (Both lenses, at full size and
-/// reduced, are compared in rust-hdl: `sim/tests/binarize.rs`.)
+/// its lens units equals the model frame for frame (every record field and
+/// video pixel), in Verilator (two frames). (Icarus runs a scene rendered
+/// through the fisheye on it, `top_icarus.rs`; both lenses, at full size
+/// and reduced, are compared in rust-hdl: `sim/tests/binarize.rs`,
+/// `sim/tests/overlay.rs`.)
 #[test]
-fn the_small_chip_through_a_wide_lens_equals_the_model_in_verilator_and_icarus() {
+fn the_small_chip_through_a_wide_lens_equals_the_model_in_verilator() {
     use perch_sim::lensed::{synthesize_through_lens, with_wide_lens};
     use perch_sim::scene::SceneKind;
     let dir = tempfile::tempdir().unwrap();
-    for (name, simulators) in [("fisheye", &["verilator", "icarus"][..])] {
-        let p = with_wide_lens(&perch_sim::configs::chip_64x48(), name, 8);
-        let cfg = dir.path().join(format!("{name}.toml"));
-        std::fs::write(&cfg, p.to_toml()).unwrap();
-        let images: Vec<String> = [(SceneKind::Clean, 1), (SceneKind::Clean, 2)]
-            .iter()
-            .map(|&(kind, seed)| {
-                let path = dir.path().join(format!("{name}-{seed}.png"));
-                common::save(&synthesize_through_lens(&p, kind, seed).frame, &path);
-                path.to_str().unwrap().to_string()
-            })
-            .collect();
-        for sim in simulators {
-            let frames = if *sim == "icarus" { 1 } else { 2 };
-            let mut args = vec![
-                "sim",
-                "--board",
-                "none",
-                "--camera",
-                "fast",
-                "--config",
-                cfg.to_str().unwrap(),
-                "--simulator",
-                sim,
-            ];
-            args.extend(images[..frames].iter().map(String::as_str));
-            common::sim_matches(&args, sim, frames);
-        }
-    }
+    let p = with_wide_lens(&perch_sim::configs::chip_64x48(), "fisheye", 8);
+    let cfg = dir.path().join("fisheye.toml");
+    std::fs::write(&cfg, p.to_toml()).unwrap();
+    let images: Vec<String> = [(SceneKind::Clean, 1), (SceneKind::Clean, 2)]
+        .iter()
+        .map(|&(kind, seed)| {
+            let path = dir.path().join(format!("fisheye-{seed}.png"));
+            common::save(&synthesize_through_lens(&p, kind, seed).frame, &path);
+            path.to_str().unwrap().to_string()
+        })
+        .collect();
+    let mut args = vec![
+        "sim",
+        "--board",
+        "none",
+        "--camera",
+        "fast",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--simulator",
+        "verilator",
+    ];
+    args.extend(images.iter().map(String::as_str));
+    common::sim_matches(&args, "verilator", images.len());
 }
 
 /// `perch accuracy` with `[lens]`: painted scenes of the judging split
