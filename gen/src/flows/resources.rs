@@ -55,11 +55,14 @@ pub fn estimate_for(p: &Params, cap: &Capacity) -> Resources {
 /// and 59 flip-flops per slice: 18,242 LUTs and 14,925 flip-flops for the
 /// PID chip in static mode, 19,431 LUTs at the default, against 16,140,
 /// 8,935 and 17,640 before. `gen/tests/report.rs` holds the estimate to
-/// within 5 % of yosys at the default configuration. The lens unit (issue
-/// 39) adds 1,461 LUTs, 1,106 flip-flops and its table of steps in RAMB8BWERs
-/// of 9 Kb (the barrel lens of `perch_sim::lensed` on a 16 px grid: 22,620
-/// LUTs and 19,714 flip-flops against 21,159 and 18,608, nine RAMB8BWER for
-/// 1,230 words of 64 bits).
+/// within 5 % of yosys at the default configuration. A lens (issue 39)
+/// adds two lens units, the binarizer's and the overlay's, and the
+/// overlay's marks: 3,223 LUTs, 2,173 flip-flops, each unit's table of
+/// steps in RAMB8BWERs of 9 Kb, the marks' line buffer in a RAMB16BWER and
+/// their four products in DSP48A1s (the barrel lens of `perch_sim::lensed`
+/// on a 16 px grid: 24,382 LUTs and 20,781 flip-flops against 21,159 and
+/// 18,608, nine RAMB8BWER a unit for 1,230 words of 64 bits; the
+/// binarizer's unit alone was 1,461 LUTs and 1,106 flip-flops).
 pub fn estimate(p: &Params) -> Resources {
     let h = p.half_angles() as u64;
     // Otsu's unit (issue 16): its multipliers and registers, the histogram.
@@ -72,15 +75,16 @@ pub fn estimate(p: &Params) -> Resources {
             + 855
             + (120 + 21) * h
             + if otsu { 1_500 + 795 } else { 0 }
-            + 1_461 * lens as u64,
-        ffs: 2_079 + 291 + (65 + 59) * h + if otsu { 1_694 + 920 } else { 0 } + 1_106 * lens as u64,
-        ramb16: h,
+            + 3_223 * lens as u64,
+        ffs: 2_079 + 291 + (65 + 59) * h + if otsu { 1_694 + 920 } else { 0 } + 2_173 * lens as u64,
+        ramb16: h + lens as u64,
         ramb8: otsu as u64
             + if lens {
-                steps_bits.div_ceil(9 * 1024)
+                2 * steps_bits.div_ceil(9 * 1024)
             } else {
                 0
             },
+        dsp: 4 * lens as u64,
         ..Default::default()
     }
 }
@@ -321,10 +325,14 @@ mod tests {
         // The estimate meets the synthesized default within 1 %: see gen/tests/report.rs.
         let e = estimate(&Params::default());
         assert_eq!((e.ramb16, e.dsp), (101, 0));
-        // The lens unit: no multiplier, and its table of 1,230 steps.
+        // A lens: two units, each with its table of 1,230 steps, and the
+        // overlay's marks (a line buffer, four products).
         let lensed = estimate(&perch_sim::lensed::wide_lenses()[0].1);
-        assert_eq!((lensed.dsp, lensed.ramb8 - e.ramb8), (0, 9));
-        assert_eq!((lensed.luts - e.luts, lensed.ffs - e.ffs), (1_461, 1_106));
+        assert_eq!(
+            (lensed.dsp, lensed.ramb8 - e.ramb8, lensed.ramb16 - e.ramb16),
+            (4, 18, 1)
+        );
+        assert_eq!((lensed.luts - e.luts, lensed.ffs - e.ffs), (3_223, 2_173));
         let big = Resources {
             luts: 25_000,
             ramb8: 240,
