@@ -18,6 +18,21 @@ fn small(bits: u32, order: YuvOrder) -> Params {
     p
 }
 
+/// The hardware's pixels of a 96-pixel-wide frame are the model's, or the
+/// first that is not is named.
+fn same_pixels(got: &[[u8; 3]], want: &[[u8; 3]], what: &str) {
+    assert_eq!(got.len(), want.len(), "{what}: pixel count");
+    if let Some(at) = (0..want.len()).find(|&j| got[j] != want[j]) {
+        panic!(
+            "{what}: pixel ({}, {}) is {:?}, the model says {:?}",
+            at % 96,
+            at / 96,
+            got[at],
+            want[at]
+        );
+    }
+}
+
 #[test]
 fn overlay_pixels_equal_the_model_picture() {
     for (bits, order) in [(8, YuvOrder::Yuyv), (3, YuvOrder::Uyvy)] {
@@ -63,16 +78,7 @@ fn overlay_pixels_equal_the_model_picture() {
         let mut greens = 0;
         for (i, (frame, threshold, detection)) in frames.iter().enumerate() {
             let want = video_pixels(&p, frame, *threshold, detection);
-            assert_eq!(got[i].len(), want.len(), "frame {i}: pixel count");
-            if let Some(at) = (0..want.len()).find(|&j| got[i][j] != want[j]) {
-                panic!(
-                    "{bits} bits, frame {i}: pixel ({}, {}) is {:?}, the model says {:?}",
-                    at % 96,
-                    at / 96,
-                    got[i][at],
-                    want[at]
-                );
-            }
+            same_pixels(&got[i], &want, &format!("{bits} bits, frame {i}"));
             greens += want.iter().filter(|px| px[1] > 0 && px[0] == 0).count();
         }
         assert!(
@@ -132,16 +138,7 @@ fn through_a_wide_lens_the_overlay_bends_with_the_bar_and_equals_the_model() {
         let colour = |want: &[[u8; 3]], c: [u8; 3]| want.iter().filter(|&&px| px == c).count();
         for (i, (frame, threshold, detection)) in frames.iter().enumerate() {
             let want = video_pixels(&p, frame, *threshold, detection);
-            assert_eq!(got[i].len(), want.len(), "{lens}, frame {i}: pixel count");
-            if let Some(at) = (0..want.len()).find(|&j| got[i][j] != want[j]) {
-                panic!(
-                    "{lens}, frame {i}: pixel ({}, {}) is {:?}, the model says {:?}",
-                    at % 96,
-                    at / 96,
-                    got[i][at],
-                    want[at]
-                );
-            }
+            same_pixels(&got[i], &want, &format!("{lens}, frame {i}"));
             // Both rings are drawn whole: about 2π·R pixels each, or more.
             let (valid, inner) = (colour(&want, [0, 0, 0]), colour(&want, [255, 255, 0]));
             assert!(
