@@ -3494,7 +3494,7 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
     // verilator lint_off UNUSEDSIGNAL
     wire  otsu$busy;
     // verilator lint_on UNUSEDSIGNAL
-    wire  otsu$busy_next;
+    wire  otsu$still_busy_next;
     // verilator lint_off UNUSEDSIGNAL
     wire  otsu$done;
     // verilator lint_on UNUSEDSIGNAL
@@ -5367,7 +5367,7 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         .start(otsu$start),
         .commit(otsu$commit),
         .busy(otsu$busy),
-        .busy_next(otsu$busy_next),
+        .still_busy_next(otsu$still_busy_next),
         .done(otsu$done),
         .threshold(otsu$threshold),
         .used(otsu$used),
@@ -8956,7 +8956,7 @@ module perch_front(clock,reset,pix_valid,pix_sof,pix_sol,pix_eof,pix_y,abort,ext
         if (reset) begin
             overrun_flag$d = 1'b0;
         end
-        can_take_r$d = (sequencer$phase_next_no_eof == Phase$Vote) & ~accept & ~otsu$busy_next;
+        can_take_r$d = (sequencer$phase_next_no_eof == Phase$Vote) & ~accept & ~otsu$still_busy_next;
         frame_error = sequencer$aborted;
         inner_objects = inner_cover$inner_objects;
         refusal = inner_cover$refusal;
@@ -9913,7 +9913,7 @@ module perch_weights(address,data);
 
 endmodule
 
-module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,busy_next,done,threshold,used,trusted,used_trusted);
+module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,still_busy_next,done,threshold,used,trusted,used_trusted);
 
     // Module arguments
     input wire  clock;
@@ -9923,7 +9923,7 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,busy_next,done,thr
     input wire  start;
     input wire  commit;
     output reg  busy /*verilator isolate_assignments*/;
-    output reg  busy_next /*verilator isolate_assignments*/;
+    output reg  still_busy_next /*verilator isolate_assignments*/;
     output reg  done /*verilator isolate_assignments*/;
     output reg  [9:0] threshold /*verilator isolate_assignments*/;
     output reg  [9:0] used /*verilator isolate_assignments*/;
@@ -10340,7 +10340,7 @@ module perch_otsu(clock,reset,pix_valid,y10,start,commit,busy,busy_next,done,thr
         state$d = state_next;
         keep_r$d = (state_next == OtsuState$Square) & ~sums$square_busy_next;
         busy = state$q != OtsuState$Idle;
-        busy_next = state_next != OtsuState$Idle;
+        still_busy_next = (state$q != OtsuState$Idle) & (state_next != OtsuState$Idle);
         done = done_reg$q;
         threshold = choice$threshold;
         used = choice$used;

@@ -42,6 +42,67 @@ fn the_pid_controller_with_the_static_threshold_fits_without_a_histogram() {
     assert_eq!(row("RAMB16BWER"), 101, "{text}");
     assert!(row("flip-flops") * 5 < 54_576 * 4, "{text}");
     assert!(row("LUTs (LUT1..LUT6)") * 5 < 27_288 * 4, "{text}");
+    // No lens, no second synthesis and no lens table.
+    assert!(!text.contains(LENS_SHARE), "{text}");
+    println!("{text}");
+}
+
+/// The heading of `perch report`'s table of the lens's share.
+const LENS_SHARE: &str = "The lens's share";
+
+/// With a `[lens]` (the small Otsu chip through the fisheye, 8 px grid: a
+/// full frame adds nothing here but time), `perch report` synthesizes the
+/// same configuration without the lens too, and tables both and the
+/// difference; the "with it" column is the report's own table.
+#[test]
+fn a_report_with_a_lens_tables_its_share() {
+    use perch_sim::lensed::with_wide_lens;
+    let dir = tempfile::tempdir().unwrap();
+    let mut p = with_wide_lens(&perch_sim::configs::chip_otsu_64x48(), "fisheye", 8);
+    // The board's clock and XCLK (a reduced configuration's are not the Atlys's).
+    p.camera.xclk_hz = 24_000_000;
+    let toml: String = p
+        .to_toml()
+        .lines()
+        .filter(|l| !l.starts_with("system_hz"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let cfg = dir.path().join("otsu-fisheye.toml");
+    std::fs::write(&cfg, toml).unwrap();
+    let (text, row) = report(&["--config", cfg.to_str().unwrap()]);
+    let share = text
+        .split(LENS_SHARE)
+        .nth(1)
+        .unwrap_or_else(|| panic!("no lens table:\n{text}"));
+    // | resource | without | with | adds |, read as numbers.
+    let cells = |name: &str| -> [f64; 3] {
+        let line = share
+            .lines()
+            .find(|l| l.starts_with(&format!("| {name} |")))
+            .unwrap_or_else(|| panic!("no {name} row:\n{share}"));
+        let v: Vec<f64> = line
+            .split('|')
+            .skip(2)
+            .take(3)
+            .map(|c| c.trim().parse().unwrap())
+            .collect();
+        [v[0], v[1], v[2]]
+    };
+    let rows = [
+        ("LUTs", "LUTs (LUT1..LUT6)"),
+        ("flip-flops", "flip-flops"),
+        ("DSP48A1", "DSP48A1"),
+    ];
+    for (name, main) in rows {
+        let [without, with, adds] = cells(name);
+        assert_eq!(with, row(main) as f64, "{name}: {text}");
+        assert_eq!(with - without, adds, "{name}: {text}");
+        assert!(adds > 0.0, "{name}: the lens adds nothing? {text}");
+    }
+    // The marks' two products and the side of the line's two: four DSPs.
+    assert_eq!(cells("DSP48A1")[2], 4.0, "{text}");
+    let [without, with, adds] = cells("block RAM (18 Kb equivalents)");
+    assert!(adds > 0.0 && with - without == adds, "{text}");
     println!("{text}");
 }
 

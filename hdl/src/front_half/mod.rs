@@ -454,10 +454,11 @@ impl Logic for FrontHalf {
         if self.reset.val() {
             self.overrun_flag.d.next = false;
         }
-        // Next clock: voting, no pixel this clock, Otsu's pass not running.
+        // Next clock: voting, no pixel this clock, Otsu's pass not running
+        // (a pass starting this clock ends the vote or comes with a pixel).
         self.can_take_r.d.next = (self.sequencer.phase_next_no_eof.val() == Phase::Vote)
             & !self.accept.val()
-            & !self.otsu.busy_next.val();
+            & !self.otsu.still_busy_next.val();
         self.frame_error.next = self.sequencer.aborted.val();
         self.inner_objects.next = self.inner_cover.inner_objects.val();
         self.refusal.next = self.inner_cover.refusal.val();

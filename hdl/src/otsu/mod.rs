@@ -96,8 +96,12 @@ pub struct Otsu {
     pub commit: Signal<In, Bit>,
     /// The pass is running: no pixels may come.
     pub busy: Signal<Out, Bit>,
-    /// `busy` as it will be on the next clock (for a registered `ready`).
-    pub busy_next: Signal<Out, Bit>,
+    /// `busy` as it will be on the next clock, for a pass already running
+    /// (for a registered `ready`). A pass that `start` begins this clock is
+    /// left out: `start` comes with the frame's last pixel or as the vote
+    /// ends, and either stops the pixels by itself; so `start`'s logic stays
+    /// off the path to `ready` (placement, issue 39).
+    pub still_busy_next: Signal<Out, Bit>,
     /// One clock at the end of a pass.
     pub done: Signal<Out, Bit>,
     /// The binarizer's threshold (Y10: object when below).
@@ -146,7 +150,7 @@ impl Otsu {
             start: Default::default(),
             commit: Default::default(),
             busy: Default::default(),
-            busy_next: Default::default(),
+            still_busy_next: Default::default(),
             done: Default::default(),
             threshold: Default::default(),
             used: Default::default(),
@@ -342,7 +346,8 @@ impl Logic for Otsu {
         self.keep_r.d.next =
             (self.state_next.val() == OtsuState::Square) & !self.sums.square_busy_next.val();
         self.busy.next = self.state.q.val() != OtsuState::Idle;
-        self.busy_next.next = self.state_next.val() != OtsuState::Idle;
+        self.still_busy_next.next =
+            (self.state.q.val() != OtsuState::Idle) & (self.state_next.val() != OtsuState::Idle);
         self.done.next = self.done_reg.q.val();
         self.threshold.next = self.choice.threshold.val();
         self.used.next = self.choice.used.val();
