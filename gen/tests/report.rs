@@ -61,14 +61,8 @@ fn a_report_with_a_lens_tables_its_share() {
     let mut p = with_wide_lens(&perch_sim::configs::chip_otsu_64x48(), "fisheye", 8);
     // The board's clock and XCLK (a reduced configuration's are not the Atlys's).
     p.camera.xclk_hz = 24_000_000;
-    let toml: String = p
-        .to_toml()
-        .lines()
-        .filter(|l| !l.starts_with("system_hz"))
-        .map(|l| format!("{l}\n"))
-        .collect();
     let cfg = dir.path().join("otsu-fisheye.toml");
-    std::fs::write(&cfg, toml).unwrap();
+    std::fs::write(&cfg, common::board_toml(&p)).unwrap();
     let (text, row) = report(&["--config", cfg.to_str().unwrap()]);
     let share = text
         .split(LENS_SHARE)

@@ -200,15 +200,18 @@ pub fn board_config(dir: &Path) -> (perch::base::config::Config, PathBuf) {
     let mut p = perch_sim::configs::chip_64x48();
     p.camera.xclk_hz = 24_000_000;
     p.telemetry.baud = 1_000_000;
-    let toml: String = p
-        .to_toml()
-        .lines()
-        .filter(|l| !l.starts_with("system_hz"))
-        .map(|l| format!("{l}\n"))
-        .collect();
     let cfg = dir.join("board.toml");
-    std::fs::write(&cfg, toml).unwrap();
+    std::fs::write(&cfg, board_toml(&p)).unwrap();
     let config = perch::base::config::load(Some(&cfg)).unwrap();
     assert!(!config.sets_system_hz);
     (config, cfg)
+}
+
+/// `p` as TOML without `clock.system_hz`, so that a board's clock is taken.
+pub fn board_toml(p: &Params) -> String {
+    p.to_toml()
+        .lines()
+        .filter(|l| !l.starts_with("system_hz"))
+        .map(|l| format!("{l}\n"))
+        .collect()
 }
