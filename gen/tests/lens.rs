@@ -301,13 +301,13 @@ fn the_small_chip_through_a_wide_lens_equals_the_model_in_verilator() {
 /// `perch accuracy` with `[lens]`: painted scenes of the judging split
 /// (seeds 1000–1002, never used to choose a rule) seen through each wide
 /// lens, judged the chip's way. With the matching `[lens]` at least 97 %
-/// of the scenes are right; without it (the twin) fewer: 5 fewer through
-/// the fisheye, 2 fewer through the barrel (its bend is small inside the
-/// valid radius).
+/// of the scenes are right; without it (the twin) fewer: 17 fewer through
+/// the fisheye, 5 fewer through the barrel (its bend is small inside the
+/// valid radius). Measured: 56 of 57 with each lens, 39 and 51 without.
 #[test]
 fn through_a_wide_lens_perch_accuracy_is_right_with_the_lens_and_worse_without() {
     let dir = tempfile::tempdir().unwrap();
-    for ((name, p), fewer) in lenses().into_iter().zip([2, 5]) {
+    for ((name, p), fewer) in lenses().into_iter().zip([5, 17]) {
         let cfg = dir.path().join(format!("{name}.toml"));
         std::fs::write(&cfg, p.to_toml()).unwrap();
         let out = perch(&[

@@ -2,12 +2,16 @@
 //! lens's fx, fy, cx, cy sees; the lens moves each of its points to where
 //! `LensParams::distort_px` puts it. The distorted frame is made backwards,
 //! each of its pixels sampled (bilinearly) from the pinhole frame at its
-//! undistorted position, the edge pixels standing in beyond the pinhole
-//! frame (those pixels are not voted: `model::lens`). The truth stays the
-//! pinhole view's: what perch with the matching `[lens]` must report.
+//! undistorted position. A wide lens sees beyond the pinhole frame, so the
+//! scenes are painted half a frame further out on each side
+//! (`synthesize_pair_wide`: more of the same sky); beyond that canvas its
+//! edge pixels stand in (the fisheye's far corners). Pixels outside the
+//! pinhole frame are not voted (`model::lens`), but Otsu's histogram counts
+//! them. The truth stays the pinhole view's: what perch with the matching
+//! `[lens]` must report.
 
 use crate::frame::Frame;
-use crate::scene::{synthesize, synthesize_pair, Scene, SceneKind};
+use crate::scene::{synthesize_pair_wide, Scene, SceneKind};
 use perch_hdl::{LensModel, LensParams, Params};
 
 /// The two wide lenses perch is measured with, on the default parameters:
@@ -101,12 +105,21 @@ impl LensView {
         }
     }
 
-    /// `pinhole` as the lens sees it.
+    /// `pinhole` as the lens sees it: the pinhole frame, or a wider canvas
+    /// centred on it (`synthesize_pair_wide`).
     pub fn see(&self, pinhole: &Frame) -> Frame {
-        let (w, h) = (self.width, self.height);
+        let (w, h) = (pinhole.width, pinhole.height);
+        assert!(
+            w >= self.width && h >= self.height,
+            "a canvas narrower than the frame"
+        );
+        let (mx, my) = (
+            (w - self.width) as f64 / 2.0,
+            (h - self.height) as f64 / 2.0,
+        );
         let sample = |u: f64, v: f64| -> u16 {
-            let u = u.clamp(0.0, (w - 1) as f64);
-            let v = v.clamp(0.0, (h - 1) as f64);
+            let u = (u + mx).clamp(0.0, (w - 1) as f64);
+            let v = (v + my).clamp(0.0, (h - 1) as f64);
             let (c0, r0) = (u.floor() as usize, v.floor() as usize);
             let (c1, r1) = ((c0 + 1).min(w - 1), (r0 + 1).min(h - 1));
             let (a, b) = (u - c0 as f64, v - r0 as f64);
@@ -115,7 +128,8 @@ impl LensView {
             let bottom = at(c0, r1) * (1.0 - a) + at(c1, r1) * a;
             (top * (1.0 - b) + bottom * b).round() as u16
         };
-        Frame::new(w, h, self.at.iter().map(|&(u, v)| sample(u, v)).collect())
+        let pixels = self.at.iter().map(|&(u, v)| sample(u, v)).collect();
+        Frame::new(self.width, self.height, pixels)
     }
 }
 
@@ -127,9 +141,16 @@ pub fn through_lens(params: &Params, pinhole: &Frame) -> Frame {
 /// Scene `seed` of `kind`, painted for the pinhole view and seen through
 /// the lens of `params`.
 pub fn synthesize_through_lens(params: &Params, kind: SceneKind, seed: u64) -> Scene {
-    let mut scene = synthesize(params, kind, seed);
-    scene.frame = through_lens(params, &scene.frame);
-    scene
+    synthesize_pair_through_lens(params, kind, seed).1
+}
+
+/// How far out the scenes are painted for a lens to see: half the frame on
+/// each side.
+fn margin(params: &Params) -> (usize, usize) {
+    (
+        params.frame.width as usize / 2,
+        params.frame.height as usize / 2,
+    )
 }
 
 /// `synthesize_pair` through the lens: the frame before and the scene.
@@ -138,7 +159,7 @@ pub fn synthesize_pair_through_lens(params: &Params, kind: SceneKind, seed: u64)
 }
 
 fn pair_through(view: &LensView, params: &Params, kind: SceneKind, seed: u64) -> (Frame, Scene) {
-    let (before, mut scene) = synthesize_pair(params, kind, seed);
+    let (before, mut scene) = synthesize_pair_wide(params, kind, seed, margin(params));
     scene.frame = view.see(&scene.frame);
     (view.see(&before), scene)
 }
@@ -318,6 +339,7 @@ fn judge_in_view(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scene::synthesize;
 
     #[test]
     fn a_scene_through_the_lens_and_remapped_back_is_the_scene_near_the_centre() {

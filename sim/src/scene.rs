@@ -735,7 +735,27 @@ impl Sketch<'_> {
 /// chip binarizes a frame with the threshold of the one before, so this is
 /// how it sees a scene.
 pub fn synthesize_pair(params: &Params, kind: SceneKind, seed: u64) -> (Frame, Scene) {
+    synthesize_pair_wide(params, kind, seed, (0, 0))
+}
+
+/// `synthesize_pair` painted `margin` (columns, lines) further out on each
+/// side: the same scene and draws (every object is placed by the frame's
+/// size), more of its sky, for a wide lens to see; its frames are the
+/// wider ones, the frame's centre theirs. Sensor noise is drawn over the
+/// wider canvas, so it is not the narrow one's. Not for the lighting
+/// sequence (its frames are the narrow ones).
+pub fn synthesize_pair_wide(
+    params: &Params,
+    kind: SceneKind,
+    seed: u64,
+    margin: (usize, usize),
+) -> (Frame, Scene) {
     if kind == SceneKind::LightingChange {
+        assert_eq!(
+            margin,
+            (0, 0),
+            "the lighting sequence is painted at the frame's size"
+        );
         let mut frames = light_sequence(params, seed);
         let last = frames.pop().expect("a sequence has frames");
         let before = frames.pop().expect("a sequence has two frames");
@@ -743,7 +763,10 @@ pub fn synthesize_pair(params: &Params, kind: SceneKind, seed: u64) -> (Frame, S
     }
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ (kind as u64) << 56);
     let r = Ranges::new(params);
-    let (w, h) = (params.frame.width as usize, params.frame.height as usize);
+    let (w, h) = (
+        params.frame.width as usize + 2 * margin.0,
+        params.frame.height as usize + 2 * margin.1,
+    );
     let light = Light::draw(kind, &mut rng);
     let mut s = Sketch {
         c: Canvas {
