@@ -145,7 +145,8 @@ enum Command {
         module: Option<String>,
     },
     /// Synthesize the emitted Verilog with yosys for the board's part and
-    /// print the resources against its capacity.
+    /// print the resources against its capacity; with a `[lens]`, also
+    /// the lens's share (the same configuration synthesized without it).
     Report {
         #[command(flatten)]
         board: BoardArgs,
