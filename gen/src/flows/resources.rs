@@ -57,11 +57,12 @@ pub fn estimate_for(p: &Params, cap: &Capacity) -> Resources {
 /// 8,935 and 17,640 before. `gen/tests/report.rs` holds the estimate to
 /// within 5 % of yosys at the default configuration. A lens (issue 39)
 /// adds two lens units, the binarizer's and the overlay's, and the
-/// overlay's marks: 3,223 LUTs, 2,173 flip-flops, each unit's table of
+/// overlay's marks: 3,138 LUTs, 2,173 flip-flops, each unit's table of
 /// steps in RAMB8BWERs of 9 Kb, the marks' line buffer in a RAMB16BWER and
 /// their four products in DSP48A1s (the barrel lens of `perch_sim::lensed`
-/// on a 16 px grid: 24,382 LUTs and 20,781 flip-flops against 21,159 and
-/// 18,608, nine RAMB8BWER a unit for 1,230 words of 64 bits; the
+/// on a 16 px grid, `perch report`'s table of the lens's share: 24,304
+/// LUTs and 20,781 flip-flops against 21,166 and 18,608, nine RAMB8BWER a
+/// unit for 1,230 words of 64 bits; the
 /// binarizer's unit alone was 1,461 LUTs and 1,106 flip-flops).
 pub fn estimate(p: &Params) -> Resources {
     let h = p.half_angles() as u64;
@@ -75,7 +76,7 @@ pub fn estimate(p: &Params) -> Resources {
             + 855
             + (120 + 21) * h
             + if otsu { 1_500 + 795 } else { 0 }
-            + 3_223 * lens as u64,
+            + 3_138 * lens as u64,
         ffs: 2_079 + 291 + (65 + 59) * h + if otsu { 1_694 + 920 } else { 0 } + 2_173 * lens as u64,
         ramb16: h + lens as u64,
         ramb8: otsu as u64
@@ -332,7 +333,7 @@ mod tests {
             (lensed.dsp, lensed.ramb8 - e.ramb8, lensed.ramb16 - e.ramb16),
             (4, 18, 1)
         );
-        assert_eq!((lensed.luts - e.luts, lensed.ffs - e.ffs), (3_223, 2_173));
+        assert_eq!((lensed.luts - e.luts, lensed.ffs - e.ffs), (3_138, 2_173));
         let big = Resources {
             luts: 25_000,
             ramb8: 240,
