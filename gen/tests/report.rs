@@ -93,7 +93,8 @@ fn a_report_with_a_lens_tables_its_share() {
         assert_eq!(with - without, adds, "{name}: {text}");
         assert!(adds > 0.0, "{name}: the lens adds nothing? {text}");
     }
-    // The marks' two products and the side of the line's two: four DSPs.
+    // The marks' four products: two for the side of the line, two squares
+    // for the valid circle.
     assert_eq!(cells("DSP48A1")[2], 4.0, "{text}");
     let [without, with, adds] = cells("block RAM (18 Kb equivalents)");
     assert!(adds > 0.0 && with - without == adds, "{text}");
